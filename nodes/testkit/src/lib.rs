@@ -1,0 +1,99 @@
+//! Nodes for exercising the runtime's failure handling and validation.
+
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaultConfig {
+    /// Panic on this message (1-based; 0 = never).
+    pub panic_at: u64,
+    /// Return an error on this message (1-based; 0 = never).
+    pub error_at: u64,
+    /// Sleep this long per message (simulates a slow stage).
+    pub delay_ms: u64,
+}
+
+/// Forwards clouds and misbehaves on request.
+pub struct Fault {
+    config: FaultConfig,
+    seen: u64,
+}
+
+impl Node for Fault {
+    type Config = FaultConfig;
+    const KIND: &'static str = "fault";
+    const DESCRIPTION: &'static str = "forwards point clouds; panics, fails or stalls on request";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("in")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("out")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        vec![
+            ("panic_at", "panic on the Nth message of an instance (0 = never)"),
+            ("error_at", "return an error on the Nth message (0 = never)"),
+            ("delay_ms", "sleep per message"),
+        ]
+    }
+    fn new(config: FaultConfig) -> Result<Self, NodeError> {
+        Ok(Fault { config, seen: 0 })
+    }
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        self.seen += 1;
+        if self.config.delay_ms > 0 {
+            std::thread::sleep(std::time::Duration::from_millis(self.config.delay_ms));
+        }
+        if self.seen == self.config.panic_at {
+            panic!("fault injected on message {}", self.seen);
+        }
+        if self.seen == self.config.error_at {
+            return Err(NodeError::new(format!("error injected on message {}", self.seen)));
+        }
+        out.send_bytes("out", input.bytes)
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DetectionsConfig {
+    pub frames: u64,
+}
+
+impl Default for DetectionsConfig {
+    fn default() -> Self {
+        DetectionsConfig { frames: 3 }
+    }
+}
+
+/// Emits empty `Detections` frames (for wiring and schema tests).
+pub struct DetectionsSource {
+    frames: u64,
+    seq: u64,
+}
+
+impl Node for DetectionsSource {
+    type Config = DetectionsConfig;
+    const KIND: &'static str = "detections-source";
+    const DESCRIPTION: &'static str = "emits empty Detections frames";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<Detections>("detections")]
+    }
+    fn new(config: DetectionsConfig) -> Result<Self, NodeError> {
+        Ok(DetectionsSource { frames: config.frames, seq: 0 })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        if self.seq >= self.frames {
+            return Ok(Poll::Done);
+        }
+        let msg = Detections { header: Header { seq: self.seq, ..Header::default() }, detections: vec![] };
+        out.send("detections", &msg)?;
+        self.seq += 1;
+        Ok(Poll::Ready)
+    }
+}
+
+export_nodes!(Fault, DetectionsSource);

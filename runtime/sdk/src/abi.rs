@@ -1,0 +1,128 @@
+//! The C ABI between the runtime and a plugin library. Only plain C types and byte
+//! buffers cross it; no Rust trait objects, `String`, `Vec` or allocator ownership.
+//!
+//! A plugin exports one symbol, [`ENTRY_SYMBOL`], an `extern "C" fn() -> *const PluginDecl`.
+//! The declaration and everything it points to stay valid for the life of the process.
+//! `PluginDecl::abi_version` is its first field and is read before anything else, so a
+//! host can refuse a library of another ABI without misreading it.
+//!
+//! Memory rule: a pointer handed to a callee is valid only for the duration of that call.
+//! The host copies what it keeps (output payloads, error messages); so does the plugin.
+
+use std::ffi::c_void;
+
+/// Bump on any change to the types in this module.
+pub const ABI_VERSION: u32 = 1;
+
+/// Name of the entry symbol, NUL-terminated for `dlsym`.
+pub const ENTRY_SYMBOL: &[u8] = b"runtime_plugin_declaration\0";
+
+/// The entry symbol's type.
+pub type EntryFn = unsafe extern "C" fn() -> *const PluginDecl;
+
+/// A borrowed UTF-8 string (not NUL-terminated).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct RtStr {
+    pub ptr: *const u8,
+    pub len: usize,
+}
+
+impl RtStr {
+    pub fn new(s: &str) -> RtStr {
+        RtStr { ptr: s.as_ptr(), len: s.len() }
+    }
+
+    /// # Safety
+    /// `ptr`/`len` must describe readable memory for the returned lifetime.
+    pub unsafe fn as_str<'a>(self) -> &'a str {
+        if self.ptr.is_null() || self.len == 0 {
+            return "";
+        }
+        let bytes = unsafe { std::slice::from_raw_parts(self.ptr, self.len) };
+        std::str::from_utf8(bytes).unwrap_or("<invalid utf-8>")
+    }
+}
+
+/// One input or output port.
+#[repr(C)]
+pub struct PortDecl {
+    pub name: RtStr,
+    /// Schema name (`schemas::Message::SCHEMA.name`), or `any` for inputs that take anything.
+    pub schema: RtStr,
+    pub schema_version: u32,
+    /// Inputs only: the graph must wire it.
+    pub required: bool,
+}
+
+/// Where a plugin writes an error message; the host copies it.
+#[repr(C)]
+pub struct ErrorSink {
+    pub ctx: *mut c_void,
+    pub write: unsafe extern "C" fn(ctx: *mut c_void, msg: RtStr),
+}
+
+/// Where a node emits messages; the host copies the payload before returning.
+/// `emit` returns [`STATUS_OK`] or [`STATUS_ERROR`] (unknown port, runtime stopping).
+#[repr(C)]
+pub struct OutputSink {
+    pub ctx: *mut c_void,
+    pub emit: unsafe extern "C" fn(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32,
+}
+
+/// Call succeeded (for `next`: call again).
+pub const STATUS_OK: i32 = 0;
+/// `next` only: the source has ended.
+pub const STATUS_END: i32 = 1;
+/// The node returned an error; the message went to the `ErrorSink`.
+pub const STATUS_ERROR: i32 = -1;
+/// The node panicked; the panic message went to the `ErrorSink`. Its handle may only be destroyed.
+pub const STATUS_PANIC: i32 = -2;
+
+/// Opaque node instance.
+pub type Handle = *mut c_void;
+
+/// One node kind: its ports, config and entry points.
+#[repr(C)]
+pub struct NodeKindDecl {
+    pub name: RtStr,
+    pub description: RtStr,
+    pub inputs: *const PortDecl,
+    pub n_inputs: usize,
+    pub outputs: *const PortDecl,
+    pub n_outputs: usize,
+    /// JSON object: every config key with its default value.
+    pub config_defaults: RtStr,
+    /// JSON object: config key → one-line description.
+    pub config_docs: RtStr,
+    /// Check a config (JSON text) without side effects; status code.
+    pub validate: unsafe extern "C" fn(config: RtStr, err: *const ErrorSink) -> i32,
+    /// Create an instance from a config (JSON text); null on error.
+    pub create: unsafe extern "C" fn(config: RtStr, err: *const ErrorSink) -> Handle,
+    /// Deliver one payload that arrived on input `port` (index into `inputs`), with the
+    /// schema name the sender declared.
+    pub on_input: unsafe extern "C" fn(
+        h: Handle,
+        port: u32,
+        schema: RtStr,
+        data: *const u8,
+        len: usize,
+        out: *const OutputSink,
+        err: *const ErrorSink,
+    ) -> i32,
+    /// Sources (no inputs): produce the next message(s); [`STATUS_END`] when done.
+    pub next: unsafe extern "C" fn(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32,
+    /// End of stream on every input (or, for sources, after `next` ended or a stop): flush.
+    pub finish: unsafe extern "C" fn(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32,
+    pub destroy: unsafe extern "C" fn(h: Handle),
+}
+
+/// What the entry symbol returns.
+#[repr(C)]
+pub struct PluginDecl {
+    /// Must stay the first field.
+    pub abi_version: u32,
+    pub sdk_version: RtStr,
+    pub kinds: *const NodeKindDecl,
+    pub n_kinds: usize,
+}

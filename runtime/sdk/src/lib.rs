@@ -1,0 +1,67 @@
+//! The node SDK: everything a node author needs, and nothing of the runtime or of Zenoh.
+//!
+//! A node is a struct implementing [`Node`]; one [`export_nodes!`] line per library
+//! declares its node kinds to the runtime:
+//!
+//! ```ignore
+//! use runtime_sdk::prelude::*;
+//!
+//! #[derive(Default, serde::Serialize, serde::Deserialize)]
+//! #[serde(default, deny_unknown_fields)]
+//! struct Config { gain: f32 }
+//!
+//! struct Scale { gain: f32 }
+//!
+//! impl Node for Scale {
+//!     type Config = Config;
+//!     const KIND: &'static str = "scale";
+//!     fn inputs() -> Vec<Port> { vec![Port::of::<PointCloud>("in")] }
+//!     fn outputs() -> Vec<Port> { vec![Port::of::<PointCloud>("out")] }
+//!     fn new(config: Config) -> Result<Self, NodeError> { Ok(Scale { gain: config.gain }) }
+//!     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+//!         let mut cloud: PointCloud = input.decode()?;
+//!         for p in &mut cloud.points { p.power *= self.gain; }
+//!         out.send("out", &cloud)
+//!     }
+//! }
+//!
+//! export_nodes!(Scale);
+//! ```
+//!
+//! The C ABI itself (what crosses the library boundary) is in [`abi`]; the glue that turns a
+//! `Node` into that table is in [`export`]. Authors normally touch neither.
+
+pub mod abi;
+pub mod export;
+mod node;
+
+pub use node::{Input, Node, NodeError, Output, Poll, Port};
+pub use schemas;
+
+/// Version of this SDK, recorded in every plugin declaration (informational; the ABI
+/// version is what the runtime checks).
+pub const SDK_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+pub mod prelude {
+    pub use crate::{Input, Node, NodeError, Output, Poll, Port, export_nodes};
+    pub use schemas::{self, *};
+}
+
+/// Declares the node kinds of this library. Use once per `cdylib`.
+#[macro_export]
+macro_rules! export_nodes {
+    ($($node:ty),+ $(,)?) => {
+        /// The plugin entry point the runtime looks up.
+        #[unsafe(no_mangle)]
+        pub extern "C" fn runtime_plugin_declaration() -> *const $crate::abi::PluginDecl {
+            static DECL: ::std::sync::OnceLock<$crate::export::Declaration> = ::std::sync::OnceLock::new();
+            match ::std::panic::catch_unwind(|| {
+                DECL.get_or_init(|| $crate::export::Declaration::new(vec![$($crate::export::kind::<$node>()),+]))
+                    .as_ptr()
+            }) {
+                Ok(ptr) => ptr,
+                Err(_) => ::std::ptr::null(),
+            }
+        }
+    };
+}

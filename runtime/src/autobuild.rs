@@ -1,0 +1,136 @@
+//! Developer convenience: when the runtime runs from a cargo target folder of this
+//! workspace, it builds the node crates a graph needs (missing or older than their
+//! sources) before loading them, so nobody has to know which crates to build first.
+//! Node crates declare their kinds in `[package.metadata.runtime] kinds = [...]`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::SystemTime;
+
+pub struct NodeCrate {
+    pub name: String,
+    pub dir: PathBuf,
+    pub kinds: Vec<String>,
+}
+
+pub struct Workspace {
+    pub root: PathBuf,
+    /// The folder the runtime binary (and the node libraries) live in.
+    pub out_dir: PathBuf,
+    pub release: bool,
+    pub crates: Vec<NodeCrate>,
+}
+
+/// The workspace this runtime binary was built from, if it runs from its target folder.
+pub fn detect() -> Option<Workspace> {
+    let exe = std::env::current_exe().ok()?;
+    let out_dir = exe.parent()?.to_path_buf();
+    let release = out_dir.file_name()? == "release";
+    let root = out_dir.ancestors().skip(1).take(4).find(|d| is_workspace(d))?.to_path_buf();
+    let mut crates = Vec::new();
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root.join("nodes")).ok()?.flatten().map(|e| e.path()).collect();
+    dirs.sort();
+    for dir in dirs {
+        let Ok(text) = std::fs::read_to_string(dir.join("Cargo.toml")) else { continue };
+        let Ok(manifest) = text.parse::<toml::Table>() else { continue };
+        let package = manifest.get("package");
+        let name = package.and_then(|p| p.get("name")).and_then(|n| n.as_str());
+        let kinds = package
+            .and_then(|p| p.get("metadata"))
+            .and_then(|m| m.get("runtime"))
+            .and_then(|r| r.get("kinds"))
+            .and_then(|k| k.as_array());
+        if let (Some(name), Some(kinds)) = (name, kinds) {
+            let kinds = kinds.iter().filter_map(|k| k.as_str().map(String::from)).collect();
+            crates.push(NodeCrate { name: name.to_string(), dir, kinds });
+        }
+    }
+    Some(Workspace { root, out_dir, release, crates })
+}
+
+fn is_workspace(dir: &Path) -> bool {
+    dir.join("nodes").is_dir()
+        && std::fs::read_to_string(dir.join("Cargo.toml")).is_ok_and(|t| t.contains("[workspace]"))
+}
+
+fn newest(path: &Path) -> Option<SystemTime> {
+    let meta = std::fs::metadata(path).ok()?;
+    if meta.is_file() {
+        return meta.modified().ok();
+    }
+    std::fs::read_dir(path).ok()?.flatten().filter_map(|e| newest(&e.path())).max()
+}
+
+impl Workspace {
+    pub fn library(&self, krate: &NodeCrate) -> PathBuf {
+        let file = format!("{}{}{}", std::env::consts::DLL_PREFIX, krate.name.replace('-', "_"), std::env::consts::DLL_SUFFIX);
+        self.out_dir.join(file)
+    }
+
+    /// Why `krate` needs building, if it does.
+    fn stale(&self, krate: &NodeCrate) -> Option<&'static str> {
+        let Some(built) = newest(&self.library(krate)) else { return Some("not built yet") };
+        let sources = [krate.dir.clone(), self.root.join("schemas"), self.root.join("runtime/sdk")];
+        let newest_source = sources.iter().filter_map(|d| newest(d)).max()?;
+        (newest_source > built).then_some("its sources changed")
+    }
+
+    /// Build the node crates that provide `kinds` and are missing or stale.
+    pub fn ensure(&self, kinds: &[&str]) -> Result<(), String> {
+        let mut todo = Vec::new();
+        for krate in &self.crates {
+            if !krate.kinds.iter().any(|k| kinds.contains(&k.as_str())) {
+                continue;
+            }
+            if let Some(why) = self.stale(krate) {
+                todo.push((krate, why));
+            }
+        }
+        if todo.is_empty() {
+            return Ok(());
+        }
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut cmd = Command::new(&cargo);
+        cmd.arg("build").current_dir(&self.root);
+        if self.release {
+            cmd.arg("--release");
+        }
+        for (krate, _) in &todo {
+            cmd.args(["-p", &krate.name]);
+        }
+        let what: Vec<String> = todo.iter().map(|(k, why)| format!("{} ({why})", k.name)).collect();
+        eprintln!("runtime: building node crates: {}", what.join(", "));
+        eprintln!("runtime: $ {}", shown(&cmd));
+        let status = cmd.status().map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
+        if !status.success() {
+            return Err(format!("building node crates failed ({status}); run `{}` to see why", shown(&cmd)));
+        }
+        Ok(())
+    }
+}
+
+fn shown(cmd: &Command) -> String {
+    let mut s = cmd.get_program().to_string_lossy().to_string();
+    for a in cmd.get_args() {
+        s.push(' ');
+        s.push_str(&a.to_string_lossy());
+    }
+    s
+}
+
+/// Run a node's `build:` command (in the graph's folder) when its `path:` is missing.
+pub fn run_build_step(node: &str, command: &str, dir: &Path, file: &Path) -> Result<(), String> {
+    eprintln!("runtime: node `{node}`: {} is missing; building it: {command}", file.display());
+    let status = Command::new("sh")
+        .args(["-c", command])
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("nodes.{node}.build: cannot run `{command}`: {e}"))?;
+    if !status.success() {
+        return Err(format!("nodes.{node}.build: `{command}` failed ({status})"));
+    }
+    if !file.exists() {
+        return Err(format!("nodes.{node}.build: `{command}` succeeded but {} still does not exist; check `path:`", file.display()));
+    }
+    Ok(())
+}

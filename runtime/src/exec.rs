@@ -1,0 +1,397 @@
+//! Running a plan: one Zenoh session, one thread per node, a bounded queue per input,
+//! end-of-stream through the graph, statistics at the end.
+
+use crate::check::{Plan, PlannedInput, PlannedNode};
+use crate::envelope::{self, Envelope};
+use crate::graph::{QueuePolicy, RestartPolicy};
+use crate::plugin::{Failure, Instance};
+use crate::stats::{NodeReport, NodeStats};
+use crossbeam_channel::{Receiver, Select, Sender, TrySendError};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+use zenoh::bytes::ZBytes;
+use zenoh::qos::CongestionControl;
+
+/// How fast sources run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Speed {
+    /// `rate_hz` multiplied by this factor (1.0 = real time).
+    Factor(f64),
+    /// Ignore `rate_hz`: as fast as downstream allows.
+    Max,
+}
+
+impl std::str::FromStr for Speed {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Speed, String> {
+        match s {
+            "max" => Ok(Speed::Max),
+            "realtime" | "real-time" => Ok(Speed::Factor(1.0)),
+            f => match f.trim_end_matches('x').parse::<f64>() {
+                Ok(x) if x.is_finite() && x > 0.0 => Ok(Speed::Factor(x)),
+                _ => Err(format!("`{s}` is not a speed: use realtime, max, or a factor like 2 or 0.5")),
+            },
+        }
+    }
+}
+
+/// What ended the run.
+pub struct Outcome {
+    pub reports: Vec<NodeReport>,
+    /// Nodes that failed for good, with the reason.
+    pub failures: Vec<String>,
+    pub interrupted: bool,
+    pub elapsed: Duration,
+}
+
+enum Item {
+    Data(ZBytes),
+    EndOfStream,
+}
+
+/// Shared between the node threads and the Ctrl-C handler.
+pub struct Control {
+    /// Sources stop producing when set; the rest of the graph drains and finishes.
+    pub stop: AtomicBool,
+    pub interrupted: AtomicBool,
+    failures: Mutex<Vec<String>>,
+}
+
+impl Control {
+    pub fn new() -> Arc<Control> {
+        Arc::new(Control { stop: AtomicBool::new(false), interrupted: AtomicBool::new(false), failures: Mutex::new(Vec::new()) })
+    }
+    fn fail(&self, msg: String) {
+        self.failures.lock().unwrap().push(msg);
+        self.stop.store(true, Ordering::SeqCst);
+    }
+}
+
+struct OutputPort {
+    schema: String,
+    version: u32,
+    publisher: zenoh::pubsub::Publisher<'static>,
+}
+
+pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
+    let started = Instant::now();
+    let session = crate::transport::open(&plan.graph.graph.zenoh)?;
+
+    // Create every instance before anything flows: a rejected config stops the run here.
+    let mut instances = Vec::new();
+    for node in &plan.nodes {
+        let inst = Instance::create(&node.kind, &node.spec.config)
+            .map_err(|e| format!("node `{}` ({}): cannot start: {e}", node.id, node.kind.name))?;
+        instances.push(inst);
+    }
+
+    // Subscribers first, so that nothing published is missed.
+    let mut subscribers = Vec::new();
+    let mut receivers = Vec::new();
+    let stats: Vec<Arc<NodeStats>> = plan.nodes.iter().map(|n| Arc::new(NodeStats::new(&n.id, &n.kind.name))).collect();
+    for (node, st) in plan.nodes.iter().zip(&stats) {
+        let mut rxs = Vec::new();
+        for input in &node.inputs {
+            let (tx, rx) = crossbeam_channel::bounded(input.queue.capacity);
+            let sub = subscribe(&session, node, input, tx, rx.clone(), st.clone())?;
+            subscribers.push(sub);
+            rxs.push(rx);
+        }
+        receivers.push(rxs);
+    }
+
+    let mut outputs = Vec::new();
+    for node in &plan.nodes {
+        let mut ports = Vec::new();
+        for (port, key) in node.kind.outputs.iter().zip(&node.output_keys) {
+            let publisher = session
+                .declare_publisher(key.clone())
+                .congestion_control(CongestionControl::Block)
+                .express(true)
+                .wait()
+                .map_err(|e| format!("node `{}`: cannot publish on `{key}`: {e}", node.id))?;
+            ports.push(OutputPort { schema: port.schema.clone(), version: port.version, publisher });
+        }
+        outputs.push(ports);
+    }
+
+    // Downstream threads first, sources last.
+    let mut handles = Vec::new();
+    let mut work: Vec<_> = plan.nodes.iter().zip(instances).zip(receivers).zip(outputs).zip(stats.iter().cloned()).collect();
+    work.sort_by_key(|((((node, _), _), _), _)| node.kind.is_source());
+    for ((((node, inst), rxs), outs), st) in work {
+        let ctx = NodeCtx {
+            id: node.id.clone(),
+            node: NodeInfo::of(node),
+            outputs: outs,
+            stats: st,
+            control: control.clone(),
+        };
+        let name = format!("node-{}", node.id);
+        let handle = if node.kind.is_source() {
+            let period = match (speed, node.spec.rate_hz) {
+                (Speed::Factor(f), Some(hz)) => Some(Duration::from_secs_f64(1.0 / (hz * f))),
+                _ => None,
+            };
+            std::thread::Builder::new().name(name).spawn(move || ctx.run_source(inst, period))
+        } else {
+            std::thread::Builder::new().name(name).spawn(move || ctx.run_node(inst, rxs))
+        };
+        handles.push(handle.map_err(|e| format!("cannot start a thread: {e}"))?);
+    }
+    for h in handles {
+        if h.join().is_err() {
+            control.fail("a node thread of the runtime panicked (a runtime bug)".into());
+        }
+    }
+    drop(subscribers);
+    let _ = session.close().wait();
+    let failures = control.failures.lock().unwrap().clone();
+    Ok(Outcome {
+        reports: stats.iter().map(|s| s.report()).collect(),
+        failures,
+        interrupted: control.interrupted.load(Ordering::SeqCst),
+        elapsed: started.elapsed(),
+    })
+}
+
+/// Deliver a link's messages into an input queue. Runs on Zenoh's (or, in-process, the
+/// publisher's) thread: only checks and enqueues, never computes.
+fn subscribe(
+    session: &zenoh::Session,
+    node: &PlannedNode,
+    input: &PlannedInput,
+    tx: Sender<Item>,
+    rx: Receiver<Item>,
+    stats: Arc<NodeStats>,
+) -> Result<zenoh::pubsub::Subscriber<()>, String> {
+    let expected = input.port.clone();
+    let policy = input.queue.policy;
+    let what = format!("node `{}` input `{}` (from `{}`)", node.id, expected.name, input.key);
+    let warned = AtomicBool::new(false);
+    let callback = move |sample: zenoh::sample::Sample| {
+        let payload = sample.payload().clone();
+        let bytes = payload.to_bytes();
+        let reject = |why: String| {
+            stats.rejected.fetch_add(1, Ordering::Relaxed);
+            if !warned.swap(true, Ordering::Relaxed) {
+                eprintln!("runtime: warning: {what}: rejected a message: {why} (further rejections are only counted)");
+            }
+        };
+        match envelope::decode(&bytes) {
+            Err(e) => reject(e),
+            Ok(Envelope::EndOfStream) => {
+                let _ = tx.send(Item::EndOfStream);
+            }
+            Ok(Envelope::Data { schema, version, .. }) => {
+                let ok = if expected.accepts_any() {
+                    schemas::find(schema).is_none_or(|ours| ours.version == version)
+                } else {
+                    schema == expected.schema && version == expected.version
+                };
+                if !ok {
+                    let want = if expected.accepts_any() { "this runtime's version".to_string() } else { expected.schema_id() };
+                    return reject(format!("it carries {schema}@v{version}, the input takes {want}"));
+                }
+                drop(bytes);
+                let item = Item::Data(payload);
+                match policy {
+                    QueuePolicy::Block => {
+                        let _ = tx.send(item);
+                    }
+                    QueuePolicy::DropOldest => push_dropping_oldest(&tx, &rx, item, &stats),
+                }
+            }
+        }
+    };
+    session
+        .declare_subscriber(input.key.clone())
+        .callback(callback)
+        .wait()
+        .map_err(|e| format!("node `{}`: cannot subscribe to `{}`: {e}", node.id, input.key))
+}
+
+fn push_dropping_oldest(tx: &Sender<Item>, rx: &Receiver<Item>, mut item: Item, stats: &NodeStats) {
+    loop {
+        match tx.try_send(item) {
+            Ok(()) => return,
+            Err(TrySendError::Disconnected(_)) => return,
+            Err(TrySendError::Full(back)) => {
+                item = back;
+                if let Ok(Item::Data(_)) = rx.try_recv() {
+                    stats.drops.fetch_add(1, Ordering::Relaxed);
+                }
+            }
+        }
+    }
+}
+
+/// What a node thread needs to know about its node.
+struct NodeInfo {
+    kind: String,
+    restart: RestartPolicy,
+    max_restarts: u32,
+    config: serde_json::Value,
+    /// Port index and name of each wired input, in receiver order.
+    inputs: Vec<(u32, String)>,
+}
+
+impl NodeInfo {
+    fn of(node: &PlannedNode) -> NodeInfo {
+        NodeInfo {
+            kind: node.kind.name.clone(),
+            restart: node.spec.restart,
+            max_restarts: node.spec.max_restarts,
+            config: node.spec.config.clone(),
+            inputs: node.inputs.iter().map(|i| (i.port_index as u32, i.port.name.clone())).collect(),
+        }
+    }
+}
+
+struct NodeCtx {
+    id: String,
+    node: NodeInfo,
+    outputs: Vec<OutputPort>,
+    stats: Arc<NodeStats>,
+    control: Arc<Control>,
+}
+
+impl NodeCtx {
+    fn emit(&self, port: u32, data: &[u8]) -> bool {
+        let Some(out) = self.outputs.get(port as usize) else { return false };
+        let buf = envelope::data(&out.schema, out.version, data);
+        let ok = out.publisher.put(buf).wait().is_ok();
+        if ok {
+            self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
+        }
+        ok
+    }
+
+    fn end_of_stream(&self) {
+        for out in &self.outputs {
+            if let Err(e) = out.publisher.put(envelope::end_of_stream()).wait() {
+                eprintln!("runtime: node `{}`: cannot send end of stream: {e}", self.id);
+            }
+        }
+    }
+
+    /// A call failed: restart the node or fail it. Returns the instance to go on with.
+    fn on_failure(&self, inst: Instance, what: &str, failure: Failure) -> Option<Instance> {
+        self.stats.errors.fetch_add(1, Ordering::Relaxed);
+        let msg = format!("node `{}` ({}) failed {what}: {failure}", self.id, self.node.kind);
+        let restarts = self.stats.restarts.load(Ordering::Relaxed);
+        if self.node.restart == RestartPolicy::Restart && restarts < self.node.max_restarts as u64 {
+            eprintln!("runtime: {msg}; restarting it (restart {} of at most {})", restarts + 1, self.node.max_restarts);
+            let kind = inst.kind.clone();
+            drop(inst);
+            match Instance::create(&kind, &self.node.config) {
+                Ok(new) => {
+                    self.stats.restarts.fetch_add(1, Ordering::Relaxed);
+                    return Some(new);
+                }
+                Err(e) => {
+                    self.control.fail(format!("node `{}` ({}) could not be restarted: {e}", self.id, self.node.kind));
+                    return None;
+                }
+            }
+        }
+        let why = if self.node.restart == RestartPolicy::Restart { " (no restarts left)" } else { "" };
+        eprintln!("runtime: error: {msg}{why}; stopping the graph");
+        self.control.fail(msg);
+        None
+    }
+
+    fn run_source(self, inst: Instance, period: Option<Duration>) {
+        let mut inst = Some(inst);
+        let mut due = Instant::now();
+        while !self.control.stop.load(Ordering::SeqCst) {
+            let Some(node) = inst.as_mut() else { break };
+            if let Some(p) = period {
+                if !sleep_until(due, &self.control.stop) {
+                    break;
+                }
+                // Never burst to catch up after a stall: keep at most one period of slack.
+                due = (due + p).max(Instant::now() - p);
+            }
+            let t0 = Instant::now();
+            let result = node.next(&mut |port, data| self.emit(port, data));
+            self.stats.record(t0.elapsed());
+            match result {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(f) => {
+                    let n = self.stats.calls();
+                    inst = self.on_failure(inst.take().unwrap(), &format!("producing message #{n}"), f);
+                }
+            }
+        }
+        self.finish(inst);
+    }
+
+    fn run_node(self, inst: Instance, rxs: Vec<Receiver<Item>>) {
+        let mut inst = Some(inst);
+        let mut select = Select::new();
+        for rx in &rxs {
+            select.recv(rx);
+        }
+        let mut open = rxs.len();
+        while open > 0 {
+            let op = select.select();
+            let i = op.index();
+            let item = op.recv(&rxs[i]);
+            let bytes = match item {
+                Ok(Item::Data(bytes)) => bytes,
+                Ok(Item::EndOfStream) | Err(_) => {
+                    select.remove(i);
+                    open -= 1;
+                    continue;
+                }
+            };
+            let Some(node) = inst.as_mut() else {
+                // Failed for good: keep draining so that upstream is never blocked.
+                self.stats.discarded.fetch_add(1, Ordering::Relaxed);
+                continue;
+            };
+            let raw = bytes.to_bytes();
+            let Ok(Envelope::Data { schema, payload, .. }) = envelope::decode(&raw) else { continue };
+            let (port, ref port_name) = self.node.inputs[i];
+            let t0 = Instant::now();
+            let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
+            self.stats.record(t0.elapsed());
+            if let Err(f) = result {
+                let n = self.stats.calls();
+                let seq = schemas::header_of(schema, payload).map(|h| format!(", seq {}", h.seq)).unwrap_or_default();
+                let what = format!("on message #{n} (input `{port_name}`{seq})");
+                inst = self.on_failure(inst.take().unwrap(), &what, f);
+            }
+        }
+        self.finish(inst);
+    }
+
+    fn finish(&self, inst: Option<Instance>) {
+        if let Some(mut node) = inst
+            && let Err(f) = node.finish(&mut |p, d| self.emit(p, d))
+        {
+            let msg = format!("node `{}` ({}) failed at end of stream: {f}", self.id, self.node.kind);
+            eprintln!("runtime: error: {msg}");
+            self.control.fail(msg);
+        }
+        self.end_of_stream();
+    }
+}
+
+/// Sleep until `due`, waking early when `stop` is set. False when stopped.
+fn sleep_until(due: Instant, stop: &AtomicBool) -> bool {
+    loop {
+        if stop.load(Ordering::SeqCst) {
+            return false;
+        }
+        let now = Instant::now();
+        if now >= due {
+            return true;
+        }
+        std::thread::sleep((due - now).min(Duration::from_millis(20)));
+    }
+}

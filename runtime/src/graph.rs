@@ -1,0 +1,265 @@
+//! The graph file: its types, and loading it with figment (file, then `RUNTIME_GRAPH__…`
+//! environment variables, then `--set a.b.c=value` overrides).
+
+use figment::Figment;
+use figment::providers::{Env, Format, Serialized, Yaml};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Environment prefix for graph overrides; `__` separates key levels, e.g.
+/// `RUNTIME_GRAPH__NODES__CLUSTER__PLUGIN=dbscan`. Scoped so that other `RUNTIME_*`
+/// variables (plugin path, log level) never collide with graph keys.
+pub const ENV_PREFIX: &str = "RUNTIME_GRAPH__";
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Graph {
+    /// First segment of every link key: `<name>/<node>/<port>`.
+    pub name: String,
+    #[serde(default)]
+    pub zenoh: ZenohSpec,
+    /// Named hosts (used by `host:` placement).
+    #[serde(default)]
+    pub hosts: BTreeMap<String, HostSpec>,
+    /// Keyed by node id, so that overrides can address any node.
+    pub nodes: BTreeMap<String, NodeSpec>,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZenohSpec {
+    /// `peer` (default) or `client`.
+    #[serde(default)]
+    pub mode: Option<String>,
+    /// Endpoints to listen on, e.g. `tcp/127.0.0.1:7447`. Empty: no listener (links stay in-process).
+    #[serde(default)]
+    pub listen: Vec<String>,
+    /// Endpoints to connect to.
+    #[serde(default)]
+    pub connect: Vec<String>,
+    /// Multicast scouting; off unless asked for, so runs never join strangers' graphs.
+    #[serde(default)]
+    pub multicast_scouting: bool,
+    /// A full Zenoh config file (JSON5); the keys above are applied on top of it.
+    #[serde(default)]
+    pub config: Option<PathBuf>,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HostSpec {
+    #[serde(default)]
+    pub listen: Vec<String>,
+    #[serde(default)]
+    pub connect: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeSpec {
+    /// Node kind, looked up on the plugin search path.
+    pub plugin: String,
+    /// Explicit library file (escape hatch for libraries outside the search path).
+    #[serde(default)]
+    pub path: Option<PathBuf>,
+    /// Shell command that builds `path` when it is missing (run in the graph file's folder).
+    #[serde(default)]
+    pub build: Option<String>,
+    /// Passed to the node as JSON.
+    #[serde(default = "empty_map")]
+    pub config: serde_json::Value,
+    /// `input_port: node/output_port`, or the long form with a queue.
+    #[serde(default)]
+    pub inputs: BTreeMap<String, InputSpec>,
+    #[serde(default)]
+    pub host: Option<String>,
+    /// Default queue of this node's inputs.
+    #[serde(default)]
+    pub queue: QueueSpec,
+    /// What happens when the node fails.
+    #[serde(default)]
+    pub restart: RestartPolicy,
+    /// Restarts allowed before the node counts as failed (policy `restart`).
+    #[serde(default = "default_max_restarts")]
+    pub max_restarts: u32,
+    /// Sources: pace `next` calls at this rate (overridden by `--speed`).
+    #[serde(default)]
+    pub rate_hz: Option<f64>,
+}
+
+fn empty_map() -> serde_json::Value {
+    serde_json::Value::Object(Default::default())
+}
+
+fn default_max_restarts() -> u32 {
+    10
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum InputSpec {
+    Short(String),
+    Long(InputLong),
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputLong {
+    pub from: String,
+    #[serde(default)]
+    pub queue: Option<QueueSpec>,
+}
+
+impl InputSpec {
+    pub fn from(&self) -> &str {
+        match self {
+            InputSpec::Short(s) => s,
+            InputSpec::Long(l) => &l.from,
+        }
+    }
+    pub fn queue<'a>(&'a self, default: &'a QueueSpec) -> &'a QueueSpec {
+        match self {
+            InputSpec::Long(InputLong { queue: Some(q), .. }) => q,
+            _ => default,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QueueSpec {
+    #[serde(default = "default_capacity")]
+    pub capacity: usize,
+    #[serde(default)]
+    pub policy: QueuePolicy,
+}
+
+fn default_capacity() -> usize {
+    64
+}
+
+impl Default for QueueSpec {
+    fn default() -> Self {
+        QueueSpec { capacity: default_capacity(), policy: QueuePolicy::default() }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QueuePolicy {
+    /// A full queue holds the sender back (no loss; backpressure reaches the source).
+    #[default]
+    Block,
+    /// A full queue drops its oldest message (counted) to make room.
+    DropOldest,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestartPolicy {
+    /// A failing node stops the graph with an error (sources end, sinks flush, exit 1).
+    #[default]
+    Stop,
+    /// A failing node is destroyed and created again; the message that failed is lost (counted).
+    Restart,
+}
+
+/// A loaded graph and where it came from.
+#[derive(Clone, Debug)]
+pub struct LoadedGraph {
+    pub graph: Graph,
+    pub file: PathBuf,
+}
+
+impl LoadedGraph {
+    /// Folder relative paths in the graph are resolved against.
+    pub fn dir(&self) -> &Path {
+        self.file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+    }
+}
+
+/// One `--set key=value`: the value is parsed as YAML, so numbers, booleans and lists keep their type.
+pub fn parse_set(arg: &str) -> Result<(String, serde_yaml::Value), String> {
+    let (key, value) = arg
+        .split_once('=')
+        .ok_or_else(|| format!("--set {arg}: expected KEY=VALUE, e.g. --set nodes.cluster.plugin=dbscan"))?;
+    let key = key.trim();
+    if key.is_empty() || key.split('.').any(str::is_empty) {
+        return Err(format!("--set {arg}: `{key}` is not a key path like nodes.source.config.frames"));
+    }
+    let value = serde_yaml::from_str(value).unwrap_or_else(|_| serde_yaml::Value::String(value.to_string()));
+    Ok((key.to_string(), value))
+}
+
+/// Load a graph file with environment and `--set` overrides applied.
+pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedGraph, String> {
+    if !file.exists() {
+        return Err(format!("{}: no such graph file", file.display()));
+    }
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
+    check_yaml_text(file, &text)?;
+    let mut fig = Figment::new().merge(Yaml::string(&text)).merge(Env::prefixed(ENV_PREFIX).split("__"));
+    for (key, value) in sets {
+        fig = fig.merge(Serialized::default(key, value));
+    }
+    let graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
+    Ok(LoadedGraph { graph, file: file.to_path_buf() })
+}
+
+/// Syntax errors and duplicate keys, with their line, before figment sees the text
+/// (figment merges duplicate keys silently).
+fn check_yaml_text(file: &Path, text: &str) -> Result<(), String> {
+    match serde_yaml::from_str::<serde_yaml::Value>(text) {
+        Ok(serde_yaml::Value::Mapping(_)) => Ok(()),
+        Ok(serde_yaml::Value::Null) => Err(format!("{}: the file is empty; a graph needs `name:` and `nodes:`", file.display())),
+        Ok(_) => Err(format!("{}: a graph file must be a YAML mapping with `name:` and `nodes:`", file.display())),
+        Err(e) => {
+            let at = e.location().map(|l| format!(":{}:{}", l.line(), l.column())).unwrap_or_default();
+            let mut msg = e.to_string();
+            if let Some(i) = msg.find(" at line ") {
+                msg.truncate(i);
+            }
+            Err(format!("{}{at}: YAML syntax error: {msg}", file.display()))
+        }
+    }
+}
+
+/// Turn figment's errors into `file: key.path: what — fix` lines.
+fn describe_figment(file: &Path, err: figment::Error) -> String {
+    use figment::error::Kind;
+    let mut lines = Vec::new();
+    for e in err {
+        let path: Vec<&str> = e.path.iter().map(String::as_str).collect();
+        let from_env = e.metadata.as_ref().is_some_and(|m| m.name.contains("environment"));
+        let origin = if from_env {
+            format!("{} (from environment {ENV_PREFIX}…)", file.display())
+        } else if e.metadata.as_ref().is_some_and(|m| m.name.contains("Serialized")) {
+            format!("{} (from --set)", file.display())
+        } else {
+            file.display().to_string()
+        };
+        let key = path.join(".");
+        let here = if key.is_empty() { String::new() } else { format!("{key}: ") };
+        let text = match &e.kind {
+            Kind::UnknownField(field, expected) => {
+                let full = if key.is_empty() { field.clone() } else { format!("{key}.{field}") };
+                format!("{full}: unknown key `{field}`; expected one of: {}", expected.join(", "))
+            }
+            Kind::MissingField(field) => {
+                let full = if key.is_empty() { field.to_string() } else { format!("{key}.{field}") };
+                format!("{full}: missing; add `{field}:`")
+            }
+            Kind::InvalidType(actual, expected) => format!("{here}expected {expected}, found {actual}"),
+            Kind::UnknownVariant(v, expected) => {
+                format!("{here}unknown value `{v}`; expected one of: {}", expected.join(", "))
+            }
+            other => format!("{here}{other}"),
+        };
+        lines.push(format!("{origin}: {text}"));
+    }
+    lines.join("\n")
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,152 @@
+//! Per-node counters and processing-latency histograms, and the end-of-run table.
+
+use hdrhistogram::Histogram;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
+
+pub struct NodeStats {
+    pub id: String,
+    pub kind: String,
+    pub msgs_out: AtomicU64,
+    /// Dropped by a full drop-oldest queue.
+    pub drops: AtomicU64,
+    /// Refused at the input: wrong schema or not a runtime message.
+    pub rejected: AtomicU64,
+    /// Thrown away after the node failed for good.
+    pub discarded: AtomicU64,
+    pub errors: AtomicU64,
+    pub restarts: AtomicU64,
+    /// Time per `on_input` / `next` call, nanoseconds.
+    latency: Mutex<Histogram<u64>>,
+}
+
+/// A snapshot of one node's statistics.
+#[derive(Clone, Debug)]
+pub struct NodeReport {
+    pub id: String,
+    pub kind: String,
+    /// Calls made (`on_input` for nodes, `next` for sources).
+    pub calls: u64,
+    pub msgs_out: u64,
+    pub p50: Duration,
+    pub p99: Duration,
+    pub drops: u64,
+    pub rejected: u64,
+    pub discarded: u64,
+    pub errors: u64,
+    pub restarts: u64,
+}
+
+impl NodeStats {
+    pub fn new(id: &str, kind: &str) -> NodeStats {
+        NodeStats {
+            id: id.into(),
+            kind: kind.into(),
+            msgs_out: AtomicU64::new(0),
+            drops: AtomicU64::new(0),
+            rejected: AtomicU64::new(0),
+            discarded: AtomicU64::new(0),
+            errors: AtomicU64::new(0),
+            restarts: AtomicU64::new(0),
+            // 1 ns .. 1 h at 3 significant digits.
+            latency: Mutex::new(Histogram::new_with_bounds(1, 3_600_000_000_000, 3).expect("valid bounds")),
+        }
+    }
+
+    pub fn record(&self, d: Duration) {
+        let ns = (d.as_nanos() as u64).clamp(1, 3_600_000_000_000);
+        self.latency.lock().unwrap().record(ns).ok();
+    }
+
+    pub fn calls(&self) -> u64 {
+        self.latency.lock().unwrap().len()
+    }
+
+    pub fn report(&self) -> NodeReport {
+        let h = self.latency.lock().unwrap();
+        let q = |x: f64| if h.is_empty() { Duration::ZERO } else { Duration::from_nanos(h.value_at_quantile(x)) };
+        let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        NodeReport {
+            id: self.id.clone(),
+            kind: self.kind.clone(),
+            calls: h.len(),
+            msgs_out: get(&self.msgs_out),
+            p50: q(0.5),
+            p99: q(0.99),
+            drops: get(&self.drops),
+            rejected: get(&self.rejected),
+            discarded: get(&self.discarded),
+            errors: get(&self.errors),
+            restarts: get(&self.restarts),
+        }
+    }
+}
+
+fn micros(d: Duration) -> String {
+    format!("{:.1}", d.as_secs_f64() * 1e6)
+}
+
+/// The table `runtime run` prints at the end. `in` counts calls for nodes with inputs;
+/// for sources (no inputs) it is `-` and the latency is that of `next`.
+pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
+    let header = ["node", "kind", "in", "out", "p50 µs", "p99 µs", "drops", "rejected", "errors", "restarts"];
+    let rows: Vec<[String; 10]> = reports
+        .iter()
+        .zip(sources)
+        .map(|(r, &source)| {
+            [
+                r.id.clone(),
+                r.kind.clone(),
+                if source { "-".into() } else { r.calls.to_string() },
+                r.msgs_out.to_string(),
+                micros(r.p50),
+                micros(r.p99),
+                r.drops.to_string(),
+                r.rejected.to_string(),
+                r.errors.to_string(),
+                r.restarts.to_string(),
+            ]
+        })
+        .collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).chain([header[c].chars().count()]).max().unwrap_or(0))
+        .collect();
+    let line = |cells: Vec<&str>| {
+        cells
+            .iter()
+            .enumerate()
+            .map(|(c, s)| if c < 2 { format!("{s:<w$}", w = widths[c]) } else { format!("{s:>w$}", w = widths[c]) })
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    let mut out = vec![line(header.to_vec())];
+    for r in &rows {
+        out.push(line(r.iter().map(String::as_str).collect()));
+    }
+    for r in reports.iter().filter(|r| r.discarded > 0) {
+        out.push(format!("{}: {} messages discarded after the node failed", r.id, r.discarded));
+    }
+    out.join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_and_table() {
+        let s = NodeStats::new("cluster", "dbscan");
+        for us in 1..=100 {
+            s.record(Duration::from_micros(us));
+        }
+        s.drops.fetch_add(3, Ordering::Relaxed);
+        let r = s.report();
+        assert_eq!(r.calls, 100);
+        assert!((49..=51).contains(&(r.p50.as_micros() as u64)), "{:?}", r.p50);
+        assert!((98..=100).contains(&(r.p99.as_micros() as u64)), "{:?}", r.p99);
+        let t = table(&[r], &[false]);
+        assert!(t.lines().nth(1).unwrap().starts_with("cluster  dbscan"), "{t}");
+        assert!(t.contains("drops"));
+    }
+}

@@ -1,0 +1,180 @@
+//! `runtime nodes`, `graph`, `echo` and `hz`.
+
+use crate::check::Plan;
+use crate::envelope::{self, Envelope};
+use crate::graph::ZenohSpec;
+use crate::plugin::{Kind, Registry, search_dirs};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+
+fn ports(ports: &[crate::plugin::PortInfo]) -> String {
+    if ports.is_empty() {
+        return "-".into();
+    }
+    ports
+        .iter()
+        .map(|p| format!("{}: {}{}", p.name, p.schema_id(), if p.required { "" } else { " (optional)" }))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn describe(kind: &Kind) -> String {
+    let mut out = format!("{}  —  {}\n", kind.name, kind.description);
+    out += &format!("  library: {} (sdk {})\n", kind.file.display(), kind.sdk_version);
+    out += &format!("  inputs:  {}\n", ports(&kind.inputs));
+    out += &format!("  outputs: {}\n", ports(&kind.outputs));
+    match &kind.config_defaults {
+        serde_json::Value::Object(m) if !m.is_empty() => {
+            out += "  config:\n";
+            for (key, default) in m {
+                let doc = kind.config_docs.get(key).and_then(|d| d.as_str()).unwrap_or("");
+                out += &format!("    {key:<18} = {:<14} {doc}\n", default.to_string());
+            }
+        }
+        _ => out += "  config:  (none)\n",
+    }
+    out
+}
+
+pub fn list_nodes(only: Option<&str>) -> Result<ExitCode, String> {
+    let reg = Registry::scan(search_dirs());
+    let dirs: Vec<String> = reg.dirs.iter().map(|d| d.display().to_string()).collect();
+    if let Some(name) = only {
+        let kind = reg.kinds.get(name).ok_or_else(|| {
+            format!("unknown node kind `{name}`; known: {}", reg.kinds.keys().cloned().collect::<Vec<_>>().join(", "))
+        })?;
+        print!("{}", describe(kind));
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("plugin search path: {}", dirs.join(":"));
+    if reg.kinds.is_empty() {
+        println!("no node kinds found (build the node crates, or set RUNTIME_PLUGIN_PATH)");
+    }
+    for kind in reg.kinds.values() {
+        println!();
+        print!("{}", describe(kind));
+    }
+    for p in &reg.problems {
+        eprintln!("warning: {p}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn label(id: &str, plan: &Plan) -> String {
+    plan.nodes.iter().find(|n| n.id == id).map(|n| format!("{id}\\n{}", n.kind.name)).unwrap_or_else(|| id.to_string())
+}
+
+pub fn mermaid(plan: &Plan) -> String {
+    let mut out = String::from("flowchart LR\n");
+    for n in &plan.nodes {
+        let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
+        out += &format!("    {}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+    }
+    for n in &plan.nodes {
+        for i in &n.inputs {
+            out += &format!("    {} -->|\"{} → {}<br/>{}\"| {}\n", i.from_node, i.from_port, i.port.name, i.port.schema, n.id);
+        }
+    }
+    out
+}
+
+pub fn dot(plan: &Plan) -> String {
+    let mut out = format!("digraph \"{}\" {{\n    rankdir=LR;\n", plan.graph.graph.name);
+    for n in &plan.nodes {
+        let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
+        out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+    }
+    for n in &plan.nodes {
+        for i in &n.inputs {
+            out += &format!("    \"{}\" -> \"{}\" [label=\"{} → {}\\n{}\"];\n", i.from_node, n.id, i.from_port, i.port.name, i.port.schema);
+        }
+    }
+    out + "}\n"
+}
+
+fn tap_session(connect: Vec<String>) -> Result<zenoh::Session, String> {
+    crate::transport::open(&ZenohSpec { connect, ..ZenohSpec::default() })
+}
+
+/// Shorten long arrays for a readable terminal line.
+fn elide(v: &mut serde_json::Value, keep: usize) {
+    match v {
+        serde_json::Value::Array(items) => {
+            let n = items.len();
+            if n > keep {
+                items.truncate(keep);
+                items.push(serde_json::Value::String(format!("… {} more", n - keep)));
+            }
+            items.iter_mut().for_each(|i| elide(i, keep));
+        }
+        serde_json::Value::Object(m) => m.values_mut().for_each(|i| elide(i, keep)),
+        _ => {}
+    }
+}
+
+pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+    let session = tap_session(connect)?;
+    let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
+    eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
+    let mut seen = 0;
+    while let Ok(sample) = sub.recv() {
+        let bytes = sample.payload().to_bytes();
+        let line = match envelope::decode(&bytes) {
+            Ok(Envelope::EndOfStream) => "end of stream".to_string(),
+            Ok(Envelope::Data { schema, version, payload }) => match schemas::to_json(schema, version, payload) {
+                Ok(mut json) => {
+                    if !full {
+                        elide(&mut json, 4);
+                    }
+                    format!("{schema} {json}")
+                }
+                Err(e) => format!("{schema}@v{version}: {} bytes, not decodable here: {e}", payload.len()),
+            },
+            Err(e) => format!("{} bytes: {e}", bytes.len()),
+        };
+        println!("{} {line}", sample.key_expr());
+        seen += 1;
+        if count.is_some_and(|c| seen >= c) {
+            break;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<ExitCode, String> {
+    let session = tap_session(connect)?;
+    let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
+    eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
+    let start = Instant::now();
+    let end = duration.map(|d| start + Duration::from_secs_f64(d));
+    let mut window_start = Instant::now();
+    let (mut in_window, mut total, mut bytes) = (0u64, 0u64, 0u64);
+    loop {
+        let now = Instant::now();
+        if end.is_some_and(|e| now >= e) {
+            break;
+        }
+        let tick = window_start + Duration::from_secs(1);
+        let wait = end.map_or(tick, |e| e.min(tick)).saturating_duration_since(now);
+        match sub.recv_timeout(wait) {
+            Ok(Some(sample)) => {
+                in_window += 1;
+                total += 1;
+                bytes += sample.payload().len() as u64;
+            }
+            Ok(None) => {}
+            Err(e) => return Err(format!("subscription ended: {e}")),
+        }
+        let elapsed = window_start.elapsed();
+        if elapsed >= Duration::from_secs(1) {
+            println!("{key}: {:.2} msg/s ({:.1} kB/s)", in_window as f64 / elapsed.as_secs_f64(), bytes as f64 / 1e3 / elapsed.as_secs_f64());
+            window_start = Instant::now();
+            in_window = 0;
+            bytes = 0;
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    println!("{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s", total as f64 / secs);
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,43 @@
+//! The one Zenoh session of a runtime process, opened from a graph's `zenoh:` section.
+
+use crate::graph::ZenohSpec;
+use zenoh::Wait;
+
+fn json(v: impl serde::Serialize) -> String {
+    serde_json::to_string(&v).expect("plain values serialise")
+}
+
+/// Build the Zenoh config: peer mode, multicast scouting off unless asked for, explicit endpoints.
+pub fn config(spec: &ZenohSpec) -> Result<zenoh::Config, String> {
+    let mut c = match &spec.config {
+        Some(file) => zenoh::Config::from_file(file).map_err(|e| format!("zenoh.config: cannot load {}: {e}", file.display()))?,
+        None => zenoh::Config::default(),
+    };
+    let mode = spec.mode.as_deref().unwrap_or("peer");
+    if !matches!(mode, "peer" | "client" | "router") {
+        return Err(format!("zenoh.mode: `{mode}` is not one of peer, client, router"));
+    }
+    let set = |c: &mut zenoh::Config, key: &str, value: String| {
+        c.insert_json5(key, &value).map_err(|e| format!("zenoh: cannot set {key} = {value}: {e}"))
+    };
+    set(&mut c, "mode", json(mode))?;
+    if spec.config.is_none() || !spec.listen.is_empty() {
+        set(&mut c, "listen/endpoints", json(&spec.listen))?;
+    }
+    if spec.config.is_none() || !spec.connect.is_empty() {
+        set(&mut c, "connect/endpoints", json(&spec.connect))?;
+    }
+    set(&mut c, "scouting/multicast/enabled", json(spec.multicast_scouting))?;
+    Ok(c)
+}
+
+pub fn open(spec: &ZenohSpec) -> Result<zenoh::Session, String> {
+    let c = config(spec)?;
+    zenoh::open(c).wait().map_err(|e| {
+        format!(
+            "cannot open the Zenoh session (listen {:?}, connect {:?}): {e}; \
+             is another run already listening on that endpoint? change `zenoh.listen` or use --set zenoh.listen=[]",
+            spec.listen, spec.connect
+        )
+    })
+}

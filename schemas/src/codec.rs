@@ -1,0 +1,52 @@
+//! The one place that knows how messages are encoded, so the encoding can be swapped.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+/// Why a payload could not be encoded or decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CodecError {
+    Encode(String),
+    Decode(String),
+    /// The payload decoded but bytes were left over: almost always a schema mismatch.
+    Trailing { used: usize, len: usize },
+    UnknownSchema(String),
+    Version { schema: String, got: u32, ours: u32 },
+}
+
+impl std::fmt::Display for CodecError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CodecError::Encode(e) => write!(f, "cannot encode message: {e}"),
+            CodecError::Decode(e) => write!(f, "cannot decode message: {e}"),
+            CodecError::Trailing { used, len } => write!(
+                f,
+                "message decoded from {used} of its {len} bytes; the sender uses another schema"
+            ),
+            CodecError::UnknownSchema(s) => write!(f, "unknown schema `{s}`"),
+            CodecError::Version { schema, got, ours } => {
+                write!(f, "schema `{schema}` version {got} differs from this build's version {ours}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for CodecError {}
+
+fn config() -> bincode::config::Configuration {
+    bincode::config::standard()
+}
+
+/// Encode a message to bytes.
+pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
+    bincode::serde::encode_to_vec(msg, config()).map_err(|e| CodecError::Encode(e.to_string()))
+}
+
+/// Decode a message, refusing payloads with trailing bytes.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
+    let (msg, used) = bincode::serde::decode_from_slice(bytes, config())
+        .map_err(|e| CodecError::Decode(e.to_string()))?;
+    if used != bytes.len() {
+        return Err(CodecError::Trailing { used, len: bytes.len() });
+    }
+    Ok(msg)
+}

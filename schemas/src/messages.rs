@@ -1,0 +1,157 @@
+//! The core message types. Field order is the wire layout: bump `VERSION` on any change.
+
+use crate::{Message, SchemaId};
+use serde::{Deserialize, Serialize};
+
+/// Carried by every message.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// Frame sequence number, assigned by the source; downstream nodes keep it so that
+    /// streams can be joined by seq.
+    pub seq: u64,
+    /// Sensor timestamp, nanoseconds since the Unix epoch (or since the start of a recording).
+    pub stamp_ns: u64,
+    /// Sensor / coordinate frame the positions are in.
+    pub frame_id: String,
+}
+
+/// One detection of a radar or LiDAR: position in metres, radial (doppler) velocity in m/s,
+/// and power (radar SNR in dB) or intensity (LiDAR reflectance).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+    pub v: f32,
+    pub power: f32,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PointCloud {
+    pub header: Header,
+    pub points: Vec<Point>,
+}
+
+/// Object classes used by truth, detections and tracks (the paper's labels).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Class {
+    #[default]
+    Unknown,
+    Noise,
+    Human,
+    Drone,
+    /// LiDAR: anything that is not a person.
+    NonHuman,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TruthObject {
+    pub id: u32,
+    pub class: Class,
+    pub position: [f32; 3],
+    pub velocity: [f32; 3],
+    /// Bounding-box size (x, y, z) in metres.
+    pub extent: [f32; 3],
+}
+
+/// What is really in a frame: the objects and, per point of the matching `PointCloud`
+/// (same seq), the id of the object it came from or −1 for clutter / ghosts.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GroundTruth {
+    pub header: Header,
+    /// Name of the scenario that produced the frame, for per-scenario metrics.
+    pub scenario: String,
+    pub objects: Vec<TruthObject>,
+    pub point_labels: Vec<i32>,
+}
+
+/// A cloud with a cluster label per point (−1 = noise) and the eps the clusterer used.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClusteredCloud {
+    pub header: Header,
+    pub points: Vec<Point>,
+    pub labels: Vec<i32>,
+    pub n_clusters: u32,
+    pub eps: f32,
+}
+
+/// Number of features per cluster; their order is [`FEATURE_NAMES`].
+pub const N_FEATURES: usize = 10;
+
+/// The model input contract: the order of [`ClusterFeature::values`].
+pub const FEATURE_NAMES: [&str; N_FEATURES] = [
+    "center_x", "center_y", "center_z", "extent_x", "extent_y", "extent_z", "mean_power",
+    "mean_velocity", "n_points", "velocity_spread",
+];
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClusterFeature {
+    pub cluster_id: i32,
+    pub values: [f32; N_FEATURES],
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClusterFeatures {
+    pub header: Header,
+    pub clusters: Vec<ClusterFeature>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Detection {
+    pub cluster_id: i32,
+    pub class: Class,
+    pub score: f32,
+    pub position: [f32; 3],
+    pub extent: [f32; 3],
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Detections {
+    pub header: Header,
+    pub detections: Vec<Detection>,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TrackState {
+    #[default]
+    Tentative,
+    Confirmed,
+    Coasting,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Track {
+    pub id: u32,
+    pub class: Class,
+    pub state: TrackState,
+    pub position: [f32; 3],
+    pub velocity: [f32; 3],
+    /// Position standard deviation (x, y, z) from the filter covariance.
+    pub position_std: [f32; 3],
+    pub age: u32,
+    pub hits: u32,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tracks {
+    pub header: Header,
+    pub tracks: Vec<Track>,
+}
+
+macro_rules! message {
+    ($ty:ty, $name:literal, $version:literal) => {
+        impl Message for $ty {
+            const SCHEMA: SchemaId = SchemaId { name: $name, version: $version };
+            fn header(&self) -> &Header {
+                &self.header
+            }
+        }
+    };
+}
+
+message!(PointCloud, "PointCloud", 1);
+message!(GroundTruth, "GroundTruth", 1);
+message!(ClusteredCloud, "ClusteredCloud", 1);
+message!(ClusterFeatures, "ClusterFeatures", 1);
+message!(Detections, "Detections", 1);
+message!(Tracks, "Tracks", 1);
