@@ -70,7 +70,7 @@ fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option
     options
         .into_iter()
         .map(|o| (strsim::levenshtein(word, o), o))
-        .filter(|(d, o)| *d <= 2.max(o.len() / 3))
+        .filter(|(d, o)| *d < word.len() && *d <= 1.max(o.len() / 3))
         .min()
         .map(|(_, o)| o)
 }
@@ -90,6 +90,9 @@ fn resolve_kind(id: &str, spec: &NodeSpec, loaded: &LoadedGraph, reg: &mut Regis
             match e {
                 crate::plugin::LoadError::Missing(_) => {
                     d.fix("build the plugin (or add `build:` with the command that builds it), or correct `path:`")
+                }
+                crate::plugin::LoadError::NotALibrary { .. } | crate::plugin::LoadError::NoEntry { .. } => {
+                    d.fix("point `path:` at the cdylib of a node crate (target/release/lib<crate>.so)")
                 }
                 _ => d,
             }

@@ -1,10 +1,10 @@
 //! Running a plan: one Zenoh session, one thread per node, a bounded queue per input,
 //! end-of-stream through the graph, statistics at the end.
 
-use crate::check::{Plan, PlannedInput, PlannedNode};
+use crate::check::{Plan, PlannedNode};
 use crate::envelope::{self, Envelope};
 use crate::graph::{QueuePolicy, RestartPolicy};
-use crate::plugin::{Failure, Instance};
+use crate::plugin::{Failure, Instance, PortInfo};
 use crate::stats::{NodeReport, NodeStats};
 use crossbeam_channel::{Receiver, Select, Sender, TrySendError};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -95,7 +95,8 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
         let mut rxs = Vec::new();
         for input in &node.inputs {
             let (tx, rx) = crossbeam_channel::bounded(input.queue.capacity);
-            let sub = subscribe(&session, node, input, tx, rx.clone(), st.clone())?;
+            let what = format!("node `{}` input `{}` (from `{}`)", node.id, input.port.name, input.key);
+            let sub = subscribe(&session, &input.key, input.port.clone(), input.queue.policy, what, (tx, rx.clone()), st.clone())?;
             subscribers.push(sub);
             rxs.push(rx);
         }
@@ -124,6 +125,7 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
     for ((((node, inst), rxs), outs), st) in work {
         let ctx = NodeCtx {
             id: node.id.clone(),
+            emit_time: Default::default(),
             node: NodeInfo::of(node),
             outputs: outs,
             stats: st,
@@ -161,23 +163,22 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
 /// publisher's) thread: only checks and enqueues, never computes.
 fn subscribe(
     session: &zenoh::Session,
-    node: &PlannedNode,
-    input: &PlannedInput,
-    tx: Sender<Item>,
-    rx: Receiver<Item>,
+    key: &str,
+    expected: PortInfo,
+    policy: QueuePolicy,
+    what: String,
+    (tx, rx): (Sender<Item>, Receiver<Item>),
     stats: Arc<NodeStats>,
 ) -> Result<zenoh::pubsub::Subscriber<()>, String> {
-    let expected = input.port.clone();
-    let policy = input.queue.policy;
-    let what = format!("node `{}` input `{}` (from `{}`)", node.id, expected.name, input.key);
     let warned = AtomicBool::new(false);
+    let context = what.clone();
     let callback = move |sample: zenoh::sample::Sample| {
         let payload = sample.payload().clone();
         let bytes = payload.to_bytes();
         let reject = |why: String| {
             stats.rejected.fetch_add(1, Ordering::Relaxed);
             if !warned.swap(true, Ordering::Relaxed) {
-                eprintln!("runtime: warning: {what}: rejected a message: {why} (further rejections are only counted)");
+                eprintln!("runtime: warning: {context}: rejected a message: {why} (further rejections are only counted)");
             }
         };
         match envelope::decode(&bytes) {
@@ -207,10 +208,10 @@ fn subscribe(
         }
     };
     session
-        .declare_subscriber(input.key.clone())
+        .declare_subscriber(key.to_string())
         .callback(callback)
         .wait()
-        .map_err(|e| format!("node `{}`: cannot subscribe to `{}`: {e}", node.id, input.key))
+        .map_err(|e| format!("{what}: cannot subscribe: {e}"))
 }
 
 fn push_dropping_oldest(tx: &Sender<Item>, rx: &Receiver<Item>, mut item: Item, stats: &NodeStats) {
@@ -252,6 +253,8 @@ impl NodeInfo {
 
 struct NodeCtx {
     id: String,
+    /// Time spent publishing during the current call: not the node's processing time.
+    emit_time: std::cell::Cell<Duration>,
     node: NodeInfo,
     outputs: Vec<OutputPort>,
     stats: Arc<NodeStats>,
@@ -261,12 +264,19 @@ struct NodeCtx {
 impl NodeCtx {
     fn emit(&self, port: u32, data: &[u8]) -> bool {
         let Some(out) = self.outputs.get(port as usize) else { return false };
+        let t0 = Instant::now();
         let buf = envelope::data(&out.schema, out.version, data);
         let ok = out.publisher.put(buf).wait().is_ok();
         if ok {
             self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
         }
+        self.emit_time.set(self.emit_time.get() + t0.elapsed());
         ok
+    }
+
+    /// Record one call's processing time, excluding what its outputs spent in Zenoh.
+    fn record_since(&self, t0: Instant) {
+        self.stats.record(t0.elapsed().saturating_sub(self.emit_time.take()));
     }
 
     fn end_of_stream(&self) {
@@ -317,7 +327,7 @@ impl NodeCtx {
             }
             let t0 = Instant::now();
             let result = node.next(&mut |port, data| self.emit(port, data));
-            self.stats.record(t0.elapsed());
+            self.record_since(t0);
             match result {
                 Ok(true) => {}
                 Ok(false) => break,
@@ -359,7 +369,7 @@ impl NodeCtx {
             let (port, ref port_name) = self.node.inputs[i];
             let t0 = Instant::now();
             let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
-            self.stats.record(t0.elapsed());
+            self.record_since(t0);
             if let Err(f) = result {
                 let n = self.stats.calls();
                 let seq = schemas::header_of(schema, payload).map(|h| format!(", seq {}", h.seq)).unwrap_or_default();
@@ -393,5 +403,75 @@ fn sleep_until(due: Instant, stop: &AtomicBool) -> bool {
             return true;
         }
         std::thread::sleep((due - now).min(Duration::from_millis(20)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn port(schema: &str, version: u32) -> PortInfo {
+        PortInfo { name: "in".into(), schema: schema.into(), version, required: true }
+    }
+
+    fn session() -> zenoh::Session {
+        crate::transport::open(&crate::graph::ZenohSpec::default()).unwrap()
+    }
+
+    fn drain(rx: &Receiver<Item>) -> (usize, usize) {
+        let (mut data, mut eos) = (0, 0);
+        while let Ok(item) = rx.try_recv() {
+            match item {
+                Item::Data(_) => data += 1,
+                Item::EndOfStream => eos += 1,
+            }
+        }
+        (data, eos)
+    }
+
+    #[test]
+    fn foreign_messages_of_another_schema_are_rejected_and_counted() {
+        let s = session();
+        let stats = Arc::new(NodeStats::new("n", "k"));
+        let (tx, rx) = crossbeam_channel::bounded(16);
+        let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), QueuePolicy::Block, "test".into(), (tx, rx.clone()), stats.clone()).unwrap();
+        s.put("t1/a/b", envelope::data("PointCloud", 1, b"x")).wait().unwrap();
+        s.put("t1/a/b", envelope::data("Tracks", 1, b"x")).wait().unwrap();
+        s.put("t1/a/b", envelope::data("PointCloud", 2, b"x")).wait().unwrap();
+        s.put("t1/a/b", b"not an envelope".to_vec()).wait().unwrap();
+        s.put("t1/a/b", envelope::end_of_stream()).wait().unwrap();
+        assert_eq!(drain(&rx), (1, 1));
+        assert_eq!(stats.rejected.load(Ordering::Relaxed), 3);
+    }
+
+    #[test]
+    fn drop_oldest_keeps_the_newest_and_counts_drops() {
+        let s = session();
+        let stats = Arc::new(NodeStats::new("n", "k"));
+        let (tx, rx) = crossbeam_channel::bounded(2);
+        let _sub = subscribe(&s, "t2/a/b", port("any", 0), QueuePolicy::DropOldest, "test".into(), (tx, rx.clone()), stats.clone()).unwrap();
+        for i in 0..5u8 {
+            s.put("t2/a/b", envelope::data("Custom", 1, &[i])).wait().unwrap();
+        }
+        assert_eq!(stats.drops.load(Ordering::Relaxed), 3);
+        let kept: Vec<u8> = rx
+            .try_iter()
+            .map(|item| match item {
+                Item::Data(z) => match envelope::decode(&z.to_bytes()).unwrap() {
+                    Envelope::Data { payload, .. } => payload[0],
+                    _ => unreachable!(),
+                },
+                Item::EndOfStream => 255,
+            })
+            .collect();
+        assert_eq!(kept, vec![3, 4]);
+    }
+
+    #[test]
+    fn speed_parses() {
+        assert_eq!("max".parse::<Speed>().unwrap(), Speed::Max);
+        assert_eq!("2x".parse::<Speed>().unwrap(), Speed::Factor(2.0));
+        assert!("fast".parse::<Speed>().unwrap_err().contains("fast"));
+        assert!("0".parse::<Speed>().is_err());
     }
 }

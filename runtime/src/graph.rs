@@ -234,7 +234,7 @@ fn describe_figment(file: &Path, err: figment::Error) -> String {
         let from_env = e.metadata.as_ref().is_some_and(|m| m.name.contains("environment"));
         let origin = if from_env {
             format!("{} (from environment {ENV_PREFIX}…)", file.display())
-        } else if e.metadata.as_ref().is_some_and(|m| m.name.contains("Serialized")) {
+        } else if e.metadata.as_ref().is_some_and(|m| !m.name.contains("YAML")) {
             format!("{} (from --set)", file.display())
         } else {
             file.display().to_string()
@@ -243,7 +243,8 @@ fn describe_figment(file: &Path, err: figment::Error) -> String {
         let here = if key.is_empty() { String::new() } else { format!("{key}: ") };
         let text = match &e.kind {
             Kind::UnknownField(field, expected) => {
-                let full = if key.is_empty() { field.clone() } else { format!("{key}.{field}") };
+                // figment's path already ends with the unknown field.
+                let full = if path.last() == Some(&field.as_str()) { key.clone() } else { format!("{key}.{field}") };
                 format!("{full}: unknown key `{field}`; expected one of: {}", expected.join(", "))
             }
             Kind::MissingField(field) => {
