@@ -1,0 +1,125 @@
+//! Helpers for the end-to-end tests. They drive the real `runtime` binary and the real
+//! plugin libraries, which `cargo build --release --workspace` must have built first
+//! (the README's test command does).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// The folder of this test build's binaries (`target/release` or `target/debug`).
+pub fn bin_dir() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent().unwrap().parent().unwrap().to_path_buf()
+}
+
+pub fn runtime_bin() -> PathBuf {
+    let bin = bin_dir().join(format!("runtime{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        bin.exists(),
+        "{} is missing: build the workspace first (cargo build --release --workspace)",
+        bin.display()
+    );
+    bin
+}
+
+/// A `runtime` command that never builds node crates (cargo's build lock is held while tests run).
+pub fn runtime() -> Command {
+    let mut cmd = Command::new(runtime_bin());
+    cmd.env("RUNTIME_NO_BUILD", "1").env_remove("RUNTIME_PLUGIN_PATH").current_dir(root());
+    for (k, _) in std::env::vars() {
+        if k.starts_with("RUNTIME_GRAPH__") {
+            cmd.env_remove(k);
+        }
+    }
+    cmd
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// stdout and stderr together, for assertions on messages.
+pub fn all(o: &Output) -> String {
+    format!("{}{}", stdout(o), stderr(o))
+}
+
+/// Write a graph file into `dir`.
+pub fn graph(dir: &Path, name: &str, yaml: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, yaml).unwrap();
+    path
+}
+
+/// Parse a JSON Lines file written by `jsonl-sink`, failing on any incomplete line.
+pub fn read_jsonl(path: &Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(text.is_empty() || text.ends_with('\n'), "{}: last line is incomplete", path.display());
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| serde_json::from_str(l).unwrap_or_else(|e| panic!("{}:{}: {e}: {l}", path.display(), i + 1)))
+        .collect()
+}
+
+pub fn seqs(lines: &[serde_json::Value]) -> Vec<u64> {
+    lines.iter().map(|l| l["seq"].as_u64().expect("seq")).collect()
+}
+
+/// A TCP port that was free a moment ago.
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
+/// Run with a timeout so a hung graph fails the test instead of the CI job.
+pub fn run_with_timeout(cmd: &mut Command, secs: u64) -> Output {
+    let child = spawn(cmd);
+    wait_with_timeout(child, secs)
+}
+
+pub fn spawn(cmd: &mut Command) -> std::process::Child {
+    use std::process::Stdio;
+    cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn runtime")
+}
+
+/// Wait for a child, reading its pipes on threads so a chatty child never blocks.
+pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
+    use std::io::Read;
+    let mut out_pipe = child.stdout.take().unwrap();
+    let mut err_pipe = child.stderr.take().unwrap();
+    let out_reader = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        out_pipe.read_to_end(&mut v).ok();
+        v
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        err_pipe.read_to_end(&mut v).ok();
+        v
+    });
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if std::time::Instant::now() > deadline {
+            child.kill().ok();
+            child.wait().ok();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let output = Output {
+        status: status.unwrap_or_else(|| child.wait().unwrap()),
+        stdout: out_reader.join().unwrap(),
+        stderr: err_reader.join().unwrap(),
+    };
+    assert!(status.is_some(), "runtime did not finish within {secs} s:\n{}", all(&output));
+    output
+}

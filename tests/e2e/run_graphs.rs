@@ -1,0 +1,220 @@
+//! `runtime run` on real graphs: output, overrides, failure policies, queues, Ctrl-C.
+
+use e2e_tests::*;
+use std::path::Path;
+
+fn indoor_source_config() -> node_synthetic::SceneConfig {
+    let text = std::fs::read_to_string(root().join("graphs/indoor.yaml")).unwrap();
+    let yaml: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
+    let config = serde_json::to_value(&yaml["nodes"]["source"]["config"]).unwrap();
+    serde_json::from_value(config).unwrap()
+}
+
+fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]"])
+        .arg("--set")
+        .arg(format!("nodes.log.config.path={}", out.display()))
+        .args(extra);
+    run_with_timeout(&mut cmd, 60)
+}
+
+#[test]
+fn indoor_graph_writes_exactly_the_frames_the_source_produced_in_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("indoor.jsonl");
+    let o = run_indoor(&out, &[]);
+    assert!(o.status.success(), "{}", all(&o));
+    let config = indoor_source_config();
+    let scene = node_synthetic::BlobScene::new(config.clone());
+    let lines = read_jsonl(&out);
+    assert_eq!(lines.len() as u64, config.frames);
+    for (k, line) in lines.iter().enumerate() {
+        let expected = scene.frame(k as u64);
+        assert_eq!(line["schema"], "PointCloud");
+        assert_eq!(line["seq"], k as u64, "frame {k} out of order");
+        let points = line["msg"]["points"].as_array().unwrap();
+        assert_eq!(points.len(), expected.points.len(), "frame {k}");
+        for (p, e) in points.iter().zip(&expected.points) {
+            let got = ["x", "y", "z", "v", "power"].map(|f| p[f].as_f64().unwrap() as f32);
+            assert_eq!(got, [e.x, e.y, e.z, e.v, e.power], "frame {k}");
+        }
+    }
+    // The statistics table names every node and the run ends with a summary line.
+    let text = stdout(&o);
+    for id in ["source", "denoise", "log", "summary"] {
+        assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
+    }
+    assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
+    assert!(stderr(&o).contains("summary: 100 messages (PointCloud), seq 0..=99, 0 missing"), "{}", all(&o));
+}
+
+#[test]
+fn set_and_environment_override_any_key_and_set_wins() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a.jsonl");
+    let o = run_indoor(&out, &["--set", "nodes.source.config.frames=7"]);
+    assert!(o.status.success(), "{}", all(&o));
+    assert_eq!(seqs(&read_jsonl(&out)), (0..7).collect::<Vec<_>>());
+
+    let mut cmd = runtime();
+    cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5")
+        .args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set"])
+        .arg(format!("nodes.log.config.path={}", out.display()));
+    let o = run_with_timeout(&mut cmd, 60);
+    assert!(o.status.success(), "{}", all(&o));
+    assert_eq!(read_jsonl(&out).len(), 5);
+
+    cmd.args(["--set", "nodes.source.config.frames=3"]);
+    let o = run_with_timeout(&mut cmd, 60);
+    assert!(o.status.success(), "{}", all(&o));
+    assert_eq!(read_jsonl(&out).len(), 3, "--set must override the environment");
+}
+
+fn fault_graph(dir: &Path, fault: &str, extra: &str) -> std::path::PathBuf {
+    let out = dir.join("out.jsonl");
+    graph(
+        dir,
+        "fault.yaml",
+        &format!(
+            "name: fault-test\nnodes:\n  source:\n    plugin: cloud-source\n    config: {{ frames: 20 }}\n  faulty:\n    plugin: fault\n    config: {fault}\n    inputs: {{ in: source/cloud }}\n{extra}\n  log:\n    plugin: jsonl-sink\n    config: {{ path: {} }}\n    inputs: {{ in: faulty/out }}\n",
+            out.display()
+        ),
+    )
+}
+
+fn stats_row(o: &std::process::Output, id: &str) -> Vec<String> {
+    let text = stdout(o);
+    let line = text.lines().find(|l| l.split_whitespace().next() == Some(id)).unwrap_or_else(|| panic!("no row {id}:\n{text}"));
+    line.split_whitespace().map(String::from).collect()
+}
+
+#[test]
+fn a_panic_on_the_fifth_message_stops_the_graph_under_policy_stop() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = fault_graph(dir.path(), "{ panic_at: 5 }", "");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    let text = all(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("node `faulty` (fault) failed on message #5 (input `in`, seq 4): panicked: fault injected on message 5"), "{text}");
+    // Downstream still got end of stream and flushed what came before the failure.
+    assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), vec![0, 1, 2, 3]);
+}
+
+#[test]
+fn a_node_error_is_reported_with_the_node_id() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = fault_graph(dir.path(), "{ error_at: 3 }", "");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    let text = all(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("node `faulty` (fault) failed on message #3 (input `in`, seq 2): error: error injected on message 3"), "{text}");
+}
+
+#[test]
+fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = fault_graph(dir.path(), "{ panic_at: 5 }", "    restart: restart");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    // Each new instance panics on its own 5th message: overall messages 5, 10, 15, 20.
+    assert!(text.contains("restarting it (restart 4 of at most 10)"), "{text}");
+    let expected: Vec<u64> = (0..20).filter(|s| (s + 1) % 5 != 0).collect();
+    assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), expected);
+    let row = stats_row(&o, "faulty");
+    assert_eq!((row[8].as_str(), row[9].as_str()), ("4", "4"), "errors, restarts: {row:?}");
+}
+
+#[test]
+fn restarts_are_bounded_by_max_restarts() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = fault_graph(dir.path(), "{ panic_at: 2 }", "    restart: restart\n    max_restarts: 2");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    let text = all(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("(no restarts left)"), "{text}");
+}
+
+fn slow_graph(dir: &Path, queue: &str) -> std::path::PathBuf {
+    let out = dir.join("out.jsonl");
+    graph(
+        dir,
+        "slow.yaml",
+        &format!(
+            "name: slow-test\nnodes:\n  source:\n    plugin: cloud-source\n    config: {{ frames: 40 }}\n  slow:\n    plugin: fault\n    config: {{ delay_ms: 5 }}\n    queue: {queue}\n    inputs: {{ in: source/cloud }}\n  log:\n    plugin: jsonl-sink\n    config: {{ path: {} }}\n    inputs: {{ in: slow/out }}\n",
+            out.display()
+        ),
+    )
+}
+
+#[test]
+fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = slow_graph(dir.path(), "{ capacity: 2, policy: drop-oldest }");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    assert!(o.status.success(), "{}", all(&o));
+    let got = seqs(&read_jsonl(&dir.path().join("out.jsonl")));
+    let drops: usize = stats_row(&o, "slow")[6].parse().unwrap();
+    assert!(drops > 0, "a 5 ms stage behind a 2-slot queue must drop:\n{}", all(&o));
+    assert_eq!(got.len() + drops, 40, "every frame is either delivered or counted as dropped");
+    assert!(got.windows(2).all(|w| w[0] < w[1]), "order kept: {got:?}");
+    assert_eq!(got.last(), Some(&39), "drop-oldest keeps the newest frame");
+
+    let g = slow_graph(dir.path(), "{ capacity: 2, policy: block }");
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    assert!(o.status.success(), "{}", all(&o));
+    assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), (0..40).collect::<Vec<_>>());
+    assert_eq!(stats_row(&o, "slow")[6], "0");
+}
+
+#[test]
+fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("endless.jsonl");
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.source.config.frames=0", "--set"])
+        .arg(format!("nodes.log.config.path={}", out.display()));
+    let child = spawn(&mut cmd);
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let o = wait_with_timeout(child, 30);
+    let text = all(&o);
+    assert_eq!(o.status.code(), Some(130), "{text}");
+    assert!(text.contains("stopped by Ctrl-C"), "{text}");
+    let got = seqs(&read_jsonl(&out));
+    assert!(got.len() >= 5, "20 Hz for 1.5 s should give frames: {got:?}");
+    assert_eq!(got, (0..got.len() as u64).collect::<Vec<_>>(), "no frame lost or reordered");
+    assert!(text.contains(&format!("summary: {} messages", got.len())), "{text}");
+}
+
+#[test]
+fn nodes_lists_every_kind_with_ports_and_config_defaults() {
+    let o = run_with_timeout(runtime().arg("nodes"), 30);
+    let text = stdout(&o);
+    assert!(o.status.success(), "{}", all(&o));
+    for kind in ["cloud-source", "cloud-stats", "jsonl-sink", "summary-sink", "fault", "detections-source"] {
+        assert!(text.lines().any(|l| l.starts_with(kind)), "{kind} missing:\n{text}");
+    }
+    assert!(text.contains("outputs: cloud: PointCloud@v1"), "{text}");
+    assert!(text.contains("inputs:  in: any@v0"), "{text}");
+    assert!(text.lines().any(|l| l.trim_start().starts_with("frames") && l.contains("= 100")), "{text}");
+    let one = run_with_timeout(runtime().args(["nodes", "jsonl-sink"]), 30);
+    assert!(stdout(&one).contains("path") && !stdout(&one).contains("cloud-source"), "{}", all(&one));
+    let unknown = run_with_timeout(runtime().args(["nodes", "nope"]), 30);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(stderr(&unknown).contains("unknown node kind `nope`"));
+}
+
+#[test]
+fn graph_prints_mermaid_and_dot() {
+    let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml"]), 30);
+    let text = stdout(&o);
+    assert!(text.starts_with("flowchart LR"), "{text}");
+    assert!(text.contains("source -->|\"cloud → cloud<br/>PointCloud\"| denoise"), "{text}");
+    let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml", "--dot"]), 30);
+    let text = stdout(&o);
+    assert!(text.starts_with("digraph \"indoor\""), "{text}");
+    assert!(text.contains("\"denoise\" -> \"log\""), "{text}");
+}
