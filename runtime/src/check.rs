@@ -69,7 +69,7 @@ fn bad_key_chars(s: &str) -> bool {
 fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     options
         .into_iter()
-        .map(|o| (strsim::levenshtein(word, o), o))
+        .map(|o| (strsim::damerau_levenshtein(word, o), o))
         .filter(|(d, o)| *d < word.len() && *d <= 1.max(o.len() / 3))
         .min()
         .map(|(_, o)| o)

@@ -31,7 +31,8 @@ struct GraphArgs {
     /// Override a graph key, e.g. --set nodes.cluster.plugin=dbscan (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    /// Do not build missing or stale workspace node crates (also RUNTIME_NO_BUILD=1).
+    /// Do not build missing or stale workspace node crates (also RUNTIME_NO_BUILD=1);
+    /// `build:` steps of nodes with a missing `path:` still run.
     #[arg(long)]
     no_build: bool,
 }
@@ -137,8 +138,11 @@ fn plan(g: &GraphArgs) -> Result<check::Plan, String> {
     let sets = g.sets.iter().map(|s| graph::parse_set(s)).collect::<Result<Vec<_>, _>>()?;
     let loaded = graph::load(&g.graph, &sets)?;
     let no_build = g.no_build || std::env::var_os("RUNTIME_NO_BUILD").is_some_and(|v| v != "0" && !v.is_empty());
-    if !no_build {
-        build_missing(&loaded)?;
+    run_build_steps(&loaded)?;
+    if !no_build && let Some(ws) = autobuild::detect() {
+        let kinds: Vec<&str> =
+            loaded.graph.nodes.values().filter(|n| n.path.is_none()).map(|n| n.plugin.as_str()).collect();
+        ws.ensure(&kinds)?;
     }
     let mut registry = plugin::Registry::scan(plugin::search_dirs());
     let file = g.graph.display().to_string();
@@ -153,7 +157,8 @@ fn plan(g: &GraphArgs) -> Result<check::Plan, String> {
     })
 }
 
-fn build_missing(loaded: &graph::LoadedGraph) -> Result<(), String> {
+/// `build:` commands of nodes whose explicit `path:` does not exist yet.
+fn run_build_steps(loaded: &graph::LoadedGraph) -> Result<(), String> {
     for (id, spec) in &loaded.graph.nodes {
         if let (Some(path), Some(cmd)) = (&spec.path, &spec.build) {
             let file = if path.is_absolute() { path.clone() } else { loaded.dir().join(path) };
@@ -161,11 +166,6 @@ fn build_missing(loaded: &graph::LoadedGraph) -> Result<(), String> {
                 autobuild::run_build_step(id, cmd, loaded.dir(), &file)?;
             }
         }
-    }
-    if let Some(ws) = autobuild::detect() {
-        let kinds: Vec<&str> =
-            loaded.graph.nodes.values().filter(|n| n.path.is_none()).map(|n| n.plugin.as_str()).collect();
-        ws.ensure(&kinds)?;
     }
     Ok(())
 }

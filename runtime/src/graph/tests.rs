@@ -1,0 +1,47 @@
+use super::*;
+
+fn write(yaml: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("g.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    (dir, path)
+}
+
+const GRAPH: &str = "name: t\nnodes:\n  src:\n    plugin: cloud-source\n    config: { frames: 3 }\n  sink:\n    plugin: summary-sink\n    inputs:\n      in: src/cloud\n      other: { from: src/cloud, queue: { capacity: 2, policy: drop-oldest } }\n";
+
+#[test]
+fn set_values_keep_their_yaml_type() {
+    assert_eq!(parse_set("a.b=3").unwrap(), ("a.b".into(), serde_yaml::Value::Number(3.into())));
+    assert_eq!(parse_set("a=true").unwrap().1, serde_yaml::Value::Bool(true));
+    assert_eq!(parse_set("a=dbscan").unwrap().1, serde_yaml::Value::String("dbscan".into()));
+    assert!(parse_set("a=[x, y]").unwrap().1.is_sequence());
+    assert!(parse_set("novalue").unwrap_err().contains("expected KEY=VALUE"));
+    assert!(parse_set("a..b=1").unwrap_err().contains("not a key path"));
+}
+
+#[test]
+fn short_and_long_inputs_and_overrides() {
+    let (_d, path) = write(GRAPH);
+    let sets = vec![parse_set("nodes.src.config.frames=9").unwrap(), parse_set("nodes.src.plugin=other").unwrap()];
+    let g = load(&path, &sets).unwrap().graph;
+    let src = &g.nodes["src"];
+    assert_eq!(src.plugin, "other");
+    assert_eq!(src.config["frames"], 9);
+    let sink = &g.nodes["sink"];
+    assert_eq!(sink.inputs["in"].from(), "src/cloud");
+    let q = sink.inputs["other"].queue(&sink.queue);
+    assert_eq!((q.capacity, q.policy), (2, QueuePolicy::DropOldest));
+    assert_eq!(sink.inputs["in"].queue(&sink.queue), &QueueSpec::default());
+    assert_eq!(sink.restart, RestartPolicy::Stop);
+}
+
+#[test]
+fn errors_name_the_file_and_key() {
+    let (_d, path) = write("name: t\nnodes:\n  a:\n    plugin: x\n    queue: { capacity: many }\n");
+    let err = load(&path, &[]).unwrap_err();
+    assert!(err.contains("g.yaml: nodes.a.queue.capacity: expected"), "{err}");
+    let (_d, path) = write("- just\n- a list\n");
+    assert!(load(&path, &[]).unwrap_err().contains("must be a YAML mapping"));
+    let (_d, path) = write("name: t\n");
+    assert!(load(&path, &[]).unwrap_err().contains("nodes: missing; add `nodes:`"));
+}
