@@ -1,16 +1,18 @@
 //! The wire envelope every link message carries on Zenoh: what it is (data or end of
 //! stream) and which schema it uses, so a receiver can refuse a foreign publisher's
 //! mismatched messages. Layout (little endian):
-//! `magic u8 | kind u8 | schema version u32 | schema name len u16 | name | payload`.
+//! `magic u8 | kind u8 | sent ns u64 | schema version u32 | schema name len u16 | name | payload`.
+//! `sent ns` is the publisher's wall clock (ns since the Unix epoch) when the message left
+//! the node: receivers use it for link latency (across hosts only as good as their clocks).
 
 const MAGIC: u8 = 0xD7;
 const DATA: u8 = 0;
 const EOS: u8 = 1;
-const FIXED: usize = 1 + 1 + 4 + 2;
+const FIXED: usize = 1 + 1 + 8 + 4 + 2;
 
 #[derive(Debug, PartialEq)]
 pub enum Envelope<'a> {
-    Data { schema: &'a str, version: u32, payload: &'a [u8] },
+    Data { schema: &'a str, version: u32, sent_ns: u64, payload: &'a [u8] },
     EndOfStream,
 }
 
@@ -19,6 +21,7 @@ pub fn data(schema: &str, version: u32, payload: &[u8]) -> Vec<u8> {
     let mut buf = Vec::with_capacity(FIXED + schema.len() + payload.len());
     buf.push(MAGIC);
     buf.push(DATA);
+    buf.extend_from_slice(&now_ns().to_le_bytes());
     buf.extend_from_slice(&version.to_le_bytes());
     buf.extend_from_slice(&(schema.len() as u16).to_le_bytes());
     buf.extend_from_slice(schema.as_bytes());
@@ -27,7 +30,14 @@ pub fn data(schema: &str, version: u32, payload: &[u8]) -> Vec<u8> {
 }
 
 pub fn end_of_stream() -> Vec<u8> {
-    vec![MAGIC, EOS, 0, 0, 0, 0, 0, 0]
+    let mut buf = vec![MAGIC, EOS];
+    buf.resize(FIXED, 0);
+    buf
+}
+
+/// Wall clock, ns since the Unix epoch.
+pub fn now_ns() -> u64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64)
 }
 
 pub fn decode(bytes: &[u8]) -> Result<Envelope<'_>, String> {
@@ -37,14 +47,15 @@ pub fn decode(bytes: &[u8]) -> Result<Envelope<'_>, String> {
     match bytes[1] {
         EOS => Ok(Envelope::EndOfStream),
         DATA => {
-            let version = u32::from_le_bytes(bytes[2..6].try_into().unwrap());
-            let name_len = u16::from_le_bytes(bytes[6..8].try_into().unwrap()) as usize;
+            let sent_ns = u64::from_le_bytes(bytes[2..10].try_into().unwrap());
+            let version = u32::from_le_bytes(bytes[10..14].try_into().unwrap());
+            let name_len = u16::from_le_bytes(bytes[14..16].try_into().unwrap()) as usize;
             let rest = &bytes[FIXED..];
             if rest.len() < name_len {
                 return Err("truncated envelope".into());
             }
             let schema = std::str::from_utf8(&rest[..name_len]).map_err(|_| "schema name is not UTF-8".to_string())?;
-            Ok(Envelope::Data { schema, version, payload: &rest[name_len..] })
+            Ok(Envelope::Data { schema, version, sent_ns, payload: &rest[name_len..] })
         }
         k => Err(format!("unknown envelope kind {k}")),
     }
@@ -56,8 +67,11 @@ mod tests {
 
     #[test]
     fn round_trip() {
+        let before = now_ns();
         let bytes = data("PointCloud", 1, b"abc");
-        assert_eq!(decode(&bytes).unwrap(), Envelope::Data { schema: "PointCloud", version: 1, payload: b"abc" });
+        let Envelope::Data { schema, version, sent_ns, payload } = decode(&bytes).unwrap() else { panic!() };
+        assert_eq!((schema, version, payload), ("PointCloud", 1, &b"abc"[..]));
+        assert!(sent_ns >= before && sent_ns <= now_ns());
         assert_eq!(decode(&end_of_stream()).unwrap(), Envelope::EndOfStream);
     }
 

@@ -348,7 +348,7 @@ impl NodeCtx {
         }
         let mut open = rxs.len();
         while open > 0 {
-            let op = select.select();
+            let op = wait_ready(&mut select);
             let i = op.index();
             let item = op.recv(&rxs[i]);
             let bytes = match item {
@@ -365,7 +365,8 @@ impl NodeCtx {
                 continue;
             };
             let raw = bytes.to_bytes();
-            let Ok(Envelope::Data { schema, payload, .. }) = envelope::decode(&raw) else { continue };
+            let Ok(Envelope::Data { schema, payload, sent_ns, .. }) = envelope::decode(&raw) else { continue };
+            self.stats.record_link(envelope::now_ns().saturating_sub(sent_ns));
             let (port, ref port_name) = self.node.inputs[i];
             let t0 = Instant::now();
             let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
@@ -389,6 +390,24 @@ impl NodeCtx {
             self.control.fail(msg);
         }
         self.end_of_stream();
+    }
+}
+
+/// Wait for an input. Spins briefly before parking: at sensor rates messages come in
+/// bursts along the graph, and waking a parked thread costs more than the hop itself.
+fn wait_ready<'a>(select: &mut Select<'a>) -> crossbeam_channel::SelectedOperation<'a> {
+    const SPIN: Duration = Duration::from_micros(50);
+    let start = Instant::now();
+    loop {
+        if let Ok(op) = select.try_select() {
+            return op;
+        }
+        if start.elapsed() > SPIN {
+            return select.select();
+        }
+        for _ in 0..64 {
+            std::hint::spin_loop();
+        }
     }
 }
 

@@ -12,6 +12,11 @@ mod tools;
 mod transport;
 
 use clap::{Parser, Subcommand};
+
+// Link buffers are allocated on the sending node's thread and freed on the receiving one;
+// glibc's arenas serialise such cross-thread frees on a lock, mimalloc does not.
+#[global_allocator]
+static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -93,6 +98,9 @@ enum Cmd {
         /// Payload size in bytes.
         #[arg(long, default_value_t = 20_000)]
         size: usize,
+        /// The hop graph to measure.
+        #[arg(long, default_value = "graphs/bench-hop.yaml")]
+        graph: PathBuf,
     },
 }
 
@@ -129,7 +137,7 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
         }
         Cmd::Echo { key, connect, count, full } => tools::echo(&key, connect, count, full),
         Cmd::Hz { key, connect, duration } => tools::hz(&key, connect, duration),
-        Cmd::Bench { messages, size } => bench::run(messages, size),
+        Cmd::Bench { messages, size, graph } => bench::run(messages, size, graph),
     }
 }
 

@@ -3,7 +3,15 @@
 use hdrhistogram::Histogram;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// Longest latency the histograms hold: one hour.
+const MAX_NS: u64 = 3_600_000_000_000;
+
+fn histogram() -> Histogram<u64> {
+    // 1 ns .. 1 h at 3 significant digits.
+    Histogram::new_with_bounds(1, MAX_NS, 3).expect("valid bounds")
+}
 
 pub struct NodeStats {
     pub id: String,
@@ -19,6 +27,10 @@ pub struct NodeStats {
     pub restarts: AtomicU64,
     /// Time per `on_input` / `next` call, nanoseconds.
     latency: Mutex<Histogram<u64>>,
+    /// Upstream emit → start of `on_input`: transport plus queueing, nanoseconds.
+    link: Mutex<Histogram<u64>>,
+    /// When the first and the latest input arrived.
+    active: Mutex<Option<(Instant, Instant)>>,
 }
 
 /// A snapshot of one node's statistics.
@@ -31,6 +43,10 @@ pub struct NodeReport {
     pub msgs_out: u64,
     pub p50: Duration,
     pub p99: Duration,
+    pub link_p50: Duration,
+    pub link_p99: Duration,
+    /// From the first to the last input (zero for sources).
+    pub active: Duration,
     pub drops: u64,
     pub rejected: u64,
     pub discarded: u64,
@@ -50,12 +66,21 @@ impl NodeStats {
             errors: AtomicU64::new(0),
             restarts: AtomicU64::new(0),
             // 1 ns .. 1 h at 3 significant digits.
-            latency: Mutex::new(Histogram::new_with_bounds(1, 3_600_000_000_000, 3).expect("valid bounds")),
+            latency: Mutex::new(histogram()),
+            link: Mutex::new(histogram()),
+            active: Mutex::new(None),
         }
     }
 
+    pub fn record_link(&self, ns: u64) {
+        self.link.lock().unwrap().record(ns.clamp(1, MAX_NS)).ok();
+        let now = Instant::now();
+        let mut active = self.active.lock().unwrap();
+        *active = Some(active.map_or((now, now), |(first, _)| (first, now)));
+    }
+
     pub fn record(&self, d: Duration) {
-        let ns = (d.as_nanos() as u64).clamp(1, 3_600_000_000_000);
+        let ns = (d.as_nanos() as u64).clamp(1, MAX_NS);
         self.latency.lock().unwrap().record(ns).ok();
     }
 
@@ -65,15 +90,19 @@ impl NodeStats {
 
     pub fn report(&self) -> NodeReport {
         let h = self.latency.lock().unwrap();
-        let q = |x: f64| if h.is_empty() { Duration::ZERO } else { Duration::from_nanos(h.value_at_quantile(x)) };
+        let link = self.link.lock().unwrap();
+        let q = |h: &Histogram<u64>, x: f64| if h.is_empty() { Duration::ZERO } else { Duration::from_nanos(h.value_at_quantile(x)) };
         let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
         NodeReport {
             id: self.id.clone(),
             kind: self.kind.clone(),
             calls: h.len(),
             msgs_out: get(&self.msgs_out),
-            p50: q(0.5),
-            p99: q(0.99),
+            p50: q(&h, 0.5),
+            p99: q(&h, 0.99),
+            link_p50: q(&link, 0.5),
+            link_p99: q(&link, 0.99),
+            active: self.active.lock().unwrap().map_or(Duration::ZERO, |(a, b)| b - a),
             drops: get(&self.drops),
             rejected: get(&self.rejected),
             discarded: get(&self.discarded),
@@ -87,11 +116,13 @@ fn micros(d: Duration) -> String {
     format!("{:.1}", d.as_secs_f64() * 1e6)
 }
 
-/// The table `runtime run` prints at the end. `in` counts calls for nodes with inputs;
-/// for sources (no inputs) it is `-` and the latency is that of `next`.
+/// The table `runtime run` prints at the end. `in` counts `on_input` calls (`-` for
+/// sources); `p50/p99 µs` is the time a call spends in the node, publishing excluded
+/// (`next` for sources); `link p50/p99` (µs) runs from the upstream node's emit to the
+/// start of `on_input`: Zenoh plus time waiting in the input queue.
 pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
-    let header = ["node", "kind", "in", "out", "p50 µs", "p99 µs", "drops", "rejected", "errors", "restarts"];
-    let rows: Vec<[String; 10]> = reports
+    let header = ["node", "kind", "in", "out", "p50 µs", "p99 µs", "link p50", "link p99", "drops", "rejected", "errors", "restarts"];
+    let rows: Vec<[String; 12]> = reports
         .iter()
         .zip(sources)
         .map(|(r, &source)| {
@@ -102,6 +133,8 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
                 r.msgs_out.to_string(),
                 micros(r.p50),
                 micros(r.p99),
+                if source { "-".into() } else { micros(r.link_p50) },
+                if source { "-".into() } else { micros(r.link_p99) },
                 r.drops.to_string(),
                 r.rejected.to_string(),
                 r.errors.to_string(),

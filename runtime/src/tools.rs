@@ -122,7 +122,7 @@ pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> 
         let bytes = sample.payload().to_bytes();
         let line = match envelope::decode(&bytes) {
             Ok(Envelope::EndOfStream) => "end of stream".to_string(),
-            Ok(Envelope::Data { schema, version, payload }) => match schemas::to_json(schema, version, payload) {
+            Ok(Envelope::Data { schema, version, payload, .. }) => match schemas::to_json(schema, version, payload) {
                 Ok(mut json) => {
                     if !full {
                         elide(&mut json, 4);

@@ -123,7 +123,7 @@ fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
     let expected: Vec<u64> = (0..20).filter(|s| (s + 1) % 5 != 0).collect();
     assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), expected);
     let row = stats_row(&o, "faulty");
-    assert_eq!((row[8].as_str(), row[9].as_str()), ("4", "4"), "errors, restarts: {row:?}");
+    assert_eq!((row[10].as_str(), row[11].as_str()), ("4", "4"), "errors, restarts: {row:?}");
 }
 
 #[test]
@@ -155,7 +155,7 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
     assert!(o.status.success(), "{}", all(&o));
     let got = seqs(&read_jsonl(&dir.path().join("out.jsonl")));
-    let drops: usize = stats_row(&o, "slow")[6].parse().unwrap();
+    let drops: usize = stats_row(&o, "slow")[8].parse().unwrap();
     assert!(drops > 0, "a 5 ms stage behind a 2-slot queue must drop:\n{}", all(&o));
     assert_eq!(got.len() + drops, 40, "every frame is either delivered or counted as dropped");
     assert!(got.windows(2).all(|w| w[0] < w[1]), "order kept: {got:?}");
@@ -165,7 +165,7 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
     assert!(o.status.success(), "{}", all(&o));
     assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), (0..40).collect::<Vec<_>>());
-    assert_eq!(stats_row(&o, "slow")[6], "0");
+    assert_eq!(stats_row(&o, "slow")[8], "0");
 }
 
 #[test]

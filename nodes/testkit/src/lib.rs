@@ -96,4 +96,70 @@ impl Node for DetectionsSource {
     }
 }
 
-export_nodes!(Fault, DetectionsSource);
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BenchConfig {
+    pub messages: u64,
+    /// Encoded payload size in bytes (rounded to whole points of 20 bytes).
+    pub size: usize,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig { messages: 10_000, size: 20_000 }
+    }
+}
+
+/// Emits the same pre-encoded cloud `messages` times: measures transport, not encoding.
+pub struct BenchSource {
+    payload: Vec<u8>,
+    left: u64,
+}
+
+impl Node for BenchSource {
+    type Config = BenchConfig;
+    const KIND: &'static str = "bench-source";
+    const DESCRIPTION: &'static str = "emits one pre-encoded cloud of `size` bytes, `messages` times";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn new(config: BenchConfig) -> Result<Self, NodeError> {
+        // bincode writes f32 as 4 bytes: 5 fields per point.
+        let cloud = PointCloud { header: Header::default(), points: vec![Point { x: 1.5, ..Point::default() }; config.size / 20] };
+        Ok(BenchSource { payload: schemas::encode(&cloud)?, left: config.messages })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        if self.left == 0 {
+            return Ok(Poll::Done);
+        }
+        self.left -= 1;
+        out.send_bytes("cloud", &self.payload)?;
+        Ok(Poll::Ready)
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoConfig {}
+
+/// Accepts anything and does nothing with it.
+pub struct NullSink;
+
+impl Node for NullSink {
+    type Config = NoConfig;
+    const KIND: &'static str = "null-sink";
+    const DESCRIPTION: &'static str = "discards every message (benchmarks)";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::any("in")]
+    }
+    fn new(_: NoConfig) -> Result<Self, NodeError> {
+        Ok(NullSink)
+    }
+    fn on_input(&mut self, _input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        Ok(())
+    }
+}
+
+export_nodes!(Fault, DetectionsSource, BenchSource, NullSink);
