@@ -70,8 +70,11 @@ impl Workspace {
     /// Why `krate` needs building, if it does.
     fn stale(&self, krate: &NodeCrate) -> Option<&'static str> {
         let Some(built) = newest(&self.library(krate)) else { return Some("not built yet") };
-        let sources = [krate.dir.clone(), self.root.join("schemas"), self.root.join("runtime/sdk")];
-        let newest_source = sources.iter().filter_map(|d| newest(d)).max()?;
+        // What cargo rebuilds the library for: sources and manifests of the crate and of
+        // the two crates every node depends on (not READMEs, which cargo ignores).
+        let crates = [krate.dir.clone(), self.root.join("schemas"), self.root.join("runtime/sdk")];
+        let inputs = crates.iter().flat_map(|d| [d.join("src"), d.join("Cargo.toml")]);
+        let newest_source = inputs.filter_map(|p| newest(&p)).max()?;
         (newest_source > built).then_some("its sources changed")
     }
 

@@ -175,8 +175,12 @@ pub struct LoadedGraph {
 impl LoadedGraph {
     /// Folder relative paths in the graph are resolved against.
     pub fn dir(&self) -> &Path {
-        self.file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+        folder_of(&self.file)
     }
+}
+
+fn folder_of(file: &Path) -> &Path {
+    file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
 }
 
 /// One `--set key=value`: the value is parsed as YAML, so numbers, booleans and lists keep their type.
@@ -203,7 +207,11 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
     for (key, value) in sets {
         fig = fig.merge(Serialized::default(key, value));
     }
-    let graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
+    let mut graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
+    // Like `path:`, a Zenoh config file is relative to the graph file.
+    if let Some(cfg) = graph.zenoh.config.as_mut().filter(|c| c.is_relative()) {
+        *cfg = folder_of(file).join(&*cfg);
+    }
     Ok(LoadedGraph { graph, file: file.to_path_buf() })
 }
 

@@ -50,7 +50,8 @@ fn unknown_node_kind_suggests_the_closest() {
     assert!(text.contains("nodes.a.plugin: unknown node kind `cloud-sorce`"), "{text}");
     assert!(text.contains("fix: did you mean `cloud-source`?"), "{text}");
     let text = check(d.path(), "name: x\nnodes:\n  a:\n    plugin: quantum-teleporter\n");
-    assert!(text.contains("fix: known kinds: cloud-source, cloud-stats"), "{text}");
+    assert!(text.contains("fix: known kinds: ") && text.contains("cloud-source, cloud-stats"), "{text}");
+    assert!(text.contains("searched ") && text.contains("RUNTIME_PLUGIN_PATH"), "{text}");
 }
 
 #[test]

@@ -53,3 +53,22 @@ fn a_taken_listen_endpoint_is_a_clear_error() {
     assert!(stderr(&o).contains("cannot open the Zenoh session"), "{}", all(&o));
     assert!(stderr(&o).contains("change `zenoh.listen`"), "{}", all(&o));
 }
+
+#[test]
+fn a_zenoh_config_file_is_found_relative_to_the_graph_and_bad_ones_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("z.json5"), "{ mode: \"peer\", scouting: { multicast: { enabled: false } } }").unwrap();
+    let g = graph(
+        dir.path(),
+        "g.yaml",
+        "name: z\nzenoh: { config: z.json5 }\nnodes:\n  s: { plugin: cloud-source, config: { frames: 3 } }\n  k: { plugin: summary-sink, inputs: { in: s/cloud } }\n",
+    );
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 30);
+    assert!(o.status.success(), "{}", all(&o));
+    assert!(stderr(&o).contains("summary: 3 messages"), "{}", all(&o));
+
+    std::fs::write(dir.path().join("z.json5"), "{ this is not json5").unwrap();
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    assert!(stderr(&o).contains("zenoh.config: cannot load") && stderr(&o).contains("z.json5"), "{}", all(&o));
+}

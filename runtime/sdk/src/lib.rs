@@ -3,7 +3,7 @@
 //! A node is a struct implementing [`Node`]; one [`export_nodes!`] line per library
 //! declares its node kinds to the runtime:
 //!
-//! ```ignore
+//! ```
 //! use runtime_sdk::prelude::*;
 //!
 //! #[derive(Default, serde::Serialize, serde::Deserialize)]
@@ -65,3 +65,6 @@ macro_rules! export_nodes {
         }
     };
 }
+
+#[cfg(test)]
+mod tests;
