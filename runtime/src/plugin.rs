@@ -332,7 +332,17 @@ impl Instance {
         Ok(Instance { kind: kind.clone(), handle })
     }
 
-    fn status(&self, status: Result<i32, String>, err: String) -> Result<i32, Failure> {
+    /// Call into the node with an output sink and an error sink; map the status.
+    fn call(
+        &mut self,
+        emit: &mut EmitFn<'_>,
+        f: impl FnOnce(Handle, *const OutputSink, *const ErrorSink) -> i32,
+    ) -> Result<i32, Failure> {
+        let mut err = String::new();
+        let mut emit_ref: &mut EmitFn<'_> = emit;
+        let out = OutputSink { ctx: &mut emit_ref as *mut _ as *mut c_void, emit: emit_trampoline };
+        let handle = self.handle;
+        let status = call_guarded(|| f(handle, &out, &error_sink(&mut err)));
         match status {
             Ok(s) if s >= 0 => Ok(s),
             Ok(abi::STATUS_PANIC) => Err(Failure::Panic(err)),
@@ -342,30 +352,20 @@ impl Instance {
     }
 
     pub fn on_input(&mut self, port: u32, schema: &str, data: &[u8], emit: &mut EmitFn<'_>) -> Result<(), Failure> {
-        let mut err = String::new();
-        let mut emit_ref: &mut EmitFn<'_> = emit;
-        let out = OutputSink { ctx: &mut emit_ref as *mut _ as *mut c_void, emit: emit_trampoline };
-        let status = call_guarded(|| unsafe {
-            (self.kind.decl.on_input)(self.handle, port, RtStr::new(schema), data.as_ptr(), data.len(), &out, &error_sink(&mut err))
-        });
-        self.status(status, err).map(|_| ())
+        let on_input = self.kind.decl.on_input;
+        self.call(emit, |h, out, err| unsafe { on_input(h, port, RtStr::new(schema), data.as_ptr(), data.len(), out, err) })
+            .map(|_| ())
     }
 
     /// `Ok(true)` while the source has more to give.
     pub fn next(&mut self, emit: &mut EmitFn<'_>) -> Result<bool, Failure> {
-        let mut err = String::new();
-        let mut emit_ref: &mut EmitFn<'_> = emit;
-        let out = OutputSink { ctx: &mut emit_ref as *mut _ as *mut c_void, emit: emit_trampoline };
-        let status = call_guarded(|| unsafe { (self.kind.decl.next)(self.handle, &out, &error_sink(&mut err)) });
-        self.status(status, err).map(|s| s != abi::STATUS_END)
+        let next = self.kind.decl.next;
+        self.call(emit, |h, out, err| unsafe { next(h, out, err) }).map(|s| s != abi::STATUS_END)
     }
 
     pub fn finish(&mut self, emit: &mut EmitFn<'_>) -> Result<(), Failure> {
-        let mut err = String::new();
-        let mut emit_ref: &mut EmitFn<'_> = emit;
-        let out = OutputSink { ctx: &mut emit_ref as *mut _ as *mut c_void, emit: emit_trampoline };
-        let status = call_guarded(|| unsafe { (self.kind.decl.finish)(self.handle, &out, &error_sink(&mut err)) });
-        self.status(status, err).map(|_| ())
+        let finish = self.kind.decl.finish;
+        self.call(emit, |h, out, err| unsafe { finish(h, out, err) }).map(|_| ())
     }
 }
 
