@@ -9,7 +9,6 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
-use zenoh::qos::CongestionControl;
 
 struct Figures {
     p50: Duration,
@@ -56,12 +55,7 @@ fn raw_zenoh(messages: usize, size: usize) -> Result<Figures, String> {
         })
         .wait()
         .map_err(|e| e.to_string())?;
-    let publisher = session
-        .declare_publisher("bench-raw/hop")
-        .congestion_control(CongestionControl::Block)
-        .express(true)
-        .wait()
-        .map_err(|e| e.to_string())?;
+    let publisher = crate::transport::publisher(&session, "bench-raw/hop")?;
     let template = vec![7u8; size];
     let mut h = hist();
     for _ in 0..messages / 10 {
@@ -91,12 +85,7 @@ fn raw_zenoh_threads(messages: usize, size: usize) -> Result<Figures, String> {
     let base = Instant::now();
     let measure = |count: usize, pace: Option<Duration>| -> Result<(Histogram<u64>, Duration), String> {
         let sub = session.declare_subscriber("bench-raw/threads").wait().map_err(|e| e.to_string())?;
-        let publisher = session
-            .declare_publisher("bench-raw/threads")
-            .congestion_control(CongestionControl::Block)
-            .express(true)
-            .wait()
-            .map_err(|e| e.to_string())?;
+        let publisher = crate::transport::publisher(&session, "bench-raw/threads")?;
         let receiver = std::thread::spawn(move || {
             let mut h = hist();
             let mut first = None;

@@ -12,7 +12,6 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 use zenoh::bytes::ZBytes;
-use zenoh::qos::CongestionControl;
 
 /// How fast sources run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,11 +86,12 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
         instances.push(inst);
     }
 
-    // Subscribers first, so that nothing published is missed.
+    // Wire every node before any thread starts: subscribers exist before the first put.
     let mut subscribers = Vec::new();
-    let mut receivers = Vec::new();
-    let stats: Vec<Arc<NodeStats>> = plan.nodes.iter().map(|n| Arc::new(NodeStats::new(&n.id, &n.kind.name))).collect();
-    for (node, st) in plan.nodes.iter().zip(&stats) {
+    let mut stats = Vec::new();
+    let mut ready = Vec::new();
+    for (node, inst) in plan.nodes.iter().zip(instances) {
+        let st = Arc::new(NodeStats::new(&node.id, &node.kind.name));
         let mut rxs = Vec::new();
         for input in &node.inputs {
             let (tx, rx) = crossbeam_channel::bounded(input.queue.capacity);
@@ -100,46 +100,36 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
             subscribers.push(sub);
             rxs.push(rx);
         }
-        receivers.push(rxs);
-    }
-
-    let mut outputs = Vec::new();
-    for node in &plan.nodes {
-        let mut ports = Vec::new();
+        let mut outputs = Vec::new();
         for (port, key) in node.kind.outputs.iter().zip(&node.output_keys) {
-            let publisher = session
-                .declare_publisher(key.clone())
-                .congestion_control(CongestionControl::Block)
-                .express(true)
-                .wait()
-                .map_err(|e| format!("node `{}`: cannot publish on `{key}`: {e}", node.id))?;
-            ports.push(OutputPort { schema: port.schema.clone(), version: port.version, publisher });
+            let publisher = crate::transport::publisher(&session, key).map_err(|e| format!("node `{}`: {e}", node.id))?;
+            outputs.push(OutputPort { schema: port.schema.clone(), version: port.version, publisher });
         }
-        outputs.push(ports);
-    }
-
-    // Downstream threads first, sources last.
-    let mut handles = Vec::new();
-    let mut work: Vec<_> = plan.nodes.iter().zip(instances).zip(receivers).zip(outputs).zip(stats.iter().cloned()).collect();
-    work.sort_by_key(|((((node, _), _), _), _)| node.kind.is_source());
-    for ((((node, inst), rxs), outs), st) in work {
+        let period = match (speed, node.spec.rate_hz) {
+            (Speed::Factor(f), Some(hz)) => Some(Duration::from_secs_f64(1.0 / (hz * f))),
+            _ => None,
+        };
         let ctx = NodeCtx {
             id: node.id.clone(),
             emit_time: Default::default(),
             node: NodeInfo::of(node),
-            outputs: outs,
-            stats: st,
+            outputs,
+            stats: st.clone(),
             control: control.clone(),
         };
-        let name = format!("node-{}", node.id);
-        let handle = if node.kind.is_source() {
-            let period = match (speed, node.spec.rate_hz) {
-                (Speed::Factor(f), Some(hz)) => Some(Duration::from_secs_f64(1.0 / (hz * f))),
-                _ => None,
-            };
-            std::thread::Builder::new().name(name).spawn(move || ctx.run_source(inst, period))
+        stats.push(st);
+        ready.push((node.kind.is_source(), ctx, inst, rxs, period));
+    }
+
+    // Downstream threads first, sources last.
+    ready.sort_by_key(|(is_source, ..)| *is_source);
+    let mut handles = Vec::new();
+    for (is_source, ctx, inst, rxs, period) in ready {
+        let thread = std::thread::Builder::new().name(format!("node-{}", ctx.id));
+        let handle = if is_source {
+            thread.spawn(move || ctx.run_source(inst, period))
         } else {
-            std::thread::Builder::new().name(name).spawn(move || ctx.run_node(inst, rxs))
+            thread.spawn(move || ctx.run_node(inst, rxs))
         };
         handles.push(handle.map_err(|e| format!("cannot start a thread: {e}"))?);
     }

@@ -41,3 +41,14 @@ pub fn open(spec: &ZenohSpec) -> Result<zenoh::Session, String> {
         )
     })
 }
+
+/// A link publisher: `Block` congestion control (a full link holds the sender back instead
+/// of dropping, Zenoh's default) and express (no batching: latency over throughput).
+pub fn publisher(session: &zenoh::Session, key: &str) -> Result<zenoh::pubsub::Publisher<'static>, String> {
+    session
+        .declare_publisher(key.to_string())
+        .congestion_control(zenoh::qos::CongestionControl::Block)
+        .express(true)
+        .wait()
+        .map_err(|e| format!("cannot publish on `{key}`: {e}"))
+}
