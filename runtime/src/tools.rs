@@ -94,7 +94,14 @@ pub fn dot(plan: &Plan) -> String {
 }
 
 fn tap_session(connect: Vec<String>) -> Result<zenoh::Session, String> {
-    crate::transport::open(&ZenohSpec { connect, ..ZenohSpec::default() })
+    let session = crate::transport::open(&ZenohSpec { connect: connect.clone(), ..ZenohSpec::default() })?;
+    if session.info().peers_zid().wait().next().is_none() && session.info().routers_zid().wait().next().is_none() {
+        eprintln!(
+            "runtime: nothing reachable at {} yet; waiting (a graph is tappable when its `zenoh.listen` has an endpoint; pass it with --connect)",
+            connect.join(", ")
+        );
+    }
+    Ok(session)
 }
 
 /// Shorten long arrays for a readable terminal line.

@@ -40,9 +40,10 @@ macro_rules! registry {
         /// Every schema this crate defines.
         pub const ALL: &[SchemaId] = &[$(<$ty as Message>::SCHEMA),*];
 
-        /// Decode a payload of the named schema into JSON, for taps, logs and viewers.
+        /// Decode a payload of the named schema into JSON text, for taps, logs and viewers.
+        /// `f32` fields are written in their shortest form (`0.1`, not `0.10000000149011612`).
         /// Fails when the schema is unknown or its version differs from ours.
-        pub fn to_json(name: &str, version: u32, payload: &[u8]) -> Result<serde_json::Value, CodecError> {
+        pub fn to_json_text(name: &str, version: u32, payload: &[u8]) -> Result<String, CodecError> {
             $(
                 if name == <$ty as Message>::SCHEMA.name {
                     let ours = <$ty as Message>::SCHEMA.version;
@@ -50,7 +51,7 @@ macro_rules! registry {
                         return Err(CodecError::Version { schema: name.to_string(), got: version, ours });
                     }
                     let msg: $ty = decode(payload)?;
-                    return serde_json::to_value(&msg).map_err(|e| CodecError::Decode(e.to_string()));
+                    return serde_json::to_string(&msg).map_err(|e| CodecError::Decode(e.to_string()));
                 }
             )*
             Err(CodecError::UnknownSchema(name.to_string()))
@@ -70,6 +71,11 @@ macro_rules! registry {
 }
 
 registry!(PointCloud, GroundTruth, ClusteredCloud, ClusterFeatures, Detections, Tracks);
+
+/// [`to_json_text`], parsed.
+pub fn to_json(name: &str, version: u32, payload: &[u8]) -> Result<serde_json::Value, CodecError> {
+    serde_json::from_str(&to_json_text(name, version, payload)?).map_err(|e| CodecError::Decode(e.to_string()))
+}
 
 /// Look a schema up by name.
 pub fn find(name: &str) -> Option<SchemaId> {

@@ -47,3 +47,11 @@ fn schema_names_are_unique() {
     assert_eq!(names.len(), ALL.len());
     assert!(find("Tracks").is_some() && find("any").is_none());
 }
+
+#[test]
+fn json_text_keeps_f32_short() {
+    let mut msg = cloud(1, 1);
+    msg.points[0].x = 0.1;
+    let text = to_json_text("PointCloud", 1, &encode(&msg).unwrap()).unwrap();
+    assert!(text.contains("\"x\":0.1,"), "{text}");
+}

@@ -56,11 +56,10 @@ impl JsonlWriter {
         let version = schemas::find(schema)
             .ok_or_else(|| NodeError::new(format!("cannot write schema `{schema}`: not a known schema")))?
             .version;
-        let msg = schemas::to_json(schema, version, bytes)?;
-        let seq = msg.get("header").and_then(|h| h.get("seq")).cloned().unwrap_or_default();
-        let line = serde_json::json!({ "schema": schema, "seq": seq, "msg": msg });
-        serde_json::to_writer(&mut self.out, &line)?;
-        self.out.write_all(b"\n")?;
+        let msg = schemas::to_json_text(schema, version, bytes)?;
+        let seq = schemas::header_of(schema, bytes)?.seq;
+        // The message text is written as is: it keeps f32 values short.
+        writeln!(self.out, "{{\"schema\":{},\"seq\":{seq},\"msg\":{msg}}}", serde_json::to_string(schema)?)?;
         if self.flush_each {
             self.out.flush()?;
         }
