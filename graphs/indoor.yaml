@@ -1,7 +1,7 @@
 # The main indoor radar graph. Node ids are part of the interface (see README):
 # source → denoise → cluster → features → classify → track → viewer / log / eval.
-# Stages arrive issue by issue; today: a synthetic source, a statistics stage standing in
-# for `denoise`, a JSON Lines log and a console summary.
+# Stages arrive issue by issue; today: the radar scene simulator, a statistics stage
+# standing in for `denoise`, a JSON Lines log and a console summary.
 name: indoor
 
 zenoh:
@@ -10,10 +10,11 @@ zenoh:
 
 nodes:
   source:
-    plugin: cloud-source
+    plugin: radar-sim
     rate_hz: 20
     config:
-      frames: 100
+      scenario: front-p2-diagonal-up-slow   # a walker with a drone 2 m in front of it
+      frames: 200
       seed: 7
 
   denoise:

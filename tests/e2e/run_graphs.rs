@@ -3,7 +3,7 @@
 use e2e_tests::*;
 use std::path::Path;
 
-fn indoor_source_config() -> node_synthetic::SceneConfig {
+fn indoor_source_config() -> node_radar_sim::SimConfig {
     let text = std::fs::read_to_string(root().join("graphs/indoor.yaml")).unwrap();
     let yaml: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
     let config = serde_json::to_value(&yaml["nodes"]["source"]["config"]).unwrap();
@@ -26,11 +26,11 @@ fn indoor_graph_writes_exactly_the_frames_the_source_produced_in_order() {
     let o = run_indoor(&out, &[]);
     assert!(o.status.success(), "{}", all(&o));
     let config = indoor_source_config();
-    let scene = node_synthetic::BlobScene::new(config.clone());
+    let sim = node_radar_sim::Simulator::new(config.clone()).unwrap();
     let lines = read_jsonl(&out);
-    assert_eq!(lines.len() as u64, config.frames);
+    assert_eq!(lines.len() as u64, sim.total_frames());
     for (k, line) in lines.iter().enumerate() {
-        let expected = scene.frame(k as u64);
+        let expected = sim.frame(k as u64).unwrap().cloud;
         assert_eq!(line["schema"], "PointCloud");
         assert_eq!(line["seq"], k as u64, "frame {k} out of order");
         let points = line["msg"]["points"].as_array().unwrap();
@@ -46,7 +46,8 @@ fn indoor_graph_writes_exactly_the_frames_the_source_produced_in_order() {
         assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
     }
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
-    assert!(stderr(&o).contains("summary: 100 messages (PointCloud), seq 0..=99, 0 missing"), "{}", all(&o));
+    let last = sim.total_frames() - 1;
+    assert!(stderr(&o).contains(&format!("summary: {} messages (PointCloud), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
 }
 
 #[test]
@@ -173,7 +174,7 @@ fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("endless.jsonl");
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.source.config.frames=0", "--set"])
+    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.source.config.frames=100000", "--set"])
         .arg(format!("nodes.log.config.path={}", out.display()));
     let child = spawn(&mut cmd);
     std::thread::sleep(std::time::Duration::from_millis(1500));
