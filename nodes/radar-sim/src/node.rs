@@ -6,6 +6,7 @@ use runtime_sdk::prelude::*;
 pub struct RadarSim {
     sim: Simulator,
     seq: u64,
+    progress: Option<indicatif::ProgressBar>,
 }
 
 impl Node for RadarSim {
@@ -23,6 +24,7 @@ impl Node for RadarSim {
             ("frame_rate_hz", "radar frame rate (timestamps; pacing is the graph's rate_hz)"),
             ("seed", "random seed: the same seed gives identical frames"),
             ("frame_id", "frame id of every header"),
+            ("progress", "show a progress bar on the terminal"),
             ("radar", "sensor and hall model (see nodes/radar-sim/README.md)"),
         ]
     }
@@ -30,13 +32,38 @@ impl Node for RadarSim {
         config.check().map_err(NodeError::new)
     }
     fn new(config: SimConfig) -> Result<Self, NodeError> {
-        Ok(RadarSim { sim: Simulator::new(config).map_err(NodeError::new)?, seq: 0 })
+        let show = config.progress;
+        let sim = Simulator::new(config).map_err(NodeError::new)?;
+        let progress = show.then(|| {
+            let bar = indicatif::ProgressBar::new(sim.total_frames());
+            let style = indicatif::ProgressStyle::with_template(
+                "radar-sim {bar:40} {pos}/{len} frames, {per_sec}, eta {eta} ({msg})",
+            );
+            if let Ok(style) = style {
+                bar.set_style(style);
+            }
+            bar
+        });
+        Ok(RadarSim { sim, seq: 0, progress })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         let Some(frame) = self.sim.frame(self.seq) else { return Ok(Poll::Done) };
         out.send("cloud", &frame.cloud)?;
         out.send("truth", &frame.truth)?;
         self.seq += 1;
+        if let Some(bar) = &self.progress {
+            bar.inc(1);
+            if self.seq % 360 == 1 {
+                bar.set_message(frame.truth.scenario);
+            }
+        }
         Ok(Poll::Ready)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        if let Some(bar) = self.progress.take() {
+            bar.finish_and_clear();
+            eprintln!("radar-sim: {} frames of {} scenario(s)", self.seq, self.sim.scenarios().len());
+        }
+        Ok(())
     }
 }

@@ -21,6 +21,8 @@ pub struct SimConfig {
     pub frame_rate_hz: f32,
     pub seed: u64,
     pub frame_id: String,
+    /// Show a progress bar on the terminal (long dataset runs).
+    pub progress: bool,
     pub radar: RadarConfig,
 }
 
@@ -32,6 +34,7 @@ impl Default for SimConfig {
             frame_rate_hz: 20.0,
             seed: 1,
             frame_id: "radar".into(),
+            progress: false,
             radar: RadarConfig::default(),
         }
     }

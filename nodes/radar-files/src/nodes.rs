@@ -1,0 +1,151 @@
+//! Thin adapters from the libraries to the node ABI.
+
+use crate::config::{JsonlSourceConfig, RecordingSinkConfig, TiCsvConfig, period_ns};
+use crate::recorder::Recorder;
+use crate::recording::{ReadOptions, RecordingReader};
+use crate::ti_csv::{TiCsvOptions, TiCsvReader};
+use runtime_sdk::prelude::*;
+use std::fs::File;
+use std::io::{BufReader, BufWriter};
+use std::path::Path;
+
+fn open(path: &Path) -> Result<File, NodeError> {
+    File::open(path)
+        .map_err(|e| NodeError::new(format!("config.path: cannot open {} for reading: {e}", path.display())))
+}
+
+pub struct JsonlSource {
+    reader: RecordingReader<BufReader<File>>,
+}
+
+impl Node for JsonlSource {
+    type Config = JsonlSourceConfig;
+    const KIND: &'static str = "jsonl-source";
+    const DESCRIPTION: &'static str = "replays a recording (JSON Lines): clouds and, where recorded, their truth";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        JsonlSourceConfig::DOCS.to_vec()
+    }
+    fn validate(config: &JsonlSourceConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: JsonlSourceConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        let file = open(&config.path)?;
+        let options = ReadOptions {
+            frame_id: config.frame_id.clone(),
+            max_points: config.max_points,
+            max_frames: config.max_frames,
+            period_ns: period_ns(config.period_ms),
+        };
+        let mut reader = RecordingReader::new(BufReader::new(file), config.path.display().to_string(), options);
+        reader.warnings.echo_to_stderr(Self::KIND);
+        Ok(JsonlSource { reader })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        let frame = self.reader.next_frame().map_err(|e| {
+            NodeError::new(format!("cannot read the recording after line {}: {e}", self.reader.line_no()))
+        })?;
+        let Some(frame) = frame else { return Ok(Poll::Done) };
+        out.send("cloud", &frame.cloud)?;
+        if let Some(truth) = &frame.truth {
+            out.send("truth", truth)?;
+        }
+        Ok(Poll::Ready)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        Ok(())
+    }
+}
+
+pub struct TiCsvSource {
+    reader: TiCsvReader<BufReader<File>>,
+}
+
+impl Node for TiCsvSource {
+    type Config = TiCsvConfig;
+    const KIND: &'static str = "ti-csv-source";
+    const DESCRIPTION: &'static str = "reads a TI mmWave demo CSV export (one row per point) as point clouds";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        TiCsvConfig::DOCS.to_vec()
+    }
+    fn validate(config: &TiCsvConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: TiCsvConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        let file = open(&config.path)?;
+        let options = TiCsvOptions::from_config(&config)?;
+        let mut reader = TiCsvReader::new(BufReader::new(file), config.path.display().to_string(), options)
+            .map_err(NodeError::new)?;
+        reader.warnings.echo_to_stderr(Self::KIND);
+        Ok(TiCsvSource { reader })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        match self.reader.next_frame().map_err(|e| NodeError::new(format!("cannot read the CSV: {e}")))? {
+            Some(cloud) => {
+                out.send("cloud", &cloud)?;
+                Ok(Poll::Ready)
+            }
+            None => Ok(Poll::Done),
+        }
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        Ok(())
+    }
+}
+
+pub struct RecordingSink {
+    recorder: Recorder<BufWriter<File>>,
+    path: String,
+}
+
+impl RecordingSink {
+    fn io_error(&self, e: std::io::Error) -> NodeError {
+        NodeError::new(format!("cannot write {}: {e}", self.path))
+    }
+}
+
+impl Node for RecordingSink {
+    type Config = RecordingSinkConfig;
+    const KIND: &'static str = "recording-sink";
+    const DESCRIPTION: &'static str = "writes clouds joined with their truth by seq as a recording (JSON Lines)";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth").optional()]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        RecordingSinkConfig::DOCS.to_vec()
+    }
+    fn validate(config: &RecordingSinkConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: RecordingSinkConfig) -> Result<Self, NodeError> {
+        let mut recorder = Recorder::create(&config)?;
+        recorder.warnings.echo_to_stderr(Self::KIND);
+        Ok(RecordingSink { recorder, path: config.path.display().to_string() })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let written = match input.port {
+            "cloud" => self.recorder.on_cloud(input.decode()?),
+            "truth" => self.recorder.on_truth(input.decode()?),
+            other => return Err(NodeError::new(format!("no input port `{other}`"))),
+        };
+        written.map_err(|e| self.io_error(e))
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let summary = self.recorder.finish().map_err(|e| self.io_error(e))?;
+        self.recorder.close().map_err(|e| self.io_error(e))?;
+        eprintln!("{}: {summary}", Self::KIND);
+        Ok(())
+    }
+}
