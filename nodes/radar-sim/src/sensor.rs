@@ -227,19 +227,25 @@ impl Radar {
             points.push(d.point);
             labels.push(d.label);
         }
+        // A ghost is only seen when, after its reflection loss, it still clears the threshold.
+        let threshold_db = 10.0 * self.threshold.log10();
         for d in detections.iter().filter(|d| d.label >= 0) {
             if rng.random::<f32>() < c.floor_ghost_probability {
                 // Mirror image through the floor: below the floor, weaker.
                 let p = Point { z: -d.point.z, power: d.point.power - rng.random_range(6.0..12.0), ..d.point };
-                points.push(p);
-                labels.push(-1);
+                if p.power >= threshold_db {
+                    points.push(p);
+                    labels.push(-1);
+                }
             }
             if rng.random::<f32>() < c.wall_ghost_probability {
                 // Mirror image through the nearer side wall.
                 let wall = c.wall_x * d.point.x.signum();
                 let p = Point { x: 2.0 * wall - d.point.x, power: d.point.power - rng.random_range(8.0..14.0), ..d.point };
-                points.push(p);
-                labels.push(-1);
+                if p.power >= threshold_db {
+                    points.push(p);
+                    labels.push(-1);
+                }
             }
         }
         let n_clutter = Poisson::new(c.clutter_per_frame.max(1e-6)).map(|p| p.sample(rng) as usize).unwrap_or(0);

@@ -69,8 +69,10 @@ fn every_point_has_a_truth_label_naming_an_object_or_noise() {
             assert!(l == -1 || ids.contains(&l), "{}: label {l}", f.truth.scenario);
             labelled += (l >= 0) as usize;
         }
+        // Everything reported cleared the CFAR threshold (ln 1000 → 8.4 dB at the defaults).
         for p in &f.cloud.points {
             assert!(p.x.is_finite() && p.y.is_finite() && p.z.is_finite() && p.v.is_finite() && p.power.is_finite());
+            assert!(p.power >= 8.39, "{}: a point below the detection threshold: {p:?}", f.truth.scenario);
         }
     }
     assert!(labelled > 100, "objects are seen: {labelled}");
