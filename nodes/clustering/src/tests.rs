@@ -3,6 +3,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
+mod dynamic;
+mod dynamic_node;
 mod node;
 
 fn params(eps: f32, min_pts: usize) -> DbscanParams {

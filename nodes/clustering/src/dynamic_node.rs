@@ -1,0 +1,73 @@
+//! Thin adapter from [`dynamic_dbscan`](crate::dynamic::dynamic_dbscan) to the node ABI.
+
+use crate::dynamic::{DynamicDbscanParams, dynamic_dbscan};
+use runtime_sdk::prelude::*;
+
+pub struct DynamicDbscan {
+    params: DynamicDbscanParams,
+    /// Reused between frames: positions only, in the cloud's order.
+    positions: Vec<[f32; 3]>,
+}
+
+impl DynamicDbscan {
+    /// One frame: the cloud with a label per point and the eps finally used.
+    pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
+        self.positions.clear();
+        self.positions.extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
+        let clustering = dynamic_dbscan(&self.positions, &self.params).map_err(NodeError::new)?;
+        let n_clusters = u32::try_from(clustering.n_clusters)
+            .map_err(|_| NodeError::new(format!("{} clusters do not fit the message", clustering.n_clusters)))?;
+        Ok(ClusteredCloud {
+            header: cloud.header,
+            points: cloud.points,
+            labels: clustering.labels,
+            n_clusters,
+            eps: clustering.eps,
+        })
+    }
+}
+
+impl Node for DynamicDbscan {
+    type Config = DynamicDbscanParams;
+    const KIND: &'static str = "dynamic-dbscan";
+    const DESCRIPTION: &'static str =
+        "Dynamic-DBSCAN: eps estimated per frame, raised/lowered, close clusters merged; -1 = noise";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<ClusteredCloud>("clusters")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        vec![
+            ("distances", "step 1 samples: nearest (each point's nearest-neighbour distance) or all-pairs"),
+            ("bin_width", "step 1 histogram bin width (m); > 0"),
+            ("max_distance", "step 1 histogram range [0, max_distance] (m); > 0"),
+            ("alpha", "weight of the 2-D peak in eps = (alpha*eps2D + beta*eps3D)/(alpha+beta); >= 0"),
+            ("beta", "weight of the 3-D peak; >= 0, alpha + beta > 0"),
+            ("eps_default", "eps for frames with < 2 finite points, and for an empty histogram; in [eps_low, eps_high]"),
+            ("min_pts", "DBSCAN: points within eps, itself included, that make a core point; >= 1"),
+            ("z_scale", "DBSCAN and 3-D distances: z is multiplied by this; > 0"),
+            ("eps_step_up", "step 2: eps increment while noise >= clustered points; > 0"),
+            ("max_raise_steps", "step 2: at most this many increments"),
+            ("eps_high", "step 2: eps never exceeds this; > eps_low"),
+            ("z_h", "step 3: clouds taller than this (m) with < 2 clusters get eps lowered; >= 0"),
+            ("delta_e", "step 3: eps decrement; > 0"),
+            ("eps_low", "step 3: eps never goes below this; > 0"),
+            ("merge_distance", "step 4: clusters with centroids this close (m) merge; >= 0"),
+            ("merge_in_2d", "step 4: compare centroids in (x, y) only instead of 3-D"),
+        ]
+    }
+    fn validate(config: &DynamicDbscanParams) -> Result<(), NodeError> {
+        config.validate().map_err(NodeError::new)
+    }
+    fn new(config: DynamicDbscanParams) -> Result<Self, NodeError> {
+        Self::validate(&config)?;
+        Ok(DynamicDbscan { params: config, positions: Vec::new() })
+    }
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let clustered = self.cluster(input.decode()?)?;
+        out.send("clusters", &clustered)
+    }
+}
