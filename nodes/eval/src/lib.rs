@@ -1,0 +1,142 @@
+//! `cluster-eval`: scores a clusterer against ground truth, frame by frame (joined by seq),
+//! and prints frame accuracy, ARI and V-measure per scenario type at end of stream.
+//! See README.md for the exact definitions.
+
+pub mod evaluator;
+pub mod metrics;
+
+use evaluator::Evaluator;
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClusterEvalConfig {
+    pub label: String,
+    pub min_recall: f64,
+    pub min_purity: f64,
+    pub json: String,
+    pub max_pending: usize,
+}
+
+impl Default for ClusterEvalConfig {
+    fn default() -> Self {
+        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, json: String::new(), max_pending: 1000 }
+    }
+}
+
+impl ClusterEvalConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("label", "printed above the table"),
+        ("min_recall", "share of an object's points its matched cluster must hold for a correct frame, in (0, 1]"),
+        ("min_purity", "share of a matched cluster's points that must come from its object, in (0, 1]"),
+        ("json", "also write the table as JSON to this path (empty = off; parent dirs are created)"),
+        ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
+    ];
+
+    pub fn check(&self) -> Result<(), NodeError> {
+        for (name, v) in [("min_recall", self.min_recall), ("min_purity", self.min_purity)] {
+            if !(v.is_finite() && v > 0.0 && v <= 1.0) {
+                return Err(NodeError::new(format!("config.{name}: must be in (0, 1], got {v}")));
+            }
+        }
+        if self.max_pending == 0 {
+            return Err(NodeError::new("config.max_pending: must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Writes `report` as pretty JSON to `path`, creating parent directories.
+pub fn write_json(path: &Path, report: &evaluator::Report) -> Result<(), NodeError> {
+    let fail = |e: &dyn std::fmt::Display| NodeError::new(format!("config.json: cannot write {}: {e}", path.display()));
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
+    }
+    let text = serde_json::to_string_pretty(report).map_err(|e| fail(&e))?;
+    std::fs::write(path, text + "\n").map_err(|e| fail(&e))
+}
+
+pub struct ClusterEval {
+    config: ClusterEvalConfig,
+    eval: Evaluator,
+}
+
+impl Node for ClusterEval {
+    type Config = ClusterEvalConfig;
+    const KIND: &'static str = "cluster-eval";
+    const DESCRIPTION: &'static str =
+        "scores clusters against ground truth (joined by seq): frame accuracy, ARI, V-measure per scenario type";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        ClusterEvalConfig::DOCS.to_vec()
+    }
+    fn validate(config: &ClusterEvalConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(mut config: ClusterEvalConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        if config.label.is_empty() {
+            config.label = Self::KIND.into();
+        }
+        let eval = Evaluator::new(config.min_recall, config.min_purity, config.max_pending);
+        Ok(ClusterEval { config, eval })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        match input.port {
+            "clusters" => self.eval.push_clusters(input.decode()?),
+            "truth" => self.eval.push_truth(input.decode()?),
+            other => return Err(NodeError::new(format!("no input port `{other}`"))),
+        };
+        Ok(())
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let report = self.eval.report(&self.config.label);
+        print!("{}", report.table());
+        if !self.config.json.is_empty() {
+            write_json(Path::new(&self.config.json), &report)?;
+        }
+        Ok(())
+    }
+}
+
+runtime_sdk::export_nodes!(ClusterEval);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn config_defaults_validation_and_unknown_fields() {
+        let c: ClusterEvalConfig = serde_json::from_str("{}").unwrap();
+        assert_eq!(c, ClusterEvalConfig::default());
+        assert!(c.check().is_ok());
+        assert!(serde_json::from_str::<ClusterEvalConfig>(r#"{"min_recal": 0.5}"#).is_err());
+        for bad in [r#"{"min_recall": 0}"#, r#"{"min_purity": 1.5}"#, r#"{"max_pending": 0}"#] {
+            let c: ClusterEvalConfig = serde_json::from_str(bad).unwrap();
+            assert!(c.check().is_err(), "{bad}");
+        }
+        assert!(ClusterEvalConfig { min_recall: 1.0, ..Default::default() }.check().is_ok());
+        let documented: Vec<&str> = ClusterEval::config_docs().iter().map(|d| d.0).collect();
+        assert_eq!(documented, ["label", "min_recall", "min_purity", "json", "max_pending"]);
+    }
+
+    #[test]
+    fn json_report_creates_parent_dirs_and_errors_name_the_path() {
+        let dir = std::env::temp_dir().join(format!("cluster-eval-test-{}", std::process::id()));
+        let path = dir.join("a/b/report.json");
+        let report = Evaluator::new(0.8, 0.8, 10).report("x");
+        write_json(&path, &report).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(v["rows"][0]["scenario"], "all");
+        // A file where a directory is needed: the error names the path.
+        let blocked = path.join("nested.json");
+        let err = write_json(&blocked, &report).unwrap_err().to_string();
+        assert!(err.contains(&blocked.display().to_string()), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
