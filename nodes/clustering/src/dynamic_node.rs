@@ -12,18 +12,9 @@ pub struct DynamicDbscan {
 impl DynamicDbscan {
     /// One frame: the cloud with a label per point and the eps finally used.
     pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        self.positions.clear();
-        self.positions.extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
-        let clustering = dynamic_dbscan(&self.positions, &self.params).map_err(NodeError::new)?;
-        let n_clusters = u32::try_from(clustering.n_clusters)
-            .map_err(|_| NodeError::new(format!("{} clusters do not fit the message", clustering.n_clusters)))?;
-        Ok(ClusteredCloud {
-            header: cloud.header,
-            points: cloud.points,
-            labels: clustering.labels,
-            n_clusters,
-            eps: clustering.eps,
-        })
+        let positions = crate::node::positions_of(&mut self.positions, &cloud);
+        let clustering = dynamic_dbscan(positions, &self.params).map_err(NodeError::new)?;
+        crate::node::clustered(cloud, clustering.labels, clustering.n_clusters, clustering.eps)
     }
 }
 

@@ -9,21 +9,24 @@ pub struct Dbscan {
     positions: Vec<[f32; 3]>,
 }
 
+/// Copy a cloud's positions into `buffer` (reused between frames, in the cloud's order).
+pub(crate) fn positions_of<'a>(buffer: &'a mut Vec<[f32; 3]>, cloud: &PointCloud) -> &'a [[f32; 3]] {
+    buffer.clear();
+    buffer.extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
+    buffer
+}
+
+/// The output message: the cloud with its labels and the eps that produced them.
+pub(crate) fn clustered(cloud: PointCloud, labels: Vec<i32>, n_clusters: usize, eps: f32) -> Result<ClusteredCloud, NodeError> {
+    let n = u32::try_from(n_clusters).map_err(|_| NodeError::new(format!("{n_clusters} clusters do not fit the message")))?;
+    Ok(ClusteredCloud { header: cloud.header, points: cloud.points, labels, n_clusters: n, eps })
+}
+
 impl Dbscan {
     /// One frame: the cloud with a label per point (what `on_input` sends).
     pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        self.positions.clear();
-        self.positions.extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
-        let clustering = dbscan(&self.positions, &self.params).map_err(NodeError::new)?;
-        let n_clusters = u32::try_from(clustering.n_clusters)
-            .map_err(|_| NodeError::new(format!("{} clusters do not fit the message", clustering.n_clusters)))?;
-        Ok(ClusteredCloud {
-            header: cloud.header,
-            points: cloud.points,
-            labels: clustering.labels,
-            n_clusters,
-            eps: self.params.eps,
-        })
+        let clustering = dbscan(positions_of(&mut self.positions, &cloud), &self.params).map_err(NodeError::new)?;
+        clustered(cloud, clustering.labels, clustering.n_clusters, self.params.eps)
     }
 }
 
