@@ -1,8 +1,9 @@
-# A/B: DBSCAN vs Dynamic-DBSCAN on one simulated stream, each scored against the truth.
+# A/B: DBSCAN vs Dynamic-DBSCAN on one simulated stream, each scored against the truth,
+# then put side by side (table, out/compare-clustering.json and .png):
 #   runtime run graphs/compare-clustering.yaml --speed max
 # Any clustering node with a `cloud: PointCloud` input and a `clusters: ClusteredCloud`
-# output can take either slot: --set nodes.a.plugin=... (the side-by-side `compare` sink
-# and the (alpha, beta) sweep are still to come, issue #4).
+# output can take a slot (--set nodes.a.plugin=...), and any node can be a candidate:
+# its figures are the Metrics sent by the evaluators downstream of it.
 name: compare-clustering
 nodes:
   source:
@@ -23,3 +24,8 @@ nodes:
     plugin: cluster-eval
     config: { label: "b: dynamic-dbscan" }
     inputs: { clusters: b/clusters, truth: source/truth }
+compare:
+  candidates: [a, b]
+  metrics: [accuracy, ari, v_measure, clusters_per_frame]
+  chart: out/compare-clustering.png
+  json: out/compare-clustering.json

@@ -121,14 +121,14 @@ fn raw_zenoh_threads(messages: usize, size: usize) -> Result<Figures, String> {
 
 /// The runtime's own path through `graphs/bench-hop.yaml`: paced for latency (an idle
 /// receiver, as at sensor rates), then back to back for throughput.
-fn runtime_hop(graph: &PathBuf, messages: usize, size: usize) -> Result<Figures, String> {
+fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<Figures, String> {
     let run = |msgs: usize, rate_hz: Option<f64>, speed: Speed| -> Result<crate::stats::NodeReport, String> {
         let mut sets = vec![format!("nodes.source.config.messages={msgs}"), format!("nodes.source.config.size={size}")];
         if let Some(hz) = rate_hz {
             sets.push(format!("nodes.source.rate_hz={hz}"));
         }
-        let plan = crate::plan(&crate::GraphArgs { graph: graph.clone(), sets, no_build: false })?;
-        let outcome = exec::run(plan, speed, exec::Control::new())?;
+        let plan = crate::plan(&crate::GraphArgs { graph: graph.to_path_buf(), sets, no_build: false })?;
+        let outcome = exec::run(&plan, speed, exec::Control::new())?;
         if let Some(f) = outcome.failures.first() {
             return Err(f.clone());
         }

@@ -56,6 +56,43 @@ pub struct Plan {
     pub nodes: Vec<PlannedNode>,
 }
 
+/// `compare.candidates` (also used by `sweep`) must name nodes, each once.
+fn check_candidates(loaded: &LoadedGraph, diags: &mut Vec<Diag>) {
+    let g = &loaded.graph;
+    let Some(compare) = &g.compare else {
+        if g.sweep.is_some() {
+            diags.push(Diag::new("sweep", "a sweep tabulates the candidates of `compare:`, and there is none").fix("add `compare: { candidates: [node, ...] }`"));
+        }
+        return;
+    };
+    if compare.candidates.is_empty() {
+        diags.push(Diag::new("compare.candidates", "empty").fix("list the node ids to put side by side"));
+    }
+    let mut seen = BTreeSet::new();
+    for (i, id) in compare.candidates.iter().enumerate() {
+        let key = format!("compare.candidates[{i}]");
+        if !seen.insert(id) {
+            diags.push(Diag::new(key, format!("`{id}` is listed twice")));
+        } else if !g.nodes.contains_key(id) {
+            let d = Diag::new(key, format!("there is no node `{id}`"));
+            diags.push(match suggest(id, g.nodes.keys().map(String::as_str)) {
+                Some(s) => d.fix(format!("did you mean `{s}`?")),
+                None => d.fix(format!("nodes: {}", list(g.nodes.keys()))),
+            });
+        }
+    }
+    if let Some(sweep) = &g.sweep {
+        if sweep.points.is_empty() {
+            diags.push(Diag::new("sweep.points", "empty").fix("add `- { label: ..., set: { nodes.x.config.y: value } }`"));
+        }
+        for (i, p) in sweep.points.iter().enumerate() {
+            if let Some(k) = p.set.keys().find(|k| k.split('.').any(str::is_empty)) {
+                diags.push(Diag::new(format!("sweep.points[{i}].set"), format!("`{k}` is not a key path like nodes.cluster.config.eps")));
+            }
+        }
+    }
+}
+
 /// Link key of an output port.
 pub fn link_key(graph: &str, node: &str, port: &str) -> String {
     format!("{graph}/{node}/{port}")
@@ -128,6 +165,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
     if g.nodes.is_empty() {
         diags.push(Diag::new("nodes", "the graph has no nodes").fix("add at least a source and a sink under `nodes:`"));
     }
+    check_candidates(&loaded, &mut diags);
     let mut kinds: BTreeMap<&str, Arc<Kind>> = BTreeMap::new();
     for (id, spec) in &g.nodes {
         if bad_key_chars(id) {

@@ -43,6 +43,8 @@ pub struct Outcome {
     pub failures: Vec<String>,
     pub interrupted: bool,
     pub elapsed: Duration,
+    /// Every `Metrics` message a node sent, with the sending node's id, in order.
+    pub metrics: Vec<(String, schemas::Metrics)>,
 }
 
 enum Item {
@@ -56,11 +58,17 @@ pub struct Control {
     pub stop: AtomicBool,
     pub interrupted: AtomicBool,
     failures: Mutex<Vec<String>>,
+    metrics: Mutex<Vec<(String, schemas::Metrics)>>,
 }
 
 impl Control {
     pub fn new() -> Arc<Control> {
-        Arc::new(Control { stop: AtomicBool::new(false), interrupted: AtomicBool::new(false), failures: Mutex::new(Vec::new()) })
+        Arc::new(Control {
+            stop: AtomicBool::new(false),
+            interrupted: AtomicBool::new(false),
+            failures: Mutex::new(Vec::new()),
+            metrics: Mutex::new(Vec::new()),
+        })
     }
     fn fail(&self, msg: String) {
         self.failures.lock().unwrap().push(msg);
@@ -74,7 +82,7 @@ struct OutputPort {
     publisher: zenoh::pubsub::Publisher<'static>,
 }
 
-pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
+pub fn run(plan: &Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
     let started = Instant::now();
     let session = crate::transport::open(&plan.graph.graph.zenoh)?;
 
@@ -141,11 +149,13 @@ pub fn run(plan: Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, S
     drop(subscribers);
     let _ = session.close().wait();
     let failures = control.failures.lock().unwrap().clone();
+    let metrics = std::mem::take(&mut *control.metrics.lock().unwrap());
     Ok(Outcome {
         reports: stats.iter().map(|s| s.report()).collect(),
         failures,
         interrupted: control.interrupted.load(Ordering::SeqCst),
         elapsed: started.elapsed(),
+        metrics,
     })
 }
 
@@ -255,6 +265,9 @@ impl NodeCtx {
     fn emit(&self, port: u32, data: &[u8]) -> bool {
         let Some(out) = self.outputs.get(port as usize) else { return false };
         let t0 = Instant::now();
+        if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
+            self.collect_metrics(data);
+        }
         let buf = envelope::data(&out.schema, out.version, data);
         let ok = out.publisher.put(buf).wait().is_ok();
         if ok {
@@ -262,6 +275,16 @@ impl NodeCtx {
         }
         self.emit_time.set(self.emit_time.get() + t0.elapsed());
         ok
+    }
+
+    /// Keep a copy of a node's figures for the end-of-run comparison (they also go out on
+    /// the link as usual). The SDK has already checked the schema, so a decode error
+    /// means a foreign encoder: warn, and the comparison will lack this node's figures.
+    fn collect_metrics(&self, data: &[u8]) {
+        match schemas::decode::<schemas::Metrics>(data) {
+            Ok(m) => self.control.metrics.lock().unwrap().push((self.id.clone(), m)),
+            Err(e) => eprintln!("runtime: warning: node `{}` sent Metrics that do not decode: {e}", self.id),
+        }
     }
 
     /// Record one call's processing time, excluding what its outputs spent in Zenoh.

@@ -24,6 +24,58 @@ pub struct Graph {
     pub hosts: BTreeMap<String, HostSpec>,
     /// Keyed by node id, so that overrides can address any node.
     pub nodes: BTreeMap<String, NodeSpec>,
+    /// Side-by-side comparison printed at the end of `runtime run` / `runtime compare`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareSpec>,
+    /// Parameter points `runtime sweep` runs the graph at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSpec>,
+}
+
+/// Which nodes to put side by side. Each candidate's figures are the `Metrics` sent by
+/// nodes downstream of it (and of no other candidate); its latency is its own per-message
+/// processing time.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSpec {
+    /// Node ids, in table order.
+    pub candidates: Vec<String>,
+    /// Figures to show (names sent in `Metrics`); empty: every overall figure (no `/`).
+    #[serde(default)]
+    pub metrics: Vec<String>,
+    /// Bar chart (PNG) of the shown figures and the latency, relative to the working directory
+    /// (like sinks' output paths).
+    #[serde(default)]
+    pub chart: Option<PathBuf>,
+    /// The whole comparison as JSON.
+    #[serde(default)]
+    pub json: Option<PathBuf>,
+}
+
+/// Runs of one graph at several parameter points (`runtime sweep`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub points: Vec<SweepPoint>,
+    /// The figure tabulated per point and candidate.
+    #[serde(default = "default_sweep_metric")]
+    pub metric: String,
+    #[serde(default)]
+    pub chart: Option<PathBuf>,
+    #[serde(default)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepPoint {
+    pub label: String,
+    /// Overrides for this point, like `--set` (`nodes.cluster.config.alpha: 1`).
+    pub set: BTreeMap<String, serde_yaml::Value>,
+}
+
+fn default_sweep_metric() -> String {
+    "accuracy".into()
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -212,6 +264,7 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
     if let Some(cfg) = graph.zenoh.config.as_mut().filter(|c| c.is_relative()) {
         *cfg = folder_of(file).join(&*cfg);
     }
+
     Ok(LoadedGraph { graph, file: file.to_path_buf() })
 }
 

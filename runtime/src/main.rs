@@ -2,12 +2,15 @@
 
 mod autobuild;
 mod bench;
+mod chart;
 mod check;
+mod compare;
 mod envelope;
 mod exec;
 mod graph;
 mod plugin;
 mod stats;
+mod sweep;
 mod tools;
 mod transport;
 
@@ -50,6 +53,31 @@ enum Cmd {
         g: GraphArgs,
         /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
         #[arg(long, default_value = "realtime")]
+        speed: exec::Speed,
+    },
+    /// Run a graph and put candidate nodes side by side: their figures (the `Metrics` of
+    /// evaluators downstream of each) and latency, as a table, JSON and a PNG bar chart.
+    Compare {
+        #[command(flatten)]
+        g: GraphArgs,
+        /// Node ids to compare (default: the graph's `compare.candidates`).
+        #[arg(long, value_delimiter = ',')]
+        candidates: Vec<String>,
+        /// Write the bar chart here (default: the graph's `compare.chart`).
+        #[arg(long)]
+        chart: Option<PathBuf>,
+        /// Write the comparison as JSON here (default: the graph's `compare.json`).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        #[arg(long, default_value = "max")]
+        speed: exec::Speed,
+    },
+    /// Run a graph once per point of its `sweep:` section and tabulate the compare
+    /// candidates' figure (`sweep.metric`) per point.
+    Sweep {
+        #[command(flatten)]
+        g: GraphArgs,
+        #[arg(long, default_value = "max")]
         speed: exec::Speed,
     },
     /// Validate a graph offline: files, plugins, ports, schemas, cycles, node configs.
@@ -121,7 +149,20 @@ fn main() -> ExitCode {
 
 fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
     match cmd {
-        Cmd::Run { g, speed } => run(&g, speed),
+        Cmd::Run { g, speed } => run(&g, speed, None),
+        Cmd::Compare { g, candidates, chart, json, speed } => {
+            let mut sets = vec![];
+            if !candidates.is_empty() {
+                sets.push(("compare.candidates".to_string(), serde_yaml::to_value(&candidates).map_err(|e| e.to_string())?));
+            }
+            for (key, path) in [("compare.chart", chart), ("compare.json", json)] {
+                if let Some(p) = path {
+                    sets.push((key.to_string(), serde_yaml::Value::String(p.display().to_string())));
+                }
+            }
+            run(&g, speed, Some(sets))
+        }
+        Cmd::Sweep { g, speed } => run_sweep(&g, speed),
         Cmd::Check { g } => {
             let plan = plan(&g)?;
             let sources = plan.nodes.iter().filter(|n| n.kind.is_source()).count();
@@ -143,7 +184,14 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
 
 /// Load, build what is missing, resolve and validate a graph.
 fn plan(g: &GraphArgs) -> Result<check::Plan, String> {
-    let sets = g.sets.iter().map(|s| graph::parse_set(s)).collect::<Result<Vec<_>, _>>()?;
+    plan_with(g, Vec::new())
+}
+
+/// [`plan`], with overrides applied before the command line's `--set`s.
+fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Result<check::Plan, String> {
+    for s in &g.sets {
+        sets.push(graph::parse_set(s)?);
+    }
     let loaded = graph::load(&g.graph, &sets)?;
     let no_build = g.no_build || std::env::var_os("RUNTIME_NO_BUILD").is_some_and(|v| v != "0" && !v.is_empty());
     run_build_steps(&loaded)?;
@@ -178,16 +226,42 @@ fn run_build_steps(loaded: &graph::LoadedGraph) -> Result<(), String> {
     Ok(())
 }
 
-fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
-    let plan = plan(g)?;
+/// `compare`: `Some(overrides)` (possibly none) makes a `compare:` section mandatory.
+fn run(g: &GraphArgs, speed: exec::Speed, compare: Option<Vec<(String, serde_yaml::Value)>>) -> Result<ExitCode, String> {
+    let must_compare = compare.is_some();
+    let plan = plan_with(g, compare.unwrap_or_default())?;
+    if must_compare && plan.graph.graph.compare.is_none() {
+        return Err(format!("{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph", g.graph.display()));
+    }
     let control = exec::Control::new();
     install_ctrlc(control.clone());
     let sources: Vec<bool> = plan.nodes.iter().map(|n| n.kind.is_source()).collect();
     let name = plan.graph.graph.name.clone();
     describe_start(&plan, g.graph.as_path());
-    let outcome = exec::run(plan, speed, control)?;
+    let outcome = exec::run(&plan, speed, control)?;
     println!("\n{}", stats::table(&outcome.reports, &sources));
     println!("graph `{name}` finished in {:.2} s", outcome.elapsed.as_secs_f64());
+    if let Some(spec) = &plan.graph.graph.compare
+        && outcome.failures.is_empty()
+    {
+        let comparison = compare::collect(&plan, spec, &outcome);
+        println!("\ncomparison ({}):\n{}", g.graph.display(), compare::table(&comparison));
+        if let Some(path) = &spec.json {
+            compare::write_json(path, &comparison)?;
+            println!("wrote {}", path.display());
+        }
+        if let Some(path) = &spec.chart {
+            let (names, values) = compare::series(&comparison, true);
+            let one_group = [String::new()];
+            let panels: Vec<chart::Panel> =
+                names.iter().map(|n| chart::Panel { title: n, groups: &one_group, values: vec![values[n].clone()] }).collect();
+            let series: Vec<String> = comparison.rows.iter().map(|r| format!("{} ({})", r.node, r.kind)).collect();
+            match chart::bars(path, &format!("{name}: side by side"), &series, &panels) {
+                Ok(()) => println!("wrote {}", path.display()),
+                Err(e) => eprintln!("runtime: warning: no chart: {e}"),
+            }
+        }
+    }
     if !outcome.failures.is_empty() {
         for f in &outcome.failures {
             eprintln!("error: {f}");
@@ -224,4 +298,58 @@ fn install_ctrlc(control: Arc<exec::Control>) {
     if let Err(e) = result {
         eprintln!("runtime: warning: cannot install the Ctrl-C handler: {e}");
     }
+}
+
+/// `runtime sweep`: validate every point first, then run them one after another.
+fn run_sweep(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
+    let base = plan(g)?;
+    let (Some(spec), Some(compare)) = (base.graph.graph.sweep.clone(), base.graph.graph.compare.clone()) else {
+        return Err(format!("{}: nothing to sweep: add `sweep: {{ points: [...] }}` and `compare: {{ candidates: [...] }}`", g.graph.display()));
+    };
+    let mut plans = Vec::new();
+    for (i, point) in spec.points.iter().enumerate() {
+        let sets = point.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        let plan = plan_with(g, sets).map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))?;
+        plans.push(plan);
+    }
+    let control = exec::Control::new();
+    install_ctrlc(control.clone());
+    let bar = indicatif::ProgressBar::new(plans.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("sweep [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta}) {msg}")
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+    );
+    let mut result = sweep::SweepResult::new(&spec, &compare.candidates);
+    for (plan, point) in plans.iter().zip(&spec.points) {
+        bar.set_message(format!("running `{}`", point.label));
+        // Each point gets its own stop flag; Ctrl-C also ends the sweep after this point.
+        let run_control = exec::Control::new();
+        let outcome = bar.suspend(|| exec::run(plan, speed, run_control.clone()))?;
+        if let Some(f) = outcome.failures.first() {
+            bar.abandon();
+            return Err(format!("sweep point `{}` failed: {f}", point.label));
+        }
+        let comparison = compare::collect(plan, &compare, &outcome);
+        result.points.push(sweep::PointResult { label: point.label.clone(), seconds: outcome.elapsed.as_secs_f64(), comparison });
+        bar.inc(1);
+        if control.stop.load(Ordering::SeqCst) {
+            eprintln!("runtime: Ctrl-C: sweep stopped after `{}`", point.label);
+            break;
+        }
+    }
+    bar.finish_with_message("done");
+    println!("\nsweep of {} ({}):\n{}", g.graph.display(), spec.metric, result.table());
+    if let Some(path) = &spec.json {
+        compare::write_json(path, &result)?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &spec.chart {
+        let groups: Vec<String> = result.points.iter().map(|p| p.label.clone()).collect();
+        let panel = chart::Panel { title: &spec.metric, groups: &groups, values: result.values() };
+        match chart::bars(path, &format!("{}: {} per point", base.graph.graph.name, spec.metric), &compare.candidates, &[panel]) {
+            Ok(()) => println!("wrote {}", path.display()),
+            Err(e) => eprintln!("runtime: warning: no chart: {e}"),
+        }
+    }
+    Ok(if control.interrupted.load(Ordering::SeqCst) { ExitCode::from(130) } else { ExitCode::SUCCESS })
 }

@@ -138,6 +138,31 @@ pub struct Tracks {
     pub tracks: Vec<Track>,
 }
 
+/// One named figure of a report, e.g. `accuracy` = 0.93 or `accuracy/human` = 0.97.
+/// Names with a `/` are breakdowns of the name before it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Metric {
+    pub name: String,
+    pub value: f64,
+}
+
+/// A node's summary figures, typically sent once at end of stream by an evaluation sink.
+/// The runtime collects every `Metrics` a node sends, so `runtime compare` and
+/// `runtime sweep` can put the figures of several pipelines side by side.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    pub header: Header,
+    /// What was measured (e.g. the evaluator's label).
+    pub label: String,
+    pub values: Vec<Metric>,
+}
+
+impl Metrics {
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.values.iter().find(|m| m.name == name).map(|m| m.value)
+    }
+}
+
 macro_rules! message {
     ($ty:ty, $name:literal, $version:literal) => {
         impl Message for $ty {
@@ -155,3 +180,4 @@ message!(ClusteredCloud, "ClusteredCloud", 1);
 message!(ClusterFeatures, "ClusterFeatures", 1);
 message!(Detections, "Detections", 1);
 message!(Tracks, "Tracks", 1);
+message!(Metrics, "Metrics", 1);

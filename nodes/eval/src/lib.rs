@@ -18,11 +18,12 @@ pub struct ClusterEvalConfig {
     pub min_purity: f64,
     pub json: String,
     pub max_pending: usize,
+    pub print: bool,
 }
 
 impl Default for ClusterEvalConfig {
     fn default() -> Self {
-        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, json: String::new(), max_pending: 1000 }
+        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, json: String::new(), max_pending: 1000, print: true }
     }
 }
 
@@ -33,6 +34,7 @@ impl ClusterEvalConfig {
         ("min_purity", "share of a matched cluster's points that must come from its object, in (0, 1]"),
         ("json", "also write the table as JSON to this path (empty = off; parent dirs are created)"),
         ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
+        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
@@ -72,6 +74,10 @@ impl Node for ClusterEval {
     fn inputs() -> Vec<Port> {
         vec![Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
     }
+    fn outputs() -> Vec<Port> {
+        // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
+        vec![Port::of::<Metrics>("metrics")]
+    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         ClusterEvalConfig::DOCS.to_vec()
     }
@@ -94,13 +100,15 @@ impl Node for ClusterEval {
         };
         Ok(())
     }
-    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
         let report = self.eval.report(&self.config.label);
-        print!("{}", report.table());
+        if self.config.print {
+            print!("{}", report.table());
+        }
         if !self.config.json.is_empty() {
             write_json(Path::new(&self.config.json), &report)?;
         }
-        Ok(())
+        out.send("metrics", &report.metrics())
     }
 }
 
@@ -122,7 +130,7 @@ mod tests {
         }
         assert!(ClusterEvalConfig { min_recall: 1.0, ..Default::default() }.check().is_ok());
         let documented: Vec<&str> = ClusterEval::config_docs().iter().map(|d| d.0).collect();
-        assert_eq!(documented, ["label", "min_recall", "min_purity", "json", "max_pending"]);
+        assert_eq!(documented, ["label", "min_recall", "min_purity", "json", "max_pending", "print"]);
     }
 
     #[test]
