@@ -9,21 +9,26 @@ nodes:
   source:
     plugin: radar-sim
     config: { scenario: paper, frames: 360, seed: 1 }
+  # Gate, static clutter and radius-outlier removal; its `truth` output is the truth
+  # aligned to the points it kept, so the evaluators score the denoised cloud.
+  denoise:
+    plugin: denoise
+    inputs: { cloud: source/cloud, truth: source/truth }
   a:
     plugin: dbscan
     config: { eps: 0.2, min_pts: 4 }
-    inputs: { cloud: source/cloud }
+    inputs: { cloud: denoise/cloud }
   b:
     plugin: dynamic-dbscan
-    inputs: { cloud: source/cloud }
+    inputs: { cloud: denoise/cloud }
   eval-a:
     plugin: cluster-eval
     config: { label: "a: dbscan eps 0.2" }
-    inputs: { clusters: a/clusters, truth: source/truth }
+    inputs: { clusters: a/clusters, truth: denoise/truth }
   eval-b:
     plugin: cluster-eval
     config: { label: "b: dynamic-dbscan" }
-    inputs: { clusters: b/clusters, truth: source/truth }
+    inputs: { clusters: b/clusters, truth: denoise/truth }
 compare:
   candidates: [a, b]
   metrics: [accuracy, ari, v_measure, clusters_per_frame]

@@ -1,7 +1,8 @@
 # The main indoor radar graph. Node ids are part of the interface (see README):
 # source → denoise → cluster → features → classify → track → viewer / log / eval.
-# Stages arrive issue by issue; today: the radar scene simulator, a statistics stage
-# standing in for `denoise`, a JSON Lines log and a console summary.
+# Stages arrive issue by issue; today: the radar scene simulator, denoise (gate, static
+# clutter, radius outliers), Dynamic-DBSCAN, its score against the truth, a JSON Lines
+# log of the clustered frames and a console summary.
 name: indoor
 
 zenoh:
@@ -18,18 +19,30 @@ nodes:
       seed: 7
 
   denoise:
-    plugin: cloud-stats
+    plugin: denoise
     inputs:
       cloud: source/cloud
+      truth: source/truth       # re-emitted aligned to the kept points, for `eval`
+
+  cluster:
+    plugin: dynamic-dbscan      # or: --set nodes.cluster.plugin=dbscan / hdbscan
+    inputs:
+      cloud: denoise/cloud
+
+  eval:
+    plugin: cluster-eval
+    inputs:
+      clusters: cluster/clusters
+      truth: denoise/truth
 
   log:
     plugin: jsonl-sink
     inputs:
-      in: denoise/cloud
+      in: cluster/clusters
     config:
       path: out/indoor.jsonl
 
   summary:
     plugin: summary-sink
     inputs:
-      in: denoise/cloud
+      in: cluster/clusters

@@ -20,7 +20,7 @@ fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
 }
 
 #[test]
-fn indoor_graph_writes_exactly_the_frames_the_source_produced_in_order() {
+fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("indoor.jsonl");
     let o = run_indoor(&out, &[]);
@@ -29,25 +29,37 @@ fn indoor_graph_writes_exactly_the_frames_the_source_produced_in_order() {
     let sim = node_radar_sim::Simulator::new(config.clone()).unwrap();
     let lines = read_jsonl(&out);
     assert_eq!(lines.len() as u64, sim.total_frames());
+    let (mut kept, mut total) = (0, 0);
     for (k, line) in lines.iter().enumerate() {
-        let expected = sim.frame(k as u64).unwrap().cloud;
-        assert_eq!(line["schema"], "PointCloud");
+        let source = sim.frame(k as u64).unwrap().cloud;
+        assert_eq!(line["schema"], "ClusteredCloud");
         assert_eq!(line["seq"], k as u64, "frame {k} out of order");
         let points = line["msg"]["points"].as_array().unwrap();
-        assert_eq!(points.len(), expected.points.len(), "frame {k}");
-        for (p, e) in points.iter().zip(&expected.points) {
+        let labels = line["msg"]["labels"].as_array().unwrap();
+        assert_eq!(points.len(), labels.len(), "frame {k}");
+        // Denoise only removes: what is left is the source's points, in their order.
+        let mut rest = source.points.iter();
+        for p in points {
             let got = ["x", "y", "z", "v", "power"].map(|f| p[f].as_f64().unwrap() as f32);
-            assert_eq!(got, [e.x, e.y, e.z, e.v, e.power], "frame {k}");
+            assert!(rest.any(|e| [e.x, e.y, e.z, e.v, e.power] == got), "frame {k}: {got:?} is not a source point (or out of order)");
         }
+        let clusters: std::collections::BTreeSet<i64> = labels.iter().map(|l| l.as_i64().unwrap()).filter(|&l| l >= 0).collect();
+        assert_eq!(clusters.len() as u64, line["msg"]["n_clusters"].as_u64().unwrap(), "frame {k}");
+        assert_eq!(clusters.iter().copied().collect::<Vec<_>>(), (0..clusters.len() as i64).collect::<Vec<_>>(), "frame {k}");
+        kept += points.len();
+        total += source.points.len();
     }
-    // The statistics table names every node and the run ends with a summary line.
+    assert!(kept > 0 && kept < total, "denoise kept {kept} of {total} points");
+    // The statistics table names every node, the evaluator prints its table, and the run
+    // ends with a summary line.
     let text = stdout(&o);
-    for id in ["source", "denoise", "log", "summary"] {
+    for id in ["source", "denoise", "cluster", "eval", "log", "summary"] {
         assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
     }
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
+    assert!(text.contains("acc %") && text.lines().any(|l| l.starts_with("all ") && l.contains(" 200 ")), "{text}");
     let last = sim.total_frames() - 1;
-    assert!(stderr(&o).contains(&format!("summary: {} messages (PointCloud), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
+    assert!(stderr(&o).contains(&format!("summary: {} messages (ClusteredCloud), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
 }
 
 #[test]
@@ -217,5 +229,5 @@ fn graph_prints_mermaid_and_dot() {
     let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml", "--dot"]), 30);
     let text = stdout(&o);
     assert!(text.starts_with("digraph \"indoor\""), "{text}");
-    assert!(text.contains("\"denoise\" -> \"log\""), "{text}");
+    assert!(text.contains("\"denoise\" -> \"cluster\"") && text.contains("\"cluster\" -> \"log\""), "{text}");
 }

@@ -1,0 +1,83 @@
+use super::at;
+use crate::clutter::StaticClutter;
+use runtime_sdk::schemas::Point;
+
+/// Cell 1 m, |v| < 0.2 is slow, static when held in 3 of the last 4 frames.
+fn filter() -> StaticClutter {
+    StaticClutter::new(0.2, 1.0, 4, 3)
+}
+
+fn chair() -> Point {
+    at(0.5, 3.5, 0.5, 0.01)
+}
+
+#[test]
+fn a_persistent_slow_point_becomes_clutter_at_the_min_hits_frame() {
+    let mut f = filter();
+    assert_eq!(f.frame(&[chair()]), [false]);
+    assert_eq!(f.frame(&[chair()]), [false]);
+    assert_eq!(f.frame(&[chair()]), [true], "third frame of three: clutter");
+    // Same cell, slightly moved, in the same frame as a fast point in the same cell.
+    let fast = Point { v: 1.5, ..chair() };
+    assert_eq!(f.frame(&[at(0.9, 3.1, 0.2, -0.1), fast]), [true, false], "a fast point is never clutter");
+}
+
+#[test]
+fn speed_threshold_is_strict_and_fast_points_leave_no_history() {
+    let mut f = filter();
+    let at_threshold = Point { v: 0.2, ..chair() };
+    for _ in 0..5 {
+        assert_eq!(f.frame(&[at_threshold]), [false]);
+    }
+    assert_eq!(f.frame(&[chair()]), [false], "the fast frames did not count as hits");
+}
+
+#[test]
+fn hits_slide_out_of_the_window() {
+    let mut f = filter();
+    // Pattern hit, miss, hit, hit: 3 of the last 4 → clutter on the fourth frame.
+    assert_eq!(f.frame(&[chair()]), [false]);
+    assert_eq!(f.frame(&[]), Vec::<bool>::new());
+    assert_eq!(f.frame(&[chair()]), [false]);
+    assert_eq!(f.frame(&[chair()]), [true]);
+    // Fifth frame: the first hit has left the window (miss, hit, hit, hit) → still 3.
+    assert_eq!(f.frame(&[chair()]), [true]);
+    // Four empty frames evict everything; the cell starts from zero again.
+    for _ in 0..4 {
+        f.frame(&[]);
+    }
+    assert_eq!(f.remembered(), 4);
+    assert_eq!(f.frame(&[chair()]), [false]);
+    assert_eq!(f.frame(&[chair()]), [false]);
+}
+
+#[test]
+fn an_old_hit_outside_the_window_does_not_count() {
+    let mut f = filter();
+    // hit, miss, miss, hit, hit: at frame 5 the window is frames 2–5 (miss, miss, hit,
+    // hit), 2 hits; the first hit would make 3 but has been evicted.
+    for points in [vec![chair()], vec![], vec![], vec![chair()]] {
+        f.frame(&points);
+    }
+    assert_eq!(f.frame(&[chair()]), [false]);
+}
+
+#[test]
+fn many_points_in_one_cell_count_once_per_frame() {
+    let mut f = filter();
+    let crowd = vec![chair(); 10];
+    assert!(f.frame(&crowd).iter().all(|c| !c));
+    assert!(f.frame(&crowd).iter().all(|c| !c), "10 points are still one hit of this frame");
+    assert!(f.frame(&crowd).iter().all(|&c| c));
+}
+
+#[test]
+fn cells_split_at_floor_boundaries_and_huge_coordinates_are_safe() {
+    let mut f = StaticClutter::new(0.2, 1.0, 2, 2);
+    // -0.5 and 0.5 are in different 1 m cells (floor, not truncation towards zero).
+    f.frame(&[at(-0.5, 0.0, 0.0, 0.0)]);
+    assert_eq!(f.frame(&[at(0.5, 0.0, 0.0, 0.0)]), [false]);
+    let huge = at(f32::MAX, -f32::MAX, 1.0e30, 0.0);
+    f.frame(&[huge]);
+    assert_eq!(f.frame(&[huge]), [true], "saturated cells still work");
+}
