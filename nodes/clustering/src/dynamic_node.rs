@@ -44,10 +44,12 @@ impl Node for DynamicDbscan {
             ("max_raise_steps", "step 2: at most this many increments"),
             ("eps_high", "step 2: eps never exceeds this; > eps_low"),
             ("z_h", "step 3: clouds taller than this (m) with < 2 clusters get eps lowered; >= 0"),
+            ("height_of", "step 3: height compared with z_h: cloud (every point) or clustered (points in a step-2 cluster)"),
             ("delta_e", "step 3: eps decrement; > 0"),
             ("eps_low", "step 3: eps never goes below this; > 0"),
             ("merge_distance", "step 4: clusters with centroids this close (m) merge; >= 0"),
             ("merge_in_2d", "step 4: compare centroids in (x, y) only instead of 3-D"),
+            ("merge_max_gap", "step 4 guard: merge only if the vertical gap between the clusters' z ranges is at most this (m); null = off"),
         ]
     }
     fn validate(config: &DynamicDbscanParams) -> Result<(), NodeError> {

@@ -19,6 +19,8 @@ pub fn scenario_type(name: &str) -> String {
 pub struct Group {
     pub frames: u64,
     pub correct: u64,
+    /// Correct with objects below the detectable size as "don't care".
+    pub correct_detectable: u64,
     pub sum_ari: f64,
     pub sum_v: f64,
     pub sum_clusters: u64,
@@ -26,9 +28,10 @@ pub struct Group {
 }
 
 impl Group {
-    pub fn add(&mut self, m: &FrameMetrics) {
+    pub fn add(&mut self, m: &FrameMetrics, detectable: bool) {
         self.frames += 1;
         self.correct += m.correct as u64;
+        self.correct_detectable += detectable as u64;
         self.sum_ari += m.ari;
         self.sum_v += m.v_measure;
         self.sum_clusters += m.n_clusters as u64;
@@ -43,6 +46,7 @@ impl Group {
             frames: self.frames,
             correct: self.correct,
             frame_accuracy_pct: self.mean(self.correct as f64 * 100.0),
+            detectable_accuracy_pct: self.mean(self.correct_detectable as f64 * 100.0),
             mean_ari: self.mean(self.sum_ari),
             mean_v_measure: self.mean(self.sum_v),
             mean_clusters: self.mean(self.sum_clusters as f64),
@@ -58,6 +62,8 @@ pub struct Row {
     pub frames: u64,
     pub correct: u64,
     pub frame_accuracy_pct: f64,
+    /// Frame accuracy with objects of fewer than `min_object_points` points as "don't care".
+    pub detectable_accuracy_pct: f64,
     pub mean_ari: f64,
     pub mean_v_measure: f64,
     pub mean_clusters: f64,
@@ -69,6 +75,7 @@ pub struct Report {
     pub label: String,
     pub min_recall: f64,
     pub min_purity: f64,
+    pub min_object_points: usize,
     /// Frames whose label counts disagreed (not evaluated).
     pub skipped_mismatched: u64,
     /// Messages pushed out of a full join buffer, or replaced by a later one with the same seq.
@@ -89,6 +96,7 @@ impl Report {
             let suffix = if r.scenario == "all" { String::new() } else { format!("/{}", r.scenario) };
             for (name, value) in [
                 ("accuracy", r.frame_accuracy_pct),
+            ("accuracy_detectable", r.detectable_accuracy_pct),
                 ("ari", r.mean_ari),
                 ("v_measure", r.mean_v_measure),
                 ("clusters_per_frame", r.mean_clusters),
@@ -106,14 +114,14 @@ impl Report {
         let mut s = format!("{}\n", self.label);
         let _ = writeln!(
             s,
-            "{:<10} {:>7} {:>9} {:>8} {:>8} {:>10} {:>10}",
-            "scenario", "frames", "acc %", "ARI", "V", "clusters", "objects"
+            "{:<10} {:>7} {:>9} {:>9} {:>8} {:>8} {:>10} {:>10}",
+            "scenario", "frames", "acc %", "det. %", "ARI", "V", "clusters", "objects"
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{:<10} {:>7} {:>9.1} {:>8.3} {:>8.3} {:>10.2} {:>10.2}",
-                r.scenario, r.frames, r.frame_accuracy_pct, r.mean_ari, r.mean_v_measure, r.mean_clusters, r.mean_objects
+                "{:<10} {:>7} {:>9.1} {:>9.1} {:>8.3} {:>8.3} {:>10.2} {:>10.2}",
+                r.scenario, r.frames, r.frame_accuracy_pct, r.detectable_accuracy_pct, r.mean_ari, r.mean_v_measure, r.mean_clusters, r.mean_objects
             );
         }
         let _ = writeln!(
@@ -128,6 +136,8 @@ impl Report {
 pub struct Evaluator {
     pub min_recall: f64,
     pub min_purity: f64,
+    /// Objects with fewer points are "don't care" for the detectable accuracy.
+    pub min_object_points: usize,
     max_pending: usize,
     clusters: BTreeMap<u64, ClusteredCloud>,
     truths: BTreeMap<u64, GroundTruth>,
@@ -142,6 +152,7 @@ impl Evaluator {
         Evaluator {
             min_recall,
             min_purity,
+            min_object_points: 0,
             max_pending: max_pending.max(1),
             clusters: BTreeMap::new(),
             truths: BTreeMap::new(),
@@ -203,8 +214,9 @@ impl Evaluator {
             return None;
         }
         let m = metrics::evaluate(&c.labels, &t.point_labels, self.min_recall, self.min_purity);
-        self.groups.entry(scenario_type(&t.scenario)).or_default().add(&m);
-        self.all.add(&m);
+        let detectable = metrics::detectable_correct(&c.labels, &t.point_labels, self.min_recall, self.min_purity, self.min_object_points);
+        self.groups.entry(scenario_type(&t.scenario)).or_default().add(&m, detectable);
+        self.all.add(&m, detectable);
         Some(m)
     }
 
@@ -215,6 +227,7 @@ impl Evaluator {
             label: label.to_string(),
             min_recall: self.min_recall,
             min_purity: self.min_purity,
+            min_object_points: self.min_object_points,
             skipped_mismatched: self.skipped_mismatched,
             evicted: self.evicted,
             unmatched_at_end: self.pending() as u64,

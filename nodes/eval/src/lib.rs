@@ -16,6 +16,7 @@ pub struct ClusterEvalConfig {
     pub label: String,
     pub min_recall: f64,
     pub min_purity: f64,
+    pub min_object_points: usize,
     pub json: String,
     pub max_pending: usize,
     pub print: bool,
@@ -23,7 +24,7 @@ pub struct ClusterEvalConfig {
 
 impl Default for ClusterEvalConfig {
     fn default() -> Self {
-        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, json: String::new(), max_pending: 1000, print: true }
+        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, min_object_points: 3, json: String::new(), max_pending: 1000, print: true }
     }
 }
 
@@ -32,6 +33,7 @@ impl ClusterEvalConfig {
         ("label", "printed above the table"),
         ("min_recall", "share of an object's points its matched cluster must hold for a correct frame, in (0, 1]"),
         ("min_purity", "share of a matched cluster's points that must come from its object, in (0, 1]"),
+        ("min_object_points", "objects with fewer points are \"don't care\" in the detectable accuracy (det. %); 0 or 1 = none"),
         ("json", "also write the table as JSON to this path (empty = off; parent dirs are created)"),
         ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
         ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
@@ -89,7 +91,8 @@ impl Node for ClusterEval {
         if config.label.is_empty() {
             config.label = Self::KIND.into();
         }
-        let eval = Evaluator::new(config.min_recall, config.min_purity, config.max_pending);
+        let mut eval = Evaluator::new(config.min_recall, config.min_purity, config.max_pending);
+        eval.min_object_points = config.min_object_points;
         Ok(ClusterEval { config, eval })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
@@ -130,7 +133,7 @@ mod tests {
         }
         assert!(ClusterEvalConfig { min_recall: 1.0, ..Default::default() }.check().is_ok());
         let documented: Vec<&str> = ClusterEval::config_docs().iter().map(|d| d.0).collect();
-        assert_eq!(documented, ["label", "min_recall", "min_purity", "json", "max_pending", "print"]);
+        assert_eq!(documented, ["label", "min_recall", "min_purity", "min_object_points", "json", "max_pending", "print"]);
     }
 
     #[test]

@@ -36,6 +36,21 @@ pub fn evaluate(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f6
     FrameMetrics { n_clusters, n_objects, correct, ari: adjusted_rand_index(&real, &pred), v_measure, homogeneity, completeness }
 }
 
+/// Frame correctness with objects of fewer than `min_points` points as "don't care":
+/// their points are dropped from the frame (from both labelings) before the usual check,
+/// so such an object is neither required nor penalised when found. With `min_points` ≤ 1
+/// this is [`frame_correct`]'s verdict.
+pub fn detectable_correct(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f64, min_points: usize) -> bool {
+    let len = clusters.len().min(truth.len());
+    let mut sizes: BTreeMap<i32, usize> = BTreeMap::new();
+    for &t in truth[..len].iter().filter(|t| **t >= 0) {
+        *sizes.entry(t).or_default() += 1;
+    }
+    let keep = |t: &i32| *t < 0 || sizes.get(t).is_some_and(|&n| n >= min_points);
+    let (c, t): (Vec<i32>, Vec<i32>) = clusters[..len].iter().zip(&truth[..len]).filter(|(_, t)| keep(t)).map(|(c, t)| (*c, *t)).unzip();
+    frame_correct(&c, &t, min_recall, min_purity).2
+}
+
 /// `(n_clusters, n_objects, correct)`: see the crate README for the definition.
 pub fn frame_correct(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f64) -> (usize, usize, bool) {
     let cluster_ids: Vec<i32> = clusters.iter().copied().filter(|&c| c >= 0).collect::<BTreeSet<_>>().into_iter().collect();
@@ -287,6 +302,25 @@ mod tests {
         assert!(close(adjusted_rand_index(&[0, 0, 1, 2], &[0, 0, 1, 1]), 4.0 / 7.0));
         // sklearn: v_measure_score([0,0,0,0],[0,1,2,3]) = 0.0
         assert!(close(v_measure(&[0, 0, 0, 0], &[0, 1, 2, 3]).2, 0.0));
+    }
+
+    #[test]
+    fn objects_below_the_detectable_size_are_dont_care() {
+        // Object 1 (4 points) found; object 2 has 2 points, left as noise.
+        let truth = [1, 1, 1, 1, 2, 2, -1];
+        let missed = [0, 0, 0, 0, -1, -1, -1];
+        assert!(!frame_correct(&missed, &truth, 0.8, 0.8).2, "strictly, object 2 is missing");
+        assert!(detectable_correct(&missed, &truth, 0.8, 0.8, 3));
+        assert!(!detectable_correct(&missed, &truth, 0.8, 0.8, 2), "2 points are detectable at min 2");
+        assert!(!detectable_correct(&missed, &truth, 0.8, 0.8, 0));
+        // Found anyway: not penalised (its cluster vanishes with its points).
+        let found = [0, 0, 0, 0, 1, 1, -1];
+        assert!(detectable_correct(&found, &truth, 0.8, 0.8, 3));
+        // A too-small object does not excuse a clutter cluster elsewhere.
+        let clutter = [0, 0, 0, 0, -1, -1, 1];
+        assert!(!detectable_correct(&clutter, &truth, 0.8, 0.8, 3));
+        // Mismatched lengths use the common prefix, like `evaluate`.
+        assert!(detectable_correct(&missed[..4], &truth, 0.8, 0.8, 3));
     }
 
     #[test]

@@ -3,9 +3,14 @@
 //! 1. [`estimate`]: eps from the peaks of the 2-D and 3-D nearest-neighbour (or all-pairs)
 //!    distance histograms, weighted `(α·eps2D + β·eps3D)/(α+β)`;
 //! 2. [`steps::raise`]: raise eps until clustered points outnumber noise (bounded);
-//! 3. [`steps::lower`]: in a tall cloud with fewer than 2 clusters, lower eps to split
-//!    stacked objects (bounded by `eps_low`);
-//! 4. [`merge`]: merge clusters whose centroids are within `merge_distance`.
+//! 3. [`steps::lower`]: when the clustered points (or, with `height_of: cloud`, the whole
+//!    cloud) are taller than `z_h` with fewer than 2 clusters, lower eps to split stacked
+//!    objects (bounded by `eps_low`);
+//! 4. [`merge`]: merge clusters whose centroids are within `merge_distance` (in (x, y) by
+//!    default), unless the vertical gap between them exceeds `merge_max_gap`.
+//!
+//! The defaults were chosen on the simulated dataset by `nodes/eval/examples/why_wrong.rs`
+//! (see the crate README, "Defaults, and why").
 //!
 //! Every constant is a field of [`DynamicDbscanParams`]; each step's outcome is recorded
 //! in a [`Trace`] so tests (and users) can see why a frame got its eps.
@@ -15,7 +20,7 @@ pub mod merge;
 mod params;
 pub mod steps;
 
-pub use params::{DistanceMode, DynamicDbscanParams};
+pub use params::{DistanceMode, DynamicDbscanParams, HeightOf};
 
 use crate::dbscan::NOISE;
 
@@ -31,7 +36,8 @@ pub struct Trace {
     /// Step 2: eps after raising and how many times DBSCAN was re-run to get there.
     pub eps_after_raise: f32,
     pub raise_steps: usize,
-    /// Step 3: the cloud's height (finite points, real z) and how many lowering re-runs.
+    /// Step 3: the height compared with `z_h` (finite points, real z; the whole cloud or
+    /// the clustered points, per `height_of`) and how many lowering re-runs.
     pub height: f32,
     pub lower_steps: usize,
     /// Step 3 reached `eps_low` without 2 clusters and fell back to the step-2 result.
@@ -68,7 +74,7 @@ pub fn dynamic_dbscan(points: &[[f32; 3]], params: &DynamicDbscanParams) -> Resu
     let estimate = estimate::estimate(points, params);
     let start = estimate.eps.clamp(params.eps_low, params.eps_high);
     let raised = steps::raise(points, params, start)?;
-    let height = steps::height(points);
+    let height = steps::height_for(points, &raised.run.clustering, params.height_of);
     let lowered = steps::lower(points, params, raised.run.clone(), height)?;
     let merged = merge::merge(points, &lowered.run.clustering, params);
 

@@ -8,10 +8,21 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "kebab-case")]
 pub enum DistanceMode {
     /// Each point's distance to its nearest neighbour: n samples, O(n log n).
-    #[default]
     Nearest,
     /// Every pair's distance within `max_distance`: n(n−1)/2 samples, O(n²).
+    #[default]
     AllPairs,
+}
+
+/// Which points' height step 3 compares with `z_h`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeightOf {
+    /// Every finite point of the frame (clutter and floor ghosts included).
+    Cloud,
+    /// Only the points in a cluster after step 2 (what DBSCAN found as objects).
+    #[default]
+    Clustered,
 }
 
 /// Histograms with more bins than this are a config mistake, not a wish.
@@ -34,31 +45,37 @@ pub struct DynamicDbscanParams {
     pub max_raise_steps: usize,
     pub eps_high: f32,
     pub z_h: f32,
+    pub height_of: HeightOf,
     pub delta_e: f32,
     pub eps_low: f32,
     pub merge_distance: f32,
     pub merge_in_2d: bool,
+    /// Step 4 guard (any distance mode): two clusters merge only if the vertical gap
+    /// between their z ranges is at most this (m); `None` = no guard.
+    pub merge_max_gap: Option<f32>,
 }
 
 impl Default for DynamicDbscanParams {
     fn default() -> Self {
         DynamicDbscanParams {
-            distances: DistanceMode::Nearest,
+            distances: DistanceMode::AllPairs,
             bin_width: 0.02,
             max_distance: 1.0,
             alpha: 1.0,
             beta: 2.0,
             eps_default: 0.2,
-            min_pts: 4,
-            z_scale: 1.0,
+            min_pts: 3,
+            z_scale: 0.5,
             eps_step_up: 0.03,
             max_raise_steps: 20,
-            eps_high: 1.0,
+            eps_high: 0.5,
             z_h: 1.95,
+            height_of: HeightOf::Clustered,
             delta_e: 0.03,
             eps_low: 0.05,
             merge_distance: 0.47,
-            merge_in_2d: false,
+            merge_in_2d: true,
+            merge_max_gap: Some(0.5),
         }
     }
 }
@@ -95,6 +112,9 @@ impl DynamicDbscanParams {
         }
         non_negative("z_h", self.z_h)?;
         non_negative("merge_distance", self.merge_distance)?;
+        if let Some(gap) = self.merge_max_gap {
+            non_negative("merge_max_gap", gap)?;
+        }
         if self.eps_low >= self.eps_high {
             return Err(format!("config.eps_low: must be below eps_high (got {} >= {})", self.eps_low, self.eps_high));
         }

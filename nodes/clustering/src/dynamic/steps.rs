@@ -5,7 +5,7 @@
 //! f32 rounding cannot add an extra step or miss a bound; bounds are compared with a
 //! tolerance of [`BOUND_TOLERANCE`] and the result clamped onto the bound.
 
-use super::params::DynamicDbscanParams;
+use super::params::{DynamicDbscanParams, HeightOf};
 use crate::dbscan::{Clustering, dbscan};
 
 const BOUND_TOLERANCE: f32 = 1.0e-6;
@@ -60,6 +60,19 @@ pub fn height(points: &[[f32; 3]]) -> f32 {
     let zs = points.iter().filter(|p| p.iter().all(|c| c.is_finite())).map(|p| p[2]);
     let (low, high) = zs.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
     if high >= low { high - low } else { 0.0 }
+}
+
+/// The height step 3 compares with `z_h`: of the whole cloud ([`height`]) or, with
+/// [`HeightOf::Clustered`], of the points `clustering` put in a cluster (0 if none).
+pub fn height_for(points: &[[f32; 3]], clustering: &Clustering, of: HeightOf) -> f32 {
+    match of {
+        HeightOf::Cloud => height(points),
+        HeightOf::Clustered => {
+            let clustered: Vec<[f32; 3]> =
+                points.iter().zip(&clustering.labels).filter(|(_, l)| **l >= 0).map(|(p, _)| *p).collect();
+            height(&clustered)
+        }
+    }
 }
 
 /// Step 3: when `height > z_h` and there are fewer than 2 clusters, lower eps by

@@ -1,5 +1,5 @@
 use crate::DynamicDbscan;
-use crate::dynamic::{DistanceMode, DynamicDbscanParams};
+use crate::dynamic::{DistanceMode, DynamicDbscanParams, HeightOf};
 use runtime_sdk::export::parse_config;
 use runtime_sdk::prelude::*;
 
@@ -13,10 +13,16 @@ fn validate_json(json: &str) -> Result<(), NodeError> {
 fn config_defaults_and_unknown_keys() {
     let config: DynamicDbscanParams = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, DynamicDbscanParams::default());
-    assert_eq!((config.distances, config.alpha, config.beta, config.eps_low), (DistanceMode::Nearest, 1.0, 2.0, 0.05));
-    let partial: DynamicDbscanParams =
-        serde_json::from_str(r#"{"distances": "all-pairs", "merge_in_2d": true}"#).expect("partial config");
-    assert_eq!((partial.distances, partial.merge_in_2d, partial.min_pts), (DistanceMode::AllPairs, true, 4));
+    // Defaults chosen by nodes/eval/examples/why_wrong.rs (see the README).
+    assert_eq!((config.distances, config.alpha, config.beta, config.eps_low), (DistanceMode::AllPairs, 1.0, 2.0, 0.05));
+    assert_eq!((config.min_pts, config.z_scale, config.eps_high, config.merge_in_2d), (3, 0.5, 0.5, true));
+    assert_eq!((config.height_of, config.merge_max_gap), (HeightOf::Clustered, Some(0.5)));
+    let partial: DynamicDbscanParams = serde_json::from_str(
+        r#"{"distances": "nearest", "merge_in_2d": false, "merge_max_gap": null, "height_of": "cloud"}"#,
+    )
+    .expect("partial config");
+    assert_eq!((partial.distances, partial.merge_in_2d, partial.min_pts), (DistanceMode::Nearest, false, 3));
+    assert_eq!((partial.height_of, partial.merge_max_gap), (HeightOf::Cloud, None));
     assert!(validate_json("{}").is_ok());
     let err = validate_json(r#"{"epsilon": 0.5}"#).expect_err("unknown key");
     assert!(err.0.contains("epsilon"), "{err:?}");
