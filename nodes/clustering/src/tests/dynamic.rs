@@ -19,8 +19,9 @@ fn nearest_unscaled() -> DynamicDbscanParams {
 }
 
 /// DBSCAN in unscaled 3-D with min_pts 4: the geometry the step-3 layouts were made for.
+/// The paper's geometry and bounds: unscaled z, min_pts 4, eps in [0.05, 0.5].
 fn unscaled_min_pts_4() -> DynamicDbscanParams {
-    DynamicDbscanParams { min_pts: 4, z_scale: 1.0, ..defaults() }
+    DynamicDbscanParams { min_pts: 4, z_scale: 1.0, eps_low: 0.05, eps_default: 0.2, ..defaults() }
 }
 
 /// A `side × side` grid of spacing `step` in the plane z = `z`, starting at `origin`.
@@ -337,11 +338,12 @@ fn height_of_clustered_ignores_clutter_and_floor_ghosts() {
 
 #[test]
 fn empty_single_and_non_finite_frames_are_noise() {
+    let eps = defaults().eps_default;
     let empty = dynamic_dbscan(&[], &defaults()).expect("valid");
-    assert_eq!((empty.labels.len(), empty.n_clusters, empty.eps), (0, 0, 0.2));
+    assert_eq!((empty.labels.len(), empty.n_clusters, empty.eps), (0, 0, eps));
     let single = DynamicDbscanParams { min_pts: 1, ..defaults() };
     let one = dynamic_dbscan(&[[1.0, 2.0, 0.5]], &single).expect("valid");
-    assert_eq!((one.labels, one.n_clusters, one.eps), (vec![NOISE], 0, 0.2));
+    assert_eq!((one.labels, one.n_clusters, one.eps), (vec![NOISE], 0, eps));
     let nan = [[f32::NAN, 0.0, 0.0], [0.0, f32::INFINITY, 0.0], [0.0, 0.0, f32::NAN], [1.0, 1.0, 1.0]];
     let out = dynamic_dbscan(&nan, &defaults()).expect("valid");
     assert_eq!((out.labels, out.n_clusters), (vec![NOISE; 4], 0));
@@ -361,7 +363,8 @@ fn two_blobs_with_clutter_and_nan_give_two_clusters() {
     assert!(out.labels[..27].iter().all(|&l| l == 0));
     assert!(out.labels[28..55].iter().all(|&l| l == 1));
     assert_eq!([out.labels[27], out.labels[55], out.labels[56]], [NOISE; 3]);
-    assert!((0.1..=0.3).contains(&out.eps), "{}", out.eps);
+    // The estimate (about 0.1–0.3 here) is clamped up to eps_low.
+    assert_eq!(out.eps, defaults().eps_low, "{:?}", out.trace);
     assert_eq!((out.trace.lower_steps, out.trace.merges), (0, 0));
 }
 

@@ -14,7 +14,7 @@ fn config_defaults_and_unknown_keys() {
     let config: DynamicDbscanParams = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, DynamicDbscanParams::default());
     // Defaults chosen by nodes/eval/examples/why_wrong.rs (see the README).
-    assert_eq!((config.distances, config.alpha, config.beta, config.eps_low), (DistanceMode::AllPairs, 1.0, 2.0, 0.05));
+    assert_eq!((config.distances, config.alpha, config.beta, config.eps_low), (DistanceMode::AllPairs, 1.0, 2.0, 0.35));
     assert_eq!((config.min_pts, config.z_scale, config.eps_high, config.merge_in_2d), (3, 0.5, 0.5, true));
     assert_eq!((config.height_of, config.merge_max_gap), (HeightOf::Clustered, Some(0.5)));
     let partial: DynamicDbscanParams = serde_json::from_str(
