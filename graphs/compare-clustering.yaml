@@ -1,36 +1,54 @@
-# A/B: DBSCAN vs Dynamic-DBSCAN on one simulated stream, each scored against the truth,
-# then put side by side (table, out/compare-clustering.json and .png):
-#   runtime run graphs/compare-clustering.yaml --speed max
-# Any clustering node with a `cloud: PointCloud` input and a `clusters: ClusteredCloud`
-# output can take a slot (--set nodes.a.plugin=...), and any node can be a candidate:
-# its figures are the Metrics sent by the evaluators downstream of it.
+# DBSCAN vs Dynamic-DBSCAN vs HDBSCAN on one simulated stream (the paper's 210 scenarios
+# x 360 frames), each scored against the truth, then put side by side:
+#   runtime run graphs/compare-clustering.yaml        (--speed max is not needed: no rate_hz)
+# prints one table and writes out/compare-clustering.json and .png.
+#
+# seed 2 is held out: every tuned value below (and Dynamic-DBSCAN's defaults) was chosen
+# on seed 1 (graphs/sweep-*.yaml, nodes/eval/examples/why_wrong.rs).
+# Any node with a `cloud: PointCloud` input and a `clusters: ClusteredCloud` output can
+# take a slot (--set nodes.dynamic.plugin=...), and any node can be a candidate: its
+# figures are the Metrics sent by the evaluators downstream of it.
 name: compare-clustering
 nodes:
   source:
     plugin: radar-sim
-    config: { scenario: paper, frames: 360, seed: 1 }
-  # Gate, static clutter and radius-outlier removal; its `truth` output is the truth
-  # aligned to the points it kept, so the evaluators score the denoised cloud.
-  denoise:
-    plugin: denoise
-    inputs: { cloud: source/cloud, truth: source/truth }
-  a:
+    config: { scenario: paper, frames: 360, seed: 2 }
+  # The paper's kind of baseline: one fixed eps for every frame.
+  dbscan:
     plugin: dbscan
     config: { eps: 0.2, min_pts: 4 }
-    inputs: { cloud: denoise/cloud }
-  b:
+    inputs: { cloud: source/cloud }
+  # The best fixed eps for this data (grid over eps, min_pts, z_scale on seed 1).
+  dbscan-tuned:
+    plugin: dbscan
+    config: { eps: 0.4, min_pts: 3, z_scale: 0.5 }
+    inputs: { cloud: source/cloud }
+  # The variable-density peer, tuned the same way (crate defaults: 19.7 % on seed 1).
+  hdbscan:
+    plugin: hdbscan
+    config: { z_scale: 0.5, cluster_selection_epsilon: 0.5 }
+    inputs: { cloud: source/cloud }
+  dynamic:
     plugin: dynamic-dbscan
-    inputs: { cloud: denoise/cloud }
-  eval-a:
+    inputs: { cloud: source/cloud }
+  eval-dbscan:
     plugin: cluster-eval
-    config: { label: "a: dbscan eps 0.2" }
-    inputs: { clusters: a/clusters, truth: denoise/truth }
-  eval-b:
+    config: { label: "dbscan eps 0.2", print: false }
+    inputs: { clusters: dbscan/clusters, truth: source/truth }
+  eval-dbscan-tuned:
     plugin: cluster-eval
-    config: { label: "b: dynamic-dbscan" }
-    inputs: { clusters: b/clusters, truth: denoise/truth }
+    config: { label: "dbscan eps 0.4 z 0.5 min_pts 3", print: false }
+    inputs: { clusters: dbscan-tuned/clusters, truth: source/truth }
+  eval-hdbscan:
+    plugin: cluster-eval
+    config: { label: "hdbscan", print: false }
+    inputs: { clusters: hdbscan/clusters, truth: source/truth }
+  eval-dynamic:
+    plugin: cluster-eval
+    config: { label: "dynamic-dbscan", json: out/eval-dynamic.json }
+    inputs: { clusters: dynamic/clusters, truth: source/truth }
 compare:
-  candidates: [a, b]
-  metrics: [accuracy, ari, v_measure, clusters_per_frame]
+  candidates: [dbscan, dbscan-tuned, hdbscan, dynamic]
+  metrics: [accuracy, accuracy_detectable, accuracy/human, accuracy/drone, accuracy/above, ari, clusters_per_frame]
   chart: out/compare-clustering.png
   json: out/compare-clustering.json

@@ -2,33 +2,17 @@
 //!
 //! One radar-like frame: 100 points, two person-sized Gaussian blobs (40 points each,
 //! σ 0.15 m across, 0.4 m tall) plus 20 uniform clutter points in a 7 m × 5 m × 3 m box;
-//! the node's defaults.
+//! the node's defaults ([`node_clustering::scenes::radar_frame`]).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use node_clustering::dynamic::estimate::estimate;
+use node_clustering::scenes::{TWO_PEOPLE, radar_frame};
 use node_clustering::{DbscanParams, DynamicDbscanParams, dbscan, dynamic_dbscan};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 use std::hint::black_box;
-
-fn frame(seed: u64) -> Vec<[f32; 3]> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (across, tall) = (Normal::new(0.0f32, 0.15).expect("σ > 0"), Normal::new(0.0f32, 0.4).expect("σ > 0"));
-    let mut points = Vec::with_capacity(100);
-    for centre in [[2.0f32, 2.0, 1.0], [4.5, 3.0, 1.0]] {
-        for _ in 0..40 {
-            let jitter = [across.sample(&mut rng), across.sample(&mut rng), tall.sample(&mut rng)];
-            points.push([centre[0] + jitter[0], centre[1] + jitter[1], centre[2] + jitter[2]]);
-        }
-    }
-    points.extend((0..20).map(|_| [7.0f32, 5.0, 3.0].map(|side| rng.random_range(0.0..side))));
-    points
-}
 
 fn bench_dynamic_dbscan(c: &mut Criterion) {
     let params = DynamicDbscanParams::default();
-    let points = frame(11);
+    let points = radar_frame(&TWO_PEOPLE, 40, 20, 11);
     if let Ok(result) = dynamic_dbscan(&points, &params) {
         let noise = result.labels.iter().filter(|&&l| l < 0).count();
         eprintln!("100 points: {} clusters, {noise} noise, eps {:.3}, {:?}", result.n_clusters, result.eps, result.trace);

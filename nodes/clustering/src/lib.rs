@@ -8,6 +8,8 @@ pub mod dynamic;
 mod dynamic_node;
 mod neighbours;
 mod node;
+#[cfg(feature = "scenes")]
+pub mod scenes;
 
 pub use dbscan::{Clustering, DbscanParams, NOISE, dbscan};
 pub use dynamic::{DistanceMode, DynamicClustering, DynamicDbscanParams, dynamic_dbscan};
