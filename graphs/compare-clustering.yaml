@@ -1,4 +1,4 @@
-# DBSCAN vs Dynamic-DBSCAN vs HDBSCAN on one simulated stream (the paper's 210 scenarios
+# DBSCAN vs Dynamic-DBSCAN vs HDBSCAN (and Dynamic-DBSCAN behind denoise) on one simulated stream (the paper's 210 scenarios
 # x 360 frames), each scored against the truth, then put side by side:
 #   runtime run graphs/compare-clustering.yaml        (--speed max is not needed: no rate_hz)
 # prints one table and writes out/compare-clustering.json and .png.
@@ -31,6 +31,19 @@ nodes:
   dynamic:
     plugin: dynamic-dbscan
     inputs: { cloud: source/cloud }
+  # The same Dynamic-DBSCAN behind the denoise node (gate, static clutter, radius
+  # outliers), scored against the truth of the points denoise kept: an object all of
+  # whose points were removed no longer counts (see objects_per_frame).
+  denoise:
+    plugin: denoise
+    inputs: { cloud: source/cloud, truth: source/truth }
+  denoised-dynamic:
+    plugin: dynamic-dbscan
+    inputs: { cloud: denoise/cloud }
+  eval-denoised-dynamic:
+    plugin: cluster-eval
+    config: { label: "denoise + dynamic-dbscan", print: false }
+    inputs: { clusters: denoised-dynamic/clusters, truth: denoise/truth }
   eval-dbscan:
     plugin: cluster-eval
     config: { label: "dbscan eps 0.2", print: false }
@@ -45,10 +58,10 @@ nodes:
     inputs: { clusters: hdbscan/clusters, truth: source/truth }
   eval-dynamic:
     plugin: cluster-eval
-    config: { label: "dynamic-dbscan", json: out/eval-dynamic.json }
+    config: { label: "dynamic-dbscan", print: false }
     inputs: { clusters: dynamic/clusters, truth: source/truth }
 compare:
-  candidates: [dbscan, dbscan-tuned, hdbscan, dynamic]
-  metrics: [accuracy, accuracy_detectable, accuracy/human, accuracy/drone, accuracy/above, ari, clusters_per_frame]
+  candidates: [dbscan, dbscan-tuned, hdbscan, dynamic, denoised-dynamic]
+  metrics: [accuracy, accuracy_detectable, accuracy/human, accuracy/drone, accuracy/above, split/human, merged/above, ari, objects_per_frame]
   chart: out/compare-clustering.png
   json: out/compare-clustering.json

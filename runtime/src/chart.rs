@@ -46,23 +46,30 @@ pub fn bars(path: &Path, title: &str, series: &[String], panels: &[Panel]) -> Re
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let width_of = |p: &Panel| (90 + p.groups.len() * (series.len() * 34 + 30)).max(260) as u32;
-    let width: u32 = panels.iter().map(width_of).sum::<u32>().max(480);
+    // Panels in rows of at most PER_ROW, each as wide as the widest.
+    const PER_ROW: usize = 4;
+    let panel_width = panels.iter().map(|p| (90 + p.groups.len() * (series.len() * 34 + 30)).max(300)).max().unwrap_or(300) as u32;
+    let rows = panels.len().div_ceil(PER_ROW).max(1) as u32;
+    let width = (panel_width * panels.len().clamp(1, PER_ROW) as u32).max(480);
+    let legend_rows = series.len().div_ceil(4) as u32;
+    let head_height = 40 + 22 * legend_rows;
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = BitMapBackend::new(path, (width, 470)).into_drawing_area();
+        let root = BitMapBackend::new(path, (width, head_height + 400 * rows)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (head, body) = root.split_vertically(70);
+        let (head, body) = root.split_vertically(head_height);
         head.draw(&Text::new(title.to_string(), (12, 8), ("sans-serif", 20)))?;
         for (i, name) in series.iter().enumerate() {
-            let x = 12 + 190 * i as i32;
-            head.draw(&Rectangle::new([(x, 42), (x + 14, 56)], COLOURS[i % COLOURS.len()].filled()))?;
-            head.draw(&Text::new(name.clone(), (x + 20, 42), ("sans-serif", 15)))?;
+            let (x, y) = (12 + 260 * (i % 4) as i32, 40 + 22 * (i / 4) as i32);
+            head.draw(&Rectangle::new([(x, y), (x + 14, y + 14)], COLOURS[i % COLOURS.len()].filled()))?;
+            head.draw(&Text::new(name.clone(), (x + 20, y), ("sans-serif", 15)))?;
         }
-        let mut rest = body;
-        for panel in panels {
-            let (area, right) = rest.split_horizontally(width_of(panel));
-            rest = right;
-            draw_panel(&area, panel, series.len())?;
+        for (row, chunk) in body.split_evenly((rows as usize, 1)).iter().zip(panels.chunks(PER_ROW)) {
+            let mut rest = row.clone();
+            for panel in chunk {
+                let (area, right) = rest.split_horizontally(panel_width);
+                rest = right;
+                draw_panel(&area, panel, series.len())?;
+            }
         }
         root.present()?;
         Ok(())

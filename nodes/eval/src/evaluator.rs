@@ -21,6 +21,8 @@ pub struct Group {
     pub correct: u64,
     /// Correct with objects below the detectable size as "don't care".
     pub correct_detectable: u64,
+    pub split: u64,
+    pub merged: u64,
     pub sum_ari: f64,
     pub sum_v: f64,
     pub sum_clusters: u64,
@@ -32,6 +34,8 @@ impl Group {
         self.frames += 1;
         self.correct += m.correct as u64;
         self.correct_detectable += detectable as u64;
+        self.split += m.split as u64;
+        self.merged += m.merged as u64;
         self.sum_ari += m.ari;
         self.sum_v += m.v_measure;
         self.sum_clusters += m.n_clusters as u64;
@@ -47,6 +51,8 @@ impl Group {
             correct: self.correct,
             frame_accuracy_pct: self.mean(self.correct as f64 * 100.0),
             detectable_accuracy_pct: self.mean(self.correct_detectable as f64 * 100.0),
+            split_pct: self.mean(self.split as f64 * 100.0),
+            merged_pct: self.mean(self.merged as f64 * 100.0),
             mean_ari: self.mean(self.sum_ari),
             mean_v_measure: self.mean(self.sum_v),
             mean_clusters: self.mean(self.sum_clusters as f64),
@@ -64,6 +70,10 @@ pub struct Row {
     pub frame_accuracy_pct: f64,
     /// Frame accuracy with objects of fewer than `min_object_points` points as "don't care".
     pub detectable_accuracy_pct: f64,
+    /// Frames with an object split into pieces / with two objects in one cluster
+    /// (see [`metrics::split_and_merged`]).
+    pub split_pct: f64,
+    pub merged_pct: f64,
     pub mean_ari: f64,
     pub mean_v_measure: f64,
     pub mean_clusters: f64,
@@ -97,9 +107,12 @@ impl Report {
             for (name, value) in [
                 ("accuracy", r.frame_accuracy_pct),
             ("accuracy_detectable", r.detectable_accuracy_pct),
+            ("split", r.split_pct),
+            ("merged", r.merged_pct),
                 ("ari", r.mean_ari),
                 ("v_measure", r.mean_v_measure),
                 ("clusters_per_frame", r.mean_clusters),
+                ("objects_per_frame", r.mean_objects),
                 ("frames", r.frames as f64),
             ] {
                 values.push(Metric { name: format!("{name}{suffix}"), value });
@@ -114,14 +127,14 @@ impl Report {
         let mut s = format!("{}\n", self.label);
         let _ = writeln!(
             s,
-            "{:<10} {:>7} {:>9} {:>9} {:>8} {:>8} {:>10} {:>10}",
-            "scenario", "frames", "acc %", "det. %", "ARI", "V", "clusters", "objects"
+            "{:<10} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>10} {:>10}",
+            "scenario", "frames", "acc %", "det. %", "split %", "merged %", "ARI", "V", "clusters", "objects"
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{:<10} {:>7} {:>9.1} {:>9.1} {:>8.3} {:>8.3} {:>10.2} {:>10.2}",
-                r.scenario, r.frames, r.frame_accuracy_pct, r.detectable_accuracy_pct, r.mean_ari, r.mean_v_measure, r.mean_clusters, r.mean_objects
+                "{:<10} {:>7} {:>9.1} {:>9.1} {:>8.1} {:>8.1} {:>8.3} {:>8.3} {:>10.2} {:>10.2}",
+                r.scenario, r.frames, r.frame_accuracy_pct, r.detectable_accuracy_pct, r.split_pct, r.merged_pct, r.mean_ari, r.mean_v_measure, r.mean_clusters, r.mean_objects
             );
         }
         let _ = writeln!(

@@ -21,6 +21,34 @@ pub struct FrameMetrics {
     pub v_measure: f64,
     pub homogeneity: f64,
     pub completeness: f64,
+    /// Some object has at least [`PIECE_SHARE`] of its points in each of ≥ 2 clusters.
+    pub split: bool,
+    /// Some cluster holds at least [`PIECE_SHARE`] of the points of each of ≥ 2 objects.
+    pub merged: bool,
+}
+
+/// What counts as a real piece of an object for [`FrameMetrics::split`] / `merged`: a
+/// stray point of a walker in a neighbour's cluster is not a split.
+pub const PIECE_SHARE: f64 = 0.2;
+
+/// `(split, merged)` of one frame; see [`FrameMetrics`].
+pub fn split_and_merged(clusters: &[i32], truth: &[i32]) -> (bool, bool) {
+    let mut overlap: BTreeMap<(i32, i32), usize> = BTreeMap::new();
+    let mut object_size: BTreeMap<i32, usize> = BTreeMap::new();
+    for (&c, &t) in clusters.iter().zip(truth).filter(|(_, t)| **t >= 0) {
+        *object_size.entry(t).or_default() += 1;
+        if c >= 0 {
+            *overlap.entry((t, c)).or_default() += 1;
+        }
+    }
+    let big = |t: i32, n: usize| n as f64 >= PIECE_SHARE * object_size[&t] as f64;
+    let mut pieces_of_object: BTreeMap<i32, usize> = BTreeMap::new();
+    let mut objects_in_cluster: BTreeMap<i32, usize> = BTreeMap::new();
+    for &(t, c) in overlap.iter().filter(|&(&(t, _), &n)| big(t, n)).map(|(k, _)| k) {
+        *pieces_of_object.entry(t).or_default() += 1;
+        *objects_in_cluster.entry(c).or_default() += 1;
+    }
+    (pieces_of_object.values().any(|&k| k >= 2), objects_in_cluster.values().any(|&k| k >= 2))
 }
 
 /// Evaluate one frame. `clusters` and `truth` should have the same length (the node skips
@@ -33,7 +61,9 @@ pub fn evaluate(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f6
     let (pred, real): (Vec<i32>, Vec<i32>) =
         clusters.iter().zip(truth).filter(|(_, t)| **t >= 0).map(|(c, t)| (*c, *t)).unzip();
     let (homogeneity, completeness, v_measure) = v_measure(&real, &pred);
-    FrameMetrics { n_clusters, n_objects, correct, ari: adjusted_rand_index(&real, &pred), v_measure, homogeneity, completeness }
+    let (split, merged) = split_and_merged(clusters, truth);
+    let ari = adjusted_rand_index(&real, &pred);
+    FrameMetrics { n_clusters, n_objects, correct, ari, v_measure, homogeneity, completeness, split, merged }
 }
 
 /// Frame correctness with objects of fewer than `min_points` points as "don't care":
@@ -302,6 +332,20 @@ mod tests {
         assert!(close(adjusted_rand_index(&[0, 0, 1, 2], &[0, 0, 1, 1]), 4.0 / 7.0));
         // sklearn: v_measure_score([0,0,0,0],[0,1,2,3]) = 0.0
         assert!(close(v_measure(&[0, 0, 0, 0], &[0, 1, 2, 3]).2, 0.0));
+    }
+
+    #[test]
+    fn split_and_merged_count_real_pieces_only() {
+        // Object 1 in two halves: split. One stray point of 10 elsewhere: not a split.
+        assert_eq!(split_and_merged(&[0, 0, 1, 1], &[1, 1, 1, 1]), (true, false));
+        let stray = [0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1];
+        assert_eq!(split_and_merged(&stray, &[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2]), (false, false));
+        // A drone merged into a head: one cluster holds both objects.
+        assert_eq!(split_and_merged(&[0, 0, 0, 0, 0], &[1, 1, 1, 2, 2]), (false, true));
+        // Noise and clutter are neither; both at once are possible.
+        assert_eq!(split_and_merged(&[-1, -1, 0], &[1, 1, -1]), (false, false));
+        assert_eq!(split_and_merged(&[0, 1, 1, 1], &[1, 1, 2, 2]), (true, true));
+        assert_eq!(split_and_merged(&[], &[]), (false, false));
     }
 
     #[test]
