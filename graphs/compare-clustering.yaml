@@ -62,6 +62,6 @@ nodes:
     inputs: { clusters: dynamic/clusters, truth: source/truth }
 compare:
   candidates: [dbscan, dbscan-tuned, hdbscan, dynamic, denoised-dynamic]
-  metrics: [accuracy, accuracy_detectable, accuracy/human, accuracy/drone, accuracy/above, split/human, merged/above, ari, objects_per_frame]
+  metrics: [accuracy, accuracy_detectable, accuracy/human, accuracy/drone, accuracy/above, split/human, merged/above, ari, clusters_per_frame, objects_per_frame]
   chart: out/compare-clustering.png
   json: out/compare-clustering.json
