@@ -1,0 +1,23 @@
+# The labelled feature dataset for the classifier: the paper's 210 scenarios × 360
+# simulated frames → denoise → Dynamic-DBSCAN → per-cluster features, each cluster
+# labelled by its majority truth object (drone 0, human 1, noise −1), as CSV.
+#   runtime run graphs/dataset-features.yaml --speed max
+# `--set nodes.source.config.scenario=all` adds the 10 multi-object scenes.
+name: dataset-features
+nodes:
+  source:
+    plugin: radar-sim
+    config: { scenario: paper, frames: 360, seed: 1, progress: true }
+  denoise:
+    plugin: denoise
+    inputs: { cloud: source/cloud, truth: source/truth }   # truth re-emitted aligned to the kept points
+  cluster:
+    plugin: dynamic-dbscan
+    inputs: { cloud: denoise/cloud }
+  features:
+    plugin: features
+    inputs: { clusters: cluster/clusters }
+  dataset:
+    plugin: feature-dataset
+    inputs: { features: features/features, clusters: cluster/clusters, truth: denoise/truth }
+    config: { path: out/features.csv }

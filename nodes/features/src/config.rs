@@ -1,0 +1,36 @@
+//! Config of the `feature-dataset` sink.
+
+use runtime_sdk::NodeError;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FeatureDatasetConfig {
+    pub path: String,
+    pub max_pending: usize,
+}
+
+impl Default for FeatureDatasetConfig {
+    fn default() -> Self {
+        // `path` has no sensible default: an empty one is refused by `check`.
+        FeatureDatasetConfig { path: String::new(), max_pending: 1000 }
+    }
+}
+
+impl FeatureDatasetConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("path", "CSV file to write (required; parent dirs are created, an existing file is replaced)"),
+        ("max_pending", "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1"),
+    ];
+
+    /// No side effects: `runtime check` calls this; the file is created by the node.
+    pub fn check(&self) -> Result<(), NodeError> {
+        if self.path.trim().is_empty() {
+            return Err(NodeError::new("config.path: required (the CSV file to write)"));
+        }
+        if self.max_pending == 0 {
+            return Err(NodeError::new("config.max_pending: must be at least 1"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,44 @@
+//! Thin adapter from [`Dataset`] to the node ABI as kind `feature-dataset`.
+
+use crate::config::FeatureDatasetConfig;
+use crate::dataset::Dataset;
+use runtime_sdk::prelude::*;
+use std::fs::File;
+use std::io::BufWriter;
+
+pub struct FeatureDataset {
+    dataset: Dataset<BufWriter<File>>,
+}
+
+impl Node for FeatureDataset {
+    type Config = FeatureDatasetConfig;
+    const KIND: &'static str = "feature-dataset";
+    const DESCRIPTION: &'static str =
+        "writes cluster features labelled by their majority truth object (drone 0, human 1, noise -1) as CSV";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusterFeatures>("features"), Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        FeatureDatasetConfig::DOCS.to_vec()
+    }
+    fn validate(config: &FeatureDatasetConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: FeatureDatasetConfig) -> Result<Self, NodeError> {
+        Ok(FeatureDataset { dataset: Dataset::create(&config)? })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        match input.port {
+            "features" => self.dataset.push_features(input.decode()?),
+            "clusters" => self.dataset.push_clusters(input.decode()?),
+            "truth" => self.dataset.push_truth(input.decode()?),
+            other => Err(NodeError::new(format!("no input port `{other}`"))),
+        }
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let summary = self.dataset.finish()?;
+        print!("{}: {summary}", Self::KIND);
+        Ok(())
+    }
+}
