@@ -1,0 +1,211 @@
+//! `classify`: an ONNX classifier per cluster. Input `features: ClusterFeatures`, output
+//! `detections: Detections` (class, score, position = features 0..3, extent = features
+//! 3..6). All clusters of a frame go through one `session.run`. Sequence models (metadata
+//! `sequence_length` = T) see each object's last T feature vectors, followed across
+//! frames by [`history::Histories`].
+//!
+//! ONNX Runtime is loaded at run time (`ort`'s `load-dynamic`): [`library`] finds it;
+//! `build.rs` installs it into the target folder. See README.md.
+
+pub mod history;
+pub mod library;
+pub mod model;
+
+use history::Histories;
+use model::{Model, argmax};
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
+pub const NAMED_MODELS: [&str; 3] = ["dnn", "resnet", "lstm"];
+
+/// Where named models live unless `models_dir` says otherwise.
+pub const DEFAULT_MODELS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// `dnn`, `resnet`, `lstm` or a path to an `.onnx` file.
+    pub model: String,
+    /// Folder of the named models; `None`: the crate's `models/`.
+    pub models_dir: Option<String>,
+    /// Explicit path of `libonnxruntime.so`; `None`: RUNTIME_ORT_DYLIB, ORT_DYLIB_PATH,
+    /// then the project-local install.
+    pub ort_library: Option<String>,
+    /// Sequence models: how far (m, in x/y) a cluster may be from an object's last
+    /// centroid to continue its history.
+    pub match_distance: f32,
+    /// Sequence models: frames an object may go unmatched before it is forgotten.
+    pub forget_frames: u32,
+    /// ONNX Runtime intra-op threads.
+    pub threads: usize,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            model: "resnet".into(),
+            models_dir: None,
+            ort_library: None,
+            match_distance: 0.5,
+            forget_frames: 5,
+            threads: 1,
+        }
+    }
+}
+
+impl Config {
+    /// The model file `model` names.
+    pub fn model_path(&self) -> PathBuf {
+        if NAMED_MODELS.contains(&self.model.as_str()) {
+            let dir = self.models_dir.as_deref().unwrap_or(DEFAULT_MODELS_DIR);
+            PathBuf::from(dir).join(format!("{}.onnx", self.model))
+        } else {
+            PathBuf::from(&self.model)
+        }
+    }
+}
+
+pub struct Classify {
+    model: Model,
+    histories: Option<Histories>,
+    /// The model's classes in output order.
+    classes: Vec<Class>,
+    /// Reused between frames: the batch of raw feature rows.
+    batch: Vec<f32>,
+}
+
+impl Classify {
+    /// Load a model with an explicit library lookup (tests use this; `new` uses the
+    /// process's lookup).
+    pub fn with_lookup(config: Config, lookup: &library::Lookup) -> Result<Self, NodeError> {
+        Self::validate(&config)?;
+        let path = config.model_path();
+        if !path.is_file() {
+            let hint = if NAMED_MODELS.contains(&config.model.as_str()) {
+                format!(
+                    " (named model `{}` resolves to <models_dir>/{}.onnx; the named models are written by tools/train, or give `model` a path to an .onnx file)",
+                    config.model, config.model
+                )
+            } else {
+                format!(" (`model` is `dnn`, `resnet`, `lstm` or a path to an .onnx file; relative paths are resolved against the working directory {})",
+                    std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default())
+            };
+            return Err(NodeError::new(format!("model {}: no such file{hint}", path.display())));
+        }
+        let (environment, _library) = library::environment(lookup)?;
+        let model = Model::load(&path, &environment, config.threads)?;
+        for warning in &model.warnings {
+            eprintln!("classify: warning: {warning}");
+        }
+        let histories = model.sequence_length.map(|t| Histories::new(t, config.match_distance, config.forget_frames));
+        let classes = model.classes.iter().map(|(_, c)| *c).collect();
+        Ok(Classify { model, histories, classes, batch: Vec::new() })
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Times the model was run (0 after frames without clusters).
+    pub fn inference_calls(&self) -> u64 {
+        self.model.runs()
+    }
+
+    /// Objects whose histories are kept (sequence models; 0 otherwise).
+    pub fn followed_objects(&self) -> usize {
+        self.histories.as_ref().map_or(0, Histories::len)
+    }
+
+    /// One frame: a detection per cluster, in the clusters' order.
+    pub fn classify(&mut self, features: &ClusterFeatures) -> Result<Detections, NodeError> {
+        let clusters = &features.clusters;
+        // Histories age on every frame, empty ones too.
+        let objects = self.histories.as_mut().map(|h| h.update(clusters));
+        if clusters.is_empty() {
+            return Ok(Detections { header: features.header.clone(), detections: Vec::new() });
+        }
+        self.batch.clear();
+        match (&self.histories, &objects) {
+            (Some(h), Some(objects)) => {
+                for &o in objects {
+                    h.window(o, &mut self.batch);
+                }
+            }
+            _ => {
+                for c in clusters {
+                    self.batch.extend_from_slice(&c.values);
+                }
+            }
+        }
+        let scores = self.model.scores(clusters.len(), &self.batch)?;
+        let n_classes = self.classes.len();
+        let detections = clusters
+            .iter()
+            .zip(scores.chunks_exact(n_classes))
+            .map(|(c, row)| {
+                let (class, score) = match argmax(row) {
+                    Some((i, p)) => (self.classes[i], p),
+                    None => (Class::Unknown, 0.0),
+                };
+                let v = &c.values;
+                Detection { cluster_id: c.cluster_id, class, score, position: [v[0], v[1], v[2]], extent: [v[3], v[4], v[5]] }
+            })
+            .collect();
+        Ok(Detections { header: features.header.clone(), detections })
+    }
+}
+
+impl Node for Classify {
+    type Config = Config;
+    const KIND: &'static str = "classify";
+    const DESCRIPTION: &'static str =
+        "ONNX classifier (ONNX Runtime): a detection per cluster with the most probable class and its probability";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusterFeatures>("features")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<Detections>("detections")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        vec![
+            ("model", "dnn | resnet | lstm (<models_dir>/<name>.onnx) or a path to an .onnx file"),
+            ("models_dir", "folder of the named models; null: nodes/classify/models"),
+            (
+                "ort_library",
+                "path of libonnxruntime.so (>= 1.31); null: RUNTIME_ORT_DYLIB, ORT_DYLIB_PATH, then <target>/onnxruntime (installed by cargo build)",
+            ),
+            ("match_distance", "sequence models: max x/y distance (m) from an object's last centroid to continue its history; > 0"),
+            ("forget_frames", "sequence models: frames an object may go unmatched before its history is dropped; >= 1"),
+            ("threads", "ONNX Runtime intra-op threads; >= 1"),
+        ]
+    }
+    fn validate(c: &Config) -> Result<(), NodeError> {
+        if c.model.trim().is_empty() {
+            return Err(NodeError::new("config.model: empty; use dnn, resnet, lstm or a path to an .onnx file"));
+        }
+        if !(c.match_distance.is_finite() && c.match_distance > 0.0) {
+            return Err(NodeError::new(format!("config.match_distance: {} must be a finite number > 0", c.match_distance)));
+        }
+        if c.forget_frames == 0 {
+            return Err(NodeError::new("config.forget_frames: must be >= 1"));
+        }
+        if c.threads == 0 {
+            return Err(NodeError::new("config.threads: must be >= 1"));
+        }
+        Ok(())
+    }
+    fn new(config: Config) -> Result<Self, NodeError> {
+        let lookup = library::Lookup::from_process(config.ort_library.as_deref());
+        Self::with_lookup(config, &lookup)
+    }
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let features: ClusterFeatures = input.decode()?;
+        let detections = self.classify(&features)?;
+        out.send("detections", &detections)
+    }
+}
+
+export_nodes!(Classify);
