@@ -14,7 +14,7 @@
 //!
 //! Labels therefore depend only on the input order, not on how a cluster is traversed.
 
-use crate::neighbours::{BRUTE_FORCE_BELOW, Neighbours};
+use crate::neighbours::{BRUTE_FORCE_BELOW, Budget, CoreLists, Neighbours};
 use serde::{Deserialize, Serialize};
 
 /// Label of a point that belongs to no cluster.
@@ -79,6 +79,17 @@ pub(crate) enum Search {
 }
 
 pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Search) -> Result<Clustering, String> {
+    dbscan_budgeted(points, params, search, Budget::DEFAULT)
+}
+
+/// [`dbscan_with`] with an explicit budget for the neighbour lists pass 1 keeps for
+/// pass 2 (any budget gives the same result; the tests run none, small and unlimited).
+pub(crate) fn dbscan_budgeted(
+    points: &[[f32; 3]],
+    params: &DbscanParams,
+    search: Search,
+    budget: Budget,
+) -> Result<Clustering, String> {
     params.validate()?;
     if i32::try_from(points.len()).is_err() {
         return Err(format!("{} points: at most {} can be labelled", points.len(), i32::MAX));
@@ -86,16 +97,20 @@ pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Se
     let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * params.z_scale]).collect();
     let neighbours = Neighbours::new(&scaled, params.eps, search);
 
-    // Pass 1: core flags. Neighbour lists are not kept: in dense blobs they would cost
-    // O(n · neighbours) memory; querying each core point once more in pass 2 is cheaper.
-    let core: Vec<bool> = (0..scaled.len()).map(|i| neighbours.has_at_least(i, params.min_pts)).collect();
+    // Pass 1: core flags, each point queried once. The neighbour lists of core points
+    // (the only ones pass 2 walks) are kept while they fit the budget; from the first
+    // point whose list would not fit on, nothing more is kept and the remaining points
+    // only get the cheaper "at least min_pts?" test, their lists being queried again in
+    // pass 2. Either way each point's neighbourhood is the same set.
+    let CoreLists { mut core, lists } = CoreLists::build(&neighbours, params.min_pts, budget);
+    core.extend((core.len()..scaled.len()).map(|i| neighbours.has_at_least(i, params.min_pts)));
 
     // Pass 2: expand clusters in seed order with an explicit stack (no recursion). A point
     // is labelled when first reached and only core points are pushed, so each point is
     // pushed at most once and the stack never exceeds n.
     let mut labels = vec![NOISE; scaled.len()];
     let mut n_clusters = 0;
-    let mut stack = Vec::new();
+    let mut stack: Vec<u32> = Vec::new();
     for seed in 0..scaled.len() {
         if !core[seed] || labels[seed] != NOISE {
             continue;
@@ -103,17 +118,110 @@ pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Se
         let cluster = n_clusters as i32; // < n ≤ i32::MAX, checked above
         n_clusters += 1;
         labels[seed] = cluster;
-        stack.push(seed);
+        stack.push(seed as u32);
         while let Some(p) = stack.pop() {
-            neighbours.for_each(p, |q| {
+            let mut visit = |q: usize| {
                 if labels[q] == NOISE {
                     labels[q] = cluster;
                     if core[q] {
-                        stack.push(q);
+                        stack.push(q as u32);
                     }
                 }
-            });
+            };
+            match lists.get(p as usize) {
+                Some(list) => list.iter().for_each(|&q| visit(q as usize)),
+                None => neighbours.for_each(p as usize, visit),
+            }
         }
     }
     Ok(Clustering { labels, n_clusters, core })
+}
+
+#[cfg(test)]
+mod cache_tests {
+    //! The neighbour-list cache (pass 1 → pass 2) against its over-budget fallback. The
+    //! labels themselves are checked against an O(n²) reference and scikit-learn
+    //! elsewhere; here every budget must give the same result as every other.
+    use super::*;
+    use crate::neighbours::{CoreLists, Neighbours};
+
+    const NONE: Budget = Budget { per_point: 0, base: 0 };
+    const UNLIMITED: Budget = Budget { per_point: usize::MAX, base: usize::MAX };
+    const fn budget(per_point: usize, base: usize) -> Budget {
+        Budget { per_point, base }
+    }
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// How many points of `points` get a cached list under `budget`.
+    fn cached(points: &[[f32; 3]], p: &DbscanParams, search: Search, budget: Budget) -> usize {
+        CoreLists::build(&Neighbours::new(points, p.eps, search), p.min_pts, budget).lists.len()
+    }
+
+    #[test]
+    fn every_budget_gives_the_same_labels() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let (mut partial, mut full) = (0, 0);
+        for round in 0..150 {
+            let n = rng.random_range(0..700);
+            let spread = rng.random_range(0.05f32..1.0);
+            let mut points: Vec<[f32; 3]> = (0..n).map(|_| [0; 3].map(|_| rng.random_range(0.0..spread))).collect();
+            if rng.random_bool(0.2) && n > 0 {
+                let k = rng.random_range(0..n);
+                points[k] = [f32::NAN, 0.0, 0.0];
+            }
+            let p = DbscanParams { eps: rng.random_range(0.02..0.3), min_pts: rng.random_range(1..12), z_scale: 1.0 };
+            for search in [Search::BruteForce, Search::KdTree] {
+                let unlimited = dbscan_budgeted(&points, &p, search, UNLIMITED).expect("valid params");
+                assert_eq!(cached(&points, &p, search, UNLIMITED), n);
+                let budgets = [NONE, budget(0, 1), budget(0, 10), budget(0, 100), budget(1, 0), budget(4, 10), budget(16, 0), Budget::DEFAULT];
+                for budget in budgets {
+                    let got = dbscan_budgeted(&points, &p, search, budget).expect("valid params");
+                    assert_eq!(got, unlimited, "round {round}, {search:?}, {budget:?}: {p:?}, {n} points");
+                    let kept = cached(&points, &p, search, budget);
+                    partial += usize::from(kept < n && unlimited.core[kept..].iter().any(|&c| c));
+                    full += usize::from(kept == n && unlimited.n_clusters > 0);
+                }
+            }
+            let default = dbscan(&points, &p).expect("valid params");
+            assert_eq!(default, dbscan_budgeted(&points, &p, Search::BruteForce, NONE).expect("valid params"));
+        }
+        assert!(partial > 200 && full > 200, "both paths should be exercised ({partial} partial, {full} full)");
+    }
+
+    #[test]
+    fn a_dense_blob_overflows_the_default_budget() {
+        // 3000 points within eps of each other: 3000 entries per point, over the default
+        // 64 per point + 2²⁰ after ~360 points; the cache stops there, the rest is
+        // queried again.
+        let points: Vec<[f32; 3]> = (0..3000).map(|i| [(i % 10) as f32 * 0.001, (i / 10 % 10) as f32 * 0.001, (i / 100) as f32 * 0.001]).collect();
+        let p = DbscanParams { eps: 0.2, min_pts: 4, z_scale: 1.0 };
+        let kept = cached(&points, &p, Search::KdTree, Budget::DEFAULT);
+        assert!(kept > 0 && kept < points.len(), "kept {kept}");
+        let got = dbscan(&points, &p).expect("valid params");
+        assert_eq!(got, dbscan_budgeted(&points, &p, Search::KdTree, UNLIMITED).expect("valid params"));
+        assert_eq!((got.n_clusters, got.labels.iter().all(|&l| l == 0)), (1, true));
+    }
+
+    #[test]
+    fn the_fallback_core_test_rechecks_the_slack_shell() {
+        // As in tests::points_just_beyond_eps_do_not_count, but with no cache, so that
+        // the core flags come from the tree's min_pts-nearest shortcut.
+        let eps = 0.5;
+        let ring = (0..40).map(|k| {
+            let a = k as f32 * std::f32::consts::TAU / 40.0;
+            [eps * 1.0004 * a.cos(), eps * 1.0004 * a.sin(), 0.0]
+        });
+        let mut points: Vec<[f32; 3]> = std::iter::once([0.0; 3]).chain(ring).collect();
+        let p = DbscanParams { eps, min_pts: 2, z_scale: 1.0 };
+        for budget in [NONE, UNLIMITED] {
+            let got = dbscan_budgeted(&points, &p, Search::KdTree, budget).expect("valid params");
+            assert!(!got.core[0] && got.labels[0] == NOISE, "{budget:?}");
+        }
+        points.push([0.0, 0.0, 0.25]);
+        for budget in [NONE, UNLIMITED] {
+            let got = dbscan_budgeted(&points, &p, Search::KdTree, budget).expect("valid params");
+            assert!(got.core[0] && got.labels[0] == 0, "{budget:?}");
+        }
+    }
 }
