@@ -1,8 +1,9 @@
 # The main indoor radar graph. Node ids are part of the interface (see README):
 # source → denoise → cluster → features → classify → track → viewer / log / eval.
 # Stages arrive issue by issue; today: the radar scene simulator, denoise (gate, static
-# clutter, radius outliers), Dynamic-DBSCAN, its score against the truth, a JSON Lines
-# log of the clustered frames and a console summary.
+# clutter, radius outliers), Dynamic-DBSCAN, its score against the truth, the ten
+# per-cluster features, the ResNet classifier (ONNX, nodes/classify/models), a JSON Lines
+# log of the clustered frames and a console summary of the detections.
 name: indoor
 
 zenoh:
@@ -35,6 +36,16 @@ nodes:
       clusters: cluster/clusters
       truth: denoise/truth
 
+  features:
+    plugin: features
+    inputs:
+      clusters: cluster/clusters
+
+  classify:
+    plugin: classify            # model: resnet (default) | dnn | lstm | path/to/model.onnx
+    inputs:
+      features: features/features
+
   log:
     plugin: jsonl-sink
     inputs:
@@ -45,4 +56,4 @@ nodes:
   summary:
     plugin: summary-sink
     inputs:
-      in: cluster/clusters
+      in: classify/detections

@@ -53,13 +53,46 @@ fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
     // The statistics table names every node, the evaluator prints its table, and the run
     // ends with a summary line.
     let text = stdout(&o);
-    for id in ["source", "denoise", "cluster", "eval", "log", "summary"] {
+    for id in ["source", "denoise", "cluster", "eval", "features", "classify", "log", "summary"] {
         assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
     }
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
     assert!(text.contains("acc %") && text.lines().any(|l| l.starts_with("all ") && l.contains(" 200 ")), "{text}");
     let last = sim.total_frames() - 1;
-    assert!(stderr(&o).contains(&format!("summary: {} messages (ClusteredCloud), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
+    assert!(stderr(&o).contains(&format!("summary: {} messages (Detections), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
+}
+
+#[test]
+fn indoor_graph_classifies_the_walker_and_the_drone() {
+    // A sink added from the command line taps the classifier's output.
+    let dir = tempfile::tempdir().unwrap();
+    let (out, detections) = (dir.path().join("indoor.jsonl"), dir.path().join("detections.jsonl"));
+    let extra = [
+        "--set".to_string(),
+        "nodes.dlog.plugin=jsonl-sink".to_string(),
+        "--set".to_string(),
+        "nodes.dlog.inputs.in=classify/detections".to_string(),
+        "--set".to_string(),
+        format!("nodes.dlog.config.path={}", detections.display()),
+    ];
+    let o = run_indoor(&out, &extra.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", all(&o));
+    let (mut human, mut drone, mut other) = (0, 0, 0);
+    for line in read_jsonl(&detections) {
+        assert_eq!(line["schema"], "Detections");
+        for d in line["msg"]["detections"].as_array().unwrap() {
+            let score = d["score"].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&score), "{d}");
+            // The scene: a walker with a drone 2 m in front of it; humans stand taller.
+            match d["class"].as_str().unwrap() {
+                "Human" => human += 1,
+                "Drone" => drone += 1,
+                _ => other += 1,
+            }
+        }
+    }
+    assert!(human > 100 && drone > 50, "humans {human}, drones {drone}, other {other}");
+    assert!(other * 20 < human + drone, "humans {human}, drones {drone}, other {other}");
 }
 
 #[test]
