@@ -141,19 +141,25 @@ pub fn table(c: &Comparison) -> String {
             line
         })
         .collect();
+    let mut out = aligned(&header, &body, 2);
+    for note in &c.notes {
+        let _ = writeln!(out, "note: {note}");
+    }
+    out
+}
+
+/// Rows as text columns: the first `left` columns left-aligned, the rest right-aligned.
+pub fn aligned(header: &[String], body: &[Vec<String>], left: usize) -> String {
     let widths: Vec<usize> =
         (0..header.len()).map(|i| body.iter().map(|l| l[i].chars().count()).chain([header[i].chars().count()]).max().unwrap_or(0)).collect();
     let mut out = String::new();
-    for line in std::iter::once(&header).chain(&body) {
+    for line in std::iter::once(header).chain(body.iter().map(Vec::as_slice)) {
         let cells: Vec<String> = line
             .iter()
             .enumerate()
-            .map(|(i, cell)| if i < 2 { format!("{cell:<w$}", w = widths[i]) } else { format!("{cell:>w$}", w = widths[i]) })
+            .map(|(i, cell)| if i < left { format!("{cell:<w$}", w = widths[i]) } else { format!("{cell:>w$}", w = widths[i]) })
             .collect();
         let _ = writeln!(out, "{}", cells.join("  ").trim_end());
-    }
-    for note in &c.notes {
-        let _ = writeln!(out, "note: {note}");
     }
     out
 }

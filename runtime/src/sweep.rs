@@ -52,15 +52,7 @@ impl SweepResult {
                 line
             })
             .collect();
-        let widths: Vec<usize> = (0..header.len())
-            .map(|i| body.iter().map(|l| l[i].chars().count()).chain([header[i].chars().count()]).max().unwrap_or(0))
-            .collect();
-        let mut out = String::new();
-        for line in std::iter::once(&header).chain(&body) {
-            let cells: Vec<String> =
-                line.iter().enumerate().map(|(i, c)| if i == 0 { format!("{c:<w$}", w = widths[i]) } else { format!("{c:>w$}", w = widths[i]) }).collect();
-            let _ = writeln!(out, "{}", cells.join("  ").trim_end());
-        }
+        let mut out = compare::aligned(&header, &body, 1);
         let mut notes: Vec<&String> = self.points.iter().flat_map(|p| &p.comparison.notes).collect();
         notes.dedup();
         for note in notes {
