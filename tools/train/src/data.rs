@@ -12,6 +12,7 @@ use schemas::{FEATURE_NAMES, N_FEATURES};
 /// Output order of every model: index 0 drone, 1 human, 2 noise (CSV label −1).
 pub const CLASSES: [&str; 3] = ["drone", "human", "noise"];
 pub const N_CLASSES: usize = CLASSES.len();
+pub const NOISE: usize = 2;
 
 /// LSTM history length in frames (the current frame included).
 pub const SEQ_LEN: usize = 8;
@@ -34,6 +35,10 @@ pub struct Row {
 pub struct Dataset {
     pub scenarios: Vec<String>,
     pub rows: Vec<Row>,
+    /// Rows `..primary_rows` come from the pipeline's own file; later ones were added by
+    /// `add_noise_rows` (scored separately, so the figure for the deployed pipeline's
+    /// clusters is never hidden inside the augmented set's).
+    pub primary_rows: usize,
 }
 
 /// Maps the CSV label (0 drone, 1 human, −1 noise) to the class index.
@@ -41,7 +46,7 @@ fn class_of(label: i64) -> Option<usize> {
     match label {
         0 => Some(0),
         1 => Some(1),
-        -1 => Some(2),
+        -1 => Some(NOISE),
         _ => None,
     }
 }
@@ -85,7 +90,23 @@ impl Dataset {
             });
             rows.push(Row { scenario, seq: f[c_seq].parse().map_err(|_| bad())?, class, x });
         }
-        Ok(Self { scenarios, rows })
+        let primary_rows = rows.len();
+        Ok(Self { scenarios, rows, primary_rows })
+    }
+
+    /// Appends the noise rows of `other` (hard negatives from another clustering of the same
+    /// scenes) as scenarios of their own: same names, so the subject split puts them on the
+    /// side of their scene, but separate histories, so the LSTM never chains a cluster of one
+    /// clustering onto a cluster of the other. Returns how many rows were added.
+    pub fn add_noise_rows(&mut self, other: Dataset) -> usize {
+        let offset = self.scenarios.len();
+        self.scenarios.extend(other.scenarios);
+        let before = self.rows.len();
+        self.rows.extend(other.rows.into_iter().filter(|r| r.class == NOISE).map(|mut r| {
+            r.scenario += offset;
+            r
+        }));
+        self.rows.len() - before
     }
 
     pub fn class_counts(&self, idx: &[usize]) -> [usize; N_CLASSES] {
@@ -349,6 +370,26 @@ mod tests {
             assert!(identity(&ds.scenarios[ds.rows[i].scenario]).is_some_and(|d| d != 3));
         }
         assert_eq!(sp.train.len() + sp.val.len() + sp.test.len(), ds.rows.len());
+    }
+
+    #[test]
+    fn added_noise_rows_keep_their_side_of_the_split_and_their_own_histories() {
+        let mut ds = Dataset::parse(&synthetic_csv(1, 20)).unwrap();
+        let extra = Dataset::parse(&synthetic_csv(5, 20)).unwrap();
+        let extra_noise = extra.rows.iter().filter(|r| r.class == NOISE).count();
+        let (n0, s0) = (ds.rows.len(), ds.scenarios.len());
+        assert_eq!(ds.add_noise_rows(extra), extra_noise);
+        assert!(extra_noise > 0);
+        assert!(ds.rows[n0..].iter().all(|r| r.class == NOISE && r.scenario >= s0));
+        let sp = Split::new(&ds, SplitKind::Subject, 1);
+        for &i in sp.test.iter().filter(|&&i| i >= n0) {
+            let s = &ds.scenarios[ds.rows[i].scenario];
+            assert!(s.starts_with("multi") || identity(s) == Some(3), "{s}");
+        }
+        let h = ds.histories();
+        for i in n0..ds.rows.len() {
+            assert!(h[i].iter().all(|&j| j >= n0), "an added row chains onto an original one");
+        }
     }
 
     #[test]

@@ -29,6 +29,10 @@ struct Args {
     /// Feature CSV written by `graphs/dataset-features.yaml`.
     #[arg(long, default_value = "out/features.csv")]
     data: PathBuf,
+    /// Also train and test on the noise rows of these feature CSVs (hard negatives, e.g.
+    /// `out/features-raw.csv` from the same graph); comma-separated or repeated.
+    #[arg(long, value_delimiter = ',')]
+    noise_from: Vec<PathBuf>,
     /// Where the .onnx files, report.json and the PNGs go.
     #[arg(long, default_value = "nodes/classify/models")]
     out: PathBuf,
@@ -43,9 +47,13 @@ struct Args {
     #[arg(long, value_delimiter = ',', default_value = "dnn,resnet,lstm")]
     models: Vec<Kind>,
     /// Maximum epochs per run (early stopping usually ends sooner).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 30)]
     epochs: usize,
-    #[arg(long, default_value_t = 2)]
+    /// Maximum epochs for the LSTM: each of its epochs costs ~10× a DNN epoch on 2 cores,
+    /// and it is the paper's weakest model, so it gets a shorter budget by default.
+    #[arg(long, default_value_t = 10)]
+    lstm_epochs: usize,
+    #[arg(long, default_value_t = 4)]
     patience: usize,
     #[arg(long, default_value_t = 256)]
     batch: usize,
@@ -75,6 +83,9 @@ struct RunSummary {
     val_loss: f32,
     test_accuracy: f32,
     test_balanced_accuracy: f32,
+    /// On the test rows of `--data` alone (without the `--noise-from` rows).
+    test_pipeline_accuracy: f32,
+    test_pipeline_balanced_accuracy: f32,
 }
 
 #[derive(Serialize)]
@@ -86,6 +97,8 @@ struct Result_ {
     std_accuracy: f32,
     best_accuracy: f32,
     mean_balanced_accuracy: f32,
+    mean_pipeline_accuracy: f32,
+    mean_pipeline_balanced_accuracy: f32,
     /// The run with the lowest validation loss (the one exported): its test scores.
     best_run_seed: u64,
     best_run_accuracy: f32,
@@ -113,7 +126,11 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     let started = Instant::now();
-    let ds = Dataset::load(&args.data)?;
+    let mut ds = Dataset::load(&args.data)?;
+    for p in &args.noise_from {
+        let n = ds.add_noise_rows(Dataset::load(p)?);
+        println!("{}: {n} noise rows added", p.display());
+    }
     let all: Vec<usize> = (0..ds.rows.len()).collect();
     let counts = ds.class_counts(&all);
     println!("{}: {} rows, {} scenarios", args.data.display(), ds.rows.len(), ds.scenarios.len());
@@ -138,6 +155,8 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         let n_runs = if sk == SplitKind::Random { args.random_runs.unwrap_or(args.runs) } else { args.runs };
         for &kind in &args.models {
             let t0 = Instant::now();
+            let max_epochs = if kind == Kind::Lstm { args.lstm_epochs } else { args.epochs };
+            let cfg = train::Config { max_epochs, ..cfg };
             // Runs are independent and seeded by index, so they can train side by side; the
             // results are gathered in run order and do not depend on --jobs.
             let next = std::sync::atomic::AtomicUsize::new(0);
@@ -175,6 +194,8 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
                     val_loss: run.val_loss,
                     test_accuracy: run.test.accuracy(),
                     test_balanced_accuracy: run.test.balanced_accuracy(),
+                    test_pipeline_accuracy: run.test_pipeline.accuracy(),
+                    test_pipeline_balanced_accuracy: run.test_pipeline.balanced_accuracy(),
                 });
                 if best.as_ref().is_none_or(|b| run.val_loss < b.val_loss) {
                     best = Some(run);
@@ -201,6 +222,8 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
                 std_accuracy: var.sqrt(),
                 best_accuracy: acc.iter().fold(0f32, |a, &b| a.max(b)),
                 mean_balanced_accuracy: summaries.iter().map(|s| s.test_balanced_accuracy).sum::<f32>() / acc.len() as f32,
+                mean_pipeline_accuracy: summaries.iter().map(|s| s.test_pipeline_accuracy).sum::<f32>() / acc.len() as f32,
+                mean_pipeline_balanced_accuracy: summaries.iter().map(|s| s.test_pipeline_balanced_accuracy).sum::<f32>() / acc.len() as f32,
                 best_run_seed: seed,
                 best_run_accuracy: best.test.accuracy(),
                 best_run_balanced_accuracy: best.test.balanced_accuracy(),
@@ -221,11 +244,13 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let report = serde_json::json!({
         "data": args.data,
+        "noise_from": args.noise_from,
         "dataset_rows": ds.rows.len(),
         "scenarios": ds.scenarios.len(),
         "class_counts": CLASSES.iter().zip(counts).map(|(c, n)| (c.to_string(), n)).collect::<std::collections::BTreeMap<_, _>>(),
         "seed": args.seed,
         "max_epochs": args.epochs,
+        "max_epochs_lstm": args.lstm_epochs,
         "patience": args.patience,
         "batch": args.batch,
         "lr": args.lr,
@@ -242,14 +267,14 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn print_table(results: &[Result_]) {
-    println!("\n| model | split | runs | mean acc ± sd | best acc | mean bal. acc | best-val run: acc / bal. acc | F1 drone / human / noise | s |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("\n| model | split | runs | mean acc ± sd | best acc | mean bal. acc | pipeline rows: mean acc / bal. acc | best-val run: acc / bal. acc | F1 drone / human / noise | s |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in results {
         let f1: Vec<String> = r.best_run_classes.iter().map(|c| format!("{:.3}", c.f1)).collect();
         println!(
-            "| {} | {} | {} | {:.3} ± {:.3} | {:.3} | {:.3} | {:.3} / {:.3} | {} | {:.0} |",
+            "| {} | {} | {} | {:.4} ± {:.4} | {:.4} | {:.4} | {:.4} / {:.4} | {:.4} / {:.4} | {} | {:.0} |",
             r.model.name(), r.split.name(), r.runs.len(), r.mean_accuracy, r.std_accuracy, r.best_accuracy,
-            r.mean_balanced_accuracy, r.best_run_accuracy, r.best_run_balanced_accuracy, f1.join(" / "), r.seconds
+            r.mean_balanced_accuracy, r.mean_pipeline_accuracy, r.mean_pipeline_balanced_accuracy, r.best_run_accuracy, r.best_run_balanced_accuracy, f1.join(" / "), r.seconds
         );
     }
 }

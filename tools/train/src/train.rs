@@ -14,6 +14,7 @@ use crate::data::{Dataset, N_CLASSES, SEQ_LEN, Split, mean_std};
 use crate::metrics::Confusion;
 use crate::models::{Dropper, Kind, Model};
 
+#[derive(Clone, Copy)]
 pub struct Config {
     pub max_epochs: usize,
     /// Epochs without a better validation loss before stopping.
@@ -34,6 +35,8 @@ pub struct Run {
     pub best_epoch: usize,
     pub val_loss: f32,
     pub test: Confusion,
+    /// The test rows from the pipeline's own file only (= `test` without added rows).
+    pub test_pipeline: Confusion,
     pub curve: Curve,
 }
 
@@ -116,5 +119,7 @@ pub fn run(kind: Kind, ds: &Dataset, hist: &[[usize; SEQ_LEN]], split: &Split, s
     }
     model.restore(&snap)?;
     let (_, test) = evaluate(&model, ds, hist, &split.test, &w)?;
-    Ok(Run { model, best_epoch, val_loss: best, test, curve })
+    let primary: Vec<usize> = split.test.iter().copied().filter(|&i| i < ds.primary_rows).collect();
+    let (_, test_pipeline) = evaluate(&model, ds, hist, &primary, &w)?;
+    Ok(Run { model, best_epoch, val_loss: best, test, test_pipeline, curve })
 }
