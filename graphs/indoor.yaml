@@ -1,9 +1,10 @@
 # The main indoor radar graph. Node ids are part of the interface (see README):
 # source → denoise → cluster → features → classify → track → viewer / log / eval.
-# Stages arrive issue by issue; today: the radar scene simulator, denoise (gate, static
-# clutter, radius outliers), Dynamic-DBSCAN, its score against the truth, the ten
-# per-cluster features, the ResNet classifier (ONNX, nodes/classify/models), a JSON Lines
-# log of the clustered frames and a console summary of the detections.
+# The radar scene simulator, denoise (gate, static clutter, radius outliers),
+# Dynamic-DBSCAN and its score against the truth, the ten per-cluster features, the ResNet
+# classifier (ONNX, nodes/classify/models), the Kalman tracker and its score against the
+# truth, the live viewer (its URL is printed at start), a JSON Lines log of the tracks and
+# a console summary.
 name: indoor
 
 zenoh:
@@ -46,14 +47,40 @@ nodes:
     inputs:
       features: features/features
 
+  track:
+    plugin: tracker
+    inputs:
+      detections: classify/detections
+    config:
+      # Tuned on seed 1 of the paper's scenarios (graphs/eval-tracking.yaml; README
+      # "Tracking"): walkers turn on the spot, which q = 0.01 cannot follow; walker
+      # points lie ~0.1 m in front of the body centre (the radar sees its near side).
+      q: 3.0
+      radial_offset: { human: 0.1 }
+
+  track-eval:
+    plugin: track-eval
+    inputs:
+      tracks: track/tracks
+      truth: source/truth
+
+  viewer:
+    plugin: viewer              # http://127.0.0.1:8090/ (loopback only unless allow_remote)
+    inputs:
+      tracks: track/tracks
+      cloud: denoise/cloud
+      detections: classify/detections
+    config:
+      port: 8090
+
   log:
     plugin: jsonl-sink
     inputs:
-      in: cluster/clusters
+      in: track/tracks
     config:
       path: out/indoor.jsonl
 
   summary:
     plugin: summary-sink
     inputs:
-      in: classify/detections
+      in: track/tracks

@@ -195,7 +195,7 @@ fn other_graph_level_mistakes() {
 fn a_good_graph_passes() {
     let o = run_with_timeout(runtime().args(["check", "graphs/indoor.yaml"]), 30);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stdout(&o).contains("graphs/indoor.yaml: ok — 8 nodes (1 sources), 9 links"), "{}", all(&o));
+    assert!(stdout(&o).contains("graphs/indoor.yaml: ok — 11 nodes (1 sources), 15 links"), "{}", all(&o));
 }
 
 #[test]

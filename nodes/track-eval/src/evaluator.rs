@@ -1,0 +1,382 @@
+//! The node's logic without the runtime: joining tracks with truth by seq, cutting the
+//! stream into sequences (one per scenario run), scoring each frame and summing the
+//! figures per scenario type.
+
+use crate::clear_mot::{ClearMot, ClearMotCounts};
+use crate::frame::Frame;
+use crate::gospa::{self, Gospa, GospaSums};
+use crate::idf1::{IdAccumulator, IdCounts};
+use crate::report::Report;
+use runtime_sdk::schemas::{GroundTruth, Tracks};
+use std::collections::BTreeMap;
+
+/// Scenario type: the scenario name up to its first `-` (`human-w1-circle-slow` → `human`,
+/// `multi-03` → `multi`); an empty name → `(none)`. The same rule as `cluster-eval`.
+pub fn scenario_type(name: &str) -> String {
+    let t = name.split('-').next().unwrap_or("");
+    if t.is_empty() { "(none)".into() } else { t.to_string() }
+}
+
+/// What the metrics need from the config.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Metres; a truth object and a track further apart never match (CLEAR-MOT, IDF1).
+    pub gate: f64,
+    /// 2 = distances on the ground plane (x, y), 3 = in space.
+    pub dims: usize,
+    pub gospa_c: f64,
+    pub gospa_p: f64,
+    /// Messages buffered per input while waiting for the partner of the same seq.
+    pub max_pending: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings { gate: 0.5, dims: 2, gospa_c: 1.0, gospa_p: 2.0, max_pending: 1000 }
+    }
+}
+
+/// Everything measured over some frames; adds up across sequences.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Totals {
+    pub sequences: u64,
+    pub frames: u64,
+    pub clear: ClearMotCounts,
+    pub ids: IdCounts,
+    pub gospa: GospaSums,
+}
+
+impl Totals {
+    pub fn add(&mut self, o: &Totals) {
+        self.sequences += o.sequences;
+        self.frames += o.frames;
+        self.clear.add(&o.clear);
+        self.ids.add(&o.ids);
+        self.gospa.add(&o.gospa);
+    }
+}
+
+/// One contiguous run of frames of one scenario. Track and truth ids are only compared
+/// within it: a scenario's object 1 is not the next scenario's object 1.
+struct Sequence {
+    scenario: String,
+    last_seq: u64,
+    frames: u64,
+    clear: ClearMot,
+    ids: IdAccumulator,
+    gospa: GospaSums,
+}
+
+impl Sequence {
+    fn totals(&self) -> Totals {
+        Totals { sequences: 1, frames: self.frames, clear: self.clear.counts(), ids: self.ids.counts(), gospa: self.gospa.clone() }
+    }
+}
+
+/// What one evaluated frame gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameResult {
+    pub seq: u64,
+    /// Whether this frame started a new sequence.
+    pub new_sequence: bool,
+    /// CLEAR-MOT's (truth index, track index) pairs.
+    pub matches: Vec<(usize, usize)>,
+    pub gospa: Gospa,
+}
+
+pub struct Evaluator {
+    pub settings: Settings,
+    tracks: BTreeMap<u64, Tracks>,
+    truths: BTreeMap<u64, GroundTruth>,
+    current: Option<Sequence>,
+    /// Finished sequences, summed per scenario type.
+    closed: BTreeMap<String, Totals>,
+    pub skipped_duplicate_ids: u64,
+    pub evicted: u64,
+}
+
+impl Evaluator {
+    pub fn new(settings: Settings) -> Evaluator {
+        Evaluator {
+            settings,
+            tracks: BTreeMap::new(),
+            truths: BTreeMap::new(),
+            current: None,
+            closed: BTreeMap::new(),
+            skipped_duplicate_ids: 0,
+            evicted: 0,
+        }
+    }
+
+    /// Returns the frame's result if it completed a pair and was evaluated.
+    pub fn push_tracks(&mut self, t: Tracks) -> Option<FrameResult> {
+        let seq = t.header.seq;
+        match self.truths.remove(&seq) {
+            Some(truth) => self.evaluate(&t, &truth),
+            None => {
+                buffer(&mut self.tracks, seq, t, self.settings.max_pending, &mut self.evicted);
+                None
+            }
+        }
+    }
+
+    pub fn push_truth(&mut self, truth: GroundTruth) -> Option<FrameResult> {
+        let seq = truth.header.seq;
+        match self.tracks.remove(&seq) {
+            Some(t) => self.evaluate(&t, &truth),
+            None => {
+                buffer(&mut self.truths, seq, truth, self.settings.max_pending, &mut self.evicted);
+                None
+            }
+        }
+    }
+
+    pub fn pending(&self) -> usize {
+        self.tracks.len() + self.truths.len()
+    }
+
+    /// Frames are scored in the order they are joined, which is seq order as long as each
+    /// input arrives in seq order (however the two interleave). A frame of another scenario
+    /// than the previous one, or with a lower seq (a replay), starts a new sequence.
+    fn evaluate(&mut self, tracks: &Tracks, truth: &GroundTruth) -> Option<FrameResult> {
+        let seq = truth.header.seq;
+        let frame = Frame::from_messages(truth, tracks);
+        if let Some((what, id)) = frame.duplicate_id() {
+            if self.skipped_duplicate_ids == 0 {
+                eprintln!("track-eval: warning: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)");
+            }
+            self.skipped_duplicate_ids += 1;
+            return None;
+        }
+        let new_sequence = self.current.as_ref().is_none_or(|s| s.scenario != truth.scenario || seq < s.last_seq);
+        if new_sequence {
+            self.close_sequence();
+            let gate = self.settings.gate;
+            self.current = Some(Sequence {
+                scenario: truth.scenario.clone(),
+                last_seq: seq,
+                frames: 0,
+                clear: ClearMot::new(gate),
+                ids: IdAccumulator::new(gate),
+                gospa: GospaSums::default(),
+            });
+        }
+        let s = self.current.as_mut()?;
+        s.last_seq = seq;
+        s.frames += 1;
+        let d = frame.distances(self.settings.dims);
+        let matches = s.clear.frame(&frame, &d);
+        s.ids.frame(&frame, &d);
+        let g = gospa::gospa(&d, self.settings.gospa_c, self.settings.gospa_p);
+        s.gospa.push(&g);
+        Some(FrameResult { seq, new_sequence, matches, gospa: g })
+    }
+
+    fn close_sequence(&mut self) {
+        if let Some(s) = self.current.take() {
+            self.closed.entry(scenario_type(&s.scenario)).or_default().add(&s.totals());
+        }
+    }
+
+    /// Totals per scenario type (alphabetical), the running sequence included.
+    pub fn totals(&self) -> BTreeMap<String, Totals> {
+        let mut all = self.closed.clone();
+        if let Some(s) = &self.current {
+            all.entry(scenario_type(&s.scenario)).or_default().add(&s.totals());
+        }
+        all
+    }
+
+    pub fn report(&self, label: &str) -> Report {
+        Report::new(label, &self.settings, &self.totals(), [self.skipped_duplicate_ids, self.evicted, self.pending() as u64])
+    }
+}
+
+/// Keeps at most `max` messages; evicts the lowest seq (the oldest frame) first.
+fn buffer<T>(map: &mut BTreeMap<u64, T>, seq: u64, msg: T, max: usize, evicted: &mut u64) {
+    if map.insert(seq, msg).is_some() {
+        *evicted += 1;
+    }
+    while map.len() > max.max(1) {
+        map.pop_first();
+        *evicted += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::Row;
+    use runtime_sdk::schemas::{Header, Track, TruthObject};
+
+    fn header(seq: u64) -> Header {
+        Header { seq, ..Default::default() }
+    }
+
+    fn truth(seq: u64, scenario: &str, objects: &[(u32, f32, f32)]) -> GroundTruth {
+        GroundTruth {
+            header: header(seq),
+            scenario: scenario.into(),
+            objects: objects.iter().map(|&(id, x, y)| TruthObject { id, position: [x, y, 1.0], ..Default::default() }).collect(),
+            point_labels: vec![],
+        }
+    }
+
+    fn tracks(seq: u64, list: &[(u32, f32, f32)]) -> Tracks {
+        Tracks { header: header(seq), tracks: list.iter().map(|&(id, x, y)| Track { id, position: [x, y, 0.0], ..Default::default() }).collect() }
+    }
+
+    fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
+        r.rows.iter().find(|r| r.scenario == scenario).unwrap()
+    }
+
+    #[test]
+    fn scenario_types() {
+        assert_eq!(scenario_type("human-w1-circle-slow"), "human");
+        assert_eq!(scenario_type("multi-03"), "multi");
+        assert_eq!(scenario_type("multi"), "multi");
+        assert_eq!(scenario_type(""), "(none)");
+    }
+
+    /// 6 frames of one walker (id 1) with track 5 on it, except frame 3 (missed).
+    fn walker(seq: u64) -> (Tracks, GroundTruth) {
+        let x = seq as f32 * 0.1;
+        let hyps: &[(u32, f32, f32)] = if seq == 3 { &[] } else { &[(5, x, 0.05)] };
+        (tracks(seq, hyps), truth(seq, "human-a", &[(1, x, 0.0)]))
+    }
+
+    #[test]
+    fn joins_by_seq_whatever_the_arrival_order() {
+        // In pairs: the reference.
+        let mut reference = Evaluator::new(Settings::default());
+        for seq in 0..6 {
+            let (t, g) = walker(seq);
+            assert!(reference.push_tracks(t).is_none());
+            assert_eq!(reference.push_truth(g).map(|r| r.seq), Some(seq));
+        }
+        let expected = reference.report("t");
+        let all = row(&expected, "all");
+        // 6 truth objects, 5 matched at 0.05 m; 1 miss → MOTA 5/6; resumed once → 1 frag.
+        assert_eq!((all.frames, all.matches, all.misses, all.fragmentations, all.id_switches), (6, 5, 1, 1, 0));
+        assert!((all.mota - 5.0 / 6.0).abs() < 1e-12 && (all.motp_m - 0.05).abs() < 1e-6);
+
+        // Truth ahead by three frames, then all tracks, then the rest of the truth.
+        let mut e = Evaluator::new(Settings::default());
+        for seq in 0..3 {
+            assert!(e.push_truth(walker(seq).1).is_none());
+        }
+        for seq in 0..6 {
+            assert_eq!(e.push_tracks(walker(seq).0).is_some(), seq < 3);
+        }
+        assert_eq!(e.pending(), 3);
+        for seq in 3..6 {
+            assert_eq!(e.push_truth(walker(seq).1).map(|r| (r.seq, r.new_sequence)), Some((seq, false)));
+        }
+        assert_eq!(e.report("t"), expected);
+
+        // Tracks all first; a truth without partner stays pending and is counted.
+        let mut e = Evaluator::new(Settings::default());
+        (0..6).for_each(|seq| assert!(e.push_tracks(walker(seq).0).is_none()));
+        (0..6).for_each(|seq| assert!(e.push_truth(walker(seq).1).is_some()));
+        assert!(e.push_truth(truth(99, "human-a", &[(1, 0.0, 0.0)])).is_none());
+        let r = e.report("t");
+        assert_eq!((r.rows.clone(), r.unmatched_at_end), (expected.rows.clone(), 1));
+    }
+
+    #[test]
+    fn buffer_is_bounded_and_evictions_counted() {
+        let mut e = Evaluator::new(Settings { max_pending: 2, ..Settings::default() });
+        for seq in 0..5 {
+            e.push_tracks(tracks(seq, &[]));
+        }
+        assert_eq!((e.pending(), e.evicted), (2, 3));
+        assert!(e.push_truth(truth(0, "", &[])).is_none());
+        assert!(e.push_truth(truth(4, "", &[])).is_some());
+    }
+
+    #[test]
+    fn frames_of_two_scenarios_are_kept_apart() {
+        // human-a, seq 0–4: object 1 with track 7. drone-b, seq 5–9: object 1 (another
+        // object, same id) elsewhere with track 8. As one sequence this would be an ID
+        // switch and IDF1 = 2·5 / (2·5 + 5 + 5) = 0.5; kept apart: no switch, IDF1 1.
+        let mut e = Evaluator::new(Settings::default());
+        for seq in 0..10 {
+            let (scenario, track, x) = if seq < 5 { ("human-a", 7, 0.0) } else { ("drone-b", 8, 4.0) };
+            e.push_tracks(tracks(seq, &[(track, x, 0.0)]));
+            let r = e.push_truth(truth(seq, scenario, &[(1, x, 0.0)])).unwrap();
+            assert_eq!(r.new_sequence, seq == 0 || seq == 5);
+        }
+        // The same scenario played again (seq goes back to 0), now with track 9: a new
+        // sequence too.
+        for seq in 0..5 {
+            e.push_tracks(tracks(seq, &[(9, 0.0, 0.0)]));
+            assert_eq!(e.push_truth(truth(seq, "human-a", &[(1, 0.0, 0.0)])).unwrap().new_sequence, seq == 0);
+        }
+        let r = e.report("t");
+        let names: Vec<&str> = r.rows.iter().map(|r| r.scenario.as_str()).collect();
+        assert_eq!(names, ["drone", "human", "all"]);
+        let (human, all) = (row(&r, "human"), row(&r, "all"));
+        assert_eq!((human.sequences, human.frames, human.trajectories), (2, 10, 2));
+        assert_eq!((all.sequences, all.frames, all.id_switches, all.idf1, all.mota), (3, 15, 0, 1.0, 1.0));
+        assert_eq!((all.idtp, all.idfp, all.idfn), (15, 0, 0));
+    }
+
+    #[test]
+    fn pools_counts_per_scenario_type() {
+        // human: 4 perfect frames. drone: 4 frames whose object is never tracked and one
+        // false track 3 m away. GT = 4 + 4; drone FN 4, FP 4 → MOTA(drone) = 1 − 8/4 = −1,
+        // MOTA(all) = 1 − 8/8 = 0 (pooled counts, not a mean of MOTAs).
+        // GOSPA: human frames 0; drone frames √(0.5 + 0.5) = 1 → mean 0.5 overall, parts
+        // (in m²) per drone frame missed 0.5 + false 0.5 → overall means 0.25 each.
+        let mut e = Evaluator::new(Settings::default());
+        for seq in 0..8 {
+            let (scenario, hyps) = if seq < 4 { ("human-x", [(1, 2.0, 2.0)]) } else { ("drone-y", [(1, 5.0, 2.0)]) };
+            e.push_truth(truth(seq, scenario, &[(1, 2.0, 2.0)]));
+            e.push_tracks(tracks(seq, &hyps)).unwrap();
+        }
+        let r = e.report("t");
+        let (drone, all) = (row(&r, "drone"), row(&r, "all"));
+        assert_eq!((drone.mota, all.mota), (-1.0, 0.0));
+        assert_eq!((drone.mostly_lost, all.mostly_tracked, all.mostly_lost), (1, 1, 1));
+        assert!((all.gospa - 0.5).abs() < 1e-12);
+        assert!((all.gospa_missed - 0.25).abs() < 1e-12 && (all.gospa_false - 0.25).abs() < 1e-12);
+        assert_eq!((all.gospa_localisation, row(&r, "human").gospa), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_track_beyond_the_gate_is_fp_and_fn_but_gospa_localisation() {
+        // 0.6 m with the 0.5 m gate: FN 1 + FP 1 → MOTA −1, IDF1 0; GOSPA (c = 1 m) still
+        // pairs them: localisation 0.6² = 0.36, GOSPA 0.6. With gate 0.7 it is a match.
+        for (gate, matches) in [(0.5, 0), (0.7, 1)] {
+            let mut e = Evaluator::new(Settings { gate, ..Settings::default() });
+            e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
+            e.push_tracks(tracks(0, &[(3, 0.6, 0.0)])).unwrap();
+            let r = e.report("t");
+            let all = row(&r, "all");
+            assert_eq!((all.matches, all.mota, all.idf1), (matches, if matches == 0 { -1.0 } else { 1.0 }, matches as f64));
+            assert!((all.gospa - 0.6).abs() < 1e-6 && (all.gospa_localisation - 0.36).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn dims_selects_2d_or_3d_distance() {
+        // Truth at z = 1 (see `truth`), track at z = 0, same x, y: 2-D distance 0 (match),
+        // 3-D distance 1 m (beyond the gate).
+        for (dims, matches) in [(2, 1), (3, 0)] {
+            let mut e = Evaluator::new(Settings { dims, ..Settings::default() });
+            e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
+            assert_eq!(e.push_tracks(tracks(0, &[(3, 0.0, 0.0)])).unwrap().matches.len(), matches);
+        }
+    }
+
+    #[test]
+    fn frames_with_duplicate_ids_are_skipped_and_counted() {
+        let mut e = Evaluator::new(Settings::default());
+        e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
+        assert!(e.push_tracks(tracks(0, &[(3, 0.0, 0.0), (3, 1.0, 0.0)])).is_none());
+        e.push_truth(truth(1, "human-a", &[(1, 0.0, 0.0), (1, 2.0, 0.0)]));
+        assert!(e.push_tracks(tracks(1, &[])).is_none());
+        let r = e.report("t");
+        assert_eq!((r.skipped_duplicate_ids, row(&r, "all").frames, r.unmatched_at_end), (2, 0, 0));
+    }
+}

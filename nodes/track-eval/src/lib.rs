@@ -1,0 +1,218 @@
+//! `track-eval`: scores a tracker against ground truth, frame by frame (joined by seq):
+//! CLEAR-MOT (MOTA, MOTP, ID switches, fragmentations, MT/ML), IDF1, position error and
+//! GOSPA, per scenario type, printed at end of stream. See README.md for the exact
+//! definitions.
+
+pub mod assign;
+pub mod clear_mot;
+pub mod evaluator;
+pub mod frame;
+pub mod gospa;
+pub mod idf1;
+pub mod report;
+
+use evaluator::{Evaluator, Settings};
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackEvalConfig {
+    pub label: String,
+    pub gate: f64,
+    pub dims: usize,
+    pub gospa_c: f64,
+    pub gospa_p: f64,
+    pub json: String,
+    pub max_pending: usize,
+    pub print: bool,
+}
+
+impl Default for TrackEvalConfig {
+    fn default() -> Self {
+        let s = Settings::default();
+        TrackEvalConfig {
+            label: "track-eval".into(),
+            gate: s.gate,
+            dims: s.dims,
+            gospa_c: s.gospa_c,
+            gospa_p: s.gospa_p,
+            json: String::new(),
+            max_pending: s.max_pending,
+            print: true,
+        }
+    }
+}
+
+impl TrackEvalConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("label", "printed above the table"),
+        ("gate", "metres, > 0: a truth object and a track further apart never match (CLEAR-MOT, IDF1)"),
+        ("dims", "2 = distances on the ground plane (x, y; the tracker is 2-D), 3 = with z"),
+        ("gospa_c", "GOSPA cut-off distance c in metres, > 0 (alpha is fixed at 2)"),
+        ("gospa_p", "GOSPA order p, >= 1"),
+        ("json", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
+        ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
+        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+    ];
+
+    pub fn check(&self) -> Result<(), NodeError> {
+        for (name, v) in [("gate", self.gate), ("gospa_c", self.gospa_c)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(NodeError::new(format!("config.{name}: must be a distance > 0 m, got {v}")));
+            }
+        }
+        if !(self.gospa_p.is_finite() && self.gospa_p >= 1.0) {
+            return Err(NodeError::new(format!("config.gospa_p: must be >= 1, got {}", self.gospa_p)));
+        }
+        if !matches!(self.dims, 2 | 3) {
+            return Err(NodeError::new(format!("config.dims: must be 2 or 3, got {}", self.dims)));
+        }
+        if self.max_pending == 0 {
+            return Err(NodeError::new("config.max_pending: must be at least 1"));
+        }
+        Ok(())
+    }
+
+    pub fn settings(&self) -> Settings {
+        Settings { gate: self.gate, dims: self.dims, gospa_c: self.gospa_c, gospa_p: self.gospa_p, max_pending: self.max_pending }
+    }
+}
+
+/// Writes `report` as pretty JSON to `path`, creating parent directories.
+pub fn write_json(path: &Path, report: &report::Report) -> Result<(), NodeError> {
+    let fail = |e: &dyn std::fmt::Display| NodeError::new(format!("config.json: cannot write {}: {e}", path.display()));
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
+    }
+    let text = serde_json::to_string_pretty(report).map_err(|e| fail(&e))?;
+    std::fs::write(path, text + "\n").map_err(|e| fail(&e))
+}
+
+pub struct TrackEval {
+    config: TrackEvalConfig,
+    eval: Evaluator,
+}
+
+impl Node for TrackEval {
+    type Config = TrackEvalConfig;
+    const KIND: &'static str = "track-eval";
+    const DESCRIPTION: &'static str =
+        "scores tracks against ground truth (joined by seq): MOTA, MOTP, IDF1, ID switches, MT/ML, GOSPA per scenario type";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<Tracks>("tracks"), Port::of::<GroundTruth>("truth")]
+    }
+    fn outputs() -> Vec<Port> {
+        // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
+        vec![Port::of::<Metrics>("metrics")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        TrackEvalConfig::DOCS.to_vec()
+    }
+    fn validate(config: &TrackEvalConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(mut config: TrackEvalConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        if config.label.is_empty() {
+            config.label = Self::KIND.into();
+        }
+        let eval = Evaluator::new(config.settings());
+        Ok(TrackEval { config, eval })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        match input.port {
+            "tracks" => self.eval.push_tracks(input.decode()?),
+            "truth" => self.eval.push_truth(input.decode()?),
+            other => return Err(NodeError::new(format!("no input port `{other}`"))),
+        };
+        Ok(())
+    }
+    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let report = self.eval.report(&self.config.label);
+        if self.config.print {
+            print!("{}", report.table());
+        }
+        if !self.config.json.is_empty() {
+            write_json(Path::new(&self.config.json), &report)?;
+        }
+        out.send("metrics", &report.metrics())
+    }
+}
+
+runtime_sdk::export_nodes!(TrackEval);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn config_defaults_validation_and_unknown_fields() {
+        let c: TrackEvalConfig = serde_json::from_str("{}").unwrap();
+        assert_eq!(c, TrackEvalConfig::default());
+        assert_eq!((c.gate, c.dims, c.gospa_c, c.gospa_p, c.max_pending), (0.5, 2, 1.0, 2.0, 1000));
+        assert!(c.check().is_ok());
+        let err = serde_json::from_str::<TrackEvalConfig>(r#"{"gat": 0.5}"#).unwrap_err().to_string();
+        assert!(err.contains("unknown field `gat`"), "{err}");
+        for (bad, key) in [
+            (r#"{"gate": 0}"#, "config.gate"),
+            (r#"{"gate": -0.5}"#, "config.gate"),
+            (r#"{"gospa_c": 0}"#, "config.gospa_c"),
+            (r#"{"gospa_p": 0.5}"#, "config.gospa_p"),
+            (r#"{"dims": 1}"#, "config.dims"),
+            (r#"{"max_pending": 0}"#, "config.max_pending"),
+        ] {
+            let c: TrackEvalConfig = serde_json::from_str(bad).unwrap();
+            let err = c.check().unwrap_err().to_string();
+            assert!(err.starts_with(key), "{bad}: {err}");
+            assert!(TrackEval::new(c).is_err());
+        }
+        let nan = TrackEvalConfig { gate: f64::NAN, ..Default::default() };
+        assert!(nan.check().is_err());
+        assert!(TrackEvalConfig { dims: 3, gate: 1.0, ..Default::default() }.check().is_ok());
+        let documented: Vec<&str> = TrackEval::config_docs().iter().map(|d| d.0).collect();
+        assert_eq!(documented, ["label", "gate", "dims", "gospa_c", "gospa_p", "json", "max_pending", "print"]);
+        let keys = serde_json::to_value(TrackEvalConfig::default()).unwrap();
+        assert_eq!(keys.as_object().unwrap().len(), documented.len());
+    }
+
+    #[test]
+    fn metrics_names_overall_first_then_per_type() {
+        let mut e = Evaluator::new(Settings::default());
+        let truth = GroundTruth {
+            header: Header { seq: 0, ..Default::default() },
+            scenario: "human-w1-circle-slow".into(),
+            objects: vec![TruthObject { id: 1, ..Default::default() }],
+            point_labels: vec![],
+        };
+        e.push_truth(truth);
+        e.push_tracks(Tracks { header: Header::default(), tracks: vec![Track { id: 4, ..Default::default() }] }).unwrap();
+        let m = e.report("x").metrics();
+        let names: Vec<&str> = m.values.iter().map(|v| v.name.as_str()).collect();
+        for name in [
+            "mota", "motp_m", "idf1", "id_switches", "fragmentations", "mostly_tracked", "mostly_lost", "mean_error_m", "rms_error_m",
+            "gospa", "gospa_localisation", "gospa_missed", "gospa_false", "frames",
+        ] {
+            assert!(names.contains(&name), "{name}");
+            assert!(names.contains(&format!("{name}/human").as_str()), "{name}/human");
+        }
+        assert!(!names[..names.len() / 2].iter().any(|n| n.contains('/')), "overall figures first");
+        assert_eq!((m.label.as_str(), m.get("mota"), m.get("idf1/human"), m.get("gospa")), ("x", Some(1.0), Some(1.0), Some(0.0)));
+    }
+
+    #[test]
+    fn json_report_creates_parent_dirs_and_errors_name_the_path() {
+        let dir = std::env::temp_dir().join(format!("track-eval-test-{}", std::process::id()));
+        let path = dir.join("a/b/report.json");
+        let report = Evaluator::new(Settings::default()).report("x");
+        write_json(&path, &report).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!((v["rows"][0]["scenario"].as_str(), v["gate_m"].as_f64()), (Some("all"), Some(0.5)));
+        let blocked = path.join("nested.json");
+        let err = write_json(&blocked, &report).unwrap_err().to_string();
+        assert!(err.contains(&blocked.display().to_string()), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

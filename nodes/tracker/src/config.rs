@@ -1,0 +1,224 @@
+//! The `tracker` config: every key, its default, its check. README.md has the same table.
+
+use runtime_sdk::NodeError;
+use serde::{Deserialize, Serialize};
+
+/// The motion model of the Kalman filter.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Model {
+    /// Constant velocity on (x, y, vx, vy); z is smoothed outside the filter.
+    #[default]
+    Cv2d,
+    /// Constant velocity on (x, y, z, vx, vy, vz).
+    Cv3d,
+}
+
+/// How tracks and detections are paired.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Association {
+    /// Global nearest neighbour: minimum total cost (Kuhn–Munkres).
+    #[default]
+    Hungarian,
+    /// Repeatedly take the globally nearest remaining pair (for comparison).
+    Greedy,
+}
+
+/// Which tracks go out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Emit {
+    /// Confirmed and coasting tracks.
+    #[default]
+    Confirmed,
+    /// Tentative ones too.
+    All,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackerConfig {
+    pub model: Model,
+    pub dt: f64,
+    pub q: f64,
+    pub sigma: f64,
+    pub init_velocity_std: f64,
+    pub gate: f64,
+    pub association: Association,
+    pub max_dz: Option<f64>,
+    pub class_gate: bool,
+    pub class_confidence: f64,
+    pub drop_noise: bool,
+    pub min_score: f64,
+    pub confirm_hits: u32,
+    pub confirm_window: u32,
+    pub max_misses: u32,
+    pub area: [f64; 4],
+    pub birth_distance: f64,
+    pub emit: Emit,
+    pub class_decay: f64,
+    pub class_hysteresis: f64,
+    pub z_alpha: f64,
+    pub radial_offset: RadialOffset,
+}
+
+/// How far behind its detected centre (along the ray from the sensor, in x-y) an object's
+/// centre lies, per detected class: a radar sees a walker's near surface, so its points'
+/// centroid sits in front of the body centre by about half the body depth.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RadialOffset {
+    pub human: f64,
+    pub drone: f64,
+    pub other: f64,
+}
+
+impl RadialOffset {
+    pub fn of(&self, class: runtime_sdk::schemas::Class) -> f64 {
+        match class {
+            runtime_sdk::schemas::Class::Human => self.human,
+            runtime_sdk::schemas::Class::Drone => self.drone,
+            _ => self.other,
+        }
+    }
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        TrackerConfig {
+            model: Model::Cv2d,
+            // radar-sim's 20 Hz.
+            dt: 0.05,
+            q: 0.01,
+            sigma: 0.1,
+            // Walkers ≤ 1.7 m/s, drones ≤ 2.8 m/s in radar-sim: a new track's unknown
+            // velocity is well inside ±1 std.
+            init_velocity_std: 2.0,
+            // χ² with 2 degrees of freedom, 99 %.
+            gate: 9.21,
+            association: Association::Hungarian,
+            // Head-to-drone gaps are 0.3–1.2 m, and a walker's cluster centre sits at
+            // about half its height, so a drone above is ≥ ~1 m higher than the walker.
+            max_dz: Some(0.8),
+            class_gate: true,
+            class_confidence: 0.6,
+            drop_noise: true,
+            min_score: 0.0,
+            confirm_hits: 3,
+            confirm_window: 5,
+            max_misses: 5,
+            // radar-sim's hall: radar at the origin looking along +y, objects inside
+            // x ∈ [−2.5, 2.5], y ∈ [1.2, 7] (a 5 m × 7 m area), side walls at x = ±3.
+            // 0.5 m margin in x and far y; the near edge is the radar itself.
+            area: [-3.0, 3.0, 0.0, 7.5],
+            // Pieces of one walker's split cloud lie within ~0.5 m of each other in x-y.
+            birth_distance: 0.5,
+            emit: Emit::Confirmed,
+            class_decay: 0.9,
+            class_hysteresis: 1.5,
+            z_alpha: 0.3,
+            radial_offset: RadialOffset::default(),
+        }
+    }
+}
+
+/// Longest confirmation window: the hit history is a `u64` bit mask.
+pub const MAX_WINDOW: u32 = 64;
+
+impl TrackerConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("model", "cv2d: constant velocity on (x, y, vx, vy), z smoothed aside; cv3d: on (x, y, z, vx, vy, vz)"),
+        ("dt", "s; frame interval used when header stamps are missing (0) or not increasing"),
+        ("q", "m²/s³; power spectral density of the white-noise acceleration per axis (Q = q·[dt³/3 dt²/2; dt²/2 dt]), ≥ 0"),
+        ("sigma", "m; measurement noise std per axis (R = sigma²·I), > 0"),
+        ("init_velocity_std", "m/s; velocity std of a new track (its velocity starts at 0), > 0"),
+        ("gate", "Mahalanobis² threshold on the innovation (χ²: 9.21 = 2 dof 99 %, 11.34 = 3 dof 99 %); also the cost of leaving a track unassigned"),
+        ("association", "hungarian: minimum total cost (pathfinding kuhn_munkres); greedy: nearest remaining pair first"),
+        ("max_dz", "m; a detection more than this above/below a track's z is never paired with it (null = off)"),
+        ("class_gate", "never pair a confirmed/coasting Human track with a Drone detection or the reverse when both are confident"),
+        ("class_confidence", "in [0, 1]: detection score and track class share from which class_gate applies"),
+        ("drop_noise", "drop detections classed Noise before association"),
+        ("min_score", "in [0, 1]: drop detections with a lower classifier score"),
+        ("confirm_hits", "M: a tentative track is confirmed after M hits in its last N frames, ≥ 1"),
+        ("confirm_window", "N (M ≤ N ≤ 64); a tentative track that can no longer reach M hits in its first N frames is deleted"),
+        ("max_misses", "K: a confirmed track is deleted after K consecutive misses (it coasts before), ≥ 1"),
+        ("area", "[xmin, xmax, ymin, ymax] m: detections outside are dropped, tracks leaving it are deleted"),
+        ("birth_distance", "m; a leftover detection this close (x-y; x-y-z in cv3d) to a track that got a detection this frame, and not kept from it by max_dz or class_gate, starts no track (split clusters); 0 = off"),
+        ("emit", "confirmed: confirmed and coasting tracks; all: tentative ones too"),
+        ("class_decay", "in (0, 1]: per-class score sums are multiplied by this at every hit before adding the new score"),
+        ("class_hysteresis", "≥ 1: a track changes class only when another class's sum exceeds its own by this factor"),
+        ("z_alpha", "in (0, 1]: cv2d only, exponential smoothing factor of the measured z"),
+        ("radial_offset", "{human, drone, other} m (default 0): each detection is moved this far away from the sensor (x-y, along its ray) before tracking; the indoor graph sets human 0.1 (radar points lie on the body's near side)"),
+    ];
+
+    pub fn check(&self) -> Result<(), NodeError> {
+        let err = |key: &str, msg: String| Err(NodeError::new(format!("config.{key}: {msg}")));
+        let positive = [
+            ("dt", self.dt),
+            ("sigma", self.sigma),
+            ("init_velocity_std", self.init_velocity_std),
+            ("gate", self.gate),
+        ];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return err(key, format!("must be a finite number > 0, got {v}"));
+            }
+        }
+        for (key, v) in [("q", self.q), ("birth_distance", self.birth_distance)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return err(key, format!("must be a finite number ≥ 0, got {v}"));
+            }
+        }
+        if let Some(dz) = self.max_dz
+            && !(dz.is_finite() && dz > 0.0)
+        {
+            return err("max_dz", format!("must be a finite number > 0 or null (off), got {dz}"));
+        }
+        for (key, v) in [("class_confidence", self.class_confidence), ("min_score", self.min_score)] {
+            if !(0.0..=1.0).contains(&v) {
+                return err(key, format!("must be in [0, 1], got {v}"));
+            }
+        }
+        for (key, v) in [("class_decay", self.class_decay), ("z_alpha", self.z_alpha)] {
+            if !(v > 0.0 && v <= 1.0) {
+                return err(key, format!("must be in (0, 1], got {v}"));
+            }
+        }
+        if !(self.class_hysteresis.is_finite() && self.class_hysteresis >= 1.0) {
+            return err("class_hysteresis", format!("must be a finite number ≥ 1, got {}", self.class_hysteresis));
+        }
+        if self.confirm_hits == 0 {
+            return err("confirm_hits", "must be at least 1".into());
+        }
+        if self.confirm_window > MAX_WINDOW {
+            return err("confirm_window", format!("must be at most {MAX_WINDOW}, got {}", self.confirm_window));
+        }
+        if self.confirm_hits > self.confirm_window {
+            return err(
+                "confirm_hits",
+                format!("must be ≤ config.confirm_window ({} > {})", self.confirm_hits, self.confirm_window),
+            );
+        }
+        if self.max_misses == 0 {
+            return err("max_misses", "must be at least 1".into());
+        }
+        let r = self.radial_offset;
+        for (key, v) in [("human", r.human), ("drone", r.drone), ("other", r.other)] {
+            if !(v.is_finite() && v.abs() <= 2.0) {
+                return err(&format!("radial_offset.{key}"), format!("must be a finite number within ±2 m, got {v}"));
+            }
+        }
+        let [x0, x1, y0, y1] = self.area;
+        if !self.area.iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
+            return err("area", format!("must be [xmin, xmax, ymin, ymax] with xmin < xmax and ymin < ymax, got {:?}", self.area));
+        }
+        Ok(())
+    }
+
+    /// Whether (x, y) is inside `area` (edges included).
+    pub fn in_area(&self, x: f64, y: f64) -> bool {
+        let [x0, x1, y0, y1] = self.area;
+        (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
+    }
+}

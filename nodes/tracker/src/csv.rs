@@ -1,0 +1,142 @@
+//! `track-csv`: one CSV row per track per frame, for plots and offline evaluation.
+
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+pub const HEADER: &str = "seq,stamp_ns,id,class,state,x,y,z,vx,vy,vz,std_x,std_y,age,hits";
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackCsvConfig {
+    /// File to write (required, replaced); parent folders are created.
+    pub path: PathBuf,
+}
+
+impl TrackCsvConfig {
+    pub fn check(&self) -> Result<(), NodeError> {
+        if self.path.as_os_str().is_empty() {
+            return Err(NodeError::new("config.path: missing; set the CSV file to write, e.g. `path: out/tracks.csv`"));
+        }
+        Ok(())
+    }
+}
+
+pub fn class_name(c: Class) -> &'static str {
+    match c {
+        Class::Unknown => "unknown",
+        Class::Noise => "noise",
+        Class::Human => "human",
+        Class::Drone => "drone",
+        Class::NonHuman => "non-human",
+    }
+}
+
+pub fn state_name(s: TrackState) -> &'static str {
+    match s {
+        TrackState::Tentative => "tentative",
+        TrackState::Confirmed => "confirmed",
+        TrackState::Coasting => "coasting",
+    }
+}
+
+/// Writes the header at creation, then rows; usable without the runtime.
+pub struct TrackCsvWriter<W: Write> {
+    out: W,
+    /// How errors name the output.
+    name: String,
+    pub rows: u64,
+}
+
+impl TrackCsvWriter<BufWriter<File>> {
+    pub fn create(config: &TrackCsvConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        let path = &config.path;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| NodeError::new(format!("config.path: cannot create folder {}: {e}", dir.display())))?;
+        }
+        let file = File::create(path)
+            .map_err(|e| NodeError::new(format!("config.path: cannot create {}: {e}", path.display())))?;
+        TrackCsvWriter::new(BufWriter::new(file), path.display().to_string())
+    }
+
+    /// Flush and sync to disk.
+    pub fn close(&mut self) -> Result<(), NodeError> {
+        self.flush()?;
+        self.out.get_ref().sync_data().map_err(|e| self.fail(e))
+    }
+}
+
+impl<W: Write> TrackCsvWriter<W> {
+    pub fn new(mut out: W, name: String) -> Result<Self, NodeError> {
+        writeln!(out, "{HEADER}").map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
+        Ok(TrackCsvWriter { out, name, rows: 0 })
+    }
+
+    fn fail(&self, e: std::io::Error) -> NodeError {
+        NodeError::new(format!("cannot write {}: {e}", self.name))
+    }
+
+    pub fn write(&mut self, tracks: &Tracks) -> Result<(), NodeError> {
+        let h = &tracks.header;
+        for t in &tracks.tracks {
+            let [x, y, z] = t.position;
+            let [vx, vy, vz] = t.velocity;
+            let [sx, sy, _] = t.position_std;
+            writeln!(
+                self.out,
+                "{},{},{},{},{},{x},{y},{z},{vx},{vy},{vz},{sx},{sy},{},{}",
+                h.seq,
+                h.stamp_ns,
+                t.id,
+                class_name(t.class),
+                state_name(t.state),
+                t.age,
+                t.hits
+            )
+            .map_err(|e| self.fail(e))?;
+            self.rows += 1;
+        }
+        Ok(())
+    }
+
+    pub fn flush(&mut self) -> Result<(), NodeError> {
+        self.out.flush().map_err(|e| self.fail(e))
+    }
+
+    pub fn into_inner(self) -> W {
+        self.out
+    }
+}
+
+pub struct TrackCsv {
+    writer: TrackCsvWriter<BufWriter<File>>,
+}
+
+impl Node for TrackCsv {
+    type Config = TrackCsvConfig;
+    const KIND: &'static str = "track-csv";
+    const DESCRIPTION: &'static str = "writes tracks as CSV: one row per track and frame";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<Tracks>("tracks")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        vec![("path", "CSV file to write (required, replaced); parent folders are created")]
+    }
+    fn validate(config: &TrackCsvConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: TrackCsvConfig) -> Result<Self, NodeError> {
+        Ok(TrackCsv { writer: TrackCsvWriter::create(&config)? })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        self.writer.write(&input.decode()?)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        self.writer.close()
+    }
+}

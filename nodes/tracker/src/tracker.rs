@@ -1,0 +1,293 @@
+//! The multi-object tracker: one `step` per frame of detections.
+//!
+//! Per frame: compute dt; drop unusable detections; predict every track; associate in two
+//! rounds (confirmed and coasting tracks first, then tentative tracks with what is left,
+//! so a burst of false tracks cannot take a real object's detection); update, count hits
+//! and misses; start tentative tracks from the detections nobody took; advance the
+//! lifecycle; delete. See README.md for the rules.
+
+use crate::association::{Costs, assign};
+use crate::class_vote::ClassVote;
+use crate::config::{Emit, Model, TrackerConfig};
+use crate::motion::Motion;
+use runtime_sdk::NodeError;
+use runtime_sdk::schemas::{Class, Detection, Detections, Track, TrackState, Tracks};
+
+/// One live track with what the lifecycle needs.
+#[derive(Clone, Debug)]
+struct LiveTrack {
+    id: u32,
+    motion: Motion,
+    vote: ClassVote,
+    state: TrackState,
+    /// Frames since birth (0 in the birth frame).
+    age: u32,
+    /// Frames with a detection, the birth frame included.
+    hits: u32,
+    /// Consecutive frames without a detection.
+    misses: u32,
+    /// Bit k set = a detection k frames ago (bit 0 = this frame).
+    history: u64,
+}
+
+pub struct Tracker {
+    config: TrackerConfig,
+    tracks: Vec<LiveTrack>,
+    next_id: u32,
+    /// Stamp of the previous frame, when it had one.
+    last_stamp: Option<u64>,
+}
+
+fn pos64(d: &Detection) -> [f64; 3] {
+    d.position.map(f64::from)
+}
+
+fn finite_score(d: &Detection) -> f64 {
+    if d.score.is_finite() { f64::from(d.score) } else { 0.0 }
+}
+
+impl Tracker {
+    pub fn new(config: TrackerConfig) -> Result<Tracker, NodeError> {
+        config.check()?;
+        Ok(Tracker { config, tracks: Vec::new(), next_id: 1, last_stamp: None })
+    }
+
+    pub fn config(&self) -> &TrackerConfig {
+        &self.config
+    }
+
+    /// One frame: the tracks to emit (per `emit`), by id.
+    pub fn step(&mut self, frame: &Detections) -> Vec<Track> {
+        let dt = self.dt(frame.header.stamp_ns);
+        let moved: Vec<Detection> = frame.detections.iter().map(|d| self.centre_of(d)).collect();
+        let dets: Vec<&Detection> = moved.iter().filter(|d| self.usable(d)).collect();
+        for t in &mut self.tracks {
+            t.motion.predict(dt, self.config.q);
+            t.age = t.age.saturating_add(1);
+            t.history <<= 1;
+        }
+
+        let costs = self.costs(&dets);
+        let taken = self.associate(&costs);
+
+        let mut det_used = vec![false; dets.len()];
+        for (t, det) in self.tracks.iter_mut().zip(&taken) {
+            match *det {
+                Some(j) => {
+                    det_used[j] = true;
+                    hit(t, dets[j], &self.config);
+                }
+                None => t.misses = t.misses.saturating_add(1),
+            }
+            advance(t, &self.config);
+        }
+
+        for (j, d) in dets.iter().enumerate() {
+            if det_used[j] {
+                continue;
+            }
+            // A leftover close to a track that was just updated is most likely a piece
+            // of the same object (radar clusters of walkers split), unless height or
+            // class already said it is another object.
+            let fragment = taken.iter().enumerate().any(|(i, det)| {
+                det.is_some() && costs.get(i, j).is_finite() && self.distance(&self.tracks[i], d) < self.config.birth_distance
+            });
+            if !fragment {
+                self.birth(d);
+            }
+        }
+
+        let config = &self.config;
+        self.tracks.retain(|t| !dead(t, config));
+        self.emitted()
+    }
+
+    /// `step` with the input's header: one `Tracks` per `Detections`.
+    pub fn frame(&mut self, frame: &Detections) -> Tracks {
+        Tracks { header: frame.header.clone(), tracks: self.step(frame) }
+    }
+
+    /// Every live track, tentative ones included, by id.
+    pub fn live_tracks(&self) -> Vec<Track> {
+        self.tracks.iter().map(|t| self.output(t)).collect()
+    }
+
+    /// The tracks `emit` selects, by id.
+    pub fn emitted(&self) -> Vec<Track> {
+        let all = self.config.emit == Emit::All;
+        self.tracks.iter().filter(|t| all || t.state != TrackState::Tentative).map(|t| self.output(t)).collect()
+    }
+
+    /// The id the next new track gets.
+    pub fn next_id(&self) -> u32 {
+        self.next_id
+    }
+
+    fn dt(&mut self, stamp: u64) -> f64 {
+        let dt = match self.last_stamp {
+            Some(prev) if stamp > prev => (stamp - prev) as f64 * 1e-9,
+            _ => self.config.dt,
+        };
+        // 0 = no stamp: the next frame falls back to config.dt as well.
+        self.last_stamp = (stamp > 0).then_some(stamp);
+        dt
+    }
+
+    /// The detection with its position moved by `radial_offset` along the sensor ray.
+    fn centre_of(&self, d: &Detection) -> Detection {
+        let off = self.config.radial_offset.of(d.class) as f32;
+        let mut d = d.clone();
+        let [x, y, _] = d.position;
+        let r = x.hypot(y);
+        if off != 0.0 && r > 1e-6 {
+            d.position[0] = x + off * x / r;
+            d.position[1] = y + off * y / r;
+        }
+        d
+    }
+
+    fn usable(&self, d: &Detection) -> bool {
+        let c = &self.config;
+        let [x, y, z] = pos64(d);
+        x.is_finite()
+            && y.is_finite()
+            && z.is_finite()
+            && !(c.drop_noise && d.class == Class::Noise)
+            && finite_score(d) >= c.min_score
+            && c.in_area(x, y)
+    }
+
+    /// Tracks × detections; ∞ where height or class forbids the pair.
+    fn costs(&self, dets: &[&Detection]) -> Costs {
+        let c = &self.config;
+        let mut costs = Costs::new(self.tracks.len(), dets.len());
+        for (i, t) in self.tracks.iter().enumerate() {
+            let z = t.motion.position()[2];
+            for (j, d) in dets.iter().enumerate() {
+                let pos = pos64(d);
+                if c.max_dz.is_some_and(|max| (pos[2] - z).abs() > max) {
+                    continue;
+                }
+                if c.class_gate && t.state != TrackState::Tentative && class_conflict(&t.vote, d, c.class_confidence) {
+                    continue;
+                }
+                if let Some(d2) = t.motion.mahalanobis2(pos, c.sigma) {
+                    costs.set(i, j, d2);
+                }
+            }
+        }
+        costs
+    }
+
+    /// Detection index per track: established tracks choose first, tentative ones take
+    /// from the rest.
+    fn associate(&self, costs: &Costs) -> Vec<Option<usize>> {
+        let mut taken: Vec<Option<usize>> = vec![None; self.tracks.len()];
+        let mut det_free = vec![true; costs.cols];
+        for tentative in [false, true] {
+            let rows: Vec<usize> =
+                (0..self.tracks.len()).filter(|&i| (self.tracks[i].state == TrackState::Tentative) == tentative).collect();
+            let cols: Vec<usize> = (0..costs.cols).filter(|&j| det_free[j]).collect();
+            let mut sub = Costs::new(rows.len(), cols.len());
+            for (r, &i) in rows.iter().enumerate() {
+                for (c, &j) in cols.iter().enumerate() {
+                    sub.set(r, c, costs.get(i, j));
+                }
+            }
+            for (r, c) in assign(self.config.association, &sub, self.config.gate) {
+                taken[rows[r]] = Some(cols[c]);
+                det_free[cols[c]] = false;
+            }
+        }
+        taken
+    }
+
+    /// Track (as updated) to detection: x-y, or x-y-z in cv3d.
+    fn distance(&self, t: &LiveTrack, d: &Detection) -> f64 {
+        let (p, q) = (t.motion.position(), pos64(d));
+        let dims = if self.config.model == Model::Cv3d { 3 } else { 2 };
+        (0..dims).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()
+    }
+
+    fn birth(&mut self, d: &Detection) {
+        let c = &self.config;
+        let mut t = LiveTrack {
+            id: self.next_id,
+            motion: Motion::new(c.model, pos64(d), c.sigma, c.init_velocity_std),
+            vote: ClassVote::default(),
+            state: TrackState::Tentative,
+            age: 0,
+            hits: 1,
+            misses: 0,
+            history: 1,
+        };
+        t.vote.add(d.class, d.score, c.class_decay, c.class_hysteresis);
+        advance(&mut t, c);
+        // Ids are never reused; 4·10⁹ tracks are out of reach of any recording.
+        self.next_id = self.next_id.saturating_add(1);
+        self.tracks.push(t);
+    }
+
+    fn output(&self, t: &LiveTrack) -> Track {
+        let c = &self.config;
+        Track {
+            id: t.id,
+            class: t.vote.class(),
+            state: t.state,
+            position: t.motion.position().map(|v| v as f32),
+            velocity: t.motion.velocity().map(|v| v as f32),
+            position_std: t.motion.position_std(c.sigma, c.z_alpha).map(|v| v as f32),
+            age: t.age,
+            hits: t.hits,
+        }
+    }
+}
+
+/// A confident Human track must not take a confident Drone detection, nor the reverse:
+/// a drone hovering over a walker's head is inside the walker's x-y gate. Applied to
+/// confirmed and coasting tracks only: a tentative track's class rests on one or two
+/// detections, and gating on it would split one object into several tentative tracks.
+fn class_conflict(vote: &ClassVote, d: &Detection, confidence: f64) -> bool {
+    let opposite = matches!((vote.class(), d.class), (Class::Human, Class::Drone) | (Class::Drone, Class::Human));
+    opposite && finite_score(d) >= confidence && vote.confidence() >= confidence
+}
+
+fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {
+    t.motion.update(pos64(d), c.sigma, c.z_alpha);
+    t.vote.add(d.class, d.score, c.class_decay, c.class_hysteresis);
+    t.hits = t.hits.saturating_add(1);
+    t.misses = 0;
+    t.history |= 1;
+}
+
+/// State transitions after this frame's hit or miss.
+fn advance(t: &mut LiveTrack, c: &TrackerConfig) {
+    let hit = t.history & 1 == 1;
+    t.state = match t.state {
+        TrackState::Tentative if recent_hits(t, c) >= c.confirm_hits => TrackState::Confirmed,
+        TrackState::Tentative => TrackState::Tentative,
+        TrackState::Confirmed | TrackState::Coasting if hit => TrackState::Confirmed,
+        TrackState::Confirmed | TrackState::Coasting => TrackState::Coasting,
+    };
+}
+
+/// Hits in the last `confirm_window` frames.
+fn recent_hits(t: &LiveTrack, c: &TrackerConfig) -> u32 {
+    let mask = if c.confirm_window >= 64 { u64::MAX } else { (1u64 << c.confirm_window) - 1 };
+    (t.history & mask).count_ones()
+}
+
+fn dead(t: &LiveTrack, c: &TrackerConfig) -> bool {
+    let [x, y, z] = t.motion.position();
+    if !(x.is_finite() && y.is_finite() && z.is_finite() && c.in_area(x, y)) {
+        return true;
+    }
+    match t.state {
+        // Its first N frames (ages 0..N) are all a tentative track gets to collect M hits.
+        TrackState::Tentative => {
+            let left = c.confirm_window.saturating_sub(t.age.saturating_add(1));
+            t.hits.saturating_add(left) < c.confirm_hits
+        }
+        TrackState::Confirmed | TrackState::Coasting => t.misses >= c.max_misses,
+    }
+}

@@ -1,0 +1,182 @@
+//! `viewer`: a live 2-D tracking view in the browser. A sink: Tracks (and optionally the
+//! cloud and the detections) in; a page, `/state` and an SSE stream out, on loopback by
+//! default. See README.md.
+
+pub mod server;
+pub mod state;
+
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::net::{IpAddr, Ipv4Addr, SocketAddr};
+use std::time::Duration;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ViewerConfig {
+    pub bind: String,
+    pub port: u16,
+    pub allow_remote: bool,
+    pub area: [f32; 4],
+    pub trail: usize,
+    pub max_fps: f64,
+    pub linger_s: f64,
+    pub max_points: usize,
+}
+
+impl Default for ViewerConfig {
+    fn default() -> Self {
+        ViewerConfig {
+            bind: "127.0.0.1".into(),
+            port: 8090,
+            allow_remote: false,
+            // radar-sim's tracking area: the radar at the origin looking along +y, walkers
+            // and drones inside x ∈ [−2.5, 2.5], y up to 7 m (nodes/radar-sim/README.md).
+            area: [-2.5, 2.5, 0.0, 7.0],
+            trail: 20,
+            max_fps: 30.0,
+            linger_s: 0.0,
+            max_points: 5000,
+        }
+    }
+}
+
+impl ViewerConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("bind", "IP address to listen on; only loopback (127.0.0.1, ::1, localhost) unless allow_remote"),
+        ("port", "TCP port of the page (0 = any free port; the URL is printed on stderr)"),
+        ("allow_remote", "allow a non-loopback bind: anyone who reaches it sees the tracks (no authentication)"),
+        ("area", "[xmin, xmax, ymin, ymax] in metres: the part of the sensor frame drawn (seen from above)"),
+        ("trail", "positions kept per track for its trail (0 = none)"),
+        ("max_fps", "at most this many pushes per second to the browsers (the graph may run faster)"),
+        ("linger_s", "keep serving the final picture this long after end of stream (0 = close at once)"),
+        ("max_points", "cloud points sent per frame (larger clouds are thinned evenly)"),
+    ];
+
+    /// The address to listen on; `localhost` is taken as 127.0.0.1.
+    pub fn bind_ip(&self) -> Result<IpAddr, NodeError> {
+        if self.bind.eq_ignore_ascii_case("localhost") {
+            return Ok(IpAddr::V4(Ipv4Addr::LOCALHOST));
+        }
+        self.bind.parse().map_err(|_| {
+            NodeError::new(format!(
+                "config.bind: `{}` is not an IP address (e.g. 127.0.0.1, ::1, or 0.0.0.0 with allow_remote: true)",
+                self.bind
+            ))
+        })
+    }
+
+    pub fn check(&self) -> Result<(), NodeError> {
+        let ip = self.bind_ip()?;
+        if !ip.is_loopback() && !self.allow_remote {
+            return Err(NodeError::new(format!(
+                "config.bind: {ip} is not a loopback address; the viewer has no authentication, so anyone \
+                 who can reach it would see the live tracks. Set `allow_remote: true` to serve it there anyway"
+            )));
+        }
+        let [x0, x1, y0, y1] = self.area;
+        if !(self.area.iter().all(|v| v.is_finite()) && x0 < x1 && y0 < y1 && x1 - x0 <= 1e4 && y1 - y0 <= 1e4) {
+            return Err(NodeError::new(format!(
+                "config.area: must be [xmin, xmax, ymin, ymax] in metres with xmin < xmax, ymin < ymax \
+                 (at most 10 km across), got {:?}",
+                self.area
+            )));
+        }
+        if self.trail > 1000 {
+            return Err(NodeError::new(format!("config.trail: at most 1000 positions, got {}", self.trail)));
+        }
+        if !(self.max_fps.is_finite() && self.max_fps > 0.0 && self.max_fps <= 1000.0) {
+            return Err(NodeError::new(format!("config.max_fps: must be in (0, 1000], got {}", self.max_fps)));
+        }
+        if !(self.linger_s.is_finite() && (0.0..=86_400.0).contains(&self.linger_s)) {
+            return Err(NodeError::new(format!("config.linger_s: must be 0 to 86400 seconds, got {}", self.linger_s)));
+        }
+        if !(1..=1_000_000).contains(&self.max_points) {
+            return Err(NodeError::new(format!("config.max_points: must be 1 to 1000000, got {}", self.max_points)));
+        }
+        Ok(())
+    }
+}
+
+pub struct Viewer {
+    server: server::Server,
+    linger: Duration,
+}
+
+impl Viewer {
+    pub fn addr(&self) -> SocketAddr {
+        self.server.addr()
+    }
+
+    pub fn url(&self) -> String {
+        format!("http://{}/", self.addr())
+    }
+
+    pub fn push_tracks(&self, tracks: &Tracks) {
+        self.server.update(|s| s.push_tracks(tracks));
+    }
+
+    pub fn push_cloud(&self, cloud: &PointCloud) {
+        self.server.update(|s| s.push_cloud(cloud));
+    }
+
+    pub fn push_detections(&self, detections: &Detections) {
+        self.server.update(|s| s.push_detections(detections));
+    }
+
+    /// End of stream: tell the browsers, keep serving for `linger_s`, then close.
+    pub fn end(&mut self) {
+        self.server.end();
+        if !self.linger.is_zero() {
+            eprintln!("viewer: stream ended; serving {} for {:.0} s more", self.url(), self.linger.as_secs_f64());
+            std::thread::sleep(self.linger);
+        }
+        self.server.shutdown();
+    }
+}
+
+impl Node for Viewer {
+    type Config = ViewerConfig;
+    const KIND: &'static str = "viewer";
+    const DESCRIPTION: &'static str = "live 2-D tracking view in the browser (tiny HTTP server + SSE, loopback by default)";
+
+    fn inputs() -> Vec<Port> {
+        vec![
+            Port::of::<Tracks>("tracks"),
+            Port::of::<PointCloud>("cloud").optional(),
+            Port::of::<Detections>("detections").optional(),
+        ]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        ViewerConfig::DOCS.to_vec()
+    }
+    fn validate(config: &ViewerConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: ViewerConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        let state = state::ViewState::new(config.area, config.trail, config.max_points);
+        let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps).map_err(NodeError)?;
+        let viewer = Viewer { server, linger: Duration::from_secs_f64(config.linger_s) };
+        let all = if viewer.addr().ip().is_unspecified() { " (all interfaces)" } else { "" };
+        eprintln!("viewer: {}{all}", viewer.url());
+        Ok(viewer)
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        match input.port {
+            "tracks" => self.push_tracks(&input.decode()?),
+            "cloud" => self.push_cloud(&input.decode()?),
+            "detections" => self.push_detections(&input.decode()?),
+            other => return Err(NodeError::new(format!("no input port `{other}`"))),
+        }
+        Ok(())
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        self.end();
+        Ok(())
+    }
+}
+
+runtime_sdk::export_nodes!(Viewer);
+
+#[cfg(test)]
+mod tests;
