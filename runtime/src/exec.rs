@@ -82,7 +82,22 @@ struct OutputPort {
     publisher: zenoh::pubsub::Publisher<'static>,
 }
 
+/// A tap on a link, for `runtime record`: sees every raw message published on `key`
+/// (envelope included), on the publisher's thread. Declared before any node starts, so
+/// it misses nothing; keep the callback short (hand the bytes to another thread).
+pub struct Tap {
+    pub key: String,
+    pub on_message: OnMessage,
+}
+
+pub type OnMessage = Box<dyn Fn(&[u8]) + Send + Sync>;
+
 pub fn run(plan: &Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
+    run_tapped(plan, speed, control, Vec::new())
+}
+
+/// [`run`], with taps on links.
+pub fn run_tapped(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Tap>) -> Result<Outcome, String> {
     let started = Instant::now();
     let session = crate::transport::open(&plan.graph.graph.zenoh)?;
 
@@ -127,6 +142,16 @@ pub fn run(plan: &Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, 
         };
         stats.push(st);
         ready.push((node.kind.is_source(), ctx, inst, rxs, period));
+    }
+
+    for tap in taps {
+        let Tap { key, on_message } = tap;
+        let sub = session
+            .declare_subscriber(key.clone())
+            .callback(move |sample: zenoh::sample::Sample| on_message(&sample.payload().to_bytes()))
+            .wait()
+            .map_err(|e| format!("cannot tap `{key}`: {e}"))?;
+        subscribers.push(sub);
     }
 
     // Downstream threads first, sources last.

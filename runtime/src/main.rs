@@ -9,6 +9,7 @@ mod envelope;
 mod exec;
 mod graph;
 mod plugin;
+mod record;
 mod stats;
 mod sweep;
 mod tools;
@@ -51,6 +52,21 @@ enum Cmd {
     Run {
         #[command(flatten)]
         g: GraphArgs,
+        /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
+        #[arg(long, default_value = "realtime")]
+        speed: exec::Speed,
+    },
+    /// Run a graph like `run` and record the messages of some of its links into an MCAP
+    /// file (one channel per link, JSON messages; Foxglove opens it, `mcap-source` replays it).
+    Record {
+        #[command(flatten)]
+        g: GraphArgs,
+        /// Links to record, as node/port (comma-separated or repeated), or `all`.
+        #[arg(long, value_delimiter = ',', required = true)]
+        links: Vec<String>,
+        /// The MCAP file to write (replaced; parent folders are created).
+        #[arg(short = 'o', long = "output", value_name = "FILE")]
+        output: PathBuf,
         /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
         #[arg(long, default_value = "realtime")]
         speed: exec::Speed,
@@ -149,7 +165,8 @@ fn main() -> ExitCode {
 
 fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
     match cmd {
-        Cmd::Run { g, speed } => run(&g, speed, None),
+        Cmd::Run { g, speed } => run(&g, speed, None, None),
+        Cmd::Record { g, links, output, speed } => run(&g, speed, None, Some((links, output))),
         Cmd::Compare { g, candidates, chart, json, speed } => {
             let mut sets = vec![];
             if !candidates.is_empty() {
@@ -160,7 +177,7 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
                     sets.push((key.to_string(), serde_yaml::Value::String(p.display().to_string())));
                 }
             }
-            run(&g, speed, Some(sets))
+            run(&g, speed, Some(sets), None)
         }
         Cmd::Sweep { g, speed } => run_sweep(&g, speed),
         Cmd::Check { g } => {
@@ -227,20 +244,58 @@ fn run_build_steps(loaded: &graph::LoadedGraph) -> Result<(), String> {
 }
 
 /// `compare`: `Some(overrides)` (possibly none) makes a `compare:` section mandatory.
-fn run(g: &GraphArgs, speed: exec::Speed, compare: Option<Vec<(String, serde_yaml::Value)>>) -> Result<ExitCode, String> {
+/// `record`: links to record and the MCAP file (`runtime record`).
+fn run(
+    g: &GraphArgs,
+    speed: exec::Speed,
+    compare: Option<Vec<(String, serde_yaml::Value)>>,
+    record: Option<(Vec<String>, PathBuf)>,
+) -> Result<ExitCode, String> {
     let must_compare = compare.is_some();
     let plan = plan_with(g, compare.unwrap_or_default())?;
     if must_compare && plan.graph.graph.compare.is_none() {
         return Err(format!("{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph", g.graph.display()));
     }
+    let recorder = match &record {
+        Some((links, path)) => {
+            let links = record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?;
+            Some(record::Recorder::start(path, links, &plan, &g.graph)?)
+        }
+        None => None,
+    };
     let control = exec::Control::new();
     install_ctrlc(control.clone());
     let sources: Vec<bool> = plan.nodes.iter().map(|n| n.kind.is_source()).collect();
     let name = plan.graph.graph.name.clone();
     describe_start(&plan, g.graph.as_path());
-    let outcome = exec::run(&plan, speed, control)?;
+    let taps = recorder.as_ref().map(|r| r.taps()).unwrap_or_default();
+    let outcome = exec::run_tapped(&plan, speed, control, taps);
+    // Close the recording whatever happened, so that it is readable.
+    let recorded = recorder.map(record::Recorder::finish);
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            match &recorded {
+                Some(Err(r)) => eprintln!("error: record: {r}"),
+                // Nothing ran: leave no empty recording behind.
+                Some(Ok(report)) if report.messages() == 0 => {
+                    let _ = std::fs::remove_file(&report.path);
+                }
+                _ => {}
+            }
+            return Err(e);
+        }
+    };
     println!("\n{}", stats::table(&outcome.reports, &sources));
     println!("graph `{name}` finished in {:.2} s", outcome.elapsed.as_secs_f64());
+    match recorded {
+        Some(Ok(report)) => print!("\n{}", report.table()),
+        Some(Err(e)) => {
+            eprintln!("error: record: {e}");
+            return Ok(ExitCode::from(1));
+        }
+        None => {}
+    }
     if let Some(spec) = &plan.graph.graph.compare
         && outcome.failures.is_empty()
     {

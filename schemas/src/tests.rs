@@ -55,3 +55,161 @@ fn json_text_keeps_f32_short() {
     let text = to_json_text("PointCloud", 1, &encode(&msg).unwrap()).unwrap();
     assert!(text.contains("\"x\":0.1,"), "{text}");
 }
+
+/// f32 values whose decimal form is easy to get wrong: shortest forms that are not exact,
+/// signed zero, the extremes, subnormals, integers past 2^24, and pseudo-random bit patterns.
+fn tricky_f32s() -> Vec<f32> {
+    let mut v = vec![
+        0.1, 0.2, 0.3, 1e-7, -1e-7, 0.0, -0.0, 1.0 / 3.0, 2.0 / 3.0, 16_777_217.0, 1e10, -123_456.79,
+        f32::MAX, f32::MIN, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, f32::EPSILON, 1e-45, 1.4e-45, 3.4028235e38,
+        f32::from_bits(0x006c_e3ee), 7.038531e-26, 8.589973e9, 0.000_012_345_678,
+    ];
+    let mut state = 0x2545_f491_u32;
+    while v.len() < 4000 {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        let x = f32::from_bits(state);
+        if x.is_finite() {
+            v.push(x);
+        }
+    }
+    v
+}
+
+fn header(seq: u64) -> Header {
+    Header { seq, stamp_ns: u64::MAX - seq, frame_id: "radar \"front\" ✓".into() }
+}
+
+/// One message of every schema, its float fields taken from `f`, as (name, version, payload).
+fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
+    let at = |i: usize| f[i % f.len()];
+    let p3 = |i: usize| [at(i), at(i + 1), at(i + 2)];
+    let n = f.len();
+    let points: Vec<Point> =
+        (0..n).step_by(5).map(|i| Point { x: at(i), y: at(i + 1), z: at(i + 2), v: at(i + 3), power: at(i + 4) }).collect();
+    let classes = [Class::Unknown, Class::Noise, Class::Human, Class::Drone, Class::NonHuman];
+    let states = [TrackState::Tentative, TrackState::Confirmed, TrackState::Coasting];
+    let mut out = Vec::new();
+    let mut push = |id: SchemaId, bytes: Vec<u8>| out.push((id, bytes));
+    push(PointCloud::SCHEMA, encode(&PointCloud { header: header(1), points: points.clone() }).unwrap());
+    push(
+        GroundTruth::SCHEMA,
+        encode(&GroundTruth {
+            header: header(2),
+            scenario: "multi-02".into(),
+            objects: (0..n / 9)
+                .map(|i| TruthObject { id: i as u32, class: classes[i % 5], position: p3(9 * i), velocity: p3(9 * i + 3), extent: p3(9 * i + 6) })
+                .collect(),
+            point_labels: (0..points.len() as i32).map(|i| i % 7 - 1).collect(),
+        })
+        .unwrap(),
+    );
+    push(
+        ClusteredCloud::SCHEMA,
+        encode(&ClusteredCloud {
+            header: header(3),
+            labels: (0..points.len() as i32).map(|i| i % 4 - 1).collect(),
+            points,
+            n_clusters: 3,
+            eps: at(7),
+        })
+        .unwrap(),
+    );
+    push(
+        ClusterFeatures::SCHEMA,
+        encode(&ClusterFeatures {
+            header: header(4),
+            clusters: (0..n / N_FEATURES)
+                .map(|i| ClusterFeature { cluster_id: i as i32 - 1, values: std::array::from_fn(|k| at(i * N_FEATURES + k)) })
+                .collect(),
+        })
+        .unwrap(),
+    );
+    push(
+        Detections::SCHEMA,
+        encode(&Detections {
+            header: header(5),
+            detections: (0..n / 7)
+                .map(|i| Detection { cluster_id: i as i32, class: classes[i % 5], score: at(7 * i), position: p3(7 * i + 1), extent: p3(7 * i + 4) })
+                .collect(),
+        })
+        .unwrap(),
+    );
+    push(
+        Tracks::SCHEMA,
+        encode(&Tracks {
+            header: header(6),
+            tracks: (0..n / 9)
+                .map(|i| Track {
+                    id: i as u32,
+                    class: classes[i % 5],
+                    state: states[i % 3],
+                    position: p3(9 * i),
+                    velocity: p3(9 * i + 3),
+                    position_std: p3(9 * i + 6),
+                    age: i as u32 * 3,
+                    hits: i as u32,
+                })
+                .collect(),
+        })
+        .unwrap(),
+    );
+    push(
+        Metrics::SCHEMA,
+        encode(&Metrics {
+            header: header(7),
+            label: "eval".into(),
+            values: f.iter().enumerate().map(|(i, &x)| Metric { name: format!("m/{i}"), value: x as f64 * 1.000_000_1 }).collect(),
+        })
+        .unwrap(),
+    );
+    out
+}
+
+#[test]
+fn every_schema_round_trips_through_json_text_bit_for_bit() {
+    let floats = tricky_f32s();
+    let samples = samples(&floats);
+    for id in ALL {
+        assert!(samples.iter().any(|(s, _)| s == id), "no sample message of {id}: add one to `samples`");
+    }
+    for (id, bytes) in &samples {
+        let json = to_json_text(id.name, id.version, bytes).unwrap();
+        let back = from_json_text(id.name, id.version, &json).unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert!(back == *bytes, "{id}: JSON → bincode differs from the original payload");
+    }
+    // The values are really in there: -0.0 keeps its sign, 0.1 stays short.
+    let json = to_json_text("PointCloud", 1, &samples[0].1).unwrap();
+    assert!(json.contains("\"x\":0.1,") && json.contains("-0.0"), "{}", &json[..200]);
+}
+
+#[test]
+fn from_json_text_checks_name_version_and_fields() {
+    let bytes = encode(&cloud(3, 2)).unwrap();
+    let json = to_json_text("PointCloud", 1, &bytes).unwrap();
+    assert_eq!(from_json_text("PointCloud", 1, &json).unwrap(), bytes);
+    assert!(matches!(from_json_text("PointCloud", 2, &json), Err(CodecError::Version { got: 2, ours: 1, .. })));
+    assert!(matches!(from_json_text("Nope", 1, &json), Err(CodecError::UnknownSchema(_))));
+    let err = from_json_text("Tracks", 1, &json).unwrap_err();
+    assert!(matches!(&err, CodecError::Decode(e) if e.contains("tracks")), "{err}");
+    assert!(from_json_text("PointCloud", 1, "{\"header\":").is_err());
+}
+
+#[test]
+fn json_schemas_name_the_top_level_fields() {
+    for id in ALL {
+        let schema = json_schema(id.name).unwrap();
+        assert_eq!(schema["title"], id.name);
+        assert_eq!(schema["type"], "object");
+        assert_eq!(schema["properties"]["header"]["properties"]["stamp_ns"]["type"], "integer", "{id}");
+    }
+    let cloud = json_schema("PointCloud").unwrap();
+    assert_eq!(cloud["properties"]["points"]["type"], "array");
+    let tracks = json_schema("Tracks").unwrap();
+    assert!(tracks["properties"]["tracks"].is_object());
+    let clusters = json_schema("ClusteredCloud").unwrap();
+    assert_eq!(clusters["properties"]["eps"]["type"], "number");
+    assert_eq!(clusters["properties"]["n_clusters"]["type"], "integer");
+    assert!(json_schema("Nope").is_none());
+}

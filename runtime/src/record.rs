@@ -1,0 +1,368 @@
+//! `runtime record`: run a graph and write the messages of some of its links to an MCAP
+//! file (<https://mcap.dev>) that Foxglove opens.
+//!
+//! One channel per link, topic `node/port`, message encoding `json` (the text of
+//! `schemas::to_json_text`: `f32` in shortest form, so `schemas::from_json_text` gives the
+//! sent payload back byte for byte), schema encoding `jsonschema` (titled with our schema
+//! name), channel metadata `runtime.schema` / `runtime.version` / `runtime.key`. Log and
+//! publish time are the message's `header.stamp_ns` (sensor time), sequence its
+//! `header.seq` (low 32 bits). Chunks are uncompressed.
+//!
+//! Taps on the links hand each message's bytes to a writer thread (the publisher never
+//! waits for JSON or the disk, unless the writer falls 4096 messages behind). The file is
+//! closed — summary and footer written — when the graph has ended, whether its sources ran
+//! out, a node failed, or Ctrl-C stopped it; only a second Ctrl-C (abort) leaves it without
+//! a summary (`mcap-source` still replays what it can read of such a file).
+
+use crate::check::Plan;
+use crate::envelope::{self, Envelope};
+use crate::exec::Tap;
+use crossbeam_channel::{Receiver, Sender};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Metadata keys of every channel (`mcap-source` reads the first two).
+pub const SCHEMA_KEY: &str = "runtime.schema";
+pub const VERSION_KEY: &str = "runtime.version";
+pub const KEY_KEY: &str = "runtime.key";
+/// Messages queued between the taps and the writer before publishers wait.
+const QUEUE: usize = 4096;
+const CHUNK_SIZE: u64 = 512 * 1024;
+
+/// A link to record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// `node/port`: the MCAP topic.
+    pub topic: String,
+    /// The Zenoh key, `<graph>/<node>/<port>`.
+    pub key: String,
+    pub schema: String,
+    pub version: u32,
+}
+
+fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    options
+        .into_iter()
+        .map(|o| (strsim::damerau_levenshtein(word, o), o))
+        .filter(|(d, o)| *d < word.len() && *d <= 1.max(o.len() / 3))
+        .min()
+        .map(|(_, o)| o)
+}
+
+fn recordable(schema: &str, version: u32) -> Result<(), String> {
+    match schemas::find(schema) {
+        Some(ours) if ours.version == version => Ok(()),
+        Some(ours) => Err(format!("it carries {schema}@v{version}, and this build's {schema} is v{}", ours.version)),
+        None => Err(format!("it carries `{schema}`, which is not a schema of this build, so it cannot be written as JSON")),
+    }
+}
+
+/// Resolve `--links`: `node/port` entries (a leading `<graph>/` is allowed), or `all` for
+/// every output of every node. Every problem is reported at once.
+pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
+    let graph = &plan.graph.graph.name;
+    let link = |node: &str, port: &crate::plugin::PortInfo| Link {
+        topic: format!("{node}/{}", port.name),
+        key: crate::check::link_key(graph, node, &port.name),
+        schema: port.schema.clone(),
+        version: port.version,
+    };
+    let wanted: Vec<&str> = wanted.iter().map(|w| w.trim()).filter(|w| !w.is_empty()).collect();
+    if wanted.is_empty() {
+        return Err("error: --links: nothing to record\n  fix: name the links as node/port, comma-separated (e.g. --links source/cloud,source/truth), or --links all".into());
+    }
+    let mut links: Vec<Link> = Vec::new();
+    let mut errors = Vec::new();
+    if wanted == ["all"] {
+        for n in &plan.nodes {
+            for port in &n.kind.outputs {
+                match recordable(&port.schema, port.version) {
+                    Ok(()) => links.push(link(&n.id, port)),
+                    Err(why) => eprintln!("runtime: warning: --links all: not recording `{}/{}`: {why}", n.id, port.name),
+                }
+            }
+        }
+        if links.is_empty() {
+            return Err("error: --links all: the graph has no output that can be recorded".into());
+        }
+        return Ok(links);
+    }
+    let ids = || plan.nodes.iter().map(|n| n.id.as_str());
+    for w in wanted {
+        let parts: Vec<&str> = w.split('/').collect();
+        let (node, port) = match parts.as_slice() {
+            [node, port] => (*node, *port),
+            [g, node, port] if g == graph => (*node, *port),
+            _ => {
+                errors.push(format!("error: --links: `{w}` is not `node/port`\n  fix: write each link as node_id/output_port, e.g. source/cloud"));
+                continue;
+            }
+        };
+        let Some(n) = plan.nodes.iter().find(|n| n.id == node) else {
+            let fix = match suggest(node, ids()) {
+                Some(s) => format!("did you mean `{s}/{port}`?"),
+                None => format!("nodes: {}", ids().collect::<Vec<_>>().join(", ")),
+            };
+            errors.push(format!("error: --links: `{w}`: there is no node `{node}`\n  fix: {fix}"));
+            continue;
+        };
+        let Some((_, out)) = n.kind.output(port) else {
+            let outputs: Vec<&str> = n.kind.outputs.iter().map(|p| p.name.as_str()).collect();
+            let fix = if let Some(input) = n.inputs.iter().find(|i| i.port.name == port) {
+                format!("`{port}` is an input of `{node}`: record the output that feeds it, `{}/{}`", input.from_node, input.from_port)
+            } else {
+                match suggest(port, outputs.iter().copied()) {
+                    Some(s) => format!("did you mean `{node}/{s}`?"),
+                    None if outputs.is_empty() => format!("`{node}` is a sink: it has no outputs"),
+                    None => format!("its outputs: {}", outputs.join(", ")),
+                }
+            };
+            errors.push(format!("error: --links: `{w}`: node `{node}` ({}) has no output port `{port}`\n  fix: {fix}", n.kind.name));
+            continue;
+        };
+        if let Err(why) = recordable(&out.schema, out.version) {
+            errors.push(format!("error: --links: `{w}`: cannot record it: {why}"));
+            continue;
+        }
+        let l = link(node, out);
+        if !links.contains(&l) {
+            links.push(l);
+        }
+    }
+    if errors.is_empty() { Ok(links) } else { Err(errors.join("\n")) }
+}
+
+enum Item {
+    Data(usize, Vec<u8>),
+    Stop,
+}
+
+/// What was recorded on one link.
+#[derive(Clone, Debug, Default)]
+pub struct ChannelReport {
+    pub topic: String,
+    pub schema: String,
+    pub messages: u64,
+    /// JSON bytes written.
+    pub bytes: u64,
+}
+
+pub struct Report {
+    pub path: PathBuf,
+    pub channels: Vec<ChannelReport>,
+    pub file_bytes: u64,
+    /// Messages of another schema than the link's (foreign publishers) or that did not
+    /// decode: not written.
+    pub rejected: u64,
+}
+
+impl Report {
+    pub fn messages(&self) -> u64 {
+        self.channels.iter().map(|c| c.messages).sum()
+    }
+
+    pub fn table(&self) -> String {
+        let total = self.messages();
+        let mut out = format!(
+            "recorded {} ({}, {} channels, {total} messages)\n",
+            self.path.display(),
+            human(self.file_bytes),
+            self.channels.len()
+        );
+        let width = self.channels.iter().map(|c| c.topic.len()).max().unwrap_or(0);
+        for c in &self.channels {
+            out += &format!("  {:<width$}  {:>8} messages  {:>10}  {}\n", c.topic, c.messages, human(c.bytes), c.schema);
+        }
+        if self.rejected > 0 {
+            out += &format!("  {} messages not recorded (another schema than the link's, or undecodable)\n", self.rejected);
+        }
+        out
+    }
+}
+
+fn human(bytes: u64) -> String {
+    match bytes {
+        b if b < 1024 => format!("{b} B"),
+        b if b < 1024 * 1024 => format!("{:.1} KiB", b as f64 / 1024.0),
+        b => format!("{:.1} MiB", b as f64 / (1024.0 * 1024.0)),
+    }
+}
+
+/// The writer thread and the sender its taps use.
+pub struct Recorder {
+    tx: Sender<Item>,
+    links: Vec<Link>,
+    thread: std::thread::JoinHandle<Result<Report, String>>,
+}
+
+struct Writing {
+    writer: mcap::Writer<BufWriter<File>>,
+    path: PathBuf,
+    links: Vec<Link>,
+    ids: Vec<u16>,
+    reports: Vec<ChannelReport>,
+    rejected: u64,
+    warned: bool,
+    /// The first write error; later messages are drained, not written.
+    failed: Option<String>,
+}
+
+impl Writing {
+    fn warn_once(&mut self, msg: String) {
+        self.rejected += 1;
+        if !self.warned {
+            self.warned = true;
+            eprintln!("runtime: warning: record: {msg} (further ones are only counted)");
+        }
+    }
+
+    fn on_message(&mut self, i: usize, bytes: &[u8]) {
+        let link = &self.links[i];
+        let (schema, version, payload) = match envelope::decode(bytes) {
+            Ok(Envelope::Data { schema, version, payload, .. }) => (schema, version, payload),
+            Ok(Envelope::EndOfStream) => return,
+            Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
+        };
+        if schema != link.schema || version != link.version {
+            let msg = format!("`{}` carried {schema}@v{version}, not {}@v{}", link.topic, link.schema, link.version);
+            return self.warn_once(msg);
+        }
+        let decoded = schemas::header_of(schema, payload).and_then(|h| Ok((h, schemas::to_json_text(schema, version, payload)?)));
+        let (header, json) = match decoded {
+            Ok(x) => x,
+            Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
+        };
+        if self.failed.is_some() {
+            return;
+        }
+        let h = mcap::records::MessageHeader {
+            channel_id: self.ids[i],
+            sequence: header.seq as u32,
+            log_time: header.stamp_ns,
+            publish_time: header.stamp_ns,
+        };
+        match self.writer.write_to_known_channel(&h, json.as_bytes()) {
+            Ok(()) => {
+                self.reports[i].messages += 1;
+                self.reports[i].bytes += json.len() as u64;
+            }
+            Err(e) => {
+                let msg = format!("cannot write {}: {}", self.path.display(), mcap_error(&e));
+                eprintln!("runtime: error: record: {msg}; the rest of the run is not recorded");
+                self.failed = Some(msg);
+            }
+        }
+    }
+
+    fn run(mut self, rx: Receiver<Item>) -> Result<Report, String> {
+        while let Ok(item) = rx.recv() {
+            match item {
+                Item::Data(i, bytes) => self.on_message(i, &bytes),
+                Item::Stop => break,
+            }
+        }
+        let finished = self.writer.finish().map_err(|e| mcap_error(&e));
+        let close = finished.and_then(|_| {
+            let file = self.writer.into_inner().into_inner().map_err(|e| e.error().to_string())?;
+            file.sync_all().map_err(|e| e.to_string())
+        });
+        if let Some(msg) = self.failed {
+            return Err(msg);
+        }
+        close.map_err(|e| format!("cannot finish {}: {e}", self.path.display()))?;
+        let file_bytes = std::fs::metadata(&self.path).map(|m| m.len()).unwrap_or(0);
+        Ok(Report { path: self.path, channels: self.reports, file_bytes, rejected: self.rejected })
+    }
+}
+
+fn mcap_error(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        other => other.to_string(),
+    }
+}
+
+impl Recorder {
+    /// Create the file (replacing it; parent folders are created) with one channel per link.
+    pub fn start(path: &Path, links: Vec<Link>, plan: &Plan, graph_file: &Path) -> Result<Recorder, String> {
+        let what = |e: &dyn std::fmt::Display| format!("-o {}: {e}", path.display());
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| what(&format!("cannot create the folder {}: {e}", dir.display())))?;
+        }
+        let file = File::create(path).map_err(|e| what(&format!("cannot create the file: {e}")))?;
+        let options = mcap::WriteOptions::new().compression(None).chunk_size(Some(CHUNK_SIZE)).profile("");
+        let mut writer = options.create(BufWriter::new(file)).map_err(|e| what(&mcap_error(&e)))?;
+        let mut info = BTreeMap::new();
+        info.insert("graph".to_string(), plan.graph.graph.name.clone());
+        info.insert("graph_file".to_string(), graph_file.display().to_string());
+        info.insert("links".to_string(), links.iter().map(|l| l.topic.as_str()).collect::<Vec<_>>().join(","));
+        info.insert("runtime_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+        writer
+            .write_metadata(&mcap::records::Metadata { name: "runtime".into(), metadata: info })
+            .map_err(|e| what(&mcap_error(&e)))?;
+        let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
+        let mut ids = Vec::new();
+        for l in &links {
+            let schema_id = match schema_ids.get(&l.schema) {
+                Some(&id) => id,
+                None => {
+                    let body = schemas::json_schema(&l.schema).unwrap_or_else(|| serde_json::json!({ "type": "object", "title": l.schema }));
+                    let id = writer.add_schema(&l.schema, "jsonschema", body.to_string().as_bytes()).map_err(|e| what(&mcap_error(&e)))?;
+                    schema_ids.insert(l.schema.clone(), id);
+                    id
+                }
+            };
+            let mut meta = BTreeMap::new();
+            meta.insert(SCHEMA_KEY.to_string(), l.schema.clone());
+            meta.insert(VERSION_KEY.to_string(), l.version.to_string());
+            meta.insert(KEY_KEY.to_string(), l.key.clone());
+            ids.push(writer.add_channel(schema_id, &l.topic, "json", &meta).map_err(|e| what(&mcap_error(&e)))?);
+        }
+        let reports = links
+            .iter()
+            .map(|l| ChannelReport { topic: l.topic.clone(), schema: format!("{}@v{}", l.schema, l.version), ..Default::default() })
+            .collect();
+        let writing = Writing {
+            writer,
+            path: path.to_path_buf(),
+            links: links.clone(),
+            ids,
+            reports,
+            rejected: 0,
+            warned: false,
+            failed: None,
+        };
+        let (tx, rx) = crossbeam_channel::bounded(QUEUE);
+        let thread = std::thread::Builder::new()
+            .name("record".into())
+            .spawn(move || writing.run(rx))
+            .map_err(|e| format!("cannot start the recorder thread: {e}"))?;
+        Ok(Recorder { tx, links, thread })
+    }
+
+    /// One tap per link, for [`crate::exec::run_tapped`].
+    pub fn taps(&self) -> Vec<Tap> {
+        self.links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let tx = self.tx.clone();
+                Tap {
+                    key: l.key.clone(),
+                    on_message: Box::new(move |bytes: &[u8]| {
+                        let _ = tx.send(Item::Data(i, bytes.to_vec()));
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    /// After the run: write what is queued, then the summary and footer.
+    pub fn finish(self) -> Result<Report, String> {
+        let _ = self.tx.send(Item::Stop);
+        drop(self.tx);
+        self.thread.join().map_err(|_| "the recorder thread panicked (a runtime bug)".to_string())?
+    }
+}
