@@ -12,7 +12,8 @@ fn indoor_source_config() -> node_radar_sim::SimConfig {
 
 fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]"])
+    // Tests run side by side: the viewer takes any free port instead of 8090.
+    cmd.args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0"])
         .arg("--set")
         .arg(format!("nodes.log.config.path={}", out.display()))
         .args(extra);
@@ -23,7 +24,8 @@ fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
 fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("indoor.jsonl");
-    let o = run_indoor(&out, &[]);
+    // `log` records the tracks; point it at the clusters for this test.
+    let o = run_indoor(&out, &["--set", "nodes.log.inputs.in=cluster/clusters"]);
     assert!(o.status.success(), "{}", all(&o));
     let config = indoor_source_config();
     let sim = node_radar_sim::Simulator::new(config.clone()).unwrap();
@@ -53,13 +55,13 @@ fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
     // The statistics table names every node, the evaluator prints its table, and the run
     // ends with a summary line.
     let text = stdout(&o);
-    for id in ["source", "denoise", "cluster", "eval", "features", "classify", "log", "summary"] {
+    for id in ["source", "denoise", "cluster", "eval", "features", "classify", "track", "track-eval", "viewer", "log", "summary"] {
         assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
     }
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
     assert!(text.contains("acc %") && text.lines().any(|l| l.starts_with("all ") && l.contains(" 200 ")), "{text}");
     let last = sim.total_frames() - 1;
-    assert!(stderr(&o).contains(&format!("summary: {} messages (Detections), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
+    assert!(stderr(&o).contains(&format!("summary: {} messages (Tracks), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
 }
 
 #[test]
@@ -105,7 +107,7 @@ fn set_and_environment_override_any_key_and_set_wins() {
 
     let mut cmd = runtime();
     cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5")
-        .args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set"])
+        .args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0", "--set"])
         .arg(format!("nodes.log.config.path={}", out.display()));
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
@@ -219,7 +221,7 @@ fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("endless.jsonl");
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.source.config.frames=100000", "--set"])
+    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0", "--set", "nodes.source.config.frames=100000", "--set"])
         .arg(format!("nodes.log.config.path={}", out.display()));
     let child = spawn(&mut cmd);
     std::thread::sleep(std::time::Duration::from_millis(1500));
@@ -262,5 +264,5 @@ fn graph_prints_mermaid_and_dot() {
     let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml", "--dot"]), 30);
     let text = stdout(&o);
     assert!(text.starts_with("digraph \"indoor\""), "{text}");
-    assert!(text.contains("\"denoise\" -> \"cluster\"") && text.contains("\"cluster\" -> \"log\""), "{text}");
+    assert!(text.contains("\"denoise\" -> \"cluster\"") && text.contains("\"track\" -> \"log\""), "{text}");
 }

@@ -4,7 +4,7 @@ use e2e_tests::*;
 
 fn start_graph(port: u16, out: &std::path::Path) -> std::process::Child {
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--set", "nodes.source.config.frames=100", "--set"])
+    cmd.args(["run", "graphs/indoor.yaml", "--set", "nodes.viewer.config.port=0", "--set", "nodes.source.config.frames=100", "--set"])
         .arg(format!("zenoh.listen=[tcp/127.0.0.1:{port}]"))
         .arg("--set")
         .arg(format!("nodes.log.config.path={}", out.display()));
