@@ -93,9 +93,22 @@ fn check_candidates(loaded: &LoadedGraph, diags: &mut Vec<Diag>) {
     }
 }
 
-/// Link key of an output port.
-pub fn link_key(graph: &str, node: &str, port: &str) -> String {
-    format!("{graph}/{node}/{port}")
+/// A host named by `host:` or `default_host:` must be declared under `hosts:`.
+fn check_host(g: &crate::graph::Graph, key: String, host: &str, diags: &mut Vec<Diag>) {
+    if g.hosts.contains_key(host) {
+        return;
+    }
+    let d = Diag::new(key, format!("unknown host `{host}`"));
+    diags.push(match suggest(host, g.hosts.keys().map(String::as_str)) {
+        Some(s) => d.fix(format!("did you mean `{s}`?")),
+        None if g.hosts.is_empty() => d.fix(format!("declare it: `hosts: {{ {host}: {{ listen: [tcp/0.0.0.0:7447] }} }}`")),
+        None => d.fix(format!("hosts: {}", list(g.hosts.keys()))),
+    });
+}
+
+/// Link key of an output port: `<graph>/<instance>/<node>/<port>`.
+pub fn link_key(graph: &str, instance: &str, node: &str, port: &str) -> String {
+    format!("{graph}/{instance}/{node}/{port}")
 }
 
 /// Characters Zenoh reserves in key expressions, plus `/` (our separator).
@@ -103,7 +116,7 @@ fn bad_key_chars(s: &str) -> bool {
     s.is_empty() || s.chars().any(|c| matches!(c, '/' | '*' | '$' | '#' | '?' | ' ') || c.is_control())
 }
 
-fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     options
         .into_iter()
         .map(|o| (strsim::damerau_levenshtein(word, o), o))
@@ -112,7 +125,7 @@ fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option
         .map(|(_, o)| o)
 }
 
-fn list(names: impl IntoIterator<Item = impl AsRef<str>>) -> String {
+pub fn list(names: impl IntoIterator<Item = impl AsRef<str>>) -> String {
     let v: Vec<String> = names.into_iter().map(|n| n.as_ref().to_string()).collect();
     if v.is_empty() { "none".into() } else { v.join(", ") }
 }
@@ -165,17 +178,23 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
     if g.nodes.is_empty() {
         diags.push(Diag::new("nodes", "the graph has no nodes").fix("add at least a source and a sink under `nodes:`"));
     }
+    if bad_key_chars(&g.instance) {
+        diags.push(Diag::new("instance", format!("`{}` cannot be a Zenoh key segment", g.instance)).fix("use letters, digits, `-` or `_`"));
+    }
+    if let Some(host) = &g.default_host {
+        check_host(g, "default_host".into(), host, &mut diags);
+    }
+    if !(g.wait_timeout_s.is_finite() && g.wait_timeout_s > 0.0) {
+        diags.push(Diag::new("wait_timeout_s", format!("must be a positive number of seconds, got {}", g.wait_timeout_s)));
+    }
     check_candidates(&loaded, &mut diags);
     let mut kinds: BTreeMap<&str, Arc<Kind>> = BTreeMap::new();
     for (id, spec) in &g.nodes {
         if bad_key_chars(id) {
             diags.push(Diag::new(format!("nodes.{id}"), "a node id cannot contain `/ * $ # ?` or spaces").fix("rename the node"));
         }
-        if let Some(host) = &spec.host
-            && !g.hosts.is_empty()
-            && !g.hosts.contains_key(host)
-        {
-            diags.push(Diag::new(format!("nodes.{id}.host"), format!("unknown host `{host}`")).fix(format!("hosts: {}", list(g.hosts.keys()))));
+        if let Some(host) = &spec.host {
+            check_host(g, format!("nodes.{id}.host"), host, &mut diags);
         }
         if spec.queue.capacity == 0 {
             diags.push(Diag::new(format!("nodes.{id}.queue.capacity"), "must be at least 1"));
@@ -252,7 +271,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
                 port: port.clone(),
                 from_node: from_node.to_string(),
                 from_port: from_port.to_string(),
-                key: link_key(&g.name, from_node, from_port),
+                key: link_key(&g.name, &g.instance, from_node, from_port),
                 queue,
             });
         }
@@ -262,7 +281,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
                     .fix(format!("add `inputs: {{ {}: <node>/<port> }}`", port.name)),
             );
         }
-        let output_keys = kind.outputs.iter().map(|p| link_key(&g.name, id, &p.name)).collect();
+        let output_keys = kind.outputs.iter().map(|p| link_key(&g.name, &g.instance, id, &p.name)).collect();
         planned.push(PlannedNode { id: id.clone(), spec: spec.clone(), kind: kind.clone(), inputs, output_keys });
     }
 

@@ -4,6 +4,7 @@
 use crate::check::{Plan, PlannedNode};
 use crate::envelope::{self, Envelope};
 use crate::graph::{QueuePolicy, RestartPolicy};
+use crate::placement::{Placement, Presence};
 use crate::plugin::{Failure, Instance, PortInfo};
 use crate::stats::{NodeReport, NodeStats};
 use crossbeam_channel::{Receiver, Select, Sender, TrySendError};
@@ -93,13 +94,16 @@ pub struct Tap {
 pub type OnMessage = Box<dyn Fn(&[u8]) + Send + Sync>;
 
 pub fn run(plan: &Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
-    run_tapped(plan, speed, control, Vec::new())
+    run_placed(plan, speed, control, Vec::new(), &Placement::everything(plan))
 }
 
-/// [`run`], with taps on links.
-pub fn run_tapped(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Tap>) -> Result<Outcome, String> {
+/// [`run`] of the nodes `placement` kept in `plan` (the others run in other processes),
+/// with taps on links.
+pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Tap>, placement: &Placement) -> Result<Outcome, String> {
     let started = Instant::now();
     let session = crate::transport::open(&plan.graph.graph.zenoh)?;
+    // Only processes linked to other hosts take part in the liveliness handshake.
+    let presence = if placement.peers.is_empty() { None } else { Some(Presence::watch(&session, placement)?) };
 
     // Create every instance before anything flows: a rejected config stops the run here.
     let mut instances = Vec::new();
@@ -133,6 +137,7 @@ pub fn run_tapped(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
             _ => None,
         };
         let ctx = NodeCtx {
+            _token: None,
             id: node.id.clone(),
             emit_time: Default::default(),
             node: NodeInfo::of(node),
@@ -154,6 +159,16 @@ pub fn run_tapped(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
         subscribers.push(sub);
     }
 
+    // Everything of ours is wired: tell the other hosts, then wait for theirs.
+    if let Some(presence) = &presence {
+        for (_, ctx, ..) in ready.iter_mut() {
+            let key = placement.token_key(&ctx.id);
+            let token = session.liveliness().declare_token(key.clone()).wait();
+            ctx._token = Some(token.map_err(|e| format!("cannot declare the liveliness token `{key}`: {e}"))?);
+        }
+        presence.wait_for_peers(placement, &control.stop)?;
+    }
+
     // Downstream threads first, sources last.
     ready.sort_by_key(|(is_source, ..)| *is_source);
     let mut handles = Vec::new();
@@ -170,6 +185,11 @@ pub fn run_tapped(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
         if h.join().is_err() {
             control.fail("a node thread of the runtime panicked (a runtime bug)".into());
         }
+    }
+    if let Some(presence) = &presence
+        && !control.interrupted.load(Ordering::SeqCst)
+    {
+        presence.linger(placement);
     }
     drop(subscribers);
     let _ = session.close().wait();
@@ -277,6 +297,9 @@ impl NodeInfo {
 }
 
 struct NodeCtx {
+    /// This node's liveliness token (distributed runs): dropped when the thread ends,
+    /// which tells remote upstreams that this node has finished.
+    _token: Option<zenoh::liveliness::LivelinessToken>,
     id: String,
     /// Time spent publishing during the current call: not the node's processing time.
     emit_time: std::cell::Cell<Duration>,

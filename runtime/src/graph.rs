@@ -15,13 +15,25 @@ pub const ENV_PREFIX: &str = "RUNTIME_GRAPH__";
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Graph {
-    /// First segment of every link key: `<name>/<node>/<port>`.
+    /// First segment of every link key: `<name>/<instance>/<node>/<port>`.
     pub name: String,
+    /// Second segment of every link key, so that copies of one graph (an A/B of whole
+    /// pipelines) run side by side without crosstalk. Every process of one distributed run
+    /// must use the same instance, so the default is a constant, not a random id.
+    #[serde(default = "default_instance")]
+    pub instance: String,
     #[serde(default)]
     pub zenoh: ZenohSpec,
-    /// Named hosts (used by `host:` placement).
+    /// Named hosts (used by `host:` placement): the Zenoh endpoints of the process that
+    /// runs each host's nodes (`runtime run G --host NAME`).
     #[serde(default)]
     pub hosts: BTreeMap<String, HostSpec>,
+    /// Host of the nodes without `host:`; unset, they run in the process started without `--host`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub default_host: Option<String>,
+    /// How long a process waits for the nodes it is linked to on other hosts (seconds).
+    #[serde(default = "default_wait_timeout")]
+    pub wait_timeout_s: f64,
     /// Keyed by node id, so that overrides can address any node.
     pub nodes: BTreeMap<String, NodeSpec>,
     /// Side-by-side comparison printed at the end of `runtime run` / `runtime compare`.
@@ -72,6 +84,16 @@ pub struct SweepPoint {
     pub label: String,
     /// Overrides for this point, like `--set` (`nodes.cluster.config.alpha: 1`).
     pub set: BTreeMap<String, serde_yaml::Value>,
+}
+
+pub const DEFAULT_INSTANCE: &str = "main";
+
+fn default_instance() -> String {
+    DEFAULT_INSTANCE.into()
+}
+
+fn default_wait_timeout() -> f64 {
+    30.0
 }
 
 fn default_sweep_metric() -> String {

@@ -8,6 +8,7 @@ mod compare;
 mod envelope;
 mod exec;
 mod graph;
+mod placement;
 mod plugin;
 mod record;
 mod stats;
@@ -40,10 +41,26 @@ struct GraphArgs {
     /// Override a graph key, e.g. --set nodes.cluster.plugin=dbscan (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+    /// Instance id, the second segment of every link key (default: the graph's `instance:`,
+    /// else `main`); give two copies of one graph different ones to run them side by side.
+    #[arg(long)]
+    instance: Option<String>,
     /// Do not build missing or stale workspace node crates (also RUNTIME_NO_BUILD=1);
     /// `build:` steps of nodes with a missing `path:` still run.
     #[arg(long)]
     no_build: bool,
+}
+
+/// Where a `run` / `record` process sits in a graph spread over hosts.
+#[derive(clap::Args, Clone)]
+struct PlaceArgs {
+    /// Run only the nodes placed on this host (`host:`; `hosts:` names them). Without it:
+    /// the nodes of `default_host:`, or the nodes without `host:`.
+    #[arg(long)]
+    host: Option<String>,
+    /// Seconds to wait for linked nodes on other hosts (default: the graph's `wait_timeout_s`, 30).
+    #[arg(long, value_name = "SECS")]
+    wait_timeout: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -52,6 +69,8 @@ enum Cmd {
     Run {
         #[command(flatten)]
         g: GraphArgs,
+        #[command(flatten)]
+        p: PlaceArgs,
         /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
         #[arg(long, default_value = "realtime")]
         speed: exec::Speed,
@@ -61,6 +80,8 @@ enum Cmd {
     Record {
         #[command(flatten)]
         g: GraphArgs,
+        #[command(flatten)]
+        p: PlaceArgs,
         /// Links to record, as node/port (comma-separated or repeated), or `all`.
         #[arg(long, value_delimiter = ',', required = true)]
         links: Vec<String>,
@@ -112,7 +133,8 @@ enum Cmd {
         #[arg(long)]
         dot: bool,
     },
-    /// Print the decoded messages of a link (`<graph>/<node>/<port>`; Zenoh wildcards work).
+    /// Print the decoded messages of a link (`<graph>/<instance>/<node>/<port>`, the
+    /// instance is `main` unless set; Zenoh wildcards work, e.g. `indoor/*/track/tracks`).
     Echo {
         key: String,
         /// Endpoint of a running graph's Zenoh listener.
@@ -133,6 +155,16 @@ enum Cmd {
         /// Stop after this many seconds.
         #[arg(long)]
         duration: Option<f64>,
+    },
+    /// Run a Zenoh router (Zenoh's own router mode) that runtime processes of a distributed
+    /// graph connect to instead of to each other; runs until Ctrl-C.
+    Router {
+        /// Endpoints to listen on.
+        #[arg(long, default_value = "tcp/0.0.0.0:7447")]
+        listen: Vec<String>,
+        /// Other routers to connect to.
+        #[arg(long)]
+        connect: Vec<String>,
     },
     /// Measure one hop's overhead (node → Zenoh → node) next to raw Zenoh put → callback.
     Bench {
@@ -165,8 +197,8 @@ fn main() -> ExitCode {
 
 fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
     match cmd {
-        Cmd::Run { g, speed } => run(&g, speed, None, None),
-        Cmd::Record { g, links, output, speed } => run(&g, speed, None, Some((links, output))),
+        Cmd::Run { g, p, speed } => run(&g, Some(&p), speed, None, None),
+        Cmd::Record { g, p, links, output, speed } => run(&g, Some(&p), speed, None, Some((links, output))),
         Cmd::Compare { g, candidates, chart, json, speed } => {
             let mut sets = vec![];
             if !candidates.is_empty() {
@@ -177,7 +209,7 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
                     sets.push((key.to_string(), serde_yaml::Value::String(p.display().to_string())));
                 }
             }
-            run(&g, speed, Some(sets), None)
+            run(&g, None, speed, Some(sets), None)
         }
         Cmd::Sweep { g, speed } => run_sweep(&g, speed),
         Cmd::Check { g } => {
@@ -195,6 +227,7 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
         }
         Cmd::Echo { key, connect, count, full } => tools::echo(&key, connect, count, full),
         Cmd::Hz { key, connect, duration } => tools::hz(&key, connect, duration),
+        Cmd::Router { listen, connect } => tools::router(listen, connect),
         Cmd::Bench { messages, size, graph } => bench::run(messages, size, graph),
     }
 }
@@ -206,6 +239,9 @@ fn plan(g: &GraphArgs) -> Result<check::Plan, String> {
 
 /// [`plan`], with overrides applied before the command line's `--set`s.
 fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Result<check::Plan, String> {
+    if let Some(i) = &g.instance {
+        sets.push(("instance".into(), serde_yaml::Value::String(i.clone())));
+    }
     for s in &g.sets {
         sets.push(graph::parse_set(s)?);
     }
@@ -245,14 +281,27 @@ fn run_build_steps(loaded: &graph::LoadedGraph) -> Result<(), String> {
 
 /// `compare`: `Some(overrides)` (possibly none) makes a `compare:` section mandatory.
 /// `record`: links to record and the MCAP file (`runtime record`).
+/// `place`: `run` / `record` honour `--host`; `compare` runs the whole graph in one process.
 fn run(
     g: &GraphArgs,
+    place: Option<&PlaceArgs>,
     speed: exec::Speed,
     compare: Option<Vec<(String, serde_yaml::Value)>>,
     record: Option<(Vec<String>, PathBuf)>,
 ) -> Result<ExitCode, String> {
     let must_compare = compare.is_some();
-    let plan = plan_with(g, compare.unwrap_or_default())?;
+    // The whole graph is validated (every port, every schema, on every host) before the
+    // nodes of other hosts are set aside.
+    let mut plan = plan_with(g, compare.unwrap_or_default())?;
+    if let Some(t) = place.and_then(|p| p.wait_timeout)
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(format!("--wait-timeout {t}: must be a positive number of seconds"));
+    }
+    let placement = match place {
+        Some(p) => placement::select(&mut plan, p.host.as_deref(), p.wait_timeout)?,
+        None => placement::Placement::everything(&plan),
+    };
     if must_compare && plan.graph.graph.compare.is_none() {
         return Err(format!("{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph", g.graph.display()));
     }
@@ -267,9 +316,9 @@ fn run(
     install_ctrlc(control.clone());
     let sources: Vec<bool> = plan.nodes.iter().map(|n| n.kind.is_source()).collect();
     let name = plan.graph.graph.name.clone();
-    describe_start(&plan, g.graph.as_path());
+    describe_start(&plan, g.graph.as_path(), place.and_then(|p| p.host.as_deref()));
     let taps = recorder.as_ref().map(|r| r.taps()).unwrap_or_default();
-    let outcome = exec::run_tapped(&plan, speed, control, taps);
+    let outcome = exec::run_placed(&plan, speed, control, taps, &placement);
     // Close the recording whatever happened, so that it is readable.
     let recorded = recorder.map(record::Recorder::finish);
     let outcome = match outcome {
@@ -330,14 +379,17 @@ fn run(
     Ok(ExitCode::SUCCESS)
 }
 
-fn describe_start(plan: &check::Plan, file: &Path) {
-    let z = &plan.graph.graph.zenoh;
-    eprintln!("runtime: graph `{}` from {}: {} nodes", plan.graph.graph.name, file.display(), plan.nodes.len());
+fn describe_start(plan: &check::Plan, file: &Path, host: Option<&str>) {
+    let g = &plan.graph.graph;
+    let z = &g.zenoh;
+    let on = host.or(g.default_host.as_deref()).map(|h| format!(" on host `{h}`")).unwrap_or_default();
+    let instance = if g.instance == graph::DEFAULT_INSTANCE { String::new() } else { format!(" (instance `{}`)", g.instance) };
+    eprintln!("runtime: graph `{}`{instance} from {}: {} nodes{on}", g.name, file.display(), plan.nodes.len());
     for n in &plan.nodes {
         eprintln!("runtime:   {:<10} {:<14} {}", n.id, n.kind.name, n.kind.file.display());
     }
     if !z.listen.is_empty() {
-        eprintln!("runtime: links are tappable at {} (e.g. runtime echo {}/<node>/<port>)", z.listen.join(", "), plan.graph.graph.name);
+        eprintln!("runtime: links are tappable at {} (e.g. runtime echo {}/{}/<node>/<port>)", z.listen.join(", "), g.name, g.instance);
     }
 }
 

@@ -36,7 +36,7 @@ const CHUNK_SIZE: u64 = 512 * 1024;
 pub struct Link {
     /// `node/port`: the MCAP topic.
     pub topic: String,
-    /// The Zenoh key, `<graph>/<node>/<port>`.
+    /// The Zenoh key, `<graph>/<instance>/<node>/<port>`.
     pub key: String,
     pub schema: String,
     pub version: u32,
@@ -59,13 +59,14 @@ fn recordable(schema: &str, version: u32) -> Result<(), String> {
     }
 }
 
-/// Resolve `--links`: `node/port` entries (a leading `<graph>/` is allowed), or `all` for
+/// Resolve `--links`: `node/port` entries (a leading `<graph>/` or `<graph>/<instance>/` is allowed), or `all` for
 /// every output of every node. Every problem is reported at once.
 pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
     let graph = &plan.graph.graph.name;
+    let instance = &plan.graph.graph.instance;
     let link = |node: &str, port: &crate::plugin::PortInfo| Link {
         topic: format!("{node}/{}", port.name),
-        key: crate::check::link_key(graph, node, &port.name),
+        key: crate::check::link_key(graph, instance, node, &port.name),
         schema: port.schema.clone(),
         version: port.version,
     };
@@ -95,6 +96,7 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
         let (node, port) = match parts.as_slice() {
             [node, port] => (*node, *port),
             [g, node, port] if g == graph => (*node, *port),
+            [g, i, node, port] if g == graph && i == instance => (*node, *port),
             _ => {
                 errors.push(format!("error: --links: `{w}` is not `node/port`\n  fix: write each link as node_id/output_port, e.g. source/cloud"));
                 continue;
@@ -342,7 +344,7 @@ impl Recorder {
         Ok(Recorder { tx, links, thread })
     }
 
-    /// One tap per link, for [`crate::exec::run_tapped`].
+    /// One tap per link, for [`crate::exec::run_placed`].
     pub fn taps(&self) -> Vec<Tap> {
         self.links
             .iter()

@@ -120,7 +120,19 @@ fn elide(v: &mut serde_json::Value, keep: usize) {
     }
 }
 
+/// Keys used to be `<graph>/<node>/<port>`: point a three-segment key at the default instance.
+fn hint_instance(key: &str) {
+    let parts: Vec<&str> = key.split('/').collect();
+    if parts.len() == 3 && !key.contains('*') {
+        eprintln!(
+            "runtime: note: link keys are <graph>/<instance>/<node>/<port>; did you mean `{}/{}/{}/{}` (or `{}/*/{}/{}` for every instance)?",
+            parts[0], crate::graph::DEFAULT_INSTANCE, parts[1], parts[2], parts[0], parts[1], parts[2]
+        );
+    }
+}
+
 pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+    hint_instance(key);
     let session = tap_session(connect)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
@@ -150,6 +162,7 @@ pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> 
 }
 
 pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<ExitCode, String> {
+    hint_instance(key);
     let session = tap_session(connect)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
@@ -183,5 +196,22 @@ pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<Exit
     }
     let secs = start.elapsed().as_secs_f64();
     println!("{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s", total as f64 / secs);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `runtime router`: Zenoh's own router mode, so that the processes of a distributed graph
+/// each connect to one well-known endpoint instead of to every other host.
+pub fn router(listen: Vec<String>, connect: Vec<String>) -> Result<ExitCode, String> {
+    let spec = ZenohSpec { mode: Some("router".into()), listen: listen.clone(), connect, ..ZenohSpec::default() };
+    let session = crate::transport::open(&spec)?;
+    let (tx, rx) = std::sync::mpsc::channel();
+    ctrlc::set_handler(move || {
+        let _ = tx.send(());
+    })
+    .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    eprintln!("runtime: Zenoh router {} listening on {} (Ctrl-C to stop)", session.zid(), listen.join(", "));
+    let _ = rx.recv();
+    let _ = session.close().wait();
+    eprintln!("runtime: router stopped");
     Ok(ExitCode::SUCCESS)
 }

@@ -94,7 +94,7 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
         assert_eq!(body["properties"]["header"]["type"], "object");
         assert_eq!(ch.metadata["runtime.schema"], schema.name);
         assert_eq!(ch.metadata["runtime.version"], "1");
-        assert_eq!(ch.metadata["runtime.key"], format!("sim/{}", ch.topic));
+        assert_eq!(ch.metadata["runtime.key"], format!("sim/main/{}", ch.topic));
     }
     // Downstream of the replay sees what it saw downstream of the simulator.
     let (x, y) = (std::fs::read_to_string(&first_jsonl).unwrap(), std::fs::read_to_string(&second_jsonl).unwrap());

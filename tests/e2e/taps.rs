@@ -19,17 +19,17 @@ fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
     std::thread::sleep(std::time::Duration::from_millis(300));
     let connect = format!("tcp/127.0.0.1:{port}");
 
-    let echo = run_with_timeout(runtime().args(["echo", "indoor/denoise/cloud", "--count", "3", "--connect", &connect]), 30);
+    let echo = run_with_timeout(runtime().args(["echo", "indoor/main/denoise/cloud", "--count", "3", "--connect", &connect]), 30);
     let text = stdout(&echo);
     assert!(echo.status.success(), "{}", all(&echo));
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3, "{text}");
     for l in &lines {
-        assert!(l.starts_with("indoor/denoise/cloud PointCloud {\"header\":{"), "{l}");
+        assert!(l.starts_with("indoor/main/denoise/cloud PointCloud {\"header\":{"), "{l}");
         assert!(l.contains("more\""), "long point arrays are elided: {l}");
     }
 
-    let hz = run_with_timeout(runtime().args(["hz", "indoor/source/cloud", "--duration", "2.2", "--connect", &connect]), 30);
+    let hz = run_with_timeout(runtime().args(["hz", "indoor/main/source/cloud", "--duration", "2.2", "--connect", &connect]), 30);
     let text = stdout(&hz);
     assert!(hz.status.success(), "{}", all(&hz));
     let rate: f64 = text

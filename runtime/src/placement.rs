@@ -1,0 +1,210 @@
+//! Placement: which nodes of a (whole, validated) plan this process runs (`--host`), the
+//! Zenoh endpoints it uses, and the nodes on other hosts it is linked to.
+//!
+//! Readiness across hosts uses Zenoh liveliness tokens, one per node, at
+//! `<graph>/<instance>/<node>` (the liveliness space is separate from the data keys, so
+//! `runtime echo` never sees them). A process declares its nodes' tokens once every
+//! subscriber and publisher of theirs exists, then waits until it has seen the token of
+//! every remote node it is linked to, both ways, before any node starts. So a source never
+//! publishes before its remote consumers subscribe, whatever order the processes start in.
+//! A node's token goes away when the node has finished (or its process dies), which lets
+//! a producer linger until its remote consumers have taken their end of stream.
+
+use crate::check::{Plan, list, suggest};
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+
+/// A node on another host that a local node is linked to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Peer {
+    pub node: String,
+    /// Where it runs, for messages: `host `edge`` or `the process without --host`.
+    pub host: String,
+    /// True: it feeds a local node. False: a local node feeds it.
+    pub upstream: bool,
+}
+
+/// What this process runs and whom it waits for.
+pub struct Placement {
+    /// Graph and instance, the first two segments of every key.
+    pub prefix: String,
+    pub peers: Vec<Peer>,
+    pub timeout: Duration,
+}
+
+impl Placement {
+    /// Every node in this process: nothing to wait for (`compare`, `sweep`, `bench`).
+    pub fn everything(plan: &Plan) -> Placement {
+        let g = &plan.graph.graph;
+        Placement { prefix: format!("{}/{}", g.name, g.instance), peers: Vec::new(), timeout: Duration::ZERO }
+    }
+
+    pub fn token_key(&self, node: &str) -> String {
+        format!("{}/{node}", self.prefix)
+    }
+}
+
+fn where_(host: Option<&str>) -> String {
+    match host {
+        Some(h) => format!("host `{h}`"),
+        None => "the process without --host".into(),
+    }
+}
+
+/// Keep only the nodes placed on `host` (`None`: no `--host`, i.e. `default_host` or the
+/// unplaced nodes), point the Zenoh session at that host's endpoints, and list the remote
+/// nodes linked to the local ones. The plan was validated whole before this.
+pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>) -> Result<Placement, String> {
+    let file = plan.graph.file.display().to_string();
+    let g = &plan.graph.graph;
+    if let Some(h) = host
+        && !g.hosts.contains_key(h)
+    {
+        let fix = match suggest(h, g.hosts.keys().map(String::as_str)) {
+            Some(s) => format!("did you mean `--host {s}`?"),
+            None if g.hosts.is_empty() => "this graph places no nodes on hosts; run it without --host".into(),
+            None => format!("the graph's hosts: {}", list(g.hosts.keys())),
+        };
+        return Err(format!("error: {file}: --host {h}: the graph has no host `{h}` (under `hosts:`)\n  fix: {fix}"));
+    }
+    let me = host.or(g.default_host.as_deref());
+    let host_of: BTreeMap<&str, Option<&str>> =
+        plan.nodes.iter().map(|n| (n.id.as_str(), n.spec.host.as_deref().or(g.default_host.as_deref()))).collect();
+    let local: BTreeSet<String> = host_of.iter().filter(|(_, h)| **h == me).map(|(id, _)| id.to_string()).collect();
+    if local.is_empty() {
+        let used: BTreeSet<&str> = host_of.values().flatten().copied().collect();
+        return Err(format!(
+            "error: {file}: no node is placed on {}\n  fix: start one process per host with --host NAME (hosts with nodes: {})",
+            where_(me),
+            list(used)
+        ));
+    }
+    let mut peers = Vec::new();
+    let mut add = |p: Peer| {
+        if !peers.contains(&p) {
+            peers.push(p);
+        }
+    };
+    for n in &plan.nodes {
+        for i in &n.inputs {
+            let (down, up) = (local.contains(&n.id), local.contains(&i.from_node));
+            if down && !up {
+                add(Peer { node: i.from_node.clone(), host: where_(host_of[i.from_node.as_str()]), upstream: true });
+            } else if up && !down {
+                add(Peer { node: n.id.clone(), host: where_(host_of[n.id.as_str()]), upstream: false });
+            }
+        }
+    }
+    let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
+    let prefix = format!("{}/{}", g.name, g.instance);
+    // A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
+    // `zenoh:` — mode, config file, scouting — is shared by every host).
+    if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(h)).cloned() {
+        plan.graph.graph.zenoh.listen = spec.listen;
+        plan.graph.graph.zenoh.connect = spec.connect;
+    }
+    plan.nodes.retain(|n| local.contains(&n.id));
+    Ok(Placement { prefix, peers, timeout })
+}
+
+/// Which node tokens are alive now, and which were ever seen (a fast remote node may come
+/// and go before this process looks).
+pub struct Presence {
+    state: Arc<Mutex<(BTreeSet<String>, BTreeSet<String>)>>,
+    _sub: zenoh::pubsub::Subscriber<()>,
+}
+
+impl Presence {
+    pub fn watch(session: &zenoh::Session, placement: &Placement) -> Result<Presence, String> {
+        let state: Arc<Mutex<(BTreeSet<String>, BTreeSet<String>)>> = Default::default();
+        let st = state.clone();
+        let key = format!("{}/*", placement.prefix);
+        let sub = session
+            .liveliness()
+            .declare_subscriber(key.clone())
+            .history(true)
+            .callback(move |s: zenoh::sample::Sample| {
+                let node = s.key_expr().as_str().rsplit('/').next().unwrap_or_default().to_string();
+                let mut st = st.lock().unwrap();
+                match s.kind() {
+                    zenoh::sample::SampleKind::Put => {
+                        st.0.insert(node.clone());
+                        st.1.insert(node);
+                    }
+                    zenoh::sample::SampleKind::Delete => {
+                        st.0.remove(&node);
+                    }
+                }
+            })
+            .wait()
+            .map_err(|e| format!("cannot watch the liveliness of `{key}`: {e}"))?;
+        Ok(Presence { state, _sub: sub })
+    }
+
+    fn seen(&self, node: &str) -> bool {
+        self.state.lock().unwrap().1.contains(node)
+    }
+
+    fn alive(&self, node: &str) -> bool {
+        self.state.lock().unwrap().0.contains(node)
+    }
+
+    /// Wait until every remote peer has been seen. Err names the ones still missing.
+    pub fn wait_for_peers(&self, placement: &Placement, stop: &std::sync::atomic::AtomicBool) -> Result<(), String> {
+        let started = Instant::now();
+        let missing = |ps: &[Peer]| -> Vec<Peer> { ps.iter().filter(|p| !self.seen(&p.node)).cloned().collect() };
+        let mut told = false;
+        loop {
+            let left = missing(&placement.peers);
+            if left.is_empty() {
+                if told {
+                    eprintln!("runtime: every linked node on other hosts is there after {:.1} s", started.elapsed().as_secs_f64());
+                }
+                return Ok(());
+            }
+            // Say it only when it is not instant, so that a quick start stays quiet.
+            if !told && started.elapsed() > Duration::from_millis(300) {
+                for p in &left {
+                    let role = if p.upstream { "upstream" } else { "downstream" };
+                    eprintln!("runtime: waiting for {role} `{}` on {} (up to {:.1} s)", p.node, p.host, placement.timeout.as_secs_f64());
+                }
+                told = true;
+            }
+            if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                return Err("runtime: stopped while waiting for nodes on other hosts".into());
+            }
+            if started.elapsed() > placement.timeout {
+                let names: Vec<String> = left
+                    .iter()
+                    .map(|p| format!("{} `{}` on {}", if p.upstream { "upstream" } else { "downstream" }, p.node, p.host))
+                    .collect();
+                return Err(format!(
+                    "error: gave up after {:.1} s waiting for {}\n  fix: start the other hosts' processes (`runtime run GRAPH --host NAME`, same graph and instance `{}`), \
+                     check that their endpoints (`hosts:` listen/connect) reach each other, or raise --wait-timeout",
+                    placement.timeout.as_secs_f64(),
+                    names.join(", "),
+                    placement.prefix
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// After the local nodes finished: wait (bounded) until the remote consumers of their
+    /// outputs have finished too, so that closing the session cannot cut off the last
+    /// messages or the end of stream still on their way.
+    pub fn linger(&self, placement: &Placement) {
+        let deadline = Instant::now() + placement.timeout;
+        let downs: Vec<&Peer> = placement.peers.iter().filter(|p| !p.upstream).collect();
+        while Instant::now() < deadline {
+            if !downs.iter().any(|p| self.alive(&p.node)) {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let left: Vec<String> = downs.iter().filter(|p| self.alive(&p.node)).map(|p| format!("`{}` on {}", p.node, p.host)).collect();
+        eprintln!("runtime: warning: downstream {} still running after {:.1} s; leaving", left.join(", "), placement.timeout.as_secs_f64());
+    }
+}

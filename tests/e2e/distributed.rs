@@ -1,0 +1,182 @@
+//! The indoor graph spread over two and three `runtime` processes on loopback (free
+//! ports), compared frame for frame with the single-process run; whole-graph validation in
+//! every process; instances side by side.
+
+use e2e_tests::*;
+use std::path::Path;
+use std::process::{Child, Command, Output};
+use std::sync::OnceLock;
+
+/// Frames per run: enough for tracks to form, short enough for a busy CI machine.
+const FRAMES: &str = "nodes.source.config.frames=60";
+const GRAPH: &str = "graphs/indoor-distributed.yaml";
+
+fn set(cmd: &mut Command, kv: impl AsRef<str>) {
+    cmd.arg("--set").arg(kv.as_ref());
+}
+
+/// The tracks of `graphs/indoor.yaml` in one process, once per test binary.
+fn reference() -> &'static Vec<serde_json::Value> {
+    static REF: OnceLock<Vec<serde_json::Value>> = OnceLock::new();
+    REF.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("ref.jsonl");
+        let mut cmd = runtime();
+        cmd.args(["run", "graphs/indoor.yaml", "--speed", "max"]);
+        for kv in ["zenoh.listen=[]", "nodes.viewer.config.port=0", FRAMES] {
+            set(&mut cmd, kv);
+        }
+        set(&mut cmd, format!("nodes.log.config.path={}", out.display()));
+        let o = run_with_timeout(&mut cmd, 60);
+        assert!(o.status.success(), "{}", all(&o));
+        let lines = read_jsonl(&out);
+        assert_eq!(lines.len(), 60, "one Tracks message per frame");
+        lines
+    })
+}
+
+/// One process of the distributed graph: `hosts` gives each host's listen port and the
+/// hosts it connects to; `extra` are more `--set`s.
+fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, extra: &[String]) -> Command {
+    let mut cmd = runtime();
+    cmd.args(["run", GRAPH, "--speed", "max", "--host", name]);
+    let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
+    for (h, port, connect) in ports {
+        set(&mut cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
+        let eps: Vec<String> = connect.iter().map(|c| format!("tcp/127.0.0.1:{}", port_of(c))).collect();
+        set(&mut cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
+    }
+    for kv in ["nodes.viewer.config.port=0", FRAMES] {
+        set(&mut cmd, kv);
+    }
+    set(&mut cmd, format!("nodes.log.config.path={}", out.display()));
+    for kv in extra {
+        set(&mut cmd, kv);
+    }
+    cmd
+}
+
+fn finish(children: Vec<(&str, Child)>) -> Vec<(String, Output)> {
+    children
+        .into_iter()
+        .map(|(name, c)| {
+            let o = wait_with_timeout(c, 90);
+            assert!(o.status.success(), "host {name} failed:\n{}", all(&o));
+            (name.to_string(), o)
+        })
+        .collect()
+}
+
+fn three_hosts() -> [(&'static str, u16, &'static [&'static str]); 3] {
+    [("edge", free_port(), &[]), ("compute", free_port(), &["edge"]), ("viewer", free_port(), &["edge", "compute"])]
+}
+
+#[test]
+fn three_hosts_give_the_single_process_tracks_frame_for_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let ports = three_hosts();
+    // The sink side first, the source last: each waits for the others, whatever the order.
+    let children: Vec<(&str, Child)> =
+        ["viewer", "compute", "edge"].iter().map(|h| (*h, spawn(&mut host(h, &ports, &out, &[])))).collect();
+    let outputs = finish(children);
+    assert_eq!(&read_jsonl(&out), reference(), "distributed tracks differ from the single-process run");
+    let viewer = all(&outputs[0].1);
+    assert!(viewer.contains("on host `viewer`"), "{viewer}");
+    // Each process reports only its own nodes.
+    let edge = all(&outputs[2].1);
+    assert!(edge.contains("2 nodes on host `edge`"), "{edge}");
+}
+
+#[test]
+fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let ports: [(&str, u16, &[&str]); 3] = [("edge", free_port(), &[]), ("compute", free_port(), &["edge"]), ("viewer", free_port(), &[])];
+    // Everything of `viewer` moves to `compute`: two processes.
+    let moved: Vec<String> =
+        ["eval", "track-eval", "viewer", "log", "summary"].iter().map(|n| format!("nodes.{n}.host=compute")).collect();
+    let edge = spawn(&mut host("edge", &ports, &out, &moved));
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let compute = spawn(&mut host("compute", &ports, &out, &moved));
+    let outputs = finish(vec![("edge", edge), ("compute", compute)]);
+    assert_eq!(&read_jsonl(&out), reference(), "distributed tracks differ from the single-process run");
+    let edge = all(&outputs[0].1);
+    assert!(edge.contains("waiting for downstream `cluster` on host `compute`"), "the source waits for its consumers:\n{edge}");
+}
+
+#[test]
+fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let ports = three_hosts();
+    // classify (compute) takes features; wire it to denoise/cloud (edge): a PointCloud.
+    let bad = vec!["nodes.classify.inputs.features=denoise/cloud".to_string()];
+    let children: Vec<(&str, Child)> =
+        ["edge", "compute", "viewer"].iter().map(|h| (*h, spawn(&mut host(h, &ports, &out, &bad)))).collect();
+    for (name, child) in children {
+        let o = wait_with_timeout(child, 30);
+        assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
+        let err = stderr(&o);
+        assert!(err.contains("nodes.classify.inputs.features: schema mismatch"), "host {name}:\n{err}");
+        assert!(!err.contains("waiting for"), "host {name} refused before waiting:\n{err}");
+    }
+    assert!(!out.exists(), "nothing ran");
+}
+
+#[test]
+fn unknown_hosts_are_errors_with_a_suggestion() {
+    let o = run_with_timeout(runtime().args(["run", GRAPH, "--host", "comptue"]), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    let err = stderr(&o);
+    assert!(err.contains("--host comptue: the graph has no host `comptue`") && err.contains("did you mean `--host compute`?"), "{err}");
+
+    let o = run_with_timeout(runtime().args(["check", GRAPH, "--set", "nodes.track.host=computer"]), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    let err = stderr(&o);
+    assert!(err.contains("nodes.track.host: unknown host `computer`") && err.contains("did you mean `compute`?"), "{err}");
+
+    // Every node is placed: a process without --host has nothing to run, and says how to start.
+    let o = run_with_timeout(runtime().args(["run", GRAPH]), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    assert!(stderr(&o).contains("no node is placed on the process without --host"), "{}", all(&o));
+}
+
+#[test]
+fn a_missing_host_times_out_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let ports = three_hosts();
+    let mut cmd = host("viewer", &ports, &dir.path().join("t.jsonl"), &[]);
+    cmd.args(["--wait-timeout", "1.5"]);
+    let o = run_with_timeout(&mut cmd, 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    let err = stderr(&o);
+    assert!(err.contains("waiting for upstream `track` on host `compute`"), "{err}");
+    assert!(err.contains("gave up after 1.5 s waiting for"), "{err}");
+}
+
+#[test]
+fn two_instances_side_by_side_do_not_mix() {
+    let dir = tempfile::tempdir().unwrap();
+    let port = free_port();
+    // Two copies of the single-process graph on one Zenoh network (the second connects to
+    // the first), told apart only by their instance ids. Paced in real time (3 s) so that
+    // they surely overlap; mixed streams would double the lines.
+    let copy = |instance: &str, out: &Path, zenoh: String| {
+        let mut cmd = runtime();
+        cmd.args(["run", "graphs/indoor.yaml", "--instance", instance]);
+        for kv in ["nodes.viewer.config.port=0", FRAMES] {
+            set(&mut cmd, kv);
+        }
+        set(&mut cmd, zenoh);
+        set(&mut cmd, format!("nodes.log.config.path={}", out.display()));
+        spawn(&mut cmd)
+    };
+    let (a, b) = (dir.path().join("a.jsonl"), dir.path().join("b.jsonl"));
+    let first = copy("a", &a, format!("zenoh.listen=[tcp/127.0.0.1:{port}]"));
+    let second = copy("b", &b, format!("zenoh.connect=[tcp/127.0.0.1:{port}]"));
+    let outputs = finish(vec![("a", first), ("b", second)]);
+    assert!(all(&outputs[0].1).contains("(instance `a`)"), "{}", all(&outputs[0].1));
+    assert_eq!(&read_jsonl(&a), reference(), "instance a");
+    assert_eq!(&read_jsonl(&b), reference(), "instance b");
+}
