@@ -8,7 +8,7 @@
 name: indoor
 
 zenoh:
-  # Listen on loopback so that `runtime echo indoor/source/cloud` can tap any link.
+  # Listen on loopback so that `runtime echo indoor/main/source/cloud` can tap any link.
   listen: [tcp/127.0.0.1:7447]
 
 nodes:

@@ -180,3 +180,33 @@ fn two_instances_side_by_side_do_not_mix() {
     assert_eq!(&read_jsonl(&a), reference(), "instance a");
     assert_eq!(&read_jsonl(&b), reference(), "instance b");
 }
+
+#[test]
+fn three_clients_through_the_runtime_router_give_the_same_tracks() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let port = free_port();
+    let router_ep = format!("tcp/127.0.0.1:{port}");
+    let router = spawn(runtime().args(["router", "--listen", &router_ep]));
+    // Zenoh clients give up when their router is not there yet.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(std::time::Instant::now() < deadline, "the router does not listen on {router_ep}");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
+        .iter()
+        .map(|h| {
+            // The hosts' own endpoints are replaced: no listener, one connection to the router.
+            let extra = vec!["zenoh.mode=client".to_string(), format!("hosts.{h}.listen=[]"), format!("hosts.{h}.connect=[{router_ep}]")];
+            let mut cmd = host(h, &[], &out, &extra);
+            (*h, spawn(&mut cmd))
+        })
+        .collect();
+    let outcome = std::panic::catch_unwind(move || finish(children));
+    let mut router = router;
+    router.kill().ok();
+    router.wait().ok();
+    outcome.unwrap();
+    assert_eq!(&read_jsonl(&out), reference(), "tracks through the router differ from the single-process run");
+}
