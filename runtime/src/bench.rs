@@ -127,7 +127,7 @@ fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<
         if let Some(hz) = rate_hz {
             sets.push(format!("nodes.source.rate_hz={hz}"));
         }
-        let plan = crate::plan(&crate::GraphArgs { graph: graph.to_path_buf(), sets, no_build: false })?;
+        let plan = crate::plan(&crate::GraphArgs { graph: graph.to_path_buf(), sets, instance: None, no_build: false })?;
         let outcome = exec::run(&plan, speed, exec::Control::new())?;
         if let Some(f) = outcome.failures.first() {
             return Err(f.clone());

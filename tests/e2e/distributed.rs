@@ -203,7 +203,7 @@ fn three_clients_through_the_runtime_router_give_the_same_tracks() {
             (*h, spawn(&mut cmd))
         })
         .collect();
-    let outcome = std::panic::catch_unwind(move || finish(children));
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || finish(children)));
     let mut router = router;
     router.kill().ok();
     router.wait().ok();

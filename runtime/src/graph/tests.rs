@@ -45,3 +45,23 @@ fn errors_name_the_file_and_key() {
     let (_d, path) = write("name: t\n");
     assert!(load(&path, &[]).unwrap_err().contains("nodes: missing; add `nodes:`"));
 }
+
+#[test]
+fn placement_keys_have_defaults_and_take_overrides() {
+    let (_d, path) = write(GRAPH);
+    let g = load(&path, &[]).unwrap().graph;
+    assert_eq!((g.instance.as_str(), g.default_host.as_deref(), g.wait_timeout_s), (DEFAULT_INSTANCE, None, 30.0));
+    let sets = vec![
+        parse_set("instance=b").unwrap(),
+        parse_set("hosts.edge.listen=[tcp/127.0.0.1:1]").unwrap(),
+        parse_set("nodes.src.host=edge").unwrap(),
+        parse_set("default_host=edge").unwrap(),
+    ];
+    let g = load(&path, &sets).unwrap().graph;
+    assert_eq!(g.instance, "b");
+    assert_eq!(g.hosts["edge"].listen, vec!["tcp/127.0.0.1:1".to_string()]);
+    assert_eq!(g.nodes["src"].host.as_deref(), Some("edge"));
+    assert_eq!(g.default_host.as_deref(), Some("edge"));
+    let (_d, path) = write("name: t\nhosts: { edge: { listen: [], conect: [] } }\nnodes: {}\n");
+    assert!(load(&path, &[]).unwrap_err().contains("hosts.edge.conect: unknown key"), "{}", load(&path, &[]).unwrap_err());
+}
