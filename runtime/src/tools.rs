@@ -65,11 +65,35 @@ fn label(id: &str, plan: &Plan) -> String {
     plan.nodes.iter().find(|n| n.id == id).map(|n| format!("{id}\\n{}", n.kind.name)).unwrap_or_else(|| id.to_string())
 }
 
+/// Nodes grouped by placement (`host:`, else `default_host:`), unplaced ones first, in plan order.
+fn by_host(plan: &Plan) -> Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> {
+    let g = &plan.graph.graph;
+    let mut groups: Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> = Vec::new();
+    for n in &plan.nodes {
+        let host = n.spec.host.as_deref().or(g.default_host.as_deref());
+        match groups.iter_mut().find(|(h, _)| *h == host) {
+            Some((_, v)) => v.push(n),
+            None => groups.push((host, vec![n])),
+        }
+    }
+    groups.sort_by_key(|(h, _)| h.is_some());
+    groups
+}
+
 pub fn mermaid(plan: &Plan) -> String {
     let mut out = String::from("flowchart LR\n");
-    for n in &plan.nodes {
-        let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
-        out += &format!("    {}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+    for (host, nodes) in by_host(plan) {
+        let indent = if host.is_some() { "        " } else { "    " };
+        if let Some(h) = host {
+            out += &format!("    subgraph host_{h}[\"host {h}\"]\n");
+        }
+        for n in nodes {
+            let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
+            out += &format!("{indent}{}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+        }
+        if host.is_some() {
+            out += "    end\n";
+        }
     }
     for n in &plan.nodes {
         for i in &n.inputs {
@@ -81,9 +105,17 @@ pub fn mermaid(plan: &Plan) -> String {
 
 pub fn dot(plan: &Plan) -> String {
     let mut out = format!("digraph \"{}\" {{\n    rankdir=LR;\n", plan.graph.graph.name);
-    for n in &plan.nodes {
-        let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
-        out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+    for (host, nodes) in by_host(plan) {
+        if let Some(h) = host {
+            out += &format!("    subgraph \"cluster_{h}\" {{\n    label=\"host {h}\";\n");
+        }
+        for n in nodes {
+            let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
+            out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+        }
+        if host.is_some() {
+            out += "    }\n";
+        }
     }
     for n in &plan.nodes {
         for i in &n.inputs {

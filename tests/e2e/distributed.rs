@@ -210,3 +210,26 @@ fn three_clients_through_the_runtime_router_give_the_same_tracks() {
     outcome.unwrap();
     assert_eq!(&read_jsonl(&out), reference(), "tracks through the router differ from the single-process run");
 }
+
+#[test]
+fn unplaced_nodes_run_on_the_default_host() {
+    let dir = tempfile::tempdir().unwrap();
+    let (pa, pb) = (free_port(), free_port());
+    let g = graph(
+        dir.path(),
+        "g.yaml",
+        &format!(
+            "name: d\nhosts:\n  a: {{ listen: [tcp/127.0.0.1:{pa}] }}\n  b: {{ listen: [tcp/127.0.0.1:{pb}], connect: [tcp/127.0.0.1:{pa}] }}\n\
+             default_host: b\nnodes:\n  s: {{ plugin: cloud-source, host: a, config: {{ frames: 5 }} }}\n  k: {{ plugin: summary-sink, inputs: {{ in: s/cloud }} }}\n"
+        ),
+    );
+    // Without --host, this process is `b` (the default host) and runs `k`.
+    let sink = spawn(runtime().args(["run", "--speed", "max"]).arg(&g));
+    let source = spawn(runtime().args(["run", "--speed", "max", "--host", "a"]).arg(&g));
+    let outputs = finish(vec![("b", sink), ("a", source)]);
+    let b = all(&outputs[0].1);
+    assert!(b.contains("1 nodes on host `b`") && b.contains("summary: 5 messages"), "{b}");
+    let o = run_with_timeout(runtime().args(["graph"]).arg(&g), 30);
+    let text = stdout(&o);
+    assert!(text.contains("subgraph host_a[\"host a\"]") && text.contains("subgraph host_b"), "{text}");
+}
