@@ -17,8 +17,9 @@ hosts:
   compute:
     listen: [tcp/127.0.0.1:7452]
     connect: [tcp/127.0.0.1:7451]
-  # Zenoh peers do not relay for each other: every pair of hosts that share a link needs
-  # a connection (one side connects), or all connect to a router (deploy/README.md).
+  # Peers do not relay for each other: hosts that share links need a direct connection.
+  # Zenoh's gossip makes them from the listeners of the hosts one connects to, so
+  # connecting to `edge` alone would do; the explicit list does not depend on it.
   viewer:
     listen: [tcp/127.0.0.1:7453]
     connect: [tcp/127.0.0.1:7451, tcp/127.0.0.1:7452]
