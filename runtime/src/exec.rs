@@ -186,9 +186,8 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
             control.fail("a node thread of the runtime panicked (a runtime bug)".into());
         }
     }
-    if let Some(presence) = &presence
-        && !control.interrupted.load(Ordering::SeqCst)
-    {
+    // Also after Ctrl-C: it drains the graph, remote consumers included (a second Ctrl-C aborts).
+    if let Some(presence) = &presence {
         presence.linger(placement);
     }
     drop(subscribers);

@@ -233,3 +233,35 @@ fn unplaced_nodes_run_on_the_default_host() {
     let text = stdout(&o);
     assert!(text.contains("subgraph host_a[\"host a\"]") && text.contains("subgraph host_b"), "{text}");
 }
+
+#[test]
+fn ctrl_c_on_the_source_host_drains_every_host() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let ports = three_hosts();
+    // Real-time pacing (20 Hz, 200 frames): still running when interrupted.
+    let start = |h: &str| {
+        let mut cmd = host(h, &ports, &out, &["nodes.source.config.frames=200".to_string()]);
+        let args: Vec<_> = cmd.get_args().map(|a| a.to_owned()).filter(|a| a != "--speed" && a != "max").collect();
+        let mut paced = runtime();
+        paced.args(args);
+        spawn(&mut paced)
+    };
+    let viewer = start("viewer");
+    let compute = start("compute");
+    let edge = start("edge");
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let status = Command::new("kill").args(["-INT", &edge.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let e = wait_with_timeout(edge, 30);
+    assert_eq!(e.status.code(), Some(130), "{}", all(&e));
+    for (name, child) in [("compute", compute), ("viewer", viewer)] {
+        let o = wait_with_timeout(child, 30);
+        assert!(o.status.success(), "host {name} ends normally after the source host's end of stream:\n{}", all(&o));
+    }
+    let tracks = read_jsonl(&out);
+    assert!(!tracks.is_empty() && tracks.len() < 200, "{} frames", tracks.len());
+    // The scene does not depend on `frames`: the first frames equal the 60-frame reference.
+    let n = tracks.len().min(reference().len());
+    assert_eq!(&tracks[..n], &reference()[..n], "the frames that were produced are the single-process ones");
+}
