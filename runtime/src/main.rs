@@ -298,6 +298,13 @@ fn run(
     {
         return Err(format!("--wait-timeout {t}: must be a positive number of seconds"));
     }
+    // `--links` name links of the whole graph; check them before the other hosts' nodes go.
+    let wanted = match &record {
+        Some((links, _)) if links.iter().any(|l| l.trim() != "all") => {
+            Some(record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?)
+        }
+        _ => None,
+    };
     let placement = match place {
         Some(p) => placement::select(&mut plan, p.host.as_deref(), p.wait_timeout)?,
         None => placement::Placement::everything(&plan),
@@ -307,7 +314,21 @@ fn run(
     }
     let recorder = match &record {
         Some((links, path)) => {
-            let links = record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?;
+            let links = match wanted {
+                Some(w) => w,
+                None => record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
+            };
+            let gr = &plan.graph.graph;
+            if let Some(l) = links.iter().find(|l| !plan.nodes.iter().any(|n| l.topic.starts_with(&format!("{}/", n.id)))) {
+                let node = l.topic.split('/').next().unwrap_or_default();
+                let host = gr.nodes.get(node).and_then(|n| n.host.as_deref()).or(gr.default_host.as_deref());
+                let run = host.map(|h| format!("--host {h}")).unwrap_or_else(|| "no --host".into());
+                return Err(format!(
+                    "error: --links: `{}` is produced by node `{node}`, which runs in another process\n  fix: record it in that process (`runtime record ... {run}`)\n{}: cannot record",
+                    l.topic,
+                    g.graph.display()
+                ));
+            }
             Some(record::Recorder::start(path, links, &plan, &g.graph)?)
         }
         None => None,

@@ -265,3 +265,32 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
     let n = tracks.len().min(reference().len());
     assert_eq!(&tracks[..n], &reference()[..n], "the frames that were produced are the single-process ones");
 }
+
+#[test]
+fn a_host_records_its_own_links_and_names_the_host_of_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, mcap) = (dir.path().join("tracks.jsonl"), dir.path().join("compute.mcap"));
+    let ports = three_hosts();
+    let record = |h: &str, links: &str| {
+        let mut cmd = host(h, &ports, &out, &[]);
+        let mut args: Vec<std::ffi::OsString> = cmd.get_args().map(|a| a.to_owned()).collect();
+        args[0] = "record".into();
+        let mut rec = runtime();
+        rec.args(args).args(["--links", links, "-o"]).arg(&mcap);
+        rec
+    };
+    let o = run_with_timeout(&mut record("viewer", "track/tracks"), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", all(&o));
+    assert!(stderr(&o).contains("`track/tracks` is produced by node `track`, which runs in another process"), "{}", all(&o));
+    assert!(stderr(&o).contains("--host compute"), "{}", all(&o));
+
+    let children = vec![
+        ("viewer", spawn(&mut host("viewer", &ports, &out, &[]))),
+        ("compute", spawn(&mut record("compute", "track/tracks"))),
+        ("edge", spawn(&mut host("edge", &ports, &out, &[]))),
+    ];
+    let outputs = finish(children);
+    let table = stdout(&outputs[1].1);
+    assert!(table.contains("track/tracks") && table.contains("60"), "{table}");
+    assert!(std::fs::metadata(&mcap).unwrap().len() > 0);
+}
