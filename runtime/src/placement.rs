@@ -2,13 +2,15 @@
 //! Zenoh endpoints it uses, and the nodes on other hosts it is linked to.
 //!
 //! Readiness across hosts uses Zenoh liveliness tokens, one per node, at
-//! `<graph>/<instance>/<node>` (the liveliness space is separate from the data keys, so
+//! `<graph>/<instance>/<node>/<wiring>` (the liveliness space is separate from the data keys, so
 //! `runtime echo` never sees them). A process declares its nodes' tokens once every
 //! subscriber and publisher of theirs exists, then waits until it has seen the token of
 //! every remote node it is linked to, both ways, before any node starts. So a source never
 //! publishes before its remote consumers subscribe, whatever order the processes start in.
 //! A node's token goes away when the node has finished (or its process dies), which lets
 //! a producer linger until its remote consumers have taken their end of stream.
+//! `<wiring>` fingerprints the links, their schemas and the placement, so that a host
+//! started with a differently wired copy of the graph is refused instead of joined.
 
 use crate::check::{Plan, list, suggest};
 use std::collections::{BTreeMap, BTreeSet};
@@ -30,6 +32,8 @@ pub struct Peer {
 pub struct Placement {
     /// Graph and instance, the first two segments of every key.
     pub prefix: String,
+    /// Fingerprint of the whole graph's wiring (hex), the last segment of our tokens.
+    pub wiring: String,
     pub peers: Vec<Peer>,
     pub timeout: Duration,
 }
@@ -38,12 +42,35 @@ impl Placement {
     /// Every node in this process: nothing to wait for (`compare`, `sweep`, `bench`).
     pub fn everything(plan: &Plan) -> Placement {
         let g = &plan.graph.graph;
-        Placement { prefix: format!("{}/{}", g.name, g.instance), peers: Vec::new(), timeout: Duration::ZERO }
+        Placement { prefix: format!("{}/{}", g.name, g.instance), wiring: wiring(plan), peers: Vec::new(), timeout: Duration::ZERO }
     }
 
     pub fn token_key(&self, node: &str) -> String {
-        format!("{}/{node}", self.prefix)
+        format!("{}/{node}/{}", self.prefix, self.wiring)
     }
+}
+
+/// FNV-1a over every link (key, receiving port, schema) and every node's host: what the
+/// hosts must agree on. Node kinds and configs may differ per host (a swapped stage with
+/// the same ports, a local output path). FNV, not std's hasher: stable across builds.
+fn wiring(plan: &Plan) -> String {
+    let g = &plan.graph.graph;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |s: &str| {
+        for b in s.bytes().chain([0u8]) {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for n in &plan.nodes {
+        feed(&n.id);
+        feed(n.spec.host.as_deref().or(g.default_host.as_deref()).unwrap_or(""));
+        for i in &n.inputs {
+            feed(&i.key);
+            feed(&i.port.name);
+            feed(&i.port.schema_id());
+        }
+    }
+    format!("{h:016x}")
 }
 
 fn where_(host: Option<&str>) -> String {
@@ -99,6 +126,7 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
     }
     let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
     let prefix = format!("{}/{}", g.name, g.instance);
+    let wiring = wiring(plan);
     // A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
     // `zenoh:` — mode, config file, scouting — is shared by every host).
     if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(h)).cloned() {
@@ -106,35 +134,52 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
         plan.graph.graph.zenoh.connect = spec.connect;
     }
     plan.nodes.retain(|n| local.contains(&n.id));
-    Ok(Placement { prefix, peers, timeout })
+    Ok(Placement { prefix, wiring, peers, timeout })
 }
 
 /// Which node tokens are alive now, and which were ever seen (a fast remote node may come
 /// and go before this process looks).
+#[derive(Default)]
+struct Seen {
+    alive: BTreeSet<String>,
+    ever: BTreeSet<String>,
+    /// Nodes announced with another wiring fingerprint: a differently wired graph.
+    foreign: BTreeMap<String, String>,
+}
+
 pub struct Presence {
-    state: Arc<Mutex<(BTreeSet<String>, BTreeSet<String>)>>,
+    state: Arc<Mutex<Seen>>,
     _sub: zenoh::pubsub::Subscriber<()>,
 }
 
 impl Presence {
     pub fn watch(session: &zenoh::Session, placement: &Placement) -> Result<Presence, String> {
-        let state: Arc<Mutex<(BTreeSet<String>, BTreeSet<String>)>> = Default::default();
+        let state: Arc<Mutex<Seen>> = Default::default();
         let st = state.clone();
-        let key = format!("{}/*", placement.prefix);
+        let ours = placement.wiring.clone();
+        let key = format!("{}/*/*", placement.prefix);
         let sub = session
             .liveliness()
             .declare_subscriber(key.clone())
             .history(true)
             .callback(move |s: zenoh::sample::Sample| {
-                let node = s.key_expr().as_str().rsplit('/').next().unwrap_or_default().to_string();
+                let mut parts = s.key_expr().as_str().rsplit('/');
+                let (Some(wiring), Some(node)) = (parts.next(), parts.next()) else { return };
+                let node = node.to_string();
                 let mut st = st.lock().unwrap();
+                if wiring != ours {
+                    if s.kind() == zenoh::sample::SampleKind::Put {
+                        st.foreign.insert(node, wiring.to_string());
+                    }
+                    return;
+                }
                 match s.kind() {
                     zenoh::sample::SampleKind::Put => {
-                        st.0.insert(node.clone());
-                        st.1.insert(node);
+                        st.alive.insert(node.clone());
+                        st.ever.insert(node);
                     }
                     zenoh::sample::SampleKind::Delete => {
-                        st.0.remove(&node);
+                        st.alive.remove(&node);
                     }
                 }
             })
@@ -144,11 +189,15 @@ impl Presence {
     }
 
     fn seen(&self, node: &str) -> bool {
-        self.state.lock().unwrap().1.contains(node)
+        self.state.lock().unwrap().ever.contains(node)
     }
 
     fn alive(&self, node: &str) -> bool {
-        self.state.lock().unwrap().0.contains(node)
+        self.state.lock().unwrap().alive.contains(node)
+    }
+
+    fn foreign(&self, node: &str) -> Option<String> {
+        self.state.lock().unwrap().foreign.get(node).cloned()
     }
 
     /// Wait until every remote peer has been seen. Err names the ones still missing.
@@ -158,6 +207,13 @@ impl Presence {
         let mut told = false;
         loop {
             let left = missing(&placement.peers);
+            if let Some((p, theirs)) = left.iter().find_map(|p| self.foreign(&p.node).map(|w| (p, w))) {
+                return Err(format!(
+                    "error: node `{}` on {} runs a differently wired copy of the graph (links, schemas or placement; wiring {theirs}, ours {})\n  \
+                     fix: start every host with the same graph file and the same overrides of `inputs`, `host` and plugins' ports, or give this run another --instance",
+                    p.node, p.host, placement.wiring
+                ));
+            }
             if left.is_empty() {
                 if told {
                     eprintln!("runtime: every linked node on other hosts is there after {:.1} s", started.elapsed().as_secs_f64());

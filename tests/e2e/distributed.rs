@@ -294,3 +294,35 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
     assert!(table.contains("track/tracks") && table.contains("60"), "{table}");
     assert!(std::fs::metadata(&mcap).unwrap().len() > 0);
 }
+
+#[test]
+fn a_host_with_a_differently_wired_copy_of_the_graph_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    let ports = three_hosts();
+    // Valid on its own (jsonl-sink takes any schema), but not the graph the others run.
+    let rewired = vec!["nodes.log.inputs.in=classify/detections".to_string()];
+    let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
+        .iter()
+        .map(|h| {
+            let extra = if *h == "viewer" { rewired.clone() } else { vec![] };
+            let mut cmd = host(h, &ports, &out, &extra);
+            cmd.args(["--wait-timeout", "8"]);
+            (*h, spawn(&mut cmd))
+        })
+        .collect();
+    let mut refused = 0;
+    for (name, child) in children {
+        let o = wait_with_timeout(child, 30);
+        assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
+        let err = stderr(&o);
+        // A process that saw the other wiring says so; one whose peer left first times out.
+        if err.contains("runs a differently wired copy of the graph") {
+            refused += 1;
+        } else {
+            assert!(err.contains("gave up after"), "host {name}:\n{err}");
+        }
+    }
+    assert!(refused >= 1, "no process noticed the different wiring");
+    assert!(!out.exists() || read_jsonl(&out).is_empty(), "nothing ran");
+}
