@@ -65,11 +65,35 @@ fn label(id: &str, plan: &Plan) -> String {
     plan.nodes.iter().find(|n| n.id == id).map(|n| format!("{id}\\n{}", n.kind.name)).unwrap_or_else(|| id.to_string())
 }
 
+/// Nodes grouped by placement (`host:`, else `default_host:`), unplaced ones first, in plan order.
+fn by_host(plan: &Plan) -> Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> {
+    let g = &plan.graph.graph;
+    let mut groups: Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> = Vec::new();
+    for n in &plan.nodes {
+        let host = n.spec.host.as_deref().or(g.default_host.as_deref());
+        match groups.iter_mut().find(|(h, _)| *h == host) {
+            Some((_, v)) => v.push(n),
+            None => groups.push((host, vec![n])),
+        }
+    }
+    groups.sort_by_key(|(h, _)| h.is_some());
+    groups
+}
+
 pub fn mermaid(plan: &Plan) -> String {
     let mut out = String::from("flowchart LR\n");
-    for n in &plan.nodes {
-        let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
-        out += &format!("    {}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+    for (host, nodes) in by_host(plan) {
+        let indent = if host.is_some() { "        " } else { "    " };
+        if let Some(h) = host {
+            out += &format!("    subgraph host_{h}[\"host {h}\"]\n");
+        }
+        for n in nodes {
+            let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
+            out += &format!("{indent}{}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+        }
+        if host.is_some() {
+            out += "    end\n";
+        }
     }
     for n in &plan.nodes {
         for i in &n.inputs {
@@ -81,9 +105,17 @@ pub fn mermaid(plan: &Plan) -> String {
 
 pub fn dot(plan: &Plan) -> String {
     let mut out = format!("digraph \"{}\" {{\n    rankdir=LR;\n", plan.graph.graph.name);
-    for n in &plan.nodes {
-        let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
-        out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+    for (host, nodes) in by_host(plan) {
+        if let Some(h) = host {
+            out += &format!("    subgraph \"cluster_{h}\" {{\n    label=\"host {h}\";\n");
+        }
+        for n in nodes {
+            let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
+            out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+        }
+        if host.is_some() {
+            out += "    }\n";
+        }
     }
     for n in &plan.nodes {
         for i in &n.inputs {
@@ -120,7 +152,19 @@ fn elide(v: &mut serde_json::Value, keep: usize) {
     }
 }
 
+/// Keys used to be `<graph>/<node>/<port>`: point a three-segment key at the default instance.
+fn hint_instance(key: &str) {
+    let parts: Vec<&str> = key.split('/').collect();
+    if parts.len() == 3 && !key.contains('*') {
+        eprintln!(
+            "runtime: note: link keys are <graph>/<instance>/<node>/<port>; did you mean `{}/{}/{}/{}` (or `{}/*/{}/{}` for every instance)?",
+            parts[0], crate::graph::DEFAULT_INSTANCE, parts[1], parts[2], parts[0], parts[1], parts[2]
+        );
+    }
+}
+
 pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+    hint_instance(key);
     let session = tap_session(connect)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
@@ -150,6 +194,7 @@ pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> 
 }
 
 pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<ExitCode, String> {
+    hint_instance(key);
     let session = tap_session(connect)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
@@ -183,5 +228,22 @@ pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<Exit
     }
     let secs = start.elapsed().as_secs_f64();
     println!("{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s", total as f64 / secs);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `runtime router`: Zenoh's own router mode, so that the processes of a distributed graph
+/// each connect to one well-known endpoint instead of to every other host.
+pub fn router(listen: Vec<String>, connect: Vec<String>) -> Result<ExitCode, String> {
+    let spec = ZenohSpec { mode: Some("router".into()), listen: listen.clone(), connect, ..ZenohSpec::default() };
+    let session = crate::transport::open(&spec)?;
+    let (tx, rx) = std::sync::mpsc::channel();
+    ctrlc::set_handler(move || {
+        let _ = tx.send(());
+    })
+    .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    eprintln!("runtime: Zenoh router {} listening on {} (Ctrl-C to stop)", session.zid(), listen.join(", "));
+    let _ = rx.recv();
+    let _ = session.close().wait();
+    eprintln!("runtime: router stopped");
     Ok(ExitCode::SUCCESS)
 }
