@@ -54,12 +54,7 @@ impl ClusterEvalConfig {
 
 /// Writes `report` as pretty JSON to `path`, creating parent directories.
 pub fn write_json(path: &Path, report: &evaluator::Report) -> Result<(), NodeError> {
-    let fail = |e: &dyn std::fmt::Display| NodeError::new(format!("config.json: cannot write {}: {e}", path.display()));
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
-    }
-    let text = serde_json::to_string_pretty(report).map_err(|e| fail(&e))?;
-    std::fs::write(path, text + "\n").map_err(|e| fail(&e))
+    runtime_sdk::write_json_report("json", path, report)
 }
 
 pub struct ClusterEval {

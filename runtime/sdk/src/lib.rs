@@ -34,8 +34,10 @@
 pub mod abi;
 pub mod export;
 mod node;
+mod report;
 
 pub use node::{Input, Node, NodeError, Output, Poll, Port};
+pub use report::write_json_report;
 pub use schemas;
 
 /// Version of this SDK, recorded in every plugin declaration (informational; the ABI
