@@ -161,6 +161,22 @@ impl Metrics {
     pub fn get(&self, name: &str) -> Option<f64> {
         self.values.iter().find(|m| m.name == name).map(|m| m.value)
     }
+
+    /// An evaluator's figures from its table rows: the `all` row's figures as `<name>`,
+    /// every other row's as `<name>/<row>`, the overall figures first (what a comparison
+    /// shows by default), rows and figures otherwise in the given order.
+    pub fn from_rows<'a, F>(label: &str, rows: impl IntoIterator<Item = (&'a str, F)>) -> Metrics
+    where
+        F: IntoIterator<Item = (&'static str, f64)>,
+    {
+        let mut values = Vec::new();
+        for (row, figures) in rows {
+            let suffix = if row == "all" { String::new() } else { format!("/{row}") };
+            values.extend(figures.into_iter().map(|(name, value)| Metric { name: format!("{name}{suffix}"), value }));
+        }
+        values.sort_by_key(|m| m.name.contains('/'));
+        Metrics { label: label.to_string(), values, ..Metrics::default() }
+    }
 }
 
 macro_rules! message {

@@ -213,3 +213,11 @@ fn json_schemas_name_the_top_level_fields() {
     assert_eq!(clusters["properties"]["n_clusters"]["type"], "integer");
     assert!(json_schema("Nope").is_none());
 }
+
+#[test]
+fn metrics_from_rows_name_breakdowns_and_put_the_overall_figures_first() {
+    let m = Metrics::from_rows("eval", [("human", [("acc", 0.9), ("n", 3.0)]), ("all", [("acc", 0.8), ("n", 5.0)])]);
+    let names: Vec<&str> = m.values.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["acc", "n", "acc/human", "n/human"]);
+    assert_eq!((m.label.as_str(), m.get("acc"), m.get("n/human")), ("eval", Some(0.8), Some(3.0)));
+}

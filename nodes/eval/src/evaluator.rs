@@ -2,7 +2,7 @@
 //! each frame and aggregating per scenario type.
 
 use crate::metrics::{self, FrameMetrics};
-use runtime_sdk::schemas::{ClusteredCloud, GroundTruth, Metric, Metrics};
+use runtime_sdk::schemas::{ClusteredCloud, GroundTruth, Metrics};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -101,26 +101,22 @@ impl Report {
     /// `accuracy` (%), `ari`, `v_measure`, `clusters_per_frame`, `frames`, and each
     /// scenario type's row as `<figure>/<scenario>`.
     pub fn metrics(&self) -> Metrics {
-        let mut values = Vec::new();
-        for r in &self.rows {
-            let suffix = if r.scenario == "all" { String::new() } else { format!("/{}", r.scenario) };
-            for (name, value) in [
-                ("accuracy", r.frame_accuracy_pct),
-            ("accuracy_detectable", r.detectable_accuracy_pct),
-            ("split", r.split_pct),
-            ("merged", r.merged_pct),
-                ("ari", r.mean_ari),
-                ("v_measure", r.mean_v_measure),
-                ("clusters_per_frame", r.mean_clusters),
-                ("objects_per_frame", r.mean_objects),
-                ("frames", r.frames as f64),
-            ] {
-                values.push(Metric { name: format!("{name}{suffix}"), value });
-            }
-        }
-        // The overall figures first: they are what a comparison shows by default.
-        values.sort_by_key(|m| m.name.contains('/'));
-        Metrics { label: self.label.clone(), values, ..Metrics::default() }
+        Metrics::from_rows(
+            &self.label,
+            self.rows.iter().map(|r| {
+                (r.scenario.as_str(), [
+                    ("accuracy", r.frame_accuracy_pct),
+                    ("accuracy_detectable", r.detectable_accuracy_pct),
+                    ("split", r.split_pct),
+                    ("merged", r.merged_pct),
+                    ("ari", r.mean_ari),
+                    ("v_measure", r.mean_v_measure),
+                    ("clusters_per_frame", r.mean_clusters),
+                    ("objects_per_frame", r.mean_objects),
+                    ("frames", r.frames as f64),
+                ])
+            }),
+        )
     }
 
     pub fn table(&self) -> String {

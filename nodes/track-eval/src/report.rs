@@ -2,7 +2,7 @@
 //! named figures.
 
 use crate::evaluator::{Settings, Totals};
-use runtime_sdk::schemas::{Metric, Metrics};
+use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -128,38 +128,35 @@ impl Report {
     /// The figures for `runtime compare` / `runtime sweep`: the `all` row as `<name>`, each
     /// scenario type's row as `<name>/<type>`, overall figures first.
     pub fn metrics(&self) -> Metrics {
-        let mut values = Vec::new();
-        for r in &self.rows {
-            let suffix = if r.scenario == "all" { String::new() } else { format!("/{}", r.scenario) };
-            for (name, value) in [
-                ("mota", r.mota),
-                ("motp_m", r.motp_m),
-                ("idf1", r.idf1),
-                ("idp", r.idp),
-                ("idr", r.idr),
-                ("id_switches", r.id_switches as f64),
-                ("fragmentations", r.fragmentations as f64),
-                ("mostly_tracked", r.mostly_tracked as f64),
-                ("partially_tracked", r.partially_tracked as f64),
-                ("mostly_lost", r.mostly_lost as f64),
-                ("mostly_tracked_ratio", r.mostly_tracked_ratio),
-                ("mostly_lost_ratio", r.mostly_lost_ratio),
-                ("trajectories", r.trajectories as f64),
-                ("misses", r.misses as f64),
-                ("false_positives", r.false_positives as f64),
-                ("mean_error_m", r.mean_error_m),
-                ("rms_error_m", r.rms_error_m),
-                ("gospa", r.gospa),
-                ("gospa_localisation", r.gospa_localisation),
-                ("gospa_missed", r.gospa_missed),
-                ("gospa_false", r.gospa_false),
-                ("frames", r.frames as f64),
-            ] {
-                values.push(Metric { name: format!("{name}{suffix}"), value });
-            }
-        }
-        values.sort_by_key(|m| m.name.contains('/'));
-        Metrics { label: self.label.clone(), values, ..Metrics::default() }
+        Metrics::from_rows(
+            &self.label,
+            self.rows.iter().map(|r| {
+                (r.scenario.as_str(), [
+                    ("mota", r.mota),
+                    ("motp_m", r.motp_m),
+                    ("idf1", r.idf1),
+                    ("idp", r.idp),
+                    ("idr", r.idr),
+                    ("id_switches", r.id_switches as f64),
+                    ("fragmentations", r.fragmentations as f64),
+                    ("mostly_tracked", r.mostly_tracked as f64),
+                    ("partially_tracked", r.partially_tracked as f64),
+                    ("mostly_lost", r.mostly_lost as f64),
+                    ("mostly_tracked_ratio", r.mostly_tracked_ratio),
+                    ("mostly_lost_ratio", r.mostly_lost_ratio),
+                    ("trajectories", r.trajectories as f64),
+                    ("misses", r.misses as f64),
+                    ("false_positives", r.false_positives as f64),
+                    ("mean_error_m", r.mean_error_m),
+                    ("rms_error_m", r.rms_error_m),
+                    ("gospa", r.gospa),
+                    ("gospa_localisation", r.gospa_localisation),
+                    ("gospa_missed", r.gospa_missed),
+                    ("gospa_false", r.gospa_false),
+                    ("frames", r.frames as f64),
+                ])
+            }),
+        )
     }
 
     pub fn table(&self) -> String {
