@@ -8,7 +8,7 @@ use crate::placement::{Placement, Presence};
 use crate::plugin::{Failure, Instance, PortInfo};
 use crate::stats::{NodeReport, NodeStats};
 use crossbeam_channel::{Receiver, Select, Sender, TrySendError};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
@@ -117,13 +117,20 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
     let mut subscribers = Vec::new();
     let mut stats = Vec::new();
     let mut ready = Vec::new();
+    let mut remote_links = Vec::new();
     for (node, inst) in plan.nodes.iter().zip(instances) {
         let st = Arc::new(NodeStats::new(&node.id, &node.kind.name));
         let mut rxs = Vec::new();
         for input in &node.inputs {
             let (tx, rx) = crossbeam_channel::bounded(input.queue.capacity);
             let what = format!("node `{}` input `{}` (from `{}`)", node.id, input.port.name, input.key);
-            let sub = subscribe(&session, &input.key, input.port.clone(), input.queue.policy, what, (tx, rx.clone()), st.clone())?;
+            let remote = (!placement.local.contains(&input.from_node)).then(|| {
+                let link = Arc::new(RemoteLink::new(&input.from_node, &input.port.name, what.clone(), tx.clone()));
+                remote_links.push(link.clone());
+                link
+            });
+            let wire = Wire { policy: input.queue.policy, what, queue: (tx, rx.clone()), stats: st.clone(), remote };
+            let sub = subscribe(&session, &input.key, input.port.clone(), wire)?;
             subscribers.push(sub);
             rxs.push(rx);
         }
@@ -167,6 +174,7 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
             ctx._token = Some(token.map_err(|e| format!("cannot declare the liveliness token `{key}`: {e}"))?);
         }
         presence.wait_for_peers(placement, &control.stop)?;
+        presence.query_duplicates(&session, placement)?;
     }
 
     // Downstream threads first, sources last.
@@ -181,11 +189,18 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
         };
         handles.push(handle.map_err(|e| format!("cannot start a thread: {e}"))?);
     }
-    for h in handles {
-        if h.join().is_err() {
-            control.fail("a node thread of the runtime panicked (a runtime bug)".into());
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        if let Some(presence) = &presence {
+            scope.spawn(|| watch_upstreams(presence, placement, &remote_links, &control, &done));
         }
-    }
+        for h in handles {
+            if h.join().is_err() {
+                control.fail("a node thread of the runtime panicked (a runtime bug)".into());
+            }
+        }
+        done.store(true, Ordering::SeqCst);
+    });
     // Also after Ctrl-C: it drains the graph, remote consumers included (a second Ctrl-C aborts).
     if let Some(presence) = &presence {
         presence.linger(placement);
@@ -203,34 +218,41 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
     })
 }
 
-/// Deliver a link's messages into an input queue. Runs on Zenoh's (or, in-process, the
-/// publisher's) thread: only checks and enqueues, never computes.
-fn subscribe(
-    session: &zenoh::Session,
-    key: &str,
-    expected: PortInfo,
+/// Where a link's messages go: the input queue, its policy, the node's counters, and for a
+/// link from another host what the runtime watches on it.
+struct Wire {
     policy: QueuePolicy,
     what: String,
-    (tx, rx): (Sender<Item>, Receiver<Item>),
+    queue: (Sender<Item>, Receiver<Item>),
     stats: Arc<NodeStats>,
-) -> Result<zenoh::pubsub::Subscriber<()>, String> {
-    let warned = AtomicBool::new(false);
+    remote: Option<Arc<RemoteLink>>,
+}
+
+/// Deliver a link's messages into an input queue. Runs on Zenoh's (or, in-process, the
+/// publisher's) thread: only checks and enqueues, never computes.
+fn subscribe(session: &zenoh::Session, key: &str, expected: PortInfo, wire: Wire) -> Result<zenoh::pubsub::Subscriber<()>, String> {
+    let Wire { policy, what, queue: (tx, rx), stats, remote } = wire;
+    let warned = Mutex::new(std::collections::BTreeSet::<String>::new());
     let context = what.clone();
     let callback = move |sample: zenoh::sample::Sample| {
         let payload = sample.payload().clone();
         let bytes = payload.to_bytes();
-        let reject = |why: String| {
+        // Logged once per kind of foreign message (Zenoh does not name the publisher).
+        let reject = |kind: String, why: String| {
             stats.rejected.fetch_add(1, Ordering::Relaxed);
-            if !warned.swap(true, Ordering::Relaxed) {
-                eprintln!("runtime: warning: {context}: rejected a message: {why} (further rejections are only counted)");
+            if warned.lock().unwrap().insert(kind) {
+                eprintln!("runtime: warning: {context}: rejected a message: {why} (further ones like it are only counted)");
             }
         };
         match envelope::decode(&bytes) {
-            Err(e) => reject(e),
+            Err(e) => reject("no envelope".into(), e),
             Ok(Envelope::EndOfStream) => {
+                if let Some(link) = &remote {
+                    link.eos.store(true, Ordering::SeqCst);
+                }
                 let _ = tx.send(Item::EndOfStream);
             }
-            Ok(Envelope::Data { schema, version, .. }) => {
+            Ok(Envelope::Data { schema, version, payload: body, .. }) => {
                 let ok = if expected.accepts_any() {
                     schemas::find(schema).is_none_or(|ours| ours.version == version)
                 } else {
@@ -238,7 +260,12 @@ fn subscribe(
                 };
                 if !ok {
                     let want = if expected.accepts_any() { "this runtime's version".to_string() } else { expected.schema_id() };
-                    return reject(format!("it carries {schema}@v{version}, the input takes {want}"));
+                    return reject(format!("{schema}@v{version}"), format!("it carries {schema}@v{version}, the input takes {want}"));
+                }
+                if let Some(link) = &remote
+                    && let Ok(header) = schemas::peek_header(schema, body)
+                {
+                    link.saw(header.seq, &stats);
                 }
                 drop(bytes);
                 let item = Item::Data(payload);
@@ -256,6 +283,104 @@ fn subscribe(
         .callback(callback)
         .wait()
         .map_err(|e| format!("{what}: cannot subscribe: {e}"))
+}
+
+/// An input fed by a node on another host: whether its end of stream came, and the seq
+/// gaps in what arrived (frames lost while that host or the network was down).
+struct RemoteLink {
+    from: String,
+    input: String,
+    what: String,
+    tx: Sender<Item>,
+    eos: AtomicBool,
+    /// Set when this process ended the input itself after losing its upstream.
+    cut: AtomicBool,
+    last_seq: AtomicU64,
+}
+
+const NO_SEQ: u64 = u64::MAX;
+
+impl RemoteLink {
+    fn new(from: &str, input: &str, what: String, tx: Sender<Item>) -> RemoteLink {
+        RemoteLink { from: from.into(), input: input.into(), what, tx, eos: AtomicBool::new(false), cut: AtomicBool::new(false), last_seq: AtomicU64::new(NO_SEQ) }
+    }
+
+    fn ended(&self) -> bool {
+        self.eos.load(Ordering::SeqCst) || self.cut.load(Ordering::SeqCst)
+    }
+
+    /// Count the frames between the last seq seen and this one (sources number frames
+    /// 0, 1, 2, …; every node keeps its input's seq). A seq that goes back is not a gap.
+    fn saw(&self, seq: u64, stats: &NodeStats) {
+        let last = self.last_seq.swap(seq, Ordering::SeqCst);
+        if last != NO_SEQ && seq > last + 1 {
+            let lost = seq - last - 1;
+            if stats.add_missing(&self.input, lost) {
+                eprintln!(
+                    "runtime: warning: {}: {lost} frames missing (seq {}..={}), lost on the way from `{}`; further gaps are only counted",
+                    self.what,
+                    last + 1,
+                    seq - 1,
+                    self.from
+                );
+            }
+        }
+    }
+}
+
+/// While the local nodes run: notice a remote upstream that vanished before its end of
+/// stream (its process died or the network is cut), say so, and say when it is back —
+/// Zenoh reconnects by itself and its messages flow again. If it stays away longer than
+/// the wait timeout, end its inputs here so that the local nodes finish and flush, and
+/// fail the run. Also refuses a duplicate of this host that started later.
+fn watch_upstreams(presence: &Presence, placement: &Placement, links: &[Arc<RemoteLink>], control: &Control, done: &AtomicBool) {
+    // A finished upstream's token may vanish just before its end of stream arrives.
+    const GRACE: Duration = Duration::from_millis(500);
+    let mut gone_since: std::collections::BTreeMap<String, Instant> = Default::default();
+    let mut told = std::collections::BTreeSet::new();
+    let mut warned_duplicate = false;
+    while !done.load(Ordering::SeqCst) {
+        if let Err(e) = presence.check_duplicates(placement, &mut warned_duplicate) {
+            eprintln!("runtime: {e}");
+            control.fail(e);
+        }
+        let gone = presence.gone_upstreams(placement);
+        for peer in placement.peers.iter().filter(|p| p.upstream) {
+            let open: Vec<&Arc<RemoteLink>> = links.iter().filter(|l| l.from == peer.node && !l.ended()).collect();
+            if open.is_empty() || !gone.contains(&peer) {
+                if gone_since.remove(&peer.node).is_some() && told.remove(&peer.node) {
+                    eprintln!("runtime: upstream `{}` on {} is back; its messages flow again", peer.node, peer.host);
+                }
+                continue;
+            }
+            let since = *gone_since.entry(peer.node.clone()).or_insert_with(Instant::now);
+            if since.elapsed() > GRACE && told.insert(peer.node.clone()) {
+                eprintln!(
+                    "runtime: upstream `{}` on {} is gone before its end of stream (its process stopped or the network is cut); \
+                     waiting up to {:.1} s for it to come back",
+                    peer.node,
+                    peer.host,
+                    placement.timeout.as_secs_f64()
+                );
+            }
+            if since.elapsed() > placement.timeout.max(GRACE) {
+                let msg = format!(
+                    "upstream `{}` on {} did not come back within {:.1} s; its inputs were ended here so that the local nodes finish",
+                    peer.node,
+                    peer.host,
+                    placement.timeout.as_secs_f64()
+                );
+                eprintln!("runtime: error: {msg}");
+                control.fail(msg);
+                for link in open {
+                    link.cut.store(true, Ordering::SeqCst);
+                    let _ = link.tx.send(Item::EndOfStream);
+                }
+                gone_since.remove(&peer.node);
+            }
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
 }
 
 fn push_dropping_oldest(tx: &Sender<Item>, rx: &Receiver<Item>, mut item: Item, stats: &NodeStats) {
@@ -407,6 +532,7 @@ impl NodeCtx {
             select.recv(rx);
         }
         let mut open = rxs.len();
+        let mut warned_undecodable = vec![false; rxs.len()];
         while open > 0 {
             let op = wait_ready(&mut select);
             let i = op.index();
@@ -431,6 +557,19 @@ impl NodeCtx {
             let t0 = Instant::now();
             let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
             self.record_since(t0);
+            if let Err(f) = &result
+                && let Some(why) = undecodable(schema, payload)
+            {
+                // A foreign publisher's payload, not the node's fault: count it, go on.
+                self.stats.rejected.fetch_add(1, Ordering::Relaxed);
+                if !std::mem::replace(&mut warned_undecodable[i], true) {
+                    eprintln!(
+                        "runtime: warning: node `{}` input `{port_name}`: rejected a message whose {schema} payload does not decode ({why}; the node said: {f}); further ones are only counted",
+                        self.id
+                    );
+                }
+                continue;
+            }
             if let Err(f) = result {
                 let n = self.stats.calls();
                 let seq = schemas::header_of(schema, payload).map(|h| format!(", seq {}", h.seq)).unwrap_or_default();
@@ -451,6 +590,13 @@ impl NodeCtx {
         }
         self.end_of_stream();
     }
+}
+
+/// Why a payload of a registered schema does not decode (None: it does, or the schema is
+/// not ours to check). Only asked after a node failed on it, so it costs nothing otherwise.
+fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
+    schemas::find(schema)?;
+    schemas::header_of(schema, payload).err().map(|e| e.to_string())
 }
 
 /// Wait for an input. Spins briefly before parking: at sensor rates messages come in
@@ -513,7 +659,8 @@ mod tests {
         let s = session();
         let stats = Arc::new(NodeStats::new("n", "k"));
         let (tx, rx) = crossbeam_channel::bounded(16);
-        let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), QueuePolicy::Block, "test".into(), (tx, rx.clone()), stats.clone()).unwrap();
+        let wire = Wire { policy: QueuePolicy::Block, what: "test".into(), queue: (tx, rx.clone()), stats: stats.clone(), remote: None };
+        let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), wire).unwrap();
         s.put("t1/a/b", envelope::data("PointCloud", 1, b"x")).wait().unwrap();
         s.put("t1/a/b", envelope::data("Tracks", 1, b"x")).wait().unwrap();
         s.put("t1/a/b", envelope::data("PointCloud", 2, b"x")).wait().unwrap();
@@ -528,7 +675,8 @@ mod tests {
         let s = session();
         let stats = Arc::new(NodeStats::new("n", "k"));
         let (tx, rx) = crossbeam_channel::bounded(2);
-        let _sub = subscribe(&s, "t2/a/b", port("any", 0), QueuePolicy::DropOldest, "test".into(), (tx, rx.clone()), stats.clone()).unwrap();
+        let wire = Wire { policy: QueuePolicy::DropOldest, what: "test".into(), queue: (tx, rx.clone()), stats: stats.clone(), remote: None };
+        let _sub = subscribe(&s, "t2/a/b", port("any", 0), wire).unwrap();
         for i in 0..5u8 {
             s.put("t2/a/b", envelope::data("Custom", 1, &[i])).wait().unwrap();
         }

@@ -137,9 +137,8 @@ enum Cmd {
     /// instance is `main` unless set; Zenoh wildcards work, e.g. `indoor/*/track/tracks`).
     Echo {
         key: String,
-        /// Endpoint of a running graph's Zenoh listener.
-        #[arg(long, default_value = "tcp/127.0.0.1:7447")]
-        connect: Vec<String>,
+        #[command(flatten)]
+        tap: tools::TapArgs,
         /// Exit after this many messages.
         #[arg(long)]
         count: Option<u64>,
@@ -150,11 +149,39 @@ enum Cmd {
     /// Print the message rate of a link once a second.
     Hz {
         key: String,
-        #[arg(long, default_value = "tcp/127.0.0.1:7447")]
-        connect: Vec<String>,
+        #[command(flatten)]
+        tap: tools::TapArgs,
         /// Stop after this many seconds.
         #[arg(long)]
         duration: Option<f64>,
+    },
+    /// Publish on a link key: inject a test message (--schema S --json '{…}'), or check that
+    /// receivers and access control refuse what they should (--payload / --raw bytes).
+    /// Exit 0 once sent to a subscriber, 3 if none was reachable.
+    Put {
+        key: String,
+        #[command(flatten)]
+        tap: tools::TapArgs,
+        /// Schema of --json / --payload, e.g. PointCloud.
+        #[arg(long)]
+        schema: Option<String>,
+        /// The message as JSON, as `runtime echo --full` prints it (needs --schema).
+        #[arg(long, conflicts_with_all = ["payload", "raw"])]
+        json: Option<String>,
+        /// This text as the payload of an envelope naming --schema, unchecked.
+        #[arg(long, conflicts_with = "raw")]
+        payload: Option<String>,
+        /// This text as it is, without the runtime's envelope.
+        #[arg(long)]
+        raw: Option<String>,
+        /// How many times to send it.
+        #[arg(long, default_value_t = 1)]
+        count: u64,
+        #[arg(long, default_value_t = 10.0)]
+        rate_hz: f64,
+        /// Seconds to wait for a subscriber before sending.
+        #[arg(long, default_value_t = 5.0)]
+        wait: f64,
     },
     /// Run a Zenoh router (Zenoh's own router mode) that runtime processes of a distributed
     /// graph connect to instead of to each other; runs until Ctrl-C.
@@ -225,8 +252,17 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             print!("{}", if dot { tools::dot(&plan) } else { tools::mermaid(&plan) });
             Ok(ExitCode::SUCCESS)
         }
-        Cmd::Echo { key, connect, count, full } => tools::echo(&key, connect, count, full),
-        Cmd::Hz { key, connect, duration } => tools::hz(&key, connect, duration),
+        Cmd::Echo { key, tap, count, full } => tools::echo(&key, tap, count, full),
+        Cmd::Hz { key, tap, duration } => tools::hz(&key, tap, duration),
+        Cmd::Put { key, tap, schema, json, payload, raw, count, rate_hz, wait } => {
+            let what = match (schema, json, payload, raw) {
+                (_, _, _, Some(raw)) => tools::PutWhat::Raw(raw.into_bytes()),
+                (Some(schema), Some(json), None, None) => tools::PutWhat::Json { schema, json },
+                (Some(schema), None, Some(p), None) => tools::PutWhat::Payload { schema, bytes: p.into_bytes() },
+                _ => return Err("put: give --schema S with --json '{…}' or --payload TEXT, or --raw TEXT".into()),
+            };
+            tools::put(&key, tap, what, count, rate_hz, wait)
+        }
         Cmd::Router { listen, connect } => tools::router(listen, connect),
         Cmd::Bench { messages, size, graph } => bench::run(messages, size, graph),
     }

@@ -2,7 +2,7 @@
 //! Zenoh endpoints it uses, and the nodes on other hosts it is linked to.
 //!
 //! Readiness across hosts uses Zenoh liveliness tokens, one per node, at
-//! `<graph>/<instance>/<node>/<wiring>` (the liveliness space is separate from the data keys, so
+//! `<graph>/<instance>/<node>/<wiring>/<process>` (the liveliness space is separate from the data keys, so
 //! `runtime echo` never sees them). A process declares its nodes' tokens once every
 //! subscriber and publisher of theirs exists, then waits until it has seen the token of
 //! every remote node it is linked to, both ways, before any node starts. So a source never
@@ -11,6 +11,8 @@
 //! a producer linger until its remote consumers have taken their end of stream.
 //! `<wiring>` fingerprints the links, their schemas and the placement, so that a host
 //! started with a differently wired copy of the graph is refused instead of joined.
+//! `<process>` (start time and pid) tells two processes running the same nodes apart: the
+//! later one of a duplicated host refuses to run.
 
 use crate::check::{Plan, list, suggest};
 use std::collections::{BTreeMap, BTreeSet};
@@ -36,18 +38,38 @@ pub struct Placement {
     pub wiring: String,
     pub peers: Vec<Peer>,
     pub timeout: Duration,
+    /// The nodes this process runs.
+    pub local: BTreeSet<String>,
+    /// `<start ms>-<pid>`: this process among others running the same graph.
+    pub process: String,
+    /// Where this process runs, for messages.
+    pub host: String,
 }
 
 impl Placement {
     /// Every node in this process: nothing to wait for (`compare`, `sweep`, `bench`).
     pub fn everything(plan: &Plan) -> Placement {
         let g = &plan.graph.graph;
-        Placement { prefix: format!("{}/{}", g.name, g.instance), wiring: wiring(plan), peers: Vec::new(), timeout: Duration::ZERO }
+        Placement {
+            prefix: format!("{}/{}", g.name, g.instance),
+            wiring: wiring(plan),
+            peers: Vec::new(),
+            timeout: Duration::ZERO,
+            local: plan.nodes.iter().map(|n| n.id.clone()).collect(),
+            process: process_id(),
+            host: where_(None),
+        }
     }
 
     pub fn token_key(&self, node: &str) -> String {
-        format!("{}/{node}/{}", self.prefix, self.wiring)
+        format!("{}/{node}/{}/{}", self.prefix, self.wiring, self.process)
     }
+}
+
+/// Start time (ms since the Unix epoch) and pid: orders two copies of one host by age.
+fn process_id() -> String {
+    let ms = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
+    format!("{ms}-{}", std::process::id())
 }
 
 /// FNV-1a over every link (key, receiving port, schema) and every node's host: what the
@@ -125,16 +147,18 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
         }
     }
     let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
+    let where_me = where_(me);
     let prefix = format!("{}/{}", g.name, g.instance);
     let wiring = wiring(plan);
     // A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
     // `zenoh:` — mode, config file, scouting — is shared by every host).
-    if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(h)).cloned() {
+    let me = me.map(str::to_string);
+    if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(&h).cloned()) {
         plan.graph.graph.zenoh.listen = spec.listen;
         plan.graph.graph.zenoh.connect = spec.connect;
     }
     plan.nodes.retain(|n| local.contains(&n.id));
-    Ok(Placement { prefix, wiring, peers, timeout })
+    Ok(Placement { prefix, wiring, peers, timeout, local, process: process_id(), host: where_me })
 }
 
 /// Which node tokens are alive now, and which were ever seen (a fast remote node may come
@@ -145,6 +169,8 @@ struct Seen {
     ever: BTreeSet<String>,
     /// Nodes announced with another wiring fingerprint: a differently wired graph.
     foreign: BTreeMap<String, String>,
+    /// Our own nodes announced by another process: (node, its process id).
+    duplicates: BTreeMap<String, String>,
 }
 
 pub struct Presence {
@@ -157,16 +183,23 @@ impl Presence {
         let state: Arc<Mutex<Seen>> = Default::default();
         let st = state.clone();
         let ours = placement.wiring.clone();
-        let key = format!("{}/*/*", placement.prefix);
+        let (local, me) = (placement.local.clone(), placement.process.clone());
+        let key = format!("{}/*/*/*", placement.prefix);
         let sub = session
             .liveliness()
             .declare_subscriber(key.clone())
             .history(true)
             .callback(move |s: zenoh::sample::Sample| {
                 let mut parts = s.key_expr().as_str().rsplit('/');
-                let (Some(wiring), Some(node)) = (parts.next(), parts.next()) else { return };
+                let (Some(process), Some(wiring), Some(node)) = (parts.next(), parts.next(), parts.next()) else { return };
                 let node = node.to_string();
                 let mut st = st.lock().unwrap();
+                if local.contains(&node) {
+                    if process != me && s.kind() == zenoh::sample::SampleKind::Put {
+                        st.duplicates.insert(node, process.to_string());
+                    }
+                    return;
+                }
                 if wiring != ours {
                     if s.kind() == zenoh::sample::SampleKind::Put {
                         st.foreign.insert(node, wiring.to_string());
@@ -200,12 +233,67 @@ impl Presence {
         self.state.lock().unwrap().foreign.get(node).cloned()
     }
 
+    /// Another process runs one of our nodes: Err when it is the older one (we refuse to
+    /// run), a warning (once) when we are. Ids compare by start time first.
+    pub fn check_duplicates(&self, placement: &Placement, warned: &mut bool) -> Result<(), String> {
+        let dups = self.state.lock().unwrap().duplicates.clone();
+        let age = |p: &str| -> (u128, String) { (p.split('-').next().and_then(|ms| ms.parse().ok()).unwrap_or(0), p.to_string()) };
+        for (node, other) in &dups {
+            let pid = other.split('-').nth(1).unwrap_or("?");
+            if age(other) < age(&placement.process) {
+                return Err(format!(
+                    "error: node `{node}` of `{}` already runs on {} in another process (pid {pid}, started earlier); \
+                     two copies would both consume and both publish\n  fix: stop the other process, or run this copy with another --instance",
+                    placement.prefix, placement.host
+                ));
+            }
+            if !*warned {
+                eprintln!(
+                    "runtime: warning: a second process (pid {pid}) started node `{node}` of `{}` on {}; it refuses to run, this one goes on",
+                    placement.prefix, placement.host
+                );
+                *warned = true;
+            }
+        }
+        Ok(())
+    }
+
+    /// Ask the network for tokens of our own nodes held by another process: the
+    /// subscriber's history may still be on its way when the peers are all there.
+    pub fn query_duplicates(&self, session: &zenoh::Session, placement: &Placement) -> Result<(), String> {
+        for node in &placement.local {
+            let key = format!("{}/{node}/*/*", placement.prefix);
+            let replies = session
+                .liveliness()
+                .get(key.clone())
+                .timeout(Duration::from_secs(2))
+                .wait()
+                .map_err(|e| format!("cannot query the liveliness of `{key}`: {e}"))?;
+            while let Ok(reply) = replies.recv() {
+                let Ok(sample) = reply.result() else { continue };
+                if let Some(process) = sample.key_expr().as_str().rsplit('/').next()
+                    && process != placement.process
+                {
+                    self.state.lock().unwrap().duplicates.insert(node.clone(), process.to_string());
+                }
+            }
+        }
+        self.check_duplicates(placement, &mut false)
+    }
+
+    /// Upstream peers whose token is gone now (finished, died or cut off).
+    pub fn gone_upstreams<'p>(&self, placement: &'p Placement) -> Vec<&'p Peer> {
+        placement.peers.iter().filter(|p| p.upstream && self.seen(&p.node) && !self.alive(&p.node)).collect()
+    }
+
     /// Wait until every remote peer has been seen. Err names the ones still missing.
     pub fn wait_for_peers(&self, placement: &Placement, stop: &std::sync::atomic::AtomicBool) -> Result<(), String> {
         let started = Instant::now();
         let missing = |ps: &[Peer]| -> Vec<Peer> { ps.iter().filter(|p| !self.seen(&p.node)).cloned().collect() };
         let mut told = false;
+        let mut warned = false;
         loop {
+            self.check_duplicates(placement, &mut warned)?;
             let left = missing(&placement.peers);
             if let Some((p, theirs)) = left.iter().find_map(|p| self.foreign(&p.node).map(|w| (p, w))) {
                 return Err(format!(

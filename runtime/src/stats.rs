@@ -25,6 +25,8 @@ pub struct NodeStats {
     pub discarded: AtomicU64,
     pub errors: AtomicU64,
     pub restarts: AtomicU64,
+    /// Frames missing (seq gaps) per input fed from another host.
+    pub missing: Mutex<std::collections::BTreeMap<String, u64>>,
     /// Time per `on_input` / `next` call, nanoseconds.
     latency: Mutex<Histogram<u64>>,
     /// Upstream emit → start of `on_input`: transport plus queueing, nanoseconds.
@@ -52,6 +54,8 @@ pub struct NodeReport {
     pub discarded: u64,
     pub errors: u64,
     pub restarts: u64,
+    /// Input → frames missing on it (inputs from other hosts with gaps only).
+    pub missing: Vec<(String, u64)>,
 }
 
 impl NodeStats {
@@ -65,11 +69,20 @@ impl NodeStats {
             discarded: AtomicU64::new(0),
             errors: AtomicU64::new(0),
             restarts: AtomicU64::new(0),
+            missing: Mutex::default(),
             // 1 ns .. 1 h at 3 significant digits.
             latency: Mutex::new(histogram()),
             link: Mutex::new(histogram()),
             active: Mutex::new(None),
         }
+    }
+
+    /// Add `n` frames missing on `input`; true if they are its first.
+    pub fn add_missing(&self, input: &str, n: u64) -> bool {
+        let mut m = self.missing.lock().unwrap();
+        let count = m.entry(input.to_string()).or_insert(0);
+        *count += n;
+        *count == n
     }
 
     pub fn record_link(&self, ns: u64) {
@@ -108,6 +121,7 @@ impl NodeStats {
             discarded: get(&self.discarded),
             errors: get(&self.errors),
             restarts: get(&self.restarts),
+            missing: self.missing.lock().unwrap().iter().map(|(k, v)| (k.clone(), *v)).collect(),
         }
     }
 }
@@ -159,6 +173,14 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
     }
     for r in reports.iter().filter(|r| r.discarded > 0) {
         out.push(format!("{}: {} messages discarded after the node failed", r.id, r.discarded));
+    }
+    for r in reports.iter().filter(|r| !r.missing.is_empty()) {
+        let per_input: Vec<String> = r.missing.iter().map(|(input, n)| format!("{n} on `{input}`")).collect();
+        out.push(format!(
+            "{}: frames missing from other hosts (seq gaps, lost while a host or the network was down): {}",
+            r.id,
+            per_input.join(", ")
+        ));
     }
     out.join("\n")
 }

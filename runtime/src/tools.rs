@@ -125,8 +125,21 @@ pub fn dot(plan: &Plan) -> String {
     out + "}\n"
 }
 
-fn tap_session(connect: Vec<String>) -> Result<zenoh::Session, String> {
-    let session = crate::transport::open(&ZenohSpec { connect: connect.clone(), ..ZenohSpec::default() })?;
+/// Where a tap (`echo`, `hz`, `put`) connects, and an optional Zenoh config file (TLS
+/// certificates, credentials) whose own endpoints the `--connect` flags replace.
+#[derive(clap::Args, Clone, Debug)]
+pub struct TapArgs {
+    /// Endpoint of a running graph's Zenoh listener (or a router).
+    #[arg(long, default_value = "tcp/127.0.0.1:7447")]
+    pub connect: Vec<String>,
+    /// A Zenoh config file (JSON5), e.g. deploy/tls/client.json5 for a TLS network.
+    #[arg(long)]
+    pub zenoh_config: Option<std::path::PathBuf>,
+}
+
+fn tap_session(tap: TapArgs) -> Result<zenoh::Session, String> {
+    let connect = tap.connect;
+    let session = crate::transport::open(&ZenohSpec { connect: connect.clone(), config: tap.zenoh_config, ..ZenohSpec::default() })?;
     if session.info().peers_zid().wait().next().is_none() && session.info().routers_zid().wait().next().is_none() {
         eprintln!(
             "runtime: nothing reachable at {} yet; waiting (a graph is tappable when its `zenoh.listen` has an endpoint; pass it with --connect)",
@@ -163,9 +176,9 @@ fn hint_instance(key: &str) {
     }
 }
 
-pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
     hint_instance(key);
-    let session = tap_session(connect)?;
+    let session = tap_session(tap)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
     let mut seen = 0;
@@ -193,9 +206,9 @@ pub fn echo(key: &str, connect: Vec<String>, count: Option<u64>, full: bool) -> 
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<ExitCode, String> {
+pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, String> {
     hint_instance(key);
-    let session = tap_session(connect)?;
+    let session = tap_session(tap)?;
     let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
     let start = Instant::now();
@@ -229,6 +242,66 @@ pub fn hz(key: &str, connect: Vec<String>, duration: Option<f64>) -> Result<Exit
     let secs = start.elapsed().as_secs_f64();
     println!("{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s", total as f64 / secs);
     Ok(ExitCode::SUCCESS)
+}
+
+/// What `runtime put` sends.
+pub enum PutWhat {
+    /// A message given as JSON (the form `runtime echo --full` prints), with its envelope.
+    Json { schema: String, json: String },
+    /// These bytes as the payload of an envelope naming `schema`, unchecked.
+    Payload { schema: String, bytes: Vec<u8> },
+    /// These bytes as they are, no envelope: what a foreign publisher might send.
+    Raw(Vec<u8>),
+}
+
+/// `runtime put`: publish on a key, to inject a test message or to check that receivers
+/// (and access control) refuse what they should. Waits (up to `wait`) for a subscriber.
+pub fn put(key: &str, tap: TapArgs, what: PutWhat, count: u64, rate_hz: f64, wait: f64) -> Result<ExitCode, String> {
+    hint_instance(key);
+    let bytes = match what {
+        PutWhat::Json { schema, json } => {
+            let version = schemas::find(&schema).ok_or_else(|| format!("put: unknown schema `{schema}` (known: {})", known_schemas()))?.version;
+            let payload = schemas::from_json_text(&schema, version, &json).map_err(|e| format!("put: --json is not a {schema}: {e}"))?;
+            envelope::data(&schema, version, &payload)
+        }
+        PutWhat::Payload { schema, bytes } => {
+            let version = schemas::find(&schema).map_or(1, |s| s.version);
+            envelope::data(&schema, version, &bytes)
+        }
+        PutWhat::Raw(bytes) => bytes,
+    };
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(format!("put: --rate-hz {rate_hz}: must be > 0"));
+    }
+    let session = tap_session(tap)?;
+    let publisher = session.declare_publisher(key.to_string()).wait().map_err(|e| format!("cannot publish on `{key}`: {e}"))?;
+    let deadline = Instant::now() + Duration::from_secs_f64(wait.max(0.0));
+    let matched = loop {
+        let matching = publisher.matching_status().wait().map(|m| m.matching()).unwrap_or(false);
+        if matching || Instant::now() >= deadline {
+            break matching;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    if !matched {
+        eprintln!("runtime: put: no subscriber of `{key}` reachable after {wait:.1} s; sending anyway");
+    }
+    let period = Duration::from_secs_f64(1.0 / rate_hz);
+    for i in 0..count {
+        if i > 0 {
+            std::thread::sleep(period);
+        }
+        publisher.put(bytes.clone()).wait().map_err(|e| format!("put on `{key}` failed: {e}"))?;
+    }
+    eprintln!("runtime: put {count} message(s) of {} bytes on `{key}`", bytes.len());
+    // Let the last message leave before the session closes.
+    std::thread::sleep(Duration::from_millis(200));
+    let _ = session.close().wait();
+    Ok(if matched { ExitCode::SUCCESS } else { ExitCode::from(3) })
+}
+
+fn known_schemas() -> String {
+    schemas::ALL.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 /// `runtime router`: Zenoh's own router mode, so that the processes of a distributed graph

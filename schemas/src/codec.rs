@@ -41,6 +41,12 @@ pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
     bincode::serde::encode_to_vec(msg, config()).map_err(|e| CodecError::Encode(e.to_string()))
 }
 
+/// Decode only the start of a payload as `T` (e.g. the [`Header`](crate::Header) every
+/// registered message begins with), leaving the rest unread: cheap enough for every message.
+pub fn decode_prefix<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
+    bincode::serde::decode_from_slice(bytes, config()).map(|(msg, _)| msg).map_err(|e| CodecError::Decode(e.to_string()))
+}
+
 /// Decode a message, refusing payloads with trailing bytes.
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
     let (msg, used) = bincode::serde::decode_from_slice(bytes, config())

@@ -8,7 +8,7 @@
 mod codec;
 mod messages;
 
-pub use codec::{CodecError, decode, encode};
+pub use codec::{CodecError, decode, decode_prefix, encode};
 pub use messages::*;
 
 use serde::{Serialize, de::DeserializeOwned};
@@ -95,7 +95,16 @@ macro_rules! registry {
             None
         }
 
-        /// The header of a payload of the named schema.
+        /// The header of a payload of a registered schema, read from its first bytes only
+        /// (every registered message starts with its header); the rest is not checked.
+        pub fn peek_header(name: &str, payload: &[u8]) -> Result<Header, CodecError> {
+            if find(name).is_none() {
+                return Err(CodecError::UnknownSchema(name.to_string()));
+            }
+            decode_prefix(payload)
+        }
+
+        /// The header of a payload of the named schema (decodes the whole payload).
         pub fn header_of(name: &str, payload: &[u8]) -> Result<Header, CodecError> {
             $(
                 if name == <$ty as Message>::SCHEMA.name {

@@ -221,3 +221,16 @@ fn metrics_from_rows_name_breakdowns_and_put_the_overall_figures_first() {
     assert_eq!(names, ["acc", "n", "acc/human", "n/human"]);
     assert_eq!((m.label.as_str(), m.get("acc"), m.get("n/human")), ("eval", Some(0.8), Some(3.0)));
 }
+
+#[test]
+fn peek_header_reads_the_header_of_every_registered_schema() {
+    let bytes = encode(&cloud(42, 5)).unwrap();
+    assert_eq!(peek_header("PointCloud", &bytes).unwrap().seq, 42);
+    let tracks = encode(&Tracks { header: Header { seq: 9, ..Default::default() }, tracks: vec![] }).unwrap();
+    assert_eq!(peek_header("Tracks", &tracks).unwrap().seq, 9);
+    // The rest of the payload is not read: a cut-off cloud still has its header...
+    assert_eq!(peek_header("PointCloud", &bytes[..bytes.len() - 3]).unwrap().seq, 42);
+    // ...but a payload too short for a header, or an unknown schema, is an error.
+    assert!(peek_header("PointCloud", &[]).is_err());
+    assert!(matches!(peek_header("Custom", &bytes), Err(CodecError::UnknownSchema(_))));
+}
