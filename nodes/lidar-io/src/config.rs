@@ -54,15 +54,30 @@ impl Default for VelodyneConfig {
 }
 
 pub const VELODYNE_DOCS: &[(&str, &str)] = &[
-    ("path", "pcap capture to read (required; libpcap format, Ethernet link type)"),
+    (
+        "path",
+        "pcap capture to read (required; libpcap format, Ethernet link type)",
+    ),
     ("frame_id", "frame id of every header"),
     ("frames", "stop after this many clouds (0 = all)"),
-    ("port", "UDP destination port of the data packets; 1..=65535"),
+    (
+        "port",
+        "UDP destination port of the data packets; 1..=65535",
+    ),
     ("model", "sensor model: vlp16 (the only one)"),
-    ("return_mode", "strongest, last, dual or any (see README: which packets each accepts)"),
+    (
+        "return_mode",
+        "strongest, last, dual or any (see README: which packets each accepts)",
+    ),
     ("min_range", "drop echoes nearer than this (m); >= 0"),
-    ("max_range", "drop echoes farther than this (m); > min_range"),
-    ("emit_partial", "also emit the first and last scans, which do not cover a whole revolution"),
+    (
+        "max_range",
+        "drop echoes farther than this (m); > min_range",
+    ),
+    (
+        "emit_partial",
+        "also emit the first and last scans, which do not cover a whole revolution",
+    ),
 ];
 
 /// A folder of frames or one file: KITTI `.bin` or PCD.
@@ -77,25 +92,39 @@ pub struct FramesConfig {
 
 impl Default for FramesConfig {
     fn default() -> Self {
-        FramesConfig { path: PathBuf::new(), frame_id: "lidar".into(), frames: 0, frame_rate_hz: 10.0 }
+        FramesConfig {
+            path: PathBuf::new(),
+            frame_id: "lidar".into(),
+            frames: 0,
+            frame_rate_hz: 10.0,
+        }
     }
 }
 
 pub fn frames_docs(extension: &'static str) -> Vec<(&'static str, &'static str)> {
     let path = match extension {
-        "bin" => "a folder of .bin frames (read in sorted file-name order) or one .bin file (required)",
+        "bin" => {
+            "a folder of .bin frames (read in sorted file-name order) or one .bin file (required)"
+        }
         _ => "a folder of .pcd frames (read in sorted file-name order) or one .pcd file (required)",
     };
     vec![
         ("path", path),
         ("frame_id", "frame id of every header"),
         ("frames", "stop after this many clouds (0 = all)"),
-        ("frame_rate_hz", "for timestamps: stamp_ns = seq / frame_rate_hz (pacing is the graph's rate_hz); > 0"),
+        (
+            "frame_rate_hz",
+            "for timestamps: stamp_ns = seq / frame_rate_hz (pacing is the graph's rate_hz); > 0",
+        ),
     ]
 }
 
 fn require_path(path: &Path) -> Result<(), String> {
-    if path.as_os_str().is_empty() { Err("config.path: missing; set the file or folder to read".into()) } else { Ok(()) }
+    if path.as_os_str().is_empty() {
+        Err("config.path: missing; set the file or folder to read".into())
+    } else {
+        Ok(())
+    }
 }
 
 impl VelodyneConfig {
@@ -105,7 +134,10 @@ impl VelodyneConfig {
             return Err("config.port: must be within 1..=65535 (got 0)".into());
         }
         if !(self.min_range.is_finite() && self.min_range >= 0.0) {
-            return Err(format!("config.min_range: must be finite and >= 0 (got {})", self.min_range));
+            return Err(format!(
+                "config.min_range: must be finite and >= 0 (got {})",
+                self.min_range
+            ));
         }
         if !(self.max_range.is_finite() && self.max_range > self.min_range) {
             return Err(format!(
@@ -121,7 +153,10 @@ impl FramesConfig {
     pub fn validate(&self) -> Result<(), String> {
         require_path(&self.path)?;
         if !(self.frame_rate_hz.is_finite() && self.frame_rate_hz > 0.0) {
-            return Err(format!("config.frame_rate_hz: must be finite and > 0 (got {})", self.frame_rate_hz));
+            return Err(format!(
+                "config.frame_rate_hz: must be finite and > 0 (got {})",
+                self.frame_rate_hz
+            ));
         }
         Ok(())
     }
@@ -144,18 +179,59 @@ mod tests {
     #[test]
     fn defaults_and_errors_name_the_key() {
         let c = velodyne(r#"{"path": "a.pcap"}"#).unwrap();
-        assert_eq!((c.port, c.min_range, c.max_range, c.return_mode), (2368, 0.4, 100.0, ReturnMode::Any));
-        assert_eq!(velodyne("{}").unwrap_err(), "config.path: missing; set the file or folder to read");
-        assert!(velodyne(r#"{"path": "a", "port": 0}"#).unwrap_err().starts_with("config.port:"));
-        assert!(velodyne(r#"{"path": "a", "min_range": -1}"#).unwrap_err().starts_with("config.min_range:"));
-        assert!(velodyne(r#"{"path": "a", "max_range": 0.2}"#).unwrap_err().starts_with("config.max_range:"));
-        assert!(velodyne(r#"{"path": "a", "model": "hdl32"}"#).unwrap_err().contains("unknown variant `hdl32`"));
-        assert!(velodyne(r#"{"path": "a", "return": "dual"}"#).unwrap_err().contains("unknown field `return`"));
+        assert_eq!(
+            (c.port, c.min_range, c.max_range, c.return_mode),
+            (2368, 0.4, 100.0, ReturnMode::Any)
+        );
+        assert_eq!(
+            velodyne("{}").unwrap_err(),
+            "config.path: missing; set the file or folder to read"
+        );
+        assert!(
+            velodyne(r#"{"path": "a", "port": 0}"#)
+                .unwrap_err()
+                .starts_with("config.port:")
+        );
+        assert!(
+            velodyne(r#"{"path": "a", "min_range": -1}"#)
+                .unwrap_err()
+                .starts_with("config.min_range:")
+        );
+        assert!(
+            velodyne(r#"{"path": "a", "max_range": 0.2}"#)
+                .unwrap_err()
+                .starts_with("config.max_range:")
+        );
+        assert!(
+            velodyne(r#"{"path": "a", "model": "hdl32"}"#)
+                .unwrap_err()
+                .contains("unknown variant `hdl32`")
+        );
+        assert!(
+            velodyne(r#"{"path": "a", "return": "dual"}"#)
+                .unwrap_err()
+                .contains("unknown field `return`")
+        );
 
-        let frames = |json: &str| serde_json::from_str::<FramesConfig>(json).unwrap().validate();
-        assert!(frames(r#"{"path": "d", "frame_rate_hz": 0}"#).unwrap_err().starts_with("config.frame_rate_hz:"));
-        assert!(frames(r#"{"frame_rate_hz": 10}"#).unwrap_err().starts_with("config.path:"));
-        let c = FramesConfig { frame_rate_hz: 3.0, ..FramesConfig::default() };
+        let frames = |json: &str| {
+            serde_json::from_str::<FramesConfig>(json)
+                .unwrap()
+                .validate()
+        };
+        assert!(
+            frames(r#"{"path": "d", "frame_rate_hz": 0}"#)
+                .unwrap_err()
+                .starts_with("config.frame_rate_hz:")
+        );
+        assert!(
+            frames(r#"{"frame_rate_hz": 10}"#)
+                .unwrap_err()
+                .starts_with("config.path:")
+        );
+        let c = FramesConfig {
+            frame_rate_hz: 3.0,
+            ..FramesConfig::default()
+        };
         assert_eq!(c.stamp_ns(2), 666_666_667);
     }
 }

@@ -11,7 +11,7 @@ const FIELDS: [&str; 4] = ["x", "y", "z", "reflectance"];
 
 /// The points of one frame's bytes; `name` (the file) goes into every error.
 pub fn decode(bytes: &[u8], name: &str) -> Result<Vec<Point>, String> {
-    if bytes.len() % POINT_BYTES != 0 {
+    if !bytes.len().is_multiple_of(POINT_BYTES) {
         return Err(format!(
             "{name}: {} bytes is not a multiple of 16 (4 little-endian float32 per point): {} whole points and {} bytes over",
             bytes.len(),
@@ -34,7 +34,13 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Vec<Point>, String> {
                     ));
                 }
             }
-            Ok(Point { x: v[0], y: v[1], z: v[2], v: 0.0, power: v[3] })
+            Ok(Point {
+                x: v[0],
+                y: v[1],
+                z: v[2],
+                v: 0.0,
+                power: v[3],
+            })
         })
         .collect()
 }
@@ -49,11 +55,30 @@ mod tests {
 
     #[test]
     fn points_are_read_in_order_with_reflectance_as_power() {
-        let points = decode(&bytes(&[1.5, -2.0, 0.25, 0.5, 10.0, 20.0, -1.75, 0.0]), "a.bin").unwrap();
-        assert_eq!(points, [
-            Point { x: 1.5, y: -2.0, z: 0.25, v: 0.0, power: 0.5 },
-            Point { x: 10.0, y: 20.0, z: -1.75, v: 0.0, power: 0.0 }
-        ]);
+        let points = decode(
+            &bytes(&[1.5, -2.0, 0.25, 0.5, 10.0, 20.0, -1.75, 0.0]),
+            "a.bin",
+        )
+        .unwrap();
+        assert_eq!(
+            points,
+            [
+                Point {
+                    x: 1.5,
+                    y: -2.0,
+                    z: 0.25,
+                    v: 0.0,
+                    power: 0.5
+                },
+                Point {
+                    x: 10.0,
+                    y: 20.0,
+                    z: -1.75,
+                    v: 0.0,
+                    power: 0.0
+                }
+            ]
+        );
         assert_eq!(decode(&[], "empty.bin").unwrap(), []);
     }
 
@@ -66,8 +91,14 @@ mod tests {
             "a.bin: 37 bytes is not a multiple of 16 (4 little-endian float32 per point): 2 whole points and 5 bytes over"
         );
         let b = bytes(&[1.0, 2.0, 3.0, 0.0, 1.0, f32::NAN, 3.0, 0.0]);
-        assert_eq!(decode(&b, "b.bin").unwrap_err(), "b.bin: point 1 (byte 20): y is NaN, not a finite number");
+        assert_eq!(
+            decode(&b, "b.bin").unwrap_err(),
+            "b.bin: point 1 (byte 20): y is NaN, not a finite number"
+        );
         let b = bytes(&[1.0, 2.0, 3.0, f32::INFINITY]);
-        assert_eq!(decode(&b, "c.bin").unwrap_err(), "c.bin: point 0 (byte 12): reflectance is inf, not a finite number");
+        assert_eq!(
+            decode(&b, "c.bin").unwrap_err(),
+            "c.bin: point 0 (byte 12): reflectance is inf, not a finite number"
+        );
     }
 }

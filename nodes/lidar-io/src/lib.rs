@@ -22,3 +22,6 @@ pub use config::{FramesConfig, Model, ReturnMode, VelodyneConfig};
 pub use node::{KittiBin, Pcd, VelodynePcap};
 
 runtime_sdk::export_nodes!(node::VelodynePcap, node::KittiBin, node::Pcd);
+
+#[cfg(test)]
+mod node_tests;

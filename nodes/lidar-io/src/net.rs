@@ -84,7 +84,11 @@ pub fn udp_in_ethernet(frame: &[u8]) -> Result<Udp<'_>, NotUdp> {
     if udp_len < UDP_HEADER || udp.len() < udp_len {
         return Err(NotUdp::Truncated);
     }
-    Ok(Udp { source_port: be16(udp, 0), destination_port: be16(udp, 2), payload: &udp[UDP_HEADER..udp_len] })
+    Ok(Udp {
+        source_port: be16(udp, 0),
+        destination_port: be16(udp, 2),
+        payload: &udp[UDP_HEADER..udp_len],
+    })
 }
 
 /// Builds frames (tests here and in the other modules).
@@ -97,7 +101,9 @@ pub mod build {
         let total = (20 + 8 + payload.len()) as u16;
         f.extend_from_slice(&[0x45, 0]);
         f.extend_from_slice(&total.to_be_bytes());
-        f.extend_from_slice(&[0, 0, 0x40, 0, 64, 17, 0, 0, 192, 168, 1, 201, 255, 255, 255, 255]);
+        f.extend_from_slice(&[
+            0, 0, 0x40, 0, 64, 17, 0, 0, 192, 168, 1, 201, 255, 255, 255, 255,
+        ]);
         f.extend_from_slice(&2368u16.to_be_bytes());
         f.extend_from_slice(&port.to_be_bytes());
         f.extend_from_slice(&((8 + payload.len()) as u16).to_be_bytes());
@@ -116,7 +122,10 @@ mod tests {
     fn finds_the_payload_and_ports() {
         let frame = udp_frame(2368, b"hello");
         let udp = udp_in_ethernet(&frame).unwrap();
-        assert_eq!((udp.source_port, udp.destination_port, udp.payload), (2368, 2368, &b"hello"[..]));
+        assert_eq!(
+            (udp.source_port, udp.destination_port, udp.payload),
+            (2368, 2368, &b"hello"[..])
+        );
 
         // Ethernet padding after the datagram is not payload.
         let mut padded = frame.clone();
@@ -140,7 +149,10 @@ mod tests {
     fn other_frames_say_why() {
         let frame = udp_frame(2368, &[7; 100]);
         assert_eq!(udp_in_ethernet(&frame[..10]), Err(NotUdp::Truncated));
-        assert_eq!(udp_in_ethernet(&frame[..frame.len() - 1]), Err(NotUdp::Truncated));
+        assert_eq!(
+            udp_in_ethernet(&frame[..frame.len() - 1]),
+            Err(NotUdp::Truncated)
+        );
         let mut ipv6 = frame.clone();
         ipv6[12..14].copy_from_slice(&[0x86, 0xDD]);
         assert_eq!(udp_in_ethernet(&ipv6), Err(NotUdp::NotIpv4));

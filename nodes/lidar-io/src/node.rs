@@ -16,13 +16,26 @@ struct Clouds {
 
 impl Clouds {
     fn new(limit: u64, frame_id: &str) -> Clouds {
-        Clouds { sent: 0, limit, frame_id: frame_id.to_string() }
+        Clouds {
+            sent: 0,
+            limit,
+            frame_id: frame_id.to_string(),
+        }
     }
     fn full(&self) -> bool {
         self.limit > 0 && self.sent >= self.limit
     }
-    fn send(&mut self, out: &mut Output<'_>, points: Vec<Point>, stamp_ns: u64) -> Result<Poll, NodeError> {
-        let header = Header { seq: self.sent, stamp_ns, frame_id: self.frame_id.clone() };
+    fn send(
+        &mut self,
+        out: &mut Output<'_>,
+        points: Vec<Point>,
+        stamp_ns: u64,
+    ) -> Result<Poll, NodeError> {
+        let header = Header {
+            seq: self.sent,
+            stamp_ns,
+            frame_id: self.frame_id.clone(),
+        };
         out.send("cloud", &PointCloud { header, points })?;
         self.sent += 1;
         Ok(Poll::Ready)
@@ -63,11 +76,19 @@ impl Node for VelodynePcap {
     fn new(config: VelodyneConfig) -> Result<Self, NodeError> {
         Self::validate(&config)?;
         let path = &config.path;
-        let file = File::open(path)
-            .map_err(|e| NodeError::new(format!("config.path: cannot open {}: {e}", path.display())))?;
-        let scans = PcapScans::new(file, path.display().to_string(), ScanOptions::from_config(&config))
-            .map_err(NodeError::new)?;
-        Ok(VelodynePcap { scans, clouds: Clouds::new(config.frames, &config.frame_id) })
+        let file = File::open(path).map_err(|e| {
+            NodeError::new(format!("config.path: cannot open {}: {e}", path.display()))
+        })?;
+        let scans = PcapScans::new(
+            file,
+            path.display().to_string(),
+            ScanOptions::from_config(&config),
+        )
+        .map_err(NodeError::new)?;
+        Ok(VelodynePcap {
+            scans,
+            clouds: Clouds::new(config.frames, &config.frame_id),
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         if self.clouds.full() {
@@ -99,7 +120,12 @@ impl FrameFiles {
         config.validate().map_err(NodeError::new)?;
         let files = frames::list(&config.path, extension).map_err(NodeError::new)?;
         let clouds = Clouds::new(config.frames, &config.frame_id);
-        Ok(FrameFiles { config, files, next: 0, clouds })
+        Ok(FrameFiles {
+            config,
+            files,
+            next: 0,
+            clouds,
+        })
     }
 
     /// The next file's bytes and name, `None` when done.
@@ -109,7 +135,10 @@ impl FrameFiles {
         }
         let path = &self.files[self.next];
         self.next += 1;
-        Ok(Some((frames::read(path).map_err(NodeError::new)?, path.display().to_string())))
+        Ok(Some((
+            frames::read(path).map_err(NodeError::new)?,
+            path.display().to_string(),
+        )))
     }
 
     fn send(&mut self, out: &mut Output<'_>, points: Vec<Point>) -> Result<Poll, NodeError> {
@@ -126,7 +155,8 @@ pub struct KittiBin {
 impl Node for KittiBin {
     type Config = FramesConfig;
     const KIND: &'static str = "kitti-bin";
-    const DESCRIPTION: &'static str = "KITTI Velodyne .bin frames (float32 x, y, z, reflectance): one cloud per file";
+    const DESCRIPTION: &'static str =
+        "KITTI Velodyne .bin frames (float32 x, y, z, reflectance): one cloud per file";
 
     fn outputs() -> Vec<Port> {
         cloud_port()
@@ -138,17 +168,29 @@ impl Node for KittiBin {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: FramesConfig) -> Result<Self, NodeError> {
-        Ok(KittiBin { frames: FrameFiles::open(config, "bin")?, points: 0 })
+        Ok(KittiBin {
+            frames: FrameFiles::open(config, "bin")?,
+            points: 0,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some((bytes, name)) = self.frames.next_file()? else { return Ok(Poll::Done) };
+        let Some((bytes, name)) = self.frames.next_file()? else {
+            return Ok(Poll::Done);
+        };
         let points = kitti::decode(&bytes, &name).map_err(NodeError::new)?;
         self.points += points.len() as u64;
         self.frames.send(out, points)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let f = &self.frames;
-        eprintln!("{}: {}: {} frames of {} files, {} points", Self::KIND, f.config.path.display(), f.clouds.sent, f.files.len(), self.points);
+        eprintln!(
+            "{}: {}: {} frames of {} files, {} points",
+            Self::KIND,
+            f.config.path.display(),
+            f.clouds.sent,
+            f.files.len(),
+            self.points
+        );
         Ok(())
     }
 }
@@ -162,7 +204,8 @@ pub struct Pcd {
 impl Node for Pcd {
     type Config = FramesConfig;
     const KIND: &'static str = "pcd";
-    const DESCRIPTION: &'static str = "PCD files (ascii, binary, binary_compressed): one cloud per file";
+    const DESCRIPTION: &'static str =
+        "PCD files (ascii, binary, binary_compressed): one cloud per file";
 
     fn outputs() -> Vec<Port> {
         cloud_port()
@@ -174,10 +217,16 @@ impl Node for Pcd {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: FramesConfig) -> Result<Self, NodeError> {
-        Ok(Pcd { frames: FrameFiles::open(config, "pcd")?, points: 0, dropped: 0 })
+        Ok(Pcd {
+            frames: FrameFiles::open(config, "pcd")?,
+            points: 0,
+            dropped: 0,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some((bytes, name)) = self.frames.next_file()? else { return Ok(Poll::Done) };
+        let Some((bytes, name)) = self.frames.next_file()? else {
+            return Ok(Poll::Done);
+        };
         let frame = pcd_source::decode(&bytes, &name).map_err(NodeError::new)?;
         self.points += frame.points.len() as u64;
         self.dropped += frame.dropped_non_finite;

@@ -88,7 +88,9 @@ impl SensorClock {
                     .min_by_key(|start| (start + within_hour_ns).abs_diff(pcap_ns))
                     .expect("three candidates");
             }
-            Some(previous) if sensor_us as u64 + HALF_HOUR_US < previous as u64 => self.hour_start_ns += NS_PER_HOUR,
+            Some(previous) if sensor_us as u64 + HALF_HOUR_US < previous as u64 => {
+                self.hour_start_ns += NS_PER_HOUR
+            }
             // A straggler from before the wrap: the previous hour, the clock stays.
             Some(previous) if sensor_us as u64 > previous as u64 + HALF_HOUR_US => {
                 return (self.hour_start_ns + within_hour_ns).saturating_sub(NS_PER_HOUR);
@@ -124,15 +126,25 @@ pub struct PcapScans<R: Read> {
 fn describe_magic(magic: &[u8]) -> String {
     let hex: Vec<String> = magic.iter().map(|b| format!("{b:02X}")).collect();
     if magic == PCAPNG_MAGIC {
-        format!("starts {} (pcapng), which is not read; convert it with `editcap -F pcap in.pcapng out.pcap`", hex.join(" "))
+        format!(
+            "starts {} (pcapng), which is not read; convert it with `editcap -F pcap in.pcapng out.pcap`",
+            hex.join(" ")
+        )
     } else {
-        format!("starts {}, not a libpcap magic number (A1 B2 C3 D4 / D4 C3 B2 A1, or the nanosecond variants): not a pcap file", hex.join(" "))
+        format!(
+            "starts {}, not a libpcap magic number (A1 B2 C3 D4 / D4 C3 B2 A1, or the nanosecond variants): not a pcap file",
+            hex.join(" ")
+        )
     }
 }
 
 impl<R: Read> PcapScans<R> {
     /// Reads and checks the file header; `name` is used in every message.
-    pub fn new(mut reader: R, name: impl Into<String>, options: ScanOptions) -> Result<PcapScans<R>, String> {
+    pub fn new(
+        mut reader: R,
+        name: impl Into<String>,
+        options: ScanOptions,
+    ) -> Result<PcapScans<R>, String> {
         let name = name.into();
         // The header is read here, not by the crate, to say what the bytes were.
         let mut header = Vec::with_capacity(PCAP_HEADER_LEN);
@@ -146,18 +158,29 @@ impl<R: Read> PcapScans<R> {
             _ => {}
         }
         let magic = &header[..4];
-        let known = [[0xA1, 0xB2, 0xC3, 0xD4], [0xD4, 0xC3, 0xB2, 0xA1], [0xA1, 0xB2, 0x3C, 0x4D], [0x4D, 0x3C, 0xB2, 0xA1]];
+        let known = [
+            [0xA1, 0xB2, 0xC3, 0xD4],
+            [0xD4, 0xC3, 0xB2, 0xA1],
+            [0xA1, 0xB2, 0x3C, 0x4D],
+            [0x4D, 0x3C, 0xB2, 0xA1],
+        ];
         if !known.iter().any(|k| k == magic) {
             return Err(format!("{name}: {}", describe_magic(magic)));
         }
         if header.len() < PCAP_HEADER_LEN {
-            return Err(format!("{name}: {} bytes, shorter than the 24-byte pcap file header", header.len()));
+            return Err(format!(
+                "{name}: {} bytes, shorter than the 24-byte pcap file header",
+                header.len()
+            ));
         }
         let pcap = PcapReader::new(Cursor::new(header).chain(reader))
             .map_err(|e| format!("{name}: bad pcap file header: {e}"))?;
         let link = pcap.header().datalink;
         if link != DataLink::ETHERNET {
-            return Err(format!("{name}: link type {link:?} ({}), only Ethernet (1) captures are read", u32::from(link)));
+            return Err(format!(
+                "{name}: link type {link:?} ({}), only Ethernet (1) captures are read",
+                u32::from(link)
+            ));
         }
         let decoder = Decoder {
             name,
@@ -169,7 +192,12 @@ impl<R: Read> PcapScans<R> {
             warnings: Vec::new(),
             stats: Stats::default(),
         };
-        Ok(PcapScans { reader: pcap, offset: PCAP_HEADER_LEN as u64, done: false, decoder })
+        Ok(PcapScans {
+            reader: pcap,
+            offset: PCAP_HEADER_LEN as u64,
+            done: false,
+            decoder,
+        })
     }
 
     /// The next revolution, `None` at the end of the capture.
@@ -191,9 +219,14 @@ impl<R: Read> PcapScans<R> {
                 }
                 Some(Err(e)) => {
                     self.done = true;
-                    let at = format!("{}: packet {index} at byte {}", self.decoder.name, self.offset);
+                    let at = format!(
+                        "{}: packet {index} at byte {}",
+                        self.decoder.name, self.offset
+                    );
                     return Err(match e {
-                        PcapError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+                        PcapError::IoError(io)
+                            if io.kind() == std::io::ErrorKind::UnexpectedEof =>
+                        {
                             format!("{at}: truncated: the file ends inside this record")
                         }
                         other => format!("{at}: bad record: {other}"),
@@ -205,7 +238,10 @@ impl<R: Read> PcapScans<R> {
                     self.decoder.stats.records += 1;
                     if let Err(e) = self.decoder.on_record(&packet) {
                         self.done = true;
-                        return Err(format!("{}: packet {index} at byte {record_offset}: {e}", self.decoder.name));
+                        return Err(format!(
+                            "{}: packet {index} at byte {record_offset}: {e}",
+                            self.decoder.name
+                        ));
                     }
                 }
             }
@@ -224,14 +260,24 @@ impl<R: Read> PcapScans<R> {
     pub fn summary(&self) -> String {
         let s = &self.decoder.stats;
         let partial = if s.partial_dropped > 0 {
-            format!("{} partial, {} partial not emitted (emit_partial is false)", s.partial_scans, s.partial_dropped)
+            format!(
+                "{} partial, {} partial not emitted (emit_partial is false)",
+                s.partial_scans, s.partial_dropped
+            )
         } else {
             format!("{} partial", s.partial_scans)
         };
         format!(
             "{}: {} records, {} data packets, {} scans ({partial}), {} points; skipped records: {}; \
              echoes dropped: {} without return, {} out of range, {} dual duplicates",
-            self.decoder.name, s.records, s.data_packets, s.scans, s.points, s.skipped, s.no_return, s.out_of_range,
+            self.decoder.name,
+            s.records,
+            s.data_packets,
+            s.scans,
+            s.points,
+            s.skipped,
+            s.no_return,
+            s.out_of_range,
             s.dual_duplicates
         )
     }
@@ -244,7 +290,9 @@ fn mode_error(packet: PacketMode, wanted: ReturnMode) -> String {
         ReturnMode::Dual => "dual",
         ReturnMode::Any => "any",
     };
-    format!("the packet is {packet} but config.return_mode is `{wanted}`; set `any` or the capture's mode")
+    format!(
+        "the packet is {packet} but config.return_mode is `{wanted}`; set `any` or the capture's mode"
+    )
 }
 
 impl Decoder {
@@ -264,7 +312,9 @@ impl Decoder {
             return Ok(());
         }
         if udp.payload.len() != vlp16::PACKET_LEN {
-            self.stats.skipped.add("packets of the wrong size (not 1206 bytes)");
+            self.stats
+                .skipped
+                .add("packets of the wrong size (not 1206 bytes)");
             return Ok(());
         }
         let packet = vlp16::decode(udp.payload).map_err(|e| e.to_string())?;
@@ -279,7 +329,11 @@ impl Decoder {
                 self.offer(scan);
             }
             let (first, second) = pick(firing.first, firing.second);
-            if firing.second.is_some() && second.is_none() && keeps_both(self.options.return_mode) && first.is_some_and(|e| e.distance != 0) {
+            if firing.second.is_some()
+                && second.is_none()
+                && keeps_both(self.options.return_mode)
+                && first.is_some_and(|e| e.distance != 0)
+            {
                 self.stats.dual_duplicates += 1;
             }
             for echo in [first, second].into_iter().flatten() {
@@ -316,7 +370,13 @@ impl Decoder {
             return;
         }
         let [x, y, z] = vlp16::position(range, laser, azimuth_deg);
-        self.assembler.add(Point { x: x as f32, y: y as f32, z: z as f32, v: 0.0, power: echo.reflectivity as f32 });
+        self.assembler.add(Point {
+            x: x as f32,
+            y: y as f32,
+            z: z as f32,
+            v: 0.0,
+            power: echo.reflectivity as f32,
+        });
     }
 
     fn offer(&mut self, scan: Scan) {

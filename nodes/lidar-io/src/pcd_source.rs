@@ -34,22 +34,37 @@ fn scan_header(bytes: &[u8]) -> Option<HeaderFacts> {
     let (mut offset, mut lines) = (0, 0);
     let (mut points, mut sizes, mut counts) = (None, None, None);
     while offset < bytes.len() {
-        let end = bytes[offset..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| offset + i + 1);
+        let end = bytes[offset..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |i| offset + i + 1);
         let line = String::from_utf8_lossy(&bytes[offset..end]);
         let content = line.split('#').next().unwrap_or("");
         let tokens: Vec<&str> = content.split_ascii_whitespace().collect();
         (offset, lines) = (end, lines + 1);
         match tokens.split_first() {
-            Some((key, rest)) if key.eq_ignore_ascii_case("POINTS") => points = numbers(rest).and_then(|n| n.first().copied()),
+            Some((key, rest)) if key.eq_ignore_ascii_case("POINTS") => {
+                points = numbers(rest).and_then(|n| n.first().copied())
+            }
             Some((key, rest)) if key.eq_ignore_ascii_case("SIZE") => sizes = numbers(rest),
             Some((key, rest)) if key.eq_ignore_ascii_case("COUNT") => counts = numbers(rest),
             Some((key, rest)) if key.eq_ignore_ascii_case("DATA") => {
                 let point_bytes = sizes.map(|sizes: Vec<u64>| {
                     let counts = counts.unwrap_or_else(|| vec![1; sizes.len()]);
-                    sizes.iter().zip(counts.iter().chain(std::iter::repeat(&1))).map(|(s, c)| s * (*c).max(1)).sum()
+                    sizes
+                        .iter()
+                        .zip(counts.iter().chain(std::iter::repeat(&1)))
+                        .map(|(s, c)| s * (*c).max(1))
+                        .sum()
                 });
                 let compressed = rest.first() == Some(&"binary_compressed");
-                return Some(HeaderFacts { lines, data_offset: offset, compressed, points, point_bytes });
+                return Some(HeaderFacts {
+                    lines,
+                    data_offset: offset,
+                    compressed,
+                    points,
+                    point_bytes,
+                });
             }
             _ => {}
         }
@@ -62,7 +77,9 @@ fn scan_header(bytes: &[u8]) -> Option<HeaderFacts> {
 fn check_compressed(bytes: &[u8], facts: &HeaderFacts, name: &str) -> Result<(), String> {
     let at = facts.data_offset;
     let Some(sizes) = bytes.get(at..at + 8) else {
-        return Err(format!("{name}: binary_compressed data (byte {at}) is shorter than its 8-byte size prefix"));
+        return Err(format!(
+            "{name}: binary_compressed data (byte {at}) is shorter than its 8-byte size prefix"
+        ));
     };
     let compressed = u32::from_le_bytes(sizes[..4].try_into().expect("4 bytes")) as usize;
     let uncompressed = u32::from_le_bytes(sizes[4..].try_into().expect("4 bytes")) as u64;
@@ -101,34 +118,48 @@ fn first_value(field: &Field) -> Option<f64> {
 
 /// The points of one PCD file's bytes; `name` (the file) goes into every error.
 pub fn decode(bytes: &[u8], name: &str) -> Result<PcdFrame, String> {
-    let facts = scan_header(bytes).ok_or_else(|| format!("{name}: no DATA line: not a PCD file, or its header is cut"))?;
+    let facts = scan_header(bytes)
+        .ok_or_else(|| format!("{name}: no DATA line: not a PCD file, or its header is cut"))?;
     if facts.compressed {
         check_compressed(bytes, &facts, name)?;
     }
     let reader = DynReader::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
     let meta = reader.meta().clone();
     let index_of = |wanted: &str| -> Result<Option<usize>, String> {
-        let Some(i) = meta.field_defs.iter().position(|f| f.name == wanted) else { return Ok(None) };
+        let Some(i) = meta.field_defs.iter().position(|f| f.name == wanted) else {
+            return Ok(None);
+        };
         match meta.field_defs[i].count {
             1 => Ok(Some(i)),
-            n => Err(format!("{name}: field `{wanted}` has COUNT {n}; one value per point is read")),
+            n => Err(format!(
+                "{name}: field `{wanted}` has COUNT {n}; one value per point is read"
+            )),
         }
     };
     let mut axes = [0; 3];
     for (axis, wanted) in axes.iter_mut().zip(["x", "y", "z"]) {
         *axis = index_of(wanted)?.ok_or_else(|| {
             let names: Vec<&str> = meta.field_defs.iter().map(|f| f.name.as_str()).collect();
-            format!("{name}: no field `{wanted}` (FIELDS {}); x, y and z are required", names.join(" "))
+            format!(
+                "{name}: no field `{wanted}` (FIELDS {}); x, y and z are required",
+                names.join(" ")
+            )
         })?;
     }
     let intensity = index_of("intensity")?;
 
-    let mut frame = PcdFrame { points: Vec::with_capacity(meta.num_points.min(10_000_000) as usize), ..PcdFrame::default() };
+    let mut frame = PcdFrame {
+        points: Vec::with_capacity(meta.num_points.min(10_000_000) as usize),
+        ..PcdFrame::default()
+    };
     for (i, record) in reader.enumerate() {
         let record = record.map_err(|e| {
             let place = match meta.data {
                 DataKind::Ascii => format!("line {}", facts.lines + i + 1),
-                DataKind::Binary => format!("byte {}", facts.data_offset as u64 + i as u64 * facts.point_bytes.unwrap_or(0)),
+                DataKind::Binary => format!(
+                    "byte {}",
+                    facts.data_offset as u64 + i as u64 * facts.point_bytes.unwrap_or(0)
+                ),
                 DataKind::BinaryCompressed => "in the decompressed data".into(),
             };
             format!("{name}: point {i} ({place}) of {}: {e}", meta.num_points)
@@ -137,7 +168,13 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<PcdFrame, String> {
         let [x, y, z] = axes.map(value);
         let power = intensity.map_or(0.0, value);
         if [x, y, z, power].iter().all(|v| v.is_finite()) {
-            frame.points.push(Point { x, y, z, v: 0.0, power });
+            frame.points.push(Point {
+                x,
+                y,
+                z,
+                v: 0.0,
+                power,
+            });
         } else {
             frame.dropped_non_finite += 1;
         }

@@ -38,7 +38,9 @@ impl ScanAssembler {
     /// The next firing, before its points are [`add`](Self::add)ed. Returns the scan
     /// that this firing's wrap completed, if it wrapped.
     pub fn push_firing(&mut self, azimuth_deg: f64, time_ns: u64) -> Option<Scan> {
-        let wrapped = self.previous_azimuth.is_some_and(|previous| azimuth_deg < previous - WRAP_DROP_DEG);
+        let wrapped = self
+            .previous_azimuth
+            .is_some_and(|previous| azimuth_deg < previous - WRAP_DROP_DEG);
         self.previous_azimuth = Some(azimuth_deg);
         let done = wrapped.then(|| self.take(true));
         if wrapped {
@@ -78,7 +80,10 @@ mod tests {
     use super::*;
 
     fn point(x: f32) -> Point {
-        Point { x, ..Point::default() }
+        Point {
+            x,
+            ..Point::default()
+        }
     }
 
     /// Pushes firings at `azimuths`, one point each with x = its index, at time = index.
@@ -104,8 +109,14 @@ mod tests {
         assert_eq!(xs(&scans[0]), [0.0, 1.0, 2.0]);
         assert_eq!(xs(&scans[1]), [3.0, 4.0, 5.0, 6.0]);
         assert_eq!(xs(&scans[2]), [7.0, 8.0]);
-        assert_eq!(scans.iter().map(|s| s.complete).collect::<Vec<_>>(), [false, true, false]);
-        assert_eq!(scans.iter().map(|s| s.stamp_ns).collect::<Vec<_>>(), [0, 3, 7]);
+        assert_eq!(
+            scans.iter().map(|s| s.complete).collect::<Vec<_>>(),
+            [false, true, false]
+        );
+        assert_eq!(
+            scans.iter().map(|s| s.stamp_ns).collect::<Vec<_>>(),
+            [0, 3, 7]
+        );
     }
 
     #[test]
@@ -115,7 +126,9 @@ mod tests {
         a.add(point(1.0));
         assert!(a.push_firing(9.5, 1).is_none(), "a 0.5° drop is not a wrap");
         assert!(a.push_firing(359.0, 2).is_none());
-        let done = a.push_firing(0.5, 3).expect("wrap on a firing without return");
+        let done = a
+            .push_firing(0.5, 3)
+            .expect("wrap on a firing without return");
         assert_eq!((done.points.len(), done.firings), (1, 3));
         let rest = a.finish().unwrap();
         assert!(rest.points.is_empty() && rest.firings == 1 && !rest.complete);

@@ -25,7 +25,11 @@ impl fmt::Display for Tally {
         if self.0.is_empty() {
             return f.write_str("none");
         }
-        let parts: Vec<String> = self.0.iter().map(|(reason, n)| format!("{n} {reason}")).collect();
+        let parts: Vec<String> = self
+            .0
+            .iter()
+            .map(|(reason, n)| format!("{n} {reason}"))
+            .collect();
         f.write_str(&parts.join(", "))
     }
 }

@@ -36,8 +36,9 @@ const BLOCK_PERIOD_US: f64 = 2.0 * SEQUENCE_PERIOD_US;
 const MICROS_PER_HOUR: u32 = 3_600_000_000;
 
 /// Vertical angle (degrees) of laser ids 0..15.
-pub const ELEVATION_DEG: [f64; LASERS] =
-    [-15.0, 1.0, -13.0, 3.0, -11.0, 5.0, -9.0, 7.0, -7.0, 9.0, -5.0, 11.0, -3.0, 13.0, -1.0, 15.0];
+pub const ELEVATION_DEG: [f64; LASERS] = [
+    -15.0, 1.0, -13.0, 3.0, -11.0, 5.0, -9.0, 7.0, -7.0, 9.0, -5.0, 11.0, -3.0, 13.0, -1.0, 15.0,
+];
 
 /// What the packet's return-mode byte says the blocks hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,24 +114,56 @@ pub struct Packet {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PacketError {
     Length(usize),
-    Flag { block: usize, offset: usize, found: [u8; 2] },
-    Azimuth { block: usize, offset: usize, value: u16 },
-    DualAzimuths { block: usize, even: u16, odd: u16 },
-    ReturnMode { offset: usize, value: u8 },
-    Timestamp { offset: usize, value: u32 },
+    Flag {
+        block: usize,
+        offset: usize,
+        found: [u8; 2],
+    },
+    Azimuth {
+        block: usize,
+        offset: usize,
+        value: u16,
+    },
+    DualAzimuths {
+        block: usize,
+        even: u16,
+        odd: u16,
+    },
+    ReturnMode {
+        offset: usize,
+        value: u8,
+    },
+    Timestamp {
+        offset: usize,
+        value: u32,
+    },
 }
 
 impl fmt::Display for PacketError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            PacketError::Length(n) => write!(f, "payload is {n} bytes, a VLP-16 data packet is {PACKET_LEN}"),
-            PacketError::Flag { block, offset, found } => write!(
+            PacketError::Length(n) => write!(
+                f,
+                "payload is {n} bytes, a VLP-16 data packet is {PACKET_LEN}"
+            ),
+            PacketError::Flag {
+                block,
+                offset,
+                found,
+            } => write!(
                 f,
                 "block {block} (payload byte {offset}) starts {:02X} {:02X}, not the block flag FF EE",
                 found[0], found[1]
             ),
-            PacketError::Azimuth { block, offset, value } => {
-                write!(f, "block {block} (payload byte {offset}) has azimuth {value}, above 35999 (359.99°)")
+            PacketError::Azimuth {
+                block,
+                offset,
+                value,
+            } => {
+                write!(
+                    f,
+                    "block {block} (payload byte {offset}) has azimuth {value}, above 35999 (359.99°)"
+                )
             }
             PacketError::DualAzimuths { block, even, odd } => write!(
                 f,
@@ -142,7 +175,10 @@ impl fmt::Display for PacketError {
                 "return-mode byte (payload byte {offset}) is 0x{value:02X}, not 0x37 (strongest), 0x38 (last) or 0x39 (dual)"
             ),
             PacketError::Timestamp { offset, value } => {
-                write!(f, "timestamp (payload byte {offset}) is {value} µs, more than an hour")
+                write!(
+                    f,
+                    "timestamp (payload byte {offset}) is {value} µs, more than an hour"
+                )
             }
         }
     }
@@ -161,16 +197,27 @@ fn decode_block(payload: &[u8], index: usize) -> Result<Block, PacketError> {
     let at = index * BLOCK_LEN;
     let found = [payload[at], payload[at + 1]];
     if found != BLOCK_FLAG {
-        return Err(PacketError::Flag { block: index, offset: at, found });
+        return Err(PacketError::Flag {
+            block: index,
+            offset: at,
+            found,
+        });
     }
     let azimuth = u16_le(payload, at + 2);
     if azimuth >= 36_000 {
-        return Err(PacketError::Azimuth { block: index, offset: at + 2, value: azimuth });
+        return Err(PacketError::Azimuth {
+            block: index,
+            offset: at + 2,
+            value: azimuth,
+        });
     }
     let mut echoes = [Echo::default(); CHANNELS];
     for (channel, echo) in echoes.iter_mut().enumerate() {
         let record = at + 4 + 3 * channel;
-        *echo = Echo { distance: u16_le(payload, record), reflectivity: payload[record + 2] };
+        *echo = Echo {
+            distance: u16_le(payload, record),
+            reflectivity: payload[record + 2],
+        };
     }
     Ok(Block { azimuth, echoes })
 }
@@ -185,13 +232,24 @@ pub fn decode(payload: &[u8]) -> Result<Packet, PacketError> {
     if payload.len() != PACKET_LEN {
         return Err(PacketError::Length(payload.len()));
     }
-    let mode = PacketMode::from_byte(payload[RETURN_MODE_AT])
-        .ok_or(PacketError::ReturnMode { offset: RETURN_MODE_AT, value: payload[RETURN_MODE_AT] })?;
-    let timestamp_us = u32::from_le_bytes(payload[TIMESTAMP_AT..TIMESTAMP_AT + 4].try_into().expect("4 bytes"));
+    let mode = PacketMode::from_byte(payload[RETURN_MODE_AT]).ok_or(PacketError::ReturnMode {
+        offset: RETURN_MODE_AT,
+        value: payload[RETURN_MODE_AT],
+    })?;
+    let timestamp_us = u32::from_le_bytes(
+        payload[TIMESTAMP_AT..TIMESTAMP_AT + 4]
+            .try_into()
+            .expect("4 bytes"),
+    );
     if timestamp_us >= MICROS_PER_HOUR {
-        return Err(PacketError::Timestamp { offset: TIMESTAMP_AT, value: timestamp_us });
+        return Err(PacketError::Timestamp {
+            offset: TIMESTAMP_AT,
+            value: timestamp_us,
+        });
     }
-    let blocks = (0..BLOCKS).map(|i| decode_block(payload, i)).collect::<Result<Vec<_>, _>>()?;
+    let blocks = (0..BLOCKS)
+        .map(|i| decode_block(payload, i))
+        .collect::<Result<Vec<_>, _>>()?;
 
     // A dual packet is 6 firing positions of two blocks each; a single one, 12 of one.
     let step = if mode == PacketMode::Dual { 2 } else { 1 };
@@ -199,7 +257,11 @@ pub fn decode(payload: &[u8]) -> Result<Packet, PacketError> {
     if mode == PacketMode::Dual {
         for &b in &positions {
             if blocks[b].azimuth != blocks[b + 1].azimuth {
-                return Err(PacketError::DualAzimuths { block: b, even: blocks[b].azimuth, odd: blocks[b + 1].azimuth });
+                return Err(PacketError::DualAzimuths {
+                    block: b,
+                    even: blocks[b].azimuth,
+                    odd: blocks[b + 1].azimuth,
+                });
             }
         }
     }
@@ -215,7 +277,8 @@ pub fn decode(payload: &[u8]) -> Result<Packet, PacketError> {
         };
         for channel in 0..CHANNELS {
             let (sequence, laser) = (channel / LASERS, channel % LASERS);
-            let within_block_us = sequence as f64 * SEQUENCE_PERIOD_US + laser as f64 * LASER_PERIOD_US;
+            let within_block_us =
+                sequence as f64 * SEQUENCE_PERIOD_US + laser as f64 * LASER_PERIOD_US;
             let centideg = azimuth as f64 + gap * within_block_us / BLOCK_PERIOD_US;
             firings.push(Firing {
                 laser,
@@ -226,14 +289,23 @@ pub fn decode(payload: &[u8]) -> Result<Packet, PacketError> {
             });
         }
     }
-    Ok(Packet { mode, product: payload[PRODUCT_AT], timestamp_us, firings })
+    Ok(Packet {
+        mode,
+        product: payload[PRODUCT_AT],
+        timestamp_us,
+        firings,
+    })
 }
 
 /// Sensor-frame position of an echo (manual's convention: y ahead at azimuth 0, x to the
 /// right, azimuth clockwise seen from above).
 pub fn position(range_m: f64, laser: usize, azimuth_deg: f64) -> [f64; 3] {
     let (omega, alpha) = (ELEVATION_DEG[laser].to_radians(), azimuth_deg.to_radians());
-    [range_m * omega.cos() * alpha.sin(), range_m * omega.cos() * alpha.cos(), range_m * omega.sin()]
+    [
+        range_m * omega.cos() * alpha.sin(),
+        range_m * omega.cos() * alpha.cos(),
+        range_m * omega.sin(),
+    ]
 }
 
 /// Builds payload bytes (tests here and in the other modules).
@@ -283,14 +355,23 @@ mod tests {
         let packet = decode(&p).unwrap();
         let f = packet.firings[0];
         assert_eq!((f.laser, f.azimuth_deg, f.offset_us), (0, 90.0, 0.0));
-        assert_eq!(f.first, Echo { distance: 5000, reflectivity: 77 });
+        assert_eq!(
+            f.first,
+            Echo {
+                distance: 5000,
+                reflectivity: 77
+            }
+        );
         assert_eq!(f.first.range_m(), 10.0);
         let [x, y, z] = position(f.first.range_m(), f.laser, f.azimuth_deg);
         // cos 15° = 0.9659258262890683, sin 15° = 0.25881904510252074.
         assert!(close(x, 9.659258262890683), "{x}");
         assert!(y.abs() < 1e-9, "{y}");
         assert!(close(z, -2.5881904510252074), "{z}");
-        assert_eq!((packet.mode, packet.product, packet.timestamp_us), (PacketMode::Strongest, PRODUCT_VLP16, 1234));
+        assert_eq!(
+            (packet.mode, packet.product, packet.timestamp_us),
+            (PacketMode::Strongest, PRODUCT_VLP16, 1234)
+        );
     }
 
     #[test]
@@ -302,7 +383,10 @@ mod tests {
         assert!(close(f[16].azimuth_deg, 10.20));
         assert!(close(f[16].offset_us, 55.296));
         // Block 0, first sequence, laser 15: 15 × 2.304 µs of 110.592 µs for 0.40°.
-        assert!(close(f[15].azimuth_deg, 10.0 + 0.40 * 15.0 * 2.304 / 110.592));
+        assert!(close(
+            f[15].azimuth_deg,
+            10.0 + 0.40 * 15.0 * 2.304 / 110.592
+        ));
         assert!(close(f[15].offset_us, 34.56));
         // Block 3 starts at its own azimuth, 3 block periods in.
         assert!(close(f[3 * 32].azimuth_deg, 11.20));
@@ -331,7 +415,10 @@ mod tests {
         assert_eq!(packet.mode, PacketMode::Dual);
         assert_eq!(packet.firings.len(), 6 * 32);
         let f = packet.firings[32 + 5];
-        assert_eq!((f.first.distance, f.second.map(|e| e.distance)), (1000, Some(600)));
+        assert_eq!(
+            (f.first.distance, f.second.map(|e| e.distance)),
+            (1000, Some(600))
+        );
         assert!(close(f.azimuth_deg, 20.40 + 0.40 * 5.0 * 2.304 / 110.592));
         assert!(close(f.offset_us, 110.592 + 5.0 * 2.304));
     }
@@ -344,21 +431,52 @@ mod tests {
         let mut bad_flag = good.clone();
         bad_flag[300] = 0xDD;
         let err = decode(&bad_flag).unwrap_err();
-        assert_eq!(err, PacketError::Flag { block: 3, offset: 300, found: [0xDD, 0xEE] });
-        assert_eq!(err.to_string(), "block 3 (payload byte 300) starts DD EE, not the block flag FF EE");
+        assert_eq!(
+            err,
+            PacketError::Flag {
+                block: 3,
+                offset: 300,
+                found: [0xDD, 0xEE]
+            }
+        );
+        assert_eq!(
+            err.to_string(),
+            "block 3 (payload byte 300) starts DD EE, not the block flag FF EE"
+        );
 
         let mut bad_azimuth = good.clone();
         bad_azimuth[702..704].copy_from_slice(&36_000u16.to_le_bytes());
-        assert_eq!(decode(&bad_azimuth).unwrap_err().to_string(), "block 7 (payload byte 702) has azimuth 36000, above 35999 (359.99°)");
+        assert_eq!(
+            decode(&bad_azimuth).unwrap_err().to_string(),
+            "block 7 (payload byte 702) has azimuth 36000, above 35999 (359.99°)"
+        );
 
         let mut bad_mode = good.clone();
         bad_mode[1204] = 0x40;
-        assert!(decode(&bad_mode).unwrap_err().to_string().starts_with("return-mode byte (payload byte 1204) is 0x40"));
+        assert!(
+            decode(&bad_mode)
+                .unwrap_err()
+                .to_string()
+                .starts_with("return-mode byte (payload byte 1204) is 0x40")
+        );
 
         let bad_time = packet(azimuths(0, 40), MODE_STRONGEST, 3_600_000_000);
-        assert_eq!(decode(&bad_time), Err(PacketError::Timestamp { offset: 1200, value: 3_600_000_000 }));
+        assert_eq!(
+            decode(&bad_time),
+            Err(PacketError::Timestamp {
+                offset: 1200,
+                value: 3_600_000_000
+            })
+        );
 
         let dual = packet(azimuths(0, 40), MODE_DUAL, 0);
-        assert_eq!(decode(&dual), Err(PacketError::DualAzimuths { block: 0, even: 0, odd: 40 }));
+        assert_eq!(
+            decode(&dual),
+            Err(PacketError::DualAzimuths {
+                block: 0,
+                even: 0,
+                odd: 40
+            })
+        );
     }
 }

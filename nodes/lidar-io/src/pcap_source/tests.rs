@@ -7,8 +7,20 @@ const PCAP_SECONDS: u32 = 1_415_644_617;
 
 /// A libpcap file (microsecond timestamps, Ethernet) of `frames`, in either byte order.
 fn pcap(big_endian: bool, frames: &[Vec<u8>]) -> Vec<u8> {
-    let u32b = |v: u32| if big_endian { v.to_be_bytes() } else { v.to_le_bytes() };
-    let u16b = |v: u16| if big_endian { v.to_be_bytes() } else { v.to_le_bytes() };
+    let u32b = |v: u32| {
+        if big_endian {
+            v.to_be_bytes()
+        } else {
+            v.to_le_bytes()
+        }
+    };
+    let u16b = |v: u16| {
+        if big_endian {
+            v.to_be_bytes()
+        } else {
+            v.to_le_bytes()
+        }
+    };
     let mut f = u32b(0xA1B2_C3D4).to_vec();
     f.extend_from_slice(&u16b(2));
     f.extend_from_slice(&u16b(4));
@@ -25,7 +37,9 @@ fn pcap(big_endian: bool, frames: &[Vec<u8>]) -> Vec<u8> {
     f
 }
 
-fn scans_of(bytes: Vec<u8>, options: ScanOptions) -> Result<(Vec<Scan>, PcapScans<Cursor<Vec<u8>>>), String> {
+type MemoryScans = PcapScans<Cursor<Vec<u8>>>;
+
+fn scans_of(bytes: Vec<u8>, options: ScanOptions) -> Result<(Vec<Scan>, MemoryScans), String> {
     let mut source = PcapScans::new(Cursor::new(bytes), "mem.pcap", options)?;
     let mut scans = Vec::new();
     while let Some(scan) = source.next_scan()? {
@@ -40,7 +54,11 @@ fn turning_packets(starts: &[u16]) -> Vec<Vec<u8>> {
         .iter()
         .enumerate()
         .map(|(i, &start)| {
-            let mut p = packet(azimuths(start, 1000), MODE_STRONGEST, 1000 + i as u32 * 1327);
+            let mut p = packet(
+                azimuths(start, 1000),
+                MODE_STRONGEST,
+                1000 + i as u32 * 1327,
+            );
             for block in 0..BLOCKS {
                 set_echo(&mut p, block, 0, 5000, block as u8);
             }
@@ -56,7 +74,10 @@ fn scans_split_at_the_wrap_inside_a_packet() {
     let (scans, source) = scans_of(pcap(false, &frames), ScanOptions::default()).unwrap();
     let counts: Vec<usize> = scans.iter().map(|s| s.points.len()).collect();
     assert_eq!(counts, [18, 36, 6]);
-    assert_eq!(scans.iter().map(|s| s.complete).collect::<Vec<_>>(), [false, true, false]);
+    assert_eq!(
+        scans.iter().map(|s| s.complete).collect::<Vec<_>>(),
+        [false, true, false]
+    );
     // The complete scan starts at packet 1's block 6 (0°, reflectivity 6) ...
     assert_eq!(scans[1].points[0].power, 6.0);
     assert!(scans[1].points[0].x.abs() < 1e-5 && (scans[1].points[0].y - 9.659258).abs() < 1e-5);
@@ -64,14 +85,29 @@ fn scans_split_at_the_wrap_inside_a_packet() {
     let packet1_ns = scans[0].stamp_ns + 1_327_000;
     assert_eq!(scans[1].stamp_ns, packet1_ns + 663_552);
     let stats = source.stats();
-    assert_eq!((stats.data_packets, stats.scans, stats.partial_scans, stats.points), (5, 3, 2, 60));
+    assert_eq!(
+        (
+            stats.data_packets,
+            stats.scans,
+            stats.partial_scans,
+            stats.points
+        ),
+        (5, 3, 2, 60)
+    );
     assert_eq!(stats.no_return, 5 * 12 * 31);
 
-    let no_partial = ScanOptions { emit_partial: false, ..ScanOptions::default() };
+    let no_partial = ScanOptions {
+        emit_partial: false,
+        ..ScanOptions::default()
+    };
     let (scans, source) = scans_of(pcap(false, &frames), no_partial).unwrap();
     assert_eq!(scans.len(), 1);
     assert_eq!(scans[0].points.len(), 36);
-    assert!(source.summary().contains("1 scans (0 partial, 2 partial not emitted (emit_partial is false))"));
+    assert!(
+        source
+            .summary()
+            .contains("1 scans (0 partial, 2 partial not emitted (emit_partial is false))")
+    );
 }
 
 #[test]
@@ -89,7 +125,8 @@ fn range_limits_drop_echoes() {
     set_echo(&mut p, 0, 0, 100, 1); // 0.2 m
     set_echo(&mut p, 0, 1, 60_000, 1); // 120 m
     set_echo(&mut p, 0, 2, 1000, 1); // 2 m
-    let (scans, source) = scans_of(pcap(false, &[udp_frame(2368, &p)]), ScanOptions::default()).unwrap();
+    let (scans, source) =
+        scans_of(pcap(false, &[udp_frame(2368, &p)]), ScanOptions::default()).unwrap();
     assert_eq!(scans[0].points.len(), 1);
     assert_eq!(source.stats().out_of_range, 2);
     let p2 = scans[0].points[0];
@@ -112,14 +149,22 @@ fn dual_capture() -> Vec<u8> {
 
 fn ranges(options: ScanOptions) -> (Vec<f32>, Stats) {
     let (scans, source) = scans_of(dual_capture(), options).unwrap();
-    let mut r: Vec<f32> = scans[0].points.iter().map(|p| (p.x * p.x + p.y * p.y + p.z * p.z).sqrt()).collect();
-    r.iter_mut().for_each(|v| *v = (*v * 1000.0).round() / 1000.0);
+    let mut r: Vec<f32> = scans[0]
+        .points
+        .iter()
+        .map(|p| (p.x * p.x + p.y * p.y + p.z * p.z).sqrt())
+        .collect();
+    r.iter_mut()
+        .for_each(|v| *v = (*v * 1000.0).round() / 1000.0);
     (r, source.stats().clone())
 }
 
 #[test]
 fn dual_packets_give_each_return_mode_its_echoes() {
-    let mode = |return_mode| ScanOptions { return_mode, ..ScanOptions::default() };
+    let mode = |return_mode| ScanOptions {
+        return_mode,
+        ..ScanOptions::default()
+    };
     let (any, stats) = ranges(mode(ReturnMode::Any));
     assert_eq!(any, [2.0, 1.2, 3.0, 1.6, 1.4]);
     assert_eq!(stats.dual_duplicates, 1);
@@ -131,16 +176,30 @@ fn dual_packets_give_each_return_mode_its_echoes() {
 #[test]
 fn a_return_mode_the_packets_cannot_give_is_an_error() {
     let strongest = pcap(false, &turning_packets(&[0]));
-    let dual = ScanOptions { return_mode: ReturnMode::Dual, ..ScanOptions::default() };
+    let dual = ScanOptions {
+        return_mode: ReturnMode::Dual,
+        ..ScanOptions::default()
+    };
     let err = scans_of(strongest, dual).err().unwrap();
     assert_eq!(
         err,
         "mem.pcap: packet 0 at byte 24: the packet is strongest (0x37) but config.return_mode is `dual`; \
          set `any` or the capture's mode"
     );
-    let last = pcap(false, &[udp_frame(2368, &packet(azimuths(0, 40), MODE_LAST, 0))]);
-    let strongest = ScanOptions { return_mode: ReturnMode::Strongest, ..ScanOptions::default() };
-    assert!(scans_of(last, strongest).err().unwrap().contains("the packet is last (0x38)"));
+    let last = pcap(
+        false,
+        &[udp_frame(2368, &packet(azimuths(0, 40), MODE_LAST, 0))],
+    );
+    let strongest = ScanOptions {
+        return_mode: ReturnMode::Strongest,
+        ..ScanOptions::default()
+    };
+    assert!(
+        scans_of(last, strongest)
+            .err()
+            .unwrap()
+            .contains("the packet is last (0x38)")
+    );
 }
 
 #[test]
@@ -170,10 +229,23 @@ fn other_records_are_skipped_and_counted_by_reason() {
         ),
         "{summary}"
     );
-    assert!(summary.starts_with("mem.pcap: 6 records, 1 data packets, 1 scans (1 partial), 0 points"), "{summary}");
+    assert!(
+        summary.starts_with("mem.pcap: 6 records, 1 data packets, 1 scans (1 partial), 0 points"),
+        "{summary}"
+    );
 
-    let other_port = ScanOptions { port: 2369, ..ScanOptions::default() };
-    assert_eq!(scans_of(pcap(false, &frames), other_port).unwrap().1.stats().data_packets, 1);
+    let other_port = ScanOptions {
+        port: 2369,
+        ..ScanOptions::default()
+    };
+    assert_eq!(
+        scans_of(pcap(false, &frames), other_port)
+            .unwrap()
+            .1
+            .stats()
+            .data_packets,
+        1
+    );
 }
 
 #[test]
@@ -181,22 +253,41 @@ fn a_bad_block_flag_names_the_file_packet_and_block() {
     let mut bad = packet(azimuths(0, 40), MODE_STRONGEST, 0);
     bad[500] = 0x00;
     let frames = vec![udp_frame(8308, &[0; 512]), udp_frame(2368, &bad)];
-    let err = scans_of(pcap(false, &frames), ScanOptions::default()).err().unwrap();
+    let err = scans_of(pcap(false, &frames), ScanOptions::default())
+        .err()
+        .unwrap();
     // Record 1 starts after the file header (24) and record 0 (16 + 42 + 512).
-    assert_eq!(err, "mem.pcap: packet 1 at byte 594: block 5 (payload byte 500) starts 00 EE, not the block flag FF EE");
+    assert_eq!(
+        err,
+        "mem.pcap: packet 1 at byte 594: block 5 (payload byte 500) starts 00 EE, not the block flag FF EE"
+    );
 }
 
 #[test]
 fn broken_files_are_errors_naming_the_file_and_place() {
     let open = |bytes: Vec<u8>| scans_of(bytes, ScanOptions::default()).err().unwrap();
-    assert_eq!(open(vec![]), "mem.pcap: empty file (0 bytes), not a pcap capture");
-    assert!(open(b"x,y,z\n1,2,3\n".to_vec()).starts_with("mem.pcap: starts 78 2C 79 2C, not a libpcap magic number"));
+    assert_eq!(
+        open(vec![]),
+        "mem.pcap: empty file (0 bytes), not a pcap capture"
+    );
+    assert!(
+        open(b"x,y,z\n1,2,3\n".to_vec())
+            .starts_with("mem.pcap: starts 78 2C 79 2C, not a libpcap magic number")
+    );
     assert!(open(vec![0x0A, 0x0D, 0x0D, 0x0A, 0, 0, 0, 0]).contains("(pcapng), which is not read"));
     let whole = pcap(false, &turning_packets(&[0, 12_000]));
-    assert_eq!(open(whole[..20].to_vec()), "mem.pcap: 20 bytes, shorter than the 24-byte pcap file header");
+    assert_eq!(
+        open(whole[..20].to_vec()),
+        "mem.pcap: 20 bytes, shorter than the 24-byte pcap file header"
+    );
 
     // Cut inside the second record's data: an error, not a quiet end (the unfinished scan is not emitted).
-    let mut source = PcapScans::new(Cursor::new(whole[..whole.len() - 100].to_vec()), "cut.pcap", ScanOptions::default()).unwrap();
+    let mut source = PcapScans::new(
+        Cursor::new(whole[..whole.len() - 100].to_vec()),
+        "cut.pcap",
+        ScanOptions::default(),
+    )
+    .unwrap();
     let err = loop {
         match source.next_scan() {
             Ok(Some(_)) => continue,
@@ -204,12 +295,18 @@ fn broken_files_are_errors_naming_the_file_and_place() {
             Err(e) => break e,
         }
     };
-    assert_eq!(err, "cut.pcap: packet 1 at byte 1288: truncated: the file ends inside this record");
+    assert_eq!(
+        err,
+        "cut.pcap: packet 1 at byte 1288: truncated: the file ends inside this record"
+    );
     assert_eq!(source.next_scan(), Ok(None), "nothing after the error");
 
     let mut raw_ip = whole.clone();
     raw_ip[20..24].copy_from_slice(&101u32.to_le_bytes());
-    assert!(open(raw_ip).starts_with("mem.pcap: link type"), "only Ethernet");
+    assert!(
+        open(raw_ip).starts_with("mem.pcap: link type"),
+        "only Ethernet"
+    );
 }
 
 #[test]
@@ -224,7 +321,10 @@ fn a_product_byte_other_than_vlp16_is_warned_once() {
     let (_, mut source) = scans_of(pcap(false, &frames), ScanOptions::default()).unwrap();
     let warnings = source.take_warnings();
     assert_eq!(warnings.len(), 1);
-    assert!(warnings[0].starts_with("mem.pcap: product byte 0x21 (HDL-32E in Velodyne's manuals), not 0x22"));
+    assert!(
+        warnings[0]
+            .starts_with("mem.pcap: product byte 0x21 (HDL-32E in Velodyne's manuals), not 0x22")
+    );
 }
 
 #[test]
@@ -233,7 +333,10 @@ fn sensor_time_is_placed_in_the_nearest_hour_then_unwrapped() {
     let mut clock = SensorClock::default();
     // Capture at 10:00:00.5, sensor says 59:59.9 of the hour: that was 09:59:59.9.
     let pcap_ns = 10 * HOUR_NS + 500_000_000;
-    assert_eq!(clock.stamp_ns(pcap_ns, 3_599_900_000), 10 * HOUR_NS - 100_000_000);
+    assert_eq!(
+        clock.stamp_ns(pcap_ns, 3_599_900_000),
+        10 * HOUR_NS - 100_000_000
+    );
     // The sensor clock wraps: the next hour, whatever the capture clock says.
     assert_eq!(clock.stamp_ns(pcap_ns, 50_000), 10 * HOUR_NS + 50_000_000);
     assert_eq!(clock.stamp_ns(0, 100_000), 10 * HOUR_NS + 100_000_000);
@@ -245,30 +348,46 @@ fn sensor_time_is_placed_in_the_nearest_hour_then_unwrapped() {
 /// The shared real capture (not in the repository); skipped when absent.
 #[test]
 fn the_real_vlp16_capture_gives_two_plausible_scans() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/velodyne_vlp16.pcap");
     let Ok(file) = std::fs::File::open(&path) else {
         println!("skipped: {} not found", path.display());
         return;
     };
-    let mut source = PcapScans::new(file, path.display().to_string(), ScanOptions::default()).unwrap();
+    let mut source =
+        PcapScans::new(file, path.display().to_string(), ScanOptions::default()).unwrap();
     let mut scans = Vec::new();
     while let Some(scan) = source.next_scan().unwrap() {
         scans.push(scan);
     }
     println!("{}", source.summary());
     for (i, s) in scans.iter().enumerate() {
-        println!("scan {i}: {} points, {} firings, complete {}, stamp_ns {}", s.points.len(), s.firings, s.complete, s.stamp_ns);
+        println!(
+            "scan {i}: {} points, {} firings, complete {}, stamp_ns {}",
+            s.points.len(),
+            s.firings,
+            s.complete,
+            s.stamp_ns
+        );
     }
     let stats = source.stats();
     assert_eq!((stats.records, stats.data_packets), (100, 84));
     assert_eq!(stats.skipped.get("position packets (port 8308)"), 16);
-    assert_eq!(scans.len(), 2, "about 1.1 revolutions starting at 250°: one wrap");
+    assert_eq!(
+        scans.len(),
+        2,
+        "about 1.1 revolutions starting at 250°: one wrap"
+    );
     assert_eq!(scans.iter().map(|s| s.firings).sum::<u64>(), 84 * 12 * 32);
     assert!(source.take_warnings()[0].contains("product byte 0x21"));
     // Data packet 22 starts at 355.37° and its last block at 359.77°; packet 23 at 0.17°:
     // the wrap falls inside packet 22's last block, splitting it.
     let wrap_packet = 22 * 384;
-    assert!((wrap_packet + 11 * 32..wrap_packet + 384).contains(&scans[0].firings), "{}", scans[0].firings);
+    assert!(
+        (wrap_packet + 11 * 32..wrap_packet + 384).contains(&scans[0].firings),
+        "{}",
+        scans[0].firings
+    );
 
     let points: Vec<&Point> = scans.iter().flat_map(|s| &s.points).collect();
     assert!(points.len() > 10_000, "{}", points.len());

@@ -18,13 +18,22 @@ nan nan nan 0
 ";
 
 fn point(x: f32, y: f32, z: f32, power: f32) -> Point {
-    Point { x, y, z, v: 0.0, power }
+    Point {
+        x,
+        y,
+        z,
+        v: 0.0,
+        power,
+    }
 }
 
 #[test]
 fn ascii_points_with_intensity_and_nan_points_dropped() {
     let frame = decode(ASCII.as_bytes(), "a.pcd").unwrap();
-    assert_eq!(frame.points, [point(1.5, 2.0, -3.0, 200.0), point(-0.25, 0.0, 7.0, 5.0)]);
+    assert_eq!(
+        frame.points,
+        [point(1.5, 2.0, -3.0, 200.0), point(-0.25, 0.0, 7.0, 5.0)]
+    );
     assert_eq!(frame.dropped_non_finite, 1);
 }
 
@@ -32,7 +41,11 @@ fn ascii_points_with_intensity_and_nan_points_dropped() {
 fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("w.pcd");
-    let mut schema = vec![("x", ValueKind::F32, 1), ("y", ValueKind::F32, 1), ("z", ValueKind::F64, 1)];
+    let mut schema = vec![
+        ("x", ValueKind::F32, 1),
+        ("y", ValueKind::F32, 1),
+        ("z", ValueKind::F64, 1),
+    ];
     if with_intensity {
         schema.push(("intensity", ValueKind::F32, 1));
     }
@@ -47,7 +60,11 @@ fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
     .create(&path)
     .unwrap();
     for i in 0..300 {
-        let mut fields = vec![Field::F32(vec![i as f32]), Field::F32(vec![-(i as f32)]), Field::F64(vec![0.5])];
+        let mut fields = vec![
+            Field::F32(vec![i as f32]),
+            Field::F32(vec![-(i as f32)]),
+            Field::F64(vec![0.5]),
+        ];
         if with_intensity {
             fields.push(Field::F32(vec![(i % 7) as f32]));
         }
@@ -59,10 +76,18 @@ fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
 
 #[test]
 fn binary_and_binary_compressed_read_the_same_points() {
-    for kind in [DataKind::Binary, DataKind::BinaryCompressed, DataKind::Ascii] {
+    for kind in [
+        DataKind::Binary,
+        DataKind::BinaryCompressed,
+        DataKind::Ascii,
+    ] {
         let frame = decode(&written(kind, true), "w.pcd").unwrap();
         assert_eq!(frame.points.len(), 300, "{kind:?}");
-        assert_eq!(frame.points[299], point(299.0, -299.0, 0.5, (299 % 7) as f32), "{kind:?}");
+        assert_eq!(
+            frame.points[299],
+            point(299.0, -299.0, 0.5, (299 % 7) as f32),
+            "{kind:?}"
+        );
     }
     let frame = decode(&written(DataKind::Binary, false), "w.pcd").unwrap();
     assert_eq!(frame.points[3].power, 0.0, "no intensity field: power 0");
@@ -75,8 +100,13 @@ fn a_missing_field_names_the_file_and_fields() {
         decode(text.as_bytes(), "b.pcd").unwrap_err(),
         "b.pcd: no field `z` (FIELDS x y q intensity); x, y and z are required"
     );
-    let text = ASCII.replace("COUNT 1 1 1 1", "COUNT 1 1 1 2").replace("1.5 2 -3 200", "1.5 2 -3 200 1");
-    assert_eq!(decode(text.as_bytes(), "c.pcd").unwrap_err(), "c.pcd: field `intensity` has COUNT 2; one value per point is read");
+    let text = ASCII
+        .replace("COUNT 1 1 1 1", "COUNT 1 1 1 2")
+        .replace("1.5 2 -3 200", "1.5 2 -3 200 1");
+    assert_eq!(
+        decode(text.as_bytes(), "c.pcd").unwrap_err(),
+        "c.pcd: field `intensity` has COUNT 2; one value per point is read"
+    );
 }
 
 #[test]
@@ -85,12 +115,26 @@ fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
     let err = decode(short_row.as_bytes(), "d.pcd").unwrap_err();
     assert!(err.starts_with("d.pcd: point 2 (line 14) of 3: "), "{err}");
     let text = ASCII.replace("-0.25 0 7 5", "-0.25 zero 7 5");
-    assert!(decode(text.as_bytes(), "e.pcd").unwrap_err().starts_with("e.pcd: point 2 (line 14) of 3: "));
+    assert!(
+        decode(text.as_bytes(), "e.pcd")
+            .unwrap_err()
+            .starts_with("e.pcd: point 2 (line 14) of 3: ")
+    );
 
-    assert_eq!(decode(b"hello\n", "f.pcd").unwrap_err(), "f.pcd: no DATA line: not a PCD file, or its header is cut");
-    assert_eq!(decode(b"", "g.pcd").unwrap_err(), "g.pcd: no DATA line: not a PCD file, or its header is cut");
+    assert_eq!(
+        decode(b"hello\n", "f.pcd").unwrap_err(),
+        "f.pcd: no DATA line: not a PCD file, or its header is cut"
+    );
+    assert_eq!(
+        decode(b"", "g.pcd").unwrap_err(),
+        "g.pcd: no DATA line: not a PCD file, or its header is cut"
+    );
     let bad_type = ASCII.replace("TYPE F F F U", "TYPE F F F Q");
-    assert!(decode(bad_type.as_bytes(), "h.pcd").unwrap_err().starts_with("h.pcd: parsing error at line"));
+    assert!(
+        decode(bad_type.as_bytes(), "h.pcd")
+            .unwrap_err()
+            .starts_with("h.pcd: parsing error at line")
+    );
 
     let binary = written(DataKind::Binary, true);
     let err = decode(&binary[..binary.len() - 10], "i.pcd").unwrap_err();
@@ -104,5 +148,8 @@ fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
     let mut lying = compressed.clone();
     lying[data_at + 4..data_at + 8].copy_from_slice(&100u32.to_le_bytes());
     let err = decode(&lying, "k.pcd").unwrap_err();
-    assert!(err.ends_with("says 100 uncompressed bytes, but POINTS 300 × 20 bytes per point is 6000"), "{err}");
+    assert!(
+        err.ends_with("says 100 uncompressed bytes, but POINTS 300 × 20 bytes per point is 6000"),
+        "{err}"
+    );
 }
