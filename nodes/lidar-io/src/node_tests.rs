@@ -10,22 +10,36 @@ fn kind(name: &str) -> &'static NodeKindDecl {
     let plugin = unsafe { &*crate::runtime_plugin_declaration() };
     assert_eq!(plugin.abi_version, ABI_VERSION);
     let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds.iter().find(|k| unsafe { k.name.as_str() } == name).unwrap_or_else(|| panic!("no kind {name}"))
+    kinds
+        .iter()
+        .find(|k| unsafe { k.name.as_str() } == name)
+        .unwrap_or_else(|| panic!("no kind {name}"))
 }
 
 unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
     unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
 }
 
-unsafe extern "C" fn collect_output(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
+unsafe extern "C" fn collect_output(
+    ctx: *mut c_void,
+    port: u32,
+    data: *const u8,
+    len: usize,
+) -> i32 {
     let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((port, unsafe { std::slice::from_raw_parts(data, len) }.to_vec()));
+    out.push((
+        port,
+        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
+    ));
     STATUS_OK
 }
 
 fn create(kind: &NodeKindDecl, config: &serde_json::Value) -> Result<Handle, String> {
     let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
     let h = unsafe { (kind.create)(RtStr::new(&config.to_string()), &sink) };
     if h.is_null() { Err(err) } else { Ok(h) }
 }
@@ -38,8 +52,14 @@ fn run(name: &str, config: serde_json::Value) -> Result<Vec<PointCloud>, String>
     let result = loop {
         let mut err = String::new();
         let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-        let err_sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-        let out_sink = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
+        let err_sink = ErrorSink {
+            ctx: &mut err as *mut String as *mut c_void,
+            write: collect_error,
+        };
+        let out_sink = OutputSink {
+            ctx: &mut outputs as *mut _ as *mut c_void,
+            emit: collect_output,
+        };
         let status = unsafe { (kind.next)(h, &out_sink, &err_sink) };
         clouds.extend(outputs.iter().map(|(port, bytes)| {
             assert_eq!(*port, 0);
@@ -56,7 +76,9 @@ fn run(name: &str, config: serde_json::Value) -> Result<Vec<PointCloud>, String>
 }
 
 fn kitti_file(dir: &Path, name: &str, points: usize) {
-    let bytes: Vec<u8> = (0..points * 4).flat_map(|i| (i as f32).to_le_bytes()).collect();
+    let bytes: Vec<u8> = (0..points * 4)
+        .flat_map(|i| (i as f32).to_le_bytes())
+        .collect();
     std::fs::write(dir.join(name), bytes).unwrap();
 }
 
@@ -66,9 +88,13 @@ fn three_source_kinds_each_with_one_cloud_output() {
         let k = kind(name);
         assert_eq!(k.n_inputs, 0);
         let outputs = unsafe { std::slice::from_raw_parts(k.outputs, k.n_outputs) };
-        let ports: Vec<(&str, &str)> = outputs.iter().map(|p| unsafe { (p.name.as_str(), p.schema.as_str()) }).collect();
+        let ports: Vec<(&str, &str)> = outputs
+            .iter()
+            .map(|p| unsafe { (p.name.as_str(), p.schema.as_str()) })
+            .collect();
         assert_eq!(ports, [("cloud", "PointCloud")], "{name}");
-        let defaults: serde_json::Value = serde_json::from_str(unsafe { k.config_defaults.as_str() }).unwrap();
+        let defaults: serde_json::Value =
+            serde_json::from_str(unsafe { k.config_defaults.as_str() }).unwrap();
         assert_eq!(defaults["frame_id"], "lidar");
     }
 }
@@ -79,18 +105,34 @@ fn kitti_frames_play_in_name_order_with_seq_stamps_and_the_frames_limit() {
     kitti_file(dir.path(), "000001.bin", 3);
     kitti_file(dir.path(), "000000.bin", 2);
     kitti_file(dir.path(), "000002.bin", 0);
-    let clouds = run("kitti-bin", serde_json::json!({ "path": dir.path(), "frame_rate_hz": 4.0 })).unwrap();
-    let summary: Vec<(u64, u64, usize)> =
-        clouds.iter().map(|c| (c.header.seq, c.header.stamp_ns, c.points.len())).collect();
-    assert_eq!(summary, [(0, 0, 2), (1, 250_000_000, 3), (2, 500_000_000, 0)]);
+    let clouds = run(
+        "kitti-bin",
+        serde_json::json!({ "path": dir.path(), "frame_rate_hz": 4.0 }),
+    )
+    .unwrap();
+    let summary: Vec<(u64, u64, usize)> = clouds
+        .iter()
+        .map(|c| (c.header.seq, c.header.stamp_ns, c.points.len()))
+        .collect();
+    assert_eq!(
+        summary,
+        [(0, 0, 2), (1, 250_000_000, 3), (2, 500_000_000, 0)]
+    );
     assert_eq!(clouds[1].points[0].power, 3.0);
-    let two = run("kitti-bin", serde_json::json!({ "path": dir.path(), "frames": 2, "frame_id": "velo" })).unwrap();
+    let two = run(
+        "kitti-bin",
+        serde_json::json!({ "path": dir.path(), "frames": 2, "frame_id": "velo" }),
+    )
+    .unwrap();
     assert_eq!(two.len(), 2);
     assert_eq!(two[0].header.frame_id, "velo");
 
     std::fs::write(dir.path().join("000003.bin"), [0u8; 17]).unwrap();
     let err = run("kitti-bin", serde_json::json!({ "path": dir.path() })).unwrap_err();
-    assert!(err.contains("000003.bin: 17 bytes is not a multiple of 16"), "{err}");
+    assert!(
+        err.contains("000003.bin: 17 bytes is not a multiple of 16"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -103,7 +145,10 @@ fn pcd_files_play_and_a_bad_one_names_itself() {
     assert_eq!((clouds[0].points[0].x, clouds[0].points[0].z), (1.0, 3.0));
     std::fs::write(dir.path().join("b.pcd"), "not a pcd").unwrap();
     let err = run("pcd", serde_json::json!({ "path": dir.path() })).unwrap_err();
-    assert!(err.ends_with("b.pcd: no DATA line: not a PCD file, or its header is cut"), "{err}");
+    assert!(
+        err.ends_with("b.pcd: no DATA line: not a PCD file, or its header is cut"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -112,15 +157,23 @@ fn missing_or_absent_paths_are_config_errors_naming_them() {
         let err = create(kind(name), &serde_json::json!({})).unwrap_err();
         assert!(err.starts_with("config.path: missing"), "{name}: {err}");
         let err = create(kind(name), &serde_json::json!({ "path": "/nonexistent/x" })).unwrap_err();
-        assert!(err.starts_with("config.path: cannot ") && err.contains("/nonexistent/x"), "{name}: {err}");
+        assert!(
+            err.starts_with("config.path: cannot ") && err.contains("/nonexistent/x"),
+            "{name}: {err}"
+        );
     }
-    let err = create(kind("kitti-bin"), &serde_json::json!({ "path": "d", "loop": true })).unwrap_err();
+    let err = create(
+        kind("kitti-bin"),
+        &serde_json::json!({ "path": "d", "loop": true }),
+    )
+    .unwrap_err();
     assert!(err.contains("unknown field `loop`"), "{err}");
 }
 
 #[test]
 fn the_real_capture_through_the_node_gives_two_clouds() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
     if !path.exists() {
         println!("skipped: {} not found", path.display());
         return;
@@ -129,9 +182,20 @@ fn the_real_capture_through_the_node_gives_two_clouds() {
     let counts: Vec<usize> = clouds.iter().map(|c| c.points.len()).collect();
     println!("velodyne-pcap clouds: {counts:?}");
     assert_eq!(clouds.len(), 2);
-    assert_eq!((clouds[1].header.seq, clouds[1].header.frame_id.as_str()), (1, "lidar"));
-    let none = run("velodyne-pcap", serde_json::json!({ "path": path, "emit_partial": false })).unwrap();
+    assert_eq!(
+        (clouds[1].header.seq, clouds[1].header.frame_id.as_str()),
+        (1, "lidar")
+    );
+    let none = run(
+        "velodyne-pcap",
+        serde_json::json!({ "path": path, "emit_partial": false }),
+    )
+    .unwrap();
     assert!(none.is_empty(), "both scans of 1.1 turns are partial");
-    let one = run("velodyne-pcap", serde_json::json!({ "path": path, "frames": 1 })).unwrap();
+    let one = run(
+        "velodyne-pcap",
+        serde_json::json!({ "path": path, "frames": 1 }),
+    )
+    .unwrap();
     assert_eq!(one.len(), 1);
 }

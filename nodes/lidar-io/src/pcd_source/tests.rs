@@ -113,7 +113,10 @@ fn a_missing_field_names_the_file_and_fields() {
 fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
     let short_row = ASCII.replace("-0.25 0 7 5", "-0.25 0 7");
     let err = decode(short_row.as_bytes(), "d.pcd").unwrap_err();
-    assert!(err.starts_with("d.pcd: point 2 (line 14) of 3: "), "{err}");
+    assert_eq!(
+        err,
+        "d.pcd: point 2 (line 14) of 3: record has 4 fields, but the line has 3 tokens"
+    );
     let text = ASCII.replace("-0.25 0 7 5", "-0.25 zero 7 5");
     assert!(
         decode(text.as_bytes(), "e.pcd")
