@@ -42,11 +42,14 @@ impl Person {
         let speed = pose.velocity[0].hypot(pose.velocity[1]);
         // One gait cycle (two steps) per ~0.8 body heights walked; the swing grows with speed.
         let phase = self.gait_phase + 2.0 * PI * pose.walked / (0.8 * h);
-        let swing = (25f32).to_radians() * (speed / 1.2).min(1.3) * phase.sin();
+        let swing = (20f32).to_radians() * (speed / 1.2).min(1.3) * phase.sin();
         let mut parts = Vec::with_capacity(7);
 
         let hip_z = 0.52 * h;
+        // With the legs apart the hips are lower (the stance foot stays on the floor): the
+        // body bobs by a few centimetres twice per cycle, as in real gait.
         let leg_r = 0.036 * h;
+        let ground = ground - up * ((hip_z - leg_r) * (1.0 - swing.cos()));
         for side in [-1.0f32, 1.0] {
             let hip = ground + left * (side * 0.055 * h) + up * hip_z;
             let angle = side * swing;

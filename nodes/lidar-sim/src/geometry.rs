@@ -65,7 +65,7 @@ fn sphere(o: &Vec3, d: &Vec3, c: &Vec3, r: f32) -> Option<Hit> {
         return None;
     }
     let t = -b - h.sqrt();
-    (t > T_MIN).then(|| Hit { t, normal: (o + d * t - c) / r })
+    (t > T_MIN).then(|| Hit { t, normal: (o + d * t - c).normalize() })
 }
 
 fn nearer(a: Option<Hit>, b: Option<Hit>) -> Option<Hit> {
@@ -113,7 +113,7 @@ impl Shape {
                     (t > T_MIN && y > 0.0 && y < baba).then(|| {
                         let p = o + d * t;
                         let axis = a + ba * (y / baba);
-                        Hit { t, normal: (p - axis) / r }
+                        Hit { t, normal: (p - axis).normalize() }
                     })
                 } else {
                     None
@@ -156,7 +156,7 @@ impl Shape {
                     let t = if h >= 0.0 { (-b - h.sqrt()) / a } else { -1.0 };
                     let z = o.z + t * d.z;
                     (t > T_MIN && z >= z0 && z <= z1)
-                        .then(|| Hit { t, normal: Vec3::new(ox + t * d.x, oy + t * d.y, 0.0) / r })
+                        .then(|| Hit { t, normal: Vec3::new(ox + t * d.x, oy + t * d.y, 0.0).normalize() })
                 } else {
                     None
                 };
