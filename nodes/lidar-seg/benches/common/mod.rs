@@ -1,0 +1,35 @@
+//! The benchmarked pipeline, shared by `benches/lidar_pipeline.rs` and
+//! `examples/bench_frame.rs` (included by path): voxel → ground-ransac → euclidean-cluster
+//! with the parameters open3d gets in bench/lidar-open3d/bench.py.
+
+use node_lidar_seg::euclidean::{ClusterParams, Clusters, euclidean_clusters};
+use node_lidar_seg::points::Finite;
+use node_lidar_seg::ransac::{RansacParams, fit_ground};
+use runtime_sdk::schemas::Point;
+
+pub const VOXEL_LEAF: f32 = 0.1;
+
+pub fn ransac_params() -> RansacParams {
+    // open3d's segment_plane(0.15, 3, 100) has no angle limit and no refit; ours keeps
+    // its node defaults, which cost one more inlier pass (measured in the README).
+    RansacParams { max_distance: 0.15, reference_normal: [0.0, 0.0, 1.0], max_angle_deg: 10.0, iterations: 100, seed: 0, refine: true }
+}
+
+pub fn cluster_params() -> ClusterParams {
+    ClusterParams { tolerance: 0.3, min_size: 10, max_size: 25_000 }
+}
+
+pub fn voxel(points: &[Point]) -> Vec<Point> {
+    node_denoise::voxel::downsample(points, VOXEL_LEAF).centroids
+}
+
+/// The non-ground finite points.
+pub fn ground(points: &[Point]) -> Vec<[f32; 3]> {
+    let finite = Finite::of(points);
+    let fit = fit_ground(&finite.xyz, &ransac_params());
+    finite.xyz.iter().zip(&fit.is_ground).filter(|(_, g)| !**g).map(|(p, _)| *p).collect()
+}
+
+pub fn cluster(xyz: &[[f32; 3]]) -> Clusters {
+    euclidean_clusters(xyz, &cluster_params())
+}

@@ -1,0 +1,41 @@
+//! `cargo bench -p node-lidar-seg -- --warm-up-time 1 --measurement-time 5`
+//!
+//! The seeded 120k-point frame ([`node_lidar_seg::scene::bench_frame`]) through voxel
+//! (denoise's, leaf 0.1 m) → ground-ransac → euclidean-cluster, each stage alone and all
+//! three together. Target: the whole pipeline within 30 ms.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use node_lidar_seg::scene::bench_frame;
+use std::hint::black_box;
+
+#[path = "common/mod.rs"]
+mod common;
+
+fn bench_pipeline(c: &mut Criterion) {
+    let frame = bench_frame(1);
+    let centroids = common::voxel(&frame.points);
+    let non_ground = common::ground(&centroids);
+    let clusters = common::cluster(&non_ground);
+    eprintln!(
+        "{} points -> {} voxels -> {} non-ground -> {} clusters",
+        frame.points.len(),
+        centroids.len(),
+        non_ground.len(),
+        clusters.n_clusters
+    );
+    let mut group = c.benchmark_group("lidar_pipeline");
+    group.bench_function("voxel", |b| b.iter(|| common::voxel(black_box(&frame.points))));
+    group.bench_function("ground", |b| b.iter(|| common::ground(black_box(&centroids))));
+    group.bench_function("cluster", |b| b.iter(|| common::cluster(black_box(&non_ground))));
+    group.bench_function("total", |b| {
+        b.iter(|| common::cluster(&common::ground(&common::voxel(black_box(&frame.points)))))
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = bench_pipeline
+}
+criterion_main!(benches);

@@ -1,0 +1,28 @@
+//! LiDAR segmentation, four node kinds over plain library modules:
+//! [`ransac`] (`ground-ransac`: constrained RANSAC ground removal), [`background`]
+//! (`background-subtract`: voxel-hash background model), [`euclidean`]
+//! (`euclidean-cluster`: PCL-style Euclidean cluster extraction) and [`region_growing`]
+//! (`region-growing`: PCL-style smooth-surface segmentation on [`normals`]).
+//! [`stage`] turns a cloud into the node's outputs, [`join`] keeps truth aligned by seq,
+//! `nodes` adapts both to the runtime.
+
+pub mod background;
+pub mod config;
+pub mod euclidean;
+pub mod join;
+pub mod neighbours;
+mod nodes;
+pub mod normals;
+pub mod points;
+pub mod ransac;
+pub mod region_growing;
+#[cfg(feature = "scenes")]
+pub mod scene;
+pub mod stage;
+
+pub use nodes::{BackgroundSubtract, EuclideanCluster, GroundRansac, RegionGrowing};
+
+runtime_sdk::export_nodes!(GroundRansac, BackgroundSubtract, EuclideanCluster, RegionGrowing);
+
+#[cfg(test)]
+mod tests;

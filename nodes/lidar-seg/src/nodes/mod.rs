@@ -1,0 +1,70 @@
+//! Thin adapters from the [`Stage`](crate::stage::Stage)s to the node ABI. All four
+//! kinds share the wiring: input `cloud` (+ optional `truth`), outputs sent as the cloud
+//! arrives, the aligned truth once both halves of a seq are in.
+
+mod background;
+mod euclidean;
+mod ground;
+mod region;
+
+pub use background::BackgroundSubtract;
+pub use euclidean::EuclideanCluster;
+pub use ground::GroundRansac;
+pub use region::RegionGrowing;
+
+use crate::join::TruthJoin;
+use crate::stage::{Processed, Stage};
+use runtime_sdk::prelude::*;
+
+fn filter_outputs() -> Vec<Port> {
+    vec![Port::of::<PointCloud>("cloud"), Port::of::<ClusteredCloud>("labels"), Port::of::<GroundTruth>("truth")]
+}
+
+fn cluster_outputs() -> Vec<Port> {
+    vec![Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+}
+
+fn inputs() -> Vec<Port> {
+    vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth").optional()]
+}
+
+struct Runner<S> {
+    kind: &'static str,
+    stage: S,
+    join: TruthJoin,
+}
+
+impl<S: Stage> Runner<S> {
+    fn new(kind: &'static str, stage: S, max_pending: usize) -> Self {
+        Runner { kind, stage, join: TruthJoin::new(max_pending) }
+    }
+
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let aligned = match input.port {
+            "truth" => self.join.on_truth(input.decode()?),
+            "cloud" => {
+                let cloud: PointCloud = input.decode()?;
+                let seq = cloud.header.seq;
+                let processed = self.stage.process(cloud)?;
+                let kept = processed.kept();
+                match processed {
+                    Processed::Filtered { cloud, labels } => {
+                        out.send("cloud", &cloud)?;
+                        out.send("labels", &labels)?;
+                    }
+                    Processed::Clustered(clusters) => out.send("clusters", &clusters)?,
+                }
+                self.join.on_cloud(seq, kept)
+            }
+            other => return Err(NodeError::new(format!("{} has no input `{other}`", self.kind))),
+        };
+        match aligned.map_err(NodeError::new)? {
+            Some(truth) => out.send("truth", &truth),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(&self) {
+        println!("{}; {}", self.stage.summary(), self.join.unmatched());
+    }
+}

@@ -1,0 +1,65 @@
+use super::Xorshift;
+use crate::euclidean::{ClusterParams, euclidean_clusters};
+
+fn params() -> ClusterParams {
+    ClusterParams { tolerance: 0.3, min_size: 10, max_size: 25_000 }
+}
+
+/// `n` points in a cube of side 0.4 at `center` (dense: neighbours well within 0.3).
+fn blob(center: [f32; 3], n: usize, rng: &mut Xorshift) -> Vec<[f32; 3]> {
+    (0..n).map(|_| center.map(|c| c + rng.range(-0.2, 0.2))).collect()
+}
+
+#[test]
+fn two_blobs_a_metre_apart_are_two_clusters() {
+    let mut rng = Xorshift(1);
+    let mut xyz = blob([0.0, 0.0, 0.0], 200, &mut rng);
+    xyz.extend(blob([1.4, 0.0, 0.0], 150, &mut rng)); // edges 1.0 m apart
+    let clusters = euclidean_clusters(&xyz, &params());
+    assert_eq!(clusters.n_clusters, 2);
+    assert!(clusters.labels[..200].iter().all(|&l| l == 0));
+    assert!(clusters.labels[200..].iter().all(|&l| l == 1));
+}
+
+#[test]
+fn labels_follow_the_first_point_index() {
+    let mut rng = Xorshift(2);
+    let (a, b) = (blob([0.0, 0.0, 0.0], 50, &mut rng), blob([5.0, 0.0, 0.0], 50, &mut rng));
+    // Interleaved, b's point first: b is cluster 0.
+    let xyz: Vec<[f32; 3]> = b.iter().zip(&a).flat_map(|(p, q)| [*p, *q]).collect();
+    let clusters = euclidean_clusters(&xyz, &params());
+    assert_eq!(clusters.n_clusters, 2);
+    assert!(clusters.labels.iter().step_by(2).all(|&l| l == 0));
+    assert!(clusters.labels.iter().skip(1).step_by(2).all(|&l| l == 1));
+}
+
+#[test]
+fn min_and_max_size_make_noise_without_using_up_ids() {
+    let mut rng = Xorshift(4);
+    let mut xyz = blob([0.0, 0.0, 0.0], 9, &mut rng); // too small
+    xyz.extend(blob([3.0, 0.0, 0.0], 10, &mut rng)); // exactly min_size
+    xyz.extend(blob([6.0, 0.0, 0.0], 41, &mut rng)); // too large for max_size 40
+    xyz.extend(blob([9.0, 0.0, 0.0], 40, &mut rng)); // exactly max_size
+    let clusters = euclidean_clusters(&xyz, &ClusterParams { max_size: 40, ..params() });
+    assert_eq!(clusters.n_clusters, 2);
+    let expected: Vec<i32> = [(-1, 9), (0, 10), (-1, 41), (1, 40)].iter().flat_map(|&(l, n)| vec![l; n]).collect();
+    assert_eq!(clusters.labels, expected);
+}
+
+#[test]
+fn tolerance_is_inclusive_and_chains_link() {
+    // A chain of points 0.3 apart is one cluster; 0.31 apart it falls apart.
+    for (step, expected) in [(0.25, 1), (0.31, 0)] {
+        let xyz: Vec<[f32; 3]> = (0..20).map(|i| [i as f32 * step, 0.0, 0.0]).collect();
+        assert_eq!(euclidean_clusters(&xyz, &params()).n_clusters, expected, "step {step}");
+    }
+    let pair = [[0.0, 0.0, 0.0], [0.25, 0.0, 0.0]];
+    assert_eq!(euclidean_clusters(&pair, &ClusterParams { tolerance: 0.25, min_size: 2, max_size: 2 }).n_clusters, 1);
+}
+
+#[test]
+fn empty_and_single_point_clouds() {
+    assert_eq!(euclidean_clusters(&[], &params()).n_clusters, 0);
+    let one = euclidean_clusters(&[[1.0, 2.0, 3.0]], &ClusterParams { min_size: 1, ..params() });
+    assert_eq!((one.n_clusters, one.labels), (1, vec![0]));
+}
