@@ -60,7 +60,14 @@ pub struct BackgroundConfig {
 
 impl Default for BackgroundConfig {
     fn default() -> Self {
-        BackgroundConfig { learn_frames: 10, cell: 0.2, min_hits: 8, dilate: 0, pass_while_learning: false, max_pending: DEFAULT_MAX_PENDING }
+        BackgroundConfig {
+            learn_frames: 10,
+            cell: 0.2,
+            min_hits: 8,
+            dilate: 0,
+            pass_while_learning: false,
+            max_pending: DEFAULT_MAX_PENDING,
+        }
     }
 }
 
@@ -122,7 +129,10 @@ impl Default for RegionConfig {
 
 pub const REGION_DOCS: &[(&str, &str)] = &[
     ("k", "nearest neighbours (itself included) for normals and growing; 3..=1000"),
-    ("smoothness_deg", "largest angle between the normals of a point and the neighbour it takes in (degrees); > 0, <= 90"),
+    (
+        "smoothness_deg",
+        "largest angle between the normals of a point and the neighbour it takes in (degrees); > 0, <= 90",
+    ),
     ("curvature_threshold", "a taken-in point grows the region further only if its curvature is below this; >= 0"),
     ("min_size", "smaller regions are noise (-1); >= 1"),
     ("max_size", "larger regions are noise (-1); >= min_size"),
@@ -130,20 +140,36 @@ pub const REGION_DOCS: &[(&str, &str)] = &[
 ];
 
 fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and > 0 (got {value})")) }
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("config.{key}: must be finite and > 0 (got {value})"))
+    }
 }
 
 fn within(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
-    if (low..=high).contains(&value) { Ok(()) } else { Err(format!("config.{key}: must be within {low}..={high} (got {value})")) }
+    if (low..=high).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("config.{key}: must be within {low}..={high} (got {value})"))
+    }
 }
 
 fn count_in(key: &str, value: usize, low: usize, high: usize) -> Result<(), String> {
-    if (low..=high).contains(&value) { Ok(()) } else { Err(format!("config.{key}: must be within {low}..={high} (got {value})")) }
+    if (low..=high).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("config.{key}: must be within {low}..={high} (got {value})"))
+    }
 }
 
 fn sizes(min_size: usize, max_size: usize) -> Result<(), String> {
     count_in("min_size", min_size, 1, usize::MAX)?;
-    if max_size >= min_size { Ok(()) } else { Err(format!("config.max_size: must be >= min_size (got {max_size} < {min_size})")) }
+    if max_size >= min_size {
+        Ok(())
+    } else {
+        Err(format!("config.max_size: must be >= min_size (got {max_size} < {min_size})"))
+    }
 }
 
 impl GroundConfig {
@@ -183,7 +209,10 @@ impl RegionConfig {
         positive("smoothness_deg", self.smoothness_deg)?;
         within("smoothness_deg", self.smoothness_deg, 0.0, 90.0)?;
         if !(self.curvature_threshold.is_finite() && self.curvature_threshold >= 0.0) {
-            return Err(format!("config.curvature_threshold: must be finite and >= 0 (got {})", self.curvature_threshold));
+            return Err(format!(
+                "config.curvature_threshold: must be finite and >= 0 (got {})",
+                self.curvature_threshold
+            ));
         }
         sizes(self.min_size, self.max_size)?;
         count_in("max_pending", self.max_pending, 1, usize::MAX)

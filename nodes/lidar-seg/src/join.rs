@@ -86,7 +86,9 @@ impl TruthJoin {
         if !(self.clouds.contains(seq) && self.truths.contains(seq)) {
             return Ok(None);
         }
-        let (Some(kept), Some(truth)) = (self.clouds.take(seq), self.truths.take(seq)) else { return Ok(None) };
+        let (Some(kept), Some(truth)) = (self.clouds.take(seq), self.truths.take(seq)) else {
+            return Ok(None);
+        };
         align(&kept, &truth).map(Some)
     }
 

@@ -42,7 +42,9 @@ impl<'a> Neighbours<'a> {
 
     /// The `k` nearest points of point `i` (itself included), nearest first, ties by index.
     pub fn nearest(&self, i: usize, k: usize) -> Vec<usize> {
-        let Some(tree) = &self.tree else { return Vec::new() };
+        let Some(tree) = &self.tree else {
+            return Vec::new();
+        };
         let wanted = NonZero::new(k).unwrap_or(NonZero::<usize>::MIN);
         let p = &self.xyz[i];
         let mut found: Vec<(f32, usize)> = tree

@@ -55,20 +55,26 @@ struct Columns {
 
 impl Columns {
     fn of(xyz: &[[f32; 3]]) -> Self {
-        Columns { x: xyz.iter().map(|p| p[0]).collect(), y: xyz.iter().map(|p| p[1]).collect(), z: xyz.iter().map(|p| p[2]).collect() }
+        Columns {
+            x: xyz.iter().map(|p| p[0]).collect(),
+            y: xyz.iter().map(|p| p[1]).collect(),
+            z: xyz.iter().map(|p| p[2]).collect(),
+        }
+    }
+
+    /// Signed distances of all points: one pass over zipped columns, without bounds
+    /// checks, which the compiler vectorises.
+    fn distances<'a>(&'a self, plane: &Plane) -> impl Iterator<Item = f32> + 'a {
+        let ([a, b, c], d) = (plane.normal, plane.offset);
+        self.x.iter().zip(&self.y).zip(&self.z).map(move |((x, y), z)| a * x + b * y + c * z + d)
     }
 
     fn count_within(&self, plane: &Plane, max_distance: f32) -> usize {
-        let [a, b, c] = plane.normal;
-        let d = plane.offset;
-        let (x, y, z) = (&self.x, &self.y, &self.z);
-        (0..x.len()).map(|i| ((a * x[i] + b * y[i] + c * z[i] + d).abs() <= max_distance) as usize).sum()
+        self.distances(plane).map(|d| (d.abs() <= max_distance) as usize).sum()
     }
 
     fn within(&self, plane: &Plane, max_distance: f32) -> Vec<bool> {
-        let [a, b, c] = plane.normal;
-        let (x, y, z) = (&self.x, &self.y, &self.z);
-        (0..x.len()).map(|i| (a * x[i] + b * y[i] + c * z[i] + plane.offset).abs() <= max_distance).collect()
+        self.distances(plane).map(|d| d.abs() <= max_distance).collect()
     }
 }
 
@@ -132,7 +138,9 @@ pub fn fit_ground(xyz: &[[f32; 3]], params: &RansacParams) -> GroundFit {
         if normal.norm() < DEGENERATE_AREA {
             continue;
         }
-        let Some(plane) = accept(normal, a, &reference, cos_max) else { continue };
+        let Some(plane) = accept(normal, a, &reference, cos_max) else {
+            continue;
+        };
         scored += 1;
         let count = columns.count_within(&plane, params.max_distance);
         if best.is_none_or(|(most, _)| count > most) {
@@ -144,7 +152,8 @@ pub fn fit_ground(xyz: &[[f32; 3]], params: &RansacParams) -> GroundFit {
     };
     let mut is_ground = columns.within(&plane, params.max_distance);
     if params.refine {
-        let refit = least_squares(xyz, &is_ground).and_then(|(normal, centroid)| accept(normal, centroid, &reference, cos_max));
+        let refit =
+            least_squares(xyz, &is_ground).and_then(|(normal, centroid)| accept(normal, centroid, &reference, cos_max));
         if let Some(refined) = refit {
             plane = refined;
             is_ground = columns.within(&plane, params.max_distance);

@@ -31,7 +31,8 @@ pub const CLUTTER_POINTS: usize = 4_000;
 pub const FRAME_POINTS: usize = GROUND_POINTS + 3 * WALL_POINTS + PEOPLE * PERSON_POINTS + CLUTTER_POINTS;
 
 /// Walls as (start x, y), (end x, y): 3 m tall, vertical.
-const WALLS: [([f32; 2], [f32; 2]); 3] = [([15.0, -15.0], [15.0, 5.0]), ([-10.0, -18.0], [10.0, -18.0]), ([-18.0, 5.0], [-8.0, 15.0])];
+const WALLS: [([f32; 2], [f32; 2]); 3] =
+    [([15.0, -15.0], [15.0, 5.0]), ([-10.0, -18.0], [10.0, -18.0]), ([-18.0, 5.0], [-8.0, 15.0])];
 const WALL_HEIGHT: f32 = 3.0;
 const PERSON_RADIUS: f32 = 0.25;
 const PERSON_HEIGHT: f32 = 1.75;

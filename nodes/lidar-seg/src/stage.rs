@@ -62,7 +62,11 @@ fn clustered(cloud: PointCloud, finite: &Finite, clusters: &Clusters, eps: f32) 
 /// kiddo's trees index points as u32.
 fn check_len(finite: &Finite, seq: u64) -> Result<(), NodeError> {
     if finite.xyz.len() > u32::MAX as usize {
-        return Err(NodeError::new(format!("cloud seq {seq}: {} points, at most {} supported", finite.xyz.len(), u32::MAX)));
+        return Err(NodeError::new(format!(
+            "cloud seq {seq}: {} points, at most {} supported",
+            finite.xyz.len(),
+            u32::MAX
+        )));
     }
     Ok(())
 }
@@ -85,7 +89,10 @@ impl Tally {
 
     fn line(&self) -> String {
         let ms = if self.frames > 0 { self.time.as_secs_f64() * 1e3 / self.frames as f64 } else { 0.0 };
-        format!("{} frames, {} points ({} non-finite dropped), {ms:.2} ms per frame", self.frames, self.points, self.non_finite)
+        format!(
+            "{} frames, {} points ({} non-finite dropped), {ms:.2} ms per frame",
+            self.frames, self.points, self.non_finite
+        )
     }
 }
 
@@ -119,7 +126,11 @@ impl Stage for GroundStage {
 
     fn summary(&self) -> String {
         let mean = if self.tally.frames > 0 { 100.0 * self.inlier_share_sum / self.tally.frames as f64 } else { 0.0 };
-        format!("ground-ransac: {}; mean ground (inlier) share {mean:.1} %, {} frames without a plane", self.tally.line(), self.no_plane)
+        format!(
+            "ground-ransac: {}; mean ground (inlier) share {mean:.1} %, {} frames without a plane",
+            self.tally.line(),
+            self.no_plane
+        )
     }
 }
 
@@ -163,11 +174,14 @@ impl Stage for BackgroundStage {
     }
 }
 
+/// A clustering of finite points, parameters bound.
+type Algorithm = Box<dyn Fn(&[[f32; 3]]) -> Clusters + Send>;
+
 /// Euclidean clustering and region growing differ only in the algorithm.
 pub struct ClusterStage {
     kind: &'static str,
     eps: f32,
-    algorithm: Box<dyn Fn(&[[f32; 3]]) -> Clusters + Send>,
+    algorithm: Algorithm,
     tally: Tally,
     clusters: u64,
 }
@@ -183,7 +197,7 @@ impl ClusterStage {
         Self::with("region-growing", 0.0, Box::new(move |xyz| region_growing(xyz, &params)))
     }
 
-    fn with(kind: &'static str, eps: f32, algorithm: Box<dyn Fn(&[[f32; 3]]) -> Clusters + Send>) -> Self {
+    fn with(kind: &'static str, eps: f32, algorithm: Algorithm) -> Self {
         ClusterStage { kind, eps, algorithm, tally: Tally::default(), clusters: 0 }
     }
 }

@@ -11,8 +11,15 @@ pub const VOXEL_LEAF: f32 = 0.1;
 
 pub fn ransac_params() -> RansacParams {
     // open3d's segment_plane(0.15, 3, 100) has no angle limit and no refit; ours keeps
-    // its node defaults, which cost one more inlier pass (measured in the README).
-    RansacParams { max_distance: 0.15, reference_normal: [0.0, 0.0, 1.0], max_angle_deg: 10.0, iterations: 100, seed: 0, refine: true }
+    // the node's defaults (10° limit, least-squares refit and one more inlier pass).
+    RansacParams {
+        max_distance: 0.15,
+        reference_normal: [0.0, 0.0, 1.0],
+        max_angle_deg: 10.0,
+        iterations: 100,
+        seed: 0,
+        refine: true,
+    }
 }
 
 pub fn cluster_params() -> ClusterParams {

@@ -9,8 +9,7 @@ pub struct GroundRansac(Runner<GroundStage>);
 impl Node for GroundRansac {
     type Config = GroundConfig;
     const KIND: &'static str = "ground-ransac";
-    const DESCRIPTION: &'static str =
-        "RANSAC ground-plane removal (normal within an angle of a reference); non-ground cloud, per-point labels, aligned truth";
+    const DESCRIPTION: &'static str = "RANSAC ground-plane removal (normal within an angle of a reference); non-ground cloud, per-point labels, aligned truth";
 
     fn inputs() -> Vec<Port> {
         inputs()

@@ -56,7 +56,9 @@ impl<S: Stage> Runner<S> {
                 }
                 self.join.on_cloud(seq, kept)
             }
-            other => return Err(NodeError::new(format!("{} has no input `{other}`", self.kind))),
+            other => {
+                return Err(NodeError::new(format!("{} has no input `{other}`", self.kind)));
+            }
         };
         match aligned.map_err(NodeError::new)? {
             Some(truth) => out.send("truth", &truth),

@@ -9,8 +9,7 @@ pub struct RegionGrowing(Runner<ClusterStage>);
 impl Node for RegionGrowing {
     type Config = RegionConfig;
     const KIND: &'static str = "region-growing";
-    const DESCRIPTION: &'static str =
-        "PCL-style region growing on k-NN normals and curvature (smooth surfaces); labelled cloud, truth passed through";
+    const DESCRIPTION: &'static str = "PCL-style region growing on k-NN normals and curvature (smooth surfaces); labelled cloud, truth passed through";
 
     fn inputs() -> Vec<Port> {
         inputs()

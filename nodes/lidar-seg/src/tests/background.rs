@@ -11,7 +11,8 @@ fn params() -> BackgroundParams {
 fn static_scene(per_cell: f32, rng: &mut Xorshift) -> Vec<[f32; 3]> {
     let floor = (per_cell * 900.0) as usize; // 6 m × 6 m of 0.2 m cells
     let wall = (per_cell * 360.0) as usize; // 6 m × 2.4 m
-    let mut xyz: Vec<[f32; 3]> = (0..floor).map(|_| [rng.range(0.0, 6.0), rng.range(0.0, 6.0), 0.1 + rng.range(-0.02, 0.02)]).collect();
+    let mut xyz: Vec<[f32; 3]> =
+        (0..floor).map(|_| [rng.range(0.0, 6.0), rng.range(0.0, 6.0), 0.1 + rng.range(-0.02, 0.02)]).collect();
     xyz.extend((0..wall).map(|_| [6.1 + rng.range(-0.02, 0.02), rng.range(0.0, 6.0), rng.range(0.0, 2.4)]));
     xyz
 }

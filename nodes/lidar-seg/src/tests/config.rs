@@ -33,7 +33,10 @@ fn bad_values_are_errors_naming_the_key() {
     let cases: Vec<(Result<(), String>, &str)> = vec![
         (ground(r#"{"max_distance": -1}"#), "config.max_distance: must be finite and > 0 (got -1)"),
         (ground(r#"{"max_distance": 0}"#), "config.max_distance: must be finite and > 0 (got 0)"),
-        (ground(r#"{"reference_normal": [0, 0, 0]}"#), "config.reference_normal: must be finite and not all 0 (got [0, 0, 0])"),
+        (
+            ground(r#"{"reference_normal": [0, 0, 0]}"#),
+            "config.reference_normal: must be finite and not all 0 (got [0, 0, 0])",
+        ),
         (ground(r#"{"max_angle_deg": 91}"#), "config.max_angle_deg: must be within 0..=90 (got 91)"),
         (ground(r#"{"iterations": 0}"#), "config.iterations: must be within 1..=1000000 (got 0)"),
         (ground(r#"{"max_pending": 0}"#), "config.max_pending: must be within 1..=18446744073709551615 (got 0)"),

@@ -2,7 +2,12 @@ use crate::join::{TruthJoin, align};
 use runtime_sdk::schemas::{GroundTruth, Header};
 
 fn truth(seq: u64, labels: &[i32]) -> GroundTruth {
-    GroundTruth { header: Header { seq, ..Header::default() }, scenario: "s".into(), point_labels: labels.to_vec(), ..GroundTruth::default() }
+    GroundTruth {
+        header: Header { seq, ..Header::default() },
+        scenario: "s".into(),
+        point_labels: labels.to_vec(),
+        ..GroundTruth::default()
+    }
 }
 
 #[test]
@@ -26,10 +31,17 @@ fn truth_before_or_after_its_cloud_is_joined_once() {
 fn a_mismatching_truth_is_an_error_naming_the_seq_and_the_oldest_are_evicted() {
     let mut join = TruthJoin::new(2);
     join.on_cloud(7, vec![true; 6]).unwrap();
-    assert_eq!(join.on_truth(truth(7, &[1; 5])), Err("truth for seq 7 has 5 point_labels but its cloud has 6 points".into()));
+    assert_eq!(
+        join.on_truth(truth(7, &[1; 5])),
+        Err("truth for seq 7 has 5 point_labels but its cloud has 6 points".into())
+    );
     for seq in 10..13 {
         join.on_cloud(seq, vec![true]).unwrap();
     }
     assert_eq!(join.on_truth(truth(10, &[1])), Ok(None), "seq 10 was evicted");
-    assert!(join.unmatched().starts_with("unmatched: 1 clouds and 0 truths evicted (max_pending 2)"), "{}", join.unmatched());
+    assert!(
+        join.unmatched().starts_with("unmatched: 1 clouds and 0 truths evicted (max_pending 2)"),
+        "{}",
+        join.unmatched()
+    );
 }

@@ -52,7 +52,8 @@ fn owned(v: &[(&str, &str, bool)]) -> Vec<(String, String, bool)> {
 #[test]
 fn four_kinds_with_their_ports() {
     let inputs = owned(&[("cloud", "PointCloud", true), ("truth", "GroundTruth", false)]);
-    let filters = owned(&[("cloud", "PointCloud", true), ("labels", "ClusteredCloud", true), ("truth", "GroundTruth", true)]);
+    let filters =
+        owned(&[("cloud", "PointCloud", true), ("labels", "ClusteredCloud", true), ("truth", "GroundTruth", true)]);
     let clusterers = owned(&[("clusters", "ClusteredCloud", true), ("truth", "GroundTruth", true)]);
     for (name, outputs) in [
         ("ground-ransac", &filters),
@@ -112,7 +113,8 @@ fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
     assert_eq!((status, out.len(), out[0].0), (STATUS_OK, 1, 0));
     let clusters: ClusteredCloud = schemas::decode(&out[0].1).unwrap();
     assert_eq!((clusters.labels, clusters.n_clusters), (vec![0, 0, -1], 1));
-    let (status, _, out) = deliver(k, h, 1, &GroundTruth { header, point_labels: vec![7, 7, -1], ..GroundTruth::default() });
+    let (status, _, out) =
+        deliver(k, h, 1, &GroundTruth { header, point_labels: vec![7, 7, -1], ..GroundTruth::default() });
     assert_eq!((status, out[0].0), (STATUS_OK, 1));
     assert_eq!(schemas::decode::<GroundTruth>(&out[0].1).unwrap().point_labels, [7, 7, -1]);
     // A GroundTruth on the cloud port is refused with the port named.

@@ -26,10 +26,19 @@ fn with_bad_points(mut points: Vec<Point>) -> Vec<Point> {
 
 #[test]
 fn ground_stage_removes_the_floor_and_drops_non_finite_points() {
-    let params = RansacParams { max_distance: 0.05, reference_normal: [0.0, 0.0, 1.0], max_angle_deg: 10.0, iterations: 50, seed: 1, refine: true };
+    let params = RansacParams {
+        max_distance: 0.05,
+        reference_normal: [0.0, 0.0, 1.0],
+        max_angle_deg: 10.0,
+        iterations: 50,
+        seed: 1,
+        refine: true,
+    };
     let mut stage = GroundStage::new(params);
     let input = with_bad_points(floor_and_post());
-    let Processed::Filtered { cloud, labels } = stage.process(cloud(input.clone())).unwrap() else { panic!("a filter") };
+    let Processed::Filtered { cloud, labels } = stage.process(cloud(input.clone())).unwrap() else {
+        panic!("a filter")
+    };
     assert_eq!(cloud.points.len(), 12);
     assert!(cloud.points.iter().all(|p| p.z >= 0.5));
     assert_eq!((labels.points.len(), labels.labels.len(), labels.n_clusters), (input.len(), input.len(), 1));
@@ -65,21 +74,44 @@ fn cluster_stages_keep_every_point_in_place_with_non_finite_ones_as_noise() {
     assert_eq!((out.points.len(), out.n_clusters, out.eps), (input.len(), 2, 0.25));
     assert_eq!(out.labels.iter().filter(|&&l| l == -1).count(), 3);
     assert_eq!((out.labels[3], out.labels[0], out.labels[101], out.labels[112]), (-1, 0, 1, 1));
-    let mut region = ClusterStage::region_growing(RegionParams { k: 8, smoothness_deg: 5.0, curvature_threshold: 1.0, min_size: 50, max_size: 1000 });
+    let mut region = ClusterStage::region_growing(RegionParams {
+        k: 8,
+        smoothness_deg: 5.0,
+        curvature_threshold: 1.0,
+        min_size: 50,
+        max_size: 1000,
+    });
     let Processed::Clustered(out) = region.process(cloud(input.clone())).unwrap() else { panic!() };
     assert_eq!((out.points.len(), out.labels[3], out.eps), (input.len(), -1, 0.0));
     assert_eq!(out.n_clusters, 1, "the floor; the post is a line, too few points");
-    assert!(region.summary().starts_with("region-growing: 1 frames, 115 points (3 non-finite dropped)"), "{}", region.summary());
+    assert!(
+        region.summary().starts_with("region-growing: 1 frames, 115 points (3 non-finite dropped)"),
+        "{}",
+        region.summary()
+    );
 }
 
 #[test]
 fn empty_clouds_pass_through_every_stage() {
-    let ransac = RansacParams { max_distance: 0.1, reference_normal: [0.0, 0.0, 1.0], max_angle_deg: 10.0, iterations: 10, seed: 0, refine: true };
+    let ransac = RansacParams {
+        max_distance: 0.1,
+        reference_normal: [0.0, 0.0, 1.0],
+        max_angle_deg: 10.0,
+        iterations: 10,
+        seed: 0,
+        refine: true,
+    };
     let mut stages: Vec<Box<dyn Stage>> = vec![
         Box::new(GroundStage::new(ransac)),
         Box::new(BackgroundStage::new(BackgroundParams { learn_frames: 1, cell: 0.2, min_hits: 1, dilate: 1 }, false)),
         Box::new(ClusterStage::euclidean(ClusterParams { tolerance: 0.3, min_size: 1, max_size: 10 })),
-        Box::new(ClusterStage::region_growing(RegionParams { k: 30, smoothness_deg: 3.0, curvature_threshold: 1.0, min_size: 1, max_size: 10 })),
+        Box::new(ClusterStage::region_growing(RegionParams {
+            k: 30,
+            smoothness_deg: 3.0,
+            curvature_threshold: 1.0,
+            min_size: 1,
+            max_size: 10,
+        })),
     ];
     for stage in &mut stages {
         for _ in 0..2 {
