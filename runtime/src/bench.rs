@@ -143,20 +143,72 @@ fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<
     Ok(Figures { p50: paced.link_p50, p99: paced.link_p99, rate })
 }
 
+/// The same hop with the sink in a second `runtime` process (host `b`, started from this
+/// binary) and the source here (host `a`), over loopback TCP. The link latency is the
+/// sink's (publisher's clock → `on_input`, one machine so one clock), read off the
+/// child's statistics table.
+fn cross_process_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<Figures, String> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map_err(|e| e.to_string())?.port();
+    let run = |msgs: usize, rate_hz: Option<f64>| -> Result<(u64, f64, f64, Duration), String> {
+        let mut sets = vec![
+            format!("nodes.source.config.messages={msgs}"),
+            format!("nodes.source.config.size={size}"),
+            format!("hosts.a.listen=[tcp/127.0.0.1:{port}]"),
+            format!("hosts.b.connect=[tcp/127.0.0.1:{port}]"),
+            "nodes.source.host=a".into(),
+            "nodes.sink.host=b".into(),
+        ];
+        if let Some(hz) = rate_hz {
+            sets.push(format!("nodes.source.rate_hz={hz}"));
+        }
+        let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+        let mut child = std::process::Command::new(exe);
+        child.arg("run").arg(graph).args(["--host", "b", "--speed", if rate_hz.is_some() { "1" } else { "max" }]);
+        for s in &sets {
+            child.args(["--set", s]);
+        }
+        let child = child.stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().map_err(|e| e.to_string())?;
+        let mut plan = crate::plan(&crate::GraphArgs { graph: graph.to_path_buf(), sets, instance: None, no_build: false })?;
+        let placement = crate::placement::select(&mut plan, Some("a"), Some(30.0))?;
+        let speed = if rate_hz.is_some() { Speed::Factor(1.0) } else { Speed::Max };
+        let outcome = exec::run_placed(&plan, speed, exec::Control::new(), Vec::new(), &placement)?;
+        let out = child.wait_with_output().map_err(|e| e.to_string())?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        if !out.status.success() || outcome.failures.first().is_some() {
+            return Err(format!("cross-process hop failed: {:?}\n{text}{}", outcome.failures, String::from_utf8_lossy(&out.stderr)));
+        }
+        // node kind in out p50 p99 link-p50 link-p99 …
+        let row: Vec<&str> = text.lines().find(|l| l.starts_with("sink ")).ok_or("no `sink` row from host b")?.split_whitespace().collect();
+        let num = |i: usize| row.get(i).and_then(|c| c.parse::<f64>().ok()).ok_or(format!("bad `sink` row: {row:?}"));
+        let elapsed = outcome.reports.iter().map(|r| r.active).max().unwrap_or_default();
+        Ok((num(2)? as u64, num(6)?, num(7)?, elapsed))
+    };
+    let (_, p50, p99, _) = run((messages / 4).clamp(100, 1000), Some(1000.0))?;
+    let (received, _, _, _) = run(messages, None)?;
+    if received != messages as u64 {
+        return Err(format!("the sink on host b received {received} of {messages} messages"));
+    }
+    // Back-to-back rate: not measured across processes (the two clocks of `active` differ
+    // in start); report the paced rate's inverse instead would mislead, so leave it out.
+    let us = |x: f64| Duration::from_secs_f64(x / 1e6);
+    Ok(Figures { p50: us(p50), p99: us(p99), rate: f64::NAN })
+}
+
 pub fn run(messages: usize, size: usize, graph: PathBuf) -> Result<ExitCode, String> {
     if messages < 100 || size == 0 {
         return Err("runtime bench: use --messages ≥ 100 and --size ≥ 1".into());
     }
-    eprintln!("runtime bench: {messages} messages of {size} B, one process, 2 measurements each");
-    let mut rounds = [Vec::new(), Vec::new(), Vec::new()];
+    eprintln!("runtime bench: {messages} messages of {size} B, 2 measurements each (the last row with a second process)");
+    let mut rounds = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     for round in 0..ROUNDS {
         eprintln!("runtime bench: round {} of {ROUNDS}", round + 1);
         rounds[0].push(raw_zenoh(messages, size)?);
         rounds[1].push(raw_zenoh_threads(messages, size)?);
         rounds[2].push(runtime_hop(&graph, messages, size)?);
+        rounds[3].push(cross_process_hop(&graph, messages, size)?);
     }
-    let [raw, threads, hop] = rounds.map(median);
-    let (raw, threads, hop) = (&raw, &threads, &hop);
+    let [raw, threads, hop, cross] = rounds.map(median);
+    let (raw, threads, hop, cross) = (&raw, &threads, &hop, &cross);
     let us = |d: Duration| d.as_secs_f64() * 1e6;
     println!("one hop, {size} B messages: latency paced at 1 kHz, msg/s back to back ({messages} messages); medians of {ROUNDS} rounds");
     println!("{:<40} {:>9} {:>9} {:>11} {:>9}", "", "p50 µs", "p99 µs", "msg/s", "µs/msg");
@@ -164,10 +216,16 @@ pub fn run(messages: usize, size: usize, graph: PathBuf) -> Result<ExitCode, Str
         ("raw zenoh put → callback (same thread)", raw),
         ("raw zenoh put → channel → thread", threads),
         ("runtime node → zenoh → node (plugins)", hop),
+        ("the same, sink in a 2nd process (TCP)", cross),
     ];
     for (name, f) in rows {
-        println!("{name:<40} {:>9.1} {:>9.1} {:>11.0} {:>9.2}", us(f.p50), us(f.p99), f.rate, 1e6 / f.rate);
+        if f.rate.is_nan() {
+            println!("{name:<40} {:>9.1} {:>9.1} {:>11} {:>9}", us(f.p50), us(f.p99), "-", "-");
+        } else {
+            println!("{name:<40} {:>9.1} {:>9.1} {:>11.0} {:>9.2}", us(f.p50), us(f.p99), f.rate, 1e6 / f.rate);
+        }
     }
+    println!("cross-process hop vs same-process hop: {:.2}× p50 latency", us(cross.p50) / us(hop.p50));
     let verdict = |x: f64| if x <= 2.0 { "met" } else { "NOT met" };
     for (name, base) in [("same-thread callback", raw), ("channel → thread", threads)] {
         let cost = base.rate / hop.rate;

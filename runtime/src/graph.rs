@@ -127,6 +127,9 @@ pub struct HostSpec {
     pub listen: Vec<String>,
     #[serde(default)]
     pub connect: Vec<String>,
+    /// This host's own Zenoh config file (its TLS certificate, say), instead of `zenoh.config`.
+    #[serde(default)]
+    pub config: Option<PathBuf>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -283,7 +286,8 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
     }
     let mut graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
     // Like `path:`, a Zenoh config file is relative to the graph file.
-    if let Some(cfg) = graph.zenoh.config.as_mut().filter(|c| c.is_relative()) {
+    let host_configs = graph.hosts.values_mut().filter_map(|h| h.config.as_mut());
+    for cfg in graph.zenoh.config.as_mut().into_iter().chain(host_configs).filter(|c| c.is_relative()) {
         *cfg = folder_of(file).join(&*cfg);
     }
 

@@ -192,6 +192,10 @@ enum Cmd {
         /// Other routers to connect to.
         #[arg(long)]
         connect: Vec<String>,
+        /// A Zenoh config file (JSON5): TLS certificates, access control (deploy/tls/);
+        /// --listen / --connect replace its endpoints.
+        #[arg(long)]
+        zenoh_config: Option<PathBuf>,
     },
     /// Measure one hop's overhead (node → Zenoh → node) next to raw Zenoh put → callback.
     Bench {
@@ -263,7 +267,7 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             };
             tools::put(&key, tap, what, count, rate_hz, wait)
         }
-        Cmd::Router { listen, connect } => tools::router(listen, connect),
+        Cmd::Router { listen, connect, zenoh_config } => tools::router(listen, connect, zenoh_config),
         Cmd::Bench { messages, size, graph } => bench::run(messages, size, graph),
     }
 }

@@ -156,6 +156,9 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
     if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(&h).cloned()) {
         plan.graph.graph.zenoh.listen = spec.listen;
         plan.graph.graph.zenoh.connect = spec.connect;
+        if spec.config.is_some() {
+            plan.graph.graph.zenoh.config = spec.config;
+        }
     }
     plan.nodes.retain(|n| local.contains(&n.id));
     Ok(Placement { prefix, wiring, peers, timeout, local, process: process_id(), host: where_me })

@@ -306,8 +306,8 @@ fn known_schemas() -> String {
 
 /// `runtime router`: Zenoh's own router mode, so that the processes of a distributed graph
 /// each connect to one well-known endpoint instead of to every other host.
-pub fn router(listen: Vec<String>, connect: Vec<String>) -> Result<ExitCode, String> {
-    let spec = ZenohSpec { mode: Some("router".into()), listen: listen.clone(), connect, ..ZenohSpec::default() };
+pub fn router(listen: Vec<String>, connect: Vec<String>, config: Option<std::path::PathBuf>) -> Result<ExitCode, String> {
+    let spec = ZenohSpec { mode: Some("router".into()), listen: listen.clone(), connect, config, ..ZenohSpec::default() };
     let session = crate::transport::open(&spec)?;
     let (tx, rx) = std::sync::mpsc::channel();
     ctrlc::set_handler(move || {

@@ -20,7 +20,10 @@ pub fn config(spec: &ZenohSpec) -> Result<zenoh::Config, String> {
     let set = |c: &mut zenoh::Config, key: &str, value: String| {
         c.insert_json5(key, &value).map_err(|e| format!("zenoh: cannot set {key} = {value}: {e}"))
     };
-    set(&mut c, "mode", json(mode))?;
+    // A config file's own mode stands unless `zenoh.mode` is given.
+    if spec.config.is_none() || spec.mode.is_some() {
+        set(&mut c, "mode", json(mode))?;
+    }
     if spec.config.is_none() || !spec.listen.is_empty() {
         set(&mut c, "listen/endpoints", json(&spec.listen))?;
     }
@@ -34,11 +37,13 @@ pub fn config(spec: &ZenohSpec) -> Result<zenoh::Config, String> {
 pub fn open(spec: &ZenohSpec) -> Result<zenoh::Session, String> {
     let c = config(spec)?;
     zenoh::open(c).wait().map_err(|e| {
-        format!(
-            "cannot open the Zenoh session (listen {:?}, connect {:?}): {e}; \
-             is another run already listening on that endpoint? change `zenoh.listen` or use --set zenoh.listen=[]",
-            spec.listen, spec.connect
-        )
+        let hint = if spec.listen.is_empty() {
+            "is a router or peer running there, and (TLS) does it accept this process's certificate, and this process its CA?".to_string()
+        } else {
+            "is another run already listening on that endpoint? change `zenoh.listen` or use --set zenoh.listen=[]".to_string()
+        };
+        let config = spec.config.as_ref().map(|f| format!(", config {}", f.display())).unwrap_or_default();
+        format!("cannot open the Zenoh session (listen {:?}, connect {:?}{config}): {e}; {hint}", spec.listen, spec.connect)
     })
 }
 
