@@ -1,7 +1,8 @@
 //! Euclidean cluster extraction (PCL's `EuclideanClusterExtraction`): flood fill over
 //! points closer than `tolerance`; clusters outside `min_size..=max_size` are noise.
 
-use crate::neighbours::Neighbours;
+use crate::grid::Grid;
+use crate::points::squared_distance;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClusterParams {
@@ -34,26 +35,23 @@ pub fn label_components(n: usize, components: Vec<Vec<usize>>, min_size: usize, 
     Clusters { labels, n_clusters }
 }
 
+/// Flood fill over the neighbour graph (`|p − q| <= tolerance`, in f32, exactly as PCL
+/// compares). The components, and so the labels, depend only on that graph, not on the
+/// order neighbours are found in.
 pub fn euclidean_clusters(xyz: &[[f32; 3]], params: &ClusterParams) -> Clusters {
-    let neighbours = Neighbours::new(xyz);
-    let mut visited = vec![false; xyz.len()];
+    let r2 = params.tolerance * params.tolerance;
+    let mut grid = Grid::new(xyz, params.tolerance);
     let mut components = Vec::new();
-    let mut found = Vec::new();
     for seed in 0..xyz.len() {
-        if visited[seed] {
+        if grid.is_taken(seed) {
             continue;
         }
-        visited[seed] = true;
+        grid.take(seed);
         let mut members = vec![seed];
         let mut next = 0;
         while next < members.len() {
-            neighbours.within(members[next], params.tolerance, &mut found);
-            for &j in &found {
-                if !visited[j] {
-                    visited[j] = true;
-                    members.push(j);
-                }
-            }
+            let p = xyz[members[next]];
+            grid.take_around(members[next], &mut members, |j| squared_distance(&p, &xyz[j]) <= r2);
             next += 1;
         }
         components.push(members);

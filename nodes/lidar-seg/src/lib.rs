@@ -9,6 +9,7 @@
 pub mod background;
 pub mod config;
 pub mod euclidean;
+pub mod grid;
 pub mod join;
 pub mod neighbours;
 mod nodes;

@@ -69,8 +69,22 @@ impl Columns {
         self.x.iter().zip(&self.y).zip(&self.z).map(move |((x, y), z)| a * x + b * y + c * z + d)
     }
 
+    /// Counted in u32 per chunk: with a usize counter the compiler scores 2 points per
+    /// SSE instruction (64-bit lanes), with u32 4. This loop is RANSAC's whole cost.
     fn count_within(&self, plane: &Plane, max_distance: f32) -> usize {
-        self.distances(plane).map(|d| (d.abs() <= max_distance) as usize).sum()
+        const CHUNK: usize = 1 << 20;
+        let ([a, b, c], d) = (plane.normal, plane.offset);
+        let chunks = self.x.chunks(CHUNK).zip(self.y.chunks(CHUNK)).zip(self.z.chunks(CHUNK));
+        chunks
+            .map(|((x, y), z)| {
+                let within = x
+                    .iter()
+                    .zip(y)
+                    .zip(z)
+                    .map(|((x, y), z)| ((a * x + b * y + c * z + d).abs() <= max_distance) as u32);
+                within.sum::<u32>() as usize
+            })
+            .sum()
     }
 
     fn within(&self, plane: &Plane, max_distance: f32) -> Vec<bool> {

@@ -45,3 +45,117 @@ fn huge_coordinates_and_tiny_leaves_do_not_panic() {
     let tiny = downsample(&points, 1.0e-38);
     assert_eq!(tiny.centroids.len(), tiny.voxel_of.iter().max().map_or(0, |m| m + 1));
 }
+
+#[test]
+fn floor_to_i64_is_floor_as_i64() {
+    use crate::voxel::floor_to_i64;
+    let cases = [
+        0.0,
+        -0.0,
+        0.5,
+        -0.5,
+        1.0,
+        -1.0,
+        2.999_999_999,
+        -2.000_000_001,
+        1e15 + 0.5,
+        -1e15 - 0.5,
+        9.007_199_254_740_993e15,
+        -9.007_199_254_740_993e15,
+        1e19,
+        -1e19,
+        9.3e18,
+        -9.3e18,
+        f64::MAX,
+        f64::MIN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        f64::MIN_POSITIVE,
+        -f64::MIN_POSITIVE,
+        -1e-300,
+    ];
+    for q in cases {
+        assert_eq!(floor_to_i64(q), q.floor() as i64, "{q}");
+    }
+}
+
+#[test]
+fn packed_and_wide_voxel_keys_never_merge_and_keep_first_index_order() {
+    // Leaf 1: voxel keys 2^20 − 1 (packed) and 2^20 (too wide to pack) side by side, and
+    // the same on the negative side (−2^20 packs, −2^20 − 1 does not).
+    let points = [
+        at(1_048_575.5, 0.0, 0.0, 0.0),
+        at(1_048_576.5, 0.0, 0.0, 0.0),
+        at(-1_048_576.5, 0.0, 0.0, 0.0),
+        at(1_048_576.0, 0.0, 0.0, 0.0),
+        at(-1_048_575.5, 0.0, 0.0, 0.0),
+        at(1_048_575.25, 0.0, 0.0, 0.0),
+    ];
+    assert_eq!(downsample(&points, 1.0).voxel_of, [0, 1, 2, 1, 3, 0]);
+}
+
+/// The former implementation (std HashMap, SipHash): the reference for byte-for-byte output.
+fn reference(points: &[Point], leaf: f32) -> crate::voxel::Voxels {
+    let leaf = leaf as f64;
+    let mut index = std::collections::HashMap::new();
+    let mut sums: Vec<([f64; 5], usize)> = Vec::new();
+    let mut voxel_of = Vec::new();
+    for p in points {
+        let key = [p.x, p.y, p.z].map(|c| (c as f64 / leaf).floor() as i64);
+        let next = sums.len();
+        let i = *index.entry(key).or_insert(next);
+        if i == next {
+            sums.push(([0.0; 5], 0));
+        }
+        for (s, c) in sums[i].0.iter_mut().zip([p.x, p.y, p.z, p.v, p.power]) {
+            *s += c as f64;
+        }
+        sums[i].1 += 1;
+        voxel_of.push(i);
+    }
+    let mean = |s: &[f64; 5], n: usize, k: usize| (s[k] / n as f64) as f32;
+    let centroids = sums
+        .iter()
+        .map(|(s, n)| Point {
+            x: mean(s, *n, 0),
+            y: mean(s, *n, 1),
+            z: mean(s, *n, 2),
+            v: mean(s, *n, 3),
+            power: mean(s, *n, 4),
+        })
+        .collect();
+    crate::voxel::Voxels { centroids, voxel_of }
+}
+
+#[test]
+fn equals_the_std_hashmap_reference_bit_for_bit() {
+    // Dense and sparse regions, negative coordinates, huge and non-finite values.
+    let mut state = 7u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut points: Vec<Point> = (0..5000)
+        .map(|k| {
+            let scale = [2.0, 50.0, 3e5, 1e30][k % 4];
+            let c = |u: f64| ((u - 0.5) * scale) as f32;
+            at(c(next()), c(next()), c(next()), next() as f32)
+        })
+        .collect();
+    points.extend([
+        at(f32::NAN, 0.0, 0.0, 0.0),
+        at(f32::INFINITY, 1.0, 0.0, 0.0),
+        at(f32::NEG_INFINITY, 1.0, 0.0, 0.0),
+    ]);
+    for leaf in [0.05, 0.1, 1.0, 7.5] {
+        let (ours, theirs) = (downsample(&points, leaf), reference(&points, leaf));
+        assert_eq!(ours.voxel_of, theirs.voxel_of, "leaf {leaf}");
+        let bits = |v: &crate::voxel::Voxels| -> Vec<[u32; 5]> {
+            v.centroids.iter().map(|p| [p.x, p.y, p.z, p.v, p.power].map(f32::to_bits)).collect()
+        };
+        assert_eq!(bits(&ours), bits(&theirs), "leaf {leaf}");
+    }
+}

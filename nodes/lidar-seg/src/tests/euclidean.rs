@@ -63,3 +63,55 @@ fn empty_and_single_point_clouds() {
     let one = euclidean_clusters(&[[1.0, 2.0, 3.0]], &ClusterParams { min_size: 1, ..params() });
     assert_eq!((one.n_clusters, one.labels), (1, vec![0]));
 }
+
+/// The former implementation: one k-d-tree radius query per point (kiddo), as reference.
+fn kd_tree_clusters(xyz: &[[f32; 3]], params: &ClusterParams) -> crate::euclidean::Clusters {
+    let neighbours = crate::neighbours::Neighbours::new(xyz);
+    let mut visited = vec![false; xyz.len()];
+    let (mut components, mut found) = (Vec::new(), Vec::new());
+    for seed in 0..xyz.len() {
+        if visited[seed] {
+            continue;
+        }
+        visited[seed] = true;
+        let mut members = vec![seed];
+        let mut next = 0;
+        while next < members.len() {
+            neighbours.within(members[next], params.tolerance, &mut found);
+            for &j in &found {
+                if !visited[j] {
+                    visited[j] = true;
+                    members.push(j);
+                }
+            }
+            next += 1;
+        }
+        components.push(members);
+    }
+    crate::euclidean::label_components(xyz.len(), components, params.min_size, params.max_size)
+}
+
+#[test]
+fn grid_flood_fill_labels_equal_the_kd_tree_ones() {
+    // Random clouds with blobs, sparse clutter, exact duplicates, points on cell borders
+    // (multiples of the tolerance) and far-off coordinates: identical labels.
+    for seed in 1..=6u64 {
+        let mut rng = Xorshift(seed);
+        let mut xyz: Vec<[f32; 3]> = Vec::new();
+        for b in 0..8 {
+            let n = 5 + (rng.range(0.0, 60.0) as usize);
+            xyz.extend(blob([b as f32 * 0.9, rng.range(-2.0, 2.0), 0.0], n, &mut rng));
+        }
+        xyz.extend((0..300).map(|_| [rng.range(-3.0, 10.0), rng.range(-3.0, 3.0), rng.range(-1.0, 2.0)]));
+        xyz.extend((0..40).map(|k| [k as f32 * 0.3, 0.3, -0.3]));
+        xyz.extend((0..20).map(|k| [1e6 + k as f32 * 0.0625, -1e6, 0.0]));
+        let dup = xyz[7];
+        xyz.push(dup);
+        for tolerance in [0.05, 0.3, 0.45, 2.0] {
+            let p = ClusterParams { tolerance, min_size: 3, max_size: 200 };
+            let (grid, kd) = (euclidean_clusters(&xyz, &p), kd_tree_clusters(&xyz, &p));
+            assert_eq!(grid, kd, "seed {seed}, tolerance {tolerance}");
+            assert!(grid.n_clusters > 0);
+        }
+    }
+}
