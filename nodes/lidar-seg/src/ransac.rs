@@ -70,7 +70,7 @@ impl Columns {
     }
 
     /// Counted in u32 per chunk: with a usize counter the compiler scores 2 points per
-    /// SSE instruction (64-bit lanes), with u32 4. This loop is RANSAC's whole cost.
+    /// SSE instruction (64-bit lanes), with u32 4. Most of RANSAC's time is this loop.
     fn count_within(&self, plane: &Plane, max_distance: f32) -> usize {
         const CHUNK: usize = 1 << 20;
         let ([a, b, c], d) = (plane.normal, plane.offset);
