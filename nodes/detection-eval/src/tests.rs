@@ -1,5 +1,7 @@
 //! Hand-made frames with counts worked out by hand, the config's errors, the report.
 
+mod abi;
+
 use crate::DetectionEval;
 use crate::config::{CONFIG_DOCS, DetectionEvalConfig};
 use crate::evaluator::{Evaluator, Settings};
