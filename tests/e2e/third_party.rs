@@ -36,6 +36,20 @@ fn third_party_node_is_built_by_its_build_step_and_runs_in_a_graph() {
     }
     assert!(kept > 0, "some points are above 20 dB");
 
+    // Trust model: the run names the library of every node it loaded...
+    assert!(text.lines().any(|l| l.contains("power-gate") && l.contains(&*lib.display().to_string())), "{text}");
+    // ...and never loads one just because it lies next to the graph (or in the working
+    // folder): only the search path and explicit `path:` entries count.
+    std::fs::copy(&lib, dir.path().join(lib.file_name().unwrap())).unwrap();
+    let g2 = graph(
+        dir.path(),
+        "no-path.yaml",
+        "name: no-path\nnodes:\n  source:\n    plugin: cloud-source\n    config: { frames: 2 }\n  gate:\n    plugin: power-gate\n    inputs: { cloud: source/cloud }\n",
+    );
+    let o = run_with_timeout(runtime().current_dir(dir.path()).args(["check"]).arg(&g2), 60);
+    assert!(!o.status.success(), "a library beside the graph must not be loaded:\n{}", all(&o));
+    assert!(all(&o).contains("power-gate"), "{}", all(&o));
+
     // `runtime nodes` sees it through RUNTIME_PLUGIN_PATH, like any other plugin.
     let o = run_with_timeout(runtime().env("RUNTIME_PLUGIN_PATH", target.join("release")).args(["nodes", "power-gate"]), 30);
     assert!(stdout(&o).contains("min_power") && stdout(&o).contains("inputs:  cloud: PointCloud@v1"), "{}", all(&o));
