@@ -7,6 +7,7 @@
 //!
 //! [`frames`] lists a folder's frames; `node` adapts the sources to the runtime.
 
+pub mod any_file;
 pub mod config;
 pub mod frames;
 pub mod kitti;
@@ -21,7 +22,7 @@ pub mod vlp16;
 pub use config::{FramesConfig, Model, ReturnMode, VelodyneConfig};
 pub use node::{KittiBin, Pcd, VelodynePcap};
 
-runtime_sdk::export_nodes!(node::VelodynePcap, node::KittiBin, node::Pcd);
+runtime_sdk::export_nodes!(node::VelodynePcap, node::KittiBin, node::Pcd, any_file::LidarFile);
 
 #[cfg(test)]
 mod node_tests;

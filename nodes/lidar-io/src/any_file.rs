@@ -1,0 +1,141 @@
+//! `lidar-file`: one source for any LiDAR recording, the format chosen by `path` — so a
+//! graph can swap its simulator for a user's capture with two `--set`s.
+
+use crate::config::FramesConfig;
+use crate::node::{KittiBin, Pcd, VelodynePcap};
+use crate::{VelodyneConfig, frames};
+use runtime_sdk::prelude::*;
+use std::path::Path;
+
+/// The formats `lidar-file` reads, by extension.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Format {
+    VelodynePcap,
+    KittiBin,
+    Pcd,
+}
+
+/// The format of `path`: a `.pcap` file, or a `.bin` / `.pcd` file or a folder of them.
+pub fn format_of(path: &Path) -> Result<Format, String> {
+    let by_extension = |p: &Path| match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("pcap") => Some(Format::VelodynePcap),
+        Some("bin") => Some(Format::KittiBin),
+        Some("pcd") => Some(Format::Pcd),
+        _ => None,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| format!("config.path: cannot read {}: {e}", path.display()))?;
+    if meta.is_file() {
+        return by_extension(path).ok_or_else(|| {
+            format!("config.path: {}: not a .pcap, .bin or .pcd file (use velodyne-pcap, kitti-bin or pcd for other names)", path.display())
+        });
+    }
+    let mut found = Vec::new();
+    for ext in ["bin", "pcd"] {
+        if frames::list(path, ext).is_ok() {
+            found.push(ext);
+        }
+    }
+    match found.as_slice() {
+        ["bin"] => Ok(Format::KittiBin),
+        ["pcd"] => Ok(Format::Pcd),
+        [] => Err(format!("config.path: folder {} has no .bin or .pcd files", path.display())),
+        _ => Err(format!("config.path: folder {} has both .bin and .pcd files; use kitti-bin or pcd", path.display())),
+    }
+}
+
+pub enum LidarFile {
+    Pcap(VelodynePcap),
+    Kitti(KittiBin),
+    Pcd(Pcd),
+}
+
+pub const LIDAR_FILE_DOCS: &[(&str, &str)] = &[
+    ("path", "a .pcap capture (VLP-16), or a .bin (KITTI) or .pcd file or a folder of them (required)"),
+    ("frame_id", "frame id of every header"),
+    ("frames", "stop after this many clouds (0 = all)"),
+    ("frame_rate_hz", "stamp rate of .bin / .pcd frames (a pcap has its own stamps); > 0"),
+];
+
+impl Node for LidarFile {
+    type Config = FramesConfig;
+    const KIND: &'static str = "lidar-file";
+    const DESCRIPTION: &'static str = "any LiDAR recording: VLP-16 .pcap, KITTI .bin or PCD, chosen by path";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        LIDAR_FILE_DOCS.to_vec()
+    }
+    fn validate(config: &FramesConfig) -> Result<(), NodeError> {
+        config.validate().map_err(NodeError::new)?;
+        format_of(&config.path).map(|_| ()).map_err(NodeError::new)
+    }
+    fn new(config: FramesConfig) -> Result<Self, NodeError> {
+        let format = format_of(&config.path).map_err(NodeError::new)?;
+        eprintln!("lidar-file: {} is read as {format:?}", config.path.display());
+        Ok(match format {
+            Format::VelodynePcap => {
+                let v = VelodyneConfig { path: config.path, frame_id: config.frame_id, frames: config.frames, ..VelodyneConfig::default() };
+                LidarFile::Pcap(VelodynePcap::new(v)?)
+            }
+            Format::KittiBin => LidarFile::Kitti(KittiBin::new(config)?),
+            Format::Pcd => LidarFile::Pcd(Pcd::new(config)?),
+        })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        match self {
+            LidarFile::Pcap(n) => n.next(out),
+            LidarFile::Kitti(n) => n.next(out),
+            LidarFile::Pcd(n) => n.next(out),
+        }
+    }
+    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
+        match self {
+            LidarFile::Pcap(n) => n.finish(out),
+            LidarFile::Kitti(n) => n.finish(out),
+            LidarFile::Pcd(n) => n.finish(out),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_format_follows_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = |name: &str| {
+            let p = dir.path().join(name);
+            std::fs::write(&p, b"").unwrap();
+            p
+        };
+        assert_eq!(format_of(&file("a.pcap")).unwrap(), Format::VelodynePcap);
+        assert_eq!(format_of(&file("000001.BIN")).unwrap(), Format::KittiBin);
+        assert_eq!(format_of(&file("scan.pcd")).unwrap(), Format::Pcd);
+        let err = format_of(&file("notes.txt")).unwrap_err();
+        assert!(err.contains("notes.txt") && err.contains("not a .pcap"), "{err}");
+        // A folder: by what it holds; both kinds is ambiguous.
+        let bins = dir.path().join("bins");
+        std::fs::create_dir(&bins).unwrap();
+        let err = format_of(&bins).unwrap_err();
+        assert!(err.contains("no .bin or .pcd"), "{err}");
+        std::fs::write(bins.join("0.bin"), b"").unwrap();
+        assert_eq!(format_of(&bins).unwrap(), Format::KittiBin);
+        std::fs::write(bins.join("0.pcd"), b"").unwrap();
+        assert!(format_of(&bins).unwrap_err().contains("both"));
+        assert!(format_of(&dir.path().join("missing")).unwrap_err().contains("cannot read"));
+    }
+
+    #[test]
+    fn the_real_capture_plays_through_lidar_file() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
+        if !path.exists() {
+            eprintln!("skipped: {} is not here", path.display());
+            return;
+        }
+        let node = LidarFile::new(FramesConfig { path, ..FramesConfig::default() }).unwrap();
+        assert!(matches!(node, LidarFile::Pcap(_)));
+    }
+}
