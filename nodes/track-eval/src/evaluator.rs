@@ -7,7 +7,7 @@ use crate::frame::Frame;
 use crate::gospa::{self, Gospa, GospaSums};
 use crate::idf1::{IdAccumulator, IdCounts};
 use crate::report::Report;
-use runtime_sdk::schemas::{GroundTruth, Tracks};
+use runtime_sdk::schemas::{Class, GroundTruth, Tracks};
 use std::collections::BTreeMap;
 
 /// Scenario type: the scenario name up to its first `-` (`human-w1-circle-slow` → `human`,
@@ -28,11 +28,15 @@ pub struct Settings {
     pub gospa_p: f64,
     /// Messages buffered per input while waiting for the partner of the same seq.
     pub max_pending: usize,
+    /// Only truth objects of this class count (None: all).
+    pub class: Option<Class>,
+    /// One table row per whole scenario name instead of per type (name up to its first `-`).
+    pub rows_by_scenario: bool,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { gate: 0.5, dims: 2, gospa_c: 1.0, gospa_p: 2.0, max_pending: 1000 }
+        Settings { gate: 0.5, dims: 2, gospa_c: 1.0, gospa_p: 2.0, max_pending: 1000, class: None, rows_by_scenario: false }
     }
 }
 
@@ -140,7 +144,7 @@ impl Evaluator {
     /// than the previous one, or with a lower seq (a replay), starts a new sequence.
     fn evaluate(&mut self, tracks: &Tracks, truth: &GroundTruth) -> Option<FrameResult> {
         let seq = truth.header.seq;
-        let frame = Frame::from_messages(truth, tracks);
+        let frame = Frame::from_messages(truth, tracks, self.settings.class);
         if let Some((what, id)) = frame.duplicate_id() {
             if self.skipped_duplicate_ids == 0 {
                 eprintln!("track-eval: warning: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)");
@@ -174,15 +178,20 @@ impl Evaluator {
 
     fn close_sequence(&mut self) {
         if let Some(s) = self.current.take() {
-            self.closed.entry(scenario_type(&s.scenario)).or_default().add(&s.totals());
+            let row = self.row_of(&s.scenario);
+            self.closed.entry(row).or_default().add(&s.totals());
         }
+    }
+
+    fn row_of(&self, scenario: &str) -> String {
+        if self.settings.rows_by_scenario && !scenario.is_empty() { scenario.to_string() } else { scenario_type(scenario) }
     }
 
     /// Totals per scenario type (alphabetical), the running sequence included.
     pub fn totals(&self) -> BTreeMap<String, Totals> {
         let mut all = self.closed.clone();
         if let Some(s) = &self.current {
-            all.entry(scenario_type(&s.scenario)).or_default().add(&s.totals());
+            all.entry(self.row_of(&s.scenario)).or_default().add(&s.totals());
         }
         all
     }
@@ -228,6 +237,26 @@ mod tests {
 
     fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
         r.rows.iter().find(|r| r.scenario == scenario).unwrap()
+    }
+
+    #[test]
+    fn class_and_rows_by_scenario_settings() {
+        // A cart (NonHuman, id 2) never tracked: with `class: Human` it is not a miss.
+        let mut t = truth(0, "person-and-cart", &[(1, 0.0, 0.0), (2, 3.0, 0.0)]);
+        t.objects[0].class = Class::Human;
+        t.objects[1].class = Class::NonHuman;
+        let hyps = tracks(0, &[(7, 0.0, 0.05)]);
+        let run = |settings: Settings| {
+            let mut e = Evaluator::new(settings);
+            e.push_truth(t.clone());
+            e.push_tracks(hyps.clone());
+            e.totals()
+        };
+        let all = run(Settings::default());
+        assert_eq!(all["person"].clear.misses, 1);
+        let humans = run(Settings { class: Some(Class::Human), rows_by_scenario: true, ..Settings::default() });
+        assert_eq!(humans.keys().collect::<Vec<_>>(), ["person-and-cart"]);
+        assert_eq!((humans["person-and-cart"].clear.misses, humans["person-and-cart"].clear.truth_objects), (0, 1));
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! One evaluated frame: the truth objects and the track hypotheses as plain points, and the
 //! distances between them.
 
-use runtime_sdk::schemas::{GroundTruth, Tracks};
+use runtime_sdk::schemas::{Class, GroundTruth, Tracks};
 
 /// A truth object or a track, reduced to what the metrics use.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,10 +19,11 @@ pub struct Frame {
 impl Frame {
     /// Truth = every object of the frame, hypotheses = every track the tracker emitted
     /// (tentative and coasting ones included: whatever the tracker publishes is its claim).
-    pub fn from_messages(truth: &GroundTruth, tracks: &Tracks) -> Frame {
+    /// With `class`, only the truth objects of that class.
+    pub fn from_messages(truth: &GroundTruth, tracks: &Tracks, class: Option<Class>) -> Frame {
         let widen = |p: [f32; 3]| p.map(f64::from);
         Frame {
-            truth: truth.objects.iter().map(|o| Object { id: o.id, position: widen(o.position) }).collect(),
+            truth: truth.objects.iter().filter(|o| class.is_none_or(|c| o.class == c)).map(|o| Object { id: o.id, position: widen(o.position) }).collect(),
             hyps: tracks.tracks.iter().map(|t| Object { id: t.id, position: widen(t.position) }).collect(),
         }
     }

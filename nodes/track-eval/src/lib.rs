@@ -27,6 +27,10 @@ pub struct TrackEvalConfig {
     pub json: String,
     pub max_pending: usize,
     pub print: bool,
+    /// Score only truth objects of this class (None = every object).
+    pub class: Option<Class>,
+    /// `type` (default): a row per scenario type (name up to its first `-`); `scenario`: per name.
+    pub rows: String,
 }
 
 impl Default for TrackEvalConfig {
@@ -41,6 +45,8 @@ impl Default for TrackEvalConfig {
             json: String::new(),
             max_pending: s.max_pending,
             print: true,
+            class: None,
+            rows: "type".into(),
         }
     }
 }
@@ -55,6 +61,8 @@ impl TrackEvalConfig {
         ("json", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
         ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
         ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+        ("class", "score only truth objects of this class, e.g. Human (null = every object)"),
+        ("rows", "type: one table row per scenario type (name up to its first `-`); scenario: one per scenario name"),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
@@ -72,11 +80,14 @@ impl TrackEvalConfig {
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
         }
+        if !matches!(self.rows.as_str(), "type" | "scenario") {
+            return Err(NodeError::new(format!("config.rows: must be `type` or `scenario`, got `{}`", self.rows)));
+        }
         Ok(())
     }
 
     pub fn settings(&self) -> Settings {
-        Settings { gate: self.gate, dims: self.dims, gospa_c: self.gospa_c, gospa_p: self.gospa_p, max_pending: self.max_pending }
+        Settings { gate: self.gate, dims: self.dims, gospa_c: self.gospa_c, gospa_p: self.gospa_p, max_pending: self.max_pending, class: self.class, rows_by_scenario: self.rows == "scenario" }
     }
 }
 
@@ -158,6 +169,7 @@ mod tests {
             (r#"{"gospa_p": 0.5}"#, "config.gospa_p"),
             (r#"{"dims": 1}"#, "config.dims"),
             (r#"{"max_pending": 0}"#, "config.max_pending"),
+            (r#"{"rows": "per-frame"}"#, "config.rows"),
         ] {
             let c: TrackEvalConfig = serde_json::from_str(bad).unwrap();
             let err = c.check().unwrap_err().to_string();
@@ -168,7 +180,7 @@ mod tests {
         assert!(nan.check().is_err());
         assert!(TrackEvalConfig { dims: 3, gate: 1.0, ..Default::default() }.check().is_ok());
         let documented: Vec<&str> = TrackEval::config_docs().iter().map(|d| d.0).collect();
-        assert_eq!(documented, ["label", "gate", "dims", "gospa_c", "gospa_p", "json", "max_pending", "print"]);
+        assert_eq!(documented, ["label", "gate", "dims", "gospa_c", "gospa_p", "json", "max_pending", "print", "class", "rows"]);
         let keys = serde_json::to_value(TrackEvalConfig::default()).unwrap();
         assert_eq!(keys.as_object().unwrap().len(), documented.len());
     }

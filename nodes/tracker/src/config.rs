@@ -1,6 +1,7 @@
 //! The `tracker` config: every key, its default, its check. README.md has the same table.
 
 use runtime_sdk::NodeError;
+use runtime_sdk::schemas::Class;
 use serde::{Deserialize, Serialize};
 
 /// The motion model of the Kalman filter.
@@ -50,6 +51,8 @@ pub struct TrackerConfig {
     pub class_gate: bool,
     pub class_confidence: f64,
     pub drop_noise: bool,
+    /// Track only detections of these classes (empty = all).
+    pub classes: Vec<Class>,
     pub min_score: f64,
     pub confirm_hits: u32,
     pub confirm_window: u32,
@@ -104,6 +107,7 @@ impl Default for TrackerConfig {
             class_gate: true,
             class_confidence: 0.6,
             drop_noise: true,
+            classes: Vec::new(),
             min_score: 0.0,
             confirm_hits: 3,
             confirm_window: 5,
@@ -139,6 +143,7 @@ impl TrackerConfig {
         ("class_gate", "never pair a confirmed/coasting Human track with a Drone detection or the reverse when both are confident"),
         ("class_confidence", "in [0, 1]: detection score and track class share from which class_gate applies"),
         ("drop_noise", "drop detections classed Noise before association"),
+        ("classes", "track only detections of these classes, e.g. [Human] (empty = every class)"),
         ("min_score", "in [0, 1]: drop detections with a lower classifier score"),
         ("confirm_hits", "M: a tentative track is confirmed after M hits in its last N frames, ≥ 1"),
         ("confirm_window", "N (M ≤ N ≤ 64); a tentative track that can no longer reach M hits in its first N frames is deleted"),

@@ -153,6 +153,7 @@ impl Tracker {
             && y.is_finite()
             && z.is_finite()
             && !(c.drop_noise && d.class == Class::Noise)
+            && (c.classes.is_empty() || c.classes.contains(&d.class))
             && finite_score(d) >= c.min_score
             && c.in_area(x, y)
     }

@@ -98,6 +98,19 @@ fn noise_low_scores_non_finite_and_outside_detections_are_dropped() {
 }
 
 #[test]
+fn classes_keeps_only_the_listed_classes() {
+    // A LiDAR graph tracks people only: a cart (NonHuman) beside a walker makes no track.
+    let frame0 = || frame(0, vec![det(0.0, 4.0, 1.0, Class::Human, 0.9), det(1.5, 4.0, 0.5, Class::NonHuman, 0.9)]);
+    let mut t = tracker(TrackerConfig { classes: vec![Class::Human], ..all() });
+    let out = t.step(&frame0());
+    assert_eq!(out.len(), 1);
+    assert_eq!((out[0].class, out[0].position[0]), (Class::Human, 0.0));
+    // Empty (the default): every class is tracked.
+    let mut t = tracker(all());
+    assert_eq!(t.step(&frame0()).len(), 2);
+}
+
+#[test]
 fn a_split_cluster_starts_no_track() {
     // A confirmed walker; from frame 5 on its cloud comes in two pieces 0.3 m apart.
     let mut frames: Vec<Vec<Detection>> = (0..5).map(|_| vec![human(0.0, 4.0)]).collect();
