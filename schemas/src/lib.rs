@@ -117,7 +117,7 @@ macro_rules! registry {
     };
 }
 
-registry!(PointCloud, GroundTruth, ClusteredCloud, ClusterFeatures, Detections, Tracks, Metrics);
+registry!(PointCloud, GroundTruth, ClusteredCloud, ClusterFeatures, Detections, Tracks, Metrics, ClusterVectors);
 
 /// [`to_json_text`], parsed.
 pub fn to_json(name: &str, version: u32, payload: &[u8]) -> Result<serde_json::Value, CodecError> {

@@ -179,6 +179,30 @@ impl Metrics {
     }
 }
 
+/// One cluster's variable-width feature vector (e.g. a rasterised side-view image), with
+/// the cluster's geometry so that detections can be placed without the cloud.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClusterVector {
+    pub cluster_id: i32,
+    /// Centroid (x, y, z) of the cluster's finite points (m).
+    pub position: [f32; 3],
+    /// Axis-aligned bounding-box size (x, y, z) of those points (m).
+    pub extent: [f32; 3],
+    /// Exactly `width` values, in the layout `names` describes.
+    pub values: Vec<f32>,
+}
+
+/// Per-cluster vectors of one frame, all of the same `width`. `names` is a short
+/// description of the layout (e.g. `xz52x30`: a 52-row × 30-column image, row-major) so
+/// that a consumer can refuse vectors it was not trained on.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClusterVectors {
+    pub header: Header,
+    pub names: String,
+    pub width: u32,
+    pub clusters: Vec<ClusterVector>,
+}
+
 macro_rules! message {
     ($ty:ty, $name:literal, $version:literal) => {
         impl Message for $ty {
@@ -197,3 +221,4 @@ message!(ClusterFeatures, "ClusterFeatures", 1);
 message!(Detections, "Detections", 1);
 message!(Tracks, "Tracks", 1);
 message!(Metrics, "Metrics", 1);
+message!(ClusterVectors, "ClusterVectors", 1);

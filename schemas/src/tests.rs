@@ -164,6 +164,18 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
         })
         .unwrap(),
     );
+    push(
+        ClusterVectors::SCHEMA,
+        encode(&ClusterVectors {
+            header: header(8),
+            names: "xz52x30".into(),
+            width: 6,
+            clusters: (0..n / 12)
+                .map(|i| ClusterVector { cluster_id: i as i32, position: p3(12 * i), extent: p3(12 * i + 3), values: (0..6).map(|k| at(12 * i + 6 + k)).collect() })
+                .collect(),
+        })
+        .unwrap(),
+    );
     out
 }
 
@@ -233,4 +245,21 @@ fn peek_header_reads_the_header_of_every_registered_schema() {
     // ...but a payload too short for a header, or an unknown schema, is an error.
     assert!(peek_header("PointCloud", &[]).is_err());
     assert!(matches!(peek_header("Custom", &bytes), Err(CodecError::UnknownSchema(_))));
+}
+
+#[test]
+fn cluster_vectors_start_with_the_header_and_leave_other_layouts_alone() {
+    let msg = ClusterVectors {
+        header: Header { seq: 77, stamp_ns: 5, frame_id: "lidar".into() },
+        names: "xz52x30".into(),
+        width: 2,
+        clusters: vec![ClusterVector { cluster_id: 3, position: [1.0, 2.0, 0.9], extent: [0.5, 0.4, 1.8], values: vec![0.0, 1.0] }],
+    };
+    let bytes = encode(&msg).unwrap();
+    assert_eq!(peek_header("ClusterVectors", &bytes).unwrap().seq, 77);
+    assert_eq!(decode::<ClusterVectors>(&bytes).unwrap(), msg);
+    // The existing messages keep their bytes: a Detections payload is what it always was
+    // (header, then a length-prefixed list), checked against a hand-written encoding.
+    let det = Detections { header: Header { seq: 1, stamp_ns: 2, frame_id: "r".into() }, detections: vec![] };
+    assert_eq!(encode(&det).unwrap(), vec![1, 2, 1, b'r', 0]);
 }

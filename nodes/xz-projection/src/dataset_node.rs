@@ -1,0 +1,44 @@
+//! Thin adapter from [`Dataset`] to the node ABI as kind `vector-dataset`.
+
+use crate::config::{DATASET_CONFIG_DOCS, VectorDatasetConfig};
+use crate::dataset::Dataset;
+use runtime_sdk::prelude::*;
+use std::fs::File;
+use std::io::BufWriter;
+
+pub struct VectorDataset {
+    dataset: Dataset<BufWriter<File>>,
+}
+
+impl Node for VectorDataset {
+    type Config = VectorDatasetConfig;
+    const KIND: &'static str = "vector-dataset";
+    const DESCRIPTION: &'static str =
+        "writes cluster vectors labelled by their majority truth object (non-human 0, human 1, noise -1) as CSV";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusterVectors>("vectors"), Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        DATASET_CONFIG_DOCS.to_vec()
+    }
+    fn validate(config: &VectorDatasetConfig) -> Result<(), NodeError> {
+        config.validate().map_err(NodeError::new)
+    }
+    fn new(config: VectorDatasetConfig) -> Result<Self, NodeError> {
+        Ok(VectorDataset { dataset: Dataset::create(&config)? })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        match input.port {
+            "vectors" => self.dataset.push_vectors(input.decode()?),
+            "clusters" => self.dataset.push_clusters(input.decode()?),
+            "truth" => self.dataset.push_truth(input.decode()?),
+            other => Err(NodeError::new(format!("no input port `{other}`"))),
+        }
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let summary = self.dataset.finish()?;
+        print!("{}: {summary}", Self::KIND);
+        Ok(())
+    }
+}

@@ -1,0 +1,45 @@
+//! Thin adapter from [`Projector`] to the node ABI as kind `xz-projection`.
+
+use crate::config::{XZ_CONFIG_DOCS, XzConfig};
+use crate::projection::Projector;
+use runtime_sdk::prelude::*;
+
+pub struct XzProjection {
+    projector: Projector,
+}
+
+impl Node for XzProjection {
+    type Config = XzConfig;
+    const KIND: &'static str = "xz-projection";
+    const DESCRIPTION: &'static str =
+        "person-sized clusters projected onto their vertical plane, rasterised into a rows x cols image (ClusterVectors)";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusteredCloud>("clusters")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<ClusterVectors>("vectors")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        XZ_CONFIG_DOCS.to_vec()
+    }
+    fn validate(config: &XzConfig) -> Result<(), NodeError> {
+        config.validate().map_err(NodeError::new)
+    }
+    fn new(config: XzConfig) -> Result<Self, NodeError> {
+        Ok(XzProjection { projector: Projector::new(config).map_err(NodeError::new)? })
+    }
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let clusters: ClusteredCloud = input.decode()?;
+        let vectors = self.projector.frame(&clusters).map_err(NodeError::new)?;
+        out.send("vectors", &vectors)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let t = self.projector.tally;
+        println!(
+            "{}: {} frames, {} clusters, {} projected; skipped: {} too few points, {} footprint, {} height; {} non-finite points",
+            Self::KIND, t.frames, t.clusters, t.projected, t.too_few_points, t.wrong_footprint, t.wrong_height, t.non_finite_points
+        );
+        Ok(())
+    }
+}
