@@ -1,4 +1,5 @@
-//! `classify`: an ONNX classifier per cluster. Input `features: ClusterFeatures`, output
+//! `classify`: an ONNX classifier per cluster (and, in [`vectors`], `classify-vectors` for
+//! variable-width cluster vectors). Input `features: ClusterFeatures`, output
 //! `detections: Detections` (class, score, position = features 0..3, extent = features
 //! 3..6). All clusters of a frame go through one `session.run`. Sequence models (metadata
 //! `sequence_length` = T) see each object's last T feature vectors, followed across
@@ -10,6 +11,7 @@
 pub mod history;
 pub mod library;
 pub mod model;
+pub mod vectors;
 
 use history::Histories;
 use model::{Model, argmax};
@@ -208,4 +210,4 @@ impl Node for Classify {
     }
 }
 
-export_nodes!(Classify);
+export_nodes!(Classify, vectors::ClassifyVectors);

@@ -12,6 +12,15 @@ use std::path::{Path, PathBuf};
 /// Metadata keys every model must carry.
 pub const REQUIRED_KEYS: [&str; 2] = ["features", "classes"];
 
+/// The input a model is loaded for: the ten radar cluster features (`classify`), or
+/// variable-width cluster vectors (`classify-vectors`), whose width and layout name the
+/// model's metadata must state (`width`, `vector`; `features` = `v0..v<width-1>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contract {
+    Features,
+    Vectors,
+}
+
 /// What the model's output rows are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputKind {
@@ -21,11 +30,12 @@ pub enum OutputKind {
     Logits,
 }
 
-/// The class a model's class name stands for: `drone`, `human`, `noise` (any case), else
-/// `Unknown`.
+/// The class a model's class name stands for: `drone`, `human`, `noise`, `non-human`
+/// (any case), else `Unknown`.
 pub fn class_of(name: &str) -> Class {
     match name.trim().to_ascii_lowercase().as_str() {
         "drone" => Class::Drone,
+        "non-human" | "nonhuman" | "non_human" => Class::NonHuman,
         "human" => Class::Human,
         "noise" => Class::Noise,
         _ => Class::Unknown,
@@ -39,9 +49,13 @@ pub struct Model {
     pub classes: Vec<(String, Class)>,
     /// `(mean, std)` from the metadata, applied as `(x - mean) / std`; `None` when the
     /// model normalises inside its graph (no `mean`/`std`, or `normalised_in_graph` = `true`).
-    pub normalisation: Option<([f32; N_FEATURES], [f32; N_FEATURES])>,
-    /// `T` of a sequence model (input `[batch, T, 10]`); `None`: input `[batch, 10]`.
+    pub normalisation: Option<(Vec<f32>, Vec<f32>)>,
+    /// `T` of a sequence model (input `[batch, T, width]`); `None`: input `[batch, width]`.
     pub sequence_length: Option<usize>,
+    /// Values per input vector: 10 for features, metadata `width` for vectors.
+    pub width: usize,
+    /// Vector models: the layout name (metadata `vector`) the vectors' `names` must equal.
+    pub vector: Option<String>,
     pub output: OutputKind,
     /// Warnings found while loading (unknown class names), for the caller to show.
     pub warnings: Vec<String>,
@@ -58,17 +72,17 @@ fn list(items: &[impl AsRef<str>]) -> String {
     items.iter().map(|s| s.as_ref()).collect::<Vec<_>>().join(",")
 }
 
-fn floats(path: &Path, key: &str, text: &str) -> Result<[f32; N_FEATURES], NodeError> {
+fn floats(path: &Path, key: &str, text: &str, names: &[String]) -> Result<Vec<f32>, NodeError> {
     let values: Vec<f32> = text
         .split(',')
         .map(|v| v.trim().parse::<f32>())
         .collect::<Result<_, _>>()
         .map_err(|e| err(path, format!("metadata `{key}` = `{text}`: not comma-separated numbers ({e})")))?;
-    let values: [f32; N_FEATURES] = values.as_slice().try_into().map_err(|_| {
-        err(path, format!("metadata `{key}` has {} values; the node sends {N_FEATURES} features", values.len()))
-    })?;
+    if values.len() != names.len() {
+        return Err(err(path, format!("metadata `{key}` has {} values; the node sends {} features", values.len(), names.len())));
+    }
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-        return Err(err(path, format!("metadata `{key}`: value {} ({}) is not finite", i + 1, FEATURE_NAMES[i])));
+        return Err(err(path, format!("metadata `{key}`: value {} ({}) is not finite", i + 1, names[i])));
     }
     Ok(values)
 }
@@ -79,8 +93,13 @@ fn shape_text(shape: &[i64]) -> String {
 }
 
 impl Model {
-    /// Load and validate `path`. `threads`: ONNX Runtime intra-op threads.
+    /// Load and validate a feature model (`classify`). `threads`: ONNX Runtime intra-op threads.
     pub fn load(path: &Path, environment: &Environment, threads: usize) -> Result<Model, NodeError> {
+        Model::load_for(path, environment, threads, Contract::Features)
+    }
+
+    /// Load and validate `path` for the given input contract.
+    pub fn load_for(path: &Path, environment: &Environment, threads: usize, contract: Contract) -> Result<Model, NodeError> {
         let bytes = std::fs::read(path).map_err(|e| err(path, format!("cannot read it: {e}")))?;
         let built = catch_unwind(AssertUnwindSafe(|| -> Result<Session, String> {
             Session::builder(environment)
@@ -122,7 +141,12 @@ impl Model {
         }
         let features_text = get("features").unwrap_or_default();
         let features: Vec<&str> = features_text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
-        if features != FEATURE_NAMES {
+        let (names, vector) = match contract {
+            Contract::Features => (FEATURE_NAMES.map(String::from).to_vec(), None),
+            Contract::Vectors => vector_contract(path, &get("width"), &get("vector"), &features)?,
+        };
+        let n_features = names.len();
+        if contract == Contract::Features && features != FEATURE_NAMES {
             return Err(err(
                 path,
                 format!(
@@ -146,7 +170,7 @@ impl Model {
                 let class = class_of(&name);
                 if class == Class::Unknown {
                     warnings.push(format!(
-                        "model {}: class `{name}` is none of drone, human, noise; its detections get class Unknown",
+                        "model {}: class `{name}` is none of drone, human, noise, non-human; its detections get class Unknown",
                         path.display()
                     ));
                 }
@@ -165,10 +189,10 @@ impl Model {
             (Some(_), None) => return Err(err(path, "metadata has `mean` but lacks `std` (give both, or neither when the graph normalises)")),
             (None, Some(_)) => return Err(err(path, "metadata has `std` but lacks `mean` (give both, or neither when the graph normalises)")),
             (Some(mean), Some(std)) => {
-                let mean = floats(path, "mean", &mean)?;
-                let std = floats(path, "std", &std)?;
+                let mean = floats(path, "mean", &mean, &names)?;
+                let std = floats(path, "std", &std, &names)?;
                 if let Some(i) = std.iter().position(|s| *s == 0.0) {
-                    return Err(err(path, format!("metadata `std`: value {} ({}) is 0", i + 1, FEATURE_NAMES[i])));
+                    return Err(err(path, format!("metadata `std`: value {} ({}) is 0", i + 1, names[i])));
                 }
                 Some((mean, std))
             }
@@ -187,7 +211,7 @@ impl Model {
         };
         drop(metadata);
 
-        // Input: one float tensor [batch, 10] or [batch, T, 10].
+        // Input: one float tensor [batch, width] or [batch, T, width].
         let inputs = session.inputs();
         if inputs.len() != 1 {
             let names: Vec<&str> = inputs.iter().map(|i| i.name()).collect();
@@ -203,8 +227,8 @@ impl Model {
         }
         let rank = if sequence_length.is_some() { 3 } else { 2 };
         let expected = match sequence_length {
-            Some(t) => format!("[batch, {t}, {N_FEATURES}] (metadata sequence_length = {t})"),
-            None => format!("[batch, {N_FEATURES}]"),
+            Some(t) => format!("[batch, {t}, {n_features}] (metadata sequence_length = {t})"),
+            None => format!("[batch, {n_features}]"),
         };
         if shape.len() != rank {
             return Err(err(
@@ -213,14 +237,17 @@ impl Model {
             ));
         }
         let width = shape[rank - 1];
-        if width >= 0 && width != N_FEATURES as i64 {
+        if width >= 0 && width != n_features as i64 {
+            let what = match contract {
+                Contract::Features => list(&FEATURE_NAMES),
+                Contract::Vectors => format!("metadata width = {n_features}"),
+            };
             return Err(err(
                 path,
                 format!(
-                    "input `{}` has width {width} (shape {}), but the node sends {N_FEATURES} features ({})",
+                    "input `{}` has width {width} (shape {}), but the node sends {n_features} features ({what})",
                     input.name(),
                     shape_text(&shape),
-                    list(&FEATURE_NAMES)
                 ),
             ));
         }
@@ -263,6 +290,8 @@ impl Model {
             classes,
             normalisation,
             sequence_length,
+            width: n_features,
+            vector,
             output,
             warnings,
             runs: 0,
@@ -276,9 +305,9 @@ impl Model {
         self.runs
     }
 
-    /// Values per batch row the model takes: `T * 10` or `10`.
+    /// Values per batch row the model takes: `T * width` or `width`.
     pub fn row_len(&self) -> usize {
-        self.sequence_length.unwrap_or(1) * N_FEATURES
+        self.sequence_length.unwrap_or(1) * self.width
     }
 
     /// Score `batch` rows of raw (not normalised) features, `row_len()` values each, in one
@@ -296,15 +325,15 @@ impl Model {
         self.input.clear();
         match &self.normalisation {
             Some((mean, std)) => {
-                for vector in raw.chunks_exact(N_FEATURES) {
+                for vector in raw.chunks_exact(self.width) {
                     self.input.extend(vector.iter().zip(mean).zip(std).map(|((x, m), s)| (x - m) / s));
                 }
             }
             None => self.input.extend_from_slice(raw),
         }
         let shape: Vec<usize> = match self.sequence_length {
-            Some(t) => vec![batch, t, N_FEATURES],
-            None => vec![batch, N_FEATURES],
+            Some(t) => vec![batch, t, self.width],
+            None => vec![batch, self.width],
         };
         let path = &self.path;
         let tensor = TensorRef::from_array_view((shape, self.input.as_slice())).map_err(|e| err(path, format!("input tensor: {e}")))?;
@@ -326,6 +355,31 @@ impl Model {
         }
         Ok(&self.scores)
     }
+}
+
+/// A vector model's names and layout: metadata `width` (a positive integer), `vector`
+/// (the layout name) and `features` = `v0..v<width-1>` must agree.
+fn vector_contract(
+    path: &Path,
+    width: &Option<String>,
+    vector: &Option<String>,
+    features: &[&str],
+) -> Result<(Vec<String>, Option<String>), NodeError> {
+    let Some(width_text) = width else {
+        return Err(err(path, "metadata lacks `width` (a vector model states its input width; see nodes/classify/README.md)"));
+    };
+    let width: usize = match width_text.trim().parse() {
+        Ok(w) if w >= 1 => w,
+        _ => return Err(err(path, format!("metadata `width` = `{width_text}`: not a positive integer"))),
+    };
+    let Some(layout) = vector.as_ref().map(|v| v.trim().to_string()).filter(|v| !v.is_empty()) else {
+        return Err(err(path, "metadata lacks `vector` (the layout name, e.g. xz52x30, that the vectors' `names` must equal)"));
+    };
+    let names: Vec<String> = (0..width).map(|i| format!("v{i}")).collect();
+    if features.len() != width || features.iter().zip(&names).any(|(a, b)| a != b) {
+        return Err(err(path, format!("metadata `features` lists {} names; a vector model of width {width} lists v0..v{}", features.len(), width - 1)));
+    }
+    Ok((names, Some(layout)))
 }
 
 /// In-place softmax (max-subtracted).

@@ -10,6 +10,7 @@ mod onnx;
 mod onnx_tests;
 mod plots;
 mod train;
+mod vectors;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -67,6 +68,17 @@ struct Args {
     /// Write a synthetic dataset in the pipeline's format to this path and exit.
     #[arg(long)]
     write_synthetic: Option<PathBuf>,
+    /// Train the `mlp` (400 sigmoid hidden units) on this `vector-dataset` CSV instead of
+    /// the feature models (graphs/dataset-lidar.yaml → out/lidar-vectors.csv).
+    #[arg(long)]
+    vectors: Option<PathBuf>,
+    /// With --vectors: the test CSV, from another sim seed (required).
+    #[arg(long)]
+    vectors_test: Option<PathBuf>,
+    /// With --vectors: the layout name the `classify-vectors` node checks against
+    /// `ClusterVectors::names` (xz-projection's default is `xz52x30`).
+    #[arg(long, default_value = "xz52x30")]
+    vector_layout: String,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -124,6 +136,12 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         std::fs::write(p, data::synthetic_csv(args.seed, 120))?;
         println!("wrote {}", p.display());
         return Ok(());
+    }
+    if let Some(train) = &args.vectors {
+        let test = args.vectors_test.as_ref().ok_or("--vectors needs --vectors-test (a CSV of another sim seed)")?;
+        let settings = vectors::mlp::Settings { max_epochs: args.epochs, patience: args.patience, batch: args.batch, lr: args.lr };
+        let job = vectors::Job { train, test, out: &args.out, layout: &args.vector_layout, runs: args.runs, seed: args.seed, settings };
+        return vectors::run(&job);
     }
     let started = Instant::now();
     let mut ds = Dataset::load(&args.data)?;

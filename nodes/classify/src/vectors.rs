@@ -1,0 +1,175 @@
+//! `classify-vectors`: an ONNX classifier of variable-width cluster vectors (e.g. the
+//! `xz-projection` images). Input `vectors: ClusterVectors`, output `detections:
+//! Detections` (class, score, and the vectors' position and extent). All clusters of a
+//! frame go through one `session.run`; the ONNX Runtime loading and the model checks are
+//! the `classify` node's ([`crate::library`], [`crate::model`]).
+
+use crate::library;
+use crate::model::{Contract, Model, argmax};
+use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
+pub const NAMED_VECTOR_MODELS: [&str; 1] = ["mlp"];
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VectorsConfig {
+    /// `mlp` or a path to an `.onnx` file.
+    pub model: String,
+    pub models_dir: Option<String>,
+    pub ort_library: Option<String>,
+    /// The vector width the graph sends; the model must take exactly this many values.
+    pub width: usize,
+    pub threads: usize,
+}
+
+impl Default for VectorsConfig {
+    fn default() -> Self {
+        VectorsConfig { model: "mlp".into(), models_dir: None, ort_library: None, width: 1560, threads: 1 }
+    }
+}
+
+impl VectorsConfig {
+    pub fn model_path(&self) -> PathBuf {
+        if NAMED_VECTOR_MODELS.contains(&self.model.as_str()) {
+            let dir = self.models_dir.as_deref().unwrap_or(crate::DEFAULT_MODELS_DIR);
+            PathBuf::from(dir).join(format!("{}.onnx", self.model))
+        } else {
+            PathBuf::from(&self.model)
+        }
+    }
+}
+
+pub struct ClassifyVectors {
+    model: Model,
+    classes: Vec<Class>,
+    batch: Vec<f32>,
+}
+
+impl ClassifyVectors {
+    /// Load a model with an explicit library lookup (tests use this).
+    pub fn with_lookup(config: VectorsConfig, lookup: &library::Lookup) -> Result<Self, NodeError> {
+        Self::validate(&config)?;
+        let path = config.model_path();
+        if !path.is_file() {
+            return Err(NodeError::new(format!(
+                "model {}: no such file (`model` is `mlp` — <models_dir>/mlp.onnx, written by `train --vectors` — or a path to an .onnx file)",
+                path.display()
+            )));
+        }
+        let (environment, _library) = library::environment(lookup)?;
+        let model = Model::load_for(&path, &environment, config.threads, Contract::Vectors)?;
+        if model.sequence_length.is_some() {
+            return Err(NodeError::new(format!("model {}: a sequence model; classify-vectors feeds one vector per cluster", path.display())));
+        }
+        if model.width != config.width {
+            return Err(NodeError::new(format!(
+                "model {}: takes vectors of width {}, but config.width is {} (the width xz-projection sends: rows x cols)",
+                path.display(),
+                model.width,
+                config.width
+            )));
+        }
+        for warning in &model.warnings {
+            eprintln!("classify-vectors: warning: {warning}");
+        }
+        let classes = model.classes.iter().map(|(_, c)| *c).collect();
+        Ok(ClassifyVectors { model, classes, batch: Vec::new() })
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    pub fn inference_calls(&self) -> u64 {
+        self.model.runs()
+    }
+
+    /// One frame: a detection per cluster, in the clusters' order.
+    pub fn classify(&mut self, vectors: &ClusterVectors) -> Result<Detections, NodeError> {
+        let seq = vectors.header.seq;
+        let layout = self.model.vector.as_deref().unwrap_or_default();
+        if vectors.width as usize != self.model.width || vectors.names != layout {
+            return Err(NodeError::new(format!(
+                "seq {seq}: vectors `{}` of width {}, but model {} takes `{layout}` of width {}",
+                vectors.names,
+                vectors.width,
+                self.model.path.display(),
+                self.model.width
+            )));
+        }
+        self.batch.clear();
+        for c in &vectors.clusters {
+            if c.values.len() != self.model.width {
+                return Err(NodeError::new(format!(
+                    "seq {seq}: cluster {} has {} values, but the message says width {}",
+                    c.cluster_id,
+                    c.values.len(),
+                    vectors.width
+                )));
+            }
+            self.batch.extend_from_slice(&c.values);
+        }
+        let scores = self.model.scores(vectors.clusters.len(), &self.batch)?;
+        let n_classes = self.classes.len();
+        let detections = vectors
+            .clusters
+            .iter()
+            .zip(scores.chunks_exact(n_classes))
+            .map(|(c, row)| {
+                let (class, score) = match argmax(row) {
+                    Some((i, p)) => (self.classes[i], p),
+                    None => (Class::Unknown, 0.0),
+                };
+                Detection { cluster_id: c.cluster_id, class, score, position: c.position, extent: c.extent }
+            })
+            .collect();
+        Ok(Detections { header: vectors.header.clone(), detections })
+    }
+}
+
+impl Node for ClassifyVectors {
+    type Config = VectorsConfig;
+    const KIND: &'static str = "classify-vectors";
+    const DESCRIPTION: &'static str =
+        "ONNX classifier of cluster vectors (e.g. xz-projection images): a detection per cluster with the most probable class";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<ClusterVectors>("vectors")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<Detections>("detections")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        vec![
+            ("model", "mlp (<models_dir>/mlp.onnx) or a path to an .onnx file"),
+            ("models_dir", "folder of the named models; null: nodes/classify/models"),
+            ("ort_library", "path of libonnxruntime.so (>= 1.31); null: as for classify"),
+            ("width", "values per vector the graph sends; the model's input width must equal it; >= 1"),
+            ("threads", "ONNX Runtime intra-op threads; >= 1"),
+        ]
+    }
+    fn validate(c: &VectorsConfig) -> Result<(), NodeError> {
+        if c.model.trim().is_empty() {
+            return Err(NodeError::new("config.model: empty; use mlp or a path to an .onnx file"));
+        }
+        if c.width == 0 {
+            return Err(NodeError::new("config.width: must be >= 1"));
+        }
+        if c.threads == 0 {
+            return Err(NodeError::new("config.threads: must be >= 1"));
+        }
+        Ok(())
+    }
+    fn new(config: VectorsConfig) -> Result<Self, NodeError> {
+        let lookup = library::Lookup::from_process(config.ort_library.as_deref());
+        Self::with_lookup(config, &lookup)
+    }
+    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let vectors: ClusterVectors = input.decode()?;
+        let detections = self.classify(&vectors)?;
+        out.send("detections", &detections)
+    }
+}

@@ -1,0 +1,84 @@
+//! ONNX export of the MLP (IR 8, opset 17): input `features` `[batch, width]` → Gemm →
+//! Sigmoid → Gemm → Softmax → output `probabilities` `[batch, 2]`. The values are already
+//! in [0, 1], so there is no normalisation step (metadata `normalised_in_graph=true`, no
+//! `mean`/`std`).
+
+use onnx_rs::ast::*;
+
+use super::data::CLASSES;
+use super::mlp::{Mlp, N_CLASSES};
+use crate::onnx::{INPUT, IR_VERSION, OPSET, OUTPUT};
+
+/// The metadata the `classify-vectors` node checks (`features`, `classes`, `width`,
+/// `vector`) plus the caller's provenance.
+pub fn metadata(width: usize, layout: &str, extra: &[(&str, String)]) -> Vec<(String, String)> {
+    let names: Vec<String> = (0..width).map(|i| format!("v{i}")).collect();
+    let mut meta = vec![
+        ("features".to_string(), names.join(",")),
+        ("classes".into(), CLASSES.join(",")),
+        ("width".into(), width.to_string()),
+        ("vector".into(), layout.to_string()),
+        ("normalised_in_graph".into(), "true".into()),
+        ("output".into(), OUTPUT.into()),
+        ("model".into(), "mlp".into()),
+    ];
+    meta.extend(extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
+    meta
+}
+
+fn tensor_type(dims: Vec<Dimension<'static>>) -> Option<TypeProto<'static>> {
+    Some(TypeProto {
+        value: Some(TypeValue::Tensor(TensorTypeProto {
+            elem_type: DataType::Float,
+            shape: Some(TensorShape { dim: dims.into_iter().map(|d| TensorShapeDimension { value: d, ..Default::default() }).collect() }),
+        })),
+        ..Default::default()
+    })
+}
+
+pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
+    let (w1, b1, w2, b2) = (Mlp::values(&m.w1), Mlp::values(&m.b1), Mlp::values(&m.w2), Mlp::values(&m.b2));
+    let (hidden, width) = (b1.len(), w1.len() / b1.len());
+    let meta = metadata(width, layout, extra);
+    let initializer = vec![
+        TensorProto::from_f32("fc1.weight", vec![hidden as i64, width as i64], w1),
+        TensorProto::from_f32("fc1.bias", vec![hidden as i64], b1),
+        TensorProto::from_f32("out.weight", vec![N_CLASSES as i64, hidden as i64], w2),
+        TensorProto::from_f32("out.bias", vec![N_CLASSES as i64], b2),
+    ];
+    let trans_b = || vec![Attribute { name: "transB", r#type: AttributeType::Int, i: 1, ..Default::default() }];
+    let node = vec![
+        Node { op_type: OpType::Gemm, input: vec![INPUT, "fc1.weight", "fc1.bias"], output: vec!["h"], name: "fc1", attribute: trans_b(), ..Default::default() },
+        Node { op_type: OpType::Sigmoid, input: vec!["h"], output: vec!["a"], name: "sigmoid", ..Default::default() },
+        Node { op_type: OpType::Gemm, input: vec!["a", "out.weight", "out.bias"], output: vec!["logits"], name: "out", attribute: trans_b(), ..Default::default() },
+        Node {
+            op_type: OpType::Softmax,
+            input: vec!["logits"],
+            output: vec![OUTPUT],
+            name: "softmax",
+            attribute: vec![Attribute { name: "axis", r#type: AttributeType::Int, i: -1, ..Default::default() }],
+            ..Default::default()
+        },
+    ];
+    let model = onnx_rs::Model {
+        ir_version: IR_VERSION,
+        opset_import: vec![OperatorSetId { domain: "", version: OPSET }],
+        producer_name: "runtime-train",
+        producer_version: env!("CARGO_PKG_VERSION"),
+        graph: Some(onnx_rs::ast::Graph {
+            name: "mlp",
+            node,
+            initializer,
+            input: vec![ValueInfo { name: INPUT, r#type: tensor_type(vec![Dimension::Param("batch"), Dimension::Value(width as i64)]), ..Default::default() }],
+            output: vec![ValueInfo {
+                name: OUTPUT,
+                r#type: tensor_type(vec![Dimension::Param("batch"), Dimension::Value(N_CLASSES as i64)]),
+                ..Default::default()
+            }],
+            ..Default::default()
+        }),
+        metadata_props: meta.iter().map(|(k, v)| StringStringEntry { key: k, value: v }).collect(),
+        ..Default::default()
+    };
+    onnx_rs::encode(&model)
+}
