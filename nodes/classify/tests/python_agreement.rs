@@ -67,3 +67,27 @@ fn committed_models_score_the_same_in_ort_and_python_onnxruntime() {
         eprintln!("{name}: {} scores agree within 1e-5", ours.len());
     }
 }
+
+#[test]
+fn the_committed_mlp_scores_the_same_in_ort_and_python_onnxruntime() {
+    use node_classify::model::Contract;
+    use node_classify::vectors::VectorsConfig;
+    let Some(python) = python() else { return };
+    let (env, _) = environment(&Lookup::from_process(None)).expect("the ONNX Runtime library `cargo build` installs");
+    let path = VectorsConfig::default().model_path();
+    let mut model = Model::load_for(&path, &env, 1, Contract::Vectors).unwrap_or_else(|e| panic!("mlp: {e}"));
+    let (rows, width) = (5, model.width);
+    // Occupancy-like 0/1 images with a pseudo-random pattern.
+    let raw: Vec<f32> = (0..rows * width).map(|i| ((i * 7919 % 13) < 4) as u8 as f32).collect();
+    let ours = model.scores(rows, &raw).unwrap().to_vec();
+    let job = serde_json::json!({ "model": path, "input": raw, "shape": [rows, width] });
+    let mut child = Command::new(&python).args(["-c", PYTHON_SCORES]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python runs");
+    child.stdin.take().unwrap().write_all(job.to_string().as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "mlp: python onnxruntime failed");
+    let theirs: Vec<f64> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(ours.len(), theirs.len());
+    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+        assert!((*a as f64 - b).abs() <= 1e-5, "mlp: score {i}: ort {a}, python {b}");
+    }
+}
