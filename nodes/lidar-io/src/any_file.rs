@@ -5,7 +5,36 @@ use crate::config::FramesConfig;
 use crate::node::{KittiBin, Pcd, VelodynePcap};
 use crate::{VelodyneConfig, frames};
 use runtime_sdk::prelude::*;
-use std::path::Path;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// `lidar-file`'s config. Keys that are not ours are ignored with a warning, not refused:
+/// a graph swaps its simulator for a recording with `--set nodes.source.plugin=lidar-file`,
+/// and the simulator's keys stay in the merged config.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LidarFileConfig {
+    pub path: PathBuf,
+    pub frame_id: String,
+    pub frames: u64,
+    pub frame_rate_hz: f64,
+    #[serde(flatten, skip_serializing)]
+    pub ignored: BTreeMap<String, serde::de::IgnoredAny>,
+}
+
+impl Default for LidarFileConfig {
+    fn default() -> Self {
+        let f = FramesConfig::default();
+        LidarFileConfig { path: f.path, frame_id: f.frame_id, frames: f.frames, frame_rate_hz: f.frame_rate_hz, ignored: BTreeMap::new() }
+    }
+}
+
+impl LidarFileConfig {
+    fn frames_config(&self) -> FramesConfig {
+        FramesConfig { path: self.path.clone(), frame_id: self.frame_id.clone(), frames: self.frames, frame_rate_hz: self.frame_rate_hz }
+    }
+}
 
 /// The formats `lidar-file` reads, by extension.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +86,7 @@ pub const LIDAR_FILE_DOCS: &[(&str, &str)] = &[
 ];
 
 impl Node for LidarFile {
-    type Config = FramesConfig;
+    type Config = LidarFileConfig;
     const KIND: &'static str = "lidar-file";
     const DESCRIPTION: &'static str = "any LiDAR recording: VLP-16 .pcap, KITTI .bin or PCD, chosen by path";
 
@@ -67,11 +96,17 @@ impl Node for LidarFile {
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         LIDAR_FILE_DOCS.to_vec()
     }
-    fn validate(config: &FramesConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)?;
+    fn validate(config: &LidarFileConfig) -> Result<(), NodeError> {
+        config.frames_config().validate().map_err(NodeError::new)?;
         format_of(&config.path).map(|_| ()).map_err(NodeError::new)
     }
-    fn new(config: FramesConfig) -> Result<Self, NodeError> {
+    fn new(file_config: LidarFileConfig) -> Result<Self, NodeError> {
+        Self::validate(&file_config)?;
+        if !file_config.ignored.is_empty() {
+            let keys: Vec<&str> = file_config.ignored.keys().map(String::as_str).collect();
+            eprintln!("lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz)", keys.join(", "));
+        }
+        let config = file_config.frames_config();
         let format = format_of(&config.path).map_err(NodeError::new)?;
         eprintln!("lidar-file: {} is read as {format:?}", config.path.display());
         Ok(match format {
@@ -135,7 +170,10 @@ mod tests {
             eprintln!("skipped: {} is not here", path.display());
             return;
         }
-        let node = LidarFile::new(FramesConfig { path, ..FramesConfig::default() }).unwrap();
+        // The simulator's keys left over from a graph's merged config are ignored.
+        let config: LidarFileConfig = serde_json::from_value(serde_json::json!({"path": path, "scenario": "all", "seed": 2})).unwrap();
+        assert_eq!(config.ignored.len(), 2);
+        let node = LidarFile::new(config).unwrap();
         assert!(matches!(node, LidarFile::Pcap(_)));
     }
 }

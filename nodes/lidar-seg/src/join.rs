@@ -61,11 +61,13 @@ pub struct TruthJoin {
     clouds: Pending<Vec<bool>>,
     truths: Pending<GroundTruth>,
     max_pending: usize,
+    /// No truth at all: the input is not wired, and waiting clouds mean nothing.
+    truth_seen: bool,
 }
 
 impl TruthJoin {
     pub fn new(max_pending: usize) -> Self {
-        TruthJoin { clouds: Pending::new(max_pending), truths: Pending::new(max_pending), max_pending }
+        TruthJoin { clouds: Pending::new(max_pending), truths: Pending::new(max_pending), max_pending, truth_seen: false }
     }
 
     /// A cloud was processed; its aligned truth if that truth came already.
@@ -77,6 +79,7 @@ impl TruthJoin {
     /// A truth arrived; aligned if its cloud came already.
     pub fn on_truth(&mut self, truth: GroundTruth) -> Result<Option<GroundTruth>, String> {
         let seq = truth.header.seq;
+        self.truth_seen = true;
         self.truths.insert(seq, truth);
         self.join(seq)
     }
@@ -94,6 +97,9 @@ impl TruthJoin {
 
     /// For the finish summary.
     pub fn unmatched(&self) -> String {
+        if !self.truth_seen {
+            return "no truth came (input `truth` not wired?)".into();
+        }
         format!(
             "unmatched: {} clouds and {} truths evicted (max_pending {}), {} clouds and {} truths still waiting",
             self.clouds.evicted,
