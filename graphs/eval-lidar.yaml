@@ -18,9 +18,8 @@ nodes:
     plugin: ground-ransac
     inputs: { cloud: voxel/cloud, truth: voxel/truth }
   cluster:
-    plugin: euclidean-cluster
+    plugin: euclidean-cluster       # defaults: tolerance 0.3 m, min_size 10; or region-growing
     inputs: { cloud: ground/cloud, truth: ground/truth }
-    config: { tolerance: 0.3, min_size: 10 }
   xz:
     plugin: xz-projection
     inputs: { clusters: cluster/clusters }

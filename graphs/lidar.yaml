@@ -36,9 +36,8 @@ nodes:
     inputs: { cloud: ground/cloud }
 
   cluster:
-    plugin: euclidean-cluster       # or region-growing
-    inputs: { cloud: background/cloud }
-    config: { tolerance: 0.3, min_size: 10 }
+    plugin: euclidean-cluster       # its defaults: tolerance 0.3 m, min_size 10 (what mlp was trained on);
+    inputs: { cloud: background/cloud }   # or --set nodes.cluster.plugin=region-growing
 
   xz:
     plugin: xz-projection           # person-sized clusters → 1,560-value images
