@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// LiDAR frames are large (10⁵ points): a truth that never comes should not pin a
 /// thousand of them, as `denoise`'s radar default would.
-const DEFAULT_MAX_PENDING: usize = 100;
+const DEFAULT_MAX_PENDING: usize = 1000;
 /// Counts above these are config mistakes, not wishes.
 const MAX_ITERATIONS: usize = 1_000_000;
 const MAX_LEARN_FRAMES: usize = 100_000;
