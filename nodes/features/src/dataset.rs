@@ -3,7 +3,7 @@
 
 use crate::config::FeatureDatasetConfig;
 use crate::csv::{self, Row};
-use crate::join::{Frame, Join};
+use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use crate::labels::{NOISE, class_label, majorities};
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, GroundTruth};
@@ -15,7 +15,7 @@ pub struct Dataset<W: Write> {
     writer: W,
     /// How errors and the summary name the output (the path as configured).
     name: String,
-    join: Join,
+    join: ClusterJoin<ClusterFeatures>,
     pub rows: u64,
     pub frames: u64,
     /// Rows per label −1, 0, 1 (index label + 1).
@@ -41,11 +41,11 @@ impl Dataset<BufWriter<File>> {
 impl<W: Write> Dataset<W> {
     pub fn new(mut writer: W, name: String, max_pending: usize) -> Result<Self, NodeError> {
         writeln!(writer, "{}", csv::header()).map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
-        Ok(Dataset { writer, name, join: Join::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
+        Ok(Dataset { writer, name, join: ClusterJoin::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
     }
 
     pub fn push_features(&mut self, m: ClusterFeatures) -> Result<(), NodeError> {
-        let frame = self.join.push_features(m);
+        let frame = self.join.push_items(m);
         self.write_frame(frame)
     }
     pub fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
@@ -91,8 +91,8 @@ impl<W: Write> Dataset<W> {
         NodeError::new(format!("cannot write {}: {e}", self.name))
     }
 
-    fn write_frame(&mut self, frame: Option<Frame>) -> Result<(), NodeError> {
-        let Some(Frame { features, clusters, truth }) = frame else { return Ok(()) };
+    fn write_frame(&mut self, frame: Option<ClusterFrame<ClusterFeatures>>) -> Result<(), NodeError> {
+        let Some(ClusterFrame { items: features, clusters, truth }) = frame else { return Ok(()) };
         let seq = clusters.header.seq;
         let (n_points, n_labels, n_truth) = (clusters.points.len(), clusters.labels.len(), truth.point_labels.len());
         if n_labels != n_points {

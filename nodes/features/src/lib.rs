@@ -9,7 +9,6 @@ pub mod dataset;
 mod dataset_node;
 pub mod features;
 mod features_node;
-pub mod join;
 pub mod labels;
 
 pub use config::FeatureDatasetConfig;

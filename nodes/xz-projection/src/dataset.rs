@@ -3,7 +3,7 @@
 
 use crate::config::VectorDatasetConfig;
 use crate::csv::{self, Row};
-use crate::join::{Frame, Join};
+use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use crate::labels::{NOISE, class_label, majorities};
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::{ClusterVectors, ClusteredCloud, GroundTruth};
@@ -16,7 +16,7 @@ pub struct Dataset<W: Write> {
     /// How errors and the summary name the output (the path as configured).
     name: String,
     width: usize,
-    join: Join,
+    join: ClusterJoin<ClusterVectors>,
     pub rows: u64,
     pub frames: u64,
     /// Rows per label −1, 0, 1 (index label + 1).
@@ -42,11 +42,11 @@ impl Dataset<BufWriter<File>> {
 impl<W: Write> Dataset<W> {
     pub fn new(mut writer: W, name: String, width: usize, max_pending: usize) -> Result<Self, NodeError> {
         writeln!(writer, "{}", csv::header(width)).map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
-        Ok(Dataset { writer, name, width, join: Join::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
+        Ok(Dataset { writer, name, width, join: ClusterJoin::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
     }
 
     pub fn push_vectors(&mut self, m: ClusterVectors) -> Result<(), NodeError> {
-        let frame = self.join.push_vectors(m);
+        let frame = self.join.push_items(m);
         self.write_frame(frame)
     }
     pub fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
@@ -92,8 +92,8 @@ impl<W: Write> Dataset<W> {
         NodeError::new(format!("cannot write {}: {e}", self.name))
     }
 
-    fn write_frame(&mut self, frame: Option<Frame>) -> Result<(), NodeError> {
-        let Some(Frame { vectors, clusters, truth }) = frame else { return Ok(()) };
+    fn write_frame(&mut self, frame: Option<ClusterFrame<ClusterVectors>>) -> Result<(), NodeError> {
+        let Some(ClusterFrame { items: vectors, clusters, truth }) = frame else { return Ok(()) };
         let seq = clusters.header.seq;
         let (n_points, n_labels, n_truth) = (clusters.points.len(), clusters.labels.len(), truth.point_labels.len());
         if n_labels != n_points {

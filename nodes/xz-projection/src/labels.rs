@@ -5,54 +5,14 @@
 use runtime_sdk::schemas::{Class, ClusteredCloud, GroundTruth};
 use std::collections::BTreeMap;
 
-/// Truth id and dataset label of floor, walls, furniture and spurious returns.
-pub const NOISE: i32 = -1;
+pub use runtime_sdk::truth::{Majority, NOISE};
 pub const NON_HUMAN: i32 = 0;
 pub const HUMAN: i32 = 1;
 
-/// The truth object that contributed most points to a cluster.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Majority {
-    /// Object id, or [`NOISE`] when non-object points are the majority.
-    pub object_id: i32,
-    /// Points of the cluster from `object_id`.
-    pub count: usize,
-    /// Points of the cluster.
-    pub total: usize,
-}
-
-impl Majority {
-    /// Share of the cluster's points from the majority (in (0, 1]).
-    pub fn purity(&self) -> f32 {
-        if self.total == 0 { 0.0 } else { (self.count as f64 / self.total as f64) as f32 }
-    }
-}
-
-/// The majority of every cluster label >= 0 over its points with finite x, y, z (the
-/// points the projection uses). `truth_labels` is paired with the points by index; the
-/// caller checks the lengths. Ties go to the smaller id, so noise (−1) wins every tie
-/// against an object: a cluster that is half background is not a confident example.
+/// The majority truth object of every cluster, over the points with finite
+/// coordinates (the points the features / projection use).
 pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32]) -> BTreeMap<i32, Majority> {
-    let mut counts: BTreeMap<i32, BTreeMap<i32, usize>> = BTreeMap::new();
-    for ((p, &cluster), &id) in clusters.points.iter().zip(&clusters.labels).zip(truth_labels) {
-        if cluster >= 0 && p.x.is_finite() && p.y.is_finite() && p.z.is_finite() {
-            *counts.entry(cluster).or_default().entry(id.max(NOISE)).or_default() += 1;
-        }
-    }
-    counts
-        .into_iter()
-        .map(|(cluster, ids)| {
-            let total = ids.values().sum();
-            // Ascending ids and a strict `>`: the first (smallest) id of a tie stays.
-            let mut best = Majority { object_id: NOISE, count: 0, total };
-            for (id, count) in ids {
-                if count > best.count {
-                    best = Majority { object_id: id, count, total };
-                }
-            }
-            (cluster, best)
-        })
-        .collect()
+    runtime_sdk::truth::majorities(clusters, truth_labels, |p| p.x.is_finite() && p.y.is_finite() && p.z.is_finite())
 }
 
 /// The dataset label of a majority id: [`NOISE`] for noise, [`HUMAN`] / [`NON_HUMAN`] by

@@ -9,7 +9,6 @@ pub mod config;
 pub mod csv;
 pub mod dataset;
 mod dataset_node;
-pub mod join;
 pub mod labels;
 mod node;
 pub mod projection;

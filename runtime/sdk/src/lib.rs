@@ -35,6 +35,7 @@ pub mod abi;
 pub mod export;
 mod node;
 mod report;
+pub mod truth;
 
 pub use node::{Input, Node, NodeError, Output, Poll, Port};
 pub use report::write_json_report;

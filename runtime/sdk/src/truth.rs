@@ -1,0 +1,168 @@
+//! Scoring clusters against ground truth, for dataset and evaluation sinks: joining a
+//! per-cluster message with its `ClusteredCloud` and `GroundTruth` by seq, and the truth
+//! object that contributed most points to each cluster.
+
+use schemas::{ClusteredCloud, GroundTruth, Message, Point};
+use std::collections::BTreeMap;
+
+/// Truth id (and dataset label) of clutter, ghosts, floor and anything not an object.
+pub const NOISE: i32 = -1;
+
+/// The three messages of one seq: a per-cluster message (features, vectors, …), the
+/// clusters it describes, and their truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClusterFrame<T> {
+    pub items: T,
+    pub clusters: ClusteredCloud,
+    pub truth: GroundTruth,
+}
+
+/// Joins the three inputs by `header.seq`, in any arrival order, with bounded buffers.
+pub struct ClusterJoin<T> {
+    max_pending: usize,
+    items: BTreeMap<u64, T>,
+    clusters: BTreeMap<u64, ClusteredCloud>,
+    truths: BTreeMap<u64, GroundTruth>,
+    /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
+    pub evicted: u64,
+}
+
+impl<T: Message> ClusterJoin<T> {
+    /// At most `max_pending` messages wait per input (at least 1).
+    pub fn new(max_pending: usize) -> ClusterJoin<T> {
+        ClusterJoin { max_pending: max_pending.max(1), items: BTreeMap::new(), clusters: BTreeMap::new(), truths: BTreeMap::new(), evicted: 0 }
+    }
+
+    pub fn push_items(&mut self, m: T) -> Option<ClusterFrame<T>> {
+        let seq = m.header().seq;
+        self.evicted += insert(&mut self.items, m) as u64;
+        self.complete(seq)
+    }
+
+    pub fn push_clusters(&mut self, m: ClusteredCloud) -> Option<ClusterFrame<T>> {
+        let seq = m.header.seq;
+        self.evicted += insert(&mut self.clusters, m) as u64;
+        self.complete(seq)
+    }
+
+    pub fn push_truth(&mut self, m: GroundTruth) -> Option<ClusterFrame<T>> {
+        let seq = m.header.seq;
+        self.evicted += insert(&mut self.truths, m) as u64;
+        self.complete(seq)
+    }
+
+    /// Messages still waiting for a partner.
+    pub fn pending(&self) -> usize {
+        self.items.len() + self.clusters.len() + self.truths.len()
+    }
+
+    /// Takes frame `seq` out if it is whole, then trims the buffers. In that order, so a
+    /// message that completes its frame is never the one evicted.
+    fn complete(&mut self, seq: u64) -> Option<ClusterFrame<T>> {
+        let whole = self.items.contains_key(&seq) && self.clusters.contains_key(&seq) && self.truths.contains_key(&seq);
+        let frame = match whole {
+            true => match (self.items.remove(&seq), self.clusters.remove(&seq), self.truths.remove(&seq)) {
+                (Some(items), Some(clusters), Some(truth)) => Some(ClusterFrame { items, clusters, truth }),
+                _ => None,
+            },
+            false => None,
+        };
+        let max = self.max_pending;
+        self.evicted += trim(&mut self.items, max) + trim(&mut self.clusters, max) + trim(&mut self.truths, max);
+        frame
+    }
+}
+
+/// Buffers `m` under its seq; true if it replaced an earlier message of that seq.
+fn insert<T: Message>(map: &mut BTreeMap<u64, T>, m: T) -> bool {
+    map.insert(m.header().seq, m).is_some()
+}
+
+/// Evicts the lowest seqs (the oldest frames) beyond `max`; returns how many.
+fn trim<T>(map: &mut BTreeMap<u64, T>, max: usize) -> u64 {
+    let mut evicted = 0;
+    while map.len() > max {
+        map.pop_first();
+        evicted += 1;
+    }
+    evicted
+}
+
+/// The truth object that contributed most points to a cluster.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Majority {
+    /// Object id, or [`NOISE`] when non-object points are the majority.
+    pub object_id: i32,
+    /// Points of the cluster from `object_id`.
+    pub count: usize,
+    /// Points of the cluster that were counted.
+    pub total: usize,
+}
+
+impl Majority {
+    /// Share of the cluster's points from the majority (in (0, 1]).
+    pub fn purity(&self) -> f32 {
+        if self.total == 0 { 0.0 } else { (self.count as f64 / self.total as f64) as f32 }
+    }
+}
+
+/// The majority of every cluster label ≥ 0, over the points `counted` accepts (those the
+/// caller's features use, so that `total` matches them). `truth_labels` is paired with the
+/// points by index; the caller checks the lengths. Truth ids below 0 all count as
+/// [`NOISE`]. Ties go to the smaller id; since [`NOISE`] is −1, noise wins every tie
+/// against an object: a cluster that is half clutter is not a confident example.
+pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32], counted: impl Fn(&Point) -> bool) -> BTreeMap<i32, Majority> {
+    let mut counts: BTreeMap<i32, BTreeMap<i32, usize>> = BTreeMap::new();
+    for ((p, &cluster), &id) in clusters.points.iter().zip(&clusters.labels).zip(truth_labels) {
+        if cluster >= 0 && counted(p) {
+            *counts.entry(cluster).or_default().entry(id.max(NOISE)).or_default() += 1;
+        }
+    }
+    counts
+        .into_iter()
+        .map(|(cluster, ids)| {
+            let total = ids.values().sum();
+            // Ascending ids and a strict `>`: the first (smallest) id of a tie stays.
+            let mut best = Majority { object_id: NOISE, count: 0, total };
+            for (id, count) in ids {
+                if count > best.count {
+                    best = Majority { object_id: id, count, total };
+                }
+            }
+            (cluster, best)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use schemas::{ClusterFeatures, Header};
+
+    fn header(seq: u64) -> Header {
+        Header { seq, ..Default::default() }
+    }
+
+    #[test]
+    fn a_frame_is_whole_in_any_arrival_order_and_buffers_are_bounded() {
+        let mut j: ClusterJoin<ClusterFeatures> = ClusterJoin::new(2);
+        assert!(j.push_truth(GroundTruth { header: header(1), ..Default::default() }).is_none());
+        assert!(j.push_items(ClusterFeatures { header: header(1), ..Default::default() }).is_none());
+        let f = j.push_clusters(ClusteredCloud { header: header(1), ..Default::default() }).unwrap();
+        assert_eq!((f.items.header.seq, f.truth.header.seq, j.pending()), (1, 1, 0));
+        for seq in 2..6 {
+            j.push_truth(GroundTruth { header: header(seq), ..Default::default() });
+        }
+        assert_eq!((j.pending(), j.evicted), (2, 2), "the two oldest truths went");
+    }
+
+    #[test]
+    fn majority_counts_only_accepted_points_and_noise_wins_ties() {
+        let p = |x: f32| Point { x, ..Default::default() };
+        let clusters = ClusteredCloud { points: vec![p(0.0), p(1.0), p(f32::NAN), p(2.0), p(3.0)], labels: vec![0, 0, 0, 1, 1], ..Default::default() };
+        let m = majorities(&clusters, &[7, 7, 9, -3, 4], |p| p.x.is_finite());
+        assert_eq!(m[&0], Majority { object_id: 7, count: 2, total: 2 });
+        // One clutter point (−3 counts as NOISE) against one of object 4: noise wins.
+        assert_eq!((m[&1].object_id, m[&1].purity()), (NOISE, 0.5));
+    }
+}
