@@ -50,6 +50,20 @@ fn missing(text: &str, node: &str, input: &str) -> Option<u64> {
     line[..at].rsplit([' ', ',']).next()?.parse().ok()
 }
 
+/// Frames lost in one outage of a sink's `seqs` (0..frames expected): every gap lies
+/// within `window` frames of where the first one starts (the outage and the reconnection,
+/// whose links may come back one after the other), none after it. Returns the frames lost.
+fn one_outage(seqs: &[u64], frames: u64, window: u64) -> u64 {
+    assert_eq!((seqs[0], *seqs.last().unwrap()), (0, frames - 1), "first and last frames arrive");
+    let gaps: Vec<(u64, u64)> = seqs.windows(2).filter(|w| w[1] != w[0] + 1).map(|w| (w[0], w[1])).collect();
+    assert!(!gaps.is_empty(), "the outage lost frames");
+    let start = gaps[0].0;
+    assert!(gaps.iter().all(|g| g.1 <= start + window), "gaps after the outage: {gaps:?}");
+    let lost: u64 = gaps.iter().map(|g| g.1 - g.0 - 1).sum();
+    assert_eq!(seqs.len() as u64 + lost, frames, "{gaps:?}");
+    lost
+}
+
 fn kill(child: &Child, signal: &str) {
     let status = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
     assert!(status.success());
@@ -71,7 +85,7 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
     let ports = three_hosts();
-    const FRAMES: usize = 500;
+    const FRAMES: usize = 700;
     let viewer = spawn(&mut host("viewer", &ports, &out, FRAMES as u32, &[]));
     let compute = spawn(&mut host("compute", &ports, &out, FRAMES as u32, &[]));
     let edge = spawn(&mut host("edge", &ports, &out, FRAMES as u32, &[]));
@@ -93,20 +107,17 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     assert!(text.contains("upstream `track` on host `compute` is gone before its end of stream"), "{text}");
     assert!(text.contains("upstream `track` on host `compute` is back"), "{text}");
 
-    // The sink kept every frame it got: 0..k, then k+lost..FRAMES, one gap, none after it.
-    let seqs = seqs(&read_jsonl(&out));
-    let gaps: Vec<(u64, u64)> = seqs.windows(2).filter(|w| w[1] != w[0] + 1).map(|w| (w[0], w[1])).collect();
-    assert_eq!(gaps.len(), 1, "one outage, one gap: {gaps:?}");
-    assert_eq!((seqs[0], *seqs.last().unwrap()), (0, FRAMES as u64 - 1));
-    let lost = gaps[0].1 - gaps[0].0 - 1;
-    assert!(lost > 0 && seqs.len() as u64 + lost == FRAMES as u64);
+    // The sink kept every frame it got; what it lacks went in the outage, none after it
+    // (0.8 s down + a restart: within 4 s = 400 frames at 100 frames/s).
+    let got = seqs(&read_jsonl(&out));
+    let lost = one_outage(&got, FRAMES as u64, 400);
     // Counted and reported by every viewer-side consumer of the middle host.
     assert_eq!(missing(&text, "log", "in"), Some(lost), "{text}");
     assert_eq!(missing(&text, "viewer", "tracks"), Some(lost), "{text}");
     assert_eq!(missing(&text, "eval", "clusters"), missing(&text, "viewer", "detections"), "{text}");
     // Inputs straight from the edge host lost nothing.
     assert_eq!(missing(&text, "viewer", "cloud"), None, "{text}");
-    assert!(text.contains(&format!("summary: {} messages (Tracks), seq 0..={}, {lost} missing", seqs.len(), FRAMES - 1)), "{text}");
+    assert!(text.contains(&format!("summary: {} messages (Tracks), seq 0..={}, {lost} missing", got.len(), FRAMES - 1)), "{text}");
 }
 
 #[test]
@@ -116,7 +127,7 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     let ports = three_hosts();
     let short = ["wait_timeout_s=2"];
     let start = |h: &str| {
-        let mut cmd = host(h, &ports, &out, 2000, &short);
+        let cmd = host(h, &ports, &out, 2000, &short);
         let args: Vec<_> = cmd.get_args().map(|a| a.to_owned()).filter(|a| a != "--wait-timeout" && a != "20").collect();
         let mut c = runtime();
         c.args(args);
@@ -354,7 +365,7 @@ fn a_cut_network_link_between_namespaces_is_survived_and_its_lost_frames_counted
     let lease = dir.path().join("lease.json5");
     std::fs::write(&lease, "{ transport: { link: { tx: { lease: 1000, keep_alive: 4 } } } }").unwrap();
     let (a, b) = (ns.addr(1), ns.addr(2));
-    const FRAMES: usize = 700;
+    const FRAMES: usize = 1000;
     let args = |h: &str| -> Vec<String> {
         let mut v: Vec<String> = ["run", GRAPH, "--speed", "5", "--host", h, "--wait-timeout", "20"].map(String::from).to_vec();
         for kv in [
@@ -388,11 +399,8 @@ fn a_cut_network_link_between_namespaces_is_survived_and_its_lost_frames_counted
     assert_eq!(row.split_whitespace().nth(3), Some(&*(2 * FRAMES).to_string()), "the source kept going: {row}");
     let (c, text) = (all(&c), all(&v));
     assert!(c.contains("upstream `denoise` on host `edge` is gone") && c.contains("is back"), "{c}");
-    let seqs = seqs(&read_jsonl(&out));
-    let gaps: Vec<(u64, u64)> = seqs.windows(2).filter(|w| w[1] != w[0] + 1).map(|w| (w[0], w[1])).collect();
-    assert_eq!(gaps.len(), 1, "one cut, one gap: {gaps:?}");
-    let lost = gaps[0].1 - gaps[0].0 - 1;
-    assert_eq!(seqs.len() as u64 + lost, FRAMES as u64);
+    // A 3 s cut, then links that come back one after the other: within 6 s = 600 frames.
+    let lost = one_outage(&seqs(&read_jsonl(&out)), FRAMES as u64, 600);
     assert_eq!(missing(&text, "log", "in"), Some(lost), "{text}");
     eprintln!("3 s cut of the veth link: {lost} frames lost of {FRAMES}, counted");
 }
