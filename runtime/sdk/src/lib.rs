@@ -35,6 +35,8 @@ pub mod abi;
 pub mod export;
 mod node;
 mod report;
+pub mod scene;
+pub mod sensor;
 pub mod truth;
 
 pub use node::{Input, Node, NodeError, Output, Poll, Port};

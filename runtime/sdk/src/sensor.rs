@@ -1,0 +1,393 @@
+//! The `sensor:` block of every radar source: where the sensor is mounted, which axes its
+//! numbers use and what unit its power is in. Sources convert once, here, into the
+//! pipeline frame, so no node downstream knows which sensor a cloud came from.
+//!
+//! The pipeline frame (README "Real sensors"): metres; x to the right and y forward as
+//! seen from behind a sensor with zero yaw, z up **from the floor**; doppler in m/s,
+//! positive moving away from the sensor; power in dB.
+//!
+//! A point `p` in the sensor's own axes (after the `axes` convention is turned into TI's
+//! x right / y boresight / z up) lands at `position + Rz(yaw) · Rx(pitch) · Ry(roll) · p`:
+//! yaw turns the boresight to the left (counter-clockwise seen from above), positive pitch
+//! tilts it up, positive roll turns the sensor clockwise as seen from behind it.
+
+use crate::NodeError;
+use schemas::Point;
+use serde::{Deserialize, Serialize};
+
+/// Axis convention of the numbers in a recording or on a live sensor's wire.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axes {
+    /// TI mmWave demo and SDK: x right, y boresight, z up.
+    #[default]
+    Ti,
+    /// ROS REP 103 (ti_mmwave_rospkg): x boresight, y left, z up.
+    Ros,
+}
+
+/// What a recording's power number is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PowerUnits {
+    /// Already dB.
+    #[default]
+    Db,
+    /// TI's SNR / noise side info: 0.1 dB steps.
+    DbTenths,
+    /// A linear power (the TI demo visualizer's `Intensity`): dB = 10·log10(value).
+    Linear,
+}
+
+/// Power values in dB beyond these are not dB any sensor reports (TI SNRs are 0–60 dB,
+/// the simulator's 10–25 dB): the declared units are probably wrong.
+pub const PLAUSIBLE_DB: (f32, f32) = (-30.0, 90.0);
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SensorConfig {
+    /// Sensor position in the pipeline frame, metres.
+    pub x: f64,
+    pub y: f64,
+    /// Height of the sensor above the floor, metres.
+    pub height: f64,
+    /// Degrees; see the module docs for their sense.
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+    pub axes: Axes,
+    pub power_units: PowerUnits,
+    /// Applied after `power_units`: dB = units(value) · power_scale + power_offset.
+    pub power_scale: f64,
+    pub power_offset: f64,
+    /// The recording's doppler is positive for approaching targets: flip it.
+    pub invert_doppler: bool,
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        SensorConfig {
+            x: 0.0,
+            y: 0.0,
+            height: 0.0,
+            yaw: 0.0,
+            pitch: 0.0,
+            roll: 0.0,
+            axes: Axes::Ti,
+            power_units: PowerUnits::Db,
+            power_scale: 1.0,
+            power_offset: 0.0,
+            invert_doppler: false,
+        }
+    }
+}
+
+impl SensorConfig {
+    pub const DOCS: (&'static str, &'static str) = (
+        "sensor",
+        "mounting and units: {x, y, height (m above the floor), yaw, pitch, roll (deg), axes: ti|ros, \
+         power_units: db|db_tenths|linear, power_scale, power_offset, invert_doppler}",
+    );
+
+    /// Config errors name the key under `prefix` (e.g. `config.sensor`).
+    pub fn check(&self, prefix: &str) -> Result<(), NodeError> {
+        let finite = [
+            ("x", self.x),
+            ("y", self.y),
+            ("height", self.height),
+            ("yaw", self.yaw),
+            ("pitch", self.pitch),
+            ("roll", self.roll),
+            ("power_scale", self.power_scale),
+            ("power_offset", self.power_offset),
+        ];
+        for (key, value) in finite {
+            if !value.is_finite() {
+                return Err(NodeError::new(format!("{prefix}.{key}: must be a finite number, got {value}")));
+            }
+        }
+        if self.height.abs() > 100.0 {
+            return Err(NodeError::new(format!(
+                "{prefix}.height: {} m above the floor is not a mounting height; give metres (e.g. 1.2)",
+                self.height
+            )));
+        }
+        for (key, value) in [("pitch", self.pitch), ("roll", self.roll)] {
+            if value.abs() > 90.0 {
+                return Err(NodeError::new(format!(
+                    "{prefix}.{key}: must be within ±90 degrees, got {value} (angles are degrees, not radians)"
+                )));
+            }
+        }
+        if self.yaw.abs() > 360.0 {
+            return Err(NodeError::new(format!("{prefix}.yaw: must be within ±360 degrees, got {}", self.yaw)));
+        }
+        if self.power_scale == 0.0 {
+            return Err(NodeError::new(format!("{prefix}.power_scale: must not be 0 (every power would be equal)")));
+        }
+        Ok(())
+    }
+
+    /// The conversion, computed once.
+    pub fn transform(&self) -> SensorTransform {
+        let (sy, cy) = self.yaw.to_radians().sin_cos();
+        let (sp, cp) = self.pitch.to_radians().sin_cos();
+        let (sr, cr) = self.roll.to_radians().sin_cos();
+        let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
+        let rx = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]];
+        // Roll about the boresight (y): positive turns the sensor's top to its right.
+        let ry = [[cr, 0.0, sr], [0.0, 1.0, 0.0], [-sr, 0.0, cr]];
+        let r = mat_mul(&mat_mul(&rz, &rx), &ry);
+        SensorTransform {
+            rotation: r.map(|row| row.map(|v| v as f32)),
+            translation: [self.x as f32, self.y as f32, self.height as f32],
+            axes: self.axes,
+            power_units: self.power_units,
+            power_scale: self.power_scale as f32,
+            power_offset: self.power_offset as f32,
+            doppler_sign: if self.invert_doppler { -1.0 } else { 1.0 },
+        }
+    }
+}
+
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, cell) in row.iter_mut().enumerate() {
+            *cell = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    out
+}
+
+/// [`SensorConfig`] ready to apply to every point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorTransform {
+    rotation: [[f32; 3]; 3],
+    translation: [f32; 3],
+    axes: Axes,
+    power_units: PowerUnits,
+    power_scale: f32,
+    power_offset: f32,
+    doppler_sign: f32,
+}
+
+impl Default for SensorTransform {
+    fn default() -> Self {
+        SensorConfig::default().transform()
+    }
+}
+
+impl SensorTransform {
+    /// A position in the sensor's axes to the pipeline frame.
+    pub fn position(&self, p: [f32; 3]) -> [f32; 3] {
+        let ti = match self.axes {
+            Axes::Ti => p,
+            Axes::Ros => [-p[1], p[0], p[2]],
+        };
+        let r = &self.rotation;
+        let t = &self.translation;
+        [0, 1, 2].map(|i| r[i][0] * ti[0] + r[i][1] * ti[1] + r[i][2] * ti[2] + t[i])
+    }
+
+    /// A power number in the recording's units to dB.
+    pub fn power_db(&self, raw: f32) -> f32 {
+        let db = match self.power_units {
+            PowerUnits::Db => raw,
+            PowerUnits::DbTenths => raw * 0.1,
+            // A zero or negative linear power has no dB: the floor of what a detection can be.
+            PowerUnits::Linear => 10.0 * raw.max(1e-3).log10(),
+        };
+        db * self.power_scale + self.power_offset
+    }
+
+    /// A point as the source read it to the pipeline frame and units.
+    pub fn apply(&self, p: Point) -> Point {
+        let [x, y, z] = self.position([p.x, p.y, p.z]);
+        Point { x, y, z, v: p.v * self.doppler_sign, power: self.power_db(p.power) }
+    }
+
+    pub fn power_units(&self) -> PowerUnits {
+        self.power_units
+    }
+}
+
+/// Watches the converted power of the first points a source reads and, once, says what to
+/// set when it is not plausibly dB (a raw demo intensity of 150–290 declared as `db`).
+#[derive(Debug, Default)]
+pub struct PowerCheck {
+    raw: Vec<f32>,
+    db: Vec<f32>,
+    done: bool,
+}
+
+/// Points looked at before the verdict.
+const POWER_CHECK_POINTS: usize = 500;
+
+impl PowerCheck {
+    /// Feed a raw value and its conversion; returns the one warning when it is due.
+    pub fn observe(&mut self, raw: f32, db: f32, sensor: &SensorTransform) -> Option<String> {
+        if self.done || !raw.is_finite() {
+            return None;
+        }
+        self.raw.push(raw);
+        self.db.push(db);
+        if self.raw.len() < POWER_CHECK_POINTS {
+            return None;
+        }
+        self.verdict(sensor)
+    }
+
+    /// At end of stream (or when enough points came): the warning, if any, once.
+    pub fn verdict(&mut self, sensor: &SensorTransform) -> Option<String> {
+        if self.done || self.raw.is_empty() {
+            return None;
+        }
+        self.done = true;
+        let median_db = median(&mut self.db);
+        if (PLAUSIBLE_DB.0..=PLAUSIBLE_DB.1).contains(&median_db) {
+            return None;
+        }
+        let (lo, hi) = percentile_range(&mut self.raw);
+        let units = match sensor.power_units {
+            PowerUnits::Db => "db",
+            PowerUnits::DbTenths => "db_tenths",
+            PowerUnits::Linear => "linear",
+        };
+        let fix = if median_db > PLAUSIBLE_DB.1 {
+            "set the source's `sensor.power_units: linear` (a raw intensity or magnitude) or `db_tenths` (TI SNR in 0.1 dB), or `sensor.power_scale` / `power_offset`"
+        } else {
+            "set the source's `sensor.power_units` (db, db_tenths, linear) or `sensor.power_scale` / `power_offset`"
+        };
+        Some(format!(
+            "power values {lo:.0}–{hi:.0} (median {median_db:.0} dB after `power_units: {units}`) are not plausible dB \
+             (expected {:.0} to {:.0}); {fix}",
+            PLAUSIBLE_DB.0, PLAUSIBLE_DB.1
+        ))
+    }
+}
+
+fn median(values: &mut [f32]) -> f32 {
+    values.sort_by(f32::total_cmp);
+    values[values.len() / 2]
+}
+
+/// 5th and 95th percentiles: the range without a few outliers.
+fn percentile_range(values: &mut [f32]) -> (f32, f32) {
+    values.sort_by(f32::total_cmp);
+    let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+    (at(0.05), at(0.95))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: [f32; 3], b: [f32; 3]) -> bool {
+        a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
+    }
+
+    fn point(x: f32, y: f32, z: f32) -> Point {
+        Point { x, y, z, v: 0.5, power: 20.0 }
+    }
+
+    #[test]
+    fn default_is_the_identity() {
+        let t = SensorConfig::default().transform();
+        let p = t.apply(point(1.0, 2.0, 3.0));
+        assert_eq!((p.x, p.y, p.z, p.v, p.power), (1.0, 2.0, 3.0, 0.5, 20.0));
+    }
+
+    #[test]
+    fn height_and_position_shift_the_point() {
+        let s = SensorConfig { x: 0.5, y: -1.0, height: 1.2, ..Default::default() };
+        assert!(close(s.transform().position([0.0, 2.0, -1.0]), [0.5, 1.0, 0.2]));
+    }
+
+    #[test]
+    fn ros_axes_become_x_right_y_forward() {
+        // REP 103: 2 m ahead, 1 m to the left → x = −1, y = 2.
+        let s = SensorConfig { axes: Axes::Ros, ..Default::default() };
+        assert!(close(s.transform().position([2.0, 1.0, 0.3]), [-1.0, 2.0, 0.3]));
+    }
+
+    #[test]
+    fn yaw_turns_the_boresight_left() {
+        let s = SensorConfig { yaw: 90.0, ..Default::default() };
+        assert!(close(s.transform().position([0.0, 2.0, 0.0]), [-2.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn pitch_down_puts_boresight_points_below_the_sensor() {
+        let s = SensorConfig { height: 2.0, pitch: -30.0, ..Default::default() };
+        let p = s.transform().position([0.0, 2.0, 0.0]);
+        assert!(close(p, [0.0, 2.0 * 30f32.to_radians().cos(), 2.0 - 1.0]), "{p:?}");
+    }
+
+    #[test]
+    fn roll_turns_the_top_to_the_right() {
+        let s = SensorConfig { roll: 90.0, ..Default::default() };
+        assert!(close(s.transform().position([0.0, 1.0, 1.0]), [1.0, 1.0, 0.0]));
+    }
+
+    #[test]
+    fn a_ros_sensor_on_a_tripod_turned_and_tilted() {
+        // A point 3 m along a ROS sensor's boresight, sensor 1.5 m up at (1, 0), yawed
+        // 90° (looking along −x) and pitched 10° down.
+        let s = SensorConfig { x: 1.0, height: 1.5, yaw: 90.0, pitch: -10.0, axes: Axes::Ros, ..Default::default() };
+        let p = s.transform().position([3.0, 0.0, 0.0]);
+        let (c, d) = (3.0 * 10f32.to_radians().cos(), 3.0 * 10f32.to_radians().sin());
+        assert!(close(p, [1.0 - c, 0.0, 1.5 - d]), "{p:?}");
+    }
+
+    #[test]
+    fn power_units_convert_to_db() {
+        let t = |units, scale, offset| {
+            SensorConfig { power_units: units, power_scale: scale, power_offset: offset, ..Default::default() }
+                .transform()
+        };
+        assert_eq!(t(PowerUnits::Db, 1.0, 0.0).power_db(17.0), 17.0);
+        assert!((t(PowerUnits::DbTenths, 1.0, 0.0).power_db(215.0) - 21.5).abs() < 1e-5);
+        assert!((t(PowerUnits::Linear, 1.0, 0.0).power_db(100.0) - 20.0).abs() < 1e-5);
+        assert!((t(PowerUnits::Db, 0.5, -3.0).power_db(40.0) - 17.0).abs() < 1e-5);
+        assert!(t(PowerUnits::Linear, 1.0, 0.0).power_db(0.0).is_finite());
+        let inv = SensorConfig { invert_doppler: true, ..Default::default() }.transform();
+        assert_eq!(inv.apply(point(0.0, 1.0, 0.0)).v, -0.5);
+    }
+
+    #[test]
+    fn bad_values_name_the_key() {
+        let err = |s: SensorConfig| s.check("config.sensor").unwrap_err().0;
+        assert!(err(SensorConfig { pitch: 120.0, ..Default::default() }).starts_with("config.sensor.pitch: must be within ±90"));
+        assert!(err(SensorConfig { height: f64::NAN, ..Default::default() }).starts_with("config.sensor.height: must be a finite"));
+        assert!(err(SensorConfig { height: 120.0, ..Default::default() }).starts_with("config.sensor.height: 120 m"));
+        assert!(err(SensorConfig { power_scale: 0.0, ..Default::default() }).starts_with("config.sensor.power_scale"));
+        assert!(err(SensorConfig { yaw: 400.0, ..Default::default() }).starts_with("config.sensor.yaw"));
+        let typo = serde_json::from_str::<SensorConfig>(r#"{"hieght": 1}"#).unwrap_err().to_string();
+        assert!(typo.contains("hieght"), "{typo}");
+        let units = serde_json::from_str::<SensorConfig>(r#"{"power_units": "dbm"}"#).unwrap_err().to_string();
+        assert!(units.contains("db_tenths"), "{units}");
+    }
+
+    #[test]
+    fn implausible_power_gets_one_warning_saying_what_to_set() {
+        let t = SensorConfig::default().transform();
+        let mut check = PowerCheck::default();
+        let mut warnings = Vec::new();
+        for i in 0..2000 {
+            let raw = 150.0 + (i % 140) as f32;
+            warnings.extend(check.observe(raw, t.power_db(raw), &t));
+        }
+        warnings.extend(check.verdict(&t));
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("not plausible dB"), "{}", warnings[0]);
+        assert!(warnings[0].contains("`sensor.power_units: linear`"), "{}", warnings[0]);
+
+        let linear = SensorConfig { power_units: PowerUnits::Linear, ..Default::default() }.transform();
+        let mut check = PowerCheck::default();
+        for raw in [150.0f32, 200.0, 290.0] {
+            assert!(check.observe(raw, linear.power_db(raw), &linear).is_none());
+        }
+        assert!(check.verdict(&linear).is_none(), "21–25 dB is plausible");
+    }
+}
