@@ -57,6 +57,20 @@ pub struct Plan {
 }
 
 /// `compare.candidates` (also used by `sweep`) must name nodes, each once.
+
+/// The graph's `scene:` in the config of a node whose kind has a `scene` key and that sets
+/// none of its own (see `Graph::scene`).
+fn with_scene(spec: &NodeSpec, scene: Option<&serde_json::Value>, kind: &Kind) -> NodeSpec {
+    let mut spec = spec.clone();
+    if let (Some(scene), Some(config)) = (scene, spec.config.as_object_mut())
+        && kind.config_docs.contains_key("scene")
+        && !config.contains_key("scene")
+    {
+        config.insert("scene".into(), scene.clone());
+    }
+    spec
+}
+
 fn check_candidates(loaded: &LoadedGraph, diags: &mut Vec<Diag>) {
     let g = &loaded.graph;
     let Some(compare) = &g.compare else {
@@ -211,6 +225,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
     for (id, spec) in &g.nodes {
         let Some(kind) = kinds.get(id.as_str()) else { continue };
         let key = format!("nodes.{id}");
+        let spec = &with_scene(spec, g.scene.as_ref(), kind);
         if let Err(e) = kind.validate(&spec.config) {
             diags.push(
                 Diag::new(format!("{key}.config"), format!("rejected by node kind `{}`: {e}", kind.name))

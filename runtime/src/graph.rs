@@ -34,6 +34,11 @@ pub struct Graph {
     /// How long a process waits for the nodes it is linked to on other hosts (seconds).
     #[serde(default = "default_wait_timeout")]
     pub wait_timeout_s: f64,
+    /// The space objects can be in (`x`, `y`, `z`: [min, max] m in the pipeline frame),
+    /// copied into the config of every node whose kind has a `scene` key and sets none of
+    /// its own (denoise's gate, the tracker's area): one room, described once.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<serde_json::Value>,
     /// Keyed by node id, so that overrides can address any node.
     pub nodes: BTreeMap<String, NodeSpec>,
     /// Side-by-side comparison printed at the end of `runtime run` / `runtime compare`.
@@ -247,6 +252,8 @@ pub enum RestartPolicy {
 pub struct LoadedGraph {
     pub graph: Graph,
     pub file: PathBuf,
+    /// Said once when the graph is used (a swapped plugin's config was reset).
+    pub notes: Vec<String>,
 }
 
 impl LoadedGraph {
@@ -280,18 +287,50 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
     }
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
     check_yaml_text(file, &text)?;
-    let mut fig = Figment::new().merge(Yaml::string(&text)).merge(Env::prefixed(ENV_PREFIX).split("__"));
+    let mut overrides = Figment::new().merge(Env::prefixed(ENV_PREFIX).split("__"));
     for (key, value) in sets {
-        fig = fig.merge(Serialized::default(key, value));
+        overrides = overrides.merge(Serialized::default(key, value));
     }
+    let fig = Figment::new().merge(Yaml::string(&text)).merge(overrides.clone());
     let mut graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
+    let notes = reset_swapped_configs(&mut graph, &text, &overrides);
     // Like `path:`, a Zenoh config file is relative to the graph file.
     let host_configs = graph.hosts.values_mut().filter_map(|h| h.config.as_mut());
     for cfg in graph.zenoh.config.as_mut().into_iter().chain(host_configs).filter(|c| c.is_relative()) {
         *cfg = folder_of(file).join(&*cfg);
     }
 
-    Ok(LoadedGraph { graph, file: file.to_path_buf() })
+    Ok(LoadedGraph { graph, file: file.to_path_buf(), notes })
+}
+
+/// A node whose `plugin` an override changed starts from the new kind's defaults: the
+/// file's `config:` was written for the old kind (radar-sim's `frames` means nothing to a
+/// CSV reader). Config keys given as overrides too are kept. Returns one note per node.
+fn reset_swapped_configs(graph: &mut Graph, text: &str, overrides: &Figment) -> Vec<String> {
+    let Ok(file) = serde_yaml::from_str::<serde_yaml::Value>(text) else { return Vec::new() };
+    let mut notes = Vec::new();
+    for (id, spec) in &mut graph.nodes {
+        let in_file = &file["nodes"][id.as_str()];
+        let Some(file_plugin) = in_file["plugin"].as_str() else { continue };
+        if file_plugin == spec.plugin {
+            continue;
+        }
+        let dropped: Vec<String> = match in_file["config"].as_mapping() {
+            Some(m) => m.keys().filter_map(|k| k.as_str().map(str::to_string)).collect(),
+            None => Vec::new(),
+        };
+        spec.config = overrides.extract_inner::<serde_json::Value>(&format!("nodes.{id}.config")).unwrap_or_else(|_| empty_map());
+        if !dropped.is_empty() {
+            notes.push(format!(
+                "nodes.{id}: plugin `{file_plugin}` → `{}`: the file's config for `{file_plugin}` ({}) is not used; \
+                 `{}` starts from its defaults and the config keys you set",
+                spec.plugin,
+                dropped.join(", "),
+                spec.plugin
+            ));
+        }
+    }
+    notes
 }
 
 /// Syntax errors and duplicate keys, with their line, before figment sees the text

@@ -5,7 +5,7 @@ mod bench;
 mod chart;
 mod check;
 mod compare;
-mod envelope;
+use schemas::envelope;
 mod exec;
 mod graph;
 mod placement;
@@ -286,6 +286,9 @@ fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Resul
         sets.push(graph::parse_set(s)?);
     }
     let loaded = graph::load(&g.graph, &sets)?;
+    for note in &loaded.notes {
+        eprintln!("runtime: note: {note}");
+    }
     let no_build = g.no_build || std::env::var_os("RUNTIME_NO_BUILD").is_some_and(|v| v != "0" && !v.is_empty());
     run_build_steps(&loaded)?;
     if !no_build && let Some(ws) = autobuild::detect() {

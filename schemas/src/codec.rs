@@ -32,13 +32,32 @@ impl std::fmt::Display for CodecError {
 
 impl std::error::Error for CodecError {}
 
-fn config() -> bincode::config::Configuration {
-    bincode::config::standard()
+/// Largest message a payload may claim to hold (bytes). Without a limit, a foreign
+/// publisher's few bytes claiming a 2^40-byte string made bincode allocate it and abort the
+/// process (found by the `wire` fuzz corpus). A 1M-point cloud is 20 MB.
+pub const MAX_MESSAGE_BYTES: usize = 256 << 20;
+
+type Config = bincode::config::Configuration<
+    bincode::config::LittleEndian,
+    bincode::config::Varint,
+    bincode::config::Limit<MAX_MESSAGE_BYTES>,
+>;
+
+fn config() -> Config {
+    bincode::config::standard().with_limit::<MAX_MESSAGE_BYTES>()
 }
 
 /// Encode a message to bytes.
 pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
-    bincode::serde::encode_to_vec(msg, config()).map_err(|e| CodecError::Encode(e.to_string()))
+    let bytes = bincode::serde::encode_to_vec(msg, config()).map_err(|e| CodecError::Encode(e.to_string()))?;
+    // bincode's limit binds decoding only: refuse here what no receiver would take.
+    if bytes.len() > MAX_MESSAGE_BYTES {
+        return Err(CodecError::Encode(format!(
+            "the message is {} bytes, more than the {MAX_MESSAGE_BYTES}-byte limit of a link message",
+            bytes.len()
+        )));
+    }
+    Ok(bytes)
 }
 
 /// Decode only the start of a payload as `T` (e.g. the [`Header`](crate::Header) every

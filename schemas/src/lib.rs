@@ -6,9 +6,11 @@
 //! Bump a type's `VERSION` whenever its encoded layout changes.
 
 mod codec;
+pub mod envelope;
+pub mod fuzzing;
 mod messages;
 
-pub use codec::{CodecError, decode, decode_prefix, encode};
+pub use codec::{CodecError, MAX_MESSAGE_BYTES, decode, decode_prefix, encode};
 pub use messages::*;
 
 use serde::{Serialize, de::DeserializeOwned};

@@ -263,3 +263,13 @@ fn cluster_vectors_start_with_the_header_and_leave_other_layouts_alone() {
     let det = Detections { header: Header { seq: 1, stamp_ns: 2, frame_id: "r".into() }, detections: vec![] };
     assert_eq!(encode(&det).unwrap(), vec![1, 2, 1, b'r', 0]);
 }
+
+#[test]
+fn a_payload_claiming_a_huge_string_is_an_error_not_an_allocation() {
+    // seq 0, stamp 0, then a frame_id length of 2^40 (varint 0xFD + u64) and nothing else.
+    let bytes = [0u8, 0, 0xFD, 0, 0, 0, 0, 0, 1, 0, 0];
+    let err = crate::decode::<PointCloud>(&bytes).unwrap_err();
+    assert!(err.to_string().starts_with("cannot decode message:"), "{err}");
+    let too_big = PointCloud { points: vec![Point::default(); crate::MAX_MESSAGE_BYTES / 5 + 1], ..Default::default() };
+    assert!(crate::encode(&too_big).is_err());
+}

@@ -1,5 +1,6 @@
 //! The `denoise` node's config: one flat struct, one group of keys per stage.
 
+use runtime_sdk::scene::Scene;
 use serde::{Deserialize, Serialize};
 
 /// How the last stage removes isolated points.
@@ -29,6 +30,8 @@ pub struct DenoiseConfig {
     pub y_max: f32,
     pub z_min: f32,
     pub z_max: f32,
+    /// The graph's scene; when set, its bounds are the gate box.
+    pub scene: Option<Scene>,
     pub range_gate: bool,
     pub range_min: f32,
     pub range_max: f32,
@@ -57,6 +60,7 @@ impl Default for DenoiseConfig {
             y_max: 7.6,
             z_min: -0.05,
             z_max: 3.5,
+            scene: None,
             range_gate: false,
             range_min: 0.0,
             range_max: 10.0,
@@ -85,6 +89,7 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     ("y_max", "gate: largest kept y (m)"),
     ("z_min", "gate: smallest kept z (m); z_min <= z_max"),
     ("z_max", "gate: largest kept z (m)"),
+    Scene::DOCS_OVERRIDING_AREA,
     ("range_gate", "gate: also keep only range sqrt(x²+y²+z²) within [range_min, range_max]"),
     ("range_min", "gate: smallest kept range (m); >= 0"),
     ("range_max", "gate: largest kept range (m); >= range_min"),
@@ -135,6 +140,9 @@ impl DenoiseConfig {
         ordered("x_min", self.x_min, "x_max", self.x_max)?;
         ordered("y_min", self.y_min, "y_max", self.y_max)?;
         ordered("z_min", self.z_min, "z_max", self.z_max)?;
+        if let Some(scene) = &self.scene {
+            scene.check("config.scene").map_err(|e| e.0)?;
+        }
         non_negative("range_min", self.range_min)?;
         ordered("range_min", self.range_min, "range_max", self.range_max)?;
         non_negative("clutter_speed", self.clutter_speed)?;

@@ -42,9 +42,13 @@ impl Filtered {
 impl Pipeline {
     /// From a validated config.
     pub fn new(c: &DenoiseConfig) -> Self {
+        let (min, max) = match &c.scene {
+            Some(s) => ([s.x[0], s.y[0], s.z[0]], [s.x[1], s.y[1], s.z[1]]),
+            None => ([c.x_min, c.y_min, c.z_min], [c.x_max, c.y_max, c.z_max]),
+        };
         let gate = c.gate.then(|| Gate {
-            min: [c.x_min, c.y_min, c.z_min],
-            max: [c.x_max, c.y_max, c.z_max],
+            min,
+            max,
             range: c.range_gate.then_some((c.range_min, c.range_max)),
         });
         let clutter =

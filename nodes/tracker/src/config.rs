@@ -1,6 +1,7 @@
 //! The `tracker` config: every key, its default, its check. README.md has the same table.
 
 use runtime_sdk::NodeError;
+use runtime_sdk::scene::Scene;
 use runtime_sdk::schemas::Class;
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +59,8 @@ pub struct TrackerConfig {
     pub confirm_window: u32,
     pub max_misses: u32,
     pub area: [f64; 4],
+    /// The graph's scene; when set, its x/y bounds are the area.
+    pub scene: Option<Scene>,
     pub birth_distance: f64,
     pub emit: Emit,
     pub class_decay: f64,
@@ -116,6 +119,7 @@ impl Default for TrackerConfig {
             // x ∈ [−2.5, 2.5], y ∈ [1.2, 7] (a 5 m × 7 m area), side walls at x = ±3.
             // 0.5 m margin in x and far y; the near edge is the radar itself.
             area: [-3.0, 3.0, 0.0, 7.5],
+            scene: None,
             // Pieces of one walker's split cloud lie within ~0.5 m of each other in x-y.
             birth_distance: 0.5,
             emit: Emit::Confirmed,
@@ -149,6 +153,7 @@ impl TrackerConfig {
         ("confirm_window", "N (M ≤ N ≤ 64); a tentative track that can no longer reach M hits in its first N frames is deleted"),
         ("max_misses", "K: a confirmed track is deleted after K consecutive misses (it coasts before), ≥ 1"),
         ("area", "[xmin, xmax, ymin, ymax] m: detections outside are dropped, tracks leaving it are deleted"),
+        Scene::DOCS_OVERRIDING_AREA,
         ("birth_distance", "m; a leftover detection this close (x-y; x-y-z in cv3d) to a track that got a detection this frame, and not kept from it by max_dz or class_gate, starts no track (split clusters); 0 = off"),
         ("emit", "confirmed: confirmed and coasting tracks; all: tentative ones too"),
         ("class_decay", "in (0, 1]: per-class score sums are multiplied by this at every hit before adding the new score"),
@@ -218,12 +223,23 @@ impl TrackerConfig {
         if !self.area.iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
             return err("area", format!("must be [xmin, xmax, ymin, ymax] with xmin < xmax and ymin < ymax, got {:?}", self.area));
         }
+        if let Some(scene) = &self.scene {
+            scene.check("config.scene")?;
+        }
         Ok(())
     }
 
-    /// Whether (x, y) is inside `area` (edges included).
+    /// `area`, or the scene's x/y bounds when a scene is given.
+    pub fn effective_area(&self) -> [f64; 4] {
+        match &self.scene {
+            Some(s) => [s.x[0], s.x[1], s.y[0], s.y[1]].map(f64::from),
+            None => self.area,
+        }
+    }
+
+    /// Whether (x, y) is inside the area (edges included).
     pub fn in_area(&self, x: f64, y: f64) -> bool {
-        let [x0, x1, y0, y1] = self.area;
+        let [x0, x1, y0, y1] = self.effective_area();
         (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
     }
 }

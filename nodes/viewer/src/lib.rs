@@ -17,6 +17,8 @@ pub struct ViewerConfig {
     pub port: u16,
     pub allow_remote: bool,
     pub area: [f32; 4],
+    /// The graph's scene; when set, its x/y bounds are the area drawn.
+    pub scene: Option<runtime_sdk::scene::Scene>,
     pub trail: usize,
     pub max_fps: f64,
     pub linger_s: f64,
@@ -32,6 +34,7 @@ impl Default for ViewerConfig {
             // radar-sim's tracking area: the radar at the origin looking along +y, walkers
             // and drones inside x ∈ [−2.5, 2.5], y up to 7 m (nodes/radar-sim/README.md).
             area: [-2.5, 2.5, 0.0, 7.0],
+            scene: None,
             trail: 20,
             max_fps: 30.0,
             linger_s: 0.0,
@@ -46,6 +49,7 @@ impl ViewerConfig {
         ("port", "TCP port of the page (0 = any free port; the URL is printed on stderr)"),
         ("allow_remote", "allow a non-loopback bind: anyone who reaches it sees the tracks (no authentication)"),
         ("area", "[xmin, xmax, ymin, ymax] in metres: the part of the sensor frame drawn (seen from above)"),
+        runtime_sdk::scene::Scene::DOCS_OVERRIDING_AREA,
         ("trail", "positions kept per track for its trail (0 = none)"),
         ("max_fps", "at most this many pushes per second to the browsers (the graph may run faster)"),
         ("linger_s", "keep serving the final picture this long after end of stream (0 = close at once)"),
@@ -65,6 +69,14 @@ impl ViewerConfig {
         })
     }
 
+    /// `area`, or the scene's x/y bounds when a scene is given.
+    pub fn effective_area(&self) -> [f32; 4] {
+        match &self.scene {
+            Some(s) => [s.x[0], s.x[1], s.y[0], s.y[1]],
+            None => self.area,
+        }
+    }
+
     pub fn check(&self) -> Result<(), NodeError> {
         let ip = self.bind_ip()?;
         if !ip.is_loopback() && !self.allow_remote {
@@ -80,6 +92,9 @@ impl ViewerConfig {
                  (at most 10 km across), got {:?}",
                 self.area
             )));
+        }
+        if let Some(scene) = &self.scene {
+            scene.check("config.scene")?;
         }
         if self.trail > 1000 {
             return Err(NodeError::new(format!("config.trail: at most 1000 positions, got {}", self.trail)));
@@ -154,7 +169,7 @@ impl Node for Viewer {
     }
     fn new(config: ViewerConfig) -> Result<Self, NodeError> {
         config.check()?;
-        let state = state::ViewState::new(config.area, config.trail, config.max_points);
+        let state = state::ViewState::new(config.effective_area(), config.trail, config.max_points);
         let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps).map_err(NodeError)?;
         let viewer = Viewer { server, linger: Duration::from_secs_f64(config.linger_s) };
         let all = if viewer.addr().ip().is_unspecified() { " (all interfaces)" } else { "" };

@@ -32,6 +32,13 @@ impl Scene {
          unset: the graph's top-level `scene:`, else the simulated hall",
     );
 
+    /// For nodes that also have an older own key (`area`, the gate box): the scene wins.
+    pub const DOCS_OVERRIDING_AREA: (&'static str, &'static str) = (
+        "scene",
+        "{x: [min, max], y: [min, max], z: [min, max]} m; the graph's top-level `scene:` fills it in; \
+         when set, it replaces this node's own area / gate box",
+    );
+
     pub fn check(&self, prefix: &str) -> Result<(), NodeError> {
         for (axis, [lo, hi]) in [("x", self.x), ("y", self.y), ("z", self.z)] {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {

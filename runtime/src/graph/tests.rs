@@ -65,3 +65,33 @@ fn placement_keys_have_defaults_and_take_overrides() {
     let (_d, path) = write("name: t\nhosts: { edge: { listen: [], conect: [] } }\nnodes: {}\n");
     assert!(load(&path, &[]).unwrap_err().contains("hosts.edge.conect: unknown key"), "{}", load(&path, &[]).unwrap_err());
 }
+
+#[test]
+fn swapping_a_plugin_starts_it_from_its_defaults() {
+    let (_d, path) = write(GRAPH);
+    // Only the plugin: the file's `frames` was for cloud-source, not for `other`.
+    let loaded = load(&path, &[parse_set("nodes.src.plugin=other").unwrap()]).unwrap();
+    assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({}));
+    assert_eq!(loaded.notes.len(), 1, "{:?}", loaded.notes);
+    assert!(
+        loaded.notes[0].starts_with("nodes.src: plugin `cloud-source` → `other`: the file's config for `cloud-source` (frames) is not used"),
+        "{}",
+        loaded.notes[0]
+    );
+    // With other keys set too: only those.
+    let sets = vec![parse_set("nodes.src.plugin=other").unwrap(), parse_set("nodes.src.config.path=f.csv").unwrap()];
+    let loaded = load(&path, &sets).unwrap();
+    assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({ "path": "f.csv" }));
+    // The same plugin named again, or another node's key: the file's config stays.
+    let sets = vec![parse_set("nodes.src.plugin=cloud-source").unwrap(), parse_set("nodes.sink.plugin=x").unwrap()];
+    let loaded = load(&path, &sets).unwrap();
+    assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({ "frames": 3 }));
+    assert!(loaded.notes.is_empty(), "sink had no config to drop: {:?}", loaded.notes);
+}
+
+#[test]
+fn the_scene_block_is_kept_for_the_nodes() {
+    let (_d, path) = write(&format!("{GRAPH}scene: {{ x: [-4, 4], y: [0.2, 6], z: [0, 2.5] }}\n"));
+    let g = load(&path, &[parse_set("scene.y=[0.5, 9]").unwrap()]).unwrap().graph;
+    assert_eq!(g.scene, Some(serde_json::json!({ "x": [-4, 4], "y": [0.5, 9], "z": [0, 2.5] })));
+}

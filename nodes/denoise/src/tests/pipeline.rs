@@ -91,3 +91,19 @@ fn defaults_remove_ghosts_and_strays_and_keep_a_walker() {
     let labels = p.run(&points).labels();
     assert_eq!(labels, [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -1, -1, -1]);
 }
+
+#[test]
+fn a_scene_replaces_the_gate_box() {
+    // The simulated hall's gate keeps x ≤ 3; a real room declared by the graph's scene
+    // keeps the walker at x = 3.8 and drops what lies outside the scene.
+    let scene = runtime_sdk::scene::Scene { x: [-5.0, 5.0], y: [0.2, 9.0], z: [0.0, 2.5] };
+    let config = DenoiseConfig { scene: Some(scene), clutter: false, outlier: OutlierMode::None, ..DenoiseConfig::default() };
+    assert!(config.validate().is_ok());
+    let points = [at(3.8, 4.0, 1.0, 0.3), at(-6.0, 4.0, 1.0, 0.3), at(0.0, 8.0, 2.8, 0.3)];
+    assert_eq!(Pipeline::new(&config).run(&points).kept_as, [Some(0), None, None]);
+    let hall = DenoiseConfig { clutter: false, outlier: OutlierMode::None, ..DenoiseConfig::default() };
+    assert_eq!(Pipeline::new(&hall).run(&points[..1]).kept_as, [None]);
+
+    let bad: DenoiseConfig = serde_json::from_str(r#"{"scene": {"x": [2, 1]}}"#).unwrap();
+    assert_eq!(bad.validate().unwrap_err(), "config.scene.x: must be [min, max] with finite min < max, got [2, 1]");
+}

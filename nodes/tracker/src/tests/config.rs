@@ -92,3 +92,15 @@ fn constructors_refuse_a_bad_config() {
     assert!(err.starts_with("config.path"), "{err}");
     assert!(serde_json::from_str::<TrackCsvConfig>(r#"{"path": "a.csv", "append": true}"#).is_err());
 }
+
+#[test]
+fn a_scene_gives_the_area() {
+    let c = parse(r#"{"scene": {"x": [-5, 5], "y": [0.3, 9], "z": [0, 2.5]}}"#);
+    assert!(c.check().is_ok());
+    assert_eq!(c.effective_area(), [-5.0, 5.0, 0.30000001192092896, 9.0]);
+    assert!(c.in_area(4.5, 8.0) && !TrackerConfig::default().in_area(4.5, 8.0));
+    assert_eq!(
+        error_of(r#"{"scene": {"y": [3, 3]}}"#),
+        "config.scene.y: must be [min, max] with finite min < max, got [3, 3]"
+    );
+}

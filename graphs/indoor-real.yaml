@@ -1,0 +1,84 @@
+# The indoor pipeline for a real recording or a live radar: no simulator, no truth-fed
+# node. Node ids as in indoor.yaml (source, denoise, cluster, features, classify, track,
+# viewer, log, summary).
+#
+#   runtime run graphs/indoor-real.yaml --set nodes.source.config.path=F     # any recording
+#   runtime run graphs/indoor-real.yaml --set nodes.source.plugin=ti-mmwave \
+#       --set nodes.source.config.cli_port=/dev/ttyUSB0 --set nodes.source.config.data_port=/dev/ttyUSB1 \
+#       --set nodes.source.config.cfg=my-board.cfg                           # a TI board on USB
+#
+# `radar-file` picks the reader from the file: TI mmWave demo CSV export, `rostopic echo`
+# text of a ti_mmwave_rospkg point topic, or one of our JSON Lines recordings. Describe
+# your sensor in `nodes.source.config.sensor` (README "Real sensors"): its height above
+# the floor, tilt, axes and power units; the room in `scene` below.
+name: indoor-real
+
+zenoh:
+  listen: [tcp/127.0.0.1:7447]
+
+# The space people can be in, in the pipeline frame (x right, y forward from the sensor,
+# z up from the floor; metres). Read by denoise (its gate), the tracker (its area) and the
+# viewer (what it draws). A room up to 8 m wide and 8 m deep in front of the sensor.
+scene:
+  x: [-4.0, 4.0]
+  y: [0.3, 8.0]
+  z: [-0.3, 2.8]
+
+nodes:
+  source:
+    plugin: radar-file
+    config:
+      path: ../shared/data/radar-real/mars/subject3_radar_data_test.csv
+      sensor:
+        # Height of the radar above the floor (m). Not stated for the shared recordings;
+        # 1.0 m puts the MARS subjects' Kinect feet on the floor. Measure yours.
+        height: 1.0
+
+  denoise:
+    plugin: denoise
+    inputs:
+      cloud: source/cloud
+
+  cluster:
+    plugin: dynamic-dbscan
+    inputs:
+      cloud: denoise/cloud
+
+  features:
+    plugin: features
+    inputs:
+      clusters: cluster/clusters
+
+  classify:
+    plugin: classify
+    inputs:
+      features: features/features
+
+  track:
+    plugin: tracker
+    inputs:
+      detections: classify/detections
+    config:
+      q: 3.0
+      radial_offset: { human: 0.1 }
+
+  viewer:
+    plugin: viewer              # http://127.0.0.1:8090/
+    inputs:
+      tracks: track/tracks
+      cloud: denoise/cloud
+      detections: classify/detections
+    config:
+      port: 8090
+
+  log:
+    plugin: jsonl-sink
+    inputs:
+      in: track/tracks
+    config:
+      path: out/indoor-real.jsonl
+
+  summary:
+    plugin: summary-sink
+    inputs:
+      in: track/tracks
