@@ -5,6 +5,7 @@
 
 pub mod assign;
 pub mod clear_mot;
+pub mod count;
 pub mod evaluator;
 pub mod frame;
 pub mod gospa;
@@ -148,7 +149,82 @@ impl Node for TrackEval {
     }
 }
 
-runtime_sdk::export_nodes!(TrackEval);
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CountEvalConfig {
+    pub label: String,
+    pub people: usize,
+    pub json: String,
+    pub print: bool,
+}
+
+impl Default for CountEvalConfig {
+    fn default() -> Self {
+        CountEvalConfig { label: "count-eval".into(), people: 1, json: String::new(), print: true }
+    }
+}
+
+impl CountEvalConfig {
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("label", "printed above the table (e.g. the recording's name)"),
+        ("people", "how many people the recording holds (0..=100)"),
+        ("json", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
+        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+    ];
+
+    pub fn check(&self) -> Result<(), NodeError> {
+        if self.people > 100 {
+            return Err(NodeError::new(format!("config.people: at most 100, got {}", self.people)));
+        }
+        Ok(())
+    }
+}
+
+/// The adapter of [`count::CountEval`].
+pub struct CountEvalNode {
+    config: CountEvalConfig,
+    eval: count::CountEval,
+}
+
+impl Node for CountEvalNode {
+    type Config = CountEvalConfig;
+    const KIND: &'static str = "count-eval";
+    const DESCRIPTION: &'static str =
+        "scores tracks when only the number of people is known: frames with exactly N Human tracks, ids, Drone/other tracks, coverage";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::of::<Tracks>("tracks")]
+    }
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<Metrics>("metrics")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        CountEvalConfig::DOCS.to_vec()
+    }
+    fn validate(config: &CountEvalConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: CountEvalConfig) -> Result<Self, NodeError> {
+        let eval = count::CountEval::new(config.people);
+        Ok(CountEvalNode { config, eval })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        self.eval.push(&input.decode::<Tracks>()?);
+        Ok(())
+    }
+    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let report = self.eval.report(&self.config.label);
+        if self.config.print {
+            print!("{}", report.table());
+        }
+        if !self.config.json.is_empty() {
+            runtime_sdk::write_json_report("json", Path::new(&self.config.json), &report)?;
+        }
+        out.send("metrics", &report.metrics())
+    }
+}
+
+runtime_sdk::export_nodes!(TrackEval, CountEvalNode);
 
 #[cfg(test)]
 mod tests {
