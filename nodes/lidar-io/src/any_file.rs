@@ -26,13 +26,24 @@ pub struct LidarFileConfig {
 impl Default for LidarFileConfig {
     fn default() -> Self {
         let f = FramesConfig::default();
-        LidarFileConfig { path: f.path, frame_id: f.frame_id, frames: f.frames, frame_rate_hz: f.frame_rate_hz, ignored: BTreeMap::new() }
+        LidarFileConfig {
+            path: f.path,
+            frame_id: f.frame_id,
+            frames: f.frames,
+            frame_rate_hz: f.frame_rate_hz,
+            ignored: BTreeMap::new(),
+        }
     }
 }
 
 impl LidarFileConfig {
     fn frames_config(&self) -> FramesConfig {
-        FramesConfig { path: self.path.clone(), frame_id: self.frame_id.clone(), frames: self.frames, frame_rate_hz: self.frame_rate_hz }
+        FramesConfig {
+            path: self.path.clone(),
+            frame_id: self.frame_id.clone(),
+            frames: self.frames,
+            frame_rate_hz: self.frame_rate_hz,
+        }
     }
 }
 
@@ -46,13 +57,19 @@ pub enum Format {
 
 /// The format of `path`: a `.pcap` file, or a `.bin` / `.pcd` file or a folder of them.
 pub fn format_of(path: &Path) -> Result<Format, String> {
-    let by_extension = |p: &Path| match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    let by_extension = |p: &Path| match p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("pcap") => Some(Format::VelodynePcap),
         Some("bin") => Some(Format::KittiBin),
         Some("pcd") => Some(Format::Pcd),
         _ => None,
     };
-    let meta = std::fs::metadata(path).map_err(|e| format!("config.path: cannot read {}: {e}", path.display()))?;
+    let meta = std::fs::metadata(path)
+        .map_err(|e| format!("config.path: cannot read {}: {e}", path.display()))?;
     if meta.is_file() {
         return by_extension(path).ok_or_else(|| {
             format!("config.path: {}: not a .pcap, .bin or .pcd file (use velodyne-pcap, kitti-bin or pcd for other names)", path.display())
@@ -67,28 +84,42 @@ pub fn format_of(path: &Path) -> Result<Format, String> {
     match found.as_slice() {
         ["bin"] => Ok(Format::KittiBin),
         ["pcd"] => Ok(Format::Pcd),
-        [] => Err(format!("config.path: folder {} has no .bin or .pcd files", path.display())),
-        _ => Err(format!("config.path: folder {} has both .bin and .pcd files; use kitti-bin or pcd", path.display())),
+        [] => Err(format!(
+            "config.path: folder {} has no .bin or .pcd files",
+            path.display()
+        )),
+        _ => Err(format!(
+            "config.path: folder {} has both .bin and .pcd files; use kitti-bin or pcd",
+            path.display()
+        )),
     }
 }
 
 pub enum LidarFile {
-    Pcap(VelodynePcap),
+    // Boxed: the pcap reader and decoder state are much larger than the others.
+    Pcap(Box<VelodynePcap>),
     Kitti(KittiBin),
     Pcd(Pcd),
 }
 
 pub const LIDAR_FILE_DOCS: &[(&str, &str)] = &[
-    ("path", "a .pcap capture (VLP-16), or a .bin (KITTI) or .pcd file or a folder of them (required)"),
+    (
+        "path",
+        "a .pcap capture (VLP-16), or a .bin (KITTI) or .pcd file or a folder of them (required)",
+    ),
     ("frame_id", "frame id of every header"),
     ("frames", "stop after this many clouds (0 = all)"),
-    ("frame_rate_hz", "stamp rate of .bin / .pcd frames (a pcap has its own stamps); > 0"),
+    (
+        "frame_rate_hz",
+        "stamp rate of .bin / .pcd frames (a pcap has its own stamps); > 0",
+    ),
 ];
 
 impl Node for LidarFile {
     type Config = LidarFileConfig;
     const KIND: &'static str = "lidar-file";
-    const DESCRIPTION: &'static str = "any LiDAR recording: VLP-16 .pcap, KITTI .bin or PCD, chosen by path";
+    const DESCRIPTION: &'static str =
+        "any LiDAR recording: VLP-16 .pcap, KITTI .bin or PCD, chosen by path";
 
     fn outputs() -> Vec<Port> {
         vec![Port::of::<PointCloud>("cloud")]
@@ -104,15 +135,26 @@ impl Node for LidarFile {
         Self::validate(&file_config)?;
         if !file_config.ignored.is_empty() {
             let keys: Vec<&str> = file_config.ignored.keys().map(String::as_str).collect();
-            eprintln!("lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz)", keys.join(", "));
+            eprintln!(
+                "lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz)",
+                keys.join(", ")
+            );
         }
         let config = file_config.frames_config();
         let format = format_of(&config.path).map_err(NodeError::new)?;
-        eprintln!("lidar-file: {} is read as {format:?}", config.path.display());
+        eprintln!(
+            "lidar-file: {} is read as {format:?}",
+            config.path.display()
+        );
         Ok(match format {
             Format::VelodynePcap => {
-                let v = VelodyneConfig { path: config.path, frame_id: config.frame_id, frames: config.frames, ..VelodyneConfig::default() };
-                LidarFile::Pcap(VelodynePcap::new(v)?)
+                let v = VelodyneConfig {
+                    path: config.path,
+                    frame_id: config.frame_id,
+                    frames: config.frames,
+                    ..VelodyneConfig::default()
+                };
+                LidarFile::Pcap(Box::new(VelodynePcap::new(v)?))
             }
             Format::KittiBin => LidarFile::Kitti(KittiBin::new(config)?),
             Format::Pcd => LidarFile::Pcd(Pcd::new(config)?),
@@ -150,7 +192,10 @@ mod tests {
         assert_eq!(format_of(&file("000001.BIN")).unwrap(), Format::KittiBin);
         assert_eq!(format_of(&file("scan.pcd")).unwrap(), Format::Pcd);
         let err = format_of(&file("notes.txt")).unwrap_err();
-        assert!(err.contains("notes.txt") && err.contains("not a .pcap"), "{err}");
+        assert!(
+            err.contains("notes.txt") && err.contains("not a .pcap"),
+            "{err}"
+        );
         // A folder: by what it holds; both kinds is ambiguous.
         let bins = dir.path().join("bins");
         std::fs::create_dir(&bins).unwrap();
@@ -160,18 +205,25 @@ mod tests {
         assert_eq!(format_of(&bins).unwrap(), Format::KittiBin);
         std::fs::write(bins.join("0.pcd"), b"").unwrap();
         assert!(format_of(&bins).unwrap_err().contains("both"));
-        assert!(format_of(&dir.path().join("missing")).unwrap_err().contains("cannot read"));
+        assert!(
+            format_of(&dir.path().join("missing"))
+                .unwrap_err()
+                .contains("cannot read")
+        );
     }
 
     #[test]
     fn the_real_capture_plays_through_lidar_file() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
         if !path.exists() {
             eprintln!("skipped: {} is not here", path.display());
             return;
         }
         // The simulator's keys left over from a graph's merged config are ignored.
-        let config: LidarFileConfig = serde_json::from_value(serde_json::json!({"path": path, "scenario": "all", "seed": 2})).unwrap();
+        let config: LidarFileConfig =
+            serde_json::from_value(serde_json::json!({"path": path, "scenario": "all", "seed": 2}))
+                .unwrap();
         assert_eq!(config.ignored.len(), 2);
         let node = LidarFile::new(config).unwrap();
         assert!(matches!(node, LidarFile::Pcap(_)));

@@ -1,7 +1,10 @@
-//! The three kinds' configs. `validate` has no side effects (`runtime check` calls it);
+//! The kinds' configs. `validate` has no side effects (`runtime check` calls it);
 //! whether the path exists is checked when the node opens it, and named then.
 
+use crate::velodyne::ScanOptions;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::net::IpAddr;
 use std::path::{Path, PathBuf};
 
 /// The one sensor model decoded (others have other laser tables and timings).
@@ -133,19 +136,148 @@ impl VelodyneConfig {
         if self.port == 0 {
             return Err("config.port: must be within 1..=65535 (got 0)".into());
         }
-        if !(self.min_range.is_finite() && self.min_range >= 0.0) {
-            return Err(format!(
-                "config.min_range: must be finite and >= 0 (got {})",
-                self.min_range
-            ));
+        check_ranges(self.min_range, self.max_range)
+    }
+
+    pub fn scan_options(&self) -> ScanOptions {
+        ScanOptions {
+            port: self.port,
+            return_mode: self.return_mode,
+            min_range_m: self.min_range as f64,
+            max_range_m: self.max_range as f64,
+            emit_partial: self.emit_partial,
         }
-        if !(self.max_range.is_finite() && self.max_range > self.min_range) {
-            return Err(format!(
-                "config.max_range: must be finite and > min_range (got {} with min_range {})",
-                self.max_range, self.min_range
-            ));
+    }
+}
+
+fn check_ranges(min_range: f32, max_range: f32) -> Result<(), String> {
+    if !(min_range.is_finite() && min_range >= 0.0) {
+        return Err(format!(
+            "config.min_range: must be finite and >= 0 (got {min_range})"
+        ));
+    }
+    if !(max_range.is_finite() && max_range > min_range) {
+        return Err(format!(
+            "config.max_range: must be finite and > min_range (got {max_range} with min_range {min_range})"
+        ));
+    }
+    Ok(())
+}
+
+/// `velodyne-udp`: the live sensor. Keys that are not ours are ignored with a warning,
+/// not refused, like `lidar-file`'s: a graph swaps its simulator for the sensor with
+/// `--set nodes.source.plugin=velodyne-udp`, and the simulator's keys stay in the config.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct VelodyneUdpConfig {
+    pub bind: String,
+    pub port: u16,
+    pub frame_id: String,
+    pub frames: u64,
+    pub model: Model,
+    pub return_mode: ReturnMode,
+    pub min_range: f32,
+    pub max_range: f32,
+    pub emit_partial: bool,
+    pub no_data_warn_s: f64,
+    pub timeout_s: f64,
+    #[serde(flatten, skip_serializing)]
+    pub ignored: BTreeMap<String, serde::de::IgnoredAny>,
+}
+
+impl Default for VelodyneUdpConfig {
+    fn default() -> Self {
+        let v = VelodyneConfig::default();
+        VelodyneUdpConfig {
+            bind: "0.0.0.0".into(),
+            port: v.port,
+            frame_id: v.frame_id,
+            frames: v.frames,
+            model: v.model,
+            return_mode: v.return_mode,
+            min_range: v.min_range,
+            max_range: v.max_range,
+            emit_partial: v.emit_partial,
+            no_data_warn_s: 5.0,
+            timeout_s: 0.0,
+            ignored: BTreeMap::new(),
+        }
+    }
+}
+
+pub const VELODYNE_UDP_DOCS: &[(&str, &str)] = &[
+    (
+        "bind",
+        "local address to receive on: 0.0.0.0 (every interface) or this host's address on the sensor's network",
+    ),
+    (
+        "port",
+        "UDP port the sensor sends data packets to (its web page's data port); 0 = any free port, printed at start (tests)",
+    ),
+    ("frame_id", "frame id of every header"),
+    (
+        "frames",
+        "stop after this many clouds (0 = until Ctrl-C or timeout_s)",
+    ),
+    ("model", "sensor model: vlp16 (the only one)"),
+    (
+        "return_mode",
+        "strongest, last, dual or any (see README: which packets each accepts)",
+    ),
+    ("min_range", "drop echoes nearer than this (m); >= 0"),
+    (
+        "max_range",
+        "drop echoes farther than this (m); > min_range",
+    ),
+    (
+        "emit_partial",
+        "also emit scans that do not cover a whole revolution (the first, and those cut by a silence or the end)",
+    ),
+    (
+        "no_data_warn_s",
+        "warn once per silence when no packet came for this long (s); 0 = never; >= 0",
+    ),
+    (
+        "timeout_s",
+        "end the stream after this long without a packet (s); 0 = wait forever; >= 0",
+    ),
+];
+
+impl VelodyneUdpConfig {
+    pub fn validate(&self) -> Result<(), String> {
+        self.bind_address()?;
+        check_ranges(self.min_range, self.max_range)?;
+        for (key, value) in [
+            ("no_data_warn_s", self.no_data_warn_s),
+            ("timeout_s", self.timeout_s),
+        ] {
+            // Past a year a Duration is still fine, but it is surely a typo.
+            if !(value.is_finite() && (0.0..=3.2e7).contains(&value)) {
+                return Err(format!(
+                    "config.{key}: must be a number of seconds >= 0 (0 = off; at most a year) (got {value})"
+                ));
+            }
         }
         Ok(())
+    }
+
+    pub fn bind_address(&self) -> Result<IpAddr, String> {
+        self.bind.trim().parse().map_err(|_| {
+            format!(
+                "config.bind: `{}` is not an IP address; use 0.0.0.0 (every interface) or this host's address on the sensor's network",
+                self.bind
+            )
+        })
+    }
+
+    pub fn scan_options(&self) -> ScanOptions {
+        ScanOptions {
+            port: self.port,
+            return_mode: self.return_mode,
+            min_range_m: self.min_range as f64,
+            max_range_m: self.max_range as f64,
+            emit_partial: self.emit_partial,
+        }
     }
 }
 

@@ -1,7 +1,10 @@
 //! Thin adapters from the format libraries to the node ABI: one cloud per `next`.
 
-use crate::config::{FramesConfig, VELODYNE_DOCS, VelodyneConfig, frames_docs};
-use crate::pcap_source::{PcapScans, ScanOptions};
+use crate::config::{
+    FramesConfig, VELODYNE_DOCS, VELODYNE_UDP_DOCS, VelodyneConfig, VelodyneUdpConfig, frames_docs,
+};
+use crate::pcap_source::PcapScans;
+use crate::udp_source::{UdpOptions, UdpScans};
 use crate::{frames, kitti, pcd_source};
 use runtime_sdk::prelude::*;
 use std::fs::File;
@@ -79,12 +82,8 @@ impl Node for VelodynePcap {
         let file = File::open(path).map_err(|e| {
             NodeError::new(format!("config.path: cannot open {}: {e}", path.display()))
         })?;
-        let scans = PcapScans::new(
-            file,
-            path.display().to_string(),
-            ScanOptions::from_config(&config),
-        )
-        .map_err(NodeError::new)?;
+        let scans = PcapScans::new(file, path.display().to_string(), config.scan_options())
+            .map_err(NodeError::new)?;
         Ok(VelodynePcap {
             scans,
             clouds: Clouds::new(config.frames, &config.frame_id),
@@ -103,6 +102,104 @@ impl Node for VelodynePcap {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         eprintln!("{}: {}", Self::KIND, self.scans.summary());
+        Ok(())
+    }
+}
+
+/// The VLP-16 live. `next` returns within about 100 ms even when nothing comes (the
+/// runtime checks Ctrl-C between calls), and sends every scan completed by then.
+pub struct VelodyneUdp {
+    scans: UdpScans,
+    clouds: Clouds,
+    /// `next` said Done (frames reached, or timeout_s); otherwise the runtime stopped us.
+    done: bool,
+}
+
+impl VelodyneUdp {
+    fn print_warnings(&mut self) {
+        for warning in self.scans.take_warnings() {
+            eprintln!("{}: {warning}", Self::KIND);
+        }
+    }
+
+    /// Sends the ready scans up to the `frames` limit.
+    fn send_ready(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
+        while !self.clouds.full() {
+            let Some(scan) = self.scans.next_ready() else {
+                break;
+            };
+            self.clouds.send(out, scan.points, scan.stamp_ns)?;
+        }
+        Ok(())
+    }
+}
+
+impl Node for VelodyneUdp {
+    type Config = VelodyneUdpConfig;
+    const KIND: &'static str = "velodyne-udp";
+    const DESCRIPTION: &'static str =
+        "Velodyne VLP-16 live on UDP (port 2368): one cloud per revolution";
+
+    fn outputs() -> Vec<Port> {
+        cloud_port()
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        VELODYNE_UDP_DOCS.to_vec()
+    }
+    fn validate(config: &VelodyneUdpConfig) -> Result<(), NodeError> {
+        config.validate().map_err(NodeError::new)
+    }
+    fn new(config: VelodyneUdpConfig) -> Result<Self, NodeError> {
+        Self::validate(&config)?;
+        if !config.ignored.is_empty() {
+            let keys: Vec<&str> = config.ignored.keys().map(String::as_str).collect();
+            let ours: Vec<&str> = VELODYNE_UDP_DOCS.iter().map(|(k, _)| *k).collect();
+            eprintln!(
+                "{}: warning: ignoring config keys it does not have: {} (ours: {})",
+                Self::KIND,
+                keys.join(", "),
+                ours.join(", ")
+            );
+        }
+        let ip = config.bind_address().map_err(NodeError::new)?;
+        let options = UdpOptions::from_seconds(config.no_data_warn_s, config.timeout_s);
+        let scans = UdpScans::bind(ip, config.port, config.scan_options(), options)
+            .map_err(NodeError::new)?;
+        eprintln!(
+            "{}: listening on {} (UDP) for VLP-16 data packets",
+            Self::KIND,
+            scans.address()
+        );
+        Ok(VelodyneUdp {
+            scans,
+            clouds: Clouds::new(config.frames, &config.frame_id),
+            done: false,
+        })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        let mut live = true;
+        if !self.scans.has_ready() {
+            let received = self.scans.receive();
+            self.print_warnings();
+            live = received.map_err(NodeError::new)?;
+        }
+        self.send_ready(out)?;
+        if self.clouds.full() || (!live && !self.scans.has_ready()) {
+            self.done = true;
+            return Ok(Poll::Done);
+        }
+        Ok(Poll::Ready)
+    }
+    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
+        let how = if !self.done {
+            // Stopped from outside (Ctrl-C): the scan in progress goes out, as at a file's end.
+            self.scans.finish();
+            self.send_ready(out)?;
+            "stopped by the runtime (Ctrl-C, or the graph ending)".to_string()
+        } else {
+            format!("stopped after {} clouds (config.frames)", self.clouds.sent)
+        };
+        eprintln!("{}: {}", Self::KIND, self.scans.summary(&how));
         Ok(())
     }
 }

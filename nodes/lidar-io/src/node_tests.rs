@@ -83,8 +83,14 @@ fn kitti_file(dir: &Path, name: &str, points: usize) {
 }
 
 #[test]
-fn three_source_kinds_each_with_one_cloud_output() {
-    for name in ["velodyne-pcap", "kitti-bin", "pcd"] {
+fn source_kinds_each_with_one_cloud_output() {
+    for name in [
+        "velodyne-pcap",
+        "velodyne-udp",
+        "kitti-bin",
+        "pcd",
+        "lidar-file",
+    ] {
         let k = kind(name);
         assert_eq!(k.n_inputs, 0);
         let outputs = unsafe { std::slice::from_raw_parts(k.outputs, k.n_outputs) };
@@ -198,4 +204,80 @@ fn the_real_capture_through_the_node_gives_two_clouds() {
     )
     .unwrap();
     assert_eq!(one.len(), 1);
+}
+
+#[test]
+fn velodyne_udp_config_errors_name_the_key() {
+    let err = |config: serde_json::Value| create(kind("velodyne-udp"), &config).unwrap_err();
+    assert_eq!(
+        err(serde_json::json!({ "port": "x" })),
+        "config.port: invalid type: string \"x\", expected u16"
+    );
+    assert_eq!(
+        err(serde_json::json!({ "port": 70000 })),
+        "config.port: invalid value: integer `70000`, expected u16"
+    );
+    assert_eq!(
+        err(serde_json::json!({ "bind": "localhost" })),
+        "config.bind: `localhost` is not an IP address; use 0.0.0.0 (every interface) or this host's address on the sensor's network"
+    );
+    assert_eq!(
+        err(serde_json::json!({ "no_data_warn_s": -1 })),
+        "config.no_data_warn_s: must be a number of seconds >= 0 (0 = off; at most a year) (got -1)"
+    );
+    assert_eq!(
+        err(serde_json::json!({ "timeout_s": 1e12 })),
+        "config.timeout_s: must be a number of seconds >= 0 (0 = off; at most a year) (got 1000000000000)"
+    );
+    assert_eq!(
+        err(serde_json::json!({ "min_range": 5, "max_range": 2 })),
+        "config.max_range: must be finite and > min_range (got 2 with min_range 5)"
+    );
+    assert!(
+        err(serde_json::json!({ "model": "hdl32" }))
+            .starts_with("config.model: unknown variant `hdl32`"),
+        "{}",
+        err(serde_json::json!({ "model": "hdl32" }))
+    );
+}
+
+/// A loopback socket on a free port, held so that the port stays taken.
+fn taken_port() -> (std::net::UdpSocket, u16) {
+    let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = socket.local_addr().unwrap().port();
+    (socket, port)
+}
+
+#[test]
+fn velodyne_udp_says_which_port_is_in_use() {
+    let (_held, port) = taken_port();
+    let err = create(
+        kind("velodyne-udp"),
+        &serde_json::json!({ "bind": "127.0.0.1", "port": port }),
+    )
+    .unwrap_err();
+    assert!(
+        err.starts_with(&format!(
+            "config.port: cannot receive on 127.0.0.1:{port}: the port is in use by another program"
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn velodyne_udp_without_a_sensor_returns_promptly_and_ends_at_timeout_s() {
+    // The simulator's keys left over from `--set nodes.source.plugin=velodyne-udp` are ignored.
+    let config = serde_json::json!({
+        "bind": "127.0.0.1", "port": 0, "no_data_warn_s": 0.1, "timeout_s": 0.4,
+        "scenario": "person-and-cart", "seed": 2
+    });
+    let t0 = std::time::Instant::now();
+    let clouds = run("velodyne-udp", config).unwrap();
+    let took = t0.elapsed();
+    assert!(clouds.is_empty());
+    assert!(
+        (std::time::Duration::from_millis(400)..std::time::Duration::from_millis(900))
+            .contains(&took),
+        "{took:?}"
+    );
 }

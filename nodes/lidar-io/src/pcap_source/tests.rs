@@ -1,41 +1,11 @@
+use super::build::{PCAP_SECONDS, frame, pcap, records, shared_capture};
 use super::*;
+use crate::config::ReturnMode;
 use crate::net::build::udp_frame;
 use crate::vlp16::build::{azimuths, packet, set_echo};
 use crate::vlp16::{BLOCKS, ELEVATION_DEG, MODE_DUAL, MODE_LAST, MODE_STRONGEST, PRODUCT_HDL32E};
-
-const PCAP_SECONDS: u32 = 1_415_644_617;
-
-/// A libpcap file (microsecond timestamps, Ethernet) of `frames`, in either byte order.
-fn pcap(big_endian: bool, frames: &[Vec<u8>]) -> Vec<u8> {
-    let u32b = |v: u32| {
-        if big_endian {
-            v.to_be_bytes()
-        } else {
-            v.to_le_bytes()
-        }
-    };
-    let u16b = |v: u16| {
-        if big_endian {
-            v.to_be_bytes()
-        } else {
-            v.to_le_bytes()
-        }
-    };
-    let mut f = u32b(0xA1B2_C3D4).to_vec();
-    f.extend_from_slice(&u16b(2));
-    f.extend_from_slice(&u16b(4));
-    f.extend_from_slice(&[0; 8]);
-    f.extend_from_slice(&u32b(65_535));
-    f.extend_from_slice(&u32b(1));
-    for (i, frame) in frames.iter().enumerate() {
-        f.extend_from_slice(&u32b(PCAP_SECONDS));
-        f.extend_from_slice(&u32b(i as u32 * 1327));
-        f.extend_from_slice(&u32b(frame.len() as u32));
-        f.extend_from_slice(&u32b(frame.len() as u32));
-        f.extend_from_slice(frame);
-    }
-    f
-}
+use runtime_sdk::schemas::Point;
+use std::io::Cursor;
 
 type MemoryScans = PcapScans<Cursor<Vec<u8>>>;
 
@@ -281,25 +251,13 @@ fn broken_files_are_errors_naming_the_file_and_place() {
         "mem.pcap: 20 bytes, shorter than the 24-byte pcap file header"
     );
 
-    // Cut inside the second record's data: an error, not a quiet end (the unfinished scan is not emitted).
-    let mut source = PcapScans::new(
-        Cursor::new(whole[..whole.len() - 100].to_vec()),
-        "cut.pcap",
-        ScanOptions::default(),
-    )
-    .unwrap();
-    let err = loop {
-        match source.next_scan() {
-            Ok(Some(_)) => continue,
-            Ok(None) => panic!("a truncated file must not end quietly"),
-            Err(e) => break e,
-        }
-    };
+    let mut huge = pcap(false, &turning_packets(&[0]));
+    huge[24 + 8..24 + 12].copy_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
     assert_eq!(
-        err,
-        "cut.pcap: packet 1 at byte 1288: truncated: the file ends inside this record"
+        open(huge),
+        "mem.pcap: packet 0 at byte 24: record says 4294967280 captured bytes, more than the snap length 65535 \
+         (or 262144): a corrupt file"
     );
-    assert_eq!(source.next_scan(), Ok(None), "nothing after the error");
 
     let mut raw_ip = whole.clone();
     raw_ip[20..24].copy_from_slice(&101u32.to_le_bytes());
@@ -325,24 +283,6 @@ fn a_product_byte_other_than_vlp16_is_warned_once() {
         warnings[0]
             .starts_with("mem.pcap: product byte 0x21 (HDL-32E in Velodyne's manuals), not 0x22")
     );
-}
-
-#[test]
-fn sensor_time_is_placed_in_the_nearest_hour_then_unwrapped() {
-    const HOUR_NS: u64 = 3_600_000_000_000;
-    let mut clock = SensorClock::default();
-    // Capture at 10:00:00.5, sensor says 59:59.9 of the hour: that was 09:59:59.9.
-    let pcap_ns = 10 * HOUR_NS + 500_000_000;
-    assert_eq!(
-        clock.stamp_ns(pcap_ns, 3_599_900_000),
-        10 * HOUR_NS - 100_000_000
-    );
-    // The sensor clock wraps: the next hour, whatever the capture clock says.
-    assert_eq!(clock.stamp_ns(pcap_ns, 50_000), 10 * HOUR_NS + 50_000_000);
-    assert_eq!(clock.stamp_ns(0, 100_000), 10 * HOUR_NS + 100_000_000);
-    // A straggler from before the wrap stays in the previous hour.
-    assert_eq!(clock.stamp_ns(0, 3_599_950_000), 10 * HOUR_NS - 50_000_000);
-    assert_eq!(clock.stamp_ns(0, 200_000), 10 * HOUR_NS + 200_000_000);
 }
 
 /// The shared real capture (not in the repository); skipped when absent.
@@ -405,4 +345,92 @@ fn the_real_vlp16_capture_gives_two_plausible_scans() {
     let pcap_ns = PCAP_SECONDS as u64 * 1_000_000_000;
     assert!(scans[0].stamp_ns.abs_diff(pcap_ns) <= 1_800_000_000_000);
     assert!(scans[1].stamp_ns > scans[0].stamp_ns);
+}
+
+/// All scans and the warnings of a capture that may be cut.
+fn scans_and_warnings(bytes: &[u8], name: &str) -> (Vec<Scan>, Vec<String>, String) {
+    let mut source = PcapScans::new(bytes, name, ScanOptions::default()).unwrap();
+    let (mut scans, mut warnings) = (Vec::new(), Vec::new());
+    while let Some(scan) = source.next_scan().unwrap() {
+        warnings.extend(source.take_warnings());
+        scans.push(scan);
+    }
+    warnings.extend(source.take_warnings());
+    assert_eq!(source.next_scan(), Ok(None), "nothing after the end");
+    (scans, warnings, source.summary())
+}
+
+#[test]
+fn a_capture_cut_inside_its_last_record_ends_with_a_warning_after_the_scans_before() {
+    // 5 packets, 3 scans; the cut falls in the last record (its data, then its header).
+    let whole = pcap(
+        false,
+        &turning_packets(&[18_000, 30_000, 6_000, 18_000, 30_000]),
+    );
+    let last = records(&whole).pop().unwrap();
+    let (before, _, _) = scans_and_warnings(&whole[..last.start], "before.pcap");
+    // 180..350° | 0..290°: the second, partial, is emitted as at any end of a file.
+    assert_eq!(before.len(), 2);
+
+    let (scans, warnings, summary) = scans_and_warnings(&whole[..whole.len() - 100], "cut.pcap");
+    assert_eq!(scans, before);
+    assert_eq!(
+        warnings,
+        [format!(
+            "cut.pcap: packet 4 at byte {}: the file ends inside this record (1164 of its 1264 bytes), \
+             as stopping a capture leaves it; the stream ends with the 4 records before it",
+            last.start
+        )]
+    );
+    assert!(
+        summary.ends_with("; the file ends inside record 4 (a cut capture)"),
+        "{summary}"
+    );
+
+    let (scans, warnings, _) = scans_and_warnings(&whole[..last.start + 10], "cut.pcap");
+    assert_eq!(scans, before);
+    assert!(
+        warnings[0].ends_with(&format!(
+            "at byte {}: the file ends inside this record (10 bytes of its 16-byte header), \
+             as stopping a capture leaves it; the stream ends with the 4 records before it",
+            last.start
+        )),
+        "{warnings:?}"
+    );
+    // A cut in the first record: no scan, a warning, no error.
+    let (scans, warnings, _) = scans_and_warnings(&whole[..24 + 50], "cut.pcap");
+    assert!(scans.is_empty());
+    assert!(warnings[0].starts_with(
+        "cut.pcap: packet 0 at byte 24: the file ends inside this record (50 of its 1264 bytes)"
+    ));
+}
+
+#[test]
+fn the_shared_capture_cut_mid_record_gives_the_scans_of_the_records_before() {
+    let Some((_, bytes)) = shared_capture() else {
+        return;
+    };
+    let all = records(&bytes);
+    assert_eq!(all.len(), 100);
+    // Cut at the end (a stopped capture) and inside record 60 (after the wrap).
+    for cut_in in [99, 60] {
+        let record = &all[cut_in];
+        let cut = record.start + 16 + 700;
+        let (before, _, _) = scans_and_warnings(&bytes[..record.start], "before.pcap");
+        let (scans, warnings, _) = scans_and_warnings(&bytes[..cut], "velodyne_vlp16.pcap");
+        assert_eq!(scans, before, "cut in record {cut_in}");
+        assert_eq!(scans.len(), 2);
+        let whole = record.len();
+        assert_eq!(
+            warnings.last().unwrap(),
+            &format!(
+                "velodyne_vlp16.pcap: packet {cut_in} at byte {}: the file ends inside this record \
+                 (716 of its {whole} bytes), as stopping a capture leaves it; the stream ends with the \
+                 {cut_in} records before it",
+                record.start
+            )
+        );
+    }
+    // And the frames are real: record 0 is a data packet to 2368.
+    assert_eq!(frame(&bytes, &all[0]).len(), 42 + 1206);
 }
