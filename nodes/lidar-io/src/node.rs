@@ -165,8 +165,11 @@ impl Node for VelodyneUdp {
         let options = UdpOptions::from_seconds(config.no_data_warn_s, config.timeout_s);
         let scans = UdpScans::bind(ip, config.port, config.scan_options(), options)
             .map_err(NodeError::new)?;
+        let buffer = scans.receive_buffer().map_or(String::new(), |b| {
+            format!(", receive buffer {} KiB", b / 1024)
+        });
         eprintln!(
-            "{}: listening on {} (UDP) for VLP-16 data packets",
+            "{}: listening on {} (UDP{buffer}) for VLP-16 data packets",
             Self::KIND,
             scans.address()
         );

@@ -26,6 +26,10 @@ pub const WAIT: Duration = Duration::from_millis(100);
 const BUFFER_LEN: usize = 2048;
 /// Datagrams taken without waiting after a scan completes (about 2.7 s of sensor data).
 const DRAIN_MAX: usize = 2000;
+/// Receive buffer asked for: about 3 s of data packets (the OS default of 208 KB holds
+/// 0.1 s), so a graph that holds the source up briefly loses nothing. Linux caps it at
+/// `net.core.rmem_max`.
+const RECEIVE_BUFFER: usize = 4 << 20;
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UdpOptions {
@@ -99,6 +103,8 @@ impl UdpScans {
         let cannot = |e: std::io::Error| format!("{wanted}: cannot set up the socket: {e}");
         socket.set_read_timeout(Some(WAIT)).map_err(cannot)?;
         let address = socket.local_addr().map_err(cannot)?;
+        // Best effort: a smaller buffer still works, the summary counts what it loses.
+        let _ = socket2::SockRef::from(&socket).set_recv_buffer_size(RECEIVE_BUFFER);
         Ok(UdpScans {
             socket,
             address,
@@ -117,6 +123,11 @@ impl UdpScans {
 
     pub fn address(&self) -> SocketAddr {
         self.address
+    }
+
+    /// The receive buffer the OS gave (bytes; Linux counts its bookkeeping too).
+    pub fn receive_buffer(&self) -> Option<usize> {
+        socket2::SockRef::from(&self.socket).recv_buffer_size().ok()
     }
 
     /// Waits up to about [`WAIT`] (twice that at worst, when packets trickle in without

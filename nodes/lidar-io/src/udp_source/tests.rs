@@ -133,6 +133,9 @@ fn without_packets_receive_returns_in_bounded_time_and_warns_once_then_times_out
     );
     assert_eq!(source.silences(), 1);
     assert!(!source.receive().unwrap(), "ended stays ended");
+    // At least the OS default (208 KiB); 4 MiB asked for, capped by net.core.rmem_max.
+    println!("receive buffer: {:?} bytes", source.receive_buffer());
+    assert!(source.receive_buffer().unwrap() >= 200_000);
 }
 
 #[test]
