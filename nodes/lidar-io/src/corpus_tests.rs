@@ -163,6 +163,9 @@ mod generate {
         let one = capture(false, &turning[..1]);
         let mut huge = one.clone();
         huge[24 + 8..24 + 12].copy_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
+        let mut claims_4gb = one[..60].to_vec();
+        claims_4gb[16..20].copy_from_slice(&u32::MAX.to_le_bytes());
+        claims_4gb[24 + 8..24 + 12].copy_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
         let mut snap_lie = one.clone();
         snap_lie[16..20].copy_from_slice(&100u32.to_le_bytes());
         let mut raw_ip = one.clone();
@@ -203,6 +206,7 @@ mod generate {
             ("truncated-record-data", valid[..valid.len() - 300].to_vec()),
             ("huge-record-length", huge),
             ("snaplen-smaller-than-records", snap_lie),
+            ("snaplen-and-record-claim-4gb", claims_4gb),
             ("link-type-raw-ip", raw_ip),
             ("valid-built-three-packets", valid),
             ("valid-big-endian-nanoseconds", nanos_big),

@@ -217,8 +217,12 @@ impl<R: Read> PcapScans<R> {
                 self.snap_len
             ));
         }
-        self.frame.resize(captured as usize, 0);
-        let got = read_full(&mut self.reader, &mut self.frame).map_err(cannot)?;
+        // Not resized to `captured` up front: a tiny file may claim 4 GB (snap length too).
+        self.frame.clear();
+        let got = (&mut self.reader)
+            .take(captured as u64)
+            .read_to_end(&mut self.frame)
+            .map_err(cannot)?;
         if got < captured as usize {
             let whole = RECORD_HEADER_LEN + captured as usize;
             return Ok(Record::Cut(format!(

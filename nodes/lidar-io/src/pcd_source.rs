@@ -123,6 +123,30 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<PcdFrame, String> {
     if facts.compressed {
         check_compressed(bytes, &facts, name)?;
     }
+    guard_panics(name, || read_points(bytes, name, &facts))
+}
+
+/// pcd-rs indexes by sizes taken from the file; `check_compressed` mirrors its header
+/// parsing to refuse the ones we know of, and the fuzzer (`fuzz/`, target `pcd`) found
+/// no other panic. Should one remain, it becomes an error naming the file instead of
+/// unwinding through the node.
+fn guard_panics(
+    name: &str,
+    read: impl FnOnce() -> Result<PcdFrame, String> + std::panic::UnwindSafe,
+) -> Result<PcdFrame, String> {
+    std::panic::catch_unwind(read).unwrap_or_else(|panic| {
+        let why = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        Err(format!(
+            "{name}: pcd-rs panicked reading it ({why}): a malformed PCD file"
+        ))
+    })
+}
+
+fn read_points(bytes: &[u8], name: &str, facts: &HeaderFacts) -> Result<PcdFrame, String> {
     let reader = DynReader::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
     let meta = reader.meta().clone();
     let index_of = |wanted: &str| -> Result<Option<usize>, String> {
@@ -149,7 +173,9 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<PcdFrame, String> {
     let intensity = index_of("intensity")?;
 
     let mut frame = PcdFrame {
-        points: Vec::with_capacity(meta.num_points.min(10_000_000) as usize),
+        // POINTS is outside bytes: no more than the file could hold (a point takes a byte
+        // at least, compressed ones too, nearly) is reserved up front.
+        points: Vec::with_capacity(meta.num_points.min(bytes.len() as u64).min(10_000_000) as usize),
         ..PcdFrame::default()
     };
     for (i, record) in reader.enumerate() {

@@ -10,7 +10,7 @@
 //! pcap records. After a silence the next packet is placed afresh (the sensor may have
 //! restarted), and the scan in progress ends at the silence (partial).
 //!
-//! Silence: any datagram on the port counts as a packet. No packet for `no_data_warn`
+//! Silence: any datagram from the sensor (the first sender) counts as a packet. No packet for `no_data_warn`
 //! gives one warning; "packets arriving again" when they return. No packet for `timeout`
 //! ends the stream.
 
@@ -189,8 +189,6 @@ impl UdpScans {
 
     fn on_datagram(&mut self, len: usize, from: SocketAddr) -> Result<(), String> {
         self.decoder.stats.records += 1;
-        let quiet = self.last_packet.elapsed();
-        self.last_packet = Instant::now();
         match self.sender {
             None => {
                 self.sender = Some(from);
@@ -215,6 +213,9 @@ impl UdpScans {
             }
             Some(_) => {}
         }
+        // Only the sensor's packets end a silence: after one, another sender may take over.
+        let quiet = self.last_packet.elapsed();
+        self.last_packet = Instant::now();
         if std::mem::replace(&mut self.silent, false) {
             self.decoder.warn(format!(
                 "packets arriving again on {} from {from}, after {:.1} s without",

@@ -259,6 +259,17 @@ fn broken_files_are_errors_naming_the_file_and_place() {
          (or 262144): a corrupt file"
     );
 
+    // A 4 GB snap length and record in a 60-byte file: a cut, read without allocating 4 GB.
+    let mut claims = pcap(false, &turning_packets(&[0]))[..60].to_vec();
+    claims[16..20].copy_from_slice(&u32::MAX.to_le_bytes());
+    claims[24 + 8..24 + 12].copy_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
+    let (scans, warnings, _) = scans_and_warnings(&claims, "claims.pcap");
+    assert!(scans.is_empty());
+    assert!(
+        warnings[0].contains("(36 of its 4294967296 bytes)"),
+        "{warnings:?}"
+    );
+
     let mut raw_ip = whole.clone();
     raw_ip[20..24].copy_from_slice(&101u32.to_le_bytes());
     assert!(

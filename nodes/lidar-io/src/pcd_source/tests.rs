@@ -156,3 +156,16 @@ fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
         "{err}"
     );
 }
+
+#[test]
+fn a_panic_inside_pcd_rs_becomes_an_error_naming_the_file() {
+    let err = guard_panics("p.pcd", || panic!("index out of bounds")).unwrap_err();
+    assert_eq!(
+        err,
+        "p.pcd: pcd-rs panicked reading it (index out of bounds): a malformed PCD file"
+    );
+    assert_eq!(
+        guard_panics("q.pcd", || Ok(PcdFrame::default())),
+        Ok(PcdFrame::default())
+    );
+}
