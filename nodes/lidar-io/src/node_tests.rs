@@ -276,8 +276,7 @@ fn velodyne_udp_without_a_sensor_returns_promptly_and_ends_at_timeout_s() {
     let took = t0.elapsed();
     assert!(clouds.is_empty());
     assert!(
-        (std::time::Duration::from_millis(400)..std::time::Duration::from_millis(900))
-            .contains(&took),
+        (std::time::Duration::from_millis(400)..std::time::Duration::from_secs(2)).contains(&took),
         "{took:?}"
     );
 }

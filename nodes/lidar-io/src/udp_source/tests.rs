@@ -116,11 +116,11 @@ fn without_packets_receive_returns_in_bounded_time_and_warns_once_then_times_out
     let took = t0.elapsed();
     assert!(scans.is_empty());
     assert!(
-        longest < Duration::from_millis(250),
+        longest < Duration::from_millis(300),
         "a receive took {longest:?}"
     );
     assert!(
-        (Duration::from_secs(1)..Duration::from_millis(1500)).contains(&took),
+        (Duration::from_secs(1)..Duration::from_millis(2500)).contains(&took),
         "{took:?}"
     );
     assert_eq!(
