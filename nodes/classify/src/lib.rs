@@ -11,6 +11,7 @@
 pub mod history;
 pub mod library;
 pub mod model;
+pub mod unknown;
 pub mod vectors;
 
 use history::Histories;
@@ -42,6 +43,9 @@ pub struct Config {
     pub forget_frames: u32,
     /// ONNX Runtime intra-op threads.
     pub threads: usize,
+    /// A cluster with a feature beyond the model's training range by more than this
+    /// many range widths is classed Unknown; `None`: never.
+    pub unknown_margin: Option<f32>,
 }
 
 impl Default for Config {
@@ -53,6 +57,7 @@ impl Default for Config {
             match_distance: 0.5,
             forget_frames: 5,
             threads: 1,
+            unknown_margin: Some(0.5),
         }
     }
 }
@@ -76,6 +81,8 @@ pub struct Classify {
     classes: Vec<Class>,
     /// Reused between frames: the batch of raw feature rows.
     batch: Vec<f32>,
+    /// Out-of-training-range clusters become Unknown (models with ranges only).
+    gate: Option<unknown::RangeGate>,
 }
 
 impl Classify {
@@ -103,7 +110,19 @@ impl Classify {
         }
         let histories = model.sequence_length.map(|t| Histories::new(t, config.match_distance, config.forget_frames));
         let classes = model.classes.iter().map(|(_, c)| *c).collect();
-        Ok(Classify { model, histories, classes, batch: Vec::new() })
+        let gate = match (config.unknown_margin, &model.ranges) {
+            (Some(margin), Some(ranges)) => Some(unknown::RangeGate::new(margin, ranges.clone(), model.names.clone())),
+            (Some(_), None) => {
+                eprintln!(
+                    "classify: note: model {} states no training ranges (metadata feature_min / feature_max), so clusters \
+                     unlike anything it was trained on cannot be told apart; retrain it with tools/train",
+                    path.display()
+                );
+                None
+            }
+            (None, _) => None,
+        };
+        Ok(Classify { model, histories, classes, batch: Vec::new(), gate })
     }
 
     pub fn model(&self) -> &Model {
@@ -147,9 +166,19 @@ impl Classify {
             .iter()
             .zip(scores.chunks_exact(n_classes))
             .map(|(c, row)| {
+                let inside = match &mut self.gate {
+                    Some(gate) => {
+                        let (inside, message) = gate.check(&c.values);
+                        if let Some(message) = message {
+                            eprintln!("classify: {message}");
+                        }
+                        inside
+                    }
+                    None => true,
+                };
                 let (class, score) = match argmax(row) {
-                    Some((i, p)) => (self.classes[i], p),
-                    None => (Class::Unknown, 0.0),
+                    Some((i, p)) if inside => (self.classes[i], p),
+                    _ => (Class::Unknown, 0.0),
                 };
                 let v = &c.values;
                 Detection { cluster_id: c.cluster_id, class, score, position: [v[0], v[1], v[2]], extent: [v[3], v[4], v[5]] }
@@ -182,6 +211,10 @@ impl Node for Classify {
             ("match_distance", "sequence models: max x/y distance (m) from an object's last centroid to continue its history; > 0"),
             ("forget_frames", "sequence models: frames an object may go unmatched before its history is dropped; >= 1"),
             ("threads", "ONNX Runtime intra-op threads; >= 1"),
+            (
+                "unknown_margin",
+                "a cluster with a feature beyond the model's training range (metadata feature_min/max) by more than this many range widths is classed Unknown (counted, explained once); null = never; >= 0",
+            ),
         ]
     }
     fn validate(c: &Config) -> Result<(), NodeError> {
@@ -197,6 +230,11 @@ impl Node for Classify {
         if c.threads == 0 {
             return Err(NodeError::new("config.threads: must be >= 1"));
         }
+        if let Some(m) = c.unknown_margin
+            && !(m.is_finite() && m >= 0.0)
+        {
+            return Err(NodeError::new(format!("config.unknown_margin: {m} must be a finite number >= 0, or null (off)")));
+        }
         Ok(())
     }
     fn new(config: Config) -> Result<Self, NodeError> {
@@ -207,6 +245,12 @@ impl Node for Classify {
         let features: ClusterFeatures = input.decode()?;
         let detections = self.classify(&features)?;
         out.send("detections", &detections)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        if let Some(summary) = self.gate.as_ref().and_then(unknown::RangeGate::summary) {
+            eprintln!("classify: {summary}");
+        }
+        Ok(())
     }
 }
 

@@ -57,6 +57,11 @@ pub struct Model {
     /// Vector models: the layout name (metadata `vector`) the vectors' `names` must equal.
     pub vector: Option<String>,
     pub output: OutputKind,
+    /// Per input value, the (min, max) seen in training (metadata `feature_min` and
+    /// `feature_max`); `None` for models written without them.
+    pub ranges: Option<Vec<(f32, f32)>>,
+    /// Input names in order (the metadata `features`), for messages.
+    pub names: Vec<String>,
     /// Warnings found while loading (unknown class names), for the caller to show.
     pub warnings: Vec<String>,
     runs: u64,
@@ -209,6 +214,17 @@ impl Model {
             Some("logits") => OutputKind::Logits,
             Some(other) => return Err(err(path, format!("metadata `output` = `{other}`: expected `probabilities` or `logits`"))),
         };
+        let ranges = match (get("feature_min"), get("feature_max")) {
+            (None, None) => None,
+            (Some(lo), Some(hi)) => {
+                let (lo, hi) = (floats(path, "feature_min", &lo, &names)?, floats(path, "feature_max", &hi, &names)?);
+                if let Some(i) = (0..lo.len()).find(|&i| lo[i] > hi[i]) {
+                    return Err(err(path, format!("metadata `feature_min` > `feature_max` for {} ({} > {})", names[i], lo[i], hi[i])));
+                }
+                Some(lo.into_iter().zip(hi).collect())
+            }
+            _ => return Err(err(path, "metadata has one of `feature_min` / `feature_max` but not the other (give both)")),
+        };
         drop(metadata);
 
         // Input: one float tensor [batch, width] or [batch, T, width].
@@ -293,6 +309,8 @@ impl Model {
             width: n_features,
             vector,
             output,
+            ranges,
+            names,
             warnings,
             runs: 0,
             input: Vec::new(),
