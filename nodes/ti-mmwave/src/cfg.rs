@@ -37,7 +37,10 @@ impl Cfg {
             .map_err(|e| NodeError::new(format!("config.cfg: cannot read {}: {e}", path.display())))?;
         let cfg = Cfg::parse(&path.display().to_string(), &text);
         if cfg.commands.is_empty() {
-            return Err(NodeError::new(format!("config.cfg: {} has no commands (only blanks and % comments)", cfg.name)));
+            return Err(NodeError::new(format!(
+                "config.cfg: {} has no commands (only blanks and % comments)",
+                cfg.name
+            )));
         }
         Ok(cfg)
     }

@@ -43,7 +43,8 @@ pub fn command<P: Read + Write + ?Sized>(port: &mut P, command: &str, timeout: D
     port.write_all(format!("{command}\n").as_bytes())?;
     port.flush()?;
     let deadline = Instant::now() + timeout;
-    let (mut pending, mut lines, mut error_at): (Vec<u8>, Vec<String>, Option<Instant>) = (Vec::new(), Vec::new(), None);
+    let (mut pending, mut lines, mut error_at): (Vec<u8>, Vec<String>, Option<Instant>) =
+        (Vec::new(), Vec::new(), None);
     let mut raw = Vec::new();
     let mut buf = [0u8; 512];
     loop {

@@ -101,11 +101,15 @@ impl TiMmwaveConfig {
         }
         for (key, baud) in [("cli_baud", self.cli_baud), ("data_baud", self.data_baud)] {
             if !(1200..=12_000_000).contains(&baud) {
-                return Err(err(format!("config.{key}: {baud} is not a serial line rate (TI demos: 115200 CLI, 921600 data)")));
+                return Err(err(format!(
+                    "config.{key}: {baud} is not a serial line rate (TI demos: 115200 CLI, 921600 data)"
+                )));
             }
         }
         if self.cfg.as_os_str().is_empty() {
-            return Err(err("config.cfg: missing; set the board's CLI profile, e.g. `cfg: profiles/iwr6843.cfg`".into()));
+            return Err(err(
+                "config.cfg: missing; set the board's CLI profile, e.g. `cfg: profiles/iwr6843.cfg`".into()
+            ));
         }
         check_seconds("cli_timeout_s", self.cli_timeout_s, false)?;
         check_seconds("no_data_warn_s", self.no_data_warn_s, true)?;
@@ -174,7 +178,10 @@ impl TiTlvFileConfig {
             return Err(err("config.path: missing; set the capture to read, e.g. `path: captures/walk.dat`".into()));
         }
         if !self.period_ms.is_finite() || self.period_ms < 0.0 {
-            return Err(err(format!("config.period_ms: must be 0 (from the cfg) or milliseconds, got {}", self.period_ms)));
+            return Err(err(format!(
+                "config.period_ms: must be 0 (from the cfg) or milliseconds, got {}",
+                self.period_ms
+            )));
         }
         check_common(self.max_frame_bytes, self.doppler_resolution_mps, &self.sensor)
     }

@@ -53,7 +53,10 @@ pub fn sdk3(frame_number: u32, points: &[[f32; 4]], snr_tenths: &[i16]) -> Packe
         tlvs.push((TLV_POINTS, points.iter().flatten().flat_map(|v| v.to_le_bytes()).collect()));
     }
     if !snr_tenths.is_empty() {
-        tlvs.push((TLV_SIDE_INFO, snr_tenths.iter().flat_map(|s| [s.to_le_bytes(), 0i16.to_le_bytes()]).flatten().collect()));
+        tlvs.push((
+            TLV_SIDE_INFO,
+            snr_tenths.iter().flat_map(|s| [s.to_le_bytes(), 0i16.to_le_bytes()]).flatten().collect(),
+        ));
     }
     tlvs.push((TLV_STATS, vec![7; 24]));
     Packet {

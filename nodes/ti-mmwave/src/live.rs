@@ -26,6 +26,9 @@ fn now_ns() -> u64 {
 pub fn open_port(key: &str, path: &str, baud: u32) -> Result<Box<dyn SerialPort>, NodeError> {
     serialport::new(path, baud).timeout(READ_TIMEOUT).open().map_err(|e| {
         let hint = match e.kind() {
+            _ if e.description.contains("lock") => {
+                " (another program holds it: a serial terminal, ModemManager, or a second runtime?)"
+            }
             serialport::ErrorKind::NoDevice | serialport::ErrorKind::Io(ErrorKind::NotFound) => {
                 " (is the board plugged in? list the ports with `ls /dev/ttyUSB* /dev/ttyACM*`)"
             }
@@ -50,8 +53,14 @@ pub struct Silence {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event {
     /// No frame for `silent`; `bytes` arrived meanwhile; `ever`: a frame came before.
-    Warn { silent: Duration, bytes: u64, ever: bool },
-    Resumed { after: Duration },
+    Warn {
+        silent: Duration,
+        bytes: u64,
+        ever: bool,
+    },
+    Resumed {
+        after: Duration,
+    },
 }
 
 impl Silence {
@@ -224,7 +233,9 @@ impl Live {
     fn describe(&self, event: Event) -> String {
         let port = &self.config.data_port;
         match event {
-            Event::Resumed { after } => format!("frames resumed on `{port}` after {:.1} s without", after.as_secs_f64()),
+            Event::Resumed { after } => {
+                format!("frames resumed on `{port}` after {:.1} s without", after.as_secs_f64())
+            }
             Event::Warn { silent, bytes, ever: true } => format!(
                 "no frame on the data port `{port}` for {:.1} s ({bytes} bytes arrived); the board stopped \
                  streaming: reset, unplugged, or stopped by another program?",

@@ -421,10 +421,11 @@ fn parse(b: &[u8], format: Format, doppler_resolution: Option<f32>) -> Result<(F
             (TLV_POINTS, PointFormat::Float) => points = Some(float_points(payload, num_detected)?),
             (TLV_POINTS, PointFormat::QFormat) => points = Some(q_points(payload, num_detected, doppler_resolution)?),
             (TLV_SIDE_INFO, PointFormat::Float) => {
-                if len % 4 != 0 || snr.is_some() {
+                if !len.is_multiple_of(4) || snr.is_some() {
                     return Err(Reason::BadTlv);
                 }
-                snr = Some(payload.chunks_exact(4).map(|c| f32::from(i16::from_le_bytes([c[0], c[1]])) * 0.1).collect());
+                snr =
+                    Some(payload.chunks_exact(4).map(|c| f32::from(i16::from_le_bytes([c[0], c[1]])) * 0.1).collect());
             }
             _ => {}
         }
@@ -457,7 +458,7 @@ fn parse(b: &[u8], format: Format, doppler_resolution: Option<f32>) -> Result<(F
 }
 
 fn float_points(payload: &[u8], num_detected: u32) -> Result<Vec<Point>, Reason> {
-    if payload.len() % 16 != 0 {
+    if !payload.len().is_multiple_of(16) {
         return Err(Reason::BadTlv);
     }
     if (payload.len() / 16) as u64 != u64::from(num_detected) {
@@ -468,7 +469,7 @@ fn float_points(payload: &[u8], num_detected: u32) -> Result<Vec<Point>, Reason>
 }
 
 fn q_points(payload: &[u8], num_detected: u32, doppler_resolution: Option<f32>) -> Result<Vec<Point>, Reason> {
-    if payload.len() < 4 || (payload.len() - 4) % 12 != 0 {
+    if payload.len() < 4 || !(payload.len() - 4).is_multiple_of(12) {
         return Err(Reason::BadTlv);
     }
     let (n, q) = (u16_at(payload, 0), u16_at(payload, 2));

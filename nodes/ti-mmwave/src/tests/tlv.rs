@@ -153,7 +153,8 @@ fn a_huge_claimed_length_never_buffers_more_than_max_frame_bytes() {
 
 #[test]
 fn every_chunking_decodes_the_same_frames() {
-    let bytes = [&b"\x02\x01\x04junk"[..], &sdk3_frame(1), &sdk3_frame(2)[..50], &iwr1443_frame(3), &sdk3_frame(4)].concat();
+    let bytes =
+        [&b"\x02\x01\x04junk"[..], &sdk3_frame(1), &sdk3_frame(2)[..50], &iwr1443_frame(3), &sdk3_frame(4)].concat();
     let (whole, stats) = decode(&bytes);
     assert_eq!(whole.len(), 3);
     for chunk in [1, 2, 7, 8, 9, 31, 64, 1000] {
@@ -194,7 +195,8 @@ fn frame_number_gaps_and_restarts_are_counted() {
 
 #[test]
 fn non_finite_points_are_left_out_and_counted_and_bad_q_formats_dropped() {
-    let p = frames::sdk3(1, &[[f32::NAN, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, f32::INFINITY], [0.0, 2.0, 0.0, 0.0]], &[1, 2, 3]);
+    let p =
+        frames::sdk3(1, &[[f32::NAN, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, f32::INFINITY], [0.0, 2.0, 0.0, 0.0]], &[1, 2, 3]);
     let (frames, stats) = decode(&p.bytes());
     assert_eq!(frames[0].points.len(), 1);
     assert_eq!(stats.non_finite_points, 2);
