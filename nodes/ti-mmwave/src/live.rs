@@ -280,10 +280,10 @@ impl Live {
             n => format!("; {n} silences of {} s or more", self.config.no_data_warn_s),
         };
         format!(
-            "{}: {} in {:.1} s{silences}; {ended}{stop}",
+            "{}: {:.1} s, {}{silences}; {ended}{stop}",
             self.config.data_port,
-            self.decoder.stats().summary(),
-            self.started.elapsed().as_secs_f64()
+            self.started.elapsed().as_secs_f64(),
+            self.decoder.stats().summary()
         )
     }
 

@@ -122,12 +122,12 @@ pub enum Reason {
 impl Reason {
     pub fn text(self) -> &'static str {
         match self {
-            Reason::Cut => "cut (next magic word inside)",
+            Reason::Cut => "cut short",
             Reason::BadLength => "bad totalPacketLen",
             Reason::BadTlv => "bad TLV length",
             Reason::PointCount => "point count mismatch",
             Reason::QFormat => "bad xyzQFormat",
-            Reason::Incomplete => "incomplete at end",
+            Reason::Incomplete => "incomplete at the end",
         }
     }
 }

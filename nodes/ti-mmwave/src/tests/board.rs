@@ -57,8 +57,9 @@ impl Board {
                     if let Some(a) = answer(&text) {
                         reply += &format!("{a}\r\nmmwDemo:/>");
                     }
-                    let _ = cli.write_all(reply.as_bytes());
+                    // Heard before answered: the node may look the moment it reads `Done`.
                     h.lock().unwrap().push(text);
+                    let _ = cli.write_all(reply.as_bytes());
                 }
             }
         });
