@@ -5,7 +5,7 @@
 //! a byte not accounted for, a buffer beyond its bound, or frames that depend on how the
 //! stream was split into reads.
 
-use crate::tlv::{Decoder, DecoderOptions, Frame, Layout, Stats};
+use crate::tlv::{Decoder, DecoderOptions, Frame, Layout, MAGIC, Stats};
 
 /// Small, so that the fuzzer reaches it.
 const FUZZ_MAX_FRAME: usize = 2048;
@@ -19,11 +19,11 @@ fn run(stream: &[u8], chunks: &[usize], layout: Layout) -> (Vec<Frame>, Stats) {
     let mut sizes = chunks.iter().cycle();
     while !rest.is_empty() {
         let n = sizes.next().copied().unwrap_or(rest.len()).clamp(1, rest.len());
-        let largest = n.max(1);
         d.push(&rest[..n]);
         rest = &rest[n..];
         frames.extend(std::iter::from_fn(|| d.next_frame()));
-        assert!(d.pending() < FUZZ_MAX_FRAME + largest, "buffer grew to {}", d.pending());
+        // At most one frame, and the start of a magic word it may end in.
+        assert!(d.pending() < FUZZ_MAX_FRAME + MAGIC.len(), "buffer grew to {}", d.pending());
     }
     d.finish();
     frames.extend(std::iter::from_fn(|| d.next_frame()));

@@ -31,9 +31,13 @@
 //! for the Q format 10·log10(peakVal + 1), as ti_mmwave_rospkg's DataHandlerClass.cpp
 //! reports it (the RadHAR recordings' `intensity`); peakVal itself is no dB.
 
+mod packet;
+mod stats;
+
+use packet::{parse, resolve};
 use runtime_sdk::schemas::Point;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+pub use stats::{Reason, Stats};
 
 pub const MAGIC: [u8; 8] = [0x02, 0x01, 0x04, 0x03, 0x06, 0x05, 0x08, 0x07];
 /// Magic word and the seven u32 both layouts share (up to numTLVs).
@@ -42,8 +46,6 @@ pub const SDK3_HEADER: usize = 40;
 pub const PLATFORM_XWR14XX: u32 = 0xA1443;
 pub const TLV_POINTS: u32 = 1;
 pub const TLV_SIDE_INFO: u32 = 7;
-/// A larger xyzQFormat leaves no room for coordinates beyond a few cm: corruption.
-const MAX_Q_FORMAT: u16 = 24;
 
 /// Which frame layout the board sends.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -66,23 +68,6 @@ pub enum PointFormat {
     QFormat,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Format {
-    header_len: usize,
-    points: PointFormat,
-}
-
-fn resolve(layout: Layout, version: u32, platform: u32) -> Format {
-    let (header_len, points) = match layout {
-        Layout::Sdk3 => (SDK3_HEADER, PointFormat::Float),
-        Layout::Iwr1443 => (COMMON_HEADER, PointFormat::QFormat),
-        Layout::Auto if version >> 24 >= 3 => (SDK3_HEADER, PointFormat::Float),
-        Layout::Auto if platform == PLATFORM_XWR14XX => (COMMON_HEADER, PointFormat::QFormat),
-        Layout::Auto => (SDK3_HEADER, PointFormat::QFormat),
-    };
-    Format { header_len, points }
-}
-
 /// One decoded frame. Points are in the sensor's own (TI) axes: x right, y boresight, z
 /// up, metres; doppler m/s positive away; power dB.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,87 +85,6 @@ pub struct Frame {
     /// Q-format points whose doppler is 0 because no resolution was given.
     pub missing_doppler: bool,
     pub total_len: usize,
-}
-
-/// Why a frame was dropped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Reason {
-    /// The next magic word came before the frame's end: bytes were lost.
-    Cut,
-    /// totalPacketLen shorter than the header or beyond `max_frame_bytes`.
-    BadLength,
-    /// numTLVs or a TLV length does not fit the packet, or a points TLV has a bad size.
-    BadTlv,
-    /// The points TLV disagrees with numDetectedObj, or the side info with the points.
-    PointCount,
-    /// xyzQFormat too large to be real.
-    QFormat,
-    /// The stream ended in the middle of a frame.
-    Incomplete,
-}
-
-impl Reason {
-    pub fn text(self) -> &'static str {
-        match self {
-            Reason::Cut => "cut short",
-            Reason::BadLength => "bad totalPacketLen",
-            Reason::BadTlv => "bad TLV length",
-            Reason::PointCount => "point count mismatch",
-            Reason::QFormat => "bad xyzQFormat",
-            Reason::Incomplete => "incomplete at the end",
-        }
-    }
-}
-
-/// What the decoder saw and dropped.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Stats {
-    pub bytes: u64,
-    pub frames: u64,
-    pub frame_bytes: u64,
-    pub points: u64,
-    pub garbage_bytes: u64,
-    pub garbage_runs: u64,
-    /// Dropped frames and their bytes, by reason.
-    pub dropped: BTreeMap<Reason, (u64, u64)>,
-    pub non_finite_points: u64,
-    /// frameNumber gaps between accepted frames: frames the board sent that never decoded.
-    pub skipped_numbers: u64,
-    /// frameNumber went backwards or jumped far: the board restarted (or a header lied).
-    pub restarts: u64,
-}
-
-impl Stats {
-    pub fn dropped_frames(&self) -> u64 {
-        self.dropped.values().map(|(f, _)| f).sum()
-    }
-    /// Bytes in frames, garbage and dropped frames: equals `bytes` when nothing is pending.
-    pub fn accounted(&self) -> u64 {
-        self.frame_bytes + self.garbage_bytes + self.dropped.values().map(|(_, b)| b).sum::<u64>()
-    }
-    /// E.g. `120 frames (3400 points); dropped 2 frames (1 cut, 1 bad TLV length), 530 B garbage in 3 runs`.
-    pub fn summary(&self) -> String {
-        let mut s = format!("{} frames ({} points)", self.frames, self.points);
-        let mut lost = Vec::new();
-        if self.dropped_frames() > 0 {
-            let why: Vec<String> = self.dropped.iter().map(|(r, (f, _))| format!("{f} {}", r.text())).collect();
-            lost.push(format!("{} frames ({})", self.dropped_frames(), why.join(", ")));
-        }
-        if self.garbage_bytes > 0 {
-            lost.push(format!("{} B of garbage in {} runs", self.garbage_bytes, self.garbage_runs));
-        }
-        if self.non_finite_points > 0 {
-            lost.push(format!("{} non-finite points", self.non_finite_points));
-        }
-        s += &if lost.is_empty() { "; nothing dropped".to_string() } else { format!("; dropped {}", lost.join(", ")) };
-        if self.skipped_numbers > 0 {
-            s += &format!("; {} frame numbers never arrived", self.skipped_numbers);
-        }
-        if self.restarts > 0 {
-            s += &format!("; frame numbering restarted {} times", self.restarts);
-        }
-        s
-    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -333,8 +237,10 @@ impl Decoder {
             // A magic word before the frame's end means the frame lost bytes.
             let upto = if bad_length { COMMON_HEADER } else { total.unwrap_or(avail).min(avail) };
             match self.find_magic(self.scanned.max(MAGIC.len()), upto) {
+                // Cut even when the length is bad: that length was read from a cut header,
+                // and a stream arriving in small reads sees the magic before the length.
                 Magic::At(p) => {
-                    self.drop_frame(if bad_length { Reason::BadLength } else { Reason::Cut }, p);
+                    self.drop_frame(Reason::Cut, p);
                     continue;
                 }
                 Magic::Partial(p) => {
@@ -387,106 +293,4 @@ impl Decoder {
         }
         self.last_number = Some(n);
     }
-}
-
-fn u16_at(b: &[u8], at: usize) -> u16 {
-    u16::from_le_bytes([b[at], b[at + 1]])
-}
-
-fn u32_at(b: &[u8], at: usize) -> u32 {
-    u32::from_le_bytes(b[at..at + 4].try_into().unwrap())
-}
-
-fn f32_at(b: &[u8], at: usize) -> f32 {
-    f32::from_le_bytes(b[at..at + 4].try_into().unwrap())
-}
-
-/// One complete frame region (`b.len()` == totalPacketLen) → the frame and how many
-/// non-finite points were left out.
-fn parse(b: &[u8], format: Format, doppler_resolution: Option<f32>) -> Result<(Frame, u64), Reason> {
-    let num_detected = u32_at(b, 28);
-    let mut points: Option<Vec<Point>> = None;
-    let mut snr: Option<Vec<f32>> = None;
-    let mut off = format.header_len;
-    for _ in 0..u32_at(b, 32) {
-        if off + 8 > b.len() {
-            return Err(Reason::BadTlv);
-        }
-        let (kind, len) = (u32_at(b, off), u32_at(b, off + 4) as usize);
-        let body = off + 8;
-        let end = body.checked_add(len).filter(|&e| e <= b.len()).ok_or(Reason::BadTlv)?;
-        let payload = &b[body..end];
-        match (kind, format.points) {
-            (TLV_POINTS, _) if points.is_some() => return Err(Reason::BadTlv),
-            (TLV_POINTS, PointFormat::Float) => points = Some(float_points(payload, num_detected)?),
-            (TLV_POINTS, PointFormat::QFormat) => points = Some(q_points(payload, num_detected, doppler_resolution)?),
-            (TLV_SIDE_INFO, PointFormat::Float) => {
-                if !len.is_multiple_of(4) || snr.is_some() {
-                    return Err(Reason::BadTlv);
-                }
-                snr =
-                    Some(payload.chunks_exact(4).map(|c| f32::from(i16::from_le_bytes([c[0], c[1]])) * 0.1).collect());
-            }
-            _ => {}
-        }
-        off = end;
-    }
-    let mut points = points.unwrap_or_default();
-    let missing_side_info = format.points == PointFormat::Float && !points.is_empty() && snr.is_none();
-    if let Some(snr) = snr {
-        if snr.len() != points.len() {
-            return Err(Reason::PointCount);
-        }
-        points.iter_mut().zip(snr).for_each(|(p, db)| p.power = db);
-    }
-    let before = points.len();
-    points.retain(|p| [p.x, p.y, p.z, p.v, p.power].iter().all(|v| v.is_finite()));
-    let frame = Frame {
-        version: u32_at(b, 8),
-        platform: u32_at(b, 16),
-        frame_number: u32_at(b, 20),
-        sub_frame: (format.header_len == SDK3_HEADER).then(|| u32_at(b, 36)),
-        format: format.points,
-        num_detected,
-        missing_doppler: format.points == PointFormat::QFormat && doppler_resolution.is_none() && !points.is_empty(),
-        points,
-        missing_side_info,
-        total_len: b.len(),
-    };
-    let non_finite = (before - frame.points.len()) as u64;
-    Ok((frame, non_finite))
-}
-
-fn float_points(payload: &[u8], num_detected: u32) -> Result<Vec<Point>, Reason> {
-    if !payload.len().is_multiple_of(16) {
-        return Err(Reason::BadTlv);
-    }
-    if (payload.len() / 16) as u64 != u64::from(num_detected) {
-        return Err(Reason::PointCount);
-    }
-    let point = |c: &[u8]| Point { x: f32_at(c, 0), y: f32_at(c, 4), z: f32_at(c, 8), v: f32_at(c, 12), power: 0.0 };
-    Ok(payload.chunks_exact(16).map(point).collect())
-}
-
-fn q_points(payload: &[u8], num_detected: u32, doppler_resolution: Option<f32>) -> Result<Vec<Point>, Reason> {
-    if payload.len() < 4 || !(payload.len() - 4).is_multiple_of(12) {
-        return Err(Reason::BadTlv);
-    }
-    let (n, q) = (u16_at(payload, 0), u16_at(payload, 2));
-    if usize::from(n) != (payload.len() - 4) / 12 || u32::from(n) != num_detected {
-        return Err(Reason::PointCount);
-    }
-    if q > MAX_Q_FORMAT {
-        return Err(Reason::QFormat);
-    }
-    let scale = 1.0 / (1u32 << q) as f32;
-    let coord = |c: &[u8], at: usize| f32::from(i16::from_le_bytes([c[at], c[at + 1]])) * scale;
-    let point = |c: &[u8]| Point {
-        x: coord(c, 6),
-        y: coord(c, 8),
-        z: coord(c, 10),
-        v: f32::from(i16::from_le_bytes([c[2], c[3]])) * doppler_resolution.unwrap_or(0.0),
-        power: 10.0 * (f32::from(u16_at(c, 4)) + 1.0).log10(),
-    };
-    Ok(payload[4..].chunks_exact(12).map(point).collect())
 }
