@@ -269,6 +269,19 @@ impl Split {
     }
 }
 
+/// Per-feature smallest and largest value over `idx`.
+pub fn min_max(ds: &Dataset, idx: &[usize]) -> ([f32; N_FEATURES], [f32; N_FEATURES]) {
+    let mut lo = [f32::INFINITY; N_FEATURES];
+    let mut hi = [f32::NEG_INFINITY; N_FEATURES];
+    for &i in idx {
+        for (k, &v) in ds.rows[i].x.iter().enumerate() {
+            lo[k] = lo[k].min(v);
+            hi[k] = hi[k].max(v);
+        }
+    }
+    (lo, hi)
+}
+
 /// Per-feature mean and standard deviation over `idx` (std floored so constant features
 /// don't divide by zero).
 pub fn mean_std(ds: &Dataset, idx: &[usize]) -> ([f32; N_FEATURES], [f32; N_FEATURES]) {

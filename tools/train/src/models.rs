@@ -83,6 +83,9 @@ pub struct Model {
     /// Training-set feature mean / std, applied first (and baked into the ONNX graph).
     pub mean: [f32; N_FEATURES],
     pub std: [f32; N_FEATURES],
+    /// Training-set per-feature (min, max), written to the ONNX metadata so that the
+    /// `classify` node can tell inputs unlike anything trained on (`Unknown`).
+    pub ranges: Option<([f32; N_FEATURES], [f32; N_FEATURES])>,
     mean_t: Tensor,
     std_t: Tensor,
     net: Net,
@@ -129,6 +132,7 @@ impl Model {
             std_t: Tensor::new(&std, &dev)?,
             mean,
             std,
+            ranges: None,
             varmap,
             net,
         };

@@ -138,6 +138,10 @@ pub fn metadata(m: &Model, extra: &[(&str, String)]) -> Vec<(String, String)> {
     if m.kind.is_sequence() {
         meta.push(("sequence_length".into(), SEQ_LEN.to_string()));
     }
+    if let Some((lo, hi)) = &m.ranges {
+        meta.push(("feature_min".into(), join(lo)));
+        meta.push(("feature_max".into(), join(hi)));
+    }
     meta.extend(extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
     meta
 }

@@ -52,7 +52,8 @@ fn random_model(kind: Kind, rng: &mut ChaCha8Rng) -> Model {
 
 fn check(kind: Kind) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let m = random_model(kind, &mut rng);
+    let mut m = random_model(kind, &mut rng);
+    m.ranges = Some((m.mean.map(|v| v - 3.0), m.mean.map(|v| v + 3.0)));
     let shape: Vec<usize> = if kind.is_sequence() { vec![BATCH, SEQ_LEN, N_FEATURES] } else { vec![BATCH, N_FEATURES] };
     let n: usize = shape.iter().product();
     // Raw features around the model's mean, a few std away.
@@ -74,6 +75,9 @@ fn check(kind: Kind) {
     assert_eq!(meta("sequence_length"), kind.is_sequence().then(|| SEQ_LEN.to_string()));
     let mean: Vec<f32> = meta("mean").unwrap().split(',').map(|v| v.parse().unwrap()).collect();
     assert_eq!(mean, m.mean.to_vec());
+    let floats = |k: &str| -> Vec<f32> { meta(k).unwrap().split(',').map(|v| v.parse().unwrap()).collect() };
+    let (lo, hi) = m.ranges.unwrap();
+    assert_eq!((floats("feature_min"), floats("feature_max")), (lo.to_vec(), hi.to_vec()), "training ranges kept for classify's Unknown");
     let g = parsed.graph.as_ref().unwrap();
     assert_eq!(g.input[0].tensor_shape().unwrap().rank(), shape.len());
     assert_eq!(g.output[0].name, onnx::OUTPUT);

@@ -10,7 +10,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::data::{Dataset, N_CLASSES, SEQ_LEN, Split, mean_std};
+use crate::data::{Dataset, N_CLASSES, SEQ_LEN, Split, mean_std, min_max};
 use crate::metrics::Confusion;
 use crate::models::{Dropper, Kind, Model};
 
@@ -85,7 +85,8 @@ pub fn evaluate(m: &Model, ds: &Dataset, hist: &[[usize; SEQ_LEN]], idx: &[usize
 pub fn run(kind: Kind, ds: &Dataset, hist: &[[usize; SEQ_LEN]], split: &Split, seed: u64, cfg: &Config, bar: &ProgressBar) -> Result<Run> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mean, std) = mean_std(ds, &split.train);
-    let model = Model::new(kind, mean, std, &mut rng)?;
+    let mut model = Model::new(kind, mean, std, &mut rng)?;
+    model.ranges = Some(min_max(ds, &split.train));
     let w = Tensor::new(&class_weights(ds, &split.train), &Device::Cpu)?;
     let mut opt = AdamW::new(model.trainable(), ParamsAdamW { lr: cfg.lr, weight_decay: 0.0, ..Default::default() })?;
     let mut order = split.train.clone();
