@@ -4,8 +4,12 @@
 //! They panic only if a parser breaks a promise: panicking itself, or producing a frame
 //! that does not survive a write → read round trip unchanged.
 
+use crate::config::{ColumnRef, TimestampColumns, TimestampUnit};
 use crate::recording::{LineDefaults, ReadOptions, RecordingReader, frame_line, parse_line};
+use crate::rostopic::{RostopicOptions, RostopicReader};
 use crate::ti_csv::{TiCsvOptions, TiCsvReader};
+use runtime_sdk::schemas::PointCloud;
+use runtime_sdk::sensor::{Axes, PowerUnits, SensorConfig};
 
 /// Small limits, so that the fuzzer reaches them.
 const FUZZ_MAX_POINTS: usize = 64;
@@ -33,17 +37,79 @@ pub fn recording_bytes(data: &[u8]) {
 pub fn ti_csv_bytes(data: &[u8]) {
     let header: &[u8] = b"Frame #,# Obj,X,Y,Z,Doppler,Intensity,timestamp_ms\n";
     let with_header = [header, data].concat();
-    for (input, timestamp) in [(data, ""), (&with_header[..], "timestamp_ms")] {
+    for (input, timestamp) in [(data, TimestampColumns::None), (&with_header[..], TimestampColumns::One("timestamp_ms".into()))] {
         let mut options = TiCsvOptions { max_points: FUZZ_MAX_POINTS, ..TiCsvOptions::default() };
-        options.columns.timestamp = timestamp.into();
-        let Ok(mut reader) = TiCsvReader::new(input, "fuzz.csv", options) else { continue };
-        let mut last_seq = None;
-        while let Ok(Some(cloud)) = reader.next_frame() {
-            assert!(cloud.points.len() <= FUZZ_MAX_POINTS);
-            assert!(cloud.points.iter().all(|p| [p.x, p.y, p.z, p.v, p.power].iter().all(|v| v.is_finite())));
-            assert!(last_seq.is_none_or(|last| cloud.header.seq > last), "seq must increase");
-            last_seq = Some(cloud.header.seq);
+        options.columns.timestamp = timestamp;
+        read_ti(input, options);
+    }
+}
+
+/// Frames must be bounded, finite and in rising seq order.
+fn check_frames(mut next: impl FnMut() -> Option<PointCloud>) {
+    let mut last_seq = None;
+    while let Some(cloud) = next() {
+        assert!(cloud.points.len() <= FUZZ_MAX_POINTS);
+        assert!(cloud.points.iter().all(|p| [p.x, p.y, p.z, p.v, p.power].iter().all(|v| v.is_finite())));
+        assert!(last_seq.is_none_or(|last| cloud.header.seq > last), "seq must increase");
+        last_seq = Some(cloud.header.seq);
+    }
+}
+
+fn read_ti(input: &[u8], options: TiCsvOptions) {
+    let Ok(mut reader) = TiCsvReader::new(input, "fuzz.csv", options) else { return };
+    check_frames(|| reader.next_frame().ok().flatten());
+    let _ = reader.summary();
+}
+
+/// A mounted, turned sensor, so that the transform meets every value.
+fn tilted(axes: Axes, power_units: PowerUnits) -> SensorConfig {
+    SensorConfig { height: 1.2, yaw: 30.0, pitch: -10.0, roll: 2.0, axes, power_units, ..SensorConfig::default() }
+}
+
+/// The TI reader with the column and timestamp options: the first byte picks a header
+/// (blank names, split date/time columns, `Abs Time`, indexes, units), the rest is rows.
+pub fn ti_csv_columns_bytes(data: &[u8]) {
+    let Some((&pick, rows)) = data.split_first() else { return };
+    let mut options = TiCsvOptions { max_points: FUZZ_MAX_POINTS, ..TiCsvOptions::default() };
+    let header: &[u8] = match pick % 5 {
+        0 => {
+            options.sensor = tilted(Axes::Ros, PowerUnits::DbTenths);
+            b""
         }
+        1 => {
+            options.columns.power = ColumnRef::Index(6);
+            b"Frame #,# Obj,X,Y,Z,Doppler,,Abs Time\n"
+        }
+        2 => {
+            let c = &mut options.columns;
+            [c.frame, c.x, c.y, c.z, c.v, c.power] = [0, 1, 2, 3, 4, 5].map(ColumnRef::Index);
+            options.sensor = tilted(Axes::Ti, PowerUnits::Linear);
+            b",,,,,,y,m,d,h,m,s\n"
+        }
+        3 => {
+            options.columns.timestamp = TimestampColumns::One(ColumnRef::Index(7));
+            options.timestamp_unit = [TimestampUnit::S, TimestampUnit::Ms, TimestampUnit::Us, TimestampUnit::Ns]
+                [usize::from(pick / 5) % 4];
+            b"Frame #,# Obj,X,Y,Z,Doppler,Intensity,t\n"
+        }
+        _ => {
+            let names = ["Year", "Month", "Day", "Hour", "Minute", "Second"];
+            options.columns.timestamp = TimestampColumns::Split(Box::new(names.map(ColumnRef::from)));
+            b"Frame #,X,Y,Z,Doppler,Intensity,Year,Month,Day,Hour,Minute,Second\n"
+        }
+    };
+    read_ti(&[header, rows].concat(), options);
+}
+
+/// `rostopic echo` text, with the default keys and with renamed ones on a turned sensor.
+pub fn rostopic_bytes(data: &[u8]) {
+    let mut renamed = RostopicOptions { max_points: FUZZ_MAX_POINTS, ..RostopicOptions::default() };
+    renamed.fields.power = "snr".into();
+    renamed.fields.v = "header.seq".into();
+    renamed.sensor = tilted(Axes::Ros, PowerUnits::Linear);
+    for options in [RostopicOptions { max_points: FUZZ_MAX_POINTS, ..RostopicOptions::default() }, renamed] {
+        let mut reader = RostopicReader::new(data, "fuzz.txt", options);
+        check_frames(|| reader.next_frame().ok().flatten());
         let _ = reader.summary();
     }
 }

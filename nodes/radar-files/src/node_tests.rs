@@ -138,7 +138,7 @@ fn sources_name_the_file_they_cannot_open_or_use() {
     let path = dir.path().join("cap.csv");
     std::fs::write(&path, "Frame #,X,Y,Z,Velocity,Intensity\n1,1,1,1,1,1\n").unwrap();
     let err = create(kind("ti-csv-source"), &serde_json::json!({ "path": path }).to_string()).unwrap_err();
-    assert!(err.starts_with(&format!("{}: column `Doppler` (columns.v) not found", path.display())), "{err}");
+    assert!(err.starts_with(&format!("{}: columns.v: `Doppler` not found;", path.display())), "{err}");
 }
 
 #[test]

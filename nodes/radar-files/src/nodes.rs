@@ -1,8 +1,9 @@
 //! Thin adapters from the libraries to the node ABI.
 
-use crate::config::{JsonlSourceConfig, RecordingSinkConfig, TiCsvConfig, period_ns};
+use crate::config::{JsonlSourceConfig, RecordingSinkConfig, RostopicSourceConfig, TiCsvConfig, period_ns};
 use crate::recorder::Recorder;
 use crate::recording::{ReadOptions, RecordingReader};
+use crate::rostopic::{RostopicOptions, RostopicReader};
 use crate::ti_csv::{TiCsvOptions, TiCsvReader};
 use runtime_sdk::prelude::*;
 use std::fs::File;
@@ -40,6 +41,7 @@ impl Node for JsonlSource {
             max_points: config.max_points,
             max_frames: config.max_frames,
             period_ns: period_ns(config.period_ms),
+            sensor: config.sensor.clone(),
         };
         let mut reader = RecordingReader::new(BufReader::new(file), config.path.display().to_string(), options);
         reader.warnings.echo_to_stderr(Self::KIND);
@@ -91,6 +93,48 @@ impl Node for TiCsvSource {
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         match self.reader.next_frame().map_err(|e| NodeError::new(format!("cannot read the CSV: {e}")))? {
+            Some(cloud) => {
+                out.send("cloud", &cloud)?;
+                Ok(Poll::Ready)
+            }
+            None => Ok(Poll::Done),
+        }
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        Ok(())
+    }
+}
+
+pub struct RostopicSource {
+    reader: RostopicReader<BufReader<File>>,
+}
+
+impl Node for RostopicSource {
+    type Config = RostopicSourceConfig;
+    const KIND: &'static str = "rostopic-source";
+    const DESCRIPTION: &'static str =
+        "reads the `rostopic echo` text of a ti_mmwave_rospkg point topic (one point per block) as point clouds";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        RostopicSourceConfig::DOCS.to_vec()
+    }
+    fn validate(config: &RostopicSourceConfig) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: RostopicSourceConfig) -> Result<Self, NodeError> {
+        config.check()?;
+        let file = open(&config.path)?;
+        let options = RostopicOptions::from_config(&config);
+        let mut reader = RostopicReader::new(BufReader::new(file), config.path.display().to_string(), options);
+        reader.warnings.echo_to_stderr(Self::KIND);
+        Ok(RostopicSource { reader })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        match self.reader.next_frame().map_err(|e| NodeError::new(format!("cannot read the text: {e}")))? {
             Some(cloud) => {
                 out.send("cloud", &cloud)?;
                 Ok(Poll::Ready)

@@ -23,8 +23,12 @@ impl Warnings {
         Warnings::default()
     }
 
-    /// Also print every shown warning to stderr, prefixed by `prefix` (the node kind).
+    /// Also print every shown warning to stderr, prefixed by `prefix` (the node kind),
+    /// starting with those given before (a reader warns about its header as it opens).
     pub fn echo_to_stderr(&mut self, prefix: &str) {
+        for text in &self.shown {
+            eprintln!("{prefix}: {text}");
+        }
         self.echo = Some(prefix.to_string());
     }
 

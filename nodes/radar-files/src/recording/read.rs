@@ -4,6 +4,9 @@
 
 use super::parse::{LineDefaults, LineError, parse_line};
 use super::{RecordedFrame, SkipReason};
+use crate::convert::Converter;
+use crate::lines::read_bounded_line;
+use runtime_sdk::sensor::SensorConfig;
 use crate::warnings::{Tally, Warnings};
 use std::io::{self, BufRead};
 
@@ -17,11 +20,19 @@ pub struct ReadOptions {
     pub max_frames: u64,
     /// Lines without `stamp_ns` get `seq × period_ns`.
     pub period_ns: u64,
+    /// Applied to every point and truth object (default: the identity).
+    pub sensor: SensorConfig,
 }
 
 impl Default for ReadOptions {
     fn default() -> Self {
-        ReadOptions { frame_id: "radar".into(), max_points: 100_000, max_frames: 0, period_ns: 100_000_000 }
+        ReadOptions {
+            frame_id: "radar".into(),
+            max_points: 100_000,
+            max_frames: 0,
+            period_ns: 100_000_000,
+            sensor: SensorConfig::default(),
+        }
     }
 }
 
@@ -43,6 +54,7 @@ pub struct RecordingReader<R> {
     /// Index of the next frame line in the file (skipped ones included): the default seq.
     frame_index: u64,
     ended: bool,
+    converter: Converter,
     pub frames_read: u64,
     pub skipped: Tally,
     pub warnings: Warnings,
@@ -50,8 +62,10 @@ pub struct RecordingReader<R> {
 
 impl<R: BufRead> RecordingReader<R> {
     pub fn new(input: R, name: impl Into<String>, options: ReadOptions) -> Self {
+        let converter = Converter::new(&options.sensor);
         RecordingReader {
             input,
+            converter,
             name: name.into(),
             options,
             line: Vec::new(),
@@ -75,6 +89,7 @@ impl<R: BufRead> RecordingReader<R> {
             }
             let Some(end) = read_bounded_line(&mut self.input, &mut self.line, limit)? else {
                 self.ended = true;
+                self.converter.finish(&mut self.warnings, &self.name);
                 return Ok(None);
             };
             self.line_no += 1;
@@ -97,7 +112,7 @@ impl<R: BufRead> RecordingReader<R> {
                     ),
                 })
             } else {
-                parse_line(&self.line, &defaults)
+                parse_line(&self.line, &defaults).and_then(|frame| self.convert(frame))
             };
             match result {
                 Ok(frame) => {
@@ -131,43 +146,23 @@ impl<R: BufRead> RecordingReader<R> {
         s
     }
 
+    /// The frame in the pipeline frame (`sensor`); a value that is no longer finite
+    /// after the transform skips the frame.
+    fn convert(&mut self, mut frame: RecordedFrame) -> Result<RecordedFrame, LineError> {
+        for (i, p) in frame.cloud.points.iter_mut().enumerate() {
+            *p = self.converter.point(*p, &mut self.warnings, &self.name).map_err(|field| LineError {
+                reason: SkipReason::NonFinite,
+                message: format!("point {i}: `{field}` is not a finite f32 after the sensor transform"),
+            })?;
+        }
+        if let Some(truth) = &mut frame.truth {
+            truth.objects.iter_mut().for_each(|o| self.converter.truth_object(o));
+        }
+        Ok(frame)
+    }
+
     /// Lines read so far (1-based number of the last line).
     pub fn line_no(&self) -> u64 {
         self.line_no
-    }
-}
-
-struct LineEnd {
-    /// Length of the whole line without the newline; `buf` holds at most `limit` bytes.
-    len: usize,
-    newline: bool,
-}
-
-/// Reads one line into `buf` (newline excluded), keeping at most `limit` bytes of it and
-/// skipping the rest. `None` at end of input.
-fn read_bounded_line(input: &mut impl BufRead, buf: &mut Vec<u8>, limit: usize) -> io::Result<Option<LineEnd>> {
-    buf.clear();
-    let mut len = 0usize;
-    let mut started = false;
-    loop {
-        let chunk = match input.fill_buf() {
-            Ok(chunk) => chunk,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
-        if chunk.is_empty() {
-            return Ok(started.then_some(LineEnd { len, newline: false }));
-        }
-        started = true;
-        let newline_at = chunk.iter().position(|&b| b == b'\n');
-        let part = &chunk[..newline_at.unwrap_or(chunk.len())];
-        let room = limit.saturating_sub(buf.len());
-        buf.extend_from_slice(&part[..part.len().min(room)]);
-        len = len.saturating_add(part.len());
-        let used = part.len() + usize::from(newline_at.is_some());
-        input.consume(used);
-        if newline_at.is_some() {
-            return Ok(Some(LineEnd { len, newline: true }));
-        }
     }
 }

@@ -8,23 +8,41 @@
 //!   wrapped, or the capture restarted) or jump by more than [`MAX_FRAME_GAP`], `seq`
 //!   just goes on by one: it never decreases.
 //! - A bad row costs one warning and is skipped; the frame around it is still emitted.
+//! - Stamps come from the timestamp columns when they time frames finely enough (judged
+//!   on the first [`JUDGE_FRAMES`] frames, held back until then), else from `period_ms`,
+//!   said once.
+//! - Every point goes through the `sensor:` transform ([`Converter`]).
 //!
 //! The `csv` crate tokenizes, with quoting off (the exports have no quotes, and an
 //! unbalanced `"` must not swallow the rest of the file into one field; quotes around a
 //! value are trimmed) and lines capped at [`MAX_LINE_BYTES`], so that no input can make
 //! a record grow without bound.
 
-use crate::config::{TiColumns, TiCsvConfig, period_ns};
+use crate::config::{TiColumns, TiCsvConfig, TimestampUnit, period_ns, ti_default_sensor};
+use crate::convert::Converter;
 use crate::warnings::{Tally, Warnings};
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::{Header, Point, PointCloud};
+use runtime_sdk::sensor::SensorConfig;
+use std::collections::VecDeque;
 use std::io::{self, Read};
 
+mod columns;
 mod line_cap;
+mod stamps;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_stamps;
 
+use columns::{ColumnIndex, StampColumns, find_columns};
 use line_cap::LineCap;
+
+/// Frames read before deciding whether the timestamps can stamp them.
+pub const JUDGE_FRAMES: usize = 17;
+
+/// Points held back while judging, at most (frames can be large).
+const JUDGE_MAX_POINTS: usize = 200_000;
 
 /// A larger jump of frame number is not dropped frames but a restart or a corrupt
 /// number: `seq` then goes on by one, like after a wrap.
@@ -36,21 +54,25 @@ pub const MAX_LINE_BYTES: usize = 64 * 1024;
 #[derive(Clone, Debug)]
 pub struct TiCsvOptions {
     pub columns: TiColumns,
+    pub timestamp_unit: TimestampUnit,
     pub delimiter: u8,
     pub frame_id: String,
     pub max_points: usize,
-    /// Stamps without a timestamp column: seq × period_ns.
+    /// Stamps without usable timestamps: seq × period_ns.
     pub period_ns: u64,
+    pub sensor: SensorConfig,
 }
 
 impl Default for TiCsvOptions {
     fn default() -> Self {
         TiCsvOptions {
             columns: TiColumns::default(),
+            timestamp_unit: TimestampUnit::Auto,
             delimiter: b',',
             frame_id: "radar".into(),
             max_points: 100_000,
             period_ns: 100_000_000,
+            sensor: ti_default_sensor(),
         }
     }
 }
@@ -59,28 +81,30 @@ impl TiCsvOptions {
     pub fn from_config(config: &TiCsvConfig) -> Result<Self, NodeError> {
         Ok(TiCsvOptions {
             columns: config.columns.clone(),
+            timestamp_unit: config.timestamp_unit,
             delimiter: config.delimiter_byte()?,
             frame_id: config.frame_id.clone(),
             max_points: config.max_points,
             period_ns: period_ns(config.period_ms),
+            sensor: config.sensor.clone(),
         })
     }
 }
 
-/// Positions of our fields in a row.
-struct ColumnIndex {
-    frame: usize,
-    /// x, y, z, v, power.
-    values: [usize; 5],
-    timestamp: Option<usize>,
-    /// Header names, for messages.
-    names: Vec<String>,
+/// Where stamps come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum StampMode {
+    /// Holding frames back until the first ones show whether the timestamps are usable.
+    Judging,
+    Column,
+    Period,
 }
 
 struct FrameBuilder {
     frame_no: u64,
     seq: u64,
-    stamp_ns: u64,
+    /// From the timestamp column (the frame's first good row).
+    stamp_ns: Option<u64>,
     first_line: u64,
     last_line: u64,
     points: Vec<Point>,
@@ -105,6 +129,14 @@ pub struct TiCsvReader<R: Read> {
     /// Frame number and seq of the last frame started.
     last: Option<(u64, u64)>,
     ended: bool,
+    converter: Converter,
+    mode: StampMode,
+    /// Frames held back while judging, with their column stamps.
+    judged: VecDeque<(PointCloud, Option<u64>)>,
+    /// Stamped frames to hand out.
+    ready: VecDeque<PointCloud>,
+    /// The first timestamp as printed (for the resolution) and its resolution in s.
+    stamp_sample: Option<(String, Option<f64>)>,
     pub frames_read: u64,
     pub rows_read: u64,
     pub skipped_rows: Tally,
@@ -127,36 +159,122 @@ impl<R: Read> TiCsvReader<R> {
             .delimiter(options.delimiter)
             .from_reader(LineCap::new(input));
         let mut header = csv::ByteRecord::new();
-        let wanted = options.columns.wanted();
         match csv.read_byte_record(&mut header) {
             Ok(true) => {}
             Ok(false) => {
-                let names: Vec<&str> = wanted.iter().map(|(_, n)| *n).collect();
+                let names: Vec<String> = options.columns.fields().iter().map(|(_, c)| c.to_string()).collect();
                 return Err(format!("{name}: empty file; expected a header row with the columns {}", names.join(", ")));
             }
             Err(e) => return Err(format!("{name}: cannot read the header row: {e}")),
         }
         let columns = find_columns(&name, &header, &options)?;
+        let mut warnings = Warnings::quiet();
+        let mode = match columns.stamps {
+            StampColumns::None => {
+                // Only when the user did not say `timestamp: none` themselves.
+                if options.columns.timestamp == crate::config::TimestampColumns::Auto {
+                    warnings.warn(format!(
+                        "{name}: no timestamp column (no `Abs Time`, no year, month, day, hour, minute, second \
+                         columns); stamps are seq × period_ms = {} ms — set config.period_ms to the board's frame \
+                         period, or config.columns.timestamp to the column that holds the time",
+                        options.period_ns as f64 / 1e6
+                    ));
+                }
+                StampMode::Period
+            }
+            _ => StampMode::Judging,
+        };
         Ok(TiCsvReader {
             csv,
             name,
+            converter: Converter::new(&options.sensor),
             options,
             columns,
             record: csv::ByteRecord::new(),
             building: None,
             last: None,
             ended: false,
+            mode,
+            judged: VecDeque::new(),
+            ready: VecDeque::new(),
+            stamp_sample: None,
             frames_read: 0,
             rows_read: 0,
             skipped_rows: Tally::default(),
             skipped_frames: 0,
-            warnings: Warnings::quiet(),
+            warnings,
         })
     }
 
     /// The next frame; bad rows on the way are warned about, counted and skipped. `Err`
     /// only for I/O errors of the input itself.
     pub fn next_frame(&mut self) -> io::Result<Option<PointCloud>> {
+        loop {
+            if let Some(cloud) = self.ready.pop_front() {
+                return Ok(Some(cloud));
+            }
+            if self.ended && self.building.is_none() {
+                if self.mode == StampMode::Judging {
+                    self.judge();
+                    continue;
+                }
+                return Ok(None);
+            }
+            if let Some((cloud, stamp)) = self.next_unstamped()? {
+                self.stamp(cloud, stamp);
+            }
+        }
+    }
+
+    fn stamp(&mut self, mut cloud: PointCloud, stamp: Option<u64>) {
+        match self.mode {
+            StampMode::Judging => {
+                self.judged.push_back((cloud, stamp));
+                let points: usize = self.judged.iter().map(|(c, _)| c.points.len()).sum();
+                if self.judged.len() >= JUDGE_FRAMES || points >= JUDGE_MAX_POINTS {
+                    self.judge();
+                }
+            }
+            StampMode::Column => {
+                cloud.header.stamp_ns = stamp.unwrap_or_else(|| self.period_stamp(cloud.header.seq));
+                self.ready.push_back(cloud);
+            }
+            StampMode::Period => {
+                cloud.header.stamp_ns = self.period_stamp(cloud.header.seq);
+                self.ready.push_back(cloud);
+            }
+        }
+    }
+
+    fn period_stamp(&self, seq: u64) -> u64 {
+        seq.saturating_mul(self.options.period_ns)
+    }
+
+    /// Decides from the frames held back whether the timestamps stamp frames, says so
+    /// once if they cannot, and releases the frames.
+    fn judge(&mut self) {
+        let stamps: Vec<u64> = self.judged.iter().filter_map(|(_, s)| *s).collect();
+        let (sample, resolution) = self.stamp_sample.clone().unwrap_or_default();
+        self.mode = match stamps::too_coarse(&stamps, resolution, &sample) {
+            None => StampMode::Column,
+            Some(why) => {
+                let label = self.columns.stamp_label();
+                self.warnings.warn(format!(
+                    "{}: {label} {why}; stamps from period_ms = {} ms — set config.period_ms to the board's frame \
+                     period",
+                    self.name,
+                    self.options.period_ns as f64 / 1e6
+                ));
+                StampMode::Period
+            }
+        };
+        for (cloud, stamp) in std::mem::take(&mut self.judged) {
+            self.stamp(cloud, stamp);
+        }
+    }
+
+    /// The next frame as read, with its column stamp; stamps are set by [`Self::stamp`].
+    fn next_unstamped(&mut self) -> io::Result<Option<(PointCloud, Option<u64>)>> {
         loop {
             if self.ended {
                 // The last frame (or what was read of it, if the file was cut).
@@ -170,6 +288,7 @@ impl<R: Read> TiCsvReader<R> {
                 Ok(true) => {}
                 Ok(false) => {
                     self.ended = true;
+                    self.converter.finish(&mut self.warnings, &self.name);
                     continue;
                 }
                 Err(e) => return Err(io::Error::other(format!("{}: {e}", self.name))),
@@ -184,6 +303,15 @@ impl<R: Read> TiCsvReader<R> {
             } else {
                 self.parse_row()
             };
+            let row = row.and_then(|mut row| {
+                if let Some(raw) = row.point {
+                    let point = self.converter.point(raw, &mut self.warnings, &self.name).map_err(|field| {
+                        ("non-finite number", format!("`{field}` is not a finite f32 after the sensor transform"))
+                    })?;
+                    row.point = Some(point);
+                }
+                Ok(row)
+            });
             let row = match row {
                 Ok(row) => row,
                 Err((reason, message)) => {
@@ -193,8 +321,16 @@ impl<R: Read> TiCsvReader<R> {
                 }
             };
             self.rows_read += 1;
+            if self.stamp_sample.is_none()
+                && let Some(text) = self.stamp_text()
+            {
+                self.stamp_sample = Some(text);
+            }
             match &mut self.building {
-                Some(frame) if frame.frame_no == row.frame_no => frame.add(row.point, line, self.options.max_points),
+                Some(frame) if frame.frame_no == row.frame_no => {
+                    frame.stamp_ns = frame.stamp_ns.or(row.stamp_ns);
+                    frame.add(row.point, line, self.options.max_points)
+                }
                 _ => {
                     let started = self.start_frame(row, line);
                     if let Some(done) = self.building.replace(started)
@@ -207,6 +343,18 @@ impl<R: Read> TiCsvReader<R> {
         }
     }
 
+    /// The first row's timestamp as printed and its resolution in seconds, for saying
+    /// why stamps are too coarse.
+    fn stamp_text(&self) -> Option<(String, Option<f64>)> {
+        let (index, unit_s) = match &self.columns.stamps {
+            StampColumns::None => return None,
+            StampColumns::One { index, unit } => (*index, unit.ns() as f64 / 1e9),
+            StampColumns::Split(indexes) => (indexes[5], 1.0),
+        };
+        let text = field_text(self.record.get(index)?)?;
+        Some((text.to_string(), stamps::printed_resolution(text).map(|r| r * unit_s)))
+    }
+
     /// `capture.csv: 120 frames read (5000 rows), 2 rows skipped (1 wrong field count, …)`.
     pub fn summary(&self) -> String {
         let rows = self.skipped_rows.total();
@@ -217,6 +365,13 @@ impl<R: Read> TiCsvReader<R> {
         }
         if self.skipped_frames > 0 {
             s += &format!(", {} frames skipped (more than max_points)", self.skipped_frames);
+        }
+        match (self.mode, &self.columns.stamps) {
+            (StampMode::Column, StampColumns::One { unit, .. }) => {
+                s += &format!("; stamps from {} ({})", self.columns.stamp_label(), unit.name())
+            }
+            (StampMode::Column, _) => s += &format!("; stamps from {}", self.columns.stamp_label()),
+            _ => s += &format!("; stamps seq × {} ms (period_ms)", self.options.period_ns as f64 / 1e6),
         }
         if let Some(note) = self.warnings.suppressed_note() {
             s += &format!("; {note}");
@@ -233,11 +388,10 @@ impl<R: Read> TiCsvReader<R> {
             Some((_, last_seq)) => last_seq.saturating_add(1),
         };
         self.last = Some((row.frame_no, seq));
-        let stamp_ns = row.stamp_ns.unwrap_or_else(|| seq.saturating_mul(self.options.period_ns));
         let mut frame = FrameBuilder {
             frame_no: row.frame_no,
             seq,
-            stamp_ns,
+            stamp_ns: row.stamp_ns,
             first_line: line,
             last_line: line,
             points: Vec::new(),
@@ -247,7 +401,7 @@ impl<R: Read> TiCsvReader<R> {
         frame
     }
 
-    fn finish_frame(&mut self, frame: FrameBuilder) -> Option<PointCloud> {
+    fn finish_frame(&mut self, frame: FrameBuilder) -> Option<(PointCloud, Option<u64>)> {
         if frame.point_rows > self.options.max_points {
             self.skipped_frames += 1;
             self.warnings.warn(format!(
@@ -257,13 +411,14 @@ impl<R: Read> TiCsvReader<R> {
             return None;
         }
         self.frames_read += 1;
-        let header = Header { seq: frame.seq, stamp_ns: frame.stamp_ns, frame_id: self.options.frame_id.clone() };
-        Some(PointCloud { header, points: frame.points })
+        let header = Header { seq: frame.seq, stamp_ns: 0, frame_id: self.options.frame_id.clone() };
+        Some((PointCloud { header, points: frame.points }, frame.stamp_ns))
     }
 
     fn parse_row(&self) -> Result<Row, (&'static str, String)> {
         let record = &self.record;
-        let expected = self.columns.names.len();
+        let columns = &self.columns;
+        let expected = columns.fields;
         // Tolerate trailing empty fields (a delimiter at the end of each row).
         let extra_empty = record.iter().skip(expected).all(|f| field_text(f).is_some_and(str::is_empty));
         if record.len() < expected || !extra_empty {
@@ -271,39 +426,57 @@ impl<R: Read> TiCsvReader<R> {
         }
         let text = |index: usize| -> Result<&str, (&'static str, String)> {
             field_text(record.get(index).unwrap_or_default())
-                .ok_or_else(|| ("not UTF-8", format!("column `{}` is not valid UTF-8", self.columns.names[index])))
+                .ok_or_else(|| ("not UTF-8", format!("{} is not valid UTF-8", columns.labels[index])))
         };
-        let frame_text = text(self.columns.frame)?;
+        let frame_text = text(columns.frame)?;
         let frame_no = parse_frame_number(frame_text).ok_or_else(|| {
-            let column = &self.columns.names[self.columns.frame];
-            (
-                "bad frame number",
-                format!("column `{column}`: `{frame_text}` is not a frame number (a non-negative integer)"),
-            )
+            let column = &columns.labels[columns.frame];
+            ("bad frame number", format!("{column}: `{frame_text}` is not a frame number (a non-negative integer)"))
         })?;
         let mut values = [0f32; 5];
-        for (value, &index) in values.iter_mut().zip(&self.columns.values) {
+        for (value, &index) in values.iter_mut().zip(&columns.values) {
             let t = text(index)?;
-            let column = &self.columns.names[index];
-            let number: f64 =
-                t.parse().map_err(|_| ("not a number", format!("column `{column}`: `{t}` is not a number")))?;
+            let column = &columns.labels[index];
+            let number: f64 = t.parse().map_err(|_| ("not a number", format!("{column}: `{t}` is not a number")))?;
             *value = number as f32;
             if !value.is_finite() {
-                return Err(("non-finite number", format!("column `{column}`: `{t}` is not a finite f32 number")));
+                return Err(("non-finite number", format!("{column}: `{t}` is not a finite f32 number")));
             }
         }
-        let stamp_ns = match self.columns.timestamp {
-            None => None,
-            Some(index) => {
-                let t = text(index)?;
-                let column = &self.columns.names[index];
-                let bad = || ("bad timestamp", format!("column `{column}`: `{t}` is not a timestamp in milliseconds"));
-                Some(parse_timestamp_ms(t).ok_or_else(bad)?)
+        let stamp_ns = match &columns.stamps {
+            StampColumns::None => None,
+            StampColumns::One { index, unit } => {
+                let t = text(*index)?;
+                let bad = || {
+                    let column = &columns.labels[*index];
+                    ("bad timestamp", format!("{column}: `{t}` is not a timestamp in {}", unit_words(*unit)))
+                };
+                Some(stamps::parse_stamp(t, unit.ns()).ok_or_else(bad)?)
+            }
+            StampColumns::Split(indexes) => {
+                let mut fields = [""; 6];
+                for (field, &index) in fields.iter_mut().zip(indexes) {
+                    *field = text(index)?;
+                }
+                let bad = || {
+                    let label = columns.stamp_label();
+                    ("bad timestamp", format!("{label}: `{}` is not a date and time", fields.join(" ")))
+                };
+                Some(stamps::parse_date_time(fields).ok_or_else(bad)?)
             }
         };
         let [x, y, z, v, power] = values;
         let point = (values != [0.0; 5]).then_some(Point { x, y, z, v, power });
         Ok(Row { frame_no, point, stamp_ns })
+    }
+}
+
+fn unit_words(unit: TimestampUnit) -> &'static str {
+    match unit {
+        TimestampUnit::S => "seconds",
+        TimestampUnit::Ms | TimestampUnit::Auto => "milliseconds",
+        TimestampUnit::Us => "microseconds",
+        TimestampUnit::Ns => "nanoseconds",
     }
 }
 
@@ -326,47 +499,6 @@ fn field_text(field: &[u8]) -> Option<&str> {
     Some(text.trim().trim_matches('"').trim())
 }
 
-fn normalize_header(name: &[u8]) -> String {
-    let text = String::from_utf8_lossy(name);
-    text.trim().trim_start_matches('\u{feff}').trim().trim_matches('"').trim().to_string()
-}
-
-fn find_columns(name: &str, header: &csv::ByteRecord, options: &TiCsvOptions) -> Result<ColumnIndex, String> {
-    let mut names: Vec<String> = header.iter().map(normalize_header).collect();
-    // A delimiter at the end of the header row gives an empty last name: not a column.
-    while names.len() > 1 && names.last().is_some_and(String::is_empty) {
-        names.pop();
-    }
-    let lower: Vec<String> = names.iter().map(|n| n.to_lowercase()).collect();
-    let mut found = Vec::new();
-    let mut missing = Vec::new();
-    for (key, wanted) in options.columns.wanted() {
-        let wanted_lower = wanted.trim().to_lowercase();
-        match lower.iter().position(|n| *n == wanted_lower) {
-            Some(index) => found.push(index),
-            None => missing.push(format!("`{}` (columns.{key})", wanted.trim())),
-        }
-    }
-    if !missing.is_empty() {
-        let have: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-        let hint = if names.len() == 1 {
-            format!(" (only one column: is the delimiter right? it is {:?})", options.delimiter as char)
-        } else {
-            String::new()
-        };
-        return Err(format!(
-            "{name}: column{} {} not found in the header row; it has {}{hint}; set config.columns to the names used",
-            if missing.len() == 1 { "" } else { "s" },
-            missing.join(", "),
-            have.join(", "),
-        ));
-    }
-    let [frame, x, y, z, v, power, ref rest @ ..] = found[..] else {
-        return Err(format!("{name}: internal error: column lookup incomplete"));
-    };
-    Ok(ColumnIndex { frame, values: [x, y, z, v, power], timestamp: rest.first().copied(), names })
-}
-
 /// `12` or `12.0`; frame numbers are non-negative integers.
 fn parse_frame_number(text: &str) -> Option<u64> {
     if let Ok(n) = text.parse::<u64>() {
@@ -374,14 +506,4 @@ fn parse_frame_number(text: &str) -> Option<u64> {
     }
     let f: f64 = text.parse().ok()?;
     (f.is_finite() && f >= 0.0 && f.fract() == 0.0 && f < 2f64.powi(53)).then_some(f as u64)
-}
-
-/// Milliseconds (integer or decimal) to nanoseconds.
-fn parse_timestamp_ms(text: &str) -> Option<u64> {
-    if let Ok(ms) = text.parse::<u64>() {
-        return ms.checked_mul(1_000_000);
-    }
-    let ms: f64 = text.parse().ok()?;
-    let ns = ms * 1e6;
-    (ns.is_finite() && ns >= 0.0 && ns < u64::MAX as f64).then_some(ns.round() as u64)
 }

@@ -1,15 +1,35 @@
-//! The three node kinds' configs. `check` has no side effects (`runtime check` calls it);
+//! The node kinds' configs. `check` has no side effects (`runtime check` calls it);
 //! opening files is `new`'s job.
 
+mod ti;
+
+pub use ti::{ColumnRef, SPLIT_NAMES, TiColumns, TiCsvConfig, TimestampColumns, TimestampUnit, ti_default_sensor};
+
 use runtime_sdk::NodeError;
+use runtime_sdk::sensor::{Axes, SensorConfig};
+use serde::de::{Deserializer, Error as _};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
-fn missing_path(example: &str) -> NodeError {
+/// A `sensor:` block laid over a source's own defaults. Plain `#[serde(default)]` would
+/// fill the keys left out from `SensorConfig::default()` instead, so that setting only
+/// `height` on a TI CSV source would silently switch its power units from linear to dB.
+pub(crate) fn sensor_over<'de, D: Deserializer<'de>>(base: SensorConfig, d: D) -> Result<SensorConfig, D::Error> {
+    let serde_json::Value::Object(given) = serde_json::Value::deserialize(d)? else {
+        return Err(D::Error::custom("must be a map of sensor keys, e.g. `sensor: { height: 1.2, pitch: -10 }`"));
+    };
+    let mut merged = serde_json::to_value(base).map_err(D::Error::custom)?;
+    if let serde_json::Value::Object(map) = &mut merged {
+        map.extend(given);
+    }
+    serde_json::from_value(merged).map_err(D::Error::custom)
+}
+
+pub(crate) fn missing_path(example: &str) -> NodeError {
     NodeError::new(format!("config.path: missing; set the file to {example}"))
 }
 
-fn check_period(period_ms: f64) -> Result<(), NodeError> {
+pub(crate) fn check_period(period_ms: f64) -> Result<(), NodeError> {
     if period_ms.is_finite() && period_ms > 0.0 {
         Ok(())
     } else {
@@ -17,7 +37,7 @@ fn check_period(period_ms: f64) -> Result<(), NodeError> {
     }
 }
 
-fn check_max_points(max_points: usize) -> Result<(), NodeError> {
+pub(crate) fn check_max_points(max_points: usize) -> Result<(), NodeError> {
     if max_points == 0 {
         return Err(NodeError::new("config.max_points: must be at least 1"));
     }
@@ -89,6 +109,8 @@ pub struct JsonlSourceConfig {
     pub max_points: usize,
     /// Frame period for lines without `stamp_ns`: stamp = seq × period.
     pub period_ms: f64,
+    /// Recordings are in the pipeline frame already: the default is the identity.
+    pub sensor: SensorConfig,
 }
 
 impl Default for JsonlSourceConfig {
@@ -99,6 +121,7 @@ impl Default for JsonlSourceConfig {
             max_frames: 0,
             max_points: 100_000,
             period_ms: 100.0,
+            sensor: SensorConfig::default(),
         }
     }
 }
@@ -109,7 +132,8 @@ impl JsonlSourceConfig {
             return Err(missing_path("read, e.g. `path: recordings/walk.jsonl`"));
         }
         check_max_points(self.max_points)?;
-        check_period(self.period_ms)
+        check_period(self.period_ms)?;
+        self.sensor.check("config.sensor")
     }
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
@@ -118,120 +142,115 @@ impl JsonlSourceConfig {
         ("max_frames", "stop after this many frames (0 = all)"),
         ("max_points", "frames with more points are skipped with a warning"),
         ("period_ms", "for lines without `stamp_ns`: stamp = seq × period"),
+        (
+            "sensor",
+            "mounting and units (default: the identity, recordings are in the pipeline frame): {x, y, height, \
+             yaw, pitch, roll, axes, power_units, power_scale, power_offset, invert_doppler}",
+        ),
     ];
 }
 
-/// Which CSV header names hold our fields; matched case-insensitively after trimming.
+/// Key names in the `rostopic echo` blocks; a key nested under another is written with
+/// dots (`header.seq`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct TiColumns {
-    pub frame: String,
+pub struct RosFields {
     pub x: String,
     pub y: String,
     pub z: String,
     pub v: String,
     pub power: String,
-    /// Frame timestamp in milliseconds; empty = none (stamps from `period_ms`).
-    pub timestamp: String,
+    /// 0 starts a new frame (so does a point id that does not increase).
+    pub point_id: String,
 }
 
-impl Default for TiColumns {
+impl Default for RosFields {
     fn default() -> Self {
-        TiColumns {
-            frame: "Frame #".into(),
-            x: "X".into(),
-            y: "Y".into(),
-            z: "Z".into(),
-            v: "Doppler".into(),
-            power: "Intensity".into(),
-            timestamp: String::new(),
+        RosFields {
+            x: "x".into(),
+            y: "y".into(),
+            z: "z".into(),
+            v: "velocity".into(),
+            power: "intensity".into(),
+            point_id: "point_id".into(),
         }
     }
 }
 
-impl TiColumns {
-    /// (config key, header name) of every column to look up, required ones first.
-    pub fn wanted(&self) -> Vec<(&'static str, &str)> {
-        let mut wanted = vec![
-            ("frame", self.frame.as_str()),
-            ("x", self.x.as_str()),
-            ("y", self.y.as_str()),
-            ("z", self.z.as_str()),
-            ("v", self.v.as_str()),
-            ("power", self.power.as_str()),
-        ];
-        if !self.timestamp.trim().is_empty() {
-            wanted.push(("timestamp", self.timestamp.as_str()));
-        }
-        wanted
+impl RosFields {
+    /// (config key, block key).
+    pub fn all(&self) -> [(&'static str, &str); 6] {
+        [
+            ("x", &self.x),
+            ("y", &self.y),
+            ("z", &self.z),
+            ("v", &self.v),
+            ("power", &self.power),
+            ("point_id", &self.point_id),
+        ]
     }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct TiCsvConfig {
-    /// CSV export to read.
+pub struct RostopicSourceConfig {
+    /// `rostopic echo` text of a ti_mmwave_rospkg point topic.
     pub path: PathBuf,
-    pub columns: TiColumns,
-    /// One ASCII character, e.g. "," or ";" or "\t".
-    pub delimiter: String,
+    pub fields: RosFields,
     pub frame_id: String,
     /// Frames with more points are skipped with a warning.
     pub max_points: usize,
-    /// Frame period for stamps when no timestamp column is configured: stamp = seq × period.
-    pub period_ms: f64,
+    #[serde(deserialize_with = "ros_sensor")]
+    pub sensor: SensorConfig,
 }
 
-impl Default for TiCsvConfig {
+/// ti_mmwave_rospkg publishes ROS REP 103 axes (x boresight, y left) and intensity in dB.
+pub fn ros_default_sensor() -> SensorConfig {
+    SensorConfig { axes: Axes::Ros, ..SensorConfig::default() }
+}
+
+fn ros_sensor<'de, D: Deserializer<'de>>(d: D) -> Result<SensorConfig, D::Error> {
+    sensor_over(ros_default_sensor(), d)
+}
+
+impl Default for RostopicSourceConfig {
     fn default() -> Self {
-        TiCsvConfig {
+        RostopicSourceConfig {
             path: PathBuf::new(),
-            columns: TiColumns::default(),
-            delimiter: ",".into(),
+            fields: RosFields::default(),
             frame_id: "radar".into(),
             max_points: 100_000,
-            period_ms: 100.0,
+            sensor: ros_default_sensor(),
         }
     }
 }
 
-impl TiCsvConfig {
+impl RostopicSourceConfig {
     pub fn check(&self) -> Result<(), NodeError> {
         if self.path.as_os_str().is_empty() {
-            return Err(missing_path("read, e.g. `path: captures/iwr6843.csv`"));
+            return Err(missing_path("read, e.g. `path: radhar/train_walk_1.txt`"));
         }
-        self.delimiter_byte()?;
-        for (key, name) in self.columns.wanted() {
+        for (key, name) in self.fields.all() {
             if name.trim().is_empty() {
                 return Err(NodeError::new(format!(
-                    "config.columns.{key}: empty; set the CSV header name of that column"
+                    "config.fields.{key}: empty; set the key of that value in the blocks (e.g. `fields.power: snr`)"
                 )));
             }
         }
         check_max_points(self.max_points)?;
-        check_period(self.period_ms)
-    }
-
-    pub fn delimiter_byte(&self) -> Result<u8, NodeError> {
-        match self.delimiter.as_bytes() {
-            [b] if b.is_ascii() => Ok(*b),
-            _ => Err(NodeError::new(format!(
-                "config.delimiter: must be one ASCII character such as \",\", \";\" or \"\\t\", got {:?}",
-                self.delimiter
-            ))),
-        }
+        self.sensor.check("config.sensor")
     }
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("path", "TI mmWave demo CSV export to read (required)"),
-        (
-            "columns",
-            "header names of our fields: frame, x, y, z, v, power, timestamp (ms; \"\" = none); case-insensitive",
-        ),
-        ("delimiter", "field separator, one ASCII character"),
+        ("path", "`rostopic echo` text of a ti_mmwave_rospkg point topic (required)"),
+        ("fields", "block keys of x, y, z, v (velocity), power (intensity), point_id; nested keys with dots"),
         ("frame_id", "frame id written into every header"),
         ("max_points", "frames with more points are skipped with a warning"),
-        ("period_ms", "without a timestamp column: stamp = seq × period"),
+        (
+            "sensor",
+            "mounting and units (default: axes ros, power_units db): {x, y, height, yaw, pitch, roll, axes, \
+             power_units, power_scale, power_offset, invert_doppler}",
+        ),
     ];
 }
 
@@ -260,7 +279,7 @@ mod tests {
     fn configs_parse_from_json_and_refuse_unknown_keys() {
         let c: TiCsvConfig =
             serde_json::from_str(r#"{"path":"a.csv","columns":{"v":"Velocity"},"delimiter":";"}"#).unwrap();
-        assert_eq!((c.columns.v.as_str(), c.columns.x.as_str()), ("Velocity", "X"));
+        assert_eq!((&c.columns.v, &c.columns.x), (&"Velocity".into(), &"X".into()));
         assert_eq!(c.delimiter_byte().unwrap(), b';');
         assert!(serde_json::from_str::<TiCsvConfig>(r#"{"columns":{"speed":"V"}}"#).is_err());
         assert!(serde_json::from_str::<RecordingSinkConfig>(r#"{"paht":"x"}"#).is_err());

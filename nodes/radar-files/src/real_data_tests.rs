@@ -1,0 +1,1 @@
+//! The real recordings in ../shared/data/radar-real through their sources.

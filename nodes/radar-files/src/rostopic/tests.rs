@@ -1,0 +1,1 @@
+//! The rostopic echo reader on small texts.

@@ -1,0 +1,1 @@
+//! Timestamps, column indexes and the sensor block of TI CSV exports.
