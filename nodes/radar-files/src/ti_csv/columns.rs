@@ -27,14 +27,14 @@ pub(super) struct ColumnIndex {
 }
 
 impl ColumnIndex {
-    /// How messages name the time source: "`Abs Time`", "the date/time columns …".
+    /// How messages name the time source: "`Abs Time`", "the time in `y`, `m`, …".
     pub fn stamp_label(&self) -> String {
         match &self.stamps {
             StampColumns::None => "no timestamp column".into(),
             StampColumns::One { index, .. } => self.labels[*index].trim_start_matches("column ").into(),
             StampColumns::Split(indexes) => {
                 let names: Vec<&str> = indexes.iter().map(|&i| self.labels[i].trim_start_matches("column ")).collect();
-                format!("the date/time columns {}", names.join(", "))
+                format!("the time in {}", names.join(", "))
             }
         }
     }

@@ -346,13 +346,13 @@ impl<R: Read> TiCsvReader<R> {
     /// The first row's timestamp as printed and its resolution in seconds, for saying
     /// why stamps are too coarse.
     fn stamp_text(&self) -> Option<(String, Option<f64>)> {
-        let (index, unit_s) = match &self.columns.stamps {
+        let (index, unit_s, what) = match &self.columns.stamps {
             StampColumns::None => return None,
-            StampColumns::One { index, unit } => (*index, unit.ns() as f64 / 1e9),
-            StampColumns::Split(indexes) => (indexes[5], 1.0),
+            StampColumns::One { index, unit } => (*index, unit.ns() as f64 / 1e9, "printed as"),
+            StampColumns::Split(indexes) => (indexes[5], 1.0, "seconds printed as"),
         };
         let text = field_text(self.record.get(index)?)?;
-        Some((text.to_string(), stamps::printed_resolution(text).map(|r| r * unit_s)))
+        Some((format!("{what} {text}"), stamps::printed_resolution(text).map(|r| r * unit_s)))
     }
 
     /// `capture.csv: 120 frames read (5000 rows), 2 rows skipped (1 wrong field count, …)`.

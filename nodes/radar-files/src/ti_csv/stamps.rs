@@ -6,9 +6,17 @@
 const COARSE_NS: u64 = 1_000_000_000;
 
 /// A number in `ns_per_unit` (integer or decimal, exponent allowed) as nanoseconds.
+/// Plain decimals are exact: epoch seconds with ms (`1617100000.950`) have more digits
+/// than an f64 holds once in nanoseconds.
 pub(super) fn parse_stamp(text: &str, ns_per_unit: u64) -> Option<u64> {
-    if let Ok(n) = text.parse::<u64>() {
-        return n.checked_mul(ns_per_unit);
+    let (int, frac) = text.split_once('.').unwrap_or((text, ""));
+    let digits = |t: &str| t.bytes().all(|b| b.is_ascii_digit());
+    if !int.is_empty() && digits(int) && digits(frac) && frac.len() <= 18 {
+        let whole = int.parse::<u64>().ok()?.checked_mul(ns_per_unit)?;
+        let scale = 10u128.pow(frac.len() as u32);
+        let part = if frac.is_empty() { 0 } else { frac.parse::<u128>().ok()? };
+        let part = (part * ns_per_unit as u128 + scale / 2) / scale;
+        return whole.checked_add(part as u64);
     }
     let v: f64 = text.parse().ok()?;
     let ns = v * ns_per_unit as f64;
@@ -85,12 +93,13 @@ fn seconds_text(s: f64) -> String {
 
 /// Why the stamps cannot time frames, or `None` when they can: most frame-to-frame steps
 /// must be nonzero, their median below a second, and the printed values fine enough.
-/// `resolution_s`: the step of the values as printed, in seconds.
+/// `resolution_s`: the step of the values as printed, in seconds; `sample`: how they
+/// are printed, for the message.
 pub(super) fn too_coarse(stamps: &[u64], resolution_s: Option<f64>, sample: &str) -> Option<String> {
     if let Some(r) = resolution_s
         && r >= 1.0
     {
-        return Some(format!("has {} resolution (printed as {sample})", seconds_text(r)));
+        return Some(format!("has {} resolution ({sample})", seconds_text(r)));
     }
     let steps: Vec<u64> = stamps.windows(2).map(|w| w[0].abs_diff(w[1])).collect();
     let mut nonzero: Vec<u64> = steps.iter().copied().filter(|&d| d > 0).collect();
@@ -125,6 +134,18 @@ mod tests {
     }
 
     #[test]
+    fn decimals_are_exact_and_exponents_read() {
+        let s = 1_000_000_000;
+        assert_eq!(parse_stamp("1617100000.950", s), Some(1_617_100_000_950_000_000));
+        assert_eq!(parse_stamp("1.6171e+09", s), Some(1_617_100_000_000_000_000));
+        assert_eq!(parse_stamp("12.5", 1_000_000), Some(12_500_000));
+        assert_eq!(parse_stamp("0.0000000004", s), Some(0));
+        for bad in ["-5", "abc", "", "1e400", "NaN", "18446744073709551616"] {
+            assert_eq!(parse_stamp(bad, 1_000_000), None, "{bad}");
+        }
+    }
+
+    #[test]
     fn resolution_is_read_from_the_printed_value() {
         assert_eq!(printed_resolution("1.6171e+09"), Some(1e5));
         assert_eq!(printed_resolution("1617100000"), Some(1.0));
@@ -140,7 +161,7 @@ mod tests {
         let fine: Vec<u64> = (0..17).map(|i| i * 100 * ms).collect();
         assert_eq!(too_coarse(&fine, Some(0.001), "1000"), None);
         assert_eq!(too_coarse(&[5; 17], Some(1e-3), "5").unwrap(), "changes in only 0 of the first 16 frame steps");
-        assert_eq!(too_coarse(&[5; 17], Some(1e5), "1.6171e+09").unwrap(), "has 10^5 s resolution (printed as 1.6171e+09)");
+        assert_eq!(too_coarse(&[5; 17], Some(1e5), "printed as 1.6171e+09").unwrap(), "has 10^5 s resolution (printed as 1.6171e+09)");
         let slow: Vec<u64> = (0..17).map(|i| i * 2_000 * ms).collect();
         assert!(too_coarse(&slow, Some(0.001), "0").unwrap().starts_with("steps by 2 s"));
         // Pairs of frames 1 ms apart, then 58 ms: bursty, but fine.
