@@ -1,5 +1,6 @@
 //! The node adapters, driven through the exported C declaration as the runtime drives
-//! them: recording-sink writes, jsonl-source replays, ti-csv-source reads a capture.
+//! them: recording-sink writes, jsonl-source replays, ti-csv-source and rostopic-source
+//! read captures.
 
 use runtime_sdk::abi::*;
 use runtime_sdk::schemas::{self, Class, GroundTruth, Header, Point, PointCloud, TruthObject};
@@ -70,7 +71,7 @@ fn frame(seq: u64) -> (PointCloud, GroundTruth) {
 }
 
 #[test]
-fn the_library_declares_three_kinds_with_their_ports() {
+fn the_library_declares_four_kinds_with_their_ports() {
     let sink = kind("recording-sink");
     let inputs = unsafe { std::slice::from_raw_parts(sink.inputs, sink.n_inputs) };
     let names: Vec<(&str, &str, bool)> =
@@ -82,7 +83,53 @@ fn the_library_declares_three_kinds_with_their_ports() {
     let defaults: serde_json::Value =
         serde_json::from_str(unsafe { kind("ti-csv-source").config_defaults.as_str() }).unwrap();
     assert_eq!(defaults["columns"]["v"], "Doppler");
+    assert_eq!(defaults["columns"]["timestamp"], "auto");
     assert_eq!(defaults["max_points"], 100_000);
+    assert_eq!(defaults["sensor"]["power_units"], "linear");
+    let ros = kind("rostopic-source");
+    assert_eq!(ros.n_outputs, 1);
+    let defaults: serde_json::Value = serde_json::from_str(unsafe { ros.config_defaults.as_str() }).unwrap();
+    assert_eq!((&defaults["sensor"]["axes"], &defaults["fields"]["power"]), (&"ros".into(), &"intensity".into()));
+    let docs: serde_json::Value = serde_json::from_str(unsafe { ros.config_docs.as_str() }).unwrap();
+    assert!(docs["sensor"].as_str().unwrap().contains("axes ros"), "{docs}");
+}
+
+fn clouds_of(kind_name: &str, config: serde_json::Value) -> Vec<PointCloud> {
+    let source = kind(kind_name);
+    let h = create(source, &config.to_string()).unwrap();
+    drain_source(source, h).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect()
+}
+
+#[test]
+fn every_source_puts_a_point_at_a_known_pose_where_the_sensor_block_says() {
+    // Sensor 1.2 m up, turned 90° left (boresight along −x): a point 2 m ahead of it is
+    // at (−2, 0, 1.2) in the pipeline frame.
+    let dir = tempfile::tempdir().unwrap();
+    let sensor = serde_json::json!({ "height": 1.2, "yaw": 90 });
+    let close = |c: &[PointCloud]| {
+        let p = c[0].points[0];
+        (p.x + 2.0).abs() < 1e-5 && p.y.abs() < 1e-5 && (p.z - 1.2).abs() < 1e-5
+    };
+
+    let csv = dir.path().join("cap.csv");
+    std::fs::write(&csv, "Frame #,# Obj,X,Y,Z,Doppler,Intensity\n1,1,0,2,0,0.5,100\n").unwrap();
+    let clouds = clouds_of("ti-csv-source", serde_json::json!({ "path": csv, "sensor": sensor }));
+    assert!(close(&clouds), "{:?}", clouds[0].points);
+    assert!((clouds[0].points[0].power - 20.0).abs() < 1e-5, "linear 100 is 20 dB");
+
+    let txt = dir.path().join("walk.txt");
+    let block = "header:\n  stamp:\n    secs: 3\n    nsecs: 4\npoint_id: 0\nx: 2\ny: 0\nz: 0\nvelocity: 0.5\nintensity: 25\n---\n";
+    std::fs::write(&txt, block).unwrap();
+    let clouds = clouds_of("rostopic-source", serde_json::json!({ "path": txt, "sensor": sensor, "frame_id": "iwr1443" }));
+    assert!(close(&clouds), "{:?}", clouds[0].points);
+    assert_eq!(clouds[0].header, Header { seq: 0, stamp_ns: 3_000_000_004, frame_id: "iwr1443".into() });
+    assert_eq!(clouds[0].points[0].power, 25.0);
+
+    let jsonl = dir.path().join("rec.jsonl");
+    std::fs::write(&jsonl, "{\"points\":[[0,2,0,0.5,17]]}\n").unwrap();
+    let clouds = clouds_of("jsonl-source", serde_json::json!({ "path": jsonl, "sensor": sensor }));
+    assert!(close(&clouds), "{:?}", clouds[0].points);
+    assert_eq!(clouds[0].points[0].power, 17.0);
 }
 
 #[test]
@@ -133,6 +180,10 @@ fn sources_name_the_file_they_cannot_open_or_use() {
     assert!(err.starts_with("config.path: missing;"), "{err}");
     let err = create(kind("ti-csv-source"), r#"{"max_pints":3}"#).unwrap_err();
     assert!(err.starts_with("config.max_pints: unknown field"), "{err}");
+    let err = create(kind("rostopic-source"), r#"{"path":"a.txt","sensor":{"roll":100}}"#).unwrap_err();
+    assert!(err.starts_with("config.sensor.roll: must be within ±90 degrees"), "{err}");
+    let err = create(kind("rostopic-source"), r#"{"path":"/nonexistent/a.txt"}"#).unwrap_err();
+    assert!(err.starts_with("config.path: cannot open /nonexistent/a.txt for reading:"), "{err}");
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cap.csv");

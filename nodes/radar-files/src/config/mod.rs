@@ -257,6 +257,7 @@ impl RostopicSourceConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use runtime_sdk::sensor::PowerUnits;
 
     #[test]
     fn missing_path_and_bad_values_are_refused_with_the_key() {
@@ -273,6 +274,93 @@ mod tests {
         let columns = TiColumns { x: " ".into(), ..TiColumns::default() };
         let bad = TiCsvConfig { path, columns, ..Default::default() };
         assert!(bad.check().unwrap_err().0.contains("config.columns.x"));
+    }
+
+    /// A config as the runtime parses it (errors name the key path) and checks it.
+    fn load<C: serde::de::DeserializeOwned>(json: &str, check: fn(&C) -> Result<(), NodeError>) -> Result<C, String> {
+        let config: C = runtime_sdk::export::parse_config(json).map_err(|e| e.0)?;
+        check(&config).map_err(|e| e.0)?;
+        Ok(config)
+    }
+
+    #[test]
+    fn bad_sensor_values_name_the_key_in_every_source() {
+        let ti = |json: &str| load::<TiCsvConfig>(json, TiCsvConfig::check).err().unwrap();
+        let jsonl = |json: &str| load::<JsonlSourceConfig>(json, JsonlSourceConfig::check).err().unwrap();
+        let ros = |json: &str| load::<RostopicSourceConfig>(json, RostopicSourceConfig::check).err().unwrap();
+        let err = ti(r#"{"path":"a.csv","sensor":{"pitch":120}}"#);
+        assert!(err.starts_with("config.sensor.pitch: must be within ±90 degrees, got 120"), "{err}");
+        let err = jsonl(r#"{"path":"a.jsonl","sensor":{"height":150}}"#);
+        assert!(err.starts_with("config.sensor.height: 150 m above the floor is not a mounting height"), "{err}");
+        let err = ros(r#"{"path":"a.txt","sensor":{"power_scale":0}}"#);
+        assert!(err.starts_with("config.sensor.power_scale: must not be 0"), "{err}");
+        let err = ti(r#"{"path":"a.csv","sensor":{"hieght":1.2}}"#);
+        assert!(err.starts_with("config.sensor: unknown field `hieght`"), "{err}");
+        let err = ros(r#"{"path":"a.txt","sensor":{"axes":"enu"}}"#);
+        assert!(err.starts_with("config.sensor: unknown variant `enu`, expected `ti` or `ros`"), "{err}");
+        let err = jsonl(r#"{"path":"a.jsonl","sensor":{"power_units":"dbm"}}"#);
+        assert!(err.starts_with("config.sensor.power_units: unknown variant `dbm`"), "{err}");
+        let err = ti(r#"{"path":"a.csv","sensor":3}"#);
+        assert!(err.starts_with("config.sensor: must be a map of sensor keys"), "{err}");
+    }
+
+    #[test]
+    fn a_partial_sensor_block_keeps_the_sources_own_defaults() {
+        let ti = load::<TiCsvConfig>(r#"{"path":"a.csv","sensor":{"height":1.2,"pitch":-10}}"#, TiCsvConfig::check);
+        let ti = ti.unwrap().sensor;
+        assert_eq!((ti.height, ti.pitch, ti.power_units, ti.axes), (1.2, -10.0, PowerUnits::Linear, Axes::Ti));
+        let ros = load::<RostopicSourceConfig>(r#"{"path":"a.txt","sensor":{"yaw":90}}"#, RostopicSourceConfig::check);
+        let ros = ros.unwrap().sensor;
+        assert_eq!((ros.yaw, ros.axes, ros.power_units), (90.0, Axes::Ros, PowerUnits::Db));
+        let jsonl = load::<JsonlSourceConfig>(r#"{"path":"a.jsonl"}"#, JsonlSourceConfig::check).unwrap();
+        assert_eq!(jsonl.sensor, SensorConfig::default());
+        assert_eq!(TiCsvConfig::default().sensor.power_units, PowerUnits::Linear);
+    }
+
+    #[test]
+    fn columns_are_names_or_indexes_and_timestamps_auto_none_one_or_six() {
+        let ti = |json: &str| load::<TiCsvConfig>(json, TiCsvConfig::check);
+        let c = ti(r#"{"path":"a","columns":{"power":6,"v":"Velocity","timestamp":"Abs Time"},"timestamp_unit":"s"}"#)
+            .unwrap();
+        assert_eq!((c.columns.power, c.columns.v), (ColumnRef::Index(6), "Velocity".into()));
+        assert_eq!((c.columns.timestamp, c.timestamp_unit), ("Abs Time".into(), TimestampUnit::S));
+        for (text, expected) in [(r#""auto""#, TimestampColumns::Auto), (r#""none""#, TimestampColumns::None), (r#""""#, TimestampColumns::None), ("7", TimestampColumns::One(7.into()))] {
+            let c = ti(&format!(r#"{{"path":"a","columns":{{"timestamp":{text}}}}}"#)).unwrap();
+            assert_eq!(c.columns.timestamp, expected, "{text}");
+        }
+        let c = ti(r#"{"path":"a","columns":{"timestamp":["y",7,"d","h","m","s"]}}"#).unwrap();
+        let TimestampColumns::Split(split) = &c.columns.timestamp else { panic!("{:?}", c.columns.timestamp) };
+        assert_eq!((&split[0], &split[1]), (&"y".into(), &ColumnRef::Index(7)));
+        assert_eq!(TiCsvConfig::default().columns.timestamp, TimestampColumns::Auto);
+
+        let err = ti(r#"{"path":"a","columns":{"power":-1}}"#).unwrap_err();
+        assert!(err.starts_with("config.columns.power: column index -1: indexes count from 0"), "{err}");
+        let err = ti(r#"{"path":"a","columns":{"power":6.5}}"#).unwrap_err();
+        assert!(err.contains("expected a CSV header name (string) or a 0-based column index (integer)"), "{err}");
+        let err = ti(r#"{"path":"a","columns":{"timestamp":["y","m","d"]}}"#).unwrap_err();
+        assert!(err.starts_with("config.columns.timestamp: a list of date/time columns has 6 entries"), "{err}");
+        let err = ti(r#"{"path":"a","columns":{"power":""}}"#).unwrap_err();
+        assert!(err.starts_with("config.columns.power: empty; set the CSV header name of that column, or its 0-based index"), "{err}");
+        let err = ti(r#"{"path":"a","timestamp_unit":"min"}"#).unwrap_err();
+        assert!(err.starts_with("config.timestamp_unit: unknown variant `min`"), "{err}");
+        let err = ti(r#"{"path":"a","timestamp_unit":"ms","columns":{"timestamp":[0,1,2,3,4,5]}}"#).unwrap_err();
+        assert!(err.starts_with("config.timestamp_unit: applies to one timestamp column"), "{err}");
+
+        // The defaults serialize to what parses back.
+        let json = serde_json::to_string(&TiCsvConfig { path: "a".into(), ..TiCsvConfig::default() }).unwrap();
+        assert_eq!(ti(&json).unwrap().columns, TiColumns::default());
+    }
+
+    #[test]
+    fn rostopic_fields_are_configurable_and_not_empty() {
+        let ros = |json: &str| load::<RostopicSourceConfig>(json, RostopicSourceConfig::check);
+        let c = ros(r#"{"path":"a","fields":{"power":"snr"}}"#).unwrap();
+        assert_eq!((c.fields.power.as_str(), c.fields.v.as_str()), ("snr", "velocity"));
+        let err = ros(r#"{"path":"a","fields":{"x":" "}}"#).unwrap_err();
+        assert!(err.starts_with("config.fields.x: empty"), "{err}");
+        let err = ros(r#"{"path":"a","fields":{"speed":"v"}}"#).unwrap_err();
+        assert!(err.starts_with("config.fields.speed: unknown field"), "{err}");
+        assert!(ros("{}").unwrap_err().starts_with("config.path: missing;"));
     }
 
     #[test]

@@ -282,3 +282,30 @@ fn the_reader_reads_a_real_file_line_by_line() {
     assert_eq!(frame.truth.unwrap().scenario, "walk");
     assert!(reader.next_frame().unwrap().is_none());
 }
+
+#[test]
+fn a_sensor_block_moves_points_and_truth_alike_and_the_identity_keeps_bits() {
+    use runtime_sdk::sensor::{Axes, SensorConfig};
+    let c = cloud(3, vec![Point { x: 2.0, y: 1.0, z: 0.0, v: -0.5, power: 20.0 }]);
+    let mut truth = truth_for(&c, "walk");
+    truth.objects[0].position = [2.0, 1.0, 0.0];
+    truth.objects[0].velocity = [1.0, 0.0, 0.0];
+    truth.objects[0].extent = [0.4, 0.6, 1.8];
+    let line = format!("{}\n", frame_line(&c, Some(&truth)).unwrap());
+    // A recording made in ROS axes by a sensor 1 m up.
+    let sensor = SensorConfig { height: 1.0, axes: Axes::Ros, ..SensorConfig::default() };
+    let options = ReadOptions { sensor, ..ReadOptions::default() };
+    let mut r = RecordingReader::new(line.as_bytes(), "rec.jsonl", options);
+    let frame = r.next_frame().unwrap().unwrap();
+    assert_eq!(frame.cloud.points[0], Point { x: -1.0, y: 2.0, z: 1.0, v: -0.5, power: 20.0 });
+    let o = &frame.truth.unwrap().objects[0];
+    assert_eq!((o.position, o.velocity), ([-1.0, 2.0, 1.0], [0.0, 1.0, 0.0]));
+    assert!(o.extent.iter().zip([0.6, 0.4, 1.8]).all(|(a, b)| (a - b).abs() < 1e-6), "{:?}", o.extent);
+
+    let tricky = cloud(0, tricky_points());
+    let line = format!("{}\n", frame_line(&tricky, None).unwrap());
+    let mut r = RecordingReader::new(line.as_bytes(), "rec.jsonl", ReadOptions::default());
+    let again = r.next_frame().unwrap().unwrap().cloud;
+    let bits = |c: &PointCloud| c.points.iter().flat_map(|p| [p.x, p.y, p.z, p.v, p.power].map(f32::to_bits)).collect::<Vec<_>>();
+    assert_eq!(bits(&again), bits(&tricky));
+}
