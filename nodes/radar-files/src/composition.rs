@@ -62,7 +62,11 @@ impl fmt::Display for Composition {
             self.points_max
         )?;
         if !self.per_type.is_empty() {
-            writeln!(f, "  {:<12} {:>9} {:>8} {:>13} {:>14}", "scene type", "scenarios", "frames", "points/frame", "object points")?;
+            writeln!(
+                f,
+                "  {:<12} {:>9} {:>8} {:>13} {:>14}",
+                "scene type", "scenarios", "frames", "points/frame", "object points"
+            )?;
             for (kind, t) in &self.per_type {
                 let per_frame = t.points as f64 / t.frames.max(1) as f64;
                 let share = 100.0 * t.object_points as f64 / t.points.max(1) as f64;
@@ -100,7 +104,10 @@ mod tests {
         assert_eq!(c.objects_histogram, [1, 1, 0, 0, 1]);
         let text = c.to_string();
         assert!(text.contains("mean 8.0, min 0, max 20"), "{text}");
-        assert!(text.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["walk", "1", "2", "5.0", "0", "%"]), "{text}");
+        assert!(
+            text.lines().any(|l| l.split_whitespace().collect::<Vec<_>>() == ["walk", "1", "2", "5.0", "0", "%"]),
+            "{text}"
+        );
         assert!(text.lines().any(|l| l.trim_start().starts_with("drone") && l.contains(" 20.0")), "{text}");
         assert!(text.contains("0: 1, 1: 1, 2: 0, 3: 0, 4+: 1"), "{text}");
     }

@@ -1,7 +1,7 @@
-//! The fuzzers' regression corpus, run as a normal test: every file must go through both
-//! parsers without a panic (and the recording round trip must hold).
+//! The fuzzers' regression corpus, run as a normal test: every file must go through every
+//! parser without a panic (and the recording round trip must hold).
 
-use crate::fuzzing::{recording_bytes, ti_csv_bytes};
+use crate::fuzzing::{recording_bytes, rostopic_bytes, ti_csv_bytes, ti_csv_columns_bytes};
 use std::path::PathBuf;
 
 fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
@@ -19,30 +19,51 @@ fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     files
 }
 
-#[test]
-fn recording_corpus_parses_without_panic() {
-    let files = corpus("recording_line");
+/// Every file of `target`'s corpus through `parse`, which must not panic.
+fn run(target: &str, parse: Parse) {
+    let files = corpus(target);
     assert!(files.len() >= 12, "only {} corpus files", files.len());
     for (path, bytes) in &files {
-        let run = std::panic::catch_unwind(|| recording_bytes(bytes));
-        assert!(run.is_ok(), "recording parser panicked on {}", path.display());
+        let run = std::panic::catch_unwind(|| parse(bytes));
+        assert!(run.is_ok(), "{target} panicked on {}", path.display());
     }
+}
+
+/// A fuzz target's entry point.
+type Parse = fn(&[u8]);
+
+const TARGETS: [(&str, Parse); 4] = [
+    ("recording_line", recording_bytes),
+    ("ti_csv", ti_csv_bytes),
+    ("ti_csv_columns", ti_csv_columns_bytes),
+    ("rostopic", rostopic_bytes),
+];
+
+#[test]
+fn recording_corpus_parses_without_panic() {
+    run("recording_line", recording_bytes);
 }
 
 #[test]
 fn ti_csv_corpus_parses_without_panic() {
-    let files = corpus("ti_csv");
-    assert!(files.len() >= 12, "only {} corpus files", files.len());
-    for (path, bytes) in &files {
-        let run = std::panic::catch_unwind(|| ti_csv_bytes(bytes));
-        assert!(run.is_ok(), "TI CSV parser panicked on {}", path.display());
-    }
+    run("ti_csv", ti_csv_bytes);
 }
 
 #[test]
-fn every_corpus_file_is_also_fed_to_the_other_parser() {
-    for (_, bytes) in corpus("recording_line").iter().chain(&corpus("ti_csv")) {
-        recording_bytes(bytes);
-        ti_csv_bytes(bytes);
+fn ti_csv_columns_corpus_parses_without_panic() {
+    run("ti_csv_columns", ti_csv_columns_bytes);
+}
+
+#[test]
+fn rostopic_corpus_parses_without_panic() {
+    run("rostopic", rostopic_bytes);
+}
+
+#[test]
+fn every_corpus_file_is_also_fed_to_the_other_parsers() {
+    for (target, _) in TARGETS {
+        for (_, bytes) in corpus(target) {
+            TARGETS.iter().for_each(|(_, parse)| parse(&bytes));
+        }
     }
 }

@@ -37,7 +37,9 @@ pub fn recording_bytes(data: &[u8]) {
 pub fn ti_csv_bytes(data: &[u8]) {
     let header: &[u8] = b"Frame #,# Obj,X,Y,Z,Doppler,Intensity,timestamp_ms\n";
     let with_header = [header, data].concat();
-    for (input, timestamp) in [(data, TimestampColumns::None), (&with_header[..], TimestampColumns::One("timestamp_ms".into()))] {
+    for (input, timestamp) in
+        [(data, TimestampColumns::None), (&with_header[..], TimestampColumns::One("timestamp_ms".into()))]
+    {
         let mut options = TiCsvOptions { max_points: FUZZ_MAX_POINTS, ..TiCsvOptions::default() };
         options.columns.timestamp = timestamp;
         read_ti(input, options);
@@ -71,6 +73,8 @@ fn tilted(axes: Axes, power_units: PowerUnits) -> SensorConfig {
 pub fn ti_csv_columns_bytes(data: &[u8]) {
     let Some((&pick, rows)) = data.split_first() else { return };
     let mut options = TiCsvOptions { max_points: FUZZ_MAX_POINTS, ..TiCsvOptions::default() };
+    // `0`…`4` pick the headers in the hand-made corpus.
+    let pick = pick.wrapping_sub(b'0');
     let header: &[u8] = match pick % 5 {
         0 => {
             options.sensor = tilted(Axes::Ros, PowerUnits::DbTenths);
@@ -88,8 +92,8 @@ pub fn ti_csv_columns_bytes(data: &[u8]) {
         }
         3 => {
             options.columns.timestamp = TimestampColumns::One(ColumnRef::Index(7));
-            options.timestamp_unit = [TimestampUnit::S, TimestampUnit::Ms, TimestampUnit::Us, TimestampUnit::Ns]
-                [usize::from(pick / 5) % 4];
+            options.timestamp_unit =
+                [TimestampUnit::S, TimestampUnit::Ms, TimestampUnit::Us, TimestampUnit::Ns][usize::from(pick / 5) % 4];
             b"Frame #,# Obj,X,Y,Z,Doppler,Intensity,t\n"
         }
         _ => {
@@ -104,7 +108,7 @@ pub fn ti_csv_columns_bytes(data: &[u8]) {
 /// `rostopic echo` text, with the default keys and with renamed ones on a turned sensor.
 pub fn rostopic_bytes(data: &[u8]) {
     let mut renamed = RostopicOptions { max_points: FUZZ_MAX_POINTS, ..RostopicOptions::default() };
-    renamed.fields.power = "snr".into();
+    renamed.fields.power = "bearing".into();
     renamed.fields.v = "header.seq".into();
     renamed.sensor = tilted(Axes::Ros, PowerUnits::Linear);
     for options in [RostopicOptions { max_points: FUZZ_MAX_POINTS, ..RostopicOptions::default() }, renamed] {

@@ -11,7 +11,11 @@ pub(crate) struct LineEnd {
 
 /// Reads one line into `buf` (newline excluded), keeping at most `limit` bytes of it and
 /// skipping the rest. `None` at end of input.
-pub(crate) fn read_bounded_line(input: &mut impl BufRead, buf: &mut Vec<u8>, limit: usize) -> io::Result<Option<LineEnd>> {
+pub(crate) fn read_bounded_line(
+    input: &mut impl BufRead,
+    buf: &mut Vec<u8>,
+    limit: usize,
+) -> io::Result<Option<LineEnd>> {
     buf.clear();
     let mut len = 0usize;
     let mut started = false;

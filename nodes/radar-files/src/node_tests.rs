@@ -120,7 +120,8 @@ fn every_source_puts_a_point_at_a_known_pose_where_the_sensor_block_says() {
     let txt = dir.path().join("walk.txt");
     let block = "header:\n  stamp:\n    secs: 3\n    nsecs: 4\npoint_id: 0\nx: 2\ny: 0\nz: 0\nvelocity: 0.5\nintensity: 25\n---\n";
     std::fs::write(&txt, block).unwrap();
-    let clouds = clouds_of("rostopic-source", serde_json::json!({ "path": txt, "sensor": sensor, "frame_id": "iwr1443" }));
+    let clouds =
+        clouds_of("rostopic-source", serde_json::json!({ "path": txt, "sensor": sensor, "frame_id": "iwr1443" }));
     assert!(close(&clouds), "{:?}", clouds[0].points);
     assert_eq!(clouds[0].header, Header { seq: 0, stamp_ns: 3_000_000_004, frame_id: "iwr1443".into() });
     assert_eq!(clouds[0].points[0].power, 25.0);

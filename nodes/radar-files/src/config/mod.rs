@@ -324,7 +324,12 @@ mod tests {
             .unwrap();
         assert_eq!((c.columns.power, c.columns.v), (ColumnRef::Index(6), "Velocity".into()));
         assert_eq!((c.columns.timestamp, c.timestamp_unit), ("Abs Time".into(), TimestampUnit::S));
-        for (text, expected) in [(r#""auto""#, TimestampColumns::Auto), (r#""none""#, TimestampColumns::None), (r#""""#, TimestampColumns::None), ("7", TimestampColumns::One(7.into()))] {
+        for (text, expected) in [
+            (r#""auto""#, TimestampColumns::Auto),
+            (r#""none""#, TimestampColumns::None),
+            (r#""""#, TimestampColumns::None),
+            ("7", TimestampColumns::One(7.into())),
+        ] {
             let c = ti(&format!(r#"{{"path":"a","columns":{{"timestamp":{text}}}}}"#)).unwrap();
             assert_eq!(c.columns.timestamp, expected, "{text}");
         }
@@ -340,7 +345,12 @@ mod tests {
         let err = ti(r#"{"path":"a","columns":{"timestamp":["y","m","d"]}}"#).unwrap_err();
         assert!(err.starts_with("config.columns.timestamp: a list of date/time columns has 6 entries"), "{err}");
         let err = ti(r#"{"path":"a","columns":{"power":""}}"#).unwrap_err();
-        assert!(err.starts_with("config.columns.power: empty; set the CSV header name of that column, or its 0-based index"), "{err}");
+        assert!(
+            err.starts_with(
+                "config.columns.power: empty; set the CSV header name of that column, or its 0-based index"
+            ),
+            "{err}"
+        );
         let err = ti(r#"{"path":"a","timestamp_unit":"min"}"#).unwrap_err();
         assert!(err.starts_with("config.timestamp_unit: unknown variant `min`"), "{err}");
         let err = ti(r#"{"path":"a","timestamp_unit":"ms","columns":{"timestamp":[0,1,2,3,4,5]}}"#).unwrap_err();

@@ -6,8 +6,8 @@ use super::parse::{LineDefaults, LineError, parse_line};
 use super::{RecordedFrame, SkipReason};
 use crate::convert::Converter;
 use crate::lines::read_bounded_line;
-use runtime_sdk::sensor::SensorConfig;
 use crate::warnings::{Tally, Warnings};
+use runtime_sdk::sensor::SensorConfig;
 use std::io::{self, BufRead};
 
 #[derive(Clone, Debug)]

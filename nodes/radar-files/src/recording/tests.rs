@@ -306,6 +306,8 @@ fn a_sensor_block_moves_points_and_truth_alike_and_the_identity_keeps_bits() {
     let line = format!("{}\n", frame_line(&tricky, None).unwrap());
     let mut r = RecordingReader::new(line.as_bytes(), "rec.jsonl", ReadOptions::default());
     let again = r.next_frame().unwrap().unwrap().cloud;
-    let bits = |c: &PointCloud| c.points.iter().flat_map(|p| [p.x, p.y, p.z, p.v, p.power].map(f32::to_bits)).collect::<Vec<_>>();
+    let bits = |c: &PointCloud| {
+        c.points.iter().flat_map(|p| [p.x, p.y, p.z, p.v, p.power].map(f32::to_bits)).collect::<Vec<_>>()
+    };
     assert_eq!(bits(&again), bits(&tricky));
 }

@@ -248,7 +248,9 @@ impl<R: BufRead> RostopicReader<R> {
             Slot::Secs
         } else if STAMP_NSECS.contains(&full.as_str()) {
             Slot::Nsecs
-        } else if let Some(i) = [&fields.x, &fields.y, &fields.z, &fields.v, &fields.power].iter().position(|f| **f == full) {
+        } else if let Some(i) =
+            [&fields.x, &fields.y, &fields.z, &fields.v, &fields.power].iter().position(|f| **f == full)
+        {
             Slot::Value(i)
         } else {
             return Ok(());
@@ -351,9 +353,10 @@ impl<R: BufRead> RostopicReader<R> {
             line,
             format!("stamp {secs} s is past what nanoseconds since 1970 can hold"),
         ))?;
-        let point = self.converter.point(Point { x, y, z, v, power }, &mut self.warnings, &self.name).map_err(|field| {
-            ("non-finite number", line, format!("`{field}` is not a finite f32 after the sensor transform"))
-        })?;
+        let point =
+            self.converter.point(Point { x, y, z, v, power }, &mut self.warnings, &self.name).map_err(|field| {
+                ("non-finite number", line, format!("`{field}` is not a finite f32 after the sensor transform"))
+            })?;
         Ok((point, stamp))
     }
 

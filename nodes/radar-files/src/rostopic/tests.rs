@@ -148,18 +148,48 @@ fn each_kind_of_bad_block_is_one_warning_and_one_skipped_block() {
     let replace = |from: &str, to: &str| b.replacen(from, to, 1);
     assert_block_skipped(&replace("x: 1\n", ""), "missing field", 1, "block has no `x`");
     assert_block_skipped(&replace("intensity: 20\n", ""), "missing field", 1, "block has no `intensity`");
-    assert_block_skipped(&replace("    nsecs: 2\n", ""), "missing field", 1, "block has no `header.stamp` (secs, nsecs)");
+    assert_block_skipped(
+        &replace("    nsecs: 2\n", ""),
+        "missing field",
+        1,
+        "block has no `header.stamp` (secs, nsecs)",
+    );
     assert_block_skipped(&replace("x: 1", "x: abc"), "not a number", 8, "`x: abc` is not a number");
     assert_block_skipped(&replace("x: 1", "x: 1e39"), "non-finite number", 8, "`x: 1e39` is not a finite f32");
     assert_block_skipped(&replace("y: 0", "y: nan"), "non-finite number", 9, "`y: nan` is not a finite f32");
-    assert_block_skipped(&replace("nsecs: 2", "nsecs: 1000000000"), "bad integer", 5, "`header.stamp.nsecs: 1000000000` is not nanoseconds (0 to 999999999)");
-    assert_block_skipped(&replace("secs: 1\n", "secs: -1\n"), "bad integer", 4, "`header.stamp.secs: -1` is not whole seconds");
-    assert_block_skipped(&replace("secs: 1\n", "secs: 99999999999999999999\n"), "bad integer", 4, "is not whole seconds");
-    assert_block_skipped(&replace("secs: 1\n", "secs: 18446744074\n"), "bad integer", 1, "stamp 18446744074 s is past what");
+    assert_block_skipped(
+        &replace("nsecs: 2", "nsecs: 1000000000"),
+        "bad integer",
+        5,
+        "`header.stamp.nsecs: 1000000000` is not nanoseconds (0 to 999999999)",
+    );
+    assert_block_skipped(
+        &replace("secs: 1\n", "secs: -1\n"),
+        "bad integer",
+        4,
+        "`header.stamp.secs: -1` is not whole seconds",
+    );
+    assert_block_skipped(
+        &replace("secs: 1\n", "secs: 99999999999999999999\n"),
+        "bad integer",
+        4,
+        "is not whole seconds",
+    );
+    assert_block_skipped(
+        &replace("secs: 1\n", "secs: 18446744074\n"),
+        "bad integer",
+        1,
+        "stamp 18446744074 s is past what",
+    );
     assert_block_skipped(&replace("range: 1.0", "this is junk"), "junk line", 11, "`this is junk` is not `key: value`");
     assert_block_skipped(&replace("range: 1.0", ": 1"), "junk line", 11, "`: 1` is not `key: value`");
     assert_block_skipped(&replace("range: 1.0", "x: 2"), "duplicate key", 11, "`x` given twice in the block");
-    assert_block_skipped(&replace("point_id: 0", "point_id: zero"), "bad integer", 7, "`point_id: zero` is not a point id");
+    assert_block_skipped(
+        &replace("point_id: 0", "point_id: zero"),
+        "bad integer",
+        7,
+        "`point_id: zero` is not a point id",
+    );
     let long = format!("bearing: {}", "9".repeat(MAX_LINE_BYTES));
     assert_block_skipped(&replace("bearing: -3.5", &long), "line too long", 14, "line is longer than 65536 bytes");
 }
@@ -186,7 +216,13 @@ fn invalid_utf8_crlf_and_a_truncated_last_block() {
 
 #[test]
 fn junk_and_empty_input_never_panic_and_frames_of_bad_blocks_only_are_counted() {
-    for text in [&b""[..], b"---\n---\n", b"\n\n", b"garbage", b"a:\n b:\n  c:\n   d:\n    e:\n     f:\n      g:\n       h:\n        i:\n"] {
+    for text in [
+        &b""[..],
+        b"---\n---\n",
+        b"\n\n",
+        b"garbage",
+        b"a:\n b:\n  c:\n   d:\n    e:\n     f:\n      g:\n       h:\n        i:\n",
+    ] {
         let (frames, r) = read_all(text, RostopicOptions::default());
         assert!(frames.is_empty());
         let _ = r.summary();
@@ -201,7 +237,11 @@ fn junk_and_empty_input_never_panic_and_frames_of_bad_blocks_only_are_counted() 
     .concat();
     let (frames, r) = read_all(text.as_bytes(), RostopicOptions::default());
     assert_eq!(shape(&frames), [(0, 1), (2, 1)]);
-    assert!(r.summary().contains("1 blocks skipped (1 not a number), 1 frames skipped (1 no good point)"), "{}", r.summary());
+    assert!(
+        r.summary().contains("1 blocks skipped (1 not a number), 1 frames skipped (1 no good point)"),
+        "{}",
+        r.summary()
+    );
 }
 
 #[test]

@@ -8,7 +8,10 @@ use crate::config::{ColumnRef, SPLIT_NAMES, TimestampColumns, TimestampUnit};
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum StampColumns {
     None,
-    One { index: usize, unit: TimestampUnit },
+    One {
+        index: usize,
+        unit: TimestampUnit,
+    },
     /// year, month, day, hour, minute, second.
     Split([usize; 6]),
 }
@@ -79,7 +82,9 @@ pub(super) fn find_columns(
     let stamps = match &options.columns.timestamp {
         TimestampColumns::None => StampColumns::None,
         TimestampColumns::Auto => auto_stamps(&lower),
-        TimestampColumns::One(c) => StampColumns::One { index: lookup("columns.timestamp".into(), c), unit: TimestampUnit::Auto },
+        TimestampColumns::One(c) => {
+            StampColumns::One { index: lookup("columns.timestamp".into(), c), unit: TimestampUnit::Auto }
+        }
         TimestampColumns::Split(cs) => {
             let mut indexes = [0; 6];
             for (i, c) in cs.iter().enumerate() {
@@ -131,6 +136,9 @@ fn auto_stamps(lower: &[String]) -> StampColumns {
     }
 }
 
+/// Header columns listed in an error, at most.
+const MAX_LISTED: usize = 40;
+
 fn missing_message(
     name: &str,
     names: &[String],
@@ -138,15 +146,23 @@ fn missing_message(
     problems: &[(String, String)],
     delimiter: u8,
 ) -> String {
-    let listed: Vec<String> = (0..raw_count)
+    // A junk "header" can have thousands of long names: the message stays readable.
+    let mut listed: Vec<String> = (0..raw_count.min(MAX_LISTED))
         .map(|i| match names.get(i).filter(|n| !n.is_empty()) {
+            Some(n) if n.chars().count() > 40 => {
+                format!("{i} `{}…`", n.chars().take(40).collect::<String>())
+            }
             Some(n) => format!("{i} `{n}`"),
             None => format!("{i} (no name)"),
         })
         .collect();
+    if raw_count > MAX_LISTED {
+        listed.push(format!("… ({} more)", raw_count - MAX_LISTED));
+    }
     let what: Vec<String> = problems.iter().map(|(key, problem)| format!("{key}: {problem}")).collect();
     let mut s = format!("{name}: {}; the header row has {}", what.join(", "), listed.join(", "));
-    let blank: Vec<usize> = (0..raw_count).filter(|&i| names.get(i).is_none_or(String::is_empty)).collect();
+    let blank: Vec<usize> =
+        (0..raw_count).filter(|&i| names.get(i).is_none_or(String::is_empty)).take(MAX_LISTED).collect();
     let key = &problems[0].0;
     match blank[..] {
         [] if names.len() == 1 => {
@@ -156,7 +172,10 @@ fn missing_message(
         [i] => s += &format!("; column {i} has no header name: set `{key}: {i}`"),
         _ => {
             let list: Vec<String> = blank.iter().map(usize::to_string).collect();
-            s += &format!("; columns {} have no header name: set `{key}` to the index of the one that holds it", list.join(", "));
+            s += &format!(
+                "; columns {} have no header name: set `{key}` to the index of the one that holds it",
+                list.join(", ")
+            );
         }
     }
     s + "; set config.columns to the names used or to 0-based indexes"

@@ -125,7 +125,8 @@ mod tests {
         assert_eq!(parse_date_time(["2021", "3", "31", "12", "34", "56.5"]), Some(1_617_194_096_500_000_000));
         assert_eq!(parse_date_time(["21", "03", "31", "12", "34", "56.5"]), Some(1_617_194_096_500_000_000));
         assert_eq!(parse_date_time(["2024", "2", "29", "0", "0", "0"]), Some(1_709_164_800_000_000_000));
-        for bad in [["2023", "2", "29", "0", "0", "0"], ["2021", "13", "1", "0", "0", "0"], ["2021", "1", "1", "24", "0", "0"]]
+        for bad in
+            [["2023", "2", "29", "0", "0", "0"], ["2021", "13", "1", "0", "0", "0"], ["2021", "1", "1", "24", "0", "0"]]
         {
             assert_eq!(parse_date_time(bad), None, "{bad:?}");
         }
@@ -161,7 +162,10 @@ mod tests {
         let fine: Vec<u64> = (0..17).map(|i| i * 100 * ms).collect();
         assert_eq!(too_coarse(&fine, Some(0.001), "1000"), None);
         assert_eq!(too_coarse(&[5; 17], Some(1e-3), "5").unwrap(), "changes in only 0 of the first 16 frame steps");
-        assert_eq!(too_coarse(&[5; 17], Some(1e5), "printed as 1.6171e+09").unwrap(), "has 10^5 s resolution (printed as 1.6171e+09)");
+        assert_eq!(
+            too_coarse(&[5; 17], Some(1e5), "printed as 1.6171e+09").unwrap(),
+            "has 10^5 s resolution (printed as 1.6171e+09)"
+        );
         let slow: Vec<u64> = (0..17).map(|i| i * 2_000 * ms).collect();
         assert!(too_coarse(&slow, Some(0.001), "0").unwrap().starts_with("steps by 2 s"));
         // Pairs of frames 1 ms apart, then 58 ms: bursty, but fine.

@@ -145,7 +145,10 @@ fn a_truncated_last_row_is_skipped_and_the_frame_so_far_still_emitted() {
     let (frames, r) = read_all(&text, plain());
     assert_eq!(seqs(&frames), vec![(0, 1), (1, 1)]);
     assert_eq!(r.warnings.shown(), ["cap.csv:4: row has 4 fields, the header has 7; row skipped"]);
-    assert_eq!(r.summary(), "cap.csv: 2 frames read (2 rows), 1 rows skipped (1 wrong field count); stamps seq × 100 ms (period_ms)");
+    assert_eq!(
+        r.summary(),
+        "cap.csv: 2 frames read (2 rows), 1 rows skipped (1 wrong field count); stamps seq × 100 ms (period_ms)"
+    );
 }
 
 #[test]

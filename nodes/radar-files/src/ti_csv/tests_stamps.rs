@@ -72,7 +72,11 @@ fn coarse_abs_time_falls_back_to_period_ms_and_says_so_once() {
 
     // Fine printing that does not step with the frames is too coarse as well.
     let (_, r) = read_all(&rows(MARS_HEADER, 20, |i| format!("{}.5", 1_617_100_000 + i / 10)), auto());
-    assert!(r.warnings.shown()[0].contains("`Abs Time` changes in only 1 of the first 16 frame steps"), "{:?}", r.warnings.shown());
+    assert!(
+        r.warnings.shown()[0].contains("`Abs Time` changes in only 1 of the first 16 frame steps"),
+        "{:?}",
+        r.warnings.shown()
+    );
 }
 
 #[test]
@@ -128,7 +132,9 @@ fn split_date_time_columns_are_combined() {
     assert_eq!(frames.len(), 2);
     assert_eq!(
         r.warnings.shown(),
-        ["cap.csv:6: the time in `yr`, `mo`, `dd`, `hh`, `mi`, `ss`: `2021 13 1 0 0 0` is not a date and time; row skipped"]
+        [
+            "cap.csv:6: the time in `yr`, `mo`, `dd`, `hh`, `mi`, `ss`: `2021 13 1 0 0 0` is not a date and time; row skipped"
+        ]
     );
 }
 
@@ -214,7 +220,8 @@ fn a_point_at_a_known_pose_comes_out_at_the_known_position() {
     // A TI board 1.2 m up, tilted 10° down, at x = 0.5: a point 2 m along its boresight
     // with linear power 100.
     let mut options = plain();
-    options.sensor = SensorConfig { x: 0.5, height: 1.2, pitch: -10.0, power_units: PowerUnits::Linear, ..SensorConfig::default() };
+    options.sensor =
+        SensorConfig { x: 0.5, height: 1.2, pitch: -10.0, power_units: PowerUnits::Linear, ..SensorConfig::default() };
     let (frames, _) = read_all(&format!("{HEADER}1,1,0,2,0,0.5,100\n"), options);
     let p = frames[0].points[0];
     let (c, s) = (2.0 * 10f32.to_radians().cos(), 2.0 * 10f32.to_radians().sin());
