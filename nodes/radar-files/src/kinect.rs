@@ -126,7 +126,7 @@ impl<R: BufRead> KinectReader<R> {
 mod tests {
     use super::*;
 
-    fn reader(text: &str, joints: &[&str]) -> Result<KinectReader<&[u8]>, String> {
+    fn reader<'a>(text: &'a str, joints: &[&str]) -> Result<KinectReader<&'a [u8]>, String> {
         let joints: Vec<String> = joints.iter().map(|j| j.to_string()).collect();
         KinectReader::new(text.as_bytes(), "k.csv", &joints)
     }

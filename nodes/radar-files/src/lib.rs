@@ -11,11 +11,13 @@
 //! The formats are plain libraries over `BufRead` / `Read` / `Write` (tests and the
 //! fuzzers call them on bytes in memory); `nodes` only adapts them to the node ABI.
 
+pub mod any_file;
 pub mod composition;
 pub mod config;
 pub mod convert;
 pub mod fuzzing;
 pub mod join;
+pub mod kinect;
 pub(crate) mod lines;
 pub mod recorder;
 pub mod recording;
@@ -34,4 +36,11 @@ mod real_data_tests;
 
 pub use config::{JsonlSourceConfig, RecordingSinkConfig, RostopicSourceConfig, TiColumns, TiCsvConfig};
 
-runtime_sdk::export_nodes!(nodes::JsonlSource, nodes::TiCsvSource, nodes::RostopicSource, nodes::RecordingSink);
+runtime_sdk::export_nodes!(
+    nodes::JsonlSource,
+    nodes::TiCsvSource,
+    nodes::RostopicSource,
+    any_file::RadarFile,
+    nodes::KinectTruth,
+    nodes::RecordingSink
+);

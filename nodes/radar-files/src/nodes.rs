@@ -10,7 +10,7 @@ use std::fs::File;
 use std::io::{BufReader, BufWriter};
 use std::path::Path;
 
-fn open(path: &Path) -> Result<File, NodeError> {
+pub(crate) fn open(path: &Path) -> Result<File, NodeError> {
     File::open(path)
         .map_err(|e| NodeError::new(format!("config.path: cannot open {} for reading: {e}", path.display())))
 }
@@ -190,6 +190,102 @@ impl Node for RecordingSink {
         let summary = self.recorder.finish().map_err(|e| self.io_error(e))?;
         self.recorder.close().map_err(|e| self.io_error(e))?;
         eprintln!("{}: {summary}", Self::KIND);
+        Ok(())
+    }
+}
+
+/// `kinect-truth`: a Kinect skeleton CSV (MARS) as the truth of the radar recording its
+/// rows belong to: row i is the i-th frame of `radar`, whose seq and stamp it takes, and
+/// whose `sensor` block moves the joints into the pipeline frame like the radar's points.
+pub struct KinectTruth {
+    radar: TiCsvReader<BufReader<File>>,
+    kinect: crate::kinect::KinectReader<BufReader<File>>,
+    transform: runtime_sdk::sensor::SensorTransform,
+    scenario: String,
+    extent: [f32; 3],
+    frames: u64,
+    with_truth: u64,
+    rows_short: bool,
+}
+
+impl Node for KinectTruth {
+    type Config = crate::config::KinectTruthConfig;
+    const KIND: &'static str = "kinect-truth";
+    const DESCRIPTION: &'static str =
+        "a Kinect skeleton CSV (MARS) as GroundTruth of its radar recording: one Human at the torso per radar frame";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<GroundTruth>("truth")]
+    }
+    fn config_docs() -> Vec<(&'static str, &'static str)> {
+        crate::config::KinectTruthConfig::DOCS.to_vec()
+    }
+    fn validate(config: &Self::Config) -> Result<(), NodeError> {
+        config.check()
+    }
+    fn new(config: Self::Config) -> Result<Self, NodeError> {
+        config.check()?;
+        let kinect_file = open(&config.path)?;
+        let mut kinect = crate::kinect::KinectReader::new(
+            BufReader::new(kinect_file),
+            config.path.display().to_string(),
+            &config.joints,
+        )
+        .map_err(NodeError::new)?;
+        kinect.warnings.echo_to_stderr(Self::KIND);
+        let radar_file = open(&config.radar.path).map_err(|e| NodeError::new(e.0.replacen("config.path", "config.radar.path", 1)))?;
+        let options = TiCsvOptions::from_config(&config.radar)?;
+        let radar = TiCsvReader::new(BufReader::new(radar_file), config.radar.path.display().to_string(), options)
+            .map_err(NodeError::new)?;
+        let scenario = if config.scenario.is_empty() {
+            config.radar.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+        } else {
+            config.scenario.clone()
+        };
+        Ok(KinectTruth {
+            radar,
+            kinect,
+            transform: config.radar.sensor.transform(),
+            scenario,
+            extent: config.extent,
+            frames: 0,
+            with_truth: 0,
+            rows_short: false,
+        })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        let Some(cloud) = self.radar.next_frame().map_err(|e| NodeError::new(format!("cannot read the radar CSV: {e}")))?
+        else {
+            return Ok(Poll::Done);
+        };
+        self.frames += 1;
+        let row = self.kinect.next_row().map_err(|e| NodeError::new(format!("cannot read the Kinect CSV: {e}")))?;
+        self.rows_short |= row.is_none();
+        let objects = match row.flatten() {
+            Some(joint) => {
+                self.with_truth += 1;
+                let position = self.transform.position(joint);
+                vec![TruthObject { id: 1, class: Class::Human, position, velocity: [0.0; 3], extent: self.extent }]
+            }
+            None => Vec::new(),
+        };
+        out.send("truth", &GroundTruth { header: cloud.header, scenario: self.scenario.clone(), objects, point_labels: Vec::new() })?;
+        Ok(Poll::Ready)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        let mut extra = 0;
+        while self.kinect.next_row().map_err(|e| NodeError::new(format!("cannot read the Kinect CSV: {e}")))?.is_some() {
+            extra += 1;
+        }
+        eprintln!("{}: {}; {} radar frames, {} with a position", Self::KIND, self.kinect.summary(), self.frames, self.with_truth);
+        if self.rows_short || extra > 0 {
+            eprintln!(
+                "{}: warning: the Kinect file has {} rows for {} radar frames: rows are paired with frames in order, so the pairing is off",
+                Self::KIND,
+                self.kinect.rows_read,
+                self.frames
+            );
+        }
         Ok(())
     }
 }

@@ -383,3 +383,61 @@ mod tests {
         assert!(serde_json::from_str::<RecordingSinkConfig>(r#"{"paht":"x"}"#).is_err());
     }
 }
+
+/// `kinect-truth`: the skeleton file and the radar recording its rows belong to.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KinectTruthConfig {
+    /// The Kinect CSV (`<Joint>_X/_Y/_Z` columns, one row per radar frame).
+    pub path: PathBuf,
+    /// The radar recording, configured as for `ti-csv-source` (its `sensor` block moves
+    /// the joints too).
+    pub radar: TiCsvConfig,
+    /// Joints whose mean is the person's position.
+    pub joints: Vec<String>,
+    /// Scenario name of every frame; empty: the radar file's name.
+    pub scenario: String,
+    /// Box size (x, y, z) of the person, m.
+    pub extent: [f32; 3],
+}
+
+impl Default for KinectTruthConfig {
+    fn default() -> Self {
+        KinectTruthConfig {
+            path: PathBuf::new(),
+            radar: TiCsvConfig::default(),
+            joints: crate::kinect::TORSO.map(String::from).to_vec(),
+            scenario: String::new(),
+            extent: [0.5, 0.5, 1.8],
+        }
+    }
+}
+
+impl KinectTruthConfig {
+    pub fn check(&self) -> Result<(), NodeError> {
+        if self.path.as_os_str().is_empty() {
+            return Err(missing_path("read, e.g. `path: mars/subject3_kinect_data_test.csv`"));
+        }
+        if self.radar.path.as_os_str().is_empty() {
+            return Err(NodeError::new(
+                "config.radar.path: missing; set the radar recording whose frames the rows belong to, e.g. `radar: { path: mars/subject3_radar_data_test.csv }`",
+            ));
+        }
+        self.radar.check().map_err(|e| NodeError::new(e.0.replacen("config.", "config.radar.", 1)))?;
+        if self.joints.is_empty() || self.joints.iter().any(|j| j.trim().is_empty()) {
+            return Err(NodeError::new("config.joints: list one or more joint names, e.g. [SpineBase, SpineMid, SpineShoulder]"));
+        }
+        if !self.extent.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return Err(NodeError::new(format!("config.extent: must be three sizes > 0 m, got {:?}", self.extent)));
+        }
+        Ok(())
+    }
+
+    pub const DOCS: &'static [(&'static str, &'static str)] = &[
+        ("path", "Kinect skeleton CSV, one row per radar frame (required)"),
+        ("radar", "the radar recording the rows belong to, as ti-csv-source's config (path required; its sensor block moves the joints too)"),
+        ("joints", "joints whose mean is the person's position (default: the torso, SpineBase, SpineMid, SpineShoulder)"),
+        ("scenario", "scenario name of every frame (empty: the radar file's name)"),
+        ("extent", "[x, y, z] box size of the person, m"),
+    ];
+}
