@@ -169,3 +169,88 @@ fn bad_configs_are_refused_with_the_key() {
     c.radar.angle_resolution_deg = -1.0;
     assert!(bad(c).starts_with("config.radar.angle_resolution_deg"));
 }
+
+/// FNV-1a over every bit of a frame: its points, labels and truth objects.
+fn frame_hash(f: &crate::sim::Frame) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bits: u32| {
+        for b in bits.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for p in &f.cloud.points {
+        for v in [p.x, p.y, p.z, p.v, p.power] {
+            eat(v.to_bits());
+        }
+    }
+    for &l in &f.truth.point_labels {
+        eat(l as u32);
+    }
+    for o in &f.truth.objects {
+        eat(o.id);
+        for v in o.position.iter().chain(&o.velocity).chain(&o.extent) {
+            eat(v.to_bits());
+        }
+    }
+    eat(f.cloud.header.seq as u32);
+    eat(f.cloud.header.stamp_ns as u32);
+    h
+}
+
+/// Frames at the default config, hashed before the sensor pose (`pitch_deg`) and the
+/// `randomize` block existed (commit "radar-sim tests: golden hashes of default frames"):
+/// (scenario, seed, seq, points, hash). Any change of the default output breaks this.
+const GOLDEN_FRAMES: [(&str, u64, u64, usize, u64); 20] = [
+    ("0", 1, 0, 13, 0x3a596ecff980855a),
+    ("0", 1, 11, 17, 0x719e01a33099bed2),
+    ("0", 1, 180, 20, 0x3b290e8ef69bf7e6),
+    ("0", 1, 359, 13, 0x9b861940a1149427),
+    ("front-p2-diagonal-up-slow", 1, 0, 25, 0xc64a65523607464d),
+    ("front-p2-diagonal-up-slow", 1, 11, 29, 0xa5f33e70d0749b41),
+    ("front-p2-diagonal-up-slow", 1, 180, 22, 0x02d21e7000adfb81),
+    ("front-p2-diagonal-up-slow", 1, 359, 13, 0xa4169f51b10924c6),
+    ("above-p3-circle-fast", 7, 0, 31, 0x37f581331f4a7bf1),
+    ("above-p3-circle-fast", 7, 11, 32, 0x8648794d62cc4b4c),
+    ("above-p3-circle-fast", 7, 180, 21, 0x86f1f28728d560e3),
+    ("above-p3-circle-fast", 7, 359, 29, 0x6a64db0b4a843c13),
+    ("multi-05", 2, 0, 44, 0xeb9a8c52fb42d8b3),
+    ("multi-05", 2, 11, 49, 0xae98a8a9822842d8),
+    ("multi-05", 2, 180, 42, 0xa111f630f989680a),
+    ("multi-05", 2, 359, 30, 0xecf39c7dc0f07a0e),
+    ("drone-d1-straight-y-fast", 3, 0, 5, 0xca9c7850af07c865),
+    ("drone-d1-straight-y-fast", 3, 11, 9, 0xcaf36793f1d1d10f),
+    ("drone-d1-straight-y-fast", 3, 180, 9, 0xaaabf45d78e52397),
+    ("drone-d1-straight-y-fast", 3, 359, 10, 0x465c12d8dc51bb3a),
+];
+
+/// Whole scenarios (360 frames each) at the default config, hashed before the change:
+/// (scenario, seed, total points, combined hash).
+const GOLDEN_SCENARIOS: [(&str, u64, usize, u64); 2] =
+    [("human-w2-circle-fast", 1, 8462, 0xf9e2d1321f6d15da), ("multi-03", 4, 14841, 0x426fb5a7e410f74a)];
+
+fn scenario_hash(s: &Simulator) -> (usize, u64) {
+    let (mut n, mut h) = (0, 0u64);
+    for seq in 0..s.total_frames() {
+        let f = s.frame(seq).unwrap();
+        n += f.cloud.points.len();
+        h = h.rotate_left(5) ^ frame_hash(&f);
+    }
+    (n, h)
+}
+
+#[test]
+fn default_frames_are_bit_identical_to_the_frames_before_the_pose_and_randomization() {
+    for (scenario, seed, seq, n, hash) in GOLDEN_FRAMES {
+        let f = sim(scenario, seed).frame(seq).unwrap();
+        assert_eq!((f.cloud.points.len(), frame_hash(&f)), (n, hash), "{scenario} seed {seed} frame {seq}");
+    }
+    for (scenario, seed, n, hash) in GOLDEN_SCENARIOS {
+        assert_eq!(scenario_hash(&sim(scenario, seed)), (n, hash), "{scenario} seed {seed}");
+    }
+    // One point spelled out, so a failure shows what moved.
+    let f = sim("multi-03", 4).frame(100).unwrap();
+    let p = f.cloud.points[0];
+    assert_eq!([p.x, p.y, p.z, p.v, p.power], [-0.7292433, 3.415869, 1.7987771, 1.1709837, 13.276224]);
+    assert_eq!(f.truth.point_labels[0], 3);
+}
