@@ -42,6 +42,18 @@ pub const DRONES: [Drone; 3] = [
     Drone { span: 0.50, body_rcs: 0.040, rotor_rcs: 0.008 },
 ];
 
+/// How many of a group's `n` scattering centres a frame has at `density` (1 = the
+/// nominal model): n · density, the fraction rounded at random. At density 1 this is `n`
+/// and draws nothing, so the default frames do not change.
+pub fn centres(n: usize, density: f32, rng: &mut ChaCha8Rng) -> usize {
+    if density == 1.0 {
+        return n;
+    }
+    let x = n as f32 * density;
+    let whole = x.floor();
+    whole as usize + (rng.random::<f32>() < x - whole) as usize
+}
+
 fn add(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
@@ -78,6 +90,20 @@ impl Walker {
     /// Scattering centres at time `t` for a walker whose ground point is `ground`, moving
     /// with `vel`; `phase0` desynchronises the gait of different scenes.
     pub fn scatterers(&self, t: f32, ground: [f32; 2], vel: [f32; 2], phase0: f32, rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
+        self.scatterers_at_density(t, ground, vel, phase0, 1.0, rng)
+    }
+
+    /// [`Walker::scatterers`] with `density` times the scattering centres per body part
+    /// (each with the nominal RCS of one centre: more or fewer points, not a brighter body).
+    pub fn scatterers_at_density(
+        &self,
+        t: f32,
+        ground: [f32; 2],
+        vel: [f32; 2],
+        phase0: f32,
+        density: f32,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Scatterer> {
         let h = self.height;
         let speed = (vel[0] * vel[0] + vel[1] * vel[1]).sqrt();
         let fwd = if speed > 1e-3 { [vel[0] / speed, vel[1] / speed, 0.0] } else { [0.0, 1.0, 0.0] };
@@ -115,7 +141,7 @@ impl Walker {
             // The far-side limbs are partly hidden behind the body.
             let lateral = (part.joint[0] - base[0]) * facing[0] + (part.joint[1] - base[1]) * facing[1];
             let shadow = if lateral < -0.02 { 0.35 } else { 1.0 };
-            for _ in 0..part.centres {
+            for _ in 0..centres(part.centres, density, rng) {
                 let s = rng.random_range(0.05..1.0f32);
                 let on_axis = add(part.joint, scale(dir, s * part.length));
                 // Scattering happens on the surface facing the radar, with some spread around it.
@@ -133,12 +159,18 @@ impl Walker {
 impl Drone {
     /// Scattering centres of a drone whose centre is at `centre`, moving with `vel`.
     pub fn scatterers(&self, t: f32, centre: [f32; 3], vel: [f32; 3], rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
+        self.scatterers_at_density(t, centre, vel, 1.0, rng)
+    }
+
+    /// [`Drone::scatterers`] with `density` times the body centres and blade flashes per
+    /// rotor (each at its nominal RCS).
+    pub fn scatterers_at_density(&self, t: f32, centre: [f32; 3], vel: [f32; 3], density: f32, rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
         // A hovering drone wobbles a few centimetres.
         let wobble = 0.02 * (2.0 * PI * 1.3 * t).sin();
         let c = [centre[0], centre[1], centre[2] + wobble];
         let v = [vel[0], vel[1], vel[2] + 0.02 * 2.0 * PI * 1.3 * (2.0 * PI * 1.3 * t).cos()];
         let mut out = Vec::new();
-        for _ in 0..3 {
+        for _ in 0..centres(3, density, rng) {
             let j = self.span * 0.15;
             let pos = add(c, [rng.random_range(-j..j), rng.random_range(-j..j), rng.random_range(-j / 2.0..j / 2.0)]);
             out.push(Scatterer { pos, vel: v, rcs: self.body_rcs / 3.0 });
@@ -146,12 +178,14 @@ impl Drone {
         let arm = self.span * 0.5 * std::f32::consts::FRAC_1_SQRT_2;
         for (sx, sy) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
             let pos = add(c, [sx * arm, sy * arm, 0.02]);
-            // A blade at a random angle: tip speed tens of m/s, far beyond the radar's
-            // unambiguous velocity, so its doppler lands anywhere after aliasing.
-            let blade = rng.random_range(0.0..2.0 * PI);
-            let tip = 40.0 + 120.0 * self.span;
-            let micro = [tip * blade.cos(), tip * blade.sin(), 0.0];
-            out.push(Scatterer { pos, vel: add(v, micro), rcs: self.rotor_rcs });
+            for _ in 0..centres(1, density, rng) {
+                // A blade at a random angle: tip speed tens of m/s, far beyond the radar's
+                // unambiguous velocity, so its doppler lands anywhere after aliasing.
+                let blade = rng.random_range(0.0..2.0 * PI);
+                let tip = 40.0 + 120.0 * self.span;
+                let micro = [tip * blade.cos(), tip * blade.sin(), 0.0];
+                out.push(Scatterer { pos, vel: add(v, micro), rcs: self.rotor_rcs });
+            }
         }
         out
     }

@@ -4,15 +4,18 @@
 //! points at range, clutter and multipath ghosts.
 //!
 //! Layers, each a plain library: [`path`] (where objects go), [`body`] (what scatters),
-//! [`sensor`] (what the radar detects), [`scenario`] (the catalogue), [`sim`] (frames).
+//! [`sensor`] (what the radar detects), [`scenario`] (the catalogue), [`sim`] (frames),
+//! [`randomize`] (a different radar per scenario, for training data).
 
 pub mod body;
 mod node;
 pub mod path;
+pub mod randomize;
 pub mod scenario;
 pub mod sensor;
 pub mod sim;
 
+pub use randomize::{RandomizeConfig, Randomization, sampled};
 pub use sim::{Frame, SimConfig, Simulator};
 
 runtime_sdk::export_nodes!(node::RadarSim);

@@ -7,6 +7,8 @@ pub struct RadarSim {
     sim: Simulator,
     seq: u64,
     progress: Option<indicatif::ProgressBar>,
+    /// `log_randomization`: one line per scenario with its sampled radar.
+    log: bool,
 }
 
 impl Node for RadarSim {
@@ -25,7 +27,12 @@ impl Node for RadarSim {
             ("seed", "random seed: the same seed gives identical frames"),
             ("frame_id", "frame id of every header"),
             ("progress", "show a progress bar on the terminal"),
-            ("radar", "sensor and hall model (see nodes/radar-sim/README.md)"),
+            ("radar", "sensor and hall model, incl. height and pitch_deg (see nodes/radar-sim/README.md)"),
+            (
+                "randomize",
+                "null (off) or [min, max] ranges per scenario: height, pitch_deg, power_scale, power_offset, density, angle_noise, clutter, multipath, height_error",
+            ),
+            ("log_randomization", "print each scenario's sampled radar to stderr when it starts"),
         ]
     }
     fn validate(config: &SimConfig) -> Result<(), NodeError> {
@@ -33,6 +40,7 @@ impl Node for RadarSim {
     }
     fn new(config: SimConfig) -> Result<Self, NodeError> {
         let show = config.progress;
+        let log = config.log_randomization;
         let sim = Simulator::new(config).map_err(NodeError::new)?;
         let progress = show.then(|| {
             let bar = indicatif::ProgressBar::new(sim.total_frames());
@@ -44,10 +52,21 @@ impl Node for RadarSim {
             }
             bar
         });
-        Ok(RadarSim { sim, seq: 0, progress })
+        Ok(RadarSim { sim, seq: 0, progress, log })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         let Some(frame) = self.sim.frame(self.seq) else { return Ok(Poll::Done) };
+        let frames = self.sim.config().frames;
+        if self.log && self.seq % frames == 0 {
+            let position = (self.seq / frames) as usize;
+            if let (Some(s), Some(r)) = (self.sim.scenarios().get(position), self.sim.randomization(position)) {
+                let line = format!("radar-sim: scenario {} ({}): {r}", s.index, s.name);
+                match &self.progress {
+                    Some(bar) => bar.println(line),
+                    None => eprintln!("{line}"),
+                }
+            }
+        }
         out.send("cloud", &frame.cloud)?;
         out.send("truth", &frame.truth)?;
         self.seq += 1;

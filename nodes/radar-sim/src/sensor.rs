@@ -4,6 +4,7 @@
 //! reflectors, multipath ghosts, dropped frames).
 
 use crate::body::Scatterer;
+use crate::randomize::Randomization;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Exp1, Normal, Poisson};
@@ -18,6 +19,11 @@ use std::collections::HashMap;
 pub struct RadarConfig {
     /// Mounting height above the floor, m.
     pub height: f32,
+    /// Tilt of the boresight, degrees, positive up (as the real sources' `sensor.pitch`).
+    /// The field of view, the antenna pattern and the angle measurement live in the tilted
+    /// sensor frame; the output stays in the pipeline frame (z from the floor), i.e. a
+    /// correctly described sensor at this pose.
+    pub pitch_deg: f32,
     pub fov_azimuth_deg: f32,
     pub fov_elevation_deg: f32,
     /// Angular resolution (azimuth and elevation), degrees.
@@ -54,6 +60,7 @@ impl Default for RadarConfig {
     fn default() -> Self {
         RadarConfig {
             height: 1.2,
+            pitch_deg: 0.0,
             fov_azimuth_deg: 90.0,
             fov_elevation_deg: 60.0,
             angle_resolution_deg: 3.8,
@@ -105,7 +112,10 @@ impl RadarConfig {
         if self.false_alarm_probability <= 0.0 {
             return Err("config.radar.false_alarm_probability: must be above 0".into());
         }
-        if !(self.clutter_per_frame.is_finite() && self.clutter_per_frame >= 0.0) || !self.snr_1m_db.is_finite() {
+        if !(self.pitch_deg.is_finite() && self.pitch_deg.abs() <= 45.0) {
+            return Err(format!("config.radar.pitch_deg: must lie within ±45°, got {}", self.pitch_deg));
+        }
+        if !(self.clutter_per_frame.is_finite() && self.clutter_per_frame >= 0.0 && self.snr_1m_db.is_finite()) {
             return Err("config.radar: clutter_per_frame must be ≥ 0 and snr_1m_db finite".into());
         }
         Ok(())
@@ -138,6 +148,17 @@ pub struct Radar {
     pub config: RadarConfig,
     threshold: f32,
     snr_1m: f32,
+    /// sin and cos of the pitch; `tilted` is false at pitch 0 (no rotation at all).
+    sin_pitch: f32,
+    cos_pitch: f32,
+    tilted: bool,
+    /// Multiplier of the angle noise.
+    angle_noise: f32,
+    /// Applied to every output point when `readout` is set: power · scale + offset, z + error.
+    power_scale: f32,
+    power_offset: f32,
+    height_error: f32,
+    readout: bool,
 }
 
 /// One detection before it becomes a `Point`: kept per resolution cell, strongest wins.
@@ -149,9 +170,39 @@ struct Detection {
 
 impl Radar {
     pub fn new(config: RadarConfig) -> Radar {
+        let neutral = Randomization::neutral(&config);
+        Radar::randomized(&config, &neutral)
+    }
+
+    /// The radar `base` becomes under a randomisation: its pose, clutter and multipath
+    /// (see [`Randomization::radar_config`]), angle noise, power units and height error.
+    pub fn randomized(base: &RadarConfig, r: &Randomization) -> Radar {
+        let config = r.radar_config(base);
         let threshold = (1.0 / config.false_alarm_probability).ln();
         let snr_1m = 10f32.powf(config.snr_1m_db / 10.0);
-        Radar { config, threshold, snr_1m }
+        let (sin_pitch, cos_pitch) = config.pitch_deg.to_radians().sin_cos();
+        Radar {
+            tilted: config.pitch_deg != 0.0,
+            config,
+            threshold,
+            snr_1m,
+            sin_pitch,
+            cos_pitch,
+            angle_noise: r.angle_noise,
+            power_scale: r.power_scale,
+            power_offset: r.power_offset,
+            height_error: r.height_error,
+            readout: r.power_scale != 1.0 || r.power_offset != 0.0 || r.height_error != 0.0,
+        }
+    }
+
+    /// Pipeline-frame offset from the radar to sensor-frame axes (x right, y boresight).
+    fn to_sensor(&self, d: [f32; 3]) -> [f32; 3] {
+        if !self.tilted {
+            return d;
+        }
+        let (s, c) = (self.sin_pitch, self.cos_pitch);
+        [d[0], d[1] * c + d[2] * s, d[2] * c - d[1] * s]
     }
 
     fn alias(&self, v: f32) -> f32 {
@@ -170,7 +221,9 @@ impl Radar {
         let statics = reflectors.iter().map(|r| Labelled { s: Scatterer { pos: r.pos, vel: [0.0; 3], rcs: r.rcs }, label: -1 });
         let all: Vec<Labelled> = statics.collect();
         for l in scatterers.iter().chain(&all) {
-            let rel = [l.s.pos[0], l.s.pos[1], l.s.pos[2] - c.height];
+            // `d` in the pipeline frame, `rel` in the (tilted) sensor frame.
+            let d = [l.s.pos[0], l.s.pos[1], l.s.pos[2] - c.height];
+            let rel = self.to_sensor(d);
             let range = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
             if range < 0.3 {
                 continue;
@@ -189,7 +242,7 @@ impl Radar {
             if y < self.threshold {
                 continue;
             }
-            let radial = (l.s.vel[0] * rel[0] + l.s.vel[1] * rel[1] + l.s.vel[2] * rel[2]) / range;
+            let radial = (l.s.vel[0] * d[0] + l.s.vel[1] * d[1] + l.s.vel[2] * d[2]) / range;
             let v = self.alias(radial);
             let key = (
                 (range / c.range_resolution).round() as i32,
@@ -199,15 +252,23 @@ impl Radar {
             );
             // Angle accuracy improves with SNR down to a floor (calibration, multipath).
             let snr_eff = (y - 1.0).max(1.0);
-            let sigma_angle = res * c.angle_noise_floor.max(1.0 / (1.6 * (2.0 * snr_eff).sqrt()));
+            let sigma_angle = res * c.angle_noise_floor.max(1.0 / (1.6 * (2.0 * snr_eff).sqrt())) * self.angle_noise;
             let n_angle = Normal::new(0.0, sigma_angle).expect("finite sigma");
             let r_m = range + Normal::new(0.0, c.range_sigma).expect("finite sigma").sample(rng);
             let az_m = az + n_angle.sample(rng);
             let el_m = el + n_angle.sample(rng);
+            // Measured in the sensor frame; back to the pipeline frame.
+            let (xs, ys, zs) = (r_m * el_m.cos() * az_m.sin(), r_m * el_m.cos() * az_m.cos(), r_m * el_m.sin());
+            let (y_p, z_p) = if self.tilted {
+                let (sp, cp) = (self.sin_pitch, self.cos_pitch);
+                (ys * cp - zs * sp, ys * sp + zs * cp)
+            } else {
+                (ys, zs)
+            };
             let point = Point {
-                x: r_m * el_m.cos() * az_m.sin(),
-                y: r_m * el_m.cos() * az_m.cos(),
-                z: c.height + r_m * el_m.sin(),
+                x: xs,
+                y: y_p,
+                z: c.height + z_p,
                 v: v + Normal::new(0.0, 0.3 * c.doppler_resolution).expect("finite sigma").sample(rng),
                 power: 10.0 * y.log10(),
             };
@@ -260,6 +321,14 @@ impl Radar {
                 power: 10.0 * (self.threshold + e).log10(),
             });
             labels.push(-1);
+        }
+        if self.readout {
+            // The board's power units and a wrongly declared mounting height touch every
+            // point alike (objects, ghosts, clutter).
+            for p in &mut points {
+                p.power = p.power * self.power_scale + self.power_offset;
+                p.z += self.height_error;
+            }
         }
         (points, labels)
     }

@@ -1,8 +1,11 @@
 //! The simulator: a scenario (or the whole catalogue) rendered frame by frame into a
 //! `PointCloud` and its `GroundTruth`. A frame is a pure function of (config, scenario,
-//! frame index): its random numbers come from a generator seeded by all three.
+//! frame index): its random numbers come from a generator seeded by all three. With
+//! `randomize` on, each scenario has its own radar (see [`crate::randomize`]), sampled
+//! from (seed, scenario index) alone.
 
 use crate::body::{DRONES, WALKERS};
+use crate::randomize::{RandomizeConfig, Randomization};
 use crate::scenario::{self, ObjectKind, Scenario};
 use crate::sensor::{Labelled, Radar, RadarConfig, Reflector, hall_reflectors};
 use rand::SeedableRng;
@@ -24,6 +27,11 @@ pub struct SimConfig {
     /// Show a progress bar on the terminal (long dataset runs).
     pub progress: bool,
     pub radar: RadarConfig,
+    /// Domain randomisation: per scenario a radar drawn from these ranges; `None` (the
+    /// default, or `randomize: null`) renders every scenario with `radar` as it is.
+    pub randomize: Option<RandomizeConfig>,
+    /// Print each scenario's sampled radar to stderr when the scenario starts.
+    pub log_randomization: bool,
 }
 
 impl Default for SimConfig {
@@ -36,6 +44,8 @@ impl Default for SimConfig {
             frame_id: "radar".into(),
             progress: false,
             radar: RadarConfig::default(),
+            randomize: None,
+            log_randomization: false,
         }
     }
 }
@@ -58,7 +68,11 @@ impl SimConfig {
         if !(self.frame_rate_hz.is_finite() && self.frame_rate_hz > 0.0) {
             return Err(format!("config.frame_rate_hz: must be positive, got {}", self.frame_rate_hz));
         }
-        self.radar.check()
+        self.radar.check()?;
+        if let Some(r) = &self.randomize {
+            r.check()?;
+        }
+        Ok(())
     }
 }
 
@@ -71,10 +85,18 @@ pub struct Frame {
 pub struct Simulator {
     config: SimConfig,
     scenarios: Vec<Scenario>,
-    radar: Radar,
+    /// Per scenario of `scenarios`: its radar (randomised or not), the values it was
+    /// drawn with and the hall's static reflectors.
+    radars: Vec<ScenarioRadar>,
 }
 
-fn mix(a: u64, b: u64) -> u64 {
+struct ScenarioRadar {
+    radar: Radar,
+    randomization: Randomization,
+    reflectors: Vec<Reflector>,
+}
+
+pub(crate) fn mix(a: u64, b: u64) -> u64 {
     // splitmix64 of a combination: decorrelates neighbouring seeds and frames.
     let mut z = a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_add(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -86,8 +108,29 @@ impl Simulator {
     pub fn new(config: SimConfig) -> Result<Simulator, String> {
         config.check()?;
         let scenarios = config.scenarios()?;
-        let radar = Radar::new(config.radar.clone());
-        Ok(Simulator { config, scenarios, radar })
+        let radars = scenarios
+            .iter()
+            .map(|s| {
+                let randomization = crate::randomize::sampled(&config, s.index);
+                let radar = Radar::randomized(&config.radar, &randomization);
+                // The hall is a pure function of (seed, scenario); with `clutter` randomised
+                // it holds more or fewer reflectors.
+                let mut rng = ChaCha8Rng::seed_from_u64(mix(config.seed, 1_000_000 + s.index as u64));
+                let reflectors = hall_reflectors(&radar.config, &mut rng);
+                ScenarioRadar { radar, randomization, reflectors }
+            })
+            .collect();
+        Ok(Simulator { config, scenarios, radars })
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The radar values the `position`-th scenario of this run (not its catalogue index)
+    /// is rendered with: see [`crate::randomize::sampled`].
+    pub fn randomization(&self, position: usize) -> Option<&Randomization> {
+        self.radars.get(position).map(|r| &r.randomization)
     }
 
     pub fn total_frames(&self) -> u64 {
@@ -98,21 +141,32 @@ impl Simulator {
         &self.scenarios
     }
 
-    fn reflectors(&self, scenario: &Scenario) -> Vec<Reflector> {
-        let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 1_000_000 + scenario.index as u64));
-        hall_reflectors(&self.config.radar, &mut rng)
-    }
-
     /// Frame `seq` of the whole run (scenarios back to back); `None` past the end.
     pub fn frame(&self, seq: u64) -> Option<Frame> {
         let per = self.config.frames;
-        let scenario = self.scenarios.get((seq / per) as usize)?;
-        Some(self.render(scenario, seq % per, seq))
+        let position = (seq / per) as usize;
+        let scenario = self.scenarios.get(position)?;
+        Some(self.render_with(scenario, &self.radars[position], seq % per, seq))
     }
 
     /// Frame `k` of `scenario`, numbered `seq` in the output.
     pub fn render(&self, scenario: &Scenario, k: u64, seq: u64) -> Frame {
+        match self.scenarios.iter().position(|s| s.index == scenario.index) {
+            Some(position) => self.render_with(scenario, &self.radars[position], k, seq),
+            None => {
+                // A scenario outside this run: its radar as `frame` would build it.
+                let randomization = crate::randomize::sampled(&self.config, scenario.index);
+                let radar = Radar::randomized(&self.config.radar, &randomization);
+                let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 1_000_000 + scenario.index as u64));
+                let reflectors = hall_reflectors(&radar.config, &mut rng);
+                self.render_with(scenario, &ScenarioRadar { radar, randomization, reflectors }, k, seq)
+            }
+        }
+    }
+
+    fn render_with(&self, scenario: &Scenario, sr: &ScenarioRadar, k: u64, seq: u64) -> Frame {
         let c = &self.config;
+        let density = sr.randomization.density;
         let t = k as f32 / c.frame_rate_hz;
         let mut rng = ChaCha8Rng::seed_from_u64(mix(mix(c.seed, scenario.index as u64), k));
         let mut scatterers = Vec::new();
@@ -124,7 +178,7 @@ impl Simulator {
                 ObjectKind::Walker(w) => {
                     let walker = WALKERS[w];
                     let phase0 = (scenario.index as f32 * 0.71 + i as f32 * 1.9) % std::f32::consts::TAU;
-                    for s in walker.scatterers(t, ground, vel, phase0, &mut rng) {
+                    for s in walker.scatterers_at_density(t, ground, vel, phase0, density, &mut rng) {
                         scatterers.push(Labelled { s, label: id });
                     }
                     let build = walker.build;
@@ -144,7 +198,7 @@ impl Simulator {
                     };
                     let centre = [ground[0], ground[1], z];
                     let v3 = [vel[0], vel[1], 0.0];
-                    for s in drone.scatterers(t, centre, v3, &mut rng) {
+                    for s in drone.scatterers_at_density(t, centre, v3, density, &mut rng) {
                         scatterers.push(Labelled { s, label: id });
                     }
                     TruthObject { id: id as u32, class: Class::Drone, position: centre, velocity: v3, extent: [drone.span, drone.span, 0.06] }
@@ -152,7 +206,7 @@ impl Simulator {
             };
             objects.push(truth);
         }
-        let (points, labels) = self.radar.observe(&scatterers, &self.reflectors(scenario), &mut rng);
+        let (points, labels) = sr.radar.observe(&scatterers, &sr.reflectors, &mut rng);
         let header = Header { seq, stamp_ns: (seq as f64 * 1e9 / c.frame_rate_hz as f64) as u64, frame_id: c.frame_id.clone() };
         Frame {
             cloud: PointCloud { header: header.clone(), points },
