@@ -4,7 +4,9 @@ use crate::scenario::{self, SceneType};
 use crate::sim::{SimConfig, Simulator};
 use runtime_sdk::schemas::{Class, Point};
 
-fn sim(scenario: &str, seed: u64) -> Simulator {
+mod randomize;
+
+pub(crate) fn sim(scenario: &str, seed: u64) -> Simulator {
     Simulator::new(SimConfig { scenario: scenario.into(), seed, ..SimConfig::default() }).unwrap()
 }
 
@@ -171,7 +173,7 @@ fn bad_configs_are_refused_with_the_key() {
 }
 
 /// FNV-1a over every bit of a frame: its points, labels and truth objects.
-fn frame_hash(f: &crate::sim::Frame) -> u64 {
+pub(crate) fn frame_hash(f: &crate::sim::Frame) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut eat = |bits: u32| {
         for b in bits.to_le_bytes() {

@@ -1,0 +1,55 @@
+# graphs/dataset-features.yaml with domain randomisation: the same 210 scenarios × 360
+# frames → denoise → Dynamic-DBSCAN → per-cluster features, but every scenario is seen
+# by a different radar — mounting height, tilt, power units, point density, angle noise,
+# clutter, multipath and a wrongly declared height drawn once per scenario from the
+# ranges below (nodes/radar-sim/README.md "Domain randomisation"), so a classifier
+# trained on it has met more than one sensor. The draws are a pure function of (seed,
+# scenario): `log_randomization` prints them, `node_radar_sim::sampled` returns them.
+#   runtime run graphs/dataset-features-randomized.yaml --speed max   (→ out/features-rand.csv, out/features-rand-raw.csv)
+# `--set nodes.source.config.scenario=all` adds the 10 multi-object scenes.
+name: dataset-features-randomized
+nodes:
+  source:
+    plugin: radar-sim
+    config:
+      scenario: paper
+      frames: 360
+      seed: 3
+      progress: true
+      log_randomization: true       # one line per scenario: the radar it was drawn
+      randomize:                    # null / absent = off: today's frames exactly
+        height: [0.5, 2.5]          # m above the floor (uniform)
+        pitch_deg: [-15, 15]        # boresight tilt, + up (uniform)
+        power_scale: [0.7, 1.3]     # dB_out = dB · scale + offset (log-uniform)
+        power_offset: [-8, 8]       # dB (uniform)
+        density: [0.3, 3.0]         # × scattering centres per object (log-uniform)
+        angle_noise: [0.5, 3.0]     # × angle noise (log-uniform)
+        clutter: [0.2, 4.0]         # × clutter_per_frame and static reflectors (log-uniform)
+        multipath: [0.2, 4.0]       # × floor / wall ghost probabilities (log-uniform)
+        height_error: [-0.3, 0.3]   # m added to every z: a wrongly declared height (uniform)
+  denoise:
+    plugin: denoise
+    inputs: { cloud: source/cloud, truth: source/truth }   # truth re-emitted aligned to the kept points
+  cluster:
+    plugin: dynamic-dbscan
+    inputs: { cloud: denoise/cloud }
+  features:
+    plugin: features
+    inputs: { clusters: cluster/clusters }
+  dataset:
+    plugin: feature-dataset
+    inputs: { features: features/features, clusters: cluster/clusters, truth: denoise/truth }
+    config: { path: out/features-rand.csv }
+  # Hard negatives for the noise class, as in dataset-features.yaml: an over-segmenting
+  # DBSCAN (min_pts 2) on the raw cloud; `train --noise-from out/features-rand-raw.csv`.
+  cluster-raw:
+    plugin: dbscan
+    inputs: { cloud: source/cloud }
+    config: { eps: 0.4, min_pts: 2 }
+  features-raw:
+    plugin: features
+    inputs: { clusters: cluster-raw/clusters }
+  dataset-raw:
+    plugin: feature-dataset
+    inputs: { features: features-raw/features, clusters: cluster-raw/clusters, truth: source/truth }
+    config: { path: out/features-rand-raw.csv }
