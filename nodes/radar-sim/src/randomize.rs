@@ -224,6 +224,22 @@ impl RandomizeConfig {
 /// rendered with under `config` — the sampled values when `config.randomize` is on, the
 /// `radar.*` values (and ×1 / +0) when it is off. The same call the simulator makes, so
 /// a dataset's rows can be traced back to the radar that produced them.
+///
+/// ```
+/// use node_radar_sim::{RandomizeConfig, SimConfig, sampled};
+///
+/// let config = SimConfig {
+///     scenario: "paper".into(),
+///     seed: 3,
+///     randomize: Some(RandomizeConfig { pitch_deg: Some([-15.0, 15.0]), density: Some([0.3, 3.0]), ..Default::default() }),
+///     ..SimConfig::default()
+/// };
+/// let r = sampled(&config, 47); // catalogue index; `Simulator::randomization(position)` too
+/// println!("{r}"); // height 1.20 m, pitch … (height not randomised: radar.height)
+/// assert!((-15.0..=15.0).contains(&r.pitch_deg) && (0.3..=3.0).contains(&r.density));
+/// assert_eq!((r.height, r.power_scale), (1.2, 1.0));
+/// assert_eq!(sampled(&config, 47), r, "a pure function of (config, scenario index)");
+/// ```
 pub fn sampled(config: &SimConfig, scenario_index: usize) -> Randomization {
     match &config.randomize {
         Some(r) => r.sample(&config.radar, config.seed, scenario_index),
