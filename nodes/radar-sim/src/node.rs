@@ -57,7 +57,8 @@ impl Node for RadarSim {
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         let Some(frame) = self.sim.frame(self.seq) else { return Ok(Poll::Done) };
         let frames = self.sim.config().frames;
-        if self.log && self.seq % frames == 0 {
+        let starts_scenario = self.seq.is_multiple_of(frames);
+        if self.log && starts_scenario {
             let position = (self.seq / frames) as usize;
             if let (Some(s), Some(r)) = (self.sim.scenarios().get(position), self.sim.randomization(position)) {
                 let line = format!("radar-sim: scenario {} ({}): {r}", s.index, s.name);
@@ -72,7 +73,7 @@ impl Node for RadarSim {
         self.seq += 1;
         if let Some(bar) = &self.progress {
             bar.inc(1);
-            if self.seq % 360 == 1 {
+            if starts_scenario {
                 bar.set_message(frame.truth.scenario);
             }
         }

@@ -99,7 +99,7 @@ mod tests {
                 let (p2, _) = path.at(t + 1e-3);
                 let num = [(p2[0] - p[0]) / 1e-3, (p2[1] - p[1]) / 1e-3];
                 let err = ((num[0] - v[0]).powi(2) + (num[1] - v[1]).powi(2)).sqrt();
-                assert!(err < 0.05 || err > 2.5, "{kind:?} at {t}: {num:?} vs {v:?}");
+                assert!(!(0.05..=2.5).contains(&err), "{kind:?} at {t}: {num:?} vs {v:?}");
             }
         }
     }

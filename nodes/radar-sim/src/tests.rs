@@ -112,7 +112,7 @@ fn split_fraction(scenario: &str) -> (f64, f64) {
         seen += 1;
         points += body.len();
         let labels = dbscan(&body, 0.2, 3);
-        let clusters = labels.iter().filter(|l| **l >= 0).map(|l| *l).collect::<std::collections::BTreeSet<_>>().len();
+        let clusters = labels.iter().filter(|l| **l >= 0).copied().collect::<std::collections::BTreeSet<_>>().len();
         split += (clusters >= 2) as usize;
     }
     (split as f64 / seen.max(1) as f64, points as f64 / seen.max(1) as f64)
