@@ -40,7 +40,9 @@ fn scenario_sums(sim: &Simulator, position: usize, step: usize) -> Sums {
     let start = Instant::now();
     let mut s = Sums::default();
     for k in (0..per).step_by(step) {
-        let f = sim.frame(position as u64 * per + k).expect("frame in range");
+        let f = sim
+            .frame(position as u64 * per + k)
+            .expect("frame in range");
         s.frames += 1;
         s.points += f.cloud.points.len() as u64;
         s.object += f.truth.point_labels.iter().filter(|&&l| l >= 0).count() as u64;
@@ -51,21 +53,38 @@ fn scenario_sums(sim: &Simulator, position: usize, step: usize) -> Sums {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let graph = args.next().unwrap_or_else(|| format!("{}/../../graphs/dataset-features-randomized.yaml", env!("CARGO_MANIFEST_DIR")));
+    let graph = args.next().unwrap_or_else(|| {
+        format!(
+            "{}/../../graphs/dataset-features-randomized.yaml",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    });
     let step: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(10);
     let yaml: serde_yaml::Value = serde_yaml::from_str(&std::fs::read_to_string(&graph)?)?;
-    let mut randomized: SimConfig = serde_yaml::from_value(yaml["nodes"]["source"]["config"].clone())?;
+    let mut randomized: SimConfig =
+        serde_yaml::from_value(yaml["nodes"]["source"]["config"].clone())?;
     randomized.progress = false;
     randomized.log_randomization = false;
-    let plain = SimConfig { randomize: None, ..randomized.clone() };
+    let plain = SimConfig {
+        randomize: None,
+        ..randomized.clone()
+    };
     let (rsim, psim) = (Simulator::new(randomized.clone())?, Simulator::new(plain)?);
-    println!("source config of {graph} (seed {}), every {step}th frame\n", randomized.seed);
+    println!(
+        "source config of {graph} (seed {}), every {step}th frame\n",
+        randomized.seed
+    );
 
     println!("| scenario | sampled radar | points / frame (default → randomized) | object share |");
     println!("|---|---|---|---|");
     for index in [0usize, 47, 95, 128, 171, 209] {
-        let Some(position) = rsim.scenarios().iter().position(|s| s.index == index) else { continue };
-        let (r, p) = (scenario_sums(&rsim, position, step), scenario_sums(&psim, position, step));
+        let Some(position) = rsim.scenarios().iter().position(|s| s.index == index) else {
+            continue;
+        };
+        let (r, p) = (
+            scenario_sums(&rsim, position, step),
+            scenario_sums(&psim, position, step),
+        );
         println!(
             "| {} | {} | {:.1} → {:.1} | {:.0} % → {:.0} % |",
             rsim.scenarios()[position].name,
@@ -87,10 +106,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     per_scenario.sort_by(f64::total_cmp);
     let q = |f: f64| per_scenario[((per_scenario.len() - 1) as f64 * f).round() as usize];
-    println!("\n| all {} scenarios | points / frame | object share | µs / frame |", rsim.scenarios().len());
+    println!(
+        "\n| all {} scenarios | points / frame | object share | µs / frame |",
+        rsim.scenarios().len()
+    );
     println!("|---|---|---|---|");
     for (name, s) in [("default", pt), ("randomized", rt)] {
-        println!("| {name} | {:.1} | {:.0} % | {:.1} |", s.per_frame(), s.object_share(), 1e6 * s.secs / s.frames.max(1) as f64);
+        println!(
+            "| {name} | {:.1} | {:.0} % | {:.1} |",
+            s.per_frame(),
+            s.object_share(),
+            1e6 * s.secs / s.frames.max(1) as f64
+        );
     }
     println!(
         "\nrandomized, mean points per frame of a scenario: min {:.1}, 10 % {:.1}, median {:.1}, 90 % {:.1}, max {:.1}",

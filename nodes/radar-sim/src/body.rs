@@ -23,9 +23,18 @@ pub struct Walker {
 }
 
 pub const WALKERS: [Walker; 3] = [
-    Walker { height: 1.62, build: 0.85 },
-    Walker { height: 1.76, build: 1.0 },
-    Walker { height: 1.90, build: 1.15 },
+    Walker {
+        height: 1.62,
+        build: 0.85,
+    },
+    Walker {
+        height: 1.76,
+        build: 1.0,
+    },
+    Walker {
+        height: 1.90,
+        build: 1.15,
+    },
 ];
 
 /// The three drones: rotor-to-rotor span, body RCS, rotor RCS.
@@ -37,9 +46,21 @@ pub struct Drone {
 }
 
 pub const DRONES: [Drone; 3] = [
-    Drone { span: 0.10, body_rcs: 0.004, rotor_rcs: 0.0008 },
-    Drone { span: 0.30, body_rcs: 0.015, rotor_rcs: 0.003 },
-    Drone { span: 0.50, body_rcs: 0.040, rotor_rcs: 0.008 },
+    Drone {
+        span: 0.10,
+        body_rcs: 0.004,
+        rotor_rcs: 0.0008,
+    },
+    Drone {
+        span: 0.30,
+        body_rcs: 0.015,
+        rotor_rcs: 0.003,
+    },
+    Drone {
+        span: 0.50,
+        body_rcs: 0.040,
+        rotor_rcs: 0.008,
+    },
 ];
 
 /// How many of a group's `n` scattering centres a frame has at `density` (1 = the
@@ -89,7 +110,14 @@ impl Walker {
 
     /// Scattering centres at time `t` for a walker whose ground point is `ground`, moving
     /// with `vel`; `phase0` desynchronises the gait of different scenes.
-    pub fn scatterers(&self, t: f32, ground: [f32; 2], vel: [f32; 2], phase0: f32, rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
+    pub fn scatterers(
+        &self,
+        t: f32,
+        ground: [f32; 2],
+        vel: [f32; 2],
+        phase0: f32,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Scatterer> {
         self.scatterers_at_density(t, ground, vel, phase0, 1.0, rng)
     }
 
@@ -106,7 +134,11 @@ impl Walker {
     ) -> Vec<Scatterer> {
         let h = self.height;
         let speed = (vel[0] * vel[0] + vel[1] * vel[1]).sqrt();
-        let fwd = if speed > 1e-3 { [vel[0] / speed, vel[1] / speed, 0.0] } else { [0.0, 1.0, 0.0] };
+        let fwd = if speed > 1e-3 {
+            [vel[0] / speed, vel[1] / speed, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
         let lat = [-fwd[1], fwd[0], 0.0];
         let up = [0.0, 0.0, 1.0];
         // One gait cycle (two steps) per stride of about 0.8 body heights.
@@ -121,15 +153,47 @@ impl Walker {
         let b2 = self.build * self.build;
         let mut parts = vec![
             // Torso and head: rigid, move with the body.
-            Part { joint: hip, length: 0.29 * h, radius: 0.12 * self.build, angle: PI, omega: 0.0, centres: 10, rcs: 0.30 * b2 },
-            Part { joint: add(shoulder, scale(up, 0.05 * h)), length: 0.11 * h, radius: 0.08, angle: PI, omega: 0.0, centres: 3, rcs: 0.04 },
+            Part {
+                joint: hip,
+                length: 0.29 * h,
+                radius: 0.12 * self.build,
+                angle: PI,
+                omega: 0.0,
+                centres: 10,
+                rcs: 0.30 * b2,
+            },
+            Part {
+                joint: add(shoulder, scale(up, 0.05 * h)),
+                length: 0.11 * h,
+                radius: 0.08,
+                angle: PI,
+                omega: 0.0,
+                centres: 3,
+                rcs: 0.04,
+            },
         ];
         for side in [-1.0f32, 1.0] {
             let leg_angle = side * leg_amp * phase.sin();
             let leg_omega = side * leg_amp * omega_gait * phase.cos();
-            parts.push(Part { joint: add(hip, scale(lat, side * hip_w)), length: 0.50 * h, radius: 0.06, angle: leg_angle, omega: leg_omega, centres: 5, rcs: 0.05 * self.build });
+            parts.push(Part {
+                joint: add(hip, scale(lat, side * hip_w)),
+                length: 0.50 * h,
+                radius: 0.06,
+                angle: leg_angle,
+                omega: leg_omega,
+                centres: 5,
+                rcs: 0.05 * self.build,
+            });
             // Arms swing opposite to the leg on the same side.
-            parts.push(Part { joint: add(shoulder, scale(lat, side * sh_w)), length: 0.36 * h, radius: 0.04, angle: -leg_angle * arm_amp / leg_amp, omega: -leg_omega * arm_amp / leg_amp, centres: 3, rcs: 0.02 * self.build });
+            parts.push(Part {
+                joint: add(shoulder, scale(lat, side * sh_w)),
+                length: 0.36 * h,
+                radius: 0.04,
+                angle: -leg_angle * arm_amp / leg_amp,
+                omega: -leg_omega * arm_amp / leg_amp,
+                centres: 3,
+                rcs: 0.02 * self.build,
+            });
         }
         let body_vel = [vel[0], vel[1], 0.0];
         let facing = towards_radar(add(base, scale(up, h * 0.5)));
@@ -139,17 +203,26 @@ impl Walker {
             let dir = add(scale(fwd, part.angle.sin()), scale(up, -part.angle.cos()));
             let ddir = add(scale(fwd, part.angle.cos()), scale(up, part.angle.sin()));
             // The far-side limbs are partly hidden behind the body.
-            let lateral = (part.joint[0] - base[0]) * facing[0] + (part.joint[1] - base[1]) * facing[1];
+            let lateral =
+                (part.joint[0] - base[0]) * facing[0] + (part.joint[1] - base[1]) * facing[1];
             let shadow = if lateral < -0.02 { 0.35 } else { 1.0 };
             for _ in 0..centres(part.centres, density, rng) {
                 let s = rng.random_range(0.05..1.0f32);
                 let on_axis = add(part.joint, scale(dir, s * part.length));
                 // Scattering happens on the surface facing the radar, with some spread around it.
-                let jitter = [rng.random_range(-1.0..1.0f32), rng.random_range(-1.0..1.0f32), rng.random_range(-1.0..1.0f32)];
+                let jitter = [
+                    rng.random_range(-1.0..1.0f32),
+                    rng.random_range(-1.0..1.0f32),
+                    rng.random_range(-1.0..1.0f32),
+                ];
                 let surface = add(scale(facing, part.radius), scale(jitter, part.radius * 0.6));
                 let pos = add(on_axis, surface);
                 let vel = add(body_vel, scale(ddir, part.omega * s * part.length));
-                out.push(Scatterer { pos, vel, rcs: shadow * part.rcs / part.centres as f32 });
+                out.push(Scatterer {
+                    pos,
+                    vel,
+                    rcs: shadow * part.rcs / part.centres as f32,
+                });
             }
         }
         out
@@ -158,22 +231,50 @@ impl Walker {
 
 impl Drone {
     /// Scattering centres of a drone whose centre is at `centre`, moving with `vel`.
-    pub fn scatterers(&self, t: f32, centre: [f32; 3], vel: [f32; 3], rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
+    pub fn scatterers(
+        &self,
+        t: f32,
+        centre: [f32; 3],
+        vel: [f32; 3],
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Scatterer> {
         self.scatterers_at_density(t, centre, vel, 1.0, rng)
     }
 
     /// [`Drone::scatterers`] with `density` times the body centres and blade flashes per
     /// rotor (each at its nominal RCS).
-    pub fn scatterers_at_density(&self, t: f32, centre: [f32; 3], vel: [f32; 3], density: f32, rng: &mut ChaCha8Rng) -> Vec<Scatterer> {
+    pub fn scatterers_at_density(
+        &self,
+        t: f32,
+        centre: [f32; 3],
+        vel: [f32; 3],
+        density: f32,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Scatterer> {
         // A hovering drone wobbles a few centimetres.
         let wobble = 0.02 * (2.0 * PI * 1.3 * t).sin();
         let c = [centre[0], centre[1], centre[2] + wobble];
-        let v = [vel[0], vel[1], vel[2] + 0.02 * 2.0 * PI * 1.3 * (2.0 * PI * 1.3 * t).cos()];
+        let v = [
+            vel[0],
+            vel[1],
+            vel[2] + 0.02 * 2.0 * PI * 1.3 * (2.0 * PI * 1.3 * t).cos(),
+        ];
         let mut out = Vec::new();
         for _ in 0..centres(3, density, rng) {
             let j = self.span * 0.15;
-            let pos = add(c, [rng.random_range(-j..j), rng.random_range(-j..j), rng.random_range(-j / 2.0..j / 2.0)]);
-            out.push(Scatterer { pos, vel: v, rcs: self.body_rcs / 3.0 });
+            let pos = add(
+                c,
+                [
+                    rng.random_range(-j..j),
+                    rng.random_range(-j..j),
+                    rng.random_range(-j / 2.0..j / 2.0),
+                ],
+            );
+            out.push(Scatterer {
+                pos,
+                vel: v,
+                rcs: self.body_rcs / 3.0,
+            });
         }
         let arm = self.span * 0.5 * std::f32::consts::FRAC_1_SQRT_2;
         for (sx, sy) in [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
@@ -184,7 +285,11 @@ impl Drone {
                 let blade = rng.random_range(0.0..2.0 * PI);
                 let tip = 40.0 + 120.0 * self.span;
                 let micro = [tip * blade.cos(), tip * blade.sin(), 0.0];
-                out.push(Scatterer { pos, vel: add(v, micro), rcs: self.rotor_rcs });
+                out.push(Scatterer {
+                    pos,
+                    vel: add(v, micro),
+                    rcs: self.rotor_rcs,
+                });
             }
         }
         out
@@ -212,7 +317,10 @@ mod tests {
         }
         assert!(zmax > 1.8 && zmax < 2.05, "head top {zmax}");
         assert!(zmin < 0.2, "feet {zmin}");
-        assert!(vmax > 2.5, "swinging limbs reach {vmax} m/s at 1.5 m/s walking");
+        assert!(
+            vmax > 2.5,
+            "swinging limbs reach {vmax} m/s at 1.5 m/s walking"
+        );
     }
 
     #[test]
@@ -222,8 +330,14 @@ mod tests {
         let s = d.scatterers(0.0, [0.0, 3.0, 2.0], [1.0, 0.0, 0.0], &mut rng);
         assert_eq!(s.len(), 7);
         for p in &s {
-            assert!((p.pos[0]).abs() < 0.3 && (p.pos[2] - 2.0).abs() < 0.1, "{p:?}");
+            assert!(
+                (p.pos[0]).abs() < 0.3 && (p.pos[2] - 2.0).abs() < 0.1,
+                "{p:?}"
+            );
         }
-        assert!(s.iter().any(|p| p.vel[0].abs() > 20.0 || p.vel[1].abs() > 20.0));
+        assert!(
+            s.iter()
+                .any(|p| p.vel[0].abs() > 20.0 || p.vel[1].abs() > 20.0)
+        );
     }
 }

@@ -15,7 +15,7 @@ pub mod scenario;
 pub mod sensor;
 pub mod sim;
 
-pub use randomize::{RandomizeConfig, Randomization, sampled};
+pub use randomize::{Randomization, RandomizeConfig, sampled};
 pub use sim::{Frame, SimConfig, Simulator};
 
 runtime_sdk::export_nodes!(node::RadarSim);

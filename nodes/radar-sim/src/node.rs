@@ -14,25 +14,41 @@ pub struct RadarSim {
 impl Node for RadarSim {
     type Config = SimConfig;
     const KIND: &'static str = "radar-sim";
-    const DESCRIPTION: &'static str = "indoor FMCW radar scene: humans, drones, clutter, ghosts, with per-point truth";
+    const DESCRIPTION: &'static str =
+        "indoor FMCW radar scene: humans, drones, clutter, ghosts, with per-point truth";
 
     fn outputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<PointCloud>("cloud"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
-            ("scenario", "name (above-p2-circle-slow), index 0-219, `paper` (all 210) or `all` (+10 multi-object)"),
+            (
+                "scenario",
+                "name (above-p2-circle-slow), index 0-219, `paper` (all 210) or `all` (+10 multi-object)",
+            ),
             ("frames", "frames per scenario"),
-            ("frame_rate_hz", "radar frame rate (timestamps; pacing is the graph's rate_hz)"),
+            (
+                "frame_rate_hz",
+                "radar frame rate (timestamps; pacing is the graph's rate_hz)",
+            ),
             ("seed", "random seed: the same seed gives identical frames"),
             ("frame_id", "frame id of every header"),
             ("progress", "show a progress bar on the terminal"),
-            ("radar", "sensor and hall model, incl. height and pitch_deg (see nodes/radar-sim/README.md)"),
+            (
+                "radar",
+                "sensor and hall model, incl. height and pitch_deg (see nodes/radar-sim/README.md)",
+            ),
             (
                 "randomize",
                 "null (off) or [min, max] ranges per scenario: height, pitch_deg, power_scale, power_offset, density, angle_noise, clutter, multipath, height_error",
             ),
-            ("log_randomization", "print each scenario's sampled radar to stderr when it starts"),
+            (
+                "log_randomization",
+                "print each scenario's sampled radar to stderr when it starts",
+            ),
         ]
     }
     fn validate(config: &SimConfig) -> Result<(), NodeError> {
@@ -52,15 +68,25 @@ impl Node for RadarSim {
             }
             bar
         });
-        Ok(RadarSim { sim, seq: 0, progress, log })
+        Ok(RadarSim {
+            sim,
+            seq: 0,
+            progress,
+            log,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some(frame) = self.sim.frame(self.seq) else { return Ok(Poll::Done) };
+        let Some(frame) = self.sim.frame(self.seq) else {
+            return Ok(Poll::Done);
+        };
         let frames = self.sim.config().frames;
         let starts_scenario = self.seq.is_multiple_of(frames);
         if self.log && starts_scenario {
             let position = (self.seq / frames) as usize;
-            if let (Some(s), Some(r)) = (self.sim.scenarios().get(position), self.sim.randomization(position)) {
+            if let (Some(s), Some(r)) = (
+                self.sim.scenarios().get(position),
+                self.sim.randomization(position),
+            ) {
                 let line = format!("radar-sim: scenario {} ({}): {r}", s.index, s.name);
                 match &self.progress {
                     Some(bar) => bar.println(line),
@@ -82,7 +108,11 @@ impl Node for RadarSim {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
-            eprintln!("radar-sim: {} frames of {} scenario(s)", self.seq, self.sim.scenarios().len());
+            eprintln!(
+                "radar-sim: {} frames of {} scenario(s)",
+                self.seq,
+                self.sim.scenarios().len()
+            );
         }
         Ok(())
     }

@@ -19,8 +19,13 @@ pub enum PathKind {
 }
 
 impl PathKind {
-    pub const ALL: [PathKind; 5] =
-        [PathKind::StraightX, PathKind::StraightY, PathKind::DiagonalUp, PathKind::DiagonalDown, PathKind::Circle];
+    pub const ALL: [PathKind; 5] = [
+        PathKind::StraightX,
+        PathKind::StraightY,
+        PathKind::DiagonalUp,
+        PathKind::DiagonalDown,
+        PathKind::Circle,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -73,9 +78,16 @@ impl Path {
             let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
             // Back and forth: a lap is there and back again.
             let s = (self.phase * 2.0 * len + self.speed * t).rem_euclid(2.0 * len);
-            let (along, dir) = if s <= len { (s, 1.0) } else { (2.0 * len - s, -1.0) };
+            let (along, dir) = if s <= len {
+                (s, 1.0)
+            } else {
+                (2.0 * len - s, -1.0)
+            };
             let u = [d[0] / len, d[1] / len];
-            ([a[0] + u[0] * along, a[1] + u[1] * along], [dir * self.speed * u[0], dir * self.speed * u[1]])
+            (
+                [a[0] + u[0] * along, a[1] + u[1] * along],
+                [dir * self.speed * u[0], dir * self.speed * u[1]],
+            )
         };
         ([p[0] + self.offset[0], p[1] + self.offset[1]], v)
     }
@@ -88,18 +100,29 @@ mod tests {
     #[test]
     fn paths_stay_in_the_area_and_move_at_their_speed() {
         for kind in PathKind::ALL {
-            let path = Path { kind, speed: 1.5, phase: 0.3, offset: [0.0, 0.0] };
+            let path = Path {
+                kind,
+                speed: 1.5,
+                phase: 0.3,
+                offset: [0.0, 0.0],
+            };
             for k in 0..400 {
                 let t = k as f32 * 0.05;
                 let (p, v) = path.at(t);
-                assert!(p[0].abs() <= 2.5 && (1.0..=7.0).contains(&p[1]), "{kind:?} at {t}: {p:?}");
+                assert!(
+                    p[0].abs() <= 2.5 && (1.0..=7.0).contains(&p[1]),
+                    "{kind:?} at {t}: {p:?}"
+                );
                 let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
                 assert!((speed - 1.5).abs() < 1e-3, "{kind:?}: {speed}");
                 // The velocity is the derivative of the position (away from turning points).
                 let (p2, _) = path.at(t + 1e-3);
                 let num = [(p2[0] - p[0]) / 1e-3, (p2[1] - p[1]) / 1e-3];
                 let err = ((num[0] - v[0]).powi(2) + (num[1] - v[1]).powi(2)).sqrt();
-                assert!(!(0.05..=2.5).contains(&err), "{kind:?} at {t}: {num:?} vs {v:?}");
+                assert!(
+                    !(0.05..=2.5).contains(&err),
+                    "{kind:?} at {t}: {num:?} vs {v:?}"
+                );
             }
         }
     }

@@ -46,7 +46,12 @@ pub struct RandomizeConfig {
 #[derive(Clone, Copy)]
 enum Rule {
     /// Uniform in [min, max]; both ends within `lo..=hi` (`open_lo`: strictly above `lo`).
-    Uniform { lo: f32, hi: f32, open_lo: bool, what: &'static str },
+    Uniform {
+        lo: f32,
+        hi: f32,
+        open_lo: bool,
+        what: &'static str,
+    },
     /// Log-uniform in [min, max]: a multiplier in (0, MAX_MULTIPLIER].
     LogUniform,
 }
@@ -55,15 +60,47 @@ enum Rule {
 pub const MAX_MULTIPLIER: f32 = 10.0;
 
 const KEYS: [(&str, Rule); 9] = [
-    ("height", Rule::Uniform { lo: 0.0, hi: 5.0, open_lo: true, what: "a mounting height must lie in (0, 5] m" }),
-    ("pitch_deg", Rule::Uniform { lo: -45.0, hi: 45.0, open_lo: false, what: "the pitch must lie within ±45°" }),
+    (
+        "height",
+        Rule::Uniform {
+            lo: 0.0,
+            hi: 5.0,
+            open_lo: true,
+            what: "a mounting height must lie in (0, 5] m",
+        },
+    ),
+    (
+        "pitch_deg",
+        Rule::Uniform {
+            lo: -45.0,
+            hi: 45.0,
+            open_lo: false,
+            what: "the pitch must lie within ±45°",
+        },
+    ),
     ("power_scale", Rule::LogUniform),
-    ("power_offset", Rule::Uniform { lo: -40.0, hi: 40.0, open_lo: false, what: "a power offset must lie within ±40 dB" }),
+    (
+        "power_offset",
+        Rule::Uniform {
+            lo: -40.0,
+            hi: 40.0,
+            open_lo: false,
+            what: "a power offset must lie within ±40 dB",
+        },
+    ),
     ("density", Rule::LogUniform),
     ("angle_noise", Rule::LogUniform),
     ("clutter", Rule::LogUniform),
     ("multipath", Rule::LogUniform),
-    ("height_error", Rule::Uniform { lo: -2.0, hi: 2.0, open_lo: false, what: "a height error must lie within ±2 m" }),
+    (
+        "height_error",
+        Rule::Uniform {
+            lo: -2.0,
+            hi: 2.0,
+            open_lo: false,
+            what: "a height error must lie within ±2 m",
+        },
+    ),
 ];
 
 /// The radar one scenario is rendered with.
@@ -183,13 +220,17 @@ impl RandomizeConfig {
                 return fail("min must be ≤ max");
             }
             let ok = |v: f32| match *rule {
-                Rule::Uniform { lo, hi, open_lo, .. } => (if open_lo { v > lo } else { v >= lo }) && v <= hi,
+                Rule::Uniform {
+                    lo, hi, open_lo, ..
+                } => (if open_lo { v > lo } else { v >= lo }) && v <= hi,
                 Rule::LogUniform => v > 0.0 && v <= MAX_MULTIPLIER,
             };
             if !(ok(min) && ok(max)) {
                 return match *rule {
                     Rule::Uniform { what, .. } => fail(what),
-                    Rule::LogUniform => fail(&format!("a multiplier must lie in (0, {MAX_MULTIPLIER}]")),
+                    Rule::LogUniform => {
+                        fail(&format!("a multiplier must lie in (0, {MAX_MULTIPLIER}]"))
+                    }
                 };
             }
         }
@@ -215,8 +256,28 @@ impl RandomizeConfig {
             };
             v[k] = (x as f32).clamp(min, max);
         }
-        let [height, pitch_deg, power_scale, power_offset, density, angle_noise, clutter, multipath, height_error] = v;
-        Randomization { height, pitch_deg, power_scale, power_offset, density, angle_noise, clutter, multipath, height_error }
+        let [
+            height,
+            pitch_deg,
+            power_scale,
+            power_offset,
+            density,
+            angle_noise,
+            clutter,
+            multipath,
+            height_error,
+        ] = v;
+        Randomization {
+            height,
+            pitch_deg,
+            power_scale,
+            power_offset,
+            density,
+            angle_noise,
+            clutter,
+            multipath,
+            height_error,
+        }
     }
 }
 

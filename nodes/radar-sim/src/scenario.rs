@@ -30,8 +30,15 @@ pub enum SceneType {
 }
 
 impl SceneType {
-    pub const PAPER: [SceneType; 7] =
-        [SceneType::Human, SceneType::Drone, SceneType::Front, SceneType::Behind, SceneType::Left, SceneType::Right, SceneType::Above];
+    pub const PAPER: [SceneType; 7] = [
+        SceneType::Human,
+        SceneType::Drone,
+        SceneType::Front,
+        SceneType::Behind,
+        SceneType::Left,
+        SceneType::Right,
+        SceneType::Above,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -77,7 +84,12 @@ pub const N_MULTI: usize = 10;
 const KMH: f32 = 1.0 / 3.6;
 
 fn path(kind: PathKind, speed: f32, phase: f32, offset: [f32; 2]) -> Path {
-    Path { kind, speed, phase, offset }
+    Path {
+        kind,
+        speed,
+        phase,
+        offset,
+    }
 }
 
 /// Shift of the walker's path that centres the pair on the nominal path: the walker
@@ -103,12 +115,20 @@ fn paper(index: usize) -> Scenario {
     match scene {
         SceneType::Human => {
             let v = if slow { 4.5 } else { 6.0 } * KMH;
-            objects.push(ObjectSpec { kind: ObjectKind::Walker(variant), path: path(kind, v, phase, [0.0, 0.0]), above_walker: None });
+            objects.push(ObjectSpec {
+                kind: ObjectKind::Walker(variant),
+                path: path(kind, v, phase, [0.0, 0.0]),
+                above_walker: None,
+            });
         }
         SceneType::Drone => {
             let v = if slow { 5.0 } else { 10.0 } * KMH;
             let altitude = [1.2, 1.8, 2.4][variant];
-            objects.push(ObjectSpec { kind: ObjectKind::Drone(variant, altitude), path: path(kind, v, phase, [0.0, 0.0]), above_walker: None });
+            objects.push(ObjectSpec {
+                kind: ObjectKind::Drone(variant, altitude),
+                path: path(kind, v, phase, [0.0, 0.0]),
+                above_walker: None,
+            });
         }
         _ => {
             let v = if slow { 5.0 } else { 6.0 } * KMH;
@@ -125,14 +145,33 @@ fn paper(index: usize) -> Scenario {
             let base = shift_for(offset);
             let walker = path(kind, v, phase, base);
             let drone = path(kind, v, phase, [base[0] + offset[0], base[1] + offset[1]]);
-            objects.push(ObjectSpec { kind: ObjectKind::Walker(variant), path: walker, above_walker: None });
+            objects.push(ObjectSpec {
+                kind: ObjectKind::Walker(variant),
+                path: walker,
+                above_walker: None,
+            });
             let above = (scene == SceneType::Above).then_some((variant, [0.3, 0.75, 1.2][variant]));
             let altitude = [1.4, 1.9, 2.4][variant];
-            objects.push(ObjectSpec { kind: ObjectKind::Drone(variant, altitude), path: drone, above_walker: above });
+            objects.push(ObjectSpec {
+                kind: ObjectKind::Drone(variant, altitude),
+                path: drone,
+                above_walker: above,
+            });
         }
     }
-    let name = format!("{}-{prefix}{}-{}-{}", scene.name(), variant + 1, kind.name(), if slow { "slow" } else { "fast" });
-    Scenario { index, name, scene, objects }
+    let name = format!(
+        "{}-{prefix}{}-{}-{}",
+        scene.name(),
+        variant + 1,
+        kind.name(),
+        if slow { "slow" } else { "fast" }
+    );
+    Scenario {
+        index,
+        name,
+        scene,
+        objects,
+    }
 }
 
 /// Largest part of `offset` (up to all of it) that keeps both objects of the pair inside
@@ -146,7 +185,9 @@ fn fit_offset(kind: PathKind, offset: [f32; 2]) -> [f32; 2] {
             let t = i as f32 * 0.1;
             let (p, _) = path(kind, 1.0, 0.0, base).at(t);
             let q = [p[0] + o[0], p[1] + o[1]];
-            [p, q].iter().all(|p| p[0].abs() <= 2.5 && (1.2..=7.0).contains(&p[1]))
+            [p, q]
+                .iter()
+                .all(|p| p[0].abs() <= 2.5 && (1.2..=7.0).contains(&p[1]))
         });
         if fits {
             return o;
@@ -160,12 +201,33 @@ fn multi(k: usize) -> Scenario {
     let pick = |i: usize| paths[(k + i * 2) % paths.len()];
     let phase = |i: usize| ((k * 4 + i) as f32 * 0.23).fract();
     let objects = vec![
-        ObjectSpec { kind: ObjectKind::Walker(k % 3), path: path(pick(0), 1.4, phase(0), [0.0, 0.0]), above_walker: None },
-        ObjectSpec { kind: ObjectKind::Walker((k + 1) % 3), path: path(pick(1), 1.6, phase(1), [0.0, 0.0]), above_walker: None },
-        ObjectSpec { kind: ObjectKind::Drone(k % 3, 1.5 + 0.1 * k as f32), path: path(pick(2), 2.0, phase(2), [0.0, 0.0]), above_walker: None },
-        ObjectSpec { kind: ObjectKind::Drone((k + 2) % 3, 2.6 - 0.1 * k as f32), path: path(pick(3), 1.6, phase(3), [0.0, 0.0]), above_walker: None },
+        ObjectSpec {
+            kind: ObjectKind::Walker(k % 3),
+            path: path(pick(0), 1.4, phase(0), [0.0, 0.0]),
+            above_walker: None,
+        },
+        ObjectSpec {
+            kind: ObjectKind::Walker((k + 1) % 3),
+            path: path(pick(1), 1.6, phase(1), [0.0, 0.0]),
+            above_walker: None,
+        },
+        ObjectSpec {
+            kind: ObjectKind::Drone(k % 3, 1.5 + 0.1 * k as f32),
+            path: path(pick(2), 2.0, phase(2), [0.0, 0.0]),
+            above_walker: None,
+        },
+        ObjectSpec {
+            kind: ObjectKind::Drone((k + 2) % 3, 2.6 - 0.1 * k as f32),
+            path: path(pick(3), 1.6, phase(3), [0.0, 0.0]),
+            above_walker: None,
+        },
     ];
-    Scenario { index: N_PAPER + k, name: format!("multi-{k:02}"), scene: SceneType::Multi, objects }
+    Scenario {
+        index: N_PAPER + k,
+        name: format!("multi-{k:02}"),
+        scene: SceneType::Multi,
+        objects,
+    }
 }
 
 /// Scenario by index: 0–209 the paper's set, 210–219 the multi-object scenes.
@@ -184,7 +246,8 @@ pub fn all() -> impl Iterator<Item = Scenario> {
 /// Scenario by name or by index (as text).
 pub fn find(name_or_index: &str) -> Result<Scenario, String> {
     if let Ok(i) = name_or_index.parse::<usize>() {
-        return by_index(i).ok_or_else(|| format!("scenario index {i} out of range 0..{}", N_PAPER + N_MULTI));
+        return by_index(i)
+            .ok_or_else(|| format!("scenario index {i} out of range 0..{}", N_PAPER + N_MULTI));
     }
     all().find(|s| s.name == name_or_index).ok_or_else(|| {
         let close: Vec<String> = all()
@@ -205,15 +268,27 @@ mod tests {
 
     #[test]
     fn there_are_210_paper_scenarios_with_unique_names_30_per_type() {
-        let names: std::collections::BTreeSet<String> = (0..N_PAPER).map(|i| paper(i).name).collect();
+        let names: std::collections::BTreeSet<String> =
+            (0..N_PAPER).map(|i| paper(i).name).collect();
         assert_eq!(names.len(), 210);
         for t in SceneType::PAPER {
-            assert_eq!((0..N_PAPER).filter(|&i| paper(i).scene == t).count(), 30, "{t:?}");
+            assert_eq!(
+                (0..N_PAPER).filter(|&i| paper(i).scene == t).count(),
+                30,
+                "{t:?}"
+            );
         }
         assert_eq!(paper(0).name, "human-w1-straight-x-slow");
-        assert_eq!(find("above-p2-circle-slow").unwrap().scene, SceneType::Above);
+        assert_eq!(
+            find("above-p2-circle-slow").unwrap().scene,
+            SceneType::Above
+        );
         assert_eq!(find("215").unwrap().name, "multi-05");
-        assert!(find("abov-p2").unwrap_err().contains("unknown scenario `abov-p2`"));
+        assert!(
+            find("abov-p2")
+                .unwrap_err()
+                .contains("unknown scenario `abov-p2`")
+        );
         assert!(find("999").unwrap_err().contains("out of range"));
     }
 
@@ -226,7 +301,11 @@ mod tests {
                 let (p, _) = a.at(t);
                 let (q, _) = b.at(t);
                 for r in [p, q] {
-                    assert!(r[0].abs() <= 2.5 && (1.2..=7.0).contains(&r[1]), "{}: {r:?}", s.name);
+                    assert!(
+                        r[0].abs() <= 2.5 && (1.2..=7.0).contains(&r[1]),
+                        "{}: {r:?}",
+                        s.name
+                    );
                 }
                 let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
                 match s.scene {

@@ -95,7 +95,9 @@ impl RadarConfig {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("config.radar.{key}: must be a positive number, got {v}"));
+                return Err(format!(
+                    "config.radar.{key}: must be a positive number, got {v}"
+                ));
             }
         }
         let probabilities = [
@@ -106,16 +108,24 @@ impl RadarConfig {
         ];
         for (key, p) in probabilities {
             if !(0.0..=1.0).contains(&p) {
-                return Err(format!("config.radar.{key}: must be a probability in [0, 1], got {p}"));
+                return Err(format!(
+                    "config.radar.{key}: must be a probability in [0, 1], got {p}"
+                ));
             }
         }
         if self.false_alarm_probability <= 0.0 {
             return Err("config.radar.false_alarm_probability: must be above 0".into());
         }
         if !(self.pitch_deg.is_finite() && self.pitch_deg.abs() <= 45.0) {
-            return Err(format!("config.radar.pitch_deg: must lie within ±45°, got {}", self.pitch_deg));
+            return Err(format!(
+                "config.radar.pitch_deg: must lie within ±45°, got {}",
+                self.pitch_deg
+            ));
         }
-        if !(self.clutter_per_frame.is_finite() && self.clutter_per_frame >= 0.0 && self.snr_1m_db.is_finite()) {
+        if !(self.clutter_per_frame.is_finite()
+            && self.clutter_per_frame >= 0.0
+            && self.snr_1m_db.is_finite())
+        {
             return Err("config.radar: clutter_per_frame must be ≥ 0 and snr_1m_db finite".into());
         }
         Ok(())
@@ -138,7 +148,11 @@ pub struct Reflector {
 pub fn hall_reflectors(config: &RadarConfig, rng: &mut ChaCha8Rng) -> Vec<Reflector> {
     (0..config.static_reflectors)
         .map(|_| Reflector {
-            pos: [rng.random_range(-2.8..2.8), rng.random_range(1.0..7.5), rng.random_range(0.2..1.2)],
+            pos: [
+                rng.random_range(-2.8..2.8),
+                rng.random_range(1.0..7.5),
+                rng.random_range(0.2..1.2),
+            ],
             rcs: rng.random_range(0.002..0.02),
         })
         .collect()
@@ -211,14 +225,26 @@ impl Radar {
     }
 
     /// Detect what a frame's scatterers produce. Returns points and per-point labels.
-    pub fn observe(&self, scatterers: &[Labelled], reflectors: &[Reflector], rng: &mut ChaCha8Rng) -> (Vec<Point>, Vec<i32>) {
+    pub fn observe(
+        &self,
+        scatterers: &[Labelled],
+        reflectors: &[Reflector],
+        rng: &mut ChaCha8Rng,
+    ) -> (Vec<Point>, Vec<i32>) {
         let c = &self.config;
         if rng.random::<f32>() < c.empty_frame_probability {
             return (Vec::new(), Vec::new());
         }
         let res = c.angle_resolution_deg.to_radians();
         let mut cells: HashMap<(i32, i32, i32, i32), Detection> = HashMap::new();
-        let statics = reflectors.iter().map(|r| Labelled { s: Scatterer { pos: r.pos, vel: [0.0; 3], rcs: r.rcs }, label: -1 });
+        let statics = reflectors.iter().map(|r| Labelled {
+            s: Scatterer {
+                pos: r.pos,
+                vel: [0.0; 3],
+                rcs: r.rcs,
+            },
+            label: -1,
+        });
         let all: Vec<Labelled> = statics.collect();
         for l in scatterers.iter().chain(&all) {
             // `d` in the pipeline frame, `rel` in the (tilted) sensor frame.
@@ -230,7 +256,9 @@ impl Radar {
             }
             let az = rel[0].atan2(rel[1]);
             let el = (rel[2] / range).asin();
-            if az.abs() > c.fov_azimuth_deg.to_radians() / 2.0 || el.abs() > c.fov_elevation_deg.to_radians() / 2.0 {
+            if az.abs() > c.fov_azimuth_deg.to_radians() / 2.0
+                || el.abs() > c.fov_elevation_deg.to_radians() / 2.0
+            {
                 continue;
             }
             // Radar equation with a cos² antenna pattern; Swerling-I fluctuation: signal plus
@@ -252,13 +280,23 @@ impl Radar {
             );
             // Angle accuracy improves with SNR down to a floor (calibration, multipath).
             let snr_eff = (y - 1.0).max(1.0);
-            let sigma_angle = res * c.angle_noise_floor.max(1.0 / (1.6 * (2.0 * snr_eff).sqrt())) * self.angle_noise;
+            let sigma_angle = res
+                * c.angle_noise_floor
+                    .max(1.0 / (1.6 * (2.0 * snr_eff).sqrt()))
+                * self.angle_noise;
             let n_angle = Normal::new(0.0, sigma_angle).expect("finite sigma");
-            let r_m = range + Normal::new(0.0, c.range_sigma).expect("finite sigma").sample(rng);
+            let r_m = range
+                + Normal::new(0.0, c.range_sigma)
+                    .expect("finite sigma")
+                    .sample(rng);
             let az_m = az + n_angle.sample(rng);
             let el_m = el + n_angle.sample(rng);
             // Measured in the sensor frame; back to the pipeline frame.
-            let (xs, ys, zs) = (r_m * el_m.cos() * az_m.sin(), r_m * el_m.cos() * az_m.cos(), r_m * el_m.sin());
+            let (xs, ys, zs) = (
+                r_m * el_m.cos() * az_m.sin(),
+                r_m * el_m.cos() * az_m.cos(),
+                r_m * el_m.sin(),
+            );
             let (y_p, z_p) = if self.tilted {
                 let (sp, cp) = (self.sin_pitch, self.cos_pitch);
                 (ys * cp - zs * sp, ys * sp + zs * cp)
@@ -269,18 +307,30 @@ impl Radar {
                 x: xs,
                 y: y_p,
                 z: c.height + z_p,
-                v: v + Normal::new(0.0, 0.3 * c.doppler_resolution).expect("finite sigma").sample(rng),
+                v: v + Normal::new(0.0, 0.3 * c.doppler_resolution)
+                    .expect("finite sigma")
+                    .sample(rng),
                 power: 10.0 * y.log10(),
             };
-            let entry = cells.entry(key).or_insert(Detection { point, label: l.label, strength: 0.0 });
+            let entry = cells.entry(key).or_insert(Detection {
+                point,
+                label: l.label,
+                strength: 0.0,
+            });
             if y > entry.strength {
-                *entry = Detection { point, label: l.label, strength: y };
+                *entry = Detection {
+                    point,
+                    label: l.label,
+                    strength: y,
+                };
             }
         }
         let mut detections: Vec<Detection> = cells.into_values().collect();
         // HashMap order is not deterministic: sort so the same seed gives the same frame.
         detections.sort_by(|a, b| {
-            (a.point.y, a.point.x, a.point.z).partial_cmp(&(b.point.y, b.point.x, b.point.z)).unwrap_or(std::cmp::Ordering::Equal)
+            (a.point.y, a.point.x, a.point.z)
+                .partial_cmp(&(b.point.y, b.point.x, b.point.z))
+                .unwrap_or(std::cmp::Ordering::Equal)
         });
         let mut points = Vec::with_capacity(detections.len() + 16);
         let mut labels = Vec::with_capacity(detections.len() + 16);
@@ -293,7 +343,11 @@ impl Radar {
         for d in detections.iter().filter(|d| d.label >= 0) {
             if rng.random::<f32>() < c.floor_ghost_probability {
                 // Mirror image through the floor: below the floor, weaker.
-                let p = Point { z: -d.point.z, power: d.point.power - rng.random_range(6.0..12.0), ..d.point };
+                let p = Point {
+                    z: -d.point.z,
+                    power: d.point.power - rng.random_range(6.0..12.0),
+                    ..d.point
+                };
                 if p.power >= threshold_db {
                     points.push(p);
                     labels.push(-1);
@@ -302,14 +356,20 @@ impl Radar {
             if rng.random::<f32>() < c.wall_ghost_probability {
                 // Mirror image through the nearer side wall.
                 let wall = c.wall_x * d.point.x.signum();
-                let p = Point { x: 2.0 * wall - d.point.x, power: d.point.power - rng.random_range(8.0..14.0), ..d.point };
+                let p = Point {
+                    x: 2.0 * wall - d.point.x,
+                    power: d.point.power - rng.random_range(8.0..14.0),
+                    ..d.point
+                };
                 if p.power >= threshold_db {
                     points.push(p);
                     labels.push(-1);
                 }
             }
         }
-        let n_clutter = Poisson::new(c.clutter_per_frame.max(1e-6)).map(|p| p.sample(rng) as usize).unwrap_or(0);
+        let n_clutter = Poisson::new(c.clutter_per_frame.max(1e-6))
+            .map(|p| p.sample(rng) as usize)
+            .unwrap_or(0);
         for _ in 0..n_clutter {
             let e: f32 = Exp1.sample(rng);
             let moving = rng.random::<f32>() < 0.2;
@@ -317,7 +377,11 @@ impl Radar {
                 x: rng.random_range(-3.0..3.0),
                 y: rng.random_range(0.5..8.0),
                 z: rng.random_range(0.0..3.0),
-                v: if moving { rng.random_range(-c.max_velocity..c.max_velocity) } else { Normal::new(0.0, 0.05).expect("finite").sample(rng) },
+                v: if moving {
+                    rng.random_range(-c.max_velocity..c.max_velocity)
+                } else {
+                    Normal::new(0.0, 0.05).expect("finite").sample(rng)
+                },
                 power: 10.0 * (self.threshold + e).log10(),
             });
             labels.push(-1);

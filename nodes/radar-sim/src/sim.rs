@@ -5,7 +5,7 @@
 //! from (seed, scenario index) alone.
 
 use crate::body::{DRONES, WALKERS};
-use crate::randomize::{RandomizeConfig, Randomization};
+use crate::randomize::{Randomization, RandomizeConfig};
 use crate::scenario::{self, ObjectKind, Scenario};
 use crate::sensor::{Labelled, Radar, RadarConfig, Reflector, hall_reflectors};
 use rand::SeedableRng;
@@ -54,9 +54,13 @@ impl SimConfig {
     /// The scenarios this config plays, in order.
     pub fn scenarios(&self) -> Result<Vec<Scenario>, String> {
         match self.scenario.as_str() {
-            "paper" => Ok((0..scenario::N_PAPER).filter_map(scenario::by_index).collect()),
+            "paper" => Ok((0..scenario::N_PAPER)
+                .filter_map(scenario::by_index)
+                .collect()),
             "all" => Ok(scenario::all().collect()),
-            one => scenario::find(one).map(|s| vec![s]).map_err(|e| format!("config.scenario: {e}")),
+            one => scenario::find(one)
+                .map(|s| vec![s])
+                .map_err(|e| format!("config.scenario: {e}")),
         }
     }
 
@@ -66,7 +70,10 @@ impl SimConfig {
             return Err("config.frames: must be at least 1 (frames per scenario)".into());
         }
         if !(self.frame_rate_hz.is_finite() && self.frame_rate_hz > 0.0) {
-            return Err(format!("config.frame_rate_hz: must be positive, got {}", self.frame_rate_hz));
+            return Err(format!(
+                "config.frame_rate_hz: must be positive, got {}",
+                self.frame_rate_hz
+            ));
         }
         self.radar.check()?;
         if let Some(r) = &self.randomize {
@@ -115,12 +122,21 @@ impl Simulator {
                 let radar = Radar::randomized(&config.radar, &randomization);
                 // The hall is a pure function of (seed, scenario); with `clutter` randomised
                 // it holds more or fewer reflectors.
-                let mut rng = ChaCha8Rng::seed_from_u64(mix(config.seed, 1_000_000 + s.index as u64));
+                let mut rng =
+                    ChaCha8Rng::seed_from_u64(mix(config.seed, 1_000_000 + s.index as u64));
                 let reflectors = hall_reflectors(&radar.config, &mut rng);
-                ScenarioRadar { radar, randomization, reflectors }
+                ScenarioRadar {
+                    radar,
+                    randomization,
+                    reflectors,
+                }
             })
             .collect();
-        Ok(Simulator { config, scenarios, radars })
+        Ok(Simulator {
+            config,
+            scenarios,
+            radars,
+        })
     }
 
     pub fn config(&self) -> &SimConfig {
@@ -151,15 +167,31 @@ impl Simulator {
 
     /// Frame `k` of `scenario`, numbered `seq` in the output.
     pub fn render(&self, scenario: &Scenario, k: u64, seq: u64) -> Frame {
-        match self.scenarios.iter().position(|s| s.index == scenario.index) {
+        match self
+            .scenarios
+            .iter()
+            .position(|s| s.index == scenario.index)
+        {
             Some(position) => self.render_with(scenario, &self.radars[position], k, seq),
             None => {
                 // A scenario outside this run: its radar as `frame` would build it.
                 let randomization = crate::randomize::sampled(&self.config, scenario.index);
                 let radar = Radar::randomized(&self.config.radar, &randomization);
-                let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 1_000_000 + scenario.index as u64));
+                let mut rng = ChaCha8Rng::seed_from_u64(mix(
+                    self.config.seed,
+                    1_000_000 + scenario.index as u64,
+                ));
                 let reflectors = hall_reflectors(&radar.config, &mut rng);
-                self.render_with(scenario, &ScenarioRadar { radar, randomization, reflectors }, k, seq)
+                self.render_with(
+                    scenario,
+                    &ScenarioRadar {
+                        radar,
+                        randomization,
+                        reflectors,
+                    },
+                    k,
+                    seq,
+                )
             }
         }
     }
@@ -177,8 +209,10 @@ impl Simulator {
             let truth = match obj.kind {
                 ObjectKind::Walker(w) => {
                     let walker = WALKERS[w];
-                    let phase0 = (scenario.index as f32 * 0.71 + i as f32 * 1.9) % std::f32::consts::TAU;
-                    for s in walker.scatterers_at_density(t, ground, vel, phase0, density, &mut rng) {
+                    let phase0 =
+                        (scenario.index as f32 * 0.71 + i as f32 * 1.9) % std::f32::consts::TAU;
+                    for s in walker.scatterers_at_density(t, ground, vel, phase0, density, &mut rng)
+                    {
                         scatterers.push(Labelled { s, label: id });
                     }
                     let build = walker.build;
@@ -201,16 +235,34 @@ impl Simulator {
                     for s in drone.scatterers_at_density(t, centre, v3, density, &mut rng) {
                         scatterers.push(Labelled { s, label: id });
                     }
-                    TruthObject { id: id as u32, class: Class::Drone, position: centre, velocity: v3, extent: [drone.span, drone.span, 0.06] }
+                    TruthObject {
+                        id: id as u32,
+                        class: Class::Drone,
+                        position: centre,
+                        velocity: v3,
+                        extent: [drone.span, drone.span, 0.06],
+                    }
                 }
             };
             objects.push(truth);
         }
         let (points, labels) = sr.radar.observe(&scatterers, &sr.reflectors, &mut rng);
-        let header = Header { seq, stamp_ns: (seq as f64 * 1e9 / c.frame_rate_hz as f64) as u64, frame_id: c.frame_id.clone() };
+        let header = Header {
+            seq,
+            stamp_ns: (seq as f64 * 1e9 / c.frame_rate_hz as f64) as u64,
+            frame_id: c.frame_id.clone(),
+        };
         Frame {
-            cloud: PointCloud { header: header.clone(), points },
-            truth: GroundTruth { header, scenario: scenario.name.clone(), objects, point_labels: labels },
+            cloud: PointCloud {
+                header: header.clone(),
+                points,
+            },
+            truth: GroundTruth {
+                header,
+                scenario: scenario.name.clone(),
+                objects,
+                point_labels: labels,
+            },
         }
     }
 }

@@ -7,7 +7,12 @@ use runtime_sdk::schemas::{Class, Point};
 mod randomize;
 
 pub(crate) fn sim(scenario: &str, seed: u64) -> Simulator {
-    Simulator::new(SimConfig { scenario: scenario.into(), seed, ..SimConfig::default() }).unwrap()
+    Simulator::new(SimConfig {
+        scenario: scenario.into(),
+        seed,
+        ..SimConfig::default()
+    })
+    .unwrap()
 }
 
 /// Plain O(n²) DBSCAN on (x, y, z), for checking that the hard cases exist. The product's
@@ -15,8 +20,13 @@ pub(crate) fn sim(scenario: &str, seed: u64) -> Simulator {
 fn dbscan(points: &[Point], eps: f32, min_pts: usize) -> Vec<i32> {
     let n = points.len();
     let d2 = |a: &Point, b: &Point| (a.x - b.x).powi(2) + (a.y - b.y).powi(2) + (a.z - b.z).powi(2);
-    let neighbours: Vec<Vec<usize>> =
-        (0..n).map(|i| (0..n).filter(|&j| d2(&points[i], &points[j]) <= eps * eps).collect()).collect();
+    let neighbours: Vec<Vec<usize>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| d2(&points[i], &points[j]) <= eps * eps)
+                .collect()
+        })
+        .collect();
     let mut labels = vec![-2i32; n];
     let mut cluster = 0;
     for i in 0..n {
@@ -48,9 +58,17 @@ fn dbscan(points: &[Point], eps: f32, min_pts: usize) -> Vec<i32> {
 
 #[test]
 fn the_same_seed_gives_identical_frames_and_another_seed_does_not() {
-    let (a, b, c) = (sim("above-p1-circle-fast", 5), sim("above-p1-circle-fast", 5), sim("above-p1-circle-fast", 6));
+    let (a, b, c) = (
+        sim("above-p1-circle-fast", 5),
+        sim("above-p1-circle-fast", 5),
+        sim("above-p1-circle-fast", 6),
+    );
     for seq in [0, 7, 359] {
-        let (fa, fb, fc) = (a.frame(seq).unwrap(), b.frame(seq).unwrap(), c.frame(seq).unwrap());
+        let (fa, fb, fc) = (
+            a.frame(seq).unwrap(),
+            b.frame(seq).unwrap(),
+            c.frame(seq).unwrap(),
+        );
         assert_eq!(fa.cloud, fb.cloud);
         assert_eq!(fa.truth, fb.truth);
         assert_ne!(fa.cloud, fc.cloud);
@@ -65,16 +83,35 @@ fn every_point_has_a_truth_label_naming_an_object_or_noise() {
     for index in (0..s.scenarios().len()).step_by(7) {
         let f = s.frame(index as u64 * 360 + 11).unwrap();
         assert_eq!(f.cloud.header, f.truth.header);
-        assert_eq!(f.truth.point_labels.len(), f.cloud.points.len(), "{}", f.truth.scenario);
+        assert_eq!(
+            f.truth.point_labels.len(),
+            f.cloud.points.len(),
+            "{}",
+            f.truth.scenario
+        );
         let ids: Vec<i32> = f.truth.objects.iter().map(|o| o.id as i32).collect();
         for &l in &f.truth.point_labels {
-            assert!(l == -1 || ids.contains(&l), "{}: label {l}", f.truth.scenario);
+            assert!(
+                l == -1 || ids.contains(&l),
+                "{}: label {l}",
+                f.truth.scenario
+            );
             labelled += (l >= 0) as usize;
         }
         // Everything reported cleared the CFAR threshold (ln 1000 → 8.4 dB at the defaults).
         for p in &f.cloud.points {
-            assert!(p.x.is_finite() && p.y.is_finite() && p.z.is_finite() && p.v.is_finite() && p.power.is_finite());
-            assert!(p.power >= 8.39, "{}: a point below the detection threshold: {p:?}", f.truth.scenario);
+            assert!(
+                p.x.is_finite()
+                    && p.y.is_finite()
+                    && p.z.is_finite()
+                    && p.v.is_finite()
+                    && p.power.is_finite()
+            );
+            assert!(
+                p.power >= 8.39,
+                "{}: a point below the detection threshold: {p:?}",
+                f.truth.scenario
+            );
         }
     }
     assert!(labelled > 100, "objects are seen: {labelled}");
@@ -86,13 +123,28 @@ fn a_drone_above_a_human_flies_03_to_12_m_over_the_head() {
         let s = sim(&format!("above-p{variant}-straight-x-slow"), 1);
         for seq in (0..360).step_by(30) {
             let f = s.frame(seq).unwrap();
-            let human = f.truth.objects.iter().find(|o| o.class == Class::Human).unwrap();
-            let drone = f.truth.objects.iter().find(|o| o.class == Class::Drone).unwrap();
+            let human = f
+                .truth
+                .objects
+                .iter()
+                .find(|o| o.class == Class::Human)
+                .unwrap();
+            let drone = f
+                .truth
+                .objects
+                .iter()
+                .find(|o| o.class == Class::Drone)
+                .unwrap();
             let head_top = human.extent[2];
             let drone_bottom = drone.position[2] - drone.extent[2] / 2.0;
-            let horizontal = ((human.position[0] - drone.position[0]).powi(2) + (human.position[1] - drone.position[1]).powi(2)).sqrt();
+            let horizontal = ((human.position[0] - drone.position[0]).powi(2)
+                + (human.position[1] - drone.position[1]).powi(2))
+            .sqrt();
             let gap = ((drone_bottom - head_top).powi(2) + horizontal.powi(2)).sqrt();
-            assert!((0.3..=1.2).contains(&gap), "variant {variant} frame {seq}: gap {gap}");
+            assert!(
+                (0.3..=1.2).contains(&gap),
+                "variant {variant} frame {seq}: gap {gap}"
+            );
         }
     }
 }
@@ -104,31 +156,56 @@ fn split_fraction(scenario: &str) -> (f64, f64) {
     let (mut split, mut seen, mut points) = (0, 0, 0);
     for seq in 0..360 {
         let f = s.frame(seq).unwrap();
-        let body: Vec<Point> =
-            f.cloud.points.iter().zip(&f.truth.point_labels).filter(|(_, l)| **l == 1).map(|(p, _)| *p).collect();
+        let body: Vec<Point> = f
+            .cloud
+            .points
+            .iter()
+            .zip(&f.truth.point_labels)
+            .filter(|(_, l)| **l == 1)
+            .map(|(p, _)| *p)
+            .collect();
         if body.len() < 6 {
             continue;
         }
         seen += 1;
         points += body.len();
         let labels = dbscan(&body, 0.2, 3);
-        let clusters = labels.iter().filter(|l| **l >= 0).copied().collect::<std::collections::BTreeSet<_>>().len();
+        let clusters = labels
+            .iter()
+            .filter(|l| **l >= 0)
+            .copied()
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
         split += (clusters >= 2) as usize;
     }
-    (split as f64 / seen.max(1) as f64, points as f64 / seen.max(1) as f64)
+    (
+        split as f64 / seen.max(1) as f64,
+        points as f64 / seen.max(1) as f64,
+    )
 }
 
 #[test]
 fn a_walker_often_falls_apart_into_several_dbscan_clusters() {
     let mut total = 0.0;
-    let names = ["human-w1-straight-y-slow", "human-w2-circle-fast", "human-w3-diagonal-up-slow"];
+    let names = [
+        "human-w1-straight-y-slow",
+        "human-w2-circle-fast",
+        "human-w3-diagonal-up-slow",
+    ];
     for name in names {
         let (fraction, mean_points) = split_fraction(name);
-        eprintln!("{name}: {:.0} % of frames split, {mean_points:.1} points per walker", fraction * 100.0);
+        eprintln!(
+            "{name}: {:.0} % of frames split, {mean_points:.1} points per walker",
+            fraction * 100.0
+        );
         total += fraction;
     }
     let mean = total / names.len() as f64;
-    assert!(mean > 0.10, "the hard case must exist: only {:.1} % of frames split", mean * 100.0);
+    assert!(
+        mean > 0.10,
+        "the hard case must exist: only {:.1} % of frames split",
+        mean * 100.0
+    );
 }
 
 #[test]
@@ -137,36 +214,72 @@ fn drones_give_few_compact_points_with_wide_doppler() {
     let (mut frames, mut points, mut spread) = (0, 0, 0.0f32);
     for seq in 0..360 {
         let f = s.frame(seq).unwrap();
-        let pts: Vec<&Point> = f.cloud.points.iter().zip(&f.truth.point_labels).filter(|(_, l)| **l == 1).map(|(p, _)| p).collect();
+        let pts: Vec<&Point> = f
+            .cloud
+            .points
+            .iter()
+            .zip(&f.truth.point_labels)
+            .filter(|(_, l)| **l == 1)
+            .map(|(p, _)| p)
+            .collect();
         if pts.is_empty() {
             continue;
         }
         frames += 1;
         points += pts.len();
-        let (lo, hi) = pts.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| (lo.min(p.v), hi.max(p.v)));
+        let (lo, hi) = pts.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+            (lo.min(p.v), hi.max(p.v))
+        });
         spread = spread.max(hi - lo);
     }
     let mean = points as f64 / frames.max(1) as f64;
-    eprintln!("large drone: seen in {frames}/360 frames, {mean:.1} points, doppler spread up to {spread:.1} m/s");
-    assert!(frames > 100 && mean < 10.0, "{frames} frames, {mean} points");
+    eprintln!(
+        "large drone: seen in {frames}/360 frames, {mean:.1} points, doppler spread up to {spread:.1} m/s"
+    );
+    assert!(
+        frames > 100 && mean < 10.0,
+        "{frames} frames, {mean} points"
+    );
     assert!(spread > 4.0, "rotor micro-doppler: {spread}");
 }
 
 #[test]
 fn the_catalogue_has_the_papers_scale() {
-    let s = Simulator::new(SimConfig { scenario: "paper".into(), ..SimConfig::default() }).unwrap();
+    let s = Simulator::new(SimConfig {
+        scenario: "paper".into(),
+        ..SimConfig::default()
+    })
+    .unwrap();
     assert_eq!(s.scenarios().len(), 210);
     assert!(s.total_frames() >= 74_548, "{} frames", s.total_frames());
-    let types: std::collections::BTreeSet<&str> = s.scenarios().iter().map(|s| s.scene.name()).collect();
+    let types: std::collections::BTreeSet<&str> =
+        s.scenarios().iter().map(|s| s.scene.name()).collect();
     assert_eq!(types.len(), 7);
-    assert_eq!(scenario::all().filter(|s| s.scene == SceneType::Multi).count(), 10);
+    assert_eq!(
+        scenario::all()
+            .filter(|s| s.scene == SceneType::Multi)
+            .count(),
+        10
+    );
 }
 
 #[test]
 fn bad_configs_are_refused_with_the_key() {
     let bad = |c: SimConfig| Simulator::new(c).err().unwrap();
-    assert!(bad(SimConfig { scenario: "nope".into(), ..SimConfig::default() }).starts_with("config.scenario: unknown scenario `nope`"));
-    assert!(bad(SimConfig { frames: 0, ..SimConfig::default() }).starts_with("config.frames"));
+    assert!(
+        bad(SimConfig {
+            scenario: "nope".into(),
+            ..SimConfig::default()
+        })
+        .starts_with("config.scenario: unknown scenario `nope`")
+    );
+    assert!(
+        bad(SimConfig {
+            frames: 0,
+            ..SimConfig::default()
+        })
+        .starts_with("config.frames")
+    );
     let mut c = SimConfig::default();
     c.radar.angle_resolution_deg = -1.0;
     assert!(bad(c).starts_with("config.radar.angle_resolution_deg"));
@@ -228,8 +341,10 @@ const GOLDEN_FRAMES: [(&str, u64, u64, usize, u64); 20] = [
 
 /// Whole scenarios (360 frames each) at the default config, hashed before the change:
 /// (scenario, seed, total points, combined hash).
-const GOLDEN_SCENARIOS: [(&str, u64, usize, u64); 2] =
-    [("human-w2-circle-fast", 1, 8462, 0xf9e2d1321f6d15da), ("multi-03", 4, 14841, 0x426fb5a7e410f74a)];
+const GOLDEN_SCENARIOS: [(&str, u64, usize, u64); 2] = [
+    ("human-w2-circle-fast", 1, 8462, 0xf9e2d1321f6d15da),
+    ("multi-03", 4, 14841, 0x426fb5a7e410f74a),
+];
 
 fn scenario_hash(s: &Simulator) -> (usize, u64) {
     let (mut n, mut h) = (0, 0u64);
@@ -245,14 +360,25 @@ fn scenario_hash(s: &Simulator) -> (usize, u64) {
 fn default_frames_are_bit_identical_to_the_frames_before_the_pose_and_randomization() {
     for (scenario, seed, seq, n, hash) in GOLDEN_FRAMES {
         let f = sim(scenario, seed).frame(seq).unwrap();
-        assert_eq!((f.cloud.points.len(), frame_hash(&f)), (n, hash), "{scenario} seed {seed} frame {seq}");
+        assert_eq!(
+            (f.cloud.points.len(), frame_hash(&f)),
+            (n, hash),
+            "{scenario} seed {seed} frame {seq}"
+        );
     }
     for (scenario, seed, n, hash) in GOLDEN_SCENARIOS {
-        assert_eq!(scenario_hash(&sim(scenario, seed)), (n, hash), "{scenario} seed {seed}");
+        assert_eq!(
+            scenario_hash(&sim(scenario, seed)),
+            (n, hash),
+            "{scenario} seed {seed}"
+        );
     }
     // One point spelled out, so a failure shows what moved.
     let f = sim("multi-03", 4).frame(100).unwrap();
     let p = f.cloud.points[0];
-    assert_eq!([p.x, p.y, p.z, p.v, p.power], [-0.7292433, 3.415869, 1.7987771, 1.1709837, 13.276224]);
+    assert_eq!(
+        [p.x, p.y, p.z, p.v, p.power],
+        [-0.7292433, 3.415869, 1.7987771, 1.1709837, 13.276224]
+    );
     assert_eq!(f.truth.point_labels[0], 3);
 }
