@@ -27,6 +27,8 @@ pub(super) struct ColumnIndex {
     /// Fields a row has: the header's, or more when an index points at a column whose
     /// blank name was the header's last.
     pub fields: usize,
+    /// Said once when the reader starts (a column taken for power by elimination).
+    pub note: Option<String>,
 }
 
 impl ColumnIndex {
@@ -62,6 +64,20 @@ pub(super) fn find_columns(
     }
     let lower: Vec<String> = names.iter().map(|n| n.to_lowercase()).collect();
     let mut problems = Vec::new();
+    // Some visualizer exports leave the intensity column's name blank: when the power
+    // column is not found by name and exactly one column has no name, that one is it.
+    let blank: Vec<usize> = (0..names.len()).filter(|&i| names[i].is_empty()).collect();
+    let mut note = None;
+    let power_by_elimination = match (&options.columns.power, &blank[..]) {
+        (ColumnRef::Name(wanted), [i]) if !lower.contains(&wanted.trim().to_lowercase()) => {
+            note = Some(format!(
+                "{name}: no column `{}`; column {i} has no header name and is read as power (set `columns.power: {i}` to say so, or the right column)",
+                wanted.trim()
+            ));
+            Some(*i)
+        }
+        _ => None,
+    };
     let mut lookup = |key: String, column: &ColumnRef| -> usize {
         match column {
             ColumnRef::Index(i) if *i < raw_count => *i,
@@ -78,7 +94,10 @@ pub(super) fn find_columns(
             }
         }
     };
-    let [frame, x, y, z, v, power] = options.columns.fields().map(|(key, c)| lookup(format!("columns.{key}"), c));
+    let [frame, x, y, z, v, power] = options.columns.fields().map(|(key, c)| match power_by_elimination {
+        Some(i) if key == "power" => i,
+        _ => lookup(format!("columns.{key}"), c),
+    });
     let stamps = match &options.columns.timestamp {
         TimestampColumns::None => StampColumns::None,
         TimestampColumns::Auto => auto_stamps(&lower),
@@ -121,7 +140,7 @@ pub(super) fn find_columns(
         .enumerate()
         .map(|(i, n)| if n.is_empty() { format!("column {i}") } else { format!("column `{n}`") })
         .collect();
-    Ok(ColumnIndex { frame, values: [x, y, z, v, power], stamps, labels, fields })
+    Ok(ColumnIndex { frame, values: [x, y, z, v, power], stamps, labels, fields, note })
 }
 
 /// `Abs Time`, else six consecutive columns named as in [`SPLIT_NAMES`], else none.

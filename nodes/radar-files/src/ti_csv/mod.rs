@@ -169,6 +169,9 @@ impl<R: Read> TiCsvReader<R> {
         }
         let columns = find_columns(&name, &header, &options)?;
         let mut warnings = Warnings::quiet();
+        if let Some(note) = &columns.note {
+            warnings.warn(note.clone());
+        }
         let mode = match columns.stamps {
             StampColumns::None => {
                 // Only when the user did not say `timestamp: none` themselves.

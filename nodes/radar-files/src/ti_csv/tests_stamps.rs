@@ -166,12 +166,22 @@ const BLANK_POWER: &str = "Frame #,# Obj,X,Y,Z,Doppler,,Abs Time\n\
 
 #[test]
 fn a_blank_header_name_is_named_by_index_and_the_error_says_so() {
-    let err = TiCsvReader::new(BLANK_POWER.as_bytes(), "mars.csv", TiCsvOptions::default()).err().unwrap();
+    // The one nameless column is taken as power by default, and the reader says so.
+    let (frames, r) = read_all(BLANK_POWER, TiCsvOptions::default());
+    assert_eq!(frames.iter().map(|f| f.points.len()).collect::<Vec<_>>(), [3, 1]);
+    assert!((frames[0].points[0].power - 10.0 * 6f32.log10()).abs() < 1e-5);
+    assert_eq!(
+        r.warnings.shown()[0],
+        "cap.csv: no column `Intensity`; column 6 has no header name and is read as power (set `columns.power: 6` to say so, or the right column)"
+    );
+    // Two nameless columns: no guess, the error lists them.
+    let two_blank = BLANK_POWER.replacen("# Obj", "", 1);
+    let err = TiCsvReader::new(two_blank.as_bytes(), "mars.csv", TiCsvOptions::default()).err().unwrap();
     assert_eq!(
         err,
-        "mars.csv: columns.power: `Intensity` not found; the header row has 0 `Frame #`, 1 `# Obj`, 2 `X`, 3 `Y`, \
-         4 `Z`, 5 `Doppler`, 6 (no name), 7 `Abs Time`; column 6 has no header name: set `columns.power: 6`; set \
-         config.columns to the names used or to 0-based indexes"
+        "mars.csv: columns.power: `Intensity` not found; the header row has 0 `Frame #`, 1 (no name), 2 `X`, 3 `Y`, \
+         4 `Z`, 5 `Doppler`, 6 (no name), 7 `Abs Time`; columns 1, 6 have no header name: set `columns.power` to the \
+         index of the one that holds it; set config.columns to the names used or to 0-based indexes"
     );
     let mut options = TiCsvOptions::default();
     options.columns.power = ColumnRef::Index(6);

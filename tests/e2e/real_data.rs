@@ -1,0 +1,94 @@
+//! `graphs/indoor-real.yaml` on real recordings (../shared/data/radar-real/, not in the
+//! repo): one `--set nodes.source.config.path=F` runs it on any of them, exit 0, a track
+//! log with a line per frame. Skipped with a message where the data is missing.
+
+use e2e_tests::*;
+use std::path::{Path, PathBuf};
+
+fn real_dir() -> Option<PathBuf> {
+    let dir = root().join("../shared/data/radar-real");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: {} is missing", dir.display());
+        None
+    }
+}
+
+/// Runs the real-data graph on `file`; returns the track log's lines and the output.
+fn run_real(file: &Path, extra: &[&str]) -> (Vec<serde_json::Value>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("tracks.jsonl");
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/indoor-real.yaml", "--speed", "max"]);
+    let path = format!("nodes.source.config.path={}", file.display());
+    let log_path = format!("nodes.log.config.path={}", log.display());
+    for kv in ["zenoh.listen=[]", "nodes.viewer.config.port=0", &path, &log_path].iter().chain(extra) {
+        cmd.args(["--set", kv]);
+    }
+    let o = run_with_timeout(&mut cmd, 120);
+    assert!(o.status.success(), "{}: {}", file.display(), all(&o));
+    (read_jsonl(&log), all(&o))
+}
+
+#[test]
+fn every_real_recording_runs_through_the_real_data_graph_with_only_its_path_set() {
+    let Some(dir) = real_dir() else { return };
+    let files = [
+        ("mars/subject1_radar_data_test.csv", 2362),
+        ("mars/subject3_radar_data_test.csv", 1769),
+        ("radhar/train_walk_1.txt", 600),
+        ("radhar/test_walk_6.txt", 603),
+        ("radhar/test_boxing_1.txt", 599),
+    ];
+    for (name, frames) in files {
+        let (tracks, out) = run_real(&dir.join(name), &[]);
+        assert_eq!(tracks.len(), frames, "{name}: one Tracks line per radar frame\n{out}");
+        let source = if name.ends_with(".csv") { "ti-csv-source" } else { "rostopic-source" };
+        assert!(out.contains(&format!("{source}: ")), "{name}: the reader is picked from the file\n{out}");
+        assert!(!out.contains("not plausible dB"), "{name}: the default power units fit\n{out}");
+    }
+}
+
+#[test]
+fn a_ti_export_with_a_blank_intensity_header_runs_with_only_its_path_set() {
+    let Some(dir) = real_dir() else { return };
+    let text = std::fs::read_to_string(dir.join("mars/subject1_radar_data_test.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().replace(",Intensity,", ",,");
+    let body: Vec<&str> = lines.take(3000).collect();
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("blank-intensity.csv");
+    std::fs::write(&file, format!("{header}\n{}\n", body.join("\n"))).unwrap();
+    let (tracks, out) = run_real(&file, &[]);
+    assert!(tracks.len() > 50, "{out}");
+    assert!(out.contains("column 6 has no header name and is read as power"), "{out}");
+}
+
+#[test]
+fn a_plugin_swap_starts_from_the_new_kinds_defaults() {
+    // indoor.yaml's source is the simulator (frames: 200, scenario, seed): swapping it for
+    // a file reader must not carry those keys over.
+    let Some(dir) = real_dir() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let log = tmp.path().join("t.jsonl");
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/indoor-real.yaml", "--speed", "max"]);
+    for kv in [
+        "zenoh.listen=[]".to_string(),
+        "nodes.viewer.config.port=0".into(),
+        "nodes.source.plugin=rostopic-source".into(),
+        format!("nodes.source.config.path={}", dir.join("radhar/test_walk_6.txt").display()),
+        format!("nodes.log.config.path={}", log.display()),
+    ] {
+        cmd.args(["--set", &kv]);
+    }
+    let o = run_with_timeout(&mut cmd, 120);
+    assert!(o.status.success(), "{}", all(&o));
+    assert!(
+        all(&o).contains("nodes.source: plugin `radar-file` → `rostopic-source`: the file's config for `radar-file` (path, sensor) is not used"),
+        "{}",
+        all(&o)
+    );
+    assert_eq!(read_jsonl(&log).len(), 603);
+}
