@@ -48,7 +48,10 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
     let o = run_lidar(&out, &["--set", "nodes.source.plugin=lidar-file", "--set", &path, "--set", "nodes.cluster.inputs.cloud=ground/cloud"]);
     let text = all(&o);
     assert!(o.status.success(), "{text}");
-    assert!(text.contains("is read as VelodynePcap") && text.contains("ignoring config keys it does not have"), "{text}");
+    // The simulator's keys are dropped by the runtime when the plugin changes (a note), so
+    // lidar-file has nothing to ignore.
+    assert!(text.contains("is read as VelodynePcap") && !text.contains("ignoring config keys it does not have"), "{text}");
+    assert!(text.contains("nodes.source: plugin `lidar-sim` → `lidar-file`: the file's config for `lidar-sim` (scenario, frames, seed) is not used"), "{text}");
     assert!(text.contains("2 scans (2 partial), 19577 points"), "{text}");
     assert_eq!(seqs(&read_jsonl(&out)), vec![0, 1], "both scans went through the whole pipeline");
 }

@@ -16,6 +16,7 @@ pub struct Row {
     pub recall: f64,
     pub f1: f64,
     pub mean_error_m: f64,
+    pub exact_ratio: f64,
 }
 
 impl Row {
@@ -27,6 +28,7 @@ impl Row {
             recall: c.recall(),
             f1: c.f1(),
             mean_error_m: c.mean_error_m(),
+            exact_ratio: c.exact_ratio(),
         }
     }
 }
@@ -80,6 +82,7 @@ impl Report {
                         ("recall", r.recall),
                         ("f1", r.f1),
                         ("mean_error_m", r.mean_error_m),
+                        ("exact_ratio", r.exact_ratio),
                         ("tp", c.tp as f64),
                         ("fp", c.fp as f64),
                         ("fn", c.fn_ as f64),
@@ -98,14 +101,14 @@ impl Report {
         let width = self.rows.iter().map(|r| r.scenario.len()).max().unwrap_or(0).max(8);
         let _ = writeln!(
             s,
-            "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6} {:>6} {:>6} {:>6}",
-            "scenario", "frames", "truth", "dets", "TP", "FP", "FN", "confuse", "prec", "recall", "F1", "err m"
+            "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6}",
+            "scenario", "frames", "truth", "dets", "TP", "FP", "FN", "confuse", "prec", "recall", "F1", "err m", "exact"
         );
         for r in &self.rows {
             let c = &r.counts;
             let _ = writeln!(
                 s,
-                "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
+                "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
                 r.scenario,
                 c.frames,
                 c.truth,
@@ -117,12 +120,13 @@ impl Report {
                 r.precision,
                 r.recall,
                 r.f1,
-                r.mean_error_m
+                r.mean_error_m,
+                r.exact_ratio
             );
         }
         let _ = writeln!(
             s,
-            "confuse = false positives on an object of another class; non-finite detections: {}, evicted: {}, unmatched at end: {}",
+            "confuse = false positives on an object of another class; exact = share of frames whose detections and objects pair one to one within the gate; non-finite detections: {}, evicted: {}, unmatched at end: {}",
             self.all().counts.non_finite,
             self.evicted,
             self.unmatched_at_end

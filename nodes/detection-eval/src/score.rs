@@ -8,6 +8,9 @@ use serde::Serialize;
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Counts {
     pub frames: u64,
+    /// Frames where the target-class detections and objects pair one to one within the
+    /// gate (no FP, no FN): for one person, "exactly one Human detection on them".
+    pub exact_frames: u64,
     /// Truth objects of the target class.
     pub truth: u64,
     /// Detections of the target class.
@@ -31,6 +34,7 @@ fn ratio(num: u64, den: u64) -> f64 {
 impl Counts {
     pub fn add(&mut self, o: &Counts) {
         self.frames += o.frames;
+        self.exact_frames += o.exact_frames;
         self.truth += o.truth;
         self.detections += o.detections;
         self.tp += o.tp;
@@ -39,6 +43,10 @@ impl Counts {
         self.confusions += o.confusions;
         self.non_finite += o.non_finite;
         self.sum_error_m += o.sum_error_m;
+    }
+    /// Share of frames scored exact; 0 without frames.
+    pub fn exact_ratio(&self) -> f64 {
+        ratio(self.exact_frames, self.frames)
     }
     /// TP / (TP + FP); 0 without detections (undefined).
     pub fn precision(&self) -> f64 {
@@ -102,6 +110,7 @@ pub fn score_frame(detections: &[Detection], objects: &[TruthObject], class: Cla
     let tp = matches.len() as u64;
     let counts = Counts {
         frames: 1,
+        exact_frames: u64::from(tp == dets.len() as u64 && tp == targets.len() as u64),
         truth: targets.len() as u64,
         detections: dets.len() as u64,
         tp,

@@ -130,6 +130,9 @@ fn evaluator_joins_by_seq_and_sums_per_scenario() {
         (1, 1, 0, 0.5, 1.0)
     );
     assert_eq!((all.counts.frames, all.counts.tp, all.counts.fp, all.counts.fn_), (3, 2, 1, 1));
+    // Exact frames: seq 0 only (seq 1 missed its walker, seq 2 had an extra detection).
+    assert_eq!((walk.counts.exact_frames, crowd.counts.exact_frames, all.exact_ratio), (1, 0, 1.0 / 3.0));
+    assert_eq!(r.metrics().get("exact_ratio/walk"), Some(0.5));
     // F1 = 2·2 / (2·2 + 1 + 1) = 2/3; mean error = (0 + 0.3) / 2.
     assert!((all.f1 - 2.0 / 3.0).abs() < 1e-12);
     assert!((all.mean_error_m - 0.15).abs() < 1e-6);
