@@ -44,7 +44,7 @@ pub struct CountReport {
     pub other_ids: usize,
     pub other_frames: u64,
     /// The `people` longest-present Human ids: frames they are present, over the frames
-    /// from each one's first appearance to the end (mean over them).
+    /// from the first Human track (of any id) to the end (mean over them).
     pub coverage: f64,
     /// First frame (0-based) with a Human track, if any.
     pub first_human_frame: Option<u64>,
@@ -92,10 +92,13 @@ impl CountEval {
         let mut main: Vec<&(u64, u64)> = self.humans.values().collect();
         main.sort_by_key(|(first, present)| (std::cmp::Reverse(*present), *first));
         main.truncate(self.people);
+        // Over the frames from the first Human track of any id on: a main track that came
+        // late (after others were lost) covers little of the recording, not all of it.
+        let first_human = self.humans.values().map(|(first, _)| *first).min().unwrap_or(0);
         let coverage = if main.is_empty() {
             0.0
         } else {
-            main.iter().map(|(first, present)| ratio(*present, self.frames - first)).sum::<f64>() / main.len() as f64
+            main.iter().map(|(_, present)| ratio(*present, self.frames - first_human)).sum::<f64>() / main.len() as f64
         };
         CountReport {
             label: label.to_string(),
@@ -184,13 +187,16 @@ mod tests {
         e.push(&frame(&[(1, Class::Human), (2, Class::Human)])); // a duplicate: not exactly 1
         e.push(&frame(&[(2, Class::Human), (7, Class::Drone)]));
         e.push(&frame(&[(3, Class::Noise)])); // the person lost, a noise track
+        e.push(&frame(&[(5, Class::Human)]));
+        e.push(&frame(&[(5, Class::Human)]));
+        e.push(&frame(&[(5, Class::Human)]));
         let r = e.report("x");
-        assert_eq!((r.human_ids, r.extra_human_ids, r.drone_ids, r.drone_frames), (2, 1, 1, 1));
+        assert_eq!((r.human_ids, r.extra_human_ids, r.drone_ids, r.drone_frames), (3, 2, 1, 1));
         assert_eq!((r.other_ids, r.other_frames), (1, 1));
-        assert_eq!(r.exact_ratio, 0.5);
-        // Main track: id 1 or 2, both present twice; id 1 came first: 2 of 4 frames.
-        assert_eq!(r.coverage, 0.5);
-        assert!(r.table().contains("Human track ids                          2 (1 more than people)"), "{}", r.table());
+        assert_eq!(r.exact_ratio, 5.0 / 7.0);
+        // Main track: id 5, 3 of the 7 frames since the first Human track (not 3 of its own 3).
+        assert_eq!(r.coverage, 3.0 / 7.0);
+        assert!(r.table().contains("Human track ids                          3 (2 more than people)"), "{}", r.table());
     }
 
     #[test]
