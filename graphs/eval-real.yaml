@@ -26,14 +26,14 @@ nodes:
   mars1-truth:
     plugin: kinect-truth
     config: { path: ../shared/data/radar-real/mars/subject1_kinect_data_test.csv, radar: *mars1, scenario: mars1 }
-  mars1-denoise: { plugin: denoise, inputs: { cloud: mars1-source/cloud } }
+  mars1-denoise: { plugin: denoise, inputs: { cloud: mars1-source/cloud }, config: &denoise { clutter_protect_frames: 100 } }
   mars1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: mars1-denoise/cloud } }
   mars1-features: { plugin: features, inputs: { clusters: mars1-cluster/clusters } }
   mars1-classify: { plugin: classify, inputs: { features: mars1-features/features } }
   mars1-track:
     plugin: tracker
     inputs: { detections: mars1-classify/detections }
-    config: &track { q: 3.0, radial_offset: { human: 0.1 } }
+    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, radial_offset: { human: 0.1 } }
   mars1-detections:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }
@@ -54,7 +54,7 @@ nodes:
   mars3-truth:
     plugin: kinect-truth
     config: { path: ../shared/data/radar-real/mars/subject3_kinect_data_test.csv, radar: *mars3, scenario: mars3 }
-  mars3-denoise: { plugin: denoise, inputs: { cloud: mars3-source/cloud } }
+  mars3-denoise: { plugin: denoise, inputs: { cloud: mars3-source/cloud }, config: *denoise }
   mars3-cluster: { plugin: dynamic-dbscan, inputs: { cloud: mars3-denoise/cloud } }
   mars3-features: { plugin: features, inputs: { clusters: mars3-cluster/clusters } }
   mars3-classify: { plugin: classify, inputs: { features: mars3-features/features } }
@@ -79,7 +79,7 @@ nodes:
   walk1-source:
     plugin: radar-file
     config: { path: ../shared/data/radar-real/radhar/train_walk_1.txt, sensor: *sensor }
-  walk1-denoise: { plugin: denoise, inputs: { cloud: walk1-source/cloud } }
+  walk1-denoise: { plugin: denoise, inputs: { cloud: walk1-source/cloud }, config: *denoise }
   walk1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: walk1-denoise/cloud } }
   walk1-features: { plugin: features, inputs: { clusters: walk1-cluster/clusters } }
   walk1-classify: { plugin: classify, inputs: { features: walk1-features/features } }
@@ -96,7 +96,7 @@ nodes:
   walk6-source:
     plugin: radar-file
     config: { path: ../shared/data/radar-real/radhar/test_walk_6.txt, sensor: *sensor }
-  walk6-denoise: { plugin: denoise, inputs: { cloud: walk6-source/cloud } }
+  walk6-denoise: { plugin: denoise, inputs: { cloud: walk6-source/cloud }, config: *denoise }
   walk6-cluster: { plugin: dynamic-dbscan, inputs: { cloud: walk6-denoise/cloud } }
   walk6-features: { plugin: features, inputs: { clusters: walk6-cluster/clusters } }
   walk6-classify: { plugin: classify, inputs: { features: walk6-features/features } }
@@ -113,7 +113,7 @@ nodes:
   boxing1-source:
     plugin: radar-file
     config: { path: ../shared/data/radar-real/radhar/test_boxing_1.txt, sensor: *sensor }
-  boxing1-denoise: { plugin: denoise, inputs: { cloud: boxing1-source/cloud } }
+  boxing1-denoise: { plugin: denoise, inputs: { cloud: boxing1-source/cloud }, config: *denoise }
   boxing1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: boxing1-denoise/cloud } }
   boxing1-features: { plugin: features, inputs: { clusters: boxing1-cluster/clusters } }
   boxing1-classify: { plugin: classify, inputs: { features: boxing1-features/features } }

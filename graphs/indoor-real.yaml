@@ -38,6 +38,10 @@ nodes:
     plugin: denoise
     inputs:
       cloud: source/cloud
+    config:
+      # A person who stops is not furniture: cells near a moving point in the last 100
+      # frames (3–10 s at real frame rates) are not static clutter.
+      clutter_protect_frames: 100
 
   cluster:
     plugin: dynamic-dbscan
@@ -59,7 +63,14 @@ nodes:
     inputs:
       detections: classify/detections
     config:
+      # A real radar's cluster centres jump by tens of cm between frames (an arm, a leg, a
+      # ghost) and one person often gives two clusters: a wider measurement noise, no new
+      # track within 0.8 m of an updated one, duplicates merged (tests/scenarios.rs
+      # `real_radar`). Tuned on MARS subject 1 and RadHAR train_walk_1 only.
       q: 3.0
+      sigma: 0.25
+      birth_distance: 0.8
+      merge_speed: 1.0
       radial_offset: { human: 0.1 }
 
   viewer:

@@ -40,6 +40,7 @@ pub struct DenoiseConfig {
     pub clutter_cell: f32,
     pub clutter_window: usize,
     pub clutter_min_hits: usize,
+    pub clutter_protect_frames: u64,
     pub voxel_leaf: f32,
     pub outlier: OutlierMode,
     pub k: usize,
@@ -69,6 +70,7 @@ impl Default for DenoiseConfig {
             clutter_cell: 0.3,
             clutter_window: 20,
             clutter_min_hits: 10,
+            clutter_protect_frames: 0,
             voxel_leaf: 0.0,
             outlier: OutlierMode::Radius,
             k: 4,
@@ -100,6 +102,10 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     (
         "clutter_min_hits",
         "clutter: frames of the window with low-doppler points in the cell that make it static; 1..=clutter_window",
+    ),
+    (
+        "clutter_protect_frames",
+        "clutter: a cell next to one that held a moving point in the last N frames is never static (a person who stops keeps their points); 0 = off",
     ),
     ("voxel_leaf", "stage 3: voxel size (m) for centroid downsampling; 0 = off"),
     ("outlier", "stage 4: none, statistical or radius"),

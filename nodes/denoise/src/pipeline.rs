@@ -52,7 +52,10 @@ impl Pipeline {
             range: c.range_gate.then_some((c.range_min, c.range_max)),
         });
         let clutter =
-            c.clutter.then(|| StaticClutter::new(c.clutter_speed, c.clutter_cell, c.clutter_window, c.clutter_min_hits));
+            c.clutter.then(|| {
+                StaticClutter::new(c.clutter_speed, c.clutter_cell, c.clutter_window, c.clutter_min_hits)
+                    .protecting(c.clutter_protect_frames)
+            });
         let outlier = match c.outlier {
             OutlierMode::None => Outlier::None,
             OutlierMode::Statistical => Outlier::Statistical { k: c.k, std_ratio: c.std_ratio },

@@ -62,6 +62,12 @@ pub struct TrackerConfig {
     /// The graph's scene; when set, its x/y bounds are the area.
     pub scene: Option<Scene>,
     pub birth_distance: f64,
+    /// Duplicate tracks: two established tracks this close (x-y, m) …
+    pub merge_distance: f64,
+    /// … moving alike (|v₁ − v₂| in x-y below this, m/s) …
+    pub merge_speed: f64,
+    /// … for this many frames in a row are one object: the one with fewer hits goes.
+    pub merge_frames: u32,
     pub emit: Emit,
     pub class_decay: f64,
     pub class_hysteresis: f64,
@@ -122,6 +128,11 @@ impl Default for TrackerConfig {
             scene: None,
             // Pieces of one walker's split cloud lie within ~0.5 m of each other in x-y.
             birth_distance: 0.5,
+            // A real radar's person often gives two clusters that each grow a track; two
+            // people 0.4 m apart walking in step are rarer than that.
+            merge_distance: 0.4,
+            merge_speed: 0.5,
+            merge_frames: 3,
             emit: Emit::Confirmed,
             class_decay: 0.9,
             class_hysteresis: 1.5,
@@ -155,6 +166,9 @@ impl TrackerConfig {
         ("area", "[xmin, xmax, ymin, ymax] m: detections outside are dropped, tracks leaving it are deleted"),
         Scene::DOCS_OVERRIDING_AREA,
         ("birth_distance", "m; a leftover detection this close (x-y; x-y-z in cv3d) to a track that got a detection this frame, and not kept from it by max_dz or class_gate, starts no track (split clusters); 0 = off"),
+        ("merge_distance", "m; two confirmed/coasting tracks this close in x-y (and within max_dz, no class conflict) … 0 = never merge"),
+        ("merge_speed", "m/s; … whose x-y velocities differ by less than this …"),
+        ("merge_frames", "… for this many frames in a row cover one object: the track with fewer hits is deleted (its id is not reused); >= 1"),
         ("emit", "confirmed: confirmed and coasting tracks; all: tentative ones too"),
         ("class_decay", "in (0, 1]: per-class score sums are multiplied by this at every hit before adding the new score"),
         ("class_hysteresis", "≥ 1: a track changes class only when another class's sum exceeds its own by this factor"),
@@ -175,7 +189,10 @@ impl TrackerConfig {
                 return err(key, format!("must be a finite number > 0, got {v}"));
             }
         }
-        for (key, v) in [("q", self.q), ("birth_distance", self.birth_distance)] {
+        if self.merge_frames == 0 {
+            return err("merge_frames", "must be at least 1".into());
+        }
+        for (key, v) in [("q", self.q), ("birth_distance", self.birth_distance), ("merge_distance", self.merge_distance), ("merge_speed", self.merge_speed)] {
             if !(v.is_finite() && v >= 0.0) {
                 return err(key, format!("must be a finite number ≥ 0, got {v}"));
             }

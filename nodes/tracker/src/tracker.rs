@@ -28,6 +28,8 @@ struct LiveTrack {
     misses: u32,
     /// Bit k set = a detection k frames ago (bit 0 = this frame).
     history: u64,
+    /// Frames in a row this track has duplicated another (see `merge_duplicates`).
+    duplicate_frames: u32,
 }
 
 pub struct Tracker {
@@ -97,6 +99,7 @@ impl Tracker {
             }
         }
 
+        self.merge_duplicates();
         let config = &self.config;
         self.tracks.retain(|t| !dead(t, config));
         self.emitted()
@@ -210,6 +213,42 @@ impl Tracker {
         (0..dims).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()
     }
 
+    /// Two established tracks that stay on one object (close in x-y, within `max_dz`,
+    /// moving alike, no class conflict) for `merge_frames` frames: the one with fewer hits
+    /// (the younger on a tie) is deleted, so one object keeps one id.
+    fn merge_duplicates(&mut self) {
+        let c = &self.config;
+        if c.merge_distance <= 0.0 {
+            return;
+        }
+        let n = self.tracks.len();
+        let mut duplicate = vec![false; n];
+        for i in 0..n {
+            for j in i + 1..n {
+                let (a, b) = (&self.tracks[i], &self.tracks[j]);
+                if a.state == TrackState::Tentative || b.state == TrackState::Tentative {
+                    continue;
+                }
+                let (pa, pb) = (a.motion.position(), b.motion.position());
+                let (va, vb) = (a.motion.velocity(), b.motion.velocity());
+                let close = (pa[0] - pb[0]).hypot(pa[1] - pb[1]) < c.merge_distance
+                    && c.max_dz.is_none_or(|max| (pa[2] - pb[2]).abs() <= max)
+                    && (va[0] - vb[0]).hypot(va[1] - vb[1]) < c.merge_speed
+                    && !opposite_classes(&a.vote, &b.vote, c.class_confidence);
+                if close {
+                    // The weaker one is the duplicate; on equal hits the younger (larger id).
+                    let weaker = if (a.hits, b.id) >= (b.hits, a.id) { j } else { i };
+                    duplicate[weaker] = true;
+                }
+            }
+        }
+        for (t, dup) in self.tracks.iter_mut().zip(duplicate) {
+            t.duplicate_frames = if dup { t.duplicate_frames + 1 } else { 0 };
+        }
+        let frames = c.merge_frames;
+        self.tracks.retain(|t| t.duplicate_frames < frames);
+    }
+
     fn birth(&mut self, d: &Detection) {
         let c = &self.config;
         let mut t = LiveTrack {
@@ -221,6 +260,7 @@ impl Tracker {
             hits: 1,
             misses: 0,
             history: 1,
+            duplicate_frames: 0,
         };
         t.vote.add(d.class, d.score, c.class_decay, c.class_hysteresis);
         advance(&mut t, c);
@@ -251,6 +291,12 @@ impl Tracker {
 fn class_conflict(vote: &ClassVote, d: &Detection, confidence: f64) -> bool {
     let opposite = matches!((vote.class(), d.class), (Class::Human, Class::Drone) | (Class::Drone, Class::Human));
     opposite && finite_score(d) >= confidence && vote.confidence() >= confidence
+}
+
+/// Both tracks confidently of opposite classes (a drone over a walker's head).
+fn opposite_classes(a: &ClassVote, b: &ClassVote, confidence: f64) -> bool {
+    let opposite = matches!((a.class(), b.class()), (Class::Human, Class::Drone) | (Class::Drone, Class::Human));
+    opposite && a.confidence() >= confidence && b.confidence() >= confidence
 }
 
 fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {

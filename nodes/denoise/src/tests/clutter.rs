@@ -81,3 +81,30 @@ fn cells_split_at_floor_boundaries_and_huge_coordinates_are_safe() {
     f.frame(&[huge]);
     assert_eq!(f.frame(&[huge]), [true], "saturated cells still work");
 }
+
+#[test]
+fn a_person_who_stops_is_protected_for_protect_frames_then_fades_like_furniture() {
+    // A walker arrives at (1.5, 3.5) moving, then stands still (slow) for 12 frames;
+    // furniture at the chair's cell, 3 m away, is slow all along.
+    let mut f = filter().protecting(6);
+    let walker_moving = at(1.5, 3.5, 1.0, 0.8);
+    let walker_still = at(1.6, 3.4, 1.0, 0.02);
+    let chair_far = at(-1.5, 3.5, 0.5, 0.01);
+    assert_eq!(f.frame(&[walker_moving, chair_far]), [false, false]);
+    let mut walker = Vec::new();
+    let mut chair = Vec::new();
+    for _ in 0..12 {
+        let out = f.frame(&[walker_still, chair_far]);
+        walker.push(out[0]);
+        chair.push(out[1]);
+    }
+    // The chair is clutter from its third slow frame on; the walker only once the moving
+    // point is 6 frames old.
+    assert_eq!(chair, [false, true, true, true, true, true, true, true, true, true, true, true]);
+    assert_eq!(walker, [false, false, false, false, false, true, true, true, true, true, true, true]);
+    // Without protection the walker is clutter like the chair.
+    let mut plain = filter();
+    plain.frame(&[walker_moving]);
+    let out: Vec<bool> = (0..4).map(|_| plain.frame(&[walker_still])[0]).collect();
+    assert_eq!(out, [false, false, true, true], "clutter from its third slow frame");
+}

@@ -301,3 +301,69 @@ fn radial_offset_moves_detections_away_from_the_sensor_by_class() {
     assert!(bad.unwrap().check().unwrap_err().to_string().contains("config.radial_offset.human"));
     assert!(serde_json::from_str::<TrackerConfig>(r#"{"radial_offset": {"humans": 0.1}}"#).is_err());
 }
+
+/// A real radar's person: the body and an arm as two clusters, sometimes three pieces,
+/// jittering by ±0.15 m; the person stands still (MARS subjects barely move).
+fn split_person(i: u64, rng: &mut Rng) -> Vec<Detection> {
+    let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.3;
+    let mut dets = vec![human(0.2 + j(rng), 2.0 + j(rng)), human(0.5 + j(rng), 1.9 + j(rng))];
+    if i % 7 == 0 {
+        dets.push(human(0.0 + j(rng), 2.1 + j(rng)));
+    }
+    dets
+}
+
+/// graphs/indoor-real.yaml's tracker: a real radar's cluster centres jump by tens of cm.
+fn real_radar() -> TrackerConfig {
+    TrackerConfig { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, ..TrackerConfig::default() }
+}
+
+#[test]
+fn a_person_split_into_pieces_keeps_one_track() {
+    let mut rng = Rng::new(5);
+    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
+    let out = run(&mut tracker(real_radar()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    let single = out[20..].iter().filter(|f| f.len() == 1).count();
+    assert!(single >= 175, "one track in {single} of 180 frames; ids {all_ids:?}");
+    let last: Vec<u32> = ids(&out[199]);
+    assert_eq!(last.len(), 1, "{:?}", out[199]);
+    // Without merging, the pieces keep two tracks alive.
+    let mut rng = Rng::new(5);
+    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
+    let apart = run(&mut tracker(TrackerConfig { merge_distance: 0.0, ..real_radar() }), frames);
+    assert!(apart[20..].iter().filter(|f| f.len() == 1).count() < single, "merging must be what helps");
+}
+
+#[test]
+fn a_person_standing_still_with_dropouts_keeps_its_id() {
+    // Standing at (1, 3) with ±5 cm jitter; every 10th frame empty, once 4 empty frames
+    // in a row (max_misses is 5).
+    let mut rng = Rng::new(9);
+    let frames: Vec<Vec<Detection>> = (0..300)
+        .map(|i| {
+            let gap = i % 10 == 9 || (152..156).contains(&i);
+            let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.1;
+            if gap { vec![] } else { vec![human(1.0 + j(&mut rng), 3.0 + j(&mut rng))] }
+        })
+        .collect();
+    let out = run(&mut tracker(TrackerConfig::default()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    assert_eq!(all_ids.len(), 1, "{all_ids:?}");
+    assert!(out[5..].iter().all(|f| f.len() == 1), "emitted (coasting through gaps) in every frame");
+}
+
+#[test]
+fn two_people_crossing_are_not_merged() {
+    // Walking towards each other along x at 1.2 m/s each, 0.3 m apart in y.
+    let frames: Vec<Vec<Detection>> = (0..80)
+        .map(|i| {
+            let x = -2.0 + 0.06 * i as f32;
+            vec![human(x, 3.0), human(-x, 3.3)]
+        })
+        .collect();
+    let out = run(&mut tracker(TrackerConfig::default()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    assert_eq!(all_ids.len(), 2, "{all_ids:?}");
+    assert!(out[5..].iter().all(|f| f.len() == 2));
+}
