@@ -8,12 +8,15 @@ use serde::{Deserialize, Serialize};
 pub struct FeatureDatasetConfig {
     pub path: String,
     pub max_pending: usize,
+    /// Truth without per-point labels (a Kinect's skeleton): a point belongs to the
+    /// nearest object within this x-y distance (m), else to no object.
+    pub label_distance: f32,
 }
 
 impl Default for FeatureDatasetConfig {
     fn default() -> Self {
         // `path` has no sensible default: an empty one is refused by `check`.
-        FeatureDatasetConfig { path: String::new(), max_pending: 1000 }
+        FeatureDatasetConfig { path: String::new(), max_pending: 1000, label_distance: 0.6 }
     }
 }
 
@@ -21,6 +24,10 @@ impl FeatureDatasetConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         ("path", "CSV file to write (required; parent dirs are created, an existing file is replaced)"),
         ("max_pending", "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1"),
+        (
+            "label_distance",
+            "m; truth without point labels (objects only, e.g. kinect-truth): a point is the nearest object's within this x-y distance, else noise; > 0",
+        ),
     ];
 
     /// No side effects: `runtime check` calls this; the file is created by the node.
@@ -30,6 +37,9 @@ impl FeatureDatasetConfig {
         }
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
+        }
+        if !(self.label_distance.is_finite() && self.label_distance > 0.0) {
+            return Err(NodeError::new(format!("config.label_distance: must be a distance > 0 m, got {}", self.label_distance)));
         }
         Ok(())
     }

@@ -16,6 +16,7 @@ pub struct Dataset<W: Write> {
     /// How errors and the summary name the output (the path as configured).
     name: String,
     join: ClusterJoin<ClusterFeatures>,
+    label_distance: f32,
     pub rows: u64,
     pub frames: u64,
     /// Rows per label −1, 0, 1 (index label + 1).
@@ -34,14 +35,25 @@ impl Dataset<BufWriter<File>> {
             std::fs::create_dir_all(parent).map_err(fail)?;
         }
         let file = File::create(path).map_err(fail)?;
-        Dataset::new(BufWriter::new(file), config.path.clone(), config.max_pending)
+        let mut dataset = Dataset::new(BufWriter::new(file), config.path.clone(), config.max_pending)?;
+        dataset.label_distance = config.label_distance;
+        Ok(dataset)
     }
 }
 
 impl<W: Write> Dataset<W> {
     pub fn new(mut writer: W, name: String, max_pending: usize) -> Result<Self, NodeError> {
         writeln!(writer, "{}", csv::header()).map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
-        Ok(Dataset { writer, name, join: ClusterJoin::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
+        Ok(Dataset {
+            writer,
+            name,
+            join: ClusterJoin::new(max_pending),
+            label_distance: 0.6,
+            rows: 0,
+            frames: 0,
+            balance: [0; 3],
+            unclassed: 0,
+        })
     }
 
     pub fn push_features(&mut self, m: ClusterFeatures) -> Result<(), NodeError> {
@@ -94,17 +106,27 @@ impl<W: Write> Dataset<W> {
     fn write_frame(&mut self, frame: Option<ClusterFrame<ClusterFeatures>>) -> Result<(), NodeError> {
         let Some(ClusterFrame { items: features, clusters, truth }) = frame else { return Ok(()) };
         let seq = clusters.header.seq;
-        let (n_points, n_labels, n_truth) = (clusters.points.len(), clusters.labels.len(), truth.point_labels.len());
+        let (n_points, n_labels) = (clusters.points.len(), clusters.labels.len());
         if n_labels != n_points {
             return Err(NodeError::new(format!("seq {seq}: clusters message has {n_labels} labels for {n_points} points")));
         }
+        // Objects without point labels (a Kinect's skeleton): a point is the nearest
+        // object's within label_distance in x-y.
+        let by_distance;
+        let point_labels = if truth.point_labels.is_empty() && n_points > 0 {
+            by_distance = nearest_object_labels(&clusters, &truth, self.label_distance);
+            &by_distance
+        } else {
+            &truth.point_labels
+        };
+        let n_truth = point_labels.len();
         if n_truth != n_points {
             return Err(NodeError::new(format!(
                 "seq {seq}: clusters have {n_points} points but truth has {n_truth} point_labels \
                  (wire the truth aligned to the clustered cloud, e.g. denoise/truth)"
             )));
         }
-        let majority = majorities(&clusters, &truth.point_labels);
+        let majority = majorities(&clusters, point_labels);
         for feature in &features.clusters {
             let Some(m) = majority.get(&feature.cluster_id) else {
                 return Err(NodeError::new(format!(
@@ -136,4 +158,21 @@ impl<W: Write> Dataset<W> {
         self.frames += 1;
         Ok(())
     }
+}
+
+/// Per point: the id of the nearest truth object within `max` (x-y), else −1.
+fn nearest_object_labels(clusters: &ClusteredCloud, truth: &GroundTruth, max: f32) -> Vec<i32> {
+    clusters
+        .points
+        .iter()
+        .map(|p| {
+            truth
+                .objects
+                .iter()
+                .map(|o| ((o.position[0] - p.x).hypot(o.position[1] - p.y), o.id as i32))
+                .filter(|(d, _)| *d <= max)
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map_or(NOISE, |(_, id)| id)
+        })
+        .collect()
 }

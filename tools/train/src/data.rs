@@ -109,6 +109,18 @@ impl Dataset {
         self.rows.len() - before
     }
 
+    /// Appends every row of `other` as scenarios of their own (see `add_noise_rows`).
+    pub fn add_rows(&mut self, other: Dataset) -> usize {
+        let offset = self.scenarios.len();
+        self.scenarios.extend(other.scenarios);
+        let n = other.rows.len();
+        self.rows.extend(other.rows.into_iter().map(|mut r| {
+            r.scenario += offset;
+            r
+        }));
+        n
+    }
+
     pub fn class_counts(&self, idx: &[usize]) -> [usize; N_CLASSES] {
         let mut n = [0; N_CLASSES];
         for &i in idx {

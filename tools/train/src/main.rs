@@ -34,6 +34,12 @@ struct Args {
     /// `out/features-raw.csv` from the same graph); comma-separated or repeated.
     #[arg(long, value_delimiter = ',')]
     noise_from: Vec<PathBuf>,
+    /// Also train and test on every row of these feature CSVs: a domain-randomised
+    /// simulator run (graphs/dataset-features-randomized.yaml), real recordings' clusters
+    /// (graphs/dataset-features-real.yaml). Their scenarios are split like --data's (name
+    /// real ones `real-w1-…` to keep them on the training side).
+    #[arg(long, value_delimiter = ',')]
+    also: Vec<PathBuf>,
     /// Where the .onnx files, report.json and the PNGs go.
     #[arg(long, default_value = "nodes/classify/models")]
     out: PathBuf,
@@ -149,6 +155,10 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         let n = ds.add_noise_rows(Dataset::load(p)?);
         println!("{}: {n} noise rows added", p.display());
     }
+    for p in &args.also {
+        let n = ds.add_rows(Dataset::load(p)?);
+        println!("{}: {n} rows added", p.display());
+    }
     let all: Vec<usize> = (0..ds.rows.len()).collect();
     let counts = ds.class_counts(&all);
     println!("{}: {} rows, {} scenarios", args.data.display(), ds.rows.len(), ds.scenarios.len());
@@ -263,6 +273,7 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
     let report = serde_json::json!({
         "data": args.data,
         "noise_from": args.noise_from,
+        "also": args.also,
         "dataset_rows": ds.rows.len(),
         "scenarios": ds.scenarios.len(),
         "class_counts": CLASSES.iter().zip(counts).map(|(c, n)| (c.to_string(), n)).collect::<std::collections::BTreeMap<_, _>>(),

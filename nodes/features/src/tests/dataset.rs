@@ -180,5 +180,25 @@ fn config_defaults_validation_and_docs() {
     let zero = FeatureDatasetConfig { max_pending: 0, ..c };
     assert!(FeatureDataset::validate(&zero).unwrap_err().to_string().contains("config.max_pending"));
     let documented: Vec<&str> = FeatureDataset::config_docs().iter().map(|d| d.0).collect();
-    assert_eq!(documented, ["path", "max_pending"]);
+    assert_eq!(documented, ["path", "max_pending", "label_distance"]);
+}
+
+#[test]
+fn truth_without_point_labels_labels_points_by_the_nearest_object() {
+    // Points at x = 0..4 (y 0); a Kinect-style truth: one human at x = 0.5, no point
+    // labels. Within 0.6 m: points 0 and 1 → cluster 0 is the human's; cluster 1 (x 3) is noise.
+    let mut d = dataset(10);
+    let clusters = line_cloud(3, &[0, 0, -1, 1, -1]);
+    let features = Features::compute(&clusters).expect("features");
+    let mut person = object(9, Class::Human);
+    person.position = [0.5, 0.0, 1.0];
+    d.push_features(features).unwrap();
+    d.push_clusters(clusters).unwrap();
+    d.push_truth(truth(3, &[], vec![person])).unwrap();
+    let rows: Vec<String> = text(&d).lines().skip(1).map(str::to_string).collect();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert!(rows[0].starts_with("walk,3,300,0,9,1,1,"), "{}", rows[0]);
+    assert!(rows[1].starts_with("walk,3,300,1,-1,-1,1,"), "{}", rows[1]);
+    let bad = FeatureDatasetConfig { path: "x.csv".into(), label_distance: 0.0, ..Default::default() };
+    assert_eq!(bad.check().unwrap_err().0, "config.label_distance: must be a distance > 0 m, got 0");
 }
