@@ -33,15 +33,15 @@ nodes:
   mars1-track:
     plugin: tracker
     inputs: { detections: mars1-classify/detections }
-    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, radial_offset: { human: 0.1 } }
+    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_misses: 15, radial_offset: { human: 0.1 } }
   mars1-detections:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }
-    config: { label: "mars1 (train): Human detections vs the Kinect torso", gate: 0.5, report: out/eval-real/mars1-detections.json }
+    config: { label: "mars1 (train): Human detections vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars1-detections.json }
   mars1-tracks:
     plugin: track-eval
     inputs: { tracks: mars1-track/tracks, truth: mars1-truth/truth }
-    config: { label: "mars1 (train): tracks vs the Kinect torso", class: Human, rows: scenario, json: out/eval-real/mars1-tracks.json }
+    config: { label: "mars1 (train): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, json: out/eval-real/mars1-tracks.json }
   mars1-count:
     plugin: count-eval
     inputs: { tracks: mars1-track/tracks }
@@ -65,11 +65,11 @@ nodes:
   mars3-detections:
     plugin: detection-eval
     inputs: { detections: mars3-classify/detections, truth: mars3-truth/truth }
-    config: { label: "mars3 (held out): Human detections vs the Kinect torso", gate: 0.5, report: out/eval-real/mars3-detections.json }
+    config: { label: "mars3 (held out): Human detections vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars3-detections.json }
   mars3-tracks:
     plugin: track-eval
     inputs: { tracks: mars3-track/tracks, truth: mars3-truth/truth }
-    config: { label: "mars3 (held out): tracks vs the Kinect torso", class: Human, rows: scenario, json: out/eval-real/mars3-tracks.json }
+    config: { label: "mars3 (held out): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, json: out/eval-real/mars3-tracks.json }
   mars3-count:
     plugin: count-eval
     inputs: { tracks: mars3-track/tracks }

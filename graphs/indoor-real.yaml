@@ -71,6 +71,8 @@ nodes:
       sigma: 0.25
       birth_distance: 0.8
       merge_speed: 1.0
+      # Real radars run at 10–30 fps and lose a person for a few frames at a time.
+      max_misses: 15
       radial_offset: { human: 0.1 }
 
   viewer:

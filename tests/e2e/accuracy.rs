@@ -1,0 +1,159 @@
+//! Accuracy regression tests: the README's headline figures (simulated and real), each on
+//! the README's own run (they take seconds), with a threshold just below what it gives
+//! today, so that a change that breaks detection, classification or tracking fails CI.
+
+use e2e_tests::*;
+use node_radar_sim::{SimConfig, Simulator};
+use schemas::Class;
+use std::path::Path;
+
+/// Runs `graph` with `sets`; panics with the output on failure.
+fn run(graph: &str, sets: &[String]) -> String {
+    let mut cmd = runtime();
+    cmd.args(["run", graph, "--speed", "max"]);
+    for kv in sets {
+        cmd.args(["--set", kv]);
+    }
+    let o = run_with_timeout(&mut cmd, 600);
+    assert!(o.status.success(), "{graph}: {}", all(&o));
+    all(&o)
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap()
+}
+
+/// The `all` row of an evaluator's JSON report.
+fn all_row(path: &Path) -> serde_json::Value {
+    json(path)["rows"].as_array().unwrap().last().unwrap().clone()
+}
+
+fn f(v: &serde_json::Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("no figure `{key}` in {v}"))
+}
+
+#[test]
+fn real_recordings_keep_their_readme_figures() {
+    let real = root().join("../shared/data/radar-real");
+    if !real.is_dir() {
+        eprintln!("skipped: {} is missing", real.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut sets = Vec::new();
+    for n in ["mars1", "mars3", "walk1", "walk6", "boxing1"] {
+        sets.push(format!("nodes.{n}-count.config.json={}", d.join(format!("{n}-count.json")).display()));
+        if n.starts_with("mars") {
+            sets.push(format!("nodes.{n}-detections.config.report={}", d.join(format!("{n}-detections.json")).display()));
+            sets.push(format!("nodes.{n}-tracks.config.json={}", d.join(format!("{n}-tracks.json")).display()));
+        }
+    }
+    let out = run("graphs/eval-real.yaml", &sets);
+    // (recording, exact-one-Human-detection share ≥, mean error ≤, Human ids ≤, one-track share ≥)
+    for (n, exact, err, ids, one) in THRESHOLDS_REAL {
+        let count = json(&d.join(format!("{n}-count.json")));
+        assert!(f(&count, "human_ids") <= ids, "{n}: {count}\n{out}");
+        assert!(f(&count, "exact_ratio_after_start") >= one, "{n}: {count}");
+        assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: no Drone track on a recording of one person: {count}");
+        if n.starts_with("mars") {
+            let det = all_row(&d.join(format!("{n}-detections.json")));
+            assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
+            assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+        }
+    }
+}
+
+/// Measured by this test's run; the README's "Accuracy on real recordings" has the same
+/// run's figures.
+/// Measured (exact / error / ids / one-track): mars1 0.804 / 0.230 m / 1 / 1.000, mars3
+/// 0.813 / 0.201 m / 5 / 0.927, walk1 – / – / 12 / 0.664, walk6 – / – / 11 / 0.491,
+/// boxing1 – / – / 9 / 0.762.
+const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64); 5] = [
+    ("mars1", 0.78, 0.25, 3.0, 0.95),
+    ("mars3", 0.79, 0.22, 7.0, 0.90),
+    ("walk1", 0.0, 9.0, 15.0, 0.62),
+    ("walk6", 0.0, 9.0, 14.0, 0.45),
+    ("boxing1", 0.0, 9.0, 12.0, 0.72),
+];
+
+#[test]
+fn simulated_tracking_keeps_its_readme_figures() {
+    // The README's run itself (the paper's 210 scenarios × 360 frames, seed 2): ~5 s.
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("tracking.json");
+    let sets = vec![
+        "nodes.source.config.progress=false".to_string(),
+        format!("nodes.eval.config.json={}", report.display()),
+        format!("nodes.eval-greedy.config.json={}", dir.path().join("greedy.json").display()),
+        format!("compare.json={}", dir.path().join("compare.json").display()),
+    ];
+    run("graphs/eval-tracking.yaml", &sets);
+    let rows = json(&report)["rows"].as_array().unwrap().clone();
+    let row = |name: &str| rows.iter().find(|r| r["scenario"] == name).unwrap_or_else(|| panic!("no row {name}")).clone();
+    let (all, human) = (row("all"), row("human"));
+    let (mota, idf1, human_mota, human_err) = SIM_TRACKING;
+    assert!(f(&all, "mota") >= mota, "{all}");
+    assert!(f(&all, "idf1") >= idf1, "{all}");
+    assert!(f(&human, "mota") >= human_mota, "{human}");
+    assert!(f(&human, "mean_error_m") <= human_err, "{human}");
+}
+
+/// (MOTA all, IDF1 all, MOTA one walker, mean error one walker m); measured 0.707, 0.664,
+/// 0.985, 0.037 m.
+const SIM_TRACKING: (f64, f64, f64, f64) = (0.69, 0.645, 0.97, 0.045);
+
+#[test]
+fn simulated_clustering_keeps_its_readme_figures() {
+    // The README's run itself (210 scenarios × 360 frames, seed 2): ~8 s.
+    let dir = tempfile::tempdir().unwrap();
+    let cmp = dir.path().join("compare.json");
+    let sets = vec![
+        format!("compare.json={}", cmp.display()),
+        format!("compare.chart={}", dir.path().join("c.png").display()),
+    ];
+    run("graphs/compare-clustering.yaml", &sets);
+    let v = json(&cmp);
+    let rows = v["rows"].as_array().unwrap_or_else(|| panic!("{v}"));
+    let acc = |candidate: &str| {
+        let r = rows.iter().find(|r| r["node"] == candidate).unwrap_or_else(|| panic!("no {candidate} in {v}"));
+        let figures = r["figures"].as_array().unwrap();
+        let pair = figures.iter().find(|p| p[0] == "accuracy").unwrap_or_else(|| panic!("{r}"));
+        pair[1].as_f64().unwrap()
+    };
+    let (dynamic, denoised) = SIM_CLUSTERING;
+    assert!(acc("dynamic") >= dynamic, "{v}");
+    assert!(acc("denoised-dynamic") >= denoised, "{v}");
+}
+
+/// Frame accuracy % of `dynamic-dbscan` and `denoise → dynamic-dbscan`; measured 67.8, 81.9.
+const SIM_CLUSTERING: (f64, f64) = (67.0, 81.0);
+
+#[test]
+fn the_indoor_graph_tracks_the_walker_where_the_simulator_put_it() {
+    // Not a comparison with another run: the tracks against the simulator's own truth.
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("tracks.jsonl");
+    run(
+        "graphs/indoor.yaml",
+        &["zenoh.listen=[]".into(), "nodes.viewer.config.port=0".into(), format!("nodes.log.config.path={}", log.display())],
+    );
+    let sim = Simulator::new(SimConfig { scenario: "front-p2-diagonal-up-slow".into(), frames: 200, seed: 7, ..SimConfig::default() })
+        .unwrap();
+    let lines = read_jsonl(&log);
+    assert_eq!(lines.len(), 200);
+    let mut near = 0;
+    for line in &lines[20..] {
+        let seq = line["seq"].as_u64().unwrap();
+        let truth = sim.frame(seq).unwrap().truth;
+        let walker = truth.objects.iter().find(|o| o.class == Class::Human).expect("a walker in every frame");
+        let found = line["msg"]["tracks"].as_array().unwrap().iter().any(|t| {
+            let p = &t["position"];
+            let (dx, dy) = (p[0].as_f64().unwrap() - walker.position[0] as f64, p[1].as_f64().unwrap() - walker.position[1] as f64);
+            t["class"] == "Human" && dx.hypot(dy) <= 0.5
+        });
+        near += usize::from(found);
+    }
+    assert!(near as f64 >= 0.95 * 180.0, "a Human track within 0.5 m of the walker in {near} of 180 frames");
+}
