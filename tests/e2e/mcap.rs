@@ -120,7 +120,13 @@ fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
     let o = record(Path::new("graphs/indoor.yaml"), links, &second, &args);
     assert!(o.status.success(), "{}", all(&o));
     let err = stderr(&o);
-    assert!(err.contains("mcap-source: warning: config keys `frames`, `scenario`, `seed`"), "radar-sim's keys are left over: {err}");
+    // The runtime drops radar-sim's keys when the plugin changes (a note), so mcap-source
+    // has none left over to warn about.
+    assert!(
+        err.contains("nodes.source: plugin `radar-sim` → `mcap-source`: the file's config for `radar-sim` (scenario, frames, seed) is not used"),
+        "{err}"
+    );
+    assert!(!err.contains("mcap-source: warning: config keys"), "radar-sim's keys are left over: {err}");
     // Every channel goes to the output of its schema; `clusters` is wired to nothing here.
     assert!(err.contains("90 messages replayed in log-time order (cloud 30 ← source/cloud, truth 30 ← source/truth, clusters 30 ← cluster/clusters)"), "{err}");
     let (_, a) = read_mcap(&first);
