@@ -26,10 +26,18 @@ fn config(name: &str) -> String {
 struct Router {
     child: Child,
     endpoint: String,
+    /// One router (and its clients) at a time: three TLS routers with their hosts at once
+    /// on a 2-core CI machine stalled a TLS link in one CI run (a host's liveliness token
+    /// lapsed before its end of stream; deploy/README.md, "Known problems").
+    _serial: std::sync::MutexGuard<'static, ()>,
 }
+
+static ONE_ROUTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Router {
     fn start() -> Router {
+        // A test that failed while holding it must not fail the others too.
+        let serial = ONE_ROUTER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let port = free_port();
         let endpoint = format!("tls/localhost:{port}");
         let child = spawn(runtime().args(["router", "--listen", &endpoint, "--zenoh-config", &config("router")]));
@@ -38,7 +46,7 @@ impl Router {
             assert!(Instant::now() < deadline, "the router does not listen on {endpoint}");
             std::thread::sleep(Duration::from_millis(50));
         }
-        Router { child, endpoint }
+        Router { child, endpoint, _serial: serial }
     }
 
     /// `runtime <verb> KEY` as `who` (a config of make-certs.sh) through this router.
@@ -135,9 +143,10 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
         .iter()
         .map(|h| {
             let mut cmd = runtime();
-            // Paced at 5× real time: flat-out bursts through the TLS router stalled Zenoh's
-            // TLS link here in 2 of 3 runs (deploy/README.md, "Known problems").
-            cmd.args(["run", "graphs/indoor-distributed.yaml", "--speed", "5", "--host", h, "--wait-timeout", "30"]);
+            // Paced at 3× real time: flat-out bursts through the TLS router stalled Zenoh's
+            // TLS link here in 2 of 3 runs, and 5× once on a loaded CI machine
+            // (deploy/README.md, "Known problems").
+            cmd.args(["run", "graphs/indoor-distributed.yaml", "--speed", "3", "--host", h, "--wait-timeout", "30"]);
             for kv in [format!("hosts.{h}.listen=[]"), format!("hosts.{h}.connect=[{}]", router.endpoint), format!("hosts.{h}.config={}", config(h))] {
                 cmd.arg("--set").arg(kv);
             }
