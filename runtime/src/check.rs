@@ -225,7 +225,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
     for (id, spec) in &g.nodes {
         let Some(kind) = kinds.get(id.as_str()) else { continue };
         let key = format!("nodes.{id}");
-        let spec = &with_scene(spec, g.scene.as_ref(), kind);
+        let spec = with_scene(spec, g.scene.as_ref(), kind);
         if let Err(e) = kind.validate(&spec.config) {
             diags.push(
                 Diag::new(format!("{key}.config"), format!("rejected by node kind `{}`: {e}", kind.name))
@@ -297,7 +297,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
             );
         }
         let output_keys = kind.outputs.iter().map(|p| link_key(&g.name, &g.instance, id, &p.name)).collect();
-        planned.push(PlannedNode { id: id.clone(), spec: spec.clone(), kind: kind.clone(), inputs, output_keys });
+        planned.push(PlannedNode { id: id.clone(), spec, kind: kind.clone(), inputs, output_keys });
     }
 
     let order = match topo_order(&planned) {

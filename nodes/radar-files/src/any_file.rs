@@ -47,9 +47,12 @@ fn first_line(path: &Path) -> Result<String, NodeError> {
     let mut reader = BufReader::new(open(path)?);
     let mut line = String::new();
     // A line of 64 KiB is no header of ours; the reader will say what is wrong with it.
-    while reader.by_ref().take(64 * 1024).read_line(&mut line).map_err(|e| {
-        NodeError::new(format!("config.path: cannot read {}: {e}", path.display()))
-    })? > 0
+    while reader
+        .by_ref()
+        .take(64 * 1024)
+        .read_line(&mut line)
+        .map_err(|e| NodeError::new(format!("config.path: cannot read {}: {e}", path.display())))?
+        > 0
     {
         if !line.trim().is_empty() {
             break;
@@ -102,8 +105,7 @@ pub struct RadarFile(Reader);
 impl Node for RadarFile {
     type Config = RadarFileConfig;
     const KIND: &'static str = "radar-file";
-    const DESCRIPTION: &'static str =
-        "any radar recording: TI demo CSV, `rostopic echo` text of a ti_mmwave_rospkg topic, or a JSON Lines recording (picked from the file)";
+    const DESCRIPTION: &'static str = "any radar recording: TI demo CSV, `rostopic echo` text of a ti_mmwave_rospkg topic, or a JSON Lines recording (picked from the file)";
 
     fn outputs() -> Vec<Port> {
         // `truth` only for recordings that hold it (JSON Lines).
@@ -117,7 +119,10 @@ impl Node for RadarFile {
                 "sensor",
                 "mounting and units, as for the chosen reader (TI CSV: ti axes, linear power; rostopic: ros axes, dB; jsonl: the identity)",
             ),
-            ("…", "any other key of the chosen reader (ti-csv-source, rostopic-source, jsonl-source), e.g. columns, fields, period_ms"),
+            (
+                "…",
+                "any other key of the chosen reader (ti-csv-source, rostopic-source, jsonl-source), e.g. columns, fields, period_ms",
+            ),
         ]
     }
     fn validate(config: &RadarFileConfig) -> Result<(), NodeError> {

@@ -35,7 +35,10 @@ impl<R: BufRead> KinectReader<R> {
         let names: Vec<String> =
             header.trim_start_matches('\u{feff}').trim_end().split(',').map(|s| s.trim().to_lowercase()).collect();
         if names.len() < 3 {
-            return Err(format!("{name}: the header row has {} columns; expected <Joint>_X, _Y, _Z columns", names.len()));
+            return Err(format!(
+                "{name}: the header row has {} columns; expected <Joint>_X, _Y, _Z columns",
+                names.len()
+            ));
         }
         let mut columns = Vec::new();
         let mut missing = Vec::new();
@@ -95,13 +98,17 @@ impl<R: BufRead> KinectReader<R> {
     fn parse(&self) -> Result<[f32; 3], (&'static str, String)> {
         let fields: Vec<&str> = self.line.trim_end().split(',').collect();
         if fields.len() != self.fields {
-            return Err(("wrong field count", format!("row has {} fields, the header has {}", fields.len(), self.fields)));
+            return Err((
+                "wrong field count",
+                format!("row has {} fields, the header has {}", fields.len(), self.fields),
+            ));
         }
         let mut sum = [0f64; 3];
         for cols in &self.columns {
             for (axis, &c) in cols.iter().enumerate() {
                 let t = fields[c].trim();
-                let v: f64 = t.parse().map_err(|_| ("not a number", format!("field {} `{t}` is not a number", c + 1)))?;
+                let v: f64 =
+                    t.parse().map_err(|_| ("not a number", format!("field {} `{t}` is not a number", c + 1)))?;
                 if !v.is_finite() || v.abs() > 1e4 {
                     return Err(("not a position", format!("field {} `{t}` is not a position in metres", c + 1)));
                 }
@@ -160,13 +167,19 @@ mod tests {
                 "k.csv:5: field 8 `inf` is not a position in metres; that frame has no truth",
             ]
         );
-        assert_eq!(r.summary(), "k.csv: 4 rows read, 3 without truth (1 not a number, 1 not a position, 1 wrong field count)");
+        assert_eq!(
+            r.summary(),
+            "k.csv: 4 rows read, 3 without truth (1 not a number, 1 not a position, 1 wrong field count)"
+        );
     }
 
     #[test]
     fn a_missing_joint_names_the_joints_the_file_has() {
         let err = reader(HEADER, &["SpineMid", "Pelvis"]).err().unwrap();
-        assert_eq!(err, "k.csv: no columns Pelvis_X/_Y/_Z for joint(s) Pelvis; the file has joints spinebase, spinemid, head");
+        assert_eq!(
+            err,
+            "k.csv: no columns Pelvis_X/_Y/_Z for joint(s) Pelvis; the file has joints spinebase, spinemid, head"
+        );
         assert!(reader("", &["SpineMid"]).err().unwrap().contains("expected <Joint>_X"));
     }
 }

@@ -15,6 +15,18 @@ pub(crate) fn open(path: &Path) -> Result<File, NodeError> {
         .map_err(|e| NodeError::new(format!("config.path: cannot open {} for reading: {e}", path.display())))
 }
 
+/// A cloud reader's next frame on `cloud`, or the end of the stream; `what` names the
+/// input in the error (`cannot read the CSV: …`).
+fn send_cloud(frame: std::io::Result<Option<PointCloud>>, what: &str, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+    match frame.map_err(|e| NodeError::new(format!("cannot read {what}: {e}")))? {
+        Some(cloud) => {
+            out.send("cloud", &cloud)?;
+            Ok(Poll::Ready)
+        }
+        None => Ok(Poll::Done),
+    }
+}
+
 pub struct JsonlSource {
     reader: RecordingReader<BufReader<File>>,
 }
@@ -92,13 +104,7 @@ impl Node for TiCsvSource {
         Ok(TiCsvSource { reader })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        match self.reader.next_frame().map_err(|e| NodeError::new(format!("cannot read the CSV: {e}")))? {
-            Some(cloud) => {
-                out.send("cloud", &cloud)?;
-                Ok(Poll::Ready)
-            }
-            None => Ok(Poll::Done),
-        }
+        send_cloud(self.reader.next_frame(), "the CSV", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         eprintln!("{}: {}", Self::KIND, self.reader.summary());
@@ -134,13 +140,7 @@ impl Node for RostopicSource {
         Ok(RostopicSource { reader })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        match self.reader.next_frame().map_err(|e| NodeError::new(format!("cannot read the text: {e}")))? {
-            Some(cloud) => {
-                out.send("cloud", &cloud)?;
-                Ok(Poll::Ready)
-            }
-            None => Ok(Poll::Done),
-        }
+        send_cloud(self.reader.next_frame(), "the text", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         eprintln!("{}: {}", Self::KIND, self.reader.summary());
@@ -233,7 +233,8 @@ impl Node for KinectTruth {
         )
         .map_err(NodeError::new)?;
         kinect.warnings.echo_to_stderr(Self::KIND);
-        let radar_file = open(&config.radar.path).map_err(|e| NodeError::new(e.0.replacen("config.path", "config.radar.path", 1)))?;
+        let radar_file = open(&config.radar.path)
+            .map_err(|e| NodeError::new(e.0.replacen("config.path", "config.radar.path", 1)))?;
         let options = TiCsvOptions::from_config(&config.radar)?;
         let radar = TiCsvReader::new(BufReader::new(radar_file), config.radar.path.display().to_string(), options)
             .map_err(NodeError::new)?;
@@ -254,7 +255,8 @@ impl Node for KinectTruth {
         })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some(cloud) = self.radar.next_frame().map_err(|e| NodeError::new(format!("cannot read the radar CSV: {e}")))?
+        let Some(cloud) =
+            self.radar.next_frame().map_err(|e| NodeError::new(format!("cannot read the radar CSV: {e}")))?
         else {
             return Ok(Poll::Done);
         };
@@ -269,15 +271,25 @@ impl Node for KinectTruth {
             }
             None => Vec::new(),
         };
-        out.send("truth", &GroundTruth { header: cloud.header, scenario: self.scenario.clone(), objects, point_labels: Vec::new() })?;
+        out.send(
+            "truth",
+            &GroundTruth { header: cloud.header, scenario: self.scenario.clone(), objects, point_labels: Vec::new() },
+        )?;
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let mut extra = 0;
-        while self.kinect.next_row().map_err(|e| NodeError::new(format!("cannot read the Kinect CSV: {e}")))?.is_some() {
+        while self.kinect.next_row().map_err(|e| NodeError::new(format!("cannot read the Kinect CSV: {e}")))?.is_some()
+        {
             extra += 1;
         }
-        eprintln!("{}: {}; {} radar frames, {} with a position", Self::KIND, self.kinect.summary(), self.frames, self.with_truth);
+        eprintln!(
+            "{}: {}; {} radar frames, {} with a position",
+            Self::KIND,
+            self.kinect.summary(),
+            self.frames,
+            self.with_truth
+        );
         if self.rows_short || extra > 0 {
             eprintln!(
                 "{}: warning: the Kinect file has {} rows for {} radar frames: rows are paired with frames in order, so the pairing is off",

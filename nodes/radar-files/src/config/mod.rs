@@ -425,7 +425,9 @@ impl KinectTruthConfig {
         }
         self.radar.check().map_err(|e| NodeError::new(e.0.replacen("config.", "config.radar.", 1)))?;
         if self.joints.is_empty() || self.joints.iter().any(|j| j.trim().is_empty()) {
-            return Err(NodeError::new("config.joints: list one or more joint names, e.g. [SpineBase, SpineMid, SpineShoulder]"));
+            return Err(NodeError::new(
+                "config.joints: list one or more joint names, e.g. [SpineBase, SpineMid, SpineShoulder]",
+            ));
         }
         if !self.extent.iter().all(|v| v.is_finite() && *v > 0.0) {
             return Err(NodeError::new(format!("config.extent: must be three sizes > 0 m, got {:?}", self.extent)));
@@ -435,8 +437,14 @@ impl KinectTruthConfig {
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         ("path", "Kinect skeleton CSV, one row per radar frame (required)"),
-        ("radar", "the radar recording the rows belong to, as ti-csv-source's config (path required; its sensor block moves the joints too)"),
-        ("joints", "joints whose mean is the person's position (default: the torso, SpineBase, SpineMid, SpineShoulder)"),
+        (
+            "radar",
+            "the radar recording the rows belong to, as ti-csv-source's config (path required; its sensor block moves the joints too)",
+        ),
+        (
+            "joints",
+            "joints whose mean is the person's position (default: the torso, SpineBase, SpineMid, SpineShoulder)",
+        ),
         ("scenario", "scenario name of every frame (empty: the radar file's name)"),
         ("extent", "[x, y, z] box size of the person, m"),
     ];
