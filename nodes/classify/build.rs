@@ -27,7 +27,10 @@ fn main() {
 
     let out_dir = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let base = target_base(&out_dir);
-    println!("cargo:rustc-env=NODE_CLASSIFY_TARGET_DIR={}", base.display());
+    println!(
+        "cargo:rustc-env=NODE_CLASSIFY_TARGET_DIR={}",
+        base.display()
+    );
     let install_dir = base.join("onnxruntime");
     let capi = install_dir.join("onnxruntime").join("capi");
     // Cargo reruns this script when a watched file changes or is missing: the library once
@@ -38,7 +41,10 @@ fn main() {
     if let Some(path) = env::var_os("RUNTIME_ORT_DYLIB").filter(|p| !p.is_empty()) {
         let path = PathBuf::from(path);
         if !path.is_file() {
-            println!("cargo:warning=RUNTIME_ORT_DYLIB={} does not exist; node-classify will fail to load it", path.display());
+            println!(
+                "cargo:warning=RUNTIME_ORT_DYLIB={} does not exist; node-classify will fail to load it",
+                path.display()
+            );
         }
         return;
     }
@@ -46,17 +52,26 @@ fn main() {
         watch(&found);
         return;
     }
-    let command = format!("python3 -m pip install --no-deps --target {} onnxruntime=={ORT_VERSION}", install_dir.display());
+    let command = format!(
+        "python3 -m pip install --no-deps --target {} onnxruntime=={ORT_VERSION}",
+        install_dir.display()
+    );
     if env::var("RUNTIME_NO_ORT_INSTALL").is_ok_and(|v| v == "1") {
-        println!("cargo:warning=RUNTIME_NO_ORT_INSTALL=1: not installing ONNX Runtime; the classify node needs it at run time: {command}");
+        println!(
+            "cargo:warning=RUNTIME_NO_ORT_INSTALL=1: not installing ONNX Runtime; the classify node needs it at run time: {command}"
+        );
         return;
     }
     if env::var("CARGO_CFG_TARGET_OS").is_ok_and(|os| os != "linux") {
-        println!("cargo:warning=node-classify installs ONNX Runtime automatically on Linux only; set RUNTIME_ORT_DYLIB or the node's `ort_library` to your libonnxruntime");
+        println!(
+            "cargo:warning=node-classify installs ONNX Runtime automatically on Linux only; set RUNTIME_ORT_DYLIB or the node's `ort_library` to your libonnxruntime"
+        );
         return;
     }
 
-    println!("cargo:warning=installing ONNX Runtime {ORT_VERSION} for the classify node (once per target dir): {command}");
+    println!(
+        "cargo:warning=installing ONNX Runtime {ORT_VERSION} for the classify node (once per target dir): {command}"
+    );
     let started = Instant::now();
     match install(&install_dir) {
         Ok(()) => match find_library(&capi) {
@@ -65,7 +80,11 @@ fn main() {
                 // this script once more (quietly: it finds the library), and later builds
                 // do not replay these install messages.
                 watch(&lib);
-                println!("cargo:warning=installed {} in {:.1} s", lib.display(), started.elapsed().as_secs_f64());
+                println!(
+                    "cargo:warning=installed {} in {:.1} s",
+                    lib.display(),
+                    started.elapsed().as_secs_f64()
+                );
             }
             None => {
                 watch(&capi.join(format!("libonnxruntime.so.{ORT_VERSION}")));
@@ -88,7 +107,11 @@ fn main() {
 /// `<base>/<profile>/build/<pkg>-<hash>/out`. With `--target T` it is `target/T`, which is
 /// also where `current_exe()/..` of the runtime points.
 fn target_base(out_dir: &Path) -> PathBuf {
-    out_dir.ancestors().nth(4).map(Path::to_path_buf).unwrap_or_else(|| out_dir.to_path_buf())
+    out_dir
+        .ancestors()
+        .nth(4)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| out_dir.to_path_buf())
 }
 
 fn find_library(capi: &Path) -> Option<PathBuf> {
@@ -96,7 +119,11 @@ fn find_library(capi: &Path) -> Option<PathBuf> {
         .ok()?
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so")))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("libonnxruntime.so"))
+        })
         .filter(|p| p.is_file())
         .collect();
     found.sort();
@@ -105,11 +132,20 @@ fn find_library(capi: &Path) -> Option<PathBuf> {
 
 fn install(install_dir: &Path) -> Result<(), String> {
     let parent = install_dir.parent().ok_or("install folder has no parent")?;
-    std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    std::fs::create_dir_all(parent)
+        .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
     let staging = parent.join(format!("onnxruntime.partial-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&staging);
     let output = Command::new("python3")
-        .args(["-m", "pip", "install", "--no-deps", "--disable-pip-version-check", "--no-input", "--target"])
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--no-deps",
+            "--disable-pip-version-check",
+            "--no-input",
+            "--target",
+        ])
         .arg(&staging)
         .arg(format!("onnxruntime=={ORT_VERSION}"))
         .output()
@@ -134,7 +170,10 @@ fn install(install_dir: &Path) -> Result<(), String> {
         }
         Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
-            Err(format!("cannot move the install into {}: {e}", install_dir.display()))
+            Err(format!(
+                "cannot move the install into {}: {e}",
+                install_dir.display()
+            ))
         }
     }
 }

@@ -26,13 +26,26 @@ pub fn detect() -> Option<Workspace> {
     let exe = std::env::current_exe().ok()?;
     let out_dir = exe.parent()?.to_path_buf();
     let release = out_dir.file_name()? == "release";
-    let root = out_dir.ancestors().skip(1).take(4).find(|d| is_workspace(d))?.to_path_buf();
+    let root = out_dir
+        .ancestors()
+        .skip(1)
+        .take(4)
+        .find(|d| is_workspace(d))?
+        .to_path_buf();
     let mut crates = Vec::new();
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root.join("nodes")).ok()?.flatten().map(|e| e.path()).collect();
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root.join("nodes"))
+        .ok()?
+        .flatten()
+        .map(|e| e.path())
+        .collect();
     dirs.sort();
     for dir in dirs {
-        let Ok(text) = std::fs::read_to_string(dir.join("Cargo.toml")) else { continue };
-        let Ok(manifest) = text.parse::<toml::Table>() else { continue };
+        let Ok(text) = std::fs::read_to_string(dir.join("Cargo.toml")) else {
+            continue;
+        };
+        let Ok(manifest) = text.parse::<toml::Table>() else {
+            continue;
+        };
         let package = manifest.get("package");
         let name = package.and_then(|p| p.get("name")).and_then(|n| n.as_str());
         let kinds = package
@@ -41,11 +54,23 @@ pub fn detect() -> Option<Workspace> {
             .and_then(|r| r.get("kinds"))
             .and_then(|k| k.as_array());
         if let (Some(name), Some(kinds)) = (name, kinds) {
-            let kinds = kinds.iter().filter_map(|k| k.as_str().map(String::from)).collect();
-            crates.push(NodeCrate { name: name.to_string(), dir, kinds });
+            let kinds = kinds
+                .iter()
+                .filter_map(|k| k.as_str().map(String::from))
+                .collect();
+            crates.push(NodeCrate {
+                name: name.to_string(),
+                dir,
+                kinds,
+            });
         }
     }
-    Some(Workspace { root, out_dir, release, crates })
+    Some(Workspace {
+        root,
+        out_dir,
+        release,
+        crates,
+    })
 }
 
 fn is_workspace(dir: &Path) -> bool {
@@ -58,22 +83,39 @@ fn newest(path: &Path) -> Option<SystemTime> {
     if meta.is_file() {
         return meta.modified().ok();
     }
-    std::fs::read_dir(path).ok()?.flatten().filter_map(|e| newest(&e.path())).max()
+    std::fs::read_dir(path)
+        .ok()?
+        .flatten()
+        .filter_map(|e| newest(&e.path()))
+        .max()
 }
 
 impl Workspace {
     pub fn library(&self, krate: &NodeCrate) -> PathBuf {
-        let file = format!("{}{}{}", std::env::consts::DLL_PREFIX, krate.name.replace('-', "_"), std::env::consts::DLL_SUFFIX);
+        let file = format!(
+            "{}{}{}",
+            std::env::consts::DLL_PREFIX,
+            krate.name.replace('-', "_"),
+            std::env::consts::DLL_SUFFIX
+        );
         self.out_dir.join(file)
     }
 
     /// Why `krate` needs building, if it does.
     fn stale(&self, krate: &NodeCrate) -> Option<&'static str> {
-        let Some(built) = newest(&self.library(krate)) else { return Some("not built yet") };
+        let Some(built) = newest(&self.library(krate)) else {
+            return Some("not built yet");
+        };
         // What cargo rebuilds the library for: sources and manifests of the crate and of
         // the two crates every node depends on (not READMEs, which cargo ignores).
-        let crates = [krate.dir.clone(), self.root.join("schemas"), self.root.join("runtime/sdk")];
-        let inputs = crates.iter().flat_map(|d| [d.join("src"), d.join("Cargo.toml")]);
+        let crates = [
+            krate.dir.clone(),
+            self.root.join("schemas"),
+            self.root.join("runtime/sdk"),
+        ];
+        let inputs = crates
+            .iter()
+            .flat_map(|d| [d.join("src"), d.join("Cargo.toml")]);
         let newest_source = inputs.filter_map(|p| newest(&p)).max()?;
         (newest_source > built).then_some("its sources changed")
     }
@@ -101,12 +143,20 @@ impl Workspace {
         for (krate, _) in &todo {
             cmd.args(["-p", &krate.name]);
         }
-        let what: Vec<String> = todo.iter().map(|(k, why)| format!("{} ({why})", k.name)).collect();
+        let what: Vec<String> = todo
+            .iter()
+            .map(|(k, why)| format!("{} ({why})", k.name))
+            .collect();
         eprintln!("runtime: building node crates: {}", what.join(", "));
         eprintln!("runtime: $ {}", shown(&cmd));
-        let status = cmd.status().map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
+        let status = cmd
+            .status()
+            .map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
         if !status.success() {
-            return Err(format!("building node crates failed ({status}); run `{}` to see why", shown(&cmd)));
+            return Err(format!(
+                "building node crates failed ({status}); run `{}` to see why",
+                shown(&cmd)
+            ));
         }
         Ok(())
     }
@@ -123,7 +173,10 @@ fn shown(cmd: &Command) -> String {
 
 /// Run a node's `build:` command (in the graph's folder) when its `path:` is missing.
 pub fn run_build_step(node: &str, command: &str, dir: &Path, file: &Path) -> Result<(), String> {
-    eprintln!("runtime: node `{node}`: {} is missing; building it: {command}", file.display());
+    eprintln!(
+        "runtime: node `{node}`: {} is missing; building it: {command}",
+        file.display()
+    );
     let status = Command::new("sh")
         .args(["-c", command])
         .current_dir(dir)
@@ -133,7 +186,10 @@ pub fn run_build_step(node: &str, command: &str, dir: &Path, file: &Path) -> Res
         return Err(format!("nodes.{node}.build: `{command}` failed ({status})"));
     }
     if !file.exists() {
-        return Err(format!("nodes.{node}.build: `{command}` succeeded but {} still does not exist; check `path:`", file.display()));
+        return Err(format!(
+            "nodes.{node}.build: `{command}` succeeded but {} still does not exist; check `path:`",
+            file.display()
+        ));
     }
     Ok(())
 }

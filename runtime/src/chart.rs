@@ -13,8 +13,14 @@ pub struct Panel<'a> {
     pub values: Vec<Vec<Option<f64>>>,
 }
 
-const COLOURS: [RGBColor; 6] =
-    [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44), RGBColor(214, 39, 40), RGBColor(148, 103, 189), RGBColor(140, 86, 75)];
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
 
 /// Fonts tried in order; `RUNTIME_FONT` (a .ttf path) comes first.
 const FONTS: [&str; 3] = [
@@ -44,11 +50,16 @@ fn font() -> Result<(), String> {
 pub fn bars(path: &Path, title: &str, series: &[String], panels: &[Panel]) -> Result<(), String> {
     font()?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
     // Panels in rows of at most PER_ROW, each as wide as the widest.
     const PER_ROW: usize = 4;
-    let panel_width = panels.iter().map(|p| (90 + p.groups.len() * (series.len() * 34 + 30)).max(300)).max().unwrap_or(300) as u32;
+    let panel_width = panels
+        .iter()
+        .map(|p| (90 + p.groups.len() * (series.len() * 34 + 30)).max(300))
+        .max()
+        .unwrap_or(300) as u32;
     let rows = panels.len().div_ceil(PER_ROW).max(1) as u32;
     let width = (panel_width * panels.len().clamp(1, PER_ROW) as u32).max(480);
     let legend_rows = series.len().div_ceil(4) as u32;
@@ -60,10 +71,17 @@ pub fn bars(path: &Path, title: &str, series: &[String], panels: &[Panel]) -> Re
         head.draw(&Text::new(title.to_string(), (12, 8), ("sans-serif", 20)))?;
         for (i, name) in series.iter().enumerate() {
             let (x, y) = (12 + 260 * (i % 4) as i32, 40 + 22 * (i / 4) as i32);
-            head.draw(&Rectangle::new([(x, y), (x + 14, y + 14)], COLOURS[i % COLOURS.len()].filled()))?;
+            head.draw(&Rectangle::new(
+                [(x, y), (x + 14, y + 14)],
+                COLOURS[i % COLOURS.len()].filled(),
+            ))?;
             head.draw(&Text::new(name.clone(), (x + 20, y), ("sans-serif", 15)))?;
         }
-        for (row, chunk) in body.split_evenly((rows as usize, 1)).iter().zip(panels.chunks(PER_ROW)) {
+        for (row, chunk) in body
+            .split_evenly((rows as usize, 1))
+            .iter()
+            .zip(panels.chunks(PER_ROW))
+        {
             let mut rest = row.clone();
             for panel in chunk {
                 let (area, right) = rest.split_horizontally(panel_width);
@@ -77,12 +95,26 @@ pub fn bars(path: &Path, title: &str, series: &[String], panels: &[Panel]) -> Re
     draw().map_err(|e| format!("cannot draw {}: {e}", path.display()))
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, p: &Panel, n_series: usize) -> Result<(), Box<dyn std::error::Error>>
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &Panel,
+    n_series: usize,
+) -> Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
-    let top = p.values.iter().flatten().flatten().fold(0.0f64, |a, &b| a.max(b));
-    let bottom = p.values.iter().flatten().flatten().fold(0.0f64, |a, &b| a.min(b));
+    let top = p
+        .values
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(0.0f64, |a, &b| a.max(b));
+    let bottom = p
+        .values
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(0.0f64, |a, &b| a.min(b));
     let span = (top - bottom).max(1e-9);
     let slots = p.groups.len() * (n_series + 1);
     let mut chart = ChartBuilder::on(area)
@@ -98,7 +130,11 @@ where
         .x_labels(slots)
         .x_label_formatter(&|slot| {
             let (g, k) = (slot / (n_series + 1), slot % (n_series + 1));
-            if k == n_series / 2 { groups.get(g).cloned().unwrap_or_default() } else { String::new() }
+            if k == n_series / 2 {
+                groups.get(g).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
         .draw()?;
     for (g, row) in p.values.iter().enumerate() {
@@ -106,9 +142,16 @@ where
             let Some(v) = *v else { continue };
             let x = g * (n_series + 1) + s;
             let colour = COLOURS[s % COLOURS.len()];
-            chart.draw_series(std::iter::once(Rectangle::new([(x, 0.0f64.max(bottom)), (x + 1, v)], colour.filled())))?;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x, 0.0f64.max(bottom)), (x + 1, v)],
+                colour.filled(),
+            )))?;
             let label = crate::compare::format_value(Some(v));
-            chart.draw_series(std::iter::once(Text::new(label, (x, v + 0.02 * span), ("sans-serif", 12))))?;
+            chart.draw_series(std::iter::once(Text::new(
+                label,
+                (x, v + 0.02 * span),
+                ("sans-serif", 12),
+            )))?;
         }
     }
     Ok(())

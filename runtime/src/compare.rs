@@ -28,7 +28,10 @@ pub struct Row {
 
 impl Row {
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.figures.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+        self.figures
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
     }
 }
 
@@ -46,7 +49,11 @@ fn downstream(plan: &Plan, from: &str) -> BTreeSet<String> {
     let mut reached = BTreeSet::new();
     // The plan is in topological order: one pass reaches everything.
     for node in &plan.nodes {
-        if node.inputs.iter().any(|i| i.from_node == from || reached.contains(&i.from_node)) {
+        if node
+            .inputs
+            .iter()
+            .any(|i| i.from_node == from || reached.contains(&i.from_node))
+        {
             reached.insert(node.id.clone());
         }
     }
@@ -54,7 +61,11 @@ fn downstream(plan: &Plan, from: &str) -> BTreeSet<String> {
 }
 
 pub fn collect(plan: &Plan, spec: &CompareSpec, outcome: &Outcome) -> Comparison {
-    let below: Vec<BTreeSet<String>> = spec.candidates.iter().map(|c| downstream(plan, c)).collect();
+    let below: Vec<BTreeSet<String>> = spec
+        .candidates
+        .iter()
+        .map(|c| downstream(plan, c))
+        .collect();
     let mut rows: Vec<Row> = spec
         .candidates
         .iter()
@@ -73,7 +84,9 @@ pub fn collect(plan: &Plan, spec: &CompareSpec, outcome: &Outcome) -> Comparison
         .collect();
     let mut notes = Vec::new();
     for (sender, metrics) in &outcome.metrics {
-        let owners: Vec<usize> = (0..below.len()).filter(|&i| below[i].contains(sender)).collect();
+        let owners: Vec<usize> = (0..below.len())
+            .filter(|&i| below[i].contains(sender))
+            .collect();
         match owners.as_slice() {
             [one] => {
                 let row = &mut rows[*one];
@@ -88,15 +101,23 @@ pub fn collect(plan: &Plan, spec: &CompareSpec, outcome: &Outcome) -> Comparison
                     }
                 }
             }
-            [] => notes.push(format!("figures of `{sender}` are downstream of no candidate; not shown")),
+            [] => notes.push(format!(
+                "figures of `{sender}` are downstream of no candidate; not shown"
+            )),
             many => {
                 let names: Vec<&str> = many.iter().map(|&i| spec.candidates[i].as_str()).collect();
-                notes.push(format!("figures of `{sender}` depend on several candidates ({}); not shown", names.join(", ")));
+                notes.push(format!(
+                    "figures of `{sender}` depend on several candidates ({}); not shown",
+                    names.join(", ")
+                ));
             }
         }
     }
     for row in rows.iter().filter(|r| r.evaluators.is_empty()) {
-        notes.push(format!("no node downstream of `{}` sent figures (Metrics); only its latency is shown", row.node));
+        notes.push(format!(
+            "no node downstream of `{}` sent figures (Metrics); only its latency is shown",
+            row.node
+        ));
     }
     let shown = if spec.metrics.is_empty() {
         let mut names = Vec::new();
@@ -109,7 +130,9 @@ pub fn collect(plan: &Plan, spec: &CompareSpec, outcome: &Outcome) -> Comparison
     } else {
         for name in &spec.metrics {
             if !rows.iter().any(|r| r.get(name).is_some()) {
-                notes.push(format!("compare.metrics: no candidate has a figure `{name}`"));
+                notes.push(format!(
+                    "compare.metrics: no candidate has a figure `{name}`"
+                ));
             }
         }
         spec.metrics.clone()
@@ -137,7 +160,11 @@ pub fn table(c: &Comparison) -> String {
         .map(|r| {
             let mut line = vec![r.node.clone(), r.kind.clone()];
             line.extend(c.shown.iter().map(|m| format_value(r.get(m))));
-            line.extend([r.messages.to_string(), format!("{:.1}", r.p50_us), format!("{:.1}", r.p99_us)]);
+            line.extend([
+                r.messages.to_string(),
+                format!("{:.1}", r.p50_us),
+                format!("{:.1}", r.p99_us),
+            ]);
             line
         })
         .collect();
@@ -150,14 +177,27 @@ pub fn table(c: &Comparison) -> String {
 
 /// Rows as text columns: the first `left` columns left-aligned, the rest right-aligned.
 pub fn aligned(header: &[String], body: &[Vec<String>], left: usize) -> String {
-    let widths: Vec<usize> =
-        (0..header.len()).map(|i| body.iter().map(|l| l[i].chars().count()).chain([header[i].chars().count()]).max().unwrap_or(0)).collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|i| {
+            body.iter()
+                .map(|l| l[i].chars().count())
+                .chain([header[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
     let mut out = String::new();
     for line in std::iter::once(header).chain(body.iter().map(Vec::as_slice)) {
         let cells: Vec<String> = line
             .iter()
             .enumerate()
-            .map(|(i, cell)| if i < left { format!("{cell:<w$}", w = widths[i]) } else { format!("{cell:>w$}", w = widths[i]) })
+            .map(|(i, cell)| {
+                if i < left {
+                    format!("{cell:<w$}", w = widths[i])
+                } else {
+                    format!("{cell:>w$}", w = widths[i])
+                }
+            })
             .collect();
         let _ = writeln!(out, "{}", cells.join("  ").trim_end());
     }
@@ -175,16 +215,28 @@ pub fn write_json(path: &std::path::Path, value: &impl Serialize) -> Result<(), 
 }
 
 /// Figures per candidate, for charts: `series[candidate][figure]`.
-pub fn series(c: &Comparison, with_latency: bool) -> (Vec<String>, BTreeMap<String, Vec<Option<f64>>>) {
+pub fn series(
+    c: &Comparison,
+    with_latency: bool,
+) -> (Vec<String>, BTreeMap<String, Vec<Option<f64>>>) {
     let mut panels = c.shown.clone();
     if with_latency {
         panels.push("p50 µs".into());
     }
     let mut values = BTreeMap::new();
     for panel in &panels {
-        let column = c.rows.iter().map(|r| if panel == "p50 µs" { Some(r.p50_us) } else { r.get(panel) }).collect();
+        let column = c
+            .rows
+            .iter()
+            .map(|r| {
+                if panel == "p50 µs" {
+                    Some(r.p50_us)
+                } else {
+                    r.get(panel)
+                }
+            })
+            .collect();
         values.insert(panel.clone(), column);
     }
     (panels, values)
 }
-

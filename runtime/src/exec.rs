@@ -31,7 +31,9 @@ impl std::str::FromStr for Speed {
             "realtime" | "real-time" => Ok(Speed::Factor(1.0)),
             f => match f.trim_end_matches('x').parse::<f64>() {
                 Ok(x) if x.is_finite() && x > 0.0 => Ok(Speed::Factor(x)),
-                _ => Err(format!("`{s}` is not a speed: use realtime, max, or a factor like 2 or 0.5")),
+                _ => Err(format!(
+                    "`{s}` is not a speed: use realtime, max, or a factor like 2 or 0.5"
+                )),
             },
         }
     }
@@ -94,16 +96,32 @@ pub struct Tap {
 pub type OnMessage = Box<dyn Fn(&[u8]) + Send + Sync>;
 
 pub fn run(plan: &Plan, speed: Speed, control: Arc<Control>) -> Result<Outcome, String> {
-    run_placed(plan, speed, control, Vec::new(), &Placement::everything(plan))
+    run_placed(
+        plan,
+        speed,
+        control,
+        Vec::new(),
+        &Placement::everything(plan),
+    )
 }
 
 /// [`run`] of the nodes `placement` kept in `plan` (the others run in other processes),
 /// with taps on links.
-pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Tap>, placement: &Placement) -> Result<Outcome, String> {
+pub fn run_placed(
+    plan: &Plan,
+    speed: Speed,
+    control: Arc<Control>,
+    taps: Vec<Tap>,
+    placement: &Placement,
+) -> Result<Outcome, String> {
     let started = Instant::now();
     let session = crate::transport::open(&plan.graph.graph.zenoh)?;
     // Only processes linked to other hosts take part in the liveliness handshake.
-    let presence = if placement.peers.is_empty() { None } else { Some(Presence::watch(&session, placement)?) };
+    let presence = if placement.peers.is_empty() {
+        None
+    } else {
+        Some(Presence::watch(&session, placement)?)
+    };
 
     // Create every instance before anything flows: a rejected config stops the run here.
     let mut instances = Vec::new();
@@ -123,21 +141,40 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
         let mut rxs = Vec::new();
         for input in &node.inputs {
             let (tx, rx) = crossbeam_channel::bounded(input.queue.capacity);
-            let what = format!("node `{}` input `{}` (from `{}`)", node.id, input.port.name, input.key);
+            let what = format!(
+                "node `{}` input `{}` (from `{}`)",
+                node.id, input.port.name, input.key
+            );
             let remote = (!placement.local.contains(&input.from_node)).then(|| {
-                let link = Arc::new(RemoteLink::new(&input.from_node, &input.port.name, what.clone(), tx.clone()));
+                let link = Arc::new(RemoteLink::new(
+                    &input.from_node,
+                    &input.port.name,
+                    what.clone(),
+                    tx.clone(),
+                ));
                 remote_links.push(link.clone());
                 link
             });
-            let wire = Wire { policy: input.queue.policy, what, queue: (tx, rx.clone()), stats: st.clone(), remote };
+            let wire = Wire {
+                policy: input.queue.policy,
+                what,
+                queue: (tx, rx.clone()),
+                stats: st.clone(),
+                remote,
+            };
             let sub = subscribe(&session, &input.key, input.port.clone(), wire)?;
             subscribers.push(sub);
             rxs.push(rx);
         }
         let mut outputs = Vec::new();
         for (port, key) in node.kind.outputs.iter().zip(&node.output_keys) {
-            let publisher = crate::transport::publisher(&session, key).map_err(|e| format!("node `{}`: {e}", node.id))?;
-            outputs.push(OutputPort { schema: port.schema.clone(), version: port.version, publisher });
+            let publisher = crate::transport::publisher(&session, key)
+                .map_err(|e| format!("node `{}`: {e}", node.id))?;
+            outputs.push(OutputPort {
+                schema: port.schema.clone(),
+                version: port.version,
+                publisher,
+            });
         }
         let period = match (speed, node.spec.rate_hz) {
             (Speed::Factor(f), Some(hz)) => Some(Duration::from_secs_f64(1.0 / (hz * f))),
@@ -171,7 +208,9 @@ pub fn run_placed(plan: &Plan, speed: Speed, control: Arc<Control>, taps: Vec<Ta
         for (_, ctx, ..) in ready.iter_mut() {
             let key = placement.token_key(&ctx.id);
             let token = session.liveliness().declare_token(key.clone()).wait();
-            ctx._token = Some(token.map_err(|e| format!("cannot declare the liveliness token `{key}`: {e}"))?);
+            ctx._token = Some(
+                token.map_err(|e| format!("cannot declare the liveliness token `{key}`: {e}"))?,
+            );
         }
         presence.wait_for_peers(placement, &control.stop)?;
         presence.query_duplicates(&session, placement)?;
@@ -230,8 +269,19 @@ struct Wire {
 
 /// Deliver a link's messages into an input queue. Runs on Zenoh's (or, in-process, the
 /// publisher's) thread: only checks and enqueues, never computes.
-fn subscribe(session: &zenoh::Session, key: &str, expected: PortInfo, wire: Wire) -> Result<zenoh::pubsub::Subscriber<()>, String> {
-    let Wire { policy, what, queue: (tx, rx), stats, remote } = wire;
+fn subscribe(
+    session: &zenoh::Session,
+    key: &str,
+    expected: PortInfo,
+    wire: Wire,
+) -> Result<zenoh::pubsub::Subscriber<()>, String> {
+    let Wire {
+        policy,
+        what,
+        queue: (tx, rx),
+        stats,
+        remote,
+    } = wire;
     let warned = Mutex::new(std::collections::BTreeSet::<String>::new());
     let context = what.clone();
     let callback = move |sample: zenoh::sample::Sample| {
@@ -241,7 +291,9 @@ fn subscribe(session: &zenoh::Session, key: &str, expected: PortInfo, wire: Wire
         let reject = |kind: String, why: String| {
             stats.rejected.fetch_add(1, Ordering::Relaxed);
             if warned.lock().unwrap().insert(kind) {
-                eprintln!("runtime: warning: {context}: rejected a message: {why} (further ones like it are only counted)");
+                eprintln!(
+                    "runtime: warning: {context}: rejected a message: {why} (further ones like it are only counted)"
+                );
             }
         };
         match envelope::decode(&bytes) {
@@ -252,15 +304,27 @@ fn subscribe(session: &zenoh::Session, key: &str, expected: PortInfo, wire: Wire
                 }
                 let _ = tx.send(Item::EndOfStream);
             }
-            Ok(Envelope::Data { schema, version, payload: body, .. }) => {
+            Ok(Envelope::Data {
+                schema,
+                version,
+                payload: body,
+                ..
+            }) => {
                 let ok = if expected.accepts_any() {
                     schemas::find(schema).is_none_or(|ours| ours.version == version)
                 } else {
                     schema == expected.schema && version == expected.version
                 };
                 if !ok {
-                    let want = if expected.accepts_any() { "this runtime's version".to_string() } else { expected.schema_id() };
-                    return reject(format!("{schema}@v{version}"), format!("it carries {schema}@v{version}, the input takes {want}"));
+                    let want = if expected.accepts_any() {
+                        "this runtime's version".to_string()
+                    } else {
+                        expected.schema_id()
+                    };
+                    return reject(
+                        format!("{schema}@v{version}"),
+                        format!("it carries {schema}@v{version}, the input takes {want}"),
+                    );
                 }
                 if let Some(link) = &remote
                     && let Ok(header) = schemas::peek_header(schema, body)
@@ -302,7 +366,15 @@ const NO_SEQ: u64 = u64::MAX;
 
 impl RemoteLink {
     fn new(from: &str, input: &str, what: String, tx: Sender<Item>) -> RemoteLink {
-        RemoteLink { from: from.into(), input: input.into(), what, tx, eos: AtomicBool::new(false), cut: AtomicBool::new(false), last_seq: AtomicU64::new(NO_SEQ) }
+        RemoteLink {
+            from: from.into(),
+            input: input.into(),
+            what,
+            tx,
+            eos: AtomicBool::new(false),
+            cut: AtomicBool::new(false),
+            last_seq: AtomicU64::new(NO_SEQ),
+        }
     }
 
     fn ended(&self) -> bool {
@@ -333,7 +405,13 @@ impl RemoteLink {
 /// Zenoh reconnects by itself and its messages flow again. If it stays away longer than
 /// the wait timeout, end its inputs here so that the local nodes finish and flush, and
 /// fail the run. Also refuses a duplicate of this host that started later.
-fn watch_upstreams(presence: &Presence, placement: &Placement, links: &[Arc<RemoteLink>], control: &Control, done: &AtomicBool) {
+fn watch_upstreams(
+    presence: &Presence,
+    placement: &Placement,
+    links: &[Arc<RemoteLink>],
+    control: &Control,
+    done: &AtomicBool,
+) {
     // A finished upstream's token may vanish just before its end of stream arrives.
     const GRACE: Duration = Duration::from_millis(500);
     let mut gone_since: std::collections::BTreeMap<String, Instant> = Default::default();
@@ -346,14 +424,22 @@ fn watch_upstreams(presence: &Presence, placement: &Placement, links: &[Arc<Remo
         }
         let gone = presence.gone_upstreams(placement);
         for peer in placement.peers.iter().filter(|p| p.upstream) {
-            let open: Vec<&Arc<RemoteLink>> = links.iter().filter(|l| l.from == peer.node && !l.ended()).collect();
+            let open: Vec<&Arc<RemoteLink>> = links
+                .iter()
+                .filter(|l| l.from == peer.node && !l.ended())
+                .collect();
             if open.is_empty() || !gone.contains(&peer) {
                 if gone_since.remove(&peer.node).is_some() && told.remove(&peer.node) {
-                    eprintln!("runtime: upstream `{}` on {} is back; its messages flow again", peer.node, peer.host);
+                    eprintln!(
+                        "runtime: upstream `{}` on {} is back; its messages flow again",
+                        peer.node, peer.host
+                    );
                 }
                 continue;
             }
-            let since = *gone_since.entry(peer.node.clone()).or_insert_with(Instant::now);
+            let since = *gone_since
+                .entry(peer.node.clone())
+                .or_insert_with(Instant::now);
             if since.elapsed() > GRACE && told.insert(peer.node.clone()) {
                 eprintln!(
                     "runtime: upstream `{}` on {} is gone before its end of stream (its process stopped or the network is cut); \
@@ -415,7 +501,11 @@ impl NodeInfo {
             restart: node.spec.restart,
             max_restarts: node.spec.max_restarts,
             config: node.spec.config.clone(),
-            inputs: node.inputs.iter().map(|i| (i.port_index as u32, i.port.name.clone())).collect(),
+            inputs: node
+                .inputs
+                .iter()
+                .map(|i| (i.port_index as u32, i.port.name.clone()))
+                .collect(),
         }
     }
 }
@@ -435,7 +525,9 @@ struct NodeCtx {
 
 impl NodeCtx {
     fn emit(&self, port: u32, data: &[u8]) -> bool {
-        let Some(out) = self.outputs.get(port as usize) else { return false };
+        let Some(out) = self.outputs.get(port as usize) else {
+            return false;
+        };
         let t0 = Instant::now();
         if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
             self.collect_metrics(data);
@@ -454,20 +546,32 @@ impl NodeCtx {
     /// means a foreign encoder: warn, and the comparison will lack this node's figures.
     fn collect_metrics(&self, data: &[u8]) {
         match schemas::decode::<schemas::Metrics>(data) {
-            Ok(m) => self.control.metrics.lock().unwrap().push((self.id.clone(), m)),
-            Err(e) => eprintln!("runtime: warning: node `{}` sent Metrics that do not decode: {e}", self.id),
+            Ok(m) => self
+                .control
+                .metrics
+                .lock()
+                .unwrap()
+                .push((self.id.clone(), m)),
+            Err(e) => eprintln!(
+                "runtime: warning: node `{}` sent Metrics that do not decode: {e}",
+                self.id
+            ),
         }
     }
 
     /// Record one call's processing time, excluding what its outputs spent in Zenoh.
     fn record_since(&self, t0: Instant) {
-        self.stats.record(t0.elapsed().saturating_sub(self.emit_time.take()));
+        self.stats
+            .record(t0.elapsed().saturating_sub(self.emit_time.take()));
     }
 
     fn end_of_stream(&self) {
         for out in &self.outputs {
             if let Err(e) = out.publisher.put(envelope::end_of_stream()).wait() {
-                eprintln!("runtime: node `{}`: cannot send end of stream: {e}", self.id);
+                eprintln!(
+                    "runtime: node `{}`: cannot send end of stream: {e}",
+                    self.id
+                );
             }
         }
     }
@@ -475,10 +579,17 @@ impl NodeCtx {
     /// A call failed: restart the node or fail it. Returns the instance to go on with.
     fn on_failure(&self, inst: Instance, what: &str, failure: Failure) -> Option<Instance> {
         self.stats.errors.fetch_add(1, Ordering::Relaxed);
-        let msg = format!("node `{}` ({}) failed {what}: {failure}", self.id, self.node.kind);
+        let msg = format!(
+            "node `{}` ({}) failed {what}: {failure}",
+            self.id, self.node.kind
+        );
         let restarts = self.stats.restarts.load(Ordering::Relaxed);
         if self.node.restart == RestartPolicy::Restart && restarts < self.node.max_restarts as u64 {
-            eprintln!("runtime: {msg}; restarting it (restart {} of at most {})", restarts + 1, self.node.max_restarts);
+            eprintln!(
+                "runtime: {msg}; restarting it (restart {} of at most {})",
+                restarts + 1,
+                self.node.max_restarts
+            );
             let kind = inst.kind.clone();
             drop(inst);
             match Instance::create(&kind, &self.node.config) {
@@ -487,12 +598,19 @@ impl NodeCtx {
                     return Some(new);
                 }
                 Err(e) => {
-                    self.control.fail(format!("node `{}` ({}) could not be restarted: {e}", self.id, self.node.kind));
+                    self.control.fail(format!(
+                        "node `{}` ({}) could not be restarted: {e}",
+                        self.id, self.node.kind
+                    ));
                     return None;
                 }
             }
         }
-        let why = if self.node.restart == RestartPolicy::Restart { " (no restarts left)" } else { "" };
+        let why = if self.node.restart == RestartPolicy::Restart {
+            " (no restarts left)"
+        } else {
+            ""
+        };
         eprintln!("runtime: error: {msg}{why}; stopping the graph");
         self.control.fail(msg);
         None
@@ -518,7 +636,11 @@ impl NodeCtx {
                 Ok(false) => break,
                 Err(f) => {
                     let n = self.stats.calls();
-                    inst = self.on_failure(inst.take().unwrap(), &format!("producing message #{n}"), f);
+                    inst = self.on_failure(
+                        inst.take().unwrap(),
+                        &format!("producing message #{n}"),
+                        f,
+                    );
                 }
             }
         }
@@ -551,8 +673,17 @@ impl NodeCtx {
                 continue;
             };
             let raw = bytes.to_bytes();
-            let Ok(Envelope::Data { schema, payload, sent_ns, .. }) = envelope::decode(&raw) else { continue };
-            self.stats.record_link(envelope::now_ns().saturating_sub(sent_ns));
+            let Ok(Envelope::Data {
+                schema,
+                payload,
+                sent_ns,
+                ..
+            }) = envelope::decode(&raw)
+            else {
+                continue;
+            };
+            self.stats
+                .record_link(envelope::now_ns().saturating_sub(sent_ns));
             let (port, ref port_name) = self.node.inputs[i];
             let t0 = Instant::now();
             let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
@@ -572,7 +703,9 @@ impl NodeCtx {
             }
             if let Err(f) = result {
                 let n = self.stats.calls();
-                let seq = schemas::header_of(schema, payload).map(|h| format!(", seq {}", h.seq)).unwrap_or_default();
+                let seq = schemas::header_of(schema, payload)
+                    .map(|h| format!(", seq {}", h.seq))
+                    .unwrap_or_default();
                 let what = format!("on message #{n} (input `{port_name}`{seq})");
                 inst = self.on_failure(inst.take().unwrap(), &what, f);
             }
@@ -584,7 +717,10 @@ impl NodeCtx {
         if let Some(mut node) = inst
             && let Err(f) = node.finish(&mut |p, d| self.emit(p, d))
         {
-            let msg = format!("node `{}` ({}) failed at end of stream: {f}", self.id, self.node.kind);
+            let msg = format!(
+                "node `{}` ({}) failed at end of stream: {f}",
+                self.id, self.node.kind
+            );
             eprintln!("runtime: error: {msg}");
             self.control.fail(msg);
         }
@@ -596,7 +732,9 @@ impl NodeCtx {
 /// not ours to check). Only asked after a node failed on it, so it costs nothing otherwise.
 fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
     schemas::find(schema)?;
-    schemas::header_of(schema, payload).err().map(|e| e.to_string())
+    schemas::header_of(schema, payload)
+        .err()
+        .map(|e| e.to_string())
 }
 
 /// Wait for an input. Spins briefly before parking: at sensor rates messages come in
@@ -636,7 +774,12 @@ mod tests {
     use super::*;
 
     fn port(schema: &str, version: u32) -> PortInfo {
-        PortInfo { name: "in".into(), schema: schema.into(), version, required: true }
+        PortInfo {
+            name: "in".into(),
+            schema: schema.into(),
+            version,
+            required: true,
+        }
     }
 
     fn session() -> zenoh::Session {
@@ -659,11 +802,23 @@ mod tests {
         let s = session();
         let stats = Arc::new(NodeStats::new("n", "k"));
         let (tx, rx) = crossbeam_channel::bounded(16);
-        let wire = Wire { policy: QueuePolicy::Block, what: "test".into(), queue: (tx, rx.clone()), stats: stats.clone(), remote: None };
+        let wire = Wire {
+            policy: QueuePolicy::Block,
+            what: "test".into(),
+            queue: (tx, rx.clone()),
+            stats: stats.clone(),
+            remote: None,
+        };
         let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), wire).unwrap();
-        s.put("t1/a/b", envelope::data("PointCloud", 1, b"x")).wait().unwrap();
-        s.put("t1/a/b", envelope::data("Tracks", 1, b"x")).wait().unwrap();
-        s.put("t1/a/b", envelope::data("PointCloud", 2, b"x")).wait().unwrap();
+        s.put("t1/a/b", envelope::data("PointCloud", 1, b"x"))
+            .wait()
+            .unwrap();
+        s.put("t1/a/b", envelope::data("Tracks", 1, b"x"))
+            .wait()
+            .unwrap();
+        s.put("t1/a/b", envelope::data("PointCloud", 2, b"x"))
+            .wait()
+            .unwrap();
         s.put("t1/a/b", b"not an envelope".to_vec()).wait().unwrap();
         s.put("t1/a/b", envelope::end_of_stream()).wait().unwrap();
         assert_eq!(drain(&rx), (1, 1));
@@ -675,10 +830,18 @@ mod tests {
         let s = session();
         let stats = Arc::new(NodeStats::new("n", "k"));
         let (tx, rx) = crossbeam_channel::bounded(2);
-        let wire = Wire { policy: QueuePolicy::DropOldest, what: "test".into(), queue: (tx, rx.clone()), stats: stats.clone(), remote: None };
+        let wire = Wire {
+            policy: QueuePolicy::DropOldest,
+            what: "test".into(),
+            queue: (tx, rx.clone()),
+            stats: stats.clone(),
+            remote: None,
+        };
         let _sub = subscribe(&s, "t2/a/b", port("any", 0), wire).unwrap();
         for i in 0..5u8 {
-            s.put("t2/a/b", envelope::data("Custom", 1, &[i])).wait().unwrap();
+            s.put("t2/a/b", envelope::data("Custom", 1, &[i]))
+                .wait()
+                .unwrap();
         }
         assert_eq!(stats.drops.load(Ordering::Relaxed), 3);
         let kept: Vec<u8> = rx

@@ -223,7 +223,10 @@ fn default_capacity() -> usize {
 
 impl Default for QueueSpec {
     fn default() -> Self {
-        QueueSpec { capacity: default_capacity(), policy: QueuePolicy::default() }
+        QueueSpec {
+            capacity: default_capacity(),
+            policy: QueuePolicy::default(),
+        }
     }
 }
 
@@ -264,19 +267,24 @@ impl LoadedGraph {
 }
 
 fn folder_of(file: &Path) -> &Path {
-    file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+    file.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
 }
 
 /// One `--set key=value`: the value is parsed as YAML, so numbers, booleans and lists keep their type.
 pub fn parse_set(arg: &str) -> Result<(String, serde_yaml::Value), String> {
-    let (key, value) = arg
-        .split_once('=')
-        .ok_or_else(|| format!("--set {arg}: expected KEY=VALUE, e.g. --set nodes.cluster.plugin=dbscan"))?;
+    let (key, value) = arg.split_once('=').ok_or_else(|| {
+        format!("--set {arg}: expected KEY=VALUE, e.g. --set nodes.cluster.plugin=dbscan")
+    })?;
     let key = key.trim();
     if key.is_empty() || key.split('.').any(str::is_empty) {
-        return Err(format!("--set {arg}: `{key}` is not a key path like nodes.source.config.frames"));
+        return Err(format!(
+            "--set {arg}: `{key}` is not a key path like nodes.source.config.frames"
+        ));
     }
-    let value = serde_yaml::from_str(value).unwrap_or_else(|_| serde_yaml::Value::String(value.to_string()));
+    let value = serde_yaml::from_str(value)
+        .unwrap_or_else(|_| serde_yaml::Value::String(value.to_string()));
     Ok((key.to_string(), value))
 }
 
@@ -285,41 +293,64 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
     if !file.exists() {
         return Err(format!("{}: no such graph file", file.display()));
     }
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
     check_yaml_text(file, &text)?;
     let mut overrides = Figment::new().merge(Env::prefixed(ENV_PREFIX).split("__"));
     for (key, value) in sets {
         overrides = overrides.merge(Serialized::default(key, value));
     }
-    let fig = Figment::new().merge(Yaml::string(&text)).merge(overrides.clone());
+    let fig = Figment::new()
+        .merge(Yaml::string(&text))
+        .merge(overrides.clone());
     let mut graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
     let notes = reset_swapped_configs(&mut graph, &text, &overrides);
     // Like `path:`, a Zenoh config file is relative to the graph file.
     let host_configs = graph.hosts.values_mut().filter_map(|h| h.config.as_mut());
-    for cfg in graph.zenoh.config.as_mut().into_iter().chain(host_configs).filter(|c| c.is_relative()) {
+    for cfg in graph
+        .zenoh
+        .config
+        .as_mut()
+        .into_iter()
+        .chain(host_configs)
+        .filter(|c| c.is_relative())
+    {
         *cfg = folder_of(file).join(&*cfg);
     }
 
-    Ok(LoadedGraph { graph, file: file.to_path_buf(), notes })
+    Ok(LoadedGraph {
+        graph,
+        file: file.to_path_buf(),
+        notes,
+    })
 }
 
 /// A node whose `plugin` an override changed starts from the new kind's defaults: the
 /// file's `config:` was written for the old kind (radar-sim's `frames` means nothing to a
 /// CSV reader). Config keys given as overrides too are kept. Returns one note per node.
 fn reset_swapped_configs(graph: &mut Graph, text: &str, overrides: &Figment) -> Vec<String> {
-    let Ok(file) = serde_yaml::from_str::<serde_yaml::Value>(text) else { return Vec::new() };
+    let Ok(file) = serde_yaml::from_str::<serde_yaml::Value>(text) else {
+        return Vec::new();
+    };
     let mut notes = Vec::new();
     for (id, spec) in &mut graph.nodes {
         let in_file = &file["nodes"][id.as_str()];
-        let Some(file_plugin) = in_file["plugin"].as_str() else { continue };
+        let Some(file_plugin) = in_file["plugin"].as_str() else {
+            continue;
+        };
         if file_plugin == spec.plugin {
             continue;
         }
         let dropped: Vec<String> = match in_file["config"].as_mapping() {
-            Some(m) => m.keys().filter_map(|k| k.as_str().map(str::to_string)).collect(),
+            Some(m) => m
+                .keys()
+                .filter_map(|k| k.as_str().map(str::to_string))
+                .collect(),
             None => Vec::new(),
         };
-        spec.config = overrides.extract_inner::<serde_json::Value>(&format!("nodes.{id}.config")).unwrap_or_else(|_| empty_map());
+        spec.config = overrides
+            .extract_inner::<serde_json::Value>(&format!("nodes.{id}.config"))
+            .unwrap_or_else(|_| empty_map());
         if !dropped.is_empty() {
             notes.push(format!(
                 "nodes.{id}: plugin `{file_plugin}` → `{}`: the file's config for `{file_plugin}` ({}) is not used; \
@@ -338,10 +369,19 @@ fn reset_swapped_configs(graph: &mut Graph, text: &str, overrides: &Figment) -> 
 fn check_yaml_text(file: &Path, text: &str) -> Result<(), String> {
     match serde_yaml::from_str::<serde_yaml::Value>(text) {
         Ok(serde_yaml::Value::Mapping(_)) => Ok(()),
-        Ok(serde_yaml::Value::Null) => Err(format!("{}: the file is empty; a graph needs `name:` and `nodes:`", file.display())),
-        Ok(_) => Err(format!("{}: a graph file must be a YAML mapping with `name:` and `nodes:`", file.display())),
+        Ok(serde_yaml::Value::Null) => Err(format!(
+            "{}: the file is empty; a graph needs `name:` and `nodes:`",
+            file.display()
+        )),
+        Ok(_) => Err(format!(
+            "{}: a graph file must be a YAML mapping with `name:` and `nodes:`",
+            file.display()
+        )),
         Err(e) => {
-            let at = e.location().map(|l| format!(":{}:{}", l.line(), l.column())).unwrap_or_default();
+            let at = e
+                .location()
+                .map(|l| format!(":{}:{}", l.line(), l.column()))
+                .unwrap_or_default();
             let mut msg = e.to_string();
             if let Some(i) = msg.find(" at line ") {
                 msg.truncate(i);
@@ -357,29 +397,56 @@ fn describe_figment(file: &Path, err: figment::Error) -> String {
     let mut lines = Vec::new();
     for e in err {
         let path: Vec<&str> = e.path.iter().map(String::as_str).collect();
-        let from_env = e.metadata.as_ref().is_some_and(|m| m.name.contains("environment"));
+        let from_env = e
+            .metadata
+            .as_ref()
+            .is_some_and(|m| m.name.contains("environment"));
         let origin = if from_env {
             format!("{} (from environment {ENV_PREFIX}…)", file.display())
-        } else if e.metadata.as_ref().is_some_and(|m| !m.name.contains("YAML")) {
+        } else if e
+            .metadata
+            .as_ref()
+            .is_some_and(|m| !m.name.contains("YAML"))
+        {
             format!("{} (from --set)", file.display())
         } else {
             file.display().to_string()
         };
         let key = path.join(".");
-        let here = if key.is_empty() { String::new() } else { format!("{key}: ") };
+        let here = if key.is_empty() {
+            String::new()
+        } else {
+            format!("{key}: ")
+        };
         let text = match &e.kind {
             Kind::UnknownField(field, expected) => {
                 // figment's path already ends with the unknown field.
-                let full = if path.last() == Some(&field.as_str()) { key.clone() } else { format!("{key}.{field}") };
-                format!("{full}: unknown key `{field}`; expected one of: {}", expected.join(", "))
+                let full = if path.last() == Some(&field.as_str()) {
+                    key.clone()
+                } else {
+                    format!("{key}.{field}")
+                };
+                format!(
+                    "{full}: unknown key `{field}`; expected one of: {}",
+                    expected.join(", ")
+                )
             }
             Kind::MissingField(field) => {
-                let full = if key.is_empty() { field.to_string() } else { format!("{key}.{field}") };
+                let full = if key.is_empty() {
+                    field.to_string()
+                } else {
+                    format!("{key}.{field}")
+                };
                 format!("{full}: missing; add `{field}:`")
             }
-            Kind::InvalidType(actual, expected) => format!("{here}expected {expected}, found {actual}"),
+            Kind::InvalidType(actual, expected) => {
+                format!("{here}expected {expected}, found {actual}")
+            }
             Kind::UnknownVariant(v, expected) => {
-                format!("{here}unknown value `{v}`; expected one of: {}", expected.join(", "))
+                format!(
+                    "{here}unknown value `{v}`; expected one of: {}",
+                    expected.join(", ")
+                )
             }
             other => format!("{here}{other}"),
         };

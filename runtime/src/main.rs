@@ -28,7 +28,11 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
 #[derive(Parser)]
-#[command(name = "runtime", version, about = "Run dataflow graphs of plugin nodes over Zenoh")]
+#[command(
+    name = "runtime",
+    version,
+    about = "Run dataflow graphs of plugin nodes over Zenoh"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
@@ -123,9 +127,7 @@ enum Cmd {
         g: GraphArgs,
     },
     /// List every node kind on the plugin search path (or one kind in detail).
-    Nodes {
-        kind: Option<String>,
-    },
+    Nodes { kind: Option<String> },
     /// Print a graph as Mermaid (default) or DOT.
     Graph {
         #[command(flatten)]
@@ -213,7 +215,10 @@ enum Cmd {
 
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::try_from_env("RUNTIME_LOG").unwrap_or_else(|_| "error".into()))
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("RUNTIME_LOG")
+                .unwrap_or_else(|_| "error".into()),
+        )
         .with_writer(std::io::stderr)
         .init();
     let cli = Cli::parse();
@@ -229,15 +234,33 @@ fn main() -> ExitCode {
 fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
     match cmd {
         Cmd::Run { g, p, speed } => run(&g, Some(&p), speed, None, None),
-        Cmd::Record { g, p, links, output, speed } => run(&g, Some(&p), speed, None, Some((links, output))),
-        Cmd::Compare { g, candidates, chart, json, speed } => {
+        Cmd::Record {
+            g,
+            p,
+            links,
+            output,
+            speed,
+        } => run(&g, Some(&p), speed, None, Some((links, output))),
+        Cmd::Compare {
+            g,
+            candidates,
+            chart,
+            json,
+            speed,
+        } => {
             let mut sets = vec![];
             if !candidates.is_empty() {
-                sets.push(("compare.candidates".to_string(), serde_yaml::to_value(&candidates).map_err(|e| e.to_string())?));
+                sets.push((
+                    "compare.candidates".to_string(),
+                    serde_yaml::to_value(&candidates).map_err(|e| e.to_string())?,
+                ));
             }
             for (key, path) in [("compare.chart", chart), ("compare.json", json)] {
                 if let Some(p) = path {
-                    sets.push((key.to_string(), serde_yaml::Value::String(p.display().to_string())));
+                    sets.push((
+                        key.to_string(),
+                        serde_yaml::Value::String(p.display().to_string()),
+                    ));
                 }
             }
             run(&g, None, speed, Some(sets), None)
@@ -247,28 +270,69 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             let plan = plan(&g)?;
             let sources = plan.nodes.iter().filter(|n| n.kind.is_source()).count();
             let links: usize = plan.nodes.iter().map(|n| n.inputs.len()).sum();
-            println!("{}: ok — {} nodes ({sources} sources), {links} links", g.graph.display(), plan.nodes.len());
+            println!(
+                "{}: ok — {} nodes ({sources} sources), {links} links",
+                g.graph.display(),
+                plan.nodes.len()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Nodes { kind } => tools::list_nodes(kind.as_deref()),
         Cmd::Graph { g, dot } => {
             let plan = plan(&g)?;
-            print!("{}", if dot { tools::dot(&plan) } else { tools::mermaid(&plan) });
+            print!(
+                "{}",
+                if dot {
+                    tools::dot(&plan)
+                } else {
+                    tools::mermaid(&plan)
+                }
+            );
             Ok(ExitCode::SUCCESS)
         }
-        Cmd::Echo { key, tap, count, full } => tools::echo(&key, tap, count, full),
+        Cmd::Echo {
+            key,
+            tap,
+            count,
+            full,
+        } => tools::echo(&key, tap, count, full),
         Cmd::Hz { key, tap, duration } => tools::hz(&key, tap, duration),
-        Cmd::Put { key, tap, schema, json, payload, raw, count, rate_hz, wait } => {
-            let what = match (schema, json, payload, raw) {
-                (_, _, _, Some(raw)) => tools::PutWhat::Raw(raw.into_bytes()),
-                (Some(schema), Some(json), None, None) => tools::PutWhat::Json { schema, json },
-                (Some(schema), None, Some(p), None) => tools::PutWhat::Payload { schema, bytes: p.into_bytes() },
-                _ => return Err("put: give --schema S with --json '{…}' or --payload TEXT, or --raw TEXT".into()),
-            };
+        Cmd::Put {
+            key,
+            tap,
+            schema,
+            json,
+            payload,
+            raw,
+            count,
+            rate_hz,
+            wait,
+        } => {
+            let what =
+                match (schema, json, payload, raw) {
+                    (_, _, _, Some(raw)) => tools::PutWhat::Raw(raw.into_bytes()),
+                    (Some(schema), Some(json), None, None) => tools::PutWhat::Json { schema, json },
+                    (Some(schema), None, Some(p), None) => tools::PutWhat::Payload {
+                        schema,
+                        bytes: p.into_bytes(),
+                    },
+                    _ => return Err(
+                        "put: give --schema S with --json '{…}' or --payload TEXT, or --raw TEXT"
+                            .into(),
+                    ),
+                };
             tools::put(&key, tap, what, count, rate_hz, wait)
         }
-        Cmd::Router { listen, connect, zenoh_config } => tools::router(listen, connect, zenoh_config),
-        Cmd::Bench { messages, size, graph } => bench::run(messages, size, graph),
+        Cmd::Router {
+            listen,
+            connect,
+            zenoh_config,
+        } => tools::router(listen, connect, zenoh_config),
+        Cmd::Bench {
+            messages,
+            size,
+            graph,
+        } => bench::run(messages, size, graph),
     }
 }
 
@@ -278,7 +342,10 @@ fn plan(g: &GraphArgs) -> Result<check::Plan, String> {
 }
 
 /// [`plan`], with overrides applied before the command line's `--set`s.
-fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Result<check::Plan, String> {
+fn plan_with(
+    g: &GraphArgs,
+    mut sets: Vec<(String, serde_yaml::Value)>,
+) -> Result<check::Plan, String> {
     if let Some(i) = &g.instance {
         sets.push(("instance".into(), serde_yaml::Value::String(i.clone())));
     }
@@ -289,11 +356,17 @@ fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Resul
     for note in &loaded.notes {
         eprintln!("runtime: note: {note}");
     }
-    let no_build = g.no_build || std::env::var_os("RUNTIME_NO_BUILD").is_some_and(|v| v != "0" && !v.is_empty());
+    let no_build = g.no_build
+        || std::env::var_os("RUNTIME_NO_BUILD").is_some_and(|v| v != "0" && !v.is_empty());
     run_build_steps(&loaded)?;
     if !no_build && let Some(ws) = autobuild::detect() {
-        let kinds: Vec<&str> =
-            loaded.graph.nodes.values().filter(|n| n.path.is_none()).map(|n| n.plugin.as_str()).collect();
+        let kinds: Vec<&str> = loaded
+            .graph
+            .nodes
+            .values()
+            .filter(|n| n.path.is_none())
+            .map(|n| n.plugin.as_str())
+            .collect();
         ws.ensure(&kinds)?;
     }
     let mut registry = plugin::Registry::scan(plugin::search_dirs());
@@ -313,7 +386,11 @@ fn plan_with(g: &GraphArgs, mut sets: Vec<(String, serde_yaml::Value)>) -> Resul
 fn run_build_steps(loaded: &graph::LoadedGraph) -> Result<(), String> {
     for (id, spec) in &loaded.graph.nodes {
         if let (Some(path), Some(cmd)) = (&spec.path, &spec.build) {
-            let file = if path.is_absolute() { path.clone() } else { loaded.dir().join(path) };
+            let file = if path.is_absolute() {
+                path.clone()
+            } else {
+                loaded.dir().join(path)
+            };
             if !file.exists() {
                 autobuild::run_build_step(id, cmd, loaded.dir(), &file)?;
             }
@@ -339,13 +416,16 @@ fn run(
     if let Some(t) = place.and_then(|p| p.wait_timeout)
         && !(t.is_finite() && t > 0.0)
     {
-        return Err(format!("--wait-timeout {t}: must be a positive number of seconds"));
+        return Err(format!(
+            "--wait-timeout {t}: must be a positive number of seconds"
+        ));
     }
     // `--links` name links of the whole graph; check them before the other hosts' nodes go.
     let wanted = match &record {
-        Some((links, _)) if links.iter().any(|l| l.trim() != "all") => {
-            Some(record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?)
-        }
+        Some((links, _)) if links.iter().any(|l| l.trim() != "all") => Some(
+            record::select(&plan, links)
+                .map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
+        ),
         _ => None,
     };
     let placement = match place {
@@ -353,19 +433,34 @@ fn run(
         None => placement::Placement::everything(&plan),
     };
     if must_compare && plan.graph.graph.compare.is_none() {
-        return Err(format!("{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph", g.graph.display()));
+        return Err(format!(
+            "{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph",
+            g.graph.display()
+        ));
     }
     let recorder = match &record {
         Some((links, path)) => {
             let links = match wanted {
                 Some(w) => w,
-                None => record::select(&plan, links).map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
+                None => record::select(&plan, links)
+                    .map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
             };
             let gr = &plan.graph.graph;
-            if let Some(l) = links.iter().find(|l| !plan.nodes.iter().any(|n| l.topic.starts_with(&format!("{}/", n.id)))) {
+            if let Some(l) = links.iter().find(|l| {
+                !plan
+                    .nodes
+                    .iter()
+                    .any(|n| l.topic.starts_with(&format!("{}/", n.id)))
+            }) {
                 let node = l.topic.split('/').next().unwrap_or_default();
-                let host = gr.nodes.get(node).and_then(|n| n.host.as_deref()).or(gr.default_host.as_deref());
-                let run = host.map(|h| format!("--host {h}")).unwrap_or_else(|| "no --host".into());
+                let host = gr
+                    .nodes
+                    .get(node)
+                    .and_then(|n| n.host.as_deref())
+                    .or(gr.default_host.as_deref());
+                let run = host
+                    .map(|h| format!("--host {h}"))
+                    .unwrap_or_else(|| "no --host".into());
                 return Err(format!(
                     "error: --links: `{}` is produced by node `{node}`, which runs in another process\n  fix: record it in that process (`runtime record ... {run}`)\n{}: cannot record",
                     l.topic,
@@ -380,7 +475,11 @@ fn run(
     install_ctrlc(control.clone());
     let sources: Vec<bool> = plan.nodes.iter().map(|n| n.kind.is_source()).collect();
     let name = plan.graph.graph.name.clone();
-    describe_start(&plan, g.graph.as_path(), place.and_then(|p| p.host.as_deref()));
+    describe_start(
+        &plan,
+        g.graph.as_path(),
+        place.and_then(|p| p.host.as_deref()),
+    );
     let taps = recorder.as_ref().map(|r| r.taps()).unwrap_or_default();
     let outcome = exec::run_placed(&plan, speed, control, taps, &placement);
     // Close the recording whatever happened, so that it is readable.
@@ -400,7 +499,10 @@ fn run(
         }
     };
     println!("\n{}", stats::table(&outcome.reports, &sources));
-    println!("graph `{name}` finished in {:.2} s", outcome.elapsed.as_secs_f64());
+    println!(
+        "graph `{name}` finished in {:.2} s",
+        outcome.elapsed.as_secs_f64()
+    );
     match recorded {
         Some(Ok(report)) => print!("\n{}", report.table()),
         Some(Err(e)) => {
@@ -413,7 +515,11 @@ fn run(
         && outcome.failures.is_empty()
     {
         let comparison = compare::collect(&plan, spec, &outcome);
-        println!("\ncomparison ({}):\n{}", g.graph.display(), compare::table(&comparison));
+        println!(
+            "\ncomparison ({}):\n{}",
+            g.graph.display(),
+            compare::table(&comparison)
+        );
         if let Some(path) = &spec.json {
             compare::write_json(path, &comparison)?;
             println!("wrote {}", path.display());
@@ -421,9 +527,19 @@ fn run(
         if let Some(path) = &spec.chart {
             let (names, values) = compare::series(&comparison, true);
             let one_group = [String::new()];
-            let panels: Vec<chart::Panel> =
-                names.iter().map(|n| chart::Panel { title: n, groups: &one_group, values: vec![values[n].clone()] }).collect();
-            let series: Vec<String> = comparison.rows.iter().map(|r| format!("{} ({})", r.node, r.kind)).collect();
+            let panels: Vec<chart::Panel> = names
+                .iter()
+                .map(|n| chart::Panel {
+                    title: n,
+                    groups: &one_group,
+                    values: vec![values[n].clone()],
+                })
+                .collect();
+            let series: Vec<String> = comparison
+                .rows
+                .iter()
+                .map(|r| format!("{} ({})", r.node, r.kind))
+                .collect();
             match chart::bars(path, &format!("{name}: side by side"), &series, &panels) {
                 Ok(()) => println!("wrote {}", path.display()),
                 Err(e) => eprintln!("runtime: warning: no chart: {e}"),
@@ -446,14 +562,36 @@ fn run(
 fn describe_start(plan: &check::Plan, file: &Path, host: Option<&str>) {
     let g = &plan.graph.graph;
     let z = &g.zenoh;
-    let on = host.or(g.default_host.as_deref()).map(|h| format!(" on host `{h}`")).unwrap_or_default();
-    let instance = if g.instance == graph::DEFAULT_INSTANCE { String::new() } else { format!(" (instance `{}`)", g.instance) };
-    eprintln!("runtime: graph `{}`{instance} from {}: {} nodes{on}", g.name, file.display(), plan.nodes.len());
+    let on = host
+        .or(g.default_host.as_deref())
+        .map(|h| format!(" on host `{h}`"))
+        .unwrap_or_default();
+    let instance = if g.instance == graph::DEFAULT_INSTANCE {
+        String::new()
+    } else {
+        format!(" (instance `{}`)", g.instance)
+    };
+    eprintln!(
+        "runtime: graph `{}`{instance} from {}: {} nodes{on}",
+        g.name,
+        file.display(),
+        plan.nodes.len()
+    );
     for n in &plan.nodes {
-        eprintln!("runtime:   {:<10} {:<14} {}", n.id, n.kind.name, n.kind.file.display());
+        eprintln!(
+            "runtime:   {:<10} {:<14} {}",
+            n.id,
+            n.kind.name,
+            n.kind.file.display()
+        );
     }
     if !z.listen.is_empty() {
-        eprintln!("runtime: links are tappable at {} (e.g. runtime echo {}/{}/<node>/<port>)", z.listen.join(", "), g.name, g.instance);
+        eprintln!(
+            "runtime: links are tappable at {} (e.g. runtime echo {}/{}/<node>/<port>)",
+            z.listen.join(", "),
+            g.name,
+            g.instance
+        );
     }
 }
 
@@ -464,7 +602,9 @@ fn install_ctrlc(control: Arc<exec::Control>) {
             std::process::exit(130);
         }
         control.interrupted.store(true, Ordering::SeqCst);
-        eprintln!("runtime: Ctrl-C: stopping sources; the graph drains and sinks flush (Ctrl-C again to abort)");
+        eprintln!(
+            "runtime: Ctrl-C: stopping sources; the graph drains and sinks flush (Ctrl-C again to abort)"
+        );
     });
     if let Err(e) = result {
         eprintln!("runtime: warning: cannot install the Ctrl-C handler: {e}");
@@ -474,21 +614,34 @@ fn install_ctrlc(control: Arc<exec::Control>) {
 /// `runtime sweep`: validate every point first, then run them one after another.
 fn run_sweep(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
     let base = plan(g)?;
-    let (Some(spec), Some(compare)) = (base.graph.graph.sweep.clone(), base.graph.graph.compare.clone()) else {
-        return Err(format!("{}: nothing to sweep: add `sweep: {{ points: [...] }}` and `compare: {{ candidates: [...] }}`", g.graph.display()));
+    let (Some(spec), Some(compare)) = (
+        base.graph.graph.sweep.clone(),
+        base.graph.graph.compare.clone(),
+    ) else {
+        return Err(format!(
+            "{}: nothing to sweep: add `sweep: {{ points: [...] }}` and `compare: {{ candidates: [...] }}`",
+            g.graph.display()
+        ));
     };
     let mut plans = Vec::new();
     for (i, point) in spec.points.iter().enumerate() {
-        let sets = point.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
-        let plan = plan_with(g, sets).map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))?;
+        let sets = point
+            .set
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        let plan = plan_with(g, sets)
+            .map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))?;
         plans.push(plan);
     }
     let control = exec::Control::new();
     install_ctrlc(control.clone());
     let bar = indicatif::ProgressBar::new(plans.len() as u64).with_style(
-        indicatif::ProgressStyle::with_template("sweep [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta}) {msg}")
-            .map_err(|e| e.to_string())?
-            .progress_chars("=> "),
+        indicatif::ProgressStyle::with_template(
+            "sweep [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta}) {msg}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
     );
     let mut result = sweep::SweepResult::new(&spec, &compare.candidates);
     for (plan, point) in plans.iter().zip(&spec.points) {
@@ -501,7 +654,11 @@ fn run_sweep(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
             return Err(format!("sweep point `{}` failed: {f}", point.label));
         }
         let comparison = compare::collect(plan, &compare, &outcome);
-        result.points.push(sweep::PointResult { label: point.label.clone(), seconds: outcome.elapsed.as_secs_f64(), comparison });
+        result.points.push(sweep::PointResult {
+            label: point.label.clone(),
+            seconds: outcome.elapsed.as_secs_f64(),
+            comparison,
+        });
         bar.inc(1);
         if control.stop.load(Ordering::SeqCst) {
             eprintln!("runtime: Ctrl-C: sweep stopped after `{}`", point.label);
@@ -509,18 +666,36 @@ fn run_sweep(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
         }
     }
     bar.finish_with_message("done");
-    println!("\nsweep of {} ({}):\n{}", g.graph.display(), spec.metric, result.table());
+    println!(
+        "\nsweep of {} ({}):\n{}",
+        g.graph.display(),
+        spec.metric,
+        result.table()
+    );
     if let Some(path) = &spec.json {
         compare::write_json(path, &result)?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &spec.chart {
         let groups: Vec<String> = result.points.iter().map(|p| p.label.clone()).collect();
-        let panel = chart::Panel { title: &spec.metric, groups: &groups, values: result.values() };
-        match chart::bars(path, &format!("{}: {} per point", base.graph.graph.name, spec.metric), &compare.candidates, &[panel]) {
+        let panel = chart::Panel {
+            title: &spec.metric,
+            groups: &groups,
+            values: result.values(),
+        };
+        match chart::bars(
+            path,
+            &format!("{}: {} per point", base.graph.graph.name, spec.metric),
+            &compare.candidates,
+            &[panel],
+        ) {
             Ok(()) => println!("wrote {}", path.display()),
             Err(e) => eprintln!("runtime: warning: no chart: {e}"),
         }
     }
-    Ok(if control.interrupted.load(Ordering::SeqCst) { ExitCode::from(130) } else { ExitCode::SUCCESS })
+    Ok(if control.interrupted.load(Ordering::SeqCst) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
 }

@@ -68,7 +68,9 @@ impl Placement {
 
 /// Start time (ms since the Unix epoch) and pid: orders two copies of one host by age.
 fn process_id() -> String {
-    let ms = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
+    let ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis());
     format!("{ms}-{}", std::process::id())
 }
 
@@ -85,7 +87,13 @@ fn wiring(plan: &Plan) -> String {
     };
     for n in &plan.nodes {
         feed(&n.id);
-        feed(n.spec.host.as_deref().or(g.default_host.as_deref()).unwrap_or(""));
+        feed(
+            n.spec
+                .host
+                .as_deref()
+                .or(g.default_host.as_deref())
+                .unwrap_or(""),
+        );
         for i in &n.inputs {
             feed(&i.key);
             feed(&i.port.name);
@@ -105,7 +113,11 @@ fn where_(host: Option<&str>) -> String {
 /// Keep only the nodes placed on `host` (`None`: no `--host`, i.e. `default_host` or the
 /// unplaced nodes), point the Zenoh session at that host's endpoints, and list the remote
 /// nodes linked to the local ones. The plan was validated whole before this.
-pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>) -> Result<Placement, String> {
+pub fn select(
+    plan: &mut Plan,
+    host: Option<&str>,
+    timeout_override: Option<f64>,
+) -> Result<Placement, String> {
     let file = plan.graph.file.display().to_string();
     let g = &plan.graph.graph;
     if let Some(h) = host
@@ -113,15 +125,31 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
     {
         let fix = match suggest(h, g.hosts.keys().map(String::as_str)) {
             Some(s) => format!("did you mean `--host {s}`?"),
-            None if g.hosts.is_empty() => "this graph places no nodes on hosts; run it without --host".into(),
+            None if g.hosts.is_empty() => {
+                "this graph places no nodes on hosts; run it without --host".into()
+            }
             None => format!("the graph's hosts: {}", list(g.hosts.keys())),
         };
-        return Err(format!("error: {file}: --host {h}: the graph has no host `{h}` (under `hosts:`)\n  fix: {fix}"));
+        return Err(format!(
+            "error: {file}: --host {h}: the graph has no host `{h}` (under `hosts:`)\n  fix: {fix}"
+        ));
     }
     let me = host.or(g.default_host.as_deref());
-    let host_of: BTreeMap<&str, Option<&str>> =
-        plan.nodes.iter().map(|n| (n.id.as_str(), n.spec.host.as_deref().or(g.default_host.as_deref()))).collect();
-    let local: BTreeSet<String> = host_of.iter().filter(|(_, h)| **h == me).map(|(id, _)| id.to_string()).collect();
+    let host_of: BTreeMap<&str, Option<&str>> = plan
+        .nodes
+        .iter()
+        .map(|n| {
+            (
+                n.id.as_str(),
+                n.spec.host.as_deref().or(g.default_host.as_deref()),
+            )
+        })
+        .collect();
+    let local: BTreeSet<String> = host_of
+        .iter()
+        .filter(|(_, h)| **h == me)
+        .map(|(id, _)| id.to_string())
+        .collect();
     if local.is_empty() {
         let used: BTreeSet<&str> = host_of.values().flatten().copied().collect();
         return Err(format!(
@@ -140,9 +168,17 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
         for i in &n.inputs {
             let (down, up) = (local.contains(&n.id), local.contains(&i.from_node));
             if down && !up {
-                add(Peer { node: i.from_node.clone(), host: where_(host_of[i.from_node.as_str()]), upstream: true });
+                add(Peer {
+                    node: i.from_node.clone(),
+                    host: where_(host_of[i.from_node.as_str()]),
+                    upstream: true,
+                });
             } else if up && !down {
-                add(Peer { node: n.id.clone(), host: where_(host_of[n.id.as_str()]), upstream: false });
+                add(Peer {
+                    node: n.id.clone(),
+                    host: where_(host_of[n.id.as_str()]),
+                    upstream: false,
+                });
             }
         }
     }
@@ -161,7 +197,15 @@ pub fn select(plan: &mut Plan, host: Option<&str>, timeout_override: Option<f64>
         }
     }
     plan.nodes.retain(|n| local.contains(&n.id));
-    Ok(Placement { prefix, wiring, peers, timeout, local, process: process_id(), host: where_me })
+    Ok(Placement {
+        prefix,
+        wiring,
+        peers,
+        timeout,
+        local,
+        process: process_id(),
+        host: where_me,
+    })
 }
 
 /// Which node tokens are alive now, and which were ever seen (a fast remote node may come
@@ -194,7 +238,11 @@ impl Presence {
             .history(true)
             .callback(move |s: zenoh::sample::Sample| {
                 let mut parts = s.key_expr().as_str().rsplit('/');
-                let (Some(process), Some(wiring), Some(node)) = (parts.next(), parts.next(), parts.next()) else { return };
+                let (Some(process), Some(wiring), Some(node)) =
+                    (parts.next(), parts.next(), parts.next())
+                else {
+                    return;
+                };
                 let node = node.to_string();
                 let mut st = st.lock().unwrap();
                 if local.contains(&node) {
@@ -240,7 +288,15 @@ impl Presence {
     /// run), a warning (once) when we are. Ids compare by start time first.
     pub fn check_duplicates(&self, placement: &Placement, warned: &mut bool) -> Result<(), String> {
         let dups = self.state.lock().unwrap().duplicates.clone();
-        let age = |p: &str| -> (u128, String) { (p.split('-').next().and_then(|ms| ms.parse().ok()).unwrap_or(0), p.to_string()) };
+        let age = |p: &str| -> (u128, String) {
+            (
+                p.split('-')
+                    .next()
+                    .and_then(|ms| ms.parse().ok())
+                    .unwrap_or(0),
+                p.to_string(),
+            )
+        };
         for (node, other) in &dups {
             let pid = other.split('-').nth(1).unwrap_or("?");
             if age(other) < age(&placement.process) {
@@ -263,7 +319,11 @@ impl Presence {
 
     /// Ask the network for tokens of our own nodes held by another process: the
     /// subscriber's history may still be on its way when the peers are all there.
-    pub fn query_duplicates(&self, session: &zenoh::Session, placement: &Placement) -> Result<(), String> {
+    pub fn query_duplicates(
+        &self,
+        session: &zenoh::Session,
+        placement: &Placement,
+    ) -> Result<(), String> {
         for node in &placement.local {
             let key = format!("{}/{node}/*/*", placement.prefix);
             let replies = session
@@ -277,7 +337,11 @@ impl Presence {
                 if let Some(process) = sample.key_expr().as_str().rsplit('/').next()
                     && process != placement.process
                 {
-                    self.state.lock().unwrap().duplicates.insert(node.clone(), process.to_string());
+                    self.state
+                        .lock()
+                        .unwrap()
+                        .duplicates
+                        .insert(node.clone(), process.to_string());
                 }
             }
         }
@@ -286,19 +350,32 @@ impl Presence {
 
     /// Upstream peers whose token is gone now (finished, died or cut off).
     pub fn gone_upstreams<'p>(&self, placement: &'p Placement) -> Vec<&'p Peer> {
-        placement.peers.iter().filter(|p| p.upstream && self.seen(&p.node) && !self.alive(&p.node)).collect()
+        placement
+            .peers
+            .iter()
+            .filter(|p| p.upstream && self.seen(&p.node) && !self.alive(&p.node))
+            .collect()
     }
 
     /// Wait until every remote peer has been seen. Err names the ones still missing.
-    pub fn wait_for_peers(&self, placement: &Placement, stop: &std::sync::atomic::AtomicBool) -> Result<(), String> {
+    pub fn wait_for_peers(
+        &self,
+        placement: &Placement,
+        stop: &std::sync::atomic::AtomicBool,
+    ) -> Result<(), String> {
         let started = Instant::now();
-        let missing = |ps: &[Peer]| -> Vec<Peer> { ps.iter().filter(|p| !self.seen(&p.node)).cloned().collect() };
+        let missing = |ps: &[Peer]| -> Vec<Peer> {
+            ps.iter().filter(|p| !self.seen(&p.node)).cloned().collect()
+        };
         let mut told = false;
         let mut warned = false;
         loop {
             self.check_duplicates(placement, &mut warned)?;
             let left = missing(&placement.peers);
-            if let Some((p, theirs)) = left.iter().find_map(|p| self.foreign(&p.node).map(|w| (p, w))) {
+            if let Some((p, theirs)) = left
+                .iter()
+                .find_map(|p| self.foreign(&p.node).map(|w| (p, w)))
+            {
                 return Err(format!(
                     "error: node `{}` on {} runs a differently wired copy of the graph (links, schemas or placement; wiring {theirs}, ours {})\n  \
                      fix: start every host with the same graph file and the same overrides of `inputs`, `host` and plugins' ports, or give this run another --instance",
@@ -307,7 +384,10 @@ impl Presence {
             }
             if left.is_empty() {
                 if told {
-                    eprintln!("runtime: every linked node on other hosts is there after {:.1} s", started.elapsed().as_secs_f64());
+                    eprintln!(
+                        "runtime: every linked node on other hosts is there after {:.1} s",
+                        started.elapsed().as_secs_f64()
+                    );
                 }
                 return Ok(());
             }
@@ -315,7 +395,12 @@ impl Presence {
             if !told && started.elapsed() > Duration::from_millis(300) {
                 for p in &left {
                     let role = if p.upstream { "upstream" } else { "downstream" };
-                    eprintln!("runtime: waiting for {role} `{}` on {} (up to {:.1} s)", p.node, p.host, placement.timeout.as_secs_f64());
+                    eprintln!(
+                        "runtime: waiting for {role} `{}` on {} (up to {:.1} s)",
+                        p.node,
+                        p.host,
+                        placement.timeout.as_secs_f64()
+                    );
                 }
                 told = true;
             }
@@ -325,7 +410,14 @@ impl Presence {
             if started.elapsed() > placement.timeout {
                 let names: Vec<String> = left
                     .iter()
-                    .map(|p| format!("{} `{}` on {}", if p.upstream { "upstream" } else { "downstream" }, p.node, p.host))
+                    .map(|p| {
+                        format!(
+                            "{} `{}` on {}",
+                            if p.upstream { "upstream" } else { "downstream" },
+                            p.node,
+                            p.host
+                        )
+                    })
                     .collect();
                 return Err(format!(
                     "error: gave up after {:.1} s waiting for {}\n  fix: start the other hosts' processes (`runtime run GRAPH --host NAME`, same graph and instance `{}`), \
@@ -351,7 +443,15 @@ impl Presence {
             }
             std::thread::sleep(Duration::from_millis(20));
         }
-        let left: Vec<String> = downs.iter().filter(|p| self.alive(&p.node)).map(|p| format!("`{}` on {}", p.node, p.host)).collect();
-        eprintln!("runtime: warning: downstream {} still running after {:.1} s; leaving", left.join(", "), placement.timeout.as_secs_f64());
+        let left: Vec<String> = downs
+            .iter()
+            .filter(|p| self.alive(&p.node))
+            .map(|p| format!("`{}` on {}", p.node, p.host))
+            .collect();
+        eprintln!(
+            "runtime: warning: downstream {} still running after {:.1} s; leaving",
+            left.join(", "),
+            placement.timeout.as_secs_f64()
+        );
     }
 }

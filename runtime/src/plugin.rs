@@ -47,14 +47,19 @@ impl Kind {
         self.inputs.iter().enumerate().find(|(_, p)| p.name == name)
     }
     pub fn output(&self, name: &str) -> Option<(usize, &PortInfo)> {
-        self.outputs.iter().enumerate().find(|(_, p)| p.name == name)
+        self.outputs
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.name == name)
     }
 
     /// Ask the node whether it accepts `config`, without creating it.
     pub fn validate(&self, config: &serde_json::Value) -> Result<(), String> {
         let json = config.to_string();
         let mut err = String::new();
-        let status = call_guarded(|| unsafe { (self.decl.validate)(RtStr::new(&json), &error_sink(&mut err)) });
+        let status = call_guarded(|| unsafe {
+            (self.decl.validate)(RtStr::new(&json), &error_sink(&mut err))
+        });
         match status {
             Ok(abi::STATUS_OK) => Ok(()),
             Ok(_) => Err(err),
@@ -67,11 +72,30 @@ impl Kind {
 #[derive(Debug, Clone, PartialEq)]
 pub enum LoadError {
     Missing(PathBuf),
-    NotALibrary { file: PathBuf, reason: String },
-    NoEntry { file: PathBuf },
-    AbiMismatch { file: PathBuf, theirs: u32, ours: u32 },
-    SchemaMismatch { file: PathBuf, kind: String, port: String, schema: String, theirs: u32, ours: u32 },
-    Broken { file: PathBuf, reason: String },
+    NotALibrary {
+        file: PathBuf,
+        reason: String,
+    },
+    NoEntry {
+        file: PathBuf,
+    },
+    AbiMismatch {
+        file: PathBuf,
+        theirs: u32,
+        ours: u32,
+    },
+    SchemaMismatch {
+        file: PathBuf,
+        kind: String,
+        port: String,
+        schema: String,
+        theirs: u32,
+        ours: u32,
+    },
+    Broken {
+        file: PathBuf,
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for LoadError {
@@ -94,7 +118,14 @@ impl std::fmt::Display for LoadError {
                  rebuild the plugin against the matching runtime-sdk",
                 file.display()
             ),
-            LoadError::SchemaMismatch { file, kind, port, schema, theirs, ours } => write!(
+            LoadError::SchemaMismatch {
+                file,
+                kind,
+                port,
+                schema,
+                theirs,
+                ours,
+            } => write!(
                 f,
                 "{}: node kind `{kind}` port `{port}` uses schema {schema}@v{theirs}, but this runtime has \
                  {schema}@v{ours}; rebuild the plugin against the same `schemas` crate",
@@ -129,20 +160,33 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
     }
     // SAFETY: loading a library runs its initialisers; plugins are trusted code from the
     // plugin search path or an explicit graph path (see the trust model in the README).
-    let lib = unsafe { libloading::Library::new(file) }
-        .map_err(|e| LoadError::NotALibrary { file: file.to_path_buf(), reason: error_chain(&e) })?;
+    let lib = unsafe { libloading::Library::new(file) }.map_err(|e| LoadError::NotALibrary {
+        file: file.to_path_buf(),
+        reason: error_chain(&e),
+    })?;
     let lib: &'static libloading::Library = Box::leak(Box::new(lib));
-    let entry: libloading::Symbol<abi::EntryFn> = unsafe { lib.get(abi::ENTRY_SYMBOL) }
-        .map_err(|_| LoadError::NoEntry { file: file.to_path_buf() })?;
-    let decl_ptr = call_guarded(|| unsafe { entry() })
-        .map_err(|reason| LoadError::Broken { file: file.to_path_buf(), reason })?;
+    let entry: libloading::Symbol<abi::EntryFn> =
+        unsafe { lib.get(abi::ENTRY_SYMBOL) }.map_err(|_| LoadError::NoEntry {
+            file: file.to_path_buf(),
+        })?;
+    let decl_ptr = call_guarded(|| unsafe { entry() }).map_err(|reason| LoadError::Broken {
+        file: file.to_path_buf(),
+        reason,
+    })?;
     if decl_ptr.is_null() {
-        return Err(LoadError::Broken { file: file.to_path_buf(), reason: "the entry symbol returned no declaration (it panicked?)".into() });
+        return Err(LoadError::Broken {
+            file: file.to_path_buf(),
+            reason: "the entry symbol returned no declaration (it panicked?)".into(),
+        });
     }
     // Read only the version first: a declaration of another ABI may have another layout.
     let theirs = unsafe { std::ptr::read(decl_ptr as *const u32) };
     if theirs != abi::ABI_VERSION {
-        return Err(LoadError::AbiMismatch { file: file.to_path_buf(), theirs, ours: abi::ABI_VERSION });
+        return Err(LoadError::AbiMismatch {
+            file: file.to_path_buf(),
+            theirs,
+            ours: abi::ABI_VERSION,
+        });
     }
     let decl: &'static PluginDecl = unsafe { &*decl_ptr };
     let sdk_version = unsafe { decl.sdk_version.as_str() }.to_string();
@@ -166,7 +210,9 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
                 });
             }
         }
-        let parse = |s: RtStr| serde_json::from_str(unsafe { s.as_str() }).unwrap_or(serde_json::Value::Null);
+        let parse = |s: RtStr| {
+            serde_json::from_str(unsafe { s.as_str() }).unwrap_or(serde_json::Value::Null)
+        };
         let docs = match parse(kd.config_docs) {
             serde_json::Value::Object(m) => m,
             _ => Default::default(),
@@ -187,7 +233,11 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
 }
 
 fn slice<T>(ptr: *const T, len: usize) -> &'static [T] {
-    if ptr.is_null() || len == 0 { &[] } else { unsafe { std::slice::from_raw_parts(ptr, len) } }
+    if ptr.is_null() || len == 0 {
+        &[]
+    } else {
+        unsafe { std::slice::from_raw_parts(ptr, len) }
+    }
 }
 
 fn ports(ptr: *const abi::PortDecl, len: usize) -> Vec<PortInfo> {
@@ -215,9 +265,16 @@ pub struct Registry {
 /// The plugin search path: `RUNTIME_PLUGIN_PATH` entries first, then the runtime binary's folder.
 pub fn search_dirs() -> Vec<PathBuf> {
     let mut dirs: Vec<PathBuf> = std::env::var_os("RUNTIME_PLUGIN_PATH")
-        .map(|v| std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()).collect())
+        .map(|v| {
+            std::env::split_paths(&v)
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        })
         .unwrap_or_default();
-    if let Some(dir) = std::env::current_exe().ok().and_then(|e| e.parent().map(Path::to_path_buf)) {
+    if let Some(dir) = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(Path::to_path_buf))
+    {
         dirs.push(dir);
     }
     dirs
@@ -230,10 +287,19 @@ fn is_library(p: &Path) -> bool {
 
 impl Registry {
     pub fn scan(dirs: Vec<PathBuf>) -> Registry {
-        let mut reg = Registry { dirs, ..Registry::default() };
+        let mut reg = Registry {
+            dirs,
+            ..Registry::default()
+        };
         for dir in reg.dirs.clone() {
-            let Ok(entries) = std::fs::read_dir(&dir) else { continue };
-            let mut files: Vec<PathBuf> = entries.flatten().map(|e| e.path()).filter(|p| is_library(p)).collect();
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            let mut files: Vec<PathBuf> = entries
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| is_library(p))
+                .collect();
             files.sort();
             for file in files {
                 match load_library(&file) {
@@ -261,7 +327,10 @@ impl Registry {
     /// Kinds of an explicit library file (loaded once per file).
     pub fn explicit(&mut self, file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
         let key = file.canonicalize().unwrap_or_else(|_| file.to_path_buf());
-        self.explicit.entry(key).or_insert_with(|| load_library(file)).clone()
+        self.explicit
+            .entry(key)
+            .or_insert_with(|| load_library(file))
+            .clone()
     }
 }
 
@@ -279,15 +348,27 @@ unsafe extern "C" fn write_error(ctx: *mut c_void, msg: RtStr) {
 }
 
 fn error_sink(target: &mut String) -> ErrorSink {
-    ErrorSink { ctx: target as *mut String as *mut c_void, write: write_error }
+    ErrorSink {
+        ctx: target as *mut String as *mut c_void,
+        write: write_error,
+    }
 }
 
 /// The host's handler for a node's outputs: `(port index, payload) -> accepted`.
 pub type EmitFn<'a> = dyn FnMut(u32, &[u8]) -> bool + 'a;
 
-unsafe extern "C" fn emit_trampoline(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
+unsafe extern "C" fn emit_trampoline(
+    ctx: *mut c_void,
+    port: u32,
+    data: *const u8,
+    len: usize,
+) -> i32 {
     let emit = unsafe { &mut *(ctx as *mut &mut EmitFn<'_>) };
-    let bytes = if len == 0 { &[][..] } else { unsafe { std::slice::from_raw_parts(data, len) } };
+    let bytes = if len == 0 {
+        &[][..]
+    } else {
+        unsafe { std::slice::from_raw_parts(data, len) }
+    };
     // Never unwind into the plugin.
     match catch_unwind(AssertUnwindSafe(|| emit(port, bytes))) {
         Ok(true) => abi::STATUS_OK,
@@ -325,11 +406,20 @@ impl Instance {
     pub fn create(kind: &Arc<Kind>, config: &serde_json::Value) -> Result<Instance, String> {
         let json = config.to_string();
         let mut err = String::new();
-        let handle = call_guarded(|| unsafe { (kind.decl.create)(RtStr::new(&json), &error_sink(&mut err)) })?;
+        let handle = call_guarded(|| unsafe {
+            (kind.decl.create)(RtStr::new(&json), &error_sink(&mut err))
+        })?;
         if handle.is_null() {
-            return Err(if err.is_empty() { "the node refused its config".into() } else { err });
+            return Err(if err.is_empty() {
+                "the node refused its config".into()
+            } else {
+                err
+            });
         }
-        Ok(Instance { kind: kind.clone(), handle })
+        Ok(Instance {
+            kind: kind.clone(),
+            handle,
+        })
     }
 
     /// Call into the node with an output sink and an error sink; map the status.
@@ -340,7 +430,10 @@ impl Instance {
     ) -> Result<i32, Failure> {
         let mut err = String::new();
         let mut emit_ref: &mut EmitFn<'_> = emit;
-        let out = OutputSink { ctx: &mut emit_ref as *mut _ as *mut c_void, emit: emit_trampoline };
+        let out = OutputSink {
+            ctx: &mut emit_ref as *mut _ as *mut c_void,
+            emit: emit_trampoline,
+        };
         let handle = self.handle;
         let status = call_guarded(|| f(handle, &out, &error_sink(&mut err)));
         match status {
@@ -351,21 +444,39 @@ impl Instance {
         }
     }
 
-    pub fn on_input(&mut self, port: u32, schema: &str, data: &[u8], emit: &mut EmitFn<'_>) -> Result<(), Failure> {
+    pub fn on_input(
+        &mut self,
+        port: u32,
+        schema: &str,
+        data: &[u8],
+        emit: &mut EmitFn<'_>,
+    ) -> Result<(), Failure> {
         let on_input = self.kind.decl.on_input;
-        self.call(emit, |h, out, err| unsafe { on_input(h, port, RtStr::new(schema), data.as_ptr(), data.len(), out, err) })
-            .map(|_| ())
+        self.call(emit, |h, out, err| unsafe {
+            on_input(
+                h,
+                port,
+                RtStr::new(schema),
+                data.as_ptr(),
+                data.len(),
+                out,
+                err,
+            )
+        })
+        .map(|_| ())
     }
 
     /// `Ok(true)` while the source has more to give.
     pub fn next(&mut self, emit: &mut EmitFn<'_>) -> Result<bool, Failure> {
         let next = self.kind.decl.next;
-        self.call(emit, |h, out, err| unsafe { next(h, out, err) }).map(|s| s != abi::STATUS_END)
+        self.call(emit, |h, out, err| unsafe { next(h, out, err) })
+            .map(|s| s != abi::STATUS_END)
     }
 
     pub fn finish(&mut self, emit: &mut EmitFn<'_>) -> Result<(), Failure> {
         let finish = self.kind.decl.finish;
-        self.call(emit, |h, out, err| unsafe { finish(h, out, err) }).map(|_| ())
+        self.call(emit, |h, out, err| unsafe { finish(h, out, err) })
+            .map(|_| ())
     }
 }
 

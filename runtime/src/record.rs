@@ -54,8 +54,13 @@ fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option
 fn recordable(schema: &str, version: u32) -> Result<(), String> {
     match schemas::find(schema) {
         Some(ours) if ours.version == version => Ok(()),
-        Some(ours) => Err(format!("it carries {schema}@v{version}, and this build's {schema} is v{}", ours.version)),
-        None => Err(format!("it carries `{schema}`, which is not a schema of this build, so it cannot be written as JSON")),
+        Some(ours) => Err(format!(
+            "it carries {schema}@v{version}, and this build's {schema} is v{}",
+            ours.version
+        )),
+        None => Err(format!(
+            "it carries `{schema}`, which is not a schema of this build, so it cannot be written as JSON"
+        )),
     }
 }
 
@@ -70,7 +75,11 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
         schema: port.schema.clone(),
         version: port.version,
     };
-    let wanted: Vec<&str> = wanted.iter().map(|w| w.trim()).filter(|w| !w.is_empty()).collect();
+    let wanted: Vec<&str> = wanted
+        .iter()
+        .map(|w| w.trim())
+        .filter(|w| !w.is_empty())
+        .collect();
     if wanted.is_empty() {
         return Err("error: --links: nothing to record\n  fix: name the links as node/port, comma-separated (e.g. --links source/cloud,source/truth), or --links all".into());
     }
@@ -81,7 +90,10 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
             for port in &n.kind.outputs {
                 match recordable(&port.schema, port.version) {
                     Ok(()) => links.push(link(&n.id, port)),
-                    Err(why) => eprintln!("runtime: warning: --links all: not recording `{}/{}`: {why}", n.id, port.name),
+                    Err(why) => eprintln!(
+                        "runtime: warning: --links all: not recording `{}/{}`: {why}",
+                        n.id, port.name
+                    ),
                 }
             }
         }
@@ -107,13 +119,18 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
                 Some(s) => format!("did you mean `{s}/{port}`?"),
                 None => format!("nodes: {}", ids().collect::<Vec<_>>().join(", ")),
             };
-            errors.push(format!("error: --links: `{w}`: there is no node `{node}`\n  fix: {fix}"));
+            errors.push(format!(
+                "error: --links: `{w}`: there is no node `{node}`\n  fix: {fix}"
+            ));
             continue;
         };
         let Some((_, out)) = n.kind.output(port) else {
             let outputs: Vec<&str> = n.kind.outputs.iter().map(|p| p.name.as_str()).collect();
             let fix = if let Some(input) = n.inputs.iter().find(|i| i.port.name == port) {
-                format!("`{port}` is an input of `{node}`: record the output that feeds it, `{}/{}`", input.from_node, input.from_port)
+                format!(
+                    "`{port}` is an input of `{node}`: record the output that feeds it, `{}/{}`",
+                    input.from_node, input.from_port
+                )
             } else {
                 match suggest(port, outputs.iter().copied()) {
                     Some(s) => format!("did you mean `{node}/{s}`?"),
@@ -133,7 +150,11 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
             links.push(l);
         }
     }
-    if errors.is_empty() { Ok(links) } else { Err(errors.join("\n")) }
+    if errors.is_empty() {
+        Ok(links)
+    } else {
+        Err(errors.join("\n"))
+    }
 }
 
 enum Item {
@@ -173,12 +194,26 @@ impl Report {
             human(self.file_bytes),
             self.channels.len()
         );
-        let width = self.channels.iter().map(|c| c.topic.len()).max().unwrap_or(0);
+        let width = self
+            .channels
+            .iter()
+            .map(|c| c.topic.len())
+            .max()
+            .unwrap_or(0);
         for c in &self.channels {
-            out += &format!("  {:<width$}  {:>8} messages  {:>10}  {}\n", c.topic, c.messages, human(c.bytes), c.schema);
+            out += &format!(
+                "  {:<width$}  {:>8} messages  {:>10}  {}\n",
+                c.topic,
+                c.messages,
+                human(c.bytes),
+                c.schema
+            );
         }
         if self.rejected > 0 {
-            out += &format!("  {} messages not recorded (another schema than the link's, or undecodable)\n", self.rejected);
+            out += &format!(
+                "  {} messages not recorded (another schema than the link's, or undecodable)\n",
+                self.rejected
+            );
         }
         out
     }
@@ -223,15 +258,24 @@ impl Writing {
     fn on_message(&mut self, i: usize, bytes: &[u8]) {
         let link = &self.links[i];
         let (schema, version, payload) = match envelope::decode(bytes) {
-            Ok(Envelope::Data { schema, version, payload, .. }) => (schema, version, payload),
+            Ok(Envelope::Data {
+                schema,
+                version,
+                payload,
+                ..
+            }) => (schema, version, payload),
             Ok(Envelope::EndOfStream) => return,
             Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
         };
         if schema != link.schema || version != link.version {
-            let msg = format!("`{}` carried {schema}@v{version}, not {}@v{}", link.topic, link.schema, link.version);
+            let msg = format!(
+                "`{}` carried {schema}@v{version}, not {}@v{}",
+                link.topic, link.schema, link.version
+            );
             return self.warn_once(msg);
         }
-        let decoded = schemas::header_of(schema, payload).and_then(|h| Ok((h, schemas::to_json_text(schema, version, payload)?)));
+        let decoded = schemas::header_of(schema, payload)
+            .and_then(|h| Ok((h, schemas::to_json_text(schema, version, payload)?)));
         let (header, json) = match decoded {
             Ok(x) => x,
             Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
@@ -267,7 +311,11 @@ impl Writing {
         }
         let finished = self.writer.finish().map_err(|e| mcap_error(&e));
         let close = finished.and_then(|_| {
-            let file = self.writer.into_inner().into_inner().map_err(|e| e.error().to_string())?;
+            let file = self
+                .writer
+                .into_inner()
+                .into_inner()
+                .map_err(|e| e.error().to_string())?;
             file.sync_all().map_err(|e| e.to_string())
         });
         if let Some(msg) = self.failed {
@@ -275,7 +323,12 @@ impl Writing {
         }
         close.map_err(|e| format!("cannot finish {}: {e}", self.path.display()))?;
         let file_bytes = std::fs::metadata(&self.path).map(|m| m.len()).unwrap_or(0);
-        Ok(Report { path: self.path, channels: self.reports, file_bytes, rejected: self.rejected })
+        Ok(Report {
+            path: self.path,
+            channels: self.reports,
+            file_bytes,
+            rejected: self.rejected,
+        })
     }
 }
 
@@ -288,21 +341,45 @@ fn mcap_error(e: &mcap::McapError) -> String {
 
 impl Recorder {
     /// Create the file (replacing it; parent folders are created) with one channel per link.
-    pub fn start(path: &Path, links: Vec<Link>, plan: &Plan, graph_file: &Path) -> Result<Recorder, String> {
+    pub fn start(
+        path: &Path,
+        links: Vec<Link>,
+        plan: &Plan,
+        graph_file: &Path,
+    ) -> Result<Recorder, String> {
         let what = |e: &dyn std::fmt::Display| format!("-o {}: {e}", path.display());
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| what(&format!("cannot create the folder {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir)
+                .map_err(|e| what(&format!("cannot create the folder {}: {e}", dir.display())))?;
         }
         let file = File::create(path).map_err(|e| what(&format!("cannot create the file: {e}")))?;
-        let options = mcap::WriteOptions::new().compression(None).chunk_size(Some(CHUNK_SIZE)).profile("");
-        let mut writer = options.create(BufWriter::new(file)).map_err(|e| what(&mcap_error(&e)))?;
+        let options = mcap::WriteOptions::new()
+            .compression(None)
+            .chunk_size(Some(CHUNK_SIZE))
+            .profile("");
+        let mut writer = options
+            .create(BufWriter::new(file))
+            .map_err(|e| what(&mcap_error(&e)))?;
         let mut info = BTreeMap::new();
         info.insert("graph".to_string(), plan.graph.graph.name.clone());
         info.insert("graph_file".to_string(), graph_file.display().to_string());
-        info.insert("links".to_string(), links.iter().map(|l| l.topic.as_str()).collect::<Vec<_>>().join(","));
-        info.insert("runtime_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+        info.insert(
+            "links".to_string(),
+            links
+                .iter()
+                .map(|l| l.topic.as_str())
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        info.insert(
+            "runtime_version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        );
         writer
-            .write_metadata(&mcap::records::Metadata { name: "runtime".into(), metadata: info })
+            .write_metadata(&mcap::records::Metadata {
+                name: "runtime".into(),
+                metadata: info,
+            })
             .map_err(|e| what(&mcap_error(&e)))?;
         let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
         let mut ids = Vec::new();
@@ -310,8 +387,12 @@ impl Recorder {
             let schema_id = match schema_ids.get(&l.schema) {
                 Some(&id) => id,
                 None => {
-                    let body = schemas::json_schema(&l.schema).unwrap_or_else(|| serde_json::json!({ "type": "object", "title": l.schema }));
-                    let id = writer.add_schema(&l.schema, "jsonschema", body.to_string().as_bytes()).map_err(|e| what(&mcap_error(&e)))?;
+                    let body = schemas::json_schema(&l.schema).unwrap_or_else(
+                        || serde_json::json!({ "type": "object", "title": l.schema }),
+                    );
+                    let id = writer
+                        .add_schema(&l.schema, "jsonschema", body.to_string().as_bytes())
+                        .map_err(|e| what(&mcap_error(&e)))?;
                     schema_ids.insert(l.schema.clone(), id);
                     id
                 }
@@ -320,11 +401,19 @@ impl Recorder {
             meta.insert(SCHEMA_KEY.to_string(), l.schema.clone());
             meta.insert(VERSION_KEY.to_string(), l.version.to_string());
             meta.insert(KEY_KEY.to_string(), l.key.clone());
-            ids.push(writer.add_channel(schema_id, &l.topic, "json", &meta).map_err(|e| what(&mcap_error(&e)))?);
+            ids.push(
+                writer
+                    .add_channel(schema_id, &l.topic, "json", &meta)
+                    .map_err(|e| what(&mcap_error(&e)))?,
+            );
         }
         let reports = links
             .iter()
-            .map(|l| ChannelReport { topic: l.topic.clone(), schema: format!("{}@v{}", l.schema, l.version), ..Default::default() })
+            .map(|l| ChannelReport {
+                topic: l.topic.clone(),
+                schema: format!("{}@v{}", l.schema, l.version),
+                ..Default::default()
+            })
             .collect();
         let writing = Writing {
             writer,
@@ -365,6 +454,8 @@ impl Recorder {
     pub fn finish(self) -> Result<Report, String> {
         let _ = self.tx.send(Item::Stop);
         drop(self.tx);
-        self.thread.join().map_err(|_| "the recorder thread panicked (a runtime bug)".to_string())?
+        self.thread
+            .join()
+            .map_err(|_| "the recorder thread panicked (a runtime bug)".to_string())?
     }
 }

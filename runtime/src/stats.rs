@@ -104,7 +104,13 @@ impl NodeStats {
     pub fn report(&self) -> NodeReport {
         let h = self.latency.lock().unwrap();
         let link = self.link.lock().unwrap();
-        let q = |h: &Histogram<u64>, x: f64| if h.is_empty() { Duration::ZERO } else { Duration::from_nanos(h.value_at_quantile(x)) };
+        let q = |h: &Histogram<u64>, x: f64| {
+            if h.is_empty() {
+                Duration::ZERO
+            } else {
+                Duration::from_nanos(h.value_at_quantile(x))
+            }
+        };
         let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
         NodeReport {
             id: self.id.clone(),
@@ -115,13 +121,23 @@ impl NodeStats {
             p99: q(&h, 0.99),
             link_p50: q(&link, 0.5),
             link_p99: q(&link, 0.99),
-            active: self.active.lock().unwrap().map_or(Duration::ZERO, |(a, b)| b - a),
+            active: self
+                .active
+                .lock()
+                .unwrap()
+                .map_or(Duration::ZERO, |(a, b)| b - a),
             drops: get(&self.drops),
             rejected: get(&self.rejected),
             discarded: get(&self.discarded),
             errors: get(&self.errors),
             restarts: get(&self.restarts),
-            missing: self.missing.lock().unwrap().iter().map(|(k, v)| (k.clone(), *v)).collect(),
+            missing: self
+                .missing
+                .lock()
+                .unwrap()
+                .iter()
+                .map(|(k, v)| (k.clone(), *v))
+                .collect(),
         }
     }
 }
@@ -135,7 +151,10 @@ fn micros(d: Duration) -> String {
 /// (`next` for sources); `link p50/p99` (µs) runs from the upstream node's emit to the
 /// start of `on_input`: Zenoh plus time waiting in the input queue.
 pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
-    let header = ["node", "kind", "in", "out", "p50 µs", "p99 µs", "link p50", "link p99", "drops", "rejected", "errors", "restarts"];
+    let header = [
+        "node", "kind", "in", "out", "p50 µs", "p99 µs", "link p50", "link p99", "drops",
+        "rejected", "errors", "restarts",
+    ];
     let rows: Vec<[String; 12]> = reports
         .iter()
         .zip(sources)
@@ -143,12 +162,24 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
             [
                 r.id.clone(),
                 r.kind.clone(),
-                if source { "-".into() } else { r.calls.to_string() },
+                if source {
+                    "-".into()
+                } else {
+                    r.calls.to_string()
+                },
                 r.msgs_out.to_string(),
                 micros(r.p50),
                 micros(r.p99),
-                if source { "-".into() } else { micros(r.link_p50) },
-                if source { "-".into() } else { micros(r.link_p99) },
+                if source {
+                    "-".into()
+                } else {
+                    micros(r.link_p50)
+                },
+                if source {
+                    "-".into()
+                } else {
+                    micros(r.link_p99)
+                },
                 r.drops.to_string(),
                 r.rejected.to_string(),
                 r.errors.to_string(),
@@ -157,13 +188,25 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
         })
         .collect();
     let widths: Vec<usize> = (0..header.len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).chain([header[c].chars().count()]).max().unwrap_or(0))
+        .map(|c| {
+            rows.iter()
+                .map(|r| r[c].chars().count())
+                .chain([header[c].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
         .collect();
     let line = |cells: Vec<&str>| {
         cells
             .iter()
             .enumerate()
-            .map(|(c, s)| if c < 2 { format!("{s:<w$}", w = widths[c]) } else { format!("{s:>w$}", w = widths[c]) })
+            .map(|(c, s)| {
+                if c < 2 {
+                    format!("{s:<w$}", w = widths[c])
+                } else {
+                    format!("{s:>w$}", w = widths[c])
+                }
+            })
             .collect::<Vec<_>>()
             .join("  ")
     };
@@ -172,10 +215,17 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
         out.push(line(r.iter().map(String::as_str).collect()));
     }
     for r in reports.iter().filter(|r| r.discarded > 0) {
-        out.push(format!("{}: {} messages discarded after the node failed", r.id, r.discarded));
+        out.push(format!(
+            "{}: {} messages discarded after the node failed",
+            r.id, r.discarded
+        ));
     }
     for r in reports.iter().filter(|r| !r.missing.is_empty()) {
-        let per_input: Vec<String> = r.missing.iter().map(|(input, n)| format!("{n} on `{input}`")).collect();
+        let per_input: Vec<String> = r
+            .missing
+            .iter()
+            .map(|(input, n)| format!("{n} on `{input}`"))
+            .collect();
         out.push(format!(
             "{}: frames missing from other hosts (seq gaps, lost while a host or the network was down): {}",
             r.id,
@@ -198,10 +248,21 @@ mod tests {
         s.drops.fetch_add(3, Ordering::Relaxed);
         let r = s.report();
         assert_eq!(r.calls, 100);
-        assert!((49..=51).contains(&(r.p50.as_micros() as u64)), "{:?}", r.p50);
-        assert!((98..=100).contains(&(r.p99.as_micros() as u64)), "{:?}", r.p99);
+        assert!(
+            (49..=51).contains(&(r.p50.as_micros() as u64)),
+            "{:?}",
+            r.p50
+        );
+        assert!(
+            (98..=100).contains(&(r.p99.as_micros() as u64)),
+            "{:?}",
+            r.p99
+        );
         let t = table(&[r], &[false]);
-        assert!(t.lines().nth(1).unwrap().starts_with("cluster  dbscan"), "{t}");
+        assert!(
+            t.lines().nth(1).unwrap().starts_with("cluster  dbscan"),
+            "{t}"
+        );
         assert!(t.contains("drops"));
     }
 }

@@ -14,21 +14,36 @@ fn ports(ports: &[crate::plugin::PortInfo]) -> String {
     }
     ports
         .iter()
-        .map(|p| format!("{}: {}{}", p.name, p.schema_id(), if p.required { "" } else { " (optional)" }))
+        .map(|p| {
+            format!(
+                "{}: {}{}",
+                p.name,
+                p.schema_id(),
+                if p.required { "" } else { " (optional)" }
+            )
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
 
 fn describe(kind: &Kind) -> String {
     let mut out = format!("{}  —  {}\n", kind.name, kind.description);
-    out += &format!("  library: {} (sdk {})\n", kind.file.display(), kind.sdk_version);
+    out += &format!(
+        "  library: {} (sdk {})\n",
+        kind.file.display(),
+        kind.sdk_version
+    );
     out += &format!("  inputs:  {}\n", ports(&kind.inputs));
     out += &format!("  outputs: {}\n", ports(&kind.outputs));
     match &kind.config_defaults {
         serde_json::Value::Object(m) if !m.is_empty() => {
             out += "  config:\n";
             for (key, default) in m {
-                let doc = kind.config_docs.get(key).and_then(|d| d.as_str()).unwrap_or("");
+                let doc = kind
+                    .config_docs
+                    .get(key)
+                    .and_then(|d| d.as_str())
+                    .unwrap_or("");
                 out += &format!("    {key:<18} = {:<14} {doc}\n", default.to_string());
             }
         }
@@ -42,7 +57,10 @@ pub fn list_nodes(only: Option<&str>) -> Result<ExitCode, String> {
     let dirs: Vec<String> = reg.dirs.iter().map(|d| d.display().to_string()).collect();
     if let Some(name) = only {
         let kind = reg.kinds.get(name).ok_or_else(|| {
-            format!("unknown node kind `{name}`; known: {}", reg.kinds.keys().cloned().collect::<Vec<_>>().join(", "))
+            format!(
+                "unknown node kind `{name}`; known: {}",
+                reg.kinds.keys().cloned().collect::<Vec<_>>().join(", ")
+            )
         })?;
         print!("{}", describe(kind));
         return Ok(ExitCode::SUCCESS);
@@ -62,7 +80,11 @@ pub fn list_nodes(only: Option<&str>) -> Result<ExitCode, String> {
 }
 
 fn label(id: &str, plan: &Plan) -> String {
-    plan.nodes.iter().find(|n| n.id == id).map(|n| format!("{id}\\n{}", n.kind.name)).unwrap_or_else(|| id.to_string())
+    plan.nodes
+        .iter()
+        .find(|n| n.id == id)
+        .map(|n| format!("{id}\\n{}", n.kind.name))
+        .unwrap_or_else(|| id.to_string())
 }
 
 /// Nodes grouped by placement (`host:`, else `default_host:`), unplaced ones first, in plan order.
@@ -88,8 +110,20 @@ pub fn mermaid(plan: &Plan) -> String {
             out += &format!("    subgraph host_{h}[\"host {h}\"]\n");
         }
         for n in nodes {
-            let shape = if n.kind.is_source() { ("([", "])") } else if n.kind.outputs.is_empty() { ("[[", "]]") } else { ("[", "]") };
-            out += &format!("{indent}{}{}\"{}\"{}\n", n.id, shape.0, label(&n.id, plan).replace("\\n", "<br/>"), shape.1);
+            let shape = if n.kind.is_source() {
+                ("([", "])")
+            } else if n.kind.outputs.is_empty() {
+                ("[[", "]]")
+            } else {
+                ("[", "]")
+            };
+            out += &format!(
+                "{indent}{}{}\"{}\"{}\n",
+                n.id,
+                shape.0,
+                label(&n.id, plan).replace("\\n", "<br/>"),
+                shape.1
+            );
         }
         if host.is_some() {
             out += "    end\n";
@@ -97,21 +131,37 @@ pub fn mermaid(plan: &Plan) -> String {
     }
     for n in &plan.nodes {
         for i in &n.inputs {
-            out += &format!("    {} -->|\"{} → {}<br/>{}\"| {}\n", i.from_node, i.from_port, i.port.name, i.port.schema, n.id);
+            out += &format!(
+                "    {} -->|\"{} → {}<br/>{}\"| {}\n",
+                i.from_node, i.from_port, i.port.name, i.port.schema, n.id
+            );
         }
     }
     out
 }
 
 pub fn dot(plan: &Plan) -> String {
-    let mut out = format!("digraph \"{}\" {{\n    rankdir=LR;\n", plan.graph.graph.name);
+    let mut out = format!(
+        "digraph \"{}\" {{\n    rankdir=LR;\n",
+        plan.graph.graph.name
+    );
     for (host, nodes) in by_host(plan) {
         if let Some(h) = host {
             out += &format!("    subgraph \"cluster_{h}\" {{\n    label=\"host {h}\";\n");
         }
         for n in nodes {
-            let shape = if n.kind.is_source() { "invhouse" } else if n.kind.outputs.is_empty() { "house" } else { "box" };
-            out += &format!("    \"{}\" [label=\"{}\", shape={shape}];\n", n.id, label(&n.id, plan));
+            let shape = if n.kind.is_source() {
+                "invhouse"
+            } else if n.kind.outputs.is_empty() {
+                "house"
+            } else {
+                "box"
+            };
+            out += &format!(
+                "    \"{}\" [label=\"{}\", shape={shape}];\n",
+                n.id,
+                label(&n.id, plan)
+            );
         }
         if host.is_some() {
             out += "    }\n";
@@ -119,7 +169,10 @@ pub fn dot(plan: &Plan) -> String {
     }
     for n in &plan.nodes {
         for i in &n.inputs {
-            out += &format!("    \"{}\" -> \"{}\" [label=\"{} → {}\\n{}\"];\n", i.from_node, n.id, i.from_port, i.port.name, i.port.schema);
+            out += &format!(
+                "    \"{}\" -> \"{}\" [label=\"{} → {}\\n{}\"];\n",
+                i.from_node, n.id, i.from_port, i.port.name, i.port.schema
+            );
         }
     }
     out + "}\n"
@@ -139,8 +192,14 @@ pub struct TapArgs {
 
 fn tap_session(tap: TapArgs) -> Result<zenoh::Session, String> {
     let connect = tap.connect;
-    let session = crate::transport::open(&ZenohSpec { connect: connect.clone(), config: tap.zenoh_config, ..ZenohSpec::default() })?;
-    if session.info().peers_zid().wait().next().is_none() && session.info().routers_zid().wait().next().is_none() {
+    let session = crate::transport::open(&ZenohSpec {
+        connect: connect.clone(),
+        config: tap.zenoh_config,
+        ..ZenohSpec::default()
+    })?;
+    if session.info().peers_zid().wait().next().is_none()
+        && session.info().routers_zid().wait().next().is_none()
+    {
         eprintln!(
             "runtime: nothing reachable at {} yet; waiting (a graph is tappable when its `zenoh.listen` has an endpoint; pass it with --connect)",
             connect.join(", ")
@@ -171,7 +230,13 @@ fn hint_instance(key: &str) {
     if parts.len() == 3 && !key.contains('*') {
         eprintln!(
             "runtime: note: link keys are <graph>/<instance>/<node>/<port>; did you mean `{}/{}/{}/{}` (or `{}/*/{}/{}` for every instance)?",
-            parts[0], crate::graph::DEFAULT_INSTANCE, parts[1], parts[2], parts[0], parts[1], parts[2]
+            parts[0],
+            crate::graph::DEFAULT_INSTANCE,
+            parts[1],
+            parts[2],
+            parts[0],
+            parts[1],
+            parts[2]
         );
     }
 }
@@ -179,21 +244,32 @@ fn hint_instance(key: &str) {
 pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
     hint_instance(key);
     let session = tap_session(tap)?;
-    let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
+    let sub = session
+        .declare_subscriber(key.to_string())
+        .wait()
+        .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
     let mut seen = 0;
     while let Ok(sample) = sub.recv() {
         let bytes = sample.payload().to_bytes();
         let line = match envelope::decode(&bytes) {
             Ok(Envelope::EndOfStream) => "end of stream".to_string(),
-            Ok(Envelope::Data { schema, version, payload, .. }) => match schemas::to_json(schema, version, payload) {
+            Ok(Envelope::Data {
+                schema,
+                version,
+                payload,
+                ..
+            }) => match schemas::to_json(schema, version, payload) {
                 Ok(mut json) => {
                     if !full {
                         elide(&mut json, 4);
                     }
                     format!("{schema} {json}")
                 }
-                Err(e) => format!("{schema}@v{version}: {} bytes, not decodable here: {e}", payload.len()),
+                Err(e) => format!(
+                    "{schema}@v{version}: {} bytes, not decodable here: {e}",
+                    payload.len()
+                ),
             },
             Err(e) => format!("{} bytes: {e}", bytes.len()),
         };
@@ -209,7 +285,10 @@ pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<E
 pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, String> {
     hint_instance(key);
     let session = tap_session(tap)?;
-    let sub = session.declare_subscriber(key.to_string()).wait().map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
+    let sub = session
+        .declare_subscriber(key.to_string())
+        .wait()
+        .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
     eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
     let start = Instant::now();
     let end = duration.map(|d| start + Duration::from_secs_f64(d));
@@ -221,7 +300,9 @@ pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, St
             break;
         }
         let tick = window_start + Duration::from_secs(1);
-        let wait = end.map_or(tick, |e| e.min(tick)).saturating_duration_since(now);
+        let wait = end
+            .map_or(tick, |e| e.min(tick))
+            .saturating_duration_since(now);
         match sub.recv_timeout(wait) {
             Ok(Some(sample)) => {
                 in_window += 1;
@@ -233,14 +314,21 @@ pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, St
         }
         let elapsed = window_start.elapsed();
         if elapsed >= Duration::from_secs(1) {
-            println!("{key}: {:.2} msg/s ({:.1} kB/s)", in_window as f64 / elapsed.as_secs_f64(), bytes as f64 / 1e3 / elapsed.as_secs_f64());
+            println!(
+                "{key}: {:.2} msg/s ({:.1} kB/s)",
+                in_window as f64 / elapsed.as_secs_f64(),
+                bytes as f64 / 1e3 / elapsed.as_secs_f64()
+            );
             window_start = Instant::now();
             in_window = 0;
             bytes = 0;
         }
     }
     let secs = start.elapsed().as_secs_f64();
-    println!("{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s", total as f64 / secs);
+    println!(
+        "{key}: {total} messages in {secs:.1} s, mean {:.2} msg/s",
+        total as f64 / secs
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -256,12 +344,27 @@ pub enum PutWhat {
 
 /// `runtime put`: publish on a key, to inject a test message or to check that receivers
 /// (and access control) refuse what they should. Waits (up to `wait`) for a subscriber.
-pub fn put(key: &str, tap: TapArgs, what: PutWhat, count: u64, rate_hz: f64, wait: f64) -> Result<ExitCode, String> {
+pub fn put(
+    key: &str,
+    tap: TapArgs,
+    what: PutWhat,
+    count: u64,
+    rate_hz: f64,
+    wait: f64,
+) -> Result<ExitCode, String> {
     hint_instance(key);
     let bytes = match what {
         PutWhat::Json { schema, json } => {
-            let version = schemas::find(&schema).ok_or_else(|| format!("put: unknown schema `{schema}` (known: {})", known_schemas()))?.version;
-            let payload = schemas::from_json_text(&schema, version, &json).map_err(|e| format!("put: --json is not a {schema}: {e}"))?;
+            let version = schemas::find(&schema)
+                .ok_or_else(|| {
+                    format!(
+                        "put: unknown schema `{schema}` (known: {})",
+                        known_schemas()
+                    )
+                })?
+                .version;
+            let payload = schemas::from_json_text(&schema, version, &json)
+                .map_err(|e| format!("put: --json is not a {schema}: {e}"))?;
             envelope::data(&schema, version, &payload)
         }
         PutWhat::Payload { schema, bytes } => {
@@ -274,47 +377,84 @@ pub fn put(key: &str, tap: TapArgs, what: PutWhat, count: u64, rate_hz: f64, wai
         return Err(format!("put: --rate-hz {rate_hz}: must be > 0"));
     }
     let session = tap_session(tap)?;
-    let publisher = session.declare_publisher(key.to_string()).wait().map_err(|e| format!("cannot publish on `{key}`: {e}"))?;
+    let publisher = session
+        .declare_publisher(key.to_string())
+        .wait()
+        .map_err(|e| format!("cannot publish on `{key}`: {e}"))?;
     let deadline = Instant::now() + Duration::from_secs_f64(wait.max(0.0));
     let matched = loop {
-        let matching = publisher.matching_status().wait().map(|m| m.matching()).unwrap_or(false);
+        let matching = publisher
+            .matching_status()
+            .wait()
+            .map(|m| m.matching())
+            .unwrap_or(false);
         if matching || Instant::now() >= deadline {
             break matching;
         }
         std::thread::sleep(Duration::from_millis(20));
     };
     if !matched {
-        eprintln!("runtime: put: no subscriber of `{key}` reachable after {wait:.1} s; sending anyway");
+        eprintln!(
+            "runtime: put: no subscriber of `{key}` reachable after {wait:.1} s; sending anyway"
+        );
     }
     let period = Duration::from_secs_f64(1.0 / rate_hz);
     for i in 0..count {
         if i > 0 {
             std::thread::sleep(period);
         }
-        publisher.put(bytes.clone()).wait().map_err(|e| format!("put on `{key}` failed: {e}"))?;
+        publisher
+            .put(bytes.clone())
+            .wait()
+            .map_err(|e| format!("put on `{key}` failed: {e}"))?;
     }
-    eprintln!("runtime: put {count} message(s) of {} bytes on `{key}`", bytes.len());
+    eprintln!(
+        "runtime: put {count} message(s) of {} bytes on `{key}`",
+        bytes.len()
+    );
     // Let the last message leave before the session closes.
     std::thread::sleep(Duration::from_millis(200));
     let _ = session.close().wait();
-    Ok(if matched { ExitCode::SUCCESS } else { ExitCode::from(3) })
+    Ok(if matched {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(3)
+    })
 }
 
 fn known_schemas() -> String {
-    schemas::ALL.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+    schemas::ALL
+        .iter()
+        .map(|s| s.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// `runtime router`: Zenoh's own router mode, so that the processes of a distributed graph
 /// each connect to one well-known endpoint instead of to every other host.
-pub fn router(listen: Vec<String>, connect: Vec<String>, config: Option<std::path::PathBuf>) -> Result<ExitCode, String> {
-    let spec = ZenohSpec { mode: Some("router".into()), listen: listen.clone(), connect, config, ..ZenohSpec::default() };
+pub fn router(
+    listen: Vec<String>,
+    connect: Vec<String>,
+    config: Option<std::path::PathBuf>,
+) -> Result<ExitCode, String> {
+    let spec = ZenohSpec {
+        mode: Some("router".into()),
+        listen: listen.clone(),
+        connect,
+        config,
+        ..ZenohSpec::default()
+    };
     let session = crate::transport::open(&spec)?;
     let (tx, rx) = std::sync::mpsc::channel();
     ctrlc::set_handler(move || {
         let _ = tx.send(());
     })
     .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
-    eprintln!("runtime: Zenoh router {} listening on {} (Ctrl-C to stop)", session.zid(), listen.join(", "));
+    eprintln!(
+        "runtime: Zenoh router {} listening on {} (Ctrl-C to stop)",
+        session.zid(),
+        listen.join(", ")
+    );
     let _ = rx.recv();
     let _ = session.close().wait();
     eprintln!("runtime: router stopped");

@@ -10,15 +10,19 @@ fn json(v: impl serde::Serialize) -> String {
 /// Build the Zenoh config: peer mode, multicast scouting off unless asked for, explicit endpoints.
 pub fn config(spec: &ZenohSpec) -> Result<zenoh::Config, String> {
     let mut c = match &spec.config {
-        Some(file) => zenoh::Config::from_file(file).map_err(|e| format!("zenoh.config: cannot load {}: {e}", file.display()))?,
+        Some(file) => zenoh::Config::from_file(file)
+            .map_err(|e| format!("zenoh.config: cannot load {}: {e}", file.display()))?,
         None => zenoh::Config::default(),
     };
     let mode = spec.mode.as_deref().unwrap_or("peer");
     if !matches!(mode, "peer" | "client" | "router") {
-        return Err(format!("zenoh.mode: `{mode}` is not one of peer, client, router"));
+        return Err(format!(
+            "zenoh.mode: `{mode}` is not one of peer, client, router"
+        ));
     }
     let set = |c: &mut zenoh::Config, key: &str, value: String| {
-        c.insert_json5(key, &value).map_err(|e| format!("zenoh: cannot set {key} = {value}: {e}"))
+        c.insert_json5(key, &value)
+            .map_err(|e| format!("zenoh: cannot set {key} = {value}: {e}"))
     };
     // A config file's own mode stands unless `zenoh.mode` is given.
     if spec.config.is_none() || spec.mode.is_some() {
@@ -30,7 +34,11 @@ pub fn config(spec: &ZenohSpec) -> Result<zenoh::Config, String> {
     if spec.config.is_none() || !spec.connect.is_empty() {
         set(&mut c, "connect/endpoints", json(&spec.connect))?;
     }
-    set(&mut c, "scouting/multicast/enabled", json(spec.multicast_scouting))?;
+    set(
+        &mut c,
+        "scouting/multicast/enabled",
+        json(spec.multicast_scouting),
+    )?;
     Ok(c)
 }
 
@@ -49,7 +57,10 @@ pub fn open(spec: &ZenohSpec) -> Result<zenoh::Session, String> {
 
 /// A link publisher: `Block` congestion control (a full link holds the sender back instead
 /// of dropping, Zenoh's default) and express (no batching: latency over throughput).
-pub fn publisher(session: &zenoh::Session, key: &str) -> Result<zenoh::pubsub::Publisher<'static>, String> {
+pub fn publisher(
+    session: &zenoh::Session,
+    key: &str,
+) -> Result<zenoh::pubsub::Publisher<'static>, String> {
     session
         .declare_publisher(key.to_string())
         .congestion_control(zenoh::qos::CongestionControl::Block)

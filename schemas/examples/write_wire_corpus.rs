@@ -8,29 +8,83 @@ use schemas::*;
 fn main() -> std::io::Result<()> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/wire");
     std::fs::create_dir_all(&dir)?;
-    let header = Header { seq: 7, stamp_ns: 350_000_000, frame_id: "radar".into() };
+    let header = Header {
+        seq: 7,
+        stamp_ns: 350_000_000,
+        frame_id: "radar".into(),
+    };
     let cloud = PointCloud {
         header: header.clone(),
-        points: vec![Point { x: 0.1, y: 1.9, z: 0.8, v: -0.4, power: 18.5 }, Point { x: -1.0, y: 3.0, z: 1.2, v: 0.0, power: 9.0 }],
+        points: vec![
+            Point {
+                x: 0.1,
+                y: 1.9,
+                z: 0.8,
+                v: -0.4,
+                power: 18.5,
+            },
+            Point {
+                x: -1.0,
+                y: 3.0,
+                z: 1.2,
+                v: 0.0,
+                power: 9.0,
+            },
+        ],
     };
     let truth = GroundTruth {
         header,
         scenario: "walk".into(),
-        objects: vec![TruthObject { id: 1, class: Class::Human, position: [0.0, 2.0, 0.9], ..Default::default() }],
+        objects: vec![TruthObject {
+            id: 1,
+            class: Class::Human,
+            position: [0.0, 2.0, 0.9],
+            ..Default::default()
+        }],
         point_labels: vec![1, -1],
     };
     let mut files: Vec<(&str, Vec<u8>)> = vec![
-        ("cloud", data(PointCloud::SCHEMA.name, 1, &encode(&cloud).unwrap())),
-        ("truth", data(GroundTruth::SCHEMA.name, GroundTruth::SCHEMA.version, &encode(&truth).unwrap())),
+        (
+            "cloud",
+            data(PointCloud::SCHEMA.name, 1, &encode(&cloud).unwrap()),
+        ),
+        (
+            "truth",
+            data(
+                GroundTruth::SCHEMA.name,
+                GroundTruth::SCHEMA.version,
+                &encode(&truth).unwrap(),
+            ),
+        ),
         ("eos", end_of_stream()),
         ("empty", Vec::new()),
         ("junk", b"hello, this is not a runtime message".to_vec()),
-        ("unknown-schema", data("NoSuchSchema", 1, &encode(&cloud).unwrap())),
-        ("wrong-version", data(PointCloud::SCHEMA.name, 99, &encode(&cloud).unwrap())),
-        ("cloud-named-tracks", data(Tracks::SCHEMA.name, Tracks::SCHEMA.version, &encode(&cloud).unwrap())),
+        (
+            "unknown-schema",
+            data("NoSuchSchema", 1, &encode(&cloud).unwrap()),
+        ),
+        (
+            "wrong-version",
+            data(PointCloud::SCHEMA.name, 99, &encode(&cloud).unwrap()),
+        ),
+        (
+            "cloud-named-tracks",
+            data(
+                Tracks::SCHEMA.name,
+                Tracks::SCHEMA.version,
+                &encode(&cloud).unwrap(),
+            ),
+        ),
     ];
     fn default_of<T: Message + Default>() -> (&'static str, Vec<u8>) {
-        (T::SCHEMA.name, data(T::SCHEMA.name, T::SCHEMA.version, &encode(&T::default()).unwrap()))
+        (
+            T::SCHEMA.name,
+            data(
+                T::SCHEMA.name,
+                T::SCHEMA.version,
+                &encode(&T::default()).unwrap(),
+            ),
+        )
     }
     files.extend([
         default_of::<PointCloud>(),

@@ -8,9 +8,16 @@ pub enum CodecError {
     Encode(String),
     Decode(String),
     /// The payload decoded but bytes were left over: almost always a schema mismatch.
-    Trailing { used: usize, len: usize },
+    Trailing {
+        used: usize,
+        len: usize,
+    },
     UnknownSchema(String),
-    Version { schema: String, got: u32, ours: u32 },
+    Version {
+        schema: String,
+        got: u32,
+        ours: u32,
+    },
 }
 
 impl std::fmt::Display for CodecError {
@@ -24,7 +31,10 @@ impl std::fmt::Display for CodecError {
             ),
             CodecError::UnknownSchema(s) => write!(f, "unknown schema `{s}`"),
             CodecError::Version { schema, got, ours } => {
-                write!(f, "schema `{schema}` version {got} differs from this build's version {ours}")
+                write!(
+                    f,
+                    "schema `{schema}` version {got} differs from this build's version {ours}"
+                )
             }
         }
     }
@@ -49,7 +59,8 @@ fn config() -> Config {
 
 /// Encode a message to bytes.
 pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
-    let bytes = bincode::serde::encode_to_vec(msg, config()).map_err(|e| CodecError::Encode(e.to_string()))?;
+    let bytes = bincode::serde::encode_to_vec(msg, config())
+        .map_err(|e| CodecError::Encode(e.to_string()))?;
     // bincode's limit binds decoding only: refuse here what no receiver would take.
     if bytes.len() > MAX_MESSAGE_BYTES {
         return Err(CodecError::Encode(format!(
@@ -63,7 +74,9 @@ pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
 /// Decode only the start of a payload as `T` (e.g. the [`Header`](crate::Header) every
 /// registered message begins with), leaving the rest unread: cheap enough for every message.
 pub fn decode_prefix<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
-    bincode::serde::decode_from_slice(bytes, config()).map(|(msg, _)| msg).map_err(|e| CodecError::Decode(e.to_string()))
+    bincode::serde::decode_from_slice(bytes, config())
+        .map(|(msg, _)| msg)
+        .map_err(|e| CodecError::Decode(e.to_string()))
 }
 
 /// Decode a message, refusing payloads with trailing bytes.
@@ -71,7 +84,10 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
     let (msg, used) = bincode::serde::decode_from_slice(bytes, config())
         .map_err(|e| CodecError::Decode(e.to_string()))?;
     if used != bytes.len() {
-        return Err(CodecError::Trailing { used, len: bytes.len() });
+        return Err(CodecError::Trailing {
+            used,
+            len: bytes.len(),
+        });
     }
     Ok(msg)
 }

@@ -12,7 +12,12 @@ const FIXED: usize = 1 + 1 + 8 + 4 + 2;
 
 #[derive(Debug, PartialEq)]
 pub enum Envelope<'a> {
-    Data { schema: &'a str, version: u32, sent_ns: u64, payload: &'a [u8] },
+    Data {
+        schema: &'a str,
+        version: u32,
+        sent_ns: u64,
+        payload: &'a [u8],
+    },
     EndOfStream,
 }
 
@@ -37,12 +42,17 @@ pub fn end_of_stream() -> Vec<u8> {
 
 /// Wall clock, ns since the Unix epoch.
 pub fn now_ns() -> u64 {
-    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64)
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64)
 }
 
 pub fn decode(bytes: &[u8]) -> Result<Envelope<'_>, String> {
     if bytes.len() < FIXED || bytes[0] != MAGIC {
-        return Err(format!("not a runtime message ({} bytes without the envelope header)", bytes.len()));
+        return Err(format!(
+            "not a runtime message ({} bytes without the envelope header)",
+            bytes.len()
+        ));
     }
     match bytes[1] {
         EOS => Ok(Envelope::EndOfStream),
@@ -54,8 +64,14 @@ pub fn decode(bytes: &[u8]) -> Result<Envelope<'_>, String> {
             if rest.len() < name_len {
                 return Err("truncated envelope".into());
             }
-            let schema = std::str::from_utf8(&rest[..name_len]).map_err(|_| "schema name is not UTF-8".to_string())?;
-            Ok(Envelope::Data { schema, version, sent_ns, payload: &rest[name_len..] })
+            let schema = std::str::from_utf8(&rest[..name_len])
+                .map_err(|_| "schema name is not UTF-8".to_string())?;
+            Ok(Envelope::Data {
+                schema,
+                version,
+                sent_ns,
+                payload: &rest[name_len..],
+            })
         }
         k => Err(format!("unknown envelope kind {k}")),
     }
@@ -69,7 +85,15 @@ mod tests {
     fn round_trip() {
         let before = now_ns();
         let bytes = data("PointCloud", 1, b"abc");
-        let Envelope::Data { schema, version, sent_ns, payload } = decode(&bytes).unwrap() else { panic!() };
+        let Envelope::Data {
+            schema,
+            version,
+            sent_ns,
+            payload,
+        } = decode(&bytes).unwrap()
+        else {
+            panic!()
+        };
         assert_eq!((schema, version, payload), ("PointCloud", 1, &b"abc"[..]));
         assert!(sent_ns >= before && sent_ns <= now_ns());
         assert_eq!(decode(&end_of_stream()).unwrap(), Envelope::EndOfStream);

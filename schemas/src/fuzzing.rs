@@ -8,7 +8,15 @@ use crate::{ALL, find, peek_header, to_json_text};
 
 /// One link message as a receiver sees it.
 pub fn wire_bytes(bytes: &[u8]) {
-    let Ok(Envelope::Data { schema, version, payload, .. }) = envelope::decode(bytes) else { return };
+    let Ok(Envelope::Data {
+        schema,
+        version,
+        payload,
+        ..
+    }) = envelope::decode(bytes)
+    else {
+        return;
+    };
     // What the runtime does with a message that names a registered schema.
     if find(schema).is_some() {
         let _ = peek_header(schema, payload);
@@ -20,7 +28,10 @@ pub fn wire_bytes(bytes: &[u8]) {
             // JSON has no NaN or infinity: such a message cannot come back, anything else must.
             if !json.contains("null") {
                 let again = crate::from_json_text(id.name, id.version, &json);
-                assert!(again.is_ok(), "{id}: decoded payload does not encode again: {again:?}");
+                assert!(
+                    again.is_ok(),
+                    "{id}: decoded payload does not encode again: {again:?}"
+                );
             }
         }
     }
@@ -32,12 +43,24 @@ mod corpus_tests {
     #[test]
     fn wire_corpus_decodes_without_panic() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/wire");
-        let files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
-        assert!(files.len() >= 20, "only {} corpus files in {}", files.len(), dir.display());
+        let files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        assert!(
+            files.len() >= 20,
+            "only {} corpus files in {}",
+            files.len(),
+            dir.display()
+        );
         for path in files {
             let bytes = std::fs::read(&path).unwrap();
             let run = std::panic::catch_unwind(|| super::wire_bytes(&bytes));
-            assert!(run.is_ok(), "the wire decoders panicked on {}", path.display());
+            assert!(
+                run.is_ok(),
+                "the wire decoders panicked on {}",
+                path.display()
+            );
         }
     }
 }

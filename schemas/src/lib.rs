@@ -35,7 +35,10 @@ pub trait Message: Serialize + DeserializeOwned + 'static {
 }
 
 /// The schema name an input port uses to accept any message (generic sinks, taps).
-pub const ANY: SchemaId = SchemaId { name: "any", version: 0 };
+pub const ANY: SchemaId = SchemaId {
+    name: "any",
+    version: 0,
+};
 
 macro_rules! registry {
     ($($ty:ty),* $(,)?) => {
@@ -119,11 +122,21 @@ macro_rules! registry {
     };
 }
 
-registry!(PointCloud, GroundTruth, ClusteredCloud, ClusterFeatures, Detections, Tracks, Metrics, ClusterVectors);
+registry!(
+    PointCloud,
+    GroundTruth,
+    ClusteredCloud,
+    ClusterFeatures,
+    Detections,
+    Tracks,
+    Metrics,
+    ClusterVectors
+);
 
 /// [`to_json_text`], parsed.
 pub fn to_json(name: &str, version: u32, payload: &[u8]) -> Result<serde_json::Value, CodecError> {
-    serde_json::from_str(&to_json_text(name, version, payload)?).map_err(|e| CodecError::Decode(e.to_string()))
+    serde_json::from_str(&to_json_text(name, version, payload)?)
+        .map_err(|e| CodecError::Decode(e.to_string()))
 }
 
 /// The JSON Schema of one JSON value, by its shape.
@@ -136,12 +149,16 @@ fn json_schema_of(value: &serde_json::Value) -> serde_json::Value {
         Value::Number(_) => json!({ "type": "integer" }),
         Value::String(_) => json!({ "type": "string" }),
         Value::Array(items) => match items.first() {
-            Some(first) => json!({ "type": "array", "items": json_schema_of(first), "minItems": items.len(), "maxItems": items.len() }),
+            Some(first) => {
+                json!({ "type": "array", "items": json_schema_of(first), "minItems": items.len(), "maxItems": items.len() })
+            }
             None => json!({ "type": "array" }),
         },
         Value::Object(fields) => {
-            let properties: serde_json::Map<String, Value> =
-                fields.iter().map(|(k, v)| (k.clone(), json_schema_of(v))).collect();
+            let properties: serde_json::Map<String, Value> = fields
+                .iter()
+                .map(|(k, v)| (k.clone(), json_schema_of(v)))
+                .collect();
             let required: Vec<&String> = fields.keys().collect();
             json!({ "type": "object", "properties": properties, "required": required })
         }

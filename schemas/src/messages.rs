@@ -80,20 +80,110 @@ pub const N_FEATURES: usize = 10;
 
 /// The model input contract: the order of [`ClusterFeature::values`].
 pub const FEATURE_NAMES: [&str; N_FEATURES] = [
-    "center_x", "center_y", "center_z", "extent_x", "extent_y", "extent_z", "mean_power",
-    "mean_velocity", "n_points", "velocity_spread",
+    "center_x",
+    "center_y",
+    "center_z",
+    "extent_x",
+    "extent_y",
+    "extent_z",
+    "mean_power",
+    "mean_velocity",
+    "n_points",
+    "velocity_spread",
 ];
+
+/// The unit- and mount-free alternative to [`FEATURE_NAMES`] (see nodes/features/README.md):
+/// no absolute position, height, power or doppler sign, so a board with other power
+/// units, mounting or axes gives the same values for the same object.
+pub const ROBUST_FEATURE_NAMES: [&str; N_FEATURES] = [
+    "range_xy",
+    "height_above_lowest",
+    "extent_z",
+    "spread_major",
+    "spread_minor",
+    "spread_z",
+    "power_rank",
+    "mean_speed",
+    "n_points",
+    "velocity_spread",
+];
+
+/// Which formulas filled [`ClusterFeature::values`]. A model names the features it was
+/// trained on (ONNX metadata `features`); `classify` compares them with the message's set
+/// and refuses a mismatch instead of answering from the wrong inputs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FeatureSet {
+    /// The paper's ten features ([`FEATURE_NAMES`]): the faithful reproduction.
+    #[default]
+    Paper,
+    /// [`ROBUST_FEATURE_NAMES`]: for sensors the models were not trained on.
+    Robust,
+}
+
+impl FeatureSet {
+    pub const ALL: [FeatureSet; 2] = [FeatureSet::Paper, FeatureSet::Robust];
+
+    pub fn names(self) -> &'static [&'static str; N_FEATURES] {
+        match self {
+            FeatureSet::Paper => &FEATURE_NAMES,
+            FeatureSet::Robust => &ROBUST_FEATURE_NAMES,
+        }
+    }
+
+    /// The config / metadata name: `paper` or `robust`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeatureSet::Paper => "paper",
+            FeatureSet::Robust => "robust",
+        }
+    }
+
+    /// The set whose names are exactly `names`, in order.
+    pub fn from_names<S: AsRef<str>>(names: &[S]) -> Option<FeatureSet> {
+        FeatureSet::ALL.into_iter().find(|set| {
+            set.names().len() == names.len()
+                && set.names().iter().zip(names).all(|(a, b)| *a == b.as_ref())
+        })
+    }
+}
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ClusterFeature {
     pub cluster_id: i32,
     pub values: [f32; N_FEATURES],
+    /// Mean x, y, z of the cluster (m), whatever the set: what a detection is placed at.
+    /// Absent in recordings made before the robust set existed (zeros then, and the
+    /// paper set's values hold the same numbers: see [`ClusterFeature::placement`]).
+    #[serde(default)]
+    pub centre: [f32; 3],
+    /// Max − min of x, y, z (m).
+    #[serde(default)]
+    pub extent: [f32; 3],
+}
+
+impl ClusterFeature {
+    /// Where the cluster is and how large: from `values` for the paper's set (its first
+    /// six features are exactly these, and old recordings lack the fields), from
+    /// `centre` / `extent` otherwise.
+    pub fn placement(&self, set: FeatureSet) -> ([f32; 3], [f32; 3]) {
+        match set {
+            FeatureSet::Paper => {
+                let v = &self.values;
+                ([v[0], v[1], v[2]], [v[3], v[4], v[5]])
+            }
+            FeatureSet::Robust => (self.centre, self.extent),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ClusterFeatures {
     pub header: Header,
     pub clusters: Vec<ClusterFeature>,
+    /// Absent in recordings made before the robust set existed: those are `paper`.
+    #[serde(default)]
+    pub feature_set: FeatureSet,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -171,11 +261,22 @@ impl Metrics {
     {
         let mut values = Vec::new();
         for (row, figures) in rows {
-            let suffix = if row == "all" { String::new() } else { format!("/{row}") };
-            values.extend(figures.into_iter().map(|(name, value)| Metric { name: format!("{name}{suffix}"), value }));
+            let suffix = if row == "all" {
+                String::new()
+            } else {
+                format!("/{row}")
+            };
+            values.extend(figures.into_iter().map(|(name, value)| Metric {
+                name: format!("{name}{suffix}"),
+                value,
+            }));
         }
         values.sort_by_key(|m| m.name.contains('/'));
-        Metrics { label: label.to_string(), values, ..Metrics::default() }
+        Metrics {
+            label: label.to_string(),
+            values,
+            ..Metrics::default()
+        }
     }
 }
 
@@ -206,7 +307,10 @@ pub struct ClusterVectors {
 macro_rules! message {
     ($ty:ty, $name:literal, $version:literal) => {
         impl Message for $ty {
-            const SCHEMA: SchemaId = SchemaId { name: $name, version: $version };
+            const SCHEMA: SchemaId = SchemaId {
+                name: $name,
+                version: $version,
+            };
             fn header(&self) -> &Header {
                 &self.header
             }

@@ -2,8 +2,20 @@ use super::*;
 
 fn cloud(seq: u64, n: usize) -> PointCloud {
     PointCloud {
-        header: Header { seq, stamp_ns: seq * 100, frame_id: "radar".into() },
-        points: (0..n).map(|i| Point { x: i as f32, y: 1.0, z: 0.5, v: -0.25, power: 12.0 }).collect(),
+        header: Header {
+            seq,
+            stamp_ns: seq * 100,
+            frame_id: "radar".into(),
+        },
+        points: (0..n)
+            .map(|i| Point {
+                x: i as f32,
+                y: 1.0,
+                z: 0.5,
+                v: -0.25,
+                power: 12.0,
+            })
+            .collect(),
     }
 }
 
@@ -35,8 +47,18 @@ fn to_json_checks_name_and_version() {
     let bytes = encode(&cloud(3, 1)).unwrap();
     let json = to_json("PointCloud", 1, &bytes).unwrap();
     assert_eq!(json["header"]["seq"], 3);
-    assert!(matches!(to_json("PointCloud", 2, &bytes), Err(CodecError::Version { got: 2, ours: 1, .. })));
-    assert!(matches!(to_json("Nope", 1, &bytes), Err(CodecError::UnknownSchema(_))));
+    assert!(matches!(
+        to_json("PointCloud", 2, &bytes),
+        Err(CodecError::Version {
+            got: 2,
+            ours: 1,
+            ..
+        })
+    ));
+    assert!(matches!(
+        to_json("Nope", 1, &bytes),
+        Err(CodecError::UnknownSchema(_))
+    ));
 }
 
 #[test]
@@ -60,9 +82,30 @@ fn json_text_keeps_f32_short() {
 /// signed zero, the extremes, subnormals, integers past 2^24, and pseudo-random bit patterns.
 fn tricky_f32s() -> Vec<f32> {
     let mut v = vec![
-        0.1, 0.2, 0.3, 1e-7, -1e-7, 0.0, -0.0, 1.0 / 3.0, 2.0 / 3.0, 16_777_217.0, 1e10, -123_456.79,
-        f32::MAX, f32::MIN, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, f32::EPSILON, 1e-45, 1.4e-45, 3.4028235e38,
-        f32::from_bits(0x006c_e3ee), 7.038531e-26, 8.589973e9, 0.000_012_345_678,
+        0.1,
+        0.2,
+        0.3,
+        1e-7,
+        -1e-7,
+        0.0,
+        -0.0,
+        1.0 / 3.0,
+        2.0 / 3.0,
+        16_777_217.0,
+        1e10,
+        -123_456.79,
+        f32::MAX,
+        f32::MIN,
+        f32::MIN_POSITIVE,
+        -f32::MIN_POSITIVE,
+        f32::EPSILON,
+        1e-45,
+        1.4e-45,
+        3.4028235e38,
+        f32::from_bits(0x006c_e3ee),
+        7.038531e-26,
+        8.589973e9,
+        0.000_012_345_678,
     ];
     let mut state = 0x2545_f491_u32;
     while v.len() < 4000 {
@@ -78,7 +121,11 @@ fn tricky_f32s() -> Vec<f32> {
 }
 
 fn header(seq: u64) -> Header {
-    Header { seq, stamp_ns: u64::MAX - seq, frame_id: "radar \"front\" ✓".into() }
+    Header {
+        seq,
+        stamp_ns: u64::MAX - seq,
+        frame_id: "radar \"front\" ✓".into(),
+    }
 }
 
 /// One message of every schema, its float fields taken from `f`, as (name, version, payload).
@@ -86,20 +133,51 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
     let at = |i: usize| f[i % f.len()];
     let p3 = |i: usize| [at(i), at(i + 1), at(i + 2)];
     let n = f.len();
-    let points: Vec<Point> =
-        (0..n).step_by(5).map(|i| Point { x: at(i), y: at(i + 1), z: at(i + 2), v: at(i + 3), power: at(i + 4) }).collect();
-    let classes = [Class::Unknown, Class::Noise, Class::Human, Class::Drone, Class::NonHuman];
-    let states = [TrackState::Tentative, TrackState::Confirmed, TrackState::Coasting];
+    let points: Vec<Point> = (0..n)
+        .step_by(5)
+        .map(|i| Point {
+            x: at(i),
+            y: at(i + 1),
+            z: at(i + 2),
+            v: at(i + 3),
+            power: at(i + 4),
+        })
+        .collect();
+    let classes = [
+        Class::Unknown,
+        Class::Noise,
+        Class::Human,
+        Class::Drone,
+        Class::NonHuman,
+    ];
+    let states = [
+        TrackState::Tentative,
+        TrackState::Confirmed,
+        TrackState::Coasting,
+    ];
     let mut out = Vec::new();
     let mut push = |id: SchemaId, bytes: Vec<u8>| out.push((id, bytes));
-    push(PointCloud::SCHEMA, encode(&PointCloud { header: header(1), points: points.clone() }).unwrap());
+    push(
+        PointCloud::SCHEMA,
+        encode(&PointCloud {
+            header: header(1),
+            points: points.clone(),
+        })
+        .unwrap(),
+    );
     push(
         GroundTruth::SCHEMA,
         encode(&GroundTruth {
             header: header(2),
             scenario: "multi-02".into(),
             objects: (0..n / 9)
-                .map(|i| TruthObject { id: i as u32, class: classes[i % 5], position: p3(9 * i), velocity: p3(9 * i + 3), extent: p3(9 * i + 6) })
+                .map(|i| TruthObject {
+                    id: i as u32,
+                    class: classes[i % 5],
+                    position: p3(9 * i),
+                    velocity: p3(9 * i + 3),
+                    extent: p3(9 * i + 6),
+                })
                 .collect(),
             point_labels: (0..points.len() as i32).map(|i| i % 7 - 1).collect(),
         })
@@ -121,8 +199,18 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
         encode(&ClusterFeatures {
             header: header(4),
             clusters: (0..n / N_FEATURES)
-                .map(|i| ClusterFeature { cluster_id: i as i32 - 1, values: std::array::from_fn(|k| at(i * N_FEATURES + k)) })
+                .map(|i| ClusterFeature {
+                    cluster_id: i as i32 - 1,
+                    values: std::array::from_fn(|k| at(i * N_FEATURES + k)),
+                    centre: p3(i),
+                    extent: p3(i + 3),
+                })
                 .collect(),
+            feature_set: if n % 2 == 0 {
+                FeatureSet::Paper
+            } else {
+                FeatureSet::Robust
+            },
         })
         .unwrap(),
     );
@@ -131,7 +219,13 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
         encode(&Detections {
             header: header(5),
             detections: (0..n / 7)
-                .map(|i| Detection { cluster_id: i as i32, class: classes[i % 5], score: at(7 * i), position: p3(7 * i + 1), extent: p3(7 * i + 4) })
+                .map(|i| Detection {
+                    cluster_id: i as i32,
+                    class: classes[i % 5],
+                    score: at(7 * i),
+                    position: p3(7 * i + 1),
+                    extent: p3(7 * i + 4),
+                })
                 .collect(),
         })
         .unwrap(),
@@ -160,7 +254,14 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
         encode(&Metrics {
             header: header(7),
             label: "eval".into(),
-            values: f.iter().enumerate().map(|(i, &x)| Metric { name: format!("m/{i}"), value: x as f64 * 1.000_000_1 }).collect(),
+            values: f
+                .iter()
+                .enumerate()
+                .map(|(i, &x)| Metric {
+                    name: format!("m/{i}"),
+                    value: x as f64 * 1.000_000_1,
+                })
+                .collect(),
         })
         .unwrap(),
     );
@@ -171,7 +272,12 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
             names: "xz52x30".into(),
             width: 6,
             clusters: (0..n / 12)
-                .map(|i| ClusterVector { cluster_id: i as i32, position: p3(12 * i), extent: p3(12 * i + 3), values: (0..6).map(|k| at(12 * i + 6 + k)).collect() })
+                .map(|i| ClusterVector {
+                    cluster_id: i as i32,
+                    position: p3(12 * i),
+                    extent: p3(12 * i + 3),
+                    values: (0..6).map(|k| at(12 * i + 6 + k)).collect(),
+                })
                 .collect(),
         })
         .unwrap(),
@@ -184,16 +290,27 @@ fn every_schema_round_trips_through_json_text_bit_for_bit() {
     let floats = tricky_f32s();
     let samples = samples(&floats);
     for id in ALL {
-        assert!(samples.iter().any(|(s, _)| s == id), "no sample message of {id}: add one to `samples`");
+        assert!(
+            samples.iter().any(|(s, _)| s == id),
+            "no sample message of {id}: add one to `samples`"
+        );
     }
     for (id, bytes) in &samples {
         let json = to_json_text(id.name, id.version, bytes).unwrap();
-        let back = from_json_text(id.name, id.version, &json).unwrap_or_else(|e| panic!("{id}: {e}"));
-        assert!(back == *bytes, "{id}: JSON → bincode differs from the original payload");
+        let back =
+            from_json_text(id.name, id.version, &json).unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert!(
+            back == *bytes,
+            "{id}: JSON → bincode differs from the original payload"
+        );
     }
     // The values are really in there: -0.0 keeps its sign, 0.1 stays short.
     let json = to_json_text("PointCloud", 1, &samples[0].1).unwrap();
-    assert!(json.contains("\"x\":0.1,") && json.contains("-0.0"), "{}", &json[..200]);
+    assert!(
+        json.contains("\"x\":0.1,") && json.contains("-0.0"),
+        "{}",
+        &json[..200]
+    );
 }
 
 #[test]
@@ -201,10 +318,23 @@ fn from_json_text_checks_name_version_and_fields() {
     let bytes = encode(&cloud(3, 2)).unwrap();
     let json = to_json_text("PointCloud", 1, &bytes).unwrap();
     assert_eq!(from_json_text("PointCloud", 1, &json).unwrap(), bytes);
-    assert!(matches!(from_json_text("PointCloud", 2, &json), Err(CodecError::Version { got: 2, ours: 1, .. })));
-    assert!(matches!(from_json_text("Nope", 1, &json), Err(CodecError::UnknownSchema(_))));
+    assert!(matches!(
+        from_json_text("PointCloud", 2, &json),
+        Err(CodecError::Version {
+            got: 2,
+            ours: 1,
+            ..
+        })
+    ));
+    assert!(matches!(
+        from_json_text("Nope", 1, &json),
+        Err(CodecError::UnknownSchema(_))
+    ));
     let err = from_json_text("Tracks", 1, &json).unwrap_err();
-    assert!(matches!(&err, CodecError::Decode(e) if e.contains("tracks")), "{err}");
+    assert!(
+        matches!(&err, CodecError::Decode(e) if e.contains("tracks")),
+        "{err}"
+    );
     assert!(from_json_text("PointCloud", 1, "{\"header\":").is_err());
 }
 
@@ -214,7 +344,10 @@ fn json_schemas_name_the_top_level_fields() {
         let schema = json_schema(id.name).unwrap();
         assert_eq!(schema["title"], id.name);
         assert_eq!(schema["type"], "object");
-        assert_eq!(schema["properties"]["header"]["properties"]["stamp_ns"]["type"], "integer", "{id}");
+        assert_eq!(
+            schema["properties"]["header"]["properties"]["stamp_ns"]["type"], "integer",
+            "{id}"
+        );
     }
     let cloud = json_schema("PointCloud").unwrap();
     assert_eq!(cloud["properties"]["points"]["type"], "array");
@@ -228,39 +361,79 @@ fn json_schemas_name_the_top_level_fields() {
 
 #[test]
 fn metrics_from_rows_name_breakdowns_and_put_the_overall_figures_first() {
-    let m = Metrics::from_rows("eval", [("human", [("acc", 0.9), ("n", 3.0)]), ("all", [("acc", 0.8), ("n", 5.0)])]);
+    let m = Metrics::from_rows(
+        "eval",
+        [
+            ("human", [("acc", 0.9), ("n", 3.0)]),
+            ("all", [("acc", 0.8), ("n", 5.0)]),
+        ],
+    );
     let names: Vec<&str> = m.values.iter().map(|v| v.name.as_str()).collect();
     assert_eq!(names, ["acc", "n", "acc/human", "n/human"]);
-    assert_eq!((m.label.as_str(), m.get("acc"), m.get("n/human")), ("eval", Some(0.8), Some(3.0)));
+    assert_eq!(
+        (m.label.as_str(), m.get("acc"), m.get("n/human")),
+        ("eval", Some(0.8), Some(3.0))
+    );
 }
 
 #[test]
 fn peek_header_reads_the_header_of_every_registered_schema() {
     let bytes = encode(&cloud(42, 5)).unwrap();
     assert_eq!(peek_header("PointCloud", &bytes).unwrap().seq, 42);
-    let tracks = encode(&Tracks { header: Header { seq: 9, ..Default::default() }, tracks: vec![] }).unwrap();
+    let tracks = encode(&Tracks {
+        header: Header {
+            seq: 9,
+            ..Default::default()
+        },
+        tracks: vec![],
+    })
+    .unwrap();
     assert_eq!(peek_header("Tracks", &tracks).unwrap().seq, 9);
     // The rest of the payload is not read: a cut-off cloud still has its header...
-    assert_eq!(peek_header("PointCloud", &bytes[..bytes.len() - 3]).unwrap().seq, 42);
+    assert_eq!(
+        peek_header("PointCloud", &bytes[..bytes.len() - 3])
+            .unwrap()
+            .seq,
+        42
+    );
     // ...but a payload too short for a header, or an unknown schema, is an error.
     assert!(peek_header("PointCloud", &[]).is_err());
-    assert!(matches!(peek_header("Custom", &bytes), Err(CodecError::UnknownSchema(_))));
+    assert!(matches!(
+        peek_header("Custom", &bytes),
+        Err(CodecError::UnknownSchema(_))
+    ));
 }
 
 #[test]
 fn cluster_vectors_start_with_the_header_and_leave_other_layouts_alone() {
     let msg = ClusterVectors {
-        header: Header { seq: 77, stamp_ns: 5, frame_id: "lidar".into() },
+        header: Header {
+            seq: 77,
+            stamp_ns: 5,
+            frame_id: "lidar".into(),
+        },
         names: "xz52x30".into(),
         width: 2,
-        clusters: vec![ClusterVector { cluster_id: 3, position: [1.0, 2.0, 0.9], extent: [0.5, 0.4, 1.8], values: vec![0.0, 1.0] }],
+        clusters: vec![ClusterVector {
+            cluster_id: 3,
+            position: [1.0, 2.0, 0.9],
+            extent: [0.5, 0.4, 1.8],
+            values: vec![0.0, 1.0],
+        }],
     };
     let bytes = encode(&msg).unwrap();
     assert_eq!(peek_header("ClusterVectors", &bytes).unwrap().seq, 77);
     assert_eq!(decode::<ClusterVectors>(&bytes).unwrap(), msg);
     // The existing messages keep their bytes: a Detections payload is what it always was
     // (header, then a length-prefixed list), checked against a hand-written encoding.
-    let det = Detections { header: Header { seq: 1, stamp_ns: 2, frame_id: "r".into() }, detections: vec![] };
+    let det = Detections {
+        header: Header {
+            seq: 1,
+            stamp_ns: 2,
+            frame_id: "r".into(),
+        },
+        detections: vec![],
+    };
     assert_eq!(encode(&det).unwrap(), vec![1, 2, 1, b'r', 0]);
 }
 
@@ -269,7 +442,13 @@ fn a_payload_claiming_a_huge_string_is_an_error_not_an_allocation() {
     // seq 0, stamp 0, then a frame_id length of 2^40 (varint 0xFD + u64) and nothing else.
     let bytes = [0u8, 0, 0xFD, 0, 0, 0, 0, 0, 1, 0, 0];
     let err = crate::decode::<PointCloud>(&bytes).unwrap_err();
-    assert!(err.to_string().starts_with("cannot decode message:"), "{err}");
-    let too_big = PointCloud { points: vec![Point::default(); crate::MAX_MESSAGE_BYTES / 5 + 1], ..Default::default() };
+    assert!(
+        err.to_string().starts_with("cannot decode message:"),
+        "{err}"
+    );
+    let too_big = PointCloud {
+        points: vec![Point::default(); crate::MAX_MESSAGE_BYTES / 5 + 1],
+        ..Default::default()
+    };
     assert!(crate::encode(&too_big).is_err());
 }

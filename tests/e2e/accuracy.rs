@@ -26,11 +26,18 @@ fn json(path: &Path) -> serde_json::Value {
 
 /// The `all` row of an evaluator's JSON report.
 fn all_row(path: &Path) -> serde_json::Value {
-    json(path)["rows"].as_array().unwrap().last().unwrap().clone()
+    json(path)["rows"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .clone()
 }
 
 fn f(v: &serde_json::Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("no figure `{key}` in {v}"))
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no figure `{key}` in {v}"))
 }
 
 #[test]
@@ -44,10 +51,19 @@ fn real_recordings_keep_their_readme_figures() {
     let d = dir.path();
     let mut sets = Vec::new();
     for n in ["mars1", "mars3", "walk1", "walk6", "boxing1"] {
-        sets.push(format!("nodes.{n}-count.config.json={}", d.join(format!("{n}-count.json")).display()));
+        sets.push(format!(
+            "nodes.{n}-count.config.json={}",
+            d.join(format!("{n}-count.json")).display()
+        ));
         if n.starts_with("mars") {
-            sets.push(format!("nodes.{n}-detections.config.report={}", d.join(format!("{n}-detections.json")).display()));
-            sets.push(format!("nodes.{n}-tracks.config.json={}", d.join(format!("{n}-tracks.json")).display()));
+            sets.push(format!(
+                "nodes.{n}-detections.config.report={}",
+                d.join(format!("{n}-detections.json")).display()
+            ));
+            sets.push(format!(
+                "nodes.{n}-tracks.config.json={}",
+                d.join(format!("{n}-tracks.json")).display()
+            ));
         }
     }
     let out = run("graphs/eval-real.yaml", &sets);
@@ -56,7 +72,11 @@ fn real_recordings_keep_their_readme_figures() {
         let count = json(&d.join(format!("{n}-count.json")));
         assert!(f(&count, "human_ids") <= ids, "{n}: {count}\n{out}");
         assert!(f(&count, "exact_ratio_after_start") >= one, "{n}: {count}");
-        assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: no Drone track on a recording of one person: {count}");
+        assert_eq!(
+            f(&count, "drone_ids"),
+            0.0,
+            "{n}: no Drone track on a recording of one person: {count}"
+        );
         if n.starts_with("mars") {
             let det = all_row(&d.join(format!("{n}-detections.json")));
             assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
@@ -86,12 +106,20 @@ fn simulated_tracking_keeps_its_readme_figures() {
     let sets = vec![
         "nodes.source.config.progress=false".to_string(),
         format!("nodes.eval.config.json={}", report.display()),
-        format!("nodes.eval-greedy.config.json={}", dir.path().join("greedy.json").display()),
+        format!(
+            "nodes.eval-greedy.config.json={}",
+            dir.path().join("greedy.json").display()
+        ),
         format!("compare.json={}", dir.path().join("compare.json").display()),
     ];
     run("graphs/eval-tracking.yaml", &sets);
     let rows = json(&report)["rows"].as_array().unwrap().clone();
-    let row = |name: &str| rows.iter().find(|r| r["scenario"] == name).unwrap_or_else(|| panic!("no row {name}")).clone();
+    let row = |name: &str| {
+        rows.iter()
+            .find(|r| r["scenario"] == name)
+            .unwrap_or_else(|| panic!("no row {name}"))
+            .clone()
+    };
     let (all, human) = (row("all"), row("human"));
     let (mota, idf1, human_mota, human_err) = SIM_TRACKING;
     assert!(f(&all, "mota") >= mota, "{all}");
@@ -117,9 +145,15 @@ fn simulated_clustering_keeps_its_readme_figures() {
     let v = json(&cmp);
     let rows = v["rows"].as_array().unwrap_or_else(|| panic!("{v}"));
     let acc = |candidate: &str| {
-        let r = rows.iter().find(|r| r["node"] == candidate).unwrap_or_else(|| panic!("no {candidate} in {v}"));
+        let r = rows
+            .iter()
+            .find(|r| r["node"] == candidate)
+            .unwrap_or_else(|| panic!("no {candidate} in {v}"));
         let figures = r["figures"].as_array().unwrap();
-        let pair = figures.iter().find(|p| p[0] == "accuracy").unwrap_or_else(|| panic!("{r}"));
+        let pair = figures
+            .iter()
+            .find(|p| p[0] == "accuracy")
+            .unwrap_or_else(|| panic!("{r}"));
         pair[1].as_f64().unwrap()
     };
     let (dynamic, denoised) = SIM_CLUSTERING;
@@ -137,23 +171,42 @@ fn the_indoor_graph_tracks_the_walker_where_the_simulator_put_it() {
     let log = dir.path().join("tracks.jsonl");
     run(
         "graphs/indoor.yaml",
-        &["zenoh.listen=[]".into(), "nodes.viewer.config.port=0".into(), format!("nodes.log.config.path={}", log.display())],
+        &[
+            "zenoh.listen=[]".into(),
+            "nodes.viewer.config.port=0".into(),
+            format!("nodes.log.config.path={}", log.display()),
+        ],
     );
-    let sim = Simulator::new(SimConfig { scenario: "front-p2-diagonal-up-slow".into(), frames: 200, seed: 7, ..SimConfig::default() })
-        .unwrap();
+    let sim = Simulator::new(SimConfig {
+        scenario: "front-p2-diagonal-up-slow".into(),
+        frames: 200,
+        seed: 7,
+        ..SimConfig::default()
+    })
+    .unwrap();
     let lines = read_jsonl(&log);
     assert_eq!(lines.len(), 200);
     let mut near = 0;
     for line in &lines[20..] {
         let seq = line["seq"].as_u64().unwrap();
         let truth = sim.frame(seq).unwrap().truth;
-        let walker = truth.objects.iter().find(|o| o.class == Class::Human).expect("a walker in every frame");
+        let walker = truth
+            .objects
+            .iter()
+            .find(|o| o.class == Class::Human)
+            .expect("a walker in every frame");
         let found = line["msg"]["tracks"].as_array().unwrap().iter().any(|t| {
             let p = &t["position"];
-            let (dx, dy) = (p[0].as_f64().unwrap() - walker.position[0] as f64, p[1].as_f64().unwrap() - walker.position[1] as f64);
+            let (dx, dy) = (
+                p[0].as_f64().unwrap() - walker.position[0] as f64,
+                p[1].as_f64().unwrap() - walker.position[1] as f64,
+            );
             t["class"] == "Human" && dx.hypot(dy) <= 0.5
         });
         near += usize::from(found);
     }
-    assert!(near as f64 >= 0.95 * 180.0, "a Human track within 0.5 m of the walker in {near} of 180 frames");
+    assert!(
+        near as f64 >= 0.95 * 180.0,
+        "a Human track within 0.5 m of the walker in {near} of 180 frames"
+    );
 }

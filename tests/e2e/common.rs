@@ -7,7 +7,10 @@ use std::process::{Command, Output};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// The folder of this test build's binaries (`target/release` or `target/debug`).
@@ -29,7 +32,9 @@ pub fn runtime_bin() -> PathBuf {
 /// A `runtime` command that never builds node crates (cargo's build lock is held while tests run).
 pub fn runtime() -> Command {
     let mut cmd = Command::new(runtime_bin());
-    cmd.env("RUNTIME_NO_BUILD", "1").env_remove("RUNTIME_PLUGIN_PATH").current_dir(root());
+    cmd.env("RUNTIME_NO_BUILD", "1")
+        .env_remove("RUNTIME_PLUGIN_PATH")
+        .current_dir(root());
     for (k, _) in std::env::vars() {
         if k.starts_with("RUNTIME_GRAPH__") {
             cmd.env_remove(k);
@@ -61,20 +66,34 @@ pub fn graph(dir: &Path, name: &str, yaml: &str) -> PathBuf {
 /// Parse a JSON Lines file written by `jsonl-sink`, failing on any incomplete line.
 pub fn read_jsonl(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(text.is_empty() || text.ends_with('\n'), "{}: last line is incomplete", path.display());
+    assert!(
+        text.is_empty() || text.ends_with('\n'),
+        "{}: last line is incomplete",
+        path.display()
+    );
     text.lines()
         .enumerate()
-        .map(|(i, l)| serde_json::from_str(l).unwrap_or_else(|e| panic!("{}:{}: {e}: {l}", path.display(), i + 1)))
+        .map(|(i, l)| {
+            serde_json::from_str(l)
+                .unwrap_or_else(|e| panic!("{}:{}: {e}: {l}", path.display(), i + 1))
+        })
         .collect()
 }
 
 pub fn seqs(lines: &[serde_json::Value]) -> Vec<u64> {
-    lines.iter().map(|l| l["seq"].as_u64().expect("seq")).collect()
+    lines
+        .iter()
+        .map(|l| l["seq"].as_u64().expect("seq"))
+        .collect()
 }
 
 /// A TCP port that was free a moment ago.
 pub fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
 }
 
 /// Run with a timeout so a hung graph fails the test instead of the CI job.
@@ -85,7 +104,11 @@ pub fn run_with_timeout(cmd: &mut Command, secs: u64) -> Output {
 
 pub fn spawn(cmd: &mut Command) -> std::process::Child {
     use std::process::Stdio;
-    cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn runtime")
+    cmd.stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn runtime")
 }
 
 /// Wait for a child, reading its pipes on threads so a chatty child never blocks.
@@ -120,6 +143,10 @@ pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
         stdout: out_reader.join().unwrap(),
         stderr: err_reader.join().unwrap(),
     };
-    assert!(status.is_some(), "runtime did not finish within {secs} s:\n{}", all(&output));
+    assert!(
+        status.is_some(),
+        "runtime did not finish within {secs} s:\n{}",
+        all(&output)
+    );
     output
 }

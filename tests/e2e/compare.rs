@@ -35,43 +35,90 @@ fn compare_tabulates_any_candidates_with_figures_from_their_own_evaluators() {
     let g = fan_out(dir.path());
     let (json, png) = (dir.path().join("cmp.json"), dir.path().join("cmp.png"));
     let mut cmd = runtime();
-    cmd.arg("compare").arg(&g).args(["--candidates", "tight,loose,dyn", "--json"]).arg(&json).arg("--chart").arg(&png);
+    cmd.arg("compare")
+        .arg(&g)
+        .args(["--candidates", "tight,loose,dyn", "--json"])
+        .arg(&json)
+        .arg("--chart")
+        .arg(&png);
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
     let out = stdout(&o);
     assert!(out.contains("comparison ("), "{out}");
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let rows = v["rows"].as_array().unwrap();
     let nodes: Vec<&str> = rows.iter().map(|r| r["node"].as_str().unwrap()).collect();
     assert_eq!(nodes, ["tight", "loose", "dyn"]);
     assert_eq!(rows[0]["evaluators"], serde_json::json!(["eval-tight"]));
-    let mut loose: Vec<&str> = rows[1]["evaluators"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+    let mut loose: Vec<&str> = rows[1]["evaluators"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
     loose.sort();
     assert_eq!(loose, ["eval-loose", "eval-loose2"]);
     // The figures are the evaluator's own: compare with eval-tight's JSON report.
-    let eval: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("eval-tight.json")).unwrap()).unwrap();
-    let all_row = eval["rows"].as_array().unwrap().iter().find(|r| r["scenario"] == "all").unwrap();
+    let eval: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("eval-tight.json")).unwrap())
+            .unwrap();
+    let all_row = eval["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["scenario"] == "all")
+        .unwrap();
     let figure = |row: &serde_json::Value, name: &str| {
-        row["figures"].as_array().unwrap().iter().find(|f| f[0] == name).map(|f| f[1].as_f64().unwrap())
+        row["figures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f[0] == name)
+            .map(|f| f[1].as_f64().unwrap())
     };
-    assert_eq!(figure(&rows[0], "accuracy"), all_row["frame_accuracy_pct"].as_f64());
+    assert_eq!(
+        figure(&rows[0], "accuracy"),
+        all_row["frame_accuracy_pct"].as_f64()
+    );
     assert_eq!(figure(&rows[0], "frames"), Some(60.0));
     // eps 0.05 finds (almost) nothing, eps 0.3 finds clusters: the rows differ.
-    assert!(figure(&rows[0], "clusters_per_frame").unwrap() < figure(&rows[1], "clusters_per_frame").unwrap());
+    assert!(
+        figure(&rows[0], "clusters_per_frame").unwrap()
+            < figure(&rows[1], "clusters_per_frame").unwrap()
+    );
     for r in rows {
         assert_eq!(r["messages"], 60);
         assert!(r["p50_us"].as_f64().unwrap() > 0.0, "{r}");
     }
     // Two evaluators of one candidate: the clash is named, not hidden.
-    assert!(out.contains("`loose`: figure `accuracy` sent again by"), "{out}");
-    assert!(out.contains("no node downstream of `dyn` sent figures"), "{out}");
+    assert!(
+        out.contains("`loose`: figure `accuracy` sent again by"),
+        "{out}"
+    );
+    assert!(
+        out.contains("no node downstream of `dyn` sent figures"),
+        "{out}"
+    );
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[1..4], b"PNG");
 
     // An evaluator downstream of two candidates measures neither alone: not attributed.
-    let o = run_with_timeout(runtime().arg("compare").arg(&g).args(["--candidates", "source,tight"]), 60);
+    let o = run_with_timeout(
+        runtime()
+            .arg("compare")
+            .arg(&g)
+            .args(["--candidates", "source,tight"]),
+        60,
+    );
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stdout(&o).contains("figures of `eval-tight` depend on several candidates (source, tight); not shown"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains(
+            "figures of `eval-tight` depend on several candidates (source, tight); not shown"
+        ),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
@@ -80,11 +127,25 @@ fn compare_needs_candidates_and_names_unknown_ones() {
     let g = fan_out(dir.path());
     let o = run_with_timeout(runtime().arg("compare").arg(&g), 30);
     assert!(!o.status.success());
-    assert!(all(&o).contains("nothing to compare: give --candidates"), "{}", all(&o));
-    let o = run_with_timeout(runtime().arg("compare").arg(&g).args(["--candidates", "tight,lose"]), 30);
+    assert!(
+        all(&o).contains("nothing to compare: give --candidates"),
+        "{}",
+        all(&o)
+    );
+    let o = run_with_timeout(
+        runtime()
+            .arg("compare")
+            .arg(&g)
+            .args(["--candidates", "tight,lose"]),
+        30,
+    );
     assert!(!o.status.success());
     let text = all(&o);
-    assert!(text.contains("compare.candidates[1]: there is no node `lose`") && text.contains("did you mean `loose`?"), "{text}");
+    assert!(
+        text.contains("compare.candidates[1]: there is no node `lose`")
+            && text.contains("did you mean `loose`?"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -111,22 +172,39 @@ sweep:
     let g = graph(dir.path(), "sweep.yaml", &yaml);
     let o = run_with_timeout(runtime().arg("sweep").arg(&g), 60);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stdout(&o).contains("a: clusters_per_frame"), "{}", stdout(&o));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(
+        stdout(&o).contains("a: clusters_per_frame"),
+        "{}",
+        stdout(&o)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let points = v["points"].as_array().unwrap();
     assert_eq!(points.len(), 2);
     assert_eq!(points[0]["label"], "tight");
     let value = |p: &serde_json::Value| {
-        p["comparison"]["rows"][0]["figures"].as_array().unwrap().iter().find(|f| f[0] == "clusters_per_frame").unwrap()[1].as_f64().unwrap()
+        p["comparison"]["rows"][0]["figures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f[0] == "clusters_per_frame")
+            .unwrap()[1]
+            .as_f64()
+            .unwrap()
     };
     assert!(value(&points[0]) < value(&points[1]), "{v}");
 
     // A bad point is caught before anything runs, naming the point.
-    let bad = std::fs::read_to_string(&g).unwrap().replace("nodes.a.config.eps: 0.3", "nodes.a.config.epz: 0.3");
+    let bad = std::fs::read_to_string(&g)
+        .unwrap()
+        .replace("nodes.a.config.eps: 0.3", "nodes.a.config.epz: 0.3");
     std::fs::write(&g, bad).unwrap();
     let o = run_with_timeout(runtime().arg("sweep").arg(&g), 60);
     assert!(!o.status.success());
     let text = all(&o);
-    assert!(text.contains("sweep.points[1] (`loose`)") && text.contains("epz"), "{text}");
+    assert!(
+        text.contains("sweep.points[1] (`loose`)") && text.contains("epz"),
+        "{text}"
+    );
     assert!(!text.contains("sweep ["), "no point ran: {text}");
 }

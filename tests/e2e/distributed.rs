@@ -43,7 +43,10 @@ fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, extra: &[String]
     let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
     for (h, port, connect) in ports {
         set(&mut cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
-        let eps: Vec<String> = connect.iter().map(|c| format!("tcp/127.0.0.1:{}", port_of(c))).collect();
+        let eps: Vec<String> = connect
+            .iter()
+            .map(|c| format!("tcp/127.0.0.1:{}", port_of(c)))
+            .collect();
         set(&mut cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
     }
     for kv in ["nodes.viewer.config.port=0", FRAMES] {
@@ -68,7 +71,11 @@ fn finish(children: Vec<(&str, Child)>) -> Vec<(String, Output)> {
 }
 
 fn three_hosts() -> [(&'static str, u16, &'static [&'static str]); 3] {
-    [("edge", free_port(), &[]), ("compute", free_port(), &["edge"]), ("viewer", free_port(), &["edge", "compute"])]
+    [
+        ("edge", free_port(), &[]),
+        ("compute", free_port(), &["edge"]),
+        ("viewer", free_port(), &["edge", "compute"]),
+    ]
 }
 
 #[test]
@@ -77,10 +84,16 @@ fn three_hosts_give_the_single_process_tracks_frame_for_frame() {
     let out = dir.path().join("tracks.jsonl");
     let ports = three_hosts();
     // The sink side first, the source last: each waits for the others, whatever the order.
-    let children: Vec<(&str, Child)> =
-        ["viewer", "compute", "edge"].iter().map(|h| (*h, spawn(&mut host(h, &ports, &out, &[])))).collect();
+    let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
+        .iter()
+        .map(|h| (*h, spawn(&mut host(h, &ports, &out, &[]))))
+        .collect();
     let outputs = finish(children);
-    assert_eq!(&read_jsonl(&out), reference(), "distributed tracks differ from the single-process run");
+    assert_eq!(
+        &read_jsonl(&out),
+        reference(),
+        "distributed tracks differ from the single-process run"
+    );
     let viewer = all(&outputs[0].1);
     assert!(viewer.contains("on host `viewer`"), "{viewer}");
     // Each process reports only its own nodes.
@@ -92,17 +105,30 @@ fn three_hosts_give_the_single_process_tracks_frame_for_frame() {
 fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
-    let ports: [(&str, u16, &[&str]); 3] = [("edge", free_port(), &[]), ("compute", free_port(), &["edge"]), ("viewer", free_port(), &[])];
+    let ports: [(&str, u16, &[&str]); 3] = [
+        ("edge", free_port(), &[]),
+        ("compute", free_port(), &["edge"]),
+        ("viewer", free_port(), &[]),
+    ];
     // Everything of `viewer` moves to `compute`: two processes.
-    let moved: Vec<String> =
-        ["eval", "track-eval", "viewer", "log", "summary"].iter().map(|n| format!("nodes.{n}.host=compute")).collect();
+    let moved: Vec<String> = ["eval", "track-eval", "viewer", "log", "summary"]
+        .iter()
+        .map(|n| format!("nodes.{n}.host=compute"))
+        .collect();
     let edge = spawn(&mut host("edge", &ports, &out, &moved));
     std::thread::sleep(std::time::Duration::from_millis(700));
     let compute = spawn(&mut host("compute", &ports, &out, &moved));
     let outputs = finish(vec![("edge", edge), ("compute", compute)]);
-    assert_eq!(&read_jsonl(&out), reference(), "distributed tracks differ from the single-process run");
+    assert_eq!(
+        &read_jsonl(&out),
+        reference(),
+        "distributed tracks differ from the single-process run"
+    );
     let edge = all(&outputs[0].1);
-    assert!(edge.contains("waiting for downstream `cluster` on host `compute`"), "the source waits for its consumers:\n{edge}");
+    assert!(
+        edge.contains("waiting for downstream `cluster` on host `compute`"),
+        "the source waits for its consumers:\n{edge}"
+    );
 }
 
 #[test]
@@ -112,14 +138,22 @@ fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
     let ports = three_hosts();
     // classify (compute) takes features; wire it to denoise/cloud (edge): a PointCloud.
     let bad = vec!["nodes.classify.inputs.features=denoise/cloud".to_string()];
-    let children: Vec<(&str, Child)> =
-        ["edge", "compute", "viewer"].iter().map(|h| (*h, spawn(&mut host(h, &ports, &out, &bad)))).collect();
+    let children: Vec<(&str, Child)> = ["edge", "compute", "viewer"]
+        .iter()
+        .map(|h| (*h, spawn(&mut host(h, &ports, &out, &bad))))
+        .collect();
     for (name, child) in children {
         let o = wait_with_timeout(child, 30);
         assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
         let err = stderr(&o);
-        assert!(err.contains("nodes.classify.inputs.features: schema mismatch"), "host {name}:\n{err}");
-        assert!(!err.contains("waiting for"), "host {name} refused before waiting:\n{err}");
+        assert!(
+            err.contains("nodes.classify.inputs.features: schema mismatch"),
+            "host {name}:\n{err}"
+        );
+        assert!(
+            !err.contains("waiting for"),
+            "host {name} refused before waiting:\n{err}"
+        );
     }
     assert!(!out.exists(), "nothing ran");
 }
@@ -129,17 +163,32 @@ fn unknown_hosts_are_errors_with_a_suggestion() {
     let o = run_with_timeout(runtime().args(["run", GRAPH, "--host", "comptue"]), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
     let err = stderr(&o);
-    assert!(err.contains("--host comptue: the graph has no host `comptue`") && err.contains("did you mean `--host compute`?"), "{err}");
+    assert!(
+        err.contains("--host comptue: the graph has no host `comptue`")
+            && err.contains("did you mean `--host compute`?"),
+        "{err}"
+    );
 
-    let o = run_with_timeout(runtime().args(["check", GRAPH, "--set", "nodes.track.host=computer"]), 30);
+    let o = run_with_timeout(
+        runtime().args(["check", GRAPH, "--set", "nodes.track.host=computer"]),
+        30,
+    );
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
     let err = stderr(&o);
-    assert!(err.contains("nodes.track.host: unknown host `computer`") && err.contains("did you mean `compute`?"), "{err}");
+    assert!(
+        err.contains("nodes.track.host: unknown host `computer`")
+            && err.contains("did you mean `compute`?"),
+        "{err}"
+    );
 
     // Every node is placed: a process without --host has nothing to run, and says how to start.
     let o = run_with_timeout(runtime().args(["run", GRAPH]), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(stderr(&o).contains("no node is placed on the process without --host"), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("no node is placed on the process without --host"),
+        "{}",
+        all(&o)
+    );
 }
 
 #[test]
@@ -151,7 +200,10 @@ fn a_missing_host_times_out_naming_it() {
     let o = run_with_timeout(&mut cmd, 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
     let err = stderr(&o);
-    assert!(err.contains("waiting for upstream `track` on host `compute`"), "{err}");
+    assert!(
+        err.contains("waiting for upstream `track` on host `compute`"),
+        "{err}"
+    );
     assert!(err.contains("gave up after 1.5 s waiting for"), "{err}");
 }
 
@@ -176,7 +228,11 @@ fn two_instances_side_by_side_do_not_mix() {
     let first = copy("a", &a, format!("zenoh.listen=[tcp/127.0.0.1:{port}]"));
     let second = copy("b", &b, format!("zenoh.connect=[tcp/127.0.0.1:{port}]"));
     let outputs = finish(vec![("a", first), ("b", second)]);
-    assert!(all(&outputs[0].1).contains("(instance `a`)"), "{}", all(&outputs[0].1));
+    assert!(
+        all(&outputs[0].1).contains("(instance `a`)"),
+        "{}",
+        all(&outputs[0].1)
+    );
     assert_eq!(&read_jsonl(&a), reference(), "instance a");
     assert_eq!(&read_jsonl(&b), reference(), "instance b");
 }
@@ -191,14 +247,21 @@ fn three_clients_through_the_runtime_router_give_the_same_tracks() {
     // Zenoh clients give up when their router is not there yet.
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
     while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(std::time::Instant::now() < deadline, "the router does not listen on {router_ep}");
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the router does not listen on {router_ep}"
+        );
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
         .iter()
         .map(|h| {
             // The hosts' own endpoints are replaced: no listener, one connection to the router.
-            let extra = vec!["zenoh.mode=client".to_string(), format!("hosts.{h}.listen=[]"), format!("hosts.{h}.connect=[{router_ep}]")];
+            let extra = vec![
+                "zenoh.mode=client".to_string(),
+                format!("hosts.{h}.listen=[]"),
+                format!("hosts.{h}.connect=[{router_ep}]"),
+            ];
             let mut cmd = host(h, &[], &out, &extra);
             (*h, spawn(&mut cmd))
         })
@@ -208,7 +271,11 @@ fn three_clients_through_the_runtime_router_give_the_same_tracks() {
     router.kill().ok();
     router.wait().ok();
     outcome.unwrap();
-    assert_eq!(&read_jsonl(&out), reference(), "tracks through the router differ from the single-process run");
+    assert_eq!(
+        &read_jsonl(&out),
+        reference(),
+        "tracks through the router differ from the single-process run"
+    );
 }
 
 #[test]
@@ -225,13 +292,23 @@ fn unplaced_nodes_run_on_the_default_host() {
     );
     // Without --host, this process is `b` (the default host) and runs `k`.
     let sink = spawn(runtime().args(["run", "--speed", "max"]).arg(&g));
-    let source = spawn(runtime().args(["run", "--speed", "max", "--host", "a"]).arg(&g));
+    let source = spawn(
+        runtime()
+            .args(["run", "--speed", "max", "--host", "a"])
+            .arg(&g),
+    );
     let outputs = finish(vec![("b", sink), ("a", source)]);
     let b = all(&outputs[0].1);
-    assert!(b.contains("1 nodes on host `b`") && b.contains("summary: 5 messages"), "{b}");
+    assert!(
+        b.contains("1 nodes on host `b`") && b.contains("summary: 5 messages"),
+        "{b}"
+    );
     let o = run_with_timeout(runtime().args(["graph"]).arg(&g), 30);
     let text = stdout(&o);
-    assert!(text.contains("subgraph host_a[\"host a\"]") && text.contains("subgraph host_b"), "{text}");
+    assert!(
+        text.contains("subgraph host_a[\"host a\"]") && text.contains("subgraph host_b"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -241,8 +318,17 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
     let ports = three_hosts();
     // Real-time pacing (20 Hz, 200 frames): still running when interrupted.
     let start = |h: &str| {
-        let mut cmd = host(h, &ports, &out, &["nodes.source.config.frames=200".to_string()]);
-        let args: Vec<_> = cmd.get_args().map(|a| a.to_owned()).filter(|a| a != "--speed" && a != "max").collect();
+        let mut cmd = host(
+            h,
+            &ports,
+            &out,
+            &["nodes.source.config.frames=200".to_string()],
+        );
+        let args: Vec<_> = cmd
+            .get_args()
+            .map(|a| a.to_owned())
+            .filter(|a| a != "--speed" && a != "max")
+            .collect();
         let mut paced = runtime();
         paced.args(args);
         spawn(&mut paced)
@@ -251,25 +337,43 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
     let compute = start("compute");
     let edge = start("edge");
     std::thread::sleep(std::time::Duration::from_secs(3));
-    let status = Command::new("kill").args(["-INT", &edge.id().to_string()]).status().unwrap();
+    let status = Command::new("kill")
+        .args(["-INT", &edge.id().to_string()])
+        .status()
+        .unwrap();
     assert!(status.success());
     let e = wait_with_timeout(edge, 30);
     assert_eq!(e.status.code(), Some(130), "{}", all(&e));
     for (name, child) in [("compute", compute), ("viewer", viewer)] {
         let o = wait_with_timeout(child, 30);
-        assert!(o.status.success(), "host {name} ends normally after the source host's end of stream:\n{}", all(&o));
+        assert!(
+            o.status.success(),
+            "host {name} ends normally after the source host's end of stream:\n{}",
+            all(&o)
+        );
     }
     let tracks = read_jsonl(&out);
-    assert!(!tracks.is_empty() && tracks.len() < 200, "{} frames", tracks.len());
+    assert!(
+        !tracks.is_empty() && tracks.len() < 200,
+        "{} frames",
+        tracks.len()
+    );
     // The scene does not depend on `frames`: the first frames equal the 60-frame reference.
     let n = tracks.len().min(reference().len());
-    assert_eq!(&tracks[..n], &reference()[..n], "the frames that were produced are the single-process ones");
+    assert_eq!(
+        &tracks[..n],
+        &reference()[..n],
+        "the frames that were produced are the single-process ones"
+    );
 }
 
 #[test]
 fn a_host_records_its_own_links_and_names_the_host_of_others() {
     let dir = tempfile::tempdir().unwrap();
-    let (out, mcap) = (dir.path().join("tracks.jsonl"), dir.path().join("compute.mcap"));
+    let (out, mcap) = (
+        dir.path().join("tracks.jsonl"),
+        dir.path().join("compute.mcap"),
+    );
     let ports = three_hosts();
     let record = |h: &str, links: &str| {
         let mut cmd = host(h, &ports, &out, &[]);
@@ -281,7 +385,12 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
     };
     let o = run_with_timeout(&mut record("viewer", "track/tracks"), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(stderr(&o).contains("`track/tracks` is produced by node `track`, which runs in another process"), "{}", all(&o));
+    assert!(
+        stderr(&o)
+            .contains("`track/tracks` is produced by node `track`, which runs in another process"),
+        "{}",
+        all(&o)
+    );
     assert!(stderr(&o).contains("--host compute"), "{}", all(&o));
 
     let children = vec![
@@ -291,7 +400,10 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
     ];
     let outputs = finish(children);
     let table = stdout(&outputs[1].1);
-    assert!(table.contains("track/tracks") && table.contains("60"), "{table}");
+    assert!(
+        table.contains("track/tracks") && table.contains("60"),
+        "{table}"
+    );
     assert!(std::fs::metadata(&mcap).unwrap().len() > 0);
 }
 
@@ -305,7 +417,11 @@ fn a_host_with_a_differently_wired_copy_of_the_graph_is_refused() {
     let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
         .iter()
         .map(|h| {
-            let extra = if *h == "viewer" { rewired.clone() } else { vec![] };
+            let extra = if *h == "viewer" {
+                rewired.clone()
+            } else {
+                vec![]
+            };
             let mut cmd = host(h, &ports, &out, &extra);
             cmd.args(["--wait-timeout", "8"]);
             (*h, spawn(&mut cmd))

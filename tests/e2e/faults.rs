@@ -15,13 +15,31 @@ fn set(cmd: &mut Command, kv: impl AsRef<str>) {
 
 /// One host of the indoor graph at 5× real time (100 frames/s), `frames` frames, its
 /// tracks logged to `out`.
-fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, frames: u32, extra: &[&str]) -> Command {
+fn host(
+    name: &str,
+    ports: &[(&str, u16, &[&str])],
+    out: &Path,
+    frames: u32,
+    extra: &[&str],
+) -> Command {
     let mut cmd = runtime();
-    cmd.args(["run", GRAPH, "--speed", "5", "--host", name, "--wait-timeout", "20"]);
+    cmd.args([
+        "run",
+        GRAPH,
+        "--speed",
+        "5",
+        "--host",
+        name,
+        "--wait-timeout",
+        "20",
+    ]);
     let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
     for (h, port, connect) in ports {
         set(&mut cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
-        let eps: Vec<String> = connect.iter().map(|c| format!("tcp/127.0.0.1:{}", port_of(c))).collect();
+        let eps: Vec<String> = connect
+            .iter()
+            .map(|c| format!("tcp/127.0.0.1:{}", port_of(c)))
+            .collect();
         set(&mut cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
     }
     set(&mut cmd, "nodes.viewer.config.port=0");
@@ -34,7 +52,11 @@ fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, frames: u32, ext
 }
 
 fn three_hosts() -> [(&'static str, u16, &'static [&'static str]); 3] {
-    [("edge", free_port(), &[]), ("compute", free_port(), &["edge"]), ("viewer", free_port(), &["edge", "compute"])]
+    [
+        ("edge", free_port(), &[]),
+        ("compute", free_port(), &["edge"]),
+        ("viewer", free_port(), &["edge", "compute"]),
+    ]
 }
 
 fn ok(name: &str, child: Child) -> Output {
@@ -45,7 +67,9 @@ fn ok(name: &str, child: Child) -> Output {
 
 /// The number in `node: frames missing from other hosts (…): N on `input``.
 fn missing(text: &str, node: &str, input: &str) -> Option<u64> {
-    let line = text.lines().find(|l| l.starts_with(&format!("{node}: frames missing")))?;
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&format!("{node}: frames missing")))?;
     let at = line.find(&format!(" on `{input}`"))?;
     line[..at].rsplit([' ', ',']).next()?.parse().ok()
 }
@@ -54,18 +78,32 @@ fn missing(text: &str, node: &str, input: &str) -> Option<u64> {
 /// within `window` frames of where the first one starts (the outage and the reconnection,
 /// whose links may come back one after the other), none after it. Returns the frames lost.
 fn one_outage(seqs: &[u64], frames: u64, window: u64) -> u64 {
-    assert_eq!((seqs[0], *seqs.last().unwrap()), (0, frames - 1), "first and last frames arrive");
-    let gaps: Vec<(u64, u64)> = seqs.windows(2).filter(|w| w[1] != w[0] + 1).map(|w| (w[0], w[1])).collect();
+    assert_eq!(
+        (seqs[0], *seqs.last().unwrap()),
+        (0, frames - 1),
+        "first and last frames arrive"
+    );
+    let gaps: Vec<(u64, u64)> = seqs
+        .windows(2)
+        .filter(|w| w[1] != w[0] + 1)
+        .map(|w| (w[0], w[1]))
+        .collect();
     assert!(!gaps.is_empty(), "the outage lost frames");
     let start = gaps[0].0;
-    assert!(gaps.iter().all(|g| g.1 <= start + window), "gaps after the outage: {gaps:?}");
+    assert!(
+        gaps.iter().all(|g| g.1 <= start + window),
+        "gaps after the outage: {gaps:?}"
+    );
     let lost: u64 = gaps.iter().map(|g| g.1 - g.0 - 1).sum();
     assert_eq!(seqs.len() as u64 + lost, frames, "{gaps:?}");
     lost
 }
 
 fn kill(child: &Child, signal: &str) {
-    let status = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(status.success());
 }
 
@@ -102,10 +140,23 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     let v = ok("viewer", viewer);
     let (edge_text, text) = (all(&e), all(&v));
     // The source side kept producing every frame.
-    let row = edge_text.lines().find(|l| l.starts_with("source ")).unwrap_or_else(|| panic!("{edge_text}"));
-    assert_eq!(row.split_whitespace().nth(3), Some(&*(2 * FRAMES).to_string()), "clouds and truths out: {row}");
-    assert!(text.contains("upstream `track` on host `compute` is gone before its end of stream"), "{text}");
-    assert!(text.contains("upstream `track` on host `compute` is back"), "{text}");
+    let row = edge_text
+        .lines()
+        .find(|l| l.starts_with("source "))
+        .unwrap_or_else(|| panic!("{edge_text}"));
+    assert_eq!(
+        row.split_whitespace().nth(3),
+        Some(&*(2 * FRAMES).to_string()),
+        "clouds and truths out: {row}"
+    );
+    assert!(
+        text.contains("upstream `track` on host `compute` is gone before its end of stream"),
+        "{text}"
+    );
+    assert!(
+        text.contains("upstream `track` on host `compute` is back"),
+        "{text}"
+    );
 
     // The sink kept every frame it got; what it lacks went in the outage, none after it
     // (0.8 s down + a restart: within 4 s = 400 frames at 100 frames/s).
@@ -114,10 +165,21 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     // Counted and reported by every viewer-side consumer of the middle host.
     assert_eq!(missing(&text, "log", "in"), Some(lost), "{text}");
     assert_eq!(missing(&text, "viewer", "tracks"), Some(lost), "{text}");
-    assert_eq!(missing(&text, "eval", "clusters"), missing(&text, "viewer", "detections"), "{text}");
+    assert_eq!(
+        missing(&text, "eval", "clusters"),
+        missing(&text, "viewer", "detections"),
+        "{text}"
+    );
     // Inputs straight from the edge host lost nothing.
     assert_eq!(missing(&text, "viewer", "cloud"), None, "{text}");
-    assert!(text.contains(&format!("summary: {} messages (Tracks), seq 0..={}, {lost} missing", got.len(), FRAMES - 1)), "{text}");
+    assert!(
+        text.contains(&format!(
+            "summary: {} messages (Tracks), seq 0..={}, {lost} missing",
+            got.len(),
+            FRAMES - 1
+        )),
+        "{text}"
+    );
 }
 
 #[test]
@@ -128,7 +190,11 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     let short = ["wait_timeout_s=2"];
     let start = |h: &str| {
         let cmd = host(h, &ports, &out, 2000, &short);
-        let args: Vec<_> = cmd.get_args().map(|a| a.to_owned()).filter(|a| a != "--wait-timeout" && a != "20").collect();
+        let args: Vec<_> = cmd
+            .get_args()
+            .map(|a| a.to_owned())
+            .filter(|a| a != "--wait-timeout" && a != "20")
+            .collect();
         let mut c = runtime();
         c.args(args);
         spawn(&mut c)
@@ -142,7 +208,10 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     let v = wait_with_timeout(viewer, 30);
     let text = all(&v);
     assert_eq!(v.status.code(), Some(1), "{text}");
-    assert!(text.contains("upstream `track` on host `compute` did not come back within 2.0 s"), "{text}");
+    assert!(
+        text.contains("upstream `track` on host `compute` did not come back within 2.0 s"),
+        "{text}"
+    );
     // The sink flushed what it had: every line is a whole message.
     let lines = read_jsonl(&out);
     assert!(lines.len() >= 30 && lines.len() < 2000, "{}", lines.len());
@@ -175,7 +244,11 @@ fn ctrl_c_on_the_sink_host_leaves_a_complete_readable_recording() {
     for (name, child) in [("compute", compute), ("edge", edge)] {
         kill(&child, "-INT");
         let o = wait_with_timeout(child, 30);
-        assert!(matches!(o.status.code(), Some(0) | Some(130)), "host {name}:\n{}", all(&o));
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(130)),
+            "host {name}:\n{}",
+            all(&o)
+        );
     }
 }
 
@@ -193,10 +266,14 @@ fn a_slow_remote_consumer_keeps_producer_memory_bounded_and_counts_its_drops() {
     );
     let g = graph(dir.path(), "slow.yaml", &yaml);
     let mut b = runtime();
-    b.args(["run"]).arg(&g).args(["--host", "b", "--speed", "max"]);
+    b.args(["run"])
+        .arg(&g)
+        .args(["--host", "b", "--speed", "max"]);
     let consumer = spawn(&mut b);
     let mut a = runtime();
-    a.args(["run"]).arg(&g).args(["--host", "a", "--speed", "max"]);
+    a.args(["run"])
+        .arg(&g)
+        .args(["--host", "a", "--speed", "max"]);
     let producer = spawn(&mut a);
     // Peak resident memory of the producer, sampled while it runs.
     let status = format!("/proc/{}/status", producer.id());
@@ -206,7 +283,11 @@ fn a_slow_remote_consumer_keeps_producer_memory_bounded_and_counts_its_drops() {
         if s.contains("State:\tZ") || started.elapsed() > Duration::from_secs(60) {
             break;
         }
-        if let Some(kb) = s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)?.parse().ok()) {
+        if let Some(kb) = s
+            .lines()
+            .find(|l| l.starts_with("VmHWM:"))
+            .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        {
             peak_kb = peak_kb.max(kb);
         }
         std::thread::sleep(Duration::from_millis(10));
@@ -214,14 +295,27 @@ fn a_slow_remote_consumer_keeps_producer_memory_bounded_and_counts_its_drops() {
     let p = ok("a (producer)", producer);
     let c = ok("b (consumer)", consumer);
     let text = all(&c);
-    let row = text.lines().find(|l| l.starts_with("slow ")).unwrap_or_else(|| panic!("{text}"));
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("slow "))
+        .unwrap_or_else(|| panic!("{text}"));
     let cells: Vec<&str> = row.split_whitespace().collect();
     let (took, drops): (u64, u64) = (cells[2].parse().unwrap(), cells[8].parse().unwrap());
-    assert!(drops > 0, "a 2 ms consumer of a flat-out producer must drop: {row}");
+    assert!(
+        drops > 0,
+        "a 2 ms consumer of a flat-out producer must drop: {row}"
+    );
     assert!(took + drops <= 3000 && took >= 4, "{row}");
     // 300 MB went through; the producer never held more than a bounded queue of it.
-    assert!(peak_kb > 0 && peak_kb < 200_000, "producer peak RSS {peak_kb} kB\n{}", all(&p));
-    eprintln!("slow consumer: took {took}, dropped {drops}; producer peak RSS {} MB", peak_kb / 1000);
+    assert!(
+        peak_kb > 0 && peak_kb < 200_000,
+        "producer peak RSS {peak_kb} kB\n{}",
+        all(&p)
+    );
+    eprintln!(
+        "slow consumer: took {took}, dropped {drops}; producer peak RSS {} MB",
+        peak_kb / 1000
+    );
 }
 
 #[test]
@@ -233,7 +327,11 @@ fn foreign_publishers_on_a_graph_key_are_rejected_counted_and_logged_once_each()
     let run = |out: &Path, speed: &str| {
         let mut cmd = runtime();
         cmd.args(["run", "graphs/indoor.yaml", "--speed", speed]);
-        for kv in [format!("zenoh.listen=[tcp/127.0.0.1:{port}]"), "nodes.viewer.config.port=0".into(), "nodes.source.config.frames=120".into()] {
+        for kv in [
+            format!("zenoh.listen=[tcp/127.0.0.1:{port}]"),
+            "nodes.viewer.config.port=0".into(),
+            "nodes.source.config.frames=120".into(),
+        ] {
             set(&mut cmd, kv);
         }
         set(&mut cmd, format!("nodes.log.config.path={}", out.display()));
@@ -247,23 +345,56 @@ fn foreign_publishers_on_a_graph_key_are_rejected_counted_and_logged_once_each()
     let connect = format!("tcp/127.0.0.1:{port}");
     let put = |extra: &[&str]| {
         let mut cmd = runtime();
-        cmd.args(["put", key, "--connect", &connect, "--count", "5", "--rate-hz", "50", "--wait", "10"]).args(extra);
+        cmd.args([
+            "put",
+            key,
+            "--connect",
+            &connect,
+            "--count",
+            "5",
+            "--rate-hz",
+            "50",
+            "--wait",
+            "10",
+        ])
+        .args(extra);
         let o = run_with_timeout(&mut cmd, 30);
         assert!(o.status.success(), "{}", all(&o));
     };
     put(&["--raw", "hello, not a runtime message"]);
-    put(&["--schema", "Tracks", "--json", r#"{"header":{"seq":3,"stamp_ns":0,"frame_id":"x"},"tracks":[]}"#]);
-    put(&["--schema", "PointCloud", "--payload", "\u{1}garbage that is not a point cloud"]);
+    put(&[
+        "--schema",
+        "Tracks",
+        "--json",
+        r#"{"header":{"seq":3,"stamp_ns":0,"frame_id":"x"},"tracks":[]}"#,
+    ]);
+    put(&[
+        "--schema",
+        "PointCloud",
+        "--payload",
+        "\u{1}garbage that is not a point cloud",
+    ]);
     let o = wait_with_timeout(graph_run, 60);
     let text = all(&o);
     assert!(o.status.success(), "the graph is unaffected:\n{text}");
-    assert_eq!(read_jsonl(&dirty), read_jsonl(&clean), "the tracks equal the run without foreign messages");
+    assert_eq!(
+        read_jsonl(&dirty),
+        read_jsonl(&clean),
+        "the tracks equal the run without foreign messages"
+    );
     // One warning per kind of foreign message, every message counted.
     assert_eq!(text.matches("not a runtime message").count(), 1, "{text}");
     assert_eq!(text.matches("it carries Tracks@v1").count(), 1, "{text}");
     assert_eq!(text.matches("payload does not decode").count(), 1, "{text}");
-    let row = text.lines().find(|l| l.starts_with("denoise ")).unwrap_or_else(|| panic!("{text}"));
-    assert_eq!(row.split_whitespace().nth(9), Some("15"), "15 rejected: {row}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("denoise "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(
+        row.split_whitespace().nth(9),
+        Some("15"),
+        "15 rejected: {row}"
+    );
 }
 
 #[test]
@@ -276,18 +407,38 @@ fn a_host_started_twice_is_refused_by_the_later_process() {
     let edge = spawn(&mut host("edge", &ports, &out, 800, &[]));
     wait_for_lines(&out, 20, 30);
     // Same host again (another listen port, so Zenoh itself does not refuse it).
-    let mut again = host("compute", &ports, &out, 800, &[&format!("hosts.compute.listen=[tcp/127.0.0.1:{}]", free_port())]);
+    let mut again = host(
+        "compute",
+        &ports,
+        &out,
+        800,
+        &[&format!(
+            "hosts.compute.listen=[tcp/127.0.0.1:{}]",
+            free_port()
+        )],
+    );
     let o = run_with_timeout(&mut again, 30);
     let text = all(&o);
     assert_eq!(o.status.code(), Some(2), "{text}");
-    assert!(text.contains("already runs on host `compute` in another process"), "{text}");
+    assert!(
+        text.contains("already runs on host `compute` in another process"),
+        "{text}"
+    );
     for (name, child) in [("edge", edge), ("compute", compute), ("viewer", viewer)] {
         let o = ok(name, child);
         if name == "compute" {
-            assert!(all(&o).contains("a second process"), "the first one is told:\n{}", all(&o));
+            assert!(
+                all(&o).contains("a second process"),
+                "the first one is told:\n{}",
+                all(&o)
+            );
         }
     }
-    assert_eq!(seqs(&read_jsonl(&out)), (0..800).collect::<Vec<_>>(), "the duplicate took no part");
+    assert_eq!(
+        seqs(&read_jsonl(&out)),
+        (0..800).collect::<Vec<_>>(),
+        "the duplicate took no part"
+    );
 }
 
 /// Two network namespaces joined by a veth pair, made with `ip netns` (needs root);
@@ -300,20 +451,37 @@ struct Netns {
 
 impl Netns {
     fn ip(args: &[&str]) -> Result<(), String> {
-        let o = Command::new("ip").args(args).output().map_err(|e| format!("ip: {e}"))?;
-        if o.status.success() { Ok(()) } else { Err(format!("ip {}: {}", args.join(" "), String::from_utf8_lossy(&o.stderr).trim())) }
+        let o = Command::new("ip")
+            .args(args)
+            .output()
+            .map_err(|e| format!("ip: {e}"))?;
+        if o.status.success() {
+            Ok(())
+        } else {
+            Err(format!(
+                "ip {}: {}",
+                args.join(" "),
+                String::from_utf8_lossy(&o.stderr).trim()
+            ))
+        }
     }
 
     /// Namespaces `a` (10.77.<n>.1) and `b` (10.77.<n>.2), or why they cannot be made.
     fn make() -> Result<Netns, String> {
         let id = std::process::id() % 100_000;
-        let n = Netns { a: format!("rtA{id}"), b: format!("rtB{id}"), veth_a: format!("vA{id}") };
+        let n = Netns {
+            a: format!("rtA{id}"),
+            b: format!("rtB{id}"),
+            veth_a: format!("vA{id}"),
+        };
         let veth_b = format!("vB{id}");
         let net = id % 250;
         let (addr_a, addr_b) = (format!("10.77.{net}.1/24"), format!("10.77.{net}.2/24"));
         Netns::ip(&["netns", "add", &n.a])?;
         Netns::ip(&["netns", "add", &n.b])?;
-        Netns::ip(&["link", "add", &n.veth_a, "type", "veth", "peer", "name", &veth_b])?;
+        Netns::ip(&[
+            "link", "add", &n.veth_a, "type", "veth", "peer", "name", &veth_b,
+        ])?;
         Netns::ip(&["link", "set", &n.veth_a, "netns", &n.a])?;
         Netns::ip(&["link", "set", &veth_b, "netns", &n.b])?;
         Netns::ip(&["-n", &n.a, "addr", "add", &addr_a, "dev", &n.veth_a])?;
@@ -333,13 +501,25 @@ impl Netns {
     fn runtime_in(ns: &str, args: &[String]) -> Command {
         let plain = runtime();
         let mut cmd = Command::new("ip");
-        cmd.args(["netns", "exec", ns]).arg(plain.get_program()).args(args);
-        cmd.env("RUNTIME_NO_BUILD", "1").env_remove("RUNTIME_PLUGIN_PATH").current_dir(root());
+        cmd.args(["netns", "exec", ns])
+            .arg(plain.get_program())
+            .args(args);
+        cmd.env("RUNTIME_NO_BUILD", "1")
+            .env_remove("RUNTIME_PLUGIN_PATH")
+            .current_dir(root());
         cmd
     }
 
     fn link(&self, up: bool) {
-        Netns::ip(&["-n", &self.a, "link", "set", &self.veth_a, if up { "up" } else { "down" }]).unwrap();
+        Netns::ip(&[
+            "-n",
+            &self.a,
+            "link",
+            "set",
+            &self.veth_a,
+            if up { "up" } else { "down" },
+        ])
+        .unwrap();
     }
 }
 
@@ -363,11 +543,26 @@ fn a_cut_network_link_between_namespaces_is_survived_and_its_lost_frames_counted
     let out = dir.path().join("tracks.jsonl");
     // A 1 s Zenoh lease (default 10 s) so that a 3 s cut closes the links.
     let lease = dir.path().join("lease.json5");
-    std::fs::write(&lease, "{ transport: { link: { tx: { lease: 1000, keep_alive: 4 } } } }").unwrap();
+    std::fs::write(
+        &lease,
+        "{ transport: { link: { tx: { lease: 1000, keep_alive: 4 } } } }",
+    )
+    .unwrap();
     let (a, b) = (ns.addr(1), ns.addr(2));
     const FRAMES: usize = 1000;
     let args = |h: &str| -> Vec<String> {
-        let mut v: Vec<String> = ["run", GRAPH, "--speed", "5", "--host", h, "--wait-timeout", "20"].map(String::from).to_vec();
+        let mut v: Vec<String> = [
+            "run",
+            GRAPH,
+            "--speed",
+            "5",
+            "--host",
+            h,
+            "--wait-timeout",
+            "20",
+        ]
+        .map(String::from)
+        .to_vec();
         for kv in [
             format!("hosts.edge.listen=[tcp/{a}:7451]"),
             format!("hosts.compute.listen=[tcp/{b}:7452]"),
@@ -395,10 +590,21 @@ fn a_cut_network_link_between_namespaces_is_survived_and_its_lost_frames_counted
     let e = ok("edge", edge);
     let c = ok("compute", compute);
     let v = ok("viewer", viewer);
-    let row = all(&e).lines().find(|l| l.starts_with("source ")).map(str::to_string).unwrap_or_default();
-    assert_eq!(row.split_whitespace().nth(3), Some(&*(2 * FRAMES).to_string()), "the source kept going: {row}");
+    let row = all(&e)
+        .lines()
+        .find(|l| l.starts_with("source "))
+        .map(str::to_string)
+        .unwrap_or_default();
+    assert_eq!(
+        row.split_whitespace().nth(3),
+        Some(&*(2 * FRAMES).to_string()),
+        "the source kept going: {row}"
+    );
     let (c, text) = (all(&c), all(&v));
-    assert!(c.contains("upstream `denoise` on host `edge` is gone") && c.contains("is back"), "{c}");
+    assert!(
+        c.contains("upstream `denoise` on host `edge` is gone") && c.contains("is back"),
+        "{c}"
+    );
     // A 3 s cut, then links that come back one after the other: within 6 s = 600 frames.
     let lost = one_outage(&seqs(&read_jsonl(&out)), FRAMES as u64, 600);
     assert_eq!(missing(&text, "log", "in"), Some(lost), "{text}");

@@ -23,7 +23,15 @@ fn run_real(file: &Path, extra: &[&str]) -> (Vec<serde_json::Value>, String) {
     cmd.args(["run", "graphs/indoor-real.yaml", "--speed", "max"]);
     let path = format!("nodes.source.config.path={}", file.display());
     let log_path = format!("nodes.log.config.path={}", log.display());
-    for kv in ["zenoh.listen=[]", "nodes.viewer.config.port=0", &path, &log_path].iter().chain(extra) {
+    for kv in [
+        "zenoh.listen=[]",
+        "nodes.viewer.config.port=0",
+        &path,
+        &log_path,
+    ]
+    .iter()
+    .chain(extra)
+    {
         cmd.args(["--set", kv]);
     }
     let o = run_with_timeout(&mut cmd, 120);
@@ -43,10 +51,24 @@ fn every_real_recording_runs_through_the_real_data_graph_with_only_its_path_set(
     ];
     for (name, frames) in files {
         let (tracks, out) = run_real(&dir.join(name), &[]);
-        assert_eq!(tracks.len(), frames, "{name}: one Tracks line per radar frame\n{out}");
-        let source = if name.ends_with(".csv") { "ti-csv-source" } else { "rostopic-source" };
-        assert!(out.contains(&format!("{source}: ")), "{name}: the reader is picked from the file\n{out}");
-        assert!(!out.contains("not plausible dB"), "{name}: the default power units fit\n{out}");
+        assert_eq!(
+            tracks.len(),
+            frames,
+            "{name}: one Tracks line per radar frame\n{out}"
+        );
+        let source = if name.ends_with(".csv") {
+            "ti-csv-source"
+        } else {
+            "rostopic-source"
+        };
+        assert!(
+            out.contains(&format!("{source}: ")),
+            "{name}: the reader is picked from the file\n{out}"
+        );
+        assert!(
+            !out.contains("not plausible dB"),
+            "{name}: the default power units fit\n{out}"
+        );
     }
 }
 
@@ -62,7 +84,10 @@ fn a_ti_export_with_a_blank_intensity_header_runs_with_only_its_path_set() {
     std::fs::write(&file, format!("{header}\n{}\n", body.join("\n"))).unwrap();
     let (tracks, out) = run_real(&file, &[]);
     assert!(tracks.len() > 50, "{out}");
-    assert!(out.contains("column 6 has no header name and is read as power"), "{out}");
+    assert!(
+        out.contains("column 6 has no header name and is read as power"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -78,7 +103,10 @@ fn a_plugin_swap_starts_from_the_new_kinds_defaults() {
         "zenoh.listen=[]".to_string(),
         "nodes.viewer.config.port=0".into(),
         "nodes.source.plugin=rostopic-source".into(),
-        format!("nodes.source.config.path={}", dir.join("radhar/test_walk_6.txt").display()),
+        format!(
+            "nodes.source.config.path={}",
+            dir.join("radhar/test_walk_6.txt").display()
+        ),
         format!("nodes.log.config.path={}", log.display()),
     ] {
         cmd.args(["--set", &kv]);

@@ -34,5 +34,8 @@ fn a_recording_replays_to_an_identical_recording() {
     assert!(a == b, "the replayed recording differs from the original");
     let line: serde_json::Value = serde_json::from_str(a.lines().next().unwrap()).unwrap();
     assert_eq!(line["truth"]["scenario"], "multi-02");
-    assert_eq!(line["truth"]["labels"].as_array().unwrap().len(), line["points"].as_array().unwrap().len());
+    assert_eq!(
+        line["truth"]["labels"].as_array().unwrap().len(),
+        line["points"].as_array().unwrap().len()
+    );
 }

@@ -13,10 +13,19 @@ fn indoor_source_config() -> node_radar_sim::SimConfig {
 fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
     let mut cmd = runtime();
     // Tests run side by side: the viewer takes any free port instead of 8090.
-    cmd.args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0"])
-        .arg("--set")
-        .arg(format!("nodes.log.config.path={}", out.display()))
-        .args(extra);
+    cmd.args([
+        "run",
+        "graphs/indoor.yaml",
+        "--speed",
+        "max",
+        "--set",
+        "zenoh.listen=[]",
+        "--set",
+        "nodes.viewer.config.port=0",
+    ])
+    .arg("--set")
+    .arg(format!("nodes.log.config.path={}", out.display()))
+    .args(extra);
     run_with_timeout(&mut cmd, 60)
 }
 
@@ -43,32 +52,81 @@ fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
         let mut rest = source.points.iter();
         for p in points {
             let got = ["x", "y", "z", "v", "power"].map(|f| p[f].as_f64().unwrap() as f32);
-            assert!(rest.any(|e| [e.x, e.y, e.z, e.v, e.power] == got), "frame {k}: {got:?} is not a source point (or out of order)");
+            assert!(
+                rest.any(|e| [e.x, e.y, e.z, e.v, e.power] == got),
+                "frame {k}: {got:?} is not a source point (or out of order)"
+            );
         }
-        let clusters: std::collections::BTreeSet<i64> = labels.iter().map(|l| l.as_i64().unwrap()).filter(|&l| l >= 0).collect();
-        assert_eq!(clusters.len() as u64, line["msg"]["n_clusters"].as_u64().unwrap(), "frame {k}");
-        assert_eq!(clusters.iter().copied().collect::<Vec<_>>(), (0..clusters.len() as i64).collect::<Vec<_>>(), "frame {k}");
+        let clusters: std::collections::BTreeSet<i64> = labels
+            .iter()
+            .map(|l| l.as_i64().unwrap())
+            .filter(|&l| l >= 0)
+            .collect();
+        assert_eq!(
+            clusters.len() as u64,
+            line["msg"]["n_clusters"].as_u64().unwrap(),
+            "frame {k}"
+        );
+        assert_eq!(
+            clusters.iter().copied().collect::<Vec<_>>(),
+            (0..clusters.len() as i64).collect::<Vec<_>>(),
+            "frame {k}"
+        );
         kept += points.len();
         total += source.points.len();
     }
-    assert!(kept > 0 && kept < total, "denoise kept {kept} of {total} points");
+    assert!(
+        kept > 0 && kept < total,
+        "denoise kept {kept} of {total} points"
+    );
     // The statistics table names every node, the evaluator prints its table, and the run
     // ends with a summary line.
     let text = stdout(&o);
-    for id in ["source", "denoise", "cluster", "eval", "features", "classify", "track", "track-eval", "viewer", "log", "summary"] {
-        assert!(text.lines().any(|l| l.starts_with(id)), "no stats row for {id}:\n{text}");
+    for id in [
+        "source",
+        "denoise",
+        "cluster",
+        "eval",
+        "features",
+        "classify",
+        "track",
+        "track-eval",
+        "viewer",
+        "log",
+        "summary",
+    ] {
+        assert!(
+            text.lines().any(|l| l.starts_with(id)),
+            "no stats row for {id}:\n{text}"
+        );
     }
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
-    assert!(text.contains("acc %") && text.lines().any(|l| l.starts_with("all ") && l.contains(" 200 ")), "{text}");
+    assert!(
+        text.contains("acc %")
+            && text
+                .lines()
+                .any(|l| l.starts_with("all ") && l.contains(" 200 ")),
+        "{text}"
+    );
     let last = sim.total_frames() - 1;
-    assert!(stderr(&o).contains(&format!("summary: {} messages (Tracks), seq 0..={last}, 0 missing", last + 1)), "{}", all(&o));
+    assert!(
+        stderr(&o).contains(&format!(
+            "summary: {} messages (Tracks), seq 0..={last}, 0 missing",
+            last + 1
+        )),
+        "{}",
+        all(&o)
+    );
 }
 
 #[test]
 fn indoor_graph_classifies_the_walker_and_the_drone() {
     // A sink added from the command line taps the classifier's output.
     let dir = tempfile::tempdir().unwrap();
-    let (out, detections) = (dir.path().join("indoor.jsonl"), dir.path().join("detections.jsonl"));
+    let (out, detections) = (
+        dir.path().join("indoor.jsonl"),
+        dir.path().join("detections.jsonl"),
+    );
     let extra = [
         "--set".to_string(),
         "nodes.dlog.plugin=jsonl-sink".to_string(),
@@ -93,8 +151,14 @@ fn indoor_graph_classifies_the_walker_and_the_drone() {
             }
         }
     }
-    assert!(human > 100 && drone > 50, "humans {human}, drones {drone}, other {other}");
-    assert!(other * 20 < human + drone, "humans {human}, drones {drone}, other {other}");
+    assert!(
+        human > 100 && drone > 50,
+        "humans {human}, drones {drone}, other {other}"
+    );
+    assert!(
+        other * 20 < human + drone,
+        "humans {human}, drones {drone}, other {other}"
+    );
 }
 
 #[test]
@@ -107,7 +171,17 @@ fn set_and_environment_override_any_key_and_set_wins() {
 
     let mut cmd = runtime();
     cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5")
-        .args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0", "--set"])
+        .args([
+            "run",
+            "graphs/indoor.yaml",
+            "--speed",
+            "max",
+            "--set",
+            "zenoh.listen=[]",
+            "--set",
+            "nodes.viewer.config.port=0",
+            "--set",
+        ])
         .arg(format!("nodes.log.config.path={}", out.display()));
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
@@ -116,7 +190,11 @@ fn set_and_environment_override_any_key_and_set_wins() {
     cmd.args(["--set", "nodes.source.config.frames=3"]);
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
-    assert_eq!(read_jsonl(&out).len(), 3, "--set must override the environment");
+    assert_eq!(
+        read_jsonl(&out).len(),
+        3,
+        "--set must override the environment"
+    );
 }
 
 fn fault_graph(dir: &Path, fault: &str, extra: &str) -> std::path::PathBuf {
@@ -133,7 +211,10 @@ fn fault_graph(dir: &Path, fault: &str, extra: &str) -> std::path::PathBuf {
 
 fn stats_row(o: &std::process::Output, id: &str) -> Vec<String> {
     let text = stdout(o);
-    let line = text.lines().find(|l| l.split_whitespace().next() == Some(id)).unwrap_or_else(|| panic!("no row {id}:\n{text}"));
+    let line = text
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(id))
+        .unwrap_or_else(|| panic!("no row {id}:\n{text}"));
     line.split_whitespace().map(String::from).collect()
 }
 
@@ -146,7 +227,10 @@ fn a_panic_on_the_fifth_message_stops_the_graph_under_policy_stop() {
     assert_eq!(o.status.code(), Some(1), "{text}");
     assert!(text.contains("node `faulty` (fault) failed on message #5 (input `in`, seq 4): panicked: fault injected on message 5"), "{text}");
     // Downstream still got end of stream and flushed what came before the failure.
-    assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), vec![0, 1, 2, 3]);
+    assert_eq!(
+        seqs(&read_jsonl(&dir.path().join("out.jsonl"))),
+        vec![0, 1, 2, 3]
+    );
 }
 
 #[test]
@@ -167,17 +251,28 @@ fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
     let text = all(&o);
     assert!(o.status.success(), "{text}");
     // Each new instance panics on its own 5th message: overall messages 5, 10, 15, 20.
-    assert!(text.contains("restarting it (restart 4 of at most 10)"), "{text}");
+    assert!(
+        text.contains("restarting it (restart 4 of at most 10)"),
+        "{text}"
+    );
     let expected: Vec<u64> = (0..20).filter(|s| (s + 1) % 5 != 0).collect();
     assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), expected);
     let row = stats_row(&o, "faulty");
-    assert_eq!((row[10].as_str(), row[11].as_str()), ("4", "4"), "errors, restarts: {row:?}");
+    assert_eq!(
+        (row[10].as_str(), row[11].as_str()),
+        ("4", "4"),
+        "errors, restarts: {row:?}"
+    );
 }
 
 #[test]
 fn restarts_are_bounded_by_max_restarts() {
     let dir = tempfile::tempdir().unwrap();
-    let g = fault_graph(dir.path(), "{ panic_at: 2 }", "    restart: restart\n    max_restarts: 2");
+    let g = fault_graph(
+        dir.path(),
+        "{ panic_at: 2 }",
+        "    restart: restart\n    max_restarts: 2",
+    );
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
     let text = all(&o);
     assert_eq!(o.status.code(), Some(1), "{text}");
@@ -204,15 +299,26 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
     assert!(o.status.success(), "{}", all(&o));
     let got = seqs(&read_jsonl(&dir.path().join("out.jsonl")));
     let drops: usize = stats_row(&o, "slow")[8].parse().unwrap();
-    assert!(drops > 0, "a 5 ms stage behind a 2-slot queue must drop:\n{}", all(&o));
-    assert_eq!(got.len() + drops, 40, "every frame is either delivered or counted as dropped");
+    assert!(
+        drops > 0,
+        "a 5 ms stage behind a 2-slot queue must drop:\n{}",
+        all(&o)
+    );
+    assert_eq!(
+        got.len() + drops,
+        40,
+        "every frame is either delivered or counted as dropped"
+    );
     assert!(got.windows(2).all(|w| w[0] < w[1]), "order kept: {got:?}");
     assert_eq!(got.last(), Some(&39), "drop-oldest keeps the newest frame");
 
     let g = slow_graph(dir.path(), "{ capacity: 2, policy: block }");
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
     assert!(o.status.success(), "{}", all(&o));
-    assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), (0..40).collect::<Vec<_>>());
+    assert_eq!(
+        seqs(&read_jsonl(&dir.path().join("out.jsonl"))),
+        (0..40).collect::<Vec<_>>()
+    );
     assert_eq!(stats_row(&o, "slow")[8], "0");
 }
 
@@ -221,20 +327,43 @@ fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("endless.jsonl");
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--set", "zenoh.listen=[]", "--set", "nodes.viewer.config.port=0", "--set", "nodes.source.config.frames=100000", "--set"])
-        .arg(format!("nodes.log.config.path={}", out.display()));
+    cmd.args([
+        "run",
+        "graphs/indoor.yaml",
+        "--set",
+        "zenoh.listen=[]",
+        "--set",
+        "nodes.viewer.config.port=0",
+        "--set",
+        "nodes.source.config.frames=100000",
+        "--set",
+    ])
+    .arg(format!("nodes.log.config.path={}", out.display()));
     let child = spawn(&mut cmd);
     std::thread::sleep(std::time::Duration::from_millis(1500));
-    let killed = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(killed.success());
     let o = wait_with_timeout(child, 30);
     let text = all(&o);
     assert_eq!(o.status.code(), Some(130), "{text}");
     assert!(text.contains("stopped by Ctrl-C"), "{text}");
     let got = seqs(&read_jsonl(&out));
-    assert!(got.len() >= 5, "20 Hz for 1.5 s should give frames: {got:?}");
-    assert_eq!(got, (0..got.len() as u64).collect::<Vec<_>>(), "no frame lost or reordered");
-    assert!(text.contains(&format!("summary: {} messages", got.len())), "{text}");
+    assert!(
+        got.len() >= 5,
+        "20 Hz for 1.5 s should give frames: {got:?}"
+    );
+    assert_eq!(
+        got,
+        (0..got.len() as u64).collect::<Vec<_>>(),
+        "no frame lost or reordered"
+    );
+    assert!(
+        text.contains(&format!("summary: {} messages", got.len())),
+        "{text}"
+    );
 }
 
 #[test]
@@ -242,14 +371,32 @@ fn nodes_lists_every_kind_with_ports_and_config_defaults() {
     let o = run_with_timeout(runtime().arg("nodes"), 30);
     let text = stdout(&o);
     assert!(o.status.success(), "{}", all(&o));
-    for kind in ["cloud-source", "cloud-stats", "jsonl-sink", "summary-sink", "fault", "detections-source"] {
-        assert!(text.lines().any(|l| l.starts_with(kind)), "{kind} missing:\n{text}");
+    for kind in [
+        "cloud-source",
+        "cloud-stats",
+        "jsonl-sink",
+        "summary-sink",
+        "fault",
+        "detections-source",
+    ] {
+        assert!(
+            text.lines().any(|l| l.starts_with(kind)),
+            "{kind} missing:\n{text}"
+        );
     }
     assert!(text.contains("outputs: cloud: PointCloud@v1"), "{text}");
     assert!(text.contains("inputs:  in: any@v0"), "{text}");
-    assert!(text.lines().any(|l| l.trim_start().starts_with("frames") && l.contains("= 100")), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.trim_start().starts_with("frames") && l.contains("= 100")),
+        "{text}"
+    );
     let one = run_with_timeout(runtime().args(["nodes", "jsonl-sink"]), 30);
-    assert!(stdout(&one).contains("path") && !stdout(&one).contains("cloud-source"), "{}", all(&one));
+    assert!(
+        stdout(&one).contains("path") && !stdout(&one).contains("cloud-source"),
+        "{}",
+        all(&one)
+    );
     let unknown = run_with_timeout(runtime().args(["nodes", "nope"]), 30);
     assert_eq!(unknown.status.code(), Some(2));
     assert!(stderr(&unknown).contains("unknown node kind `nope`"));
@@ -260,9 +407,15 @@ fn graph_prints_mermaid_and_dot() {
     let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml"]), 30);
     let text = stdout(&o);
     assert!(text.starts_with("flowchart LR"), "{text}");
-    assert!(text.contains("source -->|\"cloud → cloud<br/>PointCloud\"| denoise"), "{text}");
+    assert!(
+        text.contains("source -->|\"cloud → cloud<br/>PointCloud\"| denoise"),
+        "{text}"
+    );
     let o = run_with_timeout(runtime().args(["graph", "graphs/indoor.yaml", "--dot"]), 30);
     let text = stdout(&o);
     assert!(text.starts_with("digraph \"indoor\""), "{text}");
-    assert!(text.contains("\"denoise\" -> \"cluster\"") && text.contains("\"track\" -> \"log\""), "{text}");
+    assert!(
+        text.contains("\"denoise\" -> \"cluster\"") && text.contains("\"track\" -> \"log\""),
+        "{text}"
+    );
 }

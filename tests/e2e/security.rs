@@ -12,8 +12,16 @@ fn certs() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap().keep();
-        let o = Command::new("bash").arg(root().join("deploy/tls/make-certs.sh")).arg(&dir).output().unwrap();
-        assert!(o.status.success(), "make-certs.sh failed: {}", String::from_utf8_lossy(&o.stderr));
+        let o = Command::new("bash")
+            .arg(root().join("deploy/tls/make-certs.sh"))
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "make-certs.sh failed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         dir
     })
 }
@@ -37,22 +45,44 @@ static ONE_ROUTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 impl Router {
     fn start() -> Router {
         // A test that failed while holding it must not fail the others too.
-        let serial = ONE_ROUTER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let serial = ONE_ROUTER
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         let port = free_port();
         let endpoint = format!("tls/localhost:{port}");
-        let child = spawn(runtime().args(["router", "--listen", &endpoint, "--zenoh-config", &config("router")]));
+        let child = spawn(runtime().args([
+            "router",
+            "--listen",
+            &endpoint,
+            "--zenoh-config",
+            &config("router"),
+        ]));
         let deadline = Instant::now() + Duration::from_secs(20);
         while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-            assert!(Instant::now() < deadline, "the router does not listen on {endpoint}");
+            assert!(
+                Instant::now() < deadline,
+                "the router does not listen on {endpoint}"
+            );
             std::thread::sleep(Duration::from_millis(50));
         }
-        Router { child, endpoint, _serial: serial }
+        Router {
+            child,
+            endpoint,
+            _serial: serial,
+        }
     }
 
     /// `runtime <verb> KEY` as `who` (a config of make-certs.sh) through this router.
     fn tap(&self, verb: &str, key: &str, who: &str) -> Command {
         let mut cmd = runtime();
-        cmd.args([verb, key, "--connect", &self.endpoint, "--zenoh-config", &config(who)]);
+        cmd.args([
+            verb,
+            key,
+            "--connect",
+            &self.endpoint,
+            "--zenoh-config",
+            &config(who),
+        ]);
         cmd
     }
 }
@@ -67,8 +97,14 @@ impl Drop for Router {
 /// Messages a `runtime hz … --duration` saw (its last line).
 fn heard(o: &std::process::Output) -> u64 {
     let out = stdout(o);
-    let last = out.lines().last().unwrap_or_else(|| panic!("no hz output:\n{}", all(o)));
-    last.split(": ").nth(1).and_then(|r| r.split(' ').next()?.parse().ok()).unwrap_or_else(|| panic!("{last}"))
+    let last = out
+        .lines()
+        .last()
+        .unwrap_or_else(|| panic!("no hz output:\n{}", all(o)));
+    last.split(": ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("{last}"))
 }
 
 /// Listen on `key` as `who` for a few seconds while `during` runs.
@@ -82,7 +118,12 @@ fn listen_while(router: &Router, key: &str, who: &str, during: impl FnOnce()) ->
 }
 
 fn put(router: &Router, key: &str, who: &str) -> std::process::Output {
-    run_with_timeout(router.tap("put", key, who).args(["--raw", "x", "--count", "3", "--wait", "2"]), 30)
+    run_with_timeout(
+        router
+            .tap("put", key, who)
+            .args(["--raw", "x", "--count", "3", "--wait", "2"]),
+        30,
+    )
 }
 
 #[test]
@@ -92,8 +133,17 @@ fn without_a_certificate_of_the_graph_ca_a_client_can_neither_subscribe_nor_inje
     for who in ["rogue", "nocert"] {
         // rogue: CN = edge, but from another CA; nocert: TLS without a client certificate.
         let o = run_with_timeout(router.tap("hz", KEY, who).args(["--duration", "2"]), 30);
-        assert_eq!(o.status.code(), Some(2), "{who} must not get a session:\n{}", all(&o));
-        assert!(stderr(&o).contains("cannot open the Zenoh session"), "{}", all(&o));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{who} must not get a session:\n{}",
+            all(&o)
+        );
+        assert!(
+            stderr(&o).contains("cannot open the Zenoh session"),
+            "{}",
+            all(&o)
+        );
     }
     // While a valid host listens, the strangers' puts never arrive; the real edge's do.
     let n = listen_while(&router, KEY, "edge", || {
@@ -102,11 +152,16 @@ fn without_a_certificate_of_the_graph_ca_a_client_can_neither_subscribe_nor_inje
         }
     });
     assert_eq!(n, 0);
-    let n = listen_while(&router, KEY, "edge", || assert!(put(&router, KEY, "edge").status.success()));
+    let n = listen_while(&router, KEY, "edge", || {
+        assert!(put(&router, KEY, "edge").status.success())
+    });
     assert_eq!(n, 3, "a host with a valid certificate is served");
     // Plain TCP to the TLS port gets nothing either.
     let plain = router.endpoint.replace("tls/localhost", "tcp/127.0.0.1");
-    let o = run_with_timeout(runtime().args(["hz", KEY, "--connect", &plain, "--duration", "2"]), 30);
+    let o = run_with_timeout(
+        runtime().args(["hz", KEY, "--connect", &plain, "--duration", "2"]),
+        30,
+    );
     assert!(!o.status.success() || heard(&o) == 0, "{}", all(&o));
 }
 
@@ -114,13 +169,22 @@ fn without_a_certificate_of_the_graph_ca_a_client_can_neither_subscribe_nor_inje
 fn access_control_stops_the_sink_host_publishing_into_the_source_keys() {
     let router = Router::start();
     const SOURCE: &str = "indoor/main/source/cloud";
-    let n = listen_while(&router, SOURCE, "compute", || assert!(put(&router, SOURCE, "viewer").status.success()));
-    assert_eq!(n, 0, "the router drops the viewer host's puts on the source's key");
-    let n = listen_while(&router, SOURCE, "compute", || assert!(put(&router, SOURCE, "edge").status.success()));
+    let n = listen_while(&router, SOURCE, "compute", || {
+        assert!(put(&router, SOURCE, "viewer").status.success())
+    });
+    assert_eq!(
+        n, 0,
+        "the router drops the viewer host's puts on the source's key"
+    );
+    let n = listen_while(&router, SOURCE, "compute", || {
+        assert!(put(&router, SOURCE, "edge").status.success())
+    });
     assert_eq!(n, 3, "the edge host publishes there");
     // The viewer host may publish on its own nodes' keys.
     const OWN: &str = "indoor/main/eval/metrics";
-    let n = listen_while(&router, OWN, "compute", || assert!(put(&router, OWN, "viewer").status.success()));
+    let n = listen_while(&router, OWN, "compute", || {
+        assert!(put(&router, OWN, "viewer").status.success())
+    });
     assert_eq!(n, 3);
 }
 
@@ -128,14 +192,28 @@ fn access_control_stops_the_sink_host_publishing_into_the_source_keys() {
 fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control() {
     let router = Router::start();
     let dir = tempfile::tempdir().unwrap();
-    let (out, reference) = (dir.path().join("tracks.jsonl"), dir.path().join("ref.jsonl"));
+    let (out, reference) = (
+        dir.path().join("tracks.jsonl"),
+        dir.path().join("ref.jsonl"),
+    );
     let common = |cmd: &mut Command, out: &Path| {
-        for kv in ["nodes.viewer.config.port=0".to_string(), "nodes.source.config.frames=60".into(), format!("nodes.log.config.path={}", out.display())] {
+        for kv in [
+            "nodes.viewer.config.port=0".to_string(),
+            "nodes.source.config.frames=60".into(),
+            format!("nodes.log.config.path={}", out.display()),
+        ] {
             cmd.arg("--set").arg(kv);
         }
     };
     let mut single = runtime();
-    single.args(["run", "graphs/indoor.yaml", "--speed", "max", "--set", "zenoh.listen=[]"]);
+    single.args([
+        "run",
+        "graphs/indoor.yaml",
+        "--speed",
+        "max",
+        "--set",
+        "zenoh.listen=[]",
+    ]);
     common(&mut single, &reference);
     let o = run_with_timeout(&mut single, 60);
     assert!(o.status.success(), "{}", all(&o));
@@ -146,8 +224,21 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
             // Paced at 3× real time: flat-out bursts through the TLS router stalled Zenoh's
             // TLS link here in 2 of 3 runs, and 5× once on a loaded CI machine
             // (deploy/README.md, "Known problems").
-            cmd.args(["run", "graphs/indoor-distributed.yaml", "--speed", "3", "--host", h, "--wait-timeout", "30"]);
-            for kv in [format!("hosts.{h}.listen=[]"), format!("hosts.{h}.connect=[{}]", router.endpoint), format!("hosts.{h}.config={}", config(h))] {
+            cmd.args([
+                "run",
+                "graphs/indoor-distributed.yaml",
+                "--speed",
+                "3",
+                "--host",
+                h,
+                "--wait-timeout",
+                "30",
+            ]);
+            for kv in [
+                format!("hosts.{h}.listen=[]"),
+                format!("hosts.{h}.connect=[{}]", router.endpoint),
+                format!("hosts.{h}.config={}", config(h)),
+            ] {
                 cmd.arg("--set").arg(kv);
             }
             common(&mut cmd, &out);
@@ -158,5 +249,9 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
         let o = wait_with_timeout(child, 90);
         assert!(o.status.success(), "host {h}:\n{}", all(&o));
     }
-    assert_eq!(read_jsonl(&out), read_jsonl(&reference), "tracks through TLS + ACL differ from the single-process run");
+    assert_eq!(
+        read_jsonl(&out),
+        read_jsonl(&reference),
+        "tracks through TLS + ACL differ from the single-process run"
+    );
 }

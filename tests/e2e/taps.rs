@@ -4,10 +4,18 @@ use e2e_tests::*;
 
 fn start_graph(port: u16, out: &std::path::Path) -> std::process::Child {
     let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor.yaml", "--set", "nodes.viewer.config.port=0", "--set", "nodes.source.config.frames=100", "--set"])
-        .arg(format!("zenoh.listen=[tcp/127.0.0.1:{port}]"))
-        .arg("--set")
-        .arg(format!("nodes.log.config.path={}", out.display()));
+    cmd.args([
+        "run",
+        "graphs/indoor.yaml",
+        "--set",
+        "nodes.viewer.config.port=0",
+        "--set",
+        "nodes.source.config.frames=100",
+        "--set",
+    ])
+    .arg(format!("zenoh.listen=[tcp/127.0.0.1:{port}]"))
+    .arg("--set")
+    .arg(format!("nodes.log.config.path={}", out.display()));
     spawn(&mut cmd)
 }
 
@@ -19,17 +27,40 @@ fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
     std::thread::sleep(std::time::Duration::from_millis(300));
     let connect = format!("tcp/127.0.0.1:{port}");
 
-    let echo = run_with_timeout(runtime().args(["echo", "indoor/main/denoise/cloud", "--count", "3", "--connect", &connect]), 30);
+    let echo = run_with_timeout(
+        runtime().args([
+            "echo",
+            "indoor/main/denoise/cloud",
+            "--count",
+            "3",
+            "--connect",
+            &connect,
+        ]),
+        30,
+    );
     let text = stdout(&echo);
     assert!(echo.status.success(), "{}", all(&echo));
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3, "{text}");
     for l in &lines {
-        assert!(l.starts_with("indoor/main/denoise/cloud PointCloud {\"header\":{"), "{l}");
+        assert!(
+            l.starts_with("indoor/main/denoise/cloud PointCloud {\"header\":{"),
+            "{l}"
+        );
         assert!(l.contains("more\""), "long point arrays are elided: {l}");
     }
 
-    let hz = run_with_timeout(runtime().args(["hz", "indoor/main/source/cloud", "--duration", "2.2", "--connect", &connect]), 30);
+    let hz = run_with_timeout(
+        runtime().args([
+            "hz",
+            "indoor/main/source/cloud",
+            "--duration",
+            "2.2",
+            "--connect",
+            &connect,
+        ]),
+        30,
+    );
     let text = stdout(&hz);
     assert!(hz.status.success(), "{}", all(&hz));
     let rate: f64 = text
@@ -37,7 +68,10 @@ fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
         .find(|l| l.contains("msg/s") && !l.contains("mean"))
         .and_then(|l| l.split(": ").nth(1)?.split(' ').next()?.parse().ok())
         .unwrap_or_else(|| panic!("no rate line:\n{text}"));
-    assert!((15.0..=25.0).contains(&rate), "source is paced at 20 Hz, measured {rate}:\n{text}");
+    assert!(
+        (15.0..=25.0).contains(&rate),
+        "source is paced at 20 Hz, measured {rate}:\n{text}"
+    );
 
     let o = wait_with_timeout(graph, 30);
     assert!(o.status.success(), "{}", all(&o));
@@ -50,14 +84,22 @@ fn a_taken_listen_endpoint_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let o = wait_with_timeout(start_graph(port, &dir.path().join("o.jsonl")), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(stderr(&o).contains("cannot open the Zenoh session"), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("cannot open the Zenoh session"),
+        "{}",
+        all(&o)
+    );
     assert!(stderr(&o).contains("change `zenoh.listen`"), "{}", all(&o));
 }
 
 #[test]
 fn a_zenoh_config_file_is_found_relative_to_the_graph_and_bad_ones_are_named() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("z.json5"), "{ mode: \"peer\", scouting: { multicast: { enabled: false } } }").unwrap();
+    std::fs::write(
+        dir.path().join("z.json5"),
+        "{ mode: \"peer\", scouting: { multicast: { enabled: false } } }",
+    )
+    .unwrap();
     let g = graph(
         dir.path(),
         "g.yaml",
@@ -70,5 +112,9 @@ fn a_zenoh_config_file_is_found_relative_to_the_graph_and_bad_ones_are_named() {
     std::fs::write(dir.path().join("z.json5"), "{ this is not json5").unwrap();
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(stderr(&o).contains("zenoh.config: cannot load") && stderr(&o).contains("z.json5"), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("zenoh.config: cannot load") && stderr(&o).contains("z.json5"),
+        "{}",
+        all(&o)
+    );
 }

@@ -14,7 +14,7 @@
 //! - An object unmatched for `forget_frames` frames in a row is dropped; a frame without
 //!   clusters counts as a frame in which every object went unmatched.
 
-use runtime_sdk::schemas::{ClusterFeature, N_FEATURES};
+use runtime_sdk::schemas::{ClusterFeature, FeatureSet, N_FEATURES};
 use std::collections::VecDeque;
 
 #[derive(Clone, Debug)]
@@ -67,10 +67,20 @@ impl Histories {
     /// unmatched objects. Returns, per cluster, the index of its object (for
     /// [`window`](Self::window) and [`object_id`](Self::object_id)) until the next update.
     pub fn update(&mut self, clusters: &[ClusterFeature]) -> Vec<usize> {
+        self.update_set(clusters, FeatureSet::Paper)
+    }
+
+    /// [`update`](Self::update) for features of `set` (which says where the x-y
+    /// position of a cluster is: see `ClusterFeature::placement`).
+    pub fn update_set(&mut self, clusters: &[ClusterFeature], set: FeatureSet) -> Vec<usize> {
+        let xy_of = |c: &ClusterFeature| {
+            let ([x, y, _], _) = c.placement(set);
+            [x, y]
+        };
         let max_d2 = self.match_distance * self.match_distance;
         self.pairs.clear();
         for (c, cluster) in clusters.iter().enumerate() {
-            let [x, y] = [cluster.values[0], cluster.values[1]];
+            let [x, y] = xy_of(cluster);
             for (o, object) in self.objects.iter().enumerate() {
                 let d2 = (x - object.xy[0]).powi(2) + (y - object.xy[1]).powi(2);
                 // NaN distances never match.
@@ -80,7 +90,8 @@ impl Histories {
             }
         }
         // Nearest first; ties in cluster then object order, so results are deterministic.
-        self.pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        self.pairs
+            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut cluster_object: Vec<Option<usize>> = vec![None; clusters.len()];
         let mut object_matched = vec![false; self.objects.len()];
         for &(_, c, o) in &self.pairs {
@@ -96,7 +107,7 @@ impl Histories {
                 while object.history.len() > self.length {
                     object.history.pop_front();
                 }
-                object.xy = [clusters[c].values[0], clusters[c].values[1]];
+                object.xy = xy_of(&clusters[c]);
                 object.unseen = 0;
             }
         }
@@ -122,7 +133,7 @@ impl Histories {
                     let values = clusters[c].values;
                     self.objects.push(Object {
                         id: self.next_id,
-                        xy: [values[0], values[1]],
+                        xy: xy_of(&clusters[c]),
                         history: VecDeque::from([values]),
                         unseen: 0,
                     });
@@ -162,7 +173,11 @@ mod tests {
         let mut values = [tag; N_FEATURES];
         values[0] = x;
         values[1] = y;
-        ClusterFeature { cluster_id: 0, values }
+        ClusterFeature {
+            cluster_id: 0,
+            values,
+            ..Default::default()
+        }
     }
 
     fn tags(h: &Histories, index: usize) -> Vec<f32> {
@@ -261,7 +276,11 @@ mod tests {
     #[test]
     fn indices_stay_valid_when_objects_are_dropped_in_the_same_frame() {
         let mut h = Histories::new(2, 0.5, 1);
-        h.update(&[cluster(0.0, 0.0, 1.0), cluster(5.0, 0.0, 2.0), cluster(9.0, 0.0, 3.0)]);
+        h.update(&[
+            cluster(0.0, 0.0, 1.0),
+            cluster(5.0, 0.0, 2.0),
+            cluster(9.0, 0.0, 3.0),
+        ]);
         // Only the last object is matched; the first two are dropped (forget_frames 1).
         let idx = h.update(&[cluster(10.0, 10.0, 4.0), cluster(9.1, 0.0, 30.0)]);
         assert_eq!(h.len(), 2);

@@ -98,20 +98,33 @@ impl Classify {
                     config.model, config.model
                 )
             } else {
-                format!(" (`model` is `dnn`, `resnet`, `lstm` or a path to an .onnx file; relative paths are resolved against the working directory {})",
-                    std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default())
+                format!(
+                    " (`model` is `dnn`, `resnet`, `lstm` or a path to an .onnx file; relative paths are resolved against the working directory {})",
+                    std::env::current_dir()
+                        .map(|d| d.display().to_string())
+                        .unwrap_or_default()
+                )
             };
-            return Err(NodeError::new(format!("model {}: no such file{hint}", path.display())));
+            return Err(NodeError::new(format!(
+                "model {}: no such file{hint}",
+                path.display()
+            )));
         }
         let (environment, _library) = library::environment(lookup)?;
         let model = Model::load(&path, &environment, config.threads)?;
         for warning in &model.warnings {
             eprintln!("classify: warning: {warning}");
         }
-        let histories = model.sequence_length.map(|t| Histories::new(t, config.match_distance, config.forget_frames));
+        let histories = model
+            .sequence_length
+            .map(|t| Histories::new(t, config.match_distance, config.forget_frames));
         let classes = model.classes.iter().map(|(_, c)| *c).collect();
         let gate = match (config.unknown_margin, &model.ranges) {
-            (Some(margin), Some(ranges)) => Some(unknown::RangeGate::new(margin, ranges.clone(), model.names.clone())),
+            (Some(margin), Some(ranges)) => Some(unknown::RangeGate::new(
+                margin,
+                ranges.clone(),
+                model.names.clone(),
+            )),
             (Some(_), None) => {
                 eprintln!(
                     "classify: note: model {} states no training ranges (metadata feature_min / feature_max), so clusters \
@@ -122,7 +135,13 @@ impl Classify {
             }
             (None, _) => None,
         };
-        Ok(Classify { model, histories, classes, batch: Vec::new(), gate })
+        Ok(Classify {
+            model,
+            histories,
+            classes,
+            batch: Vec::new(),
+            gate,
+        })
     }
 
     pub fn model(&self) -> &Model {
@@ -142,10 +161,33 @@ impl Classify {
     /// One frame: a detection per cluster, in the clusters' order.
     pub fn classify(&mut self, features: &ClusterFeatures) -> Result<Detections, NodeError> {
         let clusters = &features.clusters;
+        if let Some(trained) = self
+            .model
+            .feature_set
+            .filter(|set| *set != features.feature_set)
+        {
+            // Every frame, not once: answers from the other set's inputs are wrong answers.
+            return Err(NodeError::new(format!(
+                "seq {}: the features are the `{}` set, but model {} was trained on the `{}` set; \
+                 set the features node's `set: {}` or give classify a model trained on `{}` features",
+                features.header.seq,
+                features.feature_set.name(),
+                self.model.path.display(),
+                trained.name(),
+                trained.name(),
+                features.feature_set.name()
+            )));
+        }
         // Histories age on every frame, empty ones too.
-        let objects = self.histories.as_mut().map(|h| h.update(clusters));
+        let objects = self
+            .histories
+            .as_mut()
+            .map(|h| h.update_set(clusters, features.feature_set));
         if clusters.is_empty() {
-            return Ok(Detections { header: features.header.clone(), detections: Vec::new() });
+            return Ok(Detections {
+                header: features.header.clone(),
+                detections: Vec::new(),
+            });
         }
         self.batch.clear();
         match (&self.histories, &objects) {
@@ -180,19 +222,27 @@ impl Classify {
                     Some((i, p)) if inside => (self.classes[i], p),
                     _ => (Class::Unknown, 0.0),
                 };
-                let v = &c.values;
-                Detection { cluster_id: c.cluster_id, class, score, position: [v[0], v[1], v[2]], extent: [v[3], v[4], v[5]] }
+                let (position, extent) = c.placement(features.feature_set);
+                Detection {
+                    cluster_id: c.cluster_id,
+                    class,
+                    score,
+                    position,
+                    extent,
+                }
             })
             .collect();
-        Ok(Detections { header: features.header.clone(), detections })
+        Ok(Detections {
+            header: features.header.clone(),
+            detections,
+        })
     }
 }
 
 impl Node for Classify {
     type Config = Config;
     const KIND: &'static str = "classify";
-    const DESCRIPTION: &'static str =
-        "ONNX classifier (ONNX Runtime): a detection per cluster with the most probable class and its probability";
+    const DESCRIPTION: &'static str = "ONNX classifier (ONNX Runtime): a detection per cluster with the most probable class and its probability";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<ClusterFeatures>("features")]
@@ -202,14 +252,26 @@ impl Node for Classify {
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
-            ("model", "dnn | resnet | lstm (<models_dir>/<name>.onnx) or a path to an .onnx file"),
-            ("models_dir", "folder of the named models; null: nodes/classify/models"),
+            (
+                "model",
+                "dnn | resnet | lstm (<models_dir>/<name>.onnx) or a path to an .onnx file",
+            ),
+            (
+                "models_dir",
+                "folder of the named models; null: nodes/classify/models",
+            ),
             (
                 "ort_library",
                 "path of libonnxruntime.so (>= 1.31); null: RUNTIME_ORT_DYLIB, ORT_DYLIB_PATH, then <target>/onnxruntime (installed by cargo build)",
             ),
-            ("match_distance", "sequence models: max x/y distance (m) from an object's last centroid to continue its history; > 0"),
-            ("forget_frames", "sequence models: frames an object may go unmatched before its history is dropped; >= 1"),
+            (
+                "match_distance",
+                "sequence models: max x/y distance (m) from an object's last centroid to continue its history; > 0",
+            ),
+            (
+                "forget_frames",
+                "sequence models: frames an object may go unmatched before its history is dropped; >= 1",
+            ),
             ("threads", "ONNX Runtime intra-op threads; >= 1"),
             (
                 "unknown_margin",
@@ -219,10 +281,15 @@ impl Node for Classify {
     }
     fn validate(c: &Config) -> Result<(), NodeError> {
         if c.model.trim().is_empty() {
-            return Err(NodeError::new("config.model: empty; use dnn, resnet, lstm or a path to an .onnx file"));
+            return Err(NodeError::new(
+                "config.model: empty; use dnn, resnet, lstm or a path to an .onnx file",
+            ));
         }
         if !(c.match_distance.is_finite() && c.match_distance > 0.0) {
-            return Err(NodeError::new(format!("config.match_distance: {} must be a finite number > 0", c.match_distance)));
+            return Err(NodeError::new(format!(
+                "config.match_distance: {} must be a finite number > 0",
+                c.match_distance
+            )));
         }
         if c.forget_frames == 0 {
             return Err(NodeError::new("config.forget_frames: must be >= 1"));
@@ -233,7 +300,9 @@ impl Node for Classify {
         if let Some(m) = c.unknown_margin
             && !(m.is_finite() && m >= 0.0)
         {
-            return Err(NodeError::new(format!("config.unknown_margin: {m} must be a finite number >= 0, or null (off)")));
+            return Err(NodeError::new(format!(
+                "config.unknown_margin: {m} must be a finite number >= 0, or null (off)"
+            )));
         }
         Ok(())
     }

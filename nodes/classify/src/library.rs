@@ -65,7 +65,11 @@ pub struct Lookup {
 impl Lookup {
     /// The lookup of this process: `config` is the node's `ort_library`.
     pub fn from_process(config: Option<&str>) -> Lookup {
-        let env_path = |name: &str| std::env::var_os(name).filter(|v| !v.is_empty()).map(PathBuf::from);
+        let env_path = |name: &str| {
+            std::env::var_os(name)
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        };
         let mut local_bases: Vec<PathBuf> = Vec::new();
         let mut push = |p: Option<PathBuf>| {
             if let Some(p) = p
@@ -76,7 +80,11 @@ impl Lookup {
         };
         // `<dir>/..` for the plugin's own file and for the executable, then the baked folder.
         push(plugin_file().and_then(|f| Some(f.parent()?.parent()?.to_path_buf())));
-        push(std::env::current_exe().ok().and_then(|f| Some(f.parent()?.parent()?.to_path_buf())));
+        push(
+            std::env::current_exe()
+                .ok()
+                .and_then(|f| Some(f.parent()?.parent()?.to_path_buf())),
+        );
         push(Some(PathBuf::from(BAKED_TARGET_DIR)));
         Lookup {
             config: config.filter(|c| !c.is_empty()).map(PathBuf::from),
@@ -131,7 +139,10 @@ pub fn capi_dir(base: &Path) -> PathBuf {
 
 /// The command that installs the library into `<base>/onnxruntime`.
 pub fn install_command(base: &Path) -> String {
-    format!("python3 -m pip install --no-deps --target {} onnxruntime=={ORT_VERSION}", base.join("onnxruntime").display())
+    format!(
+        "python3 -m pip install --no-deps --target {} onnxruntime=={ORT_VERSION}",
+        base.join("onnxruntime").display()
+    )
 }
 
 /// `libonnxruntime.so.<ORT_VERSION>` if present, else `libonnxruntime.so`, else the
@@ -149,7 +160,12 @@ fn find_in(capi: &Path) -> Option<PathBuf> {
         .ok()?
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so")) && p.is_file())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("libonnxruntime.so"))
+                && p.is_file()
+        })
         .collect();
     found.sort();
     found.pop()
@@ -217,10 +233,16 @@ pub fn environment(lookup: &Lookup) -> Result<(ort::environment::Environment, Pa
             source.describe()
         )));
     }
-    let init = catch_unwind(AssertUnwindSafe(|| -> Result<ort::environment::Environment, String> {
-        let builder = ort::init_from(&path).map_err(|e| describe(&e))?;
-        builder.with_name("runtime-classify").with_telemetry(false).build().map_err(|e| e.to_string())
-    }));
+    let init = catch_unwind(AssertUnwindSafe(
+        || -> Result<ort::environment::Environment, String> {
+            let builder = ort::init_from(&path).map_err(|e| describe(&e))?;
+            builder
+                .with_name("runtime-classify")
+                .with_telemetry(false)
+                .build()
+                .map_err(|e| e.to_string())
+        },
+    ));
     let environment = match init {
         Ok(Ok(env)) => env,
         Ok(Err(why)) => return Err(load_error(&path, &source, &why, lookup)),
@@ -233,7 +255,10 @@ pub fn environment(lookup: &Lookup) -> Result<(ort::environment::Environment, Pa
             return Err(load_error(&path, &source, &why, lookup));
         }
     };
-    *loaded = Some(Loaded { path: path.clone(), environment: environment.clone() });
+    *loaded = Some(Loaded {
+        path: path.clone(),
+        environment: environment.clone(),
+    });
     Ok((environment, path))
 }
 
@@ -273,7 +298,8 @@ mod tests {
     use super::*;
 
     fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("node-classify-lib-{}-{name}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("node-classify-lib-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         dir
@@ -282,13 +308,22 @@ mod tests {
     #[test]
     fn nothing_found_names_every_path_and_the_install_command() {
         let lookup = Lookup {
-            local_bases: vec![PathBuf::from("/nonexistent/a"), PathBuf::from("/nonexistent/b")],
+            local_bases: vec![
+                PathBuf::from("/nonexistent/a"),
+                PathBuf::from("/nonexistent/b"),
+            ],
             install_base: PathBuf::from("/work/target"),
             ..Lookup::default()
         };
         let err = lookup.resolve().unwrap_err();
-        assert!(err.contains("/nonexistent/a/onnxruntime/onnxruntime/capi/libonnxruntime.so*"), "{err}");
-        assert!(err.contains("/nonexistent/b/onnxruntime/onnxruntime/capi/libonnxruntime.so*"), "{err}");
+        assert!(
+            err.contains("/nonexistent/a/onnxruntime/onnxruntime/capi/libonnxruntime.so*"),
+            "{err}"
+        );
+        assert!(
+            err.contains("/nonexistent/b/onnxruntime/onnxruntime/capi/libonnxruntime.so*"),
+            "{err}"
+        );
         assert!(
             err.contains("python3 -m pip install --no-deps --target /work/target/onnxruntime onnxruntime==1.31.1"),
             "{err}"
@@ -298,7 +333,10 @@ mod tests {
     #[test]
     fn order_is_config_then_runtime_env_then_ort_env_then_local() {
         let dir = scratch("order");
-        let files: Vec<PathBuf> = ["c.so", "r.so", "o.so"].iter().map(|f| dir.join(f)).collect();
+        let files: Vec<PathBuf> = ["c.so", "r.so", "o.so"]
+            .iter()
+            .map(|f| dir.join(f))
+            .collect();
         for f in &files {
             std::fs::write(f, b"x").unwrap();
         }
@@ -312,13 +350,25 @@ mod tests {
             local_bases: vec![dir.join("missing"), dir.join("base")],
             install_base: dir.clone(),
         };
-        assert_eq!(lookup.resolve().unwrap(), (files[0].clone(), Source::Config));
+        assert_eq!(
+            lookup.resolve().unwrap(),
+            (files[0].clone(), Source::Config)
+        );
         lookup.config = None;
-        assert_eq!(lookup.resolve().unwrap(), (files[1].clone(), Source::RuntimeEnv));
+        assert_eq!(
+            lookup.resolve().unwrap(),
+            (files[1].clone(), Source::RuntimeEnv)
+        );
         lookup.runtime_env = None;
-        assert_eq!(lookup.resolve().unwrap(), (files[2].clone(), Source::OrtEnv));
+        assert_eq!(
+            lookup.resolve().unwrap(),
+            (files[2].clone(), Source::OrtEnv)
+        );
         lookup.ort_env = None;
-        assert_eq!(lookup.resolve().unwrap(), (capi.join("libonnxruntime.so.1.31.1"), Source::ProjectLocal));
+        assert_eq!(
+            lookup.resolve().unwrap(),
+            (capi.join("libonnxruntime.so.1.31.1"), Source::ProjectLocal)
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 
@@ -345,7 +395,11 @@ mod tests {
         let dir = scratch("versions");
         let capi = capi_dir(&dir);
         std::fs::create_dir_all(&capi).unwrap();
-        for f in ["libonnxruntime.so.1.99.0", "libonnxruntime.so.1.31.1", "libonnxruntime_providers_shared.so"] {
+        for f in [
+            "libonnxruntime.so.1.99.0",
+            "libonnxruntime.so.1.31.1",
+            "libonnxruntime_providers_shared.so",
+        ] {
             std::fs::write(capi.join(f), b"x").unwrap();
         }
         assert_eq!(find_in(&capi), Some(capi.join("libonnxruntime.so.1.31.1")));
@@ -357,9 +411,18 @@ mod tests {
     #[test]
     fn the_process_lookup_includes_the_baked_target_dir() {
         let lookup = Lookup::from_process(None);
-        assert!(lookup.local_bases.contains(&PathBuf::from(BAKED_TARGET_DIR)), "{:?}", lookup.local_bases);
+        assert!(
+            lookup
+                .local_bases
+                .contains(&PathBuf::from(BAKED_TARGET_DIR)),
+            "{:?}",
+            lookup.local_bases
+        );
         // dladdr finds the file this code is in: here, the test executable.
         let me = plugin_file().expect("dladdr");
-        assert_eq!(me.canonicalize().unwrap(), std::env::current_exe().unwrap().canonicalize().unwrap());
+        assert_eq!(
+            me.canonicalize().unwrap(),
+            std::env::current_exe().unwrap().canonicalize().unwrap()
+        );
     }
 }

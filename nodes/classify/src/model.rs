@@ -5,7 +5,7 @@ use ort::session::Session;
 use ort::session::builder::GraphOptimizationLevel;
 use ort::value::{TensorElementType, TensorRef, ValueType};
 use runtime_sdk::NodeError;
-use runtime_sdk::schemas::{Class, FEATURE_NAMES, N_FEATURES};
+use runtime_sdk::schemas::{Class, FEATURE_NAMES, FeatureSet, N_FEATURES, ROBUST_FEATURE_NAMES};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
@@ -62,6 +62,9 @@ pub struct Model {
     pub ranges: Option<Vec<(f32, f32)>>,
     /// Input names in order (the metadata `features`), for messages.
     pub names: Vec<String>,
+    /// Feature models: the set the metadata `features` names (checked against each
+    /// message's `feature_set`); `None` for vector models.
+    pub feature_set: Option<FeatureSet>,
     /// Warnings found while loading (unknown class names), for the caller to show.
     pub warnings: Vec<String>,
     runs: u64,
@@ -74,7 +77,11 @@ fn err(path: &Path, msg: impl std::fmt::Display) -> NodeError {
 }
 
 fn list(items: &[impl AsRef<str>]) -> String {
-    items.iter().map(|s| s.as_ref()).collect::<Vec<_>>().join(",")
+    items
+        .iter()
+        .map(|s| s.as_ref())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn floats(path: &Path, key: &str, text: &str, names: &[String]) -> Result<Vec<f32>, NodeError> {
@@ -82,29 +89,66 @@ fn floats(path: &Path, key: &str, text: &str, names: &[String]) -> Result<Vec<f3
         .split(',')
         .map(|v| v.trim().parse::<f32>())
         .collect::<Result<_, _>>()
-        .map_err(|e| err(path, format!("metadata `{key}` = `{text}`: not comma-separated numbers ({e})")))?;
+        .map_err(|e| {
+            err(
+                path,
+                format!("metadata `{key}` = `{text}`: not comma-separated numbers ({e})"),
+            )
+        })?;
     if values.len() != names.len() {
-        return Err(err(path, format!("metadata `{key}` has {} values; the node sends {} features", values.len(), names.len())));
+        return Err(err(
+            path,
+            format!(
+                "metadata `{key}` has {} values; the node sends {} features",
+                values.len(),
+                names.len()
+            ),
+        ));
     }
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-        return Err(err(path, format!("metadata `{key}`: value {} ({}) is not finite", i + 1, names[i])));
+        return Err(err(
+            path,
+            format!(
+                "metadata `{key}`: value {} ({}) is not finite",
+                i + 1,
+                names[i]
+            ),
+        ));
     }
     Ok(values)
 }
 
 fn shape_text(shape: &[i64]) -> String {
-    let dims: Vec<String> = shape.iter().map(|d| if *d < 0 { "?".to_string() } else { d.to_string() }).collect();
+    let dims: Vec<String> = shape
+        .iter()
+        .map(|d| {
+            if *d < 0 {
+                "?".to_string()
+            } else {
+                d.to_string()
+            }
+        })
+        .collect();
     format!("[{}]", dims.join(", "))
 }
 
 impl Model {
     /// Load and validate a feature model (`classify`). `threads`: ONNX Runtime intra-op threads.
-    pub fn load(path: &Path, environment: &Environment, threads: usize) -> Result<Model, NodeError> {
+    pub fn load(
+        path: &Path,
+        environment: &Environment,
+        threads: usize,
+    ) -> Result<Model, NodeError> {
         Model::load_for(path, environment, threads, Contract::Features)
     }
 
     /// Load and validate `path` for the given input contract.
-    pub fn load_for(path: &Path, environment: &Environment, threads: usize, contract: Contract) -> Result<Model, NodeError> {
+    pub fn load_for(
+        path: &Path,
+        environment: &Environment,
+        threads: usize,
+        contract: Contract,
+    ) -> Result<Model, NodeError> {
         let bytes = std::fs::read(path).map_err(|e| err(path, format!("cannot read it: {e}")))?;
         let built = catch_unwind(AssertUnwindSafe(|| -> Result<Session, String> {
             Session::builder(environment)
@@ -127,7 +171,9 @@ impl Model {
         };
 
         // Metadata.
-        let metadata = session.metadata().map_err(|e| err(path, format!("cannot read its metadata: {e}")))?;
+        let metadata = session
+            .metadata()
+            .map_err(|e| err(path, format!("cannot read its metadata: {e}")))?;
         let keys = metadata.custom_keys().unwrap_or_default();
         let get = |key: &str| metadata.custom(key);
         for key in REQUIRED_KEYS {
@@ -139,32 +185,50 @@ impl Model {
                     format!(
                         "metadata_props lacks `{key}` (required: {}; present: {}); see nodes/classify/README.md, \"Model metadata\"",
                         REQUIRED_KEYS.join(", "),
-                        if present.is_empty() { "none".to_string() } else { present.join(", ") }
+                        if present.is_empty() {
+                            "none".to_string()
+                        } else {
+                            present.join(", ")
+                        }
                     ),
                 ));
             }
         }
         let features_text = get("features").unwrap_or_default();
-        let features: Vec<&str> = features_text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
-        let (names, vector) = match contract {
-            Contract::Features => (FEATURE_NAMES.map(String::from).to_vec(), None),
-            Contract::Vectors => vector_contract(path, &get("width"), &get("vector"), &features)?,
+        let features: Vec<&str> = features_text
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
+        let (names, vector, feature_set) = match contract {
+            Contract::Features => match FeatureSet::from_names(&features) {
+                Some(set) => (set.names().map(String::from).to_vec(), None, Some(set)),
+                None => {
+                    return Err(err(
+                        path,
+                        format!(
+                            "metadata `features` lists {} features ({}), but the node sends {N_FEATURES}: either the paper's set ({}) or the robust set ({}); retrain on one of schemas::FeatureSet",
+                            features.len(),
+                            list(&features),
+                            list(&FEATURE_NAMES),
+                            list(&ROBUST_FEATURE_NAMES)
+                        ),
+                    ));
+                }
+            },
+            Contract::Vectors => {
+                let (names, vector) =
+                    vector_contract(path, &get("width"), &get("vector"), &features)?;
+                (names, vector, None)
+            }
         };
         let n_features = names.len();
-        if contract == Contract::Features && features != FEATURE_NAMES {
-            return Err(err(
-                path,
-                format!(
-                    "metadata `features` lists {} features ({}), but the node sends {N_FEATURES} ({}); retrain on schemas::FEATURE_NAMES",
-                    features.len(),
-                    list(&features),
-                    list(&FEATURE_NAMES)
-                ),
-            ));
-        }
         let classes_text = get("classes").unwrap_or_default();
-        let class_names: Vec<String> =
-            classes_text.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+        let class_names: Vec<String> = classes_text
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect();
         if class_names.is_empty() {
             return Err(err(path, "metadata `classes` is empty"));
         }
@@ -185,19 +249,37 @@ impl Model {
         let in_graph = match get("normalised_in_graph").as_deref().map(str::trim) {
             None | Some("false") | Some("0") => false,
             Some("true") | Some("1") => true,
-            Some(other) => return Err(err(path, format!("metadata `normalised_in_graph` = `{other}`: expected true or false"))),
+            Some(other) => {
+                return Err(err(
+                    path,
+                    format!("metadata `normalised_in_graph` = `{other}`: expected true or false"),
+                ));
+            }
         };
         let normalisation = match (get("mean"), get("std")) {
             // The graph normalises; `mean`/`std` are then only a record of its constants.
             _ if in_graph => None,
             (None, None) => None,
-            (Some(_), None) => return Err(err(path, "metadata has `mean` but lacks `std` (give both, or neither when the graph normalises)")),
-            (None, Some(_)) => return Err(err(path, "metadata has `std` but lacks `mean` (give both, or neither when the graph normalises)")),
+            (Some(_), None) => {
+                return Err(err(
+                    path,
+                    "metadata has `mean` but lacks `std` (give both, or neither when the graph normalises)",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(err(
+                    path,
+                    "metadata has `std` but lacks `mean` (give both, or neither when the graph normalises)",
+                ));
+            }
             (Some(mean), Some(std)) => {
                 let mean = floats(path, "mean", &mean, &names)?;
                 let std = floats(path, "std", &std, &names)?;
                 if let Some(i) = std.iter().position(|s| *s == 0.0) {
-                    return Err(err(path, format!("metadata `std`: value {} ({}) is 0", i + 1, names[i])));
+                    return Err(err(
+                        path,
+                        format!("metadata `std`: value {} ({}) is 0", i + 1, names[i]),
+                    ));
                 }
                 Some((mean, std))
             }
@@ -206,24 +288,48 @@ impl Model {
             None => None,
             Some(t) => match t.trim().parse::<usize>() {
                 Ok(t) if t >= 1 => Some(t),
-                _ => return Err(err(path, format!("metadata `sequence_length` = `{t}`: not a positive integer"))),
+                _ => {
+                    return Err(err(
+                        path,
+                        format!("metadata `sequence_length` = `{t}`: not a positive integer"),
+                    ));
+                }
             },
         };
         let output = match get("output").as_deref().map(str::trim) {
             None | Some("probabilities") | Some("probs") => OutputKind::Probabilities,
             Some("logits") => OutputKind::Logits,
-            Some(other) => return Err(err(path, format!("metadata `output` = `{other}`: expected `probabilities` or `logits`"))),
+            Some(other) => {
+                return Err(err(
+                    path,
+                    format!("metadata `output` = `{other}`: expected `probabilities` or `logits`"),
+                ));
+            }
         };
         let ranges = match (get("feature_min"), get("feature_max")) {
             (None, None) => None,
             (Some(lo), Some(hi)) => {
-                let (lo, hi) = (floats(path, "feature_min", &lo, &names)?, floats(path, "feature_max", &hi, &names)?);
+                let (lo, hi) = (
+                    floats(path, "feature_min", &lo, &names)?,
+                    floats(path, "feature_max", &hi, &names)?,
+                );
                 if let Some(i) = (0..lo.len()).find(|&i| lo[i] > hi[i]) {
-                    return Err(err(path, format!("metadata `feature_min` > `feature_max` for {} ({} > {})", names[i], lo[i], hi[i])));
+                    return Err(err(
+                        path,
+                        format!(
+                            "metadata `feature_min` > `feature_max` for {} ({} > {})",
+                            names[i], lo[i], hi[i]
+                        ),
+                    ));
                 }
                 Some(lo.into_iter().zip(hi).collect())
             }
-            _ => return Err(err(path, "metadata has one of `feature_min` / `feature_max` but not the other (give both)")),
+            _ => {
+                return Err(err(
+                    path,
+                    "metadata has one of `feature_min` / `feature_max` but not the other (give both)",
+                ));
+            }
         };
         drop(metadata);
 
@@ -231,15 +337,33 @@ impl Model {
         let inputs = session.inputs();
         if inputs.len() != 1 {
             let names: Vec<&str> = inputs.iter().map(|i| i.name()).collect();
-            return Err(err(path, format!("has {} inputs ({}); the node feeds exactly one", inputs.len(), names.join(", "))));
+            return Err(err(
+                path,
+                format!(
+                    "has {} inputs ({}); the node feeds exactly one",
+                    inputs.len(),
+                    names.join(", ")
+                ),
+            ));
         }
         let input = &inputs[0];
         let (ty, shape) = match input.dtype() {
             ValueType::Tensor { ty, shape, .. } => (*ty, shape.to_vec()),
-            other => return Err(err(path, format!("input `{}` is {other:?}, not a tensor", input.name()))),
+            other => {
+                return Err(err(
+                    path,
+                    format!("input `{}` is {other:?}, not a tensor", input.name()),
+                ));
+            }
         };
         if ty != TensorElementType::Float32 {
-            return Err(err(path, format!("input `{}` has element type {ty:?}; the node feeds float32", input.name())));
+            return Err(err(
+                path,
+                format!(
+                    "input `{}` has element type {ty:?}; the node feeds float32",
+                    input.name()
+                ),
+            ));
         }
         let rank = if sequence_length.is_some() { 3 } else { 2 };
         let expected = match sequence_length {
@@ -249,13 +373,17 @@ impl Model {
         if shape.len() != rank {
             return Err(err(
                 path,
-                format!("input `{}` has shape {}; the node feeds {expected}", input.name(), shape_text(&shape)),
+                format!(
+                    "input `{}` has shape {}; the node feeds {expected}",
+                    input.name(),
+                    shape_text(&shape)
+                ),
             ));
         }
         let width = shape[rank - 1];
         if width >= 0 && width != n_features as i64 {
             let what = match contract {
-                Contract::Features => list(&FEATURE_NAMES),
+                Contract::Features => list(&names),
                 Contract::Vectors => format!("metadata width = {n_features}"),
             };
             return Err(err(
@@ -273,15 +401,27 @@ impl Model {
         {
             return Err(err(
                 path,
-                format!("input `{}` has shape {}, but metadata sequence_length = {t}", input.name(), shape_text(&shape)),
+                format!(
+                    "input `{}` has shape {}, but metadata sequence_length = {t}",
+                    input.name(),
+                    shape_text(&shape)
+                ),
             ));
         }
 
         // Output: the first output, float [batch, classes].
-        let Some(out) = session.outputs().first() else { return Err(err(path, "has no outputs")) };
+        let Some(out) = session.outputs().first() else {
+            return Err(err(path, "has no outputs"));
+        };
         if let ValueType::Tensor { ty, shape, .. } = out.dtype() {
             if *ty != TensorElementType::Float32 {
-                return Err(err(path, format!("output `{}` has element type {ty:?}; expected float32 scores", out.name())));
+                return Err(err(
+                    path,
+                    format!(
+                        "output `{}` has element type {ty:?}; expected float32 scores",
+                        out.name()
+                    ),
+                ));
             }
             let shape = shape.to_vec();
             if shape.len() != 2 || (shape[1] >= 0 && shape[1] != classes.len() as i64) {
@@ -297,7 +437,10 @@ impl Model {
                 ));
             }
         } else {
-            return Err(err(path, format!("output `{}` is not a tensor", out.name())));
+            return Err(err(
+                path,
+                format!("output `{}` is not a tensor", out.name()),
+            ));
         }
 
         Ok(Model {
@@ -311,6 +454,7 @@ impl Model {
             output,
             ranges,
             names,
+            feature_set,
             warnings,
             runs: 0,
             input: Vec::new(),
@@ -333,7 +477,10 @@ impl Model {
     pub fn scores(&mut self, batch: usize, raw: &[f32]) -> Result<&[f32], NodeError> {
         let row = self.row_len();
         if raw.len() != batch * row {
-            return Err(NodeError::new(format!("{} values for {batch} rows of {row}", raw.len())));
+            return Err(NodeError::new(format!(
+                "{} values for {batch} rows of {row}",
+                raw.len()
+            )));
         }
         let n_classes = self.classes.len();
         self.scores.clear();
@@ -344,7 +491,13 @@ impl Model {
         match &self.normalisation {
             Some((mean, std)) => {
                 for vector in raw.chunks_exact(self.width) {
-                    self.input.extend(vector.iter().zip(mean).zip(std).map(|((x, m), s)| (x - m) / s));
+                    self.input.extend(
+                        vector
+                            .iter()
+                            .zip(mean)
+                            .zip(std)
+                            .map(|((x, m), s)| (x - m) / s),
+                    );
                 }
             }
             None => self.input.extend_from_slice(raw),
@@ -354,14 +507,23 @@ impl Model {
             None => vec![batch, self.width],
         };
         let path = &self.path;
-        let tensor = TensorRef::from_array_view((shape, self.input.as_slice())).map_err(|e| err(path, format!("input tensor: {e}")))?;
+        let tensor = TensorRef::from_array_view((shape, self.input.as_slice()))
+            .map_err(|e| err(path, format!("input tensor: {e}")))?;
         self.runs += 1;
-        let outputs = self.session.run(ort::inputs![tensor]).map_err(|e| err(path, format!("inference failed: {e}")))?;
-        let (shape, data) = outputs[0].try_extract_tensor::<f32>().map_err(|e| err(path, format!("output: {e}")))?;
+        let outputs = self
+            .session
+            .run(ort::inputs![tensor])
+            .map_err(|e| err(path, format!("inference failed: {e}")))?;
+        let (shape, data) = outputs[0]
+            .try_extract_tensor::<f32>()
+            .map_err(|e| err(path, format!("output: {e}")))?;
         if shape.len() != 2 || shape[0] != batch as i64 || shape[1] != n_classes as i64 {
             return Err(err(
                 path,
-                format!("output has shape {:?} for a batch of {batch}; expected [{batch}, {n_classes}]", &shape[..]),
+                format!(
+                    "output has shape {:?} for a batch of {batch}; expected [{batch}, {n_classes}]",
+                    &shape[..]
+                ),
             ));
         }
         self.scores.extend_from_slice(data);
@@ -384,18 +546,40 @@ fn vector_contract(
     features: &[&str],
 ) -> Result<(Vec<String>, Option<String>), NodeError> {
     let Some(width_text) = width else {
-        return Err(err(path, "metadata lacks `width` (a vector model states its input width; see nodes/classify/README.md)"));
+        return Err(err(
+            path,
+            "metadata lacks `width` (a vector model states its input width; see nodes/classify/README.md)",
+        ));
     };
     let width: usize = match width_text.trim().parse() {
         Ok(w) if w >= 1 => w,
-        _ => return Err(err(path, format!("metadata `width` = `{width_text}`: not a positive integer"))),
+        _ => {
+            return Err(err(
+                path,
+                format!("metadata `width` = `{width_text}`: not a positive integer"),
+            ));
+        }
     };
-    let Some(layout) = vector.as_ref().map(|v| v.trim().to_string()).filter(|v| !v.is_empty()) else {
-        return Err(err(path, "metadata lacks `vector` (the layout name, e.g. xz52x30, that the vectors' `names` must equal)"));
+    let Some(layout) = vector
+        .as_ref()
+        .map(|v| v.trim().to_string())
+        .filter(|v| !v.is_empty())
+    else {
+        return Err(err(
+            path,
+            "metadata lacks `vector` (the layout name, e.g. xz52x30, that the vectors' `names` must equal)",
+        ));
     };
     let names: Vec<String> = (0..width).map(|i| format!("v{i}")).collect();
     if features.len() != width || features.iter().zip(&names).any(|(a, b)| a != b) {
-        return Err(err(path, format!("metadata `features` lists {} names; a vector model of width {width} lists v0..v{}", features.len(), width - 1)));
+        return Err(err(
+            path,
+            format!(
+                "metadata `features` lists {} names; a vector model of width {width} lists v0..v{}",
+                features.len(),
+                width - 1
+            ),
+        ));
     }
     Ok((names, Some(layout)))
 }

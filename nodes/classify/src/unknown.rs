@@ -21,14 +21,24 @@ pub struct RangeGate {
 
 impl RangeGate {
     pub fn new(margin: f32, ranges: Vec<(f32, f32)>, names: Vec<String>) -> Self {
-        RangeGate { margin, ranges, names, seen: 0, unknown: 0, by_feature: BTreeMap::new(), told: false }
+        RangeGate {
+            margin,
+            ranges,
+            names,
+            seen: 0,
+            unknown: 0,
+            by_feature: BTreeMap::new(),
+            told: false,
+        }
     }
 
     /// Whether a cluster's features are inside; the first time one is not, also the
     /// message to print.
     pub fn check(&mut self, values: &[f32]) -> (bool, Option<String>) {
         self.seen += 1;
-        let Some((i, value)) = self.first_outside(values) else { return (true, None) };
+        let Some((i, value)) = self.first_outside(values) else {
+            return (true, None);
+        };
         self.unknown += 1;
         *self.by_feature.entry(self.names[i].clone()).or_insert(0) += 1;
         if self.told {
@@ -49,10 +59,14 @@ impl RangeGate {
     }
 
     fn first_outside(&self, values: &[f32]) -> Option<(usize, f32)> {
-        values.iter().zip(&self.ranges).enumerate().find_map(|(i, (&v, &(lo, hi)))| {
-            let slack = self.margin * (hi - lo).max(1e-6);
-            (!(v >= lo - slack && v <= hi + slack)).then_some((i, v))
-        })
+        values
+            .iter()
+            .zip(&self.ranges)
+            .enumerate()
+            .find_map(|(i, (&v, &(lo, hi)))| {
+                let slack = self.margin * (hi - lo).max(1e-6);
+                (!(v >= lo - slack && v <= hi + slack)).then_some((i, v))
+            })
     }
 
     /// `12 of 2,619 clusters Unknown (outside the training ranges: mean_power 12)`.
@@ -83,8 +97,12 @@ fn fix_for(feature: &str) -> &'static str {
             "the object is where no training object was; set the graph's `scene` to your room (denoise drops what \
              lies outside it), or use a model trained on position-free features"
         }
-        f if f.contains("velocity") => "check that doppler is m/s, positive away (`sensor.invert_doppler`)",
-        _ => "check the sensor description (`sensor:`) and the clustering stage's settings for this sensor's point density",
+        f if f.contains("velocity") => {
+            "check that doppler is m/s, positive away (`sensor.invert_doppler`)"
+        }
+        _ => {
+            "check the sensor description (`sensor:`) and the clustering stage's settings for this sensor's point density"
+        }
     }
 }
 
@@ -101,15 +119,33 @@ mod tests {
     fn inside_with_margin_passes_outside_is_told_once() {
         let mut g = gate();
         assert_eq!(g.check(&[1.0, 20.0]), (true, None));
-        assert_eq!(g.check(&[2.9, 33.0]), (true, None), "within half a width beyond the range");
+        assert_eq!(
+            g.check(&[2.9, 33.0]),
+            (true, None),
+            "within half a width beyond the range"
+        );
         let (inside, message) = g.check(&[1.0, 194.0]);
         assert!(!inside);
         let message = message.unwrap();
-        assert!(message.starts_with("mean_power 194 is outside 8–25, the range the model was trained on"), "{message}");
-        assert!(message.contains("set the source's `sensor.power_units`"), "{message}");
+        assert!(
+            message
+                .starts_with("mean_power 194 is outside 8–25, the range the model was trained on"),
+            "{message}"
+        );
+        assert!(
+            message.contains("set the source's `sensor.power_units`"),
+            "{message}"
+        );
         assert_eq!(g.check(&[-3.0, 20.0]), (false, None), "told once per run");
-        assert_eq!(g.check(&[f32::NAN, 20.0]), (false, None), "NaN is never inside");
-        assert_eq!(g.summary().unwrap(), "3 of 5 clusters Unknown (outside the training ranges, by first feature outside: center_z 2, mean_power 1)");
+        assert_eq!(
+            g.check(&[f32::NAN, 20.0]),
+            (false, None),
+            "NaN is never inside"
+        );
+        assert_eq!(
+            g.summary().unwrap(),
+            "3 of 5 clusters Unknown (outside the training ranges, by first feature outside: center_z 2, mean_power 1)"
+        );
     }
 
     #[test]

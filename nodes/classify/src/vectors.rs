@@ -27,14 +27,23 @@ pub struct VectorsConfig {
 
 impl Default for VectorsConfig {
     fn default() -> Self {
-        VectorsConfig { model: "mlp".into(), models_dir: None, ort_library: None, width: 1560, threads: 1 }
+        VectorsConfig {
+            model: "mlp".into(),
+            models_dir: None,
+            ort_library: None,
+            width: 1560,
+            threads: 1,
+        }
     }
 }
 
 impl VectorsConfig {
     pub fn model_path(&self) -> PathBuf {
         if NAMED_VECTOR_MODELS.contains(&self.model.as_str()) {
-            let dir = self.models_dir.as_deref().unwrap_or(crate::DEFAULT_MODELS_DIR);
+            let dir = self
+                .models_dir
+                .as_deref()
+                .unwrap_or(crate::DEFAULT_MODELS_DIR);
             PathBuf::from(dir).join(format!("{}.onnx", self.model))
         } else {
             PathBuf::from(&self.model)
@@ -62,7 +71,10 @@ impl ClassifyVectors {
         let (environment, _library) = library::environment(lookup)?;
         let model = Model::load_for(&path, &environment, config.threads, Contract::Vectors)?;
         if model.sequence_length.is_some() {
-            return Err(NodeError::new(format!("model {}: a sequence model; classify-vectors feeds one vector per cluster", path.display())));
+            return Err(NodeError::new(format!(
+                "model {}: a sequence model; classify-vectors feeds one vector per cluster",
+                path.display()
+            )));
         }
         if model.width != config.width {
             return Err(NodeError::new(format!(
@@ -76,7 +88,11 @@ impl ClassifyVectors {
             eprintln!("classify-vectors: warning: {warning}");
         }
         let classes = model.classes.iter().map(|(_, c)| *c).collect();
-        Ok(ClassifyVectors { model, classes, batch: Vec::new() })
+        Ok(ClassifyVectors {
+            model,
+            classes,
+            batch: Vec::new(),
+        })
     }
 
     pub fn model(&self) -> &Model {
@@ -123,18 +139,26 @@ impl ClassifyVectors {
                     Some((i, p)) => (self.classes[i], p),
                     None => (Class::Unknown, 0.0),
                 };
-                Detection { cluster_id: c.cluster_id, class, score, position: c.position, extent: c.extent }
+                Detection {
+                    cluster_id: c.cluster_id,
+                    class,
+                    score,
+                    position: c.position,
+                    extent: c.extent,
+                }
             })
             .collect();
-        Ok(Detections { header: vectors.header.clone(), detections })
+        Ok(Detections {
+            header: vectors.header.clone(),
+            detections,
+        })
     }
 }
 
 impl Node for ClassifyVectors {
     type Config = VectorsConfig;
     const KIND: &'static str = "classify-vectors";
-    const DESCRIPTION: &'static str =
-        "ONNX classifier of cluster vectors (e.g. xz-projection images): a detection per cluster with the most probable class";
+    const DESCRIPTION: &'static str = "ONNX classifier of cluster vectors (e.g. xz-projection images): a detection per cluster with the most probable class";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<ClusterVectors>("vectors")]
@@ -144,16 +168,30 @@ impl Node for ClassifyVectors {
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
-            ("model", "mlp (<models_dir>/mlp.onnx) or a path to an .onnx file"),
-            ("models_dir", "folder of the named models; null: nodes/classify/models"),
-            ("ort_library", "path of libonnxruntime.so (>= 1.31); null: as for classify"),
-            ("width", "values per vector the graph sends; the model's input width must equal it; >= 1"),
+            (
+                "model",
+                "mlp (<models_dir>/mlp.onnx) or a path to an .onnx file",
+            ),
+            (
+                "models_dir",
+                "folder of the named models; null: nodes/classify/models",
+            ),
+            (
+                "ort_library",
+                "path of libonnxruntime.so (>= 1.31); null: as for classify",
+            ),
+            (
+                "width",
+                "values per vector the graph sends; the model's input width must equal it; >= 1",
+            ),
             ("threads", "ONNX Runtime intra-op threads; >= 1"),
         ]
     }
     fn validate(c: &VectorsConfig) -> Result<(), NodeError> {
         if c.model.trim().is_empty() {
-            return Err(NodeError::new("config.model: empty; use mlp or a path to an .onnx file"));
+            return Err(NodeError::new(
+                "config.model: empty; use mlp or a path to an .onnx file",
+            ));
         }
         if c.width == 0 {
             return Err(NodeError::new("config.width: must be >= 1"));

@@ -8,15 +8,18 @@ use models::Linear;
 use node_classify::library::Lookup;
 use node_classify::{Classify, Config};
 use runtime_sdk::Node;
-use runtime_sdk::schemas::{Class, ClusterFeature, ClusterFeatures, Header};
+use runtime_sdk::schemas::{Class, ClusterFeature, ClusterFeatures, FeatureSet, Header};
 use std::path::{Path, PathBuf};
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("node-classify-test-{}-{name}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("node-classify-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -36,7 +39,10 @@ fn ort_available() -> bool {
 }
 
 fn config(model: &Path) -> Config {
-    Config { model: model.display().to_string(), ..Config::default() }
+    Config {
+        model: model.display().to_string(),
+        ..Config::default()
+    }
 }
 
 fn load(model: &Path) -> Result<Classify, String> {
@@ -51,8 +57,21 @@ fn write_model(dir: &Path, name: &str, model: &Linear<'_>) -> PathBuf {
 
 fn frame(seq: u64, clusters: Vec<[f32; 10]>) -> ClusterFeatures {
     ClusterFeatures {
-        header: Header { seq, stamp_ns: seq * 50_000_000, frame_id: "radar".into() },
-        clusters: clusters.into_iter().enumerate().map(|(i, values)| ClusterFeature { cluster_id: i as i32 + 1, values }).collect(),
+        header: Header {
+            seq,
+            stamp_ns: seq * 50_000_000,
+            frame_id: "radar".into(),
+        },
+        clusters: clusters
+            .into_iter()
+            .enumerate()
+            .map(|(i, values)| ClusterFeature {
+                cluster_id: i as i32 + 1,
+                values,
+                ..Default::default()
+            })
+            .collect(),
+        feature_set: FeatureSet::Paper,
     }
 }
 
@@ -68,7 +87,10 @@ fn five() -> Vec<[f32; 10]> {
 }
 
 fn assert_close(got: f32, want: f64, what: &str) {
-    assert!((got as f64 - want).abs() <= 1e-5, "{what}: got {got}, want {want}");
+    assert!(
+        (got as f64 - want).abs() <= 1e-5,
+        "{what}: got {got}, want {want}"
+    );
 }
 
 fn class_of_index(i: usize) -> Class {
@@ -76,13 +98,21 @@ fn class_of_index(i: usize) -> Class {
 }
 
 fn best(scores: &[f64]) -> (usize, f64) {
-    scores.iter().copied().enumerate().fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b })
+    scores
+        .iter()
+        .copied()
+        .enumerate()
+        .fold(
+            (0, f64::NEG_INFINITY),
+            |b, (i, v)| if v > b.1 { (i, v) } else { b },
+        )
 }
 
 #[test]
 fn committed_models_match_the_generator() {
     for (name, bytes) in models::all() {
-        let committed = std::fs::read(data(name)).unwrap_or_else(|e| panic!("tests/data/{name}: {e}"));
+        let committed =
+            std::fs::read(data(name)).unwrap_or_else(|e| panic!("tests/data/{name}: {e}"));
         assert!(
             committed == bytes,
             "tests/data/{name} differs from tests/models/mod.rs; run `cargo run --release -p node-classify --example make_test_models`"
@@ -102,7 +132,10 @@ fn literal_results_worked_out_by_hand() {
     let constant = Linear {
         w: zero.clone(),
         b: vec![0.0, 2f32.ln(), 3f32.ln()],
-        metadata: vec![("features", models::FEATURE_NAMES_TEXT.into()), ("classes", "drone,human,noise".into())],
+        metadata: vec![
+            ("features", models::FEATURE_NAMES_TEXT.into()),
+            ("classes", "drone,human,noise".into()),
+        ],
         ..models::dense()
     };
     let mut node = load(&write_model(&dir, "constant.onnx", &constant)).unwrap();
@@ -152,10 +185,19 @@ fn dense_model_matches_the_reference_for_a_batch_of_five() {
     assert_eq!(out.detections.len(), 5);
     assert_eq!(node.inference_calls(), 1, "one session.run per frame");
     let spec = models::dense();
-    for (d, (c, raw)) in out.detections.iter().zip(features.clusters.iter().zip(&clusters)) {
+    for (d, (c, raw)) in out
+        .detections
+        .iter()
+        .zip(features.clusters.iter().zip(&clusters))
+    {
         let want = models::reference(&spec, raw);
         let (i, p) = best(&want);
-        assert_eq!(d.class, class_of_index(i), "cluster {}: {want:?}", c.cluster_id);
+        assert_eq!(
+            d.class,
+            class_of_index(i),
+            "cluster {}: {want:?}",
+            c.cluster_id
+        );
         assert_close(d.score, p, "score");
         assert_eq!(d.cluster_id, c.cluster_id);
         assert_eq!(d.position, [raw[0], raw[1], raw[2]]);
@@ -188,7 +230,10 @@ fn logits_are_turned_into_probabilities() {
         return;
     }
     let mut node = load(&data("logits.onnx")).unwrap();
-    assert_eq!(node.model().output, node_classify::model::OutputKind::Logits);
+    assert_eq!(
+        node.model().output,
+        node_classify::model::OutputKind::Logits
+    );
     assert!(node.model().normalisation.is_none());
     let out = node.classify(&frame(1, five())).unwrap();
     let spec = models::logits();
@@ -211,9 +256,17 @@ fn a_frame_without_clusters_gives_empty_detections_without_inference() {
         let out = node.classify(&empty).unwrap();
         assert!(out.detections.is_empty());
         assert_eq!(out.header, empty.header);
-        assert_eq!(node.inference_calls(), 0, "{model}: no session.run for an empty frame");
+        assert_eq!(
+            node.inference_calls(),
+            0,
+            "{model}: no session.run for an empty frame"
+        );
         node.classify(&frame(8, five())).unwrap();
-        assert_eq!(node.inference_calls(), 1, "{model}: one run for five clusters");
+        assert_eq!(
+            node.inference_calls(),
+            1,
+            "{model}: one run for five clusters"
+        );
     }
 }
 
@@ -240,13 +293,23 @@ fn sequence_model_sees_each_objects_history_oldest_first() {
     };
     let window = |f: &dyn Fn(usize) -> [f32; 10], k: usize| -> Vec<f32> {
         // Last three vectors up to frame k, front-padded with frame 0's.
-        (k as i64 - 2..=k as i64).flat_map(|j| f(j.max(0) as usize)).collect()
+        (k as i64 - 2..=k as i64)
+            .flat_map(|j| f(j.max(0) as usize))
+            .collect()
     };
     for k in 0..5 {
-        let clusters = if k % 2 == 0 { vec![a(k), b(k)] } else { vec![b(k), a(k)] };
+        let clusters = if k % 2 == 0 {
+            vec![a(k), b(k)]
+        } else {
+            vec![b(k), a(k)]
+        };
         let out = node.classify(&frame(k as u64, clusters)).unwrap();
         let (wa, wb) = (window(&a, k), window(&b, k));
-        let (da, db) = if k % 2 == 0 { (&out.detections[0], &out.detections[1]) } else { (&out.detections[1], &out.detections[0]) };
+        let (da, db) = if k % 2 == 0 {
+            (&out.detections[0], &out.detections[1])
+        } else {
+            (&out.detections[1], &out.detections[0])
+        };
         for (d, w, name) in [(da, &wa, "a"), (db, &wb, "b")] {
             let (i, p) = best(&models::reference(&spec, w));
             assert_eq!(d.class, class_of_index(i), "frame {k}, object {name}");
@@ -266,11 +329,18 @@ fn sequence_model_sees_each_objects_history_oldest_first() {
 #[test]
 fn missing_model_file() {
     let dir = scratch("missing");
-    let err = Classify::new(Config { model: "lstm".into(), models_dir: Some(dir.display().to_string()), ..Config::default() })
-        .err()
-        .unwrap()
-        .0;
-    assert!(err.contains(&dir.join("lstm.onnx").display().to_string()), "{err}");
+    let err = Classify::new(Config {
+        model: "lstm".into(),
+        models_dir: Some(dir.display().to_string()),
+        ..Config::default()
+    })
+    .err()
+    .unwrap()
+    .0;
+    assert!(
+        err.contains(&dir.join("lstm.onnx").display().to_string()),
+        "{err}"
+    );
     assert!(err.contains("no such file"), "{err}");
     let err = load(&dir.join("nope.onnx")).err().unwrap();
     assert!(err.contains("nope.onnx: no such file"), "{err}");
@@ -281,10 +351,20 @@ fn missing_model_file() {
 fn named_models_resolve_in_the_crate_models_folder() {
     let c = Config::default();
     assert_eq!(c.model, "resnet");
-    assert_eq!(c.model_path(), Path::new(env!("CARGO_MANIFEST_DIR")).join("models/resnet.onnx"));
-    let c = Config { model: "dnn".into(), models_dir: Some("/m".into()), ..Config::default() };
+    assert_eq!(
+        c.model_path(),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/resnet.onnx")
+    );
+    let c = Config {
+        model: "dnn".into(),
+        models_dir: Some("/m".into()),
+        ..Config::default()
+    };
     assert_eq!(c.model_path(), Path::new("/m/dnn.onnx"));
-    let c = Config { model: "x/y.onnx".into(), ..Config::default() };
+    let c = Config {
+        model: "x/y.onnx".into(),
+        ..Config::default()
+    };
     assert_eq!(c.model_path(), Path::new("x/y.onnx"));
 }
 
@@ -308,7 +388,11 @@ fn wrong_input_width() {
         return;
     }
     let dir = scratch("width");
-    let narrow = Linear { width: 8, w: models::weights(8, 3), ..models::dense() };
+    let narrow = Linear {
+        width: 8,
+        w: models::weights(8, 3),
+        ..models::dense()
+    };
     let path = write_model(&dir, "narrow.onnx", &narrow);
     let err = load(&path).err().unwrap();
     assert!(err.contains(&path.display().to_string()), "{err}");
@@ -324,7 +408,9 @@ fn feature_list_other_than_feature_names() {
     }
     let dir = scratch("features");
     let mut spec = models::dense();
-    spec.metadata[0].1 = "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points".into();
+    spec.metadata[0].1 =
+        "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points"
+            .into();
     let path = write_model(&dir, "nine.onnx", &spec);
     let err = load(&path).err().unwrap();
     assert!(err.contains(&path.display().to_string()), "{err}");
@@ -333,9 +419,73 @@ fn feature_list_other_than_feature_names() {
     assert!(err.contains("velocity_spread"), "{err}");
     // Same names, other order: also refused.
     let mut spec = models::dense();
-    spec.metadata[0].1 = models::FEATURE_NAMES_TEXT.replacen("center_x,center_y", "center_y,center_x", 1);
-    let err = load(&write_model(&dir, "swapped.onnx", &spec)).err().unwrap();
-    assert!(err.contains("lists 10 features (center_y,center_x"), "{err}");
+    spec.metadata[0].1 =
+        models::FEATURE_NAMES_TEXT.replacen("center_x,center_y", "center_y,center_x", 1);
+    let err = load(&write_model(&dir, "swapped.onnx", &spec))
+        .err()
+        .unwrap();
+    assert!(
+        err.contains("lists 10 features (center_y,center_x"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A model of the robust set takes robust features only, and places detections by the
+/// features' `centre` / `extent` (the robust values hold no position); a paper frame fed
+/// to it, or a robust frame fed to a paper model, is an error naming both sets.
+#[test]
+fn the_feature_set_of_model_and_message_must_agree() {
+    if !ort_available() {
+        return;
+    }
+    let dir = scratch("feature-set");
+    let mut spec = models::dense();
+    spec.metadata[0].1 = FeatureSet::Robust.names().join(",");
+    let path = write_model(&dir, "robust.onnx", &spec);
+    let mut robust = load(&path).unwrap();
+    assert_eq!(robust.model().feature_set, Some(FeatureSet::Robust));
+    let mut features = frame(3, five());
+    features.feature_set = FeatureSet::Robust;
+    for (i, c) in features.clusters.iter_mut().enumerate() {
+        c.centre = [i as f32, 2.0, 1.0];
+        c.extent = [0.5, 0.4, 1.7];
+    }
+    let out = robust.classify(&features).unwrap();
+    let spec_out = models::dense();
+    for (i, (d, raw)) in out.detections.iter().zip(five()).enumerate() {
+        assert_eq!(
+            (d.position, d.extent),
+            ([i as f32, 2.0, 1.0], [0.5, 0.4, 1.7])
+        );
+        let (k, p) = best(&models::reference(&spec_out, &raw));
+        assert_eq!(d.class, class_of_index(k));
+        assert_close(d.score, p, "score");
+    }
+    let err = robust
+        .classify(&frame(4, five()))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("seq 4")
+            && err.contains("`paper` set")
+            && err.contains("trained on the `robust` set"),
+        "{err}"
+    );
+    assert!(
+        err.contains("set: robust") && err.contains(&path.display().to_string()),
+        "{err}"
+    );
+    let mut paper = load(&data("dense.onnx")).unwrap();
+    assert_eq!(paper.model().feature_set, Some(FeatureSet::Paper));
+    let err = paper.classify(&features).err().unwrap().to_string();
+    assert!(
+        err.contains("seq 3")
+            && err.contains("`robust` set")
+            && err.contains("trained on the `paper` set"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -356,14 +506,21 @@ fn missing_metadata_names_the_key() {
     let mut spec = models::dense();
     spec.metadata.clear();
     let err = load(&write_model(&dir, "none.onnx", &spec)).err().unwrap();
-    assert!(err.contains("lacks `features`") && err.contains("present: none"), "{err}");
+    assert!(
+        err.contains("lacks `features`") && err.contains("present: none"),
+        "{err}"
+    );
     let mut spec = models::dense();
     spec.metadata.retain(|(k, _)| *k != "std");
-    let err = load(&write_model(&dir, "no-std.onnx", &spec)).err().unwrap();
+    let err = load(&write_model(&dir, "no-std.onnx", &spec))
+        .err()
+        .unwrap();
     assert!(err.contains("lacks `std`"), "{err}");
     let mut spec = models::dense();
     spec.metadata[2].1 = "1,2,3".into();
-    let err = load(&write_model(&dir, "short-mean.onnx", &spec)).err().unwrap();
+    let err = load(&write_model(&dir, "short-mean.onnx", &spec))
+        .err()
+        .unwrap();
     assert!(err.contains("`mean` has 3 values"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -381,14 +538,23 @@ fn normalised_in_graph_means_mean_and_std_are_not_applied_again() {
     let mut node = load(&write_model(&dir, "in-graph.onnx", &spec)).unwrap();
     assert!(node.model().normalisation.is_none());
     let out = node.classify(&frame(1, five())).unwrap();
-    let raw_spec = Linear { metadata: vec![], ..models::dense() };
+    let raw_spec = Linear {
+        metadata: vec![],
+        ..models::dense()
+    };
     for (d, raw) in out.detections.iter().zip(five()) {
         let (i, p) = best(&models::reference(&raw_spec, &raw));
         assert_eq!(d.class, class_of_index(i));
         assert_close(d.score, p, "raw features");
     }
     spec.metadata.last_mut().unwrap().1 = "false".into();
-    assert!(load(&write_model(&dir, "not-in-graph.onnx", &spec)).unwrap().model().normalisation.is_some());
+    assert!(
+        load(&write_model(&dir, "not-in-graph.onnx", &spec))
+            .unwrap()
+            .model()
+            .normalisation
+            .is_some()
+    );
     spec.metadata.last_mut().unwrap().1 = "maybe".into();
     let err = load(&write_model(&dir, "maybe.onnx", &spec)).err().unwrap();
     assert!(err.contains("normalised_in_graph"), "{err}");
@@ -402,7 +568,10 @@ fn the_trained_models_load_when_present() {
     }
     // Written by tools/train; skipped while they do not exist yet.
     for name in node_classify::NAMED_MODELS {
-        let config = Config { model: name.into(), ..Config::default() };
+        let config = Config {
+            model: name.into(),
+            ..Config::default()
+        };
         if !config.model_path().is_file() {
             eprintln!("skipped: {} not there", config.model_path().display());
             continue;
@@ -411,7 +580,10 @@ fn the_trained_models_load_when_present() {
         let out = node.classify(&frame(1, five())).unwrap();
         assert_eq!(out.detections.len(), 5);
         for d in &out.detections {
-            assert!(d.score.is_finite() && d.score > 0.0 && d.score <= 1.0 + 1e-6, "{name}: {d:?}");
+            assert!(
+                d.score.is_finite() && d.score > 0.0 && d.score <= 1.0 + 1e-6,
+                "{name}: {d:?}"
+            );
         }
     }
 }
@@ -425,7 +597,9 @@ fn sequence_metadata_must_match_the_input() {
     // A [batch, 10] model that claims sequence_length 3.
     let mut spec = models::dense();
     spec.metadata.push(("sequence_length", "3".into()));
-    let err = load(&write_model(&dir, "flat-claims-seq.onnx", &spec)).err().unwrap();
+    let err = load(&write_model(&dir, "flat-claims-seq.onnx", &spec))
+        .err()
+        .unwrap();
     assert!(err.contains("[batch, 3, 10]"), "{err}");
     // A [batch, 3, 10] model that claims 4.
     let mut spec = models::sequence();
@@ -435,7 +609,9 @@ fn sequence_metadata_must_match_the_input() {
     // A sequence model without sequence_length.
     let mut spec = models::sequence();
     spec.metadata.retain(|(k, _)| *k != "sequence_length");
-    let err = load(&write_model(&dir, "seq-unsaid.onnx", &spec)).err().unwrap();
+    let err = load(&write_model(&dir, "seq-unsaid.onnx", &spec))
+        .err()
+        .unwrap();
     assert!(err.contains("[batch, 10]"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -450,7 +626,10 @@ fn classes_map_and_unknown_names_become_unknown() {
     let spec = Linear {
         w: vec![0.0; 30],
         b: vec![0.0, 1.0, 0.0],
-        metadata: vec![("features", models::FEATURE_NAMES_TEXT.into()), ("classes", "Human,cat,NOISE".into())],
+        metadata: vec![
+            ("features", models::FEATURE_NAMES_TEXT.into()),
+            ("classes", "Human,cat,NOISE".into()),
+        ],
         ..models::dense()
     };
     let mut node = load(&write_model(&dir, "cat.onnx", &spec)).unwrap();
@@ -473,11 +652,26 @@ fn config_is_validated_without_side_effects() {
     let ok = Config::default();
     assert!(Classify::validate(&ok).is_ok());
     for bad in [
-        Config { match_distance: 0.0, ..Config::default() },
-        Config { match_distance: f32::NAN, ..Config::default() },
-        Config { forget_frames: 0, ..Config::default() },
-        Config { threads: 0, ..Config::default() },
-        Config { model: " ".into(), ..Config::default() },
+        Config {
+            match_distance: 0.0,
+            ..Config::default()
+        },
+        Config {
+            match_distance: f32::NAN,
+            ..Config::default()
+        },
+        Config {
+            forget_frames: 0,
+            ..Config::default()
+        },
+        Config {
+            threads: 0,
+            ..Config::default()
+        },
+        Config {
+            model: " ".into(),
+            ..Config::default()
+        },
     ] {
         assert!(Classify::validate(&bad).is_err(), "{bad:?}");
     }
@@ -488,8 +682,17 @@ fn config_is_validated_without_side_effects() {
 /// `dense` with the training ranges of `five()`'s clusters in its metadata.
 fn ranged() -> Linear<'static> {
     let clusters = five();
-    let lo: Vec<f32> = (0..10).map(|i| clusters.iter().map(|c| c[i]).fold(f32::INFINITY, f32::min)).collect();
-    let hi: Vec<f32> = (0..10).map(|i| clusters.iter().map(|c| c[i]).fold(f32::NEG_INFINITY, f32::max)).collect();
+    let lo: Vec<f32> = (0..10)
+        .map(|i| clusters.iter().map(|c| c[i]).fold(f32::INFINITY, f32::min))
+        .collect();
+    let hi: Vec<f32> = (0..10)
+        .map(|i| {
+            clusters
+                .iter()
+                .map(|c| c[i])
+                .fold(f32::NEG_INFINITY, f32::max)
+        })
+        .collect();
     let mut model = models::dense();
     model.metadata.push(("feature_min", models::join(&lo)));
     model.metadata.push(("feature_max", models::join(&hi)));
@@ -506,7 +709,10 @@ fn features_far_outside_the_training_ranges_are_unknown() {
     let mut c = load(&path).unwrap();
     // Inside: the model's own answers.
     let inside = c.classify(&frame(0, five())).unwrap();
-    assert!(inside.detections.iter().all(|d| d.class != Class::Unknown), "{inside:?}");
+    assert!(
+        inside.detections.iter().all(|d| d.class != Class::Unknown),
+        "{inside:?}"
+    );
     // A board's raw intensity (×10) and a sensor 3 m higher than declared.
     let mut scaled = five();
     scaled[0][6] *= 10.0;
@@ -515,17 +721,34 @@ fn features_far_outside_the_training_ranges_are_unknown() {
     let classes: Vec<Class> = out.detections.iter().map(|d| d.class).collect();
     assert_eq!(classes[..2], [Class::Unknown, Class::Unknown]);
     assert!(classes[2..].iter().all(|c| *c != Class::Unknown));
-    assert_eq!((out.detections[0].score, out.detections[1].score), (0.0, 0.0));
+    assert_eq!(
+        (out.detections[0].score, out.detections[1].score),
+        (0.0, 0.0)
+    );
     // Off: the model answers whatever comes.
-    let mut off = Classify::new(Config { unknown_margin: None, ..config(&path) }).unwrap();
+    let mut off = Classify::new(Config {
+        unknown_margin: None,
+        ..config(&path)
+    })
+    .unwrap();
     let mut scaled = five();
     scaled[0][6] *= 10.0;
-    assert_ne!(off.classify(&frame(2, scaled)).unwrap().detections[0].class, Class::Unknown);
+    assert_ne!(
+        off.classify(&frame(2, scaled)).unwrap().detections[0].class,
+        Class::Unknown
+    );
     // A margin wide enough takes them in.
-    let mut wide = Classify::new(Config { unknown_margin: Some(20.0), ..config(&path) }).unwrap();
+    let mut wide = Classify::new(Config {
+        unknown_margin: Some(20.0),
+        ..config(&path)
+    })
+    .unwrap();
     let mut scaled = five();
     scaled[0][6] *= 10.0;
-    assert_ne!(wide.classify(&frame(3, scaled)).unwrap().detections[0].class, Class::Unknown);
+    assert_ne!(
+        wide.classify(&frame(3, scaled)).unwrap().detections[0].class,
+        Class::Unknown
+    );
 }
 
 #[test]
@@ -535,14 +758,36 @@ fn bad_training_ranges_and_margins_are_refused() {
     }
     let dir = scratch("bad-ranges");
     let mut one_sided = models::dense();
-    one_sided.metadata.push(("feature_min", models::join(&[0.0; 10])));
-    let err = load(&write_model(&dir, "one.onnx", &one_sided)).err().unwrap();
-    assert!(err.contains("has one of `feature_min` / `feature_max` but not the other"), "{err}");
+    one_sided
+        .metadata
+        .push(("feature_min", models::join(&[0.0; 10])));
+    let err = load(&write_model(&dir, "one.onnx", &one_sided))
+        .err()
+        .unwrap();
+    assert!(
+        err.contains("has one of `feature_min` / `feature_max` but not the other"),
+        "{err}"
+    );
     let mut crossed = models::dense();
-    crossed.metadata.push(("feature_min", models::join(&[1.0; 10])));
-    crossed.metadata.push(("feature_max", models::join(&[0.0; 10])));
-    let err = load(&write_model(&dir, "crossed.onnx", &crossed)).err().unwrap();
-    assert!(err.contains("metadata `feature_min` > `feature_max` for center_x (1 > 0)"), "{err}");
-    let bad = Config { unknown_margin: Some(-1.0), ..Config::default() };
-    assert_eq!(Classify::validate(&bad).unwrap_err().0, "config.unknown_margin: -1 must be a finite number >= 0, or null (off)");
+    crossed
+        .metadata
+        .push(("feature_min", models::join(&[1.0; 10])));
+    crossed
+        .metadata
+        .push(("feature_max", models::join(&[0.0; 10])));
+    let err = load(&write_model(&dir, "crossed.onnx", &crossed))
+        .err()
+        .unwrap();
+    assert!(
+        err.contains("metadata `feature_min` > `feature_max` for center_x (1 > 0)"),
+        "{err}"
+    );
+    let bad = Config {
+        unknown_margin: Some(-1.0),
+        ..Config::default()
+    };
+    assert_eq!(
+        Classify::validate(&bad).unwrap_err().0,
+        "config.unknown_margin: -1 must be a finite number >= 0, or null (off)"
+    );
 }

@@ -7,18 +7,28 @@ use node_classify::{Classify, Config};
 use std::path::{Path, PathBuf};
 
 fn dense() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/dense.onnx").display().to_string()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/dense.onnx")
+        .display()
+        .to_string()
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("node-classify-lib-test-{}-{name}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!(
+        "node-classify-lib-test-{}-{name}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
 fn with_library(library: &Path) -> String {
-    let config = Config { model: dense(), ort_library: Some(library.display().to_string()), ..Config::default() };
+    let config = Config {
+        model: dense(),
+        ort_library: Some(library.display().to_string()),
+        ..Config::default()
+    };
     let lookup = Lookup::from_process(config.ort_library.as_deref());
     match std::panic::catch_unwind(|| Classify::with_lookup(config, &lookup)) {
         Ok(Ok(_)) => panic!("{} loaded as ONNX Runtime", library.display()),
@@ -30,19 +40,44 @@ fn with_library(library: &Path) -> String {
 #[test]
 fn no_library_found_names_the_paths_and_the_install_command() {
     let dir = scratch("none");
-    let lookup = Lookup { local_bases: vec![dir.join("target")], install_base: dir.join("target"), ..Lookup::default() };
-    let err = Classify::with_lookup(Config { model: dense(), ..Config::default() }, &lookup).err().unwrap().0;
+    let lookup = Lookup {
+        local_bases: vec![dir.join("target")],
+        install_base: dir.join("target"),
+        ..Lookup::default()
+    };
+    let err = Classify::with_lookup(
+        Config {
+            model: dense(),
+            ..Config::default()
+        },
+        &lookup,
+    )
+    .err()
+    .unwrap()
+    .0;
     assert!(err.contains("ONNX Runtime library not found"), "{err}");
-    assert!(err.contains(&format!("{}/target/onnxruntime/onnxruntime/capi/libonnxruntime.so*", dir.display())), "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}/target/onnxruntime/onnxruntime/capi/libonnxruntime.so*",
+            dir.display()
+        )),
+        "{err}"
+    );
     assert!(err.contains(&install_command(&dir.join("target"))), "{err}");
-    assert!(err.contains("python3 -m pip install --no-deps --target"), "{err}");
+    assert!(
+        err.contains("python3 -m pip install --no-deps --target"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_configured_library_that_does_not_exist() {
     let err = with_library(Path::new("/nonexistent/libonnxruntime.so.1.31.1"));
-    assert!(err.contains("/nonexistent/libonnxruntime.so.1.31.1"), "{err}");
+    assert!(
+        err.contains("/nonexistent/libonnxruntime.so.1.31.1"),
+        "{err}"
+    );
     assert!(err.contains("config `ort_library`"), "{err}");
     assert!(err.contains("does not exist"), "{err}");
 }
@@ -53,23 +88,36 @@ fn a_text_file_is_not_a_library() {
     let fake = dir.join("libonnxruntime.so");
     std::fs::write(&fake, "not an ELF file\n").unwrap();
     let err = with_library(&fake);
-    assert!(err.contains(&format!("cannot load ONNX Runtime from {}", fake.display())), "{err}");
+    assert!(
+        err.contains(&format!("cannot load ONNX Runtime from {}", fake.display())),
+        "{err}"
+    );
     assert!(err.contains("pip install"), "{err}");
     let empty = dir.join("empty.so");
     std::fs::write(&empty, b"").unwrap();
     let err = with_library(&empty);
-    assert!(err.contains(&format!("cannot load ONNX Runtime from {}", empty.display())), "{err}");
+    assert!(
+        err.contains(&format!(
+            "cannot load ONNX Runtime from {}",
+            empty.display()
+        )),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_library_that_is_not_onnx_runtime() {
     // Any shared library without `OrtGetApiBase`: the C math library.
-    let Some(libm) = ["/lib/x86_64-linux-gnu/libm.so.6", "/usr/lib/x86_64-linux-gnu/libm.so.6", "/lib64/libm.so.6", "/usr/lib/libm.so.6"]
-        .iter()
-        .map(Path::new)
-        .find(|p| p.is_file())
-    else {
+    let Some(libm) = [
+        "/lib/x86_64-linux-gnu/libm.so.6",
+        "/usr/lib/x86_64-linux-gnu/libm.so.6",
+        "/lib64/libm.so.6",
+        "/usr/lib/libm.so.6",
+    ]
+    .iter()
+    .map(Path::new)
+    .find(|p| p.is_file()) else {
         eprintln!("skipped: no libm.so.6 found");
         return;
     };

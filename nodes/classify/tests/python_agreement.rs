@@ -23,9 +23,15 @@ print(json.dumps(s.run(None, {s.get_inputs()[0].name: x})[0].astype(float).ravel
 fn python() -> Option<String> {
     let required = std::env::var("RUNTIME_REQUIRE_ONNXRUNTIME").is_ok_and(|v| v == "1");
     let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&python).args(["-c", "import onnxruntime, numpy"]).output().is_ok_and(|o| o.status.success());
+    let ok = Command::new(&python)
+        .args(["-c", "import onnxruntime, numpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
     if !ok {
-        assert!(!required, "RUNTIME_REQUIRE_ONNXRUNTIME=1 but `{python}` cannot import onnxruntime and numpy");
+        assert!(
+            !required,
+            "RUNTIME_REQUIRE_ONNXRUNTIME=1 but `{python}` cannot import onnxruntime and numpy"
+        );
         eprintln!("skipped: `{python}` cannot import onnxruntime (set RUNTIME_PYTHON)");
         return None;
     }
@@ -35,20 +41,31 @@ fn python() -> Option<String> {
 /// Deterministic, plausible feature rows (position, extent, power, velocity, count, spread).
 fn inputs(rows: usize, row_len: usize) -> Vec<f32> {
     let base = [0.5f32, 3.0, 1.2, 0.4, 0.3, 1.5, 18.0, 0.8, 12.0, 0.6];
-    (0..rows * row_len).map(|i| base[i % 10] * (1.0 + 0.37 * ((i * 7919 % 23) as f32 / 23.0 - 0.5))).collect()
+    (0..rows * row_len)
+        .map(|i| base[i % 10] * (1.0 + 0.37 * ((i * 7919 % 23) as f32 / 23.0 - 0.5)))
+        .collect()
 }
 
 #[test]
 fn committed_models_score_the_same_in_ort_and_python_onnxruntime() {
     let Some(python) = python() else { return };
-    let (env, _) = environment(&Lookup::from_process(None)).expect("the ONNX Runtime library `cargo build` installs");
+    let (env, _) = environment(&Lookup::from_process(None))
+        .expect("the ONNX Runtime library `cargo build` installs");
     for name in NAMED_MODELS {
-        let path = Config { model: name.into(), ..Config::default() }.model_path();
+        let path = Config {
+            model: name.into(),
+            ..Config::default()
+        }
+        .model_path();
         let mut model = Model::load(&path, &env, 1).unwrap_or_else(|e| panic!("{name}: {e}"));
         let (rows, row_len) = (7, model.row_len());
         let raw = inputs(rows, row_len);
         let ours = model.scores(rows, &raw).unwrap().to_vec();
-        let shape: Vec<usize> = if row_len == 10 { vec![rows, 10] } else { vec![rows, row_len / 10, 10] };
+        let shape: Vec<usize> = if row_len == 10 {
+            vec![rows, 10]
+        } else {
+            vec![rows, row_len / 10, 10]
+        };
         let job = serde_json::json!({ "model": path, "input": raw, "shape": shape });
         let mut child = Command::new(&python)
             .args(["-c", PYTHON_SCORES])
@@ -56,13 +73,21 @@ fn committed_models_score_the_same_in_ort_and_python_onnxruntime() {
             .stdout(Stdio::piped())
             .spawn()
             .expect("python runs");
-        child.stdin.take().unwrap().write_all(job.to_string().as_bytes()).unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(job.to_string().as_bytes())
+            .unwrap();
         let out = child.wait_with_output().unwrap();
         assert!(out.status.success(), "{name}: python onnxruntime failed");
         let theirs: Vec<f64> = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(ours.len(), theirs.len(), "{name}");
         for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-            assert!((*a as f64 - b).abs() <= 1e-5, "{name}: score {i}: ort {a}, python {b}");
+            assert!(
+                (*a as f64 - b).abs() <= 1e-5,
+                "{name}: score {i}: ort {a}, python {b}"
+            );
         }
         eprintln!("{name}: {} scores agree within 1e-5", ours.len());
     }
@@ -73,21 +98,38 @@ fn the_committed_mlp_scores_the_same_in_ort_and_python_onnxruntime() {
     use node_classify::model::Contract;
     use node_classify::vectors::VectorsConfig;
     let Some(python) = python() else { return };
-    let (env, _) = environment(&Lookup::from_process(None)).expect("the ONNX Runtime library `cargo build` installs");
+    let (env, _) = environment(&Lookup::from_process(None))
+        .expect("the ONNX Runtime library `cargo build` installs");
     let path = VectorsConfig::default().model_path();
-    let mut model = Model::load_for(&path, &env, 1, Contract::Vectors).unwrap_or_else(|e| panic!("mlp: {e}"));
+    let mut model =
+        Model::load_for(&path, &env, 1, Contract::Vectors).unwrap_or_else(|e| panic!("mlp: {e}"));
     let (rows, width) = (5, model.width);
     // Occupancy-like 0/1 images with a pseudo-random pattern.
-    let raw: Vec<f32> = (0..rows * width).map(|i| ((i * 7919 % 13) < 4) as u8 as f32).collect();
+    let raw: Vec<f32> = (0..rows * width)
+        .map(|i| ((i * 7919 % 13) < 4) as u8 as f32)
+        .collect();
     let ours = model.scores(rows, &raw).unwrap().to_vec();
     let job = serde_json::json!({ "model": path, "input": raw, "shape": [rows, width] });
-    let mut child = Command::new(&python).args(["-c", PYTHON_SCORES]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().expect("python runs");
-    child.stdin.take().unwrap().write_all(job.to_string().as_bytes()).unwrap();
+    let mut child = Command::new(&python)
+        .args(["-c", PYTHON_SCORES])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(job.to_string().as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success(), "mlp: python onnxruntime failed");
     let theirs: Vec<f64> = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(ours.len(), theirs.len());
     for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-        assert!((*a as f64 - b).abs() <= 1e-5, "mlp: score {i}: ort {a}, python {b}");
+        assert!(
+            (*a as f64 - b).abs() <= 1e-5,
+            "mlp: score {i}: ort {a}, python {b}"
+        );
     }
 }

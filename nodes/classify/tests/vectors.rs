@@ -25,14 +25,20 @@ fn ort_available() -> bool {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("node-classify-vectors-{}-{name}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!(
+        "node-classify-vectors-{}-{name}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
 fn names(width: usize) -> String {
-    (0..width).map(|i| format!("v{i}")).collect::<Vec<_>>().join(",")
+    (0..width)
+        .map(|i| format!("v{i}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn spec<'a>(width: usize) -> Linear<'a> {
@@ -59,18 +65,31 @@ fn write(dir: &Path, name: &str, model: &Linear<'_>) -> PathBuf {
 }
 
 fn config(path: &Path, width: usize) -> VectorsConfig {
-    VectorsConfig { model: path.display().to_string(), width, ..VectorsConfig::default() }
+    VectorsConfig {
+        model: path.display().to_string(),
+        width,
+        ..VectorsConfig::default()
+    }
 }
 
 fn frame(seq: u64, rows: &[[f32; WIDTH]]) -> ClusterVectors {
     ClusterVectors {
-        header: Header { seq, stamp_ns: 1, frame_id: "lidar".into() },
+        header: Header {
+            seq,
+            stamp_ns: 1,
+            frame_id: "lidar".into(),
+        },
         names: "t6".into(),
         width: WIDTH as u32,
         clusters: rows
             .iter()
             .enumerate()
-            .map(|(i, v)| ClusterVector { cluster_id: i as i32 + 4, position: [i as f32, 2.0, 0.9], extent: [0.5, 0.4, 1.7], values: v.to_vec() })
+            .map(|(i, v)| ClusterVector {
+                cluster_id: i as i32 + 4,
+                position: [i as f32, 2.0, 0.9],
+                extent: [0.5, 0.4, 1.7],
+                values: v.to_vec(),
+            })
             .collect(),
     }
 }
@@ -83,16 +102,34 @@ fn scores_match_the_hand_worked_model_in_one_run_per_frame() {
     let dir = scratch("scores");
     let model = spec(WIDTH);
     let mut node = ClassifyVectors::new(config(&write(&dir, "m.onnx", &model), WIDTH)).unwrap();
-    let rows = [[1.0, 0.0, 1.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0, 1.0, 1.0], [0.25, 0.5, 0.75, 1.0, 0.0, 0.5]];
+    let rows = [
+        [1.0, 0.0, 1.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        [0.25, 0.5, 0.75, 1.0, 0.0, 0.5],
+    ];
     let out = node.classify(&frame(7, &rows)).unwrap();
-    assert_eq!((out.header.seq, out.detections.len(), node.inference_calls()), (7, 3, 1));
+    assert_eq!(
+        (out.header.seq, out.detections.len(), node.inference_calls()),
+        (7, 3, 1)
+    );
     for (d, row) in out.detections.iter().zip(&rows) {
         let want = reference(&model, row);
-        let (best, p) = if want[1] > want[0] { (Class::Human, want[1]) } else { (Class::NonHuman, want[0]) };
+        let (best, p) = if want[1] > want[0] {
+            (Class::Human, want[1])
+        } else {
+            (Class::NonHuman, want[0])
+        };
         assert_eq!(d.class, best, "{row:?}: {want:?}");
         assert!((d.score as f64 - p).abs() < 1e-5, "{} vs {p}", d.score);
     }
-    assert_eq!((out.detections[1].cluster_id, out.detections[1].position, out.detections[1].extent), (5, [1.0, 2.0, 0.9], [0.5, 0.4, 1.7]));
+    assert_eq!(
+        (
+            out.detections[1].cluster_id,
+            out.detections[1].position,
+            out.detections[1].extent
+        ),
+        (5, [1.0, 2.0, 0.9], [0.5, 0.4, 1.7])
+    );
     // An empty frame is answered without running the model.
     assert!(node.classify(&frame(8, &[])).unwrap().detections.is_empty());
     assert_eq!(node.inference_calls(), 1);
@@ -107,38 +144,67 @@ fn wrong_widths_and_layouts_are_refused_at_load_or_per_frame() {
     let dir = scratch("checks");
     let good = write(&dir, "m.onnx", &spec(WIDTH));
     let err = ClassifyVectors::new(config(&good, 1560)).err().unwrap().0;
-    assert!(err.contains("width 6") && err.contains("config.width is 1560"), "{err}");
+    assert!(
+        err.contains("width 6") && err.contains("config.width is 1560"),
+        "{err}"
+    );
 
     let mut no_width = spec(WIDTH);
     no_width.metadata.retain(|(k, _)| *k != "width");
-    let err = ClassifyVectors::new(config(&write(&dir, "nw.onnx", &no_width), WIDTH)).err().unwrap().0;
+    let err = ClassifyVectors::new(config(&write(&dir, "nw.onnx", &no_width), WIDTH))
+        .err()
+        .unwrap()
+        .0;
     assert!(err.contains("lacks `width`"), "{err}");
 
     let mut no_layout = spec(WIDTH);
     no_layout.metadata.retain(|(k, _)| *k != "vector");
-    let err = ClassifyVectors::new(config(&write(&dir, "nl.onnx", &no_layout), WIDTH)).err().unwrap().0;
+    let err = ClassifyVectors::new(config(&write(&dir, "nl.onnx", &no_layout), WIDTH))
+        .err()
+        .unwrap()
+        .0;
     assert!(err.contains("lacks `vector`"), "{err}");
 
     let mut names_off = spec(WIDTH);
     names_off.metadata[0].1 = names(5);
-    let err = ClassifyVectors::new(config(&write(&dir, "nn.onnx", &names_off), WIDTH)).err().unwrap().0;
+    let err = ClassifyVectors::new(config(&write(&dir, "nn.onnx", &names_off), WIDTH))
+        .err()
+        .unwrap()
+        .0;
     assert!(err.contains("lists 5 names"), "{err}");
 
     // Metadata says 6 but the graph's input takes 4.
     let mut graph_off = spec(4);
     graph_off.metadata = spec(WIDTH).metadata;
-    let err = ClassifyVectors::new(config(&write(&dir, "g.onnx", &graph_off), WIDTH)).err().unwrap().0;
+    let err = ClassifyVectors::new(config(&write(&dir, "g.onnx", &graph_off), WIDTH))
+        .err()
+        .unwrap()
+        .0;
     assert!(err.contains("input `features` has width 4"), "{err}");
 
-    let missing = ClassifyVectors::new(config(&dir.join("none.onnx"), WIDTH)).err().unwrap().0;
+    let missing = ClassifyVectors::new(config(&dir.join("none.onnx"), WIDTH))
+        .err()
+        .unwrap()
+        .0;
     assert!(missing.contains("no such file"), "{missing}");
-    assert!(ClassifyVectors::validate(&VectorsConfig { width: 0, ..VectorsConfig::default() }).unwrap_err().0.starts_with("config.width"));
+    assert!(
+        ClassifyVectors::validate(&VectorsConfig {
+            width: 0,
+            ..VectorsConfig::default()
+        })
+        .unwrap_err()
+        .0
+        .starts_with("config.width")
+    );
 
     let mut node = ClassifyVectors::new(config(&good, WIDTH)).unwrap();
     let mut other = frame(3, &[[0.0; WIDTH]]);
     other.names = "xz52x30".into();
     let err = node.classify(&other).unwrap_err().0;
-    assert!(err.contains("seq 3") && err.contains("`xz52x30`") && err.contains("takes `t6`"), "{err}");
+    assert!(
+        err.contains("seq 3") && err.contains("`xz52x30`") && err.contains("takes `t6`"),
+        "{err}"
+    );
     let mut short = frame(4, &[[0.0; WIDTH]]);
     short.clusters[0].values.pop();
     let err = node.classify(&short).unwrap_err().0;
@@ -151,7 +217,8 @@ fn the_committed_mlp_loads_with_the_xz_projection_contract() {
     if !ort_available() {
         return;
     }
-    let node = ClassifyVectors::new(VectorsConfig::default()).expect("models/mlp.onnx (train --vectors)");
+    let node =
+        ClassifyVectors::new(VectorsConfig::default()).expect("models/mlp.onnx (train --vectors)");
     let m = node.model();
     assert_eq!((m.width, m.vector.as_deref()), (1560, Some("xz52x30")));
     let classes: Vec<Class> = m.classes.iter().map(|(_, c)| *c).collect();

@@ -10,7 +10,11 @@ use node_clustering::{DbscanParams, dbscan};
 use std::hint::black_box;
 
 fn bench_dbscan(c: &mut Criterion) {
-    let params = DbscanParams { eps: 0.2, min_pts: 4, z_scale: 1.0 };
+    let params = DbscanParams {
+        eps: 0.2,
+        min_pts: 4,
+        z_scale: 1.0,
+    };
     let mut group = c.benchmark_group("dbscan");
     for n in [1_000, 10_000, 100_000] {
         let points = scene(n, 7);

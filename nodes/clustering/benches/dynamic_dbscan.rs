@@ -15,13 +15,26 @@ fn bench_dynamic_dbscan(c: &mut Criterion) {
     let points = radar_frame(&TWO_PEOPLE, 40, 20, 11);
     if let Ok(result) = dynamic_dbscan(&points, &params) {
         let noise = result.labels.iter().filter(|&&l| l < 0).count();
-        eprintln!("100 points: {} clusters, {noise} noise, eps {:.3}, {:?}", result.n_clusters, result.eps, result.trace);
+        eprintln!(
+            "100 points: {} clusters, {noise} noise, eps {:.3}, {:?}",
+            result.n_clusters, result.eps, result.trace
+        );
     }
-    c.bench_function("dynamic-dbscan/100", |b| b.iter(|| dynamic_dbscan(black_box(&points), &params)));
+    c.bench_function("dynamic-dbscan/100", |b| {
+        b.iter(|| dynamic_dbscan(black_box(&points), &params))
+    });
     // Its parts: step 1 alone, and one of the DBSCAN runs steps 2–3 repeat.
-    c.bench_function("dynamic-dbscan/100/step-1", |b| b.iter(|| estimate(black_box(&points), &params)));
-    let one_run = DbscanParams { eps: 0.2, min_pts: params.min_pts, z_scale: params.z_scale };
-    c.bench_function("dynamic-dbscan/100/one-dbscan-run", |b| b.iter(|| dbscan(black_box(&points), &one_run)));
+    c.bench_function("dynamic-dbscan/100/step-1", |b| {
+        b.iter(|| estimate(black_box(&points), &params))
+    });
+    let one_run = DbscanParams {
+        eps: 0.2,
+        min_pts: params.min_pts,
+        z_scale: params.z_scale,
+    };
+    c.bench_function("dynamic-dbscan/100/one-dbscan-run", |b| {
+        b.iter(|| dbscan(black_box(&points), &one_run))
+    });
 }
 
 criterion_group! {

@@ -35,7 +35,11 @@ pub struct DbscanParams {
 
 impl Default for DbscanParams {
     fn default() -> Self {
-        DbscanParams { eps: 0.2, min_pts: 4, z_scale: 1.0 }
+        DbscanParams {
+            eps: 0.2,
+            min_pts: 4,
+            z_scale: 1.0,
+        }
     }
 }
 
@@ -43,13 +47,19 @@ impl DbscanParams {
     /// Errors name the node's config keys, so the runtime can show them unchanged.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.eps.is_finite() && self.eps > 0.0) {
-            return Err(format!("config.eps: must be finite and > 0 (got {})", self.eps));
+            return Err(format!(
+                "config.eps: must be finite and > 0 (got {})",
+                self.eps
+            ));
         }
         if self.min_pts < 1 {
             return Err("config.min_pts: must be at least 1 (got 0)".to_string());
         }
         if !(self.z_scale.is_finite() && self.z_scale > 0.0) {
-            return Err(format!("config.z_scale: must be finite and > 0 (got {})", self.z_scale));
+            return Err(format!(
+                "config.z_scale: must be finite and > 0 (got {})",
+                self.z_scale
+            ));
         }
         Ok(())
     }
@@ -67,7 +77,11 @@ pub struct Clustering {
 /// Clusters `points` (`[x, y, z]` in metres). Errors only on invalid parameters or more
 /// than `i32::MAX` points (labels are `i32`).
 pub fn dbscan(points: &[[f32; 3]], params: &DbscanParams) -> Result<Clustering, String> {
-    let search = if points.len() < BRUTE_FORCE_BELOW { Search::BruteForce } else { Search::KdTree };
+    let search = if points.len() < BRUTE_FORCE_BELOW {
+        Search::BruteForce
+    } else {
+        Search::KdTree
+    };
     dbscan_with(points, params, search)
 }
 
@@ -78,7 +92,11 @@ pub(crate) enum Search {
     KdTree,
 }
 
-pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Search) -> Result<Clustering, String> {
+pub(crate) fn dbscan_with(
+    points: &[[f32; 3]],
+    params: &DbscanParams,
+    search: Search,
+) -> Result<Clustering, String> {
     dbscan_budgeted(points, params, search, Budget::DEFAULT)
 }
 
@@ -92,9 +110,16 @@ pub(crate) fn dbscan_budgeted(
 ) -> Result<Clustering, String> {
     params.validate()?;
     if i32::try_from(points.len()).is_err() {
-        return Err(format!("{} points: at most {} can be labelled", points.len(), i32::MAX));
+        return Err(format!(
+            "{} points: at most {} can be labelled",
+            points.len(),
+            i32::MAX
+        ));
     }
-    let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * params.z_scale]).collect();
+    let scaled: Vec<[f32; 3]> = points
+        .iter()
+        .map(|&[x, y, z]| [x, y, z * params.z_scale])
+        .collect();
     let neighbours = Neighbours::new(&scaled, params.eps, search);
 
     // Pass 1: core flags, each point queried once. The neighbour lists of core points
@@ -134,7 +159,11 @@ pub(crate) fn dbscan_budgeted(
             }
         }
     }
-    Ok(Clustering { labels, n_clusters, core })
+    Ok(Clustering {
+        labels,
+        n_clusters,
+        core,
+    })
 }
 
 #[cfg(test)]
@@ -145,8 +174,14 @@ mod cache_tests {
     use super::*;
     use crate::neighbours::{CoreLists, Neighbours};
 
-    const NONE: Budget = Budget { per_point: 0, base: 0 };
-    const UNLIMITED: Budget = Budget { per_point: usize::MAX, base: usize::MAX };
+    const NONE: Budget = Budget {
+        per_point: 0,
+        base: 0,
+    };
+    const UNLIMITED: Budget = Budget {
+        per_point: usize::MAX,
+        base: usize::MAX,
+    };
     const fn budget(per_point: usize, base: usize) -> Budget {
         Budget { per_point, base }
     }
@@ -155,7 +190,9 @@ mod cache_tests {
 
     /// How many points of `points` get a cached list under `budget`.
     fn cached(points: &[[f32; 3]], p: &DbscanParams, search: Search, budget: Budget) -> usize {
-        CoreLists::build(&Neighbours::new(points, p.eps, search), p.min_pts, budget).lists.len()
+        CoreLists::build(&Neighbours::new(points, p.eps, search), p.min_pts, budget)
+            .lists
+            .len()
     }
 
     #[test]
@@ -165,28 +202,53 @@ mod cache_tests {
         for round in 0..150 {
             let n = rng.random_range(0..700);
             let spread = rng.random_range(0.05f32..1.0);
-            let mut points: Vec<[f32; 3]> = (0..n).map(|_| [0; 3].map(|_| rng.random_range(0.0..spread))).collect();
+            let mut points: Vec<[f32; 3]> = (0..n)
+                .map(|_| [0; 3].map(|_| rng.random_range(0.0..spread)))
+                .collect();
             if rng.random_bool(0.2) && n > 0 {
                 let k = rng.random_range(0..n);
                 points[k] = [f32::NAN, 0.0, 0.0];
             }
-            let p = DbscanParams { eps: rng.random_range(0.02..0.3), min_pts: rng.random_range(1..12), z_scale: 1.0 };
+            let p = DbscanParams {
+                eps: rng.random_range(0.02..0.3),
+                min_pts: rng.random_range(1..12),
+                z_scale: 1.0,
+            };
             for search in [Search::BruteForce, Search::KdTree] {
-                let unlimited = dbscan_budgeted(&points, &p, search, UNLIMITED).expect("valid params");
+                let unlimited =
+                    dbscan_budgeted(&points, &p, search, UNLIMITED).expect("valid params");
                 assert_eq!(cached(&points, &p, search, UNLIMITED), n);
-                let budgets = [NONE, budget(0, 1), budget(0, 10), budget(0, 100), budget(1, 0), budget(4, 10), budget(16, 0), Budget::DEFAULT];
+                let budgets = [
+                    NONE,
+                    budget(0, 1),
+                    budget(0, 10),
+                    budget(0, 100),
+                    budget(1, 0),
+                    budget(4, 10),
+                    budget(16, 0),
+                    Budget::DEFAULT,
+                ];
                 for budget in budgets {
                     let got = dbscan_budgeted(&points, &p, search, budget).expect("valid params");
-                    assert_eq!(got, unlimited, "round {round}, {search:?}, {budget:?}: {p:?}, {n} points");
+                    assert_eq!(
+                        got, unlimited,
+                        "round {round}, {search:?}, {budget:?}: {p:?}, {n} points"
+                    );
                     let kept = cached(&points, &p, search, budget);
                     partial += usize::from(kept < n && unlimited.core[kept..].iter().any(|&c| c));
                     full += usize::from(kept == n && unlimited.n_clusters > 0);
                 }
             }
             let default = dbscan(&points, &p).expect("valid params");
-            assert_eq!(default, dbscan_budgeted(&points, &p, Search::BruteForce, NONE).expect("valid params"));
+            assert_eq!(
+                default,
+                dbscan_budgeted(&points, &p, Search::BruteForce, NONE).expect("valid params")
+            );
         }
-        assert!(partial > 200 && full > 200, "both paths should be exercised ({partial} partial, {full} full)");
+        assert!(
+            partial > 200 && full > 200,
+            "both paths should be exercised ({partial} partial, {full} full)"
+        );
     }
 
     #[test]
@@ -194,13 +256,31 @@ mod cache_tests {
         // 3000 points within eps of each other: 3000 entries per point, over the default
         // 64 per point + 2²⁰ after ~360 points; the cache stops there, the rest is
         // queried again.
-        let points: Vec<[f32; 3]> = (0..3000).map(|i| [(i % 10) as f32 * 0.001, (i / 10 % 10) as f32 * 0.001, (i / 100) as f32 * 0.001]).collect();
-        let p = DbscanParams { eps: 0.2, min_pts: 4, z_scale: 1.0 };
+        let points: Vec<[f32; 3]> = (0..3000)
+            .map(|i| {
+                [
+                    (i % 10) as f32 * 0.001,
+                    (i / 10 % 10) as f32 * 0.001,
+                    (i / 100) as f32 * 0.001,
+                ]
+            })
+            .collect();
+        let p = DbscanParams {
+            eps: 0.2,
+            min_pts: 4,
+            z_scale: 1.0,
+        };
         let kept = cached(&points, &p, Search::KdTree, Budget::DEFAULT);
         assert!(kept > 0 && kept < points.len(), "kept {kept}");
         let got = dbscan(&points, &p).expect("valid params");
-        assert_eq!(got, dbscan_budgeted(&points, &p, Search::KdTree, UNLIMITED).expect("valid params"));
-        assert_eq!((got.n_clusters, got.labels.iter().all(|&l| l == 0)), (1, true));
+        assert_eq!(
+            got,
+            dbscan_budgeted(&points, &p, Search::KdTree, UNLIMITED).expect("valid params")
+        );
+        assert_eq!(
+            (got.n_clusters, got.labels.iter().all(|&l| l == 0)),
+            (1, true)
+        );
     }
 
     #[test]
@@ -213,7 +293,11 @@ mod cache_tests {
             [eps * 1.0004 * a.cos(), eps * 1.0004 * a.sin(), 0.0]
         });
         let mut points: Vec<[f32; 3]> = std::iter::once([0.0; 3]).chain(ring).collect();
-        let p = DbscanParams { eps, min_pts: 2, z_scale: 1.0 };
+        let p = DbscanParams {
+            eps,
+            min_pts: 2,
+            z_scale: 1.0,
+        };
         for budget in [NONE, UNLIMITED] {
             let got = dbscan_budgeted(&points, &p, Search::KdTree, budget).expect("valid params");
             assert!(!got.core[0] && got.labels[0] == NOISE, "{budget:?}");

@@ -64,7 +64,9 @@ enum Index {
 
 impl<'a> Neighbours<'a> {
     pub(crate) fn new(points: &'a [[f32; 3]], eps: f32, search: Search) -> Self {
-        let ids: Vec<u32> = (0..points.len() as u32).filter(|&i| is_finite(&points[i as usize])).collect();
+        let ids: Vec<u32> = (0..points.len() as u32)
+            .filter(|&i| is_finite(&points[i as usize]))
+            .collect();
         let index = match search {
             Search::BruteForce => {
                 let padded = ids.len().next_multiple_of(LANES);
@@ -77,10 +79,17 @@ impl<'a> Neighbours<'a> {
             }
             Search::KdTree => {
                 let finite: Vec<[f32; 3]> = ids.iter().map(|&i| points[i as usize]).collect();
-                Index::KdTree { tree: Tree::new_from_slice(&finite), ids }
+                Index::KdTree {
+                    tree: Tree::new_from_slice(&finite),
+                    ids,
+                }
             }
         };
-        Neighbours { points, eps_squared: eps * eps, index }
+        Neighbours {
+            points,
+            eps_squared: eps * eps,
+            index,
+        }
     }
 
     /// Whether at least `min_pts` points (itself included) lie within eps of point `i`:
@@ -93,13 +102,24 @@ impl<'a> Neighbours<'a> {
             self.for_each(i, |_| count += 1);
             return count >= min_pts;
         };
-        let Some(wanted) = NonZero::new(min_pts) else { return true };
+        let Some(wanted) = NonZero::new(min_pts) else {
+            return true;
+        };
         if !is_finite(p) {
             return false;
         }
         let radius = self.eps_squared * TREE_RADIUS_SLACK;
         let nearest = tree.nearest_n_within::<SquaredEuclidean>(p, radius, wanted, false);
-        let exact = nearest.iter().filter(|n| within(p, &self.points[ids[n.item as usize] as usize], self.eps_squared)).count();
+        let exact = nearest
+            .iter()
+            .filter(|n| {
+                within(
+                    p,
+                    &self.points[ids[n.item as usize] as usize],
+                    self.eps_squared,
+                )
+            })
+            .count();
         if exact >= min_pts {
             return true; // that many distinct points really are within eps
         }
@@ -121,15 +141,24 @@ impl<'a> Neighbours<'a> {
             return;
         }
         match &self.index {
-            Index::BruteForce { xyz: [xs, ys, zs], ids } => {
+            Index::BruteForce {
+                xyz: [xs, ys, zs],
+                ids,
+            } => {
                 // Only finite points are listed: with eps² = inf, `inf ≤ inf` would admit
                 // a non-finite q. The padding is NaN, and NaN ≤ anything is false.
-                let chunks = xs.chunks_exact(LANES).zip(ys.chunks_exact(LANES)).zip(zs.chunks_exact(LANES));
+                let chunks = xs
+                    .chunks_exact(LANES)
+                    .zip(ys.chunks_exact(LANES))
+                    .zip(zs.chunks_exact(LANES));
                 for (c, ((x, y), z)) in chunks.enumerate() {
                     // `within`, split in two so that the lanes vectorise: most chunks
                     // hold no neighbour at all and cost one vector compare.
-                    let d: [f32; LANES] = std::array::from_fn(|l| squared_distance(p, &[x[l], y[l], z[l]]));
-                    if d.iter().fold(false, |any, &d| any | (d <= self.eps_squared)) {
+                    let d: [f32; LANES] =
+                        std::array::from_fn(|l| squared_distance(p, &[x[l], y[l], z[l]]));
+                    if d.iter()
+                        .fold(false, |any, &d| any | (d <= self.eps_squared))
+                    {
                         for (l, &d) in d.iter().enumerate() {
                             if d <= self.eps_squared {
                                 f(ids[c * LANES + l] as usize);
@@ -201,10 +230,16 @@ pub(crate) struct Budget {
 
 impl Budget {
     /// 64 entries per point plus 2²⁰ (4 MiB): in total at most 64 · n + 2²⁰ entries.
-    pub(crate) const DEFAULT: Budget = Budget { per_point: 64, base: 1 << 20 };
+    pub(crate) const DEFAULT: Budget = Budget {
+        per_point: 64,
+        base: 1 << 20,
+    };
 
     fn allows(self, entries: usize, points: usize) -> bool {
-        let limit = self.per_point.saturating_mul(points).saturating_add(self.base);
+        let limit = self
+            .per_point
+            .saturating_mul(points)
+            .saturating_add(self.base);
         entries <= limit.min(u32::MAX as usize) // offsets are u32
     }
 }
@@ -230,6 +265,9 @@ impl CoreLists {
             }
             offsets.push(flat.len() as u32);
         }
-        CoreLists { core, lists: Csr { offsets, flat } }
+        CoreLists {
+            core,
+            lists: Csr { offsets, flat },
+        }
     }
 }

@@ -26,15 +26,24 @@ pub const SCENE_CLUTTER: f64 = 0.2;
 /// within 0.2 m at their centres).
 pub fn scene(n: usize, seed: u64) -> Vec<[f32; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let centres: Vec<[f32; 3]> = (0..SCENE_BLOBS).map(|_| BOX.map(|side| rng.random_range(0.5..side - 0.5))).collect();
-    let (across, tall) = (Normal::new(0.0f32, 0.25).expect("σ > 0"), Normal::new(0.0f32, 0.5).expect("σ > 0"));
+    let centres: Vec<[f32; 3]> = (0..SCENE_BLOBS)
+        .map(|_| BOX.map(|side| rng.random_range(0.5..side - 0.5)))
+        .collect();
+    let (across, tall) = (
+        Normal::new(0.0f32, 0.25).expect("σ > 0"),
+        Normal::new(0.0f32, 0.5).expect("σ > 0"),
+    );
     (0..n)
         .map(|i| {
             if rng.random_bool(SCENE_CLUTTER) {
                 BOX.map(|side| rng.random_range(0.0..side))
             } else {
                 let c = centres[i % SCENE_BLOBS];
-                [c[0] + across.sample(&mut rng), c[1] + across.sample(&mut rng), c[2] + tall.sample(&mut rng)]
+                [
+                    c[0] + across.sample(&mut rng),
+                    c[1] + across.sample(&mut rng),
+                    c[2] + tall.sample(&mut rng),
+                ]
             }
         })
         .collect()
@@ -46,14 +55,30 @@ pub const TWO_PEOPLE: [[f32; 3]; 2] = [[2.0, 2.0, 1.0], [4.5, 3.0, 1.0]];
 /// A radar-like frame: `per_person` points around each centre (σ 0.15 m across, 0.4 m
 /// tall), in order, then `clutter` uniform points of [`BOX`].
 /// `radar_frame(&TWO_PEOPLE, 40, 20, seed)` is the dynamic-dbscan bench's 100-point frame.
-pub fn radar_frame(centres: &[[f32; 3]], per_person: usize, clutter: usize, seed: u64) -> Vec<[f32; 3]> {
+pub fn radar_frame(
+    centres: &[[f32; 3]],
+    per_person: usize,
+    clutter: usize,
+    seed: u64,
+) -> Vec<[f32; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (across, tall) = (Normal::new(0.0f32, 0.15).expect("σ > 0"), Normal::new(0.0f32, 0.4).expect("σ > 0"));
+    let (across, tall) = (
+        Normal::new(0.0f32, 0.15).expect("σ > 0"),
+        Normal::new(0.0f32, 0.4).expect("σ > 0"),
+    );
     let mut points = Vec::with_capacity(centres.len() * per_person + clutter);
     for centre in centres {
         for _ in 0..per_person {
-            let jitter = [across.sample(&mut rng), across.sample(&mut rng), tall.sample(&mut rng)];
-            points.push([centre[0] + jitter[0], centre[1] + jitter[1], centre[2] + jitter[2]]);
+            let jitter = [
+                across.sample(&mut rng),
+                across.sample(&mut rng),
+                tall.sample(&mut rng),
+            ];
+            points.push([
+                centre[0] + jitter[0],
+                centre[1] + jitter[1],
+                centre[2] + jitter[2],
+            ]);
         }
     }
     points.extend((0..clutter).map(|_| BOX.map(|side| rng.random_range(0.0..side))));
@@ -63,7 +88,15 @@ pub fn radar_frame(centres: &[[f32; 3]], per_person: usize, clutter: usize, seed
 /// `count` people spread over [`BOX`]: centres on a grid of columns 1.4 m apart, rows
 /// 1.6 m apart, at 1 m height (for busier [`radar_frame`]s).
 pub fn people(count: usize) -> Vec<[f32; 3]> {
-    (0..count).map(|k| [1.0 + 1.4 * (k % 4) as f32, 1.0 + 1.6 * (k / 4 % 3) as f32, 1.0]).collect()
+    (0..count)
+        .map(|k| {
+            [
+                1.0 + 1.4 * (k % 4) as f32,
+                1.0 + 1.6 * (k / 4 % 3) as f32,
+                1.0,
+            ]
+        })
+        .collect()
 }
 
 /// Grid step of [`snap_to_grid`]: 2⁻⁸ m ≈ 3.9 mm, a tenth of a typical radar range cell.

@@ -8,7 +8,11 @@ mod dynamic_node;
 mod node;
 
 fn params(eps: f32, min_pts: usize) -> DbscanParams {
-    DbscanParams { eps, min_pts, z_scale: 1.0 }
+    DbscanParams {
+        eps,
+        min_pts,
+        z_scale: 1.0,
+    }
 }
 
 fn on_x_axis(xs: &[f32]) -> Vec<[f32; 3]> {
@@ -31,7 +35,12 @@ fn core_border_and_noise_on_a_line() {
     let points = on_x_axis(&[0.0, 1.0, 2.0, 3.0, 4.5, 10.0, 20.0, 20.5, 21.0, 30.0]);
     let (labels, core) = labels_and_core(&points, &params(1.0, 3));
     assert_eq!(labels, [0, 0, 0, 0, -1, -1, 1, 1, 1, -1]);
-    assert_eq!(core, [false, true, true, false, false, false, true, true, true, false]);
+    assert_eq!(
+        core,
+        [
+            false, true, true, false, false, false, true, true, true, false
+        ]
+    );
 }
 
 #[test]
@@ -119,23 +128,61 @@ fn a_single_point_with_min_pts_1_is_its_own_cluster() {
 #[test]
 fn z_scale_stretches_or_squeezes_height() {
     let stacked = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.25]];
-    let with_scale = |z_scale| labels_and_core(&stacked, &DbscanParams { eps: 0.2, min_pts: 2, z_scale }).0;
+    let with_scale = |z_scale| {
+        labels_and_core(
+            &stacked,
+            &DbscanParams {
+                eps: 0.2,
+                min_pts: 2,
+                z_scale,
+            },
+        )
+        .0
+    };
     assert_eq!(with_scale(1.0), [NOISE, NOISE]);
     assert_eq!(with_scale(0.5), [0, 0]); // 0.125 apart
     let close = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.125]];
-    let close_with_scale = |z_scale| labels_and_core(&close, &DbscanParams { eps: 0.2, min_pts: 2, z_scale }).0;
+    let close_with_scale = |z_scale| {
+        labels_and_core(
+            &close,
+            &DbscanParams {
+                eps: 0.2,
+                min_pts: 2,
+                z_scale,
+            },
+        )
+        .0
+    };
     assert_eq!(close_with_scale(1.0), [0, 0]);
     assert_eq!(close_with_scale(2.0), [NOISE, NOISE]); // 0.25 apart
     // Horizontal distances are untouched.
     let side = [[0.0, 0.0, 0.0], [0.125, 0.0, 0.0]];
-    assert_eq!(labels_and_core(&side, &DbscanParams { eps: 0.2, min_pts: 2, z_scale: 8.0 }).0, [0, 0]);
+    assert_eq!(
+        labels_and_core(
+            &side,
+            &DbscanParams {
+                eps: 0.2,
+                min_pts: 2,
+                z_scale: 8.0
+            }
+        )
+        .0,
+        [0, 0]
+    );
 }
 
 #[test]
 fn non_finite_points_are_noise_and_count_for_no_one() {
     let (nan, inf) = (f32::NAN, f32::INFINITY);
     // Three good points and min_pts 4: only the bad ones could make them core.
-    let points = [[nan, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, inf, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, -inf], [0.0, 0.1, 0.0]];
+    let points = [
+        [nan, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, inf, 0.0],
+        [0.1, 0.0, 0.0],
+        [0.0, 0.0, -inf],
+        [0.0, 0.1, 0.0],
+    ];
     let (labels, core) = labels_and_core(&points, &params(0.2, 4));
     assert_eq!(labels, [NOISE; 6]);
     assert_eq!(core, [false; 6]);
@@ -148,7 +195,18 @@ fn non_finite_points_are_noise_and_count_for_no_one() {
     assert_eq!(labels_and_core(&points, &params(1e30, 4)).0, [NOISE; 6]);
     // z overflowing to infinity through z_scale is non-finite too.
     let tall = [[0.0, 0.0, 3e38], [0.0, 0.0, 3e38]];
-    assert_eq!(labels_and_core(&tall, &DbscanParams { eps: 0.2, min_pts: 1, z_scale: 2.0 }).0, [NOISE; 2]);
+    assert_eq!(
+        labels_and_core(
+            &tall,
+            &DbscanParams {
+                eps: 0.2,
+                min_pts: 1,
+                z_scale: 2.0
+            }
+        )
+        .0,
+        [NOISE; 2]
+    );
 }
 
 #[test]
@@ -160,8 +218,20 @@ fn invalid_params_are_errors_naming_the_key() {
         (params(f32::NAN, 4), "config.eps"),
         (params(f32::INFINITY, 4), "config.eps"),
         (params(0.2, 0), "config.min_pts"),
-        (DbscanParams { z_scale: 0.0, ..params(0.2, 4) }, "config.z_scale"),
-        (DbscanParams { z_scale: f32::NAN, ..params(0.2, 4) }, "config.z_scale"),
+        (
+            DbscanParams {
+                z_scale: 0.0,
+                ..params(0.2, 4)
+            },
+            "config.z_scale",
+        ),
+        (
+            DbscanParams {
+                z_scale: f32::NAN,
+                ..params(0.2, 4)
+            },
+            "config.z_scale",
+        ),
     ] {
         let err = dbscan(&points, &p).expect_err("invalid params");
         assert!(err.starts_with(key), "{err:?} should name {key}");
@@ -182,7 +252,10 @@ fn a_long_chain_does_not_overflow_the_stack() {
 /// stated in the module docs (clusters in order of their lowest core index; a border
 /// point takes the lowest cluster number among its core neighbours).
 fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
-    let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * p.z_scale]).collect();
+    let scaled: Vec<[f32; 3]> = points
+        .iter()
+        .map(|&[x, y, z]| [x, y, z * p.z_scale])
+        .collect();
     let finite = |a: &[f32; 3]| a.iter().all(|c| c.is_finite());
     let eps2 = p.eps * p.eps;
     let close = |a: &[f32; 3], b: &[f32; 3]| {
@@ -190,7 +263,9 @@ fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
         finite(a) && finite(b) && dx * dx + dy * dy + dz * dz <= eps2
     };
     let n = scaled.len();
-    let hood: Vec<Vec<usize>> = (0..n).map(|i| (0..n).filter(|&j| close(&scaled[i], &scaled[j])).collect()).collect();
+    let hood: Vec<Vec<usize>> = (0..n)
+        .map(|i| (0..n).filter(|&j| close(&scaled[i], &scaled[j])).collect())
+        .collect();
     let core: Vec<bool> = hood.iter().map(|h| h.len() >= p.min_pts).collect();
     // Component id of each core point = the smallest core index reachable (fixpoint).
     let mut root: Vec<usize> = (0..n).collect();
@@ -215,7 +290,12 @@ fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
             if core[i] {
                 number(root[i])
             } else {
-                hood[i].iter().filter(|&&j| core[j]).map(|&j| number(root[j])).min().unwrap_or(NOISE)
+                hood[i]
+                    .iter()
+                    .filter(|&&j| core[j])
+                    .map(|&j| number(root[j]))
+                    .min()
+                    .unwrap_or(NOISE)
             }
         })
         .collect();
@@ -227,17 +307,35 @@ fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
 fn random_cloud(rng: &mut ChaCha8Rng) -> Vec<[f32; 3]> {
     let n = rng.random_range(0..400);
     let blobs: Vec<[f32; 3]> = (0..rng.random_range(1..5))
-        .map(|_| [rng.random_range(0.0..3.0), rng.random_range(0.0..2.0), rng.random_range(0.0..1.5)])
+        .map(|_| {
+            [
+                rng.random_range(0.0..3.0),
+                rng.random_range(0.0..2.0),
+                rng.random_range(0.0..1.5),
+            ]
+        })
         .collect();
     let spread = Normal::new(0.0f32, rng.random_range(0.05..0.3)).expect("valid sigma");
-    let grid = if rng.random_bool(0.3) { Some(rng.random_range(0.02f32..0.1)) } else { None };
+    let grid = if rng.random_bool(0.3) {
+        Some(rng.random_range(0.02f32..0.1))
+    } else {
+        None
+    };
     (0..n)
         .map(|_| {
             let mut p = if rng.random_bool(0.2) {
-                [rng.random_range(0.0..3.0), rng.random_range(0.0..2.0), rng.random_range(0.0..1.5)]
+                [
+                    rng.random_range(0.0..3.0),
+                    rng.random_range(0.0..2.0),
+                    rng.random_range(0.0..1.5),
+                ]
             } else {
                 let c = blobs[rng.random_range(0..blobs.len())];
-                [c[0] + spread.sample(rng), c[1] + spread.sample(rng), c[2] + spread.sample(rng)]
+                [
+                    c[0] + spread.sample(rng),
+                    c[1] + spread.sample(rng),
+                    c[2] + spread.sample(rng),
+                ]
             };
             if let Some(g) = grid {
                 p = p.map(|c| (c / g).round() * g);
@@ -256,11 +354,23 @@ fn tree_brute_force_and_reference_agree_on_random_clouds() {
         let p = DbscanParams {
             eps: rng.random_range(0.02..0.4),
             min_pts: rng.random_range(1..9),
-            z_scale: if rng.random_bool(0.3) { rng.random_range(0.3..3.0) } else { 1.0 },
+            z_scale: if rng.random_bool(0.3) {
+                rng.random_range(0.3..3.0)
+            } else {
+                1.0
+            },
         };
         let got = labels_and_core(&points, &p);
-        assert_eq!(got, reference(&points, &p), "round {round}: {p:?}, {} points", points.len());
+        assert_eq!(
+            got,
+            reference(&points, &p),
+            "round {round}: {p:?}, {} points",
+            points.len()
+        );
         clusters_seen += got.0.iter().copied().max().map_or(0, |m| m + 1);
     }
-    assert!(clusters_seen > 300, "the random sets should exercise clustering ({clusters_seen} clusters)");
+    assert!(
+        clusters_seen > 300,
+        "the random sets should exercise clustering ({clusters_seen} clusters)"
+    );
 }

@@ -53,11 +53,17 @@ fn say(msg: &str) {
 
 /// `Err(reason)` if `python` cannot import scikit-learn and numpy.
 fn check_python(python: &str) -> Result<(), String> {
-    match Command::new(python).args(["-c", "import sklearn, numpy"]).output() {
+    match Command::new(python)
+        .args(["-c", "import sklearn, numpy"])
+        .output()
+    {
         Err(e) => Err(format!("cannot run `{python}`: {e}")),
         Ok(out) if !out.status.success() => {
             let err = String::from_utf8_lossy(&out.stderr);
-            Err(format!("`{python} -c 'import sklearn, numpy'` failed: {}", err.trim().lines().last().unwrap_or("")))
+            Err(format!(
+                "`{python} -c 'import sklearn, numpy'` failed: {}",
+                err.trim().lines().last().unwrap_or("")
+            ))
         }
         Ok(_) => Ok(()),
     }
@@ -115,14 +121,23 @@ fn assert_thresholds_agree(eps: f32, unit: f64) {
     let theirs = eps.to_string().parse::<f64>().expect("a float").powi(2);
     let (lo, hi) = (ours.min(theirs), ours.max(theirs));
     let next_above_lo = ((lo / unit).floor() + 1.0) * unit;
-    assert!(ours == theirs || next_above_lo > hi, "eps {eps}: a squared distance on the grid lies between {lo} and {hi}; pick another eps");
+    assert!(
+        ours == theirs || next_above_lo > hi,
+        "eps {eps}: a squared distance on the grid lies between {lo} and {hi}; pick another eps"
+    );
 }
 
 fn cases() -> Vec<Case> {
     // (eps, min_pts, z_scale): the node's defaults; eps on the grid (pairs at exactly eps
     // occur and count); large eps and min_pts; min_pts 1 (every point is core); a z_scale
     // (a power of two, so scaled z stays exact on a finer grid).
-    let params: [(f32, usize, f32); 5] = [(0.2, 4, 1.0), (0.25, 3, 1.0), (0.5, 10, 1.0), (0.1, 1, 1.0), (0.3, 5, 0.5)];
+    let params: [(f32, usize, f32); 5] = [
+        (0.2, 4, 1.0),
+        (0.25, 3, 1.0),
+        (0.5, 10, 1.0),
+        (0.1, 1, 1.0),
+        (0.3, 5, 0.5),
+    ];
     let mut cases = Vec::new();
     for seed in [1u64, 2, 3] {
         for n in [50, 200, 700, 2000] {
@@ -131,14 +146,30 @@ fn cases() -> Vec<Case> {
                 let unit = f64::from(GRID * z_scale.min(1.0)).powi(2);
                 assert_thresholds_agree(eps, unit);
                 let name = format!("s{seed}-n{n}-eps{eps}-m{min_pts}-z{z_scale}");
-                cases.push(Case { name, points: points.clone(), params: DbscanParams { eps, min_pts, z_scale } });
+                cases.push(Case {
+                    name,
+                    points: points.clone(),
+                    params: DbscanParams {
+                        eps,
+                        min_pts,
+                        z_scale,
+                    },
+                });
             }
         }
     }
     for seed in [1u64, 2] {
         for (eps, min_pts) in [(0.25f32, 5), (0.25, 7)] {
             let name = format!("lattice-s{seed}-eps{eps}-m{min_pts}");
-            cases.push(Case { name, points: lattice(seed), params: DbscanParams { eps, min_pts, z_scale: 1.0 } });
+            cases.push(Case {
+                name,
+                points: lattice(seed),
+                params: DbscanParams {
+                    eps,
+                    min_pts,
+                    z_scale: 1.0,
+                },
+            });
         }
     }
     cases
@@ -147,7 +178,10 @@ fn cases() -> Vec<Case> {
 /// Distinct pairs whose scaled squared distance is exactly eps² (both sides must count
 /// them as neighbours; exact on the grid).
 fn pairs_at_exactly_eps(points: &[[f32; 3]], p: &DbscanParams) -> usize {
-    let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * p.z_scale]).collect();
+    let scaled: Vec<[f32; 3]> = points
+        .iter()
+        .map(|&[x, y, z]| [x, y, z * p.z_scale])
+        .collect();
     let eps_squared = p.eps * p.eps;
     let mut count = 0;
     for (i, a) in scaled.iter().enumerate() {
@@ -172,7 +206,9 @@ fn same_partition(ours: &[i32], theirs: &[i32]) -> Result<(), String> {
     let (mut forward, mut backward) = (HashMap::new(), HashMap::new());
     for (i, (&a, &b)) in ours.iter().zip(theirs).enumerate() {
         if (a == NOISE) != (b == NOISE) {
-            return Err(format!("point {i}: ours {a}, scikit-learn {b} (noise on one side only)"));
+            return Err(format!(
+                "point {i}: ours {a}, scikit-learn {b} (noise on one side only)"
+            ));
         }
         if a == NOISE {
             continue;
@@ -180,7 +216,9 @@ fn same_partition(ours: &[i32], theirs: &[i32]) -> Result<(), String> {
         let fa = *forward.entry(a).or_insert(b);
         let bb = *backward.entry(b).or_insert(a);
         if fa != b || bb != a {
-            return Err(format!("point {i}: ours {a}, scikit-learn {b}, but our cluster {a} is their {fa} elsewhere and their {b} is our {bb}"));
+            return Err(format!(
+                "point {i}: ours {a}, scikit-learn {b}, but our cluster {a} is their {fa} elsewhere and their {b} is our {bb}"
+            ));
         }
     }
     Ok(())
@@ -192,13 +230,18 @@ fn labels_match_scikit_learn() {
     let required = std::env::var("RUNTIME_REQUIRE_SKLEARN").is_ok_and(|v| v == "1");
     if let Err(why) = check_python(&python) {
         if required {
-            panic!("scikit-learn is required (RUNTIME_REQUIRE_SKLEARN=1) but {why}; set RUNTIME_PYTHON to a Python with scikit-learn and numpy");
+            panic!(
+                "scikit-learn is required (RUNTIME_REQUIRE_SKLEARN=1) but {why}; set RUNTIME_PYTHON to a Python with scikit-learn and numpy"
+            );
         }
-        say(&format!("SKIPPED: {why}. Set RUNTIME_PYTHON to a Python with scikit-learn and numpy to run it (RUNTIME_REQUIRE_SKLEARN=1 makes this a failure)."));
+        say(&format!(
+            "SKIPPED: {why}. Set RUNTIME_PYTHON to a Python with scikit-learn and numpy to run it (RUNTIME_REQUIRE_SKLEARN=1 makes this a failure)."
+        ));
         return;
     }
 
-    let dir: PathBuf = std::env::temp_dir().join(format!("node-clustering-sklearn-{}", std::process::id()));
+    let dir: PathBuf =
+        std::env::temp_dir().join(format!("node-clustering-sklearn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp folder");
     let cases = cases();
     let mut manifest = String::new();
@@ -210,11 +253,23 @@ fn labels_match_scikit_learn() {
             .flat_map(f32::to_le_bytes)
             .collect();
         std::fs::write(dir.join(format!("{}.f32", case.name)), scaled).expect("write points");
-        manifest += &format!("{} {} {}\n", case.name, case.params.eps, case.params.min_pts);
+        manifest += &format!(
+            "{} {} {}\n",
+            case.name, case.params.eps, case.params.min_pts
+        );
     }
     std::fs::write(dir.join("manifest.txt"), manifest).expect("write manifest");
-    let out = Command::new(&python).arg("-c").arg(SCRIPT).arg(&dir).output().expect("run python");
-    assert!(out.status.success(), "{python} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(&python)
+        .arg("-c")
+        .arg(SCRIPT)
+        .arg(&dir)
+        .output()
+        .expect("run python");
+    assert!(
+        out.status.success(),
+        "{python} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let version = String::from_utf8_lossy(&out.stdout).trim().to_string();
 
     let mut failures = Vec::new();
@@ -224,7 +279,9 @@ fn labels_match_scikit_learn() {
         at_eps += pairs_at_exactly_eps(&case.points, &case.params);
         clusters += ours.n_clusters;
         noise += ours.labels.iter().filter(|&&l| l == NOISE).count();
-        border += (0..ours.labels.len()).filter(|&i| ours.labels[i] != NOISE && !ours.core[i]).count();
+        border += (0..ours.labels.len())
+            .filter(|&i| ours.labels[i] != NOISE && !ours.core[i])
+            .count();
         for algorithm in ALGORITHMS {
             let file = |ext: &str| dir.join(format!("{}.{algorithm}.{ext}", case.name));
             let labels: Vec<i32> = read(&file("labels.i32"))
@@ -236,7 +293,10 @@ fn labels_match_scikit_learn() {
             if let Err(e) = same_partition(&ours.labels, &labels) {
                 failures.push(format!("{what}: partitions differ: {e}"));
             } else if let Some(i) = (0..core.len()).find(|&i| core[i] != ours.core[i]) {
-                failures.push(format!("{what}: point {i} is core {} for us, {} for scikit-learn", ours.core[i], core[i]));
+                failures.push(format!(
+                    "{what}: point {i} is core {} for us, {} for scikit-learn",
+                    ours.core[i], core[i]
+                ));
             } else if ours.labels != labels {
                 failures.push(format!("{what}: same partition, but numbered differently"));
             }

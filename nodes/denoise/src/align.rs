@@ -20,13 +20,22 @@ fn is_object(label: i32) -> bool {
 /// Per output point, the majority truth label of the input points it was kept as;
 /// ties go to the smaller label value (so noise, −1, wins a tie with an object).
 fn majority_labels(map: &FrameMap, labels: &[i32]) -> Vec<i32> {
-    let mut pairs: Vec<(usize, i32)> = map.kept_as.iter().zip(labels).filter_map(|(out, &l)| out.map(|o| (o, l))).collect();
+    let mut pairs: Vec<(usize, i32)> = map
+        .kept_as
+        .iter()
+        .zip(labels)
+        .filter_map(|(out, &l)| out.map(|o| (o, l)))
+        .collect();
     pairs.sort_unstable();
     let mut result = vec![-1; map.n_out];
     let mut best: Option<(usize, i32, usize)> = None; // (output, label, votes)
     let mut run = 0;
     for (i, &(out, label)) in pairs.iter().enumerate() {
-        run = if i > 0 && pairs[i - 1] == (out, label) { run + 1 } else { 1 };
+        run = if i > 0 && pairs[i - 1] == (out, label) {
+            run + 1
+        } else {
+            1
+        };
         // Strictly more votes: a later (larger) label never wins a tie.
         let better = match best {
             Some((o, _, votes)) if o == out => run > votes,
@@ -99,6 +108,9 @@ impl Tally {
     /// Share of noise points removed and of object points kept (None when there were none).
     pub fn shares(&self) -> (Option<f64>, Option<f64>) {
         let share = |part: u64, whole: u64| (whole > 0).then(|| part as f64 / whole as f64);
-        (share(self.noise_removed, self.noise_points), share(self.object_kept, self.object_points))
+        (
+            share(self.noise_removed, self.noise_points),
+            share(self.object_kept, self.object_points),
+        )
     }
 }

@@ -59,7 +59,11 @@ impl StaticClutter {
         }
         let near = |d: i64| [-1, 0, 1].map(|o| d.saturating_add(o));
         near(c[0]).iter().any(|&x| {
-            near(c[1]).iter().any(|&y| near(c[2]).iter().any(|&z| self.moving.contains_key(&[x, y, z])))
+            near(c[1]).iter().any(|&y| {
+                near(c[2])
+                    .iter()
+                    .any(|&z| self.moving.contains_key(&[x, y, z]))
+            })
         })
     }
 
@@ -78,14 +82,22 @@ impl StaticClutter {
         if self.protect_frames > 0 {
             self.frame_no += 1;
             let now = self.frame_no;
-            let moving: Vec<Cell> = points.iter().filter(|p| !self.is_slow(p)).map(|p| self.cell_of(p)).collect();
+            let moving: Vec<Cell> = points
+                .iter()
+                .filter(|p| !self.is_slow(p))
+                .map(|p| self.cell_of(p))
+                .collect();
             for c in moving {
                 self.moving.insert(c, now);
             }
             let keep = self.protect_frames;
             self.moving.retain(|_, last| now - *last < keep);
         }
-        let mut cells: Vec<Cell> = points.iter().filter(|p| self.is_slow(p)).map(|p| self.cell_of(p)).collect();
+        let mut cells: Vec<Cell> = points
+            .iter()
+            .filter(|p| self.is_slow(p))
+            .map(|p| self.cell_of(p))
+            .collect();
         cells.sort_unstable();
         cells.dedup();
         for &c in &cells {
@@ -108,7 +120,9 @@ impl StaticClutter {
             .iter()
             .map(|p| {
                 let c = self.cell_of(p);
-                self.is_slow(p) && self.hits.get(&c).is_some_and(|&n| n >= self.min_hits) && !self.protected(c)
+                self.is_slow(p)
+                    && self.hits.get(&c).is_some_and(|&n| n >= self.min_hits)
+                    && !self.protected(c)
             })
             .collect()
     }

@@ -84,7 +84,10 @@ impl Default for DenoiseConfig {
 
 /// One line per key, for `runtime nodes` (and the README's table says the same).
 pub const CONFIG_DOCS: &[(&str, &str)] = &[
-    ("gate", "stage 1 on/off: keep points inside the box x/y/z_min..max (bounds inclusive)"),
+    (
+        "gate",
+        "stage 1 on/off: keep points inside the box x/y/z_min..max (bounds inclusive)",
+    ),
     ("x_min", "gate: smallest kept x (m); x_min <= x_max"),
     ("x_max", "gate: largest kept x (m)"),
     ("y_min", "gate: smallest kept y (m); y_min <= y_max"),
@@ -92,13 +95,25 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     ("z_min", "gate: smallest kept z (m); z_min <= z_max"),
     ("z_max", "gate: largest kept z (m)"),
     Scene::DOCS_OVERRIDING_AREA,
-    ("range_gate", "gate: also keep only range sqrt(x²+y²+z²) within [range_min, range_max]"),
+    (
+        "range_gate",
+        "gate: also keep only range sqrt(x²+y²+z²) within [range_min, range_max]",
+    ),
     ("range_min", "gate: smallest kept range (m); >= 0"),
     ("range_max", "gate: largest kept range (m); >= range_min"),
-    ("clutter", "stage 2 on/off: remove low-doppler points whose cell is persistently occupied"),
-    ("clutter_speed", "clutter: |v| below this (m/s) is low-doppler; >= 0"),
+    (
+        "clutter",
+        "stage 2 on/off: remove low-doppler points whose cell is persistently occupied",
+    ),
+    (
+        "clutter_speed",
+        "clutter: |v| below this (m/s) is low-doppler; >= 0",
+    ),
     ("clutter_cell", "clutter: cubic cell size (m); > 0"),
-    ("clutter_window", "clutter: frames remembered, the current one included; 1..=10000"),
+    (
+        "clutter_window",
+        "clutter: frames remembered, the current one included; 1..=10000",
+    ),
     (
         "clutter_min_hits",
         "clutter: frames of the window with low-doppler points in the cell that make it static; 1..=clutter_window",
@@ -107,36 +122,79 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
         "clutter_protect_frames",
         "clutter: a cell next to one that held a moving point in the last N frames is never static (a person who stops keeps their points); 0 = off",
     ),
-    ("voxel_leaf", "stage 3: voxel size (m) for centroid downsampling; 0 = off"),
+    (
+        "voxel_leaf",
+        "stage 3: voxel size (m) for centroid downsampling; 0 = off",
+    ),
     ("outlier", "stage 4: none, statistical or radius"),
-    ("k", "statistical: neighbours whose mean distance is scored; 1..=1000"),
-    ("std_ratio", "statistical: removed when the mean distance > global mean + std_ratio · std; finite"),
+    (
+        "k",
+        "statistical: neighbours whose mean distance is scored; 1..=1000",
+    ),
+    (
+        "std_ratio",
+        "statistical: removed when the mean distance > global mean + std_ratio · std; finite",
+    ),
     ("radius", "radius: neighbourhood radius (m); > 0"),
-    ("min_neighbours", "radius: other points within radius a kept point needs (0 keeps all)"),
-    ("max_pending", "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1"),
+    (
+        "min_neighbours",
+        "radius: other points within radius a kept point needs (0 keeps all)",
+    ),
+    (
+        "max_pending",
+        "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
+    ),
 ];
 
 fn finite(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() { Ok(()) } else { Err(format!("config.{key}: must be finite (got {value})")) }
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("config.{key}: must be finite (got {value})"))
+    }
 }
 
 fn non_negative(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value >= 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and >= 0 (got {value})")) }
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be finite and >= 0 (got {value})"
+        ))
+    }
 }
 
 fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and > 0 (got {value})")) }
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be finite and > 0 (got {value})"
+        ))
+    }
 }
 
 /// `min <= max`, both finite; the error names the max key.
 fn ordered(min_key: &str, min: f32, max_key: &str, max: f32) -> Result<(), String> {
     finite(min_key, min)?;
     finite(max_key, max)?;
-    if min <= max { Ok(()) } else { Err(format!("config.{max_key}: must be >= {min_key} (got {max} < {min})")) }
+    if min <= max {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{max_key}: must be >= {min_key} (got {max} < {min})"
+        ))
+    }
 }
 
 fn count_in(key: &str, value: usize, low: usize, high: usize) -> Result<(), String> {
-    if (low..=high).contains(&value) { Ok(()) } else { Err(format!("config.{key}: must be within {low}..={high} (got {value})")) }
+    if (low..=high).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be within {low}..={high} (got {value})"
+        ))
+    }
 }
 
 impl DenoiseConfig {
@@ -154,7 +212,12 @@ impl DenoiseConfig {
         non_negative("clutter_speed", self.clutter_speed)?;
         positive("clutter_cell", self.clutter_cell)?;
         count_in("clutter_window", self.clutter_window, 1, MAX_WINDOW)?;
-        count_in("clutter_min_hits", self.clutter_min_hits, 1, self.clutter_window)?;
+        count_in(
+            "clutter_min_hits",
+            self.clutter_min_hits,
+            1,
+            self.clutter_window,
+        )?;
         non_negative("voxel_leaf", self.voxel_leaf)?;
         count_in("k", self.k, 1, MAX_K)?;
         finite("std_ratio", self.std_ratio)?;

@@ -43,13 +43,25 @@ impl Denoiser {
         let filtered = self.pipeline.run(&cloud.points);
         let labels = filtered.labels();
         let n_clusters = u32::from(labels.contains(&0));
-        let map = FrameMap { kept_as: filtered.kept_as, n_out: filtered.points.len() };
+        let map = FrameMap {
+            kept_as: filtered.kept_as,
+            n_out: filtered.points.len(),
+        };
         self.tally.add_frame(&map);
         self.clouds.insert(cloud.header.seq, map);
         let header = cloud.header;
         CloudOutputs {
-            labels: ClusteredCloud { header: header.clone(), points: cloud.points, labels, n_clusters, eps: 0.0 },
-            cloud: PointCloud { header, points: filtered.points },
+            labels: ClusteredCloud {
+                header: header.clone(),
+                points: cloud.points,
+                labels,
+                n_clusters,
+                eps: 0.0,
+            },
+            cloud: PointCloud {
+                header,
+                points: filtered.points,
+            },
         }
     }
 
@@ -67,7 +79,9 @@ impl Denoiser {
         if !(self.clouds.contains(seq) && self.truths.contains(seq)) {
             return Ok(None);
         }
-        let (Some(map), Some(truth)) = (self.clouds.take(seq), self.truths.take(seq)) else { return Ok(None) };
+        let (Some(map), Some(truth)) = (self.clouds.take(seq), self.truths.take(seq)) else {
+            return Ok(None);
+        };
         let aligned = align(&map, &truth).map_err(NodeError::new)?;
         self.tally.add_truth(&map, &truth.point_labels);
         Ok(Some(aligned))
@@ -83,9 +97,11 @@ impl Denoiser {
             return None;
         }
         let t = &self.tally;
-        let percent = |share: Option<f64>| share.map_or("n/a".to_string(), |s| format!("{:.1} %", 100.0 * s));
+        let percent =
+            |share: Option<f64>| share.map_or("n/a".to_string(), |s| format!("{:.1} %", 100.0 * s));
         let (noise_removed, object_kept) = t.shares();
-        let out_share = percent((t.points_in > 0).then(|| t.points_out as f64 / t.points_in as f64));
+        let out_share =
+            percent((t.points_in > 0).then(|| t.points_out as f64 / t.points_in as f64));
         Some(format!(
             "denoise: {} frames, {} points in, {} out ({out_share}). By the truth of {} matched frames: {} of {} noise points \
              removed, {} of {} object points kept. Unmatched: {} clouds and {} truths evicted (max_pending {}), {} clouds and \

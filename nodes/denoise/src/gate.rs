@@ -19,7 +19,10 @@ pub struct Gate {
 impl Gate {
     /// Whether a (finite) point lies inside the box and, if set, the range shell.
     pub fn keeps(&self, p: &Point) -> bool {
-        let inside = [p.x, p.y, p.z].iter().enumerate().all(|(axis, &c)| self.min[axis] <= c && c <= self.max[axis]);
+        let inside = [p.x, p.y, p.z]
+            .iter()
+            .enumerate()
+            .all(|(axis, &c)| self.min[axis] <= c && c <= self.max[axis]);
         inside
             && self.range.is_none_or(|(low, high)| {
                 // f64: squaring a coordinate of 1e20 in f32 would overflow to infinity.

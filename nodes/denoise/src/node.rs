@@ -11,14 +11,20 @@ pub struct Denoise {
 impl Node for Denoise {
     type Config = DenoiseConfig;
     const KIND: &'static str = "denoise";
-    const DESCRIPTION: &'static str =
-        "gate, static-clutter, voxel and outlier filters; kept cloud, per-point kept/removed labels, aligned truth";
+    const DESCRIPTION: &'static str = "gate, static-clutter, voxel and outlier filters; kept cloud, per-point kept/removed labels, aligned truth";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth").optional()]
+        vec![
+            Port::of::<PointCloud>("cloud"),
+            Port::of::<GroundTruth>("truth").optional(),
+        ]
     }
     fn outputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud"), Port::of::<ClusteredCloud>("labels"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<PointCloud>("cloud"),
+            Port::of::<ClusteredCloud>("labels"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         CONFIG_DOCS.to_vec()
@@ -28,7 +34,9 @@ impl Node for Denoise {
     }
     fn new(config: DenoiseConfig) -> Result<Self, NodeError> {
         Self::validate(&config)?;
-        Ok(Denoise { denoiser: Denoiser::new(&config) })
+        Ok(Denoise {
+            denoiser: Denoiser::new(&config),
+        })
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         let aligned = match input.port {

@@ -34,7 +34,11 @@ pub enum Search {
 impl Search {
     /// The cheaper one for a cloud of `n` points.
     pub fn for_len(n: usize) -> Search {
-        if n < PAIRWISE_BELOW { Search::Pairwise } else { Search::KdTree }
+        if n < PAIRWISE_BELOW {
+            Search::Pairwise
+        } else {
+            Search::KdTree
+        }
     }
 }
 
@@ -47,8 +51,12 @@ fn mean_k_distances(points: &[[f64; 3]], k: usize, search: Search) -> Vec<f64> {
     if search == Search::Pairwise {
         return (0..points.len())
             .map(|i| {
-                let mut d: Vec<f64> =
-                    points.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| squared_distance(&points[i], q)).collect();
+                let mut d: Vec<f64> = points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, q)| squared_distance(&points[i], q))
+                    .collect();
                 d.sort_unstable_by(f64::total_cmp);
                 mean(d)
             })
@@ -59,10 +67,17 @@ fn mean_k_distances(points: &[[f64; 3]], k: usize, search: Search) -> Vec<f64> {
     (0..points.len())
         .map(|i| {
             let found = tree.nearest_n::<SquaredEuclidean>(&points[i], wanted);
-            let mut others: Vec<usize> = found.iter().map(|n| n.item as usize).filter(|&j| j != i).collect();
+            let mut others: Vec<usize> = found
+                .iter()
+                .map(|n| n.item as usize)
+                .filter(|&j| j != i)
+                .collect();
             // Self is absent only when k + 1 duplicates sit on it; all are at 0 then anyway.
             others.truncate(k);
-            let mut d: Vec<f64> = others.iter().map(|&j| squared_distance(&points[i], &points[j])).collect();
+            let mut d: Vec<f64> = others
+                .iter()
+                .map(|&j| squared_distance(&points[i], &points[j]))
+                .collect();
             d.sort_unstable_by(f64::total_cmp);
             mean(d)
         })
@@ -80,14 +95,23 @@ pub fn statistical(points: &[[f64; 3]], k: usize, std_ratio: f32, search: Search
     }
     let distances = mean_k_distances(points, k, search);
     let mean = distances.iter().sum::<f64>() / n as f64;
-    let variance = distances.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / (n - 1) as f64;
+    let variance = distances
+        .iter()
+        .map(|d| (d - mean) * (d - mean))
+        .sum::<f64>()
+        / (n - 1) as f64;
     let threshold = mean + std_ratio as f64 * variance.sqrt();
     distances.iter().map(|&d| d <= threshold).collect()
 }
 
 /// Radius outlier removal: a point is kept when at least `min_neighbours` other points
 /// lie within `radius` (distance `<= radius`; duplicates count as neighbours).
-pub fn radius(points: &[[f64; 3]], radius: f32, min_neighbours: usize, search: Search) -> Vec<bool> {
+pub fn radius(
+    points: &[[f64; 3]],
+    radius: f32,
+    min_neighbours: usize,
+    search: Search,
+) -> Vec<bool> {
     if min_neighbours == 0 {
         return vec![true; points.len()];
     }
@@ -95,7 +119,10 @@ pub fn radius(points: &[[f64; 3]], radius: f32, min_neighbours: usize, search: S
     if search == Search::Pairwise {
         return (0..points.len())
             .map(|i| {
-                let near = points.iter().enumerate().filter(|&(j, q)| j != i && squared_distance(&points[i], q) <= r2);
+                let near = points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, q)| j != i && squared_distance(&points[i], q) <= r2);
                 near.count() >= min_neighbours
             })
             .collect();
@@ -103,9 +130,12 @@ pub fn radius(points: &[[f64; 3]], radius: f32, min_neighbours: usize, search: S
     let tree = tree_of(points);
     (0..points.len())
         .map(|i| {
-            let candidates = tree.within_unsorted::<SquaredEuclidean>(&points[i], r2 * TREE_RADIUS_SLACK);
-            let near =
-                candidates.iter().map(|n| n.item as usize).filter(|&j| j != i && squared_distance(&points[i], &points[j]) <= r2);
+            let candidates =
+                tree.within_unsorted::<SquaredEuclidean>(&points[i], r2 * TREE_RADIUS_SLACK);
+            let near = candidates
+                .iter()
+                .map(|n| n.item as usize)
+                .filter(|&j| j != i && squared_distance(&points[i], &points[j]) <= r2);
             near.count() >= min_neighbours
         })
         .collect()

@@ -14,7 +14,11 @@ pub struct Pending<T> {
 impl<T> Pending<T> {
     /// `capacity` 0 is treated as 1.
     pub fn new(capacity: usize) -> Self {
-        Pending { capacity: capacity.max(1), items: VecDeque::new(), evicted: 0 }
+        Pending {
+            capacity: capacity.max(1),
+            items: VecDeque::new(),
+            evicted: 0,
+        }
     }
 
     /// Add an entry; a previous entry of the same seq is replaced (a restarted source

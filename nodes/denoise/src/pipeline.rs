@@ -35,7 +35,10 @@ pub struct Filtered {
 impl Filtered {
     /// Per input point: 0 = kept, −1 = removed.
     pub fn labels(&self) -> Vec<i32> {
-        self.kept_as.iter().map(|k| if k.is_some() { 0 } else { -1 }).collect()
+        self.kept_as
+            .iter()
+            .map(|k| if k.is_some() { 0 } else { -1 })
+            .collect()
     }
 }
 
@@ -51,29 +54,51 @@ impl Pipeline {
             max,
             range: c.range_gate.then_some((c.range_min, c.range_max)),
         });
-        let clutter =
-            c.clutter.then(|| {
-                StaticClutter::new(c.clutter_speed, c.clutter_cell, c.clutter_window, c.clutter_min_hits)
-                    .protecting(c.clutter_protect_frames)
-            });
+        let clutter = c.clutter.then(|| {
+            StaticClutter::new(
+                c.clutter_speed,
+                c.clutter_cell,
+                c.clutter_window,
+                c.clutter_min_hits,
+            )
+            .protecting(c.clutter_protect_frames)
+        });
         let outlier = match c.outlier {
             OutlierMode::None => Outlier::None,
-            OutlierMode::Statistical => Outlier::Statistical { k: c.k, std_ratio: c.std_ratio },
-            OutlierMode::Radius => Outlier::Radius { radius: c.radius, min_neighbours: c.min_neighbours },
+            OutlierMode::Statistical => Outlier::Statistical {
+                k: c.k,
+                std_ratio: c.std_ratio,
+            },
+            OutlierMode::Radius => Outlier::Radius {
+                radius: c.radius,
+                min_neighbours: c.min_neighbours,
+            },
         };
-        Pipeline { gate, clutter, voxel_leaf: c.voxel_leaf, outlier }
+        Pipeline {
+            gate,
+            clutter,
+            voxel_leaf: c.voxel_leaf,
+            outlier,
+        }
     }
 
     /// Filter one frame. Never fails: bad points are removed, not errors.
     pub fn run(&mut self, points: &[Point]) -> Filtered {
         // Input indices still alive, in input order.
         let mut alive: Vec<usize> = (0..points.len())
-            .filter(|&i| is_finite(&points[i]) && self.gate.as_ref().is_none_or(|g| g.keeps(&points[i])))
+            .filter(|&i| {
+                is_finite(&points[i]) && self.gate.as_ref().is_none_or(|g| g.keeps(&points[i]))
+            })
             .collect();
         let pick = |alive: &[usize]| -> Vec<Point> { alive.iter().map(|&i| points[i]).collect() };
         if let Some(clutter) = &mut self.clutter {
             let is_clutter = clutter.frame(&pick(&alive));
-            alive = alive.iter().zip(is_clutter).filter(|(_, c)| !c).map(|(&i, _)| i).collect();
+            alive = alive
+                .iter()
+                .zip(is_clutter)
+                .filter(|(_, c)| !c)
+                .map(|(&i, _)| i)
+                .collect();
         }
         let voxels = voxel::downsample(&pick(&alive), self.voxel_leaf);
         let keep = self.outlier_keep(&voxels.centroids);
@@ -90,16 +115,27 @@ impl Pipeline {
         for (&input, &voxel) in alive.iter().zip(&voxels.voxel_of) {
             kept_as[input] = renumbered[voxel];
         }
-        Filtered { points: kept, kept_as }
+        Filtered {
+            points: kept,
+            kept_as,
+        }
     }
 
     fn outlier_keep(&self, points: &[Point]) -> Vec<bool> {
-        let positions: Vec<[f64; 3]> = points.iter().map(|p| [p.x as f64, p.y as f64, p.z as f64]).collect();
+        let positions: Vec<[f64; 3]> = points
+            .iter()
+            .map(|p| [p.x as f64, p.y as f64, p.z as f64])
+            .collect();
         let search = Search::for_len(positions.len());
         match self.outlier {
             Outlier::None => vec![true; points.len()],
-            Outlier::Statistical { k, std_ratio } => outlier::statistical(&positions, k, std_ratio, search),
-            Outlier::Radius { radius, min_neighbours } => outlier::radius(&positions, radius, min_neighbours, search),
+            Outlier::Statistical { k, std_ratio } => {
+                outlier::statistical(&positions, k, std_ratio, search)
+            }
+            Outlier::Radius {
+                radius,
+                min_neighbours,
+            } => outlier::radius(&positions, radius, min_neighbours, search),
         }
     }
 }

@@ -14,7 +14,13 @@ mod voxel;
 
 /// A point at (x, y, z) with doppler `v` and power 10.
 pub(crate) fn at(x: f32, y: f32, z: f32, v: f32) -> Point {
-    Point { x, y, z, v, power: 10.0 }
+    Point {
+        x,
+        y,
+        z,
+        v,
+        power: 10.0,
+    }
 }
 
 /// A small deterministic generator (xorshift), so no test depends on a rand crate.

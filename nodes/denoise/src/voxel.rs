@@ -18,7 +18,11 @@ pub struct Voxels {
 pub fn floor_to_i64(q: f64) -> i64 {
     let t = q as i64;
     // Saturating: below i64::MIN, `t` is already i64::MIN.
-    if (t as f64) > q { t.saturating_sub(1) } else { t }
+    if (t as f64) > q {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
 }
 
 /// Bits per axis of a packed voxel key.
@@ -40,13 +44,17 @@ fn pack(key: [i64; 3]) -> Option<u64> {
 /// Downsample finite points. `leaf <= 0` (or NaN) leaves every point its own voxel.
 pub fn downsample(points: &[Point], leaf: f32) -> Voxels {
     if leaf.is_nan() || leaf <= 0.0 {
-        return Voxels { centroids: points.to_vec(), voxel_of: (0..points.len()).collect() };
+        return Voxels {
+            centroids: points.to_vec(),
+            voxel_of: (0..points.len()).collect(),
+        };
     }
     let leaf = leaf as f64;
     // Voxel key → centroid index. Keys that fit 21 bits per axis (±1e6 voxels: ±100 km at
     // 0.1 m) go in `narrow`, packed in one u64: 16-byte entries keep the table of a 100k-voxel
     // frame within L2, and the lookups are the stage's cost. Others go in `wide`.
-    let mut narrow: FxHashMap<u64, usize> = FxHashMap::with_capacity_and_hasher(points.len() / 2, Default::default());
+    let mut narrow: FxHashMap<u64, usize> =
+        FxHashMap::with_capacity_and_hasher(points.len() / 2, Default::default());
     let mut wide: FxHashMap<[i64; 3], usize> = FxHashMap::default();
     // Sums in f64: a voxel of many f32 points would otherwise lose digits.
     let mut sums: Vec<([f64; 5], usize)> = Vec::with_capacity(points.len());
@@ -73,8 +81,17 @@ pub fn downsample(points: &[Point], leaf: f32) -> Voxels {
         .iter()
         .map(|(s, n)| {
             let mean = |k: usize| (s[k] / *n as f64) as f32;
-            Point { x: mean(0), y: mean(1), z: mean(2), v: mean(3), power: mean(4) }
+            Point {
+                x: mean(0),
+                y: mean(1),
+                z: mean(2),
+                v: mean(3),
+                power: mean(4),
+            }
         })
         .collect();
-    Voxels { centroids, voxel_of }
+    Voxels {
+        centroids,
+        voxel_of,
+    }
 }

@@ -28,12 +28,26 @@ pub fn match_within(left: &[[f64; 2]], right: &[[f64; 2]], gate: f64) -> Vec<(us
     let big = (left.len().min(right.len()) as i64 + 1) * SCALE;
     let weight = |l: usize, r: usize| {
         let d = distance(l, r);
-        if d <= gate { big - ((d / gate) * SCALE as f64).round() as i64 } else { 0 }
+        if d <= gate {
+            big - ((d / gate) * SCALE as f64).round() as i64
+        } else {
+            0
+        }
     };
     // Kuhn–Munkres needs rows ≤ columns (it panics otherwise): put the shorter side in rows.
     let transpose = left.len() > right.len();
-    let (rows, cols) = if transpose { (right.len(), left.len()) } else { (left.len(), right.len()) };
-    let matrix = Matrix::from_fn(rows, cols, |(r, c)| if transpose { weight(c, r) } else { weight(r, c) });
+    let (rows, cols) = if transpose {
+        (right.len(), left.len())
+    } else {
+        (left.len(), right.len())
+    };
+    let matrix = Matrix::from_fn(rows, cols, |(r, c)| {
+        if transpose {
+            weight(c, r)
+        } else {
+            weight(r, c)
+        }
+    });
     let (_, col_of_row) = kuhn_munkres(&matrix);
     let mut pairs: Vec<(usize, usize, f64)> = col_of_row
         .into_iter()
@@ -61,7 +75,10 @@ mod tests {
         let left = [[0.0, 0.0], [0.5, 0.0]];
         let right = [[0.1, 0.0], [-0.45, 0.0]];
         let pairs = match_within(&left, &right, 0.5);
-        assert_eq!(pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(), [(0, 1), (1, 0)]);
+        assert_eq!(
+            pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
+            [(0, 1), (1, 0)]
+        );
         assert!((pairs[0].2 - 0.45).abs() < 1e-12 && (pairs[1].2 - 0.4).abs() < 1e-12);
     }
 
@@ -72,7 +89,10 @@ mod tests {
         let left = [[0.0, 0.0], [0.4, 0.0]];
         let right = [[0.1, 0.0], [0.3, 0.0]];
         let pairs = match_within(&left, &right, 0.5);
-        assert_eq!(pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(), [(0, 0), (1, 1)]);
+        assert_eq!(
+            pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
+            [(0, 0), (1, 1)]
+        );
     }
 
     #[test]
@@ -86,9 +106,15 @@ mod tests {
         // One left point between two right points, both within the gate: one pair only,
         // with the nearer one; either orientation of the matrix.
         let pairs = match_within(&[[0.0, 0.0]], &[[0.3, 0.0], [-0.2, 0.0]], 0.5);
-        assert_eq!(pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(), [(0, 1)]);
+        assert_eq!(
+            pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
+            [(0, 1)]
+        );
         let pairs = match_within(&[[0.3, 0.0], [-0.2, 0.0]], &[[0.0, 0.0]], 0.5);
-        assert_eq!(pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(), [(1, 0)]);
+        assert_eq!(
+            pairs.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
+            [(1, 0)]
+        );
     }
 
     #[test]

@@ -33,11 +33,26 @@ impl Default for DetectionEvalConfig {
 /// One line per key, for `runtime nodes` (the README's table says the same).
 pub const CONFIG_DOCS: &[(&str, &str)] = &[
     ("label", "printed above the table; the `Metrics` label"),
-    ("class", "target class: Human, NonHuman or Drone; only its detections and truth objects are matched"),
-    ("gate", "metres, > 0: largest XY distance between a detection's and an object's centre for a match (inclusive)"),
-    ("report", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
-    ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
-    ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+    (
+        "class",
+        "target class: Human, NonHuman or Drone; only its detections and truth objects are matched",
+    ),
+    (
+        "gate",
+        "metres, > 0: largest XY distance between a detection's and an object's centre for a match (inclusive)",
+    ),
+    (
+        "report",
+        "also write the report as JSON to this path (empty = off; parent dirs are created)",
+    ),
+    (
+        "max_pending",
+        "messages buffered per input while waiting for the partner of the same seq (oldest evicted)",
+    ),
+    (
+        "print",
+        "print the table at end of stream (the figures also go out on `metrics`)",
+    ),
 ];
 
 impl DetectionEvalConfig {
@@ -49,7 +64,10 @@ impl DetectionEvalConfig {
             )));
         }
         if !(self.gate.is_finite() && self.gate > 0.0) {
-            return Err(NodeError::new(format!("config.gate: must be a distance > 0 m, got {}", self.gate)));
+            return Err(NodeError::new(format!(
+                "config.gate: must be a distance > 0 m, got {}",
+                self.gate
+            )));
         }
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
@@ -58,6 +76,10 @@ impl DetectionEvalConfig {
     }
 
     pub fn settings(&self) -> Settings {
-        Settings { class: self.class, gate: self.gate, max_pending: self.max_pending }
+        Settings {
+            class: self.class,
+            gate: self.gate,
+            max_pending: self.max_pending,
+        }
     }
 }

@@ -17,13 +17,21 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { class: Class::Human, gate: 0.5, max_pending: 1000 }
+        Settings {
+            class: Class::Human,
+            gate: 0.5,
+            max_pending: 1000,
+        }
     }
 }
 
 /// The per-scenario row name: the scenario as the truth names it, `(none)` when empty.
 pub fn scenario_row(name: &str) -> String {
-    if name.is_empty() { "(none)".into() } else { name.to_string() }
+    if name.is_empty() {
+        "(none)".into()
+    } else {
+        name.to_string()
+    }
 }
 
 pub struct Evaluator {
@@ -35,7 +43,11 @@ pub struct Evaluator {
 impl Evaluator {
     pub fn new(settings: Settings) -> Evaluator {
         let join = Join::new(settings.max_pending);
-        Evaluator { settings, join, per_scenario: BTreeMap::new() }
+        Evaluator {
+            settings,
+            join,
+            per_scenario: BTreeMap::new(),
+        }
     }
 
     /// The frame's score when this completed a pair.
@@ -52,12 +64,26 @@ impl Evaluator {
     }
 
     fn evaluate(&mut self, d: &Detections, t: &GroundTruth) -> FrameScore {
-        let score = score_frame(&d.detections, &t.objects, self.settings.class, self.settings.gate);
-        self.per_scenario.entry(scenario_row(&t.scenario)).or_default().add(&score.counts);
+        let score = score_frame(
+            &d.detections,
+            &t.objects,
+            self.settings.class,
+            self.settings.gate,
+        );
+        self.per_scenario
+            .entry(scenario_row(&t.scenario))
+            .or_default()
+            .add(&score.counts);
         score
     }
 
     pub fn report(&self, label: &str) -> Report {
-        Report::new(label, &self.settings, &self.per_scenario, self.join.evicted, self.join.pending() as u64)
+        Report::new(
+            label,
+            &self.settings,
+            &self.per_scenario,
+            self.join.evicted,
+            self.join.pending() as u64,
+        )
     }
 }

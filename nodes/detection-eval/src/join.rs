@@ -15,7 +15,12 @@ pub struct Join<A, B> {
 
 impl<A, B> Join<A, B> {
     pub fn new(max_pending: usize) -> Self {
-        Join { max_pending: max_pending.max(1), left: BTreeMap::new(), right: BTreeMap::new(), evicted: 0 }
+        Join {
+            max_pending: max_pending.max(1),
+            left: BTreeMap::new(),
+            right: BTreeMap::new(),
+            evicted: 0,
+        }
     }
 
     /// The pair, if `b` of this seq was waiting; else `a` waits.

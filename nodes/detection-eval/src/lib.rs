@@ -28,7 +28,10 @@ impl Node for DetectionEval {
     const DESCRIPTION: &'static str = "scores detections of one class against ground truth (joined by seq): TP/FP/FN, precision, recall, F1, error, confusions per scenario";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<Detections>("detections"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<Detections>("detections"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn outputs() -> Vec<Port> {
         // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.

@@ -62,7 +62,14 @@ impl Report {
             rows.push(Row::new(scenario, c));
         }
         rows.push(Row::new("all", &all));
-        Report { label: label.into(), class: format!("{:?}", s.class), gate_m: s.gate, evicted, unmatched_at_end, rows }
+        Report {
+            label: label.into(),
+            class: format!("{:?}", s.class),
+            gate_m: s.gate,
+            evicted,
+            unmatched_at_end,
+            rows,
+        }
     }
 
     pub fn all(&self) -> &Row {
@@ -97,12 +104,33 @@ impl Report {
     }
 
     pub fn table(&self) -> String {
-        let mut s = format!("{} (class {}, gate {} m)\n", self.label, self.class, self.gate_m);
-        let width = self.rows.iter().map(|r| r.scenario.len()).max().unwrap_or(0).max(8);
+        let mut s = format!(
+            "{} (class {}, gate {} m)\n",
+            self.label, self.class, self.gate_m
+        );
+        let width = self
+            .rows
+            .iter()
+            .map(|r| r.scenario.len())
+            .max()
+            .unwrap_or(0)
+            .max(8);
         let _ = writeln!(
             s,
             "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6}",
-            "scenario", "frames", "truth", "dets", "TP", "FP", "FN", "confuse", "prec", "recall", "F1", "err m", "exact"
+            "scenario",
+            "frames",
+            "truth",
+            "dets",
+            "TP",
+            "FP",
+            "FN",
+            "confuse",
+            "prec",
+            "recall",
+            "F1",
+            "err m",
+            "exact"
         );
         for r in &self.rows {
             let c = &r.counts;

@@ -28,7 +28,11 @@ pub struct Counts {
 }
 
 fn ratio(num: u64, den: u64) -> f64 {
-    if den == 0 { 0.0 } else { num as f64 / den as f64 }
+    if den == 0 {
+        0.0
+    } else {
+        num as f64 / den as f64
+    }
 }
 
 impl Counts {
@@ -62,7 +66,11 @@ impl Counts {
     }
     /// Mean XY distance of the true positives, metres; 0 without any.
     pub fn mean_error_m(&self) -> f64 {
-        if self.tp == 0 { 0.0 } else { self.sum_error_m / self.tp as f64 }
+        if self.tp == 0 {
+            0.0
+        } else {
+            self.sum_error_m / self.tp as f64
+        }
     }
 }
 
@@ -89,23 +97,38 @@ fn xy(p: &[f32; 3]) -> [f64; 2] {
 ///    a confusion (it stays a false positive).
 ///
 /// Detections and objects of other classes play no other part.
-pub fn score_frame(detections: &[Detection], objects: &[TruthObject], class: Class, gate: f64) -> FrameScore {
-    let dets: Vec<usize> = (0..detections.len()).filter(|&i| detections[i].class == class).collect();
-    let (targets, others): (Vec<usize>, Vec<usize>) = (0..objects.len()).partition(|&j| objects[j].class == class);
+pub fn score_frame(
+    detections: &[Detection],
+    objects: &[TruthObject],
+    class: Class,
+    gate: f64,
+) -> FrameScore {
+    let dets: Vec<usize> = (0..detections.len())
+        .filter(|&i| detections[i].class == class)
+        .collect();
+    let (targets, others): (Vec<usize>, Vec<usize>) =
+        (0..objects.len()).partition(|&j| objects[j].class == class);
     let det_xy: Vec<[f64; 2]> = dets.iter().map(|&i| xy(&detections[i].position)).collect();
     let target_xy: Vec<[f64; 2]> = targets.iter().map(|&j| xy(&objects[j].position)).collect();
-    let matches: Vec<(usize, usize, f64)> =
-        match_within(&det_xy, &target_xy, gate).into_iter().map(|(d, t, dist)| (dets[d], targets[t], dist)).collect();
+    let matches: Vec<(usize, usize, f64)> = match_within(&det_xy, &target_xy, gate)
+        .into_iter()
+        .map(|(d, t, dist)| (dets[d], targets[t], dist))
+        .collect();
 
     let mut matched = vec![false; detections.len()];
     for m in &matches {
         matched[m.0] = true;
     }
     let unmatched: Vec<usize> = dets.iter().copied().filter(|&i| !matched[i]).collect();
-    let unmatched_xy: Vec<[f64; 2]> = unmatched.iter().map(|&i| xy(&detections[i].position)).collect();
+    let unmatched_xy: Vec<[f64; 2]> = unmatched
+        .iter()
+        .map(|&i| xy(&detections[i].position))
+        .collect();
     let other_xy: Vec<[f64; 2]> = others.iter().map(|&j| xy(&objects[j].position)).collect();
-    let confusions: Vec<(usize, usize)> =
-        match_within(&unmatched_xy, &other_xy, gate).into_iter().map(|(d, o, _)| (unmatched[d], others[o])).collect();
+    let confusions: Vec<(usize, usize)> = match_within(&unmatched_xy, &other_xy, gate)
+        .into_iter()
+        .map(|(d, o, _)| (unmatched[d], others[o]))
+        .collect();
 
     let tp = matches.len() as u64;
     let counts = Counts {
@@ -117,8 +140,15 @@ pub fn score_frame(detections: &[Detection], objects: &[TruthObject], class: Cla
         fp: dets.len() as u64 - tp,
         fn_: targets.len() as u64 - tp,
         confusions: confusions.len() as u64,
-        non_finite: dets.iter().filter(|&&i| !detections[i].position[..2].iter().all(|c| c.is_finite())).count() as u64,
+        non_finite: dets
+            .iter()
+            .filter(|&&i| !detections[i].position[..2].iter().all(|c| c.is_finite()))
+            .count() as u64,
         sum_error_m: matches.iter().map(|m| m.2).sum(),
     };
-    FrameScore { counts, matches, confusions }
+    FrameScore {
+        counts,
+        matches,
+        confusions,
+    }
 }

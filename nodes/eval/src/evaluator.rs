@@ -11,7 +11,11 @@ use std::fmt::Write as _;
 /// an empty name → `(none)`.
 pub fn scenario_type(name: &str) -> String {
     let t = name.split('-').next().unwrap_or("");
-    if t.is_empty() { "(none)".into() } else { t.to_string() }
+    if t.is_empty() {
+        "(none)".into()
+    } else {
+        t.to_string()
+    }
 }
 
 /// Running sums of one group of frames.
@@ -42,7 +46,11 @@ impl Group {
         self.sum_objects += m.n_objects as u64;
     }
     fn mean(&self, sum: f64) -> f64 {
-        if self.frames == 0 { 0.0 } else { sum / self.frames as f64 }
+        if self.frames == 0 {
+            0.0
+        } else {
+            sum / self.frames as f64
+        }
     }
     pub fn row(&self, scenario: &str) -> Row {
         Row {
@@ -104,17 +112,20 @@ impl Report {
         Metrics::from_rows(
             &self.label,
             self.rows.iter().map(|r| {
-                (r.scenario.as_str(), [
-                    ("accuracy", r.frame_accuracy_pct),
-                    ("accuracy_detectable", r.detectable_accuracy_pct),
-                    ("split", r.split_pct),
-                    ("merged", r.merged_pct),
-                    ("ari", r.mean_ari),
-                    ("v_measure", r.mean_v_measure),
-                    ("clusters_per_frame", r.mean_clusters),
-                    ("objects_per_frame", r.mean_objects),
-                    ("frames", r.frames as f64),
-                ])
+                (
+                    r.scenario.as_str(),
+                    [
+                        ("accuracy", r.frame_accuracy_pct),
+                        ("accuracy_detectable", r.detectable_accuracy_pct),
+                        ("split", r.split_pct),
+                        ("merged", r.merged_pct),
+                        ("ari", r.mean_ari),
+                        ("v_measure", r.mean_v_measure),
+                        ("clusters_per_frame", r.mean_clusters),
+                        ("objects_per_frame", r.mean_objects),
+                        ("frames", r.frames as f64),
+                    ],
+                )
             }),
         )
     }
@@ -124,13 +135,31 @@ impl Report {
         let _ = writeln!(
             s,
             "{:<10} {:>7} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>10} {:>10}",
-            "scenario", "frames", "acc %", "det. %", "split %", "merged %", "ARI", "V", "clusters", "objects"
+            "scenario",
+            "frames",
+            "acc %",
+            "det. %",
+            "split %",
+            "merged %",
+            "ARI",
+            "V",
+            "clusters",
+            "objects"
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
                 "{:<10} {:>7} {:>9.1} {:>9.1} {:>8.1} {:>8.1} {:>8.3} {:>8.3} {:>10.2} {:>10.2}",
-                r.scenario, r.frames, r.frame_accuracy_pct, r.detectable_accuracy_pct, r.split_pct, r.merged_pct, r.mean_ari, r.mean_v_measure, r.mean_clusters, r.mean_objects
+                r.scenario,
+                r.frames,
+                r.frame_accuracy_pct,
+                r.detectable_accuracy_pct,
+                r.split_pct,
+                r.merged_pct,
+                r.mean_ari,
+                r.mean_v_measure,
+                r.mean_clusters,
+                r.mean_objects
             );
         }
         let _ = writeln!(
@@ -178,7 +207,13 @@ impl Evaluator {
         match self.truths.remove(&seq) {
             Some(t) => self.evaluate(&c, &t),
             None => {
-                Self::buffer(&mut self.clusters, seq, c, self.max_pending, &mut self.evicted);
+                Self::buffer(
+                    &mut self.clusters,
+                    seq,
+                    c,
+                    self.max_pending,
+                    &mut self.evicted,
+                );
                 None
             }
         }
@@ -189,7 +224,13 @@ impl Evaluator {
         match self.clusters.remove(&seq) {
             Some(c) => self.evaluate(&c, &t),
             None => {
-                Self::buffer(&mut self.truths, seq, t, self.max_pending, &mut self.evicted);
+                Self::buffer(
+                    &mut self.truths,
+                    seq,
+                    t,
+                    self.max_pending,
+                    &mut self.evicted,
+                );
                 None
             }
         }
@@ -223,8 +264,17 @@ impl Evaluator {
             return None;
         }
         let m = metrics::evaluate(&c.labels, &t.point_labels, self.min_recall, self.min_purity);
-        let detectable = metrics::detectable_correct(&c.labels, &t.point_labels, self.min_recall, self.min_purity, self.min_object_points);
-        self.groups.entry(scenario_type(&t.scenario)).or_default().add(&m, detectable);
+        let detectable = metrics::detectable_correct(
+            &c.labels,
+            &t.point_labels,
+            self.min_recall,
+            self.min_purity,
+            self.min_object_points,
+        );
+        self.groups
+            .entry(scenario_type(&t.scenario))
+            .or_default()
+            .add(&m, detectable);
         self.all.add(&m, detectable);
         Some(m)
     }
@@ -252,7 +302,10 @@ mod tests {
 
     fn clusters(seq: u64, labels: &[i32]) -> ClusteredCloud {
         ClusteredCloud {
-            header: Header { seq, ..Default::default() },
+            header: Header {
+                seq,
+                ..Default::default()
+            },
             points: vec![Point::default(); labels.len()],
             labels: labels.to_vec(),
             n_clusters: 0,
@@ -262,7 +315,10 @@ mod tests {
 
     fn truth(seq: u64, scenario: &str, labels: &[i32]) -> GroundTruth {
         GroundTruth {
-            header: Header { seq, ..Default::default() },
+            header: Header {
+                seq,
+                ..Default::default()
+            },
             scenario: scenario.into(),
             objects: vec![],
             point_labels: labels.to_vec(),
@@ -283,7 +339,9 @@ mod tests {
         // clusters first
         assert!(e.push_clusters(clusters(1, &[0, 0])).is_none());
         assert!(e.push_clusters(clusters(2, &[0, 1])).is_none());
-        let m = e.push_truth(truth(1, "human-a", &[3, 3])).expect("seq 1 joined");
+        let m = e
+            .push_truth(truth(1, "human-a", &[3, 3]))
+            .expect("seq 1 joined");
         assert!(m.correct);
         // truth first
         assert!(e.push_truth(truth(3, "drone-b", &[1, 1])).is_none());
@@ -292,7 +350,9 @@ mod tests {
         // seq 2 still waits for its truth; a truth of another seq does not match it.
         assert!(e.push_truth(truth(4, "x", &[1, 1])).is_none());
         assert_eq!((e.all.frames, e.pending()), (2, 2));
-        let m = e.push_truth(truth(2, "drone-c", &[1, 1])).expect("seq 2 joined");
+        let m = e
+            .push_truth(truth(2, "drone-c", &[1, 1]))
+            .expect("seq 2 joined");
         assert!(!m.correct);
         assert_eq!(e.report("t").unmatched_at_end, 1);
     }
@@ -342,7 +402,9 @@ mod tests {
         assert_eq!((human.frames, human.correct), (2, 1));
         assert!((human.frame_accuracy_pct - 50.0).abs() < 1e-9);
         assert!((human.mean_ari - 0.5).abs() < 1e-9);
-        assert!((human.mean_clusters - 1.5).abs() < 1e-9 && (human.mean_objects - 2.0).abs() < 1e-9);
+        assert!(
+            (human.mean_clusters - 1.5).abs() < 1e-9 && (human.mean_objects - 2.0).abs() < 1e-9
+        );
         let all = &r.rows[3];
         assert_eq!((all.frames, all.correct), (4, 2));
         assert!((all.mean_ari - (1.0 + 0.0 + 4.0 / 7.0 + 1.0) / 4.0).abs() < 1e-9);

@@ -24,25 +24,56 @@ pub struct ClusterEvalConfig {
 
 impl Default for ClusterEvalConfig {
     fn default() -> Self {
-        ClusterEvalConfig { label: "cluster-eval".into(), min_recall: 0.8, min_purity: 0.8, min_object_points: 3, json: String::new(), max_pending: 1000, print: true }
+        ClusterEvalConfig {
+            label: "cluster-eval".into(),
+            min_recall: 0.8,
+            min_purity: 0.8,
+            min_object_points: 3,
+            json: String::new(),
+            max_pending: 1000,
+            print: true,
+        }
     }
 }
 
 impl ClusterEvalConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         ("label", "printed above the table"),
-        ("min_recall", "share of an object's points its matched cluster must hold for a correct frame, in (0, 1]"),
-        ("min_purity", "share of a matched cluster's points that must come from its object, in (0, 1]"),
-        ("min_object_points", "objects with fewer points are \"don't care\" in the detectable accuracy (det. %); 0 or 1 = none"),
-        ("json", "also write the table as JSON to this path (empty = off; parent dirs are created)"),
-        ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
-        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+        (
+            "min_recall",
+            "share of an object's points its matched cluster must hold for a correct frame, in (0, 1]",
+        ),
+        (
+            "min_purity",
+            "share of a matched cluster's points that must come from its object, in (0, 1]",
+        ),
+        (
+            "min_object_points",
+            "objects with fewer points are \"don't care\" in the detectable accuracy (det. %); 0 or 1 = none",
+        ),
+        (
+            "json",
+            "also write the table as JSON to this path (empty = off; parent dirs are created)",
+        ),
+        (
+            "max_pending",
+            "messages buffered per input while waiting for the partner of the same seq (oldest evicted)",
+        ),
+        (
+            "print",
+            "print the table at end of stream (the figures also go out on `metrics`)",
+        ),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
-        for (name, v) in [("min_recall", self.min_recall), ("min_purity", self.min_purity)] {
+        for (name, v) in [
+            ("min_recall", self.min_recall),
+            ("min_purity", self.min_purity),
+        ] {
             if !(v.is_finite() && v > 0.0 && v <= 1.0) {
-                return Err(NodeError::new(format!("config.{name}: must be in (0, 1], got {v}")));
+                return Err(NodeError::new(format!(
+                    "config.{name}: must be in (0, 1], got {v}"
+                )));
             }
         }
         if self.max_pending == 0 {
@@ -65,11 +96,13 @@ pub struct ClusterEval {
 impl Node for ClusterEval {
     type Config = ClusterEvalConfig;
     const KIND: &'static str = "cluster-eval";
-    const DESCRIPTION: &'static str =
-        "scores clusters against ground truth (joined by seq): frame accuracy, ARI, V-measure per scenario type";
+    const DESCRIPTION: &'static str = "scores clusters against ground truth (joined by seq): frame accuracy, ARI, V-measure per scenario type";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<ClusteredCloud>("clusters"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn outputs() -> Vec<Port> {
         // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
@@ -122,13 +155,35 @@ mod tests {
         assert_eq!(c, ClusterEvalConfig::default());
         assert!(c.check().is_ok());
         assert!(serde_json::from_str::<ClusterEvalConfig>(r#"{"min_recal": 0.5}"#).is_err());
-        for bad in [r#"{"min_recall": 0}"#, r#"{"min_purity": 1.5}"#, r#"{"max_pending": 0}"#] {
+        for bad in [
+            r#"{"min_recall": 0}"#,
+            r#"{"min_purity": 1.5}"#,
+            r#"{"max_pending": 0}"#,
+        ] {
             let c: ClusterEvalConfig = serde_json::from_str(bad).unwrap();
             assert!(c.check().is_err(), "{bad}");
         }
-        assert!(ClusterEvalConfig { min_recall: 1.0, ..Default::default() }.check().is_ok());
+        assert!(
+            ClusterEvalConfig {
+                min_recall: 1.0,
+                ..Default::default()
+            }
+            .check()
+            .is_ok()
+        );
         let documented: Vec<&str> = ClusterEval::config_docs().iter().map(|d| d.0).collect();
-        assert_eq!(documented, ["label", "min_recall", "min_purity", "min_object_points", "json", "max_pending", "print"]);
+        assert_eq!(
+            documented,
+            [
+                "label",
+                "min_recall",
+                "min_purity",
+                "min_object_points",
+                "json",
+                "max_pending",
+                "print"
+            ]
+        );
     }
 
     #[test]
@@ -137,7 +192,8 @@ mod tests {
         let path = dir.join("a/b/report.json");
         let report = Evaluator::new(0.8, 0.8, 10).report("x");
         write_json(&path, &report).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         assert_eq!(v["rows"][0]["scenario"], "all");
         // A file where a directory is needed: the error names the path.
         let blocked = path.join("nested.json");

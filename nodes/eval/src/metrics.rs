@@ -44,11 +44,18 @@ pub fn split_and_merged(clusters: &[i32], truth: &[i32]) -> (bool, bool) {
     let big = |t: i32, n: usize| n as f64 >= PIECE_SHARE * object_size[&t] as f64;
     let mut pieces_of_object: BTreeMap<i32, usize> = BTreeMap::new();
     let mut objects_in_cluster: BTreeMap<i32, usize> = BTreeMap::new();
-    for &(t, c) in overlap.iter().filter(|&(&(t, _), &n)| big(t, n)).map(|(k, _)| k) {
+    for &(t, c) in overlap
+        .iter()
+        .filter(|&(&(t, _), &n)| big(t, n))
+        .map(|(k, _)| k)
+    {
         *pieces_of_object.entry(t).or_default() += 1;
         *objects_in_cluster.entry(c).or_default() += 1;
     }
-    (pieces_of_object.values().any(|&k| k >= 2), objects_in_cluster.values().any(|&k| k >= 2))
+    (
+        pieces_of_object.values().any(|&k| k >= 2),
+        objects_in_cluster.values().any(|&k| k >= 2),
+    )
 }
 
 /// Evaluate one frame. `clusters` and `truth` should have the same length (the node skips
@@ -58,33 +65,75 @@ pub fn evaluate(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f6
     let (clusters, truth) = (&clusters[..len], &truth[..len]);
     let (n_clusters, n_objects, correct) = frame_correct(clusters, truth, min_recall, min_purity);
     // ARI / V-measure over the points that belong to an object; predicted noise is a label.
-    let (pred, real): (Vec<i32>, Vec<i32>) =
-        clusters.iter().zip(truth).filter(|(_, t)| **t >= 0).map(|(c, t)| (*c, *t)).unzip();
+    let (pred, real): (Vec<i32>, Vec<i32>) = clusters
+        .iter()
+        .zip(truth)
+        .filter(|(_, t)| **t >= 0)
+        .map(|(c, t)| (*c, *t))
+        .unzip();
     let (homogeneity, completeness, v_measure) = v_measure(&real, &pred);
     let (split, merged) = split_and_merged(clusters, truth);
     let ari = adjusted_rand_index(&real, &pred);
-    FrameMetrics { n_clusters, n_objects, correct, ari, v_measure, homogeneity, completeness, split, merged }
+    FrameMetrics {
+        n_clusters,
+        n_objects,
+        correct,
+        ari,
+        v_measure,
+        homogeneity,
+        completeness,
+        split,
+        merged,
+    }
 }
 
 /// Frame correctness with objects of fewer than `min_points` points as "don't care":
 /// their points are dropped from the frame (from both labelings) before the usual check,
 /// so such an object is neither required nor penalised when found. With `min_points` ≤ 1
 /// this is [`frame_correct`]'s verdict.
-pub fn detectable_correct(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f64, min_points: usize) -> bool {
+pub fn detectable_correct(
+    clusters: &[i32],
+    truth: &[i32],
+    min_recall: f64,
+    min_purity: f64,
+    min_points: usize,
+) -> bool {
     let len = clusters.len().min(truth.len());
     let mut sizes: BTreeMap<i32, usize> = BTreeMap::new();
     for &t in truth[..len].iter().filter(|t| **t >= 0) {
         *sizes.entry(t).or_default() += 1;
     }
     let keep = |t: &i32| *t < 0 || sizes.get(t).is_some_and(|&n| n >= min_points);
-    let (c, t): (Vec<i32>, Vec<i32>) = clusters[..len].iter().zip(&truth[..len]).filter(|(_, t)| keep(t)).map(|(c, t)| (*c, *t)).unzip();
+    let (c, t): (Vec<i32>, Vec<i32>) = clusters[..len]
+        .iter()
+        .zip(&truth[..len])
+        .filter(|(_, t)| keep(t))
+        .map(|(c, t)| (*c, *t))
+        .unzip();
     frame_correct(&c, &t, min_recall, min_purity).2
 }
 
 /// `(n_clusters, n_objects, correct)`: see the crate README for the definition.
-pub fn frame_correct(clusters: &[i32], truth: &[i32], min_recall: f64, min_purity: f64) -> (usize, usize, bool) {
-    let cluster_ids: Vec<i32> = clusters.iter().copied().filter(|&c| c >= 0).collect::<BTreeSet<_>>().into_iter().collect();
-    let object_ids: Vec<i32> = truth.iter().copied().filter(|&t| t >= 0).collect::<BTreeSet<_>>().into_iter().collect();
+pub fn frame_correct(
+    clusters: &[i32],
+    truth: &[i32],
+    min_recall: f64,
+    min_purity: f64,
+) -> (usize, usize, bool) {
+    let cluster_ids: Vec<i32> = clusters
+        .iter()
+        .copied()
+        .filter(|&c| c >= 0)
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let object_ids: Vec<i32> = truth
+        .iter()
+        .copied()
+        .filter(|&t| t >= 0)
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
     let (nc, no) = (cluster_ids.len(), object_ids.len());
     if nc != no {
         return (nc, no, false);
@@ -92,8 +141,16 @@ pub fn frame_correct(clusters: &[i32], truth: &[i32], min_recall: f64, min_purit
     if no == 0 {
         return (0, 0, true);
     }
-    let ci: BTreeMap<i32, usize> = cluster_ids.iter().enumerate().map(|(i, &c)| (c, i)).collect();
-    let oi: BTreeMap<i32, usize> = object_ids.iter().enumerate().map(|(i, &o)| (o, i)).collect();
+    let ci: BTreeMap<i32, usize> = cluster_ids
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| (c, i))
+        .collect();
+    let oi: BTreeMap<i32, usize> = object_ids
+        .iter()
+        .enumerate()
+        .map(|(i, &o)| (o, i))
+        .collect();
     let mut overlap = vec![vec![0usize; nc]; no];
     let mut cluster_size = vec![0usize; nc];
     let mut object_size = vec![0usize; no];
@@ -137,8 +194,10 @@ pub fn best_matching(overlap: &[Vec<usize>]) -> Vec<usize> {
         });
         best.1
     } else {
-        let mut pairs: Vec<(usize, usize, usize)> =
-            (0..n).flat_map(|o| (0..n).map(move |c| (o, c))).map(|(o, c)| (overlap[o][c], o, c)).collect();
+        let mut pairs: Vec<(usize, usize, usize)> = (0..n)
+            .flat_map(|o| (0..n).map(move |c| (o, c)))
+            .map(|(o, c)| (overlap[o][c], o, c))
+            .collect();
         pairs.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut assignment = vec![usize::MAX; n];
         let mut taken = vec![false; n];
@@ -174,7 +233,12 @@ fn contingency(truth: &[i32], pred: &[i32]) -> (Vec<usize>, Vec<usize>, Vec<usiz
         *rows.entry(t).or_default() += 1;
         *cols.entry(p).or_default() += 1;
     }
-    (cells.into_values().collect(), rows.into_values().collect(), cols.into_values().collect(), truth.len())
+    (
+        cells.into_values().collect(),
+        rows.into_values().collect(),
+        cols.into_values().collect(),
+        truth.len(),
+    )
 }
 
 fn pairs(n: usize) -> f64 {
@@ -196,12 +260,21 @@ pub fn adjusted_rand_index(truth: &[i32], pred: &[i32]) -> f64 {
     let expected = a * b / pairs(n);
     let max = (a + b) / 2.0;
     let denom = max - expected;
-    if denom.abs() < 1e-12 { 1.0 } else { (index - expected) / denom }
+    if denom.abs() < 1e-12 {
+        1.0
+    } else {
+        (index - expected) / denom
+    }
 }
 
 fn entropy(counts: &[usize], n: usize) -> f64 {
     let n = n as f64;
-    counts.iter().filter(|&&c| c > 0).map(|&c| c as f64 / n).map(|p| -p * p.ln()).sum()
+    counts
+        .iter()
+        .filter(|&&c| c > 0)
+        .map(|&c| c as f64 / n)
+        .map(|p| -p * p.ln())
+        .sum()
 }
 
 /// `(homogeneity, completeness, v_measure)` with beta = 1, as sklearn's
@@ -233,9 +306,21 @@ pub fn v_measure(truth: &[i32], pred: &[i32]) -> (f64, f64, f64) {
     let rows: Vec<usize> = row_of.into_values().collect();
     let cols: Vec<usize> = col_of.into_values().collect();
     let (h_c, h_k) = (entropy(&rows, n), entropy(&cols, n));
-    let h = if h_c <= 1e-15 { 1.0 } else { 1.0 - h_c_given_k / h_c };
-    let c = if h_k <= 1e-15 { 1.0 } else { 1.0 - h_k_given_c / h_k };
-    let v = if h + c <= 0.0 { 0.0 } else { 2.0 * h * c / (h + c) };
+    let h = if h_c <= 1e-15 {
+        1.0
+    } else {
+        1.0 - h_c_given_k / h_c
+    };
+    let c = if h_k <= 1e-15 {
+        1.0
+    } else {
+        1.0 - h_k_given_c / h_k
+    };
+    let v = if h + c <= 0.0 {
+        0.0
+    } else {
+        2.0 * h * c / (h + c)
+    };
     (h, c, v)
 }
 
@@ -324,12 +409,24 @@ mod tests {
         let ari = adjusted_rand_index(&[0, 0, 1, 1], &[0, 0, 1, 2]);
         assert!(close(ari, 4.0 / 7.0), "{ari}");
         let (h, c, v) = v_measure(&[0, 0, 1, 1], &[0, 0, 1, 2]);
-        assert!(close(h, 1.0) && close(c, 2.0 / 3.0) && close(v, 0.8), "{h} {c} {v}");
+        assert!(
+            close(h, 1.0) && close(c, 2.0 / 3.0) && close(v, 0.8),
+            "{h} {c} {v}"
+        );
         // sklearn: adjusted_rand_score([0,0,1,1],[1,1,0,0]) = 1.0; ([0,0,0,0],[0,1,2,3]) = 0.0
-        assert!(close(adjusted_rand_index(&[0, 0, 1, 1], &[1, 1, 0, 0]), 1.0));
-        assert!(close(adjusted_rand_index(&[0, 0, 0, 0], &[0, 1, 2, 3]), 0.0));
+        assert!(close(
+            adjusted_rand_index(&[0, 0, 1, 1], &[1, 1, 0, 0]),
+            1.0
+        ));
+        assert!(close(
+            adjusted_rand_index(&[0, 0, 0, 0], &[0, 1, 2, 3]),
+            0.0
+        ));
         // sklearn: adjusted_rand_score([0,0,1,2],[0,0,1,1]) = 0.5714285714 (symmetric)
-        assert!(close(adjusted_rand_index(&[0, 0, 1, 2], &[0, 0, 1, 1]), 4.0 / 7.0));
+        assert!(close(
+            adjusted_rand_index(&[0, 0, 1, 2], &[0, 0, 1, 1]),
+            4.0 / 7.0
+        ));
         // sklearn: v_measure_score([0,0,0,0],[0,1,2,3]) = 0.0
         assert!(close(v_measure(&[0, 0, 0, 0], &[0, 1, 2, 3]).2, 0.0));
     }
@@ -337,11 +434,20 @@ mod tests {
     #[test]
     fn split_and_merged_count_real_pieces_only() {
         // Object 1 in two halves: split. One stray point of 10 elsewhere: not a split.
-        assert_eq!(split_and_merged(&[0, 0, 1, 1], &[1, 1, 1, 1]), (true, false));
+        assert_eq!(
+            split_and_merged(&[0, 0, 1, 1], &[1, 1, 1, 1]),
+            (true, false)
+        );
         let stray = [0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1];
-        assert_eq!(split_and_merged(&stray, &[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2]), (false, false));
+        assert_eq!(
+            split_and_merged(&stray, &[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2]),
+            (false, false)
+        );
         // A drone merged into a head: one cluster holds both objects.
-        assert_eq!(split_and_merged(&[0, 0, 0, 0, 0], &[1, 1, 1, 2, 2]), (false, true));
+        assert_eq!(
+            split_and_merged(&[0, 0, 0, 0, 0], &[1, 1, 1, 2, 2]),
+            (false, true)
+        );
         // Noise and clutter are neither; both at once are possible.
         assert_eq!(split_and_merged(&[-1, -1, 0], &[1, 1, -1]), (false, false));
         assert_eq!(split_and_merged(&[0, 1, 1, 1], &[1, 1, 2, 2]), (true, true));
@@ -353,9 +459,15 @@ mod tests {
         // Object 1 (4 points) found; object 2 has 2 points, left as noise.
         let truth = [1, 1, 1, 1, 2, 2, -1];
         let missed = [0, 0, 0, 0, -1, -1, -1];
-        assert!(!frame_correct(&missed, &truth, 0.8, 0.8).2, "strictly, object 2 is missing");
+        assert!(
+            !frame_correct(&missed, &truth, 0.8, 0.8).2,
+            "strictly, object 2 is missing"
+        );
         assert!(detectable_correct(&missed, &truth, 0.8, 0.8, 3));
-        assert!(!detectable_correct(&missed, &truth, 0.8, 0.8, 2), "2 points are detectable at min 2");
+        assert!(
+            !detectable_correct(&missed, &truth, 0.8, 0.8, 2),
+            "2 points are detectable at min 2"
+        );
         assert!(!detectable_correct(&missed, &truth, 0.8, 0.8, 0));
         // Found anyway: not penalised (its cluster vanishes with its points).
         let found = [0, 0, 0, 0, 1, 1, -1];
@@ -369,7 +481,12 @@ mod tests {
 
     #[test]
     fn degenerate_cases_are_never_nan() {
-        for (t, p) in [(vec![], vec![]), (vec![3], vec![-1]), (vec![1, 1, 1], vec![4, 4, 4]), (vec![0, 1, 2], vec![5, 6, 7])] {
+        for (t, p) in [
+            (vec![], vec![]),
+            (vec![3], vec![-1]),
+            (vec![1, 1, 1], vec![4, 4, 4]),
+            (vec![0, 1, 2], vec![5, 6, 7]),
+        ] {
             let ari = adjusted_rand_index(&t, &p);
             let (h, c, v) = v_measure(&t, &p);
             assert_eq!((ari, h, c, v), (1.0, 1.0, 1.0, 1.0), "{t:?} {p:?}");
@@ -383,7 +500,9 @@ mod tests {
         assert_eq!(best_matching(&overlap), vec![1, 0]);
         // Ten objects, identity is best: the greedy path finds it.
         let n = 10;
-        let overlap: Vec<Vec<usize>> = (0..n).map(|o| (0..n).map(|c| if o == c { 10 } else { 1 }).collect()).collect();
+        let overlap: Vec<Vec<usize>> = (0..n)
+            .map(|o| (0..n).map(|c| if o == c { 10 } else { 1 }).collect())
+            .collect();
         assert_eq!(best_matching(&overlap), (0..n).collect::<Vec<_>>());
     }
 }

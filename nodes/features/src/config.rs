@@ -16,14 +16,24 @@ pub struct FeatureDatasetConfig {
 impl Default for FeatureDatasetConfig {
     fn default() -> Self {
         // `path` has no sensible default: an empty one is refused by `check`.
-        FeatureDatasetConfig { path: String::new(), max_pending: 1000, label_distance: 0.6 }
+        FeatureDatasetConfig {
+            path: String::new(),
+            max_pending: 1000,
+            label_distance: 0.6,
+        }
     }
 }
 
 impl FeatureDatasetConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("path", "CSV file to write (required; parent dirs are created, an existing file is replaced)"),
-        ("max_pending", "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1"),
+        (
+            "path",
+            "CSV file to write (required; parent dirs are created, an existing file is replaced)",
+        ),
+        (
+            "max_pending",
+            "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1",
+        ),
         (
             "label_distance",
             "m; truth without point labels (objects only, e.g. kinect-truth): a point is the nearest object's within this x-y distance, else noise; > 0",
@@ -33,13 +43,18 @@ impl FeatureDatasetConfig {
     /// No side effects: `runtime check` calls this; the file is created by the node.
     pub fn check(&self) -> Result<(), NodeError> {
         if self.path.trim().is_empty() {
-            return Err(NodeError::new("config.path: required (the CSV file to write)"));
+            return Err(NodeError::new(
+                "config.path: required (the CSV file to write)",
+            ));
         }
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
         }
         if !(self.label_distance.is_finite() && self.label_distance > 0.0) {
-            return Err(NodeError::new(format!("config.label_distance: must be a distance > 0 m, got {}", self.label_distance)));
+            return Err(NodeError::new(format!(
+                "config.label_distance: must be a distance > 0 m, got {}",
+                self.label_distance
+            )));
         }
         Ok(())
     }

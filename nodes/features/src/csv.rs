@@ -1,16 +1,29 @@
 //! The dataset's CSV format: one row per cluster, the columns of [`header`].
 
-use runtime_sdk::schemas::{FEATURE_NAMES, N_FEATURES};
+use runtime_sdk::schemas::{FeatureSet, N_FEATURES};
 use std::fmt::Write as _;
 
-/// The columns before the features, which follow in `FEATURE_NAMES` order.
-pub const KEY_COLUMNS: [&str; 7] = ["scenario", "seq", "stamp_ns", "cluster_id", "object_id", "label", "purity"];
+/// The columns before the features, which follow in the feature set's order.
+pub const KEY_COLUMNS: [&str; 7] = [
+    "scenario",
+    "seq",
+    "stamp_ns",
+    "cluster_id",
+    "object_id",
+    "label",
+    "purity",
+];
 
-/// The header line (without the newline). Built from `FEATURE_NAMES` so that the file
-/// and the model input contract cannot drift apart.
+/// The header line (without the newline) of the paper's set.
 pub fn header() -> String {
+    header_of(FeatureSet::Paper)
+}
+
+/// The header line (without the newline). Built from the set's names so that the file
+/// and the model input contract cannot drift apart: `train` reads the set from it.
+pub fn header_of(set: FeatureSet) -> String {
     let mut columns: Vec<&str> = KEY_COLUMNS.to_vec();
-    columns.extend(FEATURE_NAMES);
+    columns.extend(set.names());
     columns.join(",")
 }
 
@@ -32,7 +45,11 @@ pub struct Row<'a> {
 /// exponent notation.
 pub fn line(row: &Row<'_>) -> String {
     let mut s = quoted(row.scenario);
-    let _ = write!(s, ",{},{},{},{},{},{}", row.seq, row.stamp_ns, row.cluster_id, row.object_id, row.label, row.purity);
+    let _ = write!(
+        s,
+        ",{},{},{},{},{},{}",
+        row.seq, row.stamp_ns, row.cluster_id, row.object_id, row.label, row.purity
+    );
     for v in row.values {
         let _ = write!(s, ",{v}");
     }
@@ -41,5 +58,9 @@ pub fn line(row: &Row<'_>) -> String {
 
 /// RFC 4180 quoting, only when needed: scenario names are free text in recordings.
 pub fn quoted(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) { format!("\"{}\"", field.replace('"', "\"\"")) } else { field.to_string() }
+    if field.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_string()
+    }
 }

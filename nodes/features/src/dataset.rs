@@ -3,10 +3,10 @@
 
 use crate::config::FeatureDatasetConfig;
 use crate::csv::{self, Row};
-use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use crate::labels::{NOISE, class_label, majorities};
 use runtime_sdk::NodeError;
-use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, GroundTruth};
+use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, FeatureSet, GroundTruth};
+use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -17,6 +17,10 @@ pub struct Dataset<W: Write> {
     name: String,
     join: ClusterJoin<ClusterFeatures>,
     label_distance: f32,
+    /// The feature set of the header once written: the first frame's (the paper's if
+    /// the stream ends without one). A later frame of another set is an error, not a
+    /// file whose columns lie.
+    header: Option<FeatureSet>,
     pub rows: u64,
     pub frames: u64,
     /// Rows per label −1, 0, 1 (index label + 1).
@@ -30,25 +34,35 @@ impl Dataset<BufWriter<File>> {
     pub fn create(config: &FeatureDatasetConfig) -> Result<Self, NodeError> {
         config.check()?;
         let path = Path::new(&config.path);
-        let fail = |e: std::io::Error| NodeError::new(format!("config.path: cannot create {}: {e}", path.display()));
+        let fail = |e: std::io::Error| {
+            NodeError::new(format!(
+                "config.path: cannot create {}: {e}",
+                path.display()
+            ))
+        };
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(fail)?;
         }
         let file = File::create(path).map_err(fail)?;
-        let mut dataset = Dataset::new(BufWriter::new(file), config.path.clone(), config.max_pending)?;
+        let mut dataset = Dataset::new(
+            BufWriter::new(file),
+            config.path.clone(),
+            config.max_pending,
+        )?;
         dataset.label_distance = config.label_distance;
         Ok(dataset)
     }
 }
 
 impl<W: Write> Dataset<W> {
-    pub fn new(mut writer: W, name: String, max_pending: usize) -> Result<Self, NodeError> {
-        writeln!(writer, "{}", csv::header()).map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
+    /// The header is written with the first frame, whose feature set it names.
+    pub fn new(writer: W, name: String, max_pending: usize) -> Result<Self, NodeError> {
         Ok(Dataset {
             writer,
             name,
             join: ClusterJoin::new(max_pending),
             label_distance: 0.6,
+            header: None,
             rows: 0,
             frames: 0,
             balance: [0; 3],
@@ -81,20 +95,40 @@ impl<W: Write> Dataset<W> {
 
     /// End of stream (or Ctrl-C): flushes, and returns the summary to print.
     pub fn finish(&mut self) -> Result<String, NodeError> {
+        if self.header.is_none() {
+            self.write_header(FeatureSet::Paper)?;
+        }
         self.writer.flush().map_err(|e| self.io_error(e))?;
         Ok(self.summary())
     }
 
     pub fn summary(&self) -> String {
-        let mut s = format!("{}: {} rows from {} frames\n", self.name, self.rows, self.frames);
+        let mut s = format!(
+            "{}: {} rows from {} frames\n",
+            self.name, self.rows, self.frames
+        );
         for (i, name) in ["noise", "drone", "human"].iter().enumerate() {
             let n = self.balance[i];
-            let pct = if self.rows == 0 { 0.0 } else { n as f64 * 100.0 / self.rows as f64 };
-            s += &format!("  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n", i as i32 - 1);
+            let pct = if self.rows == 0 {
+                0.0
+            } else {
+                n as f64 * 100.0 / self.rows as f64
+            };
+            s += &format!(
+                "  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n",
+                i as i32 - 1
+            );
         }
-        s += &format!("  evicted: {}, unmatched at end: {}\n", self.join.evicted, self.join.pending());
+        s += &format!(
+            "  evicted: {}, unmatched at end: {}\n",
+            self.join.evicted,
+            self.join.pending()
+        );
         if self.unclassed > 0 {
-            s += &format!("  {} rows of objects that are neither drone nor human (label -1)\n", self.unclassed);
+            s += &format!(
+                "  {} rows of objects that are neither drone nor human (label -1)\n",
+                self.unclassed
+            );
         }
         s
     }
@@ -103,12 +137,42 @@ impl<W: Write> Dataset<W> {
         NodeError::new(format!("cannot write {}: {e}", self.name))
     }
 
-    fn write_frame(&mut self, frame: Option<ClusterFrame<ClusterFeatures>>) -> Result<(), NodeError> {
-        let Some(ClusterFrame { items: features, clusters, truth }) = frame else { return Ok(()) };
+    fn write_header(&mut self, set: FeatureSet) -> Result<(), NodeError> {
+        writeln!(self.writer, "{}", csv::header_of(set)).map_err(|e| self.io_error(e))?;
+        self.header = Some(set);
+        Ok(())
+    }
+
+    fn write_frame(
+        &mut self,
+        frame: Option<ClusterFrame<ClusterFeatures>>,
+    ) -> Result<(), NodeError> {
+        let Some(ClusterFrame {
+            items: features,
+            clusters,
+            truth,
+        }) = frame
+        else {
+            return Ok(());
+        };
         let seq = clusters.header.seq;
+        match self.header {
+            None => self.write_header(features.feature_set)?,
+            Some(set) if set != features.feature_set => {
+                return Err(NodeError::new(format!(
+                    "seq {seq}: features of the `{}` set, but {} holds the `{}` set (one file, one set)",
+                    features.feature_set.name(),
+                    self.name,
+                    set.name()
+                )));
+            }
+            Some(_) => {}
+        }
         let (n_points, n_labels) = (clusters.points.len(), clusters.labels.len());
         if n_labels != n_points {
-            return Err(NodeError::new(format!("seq {seq}: clusters message has {n_labels} labels for {n_points} points")));
+            return Err(NodeError::new(format!(
+                "seq {seq}: clusters message has {n_labels} labels for {n_points} points"
+            )));
         }
         // Objects without point labels (a Kinect's skeleton): a point is the nearest
         // object's within label_distance in x-y.
@@ -151,7 +215,10 @@ impl<W: Write> Dataset<W> {
             writeln!(self.writer, "{}", csv::line(&row)).map_err(|e| self.io_error(e))?;
             self.rows += 1;
             // label is −1, 0 or 1 by construction; `get_mut` keeps that from ever panicking.
-            if let Some(n) = usize::try_from(label + 1).ok().and_then(|i| self.balance.get_mut(i)) {
+            if let Some(n) = usize::try_from(label + 1)
+                .ok()
+                .and_then(|i| self.balance.get_mut(i))
+            {
                 *n += 1;
             }
         }
@@ -169,7 +236,12 @@ fn nearest_object_labels(clusters: &ClusteredCloud, truth: &GroundTruth, max: f3
             truth
                 .objects
                 .iter()
-                .map(|o| ((o.position[0] - p.x).hypot(o.position[1] - p.y), o.id as i32))
+                .map(|o| {
+                    (
+                        (o.position[0] - p.x).hypot(o.position[1] - p.y),
+                        o.id as i32,
+                    )
+                })
                 .filter(|(d, _)| *d <= max)
                 .min_by(|a, b| a.0.total_cmp(&b.0))
                 .map_or(NOISE, |(_, id)| id)

@@ -13,11 +13,14 @@ pub struct FeatureDataset {
 impl Node for FeatureDataset {
     type Config = FeatureDatasetConfig;
     const KIND: &'static str = "feature-dataset";
-    const DESCRIPTION: &'static str =
-        "writes cluster features labelled by their majority truth object (drone 0, human 1, noise -1) as CSV";
+    const DESCRIPTION: &'static str = "writes cluster features labelled by their majority truth object (drone 0, human 1, noise -1) as CSV";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<ClusterFeatures>("features"), Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<ClusterFeatures>("features"),
+            Port::of::<ClusteredCloud>("clusters"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         FeatureDatasetConfig::DOCS.to_vec()
@@ -26,7 +29,9 @@ impl Node for FeatureDataset {
         config.check()
     }
     fn new(config: FeatureDatasetConfig) -> Result<Self, NodeError> {
-        Ok(FeatureDataset { dataset: Dataset::create(&config)? })
+        Ok(FeatureDataset {
+            dataset: Dataset::create(&config)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
         match input.port {

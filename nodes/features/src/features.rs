@@ -64,7 +64,8 @@ impl Acc {
         for axis in 0..3 {
             values[CENTER_X + axis] = (self.sum[axis] / n) as f32;
             // In f64: max − min of two large f32 of opposite sign can overflow f32.
-            values[EXTENT_X + axis] = (f64::from(self.max[axis]) - f64::from(self.min[axis])) as f32;
+            values[EXTENT_X + axis] =
+                (f64::from(self.max[axis]) - f64::from(self.min[axis])) as f32;
         }
         values[MEAN_POWER] = (self.sum_power / n) as f32;
         values[MEAN_VELOCITY] = self.mean_v as f32;
@@ -86,6 +87,18 @@ pub fn features_of(cloud: &ClusteredCloud) -> Vec<ClusterFeature> {
             clusters.entry(label).or_insert_with(Acc::new).add(p);
         }
     }
-    clusters.into_iter().map(|(cluster_id, acc)| ClusterFeature { cluster_id, values: acc.values() }).collect()
+    clusters
+        .into_iter()
+        .map(|(cluster_id, acc)| {
+            let values = acc.values();
+            let centre = [values[CENTER_X], values[CENTER_X + 1], values[CENTER_X + 2]];
+            let extent = [values[EXTENT_X], values[EXTENT_X + 1], values[EXTENT_X + 2]];
+            ClusterFeature {
+                cluster_id,
+                values,
+                centre,
+                extent,
+            }
+        })
+        .collect()
 }
-

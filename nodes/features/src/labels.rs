@@ -22,7 +22,10 @@ pub fn class_label(truth: &GroundTruth, object_id: i32) -> Option<i32> {
     if object_id < 0 {
         return Some(NOISE);
     }
-    let object = truth.objects.iter().find(|o| i64::from(o.id) == i64::from(object_id))?;
+    let object = truth
+        .objects
+        .iter()
+        .find(|o| i64::from(o.id) == i64::from(object_id))?;
     match object.class {
         Class::Drone => Some(DRONE),
         Class::Human => Some(HUMAN),

@@ -14,11 +14,18 @@ use std::hint::black_box;
 
 fn frame(seed: u64, centres: &[[f32; 3]], per_blob: usize, clutter: usize) -> Vec<[f32; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (across, tall) = (Normal::new(0.0f32, 0.15).expect("σ > 0"), Normal::new(0.0f32, 0.4).expect("σ > 0"));
+    let (across, tall) = (
+        Normal::new(0.0f32, 0.15).expect("σ > 0"),
+        Normal::new(0.0f32, 0.4).expect("σ > 0"),
+    );
     let mut points = Vec::new();
     for centre in centres {
         for _ in 0..per_blob {
-            points.push([centre[0] + across.sample(&mut rng), centre[1] + across.sample(&mut rng), centre[2] + tall.sample(&mut rng)]);
+            points.push([
+                centre[0] + across.sample(&mut rng),
+                centre[1] + across.sample(&mut rng),
+                centre[2] + tall.sample(&mut rng),
+            ]);
         }
     }
     points.extend((0..clutter).map(|_| [7.0f32, 5.0, 3.0].map(|side| rng.random_range(0.0..side))));
@@ -28,11 +35,26 @@ fn frame(seed: u64, centres: &[[f32; 3]], per_blob: usize, clutter: usize) -> Ve
 fn bench_hdbscan(c: &mut Criterion) {
     let params = HdbscanParams::default();
     let small = frame(11, &[[2.0, 2.0, 1.0], [4.5, 3.0, 1.0]], 40, 20);
-    let large = frame(12, &[[1.0, 1.0, 1.0], [3.0, 1.5, 1.0], [5.5, 1.0, 1.0], [2.0, 4.0, 1.0], [5.0, 4.0, 1.0]], 160, 200);
+    let large = frame(
+        12,
+        &[
+            [1.0, 1.0, 1.0],
+            [3.0, 1.5, 1.0],
+            [5.5, 1.0, 1.0],
+            [2.0, 4.0, 1.0],
+            [5.0, 4.0, 1.0],
+        ],
+        160,
+        200,
+    );
     for (name, points) in [("hdbscan/100", &small), ("hdbscan/1000", &large)] {
         if let Ok(result) = hdbscan(points, &params) {
             let noise = result.labels.iter().filter(|&&l| l < 0).count();
-            eprintln!("{} points: {} clusters, {noise} noise", points.len(), result.n_clusters);
+            eprintln!(
+                "{} points: {} clusters, {noise} noise",
+                points.len(),
+                result.n_clusters
+            );
         }
         c.bench_function(name, |b| b.iter(|| hdbscan(black_box(points), &params)));
     }

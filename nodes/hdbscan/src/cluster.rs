@@ -31,7 +31,13 @@ pub struct HdbscanParams {
 
 impl Default for HdbscanParams {
     fn default() -> Self {
-        HdbscanParams { min_cluster_size: 4, min_samples: None, z_scale: 1.0, allow_single_cluster: true, cluster_selection_epsilon: 0.0 }
+        HdbscanParams {
+            min_cluster_size: 4,
+            min_samples: None,
+            z_scale: 1.0,
+            allow_single_cluster: true,
+            cluster_selection_epsilon: 0.0,
+        }
     }
 }
 
@@ -43,17 +49,25 @@ impl HdbscanParams {
 
     pub fn validate(&self) -> Result<(), String> {
         if self.min_cluster_size < 2 {
-            return Err(format!("config.min_cluster_size: must be >= 2 (got {})", self.min_cluster_size));
+            return Err(format!(
+                "config.min_cluster_size: must be >= 2 (got {})",
+                self.min_cluster_size
+            ));
         }
         if self.min_samples == Some(0) {
             return Err("config.min_samples: must be >= 1 or null (got 0)".into());
         }
         if !(self.z_scale.is_finite() && self.z_scale > 0.0) {
-            return Err(format!("config.z_scale: must be finite and > 0 (got {})", self.z_scale));
+            return Err(format!(
+                "config.z_scale: must be finite and > 0 (got {})",
+                self.z_scale
+            ));
         }
         let eps = self.cluster_selection_epsilon;
         if !(eps.is_finite() && eps >= 0.0) {
-            return Err(format!("config.cluster_selection_epsilon: must be finite and >= 0 (got {eps})"));
+            return Err(format!(
+                "config.cluster_selection_epsilon: must be finite and >= 0 (got {eps})"
+            ));
         }
         Ok(())
     }
@@ -74,29 +88,44 @@ pub struct Clustering {
 pub fn hdbscan(points: &[[f32; 3]], params: &HdbscanParams) -> Result<Clustering, String> {
     params.validate()?;
     let mut labels = vec![NOISE; points.len()];
-    let finite: Vec<usize> = (0..points.len()).filter(|&i| points[i].iter().all(|c| c.is_finite())).collect();
+    let finite: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].iter().all(|c| c.is_finite()))
+        .collect();
     if finite.len() < params.min_cluster_size.max(params.min_samples()) {
-        return Ok(Clustering { labels, n_clusters: 0 });
+        return Ok(Clustering {
+            labels,
+            n_clusters: 0,
+        });
     }
     // f64: squared distances of finite f32 coordinates cannot overflow.
     let z_scale = f64::from(params.z_scale);
-    let data: Vec<Vec<f64>> =
-        finite.iter().map(|&i| points[i]).map(|[x, y, z]| vec![f64::from(x), f64::from(y), f64::from(z) * z_scale]).collect();
+    let data: Vec<Vec<f64>> = finite
+        .iter()
+        .map(|&i| points[i])
+        .map(|[x, y, z]| vec![f64::from(x), f64::from(y), f64::from(z) * z_scale])
+        .collect();
     let hyper = HdbscanHyperParams::builder()
         .min_cluster_size(params.min_cluster_size)
         .min_samples(params.min_samples())
         .allow_single_cluster(params.allow_single_cluster)
         .epsilon(f64::from(params.cluster_selection_epsilon))
         .build();
-    let raw = guarded(|| Hdbscan::new(&data, hyper).cluster())?.map_err(|e| format!("hdbscan: {e}"))?;
+    let raw =
+        guarded(|| Hdbscan::new(&data, hyper).cluster())?.map_err(|e| format!("hdbscan: {e}"))?;
     if raw.len() != finite.len() {
-        return Err(format!("hdbscan: {} labels for {} points", raw.len(), finite.len()));
+        return Err(format!(
+            "hdbscan: {} labels for {} points",
+            raw.len(),
+            finite.len()
+        ));
     }
     // Renumber in order of first appearance, i.e. of each cluster's lowest point index.
     let mut renumber: Vec<Option<i32>> = Vec::new();
     let mut n_clusters = 0;
     for (&i, &label) in finite.iter().zip(&raw) {
-        let Ok(label) = usize::try_from(label) else { continue };
+        let Ok(label) = usize::try_from(label) else {
+            continue;
+        };
         if renumber.len() <= label {
             renumber.resize(label + 1, None);
         }
@@ -105,7 +134,10 @@ pub fn hdbscan(points: &[[f32; 3]], params: &HdbscanParams) -> Result<Clustering
             n_clusters - 1
         });
     }
-    Ok(Clustering { labels, n_clusters: n_clusters as usize })
+    Ok(Clustering {
+        labels,
+        n_clusters: n_clusters as usize,
+    })
 }
 
 /// Runs `f`, turning a panic into an error carrying the panic message.

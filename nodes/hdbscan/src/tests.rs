@@ -7,7 +7,9 @@ use runtime_sdk::prelude::*;
 
 fn blob(rng: &mut ChaCha8Rng, centre: [f32; 3], sigma: f32, n: usize) -> Vec<[f32; 3]> {
     let normal = Normal::new(0.0f32, sigma).expect("σ > 0");
-    (0..n).map(|_| centre.map(|c| c + normal.sample(rng))).collect()
+    (0..n)
+        .map(|_| centre.map(|c| c + normal.sample(rng)))
+        .collect()
 }
 
 fn n_noise(labels: &[i32]) -> usize {
@@ -28,17 +30,55 @@ fn two_blobs_and_noise() -> Vec<[f32; 3]> {
 fn config_defaults_unknown_keys_and_errors_name_the_key() {
     let config: HdbscanParams = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, HdbscanParams::default());
-    assert_eq!((config.min_cluster_size, config.min_samples(), config.z_scale), (4, 4, 1.0));
-    let partial: HdbscanParams = serde_json::from_str(r#"{"min_samples": 2}"#).expect("partial config");
+    assert_eq!(
+        (
+            config.min_cluster_size,
+            config.min_samples(),
+            config.z_scale
+        ),
+        (4, 4, 1.0)
+    );
+    let partial: HdbscanParams =
+        serde_json::from_str(r#"{"min_samples": 2}"#).expect("partial config");
     assert_eq!((partial.min_cluster_size, partial.min_samples()), (4, 2));
     assert!(serde_json::from_str::<HdbscanParams>(r#"{"epsilon": 0.5}"#).is_err());
     let bad = |p: HdbscanParams| HdbscanNode::validate(&p).expect_err("invalid").0;
     let d = HdbscanParams::default;
-    assert_eq!(bad(HdbscanParams { min_cluster_size: 1, ..d() }), "config.min_cluster_size: must be >= 2 (got 1)");
-    assert!(bad(HdbscanParams { min_samples: Some(0), ..d() }).starts_with("config.min_samples:"));
-    assert!(bad(HdbscanParams { z_scale: f32::NAN, ..d() }).starts_with("config.z_scale:"));
-    assert!(bad(HdbscanParams { cluster_selection_epsilon: -0.1, ..d() }).starts_with("config.cluster_selection_epsilon:"));
-    assert!(HdbscanNode::new(HdbscanParams { z_scale: 0.0, ..d() }).is_err());
+    assert_eq!(
+        bad(HdbscanParams {
+            min_cluster_size: 1,
+            ..d()
+        }),
+        "config.min_cluster_size: must be >= 2 (got 1)"
+    );
+    assert!(
+        bad(HdbscanParams {
+            min_samples: Some(0),
+            ..d()
+        })
+        .starts_with("config.min_samples:")
+    );
+    assert!(
+        bad(HdbscanParams {
+            z_scale: f32::NAN,
+            ..d()
+        })
+        .starts_with("config.z_scale:")
+    );
+    assert!(
+        bad(HdbscanParams {
+            cluster_selection_epsilon: -0.1,
+            ..d()
+        })
+        .starts_with("config.cluster_selection_epsilon:")
+    );
+    assert!(
+        HdbscanNode::new(HdbscanParams {
+            z_scale: 0.0,
+            ..d()
+        })
+        .is_err()
+    );
 }
 
 #[test]
@@ -47,8 +87,16 @@ fn two_separated_blobs_and_noise() {
     let out = hdbscan(&points, &HdbscanParams::default()).expect("clusters");
     assert_eq!(out.n_clusters, 2);
     assert!(out.labels[..20].iter().all(|&l| l == 0), "{:?}", out.labels);
-    assert!(out.labels[20..40].iter().all(|&l| l == 1), "{:?}", out.labels);
-    assert!(out.labels[40..].iter().all(|&l| l == NOISE), "{:?}", out.labels);
+    assert!(
+        out.labels[20..40].iter().all(|&l| l == 1),
+        "{:?}",
+        out.labels
+    );
+    assert!(
+        out.labels[40..].iter().all(|&l| l == NOISE),
+        "{:?}",
+        out.labels
+    );
 }
 
 #[test]
@@ -60,7 +108,11 @@ fn variable_density_one_tight_one_loose_blob() {
     assert_eq!(out.n_clusters, 2);
     assert!(out.labels[..25].iter().all(|&l| l == 0), "{:?}", out.labels);
     // The loose blob is one cluster, mostly clustered (its outskirts may be noise).
-    assert!(out.labels[25..].iter().all(|&l| l == 1 || l == NOISE), "{:?}", out.labels);
+    assert!(
+        out.labels[25..].iter().all(|&l| l == 1 || l == NOISE),
+        "{:?}",
+        out.labels
+    );
     assert!(n_noise(&out.labels[25..]) <= 5, "{:?}", out.labels);
 }
 
@@ -69,9 +121,18 @@ fn tiny_frames_are_all_noise() {
     let params = HdbscanParams::default();
     let empty = hdbscan(&[], &params).expect("empty");
     assert_eq!((empty.labels.len(), empty.n_clusters), (0, 0));
-    assert_eq!(hdbscan(&[[1.0, 2.0, 3.0]], &params).expect("one point").labels, [NOISE]);
+    assert_eq!(
+        hdbscan(&[[1.0, 2.0, 3.0]], &params)
+            .expect("one point")
+            .labels,
+        [NOISE]
+    );
     // 3 points: fewer than min_samples (5), though min_cluster_size (2) would fit.
-    let few = HdbscanParams { min_cluster_size: 2, min_samples: Some(5), ..params };
+    let few = HdbscanParams {
+        min_cluster_size: 2,
+        min_samples: Some(5),
+        ..params
+    };
     let out = hdbscan(&[[0.0; 3], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0]], &few).expect("three points");
     assert_eq!((out.labels, out.n_clusters), (vec![NOISE; 3], 0));
 }
@@ -81,21 +142,41 @@ fn identical_points_never_panic() {
     for n in [4, 10, 300] {
         let points = vec![[1.0f32, 2.0, 1.0]; n];
         let single = hdbscan(&points, &HdbscanParams::default()).expect("duplicates");
-        assert_eq!((single.n_clusters, single.labels.clone()), (1, vec![0; n]), "n = {n}");
-        let none = hdbscan(&points, &HdbscanParams { allow_single_cluster: false, ..HdbscanParams::default() }).expect("duplicates");
+        assert_eq!(
+            (single.n_clusters, single.labels.clone()),
+            (1, vec![0; n]),
+            "n = {n}"
+        );
+        let none = hdbscan(
+            &points,
+            &HdbscanParams {
+                allow_single_cluster: false,
+                ..HdbscanParams::default()
+            },
+        )
+        .expect("duplicates");
         assert_eq!(none.n_clusters, 0, "n = {n}");
     }
     // Two stacks of duplicates: two clusters.
     let mut points = vec![[0.0f32; 3]; 10];
     points.extend(vec![[5.0f32; 3]; 10]);
-    assert_eq!(hdbscan(&points, &HdbscanParams::default()).expect("two stacks").n_clusters, 2);
+    assert_eq!(
+        hdbscan(&points, &HdbscanParams::default())
+            .expect("two stacks")
+            .n_clusters,
+        2
+    );
 }
 
 #[test]
 fn non_finite_points_are_noise_and_labels_map_back() {
     let clean = two_blobs_and_noise();
     let expected = hdbscan(&clean, &HdbscanParams::default()).expect("clean");
-    let bad = [[f32::NAN, 0.0, 0.0], [0.0, f32::INFINITY, 0.0], [0.0, 0.0, f32::NEG_INFINITY]];
+    let bad = [
+        [f32::NAN, 0.0, 0.0],
+        [0.0, f32::INFINITY, 0.0],
+        [0.0, 0.0, f32::NEG_INFINITY],
+    ];
     let mut points = Vec::new();
     let mut want = Vec::new();
     for (i, &p) in clean.iter().enumerate() {
@@ -127,7 +208,10 @@ fn clusters_are_numbered_by_lowest_point_index() {
     let out = hdbscan(&shuffled, &HdbscanParams::default()).expect("clusters");
     assert_eq!(out.labels[0], 0);
     assert_eq!(out.labels[26], 1);
-    assert_eq!(hdbscan(&shuffled, &HdbscanParams::default()).expect("again"), out);
+    assert_eq!(
+        hdbscan(&shuffled, &HdbscanParams::default()).expect("again"),
+        out
+    );
     // Interleaved: the first point's cluster is 0 whichever blob it is in.
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     for _ in 0..20 {
@@ -136,12 +220,17 @@ fn clusters_are_numbered_by_lowest_point_index() {
             mixed.swap(i, rng.random_range(0..=i));
         }
         let out = hdbscan(&mixed, &HdbscanParams::default()).expect("clusters");
-        let firsts: Vec<i32> = out.labels.iter().copied().filter(|&l| l >= 0).fold(Vec::new(), |mut seen, l| {
-            if !seen.contains(&l) {
-                seen.push(l);
-            }
-            seen
-        });
+        let firsts: Vec<i32> =
+            out.labels
+                .iter()
+                .copied()
+                .filter(|&l| l >= 0)
+                .fold(Vec::new(), |mut seen, l| {
+                    if !seen.contains(&l) {
+                        seen.push(l);
+                    }
+                    seen
+                });
         assert_eq!(firsts, (0..out.n_clusters as i32).collect::<Vec<_>>());
     }
 }
@@ -158,10 +247,20 @@ fn a_thousand_points_use_the_kd_tree_path() {
     assert!(out.n_clusters >= 5, "{}", out.n_clusters);
     // No cluster spans two blobs; the duplicates are one cluster.
     for label in 0..out.n_clusters as i32 {
-        let blobs: Vec<usize> = (0..points.len()).filter(|&i| out.labels[i] == label).map(|i| i / 200).collect();
-        assert!(blobs.iter().all(|&b| b == blobs[0]), "cluster {label} spans blobs");
+        let blobs: Vec<usize> = (0..points.len())
+            .filter(|&i| out.labels[i] == label)
+            .map(|i| i / 200)
+            .collect();
+        assert!(
+            blobs.iter().all(|&b| b == blobs[0]),
+            "cluster {label} spans blobs"
+        );
     }
-    assert!(out.labels[800..].iter().all(|&l| l == out.labels[800] && l >= 0));
+    assert!(
+        out.labels[800..]
+            .iter()
+            .all(|&l| l == out.labels[800] && l >= 0)
+    );
 }
 
 #[test]
@@ -169,17 +268,48 @@ fn a_panic_becomes_an_error_and_the_node_names_the_frame() {
     let err = guarded(|| -> i32 { panic!("boom") }).expect_err("caught");
     assert_eq!(err, "hdbscan panicked: boom");
     // An invalid config slipped past `new`: the error names the frame.
-    let mut node = HdbscanNode { params: HdbscanParams { min_cluster_size: 0, ..HdbscanParams::default() }, positions: Vec::new() };
-    let cloud = PointCloud { header: Header { seq: 12, ..Header::default() }, points: vec![Point::default(); 3] };
+    let mut node = HdbscanNode {
+        params: HdbscanParams {
+            min_cluster_size: 0,
+            ..HdbscanParams::default()
+        },
+        positions: Vec::new(),
+    };
+    let cloud = PointCloud {
+        header: Header {
+            seq: 12,
+            ..Header::default()
+        },
+        points: vec![Point::default(); 3],
+    };
     let err = node.cluster(cloud).expect_err("invalid config");
-    assert!(err.0.starts_with("frame 12: config.min_cluster_size"), "{err:?}");
+    assert!(
+        err.0.starts_with("frame 12: config.min_cluster_size"),
+        "{err:?}"
+    );
 }
 
 #[test]
 fn a_cloud_comes_back_labelled_with_header_points_and_eps_zero() {
     let mut node = HdbscanNode::new(HdbscanParams::default()).expect("valid config");
-    let points: Vec<Point> = two_blobs_and_noise().iter().map(|&[x, y, z]| Point { x, y, z, power: x, ..Point::default() }).collect();
-    let cloud = PointCloud { header: Header { seq: 7, stamp_ns: 42, frame_id: "radar".into() }, points };
+    let points: Vec<Point> = two_blobs_and_noise()
+        .iter()
+        .map(|&[x, y, z]| Point {
+            x,
+            y,
+            z,
+            power: x,
+            ..Point::default()
+        })
+        .collect();
+    let cloud = PointCloud {
+        header: Header {
+            seq: 7,
+            stamp_ns: 42,
+            frame_id: "radar".into(),
+        },
+        points,
+    };
     let out = node.cluster(cloud.clone()).expect("clusters");
     assert_eq!((&out.header, &out.points), (&cloud.header, &cloud.points));
     assert_eq!((out.n_clusters, out.eps, out.labels.len()), (2, 0.0, 46));

@@ -24,9 +24,15 @@ fn bench_pipeline(c: &mut Criterion) {
         clusters.n_clusters
     );
     let mut group = c.benchmark_group("lidar_pipeline");
-    group.bench_function("voxel", |b| b.iter(|| common::voxel(black_box(&frame.points))));
-    group.bench_function("ground", |b| b.iter(|| common::ground(black_box(&centroids))));
-    group.bench_function("cluster", |b| b.iter(|| common::cluster(black_box(&non_ground))));
+    group.bench_function("voxel", |b| {
+        b.iter(|| common::voxel(black_box(&frame.points)))
+    });
+    group.bench_function("ground", |b| {
+        b.iter(|| common::ground(black_box(&centroids)))
+    });
+    group.bench_function("cluster", |b| {
+        b.iter(|| common::cluster(black_box(&non_ground)))
+    });
     group.bench_function("total", |b| {
         b.iter(|| common::cluster(&common::ground(&common::voxel(black_box(&frame.points)))))
     });

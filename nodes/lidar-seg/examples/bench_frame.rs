@@ -25,14 +25,24 @@ fn load(path: &str) -> Result<Vec<Point>, String> {
     let f = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
     Ok(bytes
         .chunks_exact(16)
-        .map(|r| Point { x: f(&r[0..]), y: f(&r[4..]), z: f(&r[8..]), v: 0.0, power: f(&r[12..]) })
+        .map(|r| Point {
+            x: f(&r[0..]),
+            y: f(&r[4..]),
+            z: f(&r[8..]),
+            v: 0.0,
+            power: f(&r[12..]),
+        })
         .collect())
 }
 
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
-    if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 }
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        (values[n / 2 - 1] + values[n / 2]) / 2.0
+    }
 }
 
 fn ms_since(t: Instant) -> f64 {
@@ -45,13 +55,16 @@ fn main() -> Result<(), String> {
         return Err("usage: bench_frame FRAME.bin [RUNS (default 20)]".into());
     };
     let runs = match args.get(1) {
-        Some(s) => {
-            s.parse::<usize>().ok().filter(|&r| r > 0).ok_or_else(|| format!("RUNS `{s}`: want a count >= 1"))?
-        }
+        Some(s) => s
+            .parse::<usize>()
+            .ok()
+            .filter(|&r| r > 0)
+            .ok_or_else(|| format!("RUNS `{s}`: want a count >= 1"))?,
         None => 20,
     };
     let points = load(path)?;
-    let (mut voxel, mut ground, mut cluster, mut total) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut voxel, mut ground, mut cluster, mut total) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut sizes = (0, 0, 0);
     // One untimed run first (page faults, allocator warm-up), as bench.py does for open3d.
     for run in 0..=runs {
@@ -61,7 +74,12 @@ fn main() -> Result<(), String> {
         let non_ground = common::ground(&centroids);
         let t2 = Instant::now();
         let clusters = common::cluster(&non_ground);
-        let (v, g, c, all) = ((t1 - t0).as_secs_f64() * 1e3, (t2 - t1).as_secs_f64() * 1e3, ms_since(t2), ms_since(t0));
+        let (v, g, c, all) = (
+            (t1 - t0).as_secs_f64() * 1e3,
+            (t2 - t1).as_secs_f64() * 1e3,
+            ms_since(t2),
+            ms_since(t0),
+        );
         if run > 0 {
             voxel.push(v);
             ground.push(g);

@@ -39,7 +39,12 @@ pub enum Frame {
 impl Background {
     /// From validated parameters.
     pub fn new(params: BackgroundParams) -> Self {
-        Background { params, hits: HashMap::new(), frames_seen: 0, background: HashSet::new() }
+        Background {
+            params,
+            hits: HashMap::new(),
+            frames_seen: 0,
+            background: HashSet::new(),
+        }
     }
 
     fn cell_of(&self, p: &[f32; 3]) -> Cell {
@@ -59,7 +64,11 @@ impl Background {
     /// Learn from or judge one frame of finite points.
     pub fn frame(&mut self, xyz: &[[f32; 3]]) -> Frame {
         if !self.is_learning() {
-            return Frame::Judged(xyz.iter().map(|p| self.background.contains(&self.cell_of(p))).collect());
+            return Frame::Judged(
+                xyz.iter()
+                    .map(|p| self.background.contains(&self.cell_of(p)))
+                    .collect(),
+            );
         }
         // A cell counts once per frame however many points it holds.
         let occupied: HashSet<Cell> = xyz.iter().map(|p| self.cell_of(p)).collect();
@@ -81,7 +90,11 @@ impl Background {
                 for dy in -reach..=reach {
                     for dz in -reach..=reach {
                         let [x, y, z] = cell;
-                        self.background.insert([x.saturating_add(dx), y.saturating_add(dy), z.saturating_add(dz)]);
+                        self.background.insert([
+                            x.saturating_add(dx),
+                            y.saturating_add(dy),
+                            z.saturating_add(dz),
+                        ]);
                     }
                 }
             }

@@ -39,12 +39,30 @@ impl Default for GroundConfig {
 
 pub const GROUND_DOCS: &[(&str, &str)] = &[
     ("max_distance", "inlier distance to the plane (m); > 0"),
-    ("reference_normal", "[x, y, z] the ground's normal should point along; finite, not all 0"),
-    ("max_angle_deg", "largest angle between the plane's normal and reference_normal (degrees); 0..=90"),
-    ("iterations", "plane hypotheses scored; draws outside the angle are redrawn (at most 10× in all); 1..=1000000"),
-    ("seed", "seed of the sampling: the same cloud and seed give the same plane"),
-    ("refine", "refit the best plane to its inliers by least squares, then recount them"),
-    ("max_pending", "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1"),
+    (
+        "reference_normal",
+        "[x, y, z] the ground's normal should point along; finite, not all 0",
+    ),
+    (
+        "max_angle_deg",
+        "largest angle between the plane's normal and reference_normal (degrees); 0..=90",
+    ),
+    (
+        "iterations",
+        "plane hypotheses scored; draws outside the angle are redrawn (at most 10× in all); 1..=1000000",
+    ),
+    (
+        "seed",
+        "seed of the sampling: the same cloud and seed give the same plane",
+    ),
+    (
+        "refine",
+        "refit the best plane to its inliers by least squares, then recount them",
+    ),
+    (
+        "max_pending",
+        "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
+    ),
 ];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,12 +90,27 @@ impl Default for BackgroundConfig {
 }
 
 pub const BACKGROUND_DOCS: &[(&str, &str)] = &[
-    ("learn_frames", "first frames learnt as the static background; 1..=100000"),
+    (
+        "learn_frames",
+        "first frames learnt as the static background; 1..=100000",
+    ),
     ("cell", "cubic cell size (m); > 0"),
-    ("min_hits", "learning frames a cell must be occupied in to be background; 1..=learn_frames"),
-    ("dilate", "0: background cells only; 1: also their 26 neighbours"),
-    ("pass_while_learning", "while learning, send every point (true) or none (false)"),
-    ("max_pending", "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1"),
+    (
+        "min_hits",
+        "learning frames a cell must be occupied in to be background; 1..=learn_frames",
+    ),
+    (
+        "dilate",
+        "0: background cells only; 1: also their 26 neighbours",
+    ),
+    (
+        "pass_while_learning",
+        "while learning, send every point (true) or none (false)",
+    ),
+    (
+        "max_pending",
+        "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
+    ),
 ];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,15 +124,26 @@ pub struct EuclideanConfig {
 
 impl Default for EuclideanConfig {
     fn default() -> Self {
-        EuclideanConfig { tolerance: 0.3, min_size: 10, max_size: 25_000, max_pending: DEFAULT_MAX_PENDING }
+        EuclideanConfig {
+            tolerance: 0.3,
+            min_size: 10,
+            max_size: 25_000,
+            max_pending: DEFAULT_MAX_PENDING,
+        }
     }
 }
 
 pub const EUCLIDEAN_DOCS: &[(&str, &str)] = &[
-    ("tolerance", "largest distance (m) between neighbouring points of a cluster, inclusive; > 0"),
+    (
+        "tolerance",
+        "largest distance (m) between neighbouring points of a cluster, inclusive; > 0",
+    ),
     ("min_size", "smaller clusters are noise (-1); >= 1"),
     ("max_size", "larger clusters are noise (-1); >= min_size"),
-    ("max_pending", "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1"),
+    (
+        "max_pending",
+        "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
+    ),
 ];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -128,22 +172,33 @@ impl Default for RegionConfig {
 }
 
 pub const REGION_DOCS: &[(&str, &str)] = &[
-    ("k", "nearest neighbours (itself included) for normals and growing; 3..=1000"),
+    (
+        "k",
+        "nearest neighbours (itself included) for normals and growing; 3..=1000",
+    ),
     (
         "smoothness_deg",
         "largest angle between the normals of a point and the neighbour it takes in (degrees); > 0, <= 90",
     ),
-    ("curvature_threshold", "a taken-in point grows the region further only if its curvature is below this; >= 0"),
+    (
+        "curvature_threshold",
+        "a taken-in point grows the region further only if its curvature is below this; >= 0",
+    ),
     ("min_size", "smaller regions are noise (-1); >= 1"),
     ("max_size", "larger regions are noise (-1); >= min_size"),
-    ("max_pending", "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1"),
+    (
+        "max_pending",
+        "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
+    ),
 ];
 
 fn positive(key: &str, value: f32) -> Result<(), String> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(format!("config.{key}: must be finite and > 0 (got {value})"))
+        Err(format!(
+            "config.{key}: must be finite and > 0 (got {value})"
+        ))
     }
 }
 
@@ -151,7 +206,9 @@ fn within(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
     if (low..=high).contains(&value) {
         Ok(())
     } else {
-        Err(format!("config.{key}: must be within {low}..={high} (got {value})"))
+        Err(format!(
+            "config.{key}: must be within {low}..={high} (got {value})"
+        ))
     }
 }
 
@@ -159,7 +216,9 @@ fn count_in(key: &str, value: usize, low: usize, high: usize) -> Result<(), Stri
     if (low..=high).contains(&value) {
         Ok(())
     } else {
-        Err(format!("config.{key}: must be within {low}..={high} (got {value})"))
+        Err(format!(
+            "config.{key}: must be within {low}..={high} (got {value})"
+        ))
     }
 }
 
@@ -168,7 +227,9 @@ fn sizes(min_size: usize, max_size: usize) -> Result<(), String> {
     if max_size >= min_size {
         Ok(())
     } else {
-        Err(format!("config.max_size: must be >= min_size (got {max_size} < {min_size})"))
+        Err(format!(
+            "config.max_size: must be >= min_size (got {max_size} < {min_size})"
+        ))
     }
 }
 
@@ -177,7 +238,9 @@ impl GroundConfig {
         positive("max_distance", self.max_distance)?;
         let [x, y, z] = self.reference_normal;
         if ![x, y, z].iter().all(|c| c.is_finite()) || x == 0.0 && y == 0.0 && z == 0.0 {
-            return Err(format!("config.reference_normal: must be finite and not all 0 (got [{x}, {y}, {z}])"));
+            return Err(format!(
+                "config.reference_normal: must be finite and not all 0 (got [{x}, {y}, {z}])"
+            ));
         }
         within("max_angle_deg", self.max_angle_deg, 0.0, 90.0)?;
         count_in("iterations", self.iterations, 1, MAX_ITERATIONS)?;

@@ -23,10 +23,18 @@ pub struct Clusters {
 
 /// Label the points of every component of size `min_size..=max_size` (`members` lists
 /// each component; they come in order of their lowest index). Shared with region growing.
-pub fn label_components(n: usize, components: Vec<Vec<usize>>, min_size: usize, max_size: usize) -> Clusters {
+pub fn label_components(
+    n: usize,
+    components: Vec<Vec<usize>>,
+    min_size: usize,
+    max_size: usize,
+) -> Clusters {
     let mut labels = vec![-1; n];
     let mut n_clusters = 0;
-    for members in components.into_iter().filter(|m| (min_size..=max_size).contains(&m.len())) {
+    for members in components
+        .into_iter()
+        .filter(|m| (min_size..=max_size).contains(&m.len()))
+    {
         for i in members {
             labels[i] = n_clusters as i32;
         }
@@ -51,7 +59,9 @@ pub fn euclidean_clusters(xyz: &[[f32; 3]], params: &ClusterParams) -> Clusters 
         let mut next = 0;
         while next < members.len() {
             let p = xyz[members[next]];
-            grid.take_around(members[next], &mut members, |j| squared_distance(&p, &xyz[j]) <= r2);
+            grid.take_around(members[next], &mut members, |j| {
+                squared_distance(&p, &xyz[j]) <= r2
+            });
             next += 1;
         }
         components.push(members);

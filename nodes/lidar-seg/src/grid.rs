@@ -24,13 +24,19 @@ fn cell_coords(p: &[f32; 3], edge: f64) -> [i64; 3] {
         // floor without the libm call: truncate, step down for negative fractions. NaN
         // (a zero or NaN edge) gives 0, out of range saturates, and both are then clamped.
         let t = q as i64;
-        let floor = if (t as f64) > q { t.saturating_sub(1) } else { t };
+        let floor = if (t as f64) > q {
+            t.saturating_sub(1)
+        } else {
+            t
+        };
         floor.clamp(-HALF, HALF - 1)
     })
 }
 
 fn pack(cell: [i64; 3]) -> u64 {
-    cell.iter().fold(0, |packed, &k| (packed << BITS) | (k.clamp(-HALF, HALF - 1) + HALF) as u64)
+    cell.iter().fold(0, |packed, &k| {
+        (packed << BITS) | (k.clamp(-HALF, HALF - 1) + HALF) as u64
+    })
 }
 
 pub struct Grid {
@@ -103,7 +109,15 @@ impl Grid {
             adjacent_start.push(adjacent.len() as u32);
         }
         let live = start[..keys.len()].to_vec();
-        Grid { order, start, live, slot, cell_of, adjacent, adjacent_start }
+        Grid {
+            order,
+            start,
+            live,
+            slot,
+            cell_of,
+            adjacent,
+            adjacent_start,
+        }
     }
 
     pub fn is_taken(&self, i: usize) -> bool {
@@ -124,7 +138,12 @@ impl Grid {
 
     /// Takes and appends to `found` every live point of the cells around point `i` for
     /// which `accept(j)` holds.
-    pub fn take_around(&mut self, i: usize, found: &mut Vec<usize>, mut accept: impl FnMut(usize) -> bool) {
+    pub fn take_around(
+        &mut self,
+        i: usize,
+        found: &mut Vec<usize>,
+        mut accept: impl FnMut(usize) -> bool,
+    ) {
         let c = self.cell_of[i] as usize;
         for a in self.adjacent_start[c]..self.adjacent_start[c + 1] {
             let cell = self.adjacent[a as usize] as usize;

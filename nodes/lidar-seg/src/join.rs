@@ -17,7 +17,11 @@ struct Pending<T> {
 
 impl<T> Pending<T> {
     fn new(capacity: usize) -> Self {
-        Pending { capacity: capacity.max(1), items: VecDeque::new(), evicted: 0 }
+        Pending {
+            capacity: capacity.max(1),
+            items: VecDeque::new(),
+            evicted: 0,
+        }
     }
 
     /// A previous entry of the same seq is replaced (a restarted source re-sends seqs).
@@ -52,8 +56,17 @@ pub fn align(kept: &[bool], truth: &GroundTruth) -> Result<GroundTruth, String> 
             kept.len()
         ));
     }
-    let point_labels = truth.point_labels.iter().zip(kept).filter(|(_, k)| **k).map(|(l, _)| *l).collect();
-    Ok(GroundTruth { point_labels, ..truth.clone() })
+    let point_labels = truth
+        .point_labels
+        .iter()
+        .zip(kept)
+        .filter(|(_, k)| **k)
+        .map(|(l, _)| *l)
+        .collect();
+    Ok(GroundTruth {
+        point_labels,
+        ..truth.clone()
+    })
 }
 
 pub struct TruthJoin {
@@ -67,7 +80,12 @@ pub struct TruthJoin {
 
 impl TruthJoin {
     pub fn new(max_pending: usize) -> Self {
-        TruthJoin { clouds: Pending::new(max_pending), truths: Pending::new(max_pending), max_pending, truth_seen: false }
+        TruthJoin {
+            clouds: Pending::new(max_pending),
+            truths: Pending::new(max_pending),
+            max_pending,
+            truth_seen: false,
+        }
     }
 
     /// A cloud was processed; its aligned truth if that truth came already.

@@ -23,7 +23,12 @@ pub mod stage;
 
 pub use nodes::{BackgroundSubtract, EuclideanCluster, GroundRansac, RegionGrowing};
 
-runtime_sdk::export_nodes!(GroundRansac, BackgroundSubtract, EuclideanCluster, RegionGrowing);
+runtime_sdk::export_nodes!(
+    GroundRansac,
+    BackgroundSubtract,
+    EuclideanCluster,
+    RegionGrowing
+);
 
 #[cfg(test)]
 mod tests;

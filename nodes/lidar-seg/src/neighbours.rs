@@ -23,7 +23,10 @@ pub struct Neighbours<'a> {
 impl<'a> Neighbours<'a> {
     /// Callers guarantee `xyz.len() <= u32::MAX` (the nodes check it) and finite points.
     pub fn new(xyz: &'a [[f32; 3]]) -> Self {
-        Neighbours { xyz, tree: (!xyz.is_empty()).then(|| Tree::new_from_slice(xyz)) }
+        Neighbours {
+            xyz,
+            tree: (!xyz.is_empty()).then(|| Tree::new_from_slice(xyz)),
+        }
     }
 
     /// Every point `j` (including `i`) with `|xyz[i] − xyz[j]| <= radius`, in no order.
@@ -50,7 +53,12 @@ impl<'a> Neighbours<'a> {
         let mut found: Vec<(f32, usize)> = tree
             .nearest_n::<SquaredEuclidean>(p, wanted)
             .iter()
-            .map(|n| (squared_distance(p, &self.xyz[n.item as usize]), n.item as usize))
+            .map(|n| {
+                (
+                    squared_distance(p, &self.xyz[n.item as usize]),
+                    n.item as usize,
+                )
+            })
             .collect();
         found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         found.into_iter().map(|(_, j)| j).collect()

@@ -24,18 +24,31 @@ impl Surface {
 
 /// Normal and curvature of one neighbourhood (f64: centred sums of f32 coordinates).
 fn pca(xyz: &[[f32; 3]], members: &[u32]) -> ([f32; 3], f32) {
-    let points: Vec<Vector3<f64>> =
-        members.iter().map(|&j| xyz[j as usize]).map(|p| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
+    let points: Vec<Vector3<f64>> = members
+        .iter()
+        .map(|&j| xyz[j as usize])
+        .map(|p| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect();
     let centroid = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
-    let covariance = points.iter().map(|p| (p - centroid) * (p - centroid).transpose()).sum::<Matrix3<f64>>();
+    let covariance = points
+        .iter()
+        .map(|p| (p - centroid) * (p - centroid).transpose())
+        .sum::<Matrix3<f64>>();
     let eigen = SymmetricEigen::new(covariance);
     let smallest = eigen.eigenvalues.imin();
     let normal = eigen.eigenvectors.column(smallest);
     // Rounding can leave a tiny negative eigenvalue on a perfect plane.
     let values = eigen.eigenvalues.map(|v| v.max(0.0));
     let total = values.sum();
-    let curvature = if total > 0.0 { values[smallest] / total } else { 0.0 };
-    ([normal.x as f32, normal.y as f32, normal.z as f32], curvature as f32)
+    let curvature = if total > 0.0 {
+        values[smallest] / total
+    } else {
+        0.0
+    };
+    (
+        [normal.x as f32, normal.y as f32, normal.z as f32],
+        curvature as f32,
+    )
 }
 
 pub fn estimate(xyz: &[[f32; 3]], k: usize) -> Surface {
@@ -51,5 +64,10 @@ pub fn estimate(xyz: &[[f32; 3]], k: usize) -> Surface {
         normals.push(normal);
         curvature.push(c);
     }
-    Surface { normals, curvature, knn, k }
+    Surface {
+        normals,
+        curvature,
+        knn,
+        k,
+    }
 }

@@ -22,7 +22,10 @@ pub struct Finite {
 
 impl Finite {
     pub fn of(points: &[Point]) -> Self {
-        let mut finite = Finite { n_input: points.len(), ..Finite::default() };
+        let mut finite = Finite {
+            n_input: points.len(),
+            ..Finite::default()
+        };
         for (i, p) in points.iter().enumerate().filter(|(_, p)| is_finite(p)) {
             finite.xyz.push([p.x, p.y, p.z]);
             finite.index.push(i);

@@ -66,7 +66,11 @@ impl Columns {
     /// checks, which the compiler vectorises.
     fn distances<'a>(&'a self, plane: &Plane) -> impl Iterator<Item = f32> + 'a {
         let ([a, b, c], d) = (plane.normal, plane.offset);
-        self.x.iter().zip(&self.y).zip(&self.z).map(move |((x, y), z)| a * x + b * y + c * z + d)
+        self.x
+            .iter()
+            .zip(&self.y)
+            .zip(&self.z)
+            .map(move |((x, y), z)| a * x + b * y + c * z + d)
     }
 
     /// Counted in u32 per chunk: with a usize counter the compiler scores 2 points per
@@ -74,27 +78,37 @@ impl Columns {
     fn count_within(&self, plane: &Plane, max_distance: f32) -> usize {
         const CHUNK: usize = 1 << 20;
         let ([a, b, c], d) = (plane.normal, plane.offset);
-        let chunks = self.x.chunks(CHUNK).zip(self.y.chunks(CHUNK)).zip(self.z.chunks(CHUNK));
+        let chunks = self
+            .x
+            .chunks(CHUNK)
+            .zip(self.y.chunks(CHUNK))
+            .zip(self.z.chunks(CHUNK));
         chunks
             .map(|((x, y), z)| {
-                let within = x
-                    .iter()
-                    .zip(y)
-                    .zip(z)
-                    .map(|((x, y), z)| ((a * x + b * y + c * z + d).abs() <= max_distance) as u32);
+                let within =
+                    x.iter().zip(y).zip(z).map(|((x, y), z)| {
+                        ((a * x + b * y + c * z + d).abs() <= max_distance) as u32
+                    });
                 within.sum::<u32>() as usize
             })
             .sum()
     }
 
     fn within(&self, plane: &Plane, max_distance: f32) -> Vec<bool> {
-        self.distances(plane).map(|d| d.abs() <= max_distance).collect()
+        self.distances(plane)
+            .map(|d| d.abs() <= max_distance)
+            .collect()
     }
 }
 
 /// The plane of `normal` through `point`, if `normal` is within the angle of `reference`
 /// (unit, f64). The normal is flipped to the reference's side: a plane has two.
-fn accept(normal: Vector3<f64>, point: Vector3<f64>, reference: &Vector3<f64>, cos_max: f64) -> Option<Plane> {
+fn accept(
+    normal: Vector3<f64>,
+    point: Vector3<f64>,
+    reference: &Vector3<f64>,
+    cos_max: f64,
+) -> Option<Plane> {
     let length = normal.norm();
     if length.is_nan() || length <= 0.0 {
         return None;
@@ -107,7 +121,10 @@ fn accept(normal: Vector3<f64>, point: Vector3<f64>, reference: &Vector3<f64>, c
     if cos < 0.0 {
         unit = -unit;
     }
-    Some(Plane { normal: [unit.x as f32, unit.y as f32, unit.z as f32], offset: -unit.dot(&point) as f32 })
+    Some(Plane {
+        normal: [unit.x as f32, unit.y as f32, unit.z as f32],
+        offset: -unit.dot(&point) as f32,
+    })
 }
 
 fn vector(p: &[f32; 3]) -> Vector3<f64> {
@@ -117,12 +134,20 @@ fn vector(p: &[f32; 3]) -> Vector3<f64> {
 /// Least-squares plane of the marked points: through their centroid, normal along the
 /// smallest-eigenvalue eigenvector of their covariance.
 fn least_squares(xyz: &[[f32; 3]], marked: &[bool]) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let chosen: Vec<Vector3<f64>> = xyz.iter().zip(marked).filter(|(_, m)| **m).map(|(p, _)| vector(p)).collect();
+    let chosen: Vec<Vector3<f64>> = xyz
+        .iter()
+        .zip(marked)
+        .filter(|(_, m)| **m)
+        .map(|(p, _)| vector(p))
+        .collect();
     if chosen.len() < 3 {
         return None;
     }
     let centroid = chosen.iter().sum::<Vector3<f64>>() / chosen.len() as f64;
-    let covariance = chosen.iter().map(|p| (p - centroid) * (p - centroid).transpose()).sum::<Matrix3<f64>>();
+    let covariance = chosen
+        .iter()
+        .map(|p| (p - centroid) * (p - centroid).transpose())
+        .sum::<Matrix3<f64>>();
     let eigen = SymmetricEigen::new(covariance);
     let smallest = eigen.eigenvalues.imin();
     Some((eigen.eigenvectors.column(smallest).into_owned(), centroid))
@@ -138,13 +163,19 @@ pub fn fit_ground(xyz: &[[f32; 3]], params: &RansacParams) -> GroundFit {
     let reference = vector(&params.reference_normal).normalize();
     let cos_max = (params.max_angle_deg as f64).to_radians().cos();
     if n < 3 || !reference.iter().all(|c| c.is_finite()) {
-        return GroundFit { plane: None, is_ground: vec![false; n], n_ground: 0 };
+        return GroundFit {
+            plane: None,
+            is_ground: vec![false; n],
+            n_ground: 0,
+        };
     }
     let columns = Columns::of(xyz);
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut best: Option<(usize, Plane)> = None;
     let (mut scored, mut draws) = (0, 0);
-    while scored < params.iterations && draws < params.iterations.saturating_mul(MAX_DRAWS_PER_ITERATION) {
+    while scored < params.iterations
+        && draws < params.iterations.saturating_mul(MAX_DRAWS_PER_ITERATION)
+    {
         draws += 1;
         let picked = sample(&mut rng, n, 3);
         let [a, b, c] = [0, 1, 2].map(|k| vector(&xyz[picked.index(k)]));
@@ -162,17 +193,25 @@ pub fn fit_ground(xyz: &[[f32; 3]], params: &RansacParams) -> GroundFit {
         }
     }
     let Some((_, mut plane)) = best else {
-        return GroundFit { plane: None, is_ground: vec![false; n], n_ground: 0 };
+        return GroundFit {
+            plane: None,
+            is_ground: vec![false; n],
+            n_ground: 0,
+        };
     };
     let mut is_ground = columns.within(&plane, params.max_distance);
     if params.refine {
-        let refit =
-            least_squares(xyz, &is_ground).and_then(|(normal, centroid)| accept(normal, centroid, &reference, cos_max));
+        let refit = least_squares(xyz, &is_ground)
+            .and_then(|(normal, centroid)| accept(normal, centroid, &reference, cos_max));
         if let Some(refined) = refit {
             plane = refined;
             is_ground = columns.within(&plane, params.max_distance);
         }
     }
     let n_ground = is_ground.iter().filter(|g| **g).count();
-    GroundFit { plane: Some(plane), is_ground, n_ground }
+    GroundFit {
+        plane: Some(plane),
+        is_ground,
+        n_ground,
+    }
 }

@@ -47,7 +47,8 @@ pub fn grow(surface: &Surface, params: &RegionParams) -> Clusters {
                     continue;
                 }
                 let other = surface.normals[j];
-                let cos = (normal[0] * other[0] + normal[1] * other[1] + normal[2] * other[2]).abs();
+                let cos =
+                    (normal[0] * other[0] + normal[1] * other[1] + normal[2] * other[2]).abs();
                 if cos < cos_smooth {
                     continue;
                 }

@@ -28,11 +28,15 @@ pub const PEOPLE: usize = 10;
 pub const PERSON_POINTS: usize = 800;
 pub const CLUTTER_POINTS: usize = 4_000;
 /// 120,000.
-pub const FRAME_POINTS: usize = GROUND_POINTS + 3 * WALL_POINTS + PEOPLE * PERSON_POINTS + CLUTTER_POINTS;
+pub const FRAME_POINTS: usize =
+    GROUND_POINTS + 3 * WALL_POINTS + PEOPLE * PERSON_POINTS + CLUTTER_POINTS;
 
 /// Walls as (start x, y), (end x, y): 3 m tall, vertical.
-const WALLS: [([f32; 2], [f32; 2]); 3] =
-    [([15.0, -15.0], [15.0, 5.0]), ([-10.0, -18.0], [10.0, -18.0]), ([-18.0, 5.0], [-8.0, 15.0])];
+const WALLS: [([f32; 2], [f32; 2]); 3] = [
+    ([15.0, -15.0], [15.0, 5.0]),
+    ([-10.0, -18.0], [10.0, -18.0]),
+    ([-18.0, 5.0], [-8.0, 15.0]),
+];
 const WALL_HEIGHT: f32 = 3.0;
 const PERSON_RADIUS: f32 = 0.25;
 const PERSON_HEIGHT: f32 = 1.75;
@@ -47,15 +51,28 @@ impl Builder {
     fn push(&mut self, x: f32, y: f32, z: f32, part: Part) {
         let [dx, dy, dz] = [0; 3].map(|_| self.noise.sample(&mut self.rng));
         let power = self.rng.random::<f32>();
-        self.frame.points.push(Point { x: x + dx, y: y + dy, z: z + dz, v: 0.0, power });
+        self.frame.points.push(Point {
+            x: x + dx,
+            y: y + dy,
+            z: z + dz,
+            v: 0.0,
+            power,
+        });
         self.frame.parts.push(part);
     }
 }
 
 pub fn bench_frame(seed: u64) -> Frame {
-    let frame = Frame { points: Vec::with_capacity(FRAME_POINTS), parts: Vec::with_capacity(FRAME_POINTS) };
+    let frame = Frame {
+        points: Vec::with_capacity(FRAME_POINTS),
+        parts: Vec::with_capacity(FRAME_POINTS),
+    };
     let noise = Normal::new(0.0, 0.02).expect("a valid standard deviation");
-    let mut b = Builder { rng: ChaCha8Rng::seed_from_u64(seed), noise, frame };
+    let mut b = Builder {
+        rng: ChaCha8Rng::seed_from_u64(seed),
+        noise,
+        frame,
+    };
     while b.frame.points.len() < GROUND_POINTS {
         let range = 1.0 + 27.0 * b.rng.random::<f32>();
         let angle = std::f32::consts::TAU * b.rng.random::<f32>();
@@ -67,7 +84,12 @@ pub fn bench_frame(seed: u64) -> Frame {
     for (start, end) in WALLS {
         for _ in 0..WALL_POINTS {
             let (t, z) = (b.rng.random::<f32>(), WALL_HEIGHT * b.rng.random::<f32>());
-            b.push(start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]), z, Part::Wall);
+            b.push(
+                start[0] + t * (end[0] - start[0]),
+                start[1] + t * (end[1] - start[1]),
+                z,
+                Part::Wall,
+            );
         }
     }
     for person in 0..PEOPLE {
@@ -77,7 +99,12 @@ pub fn bench_frame(seed: u64) -> Frame {
         for _ in 0..PERSON_POINTS {
             let angle = std::f32::consts::TAU * b.rng.random::<f32>();
             let z = 0.2 + (PERSON_HEIGHT - 0.2) * b.rng.random::<f32>();
-            b.push(cx + PERSON_RADIUS * angle.cos(), cy + PERSON_RADIUS * angle.sin(), z, Part::Person(person as u8));
+            b.push(
+                cx + PERSON_RADIUS * angle.cos(),
+                cy + PERSON_RADIUS * angle.sin(),
+                z,
+                Part::Person(person as u8),
+            );
         }
     }
     for _ in 0..CLUTTER_POINTS {
@@ -90,5 +117,9 @@ pub fn bench_frame(seed: u64) -> Frame {
 
 /// KITTI's velodyne `.bin` layout: little-endian f32 x, y, z, intensity per point.
 pub fn to_kitti_bin(points: &[Point]) -> Vec<u8> {
-    points.iter().flat_map(|p| [p.x, p.y, p.z, p.power]).flat_map(f32::to_le_bytes).collect()
+    points
+        .iter()
+        .flat_map(|p| [p.x, p.y, p.z, p.power])
+        .flat_map(f32::to_le_bytes)
+        .collect()
 }

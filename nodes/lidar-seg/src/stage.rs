@@ -14,7 +14,10 @@ use std::time::{Duration, Instant};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Processed {
     /// Filters: the kept points, and all input points labelled 0 kept / −1 removed.
-    Filtered { cloud: PointCloud, labels: ClusteredCloud },
+    Filtered {
+        cloud: PointCloud,
+        labels: ClusteredCloud,
+    },
     /// Clusterers: all input points with their cluster labels.
     Clustered(ClusteredCloud),
 }
@@ -38,13 +41,28 @@ pub trait Stage {
 /// Split a cloud by `keep` per finite point.
 fn filtered(cloud: PointCloud, finite: &Finite, keep: &[bool]) -> Processed {
     let kept = finite.to_input(keep, false);
-    let points = cloud.points.iter().zip(&kept).filter(|(_, k)| **k).map(|(p, _)| *p).collect();
+    let points = cloud
+        .points
+        .iter()
+        .zip(&kept)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect();
     let labels: Vec<i32> = kept.iter().map(|&k| if k { 0 } else { -1 }).collect();
     let n_clusters = u32::from(kept.contains(&true));
     let header = cloud.header;
     Processed::Filtered {
-        cloud: PointCloud { header: header.clone(), points },
-        labels: ClusteredCloud { header, points: cloud.points, labels, n_clusters, eps: 0.0 },
+        cloud: PointCloud {
+            header: header.clone(),
+            points,
+        },
+        labels: ClusteredCloud {
+            header,
+            points: cloud.points,
+            labels,
+            n_clusters,
+            eps: 0.0,
+        },
     }
 }
 
@@ -88,7 +106,11 @@ impl Tally {
     }
 
     fn line(&self) -> String {
-        let ms = if self.frames > 0 { self.time.as_secs_f64() * 1e3 / self.frames as f64 } else { 0.0 };
+        let ms = if self.frames > 0 {
+            self.time.as_secs_f64() * 1e3 / self.frames as f64
+        } else {
+            0.0
+        };
         format!(
             "{} frames, {} points ({} non-finite dropped), {ms:.2} ms per frame",
             self.frames, self.points, self.non_finite
@@ -105,7 +127,12 @@ pub struct GroundStage {
 
 impl GroundStage {
     pub fn new(params: RansacParams) -> Self {
-        GroundStage { params, tally: Tally::default(), inlier_share_sum: 0.0, no_plane: 0 }
+        GroundStage {
+            params,
+            tally: Tally::default(),
+            inlier_share_sum: 0.0,
+            no_plane: 0,
+        }
     }
 }
 
@@ -125,7 +152,11 @@ impl Stage for GroundStage {
     }
 
     fn summary(&self) -> String {
-        let mean = if self.tally.frames > 0 { 100.0 * self.inlier_share_sum / self.tally.frames as f64 } else { 0.0 };
+        let mean = if self.tally.frames > 0 {
+            100.0 * self.inlier_share_sum / self.tally.frames as f64
+        } else {
+            0.0
+        };
         format!(
             "ground-ransac: {}; mean ground (inlier) share {mean:.1} %, {} frames without a plane",
             self.tally.line(),
@@ -143,7 +174,12 @@ pub struct BackgroundStage {
 
 impl BackgroundStage {
     pub fn new(params: BackgroundParams, pass_while_learning: bool) -> Self {
-        BackgroundStage { model: Background::new(params), pass_while_learning, tally: Tally::default(), removed: 0 }
+        BackgroundStage {
+            model: Background::new(params),
+            pass_while_learning,
+            tally: Tally::default(),
+            removed: 0,
+        }
     }
 }
 
@@ -169,7 +205,11 @@ impl Stage for BackgroundStage {
             self.tally.line(),
             self.model.background_cells(),
             self.removed,
-            if self.model.is_learning() { " (still learning at the end)" } else { "" }
+            if self.model.is_learning() {
+                " (still learning at the end)"
+            } else {
+                ""
+            }
         )
     }
 }
@@ -189,16 +229,30 @@ pub struct ClusterStage {
 impl ClusterStage {
     pub fn euclidean(params: ClusterParams) -> Self {
         let eps = params.tolerance;
-        Self::with("euclidean-cluster", eps, Box::new(move |xyz| euclidean_clusters(xyz, &params)))
+        Self::with(
+            "euclidean-cluster",
+            eps,
+            Box::new(move |xyz| euclidean_clusters(xyz, &params)),
+        )
     }
 
     pub fn region_growing(params: RegionParams) -> Self {
         // No distance threshold: region growing is bounded by k, not eps.
-        Self::with("region-growing", 0.0, Box::new(move |xyz| region_growing(xyz, &params)))
+        Self::with(
+            "region-growing",
+            0.0,
+            Box::new(move |xyz| region_growing(xyz, &params)),
+        )
     }
 
     fn with(kind: &'static str, eps: f32, algorithm: Algorithm) -> Self {
-        ClusterStage { kind, eps, algorithm, tally: Tally::default(), clusters: 0 }
+        ClusterStage {
+            kind,
+            eps,
+            algorithm,
+            tally: Tally::default(),
+            clusters: 0,
+        }
     }
 }
 
@@ -215,7 +269,15 @@ impl Stage for ClusterStage {
     }
 
     fn summary(&self) -> String {
-        let mean = if self.tally.frames > 0 { self.clusters as f64 / self.tally.frames as f64 } else { 0.0 };
-        format!("{}: {}; {mean:.1} clusters per frame", self.kind, self.tally.line())
+        let mean = if self.tally.frames > 0 {
+            self.clusters as f64 / self.tally.frames as f64
+        } else {
+            0.0
+        };
+        format!(
+            "{}: {}; {mean:.1} clusters per frame",
+            self.kind,
+            self.tally.line()
+        )
     }
 }

@@ -4,7 +4,13 @@ use runtime_sdk::schemas::Point;
 
 /// A point at (x, y, z), v 0, power 1.
 pub(crate) fn at(x: f32, y: f32, z: f32) -> Point {
-    Point { x, y, z, v: 0.0, power: 1.0 }
+    Point {
+        x,
+        y,
+        z,
+        v: 0.0,
+        power: 1.0,
+    }
 }
 
 /// A small deterministic generator (xorshift), so tests do not depend on rand's streams.

@@ -8,11 +8,25 @@ use std::time::Instant;
 
 fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
-    let frames: u64 = args.next().map_or(Ok(50), |a| a.parse().map_err(|e| format!("frames `{a}`: {e}")))?;
-    let seed: u64 = args.next().map_or(Ok(1), |a| a.parse().map_err(|e| format!("seed `{a}`: {e}")))?;
-    let sim = Simulator::new(LidarSimConfig { scenario: "all".into(), frames, seed, ..LidarSimConfig::default() })?;
-    println!("VLP-16 defaults, {frames} frames per scenario, seed {seed}, {} rays a frame", sim.lidar().rays());
-    println!("| scenario | points / frame | person points / frame / person (min–max) | ms / frame |");
+    let frames: u64 = args.next().map_or(Ok(50), |a| {
+        a.parse().map_err(|e| format!("frames `{a}`: {e}"))
+    })?;
+    let seed: u64 = args
+        .next()
+        .map_or(Ok(1), |a| a.parse().map_err(|e| format!("seed `{a}`: {e}")))?;
+    let sim = Simulator::new(LidarSimConfig {
+        scenario: "all".into(),
+        frames,
+        seed,
+        ..LidarSimConfig::default()
+    })?;
+    println!(
+        "VLP-16 defaults, {frames} frames per scenario, seed {seed}, {} rays a frame",
+        sim.lidar().rays()
+    );
+    println!(
+        "| scenario | points / frame | person points / frame / person (min–max) | ms / frame |"
+    );
     println!("|---|---:|---:|---:|");
     let (mut all_points, mut all_secs, mut n) = (0usize, 0f64, 0u64);
     for (s, (_, scenario)) in sim.scenarios().iter().enumerate() {
@@ -20,27 +34,61 @@ fn main() -> Result<(), String> {
         let mut per_person: Vec<usize> = Vec::new();
         for k in 0..frames {
             let start = Instant::now();
-            let frame = sim.frame(s as u64 * frames + k).ok_or("frame past the end")?;
+            let frame = sim
+                .frame(s as u64 * frames + k)
+                .ok_or("frame past the end")?;
             secs += start.elapsed().as_secs_f64();
             points += frame.cloud.points.len();
-            for object in frame.truth.objects.iter().filter(|o| o.class == Class::Human) {
-                per_person.push(frame.truth.point_labels.iter().filter(|&&l| l == object.id as i32).count());
+            for object in frame
+                .truth
+                .objects
+                .iter()
+                .filter(|o| o.class == Class::Human)
+            {
+                per_person.push(
+                    frame
+                        .truth
+                        .point_labels
+                        .iter()
+                        .filter(|&&l| l == object.id as i32)
+                        .count(),
+                );
             }
         }
         let mean = per_person.iter().sum::<usize>() as f64 / per_person.len().max(1) as f64;
-        let (lo, hi) = (per_person.iter().min().copied().unwrap_or(0), per_person.iter().max().copied().unwrap_or(0));
-        println!("| `{}` | {:.0} | {mean:.0} ({lo}–{hi}) | {:.2} |", scenario.name, points as f64 / frames as f64, secs * 1e3 / frames as f64);
+        let (lo, hi) = (
+            per_person.iter().min().copied().unwrap_or(0),
+            per_person.iter().max().copied().unwrap_or(0),
+        );
+        println!(
+            "| `{}` | {:.0} | {mean:.0} ({lo}–{hi}) | {:.2} |",
+            scenario.name,
+            points as f64 / frames as f64,
+            secs * 1e3 / frames as f64
+        );
         all_points += points;
         all_secs += secs;
         n += frames;
     }
-    println!("| all | {:.0} | | {:.2} |", all_points as f64 / n as f64, all_secs * 1e3 / n as f64);
+    println!(
+        "| all | {:.0} | | {:.2} |",
+        all_points as f64 / n as f64,
+        all_secs * 1e3 / n as f64
+    );
 
-    let dense = Simulator::new(LidarSimConfig { frames: 10, ..bench_config(seed) })?;
+    let dense = Simulator::new(LidarSimConfig {
+        frames: 10,
+        ..bench_config(seed)
+    })?;
     let start = Instant::now();
     let mut points = 0;
     for k in 0..10 {
-        points += dense.frame(k).ok_or("frame past the end")?.cloud.points.len();
+        points += dense
+            .frame(k)
+            .ok_or("frame past the end")?
+            .cloud
+            .points
+            .len();
     }
     println!(
         "bench_config: {} rays, {:.0} points / frame, {:.2} ms / frame",

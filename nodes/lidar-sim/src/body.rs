@@ -54,11 +54,22 @@ impl Person {
             let hip = ground + left * (side * 0.055 * h) + up * hip_z;
             let angle = side * swing;
             let foot = hip + (forward * angle.sin() - up * angle.cos()) * (hip_z - leg_r);
-            parts.push(Part { shape: Shape::Capsule { a: hip, b: foot, r: leg_r }, reflectivity: self.clothing });
+            parts.push(Part {
+                shape: Shape::Capsule {
+                    a: hip,
+                    b: foot,
+                    r: leg_r,
+                },
+                reflectivity: self.clothing,
+            });
         }
         let torso = Vec3::new(0.065 * h, 0.1 * h * self.build, 0.16 * h);
         parts.push(Part {
-            shape: Shape::Ellipsoid { centre: ground + up * (0.67 * h), radii: torso, yaw: pose.heading },
+            shape: Shape::Ellipsoid {
+                centre: ground + up * (0.67 * h),
+                radii: torso,
+                yaw: pose.heading,
+            },
             reflectivity: self.clothing,
         });
         parts.push(Part {
@@ -74,7 +85,14 @@ impl Person {
             let shoulder = ground + left * (side * (torso.y + arm_r)) + up * (0.81 * h);
             let angle = -side * 0.6 * swing; // arms swing against the legs
             let hand = shoulder + (forward * angle.sin() - up * angle.cos()) * (0.34 * h);
-            parts.push(Part { shape: Shape::Capsule { a: shoulder, b: hand, r: arm_r }, reflectivity: self.clothing });
+            parts.push(Part {
+                shape: Shape::Capsule {
+                    a: shoulder,
+                    b: hand,
+                    r: arm_r,
+                },
+                reflectivity: self.clothing,
+            });
         }
         parts
     }
@@ -93,7 +111,13 @@ impl MoverKind {
     pub fn parts(self, pose: &Pose) -> Vec<Part> {
         let yaw = pose.heading;
         let (s, c) = yaw.sin_cos();
-        let at = |fwd: f32, side: f32, z: f32| Vec3::new(pose.xy[0] + fwd * c - side * s, pose.xy[1] + fwd * s + side * c, z);
+        let at = |fwd: f32, side: f32, z: f32| {
+            Vec3::new(
+                pose.xy[0] + fwd * c - side * s,
+                pose.xy[1] + fwd * s + side * c,
+                z,
+            )
+        };
         let (length, width, top) = match self {
             MoverKind::Cart => (0.9, 0.55, 0.85),
             MoverKind::Crate => (0.6, 0.5, 1.0),
@@ -109,19 +133,45 @@ impl MoverKind {
         }];
         for (f, sd) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
             let p = at(f * (length / 2.0 - 0.07), sd * (width / 2.0 - 0.06), 0.0);
-            parts.push(Part { shape: Shape::Cylinder { x: p.x, y: p.y, r: 0.06, z0: 0.0, z1: bottom }, reflectivity: RUBBER });
+            parts.push(Part {
+                shape: Shape::Cylinder {
+                    x: p.x,
+                    y: p.y,
+                    r: 0.06,
+                    z0: 0.0,
+                    z1: bottom,
+                },
+                reflectivity: RUBBER,
+            });
         }
         if self == MoverKind::Cart {
             // The handle the (unseen) pusher holds: two uprights and a bar at 1.0 m.
             let grips: Vec<Vec3> = [1.0f32, -1.0]
                 .into_iter()
                 .map(|side| {
-                    let (base, grip) = (at(-length / 2.0, side * (width / 2.0 - 0.03), top), at(-length / 2.0 - 0.05, side * (width / 2.0 - 0.03), 1.0));
-                    parts.push(Part { shape: Shape::Capsule { a: base, b: grip, r: 0.015 }, reflectivity: METAL });
+                    let (base, grip) = (
+                        at(-length / 2.0, side * (width / 2.0 - 0.03), top),
+                        at(-length / 2.0 - 0.05, side * (width / 2.0 - 0.03), 1.0),
+                    );
+                    parts.push(Part {
+                        shape: Shape::Capsule {
+                            a: base,
+                            b: grip,
+                            r: 0.015,
+                        },
+                        reflectivity: METAL,
+                    });
                     grip
                 })
                 .collect();
-            parts.push(Part { shape: Shape::Capsule { a: grips[0], b: grips[1], r: 0.018 }, reflectivity: METAL });
+            parts.push(Part {
+                shape: Shape::Capsule {
+                    a: grips[0],
+                    b: grips[1],
+                    r: 0.018,
+                },
+                reflectivity: METAL,
+            });
         }
         parts
     }
@@ -142,28 +192,70 @@ impl StaticKind {
     pub fn parts(self, xy: [f32; 2], yaw: f32) -> Vec<Part> {
         let (x, y) = (xy[0], xy[1]);
         match self {
-            StaticKind::Pole => vec![Part { shape: Shape::Cylinder { x, y, r: 0.045, z0: 0.0, z1: 1.85 }, reflectivity: METAL }],
+            StaticKind::Pole => vec![Part {
+                shape: Shape::Cylinder {
+                    x,
+                    y,
+                    r: 0.045,
+                    z0: 0.0,
+                    z1: 1.85,
+                },
+                reflectivity: METAL,
+            }],
             StaticKind::CoatRack => {
                 let (s, c) = yaw.sin_cos();
                 let top = Vec3::new(x, y, 1.75);
                 let mut parts = vec![
-                    Part { shape: Shape::Cylinder { x, y, r: 0.28, z0: 0.0, z1: 0.03 }, reflectivity: METAL },
-                    Part { shape: Shape::Cylinder { x, y, r: 0.025, z0: 0.03, z1: 1.75 }, reflectivity: METAL },
+                    Part {
+                        shape: Shape::Cylinder {
+                            x,
+                            y,
+                            r: 0.28,
+                            z0: 0.0,
+                            z1: 0.03,
+                        },
+                        reflectivity: METAL,
+                    },
+                    Part {
+                        shape: Shape::Cylinder {
+                            x,
+                            y,
+                            r: 0.025,
+                            z0: 0.03,
+                            z1: 1.75,
+                        },
+                        reflectivity: METAL,
+                    },
                     // The coat: hangs from a hook, hides most of the pole from one side.
                     Part {
-                        shape: Shape::Ellipsoid { centre: Vec3::new(x + 0.12 * c, y + 0.12 * s, 1.2), radii: Vec3::new(0.12, 0.24, 0.42), yaw },
+                        shape: Shape::Ellipsoid {
+                            centre: Vec3::new(x + 0.12 * c, y + 0.12 * s, 1.2),
+                            radii: Vec3::new(0.12, 0.24, 0.42),
+                            yaw,
+                        },
                         reflectivity: 0.2,
                     },
                 ];
                 for k in 0..4 {
                     let a = yaw + k as f32 * PI / 2.0 + PI / 4.0;
                     let hook = top + Vec3::new(0.2 * a.cos(), 0.2 * a.sin(), 0.08);
-                    parts.push(Part { shape: Shape::Capsule { a: top, b: hook, r: 0.015 }, reflectivity: METAL });
+                    parts.push(Part {
+                        shape: Shape::Capsule {
+                            a: top,
+                            b: hook,
+                            r: 0.015,
+                        },
+                        reflectivity: METAL,
+                    });
                 }
                 parts
             }
             StaticKind::TallBox => vec![Part {
-                shape: Shape::Box { centre: Vec3::new(x, y, 0.85), half: Vec3::new(0.22, 0.3, 0.85), yaw },
+                shape: Shape::Box {
+                    centre: Vec3::new(x, y, 0.85),
+                    half: Vec3::new(0.22, 0.3, 0.85),
+                    yaw,
+                },
                 reflectivity: 0.45,
             }],
         }

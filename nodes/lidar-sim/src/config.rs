@@ -71,39 +71,92 @@ impl Default for LidarSimConfig {
 
 /// One line per key, for `runtime nodes` (the README's table says the same).
 pub const CONFIG_DOCS: &[(&str, &str)] = &[
-    ("scenario", "a scenario name, its index, or `all` (every scenario in catalogue order)"),
+    (
+        "scenario",
+        "a scenario name, its index, or `all` (every scenario in catalogue order)",
+    ),
     ("frames", "frames per scenario; 1..=4294967296"),
-    ("seed", "random seed: a frame is a pure function of (seed, scenario, frame index)"),
+    (
+        "seed",
+        "random seed: a frame is a pure function of (seed, scenario, frame index)",
+    ),
     ("frame_id", "frame id of every header"),
-    ("frame_rate_hz", "scan rate (timestamps and motion; pacing is the graph's rate_hz); > 0"),
+    (
+        "frame_rate_hz",
+        "scan rate (timestamps and motion; pacing is the graph's rate_hz); > 0",
+    ),
     ("progress", "show a progress bar on the terminal"),
-    ("sensor_height", "laser centre above the floor (m); > 0 and < wall_height"),
-    ("rings", "lasers, evenly spaced from elevation_min_deg to elevation_max_deg; 1..=128"),
+    (
+        "sensor_height",
+        "laser centre above the floor (m); > 0 and < wall_height",
+    ),
+    (
+        "rings",
+        "lasers, evenly spaced from elevation_min_deg to elevation_max_deg; 1..=128",
+    ),
     ("elevation_min_deg", "lowest laser's elevation (deg); > -90"),
-    ("elevation_max_deg", "highest laser's elevation (deg); < 90, >= elevation_min_deg (> with 2+ rings)"),
-    ("azimuth_resolution_deg", "angle between firings (deg); 0.01..=10, at most 4,000,000 rays a frame"),
+    (
+        "elevation_max_deg",
+        "highest laser's elevation (deg); < 90, >= elevation_min_deg (> with 2+ rings)",
+    ),
+    (
+        "azimuth_resolution_deg",
+        "angle between firings (deg); 0.01..=10, at most 4,000,000 rays a frame",
+    ),
     ("min_range", "returns nearer than this are lost (m); >= 0"),
-    ("max_range", "returns farther than this are lost (m); > min_range"),
-    ("range_noise", "standard deviation of the range error (m); 0..=1"),
-    ("dropout", "probability that a ray returns nothing; 0..1 (1 excluded)"),
-    ("spurious", "probability that a return is at a random nearer range (dust, mixed pixels), labelled -1; 0..=1"),
+    (
+        "max_range",
+        "returns farther than this are lost (m); > min_range",
+    ),
+    (
+        "range_noise",
+        "standard deviation of the range error (m); 0..=1",
+    ),
+    (
+        "dropout",
+        "probability that a ray returns nothing; 0..1 (1 excluded)",
+    ),
+    (
+        "spurious",
+        "probability that a return is at a random nearer range (dust, mixed pixels), labelled -1; 0..=1",
+    ),
     ("ground_tilt_deg", "floor slope along x (deg); -10..=10"),
-    ("ground_roughness", "standard deviation of the floor's bumps (m); 0..=0.2"),
-    ("room_length", "room size along x (m), the sensor 3 m from the back wall; every scenario object must fit"),
-    ("room_width", "room size along y (m), the sensor centred; every scenario object must fit"),
-    ("wall_height", "wall height (m); rays above it leave the room; > sensor_height"),
+    (
+        "ground_roughness",
+        "standard deviation of the floor's bumps (m); 0..=0.2",
+    ),
+    (
+        "room_length",
+        "room size along x (m), the sensor 3 m from the back wall; every scenario object must fit",
+    ),
+    (
+        "room_width",
+        "room size along y (m), the sensor centred; every scenario object must fit",
+    ),
+    (
+        "wall_height",
+        "wall height (m); rays above it leave the room; > sensor_height",
+    ),
 ];
 
 fn in_range(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
     if value.is_finite() && (low..=high).contains(&value) {
         Ok(())
     } else {
-        Err(format!("config.{key}: must be within {low}..={high} (got {value})"))
+        Err(format!(
+            "config.{key}: must be within {low}..={high} (got {value})"
+        ))
     }
 }
 
 fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and > 0 (got {value})")) }
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be finite and > 0 (got {value})"
+        ))
+    }
 }
 
 impl LidarSimConfig {
@@ -111,7 +164,9 @@ impl LidarSimConfig {
     pub fn scenarios(&self) -> Result<Vec<(usize, Scenario)>, String> {
         match self.scenario.as_str() {
             "all" => Ok(scenario::all().into_iter().enumerate().collect()),
-            one => scenario::find(one).map(|s| vec![s]).map_err(|e| format!("config.scenario: {e}")),
+            one => scenario::find(one)
+                .map(|s| vec![s])
+                .map_err(|e| format!("config.scenario: {e}")),
         }
     }
 
@@ -122,16 +177,25 @@ impl LidarSimConfig {
     pub fn validate(&self) -> Result<(), String> {
         let scenarios = self.scenarios()?;
         if !(1..=MAX_FRAMES).contains(&self.frames) {
-            return Err(format!("config.frames: must be within 1..={MAX_FRAMES} frames per scenario (got {})", self.frames));
+            return Err(format!(
+                "config.frames: must be within 1..={MAX_FRAMES} frames per scenario (got {})",
+                self.frames
+            ));
         }
         positive("frame_rate_hz", self.frame_rate_hz)?;
         positive("wall_height", self.wall_height)?;
         positive("sensor_height", self.sensor_height)?;
         if self.sensor_height >= self.wall_height {
-            return Err(format!("config.sensor_height: must be below wall_height {} (got {})", self.wall_height, self.sensor_height));
+            return Err(format!(
+                "config.sensor_height: must be below wall_height {} (got {})",
+                self.wall_height, self.sensor_height
+            ));
         }
         if !(1..=MAX_RINGS).contains(&self.rings) {
-            return Err(format!("config.rings: must be within 1..={MAX_RINGS} (got {})", self.rings));
+            return Err(format!(
+                "config.rings: must be within 1..={MAX_RINGS} (got {})",
+                self.rings
+            ));
         }
         in_range("elevation_min_deg", self.elevation_min_deg, -89.0, 89.0)?;
         in_range("elevation_max_deg", self.elevation_max_deg, -89.0, 89.0)?;
@@ -146,7 +210,12 @@ impl LidarSimConfig {
                 self.rings, self.elevation_max_deg, self.elevation_min_deg
             ));
         }
-        in_range("azimuth_resolution_deg", self.azimuth_resolution_deg, 0.01, 10.0)?;
+        in_range(
+            "azimuth_resolution_deg",
+            self.azimuth_resolution_deg,
+            0.01,
+            10.0,
+        )?;
         if self.rays_per_frame() > MAX_RAYS {
             return Err(format!(
                 "config.azimuth_resolution_deg: {} rings at {}° make {} rays a frame (at most {MAX_RAYS})",
@@ -158,11 +227,17 @@ impl LidarSimConfig {
         in_range("min_range", self.min_range, 0.0, f32::MAX)?;
         positive("max_range", self.max_range)?;
         if self.max_range <= self.min_range {
-            return Err(format!("config.max_range: must be above min_range {} (got {})", self.min_range, self.max_range));
+            return Err(format!(
+                "config.max_range: must be above min_range {} (got {})",
+                self.min_range, self.max_range
+            ));
         }
         in_range("range_noise", self.range_noise, 0.0, 1.0)?;
         if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
-            return Err(format!("config.dropout: must be within 0..1, 1 excluded (got {})", self.dropout));
+            return Err(format!(
+                "config.dropout: must be within 0..1, 1 excluded (got {})",
+                self.dropout
+            ));
         }
         in_range("spurious", self.spurious, 0.0, 1.0)?;
         in_range("ground_tilt_deg", self.ground_tilt_deg, -10.0, 10.0)?;

@@ -24,7 +24,13 @@ pub enum Shape {
     /// Box with half sizes `half` (local x, y, z), turned by `yaw` about z.
     Box { centre: Vec3, half: Vec3, yaw: f32 },
     /// Upright cylinder over the circle (x, y, r) from z0 to z1.
-    Cylinder { x: f32, y: f32, r: f32, z0: f32, z1: f32 },
+    Cylinder {
+        x: f32,
+        y: f32,
+        r: f32,
+        z0: f32,
+        z1: f32,
+    },
 }
 
 /// Axis-aligned bounds.
@@ -36,10 +42,16 @@ pub struct Aabb {
 
 impl Aabb {
     pub fn empty() -> Aabb {
-        Aabb { min: Vec3::repeat(f32::INFINITY), max: Vec3::repeat(f32::NEG_INFINITY) }
+        Aabb {
+            min: Vec3::repeat(f32::INFINITY),
+            max: Vec3::repeat(f32::NEG_INFINITY),
+        }
     }
     pub fn union(&self, other: &Aabb) -> Aabb {
-        Aabb { min: self.min.inf(&other.min), max: self.max.sup(&other.max) }
+        Aabb {
+            min: self.min.inf(&other.min),
+            max: self.max.sup(&other.max),
+        }
     }
     pub fn centre(&self) -> Vec3 {
         (self.min + self.max) * 0.5
@@ -65,7 +77,10 @@ fn sphere(o: &Vec3, d: &Vec3, c: &Vec3, r: f32) -> Option<Hit> {
         return None;
     }
     let t = -b - h.sqrt();
-    (t > T_MIN).then(|| Hit { t, normal: (o + d * t - c).normalize() })
+    (t > T_MIN).then(|| Hit {
+        t,
+        normal: (o + d * t - c).normalize(),
+    })
 }
 
 fn nearer(a: Option<Hit>, b: Option<Hit>) -> Option<Hit> {
@@ -108,12 +123,19 @@ impl Shape {
                     let qb = baba * oa.dot(d) - baoa * bard;
                     let qc = baba * oa.norm_squared() - baoa * baoa - r * r * baba;
                     let h = qb * qb - qa * qc;
-                    let t = if h >= 0.0 { (-qb - h.sqrt()) / qa } else { -1.0 };
+                    let t = if h >= 0.0 {
+                        (-qb - h.sqrt()) / qa
+                    } else {
+                        -1.0
+                    };
                     let y = baoa + t * bard;
                     (t > T_MIN && y > 0.0 && y < baba).then(|| {
                         let p = o + d * t;
                         let axis = a + ba * (y / baba);
-                        Hit { t, normal: (p - axis).normalize() }
+                        Hit {
+                            t,
+                            normal: (p - axis).normalize(),
+                        }
                     })
                 } else {
                     None
@@ -145,7 +167,10 @@ impl Shape {
                 }
                 let mut local_normal = Vec3::zeros();
                 local_normal[axis] = -ld[axis].signum();
-                Some(Hit { t: t_near, normal: rot * local_normal })
+                Some(Hit {
+                    t: t_near,
+                    normal: rot * local_normal,
+                })
             }
             Shape::Cylinder { x, y, r, z0, z1 } => {
                 let (ox, oy) = (o.x - x, o.y - y);
@@ -155,8 +180,10 @@ impl Shape {
                     let h = b * b - a * (ox * ox + oy * oy - r * r);
                     let t = if h >= 0.0 { (-b - h.sqrt()) / a } else { -1.0 };
                     let z = o.z + t * d.z;
-                    (t > T_MIN && z >= z0 && z <= z1)
-                        .then(|| Hit { t, normal: Vec3::new(ox + t * d.x, oy + t * d.y, 0.0).normalize() })
+                    (t > T_MIN && z >= z0 && z <= z1).then(|| Hit {
+                        t,
+                        normal: Vec3::new(ox + t * d.x, oy + t * d.y, 0.0).normalize(),
+                    })
                 } else {
                     None
                 };
@@ -166,7 +193,10 @@ impl Shape {
                     }
                     let t = (zc - o.z) / d.z;
                     let (px, py) = (ox + t * d.x, oy + t * d.y);
-                    (t > T_MIN && px * px + py * py <= r * r).then(|| Hit { t, normal: Vec3::new(0.0, 0.0, up) })
+                    (t > T_MIN && px * px + py * py <= r * r).then(|| Hit {
+                        t,
+                        normal: Vec3::new(0.0, 0.0, up),
+                    })
                 };
                 nearer(side, nearer(cap(z1, 1.0), cap(z0, -1.0)))
             }
@@ -180,20 +210,32 @@ impl Shape {
                 let hx = ((radii.x * c).powi(2) + (radii.y * s).powi(2)).sqrt();
                 let hy = ((radii.x * s).powi(2) + (radii.y * c).powi(2)).sqrt();
                 let half = Vec3::new(hx, hy, radii.z);
-                Aabb { min: centre - half, max: centre + half }
+                Aabb {
+                    min: centre - half,
+                    max: centre + half,
+                }
             }
             Shape::Capsule { a, b, r } => {
                 let rr = Vec3::repeat(r);
-                Aabb { min: a.inf(&b) - rr, max: a.sup(&b) + rr }
+                Aabb {
+                    min: a.inf(&b) - rr,
+                    max: a.sup(&b) + rr,
+                }
             }
             Shape::Box { centre, half, yaw } => {
                 let (s, c) = yaw.sin_cos();
                 let hx = half.x * c.abs() + half.y * s.abs();
                 let hy = half.x * s.abs() + half.y * c.abs();
                 let h = Vec3::new(hx, hy, half.z);
-                Aabb { min: centre - h, max: centre + h }
+                Aabb {
+                    min: centre - h,
+                    max: centre + h,
+                }
             }
-            Shape::Cylinder { x, y, r, z0, z1 } => Aabb { min: Vec3::new(x - r, y - r, z0), max: Vec3::new(x + r, y + r, z1) },
+            Shape::Cylinder { x, y, r, z0, z1 } => Aabb {
+                min: Vec3::new(x - r, y - r, z0),
+                max: Vec3::new(x + r, y + r, z1),
+            },
         }
     }
 }

@@ -13,11 +13,13 @@ pub struct LidarSim {
 impl Node for LidarSim {
     type Config = LidarSimConfig;
     const KIND: &'static str = "lidar-sim";
-    const DESCRIPTION: &'static str =
-        "VLP-16-style LiDAR scene: walking people, carts, person-sized hard negatives in a room, with per-point truth";
+    const DESCRIPTION: &'static str = "VLP-16-style LiDAR scene: walking people, carts, person-sized hard negatives in a room, with per-point truth";
 
     fn outputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<PointCloud>("cloud"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         CONFIG_DOCS.to_vec()
@@ -30,16 +32,24 @@ impl Node for LidarSim {
         let sim = Simulator::new(config).map_err(NodeError::new)?;
         let progress = show.then(|| {
             let bar = indicatif::ProgressBar::new(sim.total_frames());
-            let style = indicatif::ProgressStyle::with_template("lidar-sim {bar:40} {pos}/{len} frames, {per_sec}, eta {eta} ({msg})");
+            let style = indicatif::ProgressStyle::with_template(
+                "lidar-sim {bar:40} {pos}/{len} frames, {per_sec}, eta {eta} ({msg})",
+            );
             if let Ok(style) = style {
                 bar.set_style(style);
             }
             bar
         });
-        Ok(LidarSim { sim, seq: 0, progress })
+        Ok(LidarSim {
+            sim,
+            seq: 0,
+            progress,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some(frame) = self.sim.frame(self.seq) else { return Ok(Poll::Done) };
+        let Some(frame) = self.sim.frame(self.seq) else {
+            return Ok(Poll::Done);
+        };
         out.send("cloud", &frame.cloud)?;
         out.send("truth", &frame.truth)?;
         self.seq += 1;
@@ -54,7 +64,11 @@ impl Node for LidarSim {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
-            eprintln!("lidar-sim: {} frames of {} scenario(s)", self.seq, self.sim.scenarios().len());
+            eprintln!(
+                "lidar-sim: {} frames of {} scenario(s)",
+                self.seq,
+                self.sim.scenarios().len()
+            );
         }
         Ok(())
     }

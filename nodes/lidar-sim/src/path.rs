@@ -31,10 +31,20 @@ pub struct Pose {
 
 impl Path {
     pub fn ping_pong(points: &[[f32; 2]], speed: f32, start: f32) -> Path {
-        Path { points: points.to_vec(), mode: Mode::PingPong, speed, start }
+        Path {
+            points: points.to_vec(),
+            mode: Mode::PingPong,
+            speed,
+            start,
+        }
     }
     pub fn looped(points: &[[f32; 2]], speed: f32, start: f32) -> Path {
-        Path { points: points.to_vec(), mode: Mode::Loop, speed, start }
+        Path {
+            points: points.to_vec(),
+            mode: Mode::Loop,
+            speed,
+            start,
+        }
     }
 
     /// The segments walked, in order (a loop closes back to its first point).
@@ -48,19 +58,31 @@ impl Path {
 
     pub fn at(&self, t: f32) -> Pose {
         let segs = self.segments();
-        let lengths: Vec<f32> = segs.iter().map(|(a, b)| (b[0] - a[0]).hypot(b[1] - a[1])).collect();
+        let lengths: Vec<f32> = segs
+            .iter()
+            .map(|(a, b)| (b[0] - a[0]).hypot(b[1] - a[1]))
+            .collect();
         let total: f32 = lengths.iter().sum();
         let walked = self.start + self.speed * t;
         if total <= 0.0 {
             let xy = self.points.first().copied().unwrap_or([0.0, 0.0]);
-            return Pose { xy, velocity: [0.0, 0.0], heading: 0.0, walked };
+            return Pose {
+                xy,
+                velocity: [0.0, 0.0],
+                heading: 0.0,
+                walked,
+            };
         }
         // Along the polyline, and whether we are on the way back (ping-pong).
         let (mut s, backwards) = match self.mode {
             Mode::Loop => (walked.rem_euclid(total), false),
             Mode::PingPong => {
                 let s = walked.rem_euclid(2.0 * total);
-                if s <= total { (s, false) } else { (2.0 * total - s, true) }
+                if s <= total {
+                    (s, false)
+                } else {
+                    (2.0 * total - s, true)
+                }
             }
         };
         for (i, ((a, b), len)) in segs.iter().zip(&lengths).enumerate() {
@@ -68,14 +90,28 @@ impl Path {
                 let f = if *len > 0.0 { (s / len).min(1.0) } else { 0.0 };
                 let xy = [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f];
                 let sign = if backwards { -1.0 } else { 1.0 };
-                let dir = if *len > 0.0 { [(b[0] - a[0]) / len * sign, (b[1] - a[1]) / len * sign] } else { [1.0, 0.0] };
+                let dir = if *len > 0.0 {
+                    [(b[0] - a[0]) / len * sign, (b[1] - a[1]) / len * sign]
+                } else {
+                    [1.0, 0.0]
+                };
                 let velocity = [dir[0] * self.speed, dir[1] * self.speed];
-                return Pose { xy, velocity, heading: dir[1].atan2(dir[0]), walked };
+                return Pose {
+                    xy,
+                    velocity,
+                    heading: dir[1].atan2(dir[0]),
+                    walked,
+                };
             }
             s -= len;
         }
         // Not reached: the last segment always matches.
-        Pose { xy: self.points[0], velocity: [0.0, 0.0], heading: 0.0, walked }
+        Pose {
+            xy: self.points[0],
+            velocity: [0.0, 0.0],
+            heading: 0.0,
+            walked,
+        }
     }
 
     /// Bounds of the floor area the path covers (for the room-fit check).

@@ -65,11 +65,15 @@ impl Lidar {
                     config.elevation_min_deg
                 } else {
                     let f = i as f32 / (n - 1) as f32;
-                    config.elevation_min_deg + f * (config.elevation_max_deg - config.elevation_min_deg)
+                    config.elevation_min_deg
+                        + f * (config.elevation_max_deg - config.elevation_min_deg)
                 }
             })
             .collect();
-        let rings = elevations_deg.iter().map(|e| e.to_radians().sin_cos()).collect();
+        let rings = elevations_deg
+            .iter()
+            .map(|e| e.to_radians().sin_cos())
+            .collect();
         let n_columns = config.rays_per_frame() / n;
         let step_rad = 2.0 * PI / n_columns as f32;
         let columns = (0..n_columns)
@@ -112,14 +116,31 @@ impl Lidar {
         let footprint = half.x.hypot(half.y);
         let rel = centre - self.origin;
         let dist = rel.x.hypot(rel.y);
-        let half_sector = if dist <= footprint + 1e-3 { PI } else { (footprint / dist).asin() };
-        Bound { centre, radius: half.norm(), azimuth: rel.y.atan2(rel.x), half_sector }
+        let half_sector = if dist <= footprint + 1e-3 {
+            PI
+        } else {
+            (footprint / dist).asin()
+        };
+        Bound {
+            centre,
+            radius: half.norm(),
+            azimuth: rel.y.atan2(rel.x),
+            half_sector,
+        }
     }
 
     /// The nearest surface along direction `d`: hit, reflectivity, label.
-    fn cast(&self, world: &World<'_>, d: &Vec3, candidates: &[(usize, &Bound)]) -> Option<(Hit, f32, i32)> {
+    fn cast(
+        &self,
+        world: &World<'_>,
+        d: &Vec3,
+        candidates: &[(usize, &Bound)],
+    ) -> Option<(Hit, f32, i32)> {
         let o = &self.origin;
-        let mut best = world.ground.intersect(o, d).map(|h| (h, FLOOR_REFLECTIVITY, -1));
+        let mut best = world
+            .ground
+            .intersect(o, d)
+            .map(|h| (h, FLOOR_REFLECTIVITY, -1));
         if let Some(wall) = world.room.intersect(o, d)
             && best.is_none_or(|(b, _, _)| wall.t < b.t)
         {
@@ -129,7 +150,9 @@ impl Lidar {
             // Bounding-sphere rejection: cheaper than any exact test.
             let oc = bound.centre - o;
             let along = oc.dot(d);
-            if along + bound.radius < 0.0 || oc.norm_squared() - along * along > bound.radius * bound.radius {
+            if along + bound.radius < 0.0
+                || oc.norm_squared() - along * along > bound.radius * bound.radius
+            {
                 continue;
             }
             if best.is_some_and(|(b, _, _)| along - bound.radius > b.t) {
@@ -154,23 +177,37 @@ impl Lidar {
         let mut candidates = Vec::with_capacity(bounds.len());
         for &(az, s_az, c_az) in &self.columns {
             candidates.clear();
-            candidates.extend(
-                bounds.iter().enumerate().filter(|(_, b)| wrap_angle(az - b.azimuth).abs() <= b.half_sector + self.step_rad),
-            );
+            candidates.extend(bounds.iter().enumerate().filter(|(_, b)| {
+                wrap_angle(az - b.azimuth).abs() <= b.half_sector + self.step_rad
+            }));
             for &(s_el, c_el) in &self.rings {
                 let d = Vec3::new(c_el * c_az, c_el * s_az, s_el);
-                let Some((hit, reflectivity, label)) = self.cast(world, &d, &candidates) else { continue };
-                if hit.t < self.min_range || hit.t > self.max_range || rng.random::<f32>() < self.dropout {
+                let Some((hit, reflectivity, label)) = self.cast(world, &d, &candidates) else {
+                    continue;
+                };
+                if hit.t < self.min_range
+                    || hit.t > self.max_range
+                    || rng.random::<f32>() < self.dropout
+                {
                     continue;
                 }
                 let (range, label) = if rng.random::<f32>() < self.spurious {
                     (rng.random_range(self.min_range..=hit.t), -1)
                 } else {
                     let noise: f32 = rng.sample(StandardNormal);
-                    ((hit.t + noise * self.range_noise).max(self.min_range), label)
+                    (
+                        (hit.t + noise * self.range_noise).max(self.min_range),
+                        label,
+                    )
                 };
                 let p = self.origin + d * range;
-                points.push(Point { x: p.x, y: p.y, z: p.z, v: 0.0, power: intensity(reflectivity, &hit, &d, rng) });
+                points.push(Point {
+                    x: p.x,
+                    y: p.y,
+                    z: p.z,
+                    v: 0.0,
+                    power: intensity(reflectivity, &hit, &d, rng),
+                });
                 labels.push(label);
             }
         }
@@ -183,5 +220,7 @@ impl Lidar {
 fn intensity(reflectivity: f32, hit: &Hit, d: &Vec3, rng: &mut impl Rng) -> f32 {
     let incidence = hit.normal.dot(d).abs();
     let noise: f32 = rng.sample(StandardNormal);
-    (255.0 * reflectivity * (0.3 + 0.7 * incidence) * (1.0 + 0.05 * noise)).round().clamp(0.0, 255.0)
+    (255.0 * reflectivity * (0.3 + 0.7 * incidence) * (1.0 + 0.05 * noise))
+        .round()
+        .clamp(0.0, 255.0)
 }

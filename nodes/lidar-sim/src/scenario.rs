@@ -41,7 +41,11 @@ fn standing(at: [f32; 2], facing: [f32; 2]) -> Thing {
 
 fn shelf(x: f32, y: f32, hx: f32, hy: f32, height: f32) -> Part {
     Part {
-        shape: Shape::Box { centre: Vec3::new(x, y, height / 2.0), half: Vec3::new(hx, hy, height / 2.0), yaw: 0.0 },
+        shape: Shape::Box {
+            centre: Vec3::new(x, y, height / 2.0),
+            half: Vec3::new(hx, hy, height / 2.0),
+            yaw: 0.0,
+        },
         reflectivity: FURNITURE_REFLECTIVITY,
     }
 }
@@ -50,17 +54,41 @@ use StaticKind::{CoatRack, Pole, TallBox};
 
 /// Every scenario, easiest first.
 pub fn all() -> Vec<Scenario> {
-    let s = |name, summary, things, furniture| Scenario { name, summary, things, furniture };
+    let s = |name, summary, things, furniture| Scenario {
+        name,
+        summary,
+        things,
+        furniture,
+    };
     vec![
-        s("person-crossing", "one person walks across the view at 6 m", vec![person(&[[6.0, -4.5], [6.0, 4.5]], 1.2, 0.0)], vec![]),
-        s("person-approach", "one person walks towards the robot and away (2–14 m)", vec![person(&[[14.0, 0.8], [2.0, 0.8]], 1.0, 0.0)], vec![]),
+        s(
+            "person-crossing",
+            "one person walks across the view at 6 m",
+            vec![person(&[[6.0, -4.5], [6.0, 4.5]], 1.2, 0.0)],
+            vec![],
+        ),
+        s(
+            "person-approach",
+            "one person walks towards the robot and away (2–14 m)",
+            vec![person(&[[14.0, 0.8], [2.0, 0.8]], 1.0, 0.0)],
+            vec![],
+        ),
         s(
             "person-loop",
             "one person walks a 7 m × 6 m rectangle: four turns per lap",
-            vec![person_loop(&[[3.0, -3.0], [10.0, -3.0], [10.0, 3.0], [3.0, 3.0]], 1.3, 0.0)],
+            vec![person_loop(
+                &[[3.0, -3.0], [10.0, -3.0], [10.0, 3.0], [3.0, 3.0]],
+                1.3,
+                0.0,
+            )],
             vec![],
         ),
-        s("person-far", "one person at 13–16 m: few rings reach them", vec![person(&[[12.5, -4.5], [15.5, 2.0]], 1.1, 0.0)], vec![]),
+        s(
+            "person-far",
+            "one person at 13–16 m: few rings reach them",
+            vec![person(&[[12.5, -4.5], [15.5, 2.0]], 1.1, 0.0)],
+            vec![],
+        ),
         s(
             "person-close",
             "one person passing 1.2 m from the sensor: the head is above the top laser",
@@ -70,13 +98,22 @@ pub fn all() -> Vec<Scenario> {
         s(
             "two-crossing",
             "two people on crossing paths, one occluding the other as they pass",
-            vec![person(&[[7.0, -4.5], [7.0, 4.5]], 1.3, 0.0), person(&[[3.0, -0.5], [13.0, -0.5]], 1.0, 2.0)],
+            vec![
+                person(&[[7.0, -4.5], [7.0, 4.5]], 1.3, 0.0),
+                person(&[[3.0, -0.5], [13.0, -0.5]], 1.0, 2.0),
+            ],
             vec![],
         ),
         s(
             "person-and-cart",
             "a person and a pushed cart on separate paths",
-            vec![person(&[[4.0, -4.0], [4.0, 4.0]], 1.2, 0.0), Thing::Mover(MoverKind::Cart, Path::ping_pong(&[[12.0, 3.0], [6.0, -3.0]], 1.0, 0.0))],
+            vec![
+                person(&[[4.0, -4.0], [4.0, 4.0]], 1.2, 0.0),
+                Thing::Mover(
+                    MoverKind::Cart,
+                    Path::ping_pong(&[[12.0, 3.0], [6.0, -3.0]], 1.0, 0.0),
+                ),
+            ],
             vec![],
         ),
         s(
@@ -106,7 +143,11 @@ pub fn all() -> Vec<Scenario> {
         s(
             "person-standing",
             "a person standing still between a tall box and a pole",
-            vec![standing([6.0, 1.5], [0.0, 1.5]), Thing::Static(TallBox, [6.0, -0.3], 0.0), Thing::Static(Pole, [7.5, 0.4], 0.0)],
+            vec![
+                standing([6.0, 1.5], [0.0, 1.5]),
+                Thing::Static(TallBox, [6.0, -0.3], 0.0),
+                Thing::Static(Pole, [7.5, 0.4], 0.0),
+            ],
             vec![],
         ),
         s(
@@ -129,8 +170,18 @@ pub fn all() -> Vec<Scenario> {
             "carts-and-crates",
             "a cart on a loop round a rolling crate, a person walking past both",
             vec![
-                Thing::Mover(MoverKind::Cart, Path::looped(&[[4.0, -3.0], [12.0, -3.0], [12.0, 3.0], [4.0, 3.0]], 1.2, 0.0)),
-                Thing::Mover(MoverKind::Crate, Path::ping_pong(&[[8.0, -2.2], [8.0, 2.2]], 0.9, 0.0)),
+                Thing::Mover(
+                    MoverKind::Cart,
+                    Path::looped(
+                        &[[4.0, -3.0], [12.0, -3.0], [12.0, 3.0], [4.0, 3.0]],
+                        1.2,
+                        0.0,
+                    ),
+                ),
+                Thing::Mover(
+                    MoverKind::Crate,
+                    Path::ping_pong(&[[8.0, -2.2], [8.0, 2.2]], 0.9, 0.0),
+                ),
                 person(&[[3.0, -4.6], [14.0, -4.6]], 1.4, 0.0),
             ],
             vec![],
@@ -153,10 +204,17 @@ pub fn all() -> Vec<Scenario> {
             vec![
                 person(&[[3.0, -2.0], [14.0, -2.0]], 1.2, 0.0),
                 person(&[[14.0, -1.2], [3.0, -1.2]], 1.0, 1.0),
-                person_loop(&[[4.0, 1.0], [11.0, 1.0], [11.0, 4.0], [4.0, 4.0]], 1.4, 0.0),
+                person_loop(
+                    &[[4.0, 1.0], [11.0, 1.0], [11.0, 4.0], [4.0, 4.0]],
+                    1.4,
+                    0.0,
+                ),
                 person(&[[7.5, -4.5], [7.5, 4.5]], 1.6, 3.0),
                 person(&[[2.5, 3.0], [12.0, -4.0]], 0.8, 0.0),
-                Thing::Mover(MoverKind::Cart, Path::ping_pong(&[[15.0, -4.5], [15.0, 2.0]], 0.9, 0.0)),
+                Thing::Mover(
+                    MoverKind::Cart,
+                    Path::ping_pong(&[[15.0, -4.5], [15.0, 2.0]], 0.9, 0.0),
+                ),
                 Thing::Static(Pole, [6.0, 0.0], 0.0),
                 Thing::Static(Pole, [10.0, -3.0], 0.0),
                 Thing::Static(CoatRack, [9.0, 2.5], 0.4),
@@ -176,7 +234,16 @@ pub fn find(key: &str) -> Result<(usize, Scenario), String> {
     let scenarios = all();
     let found = match key.parse::<usize>() {
         Ok(i) => scenarios.into_iter().enumerate().nth(i),
-        Err(_) => scenarios.into_iter().enumerate().find(|(_, s)| s.name == key),
+        Err(_) => scenarios
+            .into_iter()
+            .enumerate()
+            .find(|(_, s)| s.name == key),
     };
-    found.ok_or_else(|| format!("unknown scenario `{key}`; expected `all`, an index 0–{} or one of: {}", names().len() - 1, names().join(", ")))
+    found.ok_or_else(|| {
+        format!(
+            "unknown scenario `{key}`; expected `all`, an index 0–{} or one of: {}",
+            names().len() - 1,
+            names().join(", ")
+        )
+    })
 }

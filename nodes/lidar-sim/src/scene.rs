@@ -28,7 +28,11 @@ impl Ground {
     /// Height of the floor's bumps at (x, y), mean 0.
     pub fn bump(&self, x: f32, y: f32) -> f32 {
         // Three unit sines have a standard deviation of sqrt(3/2).
-        let sum: f32 = self.waves.iter().map(|(kx, ky, p)| (kx * x + ky * y + p).sin()).sum();
+        let sum: f32 = self
+            .waves
+            .iter()
+            .map(|(kx, ky, p)| (kx * x + ky * y + p).sin())
+            .sum();
         self.roughness * sum / 1.5f32.sqrt()
     }
 
@@ -65,7 +69,13 @@ pub struct Room {
 
 impl Room {
     pub fn new(length: f32, width: f32, height: f32) -> Room {
-        Room { x_min: -BACK_WALL, x_max: length - BACK_WALL, y_min: -width / 2.0, y_max: width / 2.0, height }
+        Room {
+            x_min: -BACK_WALL,
+            x_max: length - BACK_WALL,
+            y_min: -width / 2.0,
+            y_max: width / 2.0,
+            height,
+        }
     }
 
     /// Where a ray from inside the room leaves it through a wall, if below the wall top.
@@ -77,13 +87,20 @@ impl Room {
         };
         let (tx, sx) = exit(o.x, d.x, self.x_min, self.x_max);
         let (ty, sy) = exit(o.y, d.y, self.y_min, self.y_max);
-        let (t, normal) = if tx <= ty { (tx, Vec3::new(sx, 0.0, 0.0)) } else { (ty, Vec3::new(0.0, sy, 0.0)) };
+        let (t, normal) = if tx <= ty {
+            (tx, Vec3::new(sx, 0.0, 0.0))
+        } else {
+            (ty, Vec3::new(0.0, sy, 0.0))
+        };
         let z = o.z + t * d.z;
         (t.is_finite() && z <= self.height).then_some(Hit { t, normal })
     }
 
     pub fn contains(&self, x: f32, y: f32, margin: f32) -> bool {
-        x >= self.x_min + margin && x <= self.x_max - margin && y >= self.y_min + margin && y <= self.y_max - margin
+        x >= self.x_min + margin
+            && x <= self.x_max - margin
+            && y >= self.y_min + margin
+            && y <= self.y_max - margin
     }
 }
 
@@ -91,7 +108,11 @@ impl Room {
 /// benches, a tall cabinet against a side wall, a structural column.
 pub fn standard_furniture() -> Vec<Part> {
     let boxed = |x: f32, y: f32, hx: f32, hy: f32, height: f32| Part {
-        shape: Shape::Box { centre: Vec3::new(x, y, height / 2.0), half: Vec3::new(hx, hy, height / 2.0), yaw: 0.0 },
+        shape: Shape::Box {
+            centre: Vec3::new(x, y, height / 2.0),
+            half: Vec3::new(hx, hy, height / 2.0),
+            yaw: 0.0,
+        },
         reflectivity: FURNITURE_REFLECTIVITY,
     };
     vec![
@@ -99,6 +120,15 @@ pub fn standard_furniture() -> Vec<Part> {
         boxed(9.0, -5.65, 0.6, 0.3, 1.9),  // cabinet against the right wall
         boxed(5.0, 5.65, 1.0, 0.25, 0.45), // bench along the left wall
         boxed(15.0, 3.5, 0.8, 0.5, 0.75),  // table at the far end
-        Part { shape: Shape::Cylinder { x: 11.5, y: -4.0, r: 0.2, z0: 0.0, z1: 3.0 }, reflectivity: WALL_REFLECTIVITY },
+        Part {
+            shape: Shape::Cylinder {
+                x: 11.5,
+                y: -4.0,
+                r: 0.2,
+                z0: 0.0,
+                z1: 3.0,
+            },
+            reflectivity: WALL_REFLECTIVITY,
+        },
     ]
 }

@@ -47,7 +47,12 @@ impl Simulator {
         let scenarios = config.scenarios()?;
         let lidar = Lidar::new(&config);
         let room = Room::new(config.room_length, config.room_width, config.wall_height);
-        Ok(Simulator { config, scenarios, lidar, room })
+        Ok(Simulator {
+            config,
+            scenarios,
+            lidar,
+            room,
+        })
     }
 
     pub fn config(&self) -> &LidarSimConfig {
@@ -68,7 +73,9 @@ impl Simulator {
 
     /// Frame `seq` of the whole run (scenarios back to back); `None` past the end.
     pub fn frame(&self, seq: u64) -> Option<Frame> {
-        let (index, scenario) = self.scenarios.get(usize::try_from(seq / self.config.frames).ok()?)?;
+        let (index, scenario) = self
+            .scenarios
+            .get(usize::try_from(seq / self.config.frames).ok()?)?;
         Some(self.render(*index, scenario, seq % self.config.frames, seq))
     }
 
@@ -79,9 +86,17 @@ impl Simulator {
             let wavelength = rng.random_range(0.7f32..3.0);
             let direction = rng.random_range(0.0..2.0 * PI);
             let k = 2.0 * PI / wavelength;
-            (k * direction.cos(), k * direction.sin(), rng.random_range(0.0..2.0 * PI))
+            (
+                k * direction.cos(),
+                k * direction.sin(),
+                rng.random_range(0.0..2.0 * PI),
+            )
         };
-        Ground { tilt_rad: self.config.ground_tilt_deg.to_radians(), roughness: self.config.ground_roughness, waves: [wave(), wave(), wave()] }
+        Ground {
+            tilt_rad: self.config.ground_tilt_deg.to_radians(),
+            roughness: self.config.ground_roughness,
+            waves: [wave(), wave(), wave()],
+        }
     }
 
     /// The people of scenario `index`, one per thing (only the `Person` things use theirs):
@@ -102,8 +117,11 @@ impl Simulator {
     pub fn render(&self, index: usize, scenario: &Scenario, k: u64, seq: u64) -> Frame {
         let t = k as f32 / self.config.frame_rate_hz;
         let people = self.people(index, scenario.things.len());
-        let mut parts: Vec<Labelled> =
-            standard_furniture().into_iter().chain(scenario.furniture.iter().copied()).map(|part| Labelled { part, label: -1 }).collect();
+        let mut parts: Vec<Labelled> = standard_furniture()
+            .into_iter()
+            .chain(scenario.furniture.iter().copied())
+            .map(|part| Labelled { part, label: -1 })
+            .collect();
         let mut objects = Vec::with_capacity(scenario.things.len());
         for (i, thing) in scenario.things.iter().enumerate() {
             let id = i as u32 + 1;
@@ -116,10 +134,14 @@ impl Simulator {
                     let pose = path.at(t);
                     (Class::NonHuman, kind.parts(&pose), pose.velocity)
                 }
-                Thing::Static(kind, at, yaw) => (Class::NonHuman, kind.parts(*at, *yaw), [0.0, 0.0]),
+                Thing::Static(kind, at, yaw) => {
+                    (Class::NonHuman, kind.parts(*at, *yaw), [0.0, 0.0])
+                }
             };
             // The truth box is the exact bounds of this frame's shapes (a stride widens it).
-            let bounds = body.iter().fold(Aabb::empty(), |acc, p| acc.union(&p.shape.aabb()));
+            let bounds = body
+                .iter()
+                .fold(Aabb::empty(), |acc, p| acc.union(&p.shape.aabb()));
             let (c, size) = (bounds.centre(), bounds.size());
             objects.push(TruthObject {
                 id,
@@ -128,10 +150,17 @@ impl Simulator {
                 velocity: [velocity[0], velocity[1], 0.0],
                 extent: [size.x, size.y, size.z],
             });
-            parts.extend(body.into_iter().map(|part| Labelled { part, label: id as i32 }));
+            parts.extend(body.into_iter().map(|part| Labelled {
+                part,
+                label: id as i32,
+            }));
         }
         let ground = self.ground(index);
-        let world = World { ground: &ground, room: &self.room, parts: &parts };
+        let world = World {
+            ground: &ground,
+            room: &self.room,
+            parts: &parts,
+        };
         let mut rng = ChaCha8Rng::seed_from_u64(mix(mix(self.config.seed, index as u64), k));
         let (points, point_labels) = self.lidar.scan(&world, &mut rng);
         let header = Header {
@@ -140,8 +169,16 @@ impl Simulator {
             frame_id: self.config.frame_id.clone(),
         };
         Frame {
-            cloud: PointCloud { header: header.clone(), points },
-            truth: GroundTruth { header, scenario: scenario.name.to_string(), objects, point_labels },
+            cloud: PointCloud {
+                header: header.clone(),
+                points,
+            },
+            truth: GroundTruth {
+                header,
+                scenario: scenario.name.to_string(),
+                objects,
+                point_labels,
+            },
         }
     }
 }

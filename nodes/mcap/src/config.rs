@@ -87,9 +87,14 @@ impl McapSourceConfig {
         let keys: Vec<String> = self
             .ignored
             .keys()
-            .map(|k| match KEYS.iter().find(|ours| distance(k, ours) <= 1.max(ours.len() / 4)) {
-                Some(ours) => format!("`{k}` (did you mean `{ours}`?)"),
-                None => format!("`{k}`"),
+            .map(|k| {
+                match KEYS
+                    .iter()
+                    .find(|ours| distance(k, ours) <= 1.max(ours.len() / 4))
+                {
+                    Some(ours) => format!("`{k}` (did you mean `{ours}`?)"),
+                    None => format!("`{k}`"),
+                }
             })
             .collect();
         Some(format!(
@@ -100,12 +105,21 @@ impl McapSourceConfig {
     }
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("path", "MCAP recording to replay (required), e.g. one written by `runtime record`"),
-        ("speed", "recorded: reproduce the gaps between log times; max: as fast as downstream allows"),
+        (
+            "path",
+            "MCAP recording to replay (required), e.g. one written by `runtime record`",
+        ),
+        (
+            "speed",
+            "recorded: reproduce the gaps between log times; max: as fast as downstream allows",
+        ),
         (
             "channels",
             "output port → recorded topic, e.g. { cloud: denoise/cloud }; empty: each channel to the port of its schema",
         ),
-        ("progress_every", "progress line on stderr every N messages (0 = off)"),
+        (
+            "progress_every",
+            "progress line on stderr every N messages (0 = off)",
+        ),
     ];
 }

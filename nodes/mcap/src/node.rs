@@ -9,12 +9,30 @@ use std::time::{Duration, Instant};
 /// `jsonl-source`'s, so a recording replaces either in a graph.
 pub fn ports() -> Vec<PortSpec> {
     vec![
-        PortSpec { name: "cloud", schema: PointCloud::SCHEMA },
-        PortSpec { name: "truth", schema: GroundTruth::SCHEMA },
-        PortSpec { name: "clusters", schema: ClusteredCloud::SCHEMA },
-        PortSpec { name: "features", schema: ClusterFeatures::SCHEMA },
-        PortSpec { name: "detections", schema: Detections::SCHEMA },
-        PortSpec { name: "tracks", schema: Tracks::SCHEMA },
+        PortSpec {
+            name: "cloud",
+            schema: PointCloud::SCHEMA,
+        },
+        PortSpec {
+            name: "truth",
+            schema: GroundTruth::SCHEMA,
+        },
+        PortSpec {
+            name: "clusters",
+            schema: ClusteredCloud::SCHEMA,
+        },
+        PortSpec {
+            name: "features",
+            schema: ClusterFeatures::SCHEMA,
+        },
+        PortSpec {
+            name: "detections",
+            schema: Detections::SCHEMA,
+        },
+        PortSpec {
+            name: "tracks",
+            schema: Tracks::SCHEMA,
+        },
     ]
 }
 
@@ -82,11 +100,13 @@ impl McapSource {
 impl Node for McapSource {
     type Config = McapSourceConfig;
     const KIND: &'static str = "mcap-source";
-    const DESCRIPTION: &'static str =
-        "replays an MCAP recording (from `runtime record`) at recorded or max speed, one output per schema";
+    const DESCRIPTION: &'static str = "replays an MCAP recording (from `runtime record`) at recorded or max speed, one output per schema";
 
     fn outputs() -> Vec<Port> {
-        ports().into_iter().map(|p| Port::with_schema(p.name, p.schema)).collect()
+        ports()
+            .into_iter()
+            .map(|p| Port::with_schema(p.name, p.schema))
+            .collect()
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         McapSourceConfig::DOCS.to_vec()
@@ -100,7 +120,8 @@ impl Node for McapSource {
             eprintln!("{}: warning: {w}", Self::KIND);
         }
         let ports = ports();
-        let replay = Replay::open(&config.path, &ports, &config.channels).map_err(NodeError::new)?;
+        let replay =
+            Replay::open(&config.path, &ports, &config.channels).map_err(NodeError::new)?;
         let mut node = McapSource {
             replay,
             speed: config.speed,

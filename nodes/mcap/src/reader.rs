@@ -7,7 +7,9 @@
 //! up) is read linearly in file order, up to the first record that cannot be read, with a
 //! warning: what is readable is replayed.
 
-use mcap::sans_io::{IndexedReadEvent, IndexedReader, SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+use mcap::sans_io::{
+    IndexedReadEvent, IndexedReader, SummaryReadEvent, SummaryReader, SummaryReaderOptions,
+};
 use mcap::{McapError, Summary};
 use runtime_sdk::schemas::{self, SchemaId};
 use std::collections::BTreeMap;
@@ -44,13 +46,20 @@ pub struct ChannelInfo {
 
 impl ChannelInfo {
     fn of(ch: &mcap::Channel<'_>) -> ChannelInfo {
-        let schema = ch.metadata.get(SCHEMA_KEY).cloned().or_else(|| ch.schema.as_ref().map(|s| s.name.clone()));
+        let schema = ch
+            .metadata
+            .get(SCHEMA_KEY)
+            .cloned()
+            .or_else(|| ch.schema.as_ref().map(|s| s.name.clone()));
         ChannelInfo {
             id: ch.id,
             topic: ch.topic.clone(),
             encoding: ch.message_encoding.clone(),
             schema: schema.filter(|s| !s.is_empty()),
-            version: ch.metadata.get(VERSION_KEY).and_then(|v| v.trim().parse().ok()),
+            version: ch
+                .metadata
+                .get(VERSION_KEY)
+                .and_then(|v| v.trim().parse().ok()),
             messages: 0,
         }
     }
@@ -119,17 +128,29 @@ pub fn route(
     let topics = || {
         let mut t: Vec<String> = channels.iter().map(|c| c.describe()).collect();
         t.dedup();
-        if t.is_empty() { "none".to_string() } else { t.join(", ") }
+        if t.is_empty() {
+            "none".to_string()
+        } else {
+            t.join(", ")
+        }
     };
     if mapping.is_empty() {
         for ch in channels {
-            let schema = replayable(file, ch).map_err(|e| format!("{e}\n  fix: {}", hint_map(ports)))?;
+            let schema =
+                replayable(file, ch).map_err(|e| format!("{e}\n  fix: {}", hint_map(ports)))?;
             let Some(port) = ports.iter().position(|p| p.schema == schema) else {
-                notes.push(format!("channel {} not replayed: no output port sends {}", ch.describe(), schema.name));
+                notes.push(format!(
+                    "channel {} not replayed: no output port sends {}",
+                    ch.describe(),
+                    schema.name
+                ));
                 continue;
             };
             if let Some((_, &taken)) = routes.iter().find(|(_, p)| **p == port) {
-                let first = channels.iter().find(|c| routes.get(&c.id) == Some(&taken)).map_or("?", |c| c.topic.as_str());
+                let first = channels
+                    .iter()
+                    .find(|c| routes.get(&c.id) == Some(&taken))
+                    .map_or("?", |c| c.topic.as_str());
                 notes.push(format!(
                     "channel {} not replayed: output `{}` replays `{first}` (map it with `channels: {{ {}: {} }}`)",
                     ch.describe(),
@@ -152,9 +173,12 @@ pub fn route(
     } else {
         for (port_name, topic) in mapping {
             let Some(port) = ports.iter().position(|p| p.name == port_name) else {
-                return Err(format!("config.channels: `{port_name}` is not an output port"));
+                return Err(format!(
+                    "config.channels: `{port_name}` is not an output port"
+                ));
             };
-            let matching: Vec<&ChannelInfo> = channels.iter().filter(|c| &c.topic == topic).collect();
+            let matching: Vec<&ChannelInfo> =
+                channels.iter().filter(|c| &c.topic == topic).collect();
             if matching.is_empty() {
                 return Err(format!(
                     "config.channels.{port_name}: topic `{topic}` is not in {file}; its topics: {}",
@@ -162,7 +186,8 @@ pub fn route(
                 ));
             }
             for ch in matching {
-                let schema = replayable(file, ch).map_err(|e| format!("config.channels.{port_name}: {e}"))?;
+                let schema = replayable(file, ch)
+                    .map_err(|e| format!("config.channels.{port_name}: {e}"))?;
                 let want = ports[port].schema;
                 if schema != want {
                     return Err(format!(
@@ -172,10 +197,16 @@ pub fn route(
                 routes.insert(ch.id, port);
             }
         }
-        let ignored: Vec<&str> =
-            channels.iter().filter(|c| !routes.contains_key(&c.id)).map(|c| c.topic.as_str()).collect();
+        let ignored: Vec<&str> = channels
+            .iter()
+            .filter(|c| !routes.contains_key(&c.id))
+            .map(|c| c.topic.as_str())
+            .collect();
         if !ignored.is_empty() {
-            notes.push(format!("not replayed (not in config.channels): {}", ignored.join(", ")));
+            notes.push(format!(
+                "not replayed (not in config.channels): {}",
+                ignored.join(", ")
+            ));
         }
     }
     Ok((routes, notes))
@@ -190,9 +221,15 @@ pub struct Raw {
 
 enum Stream {
     /// Through the summary's chunk indexes, in log-time order.
-    Indexed { file: File, reader: Box<IndexedReader>, buf: Vec<u8> },
+    Indexed {
+        file: File,
+        reader: Box<IndexedReader>,
+        buf: Vec<u8>,
+    },
     /// Record by record, in file order.
-    Linear { reader: Box<mcap::io::MessageReader<BufReader<File>>> },
+    Linear {
+        reader: Box<mcap::io::MessageReader<BufReader<File>>>,
+    },
 }
 
 impl Stream {
@@ -214,26 +251,40 @@ impl Stream {
                         reader.insert_chunk_record_data(offset, buf)?;
                     }
                     IndexedReadEvent::Message { header, data } => {
-                        return Ok(Some(Raw { channel: header.channel_id, log_time: header.log_time, data: data.to_vec() }));
+                        return Ok(Some(Raw {
+                            channel: header.channel_id,
+                            log_time: header.log_time,
+                            data: data.to_vec(),
+                        }));
                     }
                 }
             },
             Stream::Linear { reader } => match reader.next() {
                 None => Ok(None),
                 Some(Err(e)) => Err(e),
-                Some(Ok(m)) => Ok(Some(Raw { channel: m.channel.id, log_time: m.log_time, data: m.data.into_owned() })),
+                Some(Ok(m)) => Ok(Some(Raw {
+                    channel: m.channel.id,
+                    log_time: m.log_time,
+                    data: m.data.into_owned(),
+                })),
             },
         }
     }
 }
 
 fn open_file(path: &Path) -> Result<File, String> {
-    File::open(path).map_err(|e| format!("config.path: cannot open {} for reading: {e}", path.display()))
+    File::open(path).map_err(|e| {
+        format!(
+            "config.path: cannot open {} for reading: {e}",
+            path.display()
+        )
+    })
 }
 
 /// Read the summary section, if the file has a footer that points to one.
 fn read_summary(file: &mut File, size: u64) -> Result<Option<Summary>, McapError> {
-    let mut reader = SummaryReader::new_with_options(SummaryReaderOptions::default().with_file_size(size));
+    let mut reader =
+        SummaryReader::new_with_options(SummaryReaderOptions::default().with_file_size(size));
     while let Some(event) = reader.next_event() {
         match event? {
             SummaryReadEvent::ReadRequest(n) => {
@@ -252,14 +303,18 @@ fn read_summary(file: &mut File, size: u64) -> Result<Option<Summary>, McapError
 fn describe_mcap_error(e: &McapError) -> String {
     match e {
         McapError::UnexpectedEof => "it ends in the middle of a record (cut off?)".into(),
-        McapError::BadMagic => "it does not end with the MCAP magic bytes (cut off, or not closed?)".into(),
+        McapError::BadMagic => {
+            "it does not end with the MCAP magic bytes (cut off, or not closed?)".into()
+        }
         McapError::BadFooter => "it has no footer record before its end magic".into(),
         McapError::UnsupportedCompression(c) => format!(
             "its chunks are compressed with `{c}`, and this mcap-source is built without compression (`runtime record` writes uncompressed chunks)"
         ),
         McapError::Io(io) => format!("{e}: {io}"),
         McapError::RecordTooLarge { opcode, len } => {
-            format!("a record (opcode {opcode:#04x}) claims {len} bytes, more than the file has (corrupt?)")
+            format!(
+                "a record (opcode {opcode:#04x}) claims {len} bytes, more than the file has (corrupt?)"
+            )
         }
         other => other.to_string(),
     }
@@ -308,18 +363,29 @@ pub struct Out {
 }
 
 impl Replay {
-    pub fn open(path: &Path, ports: &[PortSpec], mapping: &BTreeMap<String, String>) -> Result<Replay, String> {
+    pub fn open(
+        path: &Path,
+        ports: &[PortSpec],
+        mapping: &BTreeMap<String, String>,
+    ) -> Result<Replay, String> {
         let name = path.display().to_string();
         let mut file = open_file(path)?;
         let size = file.metadata().map_err(|e| format!("{name}: {e}"))?.len();
         let mut magic = [0u8; 8];
-        let got = read_up_to(&mut file, &mut magic).map_err(|e| format!("{name}: cannot read: {e}"))?;
+        let got =
+            read_up_to(&mut file, &mut magic).map_err(|e| format!("{name}: cannot read: {e}"))?;
         if got == 0 {
             return Err(format!("{name} is empty, not an MCAP file"));
         }
         if got < magic.len() || magic[..] != *mcap::MAGIC {
-            let hint = if magic[0] == b'{' { " (a JSON Lines recording replays with `jsonl-source`)" } else { "" };
-            return Err(format!("{name} is not an MCAP file: it does not start with the MCAP magic bytes{hint}"));
+            let hint = if magic[0] == b'{' {
+                " (a JSON Lines recording replays with `jsonl-source`)"
+            } else {
+                ""
+            };
+            return Err(format!(
+                "{name} is not an MCAP file: it does not start with the MCAP magic bytes{hint}"
+            ));
         }
         let mut warnings = Vec::new();
         let mut notes = Vec::new();
@@ -339,20 +405,44 @@ impl Replay {
         });
         let (channels, order, stream, damaged) = match indexed {
             Some(summary) => {
-                if let Some(c) = summary.chunk_indexes.iter().map(|c| c.compression.as_str()).find(|c| !c.is_empty()) {
-                    return Err(format!("{name}: {}", describe_mcap_error(&McapError::UnsupportedCompression(c.into()))));
+                if let Some(c) = summary
+                    .chunk_indexes
+                    .iter()
+                    .map(|c| c.compression.as_str())
+                    .find(|c| !c.is_empty())
+                {
+                    return Err(format!(
+                        "{name}: {}",
+                        describe_mcap_error(&McapError::UnsupportedCompression(c.into()))
+                    ));
                 }
-                let counts = summary.stats.as_ref().map(|s| s.channel_message_counts.clone()).unwrap_or_default();
+                let counts = summary
+                    .stats
+                    .as_ref()
+                    .map(|s| s.channel_message_counts.clone())
+                    .unwrap_or_default();
                 let mut channels: Vec<ChannelInfo> = summary
                     .channels
                     .values()
-                    .map(|c| ChannelInfo { messages: counts.get(&c.id).copied().unwrap_or(0), ..ChannelInfo::of(c) })
+                    .map(|c| ChannelInfo {
+                        messages: counts.get(&c.id).copied().unwrap_or(0),
+                        ..ChannelInfo::of(c)
+                    })
                     .collect();
                 channels.sort_by_key(|c| c.id);
-                let mut reader =
-                    IndexedReader::new(&summary).map_err(|e| format!("{name}: bad summary: {}", describe_mcap_error(&e)))?;
+                let mut reader = IndexedReader::new(&summary)
+                    .map_err(|e| format!("{name}: bad summary: {}", describe_mcap_error(&e)))?;
                 reader.record_length_limit = Some(size_limit(size));
-                (channels, Order::LogTime, Stream::Indexed { file, reader: Box::new(reader), buf: Vec::new() }, false)
+                (
+                    channels,
+                    Order::LogTime,
+                    Stream::Indexed {
+                        file,
+                        reader: Box::new(reader),
+                        buf: Vec::new(),
+                    },
+                    false,
+                )
             }
             None => {
                 if warnings.is_empty() {
@@ -362,19 +452,33 @@ impl Replay {
                 if let Some(e) = &error {
                     let n: u64 = channels.iter().map(|c| c.messages).sum();
                     if n == 0 {
-                        return Err(format!("{name}: not a readable MCAP file: {}", describe_mcap_error(e)));
+                        return Err(format!(
+                            "{name}: not a readable MCAP file: {}",
+                            describe_mcap_error(e)
+                        ));
                     }
                     warnings.push(format!(
                         "{name}: only the first {n} messages can be read: then {}",
                         describe_mcap_error(e)
                     ));
                 }
-                (channels, Order::File, Stream::Linear { reader: Box::new(linear(path)?) }, true)
+                (
+                    channels,
+                    Order::File,
+                    Stream::Linear {
+                        reader: Box::new(linear(path)?),
+                    },
+                    true,
+                )
             }
         };
         let (routes, route_notes) = route(&name, &channels, ports, mapping)?;
         notes.extend(route_notes);
-        let total = channels.iter().filter(|c| routes.contains_key(&c.id)).map(|c| c.messages).sum();
+        let total = channels
+            .iter()
+            .filter(|c| routes.contains_key(&c.id))
+            .map(|c| c.messages)
+            .sum();
         Ok(Replay {
             file: name,
             channels,
@@ -396,7 +500,10 @@ impl Replay {
 
     /// The channels feeding `port`.
     pub fn sources_of(&self, port: usize) -> Vec<&ChannelInfo> {
-        self.channels.iter().filter(|c| self.routes.get(&c.id) == Some(&port)).collect()
+        self.channels
+            .iter()
+            .filter(|c| self.routes.get(&c.id) == Some(&port))
+            .collect()
     }
 
     pub fn take_warnings(&mut self) -> Vec<String> {
@@ -404,7 +511,10 @@ impl Replay {
     }
 
     fn topic(&self, id: u16) -> &str {
-        self.channels.iter().find(|c| c.id == id).map_or("?", |c| c.topic.as_str())
+        self.channels
+            .iter()
+            .find(|c| c.id == id)
+            .map_or("?", |c| c.topic.as_str())
     }
 
     /// The next message for a port, in order; `None` at the end (and on every call after).
@@ -423,21 +533,34 @@ impl Replay {
                 }
                 Err(e) => {
                     self.done = true;
-                    return Err(format!("{}: cannot read: {}", self.file, describe_mcap_error(&e)));
+                    return Err(format!(
+                        "{}: cannot read: {}",
+                        self.file,
+                        describe_mcap_error(&e)
+                    ));
                 }
             };
             let n = self.read.entry(raw.channel).or_default();
             *n += 1;
             let n = *n;
-            let Some(&port) = self.routes.get(&raw.channel) else { continue };
+            let Some(&port) = self.routes.get(&raw.channel) else {
+                continue;
+            };
             let schema = self.ports[port].schema;
             let bytes = std::str::from_utf8(&raw.data)
                 .map_err(|e| format!("not UTF-8 text: {e}"))
-                .and_then(|json| schemas::from_json_text(schema.name, schema.version, json).map_err(|e| e.to_string()));
+                .and_then(|json| {
+                    schemas::from_json_text(schema.name, schema.version, json)
+                        .map_err(|e| e.to_string())
+                });
             match bytes {
                 Ok(bytes) => {
                     self.sent[port] += 1;
-                    return Ok(Some(Out { port, log_time: raw.log_time, bytes }));
+                    return Ok(Some(Out {
+                        port,
+                        log_time: raw.log_time,
+                        bytes,
+                    }));
                 }
                 Err(e) => {
                     self.skipped += 1;
@@ -465,11 +588,19 @@ impl Replay {
             .enumerate()
             .filter(|(i, _)| !self.sources_of(*i).is_empty())
             .map(|(i, p)| {
-                let from: Vec<&str> = self.sources_of(i).iter().map(|c| c.topic.as_str()).collect();
+                let from: Vec<&str> = self
+                    .sources_of(i)
+                    .iter()
+                    .map(|c| c.topic.as_str())
+                    .collect();
                 format!("{} {} ← {}", p.name, self.sent[i], from.join(" + "))
             })
             .collect();
-        let mut out = format!("{}: {sent} messages replayed in {order} ({})", self.file, per_port.join(", "));
+        let mut out = format!(
+            "{}: {sent} messages replayed in {order} ({})",
+            self.file,
+            per_port.join(", ")
+        );
         if self.skipped > 0 {
             out += &format!(", {} skipped (did not decode)", self.skipped);
         }
@@ -503,9 +634,16 @@ fn size_limit(size: u64) -> usize {
 /// A reader of the whole file, record by record.
 fn linear(path: &Path) -> Result<mcap::io::MessageReader<BufReader<File>>, String> {
     let file = open_file(path)?;
-    let size = file.metadata().map_err(|e| format!("{}: {e}", path.display()))?.len();
-    let options = mcap::sans_io::LinearReaderOptions::default().with_record_length_limit(size_limit(size));
-    Ok(mcap::io::MessageReader::new_with_options(BufReader::new(file), options))
+    let size = file
+        .metadata()
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .len();
+    let options =
+        mcap::sans_io::LinearReaderOptions::default().with_record_length_limit(size_limit(size));
+    Ok(mcap::io::MessageReader::new_with_options(
+        BufReader::new(file),
+        options,
+    ))
 }
 
 /// A file without a usable summary: find its channels (those with messages) and count
@@ -515,7 +653,12 @@ fn scan(path: &Path) -> Result<(Vec<ChannelInfo>, Option<McapError>), String> {
     let mut error = None;
     for m in linear(path)? {
         match m {
-            Ok(m) => channels.entry(m.channel.id).or_insert_with(|| ChannelInfo::of(&m.channel)).messages += 1,
+            Ok(m) => {
+                channels
+                    .entry(m.channel.id)
+                    .or_insert_with(|| ChannelInfo::of(&m.channel))
+                    .messages += 1
+            }
             Err(e) => {
                 error = Some(e);
                 break;

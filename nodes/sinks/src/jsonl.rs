@@ -20,7 +20,9 @@ pub struct JsonlConfig {
 impl JsonlConfig {
     pub fn check(&self) -> Result<(), NodeError> {
         if self.path.as_os_str().is_empty() {
-            return Err(NodeError::new("config.path: missing; set the JSON Lines file to write, e.g. `path: out/frames.jsonl`"));
+            return Err(NodeError::new(
+                "config.path: missing; set the JSON Lines file to write, e.g. `path: out/frames.jsonl`",
+            ));
         }
         Ok(())
     }
@@ -38,8 +40,12 @@ impl JsonlWriter {
         config.check()?;
         let path = &config.path;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| NodeError::new(format!("config.path: cannot create folder {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                NodeError::new(format!(
+                    "config.path: cannot create folder {}: {e}",
+                    dir.display()
+                ))
+            })?;
         }
         let file = OpenOptions::new()
             .create(true)
@@ -47,19 +53,36 @@ impl JsonlWriter {
             .append(config.append)
             .truncate(!config.append)
             .open(path)
-            .map_err(|e| NodeError::new(format!("config.path: cannot open {} for writing: {e}", path.display())))?;
-        Ok(JsonlWriter { out: BufWriter::new(file), flush_each: config.flush_each, lines: 0 })
+            .map_err(|e| {
+                NodeError::new(format!(
+                    "config.path: cannot open {} for writing: {e}",
+                    path.display()
+                ))
+            })?;
+        Ok(JsonlWriter {
+            out: BufWriter::new(file),
+            flush_each: config.flush_each,
+            lines: 0,
+        })
     }
 
     /// Write one encoded message of schema `schema`.
     pub fn write(&mut self, schema: &str, bytes: &[u8]) -> Result<(), NodeError> {
         let version = schemas::find(schema)
-            .ok_or_else(|| NodeError::new(format!("cannot write schema `{schema}`: not a known schema")))?
+            .ok_or_else(|| {
+                NodeError::new(format!(
+                    "cannot write schema `{schema}`: not a known schema"
+                ))
+            })?
             .version;
         let msg = schemas::to_json_text(schema, version, bytes)?;
         let seq = schemas::header_of(schema, bytes)?.seq;
         // The message text is written as is: it keeps f32 values short.
-        writeln!(self.out, "{{\"schema\":{},\"seq\":{seq},\"msg\":{msg}}}", serde_json::to_string(schema)?)?;
+        writeln!(
+            self.out,
+            "{{\"schema\":{},\"seq\":{seq},\"msg\":{msg}}}",
+            serde_json::to_string(schema)?
+        )?;
         if self.flush_each {
             self.out.flush()?;
         }
@@ -88,16 +111,24 @@ impl Node for JsonlSink {
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
-            ("path", "JSON Lines file to write (required); parent folders are created"),
+            (
+                "path",
+                "JSON Lines file to write (required); parent folders are created",
+            ),
             ("append", "append instead of replacing the file"),
-            ("flush_each", "flush after every line instead of at end of stream"),
+            (
+                "flush_each",
+                "flush after every line instead of at end of stream",
+            ),
         ]
     }
     fn validate(config: &JsonlConfig) -> Result<(), NodeError> {
         config.check()
     }
     fn new(config: JsonlConfig) -> Result<Self, NodeError> {
-        Ok(JsonlSink { writer: JsonlWriter::create(&config)? })
+        Ok(JsonlSink {
+            writer: JsonlWriter::create(&config)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
         self.writer.write(input.schema, input.bytes)
@@ -119,15 +150,32 @@ mod tests {
     #[test]
     fn writes_one_line_per_message_in_order() {
         let path = temp("sub/out.jsonl");
-        let config = JsonlConfig { path: path.clone(), ..Default::default() };
+        let config = JsonlConfig {
+            path: path.clone(),
+            ..Default::default()
+        };
         let mut w = JsonlWriter::create(&config).unwrap();
         for seq in 0..3 {
-            let cloud = PointCloud { header: Header { seq, ..Header::default() }, points: vec![Point::default(); 2] };
-            w.write("PointCloud", &schemas::encode(&cloud).unwrap()).unwrap();
+            let cloud = PointCloud {
+                header: Header {
+                    seq,
+                    ..Header::default()
+                },
+                points: vec![Point::default(); 2],
+            };
+            w.write("PointCloud", &schemas::encode(&cloud).unwrap())
+                .unwrap();
         }
         w.flush().unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
-        let seqs: Vec<u64> = text.lines().map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["seq"].as_u64().unwrap()).collect();
+        let seqs: Vec<u64> = text
+            .lines()
+            .map(|l| {
+                serde_json::from_str::<serde_json::Value>(l).unwrap()["seq"]
+                    .as_u64()
+                    .unwrap()
+            })
+            .collect();
         assert_eq!(seqs, vec![0, 1, 2]);
     }
 
@@ -135,7 +183,11 @@ mod tests {
     fn missing_path_and_unknown_schema_are_errors() {
         let err = JsonlConfig::default().check().unwrap_err();
         assert!(err.0.contains("config.path"), "{err}");
-        let mut w = JsonlWriter::create(&JsonlConfig { path: temp("x.jsonl"), ..Default::default() }).unwrap();
+        let mut w = JsonlWriter::create(&JsonlConfig {
+            path: temp("x.jsonl"),
+            ..Default::default()
+        })
+        .unwrap();
         assert!(w.write("Bogus", &[]).unwrap_err().0.contains("Bogus"));
         assert!(w.write("PointCloud", &[1, 2, 3]).is_err());
     }

@@ -52,7 +52,11 @@ impl std::fmt::Display for StreamSummary {
             f,
             "{} messages ({}), {range}, {} missing, {} out of order, {:.1} kB",
             self.messages,
-            if self.schemas.is_empty() { "-".into() } else { self.schemas.join(", ") },
+            if self.schemas.is_empty() {
+                "-".into()
+            } else {
+                self.schemas.join(", ")
+            },
             self.missing,
             self.out_of_order,
             self.bytes as f64 / 1e3
@@ -74,17 +78,24 @@ impl Node for SummarySink {
         vec![Port::any("in")]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
-        vec![("label", "label printed in front of the summary"), ("every", "print progress every N messages (0 = only at end)")]
+        vec![
+            ("label", "label printed in front of the summary"),
+            ("every", "print progress every N messages (0 = only at end)"),
+        ]
     }
     fn new(mut config: SummaryConfig) -> Result<Self, NodeError> {
         if config.label.is_empty() {
             config.label = "summary".into();
         }
-        Ok(SummarySink { config, summary: StreamSummary::default() })
+        Ok(SummarySink {
+            config,
+            summary: StreamSummary::default(),
+        })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let header = schemas::header_of(input.schema, input.bytes)?;
-        self.summary.add(input.schema, header.seq, input.bytes.len());
+        self.summary
+            .add(input.schema, header.seq, input.bytes.len());
         if self.config.every > 0 && self.summary.messages % self.config.every == 0 {
             eprintln!("{}: {}", self.config.label, self.summary);
         }

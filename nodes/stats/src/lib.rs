@@ -23,7 +23,8 @@ pub struct CloudStats {
 impl Node for CloudStats {
     type Config = Config;
     const KIND: &'static str = "cloud-stats";
-    const DESCRIPTION: &'static str = "pass-through; prints points/frame, power and doppler ranges at end";
+    const DESCRIPTION: &'static str =
+        "pass-through; prints points/frame, power and doppler ranges at end";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<PointCloud>("cloud")]
@@ -36,8 +37,15 @@ impl Node for CloudStats {
     }
 
     fn new(config: Config) -> Result<Self, NodeError> {
-        let label = if config.label.is_empty() { Self::KIND.to_string() } else { config.label };
-        Ok(CloudStats { label, summary: CloudSummary::default() })
+        let label = if config.label.is_empty() {
+            Self::KIND.to_string()
+        } else {
+            config.label
+        };
+        Ok(CloudStats {
+            label,
+            summary: CloudSummary::default(),
+        })
     }
 
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {

@@ -33,13 +33,18 @@ impl CloudSummary {
     }
 
     pub fn mean_points(&self) -> f64 {
-        if self.frames == 0 { 0.0 } else { self.points as f64 / self.frames as f64 }
+        if self.frames == 0 {
+            0.0
+        } else {
+            self.points as f64 / self.frames as f64
+        }
     }
 }
 
 impl std::fmt::Display for CloudSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let range = |r: Option<(f32, f32)>| r.map_or("-".to_string(), |(a, b)| format!("{a:.2}..{b:.2}"));
+        let range =
+            |r: Option<(f32, f32)>| r.map_or("-".to_string(), |(a, b)| format!("{a:.2}..{b:.2}"));
         write!(
             f,
             "{} frames, {:.1} points/frame (min {}, max {}), {} empty, power {}, doppler {} m/s",
@@ -62,7 +67,14 @@ mod tests {
     fn cloud(powers: &[f32]) -> PointCloud {
         PointCloud {
             header: Header::default(),
-            points: powers.iter().map(|&power| Point { power, v: -power, ..Point::default() }).collect(),
+            points: powers
+                .iter()
+                .map(|&power| Point {
+                    power,
+                    v: -power,
+                    ..Point::default()
+                })
+                .collect(),
         }
     }
 

@@ -37,10 +37,15 @@ impl Default for SceneConfig {
 impl SceneConfig {
     pub fn check(&self) -> Result<(), String> {
         if !(self.period_ms.is_finite() && self.period_ms > 0.0) {
-            return Err(format!("config.period_ms: must be a positive number of milliseconds, got {}", self.period_ms));
+            return Err(format!(
+                "config.period_ms: must be a positive number of milliseconds, got {}",
+                self.period_ms
+            ));
         }
         if self.blobs == 0 && self.clutter_points == 0 {
-            return Err("config: blobs and clutter_points are both 0, every frame would be empty".into());
+            return Err(
+                "config: blobs and clutter_points are both 0, every frame would be empty".into(),
+            );
         }
         Ok(())
     }
@@ -63,8 +68,16 @@ impl BlobScene {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         let blobs = (0..config.blobs)
             .map(|_| Blob {
-                start: [rng.random_range(-2.0..2.0), rng.random_range(1.0..6.0), rng.random_range(0.5..1.8)],
-                velocity: [rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2), 0.0],
+                start: [
+                    rng.random_range(-2.0..2.0),
+                    rng.random_range(1.0..6.0),
+                    rng.random_range(0.5..1.8),
+                ],
+                velocity: [
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-1.2..1.2),
+                    0.0,
+                ],
                 spread: rng.random_range(0.1..0.35),
             })
             .collect();
@@ -107,7 +120,11 @@ impl BlobScene {
             });
         }
         PointCloud {
-            header: Header { seq, stamp_ns: (seq as f64 * c.period_ms * 1e6) as u64, frame_id: c.frame_id.clone() },
+            header: Header {
+                seq,
+                stamp_ns: (seq as f64 * c.period_ms * 1e6) as u64,
+                frame_id: c.frame_id.clone(),
+            },
             points,
         }
     }
@@ -127,14 +144,20 @@ mod tests {
     fn same_seed_same_frames_other_seed_other_frames() {
         let a = BlobScene::new(SceneConfig::default());
         let b = BlobScene::new(SceneConfig::default());
-        let c = BlobScene::new(SceneConfig { seed: 2, ..SceneConfig::default() });
+        let c = BlobScene::new(SceneConfig {
+            seed: 2,
+            ..SceneConfig::default()
+        });
         assert_eq!(a.frame(5), b.frame(5));
         assert_ne!(a.frame(5), c.frame(5));
     }
 
     #[test]
     fn points_stay_in_the_area() {
-        let scene = BlobScene::new(SceneConfig { frames: 0, ..SceneConfig::default() });
+        let scene = BlobScene::new(SceneConfig {
+            frames: 0,
+            ..SceneConfig::default()
+        });
         for seq in [0, 10, 500, 10_000] {
             let f = scene.frame(seq);
             assert_eq!(f.points.len(), 2 * 40 + 10);
@@ -147,7 +170,12 @@ mod tests {
 
     #[test]
     fn bad_period_is_refused() {
-        let err = SceneConfig { period_ms: 0.0, ..SceneConfig::default() }.check().unwrap_err();
+        let err = SceneConfig {
+            period_ms: 0.0,
+            ..SceneConfig::default()
+        }
+        .check()
+        .unwrap_err();
         assert!(err.contains("period_ms"), "{err}");
     }
 }

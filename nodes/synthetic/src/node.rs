@@ -34,7 +34,10 @@ impl Node for CloudSource {
     }
 
     fn new(config: SceneConfig) -> Result<Self, NodeError> {
-        Ok(CloudSource { scene: BlobScene::new(config), seq: 0 })
+        Ok(CloudSource {
+            scene: BlobScene::new(config),
+            seq: 0,
+        })
     }
 
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {

@@ -33,7 +33,10 @@ impl Node for Fault {
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
-            ("panic_at", "panic on the Nth message of an instance (0 = never)"),
+            (
+                "panic_at",
+                "panic on the Nth message of an instance (0 = never)",
+            ),
             ("error_at", "return an error on the Nth message (0 = never)"),
             ("delay_ms", "sleep per message"),
         ]
@@ -50,7 +53,10 @@ impl Node for Fault {
             panic!("fault injected on message {}", self.seen);
         }
         if self.seen == self.config.error_at {
-            return Err(NodeError::new(format!("error injected on message {}", self.seen)));
+            return Err(NodeError::new(format!(
+                "error injected on message {}",
+                self.seen
+            )));
         }
         out.send_bytes("out", input.bytes)
     }
@@ -83,13 +89,22 @@ impl Node for DetectionsSource {
         vec![Port::of::<Detections>("detections")]
     }
     fn new(config: DetectionsConfig) -> Result<Self, NodeError> {
-        Ok(DetectionsSource { frames: config.frames, seq: 0 })
+        Ok(DetectionsSource {
+            frames: config.frames,
+            seq: 0,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         if self.seq >= self.frames {
             return Ok(Poll::Done);
         }
-        let msg = Detections { header: Header { seq: self.seq, ..Header::default() }, detections: vec![] };
+        let msg = Detections {
+            header: Header {
+                seq: self.seq,
+                ..Header::default()
+            },
+            detections: vec![],
+        };
         out.send("detections", &msg)?;
         self.seq += 1;
         Ok(Poll::Ready)
@@ -106,7 +121,10 @@ pub struct BenchConfig {
 
 impl Default for BenchConfig {
     fn default() -> Self {
-        BenchConfig { messages: 10_000, size: 20_000 }
+        BenchConfig {
+            messages: 10_000,
+            size: 20_000,
+        }
     }
 }
 
@@ -119,15 +137,28 @@ pub struct BenchSource {
 impl Node for BenchSource {
     type Config = BenchConfig;
     const KIND: &'static str = "bench-source";
-    const DESCRIPTION: &'static str = "emits one pre-encoded cloud of `size` bytes, `messages` times";
+    const DESCRIPTION: &'static str =
+        "emits one pre-encoded cloud of `size` bytes, `messages` times";
 
     fn outputs() -> Vec<Port> {
         vec![Port::of::<PointCloud>("cloud")]
     }
     fn new(config: BenchConfig) -> Result<Self, NodeError> {
         // bincode writes f32 as 4 bytes: 5 fields per point.
-        let cloud = PointCloud { header: Header::default(), points: vec![Point { x: 1.5, ..Point::default() }; config.size / 20] };
-        Ok(BenchSource { payload: schemas::encode(&cloud)?, left: config.messages })
+        let cloud = PointCloud {
+            header: Header::default(),
+            points: vec![
+                Point {
+                    x: 1.5,
+                    ..Point::default()
+                };
+                config.size / 20
+            ],
+        };
+        Ok(BenchSource {
+            payload: schemas::encode(&cloud)?,
+            left: config.messages,
+        })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
         if self.left == 0 {

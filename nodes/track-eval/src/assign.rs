@@ -12,7 +12,11 @@ use pathfinding::matrix::Matrix;
 /// Kuhn–Munkres needs rows ≤ columns (it panics otherwise), so a tall matrix is solved
 /// transposed. Weights are integers because the algorithm must not see NaN or ±∞ (it can
 /// loop forever) and because exact arithmetic makes ties deterministic.
-pub fn max_weight(rows: usize, cols: usize, weight: impl Fn(usize, usize) -> i64) -> Vec<Option<usize>> {
+pub fn max_weight(
+    rows: usize,
+    cols: usize,
+    weight: impl Fn(usize, usize) -> i64,
+) -> Vec<Option<usize>> {
     let mut result = vec![None; rows];
     if rows == 0 || cols == 0 {
         return result;
@@ -37,7 +41,11 @@ pub fn max_weight(rows: usize, cols: usize, weight: impl Fn(usize, usize) -> i64
 pub const SCALE: i64 = 1_000_000_000;
 
 pub fn scaled(value: f64, max: f64) -> i64 {
-    if value.is_finite() && value < max { ((value / max) * SCALE as f64).round().max(0.0) as i64 } else { SCALE }
+    if value.is_finite() && value < max {
+        ((value / max) * SCALE as f64).round().max(0.0) as i64
+    } else {
+        SCALE
+    }
 }
 
 #[cfg(test)]

@@ -54,7 +54,14 @@ impl ClearMotCounts {
     }
     /// 1 − (FN + FP + IDSW) / GT; 0 when there is no truth object at all (undefined).
     pub fn mota(&self) -> f64 {
-        if self.truth_objects == 0 { 0.0 } else { 1.0 - ratio((self.misses + self.false_positives + self.id_switches) as f64, self.truth_objects) }
+        if self.truth_objects == 0 {
+            0.0
+        } else {
+            1.0 - ratio(
+                (self.misses + self.false_positives + self.id_switches) as f64,
+                self.truth_objects,
+            )
+        }
     }
     /// Mean distance of matched pairs, metres (0 without matches). The same figure as
     /// [`Self::mean_error`]: MOTP with a distance (not an overlap) similarity *is* the mean error.
@@ -100,7 +107,13 @@ pub struct ClearMot {
 impl ClearMot {
     /// A truth object and a track can be matched when their distance is ≤ `gate` (metres).
     pub fn new(gate: f64) -> ClearMot {
-        ClearMot { gate, last_hyp: HashMap::new(), last_truth: HashMap::new(), trajectories: BTreeMap::new(), counts: ClearMotCounts::default() }
+        ClearMot {
+            gate,
+            last_hyp: HashMap::new(),
+            last_truth: HashMap::new(),
+            trajectories: BTreeMap::new(),
+            counts: ClearMotCounts::default(),
+        }
     }
 
     /// Matches one frame and returns the matched (truth index, track index) pairs.
@@ -116,11 +129,16 @@ impl ClearMot {
         let gated = |i: usize, j: usize| d.get(i, j) <= self.gate;
         let mut truth_free = vec![true; f.truth.len()];
         let mut hyp_free = vec![true; f.hyps.len()];
-        let hyp_index: HashMap<u32, usize> = f.hyps.iter().enumerate().map(|(j, h)| (h.id, j)).collect();
+        let hyp_index: HashMap<u32, usize> =
+            f.hyps.iter().enumerate().map(|(j, h)| (h.id, j)).collect();
         let mut pairs = Vec::new();
         for (i, t) in f.truth.iter().enumerate() {
-            let Some(&h) = self.last_hyp.get(&t.id) else { continue };
-            let Some(&j) = hyp_index.get(&h) else { continue };
+            let Some(&h) = self.last_hyp.get(&t.id) else {
+                continue;
+            };
+            let Some(&j) = hyp_index.get(&h) else {
+                continue;
+            };
             if self.last_truth.get(&h) == Some(&t.id) && hyp_free[j] && gated(i, j) {
                 truth_free[i] = false;
                 hyp_free[j] = false;
@@ -135,15 +153,26 @@ impl ClearMot {
         let big = (rows.len().min(cols.len()) as i64 + 1) * SCALE;
         let weight = |r: usize, c: usize| {
             let (i, j) = (rows[r], cols[c]);
-            if gated(i, j) { big - assign::scaled(d.get(i, j), self.gate) } else { 0 }
+            if gated(i, j) {
+                big - assign::scaled(d.get(i, j), self.gate)
+            } else {
+                0
+            }
         };
-        for (r, c) in assign::max_weight(rows.len(), cols.len(), weight).into_iter().enumerate() {
+        for (r, c) in assign::max_weight(rows.len(), cols.len(), weight)
+            .into_iter()
+            .enumerate()
+        {
             let Some(c) = c else { continue };
             let (i, j) = (rows[r], cols[c]);
             if !gated(i, j) {
                 continue;
             }
-            if self.last_hyp.get(&f.truth[i].id).is_some_and(|&h| h != f.hyps[j].id) {
+            if self
+                .last_hyp
+                .get(&f.truth[i].id)
+                .is_some_and(|&h| h != f.hyps[j].id)
+            {
                 self.counts.id_switches += 1;
             }
             pairs.push((i, j));
@@ -215,9 +244,20 @@ mod tests {
     fn perfect_track() {
         // One object walking along x, one track exactly on it, 5 frames:
         // FN = FP = IDSW = 0 → MOTA = 1; every distance 0 → MOTP 0; 5/5 matched → MT.
-        let frames: Vec<_> = (0..5).map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)])).collect();
+        let frames: Vec<_> = (0..5)
+            .map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)]))
+            .collect();
         let c = run(0.5, &frames);
-        assert_eq!((c.truth_objects, c.matches, c.misses, c.false_positives, c.id_switches), (5, 5, 0, 0, 0));
+        assert_eq!(
+            (
+                c.truth_objects,
+                c.matches,
+                c.misses,
+                c.false_positives,
+                c.id_switches
+            ),
+            (5, 5, 0, 0, 0)
+        );
         assert_eq!((c.mota(), c.motp(), c.fragmentations), (1.0, 0.0, 0));
         assert_eq!((c.trajectories, c.mostly_tracked, c.mostly_lost), (1, 1, 0));
     }
@@ -231,11 +271,23 @@ mod tests {
         let frames: Vec<_> = (0..10)
             .map(|k| {
                 let a_track = if k < 4 { 10 } else { 30 };
-                frame_xy(&[(1, 0.0, 0.0), (2, 10.0, 0.0)], &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)])
+                frame_xy(
+                    &[(1, 0.0, 0.0), (2, 10.0, 0.0)],
+                    &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)],
+                )
             })
             .collect();
         let c = run(0.5, &frames);
-        assert_eq!((c.truth_objects, c.misses, c.false_positives, c.id_switches, c.fragmentations), (20, 0, 0, 1, 0));
+        assert_eq!(
+            (
+                c.truth_objects,
+                c.misses,
+                c.false_positives,
+                c.id_switches,
+                c.fragmentations
+            ),
+            (20, 0, 0, 1, 0)
+        );
         assert!((c.mota() - 0.95).abs() < 1e-12);
         assert!((c.motp() - 0.1).abs() < 1e-6 && (c.rms_error() - 0.1).abs() < 1e-6);
     }
@@ -247,8 +299,14 @@ mod tests {
         // (0.1 + 0.1 < 0.3 + 0.3); CLEAR keeps 1↔A and 2↔B, both still within 0.5 m:
         // no ID switch, MOTP = (0 + 0 + 0.3 + 0.3) / 4 = 0.15.
         let frames = [
-            frame_xy(&[(1, 0.0, 0.0), (2, 0.4, 0.0)], &[(1, 0.0, 0.0), (2, 0.4, 0.0)]),
-            frame_xy(&[(1, 0.0, 0.0), (2, 0.4, 0.0)], &[(1, 0.3, 0.0), (2, 0.1, 0.0)]),
+            frame_xy(
+                &[(1, 0.0, 0.0), (2, 0.4, 0.0)],
+                &[(1, 0.0, 0.0), (2, 0.4, 0.0)],
+            ),
+            frame_xy(
+                &[(1, 0.0, 0.0), (2, 0.4, 0.0)],
+                &[(1, 0.3, 0.0), (2, 0.1, 0.0)],
+            ),
         ];
         let c = run(0.5, &frames);
         assert_eq!((c.matches, c.id_switches), (4, 0));
@@ -257,7 +315,10 @@ mod tests {
         // from A, 0.2 from B), track 2 at −0.2 (0.6 from B, 0.2 from A) → 1↔B, 2↔A: two
         // ID switches.
         let mut frames = frames.to_vec();
-        frames.push(frame_xy(&[(1, 0.0, 0.0), (2, 0.4, 0.0)], &[(1, 0.6, 0.0), (2, -0.2, 0.0)]));
+        frames.push(frame_xy(
+            &[(1, 0.0, 0.0), (2, 0.4, 0.0)],
+            &[(1, 0.6, 0.0), (2, -0.2, 0.0)],
+        ));
         assert_eq!(run(0.5, &frames).id_switches, 2);
     }
 
@@ -277,8 +338,14 @@ mod tests {
             }
         }
         let c = run(0.5, &frames);
-        assert_eq!((c.fragmentations, c.matches, c.misses, c.id_switches), (2, 4, 4, 0));
-        assert_eq!((c.mostly_tracked, c.partially_tracked, c.mostly_lost), (0, 1, 0));
+        assert_eq!(
+            (c.fragmentations, c.matches, c.misses, c.id_switches),
+            (2, 4, 4, 0)
+        );
+        assert_eq!(
+            (c.mostly_tracked, c.partially_tracked, c.mostly_lost),
+            (0, 1, 0)
+        );
     }
 
     #[test]
@@ -302,8 +369,19 @@ mod tests {
             })
             .collect();
         let c = run(0.5, &frames);
-        assert_eq!((c.trajectories, c.mostly_tracked, c.partially_tracked, c.mostly_lost), (3, 1, 1, 1));
-        assert!((c.mostly_tracked_ratio() - 1.0 / 3.0).abs() < 1e-12 && (c.mostly_lost_ratio() - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(
+            (
+                c.trajectories,
+                c.mostly_tracked,
+                c.partially_tracked,
+                c.mostly_lost
+            ),
+            (3, 1, 1, 1)
+        );
+        assert!(
+            (c.mostly_tracked_ratio() - 1.0 / 3.0).abs() < 1e-12
+                && (c.mostly_lost_ratio() - 1.0 / 3.0).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -322,7 +400,13 @@ mod tests {
         // A at 0, B at 0.8; track 1 at 0.4 (0.4 from both), track 2 at −0.1 (0.1 from A).
         // The least total distance alone would be the single pair 2↔A (0.1 m); CLEAR wants
         // the most pairs: 2↔A + 1↔B → FN = FP = 0, MOTP = (0.1 + 0.4) / 2 = 0.25.
-        let c = run(0.5, &[frame_xy(&[(1, 0.0, 0.0), (2, 0.8, 0.0)], &[(1, 0.4, 0.0), (2, -0.1, 0.0)])]);
+        let c = run(
+            0.5,
+            &[frame_xy(
+                &[(1, 0.0, 0.0), (2, 0.8, 0.0)],
+                &[(1, 0.4, 0.0), (2, -0.1, 0.0)],
+            )],
+        );
         assert_eq!((c.matches, c.misses, c.false_positives), (2, 0, 0));
         assert!((c.motp() - 0.25).abs() < 1e-6);
     }
@@ -330,10 +414,27 @@ mod tests {
     #[test]
     fn more_tracks_than_objects_and_empty_frames() {
         // 1 object, 3 tracks: the nearest is matched, 2 FP. An empty frame changes nothing.
-        let c = run(0.5, &[frame_xy(&[(1, 0.0, 0.0)], &[(1, 0.3, 0.0), (2, 0.1, 0.0), (3, 5.0, 0.0)]), frame_xy(&[], &[])]);
+        let c = run(
+            0.5,
+            &[
+                frame_xy(
+                    &[(1, 0.0, 0.0)],
+                    &[(1, 0.3, 0.0), (2, 0.1, 0.0), (3, 5.0, 0.0)],
+                ),
+                frame_xy(&[], &[]),
+            ],
+        );
         assert_eq!((c.matches, c.false_positives, c.truth_objects), (1, 2, 1));
         assert!((c.motp() - 0.1).abs() < 1e-6);
         let empty = ClearMotCounts::default();
-        assert_eq!((empty.mota(), empty.motp(), empty.rms_error(), empty.mostly_tracked_ratio()), (0.0, 0.0, 0.0, 0.0));
+        assert_eq!(
+            (
+                empty.mota(),
+                empty.motp(),
+                empty.rms_error(),
+                empty.mostly_tracked_ratio()
+            ),
+            (0.0, 0.0, 0.0, 0.0)
+        );
     }
 }

@@ -52,7 +52,10 @@ pub struct CountReport {
 
 impl CountEval {
     pub fn new(people: usize) -> Self {
-        CountEval { people, ..Default::default() }
+        CountEval {
+            people,
+            ..Default::default()
+        }
     }
 
     /// One frame's tracks (every track in the message counts: what the tracker emits).
@@ -94,18 +97,29 @@ impl CountEval {
         main.truncate(self.people);
         // Over the frames from the first Human track of any id on: a main track that came
         // late (after others were lost) covers little of the recording, not all of it.
-        let first_human = self.humans.values().map(|(first, _)| *first).min().unwrap_or(0);
+        let first_human = self
+            .humans
+            .values()
+            .map(|(first, _)| *first)
+            .min()
+            .unwrap_or(0);
         let coverage = if main.is_empty() {
             0.0
         } else {
-            main.iter().map(|(_, present)| ratio(*present, self.frames - first_human)).sum::<f64>() / main.len() as f64
+            main.iter()
+                .map(|(_, present)| ratio(*present, self.frames - first_human))
+                .sum::<f64>()
+                / main.len() as f64
         };
         CountReport {
             label: label.to_string(),
             people: self.people,
             frames: self.frames,
             exact_ratio: ratio(self.exact, self.frames),
-            exact_ratio_after_start: ratio(self.exact_after_first_human, self.frames_after_first_human),
+            exact_ratio_after_start: ratio(
+                self.exact_after_first_human,
+                self.frames_after_first_human,
+            ),
             human_ids: self.humans.len(),
             extra_human_ids: self.humans.len().saturating_sub(self.people),
             drone_ids: self.drones.len(),
@@ -121,16 +135,36 @@ impl CountEval {
 impl CountReport {
     pub fn table(&self) -> String {
         let pct = |r: f64| format!("{:.1} %", 100.0 * r);
-        let first = self.first_human_frame.map_or("never".to_string(), |f| format!("frame {f}"));
+        let first = self
+            .first_human_frame
+            .map_or("never".to_string(), |f| format!("frame {f}"));
         let rows = [
             ("frames", self.frames.to_string()),
-            (&*format!("frames with exactly {} Human track(s)", self.people), pct(self.exact_ratio)),
-            ("  from the first Human track on", pct(self.exact_ratio_after_start)),
+            (
+                &*format!("frames with exactly {} Human track(s)", self.people),
+                pct(self.exact_ratio),
+            ),
+            (
+                "  from the first Human track on",
+                pct(self.exact_ratio_after_start),
+            ),
             ("first Human track", first),
-            ("Human track ids", format!("{} ({} more than people)", self.human_ids, self.extra_human_ids)),
+            (
+                "Human track ids",
+                format!(
+                    "{} ({} more than people)",
+                    self.human_ids, self.extra_human_ids
+                ),
+            ),
             ("coverage by the main track(s)", pct(self.coverage)),
-            ("Drone track ids / frames", format!("{} / {}", self.drone_ids, self.drone_frames)),
-            ("other-class track ids / frames", format!("{} / {}", self.other_ids, self.other_frames)),
+            (
+                "Drone track ids / frames",
+                format!("{} / {}", self.drone_ids, self.drone_frames),
+            ),
+            (
+                "other-class track ids / frames",
+                format!("{} / {}", self.other_ids, self.other_frames),
+            ),
         ];
         let mut out = format!("{} — known count: {} person(s)\n", self.label, self.people);
         for (name, value) in rows {
@@ -161,8 +195,18 @@ mod tests {
     use runtime_sdk::schemas::{Header, Track};
 
     fn frame(tracks: &[(u32, Class)]) -> Tracks {
-        let tracks = tracks.iter().map(|&(id, class)| Track { id, class, ..Default::default() }).collect();
-        Tracks { header: Header::default(), tracks }
+        let tracks = tracks
+            .iter()
+            .map(|&(id, class)| Track {
+                id,
+                class,
+                ..Default::default()
+            })
+            .collect();
+        Tracks {
+            header: Header::default(),
+            tracks,
+        }
     }
 
     #[test]
@@ -175,8 +219,19 @@ mod tests {
             e.push(&frame(&[(4, Class::Human)]));
         }
         let r = e.report("walk");
-        assert_eq!((r.frames, r.human_ids, r.extra_human_ids, r.first_human_frame), (10, 1, 0, Some(2)));
-        assert_eq!((r.exact_ratio, r.exact_ratio_after_start, r.coverage), (0.8, 1.0, 1.0));
+        assert_eq!(
+            (
+                r.frames,
+                r.human_ids,
+                r.extra_human_ids,
+                r.first_human_frame
+            ),
+            (10, 1, 0, Some(2))
+        );
+        assert_eq!(
+            (r.exact_ratio, r.exact_ratio_after_start, r.coverage),
+            (0.8, 1.0, 1.0)
+        );
         assert_eq!(r.metrics().get("coverage"), Some(1.0));
     }
 
@@ -191,12 +246,20 @@ mod tests {
         e.push(&frame(&[(5, Class::Human)]));
         e.push(&frame(&[(5, Class::Human)]));
         let r = e.report("x");
-        assert_eq!((r.human_ids, r.extra_human_ids, r.drone_ids, r.drone_frames), (3, 2, 1, 1));
+        assert_eq!(
+            (r.human_ids, r.extra_human_ids, r.drone_ids, r.drone_frames),
+            (3, 2, 1, 1)
+        );
         assert_eq!((r.other_ids, r.other_frames), (1, 1));
         assert_eq!(r.exact_ratio, 5.0 / 7.0);
         // Main track: id 5, 3 of the 7 frames since the first Human track (not 3 of its own 3).
         assert_eq!(r.coverage, 3.0 / 7.0);
-        assert!(r.table().contains("Human track ids                          3 (2 more than people)"), "{}", r.table());
+        assert!(
+            r.table()
+                .contains("Human track ids                          3 (2 more than people)"),
+            "{}",
+            r.table()
+        );
     }
 
     #[test]
@@ -204,8 +267,16 @@ mod tests {
         let mut e = CountEval::new(2);
         e.push(&frame(&[]));
         let r = e.report("empty");
-        assert_eq!((r.exact_ratio, r.coverage, r.first_human_frame), (0.0, 0.0, None));
-        assert!(r.table().contains("first Human track                        never"), "{}", r.table());
+        assert_eq!(
+            (r.exact_ratio, r.coverage, r.first_human_frame),
+            (0.0, 0.0, None)
+        );
+        assert!(
+            r.table()
+                .contains("first Human track                        never"),
+            "{}",
+            r.table()
+        );
         assert_eq!(CountEval::new(0).report("none").exact_ratio, 0.0);
     }
 }

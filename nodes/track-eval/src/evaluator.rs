@@ -14,7 +14,11 @@ use std::collections::BTreeMap;
 /// `multi-03` → `multi`); an empty name → `(none)`. The same rule as `cluster-eval`.
 pub fn scenario_type(name: &str) -> String {
     let t = name.split('-').next().unwrap_or("");
-    if t.is_empty() { "(none)".into() } else { t.to_string() }
+    if t.is_empty() {
+        "(none)".into()
+    } else {
+        t.to_string()
+    }
 }
 
 /// What the metrics need from the config.
@@ -36,7 +40,15 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { gate: 0.5, dims: 2, gospa_c: 1.0, gospa_p: 2.0, max_pending: 1000, class: None, rows_by_scenario: false }
+        Settings {
+            gate: 0.5,
+            dims: 2,
+            gospa_c: 1.0,
+            gospa_p: 2.0,
+            max_pending: 1000,
+            class: None,
+            rows_by_scenario: false,
+        }
     }
 }
 
@@ -73,7 +85,13 @@ struct Sequence {
 
 impl Sequence {
     fn totals(&self) -> Totals {
-        Totals { sequences: 1, frames: self.frames, clear: self.clear.counts(), ids: self.ids.counts(), gospa: self.gospa.clone() }
+        Totals {
+            sequences: 1,
+            frames: self.frames,
+            clear: self.clear.counts(),
+            ids: self.ids.counts(),
+            gospa: self.gospa.clone(),
+        }
     }
 }
 
@@ -118,7 +136,13 @@ impl Evaluator {
         match self.truths.remove(&seq) {
             Some(truth) => self.evaluate(&t, &truth),
             None => {
-                buffer(&mut self.tracks, seq, t, self.settings.max_pending, &mut self.evicted);
+                buffer(
+                    &mut self.tracks,
+                    seq,
+                    t,
+                    self.settings.max_pending,
+                    &mut self.evicted,
+                );
                 None
             }
         }
@@ -129,7 +153,13 @@ impl Evaluator {
         match self.tracks.remove(&seq) {
             Some(t) => self.evaluate(&t, &truth),
             None => {
-                buffer(&mut self.truths, seq, truth, self.settings.max_pending, &mut self.evicted);
+                buffer(
+                    &mut self.truths,
+                    seq,
+                    truth,
+                    self.settings.max_pending,
+                    &mut self.evicted,
+                );
                 None
             }
         }
@@ -147,12 +177,17 @@ impl Evaluator {
         let frame = Frame::from_messages(truth, tracks, self.settings.class);
         if let Some((what, id)) = frame.duplicate_id() {
             if self.skipped_duplicate_ids == 0 {
-                eprintln!("track-eval: warning: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)");
+                eprintln!(
+                    "track-eval: warning: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)"
+                );
             }
             self.skipped_duplicate_ids += 1;
             return None;
         }
-        let new_sequence = self.current.as_ref().is_none_or(|s| s.scenario != truth.scenario || seq < s.last_seq);
+        let new_sequence = self
+            .current
+            .as_ref()
+            .is_none_or(|s| s.scenario != truth.scenario || seq < s.last_seq);
         if new_sequence {
             self.close_sequence();
             let gate = self.settings.gate;
@@ -173,7 +208,12 @@ impl Evaluator {
         s.ids.frame(&frame, &d);
         let g = gospa::gospa(&d, self.settings.gospa_c, self.settings.gospa_p);
         s.gospa.push(&g);
-        Some(FrameResult { seq, new_sequence, matches, gospa: g })
+        Some(FrameResult {
+            seq,
+            new_sequence,
+            matches,
+            gospa: g,
+        })
     }
 
     fn close_sequence(&mut self) {
@@ -184,20 +224,35 @@ impl Evaluator {
     }
 
     fn row_of(&self, scenario: &str) -> String {
-        if self.settings.rows_by_scenario && !scenario.is_empty() { scenario.to_string() } else { scenario_type(scenario) }
+        if self.settings.rows_by_scenario && !scenario.is_empty() {
+            scenario.to_string()
+        } else {
+            scenario_type(scenario)
+        }
     }
 
     /// Totals per scenario type (alphabetical), the running sequence included.
     pub fn totals(&self) -> BTreeMap<String, Totals> {
         let mut all = self.closed.clone();
         if let Some(s) = &self.current {
-            all.entry(self.row_of(&s.scenario)).or_default().add(&s.totals());
+            all.entry(self.row_of(&s.scenario))
+                .or_default()
+                .add(&s.totals());
         }
         all
     }
 
     pub fn report(&self, label: &str) -> Report {
-        Report::new(label, &self.settings, &self.totals(), [self.skipped_duplicate_ids, self.evicted, self.pending() as u64])
+        Report::new(
+            label,
+            &self.settings,
+            &self.totals(),
+            [
+                self.skipped_duplicate_ids,
+                self.evicted,
+                self.pending() as u64,
+            ],
+        )
     }
 }
 
@@ -219,20 +274,40 @@ mod tests {
     use runtime_sdk::schemas::{Header, Track, TruthObject};
 
     fn header(seq: u64) -> Header {
-        Header { seq, ..Default::default() }
+        Header {
+            seq,
+            ..Default::default()
+        }
     }
 
     fn truth(seq: u64, scenario: &str, objects: &[(u32, f32, f32)]) -> GroundTruth {
         GroundTruth {
             header: header(seq),
             scenario: scenario.into(),
-            objects: objects.iter().map(|&(id, x, y)| TruthObject { id, position: [x, y, 1.0], ..Default::default() }).collect(),
+            objects: objects
+                .iter()
+                .map(|&(id, x, y)| TruthObject {
+                    id,
+                    position: [x, y, 1.0],
+                    ..Default::default()
+                })
+                .collect(),
             point_labels: vec![],
         }
     }
 
     fn tracks(seq: u64, list: &[(u32, f32, f32)]) -> Tracks {
-        Tracks { header: header(seq), tracks: list.iter().map(|&(id, x, y)| Track { id, position: [x, y, 0.0], ..Default::default() }).collect() }
+        Tracks {
+            header: header(seq),
+            tracks: list
+                .iter()
+                .map(|&(id, x, y)| Track {
+                    id,
+                    position: [x, y, 0.0],
+                    ..Default::default()
+                })
+                .collect(),
+        }
     }
 
     fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
@@ -254,9 +329,19 @@ mod tests {
         };
         let all = run(Settings::default());
         assert_eq!(all["person"].clear.misses, 1);
-        let humans = run(Settings { class: Some(Class::Human), rows_by_scenario: true, ..Settings::default() });
+        let humans = run(Settings {
+            class: Some(Class::Human),
+            rows_by_scenario: true,
+            ..Settings::default()
+        });
         assert_eq!(humans.keys().collect::<Vec<_>>(), ["person-and-cart"]);
-        assert_eq!((humans["person-and-cart"].clear.misses, humans["person-and-cart"].clear.truth_objects), (0, 1));
+        assert_eq!(
+            (
+                humans["person-and-cart"].clear.misses,
+                humans["person-and-cart"].clear.truth_objects
+            ),
+            (0, 1)
+        );
     }
 
     #[test]
@@ -286,7 +371,16 @@ mod tests {
         let expected = reference.report("t");
         let all = row(&expected, "all");
         // 6 truth objects, 5 matched at 0.05 m; 1 miss → MOTA 5/6; resumed once → 1 frag.
-        assert_eq!((all.frames, all.matches, all.misses, all.fragmentations, all.id_switches), (6, 5, 1, 1, 0));
+        assert_eq!(
+            (
+                all.frames,
+                all.matches,
+                all.misses,
+                all.fragmentations,
+                all.id_switches
+            ),
+            (6, 5, 1, 1, 0)
+        );
         assert!((all.mota - 5.0 / 6.0).abs() < 1e-12 && (all.motp_m - 0.05).abs() < 1e-6);
 
         // Truth ahead by three frames, then all tracks, then the rest of the truth.
@@ -299,7 +393,10 @@ mod tests {
         }
         assert_eq!(e.pending(), 3);
         for seq in 3..6 {
-            assert_eq!(e.push_truth(walker(seq).1).map(|r| (r.seq, r.new_sequence)), Some((seq, false)));
+            assert_eq!(
+                e.push_truth(walker(seq).1).map(|r| (r.seq, r.new_sequence)),
+                Some((seq, false))
+            );
         }
         assert_eq!(e.report("t"), expected);
 
@@ -307,14 +404,23 @@ mod tests {
         let mut e = Evaluator::new(Settings::default());
         (0..6).for_each(|seq| assert!(e.push_tracks(walker(seq).0).is_none()));
         (0..6).for_each(|seq| assert!(e.push_truth(walker(seq).1).is_some()));
-        assert!(e.push_truth(truth(99, "human-a", &[(1, 0.0, 0.0)])).is_none());
+        assert!(
+            e.push_truth(truth(99, "human-a", &[(1, 0.0, 0.0)]))
+                .is_none()
+        );
         let r = e.report("t");
-        assert_eq!((r.rows.clone(), r.unmatched_at_end), (expected.rows.clone(), 1));
+        assert_eq!(
+            (r.rows.clone(), r.unmatched_at_end),
+            (expected.rows.clone(), 1)
+        );
     }
 
     #[test]
     fn buffer_is_bounded_and_evictions_counted() {
-        let mut e = Evaluator::new(Settings { max_pending: 2, ..Settings::default() });
+        let mut e = Evaluator::new(Settings {
+            max_pending: 2,
+            ..Settings::default()
+        });
         for seq in 0..5 {
             e.push_tracks(tracks(seq, &[]));
         }
@@ -330,7 +436,11 @@ mod tests {
         // switch and IDF1 = 2·5 / (2·5 + 5 + 5) = 0.5; kept apart: no switch, IDF1 1.
         let mut e = Evaluator::new(Settings::default());
         for seq in 0..10 {
-            let (scenario, track, x) = if seq < 5 { ("human-a", 7, 0.0) } else { ("drone-b", 8, 4.0) };
+            let (scenario, track, x) = if seq < 5 {
+                ("human-a", 7, 0.0)
+            } else {
+                ("drone-b", 8, 4.0)
+            };
             e.push_tracks(tracks(seq, &[(track, x, 0.0)]));
             let r = e.push_truth(truth(seq, scenario, &[(1, x, 0.0)])).unwrap();
             assert_eq!(r.new_sequence, seq == 0 || seq == 5);
@@ -339,14 +449,31 @@ mod tests {
         // sequence too.
         for seq in 0..5 {
             e.push_tracks(tracks(seq, &[(9, 0.0, 0.0)]));
-            assert_eq!(e.push_truth(truth(seq, "human-a", &[(1, 0.0, 0.0)])).unwrap().new_sequence, seq == 0);
+            assert_eq!(
+                e.push_truth(truth(seq, "human-a", &[(1, 0.0, 0.0)]))
+                    .unwrap()
+                    .new_sequence,
+                seq == 0
+            );
         }
         let r = e.report("t");
         let names: Vec<&str> = r.rows.iter().map(|r| r.scenario.as_str()).collect();
         assert_eq!(names, ["drone", "human", "all"]);
         let (human, all) = (row(&r, "human"), row(&r, "all"));
-        assert_eq!((human.sequences, human.frames, human.trajectories), (2, 10, 2));
-        assert_eq!((all.sequences, all.frames, all.id_switches, all.idf1, all.mota), (3, 15, 0, 1.0, 1.0));
+        assert_eq!(
+            (human.sequences, human.frames, human.trajectories),
+            (2, 10, 2)
+        );
+        assert_eq!(
+            (
+                all.sequences,
+                all.frames,
+                all.id_switches,
+                all.idf1,
+                all.mota
+            ),
+            (3, 15, 0, 1.0, 1.0)
+        );
         assert_eq!((all.idtp, all.idfp, all.idfn), (15, 0, 0));
     }
 
@@ -359,14 +486,21 @@ mod tests {
         // (in m²) per drone frame missed 0.5 + false 0.5 → overall means 0.25 each.
         let mut e = Evaluator::new(Settings::default());
         for seq in 0..8 {
-            let (scenario, hyps) = if seq < 4 { ("human-x", [(1, 2.0, 2.0)]) } else { ("drone-y", [(1, 5.0, 2.0)]) };
+            let (scenario, hyps) = if seq < 4 {
+                ("human-x", [(1, 2.0, 2.0)])
+            } else {
+                ("drone-y", [(1, 5.0, 2.0)])
+            };
             e.push_truth(truth(seq, scenario, &[(1, 2.0, 2.0)]));
             e.push_tracks(tracks(seq, &hyps)).unwrap();
         }
         let r = e.report("t");
         let (drone, all) = (row(&r, "drone"), row(&r, "all"));
         assert_eq!((drone.mota, all.mota), (-1.0, 0.0));
-        assert_eq!((drone.mostly_lost, all.mostly_tracked, all.mostly_lost), (1, 1, 1));
+        assert_eq!(
+            (drone.mostly_lost, all.mostly_tracked, all.mostly_lost),
+            (1, 1, 1)
+        );
         assert!((all.gospa - 0.5).abs() < 1e-12);
         assert!((all.gospa_missed - 0.25).abs() < 1e-12 && (all.gospa_false - 0.25).abs() < 1e-12);
         assert_eq!((all.gospa_localisation, row(&r, "human").gospa), (0.0, 0.0));
@@ -377,12 +511,22 @@ mod tests {
         // 0.6 m with the 0.5 m gate: FN 1 + FP 1 → MOTA −1, IDF1 0; GOSPA (c = 1 m) still
         // pairs them: localisation 0.6² = 0.36, GOSPA 0.6. With gate 0.7 it is a match.
         for (gate, matches) in [(0.5, 0), (0.7, 1)] {
-            let mut e = Evaluator::new(Settings { gate, ..Settings::default() });
+            let mut e = Evaluator::new(Settings {
+                gate,
+                ..Settings::default()
+            });
             e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
             e.push_tracks(tracks(0, &[(3, 0.6, 0.0)])).unwrap();
             let r = e.report("t");
             let all = row(&r, "all");
-            assert_eq!((all.matches, all.mota, all.idf1), (matches, if matches == 0 { -1.0 } else { 1.0 }, matches as f64));
+            assert_eq!(
+                (all.matches, all.mota, all.idf1),
+                (
+                    matches,
+                    if matches == 0 { -1.0 } else { 1.0 },
+                    matches as f64
+                )
+            );
             assert!((all.gospa - 0.6).abs() < 1e-6 && (all.gospa_localisation - 0.36).abs() < 1e-6);
         }
     }
@@ -392,9 +536,18 @@ mod tests {
         // Truth at z = 1 (see `truth`), track at z = 0, same x, y: 2-D distance 0 (match),
         // 3-D distance 1 m (beyond the gate).
         for (dims, matches) in [(2, 1), (3, 0)] {
-            let mut e = Evaluator::new(Settings { dims, ..Settings::default() });
+            let mut e = Evaluator::new(Settings {
+                dims,
+                ..Settings::default()
+            });
             e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
-            assert_eq!(e.push_tracks(tracks(0, &[(3, 0.0, 0.0)])).unwrap().matches.len(), matches);
+            assert_eq!(
+                e.push_tracks(tracks(0, &[(3, 0.0, 0.0)]))
+                    .unwrap()
+                    .matches
+                    .len(),
+                matches
+            );
         }
     }
 
@@ -402,10 +555,20 @@ mod tests {
     fn frames_with_duplicate_ids_are_skipped_and_counted() {
         let mut e = Evaluator::new(Settings::default());
         e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
-        assert!(e.push_tracks(tracks(0, &[(3, 0.0, 0.0), (3, 1.0, 0.0)])).is_none());
+        assert!(
+            e.push_tracks(tracks(0, &[(3, 0.0, 0.0), (3, 1.0, 0.0)]))
+                .is_none()
+        );
         e.push_truth(truth(1, "human-a", &[(1, 0.0, 0.0), (1, 2.0, 0.0)]));
         assert!(e.push_tracks(tracks(1, &[])).is_none());
         let r = e.report("t");
-        assert_eq!((r.skipped_duplicate_ids, row(&r, "all").frames, r.unmatched_at_end), (2, 0, 0));
+        assert_eq!(
+            (
+                r.skipped_duplicate_ids,
+                row(&r, "all").frames,
+                r.unmatched_at_end
+            ),
+            (2, 0, 0)
+        );
     }
 }

@@ -23,8 +23,23 @@ impl Frame {
     pub fn from_messages(truth: &GroundTruth, tracks: &Tracks, class: Option<Class>) -> Frame {
         let widen = |p: [f32; 3]| p.map(f64::from);
         Frame {
-            truth: truth.objects.iter().filter(|o| class.is_none_or(|c| o.class == c)).map(|o| Object { id: o.id, position: widen(o.position) }).collect(),
-            hyps: tracks.tracks.iter().map(|t| Object { id: t.id, position: widen(t.position) }).collect(),
+            truth: truth
+                .objects
+                .iter()
+                .filter(|o| class.is_none_or(|c| o.class == c))
+                .map(|o| Object {
+                    id: o.id,
+                    position: widen(o.position),
+                })
+                .collect(),
+            hyps: tracks
+                .tracks
+                .iter()
+                .map(|t| Object {
+                    id: t.id,
+                    position: widen(t.position),
+                })
+                .collect(),
         }
     }
 
@@ -48,11 +63,18 @@ impl Frame {
         let mut data = Vec::with_capacity(self.truth.len() * self.hyps.len());
         for t in &self.truth {
             for h in &self.hyps {
-                let d = (0..dims).map(|k| (t.position[k] - h.position[k]).powi(2)).sum::<f64>().sqrt();
+                let d = (0..dims)
+                    .map(|k| (t.position[k] - h.position[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
                 data.push(if d.is_finite() { d } else { f64::INFINITY });
             }
         }
-        Distances { rows: self.truth.len(), cols: self.hyps.len(), data }
+        Distances {
+            rows: self.truth.len(),
+            cols: self.hyps.len(),
+            data,
+        }
     }
 }
 
@@ -73,8 +95,18 @@ impl Distances {
 /// Test helper: a frame from `(id, x, y)` truth objects and tracks (z = 0).
 #[cfg(test)]
 pub(crate) fn frame_xy(truth: &[(u32, f64, f64)], hyps: &[(u32, f64, f64)]) -> Frame {
-    let objects = |list: &[(u32, f64, f64)]| list.iter().map(|&(id, x, y)| Object { id, position: [x, y, 0.0] }).collect();
-    Frame { truth: objects(truth), hyps: objects(hyps) }
+    let objects = |list: &[(u32, f64, f64)]| {
+        list.iter()
+            .map(|&(id, x, y)| Object {
+                id,
+                position: [x, y, 0.0],
+            })
+            .collect()
+    };
+    Frame {
+        truth: objects(truth),
+        hyps: objects(hyps),
+    }
 }
 
 #[cfg(test)]
@@ -82,12 +114,18 @@ mod tests {
     use super::*;
 
     fn obj(id: u32, x: f64, y: f64, z: f64) -> Object {
-        Object { id, position: [x, y, z] }
+        Object {
+            id,
+            position: [x, y, z],
+        }
     }
 
     #[test]
     fn distances_in_2d_and_3d_and_non_finite() {
-        let f = Frame { truth: vec![obj(1, 0.0, 0.0, 0.0)], hyps: vec![obj(5, 3.0, 4.0, 12.0), obj(6, f64::NAN, 0.0, 0.0)] };
+        let f = Frame {
+            truth: vec![obj(1, 0.0, 0.0, 0.0)],
+            hyps: vec![obj(5, 3.0, 4.0, 12.0), obj(6, f64::NAN, 0.0, 0.0)],
+        };
         let d2 = f.distances(2);
         assert_eq!((d2.rows, d2.cols, d2.get(0, 0)), (1, 2, 5.0));
         assert_eq!(f.distances(3).get(0, 0), 13.0);
@@ -96,7 +134,10 @@ mod tests {
 
     #[test]
     fn finds_duplicate_ids() {
-        let mut f = Frame { truth: vec![obj(1, 0.0, 0.0, 0.0), obj(2, 0.0, 0.0, 0.0)], hyps: vec![obj(1, 0.0, 0.0, 0.0)] };
+        let mut f = Frame {
+            truth: vec![obj(1, 0.0, 0.0, 0.0), obj(2, 0.0, 0.0, 0.0)],
+            hyps: vec![obj(1, 0.0, 0.0, 0.0)],
+        };
         assert_eq!(f.duplicate_id(), None);
         f.hyps.push(obj(1, 1.0, 0.0, 0.0));
         assert_eq!(f.duplicate_id(), Some(("track", 1)));

@@ -34,7 +34,10 @@ pub fn gospa(d: &Distances, c: f64, p: f64) -> Gospa {
     let weight = |i: usize, j: usize| SCALE - assign::scaled(cost(i, j), cp);
     let mut g = Gospa::default();
     let mut hyp_used = vec![false; d.cols];
-    for (i, j) in assign::max_weight(d.rows, d.cols, weight).into_iter().enumerate() {
+    for (i, j) in assign::max_weight(d.rows, d.cols, weight)
+        .into_iter()
+        .enumerate()
+    {
         match j {
             Some(j) if d.get(i, j) < c => {
                 g.localisation += d.get(i, j).powf(p);
@@ -94,7 +97,10 @@ mod tests {
         // Object at 0, track 5 m away (≥ c = 1): nothing worth assigning. One missed and
         // one false, each c^p/2 = 1²/2 = 0.5; GOSPA = √(0.5 + 0.5) = 1.
         let r = g(&[(1, 0.0, 0.0)], &[(2, 5.0, 0.0)]);
-        assert_eq!((r.localisation, r.missed, r.false_, r.n_missed, r.n_false), (0.0, 0.5, 0.5, 1, 1));
+        assert_eq!(
+            (r.localisation, r.missed, r.false_, r.n_missed, r.n_false),
+            (0.0, 0.5, 0.5, 1, 1)
+        );
         assert_eq!(r.total, 1.0);
         // Only a missed object: GOSPA = √0.5; only a false track: the same.
         let r = g(&[(1, 0.0, 0.0)], &[]);
@@ -108,7 +114,10 @@ mod tests {
         // Objects at 0 and 2, tracks at 0.3 and 1.6 (x): assigned 0.3↔0 and 1.6↔2
         // (0.09 + 0.16 = 0.25, better than any alternative); one more track at 9 is false:
         // GOSPA² = 0.25 + 0.5 → GOSPA = √0.75. The gate plays no part: 0.6 m is localisation.
-        let r = g(&[(1, 0.0, 0.0), (2, 2.0, 0.0)], &[(1, 0.3, 0.0), (2, 1.6, 0.0), (3, 9.0, 0.0)]);
+        let r = g(
+            &[(1, 0.0, 0.0), (2, 2.0, 0.0)],
+            &[(1, 0.3, 0.0), (2, 1.6, 0.0), (3, 9.0, 0.0)],
+        );
         assert!((r.localisation - 0.25).abs() < 1e-12);
         assert_eq!((r.missed, r.false_, r.n_false), (0.0, 0.5, 1));
         assert!((r.total - 0.75f64.sqrt()).abs() < 1e-12);
@@ -119,7 +128,10 @@ mod tests {
     #[test]
     fn more_objects_than_tracks() {
         // Three objects, one track on the middle one (0.2 off): 0.04 + 2 × 0.5 missed.
-        let r = g(&[(1, 0.0, 0.0), (2, 5.0, 0.0), (3, 10.0, 0.0)], &[(1, 5.2, 0.0)]);
+        let r = g(
+            &[(1, 0.0, 0.0), (2, 5.0, 0.0), (3, 10.0, 0.0)],
+            &[(1, 5.2, 0.0)],
+        );
         assert_eq!((r.n_missed, r.n_false), (2, 0));
         assert!((r.total - 1.04f64.sqrt()).abs() < 1e-12);
     }

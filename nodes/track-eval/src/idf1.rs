@@ -27,17 +27,29 @@ impl IdCounts {
     /// 2·IDTP / (2·IDTP + IDFP + IDFN); 0 when undefined (no truth and no track at all).
     pub fn idf1(&self) -> f64 {
         let den = 2 * self.idtp + self.idfp + self.idfn;
-        if den == 0 { 0.0 } else { 2.0 * self.idtp as f64 / den as f64 }
+        if den == 0 {
+            0.0
+        } else {
+            2.0 * self.idtp as f64 / den as f64
+        }
     }
     /// IDTP / (IDTP + IDFP): the share of track detections that carry the right identity.
     pub fn idp(&self) -> f64 {
         let den = self.idtp + self.idfp;
-        if den == 0 { 0.0 } else { self.idtp as f64 / den as f64 }
+        if den == 0 {
+            0.0
+        } else {
+            self.idtp as f64 / den as f64
+        }
     }
     /// IDTP / (IDTP + IDFN): the share of truth detections found under the right identity.
     pub fn idr(&self) -> f64 {
         let den = self.idtp + self.idfn;
-        if den == 0 { 0.0 } else { self.idtp as f64 / den as f64 }
+        if den == 0 {
+            0.0
+        } else {
+            self.idtp as f64 / den as f64
+        }
     }
 }
 
@@ -53,7 +65,12 @@ pub struct IdAccumulator {
 
 impl IdAccumulator {
     pub fn new(gate: f64) -> IdAccumulator {
-        IdAccumulator { gate, truth_frames: BTreeMap::new(), hyp_frames: BTreeMap::new(), agree: HashMap::new() }
+        IdAccumulator {
+            gate,
+            truth_frames: BTreeMap::new(),
+            hyp_frames: BTreeMap::new(),
+            agree: HashMap::new(),
+        }
     }
 
     pub fn frame(&mut self, f: &Frame, d: &Distances) {
@@ -79,8 +96,15 @@ impl IdAccumulator {
         let rows: Vec<u32> = self.truth_frames.keys().copied().collect();
         // Tracks that never agree with any truth cannot add to IDTP: leave them out of the
         // matrix (trackers spawn many short clutter tracks).
-        let cols: Vec<u32> = self.agree.keys().map(|&(_, h)| h).collect::<BTreeSet<_>>().into_iter().collect();
-        let weight = |r: usize, c: usize| self.agree.get(&(rows[r], cols[c])).copied().unwrap_or(0) as i64;
+        let cols: Vec<u32> = self
+            .agree
+            .keys()
+            .map(|&(_, h)| h)
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let weight =
+            |r: usize, c: usize| self.agree.get(&(rows[r], cols[c])).copied().unwrap_or(0) as i64;
         let idtp: u64 = assign::max_weight(rows.len(), cols.len(), weight)
             .into_iter()
             .enumerate()
@@ -88,7 +112,11 @@ impl IdAccumulator {
             .sum();
         let truth: u64 = self.truth_frames.values().sum();
         let hyps: u64 = self.hyp_frames.values().sum();
-        IdCounts { idtp, idfp: hyps - idtp, idfn: truth - idtp }
+        IdCounts {
+            idtp,
+            idfp: hyps - idtp,
+            idfn: truth - idtp,
+        }
     }
 }
 
@@ -108,9 +136,18 @@ mod tests {
     #[test]
     fn perfect_track() {
         // 5 frames, track 9 always on object 1: IDTP 5, IDFP = IDFN = 0 → IDF1 = 1.
-        let frames: Vec<_> = (0..5).map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)])).collect();
+        let frames: Vec<_> = (0..5)
+            .map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)]))
+            .collect();
         let c = run(0.5, &frames);
-        assert_eq!(c, IdCounts { idtp: 5, idfp: 0, idfn: 0 });
+        assert_eq!(
+            c,
+            IdCounts {
+                idtp: 5,
+                idfp: 0,
+                idfn: 0
+            }
+        );
         assert_eq!((c.idf1(), c.idp(), c.idr()), (1.0, 1.0, 1.0));
     }
 
@@ -123,11 +160,21 @@ mod tests {
         let frames: Vec<_> = (0..10)
             .map(|k| {
                 let a_track = if k < 4 { 10 } else { 30 };
-                frame_xy(&[(1, 0.0, 0.0), (2, 10.0, 0.0)], &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)])
+                frame_xy(
+                    &[(1, 0.0, 0.0), (2, 10.0, 0.0)],
+                    &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)],
+                )
             })
             .collect();
         let c = run(0.5, &frames);
-        assert_eq!(c, IdCounts { idtp: 16, idfp: 4, idfn: 4 });
+        assert_eq!(
+            c,
+            IdCounts {
+                idtp: 16,
+                idfp: 4,
+                idfn: 4
+            }
+        );
         assert!((c.idf1() - 0.8).abs() < 1e-12);
     }
 
@@ -143,7 +190,14 @@ mod tests {
             })
             .collect();
         let c = run(0.5, &frames);
-        assert_eq!(c, IdCounts { idtp: 7, idfp: 3, idfn: 13 });
+        assert_eq!(
+            c,
+            IdCounts {
+                idtp: 7,
+                idfp: 3,
+                idfn: 13
+            }
+        );
         assert!((c.idf1() - 7.0 / 15.0).abs() < 1e-12);
     }
 
@@ -152,9 +206,19 @@ mod tests {
         // Three objects, one track on C only, and one clutter track far away (never
         // agrees, so it is not in the matrix but counts as IDFP). 2 frames:
         // IDTP 2, IDFN 6 − 2 = 4, IDFP 4 − 2 = 2 → IDF1 = 4 / (4 + 6) = 0.4.
-        let f = frame_xy(&[(1, 0.0, 0.0), (2, 5.0, 0.0), (3, 10.0, 0.0)], &[(8, 10.0, 0.2), (9, 50.0, 0.0)]);
+        let f = frame_xy(
+            &[(1, 0.0, 0.0), (2, 5.0, 0.0), (3, 10.0, 0.0)],
+            &[(8, 10.0, 0.2), (9, 50.0, 0.0)],
+        );
         let c = run(0.5, &[f.clone(), f]);
-        assert_eq!(c, IdCounts { idtp: 2, idfp: 2, idfn: 4 });
+        assert_eq!(
+            c,
+            IdCounts {
+                idtp: 2,
+                idfp: 2,
+                idfn: 4
+            }
+        );
         assert!((c.idf1() - 0.4).abs() < 1e-12);
         // 0.6 m away with a 0.5 m gate never agrees: IDF1 0.
         let c = run(0.5, &[frame_xy(&[(1, 0.0, 0.0)], &[(1, 0.6, 0.0)])]);

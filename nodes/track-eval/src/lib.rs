@@ -55,40 +55,83 @@ impl Default for TrackEvalConfig {
 impl TrackEvalConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         ("label", "printed above the table"),
-        ("gate", "metres, > 0: a truth object and a track further apart never match (CLEAR-MOT, IDF1)"),
-        ("dims", "2 = distances on the ground plane (x, y; the tracker is 2-D), 3 = with z"),
-        ("gospa_c", "GOSPA cut-off distance c in metres, > 0 (alpha is fixed at 2)"),
+        (
+            "gate",
+            "metres, > 0: a truth object and a track further apart never match (CLEAR-MOT, IDF1)",
+        ),
+        (
+            "dims",
+            "2 = distances on the ground plane (x, y; the tracker is 2-D), 3 = with z",
+        ),
+        (
+            "gospa_c",
+            "GOSPA cut-off distance c in metres, > 0 (alpha is fixed at 2)",
+        ),
         ("gospa_p", "GOSPA order p, >= 1"),
-        ("json", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
-        ("max_pending", "messages buffered per input while waiting for the partner of the same seq (oldest evicted)"),
-        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
-        ("class", "score only truth objects of this class, e.g. Human (null = every object)"),
-        ("rows", "type: one table row per scenario type (name up to its first `-`); scenario: one per scenario name"),
+        (
+            "json",
+            "also write the report as JSON to this path (empty = off; parent dirs are created)",
+        ),
+        (
+            "max_pending",
+            "messages buffered per input while waiting for the partner of the same seq (oldest evicted)",
+        ),
+        (
+            "print",
+            "print the table at end of stream (the figures also go out on `metrics`)",
+        ),
+        (
+            "class",
+            "score only truth objects of this class, e.g. Human (null = every object)",
+        ),
+        (
+            "rows",
+            "type: one table row per scenario type (name up to its first `-`); scenario: one per scenario name",
+        ),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
         for (name, v) in [("gate", self.gate), ("gospa_c", self.gospa_c)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(NodeError::new(format!("config.{name}: must be a distance > 0 m, got {v}")));
+                return Err(NodeError::new(format!(
+                    "config.{name}: must be a distance > 0 m, got {v}"
+                )));
             }
         }
         if !(self.gospa_p.is_finite() && self.gospa_p >= 1.0) {
-            return Err(NodeError::new(format!("config.gospa_p: must be >= 1, got {}", self.gospa_p)));
+            return Err(NodeError::new(format!(
+                "config.gospa_p: must be >= 1, got {}",
+                self.gospa_p
+            )));
         }
         if !matches!(self.dims, 2 | 3) {
-            return Err(NodeError::new(format!("config.dims: must be 2 or 3, got {}", self.dims)));
+            return Err(NodeError::new(format!(
+                "config.dims: must be 2 or 3, got {}",
+                self.dims
+            )));
         }
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
         }
         if !matches!(self.rows.as_str(), "type" | "scenario") {
-            return Err(NodeError::new(format!("config.rows: must be `type` or `scenario`, got `{}`", self.rows)));
+            return Err(NodeError::new(format!(
+                "config.rows: must be `type` or `scenario`, got `{}`",
+                self.rows
+            )));
         }
         Ok(())
     }
 
     pub fn settings(&self) -> Settings {
-        Settings { gate: self.gate, dims: self.dims, gospa_c: self.gospa_c, gospa_p: self.gospa_p, max_pending: self.max_pending, class: self.class, rows_by_scenario: self.rows == "scenario" }
+        Settings {
+            gate: self.gate,
+            dims: self.dims,
+            gospa_c: self.gospa_c,
+            gospa_p: self.gospa_p,
+            max_pending: self.max_pending,
+            class: self.class,
+            rows_by_scenario: self.rows == "scenario",
+        }
     }
 }
 
@@ -105,11 +148,13 @@ pub struct TrackEval {
 impl Node for TrackEval {
     type Config = TrackEvalConfig;
     const KIND: &'static str = "track-eval";
-    const DESCRIPTION: &'static str =
-        "scores tracks against ground truth (joined by seq): MOTA, MOTP, IDF1, ID switches, MT/ML, GOSPA per scenario type";
+    const DESCRIPTION: &'static str = "scores tracks against ground truth (joined by seq): MOTA, MOTP, IDF1, ID switches, MT/ML, GOSPA per scenario type";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<Tracks>("tracks"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<Tracks>("tracks"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn outputs() -> Vec<Port> {
         // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
@@ -160,21 +205,38 @@ pub struct CountEvalConfig {
 
 impl Default for CountEvalConfig {
     fn default() -> Self {
-        CountEvalConfig { label: "count-eval".into(), people: 1, json: String::new(), print: true }
+        CountEvalConfig {
+            label: "count-eval".into(),
+            people: 1,
+            json: String::new(),
+            print: true,
+        }
     }
 }
 
 impl CountEvalConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("label", "printed above the table (e.g. the recording's name)"),
+        (
+            "label",
+            "printed above the table (e.g. the recording's name)",
+        ),
         ("people", "how many people the recording holds (0..=100)"),
-        ("json", "also write the report as JSON to this path (empty = off; parent dirs are created)"),
-        ("print", "print the table at end of stream (the figures also go out on `metrics`)"),
+        (
+            "json",
+            "also write the report as JSON to this path (empty = off; parent dirs are created)",
+        ),
+        (
+            "print",
+            "print the table at end of stream (the figures also go out on `metrics`)",
+        ),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
         if self.people > 100 {
-            return Err(NodeError::new(format!("config.people: at most 100, got {}", self.people)));
+            return Err(NodeError::new(format!(
+                "config.people: at most 100, got {}",
+                self.people
+            )));
         }
         Ok(())
     }
@@ -189,8 +251,7 @@ pub struct CountEvalNode {
 impl Node for CountEvalNode {
     type Config = CountEvalConfig;
     const KIND: &'static str = "count-eval";
-    const DESCRIPTION: &'static str =
-        "scores tracks when only the number of people is known: frames with exactly N Human tracks, ids, Drone/other tracks, coverage";
+    const DESCRIPTION: &'static str = "scores tracks when only the number of people is known: frames with exactly N Human tracks, ids, Drone/other tracks, coverage";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<Tracks>("tracks")]
@@ -234,9 +295,14 @@ mod tests {
     fn config_defaults_validation_and_unknown_fields() {
         let c: TrackEvalConfig = serde_json::from_str("{}").unwrap();
         assert_eq!(c, TrackEvalConfig::default());
-        assert_eq!((c.gate, c.dims, c.gospa_c, c.gospa_p, c.max_pending), (0.5, 2, 1.0, 2.0, 1000));
+        assert_eq!(
+            (c.gate, c.dims, c.gospa_c, c.gospa_p, c.max_pending),
+            (0.5, 2, 1.0, 2.0, 1000)
+        );
         assert!(c.check().is_ok());
-        let err = serde_json::from_str::<TrackEvalConfig>(r#"{"gat": 0.5}"#).unwrap_err().to_string();
+        let err = serde_json::from_str::<TrackEvalConfig>(r#"{"gat": 0.5}"#)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("unknown field `gat`"), "{err}");
         for (bad, key) in [
             (r#"{"gate": 0}"#, "config.gate"),
@@ -252,11 +318,36 @@ mod tests {
             assert!(err.starts_with(key), "{bad}: {err}");
             assert!(TrackEval::new(c).is_err());
         }
-        let nan = TrackEvalConfig { gate: f64::NAN, ..Default::default() };
+        let nan = TrackEvalConfig {
+            gate: f64::NAN,
+            ..Default::default()
+        };
         assert!(nan.check().is_err());
-        assert!(TrackEvalConfig { dims: 3, gate: 1.0, ..Default::default() }.check().is_ok());
+        assert!(
+            TrackEvalConfig {
+                dims: 3,
+                gate: 1.0,
+                ..Default::default()
+            }
+            .check()
+            .is_ok()
+        );
         let documented: Vec<&str> = TrackEval::config_docs().iter().map(|d| d.0).collect();
-        assert_eq!(documented, ["label", "gate", "dims", "gospa_c", "gospa_p", "json", "max_pending", "print", "class", "rows"]);
+        assert_eq!(
+            documented,
+            [
+                "label",
+                "gate",
+                "dims",
+                "gospa_c",
+                "gospa_p",
+                "json",
+                "max_pending",
+                "print",
+                "class",
+                "rows"
+            ]
+        );
         let keys = serde_json::to_value(TrackEvalConfig::default()).unwrap();
         assert_eq!(keys.as_object().unwrap().len(), documented.len());
     }
@@ -265,24 +356,63 @@ mod tests {
     fn metrics_names_overall_first_then_per_type() {
         let mut e = Evaluator::new(Settings::default());
         let truth = GroundTruth {
-            header: Header { seq: 0, ..Default::default() },
+            header: Header {
+                seq: 0,
+                ..Default::default()
+            },
             scenario: "human-w1-circle-slow".into(),
-            objects: vec![TruthObject { id: 1, ..Default::default() }],
+            objects: vec![TruthObject {
+                id: 1,
+                ..Default::default()
+            }],
             point_labels: vec![],
         };
         e.push_truth(truth);
-        e.push_tracks(Tracks { header: Header::default(), tracks: vec![Track { id: 4, ..Default::default() }] }).unwrap();
+        e.push_tracks(Tracks {
+            header: Header::default(),
+            tracks: vec![Track {
+                id: 4,
+                ..Default::default()
+            }],
+        })
+        .unwrap();
         let m = e.report("x").metrics();
         let names: Vec<&str> = m.values.iter().map(|v| v.name.as_str()).collect();
         for name in [
-            "mota", "motp_m", "idf1", "id_switches", "fragmentations", "mostly_tracked", "mostly_lost", "mean_error_m", "rms_error_m",
-            "gospa", "gospa_localisation", "gospa_missed", "gospa_false", "frames",
+            "mota",
+            "motp_m",
+            "idf1",
+            "id_switches",
+            "fragmentations",
+            "mostly_tracked",
+            "mostly_lost",
+            "mean_error_m",
+            "rms_error_m",
+            "gospa",
+            "gospa_localisation",
+            "gospa_missed",
+            "gospa_false",
+            "frames",
         ] {
             assert!(names.contains(&name), "{name}");
-            assert!(names.contains(&format!("{name}/human").as_str()), "{name}/human");
+            assert!(
+                names.contains(&format!("{name}/human").as_str()),
+                "{name}/human"
+            );
         }
-        assert!(!names[..names.len() / 2].iter().any(|n| n.contains('/')), "overall figures first");
-        assert_eq!((m.label.as_str(), m.get("mota"), m.get("idf1/human"), m.get("gospa")), ("x", Some(1.0), Some(1.0), Some(0.0)));
+        assert!(
+            !names[..names.len() / 2].iter().any(|n| n.contains('/')),
+            "overall figures first"
+        );
+        assert_eq!(
+            (
+                m.label.as_str(),
+                m.get("mota"),
+                m.get("idf1/human"),
+                m.get("gospa")
+            ),
+            ("x", Some(1.0), Some(1.0), Some(0.0))
+        );
     }
 
     #[test]
@@ -291,8 +421,12 @@ mod tests {
         let path = dir.join("a/b/report.json");
         let report = Evaluator::new(Settings::default()).report("x");
         write_json(&path, &report).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-        assert_eq!((v["rows"][0]["scenario"].as_str(), v["gate_m"].as_f64()), (Some("all"), Some(0.5)));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(
+            (v["rows"][0]["scenario"].as_str(), v["gate_m"].as_f64()),
+            (Some("all"), Some(0.5))
+        );
         let blocked = path.join("nested.json");
         let err = write_json(&blocked, &report).unwrap_err().to_string();
         assert!(err.contains(&blocked.display().to_string()), "{err}");

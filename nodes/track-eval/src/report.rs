@@ -46,7 +46,13 @@ pub struct Row {
 
 impl Row {
     pub fn new(scenario: &str, t: &Totals) -> Row {
-        let per_frame = |sum: f64| if t.frames == 0 { 0.0 } else { sum / t.frames as f64 };
+        let per_frame = |sum: f64| {
+            if t.frames == 0 {
+                0.0
+            } else {
+                sum / t.frames as f64
+            }
+        };
         let c = &t.clear;
         Row {
             scenario: scenario.to_string(),
@@ -103,7 +109,12 @@ pub struct Report {
 
 impl Report {
     /// `counters` = [skipped_duplicate_ids, evicted, unmatched_at_end].
-    pub fn new(label: &str, s: &Settings, totals: &BTreeMap<String, Totals>, counters: [u64; 3]) -> Report {
+    pub fn new(
+        label: &str,
+        s: &Settings,
+        totals: &BTreeMap<String, Totals>,
+        counters: [u64; 3],
+    ) -> Report {
         let mut all = Totals::default();
         let mut rows = Vec::new();
         for (kind, t) in totals {
@@ -131,30 +142,33 @@ impl Report {
         Metrics::from_rows(
             &self.label,
             self.rows.iter().map(|r| {
-                (r.scenario.as_str(), [
-                    ("mota", r.mota),
-                    ("motp_m", r.motp_m),
-                    ("idf1", r.idf1),
-                    ("idp", r.idp),
-                    ("idr", r.idr),
-                    ("id_switches", r.id_switches as f64),
-                    ("fragmentations", r.fragmentations as f64),
-                    ("mostly_tracked", r.mostly_tracked as f64),
-                    ("partially_tracked", r.partially_tracked as f64),
-                    ("mostly_lost", r.mostly_lost as f64),
-                    ("mostly_tracked_ratio", r.mostly_tracked_ratio),
-                    ("mostly_lost_ratio", r.mostly_lost_ratio),
-                    ("trajectories", r.trajectories as f64),
-                    ("misses", r.misses as f64),
-                    ("false_positives", r.false_positives as f64),
-                    ("mean_error_m", r.mean_error_m),
-                    ("rms_error_m", r.rms_error_m),
-                    ("gospa", r.gospa),
-                    ("gospa_localisation", r.gospa_localisation),
-                    ("gospa_missed", r.gospa_missed),
-                    ("gospa_false", r.gospa_false),
-                    ("frames", r.frames as f64),
-                ])
+                (
+                    r.scenario.as_str(),
+                    [
+                        ("mota", r.mota),
+                        ("motp_m", r.motp_m),
+                        ("idf1", r.idf1),
+                        ("idp", r.idp),
+                        ("idr", r.idr),
+                        ("id_switches", r.id_switches as f64),
+                        ("fragmentations", r.fragmentations as f64),
+                        ("mostly_tracked", r.mostly_tracked as f64),
+                        ("partially_tracked", r.partially_tracked as f64),
+                        ("mostly_lost", r.mostly_lost as f64),
+                        ("mostly_tracked_ratio", r.mostly_tracked_ratio),
+                        ("mostly_lost_ratio", r.mostly_lost_ratio),
+                        ("trajectories", r.trajectories as f64),
+                        ("misses", r.misses as f64),
+                        ("false_positives", r.false_positives as f64),
+                        ("mean_error_m", r.mean_error_m),
+                        ("rms_error_m", r.rms_error_m),
+                        ("gospa", r.gospa),
+                        ("gospa_localisation", r.gospa_localisation),
+                        ("gospa_missed", r.gospa_missed),
+                        ("gospa_false", r.gospa_false),
+                        ("frames", r.frames as f64),
+                    ],
+                )
             }),
         )
     }
@@ -164,21 +178,55 @@ impl Report {
         let _ = writeln!(
             s,
             "{:<10} {:>7} {:>7} {:>7} {:>6} {:>5} {:>5} {:>9} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
-            "scenario", "frames", "MOTA", "MOTP m", "IDF1", "IDSW", "frag", "MT/PT/ML", "err m", "rms m", "GOSPA", "loc²", "miss²", "false²"
+            "scenario",
+            "frames",
+            "MOTA",
+            "MOTP m",
+            "IDF1",
+            "IDSW",
+            "frag",
+            "MT/PT/ML",
+            "err m",
+            "rms m",
+            "GOSPA",
+            "loc²",
+            "miss²",
+            "false²"
         );
         for r in &self.rows {
-            let mt = format!("{}/{}/{}", r.mostly_tracked, r.partially_tracked, r.mostly_lost);
+            let mt = format!(
+                "{}/{}/{}",
+                r.mostly_tracked, r.partially_tracked, r.mostly_lost
+            );
             let _ = writeln!(
                 s,
                 "{:<10} {:>7} {:>7.3} {:>7.3} {:>6.3} {:>5} {:>5} {:>9} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
-                r.scenario, r.frames, r.mota, r.motp_m, r.idf1, r.id_switches, r.fragmentations, mt, r.mean_error_m, r.rms_error_m, r.gospa,
-                r.gospa_localisation, r.gospa_missed, r.gospa_false
+                r.scenario,
+                r.frames,
+                r.mota,
+                r.motp_m,
+                r.idf1,
+                r.id_switches,
+                r.fragmentations,
+                mt,
+                r.mean_error_m,
+                r.rms_error_m,
+                r.gospa,
+                r.gospa_localisation,
+                r.gospa_missed,
+                r.gospa_false
             );
         }
         let _ = writeln!(
             s,
             "gate {} m ({}-D); GOSPA c = {} m, p = {}, alpha = 2 (parts in units of GOSPA^p); skipped (duplicate ids): {}, evicted: {}, unmatched at end: {}",
-            self.gate_m, self.dims, self.gospa_c, self.gospa_p, self.skipped_duplicate_ids, self.evicted, self.unmatched_at_end
+            self.gate_m,
+            self.dims,
+            self.gospa_c,
+            self.gospa_p,
+            self.skipped_duplicate_ids,
+            self.evicted,
+            self.unmatched_at_end
         );
         s
     }

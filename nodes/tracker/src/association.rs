@@ -22,13 +22,21 @@ pub struct Costs {
 impl Costs {
     /// All pairs forbidden.
     pub fn new(rows: usize, cols: usize) -> Self {
-        Costs { rows, cols, data: vec![f64::INFINITY; rows * cols] }
+        Costs {
+            rows,
+            cols,
+            data: vec![f64::INFINITY; rows * cols],
+        }
     }
 
     pub fn from_rows(rows: &[&[f64]]) -> Self {
         let cols = rows.first().map_or(0, |r| r.len());
         assert!(rows.iter().all(|r| r.len() == cols), "ragged cost rows");
-        Costs { rows: rows.len(), cols, data: rows.concat() }
+        Costs {
+            rows: rows.len(),
+            cols,
+            data: rows.concat(),
+        }
     }
 
     pub fn get(&self, r: usize, c: usize) -> f64 {
@@ -178,7 +186,10 @@ mod tests {
         ];
         let rows: Vec<&[f64]> = data.iter().map(|r| r.as_slice()).collect();
         let c = Costs::from_rows(&rows);
-        let got: f64 = hungarian(&c, 100.0).iter().map(|&(r, col)| c.get(r, col)).sum();
+        let got: f64 = hungarian(&c, 100.0)
+            .iter()
+            .map(|&(r, col)| c.get(r, col))
+            .sum();
         let mut best = f64::INFINITY;
         for a in 0..5 {
             for b in 0..5 {

@@ -29,7 +29,11 @@ impl ClassVote {
         for s in &mut self.sums {
             *s *= decay;
         }
-        let score = if score.is_finite() { f64::from(score).clamp(0.0, 1.0) } else { 0.0 };
+        let score = if score.is_finite() {
+            f64::from(score).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         if let Some(i) = index(class) {
             self.sums[i] += score;
         }
@@ -94,7 +98,11 @@ mod tests {
         seq.push((Class::Drone, 1.0));
         let v = vote(&seq);
         assert_eq!(v.class(), Class::Human);
-        assert!(v.confidence() > 0.5 && v.confidence() < 1.0, "{}", v.confidence());
+        assert!(
+            v.confidence() > 0.5 && v.confidence() < 1.0,
+            "{}",
+            v.confidence()
+        );
     }
 
     #[test]
@@ -114,7 +122,11 @@ mod tests {
         let mut changes = 0;
         let mut last = Class::Unknown;
         for i in 0..40 {
-            let c = if i % 2 == 0 { Class::Human } else { Class::Drone };
+            let c = if i % 2 == 0 {
+                Class::Human
+            } else {
+                Class::Drone
+            };
             v.add(c, 0.9, 0.9, 1.5);
             if v.class() != last {
                 changes += 1;

@@ -147,33 +147,111 @@ pub const MAX_WINDOW: u32 = 64;
 
 impl TrackerConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("model", "cv2d: constant velocity on (x, y, vx, vy), z smoothed aside; cv3d: on (x, y, z, vx, vy, vz)"),
-        ("dt", "s; frame interval used when header stamps are missing (0) or not increasing"),
-        ("q", "m²/s³; power spectral density of the white-noise acceleration per axis (Q = q·[dt³/3 dt²/2; dt²/2 dt]), ≥ 0"),
-        ("sigma", "m; measurement noise std per axis (R = sigma²·I), > 0"),
-        ("init_velocity_std", "m/s; velocity std of a new track (its velocity starts at 0), > 0"),
-        ("gate", "Mahalanobis² threshold on the innovation (χ²: 9.21 = 2 dof 99 %, 11.34 = 3 dof 99 %); also the cost of leaving a track unassigned"),
-        ("association", "hungarian: minimum total cost (pathfinding kuhn_munkres); greedy: nearest remaining pair first"),
-        ("max_dz", "m; a detection more than this above/below a track's z is never paired with it (null = off)"),
-        ("class_gate", "never pair a confirmed/coasting Human track with a Drone detection or the reverse when both are confident"),
-        ("class_confidence", "in [0, 1]: detection score and track class share from which class_gate applies"),
-        ("drop_noise", "drop detections classed Noise before association"),
-        ("classes", "track only detections of these classes, e.g. [Human] (empty = every class)"),
-        ("min_score", "in [0, 1]: drop detections with a lower classifier score"),
-        ("confirm_hits", "M: a tentative track is confirmed after M hits in its last N frames, ≥ 1"),
-        ("confirm_window", "N (M ≤ N ≤ 64); a tentative track that can no longer reach M hits in its first N frames is deleted"),
-        ("max_misses", "K: a confirmed track is deleted after K consecutive misses (it coasts before), ≥ 1"),
-        ("area", "[xmin, xmax, ymin, ymax] m: detections outside are dropped, tracks leaving it are deleted"),
+        (
+            "model",
+            "cv2d: constant velocity on (x, y, vx, vy), z smoothed aside; cv3d: on (x, y, z, vx, vy, vz)",
+        ),
+        (
+            "dt",
+            "s; frame interval used when header stamps are missing (0) or not increasing",
+        ),
+        (
+            "q",
+            "m²/s³; power spectral density of the white-noise acceleration per axis (Q = q·[dt³/3 dt²/2; dt²/2 dt]), ≥ 0",
+        ),
+        (
+            "sigma",
+            "m; measurement noise std per axis (R = sigma²·I), > 0",
+        ),
+        (
+            "init_velocity_std",
+            "m/s; velocity std of a new track (its velocity starts at 0), > 0",
+        ),
+        (
+            "gate",
+            "Mahalanobis² threshold on the innovation (χ²: 9.21 = 2 dof 99 %, 11.34 = 3 dof 99 %); also the cost of leaving a track unassigned",
+        ),
+        (
+            "association",
+            "hungarian: minimum total cost (pathfinding kuhn_munkres); greedy: nearest remaining pair first",
+        ),
+        (
+            "max_dz",
+            "m; a detection more than this above/below a track's z is never paired with it (null = off)",
+        ),
+        (
+            "class_gate",
+            "never pair a confirmed/coasting Human track with a Drone detection or the reverse when both are confident",
+        ),
+        (
+            "class_confidence",
+            "in [0, 1]: detection score and track class share from which class_gate applies",
+        ),
+        (
+            "drop_noise",
+            "drop detections classed Noise before association",
+        ),
+        (
+            "classes",
+            "track only detections of these classes, e.g. [Human] (empty = every class)",
+        ),
+        (
+            "min_score",
+            "in [0, 1]: drop detections with a lower classifier score",
+        ),
+        (
+            "confirm_hits",
+            "M: a tentative track is confirmed after M hits in its last N frames, ≥ 1",
+        ),
+        (
+            "confirm_window",
+            "N (M ≤ N ≤ 64); a tentative track that can no longer reach M hits in its first N frames is deleted",
+        ),
+        (
+            "max_misses",
+            "K: a confirmed track is deleted after K consecutive misses (it coasts before), ≥ 1",
+        ),
+        (
+            "area",
+            "[xmin, xmax, ymin, ymax] m: detections outside are dropped, tracks leaving it are deleted",
+        ),
         Scene::DOCS_OVERRIDING_AREA,
-        ("birth_distance", "m; a leftover detection this close (x-y; x-y-z in cv3d) to a track that got a detection this frame, and not kept from it by max_dz or class_gate, starts no track (split clusters); 0 = off"),
-        ("merge_distance", "m; two confirmed/coasting tracks this close in x-y (and within max_dz, no class conflict) … 0 = never merge"),
-        ("merge_speed", "m/s; … whose x-y velocities differ by less than this …"),
-        ("merge_frames", "… for this many frames in a row cover one object: the track with fewer hits is deleted (its id is not reused); >= 1"),
-        ("emit", "confirmed: confirmed and coasting tracks; all: tentative ones too"),
-        ("class_decay", "in (0, 1]: per-class score sums are multiplied by this at every hit before adding the new score"),
-        ("class_hysteresis", "≥ 1: a track changes class only when another class's sum exceeds its own by this factor"),
-        ("z_alpha", "in (0, 1]: cv2d only, exponential smoothing factor of the measured z"),
-        ("radial_offset", "{human, drone, other} m (default 0): each detection is moved this far away from the sensor (x-y, along its ray) before tracking; the indoor graph sets human 0.1 (radar points lie on the body's near side)"),
+        (
+            "birth_distance",
+            "m; a leftover detection this close (x-y; x-y-z in cv3d) to a track that got a detection this frame, and not kept from it by max_dz or class_gate, starts no track (split clusters); 0 = off",
+        ),
+        (
+            "merge_distance",
+            "m; two confirmed/coasting tracks this close in x-y (and within max_dz, no class conflict) … 0 = never merge",
+        ),
+        (
+            "merge_speed",
+            "m/s; … whose x-y velocities differ by less than this …",
+        ),
+        (
+            "merge_frames",
+            "… for this many frames in a row cover one object: the track with fewer hits is deleted (its id is not reused); >= 1",
+        ),
+        (
+            "emit",
+            "confirmed: confirmed and coasting tracks; all: tentative ones too",
+        ),
+        (
+            "class_decay",
+            "in (0, 1]: per-class score sums are multiplied by this at every hit before adding the new score",
+        ),
+        (
+            "class_hysteresis",
+            "≥ 1: a track changes class only when another class's sum exceeds its own by this factor",
+        ),
+        (
+            "z_alpha",
+            "in (0, 1]: cv2d only, exponential smoothing factor of the measured z",
+        ),
+        (
+            "radial_offset",
+            "{human, drone, other} m (default 0): each detection is moved this far away from the sensor (x-y, along its ray) before tracking; the indoor graph sets human 0.1 (radar points lie on the body's near side)",
+        ),
     ];
 
     pub fn check(&self) -> Result<(), NodeError> {
@@ -192,7 +270,12 @@ impl TrackerConfig {
         if self.merge_frames == 0 {
             return err("merge_frames", "must be at least 1".into());
         }
-        for (key, v) in [("q", self.q), ("birth_distance", self.birth_distance), ("merge_distance", self.merge_distance), ("merge_speed", self.merge_speed)] {
+        for (key, v) in [
+            ("q", self.q),
+            ("birth_distance", self.birth_distance),
+            ("merge_distance", self.merge_distance),
+            ("merge_speed", self.merge_speed),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return err(key, format!("must be a finite number ≥ 0, got {v}"));
             }
@@ -200,9 +283,15 @@ impl TrackerConfig {
         if let Some(dz) = self.max_dz
             && !(dz.is_finite() && dz > 0.0)
         {
-            return err("max_dz", format!("must be a finite number > 0 or null (off), got {dz}"));
+            return err(
+                "max_dz",
+                format!("must be a finite number > 0 or null (off), got {dz}"),
+            );
         }
-        for (key, v) in [("class_confidence", self.class_confidence), ("min_score", self.min_score)] {
+        for (key, v) in [
+            ("class_confidence", self.class_confidence),
+            ("min_score", self.min_score),
+        ] {
             if !(0.0..=1.0).contains(&v) {
                 return err(key, format!("must be in [0, 1], got {v}"));
             }
@@ -213,18 +302,27 @@ impl TrackerConfig {
             }
         }
         if !(self.class_hysteresis.is_finite() && self.class_hysteresis >= 1.0) {
-            return err("class_hysteresis", format!("must be a finite number ≥ 1, got {}", self.class_hysteresis));
+            return err(
+                "class_hysteresis",
+                format!("must be a finite number ≥ 1, got {}", self.class_hysteresis),
+            );
         }
         if self.confirm_hits == 0 {
             return err("confirm_hits", "must be at least 1".into());
         }
         if self.confirm_window > MAX_WINDOW {
-            return err("confirm_window", format!("must be at most {MAX_WINDOW}, got {}", self.confirm_window));
+            return err(
+                "confirm_window",
+                format!("must be at most {MAX_WINDOW}, got {}", self.confirm_window),
+            );
         }
         if self.confirm_hits > self.confirm_window {
             return err(
                 "confirm_hits",
-                format!("must be ≤ config.confirm_window ({} > {})", self.confirm_hits, self.confirm_window),
+                format!(
+                    "must be ≤ config.confirm_window ({} > {})",
+                    self.confirm_hits, self.confirm_window
+                ),
             );
         }
         if self.max_misses == 0 {
@@ -233,12 +331,21 @@ impl TrackerConfig {
         let r = self.radial_offset;
         for (key, v) in [("human", r.human), ("drone", r.drone), ("other", r.other)] {
             if !(v.is_finite() && v.abs() <= 2.0) {
-                return err(&format!("radial_offset.{key}"), format!("must be a finite number within ±2 m, got {v}"));
+                return err(
+                    &format!("radial_offset.{key}"),
+                    format!("must be a finite number within ±2 m, got {v}"),
+                );
             }
         }
         let [x0, x1, y0, y1] = self.area;
         if !self.area.iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
-            return err("area", format!("must be [xmin, xmax, ymin, ymax] with xmin < xmax and ymin < ymax, got {:?}", self.area));
+            return err(
+                "area",
+                format!(
+                    "must be [xmin, xmax, ymin, ymax] with xmin < xmax and ymin < ymax, got {:?}",
+                    self.area
+                ),
+            );
         }
         if let Some(scene) = &self.scene {
             scene.check("config.scene")?;

@@ -18,7 +18,9 @@ pub struct TrackCsvConfig {
 impl TrackCsvConfig {
     pub fn check(&self) -> Result<(), NodeError> {
         if self.path.as_os_str().is_empty() {
-            return Err(NodeError::new("config.path: missing; set the CSV file to write, e.g. `path: out/tracks.csv`"));
+            return Err(NodeError::new(
+                "config.path: missing; set the CSV file to write, e.g. `path: out/tracks.csv`",
+            ));
         }
         Ok(())
     }
@@ -55,11 +57,19 @@ impl TrackCsvWriter<BufWriter<File>> {
         config.check()?;
         let path = &config.path;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| NodeError::new(format!("config.path: cannot create folder {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                NodeError::new(format!(
+                    "config.path: cannot create folder {}: {e}",
+                    dir.display()
+                ))
+            })?;
         }
-        let file = File::create(path)
-            .map_err(|e| NodeError::new(format!("config.path: cannot create {}: {e}", path.display())))?;
+        let file = File::create(path).map_err(|e| {
+            NodeError::new(format!(
+                "config.path: cannot create {}: {e}",
+                path.display()
+            ))
+        })?;
         TrackCsvWriter::new(BufWriter::new(file), path.display().to_string())
     }
 
@@ -72,7 +82,8 @@ impl TrackCsvWriter<BufWriter<File>> {
 
 impl<W: Write> TrackCsvWriter<W> {
     pub fn new(mut out: W, name: String) -> Result<Self, NodeError> {
-        writeln!(out, "{HEADER}").map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
+        writeln!(out, "{HEADER}")
+            .map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
         Ok(TrackCsvWriter { out, name, rows: 0 })
     }
 
@@ -125,13 +136,18 @@ impl Node for TrackCsv {
         vec![Port::of::<Tracks>("tracks")]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
-        vec![("path", "CSV file to write (required, replaced); parent folders are created")]
+        vec![(
+            "path",
+            "CSV file to write (required, replaced); parent folders are created",
+        )]
     }
     fn validate(config: &TrackCsvConfig) -> Result<(), NodeError> {
         config.check()
     }
     fn new(config: TrackCsvConfig) -> Result<Self, NodeError> {
-        Ok(TrackCsv { writer: TrackCsvWriter::create(&config)? })
+        Ok(TrackCsv {
+            writer: TrackCsvWriter::create(&config)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
         self.writer.write(&input.decode()?)

@@ -91,14 +91,19 @@ impl<const D: usize, const N: usize> Cv<D, N> {
     pub fn innovation(&self, z: &SVector<f64, D>, sigma: f64) -> Innovation<D> {
         let h = Self::observation();
         let r = SMatrix::<f64, D, D>::identity() * (sigma * sigma);
-        Innovation { y: z - h * self.x, s: h * self.p * h.transpose() + r }
+        Innovation {
+            y: z - h * self.x,
+            s: h * self.p * h.transpose() + r,
+        }
     }
 
     /// Measurement update; returns false (state unchanged) when S is singular.
     pub fn update(&mut self, z: &SVector<f64, D>, sigma: f64) -> bool {
         let h = Self::observation();
         let inn = self.innovation(z, sigma);
-        let Some(chol) = inn.s.cholesky() else { return false };
+        let Some(chol) = inn.s.cholesky() else {
+            return false;
+        };
         // K = P Hᵀ S⁻¹, computed as (S⁻¹ H P)ᵀ since S and P are symmetric.
         let k: SMatrix<f64, N, D> = chol.solve(&(h * self.p)).transpose();
         self.x += k * inn.y;

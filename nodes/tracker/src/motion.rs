@@ -8,15 +8,25 @@ use nalgebra::{Vector2, Vector3};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Motion {
     /// `z`: exponential smoothing of the measured z (the filter has no z).
-    Cv2 { filter: Cv2, z: f64 },
-    Cv3 { filter: Cv3 },
+    Cv2 {
+        filter: Cv2,
+        z: f64,
+    },
+    Cv3 {
+        filter: Cv3,
+    },
 }
 
 impl Motion {
     pub fn new(model: Model, pos: [f64; 3], sigma: f64, vel_std: f64) -> Self {
         match model {
-            Model::Cv2d => Motion::Cv2 { filter: Cv2::new([pos[0], pos[1]], sigma, vel_std), z: pos[2] },
-            Model::Cv3d => Motion::Cv3 { filter: Cv3::new(pos, sigma, vel_std) },
+            Model::Cv2d => Motion::Cv2 {
+                filter: Cv2::new([pos[0], pos[1]], sigma, vel_std),
+                z: pos[2],
+            },
+            Model::Cv3d => Motion::Cv3 {
+                filter: Cv3::new(pos, sigma, vel_std),
+            },
         }
     }
 
@@ -31,7 +41,9 @@ impl Motion {
     /// cv3d); `None` when the innovation covariance is degenerate.
     pub fn mahalanobis2(&self, pos: [f64; 3], sigma: f64) -> Option<f64> {
         match self {
-            Motion::Cv2 { filter, .. } => filter.innovation(&Vector2::new(pos[0], pos[1]), sigma).mahalanobis2(),
+            Motion::Cv2 { filter, .. } => filter
+                .innovation(&Vector2::new(pos[0], pos[1]), sigma)
+                .mahalanobis2(),
             Motion::Cv3 { filter } => filter.innovation(&Vector3::from(pos), sigma).mahalanobis2(),
         }
     }

@@ -11,8 +11,7 @@ pub struct TrackerNode {
 impl Node for TrackerNode {
     type Config = TrackerConfig;
     const KIND: &'static str = "tracker";
-    const DESCRIPTION: &'static str =
-        "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote)";
+    const DESCRIPTION: &'static str = "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote)";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<Detections>("detections")]
@@ -27,7 +26,9 @@ impl Node for TrackerNode {
         config.check()
     }
     fn new(config: TrackerConfig) -> Result<Self, NodeError> {
-        Ok(TrackerNode { tracker: Tracker::new(config)? })
+        Ok(TrackerNode {
+            tracker: Tracker::new(config)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         if input.port != "detections" {

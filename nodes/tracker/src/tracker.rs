@@ -45,13 +45,22 @@ fn pos64(d: &Detection) -> [f64; 3] {
 }
 
 fn finite_score(d: &Detection) -> f64 {
-    if d.score.is_finite() { f64::from(d.score) } else { 0.0 }
+    if d.score.is_finite() {
+        f64::from(d.score)
+    } else {
+        0.0
+    }
 }
 
 impl Tracker {
     pub fn new(config: TrackerConfig) -> Result<Tracker, NodeError> {
         config.check()?;
-        Ok(Tracker { config, tracks: Vec::new(), next_id: 1, last_stamp: None })
+        Ok(Tracker {
+            config,
+            tracks: Vec::new(),
+            next_id: 1,
+            last_stamp: None,
+        })
     }
 
     pub fn config(&self) -> &TrackerConfig {
@@ -92,7 +101,9 @@ impl Tracker {
             // of the same object (radar clusters of walkers split), unless height or
             // class already said it is another object.
             let fragment = taken.iter().enumerate().any(|(i, det)| {
-                det.is_some() && costs.get(i, j).is_finite() && self.distance(&self.tracks[i], d) < self.config.birth_distance
+                det.is_some()
+                    && costs.get(i, j).is_finite()
+                    && self.distance(&self.tracks[i], d) < self.config.birth_distance
             });
             if !fragment {
                 self.birth(d);
@@ -107,7 +118,10 @@ impl Tracker {
 
     /// `step` with the input's header: one `Tracks` per `Detections`.
     pub fn frame(&mut self, frame: &Detections) -> Tracks {
-        Tracks { header: frame.header.clone(), tracks: self.step(frame) }
+        Tracks {
+            header: frame.header.clone(),
+            tracks: self.step(frame),
+        }
     }
 
     /// Every live track, tentative ones included, by id.
@@ -118,7 +132,11 @@ impl Tracker {
     /// The tracks `emit` selects, by id.
     pub fn emitted(&self) -> Vec<Track> {
         let all = self.config.emit == Emit::All;
-        self.tracks.iter().filter(|t| all || t.state != TrackState::Tentative).map(|t| self.output(t)).collect()
+        self.tracks
+            .iter()
+            .filter(|t| all || t.state != TrackState::Tentative)
+            .map(|t| self.output(t))
+            .collect()
     }
 
     /// The id the next new track gets.
@@ -172,7 +190,10 @@ impl Tracker {
                 if c.max_dz.is_some_and(|max| (pos[2] - z).abs() > max) {
                     continue;
                 }
-                if c.class_gate && t.state != TrackState::Tentative && class_conflict(&t.vote, d, c.class_confidence) {
+                if c.class_gate
+                    && t.state != TrackState::Tentative
+                    && class_conflict(&t.vote, d, c.class_confidence)
+                {
                     continue;
                 }
                 if let Some(d2) = t.motion.mahalanobis2(pos, c.sigma) {
@@ -189,8 +210,9 @@ impl Tracker {
         let mut taken: Vec<Option<usize>> = vec![None; self.tracks.len()];
         let mut det_free = vec![true; costs.cols];
         for tentative in [false, true] {
-            let rows: Vec<usize> =
-                (0..self.tracks.len()).filter(|&i| (self.tracks[i].state == TrackState::Tentative) == tentative).collect();
+            let rows: Vec<usize> = (0..self.tracks.len())
+                .filter(|&i| (self.tracks[i].state == TrackState::Tentative) == tentative)
+                .collect();
             let cols: Vec<usize> = (0..costs.cols).filter(|&j| det_free[j]).collect();
             let mut sub = Costs::new(rows.len(), cols.len());
             for (r, &i) in rows.iter().enumerate() {
@@ -209,7 +231,11 @@ impl Tracker {
     /// Track (as updated) to detection: x-y, or x-y-z in cv3d.
     fn distance(&self, t: &LiveTrack, d: &Detection) -> f64 {
         let (p, q) = (t.motion.position(), pos64(d));
-        let dims = if self.config.model == Model::Cv3d { 3 } else { 2 };
+        let dims = if self.config.model == Model::Cv3d {
+            3
+        } else {
+            2
+        };
         (0..dims).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()
     }
 
@@ -237,7 +263,11 @@ impl Tracker {
                     && !opposite_classes(&a.vote, &b.vote, c.class_confidence);
                 if close {
                     // The weaker one is the duplicate; on equal hits the younger (larger id).
-                    let weaker = if (a.hits, b.id) >= (b.hits, a.id) { j } else { i };
+                    let weaker = if (a.hits, b.id) >= (b.hits, a.id) {
+                        j
+                    } else {
+                        i
+                    };
                     duplicate[weaker] = true;
                 }
             }
@@ -262,7 +292,8 @@ impl Tracker {
             history: 1,
             duplicate_frames: 0,
         };
-        t.vote.add(d.class, d.score, c.class_decay, c.class_hysteresis);
+        t.vote
+            .add(d.class, d.score, c.class_decay, c.class_hysteresis);
         advance(&mut t, c);
         // Ids are never reused; 4·10⁹ tracks are out of reach of any recording.
         self.next_id = self.next_id.saturating_add(1);
@@ -289,19 +320,26 @@ impl Tracker {
 /// confirmed and coasting tracks only: a tentative track's class rests on one or two
 /// detections, and gating on it would split one object into several tentative tracks.
 fn class_conflict(vote: &ClassVote, d: &Detection, confidence: f64) -> bool {
-    let opposite = matches!((vote.class(), d.class), (Class::Human, Class::Drone) | (Class::Drone, Class::Human));
+    let opposite = matches!(
+        (vote.class(), d.class),
+        (Class::Human, Class::Drone) | (Class::Drone, Class::Human)
+    );
     opposite && finite_score(d) >= confidence && vote.confidence() >= confidence
 }
 
 /// Both tracks confidently of opposite classes (a drone over a walker's head).
 fn opposite_classes(a: &ClassVote, b: &ClassVote, confidence: f64) -> bool {
-    let opposite = matches!((a.class(), b.class()), (Class::Human, Class::Drone) | (Class::Drone, Class::Human));
+    let opposite = matches!(
+        (a.class(), b.class()),
+        (Class::Human, Class::Drone) | (Class::Drone, Class::Human)
+    );
     opposite && a.confidence() >= confidence && b.confidence() >= confidence
 }
 
 fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {
     t.motion.update(pos64(d), c.sigma, c.z_alpha);
-    t.vote.add(d.class, d.score, c.class_decay, c.class_hysteresis);
+    t.vote
+        .add(d.class, d.score, c.class_decay, c.class_hysteresis);
     t.hits = t.hits.saturating_add(1);
     t.misses = 0;
     t.history |= 1;
@@ -320,7 +358,11 @@ fn advance(t: &mut LiveTrack, c: &TrackerConfig) {
 
 /// Hits in the last `confirm_window` frames.
 fn recent_hits(t: &LiveTrack, c: &TrackerConfig) -> u32 {
-    let mask = if c.confirm_window >= 64 { u64::MAX } else { (1u64 << c.confirm_window) - 1 };
+    let mask = if c.confirm_window >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << c.confirm_window) - 1
+    };
     (t.history & mask).count_ones()
 }
 

@@ -45,15 +45,36 @@ impl Default for ViewerConfig {
 
 impl ViewerConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
-        ("bind", "IP address to listen on; only loopback (127.0.0.1, ::1, localhost) unless allow_remote"),
-        ("port", "TCP port of the page (0 = any free port; the URL is printed on stderr)"),
-        ("allow_remote", "allow a non-loopback bind: anyone who reaches it sees the tracks (no authentication)"),
-        ("area", "[xmin, xmax, ymin, ymax] in metres: the part of the sensor frame drawn (seen from above)"),
+        (
+            "bind",
+            "IP address to listen on; only loopback (127.0.0.1, ::1, localhost) unless allow_remote",
+        ),
+        (
+            "port",
+            "TCP port of the page (0 = any free port; the URL is printed on stderr)",
+        ),
+        (
+            "allow_remote",
+            "allow a non-loopback bind: anyone who reaches it sees the tracks (no authentication)",
+        ),
+        (
+            "area",
+            "[xmin, xmax, ymin, ymax] in metres: the part of the sensor frame drawn (seen from above)",
+        ),
         runtime_sdk::scene::Scene::DOCS_OVERRIDING_AREA,
         ("trail", "positions kept per track for its trail (0 = none)"),
-        ("max_fps", "at most this many pushes per second to the browsers (the graph may run faster)"),
-        ("linger_s", "keep serving the final picture this long after end of stream (0 = close at once)"),
-        ("max_points", "cloud points sent per frame (larger clouds are thinned evenly)"),
+        (
+            "max_fps",
+            "at most this many pushes per second to the browsers (the graph may run faster)",
+        ),
+        (
+            "linger_s",
+            "keep serving the final picture this long after end of stream (0 = close at once)",
+        ),
+        (
+            "max_points",
+            "cloud points sent per frame (larger clouds are thinned evenly)",
+        ),
     ];
 
     /// The address to listen on; `localhost` is taken as 127.0.0.1.
@@ -86,7 +107,12 @@ impl ViewerConfig {
             )));
         }
         let [x0, x1, y0, y1] = self.area;
-        if !(self.area.iter().all(|v| v.is_finite()) && x0 < x1 && y0 < y1 && x1 - x0 <= 1e4 && y1 - y0 <= 1e4) {
+        if !(self.area.iter().all(|v| v.is_finite())
+            && x0 < x1
+            && y0 < y1
+            && x1 - x0 <= 1e4
+            && y1 - y0 <= 1e4)
+        {
             return Err(NodeError::new(format!(
                 "config.area: must be [xmin, xmax, ymin, ymax] in metres with xmin < xmax, ymin < ymax \
                  (at most 10 km across), got {:?}",
@@ -97,16 +123,28 @@ impl ViewerConfig {
             scene.check("config.scene")?;
         }
         if self.trail > 1000 {
-            return Err(NodeError::new(format!("config.trail: at most 1000 positions, got {}", self.trail)));
+            return Err(NodeError::new(format!(
+                "config.trail: at most 1000 positions, got {}",
+                self.trail
+            )));
         }
         if !(self.max_fps.is_finite() && self.max_fps > 0.0 && self.max_fps <= 1000.0) {
-            return Err(NodeError::new(format!("config.max_fps: must be in (0, 1000], got {}", self.max_fps)));
+            return Err(NodeError::new(format!(
+                "config.max_fps: must be in (0, 1000], got {}",
+                self.max_fps
+            )));
         }
         if !(self.linger_s.is_finite() && (0.0..=86_400.0).contains(&self.linger_s)) {
-            return Err(NodeError::new(format!("config.linger_s: must be 0 to 86400 seconds, got {}", self.linger_s)));
+            return Err(NodeError::new(format!(
+                "config.linger_s: must be 0 to 86400 seconds, got {}",
+                self.linger_s
+            )));
         }
         if !(1..=1_000_000).contains(&self.max_points) {
-            return Err(NodeError::new(format!("config.max_points: must be 1 to 1000000, got {}", self.max_points)));
+            return Err(NodeError::new(format!(
+                "config.max_points: must be 1 to 1000000, got {}",
+                self.max_points
+            )));
         }
         Ok(())
     }
@@ -142,7 +180,11 @@ impl Viewer {
     pub fn end(&mut self) {
         self.server.end();
         if !self.linger.is_zero() {
-            eprintln!("viewer: stream ended; serving {} for {:.0} s more", self.url(), self.linger.as_secs_f64());
+            eprintln!(
+                "viewer: stream ended; serving {} for {:.0} s more",
+                self.url(),
+                self.linger.as_secs_f64()
+            );
             std::thread::sleep(self.linger);
         }
         self.server.shutdown();
@@ -152,7 +194,8 @@ impl Viewer {
 impl Node for Viewer {
     type Config = ViewerConfig;
     const KIND: &'static str = "viewer";
-    const DESCRIPTION: &'static str = "live 2-D tracking view in the browser (tiny HTTP server + SSE, loopback by default)";
+    const DESCRIPTION: &'static str =
+        "live 2-D tracking view in the browser (tiny HTTP server + SSE, loopback by default)";
 
     fn inputs() -> Vec<Port> {
         vec![
@@ -170,9 +213,17 @@ impl Node for Viewer {
     fn new(config: ViewerConfig) -> Result<Self, NodeError> {
         config.check()?;
         let state = state::ViewState::new(config.effective_area(), config.trail, config.max_points);
-        let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps).map_err(NodeError)?;
-        let viewer = Viewer { server, linger: Duration::from_secs_f64(config.linger_s) };
-        let all = if viewer.addr().ip().is_unspecified() { " (all interfaces)" } else { "" };
+        let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps)
+            .map_err(NodeError)?;
+        let viewer = Viewer {
+            server,
+            linger: Duration::from_secs_f64(config.linger_s),
+        };
+        let all = if viewer.addr().ip().is_unspecified() {
+            " (all interfaces)"
+        } else {
+            ""
+        };
         eprintln!("viewer: {}{all}", viewer.url());
         Ok(viewer)
     }

@@ -39,7 +39,10 @@ pub enum Pop {
 
 impl Mailbox {
     fn new() -> Self {
-        Mailbox { queue: Mutex::new((VecDeque::with_capacity(MAILBOX), false)), ready: Condvar::new() }
+        Mailbox {
+            queue: Mutex::new((VecDeque::with_capacity(MAILBOX), false)),
+            ready: Condvar::new(),
+        }
     }
 
     /// Never blocks beyond the lock; returns false once the mailbox is closed.
@@ -71,7 +74,11 @@ impl Mailbox {
             if now >= deadline {
                 return Pop::Idle;
             }
-            q = self.ready.wait_timeout(q, deadline - now).unwrap_or_else(|e| e.into_inner()).0;
+            q = self
+                .ready
+                .wait_timeout(q, deadline - now)
+                .unwrap_or_else(|e| e.into_inner())
+                .0;
         }
     }
 
@@ -127,7 +134,10 @@ fn bind_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static)) -> String
             addr.ip()
         ),
         Some(ErrorKind::PermissionDenied) => {
-            format!("config.port: not allowed to listen on port {} (ports below 1024 need privileges)", addr.port())
+            format!(
+                "config.port: not allowed to listen on port {} (ports below 1024 need privileges)",
+                addr.port()
+            )
         }
         _ => format!("config.bind: cannot listen on {addr}: {e}"),
     }
@@ -146,24 +156,35 @@ impl Server {
             stop: AtomicBool::new(false),
         });
         let s = shared.clone();
-        let serve = std::thread::Builder::new().name("viewer-http".into()).spawn(move || {
-            while !s.stop.load(Ordering::Relaxed) {
-                match http.recv_timeout(POLL) {
-                    Ok(Some(rq)) => handle(&s, rq),
-                    Ok(None) => {}
-                    Err(e) => {
-                        // tiny_http's accept thread has stopped: nothing more will arrive.
-                        eprintln!("viewer: stopped accepting connections: {e}");
-                        break;
+        let serve = std::thread::Builder::new()
+            .name("viewer-http".into())
+            .spawn(move || {
+                while !s.stop.load(Ordering::Relaxed) {
+                    match http.recv_timeout(POLL) {
+                        Ok(Some(rq)) => handle(&s, rq),
+                        Ok(None) => {}
+                        Err(e) => {
+                            // tiny_http's accept thread has stopped: nothing more will arrive.
+                            eprintln!("viewer: stopped accepting connections: {e}");
+                            break;
+                        }
                     }
                 }
-            }
-        });
+            });
         let s = shared.clone();
         let gap = Duration::from_secs_f64(1.0 / max_fps);
-        let publish = std::thread::Builder::new().name("viewer-publish".into()).spawn(move || publisher(&s, gap));
-        let threads = [serve, publish].into_iter().collect::<Result<Vec<_>, _>>().map_err(|e| e.to_string())?;
-        Ok(Server { shared, addr, threads })
+        let publish = std::thread::Builder::new()
+            .name("viewer-publish".into())
+            .spawn(move || publisher(&s, gap));
+        let threads = [serve, publish]
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| e.to_string())?;
+        Ok(Server {
+            shared,
+            addr,
+            threads,
+        })
     }
 
     pub fn addr(&self) -> SocketAddr {
@@ -185,7 +206,8 @@ impl Server {
             st.dirty = false;
             st.snapshot_json(self.shared.n_clients.load(Ordering::Relaxed))
         };
-        self.shared.fan_out(&[sse("frame", &json), sse("end", &json)]);
+        self.shared
+            .fan_out(&[sse("frame", &json), sse("end", &json)]);
     }
 
     /// Stops serving: joins the request and publisher threads (the listener closes with
@@ -226,7 +248,11 @@ fn publisher(s: &Shared, gap: Duration) {
         }
         if let Some(due) = last.map(|t| t + gap).filter(|due| *due > Instant::now()) {
             // Too soon: wait out the gap; frames arriving meanwhile just replace the state.
-            st = s.wake.wait_timeout(st, due - Instant::now()).unwrap_or_else(|e| e.into_inner()).0;
+            st = s
+                .wake
+                .wait_timeout(st, due - Instant::now())
+                .unwrap_or_else(|e| e.into_inner())
+                .0;
             continue;
         }
         st.dirty = false;
@@ -251,22 +277,29 @@ fn handle(s: &Arc<Shared>, rq: Request) {
     let no_store = header("Cache-Control", "no-store");
     let result = match path.as_str() {
         "/" | "/index.html" => rq.respond(
-            Response::from_string(PAGE).with_header(header("Content-Type", "text/html; charset=utf-8")).with_header(no_store),
+            Response::from_string(PAGE)
+                .with_header(header("Content-Type", "text/html; charset=utf-8"))
+                .with_header(no_store),
         ),
         "/state" => {
             let json = lock(&s.state).snapshot_json(s.n_clients.load(Ordering::Relaxed));
-            rq.respond(Response::from_string(json).with_header(header("Content-Type", "application/json")).with_header(no_store))
+            rq.respond(
+                Response::from_string(json)
+                    .with_header(header("Content-Type", "application/json"))
+                    .with_header(no_store),
+            )
         }
         // HEAD must not open a stream that never ends.
-        "/events" if *rq.method() == Method::Head => {
-            rq.respond(Response::empty(200).with_header(header("Content-Type", "text/event-stream")))
-        }
+        "/events" if *rq.method() == Method::Head => rq
+            .respond(Response::empty(200).with_header(header("Content-Type", "text/event-stream"))),
         "/events" => {
             events(s, rq);
             Ok(())
         }
         "/favicon.ico" => rq.respond(Response::empty(204)),
-        _ => rq.respond(Response::from_string("not found: try /, /state or /events\n").with_status_code(404)),
+        _ => rq.respond(
+            Response::from_string("not found: try /, /state or /events\n").with_status_code(404),
+        ),
     };
     if let Err(e) = result {
         eprintln!("viewer: {path}: {e}");

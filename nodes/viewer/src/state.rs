@@ -14,7 +14,10 @@ const RATE_SAMPLES: usize = 32;
 
 /// Wall-clock milliseconds since the Unix epoch; the page compares it with `Date.now()`.
 pub fn wall_ms() -> f64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs_f64() * 1e3).unwrap_or(0.0)
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_secs_f64() * 1e3)
+        .unwrap_or(0.0)
 }
 
 /// Rounds to centimetres: keeps the JSON short (positions are metres).
@@ -149,7 +152,11 @@ impl ViewState {
         }
         self.arrival_ms = wall_ms();
         self.frames += 1;
-        self.header = Some((msg.header.seq, msg.header.stamp_ns, msg.header.frame_id.clone()));
+        self.header = Some((
+            msg.header.seq,
+            msg.header.stamp_ns,
+            msg.header.frame_id.clone(),
+        ));
         // Trails follow ids; an id absent from this frame has ended, so its trail goes too.
         let mut trails = HashMap::with_capacity(msg.tracks.len());
         self.tracks = msg
@@ -175,7 +182,11 @@ impl ViewState {
                     age: t.age,
                     hits: t.hits,
                     // trail = 0 means no trail: only the current position.
-                    trail: if self.trail_len == 0 { Vec::new() } else { trail.iter().copied().collect() },
+                    trail: if self.trail_len == 0 {
+                        Vec::new()
+                    } else {
+                        trail.iter().copied().collect()
+                    },
                 };
                 trails.insert(t.id, trail);
                 view
@@ -188,7 +199,12 @@ impl ViewState {
     pub fn push_cloud(&mut self, msg: &PointCloud) {
         // Evenly thinned rather than truncated, so a capped cloud still covers the area.
         let step = msg.points.len().div_ceil(self.max_points.max(1)).max(1);
-        self.points = msg.points.iter().step_by(step).map(|p| [cm(p.x), cm(p.y)]).collect();
+        self.points = msg
+            .points
+            .iter()
+            .step_by(step)
+            .map(|p| [cm(p.x), cm(p.y)])
+            .collect();
         self.points_seq = Some(msg.header.seq);
         self.dirty = true;
     }
@@ -219,11 +235,19 @@ impl ViewState {
 
     /// Tracks messages per second over the recent arrivals (0 when stalled).
     fn fps(&self, now: Instant) -> f64 {
-        let recent: Vec<&Instant> = self.arrivals.iter().filter(|t| now.duration_since(**t) < RATE_WINDOW).collect();
+        let recent: Vec<&Instant> = self
+            .arrivals
+            .iter()
+            .filter(|t| now.duration_since(**t) < RATE_WINDOW)
+            .collect();
         match (recent.first(), recent.last()) {
             (Some(first), Some(last)) if recent.len() >= 2 => {
                 let span = last.duration_since(**first).as_secs_f64();
-                if span > 0.0 { ((recent.len() - 1) as f64 / span * 10.0).round() / 10.0 } else { 0.0 }
+                if span > 0.0 {
+                    ((recent.len() - 1) as f64 / span * 10.0).round() / 10.0
+                } else {
+                    0.0
+                }
             }
             _ => 0.0,
         }
@@ -267,10 +291,19 @@ mod tests {
 
     fn frame(seq: u64, tracks: &[(u32, f32)]) -> Tracks {
         Tracks {
-            header: Header { seq, stamp_ns: seq * 50_000_000, frame_id: "radar".into() },
+            header: Header {
+                seq,
+                stamp_ns: seq * 50_000_000,
+                frame_id: "radar".into(),
+            },
             tracks: tracks
                 .iter()
-                .map(|&(id, x)| Track { id, class: Class::Human, position: [x, 3.0, 1.0], ..Default::default() })
+                .map(|&(id, x)| Track {
+                    id,
+                    class: Class::Human,
+                    position: [x, 3.0, 1.0],
+                    ..Default::default()
+                })
                 .collect(),
         }
     }
@@ -283,7 +316,10 @@ mod tests {
         }
         let snap = s.snapshot(0);
         assert_eq!(snap.seq, 4);
-        assert_eq!(snap.tracks[0].trail, vec![[0.2, 3.0], [0.3, 3.0], [0.4, 3.0]]);
+        assert_eq!(
+            snap.tracks[0].trail,
+            vec![[0.2, 3.0], [0.3, 3.0], [0.4, 3.0]]
+        );
         assert_eq!(snap.tracks[0].class, "human");
         assert_eq!(snap.tracks[0].state, "tentative");
         s.push_tracks(&frame(5, &[(2, 1.0)]));
@@ -298,8 +334,19 @@ mod tests {
         let mut s = ViewState::new([-2.5, 2.5, 0.0, 7.0], 0, 10);
         s.push_tracks(&frame(0, &[(1, 0.0)]));
         assert!(s.snapshot(0).tracks[0].trail.is_empty());
-        let points = (0..95).map(|i| Point { x: i as f32, ..Default::default() }).collect();
-        s.push_cloud(&PointCloud { header: Header { seq: 9, ..Default::default() }, points });
+        let points = (0..95)
+            .map(|i| Point {
+                x: i as f32,
+                ..Default::default()
+            })
+            .collect();
+        s.push_cloud(&PointCloud {
+            header: Header {
+                seq: 9,
+                ..Default::default()
+            },
+            points,
+        });
         let snap = s.snapshot(0);
         assert_eq!(snap.points.len(), 10);
         assert_eq!(snap.points[9][0], 90.0);

@@ -19,7 +19,11 @@ fn start(json: &str) -> Viewer {
 
 fn frame(seq: u64, tracks: &[(u32, Class, TrackState, f32, f32)]) -> Tracks {
     Tracks {
-        header: Header { seq, stamp_ns: seq * 50_000_000, frame_id: "radar".into() },
+        header: Header {
+            seq,
+            stamp_ns: seq * 50_000_000,
+            frame_id: "radar".into(),
+        },
         tracks: tracks
             .iter()
             .map(|&(id, class, state, x, y)| Track {
@@ -50,8 +54,13 @@ fn get(addr: SocketAddr, path: &str) -> (u16, String, String) {
 /// Opens `/events` and returns the stream (unread).
 fn subscribe(addr: SocketAddr) -> TcpStream {
     let mut s = TcpStream::connect(addr).unwrap();
-    s.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
-    write!(s, "GET /events HTTP/1.1\r\nHost: test\r\nAccept: text/event-stream\r\n\r\n").unwrap();
+    s.set_read_timeout(Some(Duration::from_millis(200)))
+        .unwrap();
+    write!(
+        s,
+        "GET /events HTTP/1.1\r\nHost: test\r\nAccept: text/event-stream\r\n\r\n"
+    )
+    .unwrap();
     s
 }
 
@@ -89,7 +98,10 @@ fn closes(addr: SocketAddr) -> bool {
 fn config_defaults_docs_and_unknown_keys() {
     let c = config("{}");
     assert_eq!(c, ViewerConfig::default());
-    assert_eq!((c.bind.as_str(), c.port, c.trail, c.max_fps, c.linger_s), ("127.0.0.1", 8090, 20, 30.0, 0.0));
+    assert_eq!(
+        (c.bind.as_str(), c.port, c.trail, c.max_fps, c.linger_s),
+        ("127.0.0.1", 8090, 20, 30.0, 0.0)
+    );
     assert_eq!(c.area, [-2.5, 2.5, 0.0, 7.0]);
     assert!(c.check().is_ok());
     assert!(serde_json::from_str::<ViewerConfig>(r#"{"prot": 1}"#).is_err());
@@ -106,17 +118,33 @@ fn config_defaults_docs_and_unknown_keys() {
 #[test]
 fn non_loopback_bind_is_refused_unless_allow_remote() {
     for bind in ["0.0.0.0", "192.168.1.20", "::"] {
-        let err = config(&format!(r#"{{"bind": "{bind}"}}"#)).check().unwrap_err().0;
-        assert!(err.starts_with("config.bind:") && err.contains("allow_remote: true"), "{err}");
+        let err = config(&format!(r#"{{"bind": "{bind}"}}"#))
+            .check()
+            .unwrap_err()
+            .0;
+        assert!(
+            err.starts_with("config.bind:") && err.contains("allow_remote: true"),
+            "{err}"
+        );
         // `new` refuses too, before opening anything.
         assert!(Viewer::new(config(&format!(r#"{{"bind": "{bind}", "port": 0}}"#))).is_err());
-        assert!(config(&format!(r#"{{"bind": "{bind}", "allow_remote": true}}"#)).check().is_ok());
+        assert!(
+            config(&format!(r#"{{"bind": "{bind}", "allow_remote": true}}"#))
+                .check()
+                .is_ok()
+        );
     }
     for bind in ["127.0.0.1", "127.0.0.2", "::1", "localhost"] {
-        assert!(config(&format!(r#"{{"bind": "{bind}"}}"#)).check().is_ok(), "{bind}");
+        assert!(
+            config(&format!(r#"{{"bind": "{bind}"}}"#)).check().is_ok(),
+            "{bind}"
+        );
     }
     let err = config(r#"{"bind": "my-laptop"}"#).check().unwrap_err().0;
-    assert!(err.contains("config.bind") && err.contains("not an IP address"), "{err}");
+    assert!(
+        err.contains("config.bind") && err.contains("not an IP address"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -134,8 +162,15 @@ fn bad_area_and_other_ranges_name_their_key() {
         let err = config(json).check().unwrap_err().0;
         assert!(err.starts_with(key), "{json}: {err}");
     }
-    assert!(serde_json::from_str::<ViewerConfig>(r#"{"area": [0, 1, 2]}"#).is_err(), "four numbers");
-    assert!(config(r#"{"area": [-10, 10, -1, 30], "trail": 0, "linger_s": 2.5}"#).check().is_ok());
+    assert!(
+        serde_json::from_str::<ViewerConfig>(r#"{"area": [0, 1, 2]}"#).is_err(),
+        "four numbers"
+    );
+    assert!(
+        config(r#"{"area": [-10, 10, -1, 30], "trail": 0, "linger_s": 2.5}"#)
+            .check()
+            .is_ok()
+    );
 }
 
 #[test]
@@ -143,8 +178,18 @@ fn page_is_served_and_self_contained() {
     let v = start("{}");
     let (status, head, body) = get(v.addr(), "/");
     assert_eq!(status, 200);
-    assert!(head.to_ascii_lowercase().contains("content-type: text/html"), "{head}");
-    for needed in ["<canvas", "<script", r#"id="tracks""#, "EventSource", "stream ended"] {
+    assert!(
+        head.to_ascii_lowercase()
+            .contains("content-type: text/html"),
+        "{head}"
+    );
+    for needed in [
+        "<canvas",
+        "<script",
+        r#"id="tracks""#,
+        "EventSource",
+        "stream ended",
+    ] {
         assert!(body.contains(needed), "page lacks {needed}");
     }
     for external in ["http://", "https://", "//cdn", "src=\"//"] {
@@ -162,16 +207,36 @@ fn state_returns_the_latest_tracks() {
     for seq in 1..=5 {
         v.push_tracks(&frame(
             seq,
-            &[(1, Class::Human, TrackState::Confirmed, seq as f32 * 0.1, 3.0), (7, Class::Drone, TrackState::Tentative, -1.0, 5.0)],
+            &[
+                (
+                    1,
+                    Class::Human,
+                    TrackState::Confirmed,
+                    seq as f32 * 0.1,
+                    3.0,
+                ),
+                (7, Class::Drone, TrackState::Tentative, -1.0, 5.0),
+            ],
         ));
     }
     v.push_detections(&Detections {
-        header: Header { seq: 5, ..Default::default() },
-        detections: vec![Detection { class: Class::Drone, position: [-1.0, 5.0, 2.0], score: 0.9, ..Default::default() }],
+        header: Header {
+            seq: 5,
+            ..Default::default()
+        },
+        detections: vec![Detection {
+            class: Class::Drone,
+            position: [-1.0, 5.0, 2.0],
+            score: 0.9,
+            ..Default::default()
+        }],
     });
     let (status, head, body) = get(v.addr(), "/state");
     assert_eq!(status, 200);
-    assert!(head.to_ascii_lowercase().contains("application/json"), "{head}");
+    assert!(
+        head.to_ascii_lowercase().contains("application/json"),
+        "{head}"
+    );
     let s: serde_json::Value = serde_json::from_str(&body).unwrap();
     assert_eq!(s["seq"], 5);
     assert_eq!(s["stats"]["frames"], 5);
@@ -180,7 +245,10 @@ fn state_returns_the_latest_tracks() {
     assert_eq!(s["tracks"][0]["class"], "human");
     assert_eq!(s["tracks"][0]["state"], "confirmed");
     assert_eq!(s["tracks"][0]["x"], 0.5);
-    assert_eq!(s["tracks"][0]["trail"], serde_json::json!([[0.3, 3.0], [0.4, 3.0], [0.5, 3.0]]));
+    assert_eq!(
+        s["tracks"][0]["trail"],
+        serde_json::json!([[0.3, 3.0], [0.4, 3.0], [0.5, 3.0]])
+    );
     assert_eq!(s["tracks"][1]["class"], "drone");
     assert_eq!(s["detections"][0]["class"], "drone");
     assert_eq!(s["ended"], false);
@@ -189,15 +257,28 @@ fn state_returns_the_latest_tracks() {
 #[test]
 fn events_stream_frames_to_several_clients_then_end() {
     let mut v = start("{}");
-    v.push_tracks(&frame(7, &[(3, Class::Human, TrackState::Confirmed, 0.0, 2.0)]));
+    v.push_tracks(&frame(
+        7,
+        &[(3, Class::Human, TrackState::Confirmed, 0.0, 2.0)],
+    ));
     let (mut a, mut b) = (subscribe(v.addr()), subscribe(v.addr()));
     let (mut abuf, mut bbuf) = (String::new(), String::new());
     // A new client gets the current picture at once.
     for (s, buf) in [(&mut a, &mut abuf), (&mut b, &mut bbuf)] {
-        assert!(read_until(s, buf, |t| t.contains("event: frame\ndata: {\"seq\":7")), "{buf}");
-        assert!(buf.to_ascii_lowercase().contains("content-type: text/event-stream"), "{buf}");
+        assert!(
+            read_until(s, buf, |t| t.contains("event: frame\ndata: {\"seq\":7")),
+            "{buf}"
+        );
+        assert!(
+            buf.to_ascii_lowercase()
+                .contains("content-type: text/event-stream"),
+            "{buf}"
+        );
     }
-    v.push_tracks(&frame(8, &[(3, Class::Human, TrackState::Coasting, 0.1, 2.0)]));
+    v.push_tracks(&frame(
+        8,
+        &[(3, Class::Human, TrackState::Coasting, 0.1, 2.0)],
+    ));
     for (s, buf) in [(&mut a, &mut abuf), (&mut b, &mut bbuf)] {
         assert!(read_until(s, buf, |t| t.contains("\"seq\":8")), "{buf}");
         let line = buf.lines().rev().find(|l| l.starts_with("data: ")).unwrap();
@@ -206,8 +287,15 @@ fn events_stream_frames_to_several_clients_then_end() {
         assert!(ev["arrival_ms"].as_f64().unwrap() > 0.0);
     }
     v.end();
-    assert!(read_until(&mut a, &mut abuf, |t| t.contains("event: end\ndata: {") && t.contains("\"ended\":true")), "{abuf}");
-    assert!(closes(v.addr()), "linger_s 0: the listener closes after `end`");
+    assert!(
+        read_until(&mut a, &mut abuf, |t| t.contains("event: end\ndata: {")
+            && t.contains("\"ended\":true")),
+        "{abuf}"
+    );
+    assert!(
+        closes(v.addr()),
+        "linger_s 0: the listener closes after `end`"
+    );
 }
 
 #[test]
@@ -221,7 +309,9 @@ fn pushes_are_throttled_to_max_fps() {
         v.push_tracks(&frame(1, &[]));
         std::thread::sleep(Duration::from_millis(2));
     }
-    read_until(&mut s, &mut buf, |_| t0.elapsed() > Duration::from_millis(1300));
+    read_until(&mut s, &mut buf, |_| {
+        t0.elapsed() > Duration::from_millis(1300)
+    });
     let n = buf.matches("event: frame").count() - 1;
     // ~400 frames offered in 1 s at 5 fps: about 5 pushed (6 with timing slack at both ends).
     assert!((3..=7).contains(&n), "{n} pushes");
@@ -233,11 +323,26 @@ fn slow_clients_do_not_block_the_node() {
     // Two clients that never read: their socket buffers fill within a few frames.
     let _stalled = [subscribe(v.addr()), subscribe(v.addr())];
     std::thread::sleep(Duration::from_millis(100));
-    let points: Vec<Point> = (0..5000).map(|i| Point { x: (i % 100) as f32 * 0.05, y: (i / 100) as f32 * 0.1, ..Default::default() }).collect();
+    let points: Vec<Point> = (0..5000)
+        .map(|i| Point {
+            x: (i % 100) as f32 * 0.05,
+            y: (i / 100) as f32 * 0.1,
+            ..Default::default()
+        })
+        .collect();
     let t0 = Instant::now();
     for seq in 0..2000 {
-        v.push_cloud(&PointCloud { header: Header { seq, ..Default::default() }, points: points.clone() });
-        v.push_tracks(&frame(seq, &[(1, Class::Drone, TrackState::Confirmed, 0.0, 4.0)]));
+        v.push_cloud(&PointCloud {
+            header: Header {
+                seq,
+                ..Default::default()
+            },
+            points: points.clone(),
+        });
+        v.push_tracks(&frame(
+            seq,
+            &[(1, Class::Drone, TrackState::Confirmed, 0.0, 4.0)],
+        ));
     }
     let took = t0.elapsed();
     eprintln!("2000 frames pushed in {took:?}");
@@ -252,8 +357,19 @@ fn slow_clients_do_not_block_the_node() {
 fn port_in_use_is_a_clear_error() {
     let taken = TcpListener::bind("127.0.0.1:0").unwrap();
     let port = taken.local_addr().unwrap().port();
-    let err = Viewer::new(ViewerConfig { port, ..Default::default() }).err().expect("port is taken").0;
-    assert!(err.starts_with("config.port:") && err.contains(&format!("port {port}")) && err.contains("in use"), "{err}");
+    let err = Viewer::new(ViewerConfig {
+        port,
+        ..Default::default()
+    })
+    .err()
+    .expect("port is taken")
+    .0;
+    assert!(
+        err.starts_with("config.port:")
+            && err.contains(&format!("port {port}"))
+            && err.contains("in use"),
+        "{err}"
+    );
 }
 
 // ---- through the exported C declaration, as the runtime drives it ----
@@ -278,28 +394,79 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
     let k = kind();
     assert_eq!(unsafe { k.name.as_str() }, "viewer");
     let inputs = unsafe { std::slice::from_raw_parts(k.inputs, k.n_inputs) };
-    let ports: Vec<(&str, &str, bool)> = inputs.iter().map(|p| unsafe { (p.name.as_str(), p.schema.as_str(), p.required) }).collect();
-    assert_eq!(ports, [("tracks", "Tracks", true), ("cloud", "PointCloud", false), ("detections", "Detections", false)]);
+    let ports: Vec<(&str, &str, bool)> = inputs
+        .iter()
+        .map(|p| unsafe { (p.name.as_str(), p.schema.as_str(), p.required) })
+        .collect();
+    assert_eq!(
+        ports,
+        [
+            ("tracks", "Tracks", true),
+            ("cloud", "PointCloud", false),
+            ("detections", "Detections", false)
+        ]
+    );
     assert_eq!(k.n_outputs, 0);
 
     // The ABI hides the bound address, so pick a free port first (released just before use).
-    let port = TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let port = TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
     let mut err = String::new();
-    let err_sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
+    let err_sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
     let h = unsafe { (k.create)(RtStr::new(&format!(r#"{{"port": {port}}}"#)), &err_sink) };
     assert!(!h.is_null(), "{err}");
-    let out = OutputSink { ctx: std::ptr::null_mut(), emit: refuse_output };
-    let bytes = schemas::encode(&frame(42, &[(5, Class::Drone, TrackState::Confirmed, 1.0, 4.0)])).unwrap();
-    let status = unsafe { (k.on_input)(h, 0, RtStr::new("Tracks"), bytes.as_ptr(), bytes.len(), &out, &err_sink) };
+    let out = OutputSink {
+        ctx: std::ptr::null_mut(),
+        emit: refuse_output,
+    };
+    let bytes = schemas::encode(&frame(
+        42,
+        &[(5, Class::Drone, TrackState::Confirmed, 1.0, 4.0)],
+    ))
+    .unwrap();
+    let status = unsafe {
+        (k.on_input)(
+            h,
+            0,
+            RtStr::new("Tracks"),
+            bytes.as_ptr(),
+            bytes.len(),
+            &out,
+            &err_sink,
+        )
+    };
     assert_eq!(status, STATUS_OK, "{err}");
     let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
     let (_, _, body) = get(addr, "/state");
     let s: serde_json::Value = serde_json::from_str(&body).unwrap();
-    assert_eq!((s["seq"].clone(), s["tracks"][0]["id"].clone(), s["tracks"][0]["class"].clone()), (42.into(), 5.into(), "drone".into()));
+    assert_eq!(
+        (
+            s["seq"].clone(),
+            s["tracks"][0]["id"].clone(),
+            s["tracks"][0]["class"].clone()
+        ),
+        (42.into(), 5.into(), "drone".into())
+    );
 
     // A cloud on the `tracks` port is refused with the port named.
     let cloud = schemas::encode(&PointCloud::default()).unwrap();
-    let status = unsafe { (k.on_input)(h, 0, RtStr::new("PointCloud"), cloud.as_ptr(), cloud.len(), &out, &err_sink) };
+    let status = unsafe {
+        (k.on_input)(
+            h,
+            0,
+            RtStr::new("PointCloud"),
+            cloud.as_ptr(),
+            cloud.len(),
+            &out,
+            &err_sink,
+        )
+    };
     assert_ne!(status, STATUS_OK);
     assert!(err.contains("tracks"), "{err}");
 
@@ -307,7 +474,10 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
     let mut buf = String::new();
     assert!(read_until(&mut events, &mut buf, |t| t.contains("event: frame")));
     assert_eq!(unsafe { (k.finish)(h, &out, &err_sink) }, STATUS_OK);
-    assert!(read_until(&mut events, &mut buf, |t| t.contains("event: end")), "{buf}");
+    assert!(
+        read_until(&mut events, &mut buf, |t| t.contains("event: end")),
+        "{buf}"
+    );
     unsafe { (k.destroy)(h) };
     assert!(closes(addr), "closed after finish (linger_s 0)");
 }

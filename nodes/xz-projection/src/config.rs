@@ -60,29 +60,69 @@ impl Default for XzConfig {
 }
 
 pub const XZ_CONFIG_DOCS: &[(&str, &str)] = &[
-    ("rows", "image rows (height direction), row 0 at the top of the window; 1-1024"),
+    (
+        "rows",
+        "image rows (height direction), row 0 at the top of the window; 1-1024",
+    ),
     ("cols", "image columns (horizontal direction); 1-1024"),
-    ("window_width", "metres across the image, centred on the cluster's horizontal midpoint; > 0"),
-    ("window_height", "metres up the image, from the cluster's lowest point; > 0"),
-    ("axis", "principal (the XY footprint's principal axis, rotation-invariant) | x (the sensor's XZ plane)"),
-    ("mode", "occupancy (0/1 per pixel) | density (points per pixel / fullest pixel)"),
-    ("min_points", "clusters with fewer finite points are skipped; >= 1"),
-    ("min_footprint", "the larger horizontal extent (m, along the image axis and across it) must be at least this; >= 0"),
-    ("max_footprint", "both horizontal extents (m) must be at most this; >= min_footprint"),
-    ("min_height", "the cluster's z extent (m) must be at least this; >= 0"),
-    ("max_height", "the cluster's z extent (m) must be at most this; >= min_height"),
+    (
+        "window_width",
+        "metres across the image, centred on the cluster's horizontal midpoint; > 0",
+    ),
+    (
+        "window_height",
+        "metres up the image, from the cluster's lowest point; > 0",
+    ),
+    (
+        "axis",
+        "principal (the XY footprint's principal axis, rotation-invariant) | x (the sensor's XZ plane)",
+    ),
+    (
+        "mode",
+        "occupancy (0/1 per pixel) | density (points per pixel / fullest pixel)",
+    ),
+    (
+        "min_points",
+        "clusters with fewer finite points are skipped; >= 1",
+    ),
+    (
+        "min_footprint",
+        "the larger horizontal extent (m, along the image axis and across it) must be at least this; >= 0",
+    ),
+    (
+        "max_footprint",
+        "both horizontal extents (m) must be at most this; >= min_footprint",
+    ),
+    (
+        "min_height",
+        "the cluster's z extent (m) must be at least this; >= 0",
+    ),
+    (
+        "max_height",
+        "the cluster's z extent (m) must be at most this; >= min_height",
+    ),
 ];
 
 fn positive(key: &str, v: f32) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("config.{key}: must be a finite number > 0 (got {v})")) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be a finite number > 0 (got {v})"
+        ))
+    }
 }
 
 fn range(lo_key: &str, lo: f32, hi_key: &str, hi: f32) -> Result<(), String> {
     if !(lo.is_finite() && lo >= 0.0) {
-        return Err(format!("config.{lo_key}: must be a finite number >= 0 (got {lo})"));
+        return Err(format!(
+            "config.{lo_key}: must be a finite number >= 0 (got {lo})"
+        ));
     }
     if !(hi.is_finite() && hi >= lo) {
-        return Err(format!("config.{hi_key}: must be a finite number >= {lo_key} ({lo}) (got {hi})"));
+        return Err(format!(
+            "config.{hi_key}: must be a finite number >= {lo_key} ({lo}) (got {hi})"
+        ));
     }
     Ok(())
 }
@@ -99,7 +139,12 @@ impl XzConfig {
         if self.min_points == 0 {
             return Err("config.min_points: must be at least 1".into());
         }
-        range("min_footprint", self.min_footprint, "max_footprint", self.max_footprint)?;
+        range(
+            "min_footprint",
+            self.min_footprint,
+            "max_footprint",
+            self.max_footprint,
+        )?;
         range("min_height", self.min_height, "max_height", self.max_height)
     }
 
@@ -134,14 +179,27 @@ pub struct VectorDatasetConfig {
 impl Default for VectorDatasetConfig {
     fn default() -> Self {
         // `path` has no sensible default: an empty one is refused by `validate`.
-        VectorDatasetConfig { path: String::new(), width: 1560, max_pending: 1000 }
+        VectorDatasetConfig {
+            path: String::new(),
+            width: 1560,
+            max_pending: 1000,
+        }
     }
 }
 
 pub const DATASET_CONFIG_DOCS: &[(&str, &str)] = &[
-    ("path", "CSV file to write (required; parent dirs are created, an existing file is replaced)"),
-    ("width", "values per vector (the header names v0..v<width-1>); vectors of another width are an error; >= 1"),
-    ("max_pending", "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1"),
+    (
+        "path",
+        "CSV file to write (required; parent dirs are created, an existing file is replaced)",
+    ),
+    (
+        "width",
+        "values per vector (the header names v0..v<width-1>); vectors of another width are an error; >= 1",
+    ),
+    (
+        "max_pending",
+        "messages buffered per input while waiting for the other two of the same seq (oldest evicted); >= 1",
+    ),
 ];
 
 impl VectorDatasetConfig {

@@ -3,7 +3,14 @@
 
 use std::fmt::Write as _;
 
-pub const KEY_COLUMNS: [&str; 6] = ["scenario", "seq", "cluster_id", "object_id", "label", "purity"];
+pub const KEY_COLUMNS: [&str; 6] = [
+    "scenario",
+    "seq",
+    "cluster_id",
+    "object_id",
+    "label",
+    "purity",
+];
 
 /// The header line (without the newline) for vectors of `width` values.
 pub fn header(width: usize) -> String {
@@ -30,7 +37,11 @@ pub struct Row<'a> {
 /// parses back to the same value (`1`, `0.25`), never in exponent notation.
 pub fn line(row: &Row<'_>) -> String {
     let mut s = quoted(row.scenario);
-    let _ = write!(s, ",{},{},{},{},{}", row.seq, row.cluster_id, row.object_id, row.label, row.purity);
+    let _ = write!(
+        s,
+        ",{},{},{},{},{}",
+        row.seq, row.cluster_id, row.object_id, row.label, row.purity
+    );
     for v in row.values {
         let _ = write!(s, ",{v}");
     }
@@ -39,5 +50,9 @@ pub fn line(row: &Row<'_>) -> String {
 
 /// RFC 4180 quoting, only when needed: scenario names are free text in recordings.
 pub fn quoted(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) { format!("\"{}\"", field.replace('"', "\"\"")) } else { field.to_string() }
+    if field.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_string()
+    }
 }

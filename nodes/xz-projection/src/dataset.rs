@@ -3,10 +3,10 @@
 
 use crate::config::VectorDatasetConfig;
 use crate::csv::{self, Row};
-use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use crate::labels::{NOISE, class_label, majorities};
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::{ClusterVectors, ClusteredCloud, GroundTruth};
+use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -30,19 +30,44 @@ impl Dataset<BufWriter<File>> {
     pub fn create(config: &VectorDatasetConfig) -> Result<Self, NodeError> {
         config.validate().map_err(NodeError::new)?;
         let path = Path::new(&config.path);
-        let fail = |e: std::io::Error| NodeError::new(format!("config.path: cannot create {}: {e}", path.display()));
+        let fail = |e: std::io::Error| {
+            NodeError::new(format!(
+                "config.path: cannot create {}: {e}",
+                path.display()
+            ))
+        };
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(fail)?;
         }
         let file = File::create(path).map_err(fail)?;
-        Dataset::new(BufWriter::new(file), config.path.clone(), config.width, config.max_pending)
+        Dataset::new(
+            BufWriter::new(file),
+            config.path.clone(),
+            config.width,
+            config.max_pending,
+        )
     }
 }
 
 impl<W: Write> Dataset<W> {
-    pub fn new(mut writer: W, name: String, width: usize, max_pending: usize) -> Result<Self, NodeError> {
-        writeln!(writer, "{}", csv::header(width)).map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
-        Ok(Dataset { writer, name, width, join: ClusterJoin::new(max_pending), rows: 0, frames: 0, balance: [0; 3], unclassed: 0 })
+    pub fn new(
+        mut writer: W,
+        name: String,
+        width: usize,
+        max_pending: usize,
+    ) -> Result<Self, NodeError> {
+        writeln!(writer, "{}", csv::header(width))
+            .map_err(|e| NodeError::new(format!("cannot write {name}: {e}")))?;
+        Ok(Dataset {
+            writer,
+            name,
+            width,
+            join: ClusterJoin::new(max_pending),
+            rows: 0,
+            frames: 0,
+            balance: [0; 3],
+            unclassed: 0,
+        })
     }
 
     pub fn push_vectors(&mut self, m: ClusterVectors) -> Result<(), NodeError> {
@@ -75,15 +100,32 @@ impl<W: Write> Dataset<W> {
     }
 
     pub fn summary(&self) -> String {
-        let mut s = format!("{}: {} rows from {} frames\n", self.name, self.rows, self.frames);
+        let mut s = format!(
+            "{}: {} rows from {} frames\n",
+            self.name, self.rows, self.frames
+        );
         for (i, name) in ["noise", "non-human", "human"].iter().enumerate() {
             let n = self.balance[i];
-            let pct = if self.rows == 0 { 0.0 } else { n as f64 * 100.0 / self.rows as f64 };
-            s += &format!("  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n", i as i32 - 1);
+            let pct = if self.rows == 0 {
+                0.0
+            } else {
+                n as f64 * 100.0 / self.rows as f64
+            };
+            s += &format!(
+                "  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n",
+                i as i32 - 1
+            );
         }
-        s += &format!("  evicted: {}, unmatched at end: {}\n", self.join.evicted, self.join.pending());
+        s += &format!(
+            "  evicted: {}, unmatched at end: {}\n",
+            self.join.evicted,
+            self.join.pending()
+        );
         if self.unclassed > 0 {
-            s += &format!("  {} rows of objects that are neither human nor non-human (label -1)\n", self.unclassed);
+            s += &format!(
+                "  {} rows of objects that are neither human nor non-human (label -1)\n",
+                self.unclassed
+            );
         }
         s
     }
@@ -92,12 +134,28 @@ impl<W: Write> Dataset<W> {
         NodeError::new(format!("cannot write {}: {e}", self.name))
     }
 
-    fn write_frame(&mut self, frame: Option<ClusterFrame<ClusterVectors>>) -> Result<(), NodeError> {
-        let Some(ClusterFrame { items: vectors, clusters, truth }) = frame else { return Ok(()) };
+    fn write_frame(
+        &mut self,
+        frame: Option<ClusterFrame<ClusterVectors>>,
+    ) -> Result<(), NodeError> {
+        let Some(ClusterFrame {
+            items: vectors,
+            clusters,
+            truth,
+        }) = frame
+        else {
+            return Ok(());
+        };
         let seq = clusters.header.seq;
-        let (n_points, n_labels, n_truth) = (clusters.points.len(), clusters.labels.len(), truth.point_labels.len());
+        let (n_points, n_labels, n_truth) = (
+            clusters.points.len(),
+            clusters.labels.len(),
+            truth.point_labels.len(),
+        );
         if n_labels != n_points {
-            return Err(NodeError::new(format!("seq {seq}: clusters message has {n_labels} labels for {n_points} points")));
+            return Err(NodeError::new(format!(
+                "seq {seq}: clusters message has {n_labels} labels for {n_points} points"
+            )));
         }
         if n_truth != n_points {
             return Err(NodeError::new(format!(
@@ -143,7 +201,10 @@ impl<W: Write> Dataset<W> {
             writeln!(self.writer, "{}", csv::line(&row)).map_err(|e| self.io_error(e))?;
             self.rows += 1;
             // label is −1, 0 or 1 by construction; `get_mut` keeps that from ever panicking.
-            if let Some(n) = usize::try_from(label + 1).ok().and_then(|i| self.balance.get_mut(i)) {
+            if let Some(n) = usize::try_from(label + 1)
+                .ok()
+                .and_then(|i| self.balance.get_mut(i))
+            {
                 *n += 1;
             }
         }

@@ -13,11 +13,14 @@ pub struct VectorDataset {
 impl Node for VectorDataset {
     type Config = VectorDatasetConfig;
     const KIND: &'static str = "vector-dataset";
-    const DESCRIPTION: &'static str =
-        "writes cluster vectors labelled by their majority truth object (non-human 0, human 1, noise -1) as CSV";
+    const DESCRIPTION: &'static str = "writes cluster vectors labelled by their majority truth object (non-human 0, human 1, noise -1) as CSV";
 
     fn inputs() -> Vec<Port> {
-        vec![Port::of::<ClusterVectors>("vectors"), Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+        vec![
+            Port::of::<ClusterVectors>("vectors"),
+            Port::of::<ClusteredCloud>("clusters"),
+            Port::of::<GroundTruth>("truth"),
+        ]
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         DATASET_CONFIG_DOCS.to_vec()
@@ -26,7 +29,9 @@ impl Node for VectorDataset {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: VectorDatasetConfig) -> Result<Self, NodeError> {
-        Ok(VectorDataset { dataset: Dataset::create(&config)? })
+        Ok(VectorDataset {
+            dataset: Dataset::create(&config)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
         match input.port {

@@ -12,7 +12,9 @@ pub const HUMAN: i32 = 1;
 /// The majority truth object of every cluster, over the points with finite
 /// coordinates (the points the features / projection use).
 pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32]) -> BTreeMap<i32, Majority> {
-    runtime_sdk::truth::majorities(clusters, truth_labels, |p| p.x.is_finite() && p.y.is_finite() && p.z.is_finite())
+    runtime_sdk::truth::majorities(clusters, truth_labels, |p| {
+        p.x.is_finite() && p.y.is_finite() && p.z.is_finite()
+    })
 }
 
 /// The dataset label of a majority id: [`NOISE`] for noise, [`HUMAN`] / [`NON_HUMAN`] by
@@ -23,7 +25,10 @@ pub fn class_label(truth: &GroundTruth, object_id: i32) -> Option<i32> {
     if object_id < 0 {
         return Some(NOISE);
     }
-    let object = truth.objects.iter().find(|o| i64::from(o.id) == i64::from(object_id))?;
+    let object = truth
+        .objects
+        .iter()
+        .find(|o| i64::from(o.id) == i64::from(object_id))?;
     match object.class {
         Class::Human => Some(HUMAN),
         Class::NonHuman | Class::Drone => Some(NON_HUMAN),

@@ -11,8 +11,7 @@ pub struct XzProjection {
 impl Node for XzProjection {
     type Config = XzConfig;
     const KIND: &'static str = "xz-projection";
-    const DESCRIPTION: &'static str =
-        "person-sized clusters projected onto their vertical plane, rasterised into a rows x cols image (ClusterVectors)";
+    const DESCRIPTION: &'static str = "person-sized clusters projected onto their vertical plane, rasterised into a rows x cols image (ClusterVectors)";
 
     fn inputs() -> Vec<Port> {
         vec![Port::of::<ClusteredCloud>("clusters")]
@@ -27,7 +26,9 @@ impl Node for XzProjection {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: XzConfig) -> Result<Self, NodeError> {
-        Ok(XzProjection { projector: Projector::new(config).map_err(NodeError::new)? })
+        Ok(XzProjection {
+            projector: Projector::new(config).map_err(NodeError::new)?,
+        })
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         let clusters: ClusteredCloud = input.decode()?;
@@ -38,7 +39,14 @@ impl Node for XzProjection {
         let t = self.projector.tally;
         println!(
             "{}: {} frames, {} clusters, {} projected; skipped: {} too few points, {} footprint, {} height; {} non-finite points",
-            Self::KIND, t.frames, t.clusters, t.projected, t.too_few_points, t.wrong_footprint, t.wrong_height, t.non_finite_points
+            Self::KIND,
+            t.frames,
+            t.clusters,
+            t.projected,
+            t.too_few_points,
+            t.wrong_footprint,
+            t.wrong_height,
+            t.non_finite_points
         );
         Ok(())
     }

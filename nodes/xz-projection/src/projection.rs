@@ -40,7 +40,11 @@ pub struct Projector {
 impl Projector {
     pub fn new(config: XzConfig) -> Result<Projector, String> {
         config.validate()?;
-        Ok(Projector { names: config.names(), config, tally: Tally::default() })
+        Ok(Projector {
+            names: config.names(),
+            config,
+            tally: Tally::default(),
+        })
     }
 
     pub fn config(&self) -> &XzConfig {
@@ -73,7 +77,12 @@ impl Projector {
             match project(&points, &self.config) {
                 Ok(image) => {
                     self.tally.projected += 1;
-                    out.push(ClusterVector { cluster_id, position: image.centroid, extent: image.extent, values: image.values });
+                    out.push(ClusterVector {
+                        cluster_id,
+                        position: image.centroid,
+                        extent: image.extent,
+                        values: image.values,
+                    });
                 }
                 Err(Skip::TooFewPoints) => self.tally.too_few_points += 1,
                 Err(Skip::Footprint) => self.tally.wrong_footprint += 1,
@@ -155,7 +164,10 @@ pub fn project(points: &[[f32; 3]], config: &XzConfig) -> Result<Image, Skip> {
         counts[row * cols + col as usize] += 1;
     }
     let values = match config.mode {
-        Mode::Occupancy => counts.iter().map(|&c| if c > 0 { 1.0 } else { 0.0 }).collect(),
+        Mode::Occupancy => counts
+            .iter()
+            .map(|&c| if c > 0 { 1.0 } else { 0.0 })
+            .collect(),
         Mode::Density => {
             let max = counts.iter().copied().max().unwrap_or(0).max(1) as f32;
             counts.iter().map(|&c| c as f32 / max).collect()
@@ -189,9 +201,15 @@ fn image_axis(points: &[[f32; 3]], mean: [f64; 3], axis: Axis) -> [f64; 2] {
         }
     };
     // z-component of (centroid × u): negative means u points clockwise around the sensor.
-    if mean[0] * u[1] - mean[1] * u[0] < 0.0 { [-u[0], -u[1]] } else { u }
+    if mean[0] * u[1] - mean[1] * u[0] < 0.0 {
+        [-u[0], -u[1]]
+    } else {
+        u
+    }
 }
 
 fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    })
 }

@@ -30,7 +30,10 @@ pub struct RtStr {
 
 impl RtStr {
     pub fn new(s: &str) -> RtStr {
-        RtStr { ptr: s.as_ptr(), len: s.len() }
+        RtStr {
+            ptr: s.as_ptr(),
+            len: s.len(),
+        }
     }
 
     /// # Safety
@@ -113,7 +116,8 @@ pub struct NodeKindDecl {
     /// Sources (no inputs): produce the next message(s); [`STATUS_END`] when done.
     pub next: unsafe extern "C" fn(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32,
     /// End of stream on every input (or, for sources, after `next` ended or a stop): flush.
-    pub finish: unsafe extern "C" fn(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32,
+    pub finish:
+        unsafe extern "C" fn(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32,
     pub destroy: unsafe extern "C" fn(h: Handle),
 }
 

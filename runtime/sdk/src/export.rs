@@ -27,7 +27,11 @@ impl Declaration {
             kinds: decls.as_ptr(),
             n_kinds: decls.len(),
         };
-        Declaration { decl, _kinds: decls, _kept: kinds }
+        Declaration {
+            decl,
+            _kinds: decls,
+            _kept: kinds,
+        }
     }
 
     pub fn as_ptr(&self) -> *const PluginDecl {
@@ -45,7 +49,15 @@ pub struct KindGlue {
     config_docs: String,
     validate: unsafe extern "C" fn(RtStr, *const ErrorSink) -> i32,
     create: unsafe extern "C" fn(RtStr, *const ErrorSink) -> Handle,
-    on_input: unsafe extern "C" fn(Handle, u32, RtStr, *const u8, usize, *const OutputSink, *const ErrorSink) -> i32,
+    on_input: unsafe extern "C" fn(
+        Handle,
+        u32,
+        RtStr,
+        *const u8,
+        usize,
+        *const OutputSink,
+        *const ErrorSink,
+    ) -> i32,
     next: unsafe extern "C" fn(Handle, *const OutputSink, *const ErrorSink) -> i32,
     finish: unsafe extern "C" fn(Handle, *const OutputSink, *const ErrorSink) -> i32,
     destroy: unsafe extern "C" fn(Handle),
@@ -87,8 +99,10 @@ fn port_decls(ports: &[Port]) -> Vec<PortDecl> {
 /// The declaration of node kind `N`.
 pub fn kind<N: Node>() -> KindGlue {
     let defaults = serde_json::to_string(&N::Config::default()).unwrap_or_else(|_| "{}".into());
-    let docs: serde_json::Map<String, serde_json::Value> =
-        N::config_docs().into_iter().map(|(k, v)| (k.to_string(), v.into())).collect();
+    let docs: serde_json::Map<String, serde_json::Value> = N::config_docs()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v.into()))
+        .collect();
     KindGlue {
         name: N::KIND,
         description: N::DESCRIPTION,
@@ -174,7 +188,11 @@ unsafe extern "C" fn create<N: Node>(config: RtStr, err: *const ErrorSink) -> Ha
         let config: N::Config = parse_config(unsafe { config.as_str() })?;
         N::validate(&config)?;
         let node = N::new(config)?;
-        let instance = Instance { node, inputs: N::inputs(), outputs: N::outputs() };
+        let instance = Instance {
+            node,
+            inputs: N::inputs(),
+            outputs: N::outputs(),
+        };
         handle = Box::into_raw(Box::new(instance)) as *mut c_void;
         Ok(STATUS_OK)
     });
@@ -201,19 +219,37 @@ unsafe extern "C" fn on_input<N: Node>(
             .get(port as usize)
             .map(|p| p.name)
             .ok_or_else(|| NodeError::new(format!("no input port with index {port}")))?;
-        let bytes = if len == 0 { &[][..] } else { unsafe { std::slice::from_raw_parts(data, len) } };
-        let input = Input { port: port_name, schema: unsafe { schema.as_str() }, bytes };
+        let bytes = if len == 0 {
+            &[][..]
+        } else {
+            unsafe { std::slice::from_raw_parts(data, len) }
+        };
+        let input = Input {
+            port: port_name,
+            schema: unsafe { schema.as_str() },
+            bytes,
+        };
         let sink = unsafe { &*out };
-        let mut output = Output { sink, ports: &inst.outputs };
+        let mut output = Output {
+            sink,
+            ports: &inst.outputs,
+        };
         inst.node.on_input(input, &mut output)?;
         Ok(STATUS_OK)
     })
 }
 
-unsafe extern "C" fn next<N: Node>(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32 {
+unsafe extern "C" fn next<N: Node>(
+    h: Handle,
+    out: *const OutputSink,
+    err: *const ErrorSink,
+) -> i32 {
     guarded(err, || {
         let inst = unsafe { instance::<N>(h) };
-        let mut output = Output { sink: unsafe { &*out }, ports: &inst.outputs };
+        let mut output = Output {
+            sink: unsafe { &*out },
+            ports: &inst.outputs,
+        };
         Ok(match inst.node.next(&mut output)? {
             Poll::Ready => STATUS_OK,
             Poll::Done => STATUS_END,
@@ -221,10 +257,17 @@ unsafe extern "C" fn next<N: Node>(h: Handle, out: *const OutputSink, err: *cons
     })
 }
 
-unsafe extern "C" fn finish<N: Node>(h: Handle, out: *const OutputSink, err: *const ErrorSink) -> i32 {
+unsafe extern "C" fn finish<N: Node>(
+    h: Handle,
+    out: *const OutputSink,
+    err: *const ErrorSink,
+) -> i32 {
     guarded(err, || {
         let inst = unsafe { instance::<N>(h) };
-        let mut output = Output { sink: unsafe { &*out }, ports: &inst.outputs };
+        let mut output = Output {
+            sink: unsafe { &*out },
+            ports: &inst.outputs,
+        };
         inst.node.finish(&mut output)?;
         Ok(STATUS_OK)
     })
@@ -235,5 +278,7 @@ unsafe extern "C" fn destroy<N: Node>(h: Handle) {
         return;
     }
     // A node whose Drop panics must not take the runtime down; leak it instead.
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(h as *mut Instance<N>) })));
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        drop(unsafe { Box::from_raw(h as *mut Instance<N>) })
+    }));
 }

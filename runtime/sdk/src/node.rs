@@ -37,18 +37,30 @@ pub struct Port {
 impl Port {
     /// A port carrying message type `T`.
     pub fn of<T: Message>(name: &'static str) -> Port {
-        Port { name, schema: T::SCHEMA, required: true }
+        Port {
+            name,
+            schema: T::SCHEMA,
+            required: true,
+        }
     }
 
     /// An input that accepts any schema (generic sinks). Decode with [`Input::decode`] or
     /// read [`Input::schema`].
     pub fn any(name: &'static str) -> Port {
-        Port { name, schema: ANY, required: true }
+        Port {
+            name,
+            schema: ANY,
+            required: true,
+        }
     }
 
     /// A port with an explicit schema id (custom schemas outside the `schemas` crate).
     pub fn with_schema(name: &'static str, schema: SchemaId) -> Port {
-        Port { name, schema, required: true }
+        Port {
+            name,
+            schema,
+            required: true,
+        }
     }
 
     /// An input the graph may leave unwired.
@@ -94,7 +106,11 @@ pub trait Node: Sized + Send + 'static {
 
     /// One message on an input.
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        Err(NodeError::new(format!("node kind `{}` takes no input (got one on `{}`)", Self::KIND, input.port)))
+        Err(NodeError::new(format!(
+            "node kind `{}` takes no input (got one on `{}`)",
+            Self::KIND,
+            input.port
+        )))
     }
     /// Sources only (nodes without inputs): produce the next message(s).
     fn next(&mut self, _out: &mut Output<'_>) -> Result<Poll, NodeError> {
@@ -126,7 +142,8 @@ impl Input<'_> {
                 T::SCHEMA.name
             )));
         }
-        schemas::decode(self.bytes).map_err(|e| NodeError::new(format!("input `{}`: {e}", self.port)))
+        schemas::decode(self.bytes)
+            .map_err(|e| NodeError::new(format!("input `{}`: {e}", self.port)))
     }
 }
 
@@ -158,20 +175,30 @@ impl Output<'_> {
     }
 
     fn index(&self, port: &str) -> Result<usize, NodeError> {
-        self.ports.iter().position(|p| p.name == port).ok_or_else(|| {
-            let names: Vec<_> = self.ports.iter().map(|p| p.name).collect();
-            NodeError::new(format!("no output port `{port}` (declared: {})", names.join(", ")))
-        })
+        self.ports
+            .iter()
+            .position(|p| p.name == port)
+            .ok_or_else(|| {
+                let names: Vec<_> = self.ports.iter().map(|p| p.name).collect();
+                NodeError::new(format!(
+                    "no output port `{port}` (declared: {})",
+                    names.join(", ")
+                ))
+            })
     }
 
     fn emit(&mut self, index: usize, bytes: &[u8]) -> Result<(), NodeError> {
         // SAFETY: the host guarantees `sink` is valid for the duration of the call that
         // handed us this `Output`, and copies the payload before returning.
-        let status = unsafe { (self.sink.emit)(self.sink.ctx, index as u32, bytes.as_ptr(), bytes.len()) };
+        let status =
+            unsafe { (self.sink.emit)(self.sink.ctx, index as u32, bytes.as_ptr(), bytes.len()) };
         if status == STATUS_OK {
             Ok(())
         } else {
-            Err(NodeError::new(format!("runtime refused output on `{}`", self.ports[index].name)))
+            Err(NodeError::new(format!(
+                "runtime refused output on `{}`",
+                self.ports[index].name
+            )))
         }
     }
 }

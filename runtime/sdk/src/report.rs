@@ -8,7 +8,12 @@ use std::path::Path;
 /// Writes `value` as pretty JSON (with a final newline) to `path`, creating parent
 /// folders. Errors read `config.<key>: cannot write <path>: <why>`.
 pub fn write_json_report<T: Serialize>(key: &str, path: &Path, value: &T) -> Result<(), NodeError> {
-    let fail = |e: &dyn std::fmt::Display| NodeError::new(format!("config.{key}: cannot write {}: {e}", path.display()));
+    let fail = |e: &dyn std::fmt::Display| {
+        NodeError::new(format!(
+            "config.{key}: cannot write {}: {e}",
+            path.display()
+        ))
+    };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
     }

@@ -21,7 +21,11 @@ impl Default for Scene {
     /// radar-sim's hall: the sensor at the origin looking along +y into a 5 m × 7 m area,
     /// side walls at x = ±3, 0.5 m margin beyond the far edge.
     fn default() -> Self {
-        Scene { x: [-3.0, 3.0], y: [0.0, 7.5], z: [-0.05, 3.5] }
+        Scene {
+            x: [-3.0, 3.0],
+            y: [0.0, 7.5],
+            z: [-0.05, 3.5],
+        }
     }
 }
 
@@ -62,7 +66,10 @@ mod tests {
 
     #[test]
     fn bounds_are_checked_with_the_key() {
-        let bad = Scene { y: [5.0, 1.0], ..Scene::default() };
+        let bad = Scene {
+            y: [5.0, 1.0],
+            ..Scene::default()
+        };
         assert_eq!(
             bad.check("config.scene").unwrap_err().0,
             "config.scene.y: must be [min, max] with finite min < max, got [5, 1]"

@@ -26,7 +26,11 @@ impl Node for Scale {
         vec![Port::of::<PointCloud>("out")]
     }
     fn validate(c: &Config) -> Result<(), NodeError> {
-        if c.gain < 0.0 { Err(NodeError::new("config.gain: must not be negative")) } else { Ok(()) }
+        if c.gain < 0.0 {
+            Err(NodeError::new("config.gain: must not be negative"))
+        } else {
+            Ok(())
+        }
     }
     fn new(config: Config) -> Result<Self, NodeError> {
         Ok(Scale { config })
@@ -36,12 +40,25 @@ impl Node for Scale {
         if cloud.points.is_empty() && self.config.panic_on_empty {
             panic!("empty cloud");
         }
-        cloud.points.iter_mut().for_each(|p| p.power *= self.config.gain);
+        cloud
+            .points
+            .iter_mut()
+            .for_each(|p| p.power *= self.config.gain);
         out.send("out", &cloud)?;
         // Sending the wrong type on a port is refused by the SDK, not passed on.
         let wrong = Tracks::default();
-        assert!(out.send("out", &wrong).unwrap_err().0.contains("declared PointCloud@v1 but the node sent Tracks@v1"));
-        assert!(out.send_bytes("nope", &[]).unwrap_err().0.contains("no output port `nope`"));
+        assert!(
+            out.send("out", &wrong)
+                .unwrap_err()
+                .0
+                .contains("declared PointCloud@v1 but the node sent Tracks@v1")
+        );
+        assert!(
+            out.send_bytes("nope", &[])
+                .unwrap_err()
+                .0
+                .contains("no output port `nope`")
+        );
         Ok(())
     }
 }
@@ -59,15 +76,26 @@ unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
     unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
 }
 
-unsafe extern "C" fn collect_output(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
+unsafe extern "C" fn collect_output(
+    ctx: *mut c_void,
+    port: u32,
+    data: *const u8,
+    len: usize,
+) -> i32 {
     let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((port, unsafe { std::slice::from_raw_parts(data, len) }.to_vec()));
+    out.push((
+        port,
+        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
+    ));
     STATUS_OK
 }
 
 fn create(config: &str) -> Result<Handle, String> {
     let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
     let h = unsafe { (decl().create)(RtStr::new(config), &sink) };
     if h.is_null() { Err(err) } else { Ok(h) }
 }
@@ -76,9 +104,25 @@ fn feed(h: Handle, cloud: &PointCloud) -> (i32, String, Vec<(u32, Vec<u8>)>) {
     let bytes = schemas::encode(cloud).unwrap();
     let mut err = String::new();
     let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let out = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
-    let status = unsafe { (decl().on_input)(h, 0, RtStr::new("PointCloud"), bytes.as_ptr(), bytes.len(), &out, &sink) };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
+    let out = OutputSink {
+        ctx: &mut outputs as *mut _ as *mut c_void,
+        emit: collect_output,
+    };
+    let status = unsafe {
+        (decl().on_input)(
+            h,
+            0,
+            RtStr::new("PointCloud"),
+            bytes.as_ptr(),
+            bytes.len(),
+            &out,
+            &sink,
+        )
+    };
     (status, err, outputs)
 }
 
@@ -90,24 +134,53 @@ fn declaration_lists_ports_and_config_defaults() {
     assert_eq!(inputs.len(), 2);
     assert_eq!(unsafe { inputs[1].schema.as_str() }, "any");
     assert!(inputs[0].required && !inputs[1].required);
-    let defaults: serde_json::Value = serde_json::from_str(unsafe { d.config_defaults.as_str() }).unwrap();
-    assert_eq!(defaults, serde_json::json!({ "gain": 0.0, "panic_on_empty": false }));
+    let defaults: serde_json::Value =
+        serde_json::from_str(unsafe { d.config_defaults.as_str() }).unwrap();
+    assert_eq!(
+        defaults,
+        serde_json::json!({ "gain": 0.0, "panic_on_empty": false })
+    );
 }
 
 #[test]
 fn config_errors_name_the_key() {
-    assert!(create(r#"{"gian": 2}"#).unwrap_err().starts_with("config.gian: unknown field `gian`"));
-    assert_eq!(create(r#"{"gain": "x"}"#).unwrap_err(), "config.gain: invalid type: string \"x\", expected f32");
-    assert_eq!(create(r#"{"gain": -1}"#).unwrap_err(), "config.gain: must not be negative");
+    assert!(
+        create(r#"{"gian": 2}"#)
+            .unwrap_err()
+            .starts_with("config.gian: unknown field `gian`")
+    );
+    assert_eq!(
+        create(r#"{"gain": "x"}"#).unwrap_err(),
+        "config.gain: invalid type: string \"x\", expected f32"
+    );
+    assert_eq!(
+        create(r#"{"gain": -1}"#).unwrap_err(),
+        "config.gain: must not be negative"
+    );
     let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    assert_eq!(unsafe { (decl().validate)(RtStr::new(r#"{"gain": -1}"#), &sink) }, STATUS_ERROR);
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
+    assert_eq!(
+        unsafe { (decl().validate)(RtStr::new(r#"{"gain": -1}"#), &sink) },
+        STATUS_ERROR
+    );
 }
 
 #[test]
 fn messages_flow_through_and_panics_become_status_codes() {
     let h = create(r#"{"gain": 2, "panic_on_empty": true}"#).unwrap();
-    let cloud = PointCloud { header: Header { seq: 4, ..Header::default() }, points: vec![Point { power: 3.0, ..Point::default() }] };
+    let cloud = PointCloud {
+        header: Header {
+            seq: 4,
+            ..Header::default()
+        },
+        points: vec![Point {
+            power: 3.0,
+            ..Point::default()
+        }],
+    };
     let (status, err, outputs) = feed(h, &cloud);
     assert_eq!((status, err.as_str()), (STATUS_OK, ""));
     assert_eq!(outputs.len(), 1);
@@ -124,10 +197,17 @@ fn messages_flow_through_and_panics_become_status_codes() {
 fn a_payload_of_another_schema_is_an_error() {
     let h = create("{}").unwrap();
     let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
     let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let out = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
-    let status = unsafe { (decl().on_input)(h, 0, RtStr::new("Tracks"), [0u8].as_ptr(), 1, &out, &sink) };
+    let out = OutputSink {
+        ctx: &mut outputs as *mut _ as *mut c_void,
+        emit: collect_output,
+    };
+    let status =
+        unsafe { (decl().on_input)(h, 0, RtStr::new("Tracks"), [0u8].as_ptr(), 1, &out, &sink) };
     assert_eq!(status, STATUS_ERROR);
     assert_eq!(err, "input `in` carries `Tracks`, not `PointCloud`");
     unsafe { (decl().destroy)(h) };

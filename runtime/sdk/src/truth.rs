@@ -30,7 +30,13 @@ pub struct ClusterJoin<T> {
 impl<T: Message> ClusterJoin<T> {
     /// At most `max_pending` messages wait per input (at least 1).
     pub fn new(max_pending: usize) -> ClusterJoin<T> {
-        ClusterJoin { max_pending: max_pending.max(1), items: BTreeMap::new(), clusters: BTreeMap::new(), truths: BTreeMap::new(), evicted: 0 }
+        ClusterJoin {
+            max_pending: max_pending.max(1),
+            items: BTreeMap::new(),
+            clusters: BTreeMap::new(),
+            truths: BTreeMap::new(),
+            evicted: 0,
+        }
     }
 
     pub fn push_items(&mut self, m: T) -> Option<ClusterFrame<T>> {
@@ -59,16 +65,28 @@ impl<T: Message> ClusterJoin<T> {
     /// Takes frame `seq` out if it is whole, then trims the buffers. In that order, so a
     /// message that completes its frame is never the one evicted.
     fn complete(&mut self, seq: u64) -> Option<ClusterFrame<T>> {
-        let whole = self.items.contains_key(&seq) && self.clusters.contains_key(&seq) && self.truths.contains_key(&seq);
+        let whole = self.items.contains_key(&seq)
+            && self.clusters.contains_key(&seq)
+            && self.truths.contains_key(&seq);
         let frame = match whole {
-            true => match (self.items.remove(&seq), self.clusters.remove(&seq), self.truths.remove(&seq)) {
-                (Some(items), Some(clusters), Some(truth)) => Some(ClusterFrame { items, clusters, truth }),
+            true => match (
+                self.items.remove(&seq),
+                self.clusters.remove(&seq),
+                self.truths.remove(&seq),
+            ) {
+                (Some(items), Some(clusters), Some(truth)) => Some(ClusterFrame {
+                    items,
+                    clusters,
+                    truth,
+                }),
                 _ => None,
             },
             false => None,
         };
         let max = self.max_pending;
-        self.evicted += trim(&mut self.items, max) + trim(&mut self.clusters, max) + trim(&mut self.truths, max);
+        self.evicted += trim(&mut self.items, max)
+            + trim(&mut self.clusters, max)
+            + trim(&mut self.truths, max);
         frame
     }
 }
@@ -102,7 +120,11 @@ pub struct Majority {
 impl Majority {
     /// Share of the cluster's points from the majority (in (0, 1]).
     pub fn purity(&self) -> f32 {
-        if self.total == 0 { 0.0 } else { (self.count as f64 / self.total as f64) as f32 }
+        if self.total == 0 {
+            0.0
+        } else {
+            (self.count as f64 / self.total as f64) as f32
+        }
     }
 }
 
@@ -111,11 +133,24 @@ impl Majority {
 /// points by index; the caller checks the lengths. Truth ids below 0 all count as
 /// [`NOISE`]. Ties go to the smaller id; since [`NOISE`] is −1, noise wins every tie
 /// against an object: a cluster that is half clutter is not a confident example.
-pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32], counted: impl Fn(&Point) -> bool) -> BTreeMap<i32, Majority> {
+pub fn majorities(
+    clusters: &ClusteredCloud,
+    truth_labels: &[i32],
+    counted: impl Fn(&Point) -> bool,
+) -> BTreeMap<i32, Majority> {
     let mut counts: BTreeMap<i32, BTreeMap<i32, usize>> = BTreeMap::new();
-    for ((p, &cluster), &id) in clusters.points.iter().zip(&clusters.labels).zip(truth_labels) {
+    for ((p, &cluster), &id) in clusters
+        .points
+        .iter()
+        .zip(&clusters.labels)
+        .zip(truth_labels)
+    {
         if cluster >= 0 && counted(p) {
-            *counts.entry(cluster).or_default().entry(id.max(NOISE)).or_default() += 1;
+            *counts
+                .entry(cluster)
+                .or_default()
+                .entry(id.max(NOISE))
+                .or_default() += 1;
         }
     }
     counts
@@ -123,10 +158,18 @@ pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32], counted: impl
         .map(|(cluster, ids)| {
             let total = ids.values().sum();
             // Ascending ids and a strict `>`: the first (smallest) id of a tie stays.
-            let mut best = Majority { object_id: NOISE, count: 0, total };
+            let mut best = Majority {
+                object_id: NOISE,
+                count: 0,
+                total,
+            };
             for (id, count) in ids {
                 if count > best.count {
-                    best = Majority { object_id: id, count, total };
+                    best = Majority {
+                        object_id: id,
+                        count,
+                        total,
+                    };
                 }
             }
             (cluster, best)
@@ -140,28 +183,72 @@ mod tests {
     use schemas::{ClusterFeatures, Header};
 
     fn header(seq: u64) -> Header {
-        Header { seq, ..Default::default() }
+        Header {
+            seq,
+            ..Default::default()
+        }
     }
 
     #[test]
     fn a_frame_is_whole_in_any_arrival_order_and_buffers_are_bounded() {
         let mut j: ClusterJoin<ClusterFeatures> = ClusterJoin::new(2);
-        assert!(j.push_truth(GroundTruth { header: header(1), ..Default::default() }).is_none());
-        assert!(j.push_items(ClusterFeatures { header: header(1), ..Default::default() }).is_none());
-        let f = j.push_clusters(ClusteredCloud { header: header(1), ..Default::default() }).unwrap();
-        assert_eq!((f.items.header.seq, f.truth.header.seq, j.pending()), (1, 1, 0));
+        assert!(
+            j.push_truth(GroundTruth {
+                header: header(1),
+                ..Default::default()
+            })
+            .is_none()
+        );
+        assert!(
+            j.push_items(ClusterFeatures {
+                header: header(1),
+                ..Default::default()
+            })
+            .is_none()
+        );
+        let f = j
+            .push_clusters(ClusteredCloud {
+                header: header(1),
+                ..Default::default()
+            })
+            .unwrap();
+        assert_eq!(
+            (f.items.header.seq, f.truth.header.seq, j.pending()),
+            (1, 1, 0)
+        );
         for seq in 2..6 {
-            j.push_truth(GroundTruth { header: header(seq), ..Default::default() });
+            j.push_truth(GroundTruth {
+                header: header(seq),
+                ..Default::default()
+            });
         }
-        assert_eq!((j.pending(), j.evicted), (2, 2), "the two oldest truths went");
+        assert_eq!(
+            (j.pending(), j.evicted),
+            (2, 2),
+            "the two oldest truths went"
+        );
     }
 
     #[test]
     fn majority_counts_only_accepted_points_and_noise_wins_ties() {
-        let p = |x: f32| Point { x, ..Default::default() };
-        let clusters = ClusteredCloud { points: vec![p(0.0), p(1.0), p(f32::NAN), p(2.0), p(3.0)], labels: vec![0, 0, 0, 1, 1], ..Default::default() };
+        let p = |x: f32| Point {
+            x,
+            ..Default::default()
+        };
+        let clusters = ClusteredCloud {
+            points: vec![p(0.0), p(1.0), p(f32::NAN), p(2.0), p(3.0)],
+            labels: vec![0, 0, 0, 1, 1],
+            ..Default::default()
+        };
         let m = majorities(&clusters, &[7, 7, 9, -3, 4], |p| p.x.is_finite());
-        assert_eq!(m[&0], Majority { object_id: 7, count: 2, total: 2 });
+        assert_eq!(
+            m[&0],
+            Majority {
+                object_id: 7,
+                count: 2,
+                total: 2
+            }
+        );
         // One clutter point (−3 counts as NOISE) against one of object 4: noise wins.
         assert_eq!((m[&1].object_id, m[&1].purity()), (NOISE, 0.5));
     }

@@ -11,18 +11,34 @@ const GRAPH: &str = "name: t\nnodes:\n  src:\n    plugin: cloud-source\n    conf
 
 #[test]
 fn set_values_keep_their_yaml_type() {
-    assert_eq!(parse_set("a.b=3").unwrap(), ("a.b".into(), serde_yaml::Value::Number(3.into())));
-    assert_eq!(parse_set("a=true").unwrap().1, serde_yaml::Value::Bool(true));
-    assert_eq!(parse_set("a=dbscan").unwrap().1, serde_yaml::Value::String("dbscan".into()));
+    assert_eq!(
+        parse_set("a.b=3").unwrap(),
+        ("a.b".into(), serde_yaml::Value::Number(3.into()))
+    );
+    assert_eq!(
+        parse_set("a=true").unwrap().1,
+        serde_yaml::Value::Bool(true)
+    );
+    assert_eq!(
+        parse_set("a=dbscan").unwrap().1,
+        serde_yaml::Value::String("dbscan".into())
+    );
     assert!(parse_set("a=[x, y]").unwrap().1.is_sequence());
-    assert!(parse_set("novalue").unwrap_err().contains("expected KEY=VALUE"));
+    assert!(
+        parse_set("novalue")
+            .unwrap_err()
+            .contains("expected KEY=VALUE")
+    );
     assert!(parse_set("a..b=1").unwrap_err().contains("not a key path"));
 }
 
 #[test]
 fn short_and_long_inputs_and_overrides() {
     let (_d, path) = write(GRAPH);
-    let sets = vec![parse_set("nodes.src.config.frames=9").unwrap(), parse_set("nodes.src.plugin=other").unwrap()];
+    let sets = vec![
+        parse_set("nodes.src.config.frames=9").unwrap(),
+        parse_set("nodes.src.plugin=other").unwrap(),
+    ];
     let g = load(&path, &sets).unwrap().graph;
     let src = &g.nodes["src"];
     assert_eq!(src.plugin, "other");
@@ -39,18 +55,36 @@ fn short_and_long_inputs_and_overrides() {
 fn errors_name_the_file_and_key() {
     let (_d, path) = write("name: t\nnodes:\n  a:\n    plugin: x\n    queue: { capacity: many }\n");
     let err = load(&path, &[]).unwrap_err();
-    assert!(err.contains("g.yaml: nodes.a.queue.capacity: expected"), "{err}");
+    assert!(
+        err.contains("g.yaml: nodes.a.queue.capacity: expected"),
+        "{err}"
+    );
     let (_d, path) = write("- just\n- a list\n");
-    assert!(load(&path, &[]).unwrap_err().contains("must be a YAML mapping"));
+    assert!(
+        load(&path, &[])
+            .unwrap_err()
+            .contains("must be a YAML mapping")
+    );
     let (_d, path) = write("name: t\n");
-    assert!(load(&path, &[]).unwrap_err().contains("nodes: missing; add `nodes:`"));
+    assert!(
+        load(&path, &[])
+            .unwrap_err()
+            .contains("nodes: missing; add `nodes:`")
+    );
 }
 
 #[test]
 fn placement_keys_have_defaults_and_take_overrides() {
     let (_d, path) = write(GRAPH);
     let g = load(&path, &[]).unwrap().graph;
-    assert_eq!((g.instance.as_str(), g.default_host.as_deref(), g.wait_timeout_s), (DEFAULT_INSTANCE, None, 30.0));
+    assert_eq!(
+        (
+            g.instance.as_str(),
+            g.default_host.as_deref(),
+            g.wait_timeout_s
+        ),
+        (DEFAULT_INSTANCE, None, 30.0)
+    );
     let sets = vec![
         parse_set("instance=b").unwrap(),
         parse_set("hosts.edge.listen=[tcp/127.0.0.1:1]").unwrap(),
@@ -63,7 +97,13 @@ fn placement_keys_have_defaults_and_take_overrides() {
     assert_eq!(g.nodes["src"].host.as_deref(), Some("edge"));
     assert_eq!(g.default_host.as_deref(), Some("edge"));
     let (_d, path) = write("name: t\nhosts: { edge: { listen: [], conect: [] } }\nnodes: {}\n");
-    assert!(load(&path, &[]).unwrap_err().contains("hosts.edge.conect: unknown key"), "{}", load(&path, &[]).unwrap_err());
+    assert!(
+        load(&path, &[])
+            .unwrap_err()
+            .contains("hosts.edge.conect: unknown key"),
+        "{}",
+        load(&path, &[]).unwrap_err()
+    );
 }
 
 #[test]
@@ -79,19 +119,42 @@ fn swapping_a_plugin_starts_it_from_its_defaults() {
         loaded.notes[0]
     );
     // With other keys set too: only those.
-    let sets = vec![parse_set("nodes.src.plugin=other").unwrap(), parse_set("nodes.src.config.path=f.csv").unwrap()];
+    let sets = vec![
+        parse_set("nodes.src.plugin=other").unwrap(),
+        parse_set("nodes.src.config.path=f.csv").unwrap(),
+    ];
     let loaded = load(&path, &sets).unwrap();
-    assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({ "path": "f.csv" }));
+    assert_eq!(
+        loaded.graph.nodes["src"].config,
+        serde_json::json!({ "path": "f.csv" })
+    );
     // The same plugin named again, or another node's key: the file's config stays.
-    let sets = vec![parse_set("nodes.src.plugin=cloud-source").unwrap(), parse_set("nodes.sink.plugin=x").unwrap()];
+    let sets = vec![
+        parse_set("nodes.src.plugin=cloud-source").unwrap(),
+        parse_set("nodes.sink.plugin=x").unwrap(),
+    ];
     let loaded = load(&path, &sets).unwrap();
-    assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({ "frames": 3 }));
-    assert!(loaded.notes.is_empty(), "sink had no config to drop: {:?}", loaded.notes);
+    assert_eq!(
+        loaded.graph.nodes["src"].config,
+        serde_json::json!({ "frames": 3 })
+    );
+    assert!(
+        loaded.notes.is_empty(),
+        "sink had no config to drop: {:?}",
+        loaded.notes
+    );
 }
 
 #[test]
 fn the_scene_block_is_kept_for_the_nodes() {
-    let (_d, path) = write(&format!("{GRAPH}scene: {{ x: [-4, 4], y: [0.2, 6], z: [0, 2.5] }}\n"));
-    let g = load(&path, &[parse_set("scene.y=[0.5, 9]").unwrap()]).unwrap().graph;
-    assert_eq!(g.scene, Some(serde_json::json!({ "x": [-4, 4], "y": [0.5, 9], "z": [0, 2.5] })));
+    let (_d, path) = write(&format!(
+        "{GRAPH}scene: {{ x: [-4, 4], y: [0.2, 6], z: [0, 2.5] }}\n"
+    ));
+    let g = load(&path, &[parse_set("scene.y=[0.5, 9]").unwrap()])
+        .unwrap()
+        .graph;
+    assert_eq!(
+        g.scene,
+        Some(serde_json::json!({ "x": [-4, 4], "y": [0.5, 9], "z": [0, 2.5] }))
+    );
 }

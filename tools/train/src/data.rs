@@ -7,7 +7,7 @@ use std::path::Path;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use schemas::{FEATURE_NAMES, N_FEATURES};
+use schemas::{FeatureSet, N_FEATURES};
 
 /// Output order of every model: index 0 drone, 1 human, 2 noise (CSV label −1).
 pub const CLASSES: [&str; 3] = ["drone", "human", "noise"];
@@ -39,6 +39,8 @@ pub struct Dataset {
     /// `add_noise_rows` (scored separately, so the figure for the deployed pipeline's
     /// clusters is never hidden inside the augmented set's).
     pub primary_rows: usize,
+    /// The feature columns the file holds (the pipeline's `features` node `set`).
+    pub set: FeatureSet,
 }
 
 /// Maps the CSV label (0 drone, 1 human, −1 noise) to the class index.
@@ -59,12 +61,34 @@ impl Dataset {
 
     pub fn parse(text: &str) -> Result<Self, String> {
         let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().ok_or("empty file")?.trim().split(',').collect();
+        let header: Vec<&str> = lines
+            .next()
+            .ok_or("empty file")?
+            .trim()
+            .split(',')
+            .collect();
         let col = |name: &str| {
-            header.iter().position(|h| *h == name).ok_or(format!("no column `{name}`"))
+            header
+                .iter()
+                .position(|h| *h == name)
+                .ok_or(format!("no column `{name}`"))
         };
         let (c_scen, c_seq, c_label) = (col("scenario")?, col("seq")?, col("label")?);
-        let c_feat: Vec<usize> = FEATURE_NAMES.iter().map(|n| col(n)).collect::<Result<_, _>>()?;
+        // The set is read off the header, so a model can never be trained on one set and
+        // labelled with the other's names.
+        let set = FeatureSet::ALL.into_iter().find(|set| set.names().iter().all(|n| header.contains(n))).ok_or_else(|| {
+            let missing = |set: FeatureSet| set.names().iter().filter(|n| !header.contains(n)).copied().collect::<Vec<_>>().join(", ");
+            format!(
+                "the header has neither the paper's feature columns (missing {}) nor the robust set's (missing {})",
+                missing(FeatureSet::Paper),
+                missing(FeatureSet::Robust)
+            )
+        })?;
+        let c_feat: Vec<usize> = set
+            .names()
+            .iter()
+            .map(|n| col(n))
+            .collect::<Result<_, _>>()?;
         let mut scenarios = Vec::new();
         let mut index: HashMap<String, usize> = HashMap::new();
         let mut rows = Vec::new();
@@ -75,7 +99,9 @@ impl Dataset {
             }
             let bad = || format!("line {}: bad value", lineno + 2);
             let label: i64 = f[c_label].parse().map_err(|_| bad())?;
-            let Some(class) = class_of(label) else { return Err(bad()) };
+            let Some(class) = class_of(label) else {
+                return Err(bad());
+            };
             let mut x = [0f32; N_FEATURES];
             for (xi, &c) in x.iter_mut().zip(&c_feat) {
                 *xi = f[c].parse().map_err(|_| bad())?;
@@ -88,29 +114,47 @@ impl Dataset {
                 scenarios.push(name.to_string());
                 scenarios.len() - 1
             });
-            rows.push(Row { scenario, seq: f[c_seq].parse().map_err(|_| bad())?, class, x });
+            rows.push(Row {
+                scenario,
+                seq: f[c_seq].parse().map_err(|_| bad())?,
+                class,
+                x,
+            });
         }
         let primary_rows = rows.len();
-        Ok(Self { scenarios, rows, primary_rows })
+        Ok(Self {
+            scenarios,
+            rows,
+            primary_rows,
+            set,
+        })
     }
 
     /// Appends the noise rows of `other` (hard negatives from another clustering of the same
     /// scenes) as scenarios of their own: same names, so the subject split puts them on the
     /// side of their scene, but separate histories, so the LSTM never chains a cluster of one
     /// clustering onto a cluster of the other. Returns how many rows were added.
-    pub fn add_noise_rows(&mut self, other: Dataset) -> usize {
+    pub fn add_noise_rows(&mut self, other: Dataset) -> Result<usize, String> {
+        self.same_set(&other)?;
         let offset = self.scenarios.len();
         self.scenarios.extend(other.scenarios);
         let before = self.rows.len();
-        self.rows.extend(other.rows.into_iter().filter(|r| r.class == NOISE).map(|mut r| {
-            r.scenario += offset;
-            r
-        }));
-        self.rows.len() - before
+        self.rows.extend(
+            other
+                .rows
+                .into_iter()
+                .filter(|r| r.class == NOISE)
+                .map(|mut r| {
+                    r.scenario += offset;
+                    r
+                }),
+        );
+        Ok(self.rows.len() - before)
     }
 
     /// Appends every row of `other` as scenarios of their own (see `add_noise_rows`).
-    pub fn add_rows(&mut self, other: Dataset) -> usize {
+    pub fn add_rows(&mut self, other: Dataset) -> Result<usize, String> {
+        self.same_set(&other)?;
         let offset = self.scenarios.len();
         self.scenarios.extend(other.scenarios);
         let n = other.rows.len();
@@ -118,7 +162,18 @@ impl Dataset {
             r.scenario += offset;
             r
         }));
-        n
+        Ok(n)
+    }
+
+    fn same_set(&self, other: &Dataset) -> Result<(), String> {
+        if other.set == self.set {
+            return Ok(());
+        }
+        Err(format!(
+            "holds the `{}` feature set but the main data the `{}` set; write every file with the same features `set`",
+            other.set.name(),
+            self.set.name()
+        ))
     }
 
     pub fn class_counts(&self, idx: &[usize]) -> [usize; N_CLASSES] {
@@ -235,11 +290,15 @@ impl Split {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         match kind_ {
             SplitKind::Subject => {
-                let is_test: Vec<bool> =
-                    ds.scenarios.iter().map(|s| identity(s).is_none_or(|d| d == 3)).collect();
+                let is_test: Vec<bool> = ds
+                    .scenarios
+                    .iter()
+                    .map(|s| identity(s).is_none_or(|d| d == 3))
+                    .collect();
                 // Stratify validation scenarios by type, in name order so the seed alone decides.
                 let mut by_kind: Vec<(&str, Vec<usize>)> = Vec::new();
-                let mut order: Vec<usize> = (0..ds.scenarios.len()).filter(|&s| !is_test[s]).collect();
+                let mut order: Vec<usize> =
+                    (0..ds.scenarios.len()).filter(|&s| !is_test[s]).collect();
                 order.sort_by(|&a, &b| ds.scenarios[a].cmp(&ds.scenarios[b]));
                 for s in order {
                     let k = kind(&ds.scenarios[s]);
@@ -251,12 +310,18 @@ impl Split {
                 let mut is_val = vec![false; ds.scenarios.len()];
                 for (_, mut v) in by_kind {
                     v.shuffle(&mut rng);
-                    let n = ((v.len() as f64 * VAL_FRACTION).round() as usize).max(1).min(v.len() - 1);
+                    let n = ((v.len() as f64 * VAL_FRACTION).round() as usize)
+                        .max(1)
+                        .min(v.len() - 1);
                     for &s in &v[..n] {
                         is_val[s] = true;
                     }
                 }
-                let mut sp = Split { train: vec![], val: vec![], test: vec![] };
+                let mut sp = Split {
+                    train: vec![],
+                    val: vec![],
+                    test: vec![],
+                };
                 for (i, r) in ds.rows.iter().enumerate() {
                     if is_test[r.scenario] {
                         sp.test.push(i)
@@ -275,7 +340,11 @@ impl Split {
                 let test = idx[..n_test].to_vec();
                 let rest = &idx[n_test..];
                 let n_val = (rest.len() as f64 * VAL_FRACTION).round() as usize;
-                Split { val: rest[..n_val].to_vec(), train: rest[n_val..].to_vec(), test }
+                Split {
+                    val: rest[..n_val].to_vec(),
+                    train: rest[n_val..].to_vec(),
+                    test,
+                }
             }
         }
     }
@@ -310,7 +379,10 @@ pub fn mean_std(ds: &Dataset, idx: &[usize]) -> ([f32; N_FEATURES], [f32; N_FEAT
             *s += (v as f64 - m).powi(2) / n;
         }
     }
-    (mean.map(|m| m as f32), var.map(|v| (v.sqrt() as f32).max(1e-6)))
+    (
+        mean.map(|m| m as f32),
+        var.map(|v| (v.sqrt() as f32).max(1e-6)),
+    )
 }
 
 /// A synthetic dataset in the pipeline's CSV format, for development and tests before the
@@ -344,13 +416,31 @@ pub fn synthetic_csv(seed: u64, frames: i64) -> String {
                 let o = id as f32 * 0.1;
                 let n = |rng: &mut ChaCha8Rng, s: f32| rng.random_range(-s..s);
                 let v = if class == 1 {
-                    [cx, cy, 1.0 + o + n(&mut rng, 0.2), 0.5 + n(&mut rng, 0.2), 0.4 + n(&mut rng, 0.2),
-                     1.4 + o + n(&mut rng, 0.4), 8.0 + n(&mut rng, 3.0), 0.8 + n(&mut rng, 0.6),
-                     30.0 + n(&mut rng, 15.0), 0.6 + o + n(&mut rng, 0.3)]
+                    [
+                        cx,
+                        cy,
+                        1.0 + o + n(&mut rng, 0.2),
+                        0.5 + n(&mut rng, 0.2),
+                        0.4 + n(&mut rng, 0.2),
+                        1.4 + o + n(&mut rng, 0.4),
+                        8.0 + n(&mut rng, 3.0),
+                        0.8 + n(&mut rng, 0.6),
+                        30.0 + n(&mut rng, 15.0),
+                        0.6 + o + n(&mut rng, 0.3),
+                    ]
                 } else {
-                    [cx, cy, 1.8 + o + n(&mut rng, 0.3), 0.3 + n(&mut rng, 0.15), 0.3 + n(&mut rng, 0.15),
-                     0.3 + n(&mut rng, 0.2), 6.0 + o + n(&mut rng, 3.0), 1.2 + n(&mut rng, 0.8),
-                     12.0 + n(&mut rng, 8.0), 1.5 + o + n(&mut rng, 0.6)]
+                    [
+                        cx,
+                        cy,
+                        1.8 + o + n(&mut rng, 0.3),
+                        0.3 + n(&mut rng, 0.15),
+                        0.3 + n(&mut rng, 0.15),
+                        0.3 + n(&mut rng, 0.2),
+                        6.0 + o + n(&mut rng, 3.0),
+                        1.2 + n(&mut rng, 0.8),
+                        12.0 + n(&mut rng, 8.0),
+                        1.5 + o + n(&mut rng, 0.6),
+                    ]
                 };
                 let label = if class == 1 { 1 } else { 0 };
                 out += &row_line(&name, seq, cid, k as i32, label, &v);
@@ -358,10 +448,18 @@ pub fn synthetic_csv(seed: u64, frames: i64) -> String {
             }
             for _ in 0..rng.random_range(0..3) {
                 let n = |rng: &mut ChaCha8Rng, lo: f32, hi: f32| rng.random_range(lo..hi);
-                let v = [n(&mut rng, -2.5, 2.5), n(&mut rng, 0.5, 7.0), n(&mut rng, 0.0, 2.5),
-                         n(&mut rng, 0.05, 0.6), n(&mut rng, 0.05, 0.6), n(&mut rng, 0.05, 1.0),
-                         n(&mut rng, 2.0, 9.0), n(&mut rng, -0.5, 0.5), n(&mut rng, 3.0, 15.0),
-                         n(&mut rng, 0.0, 0.8)];
+                let v = [
+                    n(&mut rng, -2.5, 2.5),
+                    n(&mut rng, 0.5, 7.0),
+                    n(&mut rng, 0.0, 2.5),
+                    n(&mut rng, 0.05, 0.6),
+                    n(&mut rng, 0.05, 0.6),
+                    n(&mut rng, 0.05, 1.0),
+                    n(&mut rng, 2.0, 9.0),
+                    n(&mut rng, -0.5, 0.5),
+                    n(&mut rng, 3.0, 15.0),
+                    n(&mut rng, 0.0, 0.8),
+                ];
                 out += &row_line(&name, seq, cid, -1, -1, &v);
                 cid += 1;
             }
@@ -370,9 +468,20 @@ pub fn synthetic_csv(seed: u64, frames: i64) -> String {
     out
 }
 
-fn row_line(scenario: &str, seq: i64, cid: i32, oid: i32, label: i32, v: &[f32; N_FEATURES]) -> String {
+fn row_line(
+    scenario: &str,
+    seq: i64,
+    cid: i32,
+    oid: i32,
+    label: i32,
+    v: &[f32; N_FEATURES],
+) -> String {
     let vals: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
-    format!("{scenario},{seq},{},{cid},{oid},{label},1.0,{}\n", seq * 50_000_000, vals.join(","))
+    format!(
+        "{scenario},{seq},{},{cid},{oid},{label},1.0,{}\n",
+        seq * 50_000_000,
+        vals.join(",")
+    )
 }
 
 #[cfg(test)]
@@ -398,14 +507,43 @@ mod tests {
     }
 
     #[test]
+    fn the_feature_set_is_read_off_the_header_and_sets_do_not_mix() {
+        let paper = synthetic_csv(1, 20);
+        let robust_header = format!(
+            "scenario,seq,stamp_ns,cluster_id,object_id,label,purity,{}",
+            FeatureSet::Robust.names().join(",")
+        );
+        let robust = paper.replacen(HEADER, &robust_header, 1);
+        let mut ds = Dataset::parse(&paper).unwrap();
+        let other = Dataset::parse(&robust).unwrap();
+        assert_eq!((ds.set, other.set), (FeatureSet::Paper, FeatureSet::Robust));
+        assert_eq!(other.rows.len(), ds.rows.len());
+        let err = ds.add_rows(other).unwrap_err();
+        assert!(
+            err.contains("`robust` feature set") && err.contains("`paper` set"),
+            "{err}"
+        );
+        let neither = paper.replacen("mean_power", "power", 1);
+        let err = Dataset::parse(&neither).err().expect("no set");
+        assert!(
+            err.contains("missing mean_power") && err.contains("missing range_xy"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn added_noise_rows_keep_their_side_of_the_split_and_their_own_histories() {
         let mut ds = Dataset::parse(&synthetic_csv(1, 20)).unwrap();
         let extra = Dataset::parse(&synthetic_csv(5, 20)).unwrap();
         let extra_noise = extra.rows.iter().filter(|r| r.class == NOISE).count();
         let (n0, s0) = (ds.rows.len(), ds.scenarios.len());
-        assert_eq!(ds.add_noise_rows(extra), extra_noise);
+        assert_eq!(ds.add_noise_rows(extra).unwrap(), extra_noise);
         assert!(extra_noise > 0);
-        assert!(ds.rows[n0..].iter().all(|r| r.class == NOISE && r.scenario >= s0));
+        assert!(
+            ds.rows[n0..]
+                .iter()
+                .all(|r| r.class == NOISE && r.scenario >= s0)
+        );
         let sp = Split::new(&ds, SplitKind::Subject, 1);
         for &i in sp.test.iter().filter(|&&i| i >= n0) {
             let s = &ds.scenarios[ds.rows[i].scenario];
@@ -413,7 +551,10 @@ mod tests {
         }
         let h = ds.histories();
         for i in n0..ds.rows.len() {
-            assert!(h[i].iter().all(|&j| j >= n0), "an added row chains onto an original one");
+            assert!(
+                h[i].iter().all(|&j| j >= n0),
+                "an added row chains onto an original one"
+            );
         }
     }
 
@@ -422,10 +563,17 @@ mod tests {
         let ds = Dataset::parse(&synthetic_csv(2, 30)).unwrap();
         let h = ds.histories();
         // A walker late in a single-object scene has a full history of walkers of its scene.
-        let i = ds.rows.iter().rposition(|r| r.class == 1 && ds.scenarios[r.scenario].starts_with("human")).unwrap();
+        let i = ds
+            .rows
+            .iter()
+            .rposition(|r| r.class == 1 && ds.scenarios[r.scenario].starts_with("human"))
+            .unwrap();
         let seqs: Vec<i64> = h[i].iter().map(|&j| ds.rows[j].seq).collect();
         assert!(seqs.windows(2).all(|w| w[0] <= w[1]), "{seqs:?}");
-        assert!(h[i].iter().all(|&j| ds.rows[j].scenario == ds.rows[i].scenario));
+        assert!(
+            h[i].iter()
+                .all(|&j| ds.rows[j].scenario == ds.rows[i].scenario)
+        );
         assert_eq!(*h[i].last().unwrap(), i);
     }
 }

@@ -144,29 +144,70 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     if let Some(train) = &args.vectors {
-        let test = args.vectors_test.as_ref().ok_or("--vectors needs --vectors-test (a CSV of another sim seed)")?;
-        let settings = vectors::mlp::Settings { max_epochs: args.epochs, patience: args.patience, batch: args.batch, lr: args.lr };
-        let job = vectors::Job { train, test, out: &args.out, layout: &args.vector_layout, runs: args.runs, seed: args.seed, settings };
+        let test = args
+            .vectors_test
+            .as_ref()
+            .ok_or("--vectors needs --vectors-test (a CSV of another sim seed)")?;
+        let settings = vectors::mlp::Settings {
+            max_epochs: args.epochs,
+            patience: args.patience,
+            batch: args.batch,
+            lr: args.lr,
+        };
+        let job = vectors::Job {
+            train,
+            test,
+            out: &args.out,
+            layout: &args.vector_layout,
+            runs: args.runs,
+            seed: args.seed,
+            settings,
+        };
         return vectors::run(&job);
     }
     let started = Instant::now();
     let mut ds = Dataset::load(&args.data)?;
     for p in &args.noise_from {
-        let n = ds.add_noise_rows(Dataset::load(p)?);
+        let n = ds
+            .add_noise_rows(Dataset::load(p)?)
+            .map_err(|e| format!("{}: {e}", p.display()))?;
         println!("{}: {n} noise rows added", p.display());
     }
     for p in &args.also {
-        let n = ds.add_rows(Dataset::load(p)?);
+        let n = ds
+            .add_rows(Dataset::load(p)?)
+            .map_err(|e| format!("{}: {e}", p.display()))?;
         println!("{}: {n} rows added", p.display());
+    }
+    if ds.set != schemas::FeatureSet::Paper && args.models.contains(&Kind::Lstm) {
+        return Err(format!(
+            "--models lstm needs the paper's feature set: its histories chain clusters by centre_x / centre_y, which the `{}` set does not hold",
+            ds.set.name()
+        )
+        .into());
     }
     let all: Vec<usize> = (0..ds.rows.len()).collect();
     let counts = ds.class_counts(&all);
-    println!("{}: {} rows, {} scenarios", args.data.display(), ds.rows.len(), ds.scenarios.len());
+    println!(
+        "{}: {} rows, {} scenarios, `{}` features",
+        args.data.display(),
+        ds.rows.len(),
+        ds.scenarios.len(),
+        ds.set.name()
+    );
     for (c, n) in CLASSES.iter().zip(counts) {
-        println!("  {c:>6}: {n:>8} ({:5.1} %)", 100.0 * n as f64 / ds.rows.len().max(1) as f64);
+        println!(
+            "  {c:>6}: {n:>8} ({:5.1} %)",
+            100.0 * n as f64 / ds.rows.len().max(1) as f64
+        );
     }
     let hist = ds.histories();
-    let cfg = train::Config { max_epochs: args.epochs, patience: args.patience, batch: args.batch, lr: args.lr };
+    let cfg = train::Config {
+        max_epochs: args.epochs,
+        patience: args.patience,
+        batch: args.batch,
+        lr: args.lr,
+    };
     let splits = match args.split {
         SplitArg::Subject => vec![SplitKind::Subject],
         SplitArg::Random => vec![SplitKind::Random],
@@ -176,19 +217,29 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
     let export_split = splits[0];
     std::fs::create_dir_all(&args.out)?;
     plots::register()?;
-    let style = ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} epochs {elapsed}")?.progress_chars("=> ");
+    let style = ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} epochs {elapsed}")?
+        .progress_chars("=> ");
     let bars = indicatif::MultiProgress::new();
     let mut results = Vec::new();
     for &sk in &splits {
-        let n_runs = if sk == SplitKind::Random { args.random_runs.unwrap_or(args.runs) } else { args.runs };
+        let n_runs = if sk == SplitKind::Random {
+            args.random_runs.unwrap_or(args.runs)
+        } else {
+            args.runs
+        };
         for &kind in &args.models {
             let t0 = Instant::now();
-            let max_epochs = if kind == Kind::Lstm { args.lstm_epochs } else { args.epochs };
+            let max_epochs = if kind == Kind::Lstm {
+                args.lstm_epochs
+            } else {
+                args.epochs
+            };
             let cfg = train::Config { max_epochs, ..cfg };
             // Runs are independent and seeded by index, so they can train side by side; the
             // results are gathered in run order and do not depend on --jobs.
             let next = std::sync::atomic::AtomicUsize::new(0);
-            let done: std::sync::Mutex<Vec<Option<(Split, train::Run)>>> = std::sync::Mutex::new((0..n_runs).map(|_| None).collect());
+            let done: std::sync::Mutex<Vec<Option<(Split, train::Run)>>> =
+                std::sync::Mutex::new((0..n_runs).map(|_| None).collect());
             std::thread::scope(|s| -> Result<(), String> {
                 let workers: Vec<_> = (0..args.jobs.max(1))
                     .map(|_| {
@@ -200,16 +251,27 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
                                 }
                                 let seed = args.seed + r as u64;
                                 let split = Split::new(&ds, sk, seed);
-                                let bar = bars.add(ProgressBar::new(cfg.max_epochs as u64).with_style(style.clone()));
-                                bar.set_message(format!("{} {} run {}/{n_runs}", kind.name(), sk.name(), r + 1));
-                                let run = train::run(kind, &ds, &hist, &split, seed, &cfg, &bar).map_err(|e| e.to_string())?;
+                                let bar = bars.add(
+                                    ProgressBar::new(cfg.max_epochs as u64)
+                                        .with_style(style.clone()),
+                                );
+                                bar.set_message(format!(
+                                    "{} {} run {}/{n_runs}",
+                                    kind.name(),
+                                    sk.name(),
+                                    r + 1
+                                ));
+                                let run = train::run(kind, &ds, &hist, &split, seed, &cfg, &bar)
+                                    .map_err(|e| e.to_string())?;
                                 bar.finish();
                                 done.lock().unwrap()[r] = Some((split, run));
                             }
                         })
                     })
                     .collect();
-                workers.into_iter().try_for_each(|w| w.join().expect("worker panicked"))
+                workers
+                    .into_iter()
+                    .try_for_each(|w| w.join().expect("worker panicked"))
             })?;
             let (mut summaries, mut best): (Vec<RunSummary>, Option<train::Run>) = (vec![], None);
             let mut sizes = (0, 0);
@@ -230,7 +292,11 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
             let best = best.ok_or("--runs must be at least 1")?;
-            let seed = args.seed + summaries.iter().position(|s| s.val_loss == best.val_loss).unwrap() as u64;
+            let seed = args.seed
+                + summaries
+                    .iter()
+                    .position(|s| s.val_loss == best.val_loss)
+                    .unwrap() as u64;
             if sk == export_split {
                 let meta = [
                     ("train_seed", seed.to_string()),
@@ -249,9 +315,21 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
                 mean_accuracy: mean,
                 std_accuracy: var.sqrt(),
                 best_accuracy: acc.iter().fold(0f32, |a, &b| a.max(b)),
-                mean_balanced_accuracy: summaries.iter().map(|s| s.test_balanced_accuracy).sum::<f32>() / acc.len() as f32,
-                mean_pipeline_accuracy: summaries.iter().map(|s| s.test_pipeline_accuracy).sum::<f32>() / acc.len() as f32,
-                mean_pipeline_balanced_accuracy: summaries.iter().map(|s| s.test_pipeline_balanced_accuracy).sum::<f32>() / acc.len() as f32,
+                mean_balanced_accuracy: summaries
+                    .iter()
+                    .map(|s| s.test_balanced_accuracy)
+                    .sum::<f32>()
+                    / acc.len() as f32,
+                mean_pipeline_accuracy: summaries
+                    .iter()
+                    .map(|s| s.test_pipeline_accuracy)
+                    .sum::<f32>()
+                    / acc.len() as f32,
+                mean_pipeline_balanced_accuracy: summaries
+                    .iter()
+                    .map(|s| s.test_pipeline_balanced_accuracy)
+                    .sum::<f32>()
+                    / acc.len() as f32,
                 best_run_seed: seed,
                 best_run_accuracy: best.test.accuracy(),
                 best_run_balanced_accuracy: best.test.balanced_accuracy(),
@@ -265,10 +343,24 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
             });
         }
         let mine: Vec<&Result_> = results.iter().filter(|r| r.split == sk).collect();
-        let curves: Vec<(&str, &Curve)> = mine.iter().map(|r| (r.model.name(), &r.best_run_curve)).collect();
-        plots::curves(&args.out.join(format!("learning-curves-{}.png", sk.name())), &format!("{} split: best run per model", sk.name()), &curves)?;
-        let confs: Vec<(&str, &Confusion)> = mine.iter().map(|r| (r.model.name(), &r.best_run_confusion)).collect();
-        plots::confusions(&args.out.join(format!("confusion-{}.png", sk.name())), &format!("{} split: test confusion, best run", sk.name()), &confs)?;
+        let curves: Vec<(&str, &Curve)> = mine
+            .iter()
+            .map(|r| (r.model.name(), &r.best_run_curve))
+            .collect();
+        plots::curves(
+            &args.out.join(format!("learning-curves-{}.png", sk.name())),
+            &format!("{} split: best run per model", sk.name()),
+            &curves,
+        )?;
+        let confs: Vec<(&str, &Confusion)> = mine
+            .iter()
+            .map(|r| (r.model.name(), &r.best_run_confusion))
+            .collect();
+        plots::confusions(
+            &args.out.join(format!("confusion-{}.png", sk.name())),
+            &format!("{} split: test confusion, best run", sk.name()),
+            &confs,
+        )?;
     }
     let report = serde_json::json!({
         "data": args.data,
@@ -289,21 +381,45 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         "total_seconds": started.elapsed().as_secs_f32(),
         "results": results,
     });
-    std::fs::write(args.out.join("report.json"), serde_json::to_string_pretty(&report)?)?;
+    std::fs::write(
+        args.out.join("report.json"),
+        serde_json::to_string_pretty(&report)?,
+    )?;
     print_table(&results);
-    println!("total {:.0} s; wrote {}", started.elapsed().as_secs_f32(), args.out.display());
+    println!(
+        "total {:.0} s; wrote {}",
+        started.elapsed().as_secs_f32(),
+        args.out.display()
+    );
     Ok(())
 }
 
 fn print_table(results: &[Result_]) {
-    println!("\n| model | split | runs | mean acc ± sd | best acc | mean bal. acc | pipeline rows: mean acc / bal. acc | best-val run: acc / bal. acc | F1 drone / human / noise | s |");
+    println!(
+        "\n| model | split | runs | mean acc ± sd | best acc | mean bal. acc | pipeline rows: mean acc / bal. acc | best-val run: acc / bal. acc | F1 drone / human / noise | s |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in results {
-        let f1: Vec<String> = r.best_run_classes.iter().map(|c| format!("{:.3}", c.f1)).collect();
+        let f1: Vec<String> = r
+            .best_run_classes
+            .iter()
+            .map(|c| format!("{:.3}", c.f1))
+            .collect();
         println!(
             "| {} | {} | {} | {:.4} ± {:.4} | {:.4} | {:.4} | {:.4} / {:.4} | {:.4} / {:.4} | {} | {:.0} |",
-            r.model.name(), r.split.name(), r.runs.len(), r.mean_accuracy, r.std_accuracy, r.best_accuracy,
-            r.mean_balanced_accuracy, r.mean_pipeline_accuracy, r.mean_pipeline_balanced_accuracy, r.best_run_accuracy, r.best_run_balanced_accuracy, f1.join(" / "), r.seconds
+            r.model.name(),
+            r.split.name(),
+            r.runs.len(),
+            r.mean_accuracy,
+            r.std_accuracy,
+            r.best_accuracy,
+            r.mean_balanced_accuracy,
+            r.mean_pipeline_accuracy,
+            r.mean_pipeline_balanced_accuracy,
+            r.best_run_accuracy,
+            r.best_run_balanced_accuracy,
+            f1.join(" / "),
+            r.seconds
         );
     }
 }

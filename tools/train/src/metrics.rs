@@ -38,7 +38,12 @@ impl Confusion {
 
     /// Mean recall over the classes present in the truth.
     pub fn balanced_accuracy(&self) -> f32 {
-        let present: Vec<f32> = self.classes().iter().filter(|c| c.support > 0).map(|c| c.recall).collect();
+        let present: Vec<f32> = self
+            .classes()
+            .iter()
+            .filter(|c| c.support > 0)
+            .map(|c| c.recall)
+            .collect();
         present.iter().sum::<f32>() / present.len().max(1) as f32
     }
 
@@ -49,8 +54,18 @@ impl Confusion {
                 let support = self.m[c].iter().sum();
                 let predicted = (0..N_CLASSES).map(|t| self.m[t][c]).sum();
                 let (precision, recall) = (ratio(tp, predicted), ratio(tp, support));
-                let f1 = if precision + recall > 0.0 { 2.0 * precision * recall / (precision + recall) } else { 0.0 };
-                ClassScores { class: CLASSES[c], precision, recall, f1, support }
+                let f1 = if precision + recall > 0.0 {
+                    2.0 * precision * recall / (precision + recall)
+                } else {
+                    0.0
+                };
+                ClassScores {
+                    class: CLASSES[c],
+                    precision,
+                    recall,
+                    f1,
+                    support,
+                }
             })
             .collect()
     }
@@ -62,7 +77,9 @@ mod tests {
 
     #[test]
     fn scores() {
-        let c = Confusion { m: [[8, 2, 0], [0, 5, 5], [0, 0, 0]] };
+        let c = Confusion {
+            m: [[8, 2, 0], [0, 5, 5], [0, 0, 0]],
+        };
         assert_eq!(c.accuracy(), 13.0 / 20.0);
         assert!((c.balanced_accuracy() - 0.65).abs() < 1e-6); // (0.8 + 0.5) / 2, noise absent
         let s = c.classes();

@@ -11,7 +11,7 @@ use candle_nn::rnn::{LSTM, LSTMConfig, RNN};
 use candle_nn::{BatchNorm, Linear, Module, ModuleT, VarBuilder, VarMap};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use schemas::N_FEATURES;
+use schemas::{FeatureSet, N_FEATURES};
 
 use crate::data::{N_CLASSES, SEQ_LEN};
 
@@ -50,8 +50,15 @@ pub struct Dropper<'a> {
 impl Dropper<'_> {
     fn apply(&mut self, x: &Tensor) -> Result<Tensor> {
         let keep = 1.0 - DROPOUT;
-        let mask: Vec<f32> =
-            (0..x.elem_count()).map(|_| if self.rng.random::<f32>() < keep { 1.0 / keep } else { 0.0 }).collect();
+        let mask: Vec<f32> = (0..x.elem_count())
+            .map(|_| {
+                if self.rng.random::<f32>() < keep {
+                    1.0 / keep
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         x.mul(&Tensor::from_vec(mask, x.shape(), x.device())?)
     }
 }
@@ -72,9 +79,24 @@ struct ResBlock {
 // One per model and never stored in bulk, so the LSTM variant's size doesn't matter.
 #[allow(clippy::large_enum_variant)]
 enum Net {
-    Dnn { bn_in: BatchNorm, fc1: Linear, fc2: Linear, out: Linear },
-    Resnet { bn_in: BatchNorm, fc_in: Linear, blocks: Vec<ResBlock>, out: Linear },
-    Lstm { bn_in: BatchNorm, lstm1: LSTM, lstm2: LSTM, out: Linear },
+    Dnn {
+        bn_in: BatchNorm,
+        fc1: Linear,
+        fc2: Linear,
+        out: Linear,
+    },
+    Resnet {
+        bn_in: BatchNorm,
+        fc_in: Linear,
+        blocks: Vec<ResBlock>,
+        out: Linear,
+    },
+    Lstm {
+        bn_in: BatchNorm,
+        lstm1: LSTM,
+        lstm2: LSTM,
+        out: Linear,
+    },
 }
 
 pub struct Model {
@@ -86,6 +108,8 @@ pub struct Model {
     /// Training-set per-feature (min, max), written to the ONNX metadata so that the
     /// `classify` node can tell inputs unlike anything trained on (`Unknown`).
     pub ranges: Option<([f32; N_FEATURES], [f32; N_FEATURES])>,
+    /// The feature set it is trained on (ONNX metadata `features` and `feature_set`).
+    pub features: FeatureSet,
     mean_t: Tensor,
     std_t: Tensor,
     net: Net,
@@ -96,7 +120,12 @@ fn bn(n: usize, vb: VarBuilder) -> Result<BatchNorm> {
 }
 
 impl Model {
-    pub fn new(kind: Kind, mean: [f32; N_FEATURES], std: [f32; N_FEATURES], rng: &mut ChaCha8Rng) -> Result<Self> {
+    pub fn new(
+        kind: Kind,
+        mean: [f32; N_FEATURES],
+        std: [f32; N_FEATURES],
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self> {
         let dev = Device::Cpu;
         let varmap = VarMap::new();
         let vb = VarBuilder::from_varmap(&varmap, DType::F32, &dev);
@@ -114,15 +143,29 @@ impl Model {
                 blocks: (0..2)
                     .map(|b| {
                         let vb = vb.pp(format!("block{b}"));
-                        Ok(ResBlock { bn1: bn(WIDTH, vb.pp("bn1"))?, fc: lin(WIDTH, WIDTH, vb.pp("fc"))?, bn2: bn(WIDTH, vb.pp("bn2"))? })
+                        Ok(ResBlock {
+                            bn1: bn(WIDTH, vb.pp("bn1"))?,
+                            fc: lin(WIDTH, WIDTH, vb.pp("fc"))?,
+                            bn2: bn(WIDTH, vb.pp("bn2"))?,
+                        })
                     })
                     .collect::<Result<_>>()?,
                 out: lin(WIDTH, N_CLASSES, vb.pp("out"))?,
             },
             Kind::Lstm => Net::Lstm {
                 bn_in: bn(N_FEATURES, vb.pp("bn_in"))?,
-                lstm1: candle_nn::rnn::lstm(N_FEATURES, LSTM_HIDDEN, LSTMConfig::default(), vb.pp("lstm1"))?,
-                lstm2: candle_nn::rnn::lstm(LSTM_HIDDEN, LSTM_HIDDEN, LSTMConfig::default(), vb.pp("lstm2"))?,
+                lstm1: candle_nn::rnn::lstm(
+                    N_FEATURES,
+                    LSTM_HIDDEN,
+                    LSTMConfig::default(),
+                    vb.pp("lstm1"),
+                )?,
+                lstm2: candle_nn::rnn::lstm(
+                    LSTM_HIDDEN,
+                    LSTM_HIDDEN,
+                    LSTMConfig::default(),
+                    vb.pp("lstm2"),
+                )?,
                 out: lin(LSTM_HIDDEN, N_CLASSES, vb.pp("out"))?,
             },
         };
@@ -133,6 +176,7 @@ impl Model {
             mean,
             std,
             ranges: None,
+            features: FeatureSet::Paper,
             varmap,
             net,
         };
@@ -150,12 +194,18 @@ impl Model {
             } else if name.ends_with(".weight") && !name.contains("bn") {
                 1.0 / (var.dims()[1] as f32).sqrt()
             } else if name.ends_with(".bias") && !name.contains("bn") {
-                let w = &vars.iter().find(|(n, _)| *n == name.replace(".bias", ".weight")).unwrap().1;
+                let w = &vars
+                    .iter()
+                    .find(|(n, _)| *n == name.replace(".bias", ".weight"))
+                    .unwrap()
+                    .1;
                 1.0 / (w.dims()[1] as f32).sqrt()
             } else {
                 continue;
             };
-            let v: Vec<f32> = (0..var.elem_count()).map(|_| rng.random_range(-bound..bound)).collect();
+            let v: Vec<f32> = (0..var.elem_count())
+                .map(|_| rng.random_range(-bound..bound))
+                .collect();
             var.set(&Tensor::from_vec(v, var.shape(), var.device())?)?;
         }
         Ok(())
@@ -163,21 +213,37 @@ impl Model {
 
     /// All variables sorted by name (HashMap order is random; sorting keeps runs repeatable).
     pub fn named_vars(&self) -> Vec<(String, candle_core::Var)> {
-        let mut v: Vec<_> = self.varmap.data().lock().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        let mut v: Vec<_> = self
+            .varmap
+            .data()
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
         v.sort_by(|a, b| a.0.cmp(&b.0));
         v
     }
 
     /// The variables Adam updates: everything but BatchNorm running statistics.
     pub fn trainable(&self) -> Vec<candle_core::Var> {
-        self.named_vars().into_iter().filter(|(n, _)| !n.contains("running_")).map(|(_, v)| v).collect()
+        self.named_vars()
+            .into_iter()
+            .filter(|(n, _)| !n.contains("running_"))
+            .map(|(_, v)| v)
+            .collect()
     }
 
     /// A variable's values, for the exporter.
     pub fn values(&self, name: &str) -> Vec<f32> {
         let data = self.varmap.data().lock().unwrap();
-        let var = data.get(name).unwrap_or_else(|| panic!("no variable {name}"));
-        var.as_tensor().flatten_all().and_then(|t| t.to_vec1()).expect("f32 variable")
+        let var = data
+            .get(name)
+            .unwrap_or_else(|| panic!("no variable {name}"));
+        var.as_tensor()
+            .flatten_all()
+            .and_then(|t| t.to_vec1())
+            .expect("f32 variable")
     }
 
     /// Logits for raw (un-normalised) features: `[batch, 10]`, or `[batch, 8, 10]` for the LSTM.
@@ -185,13 +251,23 @@ impl Model {
         let train = d.is_some();
         let x = x.broadcast_sub(&self.mean_t)?.broadcast_div(&self.std_t)?;
         match &self.net {
-            Net::Dnn { bn_in, fc1, fc2, out } => {
+            Net::Dnn {
+                bn_in,
+                fc1,
+                fc2,
+                out,
+            } => {
                 let h = bn_in.forward_t(&x, train)?;
                 let h = drop(fc1.forward(&h)?.relu()?, &mut d)?;
                 let h = drop(fc2.forward(&h)?.relu()?, &mut d)?;
                 out.forward(&h)
             }
-            Net::Resnet { bn_in, fc_in, blocks, out } => {
+            Net::Resnet {
+                bn_in,
+                fc_in,
+                blocks,
+                out,
+            } => {
                 let mut h = fc_in.forward(&bn_in.forward_t(&x, train)?)?;
                 for b in blocks {
                     let r = b.bn1.forward_t(&h, train)?.relu()?;
@@ -200,10 +276,17 @@ impl Model {
                 }
                 out.forward(&h)
             }
-            Net::Lstm { bn_in, lstm1, lstm2, out } => {
+            Net::Lstm {
+                bn_in,
+                lstm1,
+                lstm2,
+                out,
+            } => {
                 // BatchNorm over features: fold time into the batch so dim 1 is the feature.
                 let (b, t, f) = x.dims3()?;
-                let h = bn_in.forward_t(&x.reshape((b * t, f))?, train)?.reshape((b, t, f))?;
+                let h = bn_in
+                    .forward_t(&x.reshape((b * t, f))?, train)?
+                    .reshape((b, t, f))?;
                 let h1 = lstm1.states_to_tensor(&lstm1.seq(&h)?)?;
                 let last = lstm2.seq(&h1)?.pop().expect("non-empty sequence").h;
                 out.forward(&drop(last, &mut d)?)
@@ -219,7 +302,10 @@ impl Model {
 
     /// A copy of every variable, to restore the best epoch after early stopping.
     pub fn snapshot(&self) -> Result<Vec<(String, Tensor)>> {
-        self.named_vars().into_iter().map(|(n, v)| Ok((n, v.as_tensor().copy()?))).collect()
+        self.named_vars()
+            .into_iter()
+            .map(|(n, v)| Ok((n, v.as_tensor().copy()?)))
+            .collect()
     }
 
     pub fn restore(&self, snap: &[(String, Tensor)]) -> Result<()> {
@@ -231,8 +317,15 @@ impl Model {
     }
 
     /// Input tensor for rows `idx`: `[n, 10]`, or `[n, 8, 10]` gathered through `hist`.
-    pub fn input(&self, ds: &crate::data::Dataset, hist: &[[usize; SEQ_LEN]], idx: &[usize]) -> Result<Tensor> {
-        let mut v = Vec::with_capacity(idx.len() * N_FEATURES * if self.kind.is_sequence() { SEQ_LEN } else { 1 });
+    pub fn input(
+        &self,
+        ds: &crate::data::Dataset,
+        hist: &[[usize; SEQ_LEN]],
+        idx: &[usize],
+    ) -> Result<Tensor> {
+        let mut v = Vec::with_capacity(
+            idx.len() * N_FEATURES * if self.kind.is_sequence() { SEQ_LEN } else { 1 },
+        );
         for &i in idx {
             if self.kind.is_sequence() {
                 for &j in &hist[i] {

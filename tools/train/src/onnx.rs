@@ -6,7 +6,7 @@
 //! running statistics, no dropout) → Softmax → output `probabilities` `[batch, 3]`.
 
 use onnx_rs::ast::*;
-use schemas::{FEATURE_NAMES, N_FEATURES};
+use schemas::N_FEATURES;
 
 use crate::data::{CLASSES, N_CLASSES, SEQ_LEN};
 use crate::models::{BN_EPS, Kind, LSTM_HIDDEN, Model};
@@ -41,7 +41,8 @@ struct Graph {
 impl Graph {
     fn f32(&mut self, name: &str, dims: &[usize], data: Vec<f32>) -> String {
         assert_eq!(dims.iter().product::<usize>(), data.len(), "{name}");
-        self.floats.push((name.into(), dims.iter().map(|&d| d as i64).collect(), data));
+        self.floats
+            .push((name.into(), dims.iter().map(|&d| d as i64).collect(), data));
         name.into()
     }
 
@@ -60,7 +61,12 @@ impl Graph {
 
     fn op_to(&mut self, op: OpType<'static>, inputs: &[&str], outputs: &[&str], attrs: Vec<Attr>) {
         let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect();
-        self.ops.push(Op { op, inputs: s(inputs), outputs: s(outputs), attrs });
+        self.ops.push(Op {
+            op,
+            inputs: s(inputs),
+            outputs: s(outputs),
+            attrs,
+        });
     }
 
     /// Inference-mode BatchNormalization from candle's running statistics.
@@ -70,8 +76,14 @@ impl Graph {
             .iter()
             .map(|k| self.f32(&format!("{p}.{k}"), &[n], m.values(&format!("{p}.{k}"))))
             .collect();
-        let ins: Vec<&str> = std::iter::once(x).chain(names.iter().map(|s| s.as_str())).collect();
-        self.op(OpType::BatchNormalization, &ins, vec![Attr::F("epsilon", BN_EPS as f32)])
+        let ins: Vec<&str> = std::iter::once(x)
+            .chain(names.iter().map(|s| s.as_str()))
+            .collect();
+        self.op(
+            OpType::BatchNormalization,
+            &ins,
+            vec![Attr::F("epsilon", BN_EPS as f32)],
+        )
     }
 
     /// Dense layer: Gemm with B = candle's `[out, in]` weight, transposed.
@@ -96,7 +108,12 @@ impl Graph {
         let r = self.f32(&format!("{p}.R"), &[1, 4 * h, h], w_hh);
         let b = self.f32(&format!("{p}.B"), &[1, 8 * h], b);
         let (y, yh) = (format!("{p}.Y"), format!("{p}.Y_h"));
-        self.op_to(OpType::LSTM, &[x, &w, &r, &b], &[&y, &yh], vec![Attr::I("hidden_size", h as i64)]);
+        self.op_to(
+            OpType::LSTM,
+            &[x, &w, &r, &b],
+            &[&y, &yh],
+            vec![Attr::I("hidden_size", h as i64)],
+        );
         (y, yh)
     }
 }
@@ -115,7 +132,13 @@ fn dims_type(dims: &[Dimension<'static>]) -> Option<TypeProto<'static>> {
         value: Some(TypeValue::Tensor(TensorTypeProto {
             elem_type: DataType::Float,
             shape: Some(TensorShape {
-                dim: dims.iter().map(|d| TensorShapeDimension { value: d.clone(), ..Default::default() }).collect(),
+                dim: dims
+                    .iter()
+                    .map(|d| TensorShapeDimension {
+                        value: d.clone(),
+                        ..Default::default()
+                    })
+                    .collect(),
             }),
         })),
         ..Default::default()
@@ -125,9 +148,15 @@ fn dims_type(dims: &[Dimension<'static>]) -> Option<TypeProto<'static>> {
 /// The model's metadata: the input contract plus caller-provided provenance
 /// (`train_seed`, `dataset_rows`, `split`).
 pub fn metadata(m: &Model, extra: &[(&str, String)]) -> Vec<(String, String)> {
-    let join = |v: &[f32]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let join = |v: &[f32]| {
+        v.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
     let mut meta = vec![
-        ("features".into(), FEATURE_NAMES.join(",")),
+        ("features".into(), m.features.names().join(",")),
+        ("feature_set".into(), m.features.name().into()),
         ("classes".into(), CLASSES.join(",")),
         ("mean".into(), join(&m.mean)),
         ("std".into(), join(&m.std)),
@@ -183,7 +212,11 @@ pub fn export(m: &Model, extra: &[(&str, String)]) -> Vec<u8> {
             let seq = g.i64("shape.seq", vec![-1, SEQ_LEN as i64, N_FEATURES as i64]);
             let h = g.op(OpType::Reshape, &[&h, &seq], vec![]);
             // ONNX LSTM (layout 0) reads [T, batch, in].
-            let h = g.op(OpType::Transpose, &[&h], vec![Attr::Ints("perm", vec![1, 0, 2])]);
+            let h = g.op(
+                OpType::Transpose,
+                &[&h],
+                vec![Attr::Ints("perm", vec![1, 0, 2])],
+            );
             let (y1, _) = g.lstm(m, "lstm1", &h);
             let ax1 = g.i64("axes.dir", vec![1]);
             let h = g.op(OpType::Squeeze, &[&y1, &ax1], vec![]);
@@ -193,7 +226,12 @@ pub fn export(m: &Model, extra: &[(&str, String)]) -> Vec<u8> {
             g.gemm(m, "out", &h)
         }
     };
-    g.op_to(OpType::Softmax, &[&logits], &[OUTPUT], vec![Attr::I("axis", -1)]);
+    g.op_to(
+        OpType::Softmax,
+        &[&logits],
+        &[OUTPUT],
+        vec![Attr::I("axis", -1)],
+    );
     encode(&g, m, &metadata(m, extra))
 }
 
@@ -204,9 +242,16 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
         in_dims.push(Dimension::Value(SEQ_LEN as i64));
     }
     in_dims.push(Dimension::Value(N_FEATURES as i64));
-    let mut initializer: Vec<TensorProto> =
-        g.floats.iter().map(|(n, d, v)| TensorProto::from_f32(n, d.clone(), v.clone())).collect();
-    initializer.extend(g.ints.iter().map(|(n, d, v)| TensorProto::from_i64(n, d.clone(), v.clone())));
+    let mut initializer: Vec<TensorProto> = g
+        .floats
+        .iter()
+        .map(|(n, d, v)| TensorProto::from_f32(n, d.clone(), v.clone()))
+        .collect();
+    initializer.extend(
+        g.ints
+            .iter()
+            .map(|(n, d, v)| TensorProto::from_i64(n, d.clone(), v.clone())),
+    );
     let node = g
         .ops
         .iter()
@@ -221,14 +266,21 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
         .collect();
     let model = onnx_rs::Model {
         ir_version: IR_VERSION,
-        opset_import: vec![OperatorSetId { domain: "", version: OPSET }],
+        opset_import: vec![OperatorSetId {
+            domain: "",
+            version: OPSET,
+        }],
         producer_name: "runtime-train",
         producer_version: env!("CARGO_PKG_VERSION"),
         graph: Some(onnx_rs::ast::Graph {
             name: m.kind.name(),
             node,
             initializer,
-            input: vec![ValueInfo { name: INPUT, r#type: dims_type(&in_dims), ..Default::default() }],
+            input: vec![ValueInfo {
+                name: INPUT,
+                r#type: dims_type(&in_dims),
+                ..Default::default()
+            }],
             output: vec![ValueInfo {
                 name: OUTPUT,
                 r#type: dims_type(&[batch, Dimension::Value(N_CLASSES as i64)]),
@@ -236,7 +288,10 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
             }],
             ..Default::default()
         }),
-        metadata_props: meta.iter().map(|(k, v)| StringStringEntry { key: k, value: v }).collect(),
+        metadata_props: meta
+            .iter()
+            .map(|(k, v)| StringStringEntry { key: k, value: v })
+            .collect(),
         ..Default::default()
     };
     onnx_rs::encode(&model)
@@ -244,8 +299,23 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
 
 fn attribute(a: &Attr) -> Attribute<'static> {
     match a {
-        Attr::F(name, f) => Attribute { name, r#type: AttributeType::Float, f: *f, ..Default::default() },
-        Attr::I(name, i) => Attribute { name, r#type: AttributeType::Int, i: *i, ..Default::default() },
-        Attr::Ints(name, v) => Attribute { name, r#type: AttributeType::Ints, ints: v.clone(), ..Default::default() },
+        Attr::F(name, f) => Attribute {
+            name,
+            r#type: AttributeType::Float,
+            f: *f,
+            ..Default::default()
+        },
+        Attr::I(name, i) => Attribute {
+            name,
+            r#type: AttributeType::Int,
+            i: *i,
+            ..Default::default()
+        },
+        Attr::Ints(name, v) => Attribute {
+            name,
+            r#type: AttributeType::Ints,
+            ints: v.clone(),
+            ..Default::default()
+        },
     }
 }

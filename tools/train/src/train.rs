@@ -65,7 +65,13 @@ fn targets(ds: &Dataset, idx: &[usize]) -> Result<Tensor> {
 }
 
 /// Eval-mode weighted loss and confusion matrix over `idx`, in chunks.
-pub fn evaluate(m: &Model, ds: &Dataset, hist: &[[usize; SEQ_LEN]], idx: &[usize], w: &Tensor) -> Result<(f32, Confusion)> {
+pub fn evaluate(
+    m: &Model,
+    ds: &Dataset,
+    hist: &[[usize; SEQ_LEN]],
+    idx: &[usize],
+    w: &Tensor,
+) -> Result<(f32, Confusion)> {
     let mut conf = Confusion::default();
     let (mut sum, mut wsum) = (0f64, 0f64);
     for chunk in idx.chunks(4096) {
@@ -82,13 +88,29 @@ pub fn evaluate(m: &Model, ds: &Dataset, hist: &[[usize; SEQ_LEN]], idx: &[usize
     Ok(((sum / wsum.max(1e-12)) as f32, conf))
 }
 
-pub fn run(kind: Kind, ds: &Dataset, hist: &[[usize; SEQ_LEN]], split: &Split, seed: u64, cfg: &Config, bar: &ProgressBar) -> Result<Run> {
+pub fn run(
+    kind: Kind,
+    ds: &Dataset,
+    hist: &[[usize; SEQ_LEN]],
+    split: &Split,
+    seed: u64,
+    cfg: &Config,
+    bar: &ProgressBar,
+) -> Result<Run> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mean, std) = mean_std(ds, &split.train);
     let mut model = Model::new(kind, mean, std, &mut rng)?;
     model.ranges = Some(min_max(ds, &split.train));
+    model.features = ds.set;
     let w = Tensor::new(&class_weights(ds, &split.train), &Device::Cpu)?;
-    let mut opt = AdamW::new(model.trainable(), ParamsAdamW { lr: cfg.lr, weight_decay: 0.0, ..Default::default() })?;
+    let mut opt = AdamW::new(
+        model.trainable(),
+        ParamsAdamW {
+            lr: cfg.lr,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )?;
     let mut order = split.train.clone();
     let (mut best, mut best_epoch, mut snap) = (f32::INFINITY, 0, model.snapshot()?);
     let mut curve = Curve::default();
@@ -120,7 +142,19 @@ pub fn run(kind: Kind, ds: &Dataset, hist: &[[usize; SEQ_LEN]], split: &Split, s
     }
     model.restore(&snap)?;
     let (_, test) = evaluate(&model, ds, hist, &split.test, &w)?;
-    let primary: Vec<usize> = split.test.iter().copied().filter(|&i| i < ds.primary_rows).collect();
+    let primary: Vec<usize> = split
+        .test
+        .iter()
+        .copied()
+        .filter(|&i| i < ds.primary_rows)
+        .collect();
     let (_, test_pipeline) = evaluate(&model, ds, hist, &primary, &w)?;
-    Ok(Run { model, best_epoch, val_loss: best, test, test_pipeline, curve })
+    Ok(Run {
+        model,
+        best_epoch,
+        val_loss: best,
+        test,
+        test_pipeline,
+        curve,
+    })
 }

@@ -9,8 +9,7 @@
 
 use onnx_rs::ast::*;
 
-pub const FEATURE_NAMES_TEXT: &str =
-    "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";
+pub const FEATURE_NAMES_TEXT: &str = "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";
 pub const CLASSES: [&str; 3] = ["drone", "human", "noise"];
 pub const WIDTH: usize = 10;
 /// T of the sequence model.
@@ -26,14 +25,20 @@ pub fn std() -> Vec<f32> {
 
 /// Deterministic weights, `inputs` × `classes`, row-major (Gemm's B).
 pub fn weights(inputs: usize, classes: usize) -> Vec<f32> {
-    (0..inputs * classes).map(|k| ((k * 7 + 3) % 11) as f32 / 10.0 - 0.5).collect()
+    (0..inputs * classes)
+        .map(|k| ((k * 7 + 3) % 11) as f32 / 10.0 - 0.5)
+        .collect()
 }
 pub fn bias(classes: usize) -> Vec<f32> {
     (0..classes).map(|c| 0.1 - c as f32 * 0.15).collect()
 }
 
 pub fn join(values: &[f32]) -> String {
-    values.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(",")
+    values
+        .iter()
+        .map(|v| format!("{v}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// A linear classifier. `seq`: input [batch, T, width] flattened before the Gemm;
@@ -53,10 +58,16 @@ impl Linear<'_> {
         let inputs = self.seq.unwrap_or(1) * self.width;
         assert_eq!(self.w.len(), inputs * self.classes);
         assert_eq!(self.b.len(), self.classes);
-        let dim = |d: Dimension<'static>| TensorShapeDimension { value: d, denotation: "" };
+        let dim = |d: Dimension<'static>| TensorShapeDimension {
+            value: d,
+            denotation: "",
+        };
         let tensor = |dims: Vec<TensorShapeDimension<'static>>| {
             Some(TypeProto {
-                value: Some(TypeValue::Tensor(TensorTypeProto { elem_type: DataType::Float, shape: Some(TensorShape { dim: dims }) })),
+                value: Some(TypeValue::Tensor(TensorTypeProto {
+                    elem_type: DataType::Float,
+                    shape: Some(TensorShape { dim: dims }),
+                })),
                 denotation: "",
             })
         };
@@ -72,7 +83,12 @@ impl Linear<'_> {
                 input: vec!["features"],
                 output: vec!["flat"],
                 name: "flatten",
-                attribute: vec![Attribute { name: "axis", r#type: AttributeType::Int, i: 1, ..Default::default() }],
+                attribute: vec![Attribute {
+                    name: "axis",
+                    r#type: AttributeType::Int,
+                    i: 1,
+                    ..Default::default()
+                }],
                 ..Default::default()
             });
             "flat"
@@ -93,30 +109,53 @@ impl Linear<'_> {
                 input: vec!["logits"],
                 output: vec!["scores"],
                 name: "softmax",
-                attribute: vec![Attribute { name: "axis", r#type: AttributeType::Int, i: 1, ..Default::default() }],
+                attribute: vec![Attribute {
+                    name: "axis",
+                    r#type: AttributeType::Int,
+                    i: 1,
+                    ..Default::default()
+                }],
                 ..Default::default()
             });
         }
         let model = Model {
             ir_version: 8,
-            opset_import: vec![OperatorSetId { domain: "", version: 17 }],
+            opset_import: vec![OperatorSetId {
+                domain: "",
+                version: 17,
+            }],
             producer_name: "node-classify tests/models",
             graph: Some(Graph {
                 name: "linear",
                 node: nodes,
                 initializer: vec![
-                    TensorProto::from_f32("W", vec![inputs as i64, self.classes as i64], self.w.clone()),
+                    TensorProto::from_f32(
+                        "W",
+                        vec![inputs as i64, self.classes as i64],
+                        self.w.clone(),
+                    ),
                     TensorProto::from_f32("b", vec![self.classes as i64], self.b.clone()),
                 ],
-                input: vec![ValueInfo { name: "features", r#type: tensor(input_dims), ..Default::default() }],
+                input: vec![ValueInfo {
+                    name: "features",
+                    r#type: tensor(input_dims),
+                    ..Default::default()
+                }],
                 output: vec![ValueInfo {
                     name: "scores",
-                    r#type: tensor(vec![dim(Dimension::Param("batch")), dim(Dimension::Value(self.classes as i64))]),
+                    r#type: tensor(vec![
+                        dim(Dimension::Param("batch")),
+                        dim(Dimension::Value(self.classes as i64)),
+                    ]),
                     ..Default::default()
                 }],
                 ..Default::default()
             }),
-            metadata_props: self.metadata.iter().map(|(k, v)| StringStringEntry { key: k, value: v }).collect(),
+            metadata_props: self
+                .metadata
+                .iter()
+                .map(|(k, v)| StringStringEntry { key: k, value: v })
+                .collect(),
             ..Default::default()
         };
         onnx_rs::encode(&model)
@@ -172,21 +211,45 @@ pub fn sequence<'a>() -> Linear<'a> {
 
 /// The committed models: (file name, bytes).
 pub fn all() -> Vec<(&'static str, Vec<u8>)> {
-    vec![("dense.onnx", dense().encode()), ("logits.onnx", logits().encode()), ("lstm.onnx", sequence().encode())]
+    vec![
+        ("dense.onnx", dense().encode()),
+        ("logits.onnx", logits().encode()),
+        ("lstm.onnx", sequence().encode()),
+    ]
 }
 
 /// What the linear model computes, in f64: scores of one row of raw features (`T*10`
 /// values for sequences, oldest first), after the metadata normalisation if any.
 pub fn reference(model: &Linear<'_>, raw: &[f32]) -> Vec<f64> {
-    let meta = |k: &str| model.metadata.iter().find(|(key, _)| *key == k).map(|(_, v)| v.clone());
-    let parse = |s: String| s.split(',').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>();
+    let meta = |k: &str| {
+        model
+            .metadata
+            .iter()
+            .find(|(key, _)| *key == k)
+            .map(|(_, v)| v.clone())
+    };
+    let parse = |s: String| {
+        s.split(',')
+            .map(|v| v.parse::<f64>().unwrap())
+            .collect::<Vec<_>>()
+    };
     let (mean, std) = match (meta("mean"), meta("std")) {
         (Some(m), Some(s)) => (parse(m), parse(s)),
         _ => (vec![0.0; model.width], vec![1.0; model.width]),
     };
-    let x: Vec<f64> = raw.iter().enumerate().map(|(i, v)| (*v as f64 - mean[i % model.width]) / std[i % model.width]).collect();
+    let x: Vec<f64> = raw
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (*v as f64 - mean[i % model.width]) / std[i % model.width])
+        .collect();
     let mut z: Vec<f64> = (0..model.classes)
-        .map(|c| model.b[c] as f64 + x.iter().enumerate().map(|(i, xi)| xi * model.w[i * model.classes + c] as f64).sum::<f64>())
+        .map(|c| {
+            model.b[c] as f64
+                + x.iter()
+                    .enumerate()
+                    .map(|(i, xi)| xi * model.w[i * model.classes + c] as f64)
+                    .sum::<f64>()
+        })
         .collect();
     // The node turns logits into probabilities as well.
     let max = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);

@@ -26,7 +26,9 @@ pub struct Estimate {
 /// Step 1 on one frame; non-finite points are ignored.
 pub fn estimate(points: &[[f32; 3]], params: &DynamicDbscanParams) -> Estimate {
     // (x, y) of `space` are the 2-D points: z_scale only touches z.
-    let space: Vec<[f32; 3]> = finite(points).map(|[x, y, z]| [x, y, z * params.z_scale]).collect();
+    let space: Vec<[f32; 3]> = finite(points)
+        .map(|[x, y, z]| [x, y, z * params.z_scale])
+        .collect();
     let mut flat_histogram = Histogram::new(params.bin_width, params.max_distance);
     let mut space_histogram = Histogram::new(params.bin_width, params.max_distance);
     match params.distances {
@@ -48,7 +50,11 @@ pub fn estimate(points: &[[f32; 3]], params: &DynamicDbscanParams) -> Estimate {
         params.alpha,
         params.beta,
     );
-    Estimate { peak_2d, peak_3d, eps }
+    Estimate {
+        peak_2d,
+        peak_3d,
+        eps,
+    }
 }
 
 /// Calls `f(i, j, squared 2-D, squared 3-D distance)` once per pair `i < j`; the 3-D
@@ -69,7 +75,10 @@ pub fn combine(eps_2d: f32, eps_3d: f32, alpha: f32, beta: f32) -> f32 {
 }
 
 fn finite(points: &[[f32; 3]]) -> impl Iterator<Item = [f32; 3]> + '_ {
-    points.iter().copied().filter(|p| p.iter().all(|c| c.is_finite()))
+    points
+        .iter()
+        .copied()
+        .filter(|p| p.iter().all(|c| c.is_finite()))
 }
 
 fn squared_distance<const K: usize>(a: &[f32; K], b: &[f32; K]) -> f32 {
@@ -92,7 +101,11 @@ impl Histogram {
     /// `max_distance / bin_width` is bounded by the parameters' validation.
     pub fn new(bin_width: f32, max_distance: f32) -> Self {
         let bins = ((max_distance / bin_width).ceil() as usize).max(1);
-        Histogram { bin_width, max_distance, counts: vec![0; bins] }
+        Histogram {
+            bin_width,
+            max_distance,
+            counts: vec![0; bins],
+        }
     }
 
     pub fn add(&mut self, distance: f32) {
@@ -106,7 +119,10 @@ impl Histogram {
     pub fn peak(&self) -> Option<f32> {
         // Strictly greater: on a tie the first (smaller-distance) bin stays.
         let (fullest, count) =
-            self.counts.iter().enumerate().fold((0, 0), |best, (i, &c)| if c > best.1 { (i, c) } else { best });
+            self.counts.iter().enumerate().fold(
+                (0, 0),
+                |best, (i, &c)| if c > best.1 { (i, c) } else { best },
+            );
         (count > 0).then(|| ((fullest as f32 + 0.5) * self.bin_width).min(self.max_distance))
     }
 }
@@ -131,14 +147,20 @@ pub(crate) fn nearest_distances_with(space: &[[f32; 3]], use_tree: bool) -> (Vec
     }
     if !use_tree {
         // Compared squared; one square root per point.
-        let (mut flat, mut spatial) = (vec![f32::INFINITY; space.len()], vec![f32::INFINITY; space.len()]);
+        let (mut flat, mut spatial) = (
+            vec![f32::INFINITY; space.len()],
+            vec![f32::INFINITY; space.len()],
+        );
         each_pair(space, |i, j, d2, d3| {
             flat[i] = flat[i].min(d2);
             flat[j] = flat[j].min(d2);
             spatial[i] = spatial[i].min(d3);
             spatial[j] = spatial[j].min(d3);
         });
-        return (flat.into_iter().map(f32::sqrt).collect(), spatial.into_iter().map(f32::sqrt).collect());
+        return (
+            flat.into_iter().map(f32::sqrt).collect(),
+            spatial.into_iter().map(f32::sqrt).collect(),
+        );
     }
     let flat: Vec<[f32; 2]> = space.iter().map(|&[x, y, _]| [x, y]).collect();
     (tree_nearest(&flat), tree_nearest(space))
@@ -152,7 +174,9 @@ fn tree_nearest<const K: usize>(points: &[[f32; K]]) -> Vec<f32> {
             // The two nearest include the point itself (or an identical twin: same distance).
             let hits = tree.nearest_n::<SquaredEuclidean>(&points[i], two);
             let other = hits.iter().find(|h| h.item as usize != i).or(hits.last());
-            other.map_or(f32::INFINITY, |h| distance(&points[i], &points[h.item as usize]))
+            other.map_or(f32::INFINITY, |h| {
+                distance(&points[i], &points[h.item as usize])
+            })
         })
         .collect()
 }

@@ -43,7 +43,9 @@ fn centroids(points: &[[f32; 3]], clustering: &Clustering) -> Vec<[f64; 3]> {
             *count += 1;
         }
     }
-    sums.into_iter().map(|(sum, count)| sum.map(|s| s / count.max(1) as f64)).collect()
+    sums.into_iter()
+        .map(|(sum, count)| sum.map(|s| s / count.max(1) as f64))
+        .collect()
 }
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -67,7 +69,9 @@ pub fn merge(points: &[[f32; 3]], clustering: &Clustering, params: &DynamicDbsca
     let mut merges = 0;
     for a in 0..centres.len() {
         for b in a + 1..centres.len() {
-            let squared: f64 = (0..dims).map(|d| (centres[a][d] - centres[b][d]).powi(2)).sum();
+            let squared: f64 = (0..dims)
+                .map(|d| (centres[a][d] - centres[b][d]).powi(2))
+                .sum();
             if squared <= limit && gap_ok(a, b) {
                 let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
                 if ra != rb {
@@ -84,7 +88,9 @@ pub fn merge(points: &[[f32; 3]], clustering: &Clustering, params: &DynamicDbsca
         .labels
         .iter()
         .map(|&label| {
-            let Some(old) = usize::try_from(label).ok().filter(|&l| l < parent.len()) else { return NOISE };
+            let Some(old) = usize::try_from(label).ok().filter(|&l| l < parent.len()) else {
+                return NOISE;
+            };
             let root = find(&mut parent, old);
             if new_label[root] == NOISE {
                 new_label[root] = n_clusters as i32; // ≤ the input's cluster count, an i32
@@ -93,5 +99,9 @@ pub fn merge(points: &[[f32; 3]], clustering: &Clustering, params: &DynamicDbsca
             new_label[root]
         })
         .collect();
-    Merged { labels, n_clusters, merges }
+    Merged {
+        labels,
+        n_clusters,
+        merges,
+    }
 }

@@ -60,15 +60,30 @@ pub struct DynamicClustering {
 
 /// Clusters one frame. Errors only on invalid parameters or more than `i32::MAX` points;
 /// empty, single-point and non-finite input are data, never errors or panics.
-pub fn dynamic_dbscan(points: &[[f32; 3]], params: &DynamicDbscanParams) -> Result<DynamicClustering, String> {
+pub fn dynamic_dbscan(
+    points: &[[f32; 3]],
+    params: &DynamicDbscanParams,
+) -> Result<DynamicClustering, String> {
     params.validate()?;
-    let finite = points.iter().filter(|p| p.iter().all(|c| c.is_finite())).count();
+    let finite = points
+        .iter()
+        .filter(|p| p.iter().all(|c| c.is_finite()))
+        .count();
     if finite < 2 {
         // No distance to estimate from, and a lone point is not a cluster (even with
         // min_pts 1: one radar return is not an object).
         let eps = params.eps_default;
-        let trace = Trace { eps_estimate: eps, eps_after_raise: eps, ..Trace::default() };
-        return Ok(DynamicClustering { labels: vec![NOISE; points.len()], n_clusters: 0, eps, trace });
+        let trace = Trace {
+            eps_estimate: eps,
+            eps_after_raise: eps,
+            ..Trace::default()
+        };
+        return Ok(DynamicClustering {
+            labels: vec![NOISE; points.len()],
+            n_clusters: 0,
+            eps,
+            trace,
+        });
     }
 
     let estimate = estimate::estimate(points, params);
@@ -90,5 +105,10 @@ pub fn dynamic_dbscan(points: &[[f32; 3]], params: &DynamicDbscanParams) -> Resu
         clusters_before_merge: lowered.run.clustering.n_clusters,
         merges: merged.merges,
     };
-    Ok(DynamicClustering { labels: merged.labels, n_clusters: merged.n_clusters, eps: lowered.run.eps, trace })
+    Ok(DynamicClustering {
+        labels: merged.labels,
+        n_clusters: merged.n_clusters,
+        eps: lowered.run.eps,
+        trace,
+    })
 }

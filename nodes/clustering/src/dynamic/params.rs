@@ -81,11 +81,23 @@ impl Default for DynamicDbscanParams {
 }
 
 fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and > 0 (got {value})")) }
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be finite and > 0 (got {value})"
+        ))
+    }
 }
 
 fn non_negative(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value >= 0.0 { Ok(()) } else { Err(format!("config.{key}: must be finite and >= 0 (got {value})")) }
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "config.{key}: must be finite and >= 0 (got {value})"
+        ))
+    }
 }
 
 impl DynamicDbscanParams {
@@ -94,7 +106,9 @@ impl DynamicDbscanParams {
         positive("bin_width", self.bin_width)?;
         positive("max_distance", self.max_distance)?;
         if self.max_distance / self.bin_width > MAX_BINS {
-            return Err(format!("config.bin_width: max_distance / bin_width must be at most {MAX_BINS} bins"));
+            return Err(format!(
+                "config.bin_width: max_distance / bin_width must be at most {MAX_BINS} bins"
+            ));
         }
         non_negative("alpha", self.alpha)?;
         non_negative("beta", self.beta)?;
@@ -116,19 +130,31 @@ impl DynamicDbscanParams {
             non_negative("merge_max_gap", gap)?;
         }
         if self.eps_low >= self.eps_high {
-            return Err(format!("config.eps_low: must be below eps_high (got {} >= {})", self.eps_low, self.eps_high));
+            return Err(format!(
+                "config.eps_low: must be below eps_high (got {} >= {})",
+                self.eps_low, self.eps_high
+            ));
         }
         if (self.eps_high - self.eps_low) / self.delta_e > MAX_LOWER_STEPS {
-            return Err(format!("config.delta_e: (eps_high - eps_low) / delta_e must be at most {MAX_LOWER_STEPS} steps"));
+            return Err(format!(
+                "config.delta_e: (eps_high - eps_low) / delta_e must be at most {MAX_LOWER_STEPS} steps"
+            ));
         }
         if !(self.eps_low..=self.eps_high).contains(&self.eps_default) {
-            return Err(format!("config.eps_default: must lie within [eps_low, eps_high] (got {})", self.eps_default));
+            return Err(format!(
+                "config.eps_default: must lie within [eps_low, eps_high] (got {})",
+                self.eps_default
+            ));
         }
         self.dbscan(self.eps_default).validate()
     }
 
     /// The plain DBSCAN parameters of one run at `eps`.
     pub(crate) fn dbscan(&self, eps: f32) -> DbscanParams {
-        DbscanParams { eps, min_pts: self.min_pts, z_scale: self.z_scale }
+        DbscanParams {
+            eps,
+            min_pts: self.min_pts,
+            z_scale: self.z_scale,
+        }
     }
 }

@@ -27,23 +27,36 @@ pub struct Adjusted {
 }
 
 pub fn run(points: &[[f32; 3]], params: &DynamicDbscanParams, eps: f32) -> Result<Run, String> {
-    Ok(Run { eps, clustering: dbscan(points, &params.dbscan(eps))? })
+    Ok(Run {
+        eps,
+        clustering: dbscan(points, &params.dbscan(eps))?,
+    })
 }
 
 /// Clustered versus noise among the *finite* points: a non-finite point is noise at any
 /// eps, so counting it would only push eps up for nothing.
 fn clustered_outnumber_noise(points: &[[f32; 3]], clustering: &Clustering) -> bool {
-    let finite = points.iter().zip(&clustering.labels).filter(|(p, _)| p.iter().all(|c| c.is_finite()));
-    let (clustered, noise) = finite.fold((0usize, 0usize), |(c, n), (_, &l)| if l >= 0 { (c + 1, n) } else { (c, n + 1) });
+    let finite = points
+        .iter()
+        .zip(&clustering.labels)
+        .filter(|(p, _)| p.iter().all(|c| c.is_finite()));
+    let (clustered, noise) = finite.fold((0usize, 0usize), |(c, n), (_, &l)| {
+        if l >= 0 { (c + 1, n) } else { (c, n + 1) }
+    });
     clustered > noise
 }
 
 /// Step 2: from `start`, raise eps by `eps_step_up` while noise ≥ clustered points, at
 /// most `max_raise_steps` times; the last step may be shortened to land on `eps_high`.
-pub fn raise(points: &[[f32; 3]], params: &DynamicDbscanParams, start: f32) -> Result<Adjusted, String> {
+pub fn raise(
+    points: &[[f32; 3]],
+    params: &DynamicDbscanParams,
+    start: f32,
+) -> Result<Adjusted, String> {
     let mut current = run(points, params, start)?;
     let mut steps = 0;
-    while steps < params.max_raise_steps && !clustered_outnumber_noise(points, &current.clustering) {
+    while steps < params.max_raise_steps && !clustered_outnumber_noise(points, &current.clustering)
+    {
         let next = (start + (steps + 1) as f32 * params.eps_step_up).min(params.eps_high);
         if next <= current.eps {
             break; // no progress: at eps_high (or a step below f32 resolution)
@@ -51,14 +64,23 @@ pub fn raise(points: &[[f32; 3]], params: &DynamicDbscanParams, start: f32) -> R
         current = run(points, params, next)?;
         steps += 1;
     }
-    Ok(Adjusted { run: current, steps, reverted: false })
+    Ok(Adjusted {
+        run: current,
+        steps,
+        reverted: false,
+    })
 }
 
 /// The cloud's height `max z − min z` over finite points (real z, not z-scaled: `z_h` is
 /// a physical height); 0 for fewer than one finite point.
 pub fn height(points: &[[f32; 3]]) -> f32 {
-    let zs = points.iter().filter(|p| p.iter().all(|c| c.is_finite())).map(|p| p[2]);
-    let (low, high) = zs.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    let zs = points
+        .iter()
+        .filter(|p| p.iter().all(|c| c.is_finite()))
+        .map(|p| p[2]);
+    let (low, high) = zs.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| {
+        (lo.min(z), hi.max(z))
+    });
     if high >= low { high - low } else { 0.0 }
 }
 
@@ -68,8 +90,12 @@ pub fn height_for(points: &[[f32; 3]], clustering: &Clustering, of: HeightOf) ->
     match of {
         HeightOf::Cloud => height(points),
         HeightOf::Clustered => {
-            let clustered: Vec<[f32; 3]> =
-                points.iter().zip(&clustering.labels).filter(|(_, l)| **l >= 0).map(|(p, _)| *p).collect();
+            let clustered: Vec<[f32; 3]> = points
+                .iter()
+                .zip(&clustering.labels)
+                .filter(|(_, l)| **l >= 0)
+                .map(|(p, _)| *p)
+                .collect();
             height(&clustered)
         }
     }
@@ -79,9 +105,18 @@ pub fn height_for(points: &[[f32; 3]], clustering: &Clustering, of: HeightOf) ->
 /// `delta_e` while `eps − delta_e ≥ eps_low` and clusters < 2. If that never yields 2
 /// clusters, the input run is kept (`reverted`): shrinking eps until a person shatters
 /// into noise would lose the one object the frame has.
-pub fn lower(points: &[[f32; 3]], params: &DynamicDbscanParams, input: Run, height: f32) -> Result<Adjusted, String> {
+pub fn lower(
+    points: &[[f32; 3]],
+    params: &DynamicDbscanParams,
+    input: Run,
+    height: f32,
+) -> Result<Adjusted, String> {
     if height <= params.z_h || input.clustering.n_clusters >= 2 {
-        return Ok(Adjusted { run: input, steps: 0, reverted: false });
+        return Ok(Adjusted {
+            run: input,
+            steps: 0,
+            reverted: false,
+        });
     }
     let start = input.eps;
     let mut steps = 0;
@@ -93,8 +128,16 @@ pub fn lower(points: &[[f32; 3]], params: &DynamicDbscanParams, input: Run, heig
         let current = run(points, params, next.max(params.eps_low))?;
         steps += 1;
         if current.clustering.n_clusters >= 2 {
-            return Ok(Adjusted { run: current, steps, reverted: false });
+            return Ok(Adjusted {
+                run: current,
+                steps,
+                reverted: false,
+            });
         }
     }
-    Ok(Adjusted { run: input, steps, reverted: steps > 0 })
+    Ok(Adjusted {
+        run: input,
+        steps,
+        reverted: steps > 0,
+    })
 }

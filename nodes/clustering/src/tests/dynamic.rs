@@ -15,19 +15,35 @@ fn defaults() -> DynamicDbscanParams {
 /// Nearest-neighbour distances in unscaled 3-D: the layouts of the step-1 tests below were
 /// made for these (the defaults are all-pairs with z_scale 0.5 since the why_wrong study).
 fn nearest_unscaled() -> DynamicDbscanParams {
-    DynamicDbscanParams { distances: DistanceMode::Nearest, z_scale: 1.0, ..defaults() }
+    DynamicDbscanParams {
+        distances: DistanceMode::Nearest,
+        z_scale: 1.0,
+        ..defaults()
+    }
 }
 
 /// DBSCAN in unscaled 3-D with min_pts 4: the geometry the step-3 layouts were made for.
 /// The paper's geometry and bounds: unscaled z, min_pts 4, eps in [0.05, 0.5].
 fn unscaled_min_pts_4() -> DynamicDbscanParams {
-    DynamicDbscanParams { min_pts: 4, z_scale: 1.0, eps_low: 0.05, eps_default: 0.2, ..defaults() }
+    DynamicDbscanParams {
+        min_pts: 4,
+        z_scale: 1.0,
+        eps_low: 0.05,
+        eps_default: 0.2,
+        ..defaults()
+    }
 }
 
 /// A `side × side` grid of spacing `step` in the plane z = `z`, starting at `origin`.
 fn grid(side: usize, step: f32, origin: [f32; 3]) -> Vec<[f32; 3]> {
     (0..side * side)
-        .map(|i| [origin[0] + (i % side) as f32 * step, origin[1] + (i / side) as f32 * step, origin[2]])
+        .map(|i| {
+            [
+                origin[0] + (i % side) as f32 * step,
+                origin[1] + (i / side) as f32 * step,
+                origin[2],
+            ]
+        })
         .collect()
 }
 
@@ -66,10 +82,20 @@ fn a_grid_of_spacing_0_1_peaks_near_0_1_on_both_search_paths() {
 fn pairwise_scan_and_trees_find_the_same_nearest_distances() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     for n in [2, 3, 50, 120] {
-        let mut points: Vec<[f32; 3]> = (0..n).map(|_| [0.0f32; 3].map(|_| rng.random_range(0.0..2.0))).collect();
+        let mut points: Vec<[f32; 3]> = (0..n)
+            .map(|_| [0.0f32; 3].map(|_| rng.random_range(0.0..2.0)))
+            .collect();
         points.push(points[0]); // a duplicate: both see each other at 0
-        let (scan, tree) = (nearest_distances_with(&points, false), nearest_distances_with(&points, true));
-        for (a, b) in scan.0.iter().chain(&scan.1).zip(tree.0.iter().chain(&tree.1)) {
+        let (scan, tree) = (
+            nearest_distances_with(&points, false),
+            nearest_distances_with(&points, true),
+        );
+        for (a, b) in scan
+            .0
+            .iter()
+            .chain(&scan.1)
+            .zip(tree.0.iter().chain(&tree.1))
+        {
             assert!((a - b).abs() < 1e-6, "n {n}: {a} vs {b}");
         }
         assert_eq!((scan.0[0], scan.1[n]), (0.0, 0.0));
@@ -82,17 +108,29 @@ fn two_d_and_three_d_peaks_are_weighted_alpha_beta() {
     assert!((combine(0.1, 0.4, 1.0, 0.0) - 0.1).abs() < 1e-6);
     // Vertical pairs 0.25 m apart, pairs 2 m apart: in 2-D each point's nearest is its
     // twin at 0 (bin centre 0.01), in 3-D at 0.25 (bin 12, centre 0.25).
-    let points: Vec<[f32; 3]> = (0..10).flat_map(|i| [[i as f32 * 2.0, 0.0, 0.0], [i as f32 * 2.0, 0.0, 0.25]]).collect();
+    let points: Vec<[f32; 3]> = (0..10)
+        .flat_map(|i| [[i as f32 * 2.0, 0.0, 0.0], [i as f32 * 2.0, 0.0, 0.25]])
+        .collect();
     let e = estimate(&points, &nearest_unscaled());
     let (p2, p3) = (e.peak_2d.expect("2-D peak"), e.peak_3d.expect("3-D peak"));
-    assert!((p2 - 0.01).abs() < 1e-6 && (p3 - 0.25).abs() < 1e-6, "{p2} {p3}");
-    assert!((e.eps - (0.01 + 2.0 * 0.25) / 3.0).abs() < 1e-6, "{}", e.eps);
+    assert!(
+        (p2 - 0.01).abs() < 1e-6 && (p3 - 0.25).abs() < 1e-6,
+        "{p2} {p3}"
+    );
+    assert!(
+        (e.eps - (0.01 + 2.0 * 0.25) / 3.0).abs() < 1e-6,
+        "{}",
+        e.eps
+    );
 }
 
 #[test]
 fn histogram_ties_go_to_the_smaller_distance_and_far_samples_are_ignored() {
     assert_eq!(histogram_peak(&[0.05, 0.15], 0.1, 1.0), Some(0.05));
-    assert_eq!(histogram_peak(&[0.15, 0.15, 0.05, 3.0, 3.0, 3.0], 0.1, 1.0), Some(0.15));
+    assert_eq!(
+        histogram_peak(&[0.15, 0.15, 0.05, 3.0, 3.0, 3.0], 0.1, 1.0),
+        Some(0.15)
+    );
     assert_eq!(histogram_peak(&[2.0, f32::NAN], 0.1, 1.0), None);
     assert_eq!(histogram_peak(&[], 0.1, 1.0), None);
 }
@@ -101,7 +139,11 @@ fn histogram_ties_go_to_the_smaller_distance_and_far_samples_are_ignored() {
 fn all_pairs_counts_every_pair_within_max_distance() {
     // A line of spacing 0.1: pairs at 0.1 outnumber those at 0.2, 0.3, …
     let points: Vec<[f32; 3]> = (0..6).map(|i| [i as f32 * 0.1, 0.0, 0.0]).collect();
-    let params = DynamicDbscanParams { distances: DistanceMode::AllPairs, bin_width: 0.04, ..defaults() };
+    let params = DynamicDbscanParams {
+        distances: DistanceMode::AllPairs,
+        bin_width: 0.04,
+        ..defaults()
+    };
     let e = estimate(&points, &params);
     for peak in [e.peak_2d, e.peak_3d] {
         assert!((peak.expect("a peak") - 0.1).abs() < 1e-6, "{peak:?}"); // bin 2's centre
@@ -109,7 +151,10 @@ fn all_pairs_counts_every_pair_within_max_distance() {
     // Points farther apart than max_distance leave no sample: eps_default stands in.
     let far = [[0.0, 0.0, 0.0], [5.0, 0.0, 0.0]];
     let e = estimate(&far, &params);
-    assert_eq!((e.peak_2d, e.peak_3d, e.eps), (None, None, params.eps_default));
+    assert_eq!(
+        (e.peak_2d, e.peak_3d, e.eps),
+        (None, None, params.eps_default)
+    );
 }
 
 // ---- Step 2 ----
@@ -131,24 +176,45 @@ fn eps_rises_until_clustered_points_outnumber_noise() {
 #[test]
 fn a_frame_of_uniform_noise_stops_after_max_raise_steps_or_at_eps_high() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let noise: Vec<[f32; 3]> =
-        (0..40).map(|_| [rng.random_range(0.0..30.0), rng.random_range(0.0..30.0), rng.random_range(0.0..3.0)]).collect();
+    let noise: Vec<[f32; 3]> = (0..40)
+        .map(|_| {
+            [
+                rng.random_range(0.0..30.0),
+                rng.random_range(0.0..30.0),
+                rng.random_range(0.0..3.0),
+            ]
+        })
+        .collect();
     // eps_high 1 (the default is 0.5): room for all 20 steps.
-    let high = DynamicDbscanParams { eps_high: 1.0, ..defaults() };
+    let high = DynamicDbscanParams {
+        eps_high: 1.0,
+        ..defaults()
+    };
     let raised = raise(&noise, &high, 0.2).expect("valid");
     assert_eq!(raised.steps, 20);
     assert!((raised.run.eps - 0.8).abs() < 1e-5, "{}", raised.run.eps);
     assert_eq!(raised.run.clustering.n_clusters, 0);
     // Exact binary steps: 0.25 → 0.375 → 0.5 → 0.625 → 0.75 = eps_high, then stop.
-    let capped = DynamicDbscanParams { eps_step_up: 0.125, eps_high: 0.75, ..defaults() };
+    let capped = DynamicDbscanParams {
+        eps_step_up: 0.125,
+        eps_high: 0.75,
+        ..defaults()
+    };
     let raised = raise(&noise, &capped, 0.25).expect("valid");
     assert_eq!((raised.steps, raised.run.eps), (4, 0.75));
     // A step that would overshoot lands on eps_high.
-    let uneven = DynamicDbscanParams { eps_step_up: 0.4, eps_high: 0.75, ..defaults() };
+    let uneven = DynamicDbscanParams {
+        eps_step_up: 0.4,
+        eps_high: 0.75,
+        ..defaults()
+    };
     let raised = raise(&noise, &uneven, 0.25).expect("valid");
     assert_eq!((raised.steps, raised.run.eps), (2, 0.75));
     // max_raise_steps 0 disables the step.
-    let off = DynamicDbscanParams { max_raise_steps: 0, ..defaults() };
+    let off = DynamicDbscanParams {
+        max_raise_steps: 0,
+        ..defaults()
+    };
     assert_eq!(raise(&noise, &off, 0.2).expect("valid").steps, 0);
 }
 
@@ -161,13 +227,20 @@ fn a_blob_above_a_tall_person_is_split_off_by_lowering_eps() {
     points.extend(column(2.2, 2.3));
     assert!(height(&points) > 1.95);
     let start = run(&points, &unscaled_min_pts_4(), 0.45).expect("valid");
-    assert_eq!(start.clustering.n_clusters, 1, "the 0.4 m gap is within 0.45");
+    assert_eq!(
+        start.clustering.n_clusters, 1,
+        "the 0.4 m gap is within 0.45"
+    );
     let lowered = lower(&points, &unscaled_min_pts_4(), start, height(&points)).expect("valid");
     // 0.45 → 0.42 → 0.39 < 0.4: two clusters.
     assert_eq!((lowered.steps, lowered.reverted), (2, false));
     assert!(lowered.run.clustering.n_clusters >= 2);
     let labels = &lowered.run.clustering.labels;
-    assert_ne!(labels[0], labels[labels.len() - 1], "person and blob differ");
+    assert_ne!(
+        labels[0],
+        labels[labels.len() - 1],
+        "person and blob differ"
+    );
 }
 
 #[test]
@@ -177,7 +250,13 @@ fn a_short_cloud_is_left_alone() {
     points.extend(column(1.6, 1.7));
     let start = run(&points, &unscaled_min_pts_4(), 0.45).expect("valid");
     assert_eq!(start.clustering.n_clusters, 1);
-    let lowered = lower(&points, &unscaled_min_pts_4(), start.clone(), height(&points)).expect("valid");
+    let lowered = lower(
+        &points,
+        &unscaled_min_pts_4(),
+        start.clone(),
+        height(&points),
+    )
+    .expect("valid");
     assert_eq!((lowered.steps, lowered.reverted), (0, false));
     assert_eq!(lowered.run, start);
 }
@@ -186,7 +265,11 @@ fn a_short_cloud_is_left_alone() {
 fn lowering_stops_at_eps_low_and_keeps_the_input_when_it_never_splits() {
     // A uniform 2.5 m column is one cluster down to eps 0.1: lowering cannot split it.
     let points = column(0.0, 2.5);
-    let params = DynamicDbscanParams { delta_e: 0.125, eps_low: 0.125, ..unscaled_min_pts_4() };
+    let params = DynamicDbscanParams {
+        delta_e: 0.125,
+        eps_low: 0.125,
+        ..unscaled_min_pts_4()
+    };
     let start = run(&points, &params, 0.5).expect("valid");
     let lowered = lower(&points, &params, start.clone(), height(&points)).expect("valid");
     // 0.5 → 0.375 → 0.25 → 0.125 = eps_low; 0.0 would be below it.
@@ -205,13 +288,25 @@ fn clusters_at(centres: &[[f32; 3]]) -> (Vec<[f32; 3]>, Clustering) {
     let mut points = Vec::new();
     let mut labels = Vec::new();
     for (label, c) in centres.iter().enumerate() {
-        for d in [[-0.05, 0.0, 0.0], [0.05, 0.0, 0.0], [0.0, -0.05, 0.0], [0.0, 0.05, 0.0]] {
+        for d in [
+            [-0.05, 0.0, 0.0],
+            [0.05, 0.0, 0.0],
+            [0.0, -0.05, 0.0],
+            [0.0, 0.05, 0.0],
+        ] {
             points.push([c[0] + d[0], c[1] + d[1], c[2] + d[2]]);
             labels.push(label as i32);
         }
     }
     let core = vec![true; labels.len()];
-    (points, Clustering { labels, n_clusters: centres.len(), core })
+    (
+        points,
+        Clustering {
+            labels,
+            n_clusters: centres.len(),
+            core,
+        },
+    )
 }
 
 #[test]
@@ -230,7 +325,12 @@ fn clusters_with_close_centroids_merge() {
 #[test]
 fn merging_is_transitive_and_relabels_by_lowest_point_index() {
     // A–B and B–C are 0.4 apart, A–C 0.8: one cluster. D is far away.
-    let (points, mut clustering) = clusters_at(&[[0.0, 0.0, 1.0], [5.0, 0.0, 1.0], [0.4, 0.0, 1.0], [0.8, 0.0, 1.0]]);
+    let (points, mut clustering) = clusters_at(&[
+        [0.0, 0.0, 1.0],
+        [5.0, 0.0, 1.0],
+        [0.4, 0.0, 1.0],
+        [0.8, 0.0, 1.0],
+    ]);
     clustering.labels[1] = NOISE;
     let merged = merge(&points, &clustering, &defaults());
     assert_eq!((merged.n_clusters, merged.merges), (2, 2));
@@ -245,30 +345,66 @@ fn merging_is_transitive_and_relabels_by_lowest_point_index() {
 fn merge_in_2d_ignores_height() {
     // A drone 1 m above a person: apart in 3-D, the same place in 2-D.
     let (points, clustering) = clusters_at(&[[0.0, 0.0, 1.0], [0.0, 0.0, 2.0]]);
-    let spatial = DynamicDbscanParams { merge_in_2d: false, merge_max_gap: None, ..defaults() };
+    let spatial = DynamicDbscanParams {
+        merge_in_2d: false,
+        merge_max_gap: None,
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &spatial).n_clusters, 2);
-    let flat = DynamicDbscanParams { merge_in_2d: true, merge_max_gap: None, ..defaults() };
+    let flat = DynamicDbscanParams {
+        merge_in_2d: true,
+        merge_max_gap: None,
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &flat).n_clusters, 1);
 }
 
 /// 8 points: the corners of a 0.1 m box around (x, y) from `z_low` to `z_high`.
 fn slab(x: f32, y: f32, z_low: f32, z_high: f32) -> Vec<[f32; 3]> {
-    [z_low, z_high].into_iter().flat_map(|z| [[x, y, z], [x + 0.1, y, z], [x, y + 0.1, z], [x + 0.1, y + 0.1, z]]).collect()
+    [z_low, z_high]
+        .into_iter()
+        .flat_map(|z| {
+            [
+                [x, y, z],
+                [x + 0.1, y, z],
+                [x, y + 0.1, z],
+                [x + 0.1, y + 0.1, z],
+            ]
+        })
+        .collect()
 }
 
 fn labelled(pieces: &[Vec<[f32; 3]>]) -> (Vec<[f32; 3]>, Clustering) {
     let points: Vec<[f32; 3]> = pieces.concat();
-    let labels: Vec<i32> = pieces.iter().enumerate().flat_map(|(l, p)| vec![l as i32; p.len()]).collect();
+    let labels: Vec<i32> = pieces
+        .iter()
+        .enumerate()
+        .flat_map(|(l, p)| vec![l as i32; p.len()])
+        .collect();
     let core = vec![true; labels.len()];
-    (points, Clustering { labels, n_clusters: pieces.len(), core })
+    (
+        points,
+        Clustering {
+            labels,
+            n_clusters: pieces.len(),
+            core,
+        },
+    )
 }
 
 #[test]
 fn vertical_gap_is_zero_for_overlapping_or_touching_ranges() {
     assert_eq!(vertical_gap((0.0, 1.0), (0.5, 1.5)), 0.0);
     assert_eq!(vertical_gap((0.0, 1.0), (1.0, 1.5)), 0.0);
-    assert_eq!(vertical_gap((0.2, 0.3), (0.0, 1.0)), 0.0, "one inside the other");
-    assert!((vertical_gap((1.8, 2.0), (0.0, 1.2)) - 0.6).abs() < 1e-6, "order does not matter");
+    assert_eq!(
+        vertical_gap((0.2, 0.3), (0.0, 1.0)),
+        0.0,
+        "one inside the other"
+    );
+    assert!(
+        (vertical_gap((1.8, 2.0), (0.0, 1.2)) - 0.6).abs() < 1e-6,
+        "order does not matter"
+    );
 }
 
 #[test]
@@ -282,17 +418,33 @@ fn the_gap_guard_merges_body_pieces_but_not_a_drone_above_the_head() {
     // The defaults: 2-D merge with a 0.5 m guard.
     let merged = merge(&points, &clustering, &defaults());
     assert_eq!(defaults().merge_max_gap, Some(0.5));
-    assert_eq!((merged.n_clusters, merged.merges), (2, 1), "{:?}", merged.labels);
-    assert!(merged.labels[..16].iter().all(|&l| l == 0) && merged.labels[16..].iter().all(|&l| l == 1));
+    assert_eq!(
+        (merged.n_clusters, merged.merges),
+        (2, 1),
+        "{:?}",
+        merged.labels
+    );
+    assert!(
+        merged.labels[..16].iter().all(|&l| l == 0) && merged.labels[16..].iter().all(|&l| l == 1)
+    );
     // Without the guard the drone joins the walker; with a guard below the legs–torso
     // gap nothing merges.
-    let unguarded = DynamicDbscanParams { merge_max_gap: None, ..defaults() };
+    let unguarded = DynamicDbscanParams {
+        merge_max_gap: None,
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &unguarded).n_clusters, 1);
-    let tight = DynamicDbscanParams { merge_max_gap: Some(0.05), ..defaults() };
+    let tight = DynamicDbscanParams {
+        merge_max_gap: Some(0.05),
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &tight).n_clusters, 3);
     // The guard is a gap, not a centroid distance: touching pieces merge at guard 0.
     let (points, clustering) = labelled(&[slab(0.0, 0.0, 0.0, 0.8), slab(0.0, 0.1, 0.8, 1.5)]);
-    let zero = DynamicDbscanParams { merge_max_gap: Some(0.0), ..defaults() };
+    let zero = DynamicDbscanParams {
+        merge_max_gap: Some(0.0),
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &zero).n_clusters, 1);
 }
 
@@ -300,9 +452,17 @@ fn the_gap_guard_merges_body_pieces_but_not_a_drone_above_the_head() {
 fn the_gap_guard_also_applies_to_the_3d_distance() {
     // Two thin slabs 0.4 m apart in z (centroids 0.4 m apart, within 0.47 in 3-D).
     let (points, clustering) = labelled(&[slab(0.0, 0.0, 1.0, 1.0), slab(0.0, 0.0, 1.4, 1.4)]);
-    let spatial = DynamicDbscanParams { merge_in_2d: false, merge_max_gap: None, ..defaults() };
+    let spatial = DynamicDbscanParams {
+        merge_in_2d: false,
+        merge_max_gap: None,
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &spatial).n_clusters, 1);
-    let guarded = DynamicDbscanParams { merge_in_2d: false, merge_max_gap: Some(0.3), ..defaults() };
+    let guarded = DynamicDbscanParams {
+        merge_in_2d: false,
+        merge_max_gap: Some(0.3),
+        ..defaults()
+    };
     assert_eq!(merge(&points, &clustering, &guarded).n_clusters, 2);
 }
 
@@ -321,17 +481,33 @@ fn height_of_clustered_ignores_clutter_and_floor_ghosts() {
     assert!((height_for(&points, &run.clustering, HeightOf::Cloud) - 3.0).abs() < 1e-5);
     assert!((height_for(&points, &run.clustering, HeightOf::Clustered) - 1.7).abs() < 1e-5);
     // No cluster: height 0.
-    let none = Clustering { labels: vec![NOISE; points.len()], n_clusters: 0, core: vec![false; points.len()] };
+    let none = Clustering {
+        labels: vec![NOISE; points.len()],
+        n_clusters: 0,
+        core: vec![false; points.len()],
+    };
     assert_eq!(height_for(&points, &none, HeightOf::Clustered), 0.0);
     // The whole algorithm: measured on the clustered points, step 3 leaves the walker
     // alone; measured on the cloud, it lowers eps (and here reverts, the column never
     // splits).
     let clustered = dynamic_dbscan(&points, &unscaled_min_pts_4()).expect("valid");
-    assert_eq!((clustered.trace.lower_steps, clustered.n_clusters), (0, 1), "{:?}", clustered.trace);
+    assert_eq!(
+        (clustered.trace.lower_steps, clustered.n_clusters),
+        (0, 1),
+        "{:?}",
+        clustered.trace
+    );
     assert!(clustered.trace.height < 1.95);
-    let cloud = DynamicDbscanParams { height_of: HeightOf::Cloud, ..unscaled_min_pts_4() };
+    let cloud = DynamicDbscanParams {
+        height_of: HeightOf::Cloud,
+        ..unscaled_min_pts_4()
+    };
     let whole = dynamic_dbscan(&points, &cloud).expect("valid");
-    assert!(whole.trace.height > 1.95 && whole.trace.lower_steps > 0, "{:?}", whole.trace);
+    assert!(
+        whole.trace.height > 1.95 && whole.trace.lower_steps > 0,
+        "{:?}",
+        whole.trace
+    );
 }
 
 // ---- The whole algorithm ----
@@ -340,11 +516,22 @@ fn height_of_clustered_ignores_clutter_and_floor_ghosts() {
 fn empty_single_and_non_finite_frames_are_noise() {
     let eps = defaults().eps_default;
     let empty = dynamic_dbscan(&[], &defaults()).expect("valid");
-    assert_eq!((empty.labels.len(), empty.n_clusters, empty.eps), (0, 0, eps));
-    let single = DynamicDbscanParams { min_pts: 1, ..defaults() };
+    assert_eq!(
+        (empty.labels.len(), empty.n_clusters, empty.eps),
+        (0, 0, eps)
+    );
+    let single = DynamicDbscanParams {
+        min_pts: 1,
+        ..defaults()
+    };
     let one = dynamic_dbscan(&[[1.0, 2.0, 0.5]], &single).expect("valid");
     assert_eq!((one.labels, one.n_clusters, one.eps), (vec![NOISE], 0, eps));
-    let nan = [[f32::NAN, 0.0, 0.0], [0.0, f32::INFINITY, 0.0], [0.0, 0.0, f32::NAN], [1.0, 1.0, 1.0]];
+    let nan = [
+        [f32::NAN, 0.0, 0.0],
+        [0.0, f32::INFINITY, 0.0],
+        [0.0, 0.0, f32::NAN],
+        [1.0, 1.0, 1.0],
+    ];
     let out = dynamic_dbscan(&nan, &defaults()).expect("valid");
     assert_eq!((out.labels, out.n_clusters), (vec![NOISE; 4], 0));
 }
@@ -352,7 +539,11 @@ fn empty_single_and_non_finite_frames_are_noise() {
 #[test]
 fn two_blobs_with_clutter_and_nan_give_two_clusters() {
     // Two 3 × 3 × 3 blobs (spacing 0.1) 2 m apart, two far clutter points and a NaN.
-    let blob = |x: f32| -> Vec<[f32; 3]> { (0..3).flat_map(|k| grid(3, 0.1, [x, 0.0, 1.0 + 0.1 * k as f32])).collect() };
+    let blob = |x: f32| -> Vec<[f32; 3]> {
+        (0..3)
+            .flat_map(|k| grid(3, 0.1, [x, 0.0, 1.0 + 0.1 * k as f32]))
+            .collect()
+    };
     let mut points = blob(0.0);
     points.push([5.0, 5.0, 0.0]);
     points.extend(blob(2.0));
@@ -371,18 +562,91 @@ fn two_blobs_with_clutter_and_nan_give_two_clusters() {
 #[test]
 fn invalid_params_are_errors_naming_the_key() {
     let cases = [
-        (DynamicDbscanParams { alpha: 0.0, beta: 0.0, ..defaults() }, "config.alpha"),
-        (DynamicDbscanParams { beta: -1.0, ..defaults() }, "config.beta"),
-        (DynamicDbscanParams { eps_low: 1.0, ..defaults() }, "config.eps_low: must be below eps_high"),
-        (DynamicDbscanParams { bin_width: 0.0, ..defaults() }, "config.bin_width"),
-        (DynamicDbscanParams { bin_width: 1e-9, ..defaults() }, "config.bin_width"),
-        (DynamicDbscanParams { eps_default: 2.0, ..defaults() }, "config.eps_default"),
-        (DynamicDbscanParams { delta_e: f32::NAN, ..defaults() }, "config.delta_e"),
-        (DynamicDbscanParams { delta_e: 1e-5, ..defaults() }, "config.delta_e"),
-        (DynamicDbscanParams { min_pts: 0, ..defaults() }, "config.min_pts"),
-        (DynamicDbscanParams { z_scale: 0.0, ..defaults() }, "config.z_scale"),
-        (DynamicDbscanParams { merge_max_gap: Some(-0.1), ..defaults() }, "config.merge_max_gap"),
-        (DynamicDbscanParams { merge_max_gap: Some(f32::NAN), ..defaults() }, "config.merge_max_gap"),
+        (
+            DynamicDbscanParams {
+                alpha: 0.0,
+                beta: 0.0,
+                ..defaults()
+            },
+            "config.alpha",
+        ),
+        (
+            DynamicDbscanParams {
+                beta: -1.0,
+                ..defaults()
+            },
+            "config.beta",
+        ),
+        (
+            DynamicDbscanParams {
+                eps_low: 1.0,
+                ..defaults()
+            },
+            "config.eps_low: must be below eps_high",
+        ),
+        (
+            DynamicDbscanParams {
+                bin_width: 0.0,
+                ..defaults()
+            },
+            "config.bin_width",
+        ),
+        (
+            DynamicDbscanParams {
+                bin_width: 1e-9,
+                ..defaults()
+            },
+            "config.bin_width",
+        ),
+        (
+            DynamicDbscanParams {
+                eps_default: 2.0,
+                ..defaults()
+            },
+            "config.eps_default",
+        ),
+        (
+            DynamicDbscanParams {
+                delta_e: f32::NAN,
+                ..defaults()
+            },
+            "config.delta_e",
+        ),
+        (
+            DynamicDbscanParams {
+                delta_e: 1e-5,
+                ..defaults()
+            },
+            "config.delta_e",
+        ),
+        (
+            DynamicDbscanParams {
+                min_pts: 0,
+                ..defaults()
+            },
+            "config.min_pts",
+        ),
+        (
+            DynamicDbscanParams {
+                z_scale: 0.0,
+                ..defaults()
+            },
+            "config.z_scale",
+        ),
+        (
+            DynamicDbscanParams {
+                merge_max_gap: Some(-0.1),
+                ..defaults()
+            },
+            "config.merge_max_gap",
+        ),
+        (
+            DynamicDbscanParams {
+                merge_max_gap: Some(f32::NAN),
+                ..defaults()
+            },
+            "config.merge_max_gap",
+        ),
     ];
     for (params, key) in cases {
         let err = dynamic_dbscan(&[], &params).expect_err(key);

@@ -5,7 +5,14 @@ use runtime_sdk::prelude::*;
 #[test]
 fn config_defaults_and_unknown_keys() {
     let config: DbscanParams = serde_json::from_str("{}").expect("empty config");
-    assert_eq!(config, DbscanParams { eps: 0.2, min_pts: 4, z_scale: 1.0 });
+    assert_eq!(
+        config,
+        DbscanParams {
+            eps: 0.2,
+            min_pts: 4,
+            z_scale: 1.0
+        }
+    );
     let partial: DbscanParams = serde_json::from_str(r#"{"eps": 0.5}"#).expect("partial config");
     assert_eq!((partial.eps, partial.min_pts), (0.5, 4));
     assert!(serde_json::from_str::<DbscanParams>(r#"{"epsilon": 0.5}"#).is_err());
@@ -14,17 +21,40 @@ fn config_defaults_and_unknown_keys() {
 #[test]
 fn validate_rejects_bad_configs() {
     assert!(Dbscan::validate(&DbscanParams::default()).is_ok());
-    let err = Dbscan::validate(&DbscanParams { eps: -1.0, ..DbscanParams::default() }).expect_err("invalid eps");
+    let err = Dbscan::validate(&DbscanParams {
+        eps: -1.0,
+        ..DbscanParams::default()
+    })
+    .expect_err("invalid eps");
     assert!(err.0.contains("config.eps"), "{err:?}");
-    assert!(Dbscan::new(DbscanParams { min_pts: 0, ..DbscanParams::default() }).is_err());
+    assert!(
+        Dbscan::new(DbscanParams {
+            min_pts: 0,
+            ..DbscanParams::default()
+        })
+        .is_err()
+    );
 }
 
 #[test]
 fn a_cloud_comes_back_labelled_with_header_points_and_eps() {
-    let mut node = Dbscan::new(DbscanParams { eps: 0.3, min_pts: 2, z_scale: 1.0 }).expect("valid config");
-    let at = |x: f32| Point { x, power: x, ..Point::default() };
+    let mut node = Dbscan::new(DbscanParams {
+        eps: 0.3,
+        min_pts: 2,
+        z_scale: 1.0,
+    })
+    .expect("valid config");
+    let at = |x: f32| Point {
+        x,
+        power: x,
+        ..Point::default()
+    };
     let cloud = PointCloud {
-        header: Header { seq: 7, stamp_ns: 42, frame_id: "radar".into() },
+        header: Header {
+            seq: 7,
+            stamp_ns: 42,
+            frame_id: "radar".into(),
+        },
         points: vec![at(0.0), at(0.25), at(5.0), at(9.0), at(9.125)],
     };
     let out = node.cluster(cloud.clone()).expect("clusters");

@@ -19,7 +19,11 @@ fn a_persistent_slow_point_becomes_clutter_at_the_min_hits_frame() {
     assert_eq!(f.frame(&[chair()]), [true], "third frame of three: clutter");
     // Same cell, slightly moved, in the same frame as a fast point in the same cell.
     let fast = Point { v: 1.5, ..chair() };
-    assert_eq!(f.frame(&[at(0.9, 3.1, 0.2, -0.1), fast]), [true, false], "a fast point is never clutter");
+    assert_eq!(
+        f.frame(&[at(0.9, 3.1, 0.2, -0.1), fast]),
+        [true, false],
+        "a fast point is never clutter"
+    );
 }
 
 #[test]
@@ -29,7 +33,11 @@ fn speed_threshold_is_strict_and_fast_points_leave_no_history() {
     for _ in 0..5 {
         assert_eq!(f.frame(&[at_threshold]), [false]);
     }
-    assert_eq!(f.frame(&[chair()]), [false], "the fast frames did not count as hits");
+    assert_eq!(
+        f.frame(&[chair()]),
+        [false],
+        "the fast frames did not count as hits"
+    );
 }
 
 #[test]
@@ -67,7 +75,10 @@ fn many_points_in_one_cell_count_once_per_frame() {
     let mut f = filter();
     let crowd = vec![chair(); 10];
     assert!(f.frame(&crowd).iter().all(|c| !c));
-    assert!(f.frame(&crowd).iter().all(|c| !c), "10 points are still one hit of this frame");
+    assert!(
+        f.frame(&crowd).iter().all(|c| !c),
+        "10 points are still one hit of this frame"
+    );
     assert!(f.frame(&crowd).iter().all(|&c| c));
 }
 
@@ -100,11 +111,25 @@ fn a_person_who_stops_is_protected_for_protect_frames_then_fades_like_furniture(
     }
     // The chair is clutter from its third slow frame on; the walker only once the moving
     // point is 6 frames old.
-    assert_eq!(chair, [false, true, true, true, true, true, true, true, true, true, true, true]);
-    assert_eq!(walker, [false, false, false, false, false, true, true, true, true, true, true, true]);
+    assert_eq!(
+        chair,
+        [
+            false, true, true, true, true, true, true, true, true, true, true, true
+        ]
+    );
+    assert_eq!(
+        walker,
+        [
+            false, false, false, false, false, true, true, true, true, true, true, true
+        ]
+    );
     // Without protection the walker is clutter like the chair.
     let mut plain = filter();
     plain.frame(&[walker_moving]);
     let out: Vec<bool> = (0..4).map(|_| plain.frame(&[walker_still])[0]).collect();
-    assert_eq!(out, [false, false, true, true], "clutter from its third slow frame");
+    assert_eq!(
+        out,
+        [false, false, true, true],
+        "clutter from its third slow frame"
+    );
 }

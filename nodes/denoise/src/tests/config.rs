@@ -17,9 +17,21 @@ fn error_of(json: &str) -> String {
 fn defaults_partial_configs_and_unknown_keys() {
     let config: DenoiseConfig = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, DenoiseConfig::default());
-    assert_eq!((config.outlier, config.radius, config.voxel_leaf, config.max_pending), (OutlierMode::Radius, 0.55, 0.0, 1000));
-    let partial: DenoiseConfig = serde_json::from_str(r#"{"outlier": "statistical", "k": 6}"#).expect("partial");
-    assert_eq!((partial.outlier, partial.k, partial.std_ratio), (OutlierMode::Statistical, 6, 1.0));
+    assert_eq!(
+        (
+            config.outlier,
+            config.radius,
+            config.voxel_leaf,
+            config.max_pending
+        ),
+        (OutlierMode::Radius, 0.55, 0.0, 1000)
+    );
+    let partial: DenoiseConfig =
+        serde_json::from_str(r#"{"outlier": "statistical", "k": 6}"#).expect("partial");
+    assert_eq!(
+        (partial.outlier, partial.k, partial.std_ratio),
+        (OutlierMode::Statistical, 6, 1.0)
+    );
     assert!(validate_json("{}").is_ok());
     assert!(error_of(r#"{"voxel_size": 0.1}"#).contains("voxel_size"));
     assert!(error_of(r#"{"outlier": "median"}"#).starts_with("config.outlier"));
@@ -27,9 +39,18 @@ fn defaults_partial_configs_and_unknown_keys() {
 
 #[test]
 fn bad_values_name_their_key() {
-    assert_eq!(error_of(r#"{"voxel_leaf": -1}"#), "config.voxel_leaf: must be finite and >= 0 (got -1)");
-    assert_eq!(error_of(r#"{"x_min": 4}"#), "config.x_max: must be >= x_min (got 3 < 4)");
-    assert_eq!(error_of(r#"{"clutter_min_hits": 30}"#), "config.clutter_min_hits: must be within 1..=20 (got 30)");
+    assert_eq!(
+        error_of(r#"{"voxel_leaf": -1}"#),
+        "config.voxel_leaf: must be finite and >= 0 (got -1)"
+    );
+    assert_eq!(
+        error_of(r#"{"x_min": 4}"#),
+        "config.x_max: must be >= x_min (got 3 < 4)"
+    );
+    assert_eq!(
+        error_of(r#"{"clutter_min_hits": 30}"#),
+        "config.clutter_min_hits: must be within 1..=20 (got 30)"
+    );
     for (json, key) in [
         (r#"{"z_max": -1}"#, "config.z_max"),
         (r#"{"y_min": 9}"#, "config.y_max"),
@@ -42,10 +63,17 @@ fn bad_values_name_their_key() {
         (r#"{"radius": 0}"#, "config.radius"),
         (r#"{"max_pending": 0}"#, "config.max_pending"),
     ] {
-        assert!(error_of(json).starts_with(key), "{json}: {}", error_of(json));
+        assert!(
+            error_of(json).starts_with(key),
+            "{json}: {}",
+            error_of(json)
+        );
     }
     // JSON has no NaN; a NaN from code is still caught.
-    let nan = DenoiseConfig { std_ratio: f32::NAN, ..DenoiseConfig::default() };
+    let nan = DenoiseConfig {
+        std_ratio: f32::NAN,
+        ..DenoiseConfig::default()
+    };
     assert!(Denoise::new(nan).is_err_and(|e| e.0.starts_with("config.std_ratio")));
 }
 
@@ -53,7 +81,12 @@ fn bad_values_name_their_key() {
 fn every_config_key_is_documented() {
     let documented: Vec<&str> = Denoise::config_docs().into_iter().map(|(k, _)| k).collect();
     let value = serde_json::to_value(DenoiseConfig::default()).expect("serialisable");
-    let keys: Vec<&str> = value.as_object().expect("an object").keys().map(String::as_str).collect();
+    let keys: Vec<&str> = value
+        .as_object()
+        .expect("an object")
+        .keys()
+        .map(String::as_str)
+        .collect();
     assert_eq!(documented.len(), keys.len());
     assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
 }

@@ -1,7 +1,8 @@
 use super::{cloud, line_cloud, object, pt, truth};
-use crate::csv::{Row, header, line, quoted};
+use crate::csv::{Row, header, header_of, line, quoted};
 use crate::{Dataset, FeatureDataset, FeatureDatasetConfig, Features};
 use runtime_sdk::prelude::*;
+use runtime_sdk::schemas::FeatureSet;
 
 const HEADER: &str = "scenario,seq,stamp_ns,cluster_id,object_id,label,purity,center_x,center_y,center_z,\
 extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";
@@ -32,17 +33,44 @@ fn header_and_rows_in_the_documented_format() {
     d.push_clusters(c).unwrap();
     d.push_truth(t).unwrap();
     // Cluster 0: x 0, 1, 2 → centre 1, extent 2; 2 of 3 points from human 3.
-    let want = format!("{HEADER}\nwalk,7,700,0,3,1,0.6666667,1,0,0,2,0,0,10,1,3,0\nwalk,7,700,1,4,0,1,3,0,0,0,0,0,10,1,1,0\n");
+    let want = format!(
+        "{HEADER}\nwalk,7,700,0,3,1,0.6666667,1,0,0,2,0,0,10,1,3,0\nwalk,7,700,1,4,0,1,3,0,0,0,0,0,10,1,1,0\n"
+    );
     assert_eq!(text(&d), want);
     assert_eq!((d.rows, d.frames, d.balance), (2, 1, [0, 1, 1]));
 }
 
 #[test]
 fn floats_are_shortest_round_trip_and_scenarios_quoted() {
-    let values = [0.1, -2.5, 1e-7, 3e9, 0.0, 1.0, 123.456, -0.3, 42.0, f32::MIN_POSITIVE];
-    let row = Row { scenario: "a,b", seq: 1, stamp_ns: 2, cluster_id: 3, object_id: -1, label: -1, purity: 0.75, values: &values };
+    let values = [
+        0.1,
+        -2.5,
+        1e-7,
+        3e9,
+        0.0,
+        1.0,
+        123.456,
+        -0.3,
+        42.0,
+        f32::MIN_POSITIVE,
+    ];
+    let row = Row {
+        scenario: "a,b",
+        seq: 1,
+        stamp_ns: 2,
+        cluster_id: 3,
+        object_id: -1,
+        label: -1,
+        purity: 0.75,
+        values: &values,
+    };
     let l = line(&row);
-    assert!(l.starts_with("\"a,b\",1,2,3,-1,-1,0.75,0.1,-2.5,0.0000001,3000000000,0,1,123.456,-0.3,42,"), "{l}");
+    assert!(
+        l.starts_with(
+            "\"a,b\",1,2,3,-1,-1,0.75,0.1,-2.5,0.0000001,3000000000,0,1,123.456,-0.3,42,"
+        ),
+        "{l}"
+    );
     let last: f32 = l.rsplit(',').next().unwrap().parse().unwrap();
     assert_eq!(last, f32::MIN_POSITIVE);
     assert_eq!(quoted("say \"hi\""), "\"say \"\"hi\"\"\"");
@@ -68,7 +96,11 @@ fn joins_in_any_arrival_order() {
     d.push_truth(t3).unwrap();
     assert_eq!((d.frames, d.pending(), d.evicted()), (3, 0, 0));
     let written = text(&d);
-    let seqs: Vec<&str> = written.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    let seqs: Vec<&str> = written
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
     assert_eq!(seqs, ["1", "1", "2", "2", "3", "3"]);
 }
 
@@ -92,7 +124,10 @@ fn buffers_are_bounded_and_evictions_counted() {
     d.push_truth(t4).unwrap();
     assert_eq!(d.frames, 1);
     let summary = d.finish().unwrap();
-    assert!(summary.contains("evicted: 4, unmatched at end: 3"), "{summary}");
+    assert!(
+        summary.contains("evicted: 4, unmatched at end: 3"),
+        "{summary}"
+    );
 }
 
 #[test]
@@ -103,7 +138,10 @@ fn point_count_mismatch_is_an_error_naming_seq_and_lengths() {
     d.push_features(f).unwrap();
     d.push_truth(t).unwrap();
     let err = d.push_clusters(c).expect_err("mismatch").to_string();
-    assert!(err.contains("seq 5") && err.contains("5 points") && err.contains("4 point_labels"), "{err}");
+    assert!(
+        err.contains("seq 5") && err.contains("5 points") && err.contains("4 point_labels"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -123,17 +161,24 @@ fn objects_of_other_classes_are_written_as_noise_and_counted() {
     let c = cloud(1, vec![pt(0.0, 0.0, 0.0, 0.0, 1.0)], &[0]);
     d.push_features(Features::compute(&c).unwrap()).unwrap();
     d.push_clusters(c).unwrap();
-    d.push_truth(truth(1, &[2], vec![object(2, Class::NonHuman)])).unwrap();
+    d.push_truth(truth(1, &[2], vec![object(2, Class::NonHuman)]))
+        .unwrap();
     assert_eq!((d.balance, d.unclassed), ([1, 0, 0], 1));
     assert!(text(&d).ends_with("\nwalk,1,100,0,2,-1,1,0,0,0,0,0,0,1,0,1,0\n"));
-    assert!(d.summary().contains("1 rows of objects that are neither drone nor human"));
+    assert!(
+        d.summary()
+            .contains("1 rows of objects that are neither drone nor human")
+    );
 }
 
 #[test]
 fn file_is_created_with_parent_dirs_and_complete_after_finish() {
     let dir = std::env::temp_dir().join(format!("feature-dataset-test-{}", std::process::id()));
     let path = dir.join("a/b/features.csv");
-    let config = FeatureDatasetConfig { path: path.display().to_string(), ..Default::default() };
+    let config = FeatureDatasetConfig {
+        path: path.display().to_string(),
+        ..Default::default()
+    };
     let mut d = Dataset::create(&config).expect("created");
     let (f, c, t) = frame(1);
     d.push_features(f).unwrap();
@@ -141,14 +186,26 @@ fn file_is_created_with_parent_dirs_and_complete_after_finish() {
     d.push_truth(t).unwrap();
     let summary = d.finish().unwrap();
     assert!(summary.contains("2 rows from 1 frames"), "{summary}");
-    assert!(summary.contains("label  0 (drone):        1 ( 50.0 %)"), "{summary}");
+    assert!(
+        summary.contains("label  0 (drone):        1 ( 50.0 %)"),
+        "{summary}"
+    );
     let written = std::fs::read_to_string(&path).unwrap();
     assert_eq!(written.lines().count(), 3);
     // A file where a directory is needed: the error names the key and the path.
     let blocked = path.join("nested.csv");
-    let config = FeatureDatasetConfig { path: blocked.display().to_string(), ..Default::default() };
-    let err = FeatureDataset::new(config).err().expect("unwritable").to_string();
-    assert!(err.contains("config.path") && err.contains(&blocked.display().to_string()), "{err}");
+    let config = FeatureDatasetConfig {
+        path: blocked.display().to_string(),
+        ..Default::default()
+    };
+    let err = FeatureDataset::new(config)
+        .err()
+        .expect("unwritable")
+        .to_string();
+    assert!(
+        err.contains("config.path") && err.contains(&blocked.display().to_string()),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -165,8 +222,58 @@ impl std::io::Write for Broken {
 
 #[test]
 fn write_errors_name_the_output() {
-    let err = Dataset::new(Broken, "out/x.csv".into(), 1).err().expect("header fails").to_string();
-    assert!(err.contains("out/x.csv") && err.contains("disk full"), "{err}");
+    let mut d = Dataset::new(Broken, "out/x.csv".into(), 1).unwrap();
+    let (f, c, t) = frame(1);
+    d.push_features(f).unwrap();
+    d.push_clusters(c).unwrap();
+    let err = d.push_truth(t).err().expect("header fails").to_string();
+    assert!(
+        err.contains("out/x.csv") && err.contains("disk full"),
+        "{err}"
+    );
+    let err = Dataset::new(Broken, "out/y.csv".into(), 1)
+        .unwrap()
+        .finish()
+        .err()
+        .expect("header fails")
+        .to_string();
+    assert!(
+        err.contains("out/y.csv") && err.contains("disk full"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_header_names_the_frames_feature_set_and_a_change_of_set_is_an_error() {
+    let mut d = dataset(10);
+    let clusters = line_cloud(1, &[0, 0, 0, 1, -1]);
+    let objects = vec![object(3, Class::Human), object(4, Class::Drone)];
+    d.push_features(Features::compute_set(&clusters, FeatureSet::Robust).unwrap())
+        .unwrap();
+    d.push_clusters(clusters).unwrap();
+    d.push_truth(truth(1, &[3, 3, -1, 4, -1], objects)).unwrap();
+    assert!(
+        text(&d).starts_with(&format!("{}\n", header_of(FeatureSet::Robust))),
+        "{}",
+        text(&d)
+    );
+    assert!(header_of(FeatureSet::Robust).ends_with("range_xy,height_above_lowest,extent_z,spread_major,spread_minor,spread_z,power_rank,mean_speed,n_points,velocity_spread"));
+    let (f, c, t) = frame(2);
+    d.push_features(f).unwrap();
+    d.push_clusters(c).unwrap();
+    let err = d
+        .push_truth(t)
+        .err()
+        .expect("paper after robust")
+        .to_string();
+    assert!(
+        err.contains("seq 2") && err.contains("`paper` set") && err.contains("`robust` set"),
+        "{err}"
+    );
+    // A stream without frames still leaves a valid (paper) header.
+    let mut empty = dataset(10);
+    empty.finish().unwrap();
+    assert_eq!(text(&empty), format!("{HEADER}\n"));
 }
 
 #[test]
@@ -175,10 +282,20 @@ fn config_defaults_validation_and_docs() {
     assert_eq!(c.max_pending, 1000);
     assert!(FeatureDataset::validate(&c).is_ok());
     assert!(serde_json::from_str::<FeatureDatasetConfig>(r#"{"paht": "x"}"#).is_err());
-    let err = FeatureDataset::validate(&FeatureDatasetConfig::default()).unwrap_err().to_string();
+    let err = FeatureDataset::validate(&FeatureDatasetConfig::default())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("config.path"), "{err}");
-    let zero = FeatureDatasetConfig { max_pending: 0, ..c };
-    assert!(FeatureDataset::validate(&zero).unwrap_err().to_string().contains("config.max_pending"));
+    let zero = FeatureDatasetConfig {
+        max_pending: 0,
+        ..c
+    };
+    assert!(
+        FeatureDataset::validate(&zero)
+            .unwrap_err()
+            .to_string()
+            .contains("config.max_pending")
+    );
     let documented: Vec<&str> = FeatureDataset::config_docs().iter().map(|d| d.0).collect();
     assert_eq!(documented, ["path", "max_pending", "label_distance"]);
 }
@@ -199,6 +316,13 @@ fn truth_without_point_labels_labels_points_by_the_nearest_object() {
     assert_eq!(rows.len(), 2, "{rows:?}");
     assert!(rows[0].starts_with("walk,3,300,0,9,1,1,"), "{}", rows[0]);
     assert!(rows[1].starts_with("walk,3,300,1,-1,-1,1,"), "{}", rows[1]);
-    let bad = FeatureDatasetConfig { path: "x.csv".into(), label_distance: 0.0, ..Default::default() };
-    assert_eq!(bad.check().unwrap_err().0, "config.label_distance: must be a distance > 0 m, got 0");
+    let bad = FeatureDatasetConfig {
+        path: "x.csv".into(),
+        label_distance: 0.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        bad.check().unwrap_err().0,
+        "config.label_distance: must be a distance > 0 m, got 0"
+    );
 }

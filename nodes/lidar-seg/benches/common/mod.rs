@@ -23,7 +23,11 @@ pub fn ransac_params() -> RansacParams {
 }
 
 pub fn cluster_params() -> ClusterParams {
-    ClusterParams { tolerance: 0.3, min_size: 10, max_size: 25_000 }
+    ClusterParams {
+        tolerance: 0.3,
+        min_size: 10,
+        max_size: 25_000,
+    }
 }
 
 pub fn voxel(points: &[Point]) -> Vec<Point> {
@@ -34,7 +38,13 @@ pub fn voxel(points: &[Point]) -> Vec<Point> {
 pub fn ground(points: &[Point]) -> Vec<[f32; 3]> {
     let finite = Finite::of(points);
     let fit = fit_ground(&finite.xyz, &ransac_params());
-    finite.xyz.iter().zip(&fit.is_ground).filter(|(_, g)| !**g).map(|(p, _)| *p).collect()
+    finite
+        .xyz
+        .iter()
+        .zip(&fit.is_ground)
+        .filter(|(_, g)| !**g)
+        .map(|(p, _)| *p)
+        .collect()
 }
 
 pub fn cluster(xyz: &[[f32; 3]]) -> Clusters {

@@ -25,8 +25,12 @@ impl Node for BackgroundSubtract {
     }
     fn new(c: BackgroundConfig) -> Result<Self, NodeError> {
         Self::validate(&c)?;
-        let params =
-            BackgroundParams { learn_frames: c.learn_frames, cell: c.cell, min_hits: c.min_hits, dilate: c.dilate };
+        let params = BackgroundParams {
+            learn_frames: c.learn_frames,
+            cell: c.cell,
+            min_hits: c.min_hits,
+            dilate: c.dilate,
+        };
         Ok(BackgroundSubtract(Runner::new(
             Self::KIND,
             BackgroundStage::new(params, c.pass_while_learning),

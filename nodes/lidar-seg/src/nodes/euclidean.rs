@@ -9,8 +9,7 @@ pub struct EuclideanCluster(Runner<ClusterStage>);
 impl Node for EuclideanCluster {
     type Config = EuclideanConfig;
     const KIND: &'static str = "euclidean-cluster";
-    const DESCRIPTION: &'static str =
-        "PCL-style Euclidean cluster extraction (k-d tree flood fill); labelled cloud, truth passed through";
+    const DESCRIPTION: &'static str = "PCL-style Euclidean cluster extraction (k-d tree flood fill); labelled cloud, truth passed through";
 
     fn inputs() -> Vec<Port> {
         inputs()
@@ -26,8 +25,16 @@ impl Node for EuclideanCluster {
     }
     fn new(c: EuclideanConfig) -> Result<Self, NodeError> {
         Self::validate(&c)?;
-        let params = ClusterParams { tolerance: c.tolerance, min_size: c.min_size, max_size: c.max_size };
-        Ok(EuclideanCluster(Runner::new(Self::KIND, ClusterStage::euclidean(params), c.max_pending)))
+        let params = ClusterParams {
+            tolerance: c.tolerance,
+            min_size: c.min_size,
+            max_size: c.max_size,
+        };
+        Ok(EuclideanCluster(Runner::new(
+            Self::KIND,
+            ClusterStage::euclidean(params),
+            c.max_pending,
+        )))
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         self.0.on_input(input, out)

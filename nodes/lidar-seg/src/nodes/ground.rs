@@ -33,7 +33,11 @@ impl Node for GroundRansac {
             seed: c.seed,
             refine: c.refine,
         };
-        Ok(GroundRansac(Runner::new(Self::KIND, GroundStage::new(params), c.max_pending)))
+        Ok(GroundRansac(Runner::new(
+            Self::KIND,
+            GroundStage::new(params),
+            c.max_pending,
+        )))
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         self.0.on_input(input, out)

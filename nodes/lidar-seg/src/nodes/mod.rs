@@ -17,15 +17,25 @@ use crate::stage::{Processed, Stage};
 use runtime_sdk::prelude::*;
 
 fn filter_outputs() -> Vec<Port> {
-    vec![Port::of::<PointCloud>("cloud"), Port::of::<ClusteredCloud>("labels"), Port::of::<GroundTruth>("truth")]
+    vec![
+        Port::of::<PointCloud>("cloud"),
+        Port::of::<ClusteredCloud>("labels"),
+        Port::of::<GroundTruth>("truth"),
+    ]
 }
 
 fn cluster_outputs() -> Vec<Port> {
-    vec![Port::of::<ClusteredCloud>("clusters"), Port::of::<GroundTruth>("truth")]
+    vec![
+        Port::of::<ClusteredCloud>("clusters"),
+        Port::of::<GroundTruth>("truth"),
+    ]
 }
 
 fn inputs() -> Vec<Port> {
-    vec![Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth").optional()]
+    vec![
+        Port::of::<PointCloud>("cloud"),
+        Port::of::<GroundTruth>("truth").optional(),
+    ]
 }
 
 struct Runner<S> {
@@ -36,7 +46,11 @@ struct Runner<S> {
 
 impl<S: Stage> Runner<S> {
     fn new(kind: &'static str, stage: S, max_pending: usize) -> Self {
-        Runner { kind, stage, join: TruthJoin::new(max_pending) }
+        Runner {
+            kind,
+            stage,
+            join: TruthJoin::new(max_pending),
+        }
     }
 
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
@@ -57,7 +71,10 @@ impl<S: Stage> Runner<S> {
                 self.join.on_cloud(seq, kept)
             }
             other => {
-                return Err(NodeError::new(format!("{} has no input `{other}`", self.kind)));
+                return Err(NodeError::new(format!(
+                    "{} has no input `{other}`",
+                    self.kind
+                )));
             }
         };
         match aligned.map_err(NodeError::new)? {

@@ -32,7 +32,11 @@ impl Node for RegionGrowing {
             min_size: c.min_size,
             max_size: c.max_size,
         };
-        Ok(RegionGrowing(Runner::new(Self::KIND, ClusterStage::region_growing(params), c.max_pending)))
+        Ok(RegionGrowing(Runner::new(
+            Self::KIND,
+            ClusterStage::region_growing(params),
+            c.max_pending,
+        )))
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
         self.0.on_input(input, out)

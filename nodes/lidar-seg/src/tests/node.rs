@@ -8,53 +8,108 @@ use std::ffi::c_void;
 fn kind(name: &str) -> &'static NodeKindDecl {
     let plugin = unsafe { &*crate::runtime_plugin_declaration() };
     let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds.iter().find(|k| unsafe { k.name.as_str() } == name).expect("kind declared")
+    kinds
+        .iter()
+        .find(|k| unsafe { k.name.as_str() } == name)
+        .expect("kind declared")
 }
 
 unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
     unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
 }
 
-unsafe extern "C" fn collect_output(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
+unsafe extern "C" fn collect_output(
+    ctx: *mut c_void,
+    port: u32,
+    data: *const u8,
+    len: usize,
+) -> i32 {
     let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((port, unsafe { std::slice::from_raw_parts(data, len) }.to_vec()));
+    out.push((
+        port,
+        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
+    ));
     STATUS_OK
 }
 
 fn create(k: &NodeKindDecl, config: &str) -> (Handle, String) {
     let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
     let h = unsafe { (k.create)(RtStr::new(config), &sink) };
     (h, err)
 }
 
 /// Deliver one message on input `port`: (status, error text, outputs as (port, bytes)).
-fn deliver<T: Message>(k: &NodeKindDecl, h: Handle, port: u32, msg: &T) -> (i32, String, Vec<(u32, Vec<u8>)>) {
+fn deliver<T: Message>(
+    k: &NodeKindDecl,
+    h: Handle,
+    port: u32,
+    msg: &T,
+) -> (i32, String, Vec<(u32, Vec<u8>)>) {
     let bytes = schemas::encode(msg).expect("encodable");
     let mut err = String::new();
     let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let err_sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let out_sink = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
+    let err_sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
+    let out_sink = OutputSink {
+        ctx: &mut outputs as *mut _ as *mut c_void,
+        emit: collect_output,
+    };
     let schema = RtStr::new(T::SCHEMA.name);
-    let status = unsafe { (k.on_input)(h, port, schema, bytes.as_ptr(), bytes.len(), &out_sink, &err_sink) };
+    let status = unsafe {
+        (k.on_input)(
+            h,
+            port,
+            schema,
+            bytes.as_ptr(),
+            bytes.len(),
+            &out_sink,
+            &err_sink,
+        )
+    };
     (status, err, outputs)
 }
 
 fn port_names(p: *const PortDecl, n: usize) -> Vec<(String, String, bool)> {
     let decls = unsafe { std::slice::from_raw_parts(p, n) };
-    decls.iter().map(|d| unsafe { (d.name.as_str().to_string(), d.schema.as_str().to_string(), d.required) }).collect()
+    decls
+        .iter()
+        .map(|d| unsafe {
+            (
+                d.name.as_str().to_string(),
+                d.schema.as_str().to_string(),
+                d.required,
+            )
+        })
+        .collect()
 }
 
 fn owned(v: &[(&str, &str, bool)]) -> Vec<(String, String, bool)> {
-    v.iter().map(|(a, b, c)| (a.to_string(), b.to_string(), *c)).collect()
+    v.iter()
+        .map(|(a, b, c)| (a.to_string(), b.to_string(), *c))
+        .collect()
 }
 
 #[test]
 fn four_kinds_with_their_ports() {
-    let inputs = owned(&[("cloud", "PointCloud", true), ("truth", "GroundTruth", false)]);
-    let filters =
-        owned(&[("cloud", "PointCloud", true), ("labels", "ClusteredCloud", true), ("truth", "GroundTruth", true)]);
-    let clusterers = owned(&[("clusters", "ClusteredCloud", true), ("truth", "GroundTruth", true)]);
+    let inputs = owned(&[
+        ("cloud", "PointCloud", true),
+        ("truth", "GroundTruth", false),
+    ]);
+    let filters = owned(&[
+        ("cloud", "PointCloud", true),
+        ("labels", "ClusteredCloud", true),
+        ("truth", "GroundTruth", true),
+    ]);
+    let clusterers = owned(&[
+        ("clusters", "ClusteredCloud", true),
+        ("truth", "GroundTruth", true),
+    ]);
     for (name, outputs) in [
         ("ground-ransac", &filters),
         ("background-subtract", &filters),
@@ -71,9 +126,15 @@ fn four_kinds_with_their_ports() {
 fn a_bad_config_is_refused_naming_the_key() {
     let (h, err) = create(kind("ground-ransac"), r#"{"max_angle_deg": -5}"#);
     assert!(h.is_null());
-    assert!(err.contains("config.max_angle_deg: must be within 0..=90 (got -5)"), "{err}");
+    assert!(
+        err.contains("config.max_angle_deg: must be within 0..=90 (got -5)"),
+        "{err}"
+    );
     let (h, err) = create(kind("euclidean-cluster"), r#"{"tolerence": 0.3}"#);
-    assert!(h.is_null() && err.contains("unknown field `tolerence`"), "{err}");
+    assert!(
+        h.is_null() && err.contains("unknown field `tolerence`"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -81,24 +142,73 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
     let k = kind("ground-ransac");
     let (h, err) = create(k, r#"{"max_distance": 0.05}"#);
     assert!(!h.is_null(), "{err}");
-    let header = Header { seq: 5, stamp_ns: 1, frame_id: "lidar".into() };
-    let mut points: Vec<_> = (0..25).map(|i| at((i % 5) as f32, (i / 5) as f32, 0.0)).collect();
+    let header = Header {
+        seq: 5,
+        stamp_ns: 1,
+        frame_id: "lidar".into(),
+    };
+    let mut points: Vec<_> = (0..25)
+        .map(|i| at((i % 5) as f32, (i / 5) as f32, 0.0))
+        .collect();
     points.push(at(2.0, 2.0, 1.5));
     let labels: Vec<i32> = (0..26).map(|i| if i == 25 { 3 } else { -1 }).collect();
-    let truth = GroundTruth { header: header.clone(), point_labels: labels, ..GroundTruth::default() };
+    let truth = GroundTruth {
+        header: header.clone(),
+        point_labels: labels,
+        ..GroundTruth::default()
+    };
     let (status, err, out) = deliver(k, h, 1, &truth);
     assert_eq!((status, err.as_str(), out.len()), (STATUS_OK, "", 0));
-    let (status, err, out) = deliver(k, h, 0, &PointCloud { header: header.clone(), points });
-    assert_eq!((status, err.as_str(), out.iter().map(|o| o.0).collect::<Vec<_>>()), (STATUS_OK, "", vec![0, 1, 2]));
+    let (status, err, out) = deliver(
+        k,
+        h,
+        0,
+        &PointCloud {
+            header: header.clone(),
+            points,
+        },
+    );
+    assert_eq!(
+        (
+            status,
+            err.as_str(),
+            out.iter().map(|o| o.0).collect::<Vec<_>>()
+        ),
+        (STATUS_OK, "", vec![0, 1, 2])
+    );
     let cloud: PointCloud = schemas::decode(&out[0].1).unwrap();
     let labels: ClusteredCloud = schemas::decode(&out[1].1).unwrap();
     let aligned: GroundTruth = schemas::decode(&out[2].1).unwrap();
-    assert_eq!((cloud.points, labels.labels.len(), aligned.point_labels), (vec![at(2.0, 2.0, 1.5)], 26, vec![3]));
+    assert_eq!(
+        (cloud.points, labels.labels.len(), aligned.point_labels),
+        (vec![at(2.0, 2.0, 1.5)], 26, vec![3])
+    );
     // A truth that does not fit its cloud is an error naming the seq.
-    deliver(k, h, 0, &PointCloud { header: Header { seq: 6, ..header.clone() }, points: vec![at(0.0, 0.0, 0.0)] });
-    let bad = GroundTruth { header: Header { seq: 6, ..header }, point_labels: vec![1, 2], ..GroundTruth::default() };
+    deliver(
+        k,
+        h,
+        0,
+        &PointCloud {
+            header: Header {
+                seq: 6,
+                ..header.clone()
+            },
+            points: vec![at(0.0, 0.0, 0.0)],
+        },
+    );
+    let bad = GroundTruth {
+        header: Header { seq: 6, ..header },
+        point_labels: vec![1, 2],
+        ..GroundTruth::default()
+    };
     let (status, err, _) = deliver(k, h, 1, &bad);
-    assert_eq!((status, err.as_str()), (STATUS_ERROR, "truth for seq 6 has 2 point_labels but its cloud has 1 points"));
+    assert_eq!(
+        (status, err.as_str()),
+        (
+            STATUS_ERROR,
+            "truth for seq 6 has 2 point_labels but its cloud has 1 points"
+        )
+    );
     unsafe { (k.destroy)(h) };
 }
 
@@ -107,18 +217,48 @@ fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
     let k = kind("euclidean-cluster");
     let (h, err) = create(k, r#"{"min_size": 2}"#);
     assert!(!h.is_null(), "{err}");
-    let header = Header { seq: 1, ..Header::default() };
+    let header = Header {
+        seq: 1,
+        ..Header::default()
+    };
     let points = vec![at(0.0, 0.0, 0.0), at(0.1, 0.0, 0.0), at(9.0, 0.0, 0.0)];
-    let (status, _, out) = deliver(k, h, 0, &PointCloud { header: header.clone(), points });
+    let (status, _, out) = deliver(
+        k,
+        h,
+        0,
+        &PointCloud {
+            header: header.clone(),
+            points,
+        },
+    );
     assert_eq!((status, out.len(), out[0].0), (STATUS_OK, 1, 0));
     let clusters: ClusteredCloud = schemas::decode(&out[0].1).unwrap();
     assert_eq!((clusters.labels, clusters.n_clusters), (vec![0, 0, -1], 1));
-    let (status, _, out) =
-        deliver(k, h, 1, &GroundTruth { header, point_labels: vec![7, 7, -1], ..GroundTruth::default() });
+    let (status, _, out) = deliver(
+        k,
+        h,
+        1,
+        &GroundTruth {
+            header,
+            point_labels: vec![7, 7, -1],
+            ..GroundTruth::default()
+        },
+    );
     assert_eq!((status, out[0].0), (STATUS_OK, 1));
-    assert_eq!(schemas::decode::<GroundTruth>(&out[0].1).unwrap().point_labels, [7, 7, -1]);
+    assert_eq!(
+        schemas::decode::<GroundTruth>(&out[0].1)
+            .unwrap()
+            .point_labels,
+        [7, 7, -1]
+    );
     // A GroundTruth on the cloud port is refused with the port named.
     let (status, err, _) = deliver(k, h, 0, &GroundTruth::default());
-    assert_eq!((status, err.as_str()), (STATUS_ERROR, "input `cloud` carries `GroundTruth`, not `PointCloud`"));
+    assert_eq!(
+        (status, err.as_str()),
+        (
+            STATUS_ERROR,
+            "input `cloud` carries `GroundTruth`, not `PointCloud`"
+        )
+    );
     unsafe { (k.destroy)(h) };
 }

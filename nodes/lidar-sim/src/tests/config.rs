@@ -17,27 +17,54 @@ fn error_of(json: &str) -> String {
 fn defaults_partial_configs_and_unknown_keys() {
     let config: LidarSimConfig = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, LidarSimConfig::default());
-    assert_eq!((config.rings, config.azimuth_resolution_deg, config.sensor_height, config.frames), (16, 0.2, 0.8, 200));
+    assert_eq!(
+        (
+            config.rings,
+            config.azimuth_resolution_deg,
+            config.sensor_height,
+            config.frames
+        ),
+        (16, 0.2, 0.8, 200)
+    );
     assert!(validate_json("{}").is_ok());
     assert!(validate_json(r#"{"scenario": "all", "rings": 64, "elevation_min_deg": -25}"#).is_ok());
     assert!(validate_json(r#"{"scenario": "3"}"#).is_ok());
     assert!(error_of(r#"{"resolution": 0.4}"#).contains("resolution"));
-    assert!(error_of(r#"{"rings": -1}"#).starts_with("config.rings"), "{}", error_of(r#"{"rings": -1}"#));
+    assert!(
+        error_of(r#"{"rings": -1}"#).starts_with("config.rings"),
+        "{}",
+        error_of(r#"{"rings": -1}"#)
+    );
 }
 
 #[test]
 fn bad_values_name_their_key() {
     assert!(error_of(r#"{"scenario": "person-flying"}"#).starts_with("config.scenario: unknown scenario `person-flying`; expected `all`, an index 0–14 or one of: person-crossing,"));
-    assert_eq!(error_of(r#"{"scenario": "15"}"#).split(';').next(), Some("config.scenario: unknown scenario `15`"));
-    assert_eq!(error_of(r#"{"azimuth_resolution_deg": 0}"#), "config.azimuth_resolution_deg: must be within 0.01..=10 (got 0)");
+    assert_eq!(
+        error_of(r#"{"scenario": "15"}"#).split(';').next(),
+        Some("config.scenario: unknown scenario `15`")
+    );
+    assert_eq!(
+        error_of(r#"{"azimuth_resolution_deg": 0}"#),
+        "config.azimuth_resolution_deg: must be within 0.01..=10 (got 0)"
+    );
     assert_eq!(
         error_of(r#"{"rings": 128, "azimuth_resolution_deg": 0.01}"#),
         "config.azimuth_resolution_deg: 128 rings at 0.01° make 4608000 rays a frame (at most 4000000)"
     );
-    assert_eq!(error_of(r#"{"max_range": 0.3}"#), "config.max_range: must be above min_range 0.4 (got 0.3)");
-    assert_eq!(error_of(r#"{"sensor_height": 3.5}"#), "config.sensor_height: must be below wall_height 3 (got 3.5)");
+    assert_eq!(
+        error_of(r#"{"max_range": 0.3}"#),
+        "config.max_range: must be above min_range 0.4 (got 0.3)"
+    );
+    assert_eq!(
+        error_of(r#"{"sensor_height": 3.5}"#),
+        "config.sensor_height: must be below wall_height 3 (got 3.5)"
+    );
     assert!(error_of(r#"{"room_length": 15}"#).starts_with("config.room_length: scenario `person-crossing` (and the standard furniture) needs x from -2.60 to 15.80 m"));
-    assert!(error_of(r#"{"scenario": "crowd", "room_width": 10}"#).starts_with("config.room_width: scenario `crowd`"));
+    assert!(
+        error_of(r#"{"scenario": "crowd", "room_width": 10}"#)
+            .starts_with("config.room_width: scenario `crowd`")
+    );
     for (json, key) in [
         (r#"{"frames": 0}"#, "config.frames"),
         (r#"{"frame_rate_hz": 0}"#, "config.frame_rate_hz"),
@@ -56,21 +83,41 @@ fn bad_values_name_their_key() {
         (r#"{"room_width": 0}"#, "config.room_width"),
         (r#"{"wall_height": 0}"#, "config.wall_height"),
     ] {
-        assert!(error_of(json).starts_with(key), "{json}: {}", error_of(json));
+        assert!(
+            error_of(json).starts_with(key),
+            "{json}: {}",
+            error_of(json)
+        );
     }
     // One ring may have min = max; more may not.
-    assert!(validate_json(r#"{"rings": 1, "elevation_min_deg": 0, "elevation_max_deg": 0}"#).is_ok());
-    assert!(error_of(r#"{"rings": 2, "elevation_min_deg": 0, "elevation_max_deg": 0}"#).starts_with("config.elevation_max_deg"));
+    assert!(
+        validate_json(r#"{"rings": 1, "elevation_min_deg": 0, "elevation_max_deg": 0}"#).is_ok()
+    );
+    assert!(
+        error_of(r#"{"rings": 2, "elevation_min_deg": 0, "elevation_max_deg": 0}"#)
+            .starts_with("config.elevation_max_deg")
+    );
     // JSON has no NaN; a NaN from code is still caught.
-    let nan = LidarSimConfig { range_noise: f32::NAN, ..LidarSimConfig::default() };
+    let nan = LidarSimConfig {
+        range_noise: f32::NAN,
+        ..LidarSimConfig::default()
+    };
     assert!(LidarSim::new(nan).is_err_and(|e| e.0.starts_with("config.range_noise")));
 }
 
 #[test]
 fn every_config_key_is_documented() {
-    let documented: Vec<&str> = LidarSim::config_docs().into_iter().map(|(k, _)| k).collect();
+    let documented: Vec<&str> = LidarSim::config_docs()
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
     let value = serde_json::to_value(LidarSimConfig::default()).expect("serialisable");
-    let keys: Vec<&str> = value.as_object().expect("an object").keys().map(String::as_str).collect();
+    let keys: Vec<&str> = value
+        .as_object()
+        .expect("an object")
+        .keys()
+        .map(String::as_str)
+        .collect();
     assert_eq!(documented.len(), keys.len());
     assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
 }

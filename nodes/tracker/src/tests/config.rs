@@ -16,8 +16,14 @@ fn empty_config_is_the_documented_default() {
     let c = parse("{}");
     assert_eq!(c, TrackerConfig::default());
     assert!(c.check().is_ok());
-    assert_eq!((c.model, c.association, c.emit), (Model::Cv2d, Association::Hungarian, Emit::Confirmed));
-    assert_eq!((c.q, c.sigma, c.gate, c.max_dz), (0.01, 0.1, 9.21, Some(0.8)));
+    assert_eq!(
+        (c.model, c.association, c.emit),
+        (Model::Cv2d, Association::Hungarian, Emit::Confirmed)
+    );
+    assert_eq!(
+        (c.q, c.sigma, c.gate, c.max_dz),
+        (0.01, 0.1, 9.21, Some(0.8))
+    );
     assert_eq!((c.confirm_hits, c.confirm_window, c.max_misses), (3, 5, 5));
     assert_eq!(c.area, [-3.0, 3.0, 0.0, 7.5]);
 }
@@ -25,7 +31,12 @@ fn empty_config_is_the_documented_default() {
 #[test]
 fn every_key_is_documented_in_order() {
     let value = serde_json::to_value(TrackerConfig::default()).unwrap();
-    let mut keys: Vec<&str> = value.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    let mut keys: Vec<&str> = value
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
     let mut documented: Vec<&str> = TrackerNode::config_docs().iter().map(|d| d.0).collect();
     keys.sort_unstable();
     documented.sort_unstable();
@@ -35,7 +46,10 @@ fn every_key_is_documented_in_order() {
 #[test]
 fn enum_values_and_null_parse() {
     let c = parse(r#"{"model": "cv3d", "association": "greedy", "emit": "all", "max_dz": null}"#);
-    assert_eq!((c.model, c.association, c.emit, c.max_dz), (Model::Cv3d, Association::Greedy, Emit::All, None));
+    assert_eq!(
+        (c.model, c.association, c.emit, c.max_dz),
+        (Model::Cv3d, Association::Greedy, Emit::All, None)
+    );
     assert!(c.check().is_ok());
     assert!(serde_json::from_str::<TrackerConfig>(r#"{"model": "cv4d"}"#).is_err());
     assert!(serde_json::from_str::<TrackerConfig>(r#"{"association": "auction"}"#).is_err());
@@ -43,7 +57,9 @@ fn enum_values_and_null_parse() {
 
 #[test]
 fn unknown_key_is_an_error_naming_it() {
-    let err = serde_json::from_str::<TrackerConfig>(r#"{"sigmaa": 0.1}"#).unwrap_err().to_string();
+    let err = serde_json::from_str::<TrackerConfig>(r#"{"sigmaa": 0.1}"#)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("sigmaa"), "{err}");
 }
 
@@ -57,9 +73,15 @@ fn bad_values_name_their_key() {
         (r#"{"gate": -9.21}"#, "config.gate"),
         (r#"{"init_velocity_std": 0}"#, "config.init_velocity_std"),
         (r#"{"max_dz": 0}"#, "config.max_dz"),
-        (r#"{"confirm_hits": 4, "confirm_window": 3}"#, "config.confirm_hits"),
+        (
+            r#"{"confirm_hits": 4, "confirm_window": 3}"#,
+            "config.confirm_hits",
+        ),
         (r#"{"confirm_hits": 0}"#, "config.confirm_hits"),
-        (r#"{"confirm_window": 65, "confirm_hits": 3}"#, "config.confirm_window"),
+        (
+            r#"{"confirm_window": 65, "confirm_hits": 3}"#,
+            "config.confirm_window",
+        ),
         (r#"{"max_misses": 0}"#, "config.max_misses"),
         (r#"{"area": [3, -3, 0, 7.5]}"#, "config.area"),
         (r#"{"area": [-3, 3, 5, 5]}"#, "config.area"),
@@ -77,20 +99,29 @@ fn bad_values_name_their_key() {
     // An area of the wrong length does not parse.
     assert!(serde_json::from_str::<TrackerConfig>(r#"{"area": [0, 1, 2]}"#).is_err());
     // Boundaries that are fine.
-    for json in [r#"{"q": 0}"#, r#"{"confirm_hits": 5, "confirm_window": 5}"#, r#"{"confirm_hits": 1, "confirm_window": 64}"#] {
+    for json in [
+        r#"{"q": 0}"#,
+        r#"{"confirm_hits": 5, "confirm_window": 5}"#,
+        r#"{"confirm_hits": 1, "confirm_window": 64}"#,
+    ] {
         assert!(parse(json).check().is_ok(), "{json}");
     }
 }
 
 #[test]
 fn constructors_refuse_a_bad_config() {
-    let bad = TrackerConfig { sigma: -1.0, ..Default::default() };
+    let bad = TrackerConfig {
+        sigma: -1.0,
+        ..Default::default()
+    };
     assert!(Tracker::new(bad.clone()).is_err());
     assert!(TrackerNode::validate(&bad).is_err());
     assert!(TrackerNode::new(bad).is_err());
     let err = TrackCsvConfig::default().check().unwrap_err().to_string();
     assert!(err.starts_with("config.path"), "{err}");
-    assert!(serde_json::from_str::<TrackCsvConfig>(r#"{"path": "a.csv", "append": true}"#).is_err());
+    assert!(
+        serde_json::from_str::<TrackCsvConfig>(r#"{"path": "a.csv", "append": true}"#).is_err()
+    );
 }
 
 #[test]

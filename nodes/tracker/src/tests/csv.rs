@@ -12,7 +12,14 @@ fn sample() -> Tracks {
         age: 12,
         hits: 9,
     };
-    Tracks { header: Header { seq: 3, stamp_ns: 150_000_000, frame_id: "radar".into() }, tracks: vec![track] }
+    Tracks {
+        header: Header {
+            seq: 3,
+            stamp_ns: 150_000_000,
+            frame_id: "radar".into(),
+        },
+        tracks: vec![track],
+    }
 }
 
 #[test]
@@ -24,7 +31,10 @@ fn rows_follow_the_header() {
     let text = String::from_utf8(w.into_inner()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], HEADER);
-    assert_eq!(lines[1], "3,150000000,7,drone,coasting,1.5,4.25,2,-0.5,0,0.125,0.1,0.2,12,9");
+    assert_eq!(
+        lines[1],
+        "3,150000000,7,drone,coasting,1.5,4.25,2,-0.5,0,0.125,0.1,0.2,12,9"
+    );
     assert_eq!(lines.len(), 2);
     assert_eq!(lines[0].split(',').count(), lines[1].split(',').count());
 }
@@ -40,7 +50,13 @@ fn file_is_created_with_its_folders_and_flushed_on_close() {
     assert_eq!(text.lines().count(), 2);
     // A file where a folder is needed: the error names the path.
     let blocked = path.join("x.csv");
-    let err = TrackCsvWriter::create(&TrackCsvConfig { path: blocked }).err().unwrap().to_string();
-    assert!(err.contains("config.path") && err.contains("tracks.csv"), "{err}");
+    let err = TrackCsvWriter::create(&TrackCsvConfig { path: blocked })
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("config.path") && err.contains("tracks.csv"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -2,7 +2,10 @@ use super::*;
 use crate::config::{Emit, Model};
 
 fn all() -> TrackerConfig {
-    TrackerConfig { emit: Emit::All, ..Default::default() }
+    TrackerConfig {
+        emit: Emit::All,
+        ..Default::default()
+    }
 }
 
 /// A track born at (0, 4) (P = sigma² = 0.01 per position axis, 2² per velocity axis),
@@ -20,7 +23,11 @@ fn gate_inside_and_outside() {
     let mut t = tracker(all());
     run(&mut t, vec![vec![human(0.0, 4.0)]]);
     let out = t.step(&frame(1, vec![human(0.53, 4.0)]));
-    assert_eq!(ids(&out), [1, 2], "outside the gate: a new track, the old one missed");
+    assert_eq!(
+        ids(&out),
+        [1, 2],
+        "outside the gate: a new track, the old one missed"
+    );
     assert_eq!((out[0].hits, out[1].hits), (1, 1));
 
     // A tighter gate cuts at its own radius: gate 4 → 0.3464 m.
@@ -42,10 +49,18 @@ fn height_gate_in_cv2d_and_3d_distance_in_cv3d() {
         assert_eq!(out.len(), n, "z {z}");
     }
     // cv3d without max_dz: 1 m of z is 1/√S ≈ 5.8 σ away.
-    let c = TrackerConfig { model: Model::Cv3d, max_dz: None, ..all() };
+    let c = TrackerConfig {
+        model: Model::Cv3d,
+        max_dz: None,
+        ..all()
+    };
     let mut t = tracker(c);
     run(&mut t, vec![vec![human(0.0, 4.0)]]);
-    assert_eq!(t.step(&frame(1, vec![det(0.0, 4.0, 2.0, Class::Human, 0.9)])).len(), 2);
+    assert_eq!(
+        t.step(&frame(1, vec![det(0.0, 4.0, 2.0, Class::Human, 0.9)]))
+            .len(),
+        2
+    );
 }
 
 #[test]
@@ -54,14 +69,24 @@ fn class_gate_needs_both_sides_confident_and_a_confirmed_track() {
     let confirmed = vec![vec![human(0.0, 4.0)]; 3];
     let cases = [(true, 0.9, 2), (true, 0.5, 1), (false, 0.9, 1)];
     for (class_gate, score, n) in cases {
-        let mut t = tracker(TrackerConfig { class_gate, ..all() });
+        let mut t = tracker(TrackerConfig {
+            class_gate,
+            ..all()
+        });
         run(&mut t, confirmed.clone());
-        assert_eq!(t.step(&frame(3, vec![drone(score)])).len(), n, "class_gate {class_gate}, score {score}");
+        assert_eq!(
+            t.step(&frame(3, vec![drone(score)])).len(),
+            n,
+            "class_gate {class_gate}, score {score}"
+        );
     }
     // A track whose own votes are split is not confident: Human 0.9, 0.9 then Drone 0.9
     // (taken while tentative) leave a Human share of 0.9·(0.81 + 0.9) / (0.9·(0.81 + 0.9 + 1))
     // = 0.63, below 0.7: the next Drone detection is still its own.
-    let mut t = tracker(TrackerConfig { class_confidence: 0.7, ..all() });
+    let mut t = tracker(TrackerConfig {
+        class_confidence: 0.7,
+        ..all()
+    });
     let mut frames = vec![vec![human(0.0, 4.0)]; 2];
     frames.extend(vec![vec![drone(0.9)]; 2]);
     run(&mut t, frames);
@@ -73,26 +98,36 @@ fn class_gate_needs_both_sides_confident_and_a_confirmed_track() {
     // Unknown detections never are.
     let mut t = tracker(all());
     run(&mut t, confirmed);
-    assert_eq!(t.step(&frame(3, vec![det(0.0, 4.0, 1.0, Class::Unknown, 1.0)])).len(), 1);
+    assert_eq!(
+        t.step(&frame(3, vec![det(0.0, 4.0, 1.0, Class::Unknown, 1.0)]))
+            .len(),
+        1
+    );
 }
 
 #[test]
 fn noise_low_scores_non_finite_and_outside_detections_are_dropped() {
-    let mut t = tracker(TrackerConfig { min_score: 0.5, ..all() });
+    let mut t = tracker(TrackerConfig {
+        min_score: 0.5,
+        ..all()
+    });
     let out = t.step(&frame(
         0,
         vec![
             det(0.0, 4.0, 1.0, Class::Noise, 0.99),
             det(1.0, 4.0, 1.0, Class::Human, 0.4),
             det(f32::NAN, 4.0, 1.0, Class::Human, 0.9),
-            det(3.5, 4.0, 1.0, Class::Human, 0.9),  // beyond the side wall: a ghost
+            det(3.5, 4.0, 1.0, Class::Human, 0.9), // beyond the side wall: a ghost
             det(-1.0, 4.0, 1.0, Class::Human, 0.5), // kept: score ≥ min_score
         ],
     ));
     assert_eq!(out.len(), 1);
     assert_eq!(out[0].position[0], -1.0);
     // drop_noise off: a noise detection makes a (noise-classed) track.
-    let mut t = tracker(TrackerConfig { drop_noise: false, ..all() });
+    let mut t = tracker(TrackerConfig {
+        drop_noise: false,
+        ..all()
+    });
     let out = t.step(&frame(0, vec![det(0.0, 4.0, 1.0, Class::Noise, 0.99)]));
     assert_eq!(out[0].class, Class::Noise);
 }
@@ -100,8 +135,19 @@ fn noise_low_scores_non_finite_and_outside_detections_are_dropped() {
 #[test]
 fn classes_keeps_only_the_listed_classes() {
     // A LiDAR graph tracks people only: a cart (NonHuman) beside a walker makes no track.
-    let frame0 = || frame(0, vec![det(0.0, 4.0, 1.0, Class::Human, 0.9), det(1.5, 4.0, 0.5, Class::NonHuman, 0.9)]);
-    let mut t = tracker(TrackerConfig { classes: vec![Class::Human], ..all() });
+    let frame0 = || {
+        frame(
+            0,
+            vec![
+                det(0.0, 4.0, 1.0, Class::Human, 0.9),
+                det(1.5, 4.0, 0.5, Class::NonHuman, 0.9),
+            ],
+        )
+    };
+    let mut t = tracker(TrackerConfig {
+        classes: vec![Class::Human],
+        ..all()
+    });
     let out = t.step(&frame0());
     assert_eq!(out.len(), 1);
     assert_eq!((out[0].class, out[0].position[0]), (Class::Human, 0.0));
@@ -119,7 +165,10 @@ fn a_split_cluster_starts_no_track() {
     let out = run(&mut t, frames.clone());
     assert!(out.iter().all(|f| ids(f) == [1]), "{:?}", out.last());
     // Without the suppression the second piece becomes a confirmed track.
-    let mut t = tracker(TrackerConfig { birth_distance: 0.0, ..Default::default() });
+    let mut t = tracker(TrackerConfig {
+        birth_distance: 0.0,
+        ..Default::default()
+    });
     let out = run(&mut t, frames);
     assert_eq!(out.last().unwrap().len(), 2);
 }

@@ -3,27 +3,64 @@ use crate::config::Emit;
 use runtime_sdk::schemas::TrackState::{self, Coasting, Confirmed, Tentative};
 
 fn all() -> TrackerConfig {
-    TrackerConfig { emit: Emit::All, ..Default::default() }
+    TrackerConfig {
+        emit: Emit::All,
+        ..Default::default()
+    }
 }
 
 /// `pattern`: per frame, whether the object at (0, 4) is detected.
 fn states(config: TrackerConfig, pattern: &[bool]) -> Vec<Option<TrackState>> {
     let mut t = tracker(config);
-    let frames = pattern.iter().map(|&hit| if hit { vec![human(0.0, 4.0)] } else { vec![] }).collect();
-    run(&mut t, frames).iter().map(|f| f.first().map(|t| t.state)).collect()
+    let frames = pattern
+        .iter()
+        .map(|&hit| if hit { vec![human(0.0, 4.0)] } else { vec![] })
+        .collect();
+    run(&mut t, frames)
+        .iter()
+        .map(|f| f.first().map(|t| t.state))
+        .collect()
 }
 
 #[test]
 fn tentative_is_confirmed_after_m_hits_in_n_frames() {
     // 3 of 5: hits in frames 0, 1, 3 → confirmed in frame 3.
     let s = states(all(), &[true, true, false, true]);
-    assert_eq!(s, [Some(Tentative), Some(Tentative), Some(Tentative), Some(Confirmed)]);
+    assert_eq!(
+        s,
+        [
+            Some(Tentative),
+            Some(Tentative),
+            Some(Tentative),
+            Some(Confirmed)
+        ]
+    );
     // Consecutive hits: confirmed on the third.
     let s = states(all(), &[true, true, true]);
     assert_eq!(s[2], Some(Confirmed));
     // 2 of 2 and 1 of 1.
-    assert_eq!(states(TrackerConfig { confirm_hits: 2, confirm_window: 2, ..all() }, &[true, true])[1], Some(Confirmed));
-    assert_eq!(states(TrackerConfig { confirm_hits: 1, confirm_window: 1, ..all() }, &[true])[0], Some(Confirmed));
+    assert_eq!(
+        states(
+            TrackerConfig {
+                confirm_hits: 2,
+                confirm_window: 2,
+                ..all()
+            },
+            &[true, true]
+        )[1],
+        Some(Confirmed)
+    );
+    assert_eq!(
+        states(
+            TrackerConfig {
+                confirm_hits: 1,
+                confirm_window: 1,
+                ..all()
+            },
+            &[true]
+        )[0],
+        Some(Confirmed)
+    );
 }
 
 #[test]
@@ -34,9 +71,25 @@ fn tentative_dies_once_m_of_n_is_out_of_reach() {
     assert_eq!(s, [Some(Tentative), Some(Tentative), Some(Tentative), None]);
     // 2 hits then 2 misses: 2 + 1 frame left ≥ 3, alive; a third miss: 2 + 0 < 3, dead.
     let s = states(all(), &[true, true, false, false, false]);
-    assert_eq!(s, [Some(Tentative), Some(Tentative), Some(Tentative), Some(Tentative), None]);
+    assert_eq!(
+        s,
+        [
+            Some(Tentative),
+            Some(Tentative),
+            Some(Tentative),
+            Some(Tentative),
+            None
+        ]
+    );
     // 2 of 2: dead on its first miss.
-    let s = states(TrackerConfig { confirm_hits: 2, confirm_window: 2, ..all() }, &[true, false]);
+    let s = states(
+        TrackerConfig {
+            confirm_hits: 2,
+            confirm_window: 2,
+            ..all()
+        },
+        &[true, false],
+    );
     assert_eq!(s, [Some(Tentative), None]);
 }
 
@@ -45,7 +98,15 @@ fn confirmed_coasts_on_a_miss_and_is_deleted_after_k_misses() {
     let mut pattern = vec![true; 4];
     pattern.extend([false; 5]);
     let s = states(all(), &pattern);
-    assert_eq!(&s[..4], [Some(Tentative), Some(Tentative), Some(Confirmed), Some(Confirmed)]);
+    assert_eq!(
+        &s[..4],
+        [
+            Some(Tentative),
+            Some(Tentative),
+            Some(Confirmed),
+            Some(Confirmed)
+        ]
+    );
     assert_eq!(&s[4..8], [Some(Coasting); 4], "misses 1–4 of K = 5");
     assert_eq!(s[8], None, "the 5th consecutive miss deletes it");
     // A hit while coasting confirms it again and resets the count.
@@ -55,7 +116,16 @@ fn confirmed_coasts_on_a_miss_and_is_deleted_after_k_misses() {
     assert_eq!(s[7], Some(Confirmed));
     assert_eq!(s[11], Some(Coasting));
     // max_misses 1: gone on the first miss.
-    assert_eq!(states(TrackerConfig { max_misses: 1, ..all() }, &[true, true, true, false])[3], None);
+    assert_eq!(
+        states(
+            TrackerConfig {
+                max_misses: 1,
+                ..all()
+            },
+            &[true, true, true, false]
+        )[3],
+        None
+    );
 }
 
 #[test]
@@ -73,7 +143,15 @@ fn emit_confirmed_hides_tentative_but_keeps_coasting() {
 fn age_and_hits_count_frames() {
     let s = {
         let mut t = tracker(all());
-        run(&mut t, vec![vec![human(0.0, 4.0)], vec![human(0.0, 4.0)], vec![], vec![human(0.0, 4.0)]])
+        run(
+            &mut t,
+            vec![
+                vec![human(0.0, 4.0)],
+                vec![human(0.0, 4.0)],
+                vec![],
+                vec![human(0.0, 4.0)],
+            ],
+        )
     };
     let last = &s[3][0];
     assert_eq!((last.age, last.hits), (3, 3));
@@ -86,15 +164,31 @@ fn a_track_leaving_the_area_is_deleted_before_k_misses() {
     // detections beyond are dropped, the track coasts out and is deleted as soon as its
     // prediction is outside, long before 5 misses.
     let mut t = tracker(TrackerConfig::default());
-    let out = run(&mut t, (0..40).map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)]).collect());
+    let out = run(
+        &mut t,
+        (0..40)
+            .map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)])
+            .collect(),
+    );
     assert_eq!(ids(&out[29]), [1]);
     let last_seen = out.iter().rposition(|f| !f.is_empty()).unwrap();
-    assert!((30..=32).contains(&last_seen), "deleted right after leaving: last output in frame {last_seen}");
+    assert!(
+        (30..=32).contains(&last_seen),
+        "deleted right after leaving: last output in frame {last_seen}"
+    );
     assert!(out[last_seen + 1..].iter().all(|f| f.is_empty()));
     assert!(t.live_tracks().is_empty());
     // The area is configurable: with xmax = 10 the track is still there (coasting).
-    let mut t = tracker(TrackerConfig { area: [-3.0, 10.0, 0.0, 7.5], ..Default::default() });
-    let out = run(&mut t, (0..40).map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)]).collect());
+    let mut t = tracker(TrackerConfig {
+        area: [-3.0, 10.0, 0.0, 7.5],
+        ..Default::default()
+    });
+    let out = run(
+        &mut t,
+        (0..40)
+            .map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)])
+            .collect(),
+    );
     assert_eq!(ids(&out[39]), [1]);
     assert_eq!(out[39][0].state, Confirmed);
 }

@@ -14,7 +14,13 @@ use runtime_sdk::schemas::{Class, Detection, Detections, Header, Track};
 pub const DT_NS: u64 = 50_000_000;
 
 pub fn det(x: f32, y: f32, z: f32, class: Class, score: f32) -> Detection {
-    Detection { cluster_id: 0, class, score, position: [x, y, z], extent: [0.3, 0.3, 0.3] }
+    Detection {
+        cluster_id: 0,
+        class,
+        score,
+        position: [x, y, z],
+        extent: [0.3, 0.3, 0.3],
+    }
 }
 
 pub fn human(x: f32, y: f32) -> Detection {
@@ -23,7 +29,14 @@ pub fn human(x: f32, y: f32) -> Detection {
 
 /// Frame `seq` with stamp 1 s + seq · 50 ms.
 pub fn frame(seq: u64, detections: Vec<Detection>) -> Detections {
-    Detections { header: Header { seq, stamp_ns: 1_000_000_000 + seq * DT_NS, frame_id: "radar".into() }, detections }
+    Detections {
+        header: Header {
+            seq,
+            stamp_ns: 1_000_000_000 + seq * DT_NS,
+            frame_id: "radar".into(),
+        },
+        detections,
+    }
 }
 
 pub fn tracker(config: TrackerConfig) -> Tracker {
@@ -32,7 +45,11 @@ pub fn tracker(config: TrackerConfig) -> Tracker {
 
 /// Feeds `frames` (a list of detections per frame, seq from 0) and returns each output.
 pub fn run(t: &mut Tracker, frames: Vec<Vec<Detection>>) -> Vec<Vec<Track>> {
-    frames.into_iter().enumerate().map(|(i, d)| t.step(&frame(i as u64, d))).collect()
+    frames
+        .into_iter()
+        .enumerate()
+        .map(|(i, d)| t.step(&frame(i as u64, d)))
+        .collect()
 }
 
 pub fn ids(tracks: &[Track]) -> Vec<u32> {

@@ -39,16 +39,35 @@ impl VectorSet {
     pub fn parse(text: &str) -> Result<VectorSet, String> {
         let mut lines = text.lines();
         let header: Vec<String> = split(lines.next().ok_or("empty file (no header line)")?, 1)?;
-        let col = |name: &str| header.iter().position(|h| h == name).ok_or(format!("line 1: no column `{name}`"));
+        let col = |name: &str| {
+            header
+                .iter()
+                .position(|h| h == name)
+                .ok_or(format!("line 1: no column `{name}`"))
+        };
         let (c_scen, c_seq, c_label) = (col("scenario")?, col("seq")?, col("label")?);
-        let first = header.iter().position(|h| h == "v0").ok_or("line 1: no value column `v0`")?;
+        let first = header
+            .iter()
+            .position(|h| h == "v0")
+            .ok_or("line 1: no value column `v0`")?;
         let names: Vec<String> = header[first..].to_vec();
         for (i, n) in names.iter().enumerate() {
             if *n != format!("v{i}") {
-                return Err(format!("line 1: value column {} is `{n}`, expected `v{i}` (values must be the last columns, in order)", first + i + 1));
+                return Err(format!(
+                    "line 1: value column {} is `{n}`, expected `v{i}` (values must be the last columns, in order)",
+                    first + i + 1
+                ));
             }
         }
-        let mut set = VectorSet { names, scenarios: vec![], scenario: vec![], seq: vec![], class: vec![], noise_rows: 0, x: vec![] };
+        let mut set = VectorSet {
+            names,
+            scenarios: vec![],
+            scenario: vec![],
+            seq: vec![],
+            class: vec![],
+            noise_rows: 0,
+            x: vec![],
+        };
         for (i, line) in lines.enumerate() {
             let lineno = i + 2;
             if line.trim().is_empty() {
@@ -56,10 +75,18 @@ impl VectorSet {
             }
             let f = split(line, lineno)?;
             if f.len() != header.len() {
-                return Err(format!("line {lineno}: {} fields, the header has {}", f.len(), header.len()));
+                return Err(format!(
+                    "line {lineno}: {} fields, the header has {}",
+                    f.len(),
+                    header.len()
+                ));
             }
-            let bad = |c: usize, why: &str| format!("line {lineno}, column `{}`: `{}` {why}", header[c], f[c]);
-            let label: i64 = f[c_label].parse().map_err(|_| bad(c_label, "is not an integer"))?;
+            let bad = |c: usize, why: &str| {
+                format!("line {lineno}, column `{}`: `{}` {why}", header[c], f[c])
+            };
+            let label: i64 = f[c_label]
+                .parse()
+                .map_err(|_| bad(c_label, "is not an integer"))?;
             let class = match label {
                 1 => 1,
                 0 => 0,
@@ -67,9 +94,16 @@ impl VectorSet {
                     set.noise_rows += 1;
                     0
                 }
-                _ => return Err(bad(c_label, "is not a label (-1 noise, 0 non-human, 1 human)")),
+                _ => {
+                    return Err(bad(
+                        c_label,
+                        "is not a label (-1 noise, 0 non-human, 1 human)",
+                    ));
+                }
             };
-            let seq: u64 = f[c_seq].parse().map_err(|_| bad(c_seq, "is not a frame number"))?;
+            let seq: u64 = f[c_seq]
+                .parse()
+                .map_err(|_| bad(c_seq, "is not a frame number"))?;
             for (c, text) in f.iter().enumerate().skip(first) {
                 let v: f32 = text.parse().map_err(|_| bad(c, "is not a number"))?;
                 if !v.is_finite() {
@@ -140,7 +174,10 @@ mod tests {
 
     #[test]
     fn any_width_is_read_and_noise_counts_as_non_human() {
-        let set = VectorSet::parse(&format!("{HEAD}\n\"a,b\",3,0,1,1,1,0,1,0.5\nb,4,1,-1,-1,1,0,0,0\nb,5,1,2,0,1,1,1,1\n")).unwrap();
+        let set = VectorSet::parse(&format!(
+            "{HEAD}\n\"a,b\",3,0,1,1,1,0,1,0.5\nb,4,1,-1,-1,1,0,0,0\nb,5,1,2,0,1,1,1,1\n"
+        ))
+        .unwrap();
         assert_eq!((set.width(), set.len(), set.noise_rows), (3, 3, 1));
         assert_eq!(set.scenarios, ["a,b", "b"]);
         assert_eq!(set.class, [1, 0, 0]);
@@ -151,12 +188,30 @@ mod tests {
     #[test]
     fn bad_input_names_line_and_column() {
         let cases = [
-            (format!("{HEAD}\na,3,0,1,7,1,0,1,0\n"), "line 2, column `label`: `7` is not a label"),
-            (format!("{HEAD}\na,3,0,1,1,1,0,x,0\n"), "line 2, column `v1`: `x` is not a number"),
-            (format!("{HEAD}\na,3,0,1,1,1,0,NaN,0\n"), "line 2, column `v1`: `NaN` is not finite"),
-            (format!("{HEAD}\na,3,0,1,1,1,0,1\n"), "line 2: 8 fields, the header has 9"),
-            (format!("{HEAD}\n\"a,3,0,1,1,1,0,1,1\n"), "line 2: unterminated quote"),
-            ("scenario,seq,label,v0,v2\n".to_string(), "value column 5 is `v2`, expected `v1`"),
+            (
+                format!("{HEAD}\na,3,0,1,7,1,0,1,0\n"),
+                "line 2, column `label`: `7` is not a label",
+            ),
+            (
+                format!("{HEAD}\na,3,0,1,1,1,0,x,0\n"),
+                "line 2, column `v1`: `x` is not a number",
+            ),
+            (
+                format!("{HEAD}\na,3,0,1,1,1,0,NaN,0\n"),
+                "line 2, column `v1`: `NaN` is not finite",
+            ),
+            (
+                format!("{HEAD}\na,3,0,1,1,1,0,1\n"),
+                "line 2: 8 fields, the header has 9",
+            ),
+            (
+                format!("{HEAD}\n\"a,3,0,1,1,1,0,1,1\n"),
+                "line 2: unterminated quote",
+            ),
+            (
+                "scenario,seq,label,v0,v2\n".to_string(),
+                "value column 5 is `v2`, expected `v1`",
+            ),
             ("scenario,seq,v0\n".to_string(), "no column `label`"),
             (format!("{HEAD}\n"), "no data rows"),
             (String::new(), "empty file"),

@@ -30,14 +30,27 @@ fn tensor_type(dims: Vec<Dimension<'static>>) -> Option<TypeProto<'static>> {
     Some(TypeProto {
         value: Some(TypeValue::Tensor(TensorTypeProto {
             elem_type: DataType::Float,
-            shape: Some(TensorShape { dim: dims.into_iter().map(|d| TensorShapeDimension { value: d, ..Default::default() }).collect() }),
+            shape: Some(TensorShape {
+                dim: dims
+                    .into_iter()
+                    .map(|d| TensorShapeDimension {
+                        value: d,
+                        ..Default::default()
+                    })
+                    .collect(),
+            }),
         })),
         ..Default::default()
     })
 }
 
 pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
-    let (w1, b1, w2, b2) = (Mlp::values(&m.w1), Mlp::values(&m.b1), Mlp::values(&m.w2), Mlp::values(&m.b2));
+    let (w1, b1, w2, b2) = (
+        Mlp::values(&m.w1),
+        Mlp::values(&m.b1),
+        Mlp::values(&m.w2),
+        Mlp::values(&m.b2),
+    );
     let (hidden, width) = (b1.len(), w1.len() / b1.len());
     let meta = metadata(width, layout, extra);
     let initializer = vec![
@@ -46,38 +59,86 @@ pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
         TensorProto::from_f32("out.weight", vec![N_CLASSES as i64, hidden as i64], w2),
         TensorProto::from_f32("out.bias", vec![N_CLASSES as i64], b2),
     ];
-    let trans_b = || vec![Attribute { name: "transB", r#type: AttributeType::Int, i: 1, ..Default::default() }];
+    let trans_b = || {
+        vec![Attribute {
+            name: "transB",
+            r#type: AttributeType::Int,
+            i: 1,
+            ..Default::default()
+        }]
+    };
     let node = vec![
-        Node { op_type: OpType::Gemm, input: vec![INPUT, "fc1.weight", "fc1.bias"], output: vec!["h"], name: "fc1", attribute: trans_b(), ..Default::default() },
-        Node { op_type: OpType::Sigmoid, input: vec!["h"], output: vec!["a"], name: "sigmoid", ..Default::default() },
-        Node { op_type: OpType::Gemm, input: vec!["a", "out.weight", "out.bias"], output: vec!["logits"], name: "out", attribute: trans_b(), ..Default::default() },
+        Node {
+            op_type: OpType::Gemm,
+            input: vec![INPUT, "fc1.weight", "fc1.bias"],
+            output: vec!["h"],
+            name: "fc1",
+            attribute: trans_b(),
+            ..Default::default()
+        },
+        Node {
+            op_type: OpType::Sigmoid,
+            input: vec!["h"],
+            output: vec!["a"],
+            name: "sigmoid",
+            ..Default::default()
+        },
+        Node {
+            op_type: OpType::Gemm,
+            input: vec!["a", "out.weight", "out.bias"],
+            output: vec!["logits"],
+            name: "out",
+            attribute: trans_b(),
+            ..Default::default()
+        },
         Node {
             op_type: OpType::Softmax,
             input: vec!["logits"],
             output: vec![OUTPUT],
             name: "softmax",
-            attribute: vec![Attribute { name: "axis", r#type: AttributeType::Int, i: -1, ..Default::default() }],
+            attribute: vec![Attribute {
+                name: "axis",
+                r#type: AttributeType::Int,
+                i: -1,
+                ..Default::default()
+            }],
             ..Default::default()
         },
     ];
     let model = onnx_rs::Model {
         ir_version: IR_VERSION,
-        opset_import: vec![OperatorSetId { domain: "", version: OPSET }],
+        opset_import: vec![OperatorSetId {
+            domain: "",
+            version: OPSET,
+        }],
         producer_name: "runtime-train",
         producer_version: env!("CARGO_PKG_VERSION"),
         graph: Some(onnx_rs::ast::Graph {
             name: "mlp",
             node,
             initializer,
-            input: vec![ValueInfo { name: INPUT, r#type: tensor_type(vec![Dimension::Param("batch"), Dimension::Value(width as i64)]), ..Default::default() }],
+            input: vec![ValueInfo {
+                name: INPUT,
+                r#type: tensor_type(vec![
+                    Dimension::Param("batch"),
+                    Dimension::Value(width as i64),
+                ]),
+                ..Default::default()
+            }],
             output: vec![ValueInfo {
                 name: OUTPUT,
-                r#type: tensor_type(vec![Dimension::Param("batch"), Dimension::Value(N_CLASSES as i64)]),
+                r#type: tensor_type(vec![
+                    Dimension::Param("batch"),
+                    Dimension::Value(N_CLASSES as i64),
+                ]),
                 ..Default::default()
             }],
             ..Default::default()
         }),
-        metadata_props: meta.iter().map(|(k, v)| StringStringEntry { key: k, value: v }).collect(),
+        metadata_props: meta
+            .iter()
+            .map(|(k, v)| StringStringEntry { key: k, value: v })
+            .collect(),
         ..Default::default()
     };
     onnx_rs::encode(&model)

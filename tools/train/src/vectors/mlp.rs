@@ -40,7 +40,12 @@ impl Mlp {
     }
 
     pub fn vars(&self) -> Vec<Var> {
-        vec![self.w1.clone(), self.b1.clone(), self.w2.clone(), self.b2.clone()]
+        vec![
+            self.w1.clone(),
+            self.b1.clone(),
+            self.w2.clone(),
+            self.b2.clone(),
+        ]
     }
 
     /// Logits `[batch, 2]` of `x` `[batch, width]`.
@@ -57,7 +62,10 @@ impl Mlp {
     }
     /// A variable's values, row-major.
     pub fn values(v: &Var) -> Vec<f32> {
-        v.as_tensor().flatten_all().and_then(|t| t.to_vec1()).expect("f32 variable")
+        v.as_tensor()
+            .flatten_all()
+            .and_then(|t| t.to_vec1())
+            .expect("f32 variable")
     }
 }
 
@@ -83,7 +91,10 @@ impl Confusion2 {
     }
     /// Mean recall over the classes present in the truth.
     pub fn balanced_accuracy(&self) -> f32 {
-        let present: Vec<f32> = (0..N_CLASSES).filter(|&c| self.m[c].iter().sum::<usize>() > 0).map(|c| self.recall(c)).collect();
+        let present: Vec<f32> = (0..N_CLASSES)
+            .filter(|&c| self.m[c].iter().sum::<usize>() > 0)
+            .map(|c| self.recall(c))
+            .collect();
         present.iter().sum::<f32>() / present.len().max(1) as f32
     }
 }
@@ -94,7 +105,11 @@ fn batch(set: &VectorSet, idx: &[usize]) -> Result<(Tensor, Tensor)> {
         x.extend_from_slice(set.row(i));
     }
     let x = Tensor::from_vec(x, (idx.len(), set.width()), &Device::Cpu)?;
-    let t = Tensor::from_vec(idx.iter().map(|&i| set.class[i]).collect::<Vec<u32>>(), idx.len(), &Device::Cpu)?;
+    let t = Tensor::from_vec(
+        idx.iter().map(|&i| set.class[i]).collect::<Vec<u32>>(),
+        idx.len(),
+        &Device::Cpu,
+    )?;
     Ok((x, t))
 }
 
@@ -142,17 +157,33 @@ pub struct Trained {
 /// the non-human candidates about 2 : 1).
 pub fn class_weights(set: &VectorSet, idx: &[usize]) -> Result<Tensor> {
     let n = set.class_counts(idx);
-    let w: Vec<f32> = n.iter().map(|&c| idx.len() as f32 / (N_CLASSES as f32 * c.max(1) as f32)).collect();
+    let w: Vec<f32> = n
+        .iter()
+        .map(|&c| idx.len() as f32 / (N_CLASSES as f32 * c.max(1) as f32))
+        .collect();
     Tensor::new(w.as_slice(), &Device::Cpu)
 }
 
 /// Adam on weighted cross-entropy, seeded batch order, early stopping on the validation
 /// loss with the best epoch's weights restored.
-pub fn train(set: &VectorSet, train: &[usize], val: &[usize], seed: u64, s: &Settings) -> Result<Trained> {
+pub fn train(
+    set: &VectorSet,
+    train: &[usize],
+    val: &[usize],
+    seed: u64,
+    s: &Settings,
+) -> Result<Trained> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let model = Mlp::new(set.width(), &mut rng)?;
     let w = class_weights(set, train)?;
-    let mut opt = AdamW::new(model.vars(), ParamsAdamW { lr: s.lr, weight_decay: 0.0, ..Default::default() })?;
+    let mut opt = AdamW::new(
+        model.vars(),
+        ParamsAdamW {
+            lr: s.lr,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )?;
     let mut order = train.to_vec();
     let (mut best, mut best_epoch, mut snap) = (f32::INFINITY, 0, model.snapshot()?);
     let (mut train_loss, mut val_losses) = (vec![], vec![]);
@@ -176,5 +207,11 @@ pub fn train(set: &VectorSet, train: &[usize], val: &[usize], seed: u64, s: &Set
         }
     }
     model.restore(&snap)?;
-    Ok(Trained { model, best_epoch, val_loss: best, train_loss, val_losses })
+    Ok(Trained {
+        model,
+        best_epoch,
+        val_loss: best,
+        train_loss,
+        val_losses,
+    })
 }
