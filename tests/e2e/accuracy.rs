@@ -85,6 +85,48 @@ fn real_recordings_keep_their_readme_figures() {
     }
 }
 
+/// The robust feature set (README "Paper or robust features"): on MARS subject 3 read with
+/// a wrong sensor block (raw intensity taken as dB, the radar declared 0.6 m higher) its
+/// models still find the person, where the paper set's lose 17 points of exact frames.
+/// Measured (exact / error): mars3 misconfigured 0.781 / 0.196 m, mars1 as configured
+/// 0.759 / 0.237 m.
+#[test]
+fn robust_features_hold_on_a_misconfigured_recording() {
+    let real = root().join("../shared/data/radar-real");
+    if !real.is_dir() {
+        eprintln!("skipped: {} is missing", real.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut sets = vec![
+        "nodes.mars3-source.config.sensor.power_units=db".to_string(),
+        "nodes.mars3-source.config.sensor.height=1.6".to_string(),
+    ];
+    for n in ["mars1", "mars3", "walk1", "walk6", "boxing1"] {
+        sets.push(format!("nodes.{n}-features.config.set=robust"));
+        sets.push(format!("nodes.{n}-classify.config.model=resnet-robust"));
+    }
+    for n in ["mars1", "mars3"] {
+        sets.push(format!(
+            "nodes.{n}-detections.config.report={}",
+            d.join(format!("{n}-detections.json")).display()
+        ));
+        sets.push(format!(
+            "nodes.{n}-count.config.json={}",
+            d.join(format!("{n}-count.json")).display()
+        ));
+    }
+    let out = run("graphs/eval-real.yaml", &sets);
+    for (n, exact, err) in [("mars1", 0.74, 0.25), ("mars3", 0.76, 0.22)] {
+        let det = all_row(&d.join(format!("{n}-detections.json")));
+        assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}\n{out}");
+        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+        let count = json(&d.join(format!("{n}-count.json")));
+        assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: {count}");
+    }
+}
+
 /// Measured by this test's run; the README's "Accuracy on real recordings" has the same
 /// run's figures.
 /// Measured (exact / error / ids / one-track): mars1 0.804 / 0.230 m / 1 / 1.000, mars3

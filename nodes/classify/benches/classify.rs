@@ -66,6 +66,8 @@ fn bench(c: &mut Criterion) {
         };
         if config.model_path().is_file() {
             let mut node = Classify::new(config).unwrap_or_else(|e| panic!("{e}"));
+            let mut five = five.clone();
+            five.feature_set = node.model().feature_set.unwrap_or_default();
             c.bench_function(&format!("classify/models/{name}/5 clusters"), |b| {
                 b.iter(|| node.classify(black_box(&five)).unwrap())
             });

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
-pub const NAMED_MODELS: [&str; 3] = ["dnn", "resnet", "lstm"];
+pub const NAMED_MODELS: [&str; 5] = ["dnn", "resnet", "lstm", "dnn-robust", "resnet-robust"];
 
 /// Where named models live unless `models_dir` says otherwise.
 pub const DEFAULT_MODELS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
@@ -29,7 +29,7 @@ pub const DEFAULT_MODELS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/model
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
-    /// `dnn`, `resnet`, `lstm` or a path to an `.onnx` file.
+    /// `dnn`, `resnet`, `lstm`, `dnn-robust`, `resnet-robust` (the robust feature set) or a path to an `.onnx` file.
     pub model: String,
     /// Folder of the named models; `None`: the crate's `models/`.
     pub models_dir: Option<String>,
@@ -99,7 +99,7 @@ impl Classify {
                 )
             } else {
                 format!(
-                    " (`model` is `dnn`, `resnet`, `lstm` or a path to an .onnx file; relative paths are resolved against the working directory {})",
+                    " (`model` is `dnn`, `resnet`, `lstm`, `dnn-robust`, `resnet-robust` or a path to an .onnx file; relative paths are resolved against the working directory {})",
                     std::env::current_dir()
                         .map(|d| d.display().to_string())
                         .unwrap_or_default()

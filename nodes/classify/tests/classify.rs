@@ -577,7 +577,31 @@ fn the_trained_models_load_when_present() {
             continue;
         }
         let mut node = Classify::new(config).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let out = node.classify(&frame(1, five())).unwrap();
+        let mut features = frame(1, five());
+        features.feature_set = node.model().feature_set.expect("a feature model");
+        if features.feature_set == FeatureSet::Robust {
+            // five() is a paper row; robust rows from the middle of the training ranges.
+            let ranges = node
+                .model()
+                .ranges
+                .clone()
+                .expect("trained models state their ranges");
+            for (k, c) in features.clusters.iter_mut().enumerate() {
+                c.values = std::array::from_fn(|i| {
+                    ranges[i].0 + (ranges[i].1 - ranges[i].0) * (0.3 + 0.1 * k as f32)
+                });
+            }
+        }
+        assert_eq!(
+            features.feature_set.name(),
+            if name.ends_with("-robust") {
+                "robust"
+            } else {
+                "paper"
+            },
+            "{name}"
+        );
+        let out = node.classify(&features).unwrap();
         assert_eq!(out.detections.len(), 5);
         for d in &out.detections {
             assert!(
