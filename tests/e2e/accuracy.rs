@@ -67,11 +67,12 @@ fn real_recordings_keep_their_readme_figures() {
         }
     }
     let out = run("graphs/eval-real.yaml", &sets);
-    // (recording, exact-one-Human-detection share ≥, mean error ≤, Human ids ≤, one-track share ≥)
-    for (n, exact, err, ids, one) in THRESHOLDS_REAL {
+    // (recording, exact-one-Human-detection share ≥, mean error ≤, Human ids ≤, one-track share ≥, coverage ≥)
+    for (n, exact, err, ids, one, coverage) in THRESHOLDS_REAL {
         let count = json(&d.join(format!("{n}-count.json")));
         assert!(f(&count, "human_ids") <= ids, "{n}: {count}\n{out}");
         assert!(f(&count, "exact_ratio_after_start") >= one, "{n}: {count}");
+        assert!(f(&count, "coverage") >= coverage, "{n}: {count}");
         assert_eq!(
             f(&count, "drone_ids"),
             0.0,
@@ -88,8 +89,8 @@ fn real_recordings_keep_their_readme_figures() {
 /// The robust feature set (README "Paper or robust features"): on MARS subject 3 read with
 /// a wrong sensor block (raw intensity taken as dB, the radar declared 0.6 m higher) its
 /// models still find the person, where the paper set's lose 17 points of exact frames.
-/// Measured (exact / error): mars3 misconfigured 0.781 / 0.196 m, mars1 as configured
-/// 0.759 / 0.237 m.
+/// Measured (exact / error / Human ids / coverage): mars3 misconfigured 0.781 / 0.196 m /
+/// 2 / 0.994, mars1 as configured 0.759 / 0.237 m / 1 / 0.995.
 #[test]
 fn robust_features_hold_on_a_misconfigured_recording() {
     let real = root().join("../shared/data/radar-real");
@@ -124,20 +125,24 @@ fn robust_features_hold_on_a_misconfigured_recording() {
         assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
         let count = json(&d.join(format!("{n}-count.json")));
         assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: {count}");
+        assert!(
+            f(&count, "human_ids") <= 3.0 && f(&count, "coverage") >= 0.95,
+            "{n}: {count}"
+        );
     }
 }
 
 /// Measured by this test's run; the README's "Accuracy on real recordings" has the same
 /// run's figures.
-/// Measured (exact / error / ids / one-track): mars1 0.804 / 0.230 m / 1 / 1.000, mars3
-/// 0.813 / 0.201 m / 5 / 0.927, walk1 – / – / 12 / 0.664, walk6 – / – / 11 / 0.491,
-/// boxing1 – / – / 9 / 0.762.
-const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64); 5] = [
-    ("mars1", 0.78, 0.25, 3.0, 0.95),
-    ("mars3", 0.79, 0.22, 7.0, 0.90),
-    ("walk1", 0.0, 9.0, 15.0, 0.62),
-    ("walk6", 0.0, 9.0, 14.0, 0.45),
-    ("boxing1", 0.0, 9.0, 12.0, 0.72),
+/// Measured (exact / error / ids / one-track / coverage): mars1 0.804 / 0.230 m / 1 /
+/// 1.000 / 1.000, mars3 0.813 / 0.201 m / 5 / 0.927 / 0.621, walk1 – / – / 8 / 0.664 /
+/// 0.662, walk6 – / – / 6 / 0.491 / 0.532, boxing1 – / – / 6 / 0.762 / 0.998.
+const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
+    ("mars1", 0.78, 0.25, 3.0, 0.95, 0.95),
+    ("mars3", 0.79, 0.22, 7.0, 0.90, 0.58),
+    ("walk1", 0.0, 9.0, 10.0, 0.62, 0.60),
+    ("walk6", 0.0, 9.0, 8.0, 0.45, 0.48),
+    ("boxing1", 0.0, 9.0, 8.0, 0.72, 0.95),
 ];
 
 #[test]
@@ -170,9 +175,9 @@ fn simulated_tracking_keeps_its_readme_figures() {
     assert!(f(&human, "mean_error_m") <= human_err, "{human}");
 }
 
-/// (MOTA all, IDF1 all, MOTA one walker, mean error one walker m); measured 0.707, 0.664,
-/// 0.985, 0.037 m.
-const SIM_TRACKING: (f64, f64, f64, f64) = (0.69, 0.645, 0.97, 0.045);
+/// (MOTA all, IDF1 all, MOTA one walker, mean error one walker m); measured 0.710, 0.753,
+/// 0.985, 0.037 m (with the tracker's id recovery; 0.707 / 0.664 without).
+const SIM_TRACKING: (f64, f64, f64, f64) = (0.69, 0.73, 0.97, 0.045);
 
 #[test]
 fn simulated_clustering_keeps_its_readme_figures() {

@@ -68,6 +68,11 @@ pub struct TrackerConfig {
     pub merge_speed: f64,
     /// … for this many frames in a row are one object: the one with fewer hits goes.
     pub merge_frames: u32,
+    /// A track confirmed within this many seconds (s, 0 = off) of a confirmed track's
+    /// loss …
+    pub recover_time: f64,
+    /// … and within this x-y distance (m) of where that track was last seen takes its id.
+    pub recover_distance: f64,
     pub emit: Emit,
     pub class_decay: f64,
     pub class_hysteresis: f64,
@@ -133,6 +138,11 @@ impl Default for TrackerConfig {
             merge_distance: 0.4,
             merge_speed: 0.5,
             merge_frames: 3,
+            // A real radar loses a person for a second or two (a walker seen edge-on, a
+            // person who stops and fades into the static-clutter filter); the track that
+            // starts again where they were is the same person.
+            recover_time: 3.0,
+            recover_distance: 1.0,
             emit: Emit::Confirmed,
             class_decay: 0.9,
             class_hysteresis: 1.5,
@@ -233,6 +243,11 @@ impl TrackerConfig {
             "… for this many frames in a row cover one object: the track with fewer hits is deleted (its id is not reused); >= 1",
         ),
         (
+            "recover_time",
+            "s, >= 0 (0 = off; default 3): a new track confirmed within this time of a confirmed track's deletion, and within recover_distance of where that track was last seen (no class conflict), takes the lost track's id: one id per person through dropouts longer than max_misses",
+        ),
+        ("recover_distance", "m, > 0; see recover_time"),
+        (
             "emit",
             "confirmed: confirmed and coasting tracks; all: tentative ones too",
         ),
@@ -261,6 +276,7 @@ impl TrackerConfig {
             ("sigma", self.sigma),
             ("init_velocity_std", self.init_velocity_std),
             ("gate", self.gate),
+            ("recover_distance", self.recover_distance),
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -275,6 +291,7 @@ impl TrackerConfig {
             ("birth_distance", self.birth_distance),
             ("merge_distance", self.merge_distance),
             ("merge_speed", self.merge_speed),
+            ("recover_time", self.recover_time),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return err(key, format!("must be a finite number ≥ 0, got {v}"));

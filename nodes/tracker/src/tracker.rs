@@ -30,6 +30,19 @@ struct LiveTrack {
     history: u64,
     /// Frames in a row this track has duplicated another (see `merge_duplicates`).
     duplicate_frames: u32,
+    /// Where its last detection put it (x, y, z).
+    last_seen: [f64; 3],
+    /// Set by `advance` on the frame it leaves Tentative (for `recover_ids`).
+    just_confirmed: bool,
+}
+
+/// A confirmed track that was deleted, kept `recover_time` seconds for `recover_ids`.
+#[derive(Clone, Debug)]
+struct Lost {
+    id: u32,
+    last_seen: [f64; 3],
+    vote: ClassVote,
+    at_s: f64,
 }
 
 pub struct Tracker {
@@ -38,6 +51,9 @@ pub struct Tracker {
     next_id: u32,
     /// Stamp of the previous frame, when it had one.
     last_stamp: Option<u64>,
+    /// Seconds since the first frame (the sum of the frames' dt).
+    clock_s: f64,
+    lost: Vec<Lost>,
 }
 
 fn pos64(d: &Detection) -> [f64; 3] {
@@ -60,6 +76,8 @@ impl Tracker {
             tracks: Vec::new(),
             next_id: 1,
             last_stamp: None,
+            clock_s: 0.0,
+            lost: Vec::new(),
         })
     }
 
@@ -70,6 +88,7 @@ impl Tracker {
     /// One frame: the tracks to emit (per `emit`), by id.
     pub fn step(&mut self, frame: &Detections) -> Vec<Track> {
         let dt = self.dt(frame.header.stamp_ns);
+        self.clock_s += dt;
         let moved: Vec<Detection> = frame.detections.iter().map(|d| self.centre_of(d)).collect();
         let dets: Vec<&Detection> = moved.iter().filter(|d| self.usable(d)).collect();
         for t in &mut self.tracks {
@@ -111,9 +130,63 @@ impl Tracker {
         }
 
         self.merge_duplicates();
-        let config = &self.config;
-        self.tracks.retain(|t| !dead(t, config));
+        self.delete_dead();
+        self.recover_ids();
         self.emitted()
+    }
+
+    /// Deletes the dead tracks; the established ones among them are remembered as lost.
+    fn delete_dead(&mut self) {
+        let (config, now) = (&self.config, self.clock_s);
+        let lost = &mut self.lost;
+        self.tracks.retain(|t| {
+            let dead = dead(t, config);
+            if dead && config.recover_time > 0.0 && t.state != TrackState::Tentative {
+                lost.push(Lost {
+                    id: t.id,
+                    last_seen: t.last_seen,
+                    vote: t.vote.clone(),
+                    at_s: now,
+                });
+            }
+            !dead
+        });
+        lost.retain(|l| now - l.at_s <= config.recover_time);
+    }
+
+    /// A track confirmed this frame near where a lost track was last seen, recently and
+    /// without a class conflict, is that object again: it takes the lost track's id (the
+    /// nearest such; each lost id once). Without this a person the radar misses for longer
+    /// than `max_misses` frames comes back under a new id.
+    fn recover_ids(&mut self) {
+        let c = &self.config;
+        let mut pairs = Vec::new();
+        for (i, t) in self.tracks.iter_mut().enumerate() {
+            if !std::mem::take(&mut t.just_confirmed) || c.recover_time <= 0.0 {
+                continue;
+            }
+            let p = t.motion.position();
+            for (k, l) in self.lost.iter().enumerate() {
+                let d = (l.last_seen[0] - p[0]).hypot(l.last_seen[1] - p[1]);
+                if d <= c.recover_distance
+                    && !opposite_classes(&l.vote, &t.vote, c.class_confidence)
+                {
+                    pairs.push((d, i, k));
+                }
+            }
+        }
+        // Nearest pairs first, so two new tracks near one lost id give it to the nearer.
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        let (mut track_done, mut lost_done) =
+            (vec![false; self.tracks.len()], vec![false; self.lost.len()]);
+        for (_, i, k) in pairs {
+            if !track_done[i] && !lost_done[k] {
+                (track_done[i], lost_done[k]) = (true, true);
+                self.tracks[i].id = self.lost[k].id;
+            }
+        }
+        let mut done = lost_done.into_iter();
+        self.lost.retain(|_| !done.next().unwrap_or(false));
     }
 
     /// `step` with the input's header: one `Tracks` per `Detections`.
@@ -291,11 +364,14 @@ impl Tracker {
             misses: 0,
             history: 1,
             duplicate_frames: 0,
+            last_seen: pos64(d),
+            just_confirmed: false,
         };
         t.vote
             .add(d.class, d.score, c.class_decay, c.class_hysteresis);
         advance(&mut t, c);
-        // Ids are never reused; 4·10⁹ tracks are out of reach of any recording.
+        // Ids are never given to another object (`recover_ids` gives a lost id back to
+        // the same one); 4·10⁹ tracks are out of reach of any recording.
         self.next_id = self.next_id.saturating_add(1);
         self.tracks.push(t);
     }
@@ -343,17 +419,20 @@ fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {
     t.hits = t.hits.saturating_add(1);
     t.misses = 0;
     t.history |= 1;
+    t.last_seen = pos64(d);
 }
 
 /// State transitions after this frame's hit or miss.
 fn advance(t: &mut LiveTrack, c: &TrackerConfig) {
     let hit = t.history & 1 == 1;
+    let was_tentative = t.state == TrackState::Tentative;
     t.state = match t.state {
         TrackState::Tentative if recent_hits(t, c) >= c.confirm_hits => TrackState::Confirmed,
         TrackState::Tentative => TrackState::Tentative,
         TrackState::Confirmed | TrackState::Coasting if hit => TrackState::Confirmed,
         TrackState::Confirmed | TrackState::Coasting => TrackState::Coasting,
     };
+    t.just_confirmed = was_tentative && t.state == TrackState::Confirmed;
 }
 
 /// Hits in the last `confirm_window` frames.

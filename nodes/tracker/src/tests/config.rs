@@ -135,3 +135,11 @@ fn a_scene_gives_the_area() {
         "config.scene.y: must be [min, max] with finite min < max, got [3, 3]"
     );
 }
+
+#[test]
+fn recover_keys_are_checked() {
+    assert!(error_of(r#"{"recover_time": -1}"#).contains("config.recover_time"));
+    assert!(error_of(r#"{"recover_distance": 0}"#).contains("config.recover_distance"));
+    let c = parse(r#"{"recover_time": 1.5}"#);
+    assert_eq!((c.recover_time, c.recover_distance), (1.5, 1.0));
+}

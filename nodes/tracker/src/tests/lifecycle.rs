@@ -195,13 +195,23 @@ fn a_track_leaving_the_area_is_deleted_before_k_misses() {
 
 #[test]
 fn ids_start_at_1_and_are_never_reused() {
-    let mut t = tracker(all());
+    // Recovery off: a track deleted and one born in the same place are two objects.
+    let mut t = tracker(TrackerConfig {
+        recover_time: 0.0,
+        ..all()
+    });
     let mut frames = vec![vec![human(0.0, 4.0)]; 3];
     frames.extend(vec![vec![]; 5]); // deleted
     frames.extend(vec![vec![human(0.0, 4.0)]; 3]); // same place, new object
-    let out = run(&mut t, frames);
+    let out = run(&mut t, frames.clone());
     assert_eq!(ids(&out[0]), [1]);
     assert!(out[7].is_empty());
     assert_eq!(ids(&out[10]), [2]);
+    assert_eq!(t.next_id(), 3);
+    // With recovery (the default), the tentative track has a fresh id until it is
+    // confirmed where the lost one was, then takes the lost id; fresh ids still count up.
+    let mut t = tracker(all());
+    let out = run(&mut t, frames);
+    assert_eq!((ids(&out[8]), ids(&out[10])), (vec![2], vec![1]));
     assert_eq!(t.next_id(), 3);
 }

@@ -579,3 +579,83 @@ fn two_people_crossing_are_not_merged() {
     assert_eq!(all_ids.len(), 2, "{all_ids:?}");
     assert!(out[5..].iter().all(|f| f.len() == 2));
 }
+
+/// Frames of a person at `at` for 20 frames, `gap` empty frames, then 20 frames at `back`.
+fn lost_and_back(at: [f32; 2], gap: usize, back: [f32; 2]) -> Vec<Vec<Detection>> {
+    let mut frames: Vec<Vec<Detection>> = vec![vec![human(at[0], at[1])]; 20];
+    frames.extend(vec![vec![]; gap]);
+    frames.extend(vec![vec![human(back[0], back[1])]; 20]);
+    frames
+}
+
+fn distinct_ids(out: &[Vec<Track>]) -> Vec<u32> {
+    let ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    ids.into_iter().collect()
+}
+
+#[test]
+fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
+    let recover = TrackerConfig {
+        recover_time: 2.0,
+        recover_distance: 1.0,
+        ..TrackerConfig::default()
+    };
+    // 20 empty frames = 1 s at 20 Hz, four times max_misses; back 0.4 m away.
+    let frames = lost_and_back([1.0, 3.0], 20, [1.3, 3.25]);
+    let out = run(&mut tracker(recover.clone()), frames.clone());
+    assert_eq!(distinct_ids(&out), [1], "recovered");
+    assert!(
+        out[25..40].iter().all(|f| f.is_empty()),
+        "it was deleted in between"
+    );
+    assert!(out[45..].iter().all(|f| ids(f) == [1]));
+    // On by default (3 s, 1 m); off with recover_time 0: a new id.
+    assert_eq!(
+        distinct_ids(&run(&mut tracker(TrackerConfig::default()), frames.clone())),
+        [1]
+    );
+    let off = TrackerConfig {
+        recover_time: 0.0,
+        ..TrackerConfig::default()
+    };
+    assert_eq!(distinct_ids(&run(&mut tracker(off), frames)), [1, 2]);
+    // Too far, or back too late (50 frames = 2.5 s > 2 s), or of the opposite class: a new object.
+    let out = run(
+        &mut tracker(recover.clone()),
+        lost_and_back([1.0, 3.0], 20, [2.5, 3.0]),
+    );
+    assert_eq!(distinct_ids(&out), [1, 2], "1.5 m away");
+    let out = run(
+        &mut tracker(recover.clone()),
+        lost_and_back([1.0, 3.0], 50, [1.1, 3.0]),
+    );
+    assert_eq!(distinct_ids(&out), [1, 2], "2.5 s later");
+    let mut frames = lost_and_back([1.0, 3.0], 20, [1.1, 3.0]);
+    for f in frames[40..].iter_mut() {
+        f[0] = det(1.1, 3.0, 1.0, Class::Drone, 0.9);
+    }
+    let out = run(&mut tracker(recover), frames);
+    assert_eq!(
+        distinct_ids(&out),
+        [1, 2],
+        "a confident drone where a confident human was lost"
+    );
+}
+
+#[test]
+fn a_lost_id_goes_back_once_and_to_the_nearest_new_track() {
+    let recover = TrackerConfig {
+        recover_time: 2.0,
+        recover_distance: 1.0,
+        ..TrackerConfig::default()
+    };
+    // One person lost; two new tracks come up at 0.6 m and 0.3 m from where it was.
+    let mut frames: Vec<Vec<Detection>> = vec![vec![human(1.0, 3.0)]; 20];
+    frames.extend(vec![vec![]; 20]);
+    frames.extend(vec![vec![human(1.6, 3.0), human(0.7, 3.0)]; 20]);
+    let out = run(&mut tracker(recover), frames);
+    let last = out.last().unwrap();
+    assert_eq!(last.len(), 2);
+    assert_eq!(nearest(last, [0.7, 3.0]).id, 1, "{last:?}");
+    assert_ne!(nearest(last, [1.6, 3.0]).id, 1);
+}
