@@ -31,6 +31,7 @@ fn main() {
         "cargo:rustc-env=NODE_CLASSIFY_TARGET_DIR={}",
         base.display()
     );
+    copy_models(&out_dir);
     let install_dir = base.join("onnxruntime");
     let capi = install_dir.join("onnxruntime").join("capi");
     // Cargo reruns this script when a watched file changes or is missing: the library once
@@ -106,6 +107,44 @@ fn main() {
 /// The folder holding the profile folders (`release`, `debug`): `OUT_DIR` is
 /// `<base>/<profile>/build/<pkg>-<hash>/out`. With `--target T` it is `target/T`, which is
 /// also where `current_exe()/..` of the runtime points.
+/// Copies `models/*.onnx` into `<target>/<profile>/models/`, beside the plugin library,
+/// so that a copied `target/release` finds its models (src/models_dir.rs). A failure is a
+/// warning: the source tree's folder still serves this machine.
+fn copy_models(out_dir: &Path) {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    println!("cargo:rerun-if-changed={}", source.display());
+    // OUT_DIR is <target>/<profile>/build/<package>-<hash>/out.
+    let Some(profile) = out_dir.ancestors().nth(3) else {
+        return;
+    };
+    let dest = profile.join("models");
+    let copy = || -> std::io::Result<usize> {
+        std::fs::create_dir_all(&dest)?;
+        let mut n = 0;
+        for entry in std::fs::read_dir(&source)? {
+            let path = entry?.path();
+            if path.extension().is_some_and(|e| e == "onnx") {
+                // Through a temporary name: a runtime reading the old copy never sees half a file.
+                let (tmp, to) = (
+                    dest.join(".copying"),
+                    dest.join(path.file_name().unwrap_or_default()),
+                );
+                std::fs::copy(&path, &tmp)?;
+                std::fs::rename(&tmp, &to)?;
+                n += 1;
+            }
+        }
+        Ok(n)
+    };
+    if let Err(e) = copy() {
+        println!(
+            "cargo:warning=could not copy {} to {}: {e} (a copied target folder will not find its models)",
+            source.display(),
+            dest.display()
+        );
+    }
+}
+
 fn target_base(out_dir: &Path) -> PathBuf {
     out_dir
         .ancestors()

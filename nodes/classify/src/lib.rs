@@ -11,6 +11,7 @@
 pub mod history;
 pub mod library;
 pub mod model;
+pub mod models_dir;
 pub mod unknown;
 pub mod vectors;
 
@@ -23,8 +24,8 @@ use std::path::PathBuf;
 /// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
 pub const NAMED_MODELS: [&str; 5] = ["dnn", "resnet", "lstm", "dnn-robust", "resnet-robust"];
 
-/// Where named models live unless `models_dir` says otherwise.
-pub const DEFAULT_MODELS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
+/// This crate's `models/` at compile time: the last resort of [`models_dir::default_models_dir`].
+pub const DEFAULT_MODELS_DIR: &str = models_dir::BAKED_MODELS_DIR;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -66,8 +67,12 @@ impl Config {
     /// The model file `model` names.
     pub fn model_path(&self) -> PathBuf {
         if NAMED_MODELS.contains(&self.model.as_str()) {
-            let dir = self.models_dir.as_deref().unwrap_or(DEFAULT_MODELS_DIR);
-            PathBuf::from(dir).join(format!("{}.onnx", self.model))
+            let dir = self
+                .models_dir
+                .as_ref()
+                .map(PathBuf::from)
+                .unwrap_or_else(models_dir::default_models_dir);
+            dir.join(format!("{}.onnx", self.model))
         } else {
             PathBuf::from(&self.model)
         }

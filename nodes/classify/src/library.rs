@@ -173,7 +173,7 @@ fn find_in(capi: &Path) -> Option<PathBuf> {
 
 /// The file this code was loaded from (the plugin `.so`, or the test executable).
 #[cfg(unix)]
-fn plugin_file() -> Option<PathBuf> {
+pub(crate) fn plugin_file() -> Option<PathBuf> {
     use std::ffi::{CStr, OsStr, c_char, c_int, c_void};
     use std::os::unix::ffi::OsStrExt;
 
@@ -206,7 +206,7 @@ fn plugin_file() -> Option<PathBuf> {
 }
 
 #[cfg(not(unix))]
-fn plugin_file() -> Option<PathBuf> {
+pub(crate) fn plugin_file() -> Option<PathBuf> {
     None
 }
 

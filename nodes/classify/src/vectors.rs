@@ -42,9 +42,10 @@ impl VectorsConfig {
         if NAMED_VECTOR_MODELS.contains(&self.model.as_str()) {
             let dir = self
                 .models_dir
-                .as_deref()
-                .unwrap_or(crate::DEFAULT_MODELS_DIR);
-            PathBuf::from(dir).join(format!("{}.onnx", self.model))
+                .as_ref()
+                .map(PathBuf::from)
+                .unwrap_or_else(crate::models_dir::default_models_dir);
+            dir.join(format!("{}.onnx", self.model))
         } else {
             PathBuf::from(&self.model)
         }
