@@ -40,32 +40,45 @@ fn f(v: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("no figure `{key}` in {v}"))
 }
 
-#[test]
-fn real_recordings_keep_their_readme_figures() {
+/// The node-id prefixes of graphs/eval-real.yaml's recordings.
+const RECORDINGS: [&str; 5] = ["mars1", "mars3", "walk1", "walk6", "boxing1"];
+
+fn real_data_present() -> bool {
     let real = root().join("../shared/data/radar-real");
     if !real.is_dir() {
         eprintln!("skipped: {} is missing", real.display());
+    }
+    real.is_dir()
+}
+
+/// `--set`s that send eval-real's JSON reports into `d`: `<n>-count.json` for every
+/// recording, `<n>-detections.json` and `<n>-tracks.json` for MARS.
+fn report_sets(d: &Path) -> Vec<String> {
+    let report = |n: &str, key: &str, file: &str| {
+        format!(
+            "nodes.{n}-{key}={}",
+            d.join(format!("{n}-{file}.json")).display()
+        )
+    };
+    let mut sets = Vec::new();
+    for n in RECORDINGS {
+        sets.push(report(n, "count.config.json", "count"));
+        if n.starts_with("mars") {
+            sets.push(report(n, "detections.config.report", "detections"));
+            sets.push(report(n, "tracks.config.json", "tracks"));
+        }
+    }
+    sets
+}
+
+#[test]
+fn real_recordings_keep_their_readme_figures() {
+    if !real_data_present() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let mut sets = Vec::new();
-    for n in ["mars1", "mars3", "walk1", "walk6", "boxing1"] {
-        sets.push(format!(
-            "nodes.{n}-count.config.json={}",
-            d.join(format!("{n}-count.json")).display()
-        ));
-        if n.starts_with("mars") {
-            sets.push(format!(
-                "nodes.{n}-detections.config.report={}",
-                d.join(format!("{n}-detections.json")).display()
-            ));
-            sets.push(format!(
-                "nodes.{n}-tracks.config.json={}",
-                d.join(format!("{n}-tracks.json")).display()
-            ));
-        }
-    }
+    let sets = report_sets(d);
     let out = run("graphs/eval-real.yaml", &sets);
     // (recording, exact-one-Human-detection share ≥, mean error ≤, Human ids ≤, one-track share ≥, coverage ≥)
     for (n, exact, err, ids, one, coverage) in THRESHOLDS_REAL {
@@ -93,9 +106,7 @@ fn real_recordings_keep_their_readme_figures() {
 /// 2 / 0.994, mars1 as configured 0.759 / 0.237 m / 1 / 0.995.
 #[test]
 fn robust_features_hold_on_a_misconfigured_recording() {
-    let real = root().join("../shared/data/radar-real");
-    if !real.is_dir() {
-        eprintln!("skipped: {} is missing", real.display());
+    if !real_data_present() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -104,20 +115,11 @@ fn robust_features_hold_on_a_misconfigured_recording() {
         "nodes.mars3-source.config.sensor.power_units=db".to_string(),
         "nodes.mars3-source.config.sensor.height=1.6".to_string(),
     ];
-    for n in ["mars1", "mars3", "walk1", "walk6", "boxing1"] {
+    for n in RECORDINGS {
         sets.push(format!("nodes.{n}-features.config.set=robust"));
         sets.push(format!("nodes.{n}-classify.config.model=resnet-robust"));
     }
-    for n in ["mars1", "mars3"] {
-        sets.push(format!(
-            "nodes.{n}-detections.config.report={}",
-            d.join(format!("{n}-detections.json")).display()
-        ));
-        sets.push(format!(
-            "nodes.{n}-count.config.json={}",
-            d.join(format!("{n}-count.json")).display()
-        ));
-    }
+    sets.extend(report_sets(d));
     let out = run("graphs/eval-real.yaml", &sets);
     for (n, exact, err) in [("mars1", 0.74, 0.25), ("mars3", 0.76, 0.22)] {
         let det = all_row(&d.join(format!("{n}-detections.json")));
