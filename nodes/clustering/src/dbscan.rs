@@ -14,6 +14,7 @@
 //!
 //! Labels therefore depend only on the input order, not on how a cluster is traversed.
 
+use crate::grid;
 use crate::neighbours::{BRUTE_FORCE_BELOW, Budget, CoreLists, Neighbours};
 use serde::{Deserialize, Serialize};
 
@@ -67,15 +68,22 @@ pub struct Clustering {
 /// Clusters `points` (`[x, y, z]` in metres). Errors only on invalid parameters or more
 /// than `i32::MAX` points (labels are `i32`).
 pub fn dbscan(points: &[[f32; 3]], params: &DbscanParams) -> Result<Clustering, String> {
-    let search = if points.len() < BRUTE_FORCE_BELOW { Search::BruteForce } else { Search::KdTree };
+    let search = if points.len() < GRID_FROM { Search::BruteForce } else { Search::Grid };
     dbscan_with(points, params, search)
 }
 
-/// How neighbourhoods are found; both give identical results (tested).
+/// From this many points on, the grid path (module `grid`) is used; below, the pairwise
+/// scan. Measured crossover: see the README's Performance section.
+pub(crate) const GRID_FROM: usize = BRUTE_FORCE_BELOW;
+
+/// How neighbourhoods are found; all give identical results (tested).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Search {
     BruteForce,
     KdTree,
+    /// Cells of eps/√3; falls back to [`Search::KdTree`] where the grid does not fit
+    /// (eps below 10⁻¹⁵ or above 10¹⁵, or an extent of more than 2⁶⁴ cells).
+    Grid,
 }
 
 pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Search) -> Result<Clustering, String> {
@@ -84,6 +92,7 @@ pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Se
 
 /// [`dbscan_with`] with an explicit budget for the neighbour lists pass 1 keeps for
 /// pass 2 (any budget gives the same result; the tests run none, small and unlimited).
+/// The grid path keeps no lists and ignores it.
 pub(crate) fn dbscan_budgeted(
     points: &[[f32; 3]],
     params: &DbscanParams,
@@ -95,6 +104,13 @@ pub(crate) fn dbscan_budgeted(
         return Err(format!("{} points: at most {} can be labelled", points.len(), i32::MAX));
     }
     let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * params.z_scale]).collect();
+    let search = match search {
+        Search::Grid => match grid::dbscan(&scaled, params.eps, params.min_pts) {
+            Some(clustering) => return Ok(clustering),
+            None => Search::KdTree,
+        },
+        other => other,
+    };
     let neighbours = Neighbours::new(&scaled, params.eps, search);
 
     // Pass 1: core flags, each point queried once. The neighbour lists of core points

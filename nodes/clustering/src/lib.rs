@@ -6,6 +6,7 @@
 pub mod dbscan;
 pub mod dynamic;
 mod dynamic_node;
+mod grid;
 mod neighbours;
 mod node;
 #[cfg(feature = "scenes")]

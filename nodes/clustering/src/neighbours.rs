@@ -75,7 +75,8 @@ impl<'a> Neighbours<'a> {
                 });
                 Index::BruteForce { xyz, ids }
             }
-            Search::KdTree => {
+            // The grid path never gets here (it falls back to the tree).
+            Search::KdTree | Search::Grid => {
                 let finite: Vec<[f32; 3]> = ids.iter().map(|&i| points[i as usize]).collect();
                 Index::KdTree { tree: Tree::new_from_slice(&finite), ids }
             }

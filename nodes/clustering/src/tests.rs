@@ -5,6 +5,7 @@ use rand_distr::{Distribution, Normal};
 
 mod dynamic;
 mod dynamic_node;
+mod grid;
 mod node;
 
 fn params(eps: f32, min_pts: usize) -> DbscanParams {
@@ -15,11 +16,13 @@ fn on_x_axis(xs: &[f32]) -> Vec<[f32; 3]> {
     xs.iter().map(|&x| [x, 0.0, 0.0]).collect()
 }
 
-/// Runs both search paths, checks they agree, returns (labels, core).
+/// Runs all three search paths, checks they agree, returns (labels, core).
 fn labels_and_core(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
     let brute = dbscan_with(points, p, Search::BruteForce).expect("valid params");
     let tree = dbscan_with(points, p, Search::KdTree).expect("valid params");
     assert_eq!(brute, tree, "brute force and k-d tree disagree");
+    let grid = dbscan_with(points, p, Search::Grid).expect("valid params");
+    assert_eq!(grid, tree, "grid and k-d tree disagree");
     assert_eq!(dbscan(points, p).expect("valid params"), tree);
     (tree.labels, tree.core)
 }

@@ -1,0 +1,235 @@
+//! The cell layout of the grid path: finite points sorted by a packed integer cell key,
+//! and for every occupied cell the runs of occupied cells in the 5 × 5 × 5 block around
+//! it (the only cells that can hold a point within eps).
+//!
+//! Keys are `ix << (by + bz) | iy << bz | iz`, with 2 empty cells of padding on every
+//! side, so that adding a constant to a key moves to the same neighbour of every cell
+//! without carries. Sorting by key puts the cells of one (ix, iy) column next to each
+//! other in z order: the 5 cells `iz − 2 ..= iz + 2` of a neighbouring column are one
+//! contiguous run of sorted cells, and so one contiguous run of sorted points. The block
+//! around a cell is therefore 25 runs, found by 25 cursors that only move forward as the
+//! cells are visited in key order — no hash map, no binary search.
+
+/// Cell edge = eps / √3 × (1 − this), computed in f64. With an edge of exactly eps / √3 the
+/// diagonal would be eps; the margin keeps every pair of points of one cell within eps
+/// by the f32 test too, whose rounding (a few ulps, ~3·10⁻⁷ relative) it dwarfs, and
+/// dwarfs the rounding of the cell index as well (see [`MAX_CELLS_PER_AXIS`]).
+const EDGE_MARGIN: f64 = 1e-5;
+
+/// Empty cells added on each side of every axis: the block around a cell reaches ±2.
+const PAD: u64 = 2;
+
+/// An axis may have at most 2³¹ cells: cell indices are then computed in f64 with at
+/// least 21 fractional bits to spare, far below [`EDGE_MARGIN`] of a cell.
+const MAX_CELLS_PER_AXIS: f64 = (1u64 << 31) as f64;
+
+/// Radix sort digit width: 11 bits, a 2048-entry histogram that stays in L1.
+const DIGIT_BITS: u32 = 11;
+
+pub(crate) struct Cells {
+    /// Sorted position `k` holds input point `ids[k]`, at scaled coordinates
+    /// `(xs[k], ys[k], zs[k])`.
+    pub(crate) ids: Vec<u32>,
+    pub(crate) xs: Vec<f32>,
+    pub(crate) ys: Vec<f32>,
+    pub(crate) zs: Vec<f32>,
+    /// Cell `c` owns sorted positions `start[c]..start[c + 1]`.
+    pub(crate) start: Vec<u32>,
+    /// The block around cell `c`: runs `[first, end)` of cell indices,
+    /// `runs[run_start[c]..run_start[c + 1]]`, together covering every occupied cell of
+    /// the 5 × 5 × 5 block (cell `c` included, in exactly one run).
+    runs: Vec<[u32; 2]>,
+    run_start: Vec<u32>,
+}
+
+impl Cells {
+    /// `None` when the grid does not fit: an axis with more than 2³¹ cells, or more than
+    /// 64 key bits in all (points spread over a huge extent compared with eps). The
+    /// caller then uses the k-d tree. `points` are scaled; only the finite ones, listed in
+    /// `finite`, are placed. Callers guarantee 10⁻¹⁵ ≤ eps ≤ 10¹⁵.
+    pub(crate) fn new(points: &[[f32; 3]], finite: &[u32], eps: f32) -> Option<Cells> {
+        let edge = f64::from(eps) / 3f64.sqrt() * (1.0 - EDGE_MARGIN);
+        let inverse = 1.0 / edge;
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for &i in finite {
+            for d in 0..3 {
+                let c = f64::from(points[i as usize][d]);
+                lo[d] = lo[d].min(c);
+                hi[d] = hi[d].max(c);
+            }
+        }
+        let mut bits = [0u32; 3];
+        for d in 0..3 {
+            let cells = ((hi[d] - lo[d]) * inverse).floor() + 1.0 + 2.0 * PAD as f64;
+            if !(cells <= MAX_CELLS_PER_AXIS) {
+                return None;
+            }
+            bits[d] = (cells as u64).next_power_of_two().trailing_zeros();
+        }
+        let total_bits = bits.iter().sum::<u32>();
+        if total_bits > 64 {
+            return None;
+        }
+        let shift = [bits[1] + bits[2], bits[2], 0];
+        let key_of = |p: &[f32; 3]| -> u64 {
+            (0..3).fold(0u64, |key, d| {
+                // ≥ 0 (lo is the minimum) and < 2³¹ (checked above): the cast is exact.
+                let index = ((f64::from(p[d]) - lo[d]) * inverse) as u64 + PAD;
+                key | (index << shift[d])
+            })
+        };
+        let mut keys: Vec<u64> = finite.iter().map(|&i| key_of(&points[i as usize])).collect();
+        let mut ids = finite.to_vec();
+        radix_sort(&mut keys, &mut ids, total_bits);
+
+        let mut start = Vec::new();
+        let mut cell_keys = Vec::new();
+        for (k, &key) in keys.iter().enumerate() {
+            if cell_keys.last() != Some(&key) {
+                cell_keys.push(key);
+                start.push(k as u32);
+            }
+        }
+        start.push(keys.len() as u32);
+        let column = |dx: i64, dy: i64| (dx << shift[0]) + (dy << shift[1]);
+        let (runs, run_start) = block_runs(&cell_keys, column);
+        let coordinate = |d: usize| ids.iter().map(|&i| points[i as usize][d]).collect::<Vec<f32>>();
+        let (xs, ys, zs) = (coordinate(0), coordinate(1), coordinate(2));
+        Some(Cells { ids, xs, ys, zs, start, runs, run_start })
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Sorted positions of cell `c`'s points.
+    pub(crate) fn points(&self, c: usize) -> std::ops::Range<usize> {
+        self.start[c] as usize..self.start[c + 1] as usize
+    }
+
+    /// The runs of cells around cell `c` (see [`Cells::runs`]).
+    pub(crate) fn block(&self, c: usize) -> &[[u32; 2]] {
+        &self.runs[self.run_start[c] as usize..self.run_start[c + 1] as usize]
+    }
+
+    /// Sorted positions of the points of cells `first..end`.
+    pub(crate) fn run_points(&self, [first, end]: [u32; 2]) -> std::ops::Range<usize> {
+        self.start[first as usize] as usize..self.start[end as usize] as usize
+    }
+
+    /// Swaps two sorted positions (coordinates and ids together).
+    pub(crate) fn swap(&mut self, a: usize, b: usize) {
+        self.ids.swap(a, b);
+        self.xs.swap(a, b);
+        self.ys.swap(a, b);
+        self.zs.swap(a, b);
+    }
+}
+
+/// For every cell (keys sorted ascending), the non-empty runs of cells whose keys lie in
+/// `key + column(dx, dy) + (−2 ..= 2)` for the 25 columns `dx, dy ∈ −2 ..= 2`.
+fn block_runs(keys: &[u64], column: impl Fn(i64, i64) -> i64) -> (Vec<[u32; 2]>, Vec<u32>) {
+    let offsets: Vec<i64> = (-2..=2).flat_map(|dx| (-2..=2).map(move |dy| (dx, dy))).map(|(dx, dy)| column(dx, dy)).collect();
+    let mut first = vec![0usize; offsets.len()];
+    let mut end = vec![0usize; offsets.len()];
+    let mut runs = Vec::with_capacity(keys.len() * 4);
+    let mut run_start = Vec::with_capacity(keys.len() + 1);
+    run_start.push(0u32);
+    for &key in keys {
+        for (o, &offset) in offsets.iter().enumerate() {
+            // Padding keeps the neighbour column's fields in range: no borrow or carry.
+            let centre = key.wrapping_add(offset as u64);
+            let (low, high) = (centre - PAD, centre + PAD);
+            while first[o] < keys.len() && keys[first[o]] < low {
+                first[o] += 1;
+            }
+            end[o] = end[o].max(first[o]);
+            while end[o] < keys.len() && keys[end[o]] <= high {
+                end[o] += 1;
+            }
+            if first[o] < end[o] {
+                runs.push([first[o] as u32, end[o] as u32]);
+            }
+        }
+        run_start.push(runs.len() as u32);
+    }
+    (runs, run_start)
+}
+
+/// Sorts `keys` ascending, permuting `ids` along; stable (LSD radix sort), so points of
+/// one cell stay in input order. Only the low `bits` bits of the keys are set; digits
+/// that are the same in every key are skipped.
+fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
+    let radix = 1usize << DIGIT_BITS;
+    let mut keys_out = vec![0u64; keys.len()];
+    let mut ids_out = vec![0u32; ids.len()];
+    let mut count = vec![0usize; radix];
+    let mut shift = 0;
+    while shift < bits {
+        count.fill(0);
+        for &key in keys.iter() {
+            count[(key >> shift) as usize & (radix - 1)] += 1;
+        }
+        if count.iter().any(|&c| c == keys.len()) {
+            shift += DIGIT_BITS;
+            continue; // one digit value for all: the pass would not move anything
+        }
+        let mut at = 0;
+        for c in count.iter_mut() {
+            (*c, at) = (at, at + *c);
+        }
+        for (&key, &id) in keys.iter().zip(ids.iter()) {
+            let slot = &mut count[(key >> shift) as usize & (radix - 1)];
+            keys_out[*slot] = key;
+            ids_out[*slot] = id;
+            *slot += 1;
+        }
+        std::mem::swap(keys, &mut keys_out);
+        std::mem::swap(ids, &mut ids_out);
+        shift += DIGIT_BITS;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn radix_sort_is_a_stable_sort() {
+        let mut keys: Vec<u64> = (0..5000u64).map(|i| (i * 2_654_435_761) % 1_000_003 << 20 | (i % 7)).collect();
+        let mut ids: Vec<u32> = (0..5000).collect();
+        let mut expected: Vec<(u64, u32)> = keys.iter().copied().zip(ids.iter().copied()).collect();
+        expected.sort_by_key(|&(k, _)| k); // stable
+        radix_sort(&mut keys, &mut ids, 40);
+        let got: Vec<(u64, u32)> = keys.into_iter().zip(ids).collect();
+        assert_eq!(got, expected);
+    }
+
+    #[test]
+    fn a_huge_extent_does_not_fit() {
+        let points = [[0.0, 0.0, 0.0], [1e30, 0.0, 0.0]];
+        assert!(Cells::new(&points, &[0, 1], 0.2).is_none());
+        // 2 · 10⁹ cells of 0.115 m on each of three axes: each fits, the key does not.
+        let points = [[0.0, 0.0, 0.0], [2.3e8, 2.3e8, 2.3e8]];
+        assert!(Cells::new(&points, &[0, 1], 0.2).is_none());
+        let points = [[0.0, 0.0, 0.0], [1e5, 1e5, 1e5]];
+        assert!(Cells::new(&points, &[0, 1], 0.2).is_some());
+    }
+
+    #[test]
+    fn the_block_covers_every_cell_within_two_steps() {
+        // Points on a 0.12 m lattice, eps 0.2 (edge ≈ 0.1155): one point per cell, the
+        // block of an interior cell holds all 125 cells around it.
+        let points: Vec<[f32; 3]> = (0..1000).map(|i| [(i % 10) as f32 * 0.12, (i / 10 % 10) as f32 * 0.12, (i / 100) as f32 * 0.12]).collect();
+        let ids: Vec<u32> = (0..1000).collect();
+        let cells = Cells::new(&points, &ids, 0.2).expect("fits");
+        assert_eq!(cells.len(), 1000);
+        let centre = (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == 555).expect("cell of point 555");
+        let around: usize = cells.block(centre).iter().map(|&r| cells.run_points(r).len()).sum();
+        assert_eq!(around, 125);
+        let corner = (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == 0).expect("cell of point 0");
+        let around: usize = cells.block(corner).iter().map(|&r| cells.run_points(r).len()).sum();
+        assert_eq!(around, 27);
+    }
+}

@@ -1,0 +1,204 @@
+//! Exact DBSCAN on a uniform grid (Gunawan 2013; Gan & Tao 2015), for large clouds.
+//!
+//! Space is cut into cubes of edge eps/√3 (a hair less, see `cells`), so that any two
+//! points of one cell are within eps of each other. Hence:
+//! - a cell holding ≥ `min_pts` points is all core, with no distance computed;
+//! - all core points of a cell belong to one cluster, so connectivity is a union-find
+//!   over *cells*: two neighbouring cells are joined when some core point of one is
+//!   within eps of some core point of the other (a scan that stops at the first hit);
+//! - a point within eps of `p` lies in one of the 5 × 5 × 5 cells around `p`'s, which
+//!   the sorted key layout of `cells` presents as 25 contiguous runs of points.
+//!
+//! Labels are the same as the other paths' (module `dbscan`'s rules): every membership
+//! test is the same f32 `dx² + dy² + dz² ≤ eps²` on the same scaled coordinates, and
+//! the shortcuts above only skip tests whose outcome is certain. Clusters are numbered by
+//! their lowest-index core point, a border point takes the lowest number among the
+//! clusters with a core point within eps of it. Nothing is allocated per point.
+
+mod cells;
+
+use crate::dbscan::{Clustering, NOISE};
+use cells::Cells;
+
+/// eps outside this range goes to the k-d tree: below it eps² is no longer a normal f32
+/// (the rounding argument of `cells` needs one), above it distances between cells could
+/// overflow.
+const EPS_RANGE: std::ops::RangeInclusive<f32> = 1e-15..=1e15;
+
+/// DBSCAN of `scaled` (z already multiplied by `z_scale`); `None` when the grid cannot
+/// hold these points (eps out of [`EPS_RANGE`], or an extent too large for 64-bit cell
+/// keys), and the caller should use another path. `scaled.len() ≤ i32::MAX`.
+pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
+    if !EPS_RANGE.contains(&eps) {
+        return None;
+    }
+    let finite: Vec<u32> = (0..scaled.len() as u32).filter(|&i| scaled[i as usize].iter().all(|c| c.is_finite())).collect();
+    let mut cells = Cells::new(scaled, &finite, eps)?;
+    let eps_squared = eps * eps;
+    let core_count = sort_core_points_first(&mut cells, eps_squared, min_pts);
+    let mut components = UnionFind::new(cells.len());
+    connect_core_cells(&cells, &core_count, eps_squared, &mut components);
+
+    // Number the clusters by their lowest-index core point: visit core points in input order.
+    let n = scaled.len();
+    let mut core = vec![false; n];
+    let mut cell_of = vec![0u32; n];
+    for c in 0..cells.len() {
+        let points = cells.points(c);
+        for &i in &cells.ids[points.start..points.start + core_count[c] as usize] {
+            core[i as usize] = true;
+            cell_of[i as usize] = c as u32;
+        }
+    }
+    let mut number = vec![NOISE; cells.len()];
+    let mut labels = vec![NOISE; n];
+    let mut n_clusters = 0;
+    for i in (0..n).filter(|&i| core[i]) {
+        let root = components.find(cell_of[i] as usize);
+        if number[root] == NOISE {
+            number[root] = n_clusters as i32; // < n ≤ i32::MAX
+            n_clusters += 1;
+        }
+        labels[i] = number[root];
+    }
+    let cell_label: Vec<i32> = (0..cells.len()).map(|c| if core_count[c] > 0 { number[components.find(c)] } else { NOISE }).collect();
+    label_borders(&cells, &core_count, &cell_label, eps_squared, &mut labels);
+    Some(Clustering { labels, n_clusters, core })
+}
+
+/// Decides which points are core and moves them to the front of their cell; returns
+/// each cell's number of core points.
+fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -> Vec<u32> {
+    let mut core_count = vec![0u32; cells.len()];
+    let mut is_core = Vec::with_capacity(min_pts); // a sparse cell has < min_pts points
+    for c in 0..cells.len() {
+        let own = cells.points(c);
+        if own.len() >= min_pts {
+            core_count[c] = own.len() as u32; // all within eps of each other
+            continue;
+        }
+        is_core.clear();
+        for k in own.clone() {
+            let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+            let mut count = 0;
+            for &run in cells.block(c) {
+                count += count_within(cells, &p, cells.run_points(run), eps_squared);
+                if count >= min_pts {
+                    break;
+                }
+            }
+            is_core.push(count >= min_pts);
+        }
+        // Partition: position k is untouched until visited (swaps only reach back).
+        let mut front = own.start;
+        for (k, &core) in own.zip(&is_core) {
+            if core {
+                cells.swap(front, k);
+                front += 1;
+            }
+        }
+        core_count[c] = (front - cells.points(c).start) as u32;
+    }
+    core_count
+}
+
+/// Points at sorted positions `range` within eps of `p` (the same test as everywhere:
+/// `dx² + dy² + dz² ≤ eps²`, summed in that order). Branch-free, so it vectorises.
+fn count_within(cells: &Cells, p: &[f32; 3], range: std::ops::Range<usize>, eps_squared: f32) -> usize {
+    let (xs, ys, zs) = (&cells.xs[range.clone()], &cells.ys[range.clone()], &cells.zs[range]);
+    let mut count = 0u32;
+    for ((&x, &y), &z) in xs.iter().zip(ys).zip(zs) {
+        let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+        count += u32::from(dx * dx + dy * dy + dz * dz <= eps_squared);
+    }
+    count as usize
+}
+
+/// Whether some point at sorted positions `range` is within eps of `p`.
+fn any_within(cells: &Cells, p: &[f32; 3], range: std::ops::Range<usize>, eps_squared: f32) -> bool {
+    // Chunks of 16: one vector compare per chunk, and an early exit between chunks.
+    const CHUNK: usize = 16;
+    let (xs, ys, zs) = (&cells.xs[range.clone()], &cells.ys[range.clone()], &cells.zs[range]);
+    xs.chunks(CHUNK).zip(ys.chunks(CHUNK)).zip(zs.chunks(CHUNK)).any(|((xs, ys), zs)| {
+        xs.iter().zip(ys).zip(zs).fold(false, |any, ((&x, &y), &z)| {
+            let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+            any | (dx * dx + dy * dy + dz * dz <= eps_squared)
+        })
+    })
+}
+
+/// Sorted positions of cell `c`'s core points.
+fn core_points(cells: &Cells, core_count: &[u32], c: usize) -> std::ops::Range<usize> {
+    let start = cells.points(c).start;
+    start..start + core_count[c] as usize
+}
+
+/// Joins every two neighbouring cells with core points within eps of each other.
+fn connect_core_cells(cells: &Cells, core_count: &[u32], eps_squared: f32, components: &mut UnionFind) {
+    for c in (0..cells.len()).filter(|&c| core_count[c] > 0) {
+        for &[first, end] in cells.block(c) {
+            // Each pair once: the block relation is symmetric.
+            for other in (first as usize).max(c + 1)..end as usize {
+                if core_count[other] == 0 || components.find(c) == components.find(other) {
+                    continue;
+                }
+                let targets = core_points(cells, core_count, other);
+                let connected = core_points(cells, core_count, c)
+                    .any(|k| any_within(cells, &[cells.xs[k], cells.ys[k], cells.zs[k]], targets.clone(), eps_squared));
+                if connected {
+                    components.union(c, other);
+                }
+            }
+        }
+    }
+}
+
+/// Labels each non-core point with the lowest cluster number among the cells having a
+/// core point within eps of it (its own cell's cores always are); the others stay noise.
+fn label_borders(cells: &Cells, core_count: &[u32], cell_label: &[i32], eps_squared: f32, labels: &mut [i32]) {
+    for c in 0..cells.len() {
+        let own = cells.points(c);
+        for k in own.start + core_count[c] as usize..own.end {
+            let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+            let mut best = if core_count[c] > 0 { cell_label[c] } else { i32::MAX };
+            for &[first, end] in cells.block(c) {
+                for other in first as usize..end as usize {
+                    // A cell's cores share one label: test it only if it would win.
+                    if core_count[other] > 0 && cell_label[other] < best && any_within(cells, &p, core_points(cells, core_count, other), eps_squared)
+                    {
+                        best = cell_label[other];
+                    }
+                }
+            }
+            if best != i32::MAX {
+                labels[cells.ids[k] as usize] = best;
+            }
+        }
+    }
+}
+
+/// Disjoint sets of cells; the root of a set is its smallest cell.
+struct UnionFind {
+    parent: Vec<u32>,
+}
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind { parent: (0..n as u32).collect() }
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] as usize != x {
+            let grandparent = self.parent[self.parent[x] as usize];
+            self.parent[x] = grandparent; // path halving
+            x = grandparent as usize;
+        }
+        x
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (a, b) = (self.find(a), self.find(b));
+        let (low, high) = (a.min(b), a.max(b));
+        self.parent[high] = low as u32;
+    }
+}
