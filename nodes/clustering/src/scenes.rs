@@ -40,6 +40,32 @@ pub fn scene(n: usize, seed: u64) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// Side of the cube a [`blobs`] scene fills (m).
+pub const BLOBS_BOX: f32 = 20.0;
+
+/// Points per blob of a [`blobs`] scene, on average.
+pub const BLOB_POINTS: usize = 100;
+
+/// `n` points that keep their density as `n` grows (unlike [`scene`], whose blobs get
+/// denser): `n / BLOB_POINTS` (at least 1) Gaussian blobs of σ 8 cm, centres uniform in
+/// a [`BLOBS_BOX`] cube, each point of a blob chosen at random, and 10 % of the points
+/// uniform noise in the cube. At eps 0.2 a blob is one cluster and most noise is noise,
+/// at every size, so the cost per point stays comparable from 1 000 to 1 000 000 points.
+pub fn blobs(n: usize, seed: u64) -> Vec<[f32; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let centres: Vec<[f32; 3]> = (0..(n / BLOB_POINTS).max(1)).map(|_| [0; 3].map(|_| rng.random_range(0.0..BLOBS_BOX))).collect();
+    let spread = Normal::new(0.0f32, 0.08).expect("σ > 0");
+    (0..n)
+        .map(|_| {
+            if rng.random_bool(0.1) {
+                [0; 3].map(|_| rng.random_range(0.0..BLOBS_BOX))
+            } else {
+                centres[rng.random_range(0..centres.len())].map(|c| c + spread.sample(&mut rng))
+            }
+        })
+        .collect()
+}
+
 /// Centres of the two people of the 100-point [`radar_frame`] the dynamic-dbscan bench uses.
 pub const TWO_PEOPLE: [[f32; 3]; 2] = [[2.0, 2.0, 1.0], [4.5, 3.0, 1.0]];
 

@@ -3,6 +3,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
+#[cfg(feature = "scenes")]
+mod crossover;
 mod dynamic;
 mod dynamic_node;
 mod grid;

@@ -7,8 +7,10 @@
 //! without carries. Sorting by key puts the cells of one (ix, iy) column next to each
 //! other in z order: the 5 cells `iz − 2 ..= iz + 2` of a neighbouring column are one
 //! contiguous run of sorted cells, and so one contiguous run of sorted points. The block
-//! around a cell is therefore 25 runs, found by 25 cursors that only move forward as the
-//! cells are visited in key order — no hash map, no binary search.
+//! around a cell is therefore at most 25 runs (module `block` finds them) — no hash map,
+//! no search.
+
+use super::block::{Blocks, Runs};
 
 /// Cell edge = eps / √3 × (1 − this), computed in f64. With an edge of exactly eps / √3 the
 /// diagonal would be eps; the margin keeps every pair of points of one cell within eps
@@ -17,7 +19,7 @@
 const EDGE_MARGIN: f64 = 1e-5;
 
 /// Empty cells added on each side of every axis: the block around a cell reaches ±2.
-const PAD: u64 = 2;
+pub(super) const PAD: u64 = 2;
 
 /// An axis may have at most 2³¹ cells: cell indices are then computed in f64 with at
 /// least 21 fractional bits to spare, far below [`EDGE_MARGIN`] of a cell.
@@ -35,11 +37,7 @@ pub(crate) struct Cells {
     pub(crate) zs: Vec<f32>,
     /// Cell `c` owns sorted positions `start[c]..start[c + 1]`.
     pub(crate) start: Vec<u32>,
-    /// The block around cell `c`: runs `[first, end)` of cell indices,
-    /// `runs[run_start[c]..run_start[c + 1]]`, together covering every occupied cell of
-    /// the 5 × 5 × 5 block (cell `c` included, in exactly one run).
-    runs: Vec<[u32; 2]>,
-    run_start: Vec<u32>,
+    blocks: Blocks,
 }
 
 impl Cells {
@@ -59,13 +57,14 @@ impl Cells {
                 hi[d] = hi[d].max(c);
             }
         }
-        let mut bits = [0u32; 3];
+        let (mut bits, mut dims) = ([0u32; 3], [0u64; 3]);
         for d in 0..3 {
             let cells = ((hi[d] - lo[d]) * inverse).floor() + 1.0 + 2.0 * PAD as f64;
             if !(cells <= MAX_CELLS_PER_AXIS) {
                 return None;
             }
-            bits[d] = (cells as u64).next_power_of_two().trailing_zeros();
+            dims[d] = cells as u64;
+            bits[d] = dims[d].next_power_of_two().trailing_zeros();
         }
         let total_bits = bits.iter().sum::<u32>();
         if total_bits > 64 {
@@ -92,11 +91,10 @@ impl Cells {
             }
         }
         start.push(keys.len() as u32);
-        let column = |dx: i64, dy: i64| (dx << shift[0]) + (dy << shift[1]);
-        let (runs, run_start) = block_runs(&cell_keys, column);
+        let blocks = Blocks::new(&cell_keys, shift, dims, finite.len());
         let coordinate = |d: usize| ids.iter().map(|&i| points[i as usize][d]).collect::<Vec<f32>>();
         let (xs, ys, zs) = (coordinate(0), coordinate(1), coordinate(2));
-        Some(Cells { ids, xs, ys, zs, start, runs, run_start })
+        Some(Cells { ids, xs, ys, zs, start, blocks })
     }
 
     pub(crate) fn len(&self) -> usize {
@@ -108,9 +106,10 @@ impl Cells {
         self.start[c] as usize..self.start[c + 1] as usize
     }
 
-    /// The runs of cells around cell `c` (see [`Cells::runs`]).
-    pub(crate) fn block(&self, c: usize) -> &[[u32; 2]] {
-        &self.runs[self.run_start[c] as usize..self.run_start[c + 1] as usize]
+    /// The block around cell `c`: runs `[first, end)` of cell indices, together covering
+    /// every occupied cell of the 5 × 5 × 5 block (cell `c` included, in exactly one run).
+    pub(crate) fn block(&self, c: usize) -> Runs<'_> {
+        self.blocks.around(c)
     }
 
     /// Sorted positions of the points of cells `first..end`.
@@ -125,36 +124,6 @@ impl Cells {
         self.ys.swap(a, b);
         self.zs.swap(a, b);
     }
-}
-
-/// For every cell (keys sorted ascending), the non-empty runs of cells whose keys lie in
-/// `key + column(dx, dy) + (−2 ..= 2)` for the 25 columns `dx, dy ∈ −2 ..= 2`.
-fn block_runs(keys: &[u64], column: impl Fn(i64, i64) -> i64) -> (Vec<[u32; 2]>, Vec<u32>) {
-    let offsets: Vec<i64> = (-2..=2).flat_map(|dx| (-2..=2).map(move |dy| (dx, dy))).map(|(dx, dy)| column(dx, dy)).collect();
-    let mut first = vec![0usize; offsets.len()];
-    let mut end = vec![0usize; offsets.len()];
-    let mut runs = Vec::with_capacity(keys.len() * 4);
-    let mut run_start = Vec::with_capacity(keys.len() + 1);
-    run_start.push(0u32);
-    for &key in keys {
-        for (o, &offset) in offsets.iter().enumerate() {
-            // Padding keeps the neighbour column's fields in range: no borrow or carry.
-            let centre = key.wrapping_add(offset as u64);
-            let (low, high) = (centre - PAD, centre + PAD);
-            while first[o] < keys.len() && keys[first[o]] < low {
-                first[o] += 1;
-            }
-            end[o] = end[o].max(first[o]);
-            while end[o] < keys.len() && keys[end[o]] <= high {
-                end[o] += 1;
-            }
-            if first[o] < end[o] {
-                runs.push([first[o] as u32, end[o] as u32]);
-            }
-        }
-        run_start.push(runs.len() as u32);
-    }
-    (runs, run_start)
 }
 
 /// Sorts `keys` ascending, permuting `ids` along; stable (LSD radix sort), so points of
@@ -192,7 +161,7 @@ fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -220,16 +189,30 @@ mod tests {
     #[test]
     fn the_block_covers_every_cell_within_two_steps() {
         // Points on a 0.12 m lattice, eps 0.2 (edge ≈ 0.1155): one point per cell, the
-        // block of an interior cell holds all 125 cells around it.
-        let points: Vec<[f32; 3]> = (0..1000).map(|i| [(i % 10) as f32 * 0.12, (i / 10 % 10) as f32 * 0.12, (i / 100) as f32 * 0.12]).collect();
-        let ids: Vec<u32> = (0..1000).collect();
-        let cells = Cells::new(&points, &ids, 0.2).expect("fits");
-        assert_eq!(cells.len(), 1000);
-        let centre = (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == 555).expect("cell of point 555");
-        let around: usize = cells.block(centre).iter().map(|&r| cells.run_points(r).len()).sum();
-        assert_eq!(around, 125);
-        let corner = (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == 0).expect("cell of point 0");
-        let around: usize = cells.block(corner).iter().map(|&r| cells.run_points(r).len()).sum();
-        assert_eq!(around, 27);
+        // block of an interior cell holds all 125 cells around it, a corner's 27. Both
+        // forms of blocks: a table for the compact lattice, lists once a far point makes
+        // the box huge.
+        let mut points: Vec<[f32; 3]> = (0..1000).map(|i| [(i % 10) as f32 * 0.12, (i / 10 % 10) as f32 * 0.12, (i / 100) as f32 * 0.12]).collect();
+        for far in [false, true] {
+            if far {
+                points.push([1000.0, 0.0, 0.0]);
+            }
+            let ids: Vec<u32> = (0..points.len() as u32).collect();
+            let cells = Cells::new(&points, &ids, 0.2).expect("fits");
+            assert_eq!((cells.len(), cells.blocks.is_table()), (points.len(), !far));
+            let cell_of = |i: u32| (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == i).expect("a cell");
+            let around = |c: usize| cells.block(c).map(|r| cells.run_points(r).len()).sum::<usize>();
+            assert_eq!(around(cell_of(555)), 125);
+            assert_eq!(around(cell_of(0)), 27);
+            if far {
+                assert_eq!(around(cell_of(1000)), 1);
+            }
+        }
+    }
+
+    /// Whether [`Cells::new`] would use a table for these points (for the tests).
+    pub(crate) fn uses_table(points: &[[f32; 3]], eps: f32) -> Option<bool> {
+        let finite: Vec<u32> = (0..points.len() as u32).filter(|&i| points[i as usize].iter().all(|c| c.is_finite())).collect();
+        Cells::new(points, &finite, eps).map(|cells| cells.blocks.is_table())
     }
 }

@@ -15,7 +15,11 @@
 //! their lowest-index core point, a border point takes the lowest number among the
 //! clusters with a core point within eps of it. Nothing is allocated per point.
 
+mod block;
 mod cells;
+
+#[cfg(test)]
+pub(crate) use cells::tests::uses_table;
 
 use crate::dbscan::{Clustering, NOISE};
 use cells::Cells;
@@ -81,7 +85,7 @@ fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -
         for k in own.clone() {
             let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
             let mut count = 0;
-            for &run in cells.block(c) {
+            for run in cells.block(c) {
                 count += count_within(cells, &p, cells.run_points(run), eps_squared);
                 if count >= min_pts {
                     break;
@@ -116,8 +120,16 @@ fn count_within(cells: &Cells, p: &[f32; 3], range: std::ops::Range<usize>, eps_
 
 /// Whether some point at sorted positions `range` is within eps of `p`.
 fn any_within(cells: &Cells, p: &[f32; 3], range: std::ops::Range<usize>, eps_squared: f32) -> bool {
-    // Chunks of 16: one vector compare per chunk, and an early exit between chunks.
+    let within = |k: usize| {
+        let (dx, dy, dz) = (p[0] - cells.xs[k], p[1] - cells.ys[k], p[2] - cells.zs[k]);
+        dx * dx + dy * dy + dz * dz <= eps_squared
+    };
+    // Most cells hold a few points: a plain loop. Longer runs in chunks of 16, one vector
+    // compare per chunk and an early exit between chunks.
     const CHUNK: usize = 16;
+    if range.len() < CHUNK {
+        return range.into_iter().any(within);
+    }
     let (xs, ys, zs) = (&cells.xs[range.clone()], &cells.ys[range.clone()], &cells.zs[range]);
     xs.chunks(CHUNK).zip(ys.chunks(CHUNK)).zip(zs.chunks(CHUNK)).any(|((xs, ys), zs)| {
         xs.iter().zip(ys).zip(zs).fold(false, |any, ((&x, &y), &z)| {
@@ -136,17 +148,22 @@ fn core_points(cells: &Cells, core_count: &[u32], c: usize) -> std::ops::Range<u
 /// Joins every two neighbouring cells with core points within eps of each other.
 fn connect_core_cells(cells: &Cells, core_count: &[u32], eps_squared: f32, components: &mut UnionFind) {
     for c in (0..cells.len()).filter(|&c| core_count[c] > 0) {
-        for &[first, end] in cells.block(c) {
+        let mut root = components.find(c);
+        for [first, end] in cells.block(c) {
             // Each pair once: the block relation is symmetric.
             for other in (first as usize).max(c + 1)..end as usize {
-                if core_count[other] == 0 || components.find(c) == components.find(other) {
+                if core_count[other] == 0 {
+                    continue;
+                }
+                let other_root = components.find(other);
+                if other_root == root {
                     continue;
                 }
                 let targets = core_points(cells, core_count, other);
                 let connected = core_points(cells, core_count, c)
                     .any(|k| any_within(cells, &[cells.xs[k], cells.ys[k], cells.zs[k]], targets.clone(), eps_squared));
                 if connected {
-                    components.union(c, other);
+                    root = components.union_roots(root, other_root);
                 }
             }
         }
@@ -161,7 +178,7 @@ fn label_borders(cells: &Cells, core_count: &[u32], cell_label: &[i32], eps_squa
         for k in own.start + core_count[c] as usize..own.end {
             let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
             let mut best = if core_count[c] > 0 { cell_label[c] } else { i32::MAX };
-            for &[first, end] in cells.block(c) {
+            for [first, end] in cells.block(c) {
                 for other in first as usize..end as usize {
                     // A cell's cores share one label: test it only if it would win.
                     if core_count[other] > 0 && cell_label[other] < best && any_within(cells, &p, core_points(cells, core_count, other), eps_squared)
@@ -196,9 +213,10 @@ impl UnionFind {
         x
     }
 
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
+    /// Joins the sets of two roots; returns the new root (the smaller).
+    fn union_roots(&mut self, a: usize, b: usize) -> usize {
         let (low, high) = (a.min(b), a.max(b));
         self.parent[high] = low as u32;
+        low
     }
 }

@@ -62,18 +62,25 @@ fn cloud(rng: &mut ChaCha8Rng, n: usize) -> Vec<[f32; 3]> {
 #[test]
 fn grid_matches_the_tree_on_larger_random_clouds() {
     let mut rng = ChaCha8Rng::seed_from_u64(17);
-    let (mut clusters, mut borders) = (0, 0);
+    let (mut clusters, mut borders, mut tables, mut lists) = (0, 0, 0, 0);
     for _ in 0..60 {
         let n = rng.random_range(400..12_000);
         let points = cloud(&mut rng, n);
         let eps = if rng.random_bool(0.3) { rng.random_range(10..100) as f32 / 256.0 } else { rng.random_range(0.02..0.6) };
         let z_scale = [1.0, 1.0, 0.5, 2.0, rng.random_range(0.2..3.0)][rng.random_range(0..5)];
         let p = DbscanParams { eps, min_pts: rng.random_range(1..16), z_scale };
+        let scaled: Vec<[f32; 3]> = points.iter().map(|&[x, y, z]| [x, y, z * z_scale]).collect();
+        match grid::uses_table(&scaled, eps) {
+            Some(true) => tables += 1,
+            Some(false) => lists += 1,
+            None => {}
+        }
         let got = grid_checked(&points, &p);
         clusters += got.n_clusters;
         borders += (0..n).filter(|&i| got.labels[i] != NOISE && !got.core[i]).count();
     }
     assert!(clusters > 1000 && borders > 1000, "weak sets: {clusters} clusters, {borders} border points");
+    assert!(tables > 10 && lists > 10, "both forms of blocks should be used ({tables} tables, {lists} lists)");
 }
 
 #[test]

@@ -1,0 +1,39 @@
+//! Where the grid starts to beat the pairwise scan and the k-d tree (`dbscan::GRID_FROM`):
+//! not a check, a measurement, so ignored by default.
+//!
+//! `cargo test --release -p node-clustering --lib crossover -- --ignored --nocapture`
+
+use crate::dbscan::{DbscanParams, Search, dbscan_with};
+use crate::scenes;
+use std::time::{Duration, Instant};
+
+/// Median time of one run, over as many runs as fit in about 0.3 s (at least 5).
+fn median_time(points: &[[f32; 3]], p: &DbscanParams, search: Search) -> Duration {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < 5 || (start.elapsed() < Duration::from_millis(300) && times.len() < 10_000) {
+        let t0 = Instant::now();
+        std::hint::black_box(dbscan_with(std::hint::black_box(points), p, search).expect("valid params"));
+        times.push(t0.elapsed());
+    }
+    times.sort();
+    times[times.len() / 2]
+}
+
+#[test]
+#[ignore = "a measurement; run with --ignored --nocapture"]
+fn crossover() {
+    let p = DbscanParams::default();
+    println!("| input | points | pairwise µs | k-d tree µs | grid µs |\n|---|---:|---:|---:|---:|");
+    let radar = |people: usize, per_person: usize, clutter: usize| scenes::radar_frame(&scenes::people(people), per_person, clutter, 12);
+    let inputs: Vec<(String, Vec<[f32; 3]>)> = [50, 100, 200, 300, 400, 600, 1000, 2000, 10_000, 100_000]
+        .into_iter()
+        .map(|n| (format!("scene {n}"), scenes::scene(n, 7)))
+        .chain([(2, 40, 20), (8, 60, 120), (12, 60, 300)].map(|(k, m, c)| (format!("radar, {k} people"), radar(k, m, c))))
+        .collect();
+    for (name, points) in inputs {
+        let us = |search| median_time(&points, &p, search).as_secs_f64() * 1e6;
+        let (brute, tree, grid) = (us(Search::BruteForce), us(Search::KdTree), us(Search::Grid));
+        println!("| {name} | {} | {brute:.1} | {tree:.1} | {grid:.1} |", points.len());
+    }
+}
