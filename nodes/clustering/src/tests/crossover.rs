@@ -26,9 +26,10 @@ fn crossover() {
     let p = DbscanParams::default();
     println!("| input | points | pairwise µs | k-d tree µs | grid µs |\n|---|---:|---:|---:|---:|");
     let radar = |people: usize, per_person: usize, clutter: usize| scenes::radar_frame(&scenes::people(people), per_person, clutter, 12);
-    let inputs: Vec<(String, Vec<[f32; 3]>)> = [50, 100, 200, 300, 400, 600, 1000, 2000, 10_000, 100_000]
+    let inputs: Vec<(String, Vec<[f32; 3]>)> = [50, 100, 200, 300, 400, 600, 1000, 2000, 10_000]
         .into_iter()
         .map(|n| (format!("scene {n}"), scenes::scene(n, 7)))
+        .chain([100, 200, 300, 400, 600, 1000, 2000, 10_000].map(|n| (format!("blobs {n}"), scenes::blobs(n, 7))))
         .chain([(2, 40, 20), (8, 60, 120), (12, 60, 300)].map(|(k, m, c)| (format!("radar, {k} people"), radar(k, m, c))))
         .collect();
     for (name, points) in inputs {
