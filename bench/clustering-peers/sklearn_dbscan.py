@@ -63,7 +63,7 @@ def main() -> None:
                 del model
             reply(" ".join(repr(t) for t in times))
         elif cmd == "versions":
-            reply(json.dumps({"sklearn": sklearn.__version__, "numpy": np.__version__,
+            reply(json.dumps({"library": f"scikit-learn {sklearn.__version__}, numpy {np.__version__}",
                               "variants": list(VARIANTS)}))
         else:
             reply(f"error: unknown command {cmd!r}")
