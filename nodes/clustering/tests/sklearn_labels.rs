@@ -6,8 +6,9 @@
 //! the test says so on stderr and passes, unless `RUNTIME_REQUIRE_SKLEARN=1`, then it
 //! fails (`.ci/run` sets both, with a venv it creates).
 //!
-//! Inputs: `node_clustering::scenes::scene` (blobs plus clutter) at 50–2000 points,
-//! several seeds, with exact duplicates added (scattered copies and a stack of 12 copies
+//! Inputs: `node_clustering::scenes::scene` (blobs plus clutter) at 50–2000 and 20 000
+//! points and `scenes::blobs` at 20 000 (the grid path, with both forms of its neighbour
+//! blocks), several seeds, with exact duplicates added (scattered copies and a stack of 12 copies
 //! of one point), snapped to the scenes grid so that f32 (ours) and f64 (scikit-learn)
 //! distances are both exact near eps (`scenes::snap_to_grid`), plus sparse lattices whose
 //! neighbours sit at exactly eps. Every set is run through
@@ -133,6 +134,16 @@ fn cases() -> Vec<Case> {
                 let name = format!("s{seed}-n{n}-eps{eps}-m{min_pts}-z{z_scale}");
                 cases.push(Case { name, points: points.clone(), params: DbscanParams { eps, min_pts, z_scale } });
             }
+        }
+    }
+    // 20 000 points: the grid path, with both forms of its neighbour blocks (the indoor
+    // box is compact enough for a table, the 20 m blobs cube is not).
+    let mut blobs = scenes::blobs(20_000, 4);
+    scenes::snap_to_grid(&mut blobs);
+    for (name, points) in [("scene20k", points(20_000, 4)), ("blobs20k", blobs)] {
+        for (eps, min_pts) in [(0.2f32, 4), (0.25, 3)] {
+            let name = format!("{name}-eps{eps}-m{min_pts}");
+            cases.push(Case { name, points: points.clone(), params: DbscanParams { eps, min_pts, z_scale: 1.0 } });
         }
     }
     for seed in [1u64, 2] {

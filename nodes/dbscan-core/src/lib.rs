@@ -1,0 +1,20 @@
+//! Exact DBSCAN with scikit-learn's labelling, as a plain library: no node, no plugin
+//! entry point, so that any node crate can link it (a crate that exports a plugin cannot
+//! be a dependency of another plugin: both would define the entry point).
+//!
+//! [`dbscan`] picks the path by size: a pairwise scan for small frames, a grid of
+//! eps/√3 cells (module `grid`) from [`dbscan::GRID_FROM`] points on, a k-d tree where
+//! the grid cannot hold the points. All give identical labels (tested). `node-clustering`
+//! re-exports all of it (the `dbscan` node), `node-lidar-seg` uses it for
+//! `euclidean-cluster` (DBSCAN with min_pts 1).
+
+pub mod dbscan;
+mod grid;
+mod neighbours;
+#[cfg(feature = "scenes")]
+pub mod scenes;
+
+pub use dbscan::{Clustering, DbscanParams, NOISE, dbscan};
+
+#[cfg(test)]
+mod tests;
