@@ -10,7 +10,7 @@ impl Node for EuclideanCluster {
     type Config = EuclideanConfig;
     const KIND: &'static str = "euclidean-cluster";
     const DESCRIPTION: &'static str =
-        "PCL-style Euclidean cluster extraction (k-d tree flood fill); labelled cloud, truth passed through";
+        "PCL-style Euclidean cluster extraction (connected components by grid DBSCAN, min_pts 1); labelled cloud, truth passed through";
 
     fn inputs() -> Vec<Port> {
         inputs()

@@ -1,5 +1,5 @@
 use super::Xorshift;
-use crate::euclidean::{ClusterParams, euclidean_clusters};
+use crate::euclidean::{ClusterParams, euclidean_clusters, flood_fill_clusters};
 
 fn params() -> ClusterParams {
     ClusterParams { tolerance: 0.3, min_size: 10, max_size: 25_000 }
@@ -92,7 +92,7 @@ fn kd_tree_clusters(xyz: &[[f32; 3]], params: &ClusterParams) -> crate::euclidea
 }
 
 #[test]
-fn grid_flood_fill_labels_equal_the_kd_tree_ones() {
+fn grid_dbscan_and_flood_fill_labels_equal_the_kd_tree_ones() {
     // Random clouds with blobs, sparse clutter, exact duplicates, points on cell borders
     // (multiples of the tolerance) and far-off coordinates: identical labels.
     for seed in 1..=6u64 {
@@ -109,9 +109,10 @@ fn grid_flood_fill_labels_equal_the_kd_tree_ones() {
         xyz.push(dup);
         for tolerance in [0.05, 0.3, 0.45, 2.0] {
             let p = ClusterParams { tolerance, min_size: 3, max_size: 200 };
-            let (grid, kd) = (euclidean_clusters(&xyz, &p), kd_tree_clusters(&xyz, &p));
-            assert_eq!(grid, kd, "seed {seed}, tolerance {tolerance}");
-            assert!(grid.n_clusters > 0);
+            let (dbscan, kd) = (euclidean_clusters(&xyz, &p), kd_tree_clusters(&xyz, &p));
+            assert_eq!(dbscan, kd, "seed {seed}, tolerance {tolerance}: grid DBSCAN");
+            assert_eq!(flood_fill_clusters(&xyz, &p), kd, "seed {seed}, tolerance {tolerance}: flood fill");
+            assert!(dbscan.n_clusters > 0);
         }
     }
 }
