@@ -3,5 +3,5 @@
 //! node-lidar-seg, node-denoise) as plain libraries and calls none of those entry points,
 //! so the duplicates are harmless: let the linker keep the first.
 fn main() {
-    println!("cargo:rustc-link-arg-bins=-Wl,--allow-multiple-definition");
+    println!("cargo:rustc-link-arg=-Wl,--allow-multiple-definition");
 }

@@ -93,12 +93,7 @@ pub(crate) fn dbscan_with(points: &[[f32; 3]], params: &DbscanParams, search: Se
 /// [`dbscan_with`] with an explicit budget for the neighbour lists pass 1 keeps for
 /// pass 2 (any budget gives the same result; the tests run none, small and unlimited).
 /// The grid path keeps no lists and ignores it.
-pub(crate) fn dbscan_budgeted(
-    points: &[[f32; 3]],
-    params: &DbscanParams,
-    search: Search,
-    budget: Budget,
-) -> Result<Clustering, String> {
+pub(crate) fn dbscan_budgeted(points: &[[f32; 3]], params: &DbscanParams, search: Search, budget: Budget) -> Result<Clustering, String> {
     params.validate()?;
     if i32::try_from(points.len()).is_err() {
         return Err(format!("{} points: at most {} can be labelled", points.len(), i32::MAX));

@@ -213,13 +213,7 @@ fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
     roots.dedup();
     let number = |r: usize| roots.binary_search(&r).map_or(NOISE, |k| k as i32);
     let labels = (0..n)
-        .map(|i| {
-            if core[i] {
-                number(root[i])
-            } else {
-                hood[i].iter().filter(|&&j| core[j]).map(|&j| number(root[j])).min().unwrap_or(NOISE)
-            }
-        })
+        .map(|i| if core[i] { number(root[i]) } else { hood[i].iter().filter(|&&j| core[j]).map(|&j| number(root[j])).min().unwrap_or(NOISE) })
         .collect();
     (labels, core)
 }
@@ -228,9 +222,8 @@ fn reference(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool>) {
 /// (distances equal to eps, duplicates) are common.
 fn random_cloud(rng: &mut ChaCha8Rng) -> Vec<[f32; 3]> {
     let n = rng.random_range(0..400);
-    let blobs: Vec<[f32; 3]> = (0..rng.random_range(1..5))
-        .map(|_| [rng.random_range(0.0..3.0), rng.random_range(0.0..2.0), rng.random_range(0.0..1.5)])
-        .collect();
+    let blobs: Vec<[f32; 3]> =
+        (0..rng.random_range(1..5)).map(|_| [rng.random_range(0.0..3.0), rng.random_range(0.0..2.0), rng.random_range(0.0..1.5)]).collect();
     let spread = Normal::new(0.0f32, rng.random_range(0.05..0.3)).expect("valid sigma");
     let grid = if rng.random_bool(0.3) { Some(rng.random_range(0.02f32..0.1)) } else { None };
     (0..n)

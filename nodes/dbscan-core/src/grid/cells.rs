@@ -44,7 +44,7 @@ impl Cells {
     /// `None` when the grid does not fit: an axis with more than 2³¹ cells, or more than
     /// 64 key bits in all (points spread over a huge extent compared with eps). The
     /// caller then uses the k-d tree. `points` are scaled; only the finite ones, listed in
-    /// `finite`, are placed. Callers guarantee 10⁻¹⁵ ≤ eps ≤ 10¹⁵.
+    /// `finite` (not empty), are placed. Callers guarantee 10⁻¹⁵ ≤ eps ≤ 10¹⁵.
     pub(crate) fn new(points: &[[f32; 3]], finite: &[u32], eps: f32) -> Option<Cells> {
         let edge = f64::from(eps) / 3f64.sqrt() * (1.0 - EDGE_MARGIN);
         let inverse = 1.0 / edge;
@@ -60,7 +60,7 @@ impl Cells {
         let (mut bits, mut dims) = ([0u32; 3], [0u64; 3]);
         for d in 0..3 {
             let cells = ((hi[d] - lo[d]) * inverse).floor() + 1.0 + 2.0 * PAD as f64;
-            if !(cells <= MAX_CELLS_PER_AXIS) {
+            if cells.is_nan() || cells > MAX_CELLS_PER_AXIS {
                 return None;
             }
             dims[d] = cells as u64;
@@ -140,7 +140,7 @@ fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
         for &key in keys.iter() {
             count[(key >> shift) as usize & (radix - 1)] += 1;
         }
-        if count.iter().any(|&c| c == keys.len()) {
+        if count.contains(&keys.len()) {
             shift += DIGIT_BITS;
             continue; // one digit value for all: the pass would not move anything
         }
@@ -166,7 +166,7 @@ pub(crate) mod tests {
 
     #[test]
     fn radix_sort_is_a_stable_sort() {
-        let mut keys: Vec<u64> = (0..5000u64).map(|i| (i * 2_654_435_761) % 1_000_003 << 20 | (i % 7)).collect();
+        let mut keys: Vec<u64> = (0..5000u64).map(|i| (((i * 2_654_435_761) % 1_000_003) << 20) | (i % 7)).collect();
         let mut ids: Vec<u32> = (0..5000).collect();
         let mut expected: Vec<(u64, u32)> = keys.iter().copied().zip(ids.iter().copied()).collect();
         expected.sort_by_key(|&(k, _)| k); // stable

@@ -37,6 +37,10 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
         return None;
     }
     let finite: Vec<u32> = (0..scaled.len() as u32).filter(|&i| scaled[i as usize].iter().all(|c| c.is_finite())).collect();
+    if finite.is_empty() {
+        let n = scaled.len();
+        return Some(Clustering { labels: vec![NOISE; n], n_clusters: 0, core: vec![false; n] });
+    }
     let mut cells = Cells::new(scaled, &finite, eps)?;
     let eps_squared = eps * eps;
     let core_count = sort_core_points_first(&mut cells, eps_squared, min_pts);
@@ -47,9 +51,9 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
     let n = scaled.len();
     let mut core = vec![false; n];
     let mut cell_of = vec![0u32; n];
-    for c in 0..cells.len() {
+    for (c, &cores) in core_count.iter().enumerate() {
         let points = cells.points(c);
-        for &i in &cells.ids[points.start..points.start + core_count[c] as usize] {
+        for &i in &cells.ids[points.start..points.start + cores as usize] {
             core[i as usize] = true;
             cell_of[i as usize] = c as u32;
         }
@@ -75,10 +79,10 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
 fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -> Vec<u32> {
     let mut core_count = vec![0u32; cells.len()];
     let mut is_core = Vec::with_capacity(min_pts); // a sparse cell has < min_pts points
-    for c in 0..cells.len() {
+    for (c, cores) in core_count.iter_mut().enumerate() {
         let own = cells.points(c);
         if own.len() >= min_pts {
-            core_count[c] = own.len() as u32; // all within eps of each other
+            *cores = own.len() as u32; // all within eps of each other
             continue;
         }
         is_core.clear();
@@ -101,7 +105,7 @@ fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -
                 front += 1;
             }
         }
-        core_count[c] = (front - cells.points(c).start) as u32;
+        *cores = (front - cells.points(c).start) as u32;
     }
     core_count
 }
