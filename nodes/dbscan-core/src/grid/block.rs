@@ -1,61 +1,31 @@
-//! The runs of cells around each cell (the 5 × 5 × 5 block), in one of two forms.
+//! The runs of cells around each cell (the 5 × 5 × 5 block), found once and stored per
+//! cell (`runs[run_start[c]..run_start[c + 1]]`), in one of two ways:
 //!
-//! - **Table**, where the padded bounding box has few cells per point: `prefix[v]` is the
-//!   number of occupied cells before linear cell index `v` (x, then y, then z, as in the
-//!   keys). Cells are numbered in key order, which is linear order, so the occupied cells
-//!   of column `(ix + dx, iy + dy)` with `iz − 2 ..= iz + 2` are exactly the cell indices
-//!   `prefix[v] .. prefix[v + 5]`, `v` the linear index of `(ix + dx, iy + dy, iz − 2)`:
-//!   two loads per column, nothing searched, nothing stored per cell.
-//! - **Lists**, for clouds spread thin over a large box (where a table would be mostly
-//!   empty): the runs of every cell, found once by forward-only cursors over the sorted
-//!   keys ([`block_runs`]) and stored.
+//! - **from a table**, where the padded bounding box has few cells per point: `prefix[v]`
+//!   is the number of occupied cells before linear cell index `v` (x, then y, then z, as
+//!   in the keys). Cells are numbered in key order, which is linear order, so the occupied
+//!   cells of column `(ix + dx, iy + dy)` with `iz − 2 ..= iz + 2` are exactly the cell
+//!   indices `prefix[v] .. prefix[v + 5]`, `v` the linear index of `(ix + dx, iy + dy,
+//!   iz − 2)`: two loads per column, nothing searched. The table is dropped once the runs
+//!   are out: the phases of `grid` read each cell's runs several times (per point, in
+//!   the core and border tests), and a few compact runs stay in cache where table lines
+//!   spread over a large box do not (measured on the LiDAR frame: 20–30 % less CPU);
+//! - **by cursors** ([`block_runs`]), for clouds spread thin over a large box, where a
+//!   table would be mostly empty.
 
 use super::cells::PAD;
 
-/// A table is used while the padded box has at most this many cells per point, plus
-/// [`TABLE_BASE`]: beyond that, filling it costs more than the list cursors.
+/// The table is used while the padded box has at most this many cells per point, plus
+/// [`TABLE_BASE`]: beyond that, filling it costs more than the cursors.
 const TABLE_CELLS_PER_POINT: u64 = 64;
 const TABLE_BASE: u64 = 1 << 16;
 
-pub(crate) enum Blocks {
-    Table {
-        prefix: Vec<u32>,
-        /// Linear index of each cell's block corner `(ix − 2, iy − 2, iz − 2)`.
-        corner: Vec<usize>,
-        /// Linear offsets of the 25 columns `(dx, dy) ∈ 0..5 × 0..5` from a corner, the
-        /// centre column first, then its 8 neighbours, then the outer ring.
-        columns: [usize; 25],
-    },
-    Lists {
-        runs: Vec<[u32; 2]>,
-        run_start: Vec<u32>,
-    },
-}
-
-/// The runs of one block, as [`Blocks::around`] yields them.
-pub(crate) enum Runs<'a> {
-    Table { prefix: &'a [u32], corner: usize, columns: std::slice::Iter<'a, usize> },
-    Lists(std::slice::Iter<'a, [u32; 2]>),
-}
-
-impl Iterator for Runs<'_> {
-    type Item = [u32; 2];
-
-    fn next(&mut self) -> Option<[u32; 2]> {
-        match self {
-            Runs::Table { prefix, corner, columns } => {
-                for &column in columns.by_ref() {
-                    let v = *corner + column;
-                    let (first, end) = (prefix[v], prefix[v + 5]);
-                    if first < end {
-                        return Some([first, end]);
-                    }
-                }
-                None
-            }
-            Runs::Lists(runs) => runs.next().copied(),
-        }
-    }
+pub(crate) struct Blocks {
+    runs: Vec<[u32; 2]>,
+    run_start: Vec<u32>,
+    /// Whether the runs came from a table (for the tests, which must exercise both).
+    #[cfg(test)]
+    pub(crate) from_table: bool,
 }
 
 impl Blocks {
@@ -64,52 +34,60 @@ impl Blocks {
     pub(crate) fn new(keys: &[u64], shift: [u32; 3], dims: [u64; 3], points: usize) -> Blocks {
         let volume = dims.iter().try_fold(1u64, |v, &d| v.checked_mul(d));
         let budget = TABLE_CELLS_PER_POINT.saturating_mul(points as u64).saturating_add(TABLE_BASE).min(u64::from(u32::MAX));
-        match volume {
-            Some(volume) if volume <= budget => Blocks::table(keys, shift, dims, volume as usize),
-            _ => {
-                let (runs, run_start) = block_runs(keys, shift[0], shift[1]);
-                Blocks::Lists { runs, run_start }
+        let from_table = volume.is_some_and(|v| v <= budget);
+        let (runs, run_start) = match volume {
+            Some(volume) if from_table => table_runs(keys, shift, dims, volume as usize),
+            _ => block_runs(keys, shift[0], shift[1]),
+        };
+        Blocks {
+            runs,
+            run_start,
+            #[cfg(test)]
+            from_table,
+        }
+    }
+
+    /// The runs of cells around cell `c` (each neighbour column's once).
+    pub(crate) fn around(&self, c: usize) -> &[[u32; 2]] {
+        &self.runs[self.run_start[c] as usize..self.run_start[c + 1] as usize]
+    }
+}
+
+/// Every cell's runs, read off a prefix-count table over the padded box.
+fn table_runs(keys: &[u64], shift: [u32; 3], dims: [u64; 3], volume: usize) -> (Vec<[u32; 2]>, Vec<u32>) {
+    let [_, ny, nz] = dims.map(|d| d as usize);
+    let y_mask = (1u64 << (shift[0] - shift[1])) - 1;
+    let z_mask = (1u64 << shift[1]) - 1;
+    let linear = |key: u64| (((key >> shift[0]) as usize * ny) + ((key >> shift[1]) & y_mask) as usize) * nz + (key & z_mask) as usize;
+    let mut prefix = Vec::with_capacity(volume + 1);
+    for (c, &key) in keys.iter().enumerate() {
+        prefix.resize(linear(key) + 1, c as u32); // entries up to cell c's: c cells before
+    }
+    prefix.resize(volume + 1, keys.len() as u32);
+    // Nearest columns first: the core test stops as soon as it has counted min_pts.
+    let mut around: Vec<(usize, usize)> = (0..5).flat_map(|dx| (0..5).map(move |dy| (dx, dy))).collect();
+    around.sort_by_key(|&(dx, dy)| dx.abs_diff(2).max(dy.abs_diff(2)));
+    let columns: Vec<usize> = around.iter().map(|&(dx, dy)| (dx * ny + dy) * nz).collect();
+    let pad = PAD as usize;
+    let to_corner = (pad * ny + pad) * nz + pad;
+    let mut runs = Vec::with_capacity(keys.len() * 8);
+    let mut run_start = Vec::with_capacity(keys.len() + 1);
+    run_start.push(0u32);
+    for &key in keys {
+        // Padding: every cell is ≥ 2 from the box's low faces, so the block's corner
+        // (ix − 2, iy − 2, iz − 2) does not underflow, and ≥ 2 from the high faces, so
+        // `corner + column + 5 ≤ volume`.
+        let corner = linear(key) - to_corner;
+        for &column in &columns {
+            let v = corner + column;
+            let (first, end) = (prefix[v], prefix[v + 5]);
+            if first < end {
+                runs.push([first, end]);
             }
         }
+        run_start.push(runs.len() as u32);
     }
-
-    fn table(keys: &[u64], shift: [u32; 3], dims: [u64; 3], volume: usize) -> Blocks {
-        let [_, ny, nz] = dims.map(|d| d as usize);
-        let y_mask = (1u64 << (shift[0] - shift[1])) - 1;
-        let z_mask = (1u64 << shift[1]) - 1;
-        let linear = |key: u64| (((key >> shift[0]) as usize * ny) + ((key >> shift[1]) & y_mask) as usize) * nz + (key & z_mask) as usize;
-        let mut prefix = Vec::with_capacity(volume + 1);
-        for (c, &key) in keys.iter().enumerate() {
-            prefix.resize(linear(key) + 1, c as u32); // entries up to cell c's: c cells before
-        }
-        prefix.resize(volume + 1, keys.len() as u32);
-        let pad = PAD as usize;
-        let to_corner = (pad * ny + pad) * nz + pad;
-        // Padding: every cell is ≥ 2 from the box's low faces, so no corner underflows,
-        // and ≥ 2 from the high faces, so `corner + column + 5 ≤ volume`.
-        let corner = keys.iter().map(|&key| linear(key) - to_corner).collect();
-        // Nearest columns first: the core test stops as soon as it has counted min_pts.
-        let mut around: Vec<(usize, usize)> = (0..5).flat_map(|dx| (0..5).map(move |dy| (dx, dy))).collect();
-        around.sort_by_key(|&(dx, dy)| dx.abs_diff(2).max(dy.abs_diff(2)));
-        let mut columns = [0usize; 25];
-        for (column, (dx, dy)) in columns.iter_mut().zip(around) {
-            *column = (dx * ny + dy) * nz;
-        }
-        Blocks::Table { prefix, corner, columns }
-    }
-
-    /// The runs of cells around cell `c` (each neighbour column's once; in no set order).
-    pub(crate) fn around(&self, c: usize) -> Runs<'_> {
-        match self {
-            Blocks::Table { prefix, corner, columns } => Runs::Table { prefix, corner: corner[c], columns: columns.iter() },
-            Blocks::Lists { runs, run_start } => Runs::Lists(runs[run_start[c] as usize..run_start[c + 1] as usize].iter()),
-        }
-    }
-
-    #[cfg(test)]
-    pub(crate) fn is_table(&self) -> bool {
-        matches!(self, Blocks::Table { .. })
-    }
+    (runs, run_start)
 }
 
 /// For every cell (keys sorted ascending), the non-empty runs of cells with keys in

@@ -10,7 +10,7 @@
 //! around a cell is therefore at most 25 runs (module `block` finds them) — no hash map,
 //! no search.
 
-use super::block::{Blocks, Runs};
+use super::block::Blocks;
 
 /// Cell edge = eps / √3 × (1 − this), computed in f64. With an edge of exactly eps / √3 the
 /// diagonal would be eps; the margin keeps every pair of points of one cell within eps
@@ -108,7 +108,7 @@ impl Cells {
 
     /// The block around cell `c`: runs `[first, end)` of cell indices, together covering
     /// every occupied cell of the 5 × 5 × 5 block (cell `c` included, in exactly one run).
-    pub(crate) fn block(&self, c: usize) -> Runs<'_> {
+    pub(crate) fn block(&self, c: usize) -> &[[u32; 2]] {
         self.blocks.around(c)
     }
 
@@ -190,8 +190,8 @@ pub(crate) mod tests {
     fn the_block_covers_every_cell_within_two_steps() {
         // Points on a 0.12 m lattice, eps 0.2 (edge ≈ 0.1155): one point per cell, the
         // block of an interior cell holds all 125 cells around it, a corner's 27. Both
-        // forms of blocks: a table for the compact lattice, lists once a far point makes
-        // the box huge.
+        // ways of finding the runs: a table for the compact lattice, cursors once a far
+        // point makes the box huge.
         let mut points: Vec<[f32; 3]> = (0..1000).map(|i| [(i % 10) as f32 * 0.12, (i / 10 % 10) as f32 * 0.12, (i / 100) as f32 * 0.12]).collect();
         for far in [false, true] {
             if far {
@@ -199,9 +199,9 @@ pub(crate) mod tests {
             }
             let ids: Vec<u32> = (0..points.len() as u32).collect();
             let cells = Cells::new(&points, &ids, 0.2).expect("fits");
-            assert_eq!((cells.len(), cells.blocks.is_table()), (points.len(), !far));
+            assert_eq!((cells.len(), cells.blocks.from_table), (points.len(), !far));
             let cell_of = |i: u32| (0..cells.len()).find(|&c| cells.ids[cells.points(c).start] == i).expect("a cell");
-            let around = |c: usize| cells.block(c).map(|r| cells.run_points(r).len()).sum::<usize>();
+            let around = |c: usize| cells.block(c).iter().map(|&r| cells.run_points(r).len()).sum::<usize>();
             assert_eq!(around(cell_of(555)), 125);
             assert_eq!(around(cell_of(0)), 27);
             if far {
@@ -210,9 +210,9 @@ pub(crate) mod tests {
         }
     }
 
-    /// Whether [`Cells::new`] would use a table for these points (for the tests).
+    /// Whether [`Cells::new`] would find the runs with a table for these points (for the tests).
     pub(crate) fn uses_table(points: &[[f32; 3]], eps: f32) -> Option<bool> {
         let finite: Vec<u32> = (0..points.len() as u32).filter(|&i| points[i as usize].iter().all(|c| c.is_finite())).collect();
-        Cells::new(points, &finite, eps).map(|cells| cells.blocks.is_table())
+        Cells::new(points, &finite, eps).map(|cells| cells.blocks.from_table)
     }
 }

@@ -89,7 +89,7 @@ fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -
         for k in own.clone() {
             let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
             let mut count = 0;
-            for run in cells.block(c) {
+            for &run in cells.block(c) {
                 count += count_within(cells, &p, cells.run_points(run), eps_squared);
                 if count >= min_pts {
                     break;
@@ -153,7 +153,7 @@ fn core_points(cells: &Cells, core_count: &[u32], c: usize) -> std::ops::Range<u
 fn connect_core_cells(cells: &Cells, core_count: &[u32], eps_squared: f32, components: &mut UnionFind) {
     for c in (0..cells.len()).filter(|&c| core_count[c] > 0) {
         let mut root = components.find(c);
-        for [first, end] in cells.block(c) {
+        for &[first, end] in cells.block(c) {
             // Each pair once: the block relation is symmetric.
             for other in (first as usize).max(c + 1)..end as usize {
                 if core_count[other] == 0 {
@@ -182,7 +182,7 @@ fn label_borders(cells: &Cells, core_count: &[u32], cell_label: &[i32], eps_squa
         for k in own.start + core_count[c] as usize..own.end {
             let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
             let mut best = if core_count[c] > 0 { cell_label[c] } else { i32::MAX };
-            for [first, end] in cells.block(c) {
+            for &[first, end] in cells.block(c) {
                 for other in first as usize..end as usize {
                     // A cell's cores share one label: test it only if it would win.
                     if core_count[other] > 0 && cell_label[other] < best && any_within(cells, &p, core_points(cells, core_count, other), eps_squared)
