@@ -29,7 +29,13 @@ pub fn without_small_clusters(labels: &[i32], min_pts: usize) -> (Vec<i32>, usiz
 }
 
 fn describe(points: &[[f32; 3]], i: usize, ours: &[i32], theirs: &[i32], core: &[bool]) -> String {
-    let kind = if core[i] { "core" } else if ours[i] == NOISE { "noise" } else { "border" };
+    let kind = if core[i] {
+        "core"
+    } else if ours[i] == NOISE {
+        "noise"
+    } else {
+        "border"
+    };
     format!("point {i} {:?} ({kind} for us): ours {} theirs {}", points[i], ours[i], theirs[i])
 }
 

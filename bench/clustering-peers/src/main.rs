@@ -127,8 +127,7 @@ struct Args {
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args =
-        Args { python: "python3".into(), budget: Duration::from_secs(2), max_points: usize::MAX, skip_over: Duration::from_secs(30) };
+    let mut args = Args { python: "python3".into(), budget: Duration::from_secs(2), max_points: usize::MAX, skip_over: Duration::from_secs(30) };
     let seconds = |flag: &str, v: String| -> Result<Duration, String> {
         let s: f64 = v.parse().map_err(|e| format!("{flag}: {e}"))?;
         Duration::try_from_secs_f64(s).map_err(|e| format!("{flag}: {e}"))
@@ -225,9 +224,8 @@ fn run(args: &Args) -> Result<bool, String> {
         for (_, w) in &mut workers {
             w.ask(&format!("load {} {EPS} {MIN_PTS}", data.display()))?;
         }
-        let expected_seconds = |column: &str| {
-            last.get(column).filter(|(family, _, _)| *family == input.family).map(|&(_, m, ms)| ms / 1e3 * n as f64 / m as f64)
-        };
+        let expected_seconds =
+            |column: &str| last.get(column).filter(|(family, _, _)| *family == input.family).map(|&(_, m, ms)| ms / 1e3 * n as f64 / m as f64);
         let skip = |column: &str| expected_seconds(column).filter(|&s| s > args.skip_over.as_secs_f64());
 
         eprintln!("[{label}] warm-up and label checks");
@@ -269,14 +267,20 @@ fn run(args: &Args) -> Result<bool, String> {
                 w.ask(&format!("labels {variant} {prefix}"))?;
                 let labels = read_labels(&prefix)?;
                 let verdict = match library {
-                    Library::Sklearn => checks::exact(points, &ours, &labels, &read_core(&prefix)?).map(|()| "identical labels and core points".into()),
+                    Library::Sklearn => {
+                        checks::exact(points, &ours, &labels, &read_core(&prefix)?).map(|()| "identical labels and core points".into())
+                    }
                     Library::Open3d => checks::open3d(points, &ours, &labels, EPS),
                 };
                 columns.push((column, verdict, Some(Timed::Worker(k, variant))));
             }
         }
         let rust_peers: [(String, Box<dyn Fn() -> Result<String, String> + '_>, Timed); 3] = [
-            ("petal 1 thr".into(), Box::new(|| petal_verdict(one_thread.install(petal))), Timed::Rust(Box::new(|| time_once(|| one_thread.install(petal))))),
+            (
+                "petal 1 thr".into(),
+                Box::new(|| petal_verdict(one_thread.install(petal))),
+                Timed::Rust(Box::new(|| time_once(|| one_thread.install(petal)))),
+            ),
             (format!("petal {threads} thr"), Box::new(|| petal_verdict(petal())), Timed::Rust(Box::new(|| time_once(petal)))),
             (
                 "linfa".into(),
@@ -327,7 +331,9 @@ fn run(args: &Args) -> Result<bool, String> {
     tables::print(&rows, &versions);
     let failures: Vec<String> = rows
         .iter()
-        .flat_map(|r| r.cells.iter().filter_map(move |c| c.verdict.as_ref().err().map(|e| format!("{} ({} points), {}: {e}", r.name, r.points, c.column))))
+        .flat_map(|r| {
+            r.cells.iter().filter_map(move |c| c.verdict.as_ref().err().map(|e| format!("{} ({} points), {}: {e}", r.name, r.points, c.column)))
+        })
         .collect();
     if failures.is_empty() {
         println!("\nAll labels agree (see the agreement table for what was asserted).");
@@ -384,7 +390,8 @@ fn time_rounds(
         }
         round += 1;
         if last_progress.elapsed() > Duration::from_secs(10) || (round == 1 && n >= 10_000) {
-            let so_far: Vec<String> = active.iter().map(|&i| format!("{} {}", columns[i].0, tables::fmt_ms(median_ms(&mut times[i].clone())))).collect();
+            let so_far: Vec<String> =
+                active.iter().map(|&i| format!("{} {}", columns[i].0, tables::fmt_ms(median_ms(&mut times[i].clone())))).collect();
             eprintln!("[{label}] {round} rounds, medians so far (ms): {}", so_far.join(", "));
             last_progress = Instant::now();
         }

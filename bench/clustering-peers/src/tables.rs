@@ -17,9 +17,7 @@ pub fn fmt_ms(ms: f64) -> String {
 pub fn crate_version(name: &str) -> String {
     let lock = include_str!("../Cargo.lock");
     let needle = format!("name = \"{name}\"\nversion = \"");
-    lock.find(&needle)
-        .and_then(|at| lock[at + needle.len()..].split('"').next())
-        .map_or_else(|| "?".to_string(), |v| v.to_string())
+    lock.find(&needle).and_then(|at| lock[at + needle.len()..].split('"').next()).map_or_else(|| "?".to_string(), |v| v.to_string())
 }
 
 /// The median of `column` on `row` in ms, `None` if skipped or absent.
@@ -53,7 +51,11 @@ pub fn print(rows: &[Row], versions: &str) {
     let headline: Vec<&str> =
         columns.iter().copied().filter(|c| c.starts_with("Open3D") || *c == "sklearn kd_tree-1" || *c == "petal 1 thr" || *c == "linfa").collect();
     let against: Vec<&str> = headline.iter().copied().filter(|c| c.starts_with("Open3D") || c.starts_with("sklearn")).collect();
-    println!("| input | points | ours | {} | {} |", headline.join(" | "), against.iter().map(|c| format!("{c} / ours")).collect::<Vec<_>>().join(" | "));
+    println!(
+        "| input | points | ours | {} | {} |",
+        headline.join(" | "),
+        against.iter().map(|c| format!("{c} / ours")).collect::<Vec<_>>().join(" | ")
+    );
     println!("|---|---:|---:|{}{}", "---:|".repeat(headline.len()), "---:|".repeat(against.len()));
     for r in rows {
         let cells: Vec<String> = headline.iter().map(|c| cell(r, c)).collect();

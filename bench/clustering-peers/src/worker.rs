@@ -40,8 +40,7 @@ impl Worker {
         let stdout = BufReader::new(child.stdout.take().ok_or("no stdout")?);
         let script = script.file_name().map_or_else(|| script.display().to_string(), |f| f.to_string_lossy().into_owned());
         let mut worker = Worker { library: String::new(), variants: Vec::new(), script, child, stdin, stdout };
-        let versions: Versions =
-            serde_json::from_str(&worker.ask("versions")?).map_err(|e| format!("{}: versions: {e}", worker.script))?;
+        let versions: Versions = serde_json::from_str(&worker.ask("versions")?).map_err(|e| format!("{}: versions: {e}", worker.script))?;
         (worker.library, worker.variants) = (versions.library, versions.variants);
         Ok(worker)
     }

@@ -73,7 +73,9 @@ pub fn dbscan(points: &[[f32; 3]], params: &DbscanParams) -> Result<Clustering, 
 }
 
 /// From this many points on, the grid path (module `grid`) is used; below, the pairwise
-/// scan. Measured crossover: see the README's Performance section.
+/// scan. Measured crossover (the `crossover` test, ignored by default): the grid wins
+/// from 300–400 points on indoor scenes and radar frames, from 100 on sparse blobs; see
+/// nodes/clustering/README.md, "How it is computed".
 pub(crate) const GRID_FROM: usize = BRUTE_FORCE_BELOW;
 
 /// How neighbourhoods are found; all give identical results (tested).

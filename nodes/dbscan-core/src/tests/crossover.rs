@@ -1,7 +1,7 @@
 //! Where the grid starts to beat the pairwise scan and the k-d tree (`dbscan::GRID_FROM`):
 //! not a check, a measurement, so ignored by default.
 //!
-//! `cargo test --release -p node-clustering --lib crossover -- --ignored --nocapture`
+//! `cargo test --release -p dbscan-core --lib crossover -- --ignored --nocapture`
 
 use crate::dbscan::{DbscanParams, Search, dbscan_with};
 use crate::scenes;
