@@ -14,6 +14,7 @@
 //!
 //! Labels therefore depend only on the input order, not on how a cluster is traversed.
 
+use crate::grid;
 use crate::neighbours::{BRUTE_FORCE_BELOW, Budget, CoreLists, Neighbours};
 use serde::{Deserialize, Serialize};
 
@@ -77,19 +78,28 @@ pub struct Clustering {
 /// Clusters `points` (`[x, y, z]` in metres). Errors only on invalid parameters or more
 /// than `i32::MAX` points (labels are `i32`).
 pub fn dbscan(points: &[[f32; 3]], params: &DbscanParams) -> Result<Clustering, String> {
-    let search = if points.len() < BRUTE_FORCE_BELOW {
+    let search = if points.len() < GRID_FROM {
         Search::BruteForce
     } else {
-        Search::KdTree
+        Search::Grid
     };
     dbscan_with(points, params, search)
 }
 
-/// How neighbourhoods are found; both give identical results (tested).
+/// From this many points on, the grid path (module `grid`) is used; below, the pairwise
+/// scan. Measured crossover (the `crossover` test, ignored by default): the grid wins
+/// from 300–400 points on indoor scenes and radar frames, from 100 on sparse blobs; see
+/// nodes/clustering/README.md, "How it is computed".
+pub(crate) const GRID_FROM: usize = BRUTE_FORCE_BELOW;
+
+/// How neighbourhoods are found; all give identical results (tested).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Search {
     BruteForce,
     KdTree,
+    /// Cells of eps/√3; falls back to [`Search::KdTree`] where the grid does not fit
+    /// (eps below 10⁻¹⁵ or above 10¹⁵, or an extent of more than 2⁶⁴ cells).
+    Grid,
 }
 
 pub(crate) fn dbscan_with(
@@ -102,6 +112,7 @@ pub(crate) fn dbscan_with(
 
 /// [`dbscan_with`] with an explicit budget for the neighbour lists pass 1 keeps for
 /// pass 2 (any budget gives the same result; the tests run none, small and unlimited).
+/// The grid path keeps no lists and ignores it.
 pub(crate) fn dbscan_budgeted(
     points: &[[f32; 3]],
     params: &DbscanParams,
@@ -120,6 +131,13 @@ pub(crate) fn dbscan_budgeted(
         .iter()
         .map(|&[x, y, z]| [x, y, z * params.z_scale])
         .collect();
+    let search = match search {
+        Search::Grid => match grid::dbscan(&scaled, params.eps, params.min_pts) {
+            Some(clustering) => return Ok(clustering),
+            None => Search::KdTree,
+        },
+        other => other,
+    };
     let neighbours = Neighbours::new(&scaled, params.eps, search);
 
     // Pass 1: core flags, each point queried once. The neighbour lists of core points
