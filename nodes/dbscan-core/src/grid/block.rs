@@ -16,9 +16,12 @@
 use super::cells::PAD;
 
 /// The table is used while the padded box has at most this many cells per point, plus
-/// [`TABLE_BASE`]: beyond that, filling it costs more than the cursors.
+/// [`TABLE_BASE`] (1 MiB of table): beyond that, filling it costs more than the cursors,
+/// which take about 200 ns per cell on sparse frames (measured at 600 points: 120 µs of
+/// cursors against ~20 µs to fill and read a 2¹⁸-entry table). At most 256 bytes per
+/// point plus 1 MiB.
 const TABLE_CELLS_PER_POINT: u64 = 64;
-const TABLE_BASE: u64 = 1 << 16;
+const TABLE_BASE: u64 = 1 << 18;
 
 pub(crate) struct Blocks {
     runs: Vec<[u32; 2]>,
