@@ -19,10 +19,13 @@ fn xyz(points: &[Point]) -> Vec<[f32; 3]> {
     points.iter().map(|p| [p.x, p.y, p.z]).collect()
 }
 
+/// Builds an input's points.
+type MakePoints = Box<dyn Fn() -> Vec<[f32; 3]>>;
+
 /// Every input with at most `max_points` points, smallest first within a family.
 pub fn inputs(max_points: usize) -> Vec<Input> {
     let sizes = [1_000, 10_000, 100_000, 1_000_000];
-    let mut all: Vec<(String, &'static str, Box<dyn Fn() -> Vec<[f32; 3]>>)> = vec![
+    let mut all: Vec<(String, &'static str, MakePoints)> = vec![
         ("radar frame, 2 people".into(), "radar-2", Box::new(|| scenes::radar_frame(&TWO_PEOPLE, 40, 20, 11))),
         ("radar frame, 8 people".into(), "radar-8", Box::new(|| scenes::radar_frame(&scenes::people(8), 60, 120, 12))),
     ];

@@ -175,6 +175,9 @@ enum Timed<'a> {
     Worker(usize, String),
 }
 
+/// A Rust peer's warm-up call with its label check.
+type LabelCheck<'a> = Box<dyn Fn() -> Result<String, String> + 'a>;
+
 /// Which Python library a worker runs (how its labels are checked).
 #[derive(Clone, Copy, PartialEq)]
 enum Library {
@@ -275,7 +278,7 @@ fn run(args: &Args) -> Result<bool, String> {
                 columns.push((column, verdict, Some(Timed::Worker(k, variant))));
             }
         }
-        let rust_peers: [(String, Box<dyn Fn() -> Result<String, String> + '_>, Timed); 3] = [
+        let rust_peers: [(String, LabelCheck, Timed); 3] = [
             (
                 "petal 1 thr".into(),
                 Box::new(|| petal_verdict(one_thread.install(petal))),
