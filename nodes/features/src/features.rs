@@ -19,20 +19,26 @@ pub fn is_finite(p: &Point) -> bool {
 }
 
 /// Running sums of one cluster. f64 so that long clusters and the variance do not lose
-/// precision before the final cast to f32.
-struct Acc {
-    n: u64,
-    sum: [f64; 3],
-    min: [f32; 3],
-    max: [f32; 3],
+/// precision before the final cast to f32. The robust set builds on it (`robust::Acc`).
+pub(crate) struct Acc {
+    pub(crate) n: u64,
+    pub(crate) sum: [f64; 3],
+    pub(crate) min: [f32; 3],
+    pub(crate) max: [f32; 3],
     sum_power: f64,
     /// Welford's running mean and sum of squared deviations of v: one pass, stable.
     mean_v: f64,
     m2_v: f64,
 }
 
+impl Default for Acc {
+    fn default() -> Acc {
+        Acc::new()
+    }
+}
+
 impl Acc {
-    fn new() -> Acc {
+    pub(crate) fn new() -> Acc {
         Acc {
             n: 0,
             sum: [0.0; 3],
@@ -44,7 +50,7 @@ impl Acc {
         }
     }
 
-    fn add(&mut self, p: &Point) {
+    pub(crate) fn add(&mut self, p: &Point) {
         self.n += 1;
         for (axis, value) in [p.x, p.y, p.z].into_iter().enumerate() {
             self.sum[axis] += f64::from(value);
@@ -58,7 +64,7 @@ impl Acc {
         self.m2_v += delta * (v - self.mean_v);
     }
 
-    fn values(&self) -> [f32; N_FEATURES] {
+    pub(crate) fn values(&self) -> [f32; N_FEATURES] {
         let n = self.n as f64;
         let mut values = [0.0f32; N_FEATURES];
         for axis in 0..3 {
@@ -91,14 +97,27 @@ pub fn features_of(cloud: &ClusteredCloud) -> Vec<ClusterFeature> {
         .into_iter()
         .map(|(cluster_id, acc)| {
             let values = acc.values();
-            let centre = [values[CENTER_X], values[CENTER_X + 1], values[CENTER_X + 2]];
-            let extent = [values[EXTENT_X], values[EXTENT_X + 1], values[EXTENT_X + 2]];
-            ClusterFeature {
-                cluster_id,
-                values,
-                centre,
-                extent,
-            }
+            with_placement(cluster_id, values, &values)
         })
         .collect()
+}
+
+/// A feature of `values` whose `centre` / `extent` are those of the paper set's `paper`
+/// values (its first six are exactly these): how both sets place their clusters.
+pub(crate) fn with_placement(
+    cluster_id: i32,
+    values: [f32; N_FEATURES],
+    paper: &[f32; N_FEATURES],
+) -> ClusterFeature {
+    let (centre, extent) = ClusterFeature {
+        values: *paper,
+        ..Default::default()
+    }
+    .placement(runtime_sdk::schemas::FeatureSet::Paper);
+    ClusterFeature {
+        cluster_id,
+        values,
+        centre,
+        extent,
+    }
 }

@@ -5,7 +5,7 @@
 //! its floor 1 m off). What stays is shape, relative height, motion magnitude and how
 //! strong a cluster is compared with the rest of its own frame.
 
-use crate::features::is_finite;
+use crate::features::{self, is_finite};
 use runtime_sdk::schemas::{ClusterFeature, ClusteredCloud, N_FEATURES, Point};
 use std::collections::BTreeMap;
 
@@ -46,11 +46,11 @@ impl PowerRanks {
     }
 }
 
-/// Sums of one cluster, in f64 like the paper set's.
+/// The paper set's sums (count, centre, min/max, doppler mean and spread) plus the second
+/// moments, power ranks and speeds the robust set needs.
 #[derive(Default)]
 struct Acc {
-    n: u64,
-    sum: [f64; 3],
+    paper: features::Acc,
     /// Sums of xx, yy, xy, zz about the origin; centred at the end. Radar clusters are
     /// metres from the origin and centimetres wide, so f64 keeps the difference exact
     /// enough (1e-16 relative).
@@ -58,57 +58,28 @@ struct Acc {
     syy: f64,
     sxy: f64,
     szz: f64,
-    min: [f32; 3],
-    max: [f32; 3],
     sum_rank: f64,
     sum_speed: f64,
-    mean_v: f64,
-    m2_v: f64,
 }
 
 impl Acc {
     fn add(&mut self, p: &Point, rank: f64) {
-        let (x, y, z, v) = (
-            f64::from(p.x),
-            f64::from(p.y),
-            f64::from(p.z),
-            f64::from(p.v),
-        );
-        if self.n == 0 {
-            (self.min, self.max) = ([p.x, p.y, p.z], [p.x, p.y, p.z]);
-        }
-        for (axis, value) in [p.x, p.y, p.z].into_iter().enumerate() {
-            self.min[axis] = self.min[axis].min(value);
-            self.max[axis] = self.max[axis].max(value);
-        }
-        self.n += 1;
-        self.sum[0] += x;
-        self.sum[1] += y;
-        self.sum[2] += z;
+        self.paper.add(p);
+        let (x, y, z) = (f64::from(p.x), f64::from(p.y), f64::from(p.z));
         self.sxx += x * x;
         self.syy += y * y;
         self.sxy += x * y;
         self.szz += z * z;
         self.sum_rank += rank;
-        self.sum_speed += v.abs();
-        let delta = v - self.mean_v;
-        self.mean_v += delta / self.n as f64;
-        self.m2_v += delta * (v - self.mean_v);
+        self.sum_speed += f64::from(p.v).abs();
     }
 
-    fn centre(&self) -> [f32; 3] {
-        self.sum.map(|s| (s / self.n as f64) as f32)
-    }
-
-    /// In f64, like the paper set's: max − min of two large f32 can overflow f32.
-    fn extent(&self) -> [f32; 3] {
-        std::array::from_fn(|axis| (f64::from(self.max[axis]) - f64::from(self.min[axis])) as f32)
-    }
-
-    fn values(&self) -> [f32; N_FEATURES] {
-        let n = self.n as f64;
-        let (min_z, max_z) = (f64::from(self.min[2]), f64::from(self.max[2]));
-        let [mx, my, mz] = self.sum.map(|s| s / n);
+    /// The robust values, and the paper values (for the cluster's centre and extent).
+    fn values(&self) -> ([f32; N_FEATURES], [f32; N_FEATURES]) {
+        let paper = self.paper.values();
+        let n = self.paper.n as f64;
+        let min_z = f64::from(self.paper.min[2]);
+        let [mx, my, mz] = self.paper.sum.map(|s| s / n);
         let cxx = (self.sxx / n - mx * mx).max(0.0);
         let cyy = (self.syy / n - my * my).max(0.0);
         let cxy = self.sxy / n - mx * my;
@@ -119,15 +90,15 @@ impl Acc {
         let mut values = [0.0f32; N_FEATURES];
         values[RANGE_XY] = mx.hypot(my) as f32;
         values[HEIGHT_ABOVE_LOWEST] = (mz - min_z).max(0.0) as f32;
-        values[EXTENT_Z] = (max_z - min_z) as f32;
+        values[EXTENT_Z] = paper[features::EXTENT_X + 2];
         values[SPREAD_MAJOR] = (half_trace + root).max(0.0).sqrt() as f32;
         values[SPREAD_MINOR] = (half_trace - root).max(0.0).sqrt() as f32;
         values[SPREAD_Z] = (self.szz / n - mz * mz).max(0.0).sqrt() as f32;
         values[POWER_RANK] = (self.sum_rank / n) as f32;
         values[MEAN_SPEED] = (self.sum_speed / n) as f32;
-        values[N_POINTS] = self.n as f32;
-        values[VELOCITY_SPREAD] = (self.m2_v / n).max(0.0).sqrt() as f32;
-        values
+        values[N_POINTS] = paper[features::N_POINTS];
+        values[VELOCITY_SPREAD] = paper[features::VELOCITY_SPREAD];
+        (values, paper)
     }
 }
 
@@ -146,11 +117,9 @@ pub fn robust_features_of(cloud: &ClusteredCloud) -> Vec<ClusterFeature> {
     }
     clusters
         .into_iter()
-        .map(|(cluster_id, acc)| ClusterFeature {
-            cluster_id,
-            values: acc.values(),
-            centre: acc.centre(),
-            extent: acc.extent(),
+        .map(|(cluster_id, acc)| {
+            let (values, paper) = acc.values();
+            features::with_placement(cluster_id, values, &paper)
         })
         .collect()
 }
