@@ -119,6 +119,7 @@ pub struct EuclideanConfig {
     pub tolerance: f32,
     pub min_size: usize,
     pub max_size: usize,
+    pub range_factor: f32,
     pub max_pending: usize,
 }
 
@@ -128,6 +129,7 @@ impl Default for EuclideanConfig {
             tolerance: 0.3,
             min_size: 10,
             max_size: 25_000,
+            range_factor: 0.0,
             max_pending: DEFAULT_MAX_PENDING,
         }
     }
@@ -140,6 +142,10 @@ pub const EUCLIDEAN_DOCS: &[(&str, &str)] = &[
     ),
     ("min_size", "smaller clusters are noise (-1); >= 1"),
     ("max_size", "larger clusters are noise (-1); >= min_size"),
+    (
+        "range_factor",
+        "0: one fixed tolerance (PCL's); > 0: the link distance at horizontal range r is max(tolerance, range_factor * r), so far people's rings stay one cluster (VLP-16: 0.045); 0-1",
+    ),
     (
         "max_pending",
         "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
@@ -262,6 +268,7 @@ impl EuclideanConfig {
     pub fn validate(&self) -> Result<(), String> {
         positive("tolerance", self.tolerance)?;
         sizes(self.min_size, self.max_size)?;
+        within("range_factor", self.range_factor, 0.0, 1.0)?;
         count_in("max_pending", self.max_pending, 1, usize::MAX)
     }
 }

@@ -18,6 +18,9 @@ pub struct ClusterParams {
     pub tolerance: f32,
     pub min_size: usize,
     pub max_size: usize,
+    /// 0: one fixed `tolerance` (PCL's). > 0: the link distance grows with range,
+    /// `max(tolerance, range_factor · r)` (module `range_aware`).
+    pub range_factor: f32,
 }
 
 /// A clustering of finite points.
@@ -55,6 +58,9 @@ pub fn label_components(
 /// PCL compares), labelled by [`label_components`]' rules. The labels depend only on that
 /// graph, not on the order neighbours are found in.
 pub fn euclidean_clusters(xyz: &[[f32; 3]], params: &ClusterParams) -> Clusters {
+    if params.range_factor > 0.0 {
+        return crate::range_aware::range_aware_clusters(xyz, params);
+    }
     let as_dbscan = DbscanParams {
         eps: params.tolerance,
         min_pts: 1,

@@ -15,6 +15,7 @@ pub mod neighbours;
 mod nodes;
 pub mod normals;
 pub mod points;
+pub mod range_aware;
 pub mod ransac;
 pub mod region_growing;
 #[cfg(feature = "scenes")]

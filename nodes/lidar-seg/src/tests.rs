@@ -37,6 +37,7 @@ mod euclidean;
 mod join;
 mod node;
 mod normals;
+mod range_aware;
 mod ransac;
 mod region_growing;
 mod scene;

@@ -27,6 +27,7 @@ pub fn cluster_params() -> ClusterParams {
         tolerance: 0.3,
         min_size: 10,
         max_size: 25_000,
+        range_factor: 0.0,
     }
 }
 

@@ -29,6 +29,7 @@ impl Node for EuclideanCluster {
             tolerance: c.tolerance,
             min_size: c.min_size,
             max_size: c.max_size,
+            range_factor: c.range_factor,
         };
         Ok(EuclideanCluster(Runner::new(
             Self::KIND,

@@ -109,6 +109,14 @@ fn bad_values_are_errors_naming_the_key() {
             "config.tolerance: must be finite and > 0 (got -0.3)",
         ),
         (
+            euclidean(r#"{"range_factor": 1.5}"#),
+            "config.range_factor: must be within 0..=1 (got 1.5)",
+        ),
+        (
+            euclidean(r#"{"range_factor": -0.01}"#),
+            "config.range_factor: must be within 0..=1 (got -0.01)",
+        ),
+        (
             euclidean(r#"{"min_size": 0}"#),
             "config.min_size: must be within 1..=18446744073709551615 (got 0)",
         ),

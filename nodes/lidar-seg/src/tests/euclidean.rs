@@ -6,6 +6,7 @@ fn params() -> ClusterParams {
         tolerance: 0.3,
         min_size: 10,
         max_size: 25_000,
+        range_factor: 0.0,
     }
 }
 
@@ -53,6 +54,7 @@ fn min_and_max_size_make_noise_without_using_up_ids() {
         &xyz,
         &ClusterParams {
             max_size: 40,
+            range_factor: 0.0,
             ..params()
         },
     );
@@ -82,7 +84,8 @@ fn tolerance_is_inclusive_and_chains_link() {
             &ClusterParams {
                 tolerance: 0.25,
                 min_size: 2,
-                max_size: 2
+                max_size: 2,
+                range_factor: 0.0
             }
         )
         .n_clusters,
@@ -161,6 +164,7 @@ fn grid_dbscan_and_flood_fill_labels_equal_the_kd_tree_ones() {
                 tolerance,
                 min_size: 3,
                 max_size: 200,
+                range_factor: 0.0,
             };
             let (dbscan, kd) = (euclidean_clusters(&xyz, &p), kd_tree_clusters(&xyz, &p));
             assert_eq!(

@@ -62,6 +62,7 @@ fn the_bench_frame_is_seeded_and_ground_ransac_then_clustering_find_the_people()
             tolerance: 0.3,
             min_size: 10,
             max_size: 25_000,
+            range_factor: 0.0,
         },
     );
     // Each person is exactly one cluster of its own.

@@ -114,6 +114,7 @@ fn cluster_stages_keep_every_point_in_place_with_non_finite_ones_as_noise() {
         tolerance: 0.25,
         min_size: 5,
         max_size: 1000,
+        range_factor: 0.0,
     });
     let Processed::Clustered(out) = euclidean.process(cloud(input.clone())).unwrap() else {
         panic!("a clusterer")
@@ -185,6 +186,7 @@ fn empty_clouds_pass_through_every_stage() {
             tolerance: 0.3,
             min_size: 1,
             max_size: 10,
+            range_factor: 0.0,
         })),
         Box::new(ClusterStage::region_growing(RegionParams {
             k: 30,
