@@ -7,6 +7,7 @@
 //! `nodes` adapts both to the runtime.
 
 pub mod background;
+pub mod candidates;
 pub mod config;
 pub mod euclidean;
 pub mod grid;
@@ -22,13 +23,16 @@ pub mod region_growing;
 pub mod scene;
 pub mod stage;
 
-pub use nodes::{BackgroundSubtract, EuclideanCluster, GroundRansac, RegionGrowing};
+pub use nodes::{
+    BackgroundSubtract, EuclideanCluster, GroundRansac, PersonCandidates, RegionGrowing, candidates,
+};
 
 runtime_sdk::export_nodes!(
     GroundRansac,
     BackgroundSubtract,
     EuclideanCluster,
-    RegionGrowing
+    RegionGrowing,
+    PersonCandidates
 );
 
 #[cfg(test)]

@@ -32,6 +32,7 @@ impl Xorshift {
 }
 
 mod background;
+mod candidates;
 mod config;
 mod euclidean;
 mod join;

@@ -2,6 +2,7 @@
 //! per-cluster message with its `ClusteredCloud` and `GroundTruth` by seq, and the truth
 //! object that contributed most points to each cluster.
 
+use crate::join::{insert, trim};
 use schemas::{ClusteredCloud, GroundTruth, Message, Point};
 use std::collections::BTreeMap;
 
@@ -89,21 +90,6 @@ impl<T: Message> ClusterJoin<T> {
             + trim(&mut self.truths, max);
         frame
     }
-}
-
-/// Buffers `m` under its seq; true if it replaced an earlier message of that seq.
-fn insert<T: Message>(map: &mut BTreeMap<u64, T>, m: T) -> bool {
-    map.insert(m.header().seq, m).is_some()
-}
-
-/// Evicts the lowest seqs (the oldest frames) beyond `max`; returns how many.
-fn trim<T>(map: &mut BTreeMap<u64, T>, max: usize) -> u64 {
-    let mut evicted = 0;
-    while map.len() > max {
-        map.pop_first();
-        evicted += 1;
-    }
-    evicted
 }
 
 /// The truth object that contributed most points to a cluster.

@@ -3,11 +3,13 @@
 //! arrives, the aligned truth once both halves of a seq are in.
 
 mod background;
+mod candidates;
 mod euclidean;
 mod ground;
 mod region;
 
 pub use background::BackgroundSubtract;
+pub use candidates::{PersonCandidates, candidates};
 pub use euclidean::EuclideanCluster;
 pub use ground::GroundRansac;
 pub use region::RegionGrowing;

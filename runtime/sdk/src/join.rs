@@ -1,0 +1,116 @@
+//! Joining two message streams by `header.seq`, in any arrival order, with bounded
+//! buffers: the building block of every node with two inputs of one frame.
+
+use schemas::Message;
+use std::collections::BTreeMap;
+
+/// Two inputs of the same seq, `A` and `B`; whichever comes first waits.
+pub struct SeqPair<A, B> {
+    max_pending: usize,
+    a: BTreeMap<u64, A>,
+    b: BTreeMap<u64, B>,
+    /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
+    pub evicted: u64,
+}
+
+impl<A: Message, B: Message> SeqPair<A, B> {
+    /// At most `max_pending` messages wait per input (at least 1).
+    pub fn new(max_pending: usize) -> Self {
+        SeqPair {
+            max_pending: max_pending.max(1),
+            a: BTreeMap::new(),
+            b: BTreeMap::new(),
+            evicted: 0,
+        }
+    }
+
+    pub fn push_a(&mut self, m: A) -> Option<(A, B)> {
+        let seq = m.header().seq;
+        self.evicted += insert(&mut self.a, m) as u64;
+        self.complete(seq)
+    }
+
+    pub fn push_b(&mut self, m: B) -> Option<(A, B)> {
+        let seq = m.header().seq;
+        self.evicted += insert(&mut self.b, m) as u64;
+        self.complete(seq)
+    }
+
+    /// Messages still waiting for a partner: (a, b).
+    pub fn pending(&self) -> (usize, usize) {
+        (self.a.len(), self.b.len())
+    }
+
+    /// Takes frame `seq` out if both halves are here, then trims: in that order, so a
+    /// message that completes its frame is never the one evicted.
+    fn complete(&mut self, seq: u64) -> Option<(A, B)> {
+        let pair = match (self.a.contains_key(&seq), self.b.contains_key(&seq)) {
+            (true, true) => self.a.remove(&seq).zip(self.b.remove(&seq)),
+            _ => None,
+        };
+        self.evicted += trim(&mut self.a, self.max_pending) + trim(&mut self.b, self.max_pending);
+        pair
+    }
+}
+
+/// Buffers `m` under its seq; true if it replaced an earlier message of that seq.
+pub(crate) fn insert<T: Message>(map: &mut BTreeMap<u64, T>, m: T) -> bool {
+    map.insert(m.header().seq, m).is_some()
+}
+
+/// Evicts the lowest seqs (the oldest frames) beyond `max`; returns how many.
+pub(crate) fn trim<T>(map: &mut BTreeMap<u64, T>, max: usize) -> u64 {
+    let mut evicted = 0;
+    while map.len() > max {
+        map.pop_first();
+        evicted += 1;
+    }
+    evicted
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use schemas::{ClusteredCloud, GroundTruth, Header};
+
+    fn clusters(seq: u64) -> ClusteredCloud {
+        ClusteredCloud {
+            header: Header {
+                seq,
+                ..Header::default()
+            },
+            ..ClusteredCloud::default()
+        }
+    }
+    fn truth(seq: u64, scenario: &str) -> GroundTruth {
+        GroundTruth {
+            header: Header {
+                seq,
+                ..Header::default()
+            },
+            scenario: scenario.into(),
+            ..GroundTruth::default()
+        }
+    }
+
+    #[test]
+    fn pairs_in_any_order_and_evicts_the_oldest() {
+        let mut join = SeqPair::<ClusteredCloud, GroundTruth>::new(2);
+        assert!(join.push_a(clusters(1)).is_none());
+        let (c, t) = join.push_b(truth(1, "x")).unwrap();
+        assert_eq!((c.header.seq, t.header.seq), (1, 1));
+        assert!(join.push_b(truth(3, "x")).is_none());
+        assert_eq!(join.push_a(clusters(3)).unwrap().1.header.seq, 3);
+        // Three unpaired a's in a buffer of two: seq 4 goes.
+        for s in 4..7 {
+            assert!(join.push_a(clusters(s)).is_none());
+        }
+        assert_eq!((join.pending(), join.evicted), ((2, 0), 1));
+        assert!(join.push_b(truth(4, "x")).is_none());
+        assert!(join.push_b(truth(6, "x")).is_some());
+        // A second b of a waiting seq replaces the first (counted).
+        assert!(join.push_b(truth(9, "old")).is_none());
+        assert!(join.push_b(truth(9, "new")).is_none());
+        assert_eq!(join.push_a(clusters(9)).unwrap().1.scenario, "new");
+    }
+}
