@@ -15,6 +15,7 @@ pub mod config;
 pub mod frames;
 pub mod fuzzing;
 pub mod kitti;
+pub mod kitti_labels;
 pub mod net;
 mod node;
 pub mod pcap_source;
