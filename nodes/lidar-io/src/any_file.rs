@@ -1,8 +1,8 @@
 //! `lidar-file`: one source for any LiDAR recording, the format chosen by `path` — so a
 //! graph can swap its simulator for a user's capture with two `--set`s.
 
-use crate::config::FramesConfig;
-use crate::node::{KittiBin, Pcd, VelodynePcap};
+use crate::config::{FramesConfig, KITTI_TRUTH_DOCS, KittiConfig, check_truth_keys};
+use crate::node::{KittiBin, Pcd, VelodynePcap, kitti_ports};
 use crate::{VelodyneConfig, frames};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -19,18 +19,25 @@ pub struct LidarFileConfig {
     pub frame_id: String,
     pub frames: u64,
     pub frame_rate_hz: f64,
+    /// KITTI truth (`.bin` only): as `kitti-bin`'s keys.
+    pub labels: PathBuf,
+    pub calib: PathBuf,
+    pub label_margin: f64,
     #[serde(flatten, skip_serializing)]
     pub ignored: BTreeMap<String, serde::de::IgnoredAny>,
 }
 
 impl Default for LidarFileConfig {
     fn default() -> Self {
-        let f = FramesConfig::default();
+        let f = KittiConfig::default();
         LidarFileConfig {
             path: f.path,
             frame_id: f.frame_id,
             frames: f.frames,
             frame_rate_hz: f.frame_rate_hz,
+            labels: f.labels,
+            calib: f.calib,
+            label_margin: f.label_margin,
             ignored: BTreeMap::new(),
         }
     }
@@ -43,6 +50,18 @@ impl LidarFileConfig {
             frame_id: self.frame_id.clone(),
             frames: self.frames,
             frame_rate_hz: self.frame_rate_hz,
+        }
+    }
+
+    fn kitti_config(&self) -> KittiConfig {
+        KittiConfig {
+            path: self.path.clone(),
+            frame_id: self.frame_id.clone(),
+            frames: self.frames,
+            frame_rate_hz: self.frame_rate_hz,
+            labels: self.labels.clone(),
+            calib: self.calib.clone(),
+            label_margin: self.label_margin,
         }
     }
 }
@@ -122,21 +141,33 @@ impl Node for LidarFile {
         "any LiDAR recording: VLP-16 .pcap, KITTI .bin or PCD, chosen by path";
 
     fn outputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud")]
+        // `truth` is sent only for KITTI frames with config.labels set.
+        kitti_ports()
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
-        LIDAR_FILE_DOCS.to_vec()
+        let mut docs = LIDAR_FILE_DOCS.to_vec();
+        docs.extend_from_slice(KITTI_TRUTH_DOCS);
+        docs
     }
     fn validate(config: &LidarFileConfig) -> Result<(), NodeError> {
         config.frames_config().validate().map_err(NodeError::new)?;
-        format_of(&config.path).map(|_| ()).map_err(NodeError::new)
+        check_truth_keys(&config.labels, &config.calib, config.label_margin)
+            .map_err(NodeError::new)?;
+        let format = format_of(&config.path).map_err(NodeError::new)?;
+        if format != Format::KittiBin && !config.labels.as_os_str().is_empty() {
+            return Err(NodeError::new(format!(
+                "config.labels: only KITTI .bin frames have labels; {} is read as {format:?}",
+                config.path.display()
+            )));
+        }
+        Ok(())
     }
     fn new(file_config: LidarFileConfig) -> Result<Self, NodeError> {
         Self::validate(&file_config)?;
         if !file_config.ignored.is_empty() {
             let keys: Vec<&str> = file_config.ignored.keys().map(String::as_str).collect();
             eprintln!(
-                "lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz)",
+                "lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz, labels, calib, label_margin)",
                 keys.join(", ")
             );
         }
@@ -156,7 +187,7 @@ impl Node for LidarFile {
                 };
                 LidarFile::Pcap(Box::new(VelodynePcap::new(v)?))
             }
-            Format::KittiBin => LidarFile::Kitti(KittiBin::new(config)?),
+            Format::KittiBin => LidarFile::Kitti(KittiBin::new(file_config.kitti_config())?),
             Format::Pcd => LidarFile::Pcd(Pcd::new(config)?),
         })
     }

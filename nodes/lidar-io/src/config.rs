@@ -104,6 +104,92 @@ impl Default for FramesConfig {
     }
 }
 
+/// `kitti-bin`: the frames, and optionally their KITTI labels as ground truth.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KittiConfig {
+    pub path: PathBuf,
+    pub frame_id: String,
+    pub frames: u64,
+    pub frame_rate_hz: f64,
+    /// The `label_2` folder (`<frame stem>.txt` per frame); empty = no truth.
+    pub labels: PathBuf,
+    /// The `calib` folder (`<frame stem>.txt` per frame), one calibration file for every
+    /// frame, or the raw-data split's folder (`calib_velo_to_cam.txt`,
+    /// `calib_cam_to_cam.txt`). Required with `labels`.
+    pub calib: PathBuf,
+    /// Metres a point may lie outside a box and still be labelled with it; >= 0.
+    pub label_margin: f64,
+}
+
+impl Default for KittiConfig {
+    fn default() -> Self {
+        let f = FramesConfig::default();
+        KittiConfig {
+            path: f.path,
+            frame_id: f.frame_id,
+            frames: f.frames,
+            frame_rate_hz: f.frame_rate_hz,
+            labels: PathBuf::new(),
+            calib: PathBuf::new(),
+            label_margin: 0.05,
+        }
+    }
+}
+
+pub const KITTI_TRUTH_DOCS: &[(&str, &str)] = &[
+    (
+        "labels",
+        "KITTI label_2 folder (<frame stem>.txt per frame): also emit `truth` (GroundTruth); empty = off",
+    ),
+    (
+        "calib",
+        "KITTI calib folder (<frame stem>.txt per frame), one calib file for all frames, or a raw-data folder with calib_velo_to_cam.txt + calib_cam_to_cam.txt; required with labels",
+    ),
+    (
+        "label_margin",
+        "metres a point may lie outside a box and still get its id in point_labels; >= 0",
+    ),
+];
+
+impl KittiConfig {
+    pub fn frames_config(&self) -> FramesConfig {
+        FramesConfig {
+            path: self.path.clone(),
+            frame_id: self.frame_id.clone(),
+            frames: self.frames,
+            frame_rate_hz: self.frame_rate_hz,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        self.frames_config().validate()?;
+        check_truth_keys(&self.labels, &self.calib, self.label_margin)
+    }
+}
+
+/// `labels` and `calib` go together; `label_margin` is a distance.
+pub fn check_truth_keys(labels: &Path, calib: &Path, margin: f64) -> Result<(), String> {
+    match (labels.as_os_str().is_empty(), calib.as_os_str().is_empty()) {
+        (false, true) => {
+            return Err(
+                "config.calib: missing; with config.labels set, the calibration is needed to put the boxes in the LiDAR frame"
+                    .into(),
+            );
+        }
+        (true, false) => {
+            return Err("config.labels: missing; config.calib is only used with labels".into());
+        }
+        _ => {}
+    }
+    if !(margin.is_finite() && margin >= 0.0) {
+        return Err(format!(
+            "config.label_margin: must be a distance >= 0 m (got {margin})"
+        ));
+    }
+    Ok(())
+}
+
 pub fn frames_docs(extension: &'static str) -> Vec<(&'static str, &'static str)> {
     let path = match extension {
         "bin" => {

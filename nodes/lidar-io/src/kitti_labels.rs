@@ -474,4 +474,4 @@ pub fn read_frame_boxes(
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

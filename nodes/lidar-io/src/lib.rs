@@ -26,7 +26,7 @@ pub mod udp_source;
 pub mod velodyne;
 pub mod vlp16;
 
-pub use config::{FramesConfig, Model, ReturnMode, VelodyneConfig, VelodyneUdpConfig};
+pub use config::{FramesConfig, KittiConfig, Model, ReturnMode, VelodyneConfig, VelodyneUdpConfig};
 pub use node::{KittiBin, Pcd, VelodynePcap, VelodyneUdp};
 
 runtime_sdk::export_nodes!(

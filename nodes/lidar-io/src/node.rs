@@ -1,14 +1,16 @@
 //! Thin adapters from the format libraries to the node ABI: one cloud per `next`.
 
 use crate::config::{
-    FramesConfig, VELODYNE_DOCS, VELODYNE_UDP_DOCS, VelodyneConfig, VelodyneUdpConfig, frames_docs,
+    FramesConfig, KITTI_TRUTH_DOCS, KittiConfig, VELODYNE_DOCS, VELODYNE_UDP_DOCS, VelodyneConfig,
+    VelodyneUdpConfig, frames_docs,
 };
+use crate::kitti_labels::{self, CalibSource};
 use crate::pcap_source::PcapScans;
 use crate::udp_source::{UdpOptions, UdpScans};
 use crate::{frames, kitti, pcd_source};
 use runtime_sdk::prelude::*;
 use std::fs::File;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Numbers the clouds and stops at `frames` (0 = no limit).
 struct Clouds {
@@ -28,17 +30,21 @@ impl Clouds {
     fn full(&self) -> bool {
         self.limit > 0 && self.sent >= self.limit
     }
+    /// The header the next cloud gets.
+    fn header(&self, stamp_ns: u64) -> Header {
+        Header {
+            seq: self.sent,
+            stamp_ns,
+            frame_id: self.frame_id.clone(),
+        }
+    }
     fn send(
         &mut self,
         out: &mut Output<'_>,
         points: Vec<Point>,
         stamp_ns: u64,
     ) -> Result<Poll, NodeError> {
-        let header = Header {
-            seq: self.sent,
-            stamp_ns,
-            frame_id: self.frame_id.clone(),
-        };
+        let header = self.header(stamp_ns);
         out.send("cloud", &PointCloud { header, points })?;
         self.sent += 1;
         Ok(Poll::Ready)
@@ -230,15 +236,24 @@ impl FrameFiles {
 
     /// The next file's bytes and name, `None` when done.
     fn next_file(&mut self) -> Result<Option<(Vec<u8>, String)>, NodeError> {
+        Ok(self
+            .next_path()?
+            .map(|(bytes, path)| (bytes, path.display().to_string())))
+    }
+
+    /// The next file's bytes and path, `None` when done.
+    fn next_path(&mut self) -> Result<Option<(Vec<u8>, PathBuf)>, NodeError> {
         if self.clouds.full() || self.next >= self.files.len() {
             return Ok(None);
         }
-        let path = &self.files[self.next];
+        let path = self.files[self.next].clone();
         self.next += 1;
-        Ok(Some((
-            frames::read(path).map_err(NodeError::new)?,
-            path.display().to_string(),
-        )))
+        Ok(Some((frames::read(&path).map_err(NodeError::new)?, path)))
+    }
+
+    /// The header of the cloud `send` sends next.
+    fn next_header(&self) -> Header {
+        self.clouds.header(self.config.stamp_ns(self.clouds.sent))
     }
 
     fn send(&mut self, out: &mut Output<'_>, points: Vec<Point>) -> Result<Poll, NodeError> {
@@ -247,44 +262,130 @@ impl FrameFiles {
     }
 }
 
+/// KITTI labels as ground truth for the frames (`config.labels`).
+struct KittiTruth {
+    labels: PathBuf,
+    calib: CalibSource,
+    margin: f64,
+    objects: u64,
+    labelled_points: u64,
+}
+
+impl KittiTruth {
+    fn open(config: &KittiConfig) -> Result<Option<KittiTruth>, NodeError> {
+        if config.labels.as_os_str().is_empty() {
+            return Ok(None);
+        }
+        if !config.labels.is_dir() {
+            return Err(NodeError::new(format!(
+                "config.labels: {} is not a folder (KITTI's label_2 folder, one <frame>.txt per .bin)",
+                config.labels.display()
+            )));
+        }
+        let calib = CalibSource::open(&config.calib).map_err(NodeError::new)?;
+        Ok(Some(KittiTruth {
+            labels: config.labels.clone(),
+            calib,
+            margin: config.label_margin,
+            objects: 0,
+            labelled_points: 0,
+        }))
+    }
+
+    /// The truth of the frame read from `path`, with the cloud's header.
+    fn frame(
+        &mut self,
+        path: &Path,
+        points: &[Point],
+        header: Header,
+    ) -> Result<GroundTruth, NodeError> {
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let boxes = kitti_labels::read_frame_boxes(&self.labels, &self.calib, &stem)
+            .map_err(|e| NodeError::new(format!("{}: {e}", path.display())))?;
+        let point_labels = kitti_labels::point_labels(points, &boxes, self.margin);
+        self.objects += boxes.len() as u64;
+        self.labelled_points += point_labels.iter().filter(|&&l| l >= 0).count() as u64;
+        Ok(GroundTruth {
+            header,
+            scenario: String::new(),
+            objects: boxes.iter().map(|b| b.truth_object()).collect(),
+            point_labels,
+        })
+    }
+}
+
 pub struct KittiBin {
     frames: FrameFiles,
+    truth: Option<KittiTruth>,
     points: u64,
 }
 
+pub(crate) fn kitti_ports() -> Vec<Port> {
+    vec![
+        Port::of::<PointCloud>("cloud"),
+        Port::of::<GroundTruth>("truth"),
+    ]
+}
+
 impl Node for KittiBin {
-    type Config = FramesConfig;
+    type Config = KittiConfig;
     const KIND: &'static str = "kitti-bin";
-    const DESCRIPTION: &'static str =
-        "KITTI Velodyne .bin frames (float32 x, y, z, reflectance): one cloud per file";
+    const DESCRIPTION: &'static str = "KITTI Velodyne .bin frames (float32 x, y, z, reflectance): one cloud per file; with labels + calib also their boxes as truth";
 
     fn outputs() -> Vec<Port> {
-        cloud_port()
+        // `truth` is sent only when config.labels is set.
+        kitti_ports()
     }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
-        frames_docs("bin")
+        let mut docs = frames_docs("bin");
+        docs.extend_from_slice(KITTI_TRUTH_DOCS);
+        docs
     }
-    fn validate(config: &FramesConfig) -> Result<(), NodeError> {
+    fn validate(config: &KittiConfig) -> Result<(), NodeError> {
         config.validate().map_err(NodeError::new)
     }
-    fn new(config: FramesConfig) -> Result<Self, NodeError> {
+    fn new(config: KittiConfig) -> Result<Self, NodeError> {
+        config.validate().map_err(NodeError::new)?;
+        let truth = KittiTruth::open(&config)?;
         Ok(KittiBin {
-            frames: FrameFiles::open(config, "bin")?,
+            frames: FrameFiles::open(config.frames_config(), "bin")?,
+            truth,
             points: 0,
         })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some((bytes, name)) = self.frames.next_file()? else {
+        let Some((bytes, path)) = self.frames.next_path()? else {
             return Ok(Poll::Done);
         };
-        let points = kitti::decode(&bytes, &name).map_err(NodeError::new)?;
+        let points = kitti::decode(&bytes, &path.display().to_string()).map_err(NodeError::new)?;
         self.points += points.len() as u64;
-        self.frames.send(out, points)
+        // Read (and check) the truth before the cloud goes out: a bad label file stops
+        // the stream without an unlabelled cloud.
+        let truth = match &mut self.truth {
+            Some(t) => Some(t.frame(&path, &points, self.frames.next_header())?),
+            None => None,
+        };
+        let poll = self.frames.send(out, points)?;
+        if let Some(truth) = truth {
+            out.send("truth", &truth)?;
+        }
+        Ok(poll)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let f = &self.frames;
+        let truth = self.truth.as_ref().map_or(String::new(), |t| {
+            format!(
+                "; truth from {}: {} boxes, {} points in a box",
+                t.labels.display(),
+                t.objects,
+                t.labelled_points
+            )
+        });
         eprintln!(
-            "{}: {}: {} frames of {} files, {} points",
+            "{}: {}: {} frames of {} files, {} points{truth}",
             Self::KIND,
             f.config.path.display(),
             f.clouds.sent,

@@ -2,7 +2,7 @@
 //! them.
 
 use runtime_sdk::abi::*;
-use runtime_sdk::schemas::{self, PointCloud};
+use runtime_sdk::schemas::{self, Class, GroundTruth, PointCloud};
 use std::ffi::c_void;
 use std::path::Path;
 
@@ -46,9 +46,33 @@ fn create(kind: &NodeKindDecl, config: &serde_json::Value) -> Result<Handle, Str
 
 /// Runs a source to its end: its clouds, or the error `next` reported.
 fn run(name: &str, config: serde_json::Value) -> Result<Vec<PointCloud>, String> {
+    let (clouds, truth) = run_with_truth(name, config)?;
+    assert!(truth.is_empty(), "no truth without config.labels");
+    Ok(clouds)
+}
+
+/// Runs a source to its end: its clouds and truths (in the order sent), or the error.
+fn run_with_truth(
+    name: &str,
+    config: serde_json::Value,
+) -> Result<(Vec<PointCloud>, Vec<GroundTruth>), String> {
+    let (clouds, truth, err) = run_until_error(name, config)?;
+    match err {
+        Some(err) => Err(err),
+        None => Ok((clouds, truth)),
+    }
+}
+
+/// What a source sent before it ended, and the error it ended with, if any.
+#[allow(clippy::type_complexity)]
+fn run_until_error(
+    name: &str,
+    config: serde_json::Value,
+) -> Result<(Vec<PointCloud>, Vec<GroundTruth>, Option<String>), String> {
     let kind = kind(name);
     let h = create(kind, &config)?;
     let mut clouds = Vec::new();
+    let mut truth = Vec::new();
     let result = loop {
         let mut err = String::new();
         let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
@@ -61,14 +85,17 @@ fn run(name: &str, config: serde_json::Value) -> Result<Vec<PointCloud>, String>
             emit: collect_output,
         };
         let status = unsafe { (kind.next)(h, &out_sink, &err_sink) };
-        clouds.extend(outputs.iter().map(|(port, bytes)| {
-            assert_eq!(*port, 0);
-            schemas::decode::<PointCloud>(bytes).unwrap()
-        }));
+        for (port, bytes) in &outputs {
+            match port {
+                0 => clouds.push(schemas::decode::<PointCloud>(bytes).unwrap()),
+                1 => truth.push(schemas::decode::<GroundTruth>(bytes).unwrap()),
+                _ => panic!("no port {port}"),
+            }
+        }
         match status {
             STATUS_OK => {}
-            STATUS_END => break Ok(clouds),
-            _ => break Err(err),
+            STATUS_END => break Ok((clouds, truth, None)),
+            _ => break Ok((clouds, truth, Some(err))),
         }
     };
     unsafe { (kind.destroy)(h) };
@@ -98,7 +125,16 @@ fn source_kinds_each_with_one_cloud_output() {
             .iter()
             .map(|p| unsafe { (p.name.as_str(), p.schema.as_str()) })
             .collect();
-        assert_eq!(ports, [("cloud", "PointCloud")], "{name}");
+        if matches!(name, "kitti-bin" | "lidar-file") {
+            // `truth` is sent only with config.labels.
+            assert_eq!(
+                ports,
+                [("cloud", "PointCloud"), ("truth", "GroundTruth")],
+                "{name}"
+            );
+        } else {
+            assert_eq!(ports, [("cloud", "PointCloud")], "{name}");
+        }
         let defaults: serde_json::Value =
             serde_json::from_str(unsafe { k.config_defaults.as_str() }).unwrap();
         assert_eq!(defaults["frame_id"], "lidar");
@@ -278,5 +314,179 @@ fn velodyne_udp_without_a_sensor_returns_promptly_and_ends_at_timeout_s() {
     assert!(
         (std::time::Duration::from_millis(400)..std::time::Duration::from_secs(2)).contains(&took),
         "{took:?}"
+    );
+}
+
+fn kitti_points(dir: &Path, name: &str, points: &[[f32; 3]]) {
+    let bytes: Vec<u8> = points
+        .iter()
+        .flat_map(|p| [p[0], p[1], p[2], 0.5])
+        .flat_map(f32::to_le_bytes)
+        .collect();
+    std::fs::write(dir.join(name), bytes).unwrap();
+}
+
+/// A KITTI-like set: velodyne/, label_2/, calib/ with two frames.
+fn kitti_set(dir: &Path) {
+    for sub in ["velodyne", "label_2", "calib"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+    }
+    // Frame 0: a pedestrian standing at camera (1.0, 1.6, 8.0), 1.8 m tall = LiDAR centre
+    // (8.27, −1.0, −0.78); a car at LiDAR (20.27, 4.0, −0.83); a DontCare region (no box).
+    kitti_points(
+        &dir.join("velodyne"),
+        "000000.bin",
+        &[
+            [8.27, -1.0, -0.78],
+            [8.27, -1.0, 0.2],
+            [20.27, 4.0, -0.5],
+            [3.0, 3.0, 0.0],
+        ],
+    );
+    std::fs::write(
+        dir.join("label_2/000000.txt"),
+        "Pedestrian 0.00 0 -0.20 712.40 143.00 810.73 307.92 1.80 0.60 0.80 1.00 1.60 8.00 0.30\n\
+         Car 0.00 0 1.0 1 2 3 4 1.50 1.60 4.00 -4.00 1.50 20.00 0.00\n\
+         DontCare -1 -1 -10 503.89 169.71 590.61 190.13 -1 -1 -1 -1000 -1000 -1000 -10\n",
+    )
+    .unwrap();
+    // Frame 1: a cyclist (don't care) only.
+    kitti_points(&dir.join("velodyne"), "000001.bin", &[[5.27, 2.0, -0.7]]);
+    std::fs::write(
+        dir.join("label_2/000001.txt"),
+        "Cyclist 0 0 0 1 2 3 4 1.7 0.6 1.8 -2.0 1.5 5.0 0\n",
+    )
+    .unwrap();
+    for frame in ["000000", "000001"] {
+        std::fs::write(
+            dir.join(format!("calib/{frame}.txt")),
+            crate::kitti_labels::tests::IDEAL_CALIB,
+        )
+        .unwrap();
+    }
+}
+
+#[test]
+fn kitti_labels_come_out_as_truth_with_the_clouds_header_and_point_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    kitti_set(dir.path());
+    let config = serde_json::json!({
+        "path": dir.path().join("velodyne"),
+        "labels": dir.path().join("label_2"),
+        "calib": dir.path().join("calib"),
+        "frame_id": "velo",
+    });
+    for kind in ["kitti-bin", "lidar-file"] {
+        let (clouds, truth) = run_with_truth(kind, config.clone()).unwrap();
+        assert_eq!((clouds.len(), truth.len()), (2, 2), "{kind}");
+        for (c, t) in clouds.iter().zip(&truth) {
+            assert_eq!(c.header, t.header, "{kind}");
+            assert_eq!(c.points.len(), t.point_labels.len());
+        }
+        let t = &truth[0];
+        assert_eq!(t.header.frame_id, "velo");
+        let ids: Vec<(u32, Class)> = t.objects.iter().map(|o| (o.id, o.class)).collect();
+        assert_eq!(ids, [(1, Class::Human), (2, Class::NonHuman)], "{kind}");
+        let p = t.objects[0].position;
+        assert!(
+            (p[0] - 8.27).abs() < 1e-5 && (p[1] + 1.0).abs() < 1e-5 && (p[2] + 0.78).abs() < 1e-5,
+            "{p:?}"
+        );
+        let q = t.objects[1].position;
+        assert!(
+            (q[0] - 20.27).abs() < 1e-5 && (q[1] - 4.0).abs() < 1e-5,
+            "{q:?}"
+        );
+        // The car lies along LiDAR y (ry = 0): extent 1.6 × 4.0 × 1.5.
+        let e = t.objects[1].extent;
+        assert!((e[0] - 1.6).abs() < 1e-5 && (e[1] - 4.0).abs() < 1e-5 && e[2] == 1.5);
+        // Points: the pedestrian's centre, 0.98 m above it (out: half height 0.9 + 0.05),
+        // the car, clutter.
+        assert_eq!(t.point_labels, [1, -1, 2, -1], "{kind}");
+        assert_eq!(truth[1].objects[0].class, Class::Unknown);
+        assert_eq!(truth[1].point_labels, [1]);
+    }
+    // A wider margin takes the point above the pedestrian's head too.
+    let mut wide = config.clone();
+    wide["label_margin"] = serde_json::json!(0.1);
+    let (_, truth) = run_with_truth("kitti-bin", wide).unwrap();
+    assert_eq!(truth[0].point_labels, [1, 1, 2, -1]);
+    // One calibration file for every frame.
+    let mut one = config.clone();
+    one["calib"] = serde_json::json!(dir.path().join("calib/000000.txt"));
+    let (_, truth) = run_with_truth("kitti-bin", one).unwrap();
+    assert_eq!(truth.len(), 2);
+}
+
+#[test]
+fn kitti_truth_errors_name_the_key_or_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    kitti_set(dir.path());
+    let velo = dir.path().join("velodyne");
+    let labels = dir.path().join("label_2");
+    let calib = dir.path().join("calib");
+    let err = |config: serde_json::Value| create(kind("kitti-bin"), &config).unwrap_err();
+    assert!(
+        err(serde_json::json!({ "path": velo, "labels": labels }))
+            .starts_with("config.calib: missing"),
+    );
+    assert!(
+        err(serde_json::json!({ "path": velo, "calib": calib }))
+            .starts_with("config.labels: missing"),
+    );
+    assert_eq!(
+        err(
+            serde_json::json!({ "path": velo, "labels": labels, "calib": calib, "label_margin": -0.1 })
+        ),
+        "config.label_margin: must be a distance >= 0 m (got -0.1)"
+    );
+    let e =
+        err(serde_json::json!({ "path": velo, "labels": dir.path().join("nope"), "calib": calib }));
+    assert!(e.starts_with("config.labels:") && e.contains("nope"), "{e}");
+    let e = err(
+        serde_json::json!({ "path": velo, "labels": labels, "calib": dir.path().join("nope") }),
+    );
+    assert!(e.starts_with("config.calib: cannot read"), "{e}");
+    // lidar-file: labels only for .bin frames.
+    let pcd = dir.path().join("a.pcd");
+    std::fs::write(&pcd, "").unwrap();
+    let e = create(
+        kind("lidar-file"),
+        &serde_json::json!({ "path": pcd, "labels": labels, "calib": calib }),
+    )
+    .unwrap_err();
+    assert!(
+        e.starts_with("config.labels: only KITTI .bin frames"),
+        "{e}"
+    );
+
+    // A frame without its label file: the stream stops there, naming it; frame 0 went out.
+    kitti_points(&velo, "000002.bin", &[[1.0, 0.0, 0.0]]);
+    std::fs::write(
+        calib.join("000002.txt"),
+        crate::kitti_labels::tests::IDEAL_CALIB,
+    )
+    .unwrap();
+    let config = serde_json::json!({ "path": velo, "labels": labels, "calib": calib });
+    let (clouds, truth, e) = run_until_error("kitti-bin", config.clone()).unwrap();
+    let e = e.unwrap();
+    assert_eq!((clouds.len(), truth.len()), (2, 2));
+    assert!(
+        e.contains("000002.bin: frame 000002: cannot read its label file")
+            && e.contains("label_2/000002.txt"),
+        "{e}"
+    );
+    // A bad line names the file and line, and no unlabelled cloud goes out for it.
+    std::fs::write(
+        labels.join("000002.txt"),
+        "Pedestrian 0 0 0 1 2 3 4 1.8 0.6 x 1 1.6 8 0\n",
+    )
+    .unwrap();
+    let (clouds, _, e) = run_until_error("kitti-bin", config).unwrap();
+    let e = e.unwrap();
+    assert_eq!(clouds.len(), 2);
+    assert!(
+        e.contains("000002.txt: line 1: length l: `x` is not a number"),
+        "{e}"
     );
 }
