@@ -14,6 +14,10 @@ pub struct DetectionEvalConfig {
     pub report: String,
     pub max_pending: usize,
     pub print: bool,
+    pub fov_deg: Option<[f64; 2]>,
+    pub max_range: Option<f64>,
+    pub range_bands: Vec<f64>,
+    pub dont_care: bool,
 }
 
 impl Default for DetectionEvalConfig {
@@ -26,6 +30,10 @@ impl Default for DetectionEvalConfig {
             report: String::new(),
             max_pending: s.max_pending,
             print: true,
+            fov_deg: s.fov_deg,
+            max_range: s.max_range,
+            range_bands: s.range_bands,
+            dont_care: s.dont_care,
         }
     }
 }
@@ -53,6 +61,22 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
         "print",
         "print the table at end of stream (the figures also go out on `metrics`)",
     ),
+    (
+        "fov_deg",
+        "[min, max] azimuth atan2(y, x) in degrees, sensor frame, inclusive; target objects and detections outside are not scored (null = all)",
+    ),
+    (
+        "max_range",
+        "metres, > 0: XY range beyond which target objects and detections are not scored (null = no limit)",
+    ),
+    (
+        "range_bands",
+        "ascending XY range edges in metres, e.g. [0, 10, 20, 25]: a row per band (TP/FN by the object's range, FP by the detection's); [] = off",
+    ),
+    (
+        "dont_care",
+        "truth objects of class Unknown are don't-care: never FN, and a detection within the gate of one (matched to no target) is not FP",
+    ),
 ];
 
 impl DetectionEvalConfig {
@@ -72,6 +96,46 @@ impl DetectionEvalConfig {
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1"));
         }
+        if let Some([lo, hi]) = self.fov_deg
+            && !(lo.is_finite()
+                && hi.is_finite()
+                && lo < hi
+                && hi - lo <= 360.0
+                && lo >= -360.0
+                && hi <= 360.0)
+        {
+            return Err(NodeError::new(format!(
+                "config.fov_deg: must be [min, max] degrees with -360 <= min < max <= 360 and max - min <= 360, got [{lo}, {hi}]"
+            )));
+        }
+        if let Some(max) = self.max_range
+            && !(max.is_finite() && max > 0.0)
+        {
+            return Err(NodeError::new(format!(
+                "config.max_range: must be a distance > 0 m, got {max}"
+            )));
+        }
+        let b = &self.range_bands;
+        if b.len() == 1 {
+            return Err(NodeError::new(format!(
+                "config.range_bands: needs at least two edges (one band), got [{}]",
+                b[0]
+            )));
+        }
+        if let Some(k) = b.iter().position(|e| !(e.is_finite() && *e >= 0.0)) {
+            return Err(NodeError::new(format!(
+                "config.range_bands: edge {k} must be a distance >= 0 m, got {}",
+                b[k]
+            )));
+        }
+        if let Some(k) = b.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(NodeError::new(format!(
+                "config.range_bands: edges must increase, but edge {} ({}) is not above edge {k} ({})",
+                k + 1,
+                b[k + 1],
+                b[k]
+            )));
+        }
         Ok(())
     }
 
@@ -80,6 +144,10 @@ impl DetectionEvalConfig {
             class: self.class,
             gate: self.gate,
             max_pending: self.max_pending,
+            fov_deg: self.fov_deg,
+            max_range: self.max_range,
+            range_bands: self.range_bands.clone(),
+            dont_care: self.dont_care,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::join::Join;
 use crate::report::Report;
-use crate::score::{Counts, FrameScore, score_frame};
+use crate::score::{Counts, FrameScore, Scoring, range_xy, score_frame_with};
 use runtime_sdk::schemas::{Class, Detections, GroundTruth};
 use std::collections::BTreeMap;
 
@@ -13,6 +13,14 @@ pub struct Settings {
     /// Metres: the largest XY distance between a detection and the object it finds.
     pub gate: f64,
     pub max_pending: usize,
+    /// Azimuth limits in degrees; objects and detections outside are not scored.
+    pub fov_deg: Option<[f64; 2]>,
+    /// XY range limit in metres; beyond it, not scored.
+    pub max_range: Option<f64>,
+    /// Ascending XY range edges (m): one row per band `[e_i, e_i+1)` (the last closed).
+    pub range_bands: Vec<f64>,
+    /// `Unknown` truth objects are don't-care.
+    pub dont_care: bool,
 }
 
 impl Default for Settings {
@@ -21,7 +29,36 @@ impl Default for Settings {
             class: Class::Human,
             gate: 0.5,
             max_pending: 1000,
+            fov_deg: None,
+            max_range: None,
+            range_bands: Vec::new(),
+            dont_care: false,
         }
+    }
+}
+
+impl Settings {
+    pub fn scoring(&self) -> Scoring {
+        Scoring {
+            class: self.class,
+            gate: self.gate,
+            fov_deg: self.fov_deg,
+            max_range: self.max_range,
+            dont_care: self.dont_care,
+        }
+    }
+
+    /// The band of a range: `[e_i, e_i+1)`, the last band closed; `None` outside.
+    pub fn band_of(&self, range: f64) -> Option<usize> {
+        let e = &self.range_bands;
+        if e.len() < 2 || !(range >= e[0] && range <= e[e.len() - 1]) {
+            return None;
+        }
+        Some(
+            e.windows(2)
+                .position(|w| range < w[1])
+                .unwrap_or(e.len() - 2),
+        )
     }
 }
 
@@ -38,15 +75,20 @@ pub struct Evaluator {
     pub settings: Settings,
     join: Join<Detections, GroundTruth>,
     per_scenario: BTreeMap<String, Counts>,
+    /// One per range band (all scenarios): TP and FN by the object's range, FP (and
+    /// don't-care, confusions) by the detection's.
+    per_band: Vec<Counts>,
 }
 
 impl Evaluator {
     pub fn new(settings: Settings) -> Evaluator {
         let join = Join::new(settings.max_pending);
+        let per_band = vec![Counts::default(); settings.range_bands.len().saturating_sub(1)];
         Evaluator {
             settings,
             join,
             per_scenario: BTreeMap::new(),
+            per_band,
         }
     }
 
@@ -64,17 +106,58 @@ impl Evaluator {
     }
 
     fn evaluate(&mut self, d: &Detections, t: &GroundTruth) -> FrameScore {
-        let score = score_frame(
-            &d.detections,
-            &t.objects,
-            self.settings.class,
-            self.settings.gate,
-        );
+        let score = score_frame_with(&d.detections, &t.objects, &self.settings.scoring());
         self.per_scenario
             .entry(scenario_row(&t.scenario))
             .or_default()
             .add(&score.counts);
+        self.add_bands(d, t, &score);
         score
+    }
+
+    fn add_bands(&mut self, d: &Detections, t: &GroundTruth, score: &FrameScore) {
+        if self.per_band.is_empty() {
+            return;
+        }
+        for band in &mut self.per_band {
+            band.frames += 1;
+        }
+        let object_band = |j: usize| self.settings.band_of(range_xy(&t.objects[j].position));
+        let detection_band = |i: usize| self.settings.band_of(range_xy(&d.detections[i].position));
+        let mut add = |band: Option<usize>, f: &dyn Fn(&mut Counts)| {
+            if let Some(b) = band {
+                f(&mut self.per_band[b]);
+            }
+        };
+        for &(_, j, dist) in &score.matches {
+            add(object_band(j), &|c| {
+                c.tp += 1;
+                c.truth += 1;
+                c.detections += 1;
+                c.sum_error_m += dist;
+            });
+        }
+        for &j in &score.false_negatives {
+            add(object_band(j), &|c| {
+                c.fn_ += 1;
+                c.truth += 1;
+            });
+        }
+        for &i in &score.false_positives {
+            add(detection_band(i), &|c| {
+                c.fp += 1;
+                c.detections += 1;
+            });
+        }
+        for &i in &score.dont_care {
+            add(detection_band(i), &|c| {
+                c.dont_care += 1;
+                c.detections += 1;
+            });
+        }
+        for &(i, _) in &score.confusions {
+            add(detection_band(i), &|c| c.confusions += 1);
+        }
     }
 
     pub fn report(&self, label: &str) -> Report {
@@ -82,6 +165,7 @@ impl Evaluator {
             label,
             &self.settings,
             &self.per_scenario,
+            &self.per_band,
             self.join.evicted,
             self.join.pending() as u64,
         )

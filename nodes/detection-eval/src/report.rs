@@ -45,6 +45,49 @@ pub struct Report {
     pub unmatched_at_end: u64,
     /// One row per scenario (alphabetical), then `all`.
     pub rows: Vec<Row>,
+    /// Field of view (azimuth degrees), when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fov_deg: Option<[f64; 2]>,
+    /// XY range limit (m), when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_range_m: Option<f64>,
+    /// Whether `Unknown` truth objects are don't-care (only written when they are).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub dont_care: bool,
+    /// One row per range band (all scenarios together), when `range_bands` is set.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bands: Vec<BandRow>,
+}
+
+/// A range band's figures: TP and FN by the truth object's XY range, FP by the
+/// detection's. `frames` is every scored frame; there is no exact ratio per band.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BandRow {
+    /// `"0-10"`: the band's edges in metres.
+    pub band: String,
+    pub min_m: f64,
+    pub max_m: f64,
+    #[serde(flatten)]
+    pub counts: Counts,
+    pub precision: f64,
+    pub recall: f64,
+    pub f1: f64,
+    pub mean_error_m: f64,
+}
+
+impl BandRow {
+    fn new(min_m: f64, max_m: f64, c: &Counts) -> BandRow {
+        BandRow {
+            band: format!("{min_m}-{max_m}"),
+            min_m,
+            max_m,
+            counts: c.clone(),
+            precision: c.precision(),
+            recall: c.recall(),
+            f1: c.f1(),
+            mean_error_m: c.mean_error_m(),
+        }
+    }
 }
 
 impl Report {
@@ -52,6 +95,7 @@ impl Report {
         label: &str,
         s: &Settings,
         per_scenario: &BTreeMap<String, Counts>,
+        per_band: &[Counts],
         evicted: u64,
         unmatched_at_end: u64,
     ) -> Report {
@@ -69,6 +113,14 @@ impl Report {
             evicted,
             unmatched_at_end,
             rows,
+            fov_deg: s.fov_deg,
+            max_range_m: s.max_range,
+            dont_care: s.dont_care,
+            bands: per_band
+                .iter()
+                .enumerate()
+                .map(|(b, c)| BandRow::new(s.range_bands[b], s.range_bands[b + 1], c))
+                .collect(),
         }
     }
 
@@ -76,8 +128,40 @@ impl Report {
         self.rows.last().expect("the `all` row is always there")
     }
 
-    /// `all` as `<name>`, each scenario as `<name>/<scenario>`, overall figures first.
+    /// `all` as `<name>`, each scenario as `<name>/<scenario>`, overall figures first;
+    /// then each range band as `<name>/range:<min>-<max>`.
     pub fn metrics(&self) -> Metrics {
+        let mut m = self.scenario_metrics();
+        let bands: Vec<(String, &BandRow)> = self
+            .bands
+            .iter()
+            .map(|b| (format!("range:{}", b.band), b))
+            .collect();
+        let band_metrics = Metrics::from_rows(
+            &self.label,
+            bands.iter().map(|(name, b)| {
+                let c = &b.counts;
+                (
+                    name.as_str(),
+                    [
+                        ("precision", b.precision),
+                        ("recall", b.recall),
+                        ("f1", b.f1),
+                        ("mean_error_m", b.mean_error_m),
+                        ("tp", c.tp as f64),
+                        ("fp", c.fp as f64),
+                        ("fn", c.fn_ as f64),
+                        ("truth", c.truth as f64),
+                        ("detections", c.detections as f64),
+                    ],
+                )
+            }),
+        );
+        m.values.extend(band_metrics.values);
+        m
+    }
+
+    fn scenario_metrics(&self) -> Metrics {
         Metrics::from_rows(
             &self.label,
             self.rows.iter().map(|r| {
@@ -104,8 +188,18 @@ impl Report {
     }
 
     pub fn table(&self) -> String {
+        let mut mask = String::new();
+        if let Some([lo, hi]) = self.fov_deg {
+            let _ = write!(mask, ", field of view {lo}° to {hi}°");
+        }
+        if let Some(max) = self.max_range_m {
+            let _ = write!(mask, ", max range {max} m");
+        }
+        if self.dont_care {
+            mask.push_str(", Unknown objects are don't-care");
+        }
         let mut s = format!(
-            "{} (class {}, gate {} m)\n",
+            "{} (class {}, gate {} m{mask})\n",
             self.label, self.class, self.gate_m
         );
         let width = self
@@ -159,6 +253,49 @@ impl Report {
             self.evicted,
             self.unmatched_at_end
         );
+        let all = &self.all().counts;
+        if self.dont_care {
+            let _ = writeln!(
+                s,
+                "detections excused by a don't-care object: {}",
+                all.dont_care
+            );
+        }
+        if self.fov_deg.is_some() || self.max_range_m.is_some() {
+            let _ = writeln!(
+                s,
+                "outside the field of view / range (not scored): {} truth objects, {} detections",
+                all.outside_truth, all.outside_detections
+            );
+        }
+        if !self.bands.is_empty() {
+            let _ = writeln!(
+                s,
+                "{:<12} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
+                "range m", "truth", "dets", "TP", "FP", "FN", "prec", "recall", "F1", "err m"
+            );
+            for b in &self.bands {
+                let c = &b.counts;
+                let _ = writeln!(
+                    s,
+                    "{:<12} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
+                    b.band,
+                    c.truth,
+                    c.detections,
+                    c.tp,
+                    c.fp,
+                    c.fn_,
+                    b.precision,
+                    b.recall,
+                    b.f1,
+                    b.mean_error_m
+                );
+            }
+            let _ = writeln!(
+                s,
+                "range bands: TP and FN by the truth object's XY range, FP by the detection's"
+            );
+        }
         s
     }
 }
