@@ -15,6 +15,7 @@ pub mod config;
 pub mod frames;
 pub mod fuzzing;
 pub mod kitti;
+pub mod kitti_labels;
 pub mod net;
 mod node;
 pub mod pcap_source;
@@ -25,7 +26,7 @@ pub mod udp_source;
 pub mod velodyne;
 pub mod vlp16;
 
-pub use config::{FramesConfig, Model, ReturnMode, VelodyneConfig, VelodyneUdpConfig};
+pub use config::{FramesConfig, KittiConfig, Model, ReturnMode, VelodyneConfig, VelodyneUdpConfig};
 pub use node::{KittiBin, Pcd, VelodynePcap, VelodyneUdp};
 
 runtime_sdk::export_nodes!(
