@@ -24,6 +24,9 @@ pub struct LidarSimConfig {
     pub frame_rate_hz: f32,
     pub progress: bool,
     pub sensor_height: f32,
+    /// A sensor model that sets `rings` and the elevations (see [`PRESETS`]); `None` is
+    /// the VLP-16 defaults or whatever those keys say.
+    pub preset: Option<String>,
     pub rings: usize,
     pub elevation_min_deg: f32,
     pub elevation_max_deg: f32,
@@ -51,6 +54,7 @@ impl Default for LidarSimConfig {
             frame_rate_hz: 10.0,
             progress: false,
             sensor_height: 0.8,
+            preset: None,
             rings: 16,
             elevation_min_deg: -15.0,
             elevation_max_deg: 15.0,
@@ -89,6 +93,10 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     (
         "sensor_height",
         "laser centre above the floor (m); > 0 and < wall_height",
+    ),
+    (
+        "preset",
+        "sensor model setting rings and elevations: vlp16 (16, -15..15 deg), hdl32 (32, -30.67..10.67), hdl64 (64, -24.9..2), os1-64 (64, -22.5..22.5); an alternative to rings/elevation_min_deg/elevation_max_deg (an error if those differ from both the defaults and the preset)",
     ),
     (
         "rings",
@@ -139,6 +147,16 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     ),
 ];
 
+/// Sensor presets: (name, lasers, lowest, highest elevation in degrees), lasers evenly
+/// spaced. HDL-64E's real lasers come in two blocks of different spacing; evenly spaced
+/// over its field of view is the approximation here.
+pub const PRESETS: &[(&str, usize, f32, f32)] = &[
+    ("vlp16", 16, -15.0, 15.0),
+    ("hdl32", 32, -30.67, 10.67),
+    ("hdl64", 64, -24.9, 2.0),
+    ("os1-64", 64, -22.5, 22.5),
+];
+
 fn in_range(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
     if value.is_finite() && (low..=high).contains(&value) {
         Ok(())
@@ -164,14 +182,45 @@ impl LidarSimConfig {
     pub fn scenarios(&self) -> Result<Vec<(usize, Scenario)>, String> {
         match self.scenario.as_str() {
             "all" => Ok(scenario::all().into_iter().enumerate().collect()),
-            one => scenario::find(one)
+            "outdoor" => {
+                let first = scenario::names().len();
+                Ok((first..)
+                    .zip(crate::outdoor::all(self.seed, first))
+                    .collect())
+            }
+            one => scenario::find(one, self.seed)
                 .map(|s| vec![s])
                 .map_err(|e| format!("config.scenario: {e}")),
         }
     }
 
+    /// The lasers this config scans with: (rings, lowest, highest elevation in degrees),
+    /// from `preset` if one is given, else from the keys.
+    pub fn lasers(&self) -> Result<(usize, f32, f32), String> {
+        let keys = (self.rings, self.elevation_min_deg, self.elevation_max_deg);
+        let Some(name) = &self.preset else {
+            return Ok(keys);
+        };
+        let Some(&(_, rings, lo, hi)) = PRESETS.iter().find(|p| p.0 == name) else {
+            return Err(format!(
+                "config.preset: unknown preset `{name}`; expected one of: {}",
+                PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", ")
+            ));
+        };
+        let d = LidarSimConfig::default();
+        let defaults = (d.rings, d.elevation_min_deg, d.elevation_max_deg);
+        if keys != defaults && keys != (rings, lo, hi) {
+            return Err(format!(
+                "config.preset: `{name}` sets rings {rings} and elevations {lo}..{hi}°, but rings / elevation_min_deg / elevation_max_deg say {} and {}..{}°; give the preset or those keys, not both",
+                keys.0, keys.1, keys.2
+            ));
+        }
+        Ok((rings, lo, hi))
+    }
+
     pub fn rays_per_frame(&self) -> usize {
-        self.rings * (360.0 / self.azimuth_resolution_deg as f64).round() as usize
+        let rings = self.lasers().map_or(self.rings, |l| l.0);
+        rings * (360.0 / self.azimuth_resolution_deg as f64).round() as usize
     }
 
     pub fn validate(&self) -> Result<(), String> {
@@ -185,12 +234,14 @@ impl LidarSimConfig {
         positive("frame_rate_hz", self.frame_rate_hz)?;
         positive("wall_height", self.wall_height)?;
         positive("sensor_height", self.sensor_height)?;
-        if self.sensor_height >= self.wall_height {
+        let indoors = scenarios.iter().any(|(_, s)| !s.outdoor);
+        if indoors && self.sensor_height >= self.wall_height {
             return Err(format!(
                 "config.sensor_height: must be below wall_height {} (got {})",
                 self.wall_height, self.sensor_height
             ));
         }
+        self.lasers()?;
         if !(1..=MAX_RINGS).contains(&self.rings) {
             return Err(format!(
                 "config.rings: must be within 1..={MAX_RINGS} (got {})",
@@ -244,7 +295,7 @@ impl LidarSimConfig {
         in_range("ground_roughness", self.ground_roughness, 0.0, 0.2)?;
         positive("room_length", self.room_length)?;
         positive("room_width", self.room_width)?;
-        for (_, scenario) in &scenarios {
+        for (_, scenario) in scenarios.iter().filter(|(_, s)| !s.outdoor) {
             self.check_fits(scenario)?;
         }
         Ok(())
@@ -266,6 +317,12 @@ impl LidarSimConfig {
                     grow(a, b, WALL_MARGIN);
                 }
                 scenario::Thing::Static(_, at, _) => grow(*at, *at, WALL_MARGIN),
+                scenario::Thing::Prop(_, parts) => {
+                    for part in parts {
+                        let b = part.shape.aabb();
+                        grow([b.min.x, b.min.y], [b.max.x, b.max.y], 0.0);
+                    }
+                }
             }
         }
         for part in standard_furniture().iter().chain(&scenario.furniture) {

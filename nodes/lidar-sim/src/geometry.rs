@@ -31,6 +31,8 @@ pub enum Shape {
         z0: f32,
         z1: f32,
     },
+    /// Cylinder with flat caps from a to b, any axis (wheels, crossbars).
+    Rod { a: Vec3, b: Vec3, r: f32 },
 }
 
 /// Axis-aligned bounds.
@@ -200,6 +202,81 @@ impl Shape {
                 };
                 nearer(side, nearer(cap(z1, 1.0), cap(z0, -1.0)))
             }
+            Shape::Rod { a, b, r } => {
+                let ba = b - a;
+                let oa = o - a;
+                let baba = ba.norm_squared();
+                let bard = ba.dot(d);
+                let baoa = ba.dot(&oa);
+                let qa = baba - bard * bard;
+                let side = if qa > 1e-9 * baba {
+                    let qb = baba * oa.dot(d) - baoa * bard;
+                    let qc = baba * oa.norm_squared() - baoa * baoa - r * r * baba;
+                    let h = qb * qb - qa * qc;
+                    let t = if h >= 0.0 {
+                        (-qb - h.sqrt()) / qa
+                    } else {
+                        -1.0
+                    };
+                    let y = baoa + t * bard;
+                    (t > T_MIN && y >= 0.0 && y <= baba).then(|| {
+                        let p = o + d * t;
+                        let axis = a + ba * (y / baba);
+                        Hit {
+                            t,
+                            normal: (p - axis).normalize(),
+                        }
+                    })
+                } else {
+                    None
+                };
+                let u = ba / baba.sqrt();
+                // A flat cap: entered only when the ray runs against its outward normal.
+                let cap = |c: Vec3, n: Vec3| {
+                    let dn = n.dot(d);
+                    if dn >= -1e-9 {
+                        return None;
+                    }
+                    let t = (c - o).dot(&n) / dn;
+                    let q = o + d * t - c;
+                    (t > T_MIN && q.norm_squared() <= r * r).then_some(Hit { t, normal: n })
+                };
+                nearer(side, nearer(cap(a, -u), cap(b, u)))
+            }
+        }
+    }
+
+    /// The same shape moved up by `dz` (things standing on a raised sidewalk).
+    pub fn lifted(&self, dz: f32) -> Shape {
+        let up = Vec3::new(0.0, 0.0, dz);
+        match *self {
+            Shape::Ellipsoid { centre, radii, yaw } => Shape::Ellipsoid {
+                centre: centre + up,
+                radii,
+                yaw,
+            },
+            Shape::Capsule { a, b, r } => Shape::Capsule {
+                a: a + up,
+                b: b + up,
+                r,
+            },
+            Shape::Box { centre, half, yaw } => Shape::Box {
+                centre: centre + up,
+                half,
+                yaw,
+            },
+            Shape::Cylinder { x, y, r, z0, z1 } => Shape::Cylinder {
+                x,
+                y,
+                r,
+                z0: z0 + dz,
+                z1: z1 + dz,
+            },
+            Shape::Rod { a, b, r } => Shape::Rod {
+                a: a + up,
+                b: b + up,
+                r,
+            },
         }
     }
 
@@ -236,6 +313,19 @@ impl Shape {
                 min: Vec3::new(x - r, y - r, z0),
                 max: Vec3::new(x + r, y + r, z1),
             },
+            Shape::Rod { a, b, r } => {
+                // A disc of radius r perpendicular to u reaches r·sqrt(1 − u_i²) along axis i.
+                let u = (b - a).normalize();
+                let e = Vec3::new(
+                    r * (1.0 - u.x * u.x).max(0.0).sqrt(),
+                    r * (1.0 - u.y * u.y).max(0.0).sqrt(),
+                    r * (1.0 - u.z * u.z).max(0.0).sqrt(),
+                );
+                Aabb {
+                    min: a.inf(&b) - e,
+                    max: a.sup(&b) + e,
+                }
+            }
         }
     }
 }

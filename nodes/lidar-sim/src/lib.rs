@@ -13,6 +13,7 @@ pub mod body;
 pub mod config;
 pub mod geometry;
 mod node;
+pub mod outdoor;
 pub mod path;
 pub mod scan;
 pub mod scenario;

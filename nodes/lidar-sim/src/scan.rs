@@ -5,7 +5,8 @@
 
 use crate::body::Part;
 use crate::config::LidarSimConfig;
-use crate::geometry::{Hit, Vec3};
+use crate::geometry::{Aabb, Hit, Vec3};
+use std::ops::Range;
 use crate::scene::{FLOOR_REFLECTIVITY, Ground, Room, WALL_REFLECTIVITY};
 use rand::Rng;
 use rand_distr::StandardNormal;
@@ -22,7 +23,8 @@ pub struct Labelled {
 /// Everything a ray can hit.
 pub struct World<'a> {
     pub ground: &'a Ground,
-    pub room: &'a Room,
+    /// The room's walls; `None` outdoors (a ray that hits nothing returns nothing).
+    pub room: Option<&'a Room>,
     pub parts: &'a [Labelled],
 }
 
@@ -52,21 +54,31 @@ struct Bound {
     half_sector: f32,
 }
 
+/// What one column's rays may hit: groups in order, each with its run of `parts`.
+struct Candidates<'a> {
+    groups: Vec<(&'a Bound, Range<usize>)>,
+    parts: Vec<(usize, &'a Bound)>,
+}
+
 fn wrap_angle(a: f32) -> f32 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 impl Lidar {
     pub fn new(config: &LidarSimConfig) -> Lidar {
-        let n = config.rings;
+        // A validated config has valid lasers; the keys are the fallback otherwise.
+        let (n, lo, hi) = config.lasers().unwrap_or((
+            config.rings,
+            config.elevation_min_deg,
+            config.elevation_max_deg,
+        ));
         let elevations_deg: Vec<f32> = (0..n)
             .map(|i| {
                 if n == 1 {
-                    config.elevation_min_deg
+                    lo
                 } else {
                     let f = i as f32 / (n - 1) as f32;
-                    config.elevation_min_deg
-                        + f * (config.elevation_max_deg - config.elevation_min_deg)
+                    lo + f * (hi - lo)
                 }
             })
             .collect();
@@ -110,7 +122,10 @@ impl Lidar {
     }
 
     fn bound(&self, part: &Part) -> Bound {
-        let b = part.shape.aabb();
+        self.bound_of(&part.shape.aabb())
+    }
+
+    fn bound_of(&self, b: &Aabb) -> Bound {
         let centre = b.centre();
         let half = b.size() * 0.5;
         let footprint = half.x.hypot(half.y);
@@ -134,35 +149,41 @@ impl Lidar {
         &self,
         world: &World<'_>,
         d: &Vec3,
-        candidates: &[(usize, &Bound)],
+        candidates: &Candidates<'_>,
     ) -> Option<(Hit, f32, i32)> {
         let o = &self.origin;
         let mut best = world
             .ground
             .intersect(o, d)
             .map(|h| (h, FLOOR_REFLECTIVITY, -1));
-        if let Some(wall) = world.room.intersect(o, d)
+        if let Some(wall) = world.room.and_then(|room| room.intersect(o, d))
             && best.is_none_or(|(b, _, _)| wall.t < b.t)
         {
             best = Some((wall, WALL_REFLECTIVITY, -1));
         }
-        for &(i, bound) in candidates {
-            // Bounding-sphere rejection: cheaper than any exact test.
+        // Bounding-sphere rejection (cheaper than any exact test): the ray misses the
+        // sphere, or the sphere lies beyond the nearest hit so far.
+        let skip = |bound: &Bound, best: &Option<(Hit, f32, i32)>| {
             let oc = bound.centre - o;
             let along = oc.dot(d);
-            if along + bound.radius < 0.0
+            along + bound.radius < 0.0
                 || oc.norm_squared() - along * along > bound.radius * bound.radius
-            {
+                || best.is_some_and(|(b, _, _)| along - bound.radius > b.t)
+        };
+        for &(g, ref members) in candidates.groups.iter() {
+            if skip(g, &best) {
                 continue;
             }
-            if best.is_some_and(|(b, _, _)| along - bound.radius > b.t) {
-                continue;
-            }
-            let labelled = &world.parts[i];
-            if let Some(hit) = labelled.part.shape.intersect(o, d)
-                && best.is_none_or(|(b, _, _)| hit.t < b.t)
-            {
-                best = Some((hit, labelled.part.reflectivity, labelled.label));
+            for &(i, bound) in &candidates.parts[members.clone()] {
+                if skip(bound, &best) {
+                    continue;
+                }
+                let labelled = &world.parts[i];
+                if let Some(hit) = labelled.part.shape.intersect(o, d)
+                    && best.is_none_or(|(b, _, _)| hit.t < b.t)
+                {
+                    best = Some((hit, labelled.part.reflectivity, labelled.label));
+                }
             }
         }
         best
@@ -172,14 +193,51 @@ impl Lidar {
     /// and the truth label of each.
     pub fn scan(&self, world: &World<'_>, rng: &mut impl Rng) -> (Vec<Point>, Vec<i32>) {
         let bounds: Vec<Bound> = world.parts.iter().map(|p| self.bound(&p.part)).collect();
+        // Two-level culling: an object's parts (a run of one label ≥ 0) share a bound, so
+        // a column or ray that misses it skips all of them; background parts (−1) stand
+        // alone. The order of the parts, and so every tie, is the same as without it.
+        let mut groups: Vec<(Bound, Range<usize>)> = Vec::new();
+        let mut start = 0;
+        while start < world.parts.len() {
+            let label = world.parts[start].label;
+            let mut end = start + 1;
+            while label >= 0 && end < world.parts.len() && world.parts[end].label == label {
+                end += 1;
+            }
+            let aabb = world.parts[start..end]
+                .iter()
+                .fold(Aabb::empty(), |acc, p| acc.union(&p.part.shape.aabb()));
+            groups.push((self.bound_of(&aabb), start..end));
+            start = end;
+        }
         let mut points = Vec::with_capacity(self.rays());
         let mut labels = Vec::with_capacity(self.rays());
-        let mut candidates = Vec::with_capacity(bounds.len());
+        let mut candidates = Candidates {
+            groups: Vec::with_capacity(groups.len()),
+            parts: Vec::with_capacity(bounds.len()),
+        };
+        let in_sector =
+            |az: f32, b: &Bound| wrap_angle(az - b.azimuth).abs() <= b.half_sector + self.step_rad;
         for &(az, s_az, c_az) in &self.columns {
-            candidates.clear();
-            candidates.extend(bounds.iter().enumerate().filter(|(_, b)| {
-                wrap_angle(az - b.azimuth).abs() <= b.half_sector + self.step_rad
-            }));
+            candidates.groups.clear();
+            candidates.parts.clear();
+            for (bound, range) in &groups {
+                if !in_sector(az, bound) {
+                    continue;
+                }
+                let first = candidates.parts.len();
+                candidates.parts.extend(
+                    range
+                        .clone()
+                        .map(|i| (i, &bounds[i]))
+                        .filter(|(_, b)| in_sector(az, b)),
+                );
+                if candidates.parts.len() > first {
+                    candidates
+                        .groups
+                        .push((bound, first..candidates.parts.len()));
+                }
+            }
             for &(s_el, c_el) in &self.rings {
                 let d = Vec3::new(c_el * c_az, c_el * s_az, s_el);
                 let Some((hit, reflectivity, label)) = self.cast(world, &d, &candidates) else {

@@ -15,6 +15,45 @@ pub enum Thing {
     Mover(MoverKind, Path),
     /// Position on the floor and yaw (rad).
     Static(StaticKind, [f32; 2], f32),
+    /// A static outdoor thing (its kind, e.g. `tree`, and its shapes, already placed and
+    /// standing on its own base): see [`crate::outdoor`].
+    Prop(&'static str, Vec<Part>),
+}
+
+/// A raised sidewalk: a slab from the ground up to `height` (m) over x0..x1, y0..y1,
+/// labelled −1; people, movers and room statics on it stand `height` higher.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kerb {
+    pub x: [f32; 2],
+    pub y: [f32; 2],
+    pub height: f32,
+}
+
+pub const KERB_REFLECTIVITY: f32 = 0.3;
+
+impl Kerb {
+    pub fn contains(&self, xy: [f32; 2]) -> bool {
+        (self.x[0]..=self.x[1]).contains(&xy[0]) && (self.y[0]..=self.y[1]).contains(&xy[1])
+    }
+
+    pub fn part(&self) -> Part {
+        Part {
+            shape: Shape::Box {
+                centre: Vec3::new(
+                    (self.x[0] + self.x[1]) / 2.0,
+                    (self.y[0] + self.y[1]) / 2.0,
+                    self.height / 2.0,
+                ),
+                half: Vec3::new(
+                    (self.x[1] - self.x[0]) / 2.0,
+                    (self.y[1] - self.y[0]) / 2.0,
+                    self.height / 2.0,
+                ),
+                yaw: 0.0,
+            },
+            reflectivity: KERB_REFLECTIVITY,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -22,8 +61,24 @@ pub struct Scenario {
     pub name: &'static str,
     pub summary: &'static str,
     pub things: Vec<Thing>,
-    /// Furniture of this scene on top of the standard room's (labelled −1).
+    /// Furniture of this scene on top of the standard room's (labelled −1); outdoors the
+    /// buildings.
     pub furniture: Vec<Part>,
+    /// Outdoors: no room walls and no standard furniture.
+    pub outdoor: bool,
+    /// Raised sidewalks (outdoors).
+    pub kerbs: Vec<Kerb>,
+}
+
+impl Scenario {
+    /// Height of the walking surface at `xy`: a kerb's height on a sidewalk, else 0.
+    pub fn step_height(&self, xy: [f32; 2]) -> f32 {
+        self.kerbs
+            .iter()
+            .filter(|k| k.contains(xy))
+            .map(|k| k.height)
+            .fold(0.0, f32::max)
+    }
 }
 
 fn person(points: &[[f32; 2]], speed: f32, start: f32) -> Thing {
@@ -59,6 +114,8 @@ pub fn all() -> Vec<Scenario> {
         summary,
         things,
         furniture,
+        outdoor: false,
+        kerbs: vec![],
     };
     vec![
         s(
@@ -224,14 +281,31 @@ pub fn all() -> Vec<Scenario> {
     ]
 }
 
-/// Names in catalogue order (for error messages and docs).
+/// The room scenarios (`all`) and then the outdoor ones (`outdoor`), laid out for `seed`.
+pub fn catalogue(seed: u64) -> Vec<Scenario> {
+    let mut scenarios = all();
+    let first = scenarios.len();
+    scenarios.extend(crate::outdoor::all(seed, first));
+    scenarios
+}
+
+/// Names of the room scenarios (`all`) in catalogue order; the outdoor ones follow them
+/// in the catalogue ([`crate::outdoor::NAMES`]).
 pub fn names() -> Vec<&'static str> {
     all().iter().map(|s| s.name).collect()
 }
 
-/// A scenario by name or catalogue index.
-pub fn find(key: &str) -> Result<(usize, Scenario), String> {
-    let scenarios = all();
+/// Every name in catalogue order: rooms, then outdoor.
+pub fn catalogue_names() -> Vec<&'static str> {
+    names()
+        .into_iter()
+        .chain(crate::outdoor::NAMES.iter().copied())
+        .collect()
+}
+
+/// A scenario by name or catalogue index, outdoor ones laid out for `seed`.
+pub fn find(key: &str, seed: u64) -> Result<(usize, Scenario), String> {
+    let scenarios = catalogue(seed);
     let found = match key.parse::<usize>() {
         Ok(i) => scenarios.into_iter().enumerate().nth(i),
         Err(_) => scenarios
@@ -241,9 +315,9 @@ pub fn find(key: &str) -> Result<(usize, Scenario), String> {
     };
     found.ok_or_else(|| {
         format!(
-            "unknown scenario `{key}`; expected `all`, an index 0–{} or one of: {}",
-            names().len() - 1,
-            names().join(", ")
+            "unknown scenario `{key}`; expected `all`, `outdoor`, an index 0–{} or one of: {}",
+            catalogue_names().len() - 1,
+            catalogue_names().join(", ")
         )
     })
 }

@@ -29,7 +29,7 @@ pub struct Simulator {
 }
 
 /// splitmix64 of a combination: decorrelates neighbouring seeds, scenarios and frames.
-fn mix(a: u64, b: u64) -> u64 {
+pub(crate) fn mix(a: u64, b: u64) -> u64 {
     let mut z = a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_add(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -117,26 +117,46 @@ impl Simulator {
     pub fn render(&self, index: usize, scenario: &Scenario, k: u64, seq: u64) -> Frame {
         let t = k as f32 / self.config.frame_rate_hz;
         let people = self.people(index, scenario.things.len());
-        let mut parts: Vec<Labelled> = standard_furniture()
+        // Outdoors there is no room: no walls, no standard furniture; raised sidewalks
+        // are background boxes, and whatever stands on one is lifted by its height.
+        let room_furniture = if scenario.outdoor {
+            Vec::new()
+        } else {
+            standard_furniture()
+        };
+        let mut parts: Vec<Labelled> = room_furniture
             .into_iter()
             .chain(scenario.furniture.iter().copied())
+            .chain(scenario.kerbs.iter().map(|k| k.part()))
             .map(|part| Labelled { part, label: -1 })
             .collect();
         let mut objects = Vec::with_capacity(scenario.things.len());
         for (i, thing) in scenario.things.iter().enumerate() {
             let id = i as u32 + 1;
+            let lift = |mut body: Vec<Part>, xy: [f32; 2]| {
+                let dz = scenario.step_height(xy);
+                if dz != 0.0 {
+                    for p in &mut body {
+                        p.shape = p.shape.lifted(dz);
+                    }
+                }
+                body
+            };
             let (class, body, velocity): (Class, Vec<Part>, [f32; 2]) = match thing {
                 Thing::Person(path) => {
                     let pose = path.at(t);
-                    (Class::Human, people[i].parts(&pose), pose.velocity)
+                    let body = lift(people[i].parts(&pose), pose.xy);
+                    (Class::Human, body, pose.velocity)
                 }
                 Thing::Mover(kind, path) => {
                     let pose = path.at(t);
-                    (Class::NonHuman, kind.parts(&pose), pose.velocity)
+                    (Class::NonHuman, lift(kind.parts(&pose), pose.xy), pose.velocity)
                 }
                 Thing::Static(kind, at, yaw) => {
-                    (Class::NonHuman, kind.parts(*at, *yaw), [0.0, 0.0])
+                    (Class::NonHuman, lift(kind.parts(*at, *yaw), *at), [0.0, 0.0])
                 }
+                // Built on their own base height (see `outdoor`).
+                Thing::Prop(_, body) => (Class::NonHuman, body.clone(), [0.0, 0.0]),
             };
             // The truth box is the exact bounds of this frame's shapes (a stride widens it).
             let bounds = body
@@ -158,7 +178,7 @@ impl Simulator {
         let ground = self.ground(index);
         let world = World {
             ground: &ground,
-            room: &self.room,
+            room: (!scenario.outdoor).then_some(&self.room),
             parts: &parts,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(mix(mix(self.config.seed, index as u64), k));

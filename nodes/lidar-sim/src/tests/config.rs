@@ -39,11 +39,14 @@ fn defaults_partial_configs_and_unknown_keys() {
 
 #[test]
 fn bad_values_name_their_key() {
-    assert!(error_of(r#"{"scenario": "person-flying"}"#).starts_with("config.scenario: unknown scenario `person-flying`; expected `all`, an index 0–14 or one of: person-crossing,"));
+    // Indices 0–14 are the rooms, 15–20 the outdoor scenes.
+    assert!(error_of(r#"{"scenario": "person-flying"}"#).starts_with("config.scenario: unknown scenario `person-flying`; expected `all`, `outdoor`, an index 0–20 or one of: person-crossing,"));
+    assert!(error_of(r#"{"scenario": "person-flying"}"#).ends_with("crowd, street-walkers, street-crossing, campus, car-park, fence-and-corner, far-people"));
     assert_eq!(
-        error_of(r#"{"scenario": "15"}"#).split(';').next(),
-        Some("config.scenario: unknown scenario `15`")
+        error_of(r#"{"scenario": "21"}"#).split(';').next(),
+        Some("config.scenario: unknown scenario `21`")
     );
+    assert!(validate_json(r#"{"scenario": "15"}"#).is_ok());
     assert_eq!(
         error_of(r#"{"azimuth_resolution_deg": 0}"#),
         "config.azimuth_resolution_deg: must be within 0.01..=10 (got 0)"

@@ -62,6 +62,24 @@ fn known_distances_and_normals() {
             },
             1.75,
         ),
+        // A wheel: a rod across the ray shows its round side.
+        (
+            Shape::Rod {
+                a: Vec3::new(5.0, -0.1, 1.0),
+                b: Vec3::new(5.0, 0.1, 1.0),
+                r: 0.3,
+            },
+            4.7,
+        ),
+        // A rod along the ray shows its flat cap (a capsule would show its sphere).
+        (
+            Shape::Rod {
+                a: Vec3::new(6.0, 0.0, 1.0),
+                b: Vec3::new(4.0, 0.0, 1.0),
+                r: 0.3,
+            },
+            4.0,
+        ),
     ];
     for (shape, t) in cases {
         let hit = shape
@@ -97,6 +115,17 @@ fn known_distances_and_normals() {
     .intersect(&Vec3::new(0.1, 0.0, 2.0), &down)
     .unwrap();
     assert!((cap.t - 1.5).abs() < 1e-5 && cap.normal == Vec3::z());
+    // A rod tilted 45° in x–z crossing the ray at x = 3: its side at 3 − 0.1·√2, the
+    // normal perpendicular to the axis.
+    let tilted = Shape::Rod {
+        a: Vec3::new(2.5, 0.0, 0.5),
+        b: Vec3::new(3.5, 0.0, 1.5),
+        r: 0.1,
+    }
+    .intersect(&o, &d)
+    .unwrap();
+    assert!((tilted.t - (3.0 - 0.1 * 2f32.sqrt())).abs() < 1e-4, "{tilted:?}");
+    assert!((tilted.normal - Vec3::new(-1.0, 0.0, 1.0).normalize()).norm() < 1e-3);
 }
 
 #[test]
@@ -155,7 +184,7 @@ fn random_hits_lie_on_the_shape_and_in_its_bounds() {
             rng.random_range(0.05..0.6),
         );
         let yaw = rng.random_range(-3.0..3.0);
-        let shape = match rng.random_range(0..4) {
+        let shape = match rng.random_range(0..5) {
             0 => Shape::Ellipsoid {
                 centre,
                 radii: r3,
@@ -170,6 +199,11 @@ fn random_hits_lie_on_the_shape_and_in_its_bounds() {
                 centre,
                 half: r3,
                 yaw,
+            },
+            3 => Shape::Rod {
+                a: centre,
+                b: centre + r3 * 2.0 - Vec3::repeat(0.3),
+                r: r3.y * 0.5,
             },
             _ => Shape::Cylinder {
                 x: centre.x,

@@ -162,6 +162,8 @@ fn render(things: Vec<Thing>, furniture: Vec<crate::body::Part>, sim: &Simulator
         summary: "",
         things,
         furniture,
+        outdoor: false,
+        kerbs: vec![],
     };
     sim.render(99, &scene, 0, 0)
 }
