@@ -164,7 +164,10 @@ pub fn sign_post(x: f32, y: f32, base: f32, yaw: f32, rng: &mut impl Rng) -> Vec
             SIGN,
         )
     };
-    vec![cylinder(x, y, 0.03, base, base + height - 0.05, METAL), plate]
+    vec![
+        cylinder(x, y, 0.03, base, base + height - 0.05, METAL),
+        plate,
+    ]
 }
 
 /// A tree: a trunk (7.5–25 cm radius) up to the crown at 2–4 m, a crown of one to three
@@ -534,10 +537,10 @@ impl Layout {
 
 /// A street along x: the sensor in the road, raised sidewalks on both sides with
 /// buildings behind, parked cars along both kerbs (none where `gaps` are), street
-/// furniture near the kerbs. Returns (left kerb y, left sidewalk width, right kerb y,
-/// right sidewalk width, kerb height). People's paths must be laid first (props keep
-/// clear of them); `people` lays them given that geometry.
-fn street(l: &mut Layout, gaps: &[f32], people: impl FnOnce(&mut Layout, [f32; 5])) {
+/// furniture near the kerbs; `parked` is the chance that a car stands in a space.
+/// `people` gets (left kerb y, left sidewalk width, right kerb y, right sidewalk width,
+/// kerb height) and lays the people's paths first (props keep clear of them).
+fn street(l: &mut Layout, gaps: &[f32], parked: f64, people: impl FnOnce(&mut Layout, [f32; 5])) {
     let (x0, x1) = (-45.0, 70.0);
     let left = l.u(3.0, 4.5);
     let left_w = l.u(3.0, 5.0);
@@ -575,8 +578,10 @@ fn street(l: &mut Layout, gaps: &[f32], people: impl FnOnce(&mut Layout, [f32; 5
         let mut x = x0 + 3.0;
         while x < x1 - 3.0 {
             let length_guess = 4.8;
-            let clear = gaps.iter().all(|g| (x - g).abs() > length_guess / 2.0 + 0.9);
-            if clear && l.rng.random_bool(0.75) {
+            let clear = gaps
+                .iter()
+                .all(|g| (x - g).abs() > length_guess / 2.0 + 0.9);
+            if clear && l.rng.random_bool(parked) {
                 let y = kerb - dir * l.u(0.95, 1.15);
                 let yaw = if l.rng.random_bool(0.5) { 0.0 } else { PI } + l.u(-0.06, 0.06);
                 l.car_at(x, y, yaw);
@@ -598,19 +603,21 @@ fn street(l: &mut Layout, gaps: &[f32], people: impl FnOnce(&mut Layout, [f32; 5
 }
 
 fn street_walkers(l: &mut Layout) {
-    street(l, &[], |l, [left, left_w, right, right_w, _]| {
+    // Fewer parked cars than in `street-crossing`: most of each walker is in view.
+    street(l, &[], 0.35, |l, [left, left_w, right, right_w, _]| {
         // Two or three walking along the left sidewalk, one or two along the right, a
         // pair side by side, one standing at a shop window.
         for _ in 0..l.rng.random_range(2..=3) {
             let y = left + left_w * l.u(0.45, 0.75);
-            let a = l.u(-10.0, 25.0);
-            let len = l.u(20.0, 40.0);
+            // Every walker passes the sensor's side of the street at some point.
+            let a = l.u(-15.0, 0.0);
+            let len = l.u(15.0, 30.0);
             l.walker(&[[a, y], [a + len, y]]);
         }
         for _ in 0..l.rng.random_range(1..=2) {
             let y = right - right_w * l.u(0.45, 0.7);
-            let a = l.u(-5.0, 25.0);
-            let len = l.u(15.0, 35.0);
+            let a = l.u(-15.0, 0.0);
+            let len = l.u(15.0, 30.0);
             l.walker(&[[a + len, y], [a, y]]);
         }
         let gap = l.u(0.6, 0.9);
@@ -636,29 +643,39 @@ fn street_crossing(l: &mut Layout) {
         }
     }
     let crossing = gaps.clone();
-    street(l, &gaps, move |l, [left, left_w, right, right_w, _]| {
-        for g in &crossing {
-            let (ya, yb) = (left + left_w * 0.5, right - right_w * 0.4);
-            let (xa, xb) = (g + l.u(-0.3, 0.3), g + l.u(-0.3, 0.3));
-            let (speed, start) = (l.u(1.0, 1.5), l.u(0.0, 8.0));
-            if l.rng.random_bool(0.5) {
-                l.walker_at(&[[xa, ya], [xb, yb]], speed, start);
-            } else {
-                l.walker_at(&[[xb, yb], [xa, ya]], speed, start);
+    street(
+        l,
+        &gaps,
+        0.75,
+        move |l, [left, left_w, right, right_w, _]| {
+            for g in &crossing {
+                let (ya, yb) = (left + left_w * 0.5, right - right_w * 0.4);
+                let (xa, xb) = (g + l.u(-0.3, 0.3), g + l.u(-0.3, 0.3));
+                let (speed, start) = (l.u(1.0, 1.5), l.u(0.0, 8.0));
+                if l.rng.random_bool(0.5) {
+                    l.walker_at(&[[xa, ya], [xb, yb]], speed, start);
+                } else {
+                    l.walker_at(&[[xb, yb], [xa, ya]], speed, start);
+                }
             }
-        }
-        // Someone walking along the left sidewalk behind the parked cars.
-        let y = left + left_w * l.u(0.45, 0.75);
-        let a = l.u(-5.0, 10.0);
-        l.walker(&[[a, y], [a + 30.0, y]]);
-    });
+            // Someone walking along the left sidewalk behind the parked cars.
+            let y = left + left_w * l.u(0.45, 0.75);
+            let a = l.u(-5.0, 10.0);
+            l.walker(&[[a, y], [a + 30.0, y]]);
+        },
+    );
 }
 
 fn campus(l: &mut Layout) {
     // A main path along x and a cross path along y at x = xc.
     let xc = l.u(10.0, 20.0);
     let d = l.u(0.6, 0.9);
-    let (a, len, speed, start) = (l.u(3.0, 8.0), l.u(18.0, 28.0), l.u(0.9, 1.3), l.u(0.0, 10.0));
+    let (a, len, speed, start) = (
+        l.u(3.0, 8.0),
+        l.u(18.0, 28.0),
+        l.u(0.9, 1.3),
+        l.u(0.0, 10.0),
+    );
     let y0 = l.u(-0.5, 0.5);
     for k in -1..=1 {
         let y = y0 + k as f32 * d;
@@ -705,7 +722,8 @@ fn campus(l: &mut Layout) {
     // A building at the far side of the campus.
     let bx = l.u(35.0, 45.0);
     let h = l.u(8.0, 20.0);
-    l.furniture.push(building([bx, bx + 30.0], [-20.0, 20.0], h));
+    l.furniture
+        .push(building([bx, bx + 30.0], [-20.0, 20.0], h));
 }
 
 fn car_park(l: &mut Layout) {
@@ -774,7 +792,8 @@ fn car_park(l: &mut Layout) {
     }
     let bx = l.u(48.0, 55.0);
     let h = l.u(6.0, 15.0);
-    l.furniture.push(building([bx, bx + 20.0], [-25.0, 25.0], h));
+    l.furniture
+        .push(building([bx, bx + 20.0], [-25.0, 25.0], h));
 }
 
 fn fence_and_corner(l: &mut Layout) {

@@ -6,12 +6,12 @@
 use crate::body::Part;
 use crate::config::LidarSimConfig;
 use crate::geometry::{Aabb, Hit, Vec3};
-use std::ops::Range;
 use crate::scene::{FLOOR_REFLECTIVITY, Ground, Room, WALL_REFLECTIVITY};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use runtime_sdk::schemas::Point;
 use std::f32::consts::PI;
+use std::ops::Range;
 
 /// A shape with the truth label its points get (object id, or −1 for the background).
 #[derive(Clone, Copy, Debug, PartialEq)]

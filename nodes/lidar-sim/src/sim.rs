@@ -150,11 +150,17 @@ impl Simulator {
                 }
                 Thing::Mover(kind, path) => {
                     let pose = path.at(t);
-                    (Class::NonHuman, lift(kind.parts(&pose), pose.xy), pose.velocity)
+                    (
+                        Class::NonHuman,
+                        lift(kind.parts(&pose), pose.xy),
+                        pose.velocity,
+                    )
                 }
-                Thing::Static(kind, at, yaw) => {
-                    (Class::NonHuman, lift(kind.parts(*at, *yaw), *at), [0.0, 0.0])
-                }
+                Thing::Static(kind, at, yaw) => (
+                    Class::NonHuman,
+                    lift(kind.parts(*at, *yaw), *at),
+                    [0.0, 0.0],
+                ),
                 // Built on their own base height (see `outdoor`).
                 Thing::Prop(_, body) => (Class::NonHuman, body.clone(), [0.0, 0.0]),
             };

@@ -1,6 +1,7 @@
 mod config;
 mod geometry;
 mod node;
+mod outdoor;
 mod path;
 mod sim;
 

@@ -41,7 +41,9 @@ fn defaults_partial_configs_and_unknown_keys() {
 fn bad_values_name_their_key() {
     // Indices 0–14 are the rooms, 15–20 the outdoor scenes.
     assert!(error_of(r#"{"scenario": "person-flying"}"#).starts_with("config.scenario: unknown scenario `person-flying`; expected `all`, `outdoor`, an index 0–20 or one of: person-crossing,"));
-    assert!(error_of(r#"{"scenario": "person-flying"}"#).ends_with("crowd, street-walkers, street-crossing, campus, car-park, fence-and-corner, far-people"));
+    assert!(error_of(r#"{"scenario": "person-flying"}"#).ends_with(
+        "crowd, street-walkers, street-crossing, campus, car-park, fence-and-corner, far-people"
+    ));
     assert_eq!(
         error_of(r#"{"scenario": "21"}"#).split(';').next(),
         Some("config.scenario: unknown scenario `21`")

@@ -124,7 +124,10 @@ fn known_distances_and_normals() {
     }
     .intersect(&o, &d)
     .unwrap();
-    assert!((tilted.t - (3.0 - 0.1 * 2f32.sqrt())).abs() < 1e-4, "{tilted:?}");
+    assert!(
+        (tilted.t - (3.0 - 0.1 * 2f32.sqrt())).abs() < 1e-4,
+        "{tilted:?}"
+    );
     assert!((tilted.normal - Vec3::new(-1.0, 0.0, 1.0).normalize()).norm() < 1e-3);
 }
 
