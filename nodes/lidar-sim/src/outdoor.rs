@@ -603,8 +603,9 @@ fn street(l: &mut Layout, gaps: &[f32], parked: f64, people: impl FnOnce(&mut La
 }
 
 fn street_walkers(l: &mut Layout) {
-    // Fewer parked cars than in `street-crossing`: most of each walker is in view.
-    street(l, &[], 0.35, |l, [left, left_w, right, right_w, _]| {
+    // Fewer parked cars than in `street-crossing`, and none within 8 m of the sensor
+    // (a bus stop): from a low sensor every walker is in view while passing it.
+    street(l, &[-5.0, 0.0, 5.0], 0.35, |l, [left, left_w, right, right_w, _]| {
         // Two or three walking along the left sidewalk, one or two along the right, a
         // pair side by side, one standing at a shop window.
         for _ in 0..l.rng.random_range(2..=3) {

@@ -229,7 +229,7 @@ fn every_outdoor_person_is_seen_and_object_points_lie_in_their_boxes() {
     // 6 σ of range noise: this test sees a few hundred thousand object points, enough
     // for some beyond 4 σ.
     let margin = 6.0 * 0.03 + 1e-3;
-    for seed in [1, 2] {
+    for seed in [1, 2, 3, 4, 5] {
         for height in [0.8, 1.73] {
             for name in NAMES {
                 let sim = sim_with(name, 0.4, |c| {
