@@ -605,33 +605,38 @@ fn street(l: &mut Layout, gaps: &[f32], parked: f64, people: impl FnOnce(&mut La
 fn street_walkers(l: &mut Layout) {
     // Fewer parked cars than in `street-crossing`, and none within 8 m of the sensor
     // (a bus stop): from a low sensor every walker is in view while passing it.
-    street(l, &[-5.0, 0.0, 5.0], 0.35, |l, [left, left_w, right, right_w, _]| {
-        // Two or three walking along the left sidewalk, one or two along the right, a
-        // pair side by side, one standing at a shop window.
-        for _ in 0..l.rng.random_range(2..=3) {
-            let y = left + left_w * l.u(0.45, 0.75);
-            // Every walker passes the sensor's side of the street at some point.
-            let a = l.u(-15.0, 0.0);
-            let len = l.u(15.0, 30.0);
-            l.walker(&[[a, y], [a + len, y]]);
-        }
-        for _ in 0..l.rng.random_range(1..=2) {
-            let y = right - right_w * l.u(0.45, 0.7);
-            let a = l.u(-15.0, 0.0);
-            let len = l.u(15.0, 30.0);
-            l.walker(&[[a + len, y], [a, y]]);
-        }
-        let gap = l.u(0.6, 0.9);
-        let y = left + left_w * 0.6;
-        let (a, len, speed) = (l.u(0.0, 15.0), l.u(20.0, 35.0), l.u(1.0, 1.4));
-        for side in [-0.5f32, 0.5] {
-            let yy = y + side * gap;
-            l.walker_at(&[[a, yy], [a + len, yy]], speed, 0.0);
-        }
-        let x = l.u(6.0, 25.0);
-        let y = left + left_w - 0.6;
-        l.standing([x, y], [x, y + 1.0]);
-    });
+    street(
+        l,
+        &[-5.0, 0.0, 5.0],
+        0.35,
+        |l, [left, left_w, right, right_w, _]| {
+            // Two or three walking along the left sidewalk, one or two along the right, a
+            // pair side by side, one standing at a shop window.
+            for _ in 0..l.rng.random_range(2..=3) {
+                let y = left + left_w * l.u(0.45, 0.75);
+                // Every walker passes the sensor's side of the street at some point.
+                let a = l.u(-15.0, 0.0);
+                let len = l.u(15.0, 30.0);
+                l.walker(&[[a, y], [a + len, y]]);
+            }
+            for _ in 0..l.rng.random_range(1..=2) {
+                let y = right - right_w * l.u(0.45, 0.7);
+                let a = l.u(-15.0, 0.0);
+                let len = l.u(15.0, 30.0);
+                l.walker(&[[a + len, y], [a, y]]);
+            }
+            let gap = l.u(0.6, 0.9);
+            let y = left + left_w * 0.6;
+            let (a, len, speed) = (l.u(0.0, 15.0), l.u(20.0, 35.0), l.u(1.0, 1.4));
+            for side in [-0.5f32, 0.5] {
+                let yy = y + side * gap;
+                l.walker_at(&[[a, yy], [a + len, yy]], speed, 0.0);
+            }
+            let x = l.u(6.0, 25.0);
+            let y = left + left_w - 0.6;
+            l.standing([x, y], [x, y + 1.0]);
+        },
+    );
 }
 
 fn street_crossing(l: &mut Layout) {
