@@ -92,7 +92,7 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     ("progress", "show a progress bar on the terminal"),
     (
         "sensor_height",
-        "laser centre above the floor (m); > 0 and < wall_height",
+        "laser centre above the floor (m); > 0, and < wall_height when a room scenario is played",
     ),
     (
         "preset",

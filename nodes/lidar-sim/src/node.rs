@@ -13,7 +13,7 @@ pub struct LidarSim {
 impl Node for LidarSim {
     type Config = LidarSimConfig;
     const KIND: &'static str = "lidar-sim";
-    const DESCRIPTION: &'static str = "VLP-16-style LiDAR scene: walking people, carts, person-sized hard negatives in a room, with per-point truth";
+    const DESCRIPTION: &'static str = "VLP-16-style LiDAR scene: walking people, carts, person-sized hard negatives in a room or outdoor streets, campus, car park with poles, trees, cars, bicycles, fences; per-point truth";
 
     fn outputs() -> Vec<Port> {
         vec![
