@@ -2,26 +2,33 @@
 # Builds the varied LiDAR candidate datasets (graphs/dataset-lidar-varied.yaml) and trains
 # the `mlp-varied` person classifier on them: seed 1 for training, seed 2 (other layouts,
 # other sensor heights, one sensor/height pair never trained on) held out for testing.
-#   tools/train/lidar-varied.sh [out-dir]        # default out/lidar-varied
+#   tools/train/lidar-varied.sh [out-dir] [--set key=value ...]   # default out/lidar-varied;
+#                                  # the --set arguments go to every run
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:-out/lidar-varied}
+shift || true
+extra=("$@")
 mkdir -p "$out"
 run() { # seed scenario preset height frames name
   echo "== seed $1 $2 $3 at $4 m, $5 frames -> $out/$6.csv"
   ./target/release/runtime run graphs/dataset-lidar-varied.yaml --speed max \
     --set nodes.lidar.config.seed="$1" --set nodes.lidar.config.scenario="$2" \
     --set nodes.lidar.config.preset="$3" --set nodes.lidar.config.sensor_height="$4" \
-    --set nodes.lidar.config.frames="$5" --set nodes.dataset.config.path="$out/$6.csv" \
+    --set nodes.lidar.config.frames="$5" --set nodes.dataset.config.path="$out/$6.csv" "${extra[@]}" \
     | grep -E "person-candidates:|vector-dataset:"
 }
-# Training: seed 1.
+# Training: seeds 1 and 3.
 run 1 all vlp16 0.8 200 train-room-vlp16
 run 1 outdoor vlp16 1.73 100 train-vlp16-173
 run 1 outdoor vlp16 0.8 100 train-vlp16-080
 run 1 outdoor hdl32 1.2 100 train-hdl32-120
 run 1 outdoor hdl64 1.73 100 train-hdl64-173
 run 1 outdoor os1-64 0.6 100 train-os1-060
+run 3 all vlp16 1.0 100 train-room-vlp16-s3
+run 3 outdoor vlp16 1.2 100 train-vlp16-120-s3
+run 3 outdoor hdl64 2.0 100 train-hdl64-200-s3
+run 3 outdoor hdl32 1.73 100 train-hdl32-173-s3
 # Held out: seed 2, other heights, and os1-64 at 1.0 m / hdl32 at 2.0 m never trained on.
 run 2 all vlp16 0.8 200 test-room-vlp16
 run 2 outdoor vlp16 1.73 100 test-vlp16-173

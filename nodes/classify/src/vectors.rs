@@ -11,12 +11,13 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
-pub const NAMED_VECTOR_MODELS: [&str; 1] = ["mlp"];
+pub const NAMED_VECTOR_MODELS: [&str; 2] = ["mlp", "mlp-varied"];
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct VectorsConfig {
-    /// `mlp` or a path to an `.onnx` file.
+    /// `mlp` (the paper's, trained on the simulated room), `mlp-varied` (rooms and outdoor
+    /// scenes, four sensors: graphs/lidar-real.yaml's) or a path to an `.onnx` file.
     pub model: String,
     pub models_dir: Option<String>,
     pub ort_library: Option<String>,
@@ -171,7 +172,7 @@ impl Node for ClassifyVectors {
         vec![
             (
                 "model",
-                "mlp (<models_dir>/mlp.onnx) or a path to an .onnx file",
+                "mlp (<models_dir>/mlp.onnx: the paper's, trained on the simulated room), mlp-varied (rooms and outdoor scenes, four sensors) or a path to an .onnx file",
             ),
             (
                 "models_dir",

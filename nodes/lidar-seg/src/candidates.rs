@@ -16,6 +16,7 @@
 //! height valley of `head_valley` metres (shoulders, the gap between two people). A flat
 //! top (a car roof, a fence) has no valley, so it is never cut into person-sized slices.
 
+use runtime_sdk::geometry::{Bounds, principal_axis_xy};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -344,19 +345,8 @@ impl Geometry {
         ground: &GroundModel,
         params: &CandidateParams,
     ) -> Option<(Geometry, bool)> {
-        if points.is_empty() {
-            return None;
-        }
-        let mut sum = [0f64; 3];
-        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        for p in points {
-            for k in 0..3 {
-                sum[k] += p[k] as f64;
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let centre = sum.map(|s| (s / points.len() as f64) as f32);
+        let Bounds { mean, lo, hi } = Bounds::of(points)?;
+        let centre = mean.map(|m| m as f32);
         let found = ground.height_at(centre[0], centre[1], params.ground_radius);
         Some((
             Geometry {
@@ -505,7 +495,10 @@ const HEAD_BIN: f32 = 0.1;
 /// `min_top` above the ground, `head_separation` from every taller head, with the profile
 /// between them dipping `head_valley` below the lower of the two (or empty: a gap).
 pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) -> Vec<Vec<usize>> {
-    let axis = principal_axis(cluster);
+    let Some(bounds) = Bounds::of(cluster) else {
+        return Vec::new();
+    };
+    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
     let u: Vec<f32> = cluster
         .iter()
         .map(|q| q[0] * axis[0] + q[1] * axis[1])
@@ -577,21 +570,4 @@ pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) ->
     }
     parts.retain(|part| !part.is_empty());
     parts
-}
-
-/// Unit vector of the XY footprint's major axis (closed form for a 2 × 2 covariance).
-fn principal_axis(points: &[[f32; 3]]) -> [f32; 2] {
-    let n = points.len().max(1) as f64;
-    let (mx, my) = points.iter().fold((0.0, 0.0), |(x, y), q| {
-        (x + q[0] as f64 / n, y + q[1] as f64 / n)
-    });
-    let (mut cxx, mut cyy, mut cxy) = (0.0, 0.0, 0.0);
-    for q in points {
-        let (dx, dy) = (q[0] as f64 - mx, q[1] as f64 - my);
-        cxx += dx * dx;
-        cyy += dy * dy;
-        cxy += dx * dy;
-    }
-    let angle = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
-    [angle.cos() as f32, angle.sin() as f32]
 }

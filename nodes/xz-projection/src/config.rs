@@ -25,6 +25,9 @@ pub enum Mode {
     Density,
 }
 
+/// Values `geometry: true` appends after the image.
+pub const GEOMETRY_VALUES: usize = 5;
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct XzConfig {
@@ -39,6 +42,7 @@ pub struct XzConfig {
     pub max_footprint: f32,
     pub min_height: f32,
     pub max_height: f32,
+    pub geometry: bool,
 }
 
 impl Default for XzConfig {
@@ -55,6 +59,7 @@ impl Default for XzConfig {
             max_footprint: 1.2,
             min_height: 0.3,
             max_height: 2.3,
+            geometry: false,
         }
     }
 }
@@ -100,6 +105,10 @@ pub const XZ_CONFIG_DOCS: &[(&str, &str)] = &[
     (
         "max_height",
         "the cluster's z extent (m) must be at most this; >= min_height",
+    ),
+    (
+        "geometry",
+        "append 5 values after the image: z extent / 2 m, footprint along and across the image axis / 1.2 m, horizontal range / 40 m, ln(1 + points) / 8 (layout name + `g5`)",
     ),
 ];
 
@@ -150,7 +159,7 @@ impl XzConfig {
 
     /// Values per cluster.
     pub fn width(&self) -> usize {
-        self.rows * self.cols
+        self.rows * self.cols + if self.geometry { GEOMETRY_VALUES } else { 0 }
     }
 
     /// The layout name carried in `ClusterVectors::names`, e.g. `xz52x30`: a model trained
@@ -164,7 +173,8 @@ impl XzConfig {
             Axis::Principal => "",
             Axis::X => "x",
         };
-        format!("xz{}x{}{mode}{axis}", self.rows, self.cols)
+        let geometry = if self.geometry { "g5" } else { "" };
+        format!("xz{}x{}{mode}{axis}{geometry}", self.rows, self.cols)
     }
 }
 

@@ -15,6 +15,7 @@
 //! window are left out of the image (they still count for the size checks).
 
 use crate::config::{Axis, Mode, XzConfig};
+use runtime_sdk::geometry::{Bounds, principal_axis_xy};
 use runtime_sdk::schemas::{ClusterVector, ClusterVectors, ClusteredCloud};
 use std::collections::BTreeMap;
 
@@ -123,17 +124,9 @@ pub fn project(points: &[[f32; 3]], config: &XzConfig) -> Result<Image, Skip> {
     if points.len() < config.min_points || points.is_empty() {
         return Err(Skip::TooFewPoints);
     }
-    let n = points.len() as f64;
-    let mut sum = [0f64; 3];
-    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    for p in points {
-        for k in 0..3 {
-            sum[k] += p[k] as f64;
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let mean = sum.map(|s| s / n);
+    let Some(Bounds { mean, lo, hi }) = Bounds::of(points) else {
+        return Err(Skip::TooFewPoints);
+    };
     let height = hi[2] - lo[2];
     if !(config.min_height..=config.max_height).contains(&height) {
         return Err(Skip::Height);
@@ -163,7 +156,7 @@ pub fn project(points: &[[f32; 3]], config: &XzConfig) -> Result<Image, Skip> {
         let row = rows - 1 - up as usize;
         counts[row * cols + col as usize] += 1;
     }
-    let values = match config.mode {
+    let mut values: Vec<f32> = match config.mode {
         Mode::Occupancy => counts
             .iter()
             .map(|&c| if c > 0 { 1.0 } else { 0.0 })
@@ -173,6 +166,18 @@ pub fn project(points: &[[f32; 3]], config: &XzConfig) -> Result<Image, Skip> {
             counts.iter().map(|&c| c as f32 / max).collect()
         }
     };
+    if config.geometry {
+        // What the image cannot show: depth across it, range (how sparse a cloud should
+        // be), and sizes beyond the window. Scaled to about 0..1 like the pixels.
+        let range = (mean[0].hypot(mean[1]) / 40.0) as f32;
+        values.extend([
+            height / 2.0,
+            footprint[0] / 1.2,
+            footprint[1] / 1.2,
+            range,
+            (points.len() as f32).ln_1p() / 8.0,
+        ]);
+    }
     Ok(Image {
         centroid: mean.map(|m| m as f32),
         extent: [hi[0] - lo[0], hi[1] - lo[1], height],
@@ -186,19 +191,8 @@ pub fn project(points: &[[f32; 3]], config: &XzConfig) -> Result<Image, Skip> {
 fn image_axis(points: &[[f32; 3]], mean: [f64; 3], axis: Axis) -> [f64; 2] {
     let u = match axis {
         Axis::X => return [1.0, 0.0],
-        Axis::Principal => {
-            let (mut sxx, mut syy, mut sxy) = (0f64, 0f64, 0f64);
-            for p in points {
-                let (dx, dy) = (p[0] as f64 - mean[0], p[1] as f64 - mean[1]);
-                sxx += dx * dx;
-                syy += dy * dy;
-                sxy += dx * dy;
-            }
-            // Major-axis angle of a 2×2 symmetric covariance (closed form); a round
-            // footprint (sxy = 0, sxx = syy) gives angle 0, the x axis.
-            let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
-            [angle.cos(), angle.sin()]
-        }
+        // A round footprint gives the x axis.
+        Axis::Principal => principal_axis_xy(points, mean),
     };
     // z-component of (centroid × u): negative means u points clockwise around the sensor.
     if mean[0] * u[1] - mean[1] * u[0] < 0.0 {

@@ -33,6 +33,7 @@
 
 pub mod abi;
 pub mod export;
+pub mod geometry;
 pub mod join;
 mod node;
 mod report;

@@ -244,3 +244,51 @@ fn config_errors_name_the_key() {
         "xz52x30d"
     );
 }
+
+#[test]
+fn geometry_appends_height_footprint_range_and_points_after_the_image() {
+    let config = XzConfig {
+        axis: Axis::X,
+        geometry: true,
+        ..cfg()
+    };
+    assert_eq!(
+        (config.width(), config.names()),
+        (1565, "xz52x30xg5".to_string())
+    );
+    // A 1.6 m tall, 0.6 m wide (along x), 0.3 m deep slab centred 20 m out along y.
+    let mut points = Vec::new();
+    for i in 0..7 {
+        for j in 0..4 {
+            for k in 0..17 {
+                points.push([
+                    -0.3 + 0.1 * i as f32,
+                    20.0 - 0.15 + 0.1 * j as f32,
+                    0.1 * k as f32,
+                ]);
+            }
+        }
+    }
+    let image = project(&points, &config).unwrap();
+    assert_eq!(image.values.len(), 1565);
+    let plain = project(
+        &points,
+        &XzConfig {
+            geometry: false,
+            ..config.clone()
+        },
+    )
+    .unwrap();
+    assert_eq!(image.values[..1560], plain.values[..]);
+    let g = &image.values[1560..];
+    let expected = [
+        1.6 / 2.0,
+        0.6 / 1.2,
+        0.3 / 1.2,
+        20.0 / 40.0,
+        (476f32).ln_1p() / 8.0,
+    ];
+    for (k, (got, want)) in g.iter().zip(expected).enumerate() {
+        assert!((got - want).abs() < 1e-3, "value {k}: {got} vs {want}");
+    }
+}
