@@ -54,9 +54,9 @@ nodes:
     config: { min_points: 5 }       # the candidate stage has judged size already
 
   classify:
-    plugin: classify-vectors
-    inputs: { vectors: xz/vectors }
-    config: { model: mlp }
+    plugin: classify-vectors        # mlp-varied: rooms and outdoor scenes, four sensors
+    inputs: { vectors: xz/vectors } # (--set nodes.classify.config.model=mlp: the report's)
+    config: { model: mlp-varied }
 
   track:
     plugin: tracker                 # constant velocity (x, y, vx, vy); people only

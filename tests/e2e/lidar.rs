@@ -98,3 +98,168 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
         "both scans went through the whole pipeline"
     );
 }
+
+/// `graphs/lidar-real.yaml` with its outputs in `dir`; returns the run's output.
+fn run_lidar_real(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/lidar-real.yaml", "--speed", "max"]);
+    let detections = format!(
+        "nodes.detections-log.config.path={}",
+        dir.join("detections.jsonl").display()
+    );
+    let tracks = format!("nodes.log.config.path={}", dir.join("tracks.jsonl").display());
+    for kv in [
+        "zenoh.listen=[]",
+        "nodes.viewer.config.port=0",
+        &detections,
+        &tracks,
+    ]
+    .iter()
+    .chain(extra)
+    {
+        cmd.args(["--set", kv]);
+    }
+    run_with_timeout(&mut cmd, 180)
+}
+
+fn humans(line: &serde_json::Value) -> Vec<serde_json::Value> {
+    line["msg"]["detections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["class"] == "Human")
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn the_real_lidar_graph_runs_the_shared_capture_as_it_stands() {
+    let pcap = root().join("../shared/data/velodyne_vlp16.pcap");
+    if !pcap.exists() {
+        eprintln!("skipped: {} is not here", pcap.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // The graph's default path is the shared capture: nothing to set but the outputs.
+    let o = run_lidar_real(dir.path(), &[]);
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    assert!(text.contains("2 scans (2 partial), 19577 points"), "{text}");
+    assert!(text.contains("person-candidates: "), "{text}");
+    let detections = read_jsonl(&dir.path().join("detections.jsonl"));
+    assert_eq!(seqs(&detections), vec![0, 1], "a Detections line per scan");
+    assert_eq!(seqs(&read_jsonl(&dir.path().join("tracks.jsonl"))), vec![0, 1]);
+    // What the README reports for this capture (no labels: looked at by hand). A change
+    // that makes the street's walls and posts people again fails here.
+    let n: usize = detections.iter().map(|l| humans(l).len()).sum();
+    assert!(n <= MAX_HUMANS_IN_SHARED_CAPTURE, "{n} Human detections\n{text}");
+}
+
+/// Human detections `graphs/lidar-real.yaml` makes in the shared 2-scan VLP-16 capture
+/// (README "LiDAR on real scenes").
+const MAX_HUMANS_IN_SHARED_CAPTURE: usize = 2;
+
+#[test]
+fn the_real_lidar_graph_finds_the_simulated_street_walkers_with_the_source_swapped() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = run_lidar_real(
+        dir.path(),
+        &[
+            "nodes.source.plugin=lidar-sim",
+            "nodes.source.config={scenario: street-walkers, frames: 20, seed: 3, preset: hdl64, sensor_height: 1.73}",
+        ],
+    );
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    let detections = read_jsonl(&dir.path().join("detections.jsonl"));
+    assert_eq!(detections.len(), 20, "{text}");
+    // Seven people walk the street; within 25 m most frames see several of them.
+    let near: Vec<usize> = detections
+        .iter()
+        .map(|l| {
+            humans(l)
+                .iter()
+                .filter(|d| {
+                    let p = d["position"].as_array().unwrap();
+                    p[0].as_f64().unwrap().hypot(p[1].as_f64().unwrap()) <= 25.0
+                })
+                .count()
+        })
+        .collect();
+    let mean = near.iter().sum::<usize>() as f64 / near.len() as f64;
+    assert!((2.0..=9.0).contains(&mean), "mean {mean} people within 25 m per frame: {near:?}\n{text}");
+}
+
+/// A KITTI-format set the test writes: `frames` velodyne frames of a street (ground at
+/// z = −1.73 m, KITTI's sensor height) with one person ahead in the camera's view and one
+/// 56° to the right (outside it), their `label_2` files and one calibration file.
+fn write_kitti_set(dir: &Path, frames: usize) {
+    for sub in ["velodyne", "label_2"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+    }
+    let mut points: Vec<[f32; 4]> = Vec::new();
+    for i in 0..100 {
+        for j in 0..70 {
+            points.push([-5.0 + 0.3 * i as f32, -10.0 + 0.3 * j as f32, -1.73, 0.2]);
+        }
+    }
+    for (px, py) in [(8.0f32, 1.0f32), (8.0, -12.0)] {
+        for ring in 0..30 {
+            for k in 0..12 {
+                let a = std::f32::consts::PI * (0.25 + 0.5 * k as f32 / 11.0);
+                let z = -1.70 + 1.7 * ring as f32 / 29.0;
+                let r = if z > -0.25 { 0.1 } else { 0.22 };
+                points.push([px - r * a.sin(), py + r * a.cos() * 1.2, z, 0.3]);
+            }
+        }
+    }
+    let bytes: Vec<u8> = points.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    // Camera x = −LiDAR y, y = −LiDAR z − 0.08, z = LiDAR x − 0.27; a box's location is its
+    // bottom centre: the person at LiDAR (8, 1, −1.73) is at camera (−1, 1.65, 7.73).
+    let labels = "Pedestrian 0.00 0 -0.1 600 150 640 250 1.75 0.6 0.5 -1.00 1.65 7.73 0.0\n\
+                  Pedestrian 0.00 0 -0.9 10 150 40 250 1.75 0.6 0.5 12.00 1.65 7.73 0.0\n\
+                  DontCare -1 -1 -10 503.89 169.71 590.61 190.13 -1 -1 -1 -1000 -1000 -1000 -10\n";
+    for f in 0..frames {
+        std::fs::write(dir.join(format!("velodyne/{f:06}.bin")), &bytes).unwrap();
+        std::fs::write(dir.join(format!("label_2/{f:06}.txt")), labels).unwrap();
+    }
+    std::fs::write(
+        dir.join("calib.txt"),
+        "P2: 721.5 0 609.6 44.9 0 721.5 172.9 0.2 0 0 1 0.003\n\
+         R0_rect: 1 0 0 0 1 0 0 0 1\n\
+         Tr_velo_to_cam: 0 -1 0 0 0 0 -1 -0.08 1 0 0 -0.27\n",
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_kitti_format_set_is_scored_in_the_cameras_view_within_25_m() {
+    let dir = tempfile::tempdir().unwrap();
+    write_kitti_set(dir.path(), 3);
+    let report = dir.path().join("eval.json");
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/eval-kitti.yaml", "--speed", "max"]);
+    for kv in [
+        format!("nodes.source.config.path={}", dir.path().join("velodyne").display()),
+        format!("nodes.source.config.labels={}", dir.path().join("label_2").display()),
+        format!("nodes.source.config.calib={}", dir.path().join("calib.txt").display()),
+        format!("nodes.eval.config.report={}", report.display()),
+        format!("nodes.log.config.path={}", dir.path().join("d.jsonl").display()),
+    ] {
+        cmd.args(["--set", &kv]);
+    }
+    let o = run_with_timeout(&mut cmd, 120);
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let all_row = v["rows"].as_array().unwrap().last().unwrap().clone();
+    // One scored pedestrian per frame: the one at −56° is outside the view, DontCare has
+    // no box (KITTI writes −1 dimensions).
+    assert_eq!(all_row["frames"], 3, "{v}");
+    assert_eq!(all_row["truth"], 3, "{v}");
+    assert_eq!(all_row["outside_truth"], 3, "{v}");
+    let bands: Vec<&str> = v["bands"].as_array().unwrap().iter().map(|b| b["band"].as_str().unwrap()).collect();
+    assert_eq!(bands, ["0-10", "10-20", "20-25"], "{v}");
+    let near = &v["bands"][0];
+    assert_eq!(near["tp"].as_u64().unwrap() + near["fn"].as_u64().unwrap(), 3, "the person at 8.1 m is in 0-10: {v}");
+}

@@ -24,6 +24,8 @@ pub struct VectorsConfig {
     /// The vector width the graph sends; the model must take exactly this many values.
     pub width: usize,
     pub threads: usize,
+    /// A cluster whose best class scores below this is `Unknown` (0 = off).
+    pub min_score: f32,
 }
 
 impl Default for VectorsConfig {
@@ -34,6 +36,7 @@ impl Default for VectorsConfig {
             ort_library: None,
             width: 1560,
             threads: 1,
+            min_score: 0.0,
         }
     }
 }
@@ -57,6 +60,10 @@ pub struct ClassifyVectors {
     model: Model,
     classes: Vec<Class>,
     batch: Vec<f32>,
+    min_score: f32,
+    /// Clusters classified, and those made `Unknown` by `min_score`.
+    pub classified: u64,
+    pub unsure: u64,
 }
 
 impl ClassifyVectors {
@@ -94,6 +101,9 @@ impl ClassifyVectors {
             model,
             classes,
             batch: Vec::new(),
+            min_score: config.min_score,
+            classified: 0,
+            unsure: 0,
         })
     }
 
@@ -132,13 +142,20 @@ impl ClassifyVectors {
         }
         let scores = self.model.scores(vectors.clusters.len(), &self.batch)?;
         let n_classes = self.classes.len();
-        let detections = vectors
+        let (min_score, classes) = (self.min_score, &self.classes);
+        let mut unsure = 0;
+        let detections: Vec<Detection> = vectors
             .clusters
             .iter()
             .zip(scores.chunks_exact(n_classes))
             .map(|(c, row)| {
                 let (class, score) = match argmax(row) {
-                    Some((i, p)) => (self.classes[i], p),
+                    // Not sure enough to say: an honest Unknown, not a coin-flip Human.
+                    Some((_, p)) if p < min_score => {
+                        unsure += 1;
+                        (Class::Unknown, p)
+                    }
+                    Some((i, p)) => (classes[i], p),
                     None => (Class::Unknown, 0.0),
                 };
                 Detection {
@@ -150,6 +167,8 @@ impl ClassifyVectors {
                 }
             })
             .collect();
+        self.classified += detections.len() as u64;
+        self.unsure += unsure;
         Ok(Detections {
             header: vectors.header.clone(),
             detections,
@@ -187,6 +206,10 @@ impl Node for ClassifyVectors {
                 "values per vector the graph sends; the model's input width must equal it; >= 1",
             ),
             ("threads", "ONNX Runtime intra-op threads; >= 1"),
+            (
+                "min_score",
+                "a cluster whose best class scores below this is Unknown (counted at the end); 0 = off; 0-1",
+            ),
         ]
     }
     fn validate(c: &VectorsConfig) -> Result<(), NodeError> {
@@ -201,6 +224,12 @@ impl Node for ClassifyVectors {
         if c.threads == 0 {
             return Err(NodeError::new("config.threads: must be >= 1"));
         }
+        if !(0.0..=1.0).contains(&c.min_score) {
+            return Err(NodeError::new(format!(
+                "config.min_score: must be within 0..=1 (got {})",
+                c.min_score
+            )));
+        }
         Ok(())
     }
     fn new(config: VectorsConfig) -> Result<Self, NodeError> {
@@ -211,5 +240,14 @@ impl Node for ClassifyVectors {
         let vectors: ClusterVectors = input.decode()?;
         let detections = self.classify(&vectors)?;
         out.send("detections", &detections)
+    }
+    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        if self.min_score > 0.0 {
+            println!(
+                "classify-vectors: {} clusters, {} Unknown (best score below min_score {})",
+                self.classified, self.unsure, self.min_score
+            );
+        }
+        Ok(())
     }
 }

@@ -137,6 +137,57 @@ fn scores_match_the_hand_worked_model_in_one_run_per_frame() {
 }
 
 #[test]
+fn below_min_score_a_cluster_is_unknown_and_counted() {
+    if !ort_available() {
+        return;
+    }
+    let dir = scratch("min-score");
+    let model = spec(WIDTH);
+    let rows = [
+        [1.0, 0.0, 1.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        [0.25, 0.5, 0.75, 1.0, 0.0, 0.5],
+    ];
+    let best: Vec<f64> = rows
+        .iter()
+        .map(|r| reference(&model, r).into_iter().fold(0.0, f64::max))
+        .collect();
+    // A threshold between the least and the most confident cluster.
+    let mut sorted = best.clone();
+    sorted.sort_by(f64::total_cmp);
+    let threshold = ((sorted[0] + sorted[1]) / 2.0) as f32;
+    let path = write(&dir, "m.onnx", &model);
+    let mut node = ClassifyVectors::new(VectorsConfig {
+        min_score: threshold,
+        ..config(&path, WIDTH)
+    })
+    .unwrap();
+    let out = node.classify(&frame(1, &rows)).unwrap();
+    for (d, b) in out.detections.iter().zip(&best) {
+        assert_eq!(
+            d.class == Class::Unknown,
+            *b < threshold as f64,
+            "{d:?} best {b}"
+        );
+        assert!(
+            (d.score as f64 - b).abs() < 1e-5,
+            "the score is kept: {d:?}"
+        );
+    }
+    assert_eq!((node.classified, node.unsure), (3, 1));
+    let err = ClassifyVectors::validate(&VectorsConfig {
+        min_score: 1.5,
+        ..VectorsConfig::default()
+    })
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "config.min_score: must be within 0..=1 (got 1.5)"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn wrong_widths_and_layouts_are_refused_at_load_or_per_frame() {
     if !ort_available() {
         return;

@@ -2,9 +2,11 @@
 //!
 //! The seeded 120k-point frame ([`node_lidar_seg::scene::bench_frame`]) through voxel
 //! (denoise's, leaf 0.1 m) → ground-ransac → euclidean-cluster, each stage alone and all
-//! three together. Target: the whole pipeline within 30 ms.
+//! three together; and graphs/lidar-real.yaml's chain (range-aware clusters, person
+//! candidates). Target: the whole pipeline within 30 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use node_lidar_seg::euclidean::euclidean_clusters;
 use node_lidar_seg::scene::bench_frame;
 use std::hint::black_box;
 
@@ -35,6 +37,17 @@ fn bench_pipeline(c: &mut Criterion) {
     });
     group.bench_function("total", |b| {
         b.iter(|| common::cluster(&common::ground(&common::voxel(black_box(&frame.points)))))
+    });
+    // graphs/lidar-real.yaml: range-aware clusters and person candidates instead.
+    group.bench_function("cluster_range_aware", |b| {
+        b.iter(|| euclidean_clusters(black_box(&non_ground), &common::range_aware_params()))
+    });
+    eprintln!(
+        "lidar-real chain: {} candidates",
+        common::real_chain(&centroids)
+    );
+    group.bench_function("total_lidar_real", |b| {
+        b.iter(|| common::real_chain(&common::voxel(black_box(&frame.points))))
     });
     group.finish();
 }

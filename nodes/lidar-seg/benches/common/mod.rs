@@ -2,6 +2,9 @@
 //! `examples/bench_frame.rs` (included by path): voxel → ground-ransac → euclidean-cluster
 //! with the parameters open3d gets in bench/lidar-open3d/bench.py.
 
+// The example uses the PCL-default chain only; the bench also the lidar-real one.
+#![allow(dead_code)]
+
 use node_lidar_seg::euclidean::{ClusterParams, Clusters, euclidean_clusters};
 use node_lidar_seg::points::Finite;
 use node_lidar_seg::ransac::{RansacParams, fit_ground};
@@ -50,4 +53,43 @@ pub fn ground(points: &[Point]) -> Vec<[f32; 3]> {
 
 pub fn cluster(xyz: &[[f32; 3]]) -> Clusters {
     euclidean_clusters(xyz, &cluster_params())
+}
+
+/// graphs/lidar-real.yaml's clustering: range-aware, tolerance 0.2 m, 0.045 per metre.
+pub fn range_aware_params() -> ClusterParams {
+    ClusterParams {
+        tolerance: 0.2,
+        min_size: 5,
+        max_size: 25_000,
+        range_factor: 0.045,
+    }
+}
+
+/// The non-ground and the ground finite points.
+pub fn split_ground(points: &[Point]) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    let finite = Finite::of(points);
+    let fit = fit_ground(&finite.xyz, &ransac_params());
+    let (mut rest, mut ground) = (Vec::new(), Vec::new());
+    for (p, g) in finite.xyz.iter().zip(&fit.is_ground) {
+        if *g { ground.push(*p) } else { rest.push(*p) }
+    }
+    (rest, ground)
+}
+
+/// graphs/lidar-real.yaml's chain after the voxels: ground, range-aware clusters, person
+/// candidates (default checks). Returns the candidates.
+pub fn real_chain(voxels: &[Point]) -> u32 {
+    use node_lidar_seg::candidates::{CandidateParams, GroundModel, Tally, select};
+    let (rest, ground) = split_ground(voxels);
+    let clusters = euclidean_clusters(&rest, &range_aware_params());
+    let params = CandidateParams::default();
+    let model = GroundModel::new(&ground, params.ground_cell);
+    select(
+        &rest,
+        &clusters.labels,
+        &model,
+        &params,
+        &mut Tally::default(),
+    )
+    .1
 }
