@@ -13,7 +13,6 @@ mod grid;
 mod neighbours;
 #[cfg(feature = "scenes")]
 pub mod scenes;
-pub mod union_find;
 
 pub use dbscan::{Clustering, DbscanParams, NOISE, dbscan};
 

@@ -18,8 +18,8 @@ pub struct ClusterParams {
     pub tolerance: f32,
     pub min_size: usize,
     pub max_size: usize,
-    /// 0: one fixed `tolerance` (PCL's). > 0: the link distance grows with range,
-    /// `max(tolerance, range_factor · r)` (module `range_aware`).
+    /// 0: one fixed `tolerance` (PCL's). > 0: the vertical link distance grows with
+    /// range, `max(tolerance, range_factor · r)` (module `range_aware`).
     pub range_factor: f32,
 }
 

@@ -22,7 +22,6 @@ mod cells;
 pub(crate) use cells::tests::uses_table;
 
 use crate::dbscan::{Clustering, NOISE};
-use crate::union_find::UnionFind;
 use cells::Cells;
 
 /// eps outside this range goes to the k-d tree: below it eps² is no longer a normal f32
@@ -266,5 +265,34 @@ fn label_borders(
                 labels[cells.ids[k] as usize] = best;
             }
         }
+    }
+}
+
+/// Disjoint sets of cells; the root of a set is its smallest cell.
+struct UnionFind {
+    parent: Vec<u32>,
+}
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind {
+            parent: (0..n as u32).collect(),
+        }
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] as usize != x {
+            let grandparent = self.parent[self.parent[x] as usize];
+            self.parent[x] = grandparent; // path halving
+            x = grandparent as usize;
+        }
+        x
+    }
+
+    /// Joins the sets of two roots; returns the new root (the smaller).
+    fn union_roots(&mut self, a: usize, b: usize) -> usize {
+        let (low, high) = (a.min(b), a.max(b));
+        self.parent[high] = low as u32;
+        low
     }
 }

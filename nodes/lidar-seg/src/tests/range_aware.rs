@@ -61,9 +61,7 @@ fn two_people_a_quarter_metre_apart_near_the_sensor_stay_two() {
 }
 
 #[test]
-fn the_nearer_points_tolerance_decides_a_link() {
-    // 0.5 m apart: within the far point's tolerance (0.045 * 20 = 0.9) but not the near
-    // point's (max(0.2, 0.045 * 5) = 0.225): not linked, whichever comes first.
+fn only_the_vertical_link_distance_grows_with_range() {
     let p = params(0.2, 0.045);
     assert!((tolerance_at(&[20.0, 0.0, 1.0], &p) - 0.9).abs() < 1e-5);
     assert!((tolerance_at(&[0.0, 5.0, 1.0], &p) - 0.225).abs() < 1e-5);
@@ -76,10 +74,29 @@ fn the_nearer_points_tolerance_decides_a_link() {
                 ..p.clone()
             },
         )
+        .n_clusters
     };
-    let (near, far) = ([5.0, 0.0, 1.0], [5.5, 0.0, 1.0]);
-    assert_eq!(one(&[near, far]).n_clusters, 2);
-    assert_eq!(one(&[far, near]).n_clusters, 2);
+    // At 20 m: 0.8 m apart vertically links (tol 0.9), 0.3 m apart horizontally does not.
+    assert_eq!(one(&[[20.0, 0.0, 0.2], [20.0, 0.0, 1.0]]), 1);
+    assert_eq!(one(&[[20.0, 0.0, 1.0], [20.0, 0.3, 1.0]]), 2);
+    assert_eq!(one(&[[20.0, 0.3, 1.0], [20.0, 0.0, 1.0]]), 2);
+    // Near the sensor the tolerance is the base one in every direction.
+    assert_eq!(one(&[[2.0, 0.0, 0.2], [2.0, 0.0, 0.45]]), 2);
+}
+
+#[test]
+fn two_far_people_a_third_of_a_metre_apart_stay_two() {
+    // 15 m, three rings each, side by side with 0.33 m between their nearest points.
+    let mut xyz = rings_at(15.0, 3, 0.52);
+    xyz.extend(
+        rings_at(15.0, 3, 0.52)
+            .into_iter()
+            .map(|p| [p[0], p[1] + 0.83, p[2]]),
+    );
+    let aware = euclidean_clusters(&xyz, &params(0.2, 0.045));
+    assert_eq!(aware.n_clusters, 2);
+    assert!(aware.labels[..48].iter().all(|&l| l == 0));
+    assert!(aware.labels[48..].iter().all(|&l| l == 1));
 }
 
 #[test]
