@@ -144,7 +144,7 @@ pub const EUCLIDEAN_DOCS: &[(&str, &str)] = &[
     ("max_size", "larger clusters are noise (-1); >= min_size"),
     (
         "range_factor",
-        "0: one fixed tolerance (PCL's); > 0: the link distance at horizontal range r is max(tolerance, range_factor * r), so far people's rings stay one cluster (VLP-16: 0.045); 0-1",
+        "0: one fixed tolerance (PCL's); > 0: the vertical link distance at horizontal range r is max(tolerance, range_factor * r) (horizontally it stays tolerance), so far people's rings stay one cluster (VLP-16: 0.045); 0-1",
     ),
     (
         "max_pending",
