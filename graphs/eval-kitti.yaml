@@ -38,7 +38,7 @@ nodes:
   classify:
     plugin: classify-vectors
     inputs: { vectors: xz/vectors }
-    config: { model: mlp-varied }
+    config: { model: mlp-varied, min_score: 0.7 }   # below 0.7: Unknown
   eval:
     plugin: detection-eval
     inputs: { detections: classify/detections, truth: source/truth }

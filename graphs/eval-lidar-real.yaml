@@ -62,7 +62,7 @@ nodes:
   varied-classify:
     plugin: classify-vectors
     inputs: { vectors: xz/vectors }
-    config: { model: mlp-varied }
+    config: { model: mlp-varied, min_score: 0.7 }   # below 0.7: Unknown
   varied-eval:
     plugin: detection-eval
     inputs: { detections: varied-classify/detections, truth: source/truth }

@@ -56,7 +56,7 @@ nodes:
   classify:
     plugin: classify-vectors        # mlp-varied: rooms and outdoor scenes, four sensors
     inputs: { vectors: xz/vectors } # (--set nodes.classify.config.model=mlp: the report's)
-    config: { model: mlp-varied }
+    config: { model: mlp-varied, min_score: 0.7 }   # below 0.7: Unknown
 
   track:
     plugin: tracker                 # constant velocity (x, y, vx, vy); people only

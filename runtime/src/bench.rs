@@ -259,7 +259,7 @@ fn cross_process_hop(
         let outcome = exec::run_placed(&plan, speed, exec::Control::new(), Vec::new(), &placement)?;
         let out = child.wait_with_output().map_err(|e| e.to_string())?;
         let text = String::from_utf8_lossy(&out.stdout);
-        if !out.status.success() || outcome.failures.first().is_some() {
+        if !out.status.success() || !outcome.failures.is_empty() {
             return Err(format!(
                 "cross-process hop failed: {:?}\n{text}{}",
                 outcome.failures,

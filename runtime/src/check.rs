@@ -64,8 +64,6 @@ pub struct Plan {
     pub nodes: Vec<PlannedNode>,
 }
 
-/// `compare.candidates` (also used by `sweep`) must name nodes, each once.
-
 /// The graph's `scene:` in the config of a node whose kind has a `scene` key and that sets
 /// none of its own (see `Graph::scene`).
 fn with_scene(spec: &NodeSpec, scene: Option<&serde_json::Value>, kind: &Kind) -> NodeSpec {
@@ -79,6 +77,7 @@ fn with_scene(spec: &NodeSpec, scene: Option<&serde_json::Value>, kind: &Kind) -
     spec
 }
 
+/// `compare.candidates` (also used by `sweep`) must name nodes, each once.
 fn check_candidates(loaded: &LoadedGraph, diags: &mut Vec<Diag>) {
     let g = &loaded.graph;
     let Some(compare) = &g.compare else {

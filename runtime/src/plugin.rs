@@ -39,6 +39,12 @@ pub struct Kind {
     decl: &'static NodeKindDecl,
 }
 
+// SAFETY: `decl` points into the immutable static declaration table of a plugin library
+// the runtime keeps loaded for the whole process; its raw pointers are never written, so
+// sharing a `Kind` between threads (nodes run on their own threads) is sound.
+unsafe impl Send for Kind {}
+unsafe impl Sync for Kind {}
+
 impl Kind {
     pub fn is_source(&self) -> bool {
         self.inputs.is_empty()

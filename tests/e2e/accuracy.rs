@@ -283,5 +283,6 @@ fn simulated_outdoor_lidar_keeps_its_readme_figures() {
 }
 
 /// graphs/eval-lidar-real.yaml with 30 frames per scene: mlp-varied's precision and recall
-/// (at least), the fixed room chain's precision (at most). Measured: see the README.
-const SIM_OUTDOOR_LIDAR: (f64, f64, f64) = (0.0, 0.0, 1.0);
+/// (at least), the fixed room chain's precision (at most). Measured 0.896, 0.813, 0.325
+/// (the README's 100-frame run: 0.899, 0.827, 0.329).
+const SIM_OUTDOOR_LIDAR: (f64, f64, f64) = (0.87, 0.79, 0.40);

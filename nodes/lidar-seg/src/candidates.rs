@@ -77,7 +77,7 @@ pub const CANDIDATE_DOCS: &[(&str, &str)] = &[
     ("min_points", "fewer points: not a candidate; >= 1"),
     (
         "min_points_at_10m",
-        "points a candidate needs at 10 m horizontal range, scaled by (10 / range)^2 and capped at 100x; 0 = off; >= 0",
+        "points a candidate needs at 10 m horizontal range, scaled by (10 / range)^2 with range taken as at least 5 m (nearer, the voxel grid caps density); 0 = off; >= 0",
     ),
     (
         "min_top",
@@ -184,6 +184,9 @@ impl CandidateParams {
         Ok(())
     }
 }
+
+/// Below this range (m) `min_points_at_10m` scales no further.
+pub const NEAR_RANGE: f32 = 5.0;
 
 /// Why a cluster is not a person candidate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -382,8 +385,9 @@ pub fn judge(g: &Geometry, p: &CandidateParams) -> Result<(), Reject> {
     if p.max_range > 0.0 && g.range > p.max_range {
         return Err(Reject::TooFar);
     }
-    let needed = p.min_points_at_10m * (10.0 / g.range.max(0.1)).powi(2);
-    if (g.points as f32) < needed.min(p.min_points_at_10m * 100.0) {
+    // Within 5 m the voxel grid, not the sensor, sets how dense a cluster can be.
+    let needed = p.min_points_at_10m * (10.0 / g.range.max(NEAR_RANGE)).powi(2);
+    if (g.points as f32) < needed {
         return Err(Reject::SparseForRange);
     }
     if !(p.min_top..=p.max_top).contains(&g.top()) {

@@ -550,9 +550,9 @@ mod tests {
             assert!(s.starts_with("multi") || identity(s) == Some(3), "{s}");
         }
         let h = ds.histories();
-        for i in n0..ds.rows.len() {
+        for chain in &h[n0..ds.rows.len()] {
             assert!(
-                h[i].iter().all(|&j| j >= n0),
+                chain.iter().all(|&j| j >= n0),
                 "an added row chains onto an original one"
             );
         }

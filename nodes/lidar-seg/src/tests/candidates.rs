@@ -89,11 +89,14 @@ fn street_furniture_is_rejected_for_the_reason_that_tells_it_apart() {
     assert_eq!(rejected_for(&bench, &g), Some(Reject::Aspect));
     let tiny = solid([5.0, 0.0, 0.0], [5.3, 0.3, 1.5], 4, &mut rng);
     assert_eq!(rejected_for(&tiny, &g), Some(Reject::TooFewPoints));
-    // 8 points at 3 m need 10 · (10/3)² = 111: sparse for its range; at 12 m, 6.9: fine.
-    let near_sparse = solid([3.0, 0.0, 0.0], [3.3, 0.4, 1.7], 8, &mut rng);
+    // 8 points at 6 m need 10 · (10/6)² = 28: sparse for its range; at 12 m, 6.9: fine;
+    // nearer than 5 m no more than 40 are asked (the voxel grid caps density there).
+    let near_sparse = solid([6.0, 0.0, 0.0], [6.3, 0.4, 1.7], 8, &mut rng);
     assert_eq!(rejected_for(&near_sparse, &g), Some(Reject::SparseForRange));
     let far_sparse = solid([12.0, 0.0, 0.0], [12.3, 0.4, 1.7], 8, &mut rng);
     assert_eq!(rejected_for(&far_sparse, &g), None);
+    let close = solid([1.2, 0.0, 0.0], [1.5, 0.4, 1.2], 41, &mut rng);
+    assert_eq!(rejected_for(&close, &g), None);
 }
 
 #[test]
