@@ -115,33 +115,7 @@ impl Shape {
             Shape::Capsule { a, b, r } => {
                 // The union of the side of the infinite cylinder (within the segment) and the
                 // two end spheres: the nearest entry into any part is the entry into the union.
-                let ba = b - a;
-                let oa = o - a;
-                let baba = ba.norm_squared();
-                let bard = ba.dot(d);
-                let baoa = ba.dot(&oa);
-                let qa = baba - bard * bard;
-                let side = if qa > 1e-9 * baba {
-                    let qb = baba * oa.dot(d) - baoa * bard;
-                    let qc = baba * oa.norm_squared() - baoa * baoa - r * r * baba;
-                    let h = qb * qb - qa * qc;
-                    let t = if h >= 0.0 {
-                        (-qb - h.sqrt()) / qa
-                    } else {
-                        -1.0
-                    };
-                    let y = baoa + t * bard;
-                    (t > T_MIN && y > 0.0 && y < baba).then(|| {
-                        let p = o + d * t;
-                        let axis = a + ba * (y / baba);
-                        Hit {
-                            t,
-                            normal: (p - axis).normalize(),
-                        }
-                    })
-                } else {
-                    None
-                };
+                let side = cylinder_side(o, d, a, b, r);
                 nearer(side, nearer(sphere(o, d, &a, r), sphere(o, d, &b, r)))
             }
             Shape::Box { centre, half, yaw } => {
@@ -203,34 +177,9 @@ impl Shape {
                 nearer(side, nearer(cap(z1, 1.0), cap(z0, -1.0)))
             }
             Shape::Rod { a, b, r } => {
+                let side = cylinder_side(o, d, a, b, r);
                 let ba = b - a;
-                let oa = o - a;
-                let baba = ba.norm_squared();
-                let bard = ba.dot(d);
-                let baoa = ba.dot(&oa);
-                let qa = baba - bard * bard;
-                let side = if qa > 1e-9 * baba {
-                    let qb = baba * oa.dot(d) - baoa * bard;
-                    let qc = baba * oa.norm_squared() - baoa * baoa - r * r * baba;
-                    let h = qb * qb - qa * qc;
-                    let t = if h >= 0.0 {
-                        (-qb - h.sqrt()) / qa
-                    } else {
-                        -1.0
-                    };
-                    let y = baoa + t * bard;
-                    (t > T_MIN && y >= 0.0 && y <= baba).then(|| {
-                        let p = o + d * t;
-                        let axis = a + ba * (y / baba);
-                        Hit {
-                            t,
-                            normal: (p - axis).normalize(),
-                        }
-                    })
-                } else {
-                    None
-                };
-                let u = ba / baba.sqrt();
+                let u = ba / ba.norm();
                 // A flat cap: entered only when the ray runs against its outward normal.
                 let cap = |c: Vec3, n: Vec3| {
                     let dn = n.dot(d);
@@ -328,4 +277,35 @@ impl Shape {
             }
         }
     }
+}
+
+/// The ray's entry into the side of the cylinder of radius `r` around segment `a`–`b`
+/// (within the segment, ends excluded: the caller's spheres or caps own them).
+fn cylinder_side(o: &Vec3, d: &Vec3, a: Vec3, b: Vec3, r: f32) -> Option<Hit> {
+    let ba = b - a;
+    let oa = o - a;
+    let baba = ba.norm_squared();
+    let bard = ba.dot(d);
+    let baoa = ba.dot(&oa);
+    let qa = baba - bard * bard;
+    if qa <= 1e-9 * baba {
+        return None; // parallel to the axis: only the ends can be hit
+    }
+    let qb = baba * oa.dot(d) - baoa * bard;
+    let qc = baba * oa.norm_squared() - baoa * baoa - r * r * baba;
+    let h = qb * qb - qa * qc;
+    let t = if h >= 0.0 {
+        (-qb - h.sqrt()) / qa
+    } else {
+        -1.0
+    };
+    let y = baoa + t * bard;
+    (t > T_MIN && y > 0.0 && y < baba).then(|| {
+        let p = o + d * t;
+        let axis = a + ba * (y / baba);
+        Hit {
+            t,
+            normal: (p - axis).normalize(),
+        }
+    })
 }
