@@ -206,7 +206,7 @@ fn samples(f: &[f32]) -> Vec<(SchemaId, Vec<u8>)> {
                     extent: p3(i + 3),
                 })
                 .collect(),
-            feature_set: if n % 2 == 0 {
+            feature_set: if n.is_multiple_of(2) {
                 FeatureSet::Paper
             } else {
                 FeatureSet::Robust

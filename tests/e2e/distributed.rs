@@ -318,7 +318,7 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
     let ports = three_hosts();
     // Real-time pacing (20 Hz, 200 frames): still running when interrupted.
     let start = |h: &str| {
-        let mut cmd = host(
+        let cmd = host(
             h,
             &ports,
             &out,
@@ -376,7 +376,7 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
     );
     let ports = three_hosts();
     let record = |h: &str, links: &str| {
-        let mut cmd = host(h, &ports, &out, &[]);
+        let cmd = host(h, &ports, &out, &[]);
         let mut args: Vec<std::ffi::OsString> = cmd.get_args().map(|a| a.to_owned()).collect();
         args[0] = "record".into();
         let mut rec = runtime();

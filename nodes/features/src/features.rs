@@ -90,7 +90,7 @@ pub fn features_of(cloud: &ClusteredCloud) -> Vec<ClusterFeature> {
     let mut clusters: BTreeMap<i32, Acc> = BTreeMap::new();
     for (p, &label) in cloud.points.iter().zip(&cloud.labels) {
         if label >= 0 && is_finite(p) {
-            clusters.entry(label).or_insert_with(Acc::new).add(p);
+            clusters.entry(label).or_default().add(p);
         }
     }
     clusters

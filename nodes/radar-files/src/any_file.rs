@@ -94,6 +94,8 @@ impl RadarFileConfig {
     }
 }
 
+// One reader per node, made once: the size of the larger variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 enum Reader {
     TiCsv(TiCsvSource),
     Rostopic(RostopicSource),

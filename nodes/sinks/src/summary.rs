@@ -96,7 +96,7 @@ impl Node for SummarySink {
         let header = schemas::header_of(input.schema, input.bytes)?;
         self.summary
             .add(input.schema, header.seq, input.bytes.len());
-        if self.config.every > 0 && self.summary.messages % self.config.every == 0 {
+        if self.config.every > 0 && self.summary.messages.is_multiple_of(self.config.every) {
             eprintln!("{}: {}", self.config.label, self.summary);
         }
         Ok(())

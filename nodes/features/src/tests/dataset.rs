@@ -226,7 +226,7 @@ fn write_errors_name_the_output() {
     let (f, c, t) = frame(1);
     d.push_features(f).unwrap();
     d.push_clusters(c).unwrap();
-    let err = d.push_truth(t).err().expect("header fails").to_string();
+    let err = d.push_truth(t).expect_err("header fails").to_string();
     assert!(
         err.contains("out/x.csv") && err.contains("disk full"),
         "{err}"
@@ -234,8 +234,7 @@ fn write_errors_name_the_output() {
     let err = Dataset::new(Broken, "out/y.csv".into(), 1)
         .unwrap()
         .finish()
-        .err()
-        .expect("header fails")
+        .expect_err("header fails")
         .to_string();
     assert!(
         err.contains("out/y.csv") && err.contains("disk full"),
@@ -261,11 +260,7 @@ fn the_header_names_the_frames_feature_set_and_a_change_of_set_is_an_error() {
     let (f, c, t) = frame(2);
     d.push_features(f).unwrap();
     d.push_clusters(c).unwrap();
-    let err = d
-        .push_truth(t)
-        .err()
-        .expect("paper after robust")
-        .to_string();
+    let err = d.push_truth(t).expect_err("paper after robust").to_string();
     assert!(
         err.contains("seq 2") && err.contains("`paper` set") && err.contains("`robust` set"),
         "{err}"

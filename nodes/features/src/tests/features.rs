@@ -213,7 +213,7 @@ fn robust_features_ignore_units_mounting_and_doppler_sign() {
             )
         })
         .collect();
-    let labels: Vec<i32> = (0..60).map(|i| (i % 3) as i32 - 1).collect();
+    let labels: Vec<i32> = (0..60).map(|i: i32| (i % 3) - 1).collect();
     let base = robust_features_of(&cloud(1, points.clone(), &labels));
     let (c, s) = (0.6f32.cos(), 0.6f32.sin());
     let moved: Vec<Point> = points

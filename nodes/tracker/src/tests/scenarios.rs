@@ -494,7 +494,7 @@ fn split_person(i: u64, rng: &mut Rng) -> Vec<Detection> {
         human(0.2 + j(rng), 2.0 + j(rng)),
         human(0.5 + j(rng), 1.9 + j(rng)),
     ];
-    if i % 7 == 0 {
+    if i.is_multiple_of(7) {
         dets.push(human(0.0 + j(rng), 2.1 + j(rng)));
     }
     dets
