@@ -16,8 +16,10 @@
 //! height valley of `head_valley` metres (shoulders, the gap between two people). A flat
 //! top (a car roof, a fence) has no valley, so it is never cut into person-sized slices.
 
+use crate::ransac::least_squares;
 use runtime_sdk::geometry::{Bounds, principal_axis_xy};
 use serde::{Deserialize, Serialize};
+use std::cell::OnceCell;
 use std::collections::HashMap;
 
 /// The checks' bounds; also the `person-candidates` node's config (every key documented in
@@ -256,15 +258,17 @@ impl Tally {
 }
 
 /// Ground heights from the ground points of one frame.
-pub struct GroundModel {
+pub struct GroundModel<'a> {
     cell: f32,
     cells: HashMap<(i32, i32), (f64, u32)>,
-    /// z = a·x + b·y + c through all ground points, when they span a plane.
-    plane: Option<[f64; 3]>,
+    points: &'a [[f32; 3]],
+    /// The least-squares plane through all ground points (ransac's fit), fitted only when
+    /// a cluster has no ground cell near: most frames never need it.
+    plane: OnceCell<Option<[f64; 3]>>,
 }
 
-impl GroundModel {
-    pub fn new(ground: &[[f32; 3]], cell: f32) -> GroundModel {
+impl<'a> GroundModel<'a> {
+    pub fn new(ground: &'a [[f32; 3]], cell: f32) -> GroundModel<'a> {
         let mut cells: HashMap<(i32, i32), (f64, u32)> = HashMap::new();
         for p in ground {
             let entry = cells.entry(cell_of(p[0], p[1], cell)).or_default();
@@ -274,7 +278,8 @@ impl GroundModel {
         GroundModel {
             cell,
             cells,
-            plane: least_squares_plane(ground),
+            points: ground,
+            plane: OnceCell::new(),
         }
     }
 
@@ -303,32 +308,24 @@ impl GroundModel {
             return Some((sum / count as f64) as f32);
         }
         self.plane
+            .get_or_init(|| height_plane(self.points))
             .map(|[a, b, c]| (a * x as f64 + b * y as f64 + c) as f32)
     }
+}
+
+/// The ground plane as z = a·x + b·y + c, or none for fewer than 3 points or a plane too
+/// steep to give a height (a vertical normal component below 1e-6).
+fn height_plane(points: &[[f32; 3]]) -> Option<[f64; 3]> {
+    let (n, centroid) = least_squares(points)?;
+    (n.z.abs() > 1e-6).then(|| {
+        let (a, b) = (-n.x / n.z, -n.y / n.z);
+        [a, b, centroid.z - a * centroid.x - b * centroid.y]
+    })
 }
 
 fn cell_of(x: f32, y: f32, cell: f32) -> (i32, i32) {
     // `as` saturates: far or huge coordinates land in the edge cells, never panic.
     ((x / cell).floor() as i32, (y / cell).floor() as i32)
-}
-
-/// Least squares z = a·x + b·y + c, or none for fewer than 3 points or a degenerate spread.
-fn least_squares_plane(points: &[[f32; 3]]) -> Option<[f64; 3]> {
-    if points.len() < 3 {
-        return None;
-    }
-    let mut ata = nalgebra::Matrix3::<f64>::zeros();
-    let mut atb = nalgebra::Vector3::<f64>::zeros();
-    for p in points {
-        let row = nalgebra::Vector3::new(p[0] as f64, p[1] as f64, 1.0);
-        ata += row * row.transpose();
-        atb += row * p[2] as f64;
-    }
-    let solution = ata.lu().solve(&atb)?;
-    solution
-        .iter()
-        .all(|v| v.is_finite())
-        .then(|| [solution[0], solution[1], solution[2]])
 }
 
 /// One cluster's measurements against the ground.

@@ -131,15 +131,13 @@ fn vector(p: &[f32; 3]) -> Vector3<f64> {
     Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
 
-/// Least-squares plane of the marked points: through their centroid, normal along the
-/// smallest-eigenvalue eigenvector of their covariance.
-fn least_squares(xyz: &[[f32; 3]], marked: &[bool]) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let chosen: Vec<Vector3<f64>> = xyz
-        .iter()
-        .zip(marked)
-        .filter(|(_, m)| **m)
-        .map(|(p, _)| vector(p))
-        .collect();
+/// Least-squares plane of some points: through their centroid, normal along the
+/// smallest-eigenvalue eigenvector of their covariance; (normal, centroid), or none for
+/// fewer than 3 points. Also `candidates`' ground plane.
+pub(crate) fn least_squares<'a>(
+    points: impl IntoIterator<Item = &'a [f32; 3]>,
+) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let chosen: Vec<Vector3<f64>> = points.into_iter().map(vector).collect();
     if chosen.len() < 3 {
         return None;
     }
@@ -201,7 +199,8 @@ pub fn fit_ground(xyz: &[[f32; 3]], params: &RansacParams) -> GroundFit {
     };
     let mut is_ground = columns.within(&plane, params.max_distance);
     if params.refine {
-        let refit = least_squares(xyz, &is_ground)
+        let inliers = xyz.iter().zip(&is_ground).filter(|(_, g)| **g);
+        let refit = least_squares(inliers.map(|(p, _)| p))
             .and_then(|(normal, centroid)| accept(normal, centroid, &reference, cos_max));
         if let Some(refined) = refit {
             plane = refined;

@@ -103,7 +103,8 @@ fn street_furniture_is_rejected_for_the_reason_that_tells_it_apart() {
 fn max_range_limits_candidates() {
     let mut rng = Xorshift(3);
     let far = person(30.0, 0.0, 0.0, 1.8, &mut rng);
-    let model = GroundModel::new(&ground_at(0.0), 1.0);
+    let ground = ground_at(0.0);
+    let model = GroundModel::new(&ground, 1.0);
     let params = CandidateParams {
         max_range: 25.0,
         ground_radius: 20.0,
