@@ -38,7 +38,7 @@ nodes:
   eval:
     plugin: track-eval
     inputs: { tracks: track/tracks, truth: source/truth }
-    config: { label: "track-eval: hungarian", class: Human, rows: scenario, json: out/eval-lidar-tracking.json }
+    config: { label: "track-eval: hungarian", class: Human, rows: scenario, report: out/eval-lidar-tracking.json }
   track-greedy:
     plugin: tracker
     inputs: { detections: classify/detections }
@@ -46,7 +46,7 @@ nodes:
   eval-greedy:
     plugin: track-eval
     inputs: { tracks: track-greedy/tracks, truth: source/truth }
-    config: { label: "track-eval: greedy", class: Human, rows: scenario, json: out/eval-lidar-tracking-greedy.json }
+    config: { label: "track-eval: greedy", class: Human, rows: scenario, report: out/eval-lidar-tracking-greedy.json }
 compare:
   candidates: [track, track-greedy]
   metrics: [mota, idf1, id_switches, mean_error_m, gospa]

@@ -26,14 +26,14 @@ nodes:
   mars1-truth:
     plugin: kinect-truth
     config: { path: ../shared/data/radar-real/mars/subject1_kinect_data_test.csv, radar: *mars1, scenario: mars1 }
-  mars1-denoise: { plugin: denoise, inputs: { cloud: mars1-source/cloud }, config: &denoise { clutter_protect_frames: 100 } }
+  mars1-denoise: { plugin: denoise, inputs: { cloud: mars1-source/cloud }, config: &denoise { clutter_protect_frames: 100, clutter_background_frames: 300 } }
   mars1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: mars1-denoise/cloud } }
   mars1-features: { plugin: features, inputs: { clusters: mars1-cluster/clusters } }
   mars1-classify: { plugin: classify, inputs: { features: mars1-features/features } }
   mars1-track:
     plugin: tracker
     inputs: { detections: mars1-classify/detections }
-    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_misses: 15, radial_offset: { human: 0.1 } }
+    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_misses: 15, radial_offset: { human: 0.1 }, recover_distance: 1.5 }
   mars1-detections:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }
@@ -41,11 +41,11 @@ nodes:
   mars1-tracks:
     plugin: track-eval
     inputs: { tracks: mars1-track/tracks, truth: mars1-truth/truth }
-    config: { label: "mars1 (train): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, json: out/eval-real/mars1-tracks.json }
+    config: { label: "mars1 (train): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, report: out/eval-real/mars1-tracks.json }
   mars1-count:
     plugin: count-eval
     inputs: { tracks: mars1-track/tracks }
-    config: { label: "mars1 (train): one person", people: 1, json: out/eval-real/mars1-count.json }
+    config: { label: "mars1 (train): one person", people: 1, report: out/eval-real/mars1-count.json }
 
   # ---- mars3: mars/subject3_radar_data_test.csv (held out)
   mars3-source:
@@ -69,11 +69,11 @@ nodes:
   mars3-tracks:
     plugin: track-eval
     inputs: { tracks: mars3-track/tracks, truth: mars3-truth/truth }
-    config: { label: "mars3 (held out): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, json: out/eval-real/mars3-tracks.json }
+    config: { label: "mars3 (held out): tracks vs the Kinect torso", class: Human, rows: scenario, max_pending: 100000, report: out/eval-real/mars3-tracks.json }
   mars3-count:
     plugin: count-eval
     inputs: { tracks: mars3-track/tracks }
-    config: { label: "mars3 (held out): one person", people: 1, json: out/eval-real/mars3-count.json }
+    config: { label: "mars3 (held out): one person", people: 1, report: out/eval-real/mars3-count.json }
 
   # ---- walk1: radhar/train_walk_1.txt (train)
   walk1-source:
@@ -90,7 +90,7 @@ nodes:
   walk1-count:
     plugin: count-eval
     inputs: { tracks: walk1-track/tracks }
-    config: { label: "walk1 (train): one person", people: 1, json: out/eval-real/walk1-count.json }
+    config: { label: "walk1 (train): one person", people: 1, report: out/eval-real/walk1-count.json }
 
   # ---- walk6: radhar/test_walk_6.txt (held out)
   walk6-source:
@@ -107,7 +107,7 @@ nodes:
   walk6-count:
     plugin: count-eval
     inputs: { tracks: walk6-track/tracks }
-    config: { label: "walk6 (held out): one person", people: 1, json: out/eval-real/walk6-count.json }
+    config: { label: "walk6 (held out): one person", people: 1, report: out/eval-real/walk6-count.json }
 
   # ---- boxing1: radhar/test_boxing_1.txt (held out)
   boxing1-source:
@@ -124,4 +124,4 @@ nodes:
   boxing1-count:
     plugin: count-eval
     inputs: { tracks: boxing1-track/tracks }
-    config: { label: "boxing1 (held out): one person", people: 1, json: out/eval-real/boxing1-count.json }
+    config: { label: "boxing1 (held out): one person", people: 1, report: out/eval-real/boxing1-count.json }

@@ -28,7 +28,7 @@ nodes:
   eval:
     plugin: track-eval
     inputs: { tracks: track/tracks, truth: source/truth }
-    config: { label: "track-eval: hungarian", json: out/eval-tracking.json }
+    config: { label: "track-eval: hungarian", report: out/eval-tracking.json }
   track-greedy:
     plugin: tracker
     inputs: { detections: classify/detections }
@@ -36,7 +36,7 @@ nodes:
   eval-greedy:
     plugin: track-eval
     inputs: { tracks: track-greedy/tracks, truth: source/truth }
-    config: { label: "track-eval: greedy", json: out/eval-tracking-greedy.json }
+    config: { label: "track-eval: greedy", report: out/eval-tracking-greedy.json }
 compare:
   candidates: [track, track-greedy]
   metrics: [mota, idf1, id_switches, mean_error_m, gospa, idf1/human, mean_error_m/human, idf1/drone, idf1/above]

@@ -42,6 +42,9 @@ nodes:
       # A person who stops is not furniture: cells near a moving point in the last 100
       # frames (3–10 s at real frame rates) are not static clutter.
       clutter_protect_frames: 100
+      # A fixed reflector a walker passes is still clutter: cells found static away from
+      # movers stay static for 300 frames (10–30 s), also when their points come back.
+      clutter_background_frames: 300
 
   cluster:
     plugin: dynamic-dbscan
@@ -74,6 +77,9 @@ nodes:
       # Real radars run at 10–30 fps and lose a person for a few frames at a time.
       max_misses: 15
       radial_offset: { human: 0.1 }
+      # A lost walker found again within 3 s (recover_time) and 1.5 m keeps their id: RadHAR
+      # train_walk_1's walker reappears 1–1.5 m from where it was lost (1.25–3 m: the same).
+      recover_distance: 1.5
 
   viewer:
     plugin: viewer              # http://127.0.0.1:8090/

@@ -1,5 +1,6 @@
-//! `runtime bench`: the cost of one hop (plugin node → Zenoh → plugin node, in one process)
-//! next to raw Zenoh put → callback, measured in the same run on the same machine.
+//! `runtime bench`: the cost of one hop (plugin node → Zenoh → plugin node, in one process
+//! and to a second process over TCP and over shared memory) next to raw Zenoh put →
+//! callback in the same places, measured in the same run on the same machine.
 
 use crate::exec::{self, Speed};
 use hdrhistogram::Histogram;
@@ -34,6 +35,17 @@ fn median(mut rounds: Vec<Figures>) -> Figures {
         p99: Duration::from_secs_f64(p99),
         rate,
     }
+}
+
+/// Latency rows are paced, as at sensor rates: 1 kHz, or 100 Hz for messages over 200 kB
+/// (2.4 MB at 1 kHz would be 2.4 GB/s, more than a TCP hop carries: a backlog, not latency).
+fn pace_hz(size: usize) -> f64 {
+    if size > 200_000 { 100.0 } else { 1000.0 }
+}
+
+/// Messages in a paced measurement.
+fn paced_count(messages: usize) -> usize {
+    (messages / 4).clamp(100, 1000)
 }
 
 fn hist() -> Histogram<u64> {
@@ -141,8 +153,8 @@ fn raw_zenoh_threads(messages: usize, size: usize) -> Result<Figures, String> {
                 .map_err(|_| "receiver thread panicked".to_string())
         };
     let (paced, _) = measure(
-        (messages / 4).clamp(100, 1000),
-        Some(Duration::from_millis(1)),
+        paced_count(messages),
+        Some(Duration::from_secs_f64(1.0 / pace_hz(size))),
     )?;
     let (_, active) = measure(messages, None)?;
     let q = |x| Duration::from_nanos(paced.value_at_quantile(x));
@@ -184,8 +196,8 @@ fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<
             .ok_or("graphs/bench-hop.yaml needs a node `sink`".into())
     };
     let paced = run(
-        (messages / 4).clamp(100, 1000),
-        Some(1000.0),
+        paced_count(messages),
+        Some(pace_hz(size)),
         Speed::Factor(1.0),
     )?;
     let flat_out = run(messages, None, Speed::Max)?;
@@ -204,13 +216,15 @@ fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<
 }
 
 /// The same hop with the sink in a second `runtime` process (host `b`, started from this
-/// binary) and the source here (host `a`), over loopback TCP. The link latency is the
-/// sink's (publisher's clock → `on_input`, one machine so one clock), read off the
-/// child's statistics table.
+/// binary) and the source here (host `a`), over loopback TCP, or with
+/// `zenoh.shared_memory` on. The link latency is the sink's (publisher's clock →
+/// `on_input`, one machine so one clock), read off the child's statistics table. Fails
+/// unless the child said that the link takes the path asked for.
 fn cross_process_hop(
     graph: &std::path::Path,
     messages: usize,
     size: usize,
+    shared_memory: bool,
 ) -> Result<Figures, String> {
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
@@ -224,6 +238,7 @@ fn cross_process_hop(
             format!("hosts.b.connect=[tcp/127.0.0.1:{port}]"),
             "nodes.source.host=a".into(),
             "nodes.sink.host=b".into(),
+            format!("zenoh.shared_memory={shared_memory}"),
         ];
         if let Some(hz) = rate_hz {
             sets.push(format!("nodes.source.rate_hz={hz}"));
@@ -259,11 +274,21 @@ fn cross_process_hop(
         let outcome = exec::run_placed(&plan, speed, exec::Control::new(), Vec::new(), &placement)?;
         let out = child.wait_with_output().map_err(|e| e.to_string())?;
         let text = String::from_utf8_lossy(&out.stdout);
+        let log = String::from_utf8_lossy(&out.stderr);
         if !out.status.success() || !outcome.failures.is_empty() {
             return Err(format!(
-                "cross-process hop failed: {:?}\n{text}{}",
+                "cross-process hop failed: {:?}\n{text}{log}",
                 outcome.failures,
-                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        let path = if shared_memory && size >= crate::transport::SHM_THRESHOLD {
+            "link from `source` on host `a`: shared memory"
+        } else {
+            "link from `source` on host `a`: network"
+        };
+        if !log.contains(path) {
+            return Err(format!(
+                "cross-process hop: host b did not say `{path}`:\n{log}"
             ));
         }
         // node kind in out p50 p99 link-p50 link-p99 …
@@ -286,7 +311,7 @@ fn cross_process_hop(
             .unwrap_or_default();
         Ok((num(2)? as u64, num(6)?, num(7)?, elapsed))
     };
-    let (_, p50, p99, _) = run((messages / 4).clamp(100, 1000), Some(1000.0))?;
+    let (_, p50, p99, _) = run(paced_count(messages), Some(pace_hz(size)))?;
     let (received, _, _, _) = run(messages, None)?;
     if received != messages as u64 {
         return Err(format!(
@@ -303,41 +328,232 @@ fn cross_process_hop(
     })
 }
 
-pub fn run(messages: usize, size: usize, graph: PathBuf) -> Result<ExitCode, String> {
+/// Raw Zenoh put → callback in a second process (`runtime bench-peer`, started from this
+/// binary) over loopback TCP, or over shared memory: the publisher writes each message
+/// into a shared-memory buffer as the runtime does. Paced like the runtime's rows; the
+/// latency is the callback's clock minus the send time in the message (one machine, one
+/// clock), as the runtime's link latency is. Fails unless every timed message took the
+/// path asked for.
+fn raw_cross_process(messages: usize, size: usize, shared_memory: bool) -> Result<Figures, String> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map_err(|e| e.to_string())?
+        .port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
+    let session = crate::transport::open(&crate::graph::ZenohSpec {
+        listen: vec![endpoint.clone()],
+        shared_memory,
+        ..Default::default()
+    })?;
+    let count = paced_count(messages);
+    let warmup = 20;
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut child = std::process::Command::new(exe);
+    child.args(["bench-peer", "--connect", &endpoint]);
+    child.args([
+        "--count",
+        &count.to_string(),
+        "--warmup",
+        &warmup.to_string(),
+    ]);
+    if shared_memory {
+        child.arg("--shared-memory");
+    }
+    let child = child
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| e.to_string())?;
+    let publisher = crate::transport::publisher(&session, "bench-raw/cross")?;
+    let started = Instant::now();
+    while !publisher
+        .matching_status()
+        .wait()
+        .map_err(|e| e.to_string())?
+        .matching()
+    {
+        if started.elapsed() > Duration::from_secs(20) {
+            return Err(
+                "raw cross-process: the second process did not subscribe within 20 s".into(),
+            );
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let pool = if shared_memory {
+        Some(crate::transport::ShmPool::new()?)
+    } else {
+        None
+    };
+    let template = vec![7u8; size.max(8)];
+    let period = Duration::from_secs_f64(1.0 / pace_hz(size));
+    let mut due = Instant::now();
+    for _ in 0..warmup + count {
+        due += period;
+        while Instant::now() < due {
+            std::thread::sleep(
+                Duration::from_micros(50).min(due.saturating_duration_since(Instant::now())),
+            );
+        }
+        // Like a node's output: stamped, written into a fresh buffer, then put (the
+        // runtime's envelope takes its send time before copying the payload, too).
+        let stamp = |buf: &mut [u8]| {
+            let sent = schemas::envelope::now_ns();
+            buf.copy_from_slice(&template);
+            buf[..8].copy_from_slice(&sent.to_le_bytes());
+        };
+        let message = match pool.as_ref().and_then(|p| p.message(template.len(), stamp)) {
+            Some(message) => message,
+            None => {
+                let sent = schemas::envelope::now_ns();
+                let mut buf = template.clone();
+                buf[..8].copy_from_slice(&sent.to_le_bytes());
+                buf.into()
+            }
+        };
+        publisher.put(message).wait().map_err(|e| e.to_string())?;
+    }
+    let out = child.wait_with_output().map_err(|e| e.to_string())?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    if !out.status.success() {
+        return Err(format!(
+            "raw cross-process peer failed:\n{text}{}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    // `timed p50_ns p99_ns in_shm`
+    let nums: Vec<u64> = text
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let [timed, p50, p99, in_shm] = nums[..] else {
+        return Err(format!("raw cross-process peer: bad report `{text}`"));
+    };
+    if timed != count as u64 {
+        return Err(format!(
+            "raw cross-process: {timed} of {count} messages arrived"
+        ));
+    }
+    let want = if shared_memory && size >= crate::transport::SHM_THRESHOLD {
+        timed
+    } else {
+        0
+    };
+    if in_shm != want {
+        return Err(format!(
+            "raw cross-process: {in_shm} of {timed} messages arrived in shared memory, expected {want}"
+        ));
+    }
+    drop(publisher);
+    let _ = session.close().wait();
+    Ok(Figures {
+        p50: Duration::from_nanos(p50),
+        p99: Duration::from_nanos(p99),
+        rate: f64::NAN,
+    })
+}
+
+/// `runtime bench-peer`: the second process of [`raw_cross_process`]. Prints
+/// `timed p50_ns p99_ns in_shm` once `warmup + count` messages arrived (or after 120 s).
+pub fn peer(
+    connect: &str,
+    count: usize,
+    warmup: usize,
+    shared_memory: bool,
+) -> Result<ExitCode, String> {
+    let session = crate::transport::open(&crate::graph::ZenohSpec {
+        connect: vec![connect.to_string()],
+        shared_memory,
+        ..Default::default()
+    })?;
+    let state = Arc::new(std::sync::Mutex::new((hist(), 0usize, 0u64)));
+    let (done_tx, done_rx) = crossbeam_channel::bounded(1);
+    let st = state.clone();
+    let _sub = session
+        .declare_subscriber("bench-raw/cross")
+        .callback(move |s| {
+            let now = schemas::envelope::now_ns();
+            let payload = s.payload();
+            let shm = payload.as_shm().is_some();
+            let bytes = payload.to_bytes();
+            let sent = u64::from_le_bytes(bytes[..8].try_into().unwrap());
+            let mut st = st.lock().unwrap();
+            st.1 += 1;
+            if st.1 > warmup {
+                st.0.record(now.saturating_sub(sent).max(1)).ok();
+                st.2 += shm as u64;
+            }
+            if st.1 == warmup + count {
+                let _ = done_tx.try_send(());
+            }
+        })
+        .wait()
+        .map_err(|e| e.to_string())?;
+    let _ = done_rx.recv_timeout(Duration::from_secs(120));
+    let (h, _, in_shm) = &*state.lock().unwrap();
+    println!(
+        "{} {} {} {in_shm}",
+        h.len(),
+        h.value_at_quantile(0.5),
+        h.value_at_quantile(0.99)
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn run(messages: usize, sizes: &[usize], graph: PathBuf) -> Result<ExitCode, String> {
+    if sizes.is_empty() {
+        return Err("runtime bench: --size needs at least one size".into());
+    }
+    for &size in sizes {
+        // At most 2 GB of payload per back-to-back measurement.
+        let n = messages.min((2_000_000_000 / size.max(1)).max(100));
+        run_size(n, size, &graph)?;
+        println!();
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(), String> {
     if messages < 100 || size == 0 {
         return Err("runtime bench: use --messages ≥ 100 and --size ≥ 1".into());
     }
+    let hz = pace_hz(size);
     eprintln!(
-        "runtime bench: {messages} messages of {size} B, 2 measurements each (the last row with a second process)"
+        "runtime bench: {messages} messages of {size} B (paced rows: {} at {hz} Hz); the last four rows with a second process",
+        paced_count(messages)
     );
-    let mut rounds = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+    let mut rounds: [Vec<Figures>; 7] = Default::default();
     for round in 0..ROUNDS {
-        eprintln!("runtime bench: round {} of {ROUNDS}", round + 1);
+        eprintln!("runtime bench: {size} B, round {} of {ROUNDS}", round + 1);
         rounds[0].push(raw_zenoh(messages, size)?);
         rounds[1].push(raw_zenoh_threads(messages, size)?);
-        rounds[2].push(runtime_hop(&graph, messages, size)?);
-        rounds[3].push(cross_process_hop(&graph, messages, size)?);
+        rounds[2].push(runtime_hop(graph, messages, size)?);
+        rounds[3].push(raw_cross_process(messages, size, false)?);
+        rounds[4].push(cross_process_hop(graph, messages, size, false)?);
+        rounds[5].push(raw_cross_process(messages, size, true)?);
+        rounds[6].push(cross_process_hop(graph, messages, size, true)?);
     }
-    let [raw, threads, hop, cross] = rounds.map(median);
-    let (raw, threads, hop, cross) = (&raw, &threads, &hop, &cross);
+    let [raw, threads, hop, raw_tcp, tcp, raw_shm, shm] = rounds.map(median);
     let us = |d: Duration| d.as_secs_f64() * 1e6;
     println!(
-        "one hop, {size} B messages: latency paced at 1 kHz, msg/s back to back ({messages} messages); medians of {ROUNDS} rounds"
+        "one hop, {size} B messages: latency paced at {hz} Hz, msg/s back to back ({messages} messages); medians of {ROUNDS} rounds"
     );
     println!(
-        "{:<40} {:>9} {:>9} {:>11} {:>9}",
+        "{:<46} {:>9} {:>9} {:>11} {:>9}",
         "", "p50 µs", "p99 µs", "msg/s", "µs/msg"
     );
     let rows = [
-        ("raw zenoh put → callback (same thread)", raw),
-        ("raw zenoh put → channel → thread", threads),
-        ("runtime node → zenoh → node (plugins)", hop),
-        ("the same, sink in a 2nd process (TCP)", cross),
+        ("raw zenoh put → callback (same thread)", &raw),
+        ("raw zenoh put → channel → thread", &threads),
+        ("runtime node → zenoh → node (plugins)", &hop),
+        ("raw zenoh put → callback, 2nd process, TCP", &raw_tcp),
+        ("runtime hop, sink in a 2nd process, TCP", &tcp),
+        ("raw zenoh put → callback, 2nd process, SHM", &raw_shm),
+        ("runtime hop, sink in a 2nd process, SHM", &shm),
     ];
     for (name, f) in rows {
         if f.rate.is_nan() {
             println!(
-                "{name:<40} {:>9.1} {:>9.1} {:>11} {:>9}",
+                "{name:<46} {:>9.1} {:>9.1} {:>11} {:>9}",
                 us(f.p50),
                 us(f.p99),
                 "-",
@@ -345,7 +561,7 @@ pub fn run(messages: usize, size: usize, graph: PathBuf) -> Result<ExitCode, Str
             );
         } else {
             println!(
-                "{name:<40} {:>9.1} {:>9.1} {:>11.0} {:>9.2}",
+                "{name:<46} {:>9.1} {:>9.1} {:>11.0} {:>9.2}",
                 us(f.p50),
                 us(f.p99),
                 f.rate,
@@ -353,18 +569,44 @@ pub fn run(messages: usize, size: usize, graph: PathBuf) -> Result<ExitCode, Str
             );
         }
     }
-    println!(
-        "cross-process hop vs same-process hop: {:.2}× p50 latency",
-        us(cross.p50) / us(hop.p50)
-    );
-    let verdict = |x: f64| if x <= 2.0 { "met" } else { "NOT met" };
-    for (name, base) in [("same-thread callback", raw), ("channel → thread", threads)] {
+    let met = |ok: bool| if ok { "met" } else { "NOT met" };
+    let verdict = |x: f64| met(x <= 2.0);
+    for (name, base) in [
+        ("same-thread callback", &raw),
+        ("channel → thread", &threads),
+    ] {
         let cost = base.rate / hop.rate;
         let latency = us(hop.p50) / us(base.p50);
         println!(
-            "hop vs raw {name}: {cost:.2}× per-message cost ({}), {latency:.2}× p50 latency",
+            "hop vs raw {name}: {cost:.2}× per-message cost ({} ≤ 2×), {latency:.2}× p50 latency",
             verdict(cost)
         );
     }
-    Ok(ExitCode::SUCCESS)
+    // Issue #17's targets: ≤ 1.5× raw Zenoh across processes for 20 kB messages; for a
+    // 2.4 MB cloud over shared memory, p50 ≤ 400 µs and ≥ 5× better than TCP. Other sizes
+    // get the ratios without a verdict.
+    let target = |applies: bool, text: String| {
+        if applies {
+            text
+        } else {
+            "no target at this size".to_string()
+        }
+    };
+    let small = size <= 100_000;
+    let large = size >= 1_000_000;
+    for (name, ours, base) in [("TCP", &tcp, &raw_tcp), ("SHM", &shm, &raw_shm)] {
+        let x = us(ours.p50) / us(base.p50);
+        println!(
+            "cross-process hop vs raw zenoh cross-process, {name}: {x:.2}× p50 latency ({})",
+            target(small, format!("{} ≤ 1.5×", met(x <= 1.5)))
+        );
+    }
+    let gain = us(tcp.p50) / us(shm.p50);
+    println!(
+        "cross-process hop, SHM vs TCP: {gain:.1}× lower p50 ({}), SHM p50 {:.0} µs ({})",
+        target(large, format!("{} ≥ 5×", met(gain >= 5.0))),
+        us(shm.p50),
+        target(large, format!("{} ≤ 400 µs", met(us(shm.p50) <= 400.0)))
+    );
+    Ok(())
 }

@@ -83,6 +83,8 @@ struct OutputPort {
     schema: String,
     version: u32,
     publisher: zenoh::pubsub::Publisher<'static>,
+    /// This process's shared-memory pool (`zenoh.shared_memory` and a consumer on another host).
+    shm: Option<Arc<crate::transport::ShmPool>>,
 }
 
 /// A tap on a link, for `runtime record`: sees every raw message published on `key`
@@ -115,12 +117,25 @@ pub fn run_placed(
     placement: &Placement,
 ) -> Result<Outcome, String> {
     let started = Instant::now();
-    let session = crate::transport::open(&plan.graph.graph.zenoh)?;
+    let zenoh_spec = &plan.graph.graph.zenoh;
+    let session = crate::transport::open(zenoh_spec)?;
+    // Our Zenoh id in our liveliness tokens: the other hosts tell which transport (shared
+    // memory or network) reaches each of our nodes.
+    let mut placed = placement.clone();
+    placed.process = format!("{}-{}", placement.process, session.zid());
+    let placement = &placed;
     // Only processes linked to other hosts take part in the liveliness handshake.
     let presence = if placement.peers.is_empty() {
         None
     } else {
         Some(Presence::watch(&session, placement)?)
+    };
+    // Only a process that feeds another host writes into shared memory: in one process,
+    // Zenoh hands the message over by reference anyway.
+    let shm = if zenoh_spec.shared_memory && placement.peers.iter().any(|p| !p.upstream) {
+        Some(Arc::new(crate::transport::ShmPool::new()?))
+    } else {
+        None
     };
 
     // Create every instance before anything flows: a rejected config stops the run here.
@@ -174,6 +189,7 @@ pub fn run_placed(
                 schema: port.schema.clone(),
                 version: port.version,
                 publisher,
+                shm: shm.clone(),
             });
         }
         let period = match (speed, node.spec.rate_hz) {
@@ -214,6 +230,7 @@ pub fn run_placed(
         }
         presence.wait_for_peers(placement, &control.stop)?;
         presence.query_duplicates(&session, placement)?;
+        say_link_paths(&session, presence, placement, zenoh_spec.shared_memory);
     }
 
     // Downstream threads first, sources last.
@@ -246,6 +263,13 @@ pub fn run_placed(
     }
     drop(subscribers);
     let _ = session.close().wait();
+    if zenoh_spec.shared_memory {
+        drop(shm);
+        // Segments of a linked process that was killed go now if no live process maps
+        // them; ours, and the rest, once this process has exited
+        // (`transport::clean_shm_after_exit`).
+        zenoh::shm::cleanup_orphaned_shm_segments();
+    }
     let failures = control.failures.lock().unwrap().clone();
     let metrics = std::mem::take(&mut *control.metrics.lock().unwrap());
     Ok(Outcome {
@@ -255,6 +279,37 @@ pub fn run_placed(
         elapsed: started.elapsed(),
         metrics,
     })
+}
+
+/// Say, once every linked node on other hosts is there, which path each of those links
+/// takes: shared memory (a Zenoh transport that negotiated it: same machine, both sides
+/// with `zenoh.shared_memory`) or the network.
+fn say_link_paths(
+    session: &zenoh::Session,
+    presence: &Presence,
+    placement: &Placement,
+    shared_memory: bool,
+) {
+    let (shm, net) = crate::transport::transports(session);
+    for peer in &placement.peers {
+        let zid = presence.zid_of(&peer.node);
+        let path = match zid {
+            _ if !shared_memory => "network (zenoh.shared_memory is off here)".to_string(),
+            Some(z) if shm.contains(&z) => format!(
+                "shared memory (messages from {} B; smaller ones inline)",
+                crate::transport::SHM_THRESHOLD
+            ),
+            Some(z) if net.contains(&z) => {
+                "network (no shared memory with that process: another machine, or zenoh.shared_memory off there)".to_string()
+            }
+            _ => "network (through another Zenoh node: no direct transport)".to_string(),
+        };
+        let dir = if peer.upstream { "from" } else { "to" };
+        eprintln!(
+            "runtime: link {dir} `{}` on {}: {path}",
+            peer.node, peer.host
+        );
+    }
 }
 
 /// Where a link's messages go: the input queue, its policy, the node's counters, and for a
@@ -532,8 +587,19 @@ impl NodeCtx {
         if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
             self.collect_metrics(data);
         }
-        let buf = envelope::data(&out.schema, out.version, data);
-        let ok = out.publisher.put(buf).wait().is_ok();
+        let in_shm = out.shm.as_ref().and_then(|pool| {
+            pool.message(envelope::data_len(&out.schema, data.len()), |buf| {
+                envelope::write_data(buf, &out.schema, out.version, data)
+            })
+        });
+        let ok = match in_shm {
+            Some(message) => out.publisher.put(message).wait().is_ok(),
+            None => out
+                .publisher
+                .put(envelope::data(&out.schema, out.version, data))
+                .wait()
+                .is_ok(),
+        };
         if ok {
             self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
         }

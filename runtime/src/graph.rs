@@ -123,6 +123,11 @@ pub struct ZenohSpec {
     /// A full Zenoh config file (JSON5); the keys above are applied on top of it.
     #[serde(default)]
     pub config: Option<PathBuf>,
+    /// Zenoh shared memory between the processes of one machine: large messages are
+    /// written into a shared-memory pool and receivers on the same host map it; links to
+    /// other machines (or to a process with it off) keep the network path. Off by default.
+    #[serde(default)]
+    pub shared_memory: bool,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -135,6 +140,9 @@ pub struct HostSpec {
     /// This host's own Zenoh config file (its TLS certificate, say), instead of `zenoh.config`.
     #[serde(default)]
     pub config: Option<PathBuf>,
+    /// This host's `zenoh.shared_memory` (unset: the graph's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shared_memory: Option<bool>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -304,6 +312,8 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
         .merge(Yaml::string(&text))
         .merge(overrides.clone());
     let mut graph: Graph = fig.extract().map_err(|e| describe_figment(file, e))?;
+    check_zenoh_mode(graph.zenoh.mode.as_deref())
+        .map_err(|e| format!("{}: {e}", file.display()))?;
     let notes = reset_swapped_configs(&mut graph, &text, &overrides);
     // Like `path:`, a Zenoh config file is relative to the graph file.
     let host_configs = graph.hosts.values_mut().filter_map(|h| h.config.as_mut());
@@ -323,6 +333,20 @@ pub fn load(file: &Path, sets: &[(String, serde_yaml::Value)]) -> Result<LoadedG
         file: file.to_path_buf(),
         notes,
     })
+}
+
+/// Zenoh's session modes. Checked when the graph is loaded, so `runtime check` refuses a
+/// typo as `run` does (the session itself would only say so when it opens).
+pub const ZENOH_MODES: [&str; 3] = ["peer", "client", "router"];
+
+pub fn check_zenoh_mode(mode: Option<&str>) -> Result<(), String> {
+    match mode {
+        Some(m) if !ZENOH_MODES.contains(&m) => Err(format!(
+            "zenoh.mode: `{m}` is not one of {}",
+            ZENOH_MODES.join(", ")
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// A node whose `plugin` an override changed starts from the new kind's defaults: the
@@ -438,6 +462,9 @@ fn describe_figment(file: &Path, err: figment::Error) -> String {
                     format!("{key}.{field}")
                 };
                 format!("{full}: missing; add `{field}:`")
+            }
+            Kind::InvalidType(actual, expected) if expected == "a boolean" => {
+                format!("{here}expected true or false, found {actual}")
             }
             Kind::InvalidType(actual, expected) => {
                 format!("{here}expected {expected}, found {actual}")

@@ -80,7 +80,8 @@ enum Cmd {
         speed: exec::Speed,
     },
     /// Run a graph like `run` and record the messages of some of its links into an MCAP
-    /// file (one channel per link, JSON messages; Foxglove opens it, `mcap-source` replays it).
+    /// file (one channel per link, JSON messages, or a ROS 2 bag with `--format ros2`;
+    /// Foxglove opens both, `mcap-source` replays them).
     Record {
         #[command(flatten)]
         g: GraphArgs,
@@ -92,6 +93,10 @@ enum Cmd {
         /// The MCAP file to write (replaced; parent folders are created).
         #[arg(short = 'o', long = "output", value_name = "FILE")]
         output: PathBuf,
+        /// json: our schemas as JSON; ros2: a ROS 2 bag (CDR, ros2msg schemas, `ros2 bag
+        /// play` replays it) of the clouds, tracks and detections.
+        #[arg(long, value_enum, default_value = "json")]
+        format: record::Format,
         /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
         #[arg(long, default_value = "realtime")]
         speed: exec::Speed,
@@ -199,17 +204,39 @@ enum Cmd {
         #[arg(long)]
         zenoh_config: Option<PathBuf>,
     },
-    /// Measure one hop's overhead (node → Zenoh → node) next to raw Zenoh put → callback.
+    /// Measure one hop's overhead (node → Zenoh → node) next to raw Zenoh put → callback,
+    /// in one process and to a second process over TCP and over shared memory.
     Bench {
-        /// Messages per measurement.
+        /// Messages per measurement (at most 2 GB of payload per measurement: fewer for
+        /// large sizes).
         #[arg(long, default_value_t = 20_000)]
         messages: usize,
-        /// Payload size in bytes.
-        #[arg(long, default_value_t = 20_000)]
-        size: usize,
+        /// Payload sizes in bytes, comma-separated: one table each.
+        #[arg(long, value_delimiter = ',', default_value = "20000,2400000")]
+        size: Vec<usize>,
         /// The hop graph to measure.
         #[arg(long, default_value = "graphs/bench-hop.yaml")]
         graph: PathBuf,
+    },
+    /// Remove the shared-memory segments no live process maps, once process `after` has
+    /// exited (started by every process with `zenoh.shared_memory`; not for direct use).
+    #[command(hide = true)]
+    ShmCleanup {
+        #[arg(long)]
+        after: u32,
+    },
+    /// `runtime bench`'s second process for the raw Zenoh rows (not for direct use).
+    #[command(hide = true)]
+    BenchPeer {
+        #[arg(long)]
+        connect: String,
+        /// Messages to time, after `warmup` untimed ones.
+        #[arg(long)]
+        count: usize,
+        #[arg(long)]
+        warmup: usize,
+        #[arg(long)]
+        shared_memory: bool,
     },
 }
 
@@ -239,8 +266,9 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             p,
             links,
             output,
+            format,
             speed,
-        } => run(&g, Some(&p), speed, None, Some((links, output))),
+        } => run(&g, Some(&p), speed, None, Some((links, output, format))),
         Cmd::Compare {
             g,
             candidates,
@@ -332,7 +360,17 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             messages,
             size,
             graph,
-        } => bench::run(messages, size, graph),
+        } => bench::run(messages, &size, graph),
+        Cmd::ShmCleanup { after } => {
+            transport::cleanup_after(after);
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::BenchPeer {
+            connect,
+            count,
+            warmup,
+            shared_memory,
+        } => bench::peer(&connect, count, warmup, shared_memory),
     }
 }
 
@@ -407,7 +445,7 @@ fn run(
     place: Option<&PlaceArgs>,
     speed: exec::Speed,
     compare: Option<Vec<(String, serde_yaml::Value)>>,
-    record: Option<(Vec<String>, PathBuf)>,
+    record: Option<(Vec<String>, PathBuf, record::Format)>,
 ) -> Result<ExitCode, String> {
     let must_compare = compare.is_some();
     // The whole graph is validated (every port, every schema, on every host) before the
@@ -422,8 +460,8 @@ fn run(
     }
     // `--links` name links of the whole graph; check them before the other hosts' nodes go.
     let wanted = match &record {
-        Some((links, _)) if links.iter().any(|l| l.trim() != "all") => Some(
-            record::select(&plan, links)
+        Some((links, _, format)) if links.iter().any(|l| l.trim() != "all") => Some(
+            record::select(&plan, links, *format)
                 .map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
         ),
         _ => None,
@@ -439,10 +477,10 @@ fn run(
         ));
     }
     let recorder = match &record {
-        Some((links, path)) => {
+        Some((links, path, format)) => {
             let links = match wanted {
                 Some(w) => w,
-                None => record::select(&plan, links)
+                None => record::select(&plan, links, *format)
                     .map_err(|e| format!("{e}\n{}: cannot record", g.graph.display()))?,
             };
             let gr = &plan.graph.graph;
@@ -467,7 +505,9 @@ fn run(
                     g.graph.display()
                 ));
             }
-            Some(record::Recorder::start(path, links, &plan, &g.graph)?)
+            Some(record::Recorder::start(
+                path, links, &plan, &g.graph, *format,
+            )?)
         }
         None => None,
     };

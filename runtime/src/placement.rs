@@ -11,8 +11,9 @@
 //! a producer linger until its remote consumers have taken their end of stream.
 //! `<wiring>` fingerprints the links, their schemas and the placement, so that a host
 //! started with a differently wired copy of the graph is refused instead of joined.
-//! `<process>` (start time and pid) tells two processes running the same nodes apart: the
-//! later one of a duplicated host refuses to run.
+//! `<process>` (start time, pid and Zenoh id) tells two processes running the same nodes
+//! apart: the later one of a duplicated host refuses to run. The Zenoh id also tells which
+//! transport (shared memory or network) reaches a remote node.
 
 use crate::check::{Plan, list, suggest};
 use std::collections::{BTreeMap, BTreeSet};
@@ -31,6 +32,7 @@ pub struct Peer {
 }
 
 /// What this process runs and whom it waits for.
+#[derive(Clone)]
 pub struct Placement {
     /// Graph and instance, the first two segments of every key.
     pub prefix: String,
@@ -40,7 +42,8 @@ pub struct Placement {
     pub timeout: Duration,
     /// The nodes this process runs.
     pub local: BTreeSet<String>,
-    /// `<start ms>-<pid>`: this process among others running the same graph.
+    /// `<start ms>-<pid>`: this process among others running the same graph (`-<zenoh id>`
+    /// appended once the session is open).
     pub process: String,
     /// Where this process runs, for messages.
     pub host: String,
@@ -192,6 +195,9 @@ pub fn select(
     if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(&h).cloned()) {
         plan.graph.graph.zenoh.listen = spec.listen;
         plan.graph.graph.zenoh.connect = spec.connect;
+        if let Some(on) = spec.shared_memory {
+            plan.graph.graph.zenoh.shared_memory = on;
+        }
         if spec.config.is_some() {
             plan.graph.graph.zenoh.config = spec.config;
         }
@@ -218,6 +224,8 @@ struct Seen {
     foreign: BTreeMap<String, String>,
     /// Our own nodes announced by another process: (node, its process id).
     duplicates: BTreeMap<String, String>,
+    /// The Zenoh id of the process running each remote node (last part of its process id).
+    zids: BTreeMap<String, String>,
 }
 
 pub struct Presence {
@@ -259,6 +267,9 @@ impl Presence {
                 }
                 match s.kind() {
                     zenoh::sample::SampleKind::Put => {
+                        if let Some(zid) = process.split('-').nth(2) {
+                            st.zids.insert(node.clone(), zid.to_string());
+                        }
                         st.alive.insert(node.clone());
                         st.ever.insert(node);
                     }
@@ -278,6 +289,11 @@ impl Presence {
 
     fn alive(&self, node: &str) -> bool {
         self.state.lock().unwrap().alive.contains(node)
+    }
+
+    /// The Zenoh id of the process that runs `node` (a remote node seen alive).
+    pub fn zid_of(&self, node: &str) -> Option<String> {
+        self.state.lock().unwrap().zids.get(node).cloned()
     }
 
     fn foreign(&self, node: &str) -> Option<String> {

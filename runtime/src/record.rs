@@ -8,6 +8,11 @@
 //! publish time are the message's `header.stamp_ns` (sensor time), sequence its
 //! `header.seq` (low 32 bits). Chunks are uncompressed.
 //!
+//! With `--format ros2` the file is a ROS 2 bag instead, as `ros2 bag record -s mcap`
+//! writes one (profile `ros2`, `cdr` messages, `ros2msg` schemas, topic `/node/port`):
+//! clouds as sensor_msgs/PointCloud2, tracks as visualization_msgs/MarkerArray, detections
+//! as vision_msgs/Detection3DArray. The encoding lives in the `ros2-msgs` crate.
+//!
 //! Taps on the links hand each message's bytes to a writer thread (the publisher never
 //! waits for JSON or the disk, unless the writer falls 4096 messages behind). The file is
 //! closed — summary and footer written — when the graph has ended, whether its sources ran
@@ -31,6 +36,15 @@ pub const KEY_KEY: &str = "runtime.key";
 const QUEUE: usize = 4096;
 const CHUNK_SIZE: u64 = 512 * 1024;
 
+/// How messages are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Our schemas as JSON with a JSON Schema.
+    Json,
+    /// A ROS 2 bag: CDR messages of ROS 2 types.
+    Ros2,
+}
+
 /// A link to record.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
@@ -51,7 +65,13 @@ fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option
         .map(|(_, o)| o)
 }
 
-fn recordable(schema: &str, version: u32) -> Result<(), String> {
+fn recordable(schema: &str, version: u32, format: Format) -> Result<(), String> {
+    if format == Format::Ros2 && ros2_msgs::bag::ros2_type(schema).is_none() {
+        return Err(format!(
+            "it carries `{schema}`, which has no ROS 2 message (these do: {}); record it with --format json",
+            ros2_msgs::bag::supported().join(", ")
+        ));
+    }
     match schemas::find(schema) {
         Some(ours) if ours.version == version => Ok(()),
         Some(ours) => Err(format!(
@@ -66,7 +86,7 @@ fn recordable(schema: &str, version: u32) -> Result<(), String> {
 
 /// Resolve `--links`: `node/port` entries (a leading `<graph>/` or `<graph>/<instance>/` is allowed), or `all` for
 /// every output of every node. Every problem is reported at once.
-pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
+pub fn select(plan: &Plan, wanted: &[String], format: Format) -> Result<Vec<Link>, String> {
     let graph = &plan.graph.graph.name;
     let instance = &plan.graph.graph.instance;
     let link = |node: &str, port: &crate::plugin::PortInfo| Link {
@@ -88,7 +108,7 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
     if wanted == ["all"] {
         for n in &plan.nodes {
             for port in &n.kind.outputs {
-                match recordable(&port.schema, port.version) {
+                match recordable(&port.schema, port.version, format) {
                     Ok(()) => links.push(link(&n.id, port)),
                     Err(why) => eprintln!(
                         "runtime: warning: --links all: not recording `{}/{}`: {why}",
@@ -141,7 +161,7 @@ pub fn select(plan: &Plan, wanted: &[String]) -> Result<Vec<Link>, String> {
             errors.push(format!("error: --links: `{w}`: node `{node}` ({}) has no output port `{port}`\n  fix: {fix}", n.kind.name));
             continue;
         };
-        if let Err(why) = recordable(&out.schema, out.version) {
+        if let Err(why) = recordable(&out.schema, out.version, format) {
             errors.push(format!("error: --links: `{w}`: cannot record it: {why}"));
             continue;
         }
@@ -168,7 +188,7 @@ pub struct ChannelReport {
     pub topic: String,
     pub schema: String,
     pub messages: u64,
-    /// JSON bytes written.
+    /// Message bytes written (JSON or CDR).
     pub bytes: u64,
 }
 
@@ -239,6 +259,7 @@ struct Writing {
     path: PathBuf,
     links: Vec<Link>,
     ids: Vec<u16>,
+    format: Format,
     reports: Vec<ChannelReport>,
     rejected: u64,
     warned: bool,
@@ -275,8 +296,16 @@ impl Writing {
             return self.warn_once(msg);
         }
         let decoded = schemas::header_of(schema, payload)
-            .and_then(|h| Ok((h, schemas::to_json_text(schema, version, payload)?)));
-        let (header, json) = match decoded {
+            .map_err(|e| e.to_string())
+            .and_then(|h| match self.format {
+                Format::Json => schemas::to_json_text(schema, version, payload)
+                    .map(|json| (h, json.into_bytes()))
+                    .map_err(|e| e.to_string()),
+                Format::Ros2 => {
+                    ros2_msgs::bag::to_cdr(schema, version, payload).map(|cdr| (h, cdr))
+                }
+            });
+        let (header, data) = match decoded {
             Ok(x) => x,
             Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
         };
@@ -289,10 +318,10 @@ impl Writing {
             log_time: header.stamp_ns,
             publish_time: header.stamp_ns,
         };
-        match self.writer.write_to_known_channel(&h, json.as_bytes()) {
+        match self.writer.write_to_known_channel(&h, &data) {
             Ok(()) => {
                 self.reports[i].messages += 1;
-                self.reports[i].bytes += json.len() as u64;
+                self.reports[i].bytes += data.len() as u64;
             }
             Err(e) => {
                 let msg = format!("cannot write {}: {}", self.path.display(), mcap_error(&e));
@@ -346,6 +375,7 @@ impl Recorder {
         links: Vec<Link>,
         plan: &Plan,
         graph_file: &Path,
+        format: Format,
     ) -> Result<Recorder, String> {
         let what = |e: &dyn std::fmt::Display| format!("-o {}: {e}", path.display());
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -356,7 +386,10 @@ impl Recorder {
         let options = mcap::WriteOptions::new()
             .compression(None)
             .chunk_size(Some(CHUNK_SIZE))
-            .profile("");
+            .profile(match format {
+                Format::Json => "",
+                Format::Ros2 => ros2_msgs::bag::PROFILE,
+            });
         let mut writer = options
             .create(BufWriter::new(file))
             .map_err(|e| what(&mcap_error(&e)))?;
@@ -382,8 +415,23 @@ impl Recorder {
             })
             .map_err(|e| what(&mcap_error(&e)))?;
         let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
+        let mut ros_schema_ids = BTreeMap::new();
         let mut ids = Vec::new();
         for l in &links {
+            if format == Format::Ros2 {
+                // Only the Zenoh key: the channel's schema is the ROS type, not ours.
+                let meta = BTreeMap::from([(KEY_KEY.to_string(), l.key.clone())]);
+                let id = ros2_msgs::bag::add_channel(
+                    &mut writer,
+                    &mut ros_schema_ids,
+                    &l.topic,
+                    &l.schema,
+                    &meta,
+                )
+                .map_err(|e| what(&e))?;
+                ids.push(id);
+                continue;
+            }
             let schema_id = match schema_ids.get(&l.schema) {
                 Some(&id) => id,
                 None => {
@@ -411,7 +459,10 @@ impl Recorder {
             .iter()
             .map(|l| ChannelReport {
                 topic: l.topic.clone(),
-                schema: format!("{}@v{}", l.schema, l.version),
+                schema: match (format, ros2_msgs::bag::ros2_type(&l.schema)) {
+                    (Format::Ros2, Some(ty)) => format!("{}@v{} as {ty}", l.schema, l.version),
+                    _ => format!("{}@v{}", l.schema, l.version),
+                },
                 ..Default::default()
             })
             .collect();
@@ -420,6 +471,7 @@ impl Recorder {
             path: path.to_path_buf(),
             links: links.clone(),
             ids,
+            format,
             reports,
             rejected: 0,
             warned: false,

@@ -34,6 +34,30 @@ pub fn data(schema: &str, version: u32, payload: &[u8]) -> Vec<u8> {
     buf
 }
 
+/// Length of a data message's encoding (envelope and payload).
+pub fn data_len(schema: &str, payload_len: usize) -> usize {
+    FIXED + schema.len() + payload_len
+}
+
+/// Encode a data message into `buf` (exactly [`data_len`] bytes, e.g. a shared-memory
+/// buffer), copying the payload once. Same bytes as [`data`].
+pub fn write_data(buf: &mut [u8], schema: &str, version: u32, payload: &[u8]) {
+    assert_eq!(
+        buf.len(),
+        data_len(schema, payload.len()),
+        "envelope buffer size"
+    );
+    let (head, rest) = buf.split_at_mut(FIXED);
+    head[0] = MAGIC;
+    head[1] = DATA;
+    head[2..10].copy_from_slice(&now_ns().to_le_bytes());
+    head[10..14].copy_from_slice(&version.to_le_bytes());
+    head[14..16].copy_from_slice(&(schema.len() as u16).to_le_bytes());
+    let (name, body) = rest.split_at_mut(schema.len());
+    name.copy_from_slice(schema.as_bytes());
+    body.copy_from_slice(payload);
+}
+
 pub fn end_of_stream() -> Vec<u8> {
     let mut buf = vec![MAGIC, EOS];
     buf.resize(FIXED, 0);
@@ -97,6 +121,22 @@ mod tests {
         assert_eq!((schema, version, payload), ("PointCloud", 1, &b"abc"[..]));
         assert!(sent_ns >= before && sent_ns <= now_ns());
         assert_eq!(decode(&end_of_stream()).unwrap(), Envelope::EndOfStream);
+    }
+
+    #[test]
+    fn write_data_gives_the_bytes_of_data() {
+        let payload: Vec<u8> = (0..5000u32).map(|i| (i * 7) as u8).collect();
+        let vec = data("PointCloud", 3, &payload);
+        let mut buf = vec![0u8; data_len("PointCloud", payload.len())];
+        write_data(&mut buf, "PointCloud", 3, &payload);
+        assert_eq!(buf.len(), vec.len());
+        // Equal but for the send time (bytes 2..10).
+        assert_eq!(buf[..2], vec[..2]);
+        assert_eq!(buf[10..], vec[10..]);
+        let Envelope::Data { sent_ns, .. } = decode(&buf).unwrap() else {
+            panic!()
+        };
+        assert!(sent_ns > 0);
     }
 
     #[test]

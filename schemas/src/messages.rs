@@ -108,6 +108,9 @@ pub const ROBUST_FEATURE_NAMES: [&str; N_FEATURES] = [
     "velocity_spread",
 ];
 
+/// Where both sets keep the cluster's point count (`n_points`), tied to the names by a test.
+pub const N_POINTS_INDEX: usize = 8;
+
 /// Which formulas filled [`ClusterFeature::values`]. A model names the features it was
 /// trained on (ONNX metadata `features`); `classify` compares them with the message's set
 /// and refuses a mismatch instead of answering from the wrong inputs.

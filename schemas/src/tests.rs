@@ -452,3 +452,9 @@ fn a_payload_claiming_a_huge_string_is_an_error_not_an_allocation() {
     };
     assert!(crate::encode(&too_big).is_err());
 }
+
+#[test]
+fn both_feature_sets_keep_the_point_count_at_n_points_index() {
+    assert_eq!(FEATURE_NAMES[N_POINTS_INDEX], "n_points");
+    assert_eq!(ROBUST_FEATURE_NAMES[N_POINTS_INDEX], "n_points");
+}

@@ -62,10 +62,10 @@ fn report_sets(d: &Path) -> Vec<String> {
     };
     let mut sets = Vec::new();
     for n in RECORDINGS {
-        sets.push(report(n, "count.config.json", "count"));
+        sets.push(report(n, "count.config.report", "count"));
         if n.starts_with("mars") {
             sets.push(report(n, "detections.config.report", "detections"));
-            sets.push(report(n, "tracks.config.json", "tracks"));
+            sets.push(report(n, "tracks.config.report", "tracks"));
         }
     }
     sets
@@ -102,8 +102,8 @@ fn real_recordings_keep_their_readme_figures() {
 /// The robust feature set (README "Paper or robust features"): on MARS subject 3 read with
 /// a wrong sensor block (raw intensity taken as dB, the radar declared 0.6 m higher) its
 /// models still find the person, where the paper set's lose 17 points of exact frames.
-/// Measured (exact / error / Human ids / coverage): mars3 misconfigured 0.781 / 0.196 m /
-/// 2 / 0.994, mars1 as configured 0.759 / 0.237 m / 1 / 0.995.
+/// Measured (exact / error / Human ids / coverage): mars3 misconfigured 0.821 / 0.197 m /
+/// 1 / 0.994, mars1 as configured 0.794 / 0.238 m / 1 / 0.995.
 #[test]
 fn robust_features_hold_on_a_misconfigured_recording() {
     if !real_data_present() {
@@ -121,14 +121,14 @@ fn robust_features_hold_on_a_misconfigured_recording() {
     }
     sets.extend(report_sets(d));
     let out = run("graphs/eval-real.yaml", &sets);
-    for (n, exact, err) in [("mars1", 0.74, 0.25), ("mars3", 0.76, 0.22)] {
+    for (n, exact, err) in [("mars1", 0.78, 0.25), ("mars3", 0.80, 0.21)] {
         let det = all_row(&d.join(format!("{n}-detections.json")));
         assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}\n{out}");
         assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
         let count = json(&d.join(format!("{n}-count.json")));
         assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: {count}");
         assert!(
-            f(&count, "human_ids") <= 3.0 && f(&count, "coverage") >= 0.95,
+            f(&count, "human_ids") <= 2.0 && f(&count, "coverage") >= 0.97,
             "{n}: {count}"
         );
     }
@@ -136,15 +136,15 @@ fn robust_features_hold_on_a_misconfigured_recording() {
 
 /// Measured by this test's run; the README's "Accuracy on real recordings" has the same
 /// run's figures.
-/// Measured (exact / error / ids / one-track / coverage): mars1 0.804 / 0.230 m / 1 /
-/// 1.000 / 1.000, mars3 0.813 / 0.201 m / 5 / 0.927 / 0.621, walk1 – / – / 8 / 0.664 /
-/// 0.662, walk6 – / – / 6 / 0.491 / 0.532, boxing1 – / – / 6 / 0.762 / 0.998.
+/// Measured (exact / error / ids / one-track / coverage): mars1 0.886 / 0.230 m / 1 /
+/// 1.000 / 1.000, mars3 0.943 / 0.199 m / 1 / 1.000 / 1.000, walk1 – / – / 3 / 0.749 /
+/// 0.806, walk6 – / – / 3 / 0.643 / 0.533, boxing1 – / – / 2 / 0.965 / 1.000.
 const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
-    ("mars1", 0.78, 0.25, 3.0, 0.95, 0.95),
-    ("mars3", 0.79, 0.22, 7.0, 0.90, 0.58),
-    ("walk1", 0.0, 9.0, 10.0, 0.62, 0.60),
-    ("walk6", 0.0, 9.0, 8.0, 0.45, 0.48),
-    ("boxing1", 0.0, 9.0, 8.0, 0.72, 0.95),
+    ("mars1", 0.87, 0.24, 1.0, 0.98, 0.98),
+    ("mars3", 0.93, 0.21, 1.0, 0.98, 0.98),
+    ("walk1", 0.0, 9.0, 4.0, 0.72, 0.78),
+    ("walk6", 0.0, 9.0, 4.0, 0.61, 0.50),
+    ("boxing1", 0.0, 9.0, 3.0, 0.94, 0.97),
 ];
 
 #[test]
@@ -154,9 +154,9 @@ fn simulated_tracking_keeps_its_readme_figures() {
     let report = dir.path().join("tracking.json");
     let sets = vec![
         "nodes.source.config.progress=false".to_string(),
-        format!("nodes.eval.config.json={}", report.display()),
+        format!("nodes.eval.config.report={}", report.display()),
         format!(
-            "nodes.eval-greedy.config.json={}",
+            "nodes.eval-greedy.config.report={}",
             dir.path().join("greedy.json").display()
         ),
         format!("compare.json={}", dir.path().join("compare.json").display()),
@@ -283,6 +283,40 @@ fn simulated_outdoor_lidar_keeps_its_readme_figures() {
 }
 
 /// graphs/eval-lidar-real.yaml with 30 frames per scene: mlp-varied's precision and recall
-/// (at least), the fixed room chain's precision (at most). Measured 0.896, 0.813, 0.325
-/// (the README's 100-frame run: 0.899, 0.827, 0.329).
-const SIM_OUTDOOR_LIDAR: (f64, f64, f64) = (0.87, 0.79, 0.40);
+/// (at least), the fixed room chain's precision (at most). Measured 0.928, 0.843, 0.325
+/// (the README's 100-frame run: 0.937, 0.854, 0.329).
+const SIM_OUTDOOR_LIDAR: (f64, f64, f64) = (0.91, 0.82, 0.40);
+
+/// The README's real-recording rows are `graphs/indoor-real.yaml`'s pipeline: every stage of
+/// every recording in `graphs/eval-real.yaml` has the plugin and config of its stage there,
+/// so tuning one graph and not the other fails here.
+#[test]
+fn eval_real_runs_the_stages_of_indoor_real() {
+    let graph = |name: &str| -> serde_yaml::Value {
+        let path = root().join("graphs").join(name);
+        serde_yaml::from_str(&std::fs::read_to_string(&path).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    let (indoor, eval) = (graph("indoor-real.yaml"), graph("eval-real.yaml"));
+    let null = serde_yaml::Value::Null;
+    for stage in ["denoise", "cluster", "features", "classify", "track"] {
+        let want = &indoor["nodes"][stage];
+        assert!(want.is_mapping(), "indoor-real has no node `{stage}`");
+        for n in RECORDINGS {
+            let got = &eval["nodes"][format!("{n}-{stage}").as_str()];
+            assert_eq!(got["plugin"], want["plugin"], "{n}-{stage}: plugin");
+            let config = |v: &serde_yaml::Value| {
+                if v["config"].is_null() {
+                    null.clone()
+                } else {
+                    v["config"].clone()
+                }
+            };
+            assert_eq!(
+                config(got),
+                config(want),
+                "{n}-{stage}: config differs from indoor-real's `{stage}`"
+            );
+        }
+    }
+}

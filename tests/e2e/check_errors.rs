@@ -381,3 +381,31 @@ fn bad_set_arguments() {
     );
     assert!(stderr(&o).contains("(from --set): nodes.source.queue.policy: unknown value `sometimes`; expected one of: block, drop-oldest"), "{}", all(&o));
 }
+
+/// Every graph the repository ships passes `runtime check` (plugins found, configs valid,
+/// links typed), so a renamed key or port cannot leave a graph that only fails when a user
+/// runs it.
+#[test]
+fn every_shipped_graph_passes_check() {
+    let mut graphs: Vec<PathBuf> = std::fs::read_dir(root().join("graphs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    graphs.sort();
+    assert!(graphs.len() >= 20, "graphs/ holds {} graphs", graphs.len());
+    let mut failed = Vec::new();
+    for g in &graphs {
+        let o = run_with_timeout(runtime().arg("check").arg(g), 120);
+        let text = all(&o);
+        if o.status.code() != Some(0) || !text.contains(": ok —") {
+            failed.push(format!("{}:\n{text}", g.display()));
+        }
+    }
+    assert!(
+        failed.is_empty(),
+        "{} graph(s) fail `runtime check`:\n{}",
+        failed.len(),
+        failed.join("\n")
+    );
+}

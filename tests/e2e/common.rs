@@ -111,6 +111,25 @@ pub fn spawn(cmd: &mut Command) -> std::process::Child {
         .expect("spawn runtime")
 }
 
+/// The child's exit status, or `None` after killing it when it runs longer than `secs`.
+pub fn wait_for_exit(
+    child: &mut std::process::Child,
+    secs: u64,
+) -> Option<std::process::ExitStatus> {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return Some(status);
+        }
+        if std::time::Instant::now() > deadline {
+            child.kill().ok();
+            child.wait().ok();
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 /// Wait for a child, reading its pipes on threads so a chatty child never blocks.
 pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
     use std::io::Read;
@@ -126,18 +145,7 @@ pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
         err_pipe.read_to_end(&mut v).ok();
         v
     });
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break Some(status);
-        }
-        if std::time::Instant::now() > deadline {
-            child.kill().ok();
-            child.wait().ok();
-            break None;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    };
+    let status = wait_for_exit(&mut child, secs);
     let output = Output {
         status: status.unwrap_or_else(|| child.wait().unwrap()),
         stdout: out_reader.join().unwrap(),

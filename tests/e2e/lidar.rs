@@ -26,7 +26,22 @@ fn run_lidar(out: &Path, extra: &[&str]) -> std::process::Output {
 fn the_lidar_graph_tracks_the_person_and_not_the_cart() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
-    let o = run_lidar(&out, &["--set", "nodes.source.config.frames=80"]);
+    let truth = dir.path().join("truth.jsonl");
+    let truth_path = format!("nodes.truth-log.config.path={}", truth.display());
+    let o = run_lidar(
+        &out,
+        &[
+            "--set",
+            "nodes.source.config.frames=80",
+            // The simulator's truth beside the tracks, to compare positions.
+            "--set",
+            "nodes.truth-log.plugin=jsonl-sink",
+            "--set",
+            "nodes.truth-log.inputs.in=source/truth",
+            "--set",
+            &truth_path,
+        ],
+    );
     let text = all(&o);
     assert!(o.status.success(), "{text}");
     let lines = read_jsonl(&out);
@@ -57,6 +72,45 @@ fn the_lidar_graph_tracks_the_person_and_not_the_cart() {
             assert_eq!(t["class"], "Human", "{t}");
         }
     }
+    // Where the truth puts them: a track within 0.5 m (x-y) of the person in the late
+    // scans where one is tracked, never one within 1 m of the cart, and a track far from
+    // both (measured: a 5-scan one at the room's edge, scans 39–43) in at most 5 scans.
+    let truths = read_jsonl(&truth);
+    assert_eq!(seqs(&truths), seqs(&lines), "a truth per scan");
+    let xy = |v: &serde_json::Value| [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()];
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let (mut on_person, mut stray) = (0, 0);
+    for (l, t) in late.iter().zip(&truths[40..]) {
+        let objects = t["msg"]["objects"].as_array().unwrap();
+        let of = |class: &str| {
+            let o: Vec<_> = objects.iter().filter(|o| o["class"] == class).collect();
+            assert_eq!(o.len(), 1, "one {class} in person-and-cart: {t}");
+            xy(&o[0]["position"])
+        };
+        let (person, cart) = (of("Human"), of("NonHuman"));
+        let tracks = l["msg"]["tracks"].as_array().unwrap();
+        let near = |p: [f64; 2], to: [f64; 2], d: f64| dist(p, to) <= d;
+        on_person += tracks
+            .iter()
+            .any(|tr| near(xy(&tr["position"]), person, 0.5)) as usize;
+        stray += tracks
+            .iter()
+            .any(|tr| !near(xy(&tr["position"]), person, 0.5)) as usize;
+        for tr in tracks {
+            assert!(
+                !near(xy(&tr["position"]), cart, 1.0),
+                "track {tr} is on the cart at {cart:?}"
+            );
+        }
+    }
+    assert!(
+        on_person >= 35,
+        "a track within 0.5 m of the person in {on_person} of the last 40 scans\n{text}"
+    );
+    assert!(
+        stray <= 5,
+        "a track away from the person in {stray} of the last 40 scans\n{text}"
+    );
     assert!(text.contains("xz-projection: 80 frames"), "{text}");
 }
 
@@ -166,7 +220,7 @@ fn the_real_lidar_graph_runs_the_shared_capture_as_it_stands() {
 
 /// Human detections `graphs/lidar-real.yaml` makes in the shared 2-scan VLP-16 capture
 /// (README "LiDAR on real scenes").
-const MAX_HUMANS_IN_SHARED_CAPTURE: usize = 3;
+const MAX_HUMANS_IN_SHARED_CAPTURE: usize = 1;
 
 #[test]
 fn the_real_lidar_graph_finds_the_simulated_street_walkers_with_the_source_swapped() {

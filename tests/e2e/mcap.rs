@@ -266,3 +266,209 @@ fn ctrl_c_closes_the_recording() {
         all(&o)
     );
 }
+
+/// `--format ros2`: a ROS 2 bag of the simulator's clouds. rosbags (when the Python of
+/// `RUNTIME_PYTHON` has it; required with `RUNTIME_REQUIRE_ROSBAGS=1`) reads it, and
+/// `mcap-source` replays it into the same JSON Lines as the simulator's (radar-sim's seq
+/// counts from 0 like a bag's message index, so even seq matches).
+#[test]
+fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("sim-ros2.mcap");
+    let (a, b) = (dir.path().join("a.jsonl"), dir.path().join("b.jsonl"));
+    let sim = graph(
+        dir.path(),
+        "sim.yaml",
+        &format!(
+            "name: sim\nnodes:\n  source:\n    plugin: radar-sim\n    config: {{ scenario: multi-02, frames: 20 }}\n  log:\n    plugin: jsonl-sink\n    inputs: {{ in: source/cloud }}\n    config: {{ path: {} }}\n",
+            a.display()
+        ),
+    );
+    let o = record(&sim, "source/truth", &bag, &["--format", "ros2"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("`GroundTruth`, which has no ROS 2 message")
+            && stderr(&o).contains("--format json"),
+        "{}",
+        all(&o)
+    );
+    let o = record(&sim, "source/cloud", &bag, &["--format", "ros2"]);
+    assert!(o.status.success(), "{}", all(&o));
+    assert!(
+        stdout(&o).contains("PointCloud@v1 as sensor_msgs/msg/PointCloud2"),
+        "{}",
+        all(&o)
+    );
+
+    let (summary, topics) = read_mcap(&bag);
+    assert_eq!(summary.channels.len(), 1);
+    let ch = summary.channels.values().next().unwrap();
+    assert_eq!(
+        (ch.topic.as_str(), ch.message_encoding.as_str()),
+        ("/source/cloud", "cdr")
+    );
+    let schema = ch.schema.as_ref().unwrap();
+    assert_eq!(
+        (schema.name.as_str(), schema.encoding.as_str()),
+        ("sensor_msgs/msg/PointCloud2", "ros2msg")
+    );
+    assert!(ch.metadata.contains_key("offered_qos_profiles"));
+    assert_eq!(topics["/source/cloud"].len(), 20);
+
+    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
+    let script = "import sys\nfrom rosbags.highlevel import AnyReader\nfrom pathlib import Path\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        print(c.topic, c.msgtype, t, m.width, m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)\n";
+    let has = std::process::Command::new(&python)
+        .args(["-c", "import rosbags"])
+        .output();
+    if has.as_ref().is_ok_and(|o| o.status.success()) {
+        let o = std::process::Command::new(&python)
+            .args(["-c", script])
+            .arg(&bag)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "rosbags cannot read the bag: {}",
+            all(&o)
+        );
+        let lines: Vec<String> = stdout(&o).lines().map(String::from).collect();
+        assert_eq!(lines.len(), 20, "{lines:?}");
+        for (line, (log_time, _, _)) in lines.iter().zip(&topics["/source/cloud"]) {
+            let f: Vec<&str> = line.split(' ').collect();
+            assert_eq!(f[..2], ["/source/cloud", "sensor_msgs/msg/PointCloud2"]);
+            assert_eq!(
+                (f[2].parse::<u64>().unwrap(), f[4].parse::<u64>().unwrap()),
+                (*log_time, *log_time)
+            );
+        }
+    } else {
+        assert!(
+            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
+            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
+        );
+        eprintln!(
+            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
+        );
+    }
+
+    let replay = graph(
+        dir.path(),
+        "replay.yaml",
+        &format!(
+            "name: replay\nnodes:\n  source:\n    plugin: mcap-source\n    config: {{ path: {}, speed: max }}\n  log:\n    plugin: jsonl-sink\n    inputs: {{ in: source/cloud }}\n    config: {{ path: {} }}\n",
+            bag.display(),
+            b.display()
+        ),
+    );
+    let mut cmd = runtime();
+    cmd.args(["run", "--speed", "max"]).arg(&replay);
+    let o = run_with_timeout(&mut cmd, 120);
+    assert!(o.status.success(), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("20 messages replayed in log-time order (cloud 20 ← /source/cloud)"),
+        "{}",
+        all(&o)
+    );
+    let (x, y) = (
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap(),
+    );
+    assert_eq!(x.lines().count(), 20);
+    assert!(
+        x == y,
+        "the replayed bag's clouds differ from the simulator's:\n{x}\n---\n{y}"
+    );
+}
+
+/// The indoor graph's clouds, tracks and detections as a ROS 2 bag: three ROS types,
+/// every message decoded by rosbags with the bag's own definitions.
+#[test]
+fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("indoor-ros2.mcap");
+    let log = format!(
+        "nodes.log.config.path={}",
+        dir.path().join("indoor.jsonl").display()
+    );
+    let args = [
+        "--format",
+        "ros2",
+        "--set",
+        "zenoh.listen=[]",
+        "--set",
+        &log,
+        "--set",
+        "nodes.viewer.config.port=0",
+        "--set",
+        "nodes.source.config.frames=30",
+    ];
+    let links = "source/cloud,track/tracks,classify/detections";
+    let o = record(Path::new("graphs/indoor.yaml"), links, &bag, &args);
+    assert!(o.status.success(), "{}", all(&o));
+    let (summary, topics) = read_mcap(&bag);
+    let mut types: Vec<(String, String, String)> = summary
+        .channels
+        .values()
+        .map(|c| {
+            let s = c.schema.as_ref().unwrap();
+            (c.topic.clone(), s.name.clone(), s.encoding.clone())
+        })
+        .collect();
+    types.sort();
+    let want = [
+        ("/classify/detections", "vision_msgs/msg/Detection3DArray"),
+        ("/source/cloud", "sensor_msgs/msg/PointCloud2"),
+        ("/track/tracks", "visualization_msgs/msg/MarkerArray"),
+    ];
+    for ((topic, name, encoding), (t, n)) in types.iter().zip(want) {
+        assert_eq!(
+            (topic.as_str(), name.as_str(), encoding.as_str()),
+            (t, n, "ros2msg")
+        );
+        assert_eq!(topics[topic].len(), 30, "{topic}");
+    }
+
+    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
+    let has = std::process::Command::new(&python)
+        .args(["-c", "import rosbags"])
+        .output();
+    if !has.as_ref().is_ok_and(|o| o.status.success()) {
+        assert!(
+            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
+            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
+        );
+        eprintln!(
+            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
+        );
+        return;
+    }
+    // Per topic: messages, and markers / detections in all of them.
+    let script = "import sys\nfrom collections import Counter\nfrom pathlib import Path\nfrom rosbags.highlevel import AnyReader\nn, items = Counter(), Counter()\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        n[c.topic] += 1\n        items[c.topic] += len(getattr(m, 'markers', getattr(m, 'detections', [])))\nfor t in sorted(n):\n    print(t, n[t], items[t])\n";
+    let o = std::process::Command::new(&python)
+        .args(["-c", script])
+        .arg(&bag)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "rosbags cannot read the bag: {}",
+        all(&o)
+    );
+    let lines: Vec<Vec<String>> = stdout(&o)
+        .lines()
+        .map(|l| l.split(' ').map(String::from).collect())
+        .collect();
+    assert_eq!(lines.len(), 3, "{lines:?}");
+    for l in &lines {
+        assert_eq!(l[1], "30", "{lines:?}");
+    }
+    // At least the DELETEALL marker per frame, and some tracks and detections.
+    assert!(
+        lines[0][2].parse::<u32>().unwrap() > 0,
+        "no detections: {lines:?}"
+    );
+    assert!(
+        lines[2][2].parse::<u32>().unwrap() > 30,
+        "no track markers: {lines:?}"
+    );
+}

@@ -10,6 +10,7 @@
 
 pub mod history;
 pub mod library;
+pub mod merge;
 pub mod model;
 pub mod models_dir;
 pub mod unknown;
@@ -47,6 +48,8 @@ pub struct Config {
     /// A cluster with a feature beyond the model's training range by more than this
     /// many range widths is classed Unknown; `None`: never.
     pub unknown_margin: Option<f32>,
+    /// Per class, the x/y distance within which detections are one object (see [`merge`]).
+    pub merge: merge::MergeDistance,
 }
 
 impl Default for Config {
@@ -59,6 +62,7 @@ impl Default for Config {
             forget_frames: 5,
             threads: 1,
             unknown_margin: Some(0.5),
+            merge: merge::MergeDistance::default(),
         }
     }
 }
@@ -88,6 +92,11 @@ pub struct Classify {
     batch: Vec<f32>,
     /// Out-of-training-range clusters become Unknown (models with ranges only).
     gate: Option<unknown::RangeGate>,
+    merge: merge::MergeDistance,
+    /// Reused between frames: each detection's cluster point count, the merge's weights.
+    weights: Vec<f32>,
+    /// Detections absorbed into another of their class, over the run.
+    merged: u64,
 }
 
 impl Classify {
@@ -146,6 +155,9 @@ impl Classify {
             classes,
             batch: Vec::new(),
             gate,
+            merge: config.merge,
+            weights: Vec::new(),
+            merged: 0,
         })
     }
 
@@ -163,7 +175,13 @@ impl Classify {
         self.histories.as_ref().map_or(0, Histories::len)
     }
 
-    /// One frame: a detection per cluster, in the clusters' order.
+    /// Detections absorbed by the `merge` rule so far.
+    pub fn merged(&self) -> u64 {
+        self.merged
+    }
+
+    /// One frame: a detection per cluster, in the clusters' order, then those of one class
+    /// within its `merge` distance joined into one.
     pub fn classify(&mut self, features: &ClusterFeatures) -> Result<Detections, NodeError> {
         let clusters = &features.clusters;
         if let Some(trained) = self
@@ -209,7 +227,7 @@ impl Classify {
         }
         let scores = self.model.scores(clusters.len(), &self.batch)?;
         let n_classes = self.classes.len();
-        let detections = clusters
+        let mut detections: Vec<Detection> = clusters
             .iter()
             .zip(scores.chunks_exact(n_classes))
             .map(|(c, row)| {
@@ -237,6 +255,14 @@ impl Classify {
                 }
             })
             .collect();
+        self.weights.clear();
+        // Both feature sets keep the cluster's point count at the same index.
+        self.weights.extend(
+            clusters
+                .iter()
+                .map(|c| c.values[runtime_sdk::schemas::N_POINTS_INDEX]),
+        );
+        self.merged += merge::merge_nearby(&mut detections, &mut self.weights, &self.merge) as u64;
         Ok(Detections {
             header: features.header.clone(),
             detections,
@@ -282,6 +308,10 @@ impl Node for Classify {
                 "unknown_margin",
                 "a cluster with a feature beyond the model's training range (metadata feature_min/max) by more than this many range widths is classed Unknown (counted, explained once); null = never; >= 0",
             ),
+            (
+                "merge",
+                "{ human, drone, other }: detections of one class whose centres lie within this x/y distance (m) are one object (a raised arm split off the body), placed at the point-weighted mean; 0 = off; default { human: 0.9, drone: 0, other: 0 }",
+            ),
         ]
     }
     fn validate(c: &Config) -> Result<(), NodeError> {
@@ -309,7 +339,7 @@ impl Node for Classify {
                 "config.unknown_margin: {m} must be a finite number >= 0, or null (off)"
             )));
         }
-        Ok(())
+        c.merge.check().map_err(NodeError::new)
     }
     fn new(config: Config) -> Result<Self, NodeError> {
         let lookup = library::Lookup::from_process(config.ort_library.as_deref());
@@ -323,6 +353,12 @@ impl Node for Classify {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(summary) = self.gate.as_ref().and_then(unknown::RangeGate::summary) {
             eprintln!("classify: {summary}");
+        }
+        if self.merged > 0 {
+            eprintln!(
+                "classify: {} detections joined another of their class within `merge` distance (one object split into clusters)",
+                self.merged
+            );
         }
         Ok(())
     }

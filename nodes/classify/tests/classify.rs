@@ -570,6 +570,12 @@ fn the_trained_models_load_when_present() {
     for name in node_classify::NAMED_MODELS {
         let config = Config {
             model: name.into(),
+            // One detection per cluster: five() places its clusters close together.
+            merge: node_classify::merge::MergeDistance {
+                human: 0.0,
+                drone: 0.0,
+                other: 0.0,
+            },
             ..Config::default()
         };
         if !config.model_path().is_file() {

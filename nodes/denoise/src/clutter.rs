@@ -7,6 +7,20 @@
 //! one where a moving point was seen in the last `protect_frames` frames is never static,
 //! so a walker who halts keeps their points for that long (a real radar's person standing
 //! still shows some doppler now and then — breathing, arms — which renews it).
+//!
+//! Protection has a cost on real boards: a fixed reflector (a lamp, a ceiling fitting, a
+//! multipath ghost of the mount) that a walker passes turns into a Human cluster while
+//! the walker is near, and one that fades for a few frames needs `min_hits` frames again
+//! when it returns (RadHAR train_walk_1: two such spots, present in 500–595 of 600 frames,
+//! gave 5 of its 8 Human track ids). With `background_frames` > 0 a cell that was static
+//! and unprotected is remembered as background for that many frames: its low-doppler
+//! points stay clutter while a walker is near and from the first frame they come back.
+//! Only cells that became static before any motion came near are remembered, so a person
+//! who stops is still protected; one who stands still long enough to fade joins the
+//! background like furniture (their moving points are never removed). Until the window
+//! is full, a cell then needs hits in proportion to the frames seen (at least 2), so a
+//! reflector present from the first frame is not a Human cluster for the first
+//! `min_hits` frames.
 
 use runtime_sdk::schemas::Point;
 use std::collections::{HashMap, VecDeque};
@@ -27,6 +41,10 @@ pub struct StaticClutter {
     protect_frames: u64,
     /// Per cell: the frame a moving point was last in it (only with `protect_frames` > 0).
     moving: HashMap<Cell, u64>,
+    background_frames: u64,
+    /// Per cell: the last frame it was static as background (only with
+    /// `background_frames` > 0).
+    background: HashMap<Cell, u64>,
     frame_no: u64,
 }
 
@@ -42,8 +60,21 @@ impl StaticClutter {
             hits: HashMap::new(),
             protect_frames: 0,
             moving: HashMap::new(),
+            background_frames: 0,
+            background: HashMap::new(),
             frame_no: 0,
         }
+    }
+
+    /// Cells found static while unprotected stay clutter for this many frames (0 = off).
+    pub fn remembering(mut self, frames: u64) -> Self {
+        self.background_frames = frames;
+        self
+    }
+
+    /// Cells remembered as background now.
+    pub fn background_cells(&self) -> usize {
+        self.background.len()
     }
 
     /// Cells near a moving point stay non-static for this many frames (0 = off).
@@ -79,9 +110,9 @@ impl StaticClutter {
     /// One frame (every frame counts, an empty one too): `true` for each point that is
     /// static clutter. Points are expected finite (the gate removes the others).
     pub fn frame(&mut self, points: &[Point]) -> Vec<bool> {
+        self.frame_no += 1;
+        let now = self.frame_no;
         if self.protect_frames > 0 {
-            self.frame_no += 1;
-            let now = self.frame_no;
             let moving: Vec<Cell> = points
                 .iter()
                 .filter(|p| !self.is_slow(p))
@@ -116,15 +147,36 @@ impl StaticClutter {
                 }
             }
         }
-        points
-            .iter()
-            .map(|p| {
-                let c = self.cell_of(p);
-                self.is_slow(p)
-                    && self.hits.get(&c).is_some_and(|&n| n >= self.min_hits)
-                    && !self.protected(c)
-            })
-            .collect()
+        if self.background_frames > 0 {
+            let keep = self.background_frames;
+            self.background.retain(|_, last| now - *last < keep);
+        }
+        // With a background memory, a reflector is known from the stream's second frame:
+        // until the window is full, a cell needs proportionally fewer hits (at least 2).
+        let needed = if self.background_frames > 0 && self.history.len() < self.window {
+            (self.min_hits * self.history.len())
+                .div_ceil(self.window)
+                .max(2)
+                .min(self.min_hits)
+        } else {
+            self.min_hits
+        };
+        let mut flags = Vec::with_capacity(points.len());
+        for p in points {
+            if !self.is_slow(p) {
+                flags.push(false);
+                continue;
+            }
+            let c = self.cell_of(p);
+            let established = self.hits.get(&c).is_some_and(|&n| n >= needed);
+            let background = self.background.contains_key(&c);
+            let clutter = (established && !self.protected(c)) || background;
+            if clutter && established && self.background_frames > 0 {
+                self.background.insert(c, now);
+            }
+            flags.push(clutter);
+        }
+        flags
     }
 
     /// Frames remembered (at most `window`).

@@ -1,5 +1,6 @@
 //! The `denoise` node's config: one flat struct, one group of keys per stage.
 
+use runtime_sdk::checks::{count_in, finite, non_negative, ordered, positive};
 use runtime_sdk::scene::Scene;
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +42,7 @@ pub struct DenoiseConfig {
     pub clutter_window: usize,
     pub clutter_min_hits: usize,
     pub clutter_protect_frames: u64,
+    pub clutter_background_frames: u64,
     pub voxel_leaf: f32,
     pub outlier: OutlierMode,
     pub k: usize,
@@ -71,6 +73,7 @@ impl Default for DenoiseConfig {
             clutter_window: 20,
             clutter_min_hits: 10,
             clutter_protect_frames: 0,
+            clutter_background_frames: 0,
             voxel_leaf: 0.0,
             outlier: OutlierMode::Radius,
             k: 4,
@@ -123,6 +126,10 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
         "clutter: a cell next to one that held a moving point in the last N frames is never static (a person who stops keeps their points); 0 = off",
     ),
     (
+        "clutter_background_frames",
+        "clutter: a cell found static while unprotected stays clutter for N frames, also while a walker is near and when its points return after a gap (fixed reflectors on real boards); 0 = off",
+    ),
+    (
         "voxel_leaf",
         "stage 3: voxel size (m) for centroid downsampling; 0 = off",
     ),
@@ -145,57 +152,6 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
         "clouds and truths waiting for their partner (each buffer); oldest evicted; >= 1",
     ),
 ];
-
-fn finite(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(format!("config.{key}: must be finite (got {value})"))
-    }
-}
-
-fn non_negative(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and >= 0 (got {value})"
-        ))
-    }
-}
-
-fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and > 0 (got {value})"
-        ))
-    }
-}
-
-/// `min <= max`, both finite; the error names the max key.
-fn ordered(min_key: &str, min: f32, max_key: &str, max: f32) -> Result<(), String> {
-    finite(min_key, min)?;
-    finite(max_key, max)?;
-    if min <= max {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{max_key}: must be >= {min_key} (got {max} < {min})"
-        ))
-    }
-}
-
-fn count_in(key: &str, value: usize, low: usize, high: usize) -> Result<(), String> {
-    if (low..=high).contains(&value) {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be within {low}..={high} (got {value})"
-        ))
-    }
-}
 
 impl DenoiseConfig {
     /// Every key is checked, also those of disabled stages, so that a typo'd value

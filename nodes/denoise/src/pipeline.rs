@@ -62,6 +62,7 @@ impl Pipeline {
                 c.clutter_min_hits,
             )
             .protecting(c.clutter_protect_frames)
+            .remembering(c.clutter_background_frames)
         });
         let outlier = match c.outlier {
             OutlierMode::None => Outlier::None,

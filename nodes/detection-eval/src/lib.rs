@@ -14,60 +14,53 @@ mod tests;
 
 use config::{CONFIG_DOCS, DetectionEvalConfig};
 use evaluator::Evaluator;
+use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
-use std::path::Path;
 
-pub struct DetectionEval {
-    config: DetectionEvalConfig,
-    eval: Evaluator,
+/// The node: the SDK's evaluator sink around [`Evaluator`].
+pub type DetectionEval = EvalSink<Evaluator>;
+
+impl EvalReport for report::Report {
+    fn table(&self) -> String {
+        report::Report::table(self)
+    }
+    fn metrics(&self) -> Metrics {
+        report::Report::metrics(self)
+    }
 }
 
-impl Node for DetectionEval {
+impl Scorer for Evaluator {
     type Config = DetectionEvalConfig;
+    type Item = Detections;
+    type Report = report::Report;
     const KIND: &'static str = "detection-eval";
     const DESCRIPTION: &'static str = "scores detections of one class against ground truth (joined by seq): TP/FP/FN, precision, recall, F1, error, confusions per scenario";
+    const ITEM_PORT: &'static str = "detections";
 
-    fn inputs() -> Vec<Port> {
-        vec![
-            Port::of::<Detections>("detections"),
-            Port::of::<GroundTruth>("truth"),
-        ]
-    }
-    fn outputs() -> Vec<Port> {
-        // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
-        vec![Port::of::<Metrics>("metrics")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         CONFIG_DOCS.to_vec()
     }
     fn validate(config: &DetectionEvalConfig) -> Result<(), NodeError> {
         config.validate()
     }
-    fn new(mut config: DetectionEvalConfig) -> Result<Self, NodeError> {
-        config.validate()?;
-        if config.label.is_empty() {
-            config.label = Self::KIND.into();
-        }
-        let eval = Evaluator::new(config.settings());
-        Ok(DetectionEval { config, eval })
+    fn new(config: &DetectionEvalConfig) -> Self {
+        Evaluator::new(config.settings())
     }
-    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        match input.port {
-            "detections" => self.eval.push_detections(input.decode()?),
-            "truth" => self.eval.push_truth(input.decode()?),
-            other => return Err(NodeError::new(format!("no input port `{other}`"))),
-        };
-        Ok(())
+    fn report_to(c: &DetectionEvalConfig) -> ReportTo<'_> {
+        ReportTo {
+            label: &c.label,
+            print: c.print,
+            report: &c.report,
+        }
     }
-    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let report = self.eval.report(&self.config.label);
-        if self.config.print {
-            print!("{}", report.table());
-        }
-        if !self.config.report.is_empty() {
-            runtime_sdk::write_json_report("report", Path::new(&self.config.report), &report)?;
-        }
-        out.send("metrics", &report.metrics())
+    fn push_item(&mut self, d: Detections) {
+        self.push_detections(d);
+    }
+    fn push_truth(&mut self, t: GroundTruth) {
+        Evaluator::push_truth(self, t);
+    }
+    fn report(&self, label: &str) -> report::Report {
+        Evaluator::report(self, label)
     }
 }
 

@@ -6,9 +6,9 @@ pub mod evaluator;
 pub mod metrics;
 
 use evaluator::Evaluator;
+use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -17,7 +17,9 @@ pub struct ClusterEvalConfig {
     pub min_recall: f64,
     pub min_purity: f64,
     pub min_object_points: usize,
-    pub json: String,
+    /// Also write the report as JSON here (`json` is the old name of the key).
+    #[serde(alias = "json")]
+    pub report: String,
     pub max_pending: usize,
     pub print: bool,
 }
@@ -29,7 +31,7 @@ impl Default for ClusterEvalConfig {
             min_recall: 0.8,
             min_purity: 0.8,
             min_object_points: 3,
-            json: String::new(),
+            report: String::new(),
             max_pending: 1000,
             print: true,
         }
@@ -52,8 +54,8 @@ impl ClusterEvalConfig {
             "objects with fewer points are \"don't care\" in the detectable accuracy (det. %); 0 or 1 = none",
         ),
         (
-            "json",
-            "also write the table as JSON to this path (empty = off; parent dirs are created)",
+            "report",
+            "also write the table as JSON to this path (empty = off; parent dirs are created; `json` is accepted too)",
         ),
         (
             "max_pending",
@@ -83,63 +85,52 @@ impl ClusterEvalConfig {
     }
 }
 
-/// Writes `report` as pretty JSON to `path`, creating parent directories.
-pub fn write_json(path: &Path, report: &evaluator::Report) -> Result<(), NodeError> {
-    runtime_sdk::write_json_report("json", path, report)
+/// The `cluster-eval` node: the SDK's evaluator sink around [`Evaluator`].
+pub type ClusterEval = EvalSink<Evaluator>;
+
+impl EvalReport for evaluator::Report {
+    fn table(&self) -> String {
+        evaluator::Report::table(self)
+    }
+    fn metrics(&self) -> Metrics {
+        evaluator::Report::metrics(self)
+    }
 }
 
-pub struct ClusterEval {
-    config: ClusterEvalConfig,
-    eval: Evaluator,
-}
-
-impl Node for ClusterEval {
+impl Scorer for Evaluator {
     type Config = ClusterEvalConfig;
+    type Item = ClusteredCloud;
+    type Report = evaluator::Report;
     const KIND: &'static str = "cluster-eval";
     const DESCRIPTION: &'static str = "scores clusters against ground truth (joined by seq): frame accuracy, ARI, V-measure per scenario type";
+    const ITEM_PORT: &'static str = "clusters";
 
-    fn inputs() -> Vec<Port> {
-        vec![
-            Port::of::<ClusteredCloud>("clusters"),
-            Port::of::<GroundTruth>("truth"),
-        ]
-    }
-    fn outputs() -> Vec<Port> {
-        // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
-        vec![Port::of::<Metrics>("metrics")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         ClusterEvalConfig::DOCS.to_vec()
     }
     fn validate(config: &ClusterEvalConfig) -> Result<(), NodeError> {
         config.check()
     }
-    fn new(mut config: ClusterEvalConfig) -> Result<Self, NodeError> {
-        config.check()?;
-        if config.label.is_empty() {
-            config.label = Self::KIND.into();
-        }
-        let mut eval = Evaluator::new(config.min_recall, config.min_purity, config.max_pending);
-        eval.min_object_points = config.min_object_points;
-        Ok(ClusterEval { config, eval })
+    fn new(c: &ClusterEvalConfig) -> Self {
+        let mut eval = Evaluator::new(c.min_recall, c.min_purity, c.max_pending);
+        eval.min_object_points = c.min_object_points;
+        eval
     }
-    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        match input.port {
-            "clusters" => self.eval.push_clusters(input.decode()?),
-            "truth" => self.eval.push_truth(input.decode()?),
-            other => return Err(NodeError::new(format!("no input port `{other}`"))),
-        };
-        Ok(())
+    fn report_to(c: &ClusterEvalConfig) -> ReportTo<'_> {
+        ReportTo {
+            label: &c.label,
+            print: c.print,
+            report: &c.report,
+        }
     }
-    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let report = self.eval.report(&self.config.label);
-        if self.config.print {
-            print!("{}", report.table());
-        }
-        if !self.config.json.is_empty() {
-            write_json(Path::new(&self.config.json), &report)?;
-        }
-        out.send("metrics", &report.metrics())
+    fn push_item(&mut self, c: ClusteredCloud) {
+        self.push_clusters(c);
+    }
+    fn push_truth(&mut self, t: GroundTruth) {
+        Evaluator::push_truth(self, t);
+    }
+    fn report(&self, label: &str) -> evaluator::Report {
+        Evaluator::report(self, label)
     }
 }
 
@@ -171,6 +162,8 @@ mod tests {
             .check()
             .is_ok()
         );
+        let old: ClusterEvalConfig = serde_json::from_str(r#"{"json": "a.json"}"#).unwrap();
+        assert_eq!(old.report, "a.json", "the old key name still reads");
         let documented: Vec<&str> = ClusterEval::config_docs().iter().map(|d| d.0).collect();
         assert_eq!(
             documented,
@@ -179,7 +172,7 @@ mod tests {
                 "min_recall",
                 "min_purity",
                 "min_object_points",
-                "json",
+                "report",
                 "max_pending",
                 "print"
             ]
@@ -191,13 +184,15 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("cluster-eval-test-{}", std::process::id()));
         let path = dir.join("a/b/report.json");
         let report = Evaluator::new(0.8, 0.8, 10).report("x");
-        write_json(&path, &report).unwrap();
+        runtime_sdk::write_json_report("report", &path, &report).unwrap();
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         assert_eq!(v["rows"][0]["scenario"], "all");
         // A file where a directory is needed: the error names the path.
         let blocked = path.join("nested.json");
-        let err = write_json(&blocked, &report).unwrap_err().to_string();
+        let err = runtime_sdk::write_json_report("report", &blocked, &report)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(&blocked.display().to_string()), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -6,7 +6,7 @@ use crate::csv::{self, Row};
 use crate::labels::{NOISE, class_label, majorities};
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, FeatureSet, GroundTruth};
-use runtime_sdk::truth::{ClusterFrame, ClusterJoin};
+use runtime_sdk::truth::{ClusterFrame, ClusterJoin, LabelTally};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -21,12 +21,7 @@ pub struct Dataset<W: Write> {
     /// the stream ends without one). A later frame of another set is an error, not a
     /// file whose columns lie.
     header: Option<FeatureSet>,
-    pub rows: u64,
-    pub frames: u64,
-    /// Rows per label −1, 0, 1 (index label + 1).
-    pub balance: [u64; 3],
-    /// Rows whose majority object has no drone / human class (written with label −1).
-    pub unclassed: u64,
+    pub tally: LabelTally,
 }
 
 impl Dataset<BufWriter<File>> {
@@ -63,10 +58,7 @@ impl<W: Write> Dataset<W> {
             join: ClusterJoin::new(max_pending),
             label_distance: 0.6,
             header: None,
-            rows: 0,
-            frames: 0,
-            balance: [0; 3],
-            unclassed: 0,
+            tally: LabelTally::default(),
         })
     }
 
@@ -103,34 +95,12 @@ impl<W: Write> Dataset<W> {
     }
 
     pub fn summary(&self) -> String {
-        let mut s = format!(
-            "{}: {} rows from {} frames\n",
-            self.name, self.rows, self.frames
-        );
-        for (i, name) in ["noise", "drone", "human"].iter().enumerate() {
-            let n = self.balance[i];
-            let pct = if self.rows == 0 {
-                0.0
-            } else {
-                n as f64 * 100.0 / self.rows as f64
-            };
-            s += &format!(
-                "  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n",
-                i as i32 - 1
-            );
-        }
-        s += &format!(
-            "  evicted: {}, unmatched at end: {}\n",
+        self.tally.summary(
+            &self.name,
+            ["noise", "drone", "human"],
             self.join.evicted,
-            self.join.pending()
-        );
-        if self.unclassed > 0 {
-            s += &format!(
-                "  {} rows of objects that are neither drone nor human (label -1)\n",
-                self.unclassed
-            );
-        }
-        s
+            self.join.pending(),
+        )
     }
 
     fn io_error(&self, e: std::io::Error) -> NodeError {
@@ -199,7 +169,7 @@ impl<W: Write> Dataset<W> {
                 )));
             };
             let label = class_label(&truth, m.object_id).unwrap_or_else(|| {
-                self.unclassed += 1;
+                self.tally.unclassed += 1;
                 NOISE
             });
             let row = Row {
@@ -213,16 +183,9 @@ impl<W: Write> Dataset<W> {
                 values: &feature.values,
             };
             writeln!(self.writer, "{}", csv::line(&row)).map_err(|e| self.io_error(e))?;
-            self.rows += 1;
-            // label is −1, 0 or 1 by construction; `get_mut` keeps that from ever panicking.
-            if let Some(n) = usize::try_from(label + 1)
-                .ok()
-                .and_then(|i| self.balance.get_mut(i))
-            {
-                *n += 1;
-            }
+            self.tally.row(label);
         }
-        self.frames += 1;
+        self.tally.frames += 1;
         Ok(())
     }
 }

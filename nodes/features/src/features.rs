@@ -9,7 +9,7 @@ pub const CENTER_X: usize = 0;
 pub const EXTENT_X: usize = 3;
 pub const MEAN_POWER: usize = 6;
 pub const MEAN_VELOCITY: usize = 7;
-pub const N_POINTS: usize = 8;
+pub const N_POINTS: usize = runtime_sdk::schemas::N_POINTS_INDEX;
 pub const VELOCITY_SPREAD: usize = 9;
 
 /// A point takes part in features (and in dataset labelling) only when every field is

@@ -18,7 +18,7 @@ pub const SPREAD_MINOR: usize = 4;
 pub const SPREAD_Z: usize = 5;
 pub const POWER_RANK: usize = 6;
 pub const MEAN_SPEED: usize = 7;
-pub const N_POINTS: usize = 8;
+pub const N_POINTS: usize = runtime_sdk::schemas::N_POINTS_INDEX;
 pub const VELOCITY_SPREAD: usize = 9;
 
 /// Powers of the frame's finite points, sorted, to rank a point's power among them.

@@ -1,6 +1,7 @@
 //! The four kinds' configs. Every key is validated; errors name the key
 //! (`config.max_distance: must be finite and > 0 (got -1)`), unknown keys are errors.
 
+use runtime_sdk::checks::{count_in, positive};
 use serde::{Deserialize, Serialize};
 
 /// LiDAR frames are large (10⁵ points): a truth that never comes should not pin a
@@ -198,27 +199,7 @@ pub const REGION_DOCS: &[(&str, &str)] = &[
     ),
 ];
 
-fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and > 0 (got {value})"
-        ))
-    }
-}
-
 fn within(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
-    if (low..=high).contains(&value) {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be within {low}..={high} (got {value})"
-        ))
-    }
-}
-
-fn count_in(key: &str, value: usize, low: usize, high: usize) -> Result<(), String> {
     if (low..=high).contains(&value) {
         Ok(())
     } else {

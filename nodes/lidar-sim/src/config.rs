@@ -3,6 +3,7 @@
 
 use crate::scenario::{self, Scenario};
 use crate::scene::{BACK_WALL, standard_furniture};
+use runtime_sdk::checks::{in_range, positive};
 use serde::{Deserialize, Serialize};
 
 /// More rays than this per frame is a typo in `azimuth_resolution_deg` or `rings`, not a
@@ -156,26 +157,6 @@ pub const PRESETS: &[(&str, usize, f32, f32)] = &[
     ("hdl64", 64, -24.9, 2.0),
     ("os1-64", 64, -22.5, 22.5),
 ];
-
-fn in_range(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
-    if value.is_finite() && (low..=high).contains(&value) {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be within {low}..={high} (got {value})"
-        ))
-    }
-}
-
-fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and > 0 (got {value})"
-        ))
-    }
-}
 
 impl LidarSimConfig {
     /// The scenarios this config plays, with their catalogue index, in order.

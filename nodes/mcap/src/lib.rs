@@ -13,6 +13,8 @@ pub mod reader;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_ros2;
 
 pub use config::{McapSourceConfig, Speed};
 

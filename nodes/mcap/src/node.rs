@@ -100,7 +100,7 @@ impl McapSource {
 impl Node for McapSource {
     type Config = McapSourceConfig;
     const KIND: &'static str = "mcap-source";
-    const DESCRIPTION: &'static str = "replays an MCAP recording (from `runtime record`) at recorded or max speed, one output per schema";
+    const DESCRIPTION: &'static str = "replays an MCAP recording (from `runtime record`, or the PointCloud2 topics of a ROS 2 bag) at recorded or max speed, one output per schema";
 
     fn outputs() -> Vec<Port> {
         ports()

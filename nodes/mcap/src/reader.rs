@@ -11,8 +11,8 @@ use mcap::sans_io::{
     IndexedReadEvent, IndexedReader, SummaryReadEvent, SummaryReader, SummaryReaderOptions,
 };
 use mcap::{McapError, Summary};
-use runtime_sdk::schemas::{self, SchemaId};
-use std::collections::BTreeMap;
+use runtime_sdk::schemas::{self, Message, PointCloud, SchemaId};
+use std::collections::{BTreeMap, BTreeSet};
 use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
@@ -22,6 +22,9 @@ pub const SCHEMA_KEY: &str = "runtime.schema";
 pub const VERSION_KEY: &str = "runtime.version";
 /// The message encoding of recorded channels.
 pub const ENCODING: &str = "json";
+/// The message encoding of ROS 2 bags; of their types, PointCloud2 is replayed.
+pub const CDR: &str = ros2_msgs::bag::MESSAGE_ENCODING;
+pub const ROS_CLOUD: &str = ros2_msgs::cloud::TYPE;
 
 /// An output port: its name and schema.
 #[derive(Clone, Copy, Debug)]
@@ -46,11 +49,12 @@ pub struct ChannelInfo {
 
 impl ChannelInfo {
     fn of(ch: &mcap::Channel<'_>) -> ChannelInfo {
-        let schema = ch
-            .metadata
-            .get(SCHEMA_KEY)
-            .cloned()
-            .or_else(|| ch.schema.as_ref().map(|s| s.name.clone()));
+        let mcap_schema = ch.schema.as_ref().map(|s| s.name.clone());
+        // A ROS 2 channel's schema is its ROS type, whatever metadata it carries.
+        let schema = match ch.message_encoding.as_str() {
+            CDR => mcap_schema,
+            _ => ch.metadata.get(SCHEMA_KEY).cloned().or(mcap_schema),
+        };
         ChannelInfo {
             id: ch.id,
             topic: ch.topic.clone(),
@@ -64,8 +68,17 @@ impl ChannelInfo {
         }
     }
 
+    /// A ROS 2 bag's channel (CDR).
+    pub fn is_ros(&self) -> bool {
+        self.encoding == CDR
+    }
+
     /// `` `source/cloud` (PointCloud@v1) ``
     pub fn describe(&self) -> String {
+        if self.is_ros() {
+            let ty = self.schema.as_deref().unwrap_or("no schema");
+            return format!("`{}` (ROS 2 {ty})", self.topic);
+        }
         match (&self.schema, self.version) {
             (Some(s), Some(v)) => format!("`{}` ({s}@v{v})", self.topic),
             (Some(s), None) => format!("`{}` ({s}, no version)", self.topic),
@@ -77,9 +90,18 @@ impl ChannelInfo {
 /// The schema of a channel's messages, or why they cannot be replayed.
 fn replayable(file: &str, ch: &ChannelInfo) -> Result<SchemaId, String> {
     let topic = &ch.topic;
+    if ch.is_ros() {
+        return match ch.schema.as_deref() {
+            Some(ROS_CLOUD) => Ok(PointCloud::SCHEMA),
+            other => Err(format!(
+                "{file}: channel `{topic}` holds ROS 2 `{}`; of ROS 2 bags, mcap-source replays `{ROS_CLOUD}` channels only",
+                other.unwrap_or("(no schema)")
+            )),
+        };
+    }
     if ch.encoding != ENCODING {
         return Err(format!(
-            "{file}: channel `{topic}` has message encoding `{}`; mcap-source replays `{ENCODING}` channels (as `runtime record` writes them)",
+            "{file}: channel `{topic}` has message encoding `{}`; mcap-source replays `{ENCODING}` channels (as `runtime record` writes them) and `{CDR}` channels of `{ROS_CLOUD}` (ROS 2 bags)",
             ch.encoding
         ));
     }
@@ -136,6 +158,15 @@ pub fn route(
     };
     if mapping.is_empty() {
         for ch in channels {
+            // A robot's bag holds many ROS types (tf, imu, images …): leave them out
+            // rather than refuse the bag.
+            if ch.is_ros() && ch.schema.as_deref() != Some(ROS_CLOUD) {
+                notes.push(format!(
+                    "channel {} not replayed: of ROS 2 types, only {ROS_CLOUD} is read",
+                    ch.describe()
+                ));
+                continue;
+            }
             let schema =
                 replayable(file, ch).map_err(|e| format!("{e}\n  fix: {}", hint_map(ports)))?;
             let Some(port) = ports.iter().position(|p| p.schema == schema) else {
@@ -336,6 +367,8 @@ pub struct Replay {
     pub total: u64,
     ports: Vec<PortSpec>,
     routes: BTreeMap<u16, usize>,
+    /// Channels of a ROS 2 bag (CDR PointCloud2), decoded with `ros2_msgs`.
+    ros: BTreeSet<u16>,
     stream: Stream,
     /// Damaged file (read linearly): a read error ends the stream instead of failing it.
     damaged: bool,
@@ -479,12 +512,18 @@ impl Replay {
             .filter(|c| routes.contains_key(&c.id))
             .map(|c| c.messages)
             .sum();
+        let ros = channels
+            .iter()
+            .filter(|c| c.is_ros())
+            .map(|c| c.id)
+            .collect();
         Ok(Replay {
             file: name,
             channels,
             order,
             total,
             ports: ports.to_vec(),
+            ros,
             routes,
             stream,
             damaged,
@@ -547,12 +586,18 @@ impl Replay {
                 continue;
             };
             let schema = self.ports[port].schema;
-            let bytes = std::str::from_utf8(&raw.data)
-                .map_err(|e| format!("not UTF-8 text: {e}"))
-                .and_then(|json| {
-                    schemas::from_json_text(schema.name, schema.version, json)
-                        .map_err(|e| e.to_string())
-                });
+            let bytes = if self.ros.contains(&raw.channel) {
+                // ROS 2 headers have no seq: the message's index on its channel is.
+                ros2_msgs::cloud::to_cloud(&raw.data, n - 1)
+                    .and_then(|c| schemas::encode(&c).map_err(|e| e.to_string()))
+            } else {
+                std::str::from_utf8(&raw.data)
+                    .map_err(|e| format!("not UTF-8 text: {e}"))
+                    .and_then(|json| {
+                        schemas::from_json_text(schema.name, schema.version, json)
+                            .map_err(|e| e.to_string())
+                    })
+            };
             match bytes {
                 Ok(bytes) => {
                     self.sent[port] += 1;

@@ -193,4 +193,153 @@ impl Node for NullSink {
     }
 }
 
-export_nodes!(Fault, DetectionsSource, BenchSource, NullSink);
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PatternConfig {
+    pub messages: u64,
+    /// Encoded sizes in bytes (whole points of 20 bytes), taken in turn.
+    pub sizes: Vec<usize>,
+    /// Append every payload sent here (u32 length, little endian, then the bytes).
+    pub dump: Option<std::path::PathBuf>,
+}
+
+impl Default for PatternConfig {
+    fn default() -> Self {
+        PatternConfig {
+            messages: 10,
+            sizes: vec![20_000],
+            dump: None,
+        }
+    }
+}
+
+/// Emits clouds whose every point differs (a pseudo-random pattern per seq), of the sizes
+/// asked for in turn, and can keep a copy of what it sent: transport byte-identity tests.
+pub struct PatternSource {
+    config: PatternConfig,
+    seq: u64,
+    dump: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+fn dump_file(
+    path: &Option<std::path::PathBuf>,
+) -> Result<Option<std::io::BufWriter<std::fs::File>>, NodeError> {
+    path.as_ref()
+        .map(|p| {
+            std::fs::File::create(p)
+                .map(std::io::BufWriter::new)
+                .map_err(|e| NodeError::new(format!("cannot create {}: {e}", p.display())))
+        })
+        .transpose()
+}
+
+fn append(
+    dump: &mut Option<std::io::BufWriter<std::fs::File>>,
+    bytes: &[u8],
+) -> Result<(), NodeError> {
+    use std::io::Write;
+    if let Some(f) = dump {
+        f.write_all(&(bytes.len() as u32).to_le_bytes())
+            .and_then(|_| f.write_all(bytes))
+            .and_then(|_| f.flush())
+            .map_err(|e| NodeError::new(format!("cannot write the dump: {e}")))?;
+    }
+    Ok(())
+}
+
+impl Node for PatternSource {
+    type Config = PatternConfig;
+    const KIND: &'static str = "pattern-source";
+    const DESCRIPTION: &'static str =
+        "emits clouds of distinct points, of the sizes given in turn, and can dump what it sent";
+
+    fn outputs() -> Vec<Port> {
+        vec![Port::of::<PointCloud>("cloud")]
+    }
+    fn new(config: PatternConfig) -> Result<Self, NodeError> {
+        if config.sizes.is_empty() {
+            return Err(NodeError::new("sizes: give at least one size"));
+        }
+        let dump = dump_file(&config.dump)?;
+        Ok(PatternSource {
+            config,
+            seq: 0,
+            dump,
+        })
+    }
+    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+        if self.seq >= self.config.messages {
+            return Ok(Poll::Done);
+        }
+        let size = self.config.sizes[self.seq as usize % self.config.sizes.len()];
+        // xorshift64 seeded by seq: every message and every point different.
+        let mut state = self.seq.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let points = (0..size / 20)
+            .map(|_| Point {
+                x: next(),
+                y: next(),
+                z: next(),
+                v: next(),
+                power: next(),
+            })
+            .collect();
+        let cloud = PointCloud {
+            header: Header {
+                seq: self.seq,
+                ..Header::default()
+            },
+            points,
+        };
+        let bytes = schemas::encode(&cloud)?;
+        out.send_bytes("cloud", &bytes)?;
+        append(&mut self.dump, &bytes)?;
+        self.seq += 1;
+        Ok(Poll::Ready)
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DumpConfig {
+    /// Append every payload received here (u32 length, little endian, then the bytes).
+    pub path: std::path::PathBuf,
+}
+
+/// Writes every payload it receives to a file, as received.
+pub struct DumpSink {
+    dump: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl Node for DumpSink {
+    type Config = DumpConfig;
+    const KIND: &'static str = "dump-sink";
+    const DESCRIPTION: &'static str =
+        "writes every payload it receives to a file (transport tests)";
+
+    fn inputs() -> Vec<Port> {
+        vec![Port::any("in")]
+    }
+    fn new(config: DumpConfig) -> Result<Self, NodeError> {
+        Ok(DumpSink {
+            dump: dump_file(&Some(config.path))?,
+        })
+    }
+    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
+        append(&mut self.dump, input.bytes)
+    }
+}
+
+export_nodes!(
+    Fault,
+    DetectionsSource,
+    BenchSource,
+    NullSink,
+    PatternSource,
+    DumpSink
+);

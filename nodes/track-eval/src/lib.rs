@@ -13,9 +13,9 @@ pub mod idf1;
 pub mod report;
 
 use evaluator::{Evaluator, Settings};
+use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -25,7 +25,9 @@ pub struct TrackEvalConfig {
     pub dims: usize,
     pub gospa_c: f64,
     pub gospa_p: f64,
-    pub json: String,
+    /// Also write the report as JSON here (`json` is the old name of the key).
+    #[serde(alias = "json")]
+    pub report: String,
     pub max_pending: usize,
     pub print: bool,
     /// Score only truth objects of this class (None = every object).
@@ -43,7 +45,7 @@ impl Default for TrackEvalConfig {
             dims: s.dims,
             gospa_c: s.gospa_c,
             gospa_p: s.gospa_p,
-            json: String::new(),
+            report: String::new(),
             max_pending: s.max_pending,
             print: true,
             class: None,
@@ -69,8 +71,8 @@ impl TrackEvalConfig {
         ),
         ("gospa_p", "GOSPA order p, >= 1"),
         (
-            "json",
-            "also write the report as JSON to this path (empty = off; parent dirs are created)",
+            "report",
+            "also write the report as JSON to this path (empty = off; parent dirs are created; `json` is accepted too)",
         ),
         (
             "max_pending",
@@ -135,62 +137,50 @@ impl TrackEvalConfig {
     }
 }
 
-/// Writes `report` as pretty JSON to `path`, creating parent directories.
-pub fn write_json(path: &Path, report: &report::Report) -> Result<(), NodeError> {
-    runtime_sdk::write_json_report("json", path, report)
+/// The `track-eval` node: the SDK's evaluator sink around [`Evaluator`].
+pub type TrackEval = EvalSink<Evaluator>;
+
+impl EvalReport for report::Report {
+    fn table(&self) -> String {
+        report::Report::table(self)
+    }
+    fn metrics(&self) -> Metrics {
+        report::Report::metrics(self)
+    }
 }
 
-pub struct TrackEval {
-    config: TrackEvalConfig,
-    eval: Evaluator,
-}
-
-impl Node for TrackEval {
+impl Scorer for Evaluator {
     type Config = TrackEvalConfig;
+    type Item = Tracks;
+    type Report = report::Report;
     const KIND: &'static str = "track-eval";
     const DESCRIPTION: &'static str = "scores tracks against ground truth (joined by seq): MOTA, MOTP, IDF1, ID switches, MT/ML, GOSPA per scenario type";
+    const ITEM_PORT: &'static str = "tracks";
 
-    fn inputs() -> Vec<Port> {
-        vec![
-            Port::of::<Tracks>("tracks"),
-            Port::of::<GroundTruth>("truth"),
-        ]
-    }
-    fn outputs() -> Vec<Port> {
-        // Sent once, at end of stream: what `runtime compare` and `runtime sweep` read.
-        vec![Port::of::<Metrics>("metrics")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         TrackEvalConfig::DOCS.to_vec()
     }
     fn validate(config: &TrackEvalConfig) -> Result<(), NodeError> {
         config.check()
     }
-    fn new(mut config: TrackEvalConfig) -> Result<Self, NodeError> {
-        config.check()?;
-        if config.label.is_empty() {
-            config.label = Self::KIND.into();
-        }
-        let eval = Evaluator::new(config.settings());
-        Ok(TrackEval { config, eval })
+    fn new(config: &TrackEvalConfig) -> Self {
+        Evaluator::new(config.settings())
     }
-    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        match input.port {
-            "tracks" => self.eval.push_tracks(input.decode()?),
-            "truth" => self.eval.push_truth(input.decode()?),
-            other => return Err(NodeError::new(format!("no input port `{other}`"))),
-        };
-        Ok(())
+    fn report_to(c: &TrackEvalConfig) -> ReportTo<'_> {
+        ReportTo {
+            label: &c.label,
+            print: c.print,
+            report: &c.report,
+        }
     }
-    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let report = self.eval.report(&self.config.label);
-        if self.config.print {
-            print!("{}", report.table());
-        }
-        if !self.config.json.is_empty() {
-            write_json(Path::new(&self.config.json), &report)?;
-        }
-        out.send("metrics", &report.metrics())
+    fn push_item(&mut self, t: Tracks) {
+        self.push_tracks(t);
+    }
+    fn push_truth(&mut self, t: GroundTruth) {
+        Evaluator::push_truth(self, t);
+    }
+    fn report(&self, label: &str) -> report::Report {
+        Evaluator::report(self, label)
     }
 }
 
@@ -199,7 +189,9 @@ impl Node for TrackEval {
 pub struct CountEvalConfig {
     pub label: String,
     pub people: usize,
-    pub json: String,
+    /// Also write the report as JSON here (`json` is the old name of the key).
+    #[serde(alias = "json")]
+    pub report: String,
     pub print: bool,
 }
 
@@ -208,7 +200,7 @@ impl Default for CountEvalConfig {
         CountEvalConfig {
             label: "count-eval".into(),
             people: 1,
-            json: String::new(),
+            report: String::new(),
             print: true,
         }
     }
@@ -222,8 +214,8 @@ impl CountEvalConfig {
         ),
         ("people", "how many people the recording holds (0..=100)"),
         (
-            "json",
-            "also write the report as JSON to this path (empty = off; parent dirs are created)",
+            "report",
+            "also write the report as JSON to this path (empty = off; parent dirs are created; `json` is accepted too)",
         ),
         (
             "print",
@@ -242,46 +234,48 @@ impl CountEvalConfig {
     }
 }
 
-/// The adapter of [`count::CountEval`].
-pub struct CountEvalNode {
-    config: CountEvalConfig,
-    eval: count::CountEval,
+/// The `count-eval` node: the SDK's evaluator sink around [`count::CountEval`] (no truth input).
+pub type CountEvalNode = EvalSink<count::CountEval>;
+
+impl EvalReport for count::CountReport {
+    fn table(&self) -> String {
+        count::CountReport::table(self)
+    }
+    fn metrics(&self) -> Metrics {
+        count::CountReport::metrics(self)
+    }
 }
 
-impl Node for CountEvalNode {
+impl Scorer for count::CountEval {
     type Config = CountEvalConfig;
+    type Item = Tracks;
+    type Report = count::CountReport;
     const KIND: &'static str = "count-eval";
     const DESCRIPTION: &'static str = "scores tracks when only the number of people is known: frames with exactly N Human tracks, ids, Drone/other tracks, coverage";
+    const ITEM_PORT: &'static str = "tracks";
+    const TAKES_TRUTH: bool = false;
 
-    fn inputs() -> Vec<Port> {
-        vec![Port::of::<Tracks>("tracks")]
-    }
-    fn outputs() -> Vec<Port> {
-        vec![Port::of::<Metrics>("metrics")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         CountEvalConfig::DOCS.to_vec()
     }
     fn validate(config: &CountEvalConfig) -> Result<(), NodeError> {
         config.check()
     }
-    fn new(config: CountEvalConfig) -> Result<Self, NodeError> {
-        let eval = count::CountEval::new(config.people);
-        Ok(CountEvalNode { config, eval })
+    fn new(config: &CountEvalConfig) -> Self {
+        count::CountEval::new(config.people)
     }
-    fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        self.eval.push(&input.decode::<Tracks>()?);
-        Ok(())
+    fn report_to(c: &CountEvalConfig) -> ReportTo<'_> {
+        ReportTo {
+            label: &c.label,
+            print: c.print,
+            report: &c.report,
+        }
     }
-    fn finish(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let report = self.eval.report(&self.config.label);
-        if self.config.print {
-            print!("{}", report.table());
-        }
-        if !self.config.json.is_empty() {
-            runtime_sdk::write_json_report("json", Path::new(&self.config.json), &report)?;
-        }
-        out.send("metrics", &report.metrics())
+    fn push_item(&mut self, t: Tracks) {
+        self.push(&t);
+    }
+    fn report(&self, label: &str) -> count::CountReport {
+        count::CountEval::report(self, label)
     }
 }
 
@@ -332,6 +326,8 @@ mod tests {
             .check()
             .is_ok()
         );
+        let old: CountEvalConfig = serde_json::from_str(r#"{"json": "a.json"}"#).unwrap();
+        assert_eq!(old.report, "a.json", "the old key name still reads");
         let documented: Vec<&str> = TrackEval::config_docs().iter().map(|d| d.0).collect();
         assert_eq!(
             documented,
@@ -341,7 +337,7 @@ mod tests {
                 "dims",
                 "gospa_c",
                 "gospa_p",
-                "json",
+                "report",
                 "max_pending",
                 "print",
                 "class",
@@ -420,7 +416,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("track-eval-test-{}", std::process::id()));
         let path = dir.join("a/b/report.json");
         let report = Evaluator::new(Settings::default()).report("x");
-        write_json(&path, &report).unwrap();
+        runtime_sdk::write_json_report("report", &path, &report).unwrap();
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         assert_eq!(
@@ -428,7 +424,9 @@ mod tests {
             (Some("all"), Some(0.5))
         );
         let blocked = path.join("nested.json");
-        let err = write_json(&blocked, &report).unwrap_err().to_string();
+        let err = runtime_sdk::write_json_report("report", &blocked, &report)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(&blocked.display().to_string()), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -6,7 +6,7 @@
 //! and misses; start tentative tracks from the detections nobody took; advance the
 //! lifecycle; delete. See README.md for the rules.
 
-use crate::association::{Costs, assign};
+use crate::association::{Costs, assign, greedy};
 use crate::class_vote::ClassVote;
 use crate::config::{Emit, Model, TrackerConfig};
 use crate::motion::Motion;
@@ -160,7 +160,8 @@ impl Tracker {
     /// than `max_misses` frames comes back under a new id.
     fn recover_ids(&mut self) {
         let c = &self.config;
-        let mut pairs = Vec::new();
+        // Rows: the tracks, only those confirmed this frame allowed; columns: the lost ids.
+        let mut costs = Costs::new(self.tracks.len(), self.lost.len());
         for (i, t) in self.tracks.iter_mut().enumerate() {
             if !std::mem::take(&mut t.just_confirmed) || c.recover_time <= 0.0 {
                 continue;
@@ -171,21 +172,18 @@ impl Tracker {
                 if d <= c.recover_distance
                     && !opposite_classes(&l.vote, &t.vote, c.class_confidence)
                 {
-                    pairs.push((d, i, k));
+                    costs.set(i, k, d);
                 }
             }
         }
-        // Nearest pairs first, so two new tracks near one lost id give it to the nearer.
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
-        let (mut track_done, mut lost_done) =
-            (vec![false; self.tracks.len()], vec![false; self.lost.len()]);
-        for (_, i, k) in pairs {
-            if !track_done[i] && !lost_done[k] {
-                (track_done[i], lost_done[k]) = (true, true);
-                self.tracks[i].id = self.lost[k].id;
-            }
+        // Nearest pairs first (greedy), so two new tracks near one lost id give it to the
+        // nearer; the distance limit is already in the costs.
+        let mut recovered = vec![false; self.lost.len()];
+        for (i, k) in greedy(&costs, f64::INFINITY) {
+            self.tracks[i].id = self.lost[k].id;
+            recovered[k] = true;
         }
-        let mut done = lost_done.into_iter();
+        let mut done = recovered.into_iter();
         self.lost.retain(|_| !done.next().unwrap_or(false));
     }
 

@@ -7,7 +7,7 @@ pub mod state;
 
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::net::{IpAddr, Ipv4Addr, SocketAddr};
+use std::net::{IpAddr, SocketAddr};
 use std::time::Duration;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -77,17 +77,14 @@ impl ViewerConfig {
         ),
     ];
 
-    /// The address to listen on; `localhost` is taken as 127.0.0.1.
+    /// The address to listen on; `localhost` is taken as 127.0.0.1. Loopback only unless
+    /// `allow_remote`.
     pub fn bind_ip(&self) -> Result<IpAddr, NodeError> {
-        if self.bind.eq_ignore_ascii_case("localhost") {
-            return Ok(IpAddr::V4(Ipv4Addr::LOCALHOST));
-        }
-        self.bind.parse().map_err(|_| {
-            NodeError::new(format!(
-                "config.bind: `{}` is not an IP address (e.g. 127.0.0.1, ::1, or 0.0.0.0 with allow_remote: true)",
-                self.bind
-            ))
-        })
+        runtime_sdk::listen::bind_ip(
+            &self.bind,
+            self.allow_remote,
+            "the viewer has no authentication, so anyone who can reach it would see the live tracks",
+        )
     }
 
     /// `area`, or the scene's x/y bounds when a scene is given.
@@ -99,13 +96,7 @@ impl ViewerConfig {
     }
 
     pub fn check(&self) -> Result<(), NodeError> {
-        let ip = self.bind_ip()?;
-        if !ip.is_loopback() && !self.allow_remote {
-            return Err(NodeError::new(format!(
-                "config.bind: {ip} is not a loopback address; the viewer has no authentication, so anyone \
-                 who can reach it would see the live tracks. Set `allow_remote: true` to serve it there anyway"
-            )));
-        }
+        self.bind_ip()?;
         let [x0, x1, y0, y1] = self.area;
         if !(self.area.iter().all(|v| v.is_finite())
             && x0 < x1

@@ -6,7 +6,7 @@
 
 use crate::state::ViewState;
 use std::collections::VecDeque;
-use std::io::{ErrorKind, Write};
+use std::io::Write;
 use std::net::{IpAddr, SocketAddr};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -124,29 +124,11 @@ pub struct Server {
     threads: Vec<JoinHandle<()>>,
 }
 
-/// Why `start` failed, worded for the graph's author.
-fn bind_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static)) -> String {
-    match e.downcast_ref::<std::io::Error>().map(|e| e.kind()) {
-        Some(ErrorKind::AddrInUse) => format!(
-            "config.port: port {} on {} is already in use (another viewer or program listens there); \
-             choose another `port`, or 0 for any free port",
-            addr.port(),
-            addr.ip()
-        ),
-        Some(ErrorKind::PermissionDenied) => {
-            format!(
-                "config.port: not allowed to listen on port {} (ports below 1024 need privileges)",
-                addr.port()
-            )
-        }
-        _ => format!("config.bind: cannot listen on {addr}: {e}"),
-    }
-}
-
 impl Server {
     pub fn start(ip: IpAddr, port: u16, state: ViewState, max_fps: f64) -> Result<Server, String> {
         let wanted = SocketAddr::new(ip, port);
-        let http = tiny_http::Server::http(wanted).map_err(|e| bind_error(wanted, e.as_ref()))?;
+        let http = tiny_http::Server::http(wanted)
+            .map_err(|e| runtime_sdk::listen::listen_error(wanted, e.as_ref(), "another viewer"))?;
         let addr = http.server_addr().to_ip().unwrap_or(wanted);
         let shared = Arc::new(Shared {
             state: Mutex::new(state),

@@ -1,5 +1,6 @@
 //! Configs of `xz-projection` and `vector-dataset`, with their docs and checks.
 
+use runtime_sdk::checks::positive;
 use serde::{Deserialize, Serialize};
 
 /// Which horizontal direction becomes the image's columns.
@@ -111,16 +112,6 @@ pub const XZ_CONFIG_DOCS: &[(&str, &str)] = &[
         "append 5 values after the image: z extent / 2 m, footprint along and across the image axis / 1.2 m, horizontal range / 40 m, ln(1 + points) / 8 (layout name + `g5`)",
     ),
 ];
-
-fn positive(key: &str, v: f32) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be a finite number > 0 (got {v})"
-        ))
-    }
-}
 
 fn range(lo_key: &str, lo: f32, hi_key: &str, hi: f32) -> Result<(), String> {
     if !(lo.is_finite() && lo >= 0.0) {

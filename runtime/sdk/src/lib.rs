@@ -32,9 +32,12 @@
 //! `Node` into that table is in [`export`]. Authors normally touch neither.
 
 pub mod abi;
+pub mod checks;
+pub mod evaluator;
 pub mod export;
 pub mod geometry;
 pub mod join;
+pub mod listen;
 mod node;
 mod report;
 pub mod scene;

@@ -163,6 +163,56 @@ pub fn majorities(
         .collect()
 }
 
+/// What a labelled-dataset sink wrote: rows per label −1, 0, 1 and how many rows had a
+/// majority object of no trained class. Shared by the feature and vector dataset sinks.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LabelTally {
+    pub rows: u64,
+    pub frames: u64,
+    /// Rows per label −1, 0, 1 (index label + 1).
+    pub balance: [u64; 3],
+    /// Rows whose majority object is of neither class (written with label −1).
+    pub unclassed: u64,
+}
+
+impl LabelTally {
+    /// One row of `label` (−1, 0 or 1; anything else is counted as a row only).
+    pub fn row(&mut self, label: i32) {
+        self.rows += 1;
+        if let Some(n) = usize::try_from(label + 1)
+            .ok()
+            .and_then(|i| self.balance.get_mut(i))
+        {
+            *n += 1;
+        }
+    }
+
+    /// The end-of-run summary: `names` are labels −1, 0, 1 (e.g. noise, drone, human).
+    pub fn summary(&self, output: &str, names: [&str; 3], evicted: u64, pending: usize) -> String {
+        let mut s = format!("{output}: {} rows from {} frames\n", self.rows, self.frames);
+        for (i, name) in names.iter().enumerate() {
+            let n = self.balance[i];
+            let pct = if self.rows == 0 {
+                0.0
+            } else {
+                n as f64 * 100.0 / self.rows as f64
+            };
+            s += &format!(
+                "  label {:>2} ({name}): {n:>8} ({pct:5.1} %)\n",
+                i as i32 - 1
+            );
+        }
+        s += &format!("  evicted: {evicted}, unmatched at end: {pending}\n");
+        if self.unclassed > 0 {
+            s += &format!(
+                "  {} rows of objects that are neither {} nor {} (label -1)\n",
+                self.unclassed, names[1], names[2]
+            );
+        }
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,5 +287,28 @@ mod tests {
         );
         // One clutter point (−3 counts as NOISE) against one of object 4: noise wins.
         assert_eq!((m[&1].object_id, m[&1].purity()), (NOISE, 0.5));
+    }
+
+    #[test]
+    fn a_label_tally_counts_rows_per_label_and_says_so() {
+        let mut t = LabelTally::default();
+        for label in [-1, 0, 1, 1, 7] {
+            t.row(label);
+        }
+        t.frames = 2;
+        t.unclassed = 1;
+        assert_eq!(
+            (t.rows, t.balance),
+            (5, [1, 1, 2]),
+            "label 7 is a row of no label"
+        );
+        let s = t.summary("out.csv", ["noise", "drone", "human"], 3, 1);
+        assert!(s.starts_with("out.csv: 5 rows from 2 frames\n"), "{s}");
+        assert!(s.contains("label  1 (human):        2 ( 40.0 %)"), "{s}");
+        assert!(s.contains("evicted: 3, unmatched at end: 1"), "{s}");
+        assert!(
+            s.contains("1 rows of objects that are neither drone nor human (label -1)"),
+            "{s}"
+        );
     }
 }

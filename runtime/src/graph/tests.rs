@@ -158,3 +158,52 @@ fn the_scene_block_is_kept_for_the_nodes() {
         Some(serde_json::json!({ "x": [-4, 4], "y": [0.5, 9], "z": [0, 2.5] }))
     );
 }
+
+#[test]
+fn shared_memory_is_off_by_default_a_bool_and_per_host() {
+    let (_d, path) = write(GRAPH);
+    let g = load(&path, &[]).unwrap().graph;
+    assert!(!g.zenoh.shared_memory);
+    let on = |kv: &str| vec![parse_set(kv).unwrap()];
+    let g = load(&path, &on("zenoh.shared_memory=true")).unwrap().graph;
+    assert!(g.zenoh.shared_memory);
+    let g = load(&path, &on("hosts.edge.shared_memory=false"))
+        .unwrap()
+        .graph;
+    assert_eq!(g.hosts["edge"].shared_memory, Some(false));
+    assert_eq!(g.hosts["edge"].listen, Vec::<String>::new());
+    for bad in ["zenoh.shared_memory=yes", "zenoh.shared_memory=1"] {
+        let err = load(&path, &on(bad)).unwrap_err();
+        assert!(
+            err.contains("g.yaml (from --set): zenoh.shared_memory: expected true or false"),
+            "{bad}: {err}"
+        );
+    }
+    let (_d, path) = write(&format!(
+        "{GRAPH}hosts:\n  edge: {{ shared_memory: sometimes }}\n"
+    ));
+    let err = load(&path, &[]).unwrap_err();
+    assert!(
+        err.contains(
+            "g.yaml: hosts.edge.shared_memory: expected true or false, found string \"sometimes\""
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_zenoh_mode_typo_is_refused_when_the_graph_loads() {
+    let (_d, path) = write(GRAPH);
+    let on = |kv: &str| vec![parse_set(kv).unwrap()];
+    let err = load(&path, &on("zenoh.mode=pear")).unwrap_err();
+    assert!(
+        err.contains("g.yaml: zenoh.mode: `pear` is not one of peer, client, router"),
+        "{err}"
+    );
+    for good in ["peer", "client", "router"] {
+        let g = load(&path, &on(&format!("zenoh.mode={good}")))
+            .unwrap()
+            .graph;
+        assert_eq!(g.zenoh.mode.as_deref(), Some(good));
+    }
+}

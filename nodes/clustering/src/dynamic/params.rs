@@ -1,6 +1,7 @@
 //! The constants of Dynamic-DBSCAN; also the `dynamic-dbscan` node's config.
 
 use crate::dbscan::DbscanParams;
+use runtime_sdk::checks::{non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// Which distances feed the step-1 histograms.
@@ -77,26 +78,6 @@ impl Default for DynamicDbscanParams {
             merge_in_2d: true,
             merge_max_gap: Some(0.5),
         }
-    }
-}
-
-fn positive(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and > 0 (got {value})"
-        ))
-    }
-}
-
-fn non_negative(key: &str, value: f32) -> Result<(), String> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "config.{key}: must be finite and >= 0 (got {value})"
-        ))
     }
 }
 

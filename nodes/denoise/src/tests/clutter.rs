@@ -133,3 +133,77 @@ fn a_person_who_stops_is_protected_for_protect_frames_then_fades_like_furniture(
         "clutter from its third slow frame"
     );
 }
+
+#[test]
+fn a_background_cell_stays_clutter_while_a_walker_passes_and_after_a_gap() {
+    // A fixed reflector at the chair's cell, static from its third frame; then a walker
+    // moves right next to it (protection), then the reflector fades for 3 frames and
+    // returns.
+    let walker = at(1.2, 3.5, 0.5, 0.9);
+    let run = |background: u64| {
+        let mut f = filter().protecting(6).remembering(background);
+        let mut out = Vec::new();
+        for _ in 0..3 {
+            out.push(f.frame(&[chair()])[0]);
+        }
+        for _ in 0..3 {
+            out.push(f.frame(&[chair(), walker])[0]);
+        }
+        for _ in 0..8 {
+            f.frame(&[]);
+        }
+        out.push(f.frame(&[chair()])[0]);
+        (out, f.background_cells())
+    };
+    let (without, _) = run(0);
+    assert_eq!(
+        without,
+        [false, false, true, false, false, false, false],
+        "protection and the gap bring it back"
+    );
+    let (with, cells) = run(30);
+    assert_eq!(
+        with,
+        [false, true, true, true, true, true, true],
+        "remembered as background (and known from frame 2)"
+    );
+    assert_eq!(cells, 1);
+    // The memory lapses: after more than `background_frames` frames it starts from zero.
+    let mut f = filter().remembering(5);
+    for _ in 0..3 {
+        f.frame(&[chair()]);
+    }
+    for _ in 0..5 {
+        f.frame(&[]);
+    }
+    assert_eq!(f.background_cells(), 0);
+    assert_eq!(f.frame(&[chair()]), [false]);
+}
+
+#[test]
+fn a_person_who_stops_is_not_background_while_protected() {
+    // The walker arrives moving and stands still: the cell is protected when it becomes
+    // established, so it is not remembered, and the walker's slow points are kept.
+    let mut f = filter().protecting(6).remembering(100);
+    let walker_moving = at(1.5, 3.5, 1.0, 0.8);
+    let walker_still = at(1.6, 3.4, 1.0, 0.02);
+    f.frame(&[walker_moving]);
+    for _ in 0..4 {
+        assert_eq!(f.frame(&[walker_still]), [false]);
+    }
+    assert_eq!(f.background_cells(), 0);
+}
+
+#[test]
+fn with_a_background_memory_the_first_frames_need_proportionally_fewer_hits() {
+    // Window 20, min_hits 10: without memory the reflector is clutter from frame 10; with
+    // it, from frame 2 (2 of 2 seen), while a single first-frame point is not.
+    let frames_until_clutter = |background: u64| {
+        let mut f = StaticClutter::new(0.2, 1.0, 20, 10).remembering(background);
+        (1..=20).find(|_| f.frame(&[chair()])[0])
+    };
+    assert_eq!(frames_until_clutter(0), Some(10));
+    assert_eq!(frames_until_clutter(100), Some(2));
+    let mut f = StaticClutter::new(0.2, 1.0, 20, 10).remembering(100);
+    assert_eq!(f.frame(&[chair()]), [false], "one frame is never static");
+}

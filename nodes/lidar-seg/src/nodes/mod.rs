@@ -14,6 +14,53 @@ pub use euclidean::EuclideanCluster;
 pub use ground::GroundRansac;
 pub use region::RegionGrowing;
 
+/// The `Node` impl every stage node shares (ports, docs, validation, the runner); each
+/// adapter names its kind, config and outputs and says how its stage is built.
+macro_rules! stage_node {
+    (
+        $(#[$meta:meta])*
+        $name:ident($stage:ty), $config:ty, $kind:literal, $description:literal,
+        outputs: $outputs:path, docs: $docs:path,
+        build: |$c:ident| $build:expr
+    ) => {
+        $(#[$meta])*
+        pub struct $name(super::Runner<$stage>);
+
+        impl Node for $name {
+            type Config = $config;
+            const KIND: &'static str = $kind;
+            const DESCRIPTION: &'static str = $description;
+
+            fn inputs() -> Vec<Port> {
+                super::inputs()
+            }
+            fn outputs() -> Vec<Port> {
+                $outputs()
+            }
+            fn config_docs() -> Vec<(&'static str, &'static str)> {
+                $docs.to_vec()
+            }
+            fn validate(config: &$config) -> Result<(), NodeError> {
+                config.validate().map_err(NodeError::new)
+            }
+            fn new($c: $config) -> Result<Self, NodeError> {
+                Self::validate(&$c)?;
+                let max_pending = $c.max_pending;
+                let stage = $build;
+                Ok($name(super::Runner::new(Self::KIND, stage, max_pending)))
+            }
+            fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
+                self.0.on_input(input, out)
+            }
+            fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+                self.0.finish();
+                Ok(())
+            }
+        }
+    };
+}
+use stage_node;
+
 use crate::join::TruthJoin;
 use crate::stage::{Processed, Stage};
 use runtime_sdk::prelude::*;

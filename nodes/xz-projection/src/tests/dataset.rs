@@ -88,7 +88,10 @@ fn rows_are_labelled_by_the_majority_object_in_any_arrival_order() {
     a.push_clusters(c.clone()).unwrap();
     a.push_truth(t.clone()).unwrap();
     assert_eq!(text(&a), want);
-    assert_eq!((a.rows, a.frames, a.balance), (3, 1, [1, 1, 1]));
+    assert_eq!(
+        (a.tally.rows, a.tally.frames, a.tally.balance),
+        (3, 1, [1, 1, 1])
+    );
     let mut b = dataset(2, 10);
     b.push_truth(t).unwrap();
     b.push_vectors(v).unwrap();
@@ -165,7 +168,10 @@ fn buffers_are_bounded_and_objects_of_other_classes_are_counted() {
     d.push_clusters(c).unwrap();
     d.push_truth(t).unwrap();
     drop(v);
-    assert_eq!((d.rows, d.unclassed, d.balance), (3, 1, [2, 1, 0]));
+    assert_eq!(
+        (d.tally.rows, d.tally.unclassed, d.tally.balance),
+        (3, 1, [2, 1, 0])
+    );
     assert_eq!(quoted("a,b"), "\"a,b\"");
 }
 
