@@ -107,7 +107,8 @@ impl Workspace {
             return Some("not built yet");
         };
         // What cargo rebuilds the library for: sources and manifests of the crate and of
-        // the two crates every node depends on (not READMEs, which cargo ignores).
+        // the two crates every node depends on (not READMEs, which cargo ignores), and the
+        // files a node ships beside its library (`models/`, copied by its build script).
         let crates = [
             krate.dir.clone(),
             self.root.join("schemas"),
@@ -115,7 +116,7 @@ impl Workspace {
         ];
         let inputs = crates
             .iter()
-            .flat_map(|d| [d.join("src"), d.join("Cargo.toml")]);
+            .flat_map(|d| [d.join("src"), d.join("Cargo.toml"), d.join("models")]);
         let newest_source = inputs.filter_map(|p| newest(&p)).max()?;
         (newest_source > built).then_some("its sources changed")
     }

@@ -5,6 +5,7 @@ mod bench;
 mod chart;
 mod check;
 mod compare;
+mod dist;
 use schemas::envelope;
 mod exec;
 mod graph;
@@ -190,6 +191,12 @@ enum Cmd {
         #[arg(long, default_value_t = 5.0)]
         wait: f64,
     },
+    /// Pack the runtime, every node library, the models, ONNX Runtime and the graphs into
+    /// one folder that runs on any machine of this architecture, without the build tree.
+    Dist {
+        /// The folder to create (it must not exist or be empty).
+        out: PathBuf,
+    },
     /// Run a Zenoh router (Zenoh's own router mode) that runtime processes of a distributed
     /// graph connect to instead of to each other; runs until Ctrl-C.
     Router {
@@ -350,6 +357,36 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
                     ),
                 };
             tools::put(&key, tap, what, count, rate_hz, wait)
+        }
+        Cmd::Dist { out } => {
+            let c = dist::dist(&out)?;
+            for w in &c.warnings {
+                eprintln!("runtime: dist: warning: {w}");
+            }
+            println!(
+                "{}: the runtime, {} node libraries ({} kinds), {} model files, ONNX Runtime {}, {}; {:.1} MB",
+                out.display(),
+                c.libraries,
+                c.kinds,
+                c.shipped_files,
+                if c.onnx_runtime {
+                    "included"
+                } else {
+                    "not found"
+                },
+                if c.folders.is_empty() {
+                    "no graphs".to_string()
+                } else {
+                    c.folders.join("/ and ") + "/"
+                },
+                c.bytes as f64 / 1e6
+            );
+            println!(
+                "run it there: {}/runtime run graphs/indoor.yaml  (ship it: tar czf runtime.tar.gz -C {} .)",
+                out.display(),
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
         }
         Cmd::Router {
             listen,

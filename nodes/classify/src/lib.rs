@@ -25,9 +25,6 @@ use std::path::PathBuf;
 /// Names `model:` may take instead of a path: `<models_dir>/<name>.onnx`.
 pub const NAMED_MODELS: [&str; 5] = ["dnn", "resnet", "lstm", "dnn-robust", "resnet-robust"];
 
-/// This crate's `models/` at compile time: the last resort of [`models_dir::default_models_dir`].
-pub const DEFAULT_MODELS_DIR: &str = models_dir::BAKED_MODELS_DIR;
-
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
@@ -71,12 +68,10 @@ impl Config {
     /// The model file `model` names.
     pub fn model_path(&self) -> PathBuf {
         if NAMED_MODELS.contains(&self.model.as_str()) {
-            let dir = self
-                .models_dir
-                .as_ref()
-                .map(PathBuf::from)
-                .unwrap_or_else(models_dir::default_models_dir);
-            dir.join(format!("{}.onnx", self.model))
+            match &self.models_dir {
+                Some(dir) => PathBuf::from(dir).join(format!("{}.onnx", self.model)),
+                None => models_dir::named_model(&self.model),
+            }
         } else {
             PathBuf::from(&self.model)
         }
@@ -108,7 +103,9 @@ impl Classify {
         if !path.is_file() {
             let hint = if NAMED_MODELS.contains(&config.model.as_str()) {
                 format!(
-                    " (named model `{}` resolves to <models_dir>/{}.onnx; the named models are written by tools/train, or give `model` a path to an .onnx file)",
+                    " (named model `{}` is {}.onnx in: config `models_dir`, else RUNTIME_MODELS_DIR, else models/ beside the classify plugin library, \
+                     else the folders of RUNTIME_MODEL_PATH; `cargo build` copies nodes/classify/models there, `runtime dist` into its folder; \
+                     the named models are written by tools/train, or give `model` a path to an .onnx file)",
                     config.model, config.model
                 )
             } else {
@@ -289,7 +286,7 @@ impl Node for Classify {
             ),
             (
                 "models_dir",
-                "folder of the named models; null: nodes/classify/models",
+                "folder of the named models; null: RUNTIME_MODELS_DIR, else models/ beside this plugin library, else the folders of RUNTIME_MODEL_PATH",
             ),
             (
                 "ort_library",

@@ -7,10 +7,9 @@
 //! 2. the environment variable `RUNTIME_ORT_DYLIB`;
 //! 3. the environment variable `ORT_DYLIB_PATH` (ort's own);
 //! 4. the project-local install that `build.rs` makes, `<base>/onnxruntime/onnxruntime/capi/libonnxruntime.so*`,
-//!    for each `<base>` of: the folder above this plugin's own library file (found with
-//!    `dladdr`), the folder above the running executable (the `runtime` binary lives in
-//!    `target/release`, so `<base>` is `target`), and the target folder baked in at compile
-//!    time.
+//!    for each `<base>` of [`install_bases`] of this plugin's own library file (found with
+//!    `dladdr`) and of the running executable: their folder (a `runtime dist` folder) and
+//!    the one above (`target/release` → `target`). Never a path baked in at compile time.
 //!
 //! Loading goes through `ort::init_from` inside `catch_unwind`: a file that is not a
 //! library, a library without `OrtGetApiBase` or an ONNX Runtime older than 1.31 comes
@@ -27,7 +26,9 @@ pub const ORT_VERSION: &str = "1.31.1";
 /// The oldest ONNX Runtime minor version `ort` 2.0.0-rc.15 with `api-31` accepts.
 pub const MIN_ORT_MINOR: u32 = 31;
 
-/// The target folder `build.rs` installed into (it holds `onnxruntime/`).
+/// The target folder `build.rs` installed into (it holds `onnxruntime/`): tests only, the
+/// lookup never uses a path of the build machine.
+#[cfg(test)]
 pub const BAKED_TARGET_DIR: &str = env!("NODE_CLASSIFY_TARGET_DIR");
 
 /// Where the library comes from, in lookup order.
@@ -71,27 +72,25 @@ impl Lookup {
                 .map(PathBuf::from)
         };
         let mut local_bases: Vec<PathBuf> = Vec::new();
-        let mut push = |p: Option<PathBuf>| {
-            if let Some(p) = p
-                && !local_bases.contains(&p)
-            {
-                local_bases.push(p);
+        let files = [plugin_file(), std::env::current_exe().ok()];
+        for base in files.iter().flatten().flat_map(|f| install_bases(f)) {
+            if !local_bases.contains(&base) {
+                local_bases.push(base);
             }
-        };
-        // `<dir>/..` for the plugin's own file and for the executable, then the baked folder.
-        push(plugin_file().and_then(|f| Some(f.parent()?.parent()?.to_path_buf())));
-        push(
-            std::env::current_exe()
-                .ok()
-                .and_then(|f| Some(f.parent()?.parent()?.to_path_buf())),
-        );
-        push(Some(PathBuf::from(BAKED_TARGET_DIR)));
+        }
+        // Where the install command puts it: beside the build's target folder, or else
+        // the plugin's own folder (never a path baked in on the build machine).
+        let install_base = local_bases
+            .get(1)
+            .or(local_bases.first())
+            .cloned()
+            .unwrap_or_else(|| PathBuf::from("."));
         Lookup {
             config: config.filter(|c| !c.is_empty()).map(PathBuf::from),
             runtime_env: env_path("RUNTIME_ORT_DYLIB"),
             ort_env: env_path("ORT_DYLIB_PATH"),
             local_bases,
-            install_base: PathBuf::from(BAKED_TARGET_DIR),
+            install_base,
         }
     }
 
@@ -130,6 +129,24 @@ impl Lookup {
             install_command(&self.install_base)
         ))
     }
+}
+
+/// The folders that may hold `onnxruntime/` for a library or executable `file`: its own
+/// folder (a `runtime dist` folder), the one above (`target/release/x.so` → `target`, where
+/// `build.rs` installs it) and, for a test or example executable in `<profile>/deps/`,
+/// the one above the profile.
+pub fn install_bases(file: &Path) -> Vec<PathBuf> {
+    let dirs: Vec<&Path> = file.ancestors().skip(1).take(3).collect();
+    let mut bases: Vec<PathBuf> = dirs.iter().take(2).map(|d| d.to_path_buf()).collect();
+    if dirs
+        .first()
+        .and_then(|d| d.file_name())
+        .is_some_and(|n| n == "deps")
+        && let Some(target) = dirs.get(2)
+    {
+        bases.push(target.to_path_buf());
+    }
+    bases
 }
 
 /// `<base>/onnxruntime/onnxruntime/capi`: where the wheel puts the library.
@@ -409,14 +426,26 @@ mod tests {
     }
 
     #[test]
-    fn the_process_lookup_includes_the_baked_target_dir() {
+    fn the_process_lookup_finds_the_build_install_without_a_baked_path() {
         let lookup = Lookup::from_process(None);
         assert!(
             lookup
                 .local_bases
                 .contains(&PathBuf::from(BAKED_TARGET_DIR)),
-            "{:?}",
+            "the test executable in <target>/release/deps reaches <target>: {:?}",
             lookup.local_bases
+        );
+        assert_eq!(
+            install_bases(Path::new("/opt/rt/libnode_classify.so")),
+            [PathBuf::from("/opt/rt"), PathBuf::from("/opt")]
+        );
+        assert_eq!(
+            install_bases(Path::new("/w/target/release/deps/classify-1")),
+            [
+                PathBuf::from("/w/target/release/deps"),
+                PathBuf::from("/w/target/release"),
+                PathBuf::from("/w/target")
+            ]
         );
         // dladdr finds the file this code is in: here, the test executable.
         let me = plugin_file().expect("dladdr");

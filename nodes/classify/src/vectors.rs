@@ -44,12 +44,10 @@ impl Default for VectorsConfig {
 impl VectorsConfig {
     pub fn model_path(&self) -> PathBuf {
         if NAMED_VECTOR_MODELS.contains(&self.model.as_str()) {
-            let dir = self
-                .models_dir
-                .as_ref()
-                .map(PathBuf::from)
-                .unwrap_or_else(crate::models_dir::default_models_dir);
-            dir.join(format!("{}.onnx", self.model))
+            match &self.models_dir {
+                Some(dir) => PathBuf::from(dir).join(format!("{}.onnx", self.model)),
+                None => crate::models_dir::named_model(&self.model),
+            }
         } else {
             PathBuf::from(&self.model)
         }

@@ -348,13 +348,20 @@ fn missing_model_file() {
 }
 
 #[test]
-fn named_models_resolve_in_the_crate_models_folder() {
+fn named_models_resolve_to_the_copy_beside_the_build_not_the_source_tree() {
     let c = Config::default();
     assert_eq!(c.model, "resnet");
-    assert_eq!(
-        c.model_path(),
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/resnet.onnx")
-    );
+    // This executable is <target>/release/deps/…; the build copied models/ to <target>/release/models.
+    let exe = std::env::current_exe().unwrap();
+    let profile = exe.parent().and_then(Path::parent).unwrap();
+    if std::env::var_os("RUNTIME_MODELS_DIR").is_none() {
+        assert_eq!(c.model_path(), profile.join("models/resnet.onnx"));
+        assert_eq!(
+            std::fs::read(c.model_path()).unwrap(),
+            std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/resnet.onnx"))
+                .unwrap()
+        );
+    }
     let c = Config {
         model: "dnn".into(),
         models_dir: Some("/m".into()),
