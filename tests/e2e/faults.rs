@@ -165,11 +165,13 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     // Counted and reported by every viewer-side consumer of the middle host.
     assert_eq!(missing(&text, "log", "in"), Some(lost), "{text}");
     assert_eq!(missing(&text, "viewer", "tracks"), Some(lost), "{text}");
-    assert_eq!(
-        missing(&text, "eval", "clusters"),
-        missing(&text, "viewer", "detections"),
-        "{text}"
+    // cluster → features → classify run in the killed process: the frames in flight
+    // between them at the kill make the two gaps differ by a frame or two, never more.
+    let (clusters, detections) = (
+        missing(&text, "eval", "clusters").unwrap_or_else(|| panic!("{text}")),
+        missing(&text, "viewer", "detections").unwrap_or_else(|| panic!("{text}")),
     );
+    assert!(clusters.abs_diff(detections) <= 3, "{clusters} vs {detections}:\n{text}");
     // Inputs straight from the edge host lost nothing.
     assert_eq!(missing(&text, "viewer", "cloud"), None, "{text}");
     assert!(
