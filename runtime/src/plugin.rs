@@ -111,13 +111,21 @@ impl std::fmt::Display for LoadError {
             LoadError::NotALibrary { file, reason } => {
                 write!(f, "{} is not a loadable library ({reason})", file.display())
             }
-            LoadError::NoEntry { file } => write!(
-                f,
-                "{} is a library but not a node plugin: it does not export the entry symbol `{}` \
-                 (a node crate declares its kinds with `runtime_sdk::export_nodes!(…)`)",
-                file.display(),
-                entry_name()
-            ),
+            LoadError::NoEntry { file } => {
+                let names: Vec<String> =
+                    abi::entry_symbols(file.file_name().and_then(|n| n.to_str()).unwrap_or(""))
+                        .iter()
+                        .map(|n| format!("`{}`", String::from_utf8_lossy(&n[..n.len() - 1])))
+                        .collect();
+                write!(
+                    f,
+                    "{} is a library but not a node plugin: it exports none of the entry symbols {} \
+                     (a node crate declares its kinds with `runtime_sdk::export_nodes!(…)`, which names the entry \
+                     after the crate: keep the file name cargo gives the library, lib<crate>.so)",
+                    file.display(),
+                    names.join(", ")
+                )
+            }
             LoadError::AbiMismatch { file, theirs, ours } => write!(
                 f,
                 "{} was built for node ABI version {theirs}, but this runtime uses ABI version {ours}; \
@@ -140,10 +148,6 @@ impl std::fmt::Display for LoadError {
             LoadError::Broken { file, reason } => write!(f, "{}: {reason}", file.display()),
         }
     }
-}
-
-fn entry_name() -> &'static str {
-    std::str::from_utf8(&abi::ENTRY_SYMBOL[..abi::ENTRY_SYMBOL.len() - 1]).unwrap_or("?")
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {
@@ -171,8 +175,12 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
         reason: error_chain(&e),
     })?;
     let lib: &'static libloading::Library = Box::leak(Box::new(lib));
-    let entry: libloading::Symbol<abi::EntryFn> =
-        unsafe { lib.get(abi::ENTRY_SYMBOL) }.map_err(|_| LoadError::NoEntry {
+    let file_name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let entry: libloading::Symbol<abi::EntryFn> = abi::entry_symbols(file_name)
+        .iter()
+        // SAFETY: the symbol is the plugin entry point by the ABI's naming contract.
+        .find_map(|name| unsafe { lib.get(name.as_slice()) }.ok())
+        .ok_or_else(|| LoadError::NoEntry {
             file: file.to_path_buf(),
         })?;
     let decl_ptr = call_guarded(|| unsafe { entry() }).map_err(|reason| LoadError::Broken {

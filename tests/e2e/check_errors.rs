@@ -142,7 +142,10 @@ fn library_without_the_entry_symbol() {
             fixture("no_entry")
         ),
     );
-    assert!(text.contains("is a library but not a node plugin: it does not export the entry symbol `runtime_plugin_declaration`"), "{text}");
+    assert!(
+        text.contains("is a library but not a node plugin: it exports none of the entry symbols `runtime_plugin_declaration_fixture_no_entry`, `runtime_plugin_declaration`"),
+        "{text}"
+    );
 }
 
 #[test]

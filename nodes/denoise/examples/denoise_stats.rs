@@ -4,30 +4,9 @@
 //!
 //! cargo run --release -p node-denoise --example denoise_stats [-- <scenario> <seed>]
 
-// The stages' source, not the `node_denoise` library: linking both plugin libraries
-// (this one and radar-sim) would define the plugin entry symbol twice.
-#[allow(dead_code)]
-#[path = "../src/clutter.rs"]
-mod clutter;
-#[allow(dead_code)]
-#[path = "../src/config.rs"]
-mod config;
-#[allow(dead_code)]
-#[path = "../src/gate.rs"]
-mod gate;
-#[allow(dead_code)]
-#[path = "../src/outlier.rs"]
-mod outlier;
-#[allow(dead_code)]
-#[path = "../src/pipeline.rs"]
-mod pipeline;
-#[allow(dead_code)]
-#[path = "../src/voxel.rs"]
-mod voxel;
-
-use config::{DenoiseConfig, OutlierMode};
+use node_denoise::Pipeline;
+use node_denoise::{DenoiseConfig, OutlierMode};
 use node_radar_sim::{SimConfig, Simulator};
-use pipeline::Pipeline;
 use runtime_sdk::schemas::Point;
 
 struct Frame {

@@ -319,22 +319,16 @@ fn detections_replace_the_previous_frame() {
 
 // ---- through the exported C declaration, as the runtime drives it ----
 
-unsafe extern "C" fn collect_error(ctx: *mut std::ffi::c_void, msg: runtime_sdk::abi::RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
 #[test]
 fn the_declaration_lists_optional_ports_and_create_names_the_bad_key() {
-    use runtime_sdk::abi::*;
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
+    let kinds = runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).kinds();
     assert_eq!(kinds.len(), 1);
-    let k = &kinds[0];
-    assert_eq!(unsafe { k.name.as_str() }, "foxglove");
-    let inputs = unsafe { std::slice::from_raw_parts(k.inputs, k.n_inputs) };
+    let k = kinds[0];
+    assert_eq!(k.name(), "foxglove");
+    let inputs = k.inputs();
     let ports: Vec<(&str, &str, bool)> = inputs
         .iter()
-        .map(|p| unsafe { (p.name.as_str(), p.schema.as_str(), p.required) })
+        .map(|(n, s, r)| (n.as_str(), s.as_str(), *r))
         .collect();
     assert_eq!(
         ports,
@@ -344,14 +338,8 @@ fn the_declaration_lists_optional_ports_and_create_names_the_bad_key() {
             ("detections", "Detections", false)
         ]
     );
-    assert_eq!(k.n_outputs, 0);
-    let mut err = String::new();
-    let sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut std::ffi::c_void,
-        write: collect_error,
-    };
-    let h = unsafe { (k.create)(RtStr::new(r#"{"bind": "10.0.0.1"}"#), &sink) };
-    assert!(h.is_null());
+    assert!(k.outputs().is_empty());
+    let err = k.create(r#"{"bind": "10.0.0.1"}"#).err().expect("refused");
     assert!(
         err.contains("config.bind") && err.contains("allow_remote"),
         "{err}"

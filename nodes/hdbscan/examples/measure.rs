@@ -3,12 +3,7 @@
 //! Share of simulated frames (all 220 scenarios) whose number of clusters equals the
 //! number of true objects (distinct truth labels >= 0), for the defaults or a small grid.
 
-// The module's source, not the `node_hdbscan` library: linking both plugin libraries
-// (this one and radar-sim) would define the plugin entry symbol twice.
-#[path = "../src/cluster.rs"]
-mod cluster;
-
-use cluster::{HdbscanParams, hdbscan};
+use node_hdbscan::{HdbscanParams, hdbscan};
 use node_radar_sim::{SimConfig, Simulator};
 use std::collections::BTreeSet;
 

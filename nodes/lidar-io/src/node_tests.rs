@@ -1,47 +1,19 @@
 //! The node adapters, driven through the exported C declaration as the runtime drives
 //! them.
 
-use runtime_sdk::abi::*;
+use runtime_sdk::abi::{ABI_VERSION, STATUS_END, STATUS_OK};
 use runtime_sdk::schemas::{self, Class, GroundTruth, PointCloud};
-use std::ffi::c_void;
+use runtime_sdk::testing::{Instance, Kind, Plugin};
 use std::path::Path;
 
-fn kind(name: &str) -> &'static NodeKindDecl {
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    assert_eq!(plugin.abi_version, ABI_VERSION);
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds
-        .iter()
-        .find(|k| unsafe { k.name.as_str() } == name)
-        .unwrap_or_else(|| panic!("no kind {name}"))
+fn kind(name: &str) -> Kind {
+    let plugin = Plugin::new(crate::runtime_plugin_declaration);
+    assert_eq!(plugin.abi_version(), ABI_VERSION);
+    plugin.kind(name)
 }
 
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn collect_output(
-    ctx: *mut c_void,
-    port: u32,
-    data: *const u8,
-    len: usize,
-) -> i32 {
-    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((
-        port,
-        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
-    ));
-    STATUS_OK
-}
-
-fn create(kind: &NodeKindDecl, config: &serde_json::Value) -> Result<Handle, String> {
-    let mut err = String::new();
-    let sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
-    };
-    let h = unsafe { (kind.create)(RtStr::new(&config.to_string()), &sink) };
-    if h.is_null() { Err(err) } else { Ok(h) }
+fn create(kind: Kind, config: &serde_json::Value) -> Result<Instance, String> {
+    kind.create(&config.to_string())
 }
 
 /// Runs a source to its end: its clouds, or the error `next` reported.
@@ -69,22 +41,11 @@ fn run_until_error(
     name: &str,
     config: serde_json::Value,
 ) -> Result<(Vec<PointCloud>, Vec<GroundTruth>, Option<String>), String> {
-    let kind = kind(name);
-    let h = create(kind, &config)?;
+    let mut node = create(kind(name), &config)?;
     let mut clouds = Vec::new();
     let mut truth = Vec::new();
-    let result = loop {
-        let mut err = String::new();
-        let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-        let err_sink = ErrorSink {
-            ctx: &mut err as *mut String as *mut c_void,
-            write: collect_error,
-        };
-        let out_sink = OutputSink {
-            ctx: &mut outputs as *mut _ as *mut c_void,
-            emit: collect_output,
-        };
-        let status = unsafe { (kind.next)(h, &out_sink, &err_sink) };
+    loop {
+        let (status, err, outputs) = node.next().parts();
         for (port, bytes) in &outputs {
             match port {
                 0 => clouds.push(schemas::decode::<PointCloud>(bytes).unwrap()),
@@ -97,9 +58,7 @@ fn run_until_error(
             STATUS_END => break Ok((clouds, truth, None)),
             _ => break Ok((clouds, truth, Some(err))),
         }
-    };
-    unsafe { (kind.destroy)(h) };
-    result
+    }
 }
 
 fn kitti_file(dir: &Path, name: &str, points: usize) {
@@ -119,11 +78,11 @@ fn source_kinds_each_with_one_cloud_output() {
         "lidar-file",
     ] {
         let k = kind(name);
-        assert_eq!(k.n_inputs, 0);
-        let outputs = unsafe { std::slice::from_raw_parts(k.outputs, k.n_outputs) };
+        assert!(k.inputs().is_empty());
+        let outputs = k.outputs();
         let ports: Vec<(&str, &str)> = outputs
             .iter()
-            .map(|p| unsafe { (p.name.as_str(), p.schema.as_str()) })
+            .map(|(n, s, _)| (n.as_str(), s.as_str()))
             .collect();
         if matches!(name, "kitti-bin" | "lidar-file") {
             // `truth` is sent only with config.labels.
@@ -135,8 +94,7 @@ fn source_kinds_each_with_one_cloud_output() {
         } else {
             assert_eq!(ports, [("cloud", "PointCloud")], "{name}");
         }
-        let defaults: serde_json::Value =
-            serde_json::from_str(unsafe { k.config_defaults.as_str() }).unwrap();
+        let defaults = k.config_defaults();
         assert_eq!(defaults["frame_id"], "lidar");
     }
 }

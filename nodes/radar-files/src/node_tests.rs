@@ -2,59 +2,26 @@
 //! them: recording-sink writes, jsonl-source replays, ti-csv-source and rostopic-source
 //! read captures.
 
-use runtime_sdk::abi::*;
+use runtime_sdk::abi::{ABI_VERSION, STATUS_END, STATUS_OK};
 use runtime_sdk::schemas::{self, Class, GroundTruth, Header, Point, PointCloud, TruthObject};
-use std::ffi::c_void;
+use runtime_sdk::testing::{Instance, Kind, Plugin};
 
-fn kind(name: &str) -> &'static NodeKindDecl {
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    assert_eq!(plugin.abi_version, ABI_VERSION);
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds.iter().find(|k| unsafe { k.name.as_str() } == name).unwrap_or_else(|| panic!("no kind {name}"))
+fn kind(name: &str) -> Kind {
+    let plugin = Plugin::new(crate::runtime_plugin_declaration);
+    assert_eq!(plugin.abi_version(), ABI_VERSION);
+    plugin.kind(name)
 }
 
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn collect_output(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
-    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((port, unsafe { std::slice::from_raw_parts(data, len) }.to_vec()));
-    STATUS_OK
-}
-
-/// One ABI call with fresh error and output collectors: (status, error text, outputs).
-fn call(f: impl FnOnce(&OutputSink, &ErrorSink) -> i32) -> (i32, String, Vec<(u32, Vec<u8>)>) {
-    let mut err = String::new();
-    let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let err_sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let out_sink = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
-    let status = f(&out_sink, &err_sink);
-    (status, err, outputs)
-}
-
-fn create(kind: &NodeKindDecl, config: &str) -> Result<Handle, String> {
-    let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let h = unsafe { (kind.create)(RtStr::new(config), &sink) };
-    if h.is_null() { Err(err) } else { Ok(h) }
+fn create(kind: Kind, config: &str) -> Result<Instance, String> {
+    kind.create(config)
 }
 
 /// Runs a source to its end: every output as (port index, payload).
-fn drain_source(kind: &NodeKindDecl, h: Handle) -> Vec<(u32, Vec<u8>)> {
-    let mut all = Vec::new();
-    loop {
-        let (status, err, outputs) = call(|out, e| unsafe { (kind.next)(h, out, e) });
-        all.extend(outputs);
-        match status {
-            STATUS_OK => {}
-            STATUS_END => break,
-            _ => panic!("next failed: {err}"),
-        }
-    }
-    let (status, err, _) = call(|out, e| unsafe { (kind.finish)(h, out, e) });
-    assert_eq!(status, STATUS_OK, "{err}");
-    unsafe { (kind.destroy)(h) };
+fn drain_source(mut node: Instance) -> Vec<(u32, Vec<u8>)> {
+    let (all, last) = node.drain(1_000_000);
+    assert_eq!(last.status, STATUS_END, "next failed: {}", last.error);
+    let finish = node.finish();
+    assert_eq!(finish.status, STATUS_OK, "{}", finish.error);
     all
 }
 
@@ -73,31 +40,29 @@ fn frame(seq: u64) -> (PointCloud, GroundTruth) {
 #[test]
 fn the_library_declares_four_kinds_with_their_ports() {
     let sink = kind("recording-sink");
-    let inputs = unsafe { std::slice::from_raw_parts(sink.inputs, sink.n_inputs) };
-    let names: Vec<(&str, &str, bool)> =
-        inputs.iter().map(|p| unsafe { (p.name.as_str(), p.schema.as_str(), p.required) }).collect();
-    assert_eq!(names, vec![("cloud", "PointCloud", true), ("truth", "GroundTruth", false)]);
+    let names: Vec<(String, String, bool)> = sink.inputs();
+    let want = [("cloud", "PointCloud", true), ("truth", "GroundTruth", false)];
+    assert_eq!(names, want.map(|(n, s, r)| (n.to_string(), s.to_string(), r)));
     let source = kind("jsonl-source");
-    assert_eq!(source.n_outputs, 2);
-    assert_eq!(kind("ti-csv-source").n_outputs, 1);
-    let defaults: serde_json::Value =
-        serde_json::from_str(unsafe { kind("ti-csv-source").config_defaults.as_str() }).unwrap();
+    assert_eq!(source.outputs().len(), 2);
+    assert_eq!(kind("ti-csv-source").outputs().len(), 1);
+    let defaults = kind("ti-csv-source").config_defaults();
     assert_eq!(defaults["columns"]["v"], "Doppler");
     assert_eq!(defaults["columns"]["timestamp"], "auto");
     assert_eq!(defaults["max_points"], 100_000);
     assert_eq!(defaults["sensor"]["power_units"], "linear");
     let ros = kind("rostopic-source");
-    assert_eq!(ros.n_outputs, 1);
-    let defaults: serde_json::Value = serde_json::from_str(unsafe { ros.config_defaults.as_str() }).unwrap();
+    assert_eq!(ros.outputs().len(), 1);
+    let defaults = ros.config_defaults();
     assert_eq!((&defaults["sensor"]["axes"], &defaults["fields"]["power"]), (&"ros".into(), &"intensity".into()));
-    let docs: serde_json::Value = serde_json::from_str(unsafe { ros.config_docs.as_str() }).unwrap();
+    let docs = ros.config_docs();
     assert!(docs["sensor"].as_str().unwrap().contains("axes ros"), "{docs}");
 }
 
 fn clouds_of(kind_name: &str, config: serde_json::Value) -> Vec<PointCloud> {
     let source = kind(kind_name);
-    let h = create(source, &config.to_string()).unwrap();
-    drain_source(source, h).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect()
+    let node = create(source, &config.to_string()).unwrap();
+    drain_source(node).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect()
 }
 
 #[test]
@@ -139,7 +104,7 @@ fn recording_sink_output_replays_through_jsonl_source_unchanged() {
     let path = dir.path().join("out/rec.jsonl");
     let sink = kind("recording-sink");
     let config = serde_json::json!({ "path": path, "progress_every": 0 }).to_string();
-    let h = create(sink, &config).unwrap();
+    let mut node = create(sink, &config).unwrap();
     let frames: Vec<_> = (0..4).map(frame).collect();
     // Truth of 0 before its cloud, the others after.
     let deliveries: Vec<(u32, &str, Vec<u8>)> =
@@ -153,18 +118,16 @@ fn recording_sink_output_replays_through_jsonl_source_unchanged() {
             }))
             .collect();
     for (port, schema, bytes) in &deliveries {
-        let (status, err, _) = call(|out, e| unsafe {
-            (sink.on_input)(h, *port, RtStr::new(schema), bytes.as_ptr(), bytes.len(), out, e)
-        });
-        assert_eq!(status, STATUS_OK, "{err}");
+        let c = node.deliver_bytes(*port, schema, bytes);
+        assert_eq!(c.status, STATUS_OK, "{}", c.error);
     }
-    let (status, err, _) = call(|out, e| unsafe { (sink.finish)(h, out, e) });
-    assert_eq!(status, STATUS_OK, "{err}");
-    unsafe { (sink.destroy)(h) };
+    let c = node.finish();
+    assert_eq!(c.status, STATUS_OK, "{}", c.error);
+    drop(node);
 
     let source = kind("jsonl-source");
-    let h = create(source, &serde_json::json!({ "path": path }).to_string()).unwrap();
-    let outputs = drain_source(source, h);
+    let node = create(source, &serde_json::json!({ "path": path }).to_string()).unwrap();
+    let outputs = drain_source(node);
     let clouds: Vec<PointCloud> =
         outputs.iter().filter(|(p, _)| *p == 0).map(|(_, b)| schemas::decode(b).unwrap()).collect();
     let truths: Vec<GroundTruth> =
@@ -201,8 +164,8 @@ fn ti_csv_source_emits_one_cloud_per_frame() {
         .unwrap();
     let source = kind("ti-csv-source");
     let config = serde_json::json!({ "path": path, "columns": { "v": "velocity" }, "frame_id": "iwr6843" });
-    let h = create(source, &config.to_string()).unwrap();
-    let clouds: Vec<PointCloud> = drain_source(source, h).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect();
+    let node = create(source, &config.to_string()).unwrap();
+    let clouds: Vec<PointCloud> = drain_source(node).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect();
     let shape: Vec<(u64, usize, &str)> =
         clouds.iter().map(|c| (c.header.seq, c.points.len(), c.header.frame_id.as_str())).collect();
     assert_eq!(shape, vec![(0, 2, "iwr6843"), (1, 0, "iwr6843"), (2, 1, "iwr6843")]);

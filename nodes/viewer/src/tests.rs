@@ -1,8 +1,7 @@
 //! Config rules, and the server driven over real sockets (port 0) with plain std TcpStreams.
 
 use super::*;
-use runtime_sdk::abi::*;
-use std::ffi::c_void;
+use runtime_sdk::abi::STATUS_OK;
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::time::Instant;
@@ -374,29 +373,16 @@ fn port_in_use_is_a_clear_error() {
 
 // ---- through the exported C declaration, as the runtime drives it ----
 
-fn kind() -> &'static NodeKindDecl {
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    assert_eq!(kinds.len(), 1);
-    &kinds[0]
-}
-
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn refuse_output(_: *mut c_void, _: u32, _: *const u8, _: usize) -> i32 {
-    panic!("the viewer has no outputs")
-}
-
 #[test]
 fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
-    let k = kind();
-    assert_eq!(unsafe { k.name.as_str() }, "viewer");
-    let inputs = unsafe { std::slice::from_raw_parts(k.inputs, k.n_inputs) };
+    let kinds = runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).kinds();
+    assert_eq!(kinds.len(), 1);
+    let k = kinds[0];
+    assert_eq!(k.name(), "viewer");
+    let inputs = k.inputs();
     let ports: Vec<(&str, &str, bool)> = inputs
         .iter()
-        .map(|p| unsafe { (p.name.as_str(), p.schema.as_str(), p.required) })
+        .map(|(n, s, r)| (n.as_str(), s.as_str(), *r))
         .collect();
     assert_eq!(
         ports,
@@ -406,7 +392,7 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
             ("detections", "Detections", false)
         ]
     );
-    assert_eq!(k.n_outputs, 0);
+    assert!(k.outputs().is_empty());
 
     // The ABI hides the bound address, so pick a free port first (released just before use).
     let port = TcpListener::bind("127.0.0.1:0")
@@ -414,34 +400,14 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
         .local_addr()
         .unwrap()
         .port();
-    let mut err = String::new();
-    let err_sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
-    };
-    let h = unsafe { (k.create)(RtStr::new(&format!(r#"{{"port": {port}}}"#)), &err_sink) };
-    assert!(!h.is_null(), "{err}");
-    let out = OutputSink {
-        ctx: std::ptr::null_mut(),
-        emit: refuse_output,
-    };
-    let bytes = schemas::encode(&frame(
-        42,
-        &[(5, Class::Drone, TrackState::Confirmed, 1.0, 4.0)],
-    ))
-    .unwrap();
-    let status = unsafe {
-        (k.on_input)(
-            h,
-            0,
-            RtStr::new("Tracks"),
-            bytes.as_ptr(),
-            bytes.len(),
-            &out,
-            &err_sink,
-        )
-    };
-    assert_eq!(status, STATUS_OK, "{err}");
+    let mut node = k
+        .create(&format!(r#"{{"port": {port}}}"#))
+        .expect("a valid config");
+    let c = node.deliver(
+        0,
+        &frame(42, &[(5, Class::Drone, TrackState::Confirmed, 1.0, 4.0)]),
+    );
+    assert_eq!((c.status, c.outputs.len()), (STATUS_OK, 0), "{}", c.error);
     let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
     let (_, _, body) = get(addr, "/state");
     let s: serde_json::Value = serde_json::from_str(&body).unwrap();
@@ -455,29 +421,19 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
     );
 
     // A cloud on the `tracks` port is refused with the port named.
-    let cloud = schemas::encode(&PointCloud::default()).unwrap();
-    let status = unsafe {
-        (k.on_input)(
-            h,
-            0,
-            RtStr::new("PointCloud"),
-            cloud.as_ptr(),
-            cloud.len(),
-            &out,
-            &err_sink,
-        )
-    };
-    assert_ne!(status, STATUS_OK);
-    assert!(err.contains("tracks"), "{err}");
+    let c = node.deliver(0, &PointCloud::default());
+    assert_ne!(c.status, STATUS_OK);
+    assert!(c.error.contains("tracks"), "{}", c.error);
 
     let mut events = subscribe(addr);
     let mut buf = String::new();
     assert!(read_until(&mut events, &mut buf, |t| t.contains("event: frame")));
-    assert_eq!(unsafe { (k.finish)(h, &out, &err_sink) }, STATUS_OK);
+    let c = node.finish();
+    assert_eq!((c.status, c.outputs.len()), (STATUS_OK, 0), "{}", c.error);
     assert!(
         read_until(&mut events, &mut buf, |t| t.contains("event: end")),
         "{buf}"
     );
-    unsafe { (k.destroy)(h) };
+    drop(node);
     assert!(closes(addr), "closed after finish (linger_s 0)");
 }

@@ -1,7 +1,12 @@
 //! The C ABI between the runtime and a plugin library. Only plain C types and byte
 //! buffers cross it; no Rust trait objects, `String`, `Vec` or allocator ownership.
 //!
-//! A plugin exports one symbol, [`ENTRY_SYMBOL`], an `extern "C" fn() -> *const PluginDecl`.
+//! A plugin exports one entry symbol, an `extern "C" fn() -> *const PluginDecl`: either
+//! [`ENTRY_SYMBOL`] followed by `_` and its crate name (what `export_nodes!` writes, e.g.
+//! `runtime_plugin_declaration_node_clustering` in `libnode_clustering.so`, so that
+//! several node crates link into one executable without a clash), or [`ENTRY_SYMBOL`]
+//! itself (a library written by hand, in C or any language). [`entry_symbols`] gives the
+//! names a host looks up, in order.
 //! The declaration and everything it points to stay valid for the life of the process.
 //! `PluginDecl::abi_version` is its first field and is read before anything else, so a
 //! host can refuse a library of another ABI without misreading it.
@@ -16,6 +21,28 @@ pub const ABI_VERSION: u32 = 1;
 
 /// Name of the entry symbol, NUL-terminated for `dlsym`.
 pub const ENTRY_SYMBOL: &[u8] = b"runtime_plugin_declaration\0";
+
+/// The entry symbols a host looks up in `lib<crate>.so`, in order, NUL-terminated:
+/// `runtime_plugin_declaration_<crate>`, then `runtime_plugin_declaration`.
+pub fn entry_symbols(file_name: &str) -> Vec<Vec<u8>> {
+    let generic = &ENTRY_SYMBOL[..ENTRY_SYMBOL.len() - 1];
+    let stem = file_name
+        .strip_prefix(std::env::consts::DLL_PREFIX)
+        .unwrap_or(file_name);
+    let stem = stem
+        .split_once(std::env::consts::DLL_SUFFIX)
+        .map_or(stem, |(s, _)| s);
+    let mut names = Vec::new();
+    if !stem.is_empty() {
+        let mut own = generic.to_vec();
+        own.push(b'_');
+        own.extend(stem.bytes());
+        own.push(0);
+        names.push(own);
+    }
+    names.push(ENTRY_SYMBOL.to_vec());
+    names
+}
 
 /// The entry symbol's type.
 pub type EntryFn = unsafe extern "C" fn() -> *const PluginDecl;

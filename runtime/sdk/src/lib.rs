@@ -42,6 +42,7 @@ mod node;
 mod report;
 pub mod scene;
 pub mod sensor;
+pub mod testing;
 pub mod truth;
 
 pub use node::{Input, Node, NodeError, Output, Poll, Port};
@@ -58,11 +59,15 @@ pub mod prelude {
 }
 
 /// Declares the node kinds of this library. Use once per `cdylib`.
+///
+/// The entry point is exported as `runtime_plugin_declaration_<crate name>` (the runtime
+/// derives the name from the library file, `lib<crate name>.so`), so node crates also
+/// link into one executable (tests, benches, examples) without clashing symbols.
 #[macro_export]
 macro_rules! export_nodes {
     ($($node:ty),+ $(,)?) => {
         /// The plugin entry point the runtime looks up.
-        #[unsafe(no_mangle)]
+        #[unsafe(export_name = concat!("runtime_plugin_declaration_", env!("CARGO_CRATE_NAME")))]
         pub extern "C" fn runtime_plugin_declaration() -> *const $crate::abi::PluginDecl {
             static DECL: ::std::sync::OnceLock<$crate::export::Declaration> = ::std::sync::OnceLock::new();
             match ::std::panic::catch_unwind(|| {

@@ -212,3 +212,46 @@ fn a_payload_of_another_schema_is_an_error() {
     assert_eq!(err, "input `in` carries `Tracks`, not `PointCloud`");
     unsafe { (decl().destroy)(h) };
 }
+
+#[test]
+fn the_testing_harness_drives_the_declaration_like_the_runtime() {
+    use crate::testing::Plugin;
+    let plugin = Plugin::new(runtime_plugin_declaration);
+    assert_eq!(plugin.abi_version(), ABI_VERSION);
+    let k = plugin.kind("scale");
+    assert_eq!(
+        k.inputs(),
+        [
+            ("in".to_string(), "PointCloud".to_string(), true),
+            ("extra".to_string(), "any".to_string(), false)
+        ]
+    );
+    assert_eq!(k.config_defaults()["gain"], 0.0);
+    assert_eq!(
+        k.validate(r#"{"gain": -1}"#).unwrap_err(),
+        "config.gain: must not be negative"
+    );
+    assert_eq!(
+        k.create(r#"{"gain": -1}"#).unwrap_err(),
+        "config.gain: must not be negative"
+    );
+    let mut node = k.create(r#"{"gain": 2, "panic_on_empty": true}"#).unwrap();
+    let cloud = PointCloud {
+        points: vec![Point {
+            power: 3.0,
+            ..Point::default()
+        }],
+        ..PointCloud::default()
+    };
+    let c = node.deliver(0, &cloud);
+    assert_eq!((c.status, c.error.as_str()), (STATUS_OK, ""));
+    assert_eq!(c.decoded::<PointCloud>(0)[0].points[0].power, 6.0);
+    let c = node.deliver_bytes(0, "Tracks", &schemas::encode(&Tracks::default()).unwrap());
+    assert_eq!(c.status, STATUS_ERROR, "{}", c.error);
+    let (status, error, outputs) = node.deliver(0, &PointCloud::default()).parts();
+    assert_eq!(
+        (status, error.as_str(), outputs.len()),
+        (STATUS_PANIC, "panicked: empty cloud", 0)
+    );
+    assert_eq!(format!("{node:?}"), "Instance of `scale`");
+}

@@ -1,92 +1,26 @@
 //! The nodes driven through their exported C declarations, as the runtime drives them.
 
 use super::at;
-use runtime_sdk::abi::*;
+use runtime_sdk::abi::{STATUS_ERROR, STATUS_OK};
 use runtime_sdk::schemas::{self, ClusteredCloud, GroundTruth, Header, Message, PointCloud};
-use std::ffi::c_void;
+use runtime_sdk::testing::{Instance, Kind, Plugin};
 
-fn kind(name: &str) -> &'static NodeKindDecl {
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds
-        .iter()
-        .find(|k| unsafe { k.name.as_str() } == name)
-        .expect("kind declared")
+fn kind(name: &str) -> Kind {
+    Plugin::new(crate::runtime_plugin_declaration).kind(name)
 }
 
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn collect_output(
-    ctx: *mut c_void,
-    port: u32,
-    data: *const u8,
-    len: usize,
-) -> i32 {
-    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((
-        port,
-        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
-    ));
-    STATUS_OK
-}
-
-fn create(k: &NodeKindDecl, config: &str) -> (Handle, String) {
-    let mut err = String::new();
-    let sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
-    };
-    let h = unsafe { (k.create)(RtStr::new(config), &sink) };
-    (h, err)
+fn create(k: Kind, config: &str) -> Instance {
+    k.create(config)
+        .unwrap_or_else(|e| panic!("{}: {e}", k.name()))
 }
 
 /// Deliver one message on input `port`: (status, error text, outputs as (port, bytes)).
 fn deliver<T: Message>(
-    k: &NodeKindDecl,
-    h: Handle,
+    node: &mut Instance,
     port: u32,
     msg: &T,
 ) -> (i32, String, Vec<(u32, Vec<u8>)>) {
-    let bytes = schemas::encode(msg).expect("encodable");
-    let mut err = String::new();
-    let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let err_sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
-    };
-    let out_sink = OutputSink {
-        ctx: &mut outputs as *mut _ as *mut c_void,
-        emit: collect_output,
-    };
-    let schema = RtStr::new(T::SCHEMA.name);
-    let status = unsafe {
-        (k.on_input)(
-            h,
-            port,
-            schema,
-            bytes.as_ptr(),
-            bytes.len(),
-            &out_sink,
-            &err_sink,
-        )
-    };
-    (status, err, outputs)
-}
-
-fn port_names(p: *const PortDecl, n: usize) -> Vec<(String, String, bool)> {
-    let decls = unsafe { std::slice::from_raw_parts(p, n) };
-    decls
-        .iter()
-        .map(|d| unsafe {
-            (
-                d.name.as_str().to_string(),
-                d.schema.as_str().to_string(),
-                d.required,
-            )
-        })
-        .collect()
+    node.deliver(port, msg).parts()
 }
 
 fn owned(v: &[(&str, &str, bool)]) -> Vec<(String, String, bool)> {
@@ -117,31 +51,32 @@ fn four_kinds_with_their_ports() {
         ("region-growing", &clusterers),
     ] {
         let k = kind(name);
-        assert_eq!(port_names(k.inputs, k.n_inputs), inputs, "{name}");
-        assert_eq!(&port_names(k.outputs, k.n_outputs), outputs, "{name}");
+        assert_eq!(k.inputs(), inputs, "{name}");
+        assert_eq!(&k.outputs(), outputs, "{name}");
     }
 }
 
 #[test]
 fn a_bad_config_is_refused_naming_the_key() {
-    let (h, err) = create(kind("ground-ransac"), r#"{"max_angle_deg": -5}"#);
-    assert!(h.is_null());
+    let err = kind("ground-ransac")
+        .create(r#"{"max_angle_deg": -5}"#)
+        .err()
+        .expect("refused");
     assert!(
         err.contains("config.max_angle_deg: must be within 0..=90 (got -5)"),
         "{err}"
     );
-    let (h, err) = create(kind("euclidean-cluster"), r#"{"tolerence": 0.3}"#);
-    assert!(
-        h.is_null() && err.contains("unknown field `tolerence`"),
-        "{err}"
-    );
+    let err = kind("euclidean-cluster")
+        .create(r#"{"tolerence": 0.3}"#)
+        .err()
+        .expect("refused");
+    assert!(err.contains("unknown field `tolerence`"), "{err}");
 }
 
 #[test]
 fn ground_ransac_truth_first_then_cloud_through_the_abi() {
     let k = kind("ground-ransac");
-    let (h, err) = create(k, r#"{"max_distance": 0.05}"#);
-    assert!(!h.is_null(), "{err}");
+    let mut node = create(k, r#"{"max_distance": 0.05}"#);
     let header = Header {
         seq: 5,
         stamp_ns: 1,
@@ -157,11 +92,10 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
         point_labels: labels,
         ..GroundTruth::default()
     };
-    let (status, err, out) = deliver(k, h, 1, &truth);
+    let (status, err, out) = deliver(&mut node, 1, &truth);
     assert_eq!((status, err.as_str(), out.len()), (STATUS_OK, "", 0));
     let (status, err, out) = deliver(
-        k,
-        h,
+        &mut node,
         0,
         &PointCloud {
             header: header.clone(),
@@ -185,8 +119,7 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
     );
     // A truth that does not fit its cloud is an error naming the seq.
     deliver(
-        k,
-        h,
+        &mut node,
         0,
         &PointCloud {
             header: Header {
@@ -201,7 +134,7 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
         point_labels: vec![1, 2],
         ..GroundTruth::default()
     };
-    let (status, err, _) = deliver(k, h, 1, &bad);
+    let (status, err, _) = deliver(&mut node, 1, &bad);
     assert_eq!(
         (status, err.as_str()),
         (
@@ -209,22 +142,19 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
             "truth for seq 6 has 2 point_labels but its cloud has 1 points"
         )
     );
-    unsafe { (k.destroy)(h) };
 }
 
 #[test]
 fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
     let k = kind("euclidean-cluster");
-    let (h, err) = create(k, r#"{"min_size": 2}"#);
-    assert!(!h.is_null(), "{err}");
+    let mut node = create(k, r#"{"min_size": 2}"#);
     let header = Header {
         seq: 1,
         ..Header::default()
     };
     let points = vec![at(0.0, 0.0, 0.0), at(0.1, 0.0, 0.0), at(9.0, 0.0, 0.0)];
     let (status, _, out) = deliver(
-        k,
-        h,
+        &mut node,
         0,
         &PointCloud {
             header: header.clone(),
@@ -235,8 +165,7 @@ fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
     let clusters: ClusteredCloud = schemas::decode(&out[0].1).unwrap();
     assert_eq!((clusters.labels, clusters.n_clusters), (vec![0, 0, -1], 1));
     let (status, _, out) = deliver(
-        k,
-        h,
+        &mut node,
         1,
         &GroundTruth {
             header,
@@ -252,7 +181,7 @@ fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
         [7, 7, -1]
     );
     // A GroundTruth on the cloud port is refused with the port named.
-    let (status, err, _) = deliver(k, h, 0, &GroundTruth::default());
+    let (status, err, _) = deliver(&mut node, 0, &GroundTruth::default());
     assert_eq!(
         (status, err.as_str()),
         (
@@ -260,5 +189,4 @@ fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
             "input `cloud` carries `GroundTruth`, not `PointCloud`"
         )
     );
-    unsafe { (k.destroy)(h) };
 }

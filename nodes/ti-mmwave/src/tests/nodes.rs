@@ -3,43 +3,19 @@
 use super::board::Board;
 use super::live::{CFG, write_cfg};
 use crate::frames::{self, QObject};
-use runtime_sdk::abi::*;
+use runtime_sdk::abi::{ABI_VERSION, STATUS_END, STATUS_ERROR, STATUS_OK};
 use runtime_sdk::schemas::{self, PointCloud};
-use std::ffi::c_void;
+use runtime_sdk::testing::{Instance, Kind, Plugin};
 use std::time::{Duration, Instant};
 
-fn kind(name: &str) -> &'static NodeKindDecl {
-    let plugin = unsafe { &*crate::runtime_plugin_declaration() };
-    assert_eq!(plugin.abi_version, ABI_VERSION);
-    let kinds = unsafe { std::slice::from_raw_parts(plugin.kinds, plugin.n_kinds) };
-    kinds.iter().find(|k| unsafe { k.name.as_str() } == name).unwrap_or_else(|| panic!("no kind {name}"))
+fn kind(name: &str) -> Kind {
+    let plugin = Plugin::new(crate::runtime_plugin_declaration);
+    assert_eq!(plugin.abi_version(), ABI_VERSION);
+    plugin.kind(name)
 }
 
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn collect_output(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
-    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((port, unsafe { std::slice::from_raw_parts(data, len) }.to_vec()));
-    STATUS_OK
-}
-
-/// One ABI call with fresh collectors: (status, error text, outputs).
-fn call(f: impl FnOnce(&OutputSink, &ErrorSink) -> i32) -> (i32, String, Vec<(u32, Vec<u8>)>) {
-    let mut err = String::new();
-    let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let err_sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let out_sink = OutputSink { ctx: &mut outputs as *mut _ as *mut c_void, emit: collect_output };
-    let status = f(&out_sink, &err_sink);
-    (status, err, outputs)
-}
-
-fn create(kind: &NodeKindDecl, config: &str) -> Result<Handle, String> {
-    let mut err = String::new();
-    let sink = ErrorSink { ctx: &mut err as *mut String as *mut c_void, write: collect_error };
-    let h = unsafe { (kind.create)(RtStr::new(config), &sink) };
-    if h.is_null() { Err(err) } else { Ok(h) }
+fn create(kind: Kind, config: &str) -> Result<Instance, String> {
+    kind.create(config)
 }
 
 fn clouds(outputs: &[(u32, Vec<u8>)]) -> Vec<PointCloud> {
@@ -56,14 +32,12 @@ fn clouds(outputs: &[(u32, Vec<u8>)]) -> Vec<PointCloud> {
 fn the_library_declares_both_kinds_with_a_cloud_output() {
     for name in ["ti-mmwave", "ti-tlv-file"] {
         let k = kind(name);
-        assert_eq!((k.n_inputs, k.n_outputs), (0, 1));
-        let port = unsafe { &*k.outputs };
-        assert_eq!(unsafe { (port.name.as_str(), port.schema.as_str()) }, ("cloud", "PointCloud"));
-        let docs: serde_json::Value = serde_json::from_str(unsafe { k.config_docs.as_str() }).unwrap();
+        assert!(k.inputs().is_empty());
+        assert_eq!(k.outputs(), [("cloud".to_string(), "PointCloud".to_string(), true)]);
+        let docs = k.config_docs();
         assert!(docs.get("sensor").is_some() && docs.get("layout").is_some(), "{docs}");
     }
-    let defaults: serde_json::Value =
-        serde_json::from_str(unsafe { kind("ti-mmwave").config_defaults.as_str() }).unwrap();
+    let defaults = kind("ti-mmwave").config_defaults();
     assert_eq!((defaults["cli_baud"].as_u64(), defaults["data_baud"].as_u64()), (Some(115_200), Some(921_600)));
     assert_eq!(defaults["no_data_warn_s"].as_f64(), Some(5.0));
 }
@@ -92,12 +66,12 @@ fn a_rejected_cfg_line_reaches_the_runtime_with_the_boards_error_and_line_number
     let config =
         serde_json::json!({"cli_port": board.cli_path, "data_port": board.data_path, "cfg": cfg, "cli_timeout_s": 1.0});
     let k = kind("ti-mmwave");
-    let h = create(k, &config.to_string()).unwrap();
-    let (status, err, _) = call(|out, e| unsafe { (k.next)(h, out, e) });
+    let mut node = create(k, &config.to_string()).unwrap();
+    let (status, err, _) = node.next().parts();
     assert_eq!(status, STATUS_ERROR);
     assert!(err.contains("profile.cfg:4: the board rejected `frameCfg 0 2 16 0 100 1 0`"), "{err}");
     assert!(err.contains("Error: Invalid usage of the CLI command | Error -1"), "{err}");
-    unsafe { (k.destroy)(h) };
+    drop(node);
 }
 
 #[test]
@@ -107,12 +81,12 @@ fn a_live_node_returns_promptly_without_data_and_stops_the_board_at_finish() {
     let config =
         serde_json::json!({"cli_port": board.cli_path, "data_port": board.data_path, "cfg": write_cfg(&dir, CFG)});
     let k = kind("ti-mmwave");
-    let h = create(k, &config.to_string()).unwrap();
-    let (status, err, _) = call(|out, e| unsafe { (k.next)(h, out, e) }); // sends the cfg
+    let mut node = create(k, &config.to_string()).unwrap();
+    let (status, err, _) = node.next().parts(); // sends the cfg
     assert_eq!(status, STATUS_OK, "{err}");
     for _ in 0..5 {
         let t = Instant::now();
-        let (status, _, outputs) = call(|out, e| unsafe { (k.next)(h, out, e) });
+        let (status, _, outputs) = node.next().parts();
         assert_eq!((status, outputs.len()), (STATUS_OK, 0));
         assert!(t.elapsed() < Duration::from_millis(250), "next took {:?}: Ctrl-C would wait", t.elapsed());
     }
@@ -120,13 +94,13 @@ fn a_live_node_returns_promptly_without_data_and_stops_the_board_at_finish() {
     let t0 = Instant::now();
     let mut got = Vec::new();
     while got.is_empty() && t0.elapsed() < Duration::from_secs(5) {
-        got = clouds(&call(|out, e| unsafe { (k.next)(h, out, e) }).2);
+        got = clouds(&node.next().parts().2);
     }
     assert_eq!(got[0].points.len(), 1);
-    let (status, err, _) = call(|out, e| unsafe { (k.finish)(h, out, e) });
+    let (status, err, _) = node.finish().parts();
     assert_eq!(status, STATUS_OK, "{err}");
     assert_eq!(board.heard().last().map(String::as_str), Some("sensorStop"));
-    unsafe { (k.destroy)(h) };
+    drop(node);
 }
 
 #[test]
@@ -143,10 +117,10 @@ fn a_capture_file_replays_through_the_same_decoder_with_period_stamps() {
     );
     let config = serde_json::json!({"path": path, "cfg": cfg, "sensor": {"height": 2.0, "yaw": 90.0}});
     let k = kind("ti-tlv-file");
-    let h = create(k, &config.to_string()).unwrap();
+    let mut node = create(k, &config.to_string()).unwrap();
     let mut all = Vec::new();
     loop {
-        let (status, err, outputs) = call(|out, e| unsafe { (k.next)(h, out, e) });
+        let (status, err, outputs) = node.next().parts();
         all.extend(clouds(&outputs));
         match status {
             STATUS_OK => {}
@@ -154,8 +128,8 @@ fn a_capture_file_replays_through_the_same_decoder_with_period_stamps() {
             _ => panic!("next failed: {err}"),
         }
     }
-    assert_eq!(call(|out, e| unsafe { (k.finish)(h, out, e) }).0, STATUS_OK);
-    unsafe { (k.destroy)(h) };
+    assert_eq!(node.finish().parts().0, STATUS_OK);
+    drop(node);
     assert_eq!(all.iter().map(|c| (c.header.seq, c.header.stamp_ns)).collect::<Vec<_>>(), [(0, 0), (1, 50_000_000)]);
     // Q7: (1, 4, 0) m in TI axes; yawed 90° left: (−4, 1); 2 m up.
     let p = all[1].points[1];

@@ -1,0 +1,278 @@
+//! Drive a node library through its exported C declaration, as the runtime does: for the
+//! ABI tests of node crates (`runtime_sdk::testing`), so that each crate checks what the
+//! runtime will see — its declared ports and config, its errors through the `ErrorSink`,
+//! its outputs through the `OutputSink` — without a hand-written copy of the callbacks.
+//!
+//! ```ignore
+//! let plugin = Plugin::new(crate::runtime_plugin_declaration);
+//! let node = plugin.kind("denoise").create(r#"{"voxel": 0.1}"#)?;
+//! let call = node.deliver(0, &cloud);
+//! assert_eq!(call.status, STATUS_OK, "{}", call.error);
+//! ```
+
+use crate::abi::*;
+use schemas::Message;
+use std::ffi::c_void;
+
+/// What one call returned: its status, the text the node wrote to the `ErrorSink`, and
+/// the messages it emitted as (output port, bytes).
+#[derive(Debug, Default)]
+pub struct Call {
+    pub status: i32,
+    pub error: String,
+    pub outputs: Vec<(u32, Vec<u8>)>,
+}
+
+impl Call {
+    /// (status, error text, outputs): for tests that destructure a call.
+    pub fn parts(self) -> (i32, String, Vec<(u32, Vec<u8>)>) {
+        (self.status, self.error, self.outputs)
+    }
+
+    /// The outputs of `port` decoded as `T` (panics on a payload that does not decode:
+    /// in a test, that is the failure).
+    pub fn decoded<T: Message>(&self, port: u32) -> Vec<T> {
+        self.outputs
+            .iter()
+            .filter(|(p, _)| *p == port)
+            .map(|(_, bytes)| schemas::decode::<T>(bytes).expect("an output that decodes"))
+            .collect()
+    }
+}
+
+/// A node library's declaration.
+pub struct Plugin {
+    decl: &'static PluginDecl,
+}
+
+impl Plugin {
+    /// From the library's entry function (`crate::runtime_plugin_declaration`).
+    pub fn new(entry: extern "C" fn() -> *const PluginDecl) -> Plugin {
+        let ptr = entry();
+        assert!(!ptr.is_null(), "the entry point returned no declaration");
+        // SAFETY: the entry point returns a declaration valid for the process's life.
+        Plugin {
+            decl: unsafe { &*ptr },
+        }
+    }
+
+    pub fn abi_version(&self) -> u32 {
+        self.decl.abi_version
+    }
+
+    /// Every declared kind.
+    pub fn kinds(&self) -> Vec<Kind> {
+        // SAFETY: `kinds`/`n_kinds` describe the declaration's static table.
+        let decls: &'static [NodeKindDecl] =
+            unsafe { std::slice::from_raw_parts(self.decl.kinds, self.decl.n_kinds) };
+        decls.iter().map(|decl| Kind { decl }).collect()
+    }
+
+    /// The kind named `name` (panics, listing the declared names, when there is none).
+    pub fn kind(&self, name: &str) -> Kind {
+        let kinds = self.kinds();
+        let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        kinds
+            .into_iter()
+            .find(|k| k.name() == name)
+            .unwrap_or_else(|| panic!("no node kind `{name}` in this library: {names:?}"))
+    }
+}
+
+/// One declared node kind.
+#[derive(Clone, Copy)]
+pub struct Kind {
+    decl: &'static NodeKindDecl,
+}
+
+/// A declared port: (name, schema, required).
+pub type PortInfo = (String, String, bool);
+
+fn ports(p: *const PortDecl, n: usize) -> Vec<PortInfo> {
+    // SAFETY: `p`/`n` describe the declaration's static port table.
+    let decls = unsafe { std::slice::from_raw_parts(p, n) };
+    decls
+        .iter()
+        .map(|d| unsafe {
+            (
+                d.name.as_str().to_string(),
+                d.schema.as_str().to_string(),
+                d.required,
+            )
+        })
+        .collect()
+}
+
+impl Kind {
+    pub fn name(&self) -> &'static str {
+        // SAFETY: static strings of the declaration.
+        unsafe { self.decl.name.as_str() }
+    }
+
+    pub fn description(&self) -> &'static str {
+        unsafe { self.decl.description.as_str() }
+    }
+
+    pub fn inputs(&self) -> Vec<PortInfo> {
+        ports(self.decl.inputs, self.decl.n_inputs)
+    }
+
+    pub fn outputs(&self) -> Vec<PortInfo> {
+        ports(self.decl.outputs, self.decl.n_outputs)
+    }
+
+    /// The declared config defaults (JSON object).
+    pub fn config_defaults(&self) -> serde_json::Value {
+        serde_json::from_str(unsafe { self.decl.config_defaults.as_str() })
+            .expect("config defaults are JSON")
+    }
+
+    /// The declared config docs (JSON object: key → text).
+    pub fn config_docs(&self) -> serde_json::Value {
+        serde_json::from_str(unsafe { self.decl.config_docs.as_str() })
+            .expect("config docs are JSON")
+    }
+
+    /// `validate` on a config (JSON text): Ok, or the error text.
+    pub fn validate(&self, config: &str) -> Result<(), String> {
+        let mut error = String::new();
+        let sink = error_sink(&mut error);
+        // SAFETY: the config and sink outlive the call.
+        let status = unsafe { (self.decl.validate)(RtStr::new(config), &sink) };
+        if status == STATUS_OK {
+            Ok(())
+        } else {
+            Err(error)
+        }
+    }
+
+    /// `create` from a config (JSON text): the instance, or the error text.
+    pub fn create(&self, config: &str) -> Result<Instance, String> {
+        let mut error = String::new();
+        let sink = error_sink(&mut error);
+        // SAFETY: the config and sink outlive the call.
+        let handle = unsafe { (self.decl.create)(RtStr::new(config), &sink) };
+        if handle.is_null() {
+            Err(error)
+        } else {
+            Ok(Instance {
+                decl: self.decl,
+                handle,
+            })
+        }
+    }
+}
+
+/// A created node; destroyed on drop.
+pub struct Instance {
+    decl: &'static NodeKindDecl,
+    handle: Handle,
+}
+
+impl Instance {
+    /// `on_input` with `msg` encoded as the runtime would, declared as its own schema.
+    pub fn deliver<T: Message>(&mut self, port: u32, msg: &T) -> Call {
+        let bytes = schemas::encode(msg).expect("an encodable message");
+        self.deliver_bytes(port, T::SCHEMA.name, &bytes)
+    }
+
+    /// `on_input` with raw bytes declared as schema `schema` (wrong schemas, bad payloads).
+    pub fn deliver_bytes(&mut self, port: u32, schema: &str, bytes: &[u8]) -> Call {
+        let (decl, handle) = (self.decl, self.handle);
+        call(|out, err| unsafe {
+            (decl.on_input)(
+                handle,
+                port,
+                RtStr::new(schema),
+                bytes.as_ptr(),
+                bytes.len(),
+                out,
+                err,
+            )
+        })
+    }
+
+    /// `next` (sources).
+    pub fn next(&mut self) -> Call {
+        let (decl, handle) = (self.decl, self.handle);
+        call(|out, err| unsafe { (decl.next)(handle, out, err) })
+    }
+
+    /// `next` until it ends or fails (at most `limit` calls): every output, and the
+    /// last call (its status tells which).
+    pub fn drain(&mut self, limit: usize) -> (Vec<(u32, Vec<u8>)>, Call) {
+        let mut outputs = Vec::new();
+        for _ in 0..limit {
+            let mut c = self.next();
+            outputs.append(&mut c.outputs);
+            if c.status != STATUS_OK {
+                return (outputs, c);
+            }
+        }
+        panic!("the source did not end within {limit} calls of next");
+    }
+
+    /// `finish` (end of stream).
+    pub fn finish(&mut self) -> Call {
+        let (decl, handle) = (self.decl, self.handle);
+        call(|out, err| unsafe { (decl.finish)(handle, out, err) })
+    }
+}
+
+impl std::fmt::Debug for Instance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // SAFETY: static string of the declaration.
+        write!(f, "Instance of `{}`", unsafe { self.decl.name.as_str() })
+    }
+}
+
+impl std::fmt::Debug for Kind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Kind `{}`", self.name())
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the handle came from this kind's `create` and is destroyed once.
+        unsafe { (self.decl.destroy)(self.handle) }
+    }
+}
+
+unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
+    // SAFETY: ctx is the `String` of `error_sink`, alive for the call.
+    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
+}
+
+unsafe extern "C" fn collect_output(
+    ctx: *mut c_void,
+    port: u32,
+    data: *const u8,
+    len: usize,
+) -> i32 {
+    // SAFETY: ctx is the outputs `Vec` of `call`; data/len the node's payload for this call.
+    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
+    out.push((
+        port,
+        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
+    ));
+    STATUS_OK
+}
+
+fn error_sink(error: &mut String) -> ErrorSink {
+    ErrorSink {
+        ctx: error as *mut String as *mut c_void,
+        write: collect_error,
+    }
+}
+
+fn call(f: impl FnOnce(&OutputSink, &ErrorSink) -> i32) -> Call {
+    let mut c = Call::default();
+    let err = error_sink(&mut c.error);
+    let out = OutputSink {
+        ctx: &mut c.outputs as *mut _ as *mut c_void,
+        emit: collect_output,
+    };
+    c.status = f(&out, &err);
+    c
+}
