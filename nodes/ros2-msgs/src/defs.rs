@@ -164,6 +164,11 @@ pub fn ros2msg(name: &str) -> Option<String> {
     Some(out)
 }
 
+/// The .msg text of one type (without its dependencies), e.g. for type hashes.
+pub fn msg_text(name: &str) -> Option<&'static str> {
+    find(name).map(|d| d.1)
+}
+
 /// Every type with a definition here (for tests).
 pub fn all() -> impl Iterator<Item = &'static str> {
     DEFS.iter().map(|d| d.0)

@@ -1,5 +1,6 @@
 //! ROS 2 messages for our schemas, without ROS: CDR encoding written to the spec
-//! ([`cdr`]), the `ros2msg` definitions ([`defs`]), and the MCAP channels of a ROS 2 bag
+//! ([`cdr`]), the `ros2msg` definitions ([`defs`]), their REP 2011 type hashes
+//! ([`type_hash`], for rmw_zenoh's key expressions), and the MCAP channels of a ROS 2 bag
 //! ([`bag`]).
 //!
 //! | ours | ROS 2 | direction |
@@ -18,6 +19,7 @@ pub mod defs;
 pub mod detections;
 pub mod header;
 pub mod markers;
+pub mod type_hash;
 
 pub use header::EncodeError;
 
