@@ -16,14 +16,14 @@ pub struct Diag {
 }
 
 impl Diag {
-    fn new(key: impl Into<String>, msg: impl Into<String>) -> Diag {
+    pub(crate) fn new(key: impl Into<String>, msg: impl Into<String>) -> Diag {
         Diag {
             key: key.into(),
             msg: msg.into(),
             fix: None,
         }
     }
-    fn fix(mut self, fix: impl Into<String>) -> Diag {
+    pub(crate) fn fix(mut self, fix: impl Into<String>) -> Diag {
         self.fix = Some(fix.into());
         self
     }
@@ -47,6 +47,8 @@ pub struct PlannedInput {
     pub from_port: String,
     pub key: String,
     pub queue: QueueSpec,
+    /// Fed by a `ros2.subscribe` entry (the runtime's bridge), not by a node.
+    pub ros2: bool,
 }
 
 pub struct PlannedNode {
@@ -62,6 +64,8 @@ pub struct Plan {
     pub graph: LoadedGraph,
     /// Upstream before downstream.
     pub nodes: Vec<PlannedNode>,
+    /// The `ros2:` section, resolved.
+    pub ros2: Option<crate::ros2::plan::Ros2Plan>,
 }
 
 /// The graph's `scene:` in the config of a node whose kind has a `scene` key and that sets
@@ -149,7 +153,7 @@ pub fn link_key(graph: &str, instance: &str, node: &str, port: &str) -> String {
 }
 
 /// Characters Zenoh reserves in key expressions, plus `/` (our separator).
-fn bad_key_chars(s: &str) -> bool {
+pub(crate) fn bad_key_chars(s: &str) -> bool {
     s.is_empty()
         || s.chars()
             .any(|c| matches!(c, '/' | '*' | '$' | '#' | '?' | ' ') || c.is_control())
@@ -361,6 +365,24 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
                 );
                 continue;
             };
+            let queue = input.queue(&spec.queue).clone();
+            if crate::ros2::plan::is_subscribed(g, from) {
+                let (schema, version) = crate::ros2::plan::subscribed_schema();
+                if !port.accepts_any() && (port.schema != schema || port.version != version) {
+                    diags.push(Diag::new(&ikey, format!("schema mismatch: `{from}` (a ROS 2 subscription) sends {schema}@v{version}, but input `{port_name}` of `{id}` takes {}", port.schema_id())));
+                    continue;
+                }
+                inputs.push(PlannedInput {
+                    port_index,
+                    port: port.clone(),
+                    from_node: from_node.to_string(),
+                    from_port: from_port.to_string(),
+                    key: link_key(&g.name, &g.instance, from_node, from_port),
+                    queue,
+                    ros2: true,
+                });
+                continue;
+            }
             let Some(up) = g.nodes.get(from_node) else {
                 let mut d = Diag::new(
                     &ikey,
@@ -397,7 +419,6 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
                 );
                 continue;
             }
-            let queue = input.queue(&spec.queue).clone();
             if queue.capacity == 0 {
                 diags.push(Diag::new(
                     format!("{ikey}.queue.capacity"),
@@ -411,6 +432,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
                 from_port: from_port.to_string(),
                 key: link_key(&g.name, &g.instance, from_node, from_port),
                 queue,
+                ros2: false,
             });
         }
         for port in kind
@@ -444,6 +466,23 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
         });
     }
 
+    let output = |node: &str, port: &str| {
+        use crate::ros2::plan::Output;
+        match (g.nodes.contains_key(node), kinds.get(node)) {
+            (false, _) => Output::NoSuchNode,
+            (true, None) => Output::Unknown,
+            (true, Some(k)) => match k.output(port) {
+                Some((_, p)) => Output::Schema {
+                    name: p.schema.clone(),
+                },
+                None => Output::NoSuchPort {
+                    outputs: k.outputs.iter().map(|p| p.name.clone()).collect(),
+                },
+            },
+        }
+    };
+    let env_domain = std::env::var("ROS_DOMAIN_ID").ok();
+    let ros2 = crate::ros2::plan::plan(g, &output, env_domain.as_deref(), &mut diags);
     let order = match topo_order(&planned) {
         Ok(order) => order,
         Err(cycle) => {
@@ -457,7 +496,8 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
             Vec::new()
         }
     };
-    if diags.is_empty() && !planned.iter().any(|n| n.kind.is_source()) {
+    let ros_source = ros2.as_ref().is_some_and(|r| !r.subscribe.is_empty());
+    if diags.is_empty() && !ros_source && !planned.iter().any(|n| n.kind.is_source()) {
         diags.push(Diag::new(
             "nodes",
             "the graph has no source (a node without inputs), so it would never end",
@@ -472,6 +512,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
     Ok(Plan {
         graph: loaded,
         nodes,
+        ros2,
     })
 }
 

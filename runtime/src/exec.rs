@@ -160,7 +160,7 @@ pub fn run_placed(
                 "node `{}` input `{}` (from `{}`)",
                 node.id, input.port.name, input.key
             );
-            let remote = (!placement.local.contains(&input.from_node)).then(|| {
+            let remote = (!input.ros2 && !placement.local.contains(&input.from_node)).then(|| {
                 let link = Arc::new(RemoteLink::new(
                     &input.from_node,
                     &input.port.name,
@@ -219,6 +219,14 @@ pub fn run_placed(
         subscribers.push(sub);
     }
 
+    // Before any source starts: the bridge's link subscribers miss nothing.
+    let bridge = crate::ros2::bridge::start(
+        &session,
+        plan.ros2.as_ref(),
+        &placement.local,
+        control.clone(),
+    )?;
+
     // Everything of ours is wired: tell the other hosts, then wait for theirs.
     if let Some(presence) = &presence {
         for (_, ctx, ..) in ready.iter_mut() {
@@ -260,6 +268,9 @@ pub fn run_placed(
     // Also after Ctrl-C: it drains the graph, remote consumers included (a second Ctrl-C aborts).
     if let Some(presence) = &presence {
         presence.linger(placement);
+    }
+    if let Some(bridge) = bridge {
+        bridge.finish();
     }
     drop(subscribers);
     let _ = session.close().wait();

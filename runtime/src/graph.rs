@@ -41,6 +41,9 @@ pub struct Graph {
     pub scene: Option<serde_json::Value>,
     /// Keyed by node id, so that overrides can address any node.
     pub nodes: BTreeMap<String, NodeSpec>,
+    /// Links as ROS 2 topics over rmw_zenoh (see `crate::ros2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ros2: Option<crate::ros2::Ros2Spec>,
     /// Side-by-side comparison printed at the end of `runtime run` / `runtime compare`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compare: Option<CompareSpec>,

@@ -11,6 +11,7 @@ mod graph;
 mod placement;
 mod plugin;
 mod record;
+mod ros2;
 mod stats;
 mod sweep;
 mod tools;

@@ -168,7 +168,8 @@ pub fn select(
         }
     };
     for n in &plan.nodes {
-        for i in &n.inputs {
+        // A ROS 2 subscription is bridged in the process of its consumers (`ros2::plan`).
+        for i in n.inputs.iter().filter(|i| !i.ros2) {
             let (down, up) = (local.contains(&n.id), local.contains(&i.from_node));
             if down && !up {
                 add(Peer {

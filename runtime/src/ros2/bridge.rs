@@ -1,0 +1,350 @@
+//! The running bridge: on the process's Zenoh session, one ROS node (its `NN` token), a
+//! Zenoh publisher + `MP` token per published link and a Zenoh subscriber + `MS` token per
+//! subscribed topic, each with a thread that converts (CDR is never encoded on a node's
+//! thread). Tokens are declared after the publisher or subscriber they announce exists,
+//! as rmw_zenoh does, and withdrawn when the bridge finishes.
+
+use super::plan::{PlannedPublish, PlannedSubscribe, Ros2Plan};
+use super::wire::{Attachment, DEFAULT_ENCLAVE, EntityKind, NodeInfo};
+use super::{History, Reliability};
+use crate::exec::Control;
+use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TrySendError};
+use schemas::envelope::{self, Envelope};
+use schemas::{Message, PointCloud};
+use std::collections::BTreeSet;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+use zenoh::liveliness::LivelinessToken;
+use zenoh::qos::CongestionControl;
+
+/// How often the bridge threads look at the stop flag.
+const POLL: Duration = Duration::from_millis(50);
+/// After a stop, how long a publisher thread waits for its link's end of stream.
+const DRAIN: Duration = Duration::from_secs(2);
+
+pub struct Bridge {
+    threads: Vec<JoinHandle<String>>,
+    _subscribers: Vec<zenoh::pubsub::Subscriber<()>>,
+    /// The node's token first, then its entities'.
+    _tokens: Vec<LivelinessToken>,
+}
+
+impl Bridge {
+    /// Wait for every bridge thread, say what each carried, withdraw the tokens.
+    pub fn finish(self) {
+        for t in self.threads {
+            match t.join() {
+                Ok(summary) => eprintln!("runtime: ros2: {summary}"),
+                Err(_) => {
+                    eprintln!("runtime: error: a ROS 2 bridge thread panicked (a runtime bug)")
+                }
+            }
+        }
+    }
+}
+
+enum Item {
+    Data(Vec<u8>, Option<Vec<u8>>),
+    End,
+}
+
+/// Start the bridge for the entries this process runs: the topics published from its
+/// nodes' outputs and the subscriptions its nodes consume. None when there are none.
+pub fn start(
+    session: &zenoh::Session,
+    plan: Option<&Ros2Plan>,
+    local: &BTreeSet<String>,
+    control: Arc<Control>,
+) -> Result<Option<Bridge>, String> {
+    let Some(plan) = plan else { return Ok(None) };
+    let publish: Vec<(u32, &PlannedPublish)> = (1..)
+        .zip(&plan.publish)
+        .filter(|(_, p)| local.contains(&p.from_node))
+        .collect();
+    let first_sub = 1 + plan.publish.len() as u32;
+    let subscribe: Vec<(u32, &PlannedSubscribe)> = (first_sub..)
+        .zip(&plan.subscribe)
+        .filter(|(_, s)| s.consumers.iter().all(|c| local.contains(c)))
+        .collect();
+    if publish.is_empty() && subscribe.is_empty() {
+        return Ok(None);
+    }
+    let node = NodeInfo {
+        domain: plan.domain_id,
+        zid: session.zid().to_string(),
+        node_id: 0,
+        enclave: DEFAULT_ENCLAVE.into(),
+        namespace: plan.namespace.clone(),
+        name: plan.node_name.clone(),
+    };
+    let mut bridge = Bridge {
+        threads: Vec::new(),
+        _subscribers: Vec::new(),
+        _tokens: vec![token(session, &node.node_token())?],
+    };
+    let fq_node = super::names::resolve(&plan.node_name, &plan.namespace, "");
+    eprintln!(
+        "runtime: ros2: node {fq_node} on ROS domain {} (Zenoh id {})",
+        plan.domain_id, node.zid
+    );
+    for (id, p) in publish {
+        start_publisher(session, &node, id, p, &control, &mut bridge)?;
+        eprintln!(
+            "runtime: ros2:   publishing {} ({}) from `{}`",
+            p.topic.fqn, p.topic.ros_type, p.from
+        );
+    }
+    for (id, s) in subscribe {
+        start_subscription(session, &node, id, s, &control, &mut bridge)?;
+        eprintln!(
+            "runtime: ros2:   subscribed to {} ({}) as `{}`",
+            s.topic.fqn, s.topic.ros_type, s.link
+        );
+    }
+    Ok(Some(bridge))
+}
+
+fn token(session: &zenoh::Session, key: &str) -> Result<LivelinessToken, String> {
+    session
+        .liveliness()
+        .declare_token(key.to_string())
+        .wait()
+        .map_err(|e| format!("ros2: cannot declare the liveliness token `{key}`: {e}"))
+}
+
+/// keep_last: a queue of `depth` that drops its oldest; keep_all: no limit.
+fn queue(history: History, depth: u32) -> (Sender<Item>, Receiver<Item>) {
+    match history {
+        History::KeepLast => crossbeam_channel::bounded(depth.max(1) as usize),
+        History::KeepAll => crossbeam_channel::unbounded(),
+    }
+}
+
+fn push(tx: &Sender<Item>, rx: &Receiver<Item>, mut item: Item) -> bool {
+    let mut dropped = false;
+    loop {
+        match tx.try_send(item) {
+            Ok(()) | Err(TrySendError::Disconnected(_)) => return dropped,
+            Err(TrySendError::Full(back)) => {
+                item = back;
+                dropped |= matches!(rx.try_recv(), Ok(Item::Data(..)));
+            }
+        }
+    }
+}
+
+fn start_publisher(
+    session: &zenoh::Session,
+    node: &NodeInfo,
+    entity_id: u32,
+    p: &PlannedPublish,
+    control: &Arc<Control>,
+    bridge: &mut Bridge,
+) -> Result<(), String> {
+    let qos = p.topic.qos;
+    let keyexpr = p.topic.keyexpr(node.domain);
+    // rmw_zenoh: congestion control drops, except reliable + keep_all, which blocks.
+    let congestion = if qos.reliability == Reliability::Reliable && qos.history == History::KeepAll
+    {
+        CongestionControl::Block
+    } else {
+        CongestionControl::Drop
+    };
+    let reliability = match qos.reliability {
+        Reliability::Reliable => zenoh::qos::Reliability::Reliable,
+        Reliability::BestEffort => zenoh::qos::Reliability::BestEffort,
+    };
+    let publisher = session
+        .declare_publisher(keyexpr.clone())
+        .congestion_control(congestion)
+        .reliability(reliability)
+        .wait()
+        .map_err(|e| format!("ros2: cannot publish on `{keyexpr}`: {e}"))?;
+    let (tx, rx) = queue(qos.history, qos.depth);
+    let (tx2, rx2) = (tx.clone(), rx.clone());
+    let sub = session
+        .declare_subscriber(p.link_key.clone())
+        .callback(move |sample: zenoh::sample::Sample| {
+            let bytes = sample.payload().to_bytes();
+            let item = match envelope::decode(&bytes) {
+                Ok(Envelope::EndOfStream) => Item::End,
+                Ok(Envelope::Data { .. }) => Item::Data(bytes.into_owned(), None),
+                Err(_) => return,
+            };
+            if qos.history == History::KeepAll {
+                let _ = tx2.send(item);
+            } else {
+                push(&tx2, &rx2, item);
+            }
+        })
+        .wait()
+        .map_err(|e| format!("ros2: cannot subscribe to `{}`: {e}", p.link_key))?;
+    bridge._subscribers.push(sub);
+    let mp = node.entity_token(entity_id, EntityKind::Publisher, &p.topic);
+    let gid = super::wire::gid(&mp);
+    bridge._tokens.push(token(session, &mp)?);
+    let (from, fqn, ros_type) = (
+        p.from.clone(),
+        p.topic.fqn.clone(),
+        p.topic.ros_type.clone(),
+    );
+    let control = control.clone();
+    drop(tx);
+    let thread = std::thread::Builder::new()
+        .name(format!("ros2-pub-{entity_id}"))
+        .spawn(move || {
+            let (mut seq, mut failed) = (1i64, 0u64);
+            let mut stopped: Option<Instant> = None;
+            loop {
+                let item = match rx.recv_timeout(POLL) {
+                    Ok(item) => item,
+                    Err(RecvTimeoutError::Disconnected) => break,
+                    Err(RecvTimeoutError::Timeout) => {
+                        if control.stop.load(Ordering::SeqCst) {
+                            let since = *stopped.get_or_insert_with(Instant::now);
+                            if since.elapsed() > DRAIN {
+                                break;
+                            }
+                        }
+                        continue;
+                    }
+                };
+                let Item::Data(bytes, _) = item else { break };
+                let Ok(Envelope::Data { schema, version, payload, .. }) = envelope::decode(&bytes)
+                else {
+                    continue;
+                };
+                let cdr = match ros2_msgs::bag::to_cdr(schema, version, payload) {
+                    Ok(cdr) => cdr,
+                    Err(e) => {
+                        failed += 1;
+                        if failed == 1 {
+                            eprintln!(
+                                "runtime: warning: ros2: {fqn}: a message from `{from}` cannot be written as {ros_type}: {e} (further ones are only counted)"
+                            );
+                        }
+                        continue;
+                    }
+                };
+                let attachment = Attachment {
+                    sequence_number: seq,
+                    source_timestamp: envelope::now_ns() as i64,
+                    source_gid: gid,
+                };
+                if let Err(e) = publisher.put(cdr).attachment(attachment.encode()).wait() {
+                    eprintln!("runtime: warning: ros2: {fqn}: cannot publish: {e}");
+                }
+                seq += 1;
+            }
+            let failed = match failed {
+                0 => String::new(),
+                n => format!(", {n} not convertible"),
+            };
+            format!("published {} messages on {fqn} ({ros_type}) from `{from}`{failed}", seq - 1)
+        })
+        .map_err(|e| format!("cannot start a thread: {e}"))?;
+    bridge.threads.push(thread);
+    Ok(())
+}
+
+fn start_subscription(
+    session: &zenoh::Session,
+    node: &NodeInfo,
+    entity_id: u32,
+    s: &PlannedSubscribe,
+    control: &Arc<Control>,
+    bridge: &mut Bridge,
+) -> Result<(), String> {
+    let qos = s.topic.qos;
+    let keyexpr = s.topic.keyexpr(node.domain);
+    let link = crate::transport::publisher(session, &s.link_key)?;
+    let (tx, rx) = queue(qos.history, qos.depth);
+    let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
+    let (rx2, dropped2) = (rx.clone(), dropped.clone());
+    let sub = session
+        .declare_subscriber(keyexpr.clone())
+        .callback(move |sample: zenoh::sample::Sample| {
+            let payload = sample.payload().to_bytes().into_owned();
+            let attachment = sample.attachment().map(|a| a.to_bytes().into_owned());
+            if push(&tx, &rx2, Item::Data(payload, attachment)) {
+                dropped2.fetch_add(1, Ordering::Relaxed);
+            }
+        })
+        .wait()
+        .map_err(|e| format!("ros2: cannot subscribe to `{keyexpr}`: {e}"))?;
+    bridge._subscribers.push(sub);
+    bridge._tokens.push(token(
+        session,
+        &node.entity_token(entity_id, EntityKind::Subscription, &s.topic),
+    )?);
+    let (fqn, name, timeout) = (s.topic.fqn.clone(), s.link.clone(), s.timeout);
+    let control = control.clone();
+    let thread = std::thread::Builder::new()
+        .name(format!("ros2-sub-{entity_id}"))
+        .spawn(move || {
+            let (mut received, mut rejected, mut own_seq) = (0u64, 0u64, 0u64);
+            let mut warned_attachment = false;
+            let mut last = Instant::now();
+            while !control.stop.load(Ordering::SeqCst) && timeout.is_none_or(|t| last.elapsed() < t) {
+                let Ok(Item::Data(cdr, attachment)) = rx.recv_timeout(POLL) else {
+                    continue;
+                };
+                last = Instant::now();
+                // The publisher's sequence number numbers the frames (rmw_zenoh counts from 1).
+                let seq = match attachment.as_deref().map(Attachment::decode) {
+                    Some(Ok(a)) if a.sequence_number >= 0 => a.sequence_number as u64,
+                    other => {
+                        if !std::mem::replace(&mut warned_attachment, true) {
+                            let why = match other {
+                                Some(Err(e)) => e,
+                                Some(Ok(a)) => format!("sequence number {}", a.sequence_number),
+                                None => "none".into(),
+                            };
+                            eprintln!(
+                                "runtime: warning: ros2: {fqn}: no rmw_zenoh attachment ({why}); numbering the frames here"
+                            );
+                        }
+                        own_seq
+                    }
+                };
+                own_seq += 1;
+                let payload = ros2_msgs::cloud::to_cloud(&cdr, seq)
+                    .and_then(|c| schemas::encode(&c).map_err(|e| e.to_string()));
+                let payload = match payload {
+                    Ok(p) => p,
+                    Err(e) => {
+                        rejected += 1;
+                        if rejected == 1 {
+                            eprintln!(
+                                "runtime: warning: ros2: {fqn}: rejected a message that is no PointCloud2 we can read: {e} (further ones are only counted)"
+                            );
+                        }
+                        continue;
+                    }
+                };
+                let message = envelope::data(PointCloud::SCHEMA.name, PointCloud::SCHEMA.version, &payload);
+                if link.put(message).wait().is_ok() {
+                    received += 1;
+                }
+            }
+            let _ = link.put(envelope::end_of_stream()).wait();
+            let why = if control.stop.load(Ordering::SeqCst) {
+                "stopped".to_string()
+            } else {
+                format!("no message for {:.1} s", timeout.unwrap_or_default().as_secs_f64())
+            };
+            let mut extra = String::new();
+            for (n, what) in [(rejected, "rejected"), (dropped.load(Ordering::Relaxed), "dropped (keep_last queue full)")] {
+                if n > 0 {
+                    extra += &format!(", {n} {what}");
+                }
+            }
+            format!("received {received} messages on {fqn} into `{name}`{extra}; ended: {why}")
+        })
+        .map_err(|e| format!("cannot start a thread: {e}"))?;
+    bridge.threads.push(thread);
+    Ok(())
+}

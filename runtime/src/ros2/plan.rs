@@ -1,0 +1,388 @@
+//! The `ros2:` section checked (every problem a [`Diag`] naming its key) and resolved:
+//! topics to fully qualified names, ROS types, type hashes and QoS.
+
+use super::names;
+use super::wire::{Qos, TopicInfo};
+use super::{Durability, History, QosSpec, Reliability, Ros2Spec};
+use crate::check::{Diag, link_key, list, suggest};
+use crate::graph::Graph;
+use schemas::{Message, PointCloud};
+use std::collections::{BTreeMap, BTreeSet};
+use std::time::Duration;
+
+/// Domain ids ROS 2 accepts (what DDS port mapping leaves room for; rmw_zenoh follows).
+pub const MAX_DOMAIN_ID: u32 = 232;
+/// rclcpp's default depth, used when neither the entry nor the section sets one.
+pub const DEFAULT_DEPTH: u32 = 10;
+
+pub struct Ros2Plan {
+    pub domain_id: u32,
+    pub namespace: String,
+    pub node_name: String,
+    pub publish: Vec<PlannedPublish>,
+    pub subscribe: Vec<PlannedSubscribe>,
+}
+
+pub struct PlannedPublish {
+    /// `node/port`.
+    pub from: String,
+    pub from_node: String,
+    pub link_key: String,
+    pub topic: TopicInfo,
+}
+
+pub struct PlannedSubscribe {
+    /// `name/port`, the link it feeds.
+    pub link: String,
+    pub link_key: String,
+    /// The nodes that take the link as an input.
+    pub consumers: Vec<String>,
+    pub topic: TopicInfo,
+    pub timeout: Option<Duration>,
+}
+
+/// What the graph says about an upstream output (check.rs knows the node kinds).
+pub enum Output {
+    Schema {
+        name: String,
+    },
+    NoSuchNode,
+    NoSuchPort {
+        outputs: Vec<String>,
+    },
+    /// The node's kind did not resolve (already reported).
+    Unknown,
+}
+
+/// Whether `from` (`a/b`) is the link of a `ros2.subscribe` entry.
+pub fn is_subscribed(g: &Graph, from: &str) -> bool {
+    g.ros2
+        .as_ref()
+        .is_some_and(|r| r.subscribe.iter().any(|s| s.link == from))
+}
+
+/// The schema of a subscribed link: every ROS topic the bridge takes in is a PointCloud2.
+pub fn subscribed_schema() -> (&'static str, u32) {
+    (PointCloud::SCHEMA.name, PointCloud::SCHEMA.version)
+}
+
+/// Check and resolve `ros2:` (None when the graph has none). `env_domain` is the
+/// `ROS_DOMAIN_ID` environment variable, used when `domain_id` is unset.
+pub fn plan(
+    g: &Graph,
+    output: &dyn Fn(&str, &str) -> Output,
+    env_domain: Option<&str>,
+    diags: &mut Vec<Diag>,
+) -> Option<Ros2Plan> {
+    let spec = g.ros2.as_ref()?;
+    let before = diags.len();
+    let domain_id = domain(spec, env_domain, diags);
+    if let Err(e) = names::check_namespace(&spec.namespace) {
+        diags.push(Diag::new("ros2.namespace", e));
+    }
+    if let Err(e) = names::check_node_name(&spec.node_name) {
+        diags.push(Diag::new("ros2.node_name", e));
+    }
+    let mut topics: BTreeMap<String, String> = BTreeMap::new();
+    let mut publish = Vec::new();
+    for (i, p) in spec.publish.iter().enumerate() {
+        let key = format!("ros2.publish[{i}]");
+        let schema = match upstream(g, &key, &p.from, output, diags) {
+            Some(s) => s,
+            None => continue,
+        };
+        let Some(ros_type) = ros2_msgs::bag::ros2_type(&schema) else {
+            diags.push(
+                Diag::new(
+                    format!("{key}.from"),
+                    format!("`{}` carries {schema}, which has no ROS 2 message", p.from),
+                )
+                .fix(format!(
+                    "publish a link of one of: {}",
+                    ros2_msgs::bag::supported().join(", ")
+                )),
+            );
+            continue;
+        };
+        let Some(topic) = topic(spec, &key, &p.topic, ros_type, &p.qos, &mut topics, diags) else {
+            continue;
+        };
+        let (from_node, from_port) = p.from.split_once('/').unwrap_or_default();
+        publish.push(PlannedPublish {
+            from: p.from.clone(),
+            from_node: from_node.to_string(),
+            link_key: link_key(&g.name, &g.instance, from_node, from_port),
+            topic,
+        });
+    }
+    let mut subscribe = Vec::new();
+    let mut links = BTreeSet::new();
+    for (i, s) in spec.subscribe.iter().enumerate() {
+        let key = format!("ros2.subscribe[{i}]");
+        let Some((name, port)) = s.link.split_once('/') else {
+            diags.push(
+                Diag::new(
+                    format!("{key}.as"),
+                    format!("`{}` is not `name/port`", s.link),
+                )
+                .fix("name the link like a node output, e.g. `ros/points`"),
+            );
+            continue;
+        };
+        if [name, port].iter().any(|p| crate::check::bad_key_chars(p)) {
+            diags.push(Diag::new(
+                format!("{key}.as"),
+                format!(
+                    "`{}`: each part must be a Zenoh key segment (no `/ * $ # ?` or spaces)",
+                    s.link
+                ),
+            ));
+            continue;
+        }
+        if g.nodes.contains_key(name) {
+            diags.push(
+                Diag::new(
+                    format!("{key}.as"),
+                    format!(
+                        "`{name}` is a node of the graph, so `{}` would be ambiguous",
+                        s.link
+                    ),
+                )
+                .fix("use a name no node has, e.g. `ros/...`"),
+            );
+            continue;
+        }
+        if !links.insert(s.link.clone()) {
+            diags.push(Diag::new(
+                format!("{key}.as"),
+                format!("`{}` is named twice", s.link),
+            ));
+            continue;
+        }
+        if let Some(t) = s.timeout_s
+            && !(t.is_finite() && t > 0.0)
+        {
+            diags.push(Diag::new(
+                format!("{key}.timeout_s"),
+                format!("must be a positive number of seconds, got {t}"),
+            ));
+            continue;
+        }
+        let consumers = consumers(g, &s.link);
+        if consumers.is_empty() {
+            diags.push(
+                Diag::new(
+                    format!("{key}.as"),
+                    format!("no node takes `{}` as an input", s.link),
+                )
+                .fix(format!(
+                    "wire it: `inputs: {{ in: {} }}`, or remove the entry",
+                    s.link
+                )),
+            );
+            continue;
+        }
+        let hosts: BTreeSet<Option<&str>> = consumers
+            .iter()
+            .map(|c| g.nodes[c].host.as_deref().or(g.default_host.as_deref()))
+            .collect();
+        if hosts.len() > 1 {
+            diags.push(
+                Diag::new(
+                    format!("{key}.as"),
+                    format!("`{}` is taken by nodes on different hosts ({})", s.link, list(&consumers)),
+                )
+                .fix("place its consumers on one host: the bridge runs in the process that runs them"),
+            );
+            continue;
+        }
+        let Some(topic) = topic(
+            spec,
+            &key,
+            &s.topic,
+            ros2_msgs::cloud::TYPE,
+            &s.qos,
+            &mut topics,
+            diags,
+        ) else {
+            continue;
+        };
+        subscribe.push(PlannedSubscribe {
+            link: s.link.clone(),
+            link_key: link_key(&g.name, &g.instance, name, port),
+            consumers,
+            topic,
+            timeout: s.timeout_s.map(Duration::from_secs_f64),
+        });
+    }
+    (diags.len() == before).then(|| Ros2Plan {
+        domain_id,
+        namespace: spec.namespace.clone(),
+        node_name: spec.node_name.clone(),
+        publish,
+        subscribe,
+    })
+}
+
+fn domain(spec: &Ros2Spec, env: Option<&str>, diags: &mut Vec<Diag>) -> u32 {
+    let (id, key) = match (spec.domain_id, env.map(str::trim).filter(|e| !e.is_empty())) {
+        (Some(id), _) => (id, "ros2.domain_id".to_string()),
+        (None, Some(e)) => match e.parse::<u32>() {
+            Ok(id) => (id, format!("ros2.domain_id (from ROS_DOMAIN_ID={e})")),
+            Err(_) => {
+                diags.push(
+                    Diag::new(
+                        "ros2.domain_id",
+                        format!("ROS_DOMAIN_ID=`{e}` is not a domain id"),
+                    )
+                    .fix(format!(
+                        "set ROS_DOMAIN_ID to 0..={MAX_DOMAIN_ID}, or `ros2.domain_id:`"
+                    )),
+                );
+                return 0;
+            }
+        },
+        (None, None) => (0, String::new()),
+    };
+    if id > MAX_DOMAIN_ID {
+        diags.push(Diag::new(
+            key,
+            format!("{id} is out of range: ROS 2 domain ids are 0..={MAX_DOMAIN_ID}"),
+        ));
+    }
+    id
+}
+
+/// The schema of the output `from` names, or a diag.
+fn upstream(
+    g: &Graph,
+    key: &str,
+    from: &str,
+    output: &dyn Fn(&str, &str) -> Output,
+    diags: &mut Vec<Diag>,
+) -> Option<String> {
+    let Some((node, port)) = from.split_once('/') else {
+        diags.push(Diag::new(
+            format!("{key}.from"),
+            format!("`{from}` is not `node/port`"),
+        ));
+        return None;
+    };
+    match output(node, port) {
+        Output::Schema { name } => Some(name),
+        Output::Unknown => None,
+        Output::NoSuchNode if is_subscribed(g, from) => {
+            diags.push(Diag::new(
+                format!("{key}.from"),
+                format!("`{from}` comes from ROS already; publishing it back would echo the topic"),
+            ));
+            None
+        }
+        Output::NoSuchNode => {
+            let d = Diag::new(format!("{key}.from"), format!("there is no node `{node}`"));
+            diags.push(match suggest(node, g.nodes.keys().map(String::as_str)) {
+                Some(s) => d.fix(format!("did you mean `{s}/{port}`?")),
+                None => d.fix(format!("nodes: {}", list(g.nodes.keys()))),
+            });
+            None
+        }
+        Output::NoSuchPort { outputs } => {
+            diags.push(
+                Diag::new(
+                    format!("{key}.from"),
+                    format!("node `{node}` has no output port `{port}`"),
+                )
+                .fix(format!("its outputs: {}", list(&outputs))),
+            );
+            None
+        }
+    }
+}
+
+/// One entry's topic: name checked and resolved, QoS resolved, no topic used twice.
+fn topic(
+    spec: &Ros2Spec,
+    key: &str,
+    name: &str,
+    ros_type: &str,
+    qos: &QosSpec,
+    seen: &mut BTreeMap<String, String>,
+    diags: &mut Vec<Diag>,
+) -> Option<TopicInfo> {
+    if let Err(e) = names::check_topic(name) {
+        diags.push(Diag::new(format!("{key}.topic"), e));
+        return None;
+    }
+    let fqn = names::resolve(name, &spec.namespace, &spec.node_name);
+    if let Some(other) = seen.insert(fqn.clone(), key.to_string()) {
+        diags.push(
+            Diag::new(
+                format!("{key}.topic"),
+                format!("`{fqn}` is also the topic of {other}"),
+            )
+            .fix("one entry per topic (publishing a topic this graph subscribes to would echo it)"),
+        );
+        return None;
+    }
+    let qos = resolve_qos(&spec.qos, qos, &format!("{key}.qos"), diags)?;
+    let (Some(dds_type), Some(hash)) = (
+        ros2_msgs::type_hash::dds_type_name(ros_type),
+        ros2_msgs::type_hash::rihs01(ros_type),
+    ) else {
+        diags.push(Diag::new(
+            key,
+            format!("no type hash for {ros_type} (a runtime bug)"),
+        ));
+        return None;
+    };
+    Some(TopicInfo {
+        fqn,
+        ros_type: ros_type.to_string(),
+        dds_type,
+        hash,
+        qos,
+    })
+}
+
+fn resolve_qos(
+    section: &QosSpec,
+    entry: &QosSpec,
+    key: &str,
+    diags: &mut Vec<Diag>,
+) -> Option<Qos> {
+    let qos = Qos {
+        reliability: entry
+            .reliability
+            .or(section.reliability)
+            .unwrap_or(Reliability::Reliable),
+        durability: entry
+            .durability
+            .or(section.durability)
+            .unwrap_or(Durability::Volatile),
+        history: entry
+            .history
+            .or(section.history)
+            .unwrap_or(History::KeepLast),
+        depth: entry.depth.or(section.depth).unwrap_or(DEFAULT_DEPTH),
+    };
+    if qos.durability == Durability::TransientLocal {
+        diags.push(
+            Diag::new(
+                format!("{key}.durability"),
+                "transient_local is not supported: rmw_zenoh serves late joiners from zenoh-ext's \
+                 advanced publisher cache, which this runtime does not build",
+            )
+            .fix("use `durability: volatile`"),
+        );
+        return None;
+    }
+    Some(qos)
+}
+
+fn consumers(g: &Graph, link: &str) -> Vec<String> {
+    g.nodes
+        .iter()
+        .filter(|(_, n)| n.inputs.values().any(|i| i.from() == link))
+        .map(|(id, _)| id.clone())
+        .collect()
+}
