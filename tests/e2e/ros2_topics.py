@@ -105,10 +105,11 @@ def attachment(raw):
 
 def listen(endpoint, key, expected):
     s = session(endpoint)
-    seen = []
-    for _ in range(50):  # the graph's tokens may take a moment to reach us
-        seen = tokens(s)
-        if seen == sorted(expected):
+    seen, deadline = [], time.time() + 5.0
+    while time.time() < deadline:  # the graph's tokens may take a moment to reach us
+        now = tokens(s)
+        seen = now or seen  # keep the last non-empty answer for the message
+        if now == sorted(expected):
             break
         time.sleep(0.1)
     if seen != sorted(expected):

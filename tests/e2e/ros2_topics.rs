@@ -109,7 +109,7 @@ nodes:
   source:
     plugin: cloud-source
     rate_hz: 10
-    config: {{ frames: 40, seed: 3 }}
+    config: {{ frames: 60, seed: 3 }}
   log:
     plugin: jsonl-sink
     inputs: {{ in: source/cloud }}
@@ -144,12 +144,12 @@ ros2:
     let err = finish(child, reader);
     assert!(py.status.success(), "python: {}\n{err}", all(&py));
     assert!(
-        err.contains("published 40 messages on /radar/points"),
+        err.contains("published 60 messages on /radar/points"),
         "{err}"
     );
 
     let logged = read_jsonl(&log);
-    assert_eq!(logged.len(), 40);
+    assert_eq!(logged.len(), 60);
     let samples: Vec<serde_json::Value> = stdout(&py)
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
@@ -235,7 +235,7 @@ nodes:
     config: {{ path: {} }}
 ros2:
   subscribe:
-    - {{ topic: /velodyne_points, as: ros/points, timeout_s: 4 }}
+    - {{ topic: /velodyne_points, as: ros/points, timeout_s: 8 }}
 "#,
             log.display()
         ),
