@@ -367,9 +367,8 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
             };
             let queue = input.queue(&spec.queue).clone();
             if crate::ros2::plan::is_subscribed(g, from) {
-                let (schema, version) = crate::ros2::plan::subscribed_schema();
-                if !port.accepts_any() && (port.schema != schema || port.version != version) {
-                    diags.push(Diag::new(&ikey, format!("schema mismatch: `{from}` (a ROS 2 subscription) sends {schema}@v{version}, but input `{port_name}` of `{id}` takes {}", port.schema_id())));
+                if let Err(d) = crate::ros2::plan::check_consumer(from, port, &ikey) {
+                    diags.push(d);
                     continue;
                 }
                 inputs.push(PlannedInput {
@@ -466,21 +465,7 @@ pub fn plan(loaded: LoadedGraph, reg: &mut Registry) -> Result<Plan, Vec<Diag>> 
         });
     }
 
-    let output = |node: &str, port: &str| {
-        use crate::ros2::plan::Output;
-        match (g.nodes.contains_key(node), kinds.get(node)) {
-            (false, _) => Output::NoSuchNode,
-            (true, None) => Output::Unknown,
-            (true, Some(k)) => match k.output(port) {
-                Some((_, p)) => Output::Schema {
-                    name: p.schema.clone(),
-                },
-                None => Output::NoSuchPort {
-                    outputs: k.outputs.iter().map(|p| p.name.clone()).collect(),
-                },
-            },
-        }
-    };
+    let output = |node: &str, port: &str| crate::ros2::plan::output_of(g, &kinds, node, port);
     let env_domain = std::env::var("ROS_DOMAIN_ID").ok();
     let ros2 = crate::ros2::plan::plan(g, &output, env_domain.as_deref(), &mut diags);
     let order = match topo_order(&planned) {

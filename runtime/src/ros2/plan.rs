@@ -6,8 +6,10 @@ use super::wire::{Qos, TopicInfo};
 use super::{Durability, History, QosSpec, Reliability, Ros2Spec};
 use crate::check::{Diag, link_key, list, suggest};
 use crate::graph::Graph;
+use crate::plugin::{Kind, PortInfo};
 use schemas::{Message, PointCloud};
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// Domain ids ROS 2 accepts (what DDS port mapping leaves room for; rmw_zenoh follows).
@@ -61,9 +63,37 @@ pub fn is_subscribed(g: &Graph, from: &str) -> bool {
         .is_some_and(|r| r.subscribe.iter().any(|s| s.link == from))
 }
 
-/// The schema of a subscribed link: every ROS topic the bridge takes in is a PointCloud2.
-pub fn subscribed_schema() -> (&'static str, u32) {
-    (PointCloud::SCHEMA.name, PointCloud::SCHEMA.version)
+/// An input wired to a subscribed link must take `PointCloud`: every ROS topic the
+/// bridge takes in is a PointCloud2.
+pub fn check_consumer(from: &str, port: &PortInfo, key: &str) -> Result<(), Diag> {
+    let (schema, version) = (PointCloud::SCHEMA.name, PointCloud::SCHEMA.version);
+    if port.accepts_any() || (port.schema == schema && port.version == version) {
+        return Ok(());
+    }
+    Err(Diag::new(
+        key,
+        format!(
+            "schema mismatch: `{from}` (a ROS 2 subscription) sends {schema}@v{version}, but input `{}` takes {}",
+            port.name,
+            port.schema_id()
+        ),
+    ))
+}
+
+/// What `node/port` of the graph is, from the resolved node kinds.
+pub fn output_of(g: &Graph, kinds: &BTreeMap<&str, Arc<Kind>>, node: &str, port: &str) -> Output {
+    match (g.nodes.contains_key(node), kinds.get(node)) {
+        (false, _) => Output::NoSuchNode,
+        (true, None) => Output::Unknown,
+        (true, Some(k)) => match k.output(port) {
+            Some((_, p)) => Output::Schema {
+                name: p.schema.clone(),
+            },
+            None => Output::NoSuchPort {
+                outputs: k.outputs.iter().map(|p| p.name.clone()).collect(),
+            },
+        },
+    }
 }
 
 /// Check and resolve `ros2:` (None when the graph has none). `env_domain` is the

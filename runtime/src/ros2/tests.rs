@@ -359,3 +359,23 @@ fn unknown_keys_and_values_are_refused_by_serde() {
     let text = "name: g\nnodes: {}\nros2: { domain: 3 }\n";
     assert!(serde_yaml::from_str::<Graph>(text).is_err());
 }
+
+#[test]
+fn a_subscribed_link_feeds_only_pointcloud_inputs() {
+    let port = |schema: &str| crate::plugin::PortInfo {
+        name: "in".into(),
+        schema: schema.into(),
+        version: 1,
+        required: true,
+    };
+    super::plan::check_consumer("ros/points", &port("PointCloud"), "k").unwrap();
+    let d = super::plan::check_consumer("ros/points", &port("Tracks"), "nodes.t.inputs.in")
+        .unwrap_err();
+    assert_eq!(d.key, "nodes.t.inputs.in");
+    assert!(
+        d.msg
+            .contains("sends PointCloud@v1, but input `in` takes Tracks@v1"),
+        "{}",
+        d.msg
+    );
+}
