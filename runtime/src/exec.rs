@@ -223,6 +223,7 @@ pub fn run_placed(
     let bridge = crate::ros2::bridge::start(
         &session,
         plan.ros2.as_ref(),
+        zenoh_spec,
         &placement.local,
         control.clone(),
     )?;

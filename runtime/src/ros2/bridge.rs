@@ -56,6 +56,7 @@ enum Item {
 pub fn start(
     session: &zenoh::Session,
     plan: Option<&Ros2Plan>,
+    zenoh: &crate::graph::ZenohSpec,
     local: &BTreeSet<String>,
     control: Arc<Control>,
 ) -> Result<Option<Bridge>, String> {
@@ -90,6 +91,12 @@ pub fn start(
         "runtime: ros2: node {fq_node} on ROS domain {} (Zenoh id {})",
         plan.domain_id, node.zid
     );
+    if zenoh.connect.is_empty() && zenoh.listen.is_empty() && zenoh.config.is_none() {
+        eprintln!(
+            "runtime: ros2: note: zenoh.connect and zenoh.listen are empty, so no ROS 2 machine reaches these topics; \
+             connect to its router, e.g. `zenoh: {{ connect: [tcp/localhost:7447] }}` (rmw_zenohd's default)"
+        );
+    }
     for (id, p) in publish {
         start_publisher(session, &node, id, p, &control, &mut bridge)?;
         eprintln!(
