@@ -12,6 +12,7 @@ mod graph;
 mod placement;
 mod plugin;
 mod record;
+mod ros2;
 mod stats;
 mod sweep;
 mod tools;
