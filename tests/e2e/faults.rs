@@ -171,7 +171,10 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
         missing(&text, "eval", "clusters").unwrap_or_else(|| panic!("{text}")),
         missing(&text, "viewer", "detections").unwrap_or_else(|| panic!("{text}")),
     );
-    assert!(clusters.abs_diff(detections) <= 3, "{clusters} vs {detections}:\n{text}");
+    assert!(
+        clusters.abs_diff(detections) <= 3,
+        "{clusters} vs {detections}:\n{text}"
+    );
     // Inputs straight from the edge host lost nothing.
     assert_eq!(missing(&text, "viewer", "cloud"), None, "{text}");
     assert!(
