@@ -44,11 +44,7 @@ fn f(v: &serde_json::Value, key: &str) -> f64 {
 const RECORDINGS: [&str; 5] = ["mars1", "mars3", "walk1", "walk6", "boxing1"];
 
 fn real_data_present() -> bool {
-    let real = root().join("../shared/data/radar-real");
-    if !real.is_dir() {
-        eprintln!("skipped: {} is missing", real.display());
-    }
-    real.is_dir()
+    shared_data("radar-real").is_some()
 }
 
 /// `--set`s that send eval-real's JSON reports into `d`: `<n>-count.json` for every

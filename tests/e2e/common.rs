@@ -13,6 +13,24 @@ pub fn root() -> PathBuf {
         .to_path_buf()
 }
 
+/// `../shared/data/<rel>` beside the workspace (real recordings, not in the repository),
+/// if it is there. Missing: a skip said on stderr, or a failure when
+/// `RUNTIME_REQUIRE_SHARED_DATA` is set (CI sets it when `../shared/data` exists, so a
+/// wrong path cannot pass as a skip).
+pub fn shared_data(rel: &str) -> Option<PathBuf> {
+    let path = root().join("../shared/data").join(rel);
+    if path.exists() {
+        return Some(path);
+    }
+    assert!(
+        std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
+        "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
+        path.display()
+    );
+    eprintln!("skipped: {} is missing", path.display());
+    None
+}
+
 /// The folder of this test build's binaries (`target/release` or `target/debug`).
 pub fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();

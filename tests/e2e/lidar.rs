@@ -116,11 +116,9 @@ fn the_lidar_graph_tracks_the_person_and_not_the_cart() {
 
 #[test]
 fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
-    let pcap = root().join("../shared/data/velodyne_vlp16.pcap");
-    if !pcap.exists() {
-        eprintln!("skipped: {} is not here", pcap.display());
+    let Some(pcap) = shared_data("velodyne_vlp16.pcap") else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
     let path = format!("nodes.source.config.path={}", pcap.display());
@@ -191,9 +189,7 @@ fn humans(line: &serde_json::Value) -> Vec<serde_json::Value> {
 
 #[test]
 fn the_real_lidar_graph_runs_the_shared_capture_as_it_stands() {
-    let pcap = root().join("../shared/data/velodyne_vlp16.pcap");
-    if !pcap.exists() {
-        eprintln!("skipped: {} is not here", pcap.display());
+    if shared_data("velodyne_vlp16.pcap").is_none() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -6,13 +6,7 @@ use e2e_tests::*;
 use std::path::{Path, PathBuf};
 
 fn real_dir() -> Option<PathBuf> {
-    let dir = root().join("../shared/data/radar-real");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: {} is missing", dir.display());
-        None
-    }
+    shared_data("radar-real")
 }
 
 /// Runs the real-data graph on `file`; returns the track log's lines and the output.

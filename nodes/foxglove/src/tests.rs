@@ -339,7 +339,7 @@ fn the_declaration_lists_optional_ports_and_create_names_the_bad_key() {
         ]
     );
     assert!(k.outputs().is_empty());
-    let err = k.create(r#"{"bind": "10.0.0.1"}"#).err().expect("refused");
+    let err = k.create(r#"{"bind": "10.0.0.1"}"#).expect_err("refused");
     assert!(
         err.contains("config.bind") && err.contains("allow_remote"),
         "{err}"

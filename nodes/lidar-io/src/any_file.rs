@@ -245,12 +245,9 @@ mod tests {
 
     #[test]
     fn the_real_capture_plays_through_lidar_file() {
-        let path =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
-        if !path.exists() {
-            eprintln!("skipped: {} is not here", path.display());
+        let Some(path) = crate::pcap_source::build::shared_capture_path() else {
             return;
-        }
+        };
         // The simulator's keys left over from a graph's merged config are ignored.
         let config: LidarFileConfig =
             serde_json::from_value(serde_json::json!({"path": path, "scenario": "all", "seed": 2}))

@@ -172,12 +172,9 @@ fn missing_or_absent_paths_are_config_errors_naming_them() {
 
 #[test]
 fn the_real_capture_through_the_node_gives_two_clouds() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/velodyne_vlp16.pcap");
-    if !path.exists() {
-        println!("skipped: {} not found", path.display());
+    let Some(path) = crate::pcap_source::build::shared_capture_path() else {
         return;
-    }
+    };
     let clouds = run("velodyne-pcap", serde_json::json!({ "path": path })).unwrap();
     let counts: Vec<usize> = clouds.iter().map(|c| c.points.len()).collect();
     println!("velodyne-pcap clouds: {counts:?}");

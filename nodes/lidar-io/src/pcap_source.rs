@@ -345,17 +345,31 @@ pub mod build {
 
     /// The shared real capture (beside the repository, not in it), if it is there.
     pub fn shared_capture() -> Option<(std::path::PathBuf, Vec<u8>)> {
+        let path = shared_capture_path()?;
+        match std::fs::read(&path) {
+            Ok(bytes) => Some((path, bytes)),
+            Err(e) => panic!("{}: {e}", path.display()),
+        }
+    }
+
+    /// The shared real capture's path, if the file is there. Missing: a skip said on
+    /// stderr, or a failure when `RUNTIME_REQUIRE_SHARED_DATA` is set (CI sets it when
+    /// `../shared/data` exists, so that a wrong path cannot pass as a skip).
+    pub fn shared_capture_path() -> Option<std::path::PathBuf> {
         let path = std::path::PathBuf::from(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../../shared/data/velodyne_vlp16.pcap"
         ));
-        match std::fs::read(&path) {
-            Ok(bytes) => Some((path, bytes)),
-            Err(_) => {
-                println!("skipped: {} not found", path.display());
-                None
-            }
+        if path.is_file() {
+            return Some(path);
         }
+        assert!(
+            std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
+            "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
+            path.display()
+        );
+        eprintln!("skipped: {} not found", path.display());
+        None
     }
 }
 

@@ -16,6 +16,11 @@ fn data_dir() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
+        assert!(
+            std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
+            "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
+            dir.display()
+        );
         eprintln!("skipped: {} is missing (the real recordings live outside the repository)", dir.display());
         None
     }

@@ -193,6 +193,7 @@ impl Instance {
     }
 
     /// `next` (sources).
+    #[allow(clippy::should_implement_trait)] // the ABI's name; not an iterator (a Call, not an Option)
     pub fn next(&mut self) -> Call {
         let (decl, handle) = (self.decl, self.handle);
         call(|out, err| unsafe { (decl.next)(handle, out, err) })

@@ -47,12 +47,12 @@ fn ports_config_errors_a_wrong_schema_and_metrics_at_finish() {
     );
     assert_eq!(names(k.outputs()), owned(&[("metrics", "Metrics")]));
 
-    let err = k.create(r#"{"gate": -1}"#).err().expect("refused");
+    let err = k.create(r#"{"gate": -1}"#).expect_err("refused");
     assert!(
         err.contains("config.gate: must be a distance > 0 m, got -1"),
         "{err}"
     );
-    let err = k.create(r#"{"class": "Pole"}"#).err().expect("refused");
+    let err = k.create(r#"{"class": "Pole"}"#).expect_err("refused");
     assert!(err.contains("unknown variant `Pole`"), "{err}");
 
     let mut node = k.create(r#"{"print": false}"#).expect("a valid config");

@@ -299,12 +299,10 @@ fn a_product_byte_other_than_vlp16_is_warned_once() {
 /// The shared real capture (not in the repository); skipped when absent.
 #[test]
 fn the_real_vlp16_capture_gives_two_plausible_scans() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/velodyne_vlp16.pcap");
-    let Ok(file) = std::fs::File::open(&path) else {
-        println!("skipped: {} not found", path.display());
+    let Some(path) = super::build::shared_capture_path() else {
         return;
     };
+    let file = std::fs::File::open(&path).unwrap();
     let mut source =
         PcapScans::new(file, path.display().to_string(), ScanOptions::default()).unwrap();
     let mut scans = Vec::new();

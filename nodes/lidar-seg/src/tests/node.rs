@@ -60,16 +60,14 @@ fn four_kinds_with_their_ports() {
 fn a_bad_config_is_refused_naming_the_key() {
     let err = kind("ground-ransac")
         .create(r#"{"max_angle_deg": -5}"#)
-        .err()
-        .expect("refused");
+        .expect_err("refused");
     assert!(
         err.contains("config.max_angle_deg: must be within 0..=90 (got -5)"),
         "{err}"
     );
     let err = kind("euclidean-cluster")
         .create(r#"{"tolerence": 0.3}"#)
-        .err()
-        .expect("refused");
+        .expect_err("refused");
     assert!(err.contains("unknown field `tolerence`"), "{err}");
 }
 

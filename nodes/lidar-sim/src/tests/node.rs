@@ -20,7 +20,7 @@ fn a_source_of_cloud_and_truth_that_ends() {
         ]
     );
 
-    let err = k.create(r#"{"dropout": 2}"#).err().expect("refused");
+    let err = k.create(r#"{"dropout": 2}"#).expect_err("refused");
     assert!(err.contains("config.dropout"), "{err}");
     let mut node = k
         .create(r#"{"frames": 2, "azimuth_resolution_deg": 2}"#)
