@@ -1,0 +1,79 @@
+//! A node written in C (tests/fixtures/c-node/pass.c) against the generated header
+//! (runtime/sdk/include/runtime_node.h), built with the system C compiler and run in a
+//! graph: the runtime loads it like any plugin and the messages pass through unchanged.
+
+use e2e_tests::*;
+use std::process::Command;
+
+#[test]
+fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
+    let dir = tempfile::tempdir().unwrap();
+    let lib = dir.path().join("libc_pass.so");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = Command::new(&cc)
+        .args([
+            "-std=c11", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-I",
+        ])
+        .arg(root().join("runtime/sdk/include"))
+        .arg(root().join("tests/fixtures/c-node/pass.c"))
+        .arg("-o")
+        .arg(&lib)
+        .output();
+    let built = match built {
+        Ok(o) => o,
+        Err(e) => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "no C compiler `{cc}` in CI: {e}"
+            );
+            eprintln!("skipped: no C compiler `{cc}` ({e})");
+            return;
+        }
+    };
+    assert!(built.status.success(), "{cc}:\n{}", all(&built));
+
+    let (sent, got) = (dir.path().join("sent.bin"), dir.path().join("got.bin"));
+    let g = graph(
+        dir.path(),
+        "c.yaml",
+        &format!(
+            "name: c-node\n\
+             nodes:\n  source:\n    plugin: pattern-source\n    config: {{ messages: 30, sizes: [100, 5000, 70000], dump: {} }}\n\
+             \x20 pass:\n    plugin: c-pass\n    path: {}\n    inputs: {{ in: source/cloud }}\n\
+             \x20 sink:\n    plugin: dump-sink\n    inputs: {{ in: pass/out }}\n    config: {{ path: {} }}\n",
+            sent.display(),
+            lib.display(),
+            got.display()
+        ),
+    );
+    let o = run_with_timeout(
+        runtime()
+            .arg("run")
+            .arg(&g)
+            .args(["--speed", "max", "--set", "zenoh.listen=[]"]),
+        60,
+    );
+    assert!(o.status.success(), "{}", all(&o));
+    assert!(
+        stderr(&o).contains("c-pass: forwarded 30 clouds"),
+        "{}",
+        all(&o)
+    );
+    let (s, r) = (std::fs::read(&sent).unwrap(), std::fs::read(&got).unwrap());
+    assert!(!s.is_empty() && s == r, "the C node changed the bytes");
+
+    // Its config check is its own, reported like any node's.
+    let o = run_with_timeout(
+        runtime()
+            .arg("check")
+            .arg(&g)
+            .args(["--set", "nodes.pass.config.gain=2"]),
+        30,
+    );
+    assert!(!o.status.success());
+    assert!(
+        all(&o).contains("c-pass takes no config keys"),
+        "{}",
+        all(&o)
+    );
+}
