@@ -374,6 +374,47 @@ mod tests {
         );
     }
 
+    /// The VLP-16 User Manual's laser table (Velodyne 63-9243, "Laser ID, vertical angle"),
+    /// copied here rather than read from [`ELEVATION_DEG`], so a wrong constant fails.
+    const MANUAL_VERTICAL_ANGLE_DEG: [(usize, f64); 16] = [
+        (0, -15.0),
+        (1, 1.0),
+        (2, -13.0),
+        (3, 3.0),
+        (4, -11.0),
+        (5, 5.0),
+        (6, -9.0),
+        (7, 7.0),
+        (8, -7.0),
+        (9, 9.0),
+        (10, -5.0),
+        (11, 11.0),
+        (12, -3.0),
+        (13, 13.0),
+        (14, -1.0),
+        (15, 15.0),
+    ];
+
+    #[test]
+    fn every_laser_decodes_at_the_manuals_vertical_angle() {
+        for (laser, angle) in MANUAL_VERTICAL_ANGLE_DEG {
+            let mut p = packet(azimuths(0, 40), MODE_STRONGEST, 0);
+            set_echo(&mut p, 0, laser, 5000, 1); // 10 m
+            let f = decode(&p)
+                .unwrap()
+                .firings
+                .into_iter()
+                .find(|f| f.laser == laser && f.first.distance > 0)
+                .expect("the echo's firing");
+            let [x, y, z] = position(f.first.range_m(), f.laser, f.azimuth_deg);
+            let elevation = z.atan2((x * x + y * y).sqrt()).to_degrees();
+            assert!(
+                close(elevation, angle),
+                "laser {laser}: {elevation}° (manual {angle}°)"
+            );
+        }
+    }
+
     #[test]
     fn azimuth_and_time_are_interpolated_within_and_between_sequences() {
         let p = packet(azimuths(1000, 40), MODE_LAST, 0);
