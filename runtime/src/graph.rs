@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// variables (plugin path, log level) never collide with graph keys.
 pub const ENV_PREFIX: &str = "RUNTIME_GRAPH__";
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Graph {
     /// First segment of every link key: `<name>/<instance>/<node>/<port>`.
@@ -55,7 +55,7 @@ pub struct Graph {
 /// Which nodes to put side by side. Each candidate's figures are the `Metrics` sent by
 /// nodes downstream of it (and of no other candidate); its latency is its own per-message
 /// processing time.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CompareSpec {
     /// Node ids, in table order.
@@ -73,7 +73,7 @@ pub struct CompareSpec {
 }
 
 /// Runs of one graph at several parameter points (`runtime sweep`).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
     pub points: Vec<SweepPoint>,
@@ -86,11 +86,12 @@ pub struct SweepSpec {
     pub json: Option<PathBuf>,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepPoint {
     pub label: String,
     /// Overrides for this point, like `--set` (`nodes.cluster.config.alpha: 1`).
+    #[schemars(with = "BTreeMap<String, serde_json::Value>")]
     pub set: BTreeMap<String, serde_yaml::Value>,
 }
 
@@ -108,7 +109,7 @@ fn default_sweep_metric() -> String {
     "accuracy".into()
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ZenohSpec {
     /// `peer` (default) or `client`.
@@ -133,7 +134,7 @@ pub struct ZenohSpec {
     pub shared_memory: bool,
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HostSpec {
     #[serde(default)]
@@ -148,7 +149,7 @@ pub struct HostSpec {
     pub shared_memory: Option<bool>,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NodeSpec {
     /// Node kind, looked up on the plugin search path.
@@ -189,14 +190,14 @@ fn default_max_restarts() -> u32 {
     10
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum InputSpec {
     Short(String),
     Long(InputLong),
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InputLong {
     pub from: String,
@@ -219,7 +220,7 @@ impl InputSpec {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct QueueSpec {
     #[serde(default = "default_capacity")]
@@ -241,7 +242,9 @@ impl Default for QueueSpec {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum QueuePolicy {
     /// A full queue holds the sender back (no loss; backpressure reaches the source).
@@ -251,7 +254,9 @@ pub enum QueuePolicy {
     DropOldest,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum RestartPolicy {
     /// A failing node stops the graph with an error (sources end, sinks flush, exit 1).

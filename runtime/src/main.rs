@@ -13,6 +13,7 @@ mod placement;
 mod plugin;
 mod record;
 mod ros2;
+mod schema;
 mod stats;
 mod sweep;
 mod tools;
@@ -192,6 +193,13 @@ enum Cmd {
         #[arg(long, default_value_t = 5.0)]
         wait: f64,
     },
+    /// Print a JSON Schema (draft 7) of the graph file, node configs included from the
+    /// kinds on the plugin search path, for editors (yaml-language-server).
+    Schema {
+        /// Write it to this file instead of stdout.
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+    },
     /// Pack the runtime, every node library, the models, ONNX Runtime and the graphs into
     /// one folder that runs on any machine of this architecture, without the build tree.
     Dist {
@@ -358,6 +366,28 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
                     ),
                 };
             tools::put(&key, tap, what, count, rate_hz, wait)
+        }
+        Cmd::Schema { out } => {
+            let registry = plugin::Registry::scan(plugin::search_dirs());
+            for p in &registry.problems {
+                eprintln!("runtime: schema: warning: {p}");
+            }
+            let text = serde_json::to_string_pretty(&schema::graph_schema(&registry))
+                .map_err(|e| format!("schema: {e}"))?;
+            match out {
+                Some(path) => {
+                    std::fs::write(&path, text + "\n")
+                        .map_err(|e| format!("schema: cannot write {}: {e}", path.display()))?;
+                    eprintln!(
+                        "runtime: wrote {} ({} node kinds); in a graph file: # yaml-language-server: $schema={}",
+                        path.display(),
+                        registry.kinds.len(),
+                        path.display()
+                    );
+                }
+                None => println!("{text}"),
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Cmd::Dist { out } => {
             let c = dist::dist(&out)?;

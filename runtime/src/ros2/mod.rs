@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 /// The graph's `ros2:` section: one ROS 2 node (the runtime) with a publisher per
 /// `publish` entry and a subscription per `subscribe` entry.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Ros2Spec {
     /// ROS_DOMAIN_ID of the topics, 0..=232; unset: the `ROS_DOMAIN_ID` environment
@@ -60,7 +60,7 @@ fn default_node_name() -> String {
 }
 
 /// One of our links published as a topic; its ROS type follows from the link's schema.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PublishSpec {
     /// `node/port`: an output of a node of the graph.
@@ -73,7 +73,7 @@ pub struct PublishSpec {
 }
 
 /// A ROS `sensor_msgs/msg/PointCloud2` topic made a link of the graph.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SubscribeSpec {
     pub topic: String,
@@ -91,7 +91,7 @@ pub struct SubscribeSpec {
 
 /// ROS 2 QoS; unset keys fall back to the section's `qos`, then to rmw_zenoh's defaults
 /// (reliable, volatile, keep_last, depth 10 as rclcpp's default profile asks).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct QosSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -104,21 +104,21 @@ pub struct QosSpec {
     pub depth: Option<u32>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Reliability {
     Reliable,
     BestEffort,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Durability {
     Volatile,
     TransientLocal,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum History {
     KeepLast,
