@@ -83,6 +83,21 @@ typedef struct {
 
 /**
  * One node kind: its ports, config and entry points.
+ *
+ * # Safety
+ *
+ * What the host guarantees to every entry point, and a plugin may rely on:
+ * - `config`, `schema`, `data`/`len`, `out` and `err` are valid (readable; the sinks'
+ *   functions callable with their `ctx`) for the duration of the call only: copy what
+ *   you keep;
+ * - `h` is a handle this kind's `create` returned and `destroy` has not been called
+ *   on; calls on one handle never overlap (one thread at a time);
+ * - after a call returned [`STATUS_PANIC`], the handle is only passed to `destroy`.
+ *
+ * What the plugin guarantees: the declaration and everything it points to stay valid
+ * and unchanged while the library is loaded (the host never unloads it); `emit` and
+ * `write` are called only during the call that received the sink; no entry point
+ * unwinds across the boundary (the SDK catches panics and returns [`STATUS_PANIC`]).
  */
 typedef struct {
   RtStr name;
@@ -126,11 +141,19 @@ typedef struct {
    * End of stream on every input (or, for sources, after `next` ended or a stop): flush.
    */
   int32_t (*finish)(Handle h, const OutputSink *out, const ErrorSink *err);
+  /**
+   * Free the instance; `h` is not used again.
+   */
   void (*destroy)(Handle h);
 } NodeKindDecl;
 
 /**
  * What the entry symbol returns.
+ *
+ * # Safety
+ *
+ * Valid for the life of the process, `abi_version` first in every ABI version (a host
+ * reads it before anything else), `kinds` pointing at `n_kinds` declarations.
  */
 typedef struct {
   /**

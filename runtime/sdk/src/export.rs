@@ -174,6 +174,10 @@ pub fn parse_config<C: serde::de::DeserializeOwned>(json: &str) -> Result<C, Nod
     })
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn validate<N: Node>(config: RtStr, err: *const ErrorSink) -> i32 {
     guarded(err, || {
         let config: N::Config = parse_config(unsafe { config.as_str() })?;
@@ -182,6 +186,10 @@ unsafe extern "C" fn validate<N: Node>(config: RtStr, err: *const ErrorSink) -> 
     })
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn create<N: Node>(config: RtStr, err: *const ErrorSink) -> Handle {
     let mut handle: Handle = std::ptr::null_mut();
     guarded(err, || {
@@ -203,6 +211,10 @@ unsafe fn instance<'a, N>(h: Handle) -> &'a mut Instance<N> {
     unsafe { &mut *(h as *mut Instance<N>) }
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn on_input<N: Node>(
     h: Handle,
     port: u32,
@@ -239,6 +251,10 @@ unsafe extern "C" fn on_input<N: Node>(
     })
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn next<N: Node>(
     h: Handle,
     out: *const OutputSink,
@@ -257,6 +273,10 @@ unsafe extern "C" fn next<N: Node>(
     })
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn finish<N: Node>(
     h: Handle,
     out: *const OutputSink,
@@ -273,6 +293,10 @@ unsafe extern "C" fn finish<N: Node>(
     })
 }
 
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
 unsafe extern "C" fn destroy<N: Node>(h: Handle) {
     if h.is_null() {
         return;

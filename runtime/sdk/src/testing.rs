@@ -240,11 +240,17 @@ impl Drop for Instance {
     }
 }
 
+/// # Safety
+///
+/// `ctx` is the `String` of [`error_sink`] and `msg` valid, for the call (the ABI's sink contract).
 unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
     // SAFETY: ctx is the `String` of `error_sink`, alive for the call.
     unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
 }
 
+/// # Safety
+///
+/// `ctx` is the outputs `Vec` of [`call`] and `data`/`len` readable, for the call.
 unsafe extern "C" fn collect_output(
     ctx: *mut c_void,
     port: u32,
