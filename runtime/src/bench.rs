@@ -259,13 +259,13 @@ fn cross_process_hop(
             .stderr(std::process::Stdio::piped())
             .spawn()
             .map_err(|e| e.to_string())?;
-        let mut plan = crate::plan(&crate::GraphArgs {
+        let plan = crate::plan(&crate::GraphArgs {
             graph: graph.to_path_buf(),
             sets,
             instance: None,
             no_build: false,
         })?;
-        let placement = crate::placement::select(&mut plan, Some("a"), Some(30.0))?;
+        let (plan, placement) = crate::placement::select(plan, Some("a"), Some(30.0))?;
         let speed = if rate_hz.is_some() {
             Speed::Factor(1.0)
         } else {

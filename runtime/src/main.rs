@@ -518,7 +518,7 @@ fn run(
     let must_compare = compare.is_some();
     // The whole graph is validated (every port, every schema, on every host) before the
     // nodes of other hosts are set aside.
-    let mut plan = plan_with(g, compare.unwrap_or_default())?;
+    let plan = plan_with(g, compare.unwrap_or_default())?;
     if let Some(t) = place.and_then(|p| p.wait_timeout)
         && !(t.is_finite() && t > 0.0)
     {
@@ -534,9 +534,12 @@ fn run(
         ),
         _ => None,
     };
-    let placement = match place {
-        Some(p) => placement::select(&mut plan, p.host.as_deref(), p.wait_timeout)?,
-        None => placement::Placement::everything(&plan),
+    let (plan, placement) = match place {
+        Some(p) => placement::select(plan, p.host.as_deref(), p.wait_timeout)?,
+        None => {
+            let everything = placement::Placement::everything(&plan);
+            (plan, everything)
+        }
     };
     if must_compare && plan.graph.graph.compare.is_none() {
         return Err(format!(

@@ -113,14 +113,16 @@ fn where_(host: Option<&str>) -> String {
     }
 }
 
-/// Keep only the nodes placed on `host` (`None`: no `--host`, i.e. `default_host` or the
-/// unplaced nodes), point the Zenoh session at that host's endpoints, and list the remote
-/// nodes linked to the local ones. The plan was validated whole before this.
+/// This host's part of a plan: the nodes placed on `host` (`None`: no `--host`, i.e.
+/// `default_host` or the unplaced nodes), the Zenoh session pointed at that host's
+/// endpoints, and the remote nodes linked to the local ones. The whole plan, validated
+/// before this, is consumed; the part is a new plan.
 pub fn select(
-    plan: &mut Plan,
+    whole: Plan,
     host: Option<&str>,
     timeout_override: Option<f64>,
-) -> Result<Placement, String> {
+) -> Result<(Plan, Placement), String> {
+    let mut plan = whole;
     let file = plan.graph.file.display().to_string();
     let g = &plan.graph.graph;
     if let Some(h) = host
@@ -189,7 +191,7 @@ pub fn select(
     let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
     let where_me = where_(me);
     let prefix = format!("{}/{}", g.name, g.instance);
-    let wiring = wiring(plan);
+    let wiring = wiring(&plan);
     // A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
     // `zenoh:` — mode, config file, scouting — is shared by every host).
     let me = me.map(str::to_string);
@@ -204,7 +206,7 @@ pub fn select(
         }
     }
     plan.nodes.retain(|n| local.contains(&n.id));
-    Ok(Placement {
+    let placement = Placement {
         prefix,
         wiring,
         peers,
@@ -212,7 +214,8 @@ pub fn select(
         local,
         process: process_id(),
         host: where_me,
-    })
+    };
+    Ok((plan, placement))
 }
 
 /// Which node tokens are alive now, and which were ever seen (a fast remote node may come
