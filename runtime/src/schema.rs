@@ -72,9 +72,7 @@ fn of_value(v: &Value) -> Value {
     match v {
         Value::Null => json!({}),
         Value::Bool(_) => json!({ "type": "boolean" }),
-        Value::Number(n) if n.is_f64() => json!({ "type": "number" }),
-        // An integer default may belong to a float key (`0` for 0.0 is never written by
-        // serde, but a user may write 1 for 1.0): numbers, not integers.
+        // Not "integer" for an integer default: a user may write 1 for a float key's 1.0.
         Value::Number(_) => json!({ "type": "number" }),
         Value::String(_) => json!({ "type": "string" }),
         Value::Array(_) => json!({ "type": "array" }),

@@ -325,13 +325,8 @@ fn the_declaration_lists_optional_ports_and_create_names_the_bad_key() {
     assert_eq!(kinds.len(), 1);
     let k = kinds[0];
     assert_eq!(k.name(), "foxglove");
-    let inputs = k.inputs();
-    let ports: Vec<(&str, &str, bool)> = inputs
-        .iter()
-        .map(|(n, s, r)| (n.as_str(), s.as_str(), *r))
-        .collect();
     assert_eq!(
-        ports,
+        k.inputs(),
         [
             ("tracks", "Tracks", false),
             ("cloud", "PointCloud", false),

@@ -79,11 +79,7 @@ fn source_kinds_each_with_one_cloud_output() {
     ] {
         let k = kind(name);
         assert!(k.inputs().is_empty());
-        let outputs = k.outputs();
-        let ports: Vec<(&str, &str)> = outputs
-            .iter()
-            .map(|(n, s, _)| (n.as_str(), s.as_str()))
-            .collect();
+        let ports: Vec<(&str, &str)> = k.outputs().into_iter().map(|(n, s, _)| (n, s)).collect();
         if matches!(name, "kitti-bin" | "lidar-file") {
             // `truth` is sent only with config.labels.
             assert_eq!(

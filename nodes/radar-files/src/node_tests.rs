@@ -40,9 +40,7 @@ fn frame(seq: u64) -> (PointCloud, GroundTruth) {
 #[test]
 fn the_library_declares_four_kinds_with_their_ports() {
     let sink = kind("recording-sink");
-    let names: Vec<(String, String, bool)> = sink.inputs();
-    let want = [("cloud", "PointCloud", true), ("truth", "GroundTruth", false)];
-    assert_eq!(names, want.map(|(n, s, r)| (n.to_string(), s.to_string(), r)));
+    assert_eq!(sink.inputs(), [("cloud", "PointCloud", true), ("truth", "GroundTruth", false)]);
     let source = kind("jsonl-source");
     assert_eq!(source.outputs().len(), 2);
     assert_eq!(kind("ti-csv-source").outputs().len(), 1);

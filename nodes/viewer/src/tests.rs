@@ -379,13 +379,8 @@ fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
     assert_eq!(kinds.len(), 1);
     let k = kinds[0];
     assert_eq!(k.name(), "viewer");
-    let inputs = k.inputs();
-    let ports: Vec<(&str, &str, bool)> = inputs
-        .iter()
-        .map(|(n, s, r)| (n.as_str(), s.as_str(), *r))
-        .collect();
     assert_eq!(
-        ports,
+        k.inputs(),
         [
             ("tracks", "Tracks", true),
             ("cloud", "PointCloud", false),

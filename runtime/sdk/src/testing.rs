@@ -85,21 +85,16 @@ pub struct Kind {
     decl: &'static NodeKindDecl,
 }
 
-/// A declared port: (name, schema, required).
-pub type PortInfo = (String, String, bool);
+/// A declared port: (name, schema, required), borrowed from the static declaration.
+pub type PortInfo = (&'static str, &'static str, bool);
 
 fn ports(p: *const PortDecl, n: usize) -> Vec<PortInfo> {
-    // SAFETY: `p`/`n` describe the declaration's static port table.
-    let decls = unsafe { std::slice::from_raw_parts(p, n) };
+    // SAFETY: `p`/`n` describe the declaration's static port table, whose strings live
+    // as long as the loaded library (for the process).
+    let decls: &'static [PortDecl] = unsafe { std::slice::from_raw_parts(p, n) };
     decls
         .iter()
-        .map(|d| unsafe {
-            (
-                d.name.as_str().to_string(),
-                d.schema.as_str().to_string(),
-                d.required,
-            )
-        })
+        .map(|d| unsafe { (d.name.as_str(), d.schema.as_str(), d.required) })
         .collect()
 }
 

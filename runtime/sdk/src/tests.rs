@@ -221,10 +221,7 @@ fn the_testing_harness_drives_the_declaration_like_the_runtime() {
     let k = plugin.kind("scale");
     assert_eq!(
         k.inputs(),
-        [
-            ("in".to_string(), "PointCloud".to_string(), true),
-            ("extra".to_string(), "any".to_string(), false)
-        ]
+        [("in", "PointCloud", true), ("extra", "any", false)]
     );
     assert_eq!(k.config_defaults()["gain"], 0.0);
     assert_eq!(

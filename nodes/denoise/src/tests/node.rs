@@ -15,24 +15,19 @@ fn kind() -> Kind {
 fn ports_are_declared_with_truth_optional() {
     let k = kind();
     assert_eq!(k.name(), "denoise");
-    let owned = |v: &[(&str, &str, bool)]| -> Vec<(String, String, bool)> {
-        v.iter()
-            .map(|(a, b, c)| (a.to_string(), b.to_string(), *c))
-            .collect()
-    };
     assert_eq!(
         k.inputs(),
-        owned(&[
+        [
             ("cloud", "PointCloud", true),
             ("truth", "GroundTruth", false)
-        ])
+        ]
     );
     let outputs = [
         ("cloud", "PointCloud", true),
         ("labels", "ClusteredCloud", true),
         ("truth", "GroundTruth", true),
     ];
-    assert_eq!(k.outputs(), owned(&outputs));
+    assert_eq!(k.outputs(), outputs);
 }
 
 #[test]

@@ -4,7 +4,7 @@ use runtime_sdk::abi::{STATUS_ERROR, STATUS_OK};
 use runtime_sdk::schemas::{
     self, Class, Detection, Detections, GroundTruth, Header, Message, Metrics, TruthObject,
 };
-use runtime_sdk::testing::{Instance, Kind, Plugin};
+use runtime_sdk::testing::{Instance, Kind, Plugin, PortInfo};
 
 fn kind() -> Kind {
     let kinds = Plugin::new(crate::runtime_plugin_declaration).kinds();
@@ -30,22 +30,17 @@ fn call<T: Message>(
 fn ports_config_errors_a_wrong_schema_and_metrics_at_finish() {
     let k = kind();
     assert_eq!(k.name(), "detection-eval");
-    let names = |ports: Vec<(String, String, bool)>| -> Vec<(String, String)> {
+    let names = |ports: Vec<PortInfo>| -> Vec<(&str, &str)> {
         ports
             .into_iter()
             .map(|(name, schema, _)| (name, schema))
             .collect()
     };
-    let owned = |v: &[(&str, &str)]| -> Vec<(String, String)> {
-        v.iter()
-            .map(|(a, b)| (a.to_string(), b.to_string()))
-            .collect()
-    };
     assert_eq!(
         names(k.inputs()),
-        owned(&[("detections", "Detections"), ("truth", "GroundTruth")])
+        [("detections", "Detections"), ("truth", "GroundTruth")]
     );
-    assert_eq!(names(k.outputs()), owned(&[("metrics", "Metrics")]));
+    assert_eq!(names(k.outputs()), [("metrics", "Metrics")]);
 
     let err = k.create(r#"{"gate": -1}"#).expect_err("refused");
     assert!(

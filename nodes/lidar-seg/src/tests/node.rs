@@ -23,27 +23,21 @@ fn deliver<T: Message>(
     node.deliver(port, msg).parts()
 }
 
-fn owned(v: &[(&str, &str, bool)]) -> Vec<(String, String, bool)> {
-    v.iter()
-        .map(|(a, b, c)| (a.to_string(), b.to_string(), *c))
-        .collect()
-}
-
 #[test]
 fn four_kinds_with_their_ports() {
-    let inputs = owned(&[
+    let inputs = [
         ("cloud", "PointCloud", true),
         ("truth", "GroundTruth", false),
-    ]);
-    let filters = owned(&[
+    ];
+    let filters = vec![
         ("cloud", "PointCloud", true),
         ("labels", "ClusteredCloud", true),
         ("truth", "GroundTruth", true),
-    ]);
-    let clusterers = owned(&[
+    ];
+    let clusterers = vec![
         ("clusters", "ClusteredCloud", true),
         ("truth", "GroundTruth", true),
-    ]);
+    ];
     for (name, outputs) in [
         ("ground-ransac", &filters),
         ("background-subtract", &filters),

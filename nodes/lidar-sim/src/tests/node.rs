@@ -12,13 +12,7 @@ fn a_source_of_cloud_and_truth_that_ends() {
     assert_eq!(k.name(), "lidar-sim");
     assert!(k.inputs().is_empty());
     let names: Vec<_> = k.outputs().into_iter().map(|(n, s, _)| (n, s)).collect();
-    assert_eq!(
-        names,
-        [
-            ("cloud".to_string(), "PointCloud".to_string()),
-            ("truth".to_string(), "GroundTruth".to_string())
-        ]
-    );
+    assert_eq!(names, [("cloud", "PointCloud"), ("truth", "GroundTruth")]);
 
     let err = k.create(r#"{"dropout": 2}"#).expect_err("refused");
     assert!(err.contains("config.dropout"), "{err}");

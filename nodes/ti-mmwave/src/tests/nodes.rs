@@ -33,7 +33,7 @@ fn the_library_declares_both_kinds_with_a_cloud_output() {
     for name in ["ti-mmwave", "ti-tlv-file"] {
         let k = kind(name);
         assert!(k.inputs().is_empty());
-        assert_eq!(k.outputs(), [("cloud".to_string(), "PointCloud".to_string(), true)]);
+        assert_eq!(k.outputs(), [("cloud", "PointCloud", true)]);
         let docs = k.config_docs();
         assert!(docs.get("sensor").is_some() && docs.get("layout").is_some(), "{docs}");
     }
