@@ -148,8 +148,8 @@ impl Workspace {
             .iter()
             .map(|(k, why)| format!("{} ({why})", k.name))
             .collect();
-        eprintln!("runtime: building node crates: {}", what.join(", "));
-        eprintln!("runtime: $ {}", shown(&cmd));
+        tracing::info!("building node crates: {}", what.join(", "));
+        tracing::info!("$ {}", shown(&cmd));
         let status = cmd
             .status()
             .map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
@@ -174,8 +174,8 @@ fn shown(cmd: &Command) -> String {
 
 /// Run a node's `build:` command (in the graph's folder) when its `path:` is missing.
 pub fn run_build_step(node: &str, command: &str, dir: &Path, file: &Path) -> Result<(), String> {
-    eprintln!(
-        "runtime: node `{node}`: {} is missing; building it: {command}",
+    tracing::info!(
+        "node `{node}`: {} is missing; building it: {command}",
         file.display()
     );
     let status = Command::new("sh")

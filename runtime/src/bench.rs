@@ -179,7 +179,7 @@ fn runtime_hop(graph: &std::path::Path, messages: usize, size: usize) -> Result<
         if let Some(hz) = rate_hz {
             sets.push(format!("nodes.source.rate_hz={hz}"));
         }
-        let plan = crate::plan(&crate::GraphArgs {
+        let plan = crate::pipeline::plan(&crate::cli::GraphArgs {
             graph: graph.to_path_buf(),
             sets,
             instance: None,
@@ -259,7 +259,7 @@ fn cross_process_hop(
             .stderr(std::process::Stdio::piped())
             .spawn()
             .map_err(|e| e.to_string())?;
-        let plan = crate::plan(&crate::GraphArgs {
+        let plan = crate::pipeline::plan(&crate::cli::GraphArgs {
             graph: graph.to_path_buf(),
             sets,
             instance: None,
@@ -517,13 +517,13 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         return Err("runtime bench: use --messages ≥ 100 and --size ≥ 1".into());
     }
     let hz = pace_hz(size);
-    eprintln!(
-        "runtime bench: {messages} messages of {size} B (paced rows: {} at {hz} Hz); the last four rows with a second process",
+    tracing::info!(
+        "{messages} messages of {size} B (paced rows: {} at {hz} Hz); the last four rows with a second process",
         paced_count(messages)
     );
     let mut rounds: [Vec<Figures>; 7] = Default::default();
     for round in 0..ROUNDS {
-        eprintln!("runtime bench: {size} B, round {} of {ROUNDS}", round + 1);
+        tracing::info!("{size} B, round {} of {ROUNDS}", round + 1);
         rounds[0].push(raw_zenoh(messages, size)?);
         rounds[1].push(raw_zenoh_threads(messages, size)?);
         rounds[2].push(runtime_hop(graph, messages, size)?);

@@ -98,6 +98,38 @@ pub fn dist(out: &Path) -> Result<Contents, String> {
     Ok(c)
 }
 
+/// `runtime dist OUT`: pack, then say what went in and how to run it there.
+pub fn command(out: &Path) -> Result<std::process::ExitCode, String> {
+    let c = dist(out)?;
+    for w in &c.warnings {
+        tracing::warn!("dist: {w}");
+    }
+    println!(
+        "{}: the runtime, {} node libraries ({} kinds), {} model files, ONNX Runtime {}, {}; {:.1} MB",
+        out.display(),
+        c.libraries,
+        c.kinds,
+        c.shipped_files,
+        if c.onnx_runtime {
+            "included"
+        } else {
+            "not found"
+        },
+        if c.folders.is_empty() {
+            "no graphs".to_string()
+        } else {
+            c.folders.join("/ and ") + "/"
+        },
+        c.bytes as f64 / 1e6
+    );
+    println!(
+        "run it there: {}/runtime run graphs/indoor.yaml  (ship it: tar czf runtime.tar.gz -C {} .)",
+        out.display(),
+        out.display()
+    );
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
 fn check_empty(out: &Path) -> Result<(), String> {
     match std::fs::read_dir(out).map(|mut entries| entries.next().is_some()) {
         Ok(true) => Err(format!(

@@ -141,6 +141,7 @@ pub fn run_placed(
     // Create every instance before anything flows: a rejected config stops the run here.
     let mut instances = Vec::new();
     for node in &plan.nodes {
+        let _span = crate::logging::node_span(&node.id).entered();
         let inst = Instance::create(&node.kind, &node.spec.config)
             .map_err(|e| format!("node `{}` ({}): cannot start: {e}", node.id, node.kind.name))?;
         instances.push(inst);
@@ -247,10 +248,11 @@ pub fn run_placed(
     let mut handles = Vec::new();
     for (is_source, ctx, inst, rxs, period) in ready {
         let thread = std::thread::Builder::new().name(format!("node-{}", ctx.id));
+        let span = crate::logging::node_span(&ctx.id);
         let handle = if is_source {
-            thread.spawn(move || ctx.run_source(inst, period))
+            thread.spawn(move || span.in_scope(|| ctx.run_source(inst, period)))
         } else {
-            thread.spawn(move || ctx.run_node(inst, rxs))
+            thread.spawn(move || span.in_scope(|| ctx.run_node(inst, rxs)))
         };
         handles.push(handle.map_err(|e| format!("cannot start a thread: {e}"))?);
     }
@@ -317,10 +319,7 @@ fn say_link_paths(
             _ => "network (through another Zenoh node: no direct transport)".to_string(),
         };
         let dir = if peer.upstream { "from" } else { "to" };
-        eprintln!(
-            "runtime: link {dir} `{}` on {}: {path}",
-            peer.node, peer.host
-        );
+        tracing::info!("link {dir} `{}` on {}: {path}", peer.node, peer.host);
     }
 }
 
@@ -358,8 +357,8 @@ fn subscribe(
         let reject = |kind: String, why: String| {
             stats.rejected.fetch_add(1, Ordering::Relaxed);
             if warned.lock().unwrap().insert(kind) {
-                eprintln!(
-                    "runtime: warning: {context}: rejected a message: {why} (further ones like it are only counted)"
+                tracing::warn!(
+                    "{context}: rejected a message: {why} (further ones like it are only counted)"
                 );
             }
         };
@@ -455,8 +454,8 @@ impl RemoteLink {
         if last != NO_SEQ && seq > last + 1 {
             let lost = seq - last - 1;
             if stats.add_missing(&self.input, lost) {
-                eprintln!(
-                    "runtime: warning: {}: {lost} frames missing (seq {}..={}), lost on the way from `{}`; further gaps are only counted",
+                tracing::warn!(
+                    "{}: {lost} frames missing (seq {}..={}), lost on the way from `{}`; further gaps are only counted",
                     self.what,
                     last + 1,
                     seq - 1,
@@ -486,7 +485,7 @@ fn watch_upstreams(
     let mut warned_duplicate = false;
     while !done.load(Ordering::SeqCst) {
         if let Err(e) = presence.check_duplicates(placement, &mut warned_duplicate) {
-            eprintln!("runtime: {e}");
+            tracing::info!("{e}");
             control.fail(e);
         }
         let gone = presence.gone_upstreams(placement);
@@ -497,9 +496,10 @@ fn watch_upstreams(
                 .collect();
             if open.is_empty() || !gone.contains(&peer) {
                 if gone_since.remove(&peer.node).is_some() && told.remove(&peer.node) {
-                    eprintln!(
-                        "runtime: upstream `{}` on {} is back; its messages flow again",
-                        peer.node, peer.host
+                    tracing::info!(
+                        "upstream `{}` on {} is back; its messages flow again",
+                        peer.node,
+                        peer.host
                     );
                 }
                 continue;
@@ -508,8 +508,8 @@ fn watch_upstreams(
                 .entry(peer.node.clone())
                 .or_insert_with(Instant::now);
             if since.elapsed() > GRACE && told.insert(peer.node.clone()) {
-                eprintln!(
-                    "runtime: upstream `{}` on {} is gone before its end of stream (its process stopped or the network is cut); \
+                tracing::info!(
+                    "upstream `{}` on {} is gone before its end of stream (its process stopped or the network is cut); \
                      waiting up to {:.1} s for it to come back",
                     peer.node,
                     peer.host,
@@ -523,7 +523,7 @@ fn watch_upstreams(
                     peer.host,
                     placement.timeout.as_secs_f64()
                 );
-                eprintln!("runtime: error: {msg}");
+                tracing::error!("{msg}");
                 control.fail(msg);
                 for link in open {
                     link.cut.store(true, Ordering::SeqCst);
@@ -630,10 +630,7 @@ impl NodeCtx {
                 .lock()
                 .unwrap()
                 .push((self.id.clone(), m)),
-            Err(e) => eprintln!(
-                "runtime: warning: node `{}` sent Metrics that do not decode: {e}",
-                self.id
-            ),
+            Err(e) => tracing::warn!("node `{}` sent Metrics that do not decode: {e}", self.id),
         }
     }
 
@@ -646,10 +643,7 @@ impl NodeCtx {
     fn end_of_stream(&self) {
         for out in &self.outputs {
             if let Err(e) = out.publisher.put(envelope::end_of_stream()).wait() {
-                eprintln!(
-                    "runtime: node `{}`: cannot send end of stream: {e}",
-                    self.id
-                );
+                tracing::info!("node `{}`: cannot send end of stream: {e}", self.id);
             }
         }
     }
@@ -663,8 +657,8 @@ impl NodeCtx {
         );
         let restarts = self.stats.restarts.load(Ordering::Relaxed);
         if self.node.restart == RestartPolicy::Restart && restarts < self.node.max_restarts as u64 {
-            eprintln!(
-                "runtime: {msg}; restarting it (restart {} of at most {})",
+            tracing::info!(
+                "{msg}; restarting it (restart {} of at most {})",
                 restarts + 1,
                 self.node.max_restarts
             );
@@ -689,7 +683,7 @@ impl NodeCtx {
         } else {
             ""
         };
-        eprintln!("runtime: error: {msg}{why}; stopping the graph");
+        tracing::error!("{msg}{why}; stopping the graph");
         self.control.fail(msg);
         None
     }
@@ -772,8 +766,8 @@ impl NodeCtx {
                 // A foreign publisher's payload, not the node's fault: count it, go on.
                 self.stats.rejected.fetch_add(1, Ordering::Relaxed);
                 if !std::mem::replace(&mut warned_undecodable[i], true) {
-                    eprintln!(
-                        "runtime: warning: node `{}` input `{port_name}`: rejected a message whose {schema} payload does not decode ({why}; the node said: {f}); further ones are only counted",
+                    tracing::warn!(
+                        "node `{}` input `{port_name}`: rejected a message whose {schema} payload does not decode ({why}; the node said: {f}); further ones are only counted",
                         self.id
                     );
                 }
@@ -799,7 +793,7 @@ impl NodeCtx {
                 "node `{}` ({}) failed at end of stream: {f}",
                 self.id, self.node.kind
             );
-            eprintln!("runtime: error: {msg}");
+            tracing::error!("{msg}");
             self.control.fail(msg);
         }
         self.end_of_stream();

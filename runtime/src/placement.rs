@@ -327,9 +327,10 @@ impl Presence {
                 ));
             }
             if !*warned {
-                eprintln!(
-                    "runtime: warning: a second process (pid {pid}) started node `{node}` of `{}` on {}; it refuses to run, this one goes on",
-                    placement.prefix, placement.host
+                tracing::warn!(
+                    "a second process (pid {pid}) started node `{node}` of `{}` on {}; it refuses to run, this one goes on",
+                    placement.prefix,
+                    placement.host
                 );
                 *warned = true;
             }
@@ -404,8 +405,8 @@ impl Presence {
             }
             if left.is_empty() {
                 if told {
-                    eprintln!(
-                        "runtime: every linked node on other hosts is there after {:.1} s",
+                    tracing::info!(
+                        "every linked node on other hosts is there after {:.1} s",
                         started.elapsed().as_secs_f64()
                     );
                 }
@@ -415,8 +416,8 @@ impl Presence {
             if !told && started.elapsed() > Duration::from_millis(300) {
                 for p in &left {
                     let role = if p.upstream { "upstream" } else { "downstream" };
-                    eprintln!(
-                        "runtime: waiting for {role} `{}` on {} (up to {:.1} s)",
+                    tracing::info!(
+                        "waiting for {role} `{}` on {} (up to {:.1} s)",
                         p.node,
                         p.host,
                         placement.timeout.as_secs_f64()
@@ -468,8 +469,8 @@ impl Presence {
             .filter(|p| self.alive(&p.node))
             .map(|p| format!("`{}` on {}", p.node, p.host))
             .collect();
-        eprintln!(
-            "runtime: warning: downstream {} still running after {:.1} s; leaving",
+        tracing::warn!(
+            "downstream {} still running after {:.1} s; leaving",
             left.join(", "),
             placement.timeout.as_secs_f64()
         );

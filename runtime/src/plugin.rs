@@ -128,9 +128,10 @@ impl std::fmt::Display for LoadError {
             }
             LoadError::AbiMismatch { file, theirs, ours } => write!(
                 f,
-                "{} was built for node ABI version {theirs}, but this runtime uses ABI version {ours}; \
+                "{} was built for node ABI version {theirs}, but this runtime loads ABI versions {}–{ours}; \
                  rebuild the plugin against the matching runtime-sdk",
-                file.display()
+                file.display(),
+                abi::ABI_VERSION_MIN
             ),
             LoadError::SchemaMismatch {
                 file,
@@ -195,16 +196,32 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
     }
     // Read only the version first: a declaration of another ABI may have another layout.
     let theirs = unsafe { std::ptr::read(decl_ptr as *const u32) };
-    if theirs != abi::ABI_VERSION {
+    if !(abi::ABI_VERSION_MIN..=abi::ABI_VERSION).contains(&theirs) {
         return Err(LoadError::AbiMismatch {
             file: file.to_path_buf(),
             theirs,
             ours: abi::ABI_VERSION,
         });
     }
-    let decl: &'static PluginDecl = unsafe { &*decl_ptr };
-    let sdk_version = unsafe { decl.sdk_version.as_str() }.to_string();
-    let decls = slice(decl.kinds, decl.n_kinds);
+    // SAFETY: the version says which layout is behind the pointer; version 1 is version
+    // 2's prefix (no `set_host`).
+    let (head, set_host) = if theirs >= 2 {
+        let decl: &'static PluginDecl = unsafe { &*decl_ptr };
+        (unsafe { &*(decl_ptr as *const DeclHead) }, decl.set_host)
+    } else {
+        (unsafe { &*(decl_ptr as *const DeclHead) }, None)
+    };
+    if let Some(set_host) = set_host {
+        // SAFETY: the ABI's contract; the services are a static of this process.
+        if let Err(reason) = call_guarded(|| unsafe { set_host(crate::logging::host_services()) }) {
+            return Err(LoadError::Broken {
+                file: file.to_path_buf(),
+                reason: format!("its set_host failed: {reason}"),
+            });
+        }
+    }
+    let sdk_version = unsafe { head.sdk_version.as_str() }.to_string();
+    let decls = slice(head.kinds, head.n_kinds);
     let mut kinds = Vec::new();
     for kd in decls {
         let name = unsafe { kd.name.as_str() }.to_string();
@@ -349,6 +366,15 @@ impl Registry {
 }
 
 // ---- calling into node instances ----
+
+/// The fields every ABI version's [`PluginDecl`] starts with (version 1 is only these).
+#[repr(C)]
+struct DeclHead {
+    _abi_version: u32,
+    sdk_version: RtStr,
+    kinds: *const NodeKindDecl,
+    n_kinds: usize,
+}
 
 fn call_guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     // The SDK catches panics inside the plugin; this catches a plugin that did not use it

@@ -110,10 +110,9 @@ pub fn select(plan: &Plan, wanted: &[String], format: Format) -> Result<Vec<Link
             for port in &n.kind.outputs {
                 match recordable(&port.schema, port.version, format) {
                     Ok(()) => links.push(link(&n.id, port)),
-                    Err(why) => eprintln!(
-                        "runtime: warning: --links all: not recording `{}/{}`: {why}",
-                        n.id, port.name
-                    ),
+                    Err(why) => {
+                        tracing::warn!("--links all: not recording `{}/{}`: {why}", n.id, port.name)
+                    }
                 }
             }
         }
@@ -272,7 +271,7 @@ impl Writing {
         self.rejected += 1;
         if !self.warned {
             self.warned = true;
-            eprintln!("runtime: warning: record: {msg} (further ones are only counted)");
+            tracing::warn!("record: {msg} (further ones are only counted)");
         }
     }
 
@@ -325,7 +324,7 @@ impl Writing {
             }
             Err(e) => {
                 let msg = format!("cannot write {}: {}", self.path.display(), mcap_error(&e));
-                eprintln!("runtime: error: record: {msg}; the rest of the run is not recorded");
+                tracing::error!("record: {msg}; the rest of the run is not recorded");
                 self.failed = Some(msg);
             }
         }

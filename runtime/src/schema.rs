@@ -44,6 +44,30 @@ pub fn graph_schema(registry: &Registry) -> Value {
     schema
 }
 
+/// `runtime schema [-o F]`: the graph file's schema with every kind on the search path.
+pub fn command(out: Option<std::path::PathBuf>) -> Result<std::process::ExitCode, String> {
+    let registry = Registry::scan(crate::plugin::search_dirs());
+    for p in &registry.problems {
+        tracing::warn!("schema: {p}");
+    }
+    let text = serde_json::to_string_pretty(&graph_schema(&registry))
+        .map_err(|e| format!("schema: {e}"))?;
+    match out {
+        Some(path) => {
+            std::fs::write(&path, text + "\n")
+                .map_err(|e| format!("schema: cannot write {}: {e}", path.display()))?;
+            tracing::info!(
+                "wrote {} ({} node kinds); in a graph file: # yaml-language-server: $schema={}",
+                path.display(),
+                registry.kinds.len(),
+                path.display()
+            );
+        }
+        None => println!("{text}"),
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
 /// A node kind's `config` object: its declared keys (from their defaults and docs), no
 /// others — unless its docs name `…` (a kind that hands the other keys on, e.g.
 /// `radar-file` to the reader it picks). A key documented without a default admits anything.

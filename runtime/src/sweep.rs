@@ -1,10 +1,14 @@
 //! `runtime sweep`: one graph run at each parameter point of its `sweep:` section, the
 //! compare candidates' figure tabulated per point.
 
+use crate::cli::GraphArgs;
 use crate::compare::{self, Comparison};
 use crate::graph::SweepSpec;
+use crate::{chart, exec, pipeline};
 use serde::Serialize;
 use std::fmt::Write as _;
+use std::process::ExitCode;
+use std::sync::atomic::Ordering;
 
 #[derive(Serialize)]
 pub struct PointResult {
@@ -87,4 +91,93 @@ impl SweepResult {
         }
         out
     }
+}
+
+/// `runtime sweep`: validate every point first, then run them one after another.
+pub fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
+    let base = pipeline::plan(g)?;
+    let (Some(spec), Some(compare)) = (
+        base.graph.graph.sweep.clone(),
+        base.graph.graph.compare.clone(),
+    ) else {
+        return Err(format!(
+            "{}: nothing to sweep: add `sweep: {{ points: [...] }}` and `compare: {{ candidates: [...] }}`",
+            g.graph.display()
+        ));
+    };
+    let mut plans = Vec::new();
+    for (i, point) in spec.points.iter().enumerate() {
+        let sets = point
+            .set
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        let plan = pipeline::plan_with(g, sets)
+            .map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))?;
+        plans.push(plan);
+    }
+    let control = exec::Control::new();
+    pipeline::install_ctrlc(control.clone());
+    let bar = indicatif::ProgressBar::new(plans.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template(
+            "sweep [{bar:30}] {pos}/{len} points, {elapsed} (eta {eta}) {msg}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
+    );
+    let mut result = SweepResult::new(&spec, &compare.candidates);
+    for (plan, point) in plans.iter().zip(&spec.points) {
+        bar.set_message(format!("running `{}`", point.label));
+        // Each point gets its own stop flag; Ctrl-C also ends the sweep after this point.
+        let run_control = exec::Control::new();
+        let outcome = bar.suspend(|| exec::run(plan, speed, run_control.clone()))?;
+        if let Some(f) = outcome.failures.first() {
+            bar.abandon();
+            return Err(format!("sweep point `{}` failed: {f}", point.label));
+        }
+        let comparison = compare::collect(plan, &compare, &outcome);
+        result.points.push(PointResult {
+            label: point.label.clone(),
+            seconds: outcome.elapsed.as_secs_f64(),
+            comparison,
+        });
+        bar.inc(1);
+        if control.stop.load(Ordering::SeqCst) {
+            tracing::info!("Ctrl-C: sweep stopped after `{}`", point.label);
+            break;
+        }
+    }
+    bar.finish_with_message("done");
+    println!(
+        "\nsweep of {} ({}):\n{}",
+        g.graph.display(),
+        spec.metric,
+        result.table()
+    );
+    if let Some(path) = &spec.json {
+        compare::write_json(path, &result)?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &spec.chart {
+        let groups: Vec<String> = result.points.iter().map(|p| p.label.clone()).collect();
+        let panel = chart::Panel {
+            title: &spec.metric,
+            groups: &groups,
+            values: result.values(),
+        };
+        match chart::bars(
+            path,
+            &format!("{}: {} per point", base.graph.graph.name, spec.metric),
+            &compare.candidates,
+            &[panel],
+        ) {
+            Ok(()) => println!("wrote {}", path.display()),
+            Err(e) => tracing::warn!("no chart: {e}"),
+        }
+    }
+    Ok(if control.interrupted.load(Ordering::SeqCst) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
 }

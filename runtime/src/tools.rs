@@ -74,7 +74,7 @@ pub fn list_nodes(only: Option<&str>) -> Result<ExitCode, String> {
         print!("{}", describe(kind));
     }
     for p in &reg.problems {
-        eprintln!("warning: {p}");
+        tracing::warn!("{p}");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -200,8 +200,8 @@ fn tap_session(tap: TapArgs) -> Result<zenoh::Session, String> {
     if session.info().peers_zid().wait().next().is_none()
         && session.info().routers_zid().wait().next().is_none()
     {
-        eprintln!(
-            "runtime: nothing reachable at {} yet; waiting (a graph is tappable when its `zenoh.listen` has an endpoint; pass it with --connect)",
+        tracing::info!(
+            "nothing reachable at {} yet; waiting (a graph is tappable when its `zenoh.listen` has an endpoint; pass it with --connect)",
             connect.join(", ")
         );
     }
@@ -228,8 +228,8 @@ fn elide(v: &mut serde_json::Value, keep: usize) {
 fn hint_instance(key: &str) {
     let parts: Vec<&str> = key.split('/').collect();
     if parts.len() == 3 && !key.contains('*') {
-        eprintln!(
-            "runtime: note: link keys are <graph>/<instance>/<node>/<port>; did you mean `{}/{}/{}/{}` (or `{}/*/{}/{}` for every instance)?",
+        tracing::info!(
+            "link keys are <graph>/<instance>/<node>/<port>; did you mean `{}/{}/{}/{}` (or `{}/*/{}/{}` for every instance)?",
             parts[0],
             crate::graph::DEFAULT_INSTANCE,
             parts[1],
@@ -248,7 +248,7 @@ pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<E
         .declare_subscriber(key.to_string())
         .wait()
         .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
-    eprintln!("runtime: listening on `{key}` (Ctrl-C to stop)");
+    tracing::info!("listening on `{key}` (Ctrl-C to stop)");
     let mut seen = 0;
     while let Ok(sample) = sub.recv() {
         let bytes = sample.payload().to_bytes();
@@ -289,7 +289,7 @@ pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, St
         .declare_subscriber(key.to_string())
         .wait()
         .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
-    eprintln!("runtime: measuring the rate of `{key}` (Ctrl-C to stop)");
+    tracing::info!("measuring the rate of `{key}` (Ctrl-C to stop)");
     let start = Instant::now();
     let end = duration.map(|d| start + Duration::from_secs_f64(d));
     let mut window_start = Instant::now();
@@ -340,6 +340,28 @@ pub enum PutWhat {
     Payload { schema: String, bytes: Vec<u8> },
     /// These bytes as they are, no envelope: what a foreign publisher might send.
     Raw(Vec<u8>),
+}
+
+impl PutWhat {
+    /// From `put`'s --schema, --json, --payload and --raw.
+    pub fn from_args(
+        schema: Option<String>,
+        json: Option<String>,
+        payload: Option<String>,
+        raw: Option<String>,
+    ) -> Result<PutWhat, String> {
+        match (schema, json, payload, raw) {
+            (_, _, _, Some(raw)) => Ok(PutWhat::Raw(raw.into_bytes())),
+            (Some(schema), Some(json), None, None) => Ok(PutWhat::Json { schema, json }),
+            (Some(schema), None, Some(p), None) => Ok(PutWhat::Payload {
+                schema,
+                bytes: p.into_bytes(),
+            }),
+            _ => Err(
+                "put: give --schema S with --json '{…}' or --payload TEXT, or --raw TEXT".into(),
+            ),
+        }
+    }
 }
 
 /// `runtime put`: publish on a key, to inject a test message or to check that receivers
@@ -394,9 +416,7 @@ pub fn put(
         std::thread::sleep(Duration::from_millis(20));
     };
     if !matched {
-        eprintln!(
-            "runtime: put: no subscriber of `{key}` reachable after {wait:.1} s; sending anyway"
-        );
+        tracing::info!("put: no subscriber of `{key}` reachable after {wait:.1} s; sending anyway");
     }
     let period = Duration::from_secs_f64(1.0 / rate_hz);
     for i in 0..count {
@@ -408,10 +428,7 @@ pub fn put(
             .wait()
             .map_err(|e| format!("put on `{key}` failed: {e}"))?;
     }
-    eprintln!(
-        "runtime: put {count} message(s) of {} bytes on `{key}`",
-        bytes.len()
-    );
+    tracing::info!("put {count} message(s) of {} bytes on `{key}`", bytes.len());
     // Let the last message leave before the session closes.
     std::thread::sleep(Duration::from_millis(200));
     let _ = session.close().wait();
@@ -450,13 +467,13 @@ pub fn router(
         let _ = tx.send(());
     })
     .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
-    eprintln!(
-        "runtime: Zenoh router {} listening on {} (Ctrl-C to stop)",
+    tracing::info!(
+        "Zenoh router {} listening on {} (Ctrl-C to stop)",
         session.zid(),
         listen.join(", ")
     );
     let _ = rx.recv();
     let _ = session.close().wait();
-    eprintln!("runtime: router stopped");
+    tracing::info!("router stopped");
     Ok(ExitCode::SUCCESS)
 }

@@ -114,8 +114,8 @@ impl ShmPool {
             }
             Err(e) => {
                 if !self.full.swap(true, std::sync::atomic::Ordering::Relaxed) {
-                    eprintln!(
-                        "runtime: warning: no room for a {len}-byte message in the {} MiB shared-memory pool ({e:?}): \
+                    tracing::warn!(
+                        "no room for a {len}-byte message in the {} MiB shared-memory pool ({e:?}): \
                          receivers still hold earlier messages; such messages go the network path (said once)",
                         SHM_POOL_BYTES >> 20
                     );
@@ -147,8 +147,8 @@ pub fn clean_shm_after_exit() {
                     .spawn()
             });
             if let Err(e) = spawned {
-                eprintln!(
-                    "runtime: warning: cannot start the shared-memory cleanup ({e}); segments this process leaves in /dev/shm are removed by the next process with zenoh.shared_memory"
+                tracing::warn!(
+                    "cannot start the shared-memory cleanup ({e}); segments this process leaves in /dev/shm are removed by the next process with zenoh.shared_memory"
                 );
             }
         });

@@ -5,16 +5,16 @@
 use e2e_tests::*;
 use std::process::Command;
 
-#[test]
-fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
-    let dir = tempfile::tempdir().unwrap();
-    let lib = dir.path().join("libc_pass.so");
+/// Builds pass.c into `dir/lib`; None (skipped) without a C compiler outside CI.
+fn build_c_node(dir: &std::path::Path, lib: &str, defines: &[&str]) -> Option<std::path::PathBuf> {
+    let lib = dir.join(lib);
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let built = Command::new(&cc)
         .args([
             "-std=c11", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-I",
         ])
         .arg(root().join("runtime/sdk/include"))
+        .args(defines)
         .arg(root().join("tests/fixtures/c-node/pass.c"))
         .arg("-o")
         .arg(&lib)
@@ -27,14 +27,20 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
                 "no C compiler `{cc}` in CI: {e}"
             );
             eprintln!("skipped: no C compiler `{cc}` ({e})");
-            return;
+            return None;
         }
     };
     assert!(built.status.success(), "{cc}:\n{}", all(&built));
+    Some(lib)
+}
 
-    let (sent, got) = (dir.path().join("sent.bin"), dir.path().join("got.bin"));
+fn pass_graph(
+    dir: &std::path::Path,
+    lib: &std::path::Path,
+) -> (std::path::PathBuf, std::path::PathBuf, std::path::PathBuf) {
+    let (sent, got) = (dir.join("sent.bin"), dir.join("got.bin"));
     let g = graph(
-        dir.path(),
+        dir,
         "c.yaml",
         &format!(
             "name: c-node\n\
@@ -46,6 +52,16 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
             got.display()
         ),
     );
+    (g, sent, got)
+}
+
+#[test]
+fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(lib) = build_c_node(dir.path(), "libc_pass.so", &[]) else {
+        return;
+    };
+    let (g, sent, got) = pass_graph(dir.path(), &lib);
     let o = run_with_timeout(
         runtime()
             .arg("run")
@@ -54,8 +70,9 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
         60,
     );
     assert!(o.status.success(), "{}", all(&o));
+    // Logged through the host's `log`: in the node's span like a Rust node's line.
     assert!(
-        stderr(&o).contains("c-pass: forwarded 30 clouds"),
+        stderr(&o).contains("INFO node{id=pass}: c-pass: forwarded 30 clouds"),
         "{}",
         all(&o)
     );
@@ -75,5 +92,34 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
         all(&o).contains("c-pass takes no config keys"),
         "{}",
         all(&o)
+    );
+}
+
+#[test]
+fn a_library_of_abi_version_1_still_loads_and_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some(lib) = build_c_node(dir.path(), "libc_pass.so", &["-DPASS_ABI_V1"]) else {
+        return;
+    };
+    let (g, sent, got) = pass_graph(dir.path(), &lib);
+    let o = run_with_timeout(
+        runtime()
+            .arg("run")
+            .arg(&g)
+            .args(["--speed", "max", "--set", "zenoh.listen=[]"]),
+        60,
+    );
+    assert!(o.status.success(), "{}", all(&o));
+    // No host services in ABI 1: the library printed its line itself.
+    let err = stderr(&o);
+    assert!(
+        err.lines().any(|l| l == "c-pass: forwarded 30 clouds"),
+        "{}",
+        all(&o)
+    );
+    let (s, r) = (std::fs::read(&sent).unwrap(), std::fs::read(&got).unwrap());
+    assert!(
+        !s.is_empty() && s == r,
+        "the ABI-1 C node changed the bytes"
     );
 }

@@ -159,7 +159,9 @@ fn abi_version_mismatch_prints_both_versions() {
         ),
     );
     assert!(
-        text.contains("was built for node ABI version 999, but this runtime uses ABI version 1"),
+        text.contains(
+            "was built for node ABI version 999, but this runtime loads ABI versions 1–2"
+        ),
         "{text}"
     );
 }

@@ -182,7 +182,7 @@ fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
         "{err}"
     );
     assert!(
-        !err.contains("mcap-source: warning: config keys"),
+        !err.contains("mcap-source: config keys"),
         "radar-sim's keys are left over: {err}"
     );
     // Every channel goes to the output of its schema; `clusters` is wired to nothing here.

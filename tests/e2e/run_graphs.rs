@@ -419,3 +419,79 @@ fn graph_prints_mermaid_and_dot() {
         "{text}"
     );
 }
+
+/// The indoor graph with `RUST_LOG` set to `filter` (or unset).
+fn run_indoor_logging(filter: Option<&str>) -> (String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cmd = runtime();
+    cmd.args(["run", "graphs/indoor.yaml", "--speed", "max"])
+        .args([
+            "--set",
+            "zenoh.listen=[]",
+            "--set",
+            "nodes.viewer.config.port=0",
+        ])
+        .arg("--set")
+        .arg(format!(
+            "nodes.log.config.path={}",
+            dir.path().join("t.jsonl").display()
+        ))
+        .env_remove("RUNTIME_LOG");
+    match filter {
+        Some(f) => cmd.env("RUST_LOG", f),
+        None => cmd.env_remove("RUST_LOG"),
+    };
+    let o = run_with_timeout(&mut cmd, 60);
+    assert!(o.status.success(), "{}", all(&o));
+    (stdout(&o), stderr(&o))
+}
+
+#[test]
+fn log_lines_carry_the_node_id_and_rust_log_filters_them() {
+    let (out, err) = run_indoor_logging(None);
+    // A node's line, written with `tracing` inside its library, in its node's span.
+    assert!(
+        err.lines()
+            .any(|l| l.contains(" INFO node{id=summary}: summary: 200 messages (Tracks)")),
+        "{err}"
+    );
+    assert!(err.contains("node{id=classify}: classify: "), "{err}");
+    assert!(
+        err.contains(" INFO graph `indoor` from graphs/indoor.yaml: 11 nodes"),
+        "{err}"
+    );
+    // The report is not a log line: plain text on stdout whatever the filter.
+    assert!(out.contains("graph `indoor` finished in"), "{out}");
+
+    let (out, err) = run_indoor_logging(Some("warn"));
+    assert!(
+        !err.contains("summary: 200 messages") && !err.contains(" INFO "),
+        "{err}"
+    );
+    assert!(
+        out.contains("graph `indoor` finished in") && out.contains("summary"),
+        "{out}"
+    );
+
+    // One node's lines only.
+    let (_, err) = run_indoor_logging(Some("error,[node{id=summary}]=info"));
+    assert!(
+        err.contains("node{id=summary}: summary: 200 messages"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("node{id=denoise}") && !err.contains("graph `indoor` from"),
+        "{err}"
+    );
+
+    let (_, err) = run_indoor_logging(Some("runtime=[="));
+    assert!(
+        err.contains("runtime: RUST_LOG=\"runtime=[=\" is not a log filter")
+            && err.contains("using \"error,runtime=info,node=info\""),
+        "{err}"
+    );
+    assert!(
+        err.contains("node{id=summary}: summary: 200 messages"),
+        "{err}"
+    );
+}

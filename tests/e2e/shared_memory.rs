@@ -128,11 +128,11 @@ fn a_shared_memory_link_delivers_byte_identical_messages_and_falls_back_to_the_n
 
     let (a, b) = run_pair(&g, &[]);
     assert!(
-        a.contains("runtime: link to `sink` on host `b`: shared memory"),
+        a.contains("link to `sink` on host `b`: shared memory"),
         "host a:\n{a}"
     );
     assert!(
-        b.contains("runtime: link from `source` on host `a`: shared memory"),
+        b.contains("link from `source` on host `a`: shared memory"),
         "host b:\n{b}"
     );
     let (s, r) = (read(&sent), read(&got));
@@ -149,15 +149,11 @@ fn a_shared_memory_link_delivers_byte_identical_messages_and_falls_back_to_the_n
     let g = two_hosts(dir.path(), port, config, &sent, &got);
     let (a, b) = run_pair(&g, &["hosts.b.shared_memory=false"]);
     assert!(
-        a.contains(
-            "runtime: link to `sink` on host `b`: network (no shared memory with that process"
-        ),
+        a.contains("link to `sink` on host `b`: network (no shared memory with that process"),
         "host a:\n{a}"
     );
     assert!(
-        b.contains(
-            "runtime: link from `source` on host `a`: network (zenoh.shared_memory is off here)"
-        ),
+        b.contains("link from `source` on host `a`: network (zenoh.shared_memory is off here)"),
         "host b:\n{b}"
     );
     assert!(
@@ -204,7 +200,7 @@ fn a_process_killed_mid_run_leaves_no_shared_memory_segments() {
     let b = wait_with_timeout(b, 60);
     let err = stderr(&b);
     assert!(
-        err.contains("runtime: link from `source` on host `a`: shared memory"),
+        err.contains("link from `source` on host `a`: shared memory"),
         "{err}"
     );
     assert!(

@@ -124,7 +124,7 @@ impl Classify {
         let (environment, _library) = library::environment(lookup)?;
         let model = Model::load(&path, &environment, config.threads)?;
         for warning in &model.warnings {
-            eprintln!("classify: warning: {warning}");
+            runtime_sdk::tracing::warn!("classify: {warning}");
         }
         let histories = model
             .sequence_length
@@ -137,8 +137,8 @@ impl Classify {
                 model.names.clone(),
             )),
             (Some(_), None) => {
-                eprintln!(
-                    "classify: note: model {} states no training ranges (metadata feature_min / feature_max), so clusters \
+                runtime_sdk::tracing::warn!(
+                    "classify: model {} states no training ranges (metadata feature_min / feature_max), so clusters \
                      unlike anything it was trained on cannot be told apart; retrain it with tools/train",
                     path.display()
                 );
@@ -232,7 +232,7 @@ impl Classify {
                     Some(gate) => {
                         let (inside, message) = gate.check(&c.values);
                         if let Some(message) = message {
-                            eprintln!("classify: {message}");
+                            runtime_sdk::tracing::warn!("classify: {message}");
                         }
                         inside
                     }
@@ -349,10 +349,10 @@ impl Node for Classify {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(summary) = self.gate.as_ref().and_then(unknown::RangeGate::summary) {
-            eprintln!("classify: {summary}");
+            runtime_sdk::tracing::info!("classify: {summary}");
         }
         if self.merged > 0 {
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "classify: {} detections joined another of their class within `merge` distance (one object split into clusters)",
                 self.merged
             );

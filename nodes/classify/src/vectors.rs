@@ -92,7 +92,7 @@ impl ClassifyVectors {
             )));
         }
         for warning in &model.warnings {
-            eprintln!("classify-vectors: warning: {warning}");
+            runtime_sdk::tracing::warn!("classify-vectors: {warning}");
         }
         let classes = model.classes.iter().map(|(_, c)| *c).collect();
         Ok(ClassifyVectors {
@@ -241,9 +241,11 @@ impl Node for ClassifyVectors {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if self.min_score > 0.0 {
-            println!(
+            runtime_sdk::tracing::info!(
                 "classify-vectors: {} clusters, {} Unknown (best score below min_score {})",
-                self.classified, self.unsure, self.min_score
+                self.classified,
+                self.unsure,
+                self.min_score
             );
         }
         Ok(())

@@ -59,7 +59,7 @@ impl Node for Denoise {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(summary) = self.denoiser.summary() {
-            println!("{summary}");
+            runtime_sdk::tracing::info!("{summary}");
         }
         Ok(())
     }

@@ -253,8 +253,8 @@ impl Evaluator {
 
     fn evaluate(&mut self, c: &ClusteredCloud, t: &GroundTruth) -> Option<FrameMetrics> {
         if c.labels.len() != c.points.len() || t.point_labels.len() != c.labels.len() {
-            eprintln!(
-                "cluster-eval: warning: seq {}: label counts differ (points {}, cluster labels {}, truth labels {}); frame skipped",
+            runtime_sdk::tracing::warn!(
+                "cluster-eval: seq {}: label counts differ (points {}, cluster labels {}, truth labels {}); frame skipped",
                 c.header.seq,
                 c.points.len(),
                 c.labels.len(),

@@ -89,7 +89,7 @@ impl Foxglove {
     /// End of stream: keep serving for `linger_s`, then close.
     pub fn end(&mut self) {
         if !self.linger.is_zero() {
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "foxglove: stream ended; serving {} for {:.0} s more",
                 self.live.url(),
                 self.linger.as_secs_f64()
@@ -128,7 +128,7 @@ impl Node for Foxglove {
         } else {
             ""
         };
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "foxglove: {}{all} (Foxglove: Open connection → Foxglove WebSocket)",
             live.url()
         );

@@ -166,14 +166,14 @@ impl Node for LidarFile {
         Self::validate(&file_config)?;
         if !file_config.ignored.is_empty() {
             let keys: Vec<&str> = file_config.ignored.keys().map(String::as_str).collect();
-            eprintln!(
-                "lidar-file: warning: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz, labels, calib, label_margin)",
+            runtime_sdk::tracing::warn!(
+                "lidar-file: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz, labels, calib, label_margin)",
                 keys.join(", ")
             );
         }
         let config = file_config.frames_config();
         let format = format_of(&config.path).map_err(NodeError::new)?;
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "lidar-file: {} is read as {format:?}",
             config.path.display()
         );

@@ -63,7 +63,7 @@ pub struct VelodynePcap {
 impl VelodynePcap {
     fn print_warnings(&mut self) {
         for warning in self.scans.take_warnings() {
-            eprintln!("{}: {warning}", Self::KIND);
+            runtime_sdk::tracing::warn!("{}: {warning}", Self::KIND);
         }
     }
 }
@@ -107,7 +107,7 @@ impl Node for VelodynePcap {
         }
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.scans.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.scans.summary());
         Ok(())
     }
 }
@@ -124,7 +124,7 @@ pub struct VelodyneUdp {
 impl VelodyneUdp {
     fn print_warnings(&mut self) {
         for warning in self.scans.take_warnings() {
-            eprintln!("{}: {warning}", Self::KIND);
+            runtime_sdk::tracing::warn!("{}: {warning}", Self::KIND);
         }
     }
 
@@ -160,8 +160,8 @@ impl Node for VelodyneUdp {
         if !config.ignored.is_empty() {
             let keys: Vec<&str> = config.ignored.keys().map(String::as_str).collect();
             let ours: Vec<&str> = VELODYNE_UDP_DOCS.iter().map(|(k, _)| *k).collect();
-            eprintln!(
-                "{}: warning: ignoring config keys it does not have: {} (ours: {})",
+            runtime_sdk::tracing::warn!(
+                "{}: ignoring config keys it does not have: {} (ours: {})",
                 Self::KIND,
                 keys.join(", "),
                 ours.join(", ")
@@ -174,7 +174,7 @@ impl Node for VelodyneUdp {
         let buffer = scans.receive_buffer().map_or(String::new(), |b| {
             format!(", receive buffer {} KiB", b / 1024)
         });
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "{}: listening on {} (UDP{buffer}) for VLP-16 data packets",
             Self::KIND,
             scans.address()
@@ -208,7 +208,7 @@ impl Node for VelodyneUdp {
         } else {
             format!("stopped after {} clouds (config.frames)", self.clouds.sent)
         };
-        eprintln!("{}: {}", Self::KIND, self.scans.summary(&how));
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.scans.summary(&how));
         Ok(())
     }
 }
@@ -384,7 +384,7 @@ impl Node for KittiBin {
                 t.labelled_points
             )
         });
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "{}: {}: {} frames of {} files, {} points{truth}",
             Self::KIND,
             f.config.path.display(),
@@ -435,7 +435,7 @@ impl Node for Pcd {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let f = &self.frames;
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "{}: {}: {} frames of {} files, {} points, {} non-finite points dropped",
             Self::KIND,
             f.config.path.display(),

@@ -64,7 +64,7 @@ impl Node for LidarSim {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "lidar-sim: {} frames of {} scenario(s)",
                 self.seq,
                 self.sim.scenarios().len()

@@ -66,9 +66,9 @@ impl McapSource {
         for w in self.replay.take_warnings() {
             self.warned += 1;
             if self.warned <= MAX_WARNINGS {
-                eprintln!("{}: {w}", Self::KIND);
+                runtime_sdk::tracing::warn!("{}: {w}", Self::KIND);
             } else if self.warned == MAX_WARNINGS + 1 {
-                eprintln!("{}: further warnings are only counted", Self::KIND);
+                runtime_sdk::tracing::warn!("{}: further warnings are only counted", Self::KIND);
             }
         }
     }
@@ -78,7 +78,7 @@ impl McapSource {
         self.emitted += 1;
         if self.progress_every > 0 && self.emitted.is_multiple_of(self.progress_every) {
             let total = self.replay.total.max(1);
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "{}: {}: {} of {} messages ({:.0}%)",
                 Self::KIND,
                 self.replay.file,
@@ -117,7 +117,7 @@ impl Node for McapSource {
     fn new(config: McapSourceConfig) -> Result<Self, NodeError> {
         config.check(&port_names())?;
         if let Some(w) = config.ignored_warning() {
-            eprintln!("{}: warning: {w}", Self::KIND);
+            runtime_sdk::tracing::warn!("{}: {w}", Self::KIND);
         }
         let ports = ports();
         let replay =
@@ -134,7 +134,7 @@ impl Node for McapSource {
         };
         node.echo_warnings();
         for note in &node.replay.notes {
-            eprintln!("{}: {}: {note}", Self::KIND, node.replay.file);
+            runtime_sdk::tracing::info!("{}: {}: {note}", Self::KIND, node.replay.file);
         }
         Ok(node)
     }
@@ -177,7 +177,7 @@ impl Node for McapSource {
 
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         self.echo_warnings();
-        eprintln!("{}: {}", Self::KIND, self.replay.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.replay.summary());
         Ok(())
     }
 }

@@ -71,7 +71,7 @@ impl Node for JsonlSource {
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
         Ok(())
     }
 }
@@ -107,7 +107,7 @@ impl Node for TiCsvSource {
         send_cloud(self.reader.next_frame(), "the CSV", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
         Ok(())
     }
 }
@@ -143,7 +143,7 @@ impl Node for RostopicSource {
         send_cloud(self.reader.next_frame(), "the text", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
         Ok(())
     }
 }
@@ -189,7 +189,7 @@ impl Node for RecordingSink {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let summary = self.recorder.finish().map_err(|e| self.io_error(e))?;
         self.recorder.close().map_err(|e| self.io_error(e))?;
-        eprintln!("{}: {summary}", Self::KIND);
+        runtime_sdk::tracing::info!("{}: {summary}", Self::KIND);
         Ok(())
     }
 }
@@ -283,7 +283,7 @@ impl Node for KinectTruth {
         {
             extra += 1;
         }
-        eprintln!(
+        runtime_sdk::tracing::info!(
             "{}: {}; {} radar frames, {} with a position",
             Self::KIND,
             self.kinect.summary(),
@@ -291,8 +291,8 @@ impl Node for KinectTruth {
             self.with_truth
         );
         if self.rows_short || extra > 0 {
-            eprintln!(
-                "{}: warning: the Kinect file has {} rows for {} radar frames: rows are paired with frames in order, so the pairing is off",
+            runtime_sdk::tracing::warn!(
+                "{}: the Kinect file has {} rows for {} radar frames: rows are paired with frames in order, so the pairing is off",
                 Self::KIND,
                 self.kinect.rows_read,
                 self.frames

@@ -168,9 +168,10 @@ impl<W: Write> Recorder<W> {
         self.composition.add(&cloud, written_truth);
         let frames = self.composition.frames;
         if self.progress_every > 0 && frames.is_multiple_of(self.progress_every) {
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "recording-sink: {frames} frames written to {} ({} with truth)",
-                self.name, self.composition.with_truth
+                self.name,
+                self.composition.with_truth
             );
         }
         Ok(())

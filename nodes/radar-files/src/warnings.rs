@@ -27,7 +27,7 @@ impl Warnings {
     /// starting with those given before (a reader warns about its header as it opens).
     pub fn echo_to_stderr(&mut self, prefix: &str) {
         for text in &self.shown {
-            eprintln!("{prefix}: {text}");
+            runtime_sdk::tracing::warn!("{prefix}: {text}");
         }
         self.echo = Some(prefix.to_string());
     }
@@ -38,7 +38,7 @@ impl Warnings {
             return;
         }
         if let Some(prefix) = &self.echo {
-            eprintln!("{prefix}: {text}");
+            runtime_sdk::tracing::warn!("{prefix}: {text}");
         }
         self.shown.push(text);
     }

@@ -90,7 +90,7 @@ impl Node for RadarSim {
                 let line = format!("radar-sim: scenario {} ({}): {r}", s.index, s.name);
                 match &self.progress {
                     Some(bar) => bar.println(line),
-                    None => eprintln!("{line}"),
+                    None => runtime_sdk::tracing::info!("{line}"),
                 }
             }
         }
@@ -108,7 +108,7 @@ impl Node for RadarSim {
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "radar-sim: {} frames of {} scenario(s)",
                 self.seq,
                 self.sim.scenarios().len()

@@ -97,12 +97,12 @@ impl Node for SummarySink {
         self.summary
             .add(input.schema, header.seq, input.bytes.len());
         if self.config.every > 0 && self.summary.messages.is_multiple_of(self.config.every) {
-            eprintln!("{}: {}", self.config.label, self.summary);
+            runtime_sdk::tracing::info!("{}: {}", self.config.label, self.summary);
         }
         Ok(())
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", self.config.label, self.summary);
+        runtime_sdk::tracing::info!("{}: {}", self.config.label, self.summary);
         Ok(())
     }
 }

@@ -56,7 +56,7 @@ impl Node for CloudStats {
     }
 
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", self.label, self.summary);
+        runtime_sdk::tracing::info!("{}: {}", self.label, self.summary);
         Ok(())
     }
 }

@@ -27,7 +27,7 @@ impl Log {
     pub fn note(&mut self, text: impl Into<String>) {
         let text = text.into();
         if let Some(prefix) = &self.prefix {
-            eprintln!("{prefix}: {text}");
+            runtime_sdk::tracing::warn!("{prefix}: {text}");
         }
         if self.lines.len() < Self::KEEP {
             self.lines.push(text);

@@ -39,7 +39,10 @@ impl Node for TiMmwave {
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.live.finish());
+        // Stops the board: not inside the log macro, which skips its arguments when the
+        // line is filtered out.
+        let summary = self.live.finish();
+        runtime_sdk::tracing::info!("{}: {summary}", Self::KIND);
         Ok(())
     }
 }
@@ -82,7 +85,7 @@ impl Node for TiTlvFile {
         }
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        eprintln!("{}: {}", Self::KIND, self.reader.summary());
+        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
         Ok(())
     }
 }

@@ -177,8 +177,8 @@ impl Evaluator {
         let frame = Frame::from_messages(truth, tracks, self.settings.class);
         if let Some((what, id)) = frame.duplicate_id() {
             if self.skipped_duplicate_ids == 0 {
-                eprintln!(
-                    "track-eval: warning: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)"
+                runtime_sdk::tracing::warn!(
+                    "track-eval: seq {seq}: {what} id {id} occurs twice; frame skipped (further ones are only counted)"
                 );
             }
             self.skipped_duplicate_ids += 1;

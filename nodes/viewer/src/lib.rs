@@ -171,7 +171,7 @@ impl Viewer {
     pub fn end(&mut self) {
         self.server.end();
         if !self.linger.is_zero() {
-            eprintln!(
+            runtime_sdk::tracing::info!(
                 "viewer: stream ended; serving {} for {:.0} s more",
                 self.url(),
                 self.linger.as_secs_f64()
@@ -215,7 +215,7 @@ impl Node for Viewer {
         } else {
             ""
         };
-        eprintln!("viewer: {}{all}", viewer.url());
+        runtime_sdk::tracing::info!("viewer: {}{all}", viewer.url());
         Ok(viewer)
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {

@@ -147,7 +147,9 @@ impl Server {
                         Ok(None) => {}
                         Err(e) => {
                             // tiny_http's accept thread has stopped: nothing more will arrive.
-                            eprintln!("viewer: stopped accepting connections: {e}");
+                            runtime_sdk::tracing::info!(
+                                "viewer: stopped accepting connections: {e}"
+                            );
                             break;
                         }
                     }
@@ -284,7 +286,7 @@ fn handle(s: &Arc<Shared>, rq: Request) {
         ),
     };
     if let Err(e) = result {
-        eprintln!("viewer: {path}: {e}");
+        runtime_sdk::tracing::info!("viewer: {path}: {e}");
     }
 }
 
@@ -329,7 +331,7 @@ fn events(s: &Arc<Shared>, rq: Request) {
         mailbox.close();
     });
     if let Err(e) = spawned {
-        eprintln!("viewer: cannot start an event stream: {e}");
+        runtime_sdk::tracing::info!("viewer: cannot start an event stream: {e}");
         orphan.close();
     }
 }

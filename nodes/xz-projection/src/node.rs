@@ -37,7 +37,7 @@ impl Node for XzProjection {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let t = self.projector.tally;
-        println!(
+        runtime_sdk::tracing::info!(
             "{}: {} frames, {} clusters, {} projected; skipped: {} too few points, {} footprint, {} height; {} non-finite points",
             Self::KIND,
             t.frames,

@@ -13,7 +13,13 @@
 /**
  * Bump on any change to the types in this module.
  */
-#define ABI_VERSION 1
+#define ABI_VERSION 2
+
+/**
+ * The oldest declaration layout a host still loads: version 1 is version 2 without
+ * [`PluginDecl::set_host`] (such a library's log lines are its own business).
+ */
+#define ABI_VERSION_MIN 1
 
 /**
  * Call succeeded (for `next`: call again).
@@ -34,6 +40,19 @@
  * The node panicked; the panic message went to the `ErrorSink`. Its handle may only be destroyed.
  */
 #define STATUS_PANIC -2
+
+/**
+ * Log levels of [`HostServices::log`]: the `tracing` levels, most severe first.
+ */
+#define LOG_ERROR 1
+
+#define LOG_WARN 2
+
+#define LOG_INFO 3
+
+#define LOG_DEBUG 4
+
+#define LOG_TRACE 5
 
 /**
  * A borrowed UTF-8 string (not NUL-terminated).
@@ -148,6 +167,28 @@ typedef struct {
 } NodeKindDecl;
 
 /**
+ * What the host offers a plugin (ABI 2).
+ *
+ * # Safety
+ *
+ * `log` may be called from any thread at any time after `set_host`; the host copies
+ * `target` and `msg` before returning. A line logged during an entry point call is
+ * attributed to the node of that call (the host's span), a line from a plugin's own
+ * thread to no node.
+ */
+typedef struct {
+  /**
+   * The most verbose level the host may print (`LOG_*`, 0 = none): a plugin need not
+   * format a line above it. The host filters again (per target, per node).
+   */
+  uint32_t max_level;
+  /**
+   * One log line: level (`LOG_*`), where in the plugin (its module path), the text.
+   */
+  void (*log)(uint32_t level, RtStr target, RtStr msg);
+} HostServices;
+
+/**
  * What the entry symbol returns.
  *
  * # Safety
@@ -163,6 +204,12 @@ typedef struct {
   RtStr sdk_version;
   const NodeKindDecl *kinds;
   size_t n_kinds;
+  /**
+   * Since ABI 2; may be null. Called once by the host, right after the entry symbol and
+   * before any other entry point, with the services the host offers for the rest of
+   * the process (the pointer stays valid until exit).
+   */
+  void (*set_host)(const HostServices *host);
 } PluginDecl;
 
 /**

@@ -17,7 +17,11 @@
 use std::ffi::c_void;
 
 /// Bump on any change to the types in this module.
-pub const ABI_VERSION: u32 = 1;
+pub const ABI_VERSION: u32 = 2;
+
+/// The oldest declaration layout a host still loads: version 1 is version 2 without
+/// [`PluginDecl::set_host`] (such a library's log lines are its own business).
+pub const ABI_VERSION_MIN: u32 = 1;
 
 /// Name of the entry symbol, NUL-terminated for `dlsym`.
 pub const ENTRY_SYMBOL: &[u8] = b"runtime_plugin_declaration\0";
@@ -177,4 +181,32 @@ pub struct PluginDecl {
     pub sdk_version: RtStr,
     pub kinds: *const NodeKindDecl,
     pub n_kinds: usize,
+    /// Since ABI 2; may be null. Called once by the host, right after the entry symbol and
+    /// before any other entry point, with the services the host offers for the rest of
+    /// the process (the pointer stays valid until exit).
+    pub set_host: Option<unsafe extern "C" fn(host: *const HostServices)>,
+}
+
+/// Log levels of [`HostServices::log`]: the `tracing` levels, most severe first.
+pub const LOG_ERROR: u32 = 1;
+pub const LOG_WARN: u32 = 2;
+pub const LOG_INFO: u32 = 3;
+pub const LOG_DEBUG: u32 = 4;
+pub const LOG_TRACE: u32 = 5;
+
+/// What the host offers a plugin (ABI 2).
+///
+/// # Safety
+///
+/// `log` may be called from any thread at any time after `set_host`; the host copies
+/// `target` and `msg` before returning. A line logged during an entry point call is
+/// attributed to the node of that call (the host's span), a line from a plugin's own
+/// thread to no node.
+#[repr(C)]
+pub struct HostServices {
+    /// The most verbose level the host may print (`LOG_*`, 0 = none): a plugin need not
+    /// format a line above it. The host filters again (per target, per node).
+    pub max_level: u32,
+    /// One log line: level (`LOG_*`), where in the plugin (its module path), the text.
+    pub log: unsafe extern "C" fn(level: u32, target: RtStr, msg: RtStr),
 }

@@ -26,6 +26,7 @@ impl Declaration {
             sdk_version: RtStr::new(crate::SDK_VERSION),
             kinds: decls.as_ptr(),
             n_kinds: decls.len(),
+            set_host: Some(crate::log::set_host),
         };
         Declaration {
             decl,

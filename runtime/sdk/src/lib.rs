@@ -38,6 +38,7 @@ pub mod export;
 pub mod geometry;
 pub mod join;
 pub mod listen;
+pub mod log;
 mod node;
 mod report;
 pub mod scene;
@@ -48,6 +49,9 @@ pub mod truth;
 pub use node::{Input, Node, NodeError, Output, Poll, Port};
 pub use report::write_json_report;
 pub use schemas;
+/// Log with `tracing::{error, warn, info, debug}!`: the lines reach the runtime's log,
+/// attributed to the node (see [`log`]).
+pub use tracing;
 
 /// Version of this SDK, recorded in every plugin declaration (informational; the ABI
 /// version is what the runtime checks).

@@ -37,9 +37,9 @@ impl Bridge {
     pub fn finish(self) {
         for t in self.threads {
             match t.join() {
-                Ok(summary) => eprintln!("runtime: ros2: {summary}"),
+                Ok(summary) => tracing::info!("ros2: {summary}"),
                 Err(_) => {
-                    eprintln!("runtime: error: a ROS 2 bridge thread panicked (a runtime bug)")
+                    tracing::error!("a ROS 2 bridge thread panicked (a runtime bug)")
                 }
             }
         }
@@ -87,28 +87,33 @@ pub fn start(
         _tokens: vec![token(session, &node.node_token())?],
     };
     let fq_node = super::names::resolve(&plan.node_name, &plan.namespace, "");
-    eprintln!(
-        "runtime: ros2: node {fq_node} on ROS domain {} (Zenoh id {})",
-        plan.domain_id, node.zid
+    tracing::info!(
+        "ros2: node {fq_node} on ROS domain {} (Zenoh id {})",
+        plan.domain_id,
+        node.zid
     );
     if zenoh.connect.is_empty() && zenoh.listen.is_empty() && zenoh.config.is_none() {
-        eprintln!(
-            "runtime: ros2: note: zenoh.connect and zenoh.listen are empty, so no ROS 2 machine reaches these topics; \
+        tracing::info!(
+            "ros2: note: zenoh.connect and zenoh.listen are empty, so no ROS 2 machine reaches these topics; \
              connect to its router, e.g. `zenoh: {{ connect: [tcp/localhost:7447] }}` (rmw_zenohd's default)"
         );
     }
     for (id, p) in publish {
         start_publisher(session, &node, id, p, &control, &mut bridge)?;
-        eprintln!(
-            "runtime: ros2:   publishing {} ({}) from `{}`",
-            p.topic.fqn, p.topic.ros_type, p.from
+        tracing::info!(
+            "ros2:   publishing {} ({}) from `{}`",
+            p.topic.fqn,
+            p.topic.ros_type,
+            p.from
         );
     }
     for (id, s) in subscribe {
         start_subscription(session, &node, id, s, &control, &mut bridge)?;
-        eprintln!(
-            "runtime: ros2:   subscribed to {} ({}) as `{}`",
-            s.topic.fqn, s.topic.ros_type, s.link
+        tracing::info!(
+            "ros2:   subscribed to {} ({}) as `{}`",
+            s.topic.fqn,
+            s.topic.ros_type,
+            s.link
         );
     }
     Ok(Some(bridge))
@@ -229,8 +234,8 @@ fn start_publisher(
                     Err(e) => {
                         failed += 1;
                         if failed == 1 {
-                            eprintln!(
-                                "runtime: warning: ros2: {fqn}: a message from `{from}` cannot be written as {ros_type}: {e} (further ones are only counted)"
+                            tracing::warn!(
+                                "ros2: {fqn}: a message from `{from}` cannot be written as {ros_type}: {e} (further ones are only counted)"
                             );
                         }
                         continue;
@@ -242,7 +247,7 @@ fn start_publisher(
                     source_gid: gid,
                 };
                 if let Err(e) = publisher.put(cdr).attachment(attachment.encode()).wait() {
-                    eprintln!("runtime: warning: ros2: {fqn}: cannot publish: {e}");
+                    tracing::warn!("ros2: {fqn}: cannot publish: {e}");
                 }
                 seq += 1;
             }
@@ -310,8 +315,8 @@ fn start_subscription(
                                 Some(Ok(a)) => format!("sequence number {}", a.sequence_number),
                                 None => "none".into(),
                             };
-                            eprintln!(
-                                "runtime: warning: ros2: {fqn}: no rmw_zenoh attachment ({why}); numbering the frames here"
+                            tracing::warn!(
+                                "ros2: {fqn}: no rmw_zenoh attachment ({why}); numbering the frames here"
                             );
                         }
                         own_seq
@@ -325,8 +330,8 @@ fn start_subscription(
                     Err(e) => {
                         rejected += 1;
                         if rejected == 1 {
-                            eprintln!(
-                                "runtime: warning: ros2: {fqn}: rejected a message that is no PointCloud2 we can read: {e} (further ones are only counted)"
+                            tracing::warn!(
+                                "ros2: {fqn}: rejected a message that is no PointCloud2 we can read: {e} (further ones are only counted)"
                             );
                         }
                         continue;

@@ -58,7 +58,7 @@ impl Node for PersonCandidates {
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let (waiting_clusters, waiting_ground) = self.join.pending();
-        println!(
+        runtime_sdk::tracing::info!(
             "{}: {}; unmatched: {} evicted, {} clusters and {} ground messages still waiting",
             Self::KIND,
             self.tally.line(),

@@ -133,6 +133,6 @@ impl<S: Stage> Runner<S> {
     }
 
     fn finish(&self) {
-        println!("{}; {}", self.stage.summary(), self.join.unmatched());
+        runtime_sdk::tracing::info!("{}; {}", self.stage.summary(), self.join.unmatched());
     }
 }
