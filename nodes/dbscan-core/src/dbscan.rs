@@ -16,6 +16,7 @@
 
 use crate::grid;
 use crate::neighbours::{BRUTE_FORCE_BELOW, Budget, CoreLists, Neighbours};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Label of a point that belongs to no cluster.
@@ -110,6 +111,38 @@ pub(crate) fn dbscan_with(
     dbscan_budgeted(points, params, search, Budget::DEFAULT)
 }
 
+/// The grid path with its per-cell phases on the current rayon pool (`threads` calls it
+/// inside `ThreadPool::install`); the same result as [`dbscan_with`] `Search::Grid`.
+pub(crate) fn dbscan_parallel(
+    points: &[[f32; 3]],
+    params: &DbscanParams,
+) -> Result<Clustering, String> {
+    check(points, params)?;
+    let scaled: Vec<[f32; 3]> = points.par_iter().map(|&p| scale(p, params)).collect();
+    match grid::dbscan_parallel(&scaled, params.eps, params.min_pts) {
+        Some(clustering) => Ok(clustering),
+        None => dbscan_with(points, params, Search::KdTree), // rare: single-threaded
+    }
+}
+
+/// Errors on invalid parameters or more points than `i32` labels can number.
+fn check(points: &[[f32; 3]], params: &DbscanParams) -> Result<(), String> {
+    params.validate()?;
+    if i32::try_from(points.len()).is_err() {
+        return Err(format!(
+            "{} points: at most {} can be labelled",
+            points.len(),
+            i32::MAX
+        ));
+    }
+    Ok(())
+}
+
+/// A point in the space distances are measured in.
+fn scale([x, y, z]: [f32; 3], params: &DbscanParams) -> [f32; 3] {
+    [x, y, z * params.z_scale]
+}
+
 /// [`dbscan_with`] with an explicit budget for the neighbour lists pass 1 keeps for
 /// pass 2 (any budget gives the same result; the tests run none, small and unlimited).
 /// The grid path keeps no lists and ignores it.
@@ -119,18 +152,8 @@ pub(crate) fn dbscan_budgeted(
     search: Search,
     budget: Budget,
 ) -> Result<Clustering, String> {
-    params.validate()?;
-    if i32::try_from(points.len()).is_err() {
-        return Err(format!(
-            "{} points: at most {} can be labelled",
-            points.len(),
-            i32::MAX
-        ));
-    }
-    let scaled: Vec<[f32; 3]> = points
-        .iter()
-        .map(|&[x, y, z]| [x, y, z * params.z_scale])
-        .collect();
+    check(points, params)?;
+    let scaled: Vec<[f32; 3]> = points.iter().map(|&p| scale(p, params)).collect();
     let search = match search {
         Search::Grid => match grid::dbscan(&scaled, params.eps, params.min_pts) {
             Some(clustering) => return Ok(clustering),

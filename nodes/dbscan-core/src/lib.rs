@@ -6,15 +6,19 @@
 //! eps/√3 cells (module `grid`) from [`dbscan::GRID_FROM`] points on, a k-d tree where
 //! the grid cannot hold the points. All give identical labels (tested). `node-clustering`
 //! re-exports all of it (the `dbscan` node), `node-lidar-seg` uses it for
-//! `euclidean-cluster` (DBSCAN with min_pts 1).
+//! `euclidean-cluster` (DBSCAN with min_pts 1). [`dbscan_threads`] and [`DbscanPool`]
+//! run the grid's per-cell phases on several threads (rayon) for large clouds, with the
+//! same labels.
 
 pub mod dbscan;
 mod grid;
 mod neighbours;
 #[cfg(feature = "scenes")]
 pub mod scenes;
+mod threads;
 
 pub use dbscan::{Clustering, DbscanParams, NOISE, dbscan};
+pub use threads::{DbscanPool, MAX_THREADS, THREADS_FROM, dbscan_threads};
 
 #[cfg(test)]
 mod tests;

@@ -6,6 +6,8 @@ use rand_distr::{Distribution, Normal};
 #[cfg(feature = "scenes")]
 mod crossover;
 mod grid;
+#[cfg(feature = "scenes")]
+mod threads;
 
 fn params(eps: f32, min_pts: usize) -> DbscanParams {
     DbscanParams {

@@ -14,6 +14,7 @@
 //!   table would be mostly empty.
 
 use super::cells::PAD;
+use rayon::prelude::*;
 
 /// The table is used while the padded box has at most this many cells per point, plus
 /// [`TABLE_BASE`] (1 MiB of table): beyond that, filling it costs more than the cursors,
@@ -34,7 +35,14 @@ pub(crate) struct Blocks {
 impl Blocks {
     /// `keys`: the occupied cells' keys, ascending, fields at bit offsets `shift`;
     /// `dims`: cells per axis, padding included; `points`: how many points the cells hold.
-    pub(crate) fn new(keys: &[u64], shift: [u32; 3], dims: [u64; 3], points: usize) -> Blocks {
+    /// `parallel`: read the table on the current rayon pool (the cursors stay sequential).
+    pub(crate) fn new(
+        keys: &[u64],
+        shift: [u32; 3],
+        dims: [u64; 3],
+        points: usize,
+        parallel: bool,
+    ) -> Blocks {
         let volume = dims.iter().try_fold(1u64, |v, &d| v.checked_mul(d));
         let budget = TABLE_CELLS_PER_POINT
             .saturating_mul(points as u64)
@@ -42,7 +50,7 @@ impl Blocks {
             .min(u64::from(u32::MAX));
         let from_table = volume.is_some_and(|v| v <= budget);
         let (runs, run_start) = match volume {
-            Some(volume) if from_table => table_runs(keys, shift, dims, volume as usize),
+            Some(volume) if from_table => table_runs(keys, shift, dims, volume as usize, parallel),
             _ => block_runs(keys, shift[0], shift[1]),
         };
         Blocks {
@@ -65,6 +73,7 @@ fn table_runs(
     shift: [u32; 3],
     dims: [u64; 3],
     volume: usize,
+    parallel: bool,
 ) -> (Vec<[u32; 2]>, Vec<u32>) {
     let [_, ny, nz] = dims.map(|d| d as usize);
     let y_mask = (1u64 << (shift[0] - shift[1])) - 1;
@@ -86,25 +95,50 @@ fn table_runs(
     let columns: Vec<usize> = around.iter().map(|&(dx, dy)| (dx * ny + dy) * nz).collect();
     let pad = PAD as usize;
     let to_corner = (pad * ny + pad) * nz + pad;
+    // Appends the runs of `cells` to `runs` and, after each cell, its end to `run_start`.
+    let runs_of = |cells: &[u64], runs: &mut Vec<[u32; 2]>, run_start: &mut Vec<u32>| {
+        for &key in cells {
+            // Padding: every cell is ≥ 2 from the box's low faces, so the block's corner
+            // (ix − 2, iy − 2, iz − 2) does not underflow, and ≥ 2 from the high faces, so
+            // `corner + column + 5 ≤ volume`.
+            let corner = linear(key) - to_corner;
+            for &column in &columns {
+                let v = corner + column;
+                let (first, end) = (prefix[v], prefix[v + 5]);
+                if first < end {
+                    runs.push([first, end]);
+                }
+            }
+            run_start.push(runs.len() as u32);
+        }
+    };
     let mut runs = Vec::with_capacity(keys.len() * 8);
     let mut run_start = Vec::with_capacity(keys.len() + 1);
     run_start.push(0u32);
-    for &key in keys {
-        // Padding: every cell is ≥ 2 from the box's low faces, so the block's corner
-        // (ix − 2, iy − 2, iz − 2) does not underflow, and ≥ 2 from the high faces, so
-        // `corner + column + 5 ≤ volume`.
-        let corner = linear(key) - to_corner;
-        for &column in &columns {
-            let v = corner + column;
-            let (first, end) = (prefix[v], prefix[v + 5]);
-            if first < end {
-                runs.push([first, end]);
-            }
-        }
-        run_start.push(runs.len() as u32);
+    if !parallel {
+        runs_of(keys, &mut runs, &mut run_start);
+        return (runs, run_start);
+    }
+    // Each piece from 0, then shifted by the runs before it: the same arrays.
+    let pieces: Vec<(Vec<[u32; 2]>, Vec<u32>)> = keys
+        .par_chunks(PIECE_CELLS)
+        .map(|cells| {
+            let mut piece = (Vec::with_capacity(cells.len() * 8), Vec::new());
+            runs_of(cells, &mut piece.0, &mut piece.1);
+            piece
+        })
+        .collect();
+    for (piece_runs, piece_starts) in pieces {
+        let before = runs.len() as u32;
+        run_start.extend(piece_starts.iter().map(|&end| before + end));
+        runs.extend_from_slice(&piece_runs);
     }
     (runs, run_start)
 }
+
+/// Cells per parallel piece of [`table_runs`]: large enough that the copy into one array
+/// is a small share, small enough to balance two to a few dozen threads.
+const PIECE_CELLS: usize = 4096;
 
 /// For every cell (keys sorted ascending), the non-empty runs of cells with keys in
 /// `key + (dx << x_shift) + (dy << y_shift) + (−2 ..= 2)` for `dx, dy ∈ −2 ..= 2`.

@@ -11,6 +11,7 @@
 //! no search.
 
 use super::block::Blocks;
+use rayon::prelude::*;
 
 /// Cell edge = eps / √3 × (1 − this), computed in f64. With an edge of exactly eps / √3 the
 /// diagonal would be eps; the margin keeps every pair of points of one cell within eps
@@ -45,18 +46,39 @@ impl Cells {
     /// 64 key bits in all (points spread over a huge extent compared with eps). The
     /// caller then uses the k-d tree. `points` are scaled; only the finite ones, listed in
     /// `finite` (not empty), are placed. Callers guarantee 10⁻¹⁵ ≤ eps ≤ 10¹⁵.
-    pub(crate) fn new(points: &[[f32; 3]], finite: &[u32], eps: f32) -> Option<Cells> {
+    /// `parallel`: the per-point maps (extent, keys, coordinates) and the runs on the
+    /// current rayon pool; the radix sort stays sequential. Same cells either way.
+    pub(crate) fn new(
+        points: &[[f32; 3]],
+        finite: &[u32],
+        eps: f32,
+        parallel: bool,
+    ) -> Option<Cells> {
         let edge = f64::from(eps) / 3f64.sqrt() * (1.0 - EDGE_MARGIN);
         let inverse = 1.0 / edge;
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for &i in finite {
+        let empty = || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        let widen = |(mut lo, mut hi): ([f64; 3], [f64; 3]), &i: &u32| {
             for d in 0..3 {
                 let c = f64::from(points[i as usize][d]);
                 lo[d] = lo[d].min(c);
                 hi[d] = hi[d].max(c);
             }
-        }
+            (lo, hi)
+        };
+        // min and max are exact: any split of the points gives the same box.
+        let (lo, hi) = if parallel {
+            finite
+                .par_iter()
+                .fold(empty, widen)
+                .reduce(empty, |(lo, hi), (l, h)| {
+                    (
+                        std::array::from_fn(|d| lo[d].min(l[d])),
+                        std::array::from_fn(|d| hi[d].max(h[d])),
+                    )
+                })
+        } else {
+            finite.iter().fold(empty(), widen)
+        };
         let (mut bits, mut dims) = ([0u32; 3], [0u64; 3]);
         for d in 0..3 {
             let cells = ((hi[d] - lo[d]) * inverse).floor() + 1.0 + 2.0 * PAD as f64;
@@ -78,10 +100,12 @@ impl Cells {
                 key | (index << shift[d])
             })
         };
-        let mut keys: Vec<u64> = finite
-            .iter()
-            .map(|&i| key_of(&points[i as usize]))
-            .collect();
+        let key_at = |&i: &u32| key_of(&points[i as usize]);
+        let mut keys: Vec<u64> = if parallel {
+            finite.par_iter().map(key_at).collect()
+        } else {
+            finite.iter().map(key_at).collect()
+        };
         let mut ids = finite.to_vec();
         radix_sort(&mut keys, &mut ids, total_bits);
 
@@ -94,11 +118,13 @@ impl Cells {
             }
         }
         start.push(keys.len() as u32);
-        let blocks = Blocks::new(&cell_keys, shift, dims, finite.len());
-        let coordinate = |d: usize| {
-            ids.iter()
-                .map(|&i| points[i as usize][d])
-                .collect::<Vec<f32>>()
+        let blocks = Blocks::new(&cell_keys, shift, dims, finite.len(), parallel);
+        let coordinate = |d: usize| -> Vec<f32> {
+            if parallel {
+                ids.par_iter().map(|&i| points[i as usize][d]).collect()
+            } else {
+                ids.iter().map(|&i| points[i as usize][d]).collect()
+            }
         };
         let (xs, ys, zs) = (coordinate(0), coordinate(1), coordinate(2));
         Some(Cells {
@@ -131,8 +157,23 @@ impl Cells {
         self.start[first as usize] as usize..self.start[end as usize] as usize
     }
 
+    /// Moves the points of cell `c` flagged in `is_core` (one flag per point, in
+    /// sorted order) to the front of the cell; returns how many there are.
+    pub(crate) fn partition(&mut self, c: usize, is_core: &[bool]) -> u32 {
+        let own = self.points(c);
+        // Position k is untouched until visited (swaps only reach back).
+        let mut front = own.start;
+        for (k, &core) in own.clone().zip(is_core) {
+            if core {
+                self.swap(front, k);
+                front += 1;
+            }
+        }
+        (front - own.start) as u32
+    }
+
     /// Swaps two sorted positions (coordinates and ids together).
-    pub(crate) fn swap(&mut self, a: usize, b: usize) {
+    fn swap(&mut self, a: usize, b: usize) {
         self.ids.swap(a, b);
         self.xs.swap(a, b);
         self.ys.swap(a, b);
@@ -194,12 +235,12 @@ pub(crate) mod tests {
     #[test]
     fn a_huge_extent_does_not_fit() {
         let points = [[0.0, 0.0, 0.0], [1e30, 0.0, 0.0]];
-        assert!(Cells::new(&points, &[0, 1], 0.2).is_none());
+        assert!(Cells::new(&points, &[0, 1], 0.2, false).is_none());
         // 2 · 10⁹ cells of 0.115 m on each of three axes: each fits, the key does not.
         let points = [[0.0, 0.0, 0.0], [2.3e8, 2.3e8, 2.3e8]];
-        assert!(Cells::new(&points, &[0, 1], 0.2).is_none());
+        assert!(Cells::new(&points, &[0, 1], 0.2, false).is_none());
         let points = [[0.0, 0.0, 0.0], [1e5, 1e5, 1e5]];
-        assert!(Cells::new(&points, &[0, 1], 0.2).is_some());
+        assert!(Cells::new(&points, &[0, 1], 0.2, false).is_some());
     }
 
     #[test]
@@ -222,7 +263,7 @@ pub(crate) mod tests {
                 points.push([1000.0, 0.0, 0.0]);
             }
             let ids: Vec<u32> = (0..points.len() as u32).collect();
-            let cells = Cells::new(&points, &ids, 0.2).expect("fits");
+            let cells = Cells::new(&points, &ids, 0.2, far).expect("fits");
             assert_eq!((cells.len(), cells.blocks.from_table), (points.len(), !far));
             let cell_of = |i: u32| {
                 (0..cells.len())
@@ -249,6 +290,6 @@ pub(crate) mod tests {
         let finite: Vec<u32> = (0..points.len() as u32)
             .filter(|&i| points[i as usize].iter().all(|c| c.is_finite()))
             .collect();
-        Cells::new(points, &finite, eps).map(|cells| cells.blocks.from_table)
+        Cells::new(points, &finite, eps, false).map(|cells| cells.blocks.from_table)
     }
 }

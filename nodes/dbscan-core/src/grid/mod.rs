@@ -17,12 +17,14 @@
 
 mod block;
 mod cells;
+mod parallel;
 
 #[cfg(test)]
 pub(crate) use cells::tests::uses_table;
 
 use crate::dbscan::{Clustering, NOISE};
 use cells::Cells;
+use rayon::prelude::*;
 
 /// eps outside this range goes to the k-d tree: below it eps² is no longer a normal f32
 /// (the rounding argument of `cells` needs one), above it distances between cells could
@@ -33,12 +35,31 @@ const EPS_RANGE: std::ops::RangeInclusive<f32> = 1e-15..=1e15;
 /// hold these points (eps out of [`EPS_RANGE`], or an extent too large for 64-bit cell
 /// keys), and the caller should use another path. `scaled.len() ≤ i32::MAX`.
 pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
+    run(scaled, eps, min_pts, false)
+}
+
+/// [`dbscan`] with the per-cell phases on the current rayon pool (call it inside
+/// `ThreadPool::install`). The same tests on the same cells, so the same labels: only
+/// the order in which cells are visited changes, and no result depends on it (core
+/// flags and cell connections are per cell, union-find ends in the same partition,
+/// numbering and the border rule stay in input order).
+pub(crate) fn dbscan_parallel(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
+    run(scaled, eps, min_pts, true)
+}
+
+fn run(scaled: &[[f32; 3]], eps: f32, min_pts: usize, parallel: bool) -> Option<Clustering> {
     if !EPS_RANGE.contains(&eps) {
         return None;
     }
-    let finite: Vec<u32> = (0..scaled.len() as u32)
-        .filter(|&i| scaled[i as usize].iter().all(|c| c.is_finite()))
-        .collect();
+    let is_finite = |i: &u32| scaled[*i as usize].iter().all(|c| c.is_finite());
+    let finite: Vec<u32> = if parallel {
+        (0..scaled.len() as u32)
+            .into_par_iter()
+            .filter(is_finite)
+            .collect()
+    } else {
+        (0..scaled.len() as u32).filter(is_finite).collect()
+    };
     if finite.is_empty() {
         let n = scaled.len();
         return Some(Clustering {
@@ -47,13 +68,21 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
             core: vec![false; n],
         });
     }
-    let mut cells = Cells::new(scaled, &finite, eps)?;
+    let mut cells = Cells::new(scaled, &finite, eps, parallel)?;
     let eps_squared = eps * eps;
-    let core_count = sort_core_points_first(&mut cells, eps_squared, min_pts);
-    let mut components = UnionFind::new(cells.len());
-    connect_core_cells(&cells, &core_count, eps_squared, &mut components);
+    let (core_count, mut components) = if parallel {
+        let core_count = parallel::sort_core_points_first(&mut cells, eps_squared, min_pts);
+        let components = parallel::connect_core_cells(&cells, &core_count, eps_squared);
+        (core_count, components)
+    } else {
+        let core_count = sort_core_points_first(&mut cells, eps_squared, min_pts);
+        let mut components = UnionFind::new(cells.len());
+        connect_core_cells(&cells, &core_count, eps_squared, &mut components);
+        (core_count, components)
+    };
 
-    // Number the clusters by their lowest-index core point: visit core points in input order.
+    // Number the clusters by their lowest-index core point: visit core points in input
+    // order. Sequential on every path: it is what fixes scikit-learn's numbering.
     let n = scaled.len();
     let mut core = vec![false; n];
     let mut cell_of = vec![0u32; n];
@@ -84,7 +113,11 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
             }
         })
         .collect();
-    label_borders(&cells, &core_count, &cell_label, eps_squared, &mut labels);
+    if parallel {
+        parallel::label_borders(&cells, &core_count, &cell_label, eps_squared, &mut labels);
+    } else {
+        label_borders(&cells, &core_count, &cell_label, eps_squared, &mut labels);
+    }
     Some(Clustering {
         labels,
         n_clusters,
@@ -104,28 +137,25 @@ fn sort_core_points_first(cells: &mut Cells, eps_squared: f32, min_pts: usize) -
             continue;
         }
         is_core.clear();
-        for k in own.clone() {
-            let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
-            let mut count = 0;
-            for &run in cells.block(c) {
-                count += count_within(cells, &p, cells.run_points(run), eps_squared);
-                if count >= min_pts {
-                    break;
-                }
-            }
-            is_core.push(count >= min_pts);
-        }
-        // Partition: position k is untouched until visited (swaps only reach back).
-        let mut front = own.start;
-        for (k, &core) in own.zip(&is_core) {
-            if core {
-                cells.swap(front, k);
-                front += 1;
-            }
-        }
-        *cores = (front - cells.points(c).start) as u32;
+        is_core.extend(own.map(|k| is_core_point(cells, c, k, eps_squared, min_pts)));
+        *cores = cells.partition(c, &is_core);
     }
     core_count
+}
+
+/// Whether the point at sorted position `k` of sparse cell `c` has `min_pts` points
+/// within eps (nearest columns first, stopping at `min_pts`).
+#[inline]
+fn is_core_point(cells: &Cells, c: usize, k: usize, eps_squared: f32, min_pts: usize) -> bool {
+    let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+    let mut count = 0;
+    for &run in cells.block(c) {
+        count += count_within(cells, &p, cells.run_points(run), eps_squared);
+        if count >= min_pts {
+            return true;
+        }
+    }
+    false
 }
 
 /// Points at sorted positions `range` within eps of `p` (the same test as everywhere:
@@ -210,21 +240,32 @@ fn connect_core_cells(
                 if other_root == root {
                     continue;
                 }
-                let targets = core_points(cells, core_count, other);
-                let connected = core_points(cells, core_count, c).any(|k| {
-                    any_within(
-                        cells,
-                        &[cells.xs[k], cells.ys[k], cells.zs[k]],
-                        targets.clone(),
-                        eps_squared,
-                    )
-                });
-                if connected {
+                if cells_connected(cells, core_count, c, other, eps_squared) {
                     root = components.union_roots(root, other_root);
                 }
             }
         }
     }
+}
+
+/// Whether some core point of cell `c` is within eps of some core point of `other`.
+#[inline]
+fn cells_connected(
+    cells: &Cells,
+    core_count: &[u32],
+    c: usize,
+    other: usize,
+    eps_squared: f32,
+) -> bool {
+    let targets = core_points(cells, core_count, other);
+    core_points(cells, core_count, c).any(|k| {
+        any_within(
+            cells,
+            &[cells.xs[k], cells.ys[k], cells.zs[k]],
+            targets.clone(),
+            eps_squared,
+        )
+    })
 }
 
 /// Labels each non-core point with the lowest cluster number among the cells having a
@@ -239,42 +280,55 @@ fn label_borders(
     for c in 0..cells.len() {
         let own = cells.points(c);
         for k in own.start + core_count[c] as usize..own.end {
-            let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
-            let mut best = if core_count[c] > 0 {
-                cell_label[c]
-            } else {
-                i32::MAX
-            };
-            for &[first, end] in cells.block(c) {
-                for other in first as usize..end as usize {
-                    // A cell's cores share one label: test it only if it would win.
-                    if core_count[other] > 0
-                        && cell_label[other] < best
-                        && any_within(
-                            cells,
-                            &p,
-                            core_points(cells, core_count, other),
-                            eps_squared,
-                        )
-                    {
-                        best = cell_label[other];
-                    }
-                }
-            }
-            if best != i32::MAX {
-                labels[cells.ids[k] as usize] = best;
-            }
+            labels[cells.ids[k] as usize] =
+                border_label(cells, core_count, cell_label, c, k, eps_squared);
         }
     }
 }
 
+/// The label of the non-core point at sorted position `k` of cell `c`: the lowest
+/// cluster number among the cells with a core point within eps of it, else noise.
+#[inline]
+fn border_label(
+    cells: &Cells,
+    core_count: &[u32],
+    cell_label: &[i32],
+    c: usize,
+    k: usize,
+    eps_squared: f32,
+) -> i32 {
+    let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+    let mut best = if core_count[c] > 0 {
+        cell_label[c]
+    } else {
+        i32::MAX
+    };
+    for &[first, end] in cells.block(c) {
+        for other in first as usize..end as usize {
+            // A cell's cores share one label: test it only if it would win.
+            if core_count[other] > 0
+                && cell_label[other] < best
+                && any_within(
+                    cells,
+                    &p,
+                    core_points(cells, core_count, other),
+                    eps_squared,
+                )
+            {
+                best = cell_label[other];
+            }
+        }
+    }
+    if best == i32::MAX { NOISE } else { best }
+}
+
 /// Disjoint sets of cells; the root of a set is its smallest cell.
-struct UnionFind {
+pub(super) struct UnionFind {
     parent: Vec<u32>,
 }
 
 impl UnionFind {
-    fn new(n: usize) -> Self {
+    pub(super) fn new(n: usize) -> Self {
         UnionFind {
             parent: (0..n as u32).collect(),
         }

@@ -47,7 +47,7 @@ fn snap(points: &mut [[f32; 3]]) {
 }
 
 /// Blobs of random spread plus uniform clutter, with duplicates; sometimes on the 2⁻⁸ grid.
-fn cloud(rng: &mut ChaCha8Rng, n: usize) -> Vec<[f32; 3]> {
+pub(super) fn cloud(rng: &mut ChaCha8Rng, n: usize) -> Vec<[f32; 3]> {
     let side = rng.random_range(1.0f32..20.0);
     let centres: Vec<[f32; 3]> = (0..rng.random_range(1..12))
         .map(|_| [0; 3].map(|_| rng.random_range(0.0..side)))
