@@ -13,10 +13,12 @@ mod node;
 pub use dbscan_core::dbscan;
 #[cfg(feature = "scenes")]
 pub use dbscan_core::scenes;
-pub use dbscan_core::{Clustering, DbscanParams, NOISE};
+pub use dbscan_core::{
+    Clustering, DbscanParams, DbscanPool, MAX_THREADS, NOISE, THREADS_FROM, dbscan_threads,
+};
 pub use dynamic::{DistanceMode, DynamicClustering, DynamicDbscanParams, dynamic_dbscan};
 pub use dynamic_node::DynamicDbscan;
-pub use node::Dbscan;
+pub use node::{Dbscan, DbscanConfig};
 
 runtime_sdk::export_nodes!(node::Dbscan, dynamic_node::DynamicDbscan);
 

@@ -1,10 +1,56 @@
 //! Thin adapter from [`dbscan`](crate::dbscan::dbscan) to the node ABI.
 
-use crate::dbscan::{DbscanParams, dbscan};
+use crate::dbscan::DbscanParams;
+use dbscan_core::{DbscanPool, MAX_THREADS};
 use runtime_sdk::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The `dbscan` node's config: [`DbscanParams`] and the thread count. The keys are
+/// spelt out rather than `#[serde(flatten)]`: serde ignores `deny_unknown_fields` under
+/// `flatten` and loses the key path of errors, and a misspelt key must be an error.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DbscanConfig {
+    pub eps: f32,
+    pub min_pts: usize,
+    pub z_scale: f32,
+    /// Threads per frame from `dbscan_core::THREADS_FROM` points on: 0 = one per core,
+    /// 1 (default) = none, at most [`MAX_THREADS`].
+    pub threads: usize,
+}
+
+impl Default for DbscanConfig {
+    fn default() -> Self {
+        DbscanConfig::from(DbscanParams::default())
+    }
+}
+
+impl From<DbscanParams> for DbscanConfig {
+    /// One thread.
+    fn from(p: DbscanParams) -> Self {
+        DbscanConfig {
+            eps: p.eps,
+            min_pts: p.min_pts,
+            z_scale: p.z_scale,
+            threads: 1,
+        }
+    }
+}
+
+impl DbscanConfig {
+    pub fn params(&self) -> DbscanParams {
+        DbscanParams {
+            eps: self.eps,
+            min_pts: self.min_pts,
+            z_scale: self.z_scale,
+        }
+    }
+}
 
 pub struct Dbscan {
     params: DbscanParams,
+    /// Built once here, not per frame (starting threads costs more than a small frame).
+    pool: DbscanPool,
     /// Reused between frames: positions only, in the cloud's order.
     positions: Vec<[f32; 3]>,
 }
@@ -40,7 +86,10 @@ pub(crate) fn clustered(
 impl Dbscan {
     /// One frame: the cloud with a label per point (what `on_input` sends).
     pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        let clustering = dbscan(positions_of(&mut self.positions, &cloud), &self.params)
+        let points = positions_of(&mut self.positions, &cloud);
+        let clustering = self
+            .pool
+            .dbscan(points, &self.params)
             .map_err(NodeError::new)?;
         clustered(
             cloud,
@@ -52,7 +101,7 @@ impl Dbscan {
 }
 
 impl Node for Dbscan {
-    type Config = DbscanParams;
+    type Config = DbscanConfig;
     const KIND: &'static str = "dbscan";
     const DESCRIPTION: &'static str =
         "exact DBSCAN (scikit-learn labelling): a cluster label per point, -1 = noise";
@@ -77,15 +126,27 @@ impl Node for Dbscan {
                 "z_scale",
                 "z is multiplied by this before distances (< 1 merges vertically); > 0",
             ),
+            (
+                "threads",
+                "threads per frame for clouds of 20 000 points or more (same labels); 0 = all cores, 1 = none; <= 256",
+            ),
         ]
     }
-    fn validate(config: &DbscanParams) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
+    fn validate(config: &DbscanConfig) -> Result<(), NodeError> {
+        config.params().validate().map_err(NodeError::new)?;
+        if config.threads > MAX_THREADS {
+            return Err(NodeError::new(format!(
+                "config.threads: at most {MAX_THREADS} (got {}); 0 = all cores",
+                config.threads
+            )));
+        }
+        Ok(())
     }
-    fn new(config: DbscanParams) -> Result<Self, NodeError> {
+    fn new(config: DbscanConfig) -> Result<Self, NodeError> {
         Self::validate(&config)?;
         Ok(Dbscan {
-            params: config,
+            params: config.params(),
+            pool: DbscanPool::new(config.threads).map_err(NodeError::new)?,
             positions: Vec::new(),
         })
     }

@@ -52,3 +52,61 @@ fn crossover() {
         );
     }
 }
+
+/// Median of `run` over as many runs as fit in about 0.5 s (at least 5).
+fn median_of(mut run: impl FnMut()) -> Duration {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < 5 || (start.elapsed() < Duration::from_millis(500) && times.len() < 10_000)
+    {
+        let t0 = Instant::now();
+        run();
+        times.push(t0.elapsed());
+    }
+    times.sort();
+    times[times.len() / 2]
+}
+
+/// Where 2 threads start to beat 1 (`threads::THREADS_FROM`), and what building a pool
+/// costs (why `dbscan_threads` keeps its pools).
+/// `cargo test --release -p dbscan-core --lib threads_crossover -- --ignored --nocapture`
+#[test]
+#[ignore = "a measurement; run with --ignored --nocapture"]
+fn threads_crossover() {
+    let build = median_of(|| {
+        std::hint::black_box(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .expect("pool"),
+        );
+    });
+    println!(
+        "building a 2-thread pool: {:.1} µs",
+        build.as_secs_f64() * 1e6
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("pool");
+    let p = DbscanParams::default();
+    println!("| input | points | 1 thread µs | 2 threads µs |\n|---|---:|---:|---:|");
+    for n in [2_000, 5_000, 10_000, 20_000, 50_000, 100_000] {
+        for (name, points) in [
+            ("scene", scenes::scene(n, 7)),
+            ("blobs", scenes::blobs(n, 7)),
+        ] {
+            let one = median_of(|| {
+                std::hint::black_box(dbscan_with(&points, &p, Search::Grid).expect("valid"));
+            });
+            let two = median_of(|| {
+                std::hint::black_box(
+                    pool.install(|| crate::dbscan::dbscan_parallel(&points, &p))
+                        .expect("valid"),
+                );
+            });
+            let us = |d: Duration| d.as_secs_f64() * 1e6;
+            println!("| {name} | {n} | {:.0} | {:.0} |", us(one), us(two));
+        }
+    }
+}
