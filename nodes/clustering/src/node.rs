@@ -128,7 +128,7 @@ impl Node for Dbscan {
             ),
             (
                 "threads",
-                "threads per frame for clouds of 20 000 points or more (same labels); 0 = all cores, 1 = none; <= 256",
+                "threads per frame for clouds of 50 000 points or more (same labels); 0 = all cores, 1 = none; <= 256",
             ),
         ]
     }

@@ -13,9 +13,11 @@ use std::sync::{Arc, Mutex};
 pub const MAX_THREADS: usize = 256;
 
 /// Below this many points threads are not used: handing the phases to a pool costs
-/// tens of µs and the sequential parts (sort, numbering) stay, so 2 threads start to
-/// gain around here (measured: the `threads_crossover` test, nodes/clustering/README.md).
-pub const THREADS_FROM: usize = 20_000;
+/// tens of µs and the sequential parts (sort, numbering) stay. Provisional: in the
+/// `threads_crossover` test 2 threads led from here on in one run and were behind at
+/// 20 000, but both runs were on a machine whose cores were busy with other builds
+/// (nodes/clustering/README.md, "Threads").
+pub const THREADS_FROM: usize = 50_000;
 
 /// A thread pool for [`DbscanPool::dbscan`]: build it once (spawning the threads costs
 /// far more than a small frame's clustering) and reuse it for every call.

@@ -91,7 +91,7 @@ fn threads_crossover() {
         .expect("pool");
     let p = DbscanParams::default();
     println!("| input | points | 1 thread µs | 2 threads µs |\n|---|---:|---:|---:|");
-    for n in [2_000, 5_000, 10_000, 20_000, 50_000, 100_000] {
+    for n in [5_000, 20_000, 50_000, 100_000, 200_000] {
         for (name, points) in [
             ("scene", scenes::scene(n, 7)),
             ("blobs", scenes::blobs(n, 7)),
