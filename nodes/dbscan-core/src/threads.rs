@@ -13,10 +13,10 @@ use std::sync::{Arc, Mutex};
 pub const MAX_THREADS: usize = 256;
 
 /// Below this many points threads are not used: handing the phases to a pool costs
-/// tens of µs and the sequential parts (sort, numbering) stay. Provisional: in the
-/// `threads_crossover` test 2 threads led from here on in one run and were behind at
-/// 20 000, but both runs were on a machine whose cores were busy with other builds
-/// (nodes/clustering/README.md, "Threads").
+/// tens of µs and the sequential parts (sort, numbering) stay. Measured on the idle
+/// 2-core machine (`threads_crossover`): 2 threads lose at 5 000 points, break even on
+/// blobs at 20 000 and win on both scenes from 50 000 (nodes/clustering/README.md,
+/// "Threads").
 pub const THREADS_FROM: usize = 50_000;
 
 /// A thread pool for [`DbscanPool::dbscan`]: build it once (spawning the threads costs
