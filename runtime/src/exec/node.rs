@@ -1,0 +1,312 @@
+//! A node's thread: calls into its plugin instance, publishes what it emits, applies its
+//! restart policy, and ends its outputs when it is done.
+
+//! Running a plan: one Zenoh session, one thread per node, a bounded queue per input,
+//! end-of-stream through the graph, statistics at the end.
+
+use super::{Control, Item, OutputPort};
+use crate::check::PlannedNode;
+use crate::envelope::{self, Envelope};
+use crate::graph::RestartPolicy;
+use crate::plugin::{Failure, Instance};
+use crate::stats::NodeStats;
+use crossbeam_channel::{Receiver, Select};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+
+/// What a node thread needs to know about its node.
+pub(super) struct NodeInfo {
+    pub(super) kind: String,
+    pub(super) restart: RestartPolicy,
+    pub(super) max_restarts: u32,
+    pub(super) config: serde_json::Value,
+    /// Port index and name of each wired input, in receiver order.
+    pub(super) inputs: Vec<(u32, String)>,
+}
+
+impl NodeInfo {
+    pub(super) fn of(node: &PlannedNode) -> NodeInfo {
+        NodeInfo {
+            kind: node.kind.name.clone(),
+            restart: node.spec.restart,
+            max_restarts: node.spec.max_restarts,
+            config: node.spec.config.clone(),
+            inputs: node
+                .inputs
+                .iter()
+                .map(|i| (i.port_index as u32, i.port.name.clone()))
+                .collect(),
+        }
+    }
+}
+
+pub(super) struct NodeCtx {
+    /// This node's liveliness token (distributed runs): dropped when the thread ends,
+    /// which tells remote upstreams that this node has finished.
+    pub(super) _token: Option<zenoh::liveliness::LivelinessToken>,
+    pub(super) id: String,
+    /// Time spent publishing during the current call: not the node's processing time.
+    pub(super) emit_time: std::cell::Cell<Duration>,
+    pub(super) node: NodeInfo,
+    pub(super) outputs: Vec<OutputPort>,
+    pub(super) stats: Arc<NodeStats>,
+    pub(super) control: Arc<Control>,
+}
+
+impl NodeCtx {
+    pub(super) fn emit(&self, port: u32, data: &[u8]) -> bool {
+        let Some(out) = self.outputs.get(port as usize) else {
+            return false;
+        };
+        let t0 = Instant::now();
+        if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
+            self.collect_metrics(data);
+        }
+        let in_shm = out.shm.as_ref().and_then(|pool| {
+            pool.message(envelope::data_len(&out.schema, data.len()), |buf| {
+                envelope::write_data(buf, &out.schema, out.version, data)
+            })
+        });
+        let ok = match in_shm {
+            Some(message) => out.publisher.put(message).wait().is_ok(),
+            None => out
+                .publisher
+                .put(envelope::data(&out.schema, out.version, data))
+                .wait()
+                .is_ok(),
+        };
+        if ok {
+            self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
+        }
+        self.emit_time.set(self.emit_time.get() + t0.elapsed());
+        ok
+    }
+
+    /// Keep a copy of a node's figures for the end-of-run comparison (they also go out on
+    /// the link as usual). The SDK has already checked the schema, so a decode error
+    /// means a foreign encoder: warn, and the comparison will lack this node's figures.
+    pub(super) fn collect_metrics(&self, data: &[u8]) {
+        match schemas::decode::<schemas::Metrics>(data) {
+            Ok(m) => self
+                .control
+                .metrics
+                .lock()
+                .unwrap()
+                .push((self.id.clone(), m)),
+            Err(e) => tracing::warn!("node `{}` sent Metrics that do not decode: {e}", self.id),
+        }
+    }
+
+    /// Record one call's processing time, excluding what its outputs spent in Zenoh.
+    pub(super) fn record_since(&self, t0: Instant) {
+        self.stats
+            .record(t0.elapsed().saturating_sub(self.emit_time.take()));
+    }
+
+    pub(super) fn end_of_stream(&self) {
+        for out in &self.outputs {
+            if let Err(e) = out.publisher.put(envelope::end_of_stream()).wait() {
+                tracing::info!("node `{}`: cannot send end of stream: {e}", self.id);
+            }
+        }
+    }
+
+    /// A call failed: restart the node or fail it. Returns the instance to go on with.
+    pub(super) fn on_failure(
+        &self,
+        inst: Instance,
+        what: &str,
+        failure: Failure,
+    ) -> Option<Instance> {
+        self.stats.errors.fetch_add(1, Ordering::Relaxed);
+        let msg = format!(
+            "node `{}` ({}) failed {what}: {failure}",
+            self.id, self.node.kind
+        );
+        let restarts = self.stats.restarts.load(Ordering::Relaxed);
+        if self.node.restart == RestartPolicy::Restart && restarts < self.node.max_restarts as u64 {
+            tracing::info!(
+                "{msg}; restarting it (restart {} of at most {})",
+                restarts + 1,
+                self.node.max_restarts
+            );
+            let kind = inst.kind.clone();
+            drop(inst);
+            match Instance::create(&kind, &self.node.config) {
+                Ok(new) => {
+                    self.stats.restarts.fetch_add(1, Ordering::Relaxed);
+                    return Some(new);
+                }
+                Err(e) => {
+                    self.control.fail(format!(
+                        "node `{}` ({}) could not be restarted: {e}",
+                        self.id, self.node.kind
+                    ));
+                    return None;
+                }
+            }
+        }
+        let why = if self.node.restart == RestartPolicy::Restart {
+            " (no restarts left)"
+        } else {
+            ""
+        };
+        tracing::error!("{msg}{why}; stopping the graph");
+        self.control.fail(msg);
+        None
+    }
+
+    pub(super) fn run_source(self, inst: Instance, period: Option<Duration>) {
+        let mut inst = Some(inst);
+        let mut due = Instant::now();
+        while !self.control.stop.load(Ordering::SeqCst) {
+            let Some(node) = inst.as_mut() else { break };
+            if let Some(p) = period {
+                if !sleep_until(due, &self.control.stop) {
+                    break;
+                }
+                // Never burst to catch up after a stall: keep at most one period of slack.
+                due = (due + p).max(Instant::now() - p);
+            }
+            let t0 = Instant::now();
+            let result = node.next(&mut |port, data| self.emit(port, data));
+            self.record_since(t0);
+            match result {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(f) => {
+                    let n = self.stats.calls();
+                    inst = self.on_failure(
+                        inst.take().unwrap(),
+                        &format!("producing message #{n}"),
+                        f,
+                    );
+                }
+            }
+        }
+        self.finish(inst);
+    }
+
+    pub(super) fn run_node(self, inst: Instance, rxs: Vec<Receiver<Item>>) {
+        let mut inst = Some(inst);
+        let mut select = Select::new();
+        for rx in &rxs {
+            select.recv(rx);
+        }
+        let mut open = rxs.len();
+        let mut warned_undecodable = vec![false; rxs.len()];
+        while open > 0 {
+            let op = wait_ready(&mut select);
+            let i = op.index();
+            let item = op.recv(&rxs[i]);
+            let bytes = match item {
+                Ok(Item::Data(bytes)) => bytes,
+                Ok(Item::EndOfStream) | Err(_) => {
+                    select.remove(i);
+                    open -= 1;
+                    continue;
+                }
+            };
+            let Some(node) = inst.as_mut() else {
+                // Failed for good: keep draining so that upstream is never blocked.
+                self.stats.discarded.fetch_add(1, Ordering::Relaxed);
+                continue;
+            };
+            let raw = bytes.to_bytes();
+            let Ok(Envelope::Data {
+                schema,
+                payload,
+                sent_ns,
+                ..
+            }) = envelope::decode(&raw)
+            else {
+                continue;
+            };
+            self.stats
+                .record_link(envelope::now_ns().saturating_sub(sent_ns));
+            let (port, ref port_name) = self.node.inputs[i];
+            let t0 = Instant::now();
+            let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
+            self.record_since(t0);
+            if let Err(f) = &result
+                && let Some(why) = undecodable(schema, payload)
+            {
+                // A foreign publisher's payload, not the node's fault: count it, go on.
+                self.stats.rejected.fetch_add(1, Ordering::Relaxed);
+                if !std::mem::replace(&mut warned_undecodable[i], true) {
+                    tracing::warn!(
+                        "node `{}` input `{port_name}`: rejected a message whose {schema} payload does not decode ({why}; the node said: {f}); further ones are only counted",
+                        self.id
+                    );
+                }
+                continue;
+            }
+            if let Err(f) = result {
+                let n = self.stats.calls();
+                let seq = schemas::header_of(schema, payload)
+                    .map(|h| format!(", seq {}", h.seq))
+                    .unwrap_or_default();
+                let what = format!("on message #{n} (input `{port_name}`{seq})");
+                inst = self.on_failure(inst.take().unwrap(), &what, f);
+            }
+        }
+        self.finish(inst);
+    }
+
+    pub(super) fn finish(&self, inst: Option<Instance>) {
+        if let Some(mut node) = inst
+            && let Err(f) = node.finish(&mut |p, d| self.emit(p, d))
+        {
+            let msg = format!(
+                "node `{}` ({}) failed at end of stream: {f}",
+                self.id, self.node.kind
+            );
+            tracing::error!("{msg}");
+            self.control.fail(msg);
+        }
+        self.end_of_stream();
+    }
+}
+
+/// Why a payload of a registered schema does not decode (None: it does, or the schema is
+/// not ours to check). Only asked after a node failed on it, so it costs nothing otherwise.
+pub(super) fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
+    schemas::find(schema)?;
+    schemas::header_of(schema, payload)
+        .err()
+        .map(|e| e.to_string())
+}
+
+/// Wait for an input. Spins briefly before parking: at sensor rates messages come in
+/// bursts along the graph, and waking a parked thread costs more than the hop itself.
+pub(super) fn wait_ready<'a>(select: &mut Select<'a>) -> crossbeam_channel::SelectedOperation<'a> {
+    const SPIN: Duration = Duration::from_micros(50);
+    let start = Instant::now();
+    loop {
+        if let Ok(op) = select.try_select() {
+            return op;
+        }
+        if start.elapsed() > SPIN {
+            return select.select();
+        }
+        for _ in 0..64 {
+            std::hint::spin_loop();
+        }
+    }
+}
+
+/// Sleep until `due`, waking early when `stop` is set. False when stopped.
+pub(super) fn sleep_until(due: Instant, stop: &AtomicBool) -> bool {
+    loop {
+        if stop.load(Ordering::SeqCst) {
+            return false;
+        }
+        let now = Instant::now();
+        if now >= due {
+            return true;
+        }
+        std::thread::sleep((due - now).min(Duration::from_millis(20)));
+    }
+}

@@ -1,0 +1,97 @@
+use super::links::{Wire, subscribe};
+use super::*;
+use crate::envelope::{self, Envelope};
+use crate::graph::QueuePolicy;
+use crate::plugin::PortInfo;
+
+fn port(schema: &str, version: u32) -> PortInfo {
+    PortInfo {
+        name: "in".into(),
+        schema: schema.into(),
+        version,
+        required: true,
+    }
+}
+
+fn session() -> zenoh::Session {
+    crate::transport::open(&crate::graph::ZenohSpec::default()).unwrap()
+}
+
+fn drain(rx: &Receiver<Item>) -> (usize, usize) {
+    let (mut data, mut eos) = (0, 0);
+    while let Ok(item) = rx.try_recv() {
+        match item {
+            Item::Data(_) => data += 1,
+            Item::EndOfStream => eos += 1,
+        }
+    }
+    (data, eos)
+}
+
+#[test]
+fn foreign_messages_of_another_schema_are_rejected_and_counted() {
+    let s = session();
+    let stats = Arc::new(NodeStats::new("n", "k"));
+    let (tx, rx) = crossbeam_channel::bounded(16);
+    let wire = Wire {
+        policy: QueuePolicy::Block,
+        what: "test".into(),
+        queue: (tx, rx.clone()),
+        stats: stats.clone(),
+        remote: None,
+    };
+    let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), wire).unwrap();
+    s.put("t1/a/b", envelope::data("PointCloud", 1, b"x"))
+        .wait()
+        .unwrap();
+    s.put("t1/a/b", envelope::data("Tracks", 1, b"x"))
+        .wait()
+        .unwrap();
+    s.put("t1/a/b", envelope::data("PointCloud", 2, b"x"))
+        .wait()
+        .unwrap();
+    s.put("t1/a/b", b"not an envelope".to_vec()).wait().unwrap();
+    s.put("t1/a/b", envelope::end_of_stream()).wait().unwrap();
+    assert_eq!(drain(&rx), (1, 1));
+    assert_eq!(stats.rejected.load(Ordering::Relaxed), 3);
+}
+
+#[test]
+fn drop_oldest_keeps_the_newest_and_counts_drops() {
+    let s = session();
+    let stats = Arc::new(NodeStats::new("n", "k"));
+    let (tx, rx) = crossbeam_channel::bounded(2);
+    let wire = Wire {
+        policy: QueuePolicy::DropOldest,
+        what: "test".into(),
+        queue: (tx, rx.clone()),
+        stats: stats.clone(),
+        remote: None,
+    };
+    let _sub = subscribe(&s, "t2/a/b", port("any", 0), wire).unwrap();
+    for i in 0..5u8 {
+        s.put("t2/a/b", envelope::data("Custom", 1, &[i]))
+            .wait()
+            .unwrap();
+    }
+    assert_eq!(stats.drops.load(Ordering::Relaxed), 3);
+    let kept: Vec<u8> = rx
+        .try_iter()
+        .map(|item| match item {
+            Item::Data(z) => match envelope::decode(&z.to_bytes()).unwrap() {
+                Envelope::Data { payload, .. } => payload[0],
+                _ => unreachable!(),
+            },
+            Item::EndOfStream => 255,
+        })
+        .collect();
+    assert_eq!(kept, vec![3, 4]);
+}
+
+#[test]
+fn speed_parses() {
+    assert_eq!("max".parse::<Speed>().unwrap(), Speed::Max);
+    assert_eq!("2x".parse::<Speed>().unwrap(), Speed::Factor(2.0));
+    assert!("fast".parse::<Speed>().unwrap_err().contains("fast"));
+    assert!("0".parse::<Speed>().is_err());
+}
