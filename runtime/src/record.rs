@@ -19,7 +19,7 @@
 //! out, a node failed, or Ctrl-C stopped it; only a second Ctrl-C (abort) leaves it without
 //! a summary (`mcap-source` still replays what it can read of such a file).
 
-use crate::check::Plan;
+use crate::check::{Plan, suggest};
 use crate::envelope::{self, Envelope};
 use crate::exec::Tap;
 use crossbeam_channel::{Receiver, Sender};
@@ -54,15 +54,6 @@ pub struct Link {
     pub key: String,
     pub schema: String,
     pub version: u32,
-}
-
-fn suggest<'a>(word: &str, options: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    options
-        .into_iter()
-        .map(|o| (strsim::damerau_levenshtein(word, o), o))
-        .filter(|(d, o)| *d < word.len() && *d <= 1.max(o.len() / 3))
-        .min()
-        .map(|(_, o)| o)
 }
 
 fn recordable(schema: &str, version: u32, format: Format) -> Result<(), String> {
