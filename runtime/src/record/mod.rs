@@ -19,14 +19,16 @@
 //! out, a node failed, or Ctrl-C stopped it; only a second Ctrl-C (abort) leaves it without
 //! a summary (`mcap-source` still replays what it can read of such a file).
 
+mod report;
+mod writing;
+
+pub use report::{ChannelReport, Report};
+use writing::{Writing, add_channels, open_writer, write_info};
+
 use crate::check::{Plan, suggest};
-use crate::envelope::{self, Envelope};
 use crate::exec::Tap;
-use crossbeam_channel::{Receiver, Sender};
-use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
-use std::path::{Path, PathBuf};
+use crossbeam_channel::Sender;
+use std::path::Path;
 
 /// Metadata keys of every channel (`mcap-source` reads the first two).
 pub const SCHEMA_KEY: &str = "runtime.schema";
@@ -172,190 +174,11 @@ enum Item {
     Stop,
 }
 
-/// What was recorded on one link.
-#[derive(Clone, Debug, Default)]
-pub struct ChannelReport {
-    pub topic: String,
-    pub schema: String,
-    pub messages: u64,
-    /// Message bytes written (JSON or CDR).
-    pub bytes: u64,
-}
-
-pub struct Report {
-    pub path: PathBuf,
-    pub channels: Vec<ChannelReport>,
-    pub file_bytes: u64,
-    /// Messages of another schema than the link's (foreign publishers) or that did not
-    /// decode: not written.
-    pub rejected: u64,
-}
-
-impl Report {
-    pub fn messages(&self) -> u64 {
-        self.channels.iter().map(|c| c.messages).sum()
-    }
-
-    pub fn table(&self) -> String {
-        let total = self.messages();
-        let mut out = format!(
-            "recorded {} ({}, {} channels, {total} messages)\n",
-            self.path.display(),
-            human(self.file_bytes),
-            self.channels.len()
-        );
-        let width = self
-            .channels
-            .iter()
-            .map(|c| c.topic.len())
-            .max()
-            .unwrap_or(0);
-        for c in &self.channels {
-            out += &format!(
-                "  {:<width$}  {:>8} messages  {:>10}  {}\n",
-                c.topic,
-                c.messages,
-                human(c.bytes),
-                c.schema
-            );
-        }
-        if self.rejected > 0 {
-            out += &format!(
-                "  {} messages not recorded (another schema than the link's, or undecodable)\n",
-                self.rejected
-            );
-        }
-        out
-    }
-}
-
-fn human(bytes: u64) -> String {
-    match bytes {
-        b if b < 1024 => format!("{b} B"),
-        b if b < 1024 * 1024 => format!("{:.1} KiB", b as f64 / 1024.0),
-        b => format!("{:.1} MiB", b as f64 / (1024.0 * 1024.0)),
-    }
-}
-
 /// The writer thread and the sender its taps use.
 pub struct Recorder {
     tx: Sender<Item>,
     links: Vec<Link>,
     thread: std::thread::JoinHandle<Result<Report, String>>,
-}
-
-struct Writing {
-    writer: mcap::Writer<BufWriter<File>>,
-    path: PathBuf,
-    links: Vec<Link>,
-    ids: Vec<u16>,
-    format: Format,
-    reports: Vec<ChannelReport>,
-    rejected: u64,
-    warned: bool,
-    /// The first write error; later messages are drained, not written.
-    failed: Option<String>,
-}
-
-impl Writing {
-    fn warn_once(&mut self, msg: String) {
-        self.rejected += 1;
-        if !self.warned {
-            self.warned = true;
-            tracing::warn!("record: {msg} (further ones are only counted)");
-        }
-    }
-
-    fn on_message(&mut self, i: usize, bytes: &[u8]) {
-        let link = &self.links[i];
-        let (schema, version, payload) = match envelope::decode(bytes) {
-            Ok(Envelope::Data {
-                schema,
-                version,
-                payload,
-                ..
-            }) => (schema, version, payload),
-            Ok(Envelope::EndOfStream) => return,
-            Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
-        };
-        if schema != link.schema || version != link.version {
-            let msg = format!(
-                "`{}` carried {schema}@v{version}, not {}@v{}",
-                link.topic, link.schema, link.version
-            );
-            return self.warn_once(msg);
-        }
-        let decoded = schemas::header_of(schema, payload)
-            .map_err(|e| e.to_string())
-            .and_then(|h| match self.format {
-                Format::Json => schemas::to_json_text(schema, version, payload)
-                    .map(|json| (h, json.into_bytes()))
-                    .map_err(|e| e.to_string()),
-                Format::Ros2 => {
-                    ros2_msgs::bag::to_cdr(schema, version, payload).map(|cdr| (h, cdr))
-                }
-            });
-        let (header, data) = match decoded {
-            Ok(x) => x,
-            Err(e) => return self.warn_once(format!("`{}`: {e}", link.topic)),
-        };
-        if self.failed.is_some() {
-            return;
-        }
-        let h = mcap::records::MessageHeader {
-            channel_id: self.ids[i],
-            sequence: header.seq as u32,
-            log_time: header.stamp_ns,
-            publish_time: header.stamp_ns,
-        };
-        match self.writer.write_to_known_channel(&h, &data) {
-            Ok(()) => {
-                self.reports[i].messages += 1;
-                self.reports[i].bytes += data.len() as u64;
-            }
-            Err(e) => {
-                let msg = format!("cannot write {}: {}", self.path.display(), mcap_error(&e));
-                tracing::error!("record: {msg}; the rest of the run is not recorded");
-                self.failed = Some(msg);
-            }
-        }
-    }
-
-    fn run(mut self, rx: Receiver<Item>) -> Result<Report, String> {
-        while let Ok(item) = rx.recv() {
-            match item {
-                Item::Data(i, bytes) => self.on_message(i, &bytes),
-                Item::Stop => break,
-            }
-        }
-        let finished = self.writer.finish().map_err(|e| mcap_error(&e));
-        let close = finished.and_then(|_| {
-            let file = self
-                .writer
-                .into_inner()
-                .into_inner()
-                .map_err(|e| e.error().to_string())?;
-            file.sync_all().map_err(|e| e.to_string())
-        });
-        if let Some(msg) = self.failed {
-            return Err(msg);
-        }
-        close.map_err(|e| format!("cannot finish {}: {e}", self.path.display()))?;
-        let file_bytes = std::fs::metadata(&self.path).map(|m| m.len()).unwrap_or(0);
-        Ok(Report {
-            path: self.path,
-            channels: self.reports,
-            file_bytes,
-            rejected: self.rejected,
-        })
-    }
-}
-
-fn mcap_error(e: &mcap::McapError) -> String {
-    match e {
-        mcap::McapError::Io(io) => io.to_string(),
-        other => other.to_string(),
-    }
 }
 
 impl Recorder {
@@ -372,79 +195,9 @@ impl Recorder {
             std::fs::create_dir_all(dir)
                 .map_err(|e| what(&format!("cannot create the folder {}: {e}", dir.display())))?;
         }
-        let file = File::create(path).map_err(|e| what(&format!("cannot create the file: {e}")))?;
-        let options = mcap::WriteOptions::new()
-            .compression(None)
-            .chunk_size(Some(CHUNK_SIZE))
-            .profile(match format {
-                Format::Json => "",
-                Format::Ros2 => ros2_msgs::bag::PROFILE,
-            });
-        let mut writer = options
-            .create(BufWriter::new(file))
-            .map_err(|e| what(&mcap_error(&e)))?;
-        let mut info = BTreeMap::new();
-        info.insert("graph".to_string(), plan.graph.graph.name.clone());
-        info.insert("graph_file".to_string(), graph_file.display().to_string());
-        info.insert(
-            "links".to_string(),
-            links
-                .iter()
-                .map(|l| l.topic.as_str())
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        info.insert(
-            "runtime_version".to_string(),
-            env!("CARGO_PKG_VERSION").to_string(),
-        );
-        writer
-            .write_metadata(&mcap::records::Metadata {
-                name: "runtime".into(),
-                metadata: info,
-            })
-            .map_err(|e| what(&mcap_error(&e)))?;
-        let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
-        let mut ros_schema_ids = BTreeMap::new();
-        let mut ids = Vec::new();
-        for l in &links {
-            if format == Format::Ros2 {
-                // Only the Zenoh key: the channel's schema is the ROS type, not ours.
-                let meta = BTreeMap::from([(KEY_KEY.to_string(), l.key.clone())]);
-                let id = ros2_msgs::bag::add_channel(
-                    &mut writer,
-                    &mut ros_schema_ids,
-                    &l.topic,
-                    &l.schema,
-                    &meta,
-                )
-                .map_err(|e| what(&e))?;
-                ids.push(id);
-                continue;
-            }
-            let schema_id = match schema_ids.get(&l.schema) {
-                Some(&id) => id,
-                None => {
-                    let body = schemas::json_schema(&l.schema).unwrap_or_else(
-                        || serde_json::json!({ "type": "object", "title": l.schema }),
-                    );
-                    let id = writer
-                        .add_schema(&l.schema, "jsonschema", body.to_string().as_bytes())
-                        .map_err(|e| what(&mcap_error(&e)))?;
-                    schema_ids.insert(l.schema.clone(), id);
-                    id
-                }
-            };
-            let mut meta = BTreeMap::new();
-            meta.insert(SCHEMA_KEY.to_string(), l.schema.clone());
-            meta.insert(VERSION_KEY.to_string(), l.version.to_string());
-            meta.insert(KEY_KEY.to_string(), l.key.clone());
-            ids.push(
-                writer
-                    .add_channel(schema_id, &l.topic, "json", &meta)
-                    .map_err(|e| what(&mcap_error(&e)))?,
-            );
-        }
+        let mut writer = open_writer(path, format).map_err(|e| what(&e))?;
+        write_info(&mut writer, plan, graph_file, &links).map_err(|e| what(&e))?;
+        let ids = add_channels(&mut writer, &links, format).map_err(|e| what(&e))?;
         let reports = links
             .iter()
             .map(|l| ChannelReport {
