@@ -1,5 +1,6 @@
 //! The dataset's CSV format: one row per cluster, the columns of [`header`].
 
+pub use runtime_sdk::dataset::quoted;
 use runtime_sdk::schemas::{FeatureSet, N_FEATURES};
 use std::fmt::Write as _;
 
@@ -54,13 +55,4 @@ pub fn line(row: &Row<'_>) -> String {
         let _ = write!(s, ",{v}");
     }
     s
-}
-
-/// RFC 4180 quoting, only when needed: scenario names are free text in recordings.
-pub fn quoted(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", field.replace('"', "\"\""))
-    } else {
-        field.to_string()
-    }
 }

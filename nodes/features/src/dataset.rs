@@ -4,43 +4,29 @@
 use crate::config::FeatureDatasetConfig;
 use crate::csv::{self, Row};
 use crate::labels::{NOISE, class_label, majorities};
-use runtime_sdk::NodeError;
+use runtime_sdk::dataset::{LabelledCsv, check_aligned, create_file, majority_of};
 use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, FeatureSet, GroundTruth};
-use runtime_sdk::truth::{ClusterFrame, ClusterJoin, LabelTally};
+use runtime_sdk::truth::{ClusterFrame, LabelTally};
+use runtime_sdk::{Input, NodeError};
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
 
 pub struct Dataset<W: Write> {
-    writer: W,
-    /// How errors and the summary name the output (the path as configured).
-    name: String,
-    join: ClusterJoin<ClusterFeatures>,
+    /// The file (named as configured), the seq join and the tally.
+    out: LabelledCsv<ClusterFeatures, W>,
     label_distance: f32,
     /// The feature set of the header once written: the first frame's (the paper's if
     /// the stream ends without one). A later frame of another set is an error, not a
     /// file whose columns lie.
     header: Option<FeatureSet>,
-    pub tally: LabelTally,
 }
 
 impl Dataset<BufWriter<File>> {
-    /// Creates the file (and its parent directories) and writes the header.
+    /// Creates the file (and its parent directories); the header follows with the first frame.
     pub fn create(config: &FeatureDatasetConfig) -> Result<Self, NodeError> {
         config.check()?;
-        let path = Path::new(&config.path);
-        let fail = |e: std::io::Error| {
-            NodeError::new(format!(
-                "config.path: cannot create {}: {e}",
-                path.display()
-            ))
-        };
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(fail)?;
-        }
-        let file = File::create(path).map_err(fail)?;
         let mut dataset = Dataset::new(
-            BufWriter::new(file),
+            create_file(&config.path)?,
             config.path.clone(),
             config.max_pending,
         )?;
@@ -53,36 +39,41 @@ impl<W: Write> Dataset<W> {
     /// The header is written with the first frame, whose feature set it names.
     pub fn new(writer: W, name: String, max_pending: usize) -> Result<Self, NodeError> {
         Ok(Dataset {
-            writer,
-            name,
-            join: ClusterJoin::new(max_pending),
+            out: LabelledCsv::new(writer, name, max_pending, ["noise", "drone", "human"]),
             label_distance: 0.6,
             header: None,
-            tally: LabelTally::default(),
         })
     }
 
     pub fn push_features(&mut self, m: ClusterFeatures) -> Result<(), NodeError> {
-        let frame = self.join.push_items(m);
+        let frame = self.out.push_items(m);
         self.write_frame(frame)
     }
     pub fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
-        let frame = self.join.push_clusters(m);
+        let frame = self.out.push_clusters(m);
         self.write_frame(frame)
     }
     pub fn push_truth(&mut self, m: GroundTruth) -> Result<(), NodeError> {
-        let frame = self.join.push_truth(m);
+        let frame = self.out.push_truth(m);
+        self.write_frame(frame)
+    }
+    /// An input of the node's ports `features`, `clusters`, `truth`.
+    pub fn push_input(&mut self, input: Input<'_>) -> Result<(), NodeError> {
+        let frame = self.out.push_input(input, "features")?;
         self.write_frame(frame)
     }
 
+    pub fn tally(&self) -> &LabelTally {
+        &self.out.tally
+    }
     pub fn evicted(&self) -> u64 {
-        self.join.evicted
+        self.out.evicted()
     }
     pub fn pending(&self) -> usize {
-        self.join.pending()
+        self.out.pending()
     }
     pub fn writer(&self) -> &W {
-        &self.writer
+        self.out.writer()
     }
 
     /// End of stream (or Ctrl-C): flushes, and returns the summary to print.
@@ -90,25 +81,15 @@ impl<W: Write> Dataset<W> {
         if self.header.is_none() {
             self.write_header(FeatureSet::Paper)?;
         }
-        self.writer.flush().map_err(|e| self.io_error(e))?;
-        Ok(self.summary())
+        self.out.finish()
     }
 
     pub fn summary(&self) -> String {
-        self.tally.summary(
-            &self.name,
-            ["noise", "drone", "human"],
-            self.join.evicted,
-            self.join.pending(),
-        )
-    }
-
-    fn io_error(&self, e: std::io::Error) -> NodeError {
-        NodeError::new(format!("cannot write {}: {e}", self.name))
+        self.out.summary()
     }
 
     fn write_header(&mut self, set: FeatureSet) -> Result<(), NodeError> {
-        writeln!(self.writer, "{}", csv::header_of(set)).map_err(|e| self.io_error(e))?;
+        self.out.line(csv::header_of(set))?;
         self.header = Some(set);
         Ok(())
     }
@@ -132,60 +113,40 @@ impl<W: Write> Dataset<W> {
                 return Err(NodeError::new(format!(
                     "seq {seq}: features of the `{}` set, but {} holds the `{}` set (one file, one set)",
                     features.feature_set.name(),
-                    self.name,
+                    self.out.name(),
                     set.name()
                 )));
             }
             Some(_) => {}
         }
-        let (n_points, n_labels) = (clusters.points.len(), clusters.labels.len());
-        if n_labels != n_points {
-            return Err(NodeError::new(format!(
-                "seq {seq}: clusters message has {n_labels} labels for {n_points} points"
-            )));
-        }
         // Objects without point labels (a Kinect's skeleton): a point is the nearest
         // object's within label_distance in x-y.
         let by_distance;
-        let point_labels = if truth.point_labels.is_empty() && n_points > 0 {
+        let point_labels = if truth.point_labels.is_empty() && !clusters.points.is_empty() {
             by_distance = nearest_object_labels(&clusters, &truth, self.label_distance);
             &by_distance
         } else {
             &truth.point_labels
         };
-        let n_truth = point_labels.len();
-        if n_truth != n_points {
-            return Err(NodeError::new(format!(
-                "seq {seq}: clusters have {n_points} points but truth has {n_truth} point_labels \
-                 (wire the truth aligned to the clustered cloud, e.g. denoise/truth)"
-            )));
-        }
+        // (Labels are checked first: a cloud of mismatched labels is named as such.)
+        check_aligned(seq, &clusters, point_labels.len(), "denoise/truth")?;
         let majority = majorities(&clusters, point_labels);
         for feature in &features.clusters {
-            let Some(m) = majority.get(&feature.cluster_id) else {
-                return Err(NodeError::new(format!(
-                    "seq {seq}: features name cluster {} which has no finite point in the clusters message",
-                    feature.cluster_id
-                )));
-            };
-            let label = class_label(&truth, m.object_id).unwrap_or_else(|| {
-                self.tally.unclassed += 1;
-                NOISE
-            });
-            let row = Row {
-                scenario: &truth.scenario,
-                seq,
-                stamp_ns: features.header.stamp_ns,
-                cluster_id: feature.cluster_id,
-                object_id: m.object_id,
-                label,
-                purity: m.purity(),
-                values: &feature.values,
-            };
-            writeln!(self.writer, "{}", csv::line(&row)).map_err(|e| self.io_error(e))?;
-            self.tally.row(label);
+            let m = majority_of(&majority, seq, "features", feature.cluster_id)?;
+            self.out.row(class_label(&truth, m.object_id), |label| {
+                csv::line(&Row {
+                    scenario: &truth.scenario,
+                    seq,
+                    stamp_ns: features.header.stamp_ns,
+                    cluster_id: feature.cluster_id,
+                    object_id: m.object_id,
+                    label,
+                    purity: m.purity(),
+                    values: &feature.values,
+                })
+            })?;
         }
-        self.tally.frames += 1;
+        self.out.tally.frames += 1;
         Ok(())
     }
 }

@@ -34,12 +34,7 @@ impl Node for FeatureDataset {
         })
     }
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        match input.port {
-            "features" => self.dataset.push_features(input.decode()?),
-            "clusters" => self.dataset.push_clusters(input.decode()?),
-            "truth" => self.dataset.push_truth(input.decode()?),
-            other => Err(NodeError::new(format!("no input port `{other}`"))),
-        }
+        self.dataset.push_input(input)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         let summary = self.dataset.finish()?;

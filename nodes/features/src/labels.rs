@@ -19,16 +19,9 @@ pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32]) -> BTreeMap<i
 /// object's class in `truth.objects`. `None` for an object of another class, or one the
 /// truth does not list: the row is still written, with label [`NOISE`], and counted.
 pub fn class_label(truth: &GroundTruth, object_id: i32) -> Option<i32> {
-    if object_id < 0 {
-        return Some(NOISE);
-    }
-    let object = truth
-        .objects
-        .iter()
-        .find(|o| i64::from(o.id) == i64::from(object_id))?;
-    match object.class {
+    runtime_sdk::truth::class_label(truth, object_id, |class| match class {
         Class::Drone => Some(DRONE),
         Class::Human => Some(HUMAN),
         _ => None,
-    }
+    })
 }

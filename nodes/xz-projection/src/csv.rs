@@ -1,6 +1,7 @@
 //! The vector dataset's CSV format: one row per cluster, the [`KEY_COLUMNS`], then the
 //! vector's values as `v0..v<width-1>`.
 
+pub use runtime_sdk::dataset::quoted;
 use std::fmt::Write as _;
 
 pub const KEY_COLUMNS: [&str; 6] = [
@@ -46,13 +47,4 @@ pub fn line(row: &Row<'_>) -> String {
         let _ = write!(s, ",{v}");
     }
     s
-}
-
-/// RFC 4180 quoting, only when needed: scenario names are free text in recordings.
-pub fn quoted(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", field.replace('"', "\"\""))
-    } else {
-        field.to_string()
-    }
 }

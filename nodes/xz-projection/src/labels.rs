@@ -22,16 +22,9 @@ pub fn majorities(clusters: &ClusteredCloud, truth_labels: &[i32]) -> BTreeMap<i
 /// object of another class or one the truth does not list: the caller writes label
 /// [`NOISE`] and counts it.
 pub fn class_label(truth: &GroundTruth, object_id: i32) -> Option<i32> {
-    if object_id < 0 {
-        return Some(NOISE);
-    }
-    let object = truth
-        .objects
-        .iter()
-        .find(|o| i64::from(o.id) == i64::from(object_id))?;
-    match object.class {
+    runtime_sdk::truth::class_label(truth, object_id, |class| match class {
         Class::Human => Some(HUMAN),
         Class::NonHuman | Class::Drone => Some(NON_HUMAN),
         _ => None,
-    }
+    })
 }

@@ -3,7 +3,7 @@
 //! object that contributed most points to each cluster.
 
 use crate::join::{insert, trim};
-use schemas::{ClusteredCloud, GroundTruth, Message, Point};
+use schemas::{Class, ClusteredCloud, GroundTruth, Message, Point};
 use std::collections::BTreeMap;
 
 /// Truth id (and dataset label) of clutter, ghosts, floor and anything not an object.
@@ -163,6 +163,24 @@ pub fn majorities(
         .collect()
 }
 
+/// The dataset label of a majority id: [`NOISE`] for noise, else `label` of the object's
+/// class in `truth.objects`. `None` for an object the truth does not list, or of a class
+/// `label` has no label for: the caller writes label [`NOISE`] and counts it.
+pub fn class_label(
+    truth: &GroundTruth,
+    object_id: i32,
+    label: impl Fn(Class) -> Option<i32>,
+) -> Option<i32> {
+    if object_id < 0 {
+        return Some(NOISE);
+    }
+    let object = truth
+        .objects
+        .iter()
+        .find(|o| i64::from(o.id) == i64::from(object_id))?;
+    label(object.class)
+}
+
 /// What a labelled-dataset sink wrote: rows per label −1, 0, 1 and how many rows had a
 /// majority object of no trained class. Shared by the feature and vector dataset sinks.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -287,6 +305,39 @@ mod tests {
         );
         // One clutter point (−3 counts as NOISE) against one of object 4: noise wins.
         assert_eq!((m[&1].object_id, m[&1].purity()), (NOISE, 0.5));
+    }
+
+    #[test]
+    fn a_class_label_is_noise_the_mapped_class_or_none() {
+        use schemas::TruthObject as Object;
+        let truth = GroundTruth {
+            objects: vec![
+                Object {
+                    id: 3,
+                    class: Class::Human,
+                    ..Default::default()
+                },
+                Object {
+                    id: 4,
+                    class: Class::Drone,
+                    ..Default::default()
+                },
+            ],
+            ..Default::default()
+        };
+        let human_only = |c: Class| (c == Class::Human).then_some(1);
+        assert_eq!(class_label(&truth, -1, human_only), Some(NOISE));
+        assert_eq!(class_label(&truth, 3, human_only), Some(1));
+        assert_eq!(
+            class_label(&truth, 4, human_only),
+            None,
+            "a class of no label"
+        );
+        assert_eq!(
+            class_label(&truth, 9, human_only),
+            None,
+            "an object not listed"
+        );
     }
 
     #[test]

@@ -38,7 +38,7 @@ fn header_and_rows_in_the_documented_format() {
     );
     assert_eq!(text(&d), want);
     assert_eq!(
-        (d.tally.rows, d.tally.frames, d.tally.balance),
+        (d.tally().rows, d.tally().frames, d.tally().balance),
         (2, 1, [0, 1, 1])
     );
 }
@@ -91,13 +91,13 @@ fn joins_in_any_arrival_order() {
     d.push_clusters(c2).unwrap();
     d.push_clusters(c1).unwrap();
     d.push_clusters(c3).unwrap();
-    assert_eq!((d.tally.frames, d.pending()), (0, 5));
+    assert_eq!((d.tally().frames, d.pending()), (0, 5));
     d.push_truth(t1).unwrap();
     d.push_features(f3).unwrap();
     d.push_features(f2).unwrap();
-    assert_eq!((d.tally.frames, d.tally.rows, d.pending()), (2, 4, 2));
+    assert_eq!((d.tally().frames, d.tally().rows, d.pending()), (2, 4, 2));
     d.push_truth(t3).unwrap();
-    assert_eq!((d.tally.frames, d.pending(), d.evicted()), (3, 0, 0));
+    assert_eq!((d.tally().frames, d.pending(), d.evicted()), (3, 0, 0));
     let written = text(&d);
     let seqs: Vec<&str> = written
         .lines()
@@ -121,11 +121,11 @@ fn buffers_are_bounded_and_evictions_counted() {
     let (_, c0, t0) = frame(0);
     d.push_clusters(c0).unwrap();
     d.push_truth(t0).unwrap();
-    assert_eq!(d.tally.frames, 0);
+    assert_eq!(d.tally().frames, 0);
     let (_, c4, t4) = frame(4);
     d.push_clusters(c4).unwrap();
     d.push_truth(t4).unwrap();
-    assert_eq!(d.tally.frames, 1);
+    assert_eq!(d.tally().frames, 1);
     let summary = d.finish().unwrap();
     assert!(
         summary.contains("evicted: 4, unmatched at end: 3"),
@@ -166,7 +166,7 @@ fn objects_of_other_classes_are_written_as_noise_and_counted() {
     d.push_clusters(c).unwrap();
     d.push_truth(truth(1, &[2], vec![object(2, Class::NonHuman)]))
         .unwrap();
-    assert_eq!((d.tally.balance, d.tally.unclassed), ([1, 0, 0], 1));
+    assert_eq!((d.tally().balance, d.tally().unclassed), ([1, 0, 0], 1));
     assert!(text(&d).ends_with("\nwalk,1,100,0,2,-1,1,0,0,0,0,0,0,1,0,1,0\n"));
     assert!(
         d.summary()

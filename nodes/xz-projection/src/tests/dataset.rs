@@ -89,7 +89,7 @@ fn rows_are_labelled_by_the_majority_object_in_any_arrival_order() {
     a.push_truth(t.clone()).unwrap();
     assert_eq!(text(&a), want);
     assert_eq!(
-        (a.tally.rows, a.tally.frames, a.tally.balance),
+        (a.tally().rows, a.tally().frames, a.tally().balance),
         (3, 1, [1, 1, 1])
     );
     let mut b = dataset(2, 10);
@@ -169,7 +169,7 @@ fn buffers_are_bounded_and_objects_of_other_classes_are_counted() {
     d.push_truth(t).unwrap();
     drop(v);
     assert_eq!(
-        (d.tally.rows, d.tally.unclassed, d.tally.balance),
+        (d.tally().rows, d.tally().unclassed, d.tally().balance),
         (3, 1, [2, 1, 0])
     );
     assert_eq!(quoted("a,b"), "\"a,b\"");
