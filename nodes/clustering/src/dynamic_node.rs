@@ -1,39 +1,21 @@
 //! Thin adapter from [`dynamic_dbscan`](crate::dynamic::dynamic_dbscan) to the node ABI.
 
 use crate::dynamic::{DynamicDbscanParams, dynamic_dbscan};
-use runtime_sdk::prelude::*;
+use runtime_sdk::NodeError;
+use runtime_sdk::clusterer::{ClusterNode, Clusterer, Clustering};
 
-pub struct DynamicDbscan {
+/// The `dynamic-dbscan` node: the SDK's cluster node around [`DynamicClusterer`].
+pub type DynamicDbscan = ClusterNode<DynamicClusterer>;
+
+pub struct DynamicClusterer {
     params: DynamicDbscanParams,
-    /// Reused between frames: positions only, in the cloud's order.
-    positions: Vec<[f32; 3]>,
 }
 
-impl DynamicDbscan {
-    /// One frame: the cloud with a label per point and the eps finally used.
-    pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        let positions = crate::node::positions_of(&mut self.positions, &cloud);
-        let clustering = dynamic_dbscan(positions, &self.params).map_err(NodeError::new)?;
-        crate::node::clustered(
-            cloud,
-            clustering.labels,
-            clustering.n_clusters,
-            clustering.eps,
-        )
-    }
-}
-
-impl Node for DynamicDbscan {
+impl Clusterer for DynamicClusterer {
     type Config = DynamicDbscanParams;
     const KIND: &'static str = "dynamic-dbscan";
     const DESCRIPTION: &'static str = "Dynamic-DBSCAN: eps estimated per frame, raised/lowered, close clusters merged; -1 = noise";
 
-    fn inputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud")]
-    }
-    fn outputs() -> Vec<Port> {
-        vec![Port::of::<ClusteredCloud>("clusters")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
             (
@@ -96,14 +78,15 @@ impl Node for DynamicDbscan {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: DynamicDbscanParams) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
-        Ok(DynamicDbscan {
-            params: config,
-            positions: Vec::new(),
-        })
+        Ok(DynamicClusterer { params: config })
     }
-    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let clustered = self.cluster(input.decode()?)?;
-        out.send("clusters", &clustered)
+    /// One frame: a label per point and the eps finally used.
+    fn cluster(&mut self, positions: &[[f32; 3]], _seq: u64) -> Result<Clustering, NodeError> {
+        let clustering = dynamic_dbscan(positions, &self.params).map_err(NodeError::new)?;
+        Ok(Clustering {
+            labels: clustering.labels,
+            n_clusters: clustering.n_clusters,
+            eps: clustering.eps,
+        })
     }
 }

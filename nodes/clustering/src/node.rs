@@ -1,8 +1,10 @@
-//! Thin adapter from [`dbscan`](crate::dbscan::dbscan) to the node ABI.
+//! Thin adapter from [`dbscan`](crate::dbscan::dbscan) to the node ABI, through the
+//! SDK's [`ClusterNode`].
 
 use crate::dbscan::DbscanParams;
 use dbscan_core::{DbscanPool, MAX_THREADS};
-use runtime_sdk::prelude::*;
+use runtime_sdk::NodeError;
+use runtime_sdk::clusterer::{ClusterNode, Clusterer, Clustering};
 use serde::{Deserialize, Serialize};
 
 /// The `dbscan` node's config: [`DbscanParams`] and the thread count. The keys are
@@ -47,71 +49,21 @@ impl DbscanConfig {
     }
 }
 
-pub struct Dbscan {
+/// The `dbscan` node: the SDK's cluster node around [`DbscanClusterer`].
+pub type Dbscan = ClusterNode<DbscanClusterer>;
+
+pub struct DbscanClusterer {
     params: DbscanParams,
     /// Built once here, not per frame (starting threads costs more than a small frame).
     pool: DbscanPool,
-    /// Reused between frames: positions only, in the cloud's order.
-    positions: Vec<[f32; 3]>,
 }
 
-/// Copy a cloud's positions into `buffer` (reused between frames, in the cloud's order).
-pub(crate) fn positions_of<'a>(
-    buffer: &'a mut Vec<[f32; 3]>,
-    cloud: &PointCloud,
-) -> &'a [[f32; 3]] {
-    buffer.clear();
-    buffer.extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
-    buffer
-}
-
-/// The output message: the cloud with its labels and the eps that produced them.
-pub(crate) fn clustered(
-    cloud: PointCloud,
-    labels: Vec<i32>,
-    n_clusters: usize,
-    eps: f32,
-) -> Result<ClusteredCloud, NodeError> {
-    let n = u32::try_from(n_clusters)
-        .map_err(|_| NodeError::new(format!("{n_clusters} clusters do not fit the message")))?;
-    Ok(ClusteredCloud {
-        header: cloud.header,
-        points: cloud.points,
-        labels,
-        n_clusters: n,
-        eps,
-    })
-}
-
-impl Dbscan {
-    /// One frame: the cloud with a label per point (what `on_input` sends).
-    pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        let points = positions_of(&mut self.positions, &cloud);
-        let clustering = self
-            .pool
-            .dbscan(points, &self.params)
-            .map_err(NodeError::new)?;
-        clustered(
-            cloud,
-            clustering.labels,
-            clustering.n_clusters,
-            self.params.eps,
-        )
-    }
-}
-
-impl Node for Dbscan {
+impl Clusterer for DbscanClusterer {
     type Config = DbscanConfig;
     const KIND: &'static str = "dbscan";
     const DESCRIPTION: &'static str =
         "exact DBSCAN (scikit-learn labelling): a cluster label per point, -1 = noise";
 
-    fn inputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud")]
-    }
-    fn outputs() -> Vec<Port> {
-        vec![Port::of::<ClusteredCloud>("clusters")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
             (
@@ -143,15 +95,20 @@ impl Node for Dbscan {
         Ok(())
     }
     fn new(config: DbscanConfig) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
-        Ok(Dbscan {
+        Ok(DbscanClusterer {
             params: config.params(),
             pool: DbscanPool::new(config.threads).map_err(NodeError::new)?,
-            positions: Vec::new(),
         })
     }
-    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let clustered = self.cluster(input.decode()?)?;
-        out.send("clusters", &clustered)
+    fn cluster(&mut self, positions: &[[f32; 3]], _seq: u64) -> Result<Clustering, NodeError> {
+        let clustering = self
+            .pool
+            .dbscan(positions, &self.params)
+            .map_err(NodeError::new)?;
+        Ok(Clustering {
+            labels: clustering.labels,
+            n_clusters: clustering.n_clusters,
+            eps: self.params.eps,
+        })
     }
 }

@@ -1,47 +1,21 @@
 //! Thin adapter from [`hdbscan`](crate::cluster::hdbscan) to the node ABI.
 
 use crate::cluster::{HdbscanParams, hdbscan};
-use runtime_sdk::prelude::*;
+use runtime_sdk::NodeError;
+use runtime_sdk::clusterer::{ClusterNode, Clusterer, Clustering};
 
-pub struct HdbscanNode {
+/// The `hdbscan` node: the SDK's cluster node around [`Hdbscan`].
+pub type HdbscanNode = ClusterNode<Hdbscan>;
+
+pub struct Hdbscan {
     pub(crate) params: HdbscanParams,
-    /// Reused between frames: positions only, in the cloud's order.
-    pub(crate) positions: Vec<[f32; 3]>,
 }
 
-impl HdbscanNode {
-    /// One frame: the cloud with a label per point (what `on_input` sends). `eps` is 0:
-    /// HDBSCAN has no single radius.
-    pub fn cluster(&mut self, cloud: PointCloud) -> Result<ClusteredCloud, NodeError> {
-        self.positions.clear();
-        self.positions
-            .extend(cloud.points.iter().map(|p| [p.x, p.y, p.z]));
-        let seq = cloud.header.seq;
-        let clustering = hdbscan(&self.positions, &self.params)
-            .map_err(|e| NodeError::new(format!("frame {seq}: {e}")))?;
-        let n = u32::try_from(clustering.n_clusters)
-            .map_err(|_| NodeError::new(format!("frame {seq}: too many clusters")))?;
-        Ok(ClusteredCloud {
-            header: cloud.header,
-            points: cloud.points,
-            labels: clustering.labels,
-            n_clusters: n,
-            eps: 0.0,
-        })
-    }
-}
-
-impl Node for HdbscanNode {
+impl Clusterer for Hdbscan {
     type Config = HdbscanParams;
     const KIND: &'static str = "hdbscan";
     const DESCRIPTION: &'static str = "HDBSCAN (variable density, `hdbscan` crate): a cluster label per point, -1 = noise; eps = 0";
 
-    fn inputs() -> Vec<Port> {
-        vec![Port::of::<PointCloud>("cloud")]
-    }
-    fn outputs() -> Vec<Port> {
-        vec![Port::of::<ClusteredCloud>("clusters")]
-    }
     fn config_docs() -> Vec<(&'static str, &'static str)> {
         vec![
             (
@@ -70,14 +44,19 @@ impl Node for HdbscanNode {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: HdbscanParams) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
-        Ok(HdbscanNode {
-            params: config,
-            positions: Vec::new(),
-        })
+        Ok(Hdbscan { params: config })
     }
-    fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
-        let clustered = self.cluster(input.decode()?)?;
-        out.send("clusters", &clustered)
+    /// A label per point; `eps` is 0: HDBSCAN has no single radius. Errors name the frame.
+    fn cluster(&mut self, positions: &[[f32; 3]], seq: u64) -> Result<Clustering, NodeError> {
+        let clustering = hdbscan(positions, &self.params)
+            .map_err(|e| NodeError::new(format!("frame {seq}: {e}")))?;
+        if u32::try_from(clustering.n_clusters).is_err() {
+            return Err(NodeError::new(format!("frame {seq}: too many clusters")));
+        }
+        Ok(Clustering {
+            labels: clustering.labels,
+            n_clusters: clustering.n_clusters,
+            eps: 0.0,
+        })
     }
 }

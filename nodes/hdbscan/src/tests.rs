@@ -1,4 +1,5 @@
 use crate::cluster::guarded;
+use crate::node::Hdbscan;
 use crate::{HdbscanNode, HdbscanParams, NOISE, hdbscan};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -268,13 +269,12 @@ fn a_panic_becomes_an_error_and_the_node_names_the_frame() {
     let err = guarded(|| -> i32 { panic!("boom") }).expect_err("caught");
     assert_eq!(err, "hdbscan panicked: boom");
     // An invalid config slipped past `new`: the error names the frame.
-    let mut node = HdbscanNode {
+    let mut node = HdbscanNode::from_clusterer(Hdbscan {
         params: HdbscanParams {
             min_cluster_size: 0,
             ..HdbscanParams::default()
         },
-        positions: Vec::new(),
-    };
+    });
     let cloud = PointCloud {
         header: Header {
             seq: 12,

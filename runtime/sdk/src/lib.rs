@@ -33,6 +33,7 @@
 
 pub mod abi;
 pub mod checks;
+pub mod clusterer;
 pub mod dataset;
 pub mod evaluator;
 pub mod export;
