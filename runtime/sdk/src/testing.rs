@@ -278,3 +278,29 @@ fn call(f: impl FnOnce(&OutputSink, &ErrorSink) -> i32) -> Call {
     c.status = f(&out, &err);
     c
 }
+
+/// What the runtime's validate glue does with a graph's config: parse the JSON (errors
+/// name the key path), then `Node::validate`. For the config tests of node crates.
+pub fn validate_json<N: crate::Node>(json: &str) -> Result<(), crate::NodeError> {
+    let config: N::Config = crate::export::parse_config(json)?;
+    N::validate(&config)
+}
+
+/// The error of a config that must not validate (panics, naming the JSON, if it does).
+pub fn config_error<N: crate::Node>(json: &str) -> String {
+    validate_json::<N>(json).expect_err(json).0
+}
+
+/// Asserts that `config_docs` documents every key of the default config, and no other.
+pub fn assert_config_documented<N: crate::Node>() {
+    let documented: Vec<&str> = N::config_docs().into_iter().map(|(k, _)| k).collect();
+    let value = serde_json::to_value(N::Config::default()).expect("serialisable");
+    let keys: Vec<&str> = value
+        .as_object()
+        .expect("an object")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(documented.len(), keys.len(), "{documented:?} vs {keys:?}");
+    assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
+}

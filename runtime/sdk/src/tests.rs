@@ -252,3 +252,20 @@ fn the_testing_harness_drives_the_declaration_like_the_runtime() {
     );
     assert_eq!(format!("{node:?}"), "Instance of `scale`");
 }
+
+#[test]
+fn config_test_helpers_parse_then_validate_like_the_runtime() {
+    use crate::testing::{config_error, validate_json};
+    assert!(validate_json::<Scale>(r#"{"gain": 2}"#).is_ok());
+    assert_eq!(
+        config_error::<Scale>(r#"{"gain": -1}"#),
+        "config.gain: must not be negative"
+    );
+    assert!(config_error::<Scale>(r#"{"gian": 1}"#).contains("unknown field `gian`"));
+}
+
+#[test]
+#[should_panic(expected = "[] vs [\"gain\", \"panic_on_empty\"]")]
+fn undocumented_config_keys_fail_the_documentation_check() {
+    crate::testing::assert_config_documented::<Scale>();
+}

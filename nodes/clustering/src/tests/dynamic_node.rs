@@ -1,12 +1,10 @@
 use crate::DynamicDbscan;
 use crate::dynamic::{DistanceMode, DynamicDbscanParams, HeightOf};
-use runtime_sdk::export::parse_config;
 use runtime_sdk::prelude::*;
+use runtime_sdk::testing;
 
-/// What the runtime's validate glue does: parse the JSON config, then `Node::validate`.
 fn validate_json(json: &str) -> Result<(), NodeError> {
-    let config: DynamicDbscanParams = parse_config(json)?;
-    DynamicDbscan::validate(&config)
+    testing::validate_json::<DynamicDbscan>(json)
 }
 
 #[test]
@@ -59,19 +57,7 @@ fn config_defaults_and_unknown_keys() {
         .is_err()
     );
     // Every config key is documented.
-    let documented: Vec<&str> = DynamicDbscan::config_docs()
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect();
-    let value = serde_json::to_value(DynamicDbscanParams::default()).expect("serialisable");
-    let keys: Vec<&str> = value
-        .as_object()
-        .expect("an object")
-        .keys()
-        .map(String::as_str)
-        .collect();
-    assert_eq!(documented.len(), keys.len());
-    assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
+    testing::assert_config_documented::<DynamicDbscan>();
 }
 
 #[test]

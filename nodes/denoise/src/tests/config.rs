@@ -1,16 +1,14 @@
 use crate::Denoise;
 use crate::config::{DenoiseConfig, OutlierMode};
-use runtime_sdk::export::parse_config;
 use runtime_sdk::prelude::*;
+use runtime_sdk::testing;
 
-/// What the runtime's validate glue does: parse the JSON config, then `Node::validate`.
 fn validate_json(json: &str) -> Result<(), NodeError> {
-    let config: DenoiseConfig = parse_config(json)?;
-    Denoise::validate(&config)
+    testing::validate_json::<Denoise>(json)
 }
 
 fn error_of(json: &str) -> String {
-    validate_json(json).expect_err(json).0
+    testing::config_error::<Denoise>(json)
 }
 
 #[test]

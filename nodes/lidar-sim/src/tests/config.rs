@@ -1,16 +1,14 @@
 use crate::LidarSim;
 use crate::config::LidarSimConfig;
-use runtime_sdk::export::parse_config;
 use runtime_sdk::prelude::*;
+use runtime_sdk::testing;
 
-/// What the runtime's validate glue does: parse the JSON config, then `Node::validate`.
 fn validate_json(json: &str) -> Result<(), NodeError> {
-    let config: LidarSimConfig = parse_config(json)?;
-    LidarSim::validate(&config)
+    testing::validate_json::<LidarSim>(json)
 }
 
 fn error_of(json: &str) -> String {
-    validate_json(json).expect_err(json).0
+    testing::config_error::<LidarSim>(json)
 }
 
 #[test]
