@@ -14,20 +14,11 @@ mod tests;
 
 use config::{CONFIG_DOCS, DetectionEvalConfig};
 use evaluator::Evaluator;
-use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
+use runtime_sdk::evaluator::{EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 
 /// The node: the SDK's evaluator sink around [`Evaluator`].
 pub type DetectionEval = EvalSink<Evaluator>;
-
-impl EvalReport for report::Report {
-    fn table(&self) -> String {
-        report::Report::table(self)
-    }
-    fn metrics(&self) -> Metrics {
-        report::Report::metrics(self)
-    }
-}
 
 impl Scorer for Evaluator {
     type Config = DetectionEvalConfig;

@@ -2,6 +2,7 @@
 
 use crate::evaluator::Settings;
 use crate::score::Counts;
+use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -128,39 +129,6 @@ impl Report {
         self.rows.last().expect("the `all` row is always there")
     }
 
-    /// `all` as `<name>`, each scenario as `<name>/<scenario>`, overall figures first;
-    /// then each range band as `<name>/range:<min>-<max>`.
-    pub fn metrics(&self) -> Metrics {
-        let mut m = self.scenario_metrics();
-        let bands: Vec<(String, &BandRow)> = self
-            .bands
-            .iter()
-            .map(|b| (format!("range:{}", b.band), b))
-            .collect();
-        let band_metrics = Metrics::from_rows(
-            &self.label,
-            bands.iter().map(|(name, b)| {
-                let c = &b.counts;
-                (
-                    name.as_str(),
-                    [
-                        ("precision", b.precision),
-                        ("recall", b.recall),
-                        ("f1", b.f1),
-                        ("mean_error_m", b.mean_error_m),
-                        ("tp", c.tp as f64),
-                        ("fp", c.fp as f64),
-                        ("fn", c.fn_ as f64),
-                        ("truth", c.truth as f64),
-                        ("detections", c.detections as f64),
-                    ],
-                )
-            }),
-        );
-        m.values.extend(band_metrics.values);
-        m
-    }
-
     fn scenario_metrics(&self) -> Metrics {
         Metrics::from_rows(
             &self.label,
@@ -186,8 +154,10 @@ impl Report {
             }),
         )
     }
+}
 
-    pub fn table(&self) -> String {
+impl EvalReport for Report {
+    fn table(&self) -> String {
         let mut mask = String::new();
         if let Some([lo, hi]) = self.fov_deg {
             let _ = write!(mask, ", field of view {lo}° to {hi}°");
@@ -297,5 +267,38 @@ impl Report {
             );
         }
         s
+    }
+
+    /// `all` as `<name>`, each scenario as `<name>/<scenario>`, overall figures first;
+    /// then each range band as `<name>/range:<min>-<max>`.
+    fn metrics(&self) -> Metrics {
+        let mut m = self.scenario_metrics();
+        let bands: Vec<(String, &BandRow)> = self
+            .bands
+            .iter()
+            .map(|b| (format!("range:{}", b.band), b))
+            .collect();
+        let band_metrics = Metrics::from_rows(
+            &self.label,
+            bands.iter().map(|(name, b)| {
+                let c = &b.counts;
+                (
+                    name.as_str(),
+                    [
+                        ("precision", b.precision),
+                        ("recall", b.recall),
+                        ("f1", b.f1),
+                        ("mean_error_m", b.mean_error_m),
+                        ("tp", c.tp as f64),
+                        ("fp", c.fp as f64),
+                        ("fn", c.fn_ as f64),
+                        ("truth", c.truth as f64),
+                        ("detections", c.detections as f64),
+                    ],
+                )
+            }),
+        );
+        m.values.extend(band_metrics.values);
+        m
     }
 }

@@ -6,6 +6,7 @@ use crate::DetectionEval;
 use crate::config::{CONFIG_DOCS, DetectionEvalConfig};
 use crate::evaluator::{Evaluator, Settings};
 use crate::score::{Scoring, score_frame, score_frame_with};
+use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::prelude::*;
 
 fn det(class: Class, x: f32, y: f32) -> Detection {

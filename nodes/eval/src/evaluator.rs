@@ -2,6 +2,7 @@
 //! each frame and aggregating per scenario type.
 
 use crate::metrics::{self, FrameMetrics};
+use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::{ClusteredCloud, GroundTruth, Metrics};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -104,33 +105,8 @@ pub struct Report {
     pub rows: Vec<Row>,
 }
 
-impl Report {
-    /// The report as figures for `runtime compare` / `runtime sweep`: the `all` row as
-    /// `accuracy` (%), `ari`, `v_measure`, `clusters_per_frame`, `frames`, and each
-    /// scenario type's row as `<figure>/<scenario>`.
-    pub fn metrics(&self) -> Metrics {
-        Metrics::from_rows(
-            &self.label,
-            self.rows.iter().map(|r| {
-                (
-                    r.scenario.as_str(),
-                    [
-                        ("accuracy", r.frame_accuracy_pct),
-                        ("accuracy_detectable", r.detectable_accuracy_pct),
-                        ("split", r.split_pct),
-                        ("merged", r.merged_pct),
-                        ("ari", r.mean_ari),
-                        ("v_measure", r.mean_v_measure),
-                        ("clusters_per_frame", r.mean_clusters),
-                        ("objects_per_frame", r.mean_objects),
-                        ("frames", r.frames as f64),
-                    ],
-                )
-            }),
-        )
-    }
-
-    pub fn table(&self) -> String {
+impl EvalReport for Report {
+    fn table(&self) -> String {
         let mut s = format!("{}\n", self.label);
         let _ = writeln!(
             s,
@@ -168,6 +144,31 @@ impl Report {
             self.skipped_mismatched, self.evicted, self.unmatched_at_end
         );
         s
+    }
+
+    /// The report as figures for `runtime compare` / `runtime sweep`: the `all` row as
+    /// `accuracy` (%), `ari`, `v_measure`, `clusters_per_frame`, `frames`, and each
+    /// scenario type's row as `<figure>/<scenario>`.
+    fn metrics(&self) -> Metrics {
+        Metrics::from_rows(
+            &self.label,
+            self.rows.iter().map(|r| {
+                (
+                    r.scenario.as_str(),
+                    [
+                        ("accuracy", r.frame_accuracy_pct),
+                        ("accuracy_detectable", r.detectable_accuracy_pct),
+                        ("split", r.split_pct),
+                        ("merged", r.merged_pct),
+                        ("ari", r.mean_ari),
+                        ("v_measure", r.mean_v_measure),
+                        ("clusters_per_frame", r.mean_clusters),
+                        ("objects_per_frame", r.mean_objects),
+                        ("frames", r.frames as f64),
+                    ],
+                )
+            }),
+        )
     }
 }
 

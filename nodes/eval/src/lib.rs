@@ -6,7 +6,7 @@ pub mod evaluator;
 pub mod metrics;
 
 use evaluator::Evaluator;
-use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
+use runtime_sdk::evaluator::{EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -87,15 +87,6 @@ impl ClusterEvalConfig {
 
 /// The `cluster-eval` node: the SDK's evaluator sink around [`Evaluator`].
 pub type ClusterEval = EvalSink<Evaluator>;
-
-impl EvalReport for evaluator::Report {
-    fn table(&self) -> String {
-        evaluator::Report::table(self)
-    }
-    fn metrics(&self) -> Metrics {
-        evaluator::Report::metrics(self)
-    }
-}
 
 impl Scorer for Evaluator {
     type Config = ClusterEvalConfig;

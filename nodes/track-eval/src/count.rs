@@ -4,6 +4,7 @@
 //! ids were used, frames with a Drone or any other non-Human track, and how much of the
 //! recording the N main tracks cover once they exist.
 
+use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::{Class, Metrics, Tracks};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -132,8 +133,8 @@ impl CountEval {
     }
 }
 
-impl CountReport {
-    pub fn table(&self) -> String {
+impl EvalReport for CountReport {
+    fn table(&self) -> String {
         let pct = |r: f64| format!("{:.1} %", 100.0 * r);
         let first = self
             .first_human_frame
@@ -173,7 +174,7 @@ impl CountReport {
         out
     }
 
-    pub fn metrics(&self) -> Metrics {
+    fn metrics(&self) -> Metrics {
         let figures = [
             ("exact_ratio", self.exact_ratio),
             ("exact_ratio_after_start", self.exact_ratio_after_start),

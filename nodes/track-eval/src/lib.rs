@@ -13,7 +13,7 @@ pub mod idf1;
 pub mod report;
 
 use evaluator::{Evaluator, Settings};
-use runtime_sdk::evaluator::{EvalReport, EvalSink, ReportTo, Scorer};
+use runtime_sdk::evaluator::{EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -140,15 +140,6 @@ impl TrackEvalConfig {
 /// The `track-eval` node: the SDK's evaluator sink around [`Evaluator`].
 pub type TrackEval = EvalSink<Evaluator>;
 
-impl EvalReport for report::Report {
-    fn table(&self) -> String {
-        report::Report::table(self)
-    }
-    fn metrics(&self) -> Metrics {
-        report::Report::metrics(self)
-    }
-}
-
 impl Scorer for Evaluator {
     type Config = TrackEvalConfig;
     type Item = Tracks;
@@ -237,15 +228,6 @@ impl CountEvalConfig {
 /// The `count-eval` node: the SDK's evaluator sink around [`count::CountEval`] (no truth input).
 pub type CountEvalNode = EvalSink<count::CountEval>;
 
-impl EvalReport for count::CountReport {
-    fn table(&self) -> String {
-        count::CountReport::table(self)
-    }
-    fn metrics(&self) -> Metrics {
-        count::CountReport::metrics(self)
-    }
-}
-
 impl Scorer for count::CountEval {
     type Config = CountEvalConfig;
     type Item = Tracks;
@@ -284,6 +266,7 @@ runtime_sdk::export_nodes!(TrackEval, CountEvalNode);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use runtime_sdk::evaluator::EvalReport;
 
     #[test]
     fn config_defaults_validation_and_unknown_fields() {

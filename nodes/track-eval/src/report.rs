@@ -2,6 +2,7 @@
 //! named figures.
 
 use crate::evaluator::{Settings, Totals};
+use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -135,45 +136,10 @@ impl Report {
             rows,
         }
     }
+}
 
-    /// The figures for `runtime compare` / `runtime sweep`: the `all` row as `<name>`, each
-    /// scenario type's row as `<name>/<type>`, overall figures first.
-    pub fn metrics(&self) -> Metrics {
-        Metrics::from_rows(
-            &self.label,
-            self.rows.iter().map(|r| {
-                (
-                    r.scenario.as_str(),
-                    [
-                        ("mota", r.mota),
-                        ("motp_m", r.motp_m),
-                        ("idf1", r.idf1),
-                        ("idp", r.idp),
-                        ("idr", r.idr),
-                        ("id_switches", r.id_switches as f64),
-                        ("fragmentations", r.fragmentations as f64),
-                        ("mostly_tracked", r.mostly_tracked as f64),
-                        ("partially_tracked", r.partially_tracked as f64),
-                        ("mostly_lost", r.mostly_lost as f64),
-                        ("mostly_tracked_ratio", r.mostly_tracked_ratio),
-                        ("mostly_lost_ratio", r.mostly_lost_ratio),
-                        ("trajectories", r.trajectories as f64),
-                        ("misses", r.misses as f64),
-                        ("false_positives", r.false_positives as f64),
-                        ("mean_error_m", r.mean_error_m),
-                        ("rms_error_m", r.rms_error_m),
-                        ("gospa", r.gospa),
-                        ("gospa_localisation", r.gospa_localisation),
-                        ("gospa_missed", r.gospa_missed),
-                        ("gospa_false", r.gospa_false),
-                        ("frames", r.frames as f64),
-                    ],
-                )
-            }),
-        )
-    }
-
-    pub fn table(&self) -> String {
+impl EvalReport for Report {
+    fn table(&self) -> String {
         let mut s = format!("{}\n", self.label);
         let _ = writeln!(
             s,
@@ -229,5 +195,42 @@ impl Report {
             self.unmatched_at_end
         );
         s
+    }
+
+    /// The figures for `runtime compare` / `runtime sweep`: the `all` row as `<name>`, each
+    /// scenario type's row as `<name>/<type>`, overall figures first.
+    fn metrics(&self) -> Metrics {
+        Metrics::from_rows(
+            &self.label,
+            self.rows.iter().map(|r| {
+                (
+                    r.scenario.as_str(),
+                    [
+                        ("mota", r.mota),
+                        ("motp_m", r.motp_m),
+                        ("idf1", r.idf1),
+                        ("idp", r.idp),
+                        ("idr", r.idr),
+                        ("id_switches", r.id_switches as f64),
+                        ("fragmentations", r.fragmentations as f64),
+                        ("mostly_tracked", r.mostly_tracked as f64),
+                        ("partially_tracked", r.partially_tracked as f64),
+                        ("mostly_lost", r.mostly_lost as f64),
+                        ("mostly_tracked_ratio", r.mostly_tracked_ratio),
+                        ("mostly_lost_ratio", r.mostly_lost_ratio),
+                        ("trajectories", r.trajectories as f64),
+                        ("misses", r.misses as f64),
+                        ("false_positives", r.false_positives as f64),
+                        ("mean_error_m", r.mean_error_m),
+                        ("rms_error_m", r.rms_error_m),
+                        ("gospa", r.gospa),
+                        ("gospa_localisation", r.gospa_localisation),
+                        ("gospa_missed", r.gospa_missed),
+                        ("gospa_false", r.gospa_false),
+                        ("frames", r.frames as f64),
+                    ],
+                )
+            }),
+        )
     }
 }
