@@ -41,7 +41,7 @@ pub(super) fn resolve_kinds<'a>(
                 "must be at least 1",
             ));
         }
-        match resolve_kind(id, spec, &loaded, reg) {
+        match resolve_kind(id, spec, loaded, reg) {
             Ok(k) => {
                 kinds.insert(id, k);
             }
@@ -188,9 +188,7 @@ fn plan_input(
         ctx.diags.push(d);
         return None;
     };
-    let Some(up_kind) = kinds.get(from_node) else {
-        return None;
-    };
+    let up_kind = kinds.get(from_node)?;
     let Some((_, out)) = up_kind.output(from_port) else {
         let d = Diag::new(
             ikey,
