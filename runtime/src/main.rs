@@ -47,7 +47,10 @@ fn main() -> ExitCode {
 
 fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
     match cmd {
-        Cmd::Run { g, p, speed } => pipeline::run(&g, Some(&p), speed, vec![], vec![]),
+        Cmd::Run { g, p, speed } => {
+            let compare = observe::Compare::if_declared(g.graph.clone());
+            pipeline::run(&g, Some(&p), speed, vec![], vec![Box::new(compare)])
+        }
         Cmd::Record {
             g,
             p,
@@ -57,7 +60,10 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             speed,
         } => {
             let recorder = observe::Record::new(links, output, format, g.graph.clone());
-            pipeline::run(&g, Some(&p), speed, vec![], vec![Box::new(recorder)])
+            let compare = observe::Compare::if_declared(g.graph.clone());
+            let observers: Vec<Box<dyn pipeline::Observer>> =
+                vec![Box::new(recorder), Box::new(compare)];
+            pipeline::run(&g, Some(&p), speed, vec![], observers)
         }
         Cmd::Compare {
             g,

@@ -120,15 +120,30 @@ fn elsewhere(plan: &Plan, topic: &str) -> String {
     )
 }
 
-/// `runtime compare`: the graph's `compare:` candidates side by side, as a table, JSON
-/// and a bar chart.
+/// The graph's `compare:` candidates side by side, as a table, JSON and a bar chart:
+/// what `runtime compare` is for, and what `run` and `record` add when the graph has a
+/// `compare:` section.
 pub struct Compare {
     graph_file: PathBuf,
+    /// `runtime compare`: a graph without a `compare:` section is an error.
+    required: bool,
 }
 
 impl Compare {
+    /// For `runtime compare`.
     pub fn new(graph_file: PathBuf) -> Compare {
-        Compare { graph_file }
+        Compare {
+            graph_file,
+            required: true,
+        }
+    }
+
+    /// For `run` and `record`: compares if the graph says what.
+    pub fn if_declared(graph_file: PathBuf) -> Compare {
+        Compare {
+            graph_file,
+            required: false,
+        }
     }
 
     /// The command line's choices as overrides of the graph's `compare:` section.
@@ -158,7 +173,7 @@ impl Compare {
 
 impl Observer for Compare {
     fn start(&mut self, plan: &Plan) -> Result<Vec<Tap>, String> {
-        if plan.graph.graph.compare.is_none() {
+        if self.required && plan.graph.graph.compare.is_none() {
             return Err(format!(
                 "{}: nothing to compare: give --candidates a,b or add `compare: {{ candidates: [a, b] }}` to the graph",
                 self.graph_file.display()
