@@ -55,6 +55,19 @@ fn pass_graph(
     (g, sent, got)
 }
 
+/// Runs the pass graph; it must succeed.
+fn run_pass(g: &std::path::Path) -> std::process::Output {
+    let o = run_with_timeout(
+        runtime()
+            .arg("run")
+            .arg(g)
+            .args(["--speed", "max", "--set", "zenoh.listen=[]"]),
+        60,
+    );
+    assert!(o.status.success(), "{}", all(&o));
+    o
+}
+
 #[test]
 fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
     let dir = tempfile::tempdir().unwrap();
@@ -62,14 +75,7 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
         return;
     };
     let (g, sent, got) = pass_graph(dir.path(), &lib);
-    let o = run_with_timeout(
-        runtime()
-            .arg("run")
-            .arg(&g)
-            .args(["--speed", "max", "--set", "zenoh.listen=[]"]),
-        60,
-    );
-    assert!(o.status.success(), "{}", all(&o));
+    let o = run_pass(&g);
     // Logged through the host's `log`: in the node's span like a Rust node's line.
     assert!(
         stderr(&o).contains("INFO node{id=pass}: c-pass: forwarded 30 clouds"),
@@ -102,14 +108,7 @@ fn a_library_of_abi_version_1_still_loads_and_runs() {
         return;
     };
     let (g, sent, got) = pass_graph(dir.path(), &lib);
-    let o = run_with_timeout(
-        runtime()
-            .arg("run")
-            .arg(&g)
-            .args(["--speed", "max", "--set", "zenoh.listen=[]"]),
-        60,
-    );
-    assert!(o.status.success(), "{}", all(&o));
+    let o = run_pass(&g);
     // No host services in ABI 1: the library printed its line itself.
     let err = stderr(&o);
     assert!(

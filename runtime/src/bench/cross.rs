@@ -1,7 +1,7 @@
 //! The rows with a second process: the runtime's hop to a node of another host, and raw
 //! Zenoh to `runtime bench-peer`, over TCP and over shared memory.
 
-use super::{Figures, hist, pace_hz, paced_count};
+use super::{Figures, free_port, hist, pace_hz, paced_count, plan_of};
 use crate::exec::{self, Speed};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -19,10 +19,7 @@ pub(super) fn cross_process_hop(
     size: usize,
     shared_memory: bool,
 ) -> Result<Figures, String> {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map_err(|e| e.to_string())?
-        .port();
+    let port = free_port()?;
     let link = HopLink {
         graph,
         size,
@@ -88,12 +85,7 @@ fn hop_run(
         .stderr(std::process::Stdio::piped())
         .spawn()
         .map_err(|e| e.to_string())?;
-    let plan = crate::pipeline::plan(&crate::cli::GraphArgs {
-        graph: graph.to_path_buf(),
-        sets,
-        instance: None,
-        no_build: false,
-    })?;
+    let plan = plan_of(graph, sets)?;
     let (plan, placement) = crate::placement::select(plan, Some("a"), Some(30.0))?;
     let speed = if rate_hz.is_some() {
         Speed::Factor(1.0)
@@ -166,10 +158,7 @@ pub(super) fn raw_cross_process(
     size: usize,
     shared_memory: bool,
 ) -> Result<Figures, String> {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map_err(|e| e.to_string())?
-        .port();
+    let port = free_port()?;
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let session = crate::transport::open(&crate::graph::ZenohSpec {
         listen: vec![endpoint.clone()],

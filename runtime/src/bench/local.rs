@@ -1,7 +1,7 @@
 //! The rows within one process: raw Zenoh put → callback (same thread, and through a
 //! channel to a thread) and the runtime's hop between two plugin nodes.
 
-use super::{Figures, hist, pace_hz, paced_count};
+use super::{Figures, hist, pace_hz, paced_count, plan_of};
 use crate::exec::{self, Speed};
 use hdrhistogram::Histogram;
 use std::sync::Arc;
@@ -140,12 +140,7 @@ pub(super) fn runtime_hop(
         if let Some(hz) = rate_hz {
             sets.push(format!("nodes.source.rate_hz={hz}"));
         }
-        let plan = crate::pipeline::plan(&crate::cli::GraphArgs {
-            graph: graph.to_path_buf(),
-            sets,
-            instance: None,
-            no_build: false,
-        })?;
+        let plan = plan_of(graph, sets)?;
         let outcome = exec::run(&plan, speed, exec::Control::new())?;
         if let Some(f) = outcome.failures.first() {
             return Err(f.clone());

@@ -165,3 +165,24 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
     );
     Ok(())
 }
+
+/// A loopback TCP port nobody listens on (for the second process's link).
+pub(super) fn free_port() -> Result<u16, String> {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .map_err(|e| e.to_string())
+}
+
+/// The hop graph's plan with these overrides.
+pub(super) fn plan_of(
+    graph: &std::path::Path,
+    sets: Vec<String>,
+) -> Result<crate::check::Plan, String> {
+    crate::pipeline::plan(&crate::cli::GraphArgs {
+        graph: graph.to_path_buf(),
+        sets,
+        instance: None,
+        no_build: false,
+    })
+}
