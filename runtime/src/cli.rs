@@ -59,42 +59,10 @@ pub enum Cmd {
     /// Run a graph like `run` and record the messages of some of its links into an MCAP
     /// file (one channel per link, JSON messages, or a ROS 2 bag with `--format ros2`;
     /// Foxglove opens both, `mcap-source` replays them).
-    Record {
-        #[command(flatten)]
-        g: GraphArgs,
-        #[command(flatten)]
-        p: PlaceArgs,
-        /// Links to record, as node/port (comma-separated or repeated), or `all`.
-        #[arg(long, value_delimiter = ',', required = true)]
-        links: Vec<String>,
-        /// The MCAP file to write (replaced; parent folders are created).
-        #[arg(short = 'o', long = "output", value_name = "FILE")]
-        output: PathBuf,
-        /// json: our schemas as JSON; ros2: a ROS 2 bag (CDR, ros2msg schemas, `ros2 bag
-        /// play` replays it) of the clouds, tracks and detections.
-        #[arg(long, value_enum, default_value = "json")]
-        format: record::Format,
-        /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
-        #[arg(long, default_value = "realtime")]
-        speed: exec::Speed,
-    },
+    Record(RecordArgs),
     /// Run a graph and put candidate nodes side by side: their figures (the `Metrics` of
     /// evaluators downstream of each) and latency, as a table, JSON and a PNG bar chart.
-    Compare {
-        #[command(flatten)]
-        g: GraphArgs,
-        /// Node ids to compare (default: the graph's `compare.candidates`).
-        #[arg(long, value_delimiter = ',')]
-        candidates: Vec<String>,
-        /// Write the bar chart here (default: the graph's `compare.chart`).
-        #[arg(long)]
-        chart: Option<PathBuf>,
-        /// Write the comparison as JSON here (default: the graph's `compare.json`).
-        #[arg(long)]
-        json: Option<PathBuf>,
-        #[arg(long, default_value = "max")]
-        speed: exec::Speed,
-    },
+    Compare(CompareArgs),
     /// Run a graph once per point of its `sweep:` section and tabulate the compare
     /// candidates' figure (`sweep.metric`) per point.
     Sweep {
@@ -228,4 +196,44 @@ pub enum Cmd {
         #[arg(long)]
         shared_memory: bool,
     },
+}
+
+/// `runtime record`.
+#[derive(clap::Args)]
+pub struct RecordArgs {
+    #[command(flatten)]
+    pub g: GraphArgs,
+    #[command(flatten)]
+    pub p: PlaceArgs,
+    /// Links to record, as node/port (comma-separated or repeated), or `all`.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub links: Vec<String>,
+    /// The MCAP file to write (replaced; parent folders are created).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: PathBuf,
+    /// json: our schemas as JSON; ros2: a ROS 2 bag (CDR, ros2msg schemas, `ros2 bag
+    /// play` replays it) of the clouds, tracks and detections.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: record::Format,
+    /// Source pacing: realtime (rate_hz), max (as fast as downstream allows), or a factor.
+    #[arg(long, default_value = "realtime")]
+    pub speed: exec::Speed,
+}
+
+/// `runtime compare`.
+#[derive(clap::Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub g: GraphArgs,
+    /// Node ids to compare (default: the graph's `compare.candidates`).
+    #[arg(long, value_delimiter = ',')]
+    pub candidates: Vec<String>,
+    /// Write the bar chart here (default: the graph's `compare.chart`).
+    #[arg(long)]
+    pub chart: Option<PathBuf>,
+    /// Write the comparison as JSON here (default: the graph's `compare.json`).
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[arg(long, default_value = "max")]
+    pub speed: exec::Speed,
 }

@@ -51,32 +51,8 @@ fn dispatch(cmd: Cmd) -> Result<ExitCode, String> {
             let compare = observe::Compare::if_declared(g.graph.clone());
             pipeline::run(&g, Some(&p), speed, vec![], vec![Box::new(compare)])
         }
-        Cmd::Record {
-            g,
-            p,
-            links,
-            output,
-            format,
-            speed,
-        } => {
-            let recorder = observe::Record::new(links, output, format, g.graph.clone());
-            let compare = observe::Compare::if_declared(g.graph.clone());
-            let observers: Vec<Box<dyn pipeline::Observer>> =
-                vec![Box::new(recorder), Box::new(compare)];
-            pipeline::run(&g, Some(&p), speed, vec![], observers)
-        }
-        Cmd::Compare {
-            g,
-            candidates,
-            chart,
-            json,
-            speed,
-        } => {
-            // The whole graph in one process: `--host` does not apply.
-            let sets = observe::Compare::overrides(&candidates, chart, json)?;
-            let compare = observe::Compare::new(g.graph.clone());
-            pipeline::run(&g, None, speed, sets, vec![Box::new(compare)])
-        }
+        Cmd::Record(args) => observe::record(args),
+        Cmd::Compare(args) => observe::compare(args),
         Cmd::Sweep { g, speed } => sweep::run(&g, speed),
         Cmd::Check { g } => pipeline::check(&g),
         Cmd::Nodes { kind } => tools::list_nodes(kind.as_deref()),

@@ -3,10 +3,27 @@
 //! table of the `compare:` candidates.
 
 use crate::check::Plan;
+use crate::cli::{CompareArgs, RecordArgs};
 use crate::exec::{Outcome, Tap};
-use crate::pipeline::Observer;
+use crate::pipeline::{self, Observer};
 use crate::{chart, compare, record};
 use std::path::PathBuf;
+
+/// `runtime record`: `run` with a recorder (and the comparison if the graph declares one).
+pub fn record(a: RecordArgs) -> Result<std::process::ExitCode, String> {
+    let recorder = Record::new(a.links, a.output, a.format, a.g.graph.clone());
+    let compare = Compare::if_declared(a.g.graph.clone());
+    let observers: Vec<Box<dyn Observer>> = vec![Box::new(recorder), Box::new(compare)];
+    pipeline::run(&a.g, Some(&a.p), a.speed, vec![], observers)
+}
+
+/// `runtime compare`: the whole graph in one process (`--host` does not apply), the
+/// command line's choices over the graph's `compare:` section.
+pub fn compare(a: CompareArgs) -> Result<std::process::ExitCode, String> {
+    let sets = Compare::overrides(&a.candidates, a.chart, a.json)?;
+    let compare = Compare::new(a.g.graph.clone());
+    pipeline::run(&a.g, None, a.speed, sets, vec![Box::new(compare)])
+}
 
 /// `runtime record`: the named links (or `all` of this host's) into an MCAP file.
 pub struct Record {

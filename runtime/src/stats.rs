@@ -158,34 +158,7 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
     let rows: Vec<[String; 12]> = reports
         .iter()
         .zip(sources)
-        .map(|(r, &source)| {
-            [
-                r.id.clone(),
-                r.kind.clone(),
-                if source {
-                    "-".into()
-                } else {
-                    r.calls.to_string()
-                },
-                r.msgs_out.to_string(),
-                micros(r.p50),
-                micros(r.p99),
-                if source {
-                    "-".into()
-                } else {
-                    micros(r.link_p50)
-                },
-                if source {
-                    "-".into()
-                } else {
-                    micros(r.link_p99)
-                },
-                r.drops.to_string(),
-                r.rejected.to_string(),
-                r.errors.to_string(),
-                r.restarts.to_string(),
-            ]
-        })
+        .map(|(r, &s)| row(r, s))
         .collect();
     let widths: Vec<usize> = (0..header.len())
         .map(|c| {
@@ -214,6 +187,32 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
     for r in &rows {
         out.push(line(r.iter().map(String::as_str).collect()));
     }
+    out.extend(notes(reports));
+    out.join("\n")
+}
+
+/// One node's row; a source has no inputs, so no input counts or link latencies.
+fn row(r: &NodeReport, source: bool) -> [String; 12] {
+    let unless_source = |text: String| if source { "-".into() } else { text };
+    [
+        r.id.clone(),
+        r.kind.clone(),
+        unless_source(r.calls.to_string()),
+        r.msgs_out.to_string(),
+        micros(r.p50),
+        micros(r.p99),
+        unless_source(micros(r.link_p50)),
+        unless_source(micros(r.link_p99)),
+        r.drops.to_string(),
+        r.rejected.to_string(),
+        r.errors.to_string(),
+        r.restarts.to_string(),
+    ]
+}
+
+/// The lines under the table: messages discarded after a failure, frames lost on the way.
+fn notes(reports: &[NodeReport]) -> Vec<String> {
+    let mut out = Vec::new();
     for r in reports.iter().filter(|r| r.discarded > 0) {
         out.push(format!(
             "{}: {} messages discarded after the node failed",
@@ -232,7 +231,7 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
             per_input.join(", ")
         ));
     }
-    out.join("\n")
+    out
 }
 
 #[cfg(test)]

@@ -105,17 +105,7 @@ pub fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
             g.graph.display()
         ));
     };
-    let mut plans = Vec::new();
-    for (i, point) in spec.points.iter().enumerate() {
-        let sets = point
-            .set
-            .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect();
-        let plan = pipeline::plan_with(g, sets)
-            .map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))?;
-        plans.push(plan);
-    }
+    let plans = plan_points(g, &spec)?;
     let control = exec::Control::new();
     pipeline::install_ctrlc(control.clone());
     let bar = indicatif::ProgressBar::new(plans.len() as u64).with_style(
@@ -148,6 +138,45 @@ pub fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
         }
     }
     bar.finish_with_message("done");
+    report(
+        g,
+        &base.graph.graph.name,
+        &spec,
+        &compare.candidates,
+        &result,
+    )?;
+    Ok(if control.interrupted.load(Ordering::SeqCst) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Every point's plan, validated before the first runs.
+fn plan_points(g: &GraphArgs, spec: &SweepSpec) -> Result<Vec<crate::check::Plan>, String> {
+    spec.points
+        .iter()
+        .enumerate()
+        .map(|(i, point)| {
+            let sets = point
+                .set
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect();
+            pipeline::plan_with(g, sets)
+                .map_err(|e| format!("sweep.points[{i}] (`{}`):\n{e}", point.label))
+        })
+        .collect()
+}
+
+/// The table, JSON and chart of a finished sweep.
+fn report(
+    g: &GraphArgs,
+    name: &str,
+    spec: &SweepSpec,
+    candidates: &[String],
+    result: &SweepResult,
+) -> Result<(), String> {
     println!(
         "\nsweep of {} ({}):\n{}",
         g.graph.display(),
@@ -155,7 +184,7 @@ pub fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
         result.table()
     );
     if let Some(path) = &spec.json {
-        compare::write_json(path, &result)?;
+        compare::write_json(path, result)?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &spec.chart {
@@ -167,17 +196,13 @@ pub fn run(g: &GraphArgs, speed: exec::Speed) -> Result<ExitCode, String> {
         };
         match chart::bars(
             path,
-            &format!("{}: {} per point", base.graph.graph.name, spec.metric),
-            &compare.candidates,
+            &format!("{}: {} per point", name, spec.metric),
+            candidates,
             &[panel],
         ) {
             Ok(()) => println!("wrote {}", path.display()),
             Err(e) => tracing::warn!("no chart: {e}"),
         }
     }
-    Ok(if control.interrupted.load(Ordering::SeqCst) {
-        ExitCode::from(130)
-    } else {
-        ExitCode::SUCCESS
-    })
+    Ok(())
 }

@@ -79,11 +79,13 @@ fn a_foxglove_client_decodes_the_clouds_of_a_running_graph() {
     let reader = std::thread::spawn(move || {
         let mut all = String::new();
         for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            // The node's log line: `… INFO node{id=foxglove}: foxglove: ws://… (…)`.
             if let Some(url) = line
-                .strip_prefix("foxglove: ")
-                .and_then(|r| r.split(' ').next())
+                .split_once("foxglove: ws://")
+                .and_then(|(_, r)| r.split(' ').next())
+                .map(|r| format!("ws://{r}"))
             {
-                url_tx.send(url.to_string()).ok();
+                url_tx.send(url).ok();
             }
             all += &line;
             all.push('\n');

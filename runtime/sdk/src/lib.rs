@@ -76,6 +76,7 @@ macro_rules! export_nodes {
         #[unsafe(export_name = concat!("runtime_plugin_declaration_", env!("CARGO_CRATE_NAME")))]
         pub extern "C" fn runtime_plugin_declaration() -> *const $crate::abi::PluginDecl {
             static DECL: ::std::sync::OnceLock<$crate::export::Declaration> = ::std::sync::OnceLock::new();
+            $crate::log::own_crate(env!("CARGO_CRATE_NAME"));
             match ::std::panic::catch_unwind(|| {
                 DECL.get_or_init(|| $crate::export::Declaration::new(vec![$($crate::export::kind::<$node>()),+]))
                     .as_ptr()

@@ -15,6 +15,27 @@ use tracing::{Event, Level, Metadata, Subscriber, level_filters::LevelFilter};
 
 static HOST: OnceLock<Host> = OnceLock::new();
 
+/// The node crate this library was built from (`export_nodes!` says it): its own events
+/// and the SDK's go to the host up to the host's level, its dependencies' (a web server's
+/// connection chatter, say) only from `warn` up.
+static OWN_CRATE: OnceLock<&'static str> = OnceLock::new();
+
+/// Called by [`crate::export_nodes!`]'s entry point with the crate's name.
+#[doc(hidden)]
+pub fn own_crate(name: &'static str) {
+    let _ = OWN_CRATE.set(name);
+}
+
+/// Whether `target` (a module path) is this node crate's or the SDK's; without a name
+/// (a library whose entry was written by hand) everything is.
+fn is_own(target: &str) -> bool {
+    let Some(own) = OWN_CRATE.get() else {
+        return true;
+    };
+    let first = target.split("::").next().unwrap_or(target);
+    first == *own || first == "runtime_sdk"
+}
+
 #[derive(Clone, Copy)]
 struct Host {
     max_level: u32,
@@ -61,7 +82,23 @@ struct Forward {
 
 impl Subscriber for Forward {
     fn enabled(&self, metadata: &Metadata<'_>) -> bool {
-        level_code(metadata.level()) <= self.host.max_level
+        let max = if is_own(metadata.target()) {
+            self.host.max_level
+        } else {
+            self.host.max_level.min(abi::LOG_WARN)
+        };
+        level_code(metadata.level()) <= max
+    }
+
+    fn register_callsite(
+        &self,
+        metadata: &'static Metadata<'static>,
+    ) -> tracing::subscriber::Interest {
+        if self.enabled(metadata) {
+            tracing::subscriber::Interest::always()
+        } else {
+            tracing::subscriber::Interest::never()
+        }
     }
 
     fn max_level_hint(&self) -> Option<LevelFilter> {
@@ -146,6 +183,10 @@ mod tests {
         tracing::warn!(frames = 3, "{} clouds late", 2);
         tracing::info!("read");
         tracing::debug!("not asked for");
+        own_crate("some_node_crate");
+        tracing::info!(target: "hyper::server", "a dependency's chatter");
+        tracing::warn!(target: "hyper::server", "a dependency's warning");
+        tracing::info!(target: "some_node_crate::x", "the node's own line");
         let target = module_path!().to_string();
         // Other tests of this binary may log too once the subscriber is global.
         let seen: Vec<_> = SEEN

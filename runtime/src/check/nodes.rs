@@ -3,7 +3,7 @@
 use super::graph_keys::check_host;
 use super::{Diag, PlannedInput, PlannedNode, bad_key_chars, link_key, list, suggest};
 use crate::graph::{Graph, InputSpec, LoadedGraph, NodeSpec, QueueSpec};
-use crate::plugin::{Kind, Registry};
+use crate::plugin::{Kind, PortInfo, Registry};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -140,7 +140,6 @@ fn plan_input(
     ikey: &str,
 ) -> Option<PlannedInput> {
     let g = ctx.g;
-    let kinds = ctx.kinds;
     let Some((port_index, port)) = kind.input(port_name) else {
         let d = Diag::new(
             ikey,
@@ -161,21 +160,50 @@ fn plan_input(
         return None;
     };
     let queue = input.queue(node_queue).clone();
+    let planned = |ros2: bool| PlannedInput {
+        port_index,
+        port: port.clone(),
+        from_node: from_node.to_string(),
+        from_port: from_port.to_string(),
+        key: link_key(&g.name, &g.instance, from_node, from_port),
+        queue: queue.clone(),
+        ros2,
+    };
     if crate::ros2::plan::is_subscribed(g, from) {
-        if let Err(d) = crate::ros2::plan::check_consumer(from, port, ikey) {
-            ctx.diags.push(d);
-            return None;
-        }
-        return Some(PlannedInput {
-            port_index,
-            port: port.clone(),
-            from_node: from_node.to_string(),
-            from_port: from_port.to_string(),
-            key: link_key(&g.name, &g.instance, from_node, from_port),
-            queue,
-            ros2: true,
-        });
+        return match crate::ros2::plan::check_consumer(from, port, ikey) {
+            Ok(()) => Some(planned(true)),
+            Err(d) => {
+                ctx.diags.push(d);
+                None
+            }
+        };
     }
+    let out = upstream_output(ctx, from_node, from_port, ikey)?;
+    if !port.accepts_any() && (out.schema != port.schema || out.version != port.version) {
+        ctx.diags.push(
+            Diag::new(ikey, format!("schema mismatch: `{from}` sends {}, but input `{port_name}` of `{id}` takes {}", out.schema_id(), port.schema_id()))
+                .fix("wire an output of the matching schema, or put a converting node between them"),
+        );
+        return None;
+    }
+    if queue.capacity == 0 {
+        ctx.diags.push(Diag::new(
+            format!("{ikey}.queue.capacity"),
+            "must be at least 1",
+        ));
+    }
+    Some(planned(false))
+}
+
+/// The output port `from_port` of node `from_node`, or a problem naming what is missing.
+fn upstream_output<'k>(
+    ctx: &mut Ctx<'k>,
+    from_node: &str,
+    from_port: &str,
+    ikey: &str,
+) -> Option<&'k PortInfo> {
+    let g = ctx.g;
+    let from = format!("{from_node}/{from_port}");
     let Some(up) = g.nodes.get(from_node) else {
         let mut d = Diag::new(
             ikey,
@@ -188,7 +216,8 @@ fn plan_input(
         ctx.diags.push(d);
         return None;
     };
-    let up_kind = kinds.get(from_node)?;
+    // An upstream of no kind already has its problem.
+    let up_kind = ctx.kinds.get(from_node)?;
     let Some((_, out)) = up_kind.output(from_port) else {
         let d = Diag::new(
             ikey,
@@ -203,28 +232,7 @@ fn plan_input(
         )));
         return None;
     };
-    if !port.accepts_any() && (out.schema != port.schema || out.version != port.version) {
-        ctx.diags.push(
-            Diag::new(ikey, format!("schema mismatch: `{from}` sends {}, but input `{port_name}` of `{id}` takes {}", out.schema_id(), port.schema_id()))
-                .fix("wire an output of the matching schema, or put a converting node between them"),
-        );
-        return None;
-    }
-    if queue.capacity == 0 {
-        ctx.diags.push(Diag::new(
-            format!("{ikey}.queue.capacity"),
-            "must be at least 1",
-        ));
-    }
-    Some(PlannedInput {
-        port_index,
-        port: port.clone(),
-        from_node: from_node.to_string(),
-        from_port: from_port.to_string(),
-        key: link_key(&g.name, &g.instance, from_node, from_port),
-        queue,
-        ros2: false,
-    })
+    Some(out)
 }
 
 /// The graph's `scene:` in the config of a node whose kind has a `scene` key and that sets

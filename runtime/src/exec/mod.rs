@@ -181,22 +181,16 @@ pub fn run_placed(
         }
         done.store(true, Ordering::SeqCst);
     });
-    // Also after Ctrl-C: it drains the graph, remote consumers included (a second Ctrl-C aborts).
     if let Some(presence) = &presence {
+        // Also after Ctrl-C: it drains the graph, remote consumers included (a second
+        // Ctrl-C aborts).
         presence.linger(placement);
     }
     if let Some(bridge) = bridge {
         bridge.finish();
     }
     drop(graph.subscribers);
-    let _ = session.close().wait();
-    if zenoh_spec.shared_memory {
-        drop(shm);
-        // Segments of a linked process that was killed go now if no live process maps
-        // them; ours, and the rest, once this process has exited
-        // (`transport::clean_shm_after_exit`).
-        zenoh::shm::cleanup_orphaned_shm_segments();
-    }
+    close(session, shm, zenoh_spec.shared_memory);
     let failures = control.failures.lock().unwrap().clone();
     let metrics = std::mem::take(&mut *control.metrics.lock().unwrap());
     Ok(Outcome {
@@ -206,6 +200,22 @@ pub fn run_placed(
         elapsed: started.elapsed(),
         metrics,
     })
+}
+
+/// Close the session; with shared memory, remove the segments no live process maps.
+fn close(
+    session: zenoh::Session,
+    shm: Option<Arc<crate::transport::ShmPool>>,
+    shared_memory: bool,
+) {
+    let _ = session.close().wait();
+    if shared_memory {
+        drop(shm);
+        // Segments of a linked process that was killed go now if no live process maps
+        // them; ours, and the rest, once this process has exited
+        // (`transport::clean_shm_after_exit`).
+        zenoh::shm::cleanup_orphaned_shm_segments();
+    }
 }
 
 /// Create every instance before anything flows: a rejected config stops the run here.
