@@ -163,6 +163,35 @@ pub fn select(
             list(used)
         ));
     }
+    let peers = peers_of(&plan, &local, &host_of);
+    let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
+    let where_me = where_(me);
+    let prefix = format!("{}/{}", g.name, g.instance);
+    let wiring = wiring(&plan);
+    let me = me.map(str::to_string);
+    if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(&h).cloned()) {
+        use_host_endpoints(&mut plan.graph.graph.zenoh, spec);
+    }
+    plan.nodes.retain(|n| local.contains(&n.id));
+    let placement = Placement {
+        prefix,
+        wiring,
+        peers,
+        timeout,
+        local,
+        process: process_id(),
+        host: where_me,
+    };
+    Ok((plan, placement))
+}
+
+/// The nodes of other hosts linked to ours: upstreams we wait for, downstreams that wait
+/// for us. A ROS 2 subscription is bridged in the process of its consumers (`ros2::plan`).
+fn peers_of(
+    plan: &Plan,
+    local: &BTreeSet<String>,
+    host_of: &BTreeMap<&str, Option<&str>>,
+) -> Vec<Peer> {
     let mut peers = Vec::new();
     let mut add = |p: Peer| {
         if !peers.contains(&p) {
@@ -170,7 +199,6 @@ pub fn select(
         }
     };
     for n in &plan.nodes {
-        // A ROS 2 subscription is bridged in the process of its consumers (`ros2::plan`).
         for i in n.inputs.iter().filter(|i| !i.ros2) {
             let (down, up) = (local.contains(&n.id), local.contains(&i.from_node));
             if down && !up {
@@ -188,34 +216,20 @@ pub fn select(
             }
         }
     }
-    let timeout = Duration::from_secs_f64(timeout_override.unwrap_or(g.wait_timeout_s));
-    let where_me = where_(me);
-    let prefix = format!("{}/{}", g.name, g.instance);
-    let wiring = wiring(&plan);
-    // A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
-    // `zenoh:` — mode, config file, scouting — is shared by every host).
-    let me = me.map(str::to_string);
-    if let Some(spec) = me.and_then(|h| plan.graph.graph.hosts.get(&h).cloned()) {
-        plan.graph.graph.zenoh.listen = spec.listen;
-        plan.graph.graph.zenoh.connect = spec.connect;
-        if let Some(on) = spec.shared_memory {
-            plan.graph.graph.zenoh.shared_memory = on;
-        }
-        if spec.config.is_some() {
-            plan.graph.graph.zenoh.config = spec.config;
-        }
+    peers
+}
+
+/// A named host's endpoints replace `zenoh.listen` / `zenoh.connect` (the rest of
+/// `zenoh:` — mode, config file, scouting — is shared by every host).
+fn use_host_endpoints(zenoh: &mut crate::graph::ZenohSpec, spec: crate::graph::HostSpec) {
+    zenoh.listen = spec.listen;
+    zenoh.connect = spec.connect;
+    if let Some(on) = spec.shared_memory {
+        zenoh.shared_memory = on;
     }
-    plan.nodes.retain(|n| local.contains(&n.id));
-    let placement = Placement {
-        prefix,
-        wiring,
-        peers,
-        timeout,
-        local,
-        process: process_id(),
-        host: where_me,
-    };
-    Ok((plan, placement))
+    if spec.config.is_some() {
+        zenoh.config = spec.config;
+    }
 }
 
 /// Which node tokens are alive now, and which were ever seen (a fast remote node may come

@@ -80,14 +80,6 @@ fn recordable(schema: &str, version: u32, format: Format) -> Result<(), String> 
 /// Resolve `--links`: `node/port` entries (a leading `<graph>/` or `<graph>/<instance>/` is allowed), or `all` for
 /// every output of every node. Every problem is reported at once.
 pub fn select(plan: &Plan, wanted: &[String], format: Format) -> Result<Vec<Link>, String> {
-    let graph = &plan.graph.graph.name;
-    let instance = &plan.graph.graph.instance;
-    let link = |node: &str, port: &crate::plugin::PortInfo| Link {
-        topic: format!("{node}/{}", port.name),
-        key: crate::check::link_key(graph, instance, node, &port.name),
-        schema: port.schema.clone(),
-        version: port.version,
-    };
     let wanted: Vec<&str> = wanted
         .iter()
         .map(|w| w.trim())
@@ -96,70 +88,16 @@ pub fn select(plan: &Plan, wanted: &[String], format: Format) -> Result<Vec<Link
     if wanted.is_empty() {
         return Err("error: --links: nothing to record\n  fix: name the links as node/port, comma-separated (e.g. --links source/cloud,source/truth), or --links all".into());
     }
+    if wanted == ["all"] {
+        return all_links(plan, format);
+    }
     let mut links: Vec<Link> = Vec::new();
     let mut errors = Vec::new();
-    if wanted == ["all"] {
-        for n in &plan.nodes {
-            for port in &n.kind.outputs {
-                match recordable(&port.schema, port.version, format) {
-                    Ok(()) => links.push(link(&n.id, port)),
-                    Err(why) => {
-                        tracing::warn!("--links all: not recording `{}/{}`: {why}", n.id, port.name)
-                    }
-                }
-            }
-        }
-        if links.is_empty() {
-            return Err("error: --links all: the graph has no output that can be recorded".into());
-        }
-        return Ok(links);
-    }
-    let ids = || plan.nodes.iter().map(|n| n.id.as_str());
     for w in wanted {
-        let parts: Vec<&str> = w.split('/').collect();
-        let (node, port) = match parts.as_slice() {
-            [node, port] => (*node, *port),
-            [g, node, port] if g == graph => (*node, *port),
-            [g, i, node, port] if g == graph && i == instance => (*node, *port),
-            _ => {
-                errors.push(format!("error: --links: `{w}` is not `node/port`\n  fix: write each link as node_id/output_port, e.g. source/cloud"));
-                continue;
-            }
-        };
-        let Some(n) = plan.nodes.iter().find(|n| n.id == node) else {
-            let fix = match suggest(node, ids()) {
-                Some(s) => format!("did you mean `{s}/{port}`?"),
-                None => format!("nodes: {}", ids().collect::<Vec<_>>().join(", ")),
-            };
-            errors.push(format!(
-                "error: --links: `{w}`: there is no node `{node}`\n  fix: {fix}"
-            ));
-            continue;
-        };
-        let Some((_, out)) = n.kind.output(port) else {
-            let outputs: Vec<&str> = n.kind.outputs.iter().map(|p| p.name.as_str()).collect();
-            let fix = if let Some(input) = n.inputs.iter().find(|i| i.port.name == port) {
-                format!(
-                    "`{port}` is an input of `{node}`: record the output that feeds it, `{}/{}`",
-                    input.from_node, input.from_port
-                )
-            } else {
-                match suggest(port, outputs.iter().copied()) {
-                    Some(s) => format!("did you mean `{node}/{s}`?"),
-                    None if outputs.is_empty() => format!("`{node}` is a sink: it has no outputs"),
-                    None => format!("its outputs: {}", outputs.join(", ")),
-                }
-            };
-            errors.push(format!("error: --links: `{w}`: node `{node}` ({}) has no output port `{port}`\n  fix: {fix}", n.kind.name));
-            continue;
-        };
-        if let Err(why) = recordable(&out.schema, out.version, format) {
-            errors.push(format!("error: --links: `{w}`: cannot record it: {why}"));
-            continue;
-        }
-        let l = link(node, out);
-        if !links.contains(&l) {
-            links.push(l);
+        match named_link(plan, w, format) {
+            Ok(l) if !links.contains(&l) => links.push(l),
+            Ok(_) => {}
+            Err(e) => errors.push(e),
         }
     }
     if errors.is_empty() {
@@ -167,6 +105,83 @@ pub fn select(plan: &Plan, wanted: &[String], format: Format) -> Result<Vec<Link
     } else {
         Err(errors.join("\n"))
     }
+}
+
+fn link_of(plan: &Plan, node: &str, port: &crate::plugin::PortInfo) -> Link {
+    let g = &plan.graph.graph;
+    Link {
+        topic: format!("{node}/{}", port.name),
+        key: crate::check::link_key(&g.name, &g.instance, node, &port.name),
+        schema: port.schema.clone(),
+        version: port.version,
+    }
+}
+
+/// `--links all`: every output this format can hold (the others named and left out).
+fn all_links(plan: &Plan, format: Format) -> Result<Vec<Link>, String> {
+    let mut links = Vec::new();
+    for n in &plan.nodes {
+        for port in &n.kind.outputs {
+            match recordable(&port.schema, port.version, format) {
+                Ok(()) => links.push(link_of(plan, &n.id, port)),
+                Err(why) => {
+                    tracing::warn!("--links all: not recording `{}/{}`: {why}", n.id, port.name)
+                }
+            }
+        }
+    }
+    if links.is_empty() {
+        return Err("error: --links all: the graph has no output that can be recorded".into());
+    }
+    Ok(links)
+}
+
+/// One `--links` entry (`node/port`, or with the graph and instance in front).
+fn named_link(plan: &Plan, w: &str, format: Format) -> Result<Link, String> {
+    let (graph, instance) = (&plan.graph.graph.name, &plan.graph.graph.instance);
+    let parts: Vec<&str> = w.split('/').collect();
+    let (node, port) = match parts.as_slice() {
+        [node, port] => (*node, *port),
+        [g, node, port] if g == graph => (*node, *port),
+        [g, i, node, port] if g == graph && i == instance => (*node, *port),
+        _ => {
+            return Err(format!(
+                "error: --links: `{w}` is not `node/port`\n  fix: write each link as node_id/output_port, e.g. source/cloud"
+            ));
+        }
+    };
+    let ids = || plan.nodes.iter().map(|n| n.id.as_str());
+    let Some(n) = plan.nodes.iter().find(|n| n.id == node) else {
+        let fix = match suggest(node, ids()) {
+            Some(s) => format!("did you mean `{s}/{port}`?"),
+            None => format!("nodes: {}", ids().collect::<Vec<_>>().join(", ")),
+        };
+        return Err(format!(
+            "error: --links: `{w}`: there is no node `{node}`\n  fix: {fix}"
+        ));
+    };
+    let Some((_, out)) = n.kind.output(port) else {
+        let outputs: Vec<&str> = n.kind.outputs.iter().map(|p| p.name.as_str()).collect();
+        let fix = if let Some(input) = n.inputs.iter().find(|i| i.port.name == port) {
+            format!(
+                "`{port}` is an input of `{node}`: record the output that feeds it, `{}/{}`",
+                input.from_node, input.from_port
+            )
+        } else {
+            match suggest(port, outputs.iter().copied()) {
+                Some(s) => format!("did you mean `{node}/{s}`?"),
+                None if outputs.is_empty() => format!("`{node}` is a sink: it has no outputs"),
+                None => format!("its outputs: {}", outputs.join(", ")),
+            }
+        };
+        return Err(format!(
+            "error: --links: `{w}`: node `{node}` ({}) has no output port `{port}`\n  fix: {fix}",
+            n.kind.name
+        ));
+    };
+    recordable(&out.schema, out.version, format)
+        .map_err(|why| format!("error: --links: `{w}`: cannot record it: {why}"))?;
+    Ok(link_of(plan, node, out))
 }
 
 enum Item {
