@@ -99,10 +99,6 @@ fn error_chain(e: &dyn std::error::Error) -> String {
 /// Load a plugin library and read its declaration. Libraries are never unloaded:
 /// unloading Rust code that may own thread-locals is not safe.
 pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
-    let broken = |reason: String| LoadError::Broken {
-        file: file.to_path_buf(),
-        reason,
-    };
     let (decl_ptr, version) = declaration(file)?;
     // SAFETY: the version says which layout is behind the pointer; version 1 is version
     // 2's prefix (no `set_host`).
@@ -114,8 +110,12 @@ pub fn load_library(file: &Path) -> Result<Vec<Arc<Kind>>, LoadError> {
     };
     if let Some(set_host) = set_host {
         // SAFETY: the ABI's contract; the services are a static of this process.
-        call_guarded(|| unsafe { set_host(crate::logging::host_services()) })
-            .map_err(|reason| broken(format!("its set_host failed: {reason}")))?;
+        call_guarded(|| unsafe { set_host(crate::logging::host_services()) }).map_err(
+            |reason| LoadError::Broken {
+                file: file.to_path_buf(),
+                reason: format!("its set_host failed: {reason}"),
+            },
+        )?;
     }
     let sdk_version = unsafe { head.sdk_version.as_str() }.to_string();
     slice(head.kinds, head.n_kinds)

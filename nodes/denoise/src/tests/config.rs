@@ -77,14 +77,5 @@ fn bad_values_name_their_key() {
 
 #[test]
 fn every_config_key_is_documented() {
-    let documented: Vec<&str> = Denoise::config_docs().into_iter().map(|(k, _)| k).collect();
-    let value = serde_json::to_value(DenoiseConfig::default()).expect("serialisable");
-    let keys: Vec<&str> = value
-        .as_object()
-        .expect("an object")
-        .keys()
-        .map(String::as_str)
-        .collect();
-    assert_eq!(documented.len(), keys.len());
-    assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
+    runtime_sdk::testing::assert_config_documented::<Denoise>();
 }
