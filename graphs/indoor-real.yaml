@@ -74,8 +74,11 @@ nodes:
       sigma: 0.25
       birth_distance: 0.8
       merge_speed: 1.0
-      # Real radars run at 10–30 fps and lose a person for a few frames at a time.
-      max_misses: 15
+      # Real radars lose a person for a second or more (RadHAR train_walk_1's walker gives
+      # no point at all for up to 2 s): a confirmed track coasts 1.5 s without a detection,
+      # in seconds so that a 10 fps and a 30 fps board behave alike (chosen on
+      # train_walk_1: coverage 80.6 % with 15 frames, 100 % with 1.5 s).
+      max_coast_s: 1.5
       radial_offset: { human: 0.1 }
       # A lost walker found again within 3 s (recover_time) and 1.5 m keeps their id: RadHAR
       # train_walk_1's walker reappears 1–1.5 m from where it was lost (1.25–3 m: the same).

@@ -58,6 +58,10 @@ pub struct TrackerConfig {
     pub confirm_hits: u32,
     pub confirm_window: u32,
     pub max_misses: u32,
+    /// Seconds without a detection after which a confirmed track is deleted; when set it
+    /// replaces `max_misses` for confirmed tracks, so the lifetime does not depend on the
+    /// frame rate (a 10 fps and a 30 fps radar lose a person for the same time).
+    pub max_coast_s: Option<f64>,
     pub area: [f64; 4],
     /// The graph's scene; when set, its x/y bounds are the area.
     pub scene: Option<Scene>,
@@ -126,6 +130,7 @@ impl Default for TrackerConfig {
             confirm_hits: 3,
             confirm_window: 5,
             max_misses: 5,
+            max_coast_s: None,
             // radar-sim's hall: radar at the origin looking along +y, objects inside
             // x ∈ [−2.5, 2.5], y ∈ [1.2, 7] (a 5 m × 7 m area), side walls at x = ±3.
             // 0.5 m margin in x and far y; the near edge is the radar itself.
@@ -220,6 +225,10 @@ impl TrackerConfig {
         (
             "max_misses",
             "K: a confirmed track is deleted after K consecutive misses (it coasts before), ≥ 1",
+        ),
+        (
+            "max_coast_s",
+            "s, > 0, or null (default) = max_misses decides: a confirmed track is deleted after this long without a detection (header stamps; dt when missing), whatever the frame rate; replaces max_misses for confirmed tracks",
         ),
         (
             "area",
@@ -344,6 +353,14 @@ impl TrackerConfig {
         }
         if self.max_misses == 0 {
             return err("max_misses", "must be at least 1".into());
+        }
+        if let Some(s) = self.max_coast_s
+            && !(s.is_finite() && s > 0.0)
+        {
+            return err(
+                "max_coast_s",
+                format!("must be a time > 0 s (or null: max_misses decides), got {s}"),
+            );
         }
         let r = self.radial_offset;
         for (key, v) in [("human", r.human), ("drone", r.drone), ("other", r.other)] {

@@ -26,6 +26,8 @@ struct LiveTrack {
     hits: u32,
     /// Consecutive frames without a detection.
     misses: u32,
+    /// Seconds since its last detection (the sum of those frames' dt).
+    coast_s: f64,
     /// Bit k set = a detection k frames ago (bit 0 = this frame).
     history: u64,
     /// Frames in a row this track has duplicated another (see `merge_duplicates`).
@@ -107,7 +109,10 @@ impl Tracker {
                     det_used[j] = true;
                     hit(t, dets[j], &self.config);
                 }
-                None => t.misses = t.misses.saturating_add(1),
+                None => {
+                    t.misses = t.misses.saturating_add(1);
+                    t.coast_s += dt;
+                }
             }
             advance(t, &self.config);
         }
@@ -360,6 +365,7 @@ impl Tracker {
             age: 0,
             hits: 1,
             misses: 0,
+            coast_s: 0.0,
             history: 1,
             duplicate_frames: 0,
             last_seen: pos64(d),
@@ -416,6 +422,7 @@ fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {
         .add(d.class, d.score, c.class_decay, c.class_hysteresis);
     t.hits = t.hits.saturating_add(1);
     t.misses = 0;
+    t.coast_s = 0.0;
     t.history |= 1;
     t.last_seen = pos64(d);
 }
@@ -454,6 +461,10 @@ fn dead(t: &LiveTrack, c: &TrackerConfig) -> bool {
             let left = c.confirm_window.saturating_sub(t.age.saturating_add(1));
             t.hits.saturating_add(left) < c.confirm_hits
         }
-        TrackState::Confirmed | TrackState::Coasting => t.misses >= c.max_misses,
+        // The 1 µs slack: dt sums of a steady frame rate must reach a whole-frame limit.
+        TrackState::Confirmed | TrackState::Coasting => match c.max_coast_s {
+            Some(limit) => t.coast_s >= limit - 1e-6,
+            None => t.misses >= c.max_misses,
+        },
     }
 }

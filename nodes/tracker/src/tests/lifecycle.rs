@@ -128,6 +128,48 @@ fn confirmed_coasts_on_a_miss_and_is_deleted_after_k_misses() {
     );
 }
 
+/// Frames of one object at (0, 4), `period_ns` apart: hits in the first 3, then misses.
+/// Returns how many misses the confirmed track was emitted through.
+fn misses_survived(config: TrackerConfig, period_ns: u64) -> usize {
+    let mut t = tracker(config);
+    let mut emitted_misses = 0;
+    for seq in 0..40u64 {
+        let detections = if seq < 3 {
+            vec![human(0.0, 4.0)]
+        } else {
+            vec![]
+        };
+        let header = runtime_sdk::schemas::Header {
+            seq,
+            stamp_ns: 1_000_000_000 + seq * period_ns,
+            frame_id: "radar".into(),
+        };
+        let out = t.step(&Detections { header, detections });
+        if seq >= 3 && !out.is_empty() {
+            emitted_misses += 1;
+        }
+    }
+    emitted_misses
+}
+
+#[test]
+fn max_coast_s_deletes_after_a_time_whatever_the_frame_rate() {
+    let coast = TrackerConfig {
+        max_coast_s: Some(0.5),
+        max_misses: 2,
+        ..all()
+    };
+    // 0.5 s is 10 frames at 20 fps and 5 at 10 fps: deleted at that miss, emitted before;
+    // max_misses (2) no longer decides.
+    assert_eq!(misses_survived(coast.clone(), 50_000_000), 9);
+    assert_eq!(misses_survived(coast.clone(), 100_000_000), 4);
+    // Without stamps dt (0.05 s) is the frame interval.
+    assert_eq!(misses_survived(coast, 0), 9);
+    // Unset: max_misses counts frames at any rate.
+    assert_eq!(misses_survived(all(), 100_000_000), 4);
+    assert_eq!(misses_survived(all(), 50_000_000), 4);
+}
+
 #[test]
 fn emit_confirmed_hides_tentative_but_keeps_coasting() {
     let mut t = tracker(TrackerConfig::default());
