@@ -157,26 +157,9 @@ fn start_publisher(
     bridge: &mut Bridge,
 ) -> Result<(), String> {
     let qos = p.topic.qos;
-    let keyexpr = p.topic.keyexpr(node.domain);
-    // rmw_zenoh: congestion control drops, except reliable + keep_all, which blocks.
-    let congestion = if qos.reliability == Reliability::Reliable && qos.history == History::KeepAll
-    {
-        CongestionControl::Block
-    } else {
-        CongestionControl::Drop
-    };
-    let reliability = match qos.reliability {
-        Reliability::Reliable => zenoh::qos::Reliability::Reliable,
-        Reliability::BestEffort => zenoh::qos::Reliability::BestEffort,
-    };
-    let publisher = session
-        .declare_publisher(keyexpr.clone())
-        .congestion_control(congestion)
-        .reliability(reliability)
-        .wait()
-        .map_err(|e| format!("ros2: cannot publish on `{keyexpr}`: {e}"))?;
+    let publisher = ros_publisher(session, &p.topic.keyexpr(node.domain), qos)?;
     let (tx, rx) = queue(qos.history, qos.depth);
-    let (tx2, rx2) = (tx.clone(), rx.clone());
+    let rx2 = rx.clone();
     let sub = session
         .declare_subscriber(p.link_key.clone())
         .callback(move |sample: zenoh::sample::Sample| {
@@ -187,79 +170,141 @@ fn start_publisher(
                 Err(_) => return,
             };
             if qos.history == History::KeepAll {
-                let _ = tx2.send(item);
+                let _ = tx.send(item);
             } else {
-                push(&tx2, &rx2, item);
+                push(&tx, &rx2, item);
             }
         })
         .wait()
         .map_err(|e| format!("ros2: cannot subscribe to `{}`: {e}", p.link_key))?;
     bridge._subscribers.push(sub);
     let mp = node.entity_token(entity_id, EntityKind::Publisher, &p.topic);
-    let gid = super::wire::gid(&mp);
+    let out = Outgoing {
+        publisher,
+        gid: super::wire::gid(&mp),
+        from: p.from.clone(),
+        fqn: p.topic.fqn.clone(),
+        ros_type: p.topic.ros_type.clone(),
+    };
     bridge._tokens.push(token(session, &mp)?);
-    let (from, fqn, ros_type) = (
-        p.from.clone(),
-        p.topic.fqn.clone(),
-        p.topic.ros_type.clone(),
-    );
     let control = control.clone();
-    drop(tx);
     let thread = std::thread::Builder::new()
         .name(format!("ros2-pub-{entity_id}"))
-        .spawn(move || {
-            let (mut seq, mut failed) = (1i64, 0u64);
-            let mut stopped: Option<Instant> = None;
-            loop {
-                let item = match rx.recv_timeout(POLL) {
-                    Ok(item) => item,
-                    Err(RecvTimeoutError::Disconnected) => break,
-                    Err(RecvTimeoutError::Timeout) => {
-                        if control.stop.load(Ordering::SeqCst) {
-                            let since = *stopped.get_or_insert_with(Instant::now);
-                            if since.elapsed() > DRAIN {
-                                break;
-                            }
-                        }
-                        continue;
-                    }
-                };
-                let Item::Data(bytes, _) = item else { break };
-                let Ok(Envelope::Data { schema, version, payload, .. }) = envelope::decode(&bytes)
-                else {
-                    continue;
-                };
-                let cdr = match ros2_msgs::bag::to_cdr(schema, version, payload) {
-                    Ok(cdr) => cdr,
-                    Err(e) => {
-                        failed += 1;
-                        if failed == 1 {
-                            tracing::warn!(
-                                "ros2: {fqn}: a message from `{from}` cannot be written as {ros_type}: {e} (further ones are only counted)"
-                            );
-                        }
-                        continue;
-                    }
-                };
-                let attachment = Attachment {
-                    sequence_number: seq,
-                    source_timestamp: envelope::now_ns() as i64,
-                    source_gid: gid,
-                };
-                if let Err(e) = publisher.put(cdr).attachment(attachment.encode()).wait() {
-                    tracing::warn!("ros2: {fqn}: cannot publish: {e}");
-                }
-                seq += 1;
-            }
-            let failed = match failed {
-                0 => String::new(),
-                n => format!(", {n} not convertible"),
-            };
-            format!("published {} messages on {fqn} ({ros_type}) from `{from}`{failed}", seq - 1)
-        })
+        .spawn(move || out.run(&rx, &control))
         .map_err(|e| format!("cannot start a thread: {e}"))?;
     bridge.threads.push(thread);
     Ok(())
+}
+
+/// The Zenoh publisher of a ROS topic, with rmw_zenoh's congestion control (drop, except
+/// reliable + keep_all, which blocks) and reliability.
+fn ros_publisher(
+    session: &zenoh::Session,
+    keyexpr: &str,
+    qos: super::wire::Qos,
+) -> Result<zenoh::pubsub::Publisher<'static>, String> {
+    let congestion = if qos.reliability == Reliability::Reliable && qos.history == History::KeepAll
+    {
+        CongestionControl::Block
+    } else {
+        CongestionControl::Drop
+    };
+    let reliability = match qos.reliability {
+        Reliability::Reliable => zenoh::qos::Reliability::Reliable,
+        Reliability::BestEffort => zenoh::qos::Reliability::BestEffort,
+    };
+    session
+        .declare_publisher(keyexpr.to_string())
+        .congestion_control(congestion)
+        .reliability(reliability)
+        .wait()
+        .map_err(|e| format!("ros2: cannot publish on `{keyexpr}`: {e}"))
+}
+
+/// One published link: its messages as CDR on the ROS topic.
+struct Outgoing {
+    publisher: zenoh::pubsub::Publisher<'static>,
+    gid: [u8; 16],
+    from: String,
+    fqn: String,
+    ros_type: String,
+}
+
+impl Outgoing {
+    /// Until the link's end of stream (or `DRAIN` after a stop): returns the summary.
+    fn run(self, rx: &Receiver<Item>, control: &Control) -> String {
+        let (mut seq, mut failed) = (1i64, 0u64);
+        let mut stopped: Option<Instant> = None;
+        loop {
+            let item = match rx.recv_timeout(POLL) {
+                Ok(item) => item,
+                Err(RecvTimeoutError::Disconnected) => break,
+                Err(RecvTimeoutError::Timeout) => {
+                    if control.stop.load(Ordering::SeqCst) {
+                        let since = *stopped.get_or_insert_with(Instant::now);
+                        if since.elapsed() > DRAIN {
+                            break;
+                        }
+                    }
+                    continue;
+                }
+            };
+            let Item::Data(bytes, _) = item else { break };
+            match self.publish(&bytes, seq) {
+                Ok(true) => seq += 1,
+                Ok(false) => {}
+                Err(e) => {
+                    failed += 1;
+                    if failed == 1 {
+                        tracing::warn!(
+                            "ros2: {}: a message from `{}` cannot be written as {}: {e} (further ones are only counted)",
+                            self.fqn,
+                            self.from,
+                            self.ros_type
+                        );
+                    }
+                }
+            }
+        }
+        let failed = match failed {
+            0 => String::new(),
+            n => format!(", {n} not convertible"),
+        };
+        let (fqn, ros_type, from) = (&self.fqn, &self.ros_type, &self.from);
+        format!(
+            "published {} messages on {fqn} ({ros_type}) from `{from}`{failed}",
+            seq - 1
+        )
+    }
+
+    /// One enveloped message as CDR with its attachment: `Ok(false)` for what is no data
+    /// message, an error when it has no ROS 2 form.
+    fn publish(&self, bytes: &[u8], seq: i64) -> Result<bool, String> {
+        let Ok(Envelope::Data {
+            schema,
+            version,
+            payload,
+            ..
+        }) = envelope::decode(bytes)
+        else {
+            return Ok(false);
+        };
+        let cdr = ros2_msgs::bag::to_cdr(schema, version, payload)?;
+        let attachment = Attachment {
+            sequence_number: seq,
+            source_timestamp: envelope::now_ns() as i64,
+            source_gid: self.gid,
+        };
+        if let Err(e) = self
+            .publisher
+            .put(cdr)
+            .attachment(attachment.encode())
+            .wait()
+        {
+            tracing::warn!("ros2: {}: cannot publish: {e}", self.fqn);
+        }
+        Ok(true)
+    }
 }
 
 fn start_subscription(
@@ -292,71 +337,110 @@ fn start_subscription(
         session,
         &node.entity_token(entity_id, EntityKind::Subscription, &s.topic),
     )?);
-    let (fqn, name, timeout) = (s.topic.fqn.clone(), s.link.clone(), s.timeout);
+    let incoming = Incoming {
+        link,
+        fqn: s.topic.fqn.clone(),
+        name: s.link.clone(),
+        timeout: s.timeout,
+        dropped,
+    };
     let control = control.clone();
     let thread = std::thread::Builder::new()
         .name(format!("ros2-sub-{entity_id}"))
-        .spawn(move || {
-            let (mut received, mut rejected, mut own_seq) = (0u64, 0u64, 0u64);
-            let mut warned_attachment = false;
-            let mut last = Instant::now();
-            while !control.stop.load(Ordering::SeqCst) && timeout.is_none_or(|t| last.elapsed() < t) {
-                let Ok(Item::Data(cdr, attachment)) = rx.recv_timeout(POLL) else {
-                    continue;
-                };
-                last = Instant::now();
-                // The publisher's sequence number numbers the frames (rmw_zenoh counts from 1).
-                let seq = match attachment.as_deref().map(Attachment::decode) {
-                    Some(Ok(a)) if a.sequence_number >= 0 => a.sequence_number as u64,
-                    other => {
-                        if !std::mem::replace(&mut warned_attachment, true) {
-                            let why = match other {
-                                Some(Err(e)) => e,
-                                Some(Ok(a)) => format!("sequence number {}", a.sequence_number),
-                                None => "none".into(),
-                            };
-                            tracing::warn!(
-                                "ros2: {fqn}: no rmw_zenoh attachment ({why}); numbering the frames here"
-                            );
-                        }
-                        own_seq
-                    }
-                };
-                own_seq += 1;
-                let payload = ros2_msgs::cloud::to_cloud(&cdr, seq)
-                    .and_then(|c| schemas::encode(&c).map_err(|e| e.to_string()));
-                let payload = match payload {
-                    Ok(p) => p,
-                    Err(e) => {
-                        rejected += 1;
-                        if rejected == 1 {
-                            tracing::warn!(
-                                "ros2: {fqn}: rejected a message that is no PointCloud2 we can read: {e} (further ones are only counted)"
-                            );
-                        }
-                        continue;
-                    }
-                };
-                let message = envelope::data(PointCloud::SCHEMA.name, PointCloud::SCHEMA.version, &payload);
-                if link.put(message).wait().is_ok() {
-                    received += 1;
-                }
-            }
-            let _ = link.put(envelope::end_of_stream()).wait();
-            let why = if control.stop.load(Ordering::SeqCst) {
-                "stopped".to_string()
-            } else {
-                format!("no message for {:.1} s", timeout.unwrap_or_default().as_secs_f64())
-            };
-            let mut extra = String::new();
-            for (n, what) in [(rejected, "rejected"), (dropped.load(Ordering::Relaxed), "dropped (keep_last queue full)")] {
-                if n > 0 {
-                    extra += &format!(", {n} {what}");
-                }
-            }
-            format!("received {received} messages on {fqn} into `{name}`{extra}; ended: {why}")
-        })
+        .spawn(move || incoming.run(&rx, &control))
         .map_err(|e| format!("cannot start a thread: {e}"))?;
     bridge.threads.push(thread);
     Ok(())
+}
+
+/// One subscribed ROS topic: its PointCloud2 messages as clouds on the link.
+struct Incoming {
+    link: zenoh::pubsub::Publisher<'static>,
+    fqn: String,
+    /// The link's `name/port`.
+    name: String,
+    timeout: Option<Duration>,
+    /// Messages the keep_last queue dropped (counted by the subscriber's callback).
+    dropped: Arc<std::sync::atomic::AtomicU64>,
+}
+
+impl Incoming {
+    /// Until a stop or `timeout` without a message; ends the link's stream and returns
+    /// the summary.
+    fn run(self, rx: &Receiver<Item>, control: &Control) -> String {
+        let (mut received, mut rejected, mut own_seq) = (0u64, 0u64, 0u64);
+        let mut warned_attachment = false;
+        let mut last = Instant::now();
+        let fqn = &self.fqn;
+        while !control.stop.load(Ordering::SeqCst)
+            && self.timeout.is_none_or(|t| last.elapsed() < t)
+        {
+            let Ok(Item::Data(cdr, attachment)) = rx.recv_timeout(POLL) else {
+                continue;
+            };
+            last = Instant::now();
+            // The publisher's sequence number numbers the frames (rmw_zenoh counts from 1).
+            let seq = match attachment.as_deref().map(Attachment::decode) {
+                Some(Ok(a)) if a.sequence_number >= 0 => a.sequence_number as u64,
+                other => {
+                    if !std::mem::replace(&mut warned_attachment, true) {
+                        let why = match other {
+                            Some(Err(e)) => e,
+                            Some(Ok(a)) => format!("sequence number {}", a.sequence_number),
+                            None => "none".into(),
+                        };
+                        tracing::warn!(
+                            "ros2: {fqn}: no rmw_zenoh attachment ({why}); numbering the frames here"
+                        );
+                    }
+                    own_seq
+                }
+            };
+            own_seq += 1;
+            let payload = ros2_msgs::cloud::to_cloud(&cdr, seq)
+                .and_then(|c| schemas::encode(&c).map_err(|e| e.to_string()));
+            match payload {
+                Ok(p) => {
+                    let message =
+                        envelope::data(PointCloud::SCHEMA.name, PointCloud::SCHEMA.version, &p);
+                    if self.link.put(message).wait().is_ok() {
+                        received += 1;
+                    }
+                }
+                Err(e) => {
+                    rejected += 1;
+                    if rejected == 1 {
+                        tracing::warn!(
+                            "ros2: {fqn}: rejected a message that is no PointCloud2 we can read: {e} (further ones are only counted)"
+                        );
+                    }
+                }
+            }
+        }
+        let _ = self.link.put(envelope::end_of_stream()).wait();
+        let why = if control.stop.load(Ordering::SeqCst) {
+            "stopped".to_string()
+        } else {
+            format!(
+                "no message for {:.1} s",
+                self.timeout.unwrap_or_default().as_secs_f64()
+            )
+        };
+        let mut extra = String::new();
+        for (n, what) in [
+            (rejected, "rejected"),
+            (
+                self.dropped.load(Ordering::Relaxed),
+                "dropped (keep_last queue full)",
+            ),
+        ] {
+            if n > 0 {
+                extra += &format!(", {n} {what}");
+            }
+        }
+        format!(
+            "received {received} messages on {fqn} into `{}`{extra}; ended: {why}",
+            self.name
+        )
+    }
 }

@@ -113,138 +113,15 @@ pub fn plan(
     if let Err(e) = names::check_node_name(&spec.node_name) {
         diags.push(Diag::new("ros2.node_name", e));
     }
+    // Topic name → the entry that claimed it: one topic, one entry.
     let mut topics: BTreeMap<String, String> = BTreeMap::new();
-    let mut publish = Vec::new();
-    for (i, p) in spec.publish.iter().enumerate() {
-        let key = format!("ros2.publish[{i}]");
-        let schema = match upstream(g, &key, &p.from, output, diags) {
-            Some(s) => s,
-            None => continue,
-        };
-        let Some(ros_type) = ros2_msgs::bag::ros2_type(&schema) else {
-            diags.push(
-                Diag::new(
-                    format!("{key}.from"),
-                    format!("`{}` carries {schema}, which has no ROS 2 message", p.from),
-                )
-                .fix(format!(
-                    "publish a link of one of: {}",
-                    ros2_msgs::bag::supported().join(", ")
-                )),
-            );
-            continue;
-        };
-        let Some(topic) = topic(spec, &key, &p.topic, ros_type, &p.qos, &mut topics, diags) else {
-            continue;
-        };
-        let (from_node, from_port) = p.from.split_once('/').unwrap_or_default();
-        publish.push(PlannedPublish {
-            from: p.from.clone(),
-            from_node: from_node.to_string(),
-            link_key: link_key(&g.name, &g.instance, from_node, from_port),
-            topic,
-        });
-    }
-    let mut subscribe = Vec::new();
+    let publish = (spec.publish.iter().enumerate())
+        .filter_map(|(i, p)| plan_publish(g, spec, i, p, output, &mut topics, diags))
+        .collect();
     let mut links = BTreeSet::new();
-    for (i, s) in spec.subscribe.iter().enumerate() {
-        let key = format!("ros2.subscribe[{i}]");
-        let Some((name, port)) = s.link.split_once('/') else {
-            diags.push(
-                Diag::new(
-                    format!("{key}.as"),
-                    format!("`{}` is not `name/port`", s.link),
-                )
-                .fix("name the link like a node output, e.g. `ros/points`"),
-            );
-            continue;
-        };
-        if [name, port].iter().any(|p| crate::check::bad_key_chars(p)) {
-            diags.push(Diag::new(
-                format!("{key}.as"),
-                format!(
-                    "`{}`: each part must be a Zenoh key segment (no `/ * $ # ?` or spaces)",
-                    s.link
-                ),
-            ));
-            continue;
-        }
-        if g.nodes.contains_key(name) {
-            diags.push(
-                Diag::new(
-                    format!("{key}.as"),
-                    format!(
-                        "`{name}` is a node of the graph, so `{}` would be ambiguous",
-                        s.link
-                    ),
-                )
-                .fix("use a name no node has, e.g. `ros/...`"),
-            );
-            continue;
-        }
-        if !links.insert(s.link.clone()) {
-            diags.push(Diag::new(
-                format!("{key}.as"),
-                format!("`{}` is named twice", s.link),
-            ));
-            continue;
-        }
-        if let Some(t) = s.timeout_s
-            && !(t.is_finite() && t > 0.0)
-        {
-            diags.push(Diag::new(
-                format!("{key}.timeout_s"),
-                format!("must be a positive number of seconds, got {t}"),
-            ));
-            continue;
-        }
-        let consumers = consumers(g, &s.link);
-        if consumers.is_empty() {
-            diags.push(
-                Diag::new(
-                    format!("{key}.as"),
-                    format!("no node takes `{}` as an input", s.link),
-                )
-                .fix(format!(
-                    "wire it: `inputs: {{ in: {} }}`, or remove the entry",
-                    s.link
-                )),
-            );
-            continue;
-        }
-        let hosts: BTreeSet<Option<&str>> = consumers
-            .iter()
-            .map(|c| g.nodes[c].host.as_deref().or(g.default_host.as_deref()))
-            .collect();
-        if hosts.len() > 1 {
-            diags.push(
-                Diag::new(
-                    format!("{key}.as"),
-                    format!("`{}` is taken by nodes on different hosts ({})", s.link, list(&consumers)),
-                )
-                .fix("place its consumers on one host: the bridge runs in the process that runs them"),
-            );
-            continue;
-        }
-        let Some(topic) = topic(
-            spec,
-            &key,
-            &s.topic,
-            ros2_msgs::cloud::TYPE,
-            &s.qos,
-            &mut topics,
-            diags,
-        ) else {
-            continue;
-        };
-        subscribe.push(PlannedSubscribe {
-            link: s.link.clone(),
-            link_key: link_key(&g.name, &g.instance, name, port),
-            consumers,
-            topic,
-            timeout: s.timeout_s.map(Duration::from_secs_f64),
-        });
-    }
+    let subscribe = (spec.subscribe.iter().enumerate())
+        .filter_map(|(i, s)| plan_subscribe(g, spec, i, s, &mut links, &mut topics, diags))
+        .collect();
     (diags.len() == before).then(|| Ros2Plan {
         domain_id,
         namespace: spec.namespace.clone(),
@@ -252,6 +129,146 @@ pub fn plan(
         publish,
         subscribe,
     })
+}
+
+/// `ros2.publish[i]`: its upstream output, the ROS type of what it carries, its topic.
+fn plan_publish(
+    g: &Graph,
+    spec: &Ros2Spec,
+    i: usize,
+    p: &super::PublishSpec,
+    output: &dyn Fn(&str, &str) -> Output,
+    topics: &mut BTreeMap<String, String>,
+    diags: &mut Vec<Diag>,
+) -> Option<PlannedPublish> {
+    let key = format!("ros2.publish[{i}]");
+    let schema = upstream(g, &key, &p.from, output, diags)?;
+    let Some(ros_type) = ros2_msgs::bag::ros2_type(&schema) else {
+        diags.push(
+            Diag::new(
+                format!("{key}.from"),
+                format!("`{}` carries {schema}, which has no ROS 2 message", p.from),
+            )
+            .fix(format!(
+                "publish a link of one of: {}",
+                ros2_msgs::bag::supported().join(", ")
+            )),
+        );
+        return None;
+    };
+    let topic = topic(spec, &key, &p.topic, ros_type, &p.qos, topics, diags)?;
+    let (from_node, from_port) = p.from.split_once('/').unwrap_or_default();
+    Some(PlannedPublish {
+        from: p.from.clone(),
+        from_node: from_node.to_string(),
+        link_key: link_key(&g.name, &g.instance, from_node, from_port),
+        topic,
+    })
+}
+
+/// `ros2.subscribe[i]`: its link name, timeout, consumers (on one host) and topic.
+fn plan_subscribe(
+    g: &Graph,
+    spec: &Ros2Spec,
+    i: usize,
+    s: &super::SubscribeSpec,
+    links: &mut BTreeSet<String>,
+    topics: &mut BTreeMap<String, String>,
+    diags: &mut Vec<Diag>,
+) -> Option<PlannedSubscribe> {
+    let key = format!("ros2.subscribe[{i}]");
+    let checked = subscription_link(g, &key, &s.link, links).and_then(|parts| match s.timeout_s {
+        Some(t) if !(t.is_finite() && t > 0.0) => Err(Diag::new(
+            format!("{key}.timeout_s"),
+            format!("must be a positive number of seconds, got {t}"),
+        )),
+        _ => Ok(parts),
+    });
+    let (name, port) = checked.map_err(|d| diags.push(d)).ok()?;
+    let consumers = consumers_on_one_host(g, &key, &s.link)
+        .map_err(|d| diags.push(d))
+        .ok()?;
+    let topic = topic(
+        spec,
+        &key,
+        &s.topic,
+        ros2_msgs::cloud::TYPE,
+        &s.qos,
+        topics,
+        diags,
+    )?;
+    Some(PlannedSubscribe {
+        link: s.link.clone(),
+        link_key: link_key(&g.name, &g.instance, name, port),
+        consumers,
+        topic,
+        timeout: s.timeout_s.map(Duration::from_secs_f64),
+    })
+}
+
+/// The `as:` name of a subscription: `name/port`, Zenoh-safe, no node's name, unique.
+fn subscription_link<'a>(
+    g: &Graph,
+    key: &str,
+    link: &'a str,
+    links: &mut BTreeSet<String>,
+) -> Result<(&'a str, &'a str), Diag> {
+    let Some((name, port)) = link.split_once('/') else {
+        return Err(
+            Diag::new(format!("{key}.as"), format!("`{link}` is not `name/port`"))
+                .fix("name the link like a node output, e.g. `ros/points`"),
+        );
+    };
+    if [name, port].iter().any(|p| crate::check::bad_key_chars(p)) {
+        return Err(Diag::new(
+            format!("{key}.as"),
+            format!("`{link}`: each part must be a Zenoh key segment (no `/ * $ # ?` or spaces)"),
+        ));
+    }
+    if g.nodes.contains_key(name) {
+        return Err(Diag::new(
+            format!("{key}.as"),
+            format!("`{name}` is a node of the graph, so `{link}` would be ambiguous"),
+        )
+        .fix("use a name no node has, e.g. `ros/...`"));
+    }
+    if !links.insert(link.to_string()) {
+        return Err(Diag::new(
+            format!("{key}.as"),
+            format!("`{link}` is named twice"),
+        ));
+    }
+    Ok((name, port))
+}
+
+/// The nodes that take `link` as an input; an error when none does or when they are on
+/// different hosts (the bridge runs in the process that runs them).
+fn consumers_on_one_host(g: &Graph, key: &str, link: &str) -> Result<Vec<String>, Diag> {
+    let consumers = consumers(g, link);
+    if consumers.is_empty() {
+        return Err(Diag::new(
+            format!("{key}.as"),
+            format!("no node takes `{link}` as an input"),
+        )
+        .fix(format!(
+            "wire it: `inputs: {{ in: {link} }}`, or remove the entry"
+        )));
+    }
+    let hosts: BTreeSet<Option<&str>> = consumers
+        .iter()
+        .map(|c| g.nodes[c].host.as_deref().or(g.default_host.as_deref()))
+        .collect();
+    if hosts.len() > 1 {
+        return Err(Diag::new(
+            format!("{key}.as"),
+            format!(
+                "`{link}` is taken by nodes on different hosts ({})",
+                list(&consumers)
+            ),
+        )
+        .fix("place its consumers on one host: the bridge runs in the process that runs them"));
+    }
+    Ok(consumers)
 }
 
 fn domain(spec: &Ros2Spec, env: Option<&str>, diags: &mut Vec<Diag>) -> u32 {
