@@ -88,15 +88,10 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         rounds[6].push(cross_process_hop(graph, messages, size, true)?);
     }
     let [raw, threads, hop, raw_tcp, tcp, raw_shm, shm] = rounds.map(median);
-    let us = |d: Duration| d.as_secs_f64() * 1e6;
     println!(
         "one hop, {size} B messages: latency paced at {hz} Hz, msg/s back to back ({messages} messages); medians of {ROUNDS} rounds"
     );
-    println!(
-        "{:<46} {:>9} {:>9} {:>11} {:>9}",
-        "", "p50 µs", "p99 µs", "msg/s", "µs/msg"
-    );
-    let rows = [
+    print_rows(&[
         ("raw zenoh put → callback (same thread)", &raw),
         ("raw zenoh put → channel → thread", &threads),
         ("runtime node → zenoh → node (plugins)", &hop),
@@ -104,28 +99,7 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         ("runtime hop, sink in a 2nd process, TCP", &tcp),
         ("raw zenoh put → callback, 2nd process, SHM", &raw_shm),
         ("runtime hop, sink in a 2nd process, SHM", &shm),
-    ];
-    for (name, f) in rows {
-        if f.rate.is_nan() {
-            println!(
-                "{name:<46} {:>9.1} {:>9.1} {:>11} {:>9}",
-                us(f.p50),
-                us(f.p99),
-                "-",
-                "-"
-            );
-        } else {
-            println!(
-                "{name:<46} {:>9.1} {:>9.1} {:>11.0} {:>9.2}",
-                us(f.p50),
-                us(f.p99),
-                f.rate,
-                1e6 / f.rate
-            );
-        }
-    }
-    let met = |ok: bool| if ok { "met" } else { "NOT met" };
-    let verdict = |x: f64| met(x <= 2.0);
+    ]);
     for (name, base) in [
         ("same-thread callback", &raw),
         ("channel → thread", &threads),
@@ -134,7 +108,7 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         let latency = us(hop.p50) / us(base.p50);
         println!(
             "hop vs raw {name}: {cost:.2}× per-message cost ({} ≤ 2×), {latency:.2}× p50 latency",
-            verdict(cost)
+            met(cost <= 2.0)
         );
     }
     // Issue #17's targets: ≤ 1.5× raw Zenoh across processes for 20 kB messages; for a
@@ -164,6 +138,34 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         target(large, format!("{} ≤ 400 µs", met(us(shm.p50) <= 400.0)))
     );
     Ok(())
+}
+
+fn us(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+
+fn met(ok: bool) -> &'static str {
+    if ok { "met" } else { "NOT met" }
+}
+
+/// The table: p50, p99, and (for back-to-back rows) msg/s and µs per message.
+fn print_rows(rows: &[(&str, &Figures)]) {
+    println!(
+        "{:<46} {:>9} {:>9} {:>11} {:>9}",
+        "", "p50 µs", "p99 µs", "msg/s", "µs/msg"
+    );
+    for (name, f) in rows {
+        let (rate, per) = if f.rate.is_nan() {
+            ("-".to_string(), "-".to_string())
+        } else {
+            (format!("{:.0}", f.rate), format!("{:.2}", 1e6 / f.rate))
+        };
+        println!(
+            "{name:<46} {:>9.1} {:>9.1} {rate:>11} {per:>9}",
+            us(f.p50),
+            us(f.p99)
+        );
+    }
 }
 
 /// A loopback TCP port nobody listens on (for the second process's link).

@@ -136,11 +136,11 @@ pub fn run_placed(
     };
     // Only a process that feeds another host writes into shared memory: in one process,
     // Zenoh hands the message over by reference anyway.
-    let shm = if zenoh_spec.shared_memory && placement.peers.iter().any(|p| !p.upstream) {
-        Some(Arc::new(crate::transport::ShmPool::new()?))
-    } else {
-        None
-    };
+    let feeds_a_peer = placement.peers.iter().any(|p| !p.upstream);
+    let shm = (zenoh_spec.shared_memory && feeds_a_peer)
+        .then(crate::transport::ShmPool::new)
+        .transpose()?
+        .map(Arc::new);
 
     let instances = create_instances(plan)?;
     let wired = Wiring {
@@ -168,19 +168,13 @@ pub fn run_placed(
         say_link_paths(&session, presence, placement, zenoh_spec.shared_memory);
     }
     let handles = start_threads(std::mem::take(&mut graph.ready))?;
-    let done = AtomicBool::new(false);
-    std::thread::scope(|scope| {
-        if let Some(presence) = &presence {
-            let links = &graph.remote_links;
-            scope.spawn(|| watch_upstreams(presence, placement, links, &control, &done));
-        }
-        for h in handles {
-            if h.join().is_err() {
-                control.fail("a node thread of the runtime panicked (a runtime bug)".into());
-            }
-        }
-        done.store(true, Ordering::SeqCst);
-    });
+    join_nodes(
+        handles,
+        presence.as_ref(),
+        placement,
+        &graph.remote_links,
+        &control,
+    );
     if let Some(presence) = &presence {
         // Also after Ctrl-C: it drains the graph, remote consumers included (a second
         // Ctrl-C aborts).
@@ -200,6 +194,29 @@ pub fn run_placed(
         elapsed: started.elapsed(),
         metrics,
     })
+}
+
+/// Waits for every node thread; meanwhile, with peers, watches the upstream hosts (a
+/// lost one ends its links).
+fn join_nodes(
+    handles: Vec<std::thread::JoinHandle<()>>,
+    presence: Option<&Presence>,
+    placement: &Placement,
+    links: &[Arc<RemoteLink>],
+    control: &Control,
+) {
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        if let Some(presence) = presence {
+            scope.spawn(|| watch_upstreams(presence, placement, links, control, &done));
+        }
+        for h in handles {
+            if h.join().is_err() {
+                control.fail("a node thread of the runtime panicked (a runtime bug)".into());
+            }
+        }
+        done.store(true, Ordering::SeqCst);
+    });
 }
 
 /// Close the session; with shared memory, remove the segments no live process maps.

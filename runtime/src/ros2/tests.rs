@@ -254,7 +254,7 @@ fn a_good_section_resolves() {
 }
 
 #[test]
-fn config_errors_name_their_key() {
+fn section_and_publish_errors_name_their_key() {
     let cases: &[(&str, Option<&str>, &str)] = &[
         (
             "  domain_id: 233\n",
@@ -324,6 +324,10 @@ fn config_errors_name_their_key() {
             "{section}: want `{want}`, got {errs:?}"
         );
     }
+}
+
+#[test]
+fn subscription_errors_name_their_key() {
     let errs = errors("  subscribe: [ { topic: /a, as: source/x } ]\n", None);
     assert!(
         errs.iter()
