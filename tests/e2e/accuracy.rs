@@ -9,12 +9,7 @@ use std::path::Path;
 
 /// Runs `graph` with `sets`; panics with the output on failure.
 fn run(graph: &str, sets: &[String]) -> String {
-    let mut cmd = runtime();
-    cmd.args(["run", graph, "--speed", "max"]);
-    for kv in sets {
-        cmd.args(["--set", kv]);
-    }
-    let o = run_with_timeout(&mut cmd, 600);
+    let o = run_with_timeout(&mut run_at_max(graph, sets), 600);
     assert!(o.status.success(), "{graph}: {}", all(&o));
     all(&o)
 }

@@ -61,6 +61,20 @@ pub fn runtime() -> Command {
     cmd
 }
 
+/// The `--set`s of a test run of a graph with a viewer: no listening port (tests run
+/// side by side) and the viewer on any free port instead of its own.
+pub const OFFLINE: [&str; 2] = ["zenoh.listen=[]", "nodes.viewer.config.port=0"];
+
+/// `runtime run GRAPH --speed max`, with `--set` for each of `sets`.
+pub fn run_at_max<S: AsRef<str>>(graph: &str, sets: &[S]) -> Command {
+    let mut cmd = runtime();
+    cmd.args(["run", graph, "--speed", "max"]);
+    for kv in sets {
+        cmd.args(["--set", kv.as_ref()]);
+    }
+    cmd
+}
+
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }

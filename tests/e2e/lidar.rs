@@ -5,21 +5,12 @@ use e2e_tests::*;
 use std::path::Path;
 
 fn run_lidar(out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut cmd = runtime();
-    cmd.args([
-        "run",
+    let log = format!("nodes.log.config.path={}", out.display());
+    let mut cmd = run_at_max(
         "graphs/lidar.yaml",
-        "--speed",
-        "max",
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        "nodes.viewer.config.port=0",
-    ])
-    .arg("--set")
-    .arg(format!("nodes.log.config.path={}", out.display()))
-    .args(extra);
-    run_with_timeout(&mut cmd, 120)
+        &[&OFFLINE[..], &[log.as_str()]].concat(),
+    );
+    run_with_timeout(cmd.args(extra), 120)
 }
 
 #[test]
@@ -153,8 +144,6 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
 
 /// `graphs/lidar-real.yaml` with its outputs in `dir`; returns the run's output.
 fn run_lidar_real(dir: &Path, extra: &[&str]) -> std::process::Output {
-    let mut cmd = runtime();
-    cmd.args(["run", "graphs/lidar-real.yaml", "--speed", "max"]);
     let detections = format!(
         "nodes.detections-log.config.path={}",
         dir.join("detections.jsonl").display()
@@ -163,18 +152,8 @@ fn run_lidar_real(dir: &Path, extra: &[&str]) -> std::process::Output {
         "nodes.log.config.path={}",
         dir.join("tracks.jsonl").display()
     );
-    for kv in [
-        "zenoh.listen=[]",
-        "nodes.viewer.config.port=0",
-        &detections,
-        &tracks,
-    ]
-    .iter()
-    .chain(extra)
-    {
-        cmd.args(["--set", kv]);
-    }
-    run_with_timeout(&mut cmd, 180)
+    let sets = [&OFFLINE[..], &[detections.as_str(), tracks.as_str()], extra].concat();
+    run_with_timeout(&mut run_at_max("graphs/lidar-real.yaml", &sets), 180)
 }
 
 fn humans(line: &serde_json::Value) -> Vec<serde_json::Value> {

@@ -13,21 +13,10 @@ fn real_dir() -> Option<PathBuf> {
 fn run_real(file: &Path, extra: &[&str]) -> (Vec<serde_json::Value>, String) {
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("tracks.jsonl");
-    let mut cmd = runtime();
-    cmd.args(["run", "graphs/indoor-real.yaml", "--speed", "max"]);
     let path = format!("nodes.source.config.path={}", file.display());
     let log_path = format!("nodes.log.config.path={}", log.display());
-    for kv in [
-        "zenoh.listen=[]",
-        "nodes.viewer.config.port=0",
-        &path,
-        &log_path,
-    ]
-    .iter()
-    .chain(extra)
-    {
-        cmd.args(["--set", kv]);
-    }
+    let sets = [&OFFLINE[..], &[path.as_str(), log_path.as_str()], extra].concat();
+    let mut cmd = run_at_max("graphs/indoor-real.yaml", &sets);
     let o = run_with_timeout(&mut cmd, 120);
     assert!(o.status.success(), "{}: {}", file.display(), all(&o));
     (read_jsonl(&log), all(&o))

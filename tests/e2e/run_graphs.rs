@@ -11,22 +11,12 @@ fn indoor_source_config() -> node_radar_sim::SimConfig {
 }
 
 fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut cmd = runtime();
-    // Tests run side by side: the viewer takes any free port instead of 8090.
-    cmd.args([
-        "run",
+    let log = format!("nodes.log.config.path={}", out.display());
+    let mut cmd = run_at_max(
         "graphs/indoor.yaml",
-        "--speed",
-        "max",
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        "nodes.viewer.config.port=0",
-    ])
-    .arg("--set")
-    .arg(format!("nodes.log.config.path={}", out.display()))
-    .args(extra);
-    run_with_timeout(&mut cmd, 60)
+        &[&OFFLINE[..], &[log.as_str()]].concat(),
+    );
+    run_with_timeout(cmd.args(extra), 60)
 }
 
 #[test]
@@ -169,20 +159,12 @@ fn set_and_environment_override_any_key_and_set_wins() {
     assert!(o.status.success(), "{}", all(&o));
     assert_eq!(seqs(&read_jsonl(&out)), (0..7).collect::<Vec<_>>());
 
-    let mut cmd = runtime();
-    cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5")
-        .args([
-            "run",
-            "graphs/indoor.yaml",
-            "--speed",
-            "max",
-            "--set",
-            "zenoh.listen=[]",
-            "--set",
-            "nodes.viewer.config.port=0",
-            "--set",
-        ])
-        .arg(format!("nodes.log.config.path={}", out.display()));
+    let log = format!("nodes.log.config.path={}", out.display());
+    let mut cmd = run_at_max(
+        "graphs/indoor.yaml",
+        &[&OFFLINE[..], &[log.as_str()]].concat(),
+    );
+    cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5");
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
     assert_eq!(read_jsonl(&out).len(), 5);
