@@ -7,22 +7,38 @@ use runtime_sdk::abi::{self, NodeKindDecl, PluginDecl, RtStr};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Why a library could not be used.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a library could not be used. `runtime check` branches on it: a missing or foreign
+/// file gets a build hint, a mismatch a rebuild hint.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LoadError {
+    #[error("plugin file {} does not exist", .0.display())]
     Missing(PathBuf),
-    NotALibrary {
-        file: PathBuf,
-        reason: String,
-    },
-    NoEntry {
-        file: PathBuf,
-    },
+    #[error("{} is not a loadable library ({reason})", file.display())]
+    NotALibrary { file: PathBuf, reason: String },
+    #[error(
+        "{} is a library but not a node plugin: it exports none of the entry symbols {} \
+         (a node crate declares its kinds with `runtime_sdk::export_nodes!(…)`, which names the entry \
+         after the crate: keep the file name cargo gives the library, lib<crate>.so)",
+        file.display(),
+        entry_names(file)
+    )]
+    NoEntry { file: PathBuf },
+    #[error(
+        "{} was built for node ABI version {theirs}, but this runtime loads ABI versions {}–{ours}; \
+         rebuild the plugin against the matching runtime-sdk",
+        file.display(),
+        abi::ABI_VERSION_MIN
+    )]
     AbiMismatch {
         file: PathBuf,
         theirs: u32,
         ours: u32,
     },
+    #[error(
+        "{}: node kind `{kind}` port `{port}` uses schema {schema}@v{theirs}, but this runtime has \
+         {schema}@v{ours}; rebuild the plugin against the same `schemas` crate",
+        file.display()
+    )]
     SchemaMismatch {
         file: PathBuf,
         kind: String,
@@ -31,57 +47,18 @@ pub enum LoadError {
         theirs: u32,
         ours: u32,
     },
-    Broken {
-        file: PathBuf,
-        reason: String,
-    },
+    #[error("{}: {reason}", file.display())]
+    Broken { file: PathBuf, reason: String },
 }
 
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Missing(p) => write!(f, "plugin file {} does not exist", p.display()),
-            LoadError::NotALibrary { file, reason } => {
-                write!(f, "{} is not a loadable library ({reason})", file.display())
-            }
-            LoadError::NoEntry { file } => {
-                let names: Vec<String> =
-                    abi::entry_symbols(file.file_name().and_then(|n| n.to_str()).unwrap_or(""))
-                        .iter()
-                        .map(|n| format!("`{}`", String::from_utf8_lossy(&n[..n.len() - 1])))
-                        .collect();
-                write!(
-                    f,
-                    "{} is a library but not a node plugin: it exports none of the entry symbols {} \
-                     (a node crate declares its kinds with `runtime_sdk::export_nodes!(…)`, which names the entry \
-                     after the crate: keep the file name cargo gives the library, lib<crate>.so)",
-                    file.display(),
-                    names.join(", ")
-                )
-            }
-            LoadError::AbiMismatch { file, theirs, ours } => write!(
-                f,
-                "{} was built for node ABI version {theirs}, but this runtime loads ABI versions {}–{ours}; \
-                 rebuild the plugin against the matching runtime-sdk",
-                file.display(),
-                abi::ABI_VERSION_MIN
-            ),
-            LoadError::SchemaMismatch {
-                file,
-                kind,
-                port,
-                schema,
-                theirs,
-                ours,
-            } => write!(
-                f,
-                "{}: node kind `{kind}` port `{port}` uses schema {schema}@v{theirs}, but this runtime has \
-                 {schema}@v{ours}; rebuild the plugin against the same `schemas` crate",
-                file.display()
-            ),
-            LoadError::Broken { file, reason } => write!(f, "{}: {reason}", file.display()),
-        }
-    }
+/// The entry symbols a library named like `file` may export, quoted, comma-separated.
+fn entry_names(file: &Path) -> String {
+    let names: Vec<String> =
+        abi::entry_symbols(file.file_name().and_then(|n| n.to_str()).unwrap_or(""))
+            .iter()
+            .map(|n| format!("`{}`", String::from_utf8_lossy(&n[..n.len() - 1])))
+            .collect();
+    names.join(", ")
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {
