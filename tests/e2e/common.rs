@@ -75,6 +75,37 @@ pub fn run_at_max<S: AsRef<str>>(graph: &str, sets: &[S]) -> Command {
     cmd
 }
 
+/// `--set KEY=VALUE` on a command.
+pub fn set(cmd: &mut Command, kv: impl AsRef<str>) {
+    cmd.arg("--set").arg(kv.as_ref());
+}
+
+/// Hosts of a distributed test run: (name, its loopback port, the hosts it connects to).
+pub type Hosts = [(&'static str, u16, &'static [&'static str]); 3];
+
+/// graphs/indoor-distributed.yaml's three hosts, on free ports: compute connects to edge,
+/// viewer to both.
+pub fn three_hosts() -> Hosts {
+    [
+        ("edge", free_port(), &[]),
+        ("compute", free_port(), &["edge"]),
+        ("viewer", free_port(), &["edge", "compute"]),
+    ]
+}
+
+/// `hosts.H.listen` / `hosts.H.connect` of every host in `ports`, on loopback.
+pub fn set_hosts(cmd: &mut Command, ports: &[(&str, u16, &[&str])]) {
+    let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
+    for (h, port, connect) in ports {
+        set(cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
+        let eps: Vec<String> = connect
+            .iter()
+            .map(|c| format!("tcp/127.0.0.1:{}", port_of(c)))
+            .collect();
+        set(cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
+    }
+}
+
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }

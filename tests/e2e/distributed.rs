@@ -11,10 +11,6 @@ use std::sync::OnceLock;
 const FRAMES: &str = "nodes.source.config.frames=60";
 const GRAPH: &str = "graphs/indoor-distributed.yaml";
 
-fn set(cmd: &mut Command, kv: impl AsRef<str>) {
-    cmd.arg("--set").arg(kv.as_ref());
-}
-
 /// The tracks of `graphs/indoor.yaml` in one process, once per test binary.
 fn reference() -> &'static Vec<serde_json::Value> {
     static REF: OnceLock<Vec<serde_json::Value>> = OnceLock::new();
@@ -40,15 +36,7 @@ fn reference() -> &'static Vec<serde_json::Value> {
 fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, extra: &[String]) -> Command {
     let mut cmd = runtime();
     cmd.args(["run", GRAPH, "--speed", "max", "--host", name]);
-    let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
-    for (h, port, connect) in ports {
-        set(&mut cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
-        let eps: Vec<String> = connect
-            .iter()
-            .map(|c| format!("tcp/127.0.0.1:{}", port_of(c)))
-            .collect();
-        set(&mut cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
-    }
+    set_hosts(&mut cmd, ports);
     for kv in ["nodes.viewer.config.port=0", FRAMES] {
         set(&mut cmd, kv);
     }
@@ -68,14 +56,6 @@ fn finish(children: Vec<(&str, Child)>) -> Vec<(String, Output)> {
             (name.to_string(), o)
         })
         .collect()
-}
-
-fn three_hosts() -> [(&'static str, u16, &'static [&'static str]); 3] {
-    [
-        ("edge", free_port(), &[]),
-        ("compute", free_port(), &["edge"]),
-        ("viewer", free_port(), &["edge", "compute"]),
-    ]
 }
 
 #[test]

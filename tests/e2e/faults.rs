@@ -9,10 +9,6 @@ use std::time::{Duration, Instant};
 
 const GRAPH: &str = "graphs/indoor-distributed.yaml";
 
-fn set(cmd: &mut Command, kv: impl AsRef<str>) {
-    cmd.arg("--set").arg(kv.as_ref());
-}
-
 /// One host of the indoor graph at 5× real time (100 frames/s), `frames` frames, its
 /// tracks logged to `out`.
 fn host(
@@ -33,15 +29,7 @@ fn host(
         "--wait-timeout",
         "20",
     ]);
-    let port_of = |h: &str| ports.iter().find(|p| p.0 == h).unwrap().1;
-    for (h, port, connect) in ports {
-        set(&mut cmd, format!("hosts.{h}.listen=[tcp/127.0.0.1:{port}]"));
-        let eps: Vec<String> = connect
-            .iter()
-            .map(|c| format!("tcp/127.0.0.1:{}", port_of(c)))
-            .collect();
-        set(&mut cmd, format!("hosts.{h}.connect=[{}]", eps.join(", ")));
-    }
+    set_hosts(&mut cmd, ports);
     set(&mut cmd, "nodes.viewer.config.port=0");
     set(&mut cmd, format!("nodes.source.config.frames={frames}"));
     set(&mut cmd, format!("nodes.log.config.path={}", out.display()));
@@ -49,14 +37,6 @@ fn host(
         set(&mut cmd, kv);
     }
     cmd
-}
-
-fn three_hosts() -> [(&'static str, u16, &'static [&'static str]); 3] {
-    [
-        ("edge", free_port(), &[]),
-        ("compute", free_port(), &["edge"]),
-        ("viewer", free_port(), &["edge", "compute"]),
-    ]
 }
 
 fn ok(name: &str, child: Child) -> Output {
