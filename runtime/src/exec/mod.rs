@@ -185,15 +185,21 @@ pub fn run_placed(
     }
     drop(graph.subscribers);
     close(session, shm, zenoh_spec.shared_memory);
-    let failures = control.failures.lock().unwrap().clone();
-    let metrics = std::mem::take(&mut *control.metrics.lock().unwrap());
-    Ok(Outcome {
-        reports: graph.stats.iter().map(|s| s.report()).collect(),
-        failures,
-        interrupted: control.interrupted.load(Ordering::SeqCst),
-        elapsed: started.elapsed(),
-        metrics,
-    })
+    Ok(Outcome::of(&graph.stats, &control, started.elapsed()))
+}
+
+impl Outcome {
+    /// What a finished run reports: each node's statistics, the control's failures and
+    /// metrics, whether it was interrupted.
+    fn of(stats: &[Arc<NodeStats>], control: &Control, elapsed: Duration) -> Outcome {
+        Outcome {
+            reports: stats.iter().map(|s| s.report()).collect(),
+            failures: control.failures.lock().unwrap().clone(),
+            interrupted: control.interrupted.load(Ordering::SeqCst),
+            elapsed,
+            metrics: std::mem::take(&mut *control.metrics.lock().unwrap()),
+        }
+    }
 }
 
 /// Waits for every node thread; meanwhile, with peers, watches the upstream hosts (a
