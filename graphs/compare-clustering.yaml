@@ -4,7 +4,7 @@
 # prints one table and writes out/compare-clustering.json and .png.
 #
 # seed 2 is held out: every tuned value below (and Dynamic-DBSCAN's defaults) was chosen
-# on seed 1 (graphs/sweep-*.yaml, nodes/eval/examples/why_wrong.rs).
+# on seed 1 (graphs/sweep-*.yaml, nodes/eval/examples/why_wrong/).
 # Any node with a `cloud: PointCloud` input and a `clusters: ClusteredCloud` output can
 # take a slot (--set nodes.dynamic.plugin=...), and any node can be a candidate: its
 # figures are the Metrics sent by the evaluators downstream of it.

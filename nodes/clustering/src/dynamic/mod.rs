@@ -9,7 +9,7 @@
 //! 4. [`merge`]: merge clusters whose centroids are within `merge_distance` (in (x, y) by
 //!    default), unless the vertical gap between them exceeds `merge_max_gap`.
 //!
-//! The defaults were chosen on the simulated dataset by `nodes/eval/examples/why_wrong.rs`
+//! The defaults were chosen on the simulated dataset by `nodes/eval/examples/why_wrong/`
 //! (see the crate README, "Defaults, and why").
 //!
 //! Every constant is a field of [`DynamicDbscanParams`]; each step's outcome is recorded

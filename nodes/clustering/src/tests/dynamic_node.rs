@@ -11,7 +11,7 @@ fn validate_json(json: &str) -> Result<(), NodeError> {
 fn config_defaults_and_unknown_keys() {
     let config: DynamicDbscanParams = serde_json::from_str("{}").expect("empty config");
     assert_eq!(config, DynamicDbscanParams::default());
-    // Defaults chosen by nodes/eval/examples/why_wrong.rs (see the README).
+    // Defaults chosen by nodes/eval/examples/why_wrong/ (see the README).
     assert_eq!(
         (config.distances, config.alpha, config.beta, config.eps_low),
         (DistanceMode::AllPairs, 1.0, 2.0, 0.35)
