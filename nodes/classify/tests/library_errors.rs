@@ -2,25 +2,15 @@
 //! command, never as a panic or an abort. A test binary of its own: this process never
 //! loads a working ONNX Runtime (one process keeps the first library it loaded).
 
+mod common;
+
+use common::{data, scratch};
 use node_classify::library::{Lookup, install_command};
 use node_classify::{Classify, Config};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn dense() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/dense.onnx")
-        .display()
-        .to_string()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "node-classify-lib-test-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    data("dense.onnx").display().to_string()
 }
 
 fn with_library(library: &Path) -> String {

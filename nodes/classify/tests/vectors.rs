@@ -2,37 +2,17 @@
 //! human): inference against hand-worked results, one run per frame, and the load-time
 //! and per-frame checks of width and layout. Needs the ONNX Runtime `cargo build` installs.
 
+mod common;
 mod models;
 
-use models::{Linear, bias, reference, weights};
-use node_classify::library::Lookup;
+use common::{ort_available, scratch};
+use models::{Linear, bias, reference, weights, write};
 use node_classify::vectors::{ClassifyVectors, VectorsConfig};
 use runtime_sdk::Node;
 use runtime_sdk::schemas::{Class, ClusterVector, ClusterVectors, Header};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const WIDTH: usize = 6;
-
-fn ort_available() -> bool {
-    match Lookup::from_process(None).resolve() {
-        Ok(_) => true,
-        Err(why) if std::env::var("RUNTIME_NO_ORT_INSTALL").is_ok_and(|v| v == "1") => {
-            eprintln!("skipped: RUNTIME_NO_ORT_INSTALL=1 and {why}");
-            false
-        }
-        Err(why) => panic!("{why}"),
-    }
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "node-classify-vectors-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn names(width: usize) -> String {
     (0..width)
@@ -56,12 +36,6 @@ fn spec<'a>(width: usize) -> Linear<'a> {
             ("vector", "t6".into()),
         ],
     }
-}
-
-fn write(dir: &Path, name: &str, model: &Linear<'_>) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, model.encode()).unwrap();
-    path
 }
 
 fn config(path: &Path, width: usize) -> VectorsConfig {

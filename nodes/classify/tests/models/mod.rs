@@ -8,6 +8,7 @@
 #![allow(dead_code)]
 
 use onnx_rs::ast::*;
+use std::path::{Path, PathBuf};
 
 pub const FEATURE_NAMES_TEXT: &str = "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";
 pub const CLASSES: [&str; 3] = ["drone", "human", "noise"];
@@ -39,6 +40,13 @@ pub fn join(values: &[f32]) -> String {
         .map(|v| format!("{v}"))
         .collect::<Vec<_>>()
         .join(",")
+}
+
+/// `model` encoded into `dir/name`; the path.
+pub fn write(dir: &Path, name: &str, model: &Linear<'_>) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, model.encode()).unwrap();
+    path
 }
 
 /// A linear classifier. `seq`: input [batch, T, width] flattened before the Gemm;
