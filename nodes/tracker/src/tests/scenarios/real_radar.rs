@@ -1,0 +1,178 @@
+//! A real radar's person: split into pieces, standing still with dropouts, two people
+//! crossing; lost ids given back once, to the nearest new track.
+
+use super::*;
+
+/// A real radar's person: the body and an arm as two clusters, sometimes three pieces,
+/// jittering by ±0.15 m; the person stands still (MARS subjects barely move).
+fn split_person(i: u64, rng: &mut Rng) -> Vec<Detection> {
+    let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.3;
+    let mut dets = vec![
+        human(0.2 + j(rng), 2.0 + j(rng)),
+        human(0.5 + j(rng), 1.9 + j(rng)),
+    ];
+    if i.is_multiple_of(7) {
+        dets.push(human(0.0 + j(rng), 2.1 + j(rng)));
+    }
+    dets
+}
+
+/// graphs/indoor-real.yaml's tracker: a real radar's cluster centres jump by tens of cm.
+fn real_radar() -> TrackerConfig {
+    TrackerConfig {
+        q: 3.0,
+        sigma: 0.25,
+        birth_distance: 0.8,
+        merge_speed: 1.0,
+        ..TrackerConfig::default()
+    }
+}
+
+#[test]
+fn a_person_split_into_pieces_keeps_one_track() {
+    let mut rng = Rng::new(5);
+    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
+    let out = run(&mut tracker(real_radar()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    let single = out[20..].iter().filter(|f| f.len() == 1).count();
+    assert!(
+        single >= 175,
+        "one track in {single} of 180 frames; ids {all_ids:?}"
+    );
+    let last: Vec<u32> = ids(&out[199]);
+    assert_eq!(last.len(), 1, "{:?}", out[199]);
+    // Without merging, the pieces keep two tracks alive.
+    let mut rng = Rng::new(5);
+    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
+    let apart = run(
+        &mut tracker(TrackerConfig {
+            merge_distance: 0.0,
+            ..real_radar()
+        }),
+        frames,
+    );
+    assert!(
+        apart[20..].iter().filter(|f| f.len() == 1).count() < single,
+        "merging must be what helps"
+    );
+}
+
+#[test]
+fn a_person_standing_still_with_dropouts_keeps_its_id() {
+    // Standing at (1, 3) with ±5 cm jitter; every 10th frame empty, once 4 empty frames
+    // in a row (max_misses is 5).
+    let mut rng = Rng::new(9);
+    let frames: Vec<Vec<Detection>> = (0..300)
+        .map(|i| {
+            let gap = i % 10 == 9 || (152..156).contains(&i);
+            let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.1;
+            if gap {
+                vec![]
+            } else {
+                vec![human(1.0 + j(&mut rng), 3.0 + j(&mut rng))]
+            }
+        })
+        .collect();
+    let out = run(&mut tracker(TrackerConfig::default()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    assert_eq!(all_ids.len(), 1, "{all_ids:?}");
+    assert!(
+        out[5..].iter().all(|f| f.len() == 1),
+        "emitted (coasting through gaps) in every frame"
+    );
+}
+
+#[test]
+fn two_people_crossing_are_not_merged() {
+    // Walking towards each other along x at 1.2 m/s each, 0.3 m apart in y.
+    let frames: Vec<Vec<Detection>> = (0..80)
+        .map(|i| {
+            let x = -2.0 + 0.06 * i as f32;
+            vec![human(x, 3.0), human(-x, 3.3)]
+        })
+        .collect();
+    let out = run(&mut tracker(TrackerConfig::default()), frames);
+    let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    assert_eq!(all_ids.len(), 2, "{all_ids:?}");
+    assert!(out[5..].iter().all(|f| f.len() == 2));
+}
+
+/// Frames of a person at `at` for 20 frames, `gap` empty frames, then 20 frames at `back`.
+fn lost_and_back(at: [f32; 2], gap: usize, back: [f32; 2]) -> Vec<Vec<Detection>> {
+    let mut frames: Vec<Vec<Detection>> = vec![vec![human(at[0], at[1])]; 20];
+    frames.extend(vec![vec![]; gap]);
+    frames.extend(vec![vec![human(back[0], back[1])]; 20]);
+    frames
+}
+
+fn distinct_ids(out: &[Vec<Track>]) -> Vec<u32> {
+    let ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
+    ids.into_iter().collect()
+}
+
+#[test]
+fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
+    let recover = TrackerConfig {
+        recover_time: 2.0,
+        recover_distance: 1.0,
+        ..TrackerConfig::default()
+    };
+    // 20 empty frames = 1 s at 20 Hz, four times max_misses; back 0.4 m away.
+    let frames = lost_and_back([1.0, 3.0], 20, [1.3, 3.25]);
+    let out = run(&mut tracker(recover.clone()), frames.clone());
+    assert_eq!(distinct_ids(&out), [1], "recovered");
+    assert!(
+        out[25..40].iter().all(|f| f.is_empty()),
+        "it was deleted in between"
+    );
+    assert!(out[45..].iter().all(|f| ids(f) == [1]));
+    // On by default (3 s, 1 m); off with recover_time 0: a new id.
+    assert_eq!(
+        distinct_ids(&run(&mut tracker(TrackerConfig::default()), frames.clone())),
+        [1]
+    );
+    let off = TrackerConfig {
+        recover_time: 0.0,
+        ..TrackerConfig::default()
+    };
+    assert_eq!(distinct_ids(&run(&mut tracker(off), frames)), [1, 2]);
+    // Too far, or back too late (50 frames = 2.5 s > 2 s), or of the opposite class: a new object.
+    let out = run(
+        &mut tracker(recover.clone()),
+        lost_and_back([1.0, 3.0], 20, [2.5, 3.0]),
+    );
+    assert_eq!(distinct_ids(&out), [1, 2], "1.5 m away");
+    let out = run(
+        &mut tracker(recover.clone()),
+        lost_and_back([1.0, 3.0], 50, [1.1, 3.0]),
+    );
+    assert_eq!(distinct_ids(&out), [1, 2], "2.5 s later");
+    let mut frames = lost_and_back([1.0, 3.0], 20, [1.1, 3.0]);
+    for f in frames[40..].iter_mut() {
+        f[0] = det(1.1, 3.0, 1.0, Class::Drone, 0.9);
+    }
+    let out = run(&mut tracker(recover), frames);
+    assert_eq!(
+        distinct_ids(&out),
+        [1, 2],
+        "a confident drone where a confident human was lost"
+    );
+}
+
+#[test]
+fn a_lost_id_goes_back_once_and_to_the_nearest_new_track() {
+    let recover = TrackerConfig {
+        recover_time: 2.0,
+        recover_distance: 1.0,
+        ..TrackerConfig::default()
+    };
+    // One person lost; two new tracks come up at 0.6 m and 0.3 m from where it was.
+    let mut frames: Vec<Vec<Detection>> = vec![vec![human(1.0, 3.0)]; 20];
+    frames.extend(vec![vec![]; 20]);
+    frames.extend(vec![vec![human(1.6, 3.0), human(0.7, 3.0)]; 20]);
+    let out = run(&mut tracker(recover), frames);
+    let last = out.last().unwrap();
+    assert_eq!(last.len(), 2);
+    assert_eq!(nearest(last, [0.7, 3.0]).id, 1, "{last:?}");
+    assert_ne!(nearest(last, [1.6, 3.0]).id, 1);
+}
