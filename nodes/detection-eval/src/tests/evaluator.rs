@@ -1,0 +1,141 @@
+//! The evaluator over a run: joined by seq, summed per scenario, metrics overall first;
+//! the JSON report and its errors.
+
+use super::*;
+
+#[test]
+fn evaluator_joins_by_seq_and_sums_per_scenario() {
+    let mut e = Evaluator::new(Settings::default());
+    // seq 0 (walk): perfect. seq 1 (walk): truth first, then a miss. seq 2 (crowd): one
+    // TP at 0.3 m and one FP. seq 9: detections without truth (unmatched at end).
+    assert!(
+        e.push_truth(truth(0, "walk", vec![obj(1, Human, 1.0, 1.0)]))
+            .is_none()
+    );
+    assert!(
+        e.push_detections(detections(0, vec![det(Human, 1.0, 1.0)]))
+            .is_some()
+    );
+    assert!(
+        e.push_truth(truth(1, "walk", vec![obj(1, Human, 1.0, 1.0)]))
+            .is_none()
+    );
+    assert!(
+        e.push_detections(detections(
+            2,
+            vec![det(Human, 0.3, 0.0), det(Human, 4.0, 0.0)]
+        ))
+        .is_none()
+    );
+    assert!(e.push_detections(detections(1, vec![])).is_some());
+    assert!(
+        e.push_truth(truth(2, "crowd", vec![obj(1, Human, 0.0, 0.0)]))
+            .is_some()
+    );
+    assert!(
+        e.push_detections(detections(9, vec![det(Human, 0.0, 0.0)]))
+            .is_none()
+    );
+    let r = e.report("x");
+    let names: Vec<&str> = r.rows.iter().map(|r| r.scenario.as_str()).collect();
+    assert_eq!(names, ["crowd", "walk", "all"]);
+    let [crowd, walk, all] = [&r.rows[0], &r.rows[1], &r.rows[2]];
+    assert_eq!(
+        (
+            walk.counts.frames,
+            walk.counts.tp,
+            walk.counts.fp,
+            walk.counts.fn_
+        ),
+        (2, 1, 0, 1)
+    );
+    assert_eq!((walk.precision, walk.recall), (1.0, 0.5));
+    assert_eq!(
+        (
+            crowd.counts.tp,
+            crowd.counts.fp,
+            crowd.counts.fn_,
+            crowd.precision,
+            crowd.recall
+        ),
+        (1, 1, 0, 0.5, 1.0)
+    );
+    assert_eq!(
+        (
+            all.counts.frames,
+            all.counts.tp,
+            all.counts.fp,
+            all.counts.fn_
+        ),
+        (3, 2, 1, 1)
+    );
+    // Exact frames: seq 0 only (seq 1 missed its walker, seq 2 had an extra detection).
+    assert_eq!(
+        (
+            walk.counts.exact_frames,
+            crowd.counts.exact_frames,
+            all.exact_ratio
+        ),
+        (1, 0, 1.0 / 3.0)
+    );
+    assert_eq!(r.metrics().get("exact_ratio/walk"), Some(0.5));
+    // F1 = 2·2 / (2·2 + 1 + 1) = 2/3; mean error = (0 + 0.3) / 2.
+    assert!((all.f1 - 2.0 / 3.0).abs() < 1e-12);
+    assert!((all.mean_error_m - 0.15).abs() < 1e-6);
+    assert_eq!((r.evicted, r.unmatched_at_end), (0, 1));
+    let table = r.table();
+    assert!(
+        table.contains("crowd") && table.contains("unmatched at end: 1"),
+        "{table}"
+    );
+}
+
+#[test]
+fn metrics_overall_first_then_per_scenario() {
+    let mut e = Evaluator::new(Settings::default());
+    e.push_truth(truth(0, "", vec![obj(1, Human, 0.0, 0.0)]));
+    e.push_detections(detections(
+        0,
+        vec![det(Human, 0.0, 0.0), det(Human, 3.0, 0.0)],
+    ));
+    let m = e.report("lbl").metrics();
+    assert_eq!(m.label, "lbl");
+    assert_eq!(
+        (m.get("precision"), m.get("recall"), m.get("fp")),
+        (Some(0.5), Some(1.0), Some(1.0))
+    );
+    assert_eq!(m.get("precision/(none)"), Some(0.5));
+    let first_breakdown = m.values.iter().position(|v| v.name.contains('/')).unwrap();
+    assert!(
+        m.values[first_breakdown..]
+            .iter()
+            .all(|v| v.name.contains('/'))
+    );
+}
+
+#[test]
+fn json_report_and_its_error_names_the_key_and_path() {
+    let dir = std::env::temp_dir().join(format!("detection-eval-test-{}", std::process::id()));
+    let path = dir.join("a/report.json");
+    let report = Evaluator::new(Settings::default()).report("x");
+    runtime_sdk::write_json_report("report", &path, &report).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(
+        (
+            v["rows"][0]["scenario"].as_str(),
+            v["class"].as_str(),
+            v["rows"][0]["fn"].as_u64()
+        ),
+        (Some("all"), Some("Human"), Some(0))
+    );
+    let blocked = path.join("nested.json");
+    let err = runtime_sdk::write_json_report("report", &blocked, &report)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("config.report") && err.contains(&blocked.display().to_string()),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
