@@ -1,0 +1,94 @@
+//! Splitting a cluster of people walking abreast at their heads: height-profile maxima
+//! separated by a valley.
+
+use super::CandidateParams;
+use runtime_sdk::geometry::{Bounds, principal_axis_xy};
+
+/// Bin width (m) of the height profile heads are found in.
+const HEAD_BIN: f32 = 0.1;
+
+/// The points of `cluster` grouped by the nearest head, heads tallest first; empty when
+/// there are not two heads with a valley between them.
+///
+/// Heads are found in the height profile along the footprint's principal axis (people
+/// walking abreast line up along it): the highest point per 0.1 m bin, each bin widened
+/// an empty bin filled from its neighbours so a sparse far cloud has no false gaps. A head is a bin at least
+/// `min_top` above the ground, `head_separation` from every taller head, with the profile
+/// between them dipping `head_valley` below the lower of the two (or empty: a gap).
+pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) -> Vec<Vec<usize>> {
+    let Some(bounds) = Bounds::of(cluster) else {
+        return Vec::new();
+    };
+    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
+    let u: Vec<f32> = cluster
+        .iter()
+        .map(|q| q[0] * axis[0] + q[1] * axis[1])
+        .collect();
+    let u_min = u.iter().copied().fold(f32::INFINITY, f32::min);
+    let bin_of = |v: f32| ((v - u_min) / HEAD_BIN) as usize;
+    let n_bins = u.iter().map(|&v| bin_of(v)).max().unwrap_or(0) + 1;
+    if n_bins > 10_000 {
+        return Vec::new(); // not person-wide by any measure; nothing to split
+    }
+    let mut highest = vec![f32::NEG_INFINITY; n_bins];
+    for (q, &v) in cluster.iter().zip(&u) {
+        let b = bin_of(v);
+        highest[b] = highest[b].max(q[2]);
+    }
+    // An empty bin takes its neighbours' height (a sparse far cloud's gaps are not
+    // valleys); two empty bins in a row stay a gap.
+    let profile: Vec<f32> = (0..n_bins)
+        .map(|b| match highest[b] {
+            z if z.is_finite() => z,
+            _ => highest[b.saturating_sub(1)..(b + 2).min(n_bins)]
+                .iter()
+                .copied()
+                .fold(f32::NEG_INFINITY, f32::max),
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..n_bins)
+        .filter(|&b| profile[b] - ground >= p.min_top)
+        .collect();
+    order.sort_by(|&a, &b| profile[b].total_cmp(&profile[a]).then(a.cmp(&b)));
+    // A head stands out on both sides: within `head_separation` the profile dips by
+    // `head_valley` (or the cluster ends). Random dips on a car roof are one-sided.
+    let reach = (p.head_separation / HEAD_BIN).round().max(1.0) as usize;
+    let stands_out = |b: usize| {
+        let dip = |z: &f32| *z <= profile[b] - p.head_valley;
+        let left = b < reach || profile[b - reach..b].iter().any(dip);
+        let right = b + reach >= n_bins || profile[b + 1..=b + reach].iter().any(dip);
+        left && right
+    };
+    let mut heads: Vec<usize> = Vec::new();
+    for b in order.into_iter().filter(|&b| stands_out(b)) {
+        let distinct = heads.iter().all(|&h| {
+            let (lo, hi) = (b.min(h), b.max(h));
+            let apart = (hi - lo) as f32 * HEAD_BIN >= p.head_separation;
+            let floor = profile[lo..=hi]
+                .iter()
+                .copied()
+                .fold(f32::INFINITY, f32::min);
+            apart && floor <= profile[b].min(profile[h]) - p.head_valley
+        });
+        if distinct {
+            heads.push(b);
+        }
+    }
+    if heads.len() < 2 {
+        return Vec::new();
+    }
+    let mut parts = vec![Vec::new(); heads.len()];
+    for (k, &v) in u.iter().enumerate() {
+        let b = bin_of(v) as f32;
+        let nearest = (0..heads.len())
+            .min_by(|&x, &y| {
+                (heads[x] as f32 - b)
+                    .abs()
+                    .total_cmp(&(heads[y] as f32 - b).abs())
+            })
+            .unwrap_or(0);
+        parts[nearest].push(k);
+    }
+    parts.retain(|part| !part.is_empty());
+    parts
+}
