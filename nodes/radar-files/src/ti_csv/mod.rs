@@ -22,13 +22,15 @@ use crate::config::{TiColumns, TiCsvConfig, TimestampUnit, period_ns, ti_default
 use crate::convert::Converter;
 use crate::warnings::{Tally, Warnings};
 use runtime_sdk::NodeError;
-use runtime_sdk::schemas::{Header, Point, PointCloud};
+use runtime_sdk::schemas::PointCloud;
 use runtime_sdk::sensor::SensorConfig;
 use std::collections::VecDeque;
 use std::io::{self, Read};
 
 mod columns;
+mod frames;
 mod line_cap;
+mod rows;
 mod stamps;
 #[cfg(test)]
 mod tests;
@@ -36,7 +38,9 @@ mod tests;
 mod tests_stamps;
 
 use columns::{ColumnIndex, StampColumns, find_columns};
+use frames::FrameBuilder;
 use line_cap::LineCap;
+use rows::field_text;
 
 /// Frames read before deciding whether the timestamps can stamp them.
 pub const JUDGE_FRAMES: usize = 17;
@@ -98,25 +102,6 @@ enum StampMode {
     Judging,
     Column,
     Period,
-}
-
-struct FrameBuilder {
-    frame_no: u64,
-    seq: u64,
-    /// From the timestamp column (the frame's first good row).
-    stamp_ns: Option<u64>,
-    first_line: u64,
-    last_line: u64,
-    points: Vec<Point>,
-    /// Point rows seen, including those past `max_points` (not stored).
-    point_rows: usize,
-}
-
-struct Row {
-    frame_no: u64,
-    /// `None`: the all-zero "no objects" placeholder.
-    point: Option<Point>,
-    stamp_ns: Option<u64>,
 }
 
 pub struct TiCsvReader<R: Read> {
@@ -381,132 +366,4 @@ impl<R: Read> TiCsvReader<R> {
         }
         s
     }
-
-    fn start_frame(&mut self, row: Row, line: u64) -> FrameBuilder {
-        let seq = match self.last {
-            None => 0,
-            Some((last_no, last_seq)) if row.frame_no > last_no && row.frame_no - last_no <= MAX_FRAME_GAP => {
-                last_seq.saturating_add(row.frame_no - last_no)
-            }
-            Some((_, last_seq)) => last_seq.saturating_add(1),
-        };
-        self.last = Some((row.frame_no, seq));
-        let mut frame = FrameBuilder {
-            frame_no: row.frame_no,
-            seq,
-            stamp_ns: row.stamp_ns,
-            first_line: line,
-            last_line: line,
-            points: Vec::new(),
-            point_rows: 0,
-        };
-        frame.add(row.point, line, self.options.max_points);
-        frame
-    }
-
-    fn finish_frame(&mut self, frame: FrameBuilder) -> Option<(PointCloud, Option<u64>)> {
-        if frame.point_rows > self.options.max_points {
-            self.skipped_frames += 1;
-            self.warnings.warn(format!(
-                "{}:{}-{}: frame {} has {} points, more than max_points = {}; frame skipped",
-                self.name, frame.first_line, frame.last_line, frame.frame_no, frame.point_rows, self.options.max_points
-            ));
-            return None;
-        }
-        self.frames_read += 1;
-        let header = Header { seq: frame.seq, stamp_ns: 0, frame_id: self.options.frame_id.clone() };
-        Some((PointCloud { header, points: frame.points }, frame.stamp_ns))
-    }
-
-    fn parse_row(&self) -> Result<Row, (&'static str, String)> {
-        let record = &self.record;
-        let columns = &self.columns;
-        let expected = columns.fields;
-        // Tolerate trailing empty fields (a delimiter at the end of each row).
-        let extra_empty = record.iter().skip(expected).all(|f| field_text(f).is_some_and(str::is_empty));
-        if record.len() < expected || !extra_empty {
-            return Err(("wrong field count", format!("row has {} fields, the header has {expected}", record.len())));
-        }
-        let text = |index: usize| -> Result<&str, (&'static str, String)> {
-            field_text(record.get(index).unwrap_or_default())
-                .ok_or_else(|| ("not UTF-8", format!("{} is not valid UTF-8", columns.labels[index])))
-        };
-        let frame_text = text(columns.frame)?;
-        let frame_no = parse_frame_number(frame_text).ok_or_else(|| {
-            let column = &columns.labels[columns.frame];
-            ("bad frame number", format!("{column}: `{frame_text}` is not a frame number (a non-negative integer)"))
-        })?;
-        let mut values = [0f32; 5];
-        for (value, &index) in values.iter_mut().zip(&columns.values) {
-            let t = text(index)?;
-            let column = &columns.labels[index];
-            let number: f64 = t.parse().map_err(|_| ("not a number", format!("{column}: `{t}` is not a number")))?;
-            *value = number as f32;
-            if !value.is_finite() {
-                return Err(("non-finite number", format!("{column}: `{t}` is not a finite f32 number")));
-            }
-        }
-        let stamp_ns = match &columns.stamps {
-            StampColumns::None => None,
-            StampColumns::One { index, unit } => {
-                let t = text(*index)?;
-                let bad = || {
-                    let column = &columns.labels[*index];
-                    ("bad timestamp", format!("{column}: `{t}` is not a timestamp in {}", unit_words(*unit)))
-                };
-                Some(stamps::parse_stamp(t, unit.ns()).ok_or_else(bad)?)
-            }
-            StampColumns::Split(indexes) => {
-                let mut fields = [""; 6];
-                for (field, &index) in fields.iter_mut().zip(indexes) {
-                    *field = text(index)?;
-                }
-                let bad = || {
-                    let label = columns.stamp_label();
-                    ("bad timestamp", format!("{label}: `{}` is not a date and time", fields.join(" ")))
-                };
-                Some(stamps::parse_date_time(fields).ok_or_else(bad)?)
-            }
-        };
-        let [x, y, z, v, power] = values;
-        let point = (values != [0.0; 5]).then_some(Point { x, y, z, v, power });
-        Ok(Row { frame_no, point, stamp_ns })
-    }
-}
-
-fn unit_words(unit: TimestampUnit) -> &'static str {
-    match unit {
-        TimestampUnit::S => "seconds",
-        TimestampUnit::Ms | TimestampUnit::Auto => "milliseconds",
-        TimestampUnit::Us => "microseconds",
-        TimestampUnit::Ns => "nanoseconds",
-    }
-}
-
-impl FrameBuilder {
-    fn add(&mut self, point: Option<Point>, line: u64, max_points: usize) {
-        self.last_line = line;
-        if let Some(point) = point {
-            self.point_rows += 1;
-            // Past the limit the frame will be skipped: count, do not store.
-            if self.points.len() < max_points {
-                self.points.push(point);
-            }
-        }
-    }
-}
-
-/// Field text without surrounding blanks or quotes; `None` if not UTF-8.
-fn field_text(field: &[u8]) -> Option<&str> {
-    let text = std::str::from_utf8(field).ok()?;
-    Some(text.trim().trim_matches('"').trim())
-}
-
-/// `12` or `12.0`; frame numbers are non-negative integers.
-fn parse_frame_number(text: &str) -> Option<u64> {
-    if let Ok(n) = text.parse::<u64>() {
-        return Some(n);
-    }
-    let f: f64 = text.parse().ok()?;
-    (f.is_finite() && f >= 0.0 && f.fract() == 0.0 && f < 2f64.powi(53)).then_some(f as u64)
 }

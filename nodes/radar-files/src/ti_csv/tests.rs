@@ -1,5 +1,6 @@
 use super::*;
 use crate::config::TimestampColumns;
+use runtime_sdk::schemas::{Header, Point};
 
 /// Identity sensor, no timestamps: the rows' values as they are, no start-up note.
 pub(super) fn plain() -> TiCsvOptions {
