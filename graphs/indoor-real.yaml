@@ -68,7 +68,7 @@ nodes:
     config:
       # A real radar's cluster centres jump by tens of cm between frames (an arm, a leg, a
       # ghost) and one person often gives two clusters: a wider measurement noise, no new
-      # track within 0.8 m of an updated one, duplicates merged (tests/scenarios.rs
+      # track within 0.8 m of an updated one, duplicates merged (tests/scenarios/real_radar.rs
       # `real_radar`). Tuned on MARS subject 1 and RadHAR train_walk_1 only.
       q: 3.0
       sigma: 0.25

@@ -24,6 +24,7 @@ fn real_radar() -> TrackerConfig {
         sigma: 0.25,
         birth_distance: 0.8,
         merge_speed: 1.0,
+        max_coast_s: Some(1.5),
         ..TrackerConfig::default()
     }
 }
