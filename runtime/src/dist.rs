@@ -149,7 +149,7 @@ fn check_empty(out: &Path) -> Result<(), String> {
 /// `<base>/onnxruntime/onnxruntime/capi/lib*.so*` of the build (`target/`, beside
 /// `target/release`) or of this folder (a dist of a dist), into the same layout under `out`.
 fn copy_onnx_runtime(exe: &Path, out: &Path, c: &mut Contents) -> Result<bool, String> {
-    let capi = |base: &Path| base.join("onnxruntime").join("onnxruntime").join("capi");
+    let capi = |base: &Path| runtime_sdk::layout::onnx_runtime_dir(base);
     let bases: Vec<PathBuf> = exe
         .ancestors()
         .skip(1)

@@ -149,10 +149,9 @@ pub fn install_bases(file: &Path) -> Vec<PathBuf> {
     bases
 }
 
-/// `<base>/onnxruntime/onnxruntime/capi`: where the wheel puts the library.
-pub fn capi_dir(base: &Path) -> PathBuf {
-    base.join("onnxruntime").join("onnxruntime").join("capi")
-}
+/// `<base>/onnxruntime/onnxruntime/capi`: where the wheel puts the library (the layout
+/// `runtime dist` copies, defined once in the SDK).
+pub use runtime_sdk::layout::onnx_runtime_dir as capi_dir;
 
 /// The command that installs the library into `<base>/onnxruntime`.
 pub fn install_command(base: &Path) -> String {

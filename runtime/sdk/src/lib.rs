@@ -39,6 +39,7 @@ pub mod evaluator;
 pub mod export;
 pub mod geometry;
 pub mod join;
+pub mod layout;
 pub mod listen;
 pub mod log;
 mod node;
