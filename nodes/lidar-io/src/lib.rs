@@ -21,13 +21,14 @@ mod node;
 pub mod pcap_source;
 pub mod pcd_source;
 pub mod scan;
-pub mod tally;
 pub mod udp_source;
 pub mod velodyne;
 pub mod vlp16;
 
 pub use config::{FramesConfig, KittiConfig, Model, ReturnMode, VelodyneConfig, VelodyneUdpConfig};
 pub use node::{KittiBin, Pcd, VelodynePcap, VelodyneUdp};
+/// Counts per reason: the SDK's (`node_lidar_io::tally::Tally` as before).
+pub use runtime_sdk::tally;
 
 runtime_sdk::export_nodes!(
     node::VelodynePcap,

@@ -1,10 +1,10 @@
-//! Bounded warnings and per-reason counters, shared by the readers and the recorder.
+//! Bounded warnings, shared by the readers and the recorder, and their per-reason
+//! counter ([`Tally`], the SDK's).
 //!
 //! A broken multi-GB file can have a bad line every few bytes: only the first
 //! [`WARNING_LIMIT`] warnings are kept and printed, the rest are only counted.
 
-use std::collections::BTreeMap;
-use std::fmt;
+pub use runtime_sdk::tally::Tally;
 
 /// Warnings printed (and kept) before the rest are only counted.
 pub const WARNING_LIMIT: usize = 20;
@@ -59,31 +59,6 @@ impl Warnings {
     }
 }
 
-/// Counts per reason, printed as `3 invalid JSON, 1 too many points`.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Tally(BTreeMap<&'static str, u64>);
-
-impl Tally {
-    pub fn add(&mut self, reason: &'static str) {
-        *self.0.entry(reason).or_insert(0) += 1;
-    }
-
-    pub fn total(&self) -> u64 {
-        self.0.values().sum()
-    }
-
-    pub fn get(&self, reason: &str) -> u64 {
-        self.0.get(reason).copied().unwrap_or(0)
-    }
-}
-
-impl fmt::Display for Tally {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let parts: Vec<String> = self.0.iter().map(|(reason, n)| format!("{n} {reason}")).collect();
-        f.write_str(&parts.join(", "))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,15 +72,5 @@ mod tests {
         assert_eq!(w.shown().len(), WARNING_LIMIT);
         assert_eq!(w.total(), 25);
         assert!(w.suppressed_note().unwrap().starts_with("5 more warnings"));
-    }
-
-    #[test]
-    fn tally_lists_reasons_with_counts() {
-        let mut t = Tally::default();
-        t.add("invalid JSON");
-        t.add("invalid JSON");
-        t.add("too many points");
-        assert_eq!(t.to_string(), "2 invalid JSON, 1 too many points");
-        assert_eq!(t.total(), 3);
     }
 }

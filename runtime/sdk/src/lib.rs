@@ -45,6 +45,7 @@ mod node;
 mod report;
 pub mod scene;
 pub mod sensor;
+pub mod tally;
 pub mod testing;
 pub mod truth;
 

@@ -1,4 +1,5 @@
-//! Counts per reason, printed as `16 position packets (port 8308), 2 truncated frames`.
+//! Counts per reason, for what a reader skips: printed as `3 invalid JSON, 1 too many
+//! points` (`none` when nothing was counted).
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -31,5 +32,24 @@ impl fmt::Display for Tally {
             .map(|(reason, n)| format!("{n} {reason}"))
             .collect();
         f.write_str(&parts.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Tally;
+
+    #[test]
+    fn counts_per_reason_in_name_order() {
+        let mut t = Tally::default();
+        assert_eq!((t.total(), t.to_string()), (0, "none".to_string()));
+        t.add("too many points");
+        t.add("invalid JSON");
+        t.add("invalid JSON");
+        assert_eq!(
+            (t.total(), t.get("invalid JSON"), t.get("other")),
+            (3, 2, 0)
+        );
+        assert_eq!(t.to_string(), "2 invalid JSON, 1 too many points");
     }
 }
