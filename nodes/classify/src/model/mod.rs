@@ -12,7 +12,6 @@ use std::path::{Path, PathBuf};
 mod metadata;
 mod tensors;
 
-use metadata::Metadata;
 use tensors::{check_input, check_output};
 
 /// Metadata keys every model must carry.
@@ -128,38 +127,16 @@ impl Model {
             Err(_) => return Err(err(path, "ONNX Runtime panicked while loading it")),
         };
 
-        let Metadata {
-            names,
-            vector,
-            feature_set,
-            classes,
-            classes_text,
-            warnings,
-            normalisation,
-            sequence_length,
-            output,
-            ranges,
-        } = Metadata::read(path, &session, contract)?;
-        check_input(path, &session, contract, &names, sequence_length)?;
-        check_output(path, &session, classes.len(), &classes_text)?;
-
-        Ok(Model {
-            path: path.to_path_buf(),
-            session,
-            classes,
-            normalisation,
-            sequence_length,
-            width: names.len(),
-            vector,
-            output,
-            ranges,
-            names,
-            feature_set,
-            warnings,
-            runs: 0,
-            input: Vec::new(),
-            scores: Vec::new(),
-        })
+        let (model, classes_text) = metadata::read(path, session, contract)?;
+        check_input(
+            path,
+            &model.session,
+            contract,
+            &model.names,
+            model.sequence_length,
+        )?;
+        check_output(path, &model.session, model.classes.len(), &classes_text)?;
+        Ok(model)
     }
 
     /// Times `session.run` was called.
