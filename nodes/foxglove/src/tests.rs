@@ -321,10 +321,8 @@ fn detections_replace_the_previous_frame() {
 
 #[test]
 fn the_declaration_lists_optional_ports_and_create_names_the_bad_key() {
-    let kinds = runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).kinds();
-    assert_eq!(kinds.len(), 1);
-    let k = kinds[0];
-    assert_eq!(k.name(), "foxglove");
+    let k =
+        runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).only_kind("foxglove");
     assert_eq!(
         k.inputs(),
         [

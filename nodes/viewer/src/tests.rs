@@ -375,10 +375,8 @@ fn port_in_use_is_a_clear_error() {
 
 #[test]
 fn tracks_through_the_abi_reach_state_and_finish_ends_the_stream() {
-    let kinds = runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).kinds();
-    assert_eq!(kinds.len(), 1);
-    let k = kinds[0];
-    assert_eq!(k.name(), "viewer");
+    let k =
+        runtime_sdk::testing::Plugin::new(crate::runtime_plugin_declaration).only_kind("viewer");
     assert_eq!(
         k.inputs(),
         [

@@ -77,6 +77,15 @@ impl Plugin {
             .find(|k| k.name() == name)
             .unwrap_or_else(|| panic!("no node kind `{name}` in this library: {names:?}"))
     }
+
+    /// The library's one kind, which must be named `name` (panics when the library
+    /// declares another number of kinds, or another name).
+    pub fn only_kind(&self, name: &str) -> Kind {
+        let kinds = self.kinds();
+        let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        assert_eq!(names, [name], "the kinds this library declares");
+        kinds[0]
+    }
 }
 
 /// One declared node kind.

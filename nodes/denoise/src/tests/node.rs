@@ -6,9 +6,7 @@ use runtime_sdk::schemas::{ClusteredCloud, GroundTruth, Header, PointCloud};
 use runtime_sdk::testing::{Kind, Plugin};
 
 fn kind() -> Kind {
-    let kinds = Plugin::new(crate::runtime_plugin_declaration).kinds();
-    assert_eq!(kinds.len(), 1);
-    kinds[0]
+    Plugin::new(crate::runtime_plugin_declaration).only_kind("denoise")
 }
 
 #[test]

@@ -7,9 +7,7 @@ use runtime_sdk::schemas::{
 use runtime_sdk::testing::{Instance, Kind, Plugin, PortInfo};
 
 fn kind() -> Kind {
-    let kinds = Plugin::new(crate::runtime_plugin_declaration).kinds();
-    assert_eq!(kinds.len(), 1);
-    kinds[0]
+    Plugin::new(crate::runtime_plugin_declaration).only_kind("detection-eval")
 }
 
 /// `Some(msg)` delivers `msg` on input `port`; `None` calls `finish`. Returns (status,

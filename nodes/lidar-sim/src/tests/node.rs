@@ -6,10 +6,7 @@ use runtime_sdk::testing::Plugin;
 
 #[test]
 fn a_source_of_cloud_and_truth_that_ends() {
-    let kinds = Plugin::new(crate::runtime_plugin_declaration).kinds();
-    assert_eq!(kinds.len(), 1);
-    let k = kinds[0];
-    assert_eq!(k.name(), "lidar-sim");
+    let k = Plugin::new(crate::runtime_plugin_declaration).only_kind("lidar-sim");
     assert!(k.inputs().is_empty());
     let names: Vec<_> = k.outputs().into_iter().map(|(n, s, _)| (n, s)).collect();
     assert_eq!(names, [("cloud", "PointCloud"), ("truth", "GroundTruth")]);
