@@ -230,7 +230,7 @@ impl ClearMot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::frame_xy;
+    use crate::frame::{frame_xy, one_id_switch_frames};
 
     fn run(gate: f64, frames: &[crate::frame::Frame]) -> ClearMotCounts {
         let mut m = ClearMot::new(gate);
@@ -268,15 +268,7 @@ mod tests {
         // throughout; A by track 10 in frames 0–3 and by track 30 in frames 4–9, all 0.1 m
         // off in x. GT = 20, FN = FP = 0, IDSW = 1 (A: 10 → 30)
         // → MOTA = 1 − 1/20 = 0.95; MOTP = 0.1 m; no fragmentation.
-        let frames: Vec<_> = (0..10)
-            .map(|k| {
-                let a_track = if k < 4 { 10 } else { 30 };
-                frame_xy(
-                    &[(1, 0.0, 0.0), (2, 10.0, 0.0)],
-                    &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)],
-                )
-            })
-            .collect();
+        let frames = one_id_switch_frames();
         let c = run(0.5, &frames);
         assert_eq!(
             (

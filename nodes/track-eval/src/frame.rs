@@ -109,6 +109,22 @@ pub(crate) fn frame_xy(truth: &[(u32, f64, f64)], hyps: &[(u32, f64, f64)]) -> F
     }
 }
 
+/// Two objects, ten frames: A (id 1) at (0, 0), B (id 2) at (10, 0); B followed by
+/// track 20 throughout, A by track 10 in frames 0–3 and track 30 in 4–9, all 0.1 m off
+/// in x (one id switch).
+#[cfg(test)]
+pub(crate) fn one_id_switch_frames() -> Vec<Frame> {
+    (0..10)
+        .map(|k| {
+            let a_track = if k < 4 { 10 } else { 30 };
+            frame_xy(
+                &[(1, 0.0, 0.0), (2, 10.0, 0.0)],
+                &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)],
+            )
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

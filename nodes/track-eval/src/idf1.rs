@@ -123,7 +123,7 @@ impl IdAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::frame_xy;
+    use crate::frame::{frame_xy, one_id_switch_frames};
 
     fn run(gate: f64, frames: &[Frame]) -> IdCounts {
         let mut acc = IdAccumulator::new(gate);
@@ -157,15 +157,7 @@ mod tests {
         // track 20 in all 10. Truth detections 20, track detections 4 + 6 + 10 = 20.
         // Best binding: A↔30 (6 frames), B↔20 (10) → IDTP 16, IDFP = IDFN = 4
         // → IDF1 = 32 / (32 + 8) = 0.8.
-        let frames: Vec<_> = (0..10)
-            .map(|k| {
-                let a_track = if k < 4 { 10 } else { 30 };
-                frame_xy(
-                    &[(1, 0.0, 0.0), (2, 10.0, 0.0)],
-                    &[(a_track, 0.1, 0.0), (20, 10.1, 0.0)],
-                )
-            })
-            .collect();
+        let frames = one_id_switch_frames();
         let c = run(0.5, &frames);
         assert_eq!(
             c,
