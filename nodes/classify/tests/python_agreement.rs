@@ -10,6 +10,7 @@ use node_classify::library::{Lookup, environment};
 use node_classify::model::Model;
 use node_classify::{Config, NAMED_MODELS};
 use std::io::Write;
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 const PYTHON_SCORES: &str = r#"
@@ -46,6 +47,43 @@ fn inputs(rows: usize, row_len: usize) -> Vec<f32> {
         .collect()
 }
 
+/// The scores Python onnxruntime gives `model` for `input` of `shape`.
+fn python_scores(
+    python: &str,
+    model: &Path,
+    input: &[f32],
+    shape: &[usize],
+    name: &str,
+) -> Vec<f64> {
+    let job = serde_json::json!({ "model": model, "input": input, "shape": shape });
+    let mut child = Command::new(python)
+        .args(["-c", PYTHON_SCORES])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(job.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{name}: python onnxruntime failed");
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Every score of `ours` (ort) within 1e-5 of `theirs` (Python).
+fn assert_agree(ours: &[f32], theirs: &[f64], name: &str) {
+    assert_eq!(ours.len(), theirs.len(), "{name}");
+    for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
+        assert!(
+            (*a as f64 - b).abs() <= 1e-5,
+            "{name}: score {i}: ort {a}, python {b}"
+        );
+    }
+}
+
 #[test]
 fn committed_models_score_the_same_in_ort_and_python_onnxruntime() {
     let Some(python) = python() else { return };
@@ -66,29 +104,8 @@ fn committed_models_score_the_same_in_ort_and_python_onnxruntime() {
         } else {
             vec![rows, row_len / 10, 10]
         };
-        let job = serde_json::json!({ "model": path, "input": raw, "shape": shape });
-        let mut child = Command::new(&python)
-            .args(["-c", PYTHON_SCORES])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .expect("python runs");
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(job.to_string().as_bytes())
-            .unwrap();
-        let out = child.wait_with_output().unwrap();
-        assert!(out.status.success(), "{name}: python onnxruntime failed");
-        let theirs: Vec<f64> = serde_json::from_slice(&out.stdout).unwrap();
-        assert_eq!(ours.len(), theirs.len(), "{name}");
-        for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-            assert!(
-                (*a as f64 - b).abs() <= 1e-5,
-                "{name}: score {i}: ort {a}, python {b}"
-            );
-        }
+        let theirs = python_scores(&python, &path, &raw, &shape, name);
+        assert_agree(&ours, &theirs, name);
         eprintln!("{name}: {} scores agree within 1e-5", ours.len());
     }
 }
@@ -109,27 +126,6 @@ fn the_committed_mlp_scores_the_same_in_ort_and_python_onnxruntime() {
         .map(|i| ((i * 7919 % 13) < 4) as u8 as f32)
         .collect();
     let ours = model.scores(rows, &raw).unwrap().to_vec();
-    let job = serde_json::json!({ "model": path, "input": raw, "shape": [rows, width] });
-    let mut child = Command::new(&python)
-        .args(["-c", PYTHON_SCORES])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("python runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(job.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "mlp: python onnxruntime failed");
-    let theirs: Vec<f64> = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(ours.len(), theirs.len());
-    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
-        assert!(
-            (*a as f64 - b).abs() <= 1e-5,
-            "mlp: score {i}: ort {a}, python {b}"
-        );
-    }
+    let theirs = python_scores(&python, &path, &raw, &[rows, width], "mlp");
+    assert_agree(&ours, &theirs, "mlp");
 }
