@@ -3,11 +3,12 @@
 use crate::config::{CONFIG_DOCS, LidarSimConfig};
 use crate::sim::Simulator;
 use runtime_sdk::prelude::*;
+use runtime_sdk::progress::FrameProgress;
 
 pub struct LidarSim {
     sim: Simulator,
     seq: u64,
-    progress: Option<indicatif::ProgressBar>,
+    progress: Option<FrameProgress>,
 }
 
 impl Node for LidarSim {
@@ -30,16 +31,7 @@ impl Node for LidarSim {
     fn new(config: LidarSimConfig) -> Result<Self, NodeError> {
         let show = config.progress;
         let sim = Simulator::new(config).map_err(NodeError::new)?;
-        let progress = show.then(|| {
-            let bar = indicatif::ProgressBar::new(sim.total_frames());
-            let style = indicatif::ProgressStyle::with_template(
-                "lidar-sim {bar:40} {pos}/{len} frames, {per_sec}, eta {eta} ({msg})",
-            );
-            if let Ok(style) = style {
-                bar.set_style(style);
-            }
-            bar
-        });
+        let progress = FrameProgress::new(show, "lidar-sim", sim.total_frames());
         Ok(LidarSim {
             sim,
             seq: 0,
@@ -50,25 +42,18 @@ impl Node for LidarSim {
         let Some(frame) = self.sim.frame(self.seq) else {
             return Ok(Poll::Done);
         };
+        let starts_scenario = self.seq.is_multiple_of(self.sim.config().frames);
         out.send("cloud", &frame.cloud)?;
         out.send("truth", &frame.truth)?;
         self.seq += 1;
         if let Some(bar) = &self.progress {
-            bar.inc(1);
-            if self.seq % self.sim.config().frames == 1 {
-                bar.set_message(frame.truth.scenario);
-            }
+            bar.frame(starts_scenario.then_some(frame.truth.scenario));
         }
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
-            bar.finish_and_clear();
-            runtime_sdk::tracing::info!(
-                "lidar-sim: {} frames of {} scenario(s)",
-                self.seq,
-                self.sim.scenarios().len()
-            );
+            bar.finish(self.seq, self.sim.scenarios().len());
         }
         Ok(())
     }

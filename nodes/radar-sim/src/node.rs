@@ -2,11 +2,12 @@
 
 use crate::sim::{SimConfig, Simulator};
 use runtime_sdk::prelude::*;
+use runtime_sdk::progress::FrameProgress;
 
 pub struct RadarSim {
     sim: Simulator,
     seq: u64,
-    progress: Option<indicatif::ProgressBar>,
+    progress: Option<FrameProgress>,
     /// `log_randomization`: one line per scenario with its sampled radar.
     log: bool,
 }
@@ -58,16 +59,7 @@ impl Node for RadarSim {
         let show = config.progress;
         let log = config.log_randomization;
         let sim = Simulator::new(config).map_err(NodeError::new)?;
-        let progress = show.then(|| {
-            let bar = indicatif::ProgressBar::new(sim.total_frames());
-            let style = indicatif::ProgressStyle::with_template(
-                "radar-sim {bar:40} {pos}/{len} frames, {per_sec}, eta {eta} ({msg})",
-            );
-            if let Ok(style) = style {
-                bar.set_style(style);
-            }
-            bar
-        });
+        let progress = FrameProgress::new(show, "radar-sim", sim.total_frames());
         Ok(RadarSim {
             sim,
             seq: 0,
@@ -98,21 +90,13 @@ impl Node for RadarSim {
         out.send("truth", &frame.truth)?;
         self.seq += 1;
         if let Some(bar) = &self.progress {
-            bar.inc(1);
-            if starts_scenario {
-                bar.set_message(frame.truth.scenario);
-            }
+            bar.frame(starts_scenario.then_some(frame.truth.scenario));
         }
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
         if let Some(bar) = self.progress.take() {
-            bar.finish_and_clear();
-            runtime_sdk::tracing::info!(
-                "radar-sim: {} frames of {} scenario(s)",
-                self.seq,
-                self.sim.scenarios().len()
-            );
+            bar.finish(self.seq, self.sim.scenarios().len());
         }
         Ok(())
     }

@@ -42,6 +42,8 @@ pub mod join;
 pub mod listen;
 pub mod log;
 mod node;
+#[cfg(feature = "progress")]
+pub mod progress;
 mod report;
 pub mod scene;
 pub mod sensor;
