@@ -7,6 +7,7 @@ use foxglove::messages::{
     SceneEntity, SceneEntityDeletion, SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp,
     Vector3, packed_element_field::NumericType, scene_entity_deletion,
 };
+pub use runtime_sdk::names::class_name;
 use runtime_sdk::schemas::{self, Class, TrackState};
 use std::collections::BTreeSet;
 
@@ -66,16 +67,6 @@ fn vec3([x, y, z]: [f32; 3]) -> Vector3 {
         x: x.into(),
         y: y.into(),
         z: z.into(),
-    }
-}
-
-pub fn class_name(class: Class) -> &'static str {
-    match class {
-        Class::Unknown => "unknown",
-        Class::Noise => "noise",
-        Class::Human => "human",
-        Class::Drone => "drone",
-        Class::NonHuman => "non-human",
     }
 }
 

@@ -1,5 +1,6 @@
 //! `track-csv`: one CSV row per track per frame, for plots and offline evaluation.
 
+pub use runtime_sdk::names::{class_name, state_name};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
@@ -23,24 +24,6 @@ impl TrackCsvConfig {
             ));
         }
         Ok(())
-    }
-}
-
-pub fn class_name(c: Class) -> &'static str {
-    match c {
-        Class::Unknown => "unknown",
-        Class::Noise => "noise",
-        Class::Human => "human",
-        Class::Drone => "drone",
-        Class::NonHuman => "non-human",
-    }
-}
-
-pub fn state_name(s: TrackState) -> &'static str {
-    match s {
-        TrackState::Tentative => "tentative",
-        TrackState::Confirmed => "confirmed",
-        TrackState::Coasting => "coasting",
     }
 }
 

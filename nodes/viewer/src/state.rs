@@ -1,7 +1,9 @@
 //! What the page draws: the latest Tracks (with short trails), cloud and detections, turned
 //! into one JSON snapshot. Pure data, no I/O, so the rules are testable without a server.
 
-use runtime_sdk::schemas::{Class, Detections, PointCloud, TrackState, Tracks};
+pub use runtime_sdk::names::class_name;
+use runtime_sdk::names::state_name;
+use runtime_sdk::schemas::{Detections, PointCloud, Tracks};
 use serde::Serialize;
 use std::collections::{HashMap, VecDeque};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
@@ -23,24 +25,6 @@ pub fn wall_ms() -> f64 {
 /// Rounds to centimetres: keeps the JSON short (positions are metres).
 fn cm(v: f32) -> f64 {
     (v as f64 * 100.0).round() / 100.0
-}
-
-pub fn class_name(c: Class) -> &'static str {
-    match c {
-        Class::Unknown => "unknown",
-        Class::Noise => "noise",
-        Class::Human => "human",
-        Class::Drone => "drone",
-        Class::NonHuman => "non-human",
-    }
-}
-
-fn state_name(s: TrackState) -> &'static str {
-    match s {
-        TrackState::Tentative => "tentative",
-        TrackState::Confirmed => "confirmed",
-        TrackState::Coasting => "coasting",
-    }
 }
 
 #[derive(Serialize, Debug, Clone)]
@@ -287,7 +271,7 @@ impl ViewState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use runtime_sdk::schemas::{Header, Point, Track};
+    use runtime_sdk::schemas::{Class, Header, Point, Track};
 
     fn frame(seq: u64, tracks: &[(u32, f32)]) -> Tracks {
         Tracks {

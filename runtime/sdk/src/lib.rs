@@ -41,6 +41,7 @@ pub mod geometry;
 pub mod join;
 pub mod listen;
 pub mod log;
+pub mod names;
 mod node;
 #[cfg(feature = "progress")]
 pub mod progress;
