@@ -1,6 +1,7 @@
 //! The four kinds' configs. Every key is validated; errors name the key
 //! (`config.max_distance: must be finite and > 0 (got -1)`), unknown keys are errors.
 
+use crate::ransac::RansacParams;
 use runtime_sdk::checks::{count_in, positive};
 use serde::{Deserialize, Serialize};
 
@@ -221,6 +222,18 @@ fn sizes(min_size: usize, max_size: usize) -> Result<(), String> {
 }
 
 impl GroundConfig {
+    /// The RANSAC fit this config asks for.
+    pub fn ransac(&self) -> RansacParams {
+        RansacParams {
+            max_distance: self.max_distance,
+            reference_normal: self.reference_normal,
+            max_angle_deg: self.max_angle_deg,
+            iterations: self.iterations,
+            seed: self.seed,
+            refine: self.refine,
+        }
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         positive("max_distance", self.max_distance)?;
         let [x, y, z] = self.reference_normal;

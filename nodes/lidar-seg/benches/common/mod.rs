@@ -5,6 +5,7 @@
 // The example uses the PCL-default chain only; the bench also the lidar-real one.
 #![allow(dead_code)]
 
+use node_lidar_seg::config::GroundConfig;
 use node_lidar_seg::euclidean::{ClusterParams, Clusters, euclidean_clusters};
 use node_lidar_seg::points::Finite;
 use node_lidar_seg::ransac::{RansacParams, fit_ground};
@@ -15,14 +16,7 @@ pub const VOXEL_LEAF: f32 = 0.1;
 pub fn ransac_params() -> RansacParams {
     // open3d's segment_plane(0.15, 3, 100) has no angle limit and no refit; ours keeps
     // the node's defaults (10° limit, least-squares refit and one more inlier pass).
-    RansacParams {
-        max_distance: 0.15,
-        reference_normal: [0.0, 0.0, 1.0],
-        max_angle_deg: 10.0,
-        iterations: 100,
-        seed: 0,
-        refine: true,
-    }
+    GroundConfig::default().ransac()
 }
 
 pub fn cluster_params() -> ClusterParams {

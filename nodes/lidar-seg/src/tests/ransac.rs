@@ -1,14 +1,11 @@
 use super::Xorshift;
+use crate::config::GroundConfig;
 use crate::ransac::{RansacParams, fit_ground};
 
 fn params() -> RansacParams {
     RansacParams {
-        max_distance: 0.15,
-        reference_normal: [0.0, 0.0, 1.0],
-        max_angle_deg: 10.0,
-        iterations: 100,
         seed: 3,
-        refine: true,
+        ..GroundConfig::default().ransac()
     }
 }
 

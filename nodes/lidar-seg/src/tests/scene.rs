@@ -1,8 +1,9 @@
 //! The benchmark frame through the real pipeline: what the README's timing is timing.
 
+use crate::config::GroundConfig;
 use crate::euclidean::{ClusterParams, euclidean_clusters};
 use crate::points::Finite;
-use crate::ransac::{RansacParams, fit_ground};
+use crate::ransac::fit_ground;
 use crate::scene::{FRAME_POINTS, Part, bench_frame, to_kitti_bin};
 
 #[test]
@@ -12,14 +13,7 @@ fn the_bench_frame_is_seeded_and_ground_ransac_then_clustering_find_the_people()
     assert_eq!(bench_frame(1).points, frame.points);
     assert_ne!(bench_frame(2).points, frame.points);
     let finite = Finite::of(&frame.points);
-    let params = RansacParams {
-        max_distance: 0.15,
-        reference_normal: [0.0, 0.0, 1.0],
-        max_angle_deg: 10.0,
-        iterations: 100,
-        seed: 0,
-        refine: true,
-    };
+    let params = GroundConfig::default().ransac();
     let fit = fit_ground(&finite.xyz, &params);
     let ground_removed = frame
         .parts

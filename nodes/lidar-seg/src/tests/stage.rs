@@ -1,5 +1,6 @@
 use super::at;
 use crate::background::BackgroundParams;
+use crate::config::GroundConfig;
 use crate::euclidean::ClusterParams;
 use crate::ransac::RansacParams;
 use crate::region_growing::RegionParams;
@@ -40,11 +41,9 @@ fn with_bad_points(mut points: Vec<Point>) -> Vec<Point> {
 fn ground_stage_removes_the_floor_and_drops_non_finite_points() {
     let params = RansacParams {
         max_distance: 0.05,
-        reference_normal: [0.0, 0.0, 1.0],
-        max_angle_deg: 10.0,
         iterations: 50,
         seed: 1,
-        refine: true,
+        ..GroundConfig::default().ransac()
     };
     let mut stage = GroundStage::new(params);
     let input = with_bad_points(floor_and_post());
@@ -165,11 +164,8 @@ fn cluster_stages_keep_every_point_in_place_with_non_finite_ones_as_noise() {
 fn empty_clouds_pass_through_every_stage() {
     let ransac = RansacParams {
         max_distance: 0.1,
-        reference_normal: [0.0, 0.0, 1.0],
-        max_angle_deg: 10.0,
         iterations: 10,
-        seed: 0,
-        refine: true,
+        ..GroundConfig::default().ransac()
     };
     let mut stages: Vec<Box<dyn Stage>> = vec![
         Box::new(GroundStage::new(ransac)),
