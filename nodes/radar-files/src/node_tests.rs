@@ -12,10 +12,6 @@ fn kind(name: &str) -> Kind {
     plugin.kind(name)
 }
 
-fn create(kind: Kind, config: &str) -> Result<Instance, String> {
-    kind.create(config)
-}
-
 /// Runs a source to its end: every output as (port index, payload).
 fn drain_source(mut node: Instance) -> Vec<(u32, Vec<u8>)> {
     let (all, last) = node.drain(1_000_000);
@@ -59,7 +55,7 @@ fn the_library_declares_four_kinds_with_their_ports() {
 
 fn clouds_of(kind_name: &str, config: serde_json::Value) -> Vec<PointCloud> {
     let source = kind(kind_name);
-    let node = create(source, &config.to_string()).unwrap();
+    let node = source.create(&config.to_string()).unwrap();
     drain_source(node).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect()
 }
 
@@ -102,7 +98,7 @@ fn recording_sink_output_replays_through_jsonl_source_unchanged() {
     let path = dir.path().join("out/rec.jsonl");
     let sink = kind("recording-sink");
     let config = serde_json::json!({ "path": path, "progress_every": 0 }).to_string();
-    let mut node = create(sink, &config).unwrap();
+    let mut node = sink.create(&config).unwrap();
     let frames: Vec<_> = (0..4).map(frame).collect();
     // Truth of 0 before its cloud, the others after.
     let deliveries: Vec<(u32, &str, Vec<u8>)> =
@@ -124,7 +120,7 @@ fn recording_sink_output_replays_through_jsonl_source_unchanged() {
     drop(node);
 
     let source = kind("jsonl-source");
-    let node = create(source, &serde_json::json!({ "path": path }).to_string()).unwrap();
+    let node = source.create(&serde_json::json!({ "path": path }).to_string()).unwrap();
     let outputs = drain_source(node);
     let clouds: Vec<PointCloud> =
         outputs.iter().filter(|(p, _)| *p == 0).map(|(_, b)| schemas::decode(b).unwrap()).collect();
@@ -136,21 +132,21 @@ fn recording_sink_output_replays_through_jsonl_source_unchanged() {
 
 #[test]
 fn sources_name_the_file_they_cannot_open_or_use() {
-    let err = create(kind("jsonl-source"), r#"{"path":"/nonexistent/rec.jsonl"}"#).unwrap_err();
+    let err = kind("jsonl-source").create(r#"{"path":"/nonexistent/rec.jsonl"}"#).unwrap_err();
     assert!(err.starts_with("config.path: cannot open /nonexistent/rec.jsonl for reading:"), "{err}");
-    let err = create(kind("jsonl-source"), "{}").unwrap_err();
+    let err = kind("jsonl-source").create("{}").unwrap_err();
     assert!(err.starts_with("config.path: missing;"), "{err}");
-    let err = create(kind("ti-csv-source"), r#"{"max_pints":3}"#).unwrap_err();
+    let err = kind("ti-csv-source").create(r#"{"max_pints":3}"#).unwrap_err();
     assert!(err.starts_with("config.max_pints: unknown field"), "{err}");
-    let err = create(kind("rostopic-source"), r#"{"path":"a.txt","sensor":{"roll":100}}"#).unwrap_err();
+    let err = kind("rostopic-source").create(r#"{"path":"a.txt","sensor":{"roll":100}}"#).unwrap_err();
     assert!(err.starts_with("config.sensor.roll: must be within ±90 degrees"), "{err}");
-    let err = create(kind("rostopic-source"), r#"{"path":"/nonexistent/a.txt"}"#).unwrap_err();
+    let err = kind("rostopic-source").create(r#"{"path":"/nonexistent/a.txt"}"#).unwrap_err();
     assert!(err.starts_with("config.path: cannot open /nonexistent/a.txt for reading:"), "{err}");
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cap.csv");
     std::fs::write(&path, "Frame #,X,Y,Z,Velocity,Intensity\n1,1,1,1,1,1\n").unwrap();
-    let err = create(kind("ti-csv-source"), &serde_json::json!({ "path": path }).to_string()).unwrap_err();
+    let err = kind("ti-csv-source").create(&serde_json::json!({ "path": path }).to_string()).unwrap_err();
     assert!(err.starts_with(&format!("{}: columns.v: `Doppler` not found;", path.display())), "{err}");
 }
 
@@ -162,7 +158,7 @@ fn ti_csv_source_emits_one_cloud_per_frame() {
         .unwrap();
     let source = kind("ti-csv-source");
     let config = serde_json::json!({ "path": path, "columns": { "v": "velocity" }, "frame_id": "iwr6843" });
-    let node = create(source, &config.to_string()).unwrap();
+    let node = source.create(&config.to_string()).unwrap();
     let clouds: Vec<PointCloud> = drain_source(node).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect();
     let shape: Vec<(u64, usize, &str)> =
         clouds.iter().map(|c| (c.header.seq, c.points.len(), c.header.frame_id.as_str())).collect();

@@ -5,17 +5,13 @@ use super::live::{CFG, write_cfg};
 use crate::frames::{self, QObject};
 use runtime_sdk::abi::{ABI_VERSION, STATUS_END, STATUS_ERROR, STATUS_OK};
 use runtime_sdk::schemas::{self, PointCloud};
-use runtime_sdk::testing::{Instance, Kind, Plugin};
+use runtime_sdk::testing::{Kind, Plugin};
 use std::time::{Duration, Instant};
 
 fn kind(name: &str) -> Kind {
     let plugin = Plugin::new(crate::runtime_plugin_declaration);
     assert_eq!(plugin.abi_version(), ABI_VERSION);
     plugin.kind(name)
-}
-
-fn create(kind: Kind, config: &str) -> Result<Instance, String> {
-    kind.create(config)
 }
 
 fn clouds(outputs: &[(u32, Vec<u8>)]) -> Vec<PointCloud> {
@@ -44,11 +40,11 @@ fn the_library_declares_both_kinds_with_a_cloud_output() {
 
 #[test]
 fn config_errors_through_the_abi_name_the_key() {
-    let err = create(kind("ti-mmwave"), r#"{"data_port":"/dev/ttyUSB1","cfg":"a.cfg"}"#).unwrap_err();
+    let err = kind("ti-mmwave").create(r#"{"data_port":"/dev/ttyUSB1","cfg":"a.cfg"}"#).unwrap_err();
     assert!(err.starts_with("config.cli_port: missing;"), "{err}");
-    let err = create(kind("ti-mmwave"), r#"{"cli_baud":"fast"}"#).unwrap_err();
+    let err = kind("ti-mmwave").create(r#"{"cli_baud":"fast"}"#).unwrap_err();
     assert!(err.starts_with("config.cli_baud:"), "{err}");
-    let err = create(kind("ti-tlv-file"), r#"{"path":"x.dat","sensor":{"hieght":1}}"#).unwrap_err();
+    let err = kind("ti-tlv-file").create(r#"{"path":"x.dat","sensor":{"hieght":1}}"#).unwrap_err();
     assert!(err.starts_with("config.sensor.hieght") || err.contains("hieght"), "{err}");
 }
 
@@ -66,7 +62,7 @@ fn a_rejected_cfg_line_reaches_the_runtime_with_the_boards_error_and_line_number
     let config =
         serde_json::json!({"cli_port": board.cli_path, "data_port": board.data_path, "cfg": cfg, "cli_timeout_s": 1.0});
     let k = kind("ti-mmwave");
-    let mut node = create(k, &config.to_string()).unwrap();
+    let mut node = k.create(&config.to_string()).unwrap();
     let (status, err, _) = node.next().parts();
     assert_eq!(status, STATUS_ERROR);
     assert!(err.contains("profile.cfg:4: the board rejected `frameCfg 0 2 16 0 100 1 0`"), "{err}");
@@ -81,7 +77,7 @@ fn a_live_node_returns_promptly_without_data_and_stops_the_board_at_finish() {
     let config =
         serde_json::json!({"cli_port": board.cli_path, "data_port": board.data_path, "cfg": write_cfg(&dir, CFG)});
     let k = kind("ti-mmwave");
-    let mut node = create(k, &config.to_string()).unwrap();
+    let mut node = k.create(&config.to_string()).unwrap();
     let (status, err, _) = node.next().parts(); // sends the cfg
     assert_eq!(status, STATUS_OK, "{err}");
     for _ in 0..5 {
@@ -117,7 +113,7 @@ fn a_capture_file_replays_through_the_same_decoder_with_period_stamps() {
     );
     let config = serde_json::json!({"path": path, "cfg": cfg, "sensor": {"height": 2.0, "yaw": 90.0}});
     let k = kind("ti-tlv-file");
-    let mut node = create(k, &config.to_string()).unwrap();
+    let mut node = k.create(&config.to_string()).unwrap();
     let mut all = Vec::new();
     loop {
         let (status, err, outputs) = node.next().parts();
