@@ -42,10 +42,14 @@ pub mod join;
 pub mod layout;
 pub mod listen;
 pub mod log;
+pub mod names;
 mod node;
+#[cfg(feature = "progress")]
+pub mod progress;
 mod report;
 pub mod scene;
 pub mod sensor;
+pub mod tally;
 pub mod testing;
 pub mod truth;
 
