@@ -36,7 +36,9 @@ if ! "$venv/bin/python" -c "import open3d" 2>/dev/null; then
         || echo "open3d-cpu could not be installed; the run leaves Open3D out" >&2
 fi
 # The wheel links libusb-1.0 (for its RealSense support) and fails to import without it.
-if "$venv/bin/python" -c "import open3d" 2>&1 | grep -q "libusb"; then
+# (The import's output captured first: under pipefail, `python … | grep -q` fails with
+# the import's own failure, so the check would never fire.)
+if { "$venv/bin/python" -c "import open3d" 2>&1 || true; } | grep -q "libusb"; then
     if [ "$(id -u)" = 0 ]; then
         echo "== apt-get install libusb-1.0-0 (open3d needs it to import)" >&2
         apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libusb-1.0-0 >/dev/null
