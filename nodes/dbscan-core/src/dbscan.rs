@@ -87,6 +87,27 @@ pub fn dbscan(points: &[[f32; 3]], params: &DbscanParams) -> Result<Clustering, 
     dbscan_with(points, params, search)
 }
 
+/// [`dbscan`] on a named path, for measurements (the same result on every path):
+/// `"pairwise"`, `"kd-tree"`, `"grid"` (what [`dbscan`] uses from [`GRID_FROM`] points:
+/// the sparse grid or the eps/√3 grid, by occupancy), `"sparse-grid"`, `"dense-grid"`
+/// (each grid forced; they still fall back where they cannot run).
+#[doc(hidden)]
+pub fn dbscan_on_path(
+    points: &[[f32; 3]],
+    params: &DbscanParams,
+    path: &str,
+) -> Result<Clustering, String> {
+    let search = match path {
+        "pairwise" => Search::BruteForce,
+        "kd-tree" => Search::KdTree,
+        "grid" => Search::Grid,
+        "sparse-grid" => Search::SparseGrid,
+        "dense-grid" => Search::DenseGrid,
+        other => return Err(format!("unknown path {other}")),
+    };
+    dbscan_with(points, params, search)
+}
+
 /// From this many points on, the grid path (module `grid`) is used; below, the pairwise
 /// scan. Measured crossover (the `crossover` test, ignored by default): the grid wins
 /// from 300–400 points on indoor scenes and radar frames, from 100 on sparse blobs; see
@@ -98,9 +119,15 @@ pub(crate) const GRID_FROM: usize = BRUTE_FORCE_BELOW;
 pub(crate) enum Search {
     BruteForce,
     KdTree,
-    /// Cells of eps/√3; falls back to [`Search::KdTree`] where the grid does not fit
-    /// (eps below 10⁻¹⁵ or above 10¹⁵, or an extent of more than 2⁶⁴ cells).
+    /// [`Search::SparseGrid`] where the cells of eps hold few points each, else
+    /// [`Search::DenseGrid`].
     Grid,
+    /// Cells of eps, pair by pair (module `grid::sparse`), whatever the occupancy; a
+    /// cloud over its pair budget goes to [`Search::DenseGrid`].
+    SparseGrid,
+    /// Cells of eps/√3 (module `grid`); falls back to [`Search::KdTree`] where the grid
+    /// does not fit (eps below 10⁻¹⁵ or above 10¹⁵, or an extent of more than 2⁶⁴ cells).
+    DenseGrid,
 }
 
 pub(crate) fn dbscan_with(
@@ -154,12 +181,18 @@ pub(crate) fn dbscan_budgeted(
 ) -> Result<Clustering, String> {
     check(points, params)?;
     let scaled: Vec<[f32; 3]> = points.iter().map(|&p| scale(p, params)).collect();
-    let search = match search {
-        Search::Grid => match grid::dbscan(&scaled, params.eps, params.min_pts) {
+    let layout = match search {
+        Search::Grid => Some(grid::Layout::Auto),
+        Search::SparseGrid => Some(grid::Layout::Sparse),
+        Search::DenseGrid => Some(grid::Layout::Dense),
+        Search::BruteForce | Search::KdTree => None,
+    };
+    let search = match layout {
+        Some(layout) => match grid::dbscan(&scaled, params.eps, params.min_pts, layout) {
             Some(clustering) => return Ok(clustering),
             None => Search::KdTree,
         },
-        other => other,
+        None => search,
     };
     let neighbours = Neighbours::new(&scaled, params.eps, search);
 

@@ -17,6 +17,8 @@ mod neighbours;
 pub mod scenes;
 mod threads;
 
+#[doc(hidden)]
+pub use dbscan::dbscan_on_path;
 pub use dbscan::{Clustering, DbscanParams, NOISE, dbscan};
 pub use threads::{DbscanPool, MAX_THREADS, THREADS_FROM, dbscan_threads};
 

@@ -78,7 +78,7 @@ impl<'a> Neighbours<'a> {
                 Index::BruteForce { xyz, ids }
             }
             // The grid path never gets here (it falls back to the tree).
-            Search::KdTree | Search::Grid => {
+            Search::KdTree | Search::Grid | Search::SparseGrid | Search::DenseGrid => {
                 let finite: Vec<[f32; 3]> = ids.iter().map(|&i| points[i as usize]).collect();
                 Index::KdTree {
                     tree: Tree::new_from_slice(&finite),

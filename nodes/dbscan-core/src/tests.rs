@@ -26,8 +26,10 @@ fn labels_and_core(points: &[[f32; 3]], p: &DbscanParams) -> (Vec<i32>, Vec<bool
     let brute = dbscan_with(points, p, Search::BruteForce).expect("valid params");
     let tree = dbscan_with(points, p, Search::KdTree).expect("valid params");
     assert_eq!(brute, tree, "brute force and k-d tree disagree");
-    let grid = dbscan_with(points, p, Search::Grid).expect("valid params");
-    assert_eq!(grid, tree, "grid and k-d tree disagree");
+    for search in [Search::Grid, Search::SparseGrid, Search::DenseGrid] {
+        let grid = dbscan_with(points, p, search).expect("valid params");
+        assert_eq!(grid, tree, "{search:?} and k-d tree disagree");
+    }
     assert_eq!(dbscan(points, p).expect("valid params"), tree);
     (tree.labels, tree.core)
 }

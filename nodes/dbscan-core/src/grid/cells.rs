@@ -24,7 +24,7 @@ pub(super) const PAD: u64 = 2;
 
 /// An axis may have at most 2³¹ cells: cell indices are then computed in f64 with at
 /// least 21 fractional bits to spare, far below [`EDGE_MARGIN`] of a cell.
-const MAX_CELLS_PER_AXIS: f64 = (1u64 << 31) as f64;
+pub(super) const MAX_CELLS_PER_AXIS: f64 = (1u64 << 31) as f64;
 
 /// Radix sort digit width: 11 bits, a 2048-entry histogram that stays in L1.
 const DIGIT_BITS: u32 = 11;
@@ -184,18 +184,30 @@ impl Cells {
 /// Sorts `keys` ascending, permuting `ids` along; stable (LSD radix sort), so points of
 /// one cell stay in input order. Only the low `bits` bits of the keys are set; digits
 /// that are the same in every key are skipped.
-fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
+pub(super) fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
+    radix_sort_with(keys, ids, bits, &mut Vec::new(), &mut Vec::new());
+}
+
+/// [`radix_sort`] with its buffers passed in (their contents are overwritten; the
+/// sorted data may end up in either `keys` or `keys_out`'s allocation).
+pub(super) fn radix_sort_with(
+    keys: &mut Vec<u64>,
+    ids: &mut Vec<u32>,
+    bits: u32,
+    keys_out: &mut Vec<u64>,
+    ids_out: &mut Vec<u32>,
+) {
     let radix = 1usize << DIGIT_BITS;
-    let mut keys_out = vec![0u64; keys.len()];
-    let mut ids_out = vec![0u32; ids.len()];
-    let mut count = vec![0usize; radix];
+    keys_out.resize(keys.len(), 0);
+    ids_out.resize(ids.len(), 0);
+    let mut count = [0u32; 1 << DIGIT_BITS];
     let mut shift = 0;
     while shift < bits {
         count.fill(0);
         for &key in keys.iter() {
             count[(key >> shift) as usize & (radix - 1)] += 1;
         }
-        if count.contains(&keys.len()) {
+        if count.contains(&(keys.len() as u32)) {
             shift += DIGIT_BITS;
             continue; // one digit value for all: the pass would not move anything
         }
@@ -205,12 +217,12 @@ fn radix_sort(keys: &mut Vec<u64>, ids: &mut Vec<u32>, bits: u32) {
         }
         for (&key, &id) in keys.iter().zip(ids.iter()) {
             let slot = &mut count[(key >> shift) as usize & (radix - 1)];
-            keys_out[*slot] = key;
-            ids_out[*slot] = id;
+            keys_out[*slot as usize] = key;
+            ids_out[*slot as usize] = id;
             *slot += 1;
         }
-        std::mem::swap(keys, &mut keys_out);
-        std::mem::swap(ids, &mut ids_out);
+        std::mem::swap(keys, keys_out);
+        std::mem::swap(ids, ids_out);
         shift += DIGIT_BITS;
     }
 }

@@ -18,6 +18,7 @@
 mod block;
 mod cells;
 mod parallel;
+mod sparse;
 
 #[cfg(test)]
 pub(crate) use cells::tests::uses_table;
@@ -34,8 +35,25 @@ const EPS_RANGE: std::ops::RangeInclusive<f32> = 1e-15..=1e15;
 /// DBSCAN of `scaled` (z already multiplied by `z_scale`); `None` when the grid cannot
 /// hold these points (eps out of [`EPS_RANGE`], or an extent too large for 64-bit cell
 /// keys), and the caller should use another path. `scaled.len() ≤ i32::MAX`.
-pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
-    run(scaled, eps, min_pts, false)
+pub(crate) fn dbscan(
+    scaled: &[[f32; 3]],
+    eps: f32,
+    min_pts: usize,
+    layout: Layout,
+) -> Option<Clustering> {
+    run(scaled, eps, min_pts, Some(layout))
+}
+
+/// Which cells [`dbscan`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Layout {
+    /// Cells of eps (module `sparse`) where they hold few points each, else eps/√3.
+    Auto,
+    /// Cells of eps whatever the occupancy (eps/√3 only if the pairs overflow their
+    /// budget).
+    Sparse,
+    /// Cells of eps/√3.
+    Dense,
 }
 
 /// [`dbscan`] with the per-cell phases on the current rayon pool (call it inside
@@ -44,10 +62,17 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
 /// flags and cell connections are per cell, union-find ends in the same partition,
 /// numbering and the border rule stay in input order).
 pub(crate) fn dbscan_parallel(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
-    run(scaled, eps, min_pts, true)
+    run(scaled, eps, min_pts, None)
 }
 
-fn run(scaled: &[[f32; 3]], eps: f32, min_pts: usize, parallel: bool) -> Option<Clustering> {
+/// `layout`: `None` for the parallel path (eps/√3 cells only).
+fn run(
+    scaled: &[[f32; 3]],
+    eps: f32,
+    min_pts: usize,
+    layout: Option<Layout>,
+) -> Option<Clustering> {
+    let parallel = layout.is_none();
     if !EPS_RANGE.contains(&eps) {
         return None;
     }
@@ -67,6 +92,18 @@ fn run(scaled: &[[f32; 3]], eps: f32, min_pts: usize, parallel: bool) -> Option<
             n_clusters: 0,
             core: vec![false; n],
         });
+    }
+    let sparse = match layout {
+        Some(Layout::Auto) => Some(true),
+        Some(Layout::Sparse) => Some(false),
+        Some(Layout::Dense) | None => None,
+    };
+    if let Some(check_occupancy) = sparse {
+        // On giving up (crowded cells, or an extent too large for its keys, which the
+        // eps/√3 grid then finds too) the eps/√3 grid takes over.
+        if let Ok(clustering) = sparse::dbscan(scaled, &finite, eps, min_pts, check_occupancy) {
+            return Some(clustering);
+        }
     }
     let mut cells = Cells::new(scaled, &finite, eps, parallel)?;
     let eps_squared = eps * eps;

@@ -97,7 +97,7 @@ fn threads_crossover() {
             ("blobs", scenes::blobs(n, 7)),
         ] {
             let one = median_of(|| {
-                std::hint::black_box(dbscan_with(&points, &p, Search::Grid).expect("valid"));
+                std::hint::black_box(dbscan_with(&points, &p, Search::DenseGrid).expect("valid"));
             });
             let two = median_of(|| {
                 std::hint::black_box(

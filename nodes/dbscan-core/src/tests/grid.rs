@@ -13,6 +13,14 @@ use rand_distr::{Distribution, Normal};
 /// small clouds) and what `dbscan` returns.
 fn grid_checked(points: &[[f32; 3]], p: &DbscanParams) -> Clustering {
     let grid = dbscan_with(points, p, Search::Grid).expect("valid params");
+    for search in [Search::SparseGrid, Search::DenseGrid] {
+        let forced = dbscan_with(points, p, search).expect("valid params");
+        assert!(
+            forced == grid,
+            "{search:?} and Grid disagree ({p:?}, {} points)",
+            points.len()
+        );
+    }
     let tree = dbscan_with(points, p, Search::KdTree).expect("valid params");
     if grid != tree {
         let i = (0..points.len())
@@ -252,22 +260,34 @@ fn z_scale_is_applied_before_the_grid() {
     assert_eq!(with_scale(0.5).n_clusters, 200);
 }
 
+const LAYOUTS: [grid::Layout; 3] = [
+    grid::Layout::Auto,
+    grid::Layout::Sparse,
+    grid::Layout::Dense,
+];
+
 #[test]
 fn what_the_grid_cannot_hold_goes_to_the_tree() {
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     let mut points = cloud(&mut rng, 2000);
     points.push([1e30, 0.0, 0.0]); // 10³⁰ m across: too many cells for a 64-bit key
-    assert!(grid::dbscan(&points, 0.2, 4).is_none());
+    for layout in LAYOUTS {
+        assert!(grid::dbscan(&points, 0.2, 4, layout).is_none());
+    }
     grid_checked(&points, &params(0.2, 4));
     // eps² below the normal f32 range.
     let tiny: Vec<[f32; 3]> = (0..500).map(|i| [i as f32 * 1e-20, 0.0, 0.0]).collect();
-    assert!(grid::dbscan(&tiny, 1e-16, 2).is_none());
+    for layout in LAYOUTS {
+        assert!(grid::dbscan(&tiny, 1e-16, 2, layout).is_none());
+    }
     assert_eq!(grid_checked(&tiny, &params(1.5e-20, 2)).n_clusters, 1);
     // Far from the origin, but compact: the grid holds it.
     let far: Vec<[f32; 3]> = points[..2000]
         .iter()
         .map(|p| [p[0] + 1e5, p[1] - 3e5, p[2]])
         .collect();
-    assert!(grid::dbscan(&far, 0.2, 4).is_some());
+    for layout in LAYOUTS {
+        assert!(grid::dbscan(&far, 0.2, 4, layout).is_some());
+    }
     grid_checked(&far, &params(0.2, 4));
 }
