@@ -8,6 +8,18 @@
 use dbscan_core::{DbscanParams, dbscan, dbscan_on_path};
 use std::time::{Duration, Instant};
 
+/// CPU time of this thread so far: unlike wall time, not inflated while other
+/// processes hold the core (a shared machine).
+fn thread_cpu_time() -> Duration {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid clock id and a valid out-pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
 fn main() {
     let mut seconds = 1.0f64;
     let mut paths = None;
@@ -39,26 +51,31 @@ fn main() {
             None => vec![None],
         };
         let mut times = vec![Vec::new(); modes.len()];
+        let mut cpu = vec![Vec::new(); modes.len()];
         let start = Instant::now();
         while times[0].len() < 5 || start.elapsed() < Duration::from_secs_f64(seconds) {
-            for (mode, times) in modes.iter().zip(times.iter_mut()) {
+            for ((mode, times), cpu) in modes.iter().zip(times.iter_mut()).zip(cpu.iter_mut()) {
+                let c0 = thread_cpu_time();
                 let t0 = Instant::now();
                 let result = std::hint::black_box(match mode {
                     Some(path) => dbscan_on_path(std::hint::black_box(&points), &params, path),
                     None => dbscan(std::hint::black_box(&points), &params),
                 });
                 times.push(t0.elapsed());
+                cpu.push(thread_cpu_time() - c0);
                 drop(result);
             }
         }
         let r = dbscan(&points, &params).expect("valid");
-        for (mode, times) in modes.iter().zip(times.iter_mut()) {
+        for ((mode, times), cpu) in modes.iter().zip(times.iter_mut()).zip(cpu.iter_mut()) {
             times.sort();
+            cpu.sort();
             println!(
-                "{file} [{}]: {} points, {} clusters: median {:.4} ms, min {:.4} ms ({} runs)",
+                "{file} [{}]: {} points, {} clusters: CPU median {:.4} ms; wall median {:.4} ms, min {:.4} ms ({} runs)",
                 mode.as_deref().unwrap_or("default"),
                 points.len(),
                 r.n_clusters,
+                cpu[cpu.len() / 2].as_secs_f64() * 1e3,
                 times[times.len() / 2].as_secs_f64() * 1e3,
                 times[0].as_secs_f64() * 1e3,
                 times.len()
