@@ -77,7 +77,8 @@ struct Scratch {
     later_start: Vec<u32>,
     core: Vec<bool>,
     parent: Vec<u32>,
-    position: Vec<u32>,
+    /// Per input index: the root of its set if it is core.
+    root_of: Vec<u32>,
     number: Vec<i32>,
     label: Vec<i32>,
 }
@@ -94,7 +95,7 @@ impl Scratch {
                 + self.later.capacity()
                 + self.later_start.capacity()
                 + self.parent.capacity()
-                + self.position.capacity()
+                + self.root_of.capacity()
                 + self.number.capacity()
                 + self.label.capacity())
             + self.core.capacity()
@@ -171,9 +172,9 @@ fn run(
         .saturating_mul(m)
         .saturating_add(PAIR_BUDGET_BASE)
         .min(u32::MAX as usize);
-    let degree = &mut s.degree;
-    degree.clear();
-    degree.resize(m, 0);
+    s.degree.clear();
+    s.degree.resize(m, 0);
+    let degree = &mut s.degree[..];
     // Not cleared: every entry read is written first (the length only grows).
     let later = &mut s.later;
     let later_start = &mut s.later_start;
@@ -202,17 +203,28 @@ fn run(
         }
         let p = [xs[k], ys[k], zs[k]];
         let first = count;
-        let runs = std::iter::once(k + 1..own_end).chain((0..4).map(|c| low[c]..high[c]));
-        for run in runs {
-            if later.len() < count + run.len() {
-                later.resize((count + run.len()).max(2 * later.len()).max(1024), 0);
-            }
-            for j in run {
-                let (dx, dy, dz) = (p[0] - xs[j], p[1] - ys[j], p[2] - zs[j]);
+        let runs = [
+            (k + 1, own_end),
+            (low[0], high[0]),
+            (low[1], high[1]),
+            (low[2], high[2]),
+            (low[3], high[3]),
+        ];
+        let candidates: usize = runs.iter().map(|&(a, b)| b - a).sum();
+        if later.len() < count + candidates {
+            later.resize((count + candidates).max(2 * later.len()).max(1024), 0);
+        }
+        // Slices, not the Vecs: stores through them cannot move the Vecs' buffers, so
+        // their pointers stay in registers.
+        let out = &mut later[..];
+        for (a, b) in runs {
+            let points = xs[a..b].iter().zip(&ys[a..b]).zip(&zs[a..b]);
+            for (j, (((&x, &y), &z), d)) in (a as u32..).zip(points.zip(&mut degree[a..b])) {
+                let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
                 let hit = dx * dx + dy * dy + dz * dz <= eps_squared;
-                later[count] = j as u32;
+                out[count] = j;
                 count += usize::from(hit);
-                degree[j] += u32::from(hit);
+                *d += u32::from(hit);
             }
         }
         degree[k] += (count - first) as u32;
@@ -223,12 +235,15 @@ fn run(
     }
 
     // Core points (itself counted) and their components over core–core pairs.
-    let core = &mut s.core;
-    core.clear();
-    core.extend(degree.iter().map(|&d| d as usize + 1 >= min_pts));
-    let parent = &mut s.parent;
-    parent.clear();
-    parent.extend(0..m as u32);
+    let later = &later[..];
+    let later_start = &later_start[..];
+    s.core.clear();
+    s.core
+        .extend(degree.iter().map(|&d| d as usize + 1 >= min_pts));
+    let core = &s.core[..];
+    s.parent.clear();
+    s.parent.extend(0..m as u32);
+    let parent = &mut s.parent[..];
     for k in (0..m).filter(|&k| core[k]) {
         let mut root = find(parent, k);
         for &j in &later[later_start[k] as usize..later_start[k + 1] as usize] {
@@ -243,36 +258,40 @@ fn run(
             }
         }
     }
-    // Clusters numbered by their lowest-index core point: core points in input order.
-    let position = &mut s.position;
-    position.clear();
-    position.resize(scaled.len(), 0);
-    for (k, &i) in ids.iter().enumerate() {
-        position[i as usize] = k as u32;
+    // Every parent is at most its child (roots are the smallest index of their set), so
+    // one pass upwards points everything at its root.
+    for k in 0..m {
+        parent[k] = parent[parent[k] as usize];
     }
-    let number = &mut s.number;
-    number.clear();
-    number.resize(m, NOISE);
-    let mut n_clusters = 0;
-    for &i in finite {
-        let k = position[i as usize] as usize;
+    // Clusters numbered by their lowest-index core point: core points in input order.
+    const NONE: u32 = u32::MAX;
+    s.root_of.clear();
+    s.root_of.resize(scaled.len(), NONE);
+    let root_of = &mut s.root_of[..];
+    for (k, &i) in ids.iter().enumerate() {
         if core[k] {
-            let root = find(parent, k);
-            if number[root] == NOISE {
-                number[root] = n_clusters as i32; // < n ≤ i32::MAX
-                n_clusters += 1;
-            }
+            root_of[i as usize] = parent[k];
         }
     }
-    let label = &mut s.label;
-    label.clear();
-    label.extend((0..m).map(|k| {
+    s.number.clear();
+    s.number.resize(m, NOISE);
+    let number = &mut s.number[..];
+    let mut n_clusters = 0;
+    for &root in root_of.iter().filter(|&&r| r != NONE) {
+        if number[root as usize] == NOISE {
+            number[root as usize] = n_clusters as i32; // < n ≤ i32::MAX
+            n_clusters += 1;
+        }
+    }
+    s.label.clear();
+    s.label.extend((0..m).map(|k| {
         if core[k] {
-            number[find(parent, k)]
+            number[parent[k] as usize]
         } else {
             i32::MAX
         }
     }));
+    let label = &mut s.label[..];
     // A border point takes the lowest number among its core neighbours' clusters.
     for k in 0..m {
         for &j in &later[later_start[k] as usize..later_start[k + 1] as usize] {
