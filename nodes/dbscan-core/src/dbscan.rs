@@ -15,7 +15,7 @@
 //! Labels therefore depend only on the input order, not on how a cluster is traversed.
 
 use crate::grid;
-use crate::neighbours::{BRUTE_FORCE_BELOW, Budget, CoreLists, Neighbours};
+use crate::neighbours::{Budget, CoreLists, Neighbours};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -108,11 +108,12 @@ pub fn dbscan_on_path(
     dbscan_with(points, params, search)
 }
 
-/// From this many points on, the grid path (module `grid`) is used; below, the pairwise
-/// scan. Measured crossover (the `crossover` test, ignored by default): the grid wins
-/// from 300–400 points on indoor scenes and radar frames, from 100 on sparse blobs; see
+/// From this many points on, the grid paths (module `grid`) are used; below, the pairwise
+/// scan. Measured crossover (the `crossover` test, ignored by default): the sparse grid
+/// ties with the pairwise scan at 100 points of indoor scene and radar frame and wins
+/// from 150–160 (by 3× at 400), the eps/√3 grid wins from 100 on the crowded blobs; see
 /// nodes/clustering/README.md, "How it is computed".
-pub(crate) const GRID_FROM: usize = BRUTE_FORCE_BELOW;
+pub(crate) const GRID_FROM: usize = 150;
 
 /// How neighbourhoods are found; all give identical results (tested).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

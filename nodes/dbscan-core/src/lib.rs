@@ -2,9 +2,11 @@
 //! entry point, so that any node crate can link it (a crate that exports a plugin cannot
 //! be a dependency of another plugin: both would define the entry point).
 //!
-//! [`dbscan`] picks the path by size: a pairwise scan for small frames, a grid of
-//! eps/√3 cells (module `grid`) from [`dbscan::GRID_FROM`] points on, a k-d tree where
-//! the grid cannot hold the points. All give identical labels (tested). `node-clustering`
+//! [`dbscan`] picks the path by size and occupancy: a pairwise scan for tiny frames; from
+//! [`dbscan::GRID_FROM`] points on a grid (module `grid`): cells of eps tested pair by
+//! pair where they hold few points each (module `grid::sparse`), cells of eps/√3 with
+//! cell-level shortcuts where they crowd; a k-d tree where no grid can hold the points.
+//! All give identical labels (tested). `node-clustering`
 //! re-exports all of it (the `dbscan` node), `node-lidar-seg` uses it for
 //! `euclidean-cluster` (DBSCAN with min_pts 1). [`dbscan_threads`] and [`DbscanPool`]
 //! run the grid's per-cell phases on several threads (rayon) for large clouds, with the

@@ -17,10 +17,6 @@ use kiddo::SquaredEuclidean;
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use std::num::NonZero;
 
-/// Below this many points the (vectorised) pairwise scan beats building a tree:
-/// measured break-even 400–500 points on the benchmark scenes and radar frames.
-pub(crate) const BRUTE_FORCE_BELOW: usize = 400;
-
 /// Relative slack on the squared radius handed to the tree; candidates are re-checked
 /// exactly, so this only costs a few extra distance evaluations.
 const TREE_RADIUS_SLACK: f32 = 1.001;

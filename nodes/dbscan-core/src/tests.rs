@@ -6,6 +6,7 @@ use rand_distr::{Distribution, Normal};
 #[cfg(feature = "scenes")]
 mod crossover;
 mod grid;
+mod sparse;
 #[cfg(feature = "scenes")]
 mod threads;
 

@@ -14,6 +14,11 @@
 //! the shortcuts above only skip tests whose outcome is certain. Clusters are numbered by
 //! their lowest-index core point, a border point takes the lowest number among the
 //! clusters with a core point within eps of it. Nothing is allocated per point.
+//!
+//! Where the cells would mostly hold one or two points, none of these shortcuts applies
+//! and the 25 runs per point are pure overhead: [`Layout::Auto`] then takes module
+//! `sparse` (cells of eps, each pair tested once) instead, on the occupancy of its
+//! cells (`sparse::DENSE_FROM`).
 
 mod block;
 mod cells;
@@ -22,6 +27,8 @@ mod sparse;
 
 #[cfg(test)]
 pub(crate) use cells::tests::uses_table;
+#[cfg(test)]
+pub(crate) use sparse::{GiveUp, dbscan as sparse_dbscan};
 
 use crate::dbscan::{Clustering, NOISE};
 use cells::Cells;

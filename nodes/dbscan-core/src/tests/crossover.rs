@@ -27,27 +27,37 @@ fn median_time(points: &[[f32; 3]], p: &DbscanParams, search: Search) -> Duratio
 #[ignore = "a measurement; run with --ignored --nocapture"]
 fn crossover() {
     let p = DbscanParams::default();
-    println!("| input | points | pairwise µs | k-d tree µs | grid µs |\n|---|---:|---:|---:|---:|");
+    println!(
+        "| input | points | pairwise µs | k-d tree µs | sparse grid µs | eps/√3 grid µs |\n|---|---:|---:|---:|---:|---:|"
+    );
     let radar = |people: usize, per_person: usize, clutter: usize| {
         scenes::radar_frame(&scenes::people(people), per_person, clutter, 12)
     };
-    let inputs: Vec<(String, Vec<[f32; 3]>)> = [50, 100, 200, 300, 400, 600, 1000, 2000, 10_000]
-        .into_iter()
-        .map(|n| (format!("scene {n}"), scenes::scene(n, 7)))
-        .chain(
-            [100, 200, 300, 400, 600, 1000, 2000, 10_000]
-                .map(|n| (format!("blobs {n}"), scenes::blobs(n, 7))),
-        )
-        .chain(
-            [(2, 40, 20), (8, 60, 120), (12, 60, 300)]
+    let inputs: Vec<(String, Vec<[f32; 3]>)> =
+        [50, 100, 150, 200, 300, 400, 600, 1000, 2000, 10_000]
+            .into_iter()
+            .map(|n| (format!("scene {n}"), scenes::scene(n, 7)))
+            .chain(
+                [50, 100, 150, 200, 300, 400, 600, 1000, 2000, 10_000]
+                    .map(|n| (format!("blobs {n}"), scenes::blobs(n, 7))),
+            )
+            .chain(
+                [
+                    (1, 30, 20),
+                    (2, 40, 20),
+                    (3, 40, 40),
+                    (8, 60, 120),
+                    (12, 60, 300),
+                ]
                 .map(|(k, m, c)| (format!("radar, {k} people"), radar(k, m, c))),
-        )
-        .collect();
+            )
+            .collect();
     for (name, points) in inputs {
         let us = |search| median_time(&points, &p, search).as_secs_f64() * 1e6;
-        let (brute, tree, grid) = (us(Search::BruteForce), us(Search::KdTree), us(Search::Grid));
+        let (brute, tree) = (us(Search::BruteForce), us(Search::KdTree));
+        let (sparse, dense) = (us(Search::SparseGrid), us(Search::DenseGrid));
         println!(
-            "| {name} | {} | {brute:.1} | {tree:.1} | {grid:.1} |",
+            "| {name} | {} | {brute:.1} | {tree:.1} | {sparse:.1} | {dense:.1} |",
             points.len()
         );
     }
