@@ -302,15 +302,41 @@ fn cells_connected(
     eps_squared: f32,
 ) -> bool {
     let targets = core_points(cells, core_count, other);
-    core_points(cells, core_count, c).any(|k| {
-        any_within(
-            cells,
-            &[cells.xs[k], cells.ys[k], cells.zs[k]],
-            targets.clone(),
-            eps_squared,
-        )
+    let sources = core_points(cells, core_count, c);
+    if sources.len() * targets.len() < PRUNE_FROM {
+        return sources.into_iter().any(|k| {
+            any_within(
+                cells,
+                &[cells.xs[k], cells.ys[k], cells.zs[k]],
+                targets.clone(),
+                eps_squared,
+            )
+        });
+    }
+    // Many pairs: first the distance from each source to the targets' bounding box,
+    // which no target can beat. Rounding is monotone, so every target's f32 test
+    // `dx² + dy² + dz² ≤ eps²` gives at least the box's sum: above eps², none passes.
+    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for k in targets.clone() {
+        for (d, c) in [cells.xs[k], cells.ys[k], cells.zs[k]]
+            .into_iter()
+            .enumerate()
+        {
+            lo[d] = lo[d].min(c);
+            hi[d] = hi[d].max(c);
+        }
+    }
+    sources.into_iter().any(|k| {
+        let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+        let gap: [f32; 3] = std::array::from_fn(|d| (lo[d] - p[d]).max(p[d] - hi[d]).max(0.0));
+        gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] <= eps_squared
+            && any_within(cells, &p, targets.clone(), eps_squared)
     })
 }
+
+/// From this many source × target core points on, [`cells_connected`] prunes sources by
+/// the targets' bounding box.
+const PRUNE_FROM: usize = 16;
 
 /// Labels each non-core point with the lowest cluster number among the cells having a
 /// core point within eps of it (its own cell's cores always are); the others stay noise.
