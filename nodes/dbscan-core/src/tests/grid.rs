@@ -291,3 +291,35 @@ fn what_the_grid_cannot_hold_goes_to_the_tree() {
     }
     grid_checked(&far, &params(0.2, 4));
 }
+
+#[test]
+fn crowded_cells_joined_only_by_a_pair_at_exactly_eps() {
+    // Two tight groups of 18 points (one eps/√3 cell each, all core), whose only pairs
+    // within eps = 0.25 are exactly eps apart along x (2⁻⁸ grid: exact in f32): the
+    // bounding-box pruning of `cells_connected` must not drop them. Then 200 lone
+    // points 1 m apart, so that `dbscan` takes a grid.
+    let group = |x0: i32| -> Vec<[f32; 3]> {
+        (0..18)
+            .map(|i| {
+                let (x, y, z) = (x0 + i % 3, i / 3 % 3, i / 9);
+                [x as f32 / 256.0, y as f32 / 256.0, z as f32 / 256.0]
+            })
+            .collect()
+    };
+    let lone = (0..200).map(|i| [10.0 + (i % 10) as f32, (i / 10) as f32, 5.0]);
+    for gap in [64, 65] {
+        // Group A spans x ∈ [−2, 0]/256, group B [gap, gap + 2]/256: nearest pairs gap/256.
+        let points: Vec<[f32; 3]> = group(-2)
+            .into_iter()
+            .chain(group(gap))
+            .chain(lone.clone())
+            .collect();
+        let got = grid_checked(&points, &params(0.25, 4));
+        assert_eq!((got.labels, got.core), reference(&points, &params(0.25, 4)));
+        assert_eq!(
+            got.n_clusters,
+            if gap == 64 { 1 } else { 2 },
+            "gap {gap}/256"
+        );
+    }
+}
