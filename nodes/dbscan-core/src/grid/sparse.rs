@@ -143,6 +143,25 @@ fn run(
     check_occupancy: bool,
     s: &mut Scratch,
 ) -> Result<Clustering, GiveUp> {
+    if check_occupancy && finite.len() >= SAMPLE_FROM {
+        // Large clouds: the occupancy from a sample first, so that a crowded cloud
+        // wastes only the sample's sort. A point's cellmates thin with the sample:
+        // occupancy ≈ 1 + (sample occupancy − 1) / fraction.
+        s.ids.clear();
+        s.ids.extend(finite.iter().filter(|&&i| in_sample(i)));
+        let (_, bits) = layout(scaled, &s.ids, eps, &mut s.keys).ok_or(GiveUp::DoesNotFit)?;
+        radix_sort_with(
+            &mut s.keys,
+            &mut s.ids,
+            bits,
+            &mut s.keys_out,
+            &mut s.ids_out,
+        );
+        let fraction = s.ids.len() as f64 / finite.len() as f64;
+        if s.ids.is_empty() || 1.0 + (occupancy(&s.keys) - 1.0) / fraction >= DENSE_FROM {
+            return Err(GiveUp::Dense);
+        }
+    }
     let (shift, bits) = layout(scaled, finite, eps, &mut s.keys).ok_or(GiveUp::DoesNotFit)?;
     s.ids.clear();
     s.ids.extend_from_slice(finite);
@@ -155,7 +174,7 @@ fn run(
     );
     let (keys, ids) = (&s.keys[..], &s.ids[..]);
     let m = ids.len();
-    if check_occupancy && is_dense(keys) {
+    if check_occupancy && m < SAMPLE_FROM && occupancy(keys) >= DENSE_FROM {
         return Err(GiveUp::Dense);
     }
     for (d, column) in [&mut s.xs, &mut s.ys, &mut s.zs].into_iter().enumerate() {
@@ -331,13 +350,26 @@ fn find(parent: &mut [u32], mut x: usize) -> usize {
 
 /// Mean over points of the number of points in their cell (Σ count² / n) from which the
 /// cloud counts as dense. Each point's candidates are about 13.5 times its local
-/// occupancy; where cells are crowded, the eps/√3 grid settles whole cells at once
-/// (measured: sparse path faster up to about 5 on the LiDAR frames, 2–4× slower from 9
-/// on the indoor scene and the blobs).
-pub(crate) const DENSE_FROM: f64 = 6.0;
+/// occupancy; where cells are crowded, the eps/√3 grid settles whole cells at once.
+/// Measured (CPU time, `examples/time_file`): the sparse grid is 2× faster on the LiDAR
+/// frames (occupancy 3.7 and 5.4) and 18 % faster on the 10 000-point indoor scene (9.3),
+/// 1.3–1.7× slower on the blobs (15–17).
+pub(crate) const DENSE_FROM: f64 = 12.0;
 
-/// Whether the sorted `keys` crowd their cells (mean occupancy ≥ [`DENSE_FROM`]).
-fn is_dense(keys: &[u64]) -> bool {
+/// From this many points on, the occupancy is first estimated on a sample of about one
+/// point in [`SAMPLE_ONE_IN`].
+const SAMPLE_FROM: usize = 8192;
+const SAMPLE_ONE_IN: u32 = 8;
+
+/// Whether input point `i` is in the sample: a multiplicative hash of the index, so
+/// that a regular input order (a lattice, a scan pattern) does not alias with it.
+fn in_sample(i: u32) -> bool {
+    i.wrapping_mul(0x9E37_79B1) >> (32 - SAMPLE_ONE_IN.trailing_zeros()) == 0
+}
+
+/// The mean over points of the number of points in their cell (Σ count² / n), from the
+/// sorted `keys` (not empty).
+fn occupancy(keys: &[u64]) -> f64 {
     let mut squares = 0u64;
     let mut run = 0u64;
     for (k, &key) in keys.iter().enumerate() {
@@ -348,7 +380,7 @@ fn is_dense(keys: &[u64]) -> bool {
         run += 1;
     }
     squares += run * run;
-    squares as f64 >= DENSE_FROM * keys.len() as f64
+    squares as f64 / keys.len() as f64
 }
 
 /// Fills `keys` with the unsorted cell keys of the `finite` points; returns the bit

@@ -62,17 +62,39 @@ fn lattice(side: usize, step: f32) -> Vec<[f32; 3]> {
 
 #[test]
 fn the_occupancy_picks_the_grid() {
-    // Cells of eps = 0.2 (a hair more): a lattice of 0.1 puts 2 × 2 × 2 = 8 points in
-    // most cells (crowded, ≥ DENSE_FROM = 6 on average), a lattice of 0.15 about 1–2.
-    let crowded = lattice(12, 0.1);
+    // Cells of eps = 0.2 (a hair more): a lattice of 0.07 puts about 3 × 3 × 3 = 27 points
+    // in a cell (crowded, ≥ DENSE_FROM = 12), one of 0.1 about 2 × 2 × 2 = 8 (below), one
+    // of 0.15 about 1–2.
+    let crowded = lattice(17, 0.07);
+    let medium = lattice(12, 0.1);
     let sparse = lattice(12, 0.15);
     assert_eq!(sparse_outcome(&crowded, 0.2, true), Err(GiveUp::Dense));
+    assert_eq!(sparse_outcome(&medium, 0.2, true), Ok(()));
     assert_eq!(sparse_outcome(&sparse, 0.2, true), Ok(()));
-    // Forced, the crowded lattice still fits the pair budget.
-    assert_eq!(sparse_outcome(&crowded, 0.2, false), Ok(()));
-    for points in [&crowded, &sparse] {
+    // Forced, the crowded lattice overflows the pair budget (~49 pairs per point).
+    assert_eq!(sparse_outcome(&crowded, 0.2, false), Err(GiveUp::Dense));
+    for points in [&crowded, &medium, &sparse] {
         assert_eq!(checked(points, 0.2, 4), 1);
-        assert_eq!(checked(points, 0.2, 40), 0);
+        assert_eq!(checked(points, 0.2, 200), 0);
+    }
+}
+
+#[test]
+fn the_sampled_occupancy_picks_the_grid_of_large_clouds() {
+    // As above with 13 824 and 39 304 points, over SAMPLE_FROM: the estimate from the sample. The
+    // input order is a lattice's, which a strided sample would alias with.
+    let crowded = lattice(34, 0.07);
+    let sparse = lattice(24, 0.15);
+    assert_eq!(sparse_outcome(&crowded, 0.2, true), Err(GiveUp::Dense));
+    assert_eq!(sparse_outcome(&sparse, 0.2, true), Ok(()));
+    let p = params(0.2, 4);
+    for points in [&crowded, &sparse] {
+        let got = dbscan(points, &p).expect("valid params");
+        assert_eq!(
+            got,
+            dbscan_with(points, &p, Search::KdTree).expect("valid params")
+        );
+        assert_eq!(got.n_clusters, 1);
     }
 }
 
