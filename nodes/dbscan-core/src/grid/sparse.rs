@@ -47,6 +47,11 @@ const PAIR_BUDGET_BASE: usize = 1 << 14;
 /// A thread keeps its buffers for the next call while they take at most this much.
 const KEEP_BYTES: usize = 64 << 20;
 
+/// Candidates tested at a time in runs of at least [`CHUNK_FROM`] (shorter ones, most
+/// of a LiDAR frame's, one at a time: measured faster there).
+const LANES: usize = 8;
+const CHUNK_FROM: usize = 16;
+
 /// The columns after a point's own in key order, as `(dx, dy)`.
 const LATER_COLUMNS: [(i64, i64); 4] = [(0, 1), (1, -1), (1, 0), (1, 1)];
 
@@ -237,8 +242,35 @@ fn run(
         // their pointers stay in registers.
         let out = &mut later[..];
         for (a, b) in runs {
-            let points = xs[a..b].iter().zip(&ys[a..b]).zip(&zs[a..b]);
-            for (j, (((&x, &y), &z), d)) in (a as u32..).zip(points.zip(&mut degree[a..b])) {
+            // Whole chunks of LANES: the squared distances first (vectorised; the same
+            // operations in the same order as one at a time), then the hits kept.
+            let chunked = if b - a >= CHUNK_FROM {
+                a + (b - a) / LANES * LANES
+            } else {
+                a
+            };
+            for j in (a..chunked).step_by(LANES) {
+                let (x, y, z) = (&xs[j..j + LANES], &ys[j..j + LANES], &zs[j..j + LANES]);
+                let d2: [f32; LANES] = std::array::from_fn(|l| {
+                    let (dx, dy, dz) = (p[0] - x[l], p[1] - y[l], p[2] - z[l]);
+                    dx * dx + dy * dy + dz * dz
+                });
+                if !d2.iter().fold(false, |any, &d| any | (d <= eps_squared)) {
+                    continue;
+                }
+                for (l, (&d, deg)) in d2.iter().zip(&mut degree[j..j + LANES]).enumerate() {
+                    let hit = d <= eps_squared;
+                    out[count] = (j + l) as u32;
+                    count += usize::from(hit);
+                    *deg += u32::from(hit);
+                }
+            }
+            let points = xs[chunked..b]
+                .iter()
+                .zip(&ys[chunked..b])
+                .zip(&zs[chunked..b]);
+            let rest = (chunked as u32..).zip(points.zip(&mut degree[chunked..b]));
+            for (j, (((&x, &y), &z), d)) in rest {
                 let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
                 let hit = dx * dx + dy * dy + dz * dz <= eps_squared;
                 out[count] = j;
