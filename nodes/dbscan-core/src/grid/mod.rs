@@ -14,13 +14,21 @@
 //! the shortcuts above only skip tests whose outcome is certain. Clusters are numbered by
 //! their lowest-index core point, a border point takes the lowest number among the
 //! clusters with a core point within eps of it. Nothing is allocated per point.
+//!
+//! Where the cells would mostly hold one or two points, none of these shortcuts applies
+//! and the 25 runs per point are pure overhead: [`Layout::Auto`] then takes module
+//! `sparse` (cells of eps, each pair tested once) instead, on the occupancy of its
+//! cells (`sparse::DENSE_FROM`).
 
 mod block;
 mod cells;
 mod parallel;
+mod sparse;
 
 #[cfg(test)]
 pub(crate) use cells::tests::uses_table;
+#[cfg(test)]
+pub(crate) use sparse::{GiveUp, dbscan as sparse_dbscan};
 
 use crate::dbscan::{Clustering, NOISE};
 use cells::Cells;
@@ -34,8 +42,25 @@ const EPS_RANGE: std::ops::RangeInclusive<f32> = 1e-15..=1e15;
 /// DBSCAN of `scaled` (z already multiplied by `z_scale`); `None` when the grid cannot
 /// hold these points (eps out of [`EPS_RANGE`], or an extent too large for 64-bit cell
 /// keys), and the caller should use another path. `scaled.len() ≤ i32::MAX`.
-pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
-    run(scaled, eps, min_pts, false)
+pub(crate) fn dbscan(
+    scaled: &[[f32; 3]],
+    eps: f32,
+    min_pts: usize,
+    layout: Layout,
+) -> Option<Clustering> {
+    run(scaled, eps, min_pts, Some(layout))
+}
+
+/// Which cells [`dbscan`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Layout {
+    /// Cells of eps (module `sparse`) where they hold few points each, else eps/√3.
+    Auto,
+    /// Cells of eps whatever the occupancy (eps/√3 only if the pairs overflow their
+    /// budget).
+    Sparse,
+    /// Cells of eps/√3.
+    Dense,
 }
 
 /// [`dbscan`] with the per-cell phases on the current rayon pool (call it inside
@@ -44,10 +69,17 @@ pub(crate) fn dbscan(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Cl
 /// flags and cell connections are per cell, union-find ends in the same partition,
 /// numbering and the border rule stay in input order).
 pub(crate) fn dbscan_parallel(scaled: &[[f32; 3]], eps: f32, min_pts: usize) -> Option<Clustering> {
-    run(scaled, eps, min_pts, true)
+    run(scaled, eps, min_pts, None)
 }
 
-fn run(scaled: &[[f32; 3]], eps: f32, min_pts: usize, parallel: bool) -> Option<Clustering> {
+/// `layout`: `None` for the parallel path (eps/√3 cells only).
+fn run(
+    scaled: &[[f32; 3]],
+    eps: f32,
+    min_pts: usize,
+    layout: Option<Layout>,
+) -> Option<Clustering> {
+    let parallel = layout.is_none();
     if !EPS_RANGE.contains(&eps) {
         return None;
     }
@@ -67,6 +99,18 @@ fn run(scaled: &[[f32; 3]], eps: f32, min_pts: usize, parallel: bool) -> Option<
             n_clusters: 0,
             core: vec![false; n],
         });
+    }
+    let sparse = match layout {
+        Some(Layout::Auto) => Some(true),
+        Some(Layout::Sparse) => Some(false),
+        Some(Layout::Dense) | None => None,
+    };
+    if let Some(check_occupancy) = sparse {
+        // On giving up (crowded cells, or an extent too large for its keys, which the
+        // eps/√3 grid then finds too) the eps/√3 grid takes over.
+        if let Ok(clustering) = sparse::dbscan(scaled, &finite, eps, min_pts, check_occupancy) {
+            return Some(clustering);
+        }
     }
     let mut cells = Cells::new(scaled, &finite, eps, parallel)?;
     let eps_squared = eps * eps;
@@ -258,15 +302,41 @@ fn cells_connected(
     eps_squared: f32,
 ) -> bool {
     let targets = core_points(cells, core_count, other);
-    core_points(cells, core_count, c).any(|k| {
-        any_within(
-            cells,
-            &[cells.xs[k], cells.ys[k], cells.zs[k]],
-            targets.clone(),
-            eps_squared,
-        )
+    let sources = core_points(cells, core_count, c);
+    if sources.len() * targets.len() < PRUNE_FROM {
+        return sources.into_iter().any(|k| {
+            any_within(
+                cells,
+                &[cells.xs[k], cells.ys[k], cells.zs[k]],
+                targets.clone(),
+                eps_squared,
+            )
+        });
+    }
+    // Many pairs: first the distance from each source to the targets' bounding box,
+    // which no target can beat. Rounding is monotone, so every target's f32 test
+    // `dx² + dy² + dz² ≤ eps²` gives at least the box's sum: above eps², none passes.
+    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for k in targets.clone() {
+        for (d, c) in [cells.xs[k], cells.ys[k], cells.zs[k]]
+            .into_iter()
+            .enumerate()
+        {
+            lo[d] = lo[d].min(c);
+            hi[d] = hi[d].max(c);
+        }
+    }
+    sources.into_iter().any(|k| {
+        let p = [cells.xs[k], cells.ys[k], cells.zs[k]];
+        let gap: [f32; 3] = std::array::from_fn(|d| (lo[d] - p[d]).max(p[d] - hi[d]).max(0.0));
+        gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] <= eps_squared
+            && any_within(cells, &p, targets.clone(), eps_squared)
     })
 }
+
+/// From this many source × target core points on, [`cells_connected`] prunes sources by
+/// the targets' bounding box.
+const PRUNE_FROM: usize = 16;
 
 /// Labels each non-core point with the lowest cluster number among the cells having a
 /// core point within eps of it (its own cell's cores always are); the others stay noise.
