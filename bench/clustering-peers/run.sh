@@ -3,7 +3,7 @@
 # and linfa-clustering on identical inputs, labels cross-checked; prints markdown tables
 # (the first one is the headline: single-threaded peers, Open3D also on all cores).
 #
-#   bash bench/clustering-peers/run.sh [clustering-peers args: --budget S, --max-points N,
+#   bash bench/clustering-peers/run.sh [clustering-peers args: --budget S, --min-points N, --max-points N,
 #                                       --skip-over S]
 #
 # Inputs: radar frames, the indoor scenes (1k-100k), constant-density blobs (1k-1M) and

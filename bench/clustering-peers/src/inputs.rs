@@ -22,8 +22,8 @@ fn xyz(points: &[Point]) -> Vec<[f32; 3]> {
 /// Builds an input's points.
 type MakePoints = Box<dyn Fn() -> Vec<[f32; 3]>>;
 
-/// Every input with at most `max_points` points, smallest first within a family.
-pub fn inputs(max_points: usize) -> Vec<Input> {
+/// Every input with `min_points` to `max_points` points, smallest first within a family.
+pub fn inputs(min_points: usize, max_points: usize) -> Vec<Input> {
     let sizes = [1_000, 10_000, 100_000, 1_000_000];
     let mut all: Vec<(String, &'static str, MakePoints)> = vec![
         ("radar frame, 2 people".into(), "radar-2", Box::new(|| scenes::radar_frame(&TWO_PEOPLE, 40, 20, 11))),
@@ -46,7 +46,7 @@ pub fn inputs(max_points: usize) -> Vec<Input> {
     all.into_iter()
         .filter_map(|(name, family, make)| {
             let mut points = make();
-            (points.len() <= max_points).then(|| {
+            (min_points..=max_points).contains(&points.len()).then(|| {
                 scenes::snap_to_grid(&mut points);
                 Input { name, family, points }
             })

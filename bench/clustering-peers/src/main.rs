@@ -3,7 +3,7 @@
 //! cross-checked.
 //!
 //! `bash bench/clustering-peers/run.sh` (sets up the Python venv, builds, runs this).
-//! Direct use: `clustering-peers [--python PY] [--budget SECONDS] [--max-points N]
+//! Direct use: `clustering-peers [--python PY] [--budget SECONDS] [--min-points N] [--max-points N]
 //! [--skip-over SECONDS]`.
 //!
 //! For each input (module `inputs`; all on the 2⁻⁸ m grid, so that every
@@ -122,12 +122,13 @@ fn read_core(prefix: &str) -> Result<Vec<bool>, String> {
 struct Args {
     python: String,
     budget: Duration,
+    min_points: usize,
     max_points: usize,
     skip_over: Duration,
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args = Args { python: "python3".into(), budget: Duration::from_secs(2), max_points: usize::MAX, skip_over: Duration::from_secs(30) };
+    let mut args = Args { python: "python3".into(), budget: Duration::from_secs(2), min_points: 0, max_points: usize::MAX, skip_over: Duration::from_secs(30) };
     let seconds = |flag: &str, v: String| -> Result<Duration, String> {
         let s: f64 = v.parse().map_err(|e| format!("{flag}: {e}"))?;
         Duration::try_from_secs_f64(s).map_err(|e| format!("{flag}: {e}"))
@@ -139,10 +140,11 @@ fn parse_args() -> Result<Args, String> {
             "--python" => args.python = value()?,
             "--budget" => args.budget = seconds("--budget", value()?)?,
             "--skip-over" => args.skip_over = seconds("--skip-over", value()?)?,
+            "--min-points" => args.min_points = value()?.parse().map_err(|e| format!("--min-points: {e}"))?,
             "--max-points" => args.max_points = value()?.parse().map_err(|e| format!("--max-points: {e}"))?,
             "-h" | "--help" => {
                 return Err("usage: clustering-peers [--python PY] [--budget SECONDS per implementation and input, default 2] \
-                            [--max-points N] [--skip-over SECONDS expected per call, default 30]"
+                            [--min-points N] [--max-points N] [--skip-over SECONDS expected per call, default 30]"
                     .into());
             }
             other => return Err(format!("unknown argument {other} (see --help)")),
@@ -216,7 +218,7 @@ fn run(args: &Args) -> Result<bool, String> {
     let mut last: HashMap<String, (&'static str, usize, f64)> = HashMap::new();
     let mut rows = Vec::new();
 
-    for input in inputs::inputs(args.max_points) {
+    for input in inputs::inputs(args.min_points, args.max_points) {
         let points = &input.points;
         let n = points.len();
         let label = format!("{} ({n} points)", input.name);
