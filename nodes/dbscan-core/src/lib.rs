@@ -5,7 +5,8 @@
 //! [`dbscan`] picks the path by size and occupancy: a pairwise scan for tiny frames; from
 //! [`dbscan::GRID_FROM`] points on a grid (module `grid`): cells of eps tested pair by
 //! pair where they hold few points each (module `grid::sparse`), cells of eps/√3 with
-//! cell-level shortcuts where they crowd; a k-d tree where no grid can hold the points.
+//! cell-level shortcuts where they crowd or where min_pts is 1; a k-d tree where no grid
+//! can hold the points.
 //! All give identical labels (tested). `node-clustering`
 //! re-exports all of it (the `dbscan` node), `node-lidar-seg` uses it for
 //! `euclidean-cluster` (DBSCAN with min_pts 1). [`dbscan_threads`] and [`DbscanPool`]
