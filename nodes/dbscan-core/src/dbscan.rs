@@ -183,11 +183,6 @@ pub(crate) fn dbscan_budgeted(
     check(points, params)?;
     let scaled: Vec<[f32; 3]> = points.iter().map(|&p| scale(p, params)).collect();
     let layout = match search {
-        // min_pts 1 (connected components, `euclidean-cluster`): every point is core, so
-        // the eps/√3 grid links whole cells on their first close pair, where the sparse
-        // grid would test and keep every pair (the lidar-seg bench frame's 22,272
-        // non-ground points at 0.3 m: 3.9 ms against 6.9 ms).
-        Search::Grid if params.min_pts <= 1 => Some(grid::Layout::Dense),
         Search::Grid => Some(grid::Layout::Auto),
         Search::SparseGrid => Some(grid::Layout::Sparse),
         Search::DenseGrid => Some(grid::Layout::Dense),
