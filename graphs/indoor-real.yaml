@@ -79,6 +79,14 @@ nodes:
       # in seconds so that a 10 fps and a 30 fps board behave alike (chosen on
       # train_walk_1: coverage 80.6 % with 15 frames, 100 % with 1.5 s).
       max_coast_s: 1.5
+      # A track coasts at most twice as long as it was detected, and is confirmed by 4
+      # detections in 6 frames: a reflector classed Human for a few frames no longer holds
+      # a false track for 1.5 s. Chosen on train_walk_1 as the setting that raises
+      # one-track frames for both feature sets (paper 84.1 → 97.0 %, ids 3 → 2, coverage
+      # 100 %; robust 75.0 → 76.7 %); the sweep is in nodes/tracker/README.md.
+      coast_ratio: 2.0
+      confirm_hits: 4
+      confirm_window: 6
       radial_offset: { human: 0.1 }
       # A lost walker found again within 3 s (recover_time) and 1.5 m keeps their id: RadHAR
       # train_walk_1's walker reappears 1–1.5 m from where it was lost (1.25–3 m: the same).

@@ -62,6 +62,10 @@ pub struct TrackerConfig {
     /// replaces `max_misses` for confirmed tracks, so the lifetime does not depend on the
     /// frame rate (a 10 fps and a 30 fps radar lose a person for the same time).
     pub max_coast_s: Option<f64>,
+    /// A confirmed track coasts at most this many times the seconds it was detected
+    /// (`max_coast_s` / `max_misses` still cap it): a false track confirmed by three
+    /// detections of a reflector does not coast as long as a person seen for minutes.
+    pub coast_ratio: Option<f64>,
     pub area: [f64; 4],
     /// The graph's scene; when set, its x/y bounds are the area.
     pub scene: Option<Scene>,
@@ -131,6 +135,7 @@ impl Default for TrackerConfig {
             confirm_window: 5,
             max_misses: 5,
             max_coast_s: None,
+            coast_ratio: None,
             // radar-sim's hall: radar at the origin looking along +y, objects inside
             // x ∈ [−2.5, 2.5], y ∈ [1.2, 7] (a 5 m × 7 m area), side walls at x = ±3.
             // 0.5 m margin in x and far y; the near edge is the radar itself.
@@ -229,6 +234,10 @@ impl TrackerConfig {
         (
             "max_coast_s",
             "s, > 0, or null (default) = max_misses decides: a confirmed track is deleted after this long without a detection (header stamps; dt when missing), whatever the frame rate; replaces max_misses for confirmed tracks",
+        ),
+        (
+            "coast_ratio",
+            "> 0, or null (default) = off: a confirmed track is also deleted once its time without a detection reaches this many times the time it was detected (sum of dt over its frames with a detection); max_coast_s / max_misses still cap it",
         ),
         (
             "area",
@@ -360,6 +369,14 @@ impl TrackerConfig {
             return err(
                 "max_coast_s",
                 format!("must be a time > 0 s (or null: max_misses decides), got {s}"),
+            );
+        }
+        if let Some(r) = self.coast_ratio
+            && !(r.is_finite() && r > 0.0)
+        {
+            return err(
+                "coast_ratio",
+                format!("must be a number > 0 (or null: off), got {r}"),
             );
         }
         let r = self.radial_offset;

@@ -28,6 +28,8 @@ struct LiveTrack {
     misses: u32,
     /// Seconds since its last detection (the sum of those frames' dt).
     coast_s: f64,
+    /// Seconds of evidence: the sum of dt over the frames with a detection (`coast_ratio`).
+    seen_s: f64,
     /// Bit k set = a detection k frames ago (bit 0 = this frame).
     history: u64,
     /// Frames in a row this track has duplicated another (see `merge_duplicates`).
@@ -108,6 +110,7 @@ impl Tracker {
                 Some(j) => {
                     det_used[j] = true;
                     hit(t, dets[j], &self.config);
+                    t.seen_s += dt;
                 }
                 None => {
                     t.misses = t.misses.saturating_add(1);
@@ -130,7 +133,7 @@ impl Tracker {
                     && self.distance(&self.tracks[i], d) < self.config.birth_distance
             });
             if !fragment {
-                self.birth(d);
+                self.birth(d, dt);
             }
         }
 
@@ -355,7 +358,7 @@ impl Tracker {
         self.tracks.retain(|t| t.duplicate_frames < frames);
     }
 
-    fn birth(&mut self, d: &Detection) {
+    fn birth(&mut self, d: &Detection, dt: f64) {
         let c = &self.config;
         let mut t = LiveTrack {
             id: self.next_id,
@@ -366,6 +369,7 @@ impl Tracker {
             hits: 1,
             misses: 0,
             coast_s: 0.0,
+            seen_s: dt,
             history: 1,
             duplicate_frames: 0,
             last_seen: pos64(d),
@@ -462,9 +466,15 @@ fn dead(t: &LiveTrack, c: &TrackerConfig) -> bool {
             t.hits.saturating_add(left) < c.confirm_hits
         }
         // The 1 µs slack: dt sums of a steady frame rate must reach a whole-frame limit.
-        TrackState::Confirmed | TrackState::Coasting => match c.max_coast_s {
-            Some(limit) => t.coast_s >= limit - 1e-6,
-            None => t.misses >= c.max_misses,
-        },
+        TrackState::Confirmed | TrackState::Coasting => {
+            let out_of_evidence = c
+                .coast_ratio
+                .is_some_and(|r| t.misses > 0 && t.coast_s >= r * t.seen_s - 1e-6);
+            out_of_evidence
+                || match c.max_coast_s {
+                    Some(limit) => t.coast_s >= limit - 1e-6,
+                    None => t.misses >= c.max_misses,
+                }
+        }
     }
 }

@@ -85,6 +85,8 @@ fn bad_values_name_their_key() {
         (r#"{"max_misses": 0}"#, "config.max_misses"),
         (r#"{"max_coast_s": 0}"#, "config.max_coast_s"),
         (r#"{"max_coast_s": -1.5}"#, "config.max_coast_s"),
+        (r#"{"coast_ratio": 0}"#, "config.coast_ratio"),
+        (r#"{"coast_ratio": -1}"#, "config.coast_ratio"),
         (r#"{"area": [3, -3, 0, 7.5]}"#, "config.area"),
         (r#"{"area": [-3, 3, 5, 5]}"#, "config.area"),
         (r#"{"class_confidence": 1.5}"#, "config.class_confidence"),

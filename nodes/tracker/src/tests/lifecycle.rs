@@ -131,10 +131,15 @@ fn confirmed_coasts_on_a_miss_and_is_deleted_after_k_misses() {
 /// Frames of one object at (0, 4), `period_ns` apart: hits in the first 3, then misses.
 /// Returns how many misses the confirmed track was emitted through.
 fn misses_survived(config: TrackerConfig, period_ns: u64) -> usize {
+    misses_survived_after(config, period_ns, 3)
+}
+
+/// As `misses_survived`, with hits in the first `hits` frames.
+fn misses_survived_after(config: TrackerConfig, period_ns: u64, hits: u64) -> usize {
     let mut t = tracker(config);
     let mut emitted_misses = 0;
-    for seq in 0..40u64 {
-        let detections = if seq < 3 {
+    for seq in 0..(hits + 40) {
+        let detections = if seq < hits {
             vec![human(0.0, 4.0)]
         } else {
             vec![]
@@ -145,7 +150,7 @@ fn misses_survived(config: TrackerConfig, period_ns: u64) -> usize {
             frame_id: "radar".into(),
         };
         let out = t.step(&Detections { header, detections });
-        if seq >= 3 && !out.is_empty() {
+        if seq >= hits && !out.is_empty() {
             emitted_misses += 1;
         }
     }
@@ -168,6 +173,39 @@ fn max_coast_s_deletes_after_a_time_whatever_the_frame_rate() {
     // Unset: max_misses counts frames at any rate.
     assert_eq!(misses_survived(all(), 100_000_000), 4);
     assert_eq!(misses_survived(all(), 50_000_000), 4);
+}
+
+#[test]
+fn coast_ratio_lets_a_briefly_seen_track_coast_only_as_long_as_it_was_seen() {
+    let c = TrackerConfig {
+        coast_ratio: Some(1.0),
+        max_coast_s: Some(0.5),
+        ..all()
+    };
+    // 20 fps (the first frame's dt is `dt`, 0.05 s): 3 hits are 0.15 s of evidence, so
+    // the track is deleted at its 3rd miss (0.15 s without a detection).
+    assert_eq!(misses_survived_after(c.clone(), 50_000_000, 3), 2);
+    // 6 hits: 0.3 s, deleted at the 6th miss.
+    assert_eq!(misses_survived_after(c.clone(), 50_000_000, 6), 5);
+    // 20 hits (1 s) would allow 1 s; max_coast_s still caps it at 0.5 s (10 frames).
+    assert_eq!(misses_survived_after(c.clone(), 50_000_000, 20), 9);
+    // Ratio 2: twice as long as seen.
+    let twice = TrackerConfig {
+        coast_ratio: Some(2.0),
+        ..c.clone()
+    };
+    assert_eq!(misses_survived_after(twice, 50_000_000, 3), 5);
+    // In seconds, not frames: at 10 fps 3 hits are 0.05 + 0.2 s (deleted at the 3rd miss,
+    // 0.3 s); the 0.5 s cap is 5 frames.
+    assert_eq!(misses_survived_after(c.clone(), 100_000_000, 3), 2);
+    assert_eq!(misses_survived_after(c, 100_000_000, 20), 4);
+    // With max_misses instead of max_coast_s, the smaller limit wins too.
+    let frames = TrackerConfig {
+        coast_ratio: Some(1.0),
+        max_misses: 2,
+        ..all()
+    };
+    assert_eq!(misses_survived_after(frames, 50_000_000, 20), 1);
 }
 
 #[test]

@@ -25,8 +25,41 @@ fn real_radar() -> TrackerConfig {
         birth_distance: 0.8,
         merge_speed: 1.0,
         max_coast_s: Some(1.5),
+        coast_ratio: Some(2.0),
+        confirm_hits: 4,
+        confirm_window: 6,
         ..TrackerConfig::default()
     }
+}
+
+#[test]
+fn a_briefly_seen_reflector_does_not_coast_like_a_person() {
+    // A person standing at (0.2, 2); a reflector at (0.4, 4.8) classed Human in frames
+    // 10–16 (7 frames: confirmed), then never again. 20 fps without stamps (dt 0.05 s).
+    let frames: Vec<Vec<Detection>> = (0..120)
+        .map(|i| {
+            let mut dets = vec![human(0.2, 2.0)];
+            if (10..17).contains(&i) {
+                dets.push(human(0.4, 4.8));
+            }
+            dets
+        })
+        .collect();
+    let two = |config: TrackerConfig| {
+        let out = run(&mut tracker(config), frames.clone());
+        out.iter().filter(|f| f.len() == 2).count()
+    };
+    // Seen 0.35 s, it coasts 0.7 s (14 frames); without coast_ratio the full 1.5 s (30).
+    let with = two(real_radar());
+    let without = two(TrackerConfig {
+        coast_ratio: None,
+        ..real_radar()
+    });
+    assert!((14..=18).contains(&with), "two tracks in {with} frames");
+    assert!(
+        without >= 30,
+        "two tracks in {without} frames without coast_ratio"
+    );
 }
 
 #[test]
@@ -35,10 +68,12 @@ fn a_person_split_into_pieces_keeps_one_track() {
     let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
     let out = run(&mut tracker(real_radar()), frames);
     let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
-    let single = out[20..].iter().filter(|f| f.len() == 1).count();
+    // Both pieces start a track in frame 0 (no updated track yet to call them fragments
+    // of); with 4 of 6 to confirm, the merge is done by frame 30 on this seed.
+    let single = out[30..].iter().filter(|f| f.len() == 1).count();
     assert!(
-        single >= 175,
-        "one track in {single} of 180 frames; ids {all_ids:?}"
+        single >= 166,
+        "one track in {single} of 170 frames; ids {all_ids:?}"
     );
     let last: Vec<u32> = ids(&out[199]);
     assert_eq!(last.len(), 1, "{:?}", out[199]);
@@ -53,7 +88,7 @@ fn a_person_split_into_pieces_keeps_one_track() {
         frames,
     );
     assert!(
-        apart[20..].iter().filter(|f| f.len() == 1).count() < single,
+        apart[30..].iter().filter(|f| f.len() == 1).count() < single,
         "merging must be what helps"
     );
 }
