@@ -279,21 +279,23 @@ pub(super) fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
         .map(|e| e.to_string())
 }
 
-/// Wait for an input. Spins briefly before parking: at sensor rates messages come in
+/// Wait for an input. Polls briefly before parking: at sensor rates messages come in
 /// bursts along the graph, and waking a parked thread costs more than the hop itself.
+/// Between polls the thread yields its core instead of spinning on it: a graph has more
+/// node threads than the machine has cores, and a spinning waiter holds the core its
+/// producer needs (indoor graph, 72,000 frames at `--speed max` on 2 cores: 13.0 s of CPU
+/// with a 50 µs spin, 9.3 s yielding; README Performance).
 pub(super) fn wait_ready<'a>(select: &mut Select<'a>) -> crossbeam_channel::SelectedOperation<'a> {
-    const SPIN: Duration = Duration::from_micros(50);
+    const POLL: Duration = Duration::from_micros(50);
     let start = Instant::now();
     loop {
         if let Ok(op) = select.try_select() {
             return op;
         }
-        if start.elapsed() > SPIN {
+        if start.elapsed() > POLL {
             return select.select();
         }
-        for _ in 0..64 {
-            std::hint::spin_loop();
-        }
+        std::thread::yield_now();
     }
 }
 
