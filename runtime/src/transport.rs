@@ -98,6 +98,14 @@ impl ShmPool {
         len: usize,
         fill: impl FnOnce(&mut [u8]),
     ) -> Option<zenoh::bytes::ZBytes> {
+        let mut buf = self.buffer(len)?;
+        fill(&mut buf[..]);
+        Some(buf.into())
+    }
+
+    /// A writable `len`-byte buffer in the pool (to fill, then send as `ZBytes::from`), or
+    /// None when it is smaller than [`SHM_THRESHOLD`] or the pool has no room now.
+    pub fn buffer(&self, len: usize) -> Option<zenoh::shm::ZShmMut> {
         use zenoh::shm::{Defragment, GarbageCollect};
         if len < SHM_THRESHOLD {
             return None;
@@ -108,10 +116,7 @@ impl ShmPool {
             .with_policy::<GarbageCollect<Defragment>>()
             .wait()
         {
-            Ok(mut buf) => {
-                fill(&mut buf[..]);
-                Some(buf.into())
-            }
+            Ok(buf) => Some(buf),
             Err(e) => {
                 if !self.full.swap(true, std::sync::atomic::Ordering::Relaxed) {
                     tracing::warn!(

@@ -71,6 +71,36 @@ pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
     Ok(bytes)
 }
 
+/// The length of `msg`'s encoding, found by a counting pass that writes nothing: for a
+/// sender that encodes into a buffer of exactly that size ([`encode_into`]), such as a
+/// shared-memory one.
+pub fn encoded_len<T: Serialize>(msg: &T) -> Result<usize, CodecError> {
+    let mut count = bincode::enc::write::SizeWriter::default();
+    bincode::serde::encode_into_writer(msg, &mut count, config())
+        .map_err(|e| CodecError::Encode(e.to_string()))?;
+    let len = count.bytes_written;
+    if len > MAX_MESSAGE_BYTES {
+        return Err(CodecError::Encode(format!(
+            "the message is {len} bytes, more than the {MAX_MESSAGE_BYTES}-byte limit of a link message"
+        )));
+    }
+    Ok(len)
+}
+
+/// Encode `msg` into `buf`, which must be exactly [`encoded_len`] bytes: the same bytes as
+/// [`encode`].
+pub fn encode_into<T: Serialize>(msg: &T, buf: &mut [u8]) -> Result<(), CodecError> {
+    let written = bincode::serde::encode_into_slice(msg, &mut *buf, config())
+        .map_err(|e| CodecError::Encode(e.to_string()))?;
+    if written != buf.len() {
+        return Err(CodecError::Encode(format!(
+            "the message took {written} bytes of a {}-byte buffer",
+            buf.len()
+        )));
+    }
+    Ok(())
+}
+
 /// Decode only the start of a payload as `T` (e.g. the [`Header`](crate::Header) every
 /// registered message begins with), leaving the rest unread: cheap enough for every message.
 pub fn decode_prefix<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {

@@ -42,20 +42,40 @@ pub fn data_len(schema: &str, payload_len: usize) -> usize {
 /// Encode a data message into `buf` (exactly [`data_len`] bytes, e.g. a shared-memory
 /// buffer), copying the payload once. Same bytes as [`data`].
 pub fn write_data(buf: &mut [u8], schema: &str, version: u32, payload: &[u8]) {
+    data_head(buf, schema, version, payload.len());
+    // Stamped before the copy, as `data` is: the copy is part of the hop.
+    stamp_sent(buf);
+    buf[data_len(schema, 0)..].copy_from_slice(payload);
+}
+
+/// Write a data message's envelope into the start of `buf` (exactly [`data_len`] bytes
+/// for a `payload_len`-byte payload) and return the payload part, for a sender that
+/// encodes the payload in place (zero-copy); the send time is left 0 until
+/// [`stamp_sent`].
+pub fn data_head<'a>(
+    buf: &'a mut [u8],
+    schema: &str,
+    version: u32,
+    payload_len: usize,
+) -> &'a mut [u8] {
     assert_eq!(
         buf.len(),
-        data_len(schema, payload.len()),
+        data_len(schema, payload_len),
         "envelope buffer size"
     );
     let (head, rest) = buf.split_at_mut(FIXED);
     head[0] = MAGIC;
     head[1] = DATA;
-    head[2..10].copy_from_slice(&now_ns().to_le_bytes());
     head[10..14].copy_from_slice(&version.to_le_bytes());
     head[14..16].copy_from_slice(&(schema.len() as u16).to_le_bytes());
     let (name, body) = rest.split_at_mut(schema.len());
     name.copy_from_slice(schema.as_bytes());
-    body.copy_from_slice(payload);
+    body
+}
+
+/// Set a data message's send time (the receiver's link latency starts there) to now.
+pub fn stamp_sent(buf: &mut [u8]) {
+    buf[2..10].copy_from_slice(&now_ns().to_le_bytes());
 }
 
 pub fn end_of_stream() -> Vec<u8> {

@@ -10,7 +10,9 @@ pub mod envelope;
 pub mod fuzzing;
 mod messages;
 
-pub use codec::{CodecError, MAX_MESSAGE_BYTES, decode, decode_prefix, encode};
+pub use codec::{
+    CodecError, MAX_MESSAGE_BYTES, decode, decode_prefix, encode, encode_into, encoded_len,
+};
 pub use messages::*;
 
 use serde::{Serialize, de::DeserializeOwned};

@@ -135,6 +135,12 @@ fn a_shared_memory_link_delivers_byte_identical_messages_and_falls_back_to_the_n
         b.contains("link from `source` on host `a`: shared memory"),
         "host b:\n{b}"
     );
+    // The 2.4 MB, 1 MB, 20 kB and 5 kB messages (4 of every 6) went zero-copy: the node
+    // wrote them into the buffer the sink maps; the 100 B and 3 kB ones inline.
+    assert!(
+        a.contains("node `source`: 16 messages written in place in shared memory (zero-copy)"),
+        "host a:\n{a}"
+    );
     let (s, r) = (read(&sent), read(&got));
     let sizes: Vec<usize> = messages(&s).iter().map(|m| m.len()).collect();
     assert_eq!(sizes.len(), 24, "{sizes:?}");

@@ -13,11 +13,13 @@
 /**
  * Bump on any change to the types in this module.
  */
-#define ABI_VERSION 2
+#define ABI_VERSION 3
 
 /**
  * The oldest declaration layout a host still loads: version 1 is version 2 without
- * [`PluginDecl::set_host`] (such a library's log lines are its own business).
+ * [`PluginDecl::set_host`] (such a library's log lines are its own business); version 2
+ * is version 3 without [`OutputSink::reserve`] / [`OutputSink::commit`] (the host appends
+ * them to the sink it hands every plugin; an older plugin never reads them).
  */
 #define ABI_VERSION_MIN 1
 
@@ -94,10 +96,21 @@ typedef void *Handle;
 /**
  * Where a node emits messages; the host copies the payload before returning.
  * `emit` returns [`STATUS_OK`] or [`STATUS_ERROR`] (unknown port, runtime stopping).
+ *
+ * Since ABI 3, zero-copy sending: `reserve(ctx, port, len)` returns a writable buffer of
+ * exactly `len` bytes (e.g. in the shared memory a receiver on this machine maps), in
+ * which the plugin encodes one message for `port`; `commit(ctx, port)` sends the whole
+ * buffer and returns like `emit`. `reserve` returns null when it has no such buffer for
+ * this port and length now (not a shared-memory link, a small message, a full pool):
+ * then use `emit`. Both may be null (a host or test harness without zero-copy). One
+ * reservation at a time: a second `reserve`, or the end of the entry point call,
+ * abandons an uncommitted one; the buffer is valid until then.
  */
 typedef struct {
   void *ctx;
   int32_t (*emit)(void *ctx, uint32_t port, const uint8_t *data, size_t len);
+  uint8_t *(*reserve)(void *ctx, uint32_t port, size_t len);
+  int32_t (*commit)(void *ctx, uint32_t port);
 } OutputSink;
 
 /**

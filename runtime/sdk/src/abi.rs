@@ -17,10 +17,12 @@
 use std::ffi::c_void;
 
 /// Bump on any change to the types in this module.
-pub const ABI_VERSION: u32 = 2;
+pub const ABI_VERSION: u32 = 3;
 
 /// The oldest declaration layout a host still loads: version 1 is version 2 without
-/// [`PluginDecl::set_host`] (such a library's log lines are its own business).
+/// [`PluginDecl::set_host`] (such a library's log lines are its own business); version 2
+/// is version 3 without [`OutputSink::reserve`] / [`OutputSink::commit`] (the host appends
+/// them to the sink it hands every plugin; an older plugin never reads them).
 pub const ABI_VERSION_MIN: u32 = 1;
 
 /// Name of the entry symbol, NUL-terminated for `dlsym`.
@@ -98,10 +100,21 @@ pub struct ErrorSink {
 
 /// Where a node emits messages; the host copies the payload before returning.
 /// `emit` returns [`STATUS_OK`] or [`STATUS_ERROR`] (unknown port, runtime stopping).
+///
+/// Since ABI 3, zero-copy sending: `reserve(ctx, port, len)` returns a writable buffer of
+/// exactly `len` bytes (e.g. in the shared memory a receiver on this machine maps), in
+/// which the plugin encodes one message for `port`; `commit(ctx, port)` sends the whole
+/// buffer and returns like `emit`. `reserve` returns null when it has no such buffer for
+/// this port and length now (not a shared-memory link, a small message, a full pool):
+/// then use `emit`. Both may be null (a host or test harness without zero-copy). One
+/// reservation at a time: a second `reserve`, or the end of the entry point call,
+/// abandons an uncommitted one; the buffer is valid until then.
 #[repr(C)]
 pub struct OutputSink {
     pub ctx: *mut c_void,
     pub emit: unsafe extern "C" fn(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32,
+    pub reserve: Option<unsafe extern "C" fn(ctx: *mut c_void, port: u32, len: usize) -> *mut u8>,
+    pub commit: Option<unsafe extern "C" fn(ctx: *mut c_void, port: u32) -> i32>,
 }
 
 /// Call succeeded (for `next`: call again).

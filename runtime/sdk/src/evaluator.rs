@@ -245,6 +245,8 @@ mod tests {
         let raw = OutputSink {
             ctx: &mut sent as *mut _ as *mut c_void,
             emit: collect,
+            reserve: None,
+            commit: None,
         };
         let ports = Sink::outputs();
         let mut out = Output {

@@ -1,6 +1,6 @@
 //! The author-facing side: the `Node` trait and typed message helpers.
 
-use crate::abi::{OutputSink, STATUS_OK};
+use crate::abi::{self, OutputSink, STATUS_OK};
 use schemas::{ANY, Message, SchemaId};
 use serde::{Serialize, de::DeserializeOwned};
 
@@ -164,6 +164,15 @@ impl Output<'_> {
                 T::SCHEMA
             )));
         }
+        // Zero-copy where the host offers it (a shared-memory link): encode straight into
+        // the buffer the receiver maps, instead of into a Vec the host then copies.
+        if self.sink.reserve.is_some() {
+            let len = schemas::encoded_len(msg)?;
+            if let Some(buf) = self.reserve(index, len) {
+                schemas::encode_into(msg, buf)?;
+                return self.commit(index);
+            }
+        }
         let bytes = schemas::encode(msg)?;
         self.emit(index, &bytes)
     }
@@ -171,7 +180,31 @@ impl Output<'_> {
     /// Send an already-encoded payload.
     pub fn send_bytes(&mut self, port: &str, bytes: &[u8]) -> Result<(), NodeError> {
         let index = self.index(port)?;
+        if let Some(buf) = self.reserve(index, bytes.len()) {
+            buf.copy_from_slice(bytes);
+            return self.commit(index);
+        }
         self.emit(index, bytes)
+    }
+
+    /// The host's zero-copy buffer of exactly `len` bytes for output `index`, if it has one.
+    fn reserve(&mut self, index: usize, len: usize) -> Option<&mut [u8]> {
+        let reserve = self.sink.reserve?;
+        // SAFETY: the sink is valid for this call (see `emit`); a non-null pointer is a
+        // writable buffer of `len` bytes until `commit` or the end of the call, and
+        // `&mut self` keeps this `Output` from reserving again meanwhile.
+        let ptr = unsafe { reserve(self.sink.ctx, index as u32, len) };
+        (!ptr.is_null() && len > 0).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+    }
+
+    fn commit(&mut self, index: usize) -> Result<(), NodeError> {
+        // A host that offers `reserve` offers `commit` (ABI 3); refuse rather than lose it.
+        let status = match self.sink.commit {
+            // SAFETY: as in `reserve`.
+            Some(commit) => unsafe { commit(self.sink.ctx, index as u32) },
+            None => abi::STATUS_ERROR,
+        };
+        self.status(index, status)
     }
 
     fn index(&self, port: &str) -> Result<usize, NodeError> {
@@ -192,6 +225,10 @@ impl Output<'_> {
         // handed us this `Output`, and copies the payload before returning.
         let status =
             unsafe { (self.sink.emit)(self.sink.ctx, index as u32, bytes.as_ptr(), bytes.len()) };
+        self.status(index, status)
+    }
+
+    fn status(&self, index: usize, status: i32) -> Result<(), NodeError> {
         if status == STATUS_OK {
             Ok(())
         } else {

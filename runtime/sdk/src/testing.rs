@@ -283,6 +283,8 @@ fn call(f: impl FnOnce(&OutputSink, &ErrorSink) -> i32) -> Call {
     let out = OutputSink {
         ctx: &mut c.outputs as *mut _ as *mut c_void,
         emit: collect_output,
+        reserve: None,
+        commit: None,
     };
     c.status = f(&out, &err);
     c

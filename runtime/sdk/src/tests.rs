@@ -111,6 +111,8 @@ fn feed(h: Handle, cloud: &PointCloud) -> (i32, String, Vec<(u32, Vec<u8>)>) {
     let out = OutputSink {
         ctx: &mut outputs as *mut _ as *mut c_void,
         emit: collect_output,
+        reserve: None,
+        commit: None,
     };
     let status = unsafe {
         (decl().on_input)(
@@ -205,6 +207,8 @@ fn a_payload_of_another_schema_is_an_error() {
     let out = OutputSink {
         ctx: &mut outputs as *mut _ as *mut c_void,
         emit: collect_output,
+        reserve: None,
+        commit: None,
     };
     let status =
         unsafe { (decl().on_input)(h, 0, RtStr::new("Tracks"), [0u8].as_ptr(), 1, &out, &sink) };
@@ -268,4 +272,109 @@ fn config_test_helpers_parse_then_validate_like_the_runtime() {
 #[should_panic(expected = "[] vs [\"gain\", \"panic_on_empty\"]")]
 fn undocumented_config_keys_fail_the_documentation_check() {
     crate::testing::assert_config_documented::<Scale>();
+}
+
+/// A host sink offering zero-copy buffers, as the runtime does on a shared-memory link;
+/// `offer: false` is a host with no buffer for this message (reserve returns null).
+#[derive(Default)]
+struct ZeroCopySink {
+    offer: bool,
+    buf: Vec<u8>,
+    reserved: Option<u32>,
+    committed: Vec<(u32, Vec<u8>)>,
+    emitted: Vec<(u32, Vec<u8>)>,
+}
+
+unsafe extern "C" fn zc_emit(ctx: *mut c_void, port: u32, data: *const u8, len: usize) -> i32 {
+    let s = unsafe { &mut *(ctx as *mut ZeroCopySink) };
+    let bytes = unsafe { std::slice::from_raw_parts(data, len) };
+    s.emitted.push((port, bytes.to_vec()));
+    STATUS_OK
+}
+
+unsafe extern "C" fn zc_reserve(ctx: *mut c_void, port: u32, len: usize) -> *mut u8 {
+    let s = unsafe { &mut *(ctx as *mut ZeroCopySink) };
+    if !s.offer {
+        return std::ptr::null_mut();
+    }
+    // Not zeroed by the host: the plugin must write every byte.
+    s.buf = vec![0xAA; len];
+    s.reserved = Some(port);
+    s.buf.as_mut_ptr()
+}
+
+unsafe extern "C" fn zc_commit(ctx: *mut c_void, port: u32) -> i32 {
+    let s = unsafe { &mut *(ctx as *mut ZeroCopySink) };
+    match s.reserved.take() {
+        Some(p) if p == port => {
+            let buf = std::mem::take(&mut s.buf);
+            s.committed.push((port, buf));
+            STATUS_OK
+        }
+        _ => STATUS_ERROR,
+    }
+}
+
+fn feed_zero_copy(h: Handle, cloud: &PointCloud, offer: bool) -> (i32, String, ZeroCopySink) {
+    let bytes = schemas::encode(cloud).unwrap();
+    let mut err = String::new();
+    let mut state = ZeroCopySink {
+        offer,
+        ..ZeroCopySink::default()
+    };
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
+    };
+    let out = OutputSink {
+        ctx: &mut state as *mut _ as *mut c_void,
+        emit: zc_emit,
+        reserve: Some(zc_reserve),
+        commit: Some(zc_commit),
+    };
+    let status = unsafe {
+        (decl().on_input)(
+            h,
+            0,
+            RtStr::new("PointCloud"),
+            bytes.as_ptr(),
+            bytes.len(),
+            &out,
+            &sink,
+        )
+    };
+    (status, err, state)
+}
+
+#[test]
+fn a_host_offering_zero_copy_gets_the_bytes_encoded_in_its_buffer() {
+    let h = create(r#"{"gain": 2}"#).unwrap();
+    let cloud = PointCloud {
+        header: Header {
+            seq: 9,
+            stamp_ns: 12345,
+            frame_id: "radar".into(),
+        },
+        points: (0..1000)
+            .map(|i| Point {
+                x: i as f32 * 0.01,
+                power: i as f32,
+                ..Point::default()
+            })
+            .collect(),
+    };
+    let (_, _, plain) = feed(h, &cloud);
+    let (status, err, zc) = feed_zero_copy(h, &cloud, true);
+    assert_eq!((status, err.as_str()), (STATUS_OK, ""));
+    assert!(
+        zc.emitted.is_empty(),
+        "sent by emit although reserve offered a buffer"
+    );
+    assert_eq!(zc.committed, plain, "the same bytes as the emit path");
+    // No buffer now: the node falls back to emit, with the same bytes.
+    let (status, _, fallback) = feed_zero_copy(h, &cloud, false);
+    assert_eq!(status, STATUS_OK);
+    assert!(fallback.committed.is_empty());
+    assert_eq!(fallback.emitted, plain);
+    unsafe { (decl().destroy)(h) };
 }

@@ -61,7 +61,7 @@ fn the_c_header_is_the_generated_one() {
     for item in [
         "} PluginDecl;",
         "} NodeKindDecl;",
-        "#define ABI_VERSION 2",
+        "#define ABI_VERSION 3",
         "#define STATUS_END 1",
         "typedef void *Handle;",
     ] {

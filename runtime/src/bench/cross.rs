@@ -147,17 +147,29 @@ struct HopLink<'a> {
     shared_memory: bool,
 }
 
+/// How the raw cross-process row sends.
+#[derive(Clone, Copy, PartialEq)]
+pub(super) enum RawPath {
+    /// Over loopback TCP.
+    Tcp,
+    /// Stamped, then copied into a shared-memory buffer and put (a copying sender).
+    ShmCopy,
+    /// Written into a shared-memory buffer, then stamped and put (a zero-copy sender: the
+    /// runtime's nodes since ABI 3).
+    ShmInPlace,
+}
+
 /// Raw Zenoh put → callback in a second process (`runtime bench-peer`, started from this
-/// binary) over loopback TCP, or over shared memory: the publisher writes each message
-/// into a shared-memory buffer as the runtime does. Paced like the runtime's rows; the
-/// latency is the callback's clock minus the send time in the message (one machine, one
-/// clock), as the runtime's link latency is. Fails unless every timed message took the
-/// path asked for.
+/// binary) over loopback TCP, or over shared memory (see [`RawPath`]). Paced like the
+/// runtime's rows; the latency is the callback's clock minus the send time in the message
+/// (one machine, one clock), as the runtime's link latency is. Fails unless every timed
+/// message took the path asked for.
 pub(super) fn raw_cross_process(
     messages: usize,
     size: usize,
-    shared_memory: bool,
+    path: RawPath,
 ) -> Result<Figures, String> {
+    let shared_memory = path != RawPath::Tcp;
     let port = free_port()?;
     let endpoint = format!("tcp/127.0.0.1:{port}");
     let session = crate::transport::open(&crate::graph::ZenohSpec {
@@ -175,7 +187,8 @@ pub(super) fn raw_cross_process(
     } else {
         None
     };
-    publish_paced(&publisher, pool.as_ref(), size, warmup + count)?;
+    let in_place = path == RawPath::ShmInPlace;
+    publish_paced(&publisher, pool.as_ref(), size, warmup + count, in_place)?;
     let out = child.wait_with_output().map_err(|e| e.to_string())?;
     let (p50, p99) = peer_report(
         &out,
@@ -236,12 +249,14 @@ fn wait_for_subscriber(publisher: &zenoh::pubsub::Publisher<'_>) -> Result<(), S
     Ok(())
 }
 
-/// `n` messages of `size` bytes at the paced rate, each stamped with its send time.
+/// `n` messages of `size` bytes at the paced rate, each stamped with its send time:
+/// before the payload is copied into the buffer, or after it (`in_place`).
 fn publish_paced(
     publisher: &zenoh::pubsub::Publisher<'_>,
     pool: Option<&crate::transport::ShmPool>,
     size: usize,
     n: usize,
+    in_place: bool,
 ) -> Result<(), String> {
     let template = vec![7u8; size.max(8)];
     let period = Duration::from_secs_f64(1.0 / pace_hz(size));
@@ -256,8 +271,11 @@ fn publish_paced(
         // Like a node's output: stamped, written into a fresh buffer, then put (the
         // runtime's envelope takes its send time before copying the payload, too).
         let stamp = |buf: &mut [u8]| {
-            let sent = schemas::envelope::now_ns();
+            let mut sent = schemas::envelope::now_ns();
             buf.copy_from_slice(&template);
+            if in_place {
+                sent = schemas::envelope::now_ns();
+            }
             buf[..8].copy_from_slice(&sent.to_le_bytes());
         };
         let message = match pool.and_then(|p| p.message(template.len(), stamp)) {

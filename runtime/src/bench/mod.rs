@@ -6,7 +6,7 @@ mod cross;
 mod local;
 
 pub use cross::peer;
-use cross::{cross_process_hop, raw_cross_process};
+use cross::{RawPath, cross_process_hop, raw_cross_process};
 use hdrhistogram::Histogram;
 use local::{raw_zenoh, raw_zenoh_threads, runtime_hop};
 use std::path::PathBuf;
@@ -76,18 +76,19 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         "{messages} messages of {size} B (paced rows: {} at {hz} Hz); the last four rows with a second process",
         paced_count(messages)
     );
-    let mut rounds: [Vec<Figures>; 7] = Default::default();
+    let mut rounds: [Vec<Figures>; 8] = Default::default();
     for round in 0..ROUNDS {
         tracing::info!("{size} B, round {} of {ROUNDS}", round + 1);
         rounds[0].push(raw_zenoh(messages, size)?);
         rounds[1].push(raw_zenoh_threads(messages, size)?);
         rounds[2].push(runtime_hop(graph, messages, size)?);
-        rounds[3].push(raw_cross_process(messages, size, false)?);
+        rounds[3].push(raw_cross_process(messages, size, RawPath::Tcp)?);
         rounds[4].push(cross_process_hop(graph, messages, size, false)?);
-        rounds[5].push(raw_cross_process(messages, size, true)?);
-        rounds[6].push(cross_process_hop(graph, messages, size, true)?);
+        rounds[5].push(raw_cross_process(messages, size, RawPath::ShmCopy)?);
+        rounds[6].push(raw_cross_process(messages, size, RawPath::ShmInPlace)?);
+        rounds[7].push(cross_process_hop(graph, messages, size, true)?);
     }
-    let [raw, threads, hop, raw_tcp, tcp, raw_shm, shm] = rounds.map(median);
+    let [raw, threads, hop, raw_tcp, tcp, raw_shm, raw_in_place, shm] = rounds.map(median);
     println!(
         "one hop, {size} B messages: latency paced at {hz} Hz, msg/s back to back ({messages} messages); medians of {ROUNDS} rounds"
     );
@@ -98,6 +99,10 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
         ("raw zenoh put → callback, 2nd process, TCP", &raw_tcp),
         ("runtime hop, sink in a 2nd process, TCP", &tcp),
         ("raw zenoh put → callback, 2nd process, SHM", &raw_shm),
+        (
+            "raw zenoh, 2nd process, SHM written in place",
+            &raw_in_place,
+        ),
         ("runtime hop, sink in a 2nd process, SHM", &shm),
     ]);
     for (name, base) in [
@@ -123,7 +128,9 @@ fn run_size(messages: usize, size: usize, graph: &std::path::Path) -> Result<(),
     };
     let small = size <= 100_000;
     let large = size >= 1_000_000;
-    for (name, ours, base) in [("TCP", &tcp, &raw_tcp), ("SHM", &shm, &raw_shm)] {
+    // Over shared memory a node encodes its message in place (zero-copy, ABI 3): the raw
+    // baseline that does the same is the in-place row.
+    for (name, ours, base) in [("TCP", &tcp, &raw_tcp), ("SHM", &shm, &raw_in_place)] {
         let x = us(ours.p50) / us(base.p50);
         println!(
             "cross-process hop vs raw zenoh cross-process, {name}: {x:.2}× p50 latency ({})",

@@ -299,6 +299,9 @@ impl Wiring<'_> {
                 outputs: self.outputs(node)?,
                 stats: st.clone(),
                 control: self.control.clone(),
+                reserved: Default::default(),
+                zero_copy_sent: Default::default(),
+                crowded: false,
             };
             let period = match (self.speed, node.spec.rate_hz) {
                 (Speed::Factor(f), Some(hz)) => Some(Duration::from_secs_f64(1.0 / (hz * f))),
@@ -405,8 +408,11 @@ fn announce(
 /// One thread per node, downstream threads first, sources last.
 fn start_threads(mut ready: Vec<Ready>) -> Result<Vec<std::thread::JoinHandle<()>>, String> {
     ready.sort_by_key(|(is_source, ..)| *is_source);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let crowded = ready.len() > cores;
     let mut handles = Vec::new();
-    for (is_source, ctx, inst, rxs, period) in ready {
+    for (is_source, mut ctx, inst, rxs, period) in ready {
+        ctx.crowded = crowded;
         let thread = std::thread::Builder::new().name(format!("node-{}", ctx.id));
         let span = crate::logging::node_span(&ctx.id);
         let handle = if is_source {

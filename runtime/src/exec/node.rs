@@ -8,7 +8,7 @@ use super::{Control, Item, OutputPort};
 use crate::check::PlannedNode;
 use crate::envelope::{self, Envelope};
 use crate::graph::RestartPolicy;
-use crate::plugin::{Failure, Instance};
+use crate::plugin::{Emit, Failure, Instance};
 use crate::stats::NodeStats;
 use crossbeam_channel::{Receiver, Select};
 use std::sync::Arc;
@@ -53,9 +53,87 @@ pub(super) struct NodeCtx {
     pub(super) outputs: Vec<OutputPort>,
     pub(super) stats: Arc<NodeStats>,
     pub(super) control: Arc<Control>,
+    /// The node's zero-copy buffer between `reserve` and `commit` (ABI 3).
+    pub(super) reserved: std::cell::RefCell<Option<Reserved>>,
+    /// Messages the node wrote in place into shared memory (said at the end).
+    pub(super) zero_copy_sent: std::cell::Cell<u64>,
+    /// More node threads in this process than cores (see `wait_ready`).
+    pub(super) crowded: bool,
+}
+
+/// A shared-memory buffer a node is encoding a message into: its envelope written, the
+/// payload to come, the send time stamped at `commit`.
+pub(super) struct Reserved {
+    port: u32,
+    buf: zenoh::shm::ZShmMut,
+}
+
+/// A node's outputs as its entry points see them: `emit` (a copy) everywhere, and
+/// zero-copy `reserve` / `commit` when one of its outputs goes through shared memory.
+pub(super) struct Outputs<'a>(pub(super) &'a NodeCtx);
+
+impl Emit for Outputs<'_> {
+    fn emit(&mut self, port: u32, data: &[u8]) -> bool {
+        self.0.emit(port, data)
+    }
+    fn zero_copy(&self) -> bool {
+        self.0.outputs.iter().any(|o| o.shm.is_some())
+    }
+    fn reserve(&mut self, port: u32, len: usize) -> Option<*mut u8> {
+        self.0.reserve(port, len)
+    }
+    fn commit(&mut self, port: u32) -> bool {
+        self.0.commit(port)
+    }
 }
 
 impl NodeCtx {
+    /// A buffer in this process's shared-memory pool for a `len`-byte payload on `port`,
+    /// its envelope already written; None when the port has no shared memory, the message
+    /// is small or the pool is full (the node then emits as usual).
+    fn reserve(&self, port: u32, len: usize) -> Option<*mut u8> {
+        let out = self.outputs.get(port as usize)?;
+        let pool = out.shm.as_ref()?;
+        let mut buf = pool.buffer(envelope::data_len(&out.schema, len))?;
+        let payload = envelope::data_head(&mut buf[..], &out.schema, out.version, len);
+        let ptr = payload.as_mut_ptr();
+        // The buffer's memory does not move with the handle; a previous, uncommitted
+        // reservation is dropped (freed back to the pool).
+        *self.reserved.borrow_mut() = Some(Reserved { port, buf });
+        Some(ptr)
+    }
+
+    /// Send the reserved buffer: stamped now, then put like any message.
+    fn commit(&self, port: u32) -> bool {
+        let Some(Reserved {
+            port: reserved,
+            mut buf,
+        }) = self.reserved.borrow_mut().take()
+        else {
+            return false;
+        };
+        if reserved != port {
+            return false;
+        }
+        let out = &self.outputs[port as usize];
+        let t0 = Instant::now();
+        if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
+            self.collect_metrics(&buf[envelope::data_len(&out.schema, 0)..]);
+        }
+        envelope::stamp_sent(&mut buf[..]);
+        let ok = out
+            .publisher
+            .put(zenoh::bytes::ZBytes::from(buf))
+            .wait()
+            .is_ok();
+        if ok {
+            self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
+            self.zero_copy_sent.set(self.zero_copy_sent.get() + 1);
+        }
+        self.emit_time.set(self.emit_time.get() + t0.elapsed());
+        ok
+    }
+
     pub(super) fn emit(&self, port: u32, data: &[u8]) -> bool {
         let Some(out) = self.outputs.get(port as usize) else {
             return false;
@@ -106,6 +184,13 @@ impl NodeCtx {
     }
 
     pub(super) fn end_of_stream(&self) {
+        let n = self.zero_copy_sent.get();
+        if n > 0 {
+            tracing::info!(
+                "node `{}`: {n} messages written in place in shared memory (zero-copy)",
+                self.id
+            );
+        }
         for out in &self.outputs {
             if let Err(e) = out.publisher.put(envelope::end_of_stream()).wait() {
                 tracing::info!("node `{}`: cannot send end of stream: {e}", self.id);
@@ -171,7 +256,8 @@ impl NodeCtx {
                 due = (due + p).max(Instant::now() - p);
             }
             let t0 = Instant::now();
-            let result = node.next(&mut |port, data| self.emit(port, data));
+            let result = node.next(&mut Outputs(&self));
+            self.reserved.take();
             self.record_since(t0);
             match result {
                 Ok(true) => {}
@@ -198,7 +284,7 @@ impl NodeCtx {
         let mut open = rxs.len();
         let mut warned_undecodable = vec![false; rxs.len()];
         while open > 0 {
-            let op = wait_ready(&mut select);
+            let op = wait_ready(&mut select, self.crowded);
             let i = op.index();
             let item = op.recv(&rxs[i]);
             let bytes = match item {
@@ -228,7 +314,8 @@ impl NodeCtx {
                 .record_link(envelope::now_ns().saturating_sub(sent_ns));
             let (port, ref port_name) = self.node.inputs[i];
             let t0 = Instant::now();
-            let result = node.on_input(port, schema, payload, &mut |p, d| self.emit(p, d));
+            let result = node.on_input(port, schema, payload, &mut Outputs(&self));
+            self.reserved.take();
             self.record_since(t0);
             if let Err(f) = &result
                 && let Some(why) = undecodable(schema, payload)
@@ -257,7 +344,7 @@ impl NodeCtx {
 
     pub(super) fn finish(&self, inst: Option<Instance>) {
         if let Some(mut node) = inst
-            && let Err(f) = node.finish(&mut |p, d| self.emit(p, d))
+            && let Err(f) = node.finish(&mut Outputs(self))
         {
             let msg = format!(
                 "node `{}` ({}) failed at end of stream: {f}",
@@ -281,11 +368,16 @@ pub(super) fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
 
 /// Wait for an input. Polls briefly before parking: at sensor rates messages come in
 /// bursts along the graph, and waking a parked thread costs more than the hop itself.
-/// Between polls the thread yields its core instead of spinning on it: a graph has more
-/// node threads than the machine has cores, and a spinning waiter holds the core its
-/// producer needs (indoor graph, 72,000 frames at `--speed max` on 2 cores: 13.0 s of CPU
-/// with a 50 µs spin, 9.3 s yielding; README Performance).
-pub(super) fn wait_ready<'a>(select: &mut Select<'a>) -> crossbeam_channel::SelectedOperation<'a> {
+/// Between polls the thread spins when every node thread of this process can have a core
+/// of its own, and yields its core when there are more (`crowded`): there a spinning
+/// waiter holds the core its producer needs. Measured on 2 cores: the indoor graph (11
+/// node threads, 72,000 frames at `--speed max`) took 13.0 s of CPU spinning and 9.3 s
+/// yielding; `runtime bench`'s two-thread hop moves 2.4 MB messages at 3,854 msg/s
+/// spinning and 2,702 yielding (README Performance).
+pub(super) fn wait_ready<'a>(
+    select: &mut Select<'a>,
+    crowded: bool,
+) -> crossbeam_channel::SelectedOperation<'a> {
     const POLL: Duration = Duration::from_micros(50);
     let start = Instant::now();
     loop {
@@ -295,7 +387,13 @@ pub(super) fn wait_ready<'a>(select: &mut Select<'a>) -> crossbeam_channel::Sele
         if start.elapsed() > POLL {
             return select.select();
         }
-        std::thread::yield_now();
+        if crowded {
+            std::thread::yield_now();
+        } else {
+            for _ in 0..64 {
+                std::hint::spin_loop();
+            }
+        }
     }
 }
 

@@ -25,8 +25,39 @@ pub(super) fn error_sink(target: &mut String) -> ErrorSink {
     }
 }
 
-/// The host's handler for a node's outputs: `(port index, payload) -> accepted`.
-pub type EmitFn<'a> = dyn FnMut(u32, &[u8]) -> bool + 'a;
+/// The host's handler for a node's outputs. `emit` takes a payload (copied before it
+/// returns); `reserve` / `commit` are ABI 3's zero-copy sending, offered only when
+/// `zero_copy` says so (the plugin encodes into the reserved buffer, `commit` sends it).
+pub trait Emit {
+    fn emit(&mut self, port: u32, data: &[u8]) -> bool;
+    /// Whether this handler offers `reserve` at all (else the sink's fields are null).
+    fn zero_copy(&self) -> bool {
+        false
+    }
+    /// A writable buffer of exactly `len` bytes for one message on `port`, valid until
+    /// `commit` or the next `reserve`; None: use `emit`.
+    fn reserve(&mut self, _port: u32, _len: usize) -> Option<*mut u8> {
+        None
+    }
+    /// Send the reserved buffer on `port`; false without a reservation for that port.
+    fn commit(&mut self, _port: u32) -> bool {
+        false
+    }
+}
+
+/// Any `(port index, payload) -> accepted` closure is an emitter without zero-copy.
+impl<F: FnMut(u32, &[u8]) -> bool> Emit for F {
+    fn emit(&mut self, port: u32, data: &[u8]) -> bool {
+        self(port, data)
+    }
+}
+
+/// The host's handler for a node's outputs, as the entry points take it.
+pub type EmitFn<'a> = dyn Emit + 'a;
+
+fn emitter<'a>(ctx: *mut c_void) -> &'a mut EmitFn<'a> {
+    unsafe { &mut **(ctx as *mut &mut EmitFn<'_>) }
+}
 
 unsafe extern "C" fn emit_trampoline(
     ctx: *mut c_void,
@@ -34,14 +65,30 @@ unsafe extern "C" fn emit_trampoline(
     data: *const u8,
     len: usize,
 ) -> i32 {
-    let emit = unsafe { &mut *(ctx as *mut &mut EmitFn<'_>) };
+    let emit = emitter(ctx);
     let bytes = if len == 0 {
         &[][..]
     } else {
         unsafe { std::slice::from_raw_parts(data, len) }
     };
     // Never unwind into the plugin.
-    match catch_unwind(AssertUnwindSafe(|| emit(port, bytes))) {
+    match catch_unwind(AssertUnwindSafe(|| emit.emit(port, bytes))) {
+        Ok(true) => abi::STATUS_OK,
+        _ => abi::STATUS_ERROR,
+    }
+}
+
+unsafe extern "C" fn reserve_trampoline(ctx: *mut c_void, port: u32, len: usize) -> *mut u8 {
+    let emit = emitter(ctx);
+    catch_unwind(AssertUnwindSafe(|| emit.reserve(port, len)))
+        .ok()
+        .flatten()
+        .unwrap_or(std::ptr::null_mut())
+}
+
+unsafe extern "C" fn commit_trampoline(ctx: *mut c_void, port: u32) -> i32 {
+    let emit = emitter(ctx);
+    match catch_unwind(AssertUnwindSafe(|| emit.commit(port))) {
         Ok(true) => abi::STATUS_OK,
         _ => abi::STATUS_ERROR,
     }
@@ -100,10 +147,13 @@ impl Instance {
         f: impl FnOnce(Handle, *const OutputSink, *const ErrorSink) -> i32,
     ) -> Result<i32, Failure> {
         let mut err = String::new();
+        let zero_copy = emit.zero_copy();
         let mut emit_ref: &mut EmitFn<'_> = emit;
         let out = OutputSink {
             ctx: &mut emit_ref as *mut _ as *mut c_void,
             emit: emit_trampoline,
+            reserve: zero_copy.then_some(reserve_trampoline as _),
+            commit: zero_copy.then_some(commit_trampoline as _),
         };
         let handle = self.handle;
         let status = call_guarded(|| f(handle, &out, &error_sink(&mut err)));

@@ -9,7 +9,7 @@ use std::sync::Arc;
 mod instance;
 mod load;
 
-pub use instance::{Failure, Instance};
+pub use instance::{Emit, Failure, Instance};
 use instance::{call_guarded, error_sink};
 pub use load::{LoadError, load_library};
 
