@@ -4,10 +4,10 @@
 use crate::config::FeatureDatasetConfig;
 use crate::csv::{self, Row};
 use crate::labels::{NOISE, class_label, majorities};
-use runtime_sdk::dataset::{LabelledCsv, check_aligned, create_file, majority_of};
+use runtime_sdk::NodeError;
+use runtime_sdk::dataset::{CsvDataset, LabelledCsv, check_aligned, create_file, majority_of};
 use runtime_sdk::schemas::{ClusterFeatures, ClusteredCloud, FeatureSet, GroundTruth};
-use runtime_sdk::truth::{ClusterFrame, LabelTally};
-use runtime_sdk::{Input, NodeError};
+use runtime_sdk::truth::ClusterFrame;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
@@ -45,47 +45,9 @@ impl<W: Write> Dataset<W> {
         })
     }
 
+    /// The `features` input (the SDK's [`CsvDataset::push_items`]).
     pub fn push_features(&mut self, m: ClusterFeatures) -> Result<(), NodeError> {
-        let frame = self.out.push_items(m);
-        self.write_frame(frame)
-    }
-    pub fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
-        let frame = self.out.push_clusters(m);
-        self.write_frame(frame)
-    }
-    pub fn push_truth(&mut self, m: GroundTruth) -> Result<(), NodeError> {
-        let frame = self.out.push_truth(m);
-        self.write_frame(frame)
-    }
-    /// An input of the node's ports `features`, `clusters`, `truth`.
-    pub fn push_input(&mut self, input: Input<'_>) -> Result<(), NodeError> {
-        let frame = self.out.push_input(input, "features")?;
-        self.write_frame(frame)
-    }
-
-    pub fn tally(&self) -> &LabelTally {
-        &self.out.tally
-    }
-    pub fn evicted(&self) -> u64 {
-        self.out.evicted()
-    }
-    pub fn pending(&self) -> usize {
-        self.out.pending()
-    }
-    pub fn writer(&self) -> &W {
-        self.out.writer()
-    }
-
-    /// End of stream (or Ctrl-C): flushes, and returns the summary to print.
-    pub fn finish(&mut self) -> Result<String, NodeError> {
-        if self.header.is_none() {
-            self.write_header(FeatureSet::Paper)?;
-        }
-        self.out.finish()
-    }
-
-    pub fn summary(&self) -> String {
-        self.out.summary()
+        self.push_items(m)
     }
 
     fn write_header(&mut self, set: FeatureSet) -> Result<(), NodeError> {
@@ -93,19 +55,31 @@ impl<W: Write> Dataset<W> {
         self.header = Some(set);
         Ok(())
     }
+}
 
-    fn write_frame(
-        &mut self,
-        frame: Option<ClusterFrame<ClusterFeatures>>,
-    ) -> Result<(), NodeError> {
-        let Some(ClusterFrame {
+impl<W: Write> CsvDataset<ClusterFeatures, W> for Dataset<W> {
+    const ITEMS_PORT: &'static str = "features";
+
+    fn csv(&self) -> &LabelledCsv<ClusterFeatures, W> {
+        &self.out
+    }
+    fn csv_mut(&mut self) -> &mut LabelledCsv<ClusterFeatures, W> {
+        &mut self.out
+    }
+    /// A stream without frames still gets a header: the paper's set.
+    fn before_finish(&mut self) -> Result<(), NodeError> {
+        if self.header.is_none() {
+            self.write_header(FeatureSet::Paper)?;
+        }
+        Ok(())
+    }
+
+    fn write_frame(&mut self, frame: ClusterFrame<ClusterFeatures>) -> Result<(), NodeError> {
+        let ClusterFrame {
             items: features,
             clusters,
             truth,
-        }) = frame
-        else {
-            return Ok(());
-        };
+        } = frame;
         let seq = clusters.header.seq;
         match self.header {
             None => self.write_header(features.feature_set)?,

@@ -4,10 +4,10 @@
 use crate::config::VectorDatasetConfig;
 use crate::csv::{self, Row};
 use crate::labels::{class_label, majorities};
-use runtime_sdk::dataset::{LabelledCsv, check_aligned, create_file, majority_of};
-use runtime_sdk::schemas::{ClusterVectors, ClusteredCloud, GroundTruth};
-use runtime_sdk::truth::{ClusterFrame, LabelTally};
-use runtime_sdk::{Input, NodeError};
+use runtime_sdk::NodeError;
+use runtime_sdk::dataset::{CsvDataset, LabelledCsv, check_aligned, create_file, majority_of};
+use runtime_sdk::schemas::ClusterVectors;
+use runtime_sdk::truth::ClusterFrame;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
@@ -42,58 +42,28 @@ impl<W: Write> Dataset<W> {
         Ok(Dataset { out, width })
     }
 
+    /// The `vectors` input (the SDK's [`CsvDataset::push_items`]).
     pub fn push_vectors(&mut self, m: ClusterVectors) -> Result<(), NodeError> {
-        let frame = self.out.push_items(m);
-        self.write_frame(frame)
+        self.push_items(m)
     }
-    pub fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
-        let frame = self.out.push_clusters(m);
-        self.write_frame(frame)
+}
+
+impl<W: Write> CsvDataset<ClusterVectors, W> for Dataset<W> {
+    const ITEMS_PORT: &'static str = "vectors";
+
+    fn csv(&self) -> &LabelledCsv<ClusterVectors, W> {
+        &self.out
     }
-    pub fn push_truth(&mut self, m: GroundTruth) -> Result<(), NodeError> {
-        let frame = self.out.push_truth(m);
-        self.write_frame(frame)
-    }
-    /// An input of the node's ports `vectors`, `clusters`, `truth`.
-    pub fn push_input(&mut self, input: Input<'_>) -> Result<(), NodeError> {
-        let frame = self.out.push_input(input, "vectors")?;
-        self.write_frame(frame)
+    fn csv_mut(&mut self) -> &mut LabelledCsv<ClusterVectors, W> {
+        &mut self.out
     }
 
-    pub fn tally(&self) -> &LabelTally {
-        &self.out.tally
-    }
-    pub fn evicted(&self) -> u64 {
-        self.out.evicted()
-    }
-    pub fn pending(&self) -> usize {
-        self.out.pending()
-    }
-    pub fn writer(&self) -> &W {
-        self.out.writer()
-    }
-
-    /// End of stream (or Ctrl-C): flushes, and returns the summary to print.
-    pub fn finish(&mut self) -> Result<String, NodeError> {
-        self.out.finish()
-    }
-
-    pub fn summary(&self) -> String {
-        self.out.summary()
-    }
-
-    fn write_frame(
-        &mut self,
-        frame: Option<ClusterFrame<ClusterVectors>>,
-    ) -> Result<(), NodeError> {
-        let Some(ClusterFrame {
+    fn write_frame(&mut self, frame: ClusterFrame<ClusterVectors>) -> Result<(), NodeError> {
+        let ClusterFrame {
             items: vectors,
             clusters,
             truth,
-        }) = frame
-        else {
-            return Ok(());
-        };
+        } = frame;
         let seq = clusters.header.seq;
         check_aligned(
             seq,

@@ -2,6 +2,7 @@
 
 use crate::config::{DATASET_CONFIG_DOCS, VectorDatasetConfig};
 use crate::dataset::Dataset;
+use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::prelude::*;
 use std::fs::File;
 use std::io::BufWriter;
@@ -37,8 +38,6 @@ impl Node for VectorDataset {
         self.dataset.push_input(input)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        let summary = self.dataset.finish()?;
-        print!("{}: {summary}", Self::KIND);
-        Ok(())
+        self.dataset.finish_and_print(Self::KIND)
     }
 }

@@ -178,5 +178,72 @@ impl<T: Message, W: Write> LabelledCsv<T, W> {
     }
 }
 
+/// A dataset sink's writer around its [`LabelledCsv`]: the implementor writes the rows of
+/// each whole frame; feeding the join, the tally and the end of stream are the same for
+/// every dataset node, so they are provided here.
+pub trait CsvDataset<T: Message, W: Write> {
+    /// The input port of the per-cluster messages (`features`, `vectors`).
+    const ITEMS_PORT: &'static str;
+
+    fn csv(&self) -> &LabelledCsv<T, W>;
+    fn csv_mut(&mut self) -> &mut LabelledCsv<T, W>;
+    /// Writes the rows of one whole frame (and bumps the frame tally).
+    fn write_frame(&mut self, frame: ClusterFrame<T>) -> Result<(), NodeError>;
+    /// What end of stream writes before the flush (a header not yet written, say).
+    fn before_finish(&mut self) -> Result<(), NodeError> {
+        Ok(())
+    }
+
+    fn push_items(&mut self, m: T) -> Result<(), NodeError> {
+        let frame = self.csv_mut().push_items(m);
+        frame.map_or(Ok(()), |f| self.write_frame(f))
+    }
+    fn push_clusters(&mut self, m: ClusteredCloud) -> Result<(), NodeError> {
+        let frame = self.csv_mut().push_clusters(m);
+        frame.map_or(Ok(()), |f| self.write_frame(f))
+    }
+    fn push_truth(&mut self, m: schemas::GroundTruth) -> Result<(), NodeError> {
+        let frame = self.csv_mut().push_truth(m);
+        frame.map_or(Ok(()), |f| self.write_frame(f))
+    }
+    /// An input of the node's ports [`Self::ITEMS_PORT`], `clusters`, `truth`.
+    fn push_input(&mut self, input: Input<'_>) -> Result<(), NodeError> {
+        let frame = self.csv_mut().push_input(input, Self::ITEMS_PORT)?;
+        frame.map_or(Ok(()), |f| self.write_frame(f))
+    }
+
+    fn tally<'a>(&'a self) -> &'a LabelTally
+    where
+        W: 'a,
+    {
+        &self.csv().tally
+    }
+    fn evicted(&self) -> u64 {
+        self.csv().evicted()
+    }
+    fn pending(&self) -> usize {
+        self.csv().pending()
+    }
+    fn writer(&self) -> &W {
+        self.csv().writer()
+    }
+    fn summary(&self) -> String {
+        self.csv().summary()
+    }
+
+    /// End of stream (or Ctrl-C): flushes, and returns the summary to print.
+    fn finish(&mut self) -> Result<String, NodeError> {
+        self.before_finish()?;
+        self.csv_mut().finish()
+    }
+
+    /// A dataset node's `finish`: flushes and prints the summary after the node kind.
+    fn finish_and_print(&mut self, kind: &str) -> Result<(), NodeError> {
+        let summary = self.finish()?;
+        print!("{kind}: {summary}");
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests;

@@ -1,6 +1,7 @@
 use super::{cloud, line_cloud, object, pt, truth};
 use crate::csv::{Row, header, header_of, line, quoted};
 use crate::{Dataset, FeatureDataset, FeatureDatasetConfig, Features};
+use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::prelude::*;
 use runtime_sdk::schemas::FeatureSet;
 

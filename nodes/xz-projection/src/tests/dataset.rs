@@ -1,5 +1,6 @@
 use crate::csv::{header, quoted};
 use crate::{Dataset, VectorDatasetConfig};
+use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::schemas::{
     Class, ClusterVector, ClusterVectors, ClusteredCloud, GroundTruth, Header, Point, TruthObject,
 };
