@@ -42,6 +42,24 @@ pub struct RandomizeConfig {
     pub height_error: Option<[f32; 2]>,
 }
 
+/// The nine quantities of `$s` (a [`Randomization`]'s values or a [`RandomizeConfig`]'s
+/// ranges) in the order of [`KEYS`]: one list, so values and ranges cannot disagree.
+macro_rules! in_key_order {
+    ($s:expr) => {
+        [
+            $s.height,
+            $s.pitch_deg,
+            $s.power_scale,
+            $s.power_offset,
+            $s.density,
+            $s.angle_noise,
+            $s.clutter,
+            $s.multipath,
+            $s.height_error,
+        ]
+    };
+}
+
 /// How a range is sampled and what it may hold.
 #[derive(Clone, Copy)]
 enum Rule {
@@ -155,17 +173,7 @@ impl Randomization {
     }
 
     fn values(&self) -> [f32; 9] {
-        [
-            self.height,
-            self.pitch_deg,
-            self.power_scale,
-            self.power_offset,
-            self.density,
-            self.angle_noise,
-            self.clutter,
-            self.multipath,
-            self.height_error,
-        ]
+        in_key_order!(self)
     }
 
     /// The values by key, in the order of the config block.
@@ -177,35 +185,27 @@ impl Randomization {
 
 impl fmt::Display for Randomization {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let [
+            height,
+            pitch,
+            scale,
+            offset,
+            density,
+            noise,
+            clutter,
+            multipath,
+            error,
+        ] = self.values();
         write!(
             f,
-            "height {:.2} m, pitch {:+.1}°, power ×{:.2} {:+.1} dB, density ×{:.2}, angle noise ×{:.2}, clutter ×{:.2}, multipath ×{:.2}, height error {:+.2} m",
-            self.height,
-            self.pitch_deg,
-            self.power_scale,
-            self.power_offset,
-            self.density,
-            self.angle_noise,
-            self.clutter,
-            self.multipath,
-            self.height_error
+            "height {height:.2} m, pitch {pitch:+.1}°, power ×{scale:.2} {offset:+.1} dB, density ×{density:.2}, angle noise ×{noise:.2}, clutter ×{clutter:.2}, multipath ×{multipath:.2}, height error {error:+.2} m",
         )
     }
 }
 
 impl RandomizeConfig {
     fn ranges(&self) -> [Option<[f32; 2]>; 9] {
-        [
-            self.height,
-            self.pitch_deg,
-            self.power_scale,
-            self.power_offset,
-            self.density,
-            self.angle_noise,
-            self.clutter,
-            self.multipath,
-            self.height_error,
-        ]
+        in_key_order!(self)
     }
 
     /// Config errors name the key: `config.randomize.pitch_deg: [20, 10] — min must be ≤ max`.
@@ -256,27 +256,16 @@ impl RandomizeConfig {
             };
             v[k] = (x as f32).clamp(min, max);
         }
-        let [
-            height,
-            pitch_deg,
-            power_scale,
-            power_offset,
-            density,
-            angle_noise,
-            clutter,
-            multipath,
-            height_error,
-        ] = v;
         Randomization {
-            height,
-            pitch_deg,
-            power_scale,
-            power_offset,
-            density,
-            angle_noise,
-            clutter,
-            multipath,
-            height_error,
+            height: v[0],
+            pitch_deg: v[1],
+            power_scale: v[2],
+            power_offset: v[3],
+            density: v[4],
+            angle_noise: v[5],
+            clutter: v[6],
+            multipath: v[7],
+            height_error: v[8],
         }
     }
 }
