@@ -19,12 +19,11 @@ pub struct JsonlConfig {
 
 impl JsonlConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(NodeError::new(
-                "config.path: missing; set the JSON Lines file to write, e.g. `path: out/frames.jsonl`",
-            ));
-        }
-        Ok(())
+        runtime_sdk::checks::path_set(
+            &self.path,
+            "set the JSON Lines file to write, e.g. `path: out/frames.jsonl`",
+        )
+        .map_err(NodeError::new)
     }
 }
 
@@ -39,14 +38,7 @@ impl JsonlWriter {
     pub fn create(config: &JsonlConfig) -> Result<JsonlWriter, NodeError> {
         config.check()?;
         let path = &config.path;
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                NodeError::new(format!(
-                    "config.path: cannot create folder {}: {e}",
-                    dir.display()
-                ))
-            })?;
-        }
+        runtime_sdk::create_parent_dirs("path", path)?;
         let file = OpenOptions::new()
             .create(true)
             .write(true)

@@ -18,12 +18,11 @@ pub struct TrackCsvConfig {
 
 impl TrackCsvConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(NodeError::new(
-                "config.path: missing; set the CSV file to write, e.g. `path: out/tracks.csv`",
-            ));
-        }
-        Ok(())
+        runtime_sdk::checks::path_set(
+            &self.path,
+            "set the CSV file to write, e.g. `path: out/tracks.csv`",
+        )
+        .map_err(NodeError::new)
     }
 }
 
@@ -39,14 +38,7 @@ impl TrackCsvWriter<BufWriter<File>> {
     pub fn create(config: &TrackCsvConfig) -> Result<Self, NodeError> {
         config.check()?;
         let path = &config.path;
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                NodeError::new(format!(
-                    "config.path: cannot create folder {}: {e}",
-                    dir.display()
-                ))
-            })?;
-        }
+        runtime_sdk::create_parent_dirs("path", path)?;
         let file = File::create(path).map_err(|e| {
             NodeError::new(format!(
                 "config.path: cannot create {}: {e}",

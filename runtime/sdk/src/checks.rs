@@ -2,6 +2,16 @@
 //! `config.<key>: must be … (got <value>)`. Each returns `Err(message)`; wrap it in a
 //! [`crate::NodeError`] where a node's `validate` needs one.
 
+/// A required output path (`config.path`) is set; `hint` says what to set, e.g. "set the
+/// CSV file to write, e.g. `path: out/tracks.csv`".
+pub fn path_set(path: &std::path::Path, hint: &str) -> Result<(), String> {
+    if path.as_os_str().is_empty() {
+        Err(format!("config.path: missing; {hint}"))
+    } else {
+        Ok(())
+    }
+}
+
 /// Finite (not NaN, not ±∞).
 pub fn finite(key: &str, value: f32) -> Result<(), String> {
     if value.is_finite() {

@@ -54,7 +54,7 @@ pub mod testing;
 pub mod truth;
 
 pub use node::{Input, Node, NodeError, Output, Poll, Port};
-pub use report::write_json_report;
+pub use report::{create_parent_dirs, write_json_report};
 pub use schemas;
 /// Log with `tracing::{error, warn, info, debug}!`: the lines reach the runtime's log,
 /// attributed to the node (see [`log`]).

@@ -5,6 +5,20 @@ use crate::NodeError;
 use serde::Serialize;
 use std::path::Path;
 
+/// Creates the parent folders of the output file `path` of config key `key`. Errors read
+/// `config.<key>: cannot create folder <dir>: <why>`.
+pub fn create_parent_dirs(key: &str, path: &Path) -> Result<(), NodeError> {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| {
+            NodeError::new(format!(
+                "config.{key}: cannot create folder {}: {e}",
+                dir.display()
+            ))
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Writes `value` as pretty JSON (with a final newline) to `path`, creating parent
 /// folders. Errors read `config.<key>: cannot write <path>: <why>`.
 pub fn write_json_report<T: Serialize>(key: &str, path: &Path, value: &T) -> Result<(), NodeError> {
