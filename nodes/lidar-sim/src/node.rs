@@ -3,12 +3,11 @@
 use crate::config::{CONFIG_DOCS, LidarSimConfig};
 use crate::sim::Simulator;
 use runtime_sdk::prelude::*;
-use runtime_sdk::progress::FrameProgress;
+use runtime_sdk::progress::FrameSource;
 
 pub struct LidarSim {
     sim: Simulator,
-    seq: u64,
-    progress: Option<FrameProgress>,
+    source: FrameSource,
 }
 
 impl Node for LidarSim {
@@ -31,30 +30,18 @@ impl Node for LidarSim {
     fn new(config: LidarSimConfig) -> Result<Self, NodeError> {
         let show = config.progress;
         let sim = Simulator::new(config).map_err(NodeError::new)?;
-        let progress = FrameProgress::new(show, "lidar-sim", sim.total_frames());
-        Ok(LidarSim {
-            sim,
-            seq: 0,
-            progress,
-        })
+        let source = FrameSource::new(show, "lidar-sim", sim.total_frames());
+        Ok(LidarSim { sim, source })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some(frame) = self.sim.frame(self.seq) else {
+        let Some(frame) = self.sim.frame(self.source.seq) else {
             return Ok(Poll::Done);
         };
-        let starts_scenario = self.seq.is_multiple_of(self.sim.config().frames);
-        out.send("cloud", &frame.cloud)?;
-        out.send("truth", &frame.truth)?;
-        self.seq += 1;
-        if let Some(bar) = &self.progress {
-            bar.frame(starts_scenario.then_some(frame.truth.scenario));
-        }
-        Ok(Poll::Ready)
+        let starts_scenario = self.source.seq.is_multiple_of(self.sim.config().frames);
+        self.source
+            .send(out, &frame.cloud, &frame.truth, starts_scenario)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        if let Some(bar) = self.progress.take() {
-            bar.finish(self.seq, self.sim.scenarios().len());
-        }
-        Ok(())
+        self.source.finish(self.sim.scenarios().len())
     }
 }

@@ -11,7 +11,8 @@ use crate::scenario::{Scenario, Thing};
 use crate::scene::{Ground, Room, standard_furniture};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use runtime_sdk::schemas::{Class, GroundTruth, Header, PointCloud, TruthObject};
+use runtime_sdk::schemas::{Class, GroundTruth, PointCloud, TruthObject};
+use runtime_sdk::truth::simulated_frame;
 use std::f32::consts::PI;
 
 /// One simulated frame.
@@ -189,22 +190,15 @@ impl Simulator {
         };
         let mut rng = ChaCha8Rng::seed_from_u64(mix(mix(self.config.seed, index as u64), k));
         let (points, point_labels) = self.lidar.scan(&world, &mut rng);
-        let header = Header {
+        let (cloud, truth) = simulated_frame(
             seq,
-            stamp_ns: (seq as f64 * 1e9 / self.config.frame_rate_hz as f64) as u64,
-            frame_id: self.config.frame_id.clone(),
-        };
-        Frame {
-            cloud: PointCloud {
-                header: header.clone(),
-                points,
-            },
-            truth: GroundTruth {
-                header,
-                scenario: scenario.name.to_string(),
-                objects,
-                point_labels,
-            },
-        }
+            self.config.frame_rate_hz,
+            &self.config.frame_id,
+            scenario.name.to_string(),
+            points,
+            objects,
+            point_labels,
+        );
+        Frame { cloud, truth }
     }
 }

@@ -2,12 +2,11 @@
 
 use crate::sim::{SimConfig, Simulator};
 use runtime_sdk::prelude::*;
-use runtime_sdk::progress::FrameProgress;
+use runtime_sdk::progress::FrameSource;
 
 pub struct RadarSim {
     sim: Simulator,
-    seq: u64,
-    progress: Option<FrameProgress>,
+    source: FrameSource,
     /// `log_randomization`: one line per scenario with its sampled radar.
     log: bool,
 }
@@ -59,45 +58,32 @@ impl Node for RadarSim {
         let show = config.progress;
         let log = config.log_randomization;
         let sim = Simulator::new(config).map_err(NodeError::new)?;
-        let progress = FrameProgress::new(show, "radar-sim", sim.total_frames());
-        Ok(RadarSim {
-            sim,
-            seq: 0,
-            progress,
-            log,
-        })
+        let source = FrameSource::new(show, "radar-sim", sim.total_frames());
+        Ok(RadarSim { sim, source, log })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        let Some(frame) = self.sim.frame(self.seq) else {
+        let Some(frame) = self.sim.frame(self.source.seq) else {
             return Ok(Poll::Done);
         };
         let frames = self.sim.config().frames;
-        let starts_scenario = self.seq.is_multiple_of(frames);
+        let starts_scenario = self.source.seq.is_multiple_of(frames);
         if self.log && starts_scenario {
-            let position = (self.seq / frames) as usize;
+            let position = (self.source.seq / frames) as usize;
             if let (Some(s), Some(r)) = (
                 self.sim.scenarios().get(position),
                 self.sim.randomization(position),
             ) {
                 let line = format!("radar-sim: scenario {} ({}): {r}", s.index, s.name);
-                match &self.progress {
+                match self.source.bar() {
                     Some(bar) => bar.println(line),
                     None => runtime_sdk::tracing::info!("{line}"),
                 }
             }
         }
-        out.send("cloud", &frame.cloud)?;
-        out.send("truth", &frame.truth)?;
-        self.seq += 1;
-        if let Some(bar) = &self.progress {
-            bar.frame(starts_scenario.then_some(frame.truth.scenario));
-        }
-        Ok(Poll::Ready)
+        self.source
+            .send(out, &frame.cloud, &frame.truth, starts_scenario)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        if let Some(bar) = self.progress.take() {
-            bar.finish(self.seq, self.sim.scenarios().len());
-        }
-        Ok(())
+        self.source.finish(self.sim.scenarios().len())
     }
 }

@@ -10,7 +10,8 @@ use crate::scenario::{self, ObjectKind, Scenario};
 use crate::sensor::{Labelled, Radar, RadarConfig, Reflector, hall_reflectors};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use runtime_sdk::schemas::{Class, GroundTruth, Header, PointCloud, TruthObject};
+use runtime_sdk::schemas::{Class, GroundTruth, PointCloud, TruthObject};
+use runtime_sdk::truth::simulated_frame;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -247,22 +248,15 @@ impl Simulator {
             objects.push(truth);
         }
         let (points, labels) = sr.radar.observe(&scatterers, &sr.reflectors, &mut rng);
-        let header = Header {
+        let (cloud, truth) = simulated_frame(
             seq,
-            stamp_ns: (seq as f64 * 1e9 / c.frame_rate_hz as f64) as u64,
-            frame_id: c.frame_id.clone(),
-        };
-        Frame {
-            cloud: PointCloud {
-                header: header.clone(),
-                points,
-            },
-            truth: GroundTruth {
-                header,
-                scenario: scenario.name.clone(),
-                objects,
-                point_labels: labels,
-            },
-        }
+            c.frame_rate_hz,
+            &c.frame_id,
+            scenario.name.clone(),
+            points,
+            objects,
+            labels,
+        );
+        Frame { cloud, truth }
     }
 }

@@ -3,11 +3,42 @@
 //! object that contributed most points to each cluster.
 
 use crate::join::{insert, trim};
-use schemas::{Class, ClusteredCloud, GroundTruth, Message, Point};
+use schemas::{
+    Class, ClusteredCloud, GroundTruth, Header, Message, Point, PointCloud, TruthObject,
+};
 use std::collections::BTreeMap;
 
 /// Truth id (and dataset label) of clutter, ghosts, floor and anything not an object.
 pub const NOISE: i32 = -1;
+
+/// A simulator's frame `seq` at `rate_hz`: the cloud and its truth under one header, so
+/// every simulator stamps and labels its frames alike.
+pub fn simulated_frame(
+    seq: u64,
+    rate_hz: f32,
+    frame_id: &str,
+    scenario: String,
+    points: Vec<Point>,
+    objects: Vec<TruthObject>,
+    point_labels: Vec<i32>,
+) -> (PointCloud, GroundTruth) {
+    let header = Header {
+        seq,
+        stamp_ns: (seq as f64 * 1e9 / rate_hz as f64) as u64,
+        frame_id: frame_id.to_string(),
+    };
+    let cloud = PointCloud {
+        header: header.clone(),
+        points,
+    };
+    let truth = GroundTruth {
+        header,
+        scenario,
+        objects,
+        point_labels,
+    };
+    (cloud, truth)
+}
 
 /// The three messages of one seq: a per-cluster message (features, vectors, …), the
 /// clusters it describes, and their truth.
