@@ -8,16 +8,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-/// Scenario type: the scenario name up to its first `-` (`human-walk-3` → `human`);
-/// an empty name → `(none)`.
-pub fn scenario_type(name: &str) -> String {
-    let t = name.split('-').next().unwrap_or("");
-    if t.is_empty() {
-        "(none)".into()
-    } else {
-        t.to_string()
-    }
-}
+pub use runtime_sdk::names::scenario_type;
 
 /// Running sums of one group of frames.
 #[derive(Clone, Debug, Default, PartialEq)]

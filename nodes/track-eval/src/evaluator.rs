@@ -10,16 +10,7 @@ use crate::report::Report;
 use runtime_sdk::schemas::{Class, GroundTruth, Tracks};
 use std::collections::BTreeMap;
 
-/// Scenario type: the scenario name up to its first `-` (`human-w1-circle-slow` → `human`,
-/// `multi-03` → `multi`); an empty name → `(none)`. The same rule as `cluster-eval`.
-pub fn scenario_type(name: &str) -> String {
-    let t = name.split('-').next().unwrap_or("");
-    if t.is_empty() {
-        "(none)".into()
-    } else {
-        t.to_string()
-    }
-}
+pub use runtime_sdk::names::scenario_type;
 
 /// What the metrics need from the config.
 #[derive(Clone, Debug, PartialEq)]
