@@ -56,6 +56,20 @@ impl Default for VelodyneConfig {
     }
 }
 
+/// The decoding keys both Velodyne kinds share, documented once.
+const SCAN_DOCS: [(&str, &str); 4] = [
+    ("model", "sensor model: vlp16 (the only one)"),
+    (
+        "return_mode",
+        "strongest, last, dual or any (see README: which packets each accepts)",
+    ),
+    ("min_range", "drop echoes nearer than this (m); >= 0"),
+    (
+        "max_range",
+        "drop echoes farther than this (m); > min_range",
+    ),
+];
+
 pub const VELODYNE_DOCS: &[(&str, &str)] = &[
     (
         "path",
@@ -67,16 +81,10 @@ pub const VELODYNE_DOCS: &[(&str, &str)] = &[
         "port",
         "UDP destination port of the data packets; 1..=65535",
     ),
-    ("model", "sensor model: vlp16 (the only one)"),
-    (
-        "return_mode",
-        "strongest, last, dual or any (see README: which packets each accepts)",
-    ),
-    ("min_range", "drop echoes nearer than this (m); >= 0"),
-    (
-        "max_range",
-        "drop echoes farther than this (m); > min_range",
-    ),
+    SCAN_DOCS[0],
+    SCAN_DOCS[1],
+    SCAN_DOCS[2],
+    SCAN_DOCS[3],
     (
         "emit_partial",
         "also emit the first and last scans, which do not cover a whole revolution",
@@ -226,13 +234,24 @@ impl VelodyneConfig {
     }
 
     pub fn scan_options(&self) -> ScanOptions {
-        ScanOptions {
-            port: self.port,
-            return_mode: self.return_mode,
-            min_range_m: self.min_range as f64,
-            max_range_m: self.max_range as f64,
-            emit_partial: self.emit_partial,
-        }
+        let range = [self.min_range, self.max_range];
+        scan_options(self.port, self.return_mode, range, self.emit_partial)
+    }
+}
+
+/// The decoder's options from the keys both Velodyne kinds share.
+fn scan_options(
+    port: u16,
+    return_mode: ReturnMode,
+    range: [f32; 2],
+    emit_partial: bool,
+) -> ScanOptions {
+    ScanOptions {
+        port,
+        return_mode,
+        min_range_m: range[0] as f64,
+        max_range_m: range[1] as f64,
+        emit_partial,
     }
 }
 
@@ -305,16 +324,10 @@ pub const VELODYNE_UDP_DOCS: &[(&str, &str)] = &[
         "frames",
         "stop after this many clouds (0 = until Ctrl-C or timeout_s)",
     ),
-    ("model", "sensor model: vlp16 (the only one)"),
-    (
-        "return_mode",
-        "strongest, last, dual or any (see README: which packets each accepts)",
-    ),
-    ("min_range", "drop echoes nearer than this (m); >= 0"),
-    (
-        "max_range",
-        "drop echoes farther than this (m); > min_range",
-    ),
+    SCAN_DOCS[0],
+    SCAN_DOCS[1],
+    SCAN_DOCS[2],
+    SCAN_DOCS[3],
     (
         "emit_partial",
         "also emit scans that do not cover a whole revolution (the first, and those cut by a silence or the end)",
@@ -357,13 +370,8 @@ impl VelodyneUdpConfig {
     }
 
     pub fn scan_options(&self) -> ScanOptions {
-        ScanOptions {
-            port: self.port,
-            return_mode: self.return_mode,
-            min_range_m: self.min_range as f64,
-            max_range_m: self.max_range as f64,
-            emit_partial: self.emit_partial,
-        }
+        let range = [self.min_range, self.max_range];
+        scan_options(self.port, self.return_mode, range, self.emit_partial)
     }
 }
 
