@@ -269,31 +269,35 @@ impl<'de> Visitor<'de> for PointsSeed<'_> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<Point>, A::Error> {
         let ctx = self.0;
         let mut points = Vec::new();
-        let mut count = 0usize;
-        loop {
-            // Past the limit, keep only counting (so the warning can say how many) and
-            // let the memory stay bounded.
-            let more = if count < ctx.max_points {
-                match seq.next_element_seed(PointSeed { ctx, index: count })? {
-                    Some(p) => {
-                        points.push(p);
-                        true
-                    }
-                    None => false,
-                }
-            } else {
-                seq.next_element::<IgnoredAny>()?.is_some()
-            };
-            if !more {
-                break;
-            }
-            count += 1;
-        }
+        let count = count_seq(&mut seq, |seq, index| {
+            (index < ctx.max_points)
+                .then(|| seq.next_element_seed(PointSeed { ctx, index }).map(|p| p.map(|p| points.push(p)).is_some()))
+        })?;
         if count > ctx.max_points {
             let msg = format!("frame has {count} points, more than max_points = {}", ctx.max_points);
             return Err(ctx.fail(SkipReason::TooManyPoints, msg));
         }
         Ok(points)
+    }
+}
+
+/// Counts the elements of `seq`: `read(seq, i)` reads element `i` (whether there was one)
+/// until it returns `None`, a limit; past it the rest are only counted, so the error can
+/// say how many while the memory stays bounded.
+fn count_seq<'de, A: SeqAccess<'de>>(
+    seq: &mut A,
+    mut read: impl FnMut(&mut A, usize) -> Option<Result<bool, A::Error>>,
+) -> Result<usize, A::Error> {
+    let mut count = 0usize;
+    loop {
+        let more = match read(seq, count) {
+            Some(more) => more?,
+            None => seq.next_element::<IgnoredAny>()?.is_some(),
+        };
+        if !more {
+            return Ok(count);
+        }
+        count += 1;
     }
 }
 
@@ -319,25 +323,12 @@ impl<'de> Visitor<'de> for PointSeed<'_> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Point, A::Error> {
         let ctx = self.ctx;
         let mut values = [0f32; 5];
-        let mut count = 0usize;
-        loop {
-            let more = if let Some(slot) = values.get_mut(count) {
-                ctx.point.set(Some((self.index, count)));
-                match seq.next_element_seed(ValueSeed { ctx, index: self.index, field: count })? {
-                    Some(v) => {
-                        *slot = v;
-                        true
-                    }
-                    None => false,
-                }
-            } else {
-                seq.next_element::<IgnoredAny>()?.is_some()
-            };
-            if !more {
-                break;
-            }
-            count += 1;
-        }
+        let index = self.index;
+        let count = count_seq(&mut seq, |seq, field| {
+            let slot = values.get_mut(field)?;
+            ctx.point.set(Some((index, field)));
+            Some(seq.next_element_seed(ValueSeed { ctx, index, field }).map(|v| v.map(|v| *slot = v).is_some()))
+        })?;
         ctx.point.set(None);
         if count != 5 {
             let msg = format!("point {} has {count} values, expected 5 (x, y, z, v, power)", self.index);
