@@ -89,6 +89,20 @@ struct Scratch {
 }
 
 impl Scratch {
+    /// Sorts `ids` by the cell keys of their points (left in `keys`): the fields' bit
+    /// offsets, or `None` if the extent does not fit a key.
+    fn sort_ids(&mut self, scaled: &[[f32; 3]], eps: f32) -> Option<[u32; 3]> {
+        let (shift, bits) = layout(scaled, &self.ids, eps, &mut self.keys)?;
+        radix_sort_with(
+            &mut self.keys,
+            &mut self.ids,
+            bits,
+            &mut self.keys_out,
+            &mut self.ids_out,
+        );
+        Some(shift)
+    }
+
     fn bytes(&self) -> usize {
         8 * (self.keys.capacity() + self.keys_out.capacity())
             + 4 * (self.ids.capacity()
@@ -154,29 +168,15 @@ fn run(
         // occupancy ≈ 1 + (sample occupancy − 1) / fraction.
         s.ids.clear();
         s.ids.extend(finite.iter().filter(|&&i| in_sample(i)));
-        let (_, bits) = layout(scaled, &s.ids, eps, &mut s.keys).ok_or(GiveUp::DoesNotFit)?;
-        radix_sort_with(
-            &mut s.keys,
-            &mut s.ids,
-            bits,
-            &mut s.keys_out,
-            &mut s.ids_out,
-        );
+        s.sort_ids(scaled, eps).ok_or(GiveUp::DoesNotFit)?;
         let fraction = s.ids.len() as f64 / finite.len() as f64;
         if s.ids.is_empty() || 1.0 + (occupancy(&s.keys) - 1.0) / fraction >= DENSE_FROM {
             return Err(GiveUp::Dense);
         }
     }
-    let (shift, bits) = layout(scaled, finite, eps, &mut s.keys).ok_or(GiveUp::DoesNotFit)?;
     s.ids.clear();
     s.ids.extend_from_slice(finite);
-    radix_sort_with(
-        &mut s.keys,
-        &mut s.ids,
-        bits,
-        &mut s.keys_out,
-        &mut s.ids_out,
-    );
+    let shift = s.sort_ids(scaled, eps).ok_or(GiveUp::DoesNotFit)?;
     let (keys, ids) = (&s.keys[..], &s.ids[..]);
     let m = ids.len();
     if check_occupancy && m < SAMPLE_FROM && occupancy(keys) >= DENSE_FROM {
