@@ -252,14 +252,22 @@ unsafe extern "C" fn on_input<N: Node>(
     })
 }
 
+/// The sinks of a call, as the ABI passes them.
+type OutPtr = *const OutputSink;
+type ErrPtr = *const ErrorSink;
+
+/// Calls `f` with the node of handle `h` and its output, guarded: what `next` and
+/// `finish` share.
+///
 /// # Safety
 ///
-/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
-/// (pointers valid for the call, a live handle of this kind, one call at a time).
-unsafe extern "C" fn next<N: Node>(
+/// As the [`NodeKindDecl`](crate::abi::NodeKindDecl) calls: `h` a live handle of kind
+/// `N`, `out` and `err` valid for the call, one call at a time.
+unsafe fn with_output<N: Node>(
     h: Handle,
     out: *const OutputSink,
     err: *const ErrorSink,
+    f: impl FnOnce(&mut N, &mut Output<'_>) -> Result<i32, NodeError>,
 ) -> i32 {
     guarded(err, || {
         let inst = unsafe { instance::<N>(h) };
@@ -267,10 +275,7 @@ unsafe extern "C" fn next<N: Node>(
             sink: unsafe { &*out },
             ports: &inst.outputs,
         };
-        Ok(match inst.node.next(&mut output)? {
-            Poll::Ready => STATUS_OK,
-            Poll::Done => STATUS_END,
-        })
+        f(&mut inst.node, &mut output)
     })
 }
 
@@ -278,20 +283,30 @@ unsafe extern "C" fn next<N: Node>(
 ///
 /// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
 /// (pointers valid for the call, a live handle of this kind, one call at a time).
-unsafe extern "C" fn finish<N: Node>(
-    h: Handle,
-    out: *const OutputSink,
-    err: *const ErrorSink,
-) -> i32 {
-    guarded(err, || {
-        let inst = unsafe { instance::<N>(h) };
-        let mut output = Output {
-            sink: unsafe { &*out },
-            ports: &inst.outputs,
-        };
-        inst.node.finish(&mut output)?;
-        Ok(STATUS_OK)
-    })
+unsafe extern "C" fn next<N: Node>(h: Handle, out: OutPtr, err: ErrPtr) -> i32 {
+    // SAFETY: the host's contract, as for this function.
+    unsafe {
+        with_output::<N>(h, out, err, |node, output| {
+            Ok(match node.next(output)? {
+                Poll::Ready => STATUS_OK,
+                Poll::Done => STATUS_END,
+            })
+        })
+    }
+}
+
+/// # Safety
+///
+/// Called by the host under the contract of [`NodeKindDecl`](crate::abi::NodeKindDecl)
+/// (pointers valid for the call, a live handle of this kind, one call at a time).
+unsafe extern "C" fn finish<N: Node>(h: Handle, out: OutPtr, err: ErrPtr) -> i32 {
+    // SAFETY: the host's contract, as for this function.
+    unsafe {
+        with_output::<N>(h, out, err, |node, output| {
+            node.finish(output)?;
+            Ok(STATUS_OK)
+        })
+    }
 }
 
 /// # Safety
