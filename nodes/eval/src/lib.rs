@@ -172,19 +172,8 @@ mod tests {
 
     #[test]
     fn json_report_creates_parent_dirs_and_errors_name_the_path() {
-        let dir = std::env::temp_dir().join(format!("cluster-eval-test-{}", std::process::id()));
-        let path = dir.join("a/b/report.json");
         let report = Evaluator::new(0.8, 0.8, 10).report("x");
-        runtime_sdk::write_json_report("report", &path, &report).unwrap();
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let v = runtime_sdk::testing::written_json_report("cluster-eval", &report);
         assert_eq!(v["rows"][0]["scenario"], "all");
-        // A file where a directory is needed: the error names the path.
-        let blocked = path.join("nested.json");
-        let err = runtime_sdk::write_json_report("report", &blocked, &report)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains(&blocked.display().to_string()), "{err}");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -230,7 +230,7 @@ impl ClearMot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::{frame_xy, one_id_switch_frames};
+    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames};
 
     fn run(gate: f64, frames: &[crate::frame::Frame]) -> ClearMotCounts {
         let mut m = ClearMot::new(gate);
@@ -244,10 +244,7 @@ mod tests {
     fn perfect_track() {
         // One object walking along x, one track exactly on it, 5 frames:
         // FN = FP = IDSW = 0 → MOTA = 1; every distance 0 → MOTP 0; 5/5 matched → MT.
-        let frames: Vec<_> = (0..5)
-            .map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)]))
-            .collect();
-        let c = run(0.5, &frames);
+        let c = run(0.5, &perfect_track_frames());
         assert_eq!(
             (
                 c.truth_objects,

@@ -109,6 +109,14 @@ pub(crate) fn frame_xy(truth: &[(u32, f64, f64)], hyps: &[(u32, f64, f64)]) -> F
     }
 }
 
+/// One object (id 1) walking along x, one track (id 9) exactly on it, 5 frames.
+#[cfg(test)]
+pub(crate) fn perfect_track_frames() -> Vec<Frame> {
+    (0..5)
+        .map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)]))
+        .collect()
+}
+
 /// Two objects, ten frames: A (id 1) at (0, 0), B (id 2) at (10, 0); B followed by
 /// track 20 throughout, A by track 10 in frames 0–3 and track 30 in 4–9, all 0.1 m off
 /// in x (one id switch).

@@ -123,7 +123,7 @@ impl IdAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::{frame_xy, one_id_switch_frames};
+    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames};
 
     fn run(gate: f64, frames: &[Frame]) -> IdCounts {
         let mut acc = IdAccumulator::new(gate);
@@ -136,10 +136,7 @@ mod tests {
     #[test]
     fn perfect_track() {
         // 5 frames, track 9 always on object 1: IDTP 5, IDFP = IDFN = 0 → IDF1 = 1.
-        let frames: Vec<_> = (0..5)
-            .map(|k| frame_xy(&[(1, k as f64, 0.0)], &[(9, k as f64, 0.0)]))
-            .collect();
-        let c = run(0.5, &frames);
+        let c = run(0.5, &perfect_track_frames());
         assert_eq!(
             c,
             IdCounts {

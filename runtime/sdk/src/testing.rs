@@ -247,7 +247,7 @@ impl Drop for Instance {
 /// # Safety
 ///
 /// `ctx` is the `String` of [`error_sink`] and `msg` valid, for the call (the ABI's sink contract).
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
+pub(crate) unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
     // SAFETY: ctx is the `String` of `error_sink`, alive for the call.
     unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
 }
@@ -255,7 +255,7 @@ unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
 /// # Safety
 ///
 /// `ctx` is the outputs `Vec` of [`call`] and `data`/`len` readable, for the call.
-unsafe extern "C" fn collect_output(
+pub(crate) unsafe extern "C" fn collect_output(
     ctx: *mut c_void,
     port: u32,
     data: *const u8,
@@ -312,4 +312,26 @@ pub fn assert_config_documented<N: crate::Node>() {
         .collect();
     assert_eq!(documented.len(), keys.len(), "{documented:?} vs {keys:?}");
     assert!(keys.iter().all(|k| documented.contains(k)), "{keys:?}");
+}
+
+/// Writes `report` with [`crate::write_json_report`] below a fresh temporary folder (the
+/// parent folders must be created), checks that a path under a file fails with an error
+/// naming the key and the path, and returns the JSON as written. For evaluator tests.
+pub fn written_json_report<T: serde::Serialize>(name: &str, report: &T) -> serde_json::Value {
+    let dir = std::env::temp_dir().join(format!("{name}-report-{}", std::process::id()));
+    let path = dir.join("a/b/report.json");
+    crate::write_json_report("report", &path, report).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let value = serde_json::from_str(&text).unwrap();
+    // A file where a folder is needed: the error names the key and the path.
+    let blocked = path.join("nested.json");
+    let err = crate::write_json_report("report", &blocked, report)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("config.report") && err.contains(&blocked.display().to_string()),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    value
 }

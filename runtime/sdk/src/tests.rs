@@ -2,6 +2,7 @@
 
 use crate::abi::*;
 use crate::prelude::*;
+use crate::testing::{collect_error, collect_output};
 use serde::{Deserialize, Serialize};
 use std::ffi::c_void;
 
@@ -70,24 +71,6 @@ fn decl() -> &'static NodeKindDecl {
     assert_eq!(plugin.abi_version, ABI_VERSION);
     assert_eq!(plugin.n_kinds, 1);
     unsafe { &*plugin.kinds }
-}
-
-unsafe extern "C" fn collect_error(ctx: *mut c_void, msg: RtStr) {
-    unsafe { (*(ctx as *mut String)).push_str(msg.as_str()) }
-}
-
-unsafe extern "C" fn collect_output(
-    ctx: *mut c_void,
-    port: u32,
-    data: *const u8,
-    len: usize,
-) -> i32 {
-    let out = unsafe { &mut *(ctx as *mut Vec<(u32, Vec<u8>)>) };
-    out.push((
-        port,
-        unsafe { std::slice::from_raw_parts(data, len) }.to_vec(),
-    ));
-    STATUS_OK
 }
 
 fn create(config: &str) -> Result<Handle, String> {

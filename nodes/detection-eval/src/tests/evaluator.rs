@@ -115,12 +115,8 @@ fn metrics_overall_first_then_per_scenario() {
 
 #[test]
 fn json_report_and_its_error_names_the_key_and_path() {
-    let dir = std::env::temp_dir().join(format!("detection-eval-test-{}", std::process::id()));
-    let path = dir.join("a/report.json");
     let report = Evaluator::new(Settings::default()).report("x");
-    runtime_sdk::write_json_report("report", &path, &report).unwrap();
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let v = runtime_sdk::testing::written_json_report("detection-eval", &report);
     assert_eq!(
         (
             v["rows"][0]["scenario"].as_str(),
@@ -129,13 +125,4 @@ fn json_report_and_its_error_names_the_key_and_path() {
         ),
         (Some("all"), Some("Human"), Some(0))
     );
-    let blocked = path.join("nested.json");
-    let err = runtime_sdk::write_json_report("report", &blocked, &report)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.starts_with("config.report") && err.contains(&blocked.display().to_string()),
-        "{err}"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
