@@ -127,7 +127,7 @@ pub fn reorder_gates(v: &[f32], hidden: usize) -> Vec<f32> {
     [g(0), g(3), g(1), g(2)].concat()
 }
 
-fn dims_type(dims: &[Dimension<'static>]) -> Option<TypeProto<'static>> {
+pub fn dims_type(dims: &[Dimension<'static>]) -> Option<TypeProto<'static>> {
     Some(TypeProto {
         value: Some(TypeValue::Tensor(TensorTypeProto {
             elem_type: DataType::Float,
@@ -264,6 +264,20 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
             ..Default::default()
         })
         .collect();
+    let out_dims = [batch, Dimension::Value(N_CLASSES as i64)];
+    encode_graph(m.kind.name(), node, initializer, &in_dims, &out_dims, meta)
+}
+
+/// The model file of graph `name`: input [`INPUT`] of `in_dims`, output [`OUTPUT`] of
+/// `out_dims` (floats), IR [`IR_VERSION`], opset [`OPSET`]; one writer for every model.
+pub fn encode_graph<'a>(
+    name: &'a str,
+    node: Vec<Node<'a>>,
+    initializer: Vec<TensorProto<'a>>,
+    in_dims: &[Dimension<'static>],
+    out_dims: &[Dimension<'static>],
+    meta: &'a [(String, String)],
+) -> Vec<u8> {
     let model = onnx_rs::Model {
         ir_version: IR_VERSION,
         opset_import: vec![OperatorSetId {
@@ -273,17 +287,17 @@ fn encode(g: &Graph, m: &Model, meta: &[(String, String)]) -> Vec<u8> {
         producer_name: "runtime-train",
         producer_version: env!("CARGO_PKG_VERSION"),
         graph: Some(onnx_rs::ast::Graph {
-            name: m.kind.name(),
+            name,
             node,
             initializer,
             input: vec![ValueInfo {
                 name: INPUT,
-                r#type: dims_type(&in_dims),
+                r#type: dims_type(in_dims),
                 ..Default::default()
             }],
             output: vec![ValueInfo {
                 name: OUTPUT,
-                r#type: dims_type(&[batch, Dimension::Value(N_CLASSES as i64)]),
+                r#type: dims_type(out_dims),
                 ..Default::default()
             }],
             ..Default::default()

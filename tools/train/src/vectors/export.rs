@@ -7,7 +7,7 @@ use onnx_rs::ast::*;
 
 use super::data::CLASSES;
 use super::mlp::{Mlp, N_CLASSES};
-use crate::onnx::{INPUT, IR_VERSION, OPSET, OUTPUT};
+use crate::onnx::{INPUT, OUTPUT, encode_graph};
 
 /// The metadata the `classify-vectors` node checks (`features`, `classes`, `width`,
 /// `vector`) plus the caller's provenance.
@@ -24,24 +24,6 @@ pub fn metadata(width: usize, layout: &str, extra: &[(&str, String)]) -> Vec<(St
     ];
     meta.extend(extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
     meta
-}
-
-fn tensor_type(dims: Vec<Dimension<'static>>) -> Option<TypeProto<'static>> {
-    Some(TypeProto {
-        value: Some(TypeValue::Tensor(TensorTypeProto {
-            elem_type: DataType::Float,
-            shape: Some(TensorShape {
-                dim: dims
-                    .into_iter()
-                    .map(|d| TensorShapeDimension {
-                        value: d,
-                        ..Default::default()
-                    })
-                    .collect(),
-            }),
-        })),
-        ..Default::default()
-    })
 }
 
 pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
@@ -105,41 +87,8 @@ pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
             ..Default::default()
         },
     ];
-    let model = onnx_rs::Model {
-        ir_version: IR_VERSION,
-        opset_import: vec![OperatorSetId {
-            domain: "",
-            version: OPSET,
-        }],
-        producer_name: "runtime-train",
-        producer_version: env!("CARGO_PKG_VERSION"),
-        graph: Some(onnx_rs::ast::Graph {
-            name: "mlp",
-            node,
-            initializer,
-            input: vec![ValueInfo {
-                name: INPUT,
-                r#type: tensor_type(vec![
-                    Dimension::Param("batch"),
-                    Dimension::Value(width as i64),
-                ]),
-                ..Default::default()
-            }],
-            output: vec![ValueInfo {
-                name: OUTPUT,
-                r#type: tensor_type(vec![
-                    Dimension::Param("batch"),
-                    Dimension::Value(N_CLASSES as i64),
-                ]),
-                ..Default::default()
-            }],
-            ..Default::default()
-        }),
-        metadata_props: meta
-            .iter()
-            .map(|(k, v)| StringStringEntry { key: k, value: v })
-            .collect(),
-        ..Default::default()
-    };
-    onnx_rs::encode(&model)
+    let batch = Dimension::Param("batch");
+    let in_dims = [batch.clone(), Dimension::Value(width as i64)];
+    let out_dims = [batch, Dimension::Value(N_CLASSES as i64)];
+    encode_graph("mlp", node, initializer, &in_dims, &out_dims, &meta)
 }
