@@ -17,11 +17,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-/// Keep in sync with `ORT_VERSION` in src/library.rs and the README.
-const ORT_VERSION: &str = "1.31.1";
+/// The version and the library pick the node's lookup uses too.
+#[path = "src/ort_files.rs"]
+mod ort_files;
+use ort_files::{ORT_VERSION, newest_library as find_library};
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=src/ort_files.rs");
     println!("cargo:rerun-if-env-changed=RUNTIME_ORT_DYLIB");
     println!("cargo:rerun-if-env-changed=RUNTIME_NO_ORT_INSTALL");
 
@@ -151,22 +154,6 @@ fn target_base(out_dir: &Path) -> PathBuf {
         .nth(4)
         .map(Path::to_path_buf)
         .unwrap_or_else(|| out_dir.to_path_buf())
-}
-
-fn find_library(capi: &Path) -> Option<PathBuf> {
-    let mut found: Vec<PathBuf> = std::fs::read_dir(capi)
-        .ok()?
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("libonnxruntime.so"))
-        })
-        .filter(|p| p.is_file())
-        .collect();
-    found.sort();
-    found.pop()
 }
 
 fn install(install_dir: &Path) -> Result<(), String> {

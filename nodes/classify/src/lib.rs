@@ -13,6 +13,7 @@ pub mod library;
 pub mod merge;
 pub mod model;
 pub mod models_dir;
+mod ort_files;
 pub mod unknown;
 pub mod vectors;
 

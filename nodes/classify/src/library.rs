@@ -16,13 +16,14 @@
 //! back as an error naming the file. One process holds one ONNX Runtime: every classify
 //! node of a process must resolve to the same file.
 
+use crate::ort_files::newest_library;
 use runtime_sdk::NodeError;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// The ONNX Runtime version `build.rs` installs (keep in sync with build.rs).
-pub const ORT_VERSION: &str = "1.31.1";
+/// The ONNX Runtime version `build.rs` installs.
+pub use crate::ort_files::ORT_VERSION;
 /// The oldest ONNX Runtime minor version `ort` 2.0.0-rc.15 with `api-31` accepts.
 pub const MIN_ORT_MINOR: u32 = 31;
 
@@ -172,19 +173,7 @@ fn find_in(capi: &Path) -> Option<PathBuf> {
     if plain.is_file() {
         return Some(plain);
     }
-    let mut found: Vec<PathBuf> = std::fs::read_dir(capi)
-        .ok()?
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("libonnxruntime.so"))
-                && p.is_file()
-        })
-        .collect();
-    found.sort();
-    found.pop()
+    newest_library(capi)
 }
 
 /// The file this code was loaded from (the plugin `.so`, or the test executable).
