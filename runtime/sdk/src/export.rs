@@ -208,6 +208,10 @@ unsafe extern "C" fn create<N: Node>(config: RtStr, err: *const ErrorSink) -> Ha
     handle
 }
 
+/// The sinks of a call, as the ABI passes them.
+type OutPtr = *const OutputSink;
+type ErrPtr = *const ErrorSink;
+
 unsafe fn instance<'a, N>(h: Handle) -> &'a mut Instance<N> {
     unsafe { &mut *(h as *mut Instance<N>) }
 }
@@ -222,8 +226,8 @@ unsafe extern "C" fn on_input<N: Node>(
     schema: RtStr,
     data: *const u8,
     len: usize,
-    out: *const OutputSink,
-    err: *const ErrorSink,
+    out: OutPtr,
+    err: ErrPtr,
 ) -> i32 {
     guarded(err, || {
         let inst = unsafe { instance::<N>(h) };
@@ -251,10 +255,6 @@ unsafe extern "C" fn on_input<N: Node>(
         Ok(STATUS_OK)
     })
 }
-
-/// The sinks of a call, as the ABI passes them.
-type OutPtr = *const OutputSink;
-type ErrPtr = *const ErrorSink;
 
 /// Calls `f` with the node of handle `h` and its output, guarded: what `next` and
 /// `finish` share.
