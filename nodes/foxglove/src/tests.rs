@@ -50,21 +50,10 @@ fn config_defaults_docs_and_unknown_keys() {
 
 #[test]
 fn bad_bind_and_linger_name_their_key() {
-    for bind in ["0.0.0.0", "192.168.1.20", "::"] {
-        let err = config(&format!(r#"{{"bind": "{bind}"}}"#))
-            .check()
-            .unwrap_err()
-            .0;
-        assert!(
-            err.starts_with("config.bind:") && err.contains("allow_remote: true"),
-            "{err}"
-        );
-        // `new` refuses too, before opening anything.
-        let c = config(&format!(r#"{{"bind": "{bind}", "port": 0}}"#));
-        assert!(Foxglove::new(c).is_err());
-        let c = config(&format!(r#"{{"bind": "{bind}", "allow_remote": true}}"#));
-        assert!(c.check().is_ok());
-    }
+    runtime_sdk::testing::assert_remote_bind_needs_allow_remote(
+        |json| config(json).check(),
+        |json| Foxglove::new(config(json)).is_err(),
+    );
     let err = config(r#"{"bind": "my-laptop"}"#).check().unwrap_err().0;
     assert!(
         err.starts_with("config.bind:") && err.contains("not an IP address"),
@@ -89,15 +78,13 @@ fn bad_bind_and_linger_name_their_key() {
 
 #[test]
 fn port_in_use_is_a_clear_error() {
-    let taken = TcpListener::bind("127.0.0.1:0").unwrap();
-    let port = taken.local_addr().unwrap().port();
-    let err = Foxglove::new(FoxgloveConfig {
-        port,
-        ..Default::default()
-    })
-    .err()
-    .expect("port is taken")
-    .0;
+    let (port, err) = runtime_sdk::testing::taken_port_error(|port| {
+        Foxglove::new(FoxgloveConfig {
+            port,
+            ..Default::default()
+        })
+        .map(drop)
+    });
     assert!(
         err.starts_with(&format!(
             "config.port: port {port} on 127.0.0.1 is already in use"

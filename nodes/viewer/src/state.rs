@@ -275,11 +275,7 @@ mod tests {
 
     fn frame(seq: u64, tracks: &[(u32, f32)]) -> Tracks {
         Tracks {
-            header: Header {
-                seq,
-                stamp_ns: seq * 50_000_000,
-                frame_id: "radar".into(),
-            },
+            header: crate::tests::header(seq),
             tracks: tracks
                 .iter()
                 .map(|&(id, x)| Track {

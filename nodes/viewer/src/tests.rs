@@ -16,13 +16,18 @@ fn start(json: &str) -> Viewer {
     Viewer::new(c).expect("viewer starts on port 0")
 }
 
+/// The header of frame `seq` of a 20 Hz radar (also for the state tests).
+pub(crate) fn header(seq: u64) -> Header {
+    Header {
+        seq,
+        stamp_ns: seq * 50_000_000,
+        frame_id: "radar".into(),
+    }
+}
+
 fn frame(seq: u64, tracks: &[(u32, Class, TrackState, f32, f32)]) -> Tracks {
     Tracks {
-        header: Header {
-            seq,
-            stamp_ns: seq * 50_000_000,
-            frame_id: "radar".into(),
-        },
+        header: header(seq),
         tracks: tracks
             .iter()
             .map(|&(id, class, state, x, y)| Track {
@@ -116,23 +121,10 @@ fn config_defaults_docs_and_unknown_keys() {
 
 #[test]
 fn non_loopback_bind_is_refused_unless_allow_remote() {
-    for bind in ["0.0.0.0", "192.168.1.20", "::"] {
-        let err = config(&format!(r#"{{"bind": "{bind}"}}"#))
-            .check()
-            .unwrap_err()
-            .0;
-        assert!(
-            err.starts_with("config.bind:") && err.contains("allow_remote: true"),
-            "{err}"
-        );
-        // `new` refuses too, before opening anything.
-        assert!(Viewer::new(config(&format!(r#"{{"bind": "{bind}", "port": 0}}"#))).is_err());
-        assert!(
-            config(&format!(r#"{{"bind": "{bind}", "allow_remote": true}}"#))
-                .check()
-                .is_ok()
-        );
-    }
+    runtime_sdk::testing::assert_remote_bind_needs_allow_remote(
+        |json| config(json).check(),
+        |json| Viewer::new(config(json)).is_err(),
+    );
     for bind in ["127.0.0.1", "127.0.0.2", "::1", "localhost"] {
         assert!(
             config(&format!(r#"{{"bind": "{bind}"}}"#)).check().is_ok(),
@@ -354,15 +346,13 @@ fn slow_clients_do_not_block_the_node() {
 
 #[test]
 fn port_in_use_is_a_clear_error() {
-    let taken = TcpListener::bind("127.0.0.1:0").unwrap();
-    let port = taken.local_addr().unwrap().port();
-    let err = Viewer::new(ViewerConfig {
-        port,
-        ..Default::default()
-    })
-    .err()
-    .expect("port is taken")
-    .0;
+    let (port, err) = runtime_sdk::testing::taken_port_error(|port| {
+        Viewer::new(ViewerConfig {
+            port,
+            ..Default::default()
+        })
+        .map(drop)
+    });
     assert!(
         err.starts_with("config.port:")
             && err.contains(&format!("port {port}"))

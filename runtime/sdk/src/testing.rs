@@ -335,3 +335,33 @@ pub fn written_json_report<T: serde::Serialize>(name: &str, report: &T) -> serde
     std::fs::remove_dir_all(&dir).unwrap();
     value
 }
+
+/// Asserts a listening node's `bind` rule ([`crate::listen`]): each non-loopback address
+/// is refused, naming `allow_remote`, by `check` and by `create` (before opening
+/// anything), and passes `check` with `allow_remote: true`. Both take the config JSON.
+pub fn assert_remote_bind_needs_allow_remote(
+    check: impl Fn(&str) -> Result<(), crate::NodeError>,
+    create_fails: impl Fn(&str) -> bool,
+) {
+    for bind in ["0.0.0.0", "192.168.1.20", "::"] {
+        let err = check(&format!(r#"{{"bind": "{bind}"}}"#)).unwrap_err().0;
+        assert!(
+            err.starts_with("config.bind:") && err.contains("allow_remote: true"),
+            "{err}"
+        );
+        assert!(
+            create_fails(&format!(r#"{{"bind": "{bind}", "port": 0}}"#)),
+            "{bind}"
+        );
+        let allowed = format!(r#"{{"bind": "{bind}", "allow_remote": true}}"#);
+        assert!(check(&allowed).is_ok(), "{allowed}");
+    }
+}
+
+/// The error of `create` on a port another socket holds (on 127.0.0.1): the port and the
+/// message, for the caller's own wording checks. Panics if `create` succeeds.
+pub fn taken_port_error(create: impl FnOnce(u16) -> Result<(), crate::NodeError>) -> (u16, String) {
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = taken.local_addr().unwrap().port();
+    (port, create(port).expect_err("port is taken").0)
+}
