@@ -284,36 +284,23 @@ mod generate {
 
     /// A file written by pcd-rs in `kind`, 20 points.
     fn pcd_written(kind: pcd_rs::DataKind) -> Vec<u8> {
-        use pcd_rs::{DynRecord, DynWriter, Field, Schema, ValueKind, WriterInit};
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("w.pcd");
-        let schema = [
+        use pcd_rs::{Field, ValueKind};
+        let schema = vec![
             ("x", ValueKind::F32, 1),
             ("y", ValueKind::F32, 1),
             ("z", ValueKind::F32, 1),
         ];
-        let mut writer: DynWriter<_> = WriterInit {
-            width: 20,
-            height: 1,
-            viewpoint: Default::default(),
-            data_kind: kind,
-            schema: Some(Schema::from_iter(schema)),
-            version: None,
-        }
-        .create(&path)
-        .unwrap();
-        for i in 0..20 {
-            let v = i as f32;
-            writer
-                .push(&DynRecord(vec![
+        let rows = (0..20)
+            .map(|i| {
+                let v = i as f32;
+                vec![
                     Field::F32(vec![v]),
                     Field::F32(vec![-v]),
                     Field::F32(vec![0.5]),
-                ]))
-                .unwrap();
-        }
-        writer.finish().unwrap();
-        std::fs::read(&path).unwrap()
+                ]
+            })
+            .collect();
+        crate::pcd_source::tests::pcd_file(kind, schema, rows)
     }
 
     /// The header's end in a written file (where binary data starts).

@@ -209,4 +209,4 @@ fn read_points(bytes: &[u8], name: &str, facts: &HeaderFacts) -> Result<PcdFrame
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

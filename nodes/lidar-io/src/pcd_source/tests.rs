@@ -37,20 +37,17 @@ fn ascii_points_with_intensity_and_nan_points_dropped() {
     assert_eq!(frame.dropped_non_finite, 1);
 }
 
-/// The crate's own writer, for the binary encodings.
-fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
+/// A file written by pcd-rs (the crate's own writer, for the binary encodings) in
+/// `kind`: one record per row, one line high.
+pub(crate) fn pcd_file(
+    kind: DataKind,
+    schema: Vec<(&str, ValueKind, u64)>,
+    rows: Vec<Vec<Field>>,
+) -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("w.pcd");
-    let mut schema = vec![
-        ("x", ValueKind::F32, 1),
-        ("y", ValueKind::F32, 1),
-        ("z", ValueKind::F64, 1),
-    ];
-    if with_intensity {
-        schema.push(("intensity", ValueKind::F32, 1));
-    }
     let mut writer: DynWriter<_> = WriterInit {
-        width: 300,
+        width: rows.len() as u64,
         height: 1,
         viewpoint: Default::default(),
         data_kind: kind,
@@ -59,19 +56,37 @@ fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
     }
     .create(&path)
     .unwrap();
-    for i in 0..300 {
-        let mut fields = vec![
-            Field::F32(vec![i as f32]),
-            Field::F32(vec![-(i as f32)]),
-            Field::F64(vec![0.5]),
-        ];
-        if with_intensity {
-            fields.push(Field::F32(vec![(i % 7) as f32]));
-        }
+    for fields in rows {
         writer.push(&DynRecord(fields)).unwrap();
     }
     writer.finish().unwrap();
     std::fs::read(&path).unwrap()
+}
+
+/// 300 points: x = i, y = −i, z = 0.5 (as f64), intensity i mod 7 if `with_intensity`.
+fn written(kind: DataKind, with_intensity: bool) -> Vec<u8> {
+    let mut schema = vec![
+        ("x", ValueKind::F32, 1),
+        ("y", ValueKind::F32, 1),
+        ("z", ValueKind::F64, 1),
+    ];
+    if with_intensity {
+        schema.push(("intensity", ValueKind::F32, 1));
+    }
+    let rows = (0..300)
+        .map(|i| {
+            let mut fields = vec![
+                Field::F32(vec![i as f32]),
+                Field::F32(vec![-(i as f32)]),
+                Field::F64(vec![0.5]),
+            ];
+            if with_intensity {
+                fields.push(Field::F32(vec![(i % 7) as f32]));
+            }
+            fields
+        })
+        .collect();
+    pcd_file(kind, schema, rows)
 }
 
 #[test]
