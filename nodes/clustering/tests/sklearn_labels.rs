@@ -76,6 +76,21 @@ struct Case {
     params: DbscanParams,
 }
 
+impl Case {
+    fn new(name: String, points: Vec<[f32; 3]>, eps: f32, min_pts: usize, z_scale: f32) -> Case {
+        let params = DbscanParams {
+            eps,
+            min_pts,
+            z_scale,
+        };
+        Case {
+            name,
+            points,
+            params,
+        }
+    }
+}
+
 /// A scene with duplicates: about 10 % of the points replaced by copies of other points,
 /// and 12 copies of one point at the end; on the scenes grid.
 fn points(n: usize, seed: u64) -> Vec<[f32; 3]> {
@@ -147,15 +162,7 @@ fn cases() -> Vec<Case> {
                 let unit = f64::from(GRID * z_scale.min(1.0)).powi(2);
                 assert_thresholds_agree(eps, unit);
                 let name = format!("s{seed}-n{n}-eps{eps}-m{min_pts}-z{z_scale}");
-                cases.push(Case {
-                    name,
-                    points: points.clone(),
-                    params: DbscanParams {
-                        eps,
-                        min_pts,
-                        z_scale,
-                    },
-                });
+                cases.push(Case::new(name, points.clone(), eps, min_pts, z_scale));
             }
         }
     }
@@ -166,29 +173,13 @@ fn cases() -> Vec<Case> {
     for (name, points) in [("scene20k", points(20_000, 4)), ("blobs20k", blobs)] {
         for (eps, min_pts) in [(0.2f32, 4), (0.25, 3)] {
             let name = format!("{name}-eps{eps}-m{min_pts}");
-            cases.push(Case {
-                name,
-                points: points.clone(),
-                params: DbscanParams {
-                    eps,
-                    min_pts,
-                    z_scale: 1.0,
-                },
-            });
+            cases.push(Case::new(name, points.clone(), eps, min_pts, 1.0));
         }
     }
     for seed in [1u64, 2] {
         for (eps, min_pts) in [(0.25f32, 5), (0.25, 7)] {
             let name = format!("lattice-s{seed}-eps{eps}-m{min_pts}");
-            cases.push(Case {
-                name,
-                points: lattice(seed),
-                params: DbscanParams {
-                    eps,
-                    min_pts,
-                    z_scale: 1.0,
-                },
-            });
+            cases.push(Case::new(name, lattice(seed), eps, min_pts, 1.0));
         }
     }
     cases

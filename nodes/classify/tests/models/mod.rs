@@ -61,6 +61,28 @@ pub struct Linear<'a> {
     pub metadata: Vec<(&'a str, String)>,
 }
 
+/// A one-input node `op` with attribute `axis = 1` (Flatten, Softmax).
+fn on_axis_1(
+    op: OpType<'static>,
+    input: &'static str,
+    output: &'static str,
+    name: &'static str,
+) -> Node<'static> {
+    Node {
+        op_type: op,
+        input: vec![input],
+        output: vec![output],
+        name,
+        attribute: vec![Attribute {
+            name: "axis",
+            r#type: AttributeType::Int,
+            i: 1,
+            ..Default::default()
+        }],
+        ..Default::default()
+    }
+}
+
 impl Linear<'_> {
     pub fn encode(&self) -> Vec<u8> {
         let inputs = self.seq.unwrap_or(1) * self.width;
@@ -86,19 +108,7 @@ impl Linear<'_> {
         input_dims.push(dim(Dimension::Value(self.width as i64)));
         let mut nodes = Vec::new();
         let gemm_in = if self.seq.is_some() {
-            nodes.push(Node {
-                op_type: OpType::Flatten,
-                input: vec!["features"],
-                output: vec!["flat"],
-                name: "flatten",
-                attribute: vec![Attribute {
-                    name: "axis",
-                    r#type: AttributeType::Int,
-                    i: 1,
-                    ..Default::default()
-                }],
-                ..Default::default()
-            });
+            nodes.push(on_axis_1(OpType::Flatten, "features", "flat", "flatten"));
             "flat"
         } else {
             "features"
@@ -112,19 +122,7 @@ impl Linear<'_> {
             ..Default::default()
         });
         if self.softmax {
-            nodes.push(Node {
-                op_type: OpType::Softmax,
-                input: vec!["logits"],
-                output: vec!["scores"],
-                name: "softmax",
-                attribute: vec![Attribute {
-                    name: "axis",
-                    r#type: AttributeType::Int,
-                    i: 1,
-                    ..Default::default()
-                }],
-                ..Default::default()
-            });
+            nodes.push(on_axis_1(OpType::Softmax, "logits", "scores", "softmax"));
         }
         let model = Model {
             ir_version: 8,
