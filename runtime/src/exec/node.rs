@@ -371,8 +371,8 @@ pub(super) fn undecodable(schema: &str, payload: &[u8]) -> Option<String> {
 /// Between polls the thread spins when every node thread of this process can have a core
 /// of its own, and yields its core when there are more (`crowded`): there a spinning
 /// waiter holds the core its producer needs. Measured on 2 cores: the indoor graph (11
-/// node threads, 72,000 frames at `--speed max`) took 13.0 s of CPU spinning and 9.3 s
-/// yielding; `runtime bench`'s two-thread hop moves 2.4 MB messages at 3,854 msg/s
+/// node threads, 72,000 frames at `--speed max`) took 11.5–12.2 s of user CPU spinning and
+/// 8.5–9.8 s yielding; `runtime bench`'s two-thread hop moves 2.4 MB messages at 3,854 msg/s
 /// spinning and 2,702 yielding (README Performance).
 pub(super) fn wait_ready<'a>(
     select: &mut Select<'a>,
