@@ -84,18 +84,29 @@ fn create(config: &str) -> Result<Handle, String> {
 }
 
 fn feed(h: Handle, cloud: &PointCloud) -> (i32, String, Vec<(u32, Vec<u8>)>) {
-    let bytes = schemas::encode(cloud).unwrap();
-    let mut err = String::new();
     let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
-    };
-    let out = OutputSink {
-        ctx: &mut outputs as *mut _ as *mut c_void,
+    let out = collecting_sink(&mut outputs);
+    let (status, err) = feed_into(h, cloud, &out);
+    (status, err, outputs)
+}
+
+/// A sink that keeps every output (port, bytes), without zero-copy.
+fn collecting_sink(outputs: &mut Vec<(u32, Vec<u8>)>) -> OutputSink {
+    OutputSink {
+        ctx: outputs as *mut _ as *mut c_void,
         emit: collect_output,
         reserve: None,
         commit: None,
+    }
+}
+
+/// `cloud` into input 0 of `h`, its outputs to `out`: the status and the error text.
+fn feed_into(h: Handle, cloud: &PointCloud, out: &OutputSink) -> (i32, String) {
+    let bytes = schemas::encode(cloud).unwrap();
+    let mut err = String::new();
+    let sink = ErrorSink {
+        ctx: &mut err as *mut String as *mut c_void,
+        write: collect_error,
     };
     let status = unsafe {
         (decl().on_input)(
@@ -104,11 +115,11 @@ fn feed(h: Handle, cloud: &PointCloud) -> (i32, String, Vec<(u32, Vec<u8>)>) {
             RtStr::new("PointCloud"),
             bytes.as_ptr(),
             bytes.len(),
-            &out,
+            out,
             &sink,
         )
     };
-    (status, err, outputs)
+    (status, err)
 }
 
 #[test]
@@ -187,12 +198,7 @@ fn a_payload_of_another_schema_is_an_error() {
         write: collect_error,
     };
     let mut outputs: Vec<(u32, Vec<u8>)> = Vec::new();
-    let out = OutputSink {
-        ctx: &mut outputs as *mut _ as *mut c_void,
-        emit: collect_output,
-        reserve: None,
-        commit: None,
-    };
+    let out = collecting_sink(&mut outputs);
     let status =
         unsafe { (decl().on_input)(h, 0, RtStr::new("Tracks"), [0u8].as_ptr(), 1, &out, &sink) };
     assert_eq!(status, STATUS_ERROR);
@@ -299,15 +305,9 @@ unsafe extern "C" fn zc_commit(ctx: *mut c_void, port: u32) -> i32 {
 }
 
 fn feed_zero_copy(h: Handle, cloud: &PointCloud, offer: bool) -> (i32, String, ZeroCopySink) {
-    let bytes = schemas::encode(cloud).unwrap();
-    let mut err = String::new();
     let mut state = ZeroCopySink {
         offer,
         ..ZeroCopySink::default()
-    };
-    let sink = ErrorSink {
-        ctx: &mut err as *mut String as *mut c_void,
-        write: collect_error,
     };
     let out = OutputSink {
         ctx: &mut state as *mut _ as *mut c_void,
@@ -315,17 +315,7 @@ fn feed_zero_copy(h: Handle, cloud: &PointCloud, offer: bool) -> (i32, String, Z
         reserve: Some(zc_reserve),
         commit: Some(zc_commit),
     };
-    let status = unsafe {
-        (decl().on_input)(
-            h,
-            0,
-            RtStr::new("PointCloud"),
-            bytes.as_ptr(),
-            bytes.len(),
-            &out,
-            &sink,
-        )
-    };
+    let (status, err) = feed_into(h, cloud, &out);
     (status, err, state)
 }
 
