@@ -160,7 +160,7 @@ fn abi_version_mismatch_prints_both_versions() {
     );
     assert!(
         text.contains(
-            "was built for node ABI version 999, but this runtime loads ABI versions 1–2"
+            "was built for node ABI version 999, but this runtime loads ABI versions 1–3"
         ),
         "{text}"
     );
