@@ -55,7 +55,10 @@ impl<F: FnMut(u32, &[u8]) -> bool> Emit for F {
 /// The host's handler for a node's outputs, as the entry points take it.
 pub type EmitFn<'a> = dyn Emit + 'a;
 
-fn emitter<'a>(ctx: *mut c_void) -> &'a mut EmitFn<'a> {
+/// # Safety
+/// `ctx` is the `OutputSink::ctx` that `Instance::call` built: a live `&mut &mut EmitFn`
+/// for the duration of the entry point call the trampolines run in.
+unsafe fn emitter<'a>(ctx: *mut c_void) -> &'a mut EmitFn<'a> {
     unsafe { &mut **(ctx as *mut &mut EmitFn<'_>) }
 }
 
@@ -65,7 +68,7 @@ unsafe extern "C" fn emit_trampoline(
     data: *const u8,
     len: usize,
 ) -> i32 {
-    let emit = emitter(ctx);
+    let emit = unsafe { emitter(ctx) };
     let bytes = if len == 0 {
         &[][..]
     } else {
@@ -79,7 +82,7 @@ unsafe extern "C" fn emit_trampoline(
 }
 
 unsafe extern "C" fn reserve_trampoline(ctx: *mut c_void, port: u32, len: usize) -> *mut u8 {
-    let emit = emitter(ctx);
+    let emit = unsafe { emitter(ctx) };
     catch_unwind(AssertUnwindSafe(|| emit.reserve(port, len)))
         .ok()
         .flatten()
@@ -87,7 +90,7 @@ unsafe extern "C" fn reserve_trampoline(ctx: *mut c_void, port: u32, len: usize)
 }
 
 unsafe extern "C" fn commit_trampoline(ctx: *mut c_void, port: u32) -> i32 {
-    let emit = emitter(ctx);
+    let emit = unsafe { emitter(ctx) };
     match catch_unwind(AssertUnwindSafe(|| emit.commit(port))) {
         Ok(true) => abi::STATUS_OK,
         _ => abi::STATUS_ERROR,
