@@ -90,6 +90,32 @@ fn newest(path: &Path) -> Option<SystemTime> {
         .max()
 }
 
+/// The prerequisites of a cargo dep-info file (`target: a.rs b\ c.rs …`, spaces in
+/// paths escaped with `\`); None when it cannot be read.
+fn dep_info(path: &Path) -> Option<Vec<PathBuf>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let first = text.lines().next()?;
+    let (_, deps) = first.split_once(": ")?;
+    let mut files = Vec::new();
+    let mut current = String::new();
+    let mut chars = deps.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' => current.extend(chars.next()),
+            ' ' => {
+                if !current.is_empty() {
+                    files.push(PathBuf::from(std::mem::take(&mut current)));
+                }
+            }
+            c => current.push(c),
+        }
+    }
+    if !current.is_empty() {
+        files.push(PathBuf::from(current));
+    }
+    Some(files)
+}
+
 impl Workspace {
     pub fn library(&self, krate: &NodeCrate) -> PathBuf {
         let file = format!(
@@ -103,9 +129,27 @@ impl Workspace {
 
     /// Why `krate` needs building, if it does.
     fn stale(&self, krate: &NodeCrate) -> Option<&'static str> {
-        let Some(built) = newest(&self.library(krate)) else {
+        let library = self.library(krate);
+        let Some(built) = newest(&library) else {
             return Some("not built yet");
         };
+        // cargo's own list of the files the library was compiled from (`<lib>.d` beside
+        // it): a file compiled only in tests (`#[cfg(test)] mod tests;`) is not on it, so
+        // editing a test does not make the library look stale (which rebuilt nine crates
+        // with `-p` feature unification, 70 s, after a pull that touched an SDK test).
+        if let Some(files) = dep_info(&library.with_extension("d")) {
+            let manifest_and_models = [krate.dir.join("Cargo.toml"), krate.dir.join("models")];
+            let mut newest_source = None;
+            for f in files.iter().chain(&manifest_and_models) {
+                match newest(f) {
+                    Some(t) => newest_source = newest_source.max(Some(t)),
+                    // A listed source that is gone (renamed, deleted): cargo will rebuild.
+                    None if files.contains(f) => return Some("its sources changed"),
+                    None => {}
+                }
+            }
+            return (newest_source? > built).then_some("its sources changed");
+        }
         // What cargo rebuilds the library for: sources and manifests of the crate and of
         // the two crates every node depends on (not READMEs, which cargo ignores), and the
         // files a node ships beside its library (`models/`, copied by its build script).
@@ -193,4 +237,32 @@ pub fn run_build_step(node: &str, command: &str, dir: &Path, file: &Path) -> Res
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod dep_info_tests {
+    use super::*;
+
+    #[test]
+    fn dep_info_lists_the_prerequisites_with_escaped_spaces() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path().join("libnode_x.d");
+        std::fs::write(
+            &d,
+            "/t/libnode_x.rlib: /w/nodes/x/src/lib.rs /w/my\\ dir/a.rs /w/sdk/src/node.rs\n\n/w/nodes/x/src/lib.rs:\n",
+        )
+        .unwrap();
+        let files = dep_info(&d).unwrap();
+        assert_eq!(
+            files,
+            [
+                PathBuf::from("/w/nodes/x/src/lib.rs"),
+                PathBuf::from("/w/my dir/a.rs"),
+                PathBuf::from("/w/sdk/src/node.rs")
+            ]
+        );
+        assert!(dep_info(&dir.path().join("missing.d")).is_none());
+        std::fs::write(&d, "no colon here").unwrap();
+        assert!(dep_info(&d).is_none());
+    }
 }
