@@ -138,15 +138,16 @@ impl Workspace {
         // editing a test does not make the library look stale (which rebuilt nine crates
         // with `-p` feature unification, 70 s, after a pull that touched an SDK test).
         if let Some(files) = dep_info(&library.with_extension("d")) {
-            let manifest_and_models = [krate.dir.join("Cargo.toml"), krate.dir.join("models")];
             let mut newest_source = None;
-            for f in files.iter().chain(&manifest_and_models) {
+            for f in &files {
                 match newest(f) {
                     Some(t) => newest_source = newest_source.max(Some(t)),
                     // A listed source that is gone (renamed, deleted): cargo will rebuild.
-                    None if files.contains(f) => return Some("its sources changed"),
-                    None => {}
+                    None => return Some("its sources changed"),
                 }
+            }
+            for f in [krate.dir.join("Cargo.toml"), krate.dir.join("models")] {
+                newest_source = newest_source.max(newest(&f));
             }
             return (newest_source? > built).then_some("its sources changed");
         }

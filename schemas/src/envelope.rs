@@ -50,8 +50,8 @@ pub fn write_data(buf: &mut [u8], schema: &str, version: u32, payload: &[u8]) {
 
 /// Write a data message's envelope into the start of `buf` (exactly [`data_len`] bytes
 /// for a `payload_len`-byte payload) and return the payload part, for a sender that
-/// encodes the payload in place (zero-copy); the send time is left 0 until
-/// [`stamp_sent`].
+/// encodes the payload in place (zero-copy); the send-time bytes are left as they are
+/// (a reused shared-memory buffer holds an old stamp) until [`stamp_sent`].
 pub fn data_head<'a>(
     buf: &'a mut [u8],
     schema: &str,

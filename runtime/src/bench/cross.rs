@@ -268,14 +268,13 @@ fn publish_paced(
                 Duration::from_micros(50).min(due.saturating_duration_since(Instant::now())),
             );
         }
-        // Like a node's output: stamped, written into a fresh buffer, then put (the
-        // runtime's envelope takes its send time before copying the payload, too).
+        // Like a node's output: a copying sender is stamped before the payload is copied
+        // into the buffer (as the runtime's `emit`), a zero-copy one after it is written
+        // (as the runtime's `commit`).
         let stamp = |buf: &mut [u8]| {
-            let mut sent = schemas::envelope::now_ns();
+            let before = (!in_place).then(schemas::envelope::now_ns);
             buf.copy_from_slice(&template);
-            if in_place {
-                sent = schemas::envelope::now_ns();
-            }
+            let sent = before.unwrap_or_else(schemas::envelope::now_ns);
             buf[..8].copy_from_slice(&sent.to_le_bytes());
         };
         let message = match pool.and_then(|p| p.message(template.len(), stamp)) {

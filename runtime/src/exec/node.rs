@@ -117,20 +117,12 @@ impl NodeCtx {
         }
         let out = &self.outputs[port as usize];
         let t0 = Instant::now();
-        if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
-            self.collect_metrics(&buf[envelope::data_len(&out.schema, 0)..]);
-        }
+        self.collect_metrics(out, &buf[envelope::data_len(&out.schema, 0)..]);
         envelope::stamp_sent(&mut buf[..]);
-        let ok = out
-            .publisher
-            .put(zenoh::bytes::ZBytes::from(buf))
-            .wait()
-            .is_ok();
+        let ok = self.publish(out, buf.into(), t0);
         if ok {
-            self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
             self.zero_copy_sent.set(self.zero_copy_sent.get() + 1);
         }
-        self.emit_time.set(self.emit_time.get() + t0.elapsed());
         ok
     }
 
@@ -139,22 +131,23 @@ impl NodeCtx {
             return false;
         };
         let t0 = Instant::now();
-        if out.schema == <schemas::Metrics as schemas::Message>::SCHEMA.name {
-            self.collect_metrics(data);
-        }
-        let in_shm = out.shm.as_ref().and_then(|pool| {
-            pool.message(envelope::data_len(&out.schema, data.len()), |buf| {
-                envelope::write_data(buf, &out.schema, out.version, data)
+        self.collect_metrics(out, data);
+        let message = out
+            .shm
+            .as_ref()
+            .and_then(|pool| {
+                pool.message(envelope::data_len(&out.schema, data.len()), |buf| {
+                    envelope::write_data(buf, &out.schema, out.version, data)
+                })
             })
-        });
-        let ok = match in_shm {
-            Some(message) => out.publisher.put(message).wait().is_ok(),
-            None => out
-                .publisher
-                .put(envelope::data(&out.schema, out.version, data))
-                .wait()
-                .is_ok(),
-        };
+            .unwrap_or_else(|| envelope::data(&out.schema, out.version, data).into());
+        self.publish(out, message, t0)
+    }
+
+    /// Put one message on `out`, counted; the time since `t0` was spent publishing, not
+    /// in the node.
+    fn publish(&self, out: &OutputPort, message: zenoh::bytes::ZBytes, t0: Instant) -> bool {
+        let ok = out.publisher.put(message).wait().is_ok();
         if ok {
             self.stats.msgs_out.fetch_add(1, Ordering::Relaxed);
         }
@@ -165,7 +158,10 @@ impl NodeCtx {
     /// Keep a copy of a node's figures for the end-of-run comparison (they also go out on
     /// the link as usual). The SDK has already checked the schema, so a decode error
     /// means a foreign encoder: warn, and the comparison will lack this node's figures.
-    pub(super) fn collect_metrics(&self, data: &[u8]) {
+    pub(super) fn collect_metrics(&self, out: &OutputPort, data: &[u8]) {
+        if out.schema != <schemas::Metrics as schemas::Message>::SCHEMA.name {
+            return;
+        }
         match schemas::decode::<schemas::Metrics>(data) {
             Ok(m) => self
                 .control
