@@ -21,6 +21,24 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 
+/// How often a finished process repeats its nodes' end of stream while it lingers.
+pub const EOS_REPEAT: Duration = Duration::from_millis(250);
+
+/// One more end of stream on each key. `Drop` congestion control: a repeat must never hold
+/// the lingering process on a stalled link (the first one, a node's own, was `Block`).
+fn repeat_end_of_stream(session: &zenoh::Session, outputs: &[String]) {
+    for key in outputs {
+        let put = session
+            .put(key.as_str(), crate::envelope::end_of_stream())
+            .congestion_control(zenoh::qos::CongestionControl::Drop)
+            .express(true)
+            .wait();
+        if let Err(e) = put {
+            tracing::debug!("cannot repeat the end of stream on `{key}`: {e}");
+        }
+    }
+}
+
 /// A node on another host that a local node is linked to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Peer {
@@ -468,13 +486,21 @@ impl Presence {
 
     /// After the local nodes finished: wait (bounded) until the remote consumers of their
     /// outputs have finished too, so that closing the session cannot cut off the last
-    /// messages or the end of stream still on their way.
-    pub fn linger(&self, placement: &Placement) {
+    /// messages or the end of stream still on their way. Meanwhile the end of stream is
+    /// repeated on `outputs` (our nodes' keys) every [`EOS_REPEAT`]: through a TLS router
+    /// one was seen lost while the data before it and our token's removal got through
+    /// (deploy/README.md, "Known problems"); receivers take the first one only.
+    pub fn linger(&self, placement: &Placement, session: &zenoh::Session, outputs: &[String]) {
         let deadline = Instant::now() + placement.timeout;
         let downs: Vec<&Peer> = placement.peers.iter().filter(|p| !p.upstream).collect();
+        let mut repeat_at = Instant::now() + EOS_REPEAT;
         while Instant::now() < deadline {
             if !downs.iter().any(|p| self.alive(&p.node)) {
                 return;
+            }
+            if Instant::now() >= repeat_at {
+                repeat_end_of_stream(session, outputs);
+                repeat_at = Instant::now() + EOS_REPEAT;
             }
             std::thread::sleep(Duration::from_millis(20));
         }
@@ -488,5 +514,59 @@ impl Presence {
             left.join(", "),
             placement.timeout.as_secs_f64()
         );
+    }
+}
+
+#[cfg(test)]
+mod linger_tests {
+    use super::*;
+
+    #[test]
+    fn a_lingering_process_repeats_its_end_of_stream_until_its_consumer_is_gone() {
+        let session = crate::transport::open(&crate::graph::ZenohSpec::default()).unwrap();
+        let placement = Placement {
+            prefix: "linger/t".into(),
+            wiring: "w".into(),
+            peers: vec![Peer {
+                node: "sink".into(),
+                host: "host `b`".into(),
+                upstream: false,
+            }],
+            timeout: Duration::from_secs(10),
+            local: ["source".to_string()].into(),
+            process: "1-1-me".into(),
+            host: "host `a`".into(),
+        };
+        let presence = Presence::watch(&session, &placement).unwrap();
+        let consumer = session
+            .liveliness()
+            .declare_token("linger/t/sink/w/2-2-other")
+            .wait()
+            .unwrap();
+        let got = Arc::new(Mutex::new(0usize));
+        let g = got.clone();
+        let _sub = session
+            .declare_subscriber("linger/t/source/out")
+            .callback(move |s: zenoh::sample::Sample| {
+                if let Ok(crate::envelope::Envelope::EndOfStream) =
+                    crate::envelope::decode(&s.payload().to_bytes())
+                {
+                    *g.lock().unwrap() += 1;
+                }
+            })
+            .wait()
+            .unwrap();
+        let started = Instant::now();
+        std::thread::scope(|scope| {
+            scope.spawn(|| presence.linger(&placement, &session, &["linger/t/source/out".into()]));
+            while *got.lock().unwrap() < 2 {
+                assert!(started.elapsed() < Duration::from_secs(5), "no repeats");
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            consumer.undeclare().wait().unwrap();
+        });
+        // It left once the consumer's token went, long before the 10 s timeout.
+        assert!(started.elapsed() < Duration::from_secs(6));
+        assert!(*got.lock().unwrap() >= 2);
     }
 }

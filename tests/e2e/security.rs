@@ -3,7 +3,7 @@
 
 use e2e_tests::*;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command};
+use std::process::{Child, Command, Output};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
@@ -245,9 +245,17 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
             (*h, spawn(&mut cmd))
         })
         .collect();
-    for (h, child) in hosts {
-        let o = wait_with_timeout(child, 90);
-        assert!(o.status.success(), "host {h}:\n{}", all(&o));
+    // Every host's output on a failure: the one that failed is often not the one at fault.
+    let outputs: Vec<(&str, Output)> = hosts
+        .into_iter()
+        .map(|(h, child)| (h, wait_with_timeout(child, 90)))
+        .collect();
+    if outputs.iter().any(|(_, o)| !o.status.success()) {
+        let text: Vec<String> = outputs
+            .iter()
+            .map(|(h, o)| format!("host {h} ({}):\n{}", o.status, all(o)))
+            .collect();
+        panic!("a host failed\n{}", text.join("\n"));
     }
     assert_eq!(
         read_jsonl(&out),

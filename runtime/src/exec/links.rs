@@ -72,6 +72,7 @@ pub(super) fn subscribe(
     } = wire;
     let warned = Mutex::new(std::collections::BTreeSet::<String>::new());
     let context = what.clone();
+    let ended = AtomicBool::new(false);
     let callback = move |sample: zenoh::sample::Sample| {
         let payload = sample.payload().clone();
         let bytes = payload.to_bytes();
@@ -87,6 +88,11 @@ pub(super) fn subscribe(
         match envelope::decode(&bytes) {
             Err(e) => reject("no envelope".into(), e),
             Ok(Envelope::EndOfStream) => {
+                // A lingering upstream repeats it (`Presence::linger`): the first one ends
+                // the input, and the rest must not pile up in a queue nobody reads.
+                if ended.swap(true, Ordering::SeqCst) {
+                    return;
+                }
                 if let Some(link) = &remote {
                     link.eos.store(true, Ordering::SeqCst);
                 }

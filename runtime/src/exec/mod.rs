@@ -178,7 +178,12 @@ pub fn run_placed(
     if let Some(presence) = &presence {
         // Also after Ctrl-C: it drains the graph, remote consumers included (a second
         // Ctrl-C aborts).
-        presence.linger(placement);
+        let outputs: Vec<String> = plan
+            .nodes
+            .iter()
+            .flat_map(|n| n.output_keys.iter().cloned())
+            .collect();
+        presence.linger(placement, &session, &outputs);
     }
     if let Some(bridge) = bridge {
         bridge.finish();

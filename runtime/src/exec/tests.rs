@@ -95,3 +95,27 @@ fn speed_parses() {
     assert!("fast".parse::<Speed>().unwrap_err().contains("fast"));
     assert!("0".parse::<Speed>().is_err());
 }
+
+#[test]
+fn a_repeated_end_of_stream_ends_an_input_once() {
+    // A lingering upstream host repeats its end of stream; the input's queue must hold one,
+    // or a full queue nobody reads any more would block Zenoh's callback.
+    let s = session();
+    let stats = Arc::new(NodeStats::new("n", "k"));
+    let (tx, rx) = crossbeam_channel::bounded(8);
+    let wire = Wire {
+        policy: QueuePolicy::Block,
+        what: "test".into(),
+        queue: (tx, rx.clone()),
+        stats: stats.clone(),
+        remote: None,
+    };
+    let _sub = subscribe(&s, "t3/a/b", port("any", 0), wire).unwrap();
+    s.put("t3/a/b", envelope::data("Custom", 1, &[1]))
+        .wait()
+        .unwrap();
+    for _ in 0..5 {
+        s.put("t3/a/b", envelope::end_of_stream()).wait().unwrap();
+    }
+    assert_eq!(drain(&rx), (1, 1));
+}

@@ -160,12 +160,19 @@ fn start_publisher(
     let publisher = ros_publisher(session, &p.topic.keyexpr(node.domain), qos)?;
     let (tx, rx) = queue(qos.history, qos.depth);
     let rx2 = rx.clone();
+    // A lingering upstream host repeats its end of stream (`Presence::linger`).
+    let ended = std::sync::atomic::AtomicBool::new(false);
     let sub = session
         .declare_subscriber(p.link_key.clone())
         .callback(move |sample: zenoh::sample::Sample| {
             let bytes = sample.payload().to_bytes();
             let item = match envelope::decode(&bytes) {
-                Ok(Envelope::EndOfStream) => Item::End,
+                Ok(Envelope::EndOfStream) => {
+                    if ended.swap(true, std::sync::atomic::Ordering::SeqCst) {
+                        return;
+                    }
+                    Item::End
+                }
                 Ok(Envelope::Data { .. }) => Item::Data(bytes.into_owned(), None),
                 Err(_) => return,
             };
