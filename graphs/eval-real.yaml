@@ -33,7 +33,7 @@ nodes:
   mars1-track:
     plugin: tracker
     inputs: { detections: mars1-classify/detections }
-    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_coast_s: 1.5, coast_ratio: 2.0, confirm_hits: 4, confirm_window: 6, radial_offset: { human: 0.1 }, recover_distance: 1.5 }
+    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_coast_s: 1.5, coast_ratio: 2.0, static_confirm_s: 1.0, confirm_hits: 4, confirm_window: 6, radial_offset: { human: 0.1 }, recover_distance: 1.5 }
   mars1-detections:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }

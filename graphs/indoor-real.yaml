@@ -85,6 +85,9 @@ nodes:
       # one-track frames for both feature sets (paper 84.1 → 97.0 %, ids 3 → 2, coverage
       # 100 %; robust 75.0 → 76.7 %); the sweep is in nodes/tracker/README.md.
       coast_ratio: 2.0
+      # Standing evidence must last 1 s before a track is confirmed: a reflector classed
+      # Human for 7 frames at 4.8 m gave train_walk_1 its second id (nodes/tracker/README.md).
+      static_confirm_s: 1.0
       confirm_hits: 4
       confirm_window: 6
       radial_offset: { human: 0.1 }

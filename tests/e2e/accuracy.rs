@@ -128,14 +128,14 @@ fn robust_features_hold_on_a_misconfigured_recording() {
 /// Measured by this test's run; the README's "Accuracy on real recordings" has the same
 /// run's figures.
 /// Measured (exact / error / ids / one-track / coverage): mars1 0.886 / 0.230 m / 1 /
-/// 1.000 / 1.000, mars3 0.943 / 0.199 m / 1 / 1.000 / 1.000, walk1 – / – / 2 / 0.970 /
-/// 1.000, walk6 – / – / 2 / 0.932 / 1.000, boxing1 – / – / 2 / 0.958 / 1.000.
+/// 1.000 / 1.000, mars3 0.943 / 0.199 m / 1 / 1.000 / 1.000, walk1 – / – / 1 / 1.000 /
+/// 1.000, walk6 – / – / 1 / 1.000 / 1.000, boxing1 – / – / 1 / 1.000 / 1.000.
 const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
     ("mars1", 0.87, 0.24, 1.0, 0.98, 0.98),
     ("mars3", 0.93, 0.21, 1.0, 0.98, 0.98),
-    ("walk1", 0.0, 9.0, 2.0, 0.95, 0.98),
-    ("walk6", 0.0, 9.0, 2.0, 0.91, 0.98),
-    ("boxing1", 0.0, 9.0, 2.0, 0.94, 0.98),
+    ("walk1", 0.0, 9.0, 1.0, 0.98, 0.98),
+    ("walk6", 0.0, 9.0, 1.0, 0.98, 0.98),
+    ("boxing1", 0.0, 9.0, 1.0, 0.98, 0.98),
 ];
 
 #[test]

@@ -66,6 +66,12 @@ pub struct TrackerConfig {
     /// (`max_coast_s` / `max_misses` still cap it): a false track confirmed by three
     /// detections of a reflector does not coast as long as a person seen for minutes.
     pub coast_ratio: Option<f64>,
+    /// A tentative track whose detections all stayed within `static_radius` of its birth
+    /// is confirmed only after this many seconds of detections (sum of dt over its frames
+    /// with one): a radar's clutter is static, so standing evidence must last longer than
+    /// a walker's; a person who stands still is confirmed, just later.
+    pub static_confirm_s: Option<f64>,
+    pub static_radius: f64,
     pub area: [f64; 4],
     /// The graph's scene; when set, its x/y bounds are the area.
     pub scene: Option<Scene>,
@@ -136,6 +142,9 @@ impl Default for TrackerConfig {
             max_misses: 5,
             max_coast_s: None,
             coast_ratio: None,
+            static_confirm_s: None,
+            // Beyond a standing person's lateral jitter on a real radar (±0.2 m at 2 m).
+            static_radius: 0.3,
             // radar-sim's hall: radar at the origin looking along +y, objects inside
             // x ∈ [−2.5, 2.5], y ∈ [1.2, 7] (a 5 m × 7 m area), side walls at x = ±3.
             // 0.5 m margin in x and far y; the near edge is the radar itself.
@@ -238,6 +247,14 @@ impl TrackerConfig {
         (
             "coast_ratio",
             "> 0, or null (default) = off: a confirmed track is also deleted once its time without a detection reaches this many times the time it was detected (sum of dt over its frames with a detection); max_coast_s / max_misses still cap it",
+        ),
+        (
+            "static_confirm_s",
+            "s, > 0, or null (default) = off: a tentative track whose detections all stayed within static_radius (x-y) of its first one is confirmed only once it has this many seconds of detections (sum of dt over its frames with a detection), on top of confirm_hits: static clutter seen briefly is not confirmed, a person standing still is, later",
+        ),
+        (
+            "static_radius",
+            "m, > 0 (default 0.3): how far (x-y) a tentative track's detections must get from its first one to count as moving for static_confirm_s",
         ),
         (
             "area",
@@ -377,6 +394,20 @@ impl TrackerConfig {
             return err(
                 "coast_ratio",
                 format!("must be a number > 0 (or null: off), got {r}"),
+            );
+        }
+        if let Some(v) = self.static_confirm_s
+            && !(v.is_finite() && v > 0.0)
+        {
+            return err(
+                "static_confirm_s",
+                format!("must be a time > 0 s (or null: off), got {v}"),
+            );
+        }
+        if !(self.static_radius.is_finite() && self.static_radius > 0.0) {
+            return err(
+                "static_radius",
+                format!("must be a distance > 0 m, got {}", self.static_radius),
             );
         }
         let r = self.radial_offset;

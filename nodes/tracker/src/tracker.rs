@@ -36,6 +36,10 @@ struct LiveTrack {
     duplicate_frames: u32,
     /// Where its last detection put it (x, y, z).
     last_seen: [f64; 3],
+    /// Where its first detection put it, and whether one since was farther than
+    /// `static_radius` from there (`static_confirm_s`).
+    born_at: [f64; 3],
+    moved: bool,
     /// Set by `advance` on the frame it leaves Tentative (for `recover_ids`).
     just_confirmed: bool,
 }
@@ -373,6 +377,8 @@ impl Tracker {
             history: 1,
             duplicate_frames: 0,
             last_seen: pos64(d),
+            born_at: pos64(d),
+            moved: false,
             just_confirmed: false,
         };
         t.vote
@@ -429,6 +435,8 @@ fn hit(t: &mut LiveTrack, d: &Detection, c: &TrackerConfig) {
     t.coast_s = 0.0;
     t.history |= 1;
     t.last_seen = pos64(d);
+    let [x, y, _] = t.last_seen;
+    t.moved |= (x - t.born_at[0]).hypot(y - t.born_at[1]) > c.static_radius;
 }
 
 /// State transitions after this frame's hit or miss.
@@ -436,12 +444,19 @@ fn advance(t: &mut LiveTrack, c: &TrackerConfig) {
     let hit = t.history & 1 == 1;
     let was_tentative = t.state == TrackState::Tentative;
     t.state = match t.state {
-        TrackState::Tentative if recent_hits(t, c) >= c.confirm_hits => TrackState::Confirmed,
+        TrackState::Tentative if recent_hits(t, c) >= c.confirm_hits && enough_standing(t, c) => {
+            TrackState::Confirmed
+        }
         TrackState::Tentative => TrackState::Tentative,
         TrackState::Confirmed | TrackState::Coasting if hit => TrackState::Confirmed,
         TrackState::Confirmed | TrackState::Coasting => TrackState::Coasting,
     };
     t.just_confirmed = was_tentative && t.state == TrackState::Confirmed;
+}
+
+/// `static_confirm_s`: a track that has not moved needs that much evidence.
+fn enough_standing(t: &LiveTrack, c: &TrackerConfig) -> bool {
+    t.moved || c.static_confirm_s.is_none_or(|s| t.seen_s >= s - 1e-6)
 }
 
 /// Hits in the last `confirm_window` frames.

@@ -26,6 +26,7 @@ fn real_radar() -> TrackerConfig {
         merge_speed: 1.0,
         max_coast_s: Some(1.5),
         coast_ratio: Some(2.0),
+        static_confirm_s: Some(1.0),
         confirm_hits: 4,
         confirm_window: 6,
         ..TrackerConfig::default()
@@ -50,16 +51,71 @@ fn a_briefly_seen_reflector_does_not_coast_like_a_person() {
         out.iter().filter(|f| f.len() == 2).count()
     };
     // Seen 0.35 s, it coasts 0.7 s (14 frames); without coast_ratio the full 1.5 s (30).
-    let with = two(real_radar());
+    // (static_confirm_s off: with it the reflector is never confirmed, see below.)
+    let coasting = TrackerConfig {
+        static_confirm_s: None,
+        ..real_radar()
+    };
+    let with = two(coasting.clone());
     let without = two(TrackerConfig {
         coast_ratio: None,
-        ..real_radar()
+        ..coasting
     });
     assert!((14..=18).contains(&with), "two tracks in {with} frames");
     assert!(
         without >= 30,
         "two tracks in {without} frames without coast_ratio"
     );
+}
+
+#[test]
+fn standing_evidence_must_last_static_confirm_s_before_a_track_is_confirmed() {
+    // 20 fps without stamps (dt 0.05 s). A reflector at (0.4, 4.8) classed Human in frames
+    // 10–16 (0.35 s, jitter 0.1 m); a person standing at (0.2, 2) from frame 0 (jitter
+    // ±0.1 m); a walker crossing at 1.5 m/s from frame 40.
+    let mut rng = Rng::new(3);
+    let frames: Vec<Vec<Detection>> = (0..120)
+        .map(|i| {
+            let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.2;
+            let mut dets = vec![human(0.2 + j(&mut rng), 2.0 + j(&mut rng))];
+            if (10..17).contains(&i) {
+                dets.push(human(0.4 + j(&mut rng), 4.8));
+            }
+            if i >= 40 {
+                dets.push(human(-2.0 + 0.075 * (i - 40) as f32, 3.5));
+            }
+            dets
+        })
+        .collect();
+    let first_frame = |out: &[Vec<Track>], near: [f32; 2]| {
+        out.iter().position(|f| {
+            f.iter()
+                .any(|t| (t.position[0] - near[0]).hypot(t.position[1] - near[1]) < 0.5)
+        })
+    };
+    let out = run(&mut tracker(real_radar()), frames.clone());
+    assert_eq!(
+        first_frame(&out[..30], [0.4, 4.8]),
+        None,
+        "the reflector was confirmed"
+    );
+    // The person: 1 s of detections = 20 frames (frame 19), not 4 (frame 3).
+    assert_eq!(first_frame(&out, [0.2, 2.0]), Some(19));
+    // The walker moves 0.3 m in 4 frames: confirmed at its 4th detection, frame 43.
+    let walker = out
+        .iter()
+        .position(|f| f.iter().any(|t| t.position[1] > 3.0));
+    assert_eq!(walker, Some(43));
+    // Off: the reflector is confirmed and the person at frame 3.
+    let off = run(
+        &mut tracker(TrackerConfig {
+            static_confirm_s: None,
+            ..real_radar()
+        }),
+        frames,
+    );
+    assert!(first_frame(&off[..30], [0.4, 4.8]).is_some());
+    assert_eq!(first_frame(&off, [0.2, 2.0]), Some(3));
 }
 
 #[test]
