@@ -18,6 +18,7 @@ pub struct DetectionEvalConfig {
     pub max_range: Option<f64>,
     pub range_bands: Vec<f64>,
     pub dont_care: bool,
+    pub min_points: u32,
 }
 
 impl Default for DetectionEvalConfig {
@@ -34,6 +35,7 @@ impl Default for DetectionEvalConfig {
             max_range: s.max_range,
             range_bands: s.range_bands,
             dont_care: s.dont_care,
+            min_points: s.min_points,
         }
     }
 }
@@ -76,6 +78,10 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
     (
         "dont_care",
         "truth objects of class Unknown are don't-care: never FN, and a detection within the gate of one (matched to no target) is not FP",
+    ),
+    (
+        "min_points",
+        "target objects with fewer points labelled with their id in the truth's point_labels are not scored (neither TP nor FN; a detection on one is not FP), as benchmarks leave out objects the sensor barely saw; 0 = all scored; frames without point labels are scored in full and counted",
     ),
 ];
 
@@ -148,6 +154,7 @@ impl DetectionEvalConfig {
             max_range: self.max_range,
             range_bands: self.range_bands.clone(),
             dont_care: self.dont_care,
+            min_points: self.min_points,
         }
     }
 }

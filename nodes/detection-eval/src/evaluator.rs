@@ -3,7 +3,7 @@
 
 use crate::join::Join;
 use crate::report::Report;
-use crate::score::{Counts, FrameScore, Scoring, range_xy, score_frame_with};
+use crate::score::{Counts, FrameScore, Scoring, range_xy, score_frame_seen};
 use runtime_sdk::schemas::{Class, Detections, GroundTruth};
 use std::collections::BTreeMap;
 
@@ -21,6 +21,8 @@ pub struct Settings {
     pub range_bands: Vec<f64>,
     /// `Unknown` truth objects are don't-care.
     pub dont_care: bool,
+    /// Target objects with fewer labelled points are not scored (0 = off).
+    pub min_points: u32,
 }
 
 impl Default for Settings {
@@ -33,6 +35,7 @@ impl Default for Settings {
             max_range: None,
             range_bands: Vec::new(),
             dont_care: false,
+            min_points: 0,
         }
     }
 }
@@ -45,6 +48,7 @@ impl Settings {
             fov_deg: self.fov_deg,
             max_range: self.max_range,
             dont_care: self.dont_care,
+            min_points: self.min_points,
         }
     }
 
@@ -106,7 +110,12 @@ impl Evaluator {
     }
 
     fn evaluate(&mut self, d: &Detections, t: &GroundTruth) -> FrameScore {
-        let score = score_frame_with(&d.detections, &t.objects, &self.settings.scoring());
+        let score = score_frame_seen(
+            &d.detections,
+            &t.objects,
+            &t.point_labels,
+            &self.settings.scoring(),
+        );
         self.per_scenario
             .entry(scenario_row(&t.scenario))
             .or_default()

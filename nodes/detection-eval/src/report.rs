@@ -55,6 +55,9 @@ pub struct Report {
     /// Whether `Unknown` truth objects are don't-care (only written when they are).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub dont_care: bool,
+    /// Target objects with fewer labelled points were not scored (only written when set).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub min_points: u32,
     /// One row per range band (all scenarios together), when `range_bands` is set.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub bands: Vec<BandRow>,
@@ -117,6 +120,7 @@ impl Report {
             fov_deg: s.fov_deg,
             max_range_m: s.max_range,
             dont_care: s.dont_care,
+            min_points: s.min_points,
             bands: per_band
                 .iter()
                 .enumerate()
@@ -167,6 +171,13 @@ impl EvalReport for Report {
         }
         if self.dont_care {
             mask.push_str(", Unknown objects are don't-care");
+        }
+        if self.min_points > 0 {
+            let _ = write!(
+                mask,
+                ", objects with < {} points not scored",
+                self.min_points
+            );
         }
         let mut s = format!(
             "{} (class {}, gate {} m{mask})\n",
@@ -224,11 +235,18 @@ impl EvalReport for Report {
             self.unmatched_at_end
         );
         let all = &self.all().counts;
-        if self.dont_care {
+        if self.dont_care || self.min_points > 0 {
             let _ = writeln!(
                 s,
                 "detections excused by a don't-care object: {}",
                 all.dont_care
+            );
+        }
+        if self.min_points > 0 {
+            let _ = writeln!(
+                s,
+                "target objects with fewer than {} labelled points (not scored): {}; frames without point labels (scored in full): {}",
+                self.min_points, all.sparse_truth, all.unlabelled_frames
             );
         }
         if self.fov_deg.is_some() || self.max_range_m.is_some() {
@@ -301,4 +319,8 @@ impl EvalReport for Report {
         m.values.extend(band_metrics.values);
         m
     }
+}
+
+fn is_zero(v: &u32) -> bool {
+    *v == 0
 }

@@ -29,6 +29,14 @@ pub struct Counts {
     /// `dont_care` on) and matched to no target: neither TP nor FP.
     #[serde(skip_serializing_if = "is_zero")]
     pub dont_care: u64,
+    /// Target-class truth objects with fewer than `min_points` labelled points (not
+    /// scored: neither found nor missed; a detection on one is excused like `dont_care`).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub sparse_truth: u64,
+    /// Frames scored with `min_points` set whose truth has no per-point labels: every
+    /// target object of theirs was scored (nothing says how much of it the sensor saw).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub unlabelled_frames: u64,
     /// Target-class truth objects outside the field of view or `max_range` (not scored).
     #[serde(skip_serializing_if = "is_zero")]
     pub outside_truth: u64,
@@ -62,6 +70,8 @@ impl Counts {
         self.non_finite += o.non_finite;
         self.sum_error_m += o.sum_error_m;
         self.dont_care += o.dont_care;
+        self.sparse_truth += o.sparse_truth;
+        self.unlabelled_frames += o.unlabelled_frames;
         self.outside_truth += o.outside_truth;
         self.outside_detections += o.outside_detections;
     }
@@ -131,6 +141,10 @@ pub struct Scoring {
     /// Truth objects of class `Unknown` are don't-care: never missed, and a target
     /// detection within the gate of one (matched to no target) is no false positive.
     pub dont_care: bool,
+    /// Target-class truth objects with fewer labelled points than this (in the truth's
+    /// `point_labels`) are not scored, as benchmarks do with objects the sensor barely saw
+    /// (Waymo's LEVEL_2: 5 points or fewer); 0 = all are scored.
+    pub min_points: u32,
 }
 
 impl Scoring {
@@ -142,6 +156,7 @@ impl Scoring {
             fov_deg: None,
             max_range: None,
             dont_care: false,
+            min_points: 0,
         }
     }
 
@@ -193,11 +208,25 @@ pub fn score_frame_with(
     objects: &[TruthObject],
     s: &Scoring,
 ) -> FrameScore {
+    score_frame_seen(detections, objects, &[], s)
+}
+
+/// [`score_frame_with`], where `point_labels` (the truth's per-point object ids) say how
+/// many points of each object the sensor saw: with `min_points`, a target object seen
+/// less is neither found nor missed, and a detection on it is excused (as a don't-care).
+/// Without labels every object is scored and the frame is counted as `unlabelled_frames`.
+pub fn score_frame_seen(
+    detections: &[Detection],
+    objects: &[TruthObject],
+    point_labels: &[i32],
+    s: &Scoring,
+) -> FrameScore {
     let class = s.class;
+    let sparse = sparse_targets(objects, point_labels, s);
     let (dets, outside_dets): (Vec<usize>, Vec<usize>) = (0..detections.len())
         .filter(|&i| detections[i].class == class)
         .partition(|&i| s.inside(&detections[i].position));
-    let is_dont_care = |j: usize| s.dont_care && objects[j].class == Class::Unknown;
+    let is_dont_care = |j: usize| (s.dont_care && objects[j].class == Class::Unknown) || sparse[j];
     let (all_targets, others): (Vec<usize>, Vec<usize>) = (0..objects.len())
         .filter(|&j| !is_dont_care(j))
         .partition(|&j| objects[j].class == class);
@@ -258,6 +287,8 @@ pub fn score_frame_with(
             .count() as u64,
         sum_error_m: matches.iter().map(|m| m.2).sum(),
         dont_care: excused.len() as u64,
+        sparse_truth: sparse.iter().filter(|&&b| b).count() as u64,
+        unlabelled_frames: u64::from(s.min_points > 0 && point_labels.is_empty()),
         outside_truth: outside_targets.len() as u64,
         outside_detections: outside_dets.len() as u64,
     };
@@ -269,4 +300,23 @@ pub fn score_frame_with(
         false_negatives,
         dont_care: excused,
     }
+}
+
+/// Per object: a target-class object inside the mask with fewer than `min_points` points
+/// labelled with its id. All false when off or without labels.
+fn sparse_targets(objects: &[TruthObject], point_labels: &[i32], s: &Scoring) -> Vec<bool> {
+    if s.min_points == 0 || point_labels.is_empty() {
+        return vec![false; objects.len()];
+    }
+    let mut seen: std::collections::HashMap<i32, u32> = Default::default();
+    for &id in point_labels {
+        *seen.entry(id).or_default() += 1;
+    }
+    objects
+        .iter()
+        .map(|o| {
+            let points = i32::try_from(o.id).map_or(0, |id| seen.get(&id).copied().unwrap_or(0));
+            o.class == s.class && s.inside(&o.position) && points < s.min_points
+        })
+        .collect()
 }

@@ -192,3 +192,45 @@ fn range_bands_count_tp_fn_by_the_object_and_fp_by_the_detection() {
     assert_eq!(v["dont_care"], true);
     assert_eq!(v["rows"][1]["dont_care"], 1);
 }
+
+#[test]
+fn objects_seen_by_fewer_than_min_points_points_are_not_scored() {
+    let s = Scoring {
+        min_points: 6,
+        ..Scoring::new(Human, 0.5)
+    };
+    // Person 1 at (3, 0): 10 points; person 2 at (6, 0), behind a car: 3 points; the car
+    // (NonHuman, id 3) at (9, 0): 5 points. Labels: -1 = no object.
+    let objects = vec![
+        obj(1, Human, 3.0, 0.0),
+        obj(2, Human, 6.0, 0.0),
+        obj(3, Class::NonHuman, 9.0, 0.0),
+    ];
+    let mut labels = vec![-1; 4];
+    labels.extend([1; 10]);
+    labels.extend([2; 3]);
+    labels.extend([3; 5]);
+    // Nothing detected: only person 1 is missed.
+    let c = score_frame_seen(&[], &objects, &labels, &s).counts;
+    assert_eq!((c.truth, c.fn_, c.sparse_truth), (1, 1, 1));
+    // A detection on the barely seen person is excused, not a FP; one on the car (another
+    // class, not sparse-exempt) stays a FP and a confusion.
+    let dets = vec![
+        det(Human, 3.1, 0.0),
+        det(Human, 6.1, 0.0),
+        det(Human, 9.0, 0.1),
+    ];
+    let f = score_frame_seen(&dets, &objects, &labels, &s);
+    let c = &f.counts;
+    assert_eq!(
+        (c.tp, c.fp, c.fn_, c.dont_care, c.confusions, c.sparse_truth),
+        (1, 1, 0, 1, 1, 1)
+    );
+    assert_eq!(f.dont_care, vec![1]);
+    // Off: both people are scored.
+    let c = score_frame_seen(&[], &objects, &labels, &Scoring::new(Human, 0.5)).counts;
+    assert_eq!((c.truth, c.fn_, c.sparse_truth), (2, 2, 0));
+    // No point labels: everyone is scored and the frame is counted as unlabelled.
+    let c = score_frame_seen(&[], &objects, &[], &s).counts;
+    assert_eq!((c.truth, c.fn_, c.unlabelled_frames), (2, 2, 1));
+}

@@ -10,7 +10,7 @@ mod scoring;
 use crate::DetectionEval;
 use crate::config::{CONFIG_DOCS, DetectionEvalConfig};
 use crate::evaluator::{Evaluator, Settings};
-use crate::score::{Scoring, score_frame, score_frame_with};
+use crate::score::{Scoring, score_frame, score_frame_seen, score_frame_with};
 use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::prelude::*;
 
