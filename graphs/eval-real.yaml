@@ -29,11 +29,11 @@ nodes:
   mars1-denoise: { plugin: denoise, inputs: { cloud: mars1-source/cloud }, config: &denoise { clutter_protect_frames: 100, clutter_background_frames: 300 } }
   mars1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: mars1-denoise/cloud } }
   mars1-features: { plugin: features, inputs: { clusters: mars1-cluster/clusters } }
-  mars1-classify: { plugin: classify, inputs: { features: mars1-features/features } }
+  mars1-classify: { plugin: classify, inputs: { features: mars1-features/features }, config: &classify { radial_offset: { human: 0.1 } } }
   mars1-track:
     plugin: tracker
     inputs: { detections: mars1-classify/detections }
-    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_coast_s: 1.5, coast_ratio: 2.0, static_confirm_s: 1.0, confirm_hits: 4, confirm_window: 6, radial_offset: { human: 0.1 }, recover_distance: 1.5 }
+    config: &track { q: 3.0, sigma: 0.25, birth_distance: 0.8, merge_speed: 1.0, max_coast_s: 1.5, coast_ratio: 2.0, static_confirm_s: 1.0, confirm_hits: 4, confirm_window: 6, recover_distance: 1.5 }
   mars1-detections:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }
@@ -57,7 +57,7 @@ nodes:
   mars3-denoise: { plugin: denoise, inputs: { cloud: mars3-source/cloud }, config: *denoise }
   mars3-cluster: { plugin: dynamic-dbscan, inputs: { cloud: mars3-denoise/cloud } }
   mars3-features: { plugin: features, inputs: { clusters: mars3-cluster/clusters } }
-  mars3-classify: { plugin: classify, inputs: { features: mars3-features/features } }
+  mars3-classify: { plugin: classify, inputs: { features: mars3-features/features }, config: *classify }
   mars3-track:
     plugin: tracker
     inputs: { detections: mars3-classify/detections }
@@ -82,7 +82,7 @@ nodes:
   walk1-denoise: { plugin: denoise, inputs: { cloud: walk1-source/cloud }, config: *denoise }
   walk1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: walk1-denoise/cloud } }
   walk1-features: { plugin: features, inputs: { clusters: walk1-cluster/clusters } }
-  walk1-classify: { plugin: classify, inputs: { features: walk1-features/features } }
+  walk1-classify: { plugin: classify, inputs: { features: walk1-features/features }, config: *classify }
   walk1-track:
     plugin: tracker
     inputs: { detections: walk1-classify/detections }
@@ -99,7 +99,7 @@ nodes:
   walk6-denoise: { plugin: denoise, inputs: { cloud: walk6-source/cloud }, config: *denoise }
   walk6-cluster: { plugin: dynamic-dbscan, inputs: { cloud: walk6-denoise/cloud } }
   walk6-features: { plugin: features, inputs: { clusters: walk6-cluster/clusters } }
-  walk6-classify: { plugin: classify, inputs: { features: walk6-features/features } }
+  walk6-classify: { plugin: classify, inputs: { features: walk6-features/features }, config: *classify }
   walk6-track:
     plugin: tracker
     inputs: { detections: walk6-classify/detections }
@@ -116,7 +116,7 @@ nodes:
   boxing1-denoise: { plugin: denoise, inputs: { cloud: boxing1-source/cloud }, config: *denoise }
   boxing1-cluster: { plugin: dynamic-dbscan, inputs: { cloud: boxing1-denoise/cloud } }
   boxing1-features: { plugin: features, inputs: { clusters: boxing1-cluster/clusters } }
-  boxing1-classify: { plugin: classify, inputs: { features: boxing1-features/features } }
+  boxing1-classify: { plugin: classify, inputs: { features: boxing1-features/features }, config: *classify }
   boxing1-track:
     plugin: tracker
     inputs: { detections: boxing1-classify/detections }

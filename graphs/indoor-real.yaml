@@ -60,6 +60,11 @@ nodes:
     plugin: classify
     inputs:
       features: features/features
+    config:
+      # A detection reports the body's centre, 0.1 m behind the near side the radar sees
+      # (radar-sim: 0.107 m; tracker README). Here and not in the tracker, so the logged
+      # detections are positions too: MARS subject 1's mean error 23.0 -> 20.6 cm.
+      radial_offset: { human: 0.1 }
 
   track:
     plugin: tracker
@@ -90,7 +95,6 @@ nodes:
       static_confirm_s: 1.0
       confirm_hits: 4
       confirm_window: 6
-      radial_offset: { human: 0.1 }
       # A lost walker found again within 3 s (recover_time) and 1.5 m keeps their id: RadHAR
       # train_walk_1's walker reappears 1–1.5 m from where it was lost (1.25–3 m: the same).
       recover_distance: 1.5

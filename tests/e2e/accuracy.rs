@@ -112,7 +112,7 @@ fn robust_features_hold_on_a_misconfigured_recording() {
     }
     sets.extend(report_sets(d));
     let out = run("graphs/eval-real.yaml", &sets);
-    for (n, exact, err) in [("mars1", 0.78, 0.25), ("mars3", 0.80, 0.21)] {
+    for (n, exact, err) in [("mars1", 0.78, 0.23), ("mars3", 0.80, 0.19)] {
         let det = all_row(&d.join(format!("{n}-detections.json")));
         assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}\n{out}");
         assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
@@ -127,12 +127,12 @@ fn robust_features_hold_on_a_misconfigured_recording() {
 
 /// Measured by this test's run; the README's "Accuracy on real recordings" has the same
 /// run's figures.
-/// Measured (exact / error / ids / one-track / coverage): mars1 0.886 / 0.230 m / 1 /
-/// 1.000 / 1.000, mars3 0.943 / 0.199 m / 1 / 1.000 / 1.000, walk1 – / – / 1 / 1.000 /
+/// Measured (exact / error / ids / one-track / coverage): mars1 0.886 / 0.206 m / 1 /
+/// 1.000 / 1.000, mars3 0.943 / 0.180 m / 1 / 1.000 / 1.000, walk1 – / – / 1 / 1.000 /
 /// 1.000, walk6 – / – / 1 / 1.000 / 1.000, boxing1 – / – / 1 / 1.000 / 1.000.
 const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
-    ("mars1", 0.87, 0.24, 1.0, 0.98, 0.98),
-    ("mars3", 0.93, 0.21, 1.0, 0.98, 0.98),
+    ("mars1", 0.87, 0.22, 1.0, 0.98, 0.98),
+    ("mars3", 0.93, 0.19, 1.0, 0.98, 0.98),
     ("walk1", 0.0, 9.0, 1.0, 0.98, 0.98),
     ("walk6", 0.0, 9.0, 1.0, 0.98, 0.98),
     ("boxing1", 0.0, 9.0, 1.0, 0.98, 0.98),

@@ -19,6 +19,7 @@ pub mod vectors;
 
 use history::Histories;
 use model::{Model, argmax};
+use runtime_sdk::geometry::RadialOffset;
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -48,6 +49,9 @@ pub struct Config {
     pub unknown_margin: Option<f32>,
     /// Per class, the x/y distance within which detections are one object (see [`merge`]).
     pub merge: merge::MergeDistance,
+    /// Per class, how far behind the cluster's centre (along the sensor's ray) the
+    /// object's centre lies: a detection reports the object, not the surface seen.
+    pub radial_offset: RadialOffset,
 }
 
 impl Default for Config {
@@ -61,6 +65,7 @@ impl Default for Config {
             threads: 1,
             unknown_margin: Some(0.5),
             merge: merge::MergeDistance::default(),
+            radial_offset: RadialOffset::default(),
         }
     }
 }
@@ -93,6 +98,7 @@ pub struct Classify {
     weights: Vec<f32>,
     /// Detections absorbed into another of their class, over the run.
     merged: u64,
+    radial_offset: RadialOffset,
 }
 
 impl Classify {
@@ -156,6 +162,7 @@ impl Classify {
             merge: config.merge,
             weights: Vec::new(),
             merged: 0,
+            radial_offset: config.radial_offset,
         })
     }
 
@@ -261,6 +268,10 @@ impl Classify {
                 .map(|c| c.values[runtime_sdk::schemas::N_POINTS_INDEX]),
         );
         self.merged += merge::merge_nearby(&mut detections, &mut self.weights, &self.merge) as u64;
+        // After the merge: its distances are between the clusters as seen.
+        for d in &mut detections {
+            self.radial_offset.apply(d);
+        }
         Ok(Detections {
             header: features.header.clone(),
             detections,
@@ -310,6 +321,10 @@ impl Node for Classify {
                 "merge",
                 "{ human, drone, other }: detections of one class whose centres lie within this x/y distance (m) are one object (a raised arm split off the body), placed at the point-weighted mean; 0 = off; default { human: 0.9, drone: 0, other: 0 }",
             ),
+            (
+                "radial_offset",
+                "{ human, drone, other } m within ±2 (default 0): each detection is moved this far away from the sensor (x-y, along its ray), after the merge: a radar sees a body's near side, so the cluster's centre lies in front of the object's; graphs/indoor-real.yaml sets human 0.1",
+            ),
         ]
     }
     fn validate(c: &Config) -> Result<(), NodeError> {
@@ -337,6 +352,9 @@ impl Node for Classify {
                 "config.unknown_margin: {m} must be a finite number >= 0, or null (off)"
             )));
         }
+        c.radial_offset
+            .check("config.radial_offset")
+            .map_err(NodeError::new)?;
         c.merge.check().map_err(NodeError::new)
     }
     fn new(config: Config) -> Result<Self, NodeError> {

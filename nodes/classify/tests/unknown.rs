@@ -149,4 +149,9 @@ fn bad_training_ranges_and_margins_are_refused() {
         Classify::validate(&bad).unwrap_err().0,
         "config.unknown_margin: -1 must be a finite number >= 0, or null (off)"
     );
+    let bad: Config = serde_json::from_str(r#"{"radial_offset": {"human": 3}}"#).unwrap();
+    assert_eq!(
+        Classify::validate(&bad).unwrap_err().0,
+        "config.radial_offset.human: must be a finite number within ±2 m, got 3"
+    );
 }

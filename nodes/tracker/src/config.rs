@@ -1,6 +1,7 @@
 //! The `tracker` config: every key, its default, its check. README.md has the same table.
 
 use runtime_sdk::NodeError;
+use runtime_sdk::geometry::RadialOffset;
 use runtime_sdk::scene::Scene;
 use runtime_sdk::schemas::Class;
 use serde::{Deserialize, Serialize};
@@ -92,27 +93,6 @@ pub struct TrackerConfig {
     pub class_hysteresis: f64,
     pub z_alpha: f64,
     pub radial_offset: RadialOffset,
-}
-
-/// How far behind its detected centre (along the ray from the sensor, in x-y) an object's
-/// centre lies, per detected class: a radar sees a walker's near surface, so its points'
-/// centroid sits in front of the body centre by about half the body depth.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RadialOffset {
-    pub human: f64,
-    pub drone: f64,
-    pub other: f64,
-}
-
-impl RadialOffset {
-    pub fn of(&self, class: runtime_sdk::schemas::Class) -> f64 {
-        match class {
-            runtime_sdk::schemas::Class::Human => self.human,
-            runtime_sdk::schemas::Class::Drone => self.drone,
-            _ => self.other,
-        }
-    }
 }
 
 impl Default for TrackerConfig {
@@ -410,15 +390,9 @@ impl TrackerConfig {
                 format!("must be a distance > 0 m, got {}", self.static_radius),
             );
         }
-        let r = self.radial_offset;
-        for (key, v) in [("human", r.human), ("drone", r.drone), ("other", r.other)] {
-            if !(v.is_finite() && v.abs() <= 2.0) {
-                return err(
-                    &format!("radial_offset.{key}"),
-                    format!("must be a finite number within ±2 m, got {v}"),
-                );
-            }
-        }
+        self.radial_offset
+            .check("config.radial_offset")
+            .map_err(NodeError::new)?;
         let [x0, x1, y0, y1] = self.area;
         if !self.area.iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
             return err(

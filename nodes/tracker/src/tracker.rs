@@ -239,14 +239,8 @@ impl Tracker {
 
     /// The detection with its position moved by `radial_offset` along the sensor ray.
     fn centre_of(&self, d: &Detection) -> Detection {
-        let off = self.config.radial_offset.of(d.class) as f32;
         let mut d = d.clone();
-        let [x, y, _] = d.position;
-        let r = x.hypot(y);
-        if off != 0.0 && r > 1e-6 {
-            d.position[0] = x + off * x / r;
-            d.position[1] = y + off * y / r;
-        }
+        self.config.radial_offset.apply(&mut d);
         d
     }
 
