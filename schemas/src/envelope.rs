@@ -121,6 +121,20 @@ pub fn decode(bytes: &[u8]) -> Result<Envelope<'_>, String> {
     }
 }
 
+/// A data message's schema, version and payload; `None` for an end of stream and for
+/// bytes that are no envelope (what a receiver that only wants data skips).
+pub fn decode_data(bytes: &[u8]) -> Option<(&str, u32, &[u8])> {
+    match decode(bytes) {
+        Ok(Envelope::Data {
+            schema,
+            version,
+            payload,
+            ..
+        }) => Some((schema, version, payload)),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,18 +3,12 @@
 //! message, through the decoder of every registered schema (not only the one it names: a
 //! publisher can name any). Nothing may panic; what decodes must encode again.
 
-use crate::envelope::{self, Envelope};
+use crate::envelope;
 use crate::{ALL, find, peek_header, to_json_text};
 
 /// One link message as a receiver sees it.
 pub fn wire_bytes(bytes: &[u8]) {
-    let Ok(Envelope::Data {
-        schema,
-        version,
-        payload,
-        ..
-    }) = envelope::decode(bytes)
-    else {
+    let Some((schema, version, payload)) = envelope::decode_data(bytes) else {
         return;
     };
     // What the runtime does with a message that names a registered schema.

@@ -287,13 +287,7 @@ impl Outgoing {
     /// One enveloped message as CDR with its attachment: `Ok(false)` for what is no data
     /// message, an error when it has no ROS 2 form.
     fn publish(&self, bytes: &[u8], seq: i64) -> Result<bool, String> {
-        let Ok(Envelope::Data {
-            schema,
-            version,
-            payload,
-            ..
-        }) = envelope::decode(bytes)
-        else {
+        let Some((schema, version, payload)) = envelope::decode_data(bytes) else {
             return Ok(false);
         };
         let cdr = ros2_msgs::bag::to_cdr(schema, version, payload)?;
