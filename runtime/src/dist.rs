@@ -21,6 +21,18 @@ pub struct Contents {
     pub warnings: Vec<String>,
 }
 
+impl Contents {
+    /// "included", else `missing`: the command's summary and README.txt word the lack
+    /// differently (only the README tells how to supply it).
+    fn onnx_runtime_or(&self, missing: &'static str) -> &'static str {
+        if self.onnx_runtime {
+            "included"
+        } else {
+            missing
+        }
+    }
+}
+
 /// Builds the folder `out` (which must not exist or be empty).
 pub fn dist(out: &Path) -> Result<Contents, String> {
     check_empty(out)?;
@@ -110,11 +122,7 @@ pub fn command(out: &Path) -> Result<std::process::ExitCode, String> {
         c.libraries,
         c.kinds,
         c.shipped_files,
-        if c.onnx_runtime {
-            "included"
-        } else {
-            "not found"
-        },
+        c.onnx_runtime_or("not found"),
         if c.folders.is_empty() {
             "no graphs".to_string()
         } else {
@@ -232,10 +240,6 @@ fn readme(c: &Contents) -> String {
         c.libraries,
         c.kinds,
         c.shipped_files,
-        if c.onnx_runtime {
-            "included"
-        } else {
-            "not included (set RUNTIME_ORT_DYLIB)"
-        }
+        c.onnx_runtime_or("not included (set RUNTIME_ORT_DYLIB)")
     )
 }
