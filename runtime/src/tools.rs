@@ -1,6 +1,6 @@
 //! `runtime nodes`, `graph`, `echo` and `hz`.
 
-use crate::check::Plan;
+use crate::check::{Plan, PlannedInput, PlannedNode};
 use crate::envelope::{self, Envelope};
 use crate::graph::ZenohSpec;
 use crate::plugin::{Kind, Registry, search_dirs};
@@ -88,9 +88,9 @@ fn label(id: &str, plan: &Plan) -> String {
 }
 
 /// Nodes grouped by placement (`host:`, else `default_host:`), unplaced ones first, in plan order.
-fn by_host(plan: &Plan) -> Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> {
+fn by_host(plan: &Plan) -> Vec<(Option<&str>, Vec<&PlannedNode>)> {
     let g = &plan.graph.graph;
-    let mut groups: Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> = Vec::new();
+    let mut groups: Vec<(Option<&str>, Vec<&PlannedNode>)> = Vec::new();
     for n in &plan.nodes {
         let host = n.spec.host.as_deref().or(g.default_host.as_deref());
         match groups.iter_mut().find(|(h, _)| *h == host) {
@@ -102,80 +102,95 @@ fn by_host(plan: &Plan) -> Vec<(Option<&str>, Vec<&crate::check::PlannedNode>)> 
     groups
 }
 
-pub fn mermaid(plan: &Plan) -> String {
-    let mut out = String::from("flowchart LR\n");
+/// `[source, sink, other]`'s pick for `n`: both formats draw the three differently.
+fn by_role<T>(n: &PlannedNode, [source, sink, other]: [T; 3]) -> T {
+    if n.kind.is_source() {
+        source
+    } else if n.kind.outputs.is_empty() {
+        sink
+    } else {
+        other
+    }
+}
+
+/// What `mermaid` and `dot` both draw: a subgraph per host (`open` and `close` around its
+/// nodes; unplaced nodes outside any), `node` with whether it is in one, then an `edge`
+/// per input, in plan order.
+fn draw(
+    plan: &Plan,
+    open: impl Fn(&str) -> String,
+    close: &str,
+    node: impl Fn(&PlannedNode, bool) -> String,
+    edge: impl Fn(&PlannedNode, &PlannedInput) -> String,
+) -> String {
+    let mut out = String::new();
     for (host, nodes) in by_host(plan) {
-        let indent = if host.is_some() { "        " } else { "    " };
         if let Some(h) = host {
-            out += &format!("    subgraph host_{h}[\"host {h}\"]\n");
+            out += &open(h);
         }
         for n in nodes {
-            let shape = if n.kind.is_source() {
-                ("([", "])")
-            } else if n.kind.outputs.is_empty() {
-                ("[[", "]]")
-            } else {
-                ("[", "]")
-            };
-            out += &format!(
-                "{indent}{}{}\"{}\"{}\n",
-                n.id,
-                shape.0,
-                label(&n.id, plan).replace("\\n", "<br/>"),
-                shape.1
-            );
+            out += &node(n, host.is_some());
         }
         if host.is_some() {
-            out += "    end\n";
+            out += close;
         }
     }
     for n in &plan.nodes {
         for i in &n.inputs {
-            out += &format!(
-                "    {} -->|\"{} → {}<br/>{}\"| {}\n",
-                i.from_node, i.from_port, i.port.name, i.port.schema, n.id
-            );
+            out += &edge(n, i);
         }
     }
     out
 }
 
-pub fn dot(plan: &Plan) -> String {
-    let mut out = format!(
-        "digraph \"{}\" {{\n    rankdir=LR;\n",
-        plan.graph.graph.name
+pub fn mermaid(plan: &Plan) -> String {
+    let body = draw(
+        plan,
+        |h| format!("    subgraph host_{h}[\"host {h}\"]\n"),
+        "    end\n",
+        |n, in_host| {
+            let (open, close) = by_role(n, [("([", "])"), ("[[", "]]"), ("[", "]")]);
+            format!(
+                "{}{}{open}\"{}\"{close}\n",
+                if in_host { "        " } else { "    " },
+                n.id,
+                label(&n.id, plan).replace("\\n", "<br/>"),
+            )
+        },
+        |n, i| {
+            format!(
+                "    {} -->|\"{} → {}<br/>{}\"| {}\n",
+                i.from_node, i.from_port, i.port.name, i.port.schema, n.id
+            )
+        },
     );
-    for (host, nodes) in by_host(plan) {
-        if let Some(h) = host {
-            out += &format!("    subgraph \"cluster_{h}\" {{\n    label=\"host {h}\";\n");
-        }
-        for n in nodes {
-            let shape = if n.kind.is_source() {
-                "invhouse"
-            } else if n.kind.outputs.is_empty() {
-                "house"
-            } else {
-                "box"
-            };
-            out += &format!(
+    format!("flowchart LR\n{body}")
+}
+
+pub fn dot(plan: &Plan) -> String {
+    let body = draw(
+        plan,
+        |h| format!("    subgraph \"cluster_{h}\" {{\n    label=\"host {h}\";\n"),
+        "    }\n",
+        |n, _| {
+            let shape = by_role(n, ["invhouse", "house", "box"]);
+            format!(
                 "    \"{}\" [label=\"{}\", shape={shape}];\n",
                 n.id,
                 label(&n.id, plan)
-            );
-        }
-        if host.is_some() {
-            out += "    }\n";
-        }
-    }
-    for n in &plan.nodes {
-        for i in &n.inputs {
-            out += &format!(
+            )
+        },
+        |n, i| {
+            format!(
                 "    \"{}\" -> \"{}\" [label=\"{} → {}\\n{}\"];\n",
                 i.from_node, n.id, i.from_port, i.port.name, i.port.schema
-            );
-        }
-    }
-    out + "}\n"
+            )
+        },
+    );
+    format!(
+        "digraph \"{}\" {{\n    rankdir=LR;\n{body}}}\n",
+        plan.graph.graph.name
+    )
 }
 
 /// Where a tap (`echo`, `hz`, `put`) connects, and an optional Zenoh config file (TLS
