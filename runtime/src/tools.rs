@@ -7,6 +7,9 @@ use crate::plugin::{Kind, Registry, search_dirs};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 use zenoh::Wait;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::pubsub::Subscriber;
+use zenoh::sample::Sample;
 
 fn ports(ports: &[crate::plugin::PortInfo]) -> String {
     if ports.is_empty() {
@@ -256,14 +259,25 @@ fn hint_instance(key: &str) {
     }
 }
 
-pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+/// `echo`'s and `hz`'s subscription to `key`, told as "`doing` `key`". The session comes
+/// along: the subscription lasts only as long as it.
+fn tap_subscribe(
+    key: &str,
+    tap: TapArgs,
+    doing: &str,
+) -> Result<(zenoh::Session, Subscriber<FifoChannelHandler<Sample>>), String> {
     hint_instance(key);
     let session = tap_session(tap)?;
     let sub = session
         .declare_subscriber(key.to_string())
         .wait()
         .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
-    tracing::info!("listening on `{key}` (Ctrl-C to stop)");
+    tracing::info!("{doing} `{key}` (Ctrl-C to stop)");
+    Ok((session, sub))
+}
+
+pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<ExitCode, String> {
+    let (_session, sub) = tap_subscribe(key, tap, "listening on")?;
     let mut seen = 0;
     while let Ok(sample) = sub.recv() {
         let bytes = sample.payload().to_bytes();
@@ -298,13 +312,7 @@ pub fn echo(key: &str, tap: TapArgs, count: Option<u64>, full: bool) -> Result<E
 }
 
 pub fn hz(key: &str, tap: TapArgs, duration: Option<f64>) -> Result<ExitCode, String> {
-    hint_instance(key);
-    let session = tap_session(tap)?;
-    let sub = session
-        .declare_subscriber(key.to_string())
-        .wait()
-        .map_err(|e| format!("cannot subscribe to `{key}`: {e}"))?;
-    tracing::info!("measuring the rate of `{key}` (Ctrl-C to stop)");
+    let (_session, sub) = tap_subscribe(key, tap, "measuring the rate of")?;
     let start = Instant::now();
     let end = duration.map(|d| start + Duration::from_secs_f64(d));
     let mut window_start = Instant::now();
