@@ -7,16 +7,67 @@ use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::ops::Deref;
 
+/// What a scenario row and a range band both give: the counts and the figures from them.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Row {
-    pub scenario: String,
+pub struct Scores {
     #[serde(flatten)]
     pub counts: Counts,
     pub precision: f64,
     pub recall: f64,
     pub f1: f64,
     pub mean_error_m: f64,
+}
+
+impl Scores {
+    fn of(c: &Counts) -> Scores {
+        Scores {
+            counts: c.clone(),
+            precision: c.precision(),
+            recall: c.recall(),
+            f1: c.f1(),
+            mean_error_m: c.mean_error_m(),
+        }
+    }
+
+    /// The figures for `Metrics`, in the order a comparison lists them. A scenario row
+    /// passes its exact ratio and also gives confusions and frames; a range band has no
+    /// exact ratio and gives neither (its frames are every scored frame).
+    fn figures(&self, exact_ratio: Option<f64>) -> Vec<(&'static str, f64)> {
+        let c = &self.counts;
+        let row = exact_ratio.is_some();
+        let mut f = vec![
+            ("precision", self.precision),
+            ("recall", self.recall),
+            ("f1", self.f1),
+            ("mean_error_m", self.mean_error_m),
+        ];
+        f.extend(exact_ratio.map(|e| ("exact_ratio", e)));
+        f.extend([
+            ("tp", c.tp as f64),
+            ("fp", c.fp as f64),
+            ("fn", c.fn_ as f64),
+        ]);
+        if row {
+            f.push(("confusions", c.confusions as f64));
+        }
+        f.extend([
+            ("truth", c.truth as f64),
+            ("detections", c.detections as f64),
+        ]);
+        if row {
+            f.push(("frames", c.frames as f64));
+        }
+        f
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    pub scenario: String,
+    #[serde(flatten)]
+    pub scores: Scores,
     pub exact_ratio: f64,
 }
 
@@ -24,13 +75,18 @@ impl Row {
     fn new(scenario: &str, c: &Counts) -> Row {
         Row {
             scenario: scenario.to_string(),
-            counts: c.clone(),
-            precision: c.precision(),
-            recall: c.recall(),
-            f1: c.f1(),
-            mean_error_m: c.mean_error_m(),
+            scores: Scores::of(c),
             exact_ratio: c.exact_ratio(),
         }
+    }
+}
+
+/// A row reads as its scores (`row.precision`, `row.counts.tp`): one level of fields, as
+/// in its JSON. So does a band.
+impl Deref for Row {
+    type Target = Scores;
+    fn deref(&self) -> &Scores {
+        &self.scores
     }
 }
 
@@ -69,11 +125,7 @@ pub struct BandRow {
     pub min_m: f64,
     pub max_m: f64,
     #[serde(flatten)]
-    pub counts: Counts,
-    pub precision: f64,
-    pub recall: f64,
-    pub f1: f64,
-    pub mean_error_m: f64,
+    pub scores: Scores,
 }
 
 impl BandRow {
@@ -82,12 +134,15 @@ impl BandRow {
             band: format!("{min_m}-{max_m}"),
             min_m,
             max_m,
-            counts: c.clone(),
-            precision: c.precision(),
-            recall: c.recall(),
-            f1: c.f1(),
-            mean_error_m: c.mean_error_m(),
+            scores: Scores::of(c),
         }
+    }
+}
+
+impl Deref for BandRow {
+    type Target = Scores;
+    fn deref(&self) -> &Scores {
+        &self.scores
     }
 }
 
@@ -132,26 +187,9 @@ impl Report {
     fn scenario_metrics(&self) -> Metrics {
         Metrics::from_rows(
             &self.label,
-            self.rows.iter().map(|r| {
-                let c = &r.counts;
-                (
-                    r.scenario.as_str(),
-                    [
-                        ("precision", r.precision),
-                        ("recall", r.recall),
-                        ("f1", r.f1),
-                        ("mean_error_m", r.mean_error_m),
-                        ("exact_ratio", r.exact_ratio),
-                        ("tp", c.tp as f64),
-                        ("fp", c.fp as f64),
-                        ("fn", c.fn_ as f64),
-                        ("confusions", c.confusions as f64),
-                        ("truth", c.truth as f64),
-                        ("detections", c.detections as f64),
-                        ("frames", c.frames as f64),
-                    ],
-                )
-            }),
+            self.rows
+                .iter()
+                .map(|r| (r.scenario.as_str(), r.figures(Some(r.exact_ratio)))),
         )
     }
 }
@@ -280,23 +318,9 @@ impl EvalReport for Report {
             .collect();
         let band_metrics = Metrics::from_rows(
             &self.label,
-            bands.iter().map(|(name, b)| {
-                let c = &b.counts;
-                (
-                    name.as_str(),
-                    [
-                        ("precision", b.precision),
-                        ("recall", b.recall),
-                        ("f1", b.f1),
-                        ("mean_error_m", b.mean_error_m),
-                        ("tp", c.tp as f64),
-                        ("fp", c.fp as f64),
-                        ("fn", c.fn_ as f64),
-                        ("truth", c.truth as f64),
-                        ("detections", c.detections as f64),
-                    ],
-                )
-            }),
+            bands
+                .iter()
+                .map(|(name, b)| (name.as_str(), b.figures(None))),
         );
         m.values.extend(band_metrics.values);
         m
