@@ -13,6 +13,7 @@ pub const MOSTLY_TRACKED: f64 = 0.8;
 pub const MOSTLY_LOST: f64 = 0.2;
 
 /// Sums that add up across sequences (pooled, as MOTChallenge does for its overall row).
+/// Serialized as a report row's counts (flattened into it).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct ClearMotCounts {
     /// Truth objects over all frames (the MOTA denominator).
@@ -23,8 +24,11 @@ pub struct ClearMotCounts {
     pub false_positives: u64,
     pub id_switches: u64,
     pub fragmentations: u64,
-    /// Sum of the distances of matched pairs, and of their squares (metres, m²).
+    /// Sum of the distances of matched pairs, and of their squares (metres, m²). Not in
+    /// the report: its rows give the means instead (`motp_m`, `rms_error_m`).
+    #[serde(skip)]
     pub sum_distance: f64,
+    #[serde(skip)]
     pub sum_distance_sq: f64,
     pub trajectories: u64,
     pub mostly_tracked: u64,

@@ -1,12 +1,14 @@
 //! The end-of-stream report: rows per scenario type and `all`, as a table, as JSON and as
 //! named figures.
 
+use crate::clear_mot::ClearMotCounts;
 use crate::evaluator::{Settings, Totals};
 use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::ops::Deref;
 
 /// One line of the table / JSON. Means and ratios are 0 when undefined (see README.md).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -14,17 +16,8 @@ pub struct Row {
     pub scenario: String,
     pub sequences: u64,
     pub frames: u64,
-    pub truth_objects: u64,
-    pub hypotheses: u64,
-    pub matches: u64,
-    pub misses: u64,
-    pub false_positives: u64,
-    pub id_switches: u64,
-    pub fragmentations: u64,
-    pub trajectories: u64,
-    pub mostly_tracked: u64,
-    pub partially_tracked: u64,
-    pub mostly_lost: u64,
+    #[serde(flatten)]
+    pub clear: ClearMotCounts,
     pub mostly_tracked_ratio: f64,
     pub mostly_lost_ratio: f64,
     pub mota: f64,
@@ -59,17 +52,7 @@ impl Row {
             scenario: scenario.to_string(),
             sequences: t.sequences,
             frames: t.frames,
-            truth_objects: c.truth_objects,
-            hypotheses: c.hypotheses,
-            matches: c.matches,
-            misses: c.misses,
-            false_positives: c.false_positives,
-            id_switches: c.id_switches,
-            fragmentations: c.fragmentations,
-            trajectories: c.trajectories,
-            mostly_tracked: c.mostly_tracked,
-            partially_tracked: c.partially_tracked,
-            mostly_lost: c.mostly_lost,
+            clear: c.clone(),
             mostly_tracked_ratio: c.mostly_tracked_ratio(),
             mostly_lost_ratio: c.mostly_lost_ratio(),
             mota: c.mota(),
@@ -87,6 +70,14 @@ impl Row {
             gospa_missed: per_frame(t.gospa.missed),
             gospa_false: per_frame(t.gospa.false_),
         }
+    }
+}
+
+/// A row reads as one level of fields (`row.id_switches`), as in its JSON.
+impl Deref for Row {
+    type Target = ClearMotCounts;
+    fn deref(&self) -> &ClearMotCounts {
+        &self.clear
     }
 }
 
