@@ -1,68 +1,32 @@
 //! `lidar-file`: one source for any LiDAR recording, the format chosen by `path` — so a
 //! graph can swap its simulator for a user's capture with two `--set`s.
 
-use crate::config::{FramesConfig, KITTI_TRUTH_DOCS, KittiConfig, check_truth_keys};
+use crate::config::{KITTI_TRUTH_DOCS, KittiConfig};
+use crate::lenient;
 use crate::node::{KittiBin, Pcd, VelodynePcap, kitti_ports};
 use crate::{VelodyneConfig, frames};
 use runtime_sdk::prelude::*;
-use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::collections::BTreeSet;
+use std::path::Path;
 
-/// `lidar-file`'s config. Keys that are not ours are ignored with a warning, not refused:
-/// a graph swaps its simulator for a recording with `--set nodes.source.plugin=lidar-file`,
-/// and the simulator's keys stay in the merged config.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(default)]
+/// `lidar-file`'s config: `kitti-bin`'s keys (the truth ones for `.bin` frames only).
+/// Keys that are not ours are ignored with a warning, not refused: a graph swaps its
+/// simulator for a recording with `--set nodes.source.plugin=lidar-file`, and the
+/// simulator's keys stay in the merged config.
+#[derive(Clone, Debug, Default, Serialize)]
+#[serde(transparent)]
 pub struct LidarFileConfig {
-    pub path: PathBuf,
-    pub frame_id: String,
-    pub frames: u64,
-    pub frame_rate_hz: f64,
-    /// KITTI truth (`.bin` only): as `kitti-bin`'s keys.
-    pub labels: PathBuf,
-    pub calib: PathBuf,
-    pub label_margin: f64,
-    #[serde(flatten, skip_serializing)]
-    pub ignored: BTreeMap<String, serde::de::IgnoredAny>,
+    pub kitti: KittiConfig,
+    /// The keys that are not ours, sorted.
+    #[serde(skip)]
+    pub ignored: BTreeSet<String>,
 }
 
-impl Default for LidarFileConfig {
-    fn default() -> Self {
-        let f = KittiConfig::default();
-        LidarFileConfig {
-            path: f.path,
-            frame_id: f.frame_id,
-            frames: f.frames,
-            frame_rate_hz: f.frame_rate_hz,
-            labels: f.labels,
-            calib: f.calib,
-            label_margin: f.label_margin,
-            ignored: BTreeMap::new(),
-        }
-    }
-}
-
-impl LidarFileConfig {
-    fn frames_config(&self) -> FramesConfig {
-        FramesConfig {
-            path: self.path.clone(),
-            frame_id: self.frame_id.clone(),
-            frames: self.frames,
-            frame_rate_hz: self.frame_rate_hz,
-        }
-    }
-
-    fn kitti_config(&self) -> KittiConfig {
-        KittiConfig {
-            path: self.path.clone(),
-            frame_id: self.frame_id.clone(),
-            frames: self.frames,
-            frame_rate_hz: self.frame_rate_hz,
-            labels: self.labels.clone(),
-            calib: self.calib.clone(),
-            label_margin: self.label_margin,
-        }
+impl<'de> Deserialize<'de> for LidarFileConfig {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (kitti, ignored) = lenient::deserialize(d, "struct LidarFileConfig")?;
+        Ok(LidarFileConfig { kitti, ignored })
     }
 }
 
@@ -150,9 +114,8 @@ impl Node for LidarFile {
         docs
     }
     fn validate(config: &LidarFileConfig) -> Result<(), NodeError> {
-        config.frames_config().validate().map_err(NodeError::new)?;
-        check_truth_keys(&config.labels, &config.calib, config.label_margin)
-            .map_err(NodeError::new)?;
+        let config = &config.kitti;
+        config.validate().map_err(NodeError::new)?;
         let format = format_of(&config.path).map_err(NodeError::new)?;
         if format != Format::KittiBin && !config.labels.as_os_str().is_empty() {
             return Err(NodeError::new(format!(
@@ -165,13 +128,14 @@ impl Node for LidarFile {
     fn new(file_config: LidarFileConfig) -> Result<Self, NodeError> {
         Self::validate(&file_config)?;
         if !file_config.ignored.is_empty() {
-            let keys: Vec<&str> = file_config.ignored.keys().map(String::as_str).collect();
+            let keys: Vec<&str> = file_config.ignored.iter().map(String::as_str).collect();
             runtime_sdk::tracing::warn!(
                 "lidar-file: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz, labels, calib, label_margin)",
                 keys.join(", ")
             );
         }
-        let config = file_config.frames_config();
+        let kitti = file_config.kitti;
+        let config = kitti.frames_config();
         let format = format_of(&config.path).map_err(NodeError::new)?;
         runtime_sdk::tracing::info!(
             "lidar-file: {} is read as {format:?}",
@@ -187,7 +151,7 @@ impl Node for LidarFile {
                 };
                 LidarFile::Pcap(Box::new(VelodynePcap::new(v)?))
             }
-            Format::KittiBin => LidarFile::Kitti(KittiBin::new(file_config.kitti_config())?),
+            Format::KittiBin => LidarFile::Kitti(KittiBin::new(kitti)?),
             Format::Pcd => LidarFile::Pcd(Pcd::new(config)?),
         })
     }
@@ -241,6 +205,36 @@ mod tests {
                 .unwrap_err()
                 .contains("cannot read")
         );
+    }
+
+    #[test]
+    fn config_errors_name_the_key_and_other_keys_are_set_aside() {
+        let parse = |json: &str| {
+            runtime_sdk::export::parse_config::<LidarFileConfig>(json).map_err(|e| e.0)
+        };
+        let c = parse(r#"{"path": "a.bin", "seed": 2, "label_margin": 0.5, "eps": 1}"#).unwrap();
+        assert_eq!((c.kitti.label_margin, c.kitti.frame_rate_hz), (0.5, 10.0));
+        assert_eq!(c.ignored.into_iter().collect::<Vec<_>>(), ["eps", "seed"]);
+        for (json, err) in [
+            (
+                r#"{"seed": 2, "frames": -1}"#,
+                "config.frames: invalid value: integer `-1`, expected u64",
+            ),
+            (
+                r#"{"path": 5}"#,
+                "config.path: invalid type: integer `5`, expected path string",
+            ),
+            (
+                r#"{"path": "a", "path": "b"}"#,
+                "config: duplicate field `path`",
+            ),
+            (
+                "[]",
+                "config: invalid type: sequence, expected struct LidarFileConfig",
+            ),
+        ] {
+            assert_eq!(parse(json).unwrap_err(), err, "{json}");
+        }
     }
 
     #[test]

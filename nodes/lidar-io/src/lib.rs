@@ -16,6 +16,7 @@ pub mod frames;
 pub mod fuzzing;
 pub mod kitti;
 pub mod kitti_labels;
+mod lenient;
 pub mod net;
 mod node;
 pub mod pcap_source;
