@@ -1,7 +1,7 @@
 //! The four kinds' configs. Every key is validated; errors name the key
 //! (`config.max_distance: must be finite and > 0 (got -1)`), unknown keys are errors.
 
-use crate::ransac::RansacParams;
+use crate::ransac::{RansacParams, with_ransac_params};
 use runtime_sdk::checks::{count_in, positive};
 use serde::{Deserialize, Serialize};
 
@@ -13,16 +13,12 @@ const MAX_ITERATIONS: usize = 1_000_000;
 const MAX_LEARN_FRAMES: usize = 100_000;
 const MAX_K: usize = 1_000;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GroundConfig {
-    pub max_distance: f32,
-    pub reference_normal: [f32; 3],
-    pub max_angle_deg: f32,
-    pub iterations: usize,
-    pub seed: u64,
-    pub refine: bool,
-    pub max_pending: usize,
+with_ransac_params! {
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(default, deny_unknown_fields)]
+    pub struct GroundConfig {
+        pub max_pending: usize,
+    }
 }
 
 impl Default for GroundConfig {

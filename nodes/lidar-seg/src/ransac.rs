@@ -7,19 +7,35 @@ use rand::SeedableRng;
 use rand::seq::index::sample;
 use rand_chacha::ChaCha8Rng;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct RansacParams {
-    /// Inlier distance to the plane (m).
-    pub max_distance: f32,
-    /// Direction the ground's normal should have (any length > 0).
-    pub reference_normal: [f32; 3],
-    /// Largest angle between the plane's normal and `reference_normal` (degrees).
-    pub max_angle_deg: f32,
-    /// Hypotheses scored (samples outside the angle do not count; see [`fit_ground`]).
-    pub iterations: usize,
-    pub seed: u64,
-    /// Least-squares refit on the inliers of the best hypothesis.
-    pub refine: bool,
+/// A struct with the fit's parameters, then the fields given: `RansacParams`, and
+/// `ground-ransac`'s config, which adds its join buffer's size. Not the one flattened into
+/// the other: serde's flatten would drop the key from config errors (`config.seed: …`)
+/// and cannot deny unknown keys.
+macro_rules! with_ransac_params {
+    ($(#[$attr:meta])* pub struct $name:ident { $($(#[$f:meta])* pub $field:ident: $ty:ty,)* }) => {
+        $(#[$attr])*
+        pub struct $name {
+            /// Inlier distance to the plane (m).
+            pub max_distance: f32,
+            /// Direction the ground's normal should have (any length > 0).
+            pub reference_normal: [f32; 3],
+            /// Largest angle between the plane's normal and `reference_normal` (degrees).
+            pub max_angle_deg: f32,
+            /// Hypotheses scored (samples outside the angle do not count; see
+            /// [`fit_ground`](crate::ransac::fit_ground)).
+            pub iterations: usize,
+            pub seed: u64,
+            /// Least-squares refit on the inliers of the best hypothesis.
+            pub refine: bool,
+            $($(#[$f])* pub $field: $ty,)*
+        }
+    };
+}
+pub(crate) use with_ransac_params;
+
+with_ransac_params! {
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct RansacParams {}
 }
 
 /// The plane `normal · p + offset = 0`, `normal` unit length and on the reference's side.
