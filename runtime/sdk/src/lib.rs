@@ -44,8 +44,6 @@ pub mod listen;
 pub mod log;
 pub mod names;
 mod node;
-#[cfg(feature = "plot")]
-pub mod plot;
 #[cfg(feature = "progress")]
 pub mod progress;
 mod report;
