@@ -28,19 +28,34 @@ fn drain(rx: &Receiver<Item>) -> (usize, usize) {
     (data, eos)
 }
 
-#[test]
-fn foreign_messages_of_another_schema_are_rejected_and_counted() {
-    let s = session();
+/// A subscriber on `key` feeding a bounded queue of `capacity`, as `Wiring::inputs` makes one.
+fn wired(
+    s: &zenoh::Session,
+    key: &str,
+    expected: PortInfo,
+    policy: QueuePolicy,
+    capacity: usize,
+) -> (
+    zenoh::pubsub::Subscriber<()>,
+    Receiver<Item>,
+    Arc<NodeStats>,
+) {
     let stats = Arc::new(NodeStats::new("n", "k"));
-    let (tx, rx) = crossbeam_channel::bounded(16);
+    let (tx, rx) = crossbeam_channel::bounded(capacity);
     let wire = Wire {
-        policy: QueuePolicy::Block,
+        policy,
         what: "test".into(),
         queue: (tx, rx.clone()),
         stats: stats.clone(),
         remote: None,
     };
-    let _sub = subscribe(&s, "t1/a/b", port("PointCloud", 1), wire).unwrap();
+    (subscribe(s, key, expected, wire).unwrap(), rx, stats)
+}
+
+#[test]
+fn foreign_messages_of_another_schema_are_rejected_and_counted() {
+    let s = session();
+    let (_sub, rx, stats) = wired(&s, "t1/a/b", port("PointCloud", 1), QueuePolicy::Block, 16);
     s.put("t1/a/b", envelope::data("PointCloud", 1, b"x"))
         .wait()
         .unwrap();
@@ -59,16 +74,7 @@ fn foreign_messages_of_another_schema_are_rejected_and_counted() {
 #[test]
 fn drop_oldest_keeps_the_newest_and_counts_drops() {
     let s = session();
-    let stats = Arc::new(NodeStats::new("n", "k"));
-    let (tx, rx) = crossbeam_channel::bounded(2);
-    let wire = Wire {
-        policy: QueuePolicy::DropOldest,
-        what: "test".into(),
-        queue: (tx, rx.clone()),
-        stats: stats.clone(),
-        remote: None,
-    };
-    let _sub = subscribe(&s, "t2/a/b", port("any", 0), wire).unwrap();
+    let (_sub, rx, stats) = wired(&s, "t2/a/b", port("any", 0), QueuePolicy::DropOldest, 2);
     for i in 0..5u8 {
         s.put("t2/a/b", envelope::data("Custom", 1, &[i]))
             .wait()
@@ -101,16 +107,7 @@ fn a_repeated_end_of_stream_ends_an_input_once() {
     // A lingering upstream host repeats its end of stream; the input's queue must hold one,
     // or a full queue nobody reads any more would block Zenoh's callback.
     let s = session();
-    let stats = Arc::new(NodeStats::new("n", "k"));
-    let (tx, rx) = crossbeam_channel::bounded(8);
-    let wire = Wire {
-        policy: QueuePolicy::Block,
-        what: "test".into(),
-        queue: (tx, rx.clone()),
-        stats: stats.clone(),
-        remote: None,
-    };
-    let _sub = subscribe(&s, "t3/a/b", port("any", 0), wire).unwrap();
+    let (_sub, rx, _) = wired(&s, "t3/a/b", port("any", 0), QueuePolicy::Block, 8);
     s.put("t3/a/b", envelope::data("Custom", 1, &[1]))
         .wait()
         .unwrap();
