@@ -114,7 +114,13 @@ fn main() {
 /// so that a copied `target/release` finds its models (src/models_dir.rs). A failure is a
 /// warning: the source tree's folder still serves this machine.
 fn copy_models(out_dir: &Path) {
-    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    // Read when the script runs, not baked in when it was compiled: cargo reuses a build
+    // script compiled in another checkout of the same sources (a worktree sharing this
+    // target folder), and its baked path would name that checkout.
+    let Some(manifest) = std::env::var_os("CARGO_MANIFEST_DIR") else {
+        return;
+    };
+    let source = Path::new(&manifest).join("models");
     println!("cargo:rerun-if-changed={}", source.display());
     // OUT_DIR is <target>/<profile>/build/<package>-<hash>/out.
     let Some(profile) = out_dir.ancestors().nth(3) else {

@@ -5,8 +5,8 @@
 //! cargo run --release -p node-clustering --example plot_clusters -- OUT.png \
 //!     "TITLE=FILE.jsonl:SEQ" ["TITLE=FILE.jsonl:SEQ" ...]
 
-use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
+use plot_kit::plotters::prelude::*;
+use plot_kit::{scatter, top_and_side};
 use runtime_sdk::schemas::ClusteredCloud;
 use std::io::BufRead;
 
@@ -64,22 +64,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if frames.is_empty() {
         return Err("give at least one TITLE=FILE.jsonl:SEQ".into());
     }
-    let font = std::fs::read("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf").map_err(|e| {
-        format!("this example needs DejaVuSans.ttf (Debian fonts-dejavu-core): {e}")
-    })?;
-    register_font(
-        "sans-serif",
-        FontStyle::Normal,
-        Box::leak(font.into_boxed_slice()),
-    )
-    .map_err(|_| "bad font")?;
-
-    let root = BitMapBackend::new(out, (450 * frames.len() as u32, 810)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (top, bottom) = root.split_vertically(500);
-    let tops = top.split_evenly((1, frames.len()));
-    let sides = bottom.split_evenly((1, frames.len()));
-    for (i, (title, c)) in frames.iter().enumerate() {
+    top_and_side(out, frames.len(), |i, top, side| {
+        let (title, c) = &frames[i];
         let pts: Vec<_> = c.points.iter().zip(&c.labels).collect();
         let caption = format!(
             "{title}: {} points, {} clusters (eps {:.2})",
@@ -87,39 +73,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             c.n_clusters,
             c.eps
         );
-        let mut chart = ChartBuilder::on(&tops[i])
-            .caption(caption, ("sans-serif", 16))
-            .margin(10)
-            .x_label_area_size(30)
-            .y_label_area_size(40)
-            .build_cartesian_2d(-3.5f32..3.5f32, 0f32..8f32)?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .draw()?;
-        chart.draw_series(
-            pts.iter()
-                .map(|(p, l)| Circle::new((p.x, p.y), 3, colour(**l).filled())),
+        let top_dots = pts.iter().map(|(p, l)| ((p.x, p.y), colour(**l)));
+        scatter(top, (&caption, 16), 0f32..8f32, "y (m)", top_dots)?;
+        let side_dots = pts.iter().map(|(p, l)| ((p.x, p.z), colour(**l)));
+        let side_caption = ("side view (grey: noise)", 15);
+        scatter(
+            side,
+            side_caption,
+            -0.5f32..3.0f32,
+            "z above the floor (m)",
+            side_dots,
         )?;
-        let mut side = ChartBuilder::on(&sides[i])
-            .caption("side view (grey: noise)", ("sans-serif", 15))
-            .margin(10)
-            .x_label_area_size(30)
-            .y_label_area_size(40)
-            .build_cartesian_2d(-3.5f32..3.5f32, -0.5f32..3.0f32)?;
-        side.configure_mesh()
-            .light_line_style(WHITE)
-            .x_desc("x (m)")
-            .y_desc("z above the floor (m)")
-            .draw()?;
-        side.draw_series(
-            pts.iter()
-                .map(|(p, l)| Circle::new((p.x, p.z), 3, colour(**l).filled())),
-        )?;
-    }
-    root.present()?;
+        Ok(())
+    })?;
     println!("wrote {out}");
     Ok(())
 }

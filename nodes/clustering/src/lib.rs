@@ -11,7 +11,6 @@ mod node;
 /// re-exports keep `node_clustering::dbscan`, `node_clustering::dbscan::*` and
 /// `node_clustering::scenes` where they were.
 pub use dbscan_core::dbscan;
-#[cfg(feature = "scenes")]
 pub use dbscan_core::scenes;
 pub use dbscan_core::{
     Clustering, DbscanParams, DbscanPool, MAX_THREADS, NOISE, THREADS_FROM, dbscan_threads,

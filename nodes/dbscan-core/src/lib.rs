@@ -16,7 +16,6 @@
 pub mod dbscan;
 mod grid;
 mod neighbours;
-#[cfg(feature = "scenes")]
 pub mod scenes;
 mod threads;
 

@@ -3,11 +3,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-#[cfg(feature = "scenes")]
 mod crossover;
 mod grid;
 mod sparse;
-#[cfg(feature = "scenes")]
 mod threads;
 
 fn params(eps: f32, min_pts: usize) -> DbscanParams {

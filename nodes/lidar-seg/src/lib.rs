@@ -19,7 +19,6 @@ pub mod points;
 pub mod range_aware;
 pub mod ransac;
 pub mod region_growing;
-#[cfg(feature = "scenes")]
 pub mod scene;
 pub mod stage;
 
