@@ -3,7 +3,7 @@
 
 use crate::config::{KITTI_TRUTH_DOCS, KittiConfig};
 use crate::lenient;
-use crate::node::{KittiBin, Pcd, VelodynePcap, kitti_ports};
+use crate::node::{KittiBin, Pcd, VelodynePcap, kitti_ports, warn_ignored};
 use crate::{VelodyneConfig, frames};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -127,13 +127,7 @@ impl Node for LidarFile {
     }
     fn new(file_config: LidarFileConfig) -> Result<Self, NodeError> {
         Self::validate(&file_config)?;
-        if !file_config.ignored.is_empty() {
-            let keys: Vec<&str> = file_config.ignored.iter().map(String::as_str).collect();
-            runtime_sdk::tracing::warn!(
-                "lidar-file: ignoring config keys it does not have: {} (ours: path, frame_id, frames, frame_rate_hz, labels, calib, label_margin)",
-                keys.join(", ")
-            );
-        }
+        warn_ignored(Self::KIND, &file_config.ignored, &Self::config_docs());
         let kitti = file_config.kitti;
         let config = kitti.frames_config();
         let format = format_of(&config.path).map_err(NodeError::new)?;

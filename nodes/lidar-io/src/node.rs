@@ -51,6 +51,24 @@ impl Clouds {
     }
 }
 
+/// A source that takes a swapped-out node's keys says once which it ignores, and its own.
+pub(crate) fn warn_ignored<'a>(
+    kind: &str,
+    ignored: impl IntoIterator<Item = &'a String>,
+    docs: &[(&str, &str)],
+) {
+    let keys: Vec<&str> = ignored.into_iter().map(String::as_str).collect();
+    if keys.is_empty() {
+        return;
+    }
+    let ours: Vec<&str> = docs.iter().map(|(k, _)| *k).collect();
+    runtime_sdk::tracing::warn!(
+        "{kind}: ignoring config keys it does not have: {} (ours: {})",
+        keys.join(", "),
+        ours.join(", ")
+    );
+}
+
 fn cloud_port() -> Vec<Port> {
     vec![Port::of::<PointCloud>("cloud")]
 }
@@ -157,16 +175,7 @@ impl Node for VelodyneUdp {
     }
     fn new(config: VelodyneUdpConfig) -> Result<Self, NodeError> {
         Self::validate(&config)?;
-        if !config.ignored.is_empty() {
-            let keys: Vec<&str> = config.ignored.keys().map(String::as_str).collect();
-            let ours: Vec<&str> = VELODYNE_UDP_DOCS.iter().map(|(k, _)| *k).collect();
-            runtime_sdk::tracing::warn!(
-                "{}: ignoring config keys it does not have: {} (ours: {})",
-                Self::KIND,
-                keys.join(", "),
-                ours.join(", ")
-            );
-        }
+        warn_ignored(Self::KIND, config.ignored.keys(), VELODYNE_UDP_DOCS);
         let ip = config.bind_address().map_err(NodeError::new)?;
         let options = UdpOptions::from_seconds(config.no_data_warn_s, config.timeout_s);
         let scans = UdpScans::bind(ip, config.port, config.scan_options(), options)
