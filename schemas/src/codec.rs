@@ -61,14 +61,18 @@ fn config() -> Config {
 pub fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, CodecError> {
     let bytes = bincode::serde::encode_to_vec(msg, config())
         .map_err(|e| CodecError::Encode(e.to_string()))?;
-    // bincode's limit binds decoding only: refuse here what no receiver would take.
-    if bytes.len() > MAX_MESSAGE_BYTES {
+    within_limit(bytes.len())?;
+    Ok(bytes)
+}
+
+/// bincode's limit binds decoding only: a sender refuses here what no receiver would take.
+fn within_limit(len: usize) -> Result<usize, CodecError> {
+    if len > MAX_MESSAGE_BYTES {
         return Err(CodecError::Encode(format!(
-            "the message is {} bytes, more than the {MAX_MESSAGE_BYTES}-byte limit of a link message",
-            bytes.len()
+            "the message is {len} bytes, more than the {MAX_MESSAGE_BYTES}-byte limit of a link message"
         )));
     }
-    Ok(bytes)
+    Ok(len)
 }
 
 /// The length of `msg`'s encoding, found by a counting pass that writes nothing: for a
@@ -78,13 +82,7 @@ pub fn encoded_len<T: Serialize>(msg: &T) -> Result<usize, CodecError> {
     let mut count = bincode::enc::write::SizeWriter::default();
     bincode::serde::encode_into_writer(msg, &mut count, config())
         .map_err(|e| CodecError::Encode(e.to_string()))?;
-    let len = count.bytes_written;
-    if len > MAX_MESSAGE_BYTES {
-        return Err(CodecError::Encode(format!(
-            "the message is {len} bytes, more than the {MAX_MESSAGE_BYTES}-byte limit of a link message"
-        )));
-    }
-    Ok(len)
+    within_limit(count.bytes_written)
 }
 
 /// Encode `msg` into `buf`, which must be exactly [`encoded_len`] bytes: the same bytes as

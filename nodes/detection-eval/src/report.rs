@@ -112,7 +112,7 @@ pub struct Report {
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub dont_care: bool,
     /// Target objects with fewer labelled points were not scored (only written when set).
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "crate::score::is_zero")]
     pub min_points: u32,
     /// One row per range band (all scenarios together), when `range_bands` is set.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -343,8 +343,4 @@ impl EvalReport for Report {
         m.values.extend(band_metrics.values);
         m
     }
-}
-
-fn is_zero(v: &u32) -> bool {
-    *v == 0
 }

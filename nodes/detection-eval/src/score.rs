@@ -45,8 +45,9 @@ pub struct Counts {
     pub outside_detections: u64,
 }
 
-fn is_zero(v: &u64) -> bool {
-    *v == 0
+/// For `skip_serializing_if`: a count (or setting) that is zero is left out of the JSON.
+pub(crate) fn is_zero<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 fn ratio(num: u64, den: u64) -> f64 {
