@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use zenoh::Wait;
 
 /// How often a finished process repeats its nodes' end of stream while it lingers.
-pub const EOS_REPEAT: Duration = Duration::from_millis(250);
+const EOS_REPEAT: Duration = Duration::from_millis(250);
 
 /// One more end of stream on each key. `Drop` congestion control: a repeat must never hold
 /// the lingering process on a stalled link (the first one, a node's own, was `Block`).
