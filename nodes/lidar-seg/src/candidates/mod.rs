@@ -198,30 +198,15 @@ pub fn select(
         };
         tally.no_ground += (!has_ground) as u64;
         let verdict = judge(&geometry, params);
-        let parts = match verdict {
-            Err(Reject::Footprint)
-                if params.split_wide && wide_but_person_tall(&geometry, params) =>
-            {
-                split_at_heads(&points, geometry.ground, params)
-            }
-            _ => Vec::new(),
-        };
-        if parts.len() >= 2 {
+        if let Some(parts) = split_parts(&points, &geometry, verdict, ground, params) {
             tally.split += 1;
-            for part in parts {
-                let part_idx: Vec<usize> = part.iter().map(|&k| idx[k]).collect();
-                let part_points = points_of(&part_idx);
-                let Some((g, _)) = Geometry::of(&part_points, ground, params) else {
-                    continue;
-                };
-                tally.parts += 1;
-                if judge(&g, params).is_ok() {
-                    for &i in &part_idx {
-                        out[i] = next;
-                    }
-                    next += 1;
-                    tally.kept += 1;
+            tally.parts += parts.len() as u64;
+            for part in parts.iter().filter(|part| part.passes) {
+                for &k in &part.members {
+                    out[idx[k]] = next;
                 }
+                next += 1;
+                tally.kept += 1;
             }
             continue;
         }
@@ -237,6 +222,49 @@ pub fn select(
         }
     }
     (out, next as u32)
+}
+
+/// One part of a cluster split at its heads: its points (indices into the cluster) and
+/// whether it passes as a person.
+struct Part {
+    members: Vec<usize>,
+    passes: bool,
+}
+
+/// The cluster's parts when it is cut at its heads: a too-wide but person-tall cluster
+/// (people abreast whose clouds touch) whenever it has two heads; one that passes as a
+/// person but is `split_min_width` wide (two far people linked by the range-aware
+/// tolerance) only if two parts pass, so a wide-armed walker is never lost to a split.
+fn split_parts(
+    points: &[[f32; 3]],
+    geometry: &Geometry,
+    verdict: Result<(), Reject>,
+    ground: &GroundModel,
+    params: &CandidateParams,
+) -> Option<Vec<Part>> {
+    let too_wide = verdict == Err(Reject::Footprint) && wide_but_person_tall(geometry, params);
+    let wide_one = verdict.is_ok()
+        && params.split_min_width > 0.0
+        && geometry.footprint().0 >= params.split_min_width;
+    if !params.split_wide || !(too_wide || wide_one) {
+        return None;
+    }
+    let parts: Vec<Part> = split_at_heads(points, geometry.ground, params)
+        .into_iter()
+        .filter_map(|members| {
+            let part_points: Vec<[f32; 3]> = members.iter().map(|&k| points[k]).collect();
+            let (g, _) = Geometry::of(&part_points, ground, params)?;
+            let passes = judge(&g, params).is_ok();
+            Some(Part { members, passes })
+        })
+        .collect();
+    let passing = parts.iter().filter(|part| part.passes).count();
+    let enough = if too_wide {
+        parts.len() >= 2
+    } else {
+        passing >= 2
+    };
+    enough.then_some(parts)
 }
 
 /// Widest cluster tried as people abreast (m): four or five people; beyond, a wall or a row

@@ -27,6 +27,8 @@ pub struct CandidateParams {
     pub ground_radius: f32,
     /// Split too-wide clusters at their heads.
     pub split_wide: bool,
+    /// Also try a cluster that passes as one person at its heads when it is this wide (m).
+    pub split_min_width: f32,
     pub head_separation: f32,
     pub head_valley: f32,
     /// Node only: clusters and ground messages waiting for their partner of the same seq.
@@ -48,6 +50,7 @@ impl Default for CandidateParams {
             ground_cell: 1.0,
             ground_radius: 2.0,
             split_wide: true,
+            split_min_width: 0.7,
             head_separation: 0.4,
             head_valley: 0.2,
             max_pending: 100,
@@ -102,6 +105,10 @@ pub const CANDIDATE_DOCS: &[(&str, &str)] = &[
         "cut too-wide, person-tall clusters at their heads (people side by side) before judging the parts",
     ),
     (
+        "split_min_width",
+        "with split_wide, a cluster that passes as one person but is at least this wide (m) is tried at its heads too (two people abreast far away, linked by the range-aware tolerance, fit in one person's footprint); it becomes the parts only if two or more pass; 0 = only too-wide clusters; >= 0",
+    ),
+    (
         "head_separation",
         "two heads are at least this far apart horizontally (m); > 0",
     ),
@@ -124,6 +131,7 @@ impl CandidateParams {
             ("min_footprint", self.min_footprint),
             ("min_aspect", self.min_aspect),
             ("max_range", self.max_range),
+            ("split_min_width", self.split_min_width),
         ];
         for (key, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {

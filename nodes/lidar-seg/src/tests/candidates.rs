@@ -158,6 +158,54 @@ fn three_people_side_by_side_are_split_at_their_heads() {
 }
 
 #[test]
+fn two_people_abreast_within_one_footprint_are_split_but_one_wide_person_is_not() {
+    // Far away the range-aware tolerance links two people 0.55 m apart into one cluster
+    // 1.05 m wide: it passes the footprint check as one person, yet has two heads.
+    let mut rng = Xorshift(9);
+    let mut pair = person(17.0, -0.275, 0.0, 1.7, &mut rng);
+    pair.extend(person(17.0, 0.275, 0.0, 1.8, &mut rng));
+    let (out, tally) = judge_one(&pair, &ground_at(0.0));
+    assert_eq!((tally.split, tally.parts, tally.kept), (1, 2, 2));
+    let count = |part: &[i32], l: i32| part.iter().filter(|&&x| x == l).count();
+    // The taller (second) person's part first.
+    assert!(
+        count(&out[..180], 1) >= 160,
+        "first: {:?}",
+        (count(&out[..180], 0), count(&out[..180], 1))
+    );
+    assert!(
+        count(&out[180..], 0) >= 160,
+        "second: {:?}",
+        (count(&out[180..], 0), count(&out[180..], 1))
+    );
+
+    // Off: the pair stays one candidate.
+    let params = CandidateParams {
+        split_min_width: 0.0,
+        ..CandidateParams::default()
+    };
+    let mut tally = Tally::default();
+    let (_, n) = select(
+        &pair,
+        &vec![0; pair.len()],
+        &GroundModel::new(&ground_at(0.0), 1.0),
+        &params,
+        &mut tally,
+    );
+    assert_eq!((n, tally.split), (1, 0));
+
+    // One person with a thin 1.3 m post 0.4 m beside: two tops, but the post is no person,
+    // so the cluster is kept whole rather than losing the person's other half.
+    let mut beside_post = person(8.0, 0.0, 0.0, 1.75, &mut rng);
+    beside_post.extend(solid([8.0, 0.65, 0.0], [8.04, 0.69, 1.3], 60, &mut rng));
+    let two_tops = split_at_heads(&beside_post, 0.0, &CandidateParams::default());
+    assert_eq!(two_tops.len(), 2);
+    let (out, tally) = judge_one(&beside_post, &ground_at(0.0));
+    assert_eq!((tally.split, tally.kept), (0, 1));
+    assert!(out.iter().all(|&l| l == 0));
+}
+
+#[test]
 fn flat_topped_wide_things_are_not_cut_into_person_slices() {
     let mut rng = Xorshift(6);
     // A 1.5 m tall, 4 m long fence / van side with a noisy flat top.
