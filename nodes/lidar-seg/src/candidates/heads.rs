@@ -1,5 +1,6 @@
-//! Splitting a cluster of people walking abreast at their heads: height-profile maxima
-//! separated by a valley.
+//! Splitting a cluster of people walking abreast: at their heads (height-profile maxima
+//! separated by a valley), or, when the rings are too sparse to show a valley, at an empty
+//! gap between their bodies.
 
 use super::CandidateParams;
 use runtime_sdk::geometry::{Bounds, principal_axis_xy};
@@ -90,5 +91,35 @@ pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) ->
         parts[nearest].push(k);
     }
     parts.retain(|part| !part.is_empty());
+    parts
+}
+
+/// The points of `cluster` cut at the empty gaps of at least `p.split_gap` metres along
+/// its footprint's principal axis, in order along it; empty when there is none.
+///
+/// A far person on a 16-beam sensor shows two or three rings, too few for a head valley,
+/// but two people abreast still leave a gap between their bodies in every ring: one body
+/// has none that wide (a torso fills the gaps between arms and legs).
+pub fn split_at_gaps(cluster: &[[f32; 3]], p: &CandidateParams) -> Vec<Vec<usize>> {
+    let Some(bounds) = Bounds::of(cluster) else {
+        return Vec::new();
+    };
+    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
+    let mut order: Vec<(f32, usize)> = cluster
+        .iter()
+        .enumerate()
+        .map(|(k, q)| (q[0] * axis[0] + q[1] * axis[1], k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut parts = vec![Vec::new()];
+    for (i, &(u, k)) in order.iter().enumerate() {
+        if i > 0 && u - order[i - 1].0 >= p.split_gap {
+            parts.push(Vec::new());
+        }
+        parts.last_mut().expect("one part at least").push(k);
+    }
+    if parts.len() < 2 {
+        return Vec::new();
+    }
     parts
 }

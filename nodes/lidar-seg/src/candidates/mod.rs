@@ -21,7 +21,7 @@ mod heads;
 mod params;
 
 pub use ground::GroundModel;
-pub use heads::split_at_heads;
+pub use heads::{split_at_gaps, split_at_heads};
 pub use params::{CANDIDATE_DOCS, CandidateParams};
 use runtime_sdk::geometry::Bounds;
 use std::collections::HashMap;
@@ -235,6 +235,7 @@ struct Part {
 /// (people abreast whose clouds touch) whenever it has two heads; one that passes as a
 /// person but is `split_min_width` wide (two far people linked by the range-aware
 /// tolerance) only if two parts pass, so a wide-armed walker is never lost to a split.
+/// Without two heads, either is cut at gaps of `split_gap` if two parts pass.
 fn split_parts(
     points: &[[f32; 3]],
     geometry: &Geometry,
@@ -249,22 +250,34 @@ fn split_parts(
     if !params.split_wide || !(too_wide || wide_one) {
         return None;
     }
-    let parts: Vec<Part> = split_at_heads(points, geometry.ground, params)
-        .into_iter()
-        .filter_map(|members| {
-            let part_points: Vec<[f32; 3]> = members.iter().map(|&k| points[k]).collect();
-            let (g, _) = Geometry::of(&part_points, ground, params)?;
-            let passes = judge(&g, params).is_ok();
-            Some(Part { members, passes })
-        })
-        .collect();
-    let passing = parts.iter().filter(|part| part.passes).count();
-    let enough = if too_wide {
-        parts.len() >= 2
-    } else {
-        passing >= 2
+    let judged = |cuts: Vec<Vec<usize>>| -> Vec<Part> {
+        cuts.into_iter()
+            .filter_map(|members| {
+                let part_points: Vec<[f32; 3]> = members.iter().map(|&k| points[k]).collect();
+                let (g, _) = Geometry::of(&part_points, ground, params)?;
+                let passes = judge(&g, params).is_ok();
+                Some(Part { members, passes })
+            })
+            .collect()
     };
-    enough.then_some(parts)
+    let passing = |parts: &[Part]| parts.iter().filter(|part| part.passes).count();
+    let at_heads = judged(split_at_heads(points, geometry.ground, params));
+    let heads_enough = if too_wide {
+        at_heads.len() >= 2
+    } else {
+        passing(&at_heads) >= 2
+    };
+    if heads_enough {
+        return Some(at_heads);
+    }
+    // No valley between heads: a gap between bodies, and then two people must come of it.
+    if params.split_gap > 0.0 {
+        let at_gaps = judged(split_at_gaps(points, params));
+        if passing(&at_gaps) >= 2 {
+            return Some(at_gaps);
+        }
+    }
+    None
 }
 
 /// Widest cluster tried as people abreast (m): four or five people; beyond, a wall or a row

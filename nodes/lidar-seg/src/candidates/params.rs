@@ -29,6 +29,8 @@ pub struct CandidateParams {
     pub split_wide: bool,
     /// Also try a cluster that passes as one person at its heads when it is this wide (m).
     pub split_min_width: f32,
+    /// Without two heads, cut at empty gaps this wide (m) along the footprint; 0 = never.
+    pub split_gap: f32,
     pub head_separation: f32,
     pub head_valley: f32,
     /// Node only: clusters and ground messages waiting for their partner of the same seq.
@@ -51,6 +53,7 @@ impl Default for CandidateParams {
             ground_radius: 2.0,
             split_wide: true,
             split_min_width: 0.7,
+            split_gap: 0.15,
             head_separation: 0.4,
             head_valley: 0.2,
             max_pending: 100,
@@ -109,6 +112,10 @@ pub const CANDIDATE_DOCS: &[(&str, &str)] = &[
         "with split_wide, a cluster that passes as one person but is at least this wide (m) is tried at its heads too (two people abreast far away, linked by the range-aware tolerance, fit in one person's footprint); it becomes the parts only if two or more pass; 0 = only too-wide clusters; >= 0",
     ),
     (
+        "split_gap",
+        "a cluster tried for a split that has no two heads is cut at empty gaps at least this wide (m) along its footprint's principal axis, if two or more parts pass (two far people on a 16-beam sensor: too few rings for a head valley, but a gap between the bodies); 0 = never; >= 0",
+    ),
+    (
         "head_separation",
         "two heads are at least this far apart horizontally (m); > 0",
     ),
@@ -132,6 +139,7 @@ impl CandidateParams {
             ("min_aspect", self.min_aspect),
             ("max_range", self.max_range),
             ("split_min_width", self.split_min_width),
+            ("split_gap", self.split_gap),
         ];
         for (key, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {

@@ -1,6 +1,8 @@
 use super::{Xorshift, at};
 use crate::candidates;
-use crate::candidates::{CandidateParams, GroundModel, Reject, Tally, select, split_at_heads};
+use crate::candidates::{
+    CandidateParams, GroundModel, Reject, Tally, select, split_at_gaps, split_at_heads,
+};
 use runtime_sdk::schemas::{ClusteredCloud, Header, Point};
 
 /// Ground points on z = `level` around the origin, 0.5 m apart, out to 20 m.
@@ -203,6 +205,45 @@ fn two_people_abreast_within_one_footprint_are_split_but_one_wide_person_is_not(
     let (out, tally) = judge_one(&beside_post, &ground_at(0.0));
     assert_eq!((tally.split, tally.kept), (0, 1));
     assert!(out.iter().all(|&l| l == 0));
+}
+
+/// A far person as a 16-beam sensor sees them at 17 m: three rings 0.52 m apart, one
+/// point every 6 cm across a 0.45 m wide body centred at `y`.
+fn rings(x: f32, y: f32) -> Vec<[f32; 3]> {
+    let mut p = Vec::new();
+    for z in [0.55f32, 1.07, 1.59] {
+        for k in 0..8 {
+            p.push([x, y - 0.21 + 0.06 * k as f32, z]);
+        }
+    }
+    p
+}
+
+#[test]
+fn two_far_people_in_three_rings_are_cut_at_the_gap_between_them() {
+    // No head valley in three flat rings, but 0.17 m of nothing between the bodies.
+    let mut pair = rings(17.0, -0.31);
+    pair.extend(rings(17.0, 0.31));
+    let p = CandidateParams::default();
+    assert!(split_at_heads(&pair, 0.0, &p).is_empty());
+    let parts = split_at_gaps(&pair, &p);
+    assert_eq!(parts.len(), 2);
+    let (out, tally) = judge_one(&pair, &ground_at(0.0));
+    assert_eq!((tally.split, tally.kept), (1, 2));
+    assert!(out[..24].iter().all(|&l| l == out[0]) && out[24..].iter().all(|&l| l == out[24]));
+    assert_ne!(out[0], out[24]);
+
+    // One far person (gaps of 6 cm) is not cut, nor is the pair with split_gap 0.
+    assert!(split_at_gaps(&rings(17.0, 0.0), &p).is_empty());
+    let off = CandidateParams {
+        split_gap: 0.0,
+        ..p
+    };
+    let mut tally = Tally::default();
+    let ground = ground_at(0.0);
+    let model = GroundModel::new(&ground, 1.0);
+    let (_, n) = select(&pair, &vec![0; pair.len()], &model, &off, &mut tally);
+    assert_eq!((n, tally.split), (1, 0));
 }
 
 #[test]
