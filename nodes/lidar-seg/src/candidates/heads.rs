@@ -123,3 +123,20 @@ pub fn split_at_gaps(cluster: &[[f32; 3]], p: &CandidateParams) -> Vec<Vec<usize
     }
     parts
 }
+
+/// How deep the cluster is across its footprint's principal axis (m): people are bodies
+/// (0.2 m or more even as a far front surface), a piece of wall or fence is a plane.
+pub fn depth_across(cluster: &[[f32; 3]]) -> f32 {
+    let Some(bounds) = Bounds::of(cluster) else {
+        return 0.0;
+    };
+    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
+    let across = |q: &[f32; 3]| q[1] * axis[0] - q[0] * axis[1];
+    let (lo, hi) = cluster
+        .iter()
+        .map(across)
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    hi - lo
+}

@@ -21,7 +21,7 @@ mod heads;
 mod params;
 
 pub use ground::GroundModel;
-pub use heads::{split_at_gaps, split_at_heads};
+pub use heads::{depth_across, split_at_gaps, split_at_heads};
 pub use params::{CANDIDATE_DOCS, CandidateParams};
 use runtime_sdk::geometry::Bounds;
 use std::collections::HashMap;
@@ -233,8 +233,8 @@ struct Part {
 
 /// The cluster's parts when it is cut at its heads: a too-wide but person-tall cluster
 /// (people abreast whose clouds touch) whenever it has two heads; one that passes as a
-/// person but is `split_min_width` wide (two far people linked by the range-aware
-/// tolerance) only if two parts pass, so a wide-armed walker is never lost to a split.
+/// person but is `split_min_width` wide and `split_min_depth` deep (two far people linked
+/// by the range-aware tolerance; not a flat piece of wall) only if two parts pass, so a wide-armed walker is never lost to a split.
 /// Without two heads, either is cut at gaps of `split_gap` if two parts pass.
 fn split_parts(
     points: &[[f32; 3]],
@@ -246,7 +246,8 @@ fn split_parts(
     let too_wide = verdict == Err(Reject::Footprint) && wide_but_person_tall(geometry, params);
     let wide_one = verdict.is_ok()
         && params.split_min_width > 0.0
-        && geometry.footprint().0 >= params.split_min_width;
+        && geometry.footprint().0 >= params.split_min_width
+        && depth_across(points) >= params.split_min_depth;
     if !params.split_wide || !(too_wide || wide_one) {
         return None;
     }

@@ -29,6 +29,8 @@ pub struct CandidateParams {
     pub split_wide: bool,
     /// Also try a cluster that passes as one person at its heads when it is this wide (m).
     pub split_min_width: f32,
+    /// ... and at least this deep across its principal axis (m): walls are flat.
+    pub split_min_depth: f32,
     /// Without two heads, cut at empty gaps this wide (m) along the footprint; 0 = never.
     pub split_gap: f32,
     pub head_separation: f32,
@@ -53,6 +55,7 @@ impl Default for CandidateParams {
             ground_radius: 2.0,
             split_wide: true,
             split_min_width: 0.7,
+            split_min_depth: 0.1,
             split_gap: 0.15,
             head_separation: 0.4,
             head_valley: 0.2,
@@ -112,6 +115,10 @@ pub const CANDIDATE_DOCS: &[(&str, &str)] = &[
         "with split_wide, a cluster that passes as one person but is at least this wide (m) is tried at its heads too (two people abreast far away, linked by the range-aware tolerance, fit in one person's footprint); it becomes the parts only if two or more pass; 0 = only too-wide clusters; >= 0",
     ),
     (
+        "split_min_depth",
+        "... and only if it is at least this deep across its footprint's principal axis (m): two people are bodies, a piece of wall or fence is flat and its parts would pass as thin people; >= 0",
+    ),
+    (
         "split_gap",
         "a cluster tried for a split that has no two heads is cut at empty gaps at least this wide (m) along its footprint's principal axis, if two or more parts pass (two far people on a 16-beam sensor: too few rings for a head valley, but a gap between the bodies); 0 = never; >= 0",
     ),
@@ -140,6 +147,7 @@ impl CandidateParams {
             ("max_range", self.max_range),
             ("split_min_width", self.split_min_width),
             ("split_gap", self.split_gap),
+            ("split_min_depth", self.split_min_depth),
         ];
         for (key, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {

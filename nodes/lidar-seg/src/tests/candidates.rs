@@ -208,12 +208,14 @@ fn two_people_abreast_within_one_footprint_are_split_but_one_wide_person_is_not(
 }
 
 /// A far person as a 16-beam sensor sees them at 17 m: three rings 0.52 m apart, one
-/// point every 6 cm across a 0.45 m wide body centred at `y`.
-fn rings(x: f32, y: f32) -> Vec<[f32; 3]> {
+/// point every 6 cm across a 0.45 m wide body centred at `y`, its front surface curving
+/// back by `bulge` metres to the sides (0: flat, a piece of wall).
+fn rings(x: f32, y: f32, bulge: f32) -> Vec<[f32; 3]> {
     let mut p = Vec::new();
     for z in [0.55f32, 1.07, 1.59] {
         for k in 0..8 {
-            p.push([x, y - 0.21 + 0.06 * k as f32, z]);
+            let side = (k as f32 - 3.5) / 3.5;
+            p.push([x + bulge * side * side, y + 0.06 * (k as f32 - 3.5), z]);
         }
     }
     p
@@ -222,8 +224,8 @@ fn rings(x: f32, y: f32) -> Vec<[f32; 3]> {
 #[test]
 fn two_far_people_in_three_rings_are_cut_at_the_gap_between_them() {
     // No head valley in three flat rings, but 0.17 m of nothing between the bodies.
-    let mut pair = rings(17.0, -0.31);
-    pair.extend(rings(17.0, 0.31));
+    let mut pair = rings(17.0, -0.31, 0.12);
+    pair.extend(rings(17.0, 0.31, 0.12));
     let p = CandidateParams::default();
     assert!(split_at_heads(&pair, 0.0, &p).is_empty());
     let parts = split_at_gaps(&pair, &p);
@@ -233,8 +235,14 @@ fn two_far_people_in_three_rings_are_cut_at_the_gap_between_them() {
     assert!(out[..24].iter().all(|&l| l == out[0]) && out[24..].iter().all(|&l| l == out[24]));
     assert_ne!(out[0], out[24]);
 
-    // One far person (gaps of 6 cm) is not cut, nor is the pair with split_gap 0.
-    assert!(split_at_gaps(&rings(17.0, 0.0), &p).is_empty());
+    // One far person (gaps of 6 cm) is not cut, nor is the pair with split_gap 0, nor a
+    // flat piece of wall with the same gap (its parts would pass as thin people).
+    assert!(split_at_gaps(&rings(17.0, 0.0, 0.12), &p).is_empty());
+    let mut wall = rings(17.0, -0.31, 0.0);
+    wall.extend(rings(17.0, 0.31, 0.0));
+    let (out, tally) = judge_one(&wall, &ground_at(0.0));
+    assert_eq!((tally.split, tally.kept), (0, 1));
+    assert!(out.iter().all(|&l| l == 0));
     let off = CandidateParams {
         split_gap: 0.0,
         ..p
