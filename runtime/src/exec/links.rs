@@ -104,21 +104,8 @@ pub(super) fn subscribe(
                 payload: body,
                 ..
             }) => {
-                let ok = if expected.accepts_any() {
-                    schemas::find(schema).is_none_or(|ours| ours.version == version)
-                } else {
-                    schema == expected.schema && version == expected.version
-                };
-                if !ok {
-                    let want = if expected.accepts_any() {
-                        "this runtime's version".to_string()
-                    } else {
-                        expected.schema_id()
-                    };
-                    return reject(
-                        format!("{schema}@v{version}"),
-                        format!("it carries {schema}@v{version}, the input takes {want}"),
-                    );
+                if let Some(why) = schema_mismatch(&expected, schema, version) {
+                    return reject(format!("{schema}@v{version}"), why);
                 }
                 if let Some(link) = &remote
                     && let Ok(header) = schemas::peek_header(schema, body)
@@ -126,13 +113,7 @@ pub(super) fn subscribe(
                     link.saw(header.seq, &stats);
                 }
                 drop(bytes);
-                let item = Item::Data(payload);
-                match policy {
-                    QueuePolicy::Block => {
-                        let _ = tx.send(item);
-                    }
-                    QueuePolicy::DropOldest => push_dropping_oldest(&tx, &rx, item, &stats),
-                }
+                enqueue(policy, &tx, &rx, Item::Data(payload), &stats);
             }
         }
     };
@@ -141,6 +122,44 @@ pub(super) fn subscribe(
         .callback(callback)
         .wait()
         .map_err(|e| format!("{what}: cannot subscribe: {e}"))
+}
+
+/// Why a data message of `schema`@v`version` does not fit the input `expected`, if it
+/// does not. An input that takes any schema takes this runtime's version of a known one.
+fn schema_mismatch(expected: &PortInfo, schema: &str, version: u32) -> Option<String> {
+    let ok = if expected.accepts_any() {
+        schemas::find(schema).is_none_or(|ours| ours.version == version)
+    } else {
+        schema == expected.schema && version == expected.version
+    };
+    if ok {
+        return None;
+    }
+    let want = if expected.accepts_any() {
+        "this runtime's version".to_string()
+    } else {
+        expected.schema_id()
+    };
+    Some(format!(
+        "it carries {schema}@v{version}, the input takes {want}"
+    ))
+}
+
+/// Put `item` on an input queue by its policy: wait for room, or make room by dropping
+/// the oldest item.
+fn enqueue(
+    policy: QueuePolicy,
+    tx: &Sender<Item>,
+    rx: &Receiver<Item>,
+    item: Item,
+    stats: &NodeStats,
+) {
+    match policy {
+        QueuePolicy::Block => {
+            let _ = tx.send(item);
+        }
+        QueuePolicy::DropOldest => push_dropping_oldest(tx, rx, item, stats),
+    }
 }
 
 /// An input fed by a node on another host: whether its end of stream came, and the seq
