@@ -77,11 +77,7 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
     let (g, sent, got) = pass_graph(dir.path(), &lib);
     let o = run_pass(&g);
     // Logged through the host's `log`: in the node's span like a Rust node's line.
-    assert!(
-        stderr(&o).contains("INFO node{id=pass}: c-pass: forwarded 30 clouds"),
-        "{}",
-        all(&o)
-    );
+    assert_stderr_has(&o, "INFO node{id=pass}: c-pass: forwarded 30 clouds");
     let (s, r) = (std::fs::read(&sent).unwrap(), std::fs::read(&got).unwrap());
     assert!(!s.is_empty() && s == r, "the C node changed the bytes");
 
@@ -94,11 +90,7 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
         30,
     );
     assert!(!o.status.success());
-    assert!(
-        all(&o).contains("c-pass takes no config keys"),
-        "{}",
-        all(&o)
-    );
+    assert_all_has(&o, "c-pass takes no config keys");
 }
 
 #[test]

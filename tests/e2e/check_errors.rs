@@ -21,75 +21,91 @@ fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
 }
 
+/// `runtime check` of `yaml` in a fresh folder: its output, which must hold each of `says`.
+fn check_says(yaml: &str, says: &[&str]) -> String {
+    let d = tmp();
+    let text = check(d.path(), yaml);
+    for s in says {
+        assert!(text.contains(s), "missing {s:?} in:\n{text}");
+    }
+    text
+}
+
+/// A graph of one node `a` of kind `plugin` loaded from the fixture library `name`.
+fn fixture_graph(plugin: &str, name: &str) -> String {
+    format!(
+        "name: x\nnodes:\n  a:\n    plugin: {plugin}\n    path: {}\n",
+        fixture(name)
+    )
+}
+
+/// A graph of `SOURCE` and a summary sink with `inputs`.
+fn sink_graph(inputs: &str) -> String {
+    format!(
+        "name: x\nnodes:\n{SOURCE}  sink:\n    plugin: summary-sink\n    inputs: {{ {inputs} }}\n"
+    )
+}
+
 const SOURCE: &str = "  src:\n    plugin: cloud-source\n";
 
 #[test]
 fn yaml_syntax_error_names_the_line() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  a:\n    plugin: cloud-source\n   inputs: [\n",
+        &["g.yaml:5:4: YAML syntax error"],
     );
-    assert!(text.contains("g.yaml:5:4: YAML syntax error"), "{text}");
 }
 
 #[test]
 fn unknown_key_names_its_path_and_the_valid_keys() {
-    let d = tmp();
-    let text = check(d.path(), &format!("name: x\nnodes:\n{SOURCE}    rate: 3\n"));
-    assert!(
-        text.contains("nodes.src.rate: unknown key `rate`; expected one of: plugin, path"),
-        "{text}"
+    check_says(
+        &format!("name: x\nnodes:\n{SOURCE}    rate: 3\n"),
+        &["nodes.src.rate: unknown key `rate`; expected one of: plugin, path"],
     );
-    let text = check(d.path(), &format!("name: x\nnodez: {{}}\nnodes:\n{SOURCE}"));
-    assert!(text.contains("nodez: unknown key `nodez`"), "{text}");
+    check_says(
+        &format!("name: x\nnodez: {{}}\nnodes:\n{SOURCE}"),
+        &["nodez: unknown key `nodez`"],
+    );
 }
 
 #[test]
 fn missing_required_key() {
-    let d = tmp();
-    let text = check(d.path(), "name: x\nnodes:\n  a:\n    config: {}\n");
-    assert!(
-        text.contains("nodes.a.plugin: missing; add `plugin:`"),
-        "{text}"
+    check_says(
+        "name: x\nnodes:\n  a:\n    config: {}\n",
+        &["nodes.a.plugin: missing; add `plugin:`"],
     );
 }
 
 #[test]
 fn unknown_node_kind_suggests_the_closest() {
-    let d = tmp();
-    let text = check(d.path(), "name: x\nnodes:\n  a:\n    plugin: cloud-sorce\n");
-    assert!(
-        text.contains("nodes.a.plugin: unknown node kind `cloud-sorce`"),
-        "{text}"
+    check_says(
+        "name: x\nnodes:\n  a:\n    plugin: cloud-sorce\n",
+        &[
+            "nodes.a.plugin: unknown node kind `cloud-sorce`",
+            "fix: did you mean `cloud-source`?",
+        ],
     );
-    assert!(text.contains("fix: did you mean `cloud-source`?"), "{text}");
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  a:\n    plugin: quantum-teleporter\n",
-    );
-    assert!(
-        text.contains("fix: known kinds: ") && text.contains("cloud-source, cloud-stats"),
-        "{text}"
-    );
-    assert!(
-        text.contains("searched ") && text.contains("RUNTIME_PLUGIN_PATH"),
-        "{text}"
+        &[
+            "fix: known kinds: ",
+            "cloud-source, cloud-stats",
+            "searched ",
+            "RUNTIME_PLUGIN_PATH",
+        ],
     );
 }
 
 #[test]
 fn plugin_file_missing() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  a:\n    plugin: x\n    path: nope/libx.so\n",
+        &[
+            "nodes.a.path: plugin file",
+            "nope/libx.so does not exist",
+            "fix: build the plugin",
+        ],
     );
-    assert!(
-        text.contains("nodes.a.path: plugin file") && text.contains("nope/libx.so does not exist"),
-        "{text}"
-    );
-    assert!(text.contains("fix: build the plugin"), "{text}");
 }
 
 #[test]
@@ -134,133 +150,78 @@ fn fixture(name: &str) -> String {
 
 #[test]
 fn library_without_the_entry_symbol() {
-    let d = tmp();
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n  a:\n    plugin: x\n    path: {}\n",
-            fixture("no_entry")
-        ),
-    );
-    assert!(
-        text.contains("is a library but not a node plugin: it exports none of the entry symbols `runtime_plugin_declaration_fixture_no_entry`, `runtime_plugin_declaration`"),
-        "{text}"
+    check_says(
+        &fixture_graph("x", "no_entry"),
+        &[
+            "is a library but not a node plugin: it exports none of the entry symbols `runtime_plugin_declaration_fixture_no_entry`, `runtime_plugin_declaration`",
+        ],
     );
 }
 
 #[test]
 fn abi_version_mismatch_prints_both_versions() {
-    let d = tmp();
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n  a:\n    plugin: x\n    path: {}\n",
-            fixture("bad_abi")
-        ),
-    );
-    assert!(
-        text.contains(
-            "was built for node ABI version 999, but this runtime loads ABI versions 1–3"
-        ),
-        "{text}"
+    check_says(
+        &fixture_graph("x", "bad_abi"),
+        &["was built for node ABI version 999, but this runtime loads ABI versions 1–3"],
     );
 }
 
 #[test]
 fn schema_version_mismatch_prints_both_versions() {
-    let d = tmp();
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n  a:\n    plugin: old-cloud-source\n    path: {}\n",
-            fixture("bad_schema")
-        ),
-    );
-    assert!(
-        text.contains(
-            "port `cloud` uses schema PointCloud@v99, but this runtime has PointCloud@v1"
-        ),
-        "{text}"
+    check_says(
+        &fixture_graph("old-cloud-source", "bad_schema"),
+        &["port `cloud` uses schema PointCloud@v99, but this runtime has PointCloud@v1"],
     );
 }
 
 #[test]
 fn input_wired_to_a_missing_node_or_port() {
-    let d = tmp();
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n{SOURCE}  sink:\n    plugin: summary-sink\n    inputs: {{ in: scr/cloud }}\n"
-        ),
+    check_says(
+        &sink_graph("in: scr/cloud"),
+        &[
+            "nodes.sink.inputs.in: wired to `scr/cloud`, but there is no node `scr`",
+            "fix: did you mean `src/cloud`?",
+        ],
     );
-    assert!(
-        text.contains("nodes.sink.inputs.in: wired to `scr/cloud`, but there is no node `scr`"),
-        "{text}"
+    check_says(
+        &sink_graph("in: src/points"),
+        &[
+            "node `src` (cloud-source) has no output port `points`",
+            "fix: its outputs: cloud",
+        ],
     );
-    assert!(text.contains("fix: did you mean `src/cloud`?"), "{text}");
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n{SOURCE}  sink:\n    plugin: summary-sink\n    inputs: {{ in: src/points }}\n"
-        ),
+    check_says(
+        &sink_graph("input: src/cloud"),
+        &["nodes.sink.inputs.input: node kind `summary-sink` has no input port `input`"],
     );
-    assert!(
-        text.contains("node `src` (cloud-source) has no output port `points`")
-            && text.contains("fix: its outputs: cloud"),
-        "{text}"
-    );
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n{SOURCE}  sink:\n    plugin: summary-sink\n    inputs: {{ input: src/cloud }}\n"
-        ),
-    );
-    assert!(
-        text.contains(
-            "nodes.sink.inputs.input: node kind `summary-sink` has no input port `input`"
-        ),
-        "{text}"
-    );
-    let text = check(
-        d.path(),
-        &format!(
-            "name: x\nnodes:\n{SOURCE}  sink:\n    plugin: summary-sink\n    inputs: {{ in: src }}\n"
-        ),
-    );
-    assert!(text.contains("`src` is not `node/port`"), "{text}");
+    check_says(&sink_graph("in: src"), &["`src` is not `node/port`"]);
 }
 
 #[test]
 fn port_schema_mismatch_prints_both_schema_ids() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  det:\n    plugin: detections-source\n  stats:\n    plugin: cloud-stats\n    inputs: { cloud: det/detections }\n",
+        &[
+            "nodes.stats.inputs.cloud: schema mismatch: `det/detections` sends Detections@v1, but input `cloud` of `stats` takes PointCloud@v1",
+        ],
     );
-    assert!(text.contains("nodes.stats.inputs.cloud: schema mismatch: `det/detections` sends Detections@v1, but input `cloud` of `stats` takes PointCloud@v1"), "{text}");
 }
 
 #[test]
 fn duplicate_node_ids() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  a:\n    plugin: cloud-source\n  a:\n    plugin: summary-sink\n",
-    );
-    assert!(
-        text.contains("YAML syntax error: nodes: duplicate entry with key \"a\""),
-        "{text}"
+        &["YAML syntax error: nodes: duplicate entry with key \"a\""],
     );
 }
 
 #[test]
 fn cycles_are_named() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    let text = check_says(
         &format!(
             "name: x\nnodes:\n{SOURCE}  a:\n    plugin: cloud-stats\n    inputs: {{ cloud: b/cloud }}\n  b:\n    plugin: cloud-stats\n    inputs: {{ cloud: a/cloud }}\n"
         ),
+        &[],
     );
     assert!(
         text.contains("nodes: the graph has a cycle: a → b → a")
@@ -271,95 +232,70 @@ fn cycles_are_named() {
 
 #[test]
 fn unconnected_required_input() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         &format!("name: x\nnodes:\n{SOURCE}  stats:\n    plugin: cloud-stats\n"),
-    );
-    assert!(
-        text.contains(
-            "nodes.stats.inputs: required input `cloud` (PointCloud@v1) is not connected"
-        ),
-        "{text}"
+        &["nodes.stats.inputs: required input `cloud` (PointCloud@v1) is not connected"],
     );
 }
 
 #[test]
 fn node_config_rejected_by_the_node_itself() {
-    let d = tmp();
-    let text = check(
-        d.path(),
-        "name: x\nnodes:\n  src:\n    plugin: cloud-source\n    config: { frams: 3 }\n",
+    let source = |config: &str| {
+        format!("name: x\nnodes:\n  src:\n    plugin: cloud-source\n    config: {{ {config} }}\n")
+    };
+    check_says(
+        &source("frams: 3"),
+        &[
+            "nodes.src.config: rejected by node kind `cloud-source`: config.frams: unknown field `frams`",
+        ],
     );
-    assert!(text.contains("nodes.src.config: rejected by node kind `cloud-source`: config.frams: unknown field `frams`"), "{text}");
-    let text = check(
-        d.path(),
-        "name: x\nnodes:\n  src:\n    plugin: cloud-source\n    config: { frames: lots }\n",
+    check_says(
+        &source("frames: lots"),
+        &["config.frames: invalid type: string \"lots\", expected u64"],
     );
-    assert!(
-        text.contains("config.frames: invalid type: string \"lots\", expected u64"),
-        "{text}"
-    );
-    let text = check(
-        d.path(),
-        "name: x\nnodes:\n  src:\n    plugin: cloud-source\n    config: { period_ms: 0 }\n",
-    );
-    assert!(
-        text.contains("config.period_ms: must be a positive number"),
-        "{text}"
+    check_says(
+        &source("period_ms: 0"),
+        &["config.period_ms: must be a positive number"],
     );
 }
 
 #[test]
 fn every_problem_is_reported_not_just_the_first() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  a:\n    plugin: nope\n  b:\n    plugin: summary-sink\n    inputs: { in: c/d }\n",
+        &["2 problem(s) found"],
     );
-    assert!(text.contains("2 problem(s) found"), "{text}");
 }
 
 #[test]
 fn other_graph_level_mistakes() {
-    let d = tmp();
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  s:\n    plugin: summary-sink\n    inputs: {}\n",
+        &["required input `in`"],
     );
-    assert!(text.contains("required input `in`"), "{text}");
-    let text = check(d.path(), &format!("name: a/b\nnodes:\n{SOURCE}"));
-    assert!(
-        text.contains("name: `a/b` cannot be a Zenoh key segment"),
-        "{text}"
+    check_says(
+        &format!("name: a/b\nnodes:\n{SOURCE}"),
+        &["name: `a/b` cannot be a Zenoh key segment"],
     );
-    let text = check(
-        d.path(),
+    check_says(
         "name: x\nnodes:\n  st:\n    plugin: cloud-stats\n    rate_hz: 5\n    inputs: { cloud: src/cloud }\n  src:\n    plugin: cloud-source\n    rate_hz: -1\n",
+        &[
+            "nodes.st.rate_hz: only sources are paced",
+            "nodes.src.rate_hz: must be a positive rate",
+        ],
     );
-    assert!(
-        text.contains("nodes.st.rate_hz: only sources are paced")
-            && text.contains("nodes.src.rate_hz: must be a positive rate"),
-        "{text}"
-    );
-    let text = check(d.path(), "");
-    assert!(text.contains("the file is empty"), "{text}");
+    check_says("", &["the file is empty"]);
     let o = run_with_timeout(runtime().args(["check", "no/such/graph.yaml"]), 30);
-    assert!(
-        stderr(&o).contains("no/such/graph.yaml: no such graph file"),
-        "{}",
-        all(&o)
-    );
+    assert_stderr_has(&o, "no/such/graph.yaml: no such graph file");
 }
 
 #[test]
 fn a_good_graph_passes() {
     let o = run_with_timeout(runtime().args(["check", "graphs/indoor.yaml"]), 30);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stdout(&o).contains("graphs/indoor.yaml: ok — 11 nodes (1 sources), 15 links"),
-        "{}",
-        all(&o)
+    assert_stdout_has(
+        &o,
+        "graphs/indoor.yaml: ok — 11 nodes (1 sources), 15 links",
     );
 }
 
@@ -370,11 +306,7 @@ fn bad_set_arguments() {
         30,
     );
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("--set nodes.source: expected KEY=VALUE"),
-        "{}",
-        all(&o)
-    );
+    assert_stderr_has(&o, "--set nodes.source: expected KEY=VALUE");
     let o = run_with_timeout(
         runtime().args([
             "check",
@@ -384,7 +316,10 @@ fn bad_set_arguments() {
         ]),
         30,
     );
-    assert!(stderr(&o).contains("(from --set): nodes.source.queue.policy: unknown value `sometimes`; expected one of: block, drop-oldest"), "{}", all(&o));
+    assert_stderr_has(
+        &o,
+        "(from --set): nodes.source.queue.policy: unknown value `sometimes`; expected one of: block, drop-oldest",
+    );
 }
 
 /// Every graph the repository ships passes `runtime check` (plugins found, configs valid,

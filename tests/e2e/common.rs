@@ -221,3 +221,25 @@ pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
     );
     output
 }
+
+/// Asserts that the run's stderr holds `want` (showing all its output when not).
+pub fn assert_stderr_has(o: &Output, want: &str) {
+    assert!(stderr(o).contains(want), "{}", all(o));
+}
+
+/// Asserts that the run's stdout holds `want` (showing all its output when not).
+pub fn assert_stdout_has(o: &Output, want: &str) {
+    assert!(stdout(o).contains(want), "{}", all(o));
+}
+
+/// Asserts that the run's stdout or stderr holds `want` (showing both when not).
+pub fn assert_all_has(o: &Output, want: &str) {
+    assert!(all(o).contains(want), "{}", all(o));
+}
+
+/// A `runtime` command with `cmd`'s arguments except each one equal to one of `drop`.
+pub fn without_args(cmd: &Command, drop: &[&str]) -> Command {
+    let mut c = runtime();
+    c.args(cmd.get_args().filter(|a| !drop.iter().any(|d| a == d)));
+    c
+}

@@ -127,11 +127,7 @@ fn compare_needs_candidates_and_names_unknown_ones() {
     let g = fan_out(dir.path());
     let o = run_with_timeout(runtime().arg("compare").arg(&g), 30);
     assert!(!o.status.success());
-    assert!(
-        all(&o).contains("nothing to compare: give --candidates"),
-        "{}",
-        all(&o)
-    );
+    assert_all_has(&o, "nothing to compare: give --candidates");
     let o = run_with_timeout(
         runtime()
             .arg("compare")

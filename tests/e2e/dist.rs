@@ -49,7 +49,7 @@ fn a_dist_folder_runs_the_indoor_graph_with_the_build_tree_hidden() {
     let out = tmp.path().join("dist");
     let o = run_with_timeout(runtime().arg("dist").arg(&out), 120);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stdout(&o).contains("ONNX Runtime included"), "{}", all(&o));
+    assert_stdout_has(&o, "ONNX Runtime included");
     for file in [
         "runtime",
         "libnode_classify.so",

@@ -164,11 +164,7 @@ fn unknown_hosts_are_errors_with_a_suggestion() {
     // Every node is placed: a process without --host has nothing to run, and says how to start.
     let o = run_with_timeout(runtime().args(["run", GRAPH]), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(
-        stderr(&o).contains("no node is placed on the process without --host"),
-        "{}",
-        all(&o)
-    );
+    assert_stderr_has(&o, "no node is placed on the process without --host");
 }
 
 #[test]
@@ -304,14 +300,7 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
             &out,
             &["nodes.source.config.frames=200".to_string()],
         );
-        let args: Vec<_> = cmd
-            .get_args()
-            .map(|a| a.to_owned())
-            .filter(|a| a != "--speed" && a != "max")
-            .collect();
-        let mut paced = runtime();
-        paced.args(args);
-        spawn(&mut paced)
+        spawn(&mut without_args(&cmd, &["--speed", "max"]))
     };
     let viewer = start("viewer");
     let compute = start("compute");
@@ -371,7 +360,7 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
         "{}",
         all(&o)
     );
-    assert!(stderr(&o).contains("--host compute"), "{}", all(&o));
+    assert_stderr_has(&o, "--host compute");
 
     let children = vec![
         ("viewer", spawn(&mut host("viewer", &ports, &out, &[]))),

@@ -27,6 +27,34 @@ fn read_mcap(path: &Path) -> (mcap::Summary, BTreeMap<String, Vec<Msg>>) {
     (summary, topics)
 }
 
+/// The texts of files `a` and `b`, `a` having `lines` lines.
+fn texts_of(a: &Path, b: &Path, lines: usize) -> (String, String) {
+    let (x, y) = (
+        std::fs::read_to_string(a).unwrap(),
+        std::fs::read_to_string(b).unwrap(),
+    );
+    assert_eq!(x.lines().count(), lines);
+    (x, y)
+}
+
+/// The `--set`s of a recorded run of graphs/indoor.yaml: offline, its log in `dir`.
+fn indoor_sets(dir: &Path) -> Vec<String> {
+    let log = format!(
+        "nodes.log.config.path={}",
+        dir.join("indoor.jsonl").display()
+    );
+    [
+        "--set",
+        "zenoh.listen=[]",
+        "--set",
+        &log,
+        "--set",
+        "nodes.viewer.config.port=0",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
 fn sim_graph(dir: &Path, frames: u32, rate: &str, jsonl: &Path) -> std::path::PathBuf {
     graph(
         dir,
@@ -80,7 +108,10 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
     );
     let o = record(&replay, "source/cloud,source/truth", &second, &[]);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stderr(&o).contains("80 messages replayed in log-time order (cloud 40 ← source/cloud, truth 40 ← source/truth)"), "{}", all(&o));
+    assert_stderr_has(
+        &o,
+        "80 messages replayed in log-time order (cloud 40 ← source/cloud, truth 40 ← source/truth)",
+    );
 
     let (summary, a) = read_mcap(&first);
     let (_, b) = read_mcap(&second);
@@ -126,11 +157,7 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
         assert_eq!(ch.metadata["runtime.key"], format!("sim/main/{}", ch.topic));
     }
     // Downstream of the replay sees what it saw downstream of the simulator.
-    let (x, y) = (
-        std::fs::read_to_string(&first_jsonl).unwrap(),
-        std::fs::read_to_string(&second_jsonl).unwrap(),
-    );
-    assert_eq!(x.lines().count(), 40);
+    let (x, y) = texts_of(&first_jsonl, &second_jsonl, 40);
     assert!(
         x == y,
         "the JSON Lines recording of the replay differs from the original's"
@@ -144,18 +171,8 @@ fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
         dir.path().join("indoor.mcap"),
         dir.path().join("replayed.mcap"),
     );
-    let log = format!(
-        "nodes.log.config.path={}",
-        dir.path().join("indoor.jsonl").display()
-    );
-    let common = [
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        &log,
-        "--set",
-        "nodes.viewer.config.port=0",
-    ];
+    let sets = indoor_sets(dir.path());
+    let common: Vec<&str> = sets.iter().map(String::as_str).collect();
     let links = "source/cloud,source/truth,cluster/clusters";
     let mut args = common.to_vec();
     args.extend(["--set", "nodes.source.config.frames=30"]);
@@ -260,11 +277,7 @@ fn ctrl_c_closes_the_recording() {
     assert!((5..=60).contains(&n), "about 1.5 s at 20 Hz, got {n}");
     assert_eq!(topics["source/truth"].len(), n);
     assert_eq!(summary.stats.unwrap().message_count, 2 * n as u64);
-    assert!(
-        stdout(&o).contains(&format!("2 channels, {} messages", 2 * n)),
-        "{}",
-        all(&o)
-    );
+    assert_stdout_has(&o, &format!("2 channels, {} messages", 2 * n));
 }
 
 /// `--format ros2`: a ROS 2 bag of the simulator's clouds. rosbags (when the Python of
@@ -294,11 +307,7 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     );
     let o = record(&sim, "source/cloud", &bag, &["--format", "ros2"]);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stdout(&o).contains("PointCloud@v1 as sensor_msgs/msg/PointCloud2"),
-        "{}",
-        all(&o)
-    );
+    assert_stdout_has(&o, "PointCloud@v1 as sensor_msgs/msg/PointCloud2");
 
     let (summary, topics) = read_mcap(&bag);
     assert_eq!(summary.channels.len(), 1);
@@ -364,16 +373,11 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     cmd.args(["run", "--speed", "max"]).arg(&replay);
     let o = run_with_timeout(&mut cmd, 120);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stderr(&o).contains("20 messages replayed in log-time order (cloud 20 ← /source/cloud)"),
-        "{}",
-        all(&o)
+    assert_stderr_has(
+        &o,
+        "20 messages replayed in log-time order (cloud 20 ← /source/cloud)",
     );
-    let (x, y) = (
-        std::fs::read_to_string(&a).unwrap(),
-        std::fs::read_to_string(&b).unwrap(),
-    );
-    assert_eq!(x.lines().count(), 20);
+    let (x, y) = texts_of(&a, &b, 20);
     assert!(
         x == y,
         "the replayed bag's clouds differ from the simulator's:\n{x}\n---\n{y}"
@@ -386,22 +390,10 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
 fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
     let dir = tempfile::tempdir().unwrap();
     let bag = dir.path().join("indoor-ros2.mcap");
-    let log = format!(
-        "nodes.log.config.path={}",
-        dir.path().join("indoor.jsonl").display()
-    );
-    let args = [
-        "--format",
-        "ros2",
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        &log,
-        "--set",
-        "nodes.viewer.config.port=0",
-        "--set",
-        "nodes.source.config.frames=30",
-    ];
+    let sets = indoor_sets(dir.path());
+    let mut args = vec!["--format", "ros2"];
+    args.extend(sets.iter().map(String::as_str));
+    args.extend(["--set", "nodes.source.config.frames=30"]);
     let links = "source/cloud,track/tracks,classify/detections";
     let o = record(Path::new("graphs/indoor.yaml"), links, &bag, &args);
     assert!(o.status.success(), "{}", all(&o));

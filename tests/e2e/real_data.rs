@@ -96,10 +96,9 @@ fn a_plugin_swap_starts_from_the_new_kinds_defaults() {
     }
     let o = run_with_timeout(&mut cmd, 120);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        all(&o).contains("nodes.source: plugin `radar-file` → `rostopic-source`: the file's config for `radar-file` (path, sensor) is not used"),
-        "{}",
-        all(&o)
+    assert_all_has(
+        &o,
+        "nodes.source: plugin `radar-file` → `rostopic-source`: the file's config for `radar-file` (path, sensor) is not used",
     );
     assert_eq!(read_jsonl(&log).len(), 603);
 }

@@ -50,11 +50,7 @@ fn every_shipped_graph_validates_and_an_editor_would_underline_the_mistakes() {
     let file = dir.path().join("graph.schema.json");
     let o = run_with_timeout(runtime().arg("schema").arg("-o").arg(&file), 60);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stderr(&o).contains("yaml-language-server: $schema="),
-        "{}",
-        all(&o)
-    );
+    assert_stderr_has(&o, "yaml-language-server: $schema=");
     let schema: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     assert_eq!(schema["$schema"], "http://json-schema.org/draft-07/schema#");

@@ -139,11 +139,7 @@ fn without_a_certificate_of_the_graph_ca_a_client_can_neither_subscribe_nor_inje
             "{who} must not get a session:\n{}",
             all(&o)
         );
-        assert!(
-            stderr(&o).contains("cannot open the Zenoh session"),
-            "{}",
-            all(&o)
-        );
+        assert_stderr_has(&o, "cannot open the Zenoh session");
     }
     // While a valid host listens, the strangers' puts never arrive; the real edge's do.
     let n = listen_while(&router, KEY, "edge", || {

@@ -84,12 +84,8 @@ fn a_taken_listen_endpoint_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let o = wait_with_timeout(start_graph(port, &dir.path().join("o.jsonl")), 30);
     assert_eq!(o.status.code(), Some(2), "{}", all(&o));
-    assert!(
-        stderr(&o).contains("cannot open the Zenoh session"),
-        "{}",
-        all(&o)
-    );
-    assert!(stderr(&o).contains("change `zenoh.listen`"), "{}", all(&o));
+    assert_stderr_has(&o, "cannot open the Zenoh session");
+    assert_stderr_has(&o, "change `zenoh.listen`");
 }
 
 #[test]
@@ -107,7 +103,7 @@ fn a_zenoh_config_file_is_found_relative_to_the_graph_and_bad_ones_are_named() {
     );
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 30);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stderr(&o).contains("summary: 3 messages"), "{}", all(&o));
+    assert_stderr_has(&o, "summary: 3 messages");
 
     std::fs::write(dir.path().join("z.json5"), "{ this is not json5").unwrap();
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 30);

@@ -67,7 +67,7 @@ fn third_party_node_is_built_by_its_build_step_and_runs_in_a_graph() {
         "a library beside the graph must not be loaded:\n{}",
         all(&o)
     );
-    assert!(all(&o).contains("power-gate"), "{}", all(&o));
+    assert_all_has(&o, "power-gate");
 
     // `runtime nodes` sees it through RUNTIME_PLUGIN_PATH, like any other plugin.
     let o = run_with_timeout(

@@ -39,6 +39,11 @@ fn host(
     cmd
 }
 
+/// The viewer, compute and edge hosts of [`host`] started in that order, without extras.
+fn spawn_hosts(ports: &[(&str, u16, &[&str])], out: &Path, frames: u32) -> [Child; 3] {
+    ["viewer", "compute", "edge"].map(|h| spawn(&mut host(h, ports, out, frames, &[])))
+}
+
 fn ok(name: &str, child: Child) -> Output {
     let o = wait_with_timeout(child, 60);
     assert!(o.status.success(), "host {name} failed:\n{}", all(&o));
@@ -104,9 +109,7 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     let out = dir.path().join("tracks.jsonl");
     let ports = three_hosts();
     const FRAMES: usize = 700;
-    let viewer = spawn(&mut host("viewer", &ports, &out, FRAMES as u32, &[]));
-    let compute = spawn(&mut host("compute", &ports, &out, FRAMES as u32, &[]));
-    let edge = spawn(&mut host("edge", &ports, &out, FRAMES as u32, &[]));
+    let [viewer, compute, edge] = spawn_hosts(&ports, &out, FRAMES as u32);
     // Tracks are flowing: kill the middle host hard (no end of stream), restart it later.
     wait_for_lines(&out, 50, 30);
     kill(&compute, "-KILL");
@@ -175,14 +178,7 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     let short = ["wait_timeout_s=2"];
     let start = |h: &str| {
         let cmd = host(h, &ports, &out, 2000, &short);
-        let args: Vec<_> = cmd
-            .get_args()
-            .map(|a| a.to_owned())
-            .filter(|a| a != "--wait-timeout" && a != "20")
-            .collect();
-        let mut c = runtime();
-        c.args(args);
-        spawn(&mut c)
+        spawn(&mut without_args(&cmd, &["--wait-timeout", "20"]))
     };
     let viewer = start("viewer");
     let compute = start("compute");
@@ -209,9 +205,7 @@ fn ctrl_c_on_the_sink_host_leaves_a_complete_readable_recording() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
     let ports = three_hosts();
-    let viewer = spawn(&mut host("viewer", &ports, &out, 2000, &[]));
-    let compute = spawn(&mut host("compute", &ports, &out, 2000, &[]));
-    let edge = spawn(&mut host("edge", &ports, &out, 2000, &[]));
+    let [viewer, compute, edge] = spawn_hosts(&ports, &out, 2000);
     wait_for_lines(&out, 40, 30);
     kill(&viewer, "-INT");
     let v = wait_with_timeout(viewer, 30);
@@ -308,9 +302,7 @@ fn a_host_started_twice_is_refused_by_the_later_process() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
     let ports = three_hosts();
-    let viewer = spawn(&mut host("viewer", &ports, &out, 800, &[]));
-    let compute = spawn(&mut host("compute", &ports, &out, 800, &[]));
-    let edge = spawn(&mut host("edge", &ports, &out, 800, &[]));
+    let [viewer, compute, edge] = spawn_hosts(&ports, &out, 800);
     wait_for_lines(&out, 20, 30);
     // Same host again (another listen port, so Zenoh itself does not refuse it).
     let mut again = host(
