@@ -149,10 +149,7 @@ fn bad_area_and_other_ranges_name_their_key() {
         (r#"{"trail": 5000}"#, "config.trail"),
         (r#"{"max_points": 0}"#, "config.max_points"),
     ];
-    for (json, key) in cases {
-        let err = config(json).check().unwrap_err().0;
-        assert!(err.starts_with(key), "{json}: {err}");
-    }
+    runtime_sdk::testing::assert_errors_start_with(&cases, |json| config(json).check());
     assert!(
         serde_json::from_str::<ViewerConfig>(r#"{"area": [0, 1, 2]}"#).is_err(),
         "four numbers"

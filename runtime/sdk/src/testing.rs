@@ -367,3 +367,24 @@ pub fn taken_port_error(create: impl FnOnce(u16) -> Result<(), crate::NodeError>
     let port = taken.local_addr().unwrap().port();
     (port, create(port).expect_err("port is taken").0)
 }
+
+/// The serde error of a config JSON that must not parse as `C` (panics, naming the JSON,
+/// if it does): for typo and bad-variant checks.
+pub fn parse_error<C: serde::de::DeserializeOwned + std::fmt::Debug>(json: &str) -> String {
+    serde_json::from_str::<C>(json).expect_err(json).to_string()
+}
+
+/// Asserts that `check` refuses each `(json, key)` config with an error that starts with
+/// `key` (showing the JSON and the error when not).
+pub fn assert_errors_start_with<E: std::fmt::Display>(
+    cases: &[(&str, &str)],
+    check: impl Fn(&str) -> Result<(), E>,
+) {
+    for (json, key) in cases {
+        let err = match check(json) {
+            Ok(()) => panic!("{json}: accepted, expected an error starting with {key}"),
+            Err(e) => e.to_string(),
+        };
+        assert!(err.starts_with(key), "{json}: {err}");
+    }
+}

@@ -37,36 +37,37 @@ fn defaults_partial_configs_and_unknown_keys() {
 
 #[test]
 fn bad_values_name_their_key() {
-    assert_eq!(
-        error_of(r#"{"voxel_leaf": -1}"#),
-        "config.voxel_leaf: must be finite and >= 0 (got -1)"
-    );
-    assert_eq!(
-        error_of(r#"{"x_min": 4}"#),
-        "config.x_max: must be >= x_min (got 3 < 4)"
-    );
-    assert_eq!(
-        error_of(r#"{"clutter_min_hits": 30}"#),
-        "config.clutter_min_hits: must be within 1..=20 (got 30)"
-    );
-    for (json, key) in [
-        (r#"{"z_max": -1}"#, "config.z_max"),
-        (r#"{"y_min": 9}"#, "config.y_max"),
-        (r#"{"range_min": -1}"#, "config.range_min"),
-        (r#"{"range_max": -1}"#, "config.range_max"),
-        (r#"{"clutter_speed": -0.1}"#, "config.clutter_speed"),
-        (r#"{"clutter_cell": 0}"#, "config.clutter_cell"),
-        (r#"{"clutter_window": 0}"#, "config.clutter_window"),
-        (r#"{"k": 0}"#, "config.k"),
-        (r#"{"radius": 0}"#, "config.radius"),
-        (r#"{"max_pending": 0}"#, "config.max_pending"),
+    for (json, want) in [
+        (
+            r#"{"voxel_leaf": -1}"#,
+            "config.voxel_leaf: must be finite and >= 0 (got -1)",
+        ),
+        (
+            r#"{"x_min": 4}"#,
+            "config.x_max: must be >= x_min (got 3 < 4)",
+        ),
+        (
+            r#"{"clutter_min_hits": 30}"#,
+            "config.clutter_min_hits: must be within 1..=20 (got 30)",
+        ),
     ] {
-        assert!(
-            error_of(json).starts_with(key),
-            "{json}: {}",
-            error_of(json)
-        );
+        assert_eq!(error_of(json), want);
     }
+    testing::assert_errors_start_with(
+        &[
+            (r#"{"z_max": -1}"#, "config.z_max"),
+            (r#"{"y_min": 9}"#, "config.y_max"),
+            (r#"{"range_min": -1}"#, "config.range_min"),
+            (r#"{"range_max": -1}"#, "config.range_max"),
+            (r#"{"clutter_speed": -0.1}"#, "config.clutter_speed"),
+            (r#"{"clutter_cell": 0}"#, "config.clutter_cell"),
+            (r#"{"clutter_window": 0}"#, "config.clutter_window"),
+            (r#"{"k": 0}"#, "config.k"),
+            (r#"{"radius": 0}"#, "config.radius"),
+            (r#"{"max_pending": 0}"#, "config.max_pending"),
+        ],
+        validate_json,
+    );
     // JSON has no NaN; a NaN from code is still caught.
     let nan = DenoiseConfig {
         std_ratio: f32::NAN,

@@ -15,13 +15,9 @@ fn config_defaults_and_errors_name_the_key() {
     let c: DetectionEvalConfig =
         serde_json::from_str(r#"{"class": "NonHuman", "gate": 1.0}"#).unwrap();
     assert!(c.validate().is_ok());
-    let err = serde_json::from_str::<DetectionEvalConfig>(r#"{"gat": 0.5}"#)
-        .unwrap_err()
-        .to_string();
+    let err = runtime_sdk::testing::parse_error::<DetectionEvalConfig>(r#"{"gat": 0.5}"#);
     assert!(err.contains("unknown field `gat`"), "{err}");
-    let err = serde_json::from_str::<DetectionEvalConfig>(r#"{"class": "Person"}"#)
-        .unwrap_err()
-        .to_string();
+    let err = runtime_sdk::testing::parse_error::<DetectionEvalConfig>(r#"{"class": "Person"}"#);
     assert!(err.contains("unknown variant `Person`"), "{err}");
     for (bad, key) in [
         (r#"{"gate": 0}"#, "config.gate"),

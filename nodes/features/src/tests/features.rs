@@ -118,9 +118,7 @@ fn features_config_defaults_to_the_paper_set_and_is_strict() {
         FeatureSet::Robust
     );
     assert!(serde_json::from_str::<FeaturesConfig>(r#"{"eps": 1}"#).is_err());
-    let err = serde_json::from_str::<FeaturesConfig>(r#"{"set": "papr"}"#)
-        .unwrap_err()
-        .to_string();
+    let err = runtime_sdk::testing::parse_error::<FeaturesConfig>(r#"{"set": "papr"}"#);
     assert!(
         err.contains("papr") && err.contains("paper") && err.contains("robust"),
         "{err}"

@@ -57,9 +57,7 @@ fn enum_values_and_null_parse() {
 
 #[test]
 fn unknown_key_is_an_error_naming_it() {
-    let err = serde_json::from_str::<TrackerConfig>(r#"{"sigmaa": 0.1}"#)
-        .unwrap_err()
-        .to_string();
+    let err = runtime_sdk::testing::parse_error::<TrackerConfig>(r#"{"sigmaa": 0.1}"#);
     assert!(err.contains("sigmaa"), "{err}");
 }
 
@@ -98,10 +96,7 @@ fn bad_values_name_their_key() {
         (r#"{"class_hysteresis": 0.5}"#, "config.class_hysteresis"),
         (r#"{"z_alpha": 1.5}"#, "config.z_alpha"),
     ];
-    for (json, key) in cases {
-        let err = error_of(json);
-        assert!(err.starts_with(key), "{json}: {err}");
-    }
+    runtime_sdk::testing::assert_errors_start_with(&cases, |json| parse(json).check());
     assert!(error_of(r#"{"confirm_hits": 4, "confirm_window": 3}"#).contains("4 > 3"));
     // An area of the wrong length does not parse.
     assert!(serde_json::from_str::<TrackerConfig>(r#"{"area": [0, 1, 2]}"#).is_err());

@@ -222,18 +222,12 @@ fn config_errors_name_the_key() {
         ),
         (r#"{"min_height": -0.1}"#, "config.min_height"),
     ];
-    for (json, key) in bad {
-        let config: XzConfig = serde_json::from_str(json).unwrap();
-        let err = config.validate().unwrap_err();
-        assert!(err.starts_with(key), "{json}: {err}");
-    }
-    let typo = serde_json::from_str::<XzConfig>(r#"{"rowz": 3}"#)
-        .unwrap_err()
-        .to_string();
+    runtime_sdk::testing::assert_errors_start_with(&bad, |json| {
+        serde_json::from_str::<XzConfig>(json).unwrap().validate()
+    });
+    let typo = runtime_sdk::testing::parse_error::<XzConfig>(r#"{"rowz": 3}"#);
     assert!(typo.contains("rowz"), "{typo}");
-    let mode = serde_json::from_str::<XzConfig>(r#"{"mode": "count"}"#)
-        .unwrap_err()
-        .to_string();
+    let mode = runtime_sdk::testing::parse_error::<XzConfig>(r#"{"mode": "count"}"#);
     assert!(mode.contains("occupancy"), "{mode}");
     assert_eq!(
         XzConfig {

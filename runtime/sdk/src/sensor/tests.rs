@@ -4,6 +4,12 @@ fn close(a: [f32; 3], b: [f32; 3]) -> bool {
     a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
 }
 
+/// `s`'s transform moves the sensor-frame point `from` to `to` (room frame).
+fn assert_places(s: &SensorConfig, from: [f32; 3], to: [f32; 3]) {
+    let got = s.transform().position(from);
+    assert!(close(got, to), "{from:?} → {got:?}, expected {to:?}");
+}
+
 fn point(x: f32, y: f32, z: f32) -> Point {
     Point {
         x,
@@ -29,10 +35,7 @@ fn height_and_position_shift_the_point() {
         height: 1.2,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 2.0, -1.0]),
-        [0.5, 1.0, 0.2]
-    ));
+    assert_places(&s, [0.0, 2.0, -1.0], [0.5, 1.0, 0.2]);
 }
 
 #[test]
@@ -42,10 +45,7 @@ fn ros_axes_become_x_right_y_forward() {
         axes: Axes::Ros,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([2.0, 1.0, 0.3]),
-        [-1.0, 2.0, 0.3]
-    ));
+    assert_places(&s, [2.0, 1.0, 0.3], [-1.0, 2.0, 0.3]);
 }
 
 #[test]
@@ -54,10 +54,7 @@ fn yaw_turns_the_boresight_left() {
         yaw: 90.0,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 2.0, 0.0]),
-        [-2.0, 0.0, 0.0]
-    ));
+    assert_places(&s, [0.0, 2.0, 0.0], [-2.0, 0.0, 0.0]);
 }
 
 #[test]
@@ -80,10 +77,7 @@ fn roll_turns_the_top_to_the_right() {
         roll: 90.0,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 1.0, 1.0]),
-        [1.0, 1.0, 0.0]
-    ));
+    assert_places(&s, [0.0, 1.0, 1.0], [1.0, 1.0, 0.0]);
 }
 
 #[test]
@@ -168,13 +162,9 @@ fn bad_values_name_the_key() {
         })
         .starts_with("config.sensor.yaw")
     );
-    let typo = serde_json::from_str::<SensorConfig>(r#"{"hieght": 1}"#)
-        .unwrap_err()
-        .to_string();
+    let typo = crate::testing::parse_error::<SensorConfig>(r#"{"hieght": 1}"#);
     assert!(typo.contains("hieght"), "{typo}");
-    let units = serde_json::from_str::<SensorConfig>(r#"{"power_units": "dbm"}"#)
-        .unwrap_err()
-        .to_string();
+    let units = crate::testing::parse_error::<SensorConfig>(r#"{"power_units": "dbm"}"#);
     assert!(units.contains("db_tenths"), "{units}");
 }
 
