@@ -38,11 +38,7 @@ impl Scorer for Evaluator {
         Evaluator::new(config.settings())
     }
     fn report_to(c: &DetectionEvalConfig) -> ReportTo<'_> {
-        ReportTo {
-            label: &c.label,
-            print: c.print,
-            report: &c.report,
-        }
+        ReportTo::new(&c.label, c.print, &c.report)
     }
     fn push_item(&mut self, d: Detections) {
         self.push_detections(d);

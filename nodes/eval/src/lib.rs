@@ -108,11 +108,7 @@ impl Scorer for Evaluator {
         eval
     }
     fn report_to(c: &ClusterEvalConfig) -> ReportTo<'_> {
-        ReportTo {
-            label: &c.label,
-            print: c.print,
-            report: &c.report,
-        }
+        ReportTo::new(&c.label, c.print, &c.report)
     }
     fn push_item(&mut self, c: ClusteredCloud) {
         self.push_clusters(c);

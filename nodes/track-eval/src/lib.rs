@@ -158,11 +158,7 @@ impl Scorer for Evaluator {
         Evaluator::new(config.settings())
     }
     fn report_to(c: &TrackEvalConfig) -> ReportTo<'_> {
-        ReportTo {
-            label: &c.label,
-            print: c.print,
-            report: &c.report,
-        }
+        ReportTo::new(&c.label, c.print, &c.report)
     }
     fn push_item(&mut self, t: Tracks) {
         self.push_tracks(t);
@@ -247,11 +243,7 @@ impl Scorer for count::CountEval {
         count::CountEval::new(config.people)
     }
     fn report_to(c: &CountEvalConfig) -> ReportTo<'_> {
-        ReportTo {
-            label: &c.label,
-            print: c.print,
-            report: &c.report,
-        }
+        ReportTo::new(&c.label, c.print, &c.report)
     }
     fn push_item(&mut self, t: Tracks) {
         self.push(&t);
@@ -277,9 +269,7 @@ mod tests {
             (0.5, 2, 1.0, 2.0, 1000)
         );
         assert!(c.check().is_ok());
-        let err = serde_json::from_str::<TrackEvalConfig>(r#"{"gat": 0.5}"#)
-            .unwrap_err()
-            .to_string();
+        let err = runtime_sdk::testing::parse_error::<TrackEvalConfig>(r#"{"gat": 0.5}"#);
         assert!(err.contains("unknown field `gat`"), "{err}");
         for (bad, key) in [
             (r#"{"gate": 0}"#, "config.gate"),

@@ -29,6 +29,17 @@ pub struct ReportTo<'a> {
     pub report: &'a str,
 }
 
+impl<'a> ReportTo<'a> {
+    /// From the config's `label`, `print` and `report` keys.
+    pub fn new(label: &'a str, print: bool, report: &'a str) -> Self {
+        ReportTo {
+            label,
+            print,
+            report,
+        }
+    }
+}
+
 /// What an evaluator provides; [`EvalSink`] makes it a node.
 pub trait Scorer: Sized + Send + 'static {
     type Config: Serialize + DeserializeOwned + Default + Send;
@@ -184,11 +195,7 @@ mod tests {
             Counting(0, 0)
         }
         fn report_to(c: &Config) -> ReportTo<'_> {
-            ReportTo {
-                label: &c.label,
-                print: c.print,
-                report: &c.report,
-            }
+            ReportTo::new(&c.label, c.print, &c.report)
         }
         fn push_item(&mut self, _: Tracks) {
             self.0 += 1;
