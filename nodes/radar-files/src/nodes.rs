@@ -27,6 +27,12 @@ fn send_cloud(frame: std::io::Result<Option<PointCloud>>, what: &str, out: &mut 
     }
 }
 
+/// A file source's end: its reader's summary in the log.
+fn log_summary(kind: &str, summary: impl std::fmt::Display) -> Result<(), NodeError> {
+    runtime_sdk::tracing::info!("{kind}: {summary}");
+    Ok(())
+}
+
 pub struct JsonlSource {
     reader: RecordingReader<BufReader<File>>,
 }
@@ -71,8 +77,7 @@ impl Node for JsonlSource {
         Ok(Poll::Ready)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
-        Ok(())
+        log_summary(Self::KIND, self.reader.summary())
     }
 }
 
@@ -107,8 +112,7 @@ impl Node for TiCsvSource {
         send_cloud(self.reader.next_frame(), "the CSV", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
-        Ok(())
+        log_summary(Self::KIND, self.reader.summary())
     }
 }
 
@@ -143,8 +147,7 @@ impl Node for RostopicSource {
         send_cloud(self.reader.next_frame(), "the text", out)
     }
     fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        runtime_sdk::tracing::info!("{}: {}", Self::KIND, self.reader.summary());
-        Ok(())
+        log_summary(Self::KIND, self.reader.summary())
     }
 }
 

@@ -145,53 +145,36 @@ fn assert_block_skipped(bad: &str, reason: &str, line: u64, expected: &str) {
 #[test]
 fn each_kind_of_bad_block_is_one_warning_and_one_skipped_block() {
     let b = block(0, 1, 2, [1.0, 0.0, 0.0], 0.0, 20.0);
-    let replace = |from: &str, to: &str| b.replacen(from, to, 1);
-    assert_block_skipped(&replace("x: 1\n", ""), "missing field", 1, "block has no `x`");
-    assert_block_skipped(&replace("intensity: 20\n", ""), "missing field", 1, "block has no `intensity`");
-    assert_block_skipped(
-        &replace("    nsecs: 2\n", ""),
-        "missing field",
-        1,
-        "block has no `header.stamp` (secs, nsecs)",
-    );
-    assert_block_skipped(&replace("x: 1", "x: abc"), "not a number", 8, "`x: abc` is not a number");
-    assert_block_skipped(&replace("x: 1", "x: 1e39"), "non-finite number", 8, "`x: 1e39` is not a finite f32");
-    assert_block_skipped(&replace("y: 0", "y: nan"), "non-finite number", 9, "`y: nan` is not a finite f32");
-    assert_block_skipped(
-        &replace("nsecs: 2", "nsecs: 1000000000"),
-        "bad integer",
-        5,
-        "`header.stamp.nsecs: 1000000000` is not nanoseconds (0 to 999999999)",
-    );
-    assert_block_skipped(
-        &replace("secs: 1\n", "secs: -1\n"),
-        "bad integer",
-        4,
-        "`header.stamp.secs: -1` is not whole seconds",
-    );
-    assert_block_skipped(
-        &replace("secs: 1\n", "secs: 99999999999999999999\n"),
-        "bad integer",
-        4,
-        "is not whole seconds",
-    );
-    assert_block_skipped(
-        &replace("secs: 1\n", "secs: 18446744074\n"),
-        "bad integer",
-        1,
-        "stamp 18446744074 s is past what",
-    );
-    assert_block_skipped(&replace("range: 1.0", "this is junk"), "junk line", 11, "`this is junk` is not `key: value`");
-    assert_block_skipped(&replace("range: 1.0", ": 1"), "junk line", 11, "`: 1` is not `key: value`");
-    assert_block_skipped(&replace("range: 1.0", "x: 2"), "duplicate key", 11, "`x` given twice in the block");
-    assert_block_skipped(
-        &replace("point_id: 0", "point_id: zero"),
-        "bad integer",
-        7,
-        "`point_id: zero` is not a point id",
-    );
     let long = format!("bearing: {}", "9".repeat(MAX_LINE_BYTES));
-    assert_block_skipped(&replace("bearing: -3.5", &long), "line too long", 14, "line is longer than 65536 bytes");
+    // (replaced, by, skip reason, line of the warning in the block, what it says)
+    for (from, to, reason, line, expected) in [
+        // A key left out.
+        ("x: 1\n", "", "missing field", 1, "block has no `x`"),
+        ("intensity: 20\n", "", "missing field", 1, "block has no `intensity`"),
+        ("    nsecs: 2\n", "", "missing field", 1, "block has no `header.stamp` (secs, nsecs)"),
+        // A value that is not a number, or not one of the field's type.
+        ("x: 1", "x: abc", "not a number", 8, "`x: abc` is not a number"),
+        ("x: 1", "x: 1e39", "non-finite number", 8, "`x: 1e39` is not a finite f32"),
+        ("y: 0", "y: nan", "non-finite number", 9, "`y: nan` is not a finite f32"),
+        (
+            "nsecs: 2",
+            "nsecs: 1000000000",
+            "bad integer",
+            5,
+            "`header.stamp.nsecs: 1000000000` is not nanoseconds (0 to 999999999)",
+        ),
+        ("secs: 1\n", "secs: -1\n", "bad integer", 4, "`header.stamp.secs: -1` is not whole seconds"),
+        ("secs: 1\n", "secs: 99999999999999999999\n", "bad integer", 4, "is not whole seconds"),
+        ("secs: 1\n", "secs: 18446744074\n", "bad integer", 1, "stamp 18446744074 s is past what"),
+        // Lines that are not `key: value` once.
+        ("range: 1.0", "this is junk", "junk line", 11, "`this is junk` is not `key: value`"),
+        ("range: 1.0", ": 1", "junk line", 11, "`: 1` is not `key: value`"),
+        ("range: 1.0", "x: 2", "duplicate key", 11, "`x` given twice in the block"),
+        ("point_id: 0", "point_id: zero", "bad integer", 7, "`point_id: zero` is not a point id"),
+        ("bearing: -3.5", long.as_str(), "line too long", 14, "line is longer than 65536 bytes"),
+    ] {
+        assert_block_skipped(&b.replacen(from, to, 1), reason, line, expected);
+    }
 }
 
 #[test]
