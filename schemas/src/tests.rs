@@ -42,13 +42,12 @@ fn truncated_payload_is_an_error_not_a_panic() {
     }
 }
 
-#[test]
-fn to_json_checks_name_and_version() {
-    let bytes = encode(&cloud(3, 1)).unwrap();
-    let json = to_json("PointCloud", 1, &bytes).unwrap();
-    assert_eq!(json["header"]["seq"], 3);
+/// `convert` refuses PointCloud@v2 (naming both versions) and an unknown schema name.
+fn assert_checks_name_and_version<T: std::fmt::Debug>(
+    convert: impl Fn(&str, u32) -> Result<T, CodecError>,
+) {
     assert!(matches!(
-        to_json("PointCloud", 2, &bytes),
+        convert("PointCloud", 2),
         Err(CodecError::Version {
             got: 2,
             ours: 1,
@@ -56,9 +55,17 @@ fn to_json_checks_name_and_version() {
         })
     ));
     assert!(matches!(
-        to_json("Nope", 1, &bytes),
+        convert("Nope", 1),
         Err(CodecError::UnknownSchema(_))
     ));
+}
+
+#[test]
+fn to_json_checks_name_and_version() {
+    let bytes = encode(&cloud(3, 1)).unwrap();
+    let json = to_json("PointCloud", 1, &bytes).unwrap();
+    assert_eq!(json["header"]["seq"], 3);
+    assert_checks_name_and_version(|name, version| to_json(name, version, &bytes));
 }
 
 #[test]
@@ -318,18 +325,7 @@ fn from_json_text_checks_name_version_and_fields() {
     let bytes = encode(&cloud(3, 2)).unwrap();
     let json = to_json_text("PointCloud", 1, &bytes).unwrap();
     assert_eq!(from_json_text("PointCloud", 1, &json).unwrap(), bytes);
-    assert!(matches!(
-        from_json_text("PointCloud", 2, &json),
-        Err(CodecError::Version {
-            got: 2,
-            ours: 1,
-            ..
-        })
-    ));
-    assert!(matches!(
-        from_json_text("Nope", 1, &json),
-        Err(CodecError::UnknownSchema(_))
-    ));
+    assert_checks_name_and_version(|name, version| from_json_text(name, version, &json));
     let err = from_json_text("Tracks", 1, &json).unwrap_err();
     assert!(
         matches!(&err, CodecError::Decode(e) if e.contains("tracks")),

@@ -95,7 +95,7 @@ fn main() {
         for (name, params) in list {
             params.validate().expect("valid variant");
             let (table, micros) = score(&data, &params);
-            print_row(name, width, &table, micros);
+            print_row(&name, width, &table, micros);
         }
     }
     eprintln!("done in {:.1} s", t0.elapsed().as_secs_f64());

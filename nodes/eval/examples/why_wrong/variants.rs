@@ -26,7 +26,21 @@ fn with(
     base
 }
 
-pub fn variants() -> Vec<(&'static str, DynamicDbscanParams)> {
+/// The choices that C and the new defaults each revert alone, in this order.
+const REVERTED: [(&str, fn(&mut DynamicDbscanParams)); 7] = [
+    ("nearest", |p| p.distances = DistanceMode::Nearest),
+    ("z_scale 1", |p| p.z_scale = 1.0),
+    ("z_scale 0.35", |p| p.z_scale = 0.35),
+    ("height of cloud", |p| p.height_of = HeightOf::Cloud),
+    ("3-D merge", |p| {
+        p.merge_in_2d = false;
+        p.merge_max_gap = None;
+    }),
+    ("2-D no guard", |p| p.merge_max_gap = None),
+    ("gap 0.3", |p| p.merge_max_gap = Some(0.3)),
+];
+
+pub fn variants() -> Vec<(String, DynamicDbscanParams)> {
     let o = old_defaults;
     let guard = |gap: f32| DynamicDbscanParams {
         merge_in_2d: true,
@@ -48,7 +62,18 @@ pub fn variants() -> Vec<(&'static str, DynamicDbscanParams)> {
         ..b()
     };
     let n = DynamicDbscanParams::default;
-    vec![
+    let named = |list: Vec<(&str, DynamicDbscanParams)>| {
+        list.into_iter()
+            .map(|(name, p)| (name.to_string(), p))
+            .collect::<Vec<_>>()
+    };
+    let reverted = |name: &'static str, base: &dyn Fn() -> DynamicDbscanParams| {
+        REVERTED
+            .iter()
+            .map(|(what, change)| (format!("{name}, {what}"), with(base(), change)))
+            .collect::<Vec<_>>()
+    };
+    let mut list: Vec<(String, DynamicDbscanParams)> = named(vec![
         // Round 1: one change at a time from the old defaults.
         ("old defaults", o()),
         (
@@ -139,25 +164,9 @@ pub fn variants() -> Vec<(&'static str, DynamicDbscanParams)> {
         // C = B + eps_high 0.5 + gap 0.4.
         ("C = B, eps_high 0.5, gap 0.4", c()),
         ("C, min_pts 4", with(c(), |p| p.min_pts = 4)),
-        (
-            "C, nearest",
-            with(c(), |p| p.distances = DistanceMode::Nearest),
-        ),
-        ("C, z_scale 1", with(c(), |p| p.z_scale = 1.0)),
-        ("C, z_scale 0.35", with(c(), |p| p.z_scale = 0.35)),
-        (
-            "C, height of cloud",
-            with(c(), |p| p.height_of = HeightOf::Cloud),
-        ),
-        (
-            "C, 3-D merge",
-            with(c(), |p| {
-                p.merge_in_2d = false;
-                p.merge_max_gap = None;
-            }),
-        ),
-        ("C, 2-D no guard", with(c(), |p| p.merge_max_gap = None)),
-        ("C, gap 0.3", with(c(), |p| p.merge_max_gap = Some(0.3))),
+    ]);
+    list.extend(reverted("C", &c));
+    list.extend(named(vec![
         ("C, gap 0.5", with(c(), |p| p.merge_max_gap = Some(0.5))),
         ("C, eps_high 0.4", with(c(), |p| p.eps_high = 0.4)),
         ("C, eps_high 0.6", with(c(), |p| p.eps_high = 0.6)),
@@ -175,25 +184,9 @@ pub fn variants() -> Vec<(&'static str, DynamicDbscanParams)> {
         ),
         // The chosen defaults, and each choice reverted alone.
         ("new defaults", n()),
-        (
-            "new, nearest",
-            with(n(), |p| p.distances = DistanceMode::Nearest),
-        ),
-        ("new, z_scale 1", with(n(), |p| p.z_scale = 1.0)),
-        ("new, z_scale 0.35", with(n(), |p| p.z_scale = 0.35)),
-        (
-            "new, height of cloud",
-            with(n(), |p| p.height_of = HeightOf::Cloud),
-        ),
-        (
-            "new, 3-D merge",
-            with(n(), |p| {
-                p.merge_in_2d = false;
-                p.merge_max_gap = None;
-            }),
-        ),
-        ("new, 2-D no guard", with(n(), |p| p.merge_max_gap = None)),
-        ("new, gap 0.3", with(n(), |p| p.merge_max_gap = Some(0.3))),
+    ]));
+    list.extend(reverted("new", &n));
+    list.extend(named(vec![
         ("new, gap 0.4", with(n(), |p| p.merge_max_gap = Some(0.4))),
         ("new, gap 0.6", with(n(), |p| p.merge_max_gap = Some(0.6))),
         ("new, min_pts 4", with(n(), |p| p.min_pts = 4)),
@@ -202,5 +195,6 @@ pub fn variants() -> Vec<(&'static str, DynamicDbscanParams)> {
         ("new, eps_high 0.4", with(n(), |p| p.eps_high = 0.4)),
         ("new, eps_high 0.6", with(n(), |p| p.eps_high = 0.6)),
         ("new, merge 0.6", with(n(), |p| p.merge_distance = 0.6)),
-    ]
+    ]));
+    list
 }
