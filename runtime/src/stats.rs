@@ -155,38 +155,15 @@ pub fn table(reports: &[NodeReport], sources: &[bool]) -> String {
         "node", "kind", "in", "out", "p50 µs", "p99 µs", "link p50", "link p99", "drops",
         "rejected", "errors", "restarts",
     ];
-    let rows: Vec<[String; 12]> = reports
+    let rows: Vec<Vec<String>> = reports
         .iter()
         .zip(sources)
-        .map(|(r, &s)| row(r, s))
+        .map(|(r, &s)| row(r, s).to_vec())
         .collect();
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            rows.iter()
-                .map(|r| r[c].chars().count())
-                .chain([header[c].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
+    let mut out: Vec<String> = crate::compare::aligned(&header.map(String::from), &rows, 2)
+        .lines()
+        .map(String::from)
         .collect();
-    let line = |cells: Vec<&str>| {
-        cells
-            .iter()
-            .enumerate()
-            .map(|(c, s)| {
-                if c < 2 {
-                    format!("{s:<w$}", w = widths[c])
-                } else {
-                    format!("{s:>w$}", w = widths[c])
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("  ")
-    };
-    let mut out = vec![line(header.to_vec())];
-    for r in &rows {
-        out.push(line(r.iter().map(String::as_str).collect()));
-    }
     out.extend(notes(reports));
     out.join("\n")
 }
