@@ -3,6 +3,7 @@
 
 use crate::metrics::{self, FrameMetrics};
 use runtime_sdk::evaluator::EvalReport;
+use runtime_sdk::join::SeqPair;
 use runtime_sdk::schemas::{ClusteredCloud, GroundTruth, Metrics};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -168,13 +169,11 @@ pub struct Evaluator {
     pub min_purity: f64,
     /// Objects with fewer points are "don't care" for the detectable accuracy.
     pub min_object_points: usize,
-    max_pending: usize,
-    clusters: BTreeMap<u64, ClusteredCloud>,
-    truths: BTreeMap<u64, GroundTruth>,
+    /// Clusters and truths waiting for their partner of the same seq.
+    pending: SeqPair<ClusteredCloud, GroundTruth>,
     pub groups: BTreeMap<String, Group>,
     pub all: Group,
     pub skipped_mismatched: u64,
-    pub evicted: u64,
 }
 
 impl Evaluator {
@@ -183,64 +182,33 @@ impl Evaluator {
             min_recall,
             min_purity,
             min_object_points: 0,
-            max_pending: max_pending.max(1),
-            clusters: BTreeMap::new(),
-            truths: BTreeMap::new(),
+            pending: SeqPair::new(max_pending),
             groups: BTreeMap::new(),
             all: Group::default(),
             skipped_mismatched: 0,
-            evicted: 0,
         }
     }
 
     /// Returns the metrics if the frame was completed and evaluated.
     pub fn push_clusters(&mut self, c: ClusteredCloud) -> Option<FrameMetrics> {
-        let seq = c.header.seq;
-        match self.truths.remove(&seq) {
-            Some(t) => self.evaluate(&c, &t),
-            None => {
-                Self::buffer(
-                    &mut self.clusters,
-                    seq,
-                    c,
-                    self.max_pending,
-                    &mut self.evicted,
-                );
-                None
-            }
-        }
+        let (c, t) = self.pending.push_a(c)?;
+        self.evaluate(&c, &t)
     }
 
     pub fn push_truth(&mut self, t: GroundTruth) -> Option<FrameMetrics> {
-        let seq = t.header.seq;
-        match self.clusters.remove(&seq) {
-            Some(c) => self.evaluate(&c, &t),
-            None => {
-                Self::buffer(
-                    &mut self.truths,
-                    seq,
-                    t,
-                    self.max_pending,
-                    &mut self.evicted,
-                );
-                None
-            }
-        }
+        let (c, t) = self.pending.push_b(t)?;
+        self.evaluate(&c, &t)
     }
 
-    /// Keeps at most `max` messages; evicts the lowest seq (the oldest frame) first.
-    fn buffer<T>(map: &mut BTreeMap<u64, T>, seq: u64, msg: T, max: usize, evicted: &mut u64) {
-        if map.insert(seq, msg).is_some() {
-            *evicted += 1;
-        }
-        while map.len() > max {
-            map.pop_first();
-            *evicted += 1;
-        }
-    }
-
+    /// Messages still waiting for their partner.
     pub fn pending(&self) -> usize {
-        self.clusters.len() + self.truths.len()
+        let (clusters, truths) = self.pending.pending();
+        clusters + truths
+    }
+
+    /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
+    pub fn evicted(&self) -> u64 {
+        self.pending.evicted
     }
 
     fn evaluate(&mut self, c: &ClusteredCloud, t: &GroundTruth) -> Option<FrameMetrics> {
@@ -280,7 +248,7 @@ impl Evaluator {
             min_purity: self.min_purity,
             min_object_points: self.min_object_points,
             skipped_mismatched: self.skipped_mismatched,
-            evicted: self.evicted,
+            evicted: self.evicted(),
             unmatched_at_end: self.pending() as u64,
             rows,
         }
@@ -355,7 +323,7 @@ mod tests {
         for seq in 0..5 {
             e.push_clusters(clusters(seq, &[0]));
         }
-        assert_eq!((e.pending(), e.evicted), (2, 3));
+        assert_eq!((e.pending(), e.evicted()), (2, 3));
         // The oldest went: seq 0 no longer joins, seq 4 does.
         assert!(e.push_truth(truth(0, "", &[1])).is_none());
         assert!(e.push_truth(truth(4, "", &[1])).is_some());

@@ -7,6 +7,7 @@ use crate::frame::Frame;
 use crate::gospa::{self, Gospa, GospaSums};
 use crate::idf1::{IdAccumulator, IdCounts};
 use crate::report::Report;
+use runtime_sdk::join::SeqPair;
 use runtime_sdk::schemas::{Class, GroundTruth, Tracks};
 use std::collections::BTreeMap;
 
@@ -99,65 +100,45 @@ pub struct FrameResult {
 
 pub struct Evaluator {
     pub settings: Settings,
-    tracks: BTreeMap<u64, Tracks>,
-    truths: BTreeMap<u64, GroundTruth>,
+    /// Tracks and truths waiting for their partner of the same seq.
+    pending: SeqPair<Tracks, GroundTruth>,
     current: Option<Sequence>,
     /// Finished sequences, summed per scenario type.
     closed: BTreeMap<String, Totals>,
     pub skipped_duplicate_ids: u64,
-    pub evicted: u64,
 }
 
 impl Evaluator {
     pub fn new(settings: Settings) -> Evaluator {
         Evaluator {
+            pending: SeqPair::new(settings.max_pending),
             settings,
-            tracks: BTreeMap::new(),
-            truths: BTreeMap::new(),
             current: None,
             closed: BTreeMap::new(),
             skipped_duplicate_ids: 0,
-            evicted: 0,
         }
     }
 
     /// Returns the frame's result if it completed a pair and was evaluated.
     pub fn push_tracks(&mut self, t: Tracks) -> Option<FrameResult> {
-        let seq = t.header.seq;
-        match self.truths.remove(&seq) {
-            Some(truth) => self.evaluate(&t, &truth),
-            None => {
-                buffer(
-                    &mut self.tracks,
-                    seq,
-                    t,
-                    self.settings.max_pending,
-                    &mut self.evicted,
-                );
-                None
-            }
-        }
+        let (t, truth) = self.pending.push_a(t)?;
+        self.evaluate(&t, &truth)
     }
 
     pub fn push_truth(&mut self, truth: GroundTruth) -> Option<FrameResult> {
-        let seq = truth.header.seq;
-        match self.tracks.remove(&seq) {
-            Some(t) => self.evaluate(&t, &truth),
-            None => {
-                buffer(
-                    &mut self.truths,
-                    seq,
-                    truth,
-                    self.settings.max_pending,
-                    &mut self.evicted,
-                );
-                None
-            }
-        }
+        let (t, truth) = self.pending.push_b(truth)?;
+        self.evaluate(&t, &truth)
     }
 
+    /// Messages still waiting for their partner.
     pub fn pending(&self) -> usize {
-        self.tracks.len() + self.truths.len()
+        let (tracks, truths) = self.pending.pending();
+        tracks + truths
+    }
+
+    /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
+    pub fn evicted(&self) -> u64 {
+        self.pending.evicted
     }
 
     /// Frames are scored in the order they are joined, which is seq order as long as each
@@ -240,21 +221,10 @@ impl Evaluator {
             &self.totals(),
             [
                 self.skipped_duplicate_ids,
-                self.evicted,
+                self.evicted(),
                 self.pending() as u64,
             ],
         )
-    }
-}
-
-/// Keeps at most `max` messages; evicts the lowest seq (the oldest frame) first.
-fn buffer<T>(map: &mut BTreeMap<u64, T>, seq: u64, msg: T, max: usize, evicted: &mut u64) {
-    if map.insert(seq, msg).is_some() {
-        *evicted += 1;
-    }
-    while map.len() > max.max(1) {
-        map.pop_first();
-        *evicted += 1;
     }
 }
 

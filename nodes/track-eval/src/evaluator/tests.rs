@@ -153,7 +153,7 @@ fn buffer_is_bounded_and_evictions_counted() {
     for seq in 0..5 {
         e.push_tracks(tracks(seq, &[]));
     }
-    assert_eq!((e.pending(), e.evicted), (2, 3));
+    assert_eq!((e.pending(), e.evicted()), (2, 3));
     assert!(e.push_truth(truth(0, "", &[])).is_none());
     assert!(e.push_truth(truth(4, "", &[])).is_some());
 }
