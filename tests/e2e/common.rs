@@ -243,3 +243,44 @@ pub fn without_args(cmd: &Command, drop: &[&str]) -> Command {
     c.args(cmd.get_args().filter(|a| !drop.iter().any(|d| a == d)));
     c
 }
+
+/// `runtime run graph --speed max` with [`OFFLINE`], its `log` node writing to `out`.
+pub fn logged_at_max(graph: &str, out: &Path) -> Command {
+    let log = format!("nodes.log.config.path={}", out.display());
+    run_at_max(graph, &[&OFFLINE[..], &[log.as_str()]].concat())
+}
+
+/// [`logged_at_max`] with `extra` arguments, waiting up to `secs`.
+pub fn run_logged(graph: &str, out: &Path, extra: &[&str], secs: u64) -> Output {
+    run_with_timeout(logged_at_max(graph, out).args(extra), secs)
+}
+
+/// `$RUNTIME_PYTHON` (default `python3`) if it can run `import`; otherwise `None` after a
+/// skip note on stderr naming `needs` (what to install), or a failure when the environment
+/// variable `require` is `1` (CI sets it where the modules are installed).
+pub fn python_or_skip(import: &str, needs: &str, require: &str) -> Option<String> {
+    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = Command::new(&python)
+        .args(["-c", import])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some(python);
+    }
+    assert!(
+        std::env::var(require).as_deref() != Ok("1"),
+        "{require}=1 but `{python}` cannot `{import}` (needs {needs})"
+    );
+    eprintln!("SKIPPED: `{python}` cannot `{import}` (needs {needs}; set RUNTIME_PYTHON)");
+    None
+}
+
+/// Asserts that for each of `starts`, a line of `text` starts with it.
+pub fn assert_lines_start_with(text: &str, starts: &[&str]) {
+    for s in starts {
+        assert!(
+            text.lines().any(|l| l.starts_with(s)),
+            "no line starts with {s}:\n{text}"
+        );
+    }
+}

@@ -40,21 +40,11 @@ nodes:
 }
 
 fn python_with_client() -> Option<String> {
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let import = "import websockets.sync.client, google.protobuf";
-    let ok = Command::new(&python)
-        .args(["-c", import])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if ok {
-        return Some(python);
-    }
-    assert!(
-        std::env::var("RUNTIME_REQUIRE_FOXGLOVE_CLIENT").as_deref() != Ok("1"),
-        "RUNTIME_REQUIRE_FOXGLOVE_CLIENT=1 but `{python}` cannot import websockets and protobuf"
-    );
-    eprintln!("SKIPPED: `{python}` cannot import websockets and protobuf (set RUNTIME_PYTHON)");
-    None
+    python_or_skip(
+        "import websockets.sync.client, google.protobuf",
+        "websockets and protobuf",
+        "RUNTIME_REQUIRE_FOXGLOVE_CLIENT",
+    )
 }
 
 #[test]

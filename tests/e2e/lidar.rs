@@ -5,12 +5,7 @@ use e2e_tests::*;
 use std::path::Path;
 
 fn run_lidar(out: &Path, extra: &[&str]) -> std::process::Output {
-    let log = format!("nodes.log.config.path={}", out.display());
-    let mut cmd = run_at_max(
-        "graphs/lidar.yaml",
-        &[&OFFLINE[..], &[log.as_str()]].concat(),
-    );
-    run_with_timeout(cmd.args(extra), 120)
+    run_logged("graphs/lidar.yaml", out, extra, 120)
 }
 
 #[test]

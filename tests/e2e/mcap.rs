@@ -27,14 +27,14 @@ fn read_mcap(path: &Path) -> (mcap::Summary, BTreeMap<String, Vec<Msg>>) {
     (summary, topics)
 }
 
-/// The texts of files `a` and `b`, `a` having `lines` lines.
-fn texts_of(a: &Path, b: &Path, lines: usize) -> (String, String) {
+/// Files `a` and `b` hold the same text, `lines` lines long; `differ` says what differs.
+fn assert_same_texts(a: &Path, b: &Path, lines: usize, differ: &str) {
     let (x, y) = (
         std::fs::read_to_string(a).unwrap(),
         std::fs::read_to_string(b).unwrap(),
     );
     assert_eq!(x.lines().count(), lines);
-    (x, y)
+    assert!(x == y, "{differ}:\n{x}\n---\n{y}");
 }
 
 /// The `--set`s of a recorded run of graphs/indoor.yaml: offline, its log in `dir`.
@@ -53,6 +53,21 @@ fn indoor_sets(dir: &Path) -> Vec<String> {
     ]
     .map(String::from)
     .to_vec()
+}
+
+/// The stdout of the rosbags `script` run by `python` on `bag`, which it must read.
+fn read_bag(python: &str, script: &str, bag: &Path) -> String {
+    let o = std::process::Command::new(python)
+        .args(["-c", script])
+        .arg(bag)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "rosbags cannot read the bag: {}",
+        all(&o)
+    );
+    stdout(&o)
 }
 
 fn sim_graph(dir: &Path, frames: u32, rate: &str, jsonl: &Path) -> std::path::PathBuf {
@@ -157,10 +172,11 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
         assert_eq!(ch.metadata["runtime.key"], format!("sim/main/{}", ch.topic));
     }
     // Downstream of the replay sees what it saw downstream of the simulator.
-    let (x, y) = texts_of(&first_jsonl, &second_jsonl, 40);
-    assert!(
-        x == y,
-        "the JSON Lines recording of the replay differs from the original's"
+    assert_same_texts(
+        &first_jsonl,
+        &second_jsonl,
+        40,
+        "the JSON Lines recording of the replay differs from the original's",
     );
 }
 
@@ -324,23 +340,12 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     assert!(ch.metadata.contains_key("offered_qos_profiles"));
     assert_eq!(topics["/source/cloud"].len(), 20);
 
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
     let script = "import sys\nfrom rosbags.highlevel import AnyReader\nfrom pathlib import Path\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        print(c.topic, c.msgtype, t, m.width, m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)\n";
-    let has = std::process::Command::new(&python)
-        .args(["-c", "import rosbags"])
-        .output();
-    if has.as_ref().is_ok_and(|o| o.status.success()) {
-        let o = std::process::Command::new(&python)
-            .args(["-c", script])
-            .arg(&bag)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "rosbags cannot read the bag: {}",
-            all(&o)
-        );
-        let lines: Vec<String> = stdout(&o).lines().map(String::from).collect();
+    if let Some(python) = python_or_skip("import rosbags", "rosbags", "RUNTIME_REQUIRE_ROSBAGS") {
+        let lines: Vec<String> = read_bag(&python, script, &bag)
+            .lines()
+            .map(String::from)
+            .collect();
         assert_eq!(lines.len(), 20, "{lines:?}");
         for (line, (log_time, _, _)) in lines.iter().zip(&topics["/source/cloud"]) {
             let f: Vec<&str> = line.split(' ').collect();
@@ -350,14 +355,6 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
                 (*log_time, *log_time)
             );
         }
-    } else {
-        assert!(
-            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
-            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
-        );
-        eprintln!(
-            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
-        );
     }
 
     let replay = graph(
@@ -377,10 +374,11 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
         &o,
         "20 messages replayed in log-time order (cloud 20 ← /source/cloud)",
     );
-    let (x, y) = texts_of(&a, &b, 20);
-    assert!(
-        x == y,
-        "the replayed bag's clouds differ from the simulator's:\n{x}\n---\n{y}"
+    assert_same_texts(
+        &a,
+        &b,
+        20,
+        "the replayed bag's clouds differ from the simulator's",
     );
 }
 
@@ -420,33 +418,13 @@ fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
         assert_eq!(topics[topic].len(), 30, "{topic}");
     }
 
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let has = std::process::Command::new(&python)
-        .args(["-c", "import rosbags"])
-        .output();
-    if !has.as_ref().is_ok_and(|o| o.status.success()) {
-        assert!(
-            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
-            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
-        );
-        eprintln!(
-            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
-        );
+    let Some(python) = python_or_skip("import rosbags", "rosbags", "RUNTIME_REQUIRE_ROSBAGS")
+    else {
         return;
-    }
+    };
     // Per topic: messages, and markers / detections in all of them.
     let script = "import sys\nfrom collections import Counter\nfrom pathlib import Path\nfrom rosbags.highlevel import AnyReader\nn, items = Counter(), Counter()\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        n[c.topic] += 1\n        items[c.topic] += len(getattr(m, 'markers', getattr(m, 'detections', [])))\nfor t in sorted(n):\n    print(t, n[t], items[t])\n";
-    let o = std::process::Command::new(&python)
-        .args(["-c", script])
-        .arg(&bag)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "rosbags cannot read the bag: {}",
-        all(&o)
-    );
-    let lines: Vec<Vec<String>> = stdout(&o)
+    let lines: Vec<Vec<String>> = read_bag(&python, script, &bag)
         .lines()
         .map(|l| l.split(' ').map(String::from).collect())
         .collect();

@@ -20,22 +20,11 @@ use std::time::Duration;
 const POINTCLOUD2: &str = "sensor_msgs::msg::dds_::PointCloud2_/RIHS01_9198cabf7da3796ae6fe19c4cb3bdd3525492988c70522628af5daa124bae2b5";
 
 fn python_with_zenoh() -> Option<String> {
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&python)
-        .args(["-c", "import zenoh, xxhash"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if ok {
-        return Some(python);
-    }
-    assert!(
-        std::env::var("RUNTIME_REQUIRE_ZENOH_PY").as_deref() != Ok("1"),
-        "RUNTIME_REQUIRE_ZENOH_PY=1 but `{python}` cannot import zenoh and xxhash"
-    );
-    eprintln!(
-        "SKIPPED: `{python}` cannot import zenoh and xxhash (pip install eclipse-zenoh==1.10.2 xxhash; set RUNTIME_PYTHON)"
-    );
-    None
+    python_or_skip(
+        "import zenoh, xxhash",
+        "pip install eclipse-zenoh==1.10.2 xxhash",
+        "RUNTIME_REQUIRE_ZENOH_PY",
+    )
 }
 
 fn script() -> String {

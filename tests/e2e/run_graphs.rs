@@ -11,12 +11,7 @@ fn indoor_source_config() -> node_radar_sim::SimConfig {
 }
 
 fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
-    let log = format!("nodes.log.config.path={}", out.display());
-    let mut cmd = run_at_max(
-        "graphs/indoor.yaml",
-        &[&OFFLINE[..], &[log.as_str()]].concat(),
-    );
-    run_with_timeout(cmd.args(extra), 60)
+    run_logged("graphs/indoor.yaml", out, extra, 60)
 }
 
 #[test]
@@ -72,24 +67,22 @@ fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
     // The statistics table names every node, the evaluator prints its table, and the run
     // ends with a summary line.
     let text = stdout(&o);
-    for id in [
-        "source",
-        "denoise",
-        "cluster",
-        "eval",
-        "features",
-        "classify",
-        "track",
-        "track-eval",
-        "viewer",
-        "log",
-        "summary",
-    ] {
-        assert!(
-            text.lines().any(|l| l.starts_with(id)),
-            "no stats row for {id}:\n{text}"
-        );
-    }
+    assert_lines_start_with(
+        &text,
+        &[
+            "source",
+            "denoise",
+            "cluster",
+            "eval",
+            "features",
+            "classify",
+            "track",
+            "track-eval",
+            "viewer",
+            "log",
+            "summary",
+        ],
+    );
     assert!(text.contains("p99 µs") && text.contains("drops"), "{text}");
     assert!(
         text.contains("acc %")
@@ -159,11 +152,7 @@ fn set_and_environment_override_any_key_and_set_wins() {
     assert!(o.status.success(), "{}", all(&o));
     assert_eq!(seqs(&read_jsonl(&out)), (0..7).collect::<Vec<_>>());
 
-    let log = format!("nodes.log.config.path={}", out.display());
-    let mut cmd = run_at_max(
-        "graphs/indoor.yaml",
-        &[&OFFLINE[..], &[log.as_str()]].concat(),
-    );
+    let mut cmd = logged_at_max("graphs/indoor.yaml", &out);
     cmd.env("RUNTIME_GRAPH__NODES__SOURCE__CONFIG__FRAMES", "5");
     let o = run_with_timeout(&mut cmd, 60);
     assert!(o.status.success(), "{}", all(&o));
@@ -353,19 +342,17 @@ fn nodes_lists_every_kind_with_ports_and_config_defaults() {
     let o = run_with_timeout(runtime().arg("nodes"), 30);
     let text = stdout(&o);
     assert!(o.status.success(), "{}", all(&o));
-    for kind in [
-        "cloud-source",
-        "cloud-stats",
-        "jsonl-sink",
-        "summary-sink",
-        "fault",
-        "detections-source",
-    ] {
-        assert!(
-            text.lines().any(|l| l.starts_with(kind)),
-            "{kind} missing:\n{text}"
-        );
-    }
+    assert_lines_start_with(
+        &text,
+        &[
+            "cloud-source",
+            "cloud-stats",
+            "jsonl-sink",
+            "summary-sink",
+            "fault",
+            "detections-source",
+        ],
+    );
     assert!(text.contains("outputs: cloud: PointCloud@v1"), "{text}");
     assert!(text.contains("inputs:  in: any@v0"), "{text}");
     assert!(

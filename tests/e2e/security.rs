@@ -201,15 +201,7 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
             cmd.arg("--set").arg(kv);
         }
     };
-    let mut single = runtime();
-    single.args([
-        "run",
-        "graphs/indoor.yaml",
-        "--speed",
-        "max",
-        "--set",
-        "zenoh.listen=[]",
-    ]);
+    let mut single = run_at_max("graphs/indoor.yaml", &["zenoh.listen=[]"]);
     common(&mut single, &reference);
     let o = run_with_timeout(&mut single, 60);
     assert!(o.status.success(), "{}", all(&o));
