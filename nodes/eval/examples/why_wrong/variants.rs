@@ -26,8 +26,11 @@ fn with(
     base
 }
 
+/// One change to a variant's parameters.
+type Change = fn(&mut DynamicDbscanParams);
+
 /// The choices that C and the new defaults each revert alone, in this order.
-const REVERTED: [(&str, fn(&mut DynamicDbscanParams)); 7] = [
+const REVERTED: [(&str, Change); 7] = [
     ("nearest", |p| p.distances = DistanceMode::Nearest),
     ("z_scale 1", |p| p.z_scale = 1.0),
     ("z_scale 0.35", |p| p.z_scale = 0.35),

@@ -176,31 +176,21 @@ fn missing_empty_and_foreign_files_are_clear_errors() {
         err.starts_with("config.path: cannot open ") && err.contains("run.mcap for reading"),
         "{err}"
     );
-    std::fs::write(&path, b"").unwrap();
-    assert!(
-        open(&path, &[])
-            .err()
-            .unwrap()
-            .ends_with("run.mcap is empty, not an MCAP file")
-    );
-    std::fs::write(&path, b"{\"seq\":0,\"points\":[]}\n").unwrap();
-    let err = open(&path, &[]).err().unwrap();
+    let refused = |bytes: &[u8]| {
+        std::fs::write(&path, bytes).unwrap();
+        open(&path, &[]).err().unwrap()
+    };
+    assert!(refused(b"").ends_with("run.mcap is empty, not an MCAP file"));
+    let err = refused(b"{\"seq\":0,\"points\":[]}\n");
     assert!(
         err.contains("is not an MCAP file") && err.contains("jsonl-source"),
         "{err}"
     );
-    std::fs::write(&path, b"\x89MC").unwrap();
-    assert!(
-        open(&path, &[])
-            .err()
-            .unwrap()
-            .contains("is not an MCAP file")
-    );
+    assert!(refused(b"\x89MC").contains("is not an MCAP file"));
     // The magic, then garbage: nothing is readable.
     let mut junk = mcap::MAGIC.to_vec();
     junk.extend_from_slice(&[0xff; 100]);
-    std::fs::write(&path, &junk).unwrap();
-    let err = open(&path, &[]).err().unwrap();
+    let err = refused(&junk);
     assert!(err.contains("not a readable MCAP file"), "{err}");
     drop(dir);
 }

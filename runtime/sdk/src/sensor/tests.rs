@@ -126,41 +126,30 @@ fn power_units_convert_to_db() {
 
 #[test]
 fn bad_values_name_the_key() {
-    let err = |s: SensorConfig| s.check("config.sensor").unwrap_err().0;
-    assert!(
-        err(SensorConfig {
-            pitch: 120.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.pitch: must be within ±90")
+    crate::testing::assert_errors_start_with(
+        &[
+            (
+                r#"{"pitch": 120}"#,
+                "config.sensor.pitch: must be within ±90",
+            ),
+            (r#"{"height": 120}"#, "config.sensor.height: 120 m"),
+            (r#"{"power_scale": 0}"#, "config.sensor.power_scale"),
+            (r#"{"yaw": 400}"#, "config.sensor.yaw"),
+        ],
+        |json| {
+            let s: SensorConfig = serde_json::from_str(json).unwrap();
+            s.check("config.sensor")
+        },
     );
+    // JSON has no NaN.
+    let nan = SensorConfig {
+        height: f64::NAN,
+        ..Default::default()
+    };
+    let err = nan.check("config.sensor").unwrap_err().0;
     assert!(
-        err(SensorConfig {
-            height: f64::NAN,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.height: must be a finite")
-    );
-    assert!(
-        err(SensorConfig {
-            height: 120.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.height: 120 m")
-    );
-    assert!(
-        err(SensorConfig {
-            power_scale: 0.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.power_scale")
-    );
-    assert!(
-        err(SensorConfig {
-            yaw: 400.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.yaw")
+        err.starts_with("config.sensor.height: must be a finite"),
+        "{err}"
     );
     let typo = crate::testing::parse_error::<SensorConfig>(r#"{"hieght": 1}"#);
     assert!(typo.contains("hieght"), "{typo}");

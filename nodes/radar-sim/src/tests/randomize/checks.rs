@@ -8,63 +8,57 @@ use crate::sim::{SimConfig, Simulator};
 fn bad_randomize_ranges_are_refused_naming_the_key() {
     let bad = |r: RandomizeConfig| Simulator::new(config("0", 1, Some(r))).err().unwrap();
     let none = RandomizeConfig::default;
-    let cases = [
+    for (json, message) in [
         (
-            RandomizeConfig {
-                pitch_deg: Some([20.0, 10.0]),
-                ..none()
-            },
+            r#"{"pitch_deg": [20, 10]}"#,
             "config.randomize.pitch_deg: [20, 10] — min must be ≤ max",
         ),
         (
-            RandomizeConfig {
-                height: Some([0.0, 2.0]),
-                ..none()
-            },
+            r#"{"height": [0, 2]}"#,
             "config.randomize.height: [0, 2] — a mounting height must lie in (0, 5] m",
         ),
         (
-            RandomizeConfig {
-                height: Some([1.0, 6.0]),
-                ..none()
-            },
+            r#"{"height": [1, 6]}"#,
             "config.randomize.height: [1, 6] — a mounting height must lie in (0, 5] m",
         ),
         (
-            RandomizeConfig {
-                pitch_deg: Some([-50.0, 0.0]),
-                ..none()
-            },
+            r#"{"pitch_deg": [-50, 0]}"#,
             "config.randomize.pitch_deg: [-50, 0] — the pitch must lie within ±45°",
         ),
         (
-            RandomizeConfig {
-                density: Some([0.0, 2.0]),
-                ..none()
-            },
+            r#"{"density": [0, 2]}"#,
             "config.randomize.density: [0, 2] — a multiplier must lie in (0, 10]",
         ),
         (
-            RandomizeConfig {
-                clutter: Some([-1.0, 2.0]),
-                ..none()
-            },
+            r#"{"clutter": [-1, 2]}"#,
             "config.randomize.clutter: [-1, 2] — a multiplier must lie in (0, 10]",
         ),
         (
-            RandomizeConfig {
-                multipath: Some([1.0, 40.0]),
-                ..none()
-            },
+            r#"{"multipath": [1, 40]}"#,
             "config.randomize.multipath: [1, 40] — a multiplier must lie in (0, 10]",
         ),
         (
-            RandomizeConfig {
-                power_scale: Some([0.0, 1.0]),
-                ..none()
-            },
+            r#"{"power_scale": [0, 1]}"#,
             "config.randomize.power_scale: [0, 1] — a multiplier must lie in (0, 10]",
         ),
+        (
+            r#"{"power_offset": [-50, 8]}"#,
+            "config.randomize.power_offset: [-50, 8] — a power offset must lie within ±40 dB",
+        ),
+        (
+            r#"{"height_error": [0.3, -0.3]}"#,
+            "config.randomize.height_error: [0.3, -0.3] — min must be ≤ max",
+        ),
+        (
+            r#"{"height_error": [-3, 0.3]}"#,
+            "config.randomize.height_error: [-3, 0.3] — a height error must lie within ±2 m",
+        ),
+    ] {
+        let r: RandomizeConfig = runtime_sdk::export::parse_config(json).unwrap();
+        assert_eq!(bad(r), message, "{json}");
+    }
+    // JSON has no NaN or infinity.
+    for (r, message) in [
         (
             RandomizeConfig {
                 angle_noise: Some([f32::NAN, 1.0]),
@@ -79,29 +73,7 @@ fn bad_randomize_ranges_are_refused_naming_the_key() {
             },
             "config.randomize.power_offset: [-8, inf] — must be two finite numbers",
         ),
-        (
-            RandomizeConfig {
-                power_offset: Some([-50.0, 8.0]),
-                ..none()
-            },
-            "config.randomize.power_offset: [-50, 8] — a power offset must lie within ±40 dB",
-        ),
-        (
-            RandomizeConfig {
-                height_error: Some([0.3, -0.3]),
-                ..none()
-            },
-            "config.randomize.height_error: [0.3, -0.3] — min must be ≤ max",
-        ),
-        (
-            RandomizeConfig {
-                height_error: Some([-3.0, 0.3]),
-                ..none()
-            },
-            "config.randomize.height_error: [-3, 0.3] — a height error must lie within ±2 m",
-        ),
-    ];
-    for (r, message) in cases {
+    ] {
         assert_eq!(bad(r), message);
     }
     let mut c = config("0", 1, None);
