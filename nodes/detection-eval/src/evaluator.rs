@@ -1,9 +1,9 @@
 //! The node's logic without the runtime: joining detections with truth and summing each
 //! frame's score per scenario.
 
-use crate::join::Join;
 use crate::report::Report;
 use crate::score::{Counts, FrameScore, Scoring, range_xy, score_frame_seen};
+use runtime_sdk::join::SeqPair;
 use runtime_sdk::schemas::{Class, Detections, GroundTruth};
 use std::collections::BTreeMap;
 
@@ -77,7 +77,7 @@ pub fn scenario_row(name: &str) -> String {
 
 pub struct Evaluator {
     pub settings: Settings,
-    join: Join<Detections, GroundTruth>,
+    join: SeqPair<Detections, GroundTruth>,
     per_scenario: BTreeMap<String, Counts>,
     /// One per range band (all scenarios): TP and FN by the object's range, FP (and
     /// don't-care, confusions) by the detection's.
@@ -86,7 +86,7 @@ pub struct Evaluator {
 
 impl Evaluator {
     pub fn new(settings: Settings) -> Evaluator {
-        let join = Join::new(settings.max_pending);
+        let join = SeqPair::new(settings.max_pending);
         let per_band = vec![Counts::default(); settings.range_bands.len().saturating_sub(1)];
         Evaluator {
             settings,
@@ -98,14 +98,12 @@ impl Evaluator {
 
     /// The frame's score when this completed a pair.
     pub fn push_detections(&mut self, d: Detections) -> Option<FrameScore> {
-        let seq = d.header.seq;
-        let (d, t) = self.join.push_left(seq, d)?;
+        let (d, t) = self.join.push_a(d)?;
         Some(self.evaluate(&d, &t))
     }
 
     pub fn push_truth(&mut self, t: GroundTruth) -> Option<FrameScore> {
-        let seq = t.header.seq;
-        let (d, t) = self.join.push_right(seq, t)?;
+        let (d, t) = self.join.push_b(t)?;
         Some(self.evaluate(&d, &t))
     }
 
@@ -170,13 +168,14 @@ impl Evaluator {
     }
 
     pub fn report(&self, label: &str) -> Report {
+        let (detections, truths) = self.join.pending();
         Report::new(
             label,
             &self.settings,
             &self.per_scenario,
             &self.per_band,
             self.join.evicted,
-            self.join.pending() as u64,
+            (detections + truths) as u64,
         )
     }
 }

@@ -5,7 +5,6 @@
 pub mod assign;
 pub mod config;
 pub mod evaluator;
-pub mod join;
 pub mod report;
 pub mod score;
 

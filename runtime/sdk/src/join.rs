@@ -113,4 +113,35 @@ mod tests {
         assert!(join.push_b(truth(9, "new")).is_none());
         assert_eq!(join.push_a(clusters(9)).unwrap().1.scenario, "new");
     }
+
+    #[test]
+    fn pairs_in_either_order() {
+        let mut j = SeqPair::<ClusteredCloud, GroundTruth>::new(10);
+        assert!(j.push_a(clusters(1)).is_none());
+        assert!(j.push_b(truth(2, "b2")).is_none());
+        let (c, t) = j.push_b(truth(1, "b1")).unwrap();
+        assert_eq!((c.header.seq, t.scenario.as_str()), (1, "b1"));
+        let (c, t) = j.push_a(clusters(2)).unwrap();
+        assert_eq!((c.header.seq, t.scenario.as_str()), (2, "b2"));
+        assert_eq!((j.pending(), j.evicted), ((0, 0), 0));
+    }
+
+    #[test]
+    fn bounded_buffer_evicts_the_oldest_and_counts_replacements() {
+        let mut j = SeqPair::<ClusteredCloud, GroundTruth>::new(2);
+        for seq in 0..4 {
+            assert!(j.push_b(truth(seq, "")).is_none());
+        }
+        // 0 and 1 were pushed out: their partners now wait in vain.
+        assert_eq!(j.evicted, 2);
+        assert!(j.push_a(clusters(0)).is_none());
+        assert_eq!(j.push_a(clusters(3)).map(|(c, _)| c.header.seq), Some(3));
+        // Same seq again: the first one is replaced and counted.
+        assert!(j.push_b(truth(7, "first")).is_none());
+        assert!(j.push_b(truth(7, "second")).is_none());
+        assert_eq!(j.evicted, 3);
+        let (_, t) = j.push_a(clusters(7)).unwrap();
+        assert_eq!(t.scenario, "second");
+        assert_eq!(j.pending(), (1, 1), "clusters 0 and truth 2 still wait");
+    }
 }
