@@ -27,6 +27,49 @@ fn read_mcap(path: &Path) -> (mcap::Summary, BTreeMap<String, Vec<Msg>>) {
     (summary, topics)
 }
 
+/// Files `a` and `b` hold the same text, `lines` lines long; `differ` says what differs.
+fn assert_same_texts(a: &Path, b: &Path, lines: usize, differ: &str) {
+    let (x, y) = (
+        std::fs::read_to_string(a).unwrap(),
+        std::fs::read_to_string(b).unwrap(),
+    );
+    assert_eq!(x.lines().count(), lines);
+    assert!(x == y, "{differ}:\n{x}\n---\n{y}");
+}
+
+/// The `--set`s of a recorded run of graphs/indoor.yaml: offline, its log in `dir`.
+fn indoor_sets(dir: &Path) -> Vec<String> {
+    let log = format!(
+        "nodes.log.config.path={}",
+        dir.join("indoor.jsonl").display()
+    );
+    [
+        "--set",
+        "zenoh.listen=[]",
+        "--set",
+        &log,
+        "--set",
+        "nodes.viewer.config.port=0",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// The stdout of the rosbags `script` run by `python` on `bag`, which it must read.
+fn read_bag(python: &str, script: &str, bag: &Path) -> String {
+    let o = std::process::Command::new(python)
+        .args(["-c", script])
+        .arg(bag)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "rosbags cannot read the bag: {}",
+        all(&o)
+    );
+    stdout(&o)
+}
+
 fn sim_graph(dir: &Path, frames: u32, rate: &str, jsonl: &Path) -> std::path::PathBuf {
     graph(
         dir,
@@ -80,7 +123,10 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
     );
     let o = record(&replay, "source/cloud,source/truth", &second, &[]);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(stderr(&o).contains("80 messages replayed in log-time order (cloud 40 ← source/cloud, truth 40 ← source/truth)"), "{}", all(&o));
+    assert_stderr_has(
+        &o,
+        "80 messages replayed in log-time order (cloud 40 ← source/cloud, truth 40 ← source/truth)",
+    );
 
     let (summary, a) = read_mcap(&first);
     let (_, b) = read_mcap(&second);
@@ -126,14 +172,11 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
         assert_eq!(ch.metadata["runtime.key"], format!("sim/main/{}", ch.topic));
     }
     // Downstream of the replay sees what it saw downstream of the simulator.
-    let (x, y) = (
-        std::fs::read_to_string(&first_jsonl).unwrap(),
-        std::fs::read_to_string(&second_jsonl).unwrap(),
-    );
-    assert_eq!(x.lines().count(), 40);
-    assert!(
-        x == y,
-        "the JSON Lines recording of the replay differs from the original's"
+    assert_same_texts(
+        &first_jsonl,
+        &second_jsonl,
+        40,
+        "the JSON Lines recording of the replay differs from the original's",
     );
 }
 
@@ -144,18 +187,8 @@ fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
         dir.path().join("indoor.mcap"),
         dir.path().join("replayed.mcap"),
     );
-    let log = format!(
-        "nodes.log.config.path={}",
-        dir.path().join("indoor.jsonl").display()
-    );
-    let common = [
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        &log,
-        "--set",
-        "nodes.viewer.config.port=0",
-    ];
+    let sets = indoor_sets(dir.path());
+    let common: Vec<&str> = sets.iter().map(String::as_str).collect();
     let links = "source/cloud,source/truth,cluster/clusters";
     let mut args = common.to_vec();
     args.extend(["--set", "nodes.source.config.frames=30"]);
@@ -260,11 +293,7 @@ fn ctrl_c_closes_the_recording() {
     assert!((5..=60).contains(&n), "about 1.5 s at 20 Hz, got {n}");
     assert_eq!(topics["source/truth"].len(), n);
     assert_eq!(summary.stats.unwrap().message_count, 2 * n as u64);
-    assert!(
-        stdout(&o).contains(&format!("2 channels, {} messages", 2 * n)),
-        "{}",
-        all(&o)
-    );
+    assert_stdout_has(&o, &format!("2 channels, {} messages", 2 * n));
 }
 
 /// `--format ros2`: a ROS 2 bag of the simulator's clouds. rosbags (when the Python of
@@ -294,11 +323,7 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     );
     let o = record(&sim, "source/cloud", &bag, &["--format", "ros2"]);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stdout(&o).contains("PointCloud@v1 as sensor_msgs/msg/PointCloud2"),
-        "{}",
-        all(&o)
-    );
+    assert_stdout_has(&o, "PointCloud@v1 as sensor_msgs/msg/PointCloud2");
 
     let (summary, topics) = read_mcap(&bag);
     assert_eq!(summary.channels.len(), 1);
@@ -315,23 +340,12 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     assert!(ch.metadata.contains_key("offered_qos_profiles"));
     assert_eq!(topics["/source/cloud"].len(), 20);
 
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
     let script = "import sys\nfrom rosbags.highlevel import AnyReader\nfrom pathlib import Path\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        print(c.topic, c.msgtype, t, m.width, m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)\n";
-    let has = std::process::Command::new(&python)
-        .args(["-c", "import rosbags"])
-        .output();
-    if has.as_ref().is_ok_and(|o| o.status.success()) {
-        let o = std::process::Command::new(&python)
-            .args(["-c", script])
-            .arg(&bag)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "rosbags cannot read the bag: {}",
-            all(&o)
-        );
-        let lines: Vec<String> = stdout(&o).lines().map(String::from).collect();
+    if let Some(python) = python_or_skip("import rosbags", "rosbags", "RUNTIME_REQUIRE_ROSBAGS") {
+        let lines: Vec<String> = read_bag(&python, script, &bag)
+            .lines()
+            .map(String::from)
+            .collect();
         assert_eq!(lines.len(), 20, "{lines:?}");
         for (line, (log_time, _, _)) in lines.iter().zip(&topics["/source/cloud"]) {
             let f: Vec<&str> = line.split(' ').collect();
@@ -341,14 +355,6 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
                 (*log_time, *log_time)
             );
         }
-    } else {
-        assert!(
-            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
-            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
-        );
-        eprintln!(
-            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
-        );
     }
 
     let replay = graph(
@@ -364,19 +370,15 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
     cmd.args(["run", "--speed", "max"]).arg(&replay);
     let o = run_with_timeout(&mut cmd, 120);
     assert!(o.status.success(), "{}", all(&o));
-    assert!(
-        stderr(&o).contains("20 messages replayed in log-time order (cloud 20 ← /source/cloud)"),
-        "{}",
-        all(&o)
+    assert_stderr_has(
+        &o,
+        "20 messages replayed in log-time order (cloud 20 ← /source/cloud)",
     );
-    let (x, y) = (
-        std::fs::read_to_string(&a).unwrap(),
-        std::fs::read_to_string(&b).unwrap(),
-    );
-    assert_eq!(x.lines().count(), 20);
-    assert!(
-        x == y,
-        "the replayed bag's clouds differ from the simulator's:\n{x}\n---\n{y}"
+    assert_same_texts(
+        &a,
+        &b,
+        20,
+        "the replayed bag's clouds differ from the simulator's",
     );
 }
 
@@ -386,22 +388,10 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
 fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
     let dir = tempfile::tempdir().unwrap();
     let bag = dir.path().join("indoor-ros2.mcap");
-    let log = format!(
-        "nodes.log.config.path={}",
-        dir.path().join("indoor.jsonl").display()
-    );
-    let args = [
-        "--format",
-        "ros2",
-        "--set",
-        "zenoh.listen=[]",
-        "--set",
-        &log,
-        "--set",
-        "nodes.viewer.config.port=0",
-        "--set",
-        "nodes.source.config.frames=30",
-    ];
+    let sets = indoor_sets(dir.path());
+    let mut args = vec!["--format", "ros2"];
+    args.extend(sets.iter().map(String::as_str));
+    args.extend(["--set", "nodes.source.config.frames=30"]);
     let links = "source/cloud,track/tracks,classify/detections";
     let o = record(Path::new("graphs/indoor.yaml"), links, &bag, &args);
     assert!(o.status.success(), "{}", all(&o));
@@ -428,33 +418,13 @@ fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
         assert_eq!(topics[topic].len(), 30, "{topic}");
     }
 
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let has = std::process::Command::new(&python)
-        .args(["-c", "import rosbags"])
-        .output();
-    if !has.as_ref().is_ok_and(|o| o.status.success()) {
-        assert!(
-            std::env::var("RUNTIME_REQUIRE_ROSBAGS").as_deref() != Ok("1"),
-            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but `{python}` cannot import it"
-        );
-        eprintln!(
-            "SKIPPED the rosbags half: `{python}` cannot import rosbags (set RUNTIME_PYTHON)"
-        );
+    let Some(python) = python_or_skip("import rosbags", "rosbags", "RUNTIME_REQUIRE_ROSBAGS")
+    else {
         return;
-    }
+    };
     // Per topic: messages, and markers / detections in all of them.
     let script = "import sys\nfrom collections import Counter\nfrom pathlib import Path\nfrom rosbags.highlevel import AnyReader\nn, items = Counter(), Counter()\nwith AnyReader([Path(sys.argv[1])]) as r:\n    for c, t, d in r.messages():\n        m = r.deserialize(d, c.msgtype)\n        n[c.topic] += 1\n        items[c.topic] += len(getattr(m, 'markers', getattr(m, 'detections', [])))\nfor t in sorted(n):\n    print(t, n[t], items[t])\n";
-    let o = std::process::Command::new(&python)
-        .args(["-c", script])
-        .arg(&bag)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "rosbags cannot read the bag: {}",
-        all(&o)
-    );
-    let lines: Vec<Vec<String>> = stdout(&o)
+    let lines: Vec<Vec<String>> = read_bag(&python, script, &bag)
         .lines()
         .map(|l| l.split(' ').map(String::from).collect())
         .collect();

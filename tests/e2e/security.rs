@@ -139,11 +139,7 @@ fn without_a_certificate_of_the_graph_ca_a_client_can_neither_subscribe_nor_inje
             "{who} must not get a session:\n{}",
             all(&o)
         );
-        assert!(
-            stderr(&o).contains("cannot open the Zenoh session"),
-            "{}",
-            all(&o)
-        );
+        assert_stderr_has(&o, "cannot open the Zenoh session");
     }
     // While a valid host listens, the strangers' puts never arrive; the real edge's do.
     let n = listen_while(&router, KEY, "edge", || {
@@ -205,15 +201,7 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
             cmd.arg("--set").arg(kv);
         }
     };
-    let mut single = runtime();
-    single.args([
-        "run",
-        "graphs/indoor.yaml",
-        "--speed",
-        "max",
-        "--set",
-        "zenoh.listen=[]",
-    ]);
+    let mut single = run_at_max("graphs/indoor.yaml", &["zenoh.listen=[]"]);
     common(&mut single, &reference);
     let o = run_with_timeout(&mut single, 60);
     assert!(o.status.success(), "{}", all(&o));

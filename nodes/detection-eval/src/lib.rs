@@ -5,7 +5,6 @@
 pub mod assign;
 pub mod config;
 pub mod evaluator;
-pub mod join;
 pub mod report;
 pub mod score;
 
@@ -38,11 +37,7 @@ impl Scorer for Evaluator {
         Evaluator::new(config.settings())
     }
     fn report_to(c: &DetectionEvalConfig) -> ReportTo<'_> {
-        ReportTo {
-            label: &c.label,
-            print: c.print,
-            report: &c.report,
-        }
+        ReportTo::new(&c.label, c.print, &c.report)
     }
     fn push_item(&mut self, d: Detections) {
         self.push_detections(d);

@@ -4,6 +4,12 @@ fn close(a: [f32; 3], b: [f32; 3]) -> bool {
     a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
 }
 
+/// `s`'s transform moves the sensor-frame point `from` to `to` (room frame).
+fn assert_places(s: &SensorConfig, from: [f32; 3], to: [f32; 3]) {
+    let got = s.transform().position(from);
+    assert!(close(got, to), "{from:?} → {got:?}, expected {to:?}");
+}
+
 fn point(x: f32, y: f32, z: f32) -> Point {
     Point {
         x,
@@ -29,10 +35,7 @@ fn height_and_position_shift_the_point() {
         height: 1.2,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 2.0, -1.0]),
-        [0.5, 1.0, 0.2]
-    ));
+    assert_places(&s, [0.0, 2.0, -1.0], [0.5, 1.0, 0.2]);
 }
 
 #[test]
@@ -42,10 +45,7 @@ fn ros_axes_become_x_right_y_forward() {
         axes: Axes::Ros,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([2.0, 1.0, 0.3]),
-        [-1.0, 2.0, 0.3]
-    ));
+    assert_places(&s, [2.0, 1.0, 0.3], [-1.0, 2.0, 0.3]);
 }
 
 #[test]
@@ -54,10 +54,7 @@ fn yaw_turns_the_boresight_left() {
         yaw: 90.0,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 2.0, 0.0]),
-        [-2.0, 0.0, 0.0]
-    ));
+    assert_places(&s, [0.0, 2.0, 0.0], [-2.0, 0.0, 0.0]);
 }
 
 #[test]
@@ -80,10 +77,7 @@ fn roll_turns_the_top_to_the_right() {
         roll: 90.0,
         ..Default::default()
     };
-    assert!(close(
-        s.transform().position([0.0, 1.0, 1.0]),
-        [1.0, 1.0, 0.0]
-    ));
+    assert_places(&s, [0.0, 1.0, 1.0], [1.0, 1.0, 0.0]);
 }
 
 #[test]
@@ -132,49 +126,34 @@ fn power_units_convert_to_db() {
 
 #[test]
 fn bad_values_name_the_key() {
-    let err = |s: SensorConfig| s.check("config.sensor").unwrap_err().0;
-    assert!(
-        err(SensorConfig {
-            pitch: 120.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.pitch: must be within ±90")
+    crate::testing::assert_errors_start_with(
+        &[
+            (
+                r#"{"pitch": 120}"#,
+                "config.sensor.pitch: must be within ±90",
+            ),
+            (r#"{"height": 120}"#, "config.sensor.height: 120 m"),
+            (r#"{"power_scale": 0}"#, "config.sensor.power_scale"),
+            (r#"{"yaw": 400}"#, "config.sensor.yaw"),
+        ],
+        |json| {
+            let s: SensorConfig = serde_json::from_str(json).unwrap();
+            s.check("config.sensor")
+        },
     );
+    // JSON has no NaN.
+    let nan = SensorConfig {
+        height: f64::NAN,
+        ..Default::default()
+    };
+    let err = nan.check("config.sensor").unwrap_err().0;
     assert!(
-        err(SensorConfig {
-            height: f64::NAN,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.height: must be a finite")
+        err.starts_with("config.sensor.height: must be a finite"),
+        "{err}"
     );
-    assert!(
-        err(SensorConfig {
-            height: 120.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.height: 120 m")
-    );
-    assert!(
-        err(SensorConfig {
-            power_scale: 0.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.power_scale")
-    );
-    assert!(
-        err(SensorConfig {
-            yaw: 400.0,
-            ..Default::default()
-        })
-        .starts_with("config.sensor.yaw")
-    );
-    let typo = serde_json::from_str::<SensorConfig>(r#"{"hieght": 1}"#)
-        .unwrap_err()
-        .to_string();
+    let typo = crate::testing::parse_error::<SensorConfig>(r#"{"hieght": 1}"#);
     assert!(typo.contains("hieght"), "{typo}");
-    let units = serde_json::from_str::<SensorConfig>(r#"{"power_units": "dbm"}"#)
-        .unwrap_err()
-        .to_string();
+    let units = crate::testing::parse_error::<SensorConfig>(r#"{"power_units": "dbm"}"#);
     assert!(units.contains("db_tenths"), "{units}");
 }
 
