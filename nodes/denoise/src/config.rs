@@ -44,6 +44,8 @@ pub struct DenoiseConfig {
     pub clutter_protect_frames: u64,
     pub clutter_background_frames: u64,
     pub voxel_leaf: f32,
+    /// Voxel only within this horizontal range (m); 0 = everywhere.
+    pub voxel_max_range: f32,
     pub outlier: OutlierMode,
     pub k: usize,
     pub std_ratio: f32,
@@ -75,6 +77,7 @@ impl Default for DenoiseConfig {
             clutter_protect_frames: 0,
             clutter_background_frames: 0,
             voxel_leaf: 0.0,
+            voxel_max_range: 0.0,
             outlier: OutlierMode::Radius,
             k: 4,
             std_ratio: 1.0,
@@ -133,6 +136,10 @@ pub const CONFIG_DOCS: &[(&str, &str)] = &[
         "voxel_leaf",
         "stage 3: voxel size (m) for centroid downsampling; 0 = off",
     ),
+    (
+        "voxel_max_range",
+        "stage 3 only within this horizontal range of the sensor (m), points beyond pass one by one: a LiDAR's far points are already sparser than the grid, and merging them halves what a far person shows; 0 = everywhere",
+    ),
     ("outlier", "stage 4: none, statistical or radius"),
     (
         "k",
@@ -175,6 +182,7 @@ impl DenoiseConfig {
             self.clutter_window,
         )?;
         non_negative("voxel_leaf", self.voxel_leaf)?;
+        non_negative("voxel_max_range", self.voxel_max_range)?;
         count_in("k", self.k, 1, MAX_K)?;
         finite("std_ratio", self.std_ratio)?;
         positive("radius", self.radius)?;

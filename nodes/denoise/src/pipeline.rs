@@ -20,6 +20,7 @@ pub struct Pipeline {
     gate: Option<Gate>,
     clutter: Option<StaticClutter>,
     voxel_leaf: f32,
+    voxel_max_range: f32,
     outlier: Outlier,
 }
 
@@ -79,6 +80,7 @@ impl Pipeline {
             gate,
             clutter,
             voxel_leaf: c.voxel_leaf,
+            voxel_max_range: c.voxel_max_range,
             outlier,
         }
     }
@@ -101,7 +103,7 @@ impl Pipeline {
                 .map(|(&i, _)| i)
                 .collect();
         }
-        let voxels = voxel::downsample(&pick(&alive), self.voxel_leaf);
+        let voxels = voxel::downsample_within(&pick(&alive), self.voxel_leaf, self.voxel_max_range);
         let keep = self.outlier_keep(&voxels.centroids);
         // Renumber the surviving centroids densely, keeping their order.
         let mut renumbered = Vec::with_capacity(keep.len());

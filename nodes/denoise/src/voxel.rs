@@ -43,6 +43,13 @@ fn pack(key: [i64; 3]) -> Option<u64> {
 
 /// Downsample finite points. `leaf <= 0` (or NaN) leaves every point its own voxel.
 pub fn downsample(points: &[Point], leaf: f32) -> Voxels {
+    downsample_within(points, leaf, 0.0)
+}
+
+/// [`downsample`] only within `max_range` metres of the sensor horizontally (0 = all):
+/// beyond, a spinning LiDAR's points are already sparser than the grid (a VLP-16 at 13 m:
+/// 4.7 cm apart in a ring), so merging neighbours would only halve what a far person shows.
+pub fn downsample_within(points: &[Point], leaf: f32, max_range: f32) -> Voxels {
     if leaf.is_nan() || leaf <= 0.0 {
         return Voxels {
             centroids: points.to_vec(),
@@ -59,7 +66,13 @@ pub fn downsample(points: &[Point], leaf: f32) -> Voxels {
     // Sums in f64: a voxel of many f32 points would otherwise lose digits.
     let mut sums: Vec<([f64; 5], usize)> = Vec::with_capacity(points.len());
     let mut voxel_of = Vec::with_capacity(points.len());
+    let far = |p: &Point| max_range > 0.0 && p.x.hypot(p.y) > max_range;
     for p in points {
+        if far(p) {
+            voxel_of.push(sums.len());
+            sums.push(([p.x, p.y, p.z, p.v, p.power].map(f64::from), 1));
+            continue;
+        }
         // `as` saturates, so huge coordinates share an edge voxel instead of panicking.
         let key = [p.x, p.y, p.z].map(|c| floor_to_i64(c as f64 / leaf));
         let next = sums.len();

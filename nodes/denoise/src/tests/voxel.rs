@@ -1,5 +1,5 @@
 use super::at;
-use crate::voxel::downsample;
+use crate::voxel::{downsample, downsample_within};
 use runtime_sdk::schemas::Point;
 
 #[test]
@@ -206,4 +206,27 @@ fn equals_the_std_hashmap_reference_bit_for_bit() {
         };
         assert_eq!(bits(&ours), bits(&theirs), "leaf {leaf}");
     }
+}
+
+#[test]
+fn beyond_voxel_max_range_every_point_stays_its_own() {
+    // Two pairs in one 1 m voxel each: one pair 3 m out, one 12 m out (horizontal range
+    // from x and y, not z).
+    let points = [
+        at(3.1, 0.2, 5.0, 0.0),
+        at(3.3, 0.4, 5.0, 0.0),
+        at(12.1, 0.2, 0.0, 0.0),
+        at(12.3, 0.4, 0.0, 0.0),
+    ];
+    let v = downsample_within(&points, 1.0, 10.0);
+    assert_eq!(v.voxel_of, [0, 0, 1, 2]);
+    let xs: Vec<f32> = v.centroids.iter().map(|p| p.x).collect();
+    assert!((xs[0] - 3.2).abs() < 1e-5, "{xs:?}");
+    assert_eq!(xs[1..], [12.1, 12.3]);
+    // 0: voxels everywhere, as `downsample`.
+    assert_eq!(
+        downsample_within(&points, 1.0, 0.0),
+        downsample(&points, 1.0)
+    );
+    assert_eq!(downsample(&points, 1.0).voxel_of, [0, 0, 1, 1]);
 }
