@@ -8,23 +8,32 @@ use runtime_sdk::geometry::{Bounds, principal_axis_xy};
 /// Bin width (m) of the height profile heads are found in.
 const HEAD_BIN: f32 = 0.1;
 
+/// Each point's position along and across the footprint's principal axis (m; people
+/// walking abreast line up along it); `None` for an empty cluster.
+fn along_and_across(cluster: &[[f32; 3]]) -> Option<Vec<(f32, f32)>> {
+    let bounds = Bounds::of(cluster)?;
+    let [ax, ay] = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
+    Some(
+        cluster
+            .iter()
+            .map(|q| (q[0] * ax + q[1] * ay, q[1] * ax - q[0] * ay))
+            .collect(),
+    )
+}
+
 /// The points of `cluster` grouped by the nearest head, heads tallest first; empty when
 /// there are not two heads with a valley between them.
 ///
 /// Heads are found in the height profile along the footprint's principal axis (people
-/// walking abreast line up along it): the highest point per 0.1 m bin, each bin widened
-/// an empty bin filled from its neighbours so a sparse far cloud has no false gaps. A head is a bin at least
+/// walking abreast line up along it): the highest point per 0.1 m bin, an empty bin
+/// filled from its neighbours so a sparse far cloud has no false gaps. A head is a bin at least
 /// `min_top` above the ground, `head_separation` from every taller head, with the profile
 /// between them dipping `head_valley` below the lower of the two (or empty: a gap).
 pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) -> Vec<Vec<usize>> {
-    let Some(bounds) = Bounds::of(cluster) else {
+    let Some(positions) = along_and_across(cluster) else {
         return Vec::new();
     };
-    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
-    let u: Vec<f32> = cluster
-        .iter()
-        .map(|q| q[0] * axis[0] + q[1] * axis[1])
-        .collect();
+    let u: Vec<f32> = positions.iter().map(|&(along, _)| along).collect();
     let u_min = u.iter().copied().fold(f32::INFINITY, f32::min);
     let bin_of = |v: f32| ((v - u_min) / HEAD_BIN) as usize;
     let n_bins = u.iter().map(|&v| bin_of(v)).max().unwrap_or(0) + 1;
@@ -101,14 +110,13 @@ pub fn split_at_heads(cluster: &[[f32; 3]], ground: f32, p: &CandidateParams) ->
 /// but two people abreast still leave a gap between their bodies in every ring: one body
 /// has none that wide (a torso fills the gaps between arms and legs).
 pub fn split_at_gaps(cluster: &[[f32; 3]], p: &CandidateParams) -> Vec<Vec<usize>> {
-    let Some(bounds) = Bounds::of(cluster) else {
+    let Some(positions) = along_and_across(cluster) else {
         return Vec::new();
     };
-    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
-    let mut order: Vec<(f32, usize)> = cluster
+    let mut order: Vec<(f32, usize)> = positions
         .iter()
         .enumerate()
-        .map(|(k, q)| (q[0] * axis[0] + q[1] * axis[1], k))
+        .map(|(k, &(along, _))| (along, k))
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut parts = vec![Vec::new()];
@@ -127,16 +135,12 @@ pub fn split_at_gaps(cluster: &[[f32; 3]], p: &CandidateParams) -> Vec<Vec<usize
 /// How deep the cluster is across its footprint's principal axis (m): people are bodies
 /// (0.2 m or more even as a far front surface), a piece of wall or fence is a plane.
 pub fn depth_across(cluster: &[[f32; 3]]) -> f32 {
-    let Some(bounds) = Bounds::of(cluster) else {
+    let Some(positions) = along_and_across(cluster) else {
         return 0.0;
     };
-    let axis = principal_axis_xy(cluster, bounds.mean).map(|c| c as f32);
-    let across = |q: &[f32; 3]| q[1] * axis[0] - q[0] * axis[1];
-    let (lo, hi) = cluster
-        .iter()
-        .map(across)
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
+    let (lo, hi) = positions.iter().fold(
+        (f32::INFINITY, f32::NEG_INFINITY),
+        |(lo, hi), &(_, across)| (lo.min(across), hi.max(across)),
+    );
     hi - lo
 }

@@ -224,8 +224,8 @@ pub fn select(
     (out, next as u32)
 }
 
-/// One part of a cluster split at its heads: its points (indices into the cluster) and
-/// whether it passes as a person.
+/// One part of a split cluster: its points (indices into the cluster) and whether it
+/// passes as a person.
 struct Part {
     members: Vec<usize>,
     passes: bool,
@@ -234,8 +234,9 @@ struct Part {
 /// The cluster's parts when it is cut at its heads: a too-wide but person-tall cluster
 /// (people abreast whose clouds touch) whenever it has two heads; one that passes as a
 /// person but is `split_min_width` wide and `split_min_depth` deep (two far people linked
-/// by the range-aware tolerance; not a flat piece of wall) only if two parts pass, so a wide-armed walker is never lost to a split.
-/// Without two heads, either is cut at gaps of `split_gap` if two parts pass.
+/// by the range-aware tolerance; not a flat piece of wall) only if two parts pass, so a
+/// wide-armed walker is never lost to a split. Without two heads, either is cut at gaps
+/// of `split_gap` if two parts pass.
 fn split_parts(
     points: &[[f32; 3]],
     geometry: &Geometry,
@@ -243,12 +244,15 @@ fn split_parts(
     ground: &GroundModel,
     params: &CandidateParams,
 ) -> Option<Vec<Part>> {
+    if !params.split_wide {
+        return None;
+    }
     let too_wide = verdict == Err(Reject::Footprint) && wide_but_person_tall(geometry, params);
     let wide_one = verdict.is_ok()
         && params.split_min_width > 0.0
         && geometry.footprint().0 >= params.split_min_width
         && depth_across(points) >= params.split_min_depth;
-    if !params.split_wide || !(too_wide || wide_one) {
+    if !(too_wide || wide_one) {
         return None;
     }
     let judged = |cuts: Vec<Vec<usize>>| -> Vec<Part> {
