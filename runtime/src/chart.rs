@@ -103,18 +103,13 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let top = p
+    // The axis always holds 0, so that bars start from it.
+    let (bottom, top) = p
         .values
         .iter()
         .flatten()
         .flatten()
-        .fold(0.0f64, |a, &b| a.max(b));
-    let bottom = p
-        .values
-        .iter()
-        .flatten()
-        .flatten()
-        .fold(0.0f64, |a, &b| a.min(b));
+        .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
     let span = (top - bottom).max(1e-9);
     let slots = p.groups.len() * (n_series + 1);
     let mut chart = ChartBuilder::on(area)

@@ -43,38 +43,24 @@ fn main() -> std::io::Result<()> {
         }],
         point_labels: vec![1, -1],
     };
+    // An envelope of `schema` around an encoded body, whatever the body really is.
+    let framed = |schema: SchemaId, body: &[u8]| data(schema.name, schema.version, body);
+    let cloud_body = encode(&cloud).unwrap();
     let mut files: Vec<(&str, Vec<u8>)> = vec![
-        (
-            "cloud",
-            data(PointCloud::SCHEMA.name, 1, &encode(&cloud).unwrap()),
-        ),
+        ("cloud", framed(PointCloud::SCHEMA, &cloud_body)),
         (
             "truth",
-            data(
-                GroundTruth::SCHEMA.name,
-                GroundTruth::SCHEMA.version,
-                &encode(&truth).unwrap(),
-            ),
+            framed(GroundTruth::SCHEMA, &encode(&truth).unwrap()),
         ),
         ("eos", end_of_stream()),
         ("empty", Vec::new()),
         ("junk", b"hello, this is not a runtime message".to_vec()),
-        (
-            "unknown-schema",
-            data("NoSuchSchema", 1, &encode(&cloud).unwrap()),
-        ),
+        ("unknown-schema", data("NoSuchSchema", 1, &cloud_body)),
         (
             "wrong-version",
-            data(PointCloud::SCHEMA.name, 99, &encode(&cloud).unwrap()),
+            data(PointCloud::SCHEMA.name, 99, &cloud_body),
         ),
-        (
-            "cloud-named-tracks",
-            data(
-                Tracks::SCHEMA.name,
-                Tracks::SCHEMA.version,
-                &encode(&cloud).unwrap(),
-            ),
-        ),
+        ("cloud-named-tracks", framed(Tracks::SCHEMA, &cloud_body)),
     ];
     fn default_of<T: Message + Default>() -> (&'static str, Vec<u8>) {
         (

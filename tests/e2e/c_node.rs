@@ -82,15 +82,8 @@ fn a_node_written_in_c_runs_in_a_graph_and_passes_messages_unchanged() {
     assert!(!s.is_empty() && s == r, "the C node changed the bytes");
 
     // Its config check is its own, reported like any node's.
-    let o = run_with_timeout(
-        runtime()
-            .arg("check")
-            .arg(&g)
-            .args(["--set", "nodes.pass.config.gain=2"]),
-        30,
-    );
-    assert!(!o.status.success());
-    assert_all_has(&o, "c-pass takes no config keys");
+    let o = runtime_on("check", &g, &["--set", "nodes.pass.config.gain=2"], 30);
+    assert_fails_with(&o, &["c-pass takes no config keys"]);
 }
 
 #[test]

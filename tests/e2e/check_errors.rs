@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 
 fn check(dir: &Path, yaml: &str) -> String {
     let file = graph(dir, "g.yaml", yaml);
-    let o = run_with_timeout(runtime().arg("check").arg(&file), 60);
+    let o = runtime_on("check", &file, &[], 60);
     let text = all(&o);
     assert_eq!(o.status.code(), Some(2), "check must fail:\n{text}");
     assert!(

@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+pub use runtime_sdk::testing::python_or_skip;
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -91,6 +93,14 @@ pub fn three_hosts() -> Hosts {
         ("compute", free_port(), &["edge"]),
         ("viewer", free_port(), &["edge", "compute"]),
     ]
+}
+
+/// A distributed run's folder, its `tracks.jsonl` (the viewer host's log) and
+/// [`three_hosts`].
+pub fn hosts_run() -> (tempfile::TempDir, PathBuf, Hosts) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tracks.jsonl");
+    (dir, out, three_hosts())
 }
 
 /// `hosts.H.listen` / `hosts.H.connect` of every host in `ports`, on loopback.
@@ -222,6 +232,37 @@ pub fn wait_with_timeout(mut child: std::process::Child, secs: u64) -> Output {
     output
 }
 
+/// `runtime <verb> <graph> <args…>`, failed when it runs longer than `secs`.
+pub fn runtime_on(verb: &str, graph: &Path, args: &[&str], secs: u64) -> Output {
+    run_with_timeout(runtime().arg(verb).arg(graph).args(args), secs)
+}
+
+/// Asserts that the run failed and that its output holds every one of `wants`.
+pub fn assert_fails_with(o: &Output, wants: &[&str]) {
+    let text = all(o);
+    assert!(!o.status.success(), "expected a failure:\n{text}");
+    for want in wants {
+        assert!(text.contains(want), "no `{want}` in:\n{text}");
+    }
+}
+
+/// Sends `signal` (`-INT`, `-KILL`, …) to a child process.
+pub fn signal(child: &std::process::Child, signal: &str) {
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "kill {signal} {}", child.id());
+}
+
+/// Ctrl-C for a running graph: waits `after`, sends SIGINT, and collects its output
+/// (at most 30 s more).
+pub fn interrupt_after(child: std::process::Child, after: std::time::Duration) -> Output {
+    std::thread::sleep(after);
+    signal(&child, "-INT");
+    wait_with_timeout(child, 30)
+}
+
 /// Asserts that the run's stderr holds `want` (showing all its output when not).
 pub fn assert_stderr_has(o: &Output, want: &str) {
     assert!(stderr(o).contains(want), "{}", all(o));
@@ -255,24 +296,13 @@ pub fn run_logged(graph: &str, out: &Path, extra: &[&str], secs: u64) -> Output 
     run_with_timeout(logged_at_max(graph, out).args(extra), secs)
 }
 
-/// `$RUNTIME_PYTHON` (default `python3`) if it can run `import`; otherwise `None` after a
-/// skip note on stderr naming `needs` (what to install), or a failure when the environment
-/// variable `require` is `1` (CI sets it where the modules are installed).
-pub fn python_or_skip(import: &str, needs: &str, require: &str) -> Option<String> {
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&python)
-        .args(["-c", import])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if ok {
-        return Some(python);
-    }
-    assert!(
-        std::env::var(require).as_deref() != Ok("1"),
-        "{require}=1 but `{python}` cannot `{import}` (needs {needs})"
-    );
-    eprintln!("SKIPPED: `{python}` cannot `{import}` (needs {needs}; set RUNTIME_PYTHON)");
-    None
+/// The cells of the run's stats row (or any table row) whose first cell is `id`.
+pub fn stats_row(text: &str, id: &str) -> Vec<String> {
+    let line = text
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(id))
+        .unwrap_or_else(|| panic!("no row {id}:\n{text}"));
+    line.split_whitespace().map(String::from).collect()
 }
 
 /// Asserts that for each of `starts`, a line of `text` starts with it.

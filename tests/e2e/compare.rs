@@ -104,13 +104,7 @@ fn compare_tabulates_any_candidates_with_figures_from_their_own_evaluators() {
     assert_eq!(&bytes[1..4], b"PNG");
 
     // An evaluator downstream of two candidates measures neither alone: not attributed.
-    let o = run_with_timeout(
-        runtime()
-            .arg("compare")
-            .arg(&g)
-            .args(["--candidates", "source,tight"]),
-        60,
-    );
+    let o = runtime_on("compare", &g, &["--candidates", "source,tight"], 60);
     assert!(o.status.success(), "{}", all(&o));
     assert!(
         stdout(&o).contains(
@@ -125,22 +119,15 @@ fn compare_tabulates_any_candidates_with_figures_from_their_own_evaluators() {
 fn compare_needs_candidates_and_names_unknown_ones() {
     let dir = tempfile::tempdir().unwrap();
     let g = fan_out(dir.path());
-    let o = run_with_timeout(runtime().arg("compare").arg(&g), 30);
-    assert!(!o.status.success());
-    assert_all_has(&o, "nothing to compare: give --candidates");
-    let o = run_with_timeout(
-        runtime()
-            .arg("compare")
-            .arg(&g)
-            .args(["--candidates", "tight,lose"]),
-        30,
-    );
-    assert!(!o.status.success());
-    let text = all(&o);
-    assert!(
-        text.contains("compare.candidates[1]: there is no node `lose`")
-            && text.contains("did you mean `loose`?"),
-        "{text}"
+    let o = runtime_on("compare", &g, &[], 30);
+    assert_fails_with(&o, &["nothing to compare: give --candidates"]);
+    let o = runtime_on("compare", &g, &["--candidates", "tight,lose"], 30);
+    assert_fails_with(
+        &o,
+        &[
+            "compare.candidates[1]: there is no node `lose`",
+            "did you mean `loose`?",
+        ],
     );
 }
 
@@ -166,7 +153,7 @@ sweep:
         json.display()
     );
     let g = graph(dir.path(), "sweep.yaml", &yaml);
-    let o = run_with_timeout(runtime().arg("sweep").arg(&g), 60);
+    let o = runtime_on("sweep", &g, &[], 60);
     assert!(o.status.success(), "{}", all(&o));
     assert!(
         stdout(&o).contains("a: clusters_per_frame"),
@@ -195,12 +182,7 @@ sweep:
         .unwrap()
         .replace("nodes.a.config.eps: 0.3", "nodes.a.config.epz: 0.3");
     std::fs::write(&g, bad).unwrap();
-    let o = run_with_timeout(runtime().arg("sweep").arg(&g), 60);
-    assert!(!o.status.success());
-    let text = all(&o);
-    assert!(
-        text.contains("sweep.points[1] (`loose`)") && text.contains("epz"),
-        "{text}"
-    );
-    assert!(!text.contains("sweep ["), "no point ran: {text}");
+    let o = runtime_on("sweep", &g, &[], 60);
+    assert_fails_with(&o, &["sweep.points[1] (`loose`)", "epz"]);
+    assert!(!all(&o).contains("sweep ["), "no point ran: {}", all(&o));
 }

@@ -47,7 +47,7 @@ fn hidden(hide: &[&Path], cmd: &[&str], cwd: &Path) -> Result<std::process::Outp
 fn a_dist_folder_runs_the_indoor_graph_with_the_build_tree_hidden() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("dist");
-    let o = run_with_timeout(runtime().arg("dist").arg(&out), 120);
+    let o = runtime_on("dist", &out, &[], 120);
     assert!(o.status.success(), "{}", all(&o));
     assert_stdout_has(&o, "ONNX Runtime included");
     for file in [
@@ -71,7 +71,7 @@ fn a_dist_folder_runs_the_indoor_graph_with_the_build_tree_hidden() {
     );
 
     // A second dist into the same folder is refused, and nothing is overwritten.
-    let again = run_with_timeout(runtime().arg("dist").arg(&out), 60);
+    let again = runtime_on("dist", &out, &[], 60);
     assert!(!again.status.success());
     assert!(
         stderr(&again).contains("exists and is not empty"),
@@ -126,7 +126,7 @@ fn dist_into_a_file_is_an_error_naming_it() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("taken");
     std::fs::write(&file, "x").unwrap();
-    let o = run_with_timeout(runtime().arg("dist").arg(&file), 60);
+    let o = runtime_on("dist", &file, &[], 60);
     assert!(!o.status.success());
     assert!(
         stderr(&o).contains("taken") && stderr(&o).contains("not a folder"),

@@ -60,9 +60,7 @@ fn finish(children: Vec<(&str, Child)>) -> Vec<(String, Output)> {
 
 #[test]
 fn three_hosts_give_the_single_process_tracks_frame_for_frame() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     // The sink side first, the source last: each waits for the others, whatever the order.
     let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
         .iter()
@@ -113,9 +111,7 @@ fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
 
 #[test]
 fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     // classify (compute) takes features; wire it to denoise/cloud (edge): a PointCloud.
     let bad = vec!["nodes.classify.inputs.features=denoise/cloud".to_string()];
     let children: Vec<(&str, Child)> = ["edge", "compute", "viewer"]
@@ -289,9 +285,7 @@ fn unplaced_nodes_run_on_the_default_host() {
 
 #[test]
 fn ctrl_c_on_the_source_host_drains_every_host() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     // Real-time pacing (20 Hz, 200 frames): still running when interrupted.
     let start = |h: &str| {
         let cmd = host(
@@ -305,13 +299,7 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
     let viewer = start("viewer");
     let compute = start("compute");
     let edge = start("edge");
-    std::thread::sleep(std::time::Duration::from_secs(3));
-    let status = Command::new("kill")
-        .args(["-INT", &edge.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let e = wait_with_timeout(edge, 30);
+    let e = interrupt_after(edge, std::time::Duration::from_secs(3));
     assert_eq!(e.status.code(), Some(130), "{}", all(&e));
     for (name, child) in [("compute", compute), ("viewer", viewer)] {
         let o = wait_with_timeout(child, 30);
@@ -378,9 +366,7 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
 
 #[test]
 fn a_host_with_a_differently_wired_copy_of_the_graph_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     // Valid on its own (jsonl-sink takes any schema), but not the graph the others run.
     let rewired = vec!["nodes.log.inputs.in=classify/detections".to_string()];
     let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]

@@ -131,20 +131,15 @@ fn foxglove_config_errors_name_the_key() {
     let jsonl = dir.path().join("cloud.jsonl");
 
     let g = fox_graph(dir.path(), "{ bind: 0.0.0.0 }", &jsonl);
-    let out = run_with_timeout(runtime().arg("check").arg(&g), 60);
-    assert!(!out.status.success());
-    let text = all(&out);
-    assert!(
-        text.contains("config.bind") && text.contains("allow_remote: true"),
-        "{text}"
-    );
+    let out = runtime_on("check", &g, &[], 60);
+    assert_fails_with(&out, &["config.bind", "allow_remote: true"]);
 
     let g = fox_graph(dir.path(), "{ bind: my-laptop }", &jsonl);
-    let text = all(&run_with_timeout(runtime().arg("check").arg(&g), 60));
+    let text = all(&runtime_on("check", &g, &[], 60));
     assert!(text.contains("`my-laptop` is not an IP address"), "{text}");
 
     let g = fox_graph(dir.path(), "{ port: 70000 }", &jsonl);
-    let text = all(&run_with_timeout(runtime().arg("check").arg(&g), 60));
+    let text = all(&runtime_on("check", &g, &[], 60));
     assert!(
         text.contains("config.port") && text.contains("70000"),
         "{text}"
@@ -154,13 +149,10 @@ fn foxglove_config_errors_name_the_key() {
     let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
     let port = taken.local_addr().unwrap().port();
     let g = fox_graph(dir.path(), &format!("{{ port: {port} }}"), &jsonl);
-    let out = run_with_timeout(runtime().arg("run").arg(&g), 60);
-    assert!(!out.status.success());
-    let text = all(&out);
-    assert!(
-        text.contains(&format!(
+    assert_fails_with(
+        &runtime_on("run", &g, &[], 60),
+        &[&format!(
             "config.port: port {port} on 127.0.0.1 is already in use"
-        )),
-        "{text}"
+        )],
     );
 }

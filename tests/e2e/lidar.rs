@@ -4,8 +4,14 @@
 use e2e_tests::*;
 use std::path::Path;
 
-fn run_lidar(out: &Path, extra: &[&str]) -> std::process::Output {
-    run_logged("graphs/lidar.yaml", out, extra, 120)
+/// Runs graphs/lidar.yaml with each of `sets` as a `--set`; it must succeed. Its output
+/// text.
+fn run_lidar(out: &Path, sets: &[&str]) -> String {
+    let args: Vec<&str> = sets.iter().flat_map(|s| ["--set", s]).collect();
+    let o = run_logged("graphs/lidar.yaml", out, &args, 120);
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    text
 }
 
 #[test]
@@ -14,22 +20,16 @@ fn the_lidar_graph_tracks_the_person_and_not_the_cart() {
     let out = dir.path().join("tracks.jsonl");
     let truth = dir.path().join("truth.jsonl");
     let truth_path = format!("nodes.truth-log.config.path={}", truth.display());
-    let o = run_lidar(
+    let text = run_lidar(
         &out,
         &[
-            "--set",
             "nodes.source.config.frames=80",
             // The simulator's truth beside the tracks, to compare positions.
-            "--set",
             "nodes.truth-log.plugin=jsonl-sink",
-            "--set",
             "nodes.truth-log.inputs.in=source/truth",
-            "--set",
             &truth_path,
         ],
     );
-    let text = all(&o);
-    assert!(o.status.success(), "{text}");
     let lines = read_jsonl(&out);
     assert_eq!(
         seqs(&lines),
@@ -108,19 +108,14 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tracks.jsonl");
     let path = format!("nodes.source.config.path={}", pcap.display());
-    let o = run_lidar(
+    let text = run_lidar(
         &out,
         &[
-            "--set",
             "nodes.source.plugin=lidar-file",
-            "--set",
             &path,
-            "--set",
             "nodes.cluster.inputs.cloud=ground/cloud",
         ],
     );
-    let text = all(&o);
-    assert!(o.status.success(), "{text}");
     // The simulator's keys are dropped by the runtime when the plugin changes (a note), so
     // lidar-file has nothing to ignore.
     assert!(
@@ -137,8 +132,8 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
     );
 }
 
-/// `graphs/lidar-real.yaml` with its outputs in `dir`; returns the run's output.
-fn run_lidar_real(dir: &Path, extra: &[&str]) -> std::process::Output {
+/// `graphs/lidar-real.yaml` with its outputs in `dir`; it must succeed. Its output text.
+fn run_lidar_real(dir: &Path, extra: &[&str]) -> String {
     let detections = format!(
         "nodes.detections-log.config.path={}",
         dir.join("detections.jsonl").display()
@@ -148,7 +143,10 @@ fn run_lidar_real(dir: &Path, extra: &[&str]) -> std::process::Output {
         dir.join("tracks.jsonl").display()
     );
     let sets = [&OFFLINE[..], &[detections.as_str(), tracks.as_str()], extra].concat();
-    run_with_timeout(&mut run_at_max("graphs/lidar-real.yaml", &sets), 180)
+    let o = run_with_timeout(&mut run_at_max("graphs/lidar-real.yaml", &sets), 180);
+    let text = all(&o);
+    assert!(o.status.success(), "{text}");
+    text
 }
 
 fn humans(line: &serde_json::Value) -> Vec<serde_json::Value> {
@@ -168,9 +166,7 @@ fn the_real_lidar_graph_runs_the_shared_capture_as_it_stands() {
     }
     let dir = tempfile::tempdir().unwrap();
     // The graph's default path is the shared capture: nothing to set but the outputs.
-    let o = run_lidar_real(dir.path(), &[]);
-    let text = all(&o);
-    assert!(o.status.success(), "{text}");
+    let text = run_lidar_real(dir.path(), &[]);
     assert!(text.contains("2 scans (2 partial), 19577 points"), "{text}");
     assert!(text.contains("person-candidates: "), "{text}");
     let detections = read_jsonl(&dir.path().join("detections.jsonl"));
@@ -195,15 +191,13 @@ const MAX_HUMANS_IN_SHARED_CAPTURE: usize = 1;
 #[test]
 fn the_real_lidar_graph_finds_the_simulated_street_walkers_with_the_source_swapped() {
     let dir = tempfile::tempdir().unwrap();
-    let o = run_lidar_real(
+    let text = run_lidar_real(
         dir.path(),
         &[
             "nodes.source.plugin=lidar-sim",
             "nodes.source.config={scenario: street-walkers, frames: 20, seed: 3, preset: hdl64, sensor_height: 1.73}",
         ],
     );
-    let text = all(&o);
-    assert!(o.status.success(), "{text}");
     let detections = read_jsonl(&dir.path().join("detections.jsonl"));
     assert_eq!(detections.len(), 20, "{text}");
     // Seven people walk the street; within 25 m most frames see several of them.

@@ -279,14 +279,7 @@ fn ctrl_c_closes_the_recording() {
     cmd.args(["record", "--links", "source/cloud,source/truth", "-o"])
         .arg(&out)
         .arg(&sim);
-    let child = spawn(&mut cmd);
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let o = wait_with_timeout(child, 30);
+    let o = interrupt_after(spawn(&mut cmd), std::time::Duration::from_millis(1500));
     assert_eq!(o.status.code(), Some(130), "{}", all(&o));
     let (summary, topics) = read_mcap(&out);
     let n = topics["source/cloud"].len();

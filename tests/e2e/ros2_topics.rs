@@ -34,6 +34,53 @@ fn script() -> String {
         .to_string()
 }
 
+/// A graph listening on a free port for the Python peer; `LOG` in its nodes stands for
+/// `log`, a file in its own folder.
+struct Rig {
+    _dir: tempfile::TempDir,
+    port: u16,
+    log: std::path::PathBuf,
+    graph: std::path::PathBuf,
+}
+
+impl Rig {
+    /// `body`: the graph's nodes (and its `ros2:` section) below `nodes:`.
+    fn new(name: &str, body: &str) -> Rig {
+        let dir = tempfile::tempdir().unwrap();
+        let log = dir.path().join("log.jsonl");
+        let port = free_port();
+        let text = format!(
+            "name: {name}\nzenoh: {{ listen: [tcp/127.0.0.1:{port}] }}\nnodes:{}",
+            body.replace("LOG", &log.display().to_string())
+        );
+        let graph = graph(dir.path(), &format!("{name}.yaml"), &text);
+        Rig {
+            _dir: dir,
+            port,
+            log,
+            graph,
+        }
+    }
+
+    /// tests/e2e/ros2_topics.py `mode`, connected to the graph.
+    fn python(&self, python: &str, mode: &str, args: &[&str]) -> std::process::Output {
+        let endpoint = format!("tcp/127.0.0.1:{}", self.port);
+        Command::new(python)
+            .args([script().as_str(), mode, &endpoint])
+            .args(args)
+            .output()
+            .unwrap()
+    }
+}
+
+/// One JSON value per line of the process's stdout.
+fn json_lines(o: &std::process::Output) -> Vec<serde_json::Value> {
+    stdout(o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
 /// Start the graph; return it with the Zenoh id the bridge announced (read from stderr,
 /// which a thread keeps draining into the returned channel's string).
 fn start(g: &Path) -> (std::process::Child, String, std::thread::JoinHandle<String>) {
@@ -84,52 +131,32 @@ fn a_zenoh_peer_sees_the_topic_tokens_and_clouds_as_rmw_zenoh_writes_them() {
     let Some(python) = python_with_zenoh() else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let log = dir.path().join("cloud.jsonl");
-    let port = free_port();
-    let g = graph(
-        dir.path(),
-        "pub.yaml",
-        &format!(
-            r#"
-name: rospub
-zenoh: {{ listen: [tcp/127.0.0.1:{port}] }}
-nodes:
+    let rig = Rig::new(
+        "rospub",
+        r#"
   source:
     plugin: cloud-source
     rate_hz: 10
-    config: {{ frames: 60, seed: 3 }}
+    config: { frames: 60, seed: 3 }
   log:
     plugin: jsonl-sink
-    inputs: {{ in: source/cloud }}
-    config: {{ path: {} }}
+    inputs: { in: source/cloud }
+    config: { path: LOG }
 ros2:
   domain_id: 3
   namespace: /radar
   node_name: runtime
-  qos: {{ depth: 5 }}
+  qos: { depth: 5 }
   publish:
-    - {{ from: source/cloud, topic: points }}
+    - { from: source/cloud, topic: points }
 "#,
-            log.display()
-        ),
     );
-    let (child, zid, reader) = start(&g);
+    let (child, zid, reader) = start(&rig.graph);
     let key = format!("3/radar/points/{POINTCLOUD2}");
     let nn = format!("@ros2_lv/3/{zid}/0/0/NN/%/%radar/runtime");
     let mp =
         format!("@ros2_lv/3/{zid}/0/1/MP/%/%radar/runtime/%radar%points/{POINTCLOUD2}/::,5:,:,:,,");
-    let py = Command::new(&python)
-        .args([
-            &script(),
-            "listen",
-            &format!("tcp/127.0.0.1:{port}"),
-            &key,
-            &nn,
-            &mp,
-        ])
-        .output()
-        .unwrap();
+    let py = rig.python(&python, "listen", &[&key, &nn, &mp]);
     let err = finish(child, reader);
     assert!(py.status.success(), "python: {}\n{err}", all(&py));
     assert!(
@@ -137,12 +164,9 @@ ros2:
         "{err}"
     );
 
-    let logged = read_jsonl(&log);
+    let logged = read_jsonl(&rig.log);
     assert_eq!(logged.len(), 60);
-    let samples: Vec<serde_json::Value> = stdout(&py)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let samples = json_lines(&py);
     // Python connects while the source runs: it may miss the first frames, not the rest.
     assert!(
         samples.len() >= 20,
@@ -207,54 +231,31 @@ fn a_pointcloud2_topic_published_as_rmw_zenoh_does_feeds_a_graph() {
     let Some(python) = python_with_zenoh() else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let log = dir.path().join("ros.jsonl");
-    let port = free_port();
-    let g = graph(
-        dir.path(),
-        "sub.yaml",
-        &format!(
-            r#"
-name: rossub
-zenoh: {{ listen: [tcp/127.0.0.1:{port}] }}
-nodes:
+    let rig = Rig::new(
+        "rossub",
+        r#"
   log:
     plugin: jsonl-sink
-    inputs: {{ in: ros/points }}
-    config: {{ path: {} }}
+    inputs: { in: ros/points }
+    config: { path: LOG }
 ros2:
   subscribe:
-    - {{ topic: /velodyne_points, as: ros/points, timeout_s: 8 }}
+    - { topic: /velodyne_points, as: ros/points, timeout_s: 8 }
 "#,
-            log.display()
-        ),
     );
-    let (child, zid, reader) = start(&g);
+    let (child, zid, reader) = start(&rig.graph);
     let key = format!("0/velodyne_points/{POINTCLOUD2}");
     let ms =
         format!("@ros2_lv/0/{zid}/0/1/MS/%/%/runtime/%velodyne_points/{POINTCLOUD2}/::,10:,:,:,,");
-    let py = Command::new(&python)
-        .args([
-            &script(),
-            "publish",
-            &format!("tcp/127.0.0.1:{port}"),
-            &key,
-            &ms,
-            "5",
-        ])
-        .output()
-        .unwrap();
+    let py = rig.python(&python, "publish", &[&key, &ms, "5"]);
     let err = finish(child, reader);
     assert!(py.status.success(), "python: {}\n{err}", all(&py));
     assert!(
         err.contains("received 5 messages on /velodyne_points into `ros/points`"),
         "{err}"
     );
-    let sent: Vec<serde_json::Value> = stdout(&py)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    let logged = read_jsonl(&log);
+    let sent = json_lines(&py);
+    let logged = read_jsonl(&rig.log);
     assert_eq!(
         seqs(&logged),
         vec![1, 2, 3, 4, 5],
@@ -297,14 +298,12 @@ ros2:
     - { from: source/cloud, topic: 2d/points }
 "#,
     );
-    let o = run_with_timeout(runtime().arg("check").arg(&g), 60);
-    assert!(!o.status.success());
-    let text = all(&o);
-    for want in [
-        "ros2.domain_id: 300 is out of range: ROS 2 domain ids are 0..=232",
-        "ros2.publish[0].from: node `source` has no output port `clod`",
-        "ros2.publish[1].topic: `2d/points`: `2d` starts with a digit",
-    ] {
-        assert!(text.contains(want), "want `{want}` in:\n{text}");
-    }
+    assert_fails_with(
+        &runtime_on("check", &g, &[], 60),
+        &[
+            "ros2.domain_id: 300 is out of range: ROS 2 domain ids are 0..=232",
+            "ros2.publish[0].from: node `source` has no output port `clod`",
+            "ros2.publish[1].topic: `2d/points`: `2d` starts with a digit",
+        ],
+    );
 }

@@ -180,21 +180,19 @@ fn fault_graph(dir: &Path, fault: &str, extra: &str) -> std::path::PathBuf {
     )
 }
 
-fn stats_row(o: &std::process::Output, id: &str) -> Vec<String> {
-    let text = stdout(o);
-    let line = text
-        .lines()
-        .find(|l| l.split_whitespace().next() == Some(id))
-        .unwrap_or_else(|| panic!("no row {id}:\n{text}"));
-    line.split_whitespace().map(String::from).collect()
+/// Runs `fault_graph` at full speed in a new folder: the folder (its `out.jsonl` is the
+/// sink's), the output and all its text.
+fn run_fault(fault: &str, extra: &str) -> (tempfile::TempDir, std::process::Output, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let g = fault_graph(dir.path(), fault, extra);
+    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
+    let text = all(&o);
+    (dir, o, text)
 }
 
 #[test]
 fn a_panic_on_the_fifth_message_stops_the_graph_under_policy_stop() {
-    let dir = tempfile::tempdir().unwrap();
-    let g = fault_graph(dir.path(), "{ panic_at: 5 }", "");
-    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
-    let text = all(&o);
+    let (dir, o, text) = run_fault("{ panic_at: 5 }", "");
     assert_eq!(o.status.code(), Some(1), "{text}");
     assert!(text.contains("node `faulty` (fault) failed on message #5 (input `in`, seq 4): panicked: fault injected on message 5"), "{text}");
     // Downstream still got end of stream and flushed what came before the failure.
@@ -206,20 +204,14 @@ fn a_panic_on_the_fifth_message_stops_the_graph_under_policy_stop() {
 
 #[test]
 fn a_node_error_is_reported_with_the_node_id() {
-    let dir = tempfile::tempdir().unwrap();
-    let g = fault_graph(dir.path(), "{ error_at: 3 }", "");
-    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
-    let text = all(&o);
+    let (_dir, o, text) = run_fault("{ error_at: 3 }", "");
     assert_eq!(o.status.code(), Some(1), "{text}");
     assert!(text.contains("node `faulty` (fault) failed on message #3 (input `in`, seq 2): error: error injected on message 3"), "{text}");
 }
 
 #[test]
 fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
-    let dir = tempfile::tempdir().unwrap();
-    let g = fault_graph(dir.path(), "{ panic_at: 5 }", "    restart: restart");
-    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
-    let text = all(&o);
+    let (dir, o, text) = run_fault("{ panic_at: 5 }", "    restart: restart");
     assert!(o.status.success(), "{text}");
     // Each new instance panics on its own 5th message: overall messages 5, 10, 15, 20.
     assert!(
@@ -228,7 +220,7 @@ fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
     );
     let expected: Vec<u64> = (0..20).filter(|s| (s + 1) % 5 != 0).collect();
     assert_eq!(seqs(&read_jsonl(&dir.path().join("out.jsonl"))), expected);
-    let row = stats_row(&o, "faulty");
+    let row = stats_row(&stdout(&o), "faulty");
     assert_eq!(
         (row[10].as_str(), row[11].as_str()),
         ("4", "4"),
@@ -238,14 +230,10 @@ fn policy_restart_keeps_the_graph_running_and_loses_only_the_failed_messages() {
 
 #[test]
 fn restarts_are_bounded_by_max_restarts() {
-    let dir = tempfile::tempdir().unwrap();
-    let g = fault_graph(
-        dir.path(),
+    let (_dir, o, text) = run_fault(
         "{ panic_at: 2 }",
         "    restart: restart\n    max_restarts: 2",
     );
-    let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
-    let text = all(&o);
     assert_eq!(o.status.code(), Some(1), "{text}");
     assert!(text.contains("(no restarts left)"), "{text}");
 }
@@ -269,7 +257,7 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
     let o = run_with_timeout(runtime().args(["run", "--speed", "max"]).arg(&g), 60);
     assert!(o.status.success(), "{}", all(&o));
     let got = seqs(&read_jsonl(&dir.path().join("out.jsonl")));
-    let drops: usize = stats_row(&o, "slow")[8].parse().unwrap();
+    let drops: usize = stats_row(&stdout(&o), "slow")[8].parse().unwrap();
     assert!(
         drops > 0,
         "a 5 ms stage behind a 2-slot queue must drop:\n{}",
@@ -290,7 +278,7 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
         seqs(&read_jsonl(&dir.path().join("out.jsonl"))),
         (0..40).collect::<Vec<_>>()
     );
-    assert_eq!(stats_row(&o, "slow")[8], "0");
+    assert_eq!(stats_row(&stdout(&o), "slow")[8], "0");
 }
 
 #[test]
@@ -310,14 +298,7 @@ fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
         "--set",
     ])
     .arg(format!("nodes.log.config.path={}", out.display()));
-    let child = spawn(&mut cmd);
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let killed = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let o = wait_with_timeout(child, 30);
+    let o = interrupt_after(spawn(&mut cmd), std::time::Duration::from_millis(1500));
     let text = all(&o);
     assert_eq!(o.status.code(), Some(130), "{text}");
     assert!(text.contains("stopped by Ctrl-C"), "{text}");

@@ -74,33 +74,15 @@ fn detections() -> Detections {
     }
 }
 
-fn python_with_client(python: &str) -> Result<(), String> {
-    let import = "import websockets.sync.client, google.protobuf";
-    match Command::new(python).args(["-c", import]).output() {
-        Err(e) => Err(format!("`{python}` does not run: {e}")),
-        Ok(o) if !o.status.success() => {
-            Err(format!("`{python}` cannot import websockets and protobuf"))
-        }
-        Ok(_) => Ok(()),
-    }
-}
-
 #[test]
 fn python_foxglove_client_decodes_cloud_tracks_and_detections() {
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let required = std::env::var("RUNTIME_REQUIRE_FOXGLOVE_CLIENT").is_ok_and(|v| v == "1");
-    if let Err(why) = python_with_client(&python) {
-        assert!(
-            !required,
-            "a Python Foxglove client is required (RUNTIME_REQUIRE_FOXGLOVE_CLIENT=1) but {why}; \
-             set RUNTIME_PYTHON to a Python with `pip install websockets protobuf`"
-        );
-        eprintln!(
-            "SKIPPED: {why}. Set RUNTIME_PYTHON to a Python with websockets and protobuf to run it \
-             (RUNTIME_REQUIRE_FOXGLOVE_CLIENT=1 makes this a failure)."
-        );
+    let Some(python) = runtime_sdk::testing::python_or_skip(
+        "import websockets.sync.client, google.protobuf",
+        "`pip install websockets protobuf`",
+        "RUNTIME_REQUIRE_FOXGLOVE_CLIENT",
+    ) else {
         return;
-    }
+    };
 
     let config = FoxgloveConfig {
         port: 0,

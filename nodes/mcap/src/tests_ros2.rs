@@ -106,6 +106,20 @@ fn write_bag(path: &Path) {
     w.finish().unwrap();
 }
 
+/// [`write_bag`]'s bag opened for our ports, with one port mapped to a topic; the folder
+/// holding the bag is kept alive with it.
+fn open_bag(mapping: Option<(&str, &str)>) -> (tempfile::TempDir, Result<Replay, String>) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bag.mcap");
+    write_bag(&path);
+    let mapping = mapping
+        .map(|(port, topic)| (port.to_string(), topic.to_string()))
+        .into_iter()
+        .collect::<BTreeMap<_, _>>();
+    let replay = Replay::open(&path, &ports(), &mapping);
+    (dir, replay)
+}
+
 fn replay_all(r: &mut Replay) -> Vec<PointCloud> {
     let mut out = Vec::new();
     while let Some(m) = r.next_message().unwrap() {
@@ -117,10 +131,8 @@ fn replay_all(r: &mut Replay) -> Vec<PointCloud> {
 
 #[test]
 fn a_ros2_bag_replays_its_first_pointcloud2_topic_and_notes_the_rest() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("bag.mcap");
-    write_bag(&path);
-    let mut r = Replay::open(&path, &ports(), &BTreeMap::new()).unwrap();
+    let (_dir, r) = open_bag(None);
+    let mut r = r.unwrap();
     let notes = r.notes.join("\n");
     assert!(
         notes.contains("`/tracker/tracks` (ROS 2 visualization_msgs/msg/MarkerArray) not replayed"),
@@ -141,11 +153,8 @@ fn a_ros2_bag_replays_its_first_pointcloud2_topic_and_notes_the_rest() {
 
 #[test]
 fn a_drivers_pointcloud2_is_converted_and_bad_messages_are_skipped_with_their_place() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("bag.mcap");
-    write_bag(&path);
-    let mapping = BTreeMap::from([("cloud".to_string(), "/os/points".to_string())]);
-    let mut r = Replay::open(&path, &ports(), &mapping).unwrap();
+    let (_dir, r) = open_bag(Some(("cloud", "/os/points")));
+    let mut r = r.unwrap();
     let clouds = replay_all(&mut r);
     assert_eq!(clouds.len(), 1);
     assert_eq!(
@@ -183,11 +192,8 @@ fn a_drivers_pointcloud2_is_converted_and_bad_messages_are_skipped_with_their_pl
 
 #[test]
 fn mapping_a_port_to_a_ros_type_we_do_not_read_is_an_error() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("bag.mcap");
-    write_bag(&path);
-    let mapping = BTreeMap::from([("tracks".to_string(), "/tracker/tracks".to_string())]);
-    let e = Replay::open(&path, &ports(), &mapping).err().unwrap();
+    let (_dir, r) = open_bag(Some(("tracks", "/tracker/tracks")));
+    let e = r.err().unwrap();
     assert!(
         e.contains("config.channels.tracks: ")
             && e.contains("holds ROS 2 `visualization_msgs/msg/MarkerArray`"),

@@ -38,6 +38,17 @@ impl Default for Writer {
     }
 }
 
+/// CDR aligns each number to its own size (from the start of the body, after the
+/// encapsulation header) and writes it little-endian.
+macro_rules! write_aligned {
+    ($($t:ident),*) => {$(
+        pub fn $t(&mut self, v: $t) {
+            self.align(std::mem::size_of::<$t>());
+            self.buf.extend_from_slice(&v.to_le_bytes());
+        }
+    )*};
+}
+
 impl Writer {
     pub fn new() -> Writer {
         Writer {
@@ -61,22 +72,7 @@ impl Writer {
     pub fn bool(&mut self, v: bool) {
         self.buf.push(u8::from(v));
     }
-    pub fn u32(&mut self, v: u32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-    pub fn i32(&mut self, v: i32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-    pub fn f32(&mut self, v: f32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-    pub fn f64(&mut self, v: f64) {
-        self.align(8);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
+    write_aligned!(u32, i32, f32, f64);
     /// A sequence's element count. Our messages never reach 2³² elements (the wire
     /// envelope is limited far below that), so the cast cannot truncate.
     pub fn len(&mut self, n: usize) {

@@ -118,28 +118,15 @@ fn write_bag(path: &Path) {
     w.finish().unwrap();
 }
 
-fn python_with_rosbags(python: &str) -> Result<(), String> {
-    match Command::new(python).args(["-c", "import rosbags"]).output() {
-        Err(e) => Err(format!("`{python}` does not run: {e}")),
-        Ok(o) if !o.status.success() => Err(format!("`{python}` cannot import rosbags")),
-        Ok(_) => Ok(()),
-    }
-}
-
 #[test]
 fn rosbags_reads_our_cdr_and_bag() {
-    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
-    let required = std::env::var("RUNTIME_REQUIRE_ROSBAGS").is_ok_and(|v| v == "1");
-    if let Err(why) = python_with_rosbags(&python) {
-        assert!(
-            !required,
-            "rosbags is required (RUNTIME_REQUIRE_ROSBAGS=1) but {why}; set RUNTIME_PYTHON to a Python with `pip install rosbags`"
-        );
-        eprintln!(
-            "SKIPPED: {why}. Set RUNTIME_PYTHON to a Python with rosbags to run it (RUNTIME_REQUIRE_ROSBAGS=1 makes this a failure)."
-        );
+    let Some(python) = runtime_sdk::testing::python_or_skip(
+        "import rosbags",
+        "`pip install rosbags`",
+        "RUNTIME_REQUIRE_ROSBAGS",
+    ) else {
         return;
-    }
+    };
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let write = |name: &str, ty: &str, cdr: Vec<u8>, json: String| {

@@ -399,3 +399,23 @@ pub fn assert_errors_start_with<E: std::fmt::Display>(
         assert!(err.starts_with(key), "{json}: {err}");
     }
 }
+
+/// `$RUNTIME_PYTHON` (default `python3`) if it can run `import`; otherwise `None` after a
+/// skip note on stderr naming `needs` (what to install), or a failure when the environment
+/// variable `require` is `1` (CI sets it where the modules are installed).
+pub fn python_or_skip(import: &str, needs: &str, require: &str) -> Option<String> {
+    let python = std::env::var("RUNTIME_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = std::process::Command::new(&python)
+        .args(["-c", import])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some(python);
+    }
+    assert!(
+        std::env::var(require).as_deref() != Ok("1"),
+        "{require}=1 but `{python}` cannot `{import}` (needs {needs})"
+    );
+    eprintln!("SKIPPED: `{python}` cannot `{import}` (needs {needs}; set RUNTIME_PYTHON)");
+    None
+}

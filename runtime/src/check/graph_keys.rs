@@ -4,33 +4,27 @@ use super::{Diag, bad_key_chars, list, suggest};
 use crate::graph::LoadedGraph;
 use std::collections::BTreeSet;
 
+/// `name` and `instance` are the first segments of every Zenoh key of the graph.
+fn key_segment(key: &str, value: &str, diags: &mut Vec<Diag>) {
+    if bad_key_chars(value) {
+        diags.push(
+            Diag::new(key, format!("`{value}` cannot be a Zenoh key segment"))
+                .fix("use letters, digits, `-` or `_`"),
+        );
+    }
+}
+
 /// Problems with the graph's top-level keys.
 pub(super) fn check_graph_keys(loaded: &LoadedGraph, diags: &mut Vec<Diag>) {
     let g = &loaded.graph;
-    if bad_key_chars(&g.name) {
-        diags.push(
-            Diag::new(
-                "name",
-                format!("`{}` cannot be a Zenoh key segment", g.name),
-            )
-            .fix("use letters, digits, `-` or `_`"),
-        );
-    }
+    key_segment("name", &g.name, diags);
     if g.nodes.is_empty() {
         diags.push(
             Diag::new("nodes", "the graph has no nodes")
                 .fix("add at least a source and a sink under `nodes:`"),
         );
     }
-    if bad_key_chars(&g.instance) {
-        diags.push(
-            Diag::new(
-                "instance",
-                format!("`{}` cannot be a Zenoh key segment", g.instance),
-            )
-            .fix("use letters, digits, `-` or `_`"),
-        );
-    }
+    key_segment("instance", &g.instance, diags);
     if let Some(host) = &g.default_host {
         check_host(g, "default_host".into(), host, diags);
     }

@@ -109,8 +109,12 @@ fn placement_keys_have_defaults_and_take_overrides() {
 #[test]
 fn swapping_a_plugin_starts_it_from_its_defaults() {
     let (_d, path) = write(GRAPH);
+    let load_with = |sets: &[&str]| {
+        let sets: Vec<_> = sets.iter().map(|s| parse_set(s).unwrap()).collect();
+        load(&path, &sets).unwrap()
+    };
     // Only the plugin: the file's `frames` was for cloud-source, not for `other`.
-    let loaded = load(&path, &[parse_set("nodes.src.plugin=other").unwrap()]).unwrap();
+    let loaded = load_with(&["nodes.src.plugin=other"]);
     assert_eq!(loaded.graph.nodes["src"].config, serde_json::json!({}));
     assert_eq!(loaded.notes.len(), 1, "{:?}", loaded.notes);
     assert!(
@@ -119,21 +123,13 @@ fn swapping_a_plugin_starts_it_from_its_defaults() {
         loaded.notes[0]
     );
     // With other keys set too: only those.
-    let sets = vec![
-        parse_set("nodes.src.plugin=other").unwrap(),
-        parse_set("nodes.src.config.path=f.csv").unwrap(),
-    ];
-    let loaded = load(&path, &sets).unwrap();
+    let loaded = load_with(&["nodes.src.plugin=other", "nodes.src.config.path=f.csv"]);
     assert_eq!(
         loaded.graph.nodes["src"].config,
         serde_json::json!({ "path": "f.csv" })
     );
     // The same plugin named again, or another node's key: the file's config stays.
-    let sets = vec![
-        parse_set("nodes.src.plugin=cloud-source").unwrap(),
-        parse_set("nodes.sink.plugin=x").unwrap(),
-    ];
-    let loaded = load(&path, &sets).unwrap();
+    let loaded = load_with(&["nodes.src.plugin=cloud-source", "nodes.sink.plugin=x"]);
     assert_eq!(
         loaded.graph.nodes["src"].config,
         serde_json::json!({ "frames": 3 })

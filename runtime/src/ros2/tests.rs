@@ -328,32 +328,24 @@ fn section_and_publish_errors_name_their_key() {
 
 #[test]
 fn subscription_errors_name_their_key() {
-    let errs = errors("  subscribe: [ { topic: /a, as: source/x } ]\n", None);
-    assert!(
-        errs.iter()
-            .any(|e| e.contains("`source` is a node of the graph")),
-        "{errs:?}"
-    );
-    let errs = errors("  subscribe: [ { topic: /a, as: ros/other } ]\n", None);
-    assert!(
-        errs.iter().any(|e| e.contains("no node takes `ros/other`")),
-        "{errs:?}"
-    );
-    let errs = errors(
-        "  subscribe: [ { topic: /a, as: ros/points, timeout_s: -1 } ]\n",
-        None,
-    );
-    assert!(
-        errs.iter()
-            .any(|e| e.contains("timeout_s: must be a positive")),
-        "{errs:?}"
-    );
-    let errs = errors("  subscribe: [ { topic: /a, as: points } ]\n", None);
-    assert!(
-        errs.iter()
-            .any(|e| e.contains("`points` is not `name/port`")),
-        "{errs:?}"
-    );
+    for (subscription, want) in [
+        ("as: source/x", "`source` is a node of the graph"),
+        ("as: ros/other", "no node takes `ros/other`"),
+        (
+            "as: ros/points, timeout_s: -1",
+            "timeout_s: must be a positive",
+        ),
+        ("as: points", "`points` is not `name/port`"),
+    ] {
+        let errs = errors(
+            &format!("  subscribe: [ {{ topic: /a, {subscription} }} ]\n"),
+            None,
+        );
+        assert!(
+            errs.iter().any(|e| e.contains(want)),
+            "{subscription}: want `{want}`, got {errs:?}"
+        );
+    }
 }
 
 #[test]

@@ -70,13 +70,6 @@ fn foreign_publishers_on_a_graph_key_are_rejected_counted_and_logged_once_each()
     assert_eq!(text.matches("not a runtime message").count(), 1, "{text}");
     assert_eq!(text.matches("it carries Tracks@v1").count(), 1, "{text}");
     assert_eq!(text.matches("payload does not decode").count(), 1, "{text}");
-    let row = text
-        .lines()
-        .find(|l| l.starts_with("denoise "))
-        .unwrap_or_else(|| panic!("{text}"));
-    assert_eq!(
-        row.split_whitespace().nth(9),
-        Some("15"),
-        "15 rejected: {row}"
-    );
+    let row = stats_row(&text, "denoise");
+    assert_eq!(row[9], "15", "15 rejected: {row:?}");
 }

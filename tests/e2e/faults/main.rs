@@ -84,14 +84,6 @@ fn one_outage(seqs: &[u64], frames: u64, window: u64) -> u64 {
     lost
 }
 
-fn kill(child: &Child, signal: &str) {
-    let status = Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-}
-
 fn wait_for_lines(path: &Path, n: usize, secs: u64) {
     let deadline = Instant::now() + Duration::from_secs(secs);
     while Instant::now() < deadline {
@@ -105,14 +97,12 @@ fn wait_for_lines(path: &Path, n: usize, secs: u64) {
 
 #[test]
 fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     const FRAMES: usize = 700;
     let [viewer, compute, edge] = spawn_hosts(&ports, &out, FRAMES as u32);
     // Tracks are flowing: kill the middle host hard (no end of stream), restart it later.
     wait_for_lines(&out, 50, 30);
-    kill(&compute, "-KILL");
+    signal(&compute, "-KILL");
     let killed = wait_with_timeout(compute, 10);
     assert!(!killed.status.success());
     std::thread::sleep(Duration::from_millis(800));
@@ -123,14 +113,11 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
     let v = ok("viewer", viewer);
     let (edge_text, text) = (all(&e), all(&v));
     // The source side kept producing every frame.
-    let row = edge_text
-        .lines()
-        .find(|l| l.starts_with("source "))
-        .unwrap_or_else(|| panic!("{edge_text}"));
+    let row = stats_row(&edge_text, "source");
     assert_eq!(
-        row.split_whitespace().nth(3),
-        Some(&*(2 * FRAMES).to_string()),
-        "clouds and truths out: {row}"
+        row[3],
+        (2 * FRAMES).to_string(),
+        "clouds and truths out: {row:?}"
     );
     assert!(
         text.contains("upstream `track` on host `compute` is gone before its end of stream"),
@@ -172,9 +159,7 @@ fn killing_and_restarting_the_middle_host_loses_only_the_frames_of_the_outage() 
 
 #[test]
 fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeout() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     let short = ["wait_timeout_s=2"];
     let start = |h: &str| {
         let cmd = host(h, &ports, &out, 2000, &short);
@@ -184,7 +169,7 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     let compute = start("compute");
     let edge = start("edge");
     wait_for_lines(&out, 30, 30);
-    kill(&compute, "-KILL");
+    signal(&compute, "-KILL");
     let _ = wait_with_timeout(compute, 10);
     let v = wait_with_timeout(viewer, 30);
     let text = all(&v);
@@ -196,18 +181,16 @@ fn a_host_that_stays_away_ends_the_downstream_run_with_an_error_after_the_timeou
     // The sink flushed what it had: every line is a whole message.
     let lines = read_jsonl(&out);
     assert!(lines.len() >= 30 && lines.len() < 2000, "{}", lines.len());
-    kill(&edge, "-INT");
+    signal(&edge, "-INT");
     let _ = wait_with_timeout(edge, 30);
 }
 
 #[test]
 fn ctrl_c_on_the_sink_host_leaves_a_complete_readable_recording() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     let [viewer, compute, edge] = spawn_hosts(&ports, &out, 2000);
     wait_for_lines(&out, 40, 30);
-    kill(&viewer, "-INT");
+    signal(&viewer, "-INT");
     let v = wait_with_timeout(viewer, 30);
     assert_eq!(v.status.code(), Some(130), "{}", all(&v));
     let text = all(&v);
@@ -221,7 +204,7 @@ fn ctrl_c_on_the_sink_host_leaves_a_complete_readable_recording() {
     assert_eq!(lines.len(), took, "{text}");
     assert_eq!(seqs(&lines), (0..took as u64).collect::<Vec<_>>());
     for (name, child) in [("compute", compute), ("edge", edge)] {
-        kill(&child, "-INT");
+        signal(&child, "-INT");
         let o = wait_with_timeout(child, 30);
         assert!(
             matches!(o.status.code(), Some(0) | Some(130)),
@@ -274,17 +257,13 @@ fn a_slow_remote_consumer_keeps_producer_memory_bounded_and_counts_its_drops() {
     let p = ok("a (producer)", producer);
     let c = ok("b (consumer)", consumer);
     let text = all(&c);
-    let row = text
-        .lines()
-        .find(|l| l.starts_with("slow "))
-        .unwrap_or_else(|| panic!("{text}"));
-    let cells: Vec<&str> = row.split_whitespace().collect();
-    let (took, drops): (u64, u64) = (cells[2].parse().unwrap(), cells[8].parse().unwrap());
+    let row = stats_row(&text, "slow");
+    let (took, drops): (u64, u64) = (row[2].parse().unwrap(), row[8].parse().unwrap());
     assert!(
         drops > 0,
-        "a 2 ms consumer of a flat-out producer must drop: {row}"
+        "a 2 ms consumer of a flat-out producer must drop: {row:?}"
     );
-    assert!(took + drops <= 3000 && took >= 4, "{row}");
+    assert!(took + drops <= 3000 && took >= 4, "{row:?}");
     // 300 MB went through; the producer never held more than a bounded queue of it.
     assert!(
         peak_kb > 0 && peak_kb < 200_000,
@@ -299,9 +278,7 @@ fn a_slow_remote_consumer_keeps_producer_memory_bounded_and_counts_its_drops() {
 
 #[test]
 fn a_host_started_twice_is_refused_by_the_later_process() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let ports = three_hosts();
+    let (_dir, out, ports) = hosts_run();
     let [viewer, compute, edge] = spawn_hosts(&ports, &out, 800);
     wait_for_lines(&out, 20, 30);
     // Same host again (another listen port, so Zenoh itself does not refuse it).
