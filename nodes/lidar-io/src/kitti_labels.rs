@@ -443,14 +443,8 @@ impl CalibSource {
         match self {
             CalibSource::Fixed(c) => Ok(c.clone()),
             CalibSource::PerFrame(dir) => {
-                let path = dir.join(format!("{stem}.txt"));
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    format!(
-                        "frame {stem}: cannot read its calibration {}: {e}",
-                        path.display()
-                    )
-                })?;
-                Calib::parse_object(&text, &path.display().to_string())
+                let (path, text) = read_frame_file(dir, stem, "calibration")?;
+                Calib::parse_object(&text, &path)
             }
         }
     }
@@ -462,15 +456,22 @@ pub fn read_frame_boxes(
     calib: &CalibSource,
     stem: &str,
 ) -> Result<Vec<LidarBox>, String> {
-    let path = labels_dir.join(format!("{stem}.txt"));
+    let (path, text) = read_frame_file(labels_dir, stem, "label file")?;
+    let labels = parse_labels(&text, &path)?;
+    Ok(boxes(&labels, &calib.for_frame(stem)?))
+}
+
+/// The text of `<dir>/<stem>.txt`, with its path for errors; `what` names the file in
+/// the error (`frame 000001: cannot read its label file …`).
+fn read_frame_file(dir: &Path, stem: &str, what: &str) -> Result<(String, String), String> {
+    let path = dir.join(format!("{stem}.txt"));
     let text = std::fs::read_to_string(&path).map_err(|e| {
         format!(
-            "frame {stem}: cannot read its label file {}: {e}",
+            "frame {stem}: cannot read its {what} {}: {e}",
             path.display()
         )
     })?;
-    let labels = parse_labels(&text, &path.display().to_string())?;
-    Ok(boxes(&labels, &calib.for_frame(stem)?))
+    Ok((path.display().to_string(), text))
 }
 
 #[cfg(test)]

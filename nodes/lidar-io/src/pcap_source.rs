@@ -360,16 +360,11 @@ pub mod build {
             env!("CARGO_MANIFEST_DIR"),
             "/../../../shared/data/velodyne_vlp16.pcap"
         ));
-        if path.is_file() {
-            return Some(path);
-        }
-        assert!(
-            std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
-            "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
-            path.display()
-        );
-        eprintln!("skipped: {} not found", path.display());
-        None
+        runtime_sdk::testing::shared_data::present_or_skip(
+            path,
+            std::path::Path::is_file,
+            "not found",
+        )
     }
 }
 

@@ -13,17 +13,8 @@ use std::path::{Path, PathBuf};
 
 fn data_dir() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/radar-real");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        assert!(
-            std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
-            "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
-            dir.display()
-        );
-        eprintln!("skipped: {} is missing (the real recordings live outside the repository)", dir.display());
-        None
-    }
+    let missing = "is missing (the real recordings live outside the repository)";
+    runtime_sdk::testing::shared_data::present_or_skip(dir, Path::is_dir, missing)
 }
 
 /// Every file under `dir`, sorted.

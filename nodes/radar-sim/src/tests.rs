@@ -1,8 +1,8 @@
 //! Properties of the simulated data that every accuracy figure downstream relies on.
 
 use crate::scenario::{self, SceneType};
-use crate::sim::{SimConfig, Simulator};
-use runtime_sdk::schemas::{Class, Point};
+use crate::sim::{Frame, SimConfig, Simulator};
+use runtime_sdk::schemas::{Class, Point, TruthObject};
 
 mod randomize;
 
@@ -13,6 +13,21 @@ pub(crate) fn sim(scenario: &str, seed: u64) -> Simulator {
         ..SimConfig::default()
     })
     .unwrap()
+}
+
+/// The frame's truth object of `class` (the scenario has one).
+fn object_of(f: &Frame, class: Class) -> &TruthObject {
+    f.truth.objects.iter().find(|o| o.class == class).unwrap()
+}
+
+/// The frame's points labelled with object 1 (the scenario's first object).
+pub(crate) fn object_1_points(f: &Frame) -> impl Iterator<Item = &Point> {
+    f.cloud
+        .points
+        .iter()
+        .zip(&f.truth.point_labels)
+        .filter(|(_, l)| **l == 1)
+        .map(|(p, _)| p)
 }
 
 /// Plain O(n²) DBSCAN on (x, y, z), for checking that the hard cases exist. The product's
@@ -123,18 +138,8 @@ fn a_drone_above_a_human_flies_03_to_12_m_over_the_head() {
         let s = sim(&format!("above-p{variant}-straight-x-slow"), 1);
         for seq in (0..360).step_by(30) {
             let f = s.frame(seq).unwrap();
-            let human = f
-                .truth
-                .objects
-                .iter()
-                .find(|o| o.class == Class::Human)
-                .unwrap();
-            let drone = f
-                .truth
-                .objects
-                .iter()
-                .find(|o| o.class == Class::Drone)
-                .unwrap();
+            let human = object_of(&f, Class::Human);
+            let drone = object_of(&f, Class::Drone);
             let head_top = human.extent[2];
             let drone_bottom = drone.position[2] - drone.extent[2] / 2.0;
             let horizontal = ((human.position[0] - drone.position[0]).powi(2)
@@ -156,14 +161,7 @@ fn split_fraction(scenario: &str) -> (f64, f64) {
     let (mut split, mut seen, mut points) = (0, 0, 0);
     for seq in 0..360 {
         let f = s.frame(seq).unwrap();
-        let body: Vec<Point> = f
-            .cloud
-            .points
-            .iter()
-            .zip(&f.truth.point_labels)
-            .filter(|(_, l)| **l == 1)
-            .map(|(p, _)| *p)
-            .collect();
+        let body: Vec<Point> = object_1_points(&f).copied().collect();
         if body.len() < 6 {
             continue;
         }
@@ -214,14 +212,7 @@ fn drones_give_few_compact_points_with_wide_doppler() {
     let (mut frames, mut points, mut spread) = (0, 0, 0.0f32);
     for seq in 0..360 {
         let f = s.frame(seq).unwrap();
-        let pts: Vec<&Point> = f
-            .cloud
-            .points
-            .iter()
-            .zip(&f.truth.point_labels)
-            .filter(|(_, l)| **l == 1)
-            .map(|(p, _)| p)
-            .collect();
+        let pts: Vec<&Point> = object_1_points(&f).collect();
         if pts.is_empty() {
             continue;
         }

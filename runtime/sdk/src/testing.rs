@@ -14,6 +14,8 @@ use crate::abi::*;
 use schemas::Message;
 use std::ffi::c_void;
 
+pub mod shared_data;
+
 /// What one call returned: its status, the text the node wrote to the `ErrorSink`, and
 /// the messages it emitted as (output port, bytes).
 #[derive(Debug, Default)]

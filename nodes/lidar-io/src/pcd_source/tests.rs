@@ -132,12 +132,24 @@ fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
         err,
         "d.pcd: point 2 (line 14) of 3: record has 4 fields, but the line has 3 tokens"
     );
-    let text = ASCII.replace("-0.25 0 7 5", "-0.25 zero 7 5");
-    assert!(
-        decode(text.as_bytes(), "e.pcd")
-            .unwrap_err()
-            .starts_with("e.pcd: point 2 (line 14) of 3: ")
-    );
+    // A value or a header line that does not parse: the error says where.
+    for (from, to, name, start) in [
+        (
+            "-0.25 0 7 5",
+            "-0.25 zero 7 5",
+            "e.pcd",
+            "e.pcd: point 2 (line 14) of 3: ",
+        ),
+        (
+            "TYPE F F F U",
+            "TYPE F F F Q",
+            "h.pcd",
+            "h.pcd: parsing error at line",
+        ),
+    ] {
+        let err = decode(ASCII.replace(from, to).as_bytes(), name).unwrap_err();
+        assert!(err.starts_with(start), "{name}: {err}");
+    }
 
     assert_eq!(
         decode(b"hello\n", "f.pcd").unwrap_err(),
@@ -146,12 +158,6 @@ fn bad_rows_headers_and_cut_files_are_errors_naming_the_file_and_place() {
     assert_eq!(
         decode(b"", "g.pcd").unwrap_err(),
         "g.pcd: no DATA line: not a PCD file, or its header is cut"
-    );
-    let bad_type = ASCII.replace("TYPE F F F U", "TYPE F F F Q");
-    assert!(
-        decode(bad_type.as_bytes(), "h.pcd")
-            .unwrap_err()
-            .starts_with("h.pcd: parsing error at line")
     );
 
     let binary = written(DataKind::Binary, true);

@@ -28,6 +28,17 @@ fn config(board: &Board, cfg: std::path::PathBuf) -> TiMmwaveConfig {
     }
 }
 
+/// An obliging board and a live source on it with the profile `cfg` and the config
+/// changed by `edit`, past its first poll (the cfg exchange).
+fn started(dir: &tempfile::TempDir, cfg: &str, edit: impl FnOnce(&mut TiMmwaveConfig)) -> (Board, Live) {
+    let board = Board::obliging();
+    let mut c = config(&board, write_cfg(dir, cfg));
+    edit(&mut c);
+    let mut live = Live::open(c, Log::quiet()).unwrap();
+    live.poll().unwrap();
+    (board, live)
+}
+
 /// Polls until `n` clouds came or `limit` passed.
 fn collect(live: &mut Live, n: usize, limit: Duration) -> Vec<PointCloud> {
     let t0 = Instant::now();
@@ -79,10 +90,7 @@ fn the_board_gets_the_cfg_then_its_frames_decode_with_drops_counted() {
 #[test]
 fn without_data_polls_return_promptly_warn_once_and_note_the_resumption() {
     let dir = tempfile::tempdir().unwrap();
-    let mut board = Board::obliging();
-    let c = TiMmwaveConfig { no_data_warn_s: 0.3, ..config(&board, write_cfg(&dir, CFG)) };
-    let mut live = Live::open(c, Log::quiet()).unwrap();
-    live.poll().unwrap();
+    let (mut board, mut live) = started(&dir, CFG, |c| c.no_data_warn_s = 0.3);
     let t0 = Instant::now();
     while t0.elapsed() < Duration::from_millis(700) {
         let t = Instant::now();
@@ -103,10 +111,7 @@ fn without_data_polls_return_promptly_warn_once_and_note_the_resumption() {
 #[test]
 fn bytes_that_form_no_frame_are_told_apart_from_silence() {
     let dir = tempfile::tempdir().unwrap();
-    let mut board = Board::obliging();
-    let c = TiMmwaveConfig { no_data_warn_s: 0.2, ..config(&board, write_cfg(&dir, CFG)) };
-    let mut live = Live::open(c, Log::quiet()).unwrap();
-    live.poll().unwrap();
+    let (mut board, mut live) = started(&dir, CFG, |c| c.no_data_warn_s = 0.2);
     board.send(&[0x55; 300]); // what a wrong baud rate looks like
     let t0 = Instant::now();
     while t0.elapsed() < Duration::from_millis(400) {
@@ -129,10 +134,7 @@ fn timeout_s_and_max_frames_end_the_stream() {
     assert!(t0.elapsed() >= Duration::from_millis(300));
     assert!(live.finish().contains("no frame for 0.3 s (timeout_s)"));
 
-    let mut board = Board::obliging();
-    let c = TiMmwaveConfig { max_frames: 2, ..config(&board, write_cfg(&dir, CFG)) };
-    let mut live = Live::open(c, Log::quiet()).unwrap();
-    live.poll().unwrap();
+    let (mut board, mut live) = started(&dir, CFG, |c| c.max_frames = 2);
     board.send(&[frame(1), frame(2), frame(3)].concat());
     let mut clouds = Vec::new();
     while let Some(batch) = live.poll().unwrap() {
@@ -145,10 +147,7 @@ fn timeout_s_and_max_frames_end_the_stream() {
 #[test]
 fn a_cfg_with_configdataport_moves_the_data_port_to_its_baud() {
     let dir = tempfile::tempdir().unwrap();
-    let mut board = Board::obliging();
-    let c = config(&board, write_cfg(&dir, "configDataPort 460800 1\nsensorStart\n"));
-    let mut live = Live::open(c, Log::quiet()).unwrap();
-    live.poll().unwrap();
+    let (mut board, mut live) = started(&dir, "configDataPort 460800 1\nsensorStart\n", |_| {});
     assert_eq!(board.heard(), ["configDataPort 460800 1", "sensorStart"]);
     board.send(&frame(9));
     assert_eq!(collect(&mut live, 1, Duration::from_secs(5)).len(), 1);

@@ -116,16 +116,13 @@ fn power_scale_and_offset_move_the_power_and_height_error_shifts_z_and_nothing_e
 fn clutter_and_multipath_multipliers_change_the_noise_points() {
     let name = "front-p3-straight-x-fast";
     let with = |r: RandomizeConfig| Counts::of(&simulate(name, 2, r));
-    let (few, many) = (
-        with(RandomizeConfig {
-            clutter: fixed(0.2),
-            ..Default::default()
-        }),
-        with(RandomizeConfig {
-            clutter: fixed(4.0),
-            ..Default::default()
-        }),
-    );
+    // The counts at a multiplier of ×0.2 and of ×4.
+    let low_and_high =
+        |multiplier: fn(f32) -> RandomizeConfig| (with(multiplier(0.2)), with(multiplier(4.0)));
+    let (few, many) = low_and_high(|m| RandomizeConfig {
+        clutter: fixed(m),
+        ..Default::default()
+    });
     let today = Counts::of(&sim(name, 2));
     eprintln!(
         "{name}: −1 points per frame: clutter ×0.2 {:.1}, ×1 {:.1}, ×4 {:.1}",
@@ -137,16 +134,10 @@ fn clutter_and_multipath_multipliers_change_the_noise_points() {
         many.noise > 8 * few.noise && today.noise > 2 * few.noise && many.noise > 2 * today.noise,
         "{few:?} {today:?} {many:?}"
     );
-    let (weak, strong) = (
-        with(RandomizeConfig {
-            multipath: fixed(0.2),
-            ..Default::default()
-        }),
-        with(RandomizeConfig {
-            multipath: fixed(4.0),
-            ..Default::default()
-        }),
-    );
+    let (weak, strong) = low_and_high(|m| RandomizeConfig {
+        multipath: fixed(m),
+        ..Default::default()
+    });
     eprintln!(
         "{name}: ghosts per frame: multipath ×0.2 {:.2}, ×1 {:.2}, ×4 {:.2}",
         weak.per_frame(weak.ghosts),

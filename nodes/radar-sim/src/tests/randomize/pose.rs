@@ -5,6 +5,7 @@ use super::config;
 use crate::body::Scatterer;
 use crate::sensor::{Labelled, Radar, RadarConfig};
 use crate::sim::Simulator;
+use crate::tests::object_1_points;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -106,14 +107,7 @@ fn walker_heights(s: &Simulator, lo: f32, hi: f32) -> (f64, f64, usize, f64) {
     let (mut inside, mut n, mut zsum, mut frames) = (0, 0, 0.0, 0);
     for seq in 0..s.total_frames() {
         let f = s.frame(seq).unwrap();
-        let z: Vec<f32> = f
-            .cloud
-            .points
-            .iter()
-            .zip(&f.truth.point_labels)
-            .filter(|(_, l)| **l == 1)
-            .map(|(p, _)| p.z)
-            .collect();
+        let z: Vec<f32> = object_1_points(&f).map(|p| p.z).collect();
         frames += !z.is_empty() as usize;
         n += z.len();
         inside += z.iter().filter(|z| (lo..=hi).contains(*z)).count();
