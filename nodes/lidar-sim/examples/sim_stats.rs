@@ -68,6 +68,17 @@ fn table(sim: &Simulator, frames: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// Simulates `config` and prints the heading made from its rays a frame, then its table.
+fn headed_table(
+    config: LidarSimConfig,
+    heading: impl FnOnce(usize) -> String,
+) -> Result<(), String> {
+    let frames = config.frames;
+    let sim = Simulator::new(config)?;
+    println!("{}", heading(sim.lidar().rays()));
+    table(&sim, frames)
+}
+
 fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let frames: u64 = args.next().map_or(Ok(50), |a| {
@@ -78,7 +89,7 @@ fn main() -> Result<(), String> {
         .map_or(Ok(1), |a| a.parse().map_err(|e| format!("seed `{a}`: {e}")))?;
     if args.next().as_deref() == Some("outdoor") {
         for (preset, resolution) in [("vlp16", 0.2), ("hdl64", 0.17)] {
-            let sim = Simulator::new(LidarSimConfig {
+            let config = LidarSimConfig {
                 scenario: "outdoor".into(),
                 frames,
                 seed,
@@ -86,26 +97,24 @@ fn main() -> Result<(), String> {
                 azimuth_resolution_deg: resolution,
                 sensor_height: 1.73,
                 ..LidarSimConfig::default()
+            };
+            headed_table(config, |rays| {
+                format!(
+                    "\n{preset} at {resolution}°, sensor at 1.73 m, {frames} frames per scenario, seed {seed}, {rays} rays a frame\n"
+                )
             })?;
-            println!(
-                "\n{preset} at {resolution}°, sensor at 1.73 m, {frames} frames per scenario, seed {seed}, {} rays a frame\n",
-                sim.lidar().rays()
-            );
-            table(&sim, frames)?;
         }
         return Ok(());
     }
-    let sim = Simulator::new(LidarSimConfig {
+    let config = LidarSimConfig {
         scenario: "all".into(),
         frames,
         seed,
         ..LidarSimConfig::default()
+    };
+    headed_table(config, |rays| {
+        format!("VLP-16 defaults, {frames} frames per scenario, seed {seed}, {rays} rays a frame")
     })?;
-    println!(
-        "VLP-16 defaults, {frames} frames per scenario, seed {seed}, {} rays a frame",
-        sim.lidar().rays()
-    );
-    table(&sim, frames)?;
 
     let dense = Simulator::new(LidarSimConfig {
         frames: 10,

@@ -33,6 +33,8 @@ mod corpus_tests;
 mod node_tests;
 #[cfg(test)]
 mod real_data_tests;
+#[cfg(test)]
+mod test_frames;
 
 pub use config::{JsonlSourceConfig, RecordingSinkConfig, RostopicSourceConfig, TiColumns, TiCsvConfig};
 

@@ -76,64 +76,51 @@ impl Node for JsonlSource {
     }
 }
 
-pub struct TiCsvSource {
-    reader: TiCsvReader<BufReader<File>>,
+/// `pub struct $node`: a source of the clouds its `$reader` reads from `config.path`.
+/// `open` makes the reader of the buffered file, its name and the config; `what` names the
+/// input in read errors (`cannot read the CSV: …`).
+macro_rules! cloud_file_source {
+    ($node:ident($config:ty) => $reader:ident, kind: $kind:literal, description: $description:literal,
+     what: $what:literal, open: $open:expr) => {
+        pub struct $node {
+            reader: $reader<BufReader<File>>,
+        }
+
+        impl Node for $node {
+            node_spec!(config: $config, kind: $kind, description: $description,
+                outputs: [Port::of::<PointCloud>("cloud")],
+                docs: <$config>::DOCS);
+
+            fn validate(config: &$config) -> Result<(), NodeError> {
+                config.check()
+            }
+            fn new(config: $config) -> Result<Self, NodeError> {
+                config.check()?;
+                let file = BufReader::new(open(&config.path)?);
+                let open: fn(BufReader<File>, String, &$config) -> Result<$reader<BufReader<File>>, NodeError> = $open;
+                let mut reader = open(file, config.path.display().to_string(), &config)?;
+                reader.warnings.echo_to_stderr(Self::KIND);
+                Ok($node { reader })
+            }
+            fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
+                send_cloud(self.reader.next_frame(), $what, out)
+            }
+            fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
+                log_summary(Self::KIND, self.reader.summary())
+            }
+        }
+    };
 }
 
-impl Node for TiCsvSource {
-    node_spec!(config: TiCsvConfig, kind: "ti-csv-source",
-        description: "reads a TI mmWave demo CSV export (one row per point) as point clouds",
-        outputs: [Port::of::<PointCloud>("cloud")],
-        docs: TiCsvConfig::DOCS);
+cloud_file_source!(TiCsvSource(TiCsvConfig) => TiCsvReader, kind: "ti-csv-source",
+    description: "reads a TI mmWave demo CSV export (one row per point) as point clouds",
+    what: "the CSV",
+    open: |file, name, config| TiCsvReader::new(file, name, TiCsvOptions::from_config(config)?).map_err(NodeError::new));
 
-    fn validate(config: &TiCsvConfig) -> Result<(), NodeError> {
-        config.check()
-    }
-    fn new(config: TiCsvConfig) -> Result<Self, NodeError> {
-        config.check()?;
-        let file = open(&config.path)?;
-        let options = TiCsvOptions::from_config(&config)?;
-        let mut reader = TiCsvReader::new(BufReader::new(file), config.path.display().to_string(), options)
-            .map_err(NodeError::new)?;
-        reader.warnings.echo_to_stderr(Self::KIND);
-        Ok(TiCsvSource { reader })
-    }
-    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        send_cloud(self.reader.next_frame(), "the CSV", out)
-    }
-    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        log_summary(Self::KIND, self.reader.summary())
-    }
-}
-
-pub struct RostopicSource {
-    reader: RostopicReader<BufReader<File>>,
-}
-
-impl Node for RostopicSource {
-    node_spec!(config: RostopicSourceConfig, kind: "rostopic-source",
-        description: "reads the `rostopic echo` text of a ti_mmwave_rospkg point topic (one point per block) as point clouds",
-        outputs: [Port::of::<PointCloud>("cloud")],
-        docs: RostopicSourceConfig::DOCS);
-
-    fn validate(config: &RostopicSourceConfig) -> Result<(), NodeError> {
-        config.check()
-    }
-    fn new(config: RostopicSourceConfig) -> Result<Self, NodeError> {
-        config.check()?;
-        let file = open(&config.path)?;
-        let options = RostopicOptions::from_config(&config);
-        let mut reader = RostopicReader::new(BufReader::new(file), config.path.display().to_string(), options);
-        reader.warnings.echo_to_stderr(Self::KIND);
-        Ok(RostopicSource { reader })
-    }
-    fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {
-        send_cloud(self.reader.next_frame(), "the text", out)
-    }
-    fn finish(&mut self, _out: &mut Output<'_>) -> Result<(), NodeError> {
-        log_summary(Self::KIND, self.reader.summary())
-    }
-}
+cloud_file_source!(RostopicSource(RostopicSourceConfig) => RostopicReader, kind: "rostopic-source",
+    description: "reads the `rostopic echo` text of a ti_mmwave_rospkg point topic (one point per block) as point clouds",
+    what: "the text",
+    open: |file, name, config| Ok(RostopicReader::new(file, name, RostopicOptions::from_config(config))));
 
 pub struct RecordingSink {
     recorder: Recorder<BufWriter<File>>,

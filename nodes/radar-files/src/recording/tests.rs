@@ -1,4 +1,5 @@
 use super::*;
+use crate::test_frames::read_to_end;
 use runtime_sdk::schemas::{Class, GroundTruth, Header, Point, PointCloud, TruthObject};
 
 fn cloud(seq: u64, points: Vec<Point>) -> PointCloud {
@@ -40,11 +41,7 @@ fn tricky_points() -> Vec<Point> {
 
 fn read_all(text: &[u8], options: ReadOptions) -> (Vec<RecordedFrame>, RecordingReader<&[u8]>) {
     let mut reader = RecordingReader::new(text, "rec.jsonl", options);
-    let mut frames = Vec::new();
-    while let Some(frame) = reader.next_frame().unwrap() {
-        frames.push(frame);
-    }
-    (frames, reader)
+    (read_to_end(|| reader.next_frame()), reader)
 }
 
 fn written(frames: &[(PointCloud, Option<GroundTruth>)]) -> Vec<u8> {

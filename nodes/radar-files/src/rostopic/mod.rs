@@ -168,11 +168,7 @@ impl<R: BufRead> RostopicReader<R> {
     pub fn next_frame(&mut self) -> io::Result<Option<PointCloud>> {
         loop {
             if self.ended {
-                let Some(frame) = self.building.take() else { return Ok(None) };
-                match self.finish_frame(frame) {
-                    Some(cloud) => return Ok(Some(cloud)),
-                    None => continue,
-                }
+                return Ok(self.building.take().and_then(|frame| self.finish_frame(frame)));
             }
             let Some(end) = read_bounded_line(&mut self.input, &mut self.line, MAX_LINE_BYTES)? else {
                 let mut done = None;

@@ -1,6 +1,7 @@
 //! The rostopic echo reader on small texts.
 
 use super::*;
+use crate::test_frames::{read_to_end, seqs_and_sizes};
 use runtime_sdk::sensor::{Axes, PowerUnits};
 use std::io::Cursor;
 
@@ -23,15 +24,7 @@ const BLOCK_LINES: u64 = 16;
 /// The reader owns its input, so that tests can pass a text made on the spot.
 fn read_all(text: &[u8], options: RostopicOptions) -> (Vec<PointCloud>, RostopicReader<Cursor<Vec<u8>>>) {
     let mut r = RostopicReader::new(Cursor::new(text.to_vec()), "walk.txt", options);
-    let mut frames = Vec::new();
-    while let Some(cloud) = r.next_frame().unwrap() {
-        frames.push(cloud);
-    }
-    (frames, r)
-}
-
-fn shape(frames: &[PointCloud]) -> Vec<(u64, usize)> {
-    frames.iter().map(|f| (f.header.seq, f.points.len())).collect()
+    (read_to_end(|| r.next_frame()), r)
 }
 
 /// Two frames: points 0, 1, 2 at t = 5 s, points 0, 1 at t = 5.0333 s.
@@ -49,7 +42,7 @@ fn two_frames() -> String {
 #[test]
 fn blocks_become_frames_in_the_pipeline_frame() {
     let (frames, r) = read_all(two_frames().as_bytes(), RostopicOptions::default());
-    assert_eq!(shape(&frames), [(0, 3), (1, 2)]);
+    assert_eq!(seqs_and_sizes(&frames), [(0, 3), (1, 2)]);
     assert_eq!(frames[0].header, Header { seq: 0, stamp_ns: 5_000_000_100, frame_id: "radar".into() });
     assert_eq!(frames[1].header.stamp_ns, 5_033_333_333);
     // ROS: 2 m ahead, 1 m to the left → x = −1 (left), y = 2 (ahead).
@@ -71,7 +64,7 @@ fn a_point_id_that_does_not_increase_starts_a_frame_even_without_point_0() {
         text += &block(id, 1, 0, [1.0, 0.0, 0.0], 0.0, 20.0);
     }
     let (frames, _) = read_all(text.as_bytes(), RostopicOptions::default());
-    assert_eq!(shape(&frames), [(0, 3), (1, 3), (2, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), [(0, 3), (1, 3), (2, 1)]);
 }
 
 #[test]
@@ -219,7 +212,7 @@ fn junk_and_empty_input_never_panic_and_frames_of_bad_blocks_only_are_counted() 
     ]
     .concat();
     let (frames, r) = read_all(text.as_bytes(), RostopicOptions::default());
-    assert_eq!(shape(&frames), [(0, 1), (2, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), [(0, 1), (2, 1)]);
     assert!(
         r.summary().contains("1 blocks skipped (1 not a number), 1 frames skipped (1 no good point)"),
         "{}",
@@ -234,6 +227,6 @@ fn a_frame_over_max_points_is_skipped() {
         text += &block(id, 1, id, [1.0, 0.0, 0.0], 0.0, 20.0);
     }
     let (frames, r) = read_all(text.as_bytes(), RostopicOptions { max_points: 3, ..RostopicOptions::default() });
-    assert_eq!(shape(&frames), [(1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), [(1, 1)]);
     assert_eq!(r.warnings.shown(), ["walk.txt:1: frame 0 has 4 points, more than max_points = 3; frame skipped"]);
 }

@@ -266,11 +266,7 @@ impl<R: Read> TiCsvReader<R> {
         loop {
             if self.ended {
                 // The last frame (or what was read of it, if the file was cut).
-                let Some(done) = self.building.take() else { return Ok(None) };
-                match self.finish_frame(done) {
-                    Some(cloud) => return Ok(Some(cloud)),
-                    None => continue,
-                }
+                return Ok(self.building.take().and_then(|done| self.finish_frame(done)));
             }
             match self.csv.read_byte_record(&mut self.record) {
                 Ok(true) => {}

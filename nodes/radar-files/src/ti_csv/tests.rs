@@ -1,5 +1,6 @@
 use super::*;
 use crate::config::TimestampColumns;
+use crate::test_frames::{read_to_end, seqs_and_sizes};
 use runtime_sdk::schemas::{Header, Point};
 
 /// Identity sensor, no timestamps: the rows' values as they are, no start-up note.
@@ -17,15 +18,7 @@ fn reader(text: &str, options: TiCsvOptions) -> TiCsvReader<&[u8]> {
 
 fn read_all(text: &str, options: TiCsvOptions) -> (Vec<PointCloud>, TiCsvReader<&[u8]>) {
     let mut r = reader(text, options);
-    let mut frames = Vec::new();
-    while let Some(cloud) = r.next_frame().unwrap() {
-        frames.push(cloud);
-    }
-    (frames, r)
-}
-
-fn seqs(frames: &[PointCloud]) -> Vec<(u64, usize)> {
-    frames.iter().map(|f| (f.header.seq, f.points.len())).collect()
+    (read_to_end(|| r.next_frame()), r)
 }
 
 #[test]
@@ -33,7 +26,7 @@ fn rows_are_grouped_into_frames_by_frame_number() {
     let text =
         format!("{HEADER}1,2,0.5,1.5,0.2,-0.3,12.5\n1,2,0.6,1.6,0.1,-0.2,11\n2,1,1,2,3,4,5\n3,1,-1,-2,-3,-4,6\n");
     let (frames, r) = read_all(&text, plain());
-    assert_eq!(seqs(&frames), vec![(0, 2), (1, 1), (2, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 2), (1, 1), (2, 1)]);
     assert_eq!(frames[0].points[0], Point { x: 0.5, y: 1.5, z: 0.2, v: -0.3, power: 12.5 });
     assert_eq!(frames[2].header, Header { seq: 2, stamp_ns: 200_000_000, frame_id: "radar".into() });
     assert!(r.warnings.shown().is_empty());
@@ -44,7 +37,7 @@ fn rows_are_grouped_into_frames_by_frame_number() {
 fn an_all_zero_row_is_an_empty_frame() {
     let text = format!("{HEADER}1,1,1,2,3,4,5\n2,0,0,0,0,0,0\n3,1,1,2,3,4,5\n4,0,0.0,0,0,0,0\n");
     let (frames, _) = read_all(&text, plain());
-    assert_eq!(seqs(&frames), vec![(0, 1), (1, 0), (2, 1), (3, 0)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1), (1, 0), (2, 1), (3, 0)]);
 }
 
 #[test]
@@ -69,7 +62,7 @@ fn columns_are_renamed_by_config_matched_case_insensitively_and_timestamps_used(
     options.columns.power = "SNR".into();
     options.columns.timestamp = "timestamp_ms".into();
     let (frames, r) = read_all(text, options);
-    assert_eq!(seqs(&frames), vec![(0, 2), (1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 2), (1, 1)]);
     assert_eq!(frames[0].header.stamp_ns, 1_000_000_000);
     assert_eq!(frames[1].header.stamp_ns, 1_100_500_000);
     assert_eq!(frames[0].points[0].v, 4.0);
@@ -101,7 +94,7 @@ fn assert_row_skipped(bad_row: &str, reason: &str, expected_text: &str) {
         "Frame #,# Obj,X,Y,Z,Doppler,Intensity,ts\n1,2,1,1,1,1,1,0\n{bad_row}\n1,2,2,2,2,2,2,0\n2,1,3,3,3,3,3,100\n"
     );
     let (frames, r) = read_all(&text, options);
-    assert_eq!(seqs(&frames), vec![(0, 2), (1, 1)], "for {bad_row}");
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 2), (1, 1)], "for {bad_row}");
     assert_eq!(r.skipped_rows.get(reason), 1, "{:?}", r.warnings.shown());
     let w = r.warnings.shown();
     assert_eq!(w.len(), 1, "{w:?}");
@@ -136,7 +129,7 @@ fn invalid_utf8_is_a_bad_row() {
     while let Some(f) = r.next_frame().unwrap() {
         frames.push(f);
     }
-    assert_eq!(seqs(&frames), vec![(0, 1), (1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1), (1, 1)]);
     assert_eq!(r.warnings.shown(), ["cap.csv:3: column `X` is not valid UTF-8; row skipped"]);
 }
 
@@ -144,7 +137,7 @@ fn invalid_utf8_is_a_bad_row() {
 fn a_truncated_last_row_is_skipped_and_the_frame_so_far_still_emitted() {
     let text = format!("{HEADER}1,1,1,1,1,1,1\n2,2,1,1,1,1,1\n2,2,1.5,2.");
     let (frames, r) = read_all(&text, plain());
-    assert_eq!(seqs(&frames), vec![(0, 1), (1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1), (1, 1)]);
     assert_eq!(r.warnings.shown(), ["cap.csv:4: row has 4 fields, the header has 7; row skipped"]);
     assert_eq!(
         r.summary(),
@@ -160,7 +153,7 @@ fn a_frame_over_max_points_is_skipped_with_its_line_range() {
     }
     text.push_str("2,1,1,1,1,1,1\n");
     let (frames, r) = read_all(&text, TiCsvOptions { max_points: 3, ..plain() });
-    assert_eq!(seqs(&frames), vec![(1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(1, 1)]);
     assert_eq!(r.warnings.shown(), ["cap.csv:2-6: frame 1 has 5 points, more than max_points = 3; frame skipped"]);
     assert!(r.summary().contains(", 1 frames skipped (more than max_points);"), "{}", r.summary());
 }
@@ -171,7 +164,7 @@ fn semicolons_bom_crlf_quotes_trailing_delimiters_and_blank_lines_are_accepted()
     let options = TiCsvOptions { delimiter: b';', ..plain() };
     let (frames, r) = read_all(text, options);
     // "1,5" (decimal comma) is not a number here: that row is reported, not misread.
-    assert_eq!(seqs(&frames), vec![(0, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1)]);
     assert_eq!(frames[0].points[0].x, 2.0);
     assert_eq!(r.warnings.shown(), ["cap.csv:2: column `X`: `1,5` is not a number; row skipped"]);
 }
@@ -180,7 +173,7 @@ fn semicolons_bom_crlf_quotes_trailing_delimiters_and_blank_lines_are_accepted()
 fn a_huge_line_is_cut_reported_and_the_rest_read() {
     let text = format!("{HEADER}1,1,1,1,1,1,1\n1,1,{}\n2,1,1,1,1,1,1\n", "9".repeat(MAX_LINE_BYTES * 3));
     let (frames, r) = read_all(&text, plain());
-    assert_eq!(seqs(&frames), vec![(0, 1), (1, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1), (1, 1)]);
     assert_eq!(r.warnings.shown(), [format!("cap.csv:3: line is longer than {MAX_LINE_BYTES} bytes; row skipped")]);
 }
 
@@ -188,7 +181,7 @@ fn a_huge_line_is_cut_reported_and_the_rest_read() {
 fn an_unbalanced_quote_does_not_swallow_the_file() {
     let text = format!("{HEADER}1,1,\"1,1,1,1,1\n2,1,1,\"a,1,1,1\n2,1,1,1,1,1,1\n3,1,1,1,1,1,1\n");
     let (frames, r) = read_all(&text, plain());
-    assert_eq!(seqs(&frames), vec![(0, 1), (1, 1), (2, 1)]);
+    assert_eq!(seqs_and_sizes(&frames), vec![(0, 1), (1, 1), (2, 1)]);
     assert_eq!(r.warnings.shown(), ["cap.csv:3: column `Y`: `a` is not a number; row skipped"]);
 }
 

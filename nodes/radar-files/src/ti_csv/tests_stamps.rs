@@ -3,6 +3,7 @@
 use super::tests::plain;
 use super::*;
 use crate::config::{ColumnRef, TimestampColumns};
+use crate::test_frames::read_to_end;
 use runtime_sdk::sensor::PowerUnits;
 use std::io::Cursor;
 
@@ -11,11 +12,7 @@ const MS: u64 = 1_000_000;
 /// The reader owns its input, so that tests can pass a text made on the spot.
 fn read_all(text: &str, options: TiCsvOptions) -> (Vec<PointCloud>, TiCsvReader<Cursor<Vec<u8>>>) {
     let mut r = TiCsvReader::new(Cursor::new(text.as_bytes().to_vec()), "cap.csv", options).unwrap();
-    let mut frames = Vec::new();
-    while let Some(cloud) = r.next_frame().unwrap() {
-        frames.push(cloud);
-    }
-    (frames, r)
+    (read_to_end(|| r.next_frame()), r)
 }
 
 fn stamps(frames: &[PointCloud]) -> Vec<u64> {

@@ -124,11 +124,16 @@ fn clutter_and_multipath_multipliers_change_the_noise_points() {
         ..Default::default()
     });
     let today = Counts::of(&sim(name, 2));
-    eprintln!(
-        "{name}: −1 points per frame: clutter ×0.2 {:.1}, ×1 {:.1}, ×4 {:.1}",
-        few.per_frame(few.noise),
-        today.per_frame(today.noise),
-        many.per_frame(many.noise)
+    // The per-frame `count` at ×0.2, ×1 (today) and ×4, with `digits` decimals.
+    let print = |what: &str, count: fn(&Counts) -> usize, digits: usize, runs: [&Counts; 3]| {
+        let [low, one, high] = runs.map(|c| c.per_frame(count(c)));
+        eprintln!("{name}: {what} ×0.2 {low:.digits$}, ×1 {one:.digits$}, ×4 {high:.digits$}");
+    };
+    print(
+        "−1 points per frame: clutter",
+        |c| c.noise,
+        1,
+        [&few, &today, &many],
     );
     assert!(
         many.noise > 8 * few.noise && today.noise > 2 * few.noise && many.noise > 2 * today.noise,
@@ -138,11 +143,11 @@ fn clutter_and_multipath_multipliers_change_the_noise_points() {
         multipath: fixed(m),
         ..Default::default()
     });
-    eprintln!(
-        "{name}: ghosts per frame: multipath ×0.2 {:.2}, ×1 {:.2}, ×4 {:.2}",
-        weak.per_frame(weak.ghosts),
-        today.per_frame(today.ghosts),
-        strong.per_frame(strong.ghosts)
+    print(
+        "ghosts per frame: multipath",
+        |c| c.ghosts,
+        2,
+        [&weak, &today, &strong],
     );
     assert!(
         strong.ghosts > 8 * weak.ghosts.max(1) && strong.ghosts > 2 * today.ghosts,
