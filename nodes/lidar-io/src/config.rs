@@ -217,11 +217,7 @@ pub fn frames_docs(extension: &'static str) -> Vec<(&'static str, &'static str)>
 }
 
 fn require_path(path: &Path) -> Result<(), String> {
-    if path.as_os_str().is_empty() {
-        Err("config.path: missing; set the file or folder to read".into())
-    } else {
-        Ok(())
-    }
+    runtime_sdk::checks::path_set(path, "set the file or folder to read")
 }
 
 impl VelodyneConfig {

@@ -82,9 +82,7 @@ impl RadarFileConfig {
     }
 
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(crate::config::missing_path("read, e.g. `path: captures/walk.csv`"));
-        }
+        crate::config::require_path(&self.path, "read, e.g. `path: captures/walk.csv`")?;
         match self.format()? {
             Some(Format::TiCsv) => reader_config::<TiCsvConfig>(self, "ti-csv")?.check(),
             Some(Format::Rostopic) => reader_config::<RostopicSourceConfig>(self, "rostopic")?.check(),

@@ -174,9 +174,8 @@ pub const DEFAULT_PERIOD_MS: f64 = 100.0;
 
 impl TiTlvFileConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(err("config.path: missing; set the capture to read, e.g. `path: captures/walk.dat`".into()));
-        }
+        runtime_sdk::checks::path_set(&self.path, "set the capture to read, e.g. `path: captures/walk.dat`")
+            .map_err(err)?;
         if !self.period_ms.is_finite() || self.period_ms < 0.0 {
             return Err(err(format!(
                 "config.period_ms: must be 0 (from the cfg) or milliseconds, got {}",

@@ -9,7 +9,7 @@ use runtime_sdk::NodeError;
 use runtime_sdk::sensor::{Axes, SensorConfig};
 use serde::de::{Deserializer, Error as _};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// A `sensor:` block laid over a source's own defaults. Plain `#[serde(default)]` would
 /// fill the keys left out from `SensorConfig::default()` instead, so that setting only
@@ -25,8 +25,9 @@ pub(crate) fn sensor_over<'de, D: Deserializer<'de>>(base: SensorConfig, d: D) -
     serde_json::from_value(merged).map_err(D::Error::custom)
 }
 
-pub(crate) fn missing_path(example: &str) -> NodeError {
-    NodeError::new(format!("config.path: missing; set the file to {example}"))
+/// `config.path` is set; `example` ends the hint "set the file to …".
+pub(crate) fn require_path(path: &Path, example: &str) -> Result<(), NodeError> {
+    runtime_sdk::checks::path_set(path, &format!("set the file to {example}")).map_err(NodeError::new)
 }
 
 pub(crate) fn check_period(period_ms: f64) -> Result<(), NodeError> {
@@ -78,9 +79,7 @@ impl Default for RecordingSinkConfig {
 
 impl RecordingSinkConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(missing_path("write, e.g. `path: recordings/walk.jsonl`"));
-        }
+        require_path(&self.path, "write, e.g. `path: recordings/walk.jsonl`")?;
         if self.max_pending == 0 {
             return Err(NodeError::new("config.max_pending: must be at least 1 frame"));
         }
@@ -128,9 +127,7 @@ impl Default for JsonlSourceConfig {
 
 impl JsonlSourceConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(missing_path("read, e.g. `path: recordings/walk.jsonl`"));
-        }
+        require_path(&self.path, "read, e.g. `path: recordings/walk.jsonl`")?;
         check_max_points(self.max_points)?;
         check_period(self.period_ms)?;
         self.sensor.check("config.sensor")
@@ -227,9 +224,7 @@ impl Default for RostopicSourceConfig {
 
 impl RostopicSourceConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(missing_path("read, e.g. `path: radhar/train_walk_1.txt`"));
-        }
+        require_path(&self.path, "read, e.g. `path: radhar/train_walk_1.txt`")?;
         for (key, name) in self.fields.all() {
             if name.trim().is_empty() {
                 return Err(NodeError::new(format!(
@@ -415,9 +410,7 @@ impl Default for KinectTruthConfig {
 
 impl KinectTruthConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(missing_path("read, e.g. `path: mars/subject3_kinect_data_test.csv`"));
-        }
+        require_path(&self.path, "read, e.g. `path: mars/subject3_kinect_data_test.csv`")?;
         if self.radar.path.as_os_str().is_empty() {
             return Err(NodeError::new(
                 "config.radar.path: missing; set the radar recording whose frames the rows belong to, e.g. `radar: { path: mars/subject3_radar_data_test.csv }`",

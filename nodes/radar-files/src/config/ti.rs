@@ -1,7 +1,7 @@
 //! `ti-csv-source`'s config: which columns hold our fields (by header name or 0-based
 //! index, since some exports leave header names blank) and where the time comes from.
 
-use super::{check_max_points, check_period, missing_path, sensor_over};
+use super::{check_max_points, check_period, require_path, sensor_over};
 use runtime_sdk::NodeError;
 use runtime_sdk::sensor::{PowerUnits, SensorConfig};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
@@ -283,9 +283,7 @@ impl Default for TiCsvConfig {
 
 impl TiCsvConfig {
     pub fn check(&self) -> Result<(), NodeError> {
-        if self.path.as_os_str().is_empty() {
-            return Err(missing_path("read, e.g. `path: captures/iwr6843.csv`"));
-        }
+        require_path(&self.path, "read, e.g. `path: captures/iwr6843.csv`")?;
         self.delimiter_byte()?;
         let mut named: Vec<(String, &ColumnRef)> =
             self.columns.fields().iter().map(|(key, c)| (format!("columns.{key}"), *c)).collect();
