@@ -116,42 +116,38 @@ fn power_scale_and_offset_move_the_power_and_height_error_shifts_z_and_nothing_e
 fn clutter_and_multipath_multipliers_change_the_noise_points() {
     let name = "front-p3-straight-x-fast";
     let with = |r: RandomizeConfig| Counts::of(&simulate(name, 2, r));
-    let (few, many) = (
-        with(RandomizeConfig {
-            clutter: fixed(0.2),
-            ..Default::default()
-        }),
-        with(RandomizeConfig {
-            clutter: fixed(4.0),
-            ..Default::default()
-        }),
-    );
+    // The counts at a multiplier of ×0.2 and of ×4.
+    let low_and_high =
+        |multiplier: fn(f32) -> RandomizeConfig| (with(multiplier(0.2)), with(multiplier(4.0)));
+    let (few, many) = low_and_high(|m| RandomizeConfig {
+        clutter: fixed(m),
+        ..Default::default()
+    });
     let today = Counts::of(&sim(name, 2));
-    eprintln!(
-        "{name}: −1 points per frame: clutter ×0.2 {:.1}, ×1 {:.1}, ×4 {:.1}",
-        few.per_frame(few.noise),
-        today.per_frame(today.noise),
-        many.per_frame(many.noise)
+    // The per-frame `count` at ×0.2, ×1 (today) and ×4, with `digits` decimals.
+    let print = |what: &str, count: fn(&Counts) -> usize, digits: usize, runs: [&Counts; 3]| {
+        let [low, one, high] = runs.map(|c| c.per_frame(count(c)));
+        eprintln!("{name}: {what} ×0.2 {low:.digits$}, ×1 {one:.digits$}, ×4 {high:.digits$}");
+    };
+    print(
+        "−1 points per frame: clutter",
+        |c| c.noise,
+        1,
+        [&few, &today, &many],
     );
     assert!(
         many.noise > 8 * few.noise && today.noise > 2 * few.noise && many.noise > 2 * today.noise,
         "{few:?} {today:?} {many:?}"
     );
-    let (weak, strong) = (
-        with(RandomizeConfig {
-            multipath: fixed(0.2),
-            ..Default::default()
-        }),
-        with(RandomizeConfig {
-            multipath: fixed(4.0),
-            ..Default::default()
-        }),
-    );
-    eprintln!(
-        "{name}: ghosts per frame: multipath ×0.2 {:.2}, ×1 {:.2}, ×4 {:.2}",
-        weak.per_frame(weak.ghosts),
-        today.per_frame(today.ghosts),
-        strong.per_frame(strong.ghosts)
+    let (weak, strong) = low_and_high(|m| RandomizeConfig {
+        multipath: fixed(m),
+        ..Default::default()
+    });
+    print(
+        "ghosts per frame: multipath",
+        |c| c.ghosts,
+        2,
+        [&weak, &today, &strong],
     );
     assert!(
         strong.ghosts > 8 * weak.ghosts.max(1) && strong.ghosts > 2 * today.ghosts,
