@@ -20,17 +20,11 @@ pub fn root() -> PathBuf {
 /// `RUNTIME_REQUIRE_SHARED_DATA` is set (CI sets it when `../shared/data` exists, so a
 /// wrong path cannot pass as a skip).
 pub fn shared_data(rel: &str) -> Option<PathBuf> {
-    let path = root().join("../shared/data").join(rel);
-    if path.exists() {
-        return Some(path);
-    }
-    assert!(
-        std::env::var_os("RUNTIME_REQUIRE_SHARED_DATA").is_none(),
-        "RUNTIME_REQUIRE_SHARED_DATA is set but {} is missing",
-        path.display()
-    );
-    eprintln!("skipped: {} is missing", path.display());
-    None
+    runtime_sdk::testing::shared_data::present_or_skip(
+        root().join("../shared/data").join(rel),
+        Path::exists,
+        "is missing",
+    )
 }
 
 /// The folder of this test build's binaries (`target/release` or `target/debug`).
