@@ -58,24 +58,25 @@ fn ratio(num: u64, den: u64) -> f64 {
     }
 }
 
+runtime_sdk::add_up!(Counts {
+    frames,
+    exact_frames,
+    truth,
+    detections,
+    tp,
+    fp,
+    fn_,
+    confusions,
+    non_finite,
+    sum_error_m,
+    dont_care,
+    sparse_truth,
+    unlabelled_frames,
+    outside_truth,
+    outside_detections,
+});
+
 impl Counts {
-    pub fn add(&mut self, o: &Counts) {
-        self.frames += o.frames;
-        self.exact_frames += o.exact_frames;
-        self.truth += o.truth;
-        self.detections += o.detections;
-        self.tp += o.tp;
-        self.fp += o.fp;
-        self.fn_ += o.fn_;
-        self.confusions += o.confusions;
-        self.non_finite += o.non_finite;
-        self.sum_error_m += o.sum_error_m;
-        self.dont_care += o.dont_care;
-        self.sparse_truth += o.sparse_truth;
-        self.unlabelled_frames += o.unlabelled_frames;
-        self.outside_truth += o.outside_truth;
-        self.outside_detections += o.outside_detections;
-    }
     /// Share of frames scored exact; 0 without frames.
     pub fn exact_ratio(&self) -> f64 {
         ratio(self.exact_frames, self.frames)

@@ -36,26 +36,28 @@ pub struct ClearMotCounts {
     pub mostly_lost: u64,
 }
 
-fn ratio(num: f64, den: u64) -> f64 {
+/// `num / den`; 0 when `den` is 0 (undefined).
+pub(crate) fn ratio(num: f64, den: u64) -> f64 {
     if den == 0 { 0.0 } else { num / den as f64 }
 }
 
+runtime_sdk::add_up!(ClearMotCounts {
+    truth_objects,
+    hypotheses,
+    matches,
+    misses,
+    false_positives,
+    id_switches,
+    fragmentations,
+    sum_distance,
+    sum_distance_sq,
+    trajectories,
+    mostly_tracked,
+    partially_tracked,
+    mostly_lost,
+});
+
 impl ClearMotCounts {
-    pub fn add(&mut self, o: &ClearMotCounts) {
-        self.truth_objects += o.truth_objects;
-        self.hypotheses += o.hypotheses;
-        self.matches += o.matches;
-        self.misses += o.misses;
-        self.false_positives += o.false_positives;
-        self.id_switches += o.id_switches;
-        self.fragmentations += o.fragmentations;
-        self.sum_distance += o.sum_distance;
-        self.sum_distance_sq += o.sum_distance_sq;
-        self.trajectories += o.trajectories;
-        self.mostly_tracked += o.mostly_tracked;
-        self.partially_tracked += o.partially_tracked;
-        self.mostly_lost += o.mostly_lost;
-    }
     /// 1 − (FN + FP + IDSW) / GT; 0 when there is no truth object at all (undefined).
     pub fn mota(&self) -> f64 {
         if self.truth_objects == 0 {

@@ -54,15 +54,13 @@ pub struct Totals {
     pub gospa: GospaSums,
 }
 
-impl Totals {
-    pub fn add(&mut self, o: &Totals) {
-        self.sequences += o.sequences;
-        self.frames += o.frames;
-        self.clear.add(&o.clear);
-        self.ids.add(&o.ids);
-        self.gospa.add(&o.gospa);
-    }
-}
+runtime_sdk::add_up!(Totals {
+    sequences,
+    frames,
+    clear,
+    ids,
+    gospa,
+});
 
 /// One contiguous run of frames of one scenario. Track and truth ids are only compared
 /// within it: a scenario's object 1 is not the next scenario's object 1.

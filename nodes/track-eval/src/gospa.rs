@@ -62,18 +62,22 @@ pub struct GospaSums {
     pub false_: f64,
 }
 
+runtime_sdk::add_up!(GospaSums {
+    total,
+    localisation,
+    missed,
+    false_,
+});
+
 impl GospaSums {
+    /// Adds one frame's GOSPA.
     pub fn push(&mut self, g: &Gospa) {
-        self.total += g.total;
-        self.localisation += g.localisation;
-        self.missed += g.missed;
-        self.false_ += g.false_;
-    }
-    pub fn add(&mut self, o: &GospaSums) {
-        self.total += o.total;
-        self.localisation += o.localisation;
-        self.missed += o.missed;
-        self.false_ += o.false_;
+        self.add(&GospaSums {
+            total: g.total,
+            localisation: g.localisation,
+            missed: g.missed,
+            false_: g.false_,
+        });
     }
 }
 

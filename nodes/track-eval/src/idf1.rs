@@ -3,6 +3,7 @@
 //! the bipartite matching that maximises the frames they agree on.
 
 use crate::assign;
+use crate::clear_mot::ratio;
 use crate::frame::{Distances, Frame};
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -18,38 +19,23 @@ pub struct IdCounts {
     pub idfn: u64,
 }
 
+runtime_sdk::add_up!(IdCounts { idtp, idfp, idfn });
+
 impl IdCounts {
-    pub fn add(&mut self, o: &IdCounts) {
-        self.idtp += o.idtp;
-        self.idfp += o.idfp;
-        self.idfn += o.idfn;
-    }
     /// 2·IDTP / (2·IDTP + IDFP + IDFN); 0 when undefined (no truth and no track at all).
     pub fn idf1(&self) -> f64 {
-        let den = 2 * self.idtp + self.idfp + self.idfn;
-        if den == 0 {
-            0.0
-        } else {
-            2.0 * self.idtp as f64 / den as f64
-        }
+        ratio(
+            2.0 * self.idtp as f64,
+            2 * self.idtp + self.idfp + self.idfn,
+        )
     }
     /// IDTP / (IDTP + IDFP): the share of track detections that carry the right identity.
     pub fn idp(&self) -> f64 {
-        let den = self.idtp + self.idfp;
-        if den == 0 {
-            0.0
-        } else {
-            self.idtp as f64 / den as f64
-        }
+        ratio(self.idtp as f64, self.idtp + self.idfp)
     }
     /// IDTP / (IDTP + IDFN): the share of truth detections found under the right identity.
     pub fn idr(&self) -> f64 {
-        let den = self.idtp + self.idfn;
-        if den == 0 {
-            0.0
-        } else {
-            self.idtp as f64 / den as f64
-        }
+        ratio(self.idtp as f64, self.idtp + self.idfn)
     }
 }
 

@@ -33,6 +33,7 @@
 //! `Node` into that table is in [`export`]. Authors normally touch neither.
 
 pub mod abi;
+pub mod add_up;
 pub mod checks;
 pub mod clusterer;
 pub mod dataset;
