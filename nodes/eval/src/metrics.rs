@@ -113,6 +113,12 @@ pub fn detectable_correct(
     frame_correct(&c, &t, min_recall, min_purity).2
 }
 
+/// Each id of `labels` (noise, `< 0`, left out) → its index among them in ascending order.
+fn dense_ids(labels: &[i32]) -> BTreeMap<i32, usize> {
+    let ids: BTreeSet<i32> = labels.iter().copied().filter(|&l| l >= 0).collect();
+    ids.into_iter().enumerate().map(|(i, id)| (id, i)).collect()
+}
+
 /// `(n_clusters, n_objects, correct)`: see the crate README for the definition.
 pub fn frame_correct(
     clusters: &[i32],
@@ -120,37 +126,14 @@ pub fn frame_correct(
     min_recall: f64,
     min_purity: f64,
 ) -> (usize, usize, bool) {
-    let cluster_ids: Vec<i32> = clusters
-        .iter()
-        .copied()
-        .filter(|&c| c >= 0)
-        .collect::<BTreeSet<_>>()
-        .into_iter()
-        .collect();
-    let object_ids: Vec<i32> = truth
-        .iter()
-        .copied()
-        .filter(|&t| t >= 0)
-        .collect::<BTreeSet<_>>()
-        .into_iter()
-        .collect();
-    let (nc, no) = (cluster_ids.len(), object_ids.len());
+    let (ci, oi) = (dense_ids(clusters), dense_ids(truth));
+    let (nc, no) = (ci.len(), oi.len());
     if nc != no {
         return (nc, no, false);
     }
     if no == 0 {
         return (0, 0, true);
     }
-    let ci: BTreeMap<i32, usize> = cluster_ids
-        .iter()
-        .enumerate()
-        .map(|(i, &c)| (c, i))
-        .collect();
-    let oi: BTreeMap<i32, usize> = object_ids
-        .iter()
-        .enumerate()
-        .map(|(i, &o)| (o, i))
-        .collect();
     let mut overlap = vec![vec![0usize; nc]; no];
     let mut cluster_size = vec![0usize; nc];
     let mut object_size = vec![0usize; no];

@@ -236,14 +236,10 @@ impl ClearMot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames};
+    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames, score_2d};
 
-    fn run(gate: f64, frames: &[crate::frame::Frame]) -> ClearMotCounts {
-        let mut m = ClearMot::new(gate);
-        for f in frames {
-            m.frame(f, &f.distances(2));
-        }
-        m.counts()
+    fn run(gate: f64, frames: &[Frame]) -> ClearMotCounts {
+        score_2d(ClearMot::new(gate), frames, ClearMot::frame).counts()
     }
 
     #[test]

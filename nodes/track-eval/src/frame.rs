@@ -109,6 +109,20 @@ pub(crate) fn frame_xy(truth: &[(u32, f64, f64)], hyps: &[(u32, f64, f64)]) -> F
     }
 }
 
+/// Test helper: feeds `frames` to the per-sequence scorer `s` with 2-D distances, through
+/// its `frame` method; returns it for its counts.
+#[cfg(test)]
+pub(crate) fn score_2d<S, R>(
+    mut s: S,
+    frames: &[Frame],
+    frame: impl Fn(&mut S, &Frame, &Distances) -> R,
+) -> S {
+    for f in frames {
+        frame(&mut s, f, &f.distances(2));
+    }
+    s
+}
+
 /// One object (id 1) walking along x, one track (id 9) exactly on it, 5 frames.
 #[cfg(test)]
 pub(crate) fn perfect_track_frames() -> Vec<Frame> {

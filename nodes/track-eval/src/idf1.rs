@@ -109,14 +109,10 @@ impl IdAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames};
+    use crate::frame::{frame_xy, one_id_switch_frames, perfect_track_frames, score_2d};
 
     fn run(gate: f64, frames: &[Frame]) -> IdCounts {
-        let mut acc = IdAccumulator::new(gate);
-        for f in frames {
-            acc.frame(f, &f.distances(2));
-        }
-        acc.counts()
+        score_2d(IdAccumulator::new(gate), frames, IdAccumulator::frame).counts()
     }
 
     #[test]

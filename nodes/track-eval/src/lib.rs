@@ -264,7 +264,7 @@ mod tests {
         assert!(c.check().is_ok());
         let err = runtime_sdk::testing::parse_error::<TrackEvalConfig>(r#"{"gat": 0.5}"#);
         assert!(err.contains("unknown field `gat`"), "{err}");
-        for (bad, key) in [
+        let bad = [
             (r#"{"gate": 0}"#, "config.gate"),
             (r#"{"gate": -0.5}"#, "config.gate"),
             (r#"{"gospa_c": 0}"#, "config.gospa_c"),
@@ -272,12 +272,12 @@ mod tests {
             (r#"{"dims": 1}"#, "config.dims"),
             (r#"{"max_pending": 0}"#, "config.max_pending"),
             (r#"{"rows": "per-frame"}"#, "config.rows"),
-        ] {
-            let c: TrackEvalConfig = serde_json::from_str(bad).unwrap();
-            let err = c.check().unwrap_err().to_string();
-            assert!(err.starts_with(key), "{bad}: {err}");
-            assert!(TrackEval::new(c).is_err());
-        }
+        ];
+        runtime_sdk::testing::assert_errors_start_with(&bad, |json| {
+            let c: TrackEvalConfig = serde_json::from_str(json).unwrap();
+            assert!(TrackEval::new(c.clone()).is_err(), "{json}");
+            c.check()
+        });
         let nan = TrackEvalConfig {
             gate: f64::NAN,
             ..Default::default()

@@ -18,18 +18,18 @@ fn config_defaults_and_errors_name_the_key() {
     assert!(err.contains("unknown field `gat`"), "{err}");
     let err = runtime_sdk::testing::parse_error::<DetectionEvalConfig>(r#"{"class": "Person"}"#);
     assert!(err.contains("unknown variant `Person`"), "{err}");
-    for (bad, key) in [
+    let bad = [
         (r#"{"gate": 0}"#, "config.gate"),
         (r#"{"gate": -1}"#, "config.gate"),
         (r#"{"class": "Unknown"}"#, "config.class"),
         (r#"{"class": "Noise"}"#, "config.class"),
         (r#"{"max_pending": 0}"#, "config.max_pending"),
-    ] {
-        let c: DetectionEvalConfig = serde_json::from_str(bad).unwrap();
-        let err = c.validate().unwrap_err().to_string();
-        assert!(err.starts_with(key), "{bad}: {err}");
-        assert!(DetectionEval::new(c).is_err());
-    }
+    ];
+    runtime_sdk::testing::assert_errors_start_with(&bad, |json| {
+        let c: DetectionEvalConfig = serde_json::from_str(json).unwrap();
+        assert!(DetectionEval::new(c.clone()).is_err(), "{json}");
+        c.validate()
+    });
     let nan = DetectionEvalConfig {
         gate: f64::NAN,
         ..Default::default()

@@ -8,34 +8,48 @@ fn evaluator_joins_by_seq_and_sums_per_scenario() {
     let mut e = Evaluator::new(Settings::default());
     // seq 0 (walk): perfect. seq 1 (walk): truth first, then a miss. seq 2 (crowd): one
     // TP at 0.3 m and one FP. seq 9: detections without truth (unmatched at end).
-    assert!(
-        e.push_truth(truth(0, "walk", vec![obj(1, Human, 1.0, 1.0)]))
-            .is_none()
-    );
-    assert!(
-        e.push_detections(detections(0, vec![det(Human, 1.0, 1.0)]))
-            .is_some()
-    );
-    assert!(
-        e.push_truth(truth(1, "walk", vec![obj(1, Human, 1.0, 1.0)]))
-            .is_none()
-    );
-    assert!(
-        e.push_detections(detections(
-            2,
-            vec![det(Human, 0.3, 0.0), det(Human, 4.0, 0.0)]
-        ))
-        .is_none()
-    );
-    assert!(e.push_detections(detections(1, vec![])).is_some());
-    assert!(
-        e.push_truth(truth(2, "crowd", vec![obj(1, Human, 0.0, 0.0)]))
-            .is_some()
-    );
-    assert!(
-        e.push_detections(detections(9, vec![det(Human, 0.0, 0.0)]))
-            .is_none()
-    );
+    enum Push {
+        Truth(GroundTruth),
+        Detections(Detections),
+    }
+    // Each message in arrival order, and whether it completes (and scores) a frame.
+    let pushes = [
+        (
+            Push::Truth(truth(0, "walk", vec![obj(1, Human, 1.0, 1.0)])),
+            false,
+        ),
+        (
+            Push::Detections(detections(0, vec![det(Human, 1.0, 1.0)])),
+            true,
+        ),
+        (
+            Push::Truth(truth(1, "walk", vec![obj(1, Human, 1.0, 1.0)])),
+            false,
+        ),
+        (
+            Push::Detections(detections(
+                2,
+                vec![det(Human, 0.3, 0.0), det(Human, 4.0, 0.0)],
+            )),
+            false,
+        ),
+        (Push::Detections(detections(1, vec![])), true),
+        (
+            Push::Truth(truth(2, "crowd", vec![obj(1, Human, 0.0, 0.0)])),
+            true,
+        ),
+        (
+            Push::Detections(detections(9, vec![det(Human, 0.0, 0.0)])),
+            false,
+        ),
+    ];
+    for (i, (push, completes)) in pushes.into_iter().enumerate() {
+        let scored = match push {
+            Push::Truth(t) => e.push_truth(t).is_some(),
+            Push::Detections(d) => e.push_detections(d).is_some(),
+        };
+        assert_eq!(scored, completes, "push {i}");
+    }
     let r = e.report("x");
     let names: Vec<&str> = r.rows.iter().map(|r| r.scenario.as_str()).collect();
     assert_eq!(names, ["crowd", "walk", "all"]);

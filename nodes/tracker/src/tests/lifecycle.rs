@@ -243,13 +243,13 @@ fn a_track_leaving_the_area_is_deleted_before_k_misses() {
     // Walking +x at 1 m/s from x = 1.5: it crosses xmax = 3 after 1.5 s (frame 30); the
     // detections beyond are dropped, the track coasts out and is deleted as soon as its
     // prediction is outside, long before 5 misses.
-    let mut t = tracker(TrackerConfig::default());
-    let out = run(
-        &mut t,
-        (0..40)
-            .map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)])
-            .collect(),
-    );
+    let walk = |config: TrackerConfig| {
+        let mut t = tracker(config);
+        let frames = (0..40).map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)]);
+        let out = run(&mut t, frames.collect());
+        (t, out)
+    };
+    let (t, out) = walk(TrackerConfig::default());
     assert_eq!(ids(&out[29]), [1]);
     let last_seen = out.iter().rposition(|f| !f.is_empty()).unwrap();
     assert!(
@@ -259,16 +259,10 @@ fn a_track_leaving_the_area_is_deleted_before_k_misses() {
     assert!(out[last_seen + 1..].iter().all(|f| f.is_empty()));
     assert!(t.live_tracks().is_empty());
     // The area is configurable: with xmax = 10 the track is still there (coasting).
-    let mut t = tracker(TrackerConfig {
+    let (_, out) = walk(TrackerConfig {
         area: [-3.0, 10.0, 0.0, 7.5],
         ..Default::default()
     });
-    let out = run(
-        &mut t,
-        (0..40)
-            .map(|i| vec![human(1.5 + 0.05 * i as f32, 4.0)])
-            .collect(),
-    );
     assert_eq!(ids(&out[39]), [1]);
     assert_eq!(out[39][0].state, Confirmed);
 }

@@ -70,6 +70,10 @@ impl Rng {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
+    /// Uniform in ±`width`/2: a detection's jitter.
+    pub fn jitter(&mut self, width: f32) -> f32 {
+        (self.uniform() as f32 - 0.5) * width
+    }
     pub fn range(&mut self, lo: f64, hi: f64) -> f32 {
         (lo + (hi - lo) * self.uniform()) as f32
     }

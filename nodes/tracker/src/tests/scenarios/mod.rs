@@ -118,17 +118,18 @@ fn a_burst_of_false_detections_confirms_nothing() {
 
 #[test]
 fn tracks_report_position_velocity_and_std() {
-    let mut t = tracker(TrackerConfig {
-        emit: Emit::All,
-        ..Default::default()
-    });
-    let out = run(
-        &mut t,
-        (0..60)
-            .map(|i| vec![det(-1.0 + 0.05 * i as f32, 4.0, 1.2, Class::Human, 0.9)])
-            .collect(),
+    // 60 frames of one detection, `at(frame index)`: the track of the last frame.
+    let last_track = |config: TrackerConfig, at: fn(f32) -> Detection| {
+        let frames = (0..60).map(|i| vec![at(i as f32)]).collect();
+        run(&mut tracker(config), frames).pop().unwrap().remove(0)
+    };
+    let tr = last_track(
+        TrackerConfig {
+            emit: Emit::All,
+            ..Default::default()
+        },
+        |i| det(-1.0 + 0.05 * i, 4.0, 1.2, Class::Human, 0.9),
     );
-    let tr = &out[59][0];
     assert!((tr.position[0] - 1.95).abs() < 0.02, "{tr:?}");
     assert!(
         (tr.velocity[0] - 1.0).abs() < 0.1 && tr.velocity[1].abs() < 0.05 && tr.velocity[2] == 0.0,
@@ -143,17 +144,13 @@ fn tracks_report_position_velocity_and_std() {
     assert!((tr.position_std[2] - 0.1 * (0.3f32 / 1.7).sqrt()).abs() < 1e-6);
     assert_eq!((tr.age, tr.hits, tr.class), (59, 60, Class::Human));
     // cv3d estimates vz.
-    let mut t = tracker(TrackerConfig {
-        model: Model::Cv3d,
-        ..Default::default()
-    });
-    let out = run(
-        &mut t,
-        (0..60)
-            .map(|i| vec![det(0.0, 4.0, 0.5 + 0.02 * i as f32, Class::Drone, 0.9)])
-            .collect(),
+    let tr = last_track(
+        TrackerConfig {
+            model: Model::Cv3d,
+            ..Default::default()
+        },
+        |i| det(0.0, 4.0, 0.5 + 0.02 * i, Class::Drone, 0.9),
     );
-    let tr = &out[59][0];
     assert!(
         (tr.velocity[2] - 0.4).abs() < 0.05 && (tr.position[2] - 1.68).abs() < 0.02,
         "{tr:?}"

@@ -6,15 +6,20 @@ use super::*;
 /// A real radar's person: the body and an arm as two clusters, sometimes three pieces,
 /// jittering by ±0.15 m; the person stands still (MARS subjects barely move).
 fn split_person(i: u64, rng: &mut Rng) -> Vec<Detection> {
-    let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.3;
     let mut dets = vec![
-        human(0.2 + j(rng), 2.0 + j(rng)),
-        human(0.5 + j(rng), 1.9 + j(rng)),
+        human(0.2 + rng.jitter(0.3), 2.0 + rng.jitter(0.3)),
+        human(0.5 + rng.jitter(0.3), 1.9 + rng.jitter(0.3)),
     ];
     if i.is_multiple_of(7) {
-        dets.push(human(0.0 + j(rng), 2.1 + j(rng)));
+        dets.push(human(0.0 + rng.jitter(0.3), 2.1 + rng.jitter(0.3)));
     }
     dets
+}
+
+/// 200 frames of [`split_person`], the jitter drawn from seed 5.
+fn split_person_frames() -> Vec<Vec<Detection>> {
+    let mut rng = Rng::new(5);
+    (0..200).map(|i| split_person(i, &mut rng)).collect()
 }
 
 /// graphs/indoor-real.yaml's tracker: a real radar's cluster centres jump by tens of cm.
@@ -76,10 +81,9 @@ fn standing_evidence_must_last_static_confirm_s_before_a_track_is_confirmed() {
     let mut rng = Rng::new(3);
     let frames: Vec<Vec<Detection>> = (0..120)
         .map(|i| {
-            let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.2;
-            let mut dets = vec![human(0.2 + j(&mut rng), 2.0 + j(&mut rng))];
+            let mut dets = vec![human(0.2 + rng.jitter(0.2), 2.0 + rng.jitter(0.2))];
             if (10..17).contains(&i) {
-                dets.push(human(0.4 + j(&mut rng), 4.8));
+                dets.push(human(0.4 + rng.jitter(0.2), 4.8));
             }
             if i >= 40 {
                 dets.push(human(-2.0 + 0.075 * (i - 40) as f32, 3.5));
@@ -120,9 +124,7 @@ fn standing_evidence_must_last_static_confirm_s_before_a_track_is_confirmed() {
 
 #[test]
 fn a_person_split_into_pieces_keeps_one_track() {
-    let mut rng = Rng::new(5);
-    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
-    let out = run(&mut tracker(real_radar()), frames);
+    let out = run(&mut tracker(real_radar()), split_person_frames());
     let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
     // Both pieces start a track in frame 0 (no updated track yet to call them fragments
     // of); with 4 of 6 to confirm, the merge is done by frame 30 on this seed.
@@ -134,14 +136,12 @@ fn a_person_split_into_pieces_keeps_one_track() {
     let last: Vec<u32> = ids(&out[199]);
     assert_eq!(last.len(), 1, "{:?}", out[199]);
     // Without merging, the pieces keep two tracks alive.
-    let mut rng = Rng::new(5);
-    let frames: Vec<Vec<Detection>> = (0..200).map(|i| split_person(i, &mut rng)).collect();
     let apart = run(
         &mut tracker(TrackerConfig {
             merge_distance: 0.0,
             ..real_radar()
         }),
-        frames,
+        split_person_frames(),
     );
     assert!(
         apart[30..].iter().filter(|f| f.len() == 1).count() < single,
@@ -157,11 +157,10 @@ fn a_person_standing_still_with_dropouts_keeps_its_id() {
     let frames: Vec<Vec<Detection>> = (0..300)
         .map(|i| {
             let gap = i % 10 == 9 || (152..156).contains(&i);
-            let j = |rng: &mut Rng| (rng.uniform() as f32 - 0.5) * 0.1;
             if gap {
                 vec![]
             } else {
-                vec![human(1.0 + j(&mut rng), 3.0 + j(&mut rng))]
+                vec![human(1.0 + rng.jitter(0.1), 3.0 + rng.jitter(0.1))]
             }
         })
         .collect();
