@@ -264,7 +264,7 @@ mod tests {
         assert!(c.check().is_ok());
         let err = runtime_sdk::testing::parse_error::<TrackEvalConfig>(r#"{"gat": 0.5}"#);
         assert!(err.contains("unknown field `gat`"), "{err}");
-        let bad = [
+        runtime_sdk::testing::eval::assert_config_errors::<Evaluator>(&[
             (r#"{"gate": 0}"#, "config.gate"),
             (r#"{"gate": -0.5}"#, "config.gate"),
             (r#"{"gospa_c": 0}"#, "config.gospa_c"),
@@ -272,12 +272,7 @@ mod tests {
             (r#"{"dims": 1}"#, "config.dims"),
             (r#"{"max_pending": 0}"#, "config.max_pending"),
             (r#"{"rows": "per-frame"}"#, "config.rows"),
-        ];
-        runtime_sdk::testing::assert_errors_start_with(&bad, |json| {
-            let c: TrackEvalConfig = serde_json::from_str(json).unwrap();
-            assert!(TrackEval::new(c.clone()).is_err(), "{json}");
-            c.check()
-        });
+        ]);
         let nan = TrackEvalConfig {
             gate: f64::NAN,
             ..Default::default()

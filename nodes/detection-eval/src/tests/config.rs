@@ -18,18 +18,13 @@ fn config_defaults_and_errors_name_the_key() {
     assert!(err.contains("unknown field `gat`"), "{err}");
     let err = runtime_sdk::testing::parse_error::<DetectionEvalConfig>(r#"{"class": "Person"}"#);
     assert!(err.contains("unknown variant `Person`"), "{err}");
-    let bad = [
+    runtime_sdk::testing::eval::assert_config_errors::<Evaluator>(&[
         (r#"{"gate": 0}"#, "config.gate"),
         (r#"{"gate": -1}"#, "config.gate"),
         (r#"{"class": "Unknown"}"#, "config.class"),
         (r#"{"class": "Noise"}"#, "config.class"),
         (r#"{"max_pending": 0}"#, "config.max_pending"),
-    ];
-    runtime_sdk::testing::assert_errors_start_with(&bad, |json| {
-        let c: DetectionEvalConfig = serde_json::from_str(json).unwrap();
-        assert!(DetectionEval::new(c.clone()).is_err(), "{json}");
-        c.validate()
-    });
+    ]);
     let nan = DetectionEvalConfig {
         gate: f64::NAN,
         ..Default::default()

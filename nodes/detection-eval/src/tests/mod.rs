@@ -7,7 +7,6 @@ mod evaluator;
 mod masks;
 mod scoring;
 
-use crate::DetectionEval;
 use crate::config::{CONFIG_DOCS, DetectionEvalConfig};
 use crate::evaluator::{Evaluator, Settings};
 use crate::score::{Scoring, score_frame, score_frame_seen, score_frame_with};

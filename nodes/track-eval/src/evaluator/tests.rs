@@ -9,33 +9,34 @@ fn header(seq: u64) -> Header {
     }
 }
 
+/// `make(id, [x, y, z])` for each `(id, x, y)` of `list`.
+fn placed<T>(list: &[(u32, f32, f32)], z: f32, make: fn(u32, [f32; 3]) -> T) -> Vec<T> {
+    list.iter().map(|&(id, x, y)| make(id, [x, y, z])).collect()
+}
+
+/// Truth objects at z = 1.
 fn truth(seq: u64, scenario: &str, objects: &[(u32, f32, f32)]) -> GroundTruth {
     GroundTruth {
         header: header(seq),
         scenario: scenario.into(),
-        objects: objects
-            .iter()
-            .map(|&(id, x, y)| TruthObject {
-                id,
-                position: [x, y, 1.0],
-                ..Default::default()
-            })
-            .collect(),
+        objects: placed(objects, 1.0, |id, position| TruthObject {
+            id,
+            position,
+            ..Default::default()
+        }),
         point_labels: vec![],
     }
 }
 
+/// Tracks at z = 0.
 fn tracks(seq: u64, list: &[(u32, f32, f32)]) -> Tracks {
     Tracks {
         header: header(seq),
-        tracks: list
-            .iter()
-            .map(|&(id, x, y)| Track {
-                id,
-                position: [x, y, 0.0],
-                ..Default::default()
-            })
-            .collect(),
+        tracks: placed(list, 0.0, |id, position| Track {
+            id,
+            position,
+            ..Default::default()
+        }),
     }
 }
 

@@ -16,10 +16,19 @@ fn split_person(i: u64, rng: &mut Rng) -> Vec<Detection> {
     dets
 }
 
+/// `n` frames, frame `i` holding `at(i, rng)`: the noise drawn from `Rng::new(seed)`.
+fn noisy_frames(
+    seed: u64,
+    n: u64,
+    mut at: impl FnMut(u64, &mut Rng) -> Vec<Detection>,
+) -> Vec<Vec<Detection>> {
+    let mut rng = Rng::new(seed);
+    (0..n).map(|i| at(i, &mut rng)).collect()
+}
+
 /// 200 frames of [`split_person`], the jitter drawn from seed 5.
 fn split_person_frames() -> Vec<Vec<Detection>> {
-    let mut rng = Rng::new(5);
-    (0..200).map(|i| split_person(i, &mut rng)).collect()
+    noisy_frames(5, 200, split_person)
 }
 
 /// graphs/indoor-real.yaml's tracker: a real radar's cluster centres jump by tens of cm.
@@ -78,19 +87,16 @@ fn standing_evidence_must_last_static_confirm_s_before_a_track_is_confirmed() {
     // 20 fps without stamps (dt 0.05 s). A reflector at (0.4, 4.8) classed Human in frames
     // 10–16 (0.35 s, jitter 0.1 m); a person standing at (0.2, 2) from frame 0 (jitter
     // ±0.1 m); a walker crossing at 1.5 m/s from frame 40.
-    let mut rng = Rng::new(3);
-    let frames: Vec<Vec<Detection>> = (0..120)
-        .map(|i| {
-            let mut dets = vec![human(0.2 + rng.jitter(0.2), 2.0 + rng.jitter(0.2))];
-            if (10..17).contains(&i) {
-                dets.push(human(0.4 + rng.jitter(0.2), 4.8));
-            }
-            if i >= 40 {
-                dets.push(human(-2.0 + 0.075 * (i - 40) as f32, 3.5));
-            }
-            dets
-        })
-        .collect();
+    let frames = noisy_frames(3, 120, |i, rng| {
+        let mut dets = vec![human(0.2 + rng.jitter(0.2), 2.0 + rng.jitter(0.2))];
+        if (10..17).contains(&i) {
+            dets.push(human(0.4 + rng.jitter(0.2), 4.8));
+        }
+        if i >= 40 {
+            dets.push(human(-2.0 + 0.075 * (i - 40) as f32, 3.5));
+        }
+        dets
+    });
     let first_frame = |out: &[Vec<Track>], near: [f32; 2]| {
         out.iter().position(|f| {
             f.iter()
@@ -153,17 +159,14 @@ fn a_person_split_into_pieces_keeps_one_track() {
 fn a_person_standing_still_with_dropouts_keeps_its_id() {
     // Standing at (1, 3) with ±5 cm jitter; every 10th frame empty, once 4 empty frames
     // in a row (max_misses is 5).
-    let mut rng = Rng::new(9);
-    let frames: Vec<Vec<Detection>> = (0..300)
-        .map(|i| {
-            let gap = i % 10 == 9 || (152..156).contains(&i);
-            if gap {
-                vec![]
-            } else {
-                vec![human(1.0 + rng.jitter(0.1), 3.0 + rng.jitter(0.1))]
-            }
-        })
-        .collect();
+    let frames = noisy_frames(9, 300, |i, rng| {
+        let gap = i % 10 == 9 || (152..156).contains(&i);
+        if gap {
+            vec![]
+        } else {
+            vec![human(1.0 + rng.jitter(0.1), 3.0 + rng.jitter(0.1))]
+        }
+    });
     let out = run(&mut tracker(TrackerConfig::default()), frames);
     let all_ids: std::collections::BTreeSet<u32> = out.iter().flatten().map(|t| t.id).collect();
     assert_eq!(all_ids.len(), 1, "{all_ids:?}");
@@ -201,16 +204,20 @@ fn distinct_ids(out: &[Vec<Track>]) -> Vec<u32> {
     ids.into_iter().collect()
 }
 
-#[test]
-fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
-    let recover = TrackerConfig {
+/// Recovery within 2 s and 1 m.
+fn recover() -> TrackerConfig {
+    TrackerConfig {
         recover_time: 2.0,
         recover_distance: 1.0,
         ..TrackerConfig::default()
-    };
+    }
+}
+
+#[test]
+fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
     // 20 empty frames = 1 s at 20 Hz, four times max_misses; back 0.4 m away.
     let frames = lost_and_back([1.0, 3.0], 20, [1.3, 3.25]);
-    let out = run(&mut tracker(recover.clone()), frames.clone());
+    let out = run(&mut tracker(recover()), frames.clone());
     assert_eq!(distinct_ids(&out), [1], "recovered");
     assert!(
         out[25..40].iter().all(|f| f.is_empty()),
@@ -229,12 +236,12 @@ fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
     assert_eq!(distinct_ids(&run(&mut tracker(off), frames)), [1, 2]);
     // Too far, or back too late (50 frames = 2.5 s > 2 s), or of the opposite class: a new object.
     let out = run(
-        &mut tracker(recover.clone()),
+        &mut tracker(recover()),
         lost_and_back([1.0, 3.0], 20, [2.5, 3.0]),
     );
     assert_eq!(distinct_ids(&out), [1, 2], "1.5 m away");
     let out = run(
-        &mut tracker(recover.clone()),
+        &mut tracker(recover()),
         lost_and_back([1.0, 3.0], 50, [1.1, 3.0]),
     );
     assert_eq!(distinct_ids(&out), [1, 2], "2.5 s later");
@@ -242,7 +249,7 @@ fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
     for f in frames[40..].iter_mut() {
         f[0] = det(1.1, 3.0, 1.0, Class::Drone, 0.9);
     }
-    let out = run(&mut tracker(recover), frames);
+    let out = run(&mut tracker(recover()), frames);
     assert_eq!(
         distinct_ids(&out),
         [1, 2],
@@ -252,16 +259,11 @@ fn a_person_lost_for_longer_than_max_misses_gets_its_id_back() {
 
 #[test]
 fn a_lost_id_goes_back_once_and_to_the_nearest_new_track() {
-    let recover = TrackerConfig {
-        recover_time: 2.0,
-        recover_distance: 1.0,
-        ..TrackerConfig::default()
-    };
     // One person lost; two new tracks come up at 0.6 m and 0.3 m from where it was.
     let mut frames: Vec<Vec<Detection>> = vec![vec![human(1.0, 3.0)]; 20];
     frames.extend(vec![vec![]; 20]);
     frames.extend(vec![vec![human(1.6, 3.0), human(0.7, 3.0)]; 20]);
-    let out = run(&mut tracker(recover), frames);
+    let out = run(&mut tracker(recover()), frames);
     let last = out.last().unwrap();
     assert_eq!(last.len(), 2);
     assert_eq!(nearest(last, [0.7, 3.0]).id, 1, "{last:?}");
