@@ -31,6 +31,22 @@ impl Scores {
         }
     }
 
+    /// The table cells a scenario row and a range band share: `truth dets TP FP FN`, and
+    /// `prec recall F1 err m`.
+    fn cells(&self) -> (String, String) {
+        let c = &self.counts;
+        (
+            format!(
+                "{:>6} {:>6} {:>6} {:>6} {:>6}",
+                c.truth, c.detections, c.tp, c.fp, c.fn_
+            ),
+            format!(
+                "{:>6.3} {:>6.3} {:>6.3} {:>6.3}",
+                self.precision, self.recall, self.f1, self.mean_error_m
+            ),
+        )
+    }
+
     /// The figures for `Metrics`, in the order a comparison lists them. A scenario row
     /// passes its exact ratio and also gives confusions and frames; a range band has no
     /// exact ratio and gives neither (its frames are every scored frame).
@@ -246,23 +262,11 @@ impl EvalReport for Report {
             "exact"
         );
         for r in &self.rows {
-            let c = &r.counts;
+            let (counts, scores) = r.cells();
             let _ = writeln!(
                 s,
-                "{:<width$} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>7} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
-                r.scenario,
-                c.frames,
-                c.truth,
-                c.detections,
-                c.tp,
-                c.fp,
-                c.fn_,
-                c.confusions,
-                r.precision,
-                r.recall,
-                r.f1,
-                r.mean_error_m,
-                r.exact_ratio
+                "{:<width$} {:>6} {counts} {:>7} {scores} {:>6.3}",
+                r.scenario, r.counts.frames, r.counts.confusions, r.exact_ratio
             );
         }
         let _ = writeln!(
@@ -301,21 +305,8 @@ impl EvalReport for Report {
                 "range m", "truth", "dets", "TP", "FP", "FN", "prec", "recall", "F1", "err m"
             );
             for b in &self.bands {
-                let c = &b.counts;
-                let _ = writeln!(
-                    s,
-                    "{:<12} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6.3} {:>6.3} {:>6.3} {:>6.3}",
-                    b.band,
-                    c.truth,
-                    c.detections,
-                    c.tp,
-                    c.fp,
-                    c.fn_,
-                    b.precision,
-                    b.recall,
-                    b.f1,
-                    b.mean_error_m
-                );
+                let (counts, scores) = b.cells();
+                let _ = writeln!(s, "{:<12} {counts} {scores}", b.band);
             }
             let _ = writeln!(
                 s,
