@@ -44,9 +44,11 @@ fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
     r.rows.iter().find(|r| r.scenario == scenario).unwrap()
 }
 
-/// An evaluator with `settings` after one frame: truth object 1 at (0, 0, z = 1) and
-/// `track` (at z = 0); with that frame's result.
-fn one_frame(settings: Settings, track: (u32, f32, f32)) -> (Evaluator, FrameResult) {
+/// An evaluator with the default settings changed by `set`, after one frame: truth
+/// object 1 at (0, 0, z = 1) and `track` (at z = 0); with that frame's result.
+fn one_frame(set: impl FnOnce(&mut Settings), track: (u32, f32, f32)) -> (Evaluator, FrameResult) {
+    let mut settings = Settings::default();
+    set(&mut settings);
     let mut e = Evaluator::new(settings);
     e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
     let frame = e.push_tracks(tracks(0, &[track])).unwrap();
@@ -250,11 +252,7 @@ fn a_track_beyond_the_gate_is_fp_and_fn_but_gospa_localisation() {
     // 0.6 m with the 0.5 m gate: FN 1 + FP 1 → MOTA −1, IDF1 0; GOSPA (c = 1 m) still
     // pairs them: localisation 0.6² = 0.36, GOSPA 0.6. With gate 0.7 it is a match.
     for (gate, matches) in [(0.5, 0), (0.7, 1)] {
-        let settings = Settings {
-            gate,
-            ..Settings::default()
-        };
-        let r = one_frame(settings, (3, 0.6, 0.0)).0.report("t");
+        let r = one_frame(|s| s.gate = gate, (3, 0.6, 0.0)).0.report("t");
         let all = row(&r, "all");
         assert_eq!(
             (all.matches, all.mota, all.idf1),
@@ -273,11 +271,7 @@ fn dims_selects_2d_or_3d_distance() {
     // Truth at z = 1 (see `truth`), track at z = 0, same x, y: 2-D distance 0 (match),
     // 3-D distance 1 m (beyond the gate).
     for (dims, matches) in [(2, 1), (3, 0)] {
-        let settings = Settings {
-            dims,
-            ..Settings::default()
-        };
-        let (_, frame) = one_frame(settings, (3, 0.0, 0.0));
+        let (_, frame) = one_frame(|s| s.dims = dims, (3, 0.0, 0.0));
         assert_eq!(frame.matches.len(), matches, "dims {dims}");
     }
 }
