@@ -154,6 +154,21 @@ impl Default for TrackerConfig {
 /// Longest confirmation window: the hit history is a `u64` bit mask.
 pub const MAX_WINDOW: u32 = 64;
 
+/// Refuses the first `(key, value)` that `ok` does not accept: `config.<key>: must be
+/// <what>, got <value>`.
+fn all_must_be<T: Copy + std::fmt::Display>(
+    values: &[(&str, T)],
+    ok: impl Fn(T) -> bool,
+    what: &str,
+) -> Result<(), NodeError> {
+    match values.iter().find(|&&(_, v)| !ok(v)) {
+        Some((key, v)) => Err(NodeError::new(format!(
+            "config.{key}: must be {what}, got {v}"
+        ))),
+        None => Ok(()),
+    }
+}
+
 impl TrackerConfig {
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         (
@@ -293,25 +308,26 @@ impl TrackerConfig {
             ("gate", self.gate),
             ("recover_distance", self.recover_distance),
         ];
-        for (key, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return err(key, format!("must be a finite number > 0, got {v}"));
-            }
-        }
+        all_must_be(
+            &positive,
+            |v| v.is_finite() && v > 0.0,
+            "a finite number > 0",
+        )?;
         if self.merge_frames == 0 {
             return err("merge_frames", "must be at least 1".into());
         }
-        for (key, v) in [
+        let non_negative = [
             ("q", self.q),
             ("birth_distance", self.birth_distance),
             ("merge_distance", self.merge_distance),
             ("merge_speed", self.merge_speed),
             ("recover_time", self.recover_time),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return err(key, format!("must be a finite number ≥ 0, got {v}"));
-            }
-        }
+        ];
+        all_must_be(
+            &non_negative,
+            |v| v.is_finite() && v >= 0.0,
+            "a finite number ≥ 0",
+        )?;
         if let Some(dz) = self.max_dz
             && !(dz.is_finite() && dz > 0.0)
         {
@@ -320,19 +336,13 @@ impl TrackerConfig {
                 format!("must be a finite number > 0 or null (off), got {dz}"),
             );
         }
-        for (key, v) in [
+        let shares = [
             ("class_confidence", self.class_confidence),
             ("min_score", self.min_score),
-        ] {
-            if !(0.0..=1.0).contains(&v) {
-                return err(key, format!("must be in [0, 1], got {v}"));
-            }
-        }
-        for (key, v) in [("class_decay", self.class_decay), ("z_alpha", self.z_alpha)] {
-            if !(v > 0.0 && v <= 1.0) {
-                return err(key, format!("must be in (0, 1], got {v}"));
-            }
-        }
+        ];
+        all_must_be(&shares, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?;
+        let factors = [("class_decay", self.class_decay), ("z_alpha", self.z_alpha)];
+        all_must_be(&factors, |v| v > 0.0 && v <= 1.0, "in (0, 1]")?;
         if !(self.class_hysteresis.is_finite() && self.class_hysteresis >= 1.0) {
             return err(
                 "class_hysteresis",
