@@ -9,38 +9,50 @@ fn header(seq: u64) -> Header {
     }
 }
 
+/// `make(id, [x, y, z])` for each `(id, x, y)` of `list`.
+fn placed<T>(list: &[(u32, f32, f32)], z: f32, make: fn(u32, [f32; 3]) -> T) -> Vec<T> {
+    list.iter().map(|&(id, x, y)| make(id, [x, y, z])).collect()
+}
+
+/// Truth objects at z = 1.
 fn truth(seq: u64, scenario: &str, objects: &[(u32, f32, f32)]) -> GroundTruth {
     GroundTruth {
         header: header(seq),
         scenario: scenario.into(),
-        objects: objects
-            .iter()
-            .map(|&(id, x, y)| TruthObject {
-                id,
-                position: [x, y, 1.0],
-                ..Default::default()
-            })
-            .collect(),
+        objects: placed(objects, 1.0, |id, position| TruthObject {
+            id,
+            position,
+            ..Default::default()
+        }),
         point_labels: vec![],
     }
 }
 
+/// Tracks at z = 0.
 fn tracks(seq: u64, list: &[(u32, f32, f32)]) -> Tracks {
     Tracks {
         header: header(seq),
-        tracks: list
-            .iter()
-            .map(|&(id, x, y)| Track {
-                id,
-                position: [x, y, 0.0],
-                ..Default::default()
-            })
-            .collect(),
+        tracks: placed(list, 0.0, |id, position| Track {
+            id,
+            position,
+            ..Default::default()
+        }),
     }
 }
 
 fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
     r.rows.iter().find(|r| r.scenario == scenario).unwrap()
+}
+
+/// An evaluator with the default settings changed by `set`, after one frame: truth
+/// object 1 at (0, 0, z = 1) and `track` (at z = 0); with that frame's result.
+fn one_frame(set: impl FnOnce(&mut Settings), track: (u32, f32, f32)) -> (Evaluator, FrameResult) {
+    let mut settings = Settings::default();
+    set(&mut settings);
+    let mut e = Evaluator::new(settings);
+    e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
+    let frame = e.push_tracks(tracks(0, &[track])).unwrap();
+    (e, frame)
 }
 
 #[test]
@@ -240,13 +252,7 @@ fn a_track_beyond_the_gate_is_fp_and_fn_but_gospa_localisation() {
     // 0.6 m with the 0.5 m gate: FN 1 + FP 1 → MOTA −1, IDF1 0; GOSPA (c = 1 m) still
     // pairs them: localisation 0.6² = 0.36, GOSPA 0.6. With gate 0.7 it is a match.
     for (gate, matches) in [(0.5, 0), (0.7, 1)] {
-        let mut e = Evaluator::new(Settings {
-            gate,
-            ..Settings::default()
-        });
-        e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
-        e.push_tracks(tracks(0, &[(3, 0.6, 0.0)])).unwrap();
-        let r = e.report("t");
+        let r = one_frame(|s| s.gate = gate, (3, 0.6, 0.0)).0.report("t");
         let all = row(&r, "all");
         assert_eq!(
             (all.matches, all.mota, all.idf1),
@@ -265,18 +271,8 @@ fn dims_selects_2d_or_3d_distance() {
     // Truth at z = 1 (see `truth`), track at z = 0, same x, y: 2-D distance 0 (match),
     // 3-D distance 1 m (beyond the gate).
     for (dims, matches) in [(2, 1), (3, 0)] {
-        let mut e = Evaluator::new(Settings {
-            dims,
-            ..Settings::default()
-        });
-        e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
-        assert_eq!(
-            e.push_tracks(tracks(0, &[(3, 0.0, 0.0)]))
-                .unwrap()
-                .matches
-                .len(),
-            matches
-        );
+        let (_, frame) = one_frame(|s| s.dims = dims, (3, 0.0, 0.0));
+        assert_eq!(frame.matches.len(), matches, "dims {dims}");
     }
 }
 
