@@ -38,14 +38,17 @@ fn script() -> String {
 /// `log`, a file in its own folder.
 struct Rig {
     _dir: tempfile::TempDir,
+    python: String,
     port: u16,
     log: std::path::PathBuf,
     graph: std::path::PathBuf,
 }
 
 impl Rig {
-    /// `body`: the graph's nodes (and its `ros2:` section) below `nodes:`.
-    fn new(name: &str, body: &str) -> Rig {
+    /// `body`: the graph's nodes (and its `ros2:` section) below `nodes:`. `None` (the
+    /// test skips) without a Python that has zenoh.
+    fn new(name: &str, body: &str) -> Option<Rig> {
+        let python = python_with_zenoh()?;
         let dir = tempfile::tempdir().unwrap();
         let log = dir.path().join("log.jsonl");
         let port = free_port();
@@ -54,18 +57,19 @@ impl Rig {
             body.replace("LOG", &log.display().to_string())
         );
         let graph = graph(dir.path(), &format!("{name}.yaml"), &text);
-        Rig {
+        Some(Rig {
             _dir: dir,
+            python,
             port,
             log,
             graph,
-        }
+        })
     }
 
     /// tests/e2e/ros2_topics.py `mode`, connected to the graph.
-    fn python(&self, python: &str, mode: &str, args: &[&str]) -> std::process::Output {
+    fn python(&self, mode: &str, args: &[&str]) -> std::process::Output {
         let endpoint = format!("tcp/127.0.0.1:{}", self.port);
-        Command::new(python)
+        Command::new(&self.python)
             .args([script().as_str(), mode, &endpoint])
             .args(args)
             .output()
@@ -128,10 +132,7 @@ fn finish(mut child: std::process::Child, reader: std::thread::JoinHandle<String
 
 #[test]
 fn a_zenoh_peer_sees_the_topic_tokens_and_clouds_as_rmw_zenoh_writes_them() {
-    let Some(python) = python_with_zenoh() else {
-        return;
-    };
-    let rig = Rig::new(
+    let Some(rig) = Rig::new(
         "rospub",
         r#"
   source:
@@ -150,13 +151,15 @@ ros2:
   publish:
     - { from: source/cloud, topic: points }
 "#,
-    );
+    ) else {
+        return;
+    };
     let (child, zid, reader) = start(&rig.graph);
     let key = format!("3/radar/points/{POINTCLOUD2}");
     let nn = format!("@ros2_lv/3/{zid}/0/0/NN/%/%radar/runtime");
     let mp =
         format!("@ros2_lv/3/{zid}/0/1/MP/%/%radar/runtime/%radar%points/{POINTCLOUD2}/::,5:,:,:,,");
-    let py = rig.python(&python, "listen", &[&key, &nn, &mp]);
+    let py = rig.python("listen", &[&key, &nn, &mp]);
     let err = finish(child, reader);
     assert!(py.status.success(), "python: {}\n{err}", all(&py));
     assert!(
@@ -228,10 +231,7 @@ ros2:
 
 #[test]
 fn a_pointcloud2_topic_published_as_rmw_zenoh_does_feeds_a_graph() {
-    let Some(python) = python_with_zenoh() else {
-        return;
-    };
-    let rig = Rig::new(
+    let Some(rig) = Rig::new(
         "rossub",
         r#"
   log:
@@ -242,12 +242,14 @@ ros2:
   subscribe:
     - { topic: /velodyne_points, as: ros/points, timeout_s: 8 }
 "#,
-    );
+    ) else {
+        return;
+    };
     let (child, zid, reader) = start(&rig.graph);
     let key = format!("0/velodyne_points/{POINTCLOUD2}");
     let ms =
         format!("@ros2_lv/0/{zid}/0/1/MS/%/%/runtime/%velodyne_points/{POINTCLOUD2}/::,10:,:,:,,");
-    let py = rig.python(&python, "publish", &[&key, &ms, "5"]);
+    let py = rig.python("publish", &[&key, &ms, "5"]);
     let err = finish(child, reader);
     assert!(py.status.success(), "python: {}\n{err}", all(&py));
     assert!(

@@ -19,6 +19,13 @@ fn start_graph(port: u16, out: &std::path::Path) -> std::process::Child {
     spawn(&mut cmd)
 }
 
+/// `runtime echo|hz …`; it must succeed. Its stdout.
+fn tap(args: &[&str]) -> String {
+    let o = run_with_timeout(runtime().args(args), 30);
+    assert!(o.status.success(), "{}", all(&o));
+    stdout(&o)
+}
+
 #[test]
 fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
     let dir = tempfile::tempdir().unwrap();
@@ -27,19 +34,14 @@ fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
     std::thread::sleep(std::time::Duration::from_millis(300));
     let connect = format!("tcp/127.0.0.1:{port}");
 
-    let echo = run_with_timeout(
-        runtime().args([
-            "echo",
-            "indoor/main/denoise/cloud",
-            "--count",
-            "3",
-            "--connect",
-            &connect,
-        ]),
-        30,
-    );
-    let text = stdout(&echo);
-    assert!(echo.status.success(), "{}", all(&echo));
+    let text = tap(&[
+        "echo",
+        "indoor/main/denoise/cloud",
+        "--count",
+        "3",
+        "--connect",
+        &connect,
+    ]);
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3, "{text}");
     for l in &lines {
@@ -50,19 +52,14 @@ fn echo_prints_decoded_messages_and_hz_measures_the_rate() {
         assert!(l.contains("more\""), "long point arrays are elided: {l}");
     }
 
-    let hz = run_with_timeout(
-        runtime().args([
-            "hz",
-            "indoor/main/source/cloud",
-            "--duration",
-            "2.2",
-            "--connect",
-            &connect,
-        ]),
-        30,
-    );
-    let text = stdout(&hz);
-    assert!(hz.status.success(), "{}", all(&hz));
+    let text = tap(&[
+        "hz",
+        "indoor/main/source/cloud",
+        "--duration",
+        "2.2",
+        "--connect",
+        &connect,
+    ]);
     let rate: f64 = text
         .lines()
         .find(|l| l.contains("msg/s") && !l.contains("mean"))
