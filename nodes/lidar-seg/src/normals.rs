@@ -3,7 +3,8 @@
 //! eigenvector of the smallest eigenvalue λ0, curvature λ0 / (λ0 + λ1 + λ2).
 
 use crate::neighbours::Neighbours;
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use crate::ransac::{covariance_eigen, vector};
+use nalgebra::Vector3;
 
 pub struct Surface {
     /// Unit normals (sign arbitrary: comparisons use |cos|).
@@ -24,17 +25,8 @@ impl Surface {
 
 /// Normal and curvature of one neighbourhood (f64: centred sums of f32 coordinates).
 fn pca(xyz: &[[f32; 3]], members: &[u32]) -> ([f32; 3], f32) {
-    let points: Vec<Vector3<f64>> = members
-        .iter()
-        .map(|&j| xyz[j as usize])
-        .map(|p| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64))
-        .collect();
-    let centroid = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
-    let covariance = points
-        .iter()
-        .map(|p| (p - centroid) * (p - centroid).transpose())
-        .sum::<Matrix3<f64>>();
-    let eigen = SymmetricEigen::new(covariance);
+    let points: Vec<Vector3<f64>> = members.iter().map(|&j| vector(&xyz[j as usize])).collect();
+    let (eigen, _) = covariance_eigen(&points);
     let smallest = eigen.eigenvalues.imin();
     let normal = eigen.eigenvectors.column(smallest);
     // Rounding can leave a tiny negative eigenvalue on a perfect plane.

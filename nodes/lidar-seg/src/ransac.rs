@@ -2,7 +2,7 @@
 //! a reference (PCL's `SACMODEL_PERPENDICULAR_PLANE`): a wall bigger than the ground is
 //! not mistaken for it. Optionally refined by least squares on the inliers.
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen, U3, Vector3};
 use rand::SeedableRng;
 use rand::seq::index::sample;
 use rand_chacha::ChaCha8Rng;
@@ -143,8 +143,19 @@ fn accept(
     })
 }
 
-fn vector(p: &[f32; 3]) -> Vector3<f64> {
+pub(crate) fn vector(p: &[f32; 3]) -> Vector3<f64> {
     Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+}
+
+/// Eigen-decomposition of the covariance of some points (at least one), and their
+/// centroid: the principal axes `least_squares` and the normals are taken from.
+pub(crate) fn covariance_eigen(points: &[Vector3<f64>]) -> (SymmetricEigen<f64, U3>, Vector3<f64>) {
+    let centroid = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
+    let covariance = points
+        .iter()
+        .map(|p| (p - centroid) * (p - centroid).transpose())
+        .sum::<Matrix3<f64>>();
+    (SymmetricEigen::new(covariance), centroid)
 }
 
 /// Least-squares plane of some points: through their centroid, normal along the
@@ -157,12 +168,7 @@ pub(crate) fn least_squares<'a>(
     if chosen.len() < 3 {
         return None;
     }
-    let centroid = chosen.iter().sum::<Vector3<f64>>() / chosen.len() as f64;
-    let covariance = chosen
-        .iter()
-        .map(|p| (p - centroid) * (p - centroid).transpose())
-        .sum::<Matrix3<f64>>();
-    let eigen = SymmetricEigen::new(covariance);
+    let (eigen, centroid) = covariance_eigen(&chosen);
     let smallest = eigen.eigenvalues.imin();
     Some((eigen.eigenvectors.column(smallest).into_owned(), centroid))
 }

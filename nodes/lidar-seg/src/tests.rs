@@ -13,22 +13,14 @@ pub(crate) fn at(x: f32, y: f32, z: f32) -> Point {
     }
 }
 
-/// A small deterministic generator (xorshift), so tests do not depend on rand's streams.
-pub(crate) struct Xorshift(pub u64);
+pub(crate) use runtime_sdk::testing::algo::Xorshift;
 
-impl Xorshift {
-    /// Uniform in [0, 1).
-    pub(crate) fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    /// Uniform in [low, high).
-    pub(crate) fn range(&mut self, low: f32, high: f32) -> f32 {
-        low + (high - low) * self.next()
-    }
+/// Two clusters: ids 0 for the points before `split`, 1 for the rest.
+#[track_caller]
+pub(crate) fn assert_two_clusters_split_at(clusters: &crate::euclidean::Clusters, split: usize) {
+    assert_eq!(clusters.n_clusters, 2);
+    assert!(clusters.labels[..split].iter().all(|&l| l == 0));
+    assert!(clusters.labels[split..].iter().all(|&l| l == 1));
 }
 
 mod background;

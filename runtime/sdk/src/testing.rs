@@ -10,6 +10,8 @@
 //! assert_eq!(call.status, STATUS_OK, "{}", call.error);
 //! ```
 
+pub mod algo;
+
 use crate::abi::*;
 use schemas::Message;
 use std::ffi::c_void;

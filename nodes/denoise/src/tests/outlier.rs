@@ -1,4 +1,4 @@
-use super::Lcg;
+use super::Xorshift;
 use crate::outlier::{PAIRWISE_BELOW, Search, radius, statistical};
 
 const BOTH: [Search; 2] = [Search::Pairwise, Search::KdTree];
@@ -138,22 +138,22 @@ fn huge_coordinates_do_not_panic() {
 }
 
 /// Clumps with duplicates and scattered points, for comparing the two searches.
-fn random_cloud(rng: &mut Lcg, n: usize) -> Vec<[f64; 3]> {
+fn random_cloud(rng: &mut Xorshift, n: usize) -> Vec<[f64; 3]> {
     let mut points = Vec::with_capacity(n);
     while points.len() < n {
         let p = [
-            rng.next() as f64 * 6.0,
-            rng.next() as f64 * 6.0,
-            rng.next() as f64 * 2.0,
+            rng.uniform() as f64 * 6.0,
+            rng.uniform() as f64 * 6.0,
+            rng.uniform() as f64 * 2.0,
         ];
         points.push(p);
-        if rng.next() < 0.3 {
+        if rng.uniform() < 0.3 {
             points.push(p); // an exact duplicate
         }
-        for _ in 0..(rng.next() * 6.0) as usize {
+        for _ in 0..(rng.uniform() * 6.0) as usize {
             points.push([
-                p[0] + rng.next() as f64 * 0.3,
-                p[1] + rng.next() as f64 * 0.3,
+                p[0] + rng.uniform() as f64 * 0.3,
+                p[1] + rng.uniform() as f64 * 0.3,
                 p[2],
             ]);
         }
@@ -164,17 +164,17 @@ fn random_cloud(rng: &mut Lcg, n: usize) -> Vec<[f64; 3]> {
 
 #[test]
 fn tree_and_pairwise_agree_on_random_clouds() {
-    let mut rng = Lcg(0x5eed);
+    let mut rng = Xorshift(0x5eed);
     for round in 0..60 {
         let n = PAIRWISE_BELOW / 2 + round * 5;
         let points = random_cloud(&mut rng, n);
-        let (r, m) = (0.1 + rng.next() * 0.5, 1 + round % 4);
+        let (r, m) = (0.1 + rng.uniform() * 0.5, 1 + round % 4);
         assert_eq!(
             radius(&points, r, m, Search::Pairwise),
             radius(&points, r, m, Search::KdTree),
             "radius, round {round}"
         );
-        let (k, s) = (1 + round % 6, rng.next() * 2.0 - 0.5);
+        let (k, s) = (1 + round % 6, rng.uniform() * 2.0 - 0.5);
         let pairwise = statistical(&points, k, s, Search::Pairwise);
         assert_eq!(
             pairwise,

@@ -1,24 +1,19 @@
 use crate::config::*;
 
+fn parsed<C: serde::de::DeserializeOwned>(json: &str) -> Result<C, String> {
+    serde_json::from_str(json).map_err(|e| e.to_string())
+}
 fn ground(json: &str) -> Result<(), String> {
-    serde_json::from_str::<GroundConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<GroundConfig>(json)?.validate()
 }
 fn background(json: &str) -> Result<(), String> {
-    serde_json::from_str::<BackgroundConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<BackgroundConfig>(json)?.validate()
 }
 fn euclidean(json: &str) -> Result<(), String> {
-    serde_json::from_str::<EuclideanConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<EuclideanConfig>(json)?.validate()
 }
 fn region(json: &str) -> Result<(), String> {
-    serde_json::from_str::<RegionConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<RegionConfig>(json)?.validate()
 }
 
 #[test]
@@ -148,24 +143,17 @@ fn bad_values_are_errors_naming_the_key() {
 
 #[test]
 fn unknown_keys_and_wrong_types_are_errors() {
-    assert!(
-        ground(r#"{"max_dist": 0.1}"#)
-            .unwrap_err()
-            .contains("unknown field `max_dist`")
-    );
-    assert!(
-        ground(r#"{"reference_normal": [0, 1]}"#)
-            .unwrap_err()
-            .contains("expected an array of length 3")
-    );
-    assert!(
-        background(r#"{"dilate": -1}"#)
-            .unwrap_err()
-            .contains("invalid value")
-    );
-    assert!(
-        region(r#"{"k": "thirty"}"#)
-            .unwrap_err()
-            .contains("invalid type")
-    );
+    let cases = [
+        (ground(r#"{"max_dist": 0.1}"#), "unknown field `max_dist`"),
+        (
+            ground(r#"{"reference_normal": [0, 1]}"#),
+            "expected an array of length 3",
+        ),
+        (background(r#"{"dilate": -1}"#), "invalid value"),
+        (region(r#"{"k": "thirty"}"#), "invalid type"),
+    ];
+    for (got, expected) in cases {
+        let err = got.unwrap_err();
+        assert!(err.contains(expected), "{expected:?} not in {err:?}");
+    }
 }

@@ -1,4 +1,4 @@
-use super::Xorshift;
+use super::{Xorshift, assert_two_clusters_split_at};
 use crate::euclidean::{ClusterParams, euclidean_clusters, flood_fill_clusters};
 
 fn params() -> ClusterParams {
@@ -23,9 +23,7 @@ fn two_blobs_a_metre_apart_are_two_clusters() {
     let mut xyz = blob([0.0, 0.0, 0.0], 200, &mut rng);
     xyz.extend(blob([1.4, 0.0, 0.0], 150, &mut rng)); // edges 1.0 m apart
     let clusters = euclidean_clusters(&xyz, &params());
-    assert_eq!(clusters.n_clusters, 2);
-    assert!(clusters.labels[..200].iter().all(|&l| l == 0));
-    assert!(clusters.labels[200..].iter().all(|&l| l == 1));
+    assert_two_clusters_split_at(&clusters, 200);
 }
 
 #[test]

@@ -2,16 +2,26 @@
 
 use super::at;
 use runtime_sdk::abi::{STATUS_ERROR, STATUS_OK};
-use runtime_sdk::schemas::{self, ClusteredCloud, GroundTruth, Header, Message, PointCloud};
+use runtime_sdk::schemas::{self, ClusteredCloud, GroundTruth, Header, Message, Point, PointCloud};
 use runtime_sdk::testing::{Instance, Kind, Plugin};
 
 fn kind(name: &str) -> Kind {
     Plugin::new(crate::runtime_plugin_declaration).kind(name)
 }
 
-fn create(k: Kind, config: &str) -> Instance {
+/// A node of kind `name`, created with `config`.
+fn create(name: &str, config: &str) -> Instance {
+    let k = kind(name);
     k.create(config)
         .unwrap_or_else(|e| panic!("{}: {e}", k.name()))
+}
+
+/// A cloud message of `points` under `header`.
+fn cloud(header: &Header, points: Vec<Point>) -> PointCloud {
+    PointCloud {
+        header: header.clone(),
+        points,
+    }
 }
 
 /// Deliver one message on input `port`: (status, error text, outputs as (port, bytes)).
@@ -67,8 +77,7 @@ fn a_bad_config_is_refused_naming_the_key() {
 
 #[test]
 fn ground_ransac_truth_first_then_cloud_through_the_abi() {
-    let k = kind("ground-ransac");
-    let mut node = create(k, r#"{"max_distance": 0.05}"#);
+    let mut node = create("ground-ransac", r#"{"max_distance": 0.05}"#);
     let header = Header {
         seq: 5,
         stamp_ns: 1,
@@ -86,14 +95,7 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
     };
     let (status, err, out) = deliver(&mut node, 1, &truth);
     assert_eq!((status, err.as_str(), out.len()), (STATUS_OK, "", 0));
-    let (status, err, out) = deliver(
-        &mut node,
-        0,
-        &PointCloud {
-            header: header.clone(),
-            points,
-        },
-    );
+    let (status, err, out) = deliver(&mut node, 0, &cloud(&header, points));
     assert_eq!(
         (
             status,
@@ -102,27 +104,18 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
         ),
         (STATUS_OK, "", vec![0, 1, 2])
     );
-    let cloud: PointCloud = schemas::decode(&out[0].1).unwrap();
+    let kept: PointCloud = schemas::decode(&out[0].1).unwrap();
     let labels: ClusteredCloud = schemas::decode(&out[1].1).unwrap();
     let aligned: GroundTruth = schemas::decode(&out[2].1).unwrap();
     assert_eq!(
-        (cloud.points, labels.labels.len(), aligned.point_labels),
+        (kept.points, labels.labels.len(), aligned.point_labels),
         (vec![at(2.0, 2.0, 1.5)], 26, vec![3])
     );
     // A truth that does not fit its cloud is an error naming the seq.
-    deliver(
-        &mut node,
-        0,
-        &PointCloud {
-            header: Header {
-                seq: 6,
-                ..header.clone()
-            },
-            points: vec![at(0.0, 0.0, 0.0)],
-        },
-    );
+    let header = Header { seq: 6, ..header };
+    deliver(&mut node, 0, &cloud(&header, vec![at(0.0, 0.0, 0.0)]));
     let bad = GroundTruth {
-        header: Header { seq: 6, ..header },
+        header,
         point_labels: vec![1, 2],
         ..GroundTruth::default()
     };
@@ -138,21 +131,13 @@ fn ground_ransac_truth_first_then_cloud_through_the_abi() {
 
 #[test]
 fn euclidean_cluster_passes_truth_through_and_refuses_a_wrong_schema() {
-    let k = kind("euclidean-cluster");
-    let mut node = create(k, r#"{"min_size": 2}"#);
+    let mut node = create("euclidean-cluster", r#"{"min_size": 2}"#);
     let header = Header {
         seq: 1,
         ..Header::default()
     };
     let points = vec![at(0.0, 0.0, 0.0), at(0.1, 0.0, 0.0), at(9.0, 0.0, 0.0)];
-    let (status, _, out) = deliver(
-        &mut node,
-        0,
-        &PointCloud {
-            header: header.clone(),
-            points,
-        },
-    );
+    let (status, _, out) = deliver(&mut node, 0, &cloud(&header, points));
     assert_eq!((status, out.len(), out[0].0), (STATUS_OK, 1, 0));
     let clusters: ClusteredCloud = schemas::decode(&out[0].1).unwrap();
     assert_eq!((clusters.labels, clusters.n_clusters), (vec![0, 0, -1], 1));

@@ -1,4 +1,4 @@
-use super::Xorshift;
+use super::{Xorshift, assert_two_clusters_split_at};
 use crate::euclidean::{ClusterParams, euclidean_clusters, flood_fill_clusters};
 use crate::range_aware::tolerance_at;
 
@@ -55,9 +55,7 @@ fn two_people_a_quarter_metre_apart_near_the_sensor_stay_two() {
     }));
     assert_eq!(euclidean_clusters(&xyz, &params(0.3, 0.0)).n_clusters, 1);
     let aware = euclidean_clusters(&xyz, &params(0.2, 0.045));
-    assert_eq!(aware.n_clusters, 2);
-    assert!(aware.labels[..100].iter().all(|&l| l == 0));
-    assert!(aware.labels[100..].iter().all(|&l| l == 1));
+    assert_two_clusters_split_at(&aware, 100);
 }
 
 #[test]
@@ -94,9 +92,7 @@ fn two_far_people_a_third_of_a_metre_apart_stay_two() {
             .map(|p| [p[0], p[1] + 0.83, p[2]]),
     );
     let aware = euclidean_clusters(&xyz, &params(0.2, 0.045));
-    assert_eq!(aware.n_clusters, 2);
-    assert!(aware.labels[..48].iter().all(|&l| l == 0));
-    assert!(aware.labels[48..].iter().all(|&l| l == 1));
+    assert_two_clusters_split_at(&aware, 48);
 }
 
 #[test]
