@@ -248,6 +248,7 @@ mod cache_tests {
     //! elsewhere; here every budget must give the same result as every other.
     use super::*;
     use crate::neighbours::{CoreLists, Neighbours};
+    use crate::tests::{lattice_points, origin_in_a_ring_just_beyond, params, uniform_cube};
 
     const NONE: Budget = Budget {
         per_point: 0,
@@ -277,9 +278,7 @@ mod cache_tests {
         for round in 0..150 {
             let n = rng.random_range(0..700);
             let spread = rng.random_range(0.05f32..1.0);
-            let mut points: Vec<[f32; 3]> = (0..n)
-                .map(|_| [0; 3].map(|_| rng.random_range(0.0..spread)))
-                .collect();
+            let mut points = uniform_cube(&mut rng, n, spread);
             if rng.random_bool(0.2) && n > 0 {
                 let k = rng.random_range(0..n);
                 points[k] = [f32::NAN, 0.0, 0.0];
@@ -331,20 +330,8 @@ mod cache_tests {
         // 3000 points within eps of each other: 3000 entries per point, over the default
         // 64 per point + 2²⁰ after ~360 points; the cache stops there, the rest is
         // queried again.
-        let points: Vec<[f32; 3]> = (0..3000)
-            .map(|i| {
-                [
-                    (i % 10) as f32 * 0.001,
-                    (i / 10 % 10) as f32 * 0.001,
-                    (i / 100) as f32 * 0.001,
-                ]
-            })
-            .collect();
-        let p = DbscanParams {
-            eps: 0.2,
-            min_pts: 4,
-            z_scale: 1.0,
-        };
+        let points = lattice_points(3000, 10, 0.001);
+        let p = params(0.2, 4);
         let kept = cached(&points, &p, Search::KdTree, Budget::DEFAULT);
         assert!(kept > 0 && kept < points.len(), "kept {kept}");
         let got = dbscan(&points, &p).expect("valid params");
@@ -363,16 +350,8 @@ mod cache_tests {
         // As in tests::points_just_beyond_eps_do_not_count, but with no cache, so that
         // the core flags come from the tree's min_pts-nearest shortcut.
         let eps = 0.5;
-        let ring = (0..40).map(|k| {
-            let a = k as f32 * std::f32::consts::TAU / 40.0;
-            [eps * 1.0004 * a.cos(), eps * 1.0004 * a.sin(), 0.0]
-        });
-        let mut points: Vec<[f32; 3]> = std::iter::once([0.0; 3]).chain(ring).collect();
-        let p = DbscanParams {
-            eps,
-            min_pts: 2,
-            z_scale: 1.0,
-        };
+        let mut points = origin_in_a_ring_just_beyond(eps);
+        let p = params(eps, 2);
         for budget in [NONE, UNLIMITED] {
             let got = dbscan_budgeted(&points, &p, Search::KdTree, budget).expect("valid params");
             assert!(!got.core[0] && got.labels[0] == NOISE, "{budget:?}");

@@ -8,12 +8,48 @@ mod grid;
 mod sparse;
 mod threads;
 
-fn params(eps: f32, min_pts: usize) -> DbscanParams {
+pub(crate) fn params(eps: f32, min_pts: usize) -> DbscanParams {
     DbscanParams {
         eps,
         min_pts,
         z_scale: 1.0,
     }
+}
+
+/// The first `n` points of a lattice of spacing `step` from the origin, filled `side` ×
+/// `side` layer by layer upwards.
+pub(crate) fn lattice_points(n: usize, side: usize, step: f32) -> Vec<[f32; 3]> {
+    (0..n)
+        .map(|i| {
+            [
+                (i % side) as f32 * step,
+                (i / side % side) as f32 * step,
+                (i / side / side) as f32 * step,
+            ]
+        })
+        .collect()
+}
+
+/// `side³` points on a lattice of spacing `step`.
+pub(crate) fn lattice(side: usize, step: f32) -> Vec<[f32; 3]> {
+    lattice_points(side * side * side, side, step)
+}
+
+/// `n` points uniform in the cube `[0, side)³`.
+pub(crate) fn uniform_cube(rng: &mut ChaCha8Rng, n: usize, side: f32) -> Vec<[f32; 3]> {
+    (0..n)
+        .map(|_| [0; 3].map(|_| rng.random_range(0.0..side)))
+        .collect()
+}
+
+/// The origin and 40 points around it in the xy plane, 0.04 % beyond `eps`: inside the
+/// tree's slack radius, so its min_pts-nearest shortcut must fall back to an exact count.
+pub(crate) fn origin_in_a_ring_just_beyond(eps: f32) -> Vec<[f32; 3]> {
+    let ring = (0..40).map(|k| {
+        let a = k as f32 * std::f32::consts::TAU / 40.0;
+        [eps * 1.0004 * a.cos(), eps * 1.0004 * a.sin(), 0.0]
+    });
+    std::iter::once([0.0; 3]).chain(ring).collect()
 }
 
 fn on_x_axis(xs: &[f32]) -> Vec<[f32; 3]> {
@@ -82,14 +118,8 @@ fn a_border_tie_goes_to_the_cluster_discovered_first() {
 
 #[test]
 fn points_just_beyond_eps_do_not_count() {
-    // 40 points 0.04 % beyond eps around the origin: inside the tree's slack radius, so
-    // its min_pts-nearest shortcut must fall back to an exact count.
     let eps = 0.5;
-    let ring = (0..40).map(|k| {
-        let a = k as f32 * std::f32::consts::TAU / 40.0;
-        [eps * 1.0004 * a.cos(), eps * 1.0004 * a.sin(), 0.0]
-    });
-    let mut points: Vec<[f32; 3]> = std::iter::once([0.0; 3]).chain(ring).collect();
+    let mut points = origin_in_a_ring_just_beyond(eps);
     let (labels, core) = labels_and_core(&points, &params(eps, 2));
     assert!(!core[0] && labels[0] == NOISE);
     points.push([0.0, 0.0, 0.25]); // one real neighbour makes the centre core
@@ -132,48 +162,26 @@ fn a_single_point_with_min_pts_1_is_its_own_cluster() {
 
 #[test]
 fn z_scale_stretches_or_squeezes_height() {
+    let with_scale = |points: &[[f32; 3]], z_scale| {
+        labels_and_core(
+            points,
+            &DbscanParams {
+                eps: 0.2,
+                min_pts: 2,
+                z_scale,
+            },
+        )
+        .0
+    };
     let stacked = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.25]];
-    let with_scale = |z_scale| {
-        labels_and_core(
-            &stacked,
-            &DbscanParams {
-                eps: 0.2,
-                min_pts: 2,
-                z_scale,
-            },
-        )
-        .0
-    };
-    assert_eq!(with_scale(1.0), [NOISE, NOISE]);
-    assert_eq!(with_scale(0.5), [0, 0]); // 0.125 apart
+    assert_eq!(with_scale(&stacked, 1.0), [NOISE, NOISE]);
+    assert_eq!(with_scale(&stacked, 0.5), [0, 0]); // 0.125 apart
     let close = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.125]];
-    let close_with_scale = |z_scale| {
-        labels_and_core(
-            &close,
-            &DbscanParams {
-                eps: 0.2,
-                min_pts: 2,
-                z_scale,
-            },
-        )
-        .0
-    };
-    assert_eq!(close_with_scale(1.0), [0, 0]);
-    assert_eq!(close_with_scale(2.0), [NOISE, NOISE]); // 0.25 apart
+    assert_eq!(with_scale(&close, 1.0), [0, 0]);
+    assert_eq!(with_scale(&close, 2.0), [NOISE, NOISE]); // 0.25 apart
     // Horizontal distances are untouched.
     let side = [[0.0, 0.0, 0.0], [0.125, 0.0, 0.0]];
-    assert_eq!(
-        labels_and_core(
-            &side,
-            &DbscanParams {
-                eps: 0.2,
-                min_pts: 2,
-                z_scale: 8.0
-            }
-        )
-        .0,
-        [0, 0]
-    );
+    assert_eq!(with_scale(&side, 8.0), [0, 0]);
 }
 
 #[test]

@@ -9,18 +9,11 @@ use std::time::{Duration, Instant};
 
 /// Median time of one run, over as many runs as fit in about 0.3 s (at least 5).
 fn median_time(points: &[[f32; 3]], p: &DbscanParams, search: Search) -> Duration {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    while times.len() < 5 || (start.elapsed() < Duration::from_millis(300) && times.len() < 10_000)
-    {
-        let t0 = Instant::now();
+    median_within(Duration::from_millis(300), || {
         std::hint::black_box(
             dbscan_with(std::hint::black_box(points), p, search).expect("valid params"),
         );
-        times.push(t0.elapsed());
-    }
-    times.sort();
-    times[times.len() / 2]
+    })
 }
 
 #[test]
@@ -64,11 +57,15 @@ fn crossover() {
 }
 
 /// Median of `run` over as many runs as fit in about 0.5 s (at least 5).
-fn median_of(mut run: impl FnMut()) -> Duration {
+fn median_of(run: impl FnMut()) -> Duration {
+    median_within(Duration::from_millis(500), run)
+}
+
+/// Median of `run` over as many runs as fit in about `budget` (at least 5, at most 10 000).
+fn median_within(budget: Duration, mut run: impl FnMut()) -> Duration {
     let mut times = Vec::new();
     let start = Instant::now();
-    while times.len() < 5 || (start.elapsed() < Duration::from_millis(500) && times.len() < 10_000)
-    {
+    while times.len() < 5 || (start.elapsed() < budget && times.len() < 10_000) {
         let t0 = Instant::now();
         run();
         times.push(t0.elapsed());

@@ -2,7 +2,7 @@
 //! reference where the clouds are small enough), beyond the small random clouds that
 //! `tests::tree_brute_force_and_reference_agree_on_random_clouds` runs through all three.
 
-use super::{params, reference};
+use super::{lattice, params, reference, uniform_cube};
 use crate::dbscan::{Clustering, DbscanParams, NOISE, Search, dbscan, dbscan_with};
 use crate::grid;
 use rand::{Rng, SeedableRng};
@@ -163,9 +163,7 @@ fn grid_matches_the_reference_with_pairs_at_exactly_eps() {
 #[test]
 fn one_cluster_of_100k_points() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let points: Vec<[f32; 3]> = (0..100_000)
-        .map(|_| [0; 3].map(|_| rng.random_range(0.0..2.0)))
-        .collect();
+    let points = uniform_cube(&mut rng, 100_000, 2.0);
     let got = grid_checked(&points, &params(0.2, 4));
     assert_eq!(got.n_clusters, 1);
     assert!(got.labels.iter().all(|&l| l == 0) && got.core.iter().all(|&c| c));
@@ -174,15 +172,7 @@ fn one_cluster_of_100k_points() {
 #[test]
 fn all_noise() {
     // A lattice 0.5 m apart with eps 0.2: no point has a neighbour but itself.
-    let points: Vec<[f32; 3]> = (0..8000)
-        .map(|i| {
-            [
-                (i % 20) as f32 * 0.5,
-                (i / 20 % 20) as f32 * 0.5,
-                (i / 400) as f32 * 0.5,
-            ]
-        })
-        .collect();
+    let points = lattice(20, 0.5);
     let got = grid_checked(&points, &params(0.2, 2));
     assert_eq!(
         (got.n_clusters, got.labels.iter().all(|&l| l == NOISE)),

@@ -5,7 +5,7 @@
 //! between calls of different sizes.
 
 use super::grid::cloud;
-use super::{params, reference};
+use super::{lattice, params, reference, uniform_cube};
 use crate::dbscan::{GRID_FROM, Search, dbscan, dbscan_with};
 use crate::grid::{GiveUp, sparse_dbscan};
 use rand::{Rng, SeedableRng};
@@ -45,19 +45,6 @@ fn checked(points: &[[f32; 3]], eps: f32, min_pts: usize) -> usize {
 fn sparse_outcome(points: &[[f32; 3]], eps: f32, check_occupancy: bool) -> Result<(), GiveUp> {
     let finite: Vec<u32> = (0..points.len() as u32).collect();
     sparse_dbscan(points, &finite, eps, 4, check_occupancy).map(|_| ())
-}
-
-/// `side³` points on a lattice of spacing `step`.
-fn lattice(side: usize, step: f32) -> Vec<[f32; 3]> {
-    (0..side * side * side)
-        .map(|i| {
-            [
-                (i % side) as f32 * step,
-                (i / side % side) as f32 * step,
-                (i / side / side) as f32 * step,
-            ]
-        })
-        .collect()
 }
 
 #[test]
@@ -102,9 +89,7 @@ fn the_sampled_occupancy_picks_the_grid_of_large_clouds() {
 fn a_cloud_over_the_pair_budget_goes_to_the_eps_grid() {
     // 3000 points within a few mm: 4.5 million pairs, far over 32 per point.
     let mut rng = ChaCha8Rng::seed_from_u64(21);
-    let points: Vec<[f32; 3]> = (0..3000)
-        .map(|_| [0; 3].map(|_| rng.random_range(0.0..0.005)))
-        .collect();
+    let points = uniform_cube(&mut rng, 3000, 0.005);
     assert_eq!(sparse_outcome(&points, 0.2, false), Err(GiveUp::Dense));
     let p = params(0.2, 4);
     let got = dbscan_with(&points, &p, Search::SparseGrid).expect("valid params");
