@@ -186,6 +186,13 @@ mod tests {
         out.chunks(N_FEATURES).map(|v| v[2]).collect()
     }
 
+    /// The cluster at `index` continues object `id`, whose window now holds `expected`.
+    #[track_caller]
+    fn assert_continues(h: &Histories, index: usize, id: u64, expected: &[f32]) {
+        assert_eq!(h.object_id(index), id);
+        assert_eq!(tags(h, index), expected);
+    }
+
     #[test]
     fn a_new_object_is_padded_with_its_first_vector() {
         let mut h = Histories::new(3, 0.5, 5);
@@ -217,10 +224,8 @@ mod tests {
         let (a, b) = (h.object_id(first[0]), h.object_id(first[1]));
         // Next frame: listed the other way round, both moved a little.
         let second = h.update(&[cluster(3.2, 0.1, 20.0), cluster(0.2, -0.1, 10.0)]);
-        assert_eq!(h.object_id(second[0]), b);
-        assert_eq!(h.object_id(second[1]), a);
-        assert_eq!(tags(&h, second[0]), vec![2.0, 20.0]);
-        assert_eq!(tags(&h, second[1]), vec![1.0, 10.0]);
+        assert_continues(&h, second[0], b, &[2.0, 20.0]);
+        assert_continues(&h, second[1], a, &[1.0, 10.0]);
     }
 
     #[test]
@@ -246,9 +251,8 @@ mod tests {
         let first = h.update(&[cluster(0.0, 0.0, 1.0)]);
         let id = h.object_id(first[0]);
         let second = h.update(&[cluster(0.4, 0.0, 2.0), cluster(0.1, 0.0, 3.0)]);
-        assert_eq!(h.object_id(second[1]), id);
+        assert_continues(&h, second[1], id, &[1.0, 3.0]);
         assert_ne!(h.object_id(second[0]), id);
-        assert_eq!(tags(&h, second[1]), vec![1.0, 3.0]);
         assert_eq!(tags(&h, second[0]), vec![2.0, 2.0]);
     }
 
@@ -262,8 +266,7 @@ mod tests {
         assert_eq!(h.len(), 1, "unseen for 2 frames: kept");
         // Back after 2 missed frames: same object, history intact.
         let back = h.update(&[cluster(0.1, 0.0, 2.0)]);
-        assert_eq!(h.object_id(back[0]), id);
-        assert_eq!(tags(&h, back[0]), vec![1.0, 2.0]);
+        assert_continues(&h, back[0], id, &[1.0, 2.0]);
         h.update(&[]);
         h.update(&[]);
         h.update(&[]);

@@ -310,6 +310,16 @@ mod tests {
         dir
     }
 
+    /// The local install's `capi` folder under `base`, holding (placeholders of) `files`.
+    fn capi_with(base: &Path, files: &[&str]) -> PathBuf {
+        let capi = capi_dir(base);
+        std::fs::create_dir_all(&capi).unwrap();
+        for f in files {
+            std::fs::write(capi.join(f), b"x").unwrap();
+        }
+        capi
+    }
+
     #[test]
     fn nothing_found_names_every_path_and_the_install_command() {
         let lookup = Lookup {
@@ -321,18 +331,13 @@ mod tests {
             ..Lookup::default()
         };
         let err = lookup.resolve().unwrap_err();
-        assert!(
-            err.contains("/nonexistent/a/onnxruntime/onnxruntime/capi/libonnxruntime.so*"),
-            "{err}"
-        );
-        assert!(
-            err.contains("/nonexistent/b/onnxruntime/onnxruntime/capi/libonnxruntime.so*"),
-            "{err}"
-        );
-        assert!(
-            err.contains("python3 -m pip install --no-deps --target /work/target/onnxruntime onnxruntime==1.31.1"),
-            "{err}"
-        );
+        for expected in [
+            "/nonexistent/a/onnxruntime/onnxruntime/capi/libonnxruntime.so*",
+            "/nonexistent/b/onnxruntime/onnxruntime/capi/libonnxruntime.so*",
+            "python3 -m pip install --no-deps --target /work/target/onnxruntime onnxruntime==1.31.1",
+        ] {
+            assert!(err.contains(expected), "{expected:?} not in {err}");
+        }
     }
 
     #[test]
@@ -345,9 +350,7 @@ mod tests {
         for f in &files {
             std::fs::write(f, b"x").unwrap();
         }
-        let capi = capi_dir(&dir.join("base"));
-        std::fs::create_dir_all(&capi).unwrap();
-        std::fs::write(capi.join("libonnxruntime.so.1.31.1"), b"x").unwrap();
+        let capi = capi_with(&dir.join("base"), &["libonnxruntime.so.1.31.1"]);
         let mut lookup = Lookup {
             config: Some(files[0].clone()),
             runtime_env: Some(files[1].clone()),
@@ -380,9 +383,7 @@ mod tests {
     #[test]
     fn a_set_path_that_does_not_exist_is_an_error_not_a_fallback() {
         let dir = scratch("explicit");
-        let capi = capi_dir(&dir);
-        std::fs::create_dir_all(&capi).unwrap();
-        std::fs::write(capi.join("libonnxruntime.so"), b"x").unwrap();
+        capi_with(&dir, &["libonnxruntime.so"]);
         let lookup = Lookup {
             runtime_env: Some(PathBuf::from("/nonexistent/libonnxruntime.so")),
             local_bases: vec![dir.clone()],
@@ -398,15 +399,14 @@ mod tests {
     #[test]
     fn local_lookup_prefers_the_pinned_version() {
         let dir = scratch("versions");
-        let capi = capi_dir(&dir);
-        std::fs::create_dir_all(&capi).unwrap();
-        for f in [
-            "libonnxruntime.so.1.99.0",
-            "libonnxruntime.so.1.31.1",
-            "libonnxruntime_providers_shared.so",
-        ] {
-            std::fs::write(capi.join(f), b"x").unwrap();
-        }
+        let capi = capi_with(
+            &dir,
+            &[
+                "libonnxruntime.so.1.99.0",
+                "libonnxruntime.so.1.31.1",
+                "libonnxruntime_providers_shared.so",
+            ],
+        );
         assert_eq!(find_in(&capi), Some(capi.join("libonnxruntime.so.1.31.1")));
         std::fs::remove_file(capi.join("libonnxruntime.so.1.31.1")).unwrap();
         assert_eq!(find_in(&capi), Some(capi.join("libonnxruntime.so.1.99.0")));

@@ -15,6 +15,11 @@ use runtime_sdk::Node;
 use runtime_sdk::schemas::FeatureSet;
 use std::path::Path;
 
+/// The load error of `spec`, written to `dir` as `name`.
+fn refused(dir: &Path, name: &str, spec: &Linear<'_>) -> String {
+    load(&write(dir, name, spec)).err().unwrap()
+}
+
 #[test]
 fn missing_model_file() {
     let dir = scratch("missing");
@@ -111,7 +116,7 @@ fn feature_list_other_than_feature_names() {
     let mut spec = models::dense();
     spec.metadata[0].1 =
         models::FEATURE_NAMES_TEXT.replacen("center_x,center_y", "center_y,center_x", 1);
-    let err = load(&write(&dir, "swapped.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "swapped.onnx", &spec);
     assert!(
         err.contains("lists 10 features (center_y,center_x"),
         "{err}"
@@ -189,18 +194,18 @@ fn missing_metadata_names_the_key() {
     }
     let mut spec = models::dense();
     spec.metadata.clear();
-    let err = load(&write(&dir, "none.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "none.onnx", &spec);
     assert!(
         err.contains("lacks `features`") && err.contains("present: none"),
         "{err}"
     );
     let mut spec = models::dense();
     spec.metadata.retain(|(k, _)| *k != "std");
-    let err = load(&write(&dir, "no-std.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "no-std.onnx", &spec);
     assert!(err.contains("lacks `std`"), "{err}");
     let mut spec = models::dense();
     spec.metadata[2].1 = "1,2,3".into();
-    let err = load(&write(&dir, "short-mean.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "short-mean.onnx", &spec);
     assert!(err.contains("`mean` has 3 values"), "{err}");
 }
 
@@ -234,7 +239,7 @@ fn normalised_in_graph_means_mean_and_std_are_not_applied_again() {
             .is_some()
     );
     spec.metadata.last_mut().unwrap().1 = "maybe".into();
-    let err = load(&write(&dir, "maybe.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "maybe.onnx", &spec);
     assert!(err.contains("normalised_in_graph"), "{err}");
 }
 
@@ -303,19 +308,17 @@ fn sequence_metadata_must_match_the_input() {
     // A [batch, 10] model that claims sequence_length 3.
     let mut spec = models::dense();
     spec.metadata.push(("sequence_length", "3".into()));
-    let err = load(&write(&dir, "flat-claims-seq.onnx", &spec))
-        .err()
-        .unwrap();
+    let err = refused(&dir, "flat-claims-seq.onnx", &spec);
     assert!(err.contains("[batch, 3, 10]"), "{err}");
     // A [batch, 3, 10] model that claims 4.
     let mut spec = models::sequence();
     spec.metadata.last_mut().unwrap().1 = "4".into();
-    let err = load(&write(&dir, "seq-4.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "seq-4.onnx", &spec);
     assert!(err.contains("sequence_length = 4"), "{err}");
     // A sequence model without sequence_length.
     let mut spec = models::sequence();
     spec.metadata.retain(|(k, _)| *k != "sequence_length");
-    let err = load(&write(&dir, "seq-unsaid.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "seq-unsaid.onnx", &spec);
     assert!(err.contains("[batch, 10]"), "{err}");
 }
 

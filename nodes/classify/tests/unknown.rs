@@ -85,30 +85,21 @@ fn features_far_outside_the_training_ranges_are_unknown() {
         (out.detections[0].score, out.detections[1].score),
         (0.0, 0.0)
     );
-    // Off: the model answers whatever comes.
-    let mut off = Classify::new(Config {
-        unknown_margin: None,
-        ..config(&path)
-    })
-    .unwrap();
-    let mut scaled = five();
-    scaled[0][6] *= 10.0;
-    assert_ne!(
-        off.classify(&frame(2, scaled)).unwrap().detections[0].class,
-        Class::Unknown
-    );
-    // A margin wide enough takes them in.
-    let mut wide = Classify::new(Config {
-        unknown_margin: Some(20.0),
-        ..config(&path)
-    })
-    .unwrap();
-    let mut scaled = five();
-    scaled[0][6] *= 10.0;
-    assert_ne!(
-        wide.classify(&frame(3, scaled)).unwrap().detections[0].class,
-        Class::Unknown
-    );
+    // Off, the model answers whatever comes; a margin wide enough takes them in.
+    for (seq, unknown_margin) in [(2, None), (3, Some(20.0))] {
+        let mut c = Classify::new(Config {
+            unknown_margin,
+            ..config(&path)
+        })
+        .unwrap();
+        let mut scaled = five();
+        scaled[0][6] *= 10.0;
+        assert_ne!(
+            c.classify(&frame(seq, scaled)).unwrap().detections[0].class,
+            Class::Unknown,
+            "unknown_margin {unknown_margin:?}"
+        );
+    }
 }
 
 #[test]

@@ -169,43 +169,27 @@ fn wrong_widths_and_layouts_are_refused_at_load_or_per_frame() {
         "{err}"
     );
 
+    let refused = |path: &Path| ClassifyVectors::new(config(path, WIDTH)).err().unwrap().0;
     let mut no_width = spec(WIDTH);
     no_width.metadata.retain(|(k, _)| *k != "width");
-    let err = ClassifyVectors::new(config(&write(&dir, "nw.onnx", &no_width), WIDTH))
-        .err()
-        .unwrap()
-        .0;
-    assert!(err.contains("lacks `width`"), "{err}");
-
     let mut no_layout = spec(WIDTH);
     no_layout.metadata.retain(|(k, _)| *k != "vector");
-    let err = ClassifyVectors::new(config(&write(&dir, "nl.onnx", &no_layout), WIDTH))
-        .err()
-        .unwrap()
-        .0;
-    assert!(err.contains("lacks `vector`"), "{err}");
-
     let mut names_off = spec(WIDTH);
     names_off.metadata[0].1 = names(5);
-    let err = ClassifyVectors::new(config(&write(&dir, "nn.onnx", &names_off), WIDTH))
-        .err()
-        .unwrap()
-        .0;
-    assert!(err.contains("lists 5 names"), "{err}");
-
     // Metadata says 6 but the graph's input takes 4.
     let mut graph_off = spec(4);
     graph_off.metadata = spec(WIDTH).metadata;
-    let err = ClassifyVectors::new(config(&write(&dir, "g.onnx", &graph_off), WIDTH))
-        .err()
-        .unwrap()
-        .0;
-    assert!(err.contains("input `features` has width 4"), "{err}");
+    for (file, model, expected) in [
+        ("nw.onnx", no_width, "lacks `width`"),
+        ("nl.onnx", no_layout, "lacks `vector`"),
+        ("nn.onnx", names_off, "lists 5 names"),
+        ("g.onnx", graph_off, "input `features` has width 4"),
+    ] {
+        let err = refused(&write(&dir, file, &model));
+        assert!(err.contains(expected), "{file}: {err}");
+    }
 
-    let missing = ClassifyVectors::new(config(&dir.join("none.onnx"), WIDTH))
-        .err()
-        .unwrap()
-        .0;
+    let missing = refused(&dir.join("none.onnx"));
     assert!(missing.contains("no such file"), "{missing}");
     assert!(
         ClassifyVectors::validate(&VectorsConfig {
