@@ -73,14 +73,7 @@ impl Default for Config {
 impl Config {
     /// The model file `model` names.
     pub fn model_path(&self) -> PathBuf {
-        if NAMED_MODELS.contains(&self.model.as_str()) {
-            match &self.models_dir {
-                Some(dir) => PathBuf::from(dir).join(format!("{}.onnx", self.model)),
-                None => models_dir::named_model(&self.model),
-            }
-        } else {
-            PathBuf::from(&self.model)
-        }
+        models_dir::model_path(&self.model, self.models_dir.as_deref(), &NAMED_MODELS)
     }
 }
 

@@ -358,21 +358,20 @@ mod tests {
             local_bases: vec![dir.join("missing"), dir.join("base")],
             install_base: dir.clone(),
         };
-        assert_eq!(
-            lookup.resolve().unwrap(),
-            (files[0].clone(), Source::Config)
-        );
-        lookup.config = None;
-        assert_eq!(
-            lookup.resolve().unwrap(),
-            (files[1].clone(), Source::RuntimeEnv)
-        );
-        lookup.runtime_env = None;
-        assert_eq!(
-            lookup.resolve().unwrap(),
-            (files[2].clone(), Source::OrtEnv)
-        );
-        lookup.ort_env = None;
+        // Each source is found while set, then unset so that the next one is.
+        type Unset = fn(&mut Lookup);
+        let order: [(PathBuf, Source, Unset); 3] = [
+            (files[0].clone(), Source::Config, |l| l.config = None),
+            (files[1].clone(), Source::RuntimeEnv, |l| {
+                l.runtime_env = None
+            }),
+            (files[2].clone(), Source::OrtEnv, |l| l.ort_env = None),
+        ];
+        for (path, source, unset) in order {
+            let what = format!("{source:?}");
+            assert_eq!(lookup.resolve().unwrap(), (path, source), "{what}");
+            unset(&mut lookup);
+        }
         assert_eq!(
             lookup.resolve().unwrap(),
             (capi.join("libonnxruntime.so.1.31.1"), Source::ProjectLocal)

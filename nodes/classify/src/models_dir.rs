@@ -20,6 +20,19 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
+/// A config's `model:` as a path: one of the `named` models is `<models_dir>/<name>.onnx`,
+/// or, without `models_dir`, where [`named_model`] finds it; anything else is a path.
+pub fn model_path(model: &str, models_dir: Option<&str>, named: &[&str]) -> PathBuf {
+    if named.contains(&model) {
+        match models_dir {
+            Some(dir) => PathBuf::from(dir).join(format!("{model}.onnx")),
+            None => named_model(model),
+        }
+    } else {
+        PathBuf::from(model)
+    }
+}
+
 /// `<name>.onnx` as this process finds it (see the module docs).
 pub fn named_model(name: &str) -> PathBuf {
     let beside = crate::library::plugin_file()

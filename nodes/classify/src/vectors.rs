@@ -43,14 +43,11 @@ impl Default for VectorsConfig {
 
 impl VectorsConfig {
     pub fn model_path(&self) -> PathBuf {
-        if NAMED_VECTOR_MODELS.contains(&self.model.as_str()) {
-            match &self.models_dir {
-                Some(dir) => PathBuf::from(dir).join(format!("{}.onnx", self.model)),
-                None => crate::models_dir::named_model(&self.model),
-            }
-        } else {
-            PathBuf::from(&self.model)
-        }
+        crate::models_dir::model_path(
+            &self.model,
+            self.models_dir.as_deref(),
+            &NAMED_VECTOR_MODELS,
+        )
     }
 }
 

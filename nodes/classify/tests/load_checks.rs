@@ -13,6 +13,7 @@ use models::{Linear, write};
 use node_classify::{Classify, Config};
 use runtime_sdk::Node;
 use runtime_sdk::schemas::FeatureSet;
+use runtime_sdk::testing::algo::assert_mentions;
 use std::path::Path;
 
 /// The load error of `spec`, written to `dir` as `name`.
@@ -31,10 +32,7 @@ fn missing_model_file() {
     .err()
     .unwrap()
     .0;
-    assert!(
-        err.contains(&dir.join("lstm.onnx").display().to_string()),
-        "{err}"
-    );
+    assert_mentions(&err, &[&dir.join("lstm.onnx").display().to_string()]);
     assert!(err.contains("no such file"), "{err}");
     let err = load(&dir.join("nope.onnx")).err().unwrap();
     assert!(err.contains("nope.onnx: no such file"), "{err}");
@@ -117,10 +115,7 @@ fn feature_list_other_than_feature_names() {
     spec.metadata[0].1 =
         models::FEATURE_NAMES_TEXT.replacen("center_x,center_y", "center_y,center_x", 1);
     let err = refused(&dir, "swapped.onnx", &spec);
-    assert!(
-        err.contains("lists 10 features (center_y,center_x"),
-        "{err}"
-    );
+    assert_mentions(&err, &["lists 10 features (center_y,center_x"]);
 }
 
 /// A model of the robust set takes robust features only, and places detections by the
@@ -158,24 +153,17 @@ fn the_feature_set_of_model_and_message_must_agree() {
         .err()
         .unwrap()
         .to_string();
-    assert!(
-        err.contains("seq 4")
-            && err.contains("`paper` set")
-            && err.contains("trained on the `robust` set"),
-        "{err}"
+    assert_mentions(
+        &err,
+        &["seq 4", "`paper` set", "trained on the `robust` set"],
     );
-    assert!(
-        err.contains("set: robust") && err.contains(&path.display().to_string()),
-        "{err}"
-    );
+    assert_mentions(&err, &["set: robust", &path.display().to_string()]);
     let mut paper = load(&data("dense.onnx")).unwrap();
     assert_eq!(paper.model().feature_set, Some(FeatureSet::Paper));
     let err = paper.classify(&features).err().unwrap().to_string();
-    assert!(
-        err.contains("seq 3")
-            && err.contains("`robust` set")
-            && err.contains("trained on the `paper` set"),
-        "{err}"
+    assert_mentions(
+        &err,
+        &["seq 3", "`robust` set", "trained on the `paper` set"],
     );
 }
 
@@ -195,10 +183,7 @@ fn missing_metadata_names_the_key() {
     let mut spec = models::dense();
     spec.metadata.clear();
     let err = refused(&dir, "none.onnx", &spec);
-    assert!(
-        err.contains("lacks `features`") && err.contains("present: none"),
-        "{err}"
-    );
+    assert_mentions(&err, &["lacks `features`", "present: none"]);
     let mut spec = models::dense();
     spec.metadata.retain(|(k, _)| *k != "std");
     let err = refused(&dir, "no-std.onnx", &spec);

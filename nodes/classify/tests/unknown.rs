@@ -54,9 +54,15 @@ fn ranged() -> Linear<'static> {
                 .fold(f32::NEG_INFINITY, f32::max)
         })
         .collect();
+    with_ranges(&[("feature_min", &lo), ("feature_max", &hi)])
+}
+
+/// `dense` with these `feature_min` / `feature_max` entries added to its metadata.
+fn with_ranges(ranges: &[(&'static str, &[f32])]) -> Linear<'static> {
     let mut model = models::dense();
-    model.metadata.push(("feature_min", models::join(&lo)));
-    model.metadata.push(("feature_max", models::join(&hi)));
+    for &(key, values) in ranges {
+        model.metadata.push((key, models::join(values)));
+    }
     model
 }
 
@@ -107,27 +113,25 @@ fn bad_training_ranges_and_margins_are_refused() {
     let Some(dir) = ort_scratch("bad-ranges") else {
         return;
     };
-    let mut one_sided = models::dense();
-    one_sided
-        .metadata
-        .push(("feature_min", models::join(&[0.0; 10])));
-    let err = load(&write(&dir, "one.onnx", &one_sided)).err().unwrap();
-    assert!(
-        err.contains("has one of `feature_min` / `feature_max` but not the other"),
-        "{err}"
-    );
-    let mut crossed = models::dense();
-    crossed
-        .metadata
-        .push(("feature_min", models::join(&[1.0; 10])));
-    crossed
-        .metadata
-        .push(("feature_max", models::join(&[0.0; 10])));
-    let err = load(&write(&dir, "crossed.onnx", &crossed)).err().unwrap();
-    assert!(
-        err.contains("metadata `feature_min` > `feature_max` for center_x (1 > 0)"),
-        "{err}"
-    );
+    let one_sided: &[(&str, &[f32])] = &[("feature_min", &[0.0; 10])];
+    let crossed: &[(&str, &[f32])] = &[("feature_min", &[1.0; 10]), ("feature_max", &[0.0; 10])];
+    for (file, ranges, expected) in [
+        (
+            "one.onnx",
+            one_sided,
+            "has one of `feature_min` / `feature_max` but not the other",
+        ),
+        (
+            "crossed.onnx",
+            crossed,
+            "metadata `feature_min` > `feature_max` for center_x (1 > 0)",
+        ),
+    ] {
+        let err = load(&write(&dir, file, &with_ranges(ranges)))
+            .err()
+            .unwrap();
+        assert!(err.contains(expected), "{file}: {err}");
+    }
     let bad = Config {
         unknown_margin: Some(-1.0),
         ..Config::default()

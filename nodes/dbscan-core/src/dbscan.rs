@@ -48,22 +48,20 @@ impl Default for DbscanParams {
 impl DbscanParams {
     /// Errors name the node's config keys, so the runtime can show them unchanged.
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.eps.is_finite() && self.eps > 0.0) {
-            return Err(format!(
-                "config.eps: must be finite and > 0 (got {})",
-                self.eps
-            ));
-        }
+        let positive = |key: &str, value: f32| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(format!(
+                    "config.{key}: must be finite and > 0 (got {value})"
+                ))
+            }
+        };
+        positive("eps", self.eps)?;
         if self.min_pts < 1 {
             return Err("config.min_pts: must be at least 1 (got 0)".to_string());
         }
-        if !(self.z_scale.is_finite() && self.z_scale > 0.0) {
-            return Err(format!(
-                "config.z_scale: must be finite and > 0 (got {})",
-                self.z_scale
-            ));
-        }
-        Ok(())
+        positive("z_scale", self.z_scale)
     }
 }
 

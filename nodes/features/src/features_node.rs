@@ -38,14 +38,7 @@ impl Features {
         cloud: &ClusteredCloud,
         set: FeatureSet,
     ) -> Result<ClusterFeatures, NodeError> {
-        if cloud.labels.len() != cloud.points.len() {
-            return Err(NodeError::new(format!(
-                "seq {}: clusters message has {} labels for {} points",
-                cloud.header.seq,
-                cloud.labels.len(),
-                cloud.points.len()
-            )));
-        }
+        runtime_sdk::labels::check_labels(cloud, "clusters message")?;
         let clusters = match set {
             FeatureSet::Paper => features_of(cloud),
             FeatureSet::Robust => robust_features_of(cloud),

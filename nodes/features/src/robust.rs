@@ -18,8 +18,8 @@ pub const SPREAD_MINOR: usize = 4;
 pub const SPREAD_Z: usize = 5;
 pub const POWER_RANK: usize = 6;
 pub const MEAN_SPEED: usize = 7;
-pub const N_POINTS: usize = runtime_sdk::schemas::N_POINTS_INDEX;
-pub const VELOCITY_SPREAD: usize = 9;
+// The last two columns are the paper set's, at the same indices.
+pub use crate::features::{N_POINTS, VELOCITY_SPREAD};
 
 /// Powers of the frame's finite points, sorted, to rank a point's power among them.
 struct PowerRanks(Vec<f32>);

@@ -105,6 +105,20 @@ impl Tally {
         self.time += started.elapsed();
     }
 
+    /// One frame of a stage: `work` on the cloud and its finite points, timed and counted
+    /// (a frame `work` refuses is not counted).
+    fn frame(
+        &mut self,
+        cloud: PointCloud,
+        work: impl FnOnce(PointCloud, &Finite) -> Result<Processed, NodeError>,
+    ) -> Result<Processed, NodeError> {
+        let started = Instant::now();
+        let finite = Finite::of(&cloud.points);
+        let processed = work(cloud, &finite)?;
+        self.add(&finite, started);
+        Ok(processed)
+    }
+
     fn line(&self) -> String {
         let ms = if self.frames > 0 {
             self.time.as_secs_f64() * 1e3 / self.frames as f64
@@ -138,17 +152,15 @@ impl GroundStage {
 
 impl Stage for GroundStage {
     fn process(&mut self, cloud: PointCloud) -> Result<Processed, NodeError> {
-        let started = Instant::now();
-        let finite = Finite::of(&cloud.points);
-        let fit = fit_ground(&finite.xyz, &self.params);
-        self.no_plane += fit.plane.is_none() as u64;
-        if !finite.xyz.is_empty() {
-            self.inlier_share_sum += fit.n_ground as f64 / finite.xyz.len() as f64;
-        }
-        let keep: Vec<bool> = fit.is_ground.iter().map(|g| !g).collect();
-        let processed = filtered(cloud, &finite, &keep);
-        self.tally.add(&finite, started);
-        Ok(processed)
+        self.tally.frame(cloud, |cloud, finite| {
+            let fit = fit_ground(&finite.xyz, &self.params);
+            self.no_plane += fit.plane.is_none() as u64;
+            if !finite.xyz.is_empty() {
+                self.inlier_share_sum += fit.n_ground as f64 / finite.xyz.len() as f64;
+            }
+            let keep: Vec<bool> = fit.is_ground.iter().map(|g| !g).collect();
+            Ok(filtered(cloud, finite, &keep))
+        })
     }
 
     fn summary(&self) -> String {
@@ -185,18 +197,16 @@ impl BackgroundStage {
 
 impl Stage for BackgroundStage {
     fn process(&mut self, cloud: PointCloud) -> Result<Processed, NodeError> {
-        let started = Instant::now();
-        let finite = Finite::of(&cloud.points);
-        let keep = match self.model.frame(&finite.xyz) {
-            Frame::Learning => vec![self.pass_while_learning; finite.xyz.len()],
-            Frame::Judged(is_background) => {
-                self.removed += is_background.iter().filter(|b| **b).count() as u64;
-                is_background.iter().map(|b| !b).collect()
-            }
-        };
-        let processed = filtered(cloud, &finite, &keep);
-        self.tally.add(&finite, started);
-        Ok(processed)
+        self.tally.frame(cloud, |cloud, finite| {
+            let keep = match self.model.frame(&finite.xyz) {
+                Frame::Learning => vec![self.pass_while_learning; finite.xyz.len()],
+                Frame::Judged(is_background) => {
+                    self.removed += is_background.iter().filter(|b| **b).count() as u64;
+                    is_background.iter().map(|b| !b).collect()
+                }
+            };
+            Ok(filtered(cloud, finite, &keep))
+        })
     }
 
     fn summary(&self) -> String {
@@ -258,14 +268,12 @@ impl ClusterStage {
 
 impl Stage for ClusterStage {
     fn process(&mut self, cloud: PointCloud) -> Result<Processed, NodeError> {
-        let started = Instant::now();
-        let finite = Finite::of(&cloud.points);
-        check_len(&finite, cloud.header.seq)?;
-        let clusters = (self.algorithm)(&finite.xyz);
-        self.clusters += clusters.n_clusters as u64;
-        let processed = clustered(cloud, &finite, &clusters, self.eps);
-        self.tally.add(&finite, started);
-        Ok(processed)
+        self.tally.frame(cloud, |cloud, finite| {
+            check_len(finite, cloud.header.seq)?;
+            let clusters = (self.algorithm)(&finite.xyz);
+            self.clusters += clusters.n_clusters as u64;
+            Ok(clustered(cloud, finite, &clusters, self.eps))
+        })
     }
 
     fn summary(&self) -> String {

@@ -245,5 +245,59 @@ pub trait CsvDataset<T: Message, W: Write> {
     }
 }
 
+/// A dataset node: the struct `$name` holding a file-backed [`CsvDataset`] `$dataset`
+/// (whose `create(&config)` makes the file), and its [`Node`](crate::Node) impl: inputs
+/// [`CsvDataset::ITEMS_PORT`] (of `$items`), `clusters` and `truth`, no outputs; `finish`
+/// prints the summary after the kind. `validate: |config| …` checks the config.
+#[macro_export]
+macro_rules! dataset_node {
+    (
+        $name:ident($dataset:ty), items: $items:ty, config: $config:ty, kind: $kind:expr,
+        description: $description:expr, docs: $docs:expr,
+        validate: |$c:ident| $validate:expr
+    ) => {
+        pub struct $name {
+            dataset: $dataset,
+        }
+
+        impl $crate::Node for $name {
+            $crate::node_spec!(config: $config, kind: $kind, description: $description,
+                inputs: [
+                    $crate::Port::of::<$items>(
+                        <$dataset as $crate::dataset::CsvDataset<
+                            $items,
+                            ::std::io::BufWriter<::std::fs::File>,
+                        >>::ITEMS_PORT,
+                    ),
+                    $crate::Port::of::<$crate::schemas::ClusteredCloud>("clusters"),
+                    $crate::Port::of::<$crate::schemas::GroundTruth>("truth"),
+                ],
+                docs: $docs);
+
+            fn validate($c: &$config) -> ::std::result::Result<(), $crate::NodeError> {
+                $validate
+            }
+            fn new(config: $config) -> ::std::result::Result<Self, $crate::NodeError> {
+                Ok($name {
+                    dataset: <$dataset>::create(&config)?,
+                })
+            }
+            fn on_input(
+                &mut self,
+                input: $crate::Input<'_>,
+                _out: &mut $crate::Output<'_>,
+            ) -> ::std::result::Result<(), $crate::NodeError> {
+                $crate::dataset::CsvDataset::push_input(&mut self.dataset, input)
+            }
+            fn finish(
+                &mut self,
+                _out: &mut $crate::Output<'_>,
+            ) -> ::std::result::Result<(), $crate::NodeError> {
+                $crate::dataset::CsvDataset::finish_and_print(&mut self.dataset, Self::KIND)
+            }
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests;

@@ -40,6 +40,7 @@ pub mod evaluator;
 pub mod export;
 pub mod geometry;
 pub mod join;
+pub mod labels;
 pub mod layout;
 pub mod listen;
 pub mod log;

@@ -263,49 +263,48 @@ impl LabelTally {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use schemas::{ClusterFeatures, Header};
 
-    fn header(seq: u64) -> Header {
+    pub(crate) fn header(seq: u64) -> Header {
         Header {
             seq,
             ..Default::default()
         }
     }
 
+    /// The three messages of frame `seq`, empty but for their header.
+    pub(crate) fn empty_frame(seq: u64) -> (GroundTruth, ClusterFeatures, ClusteredCloud) {
+        (
+            GroundTruth {
+                header: header(seq),
+                ..Default::default()
+            },
+            ClusterFeatures {
+                header: header(seq),
+                ..Default::default()
+            },
+            ClusteredCloud {
+                header: header(seq),
+                ..Default::default()
+            },
+        )
+    }
+
     #[test]
     fn a_frame_is_whole_in_any_arrival_order_and_buffers_are_bounded() {
         let mut j: ClusterJoin<ClusterFeatures> = ClusterJoin::new(2);
-        assert!(
-            j.push_truth(GroundTruth {
-                header: header(1),
-                ..Default::default()
-            })
-            .is_none()
-        );
-        assert!(
-            j.push_items(ClusterFeatures {
-                header: header(1),
-                ..Default::default()
-            })
-            .is_none()
-        );
-        let f = j
-            .push_clusters(ClusteredCloud {
-                header: header(1),
-                ..Default::default()
-            })
-            .unwrap();
+        let (truth, items, clusters) = empty_frame(1);
+        assert!(j.push_truth(truth).is_none());
+        assert!(j.push_items(items).is_none());
+        let f = j.push_clusters(clusters).unwrap();
         assert_eq!(
             (f.items.header.seq, f.truth.header.seq, j.pending()),
             (1, 1, 0)
         );
         for seq in 2..6 {
-            j.push_truth(GroundTruth {
-                header: header(seq),
-                ..Default::default()
-            });
+            j.push_truth(empty_frame(seq).0);
         }
         assert_eq!(
             (j.pending(), j.evicted),
@@ -340,20 +339,13 @@ mod tests {
 
     #[test]
     fn a_class_label_is_noise_the_mapped_class_or_none() {
-        use schemas::TruthObject as Object;
+        let object = |id, class| schemas::TruthObject {
+            id,
+            class,
+            ..Default::default()
+        };
         let truth = GroundTruth {
-            objects: vec![
-                Object {
-                    id: 3,
-                    class: Class::Human,
-                    ..Default::default()
-                },
-                Object {
-                    id: 4,
-                    class: Class::Drone,
-                    ..Default::default()
-                },
-            ],
+            objects: vec![object(3, Class::Human), object(4, Class::Drone)],
             ..Default::default()
         };
         let human_only = |c: Class| (c == Class::Human).then_some(1);

@@ -343,23 +343,15 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
             });
         }
         let mine: Vec<&Result_> = results.iter().filter(|r| r.split == sk).collect();
-        let curves: Vec<(&str, &Curve)> = mine
-            .iter()
-            .map(|r| (r.model.name(), &r.best_run_curve))
-            .collect();
         plots::curves(
             &args.out.join(format!("learning-curves-{}.png", sk.name())),
             &format!("{} split: best run per model", sk.name()),
-            &curves,
+            &by_model(&mine, |r| &r.best_run_curve),
         )?;
-        let confs: Vec<(&str, &Confusion)> = mine
-            .iter()
-            .map(|r| (r.model.name(), &r.best_run_confusion))
-            .collect();
         plots::confusions(
             &args.out.join(format!("confusion-{}.png", sk.name())),
             &format!("{} split: test confusion, best run", sk.name()),
-            &confs,
+            &by_model(&mine, |r| &r.best_run_confusion),
         )?;
     }
     let report = serde_json::json!({
@@ -392,6 +384,14 @@ fn real_main() -> Result<(), Box<dyn std::error::Error>> {
         args.out.display()
     );
     Ok(())
+}
+
+/// (model name, what `field` picks of its result), one per result: what the plots take.
+fn by_model<'a, T>(
+    results: &[&'a Result_],
+    field: impl Fn(&'a Result_) -> &'a T,
+) -> Vec<(&'static str, &'a T)> {
+    results.iter().map(|r| (r.model.name(), field(r))).collect()
 }
 
 fn print_table(results: &[Result_]) {

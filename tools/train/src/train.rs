@@ -23,6 +23,18 @@ pub struct Config {
     pub lr: f64,
 }
 
+/// Adam without weight decay (PyTorch's `Adam`), as both trainers use it.
+pub fn adam(vars: Vec<candle_core::Var>, lr: f64) -> Result<AdamW> {
+    AdamW::new(
+        vars,
+        ParamsAdamW {
+            lr,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )
+}
+
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Curve {
     pub train_loss: Vec<f32>,
@@ -103,14 +115,7 @@ pub fn run(
     model.ranges = Some(min_max(ds, &split.train));
     model.features = ds.set;
     let w = Tensor::new(&class_weights(ds, &split.train), &Device::Cpu)?;
-    let mut opt = AdamW::new(
-        model.trainable(),
-        ParamsAdamW {
-            lr: cfg.lr,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )?;
+    let mut opt = adam(model.trainable(), cfg.lr)?;
     let mut order = split.train.clone();
     let (mut best, mut best_epoch, mut snap) = (f32::INFINITY, 0, model.snapshot()?);
     let mut curve = Curve::default();

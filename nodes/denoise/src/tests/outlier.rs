@@ -3,6 +3,10 @@ use crate::outlier::{PAIRWISE_BELOW, Search, radius, statistical};
 
 const BOTH: [Search; 2] = [Search::Pairwise, Search::KdTree];
 
+fn on_x_axis(xs: &[f64]) -> Vec<[f64; 3]> {
+    xs.iter().map(|&x| [x, 0.0, 0.0]).collect()
+}
+
 /// A 2 × 2 × 2 cube of 0.1 m plus one point 3 m away.
 fn cube_and_stray() -> Vec<[f64; 3]> {
     let mut points: Vec<[f64; 3]> = (0..8)
@@ -35,12 +39,7 @@ fn statistical_threshold_follows_pcl() {
     // On a line at 0, 1, 2, 4 (k = 1): nearest distances 1, 1, 1, 2 → mean 1.25, sample
     // std 0.5. std_ratio 1 → threshold 1.75: only the last goes; std_ratio 1.5 → 2.0,
     // and "greater than" removes, so equality keeps it.
-    let line = [
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [2.0, 0.0, 0.0],
-        [4.0, 0.0, 0.0],
-    ];
+    let line = on_x_axis(&[0.0, 1.0, 2.0, 4.0]);
     for search in BOTH {
         assert_eq!(
             statistical(&line, 1, 1.0, search),

@@ -2,6 +2,11 @@ use super::at;
 use crate::voxel::{downsample, downsample_within};
 use runtime_sdk::schemas::Point;
 
+/// Points (with doppler 0) at these x on the x axis.
+fn on_x_axis(xs: &[f32]) -> Vec<Point> {
+    xs.iter().map(|&x| at(x, 0.0, 0.0, 0.0)).collect()
+}
+
 #[test]
 fn centroids_are_means_of_all_five_fields() {
     let points = [
@@ -43,12 +48,7 @@ fn centroids_are_means_of_all_five_fields() {
 
 #[test]
 fn outputs_follow_the_first_point_of_each_voxel() {
-    let points = [
-        at(1.5, 0.0, 0.0, 0.0),
-        at(0.5, 0.0, 0.0, 0.0),
-        at(1.7, 0.0, 0.0, 0.0),
-        at(-0.5, 0.0, 0.0, 0.0),
-    ];
+    let points = on_x_axis(&[1.5, 0.5, 1.7, -0.5]);
     let v = downsample(&points, 1.0);
     assert_eq!(v.voxel_of, [0, 1, 0, 2], "-0.5 floors to voxel −1, not 0");
     let xs: Vec<f32> = v.centroids.iter().map(|p| p.x).collect();
@@ -126,14 +126,14 @@ fn floor_to_i64_is_floor_as_i64() {
 fn packed_and_wide_voxel_keys_never_merge_and_keep_first_index_order() {
     // Leaf 1: voxel keys 2^20 − 1 (packed) and 2^20 (too wide to pack) side by side, and
     // the same on the negative side (−2^20 packs, −2^20 − 1 does not).
-    let points = [
-        at(1_048_575.5, 0.0, 0.0, 0.0),
-        at(1_048_576.5, 0.0, 0.0, 0.0),
-        at(-1_048_576.5, 0.0, 0.0, 0.0),
-        at(1_048_576.0, 0.0, 0.0, 0.0),
-        at(-1_048_575.5, 0.0, 0.0, 0.0),
-        at(1_048_575.25, 0.0, 0.0, 0.0),
-    ];
+    let points = on_x_axis(&[
+        1_048_575.5,
+        1_048_576.5,
+        -1_048_576.5,
+        1_048_576.0,
+        -1_048_575.5,
+        1_048_575.25,
+    ]);
     assert_eq!(downsample(&points, 1.0).voxel_of, [0, 1, 2, 1, 3, 0]);
 }
 

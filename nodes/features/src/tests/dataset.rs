@@ -4,6 +4,7 @@ use crate::{Dataset, FeatureDataset, FeatureDatasetConfig, Features};
 use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::prelude::*;
 use runtime_sdk::schemas::FeatureSet;
+use runtime_sdk::testing::algo::assert_mentions;
 
 const HEADER: &str = "scenario,seq,stamp_ns,cluster_id,object_id,label,purity,center_x,center_y,center_z,\
 extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";
@@ -142,10 +143,7 @@ fn point_count_mismatch_is_an_error_naming_seq_and_lengths() {
     d.push_features(f).unwrap();
     d.push_truth(t).unwrap();
     let err = d.push_clusters(c).expect_err("mismatch").to_string();
-    assert!(
-        err.contains("seq 5") && err.contains("5 points") && err.contains("4 point_labels"),
-        "{err}"
-    );
+    assert_mentions(&err, &["seq 5", "5 points", "4 point_labels"]);
 }
 
 #[test]
@@ -156,7 +154,7 @@ fn features_of_a_cluster_the_clusters_lack_are_an_error() {
     d.push_clusters(c).unwrap();
     d.push_truth(t).unwrap();
     let err = d.push_features(f).expect_err("unknown cluster").to_string();
-    assert!(err.contains("seq 6") && err.contains("cluster 8"), "{err}");
+    assert_mentions(&err, &["seq 6", "cluster 8"]);
 }
 
 #[test]
@@ -206,10 +204,7 @@ fn file_is_created_with_parent_dirs_and_complete_after_finish() {
         .err()
         .expect("unwritable")
         .to_string();
-    assert!(
-        err.contains("config.path") && err.contains(&blocked.display().to_string()),
-        "{err}"
-    );
+    assert_mentions(&err, &["config.path", &blocked.display().to_string()]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -231,19 +226,13 @@ fn write_errors_name_the_output() {
     d.push_features(f).unwrap();
     d.push_clusters(c).unwrap();
     let err = d.push_truth(t).expect_err("header fails").to_string();
-    assert!(
-        err.contains("out/x.csv") && err.contains("disk full"),
-        "{err}"
-    );
+    assert_mentions(&err, &["out/x.csv", "disk full"]);
     let err = Dataset::new(Broken, "out/y.csv".into(), 1)
         .unwrap()
         .finish()
         .expect_err("header fails")
         .to_string();
-    assert!(
-        err.contains("out/y.csv") && err.contains("disk full"),
-        "{err}"
-    );
+    assert_mentions(&err, &["out/y.csv", "disk full"]);
 }
 
 #[test]
@@ -265,10 +254,7 @@ fn the_header_names_the_frames_feature_set_and_a_change_of_set_is_an_error() {
     d.push_features(f).unwrap();
     d.push_clusters(c).unwrap();
     let err = d.push_truth(t).expect_err("paper after robust").to_string();
-    assert!(
-        err.contains("seq 2") && err.contains("`paper` set") && err.contains("`robust` set"),
-        "{err}"
-    );
+    assert_mentions(&err, &["seq 2", "`paper` set", "`robust` set"]);
     // A stream without frames still leaves a valid (paper) header.
     let mut empty = dataset(10);
     empty.finish().unwrap();

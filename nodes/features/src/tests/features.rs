@@ -4,6 +4,7 @@ use crate::features::{
 };
 use crate::{Features, FeaturesConfig, robust_features_of};
 use runtime_sdk::prelude::*;
+use runtime_sdk::testing::algo::assert_mentions;
 
 fn assert_close(got: [f32; N_FEATURES], want: [f32; N_FEATURES]) {
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
@@ -15,16 +16,26 @@ fn assert_close(got: [f32; N_FEATURES], want: [f32; N_FEATURES]) {
     }
 }
 
+/// Each index constant names its feature in `names`.
+#[track_caller]
+fn assert_indices(names: &[&str], indices: &[(usize, &str)]) {
+    for &(index, name) in indices {
+        assert_eq!(names[index], name, "index {index}");
+    }
+}
+
 #[test]
 fn index_constants_follow_the_contract() {
-    let at = |i: usize| FEATURE_NAMES[i];
-    assert_eq!(
-        (at(CENTER_X), at(EXTENT_X), at(MEAN_POWER)),
-        ("center_x", "extent_x", "mean_power")
-    );
-    assert_eq!(
-        (at(MEAN_VELOCITY), at(N_POINTS), at(VELOCITY_SPREAD)),
-        ("mean_velocity", "n_points", "velocity_spread")
+    assert_indices(
+        &FEATURE_NAMES,
+        &[
+            (CENTER_X, "center_x"),
+            (EXTENT_X, "extent_x"),
+            (MEAN_POWER, "mean_power"),
+            (MEAN_VELOCITY, "mean_velocity"),
+            (N_POINTS, "n_points"),
+            (VELOCITY_SPREAD, "velocity_spread"),
+        ],
     );
 }
 
@@ -100,10 +111,7 @@ fn node_copies_the_header_and_refuses_mismatched_labels() {
     assert_eq!(out.clusters, features_of(&c));
     let bad = cloud(11, vec![pt(1.0, 2.0, 3.0, 0.0, 5.0)], &[0, 0]);
     let err = Features::compute(&bad).expect_err("mismatch").to_string();
-    assert!(
-        err.contains("seq 11") && err.contains("2 labels") && err.contains("1 points"),
-        "{err}"
-    );
+    assert_mentions(&err, &["seq 11", "2 labels", "1 points"]);
 }
 
 #[test]
@@ -118,10 +126,7 @@ fn features_config_defaults_to_the_paper_set_and_is_strict() {
     );
     assert!(serde_json::from_str::<FeaturesConfig>(r#"{"eps": 1}"#).is_err());
     let err = runtime_sdk::testing::parse_error::<FeaturesConfig>(r#"{"set": "papr"}"#);
-    assert!(
-        err.contains("papr") && err.contains("paper") && err.contains("robust"),
-        "{err}"
-    );
+    assert_mentions(&err, &["papr", "paper", "robust"]);
     assert_eq!(
         Features::config_docs()
             .iter()
@@ -134,23 +139,20 @@ fn features_config_defaults_to_the_paper_set_and_is_strict() {
 #[test]
 fn robust_index_constants_follow_the_contract() {
     use crate::robust::*;
-    let at = |i: usize| ROBUST_FEATURE_NAMES[i];
-    assert_eq!(
-        (at(RANGE_XY), at(HEIGHT_ABOVE_LOWEST), at(EXTENT_Z)),
-        ("range_xy", "height_above_lowest", "extent_z")
-    );
-    assert_eq!(
-        (at(SPREAD_MAJOR), at(SPREAD_MINOR), at(SPREAD_Z)),
-        ("spread_major", "spread_minor", "spread_z")
-    );
-    assert_eq!(
-        (
-            at(POWER_RANK),
-            at(MEAN_SPEED),
-            at(N_POINTS),
-            at(VELOCITY_SPREAD)
-        ),
-        ("power_rank", "mean_speed", "n_points", "velocity_spread")
+    assert_indices(
+        &ROBUST_FEATURE_NAMES,
+        &[
+            (RANGE_XY, "range_xy"),
+            (HEIGHT_ABOVE_LOWEST, "height_above_lowest"),
+            (EXTENT_Z, "extent_z"),
+            (SPREAD_MAJOR, "spread_major"),
+            (SPREAD_MINOR, "spread_minor"),
+            (SPREAD_Z, "spread_z"),
+            (POWER_RANK, "power_rank"),
+            (MEAN_SPEED, "mean_speed"),
+            (N_POINTS, "n_points"),
+            (VELOCITY_SPREAD, "velocity_spread"),
+        ],
     );
     assert_eq!(
         FeatureSet::from_names(&ROBUST_FEATURE_NAMES),

@@ -69,14 +69,7 @@ pub fn candidates(
     tally: &mut Tally,
 ) -> Result<ClusteredCloud, NodeError> {
     for (name, m) in [("clusters", clusters), ("ground", ground)] {
-        if m.points.len() != m.labels.len() {
-            return Err(NodeError::new(format!(
-                "seq {}: `{name}` has {} labels for {} points",
-                m.header.seq,
-                m.labels.len(),
-                m.points.len()
-            )));
-        }
+        runtime_sdk::labels::check_labels(m, &format!("`{name}`"))?;
     }
     let ground_points: Vec<[f32; 3]> = ground
         .points

@@ -3,6 +3,15 @@ use crate::config::*;
 fn parsed<C: serde::de::DeserializeOwned>(json: &str) -> Result<C, String> {
     serde_json::from_str(json).map_err(|e| e.to_string())
 }
+/// Every key of `C`'s serialised defaults is documented in `docs`, and nothing more.
+#[track_caller]
+fn assert_documented<C: Default + serde::Serialize>(docs: &[(&str, &str)]) {
+    let defaults = serde_json::to_value(C::default()).unwrap();
+    let keys: Vec<String> = defaults.as_object().unwrap().keys().cloned().collect();
+    let mut documented: Vec<String> = docs.iter().map(|(k, _)| k.to_string()).collect();
+    documented.sort();
+    assert_eq!(keys, documented, "{}", std::any::type_name::<C>());
+}
 fn ground(json: &str) -> Result<(), String> {
     parsed::<GroundConfig>(json)?.validate()
 }
@@ -27,29 +36,10 @@ fn defaults_are_valid_and_documented() {
         ),
         (Ok(()), Ok(()), Ok(()), Ok(()))
     );
-    let keys =
-        |v: serde_json::Value| -> Vec<String> { v.as_object().unwrap().keys().cloned().collect() };
-    let documented = |docs: &[(&str, &str)]| -> Vec<String> {
-        let mut k: Vec<String> = docs.iter().map(|(k, _)| k.to_string()).collect();
-        k.sort();
-        k
-    };
-    assert_eq!(
-        keys(serde_json::to_value(GroundConfig::default()).unwrap()),
-        documented(GROUND_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(BackgroundConfig::default()).unwrap()),
-        documented(BACKGROUND_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(EuclideanConfig::default()).unwrap()),
-        documented(EUCLIDEAN_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(RegionConfig::default()).unwrap()),
-        documented(REGION_DOCS)
-    );
+    assert_documented::<GroundConfig>(GROUND_DOCS);
+    assert_documented::<BackgroundConfig>(BACKGROUND_DOCS);
+    assert_documented::<EuclideanConfig>(EUCLIDEAN_DOCS);
+    assert_documented::<RegionConfig>(REGION_DOCS);
 }
 
 #[test]

@@ -1,5 +1,13 @@
 use super::Xorshift;
+use crate::euclidean::Clusters;
 use crate::region_growing::{RegionParams, region_growing};
+
+/// Regions of `xyz` with `params()` changed by `change`.
+fn grown_with(xyz: &[[f32; 3]], change: impl FnOnce(&mut RegionParams)) -> Clusters {
+    let mut p = params();
+    change(&mut p);
+    region_growing(xyz, &p)
+}
 
 fn params() -> RegionParams {
     RegionParams {
@@ -63,13 +71,7 @@ fn two_adjacent_boxes_tops_at_different_tilts_are_two_regions() {
     // and the normals blended along the crease turn in steps below 3°: one region.
     assert_eq!(region_growing(&xyz, &params()).n_clusters, 1);
     // A threshold that stops growth at the crease's higher curvature splits them.
-    let regions = region_growing(
-        &xyz,
-        &RegionParams {
-            curvature_threshold: 0.001,
-            ..params()
-        },
-    );
+    let regions = grown_with(&xyz, |p| p.curvature_threshold = 0.001);
     assert_eq!(regions.n_clusters, 2);
     assert!(regions.labels[..1_000].iter().filter(|&&l| l == 0).count() > 900);
     assert!(regions.labels[1_000..].iter().filter(|&&l| l == 1).count() > 900);
@@ -79,21 +81,9 @@ fn two_adjacent_boxes_tops_at_different_tilts_are_two_regions() {
 fn a_wide_smoothness_merges_the_faces_and_size_limits_apply() {
     let mut rng = Xorshift(23);
     let xyz = box_faces(800, &mut rng);
-    let merged = region_growing(
-        &xyz,
-        &RegionParams {
-            smoothness_deg: 90.0,
-            ..params()
-        },
-    );
+    let merged = grown_with(&xyz, |p| p.smoothness_deg = 90.0);
     assert_eq!(merged.n_clusters, 1);
-    let capped = region_growing(
-        &xyz,
-        &RegionParams {
-            max_size: 500,
-            ..params()
-        },
-    );
+    let capped = grown_with(&xyz, |p| p.max_size = 500);
     assert_eq!(capped.n_clusters, 0);
     assert!(capped.labels.iter().all(|&l| l == -1));
     assert_eq!(region_growing(&[], &params()).n_clusters, 0);

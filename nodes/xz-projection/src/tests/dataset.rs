@@ -4,6 +4,7 @@ use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::schemas::{
     Class, ClusterVector, ClusterVectors, ClusteredCloud, GroundTruth, Header, Point, TruthObject,
 };
+use runtime_sdk::testing::algo::assert_mentions;
 
 fn head(seq: u64) -> Header {
     Header {
@@ -52,18 +53,12 @@ fn frame(seq: u64) -> (ClusterVectors, ClusteredCloud, GroundTruth) {
         width: 2,
         clusters: vec![vector(0, 1.0), vector(1, 0.0), vector(2, 0.25)],
     };
-    let objects = vec![
-        TruthObject {
-            id: 3,
-            class: Class::Human,
-            ..TruthObject::default()
-        },
-        TruthObject {
-            id: 4,
-            class: Class::NonHuman,
-            ..TruthObject::default()
-        },
-    ];
+    let object = |id, class| TruthObject {
+        id,
+        class,
+        ..TruthObject::default()
+    };
+    let objects = vec![object(3, Class::Human), object(4, Class::NonHuman)];
     let truth = GroundTruth {
         header: head(seq),
         scenario: "person-and-cart".into(),
@@ -99,11 +94,7 @@ fn rows_are_labelled_by_the_majority_object_in_any_arrival_order() {
     assert_eq!(b.pending(), 2);
     b.push_clusters(c).unwrap();
     assert_eq!(text(&b), want);
-    assert!(
-        b.summary().contains("label  1 (human):        1"),
-        "{}",
-        b.summary()
-    );
+    assert_mentions(&b.summary(), &["label  1 (human):        1"]);
 }
 
 #[test]
@@ -114,10 +105,7 @@ fn a_wrong_width_or_misaligned_truth_is_an_error_naming_the_seq() {
     d.push_vectors(v).unwrap();
     d.push_clusters(c.clone()).unwrap();
     let err = d.push_truth(t.clone()).unwrap_err().0;
-    assert!(
-        err.contains("seq 4") && err.contains("width 3") && err.contains("config.width is 2"),
-        "{err}"
-    );
+    assert_mentions(&err, &["seq 4", "width 3", "config.width is 2"]);
 
     let (mut v, _, _) = frame(5);
     v.clusters[1].values.push(1.0);
@@ -143,10 +131,7 @@ fn a_wrong_width_or_misaligned_truth_is_an_error_naming_the_seq() {
     d.push_vectors(v).unwrap();
     d.push_clusters(c).unwrap();
     let err = d.push_truth(t).unwrap_err().0;
-    assert!(
-        err.contains("seq 6") && err.contains("6 point_labels"),
-        "{err}"
-    );
+    assert_mentions(&err, &["seq 6", "6 point_labels"]);
 
     let (mut v, c, t) = frame(8);
     v.clusters[0].cluster_id = 9;

@@ -1,38 +1,16 @@
 use super::*;
-use schemas::{ClusterFeatures, GroundTruth, Header, Point};
-
-fn header(seq: u64) -> Header {
-    Header {
-        seq,
-        ..Default::default()
-    }
-}
+use crate::truth::tests::empty_frame;
+use schemas::{ClusterFeatures, Point};
 
 #[test]
 fn a_labelled_csv_joins_writes_rows_counts_labels_and_flushes() {
     let mut out: LabelledCsv<ClusterFeatures, Vec<u8>> =
         LabelledCsv::new(Vec::new(), "mem.csv".into(), 4, ["noise", "drone", "human"]);
     out.line("a,b").unwrap();
-    assert!(
-        out.push_truth(GroundTruth {
-            header: header(3),
-            ..Default::default()
-        })
-        .is_none()
-    );
-    assert!(
-        out.push_items(ClusterFeatures {
-            header: header(3),
-            ..Default::default()
-        })
-        .is_none()
-    );
-    let frame = out
-        .push_clusters(ClusteredCloud {
-            header: header(3),
-            ..Default::default()
-        })
-        .expect("whole");
+    let (truth, items, clusters) = empty_frame(3);
+    assert!(out.push_truth(truth).is_none());
+    assert!(out.push_items(items).is_none());
+    let frame = out.push_clusters(clusters).expect("whole");
     assert_eq!((frame.clusters.header.seq, out.pending()), (3, 0));
     out.row(Some(1), |label| format!("x,{label}")).unwrap();
     out.row(None, |label| format!("y,{label}")).unwrap();

@@ -2,10 +2,14 @@ use super::*;
 
 #[test]
 fn identities_and_subject_split() {
-    assert_eq!(identity("above-p2-circle-slow"), Some(2));
-    assert_eq!(identity("human-w3-straight-x-fast"), Some(3));
-    assert_eq!(identity("drone-d1-diagonal-up-slow"), Some(1));
-    assert_eq!(identity("multi-04"), None);
+    for (scenario, id) in [
+        ("above-p2-circle-slow", Some(2)),
+        ("human-w3-straight-x-fast", Some(3)),
+        ("drone-d1-diagonal-up-slow", Some(1)),
+        ("multi-04", None),
+    ] {
+        assert_eq!(identity(scenario), id, "{scenario}");
+    }
     let ds = Dataset::parse(&synthetic_csv(1, 20)).unwrap();
     let sp = Split::new(&ds, SplitKind::Subject, 1);
     for &i in &sp.test {

@@ -41,51 +41,34 @@ pub fn export(m: &Mlp, layout: &str, extra: &[(&str, String)]) -> Vec<u8> {
         TensorProto::from_f32("out.weight", vec![N_CLASSES as i64, hidden as i64], w2),
         TensorProto::from_f32("out.bias", vec![N_CLASSES as i64], b2),
     ];
-    let trans_b = || {
-        vec![Attribute {
-            name: "transB",
-            r#type: AttributeType::Int,
-            i: 1,
-            ..Default::default()
-        }]
+    let int = |name, i| Attribute {
+        name,
+        r#type: AttributeType::Int,
+        i,
+        ..Default::default()
     };
+    let node = |op_type, input, output, name, attribute| Node {
+        op_type,
+        input,
+        output: vec![output],
+        name,
+        attribute,
+        ..Default::default()
+    };
+    // A dense layer: Gemm with B = candle's `[out, in]` weight, transposed.
+    let gemm =
+        |input, output, name| node(OpType::Gemm, input, output, name, vec![int("transB", 1)]);
     let node = vec![
-        Node {
-            op_type: OpType::Gemm,
-            input: vec![INPUT, "fc1.weight", "fc1.bias"],
-            output: vec!["h"],
-            name: "fc1",
-            attribute: trans_b(),
-            ..Default::default()
-        },
-        Node {
-            op_type: OpType::Sigmoid,
-            input: vec!["h"],
-            output: vec!["a"],
-            name: "sigmoid",
-            ..Default::default()
-        },
-        Node {
-            op_type: OpType::Gemm,
-            input: vec!["a", "out.weight", "out.bias"],
-            output: vec!["logits"],
-            name: "out",
-            attribute: trans_b(),
-            ..Default::default()
-        },
-        Node {
-            op_type: OpType::Softmax,
-            input: vec!["logits"],
-            output: vec![OUTPUT],
-            name: "softmax",
-            attribute: vec![Attribute {
-                name: "axis",
-                r#type: AttributeType::Int,
-                i: -1,
-                ..Default::default()
-            }],
-            ..Default::default()
-        },
+        gemm(vec![INPUT, "fc1.weight", "fc1.bias"], "h", "fc1"),
+        node(OpType::Sigmoid, vec!["h"], "a", "sigmoid", vec![]),
+        gemm(vec!["a", "out.weight", "out.bias"], "logits", "out"),
+        node(
+            OpType::Softmax,
+            vec!["logits"],
+            OUTPUT,
+            "softmax",
+            vec![int("axis", -1)],
+        ),
     ];
     let batch = Dimension::Param("batch");
     let in_dims = [batch.clone(), Dimension::Value(width as i64)];

@@ -4,7 +4,6 @@
 
 use candle_core::{D, Device, Result, Tensor, Var};
 use candle_nn::Optimizer;
-use candle_nn::optim::{AdamW, ParamsAdamW};
 use rand::Rng;
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -176,14 +175,7 @@ pub fn train(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let model = Mlp::new(set.width(), &mut rng)?;
     let w = class_weights(set, train)?;
-    let mut opt = AdamW::new(
-        model.vars(),
-        ParamsAdamW {
-            lr: s.lr,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )?;
+    let mut opt = crate::train::adam(model.vars(), s.lr)?;
     let mut order = train.to_vec();
     let (mut best, mut best_epoch, mut snap) = (f32::INFINITY, 0, model.snapshot()?);
     let (mut train_loss, mut val_losses) = (vec![], vec![]);

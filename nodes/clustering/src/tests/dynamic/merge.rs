@@ -3,6 +3,21 @@
 
 use super::*;
 
+/// How many clusters step 4 leaves with the defaults but for its 2-D switch and gap guard.
+fn merged_count(
+    points: &[[f32; 3]],
+    clustering: &Clustering,
+    merge_in_2d: bool,
+    merge_max_gap: Option<f32>,
+) -> usize {
+    let p = DynamicDbscanParams {
+        merge_in_2d,
+        merge_max_gap,
+        ..defaults()
+    };
+    merge(points, clustering, &p).n_clusters
+}
+
 /// A cluster of 4 points around each centre, labelled in the order given.
 fn clusters_at(centres: &[[f32; 3]]) -> (Vec<[f32; 3]>, Clustering) {
     let mut points = Vec::new();
@@ -65,18 +80,8 @@ fn merging_is_transitive_and_relabels_by_lowest_point_index() {
 fn merge_in_2d_ignores_height() {
     // A drone 1 m above a person: apart in 3-D, the same place in 2-D.
     let (points, clustering) = clusters_at(&[[0.0, 0.0, 1.0], [0.0, 0.0, 2.0]]);
-    let spatial = DynamicDbscanParams {
-        merge_in_2d: false,
-        merge_max_gap: None,
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &spatial).n_clusters, 2);
-    let flat = DynamicDbscanParams {
-        merge_in_2d: true,
-        merge_max_gap: None,
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &flat).n_clusters, 1);
+    assert_eq!(merged_count(&points, &clustering, false, None), 2);
+    assert_eq!(merged_count(&points, &clustering, true, None), 1);
 }
 
 /// 8 points: the corners of a 0.1 m box around (x, y) from `z_low` to `z_high`.
@@ -137,7 +142,10 @@ fn the_gap_guard_merges_body_pieces_but_not_a_drone_above_the_head() {
     let (points, clustering) = labelled(&[legs, torso, drone]);
     // The defaults: 2-D merge with a 0.5 m guard.
     let merged = merge(&points, &clustering, &defaults());
-    assert_eq!(defaults().merge_max_gap, Some(0.5));
+    assert_eq!(
+        (defaults().merge_in_2d, defaults().merge_max_gap),
+        (true, Some(0.5))
+    );
     assert_eq!(
         (merged.n_clusters, merged.merges),
         (2, 1),
@@ -149,39 +157,17 @@ fn the_gap_guard_merges_body_pieces_but_not_a_drone_above_the_head() {
     );
     // Without the guard the drone joins the walker; with a guard below the legs–torso
     // gap nothing merges.
-    let unguarded = DynamicDbscanParams {
-        merge_max_gap: None,
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &unguarded).n_clusters, 1);
-    let tight = DynamicDbscanParams {
-        merge_max_gap: Some(0.05),
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &tight).n_clusters, 3);
+    assert_eq!(merged_count(&points, &clustering, true, None), 1);
+    assert_eq!(merged_count(&points, &clustering, true, Some(0.05)), 3);
     // The guard is a gap, not a centroid distance: touching pieces merge at guard 0.
     let (points, clustering) = labelled(&[slab(0.0, 0.0, 0.0, 0.8), slab(0.0, 0.1, 0.8, 1.5)]);
-    let zero = DynamicDbscanParams {
-        merge_max_gap: Some(0.0),
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &zero).n_clusters, 1);
+    assert_eq!(merged_count(&points, &clustering, true, Some(0.0)), 1);
 }
 
 #[test]
 fn the_gap_guard_also_applies_to_the_3d_distance() {
     // Two thin slabs 0.4 m apart in z (centroids 0.4 m apart, within 0.47 in 3-D).
     let (points, clustering) = labelled(&[slab(0.0, 0.0, 1.0, 1.0), slab(0.0, 0.0, 1.4, 1.4)]);
-    let spatial = DynamicDbscanParams {
-        merge_in_2d: false,
-        merge_max_gap: None,
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &spatial).n_clusters, 1);
-    let guarded = DynamicDbscanParams {
-        merge_in_2d: false,
-        merge_max_gap: Some(0.3),
-        ..defaults()
-    };
-    assert_eq!(merge(&points, &clustering, &guarded).n_clusters, 2);
+    assert_eq!(merged_count(&points, &clustering, false, None), 1);
+    assert_eq!(merged_count(&points, &clustering, false, Some(0.3)), 2);
 }

@@ -40,22 +40,21 @@ fn a_frame_of_uniform_noise_stops_after_max_raise_steps_or_at_eps_high() {
     assert_eq!(raised.steps, 20);
     assert!((raised.run.eps - 0.8).abs() < 1e-5, "{}", raised.run.eps);
     assert_eq!(raised.run.clustering.n_clusters, 0);
-    // Exact binary steps: 0.25 → 0.375 → 0.5 → 0.625 → 0.75 = eps_high, then stop.
-    let capped = DynamicDbscanParams {
-        eps_step_up: 0.125,
-        eps_high: 0.75,
-        ..defaults()
-    };
-    let raised = raise(&noise, &capped, 0.25).expect("valid");
-    assert_eq!((raised.steps, raised.run.eps), (4, 0.75));
-    // A step that would overshoot lands on eps_high.
-    let uneven = DynamicDbscanParams {
-        eps_step_up: 0.4,
-        eps_high: 0.75,
-        ..defaults()
-    };
-    let raised = raise(&noise, &uneven, 0.25).expect("valid");
-    assert_eq!((raised.steps, raised.run.eps), (2, 0.75));
+    // Exact binary steps: 0.25 → 0.375 → 0.5 → 0.625 → 0.75 = eps_high, then stop; a
+    // step that would overshoot lands on eps_high.
+    for (eps_step_up, steps) in [(0.125, 4), (0.4, 2)] {
+        let capped = DynamicDbscanParams {
+            eps_step_up,
+            eps_high: 0.75,
+            ..defaults()
+        };
+        let raised = raise(&noise, &capped, 0.25).expect("valid");
+        assert_eq!(
+            (raised.steps, raised.run.eps),
+            (steps, 0.75),
+            "eps_step_up {eps_step_up}"
+        );
+    }
     // max_raise_steps 0 disables the step.
     let off = DynamicDbscanParams {
         max_raise_steps: 0,
