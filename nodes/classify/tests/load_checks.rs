@@ -21,6 +21,14 @@ fn refused(dir: &Path, name: &str, spec: &Linear<'_>) -> String {
     load(&write(dir, name, spec)).err().unwrap()
 }
 
+/// As [`refused`], after checking that the error names the model file.
+#[track_caller]
+fn refused_naming_the_file(dir: &Path, name: &str, spec: &Linear<'_>) -> String {
+    let err = refused(dir, name, spec);
+    assert_mentions(&err, &[&dir.join(name).display().to_string()]);
+    err
+}
+
 #[test]
 fn missing_model_file() {
     let dir = scratch("missing");
@@ -74,8 +82,10 @@ fn a_file_that_is_not_onnx() {
     let path = dir.join("garbage.onnx");
     std::fs::write(&path, b"this is not a protobuf \xff\xfe\x00 model").unwrap();
     let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("not a loadable ONNX model"), "{err}");
+    assert_mentions(
+        &err,
+        &[&path.display().to_string(), "not a loadable ONNX model"],
+    );
 }
 
 #[test]
@@ -88,11 +98,8 @@ fn wrong_input_width() {
         w: models::weights(8, 3),
         ..models::dense()
     };
-    let path = write(&dir, "narrow.onnx", &narrow);
-    let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("width 8"), "{err}");
-    assert!(err.contains("sends 10 features"), "{err}");
+    let err = refused_naming_the_file(&dir, "narrow.onnx", &narrow);
+    assert_mentions(&err, &["width 8", "sends 10 features"]);
 }
 
 #[test]
@@ -104,12 +111,8 @@ fn feature_list_other_than_feature_names() {
     spec.metadata[0].1 =
         "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points"
             .into();
-    let path = write(&dir, "nine.onnx", &spec);
-    let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("lists 9 features"), "{err}");
-    assert!(err.contains("sends 10"), "{err}");
-    assert!(err.contains("velocity_spread"), "{err}");
+    let err = refused_naming_the_file(&dir, "nine.onnx", &spec);
+    assert_mentions(&err, &["lists 9 features", "sends 10", "velocity_spread"]);
     // Same names, other order: also refused.
     let mut spec = models::dense();
     spec.metadata[0].1 =
@@ -175,10 +178,8 @@ fn missing_metadata_names_the_key() {
     for key in ["features", "classes"] {
         let mut spec = models::dense();
         spec.metadata.retain(|(k, _)| *k != key);
-        let path = write(&dir, &format!("no-{key}.onnx"), &spec);
-        let err = load(&path).err().unwrap();
-        assert!(err.contains(&path.display().to_string()), "{err}");
-        assert!(err.contains(&format!("lacks `{key}`")), "{err}");
+        let err = refused_naming_the_file(&dir, &format!("no-{key}.onnx"), &spec);
+        assert_mentions(&err, &[&format!("lacks `{key}`")]);
     }
     let mut spec = models::dense();
     spec.metadata.clear();
