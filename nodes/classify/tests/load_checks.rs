@@ -202,8 +202,7 @@ fn normalised_in_graph_means_mean_and_std_are_not_applied_again() {
     };
     // The dense model's graph does not normalise, so with the flag the node must feed raw
     // features: the result is the reference without normalisation.
-    let mut spec = models::dense();
-    spec.metadata.push(("normalised_in_graph", "true".into()));
+    let mut spec = models::dense_with([("normalised_in_graph", "true".into())]);
     let mut node = load(&write(&dir, "in-graph.onnx", &spec)).unwrap();
     assert!(node.model().normalisation.is_none());
     let out = node.classify(&frame(1, five())).unwrap();
@@ -292,8 +291,7 @@ fn sequence_metadata_must_match_the_input() {
         return;
     };
     // A [batch, 10] model that claims sequence_length 3.
-    let mut spec = models::dense();
-    spec.metadata.push(("sequence_length", "3".into()));
+    let spec = models::dense_with([("sequence_length", "3".into())]);
     let err = refused(&dir, "flat-claims-seq.onnx", &spec);
     assert!(err.contains("[batch, 3, 10]"), "{err}");
     // A [batch, 3, 10] model that claims 4.

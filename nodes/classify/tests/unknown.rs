@@ -59,11 +59,11 @@ fn ranged() -> Linear<'static> {
 
 /// `dense` with these `feature_min` / `feature_max` entries added to its metadata.
 fn with_ranges(ranges: &[(&'static str, &[f32])]) -> Linear<'static> {
-    let mut model = models::dense();
-    for &(key, values) in ranges {
-        model.metadata.push((key, models::join(values)));
-    }
-    model
+    models::dense_with(
+        ranges
+            .iter()
+            .map(|&(key, values)| (key, models::join(values))),
+    )
 }
 
 #[test]

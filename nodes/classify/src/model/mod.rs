@@ -265,9 +265,13 @@ mod tests {
 
     #[test]
     fn class_names_map_to_classes() {
-        assert_eq!(class_of("drone"), Class::Drone);
-        assert_eq!(class_of(" Human "), Class::Human);
-        assert_eq!(class_of("NOISE"), Class::Noise);
-        assert_eq!(class_of("cat"), Class::Unknown);
+        for (name, class) in [
+            ("drone", Class::Drone),
+            (" Human ", Class::Human),
+            ("NOISE", Class::Noise),
+            ("cat", Class::Unknown),
+        ] {
+            assert_eq!(class_of(name), class, "{name:?}");
+        }
     }
 }

@@ -186,6 +186,13 @@ pub fn dense<'a>() -> Linear<'a> {
     }
 }
 
+/// `dense` with these entries added to its metadata.
+pub fn dense_with<'a>(entries: impl IntoIterator<Item = (&'a str, String)>) -> Linear<'a> {
+    let mut model = dense();
+    model.metadata.extend(entries);
+    model
+}
+
 /// `logits.onnx`: [batch, 10] → logits (metadata `output` = `logits`); no normalisation.
 pub fn logits<'a>() -> Linear<'a> {
     Linear {
