@@ -13,7 +13,21 @@ use models::{Linear, write};
 use node_classify::{Classify, Config};
 use runtime_sdk::Node;
 use runtime_sdk::schemas::FeatureSet;
+use runtime_sdk::testing::algo::assert_mentions;
 use std::path::Path;
+
+/// The load error of `spec`, written to `dir` as `name`.
+fn refused(dir: &Path, name: &str, spec: &Linear<'_>) -> String {
+    load(&write(dir, name, spec)).err().unwrap()
+}
+
+/// As [`refused`], after checking that the error names the model file.
+#[track_caller]
+fn refused_naming_the_file(dir: &Path, name: &str, spec: &Linear<'_>) -> String {
+    let err = refused(dir, name, spec);
+    assert_mentions(&err, &[&dir.join(name).display().to_string()]);
+    err
+}
 
 #[test]
 fn missing_model_file() {
@@ -26,10 +40,7 @@ fn missing_model_file() {
     .err()
     .unwrap()
     .0;
-    assert!(
-        err.contains(&dir.join("lstm.onnx").display().to_string()),
-        "{err}"
-    );
+    assert_mentions(&err, &[&dir.join("lstm.onnx").display().to_string()]);
     assert!(err.contains("no such file"), "{err}");
     let err = load(&dir.join("nope.onnx")).err().unwrap();
     assert!(err.contains("nope.onnx: no such file"), "{err}");
@@ -71,8 +82,10 @@ fn a_file_that_is_not_onnx() {
     let path = dir.join("garbage.onnx");
     std::fs::write(&path, b"this is not a protobuf \xff\xfe\x00 model").unwrap();
     let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("not a loadable ONNX model"), "{err}");
+    assert_mentions(
+        &err,
+        &[&path.display().to_string(), "not a loadable ONNX model"],
+    );
 }
 
 #[test]
@@ -85,11 +98,8 @@ fn wrong_input_width() {
         w: models::weights(8, 3),
         ..models::dense()
     };
-    let path = write(&dir, "narrow.onnx", &narrow);
-    let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("width 8"), "{err}");
-    assert!(err.contains("sends 10 features"), "{err}");
+    let err = refused_naming_the_file(&dir, "narrow.onnx", &narrow);
+    assert_mentions(&err, &["width 8", "sends 10 features"]);
 }
 
 #[test]
@@ -101,21 +111,14 @@ fn feature_list_other_than_feature_names() {
     spec.metadata[0].1 =
         "center_x,center_y,center_z,extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points"
             .into();
-    let path = write(&dir, "nine.onnx", &spec);
-    let err = load(&path).err().unwrap();
-    assert!(err.contains(&path.display().to_string()), "{err}");
-    assert!(err.contains("lists 9 features"), "{err}");
-    assert!(err.contains("sends 10"), "{err}");
-    assert!(err.contains("velocity_spread"), "{err}");
+    let err = refused_naming_the_file(&dir, "nine.onnx", &spec);
+    assert_mentions(&err, &["lists 9 features", "sends 10", "velocity_spread"]);
     // Same names, other order: also refused.
     let mut spec = models::dense();
     spec.metadata[0].1 =
         models::FEATURE_NAMES_TEXT.replacen("center_x,center_y", "center_y,center_x", 1);
-    let err = load(&write(&dir, "swapped.onnx", &spec)).err().unwrap();
-    assert!(
-        err.contains("lists 10 features (center_y,center_x"),
-        "{err}"
-    );
+    let err = refused(&dir, "swapped.onnx", &spec);
+    assert_mentions(&err, &["lists 10 features (center_y,center_x"]);
 }
 
 /// A model of the robust set takes robust features only, and places detections by the
@@ -153,24 +156,17 @@ fn the_feature_set_of_model_and_message_must_agree() {
         .err()
         .unwrap()
         .to_string();
-    assert!(
-        err.contains("seq 4")
-            && err.contains("`paper` set")
-            && err.contains("trained on the `robust` set"),
-        "{err}"
+    assert_mentions(
+        &err,
+        &["seq 4", "`paper` set", "trained on the `robust` set"],
     );
-    assert!(
-        err.contains("set: robust") && err.contains(&path.display().to_string()),
-        "{err}"
-    );
+    assert_mentions(&err, &["set: robust", &path.display().to_string()]);
     let mut paper = load(&data("dense.onnx")).unwrap();
     assert_eq!(paper.model().feature_set, Some(FeatureSet::Paper));
     let err = paper.classify(&features).err().unwrap().to_string();
-    assert!(
-        err.contains("seq 3")
-            && err.contains("`robust` set")
-            && err.contains("trained on the `paper` set"),
-        "{err}"
+    assert_mentions(
+        &err,
+        &["seq 3", "`robust` set", "trained on the `paper` set"],
     );
 }
 
@@ -182,25 +178,20 @@ fn missing_metadata_names_the_key() {
     for key in ["features", "classes"] {
         let mut spec = models::dense();
         spec.metadata.retain(|(k, _)| *k != key);
-        let path = write(&dir, &format!("no-{key}.onnx"), &spec);
-        let err = load(&path).err().unwrap();
-        assert!(err.contains(&path.display().to_string()), "{err}");
-        assert!(err.contains(&format!("lacks `{key}`")), "{err}");
+        let err = refused_naming_the_file(&dir, &format!("no-{key}.onnx"), &spec);
+        assert_mentions(&err, &[&format!("lacks `{key}`")]);
     }
     let mut spec = models::dense();
     spec.metadata.clear();
-    let err = load(&write(&dir, "none.onnx", &spec)).err().unwrap();
-    assert!(
-        err.contains("lacks `features`") && err.contains("present: none"),
-        "{err}"
-    );
+    let err = refused(&dir, "none.onnx", &spec);
+    assert_mentions(&err, &["lacks `features`", "present: none"]);
     let mut spec = models::dense();
     spec.metadata.retain(|(k, _)| *k != "std");
-    let err = load(&write(&dir, "no-std.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "no-std.onnx", &spec);
     assert!(err.contains("lacks `std`"), "{err}");
     let mut spec = models::dense();
     spec.metadata[2].1 = "1,2,3".into();
-    let err = load(&write(&dir, "short-mean.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "short-mean.onnx", &spec);
     assert!(err.contains("`mean` has 3 values"), "{err}");
 }
 
@@ -211,8 +202,7 @@ fn normalised_in_graph_means_mean_and_std_are_not_applied_again() {
     };
     // The dense model's graph does not normalise, so with the flag the node must feed raw
     // features: the result is the reference without normalisation.
-    let mut spec = models::dense();
-    spec.metadata.push(("normalised_in_graph", "true".into()));
+    let mut spec = models::dense_with([("normalised_in_graph", "true".into())]);
     let mut node = load(&write(&dir, "in-graph.onnx", &spec)).unwrap();
     assert!(node.model().normalisation.is_none());
     let out = node.classify(&frame(1, five())).unwrap();
@@ -234,7 +224,7 @@ fn normalised_in_graph_means_mean_and_std_are_not_applied_again() {
             .is_some()
     );
     spec.metadata.last_mut().unwrap().1 = "maybe".into();
-    let err = load(&write(&dir, "maybe.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "maybe.onnx", &spec);
     assert!(err.contains("normalised_in_graph"), "{err}");
 }
 
@@ -301,21 +291,18 @@ fn sequence_metadata_must_match_the_input() {
         return;
     };
     // A [batch, 10] model that claims sequence_length 3.
-    let mut spec = models::dense();
-    spec.metadata.push(("sequence_length", "3".into()));
-    let err = load(&write(&dir, "flat-claims-seq.onnx", &spec))
-        .err()
-        .unwrap();
+    let spec = models::dense_with([("sequence_length", "3".into())]);
+    let err = refused(&dir, "flat-claims-seq.onnx", &spec);
     assert!(err.contains("[batch, 3, 10]"), "{err}");
     // A [batch, 3, 10] model that claims 4.
     let mut spec = models::sequence();
     spec.metadata.last_mut().unwrap().1 = "4".into();
-    let err = load(&write(&dir, "seq-4.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "seq-4.onnx", &spec);
     assert!(err.contains("sequence_length = 4"), "{err}");
     // A sequence model without sequence_length.
     let mut spec = models::sequence();
     spec.metadata.retain(|(k, _)| *k != "sequence_length");
-    let err = load(&write(&dir, "seq-unsaid.onnx", &spec)).err().unwrap();
+    let err = refused(&dir, "seq-unsaid.onnx", &spec);
     assert!(err.contains("[batch, 10]"), "{err}");
 }
 

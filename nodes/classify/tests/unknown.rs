@@ -54,10 +54,16 @@ fn ranged() -> Linear<'static> {
                 .fold(f32::NEG_INFINITY, f32::max)
         })
         .collect();
-    let mut model = models::dense();
-    model.metadata.push(("feature_min", models::join(&lo)));
-    model.metadata.push(("feature_max", models::join(&hi)));
-    model
+    with_ranges(&[("feature_min", &lo), ("feature_max", &hi)])
+}
+
+/// `dense` with these `feature_min` / `feature_max` entries added to its metadata.
+fn with_ranges(ranges: &[(&'static str, &[f32])]) -> Linear<'static> {
+    models::dense_with(
+        ranges
+            .iter()
+            .map(|&(key, values)| (key, models::join(values))),
+    )
 }
 
 #[test]
@@ -85,30 +91,21 @@ fn features_far_outside_the_training_ranges_are_unknown() {
         (out.detections[0].score, out.detections[1].score),
         (0.0, 0.0)
     );
-    // Off: the model answers whatever comes.
-    let mut off = Classify::new(Config {
-        unknown_margin: None,
-        ..config(&path)
-    })
-    .unwrap();
-    let mut scaled = five();
-    scaled[0][6] *= 10.0;
-    assert_ne!(
-        off.classify(&frame(2, scaled)).unwrap().detections[0].class,
-        Class::Unknown
-    );
-    // A margin wide enough takes them in.
-    let mut wide = Classify::new(Config {
-        unknown_margin: Some(20.0),
-        ..config(&path)
-    })
-    .unwrap();
-    let mut scaled = five();
-    scaled[0][6] *= 10.0;
-    assert_ne!(
-        wide.classify(&frame(3, scaled)).unwrap().detections[0].class,
-        Class::Unknown
-    );
+    // Off, the model answers whatever comes; a margin wide enough takes them in.
+    for (seq, unknown_margin) in [(2, None), (3, Some(20.0))] {
+        let mut c = Classify::new(Config {
+            unknown_margin,
+            ..config(&path)
+        })
+        .unwrap();
+        let mut scaled = five();
+        scaled[0][6] *= 10.0;
+        assert_ne!(
+            c.classify(&frame(seq, scaled)).unwrap().detections[0].class,
+            Class::Unknown,
+            "unknown_margin {unknown_margin:?}"
+        );
+    }
 }
 
 #[test]
@@ -116,27 +113,25 @@ fn bad_training_ranges_and_margins_are_refused() {
     let Some(dir) = ort_scratch("bad-ranges") else {
         return;
     };
-    let mut one_sided = models::dense();
-    one_sided
-        .metadata
-        .push(("feature_min", models::join(&[0.0; 10])));
-    let err = load(&write(&dir, "one.onnx", &one_sided)).err().unwrap();
-    assert!(
-        err.contains("has one of `feature_min` / `feature_max` but not the other"),
-        "{err}"
-    );
-    let mut crossed = models::dense();
-    crossed
-        .metadata
-        .push(("feature_min", models::join(&[1.0; 10])));
-    crossed
-        .metadata
-        .push(("feature_max", models::join(&[0.0; 10])));
-    let err = load(&write(&dir, "crossed.onnx", &crossed)).err().unwrap();
-    assert!(
-        err.contains("metadata `feature_min` > `feature_max` for center_x (1 > 0)"),
-        "{err}"
-    );
+    let one_sided: &[(&str, &[f32])] = &[("feature_min", &[0.0; 10])];
+    let crossed: &[(&str, &[f32])] = &[("feature_min", &[1.0; 10]), ("feature_max", &[0.0; 10])];
+    for (file, ranges, expected) in [
+        (
+            "one.onnx",
+            one_sided,
+            "has one of `feature_min` / `feature_max` but not the other",
+        ),
+        (
+            "crossed.onnx",
+            crossed,
+            "metadata `feature_min` > `feature_max` for center_x (1 > 0)",
+        ),
+    ] {
+        let err = load(&write(&dir, file, &with_ranges(ranges)))
+            .err()
+            .unwrap();
+        assert!(err.contains(expected), "{file}: {err}");
+    }
     let bad = Config {
         unknown_margin: Some(-1.0),
         ..Config::default()

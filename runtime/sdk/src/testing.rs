@@ -10,6 +10,7 @@
 //! assert_eq!(call.status, STATUS_OK, "{}", call.error);
 //! ```
 
+pub mod algo;
 pub mod eval;
 
 use crate::abi::*;

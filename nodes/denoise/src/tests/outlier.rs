@@ -1,7 +1,11 @@
-use super::Lcg;
+use super::Xorshift;
 use crate::outlier::{PAIRWISE_BELOW, Search, radius, statistical};
 
 const BOTH: [Search; 2] = [Search::Pairwise, Search::KdTree];
+
+fn on_x_axis(xs: &[f64]) -> Vec<[f64; 3]> {
+    xs.iter().map(|&x| [x, 0.0, 0.0]).collect()
+}
 
 /// A 2 × 2 × 2 cube of 0.1 m plus one point 3 m away.
 fn cube_and_stray() -> Vec<[f64; 3]> {
@@ -35,12 +39,7 @@ fn statistical_threshold_follows_pcl() {
     // On a line at 0, 1, 2, 4 (k = 1): nearest distances 1, 1, 1, 2 → mean 1.25, sample
     // std 0.5. std_ratio 1 → threshold 1.75: only the last goes; std_ratio 1.5 → 2.0,
     // and "greater than" removes, so equality keeps it.
-    let line = [
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [2.0, 0.0, 0.0],
-        [4.0, 0.0, 0.0],
-    ];
+    let line = on_x_axis(&[0.0, 1.0, 2.0, 4.0]);
     for search in BOTH {
         assert_eq!(
             statistical(&line, 1, 1.0, search),
@@ -138,22 +137,22 @@ fn huge_coordinates_do_not_panic() {
 }
 
 /// Clumps with duplicates and scattered points, for comparing the two searches.
-fn random_cloud(rng: &mut Lcg, n: usize) -> Vec<[f64; 3]> {
+fn random_cloud(rng: &mut Xorshift, n: usize) -> Vec<[f64; 3]> {
     let mut points = Vec::with_capacity(n);
     while points.len() < n {
         let p = [
-            rng.next() as f64 * 6.0,
-            rng.next() as f64 * 6.0,
-            rng.next() as f64 * 2.0,
+            rng.uniform() as f64 * 6.0,
+            rng.uniform() as f64 * 6.0,
+            rng.uniform() as f64 * 2.0,
         ];
         points.push(p);
-        if rng.next() < 0.3 {
+        if rng.uniform() < 0.3 {
             points.push(p); // an exact duplicate
         }
-        for _ in 0..(rng.next() * 6.0) as usize {
+        for _ in 0..(rng.uniform() * 6.0) as usize {
             points.push([
-                p[0] + rng.next() as f64 * 0.3,
-                p[1] + rng.next() as f64 * 0.3,
+                p[0] + rng.uniform() as f64 * 0.3,
+                p[1] + rng.uniform() as f64 * 0.3,
                 p[2],
             ]);
         }
@@ -164,17 +163,17 @@ fn random_cloud(rng: &mut Lcg, n: usize) -> Vec<[f64; 3]> {
 
 #[test]
 fn tree_and_pairwise_agree_on_random_clouds() {
-    let mut rng = Lcg(0x5eed);
+    let mut rng = Xorshift(0x5eed);
     for round in 0..60 {
         let n = PAIRWISE_BELOW / 2 + round * 5;
         let points = random_cloud(&mut rng, n);
-        let (r, m) = (0.1 + rng.next() * 0.5, 1 + round % 4);
+        let (r, m) = (0.1 + rng.uniform() * 0.5, 1 + round % 4);
         assert_eq!(
             radius(&points, r, m, Search::Pairwise),
             radius(&points, r, m, Search::KdTree),
             "radius, round {round}"
         );
-        let (k, s) = (1 + round % 6, rng.next() * 2.0 - 0.5);
+        let (k, s) = (1 + round % 6, rng.uniform() * 2.0 - 0.5);
         let pairwise = statistical(&points, k, s, Search::Pairwise);
         assert_eq!(
             pairwise,

@@ -1,24 +1,28 @@
 use crate::config::*;
 
+fn parsed<C: serde::de::DeserializeOwned>(json: &str) -> Result<C, String> {
+    serde_json::from_str(json).map_err(|e| e.to_string())
+}
+/// Every key of `C`'s serialised defaults is documented in `docs`, and nothing more.
+#[track_caller]
+fn assert_documented<C: Default + serde::Serialize>(docs: &[(&str, &str)]) {
+    let defaults = serde_json::to_value(C::default()).unwrap();
+    let keys: Vec<String> = defaults.as_object().unwrap().keys().cloned().collect();
+    let mut documented: Vec<String> = docs.iter().map(|(k, _)| k.to_string()).collect();
+    documented.sort();
+    assert_eq!(keys, documented, "{}", std::any::type_name::<C>());
+}
 fn ground(json: &str) -> Result<(), String> {
-    serde_json::from_str::<GroundConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<GroundConfig>(json)?.validate()
 }
 fn background(json: &str) -> Result<(), String> {
-    serde_json::from_str::<BackgroundConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<BackgroundConfig>(json)?.validate()
 }
 fn euclidean(json: &str) -> Result<(), String> {
-    serde_json::from_str::<EuclideanConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<EuclideanConfig>(json)?.validate()
 }
 fn region(json: &str) -> Result<(), String> {
-    serde_json::from_str::<RegionConfig>(json)
-        .map_err(|e| e.to_string())?
-        .validate()
+    parsed::<RegionConfig>(json)?.validate()
 }
 
 #[test]
@@ -32,29 +36,10 @@ fn defaults_are_valid_and_documented() {
         ),
         (Ok(()), Ok(()), Ok(()), Ok(()))
     );
-    let keys =
-        |v: serde_json::Value| -> Vec<String> { v.as_object().unwrap().keys().cloned().collect() };
-    let documented = |docs: &[(&str, &str)]| -> Vec<String> {
-        let mut k: Vec<String> = docs.iter().map(|(k, _)| k.to_string()).collect();
-        k.sort();
-        k
-    };
-    assert_eq!(
-        keys(serde_json::to_value(GroundConfig::default()).unwrap()),
-        documented(GROUND_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(BackgroundConfig::default()).unwrap()),
-        documented(BACKGROUND_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(EuclideanConfig::default()).unwrap()),
-        documented(EUCLIDEAN_DOCS)
-    );
-    assert_eq!(
-        keys(serde_json::to_value(RegionConfig::default()).unwrap()),
-        documented(REGION_DOCS)
-    );
+    assert_documented::<GroundConfig>(GROUND_DOCS);
+    assert_documented::<BackgroundConfig>(BACKGROUND_DOCS);
+    assert_documented::<EuclideanConfig>(EUCLIDEAN_DOCS);
+    assert_documented::<RegionConfig>(REGION_DOCS);
 }
 
 #[test]
@@ -148,24 +133,17 @@ fn bad_values_are_errors_naming_the_key() {
 
 #[test]
 fn unknown_keys_and_wrong_types_are_errors() {
-    assert!(
-        ground(r#"{"max_dist": 0.1}"#)
-            .unwrap_err()
-            .contains("unknown field `max_dist`")
-    );
-    assert!(
-        ground(r#"{"reference_normal": [0, 1]}"#)
-            .unwrap_err()
-            .contains("expected an array of length 3")
-    );
-    assert!(
-        background(r#"{"dilate": -1}"#)
-            .unwrap_err()
-            .contains("invalid value")
-    );
-    assert!(
-        region(r#"{"k": "thirty"}"#)
-            .unwrap_err()
-            .contains("invalid type")
-    );
+    let cases = [
+        (ground(r#"{"max_dist": 0.1}"#), "unknown field `max_dist`"),
+        (
+            ground(r#"{"reference_normal": [0, 1]}"#),
+            "expected an array of length 3",
+        ),
+        (background(r#"{"dilate": -1}"#), "invalid value"),
+        (region(r#"{"k": "thirty"}"#), "invalid type"),
+    ];
+    for (got, expected) in cases {
+        let err = got.unwrap_err();
+        assert!(err.contains(expected), "{expected:?} not in {err:?}");
+    }
 }
