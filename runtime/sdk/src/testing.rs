@@ -12,12 +12,11 @@
 
 pub mod algo;
 pub mod eval;
+pub mod shared_data;
 
 use crate::abi::*;
 use schemas::Message;
 use std::ffi::c_void;
-
-pub mod shared_data;
 
 /// What one call returned: its status, the text the node wrote to the `ErrorSink`, and
 /// the messages it emitted as (output port, bytes).
