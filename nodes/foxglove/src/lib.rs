@@ -88,14 +88,7 @@ impl Foxglove {
 
     /// End of stream: keep serving for `linger_s`, then close.
     pub fn end(&mut self) {
-        if !self.linger.is_zero() {
-            runtime_sdk::tracing::info!(
-                "foxglove: stream ended; serving {} for {:.0} s more",
-                self.live.url(),
-                self.linger.as_secs_f64()
-            );
-            std::thread::sleep(self.linger);
-        }
+        runtime_sdk::listen::linger("foxglove", &self.live.url(), self.linger);
         self.live.stop();
     }
 }

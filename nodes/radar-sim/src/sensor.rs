@@ -8,6 +8,7 @@ use crate::randomize::Randomization;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Exp1, Normal, Poisson};
+use runtime_sdk::checks;
 use runtime_sdk::schemas::Point;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -84,34 +85,33 @@ impl Default for RadarConfig {
 impl RadarConfig {
     pub fn check(&self) -> Result<(), String> {
         let positive = [
-            ("height", self.height),
-            ("fov_azimuth_deg", self.fov_azimuth_deg),
-            ("fov_elevation_deg", self.fov_elevation_deg),
-            ("angle_resolution_deg", self.angle_resolution_deg),
-            ("range_resolution", self.range_resolution),
-            ("doppler_resolution", self.doppler_resolution),
-            ("max_velocity", self.max_velocity),
-            ("wall_x", self.wall_x),
+            ("radar.height", self.height),
+            ("radar.fov_azimuth_deg", self.fov_azimuth_deg),
+            ("radar.fov_elevation_deg", self.fov_elevation_deg),
+            ("radar.angle_resolution_deg", self.angle_resolution_deg),
+            ("radar.range_resolution", self.range_resolution),
+            ("radar.doppler_resolution", self.doppler_resolution),
+            ("radar.max_velocity", self.max_velocity),
+            ("radar.wall_x", self.wall_x),
         ];
-        for (key, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "config.radar.{key}: must be a positive number, got {v}"
-                ));
-            }
-        }
+        checks::each(&positive, checks::positive)?;
         let probabilities = [
-            ("false_alarm_probability", self.false_alarm_probability),
-            ("floor_ghost_probability", self.floor_ghost_probability),
-            ("wall_ghost_probability", self.wall_ghost_probability),
-            ("empty_frame_probability", self.empty_frame_probability),
+            (
+                "radar.false_alarm_probability",
+                self.false_alarm_probability,
+            ),
+            (
+                "radar.floor_ghost_probability",
+                self.floor_ghost_probability,
+            ),
+            ("radar.wall_ghost_probability", self.wall_ghost_probability),
+            (
+                "radar.empty_frame_probability",
+                self.empty_frame_probability,
+            ),
         ];
         for (key, p) in probabilities {
-            if !(0.0..=1.0).contains(&p) {
-                return Err(format!(
-                    "config.radar.{key}: must be a probability in [0, 1], got {p}"
-                ));
-            }
+            checks::in_range(key, p, 0.0, 1.0)?;
         }
         if self.false_alarm_probability <= 0.0 {
             return Err("config.radar.false_alarm_probability: must be above 0".into());

@@ -170,14 +170,7 @@ impl Viewer {
     /// End of stream: tell the browsers, keep serving for `linger_s`, then close.
     pub fn end(&mut self) {
         self.server.end();
-        if !self.linger.is_zero() {
-            runtime_sdk::tracing::info!(
-                "viewer: stream ended; serving {} for {:.0} s more",
-                self.url(),
-                self.linger.as_secs_f64()
-            );
-            std::thread::sleep(self.linger);
-        }
+        runtime_sdk::listen::linger("viewer", &self.url(), self.linger);
         self.server.shutdown();
     }
 }

@@ -43,6 +43,16 @@ pub fn non_negative(key: &str, value: f32) -> Result<(), String> {
     }
 }
 
+/// `check` (e.g. [`positive`]) of every `(key, value)`: the first failure.
+pub fn each(
+    values: &[(&str, f32)],
+    check: fn(&str, f32) -> Result<(), String>,
+) -> Result<(), String> {
+    values
+        .iter()
+        .try_for_each(|&(key, value)| check(key, value))
+}
+
 /// Finite and within `low..=high`.
 pub fn in_range(key: &str, value: f32, low: f32, high: f32) -> Result<(), String> {
     if value.is_finite() && (low..=high).contains(&value) {

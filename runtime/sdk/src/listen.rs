@@ -90,3 +90,15 @@ mod tests {
         );
     }
 }
+
+/// At the end of the stream a server node keeps serving for `linger` (0: not at all), so
+/// that the last frame can still be looked at; says so once with its `url`.
+pub fn linger(who: &str, url: &str, linger: std::time::Duration) {
+    if !linger.is_zero() {
+        tracing::info!(
+            "{who}: stream ended; serving {url} for {:.0} s more",
+            linger.as_secs_f64()
+        );
+        std::thread::sleep(linger);
+    }
+}

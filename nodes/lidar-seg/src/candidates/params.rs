@@ -1,5 +1,6 @@
 //! The checks' bounds (`CandidateParams`, the node's config), their docs and validation.
 
+use runtime_sdk::checks;
 use serde::{Deserialize, Serialize};
 
 /// The checks' bounds; also the `person-candidates` node's config (every key documented in
@@ -149,22 +150,14 @@ impl CandidateParams {
             ("split_gap", self.split_gap),
             ("split_min_depth", self.split_min_depth),
         ];
-        for (key, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("config.{key}: must be finite and >= 0 (got {v})"));
-            }
-        }
+        checks::each(&non_negative, checks::non_negative)?;
         let positive = [
             ("ground_cell", self.ground_cell),
             ("ground_radius", self.ground_radius),
             ("head_separation", self.head_separation),
             ("head_valley", self.head_valley),
         ];
-        for (key, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("config.{key}: must be finite and > 0 (got {v})"));
-            }
-        }
+        checks::each(&positive, checks::positive)?;
         let ordered = [
             ("max_top", self.max_top, "min_top", self.min_top),
             (
