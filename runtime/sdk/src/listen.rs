@@ -45,6 +45,18 @@ pub fn listen_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static), who
     }
 }
 
+/// At the end of the stream a server node keeps serving for `linger` (0: not at all), so
+/// that the last frame can still be looked at; says so once with its `url`.
+pub fn linger(who: &str, url: &str, linger: std::time::Duration) {
+    if !linger.is_zero() {
+        tracing::info!(
+            "{who}: stream ended; serving {url} for {:.0} s more",
+            linger.as_secs_f64()
+        );
+        std::thread::sleep(linger);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,17 +100,5 @@ mod tests {
             listen_error(addr, &other, "x")
                 .starts_with("config.bind: cannot listen on 127.0.0.1:8090")
         );
-    }
-}
-
-/// At the end of the stream a server node keeps serving for `linger` (0: not at all), so
-/// that the last frame can still be looked at; says so once with its `url`.
-pub fn linger(who: &str, url: &str, linger: std::time::Duration) {
-    if !linger.is_zero() {
-        tracing::info!(
-            "{who}: stream ended; serving {url} for {:.0} s more",
-            linger.as_secs_f64()
-        );
-        std::thread::sleep(linger);
     }
 }
