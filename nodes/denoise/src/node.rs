@@ -23,7 +23,6 @@ impl Node for Denoise {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: DenoiseConfig) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
         Ok(Denoise {
             denoiser: Denoiser::new(&config),
         })

@@ -109,7 +109,6 @@ impl Node for Foxglove {
         config.check()
     }
     fn new(config: FoxgloveConfig) -> Result<Self, NodeError> {
-        config.check()?;
         let live = server::Live::start(config.bind_ip()?, config.port).map_err(NodeError)?;
         let all = if live.addr().ip().is_unspecified() {
             " (all interfaces)"

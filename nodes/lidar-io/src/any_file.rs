@@ -117,7 +117,6 @@ impl Node for LidarFile {
         Ok(())
     }
     fn new(file_config: LidarFileConfig) -> Result<Self, NodeError> {
-        Self::validate(&file_config)?;
         warn_ignored(Self::KIND, &file_config.ignored, &Self::config_docs());
         let kitti = file_config.kitti;
         let config = kitti.frames_config();

@@ -96,7 +96,6 @@ impl Node for VelodynePcap {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: VelodyneConfig) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
         let path = &config.path;
         let file = File::open(path).map_err(|e| {
             NodeError::new(format!("config.path: cannot open {}: {e}", path.display()))
@@ -163,7 +162,6 @@ impl Node for VelodyneUdp {
         config.validate().map_err(NodeError::new)
     }
     fn new(config: VelodyneUdpConfig) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
         warn_ignored(Self::KIND, config.ignored.keys(), VELODYNE_UDP_DOCS);
         let ip = config.bind_address().map_err(NodeError::new)?;
         let options = UdpOptions::from_seconds(config.no_data_warn_s, config.timeout_s);

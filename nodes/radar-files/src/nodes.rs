@@ -47,7 +47,6 @@ impl Node for JsonlSource {
         config.check()
     }
     fn new(config: JsonlSourceConfig) -> Result<Self, NodeError> {
-        config.check()?;
         let file = open(&config.path)?;
         let options = ReadOptions {
             frame_id: config.frame_id.clone(),
@@ -95,7 +94,6 @@ macro_rules! cloud_file_source {
                 config.check()
             }
             fn new(config: $config) -> Result<Self, NodeError> {
-                config.check()?;
                 let file = BufReader::new(open(&config.path)?);
                 let open: fn(BufReader<File>, String, &$config) -> Result<$reader<BufReader<File>>, NodeError> = $open;
                 let mut reader = open(file, config.path.display().to_string(), &config)?;
@@ -187,7 +185,6 @@ impl Node for KinectTruth {
         config.check()
     }
     fn new(config: Self::Config) -> Result<Self, NodeError> {
-        config.check()?;
         let kinect_file = open(&config.path)?;
         let mut kinect = crate::kinect::KinectReader::new(
             BufReader::new(kinect_file),

@@ -55,7 +55,6 @@ impl Node for TiTlvFile {
         config.check()
     }
     fn new(config: TiTlvFileConfig) -> Result<Self, NodeError> {
-        config.check()?;
         let cfg = if config.cfg.as_os_str().is_empty() { None } else { Some(Cfg::read(&config.cfg)?) };
         let file = File::open(&config.path).map_err(|e| {
             NodeError::new(format!("config.path: cannot open {} for reading: {e}", config.path.display()))

@@ -189,7 +189,6 @@ impl Node for Viewer {
         config.check()
     }
     fn new(config: ViewerConfig) -> Result<Self, NodeError> {
-        config.check()?;
         let state = state::ViewState::new(config.effective_area(), config.trail, config.max_points);
         let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps)
             .map_err(NodeError)?;

@@ -195,8 +195,7 @@ unsafe extern "C" fn create<N: Node>(config: RtStr, err: *const ErrorSink) -> Ha
     let mut handle: Handle = std::ptr::null_mut();
     guarded(err, || {
         let config: N::Config = parse_config(unsafe { config.as_str() })?;
-        N::validate(&config)?;
-        let node = N::new(config)?;
+        let node = N::checked(config)?;
         let instance = Instance {
             node,
             inputs: N::inputs(),

@@ -102,7 +102,16 @@ pub trait Node: Sized + Send + 'static {
     fn validate(_config: &Self::Config) -> Result<(), NodeError> {
         Ok(())
     }
+    /// Build the node from a config that [`validate`](Node::validate) accepted: the
+    /// runtime calls `validate` once, then `new`, so `new` need not check again.
+    /// Library users building a node from a config of their own call
+    /// [`checked`](Node::checked).
     fn new(config: Self::Config) -> Result<Self, NodeError>;
+    /// [`validate`](Node::validate), then [`new`](Node::new): what the runtime does.
+    fn checked(config: Self::Config) -> Result<Self, NodeError> {
+        Self::validate(&config)?;
+        Self::new(config)
+    }
 
     /// One message on an input.
     fn on_input(&mut self, input: Input<'_>, _out: &mut Output<'_>) -> Result<(), NodeError> {

@@ -72,7 +72,7 @@ fn bad_values_name_their_key() {
         std_ratio: f32::NAN,
         ..DenoiseConfig::default()
     };
-    assert!(Denoise::new(nan).is_err_and(|e| e.0.starts_with("config.std_ratio")));
+    assert!(Denoise::checked(nan).is_err_and(|e| e.0.starts_with("config.std_ratio")));
 }
 
 #[test]

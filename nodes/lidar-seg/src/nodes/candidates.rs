@@ -22,7 +22,6 @@ impl Node for PersonCandidates {
         config.validate().map_err(NodeError::new)
     }
     fn new(params: CandidateParams) -> Result<Self, NodeError> {
-        Self::validate(&params)?;
         Ok(PersonCandidates {
             join: SeqPair::new(params.max_pending),
             params,

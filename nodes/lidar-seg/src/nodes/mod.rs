@@ -35,7 +35,6 @@ macro_rules! stage_node {
                 config.validate().map_err(NodeError::new)
             }
             fn new($c: $config) -> Result<Self, NodeError> {
-                Self::validate(&$c)?;
                 let max_pending = $c.max_pending;
                 let stage = $build;
                 Ok($name(super::Runner::new(Self::KIND, stage, max_pending)))
