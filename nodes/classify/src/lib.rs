@@ -96,9 +96,8 @@ pub struct Classify {
 
 impl Classify {
     /// Load a model with an explicit library lookup (tests use this; `new` uses the
-    /// process's lookup).
+    /// process's lookup), from a config that `validate` accepted.
     pub fn with_lookup(config: Config, lookup: &library::Lookup) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
         let path = config.model_path();
         if !path.is_file() {
             let hint = if NAMED_MODELS.contains(&config.model.as_str()) {

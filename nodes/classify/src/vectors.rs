@@ -62,9 +62,9 @@ pub struct ClassifyVectors {
 }
 
 impl ClassifyVectors {
-    /// Load a model with an explicit library lookup (tests use this).
+    /// Load a model with an explicit library lookup (tests use this), from a config that
+    /// `validate` accepted.
     pub fn with_lookup(config: VectorsConfig, lookup: &library::Lookup) -> Result<Self, NodeError> {
-        Self::validate(&config)?;
         let path = config.model_path();
         if !path.is_file() {
             return Err(NodeError::new(format!(
