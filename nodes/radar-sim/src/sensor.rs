@@ -84,31 +84,14 @@ impl Default for RadarConfig {
 
 impl RadarConfig {
     pub fn check(&self) -> Result<(), String> {
-        let positive = [
-            ("radar.height", self.height),
-            ("radar.fov_azimuth_deg", self.fov_azimuth_deg),
-            ("radar.fov_elevation_deg", self.fov_elevation_deg),
-            ("radar.angle_resolution_deg", self.angle_resolution_deg),
-            ("radar.range_resolution", self.range_resolution),
-            ("radar.doppler_resolution", self.doppler_resolution),
-            ("radar.max_velocity", self.max_velocity),
-            ("radar.wall_x", self.wall_x),
+        let positive = runtime_sdk::keyed![self, "radar.";
+            height, fov_azimuth_deg, fov_elevation_deg, angle_resolution_deg, range_resolution,
+            doppler_resolution, max_velocity, wall_x
         ];
         checks::each(&positive, checks::positive)?;
-        let probabilities = [
-            (
-                "radar.false_alarm_probability",
-                self.false_alarm_probability,
-            ),
-            (
-                "radar.floor_ghost_probability",
-                self.floor_ghost_probability,
-            ),
-            ("radar.wall_ghost_probability", self.wall_ghost_probability),
-            (
-                "radar.empty_frame_probability",
-                self.empty_frame_probability,
-            ),
+        let probabilities = runtime_sdk::keyed![self, "radar.";
+            false_alarm_probability, floor_ghost_probability, wall_ghost_probability,
+            empty_frame_probability
         ];
         for (key, p) in probabilities {
             checks::in_range(key, p, 0.0, 1.0)?;

@@ -301,12 +301,8 @@ impl TrackerConfig {
 
     pub fn check(&self) -> Result<(), NodeError> {
         let err = |key: &str, msg: String| Err(NodeError::new(format!("config.{key}: {msg}")));
-        let positive = [
-            ("dt", self.dt),
-            ("sigma", self.sigma),
-            ("init_velocity_std", self.init_velocity_std),
-            ("gate", self.gate),
-            ("recover_distance", self.recover_distance),
+        let positive = runtime_sdk::keyed![self;
+            dt, sigma, init_velocity_std, gate, recover_distance
         ];
         all_must_be(
             &positive,
@@ -316,12 +312,8 @@ impl TrackerConfig {
         if self.merge_frames == 0 {
             return err("merge_frames", "must be at least 1".into());
         }
-        let non_negative = [
-            ("q", self.q),
-            ("birth_distance", self.birth_distance),
-            ("merge_distance", self.merge_distance),
-            ("merge_speed", self.merge_speed),
-            ("recover_time", self.recover_time),
+        let non_negative = runtime_sdk::keyed![self;
+            q, birth_distance, merge_distance, merge_speed, recover_time
         ];
         all_must_be(
             &non_negative,

@@ -43,6 +43,19 @@ pub fn non_negative(key: &str, value: f32) -> Result<(), String> {
     }
 }
 
+/// `keyed![self; a, b]` is `[("a", self.a), ("b", self.b)]`: config keys with their values,
+/// each key spelled by its field, so that an error cannot name another key than the field
+/// it checked. `keyed![self, "radar."; a]` puts a prefix before each key.
+#[macro_export]
+macro_rules! keyed {
+    ($s:expr; $($field:ident),+ $(,)?) => {
+        [$((stringify!($field), $s.$field)),+]
+    };
+    ($s:expr, $prefix:literal; $($field:ident),+ $(,)?) => {
+        [$((concat!($prefix, stringify!($field)), $s.$field)),+]
+    };
+}
+
 /// `check` (e.g. [`positive`]) of every `(key, value)`: the first failure.
 pub fn each(
     values: &[(&str, f32)],
@@ -91,6 +104,29 @@ pub fn ordered(min_key: &str, min: f32, max_key: &str, max: f32) -> Result<(), S
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn keyed_spells_each_key_by_its_field_and_each_checks_them_in_order() {
+        struct Radar {
+            height: f32,
+            wall_x: f32,
+        }
+        let r = Radar {
+            height: 1.5,
+            wall_x: -2.0,
+        };
+        assert_eq!(
+            crate::keyed![r; height, wall_x],
+            [("height", 1.5), ("wall_x", -2.0)]
+        );
+        let prefixed = crate::keyed![r, "radar."; wall_x, height];
+        assert_eq!(prefixed, [("radar.wall_x", -2.0), ("radar.height", 1.5)]);
+        assert_eq!(
+            each(&prefixed, positive),
+            Err("config.radar.wall_x: must be finite and > 0 (got -2)".into())
+        );
+        assert_eq!(each(&[("a", 1.0), ("b", 0.0)], non_negative), Ok(()));
+    }
 
     #[test]
     fn each_check_names_the_key_the_rule_and_the_value() {

@@ -91,15 +91,8 @@ impl SensorConfig {
 
     /// Config errors name the key under `prefix` (e.g. `config.sensor`).
     pub fn check(&self, prefix: &str) -> Result<(), NodeError> {
-        let finite = [
-            ("x", self.x),
-            ("y", self.y),
-            ("height", self.height),
-            ("yaw", self.yaw),
-            ("pitch", self.pitch),
-            ("roll", self.roll),
-            ("power_scale", self.power_scale),
-            ("power_offset", self.power_offset),
+        let finite = crate::keyed![self;
+            x, y, height, yaw, pitch, roll, power_scale, power_offset
         ];
         for (key, value) in finite {
             if !value.is_finite() {

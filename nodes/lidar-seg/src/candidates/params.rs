@@ -139,23 +139,13 @@ pub const CANDIDATE_DOCS: &[(&str, &str)] = &[
 
 impl CandidateParams {
     pub fn validate(&self) -> Result<(), String> {
-        let non_negative = [
-            ("min_points_at_10m", self.min_points_at_10m),
-            ("min_top", self.min_top),
-            ("max_bottom", self.max_bottom),
-            ("min_footprint", self.min_footprint),
-            ("min_aspect", self.min_aspect),
-            ("max_range", self.max_range),
-            ("split_min_width", self.split_min_width),
-            ("split_gap", self.split_gap),
-            ("split_min_depth", self.split_min_depth),
+        let non_negative = runtime_sdk::keyed![self;
+            min_points_at_10m, min_top, max_bottom, min_footprint, min_aspect, max_range,
+            split_min_width, split_gap, split_min_depth
         ];
         checks::each(&non_negative, checks::non_negative)?;
-        let positive = [
-            ("ground_cell", self.ground_cell),
-            ("ground_radius", self.ground_radius),
-            ("head_separation", self.head_separation),
-            ("head_valley", self.head_valley),
+        let positive = runtime_sdk::keyed![self;
+            ground_cell, ground_radius, head_separation, head_valley
         ];
         checks::each(&positive, checks::positive)?;
         let ordered = [
