@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-pub use runtime_sdk::testing::python_or_skip;
+pub use runtime_sdk::testing::{assert_mentions, python_or_skip};
 
 /// The workspace root.
 pub fn root() -> PathBuf {

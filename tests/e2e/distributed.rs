@@ -109,6 +109,18 @@ fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
     );
 }
 
+/// Waits for every host; each must exit with 2 (the graph refused). Their stderr, by host.
+fn refused_by_all(children: Vec<(&str, Child)>) -> Vec<(&str, String)> {
+    children
+        .into_iter()
+        .map(|(name, child)| {
+            let o = wait_with_timeout(child, 30);
+            assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
+            (name, stderr(&o))
+        })
+        .collect()
+}
+
 #[test]
 fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
     let (_dir, out, ports) = hosts_run();
@@ -118,10 +130,7 @@ fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
         .iter()
         .map(|h| (*h, spawn(&mut host(h, &ports, &out, &bad))))
         .collect();
-    for (name, child) in children {
-        let o = wait_with_timeout(child, 30);
-        assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
-        let err = stderr(&o);
+    for (name, err) in refused_by_all(children) {
         assert!(
             err.contains("nodes.classify.inputs.features: schema mismatch"),
             "host {name}:\n{err}"
@@ -383,10 +392,7 @@ fn a_host_with_a_differently_wired_copy_of_the_graph_is_refused() {
         })
         .collect();
     let mut refused = 0;
-    for (name, child) in children {
-        let o = wait_with_timeout(child, 30);
-        assert_eq!(o.status.code(), Some(2), "host {name}:\n{}", all(&o));
-        let err = stderr(&o);
+    for (name, err) in refused_by_all(children) {
         // A process that saw the other wiring says so; one whose peer left first times out.
         if err.contains("runs a differently wired copy of the graph") {
             refused += 1;

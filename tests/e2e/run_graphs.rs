@@ -435,13 +435,12 @@ fn log_lines_carry_the_node_id_and_rust_log_filters_them() {
     );
 
     let (_, err) = run_indoor_logging(Some("runtime=[="));
-    assert!(
-        err.contains("runtime: RUST_LOG=\"runtime=[=\" is not a log filter")
-            && err.contains("using \"error,runtime=info,node=info\""),
-        "{err}"
-    );
-    assert!(
-        err.contains("node{id=summary}: summary: 200 messages"),
-        "{err}"
+    assert_mentions(
+        &err,
+        &[
+            "runtime: RUST_LOG=\"runtime=[=\" is not a log filter",
+            "using \"error,runtime=info,node=info\"",
+            "node{id=summary}: summary: 200 messages",
+        ],
     );
 }

@@ -13,7 +13,7 @@ use models::{Linear, write};
 use node_classify::{Classify, Config};
 use runtime_sdk::Node;
 use runtime_sdk::schemas::FeatureSet;
-use runtime_sdk::testing::algo::assert_mentions;
+use runtime_sdk::testing::assert_mentions;
 use std::path::Path;
 
 /// The load error of `spec`, written to `dir` as `name`.

@@ -193,14 +193,12 @@ fn a_drivers_pointcloud2_is_converted_and_bad_messages_are_skipped_with_their_pl
 #[test]
 fn mapping_a_port_to_a_ros_type_we_do_not_read_is_an_error() {
     let (_dir, r) = open_bag(Some(("tracks", "/tracker/tracks")));
-    let e = r.err().unwrap();
-    assert!(
-        e.contains("config.channels.tracks: ")
-            && e.contains("holds ROS 2 `visualization_msgs/msg/MarkerArray`"),
-        "{e}"
-    );
-    assert!(
-        e.contains("replays `sensor_msgs/msg/PointCloud2` channels only"),
-        "{e}"
+    runtime_sdk::testing::assert_mentions(
+        &r.err().unwrap(),
+        &[
+            "config.channels.tracks: ",
+            "holds ROS 2 `visualization_msgs/msg/MarkerArray`",
+            "replays `sensor_msgs/msg/PointCloud2` channels only",
+        ],
     );
 }

@@ -423,3 +423,12 @@ pub fn python_or_skip(import: &str, needs: &str, require: &str) -> Option<String
     eprintln!("SKIPPED: `{python}` cannot `{import}` (needs {needs}; set RUNTIME_PYTHON)");
     None
 }
+
+/// `text` (an error, a summary) contains every one of `parts`; the failure names the
+/// first part missing and shows the whole text.
+#[track_caller]
+pub fn assert_mentions(text: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(text.contains(part), "{part:?} not in {text:?}");
+    }
+}

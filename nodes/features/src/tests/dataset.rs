@@ -4,7 +4,7 @@ use crate::{Dataset, FeatureDataset, FeatureDatasetConfig, Features};
 use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::prelude::*;
 use runtime_sdk::schemas::FeatureSet;
-use runtime_sdk::testing::algo::assert_mentions;
+use runtime_sdk::testing::assert_mentions;
 
 const HEADER: &str = "scenario,seq,stamp_ns,cluster_id,object_id,label,purity,center_x,center_y,center_z,\
 extent_x,extent_y,extent_z,mean_power,mean_velocity,n_points,velocity_spread";

@@ -4,7 +4,7 @@ use crate::features::{
 };
 use crate::{Features, FeaturesConfig, robust_features_of};
 use runtime_sdk::prelude::*;
-use runtime_sdk::testing::algo::assert_mentions;
+use runtime_sdk::testing::assert_mentions;
 
 fn assert_close(got: [f32; N_FEATURES], want: [f32; N_FEATURES]) {
     for (i, (g, w)) in got.iter().zip(want).enumerate() {

@@ -4,7 +4,7 @@ use runtime_sdk::dataset::CsvDataset;
 use runtime_sdk::schemas::{
     Class, ClusterVector, ClusterVectors, ClusteredCloud, GroundTruth, Header, Point, TruthObject,
 };
-use runtime_sdk::testing::algo::assert_mentions;
+use runtime_sdk::testing::assert_mentions;
 
 fn head(seq: u64) -> Header {
     Header {

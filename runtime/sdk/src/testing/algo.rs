@@ -18,12 +18,3 @@ impl Xorshift {
         low + (high - low) * self.uniform()
     }
 }
-
-/// `text` (an error, a summary) contains every one of `parts`; the failure names the
-/// first part missing and shows the whole text.
-#[track_caller]
-pub fn assert_mentions(text: &str, parts: &[&str]) {
-    for part in parts {
-        assert!(text.contains(part), "{part:?} not in {text:?}");
-    }
-}
