@@ -73,7 +73,7 @@ fn config_defaults_unknown_keys_and_errors_name_the_key() {
         .starts_with("config.cluster_selection_epsilon:")
     );
     assert!(
-        HdbscanNode::new(HdbscanParams {
+        HdbscanNode::checked(HdbscanParams {
             z_scale: 0.0,
             ..d()
         })

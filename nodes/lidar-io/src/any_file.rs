@@ -133,10 +133,11 @@ impl Node for LidarFile {
                     frames: config.frames,
                     ..VelodyneConfig::default()
                 };
-                LidarFile::Pcap(Box::new(VelodynePcap::new(v)?))
+                // The reader nodes' own checks, on the configs made here from ours.
+                LidarFile::Pcap(Box::new(VelodynePcap::checked(v)?))
             }
-            Format::KittiBin => LidarFile::Kitti(KittiBin::new(kitti)?),
-            Format::Pcd => LidarFile::Pcd(Pcd::new(config)?),
+            Format::KittiBin => LidarFile::Kitti(KittiBin::checked(kitti)?),
+            Format::Pcd => LidarFile::Pcd(Pcd::checked(config)?),
         })
     }
     fn next(&mut self, out: &mut Output<'_>) -> Result<Poll, NodeError> {

@@ -123,10 +123,12 @@ impl Node for RadarFile {
         let format = config.format()?.ok_or_else(|| {
             NodeError::new(format!("config.path: cannot open {} for reading: no such file", config.path.display()))
         })?;
+        // `checked`: `validate` could not check the reader's keys when the file was not
+        // there yet to pick the reader.
         let reader = match format {
-            Format::Rostopic => Reader::Rostopic(RostopicSource::new(reader_config(&config, "rostopic")?)?),
-            Format::Jsonl => Reader::Jsonl(JsonlSource::new(reader_config(&config, "jsonl")?)?),
-            Format::TiCsv | Format::Auto => Reader::TiCsv(TiCsvSource::new(reader_config(&config, "ti-csv")?)?),
+            Format::Rostopic => Reader::Rostopic(RostopicSource::checked(reader_config(&config, "rostopic")?)?),
+            Format::Jsonl => Reader::Jsonl(JsonlSource::checked(reader_config(&config, "jsonl")?)?),
+            Format::TiCsv | Format::Auto => Reader::TiCsv(TiCsvSource::checked(reader_config(&config, "ti-csv")?)?),
         };
         Ok(RadarFile(reader))
     }

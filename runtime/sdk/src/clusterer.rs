@@ -88,7 +88,6 @@ impl<C: Clusterer> Node for ClusterNode<C> {
         C::validate(config)
     }
     fn new(config: C::Config) -> Result<Self, NodeError> {
-        C::validate(&config)?;
         Ok(Self::from_clusterer(C::new(config)?))
     }
     fn on_input(&mut self, input: Input<'_>, out: &mut Output<'_>) -> Result<(), NodeError> {
@@ -181,7 +180,7 @@ mod tests {
         let outputs = ClusterNode::<BySign>::outputs();
         assert_eq!((inputs.len(), outputs.len()), (1, 1));
         assert_eq!((inputs[0].name, outputs[0].name), ("cloud", "clusters"));
-        let err = ClusterNode::<BySign>::new(Limit { limit: -1 })
+        let err = ClusterNode::<BySign>::checked(Limit { limit: -1 })
             .err()
             .expect("invalid");
         assert_eq!(err.0, "config.limit: >= 0");

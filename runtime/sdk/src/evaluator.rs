@@ -102,7 +102,6 @@ impl<S: Scorer> Node for EvalSink<S> {
         S::validate(config)
     }
     fn new(config: S::Config) -> Result<Self, NodeError> {
-        S::validate(&config)?;
         let scorer = S::new(&config);
         Ok(EvalSink { config, scorer })
     }
@@ -227,7 +226,7 @@ mod tests {
         let names: Vec<_> = Sink::inputs().iter().map(|p| p.name).collect();
         assert_eq!(names, ["tracks", "truth"]);
         assert!(
-            Sink::new(Config {
+            Sink::checked(Config {
                 label: "bad".into(),
                 ..Default::default()
             })

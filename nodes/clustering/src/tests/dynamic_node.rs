@@ -49,7 +49,7 @@ fn config_defaults_and_unknown_keys() {
         "{err:?}"
     );
     assert!(
-        DynamicDbscan::new(DynamicDbscanParams {
+        DynamicDbscan::checked(DynamicDbscanParams {
             alpha: -1.0,
             ..Default::default()
         })

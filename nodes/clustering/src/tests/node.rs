@@ -99,13 +99,13 @@ fn validate_rejects_bad_configs() {
     .expect_err("invalid eps");
     assert!(err.0.contains("config.eps"), "{err:?}");
     assert!(
-        Dbscan::new(DbscanConfig {
+        Dbscan::checked(DbscanConfig {
             min_pts: 0,
             ..DbscanConfig::default()
         })
         .is_err()
     );
-    let err = Dbscan::new(DbscanConfig {
+    let err = Dbscan::checked(DbscanConfig {
         threads: 1000,
         ..DbscanConfig::default()
     })
