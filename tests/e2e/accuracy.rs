@@ -38,8 +38,10 @@ fn f(v: &serde_json::Value, key: &str) -> f64 {
 /// The node-id prefixes of graphs/eval-real.yaml's recordings.
 const RECORDINGS: [&str; 5] = ["mars1", "mars3", "walk1", "walk6", "boxing1"];
 
-fn real_data_present() -> bool {
-    shared_data("radar-real").is_some()
+/// A folder for a run's reports when the real recordings are there (None: skipped, said
+/// on stderr; CI refuses the skip).
+fn real_data_scratch() -> Option<tempfile::TempDir> {
+    shared_data("radar-real").map(|_| tempfile::tempdir().unwrap())
 }
 
 /// `--set`s that send eval-real's JSON reports into `d`: `<n>-count.json` for every
@@ -64,10 +66,9 @@ fn report_sets(d: &Path) -> Vec<String> {
 
 #[test]
 fn real_recordings_keep_their_readme_figures() {
-    if !real_data_present() {
+    let Some(dir) = real_data_scratch() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
+    };
     let d = dir.path();
     let sets = report_sets(d);
     let out = run("graphs/eval-real.yaml", &sets);
@@ -97,10 +98,9 @@ fn real_recordings_keep_their_readme_figures() {
 /// 1 / 0.994, mars1 as configured 0.794 / 0.238 m / 1 / 0.995.
 #[test]
 fn robust_features_hold_on_a_misconfigured_recording() {
-    if !real_data_present() {
+    let Some(dir) = real_data_scratch() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
+    };
     let d = dir.path();
     let mut sets = vec![
         "nodes.mars3-source.config.sensor.power_units=db".to_string(),
@@ -141,8 +141,7 @@ const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
 #[test]
 fn simulated_tracking_keeps_its_readme_figures() {
     // The README's run itself (the paper's 210 scenarios × 360 frames, seed 2): ~5 s.
-    let dir = tempfile::tempdir().unwrap();
-    let report = dir.path().join("tracking.json");
+    let (dir, [report]) = scratch(["tracking.json"]);
     let sets = vec![
         "nodes.source.config.progress=false".to_string(),
         format!("nodes.eval.config.report={}", report.display()),
@@ -175,8 +174,7 @@ const SIM_TRACKING: (f64, f64, f64, f64) = (0.69, 0.73, 0.97, 0.045);
 #[test]
 fn simulated_clustering_keeps_its_readme_figures() {
     // The README's run itself (210 scenarios × 360 frames, seed 2): ~8 s.
-    let dir = tempfile::tempdir().unwrap();
-    let cmp = dir.path().join("compare.json");
+    let (dir, [cmp]) = scratch(["compare.json"]);
     let sets = vec![
         format!("compare.json={}", cmp.display()),
         format!("compare.chart={}", dir.path().join("c.png").display()),
@@ -207,8 +205,7 @@ const SIM_CLUSTERING: (f64, f64) = (67.0, 81.0);
 #[test]
 fn the_indoor_graph_tracks_the_walker_where_the_simulator_put_it() {
     // Not a comparison with another run: the tracks against the simulator's own truth.
-    let dir = tempfile::tempdir().unwrap();
-    let log = dir.path().join("tracks.jsonl");
+    let (_dir, [log]) = scratch(["tracks.jsonl"]);
     run(
         "graphs/indoor.yaml",
         &[

@@ -92,9 +92,17 @@ pub fn three_hosts() -> Hosts {
 /// A distributed run's folder, its `tracks.jsonl` (the viewer host's log) and
 /// [`three_hosts`].
 pub fn hosts_run() -> (tempfile::TempDir, PathBuf, Hosts) {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
+    let (dir, [out]) = scratch(["tracks.jsonl"]);
     (dir, out, three_hosts())
+}
+
+/// A fresh folder and the paths of `names` in it: the files a test has written and reads
+/// back. Keep the folder (bind it, e.g. to `_dir`) as long as the files are used: it is
+/// deleted when dropped.
+pub fn scratch<const N: usize>(names: [&str; N]) -> (tempfile::TempDir, [PathBuf; N]) {
+    let dir = tempfile::tempdir().unwrap();
+    let paths = names.map(|name| dir.path().join(name));
+    (dir, paths)
 }
 
 /// `hosts.H.listen` / `hosts.H.connect` of every host in `ports`, on loopback.

@@ -133,8 +133,7 @@ fn compare_needs_candidates_and_names_unknown_ones() {
 
 #[test]
 fn sweep_runs_every_point_and_tabulates_the_figure() {
-    let dir = tempfile::tempdir().unwrap();
-    let json = dir.path().join("sweep.json");
+    let (dir, [json]) = scratch(["sweep.json"]);
     let yaml = format!(
         r#"
 name: sw

@@ -15,8 +15,7 @@ const GRAPH: &str = "graphs/indoor-distributed.yaml";
 fn reference() -> &'static Vec<serde_json::Value> {
     static REF: OnceLock<Vec<serde_json::Value>> = OnceLock::new();
     REF.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("ref.jsonl");
+        let (_dir, [out]) = scratch(["ref.jsonl"]);
         let mut cmd = runtime();
         cmd.args(["run", "graphs/indoor.yaml", "--speed", "max"]);
         for kv in ["zenoh.listen=[]", "nodes.viewer.config.port=0", FRAMES] {
@@ -81,8 +80,7 @@ fn three_hosts_give_the_single_process_tracks_frame_for_frame() {
 
 #[test]
 fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
+    let (_dir, [out]) = scratch(["tracks.jsonl"]);
     let ports: [(&str, u16, &[&str]); 3] = [
         ("edge", free_port(), &[]),
         ("compute", free_port(), &["edge"]),
@@ -109,8 +107,10 @@ fn two_hosts_give_the_single_process_tracks_and_the_source_may_start_first() {
     );
 }
 
-/// Waits for every host; each must exit with 2 (the graph refused). Their stderr, by host.
-fn refused_by_all(children: Vec<(&str, Child)>) -> Vec<(&str, String)> {
+/// Starts `hosts` (in that order) by `command` and waits for every one; each must exit
+/// with 2 (the graph refused). Their stderr, by host.
+fn refused_by_all(hosts: [&str; 3], command: impl Fn(&str) -> Command) -> Vec<(&str, String)> {
+    let children: Vec<(&str, Child)> = hosts.map(|h| (h, spawn(&mut command(h)))).into();
     children
         .into_iter()
         .map(|(name, child)| {
@@ -126,11 +126,8 @@ fn a_schema_mismatch_across_hosts_is_refused_by_every_process() {
     let (_dir, out, ports) = hosts_run();
     // classify (compute) takes features; wire it to denoise/cloud (edge): a PointCloud.
     let bad = vec!["nodes.classify.inputs.features=denoise/cloud".to_string()];
-    let children: Vec<(&str, Child)> = ["edge", "compute", "viewer"]
-        .iter()
-        .map(|h| (*h, spawn(&mut host(h, &ports, &out, &bad))))
-        .collect();
-    for (name, err) in refused_by_all(children) {
+    let hosts = ["edge", "compute", "viewer"];
+    for (name, err) in refused_by_all(hosts, |h| host(h, &ports, &out, &bad)) {
         assert!(
             err.contains("nodes.classify.inputs.features: schema mismatch"),
             "host {name}:\n{err}"
@@ -220,8 +217,7 @@ fn two_instances_side_by_side_do_not_mix() {
 
 #[test]
 fn three_clients_through_the_runtime_router_give_the_same_tracks() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
+    let (_dir, [out]) = scratch(["tracks.jsonl"]);
     let port = free_port();
     let router_ep = format!("tcp/127.0.0.1:{port}");
     let router = spawn(runtime().args(["router", "--listen", &router_ep]));
@@ -335,11 +331,7 @@ fn ctrl_c_on_the_source_host_drains_every_host() {
 
 #[test]
 fn a_host_records_its_own_links_and_names_the_host_of_others() {
-    let dir = tempfile::tempdir().unwrap();
-    let (out, mcap) = (
-        dir.path().join("tracks.jsonl"),
-        dir.path().join("compute.mcap"),
-    );
+    let (_dir, [out, mcap]) = scratch(["tracks.jsonl", "compute.mcap"]);
     let ports = three_hosts();
     let record = |h: &str, links: &str| {
         let cmd = host(h, &ports, &out, &[]);
@@ -377,22 +369,15 @@ fn a_host_records_its_own_links_and_names_the_host_of_others() {
 fn a_host_with_a_differently_wired_copy_of_the_graph_is_refused() {
     let (_dir, out, ports) = hosts_run();
     // Valid on its own (jsonl-sink takes any schema), but not the graph the others run.
-    let rewired = vec!["nodes.log.inputs.in=classify/detections".to_string()];
-    let children: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
-        .iter()
-        .map(|h| {
-            let extra = if *h == "viewer" {
-                rewired.clone()
-            } else {
-                vec![]
-            };
-            let mut cmd = host(h, &ports, &out, &extra);
-            cmd.args(["--wait-timeout", "8"]);
-            (*h, spawn(&mut cmd))
-        })
-        .collect();
+    let rewired = ["nodes.log.inputs.in=classify/detections".to_string()];
+    let command = |h: &str| {
+        let extra = if h == "viewer" { &rewired[..] } else { &[] };
+        let mut cmd = host(h, &ports, &out, extra);
+        cmd.args(["--wait-timeout", "8"]);
+        cmd
+    };
     let mut refused = 0;
-    for (name, err) in refused_by_all(children) {
+    for (name, err) in refused_by_all(["viewer", "compute", "edge"], command) {
         // A process that saw the other wiring says so; one whose peer left first times out.
         if err.contains("runs a differently wired copy of the graph") {
             refused += 1;

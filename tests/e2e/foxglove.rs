@@ -52,8 +52,7 @@ fn a_foxglove_client_decodes_the_clouds_of_a_running_graph() {
     let Some(python) = python_with_client() else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let jsonl = dir.path().join("cloud.jsonl");
+    let (dir, [jsonl]) = scratch(["cloud.jsonl"]);
     let g = fox_graph(dir.path(), "{ port: 0 }", &jsonl);
     let mut child = spawn(runtime().arg("run").arg(&g));
     // The URL (with the port the OS chose) is on stderr; keep reading both pipes so that
@@ -127,8 +126,7 @@ fn a_foxglove_client_decodes_the_clouds_of_a_running_graph() {
 
 #[test]
 fn foxglove_config_errors_name_the_key() {
-    let dir = tempfile::tempdir().unwrap();
-    let jsonl = dir.path().join("cloud.jsonl");
+    let (dir, [jsonl]) = scratch(["cloud.jsonl"]);
 
     let g = fox_graph(dir.path(), "{ bind: 0.0.0.0 }", &jsonl);
     let out = runtime_on("check", &g, &[], 60);

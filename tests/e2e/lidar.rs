@@ -16,9 +16,7 @@ fn run_lidar(out: &Path, sets: &[&str]) -> String {
 
 #[test]
 fn the_lidar_graph_tracks_the_person_and_not_the_cart() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
-    let truth = dir.path().join("truth.jsonl");
+    let (_dir, [out, truth]) = scratch(["tracks.jsonl", "truth.jsonl"]);
     let truth_path = format!("nodes.truth-log.config.path={}", truth.display());
     let text = run_lidar(
         &out,
@@ -105,8 +103,7 @@ fn the_lidar_graph_takes_a_real_vlp16_capture_through_lidar_file() {
     let Some(pcap) = shared_data("velodyne_vlp16.pcap") else {
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tracks.jsonl");
+    let (_dir, [out]) = scratch(["tracks.jsonl"]);
     let path = format!("nodes.source.config.path={}", pcap.display());
     let text = run_lidar(
         &out,

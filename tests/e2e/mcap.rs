@@ -92,9 +92,8 @@ fn record(graph: &Path, links: &str, out: &Path, extra: &[&str]) -> std::process
 
 #[test]
 fn record_replay_record_gives_the_same_messages_byte_for_byte() {
-    let dir = tempfile::tempdir().unwrap();
-    let (first, second) = (dir.path().join("run.mcap"), dir.path().join("run2.mcap"));
-    let (first_jsonl, second_jsonl) = (dir.path().join("run.jsonl"), dir.path().join("run2.jsonl"));
+    let (dir, [first, second, first_jsonl, second_jsonl]) =
+        scratch(["run.mcap", "run2.mcap", "run.jsonl", "run2.jsonl"]);
     let sim = sim_graph(dir.path(), 40, "", &first_jsonl);
     let o = record(&sim, "source/cloud,source/truth", &first, &[]);
     assert!(o.status.success(), "{}", all(&o));
@@ -182,11 +181,7 @@ fn record_replay_record_gives_the_same_messages_byte_for_byte() {
 
 #[test]
 fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
-    let dir = tempfile::tempdir().unwrap();
-    let (first, second) = (
-        dir.path().join("indoor.mcap"),
-        dir.path().join("replayed.mcap"),
-    );
+    let (dir, [first, second]) = scratch(["indoor.mcap", "replayed.mcap"]);
     let sets = indoor_sets(dir.path());
     let common: Vec<&str> = sets.iter().map(String::as_str).collect();
     let links = "source/cloud,source/truth,cluster/clusters";
@@ -267,8 +262,7 @@ fn record_refuses_links_that_are_not_outputs() {
 
 #[test]
 fn ctrl_c_closes_the_recording() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("cut.mcap");
+    let (dir, [out]) = scratch(["cut.mcap"]);
     let sim = sim_graph(
         dir.path(),
         10_000,
@@ -295,9 +289,7 @@ fn ctrl_c_closes_the_recording() {
 /// counts from 0 like a bag's message index, so even seq matches).
 #[test]
 fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
-    let dir = tempfile::tempdir().unwrap();
-    let bag = dir.path().join("sim-ros2.mcap");
-    let (a, b) = (dir.path().join("a.jsonl"), dir.path().join("b.jsonl"));
+    let (dir, [bag, a, b]) = scratch(["sim-ros2.mcap", "a.jsonl", "b.jsonl"]);
     let sim = graph(
         dir.path(),
         "sim.yaml",
@@ -379,8 +371,7 @@ fn a_ros2_bag_is_read_by_rosbags_and_replays_into_the_same_clouds() {
 /// every message decoded by rosbags with the bag's own definitions.
 #[test]
 fn the_indoor_graph_records_clouds_markers_and_detections_as_a_ros2_bag() {
-    let dir = tempfile::tempdir().unwrap();
-    let bag = dir.path().join("indoor-ros2.mcap");
+    let (dir, [bag]) = scratch(["indoor-ros2.mcap"]);
     let sets = indoor_sets(dir.path());
     let mut args = vec!["--format", "ros2"];
     args.extend(sets.iter().map(String::as_str));

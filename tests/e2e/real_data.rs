@@ -11,8 +11,7 @@ fn real_dir() -> Option<PathBuf> {
 
 /// Runs the real-data graph on `file`; returns the track log's lines and the output.
 fn run_real(file: &Path, extra: &[&str]) -> (Vec<serde_json::Value>, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let log = dir.path().join("tracks.jsonl");
+    let (_dir, [log]) = scratch(["tracks.jsonl"]);
     let path = format!("nodes.source.config.path={}", file.display());
     let log_path = format!("nodes.log.config.path={}", log.display());
     let sets = [&OFFLINE[..], &[path.as_str(), log_path.as_str()], extra].concat();

@@ -4,9 +4,7 @@ use e2e_tests::*;
 
 #[test]
 fn a_recording_replays_to_an_identical_recording() {
-    let dir = tempfile::tempdir().unwrap();
-    let first = dir.path().join("first.jsonl");
-    let second = dir.path().join("second.jsonl");
+    let (dir, [first, second]) = scratch(["first.jsonl", "second.jsonl"]);
     let record = graph(
         dir.path(),
         "record.yaml",

@@ -49,8 +49,7 @@ impl Rig {
     /// test skips) without a Python that has zenoh.
     fn new(name: &str, body: &str) -> Option<Rig> {
         let python = python_with_zenoh()?;
-        let dir = tempfile::tempdir().unwrap();
-        let log = dir.path().join("log.jsonl");
+        let (dir, [log]) = scratch(["log.jsonl"]);
         let port = free_port();
         let text = format!(
             "name: {name}\nzenoh: {{ listen: [tcp/127.0.0.1:{port}] }}\nnodes:{}",

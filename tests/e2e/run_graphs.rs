@@ -16,8 +16,7 @@ fn run_indoor(out: &Path, extra: &[&str]) -> std::process::Output {
 
 #[test]
 fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("indoor.jsonl");
+    let (_dir, [out]) = scratch(["indoor.jsonl"]);
     // `log` records the tracks; point it at the clusters for this test.
     let o = run_indoor(&out, &["--set", "nodes.log.inputs.in=cluster/clusters"]);
     assert!(o.status.success(), "{}", all(&o));
@@ -105,11 +104,7 @@ fn indoor_graph_clusters_every_frame_the_source_produced_in_order() {
 #[test]
 fn indoor_graph_classifies_the_walker_and_the_drone() {
     // A sink added from the command line taps the classifier's output.
-    let dir = tempfile::tempdir().unwrap();
-    let (out, detections) = (
-        dir.path().join("indoor.jsonl"),
-        dir.path().join("detections.jsonl"),
-    );
+    let (_dir, [out, detections]) = scratch(["indoor.jsonl", "detections.jsonl"]);
     let extra = [
         "--set".to_string(),
         "nodes.dlog.plugin=jsonl-sink".to_string(),
@@ -146,8 +141,7 @@ fn indoor_graph_classifies_the_walker_and_the_drone() {
 
 #[test]
 fn set_and_environment_override_any_key_and_set_wins() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("a.jsonl");
+    let (_dir, [out]) = scratch(["a.jsonl"]);
     let o = run_indoor(&out, &["--set", "nodes.source.config.frames=7"]);
     assert!(o.status.success(), "{}", all(&o));
     assert_eq!(seqs(&read_jsonl(&out)), (0..7).collect::<Vec<_>>());
@@ -283,8 +277,7 @@ fn drop_oldest_queues_drop_and_count_block_queues_lose_nothing() {
 
 #[test]
 fn ctrl_c_stops_cleanly_and_sinks_flush_complete_files() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("endless.jsonl");
+    let (_dir, [out]) = scratch(["endless.jsonl"]);
     let mut cmd = runtime();
     cmd.args([
         "run",

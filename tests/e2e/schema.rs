@@ -46,8 +46,7 @@ print(json.dumps({
 
 #[test]
 fn every_shipped_graph_validates_and_an_editor_would_underline_the_mistakes() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("graph.schema.json");
+    let (_dir, [file]) = scratch(["graph.schema.json"]);
     let o = run_with_timeout(runtime().arg("schema").arg("-o").arg(&file), 60);
     assert!(o.status.success(), "{}", all(&o));
     assert_stderr_has(&o, "yaml-language-server: $schema=");

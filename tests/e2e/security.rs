@@ -187,11 +187,7 @@ fn access_control_stops_the_sink_host_publishing_into_the_source_keys() {
 #[test]
 fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control() {
     let router = Router::start();
-    let dir = tempfile::tempdir().unwrap();
-    let (out, reference) = (
-        dir.path().join("tracks.jsonl"),
-        dir.path().join("ref.jsonl"),
-    );
+    let (_dir, [out, reference]) = scratch(["tracks.jsonl", "ref.jsonl"]);
     let common = |cmd: &mut Command, out: &Path| {
         for kv in [
             "nodes.viewer.config.port=0".to_string(),

@@ -120,8 +120,7 @@ fn messages(bytes: &[u8]) -> Vec<&[u8]> {
 fn a_shared_memory_link_delivers_byte_identical_messages_and_falls_back_to_the_network() {
     let _one = SHM.lock().unwrap_or_else(|e| e.into_inner());
     let before = segments();
-    let dir = tempfile::tempdir().unwrap();
-    let (sent, got) = (dir.path().join("sent.bin"), dir.path().join("got.bin"));
+    let (dir, [sent, got]) = scratch(["sent.bin", "got.bin"]);
     // Below the shared-memory threshold (inline) and above it, up to a 2.4 MB cloud.
     let config = "messages: 24, sizes: [100, 5000, 20000, 2400000, 3000, 1000000]";
     let g = two_hosts(dir.path(), free_port(), config, &sent, &got);
@@ -173,8 +172,7 @@ fn a_shared_memory_link_delivers_byte_identical_messages_and_falls_back_to_the_n
 fn a_process_killed_mid_run_leaves_no_shared_memory_segments() {
     let _one = SHM.lock().unwrap_or_else(|e| e.into_inner());
     let before = segments();
-    let dir = tempfile::tempdir().unwrap();
-    let (sent, got) = (dir.path().join("sent.bin"), dir.path().join("got.bin"));
+    let (dir, [sent, got]) = scratch(["sent.bin", "got.bin"]);
     // Far more than the test waits for: host a is killed while it sends.
     let g = two_hosts(
         dir.path(),

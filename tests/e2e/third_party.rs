@@ -4,8 +4,7 @@ use e2e_tests::*;
 
 #[test]
 fn third_party_node_is_built_by_its_build_step_and_runs_in_a_graph() {
-    let dir = tempfile::tempdir().unwrap();
-    let target = dir.path().join("target");
+    let (dir, [target]) = scratch(["target"]);
     let lib = target
         .join("release")
         .join(format!("libpower_gate{}", std::env::consts::DLL_SUFFIX));

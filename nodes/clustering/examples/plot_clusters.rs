@@ -10,20 +10,14 @@ use plot_kit::{scatter, top_and_side};
 use runtime_sdk::schemas::ClusteredCloud;
 use std::io::BufRead;
 
-const PALETTE: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(23, 190, 207),
-];
-
+/// Plotters' accessible palette: 22 colours before one repeats (a crowded frame
+/// has more clusters than a six-colour table tells apart).
 fn colour(label: i32) -> RGBColor {
     if label < 0 {
         RGBColor(160, 160, 160)
     } else {
-        PALETTE[label as usize % PALETTE.len()]
+        let (r, g, b) = Palette99::COLORS[label as usize % Palette99::COLORS.len()];
+        RGBColor(r, g, b)
     }
 }
 

@@ -38,11 +38,7 @@ impl Clusterer for DynamicClusterer {
         ("merge_in_2d", "step 4: compare centroids in (x, y) only instead of 3-D"),
         ("merge_max_gap",
             "step 4 guard: merge only if the vertical gap between the clusters' z ranges is at most this (m); null = off"),
-    ]);
-
-    fn validate(config: &DynamicDbscanParams) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+    ], validate: validate);
     fn new(config: DynamicDbscanParams) -> Result<Self, NodeError> {
         Ok(DynamicClusterer { params: config })
     }

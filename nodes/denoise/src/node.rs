@@ -17,11 +17,7 @@ impl Node for Denoise {
             Port::of::<ClusteredCloud>("labels"),
             Port::of::<GroundTruth>("truth"),
         ],
-        docs: CONFIG_DOCS);
-
-    fn validate(config: &DenoiseConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: CONFIG_DOCS, validate: validate);
     fn new(config: DenoiseConfig) -> Result<Self, NodeError> {
         Ok(Denoise {
             denoiser: Denoiser::new(&config),

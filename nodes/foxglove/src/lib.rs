@@ -103,11 +103,7 @@ impl Node for Foxglove {
             Port::of::<PointCloud>("cloud").optional(),
             Port::of::<Detections>("detections").optional(),
         ],
-        docs: FoxgloveConfig::DOCS);
-
-    fn validate(config: &FoxgloveConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: FoxgloveConfig::DOCS, validate: check);
     fn new(config: FoxgloveConfig) -> Result<Self, NodeError> {
         let live = server::Live::start(config.bind_ip()?, config.port).map_err(NodeError)?;
         let all = if live.addr().ip().is_unspecified() {

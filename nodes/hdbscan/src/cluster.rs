@@ -143,11 +143,7 @@ pub fn hdbscan(points: &[[f32; 3]], params: &HdbscanParams) -> Result<Clustering
 /// Runs `f`, turning a panic into an error carrying the panic message.
 pub(crate) fn guarded<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
-        let message = payload
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
+        let message = runtime_sdk::export::panic_text(payload.as_ref());
         format!("hdbscan panicked: {message}")
     })
 }

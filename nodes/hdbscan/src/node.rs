@@ -23,11 +23,7 @@ impl Clusterer for Hdbscan {
             "the whole cloud may be one cluster (else a lone object is never found)"),
         ("cluster_selection_epsilon",
             "clusters split below this distance (m) stay merged; >= 0, 0 = off"),
-    ]);
-
-    fn validate(config: &HdbscanParams) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+    ], validate: validate);
     fn new(config: HdbscanParams) -> Result<Self, NodeError> {
         Ok(Hdbscan { params: config })
     }

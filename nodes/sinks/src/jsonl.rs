@@ -101,11 +101,7 @@ impl Node for JsonlSink {
         ("path", "JSON Lines file to write (required); parent folders are created"),
         ("append", "append instead of replacing the file"),
         ("flush_each", "flush after every line instead of at end of stream"),
-    ]);
-
-    fn validate(config: &JsonlConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+    ], validate: check);
     fn new(config: JsonlConfig) -> Result<Self, NodeError> {
         Ok(JsonlSink {
             writer: JsonlWriter::create(&config)?,

@@ -20,11 +20,7 @@ impl Node for CloudSource {
         ("seed", "random seed: the same seed gives identical frames"),
         ("period_ms", "sensor frame period used for timestamps"),
         ("frame_id", "frame id written into every header"),
-    ]);
-
-    fn validate(config: &SceneConfig) -> Result<(), NodeError> {
-        config.check().map_err(NodeError::new)
-    }
+    ], validate: check);
 
     fn new(config: SceneConfig) -> Result<Self, NodeError> {
         Ok(CloudSource {

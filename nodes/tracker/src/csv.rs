@@ -106,11 +106,7 @@ impl Node for TrackCsv {
     node_spec!(config: TrackCsvConfig, kind: "track-csv",
         description: "writes tracks as CSV: one row per track and frame",
         inputs: [Port::of::<Tracks>("tracks")],
-        docs: [("path", "CSV file to write (required, replaced); parent folders are created")]);
-
-    fn validate(config: &TrackCsvConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: [("path", "CSV file to write (required, replaced); parent folders are created")], validate: check);
     fn new(config: TrackCsvConfig) -> Result<Self, NodeError> {
         Ok(TrackCsv {
             writer: TrackCsvWriter::create(&config)?,

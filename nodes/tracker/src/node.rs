@@ -12,11 +12,7 @@ impl Node for TrackerNode {
     node_spec!(config: TrackerConfig, kind: "tracker",
         description: "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote)",
         inputs: [Port::of::<Detections>("detections")], outputs: [Port::of::<Tracks>("tracks")],
-        docs: TrackerConfig::DOCS);
-
-    fn validate(config: &TrackerConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: TrackerConfig::DOCS, validate: check);
     fn new(config: TrackerConfig) -> Result<Self, NodeError> {
         Ok(TrackerNode {
             tracker: Tracker::new(config)?,

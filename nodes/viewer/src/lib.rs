@@ -183,11 +183,7 @@ impl Node for Viewer {
             Port::of::<PointCloud>("cloud").optional(),
             Port::of::<Detections>("detections").optional(),
         ],
-        docs: ViewerConfig::DOCS);
-
-    fn validate(config: &ViewerConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: ViewerConfig::DOCS, validate: check);
     fn new(config: ViewerConfig) -> Result<Self, NodeError> {
         let state = state::ViewState::new(config.effective_area(), config.trail, config.max_points);
         let server = server::Server::start(config.bind_ip()?, config.port, state, config.max_fps)

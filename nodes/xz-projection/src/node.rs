@@ -13,11 +13,7 @@ impl Node for XzProjection {
         description: "person-sized clusters projected onto their vertical plane, rasterised into a rows x cols image (ClusterVectors)",
         inputs: [Port::of::<ClusteredCloud>("clusters")],
         outputs: [Port::of::<ClusterVectors>("vectors")],
-        docs: XZ_CONFIG_DOCS);
-
-    fn validate(config: &XzConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: XZ_CONFIG_DOCS, validate: validate);
     fn new(config: XzConfig) -> Result<Self, NodeError> {
         Ok(XzProjection {
             projector: Projector::new(config).map_err(NodeError::new)?,

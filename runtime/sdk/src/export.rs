@@ -133,13 +133,14 @@ fn report(err: *const ErrorSink, msg: &str) {
     }
 }
 
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    let text = payload
+/// The text a panic was raised with (`panic!("…")` carries a `&str` or a `String`); also
+/// for a library that catches panics of its own (hdbscan's).
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "non-string panic payload".into());
-    format!("panicked: {text}")
+        .unwrap_or_else(|| "non-string panic payload".into())
 }
 
 /// Run `f`, turning errors and panics into status codes plus a message.
@@ -151,7 +152,7 @@ fn guarded(err: *const ErrorSink, f: impl FnOnce() -> Result<i32, NodeError>) ->
             STATUS_ERROR
         }
         Err(payload) => {
-            report(err, &panic_message(payload.as_ref()));
+            report(err, &format!("panicked: {}", panic_text(payload.as_ref())));
             STATUS_PANIC
         }
     }

@@ -52,7 +52,7 @@ pub mod progress;
 mod report;
 pub mod scene;
 pub mod sensor;
-mod spec;
+pub mod spec;
 pub mod tally;
 pub mod testing;
 pub mod truth;

@@ -56,6 +56,7 @@
 /// | `description` | `const DESCRIPTION` | a `&'static str` |
 /// | `inputs`, `outputs` | `fn inputs()`, `fn outputs()` | a list `[port, …]`, or an expression giving a `Vec<Port>` (or a slice or array of them) |
 /// | `docs` | `fn config_docs()` | a list `[("key", "doc"), …]`, or an expression giving a `Vec`, slice or array of such pairs |
+/// | `validate` | `fn validate(config)` | the name of the config's own check method (`validate: check` calls `config.check()`), returning `Result<(), String>` or `Result<(), NodeError>` |
 ///
 /// A key left out keeps the trait's default (no description, no ports, no docs);
 /// `config` and `kind` have none, so the compiler asks for them. The same keys declare a
@@ -88,6 +89,12 @@ macro_rules! node_spec {
         }
         $crate::node_spec!($($($rest)*)?);
     };
+    (validate: $method:ident $(, $($rest:tt)*)?) => {
+        fn validate(config: &Self::Config) -> ::std::result::Result<(), $crate::NodeError> {
+            $crate::spec::Checked::checked(config.$method())
+        }
+        $crate::node_spec!($($($rest)*)?);
+    };
     (docs: $docs:expr $(, $($rest:tt)*)?) => {
         fn config_docs() -> ::std::vec::Vec<(&'static str, &'static str)> {
             ::std::vec::Vec::from($docs)
@@ -97,7 +104,72 @@ macro_rules! node_spec {
     ($key:ident : $($rest:tt)*) => {
         ::std::compile_error!(::std::concat!(
             "node_spec!: no key `", ::std::stringify!($key),
-            "` (keys: config, kind, description, inputs, outputs, docs)"
+            "` (keys: config, kind, description, inputs, outputs, docs, validate)"
         ));
     };
+}
+
+/// What a config's own check returns, as `validate` must (for [`node_spec!`](crate::node_spec)'s
+/// `validate:` key): a message or a [`NodeError`](crate::NodeError), the same text either way.
+pub trait Checked {
+    fn checked(self) -> Result<(), crate::NodeError>;
+}
+
+impl Checked for Result<(), String> {
+    fn checked(self) -> Result<(), crate::NodeError> {
+        self.map_err(crate::NodeError)
+    }
+}
+
+impl Checked for Result<(), crate::NodeError> {
+    fn checked(self) -> Self {
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::prelude::*;
+
+    #[derive(Default, serde::Serialize, serde::Deserialize)]
+    struct Gain {
+        gain: f32,
+    }
+
+    impl Gain {
+        fn message(&self) -> Result<(), String> {
+            crate::checks::positive("gain", self.gain)
+        }
+        fn node_error(&self) -> Result<(), NodeError> {
+            self.message().map_err(NodeError)
+        }
+    }
+
+    struct ByMessage;
+    impl Node for ByMessage {
+        node_spec!(config: Gain, kind: "by-message", validate: message);
+        fn new(_: Gain) -> Result<Self, NodeError> {
+            Ok(ByMessage)
+        }
+    }
+
+    struct ByNodeError;
+    impl Node for ByNodeError {
+        node_spec!(config: Gain, kind: "by-node-error", validate: node_error);
+        fn new(_: Gain) -> Result<Self, NodeError> {
+            Ok(ByNodeError)
+        }
+    }
+
+    #[test]
+    fn validate_calls_the_named_check_whatever_its_error_type() {
+        let (good, bad) = (Gain { gain: 2.0 }, Gain { gain: -1.0 });
+        let want = "config.gain: must be finite and > 0 (got -1)";
+        assert_eq!(ByMessage::validate(&good), Ok(()));
+        assert_eq!(ByMessage::validate(&bad), Err(NodeError::new(want)));
+        assert_eq!(ByNodeError::validate(&good), Ok(()));
+        assert_eq!(ByNodeError::validate(&bad), Err(NodeError::new(want)));
+        // What the ABI's create calls: the check runs before `new`.
+        assert!(ByMessage::checked(bad).is_err());
+    }
 }

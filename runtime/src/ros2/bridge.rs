@@ -81,7 +81,7 @@ pub fn start(
         namespace: plan.namespace.clone(),
         name: plan.node_name.clone(),
     };
-    let mut bridge = Bridge {
+    let bridge = Bridge {
         threads: Vec::new(),
         _subscribers: Vec::new(),
         _tokens: vec![token(session, &node.node_token())?],
@@ -98,8 +98,14 @@ pub fn start(
              connect to its router, e.g. `zenoh: {{ connect: [tcp/localhost:7447] }}` (rmw_zenohd's default)"
         );
     }
+    let mut start = Starter {
+        session,
+        node,
+        control,
+        bridge,
+    };
     for (id, p) in publish {
-        start_publisher(session, &node, id, p, &control, &mut bridge)?;
+        start.publisher(id, p)?;
         tracing::info!(
             "ros2:   publishing {} ({}) from `{}`",
             p.topic.fqn,
@@ -108,7 +114,7 @@ pub fn start(
         );
     }
     for (id, s) in subscribe {
-        start_subscription(session, &node, id, s, &control, &mut bridge)?;
+        start.subscription(id, s)?;
         tracing::info!(
             "ros2:   subscribed to {} ({}) as `{}`",
             s.topic.fqn,
@@ -116,7 +122,7 @@ pub fn start(
             s.link
         );
     }
-    Ok(Some(bridge))
+    Ok(Some(start.bridge))
 }
 
 fn token(session: &zenoh::Session, key: &str) -> Result<LivelinessToken, String> {
@@ -148,59 +154,78 @@ fn push(tx: &Sender<Item>, rx: &Receiver<Item>, mut item: Item) -> bool {
     }
 }
 
-fn start_publisher(
-    session: &zenoh::Session,
-    node: &NodeInfo,
-    entity_id: u32,
-    p: &PlannedPublish,
-    control: &Arc<Control>,
-    bridge: &mut Bridge,
-) -> Result<(), String> {
-    let qos = p.topic.qos;
-    let publisher = ros_publisher(session, &p.topic.keyexpr(node.domain), qos)?;
-    let (tx, rx) = queue(qos.history, qos.depth);
-    let rx2 = rx.clone();
-    // A lingering upstream host repeats its end of stream (`Presence::linger`).
-    let ended = std::sync::atomic::AtomicBool::new(false);
-    let sub = session
-        .declare_subscriber(p.link_key.clone())
-        .callback(move |sample: zenoh::sample::Sample| {
-            let bytes = sample.payload().to_bytes();
-            let item = match envelope::decode(&bytes) {
-                Ok(Envelope::EndOfStream) => {
-                    if ended.swap(true, std::sync::atomic::Ordering::SeqCst) {
-                        return;
+/// Starts the bridge's entities on the session, as entities of one ROS node, stopped by
+/// the run's control; each adds its subscriber, token and thread to `bridge`.
+struct Starter<'a> {
+    session: &'a zenoh::Session,
+    node: NodeInfo,
+    control: Arc<Control>,
+    bridge: Bridge,
+}
+
+impl Bridge {
+    /// Runs an entity's forwarding loop on a thread named `name`; `finish` joins it.
+    fn spawn(
+        &mut self,
+        name: String,
+        control: &Arc<Control>,
+        run: impl FnOnce(&Control) -> String + Send + 'static,
+    ) -> Result<(), String> {
+        let control = control.clone();
+        let thread = std::thread::Builder::new()
+            .name(name)
+            .spawn(move || run(&control))
+            .map_err(|e| format!("cannot start a thread: {e}"))?;
+        self.threads.push(thread);
+        Ok(())
+    }
+}
+
+impl Starter<'_> {
+    fn publisher(&mut self, entity_id: u32, p: &PlannedPublish) -> Result<(), String> {
+        let (session, node, bridge) = (self.session, &self.node, &mut self.bridge);
+        let qos = p.topic.qos;
+        let publisher = ros_publisher(session, &p.topic.keyexpr(node.domain), qos)?;
+        let (tx, rx) = queue(qos.history, qos.depth);
+        let rx2 = rx.clone();
+        // A lingering upstream host repeats its end of stream (`Presence::linger`).
+        let ended = std::sync::atomic::AtomicBool::new(false);
+        let sub = session
+            .declare_subscriber(p.link_key.clone())
+            .callback(move |sample: zenoh::sample::Sample| {
+                let bytes = sample.payload().to_bytes();
+                let item = match envelope::decode(&bytes) {
+                    Ok(Envelope::EndOfStream) => {
+                        if ended.swap(true, std::sync::atomic::Ordering::SeqCst) {
+                            return;
+                        }
+                        Item::End
                     }
-                    Item::End
+                    Ok(Envelope::Data { .. }) => Item::Data(bytes.into_owned(), None),
+                    Err(_) => return,
+                };
+                if qos.history == History::KeepAll {
+                    let _ = tx.send(item);
+                } else {
+                    push(&tx, &rx2, item);
                 }
-                Ok(Envelope::Data { .. }) => Item::Data(bytes.into_owned(), None),
-                Err(_) => return,
-            };
-            if qos.history == History::KeepAll {
-                let _ = tx.send(item);
-            } else {
-                push(&tx, &rx2, item);
-            }
+            })
+            .wait()
+            .map_err(|e| format!("ros2: cannot subscribe to `{}`: {e}", p.link_key))?;
+        bridge._subscribers.push(sub);
+        let mp = node.entity_token(entity_id, EntityKind::Publisher, &p.topic);
+        let out = Outgoing {
+            publisher,
+            gid: super::wire::gid(&mp),
+            from: p.from.clone(),
+            fqn: p.topic.fqn.clone(),
+            ros_type: p.topic.ros_type.clone(),
+        };
+        bridge._tokens.push(token(session, &mp)?);
+        bridge.spawn(format!("ros2-pub-{entity_id}"), &self.control, move |c| {
+            out.run(&rx, c)
         })
-        .wait()
-        .map_err(|e| format!("ros2: cannot subscribe to `{}`: {e}", p.link_key))?;
-    bridge._subscribers.push(sub);
-    let mp = node.entity_token(entity_id, EntityKind::Publisher, &p.topic);
-    let out = Outgoing {
-        publisher,
-        gid: super::wire::gid(&mp),
-        from: p.from.clone(),
-        fqn: p.topic.fqn.clone(),
-        ros_type: p.topic.ros_type.clone(),
-    };
-    bridge._tokens.push(token(session, &mp)?);
-    let control = control.clone();
-    let thread = std::thread::Builder::new()
-        .name(format!("ros2-pub-{entity_id}"))
-        .spawn(move || out.run(&rx, &control))
-        .map_err(|e| format!("cannot start a thread: {e}"))?;
-    bridge.threads.push(thread);
-    Ok(())
+    }
 }
 
 /// The Zenoh publisher of a ROS topic, with rmw_zenoh's congestion control (drop, except
@@ -308,50 +333,42 @@ impl Outgoing {
     }
 }
 
-fn start_subscription(
-    session: &zenoh::Session,
-    node: &NodeInfo,
-    entity_id: u32,
-    s: &PlannedSubscribe,
-    control: &Arc<Control>,
-    bridge: &mut Bridge,
-) -> Result<(), String> {
-    let qos = s.topic.qos;
-    let keyexpr = s.topic.keyexpr(node.domain);
-    let link = crate::transport::publisher(session, &s.link_key)?;
-    let (tx, rx) = queue(qos.history, qos.depth);
-    let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
-    let (rx2, dropped2) = (rx.clone(), dropped.clone());
-    let sub = session
-        .declare_subscriber(keyexpr.clone())
-        .callback(move |sample: zenoh::sample::Sample| {
-            let payload = sample.payload().to_bytes().into_owned();
-            let attachment = sample.attachment().map(|a| a.to_bytes().into_owned());
-            if push(&tx, &rx2, Item::Data(payload, attachment)) {
-                dropped2.fetch_add(1, Ordering::Relaxed);
-            }
+impl Starter<'_> {
+    fn subscription(&mut self, entity_id: u32, s: &PlannedSubscribe) -> Result<(), String> {
+        let (session, node, bridge) = (self.session, &self.node, &mut self.bridge);
+        let qos = s.topic.qos;
+        let keyexpr = s.topic.keyexpr(node.domain);
+        let link = crate::transport::publisher(session, &s.link_key)?;
+        let (tx, rx) = queue(qos.history, qos.depth);
+        let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
+        let (rx2, dropped2) = (rx.clone(), dropped.clone());
+        let sub = session
+            .declare_subscriber(keyexpr.clone())
+            .callback(move |sample: zenoh::sample::Sample| {
+                let payload = sample.payload().to_bytes().into_owned();
+                let attachment = sample.attachment().map(|a| a.to_bytes().into_owned());
+                if push(&tx, &rx2, Item::Data(payload, attachment)) {
+                    dropped2.fetch_add(1, Ordering::Relaxed);
+                }
+            })
+            .wait()
+            .map_err(|e| format!("ros2: cannot subscribe to `{keyexpr}`: {e}"))?;
+        bridge._subscribers.push(sub);
+        bridge._tokens.push(token(
+            session,
+            &node.entity_token(entity_id, EntityKind::Subscription, &s.topic),
+        )?);
+        let incoming = Incoming {
+            link,
+            fqn: s.topic.fqn.clone(),
+            name: s.link.clone(),
+            timeout: s.timeout,
+            dropped,
+        };
+        bridge.spawn(format!("ros2-sub-{entity_id}"), &self.control, move |c| {
+            incoming.run(&rx, c)
         })
-        .wait()
-        .map_err(|e| format!("ros2: cannot subscribe to `{keyexpr}`: {e}"))?;
-    bridge._subscribers.push(sub);
-    bridge._tokens.push(token(
-        session,
-        &node.entity_token(entity_id, EntityKind::Subscription, &s.topic),
-    )?);
-    let incoming = Incoming {
-        link,
-        fqn: s.topic.fqn.clone(),
-        name: s.link.clone(),
-        timeout: s.timeout,
-        dropped,
-    };
-    let control = control.clone();
-    let thread = std::thread::Builder::new()
-        .name(format!("ros2-sub-{entity_id}"))
-        .spawn(move || incoming.run(&rx, &control))
-        .map_err(|e| format!("cannot start a thread: {e}"))?;
-    bridge.threads.push(thread);
-    Ok(())
+    }
 }
 
 /// One subscribed ROS topic: its PointCloud2 messages as clouds on the link.

@@ -16,11 +16,7 @@ impl Node for PersonCandidates {
         description: "clusters whose height above the local ground, footprint, aspect and point count could be a person (too-wide ones split at their heads); the rest relabelled -1",
         inputs: [Port::of::<ClusteredCloud>("clusters"), Port::of::<ClusteredCloud>("ground")],
         outputs: [Port::of::<ClusteredCloud>("clusters")],
-        docs: CANDIDATE_DOCS);
-
-    fn validate(config: &CandidateParams) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: CANDIDATE_DOCS, validate: validate);
     fn new(params: CandidateParams) -> Result<Self, NodeError> {
         Ok(PersonCandidates {
             join: SeqPair::new(params.max_pending),
