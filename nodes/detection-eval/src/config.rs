@@ -1,6 +1,8 @@
-//! The `detection-eval` config: serde struct, docs for `runtime nodes`, validation.
+//! The `detection-eval` config: serde struct, docs for `runtime nodes`, validation. The
+//! evaluator is set up by it too (it reads the scoring keys; label, print and report are
+//! the sink's), so the keys are declared once.
 
-use crate::evaluator::Settings;
+use crate::score::Scoring;
 use runtime_sdk::NodeError;
 use runtime_sdk::schemas::Class;
 use serde::{Deserialize, Serialize};
@@ -10,32 +12,37 @@ use serde::{Deserialize, Serialize};
 pub struct DetectionEvalConfig {
     pub label: String,
     pub class: Class,
+    /// Metres: the largest XY distance between a detection and the object it finds.
     pub gate: f64,
     pub report: String,
     pub max_pending: usize,
     pub print: bool,
+    /// Azimuth limits in degrees; objects and detections outside are not scored.
     pub fov_deg: Option<[f64; 2]>,
+    /// XY range limit in metres; beyond it, not scored.
     pub max_range: Option<f64>,
+    /// Ascending XY range edges (m): one row per band `[e_i, e_i+1)` (the last closed).
     pub range_bands: Vec<f64>,
+    /// `Unknown` truth objects are don't-care.
     pub dont_care: bool,
+    /// Target objects with fewer labelled points are not scored (0 = off).
     pub min_points: u32,
 }
 
 impl Default for DetectionEvalConfig {
     fn default() -> Self {
-        let s = Settings::default();
         DetectionEvalConfig {
             label: "detection-eval".into(),
-            class: s.class,
-            gate: s.gate,
+            class: Class::Human,
+            gate: 0.5,
             report: String::new(),
-            max_pending: s.max_pending,
+            max_pending: 1000,
             print: true,
-            fov_deg: s.fov_deg,
-            max_range: s.max_range,
-            range_bands: s.range_bands,
-            dont_care: s.dont_care,
-            min_points: s.min_points,
+            fov_deg: None,
+            max_range: None,
+            range_bands: Vec::new(),
+            dont_care: false,
+            min_points: 0,
         }
     }
 }
@@ -145,16 +152,27 @@ impl DetectionEvalConfig {
         Ok(())
     }
 
-    pub fn settings(&self) -> Settings {
-        Settings {
+    pub fn scoring(&self) -> Scoring {
+        Scoring {
             class: self.class,
             gate: self.gate,
-            max_pending: self.max_pending,
             fov_deg: self.fov_deg,
             max_range: self.max_range,
-            range_bands: self.range_bands.clone(),
             dont_care: self.dont_care,
             min_points: self.min_points,
         }
+    }
+
+    /// The band of a range: `[e_i, e_i+1)`, the last band closed; `None` outside.
+    pub fn band_of(&self, range: f64) -> Option<usize> {
+        let e = &self.range_bands;
+        if e.len() < 2 || !(range >= e[0] && range <= e[e.len() - 1]) {
+            return None;
+        }
+        Some(
+            e.windows(2)
+                .position(|w| range < w[1])
+                .unwrap_or(e.len() - 2),
+        )
     }
 }

@@ -1,70 +1,12 @@
 //! The node's logic without the runtime: joining detections with truth and summing each
 //! frame's score per scenario.
 
+use crate::config::DetectionEvalConfig;
 use crate::report::Report;
-use crate::score::{Counts, FrameScore, Scoring, range_xy, score_frame_seen};
+use crate::score::{Counts, FrameScore, range_xy, score_frame_seen};
 use runtime_sdk::join::SeqPair;
-use runtime_sdk::schemas::{Class, Detections, GroundTruth};
+use runtime_sdk::schemas::{Detections, GroundTruth};
 use std::collections::BTreeMap;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    pub class: Class,
-    /// Metres: the largest XY distance between a detection and the object it finds.
-    pub gate: f64,
-    pub max_pending: usize,
-    /// Azimuth limits in degrees; objects and detections outside are not scored.
-    pub fov_deg: Option<[f64; 2]>,
-    /// XY range limit in metres; beyond it, not scored.
-    pub max_range: Option<f64>,
-    /// Ascending XY range edges (m): one row per band `[e_i, e_i+1)` (the last closed).
-    pub range_bands: Vec<f64>,
-    /// `Unknown` truth objects are don't-care.
-    pub dont_care: bool,
-    /// Target objects with fewer labelled points are not scored (0 = off).
-    pub min_points: u32,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Settings {
-            class: Class::Human,
-            gate: 0.5,
-            max_pending: 1000,
-            fov_deg: None,
-            max_range: None,
-            range_bands: Vec::new(),
-            dont_care: false,
-            min_points: 0,
-        }
-    }
-}
-
-impl Settings {
-    pub fn scoring(&self) -> Scoring {
-        Scoring {
-            class: self.class,
-            gate: self.gate,
-            fov_deg: self.fov_deg,
-            max_range: self.max_range,
-            dont_care: self.dont_care,
-            min_points: self.min_points,
-        }
-    }
-
-    /// The band of a range: `[e_i, e_i+1)`, the last band closed; `None` outside.
-    pub fn band_of(&self, range: f64) -> Option<usize> {
-        let e = &self.range_bands;
-        if e.len() < 2 || !(range >= e[0] && range <= e[e.len() - 1]) {
-            return None;
-        }
-        Some(
-            e.windows(2)
-                .position(|w| range < w[1])
-                .unwrap_or(e.len() - 2),
-        )
-    }
-}
 
 /// The per-scenario row name: the scenario as the truth names it, `(none)` when empty.
 pub fn scenario_row(name: &str) -> String {
@@ -76,7 +18,7 @@ pub fn scenario_row(name: &str) -> String {
 }
 
 pub struct Evaluator {
-    pub settings: Settings,
+    pub config: DetectionEvalConfig,
     join: SeqPair<Detections, GroundTruth>,
     per_scenario: BTreeMap<String, Counts>,
     /// One per range band (all scenarios): TP and FN by the object's range, FP (and
@@ -85,11 +27,11 @@ pub struct Evaluator {
 }
 
 impl Evaluator {
-    pub fn new(settings: Settings) -> Evaluator {
-        let join = SeqPair::new(settings.max_pending);
-        let per_band = vec![Counts::default(); settings.range_bands.len().saturating_sub(1)];
+    pub fn new(config: DetectionEvalConfig) -> Evaluator {
+        let join = SeqPair::new(config.max_pending);
+        let per_band = vec![Counts::default(); config.range_bands.len().saturating_sub(1)];
         Evaluator {
-            settings,
+            config,
             join,
             per_scenario: BTreeMap::new(),
             per_band,
@@ -112,7 +54,7 @@ impl Evaluator {
             &d.detections,
             &t.objects,
             &t.point_labels,
-            &self.settings.scoring(),
+            &self.config.scoring(),
         );
         self.per_scenario
             .entry(scenario_row(&t.scenario))
@@ -129,8 +71,8 @@ impl Evaluator {
         for band in &mut self.per_band {
             band.frames += 1;
         }
-        let object_band = |j: usize| self.settings.band_of(range_xy(&t.objects[j].position));
-        let detection_band = |i: usize| self.settings.band_of(range_xy(&d.detections[i].position));
+        let object_band = |j: usize| self.config.band_of(range_xy(&t.objects[j].position));
+        let detection_band = |i: usize| self.config.band_of(range_xy(&d.detections[i].position));
         let mut add = |band: Option<usize>, f: &dyn Fn(&mut Counts)| {
             if let Some(b) = band {
                 f(&mut self.per_band[b]);
@@ -171,7 +113,7 @@ impl Evaluator {
         let (detections, truths) = self.join.pending();
         Report::new(
             label,
-            &self.settings,
+            &self.config,
             &self.per_scenario,
             &self.per_band,
             self.join.evicted,

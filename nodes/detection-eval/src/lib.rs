@@ -31,7 +31,7 @@ impl Scorer for Evaluator {
         config.validate()
     }
     fn new(config: &DetectionEvalConfig) -> Self {
-        Evaluator::new(config.settings())
+        Evaluator::new(config.clone())
     }
     fn report_to(c: &DetectionEvalConfig) -> ReportTo<'_> {
         ReportTo::new(&c.label, c.print, &c.report)

@@ -1,6 +1,6 @@
 //! The end-of-stream report: one row per scenario and `all`, as a table, JSON and `Metrics`.
 
-use crate::evaluator::Settings;
+use crate::config::DetectionEvalConfig;
 use crate::score::Counts;
 use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::Metrics;
@@ -168,7 +168,7 @@ impl Deref for BandRow {
 impl Report {
     pub fn new(
         label: &str,
-        s: &Settings,
+        s: &DetectionEvalConfig,
         per_scenario: &BTreeMap<String, Counts>,
         per_band: &[Counts],
         evicted: u64,

@@ -2,47 +2,17 @@
 //! stream into sequences (one per scenario run), scoring each frame and summing the
 //! figures per scenario type.
 
+use crate::TrackEvalConfig;
 use crate::clear_mot::{ClearMot, ClearMotCounts};
 use crate::frame::Frame;
 use crate::gospa::{self, Gospa, GospaSums};
 use crate::idf1::{IdAccumulator, IdCounts};
 use crate::report::Report;
 use runtime_sdk::join::SeqPair;
-use runtime_sdk::schemas::{Class, GroundTruth, Tracks};
+use runtime_sdk::schemas::{GroundTruth, Tracks};
 use std::collections::BTreeMap;
 
 pub use runtime_sdk::names::scenario_type;
-
-/// What the metrics need from the config.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    /// Metres; a truth object and a track further apart never match (CLEAR-MOT, IDF1).
-    pub gate: f64,
-    /// 2 = distances on the ground plane (x, y), 3 = in space.
-    pub dims: usize,
-    pub gospa_c: f64,
-    pub gospa_p: f64,
-    /// Messages buffered per input while waiting for the partner of the same seq.
-    pub max_pending: usize,
-    /// Only truth objects of this class count (None: all).
-    pub class: Option<Class>,
-    /// One table row per whole scenario name instead of per type (name up to its first `-`).
-    pub rows_by_scenario: bool,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Settings {
-            gate: 0.5,
-            dims: 2,
-            gospa_c: 1.0,
-            gospa_p: 2.0,
-            max_pending: 1000,
-            class: None,
-            rows_by_scenario: false,
-        }
-    }
-}
 
 /// Everything measured over some frames; adds up across sequences.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -97,7 +67,9 @@ pub struct FrameResult {
 }
 
 pub struct Evaluator {
-    pub settings: Settings,
+    /// The node's config: the evaluator reads its scoring keys (label, print and report
+    /// are the sink's).
+    pub config: TrackEvalConfig,
     /// Tracks and truths waiting for their partner of the same seq.
     pending: SeqPair<Tracks, GroundTruth>,
     current: Option<Sequence>,
@@ -107,10 +79,10 @@ pub struct Evaluator {
 }
 
 impl Evaluator {
-    pub fn new(settings: Settings) -> Evaluator {
+    pub fn new(config: TrackEvalConfig) -> Evaluator {
         Evaluator {
-            pending: SeqPair::new(settings.max_pending),
-            settings,
+            pending: SeqPair::new(config.max_pending),
+            config,
             current: None,
             closed: BTreeMap::new(),
             skipped_duplicate_ids: 0,
@@ -143,7 +115,7 @@ impl Evaluator {
     /// than the previous one, or with a lower seq (a replay), starts a new sequence.
     fn evaluate(&mut self, tracks: &Tracks, truth: &GroundTruth) -> Option<FrameResult> {
         let seq = truth.header.seq;
-        let frame = Frame::from_messages(truth, tracks, self.settings.class);
+        let frame = Frame::from_messages(truth, tracks, self.config.class);
         if let Some((what, id)) = frame.duplicate_id() {
             if self.skipped_duplicate_ids == 0 {
                 runtime_sdk::tracing::warn!(
@@ -159,7 +131,7 @@ impl Evaluator {
             .is_none_or(|s| s.scenario != truth.scenario || seq < s.last_seq);
         if new_sequence {
             self.close_sequence();
-            let gate = self.settings.gate;
+            let gate = self.config.gate;
             self.current = Some(Sequence {
                 scenario: truth.scenario.clone(),
                 last_seq: seq,
@@ -172,10 +144,10 @@ impl Evaluator {
         let s = self.current.as_mut()?;
         s.last_seq = seq;
         s.frames += 1;
-        let d = frame.distances(self.settings.dims);
+        let d = frame.distances(self.config.dims);
         let matches = s.clear.frame(&frame, &d);
         s.ids.frame(&frame, &d);
-        let g = gospa::gospa(&d, self.settings.gospa_c, self.settings.gospa_p);
+        let g = gospa::gospa(&d, self.config.gospa_c, self.config.gospa_p);
         s.gospa.push(&g);
         Some(FrameResult {
             seq,
@@ -193,7 +165,7 @@ impl Evaluator {
     }
 
     fn row_of(&self, scenario: &str) -> String {
-        if self.settings.rows_by_scenario && !scenario.is_empty() {
+        if self.config.rows == "scenario" && !scenario.is_empty() {
             scenario.to_string()
         } else {
             scenario_type(scenario)
@@ -214,7 +186,7 @@ impl Evaluator {
     pub fn report(&self, label: &str) -> Report {
         Report::new(
             label,
-            &self.settings,
+            &self.config,
             &self.totals(),
             [
                 self.skipped_duplicate_ids,

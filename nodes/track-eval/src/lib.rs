@@ -12,7 +12,7 @@ pub mod gospa;
 pub mod idf1;
 pub mod report;
 
-use evaluator::{Evaluator, Settings};
+use evaluator::Evaluator;
 use runtime_sdk::evaluator::{EvalSink, ReportTo, Scorer};
 use runtime_sdk::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -21,13 +21,16 @@ use serde::{Deserialize, Serialize};
 #[serde(default, deny_unknown_fields)]
 pub struct TrackEvalConfig {
     pub label: String,
+    /// Metres; a truth object and a track further apart never match (CLEAR-MOT, IDF1).
     pub gate: f64,
+    /// 2 = distances on the ground plane (x, y), 3 = in space.
     pub dims: usize,
     pub gospa_c: f64,
     pub gospa_p: f64,
     /// Also write the report as JSON here (`json` is the old name of the key).
     #[serde(alias = "json")]
     pub report: String,
+    /// Messages buffered per input while waiting for the partner of the same seq.
     pub max_pending: usize,
     pub print: bool,
     /// Score only truth objects of this class (None = every object).
@@ -38,15 +41,14 @@ pub struct TrackEvalConfig {
 
 impl Default for TrackEvalConfig {
     fn default() -> Self {
-        let s = Settings::default();
         TrackEvalConfig {
             label: "track-eval".into(),
-            gate: s.gate,
-            dims: s.dims,
-            gospa_c: s.gospa_c,
-            gospa_p: s.gospa_p,
+            gate: 0.5,
+            dims: 2,
+            gospa_c: 1.0,
+            gospa_p: 2.0,
             report: String::new(),
-            max_pending: s.max_pending,
+            max_pending: 1000,
             print: true,
             class: None,
             rows: "type".into(),
@@ -123,18 +125,6 @@ impl TrackEvalConfig {
         }
         Ok(())
     }
-
-    pub fn settings(&self) -> Settings {
-        Settings {
-            gate: self.gate,
-            dims: self.dims,
-            gospa_c: self.gospa_c,
-            gospa_p: self.gospa_p,
-            max_pending: self.max_pending,
-            class: self.class,
-            rows_by_scenario: self.rows == "scenario",
-        }
-    }
 }
 
 /// The `track-eval` node: the SDK's evaluator sink around [`Evaluator`].
@@ -152,7 +142,7 @@ impl Scorer for Evaluator {
         config.check()
     }
     fn new(config: &TrackEvalConfig) -> Self {
-        Evaluator::new(config.settings())
+        Evaluator::new(config.clone())
     }
     fn report_to(c: &TrackEvalConfig) -> ReportTo<'_> {
         ReportTo::new(&c.label, c.print, &c.report)
@@ -311,7 +301,7 @@ mod tests {
 
     #[test]
     fn metrics_names_overall_first_then_per_type() {
-        let mut e = Evaluator::new(Settings::default());
+        let mut e = Evaluator::new(TrackEvalConfig::default());
         let truth = GroundTruth {
             header: Header {
                 seq: 0,
@@ -374,7 +364,7 @@ mod tests {
 
     #[test]
     fn json_report_creates_parent_dirs_and_errors_name_the_path() {
-        let report = Evaluator::new(Settings::default()).report("x");
+        let report = Evaluator::new(TrackEvalConfig::default()).report("x");
         let v = runtime_sdk::testing::written_json_report("track-eval", &report);
         assert_eq!(
             (v["rows"][0]["scenario"].as_str(), v["gate_m"].as_f64()),

@@ -1,8 +1,9 @@
 //! The end-of-stream report: rows per scenario type and `all`, as a table, as JSON and as
 //! named figures.
 
+use crate::TrackEvalConfig;
 use crate::clear_mot::ClearMotCounts;
-use crate::evaluator::{Settings, Totals};
+use crate::evaluator::Totals;
 use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::schemas::Metrics;
 use serde::Serialize;
@@ -103,7 +104,7 @@ impl Report {
     /// `counters` = [skipped_duplicate_ids, evicted, unmatched_at_end].
     pub fn new(
         label: &str,
-        s: &Settings,
+        s: &TrackEvalConfig,
         totals: &BTreeMap<String, Totals>,
         counters: [u64; 3],
     ) -> Report {

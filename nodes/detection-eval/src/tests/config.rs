@@ -50,7 +50,7 @@ fn config_defaults_and_errors_name_the_key() {
 
 #[test]
 fn the_default_report_is_as_before_without_the_new_keys() {
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(DetectionEvalConfig::default());
     e.push_truth(truth(0, "a", vec![obj(1, Class::Unknown, 0.0, 0.0)]));
     e.push_detections(detections(0, vec![det(Human, 0.0, 0.0)]));
     let r = e.report("x");
@@ -93,9 +93,8 @@ fn new_config_keys_default_off_and_errors_name_them() {
     )
     .unwrap();
     assert!(c.validate().is_ok());
-    let s = c.settings();
     assert_eq!(
-        (s.fov_deg, s.max_range, s.range_bands.len(), s.dont_care),
+        (c.fov_deg, c.max_range, c.range_bands.len(), c.dont_care),
         (Some([-40.0, 40.0]), Some(25.0), 4, true)
     );
     let d = DetectionEvalConfig::default();

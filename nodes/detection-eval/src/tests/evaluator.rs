@@ -5,7 +5,7 @@ use super::*;
 
 #[test]
 fn evaluator_joins_by_seq_and_sums_per_scenario() {
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(DetectionEvalConfig::default());
     // seq 0 (walk): perfect. seq 1 (walk): truth first, then a miss. seq 2 (crowd): one
     // TP at 0.3 m and one FP. seq 9: detections without truth (unmatched at end).
     enum Push {
@@ -106,7 +106,7 @@ fn evaluator_joins_by_seq_and_sums_per_scenario() {
 
 #[test]
 fn metrics_overall_first_then_per_scenario() {
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(DetectionEvalConfig::default());
     e.push_truth(truth(0, "", vec![obj(1, Human, 0.0, 0.0)]));
     e.push_detections(detections(
         0,
@@ -129,7 +129,7 @@ fn metrics_overall_first_then_per_scenario() {
 
 #[test]
 fn json_report_and_its_error_names_the_key_and_path() {
-    let report = Evaluator::new(Settings::default()).report("x");
+    let report = Evaluator::new(DetectionEvalConfig::default()).report("x");
     let v = runtime_sdk::testing::written_json_report("detection-eval", &report);
     assert_eq!(
         (

@@ -102,13 +102,13 @@ fn unknown_objects_are_dont_care_when_asked() {
 
 #[test]
 fn range_bands_count_tp_fn_by_the_object_and_fp_by_the_detection() {
-    let settings = Settings {
+    let config = DetectionEvalConfig {
         range_bands: vec![0.0, 10.0, 20.0, 25.0],
         dont_care: true,
-        ..Settings::default()
+        ..Default::default()
     };
     assert_eq!(
-        [0.0, 9.99, 10.0, 24.0, 25.0, 25.1, -1.0, f64::NAN].map(|r| settings.band_of(r)),
+        [0.0, 9.99, 10.0, 24.0, 25.0, 25.1, -1.0, f64::NAN].map(|r| config.band_of(r)),
         [
             Some(0),
             Some(0),
@@ -120,7 +120,7 @@ fn range_bands_count_tp_fn_by_the_object_and_fp_by_the_detection() {
             None
         ]
     );
-    let mut e = Evaluator::new(settings);
+    let mut e = Evaluator::new(config);
     // Person at 5 m found (0.2 m off): TP in 0–10. Person at 9.9 m found by a detection
     // at 10.1 m: TP in 0–10 (the object's range). Person at 15 m missed: FN in 10–20.
     // Detection at 22 m: FP in 20–25. Person at 30 m missed: FN in `all` but no band.

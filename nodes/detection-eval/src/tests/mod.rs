@@ -8,7 +8,7 @@ mod masks;
 mod scoring;
 
 use crate::config::{CONFIG_DOCS, DetectionEvalConfig};
-use crate::evaluator::{Evaluator, Settings};
+use crate::evaluator::Evaluator;
 use crate::score::{Scoring, score_frame, score_frame_seen, score_frame_with};
 use runtime_sdk::evaluator::EvalReport;
 use runtime_sdk::prelude::*;

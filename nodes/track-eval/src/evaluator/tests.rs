@@ -1,6 +1,6 @@
 use super::*;
 use crate::report::Row;
-use runtime_sdk::schemas::{Header, Track, TruthObject};
+use runtime_sdk::schemas::{Class, Header, Track, TruthObject};
 
 fn header(seq: u64) -> Header {
     Header {
@@ -44,12 +44,15 @@ fn row<'a>(r: &'a Report, scenario: &str) -> &'a Row {
     r.rows.iter().find(|r| r.scenario == scenario).unwrap()
 }
 
-/// An evaluator with the default settings changed by `set`, after one frame: truth
+/// An evaluator with the default config changed by `set`, after one frame: truth
 /// object 1 at (0, 0, z = 1) and `track` (at z = 0); with that frame's result.
-fn one_frame(set: impl FnOnce(&mut Settings), track: (u32, f32, f32)) -> (Evaluator, FrameResult) {
-    let mut settings = Settings::default();
-    set(&mut settings);
-    let mut e = Evaluator::new(settings);
+fn one_frame(
+    set: impl FnOnce(&mut TrackEvalConfig),
+    track: (u32, f32, f32),
+) -> (Evaluator, FrameResult) {
+    let mut config = TrackEvalConfig::default();
+    set(&mut config);
+    let mut e = Evaluator::new(config);
     e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
     let frame = e.push_tracks(tracks(0, &[track])).unwrap();
     (e, frame)
@@ -62,18 +65,18 @@ fn class_and_rows_by_scenario_settings() {
     t.objects[0].class = Class::Human;
     t.objects[1].class = Class::NonHuman;
     let hyps = tracks(0, &[(7, 0.0, 0.05)]);
-    let run = |settings: Settings| {
-        let mut e = Evaluator::new(settings);
+    let run = |config: TrackEvalConfig| {
+        let mut e = Evaluator::new(config);
         e.push_truth(t.clone());
         e.push_tracks(hyps.clone());
         e.totals()
     };
-    let all = run(Settings::default());
+    let all = run(TrackEvalConfig::default());
     assert_eq!(all["person"].clear.misses, 1);
-    let humans = run(Settings {
+    let humans = run(TrackEvalConfig {
         class: Some(Class::Human),
-        rows_by_scenario: true,
-        ..Settings::default()
+        rows: "scenario".into(),
+        ..Default::default()
     });
     assert_eq!(humans.keys().collect::<Vec<_>>(), ["person-and-cart"]);
     assert_eq!(
@@ -103,7 +106,7 @@ fn walker(seq: u64) -> (Tracks, GroundTruth) {
 #[test]
 fn joins_by_seq_whatever_the_arrival_order() {
     // In pairs: the reference.
-    let mut reference = Evaluator::new(Settings::default());
+    let mut reference = Evaluator::new(TrackEvalConfig::default());
     for seq in 0..6 {
         let (t, g) = walker(seq);
         assert!(reference.push_tracks(t).is_none());
@@ -125,7 +128,7 @@ fn joins_by_seq_whatever_the_arrival_order() {
     assert!((all.mota - 5.0 / 6.0).abs() < 1e-12 && (all.motp_m - 0.05).abs() < 1e-6);
 
     // Truth ahead by three frames, then all tracks, then the rest of the truth.
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(TrackEvalConfig::default());
     for seq in 0..3 {
         assert!(e.push_truth(walker(seq).1).is_none());
     }
@@ -142,7 +145,7 @@ fn joins_by_seq_whatever_the_arrival_order() {
     assert_eq!(e.report("t"), expected);
 
     // Tracks all first; a truth without partner stays pending and is counted.
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(TrackEvalConfig::default());
     (0..6).for_each(|seq| assert!(e.push_tracks(walker(seq).0).is_none()));
     (0..6).for_each(|seq| assert!(e.push_truth(walker(seq).1).is_some()));
     assert!(
@@ -158,9 +161,9 @@ fn joins_by_seq_whatever_the_arrival_order() {
 
 #[test]
 fn buffer_is_bounded_and_evictions_counted() {
-    let mut e = Evaluator::new(Settings {
+    let mut e = Evaluator::new(TrackEvalConfig {
         max_pending: 2,
-        ..Settings::default()
+        ..Default::default()
     });
     for seq in 0..5 {
         e.push_tracks(tracks(seq, &[]));
@@ -175,7 +178,7 @@ fn frames_of_two_scenarios_are_kept_apart() {
     // human-a, seq 0–4: object 1 with track 7. drone-b, seq 5–9: object 1 (another
     // object, same id) elsewhere with track 8. As one sequence this would be an ID
     // switch and IDF1 = 2·5 / (2·5 + 5 + 5) = 0.5; kept apart: no switch, IDF1 1.
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(TrackEvalConfig::default());
     for seq in 0..10 {
         let (scenario, track, x) = if seq < 5 {
             ("human-a", 7, 0.0)
@@ -225,7 +228,7 @@ fn pools_counts_per_scenario_type() {
     // MOTA(all) = 1 − 8/8 = 0 (pooled counts, not a mean of MOTAs).
     // GOSPA: human frames 0; drone frames √(0.5 + 0.5) = 1 → mean 0.5 overall, parts
     // (in m²) per drone frame missed 0.5 + false 0.5 → overall means 0.25 each.
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(TrackEvalConfig::default());
     for seq in 0..8 {
         let (scenario, hyps) = if seq < 4 {
             ("human-x", [(1, 2.0, 2.0)])
@@ -278,7 +281,7 @@ fn dims_selects_2d_or_3d_distance() {
 
 #[test]
 fn frames_with_duplicate_ids_are_skipped_and_counted() {
-    let mut e = Evaluator::new(Settings::default());
+    let mut e = Evaluator::new(TrackEvalConfig::default());
     e.push_truth(truth(0, "human-a", &[(1, 0.0, 0.0)]));
     assert!(
         e.push_tracks(tracks(0, &[(3, 0.0, 0.0), (3, 1.0, 0.0)]))
