@@ -18,6 +18,8 @@ pub fn scenario_row(name: &str) -> String {
 }
 
 pub struct Evaluator {
+    /// The node's config: the evaluator reads its scoring keys (label, print and report
+    /// are the sink's).
     pub config: DetectionEvalConfig,
     join: SeqPair<Detections, GroundTruth>,
     per_scenario: BTreeMap<String, Counts>,
