@@ -188,18 +188,24 @@ enum Field {
     Other,
 }
 
-struct LineSeed<'c>(&'c Ctx);
-
-impl<'de> DeserializeSeed<'de> for LineSeed<'_> {
-    type Value = RawLine;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<RawLine, D::Error> {
-        d.deserialize_map(LineVisitor(self.0))
-    }
+/// Each seed below is its own visitor: deserializing it asks for the one shape it visits
+/// (`$how`, e.g. `deserialize_seq`).
+macro_rules! seed_visits {
+    ($seed:ident, $value:ty, $how:ident) => {
+        impl<'de> DeserializeSeed<'de> for $seed<'_> {
+            type Value = $value;
+            fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<$value, D::Error> {
+                d.$how(self)
+            }
+        }
+    };
 }
 
-struct LineVisitor<'c>(&'c Ctx);
+struct LineSeed<'c>(&'c Ctx);
 
-impl<'de> Visitor<'de> for LineVisitor<'_> {
+seed_visits!(LineSeed, RawLine, deserialize_map);
+
+impl<'de> Visitor<'de> for LineSeed<'_> {
     type Value = RawLine;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -252,12 +258,7 @@ impl<'de> Visitor<'de> for LineVisitor<'_> {
 
 struct PointsSeed<'c>(&'c Ctx);
 
-impl<'de> DeserializeSeed<'de> for PointsSeed<'_> {
-    type Value = Vec<Point>;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Vec<Point>, D::Error> {
-        d.deserialize_seq(self)
-    }
-}
+seed_visits!(PointsSeed, Vec<Point>, deserialize_seq);
 
 impl<'de> Visitor<'de> for PointsSeed<'_> {
     type Value = Vec<Point>;
@@ -306,12 +307,7 @@ struct PointSeed<'c> {
     index: usize,
 }
 
-impl<'de> DeserializeSeed<'de> for PointSeed<'_> {
-    type Value = Point;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Point, D::Error> {
-        d.deserialize_seq(self)
-    }
-}
+seed_visits!(PointSeed, Point, deserialize_seq);
 
 impl<'de> Visitor<'de> for PointSeed<'_> {
     type Value = Point;
@@ -357,14 +353,9 @@ impl ValueSeed<'_> {
     }
 }
 
-impl<'de> DeserializeSeed<'de> for ValueSeed<'_> {
-    type Value = f32;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<f32, D::Error> {
-        // deserialize_f32 (with serde_json's float_roundtrip) rounds the decimal straight
-        // to f32: a written f32 reads back bit for bit.
-        d.deserialize_f32(self)
-    }
-}
+// deserialize_f32 (with serde_json's float_roundtrip) rounds the decimal straight to f32:
+// a written f32 reads back bit for bit.
+seed_visits!(ValueSeed, f32, deserialize_f32);
 
 impl<'de> Visitor<'de> for ValueSeed<'_> {
     type Value = f32;
