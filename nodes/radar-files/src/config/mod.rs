@@ -30,19 +30,20 @@ pub(crate) fn require_path(path: &Path, example: &str) -> Result<(), NodeError> 
     runtime_sdk::checks::path_set(path, &format!("set the file to {example}")).map_err(NodeError::new)
 }
 
-pub(crate) fn check_period(period_ms: f64) -> Result<(), NodeError> {
-    if period_ms.is_finite() && period_ms > 0.0 {
-        Ok(())
-    } else {
-        Err(NodeError::new(format!("config.period_ms: must be a positive number of milliseconds, got {period_ms}")))
-    }
-}
-
-pub(crate) fn check_max_points(max_points: usize) -> Result<(), NodeError> {
+/// The keys the file sources share, in this order: `max_points`, `period_ms` (`None` for a
+/// source without one) and `sensor`.
+pub(crate) fn check_source(max_points: usize, period_ms: Option<f64>, sensor: &SensorConfig) -> Result<(), NodeError> {
     if max_points == 0 {
         return Err(NodeError::new("config.max_points: must be at least 1"));
     }
-    Ok(())
+    if let Some(period_ms) = period_ms
+        && !(period_ms.is_finite() && period_ms > 0.0)
+    {
+        return Err(NodeError::new(format!(
+            "config.period_ms: must be a positive number of milliseconds, got {period_ms}"
+        )));
+    }
+    sensor.check("config.sensor")
 }
 
 /// Milliseconds to nanoseconds for a checked, positive period.
@@ -128,9 +129,7 @@ impl Default for JsonlSourceConfig {
 impl JsonlSourceConfig {
     pub fn check(&self) -> Result<(), NodeError> {
         require_path(&self.path, "read, e.g. `path: recordings/walk.jsonl`")?;
-        check_max_points(self.max_points)?;
-        check_period(self.period_ms)?;
-        self.sensor.check("config.sensor")
+        check_source(self.max_points, Some(self.period_ms), &self.sensor)
     }
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
@@ -232,8 +231,7 @@ impl RostopicSourceConfig {
                 )));
             }
         }
-        check_max_points(self.max_points)?;
-        self.sensor.check("config.sensor")
+        check_source(self.max_points, None, &self.sensor)
     }
 
     pub const DOCS: &'static [(&'static str, &'static str)] = &[

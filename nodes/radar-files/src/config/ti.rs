@@ -1,7 +1,7 @@
 //! `ti-csv-source`'s config: which columns hold our fields (by header name or 0-based
 //! index, since some exports leave header names blank) and where the time comes from.
 
-use super::{check_max_points, check_period, require_path, sensor_over};
+use super::{check_source, require_path, sensor_over};
 use runtime_sdk::NodeError;
 use runtime_sdk::sensor::{PowerUnits, SensorConfig};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
@@ -307,9 +307,7 @@ impl TiCsvConfig {
                 )));
             }
         }
-        check_max_points(self.max_points)?;
-        check_period(self.period_ms)?;
-        self.sensor.check("config.sensor")
+        check_source(self.max_points, Some(self.period_ms), &self.sensor)
     }
 
     pub fn delimiter_byte(&self) -> Result<u8, NodeError> {
