@@ -109,21 +109,10 @@ impl Walker {
     }
 
     /// Scattering centres at time `t` for a walker whose ground point is `ground`, moving
-    /// with `vel`; `phase0` desynchronises the gait of different scenes.
+    /// with `vel`; `phase0` desynchronises the gait of different scenes. `density` times
+    /// the scattering centres per body part (1 = nominal), each with the nominal RCS of one
+    /// centre: more or fewer points, not a brighter body.
     pub fn scatterers(
-        &self,
-        t: f32,
-        ground: [f32; 2],
-        vel: [f32; 2],
-        phase0: f32,
-        rng: &mut ChaCha8Rng,
-    ) -> Vec<Scatterer> {
-        self.scatterers_at_density(t, ground, vel, phase0, 1.0, rng)
-    }
-
-    /// [`Walker::scatterers`] with `density` times the scattering centres per body part
-    /// (each with the nominal RCS of one centre: more or fewer points, not a brighter body).
-    pub fn scatterers_at_density(
         &self,
         t: f32,
         ground: [f32; 2],
@@ -230,20 +219,10 @@ impl Walker {
 }
 
 impl Drone {
-    /// Scattering centres of a drone whose centre is at `centre`, moving with `vel`.
+    /// Scattering centres of a drone whose centre is at `centre`, moving with `vel`;
+    /// `density` times the body centres and blade flashes per rotor (1 = nominal), each at
+    /// its nominal RCS.
     pub fn scatterers(
-        &self,
-        t: f32,
-        centre: [f32; 3],
-        vel: [f32; 3],
-        rng: &mut ChaCha8Rng,
-    ) -> Vec<Scatterer> {
-        self.scatterers_at_density(t, centre, vel, 1.0, rng)
-    }
-
-    /// [`Drone::scatterers`] with `density` times the body centres and blade flashes per
-    /// rotor (each at its nominal RCS).
-    pub fn scatterers_at_density(
         &self,
         t: f32,
         centre: [f32; 3],
@@ -309,7 +288,7 @@ mod tests {
         let mut zmin: f32 = 9.0;
         let mut vmax: f32 = 0.0;
         for k in 0..40 {
-            for s in w.scatterers(k as f32 * 0.05, [0.0, 4.0], [1.5, 0.0], 0.0, &mut rng) {
+            for s in w.scatterers(k as f32 * 0.05, [0.0, 4.0], [1.5, 0.0], 0.0, 1.0, &mut rng) {
                 zmax = zmax.max(s.pos[2]);
                 zmin = zmin.min(s.pos[2]);
                 vmax = vmax.max((s.vel[0].powi(2) + s.vel[1].powi(2) + s.vel[2].powi(2)).sqrt());
@@ -327,7 +306,7 @@ mod tests {
     fn a_drone_is_compact_and_its_rotors_are_fast() {
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let d = DRONES[1];
-        let s = d.scatterers(0.0, [0.0, 3.0, 2.0], [1.0, 0.0, 0.0], &mut rng);
+        let s = d.scatterers(0.0, [0.0, 3.0, 2.0], [1.0, 0.0, 0.0], 1.0, &mut rng);
         assert_eq!(s.len(), 7);
         for p in &s {
             assert!(

@@ -212,8 +212,7 @@ impl Simulator {
                     let walker = WALKERS[w];
                     let phase0 =
                         (scenario.index as f32 * 0.71 + i as f32 * 1.9) % std::f32::consts::TAU;
-                    for s in walker.scatterers_at_density(t, ground, vel, phase0, density, &mut rng)
-                    {
+                    for s in walker.scatterers(t, ground, vel, phase0, density, &mut rng) {
                         scatterers.push(Labelled { s, label: id });
                     }
                     let build = walker.build;
@@ -233,7 +232,7 @@ impl Simulator {
                     };
                     let centre = [ground[0], ground[1], z];
                     let v3 = [vel[0], vel[1], 0.0];
-                    for s in drone.scatterers_at_density(t, centre, v3, density, &mut rng) {
+                    for s in drone.scatterers(t, centre, v3, density, &mut rng) {
                         scatterers.push(Labelled { s, label: id });
                     }
                     TruthObject {
