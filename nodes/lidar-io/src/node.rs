@@ -69,6 +69,13 @@ pub(crate) fn warn_ignored<'a>(
     );
 }
 
+/// What a Velodyne decoder noted since it was last asked, one log line each.
+fn log_warnings(kind: &str, warnings: Vec<String>) {
+    for warning in warnings {
+        runtime_sdk::tracing::warn!("{kind}: {warning}");
+    }
+}
+
 fn cloud_port() -> Vec<Port> {
     vec![Port::of::<PointCloud>("cloud")]
 }
@@ -76,14 +83,6 @@ fn cloud_port() -> Vec<Port> {
 pub struct VelodynePcap {
     scans: PcapScans<File>,
     clouds: Clouds,
-}
-
-impl VelodynePcap {
-    fn print_warnings(&mut self) {
-        for warning in self.scans.take_warnings() {
-            runtime_sdk::tracing::warn!("{}: {warning}", Self::KIND);
-        }
-    }
 }
 
 impl Node for VelodynePcap {
@@ -112,7 +111,7 @@ impl Node for VelodynePcap {
             return Ok(Poll::Done);
         }
         let scan = self.scans.next_scan();
-        self.print_warnings();
+        log_warnings(Self::KIND, self.scans.take_warnings());
         match scan.map_err(NodeError::new)? {
             Some(scan) => self.clouds.send(out, scan.points, scan.stamp_ns),
             None => Ok(Poll::Done),
@@ -134,12 +133,6 @@ pub struct VelodyneUdp {
 }
 
 impl VelodyneUdp {
-    fn print_warnings(&mut self) {
-        for warning in self.scans.take_warnings() {
-            runtime_sdk::tracing::warn!("{}: {warning}", Self::KIND);
-        }
-    }
-
     /// Sends the ready scans up to the `frames` limit.
     fn send_ready(&mut self, out: &mut Output<'_>) -> Result<(), NodeError> {
         while !self.clouds.full() {
@@ -185,7 +178,7 @@ impl Node for VelodyneUdp {
         let mut live = true;
         if !self.scans.has_ready() {
             let received = self.scans.receive();
-            self.print_warnings();
+            log_warnings(Self::KIND, self.scans.take_warnings());
             live = received.map_err(NodeError::new)?;
         }
         self.send_ready(out)?;
