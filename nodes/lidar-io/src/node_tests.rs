@@ -68,6 +68,13 @@ fn kitti_file(dir: &Path, name: &str, points: usize) {
     std::fs::write(dir.join(name), bytes).unwrap();
 }
 
+/// Adds a file `name` that `kind` cannot read to the folder `dir`, and plays the folder:
+/// the error it ends with.
+fn error_once_added(kind: &str, dir: &Path, name: &str, bytes: &[u8]) -> String {
+    std::fs::write(dir.join(name), bytes).unwrap();
+    run(kind, serde_json::json!({ "path": dir })).unwrap_err()
+}
+
 #[test]
 fn source_kinds_each_with_one_cloud_output() {
     for name in [
@@ -123,8 +130,7 @@ fn kitti_frames_play_in_name_order_with_seq_stamps_and_the_frames_limit() {
     assert_eq!(two.len(), 2);
     assert_eq!(two[0].header.frame_id, "velo");
 
-    std::fs::write(dir.path().join("000003.bin"), [0u8; 17]).unwrap();
-    let err = run("kitti-bin", serde_json::json!({ "path": dir.path() })).unwrap_err();
+    let err = error_once_added("kitti-bin", dir.path(), "000003.bin", &[0u8; 17]);
     assert!(
         err.contains("000003.bin: 17 bytes is not a multiple of 16"),
         "{err}"
@@ -139,8 +145,7 @@ fn pcd_files_play_and_a_bad_one_names_itself() {
     let clouds = run("pcd", serde_json::json!({ "path": dir.path() })).unwrap();
     assert_eq!(clouds.len(), 1);
     assert_eq!((clouds[0].points[0].x, clouds[0].points[0].z), (1.0, 3.0));
-    std::fs::write(dir.path().join("b.pcd"), "not a pcd").unwrap();
-    let err = run("pcd", serde_json::json!({ "path": dir.path() })).unwrap_err();
+    let err = error_once_added("pcd", dir.path(), "b.pcd", b"not a pcd");
     assert!(
         err.ends_with("b.pcd: no DATA line: not a PCD file, or its header is cut"),
         "{err}"
