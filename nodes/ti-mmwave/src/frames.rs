@@ -46,6 +46,27 @@ impl Packet {
     }
 }
 
+/// What a demo's frames have in common: header fields, and the byte its stats TLV is
+/// filled with (the decoder only skips that TLV).
+struct Demo {
+    version: u32,
+    platform: u32,
+    sub_frame: Option<u32>,
+    stats_fill: u8,
+}
+
+const SDK3: Demo = Demo { version: SDK3_VERSION, platform: PLATFORM_XWR68XX, sub_frame: Some(0), stats_fill: 7 };
+const IWR1443: Demo = Demo { version: SDK1_VERSION, platform: PLATFORM_XWR14XX, sub_frame: None, stats_fill: 3 };
+
+impl Demo {
+    /// A frame of this demo: `tlvs`, then the stats TLV each demo ends its frames with.
+    fn packet(&self, frame_number: u32, num_detected: usize, mut tlvs: Vec<(u32, Vec<u8>)>) -> Packet {
+        tlvs.push((TLV_STATS, vec![self.stats_fill; 24]));
+        let Demo { version, platform, sub_frame, .. } = *self;
+        Packet { version, platform, frame_number, num_detected: num_detected as u32, sub_frame, tlvs }
+    }
+}
+
 /// An SDK 3.x frame: points `[x, y, z, v]` with SNRs in 0.1 dB (noise 0), and a stats TLV.
 pub fn sdk3(frame_number: u32, points: &[[f32; 4]], snr_tenths: &[i16]) -> Packet {
     let mut tlvs = Vec::new();
@@ -58,15 +79,7 @@ pub fn sdk3(frame_number: u32, points: &[[f32; 4]], snr_tenths: &[i16]) -> Packe
             snr_tenths.iter().flat_map(|s| [s.to_le_bytes(), 0i16.to_le_bytes()]).flatten().collect(),
         ));
     }
-    tlvs.push((TLV_STATS, vec![7; 24]));
-    Packet {
-        version: SDK3_VERSION,
-        platform: PLATFORM_XWR68XX,
-        frame_number,
-        num_detected: points.len() as u32,
-        sub_frame: Some(0),
-        tlvs,
-    }
+    SDK3.packet(frame_number, points.len(), tlvs)
 }
 
 /// `MmwDemo_detectedObj` of the SDK 1.x/2.x demos.
@@ -94,13 +107,5 @@ pub fn iwr1443(frame_number: u32, q: u16, objects: &[QObject]) -> Packet {
         }
         tlvs.push((TLV_POINTS, v));
     }
-    tlvs.push((TLV_STATS, vec![3; 24]));
-    Packet {
-        version: SDK1_VERSION,
-        platform: PLATFORM_XWR14XX,
-        frame_number,
-        num_detected: objects.len() as u32,
-        sub_frame: None,
-        tlvs,
-    }
+    IWR1443.packet(frame_number, objects.len(), tlvs)
 }
