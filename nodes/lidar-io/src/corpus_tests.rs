@@ -7,9 +7,8 @@
 //! the decoders.
 
 use crate::fuzzing::{kitti_bytes, pcap_bytes, pcd_bytes, vlp16_packet_bytes};
-use std::path::PathBuf;
+use runtime_sdk::testing::corpus::{self, Target};
 
-type Target = fn(&[u8]);
 const TARGETS: [(&str, Target); 4] = [
     ("pcap", pcap_bytes),
     ("vlp16_packet", vlp16_packet_bytes),
@@ -17,31 +16,18 @@ const TARGETS: [(&str, Target); 4] = [
     ("kitti_bin", kitti_bytes),
 ];
 
-fn corpus_dir(target: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fuzz/corpus")
-        .join(target)
-}
-
-fn corpus(target: &str) -> Vec<(String, Vec<u8>)> {
-    let dir = corpus_dir(target);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.unwrap().path())
-        .filter(|p| p.is_file())
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, std::fs::read(&p).unwrap())
-        })
-        .collect();
-    files.sort();
-    files
+/// `target`'s corpus files by file name, in name order.
+fn named_files(target: &str) -> Vec<(String, Vec<u8>)> {
+    corpus::files(env!("CARGO_MANIFEST_DIR"), target)
+        .into_iter()
+        .map(|(p, bytes)| (p.file_name().unwrap().to_string_lossy().into_owned(), bytes))
+        .collect()
 }
 
 #[test]
 fn every_corpus_file_goes_through_its_target_without_panic() {
     for (target, run) in TARGETS {
-        let files = corpus(target);
+        let files = named_files(target);
         assert!(
             files.len() >= 8,
             "{target}: only {} corpus files",
@@ -61,7 +47,7 @@ fn every_corpus_file_goes_through_its_target_without_panic() {
 #[test]
 fn every_corpus_file_is_also_fed_to_the_other_targets() {
     for (target, _) in TARGETS {
-        for (name, bytes) in corpus(target) {
+        for (name, bytes) in named_files(target) {
             for (other, run) in TARGETS {
                 let result = std::panic::catch_unwind(|| run(&bytes));
                 assert!(result.is_ok(), "{other} panicked on {target}/{name}");
@@ -75,7 +61,7 @@ fn the_valid_samples_decode() {
     use crate::pcap_source::PcapScans;
     use crate::velodyne::ScanOptions;
     let valid = |target: &str| {
-        let files: Vec<_> = corpus(target)
+        let files: Vec<_> = named_files(target)
             .into_iter()
             .filter(|(name, _)| name.starts_with("valid-"))
             .collect();
@@ -116,7 +102,7 @@ fn write_corpus() {
         ("pcd", generate::pcd()),
         ("kitti_bin", generate::kitti_bin()),
     ] {
-        let dir = corpus_dir(target);
+        let dir = corpus::dir(env!("CARGO_MANIFEST_DIR"), target);
         std::fs::create_dir_all(&dir).unwrap();
         for (name, bytes) in files {
             std::fs::write(dir.join(name), bytes).unwrap();

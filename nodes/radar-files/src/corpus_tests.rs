@@ -2,26 +2,11 @@
 //! parser without a panic (and the recording round trip must hold).
 
 use crate::fuzzing::{recording_bytes, rostopic_bytes, ti_csv_bytes, ti_csv_columns_bytes};
-use std::path::PathBuf;
-
-fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(target);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.unwrap().path())
-        .filter(|p| p.is_file())
-        .map(|p| {
-            let bytes = std::fs::read(&p).unwrap();
-            (p, bytes)
-        })
-        .collect();
-    files.sort();
-    files
-}
+use runtime_sdk::testing::corpus::{self, Target};
 
 /// Every file of `target`'s corpus through `parse`, which must not panic.
-fn run(target: &str, parse: Parse) {
-    let files = corpus(target);
+fn run(target: &str, parse: Target) {
+    let files = corpus::files(env!("CARGO_MANIFEST_DIR"), target);
     assert!(files.len() >= 12, "only {} corpus files", files.len());
     for (path, bytes) in &files {
         let run = std::panic::catch_unwind(|| parse(bytes));
@@ -29,10 +14,7 @@ fn run(target: &str, parse: Parse) {
     }
 }
 
-/// A fuzz target's entry point.
-type Parse = fn(&[u8]);
-
-const TARGETS: [(&str, Parse); 4] = [
+const TARGETS: [(&str, Target); 4] = [
     ("recording_line", recording_bytes),
     ("ti_csv", ti_csv_bytes),
     ("ti_csv_columns", ti_csv_columns_bytes),
@@ -62,7 +44,7 @@ fn rostopic_corpus_parses_without_panic() {
 #[test]
 fn every_corpus_file_is_also_fed_to_the_other_parsers() {
     for (target, _) in TARGETS {
-        for (_, bytes) in corpus(target) {
+        for (_, bytes) in corpus::files(env!("CARGO_MANIFEST_DIR"), target) {
             TARGETS.iter().for_each(|(_, parse)| parse(&bytes));
         }
     }

@@ -20,7 +20,7 @@ fn with(mut b: Vec<u8>, at: usize, word: u32) -> Vec<u8> {
 }
 
 fn main() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/tlv_stream");
+    let dir = runtime_sdk::testing::corpus::dir(env!("CARGO_MANIFEST_DIR"), "tlv_stream");
     std::fs::create_dir_all(&dir).unwrap();
     let junk = b"mmwDemo:/>Done\r\n\x02\x01\x04\xff".to_vec();
     let files: Vec<(&str, Vec<Vec<u8>>)> = vec![

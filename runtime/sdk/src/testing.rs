@@ -11,6 +11,7 @@
 //! ```
 
 pub mod algo;
+pub mod corpus;
 pub mod eval;
 pub mod shared_data;
 
