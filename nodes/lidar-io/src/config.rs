@@ -342,10 +342,7 @@ impl VelodyneUdpConfig {
     pub fn validate(&self) -> Result<(), String> {
         self.bind_address()?;
         check_ranges(self.min_range, self.max_range)?;
-        for (key, value) in [
-            ("no_data_warn_s", self.no_data_warn_s),
-            ("timeout_s", self.timeout_s),
-        ] {
+        for (key, value) in runtime_sdk::keyed![self; no_data_warn_s, timeout_s] {
             // Past a year a Duration is still fine, but it is surely a typo.
             if !(value.is_finite() && (0.0..=3.2e7).contains(&value)) {
                 return Err(format!(

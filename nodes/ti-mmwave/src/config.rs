@@ -99,7 +99,7 @@ impl TiMmwaveConfig {
                 self.data_port
             )));
         }
-        for (key, baud) in [("cli_baud", self.cli_baud), ("data_baud", self.data_baud)] {
+        for (key, baud) in runtime_sdk::keyed![self; cli_baud, data_baud] {
             if !(1200..=12_000_000).contains(&baud) {
                 return Err(err(format!(
                     "config.{key}: {baud} is not a serial line rate (TI demos: 115200 CLI, 921600 data)"
