@@ -7,7 +7,6 @@ use crate::scenario::{Kerb, Thing};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::f32::consts::PI;
-use std::ops::RangeInclusive;
 
 pub(super) struct Layout {
     pub(super) rng: ChaCha8Rng,
@@ -107,22 +106,6 @@ impl Layout {
         // Props keep clear of a car's sides (half its width); cars are laid in rows.
         let (parts, _length) = car(x, y, yaw, &mut self.rng);
         self.prop("car", x, y, 0.9, parts);
-    }
-
-    /// For each `(kind, how many)`: that many tries of [`Layout::scatter`], each in the box
-    /// `area` gives. All the counts are drawn first, then the props placed in order.
-    pub(super) fn scatter_counts<const N: usize>(
-        &mut self,
-        counts: [(&'static str, RangeInclusive<i32>); N],
-        mut area: impl FnMut(&mut Layout) -> ([f32; 2], [f32; 2]),
-    ) {
-        let counts = counts.map(|(kind, n)| (kind, self.rng.random_range(n)));
-        for (kind, n) in counts {
-            for _ in 0..n {
-                let (x, y) = area(self);
-                self.scatter(kind, x, y);
-            }
-        }
     }
 
     /// Some prop among `kinds` somewhere in the box (x0..x1, y0..y1), if a free spot turns

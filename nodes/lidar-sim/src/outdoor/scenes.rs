@@ -185,16 +185,17 @@ pub(super) fn campus(l: &mut Layout) {
             l.prop("bicycle", x, ry, 0.4, parts);
         }
     }
-    l.scatter_counts(
-        [
-            ("tree", 6..=10),
-            ("bush", 4..=8),
-            ("bench", 2..=3),
-            ("bicycle", 1..=2),
-            ("lamp-post", 2..=4),
-        ],
-        |_| ([-30.0, 40.0], [-25.0, 25.0]),
-    );
+    for (kind, n) in [
+        ("tree", l.rng.random_range(6..=10)),
+        ("bush", l.rng.random_range(4..=8)),
+        ("bench", l.rng.random_range(2..=3)),
+        ("bicycle", l.rng.random_range(1..=2)),
+        ("lamp-post", l.rng.random_range(2..=4)),
+    ] {
+        for _ in 0..n {
+            l.scatter(kind, [-30.0, 40.0], [-25.0, 25.0]);
+        }
+    }
     // A building at the far side of the campus.
     let bx = l.u(35.0, 45.0);
     let h = l.u(8.0, 20.0);
@@ -346,18 +347,20 @@ pub(super) fn far_people(l: &mut Layout) {
         placed += 1;
     }
     // Poles, lamp posts, sign posts and trees at the same ranges.
-    l.scatter_counts(
-        [
-            ("pole", 4..=6),
-            ("tree", 4..=6),
-            ("lamp-post", 2..=3),
-            ("sign-post", 2..=3),
-            ("bush", 1..=3),
-        ],
-        |l| {
-            let (bearing, range) = (l.u(-PI, PI), l.u(10.0, 40.0));
-            let (x, y) = (range * bearing.cos(), range * bearing.sin());
-            ([x - 0.5, x + 0.5], [y - 0.5, y + 0.5])
-        },
-    );
+    let ring = |l: &mut Layout| {
+        let (bearing, range) = (l.u(-PI, PI), l.u(10.0, 40.0));
+        (range * bearing.cos(), range * bearing.sin())
+    };
+    for (kind, n) in [
+        ("pole", l.rng.random_range(4..=6)),
+        ("tree", l.rng.random_range(4..=6)),
+        ("lamp-post", l.rng.random_range(2..=3)),
+        ("sign-post", l.rng.random_range(2..=3)),
+        ("bush", l.rng.random_range(1..=3)),
+    ] {
+        for _ in 0..n {
+            let (x, y) = ring(l);
+            l.scatter(kind, [x - 0.5, x + 0.5], [y - 0.5, y + 0.5]);
+        }
+    }
 }
