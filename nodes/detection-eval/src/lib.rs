@@ -22,14 +22,11 @@ pub type DetectionEval = EvalSink<Evaluator>;
 impl Scorer for Evaluator {
     node_spec!(config: DetectionEvalConfig, kind: "detection-eval",
         description: "scores detections of one class against ground truth (joined by seq): TP/FP/FN, precision, recall, F1, error, confusions per scenario",
-        docs: CONFIG_DOCS);
+        docs: CONFIG_DOCS, validate: validate);
 
     type Item = Detections;
     type Report = report::Report;
     const ITEM_PORT: &'static str = "detections";
-    fn validate(config: &DetectionEvalConfig) -> Result<(), NodeError> {
-        config.validate()
-    }
     fn new(config: &DetectionEvalConfig) -> Self {
         Evaluator::new(config.clone())
     }

@@ -91,14 +91,11 @@ pub type ClusterEval = EvalSink<Evaluator>;
 impl Scorer for Evaluator {
     node_spec!(config: ClusterEvalConfig, kind: "cluster-eval",
         description: "scores clusters against ground truth (joined by seq): frame accuracy, ARI, V-measure per scenario type",
-        docs: ClusterEvalConfig::DOCS);
+        docs: ClusterEvalConfig::DOCS, validate: check);
 
     type Item = ClusteredCloud;
     type Report = evaluator::Report;
     const ITEM_PORT: &'static str = "clusters";
-    fn validate(config: &ClusterEvalConfig) -> Result<(), NodeError> {
-        config.check()
-    }
     fn new(c: &ClusterEvalConfig) -> Self {
         let mut eval = Evaluator::new(c.min_recall, c.min_purity, c.max_pending);
         eval.min_object_points = c.min_object_points;

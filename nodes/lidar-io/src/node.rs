@@ -89,11 +89,7 @@ impl Node for VelodynePcap {
     node_spec!(config: VelodyneConfig, kind: "velodyne-pcap",
         description: "Velodyne VLP-16 pcap capture: one cloud per revolution",
         outputs: cloud_port(),
-        docs: VELODYNE_DOCS);
-
-    fn validate(config: &VelodyneConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: VELODYNE_DOCS, validate: validate);
     fn new(config: VelodyneConfig) -> Result<Self, NodeError> {
         let path = &config.path;
         let file = File::open(path).map_err(|e| {
@@ -149,11 +145,7 @@ impl Node for VelodyneUdp {
     node_spec!(config: VelodyneUdpConfig, kind: "velodyne-udp",
         description: "Velodyne VLP-16 live on UDP (port 2368): one cloud per revolution",
         outputs: cloud_port(),
-        docs: VELODYNE_UDP_DOCS);
-
-    fn validate(config: &VelodyneUdpConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: VELODYNE_UDP_DOCS, validate: validate);
     fn new(config: VelodyneUdpConfig) -> Result<Self, NodeError> {
         warn_ignored(Self::KIND, config.ignored.keys(), VELODYNE_UDP_DOCS);
         let ip = config.bind_address().map_err(NodeError::new)?;
@@ -212,7 +204,6 @@ struct FrameFiles {
 
 impl FrameFiles {
     fn open(config: FramesConfig, extension: &str) -> Result<FrameFiles, NodeError> {
-        config.validate().map_err(NodeError::new)?;
         let files = frames::list(&config.path, extension).map_err(NodeError::new)?;
         let clouds = Clouds::new(config.frames, &config.frame_id);
         Ok(FrameFiles {
@@ -323,13 +314,8 @@ impl Node for KittiBin {
     node_spec!(config: KittiConfig, kind: "kitti-bin",
         description: "KITTI Velodyne .bin frames (float32 x, y, z, reflectance): one cloud per file; with labels + calib also their boxes as truth",
         // `truth` is sent only when config.labels is set.
-        outputs: kitti_ports(), docs: [frames_docs("bin"), KITTI_TRUTH_DOCS.to_vec()].concat());
-
-    fn validate(config: &KittiConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        outputs: kitti_ports(), docs: [frames_docs("bin"), KITTI_TRUTH_DOCS.to_vec()].concat(), validate: validate);
     fn new(config: KittiConfig) -> Result<Self, NodeError> {
-        config.validate().map_err(NodeError::new)?;
         let truth = KittiTruth::open(&config)?;
         Ok(KittiBin {
             frames: FrameFiles::open(config.frames_config(), "bin")?,
@@ -387,11 +373,7 @@ impl Node for Pcd {
     node_spec!(config: FramesConfig, kind: "pcd",
         description: "PCD files (ascii, binary, binary_compressed): one cloud per file",
         outputs: cloud_port(),
-        docs: frames_docs("pcd"));
-
-    fn validate(config: &FramesConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: frames_docs("pcd"), validate: validate);
     fn new(config: FramesConfig) -> Result<Self, NodeError> {
         Ok(Pcd {
             frames: FrameFiles::open(config, "pcd")?,

@@ -14,11 +14,7 @@ impl Node for LidarSim {
     node_spec!(config: LidarSimConfig, kind: "lidar-sim",
         description: "VLP-16-style LiDAR scene: walking people, carts, person-sized hard negatives in a room or outdoor streets, campus, car park with poles, trees, cars, bicycles, fences; per-point truth",
         outputs: [Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth")],
-        docs: CONFIG_DOCS);
-
-    fn validate(config: &LidarSimConfig) -> Result<(), NodeError> {
-        config.validate().map_err(NodeError::new)
-    }
+        docs: CONFIG_DOCS, validate: validate);
     fn new(config: LidarSimConfig) -> Result<Self, NodeError> {
         let show = config.progress;
         let sim = Simulator::new(config).map_err(NodeError::new)?;

@@ -114,11 +114,7 @@ impl Node for RadarFile {
             "mounting and units, as for the chosen reader (TI CSV: ti axes, linear power; rostopic: ros axes, dB; jsonl: the identity)"),
         ("…",
             "any other key of the chosen reader (ti-csv-source, rostopic-source, jsonl-source), e.g. columns, fields, period_ms"),
-    ]);
-
-    fn validate(config: &RadarFileConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+    ], validate: check);
     fn new(config: RadarFileConfig) -> Result<Self, NodeError> {
         let format = config.format()?.ok_or_else(|| {
             NodeError::new(format!("config.path: cannot open {} for reading: no such file", config.path.display()))

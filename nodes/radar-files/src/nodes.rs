@@ -41,11 +41,7 @@ impl Node for JsonlSource {
     node_spec!(config: JsonlSourceConfig, kind: "jsonl-source",
         description: "replays a recording (JSON Lines): clouds and, where recorded, their truth",
         outputs: [Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth")],
-        docs: JsonlSourceConfig::DOCS);
-
-    fn validate(config: &JsonlSourceConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: JsonlSourceConfig::DOCS, validate: check);
     fn new(config: JsonlSourceConfig) -> Result<Self, NodeError> {
         let file = open(&config.path)?;
         let options = ReadOptions {
@@ -88,11 +84,7 @@ macro_rules! cloud_file_source {
         impl Node for $node {
             node_spec!(config: $config, kind: $kind, description: $description,
                 outputs: [Port::of::<PointCloud>("cloud")],
-                docs: <$config>::DOCS);
-
-            fn validate(config: &$config) -> Result<(), NodeError> {
-                config.check()
-            }
+                docs: <$config>::DOCS, validate: check);
             fn new(config: $config) -> Result<Self, NodeError> {
                 let file = BufReader::new(open(&config.path)?);
                 let open: fn(BufReader<File>, String, &$config) -> Result<$reader<BufReader<File>>, NodeError> = $open;
@@ -135,11 +127,7 @@ impl Node for RecordingSink {
     node_spec!(config: RecordingSinkConfig, kind: "recording-sink",
         description: "writes clouds joined with their truth by seq as a recording (JSON Lines)",
         inputs: [Port::of::<PointCloud>("cloud"), Port::of::<GroundTruth>("truth").optional()],
-        docs: RecordingSinkConfig::DOCS);
-
-    fn validate(config: &RecordingSinkConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: RecordingSinkConfig::DOCS, validate: check);
     fn new(config: RecordingSinkConfig) -> Result<Self, NodeError> {
         let mut recorder = Recorder::create(&config)?;
         recorder.warnings.echo_to_stderr(Self::KIND);
@@ -179,11 +167,7 @@ impl Node for KinectTruth {
     node_spec!(config: crate::config::KinectTruthConfig, kind: "kinect-truth",
         description: "a Kinect skeleton CSV (MARS) as GroundTruth of its radar recording: one Human at the torso per radar frame",
         outputs: [Port::of::<GroundTruth>("truth")],
-        docs: crate::config::KinectTruthConfig::DOCS);
-
-    fn validate(config: &Self::Config) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: crate::config::KinectTruthConfig::DOCS, validate: check);
     fn new(config: Self::Config) -> Result<Self, NodeError> {
         let kinect_file = open(&config.path)?;
         let mut kinect = crate::kinect::KinectReader::new(

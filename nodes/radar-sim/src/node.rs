@@ -28,11 +28,7 @@ impl Node for RadarSim {
         ("randomize",
             "null (off) or [min, max] ranges per scenario: height, pitch_deg, power_scale, power_offset, density, angle_noise, clutter, multipath, height_error"),
         ("log_randomization", "print each scenario's sampled radar to stderr when it starts"),
-    ]);
-
-    fn validate(config: &SimConfig) -> Result<(), NodeError> {
-        config.check().map_err(NodeError::new)
-    }
+    ], validate: check);
     fn new(config: SimConfig) -> Result<Self, NodeError> {
         let show = config.progress;
         let log = config.log_randomization;

@@ -17,11 +17,7 @@ impl Node for TiMmwave {
     node_spec!(config: TiMmwaveConfig, kind: "ti-mmwave",
         description: "a TI mmWave board live: sends the .cfg on the CLI port, decodes the TLV frames of the data port",
         outputs: [Port::of::<PointCloud>("cloud")],
-        docs: TiMmwaveConfig::DOCS);
-
-    fn validate(config: &TiMmwaveConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: TiMmwaveConfig::DOCS, validate: check);
     fn new(config: TiMmwaveConfig) -> Result<Self, NodeError> {
         Ok(TiMmwave { live: Live::open(config, Log::echo(Self::KIND))? })
     }
@@ -49,11 +45,7 @@ impl Node for TiTlvFile {
     node_spec!(config: TiTlvFileConfig, kind: "ti-tlv-file",
         description: "replays a raw TI mmWave data-port capture (TLV frames) as point clouds",
         outputs: [Port::of::<PointCloud>("cloud")],
-        docs: TiTlvFileConfig::DOCS);
-
-    fn validate(config: &TiTlvFileConfig) -> Result<(), NodeError> {
-        config.check()
-    }
+        docs: TiTlvFileConfig::DOCS, validate: check);
     fn new(config: TiTlvFileConfig) -> Result<Self, NodeError> {
         let cfg = if config.cfg.as_os_str().is_empty() { None } else { Some(Cfg::read(&config.cfg)?) };
         let file = File::open(&config.path).map_err(|e| {

@@ -133,14 +133,11 @@ pub type TrackEval = EvalSink<Evaluator>;
 impl Scorer for Evaluator {
     node_spec!(config: TrackEvalConfig, kind: "track-eval",
         description: "scores tracks against ground truth (joined by seq): MOTA, MOTP, IDF1, ID switches, MT/ML, GOSPA per scenario type",
-        docs: TrackEvalConfig::DOCS);
+        docs: TrackEvalConfig::DOCS, validate: check);
 
     type Item = Tracks;
     type Report = report::Report;
     const ITEM_PORT: &'static str = "tracks";
-    fn validate(config: &TrackEvalConfig) -> Result<(), NodeError> {
-        config.check()
-    }
     fn new(config: &TrackEvalConfig) -> Self {
         Evaluator::new(config.clone())
     }
@@ -214,15 +211,12 @@ pub type CountEvalNode = EvalSink<count::CountEval>;
 impl Scorer for count::CountEval {
     node_spec!(config: CountEvalConfig, kind: "count-eval",
         description: "scores tracks when only the number of people is known: frames with exactly N Human tracks, ids, Drone/other tracks, coverage",
-        docs: CountEvalConfig::DOCS);
+        docs: CountEvalConfig::DOCS, validate: check);
 
     type Item = Tracks;
     type Report = count::CountReport;
     const ITEM_PORT: &'static str = "tracks";
     const TAKES_TRUTH: bool = false;
-    fn validate(config: &CountEvalConfig) -> Result<(), NodeError> {
-        config.check()
-    }
     fn new(config: &CountEvalConfig) -> Self {
         count::CountEval::new(config.people)
     }

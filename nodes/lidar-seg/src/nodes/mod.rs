@@ -29,11 +29,7 @@ macro_rules! stage_node {
 
         impl Node for $name {
             runtime_sdk::node_spec!(config: $config, kind: $kind, description: $description,
-                inputs: super::inputs(), outputs: $outputs, docs: $docs);
-
-            fn validate(config: &$config) -> Result<(), NodeError> {
-                config.validate().map_err(NodeError::new)
-            }
+                inputs: super::inputs(), outputs: $outputs, docs: $docs, validate: validate);
             fn new($c: $config) -> Result<Self, NodeError> {
                 let max_pending = $c.max_pending;
                 let stage = $build;
