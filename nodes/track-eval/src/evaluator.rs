@@ -165,7 +165,7 @@ impl Evaluator {
     }
 
     fn row_of(&self, scenario: &str) -> String {
-        if self.config.rows == "scenario" && !scenario.is_empty() {
+        if self.config.rows_by_scenario() && !scenario.is_empty() {
             scenario.to_string()
         } else {
             scenario_type(scenario)

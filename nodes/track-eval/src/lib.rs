@@ -125,6 +125,11 @@ impl TrackEvalConfig {
         }
         Ok(())
     }
+
+    /// `rows: scenario`: one table row per whole scenario name, not per type.
+    pub fn rows_by_scenario(&self) -> bool {
+        self.rows == "scenario"
+    }
 }
 
 /// The `track-eval` node: the SDK's evaluator sink around [`Evaluator`].
