@@ -11,5 +11,5 @@ runtime_sdk::dataset_node!(
     config: FeatureDatasetConfig, kind: "feature-dataset",
     description: "writes cluster features labelled by their majority truth object (drone 0, human 1, noise -1) as CSV",
     docs: FeatureDatasetConfig::DOCS,
-    validate: |config| config.check()
+    validate: check
 );

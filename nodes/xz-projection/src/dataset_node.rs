@@ -2,7 +2,6 @@
 
 use crate::config::{DATASET_CONFIG_DOCS, VectorDatasetConfig};
 use crate::dataset::Dataset;
-use runtime_sdk::NodeError;
 use runtime_sdk::schemas::ClusterVectors;
 use std::fs::File;
 use std::io::BufWriter;
@@ -12,5 +11,5 @@ runtime_sdk::dataset_node!(
     config: VectorDatasetConfig, kind: "vector-dataset",
     description: "writes cluster vectors labelled by their majority truth object (non-human 0, human 1, noise -1) as CSV",
     docs: DATASET_CONFIG_DOCS,
-    validate: |config| config.validate().map_err(NodeError::new)
+    validate: validate
 );

@@ -248,13 +248,14 @@ pub trait CsvDataset<T: Message, W: Write> {
 /// A dataset node: the struct `$name` holding a file-backed [`CsvDataset`] `$dataset`
 /// (whose `create(&config)` makes the file), and its [`Node`](crate::Node) impl: inputs
 /// [`CsvDataset::ITEMS_PORT`] (of `$items`), `clusters` and `truth`, no outputs; `finish`
-/// prints the summary after the kind. `validate: |config| …` checks the config.
+/// prints the summary after the kind. `validate: check` names the config's check method,
+/// as in [`node_spec!`](crate::node_spec).
 #[macro_export]
 macro_rules! dataset_node {
     (
         $name:ident($dataset:ty), items: $items:ty, config: $config:ty, kind: $kind:expr,
         description: $description:expr, docs: $docs:expr,
-        validate: |$c:ident| $validate:expr
+        validate: $check:ident
     ) => {
         pub struct $name {
             dataset: $dataset,
@@ -272,11 +273,7 @@ macro_rules! dataset_node {
                     $crate::Port::of::<$crate::schemas::ClusteredCloud>("clusters"),
                     $crate::Port::of::<$crate::schemas::GroundTruth>("truth"),
                 ],
-                docs: $docs);
-
-            fn validate($c: &$config) -> ::std::result::Result<(), $crate::NodeError> {
-                $validate
-            }
+                docs: $docs, validate: $check);
             fn new(config: $config) -> ::std::result::Result<Self, $crate::NodeError> {
                 Ok($name {
                     dataset: <$dataset>::create(&config)?,
