@@ -30,4 +30,4 @@ nodes:
   dataset:
     plugin: feature-dataset
     inputs: { features: features/features, clusters: cluster/clusters, truth: truth/truth }
-    config: { path: out/features-real.csv, label_distance: 0.6 }
+    config: { path: out/features-real.csv, label_distance: 0.6, max_pending: 100000 }

@@ -101,3 +101,33 @@ fn a_plugin_swap_starts_from_the_new_kinds_defaults() {
     );
     assert_eq!(read_jsonl(&log).len(), 603);
 }
+
+#[test]
+fn the_real_dataset_graph_keeps_every_frame_and_warns_when_a_join_buffer_drops_one() {
+    // kinect-truth reads its whole file at once while the clusters pass three stages: at
+    // --speed max the truths wait, and a buffer too small for the recording dropped
+    // frames from the training set with only a count in the summary.
+    let Some(_dir) = real_dir() else { return };
+    let run = |extra: &[&str]| {
+        let (_tmp, [csv]) = scratch(["features-real.csv"]);
+        let path = format!("nodes.dataset.config.path={}", csv.display());
+        let sets = [&[path.as_str()][..], extra].concat();
+        let o = run_with_timeout(
+            &mut run_at_max("graphs/dataset-features-real.yaml", &sets),
+            120,
+        );
+        assert!(o.status.success(), "{}", all(&o));
+        let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+        (rows, all(&o))
+    };
+    let (all_rows, out) = run(&[]);
+    assert!(
+        out.contains(&format!("{all_rows} rows from 2362 frames")),
+        "every radar frame of subject 1 is in the set:\n{out}"
+    );
+    assert!(!out.contains("join buffer is full"), "{out}");
+    let (rows, out) = run(&["nodes.dataset.config.max_pending=50"]);
+    assert!(rows < all_rows, "{out}");
+    let warning = "a join buffer is full (max_pending 50): the oldest waiting message was dropped before its partner came";
+    assert!(out.contains(warning), "{out}");
+}

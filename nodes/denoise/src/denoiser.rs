@@ -30,7 +30,7 @@ impl Denoiser {
     pub fn new(config: &DenoiseConfig) -> Self {
         Denoiser {
             pipeline: Pipeline::new(config),
-            clouds: Pending::new(config.max_pending),
+            clouds: Pending::with_optional_partner(config.max_pending),
             truths: Pending::new(config.max_pending),
             max_pending: config.max_pending,
             truths_seen: 0,
@@ -68,6 +68,7 @@ impl Denoiser {
     /// Remember a truth; its aligned version if its cloud came already.
     pub fn on_truth(&mut self, truth: GroundTruth) -> Result<Option<GroundTruth>, NodeError> {
         self.truths_seen += 1;
+        self.clouds.partner_seen();
         let seq = truth.header.seq;
         self.truths.insert(seq, truth);
         self.join(seq)

@@ -43,7 +43,7 @@ pub struct TruthJoin {
 impl TruthJoin {
     pub fn new(max_pending: usize) -> Self {
         TruthJoin {
-            clouds: Pending::new(max_pending),
+            clouds: Pending::with_optional_partner(max_pending),
             truths: Pending::new(max_pending),
             max_pending,
             truth_seen: false,
@@ -60,6 +60,7 @@ impl TruthJoin {
     pub fn on_truth(&mut self, truth: GroundTruth) -> Result<Option<GroundTruth>, String> {
         let seq = truth.header.seq;
         self.truth_seen = true;
+        self.clouds.partner_seen();
         self.truths.insert(seq, truth);
         self.join(seq)
     }

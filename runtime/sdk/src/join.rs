@@ -13,6 +13,7 @@ pub struct SeqPair<A, B> {
     b: BTreeMap<u64, B>,
     /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
     pub evicted: u64,
+    overflow: Overflow,
 }
 
 impl<A: Message, B: Message> SeqPair<A, B> {
@@ -23,6 +24,7 @@ impl<A: Message, B: Message> SeqPair<A, B> {
             a: BTreeMap::new(),
             b: BTreeMap::new(),
             evicted: 0,
+            overflow: Overflow::default(),
         }
     }
 
@@ -55,8 +57,41 @@ impl<A: Message, B: Message> SeqPair<A, B> {
             (true, true) => self.a.remove(&seq).zip(self.b.remove(&seq)),
             _ => None,
         };
-        self.evicted += trim(&mut self.a, self.max_pending) + trim(&mut self.b, self.max_pending);
+        let dropped = trim(&mut self.a, self.max_pending) + trim(&mut self.b, self.max_pending);
+        self.evicted += dropped;
+        self.overflow.note(dropped, self.max_pending);
         pair
+    }
+
+    /// Whether a full buffer has dropped a message (and the warning was logged).
+    pub fn overflowed(&self) -> bool {
+        self.overflow.warned
+    }
+}
+
+/// Warns once when a full buffer drops a message unpaired. The frame is then missing
+/// from the node's output (a dataset's rows, an evaluator's frames); without the warning
+/// that loss shows only as a count in the end-of-run summary, which a run that "worked"
+/// hides. The usual cause: a file source (a truth file, a recording) at `--speed max`
+/// runs a whole recording ahead of the stages its partner passes through.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Overflow {
+    pub(crate) warned: bool,
+}
+
+impl Overflow {
+    pub(crate) fn note(&mut self, dropped: u64, max_pending: usize) {
+        if dropped == 0 || self.warned {
+            return;
+        }
+        self.warned = true;
+        tracing::warn!(
+            "a join buffer is full (max_pending {max_pending}): the oldest waiting message \
+             was dropped before its partner came, so its frame is missing from this node's \
+             output (later drops are only counted, in the summary). A file source at \
+             --speed max can run a whole recording ahead of the pipeline: raise \
+             config.max_pending above the recording's frames"
+        );
     }
 }
 
@@ -83,15 +118,40 @@ pub struct Pending<T> {
     /// two, so the wanted seq sits near the back and the queue stays short.
     items: VecDeque<(u64, T)>,
     evicted: u64,
+    overflow: Overflow,
+    /// Whether drops are lost frames yet (see [`Pending::with_optional_partner`]).
+    partner_seen: bool,
 }
 
 impl<T> Pending<T> {
-    /// `capacity` 0 is treated as 1.
+    /// `capacity` 0 is treated as 1. The first entry dropped from the full buffer is
+    /// warned about: its partner will find nothing to join.
     pub fn new(capacity: usize) -> Self {
         Pending {
             capacity: capacity.max(1),
             items: VecDeque::new(),
             evicted: 0,
+            overflow: Overflow::default(),
+            partner_seen: true,
+        }
+    }
+
+    /// For the side whose partner input is optional (denoise's and lidar-seg's clouds
+    /// wait for a truth that an unwired `truth` never sends): drops are only warned about
+    /// once [`Self::partner_seen`] says the partner stream exists.
+    pub fn with_optional_partner(capacity: usize) -> Self {
+        Pending {
+            partner_seen: false,
+            ..Pending::new(capacity)
+        }
+    }
+
+    /// The partner stream has sent something: drops matter from now on, and any that
+    /// came before are warned about now.
+    pub fn partner_seen(&mut self) {
+        if !self.partner_seen {
+            self.partner_seen = true;
+            self.overflow.note(self.evicted, self.capacity);
         }
     }
 
@@ -103,6 +163,9 @@ impl<T> Pending<T> {
         while self.items.len() > self.capacity {
             self.items.pop_front();
             self.evicted += 1;
+            if self.partner_seen {
+                self.overflow.note(1, self.capacity);
+            }
         }
     }
 
@@ -126,6 +189,11 @@ impl<T> Pending<T> {
     /// Entries dropped because the buffer was full.
     pub fn evicted(&self) -> u64 {
         self.evicted
+    }
+
+    /// Whether the full buffer has dropped an entry (and the warning was logged).
+    pub fn overflowed(&self) -> bool {
+        self.overflow.warned
     }
 }
 
@@ -176,6 +244,15 @@ mod tests {
     }
 
     #[test]
+    fn a_replaced_message_is_no_overflow() {
+        // A restarted source re-sends its seqs: counted, but nothing was lost.
+        let mut j = SeqPair::<ClusteredCloud, GroundTruth>::new(2);
+        assert!(j.push_b(truth(7, "first")).is_none());
+        assert!(j.push_b(truth(7, "second")).is_none());
+        assert_eq!((j.evicted, j.overflowed()), (1, false));
+    }
+
+    #[test]
     fn pairs_in_either_order() {
         let mut j = SeqPair::<ClusteredCloud, GroundTruth>::new(10);
         assert!(j.push_a(clusters(1)).is_none());
@@ -190,11 +267,16 @@ mod tests {
     #[test]
     fn bounded_buffer_evicts_the_oldest_and_counts_replacements() {
         let mut j = SeqPair::<ClusteredCloud, GroundTruth>::new(2);
-        for seq in 0..4 {
+        for seq in 0..2 {
+            assert!(j.push_b(truth(seq, "")).is_none());
+        }
+        assert!(!j.overflowed(), "a full buffer has dropped nothing yet");
+        for seq in 2..4 {
             assert!(j.push_b(truth(seq, "")).is_none());
         }
         // 0 and 1 were pushed out: their partners now wait in vain.
         assert_eq!(j.evicted, 2);
+        assert!(j.overflowed(), "the first drop is warned about");
         assert!(j.push_a(clusters(0)).is_none());
         assert_eq!(j.push_a(clusters(3)).map(|(c, _)| c.header.seq), Some(3));
         // Same seq again: the first one is replaced and counted.
@@ -211,8 +293,9 @@ mod tests {
         let mut p = Pending::new(2);
         p.insert(1, "a");
         p.insert(2, "b");
+        assert!(!p.overflowed());
         p.insert(3, "c");
-        assert_eq!((p.len(), p.evicted()), (2, 1));
+        assert_eq!((p.len(), p.evicted(), p.overflowed()), (2, 1, true));
         assert!(!p.contains(1) && p.contains(2));
         p.insert(2, "b again");
         p.insert(4, "d");
@@ -225,5 +308,25 @@ mod tests {
         zero.insert(1, ());
         zero.insert(2, ());
         assert_eq!((zero.len(), zero.evicted()), (1, 1), "capacity 0 holds one");
+    }
+
+    #[test]
+    fn drops_before_an_optional_partner_shows_up_are_warned_about_when_it_does() {
+        let mut p = Pending::with_optional_partner(1);
+        p.insert(1, ());
+        p.insert(2, ());
+        assert_eq!(
+            (p.evicted(), p.overflowed()),
+            (1, false),
+            "no truth wired: nothing lost"
+        );
+        p.partner_seen();
+        assert!(p.overflowed(), "the partner came: seq 1 found nothing");
+        let mut quiet = Pending::with_optional_partner(1);
+        quiet.insert(1, ());
+        quiet.partner_seen();
+        assert!(!quiet.overflowed(), "nothing was dropped");
+        quiet.insert(2, ());
+        assert!(quiet.overflowed(), "dropped while the partner flows");
     }
 }

@@ -57,6 +57,7 @@ pub struct ClusterJoin<T> {
     truths: BTreeMap<u64, GroundTruth>,
     /// Messages pushed out of a full buffer, or replaced by a later one of the same seq.
     pub evicted: u64,
+    overflow: crate::join::Overflow,
 }
 
 impl<T: Message> ClusterJoin<T> {
@@ -68,6 +69,7 @@ impl<T: Message> ClusterJoin<T> {
             clusters: BTreeMap::new(),
             truths: BTreeMap::new(),
             evicted: 0,
+            overflow: Default::default(),
         }
     }
 
@@ -116,10 +118,17 @@ impl<T: Message> ClusterJoin<T> {
             false => None,
         };
         let max = self.max_pending;
-        self.evicted += trim(&mut self.items, max)
+        let dropped = trim(&mut self.items, max)
             + trim(&mut self.clusters, max)
             + trim(&mut self.truths, max);
+        self.evicted += dropped;
+        self.overflow.note(dropped, max);
         frame
+    }
+
+    /// Whether a full buffer has dropped a message (and the warning was logged).
+    pub fn overflowed(&self) -> bool {
+        self.overflow.warned
     }
 }
 
@@ -307,9 +316,9 @@ pub(crate) mod tests {
             j.push_truth(empty_frame(seq).0);
         }
         assert_eq!(
-            (j.pending(), j.evicted),
-            (2, 2),
-            "the two oldest truths went"
+            (j.pending(), j.evicted, j.overflowed()),
+            (2, 2, true),
+            "the two oldest truths went, and that was warned about"
         );
     }
 
