@@ -107,7 +107,9 @@ fn the_real_dataset_graph_keeps_every_frame_and_warns_when_a_join_buffer_drops_o
     // kinect-truth reads its whole file at once while the clusters pass three stages: at
     // --speed max the truths wait, and a buffer too small for the recording dropped
     // frames from the training set with only a count in the summary.
-    let Some(_dir) = real_dir() else { return };
+    if real_dir().is_none() {
+        return;
+    }
     let run = |extra: &[&str]| {
         let (_tmp, [csv]) = scratch(["features-real.csv"]);
         let path = format!("nodes.dataset.config.path={}", csv.display());
