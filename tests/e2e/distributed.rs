@@ -46,15 +46,20 @@ fn host(name: &str, ports: &[(&str, u16, &[&str])], out: &Path, extra: &[String]
     cmd
 }
 
+/// Waits for every host, then fails naming each host that failed with its output: a host
+/// that waited in vain for another fails too, and the other's own error is the cause.
 fn finish(children: Vec<(&str, Child)>) -> Vec<(String, Output)> {
-    children
+    let outputs: Vec<(String, Output)> = children
         .into_iter()
-        .map(|(name, c)| {
-            let o = wait_with_timeout(c, 90);
-            assert!(o.status.success(), "host {name} failed:\n{}", all(&o));
-            (name.to_string(), o)
-        })
-        .collect()
+        .map(|(name, c)| (name.to_string(), wait_with_timeout(c, 90)))
+        .collect();
+    let failed: Vec<String> = outputs
+        .iter()
+        .filter(|(_, o)| !o.status.success())
+        .map(|(name, o)| format!("host {name} failed:\n{}", all(o)))
+        .collect();
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+    outputs
 }
 
 #[test]
