@@ -74,6 +74,16 @@ impl<R: BufRead> KinectReader<R> {
     /// The next row: `Some(Some(position))`, `Some(None)` for a bad row (warned), `None` at
     /// end of file.
     pub fn next_row(&mut self) -> io::Result<Option<Option<[f32; 3]>>> {
+        Ok(self.next_parsed()?.map(|row| row.map(|joints| mean(&joints))))
+    }
+
+    /// The next row's chosen joints, each on its own, in the order they were asked for:
+    /// `Some(None)` for a bad row (warned), `None` at end of file.
+    pub fn next_joints(&mut self) -> io::Result<Option<Option<Vec<[f32; 3]>>>> {
+        Ok(self.next_parsed()?.map(|row| row.map(|joints| joints.iter().map(|j| j.map(|v| v as f32)).collect())))
+    }
+
+    fn next_parsed(&mut self) -> io::Result<Option<Option<Vec<[f64; 3]>>>> {
         loop {
             self.line.clear();
             if self.input.read_line(&mut self.line)? == 0 {
@@ -95,7 +105,7 @@ impl<R: BufRead> KinectReader<R> {
         }
     }
 
-    fn parse(&self) -> Result<[f32; 3], (&'static str, String)> {
+    fn parse(&self) -> Result<Vec<[f64; 3]>, (&'static str, String)> {
         let fields: Vec<&str> = self.line.trim_end().split(',').collect();
         if fields.len() != self.fields {
             return Err((
@@ -103,8 +113,9 @@ impl<R: BufRead> KinectReader<R> {
                 format!("row has {} fields, the header has {}", fields.len(), self.fields),
             ));
         }
-        let mut sum = [0f64; 3];
+        let mut joints = Vec::with_capacity(self.columns.len());
         for cols in &self.columns {
+            let mut joint = [0f64; 3];
             for (axis, &c) in cols.iter().enumerate() {
                 let t = fields[c].trim();
                 let v: f64 =
@@ -112,11 +123,11 @@ impl<R: BufRead> KinectReader<R> {
                 if !v.is_finite() || v.abs() > 1e4 {
                     return Err(("not a position", format!("field {} `{t}` is not a position in metres", c + 1)));
                 }
-                sum[axis] += v;
+                joint[axis] = v;
             }
+            joints.push(joint);
         }
-        let n = self.columns.len() as f64;
-        Ok(sum.map(|s| (s / n) as f32))
+        Ok(joints)
     }
 
     pub fn summary(&self) -> String {
@@ -127,6 +138,17 @@ impl<R: BufRead> KinectReader<R> {
         }
         s
     }
+}
+
+/// The joints' mean, rounded to f32 once.
+fn mean(joints: &[[f64; 3]]) -> [f32; 3] {
+    let mut sum = [0f64; 3];
+    for j in joints {
+        for (s, &v) in sum.iter_mut().zip(j) {
+            *s += v;
+        }
+    }
+    sum.map(|s| (s / joints.len().max(1) as f64) as f32)
 }
 
 #[cfg(test)]
@@ -149,6 +171,17 @@ mod tests {
         assert_eq!(r.next_row().unwrap(), Some(Some([0.0, 2.0, 0.0])));
         assert_eq!(r.next_row().unwrap(), None);
         assert_eq!(r.summary(), "k.csv: 2 rows read, 0 without truth");
+    }
+
+    #[test]
+    fn each_joint_on_its_own_in_the_order_asked_for() {
+        let text = format!("{HEADER}0.1,0.3,9,1.9,2.1,8,-0.1,0.3,7\n0,x,0,2,2,nan,0,0,0\n");
+        let mut r = reader(&text, &["Head", "SpineBase"]).unwrap();
+        assert_eq!(r.next_joints().unwrap(), Some(Some(vec![[9.0, 8.0, 7.0], [0.1, 1.9, -0.1]])));
+        // A bad value of a chosen joint (Head's Y) makes a bad row; SpineMid's is not read.
+        assert_eq!(r.next_joints().unwrap(), Some(None));
+        assert_eq!(r.warnings.shown(), ["k.csv:3: field 6 `nan` is not a position in metres; that frame has no truth"]);
+        assert_eq!(r.next_joints().unwrap(), None);
     }
 
     #[test]

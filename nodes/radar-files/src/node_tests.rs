@@ -164,3 +164,57 @@ fn ti_csv_source_emits_one_cloud_per_frame() {
         clouds.iter().map(|c| (c.header.seq, c.points.len(), c.header.frame_id.as_str())).collect();
     assert_eq!(shape, vec![(0, 2, "iwr6843"), (1, 0, "iwr6843"), (2, 1, "iwr6843")]);
 }
+
+/// A two-frame TI CSV and its two skeleton rows (torso joints only).
+fn kinect_pair(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let radar = dir.join("radar.csv");
+    std::fs::write(&radar, "Frame #,# Obj,X,Y,Z,Doppler,Intensity\n7,1,0,2,0,0.5,10\n8,1,0,2,0,0.5,10\n").unwrap();
+    let kinect = dir.join("kinect.csv");
+    std::fs::write(
+        &kinect,
+        "SpineBase_X,SpineMid_X,SpineShoulder_X,SpineBase_Y,SpineMid_Y,SpineShoulder_Y,SpineBase_Z,SpineMid_Z,SpineShoulder_Z\n\
+         0.1,0.2,0.3,1.9,2.0,2.1,-0.3,0,0.3\n0,0,0,2,2,2,0,0,0\n",
+    )
+    .unwrap();
+    (radar, kinect)
+}
+
+fn truths_of(config: serde_json::Value) -> Vec<GroundTruth> {
+    let node = kind("kinect-truth").create(&config.to_string()).unwrap();
+    drain_source(node).iter().map(|(_, b)| schemas::decode(b).unwrap()).collect()
+}
+
+#[test]
+fn kinect_truth_is_the_torso_moved_by_the_offset_then_the_sensor_block() {
+    let dir = tempfile::tempdir().unwrap();
+    let (radar, kinect) = kinect_pair(dir.path());
+    let radar = serde_json::json!({ "path": radar, "sensor": { "height": 1.0 } });
+    let plain = truths_of(serde_json::json!({ "path": kinect, "radar": radar }));
+    let moved = truths_of(serde_json::json!({ "path": kinect, "radar": radar, "offset": [-0.2, 0.05, 0.1] }));
+    let at = |t: &[GroundTruth], i: usize| t[i].objects[0].position;
+    let near = |p: [f32; 3], q: [f32; 3]| p.iter().zip(q).all(|(a, b)| (a - b).abs() < 1e-5);
+    assert_eq!(plain.len(), 2);
+    assert!(near(at(&plain, 0), [0.2, 2.0, 1.0]), "{:?}", at(&plain, 0));
+    assert!(near(at(&moved, 0), [0.0, 2.05, 1.1]), "{:?}", at(&moved, 0));
+    assert!(near(at(&moved, 1), [-0.2, 2.05, 1.1]), "{:?}", at(&moved, 1));
+    assert_eq!((moved[1].header.seq, moved[1].scenario.as_str()), (1, "radar"));
+}
+
+#[test]
+fn kinect_truth_refuses_a_bad_offset_or_extent_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let (radar, kinect) = kinect_pair(dir.path());
+    let create = |extra: serde_json::Value| {
+        let mut config = serde_json::json!({ "path": kinect, "radar": { "path": radar } });
+        config.as_object_mut().unwrap().extend(extra.as_object().unwrap().clone());
+        kind("kinect-truth").create(&config.to_string()).unwrap_err()
+    };
+    let err = create(serde_json::json!({ "offset": [0, 12, 0] }));
+    assert_eq!(err, "config.offset: must be three finite distances within ±10 m, got [0.0, 12.0, 0.0]");
+    let err = create(serde_json::json!({ "offset": [0, 0] }));
+    assert!(err.starts_with("config.offset:"), "{err}");
+    let err = create(serde_json::json!({ "extent": [0.5, 0, 1.8] }));
+    assert!(err.starts_with("config.extent: must be three sizes > 0 m"), "{err}");
+    let err = create(serde_json::json!({ "joints": ["Pelvis"] }));
+    assert!(err.contains("no columns Pelvis_X/_Y/_Z"), "{err}");
+}

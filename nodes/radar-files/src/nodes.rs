@@ -158,6 +158,7 @@ pub struct KinectTruth {
     transform: runtime_sdk::sensor::SensorTransform,
     scenario: String,
     extent: [f32; 3],
+    offset: [f32; 3],
     frames: u64,
     with_truth: u64,
     rows_short: bool,
@@ -193,6 +194,7 @@ impl Node for KinectTruth {
             transform: config.radar.sensor.transform(),
             scenario,
             extent: config.extent,
+            offset: config.offset,
             frames: 0,
             with_truth: 0,
             rows_short: false,
@@ -210,7 +212,8 @@ impl Node for KinectTruth {
         let objects = match row.flatten() {
             Some(joint) => {
                 self.with_truth += 1;
-                let position = self.transform.position(joint);
+                let moved = std::array::from_fn(|axis| joint[axis] + self.offset[axis]);
+                let position = self.transform.position(moved);
                 vec![TruthObject { id: 1, class: Class::Human, position, velocity: [0.0; 3], extent: self.extent }]
             }
             None => Vec::new(),

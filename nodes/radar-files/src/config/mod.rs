@@ -392,6 +392,9 @@ pub struct KinectTruthConfig {
     pub scenario: String,
     /// Box size (x, y, z) of the person, m.
     pub extent: [f32; 3],
+    /// Added to every joint before the sensor block: where the skeleton's frame is off
+    /// the radar's, when that is known (a calibration; MARS states none), m.
+    pub offset: [f32; 3],
 }
 
 impl Default for KinectTruthConfig {
@@ -402,9 +405,13 @@ impl Default for KinectTruthConfig {
             joints: crate::kinect::TORSO.map(String::from).to_vec(),
             scenario: String::new(),
             extent: [0.5, 0.5, 1.8],
+            offset: [0.0; 3],
         }
     }
 }
+
+/// A truth sensor further than this from the radar is a mistake in the config.
+const MAX_KINECT_OFFSET: f32 = 10.0;
 
 impl KinectTruthConfig {
     pub fn check(&self) -> Result<(), NodeError> {
@@ -423,6 +430,12 @@ impl KinectTruthConfig {
         if !self.extent.iter().all(|v| v.is_finite() && *v > 0.0) {
             return Err(NodeError::new(format!("config.extent: must be three sizes > 0 m, got {:?}", self.extent)));
         }
+        if !self.offset.iter().all(|v| v.is_finite() && v.abs() <= MAX_KINECT_OFFSET) {
+            return Err(NodeError::new(format!(
+                "config.offset: must be three finite distances within ±{MAX_KINECT_OFFSET} m, got {:?}",
+                self.offset
+            )));
+        }
         Ok(())
     }
 
@@ -438,5 +451,9 @@ impl KinectTruthConfig {
         ),
         ("scenario", "scenario name of every frame (empty: the radar file's name)"),
         ("extent", "[x, y, z] box size of the person, m"),
+        (
+            "offset",
+            "[x, y, z] m added to every joint before the sensor block, when the skeleton's frame is known to be off the radar's (default 0: the file's frame is the radar's)",
+        ),
     ];
 }
