@@ -2,16 +2,18 @@
 //!
 //! `kinect-truth` takes the MARS skeletons as they are (the data set says they are already
 //! in the radar's frame). This measures that claim without any of our pipeline: it moves
-//! the whole skeleton (bones as capsules: 0.15 m radius along the spine, 0.06 m for limbs,
-//! neck and head) by the one translation that brings it closest to the radar points near
-//! the person (within 1 m of the torso, horizontally), by iterated closest points with
-//! distances capped at 0.3 m so that clutter does not pull. It prints that translation for
+//! the whole skeleton (bones as capsules: by default 0.15 m radius along the spine, 0.06 m
+//! for limbs, neck and head) by the one translation that brings it closest to the radar
+//! points near the person (within 1 m of the torso, horizontally), by iterated closest
+//! points with distances capped (0.3 m) so that clutter does not pull. It prints that translation for
 //! the whole recording and for each tenth (MARS records its ten movements in order).
+//! `--spine R --limb R --cap D` change the body model, to see how much the answer
+//! depends on it.
 //!
 //! ```text
 //! cargo run --release -p node-radar-files --example kinect_registration -- \
 //!     ../shared/data/radar-real/mars/subject1_radar_data_test.csv \
-//!     ../shared/data/radar-real/mars/subject1_kinect_data_test.csv
+//!     ../shared/data/radar-real/mars/subject1_kinect_data_test.csv [--spine 0.15] [--limb 0.06] [--cap 0.3]
 //! ```
 
 use node_radar_files::kinect::{KinectReader, TORSO};
@@ -71,11 +73,15 @@ const LIMBS: [(&str, &str); 20] = [
     ("KneeRight", "AnkleRight"),
     ("AnkleRight", "FootRight"),
 ];
-const SPINE_RADIUS: f64 = 0.15;
-const LIMB_RADIUS: f64 = 0.06;
-/// Points farther than this from the body count as this far: clutter must not pull.
-const CAP: f64 = 0.3;
 const NEAR_TORSO: f64 = 1.0;
+
+/// The body model: capsule radii, and the distance beyond which a point counts as that far
+/// (so that clutter does not pull).
+struct Model {
+    spine: f64,
+    limb: f64,
+    cap: f64,
+}
 
 type V3 = [f64; 3];
 
@@ -85,15 +91,20 @@ struct Frame {
     points: Vec<V3>,
 }
 
+const USAGE: &str = "usage: kinect_registration <radar.csv> <kinect.csv> [--spine 0.15] [--limb 0.06] [--cap 0.3]";
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [radar, kinect] = args.as_slice() else {
-        eprintln!("usage: kinect_registration <radar.csv> <kinect.csv>   (a MARS recording and its skeleton file)");
-        return ExitCode::from(2);
+    let (files, model) = match parse_args(&args) {
+        Ok(parsed) => parsed,
+        Err(e) => {
+            eprintln!("kinect_registration: {e}\n{USAGE}");
+            return ExitCode::from(2);
+        }
     };
-    match load(radar, kinect) {
+    match load(&files[0], &files[1], &model) {
         Ok(frames) => {
-            report(&frames);
+            report(&frames, &model);
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -103,7 +114,37 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(radar_path: &str, kinect_path: &str) -> Result<Vec<Frame>, String> {
+fn parse_args(args: &[String]) -> Result<([String; 2], Model), String> {
+    let mut model = Model { spine: 0.15, limb: 0.06, cap: 0.3 };
+    let mut files = Vec::new();
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        let slot = match arg.as_str() {
+            "--spine" => &mut model.spine,
+            "--limb" => &mut model.limb,
+            "--cap" => &mut model.cap,
+            flag if flag.starts_with("--") => return Err(format!("unknown option {flag}")),
+            file => {
+                files.push(file.to_string());
+                continue;
+            }
+        };
+        let value = rest.next().ok_or_else(|| format!("{arg} needs a value in metres"))?;
+        *slot = value
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v >= 0.0 && *v <= 2.0)
+            .ok_or_else(|| format!("{arg} {value}: expected metres within 0..=2"))?;
+    }
+    if model.cap <= 0.0 {
+        return Err("--cap must be > 0".into());
+    }
+    let [radar, kinect]: [String; 2] =
+        files.try_into().map_err(|f: Vec<String>| format!("expected two files, got {}", f.len()))?;
+    Ok(([radar, kinect], model))
+}
+
+fn load(radar_path: &str, kinect_path: &str, model: &Model) -> Result<Vec<Frame>, String> {
     let open = |p: &str| File::open(p).map(BufReader::new).map_err(|e| format!("{p}: cannot open: {e}"));
     let mut radar = TiCsvReader::new(open(radar_path)?, radar_path, TiCsvOptions::default())?;
     let names: Vec<String> = JOINTS.iter().map(|j| j.to_string()).collect();
@@ -111,8 +152,8 @@ fn load(radar_path: &str, kinect_path: &str) -> Result<Vec<Frame>, String> {
     let index = |name: &str| JOINTS.iter().position(|j| *j == name).expect("a joint of JOINTS");
     let bone_ends: Vec<(usize, usize, f64)> = SPINE
         .iter()
-        .map(|&(a, b)| (index(a), index(b), SPINE_RADIUS))
-        .chain(LIMBS.iter().map(|&(a, b)| (index(a), index(b), LIMB_RADIUS)))
+        .map(|&(a, b)| (index(a), index(b), model.spine))
+        .chain(LIMBS.iter().map(|&(a, b)| (index(a), index(b), model.limb)))
         .collect();
     let torso: Vec<usize> = TORSO.iter().map(|j| index(j)).collect();
     let mut frames = Vec::new();
@@ -140,13 +181,14 @@ fn load(radar_path: &str, kinect_path: &str) -> Result<Vec<Frame>, String> {
     Ok(frames)
 }
 
-fn report(frames: &[Frame]) {
+fn report(frames: &[Frame], model: &Model) {
     let points: usize = frames.iter().map(|f| f.points.len()).sum();
     println!("{} frames, {points} radar points within {NEAR_TORSO} m of the torso", frames.len());
-    let (shift, before, after) = register(frames);
+    let cap = model.cap;
+    let (shift, before, after) = register(frames, cap);
     println!(
         "all frames: the skeleton fits the points best moved by x {:+.3}, y {:+.3}, z {:+.3} m \
-         (horizontal {:.1} cm); mean point-to-body distance (capped at {CAP} m) {:.1} -> {:.1} cm",
+         (horizontal {:.1} cm); mean point-to-body distance (capped at {cap} m) {:.1} -> {:.1} cm",
         shift[0],
         shift[1],
         shift[2],
@@ -156,7 +198,7 @@ fn report(frames: &[Frame]) {
     );
     for part in 0..10 {
         let range = part * frames.len() / 10..(part + 1) * frames.len() / 10;
-        let (shift, before, after) = register(&frames[range.clone()]);
+        let (shift, before, after) = register(&frames[range.clone()], cap);
         println!(
             "tenth {:>2} (frames {:>4}..{:>4}): x {:+.3}, y {:+.3}, z {:+.3} m; distance {:.1} -> {:.1} cm",
             part + 1,
@@ -173,22 +215,22 @@ fn report(frames: &[Frame]) {
 
 /// The translation of the skeleton that minimises the capped point-to-body distance, and
 /// that mean distance before and after.
-fn register(frames: &[Frame]) -> (V3, f64, f64) {
+fn register(frames: &[Frame], cap: f64) -> (V3, f64, f64) {
     let mut shift = [0.0; 3];
-    let before = mean_distance(frames, shift).0;
+    let before = mean_distance(frames, shift, cap).0;
     for _ in 0..100 {
-        let step = mean_distance(frames, shift).1;
+        let step = mean_distance(frames, shift, cap).1;
         shift = add(shift, step);
         if norm(step) < 1e-5 {
             break;
         }
     }
-    (shift, before, mean_distance(frames, shift).0)
+    (shift, before, mean_distance(frames, shift, cap).0)
 }
 
 /// The capped mean distance from the points to the shifted body, and the mean vector from
 /// the body's surface to the points that lie within the cap (the next ICP step).
-fn mean_distance(frames: &[Frame], shift: V3) -> (f64, V3) {
+fn mean_distance(frames: &[Frame], shift: V3, cap: f64) -> (f64, V3) {
     let (mut sum, mut n, mut step, mut inliers) = (0.0, 0usize, [0.0; 3], 0usize);
     for frame in frames {
         for &p in &frame.points {
@@ -198,9 +240,9 @@ fn mean_distance(frames: &[Frame], shift: V3) -> (f64, V3) {
                 .map(|&(a, b, r)| surface_offset(p, add(a, shift), add(b, shift), r))
                 .min_by(|x, y| x.0.total_cmp(&y.0))
                 .expect("a skeleton has bones");
-            sum += d.min(CAP);
+            sum += d.min(cap);
             n += 1;
-            if d < CAP {
+            if d < cap {
                 step = add(step, towards);
                 inliers += 1;
             }
