@@ -162,13 +162,23 @@ pub fn seqs(lines: &[serde_json::Value]) -> Vec<u64> {
         .collect()
 }
 
-/// A TCP port that was free a moment ago.
+/// A TCP port that was free a moment ago and that no other test of this binary was given:
+/// tests run in parallel threads, and the OS may hand a just-released port out again, so
+/// two graphs could otherwise be told to listen on the same one.
 pub fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
+    static GIVEN: std::sync::Mutex<Vec<u16>> = std::sync::Mutex::new(Vec::new());
+    let mut given = GIVEN.lock().unwrap_or_else(|e| e.into_inner());
+    loop {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        if !given.contains(&port) {
+            given.push(port);
+            return port;
+        }
+    }
 }
 
 /// Run with a timeout so a hung graph fails the test instead of the CI job.
