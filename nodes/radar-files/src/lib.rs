@@ -22,6 +22,7 @@ pub(crate) mod lines;
 pub mod recorder;
 pub mod recording;
 pub mod rostopic;
+pub mod skeleton_fit;
 pub mod ti_csv;
 pub mod warnings;
 

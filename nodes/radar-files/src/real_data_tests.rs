@@ -132,3 +132,22 @@ fn a_mars_point_lands_where_the_sensor_block_puts_it() {
     assert_eq!((p.x, p.y, p.z), (0.35742, 1.8652, 0.12695));
     assert!((p.power - 10.0 * 6f32.log10()).abs() < 1e-5, "linear 6 is 7.8 dB, got {}", p.power);
 }
+
+/// nodes/radar-files/README.md ("How well the MARS skeletons fit the radar") and the
+/// top README's real-data section rest on these: the data set's skeletons sit 14–22 cm
+/// off the radar's points, to −x, on both subjects.
+#[test]
+fn the_mars_skeletons_sit_to_minus_x_of_the_radar_points() {
+    use crate::skeleton_fit::{Model, load, register};
+    let Some(dir) = data_dir() else { return };
+    for (subject, x, horizontal) in [(1, -0.210, 0.217), (3, -0.139, 0.147)] {
+        let file = |kind: &str| dir.join(format!("mars/subject{subject}_{kind}_data_test.csv")).display().to_string();
+        let frames = load(&file("radar"), &file("kinect"), &Model::default()).unwrap();
+        let shift = register(&frames, Model::default().cap).shift;
+        let found = shift[0].hypot(shift[1]);
+        assert!(
+            (shift[0] - x).abs() < 0.005 && (found - horizontal).abs() < 0.005,
+            "subject {subject}: shift {shift:?} (horizontal {found:.3} m), README says x {x}, horizontal {horizontal}"
+        );
+    }
+}
