@@ -3,8 +3,6 @@
 //! today, so that a change that breaks detection, classification or tracking fails CI.
 
 use e2e_tests::*;
-use node_radar_sim::{SimConfig, Simulator};
-use schemas::Class;
 use std::path::Path;
 
 /// Runs `graph` with `sets`; panics with the output on failure.
@@ -214,37 +212,13 @@ fn the_indoor_graph_tracks_the_walker_where_the_simulator_put_it() {
             format!("nodes.log.config.path={}", log.display()),
         ],
     );
-    let sim = Simulator::new(SimConfig {
-        scenario: "front-p2-diagonal-up-slow".into(),
-        frames: 200,
-        seed: 7,
-        ..SimConfig::default()
-    })
-    .unwrap();
     let lines = read_jsonl(&log);
     assert_eq!(lines.len(), 200);
-    let mut near = 0;
-    for line in &lines[20..] {
-        let seq = line["seq"].as_u64().unwrap();
-        let truth = sim.frame(seq).unwrap().truth;
-        let walker = truth
-            .objects
-            .iter()
-            .find(|o| o.class == Class::Human)
-            .expect("a walker in every frame");
-        let found = line["msg"]["tracks"].as_array().unwrap().iter().any(|t| {
-            let p = &t["position"];
-            let (dx, dy) = (
-                p[0].as_f64().unwrap() - walker.position[0] as f64,
-                p[1].as_f64().unwrap() - walker.position[1] as f64,
-            );
-            t["class"] == "Human" && dx.hypot(dy) <= 0.5
-        });
-        near += usize::from(found);
-    }
+    let share = share_tracking_the_indoor_walker(&lines, 20);
     assert!(
-        near as f64 >= 0.95 * 180.0,
-        "a Human track within 0.5 m of the walker in {near} of 180 frames"
+        share >= 0.95,
+        "a Human track within 0.5 m of the walker in {:.1} % of frames 20..200",
+        100.0 * share
     );
 }
 

@@ -326,3 +326,51 @@ pub fn assert_lines_start_with(text: &str, starts: &[&str]) {
         );
     }
 }
+
+/// The share of the frames from `skip` on of a `graphs/indoor.yaml` Tracks log (its
+/// jsonl-sink lines) that hold a Human track within 0.5 m (x-y) of the simulator's walker,
+/// re-simulated from the graph's own scenario and seed. Tests that compare one run with
+/// another also hold the runs to the truth with it, so that a pipeline emitting no tracks
+/// at all cannot pass them.
+pub fn share_tracking_the_indoor_walker(lines: &[serde_json::Value], skip: usize) -> f64 {
+    use node_radar_sim::{SimConfig, Simulator};
+    let text = std::fs::read_to_string(root().join("graphs/indoor.yaml")).unwrap();
+    let graph: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
+    let source = &graph["nodes"]["source"]["config"];
+    let sim = Simulator::new(SimConfig {
+        scenario: source["scenario"]
+            .as_str()
+            .expect("indoor.yaml: source scenario")
+            .into(),
+        frames: source["frames"]
+            .as_u64()
+            .expect("indoor.yaml: source frames"),
+        seed: source["seed"].as_u64().expect("indoor.yaml: source seed"),
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let checked = &lines[skip.min(lines.len())..];
+    let near = checked
+        .iter()
+        .filter(|line| {
+            let seq = line["seq"].as_u64().expect("seq");
+            let truth = sim.frame(seq).unwrap().truth;
+            let walker = truth
+                .objects
+                .iter()
+                .find(|o| o.class == schemas::Class::Human)
+                .expect("a walker in every frame");
+            line["msg"]["tracks"]
+                .as_array()
+                .expect("tracks")
+                .iter()
+                .any(|t| {
+                    let p = &t["position"];
+                    let dx = p[0].as_f64().unwrap() - f64::from(walker.position[0]);
+                    let dy = p[1].as_f64().unwrap() - f64::from(walker.position[1]);
+                    t["class"] == "Human" && dx.hypot(dy) <= 0.5
+                })
+        })
+        .count();
+    near as f64 / checked.len().max(1) as f64
+}
