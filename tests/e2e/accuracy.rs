@@ -214,12 +214,7 @@ fn the_indoor_graph_tracks_the_walker_where_the_simulator_put_it() {
     );
     let lines = read_jsonl(&log);
     assert_eq!(lines.len(), 200);
-    let share = share_tracking_the_indoor_walker(&lines, 20);
-    assert!(
-        share >= 0.95,
-        "a Human track within 0.5 m of the walker in {:.1} % of frames 20..200",
-        100.0 * share
-    );
+    assert_tracking_the_indoor_walker(&lines, 20, 0.95);
 }
 
 #[test]

@@ -327,12 +327,23 @@ pub fn assert_lines_start_with(text: &str, starts: &[&str]) {
     }
 }
 
-/// The share of the frames from `skip` on of a `graphs/indoor.yaml` Tracks log (its
-/// jsonl-sink lines) that hold a Human track within 0.5 m (x-y) of the simulator's walker,
-/// re-simulated from the graph's own scenario and seed. Tests that compare one run with
-/// another also hold the runs to the truth with it, so that a pipeline emitting no tracks
-/// at all cannot pass them.
-pub fn share_tracking_the_indoor_walker(lines: &[serde_json::Value], skip: usize) -> f64 {
+/// Asserts that at least `min_share` of the frames from `skip` on of a `graphs/indoor.yaml`
+/// Tracks log (its jsonl-sink lines) hold a Human track within 0.5 m (x-y) of the
+/// simulator's walker, re-simulated from the graph's own scenario and seed. Tests that
+/// compare one run with another also hold the runs to the truth with it, so that a
+/// pipeline emitting no tracks at all cannot pass them.
+pub fn assert_tracking_the_indoor_walker(lines: &[serde_json::Value], skip: usize, min_share: f64) {
+    let share = share_tracking_the_indoor_walker(lines, skip);
+    assert!(
+        share >= min_share,
+        "a Human track within 0.5 m of the walker in {:.1} % of frames {skip}..{} (want >= {:.0} %)",
+        100.0 * share,
+        lines.len(),
+        100.0 * min_share
+    );
+}
+
+fn share_tracking_the_indoor_walker(lines: &[serde_json::Value], skip: usize) -> f64 {
     use node_radar_sim::{SimConfig, Simulator};
     let text = std::fs::read_to_string(root().join("graphs/indoor.yaml")).unwrap();
     let graph: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();

@@ -113,13 +113,7 @@ fn a_dist_folder_runs_the_indoor_graph_with_the_build_tree_hidden() {
     assert_eq!(lines.len(), 200, "one Tracks message per frame");
     // Human tracks where the walker is came through the ONNX classifier loaded from the
     // folder.
-    let share = share_tracking_the_indoor_walker(&lines, 20);
-    assert!(
-        share >= 0.95,
-        "the walker tracked in {:.1} % of frames 20..200:\n{}",
-        100.0 * share,
-        all(&o)
-    );
+    assert_tracking_the_indoor_walker(&lines, 20, 0.95);
 
     let o = hidden(&hide, &[bin, "nodes"], &out).expect("the namespace worked above");
     assert!(o.status.success(), "{}", all(&o));

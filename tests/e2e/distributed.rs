@@ -27,12 +27,7 @@ fn reference() -> &'static Vec<serde_json::Value> {
         let lines = read_jsonl(&out);
         assert_eq!(lines.len(), 60, "one Tracks message per frame");
         // The runs below are compared with this one, and this one with the truth.
-        let share = share_tracking_the_indoor_walker(&lines, 20);
-        assert!(
-            share >= 0.9,
-            "the walker tracked in {:.1} % of frames 20..60",
-            100.0 * share
-        );
+        assert_tracking_the_indoor_walker(&lines, 20, 0.9);
         lines
     })
 }

@@ -225,12 +225,7 @@ fn a_recording_replays_into_the_indoor_graph_with_two_sets() {
     // Not only the same as the recorded run: the replayed run's tracks follow the walker.
     let tracks = read_jsonl(&dir.path().join("indoor.jsonl"));
     assert_eq!(tracks.len(), 30);
-    let share = share_tracking_the_indoor_walker(&tracks, 10);
-    assert!(
-        share >= 0.9,
-        "the walker tracked in {:.1} % of frames 10..30",
-        100.0 * share
-    );
+    assert_tracking_the_indoor_walker(&tracks, 10, 0.9);
 }
 
 #[test]

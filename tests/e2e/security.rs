@@ -201,12 +201,7 @@ fn the_distributed_indoor_graph_runs_through_the_tls_router_with_access_control(
     common(&mut single, &reference);
     let o = run_with_timeout(&mut single, 60);
     assert!(o.status.success(), "{}", all(&o));
-    let share = share_tracking_the_indoor_walker(&read_jsonl(&reference), 20);
-    assert!(
-        share >= 0.9,
-        "the walker tracked in {:.1} % of frames 20..60",
-        100.0 * share
-    );
+    assert_tracking_the_indoor_walker(&read_jsonl(&reference), 20, 0.9);
     let hosts: Vec<(&str, Child)> = ["viewer", "compute", "edge"]
         .iter()
         .map(|h| {
