@@ -74,16 +74,12 @@ impl<R: BufRead> KinectReader<R> {
     /// The next row: `Some(Some(position))`, `Some(None)` for a bad row (warned), `None` at
     /// end of file.
     pub fn next_row(&mut self) -> io::Result<Option<Option<[f32; 3]>>> {
-        Ok(self.next_parsed()?.map(|row| row.map(|joints| mean(&joints))))
+        Ok(self.next_joints()?.map(|row| row.map(|joints| mean(&joints))))
     }
 
-    /// The next row's chosen joints, each on its own, in the order they were asked for:
-    /// `Some(None)` for a bad row (warned), `None` at end of file.
-    pub fn next_joints(&mut self) -> io::Result<Option<Option<Vec<[f32; 3]>>>> {
-        Ok(self.next_parsed()?.map(|row| row.map(|joints| joints.iter().map(|j| j.map(|v| v as f32)).collect())))
-    }
-
-    fn next_parsed(&mut self) -> io::Result<Option<Option<Vec<[f64; 3]>>>> {
+    /// The next row's chosen joints, each on its own and as read (f64), in the order they
+    /// were asked for: `Some(None)` for a bad row (warned), `None` at end of file.
+    pub fn next_joints(&mut self) -> io::Result<Option<Option<Vec<[f64; 3]>>>> {
         loop {
             self.line.clear();
             if self.input.read_line(&mut self.line)? == 0 {

@@ -125,7 +125,6 @@ pub fn load(radar_path: &str, kinect_path: &str, model: &Model) -> Result<Vec<Fr
         };
         // A bad row (warned by the reader) leaves its frame out.
         let Some(joints) = row else { continue };
-        let joints: Vec<V3> = joints.iter().map(|j| j.map(f64::from)).collect();
         let centre = torso.iter().fold([0.0; 3], |s, &i| add(s, scale(joints[i], 1.0 / torso.len() as f64)));
         let points = cloud
             .points
@@ -146,15 +145,19 @@ pub fn load(radar_path: &str, kinect_path: &str, model: &Model) -> Result<Vec<Fr
 /// that mean distance before and after.
 pub fn register(frames: &[Frame], cap: f64) -> Fit {
     let mut shift = [0.0; 3];
-    let before = mean_distance(frames, shift, cap).0;
+    // One pass over the points per shift: its distance and the step to the next shift.
+    let (before, mut step) = mean_distance(frames, shift, cap);
+    let mut after = before;
     for _ in 0..100 {
-        let step = mean_distance(frames, shift, cap).1;
         shift = add(shift, step);
+        let (distance, next) = mean_distance(frames, shift, cap);
+        after = distance;
         if norm(step) < 1e-5 {
             break;
         }
+        step = next;
     }
-    Fit { shift, before, after: mean_distance(frames, shift, cap).0 }
+    Fit { shift, before, after }
 }
 
 /// The capped mean distance from the points to the shifted body, and the mean vector from
