@@ -3,8 +3,10 @@
 # JSON in out/eval-real/:
 #   runtime run graphs/eval-real.yaml --speed max
 # MARS (Kinect torso as truth, through the same sensor block): detection-eval (frames with
-# exactly one Human detection within 0.5 m of the torso, error) and track-eval (MOTA, IDF1,
-# id switches, error). RadHAR (one person, no positions): count-eval (frames with exactly one
+# exactly one Human detection within 0.5 m of the torso, error) on classify's detections
+# (`-detections`) and on the tracker's, where a Noise cluster an established track stands
+# on carries the track's class (`-labelled`, tracker `take_noise`), and track-eval (MOTA,
+# IDF1, id switches, error). RadHAR (one person, no positions): count-eval (frames with exactly one
 # Human track, Human ids, Drone tracks, coverage). MARS subject 1 and RadHAR train_walk_1
 # are the files tuning and training may use; subject 3, test_walk_6 and test_boxing_1 are
 # held out. The pipeline stages' settings are indoor-real.yaml's (anchors below): keep the
@@ -38,6 +40,10 @@ nodes:
     plugin: detection-eval
     inputs: { detections: mars1-classify/detections, truth: mars1-truth/truth }
     config: { label: "mars1 (train): Human detections vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars1-detections.json }
+  mars1-labelled:
+    plugin: detection-eval
+    inputs: { detections: mars1-track/detections, truth: mars1-truth/truth }
+    config: { label: "mars1 (train): Human detections with the track's label vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars1-labelled.json }
   mars1-tracks:
     plugin: track-eval
     inputs: { tracks: mars1-track/tracks, truth: mars1-truth/truth }
@@ -66,6 +72,10 @@ nodes:
     plugin: detection-eval
     inputs: { detections: mars3-classify/detections, truth: mars3-truth/truth }
     config: { label: "mars3 (held out): Human detections vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars3-detections.json }
+  mars3-labelled:
+    plugin: detection-eval
+    inputs: { detections: mars3-track/detections, truth: mars3-truth/truth }
+    config: { label: "mars3 (held out): Human detections with the track's label vs the Kinect torso", gate: 0.5, max_pending: 100000, report: out/eval-real/mars3-labelled.json }
   mars3-tracks:
     plugin: track-eval
     inputs: { tracks: mars3-track/tracks, truth: mars3-truth/truth }

@@ -104,7 +104,8 @@ nodes:
     inputs:
       tracks: track/tracks
       cloud: denoise/cloud
-      detections: classify/detections
+      # The tracker's view: a Noise cluster a track stands on shows the track's class.
+      detections: track/detections
     config:
       port: 8090
 

@@ -43,7 +43,7 @@ fn real_data_scratch() -> Option<tempfile::TempDir> {
 }
 
 /// `--set`s that send eval-real's JSON reports into `d`: `<n>-count.json` for every
-/// recording, `<n>-detections.json` and `<n>-tracks.json` for MARS.
+/// recording, `<n>-detections.json`, `<n>-labelled.json` and `<n>-tracks.json` for MARS.
 fn report_sets(d: &Path) -> Vec<String> {
     let report = |n: &str, key: &str, file: &str| {
         format!(
@@ -56,6 +56,7 @@ fn report_sets(d: &Path) -> Vec<String> {
         sets.push(report(n, "count.config.report", "count"));
         if n.starts_with("mars") {
             sets.push(report(n, "detections.config.report", "detections"));
+            sets.push(report(n, "labelled.config.report", "labelled"));
             sets.push(report(n, "tracks.config.report", "tracks"));
         }
     }
@@ -86,6 +87,11 @@ fn real_recordings_keep_their_readme_figures() {
             assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
             assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
         }
+    }
+    for (n, exact, err) in THRESHOLDS_LABELLED {
+        let det = all_row(&d.join(format!("{n}-labelled.json")));
+        assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
+        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
     }
 }
 
@@ -135,6 +141,12 @@ const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
     ("walk6", 0.0, 9.0, 1.0, 0.98, 0.98),
     ("boxing1", 0.0, 9.0, 1.0, 0.98, 0.98),
 ];
+
+/// The tracker's detections (a Noise cluster an established track stands on carries the
+/// track's class, `take_noise`): (recording, exact share ≥, mean error ≤). Measured by this
+/// test's run: mars1 0.898 / 0.209 m, mars3 0.950 / 0.183 m (classify's own: 0.886 /
+/// 0.206 m, 0.943 / 0.180 m).
+const THRESHOLDS_LABELLED: [(&str, f64, f64); 2] = [("mars1", 0.89, 0.22), ("mars3", 0.945, 0.19)];
 
 #[test]
 fn simulated_tracking_keeps_its_readme_figures() {

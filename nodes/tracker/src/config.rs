@@ -53,6 +53,9 @@ pub struct TrackerConfig {
     pub class_gate: bool,
     pub class_confidence: f64,
     pub drop_noise: bool,
+    /// An established track that got no detection takes a Noise one near it: on the
+    /// `detections` output it carries the track's class (label only; `Tracker::take_noise`).
+    pub take_noise: bool,
     /// Track only detections of these classes (empty = all).
     pub classes: Vec<Class>,
     pub min_score: f64,
@@ -115,6 +118,8 @@ impl Default for TrackerConfig {
             class_gate: true,
             class_confidence: 0.6,
             drop_noise: true,
+            // Only the `detections` output changes; the tracks are the same either way.
+            take_noise: true,
             classes: Vec::new(),
             min_score: 0.0,
             confirm_hits: 3,
@@ -214,6 +219,10 @@ impl TrackerConfig {
         (
             "drop_noise",
             "drop detections classed Noise before association",
+        ),
+        (
+            "take_noise",
+            "an established Human/Drone track that no detection reached this frame takes the nearest Noise detection inside its gate, max_dz and birth_distance: on the `detections` output that detection carries the track's class (score = the track's class share); the track itself is not updated by it (default true)",
         ),
         (
             "classes",

@@ -11,7 +11,7 @@ pub struct TrackerNode {
 impl Node for TrackerNode {
     node_spec!(config: TrackerConfig, kind: "tracker",
         description: "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote)",
-        inputs: [Port::of::<Detections>("detections")], outputs: [Port::of::<Tracks>("tracks")],
+        inputs: [Port::of::<Detections>("detections")], outputs: [Port::of::<Tracks>("tracks"), Port::of::<Detections>("detections")],
         docs: TrackerConfig::DOCS, validate: check);
     fn new(config: TrackerConfig) -> Result<Self, NodeError> {
         Ok(TrackerNode {
@@ -23,6 +23,7 @@ impl Node for TrackerNode {
             return Err(NodeError::new(format!("no input port `{}`", input.port)));
         }
         let detections: Detections = input.decode()?;
-        out.send("tracks", &self.tracker.frame(&detections))
+        out.send("tracks", &self.tracker.frame(&detections))?;
+        out.send("detections", &self.tracker.labelled(&detections))
     }
 }

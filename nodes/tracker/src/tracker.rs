@@ -62,6 +62,9 @@ pub struct Tracker {
     /// Seconds since the first frame (the sum of the frames' dt).
     clock_s: f64,
     lost: Vec<Lost>,
+    /// This frame's Noise detections taken as an established track's (`take_noise`): the
+    /// detection's index in the frame, and the track's class and class share.
+    noise_taken: Vec<(usize, Class, f32)>,
 }
 
 fn pos64(d: &Detection) -> [f64; 3] {
@@ -86,6 +89,7 @@ impl Tracker {
             last_stamp: None,
             clock_s: 0.0,
             lost: Vec::new(),
+            noise_taken: Vec::new(),
         })
     }
 
@@ -123,6 +127,7 @@ impl Tracker {
             }
             advance(t, &self.config);
         }
+        self.take_noise(&moved, &taken);
 
         for (j, d) in dets.iter().enumerate() {
             if det_used[j] {
@@ -207,6 +212,68 @@ impl Tracker {
         }
     }
 
+    /// The frame's detections as the tracker saw them: each Noise detection taken by a
+    /// track (`take_noise`) carries that track's class, and its class share as the score;
+    /// the others are as they came. Call after `step`/`frame` on the same frame.
+    pub fn labelled(&self, frame: &Detections) -> Detections {
+        let mut out = frame.clone();
+        for &(k, class, share) in &self.noise_taken {
+            if let Some(d) = out.detections.get_mut(k) {
+                d.class = class;
+                d.score = share;
+            }
+        }
+        out
+    }
+
+    /// `take_noise`: an established Human or Drone track that no detection reached this
+    /// frame takes the nearest Noise detection inside its gate, `max_dz` and
+    /// `birth_distance`, nearest pairs first. On a real radar the classifier calls the
+    /// person's own cluster Noise in single frames (MARS subject 1: 150 of 2,362 frames);
+    /// the track says where the person is. Only the label changes: the track is not
+    /// updated, so clutter never keeps a track alive (it is gone `max_coast_s` after its
+    /// last real detection), and updating it made subject 1's MOTA worse (0.962 → 0.912).
+    fn take_noise(&mut self, frame: &[Detection], taken: &[Option<usize>]) {
+        self.noise_taken.clear();
+        let c = &self.config;
+        if !c.take_noise {
+            return;
+        }
+        let noise: Vec<usize> = (0..frame.len())
+            .filter(|&k| frame[k].class == Class::Noise && self.placed(&frame[k]))
+            .collect();
+        let mut costs = Costs::new(self.tracks.len(), noise.len());
+        for (i, t) in self.tracks.iter().enumerate() {
+            let class = t.vote.class();
+            if taken[i].is_some()
+                || t.state == TrackState::Tentative
+                || !matches!(class, Class::Human | Class::Drone)
+            {
+                continue;
+            }
+            let z = t.motion.position()[2];
+            for (col, &k) in noise.iter().enumerate() {
+                let pos = pos64(&frame[k]);
+                if c.max_dz.is_some_and(|max| (pos[2] - z).abs() > max) {
+                    continue;
+                }
+                // The gate of a coasting track grows with q; `birth_distance` is where
+                // the tracker already takes a leftover for a piece of the track's object.
+                if let Some(d2) = t.motion.mahalanobis2(pos, c.sigma)
+                    && d2 <= c.gate
+                    && self.distance(t, &frame[k]) < c.birth_distance
+                {
+                    costs.set(i, col, d2);
+                }
+            }
+        }
+        for (i, col) in greedy(&costs, c.gate) {
+            let t = &self.tracks[i];
+            self.noise_taken
+                .push((noise[col], t.vote.class(), t.vote.confidence() as f32));
+        }
+    }
+
     /// Every live track, tentative ones included, by id.
     pub fn live_tracks(&self) -> Vec<Track> {
         self.tracks.iter().map(|t| self.output(t)).collect()
@@ -246,14 +313,16 @@ impl Tracker {
 
     fn usable(&self, d: &Detection) -> bool {
         let c = &self.config;
-        let [x, y, z] = pos64(d);
-        x.is_finite()
-            && y.is_finite()
-            && z.is_finite()
+        self.placed(d)
             && !(c.drop_noise && d.class == Class::Noise)
             && (c.classes.is_empty() || c.classes.contains(&d.class))
             && finite_score(d) >= c.min_score
-            && c.in_area(x, y)
+    }
+
+    /// A finite position inside the area.
+    fn placed(&self, d: &Detection) -> bool {
+        let [x, y, z] = pos64(d);
+        x.is_finite() && y.is_finite() && z.is_finite() && self.config.in_area(x, y)
     }
 
     /// Tracks × detections; ∞ where height or class forbids the pair.

@@ -6,6 +6,7 @@ mod csv;
 mod gating;
 mod lifecycle;
 mod scenarios;
+mod take_noise;
 
 use crate::{Tracker, TrackerConfig};
 use runtime_sdk::schemas::{Class, Detection, Detections, Header, Track};
