@@ -98,8 +98,9 @@ fn real_recordings_keep_their_readme_figures() {
 /// The robust feature set (README "Paper or robust features"): on MARS subject 3 read with
 /// a wrong sensor block (raw intensity taken as dB, the radar declared 0.6 m higher) its
 /// models still find the person, where the paper set's lose 17 points of exact frames.
-/// Measured (exact / error / Human ids / coverage): mars3 misconfigured 0.821 / 0.197 m /
-/// 1 / 0.994, mars1 as configured 0.794 / 0.238 m / 1 / 0.995.
+/// Measured (exact / error): mars3 misconfigured 0.819 / 0.178 m, with the track's label
+/// 0.923 / 0.186 m; mars1 as configured 0.793 / 0.213 m, with the track's label 0.871 /
+/// 0.214 m; Human ids 1, coverage ≥ 0.99 on both.
 #[test]
 fn robust_features_hold_on_a_misconfigured_recording() {
     let Some(dir) = real_data_scratch() else {
@@ -116,9 +117,12 @@ fn robust_features_hold_on_a_misconfigured_recording() {
     }
     sets.extend(report_sets(d));
     let out = run("graphs/eval-real.yaml", &sets);
-    for (n, exact, err) in [("mars1", 0.78, 0.23), ("mars3", 0.80, 0.19)] {
+    for (n, exact, err, labelled) in [("mars1", 0.78, 0.23, 0.86), ("mars3", 0.80, 0.19, 0.91)] {
         let det = all_row(&d.join(format!("{n}-detections.json")));
         assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}\n{out}");
+        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+        let det = all_row(&d.join(format!("{n}-labelled.json")));
+        assert!(f(&det, "exact_ratio") >= labelled, "{n}: {det}");
         assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
         let count = json(&d.join(format!("{n}-count.json")));
         assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: {count}");

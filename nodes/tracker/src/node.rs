@@ -10,7 +10,7 @@ pub struct TrackerNode {
 
 impl Node for TrackerNode {
     node_spec!(config: TrackerConfig, kind: "tracker",
-        description: "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote)",
+        description: "multi-object Kalman tracker: detections → tracks (GNN / Hungarian association, M-of-N lifecycle, class vote), and the detections with the track's label (take_noise)",
         inputs: [Port::of::<Detections>("detections")], outputs: [Port::of::<Tracks>("tracks"), Port::of::<Detections>("detections")],
         docs: TrackerConfig::DOCS, validate: check);
     fn new(config: TrackerConfig) -> Result<Self, NodeError> {
