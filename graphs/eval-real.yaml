@@ -7,7 +7,8 @@
 # (`-detections`) and on the tracker's, where a Noise cluster an established track stands
 # on carries the track's class (`-labelled`, tracker `take_noise`), and track-eval (MOTA,
 # IDF1, id switches, error). RadHAR (one person, no positions): count-eval (frames with exactly one
-# Human track, Human ids, Drone tracks, coverage). MARS subject 1 and RadHAR train_walk_1
+# Human track, Human ids, Drone tracks, coverage) and detection-count-eval (frames with
+# exactly one Human detection, fewer, more), on classify's and on the tracker's detections. MARS subject 1 and RadHAR train_walk_1
 # are the files tuning and training may use; subject 3, test_walk_6 and test_boxing_1 are
 # held out. The pipeline stages' settings are indoor-real.yaml's (anchors below): keep the
 # two in step.
@@ -101,6 +102,14 @@ nodes:
     plugin: count-eval
     inputs: { tracks: walk1-track/tracks }
     config: { label: "walk1 (train): one person", people: 1, report: out/eval-real/walk1-count.json }
+  walk1-detection-count:
+    plugin: detection-count-eval
+    inputs: { detections: walk1-classify/detections }
+    config: { label: "walk1 (train): one person, classify's Human detections", people: 1, report: out/eval-real/walk1-detection-count.json }
+  walk1-labelled-count:
+    plugin: detection-count-eval
+    inputs: { detections: walk1-track/detections }
+    config: { label: "walk1 (train): one person, Human detections with the track's label", people: 1, report: out/eval-real/walk1-labelled-count.json }
 
   # ---- walk6: radhar/test_walk_6.txt (held out)
   walk6-source:
@@ -118,6 +127,14 @@ nodes:
     plugin: count-eval
     inputs: { tracks: walk6-track/tracks }
     config: { label: "walk6 (held out): one person", people: 1, report: out/eval-real/walk6-count.json }
+  walk6-detection-count:
+    plugin: detection-count-eval
+    inputs: { detections: walk6-classify/detections }
+    config: { label: "walk6 (held out): one person, classify's Human detections", people: 1, report: out/eval-real/walk6-detection-count.json }
+  walk6-labelled-count:
+    plugin: detection-count-eval
+    inputs: { detections: walk6-track/detections }
+    config: { label: "walk6 (held out): one person, Human detections with the track's label", people: 1, report: out/eval-real/walk6-labelled-count.json }
 
   # ---- boxing1: radhar/test_boxing_1.txt (held out)
   boxing1-source:
@@ -135,3 +152,11 @@ nodes:
     plugin: count-eval
     inputs: { tracks: boxing1-track/tracks }
     config: { label: "boxing1 (held out): one person", people: 1, report: out/eval-real/boxing1-count.json }
+  boxing1-detection-count:
+    plugin: detection-count-eval
+    inputs: { detections: boxing1-classify/detections }
+    config: { label: "boxing1 (held out): one person, classify's Human detections", people: 1, report: out/eval-real/boxing1-detection-count.json }
+  boxing1-labelled-count:
+    plugin: detection-count-eval
+    inputs: { detections: boxing1-track/detections }
+    config: { label: "boxing1 (held out): one person, Human detections with the track's label", people: 1, report: out/eval-real/boxing1-labelled-count.json }

@@ -43,7 +43,8 @@ fn real_data_scratch() -> Option<tempfile::TempDir> {
 }
 
 /// `--set`s that send eval-real's JSON reports into `d`: `<n>-count.json` for every
-/// recording, `<n>-detections.json`, `<n>-labelled.json` and `<n>-tracks.json` for MARS.
+/// recording, `<n>-detections.json`, `<n>-labelled.json` and `<n>-tracks.json` for MARS,
+/// `<n>-detection-count.json` and `<n>-labelled-count.json` for RadHAR.
 fn report_sets(d: &Path) -> Vec<String> {
     let report = |n: &str, key: &str, file: &str| {
         format!(
@@ -54,6 +55,14 @@ fn report_sets(d: &Path) -> Vec<String> {
     let mut sets = Vec::new();
     for n in RECORDINGS {
         sets.push(report(n, "count.config.report", "count"));
+        if !n.starts_with("mars") {
+            sets.push(report(
+                n,
+                "detection-count.config.report",
+                "detection-count",
+            ));
+            sets.push(report(n, "labelled-count.config.report", "labelled-count"));
+        }
         if n.starts_with("mars") {
             sets.push(report(n, "detections.config.report", "detections"));
             sets.push(report(n, "labelled.config.report", "labelled"));
@@ -92,6 +101,14 @@ fn real_recordings_keep_their_readme_figures() {
         let det = all_row(&d.join(format!("{n}-labelled.json")));
         assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
         assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+    }
+    for (n, classify, labelled) in THRESHOLDS_ONE_DETECTION {
+        let own = json(&d.join(format!("{n}-detection-count.json")));
+        let count = json(&d.join(format!("{n}-labelled-count.json")));
+        assert!(f(&own, "exact_ratio") >= classify, "{n}: {own}");
+        assert!(f(&count, "exact_ratio") >= labelled, "{n}: {count}");
+        assert!(f(&count, "more_ratio") <= 0.03, "{n}: {count}");
+        assert_eq!(f(&count, "drone_frames"), 0.0, "{n}: {count}");
     }
 }
 
@@ -151,6 +168,15 @@ const THRESHOLDS_REAL: [(&str, f64, f64, f64, f64, f64); 5] = [
 /// test's run: mars1 0.898 / 0.209 m, mars3 0.950 / 0.183 m (classify's own: 0.886 /
 /// 0.206 m, 0.943 / 0.180 m).
 const THRESHOLDS_LABELLED: [(&str, f64, f64); 2] = [("mars1", 0.89, 0.22), ("mars3", 0.945, 0.19)];
+
+/// RadHAR, one person: frames with exactly one Human detection, classify's and the
+/// tracker's (≥). Measured: walk1 0.475 / 0.582, walk6 0.403 / 0.577, boxing1 0.616 /
+/// 0.776; frames with more than one 2.3 / 1.8 / 1.7 % (tracker's), no Drone detection.
+const THRESHOLDS_ONE_DETECTION: [(&str, f64, f64); 3] = [
+    ("walk1", 0.46, 0.57),
+    ("walk6", 0.39, 0.56),
+    ("boxing1", 0.60, 0.76),
+];
 
 #[test]
 fn simulated_tracking_keeps_its_readme_figures() {

@@ -6,6 +6,7 @@
 pub mod assign;
 pub mod clear_mot;
 pub mod count;
+pub mod count_detections;
 pub mod evaluator;
 pub mod frame;
 pub mod gospa;
@@ -236,7 +237,33 @@ impl Scorer for count::CountEval {
     }
 }
 
-runtime_sdk::export_nodes!(TrackEval, CountEvalNode);
+/// The `detection-count-eval` node: `count-eval`'s config and known count, on detections.
+pub type DetectionCountNode = EvalSink<count_detections::DetectionCount>;
+
+impl Scorer for count_detections::DetectionCount {
+    node_spec!(config: CountEvalConfig, kind: "detection-count-eval",
+        description: "scores detections when only the number of people is known: frames with exactly N, fewer or more Human detections, frames with a Drone detection",
+        docs: CountEvalConfig::DOCS, validate: check);
+
+    type Item = Detections;
+    type Report = count_detections::DetectionCountReport;
+    const ITEM_PORT: &'static str = "detections";
+    const TAKES_TRUTH: bool = false;
+    fn new(config: &CountEvalConfig) -> Self {
+        count_detections::DetectionCount::new(config.people)
+    }
+    fn report_to(c: &CountEvalConfig) -> ReportTo<'_> {
+        ReportTo::new(&c.label, c.print, &c.report)
+    }
+    fn push_item(&mut self, d: Detections) {
+        self.push(&d);
+    }
+    fn report(&self, label: &str) -> count_detections::DetectionCountReport {
+        count_detections::DetectionCount::report(self, label)
+    }
+}
+
+runtime_sdk::export_nodes!(TrackEval, CountEvalNode, DetectionCountNode);
 
 #[cfg(test)]
 mod tests {
