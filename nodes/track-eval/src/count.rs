@@ -133,6 +133,15 @@ impl CountEval {
     }
 }
 
+/// A known-count report's table: a title line, then one `name  value` row each.
+pub(crate) fn table(label: &str, people: usize, rows: &[(&str, String)]) -> String {
+    let mut out = format!("{label} — known count: {people} person(s)\n");
+    for (name, value) in rows {
+        out += &format!("  {name:<40} {value}\n");
+    }
+    out
+}
+
 impl EvalReport for CountReport {
     fn table(&self) -> String {
         let pct = |r: f64| format!("{:.1} %", 100.0 * r);
@@ -167,11 +176,7 @@ impl EvalReport for CountReport {
                 format!("{} / {}", self.other_ids, self.other_frames),
             ),
         ];
-        let mut out = format!("{} — known count: {} person(s)\n", self.label, self.people);
-        for (name, value) in rows {
-            out += &format!("  {name:<40} {value}\n");
-        }
-        out
+        table(&self.label, self.people, &rows)
     }
 
     fn metrics(&self) -> Metrics {

@@ -92,11 +92,7 @@ impl EvalReport for DetectionCountReport {
                 self.drone_frames.to_string(),
             ),
         ];
-        let mut out = format!("{} — known count: {n} person(s)\n", self.label);
-        for (name, value) in rows {
-            out += &format!("  {name:<40} {value}\n");
-        }
-        out
+        crate::count::table(&self.label, n, &rows)
     }
 
     fn metrics(&self) -> Metrics {
