@@ -133,3 +133,34 @@ fn the_real_dataset_graph_keeps_every_frame_and_warns_when_a_join_buffer_drops_o
     let warning = "a join buffer is full (max_pending 50): the oldest waiting message was dropped before its partner came";
     assert!(out.contains(warning), "{out}");
 }
+
+#[test]
+fn the_radhar_dataset_graph_labels_the_walker_by_its_track_and_leaves_trackless_frames_out() {
+    if real_dir().is_none() {
+        return;
+    }
+    let (_tmp, [csv]) = scratch(["features-radhar.csv"]);
+    let path = format!("nodes.dataset.config.path={}", csv.display());
+    let o = run_with_timeout(
+        &mut run_at_max("graphs/dataset-features-radhar.yaml", &[path.as_str()]),
+        120,
+    );
+    let out = all(&o);
+    assert!(o.status.success(), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let labels: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap())
+        .collect();
+    let human = labels.iter().filter(|&&l| l == "1").count();
+    // Measured: 376 rows from 588 of the 600 frames, 355 of them the walker's. The frames
+    // before the walker's track is confirmed send no truth: their clusters are not rows.
+    assert!(labels.len() >= 340, "{} rows\n{out}", labels.len());
+    assert!(
+        human * 10 >= labels.len() * 9,
+        "{human} of {}\n{out}",
+        labels.len()
+    );
+    assert!(out.contains("rows from 588 frames"), "{out}");
+}
