@@ -175,7 +175,8 @@ pub struct CountEvalConfig {
 impl Default for CountEvalConfig {
     fn default() -> Self {
         CountEvalConfig {
-            label: "count-eval".into(),
+            // Empty: each kind prints its own name (`count-eval`, `detection-count-eval`).
+            label: String::new(),
             people: 1,
             report: String::new(),
             print: true,
@@ -184,10 +185,19 @@ impl Default for CountEvalConfig {
 }
 
 impl CountEvalConfig {
+    /// `label`, or `kind` when it is empty.
+    fn label_or<'a>(&'a self, kind: &'a str) -> &'a str {
+        if self.label.is_empty() {
+            kind
+        } else {
+            &self.label
+        }
+    }
+
     pub const DOCS: &'static [(&'static str, &'static str)] = &[
         (
             "label",
-            "printed above the table (e.g. the recording's name)",
+            "printed above the table (e.g. the recording's name); empty (default) = the node's kind",
         ),
         ("people", "how many people the recording holds (0..=100)"),
         (
@@ -227,7 +237,7 @@ impl Scorer for count::CountEval {
         count::CountEval::new(config.people)
     }
     fn report_to(c: &CountEvalConfig) -> ReportTo<'_> {
-        ReportTo::new(&c.label, c.print, &c.report)
+        ReportTo::new(c.label_or("count-eval"), c.print, &c.report)
     }
     fn push_item(&mut self, t: Tracks) {
         self.push(&t);
@@ -253,7 +263,7 @@ impl Scorer for count_detections::DetectionCount {
         count_detections::DetectionCount::new(config.people)
     }
     fn report_to(c: &CountEvalConfig) -> ReportTo<'_> {
-        ReportTo::new(&c.label, c.print, &c.report)
+        ReportTo::new(c.label_or("detection-count-eval"), c.print, &c.report)
     }
     fn push_item(&mut self, d: Detections) {
         self.push(&d);
@@ -269,6 +279,14 @@ runtime_sdk::export_nodes!(TrackEval, CountEvalNode, DetectionCountNode);
 mod tests {
     use super::*;
     use runtime_sdk::evaluator::EvalReport;
+
+    #[test]
+    fn a_known_count_report_is_titled_by_its_kind_unless_labelled() {
+        let mut c = CountEvalConfig::default();
+        assert_eq!(c.label_or("detection-count-eval"), "detection-count-eval");
+        c.label = "walk6".into();
+        assert_eq!(c.label_or("detection-count-eval"), "walk6");
+    }
 
     #[test]
     fn config_defaults_validation_and_unknown_fields() {
