@@ -102,7 +102,11 @@ impl Tracker {
         let dt = self.dt(frame.header.stamp_ns);
         self.clock_s += dt;
         let moved: Vec<Detection> = frame.detections.iter().map(|d| self.centre_of(d)).collect();
-        let dets: Vec<&Detection> = moved.iter().filter(|d| self.usable(d)).collect();
+        // Frame indices of the usable detections (`dets[j]` is `moved[usable[j]]`).
+        let usable: Vec<usize> = (0..moved.len())
+            .filter(|&k| self.usable(&moved[k]))
+            .collect();
+        let dets: Vec<&Detection> = usable.iter().map(|&k| &moved[k]).collect();
         for t in &mut self.tracks {
             t.motion.predict(dt, self.config.q);
             t.age = t.age.saturating_add(1);
@@ -127,7 +131,8 @@ impl Tracker {
             }
             advance(t, &self.config);
         }
-        self.take_noise(&moved, &taken);
+        let paired: Vec<usize> = taken.iter().flatten().map(|&j| usable[j]).collect();
+        self.take_noise(&moved, &taken, &paired);
 
         for (j, d) in dets.iter().enumerate() {
             if det_used[j] {
@@ -233,14 +238,17 @@ impl Tracker {
     /// the track says where the person is. Only the label changes: the track is not
     /// updated, so clutter never keeps a track alive (it is gone `max_coast_s` after its
     /// last real detection), and updating it made subject 1's MOTA worse (0.962 → 0.912).
-    fn take_noise(&mut self, frame: &[Detection], taken: &[Option<usize>]) {
+    /// `paired`: frame indices a track already took (Noise too, with `drop_noise` off).
+    fn take_noise(&mut self, frame: &[Detection], taken: &[Option<usize>], paired: &[usize]) {
         self.noise_taken.clear();
         let c = &self.config;
         if !c.take_noise {
             return;
         }
         let noise: Vec<usize> = (0..frame.len())
-            .filter(|&k| frame[k].class == Class::Noise && self.placed(&frame[k]))
+            .filter(|&k| {
+                frame[k].class == Class::Noise && self.placed(&frame[k]) && !paired.contains(&k)
+            })
             .collect();
         let mut costs = Costs::new(self.tracks.len(), noise.len());
         for (i, t) in self.tracks.iter().enumerate() {

@@ -115,3 +115,32 @@ fn unknown_detections_stay_unknown() {
     let out = labels(&mut t, 6, vec![det(0.0, 4.0, 1.0, Class::Unknown, 0.5)]);
     assert_eq!(out[0].0, Class::Unknown);
 }
+
+#[test]
+fn with_drop_noise_off_a_noise_detection_a_track_took_is_not_taken_twice() {
+    let mut t = tracker(TrackerConfig {
+        drop_noise: false,
+        sigma: 0.3,
+        birth_distance: 1.0,
+        ..Default::default()
+    });
+    for seq in 0..6 {
+        t.step(&frame(seq, vec![human(0.0, 4.0), human(1.2, 4.0)]));
+    }
+    assert_eq!(t.emitted().len(), 2);
+    // One Noise detection inside both gates: the nearer track pairs with it as a
+    // detection; the other (0.65 m away, inside birth_distance) must not take it too.
+    let out = labels(&mut t, 6, vec![noise(0.55, 4.0)]);
+    assert_eq!(
+        out,
+        [(Class::Noise, 0.8)],
+        "paired as it came, not relabelled"
+    );
+    assert_eq!(
+        t.emitted()
+            .iter()
+            .filter(|t| t.state == TrackState::Confirmed)
+            .count(),
+        1
+    );
+}
