@@ -131,8 +131,7 @@ impl Tracker {
             }
             advance(t, &self.config);
         }
-        let paired: Vec<usize> = taken.iter().flatten().map(|&j| usable[j]).collect();
-        self.take_noise(&moved, &taken, &paired);
+        self.take_noise(&moved, &usable, &taken);
 
         for (j, d) in dets.iter().enumerate() {
             if det_used[j] {
@@ -238,40 +237,33 @@ impl Tracker {
     /// the track says where the person is. Only the label changes: the track is not
     /// updated, so clutter never keeps a track alive (it is gone `max_coast_s` after its
     /// last real detection), and updating it made subject 1's MOTA worse (0.962 → 0.912).
-    /// `paired`: frame indices a track already took (Noise too, with `drop_noise` off).
-    fn take_noise(&mut self, frame: &[Detection], taken: &[Option<usize>], paired: &[usize]) {
+    /// `usable` and `taken` are the association's: a Noise detection a track already took
+    /// (with `drop_noise` off) is not taken again.
+    fn take_noise(&mut self, frame: &[Detection], usable: &[usize], taken: &[Option<usize>]) {
         self.noise_taken.clear();
         let c = &self.config;
         if !c.take_noise {
             return;
         }
+        let paired: Vec<usize> = taken.iter().flatten().map(|&j| usable[j]).collect();
         let noise: Vec<usize> = (0..frame.len())
             .filter(|&k| {
                 frame[k].class == Class::Noise && self.placed(&frame[k]) && !paired.contains(&k)
             })
             .collect();
-        let mut costs = Costs::new(self.tracks.len(), noise.len());
+        let candidates: Vec<&Detection> = noise.iter().map(|&k| &frame[k]).collect();
+        // The association's own costs (height gate, Mahalanobis distance; `greedy` applies
+        // the gate), kept for the tracks that may take one and within `birth_distance`: the
+        // gate of a coasting track grows with q, and `birth_distance` is where the tracker
+        // already takes a leftover for a piece of the track's object.
+        let mut costs = self.costs(&candidates);
         for (i, t) in self.tracks.iter().enumerate() {
-            let class = t.vote.class();
-            if taken[i].is_some()
-                || t.state == TrackState::Tentative
-                || !matches!(class, Class::Human | Class::Drone)
-            {
-                continue;
-            }
-            let z = t.motion.position()[2];
-            for (col, &k) in noise.iter().enumerate() {
-                let pos = pos64(&frame[k]);
-                if c.max_dz.is_some_and(|max| (pos[2] - z).abs() > max) {
-                    continue;
-                }
-                // The gate of a coasting track grows with q; `birth_distance` is where
-                // the tracker already takes a leftover for a piece of the track's object.
-                if let Some(d2) = t.motion.mahalanobis2(pos, c.sigma)
-                    && d2 <= c.gate
-                    && self.distance(t, &frame[k]) < c.birth_distance
-                {
-                    costs.set(i, col, d2);
+            let may_take = taken[i].is_none()
+                && t.state != TrackState::Tentative
+                && matches!(t.vote.class(), Class::Human | Class::Drone);
+            for (col, d) in candidates.iter().enumerate() {
+                if !may_take || self.distance(t, d) >= c.birth_distance {
+                    costs.set(i, col, f64::INFINITY);
                 }
             }
         }
