@@ -55,7 +55,11 @@ fn report_sets(d: &Path) -> Vec<String> {
     let mut sets = Vec::new();
     for n in RECORDINGS {
         sets.push(report(n, "count.config.report", "count"));
-        if !n.starts_with("mars") {
+        if n.starts_with("mars") {
+            sets.push(report(n, "detections.config.report", "detections"));
+            sets.push(report(n, "labelled.config.report", "labelled"));
+            sets.push(report(n, "tracks.config.report", "tracks"));
+        } else {
             sets.push(report(
                 n,
                 "detection-count.config.report",
@@ -63,13 +67,16 @@ fn report_sets(d: &Path) -> Vec<String> {
             ));
             sets.push(report(n, "labelled-count.config.report", "labelled-count"));
         }
-        if n.starts_with("mars") {
-            sets.push(report(n, "detections.config.report", "detections"));
-            sets.push(report(n, "labelled.config.report", "labelled"));
-            sets.push(report(n, "tracks.config.report", "tracks"));
-        }
     }
     sets
+}
+
+/// The `all` row of `<n>-<file>.json` (a detection-eval report) holds at least `exact`
+/// exact frames and at most `err` mean error; `context` follows the row in the message.
+fn assert_detection_row(d: &Path, n: &str, file: &str, exact: f64, err: f64, context: &str) {
+    let det = all_row(&d.join(format!("{n}-{file}.json")));
+    assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}{context}");
+    assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
 }
 
 #[test]
@@ -92,15 +99,11 @@ fn real_recordings_keep_their_readme_figures() {
             "{n}: no Drone track on a recording of one person: {count}"
         );
         if n.starts_with("mars") {
-            let det = all_row(&d.join(format!("{n}-detections.json")));
-            assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
-            assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+            assert_detection_row(d, n, "detections", exact, err, "");
         }
     }
     for (n, exact, err) in THRESHOLDS_LABELLED {
-        let det = all_row(&d.join(format!("{n}-labelled.json")));
-        assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}");
-        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+        assert_detection_row(d, n, "labelled", exact, err, "");
     }
     for (n, classify, labelled) in THRESHOLDS_ONE_DETECTION {
         let own = json(&d.join(format!("{n}-detection-count.json")));
@@ -135,12 +138,8 @@ fn robust_features_hold_on_a_misconfigured_recording() {
     sets.extend(report_sets(d));
     let out = run("graphs/eval-real.yaml", &sets);
     for (n, exact, err, labelled) in [("mars1", 0.78, 0.23, 0.86), ("mars3", 0.80, 0.19, 0.91)] {
-        let det = all_row(&d.join(format!("{n}-detections.json")));
-        assert!(f(&det, "exact_ratio") >= exact, "{n}: {det}\n{out}");
-        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
-        let det = all_row(&d.join(format!("{n}-labelled.json")));
-        assert!(f(&det, "exact_ratio") >= labelled, "{n}: {det}");
-        assert!(f(&det, "mean_error_m") <= err, "{n}: {det}");
+        assert_detection_row(d, n, "detections", exact, err, &format!("\n{out}"));
+        assert_detection_row(d, n, "labelled", labelled, err, "");
         let count = json(&d.join(format!("{n}-count.json")));
         assert_eq!(f(&count, "drone_ids"), 0.0, "{n}: {count}");
         assert!(
