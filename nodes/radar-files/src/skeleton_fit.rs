@@ -82,7 +82,7 @@ impl Default for Model {
     }
 }
 
-pub type V3 = [f64; 3];
+pub type V3 = nalgebra::Vector3<f64>;
 
 /// One radar frame with its skeleton.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,12 +125,13 @@ pub fn load(radar_path: &str, kinect_path: &str, model: &Model) -> Result<Vec<Fr
         };
         // A bad row (warned by the reader) leaves its frame out.
         let Some(joints) = row else { continue };
-        let centre = torso.iter().fold([0.0; 3], |s, &i| add(s, scale(joints[i], 1.0 / torso.len() as f64)));
+        let joints: Vec<V3> = joints.into_iter().map(V3::from).collect();
+        let centre = torso.iter().map(|&i| joints[i]).sum::<V3>() / torso.len() as f64;
         let points = cloud
             .points
             .iter()
-            .map(|p| [f64::from(p.x), f64::from(p.y), f64::from(p.z)])
-            .filter(|p| (p[0] - centre[0]).hypot(p[1] - centre[1]) < NEAR_TORSO)
+            .map(|p| V3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z)))
+            .filter(|p| (p.x - centre.x).hypot(p.y - centre.y) < NEAR_TORSO)
             .collect();
         let bones = bone_ends.iter().map(|&(a, b, r)| (joints[a], joints[b], r)).collect();
         frames.push(Frame { bones, points });
@@ -144,15 +145,15 @@ pub fn load(radar_path: &str, kinect_path: &str, model: &Model) -> Result<Vec<Fr
 /// The translation of the skeleton that minimises the capped point-to-body distance, and
 /// that mean distance before and after.
 pub fn register(frames: &[Frame], cap: f64) -> Fit {
-    let mut shift = [0.0; 3];
+    let mut shift = V3::zeros();
     // One pass over the points per shift: its distance and the step to the next shift.
     let (before, mut step) = mean_distance(frames, shift, cap);
     let mut after = before;
     for _ in 0..100 {
-        shift = add(shift, step);
+        shift += step;
         let (distance, next) = mean_distance(frames, shift, cap);
         after = distance;
-        if norm(step) < 1e-5 {
+        if step.norm() < 1e-5 {
             break;
         }
         step = next;
@@ -163,51 +164,35 @@ pub fn register(frames: &[Frame], cap: f64) -> Fit {
 /// The capped mean distance from the points to the shifted body, and the mean vector from
 /// the body's surface to the points that lie within the cap (the next ICP step).
 fn mean_distance(frames: &[Frame], shift: V3, cap: f64) -> (f64, V3) {
-    let (mut sum, mut n, mut step, mut inliers) = (0.0, 0usize, [0.0; 3], 0usize);
+    let (mut sum, mut n, mut step, mut inliers) = (0.0, 0usize, V3::zeros(), 0usize);
     for frame in frames {
         for &p in &frame.points {
             let (d, towards) = frame
                 .bones
                 .iter()
-                .map(|&(a, b, r)| surface_offset(p, add(a, shift), add(b, shift), r))
+                .map(|&(a, b, r)| surface_offset(p, a + shift, b + shift, r))
                 .min_by(|x, y| x.0.total_cmp(&y.0))
                 .expect("a skeleton has bones");
             sum += d.min(cap);
             n += 1;
             if d < cap {
-                step = add(step, towards);
+                step += towards;
                 inliers += 1;
             }
         }
     }
-    (sum / n.max(1) as f64, scale(step, 1.0 / inliers.max(1) as f64))
+    (sum / n.max(1) as f64, step / inliers.max(1) as f64)
 }
 
 /// A point's distance outside the capsule a–b of radius r (0 inside), and the vector from
 /// the capsule's surface to the point.
 fn surface_offset(p: V3, a: V3, b: V3, r: f64) -> (f64, V3) {
-    let ab = sub(b, a);
-    let t = (dot(sub(p, a), ab) / dot(ab, ab).max(1e-12)).clamp(0.0, 1.0);
-    let to_point = sub(p, add(a, scale(ab, t)));
-    let len = norm(to_point);
+    let ab = b - a;
+    let t = ((p - a).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+    let to_point = p - (a + ab * t);
+    let len = to_point.norm();
     let d = (len - r).max(0.0);
-    (d, scale(to_point, if len > 0.0 { d / len } else { 0.0 }))
-}
-
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn scale(a: V3, s: f64) -> V3 {
-    a.map(|v| v * s)
-}
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
+    (d, to_point * if len > 0.0 { d / len } else { 0.0 })
 }
 
 #[cfg(test)]
@@ -217,17 +202,17 @@ mod tests {
     /// A standing stick body: a spine capsule and one arm held out, with points on their
     /// surfaces moved by `by`.
     fn body_seen_moved_by(by: V3) -> Frame {
-        let spine = ([0.0, 2.0, 0.8], [0.0, 2.0, 1.4], 0.15);
-        let arm = ([0.0, 2.0, 1.4], [0.6, 2.0, 1.4], 0.06);
+        let spine = (V3::new(0.0, 2.0, 0.8), V3::new(0.0, 2.0, 1.4), 0.15);
+        let arm = (V3::new(0.0, 2.0, 1.4), V3::new(0.6, 2.0, 1.4), 0.06);
         let mut points = Vec::new();
         for i in 0..=20 {
             let t = f64::from(i) / 20.0;
             for k in 0..8 {
                 let a = std::f64::consts::TAU * f64::from(k) / 8.0;
-                let on_spine = [0.15 * a.cos(), 2.0 + 0.15 * a.sin(), 0.8 + 0.6 * t];
-                let on_arm = [0.6 * t, 2.0 + 0.06 * a.cos(), 1.4 + 0.06 * a.sin()];
-                points.push(add(on_spine, by));
-                points.push(add(on_arm, by));
+                let on_spine = V3::new(0.15 * a.cos(), 2.0 + 0.15 * a.sin(), 0.8 + 0.6 * t);
+                let on_arm = V3::new(0.6 * t, 2.0 + 0.06 * a.cos(), 1.4 + 0.06 * a.sin());
+                points.push(on_spine + by);
+                points.push(on_arm + by);
             }
         }
         Frame { bones: vec![spine, arm], points }
@@ -235,25 +220,25 @@ mod tests {
 
     #[test]
     fn finds_the_translation_between_the_skeleton_and_the_points() {
-        let by = [-0.12, 0.05, 0.09];
+        let by = V3::new(-0.12, 0.05, 0.09);
         let fit = register(&[body_seen_moved_by(by)], 0.3);
-        let error = norm(sub(fit.shift, by));
+        let error = (fit.shift - by).norm();
         assert!(error < 0.005, "shift {:?}, expected {by:?}", fit.shift);
         assert!(fit.before > 0.03 && fit.after < 0.001, "{fit:?}");
         // Already aligned: nothing to move.
-        let fit = register(&[body_seen_moved_by([0.0; 3])], 0.3);
-        assert!(norm(fit.shift) < 1e-3 && fit.before < 1e-9, "{fit:?}");
+        let fit = register(&[body_seen_moved_by(V3::zeros())], 0.3);
+        assert!(fit.shift.norm() < 1e-3 && fit.before < 1e-9, "{fit:?}");
     }
 
     #[test]
     fn far_clutter_does_not_pull_the_fit() {
-        let by = [-0.12, 0.05, 0.09];
+        let by = V3::new(-0.12, 0.05, 0.09);
         let mut frame = body_seen_moved_by(by);
         // A wall 0.8 m to the side, as many points as the body.
         let n = frame.points.len();
-        frame.points.extend((0..n).map(|i| [0.9, 1.5 + f64::from(i as u32) / n as f64, 1.0]));
+        frame.points.extend((0..n).map(|i| V3::new(0.9, 1.5 + f64::from(i as u32) / n as f64, 1.0)));
         let fit = register(&[frame], 0.3);
-        assert!(norm(sub(fit.shift, by)) < 0.01, "shift {:?}, expected {by:?}", fit.shift);
+        assert!((fit.shift - by).norm() < 0.01, "shift {:?}, expected {by:?}", fit.shift);
     }
 
     #[test]
